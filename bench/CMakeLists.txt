@@ -1,0 +1,7 @@
+file(GLOB TELEOP_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${TELEOP_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE teleop_sim_lib benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

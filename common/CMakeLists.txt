@@ -1,0 +1,7 @@
+# teleop_core: the control core shared by the simulator and the DDS nodes.
+# Pure computation: no DDS, no clocks inside the math. I/O helpers (config, CSV) live in src/io.
+file(GLOB_RECURSE TELEOP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(teleop_core STATIC ${TELEOP_CORE_SOURCES})
+target_include_directories(teleop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(teleop_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
+target_compile_definitions(teleop_core PUBLIC EIGEN_MPL2_ONLY)

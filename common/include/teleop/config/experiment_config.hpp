@@ -1,0 +1,139 @@
+#pragma once
+// The whole experiment in one struct, read from one YAML file (config/*.yaml).
+// Defaults are the thesis's Case 1 values with the digest's resolutions applied.
+// Loaded and validated by load_experiment_config() (config_loader.hpp).
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "teleop/delay/delay_process.hpp"
+#include "teleop/delay/receiver.hpp"
+
+namespace teleop {
+
+constexpr int kArmJoints = 2;   ///< the thesis's planar two-link arm
+constexpr int kArmParams = 5;   ///< theta = [th1..th5] (4.3)
+
+using JointArray = std::array<double, kArmJoints>;
+using ArmParamArray = std::array<double, kArmParams>;
+using EnvParamArray = std::array<double, 3>;  ///< [B, K, C]
+
+/// Which C(q, qdot) the model uses (digest C2).
+enum class CoriolisForm { kChristoffel, kPrinted };
+/// Sign of the arm-parameter adaptive law (digest C3): resolved is +Gamma Y^T delta.
+enum class AdaptiveLawSign { kResolved, kPrinted };
+/// Sign of the estimator's s (digest C4): resolved is s = -sum Y eps / (1 + alpha Y^T Gamma Y).
+enum class EstimatorSign { kResolved, kPrinted };
+/// Where the estimator's tau_ext measurement comes from (digest C6).
+enum class MeasurementSource { kSensor, kObserver };
+/// Order of estimate update and torque computation (digest section 5).
+enum class UpdateOrder { kUpdateFirst, kTorqueFirst };
+
+struct ArmConfig {  // (4.3): point masses at the link ends
+  double m1 = 4.0, m2 = 0.5, l1 = 0.5, l2 = 0.5, g = 9.81;
+  CoriolisForm coriolis = CoriolisForm::kChristoffel;
+};
+
+struct DisturbanceConfig {  // Delta(t) = amplitude * sin(2 pi t / period + phase) per joint (4.4)
+  JointArray amplitude{3.0, 3.0};
+  JointArray period_s{1.5, 1.5};  // 3 sin(4 pi t / 3)
+  JointArray phase_rad{0.0, 0.0};
+};
+
+struct HumanInputConfig {  // tau_hum (4.1)
+  enum class Kind { kSine, kSquare, kStep, kZero, kCsv };
+  Kind kind = Kind::kSine;
+  JointArray amplitude{1.0, 1.0};
+  JointArray period_s{20.0, 10.0};   // sine/square: sin(0.1 pi t), sin(pi t / 5)
+  JointArray offset{0.0, 0.0};
+  JointArray step_time_s{1.0, 1.0};  // step: amplitude from step_time on
+  std::string csv_path;              // csv: header `t,tau1,tau2`, linear interpolation, held after end
+  std::vector<double> csv_t;         // filled by the loader
+  std::vector<JointArray> csv_tau;
+};
+
+struct EnvironmentConfig {  // tau_ext_j = B qdot_j + K q_j + C (2.7, 4.2)
+  double B = 4.5, K = 100.0, C = -0.2;
+  bool contact_enabled = false;    // optional boundary: contact only where q_j >= q_contact_j
+  JointArray q_contact{0.0, 0.0};
+};
+
+struct ProjectionConfig {  // optional box projection of an arm-parameter estimate (digest 10)
+  bool enabled = false;
+  ArmParamArray min{}, max{};
+};
+
+/// Gains and adaptation of one side's adaptive robust controller (3.12 master, 3.28 slave).
+struct ArmControllerConfig {
+  JointArray K1{1.0, 1.0};     // K_m1 / K_s1 (3.1, 3.21)
+  JointArray K2{1.0, 1.0};     // K_m2 / K_s2
+  JointArray Kd{5.0, 5.0};     // K_Delta_m / K_Delta_s
+  ArmParamArray gamma{40, 40, 40, 40, 40};  // Gamma_m (or Gamma_s) diagonal
+  bool theta_hat0_set = false;               // false: start from the true theta
+  ArmParamArray theta_hat0{};
+  AdaptiveLawSign adaptive_law = AdaptiveLawSign::kResolved;
+  UpdateOrder update_order = UpdateOrder::kUpdateFirst;
+  double boundary_layer = 0.0;  // phi > 0: sat(delta/phi) instead of sgn(delta)
+  ProjectionConfig projection;
+  JointArray q0{0.0, 0.0}, qdot0{0.0, 0.0};  // initial plant state
+};
+
+struct TargetConfig {  // target impedance, G_d = 0 (digest 5)
+  bool theta_set = false;  // false: the nominal arm's true theta
+  ArmParamArray theta{};
+};
+
+struct SlaveConfig : ArmControllerConfig {
+  SlaveConfig() { gamma = {60, 60, 60, 60, 60}; }  // Gamma_s = 60 I (4.4)
+  double Z_r = 0.05;  // reference filter H_r = 1/(Z_r s + 1)^2 (digest C8)
+};
+
+struct EstimatorConfig {  // (3.38) - (3.44), values of 4.4, bounds of digest C5
+  double nu = 0.02, alpha = 0.1, beta_max = 5000.0, gamma0 = 100.0;
+  EnvParamArray theta0{2.0, 50.0, 0.0};
+  EnvParamArray min{0.0, 0.0, -10.0};
+  EnvParamArray max{20.0, 200.0, 10.0};
+  EstimatorSign sign = EstimatorSign::kResolved;
+  MeasurementSource source = MeasurementSource::kSensor;
+  double observer_gain = 50.0;  // momentum observer bandwidth (1/s), source = observer
+};
+
+struct ChannelConfig {  // the two directions of the communication channel (2.8)
+  ReceiverPolicy policy = ReceiverPolicy::kNewestByStamp;
+  DelayProcessConfig forward;   // T1: q_m master -> slave
+  DelayProcessConfig backward;  // T2: theta_ext_hat slave -> master
+};
+
+struct RunConfig {
+  std::string name = "experiment";
+  double duration_s = 60.0;
+  double rate_hz = 1000.0;
+  std::uint64_t seed = 1;
+  double telemetry_rate_hz = 100.0;
+  double window_s = 20.0;        // "final window" of the summary
+  double settle_threshold = 1e-3;  // rad, for e_*_settle_s
+  double divergence_bound = 1e3;   // |state| above this (or non-finite) = diverged
+};
+
+struct DdsConfig {  // used by the DDS runtime (issue 3); the simulator ignores it
+  int domain = 0;
+  std::string topic_prefix = "teleop";
+};
+
+struct ExperimentConfig {
+  std::string source_file;  // where it was loaded from (for messages)
+  RunConfig run;
+  ArmConfig arm;            // the true plant, master and slave identical (4.3)
+  DisturbanceConfig disturbance;
+  HumanInputConfig human;
+  EnvironmentConfig environment;
+  TargetConfig target;
+  ArmControllerConfig master;
+  SlaveConfig slave;
+  EstimatorConfig estimator;
+  ChannelConfig channel;
+  DdsConfig dds;
+};
+
+}  // namespace teleop

@@ -1,0 +1,124 @@
+#pragma once
+// A one-direction delay channel: holds each sample until send time + T(send time), with loss.
+// Header-only template; storage is reserved up front, so push/release never allocate.
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "teleop/delay/delay_process.hpp"
+
+namespace teleop {
+
+template <typename Payload>
+class DelayLine {
+ public:
+  struct Entry {
+    double t_send = 0.0;     ///< source stamp (s)
+    double t_arrival = 0.0;  ///< when the channel received it (s); equals t_send in-process
+    double requested = 0.0;  ///< T(t_send) (s)
+    double due = 0.0;        ///< t_send + requested, clamped to no earlier than t_arrival
+    std::uint64_t seq = 0;
+    Payload payload{};
+  };
+  enum class PushResult { kQueued, kLost, kOverflow };
+
+  /// `capacity`: samples that may be in flight at once (e.g. rate * max_delay + margin).
+  DelayLine(std::unique_ptr<DelayProcess> process, double loss, std::uint64_t loss_seed,
+            std::size_t capacity);
+
+  /// Draw T(t_send) (always, so the delay sequence does not depend on loss), then lose the
+  /// sample with probability `loss` or queue it. kOverflow means capacity was exceeded: the
+  /// sample is not queued and overflow() counts it (callers treat it as an error).
+  PushResult push(double t_send, double t_arrival, std::uint64_t seq, const Payload& payload,
+                  double* requested_out = nullptr);
+
+  /// Call f(const Entry&) for every entry with due <= t_now, in due order (ties by push order).
+  template <class F>
+  std::size_t release_due(double t_now, F&& f);
+
+  std::optional<double> next_due() const;
+  std::size_t in_flight() const { return heap_.size(); }
+  std::size_t capacity() const { return capacity_; }
+  std::uint64_t pushed() const { return pushed_; }
+  std::uint64_t lost() const { return lost_; }
+  std::uint64_t released() const { return released_; }
+  std::uint64_t overflow() const { return overflow_; }
+
+ private:
+  struct Slot {
+    Entry e;
+    std::uint64_t order;
+  };
+  static bool later(const Slot& a, const Slot& b) {  // min-heap on (due, order)
+    return a.e.due > b.e.due || (a.e.due == b.e.due && a.order > b.order);
+  }
+  std::unique_ptr<DelayProcess> process_;
+  double loss_;
+  std::mt19937_64 loss_rng_;
+  std::uniform_real_distribution<double> unit_{0.0, 1.0};
+  std::size_t capacity_;
+  std::vector<Slot> heap_;
+  std::uint64_t order_ = 0, pushed_ = 0, lost_ = 0, released_ = 0, overflow_ = 0;
+};
+
+// ---- implementation ----
+template <typename Payload>
+DelayLine<Payload>::DelayLine(std::unique_ptr<DelayProcess> process, double loss,
+                              std::uint64_t loss_seed, std::size_t capacity)
+    : process_(std::move(process)), loss_(loss), loss_rng_(loss_seed), capacity_(capacity) {
+  if (!process_) throw std::invalid_argument("DelayLine: null delay process");
+  if (!(loss >= 0.0 && loss < 1.0)) throw std::invalid_argument("DelayLine: loss must be in [0, 1)");
+  if (capacity == 0) throw std::invalid_argument("DelayLine: capacity must be positive");
+  heap_.reserve(capacity);
+}
+
+template <typename Payload>
+typename DelayLine<Payload>::PushResult DelayLine<Payload>::push(double t_send, double t_arrival,
+                                                                 std::uint64_t seq,
+                                                                 const Payload& payload,
+                                                                 double* requested_out) {
+  ++pushed_;
+  const double requested = process_->delay_at(t_send);
+  if (requested_out) *requested_out = requested;
+  const bool lose = loss_ > 0.0 && unit_(loss_rng_) < loss_;
+  if (lose) {
+    ++lost_;
+    return PushResult::kLost;
+  }
+  if (heap_.size() >= capacity_) {
+    ++overflow_;
+    return PushResult::kOverflow;
+  }
+  Slot s{Entry{t_send, t_arrival, requested, std::max(t_send + requested, t_arrival), seq, payload},
+         order_++};
+  heap_.push_back(std::move(s));
+  std::push_heap(heap_.begin(), heap_.end(), &DelayLine::later);
+  return PushResult::kQueued;
+}
+
+template <typename Payload>
+template <class F>
+std::size_t DelayLine<Payload>::release_due(double t_now, F&& f) {
+  std::size_t n = 0;
+  while (!heap_.empty() && heap_.front().e.due <= t_now) {
+    std::pop_heap(heap_.begin(), heap_.end(), &DelayLine::later);
+    f(static_cast<const Entry&>(heap_.back().e));
+    heap_.pop_back();
+    ++n;
+  }
+  released_ += n;
+  return n;
+}
+
+template <typename Payload>
+std::optional<double> DelayLine<Payload>::next_due() const {
+  if (heap_.empty()) return std::nullopt;
+  return heap_.front().e.due;
+}
+
+}  // namespace teleop
