@@ -1,0 +1,67 @@
+#pragma once
+// Projection of an adaptation direction onto a box of parameter bounds (3.39), in the Gamma metric.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace teleop {
+
+/// Box [lo, hi] for a P-vector of parameter estimates.
+template <int P>
+struct ParamBox {
+  Eigen::Matrix<double, P, 1> lo, hi;
+  bool contains(const Eigen::Matrix<double, P, 1>& x) const {
+    return ((x - lo).array() >= 0.0).all() && ((hi - x).array() >= 0.0).all();
+  }
+};
+
+/// Proj(zeta) of (3.39) on a box: at faces where theta_hat is on the boundary and zeta points
+/// outward, remove the outward components in the Gamma metric:
+///   zeta - Gamma N (N^T Gamma N)^-1 N^T zeta,
+/// with N the outward normals of the active faces. The active set grows until the result points
+/// inward or along every active face, so each constrained component of the result is <= 0 outward.
+template <int P>
+Eigen::Matrix<double, P, 1> project_box(const Eigen::Matrix<double, P, 1>& theta_hat,
+                                        const Eigen::Matrix<double, P, 1>& zeta,
+                                        const Eigen::Matrix<double, P, P>& Gamma,
+                                        const ParamBox<P>& box) {
+  using Vec = Eigen::Matrix<double, P, 1>;
+  // outward[i]: +1 at the upper face, -1 at the lower face, 0 inside.
+  Vec outward = Vec::Zero();
+  for (int i = 0; i < P; ++i) {
+    if (theta_hat(i) >= box.hi(i)) outward(i) = 1.0;
+    else if (theta_hat(i) <= box.lo(i)) outward(i) = -1.0;
+  }
+  Eigen::Matrix<bool, P, 1> active = Eigen::Matrix<bool, P, 1>::Constant(false);
+  Vec result = zeta;
+  for (int iter = 0; iter <= P; ++iter) {
+    bool grew = false;
+    for (int i = 0; i < P; ++i) {
+      if (!active(i) && outward(i) != 0.0 && outward(i) * result(i) > 0.0) {
+        active(i) = true;
+        grew = true;
+      }
+    }
+    if (!grew) break;
+    // Solve with the active sub-block of Gamma: the components on active faces become zero.
+    Eigen::Matrix<double, P, P> S = Eigen::Matrix<double, P, P>::Identity();
+    Vec rhs = Vec::Zero();
+    for (int i = 0; i < P; ++i) {
+      if (!active(i)) continue;
+      for (int j = 0; j < P; ++j) S(i, j) = active(j) ? Gamma(i, j) : (i == j ? 1.0 : 0.0);
+      rhs(i) = zeta(i);
+    }
+    const Vec lambda = S.ldlt().solve(rhs);  // (N^T Gamma N)^-1 N^T zeta on the active set
+    Vec lam_active = Vec::Zero();
+    for (int i = 0; i < P; ++i) lam_active(i) = active(i) ? lambda(i) : 0.0;
+    result = zeta - Gamma * lam_active;
+  }
+  return result;
+}
+
+/// Discrete-time guard: clip into the box.
+template <int P>
+void clip_to_box(Eigen::Matrix<double, P, 1>& theta_hat, const ParamBox<P>& box) {
+  theta_hat = theta_hat.cwiseMax(box.lo).cwiseMin(box.hi);
+}
+
+}  // namespace teleop

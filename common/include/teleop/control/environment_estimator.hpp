@@ -1,0 +1,82 @@
+#pragma once
+// Projected least-squares estimator of theta_ext = [B, K, C] (3.38 - 3.44, digest 7).
+// Per joint j: Y_j = [qdot_s_j, q_s_j, 1], eps_j = Y_j^T theta_hat - tau_ext_j (3.41, 3.42).
+// Both joints share theta_ext, so the per-joint terms are summed.
+#include <Eigen/Eigenvalues>
+
+#include "teleop/config/experiment_config.hpp"
+#include "teleop/control/box_projection.hpp"
+#include "teleop/types.hpp"
+
+namespace teleop {
+
+template <int N>
+class EnvironmentEstimator {
+ public:
+  using JVec = Vec<N>;
+  using GammaMat = Mat<kEnvParams, kEnvParams>;
+  using JMask = Eigen::Matrix<bool, N, 1>;
+
+  explicit EnvironmentEstimator(const EstimatorConfig& cfg)
+      : nu_(cfg.nu), alpha_(cfg.alpha), beta_max_(cfg.beta_max),
+        sign_(cfg.sign == EstimatorSign::kResolved ? -1.0 : 1.0) {
+    for (int i = 0; i < kEnvParams; ++i) {
+      theta_hat_(i) = cfg.theta0[i];
+      box_.lo(i) = cfg.min[i];
+      box_.hi(i) = cfg.max[i];
+    }
+    Gamma_ = GammaMat::Identity() * cfg.gamma0;
+  }
+
+  /// Regressor of joint j: Y_ext_j = [qdot_s_j, q_s_j, 1] (3.41).
+  static EnvVec regressor(double q, double qdot) { return EnvVec(qdot, q, 1.0); }
+
+  /// tau_ext_hat_j = Y_ext_j^T theta_hat (3.41).
+  JVec torque_estimate(const JVec& q, const JVec& qdot) const {
+    JVec t;
+    for (int j = 0; j < N; ++j) t(j) = regressor(q(j), qdot(j)).dot(theta_hat_);
+    return t;
+  }
+
+  /// One estimator period of length dt with the measured tau_ext (sensor or observer).
+  /// Joints with in_contact(j) == false contribute nothing (optional contact boundary).
+  void update(double dt, const JVec& q, const JVec& qdot, const JVec& tau_ext, const JMask& in_contact) {
+    EnvVec s = EnvVec::Zero();
+    GammaMat info = GammaMat::Zero();
+    for (int j = 0; j < N; ++j) {
+      if (!in_contact(j)) continue;
+      const EnvVec Y = regressor(q(j), qdot(j));
+      const EnvVec GY = Gamma_ * Y;
+      const double norm = 1.0 + alpha_ * Y.dot(GY);
+      const double eps = Y.dot(theta_hat_) - tau_ext(j);  // (3.42)
+      s += sign_ * Y * eps / norm;                          // (3.44), sign per digest C4
+      info += GY * GY.transpose() / norm;                   // Gamma Y Y^T Gamma / (1 + alpha Y^T Gamma Y)
+    }
+    // (3.38, 3.39): theta_hat_dot = Proj(Gamma s), then the discrete-time guard.
+    theta_hat_ += dt * project_box<kEnvParams>(theta_hat_, Gamma_ * s, Gamma_, box_);
+    clip_to_box<kEnvParams>(theta_hat_, box_);
+    // (3.43): Gamma_dot = nu Gamma - info while lambda_max(Gamma) <= beta_max, else frozen.
+    if (lambda_max() <= beta_max_) {
+      Gamma_ += dt * (nu_ * Gamma_ - info);
+      Gamma_ = 0.5 * (Gamma_ + Gamma_.transpose()).eval();
+    }
+  }
+
+  double lambda_max() const {
+    Eigen::SelfAdjointEigenSolver<GammaMat> es;
+    es.computeDirect(Gamma_, Eigen::EigenvaluesOnly);
+    return es.eigenvalues().maxCoeff();
+  }
+
+  const EnvVec& theta_hat() const { return theta_hat_; }
+  const GammaMat& Gamma() const { return Gamma_; }
+  const ParamBox<kEnvParams>& box() const { return box_; }
+
+ private:
+  double nu_, alpha_, beta_max_, sign_;
+  EnvVec theta_hat_;
+  GammaMat Gamma_;
+  ParamBox<kEnvParams> box_;
+};
+
+}  // namespace teleop

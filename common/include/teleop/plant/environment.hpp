@@ -1,0 +1,33 @@
+#pragma once
+// Spring-damper environment in contact with the slave (2.7, 4.2): tau_ext_j = B qdot_j + K q_j + C,
+// optionally only where q_j >= q_contact_j (no interaction away from the foam).
+#include "teleop/config/experiment_config.hpp"
+#include "teleop/types.hpp"
+
+namespace teleop {
+
+class Environment {
+ public:
+  using JVec = Vec<kArmJoints>;
+  using JMask = Eigen::Matrix<bool, kArmJoints, 1>;
+  explicit Environment(const EnvironmentConfig& cfg) : cfg_(cfg) {}
+
+  JMask in_contact(const JVec& q) const {
+    JMask m;
+    for (int j = 0; j < kArmJoints; ++j) m(j) = !cfg_.contact_enabled || q(j) >= cfg_.q_contact[j];
+    return m;
+  }
+  /// tau_ext (4.2): the torque the environment exerts against the slave.
+  JVec torque(const JVec& q, const JVec& qdot) const {
+    const JMask c = in_contact(q);
+    JVec tau;
+    for (int j = 0; j < kArmJoints; ++j) tau(j) = c(j) ? cfg_.B * qdot(j) + cfg_.K * q(j) + cfg_.C : 0.0;
+    return tau;
+  }
+  EnvVec theta() const { return EnvVec(cfg_.B, cfg_.K, cfg_.C); }
+
+ private:
+  EnvironmentConfig cfg_;
+};
+
+}  // namespace teleop

@@ -1,0 +1,81 @@
+#pragma once
+// Simulated arm plant (2.15, 2.16): M qddot + C qdot + G = tau_actuator + tau_interaction_on_arm + Delta(t),
+// integrated with fixed-step RK4, the actuator torque held over the step.
+#include <memory>
+
+#include "teleop/model/two_link_arm.hpp"
+#include "teleop/plant/arm_driver.hpp"
+#include "teleop/plant/disturbance.hpp"
+#include "teleop/plant/environment.hpp"
+#include "teleop/plant/human_operator.hpp"
+
+namespace teleop {
+
+/// What the outside world does to the arm: the human on the master, the environment on the slave.
+class Interaction {
+ public:
+  using JVec = Vec<kArmJoints>;
+  virtual ~Interaction() = default;
+  /// Torque acting on the arm's joints (enters the plant with a + sign).
+  virtual JVec on_arm(double t, const JVec& q, const JVec& qdot) const = 0;
+  /// What a torque sensor reports (tau_hum, or tau_ext with the thesis's sign).
+  virtual JVec measured(double t, const JVec& q, const JVec& qdot) const = 0;
+  virtual Eigen::Matrix<bool, kArmJoints, 1> in_contact(const JVec& q) const = 0;
+};
+
+/// Master: M qddot + C qdot + G = tau_hum - tau_m + Delta_m (2.15); the actuator applies -tau_m.
+class HumanInteraction final : public Interaction {
+ public:
+  explicit HumanInteraction(const HumanInputConfig& cfg) : human_(cfg) {}
+  JVec on_arm(double t, const JVec&, const JVec&) const override { return human_.torque(t); }
+  JVec measured(double t, const JVec&, const JVec&) const override { return human_.torque(t); }
+  Eigen::Matrix<bool, kArmJoints, 1> in_contact(const JVec&) const override {
+    return Eigen::Matrix<bool, kArmJoints, 1>::Constant(true);
+  }
+
+ private:
+  HumanOperator human_;
+};
+
+/// Slave: M qddot + C qdot + G = tau_s - tau_ext + Delta_s (2.16).
+class EnvironmentInteraction final : public Interaction {
+ public:
+  explicit EnvironmentInteraction(const EnvironmentConfig& cfg) : env_(cfg) {}
+  JVec on_arm(double, const JVec& q, const JVec& qdot) const override { return -env_.torque(q, qdot); }
+  JVec measured(double, const JVec& q, const JVec& qdot) const override { return env_.torque(q, qdot); }
+  Eigen::Matrix<bool, kArmJoints, 1> in_contact(const JVec& q) const override { return env_.in_contact(q); }
+
+ private:
+  Environment env_;
+};
+
+class SimulatedArm final : public ArmDriver {
+ public:
+  using JVec = Vec<kArmJoints>;
+  SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist, std::unique_ptr<Interaction> interaction,
+               const JVec& q0, const JVec& qdot0, double t0 = 0.0);
+
+  /// Simulated master arm (human operator attached) or slave arm (environment attached).
+  static std::unique_ptr<SimulatedArm> make_master(const ExperimentConfig& cfg);
+  static std::unique_ptr<SimulatedArm> make_slave(const ExperimentConfig& cfg);
+
+  ArmState read() override;
+  void write(const JVec& tau_actuator) override { tau_ = tau_actuator; }
+  /// Integrate from t to t + dt (RK4) with the last written torque.
+  void advance(double dt);
+
+  double t() const { return t_; }
+  const TwoLinkArm& model() const { return model_; }
+  const TwoLinkArm::PVec& theta() const { return theta_; }
+
+ private:
+  JVec qddot(double t, const JVec& q, const JVec& qdot) const;
+  TwoLinkArm model_;
+  TwoLinkArm::PVec theta_;
+  Disturbance disturbance_;
+  std::unique_ptr<Interaction> interaction_;
+  JVec q_, qdot_, tau_ = JVec::Zero();
+  double t_;
+};
+
+}  // namespace teleop

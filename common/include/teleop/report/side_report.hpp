@@ -1,0 +1,79 @@
+#pragma once
+// Run summaries of each side, accumulated at every control step (not only decimated rows).
+// "Final window" = the last window_s seconds of the configured duration.
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "teleop/report/telemetry.hpp"
+#include "teleop/util/running_stats.hpp"
+
+namespace teleop {
+
+/// Tracking error statistics per joint: rms and max |e| over the final window, and the settling
+/// time (first time after which |e| < threshold for the rest of the run).
+class ErrorStats {
+ public:
+  using J = std::array<double, kArmJoints>;
+  ErrorStats(double window_start, double threshold) : window_start_(window_start), threshold_(threshold) {}
+  void add(double t, const J& e, double dt);
+  nlohmann::json rms_json() const;
+  nlohmann::json max_abs_json() const;
+  nlohmann::json settle_json() const;  // null entries where the error never settled
+
+ private:
+  double window_start_, threshold_;
+  std::array<RunningStats, kArmJoints> window_;
+  std::array<double, kArmJoints> settle_{0.0, 0.0};  // time after the last violation
+  std::array<bool, kArmJoints> settled_now_{true, true};
+};
+
+/// Delay statistics of one direction: requested per-sample delays, effective delay (age of the
+/// sample in use at each control step), losses and stale drops.
+struct DelayReport {
+  RunningStats requested, effective;
+  std::uint64_t lost = 0, dropped_stale = 0;
+  nlohmann::json to_json() const;
+};
+
+class MasterReport {
+ public:
+  MasterReport(const RunConfig& run);
+  void observe(const TelemetryRecord& r, double dt);
+  DelayReport delay_bwd;
+  /// Keys: e_pm_rms, e_pm_max_abs, e_pm_settle_s, q_d_range, theta_m_final, theta_ext_rx_final,
+  /// tau_m_peak, delay_bwd.
+  nlohmann::json to_json() const;
+
+ private:
+  double window_start_;
+  ErrorStats e_pm_;
+  std::array<RunningStats, kArmJoints> q_d_window_;
+  std::array<double, kArmJoints> tau_m_peak_{0.0, 0.0};
+  TelemetryRecord last_;
+};
+
+class SlaveReport {
+ public:
+  SlaveReport(const RunConfig& run);
+  void observe(const TelemetryRecord& r, double dt);
+  DelayReport delay_fwd;
+  /// Keys: e_ps_rms, e_ps_max_abs, e_ps_settle_s, q_s_range, theta_ext_final, theta_s_final,
+  /// tau_s_peak, delay_fwd.
+  nlohmann::json to_json() const;
+
+ private:
+  double window_start_;
+  ErrorStats e_ps_;
+  std::array<RunningStats, kArmJoints> q_s_window_;
+  std::array<double, kArmJoints> tau_s_peak_{0.0, 0.0};
+  TelemetryRecord last_;
+};
+
+/// NaN/inf become JSON null.
+nlohmann::json json_number(double v);
+
+}  // namespace teleop

@@ -1,0 +1,47 @@
+#pragma once
+// The slave side's control block (3.4, 3.5): reference filter on the received q_m(t - T1),
+// environment estimator (3.38 - 3.44) and adaptive robust controller (3.28).
+#include "teleop/config/experiment_config.hpp"
+#include "teleop/control/adaptive_robust_law.hpp"
+#include "teleop/control/environment_estimator.hpp"
+#include "teleop/control/reference_filter.hpp"
+#include "teleop/model/two_link_arm.hpp"
+#include "teleop/plant/arm_driver.hpp"
+
+namespace teleop {
+
+class SlaveSide {
+ public:
+  using JVec = Vec<kArmJoints>;
+  using PVec = TwoLinkArm::PVec;
+
+  struct Output {
+    JVec tau_s;          ///< controller torque = actuator torque (3.28)
+    JVec q_m_rx;         ///< the received q_m(t - T1) in use
+    JVec v, a;           ///< filtered derivatives of q_m(t - T1) (H_r)
+    JVec e_ps;           ///< q_s - q_m(t - T1) (3.21)
+    JVec delta_s;        ///< (3.21, 3.22)
+    JVec tau_ext_hat;    ///< (3.41) with the updated estimate
+  };
+
+  SlaveSide(const ExperimentConfig& cfg, double dt);
+
+  /// One control period. q_m_rx: latest received master position, or nullptr before the first
+  /// arrives (then the master's configured initial position is used). Estimate first, then torque.
+  Output step(const ArmState& measured, const JVec* q_m_rx);
+
+  const PVec& theta_s_hat() const { return law_.theta_hat(); }
+  const EnvVec& theta_ext_hat() const { return estimator_.theta_hat(); }
+  const EnvironmentEstimator<kArmJoints>& estimator() const { return estimator_; }
+
+ private:
+  double dt_;
+  TwoLinkArm model_;
+  JVec K1_;
+  JVec q_m0_;
+  ReferenceFilter<kArmJoints> filter_;
+  EnvironmentEstimator<kArmJoints> estimator_;
+  AdaptiveRobustLaw<kArmJoints, 5> law_;
+};
+
+}  // namespace teleop

@@ -1,0 +1,63 @@
+#include "teleop/plant/simulated_arm.hpp"
+
+#include "teleop/util/rk4.hpp"
+
+namespace teleop {
+
+namespace {
+Vec<kArmJoints> to_vec(const JointArray& a) { return Vec<kArmJoints>(a[0], a[1]); }
+}  // namespace
+
+SimulatedArm::SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist,
+                           std::unique_ptr<Interaction> interaction, const JVec& q0, const JVec& qdot0,
+                           double t0)
+    : model_(arm.g, arm.coriolis),
+      theta_(TwoLinkArm::theta_from(arm)),
+      disturbance_(dist),
+      interaction_(std::move(interaction)),
+      q_(q0),
+      qdot_(qdot0),
+      t_(t0) {}
+
+std::unique_ptr<SimulatedArm> SimulatedArm::make_master(const ExperimentConfig& cfg) {
+  return std::make_unique<SimulatedArm>(cfg.arm, cfg.disturbance, std::make_unique<HumanInteraction>(cfg.human),
+                                        to_vec(cfg.master.q0), to_vec(cfg.master.qdot0));
+}
+
+std::unique_ptr<SimulatedArm> SimulatedArm::make_slave(const ExperimentConfig& cfg) {
+  return std::make_unique<SimulatedArm>(cfg.arm, cfg.disturbance,
+                                        std::make_unique<EnvironmentInteraction>(cfg.environment),
+                                        to_vec(cfg.slave.q0), to_vec(cfg.slave.qdot0));
+}
+
+ArmState SimulatedArm::read() {
+  ArmState s;
+  s.t = t_;
+  s.q = q_;
+  s.qdot = qdot_;
+  s.tau_interaction = interaction_->measured(t_, q_, qdot_);
+  s.in_contact = interaction_->in_contact(q_);
+  return s;
+}
+
+SimulatedArm::JVec SimulatedArm::qddot(double t, const JVec& q, const JVec& qdot) const {
+  const JVec tau = tau_ + interaction_->on_arm(t, q, qdot) + disturbance_.at(t);
+  return model_.forward_dynamics(q, qdot, tau, theta_);
+}
+
+void SimulatedArm::advance(double dt) {
+  using X = Vec<2 * kArmJoints>;  // x = [q; qdot]
+  X x;
+  x << q_, qdot_;
+  const auto f = [this](double t, const X& s) {
+    X d;
+    d << s.tail<kArmJoints>(), qddot(t, s.head<kArmJoints>(), s.tail<kArmJoints>());
+    return d;
+  };
+  x = rk4_step(f, t_, x, dt);
+  q_ = x.head<kArmJoints>();
+  qdot_ = x.tail<kArmJoints>();
+  t_ += dt;
+}
+
+}  // namespace teleop

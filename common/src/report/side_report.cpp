@@ -1,0 +1,100 @@
+#include "teleop/report/side_report.hpp"
+
+#include <algorithm>
+
+namespace teleop {
+
+nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+namespace {
+template <std::size_t K>
+nlohmann::json json_array(const std::array<double, K>& a) {
+  nlohmann::json j = nlohmann::json::array();
+  for (double v : a) j.push_back(json_number(v));
+  return j;
+}
+nlohmann::json range_json(const std::array<RunningStats, kArmJoints>& s) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& r : s) j.push_back({json_number(r.min()), json_number(r.max())});
+  return j;
+}
+}  // namespace
+
+void ErrorStats::add(double t, const J& e, double dt) {
+  for (int j = 0; j < kArmJoints; ++j) {
+    if (t >= window_start_) window_[j].add(std::fabs(e[j]));  // rms(|e|) = rms(e); max = max |e|
+    if (!(std::fabs(e[j]) < threshold_)) {  // also catches NaN
+      settled_now_[j] = false;
+      settle_[j] = t + dt;  // earliest candidate: the next step
+    } else {
+      settled_now_[j] = true;
+    }
+  }
+}
+
+nlohmann::json ErrorStats::rms_json() const {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& w : window_) j.push_back(json_number(w.rms()));
+  return j;
+}
+nlohmann::json ErrorStats::max_abs_json() const {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& w : window_) j.push_back(json_number(w.max()));
+  return j;
+}
+nlohmann::json ErrorStats::settle_json() const {
+  nlohmann::json j = nlohmann::json::array();
+  for (int k = 0; k < kArmJoints; ++k) j.push_back(settled_now_[k] ? json_number(settle_[k]) : nlohmann::json(nullptr));
+  return j;
+}
+
+nlohmann::json DelayReport::to_json() const {
+  return {{"requested_mean_s", json_number(requested.mean())},
+          {"requested_max_s", json_number(requested.max())},
+          {"effective_mean_s", json_number(effective.mean())},
+          {"effective_max_s", json_number(effective.max())},
+          {"lost", lost},
+          {"dropped_stale", dropped_stale}};
+}
+
+MasterReport::MasterReport(const RunConfig& run)
+    : window_start_(run.duration_s - run.window_s), e_pm_(window_start_, run.settle_threshold) {}
+
+void MasterReport::observe(const TelemetryRecord& r, double dt) {
+  e_pm_.add(r.t, r.e_pm, dt);
+  for (int j = 0; j < kArmJoints; ++j) {
+    if (r.t >= window_start_) q_d_window_[j].add(r.q_d[j]);
+    tau_m_peak_[j] = std::max(tau_m_peak_[j], std::fabs(r.tau_m[j]));
+  }
+  delay_bwd.effective.add(r.delay_bwd_eff);
+  last_ = r;
+}
+
+nlohmann::json MasterReport::to_json() const {
+  return {{"e_pm_rms", e_pm_.rms_json()},           {"e_pm_max_abs", e_pm_.max_abs_json()},
+          {"e_pm_settle_s", e_pm_.settle_json()},   {"q_d_range", range_json(q_d_window_)},
+          {"theta_m_final", json_array(last_.theta_m_hat)}, {"theta_ext_rx_final", json_array(last_.theta_ext_rx)},
+          {"tau_m_peak", json_array(tau_m_peak_)},  {"delay_bwd", delay_bwd.to_json()}};
+}
+
+SlaveReport::SlaveReport(const RunConfig& run)
+    : window_start_(run.duration_s - run.window_s), e_ps_(window_start_, run.settle_threshold) {}
+
+void SlaveReport::observe(const TelemetryRecord& r, double dt) {
+  e_ps_.add(r.t, r.e_ps, dt);
+  for (int j = 0; j < kArmJoints; ++j) {
+    if (r.t >= window_start_) q_s_window_[j].add(r.q_s[j]);
+    tau_s_peak_[j] = std::max(tau_s_peak_[j], std::fabs(r.tau_s[j]));
+  }
+  delay_fwd.effective.add(r.delay_fwd_eff);
+  last_ = r;
+}
+
+nlohmann::json SlaveReport::to_json() const {
+  return {{"e_ps_rms", e_ps_.rms_json()},         {"e_ps_max_abs", e_ps_.max_abs_json()},
+          {"e_ps_settle_s", e_ps_.settle_json()}, {"q_s_range", range_json(q_s_window_)},
+          {"theta_ext_final", json_array(last_.theta_ext_hat)}, {"theta_s_final", json_array(last_.theta_s_hat)},
+          {"tau_s_peak", json_array(tau_s_peak_)}, {"delay_fwd", delay_fwd.to_json()}};
+}
+
+}  // namespace teleop

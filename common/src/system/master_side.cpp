@@ -1,0 +1,55 @@
+#include "teleop/system/master_side.hpp"
+
+namespace teleop {
+
+namespace {
+Vec<kArmJoints> to_vec(const JointArray& a) { return Vec<kArmJoints>(a[0], a[1]); }
+TwoLinkArm::PVec to_pvec(const ArmParamArray& a) { return TwoLinkArm::PVec(a.data()); }
+}  // namespace
+
+AdaptiveRobustLaw<kArmJoints, 5>::Gains make_law_gains(const ArmControllerConfig& c) {
+  AdaptiveRobustLaw<kArmJoints, 5>::Gains g;
+  g.K2 = to_vec(c.K2);
+  g.Kd = to_vec(c.Kd);
+  g.gamma = to_pvec(c.gamma);
+  g.boundary_layer = c.boundary_layer;
+  g.sign = c.adaptive_law;
+  g.order = c.update_order;
+  if (c.projection.enabled) g.projection = ParamBox<5>{to_pvec(c.projection.min), to_pvec(c.projection.max)};
+  return g;
+}
+
+TwoLinkArm::PVec initial_theta_hat(const ArmControllerConfig& c, const ArmConfig& arm) {
+  return c.theta_hat0_set ? to_pvec(c.theta_hat0) : TwoLinkArm::theta_from(arm);
+}
+
+MasterSide::MasterSide(const ExperimentConfig& cfg, double dt)
+    : dt_(dt),
+      model_(cfg.arm.g, cfg.arm.coriolis),
+      K1_(to_vec(cfg.master.K1)),
+      theta_ext0_(cfg.estimator.theta0[0], cfg.estimator.theta0[1], cfg.estimator.theta0[2]),
+      target_(model_, cfg.target.theta_set ? to_pvec(cfg.target.theta) : TwoLinkArm::theta_from(cfg.arm),
+              {to_vec(cfg.master.q0), to_vec(cfg.master.qdot0)}),
+      law_(model_, make_law_gains(cfg.master), initial_theta_hat(cfg.master, cfg.arm)) {}
+
+MasterSide::Output MasterSide::step(const ArmState& m, const EnvVec* theta_ext_rx) {
+  Output o;
+  o.theta_ext_used = theta_ext_rx ? *theta_ext_rx : theta_ext0_;
+  const auto& s = target_.state();
+  o.q_d = s.q_d;
+  o.qdot_d = s.qdot_d;
+  o.qddot_d = target_.acceleration(s, m.tau_interaction, o.theta_ext_used);
+  o.tau_env_hat = TargetImpedance<kArmJoints, 5>::env_torque(s, o.theta_ext_used);
+  o.e_pm = m.q - o.q_d;                                           // (3.2)
+  const JVec e_pm_dot = m.qdot - o.qdot_d;                        // (3.3)
+  const JVec qdot_mo = o.qdot_d - K1_.cwiseProduct(o.e_pm);       // (3.4)
+  const JVec qddot_mo = o.qddot_d - K1_.cwiseProduct(e_pm_dot);   // (3.5)
+  const auto r = law_.step(m.q, m.qdot, qdot_mo, qddot_mo, dt_);
+  o.delta_m = r.delta;
+  o.tau_m = r.u + m.tau_interaction;  // (3.12): Y theta_hat + tau_hum + K_m2 delta + K_dm sgn(delta)
+  o.tau_actuator = -o.tau_m;          // (2.15)
+  target_.advance(dt_, m.tau_interaction, o.theta_ext_used);
+  return o;
+}
+
+}  // namespace teleop

@@ -1,0 +1,75 @@
+#include "teleop/sim/result_table.hpp"
+
+#include <cstdio>
+
+namespace teleop {
+
+namespace {
+std::string num(const nlohmann::json& v, const char* fmt = "%.4g") {
+  if (v.is_null()) return "never";
+  if (!v.is_number()) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v.get<double>());
+  return b;
+}
+std::string arr(const nlohmann::json& j, const char* key, const char* fmt = "%.4g") {
+  if (!j.contains(key) || !j[key].is_array()) return "-";
+  std::string s = "[";
+  for (std::size_t i = 0; i < j[key].size(); ++i) s += (i ? ", " : "") + num(j[key][i], fmt);
+  return s + "]";
+}
+std::string range(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_array()) return "-";
+  std::string s;
+  for (std::size_t i = 0; i < j[key].size(); ++i)
+    s += (i ? "  " : "") + std::string("j") + std::to_string(i + 1) + " [" + num(j[key][i][0]) + ", " +
+         num(j[key][i][1]) + "]";
+  return s;
+}
+std::string delay(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key)) return "-";
+  const auto& d = j[key];
+  char b[256];
+  std::snprintf(b, sizeof b, "requested mean %s s (max %s)  effective mean %s s (max %s)  lost %s  stale %s",
+                num(d.value("requested_mean_s", nlohmann::json())).c_str(),
+                num(d.value("requested_max_s", nlohmann::json())).c_str(),
+                num(d.value("effective_mean_s", nlohmann::json())).c_str(),
+                num(d.value("effective_max_s", nlohmann::json())).c_str(),
+                num(d.value("lost", nlohmann::json()), "%.0f").c_str(),
+                num(d.value("dropped_stale", nlohmann::json()), "%.0f").c_str());
+  return b;
+}
+}  // namespace
+
+std::string format_result_table(const nlohmann::json& s) {
+  std::string out;
+  auto row = [&](const char* k, const std::string& v) {
+    char b[512];
+    std::snprintf(b, sizeof b, "  %-24s %s\n", k, v.c_str());
+    out += b;
+  };
+  const std::string win = num(s.value("window_s", nlohmann::json()), "%.0f");
+  out += "== " + s.value("name", std::string("run")) + ": " + num(s.value("duration_s", nlohmann::json()), "%.1f") +
+         " s at " + num(s.value("rate_hz", nlohmann::json()), "%.0f") + " Hz, seed " +
+         num(s.value("seed", nlohmann::json()), "%.0f") + " ==\n";
+  row(("e_pm rms (last " + win + " s)").c_str(), arr(s, "e_pm_rms", "%.2e") + " rad");
+  row("e_pm max |e|", arr(s, "e_pm_max_abs", "%.2e") + " rad");
+  row("e_pm settles at", arr(s, "e_pm_settle_s", "%.2f") + " s");
+  row(("e_ps rms (last " + win + " s)").c_str(), arr(s, "e_ps_rms", "%.2e") + " rad");
+  row("e_ps max |e|", arr(s, "e_ps_max_abs", "%.2e") + " rad");
+  row("e_ps settles at", arr(s, "e_ps_settle_s", "%.2f") + " s");
+  row("q_d range (final)", range(s, "q_d_range") + " rad");
+  row("theta_ext_hat final", arr(s, "theta_ext_final") + "  (true " + arr(s, "theta_ext_true") + ")");
+  row("theta_m_hat final", arr(s, "theta_m_final"));
+  row("theta_s_hat final", arr(s, "theta_s_final"));
+  row("tau_m / tau_s peak", arr(s, "tau_m_peak", "%.3g") + " / " + arr(s, "tau_s_peak", "%.3g") + " N m");
+  row("forward delay (q_m)", delay(s, "delay_fwd"));
+  row("backward delay (theta)", delay(s, "delay_bwd"));
+  if (s.contains("wall_s"))
+    row("wall time", num(s["wall_s"], "%.3f") + " s (" + num(s.value("realtime_factor", nlohmann::json()), "%.0f") +
+                         "x real time)");
+  row("diverged", s.value("diverged", false) ? "YES: " + s.value("divergence", std::string()) : "no");
+  return out;
+}
+
+}  // namespace teleop

@@ -1,0 +1,80 @@
+// teleop_sim: the closed loop (master, delay channel, slave) in one process, deterministic for a seed.
+//   teleop_sim --config FILE [--set key.path=value ...] [--duration S] [--seed N] --out DIR
+// Exit codes: 0 ok, 1 bad command line or config, 2 I/O error, 3 the run diverged.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "teleop/config/config_loader.hpp"
+#include "teleop/sim/closed_loop_sim.hpp"
+#include "teleop/sim/result_table.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"teleop_sim: in-process simulation of delayed bilateral teleoperation (master, channel, slave)"};
+  std::string config_path, out_dir;
+  std::vector<std::string> sets;
+  double duration = 0.0;
+  std::int64_t seed = -1;
+  bool quiet = false;
+  app.add_option("--config", config_path, "experiment YAML (e.g. config/case1_sine.yaml)")->required();
+  app.add_option("--set", sets, "override a config key: key.path=value (YAML value), repeatable");
+  app.add_option("--duration", duration, "override run.duration_s (s)")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "override run.seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--out", out_dir, "output folder (telemetry.csv, summary.json, config.yaml)")->required();
+  app.add_flag("--quiet", quiet, "no progress line");
+  CLI11_PARSE(app, argc, argv);
+
+  if (duration > 0.0) sets.push_back("run.duration_s=" + std::to_string(duration));
+  if (seed >= 0) sets.push_back("run.seed=" + std::to_string(seed));
+  teleop::ExperimentConfig cfg;
+  try {
+    cfg = teleop::load_experiment_config(config_path, sets);
+  } catch (const teleop::ConfigError& e) {
+    std::fprintf(stderr, "teleop_sim: config error: %s\n", e.what());
+    return 1;
+  }
+
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "teleop_sim: cannot create output folder %s: %s\n", out_dir.c_str(), ec.message().c_str());
+    return 2;
+  }
+  try {
+    std::ofstream(fs::path(out_dir) / "config.yaml") << teleop::to_yaml(cfg);
+    teleop::ClosedLoopSim sim(cfg);
+    teleop::TelemetryWriter telemetry((fs::path(out_dir) / "telemetry.csv").string(), teleop::TelemetrySide::kBoth);
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool show_progress = !quiet && cfg.run.duration_s >= 5.0;
+    sim.run(&telemetry, [&](double t) {
+      if (!show_progress) return;
+      const auto& r = sim.last_record();
+      std::fprintf(stderr, "\r  t = %7.1f / %.1f s   e_ps = [% .2e, % .2e]   theta_ext_hat = [%.2f, %.1f, %.3f]   ", t,
+                   cfg.run.duration_s, r.e_ps[0], r.e_ps[1], r.theta_ext_hat[0], r.theta_ext_hat[1],
+                   r.theta_ext_hat[2]);
+    });
+    if (show_progress) std::fprintf(stderr, "\n");
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json summary = sim.summary();
+    summary["name"] = cfg.run.name;
+    summary["config"] = cfg.source_file;
+    summary["wall_s"] = wall;
+    summary["realtime_factor"] = wall > 0.0 ? nlohmann::json(sim.t() / wall) : nlohmann::json(nullptr);
+    std::ofstream(fs::path(out_dir) / "summary.json") << summary.dump(2) << "\n";
+    std::cout << teleop::format_result_table(summary);
+    std::cout << "output: " << fs::path(out_dir).string() << "/{telemetry.csv,summary.json,config.yaml}\n";
+    if (sim.diverged()) {
+      std::fprintf(stderr, "teleop_sim: DIVERGED: %s\n", sim.divergence().c_str());
+      return 3;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "teleop_sim: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
