@@ -76,10 +76,11 @@ def delay_rows(shaper):
     for direction, symbol in (("fwd", "T_1"), ("bwd", "T_2")):
         rows.append([Panel(
             f"Delay, {DIRECTION_NAMES[direction]}", f"${symbol}$ [s]",
-            [Trace(f"delay_{direction}_sample", "requested delay of the received sample",
-                   color="C0", linestyle="none", marker=".", markersize=1.5, alpha=0.6),
-             Trace(f"delay_{direction}_eff", "effective delay (age of the sample in use)",
-                   color="C3", linewidth=1.2)])])
+            # Effective >= requested (the sample in use ages after arrival): dots drawn on top.
+            [Trace(f"delay_{direction}_eff", "effective delay (age of the sample in use)",
+                   color="C3", linewidth=0.9, alpha=0.8),
+             Trace(f"delay_{direction}_sample", "requested delay of the sample in use",
+                   color="C0", linestyle="none", marker=".", markersize=1.5, alpha=0.7, zorder=3)])])
     if shaper is not None:
         errors = _release_errors(shaper)
         rows.append([
