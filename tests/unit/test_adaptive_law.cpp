@@ -1,0 +1,116 @@
+// Adaptive robust law (3.12/3.28 with 3.17): the Lyapunov function V = 1/2 delta^T M delta +
+// 1/2 theta_tilde^T Gamma^-1 theta_tilde (3.31) does not grow in a disturbance-free transient with
+// the update-first order; the torque-first (explicit Euler) order pumps energy in at high gain;
+// the printed sign (digest C3) diverges; projection keeps theta_hat in its bounds.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "teleop/control/adaptive_robust_law.hpp"
+#include "teleop/model/two_link_arm.hpp"
+#include "teleop/util/rk4.hpp"
+
+using namespace teleop;
+using Law = AdaptiveRobustLaw<2, 5>;
+using J = Vec<2>;
+using P = Vec<5>;
+
+namespace {
+const TwoLinkArm kArm;
+const P kTheta = TwoLinkArm::theta_from(4.0, 0.5, 0.5, 0.5);
+
+struct Trace {
+  double V0 = 0.0, V_max = 0.0, V_end = 0.0, max_increase = -1e300;
+  bool finite = true, in_box = true;
+};
+
+// Slave-type regulation to a fixed q_d (qdot_d = qddot_d = 0) with tau = -u, no disturbance.
+Trace regulate(Law::Gains g, const P& theta_hat0, double T, double dt = 1e-3) {
+  Law law(kArm, g, theta_hat0);
+  const J q_d(0.3, -0.2), K1(1.0, 1.0);
+  Vec<4> x = Vec<4>::Zero();
+  Trace tr;
+  double V_prev = 0.0;
+  const int n = static_cast<int>(T / dt);
+  for (int k = 0; k < n; ++k) {
+    const J q = x.head<2>(), qdot = x.tail<2>();
+    const J e = q - q_d, qdot_o = -K1.cwiseProduct(e), qddot_o = -K1.cwiseProduct(qdot);
+    const J delta = qdot - qdot_o;
+    const P tt = kTheta - law.theta_hat();
+    const double V = 0.5 * delta.dot(kArm.inertia(q, kTheta) * delta) + 0.5 * tt.dot(tt.cwiseQuotient(g.gamma));
+    if (!std::isfinite(V)) {
+      tr.finite = false;
+      break;
+    }
+    if (k == 0) tr.V0 = V;
+    else tr.max_increase = std::max(tr.max_increase, V - V_prev);
+    tr.V_max = std::max(tr.V_max, V);
+    tr.V_end = V_prev = V;
+    const J tau = -law.step(q, qdot, qdot_o, qddot_o, dt).u;
+    if (g.projection) tr.in_box = tr.in_box && g.projection->contains(law.theta_hat());
+    auto f = [&](double, const Vec<4>& s) {
+      Vec<4> d;
+      d << s.tail<2>(), kArm.forward_dynamics(s.head<2>(), s.tail<2>(), tau, kTheta);
+      return d;
+    };
+    x = rk4_step(f, k * dt, x, dt);
+  }
+  return tr;
+}
+
+Law::Gains gains(double gamma, UpdateOrder order, double phi = 0.05) {
+  Law::Gains g;
+  g.K2 = J(1, 1);
+  g.Kd = J(5, 5);
+  g.gamma = P::Constant(gamma);
+  g.boundary_layer = phi;
+  g.order = order;
+  return g;
+}
+}  // namespace
+
+TEST(AdaptiveRobustLaw, LyapunovFunctionDoesNotGrowWithUpdateFirst) {
+  const Trace tr = regulate(gains(60.0, UpdateOrder::kUpdateFirst), 0.8 * kTheta, 10.0);
+  ASSERT_TRUE(tr.finite);
+  EXPECT_LE(tr.max_increase, 1e-6 * tr.V0);  // non-increasing up to round-off and O(dt^2)
+  EXPECT_LT(tr.V_end, 0.01 * tr.V0);
+}
+
+TEST(AdaptiveRobustLaw, TorqueFirstOrderPumpsEnergyInAtHighGain) {
+  // omega dt ~ 0.2 regime of digest 5: the same gains, only the order differs.
+  const Trace update_first = regulate(gains(400.0, UpdateOrder::kUpdateFirst), 0.8 * kTheta, 3.0);
+  const Trace torque_first = regulate(gains(400.0, UpdateOrder::kTorqueFirst), 0.8 * kTheta, 3.0);
+  ASSERT_TRUE(update_first.finite);
+  EXPECT_LE(update_first.V_max, update_first.V0 * (1 + 1e-9));
+  EXPECT_TRUE(!torque_first.finite || torque_first.V_max > 10.0 * torque_first.V0);
+}
+
+TEST(AdaptiveRobustLaw, PrintedSignDiverges) {
+  auto g = gains(60.0, UpdateOrder::kUpdateFirst);
+  g.sign = AdaptiveLawSign::kPrinted;
+  const Trace tr = regulate(g, 0.8 * kTheta, 3.0);
+  EXPECT_TRUE(!tr.finite || tr.V_max > 100.0 * tr.V0);
+}
+
+TEST(AdaptiveRobustLaw, ProjectionKeepsEstimatesInTheirBounds) {
+  auto g = gains(400.0, UpdateOrder::kUpdateFirst, 0.0);  // sgn chattering drives drift
+  g.projection = ParamBox<5>{0.9 * kTheta, 1.1 * kTheta};
+  const Trace tr = regulate(g, kTheta, 5.0);
+  EXPECT_TRUE(tr.finite);
+  EXPECT_TRUE(tr.in_box);
+}
+
+TEST(AdaptiveRobustLaw, FeedbackIsRegressorTermPlusRobustTerms) {
+  // With Gamma tiny the update is negligible: u = Y theta_hat + K2 delta + Kd sat(delta/phi).
+  auto g = gains(1e-12, UpdateOrder::kUpdateFirst, 0.1);
+  Law law(kArm, g, kTheta);
+  const J q(0.2, 0.4), qdot(0.1, -0.3), v(0.05, 0.02), a(1.0, -2.0);
+  const auto out = law.step(q, qdot, v, a, 1e-3);
+  const J delta = qdot - v;
+  // -Y theta = M a + C v + G (3.10), so Y theta = -(M a + C v + G).
+  const J expected = -(kArm.inertia(q, kTheta) * a + kArm.coriolis(q, qdot, kTheta) * v + kArm.gravity(q, kTheta)) +
+                     delta + 5.0 * (delta / 0.1).cwiseMax(-1.0).cwiseMin(1.0);
+  EXPECT_NEAR((out.u - expected).norm(), 0.0, 1e-9);
+  EXPECT_EQ(out.delta, delta);
+}
