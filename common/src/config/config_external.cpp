@@ -1,0 +1,63 @@
+#include "config_external.hpp"
+
+#include <filesystem>
+
+#include "teleop/io/csv_table.hpp"
+
+namespace teleop::config_detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string resolve(const std::string& path, const std::string& key, const ParseContext& ctx) {
+  const fs::path p(path);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  const fs::path base = ctx.override_for(key) ? fs::path() : fs::path(ctx.source()).parent_path();
+  return fs::absolute(base / p).lexically_normal().string();
+}
+
+// human.csv_path: header t,tau1,tau2; t strictly increasing (tau_hum, 4.1).
+void load_human_csv(HumanInputConfig& h, const ParseContext& ctx) {
+  const std::string key = "human.csv_path";
+  if (!h.csv_path.empty()) h.csv_path = resolve(h.csv_path, key, ctx);
+  if (h.kind != HumanInputConfig::Kind::kCsv) return;
+  if (h.csv_path.empty()) ctx.fail(key, "required when human.kind is csv");
+  try {
+    const CsvTable table = read_csv_table(h.csv_path, {"t", "tau1", "tau2"});
+    require_strictly_increasing(table, "t");
+    h.csv_t.clear();
+    h.csv_tau.clear();
+    for (const auto& row : table.rows) {
+      h.csv_t.push_back(row[0]);
+      h.csv_tau.push_back({row[1], row[2]});
+    }
+  } catch (const CsvError& e) {
+    ctx.fail(key, e.what());
+  }
+}
+
+// channel.<dir>.trace_path: header t,delay; t strictly increasing, delay >= 0 (2.8).
+void load_trace_csv(DelayProcessConfig& d, const std::string& key, const ParseContext& ctx) {
+  if (!d.trace_path.empty()) d.trace_path = resolve(d.trace_path, key, ctx);
+  if (d.kind != DelayProcessConfig::Kind::kTrace) return;
+  if (d.trace_path.empty()) ctx.fail(key, "required when the process is trace");
+  try {
+    const CsvTable table = read_csv_table(d.trace_path, {"t", "delay"});
+    require_strictly_increasing(table, "t");
+    require_non_negative(table, "delay");
+    d.trace_t = table.column("t");
+    d.trace_delay = table.column("delay");
+  } catch (const CsvError& e) {
+    ctx.fail(key, e.what());
+  }
+}
+
+}  // namespace
+
+void load_external_data(ExperimentConfig& cfg, const ParseContext& ctx) {
+  load_human_csv(cfg.human, ctx);
+  load_trace_csv(cfg.channel.forward, "channel.forward.trace_path", ctx);
+  load_trace_csv(cfg.channel.backward, "channel.backward.trace_path", ctx);
+}
+
+}  // namespace teleop::config_detail

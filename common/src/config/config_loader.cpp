@@ -1,0 +1,77 @@
+#include "teleop/config/config_loader.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "config_context.hpp"
+#include "config_external.hpp"
+#include "config_overrides.hpp"
+#include "config_reader.hpp"
+
+namespace teleop {
+namespace {
+
+std::string format_message(const std::string& file, const std::string& key, const std::string& detail,
+                           int line) {
+  std::string s = file;
+  if (line > 0) s += ":" + std::to_string(line);
+  s += ": ";
+  if (!key.empty()) s += key + ": ";
+  return s + detail;
+}
+
+}  // namespace
+
+ConfigError::ConfigError(std::string file, std::string key_path, std::string detail, int line)
+    : std::runtime_error(format_message(file, key_path, detail, line)),
+      file_(std::move(file)),
+      key_path_(std::move(key_path)),
+      detail_(std::move(detail)),
+      line_(line) {}
+
+ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source_name,
+                                         const std::vector<std::string>& overrides) {
+  config_detail::ParseContext ctx(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source_name, "",
+                      "YAML syntax error at column " + std::to_string(e.mark.column + 1) + ": " + e.msg,
+                      e.mark.line + 1);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name, "", std::string("cannot parse YAML: ") + e.what());
+  }
+  config_detail::parse_overrides(overrides, ctx);
+  config_detail::apply_overrides(root, ctx);
+
+  ExperimentConfig cfg;
+  cfg.source_file = source_name;
+  config_detail::read_experiment(root, ctx, cfg);
+  config_detail::load_external_data(cfg, ctx);
+  try {
+    validate(cfg);
+  } catch (const ConfigError& e) {
+    ctx.rethrow_located(e);
+  }
+  return cfg;
+}
+
+ExperimentConfig load_experiment_config(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ConfigError(path, "", "no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError(path, "", "not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", std::string("cannot open file (") + std::strerror(errno) + ")");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path, "", "read error");
+  return parse_experiment_config(text.str(), path, overrides);
+}
+
+}  // namespace teleop

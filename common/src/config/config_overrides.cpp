@@ -1,0 +1,81 @@
+#include "config_overrides.hpp"
+
+#include <cctype>
+
+namespace teleop::config_detail {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+std::vector<std::string> split_path(const std::string& key) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) return parts;
+    start = dot + 1;
+  }
+}
+
+bool valid_segment(const std::string& s) {
+  if (s.empty()) return false;
+  for (char ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') return false;
+  return true;
+}
+
+}  // namespace
+
+void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx) {
+  for (const std::string& text : texts) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos)
+      throw ConfigError(ctx.source(), "", "override '" + text + "' must look like key.path=value");
+    Override o;
+    o.key_path = trim(text.substr(0, eq));
+    o.text = text;
+    for (const std::string& seg : split_path(o.key_path))
+      if (!valid_segment(seg))
+        throw ConfigError(ctx.source(), o.key_path,
+                          "override '" + text + "': the key must be dot-separated names like master.K1");
+    try {
+      o.value = YAML::Load(text.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw ConfigError(ctx.source(), o.key_path,
+                        "override '" + text + "': the value is not valid YAML (" + e.msg + ")");
+    }
+    ctx.overrides().push_back(std::move(o));
+  }
+}
+
+void apply_overrides(YAML::Node& root, const ParseContext& ctx) {
+  const auto& overrides = ctx.overrides();
+  if (overrides.empty()) return;
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError(ctx.source(), "", "the top level must be a map of sections");
+  for (const Override& o : overrides) {
+    const auto parts = split_path(o.key_path);
+    YAML::Node cur = root;
+    std::string path;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      path += (i ? "." : "") + parts[i];
+      YAML::Node child = cur[parts[i]];
+      if (!child.IsDefined() || child.IsNull()) {
+        cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+        child.reset(cur[parts[i]]);
+      } else if (!child.IsMap()) {
+        throw ConfigError(ctx.source(), path,
+                          "is not a section, cannot set " + o.key_path + " (from --set " + o.text + ")");
+      }
+      cur.reset(child);
+    }
+    cur[parts.back()] = o.value;
+  }
+}
+
+}  // namespace teleop::config_detail

@@ -1,0 +1,20 @@
+#pragma once
+// Private: `key.path=value` overrides (from `--set`) applied to the YAML tree before reading.
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "config_context.hpp"
+
+namespace teleop::config_detail {
+
+/// Parses each `key.path=value` (value as YAML) into ctx.overrides(). Throws ConfigError.
+void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx);
+
+/// Sets every override's value in `root` (a map, or null: then it becomes one), creating
+/// missing sections; later overrides win. Unknown keys are left for the strict reader to
+/// report (blaming the override). Throws ConfigError if a path goes through a non-section.
+void apply_overrides(YAML::Node& root, const ParseContext& ctx);
+
+}  // namespace teleop::config_detail

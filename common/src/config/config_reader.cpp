@@ -1,0 +1,275 @@
+#include "config_reader.hpp"
+
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config_schema.hpp"
+#include "config_text.hpp"
+
+namespace teleop::config_detail {
+namespace {
+
+const char* kind_name(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Null: return "an empty value";
+    default: return "a scalar";
+  }
+}
+
+// A scalar written in quotes (or tagged !!str) is a string, even if it looks like a number.
+bool is_explicit_string(const YAML::Node& n) {
+  return n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str";
+}
+
+bool looks_non_finite(const std::string& s) {
+  std::string t;
+  for (char ch : s)
+    if (ch != '+' && ch != '-' && ch != '.') t += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return t == "inf" || t == "nan" || t == "infinity";
+}
+
+/// Walks the schema over a YAML map tree. One frame per open section.
+class YamlReader {
+ public:
+  YamlReader(ParseContext& ctx, const YAML::Node& root) : ctx_(ctx) {
+    if (root.IsDefined() && !root.IsNull() && !root.IsMap())
+      ctx_.fail("", std::string("the top level must be a map of sections (run, arm, ...), got ") +
+                        kind_name(root), line_of(root));
+    push("", root.IsMap() ? root : YAML::Node());
+  }
+
+  void finish() { pop(); }
+
+  template <class Body>
+  void section(const char* key, Body&& body) {
+    const YAML::Node* n = lookup(key);
+    const std::string path = child_path(key);
+    YAML::Node map;  // absent or empty section: visit with no entries, keeping defaults
+    if (n && !n->IsNull()) {
+      if (!n->IsMap()) fail(path, std::string("expected a section (a map of keys), got ") + kind_name(*n), *n);
+      map = *n;
+    }
+    push(path, map);
+    body();
+    pop();
+  }
+
+  void field(const char* key, std::string& out) {
+    if (const YAML::Node* n = lookup(key)) {
+      if (n->IsNull()) {
+        out.clear();
+      } else if (!n->IsScalar()) {
+        fail(child_path(key), std::string("expected a string, got ") + kind_name(*n), *n);
+      } else {
+        out = n->Scalar();
+      }
+    }
+  }
+
+  void field(const char* key, double& out) {
+    if (const YAML::Node* n = lookup(key)) out = to_double(child_path(key), *n, "");
+  }
+
+  void field(const char* key, bool& out) {
+    const YAML::Node* n = lookup(key);
+    if (!n) return;
+    const std::string path = child_path(key);
+    if (!n->IsScalar() || is_explicit_string(*n) || !YAML::convert<bool>::decode(*n, out))
+      fail(path, "expected true or false, got " + describe(*n), *n);
+  }
+
+  void field(const char* key, std::uint64_t& out) {
+    const YAML::Node* n = lookup(key);
+    if (!n) return;
+    const std::string path = child_path(key);
+    const std::string s = integer_text(path, *n);
+    if (s[0] == '-') fail(path, "must be >= 0 (got " + s + ")", *n);
+    errno = 0;
+    char* end = nullptr;
+    const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+    if (errno == ERANGE) fail(path, "out of range for a 64-bit unsigned integer (got " + s + ")", *n);
+    out = static_cast<std::uint64_t>(v);
+  }
+
+  void field(const char* key, int& out) {
+    const YAML::Node* n = lookup(key);
+    if (!n) return;
+    const std::string path = child_path(key);
+    const std::string s = integer_text(path, *n);
+    errno = 0;
+    char* end = nullptr;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (errno == ERANGE || v < INT_MIN || v > INT_MAX) fail(path, "integer out of range (got " + s + ")", *n);
+    out = static_cast<int>(v);
+  }
+
+  template <std::size_t N>
+  void list(const char* key, std::array<double, N>& out, Shape shape) {
+    if (const YAML::Node* n = lookup(key)) read_list(child_path(key), *n, out, shape);
+  }
+
+  template <std::size_t N>
+  void optional_list(const char* key, bool& is_set, std::array<double, N>& out) {
+    const YAML::Node* n = lookup(key);
+    if (!n) return;
+    if (n->IsNull()) {  // explicit null: not set
+      is_set = false;
+      out = {};
+      return;
+    }
+    read_list(child_path(key), *n, out, Shape::kList);
+    is_set = true;
+  }
+
+  template <class E, std::size_t N>
+  void enumeration(const char* key, E& out, const EnumName<E> (&names)[N]) {
+    const YAML::Node* n = lookup(key);
+    if (!n) return;
+    const std::string path = child_path(key);
+    if (!n->IsScalar()) fail(path, "expected one of " + enum_choices(names) + ", got " + kind_name(*n), *n);
+    std::vector<std::string> choices;
+    for (const auto& e : names) {
+      if (n->Scalar() == e.name) {
+        out = e.value;
+        return;
+      }
+      choices.push_back(e.name);
+    }
+    fail(path, "must be one of " + enum_choices(names) + " (got '" + n->Scalar() + "')" +
+                   suggestion(n->Scalar(), choices), *n);
+  }
+
+ private:
+  struct Entry {
+    std::string key;
+    YAML::Node key_node, value;
+  };
+  struct Frame {
+    std::string path;
+    std::vector<Entry> entries;
+    std::vector<std::string> known;
+  };
+
+  std::string child_path(const char* key) const {
+    const std::string& p = frames_.back().path;
+    return p.empty() ? std::string(key) : p + "." + key;
+  }
+
+  [[noreturn]] void fail(const std::string& path, const std::string& detail, const YAML::Node& at) const {
+    ctx_.fail(path, detail, line_of(at));
+  }
+
+  void push(std::string path, const YAML::Node& map) {
+    Frame f;
+    f.path = std::move(path);
+    if (map.IsMap()) {
+      for (const auto& kv : map) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<non-scalar key>");
+        const std::string key_path = f.path.empty() ? key : f.path + "." + key;
+        for (const Entry& e : f.entries)
+          if (e.key == key)
+            ctx_.fail(key_path, "duplicate key (first given on line " + std::to_string(line_of(e.key_node)) + ")",
+                      line_of(kv.first));
+        f.entries.push_back({key, kv.first, kv.second});
+      }
+    }
+    frames_.push_back(std::move(f));
+  }
+
+  // Closes the current section: every key in it must have been asked for.
+  void pop() {
+    const Frame& f = frames_.back();
+    for (const Entry& e : f.entries) {
+      bool known = false;
+      for (const auto& k : f.known) known = known || k == e.key;
+      if (!known) {
+        std::string choices;
+        for (const auto& k : f.known) choices += (choices.empty() ? "" : ", ") + k;
+        ctx_.fail(f.path.empty() ? e.key : f.path + "." + e.key,
+                  "unknown key" + suggestion(e.key, f.known) + "; known keys here: " + choices,
+                  line_of(e.key_node));
+      }
+    }
+    frames_.pop_back();
+  }
+
+  // The node of `key` in the current section (nullptr if absent); marks the key as known.
+  const YAML::Node* lookup(const char* key) {
+    Frame& f = frames_.back();
+    f.known.emplace_back(key);
+    for (const Entry& e : f.entries)
+      if (e.key == key) {
+        ctx_.record_line(child_path(key), line_of(e.value.IsNull() ? e.key_node : e.value));
+        return &e.value;
+      }
+    return nullptr;
+  }
+
+  static std::string describe(const YAML::Node& n) {
+    if (!n.IsScalar()) return kind_name(n);
+    return (is_explicit_string(n) ? "the string '" : "'") + n.Scalar() + "'";
+  }
+
+  double to_double(const std::string& path, const YAML::Node& n, const std::string& element) const {
+    const std::string where = element.empty() ? "" : element + ": ";
+    if (!n.IsScalar()) fail(path, where + "expected a number, got " + kind_name(n), n);
+    const std::string& s = n.Scalar();
+    if (is_explicit_string(n)) fail(path, where + "expected a number, got the string '" + s + "'", n);
+    char* end = nullptr;
+    const double v = s.empty() ? 0.0 : std::strtod(s.c_str(), &end);
+    const bool parsed = !s.empty() && end == s.c_str() + s.size();
+    if ((parsed && !std::isfinite(v)) || (!parsed && looks_non_finite(s)))
+      fail(path, where + "must be a finite number (got " + s + ")", n);
+    if (!parsed) fail(path, where + "expected a number, got '" + s + "'", n);
+    return v;
+  }
+
+  std::string integer_text(const std::string& path, const YAML::Node& n) const {
+    if (!n.IsScalar() || is_explicit_string(n)) fail(path, "expected an integer, got " + describe(n), n);
+    const std::string& s = n.Scalar();
+    std::size_t i = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
+    if (i == s.size()) fail(path, "expected an integer, got '" + s + "'", n);
+    for (; i < s.size(); ++i)
+      if (s[i] < '0' || s[i] > '9') fail(path, "expected an integer, got '" + s + "'", n);
+    return s[0] == '+' ? s.substr(1) : s;
+  }
+
+  template <std::size_t N>
+  void read_list(const std::string& path, const YAML::Node& n, std::array<double, N>& out, Shape shape) const {
+    const std::string want = "a list of " + std::to_string(N) + " numbers" +
+                             (shape == Shape::kListOrScalar ? " or one number" : "");
+    if (n.IsScalar() && shape == Shape::kListOrScalar) {
+      out.fill(to_double(path, n, ""));
+      return;
+    }
+    if (!n.IsSequence()) fail(path, "expected " + want + ", got " + describe(n), n);
+    if (n.size() != N)
+      fail(path, "expected " + want + ", got a list of " + std::to_string(n.size()), n);
+    std::array<double, N> v{};
+    for (std::size_t i = 0; i < N; ++i) v[i] = to_double(path, n[i], "element [" + std::to_string(i) + "]");
+    out = v;
+  }
+
+  ParseContext& ctx_;
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
+void read_experiment(const YAML::Node& root, ParseContext& ctx, ExperimentConfig& cfg) {
+  YamlReader reader(ctx, root);
+  visit_experiment(reader, cfg);
+  reader.finish();
+}
+
+}  // namespace teleop::config_detail

@@ -1,0 +1,175 @@
+#pragma once
+// Private: the YAML layout of ExperimentConfig, written once. The reader (config_reader.cpp),
+// the writer (config_writer.cpp) and the finiteness check (config_validate.cpp) all walk the
+// config through visit_experiment(), so key names cannot drift between them.
+//
+// A visitor V provides:
+//   section(key, body)                 nested map; body() visits its fields
+//   field(key, T& value)               T = std::string, double, std::uint64_t, int, bool
+//   list(key, std::array<double,N>&, Shape)
+//   optional_list(key, bool& is_set, std::array<double,N>&)   null/absent = not set
+//   enumeration(key, E& value, const EnumName<E> (&names)[N])
+// Cfg may be const (writer, checks) or not (reader).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "teleop/config/experiment_config.hpp"
+
+namespace teleop::config_detail {
+
+/// How a numeric list may be written in YAML.
+enum class Shape {
+  kList,          ///< exactly N numbers
+  kListOrScalar,  ///< N numbers, or one number meaning all N
+};
+
+template <class E>
+struct EnumName {
+  E value;
+  const char* name;
+};
+
+inline constexpr EnumName<CoriolisForm> kCoriolisNames[] = {
+    {CoriolisForm::kChristoffel, "christoffel"}, {CoriolisForm::kPrinted, "printed"}};
+inline constexpr EnumName<AdaptiveLawSign> kAdaptiveLawNames[] = {
+    {AdaptiveLawSign::kResolved, "resolved"}, {AdaptiveLawSign::kPrinted, "printed"}};
+inline constexpr EnumName<EstimatorSign> kEstimatorSignNames[] = {
+    {EstimatorSign::kResolved, "resolved"}, {EstimatorSign::kPrinted, "printed"}};
+inline constexpr EnumName<MeasurementSource> kSourceNames[] = {
+    {MeasurementSource::kSensor, "sensor"}, {MeasurementSource::kObserver, "observer"}};
+inline constexpr EnumName<UpdateOrder> kUpdateOrderNames[] = {
+    {UpdateOrder::kUpdateFirst, "update_first"}, {UpdateOrder::kTorqueFirst, "torque_first"}};
+inline constexpr EnumName<HumanInputConfig::Kind> kHumanKindNames[] = {
+    {HumanInputConfig::Kind::kSine, "sine"},
+    {HumanInputConfig::Kind::kSquare, "square"},
+    {HumanInputConfig::Kind::kStep, "step"},
+    {HumanInputConfig::Kind::kZero, "zero"},
+    {HumanInputConfig::Kind::kCsv, "csv"}};
+inline constexpr EnumName<ReceiverPolicy> kPolicyNames[] = {
+    {ReceiverPolicy::kNewestByStamp, "newest"}, {ReceiverPolicy::kLatestArrival, "latest_arrival"}};
+inline constexpr EnumName<DelayProcessConfig::Kind> kProcessNames[] = {
+    {DelayProcessConfig::Kind::kConstant, "constant"},
+    {DelayProcessConfig::Kind::kUniform, "uniform"},
+    {DelayProcessConfig::Kind::kPiecewise, "piecewise"},
+    {DelayProcessConfig::Kind::kSmooth, "smooth"},
+    {DelayProcessConfig::Kind::kTrace, "trace"}};
+
+template <class E, std::size_t N>
+const char* enum_name(E value, const EnumName<E> (&names)[N]) {
+  for (const auto& n : names)
+    if (n.value == value) return n.name;
+  return "?";
+}
+
+template <class E, std::size_t N>
+std::string enum_choices(const EnumName<E> (&names)[N]) {
+  std::string s;
+  for (std::size_t i = 0; i < N; ++i) s += (i ? "|" : "") + std::string(names[i].name);
+  return s;
+}
+
+/// master and slave share the controller keys (3.12, 3.28).
+template <class V, class A>
+void visit_arm_controller(V& v, A& a) {
+  v.list("K1", a.K1, Shape::kListOrScalar);
+  v.list("K2", a.K2, Shape::kListOrScalar);
+  v.list("Kd", a.Kd, Shape::kListOrScalar);
+  v.list("gamma", a.gamma, Shape::kListOrScalar);
+  v.optional_list("theta_hat0", a.theta_hat0_set, a.theta_hat0);
+  v.enumeration("adaptive_law", a.adaptive_law, kAdaptiveLawNames);
+  v.enumeration("update_order", a.update_order, kUpdateOrderNames);
+  v.field("boundary_layer", a.boundary_layer);
+  v.section("projection", [&] {
+    v.field("enabled", a.projection.enabled);
+    v.list("min", a.projection.min, Shape::kList);
+    v.list("max", a.projection.max, Shape::kList);
+  });
+  v.list("q0", a.q0, Shape::kListOrScalar);
+  v.list("qdot0", a.qdot0, Shape::kListOrScalar);
+}
+
+template <class V, class D>
+void visit_delay_process(V& v, D& d) {
+  v.enumeration("process", d.kind, kProcessNames);
+  v.field("value_s", d.value_s);
+  v.field("min_s", d.min_s);
+  v.field("max_s", d.max_s);
+  v.field("hold_s", d.hold_s);
+  v.field("max_rate", d.max_rate);
+  v.field("trace_path", d.trace_path);
+  v.field("loss", d.loss);
+}
+
+template <class V, class Cfg>
+void visit_experiment(V& v, Cfg& c) {
+  v.section("run", [&] {
+    v.field("name", c.run.name);
+    v.field("duration_s", c.run.duration_s);
+    v.field("rate_hz", c.run.rate_hz);
+    v.field("seed", c.run.seed);
+    v.field("telemetry_rate_hz", c.run.telemetry_rate_hz);
+    v.field("window_s", c.run.window_s);
+    v.field("settle_threshold", c.run.settle_threshold);
+    v.field("divergence_bound", c.run.divergence_bound);
+  });
+  v.section("arm", [&] {
+    v.field("m1", c.arm.m1);
+    v.field("m2", c.arm.m2);
+    v.field("l1", c.arm.l1);
+    v.field("l2", c.arm.l2);
+    v.field("g", c.arm.g);
+    v.enumeration("coriolis", c.arm.coriolis, kCoriolisNames);
+  });
+  v.section("disturbance", [&] {
+    v.list("amplitude", c.disturbance.amplitude, Shape::kListOrScalar);
+    v.list("period_s", c.disturbance.period_s, Shape::kListOrScalar);
+    v.list("phase_rad", c.disturbance.phase_rad, Shape::kListOrScalar);
+  });
+  v.section("human", [&] {
+    v.enumeration("kind", c.human.kind, kHumanKindNames);
+    v.list("amplitude", c.human.amplitude, Shape::kListOrScalar);
+    v.list("period_s", c.human.period_s, Shape::kListOrScalar);
+    v.list("offset", c.human.offset, Shape::kListOrScalar);
+    v.list("step_time_s", c.human.step_time_s, Shape::kListOrScalar);
+    v.field("csv_path", c.human.csv_path);
+  });
+  v.section("environment", [&] {
+    v.field("B", c.environment.B);
+    v.field("K", c.environment.K);
+    v.field("C", c.environment.C);
+    v.section("contact", [&] {
+      v.field("enabled", c.environment.contact_enabled);
+      v.list("q_contact", c.environment.q_contact, Shape::kListOrScalar);
+    });
+  });
+  v.section("target", [&] { v.optional_list("theta", c.target.theta_set, c.target.theta); });
+  v.section("master", [&] { visit_arm_controller(v, c.master); });
+  v.section("slave", [&] {
+    visit_arm_controller(v, c.slave);
+    v.field("Z_r", c.slave.Z_r);
+  });
+  v.section("estimator", [&] {
+    v.field("nu", c.estimator.nu);
+    v.field("alpha", c.estimator.alpha);
+    v.field("beta_max", c.estimator.beta_max);
+    v.field("gamma0", c.estimator.gamma0);
+    v.list("theta0", c.estimator.theta0, Shape::kList);
+    v.list("min", c.estimator.min, Shape::kList);
+    v.list("max", c.estimator.max, Shape::kList);
+    v.enumeration("sign", c.estimator.sign, kEstimatorSignNames);
+    v.enumeration("source", c.estimator.source, kSourceNames);
+    v.field("observer_gain", c.estimator.observer_gain);
+  });
+  v.section("channel", [&] {
+    v.enumeration("policy", c.channel.policy, kPolicyNames);
+    v.section("forward", [&] { visit_delay_process(v, c.channel.forward); });
+    v.section("backward", [&] { visit_delay_process(v, c.channel.backward); });
+  });
+  v.section("dds", [&] {
+    v.field("domain", c.dds.domain);
+    v.field("topic_prefix", c.dds.topic_prefix);
+  });
+}
+
+}  // namespace teleop::config_detail

@@ -1,0 +1,772 @@
+// Tests of the strict YAML loader (config_loader.hpp), the shipped configs and the CSV reader.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "teleop/config/config_loader.hpp"
+#include "teleop/io/csv_table.hpp"
+
+namespace teleop {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kPi = 3.14159265358979323846;
+const std::string kConfigDir = std::string(TELEOP_SOURCE_DIR) + "/config";
+
+/// A fresh directory per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("teleop_test_config_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  fs::path path() const { return path_; }
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+/// Runs `f`, which must throw ConfigError; returns it.
+ConfigError expect_config_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected a ConfigError";
+  return ConfigError("", "", "");
+}
+
+void expect_array_eq(const char* what, const double* a, const double* b, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) EXPECT_DOUBLE_EQ(a[i], b[i]) << what << "[" << i << "]";
+}
+template <std::size_t N>
+void expect_array_eq(const char* what, const std::array<double, N>& a, const std::array<double, N>& b) {
+  expect_array_eq(what, a.data(), b.data(), N);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Defaults: the digest's values (sections 2-9), written here from the digest, not the code.
+
+void expect_digest_defaults(const ExperimentConfig& c) {
+  EXPECT_DOUBLE_EQ(c.run.rate_hz, 1000.0);  // 1 kHz (digest 8)
+  EXPECT_DOUBLE_EQ(c.arm.m1, 4.0);          // (4.3)
+  EXPECT_DOUBLE_EQ(c.arm.m2, 0.5);
+  EXPECT_DOUBLE_EQ(c.arm.l1, 0.5);
+  EXPECT_DOUBLE_EQ(c.arm.l2, 0.5);
+  EXPECT_DOUBLE_EQ(c.arm.g, 9.81);
+  EXPECT_EQ(c.arm.coriolis, CoriolisForm::kChristoffel);  // digest C2
+  // Delta = 3 sin(4 pi t / 3): amplitude 3, angular frequency 4 pi / 3 (4.4).
+  for (int j = 0; j < kArmJoints; ++j) {
+    EXPECT_DOUBLE_EQ(c.disturbance.amplitude[j], 3.0);
+    EXPECT_NEAR(2.0 * kPi / c.disturbance.period_s[j], 4.0 * kPi / 3.0, 1e-12);
+    EXPECT_DOUBLE_EQ(c.disturbance.phase_rad[j], 0.0);
+  }
+  // tau_hum = [sin(0.1 pi t), sin(pi t / 5)] (4.2).
+  EXPECT_EQ(c.human.kind, HumanInputConfig::Kind::kSine);
+  EXPECT_DOUBLE_EQ(c.human.amplitude[0], 1.0);
+  EXPECT_DOUBLE_EQ(c.human.amplitude[1], 1.0);
+  EXPECT_NEAR(2.0 * kPi / c.human.period_s[0], 0.1 * kPi, 1e-12);
+  EXPECT_NEAR(2.0 * kPi / c.human.period_s[1], kPi / 5.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.human.offset[0], 0.0);
+  EXPECT_DOUBLE_EQ(c.human.offset[1], 0.0);
+  // Foam (4.2).
+  EXPECT_DOUBLE_EQ(c.environment.B, 4.5);
+  EXPECT_DOUBLE_EQ(c.environment.K, 100.0);
+  EXPECT_DOUBLE_EQ(c.environment.C, -0.2);
+  EXPECT_FALSE(c.target.theta_set);  // nominal arm, G_d = 0 (digest 5)
+  // Gains (4.4, digest 8).
+  for (const ArmControllerConfig* a : {static_cast<const ArmControllerConfig*>(&c.master),
+                                       static_cast<const ArmControllerConfig*>(&c.slave)}) {
+    for (int j = 0; j < kArmJoints; ++j) {
+      EXPECT_DOUBLE_EQ(a->K1[j], 1.0);
+      EXPECT_DOUBLE_EQ(a->K2[j], 1.0);
+      EXPECT_DOUBLE_EQ(a->Kd[j], 5.0);
+      EXPECT_DOUBLE_EQ(a->q0[j], 0.0);
+      EXPECT_DOUBLE_EQ(a->qdot0[j], 0.0);
+    }
+    EXPECT_FALSE(a->theta_hat0_set);  // start from the true theta (digest 8)
+    EXPECT_EQ(a->adaptive_law, AdaptiveLawSign::kResolved);  // digest C3
+    EXPECT_EQ(a->update_order, UpdateOrder::kUpdateFirst);   // digest 5
+    EXPECT_DOUBLE_EQ(a->boundary_layer, 0.0);
+    EXPECT_FALSE(a->projection.enabled);
+  }
+  for (int i = 0; i < kArmParams; ++i) {
+    EXPECT_DOUBLE_EQ(c.master.gamma[i], 40.0);
+    EXPECT_DOUBLE_EQ(c.slave.gamma[i], 60.0);
+  }
+  EXPECT_DOUBLE_EQ(c.slave.Z_r, 0.05);  // digest C8
+  // Estimator (4.4, digest C4-C6).
+  EXPECT_DOUBLE_EQ(c.estimator.nu, 0.02);
+  EXPECT_DOUBLE_EQ(c.estimator.alpha, 0.1);
+  EXPECT_DOUBLE_EQ(c.estimator.beta_max, 5000.0);
+  EXPECT_DOUBLE_EQ(c.estimator.gamma0, 100.0);
+  expect_array_eq("theta0", c.estimator.theta0, EnvParamArray{2.0, 50.0, 0.0});
+  expect_array_eq("min", c.estimator.min, EnvParamArray{0.0, 0.0, -10.0});
+  expect_array_eq("max", c.estimator.max, EnvParamArray{20.0, 200.0, 10.0});
+  EXPECT_EQ(c.estimator.sign, EstimatorSign::kResolved);
+  EXPECT_EQ(c.estimator.source, MeasurementSource::kSensor);
+  // Channel: random delays in [0, 2] s, newest-by-stamp receiver (4.4, digest 9).
+  EXPECT_EQ(c.channel.policy, ReceiverPolicy::kNewestByStamp);
+  for (const DelayProcessConfig* d : {&c.channel.forward, &c.channel.backward}) {
+    EXPECT_EQ(d->kind, DelayProcessConfig::Kind::kUniform);
+    EXPECT_DOUBLE_EQ(d->min_s, 0.0);
+    EXPECT_DOUBLE_EQ(d->max_s, 2.0);
+    EXPECT_DOUBLE_EQ(d->loss, 0.0);
+  }
+}
+
+TEST(ConfigDefaults, StructDefaultsAreTheDigestValues) {
+  const ExperimentConfig c;
+  expect_digest_defaults(c);
+  EXPECT_NO_THROW(validate(c));
+}
+
+TEST(ConfigDefaults, EmptyYamlGivesTheDigestValues) {
+  const ExperimentConfig c = parse_experiment_config("", "empty.yaml");
+  expect_digest_defaults(c);
+  EXPECT_EQ(c.source_file, "empty.yaml");
+}
+
+TEST(ConfigDefaults, EmptySectionsKeepDefaults) {
+  expect_digest_defaults(parse_experiment_config("run:\narm: {}\nmaster:\n", "sections.yaml"));
+}
+
+TEST(ConfigDefaults, DefaultArmGivesTheDigestTheta) {
+  // The digest's theta = [1.25, 0.125, 0.125, 0.25, 2.25] must lie in projection bounds built
+  // tightly around it, and must fall outside when any one bound is moved past it.
+  const ArmParamArray theta{1.25, 0.125, 0.125, 0.25, 2.25};
+  ExperimentConfig c;
+  c.master.projection.enabled = true;
+  for (int i = 0; i < kArmParams; ++i) {
+    c.master.projection.min[i] = theta[i] - 1e-9;
+    c.master.projection.max[i] = theta[i] + 1e-9;
+  }
+  EXPECT_NO_THROW(validate(c));
+  for (int i = 0; i < kArmParams; ++i) {
+    ExperimentConfig low = c, high = c;
+    low.master.projection.max[i] = theta[i] - 1e-6;
+    high.master.projection.min[i] = theta[i] + 1e-6;
+    low.master.projection.min[i] = theta[i] - 1.0;
+    high.master.projection.max[i] = theta[i] + 1.0;
+    EXPECT_EQ(expect_config_error([&] { validate(low); }).key_path(), "master.projection.max") << i;
+    EXPECT_EQ(expect_config_error([&] { validate(high); }).key_path(), "master.projection.min") << i;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Shipped configs.
+
+/// Every key path (maps only; lists are leaves) of a YAML tree.
+void collect_keys(const YAML::Node& n, const std::string& prefix, std::set<std::string>& out) {
+  if (!n.IsMap()) return;
+  for (const auto& kv : n) {
+    const std::string key = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
+    out.insert(key);
+    collect_keys(kv.second, key, out);
+  }
+}
+
+class ShippedConfig : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ShippedConfig, LoadsAndListsEveryKey) {
+  const std::string path = kConfigDir + "/" + GetParam();
+  ExperimentConfig c;
+  ASSERT_NO_THROW(c = load_experiment_config(path));
+  EXPECT_EQ(c.run.name + ".yaml", GetParam());
+  // The file is written fully: its keys are exactly the keys the loader knows (as dumped).
+  std::set<std::string> file_keys, all_keys;
+  collect_keys(YAML::LoadFile(path), "", file_keys);
+  collect_keys(YAML::Load(to_yaml(ExperimentConfig{})), "", all_keys);
+  EXPECT_EQ(file_keys, all_keys);
+  // The shared physics of all studies is the thesis's (only the study's knobs differ).
+  EXPECT_DOUBLE_EQ(c.environment.K, 100.0);
+  EXPECT_DOUBLE_EQ(c.arm.m1, 4.0);
+  EXPECT_DOUBLE_EQ(c.slave.Z_r, 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, ShippedConfig,
+                         ::testing::Values("case1_sine.yaml", "case2_square.yaml", "mismatch_5pct.yaml",
+                                           "delay200.yaml"));
+
+TEST(ShippedConfigs, Case1IsTheDefaultExperiment) {
+  ExperimentConfig c = load_experiment_config(kConfigDir + "/case1_sine.yaml");
+  expect_digest_defaults(c);
+  EXPECT_DOUBLE_EQ(c.run.duration_s, 60.0);
+}
+
+TEST(ShippedConfigs, Case2IsSquareFromZeroEstimate) {
+  const ExperimentConfig c = load_experiment_config(kConfigDir + "/case2_square.yaml");
+  EXPECT_EQ(c.human.kind, HumanInputConfig::Kind::kSquare);
+  EXPECT_DOUBLE_EQ(c.human.amplitude[0], 1.0);
+  EXPECT_DOUBLE_EQ(c.human.period_s[0], 20.0);
+  EXPECT_DOUBLE_EQ(c.human.period_s[1], 10.0);
+  expect_array_eq("theta0", c.estimator.theta0, EnvParamArray{0.0, 0.0, 0.0});
+}
+
+TEST(ShippedConfigs, MismatchStartsFivePercentLow) {
+  const ExperimentConfig c = load_experiment_config(kConfigDir + "/mismatch_5pct.yaml");
+  const ArmParamArray theta{1.25, 0.125, 0.125, 0.25, 2.25};  // (4.3)
+  for (const ArmControllerConfig* a : {static_cast<const ArmControllerConfig*>(&c.master),
+                                       static_cast<const ArmControllerConfig*>(&c.slave)}) {
+    ASSERT_TRUE(a->theta_hat0_set);
+    for (int i = 0; i < kArmParams; ++i)  // the thesis rounds 0.11875 to 0.1188
+      EXPECT_NEAR(a->theta_hat0[i], 0.95 * theta[i], 1e-4) << i;
+  }
+}
+
+TEST(ShippedConfigs, Delay200UsesOrderKeepingLongDelays) {
+  const ExperimentConfig c = load_experiment_config(kConfigDir + "/delay200.yaml");
+  for (const DelayProcessConfig* d : {&c.channel.forward, &c.channel.backward}) {
+    EXPECT_EQ(d->kind, DelayProcessConfig::Kind::kSmooth);
+    EXPECT_DOUBLE_EQ(d->min_s, 0.0);
+    EXPECT_DOUBLE_EQ(d->max_s, 200.0);
+    EXPECT_DOUBLE_EQ(d->max_rate, 0.5);
+  }
+  EXPECT_GE(c.run.duration_s, 3 * 200.0);  // several maximum delays
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors: each names the file and the full key path.
+
+struct BadCase {
+  const char* yaml;
+  const char* key_path;
+  const char* message_part;  // a fragment the message must contain ("" = none)
+};
+
+class BadConfig : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadConfig, IsRejectedNamingFileAndKey) {
+  TempDir dir;
+  const BadCase& bc = GetParam();
+  const std::string path = dir.write("bad_config.yaml", bc.yaml);
+  const ConfigError e = expect_config_error([&] { load_experiment_config(path); });
+  const std::string what = e.what();
+  EXPECT_EQ(e.file(), path);
+  EXPECT_EQ(e.key_path(), bc.key_path) << what;
+  EXPECT_NE(what.find("bad_config.yaml"), std::string::npos) << what;
+  EXPECT_NE(what.find(std::string(bc.key_path) + ": "), std::string::npos) << what;
+  EXPECT_NE(what.find(bc.message_part), std::string::npos) << what;
+  EXPECT_GT(e.line(), 0) << what;  // every key here comes from the file
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    UnknownKeys, BadConfig,
+    ::testing::Values(BadCase{"runn: {}\n", "runn", "did you mean 'run'"},
+                      BadCase{"run:\n  rate: 5\n", "run.rate", "unknown key"},
+                      BadCase{"channel:\n  forward:\n    lost: 0.1\n", "channel.forward.lost", "did you mean 'loss'"},
+                      BadCase{"master:\n  projection:\n    enable: true\n", "master.projection.enable",
+                              "did you mean 'enabled'"},
+                      BadCase{"slave:\n  Zr: 0.1\n", "slave.Zr", "unknown key"},
+                      BadCase{"master:\n  Z_r: 0.1\n", "master.Z_r", "unknown key"},  // slave only
+                      BadCase{"run: {seed: 1}\nrun: {seed: 2}\n", "run", "duplicate key"}));
+
+INSTANTIATE_TEST_SUITE_P(
+    WrongTypes, BadConfig,
+    ::testing::Values(BadCase{"run:\n  rate_hz: fast\n", "run.rate_hz", "expected a number"},
+                      BadCase{"run:\n  duration_s: \"60\"\n", "run.duration_s", "string"},
+                      BadCase{"arm:\n  m1: [1, 2]\n", "arm.m1", "expected a number"},
+                      BadCase{"master:\n  K1: [1, 2, 3]\n", "master.K1", "list of 2"},
+                      BadCase{"slave:\n  gamma: [1, 2]\n", "slave.gamma", "list of 5"},
+                      BadCase{"estimator:\n  theta0: 5\n", "estimator.theta0", "list of 3"},
+                      BadCase{"target:\n  theta: [1, 2, 3, 4]\n", "target.theta", "list of 5"},
+                      BadCase{"master:\n  theta_hat0: 1.0\n", "master.theta_hat0", "list of 5"},
+                      BadCase{"disturbance:\n  amplitude: [1, x]\n", "disturbance.amplitude", "element [1]"},
+                      BadCase{"arm:\n  l1: .nan\n", "arm.l1", "finite"},
+                      BadCase{"run:\n  duration_s: -.inf\n", "run.duration_s", "finite"},
+                      BadCase{"human:\n  offset: [0, 1e999]\n", "human.offset", "finite"},
+                      BadCase{"environment:\n  contact:\n    enabled: maybe\n", "environment.contact.enabled",
+                              "true or false"},
+                      BadCase{"arm:\n  coriolis: christofel\n", "arm.coriolis", "did you mean 'christoffel'"},
+                      BadCase{"channel:\n  policy: oldest\n", "channel.policy", "newest|latest_arrival"},
+                      BadCase{"channel:\n  backward:\n    process: gaussian\n", "channel.backward.process",
+                              "must be one of"},
+                      BadCase{"run: 5\n", "run", "expected a section"},
+                      BadCase{"run:\n  seed: 1.5\n", "run.seed", "integer"},
+                      BadCase{"run:\n  seed: -3\n", "run.seed", ">= 0"},
+                      BadCase{"dds:\n  domain: zero\n", "dds.domain", "integer"},
+                      BadCase{"run:\n  name: [a, b]\n", "run.name", "expected a string"}));
+
+INSTANTIATE_TEST_SUITE_P(
+    OutOfRange, BadConfig,
+    ::testing::Values(
+        BadCase{"master:\n  K1: [1, 0]\n", "master.K1", "K1[1]=0"},
+        BadCase{"slave:\n  K2: -1\n", "slave.K2", "must be > 0"},
+        BadCase{"master:\n  Kd: [5, -0.5]\n", "master.Kd", "must be >= 0"},
+        BadCase{"master:\n  gamma: 0\n", "master.gamma", "must be > 0"},
+        BadCase{"slave:\n  Z_r: 0\n", "slave.Z_r", "must be > 0"},
+        BadCase{"run:\n  rate_hz: 0\n", "run.rate_hz", "must be > 0"},
+        BadCase{"run:\n  duration_s: -1\n", "run.duration_s", "must be > 0"},
+        BadCase{"run:\n  telemetry_rate_hz: 0\n", "run.telemetry_rate_hz", "must be > 0"},
+        BadCase{"run:\n  telemetry_rate_hz: 2000\n", "run.telemetry_rate_hz", "<= run.rate_hz"},
+        BadCase{"run:\n  window_s: 0\n", "run.window_s", "must be > 0"},
+        BadCase{"arm:\n  m1: 0\n", "arm.m1", "must be > 0"},
+        BadCase{"arm:\n  m2: -0.5\n", "arm.m2", "must be > 0"},
+        BadCase{"arm:\n  l1: 0\n", "arm.l1", "must be > 0"},
+        BadCase{"arm:\n  l2: -1\n", "arm.l2", "must be > 0"},
+        BadCase{"channel:\n  forward:\n    min_s: 3\n    max_s: 2\n", "channel.forward.min_s", "<= channel.forward.max_s"},
+        BadCase{"channel:\n  backward:\n    value_s: -1\n", "channel.backward.value_s", ">= 0"},
+        BadCase{"channel:\n  forward:\n    min_s: -1\n", "channel.forward.min_s", ">= 0"},
+        BadCase{"channel:\n  forward:\n    max_rate: 1\n", "channel.forward.max_rate", "(0, 1)"},
+        BadCase{"channel:\n  backward:\n    max_rate: 0\n", "channel.backward.max_rate", "(0, 1)"},
+        BadCase{"channel:\n  forward:\n    hold_s: 0\n", "channel.forward.hold_s", "must be > 0"},
+        BadCase{"channel:\n  forward:\n    loss: 1\n", "channel.forward.loss", "[0, 1)"},
+        BadCase{"channel:\n  backward:\n    loss: -0.1\n", "channel.backward.loss", "[0, 1)"},
+        BadCase{"estimator:\n  nu: -0.1\n", "estimator.nu", ">= 0"},
+        BadCase{"estimator:\n  alpha: -1\n", "estimator.alpha", ">= 0"},
+        BadCase{"estimator:\n  beta_max: 0\n", "estimator.beta_max", "must be > 0"},
+        BadCase{"estimator:\n  gamma0: 0\n", "estimator.gamma0", "must be > 0"},
+        BadCase{"estimator:\n  gamma0: 6000\n", "estimator.gamma0", "<= estimator.beta_max"},
+        BadCase{"estimator:\n  min: [0, 300, -10]\n", "estimator.min",
+                "must be <= estimator.max element-wise (got min[1]=300 > max[1]=200)"},
+        BadCase{"estimator:\n  theta0: [2, 250, 0]\n", "estimator.theta0", "theta0[1]=250 > max[1]=200"},
+        BadCase{"master:\n  projection:\n    enabled: true\n    min: [0, 0, 0, 0, 0]\n    max: [2, 1, -1, 1, 3]\n",
+                "master.projection.min", "min[2]=0 > max[2]=-1"},
+        BadCase{"master:\n  theta_hat0: [1, 0.1, 0.1, 0.2, 2]\n  projection:\n    enabled: true\n"
+                "    min: [0, 0, 0, 0, 0]\n    max: [2, 1, 1, 0.1, 3]\n",
+                "master.projection.max", "theta_hat0[3]=0.2"},
+        BadCase{"slave:\n  projection:\n    enabled: true\n    min: [1.3, 0, 0, 0, 0]\n    max: [2, 1, 1, 1, 3]\n",
+                "slave.projection.min", "true theta"},
+        BadCase{"master:\n  boundary_layer: -0.01\n", "master.boundary_layer", ">= 0"},
+        BadCase{"dds:\n  domain: 233\n", "dds.domain", "0..232"},
+        BadCase{"dds:\n  domain: -1\n", "dds.domain", "0..232"},
+        BadCase{"disturbance:\n  period_s: [1.5, 0]\n", "disturbance.period_s", "must be > 0"},
+        BadCase{"target:\n  theta: [0.1, 0.5, 0.125, 0.25, 2.25]\n", "target.theta", "positive-definite"}));
+
+TEST(ConfigErrors, RangeErrorPointsAtTheLine) {
+  TempDir dir;
+  const std::string path = dir.write("lines.yaml", "run:\n  seed: 3\nestimator:\n  nu: 0.02\n  min: [0, 300, -10]\n");
+  const ConfigError e = expect_config_error([&] { load_experiment_config(path); });
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_NE(std::string(e.what()).find("lines.yaml:5: estimator.min: "), std::string::npos) << e.what();
+}
+
+TEST(ConfigErrors, MissingFile) {
+  TempDir dir;
+  const std::string path = (dir.path() / "absent.yaml").string();
+  const ConfigError e = expect_config_error([&] { load_experiment_config(path); });
+  EXPECT_EQ(e.file(), path);
+  EXPECT_NE(std::string(e.what()).find("absent.yaml"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos);
+}
+
+TEST(ConfigErrors, SyntaxErrorNamesTheLine) {
+  TempDir dir;
+  const std::string path = dir.write("syntax.yaml", "run:\n  seed: 1\n  name: [a, b\narm:\n  m1: 4\n");
+  const ConfigError e = expect_config_error([&] { load_experiment_config(path); });
+  EXPECT_GE(e.line(), 3);
+  EXPECT_NE(std::string(e.what()).find("syntax.yaml:" + std::to_string(e.line()) + ": YAML syntax error"),
+            std::string::npos)
+      << e.what();
+  const ConfigError e2 = expect_config_error([&] { parse_experiment_config("run:\n  a: 1\n b: 2\n", "s.yaml"); });
+  EXPECT_EQ(e2.line(), 3) << e2.what();
+}
+
+TEST(ConfigErrors, TopLevelMustBeAMap) {
+  const ConfigError e = expect_config_error([] { parse_experiment_config("- 1\n- 2\n", "list.yaml"); });
+  EXPECT_NE(std::string(e.what()).find("list.yaml"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("top level"), std::string::npos);
+}
+
+TEST(ConfigErrors, ValidateOnACodeBuiltConfig) {
+  ExperimentConfig c;
+  c.arm.g = std::nan("");
+  ConfigError e = expect_config_error([&] { validate(c); });
+  EXPECT_EQ(e.key_path(), "arm.g");
+  EXPECT_EQ(e.file(), "<config>");
+  c = ExperimentConfig{};
+  c.source_file = "built.yaml";
+  c.slave.gamma[4] = -1.0;
+  e = expect_config_error([&] { validate(c); });
+  EXPECT_EQ(e.key_path(), "slave.gamma");
+  EXPECT_NE(std::string(e.what()).find("built.yaml: slave.gamma: "), std::string::npos) << e.what();
+  c = ExperimentConfig{};
+  c.channel.backward.kind = DelayProcessConfig::Kind::kTrace;  // no samples filled in
+  EXPECT_EQ(expect_config_error([&] { validate(c); }).key_path(), "channel.backward.trace_path");
+  c.channel.backward.trace_t = {0.0, 1.0};
+  c.channel.backward.trace_delay = {0.5, -0.1};
+  EXPECT_EQ(expect_config_error([&] { validate(c); }).key_path(), "channel.backward.trace_path");
+  c.channel.backward.trace_delay = {0.5, 0.1};
+  EXPECT_NO_THROW(validate(c));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Overrides.
+
+TEST(ConfigOverrides, SetValuesParsedAsYaml) {
+  const ExperimentConfig c = load_experiment_config(
+      kConfigDir + "/case1_sine.yaml",
+      {"master.K1=[2,2]", "run.seed=7", "slave.Kd=0.5", "run.name=my run", "channel.forward.process=constant",
+       "estimator.theta0=[1, 2, 3]", "run.seed=8"});
+  expect_array_eq("K1", c.master.K1, JointArray{2.0, 2.0});
+  expect_array_eq("Kd", c.slave.Kd, JointArray{0.5, 0.5});  // scalar: both joints
+  EXPECT_EQ(c.run.seed, 8u);                                // the later override wins
+  EXPECT_EQ(c.run.name, "my run");
+  EXPECT_EQ(c.channel.forward.kind, DelayProcessConfig::Kind::kConstant);
+  expect_array_eq("theta0", c.estimator.theta0, EnvParamArray{1.0, 2.0, 3.0});
+  EXPECT_DOUBLE_EQ(c.master.K2[0], 1.0);  // untouched keys keep the file's values
+}
+
+TEST(ConfigOverrides, NullUnsetsAnOptionalList) {
+  const ExperimentConfig c =
+      load_experiment_config(kConfigDir + "/mismatch_5pct.yaml", {"master.theta_hat0=null"});
+  EXPECT_FALSE(c.master.theta_hat0_set);
+  EXPECT_TRUE(c.slave.theta_hat0_set);
+}
+
+TEST(ConfigOverrides, CreatesSectionsMissingFromTheFile) {
+  const ExperimentConfig c = parse_experiment_config("run: {seed: 2}\n", "small.yaml",
+                                                     {"dds.domain=5", "environment.contact.enabled=true"});
+  EXPECT_EQ(c.dds.domain, 5);
+  EXPECT_TRUE(c.environment.contact_enabled);
+  EXPECT_EQ(c.run.seed, 2u);
+}
+
+TEST(ConfigOverrides, UnknownKeysAreErrorsNamingTheKey) {
+  const std::string path = kConfigDir + "/case1_sine.yaml";
+  ConfigError e = expect_config_error([&] { load_experiment_config(path, {"master.K3=1"}); });
+  EXPECT_EQ(e.key_path(), "master.K3");
+  EXPECT_NE(std::string(e.what()).find("--set master.K3=1"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("case1_sine.yaml"), std::string::npos) << e.what();
+  e = expect_config_error([&] { load_experiment_config(path, {"mastr.K1=1"}); });
+  EXPECT_EQ(e.key_path(), "mastr");
+  EXPECT_NE(std::string(e.what()).find("did you mean 'master'"), std::string::npos) << e.what();
+  e = expect_config_error([&] { load_experiment_config(path, {"run.seed.x=1"}); });
+  EXPECT_EQ(e.key_path(), "run.seed");
+}
+
+TEST(ConfigOverrides, BadOverridesAreErrors) {
+  const std::string path = kConfigDir + "/case1_sine.yaml";
+  ConfigError e = expect_config_error([&] { load_experiment_config(path, {"master.K1=[0, 1]"}); });
+  EXPECT_EQ(e.key_path(), "master.K1");
+  EXPECT_NE(std::string(e.what()).find("--set master.K1=[0, 1]"), std::string::npos) << e.what();
+  e = expect_config_error([&] { load_experiment_config(path, {"run.seed=abc"}); });
+  EXPECT_EQ(e.key_path(), "run.seed");
+  e = expect_config_error([&] { load_experiment_config(path, {"run.seed"}); });
+  EXPECT_NE(std::string(e.what()).find("key.path=value"), std::string::npos) << e.what();
+  e = expect_config_error([&] { load_experiment_config(path, {"master..K1=1"}); });
+  EXPECT_NE(std::string(e.what()).find("master..K1"), std::string::npos) << e.what();
+  e = expect_config_error([&] { load_experiment_config(path, {"master.K1=[1, 2"}); });
+  EXPECT_EQ(e.key_path(), "master.K1");
+  EXPECT_NE(std::string(e.what()).find("not valid YAML"), std::string::npos) << e.what();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Round trip through to_yaml.
+
+/// Field-by-field comparison, written from experiment_config.hpp (independent of the loader's schema).
+void expect_same(const ExperimentConfig& a, const ExperimentConfig& b) {
+  EXPECT_EQ(a.run.name, b.run.name);
+  EXPECT_EQ(a.run.duration_s, b.run.duration_s);
+  EXPECT_EQ(a.run.rate_hz, b.run.rate_hz);
+  EXPECT_EQ(a.run.seed, b.run.seed);
+  EXPECT_EQ(a.run.telemetry_rate_hz, b.run.telemetry_rate_hz);
+  EXPECT_EQ(a.run.window_s, b.run.window_s);
+  EXPECT_EQ(a.run.settle_threshold, b.run.settle_threshold);
+  EXPECT_EQ(a.run.divergence_bound, b.run.divergence_bound);
+  EXPECT_EQ(a.arm.m1, b.arm.m1);
+  EXPECT_EQ(a.arm.m2, b.arm.m2);
+  EXPECT_EQ(a.arm.l1, b.arm.l1);
+  EXPECT_EQ(a.arm.l2, b.arm.l2);
+  EXPECT_EQ(a.arm.g, b.arm.g);
+  EXPECT_EQ(a.arm.coriolis, b.arm.coriolis);
+  EXPECT_EQ(a.disturbance.amplitude, b.disturbance.amplitude);
+  EXPECT_EQ(a.disturbance.period_s, b.disturbance.period_s);
+  EXPECT_EQ(a.disturbance.phase_rad, b.disturbance.phase_rad);
+  EXPECT_EQ(a.human.kind, b.human.kind);
+  EXPECT_EQ(a.human.amplitude, b.human.amplitude);
+  EXPECT_EQ(a.human.period_s, b.human.period_s);
+  EXPECT_EQ(a.human.offset, b.human.offset);
+  EXPECT_EQ(a.human.step_time_s, b.human.step_time_s);
+  EXPECT_EQ(a.human.csv_path, b.human.csv_path);
+  EXPECT_EQ(a.human.csv_t, b.human.csv_t);
+  EXPECT_EQ(a.human.csv_tau, b.human.csv_tau);
+  EXPECT_EQ(a.environment.B, b.environment.B);
+  EXPECT_EQ(a.environment.K, b.environment.K);
+  EXPECT_EQ(a.environment.C, b.environment.C);
+  EXPECT_EQ(a.environment.contact_enabled, b.environment.contact_enabled);
+  EXPECT_EQ(a.environment.q_contact, b.environment.q_contact);
+  EXPECT_EQ(a.target.theta_set, b.target.theta_set);
+  if (a.target.theta_set) {
+    EXPECT_EQ(a.target.theta, b.target.theta);
+  }
+  const ArmControllerConfig* sides_a[] = {&a.master, &a.slave};
+  const ArmControllerConfig* sides_b[] = {&b.master, &b.slave};
+  for (int s = 0; s < 2; ++s) {
+    const ArmControllerConfig& x = *sides_a[s];
+    const ArmControllerConfig& y = *sides_b[s];
+    SCOPED_TRACE(s == 0 ? "master" : "slave");
+    EXPECT_EQ(x.K1, y.K1);
+    EXPECT_EQ(x.K2, y.K2);
+    EXPECT_EQ(x.Kd, y.Kd);
+    EXPECT_EQ(x.gamma, y.gamma);
+    EXPECT_EQ(x.theta_hat0_set, y.theta_hat0_set);
+    if (x.theta_hat0_set) {
+      EXPECT_EQ(x.theta_hat0, y.theta_hat0);
+    }
+    EXPECT_EQ(x.adaptive_law, y.adaptive_law);
+    EXPECT_EQ(x.update_order, y.update_order);
+    EXPECT_EQ(x.boundary_layer, y.boundary_layer);
+    EXPECT_EQ(x.projection.enabled, y.projection.enabled);
+    EXPECT_EQ(x.projection.min, y.projection.min);
+    EXPECT_EQ(x.projection.max, y.projection.max);
+    EXPECT_EQ(x.q0, y.q0);
+    EXPECT_EQ(x.qdot0, y.qdot0);
+  }
+  EXPECT_EQ(a.slave.Z_r, b.slave.Z_r);
+  EXPECT_EQ(a.estimator.nu, b.estimator.nu);
+  EXPECT_EQ(a.estimator.alpha, b.estimator.alpha);
+  EXPECT_EQ(a.estimator.beta_max, b.estimator.beta_max);
+  EXPECT_EQ(a.estimator.gamma0, b.estimator.gamma0);
+  EXPECT_EQ(a.estimator.theta0, b.estimator.theta0);
+  EXPECT_EQ(a.estimator.min, b.estimator.min);
+  EXPECT_EQ(a.estimator.max, b.estimator.max);
+  EXPECT_EQ(a.estimator.sign, b.estimator.sign);
+  EXPECT_EQ(a.estimator.source, b.estimator.source);
+  EXPECT_EQ(a.estimator.observer_gain, b.estimator.observer_gain);
+  EXPECT_EQ(a.channel.policy, b.channel.policy);
+  const DelayProcessConfig* dirs_a[] = {&a.channel.forward, &a.channel.backward};
+  const DelayProcessConfig* dirs_b[] = {&b.channel.forward, &b.channel.backward};
+  for (int d = 0; d < 2; ++d) {
+    const DelayProcessConfig& x = *dirs_a[d];
+    const DelayProcessConfig& y = *dirs_b[d];
+    SCOPED_TRACE(d == 0 ? "forward" : "backward");
+    EXPECT_EQ(x.kind, y.kind);
+    EXPECT_EQ(x.value_s, y.value_s);
+    EXPECT_EQ(x.min_s, y.min_s);
+    EXPECT_EQ(x.max_s, y.max_s);
+    EXPECT_EQ(x.hold_s, y.hold_s);
+    EXPECT_EQ(x.max_rate, y.max_rate);
+    EXPECT_EQ(x.trace_path, y.trace_path);
+    EXPECT_EQ(x.trace_t, y.trace_t);
+    EXPECT_EQ(x.trace_delay, y.trace_delay);
+    EXPECT_EQ(x.loss, y.loss);
+  }
+  EXPECT_EQ(a.dds.domain, b.dds.domain);
+  EXPECT_EQ(a.dds.topic_prefix, b.dds.topic_prefix);
+}
+
+/// Every field moved off its default (to awkward values: many digits, tiny, large).
+ExperimentConfig everything_changed() {
+  ExperimentConfig c;
+  c.source_file = "changed.yaml";
+  c.run = {"name: with \"quotes\" # and a hash", 12.5, 2000.0, 18446744073709551615ull, 250.0, 3.25, 1e-7, 5e5};
+  c.arm.m1 = 3.3;
+  c.arm.m2 = 0.1 + 0.2;  // 0.30000000000000004
+  c.arm.l1 = 0.7;
+  c.arm.l2 = 1.0 / 3.0;
+  c.arm.g = 0.0;
+  c.arm.coriolis = CoriolisForm::kPrinted;
+  c.disturbance = {{1.0, 2.0}, {0.7, 0.9}, {-1.5, 3.14159}};
+  c.human.kind = HumanInputConfig::Kind::kStep;
+  c.human.amplitude = {0.5, -0.25};
+  c.human.period_s = {7.0, 9.0};
+  c.human.offset = {0.125, -0.125};
+  c.human.step_time_s = {2.0, 4.0};
+  c.human.csv_path = "/nonexistent/unused.csv";  // not read: kind is step
+  c.environment = {1.5, 30.0, 0.4, true, {0.01, -0.02}};
+  c.target.theta_set = true;
+  c.target.theta = {1.5, 0.2, 0.15, 0.3, 2.0};
+  for (ArmControllerConfig* a : {static_cast<ArmControllerConfig*>(&c.master), static_cast<ArmControllerConfig*>(&c.slave)}) {
+    a->K1 = {2.0, 3.0};
+    a->K2 = {0.02, 0.5};
+    a->Kd = {0.0, 50.0};
+    a->gamma = {0.5, 2.0, 200.0, 1e-3, 7.0};
+    a->theta_hat0_set = true;
+    a->theta_hat0 = {1.1875, 0.1188, 0.1188, 0.2375, 2.1375};
+    a->adaptive_law = AdaptiveLawSign::kPrinted;
+    a->update_order = UpdateOrder::kTorqueFirst;
+    a->boundary_layer = 0.002;
+    a->projection = {true, {1.0, 0.0, 0.0, 0.1, 2.0}, {1.5, 0.2, 0.2, 0.3, 2.5}};
+    a->q0 = {0.1, -0.2};
+    a->qdot0 = {-0.3, 0.4};
+  }
+  c.slave.K1 = {4.0, 5.0};  // the two sides differ
+  c.slave.Z_r = 0.2;
+  c.estimator = {0.0, 0.0, 100.0, 50.0, {1.0, 2.0, 3.0}, {-1.0, -2.0, -3.0}, {4.0, 5.0, 6.0},
+                 EstimatorSign::kPrinted, MeasurementSource::kObserver, 12.0};
+  c.channel.policy = ReceiverPolicy::kLatestArrival;
+  c.channel.forward.kind = DelayProcessConfig::Kind::kPiecewise;
+  c.channel.forward.value_s = 0.25;
+  c.channel.forward.min_s = 0.5;
+  c.channel.forward.max_s = 3.5;
+  c.channel.forward.hold_s = 0.75;
+  c.channel.forward.max_rate = 0.9;
+  c.channel.forward.trace_path = "/nonexistent/unused_trace.csv";
+  c.channel.forward.loss = 0.05;
+  c.channel.backward.kind = DelayProcessConfig::Kind::kConstant;
+  c.channel.backward.value_s = 1.75;
+  c.channel.backward.min_s = 1.0;
+  c.channel.backward.max_s = 1.0;
+  c.channel.backward.hold_s = 9.0;
+  c.channel.backward.max_rate = 0.01;
+  c.channel.backward.trace_path = "/nonexistent/unused_trace2.csv";
+  c.channel.backward.loss = 0.999;
+  c.dds = {232, "lab/teleop_2"};
+  return c;
+}
+
+TEST(ConfigRoundTrip, EveryFieldSurvives) {
+  const ExperimentConfig c = everything_changed();
+  ASSERT_NO_THROW(validate(c));
+  const std::string text = to_yaml(c);
+  ExperimentConfig back;
+  ASSERT_NO_THROW(back = parse_experiment_config(text, c.source_file)) << text;
+  expect_same(c, back);
+  EXPECT_EQ(to_yaml(back), text);  // a fixed point
+  // And the test is able to see a difference.
+  ExperimentConfig d = everything_changed();
+  d.slave.qdot0[1] += 1e-12;
+  EXPECT_NE(to_yaml(d), text);
+}
+
+TEST(ConfigRoundTrip, DefaultsAndShippedConfigs) {
+  expect_same(ExperimentConfig{}, parse_experiment_config(to_yaml(ExperimentConfig{}), "d.yaml"));
+  for (const char* name : {"case1_sine.yaml", "case2_square.yaml", "mismatch_5pct.yaml", "delay200.yaml"}) {
+    SCOPED_TRACE(name);
+    const ExperimentConfig c = load_experiment_config(kConfigDir + "/" + name);
+    expect_same(c, parse_experiment_config(to_yaml(c), c.source_file));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// CSV inputs.
+
+const char* kCsvConfig =
+    "human:\n  kind: csv\n  csv_path: data/human.csv\n"
+    "channel:\n  forward:\n    process: trace\n    trace_path: data/trace.csv\n";
+
+TEST(ConfigCsv, RelativePathsResolveAgainstTheYamlDirectory) {
+  TempDir dir;
+  dir.write("cfg/data/human.csv", "# recorded torques\nt,tau1,tau2\n0,0.5,-0.5\n\n0.5, 1.0 ,2e-1\r\n2,3,4\n");
+  dir.write("cfg/data/trace.csv", "t,delay\n0,0.1\n10,1.5\n");
+  const std::string path = dir.write("cfg/exp.yaml", kCsvConfig);
+  const ExperimentConfig c = load_experiment_config(path);
+  EXPECT_EQ(c.human.csv_t, (std::vector<double>{0.0, 0.5, 2.0}));
+  ASSERT_EQ(c.human.csv_tau.size(), 3u);
+  EXPECT_EQ(c.human.csv_tau[1], (JointArray{1.0, 0.2}));
+  EXPECT_EQ(c.human.csv_tau[2], (JointArray{3.0, 4.0}));
+  EXPECT_EQ(c.channel.forward.trace_t, (std::vector<double>{0.0, 10.0}));
+  EXPECT_EQ(c.channel.forward.trace_delay, (std::vector<double>{0.1, 1.5}));
+  EXPECT_TRUE(fs::path(c.human.csv_path).is_absolute());
+  EXPECT_TRUE(fs::equivalent(c.human.csv_path, dir.path() / "cfg/data/human.csv"));
+  // The dumped config names the files absolutely, so it loads from anywhere (e.g. a run directory).
+  const std::string saved = dir.write("elsewhere/effective.yaml", to_yaml(c));
+  expect_same(c, load_experiment_config(saved));
+}
+
+TEST(ConfigCsv, OverriddenPathsResolveAgainstTheWorkingDirectory) {
+  TempDir dir;
+  dir.write("work/h.csv", "t,tau1,tau2\n0,1,2\n");
+  const std::string path = dir.write("cfg/exp.yaml", "human:\n  kind: csv\n");
+  const fs::path old_cwd = fs::current_path();
+  fs::current_path(dir.path() / "work");
+  ExperimentConfig c;
+  EXPECT_NO_THROW(c = load_experiment_config(path, {"human.csv_path=h.csv"}));
+  fs::current_path(old_cwd);
+  EXPECT_EQ(c.human.csv_t, (std::vector<double>{0.0}));
+}
+
+struct BadCsvCase {
+  const char* human_csv;
+  const char* trace_csv;
+  const char* key_path;
+  const char* csv_name;
+  int line;
+  const char* message_part;
+};
+
+class BadCsv : public ::testing::TestWithParam<BadCsvCase> {};
+
+TEST_P(BadCsv, ErrorNamesYamlKeyCsvFileAndLine) {
+  TempDir dir;
+  const BadCsvCase& bc = GetParam();
+  dir.write("cfg/data/human.csv", bc.human_csv);
+  dir.write("cfg/data/trace.csv", bc.trace_csv);
+  const std::string path = dir.write("cfg/exp.yaml", kCsvConfig);
+  const ConfigError e = expect_config_error([&] { load_experiment_config(path); });
+  const std::string what = e.what();
+  EXPECT_EQ(e.key_path(), bc.key_path) << what;
+  EXPECT_NE(what.find("exp.yaml"), std::string::npos) << what;
+  const std::string location = std::string(bc.csv_name) + (bc.line > 0 ? ":" + std::to_string(bc.line) : "");
+  EXPECT_NE(what.find(location), std::string::npos) << what;
+  EXPECT_NE(what.find(bc.message_part), std::string::npos) << what;
+}
+
+const char* kGoodHuman = "t,tau1,tau2\n0,0,0\n1,1,1\n";
+const char* kGoodTrace = "t,delay\n0,0.5\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    All, BadCsv,
+    ::testing::Values(
+        BadCsvCase{"t,tau1,tau2\n0,0,0\n1,abc,1\n", kGoodTrace, "human.csv_path", "human.csv", 3, "column 2 (tau1)"},
+        BadCsvCase{"t,tau1,tau2\n0,0,0\n1,1\n", kGoodTrace, "human.csv_path", "human.csv", 3, "expected 3 columns"},
+        BadCsvCase{"t,tau1,tau2\n0,0,0\n1,1,1,1\n", kGoodTrace, "human.csv_path", "human.csv", 3, "got 4"},
+        BadCsvCase{"t,tau1,tau2\n0,0,0\n1,1,1\n1,2,2\n", kGoodTrace, "human.csv_path", "human.csv", 4,
+                   "strictly increasing"},
+        BadCsvCase{"t,tau1,tau2\n0,nan,0\n", kGoodTrace, "human.csv_path", "human.csv", 2, "finite number"},
+        BadCsvCase{"time,tau1,tau2\n0,0,0\n", kGoodTrace, "human.csv_path", "human.csv", 1, "expected header"},
+        BadCsvCase{"t,tau1,tau2\n", kGoodTrace, "human.csv_path", "human.csv", 0, "no data rows"},
+        BadCsvCase{kGoodHuman, "t,delay\n0,0.5\n1,-0.25\n", "channel.forward.trace_path", "trace.csv", 3,
+                   "column 2 (delay): must be >= 0"},
+        BadCsvCase{kGoodHuman, "t,delay\n0,0.5\n2,1\n1,1\n", "channel.forward.trace_path", "trace.csv", 4,
+                   "column 1 (t): must be strictly increasing"},
+        BadCsvCase{kGoodHuman, "t,delay\n0,x\n", "channel.forward.trace_path", "trace.csv", 2, "column 2"}));
+
+TEST(ConfigCsv, MissingCsvFileOrPath) {
+  TempDir dir;
+  const std::string path = dir.write("exp.yaml", "human:\n  kind: csv\n  csv_path: nothere.csv\n");
+  ConfigError e = expect_config_error([&] { load_experiment_config(path); });
+  EXPECT_EQ(e.key_path(), "human.csv_path");
+  EXPECT_NE(std::string(e.what()).find("nothere.csv"), std::string::npos) << e.what();
+  const std::string path2 = dir.write("exp2.yaml", "channel:\n  backward:\n    process: trace\n");
+  e = expect_config_error([&] { load_experiment_config(path2); });
+  EXPECT_EQ(e.key_path(), "channel.backward.trace_path");
+  EXPECT_NE(std::string(e.what()).find("exp2.yaml"), std::string::npos) << e.what();
+}
+
+TEST(CsvTable, ReadsColumnsAndReportsLines) {
+  TempDir dir;
+  const std::string path = dir.write("tab.csv", "\n# comment\n a , b \n1,2\n# mid\n3,4\n");
+  const CsvTable t = read_csv_table(path, {"a", "b"});
+  EXPECT_EQ(t.column("a"), (std::vector<double>{1.0, 3.0}));
+  EXPECT_EQ(t.column("b"), (std::vector<double>{2.0, 4.0}));
+  EXPECT_EQ(t.row_line, (std::vector<int>{4, 6}));
+  EXPECT_NO_THROW(require_strictly_increasing(t, "a"));
+  EXPECT_THROW(t.column("c"), std::out_of_range);
+  try {
+    read_csv_table(dir.write("bad.csv", "a,b\n1,2\n3,\n"), {"a", "b"});
+    FAIL() << "expected CsvError";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.column(), 2);
+    EXPECT_NE(std::string(e.what()).find("bad.csv:3: column 2 (b)"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace teleop
