@@ -1,0 +1,11 @@
+# channel_shaper: relays <prefix>/master_state and <prefix>/env_estimate to their *_delayed
+# topics through a DelayLine each (the communication channel T1/T2 of 2.8, with loss).
+file(GLOB SHAPER_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER SHAPER_LIB_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(channel_shaper_lib STATIC ${SHAPER_LIB_SOURCES})
+target_include_directories(channel_shaper_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(channel_shaper_lib PUBLIC teleop_core teleop_dds teleop_msgs nlohmann_json::nlohmann_json
+                      Threads::Threads)
+
+add_executable(channel_shaper src/main.cpp)
+target_link_libraries(channel_shaper PRIVATE channel_shaper_lib CLI11::CLI11)

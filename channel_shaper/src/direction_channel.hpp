@@ -1,0 +1,219 @@
+#pragma once
+// DirectionChannel<Traits>: one direction of the channel shaper.
+//   raw topic --(listener, Cyclone recv thread)--> DelayLine<slot index> + SlotPool
+//   release thread: sleeps until the earliest due time, republishes on the delayed topic with
+//   dds_write_ts(original source stamp), logs every sample to delays.csv.
+// Experiment time: t = (source_stamp_ns - start_ns) * 1e-9; due = t_send + T(t_send) (2.8).
+#include <sys/prctl.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "delay_log.hpp"
+#include "direction_stats.hpp"
+#include "shaper_clock.hpp"
+#include "slot_pool.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/qos.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/topic.hpp"
+#include "teleop/dds/writer.hpp"
+#include "teleop/delay/delay_line.hpp"
+#include "teleop/delay/delay_process.hpp"
+
+namespace teleop::shaper {
+
+struct DirectionParams {
+  Direction dir = Direction::kForward;
+  std::string raw_topic, delayed_topic;
+  DelayProcessConfig process;
+  std::uint64_t delay_seed = 0, loss_seed = 0;
+  double rate_hz = 1000.0;   ///< expected sample rate, sizes the buffers
+  std::uint32_t width = 1;   ///< values kept per sample
+  std::int64_t start_ns = 0; ///< CLOCK_REALTIME ns of t = 0
+};
+
+/// Samples that may be in flight at once: rate * (max delay + 1 s of slack) + 256.
+std::size_t in_flight_capacity(double rate_hz, double max_delay_s);
+
+/// QoS of the raw-topic readers. Reliable: the network must not lose anything (the only loss
+/// is the configured one). KEEP_ALL: a sample is never overwritten in the reader history even
+/// if the listener is briefly held up (keep-last-N drops the oldest samples during stalls,
+/// notes section 2); the listener runs on the receive thread and drains the history at every
+/// arrival, so it stays near empty and the writer's flow control bounds it otherwise.
+dds::Qos raw_reader_qos();
+/// QoS of the delayed-topic writers: reliable with a 10 ms blocking bound, keep-last 500
+/// (0.5 s at 1 kHz for retransmissions; keep-last never blocks on a stalled reader).
+dds::Qos delayed_writer_qos();
+
+template <class Traits>
+class DirectionChannel {
+ public:
+  using Msg = typename Traits::Msg;
+
+  DirectionChannel(const dds::Participant& p, const DirectionParams& prm, DelayLog& log)
+      : prm_(prm),
+        log_(log),
+        raw_topic_(p, prm.raw_topic, Traits::descriptor()),
+        delayed_topic_(p, prm.delayed_topic, Traits::descriptor()),
+        writer_(p, delayed_topic_, delayed_writer_qos()) {
+    if (prm.width == 0 || prm.width > Traits::kMaxValues)
+      throw std::invalid_argument(std::string("DirectionChannel ") + to_string(prm.dir) + ": width " +
+                                  std::to_string(prm.width) + " out of [1, " +
+                                  std::to_string(Traits::kMaxValues) + "]");
+    auto process = make_delay_process(prm.process, prm.delay_seed);
+    stats_.max_delay_s = process->max_delay();
+    stats_.capacity = in_flight_capacity(prm.rate_hz, stats_.max_delay_s);
+    line_ = std::make_unique<DelayLine<std::uint32_t>>(std::move(process), prm.process.loss, prm.loss_seed,
+                                                       stats_.capacity);
+    pool_ = std::make_unique<SlotPool>(stats_.capacity, prm.width);
+    // From here on the listener may run; samples simply queue until the release thread starts.
+    reader_.emplace(p, raw_topic_, raw_reader_qos(),
+                    [this](const Msg& m, const dds_sample_info_t& si) { on_sample(m, si); });
+    thread_ = std::thread([this] { release_loop(); });
+  }
+  ~DirectionChannel() { stop(); }
+  DirectionChannel(const DirectionChannel&) = delete;
+  DirectionChannel& operator=(const DirectionChannel&) = delete;
+
+  /// Stop receiving (listener removed), stop the release thread, count what is still in flight.
+  void stop() {
+    reader_.reset();
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    std::lock_guard<std::mutex> lk(mu_);
+    stats_.in_flight_at_end = line_->in_flight();
+    stats_.lost = line_->lost();
+    stats_.overflow = line_->overflow();
+    stats_.released = line_->released();
+  }
+
+  /// Valid after stop().
+  const DirectionStats& stats() const { return stats_; }
+  std::uint32_t raw_matched() const { return reader_ ? reader_->matched_count() : 0; }
+  std::uint32_t delayed_matched() const { return writer_.matched_count(); }
+
+ private:
+  // Cyclone receive thread: short, non-blocking, never throws.
+  void on_sample(const Msg& m, const dds_sample_info_t& si) {
+    const double t_arrival = exp_time(realtime_ns(), prm_.start_ns);
+    const std::uint32_t n = Traits::count(m);
+    DelayRecord rec;
+    bool log_lost = false, notify = false;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      ++stats_.received;
+      if (m.source_stamp_ns != si.source_timestamp) ++stats_.stamp_mismatch;
+      if (n > prm_.width) {
+        ++stats_.malformed;
+        return;
+      }
+      const double t_send = exp_time(m.source_stamp_ns, prm_.start_ns);
+      double t_key = t_send;  // DelayProcess requires non-decreasing send times
+      if (has_last_ && t_send < last_t_key_) {
+        ++stats_.stamp_regressions;
+        t_key = last_t_key_;
+      }
+      const std::uint32_t slot = pool_->acquire();  // kNoSlot only when the line is full (same capacity)
+      if (slot != SlotPool::kNoSlot) {
+        pool_->stamp(slot) = m.source_stamp_ns;
+        pool_->t_exp(slot) = m.t_exp;
+        pool_->count(slot) = static_cast<std::uint8_t>(n);
+        const double* v = Traits::values(m);
+        std::copy(v, v + n, pool_->values(slot));
+      }
+      const std::optional<double> prev_due = line_->next_due();
+      double requested = 0.0;
+      typename DelayLine<std::uint32_t>::PushResult r;
+      try {
+        r = line_->push(t_key, t_arrival, m.seq, slot, &requested);
+      } catch (const std::exception& e) {
+        if (stats_.process_errors++ == 0)
+          std::fprintf(stderr, "channel_shaper %s: delay process error (sample dropped): %s\n", to_string(prm_.dir),
+                       e.what());
+        if (slot != SlotPool::kNoSlot) pool_->release(slot);
+        return;
+      }
+      has_last_ = true;
+      last_t_key_ = t_key;
+      stats_.requested.add(requested);
+      const double due = std::max(t_key + requested, t_arrival);
+      if (r == DelayLine<std::uint32_t>::PushResult::kQueued) {
+        notify = !prev_due || due < *prev_due;  // a new earliest sample: wake the release thread
+      } else {
+        if (slot != SlotPool::kNoSlot) pool_->release(slot);
+        rec = DelayRecord{prm_.dir, false, m.seq, t_send, t_arrival, due, 0.0, requested};
+        log_lost = true;
+      }
+    }
+    if (notify) cv_.notify_one();
+    if (log_lost) log_.add(rec);
+  }
+
+  void release_loop() {
+    prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);  // wake within ~us of the deadline, not 50 us later
+    using Entry = typename DelayLine<std::uint32_t>::Entry;
+    std::vector<Entry> batch;
+    batch.reserve(1024);
+    Msg out{};
+    std::unique_lock<std::mutex> lk(mu_);
+    while (!stop_) {
+      const std::optional<double> next = line_->next_due();
+      if (!next) {
+        cv_.wait(lk);
+        continue;
+      }
+      const double now = exp_time(realtime_ns(), prm_.start_ns);
+      if (now < *next) {
+        const auto deadline = std::chrono::system_clock::time_point(
+            std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                std::chrono::nanoseconds(realtime_of(*next, prm_.start_ns))));
+        cv_.wait_until(lk, deadline);
+        continue;
+      }
+      batch.clear();
+      line_->release_due(now, [&](const Entry& e) { batch.push_back(e); });
+      lk.unlock();  // the slots of `batch` are ours until released below
+      for (const Entry& e : batch) {
+        const std::uint32_t s = e.payload;
+        Traits::rebuild(out, e.seq, pool_->stamp(s), pool_->t_exp(s), pool_->values(s), pool_->count(s));
+        const double t_release = exp_time(realtime_ns(), prm_.start_ns);
+        if (writer_.write(out, pool_->stamp(s)) != DDS_RETCODE_OK) ++stats_.write_errors;
+        stats_.release_error.add(t_release - e.due);
+        log_.add(DelayRecord{prm_.dir, true, e.seq, exp_time(pool_->stamp(s), prm_.start_ns), e.t_arrival, e.due,
+                             t_release, e.requested});
+      }
+      lk.lock();
+      for (const Entry& e : batch) pool_->release(e.payload);
+    }
+  }
+
+  const DirectionParams prm_;
+  DelayLog& log_;
+  dds::Topic<Msg> raw_topic_, delayed_topic_;
+  dds::Writer<Msg> writer_;
+  std::mutex mu_;  // guards line_, pool_ free list, stats_ counters written by on_sample, stop_
+  std::condition_variable cv_;
+  std::unique_ptr<DelayLine<std::uint32_t>> line_;
+  std::unique_ptr<SlotPool> pool_;
+  DirectionStats stats_;  // release_error and write_errors: release thread only
+  bool stop_ = false, has_last_ = false;
+  double last_t_key_ = 0.0;
+  std::thread thread_;
+  std::optional<dds::Reader<Msg>> reader_;  // declared last: destroyed (listener removed) first
+};
+
+}  // namespace teleop::shaper

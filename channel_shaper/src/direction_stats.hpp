@@ -1,0 +1,27 @@
+#pragma once
+// Counters and distributions of one shaper direction, reported in summary.json.
+#include <cstddef>
+#include <cstdint>
+
+#include "release_stats.hpp"
+
+namespace teleop::shaper {
+
+struct DirectionStats {
+  std::uint64_t received = 0;           ///< valid samples taken from the raw topic
+  std::uint64_t released = 0;           ///< popped at their due time and written (write_errors included)
+  std::uint64_t lost = 0;               ///< dropped by the channel's loss draw
+  std::uint64_t overflow = 0;           ///< dropped because capacity samples were already in flight
+  std::uint64_t in_flight_at_end = 0;   ///< still held when the shaper stopped
+  std::uint64_t malformed = 0;          ///< more values than the pool width (dropped, not logged)
+  std::uint64_t stamp_regressions = 0;  ///< source stamp older than the previous one (keyed at the previous)
+  std::uint64_t stamp_mismatch = 0;     ///< msg.source_stamp_ns != sample info source_timestamp
+  std::uint64_t process_errors = 0;     ///< delay process threw (sample dropped, not logged)
+  std::uint64_t write_errors = 0;       ///< dds_write_ts on the delayed topic did not return OK
+  std::size_t capacity = 0;             ///< samples that may be in flight at once
+  double max_delay_s = 0.0;             ///< the delay process's bound
+  RunningStat requested;                ///< T(t_send) of every received sample (s)
+  LatencyHistogram release_error;       ///< release - due
+};
+
+}  // namespace teleop::shaper

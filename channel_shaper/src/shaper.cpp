@@ -1,0 +1,142 @@
+#include "shaper.hpp"
+
+#include <signal.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+#include "delay_log.hpp"
+#include "direction_channel.hpp"
+#include "msg_traits.hpp"
+#include "process_usage.hpp"
+#include "seeds.hpp"
+#include "shaper_clock.hpp"
+#include "summary.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/topic.hpp"
+
+namespace teleop::shaper {
+
+namespace fs = std::filesystem;
+
+std::string topic_name(const std::string& prefix, const std::string& suffix) {
+  const std::string name = prefix + "/" + suffix;
+  if (!dds::is_valid_topic_name(name))
+    throw std::invalid_argument("dds.topic_prefix '" + prefix + "' gives topic name '" + name +
+                                "', which Cyclone DDS rejects: use only letters, digits, '_' and '/', "
+                                "not starting with a digit");
+  return name;
+}
+
+namespace {
+
+void use_dds_config(const std::string& path) {
+  if (path.empty()) return;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(path, ec);
+  if (ec || !fs::is_regular_file(abs)) throw std::invalid_argument("--dds-config '" + path + "' is not a readable file");
+  setenv("CYCLONEDDS_URI", ("file://" + abs.string()).c_str(), 1);
+}
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    default: return "signal";
+  }
+}
+
+}  // namespace
+
+void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std::atomic<int>& stop_signal) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::int64_t start_ns = opt.start_ns ? *opt.start_ns : realtime_ns();
+  const double duration_s = opt.duration_s ? *opt.duration_s : cfg.run.duration_s;
+  if (start_ns <= 0) throw std::invalid_argument("--start-at-ns must be a positive CLOCK_REALTIME ns value");
+  if (!(duration_s > 0.0) || !std::isfinite(duration_s))
+    throw std::invalid_argument("--duration must be finite and > 0 (got " + std::to_string(duration_s) + ")");
+  if (!(opt.grace_s >= 0.0) || !std::isfinite(opt.grace_s))
+    throw std::invalid_argument("--grace must be finite and >= 0");
+
+  RunInfo run;
+  run.config_file = cfg.source_file;
+  run.out_dir = opt.out_dir;
+  run.domain = cfg.dds.domain;
+  run.start_ns = start_ns;
+  run.duration_s = duration_s;
+  run.grace_s = opt.grace_s;
+  run.raw_fwd = topic_name(cfg.dds.topic_prefix, MasterStateTraits::kRawSuffix);
+  run.delayed_fwd = topic_name(cfg.dds.topic_prefix, MasterStateTraits::kDelayedSuffix);
+  run.raw_bwd = topic_name(cfg.dds.topic_prefix, EnvEstimateTraits::kRawSuffix);
+  run.delayed_bwd = topic_name(cfg.dds.topic_prefix, EnvEstimateTraits::kDelayedSuffix);
+
+  std::error_code ec;
+  fs::create_directories(opt.out_dir, ec);
+  if (ec) throw std::runtime_error("cannot create --out directory '" + opt.out_dir + "': " + ec.message());
+  use_dds_config(opt.dds_config);
+
+  DelayLog log((fs::path(opt.out_dir) / "delays.csv").string());
+
+  DirectionParams fwd;
+  fwd.dir = Direction::kForward;
+  fwd.raw_topic = run.raw_fwd;
+  fwd.delayed_topic = run.delayed_fwd;
+  fwd.process = cfg.channel.forward;
+  fwd.delay_seed = derive_seed(cfg.run.seed, SeedStream::kForwardDelay);
+  fwd.loss_seed = derive_seed(cfg.run.seed, SeedStream::kForwardLoss);
+  fwd.rate_hz = cfg.run.rate_hz;
+  fwd.width = static_cast<std::uint32_t>(kArmJoints);
+  fwd.start_ns = start_ns;
+  DirectionParams bwd = fwd;
+  bwd.dir = Direction::kBackward;
+  bwd.raw_topic = run.raw_bwd;
+  bwd.delayed_topic = run.delayed_bwd;
+  bwd.process = cfg.channel.backward;
+  bwd.delay_seed = derive_seed(cfg.run.seed, SeedStream::kBackwardDelay);
+  bwd.loss_seed = derive_seed(cfg.run.seed, SeedStream::kBackwardLoss);
+  bwd.width = EnvEstimateTraits::kMaxValues;
+
+  DirectionStats fwd_stats, bwd_stats;
+  {
+    dds::Participant participant(cfg.dds.domain);
+    DirectionChannel<MasterStateTraits> forward(participant, fwd, log);
+    DirectionChannel<EnvEstimateTraits> backward(participant, bwd, log);
+
+    const std::int64_t deadline_ns =
+        start_ns + static_cast<std::int64_t>(std::llround((duration_s + opt.grace_s) * 1e9));
+    std::fprintf(stderr,
+                 "channel_shaper: domain %d, %s -> %s (%s, capacity %zu), %s -> %s (%s, capacity %zu); "
+                 "stops %.3f s from now\n",
+                 cfg.dds.domain, run.raw_fwd.c_str(), run.delayed_fwd.c_str(), to_string(fwd.process.kind),
+                 forward.stats().capacity, run.raw_bwd.c_str(), run.delayed_bwd.c_str(),
+                 to_string(bwd.process.kind), backward.stats().capacity, (deadline_ns - realtime_ns()) * 1e-9);
+    run.exit_reason = "deadline";
+    for (;;) {
+      if (const int sig = stop_signal.load()) {
+        run.exit_reason = signal_name(sig);
+        break;
+      }
+      const std::int64_t left = deadline_ns - realtime_ns();
+      if (left <= 0) break;
+      std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(left, 20'000'000)));
+    }
+    forward.stop();
+    backward.stop();
+    fwd_stats = forward.stats();
+    bwd_stats = backward.stats();
+  }  // channels, then the participant, are deleted here: peers see us leave at once
+
+  log.close();
+  run.csv_records = log.written();
+  run.csv_dropped = log.dropped();
+  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  write_json_file((fs::path(opt.out_dir) / "summary.json").string(),
+                  summary_json(run, fwd_stats, bwd_stats, read_process_usage()));
+}
+
+}  // namespace teleop::shaper

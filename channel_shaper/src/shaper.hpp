@@ -1,0 +1,30 @@
+#pragma once
+// The channel shaper run: both directions on one participant, until the deadline or a signal.
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "teleop/config/experiment_config.hpp"
+
+namespace teleop::shaper {
+
+struct ShaperOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string out_dir;
+  std::optional<std::int64_t> start_ns;  ///< CLOCK_REALTIME ns of t = 0; default: now
+  std::optional<double> duration_s;      ///< default: run.duration_s
+  std::string dds_config;                ///< XML file; default: CYCLONEDDS_URI as set
+  double grace_s = 1.0;                  ///< keep releasing this long after start + duration
+};
+
+/// "<prefix>/<suffix>", checked against Cyclone's topic name rules; throws std::invalid_argument.
+std::string topic_name(const std::string& prefix, const std::string& suffix);
+
+/// Runs until start + duration + grace or until `stop_signal` becomes non-zero (its value is
+/// reported as the exit reason). Writes OUT/delays.csv and OUT/summary.json. Throws on setup errors.
+void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std::atomic<int>& stop_signal);
+
+}  // namespace teleop::shaper

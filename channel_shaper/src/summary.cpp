@@ -1,0 +1,66 @@
+#include "summary.hpp"
+
+#include <fstream>
+#include <stdexcept>
+
+namespace teleop::shaper {
+
+nlohmann::ordered_json direction_json(const DirectionStats& s) {
+  const LatencyHistogram& h = s.release_error;
+  return {
+      {"received", s.received},
+      {"released", s.released},
+      {"lost", s.lost},
+      {"overflow", s.overflow},
+      {"in_flight_at_end", s.in_flight_at_end},
+      {"malformed", s.malformed},
+      {"stamp_regressions", s.stamp_regressions},
+      {"stamp_mismatch", s.stamp_mismatch},
+      {"process_errors", s.process_errors},
+      {"write_errors", s.write_errors},
+      {"capacity", s.capacity},
+      {"max_delay_s", s.max_delay_s},
+      {"requested_delay_s", {{"mean", s.requested.mean()}, {"max", s.requested.max}}},
+      {"release_error_us",
+       {{"count", h.count()},
+        {"median", h.quantile_us(0.5)},
+        {"p99", h.quantile_us(0.99)},
+        {"max", h.max_us()},
+        {"mean", h.mean_us()},
+        {"negative", h.negatives()}}},
+  };
+}
+
+nlohmann::ordered_json summary_json(const RunInfo& run, const DirectionStats& fwd, const DirectionStats& bwd,
+                            const ProcessUsage& usage) {
+  return {
+      {"config_file", run.config_file},
+      {"out_dir", run.out_dir},
+      {"domain", run.domain},
+      {"topics",
+       {{"fwd", {{"raw", run.raw_fwd}, {"delayed", run.delayed_fwd}}},
+        {"bwd", {{"raw", run.raw_bwd}, {"delayed", run.delayed_bwd}}}}},
+      {"start_ns", run.start_ns},
+      {"duration_s", run.duration_s},
+      {"grace_s", run.grace_s},
+      {"exit_reason", run.exit_reason},
+      {"csv", {{"records", run.csv_records}, {"dropped", run.csv_dropped}}},
+      {"fwd", direction_json(fwd)},
+      {"bwd", direction_json(bwd)},
+      {"process",
+       {{"vm_hwm_kb", usage.vm_hwm_kb},
+        {"vm_rss_kb", usage.vm_rss_kb},
+        {"cpu_user_s", usage.cpu_user_s},
+        {"cpu_system_s", usage.cpu_system_s},
+        {"wall_s", run.wall_s}}},
+  };
+}
+
+void write_json_file(const std::string& path, const nlohmann::ordered_json& j) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot open '" + path + "' for writing");
+  f << j.dump(2) << '\n';
+  if (!f) throw std::runtime_error("error writing '" + path + "'");
+}
+
+}  // namespace teleop::shaper

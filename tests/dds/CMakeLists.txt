@@ -1,0 +1,30 @@
+# DDS tests: the RAII layer (hermetic in-process domain) and the real channel_shaper binary.
+# Each executable that talks DDS uses its own domain id (201, 202) so parallel ctest runs stay apart.
+idlc_generate(TARGET teleop_test_types_idl
+              FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_types.idl
+              WARNINGS no-implicit-extensibility)
+add_library(teleop_test_types STATIC)
+target_link_libraries(teleop_test_types PRIVATE teleop_test_types_idl PUBLIC CycloneDDS::ddsc)
+target_include_directories(teleop_test_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+
+add_executable(test_dds_layer test_dds_layer.cpp)
+target_link_libraries(test_dds_layer PRIVATE teleop_dds teleop_msgs teleop_test_types GTest::gtest_main)
+target_compile_definitions(test_dds_layer PRIVATE TEST_DDS_DOMAIN=201)
+gtest_discover_tests(test_dds_layer DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60)
+
+if(TARGET channel_shaper)
+  # Pure parts of the shaper: histogram, slot pool, CSV log, seeds, topic names.
+  add_executable(test_dds_shaper_parts test_dds_shaper_parts.cpp)
+  target_link_libraries(test_dds_shaper_parts PRIVATE channel_shaper_lib GTest::gtest_main)
+  gtest_discover_tests(test_dds_shaper_parts DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60)
+
+  # Starts the real channel_shaper binary on a private domain and measures its delayed stream.
+  add_executable(test_dds_channel_shaper test_dds_channel_shaper.cpp)
+  target_link_libraries(test_dds_channel_shaper PRIVATE teleop_dds teleop_msgs nlohmann_json::nlohmann_json
+                        GTest::gtest_main)
+  target_compile_definitions(test_dds_channel_shaper PRIVATE TEST_DDS_DOMAIN=202
+                             CHANNEL_SHAPER_EXE="$<TARGET_FILE:channel_shaper>"
+                             TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(test_dds_channel_shaper channel_shaper)
+  gtest_discover_tests(test_dds_channel_shaper DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120)
+endif()

@@ -1,0 +1,333 @@
+// Starts the real channel_shaper binary on a private domain, feeds both raw topics at 1 kHz
+// and checks the delayed streams it republishes: a constant 0.2 s delay with 1 % loss.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "teleop/dds/dds.hpp"
+#include "teleop_msgs.h"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+namespace tdds = teleop::dds;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr dds_domainid_t kDomain = TEST_DDS_DOMAIN;
+constexpr double kDelay = 0.2;
+constexpr double kLoss = 0.01;
+
+// Discovery over lo between processes (unlike the hermetic in-process config): unicast peers,
+// ParticipantIndex auto; the private domain id keeps it apart from other tests.
+const char* kDdsXml = R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any">
+  <General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General>
+  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>50</MaxAutoParticipantIndex>
+    <Peers><Peer Address="127.0.0.1"/></Peers><LeaseDuration>1 s</LeaseDuration></Discovery>
+</Domain></CycloneDDS>)";
+
+std::int64_t realtime_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+struct Received {
+  std::uint64_t seq;
+  std::int64_t stamp_ns, info_stamp_ns, recv_ns;
+  double v0;
+};
+
+class ShaperProcess {
+ public:
+  ShaperProcess(const std::vector<std::string>& args, const std::string& log_path) {
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(CHANNEL_SHAPER_EXE));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    const int rc = posix_spawn(&pid_, CHANNEL_SHAPER_EXE, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) pid_ = -1;
+  }
+  ~ShaperProcess() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool started() const { return pid_ > 0; }
+  void signal(int sig) const { kill(pid_, sig); }
+  /// Exit status, or -1 if still running after `timeout`.
+  int wait(std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      int st = 0;
+      if (waitpid(pid_, &st, WNOHANG) == pid_) {
+        exited_ = true;
+        return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      }
+      if (std::chrono::steady_clock::now() > end) return -1;
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class ChannelShaper : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(TEST_WORK_DIR) / (std::string("shaper_") + info->name() + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    xml_path_ = (dir_ / "dds.xml").string();
+    std::ofstream(xml_path_) << kDdsXml;
+    prefix_ = std::string("shaper_test/") + info->name();
+    std::ofstream(dir_ / "exp.yaml") << "run:\n  name: shaper_test\n  duration_s: 60\n  rate_hz: 1000\n  seed: 11\n"
+                                     << "channel:\n"
+                                     << "  forward: {process: constant, value_s: " << kDelay << ", loss: " << kLoss << "}\n"
+                                     << "  backward: {process: constant, value_s: " << kDelay << ", loss: " << kLoss << "}\n"
+                                     << "dds:\n  domain: " << kDomain << "\n  topic_prefix: " << prefix_ << "\n";
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);  // kept for inspection when a check failed
+  }
+  std::vector<std::string> shaper_args(std::int64_t start_ns, double duration_s) const {
+    return {"--config", (dir_ / "exp.yaml").string(), "--out", (dir_ / "out").string(),
+            "--start-at-ns", std::to_string(start_ns), "--duration", std::to_string(duration_s),
+            "--grace", "0.5", "--dds-config", xml_path_};
+  }
+  fs::path dir_;
+  std::string xml_path_, prefix_;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
+}
+
+}  // namespace
+
+TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
+  constexpr int kSamples = 2000;
+  constexpr double kDuration = 6.0;  // discovery (< 1 s here) + 2 s of sending + delay + slack
+  const std::int64_t start_ns = realtime_ns();
+  ShaperProcess shaper(shaper_args(start_ns, kDuration), (dir_ / "shaper.log").string());
+  ASSERT_TRUE(shaper.started());
+
+  tdds::Domain domain(kDomain, kDdsXml);
+  tdds::Participant pp(kDomain);
+  tdds::Topic<teleop_msgs_MasterState> raw_f(pp, prefix_ + "/master_state", teleop_msgs_MasterState_desc);
+  tdds::Topic<teleop_msgs_MasterState> del_f(pp, prefix_ + "/master_state_delayed", teleop_msgs_MasterState_desc);
+  tdds::Topic<teleop_msgs_EnvEstimate> raw_b(pp, prefix_ + "/env_estimate", teleop_msgs_EnvEstimate_desc);
+  tdds::Topic<teleop_msgs_EnvEstimate> del_b(pp, prefix_ + "/env_estimate_delayed", teleop_msgs_EnvEstimate_desc);
+  tdds::Qos wq;
+  wq.reliable(DDS_MSECS(10)).keep_all();
+  tdds::Writer<teleop_msgs_MasterState> wf(pp, raw_f, wq);
+  tdds::Writer<teleop_msgs_EnvEstimate> wb(pp, raw_b, wq);
+
+  std::mutex mu;
+  std::vector<Received> got_f, got_b;
+  got_f.reserve(kSamples);
+  got_b.reserve(kSamples);
+  tdds::Qos rq;
+  rq.reliable().keep_all();
+  tdds::Reader<teleop_msgs_MasterState> rf(pp, del_f, rq, [&](const teleop_msgs_MasterState& m, const dds_sample_info_t& si) {
+    const std::int64_t now = realtime_ns();
+    std::lock_guard<std::mutex> lk(mu);
+    got_f.push_back({m.seq, m.source_stamp_ns, si.source_timestamp, now, m.q[0]});
+  });
+  tdds::Reader<teleop_msgs_EnvEstimate> rb(pp, del_b, rq, [&](const teleop_msgs_EnvEstimate& m, const dds_sample_info_t& si) {
+    const std::int64_t now = realtime_ns();
+    std::lock_guard<std::mutex> lk(mu);
+    got_b.push_back({m.seq, m.source_stamp_ns, si.source_timestamp, now, m.theta_ext[1]});
+  });
+  ASSERT_TRUE(wf.wait_for_match(1, 5s) && wb.wait_for_match(1, 5s) && rf.wait_for_match(1, 5s) &&
+              rb.wait_for_match(1, 5s))
+      << "shaper did not match; its log:\n" << read_file(dir_ / "shaper.log");
+
+  // Publish at 1 kHz on absolute MONOTONIC deadlines; stamps are CLOCK_REALTIME (as the nodes do).
+  int write_failures = 0;
+  timespec next;
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  for (int i = 0; i < kSamples; ++i) {
+    const std::int64_t stamp = realtime_ns();
+    teleop_msgs_MasterState m{};
+    m.seq = static_cast<std::uint64_t>(i);
+    m.source_stamp_ns = stamp;
+    m.t_exp = (stamp - start_ns) * 1e-9;
+    m.n_joints = 2;
+    m.q[0] = 0.001 * i;
+    m.q[1] = -1.0;
+    teleop_msgs_EnvEstimate e{};
+    e.seq = static_cast<std::uint64_t>(i);
+    e.source_stamp_ns = stamp;
+    e.t_exp = m.t_exp;
+    e.theta_ext[0] = 4.5;
+    e.theta_ext[1] = 100.0 + i;
+    e.theta_ext[2] = -0.2;
+    if (wf.write(m, stamp) != DDS_RETCODE_OK) ++write_failures;
+    if (wb.write(e, stamp) != DDS_RETCODE_OK) ++write_failures;
+    next.tv_nsec += 1000000;
+    if (next.tv_nsec >= 1000000000) {
+      next.tv_nsec -= 1000000000;
+      ++next.tv_sec;
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+  }
+  const double sent_until = (realtime_ns() - start_ns) * 1e-9;
+  ASSERT_EQ(write_failures, 0);
+  ASSERT_LT(sent_until + kDelay + 0.2, kDuration) << "sending took too long for the shaper's run time";
+
+  const int rc = shaper.wait(std::chrono::milliseconds(static_cast<int>(kDuration * 1000) + 8000));
+  ASSERT_EQ(rc, 0) << read_file(dir_ / "shaper.log");
+
+  const auto summary = nlohmann::json::parse(read_file(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(summary["exit_reason"], "deadline");
+  std::lock_guard<std::mutex> lk(mu);
+  const std::pair<const char*, const std::vector<Received>*> dirs[] = {{"fwd", &got_f}, {"bwd", &got_b}};
+  for (const auto& [name, got] : dirs) {
+    SCOPED_TRACE(name);
+    const auto& s = summary[name];
+    const std::uint64_t lost = s["lost"];
+    EXPECT_EQ(s["received"], static_cast<std::uint64_t>(kSamples));
+    EXPECT_EQ(got->size() + lost, static_cast<std::size_t>(kSamples));  // sent = received + lost
+    EXPECT_EQ(s["released"], got->size());
+    EXPECT_EQ(s["in_flight_at_end"], 0u);
+    EXPECT_EQ(s["overflow"], 0u);
+    EXPECT_EQ(s["write_errors"], 0u);
+    // 1 % of 2000: a binomial count far from 0 and from 100 (seeded, so reproducible).
+    EXPECT_GT(lost, 0u);
+    EXPECT_LT(lost, 60u);
+    std::vector<double> delays;
+    std::set<std::uint64_t> seen;
+    for (std::size_t k = 0; k < got->size(); ++k) {
+      const Received& r = (*got)[k];
+      EXPECT_EQ(r.stamp_ns, r.info_stamp_ns) << "seq " << r.seq;  // republished with the source stamp
+      const double d = (r.recv_ns - r.stamp_ns) * 1e-9;
+      EXPECT_GE(d, kDelay - 1e-6) << "seq " << r.seq << " released early";
+      delays.push_back(d);
+      if (k > 0) {
+        EXPECT_GT(r.seq, (*got)[k - 1].seq) << "out of order";
+      }
+      EXPECT_TRUE(seen.insert(r.seq).second);
+      const double v0_expected = std::string(name) == "fwd" ? 0.001 * r.seq : 100.0 + r.seq;
+      EXPECT_EQ(r.v0, v0_expected) << "payload changed, seq " << r.seq;
+    }
+    EXPECT_NEAR(median(delays), kDelay, 2e-3);
+  }
+
+  // delays.csv: one line per sample and direction; empty release exactly for the lost ones.
+  std::ifstream csv(dir_ / "out" / "delays.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line, "direction,seq,send_stamp,arrival,due,release,requested_delay");
+  std::map<std::string, std::set<std::uint64_t>> seqs;
+  std::map<std::string, std::uint64_t> lost_lines;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    if (f.size() == 6) f.push_back("");  // getline drops a trailing empty cell only; not expected
+    ASSERT_EQ(f.size(), 7u) << line;
+    ASSERT_TRUE(f[0] == "fwd" || f[0] == "bwd") << line;
+    EXPECT_TRUE(seqs[f[0]].insert(std::stoull(f[1])).second) << "duplicate " << line;
+    const double send = std::stod(f[2]), due = std::stod(f[4]), requested = std::stod(f[6]);
+    EXPECT_NEAR(requested, kDelay, 1e-12);
+    EXPECT_NEAR(due, send + kDelay, 1e-6);
+    if (f[5].empty()) {
+      ++lost_lines[f[0]];
+    } else {
+      EXPECT_GE(std::stod(f[5]), due) << line;
+    }
+  }
+  for (const char* name : {"fwd", "bwd"}) {
+    EXPECT_EQ(seqs[name].size(), static_cast<std::size_t>(kSamples)) << name;
+    EXPECT_EQ(lost_lines[name], summary[name]["lost"].get<std::uint64_t>()) << name;
+  }
+}
+
+TEST_F(ChannelShaper, SigtermStopsItPromptlyAndWritesTheSummary) {
+  const std::int64_t start_ns = realtime_ns();
+  ShaperProcess shaper(shaper_args(start_ns, 60.0), (dir_ / "shaper.log").string());
+  ASSERT_TRUE(shaper.started());
+  tdds::Domain domain(kDomain, kDdsXml);
+  tdds::Participant pp(kDomain);
+  tdds::Topic<teleop_msgs_MasterState> raw_f(pp, prefix_ + "/master_state", teleop_msgs_MasterState_desc);
+  tdds::Writer<teleop_msgs_MasterState> wf(pp, raw_f);
+  ASSERT_TRUE(wf.wait_for_match(1, 5s)) << read_file(dir_ / "shaper.log");  // the shaper is up
+  teleop_msgs_MasterState m{};
+  m.n_joints = 2;
+  m.source_stamp_ns = realtime_ns();
+  ASSERT_EQ(wf.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
+  std::this_thread::sleep_for(100ms);
+  shaper.signal(SIGTERM);
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(shaper.wait(5s), 0) << read_file(dir_ / "shaper.log");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s);
+  // It deleted its participant: our writer sees the reader leave well before the 1 s lease.
+  EXPECT_EQ(wf.matched_count(), 0u);
+  const auto summary = nlohmann::json::parse(read_file(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(summary["exit_reason"], "SIGTERM");
+  EXPECT_EQ(summary["fwd"]["received"], 1u);
+  EXPECT_EQ(summary["fwd"]["in_flight_at_end"], 1u);  // 0.2 s delay: still held when stopped
+  EXPECT_GT(summary["process"]["vm_hwm_kb"].get<std::int64_t>(), 0);
+}
+
+TEST_F(ChannelShaper, BadCommandLineAndConfigGiveNonZeroExit) {
+  {
+    ShaperProcess p({"--config", (dir_ / "exp.yaml").string()}, (dir_ / "a.log").string());  // no --out
+    EXPECT_EQ(p.wait(10s), 2);
+  }
+  {
+    ShaperProcess p({"--config", (dir_ / "exp.yaml").string(), "--out", (dir_ / "o").string(), "--set",
+                     "channel.forward.loss=1.5"},
+                    (dir_ / "b.log").string());
+    EXPECT_EQ(p.wait(10s), 2);
+    EXPECT_NE(read_file(dir_ / "b.log").find("channel.forward.loss"), std::string::npos) << read_file(dir_ / "b.log");
+  }
+  {
+    ShaperProcess p({"--config", (dir_ / "exp.yaml").string(), "--out", (dir_ / "o").string(), "--dds-config",
+                     (dir_ / "missing.xml").string()},
+                    (dir_ / "c.log").string());
+    EXPECT_EQ(p.wait(10s), 2);
+    EXPECT_NE(read_file(dir_ / "c.log").find("--dds-config"), std::string::npos);
+  }
+}

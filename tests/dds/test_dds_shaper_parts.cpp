@@ -1,0 +1,143 @@
+// Pure parts of channel_shaper: latency histogram, slot pool, streamed CSV log, seeds, names.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "delay_log.hpp"
+#include "direction_channel.hpp"
+#include "release_stats.hpp"
+#include "seeds.hpp"
+#include "shaper.hpp"
+#include "slot_pool.hpp"
+
+using namespace teleop::shaper;
+
+TEST(LatencyHistogram, QuantilesBracketExactOrderStatistics) {
+  std::mt19937_64 rng(3);
+  std::exponential_distribution<double> d(1.0 / 300e-6);  // mean 300 us, tail into the coarse bins
+  std::vector<double> xs;
+  LatencyHistogram h;
+  for (int i = 0; i < 20000; ++i) {
+    const double x = d(rng);
+    xs.push_back(x);
+    h.add(x);
+  }
+  std::sort(xs.begin(), xs.end());
+  for (double q : {0.5, 0.9, 0.99, 0.999}) {
+    const double exact_us = xs[static_cast<std::size_t>(std::ceil(q * xs.size())) - 1] * 1e6;
+    const double got = h.quantile_us(q);
+    const double resolution = exact_us < 10000.0 ? 1.0 : 100.0;
+    EXPECT_GE(got, exact_us - 1e-9) << q;  // upper bin edge
+    EXPECT_LE(got, exact_us + resolution) << q;
+  }
+  EXPECT_NEAR(h.max_us(), xs.back() * 1e6, 1e-6);
+  double sum = 0;
+  for (double x : xs) sum += x;
+  EXPECT_NEAR(h.mean_us(), sum / xs.size() * 1e6, 1e-6);
+  EXPECT_EQ(h.count(), xs.size());
+}
+
+TEST(LatencyHistogram, NegativeAndHugeValuesAreCountedNotLost) {
+  LatencyHistogram h;
+  h.add(-1e-3);
+  h.add(5.0);  // beyond the 1 s range: last bin, exact max kept
+  EXPECT_EQ(h.negatives(), 1u);
+  EXPECT_EQ(h.count(), 2u);
+  EXPECT_DOUBLE_EQ(h.max_us(), 5e6);
+  EXPECT_DOUBLE_EQ(h.quantile_us(1.0), 5e6);
+  EXPECT_LE(h.quantile_us(0.5), 1.0);
+  EXPECT_EQ(LatencyHistogram().quantile_us(0.5), 0.0);
+}
+
+TEST(SlotPool, HandsOutEachSlotOnceUntilReleased) {
+  SlotPool p(100, 3);
+  std::set<std::uint32_t> got;
+  for (int i = 0; i < 100; ++i) {
+    const auto s = p.acquire();
+    ASSERT_NE(s, SlotPool::kNoSlot);
+    EXPECT_TRUE(got.insert(s).second);
+    p.values(s)[2] = s;  // rows do not overlap
+  }
+  EXPECT_EQ(p.acquire(), SlotPool::kNoSlot);
+  EXPECT_EQ(p.in_use(), 100u);
+  for (auto s : got) EXPECT_EQ(p.values(s)[2], s);
+  p.release(42);
+  EXPECT_EQ(p.acquire(), 42u);
+  EXPECT_THROW(SlotPool(0, 2), std::invalid_argument);
+  EXPECT_THROW(SlotPool(10, 0), std::invalid_argument);
+}
+
+TEST(InFlightCapacity, CoversRateTimesMaxDelay) {
+  EXPECT_GE(in_flight_capacity(1000.0, 200.0), 200000u);
+  EXPECT_GE(in_flight_capacity(1000.0, 0.0), 1u);
+  EXPECT_THROW(in_flight_capacity(0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(in_flight_capacity(1000.0, std::nan("")), std::invalid_argument);
+}
+
+TEST(DelayLog, StreamsOneLinePerRecordFromSeveralThreads) {
+  const std::string path = (std::filesystem::temp_directory_path() / ("delay_log_test_" + std::to_string(getpid()) + ".csv")).string();
+  constexpr int kPerThread = 3000;
+  {
+    // 2 x ~10 records/ms into a 4096-record ring: the writer thread (20 ms polls, woken early at
+    // half full) must keep up; ~200 ms of margin for scheduling stalls.
+    DelayLog log(path, 4096);
+    auto produce = [&](Direction d) {
+      for (int i = 0; i < kPerThread; ++i) {
+        DelayRecord r{d, i % 10 != 0, static_cast<std::uint64_t>(i), 0.001 * i, 0.001 * i, 0.2 + 0.001 * i,
+                      0.2001 + 0.001 * i, 0.2};
+        log.add(r);
+        if (i % 10 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    };
+    std::thread a(produce, Direction::kForward), b(produce, Direction::kBackward);
+    a.join();
+    b.join();
+    log.close();
+    EXPECT_EQ(log.written() + log.dropped(), 2u * kPerThread);
+    EXPECT_EQ(log.dropped(), 0u);
+  }
+  std::ifstream f(path);
+  std::string line;
+  ASSERT_TRUE(std::getline(f, line));
+  EXPECT_EQ(line, "direction,seq,send_stamp,arrival,due,release,requested_delay");
+  int fwd = 0, bwd = 0, empty_release = 0;
+  while (std::getline(f, line)) {
+    ASSERT_EQ(std::count(line.begin(), line.end(), ','), 6) << line;
+    if (line.rfind("fwd,", 0) == 0) ++fwd;
+    if (line.rfind("bwd,", 0) == 0) ++bwd;
+    if (line.find(",,") != std::string::npos) ++empty_release;
+  }
+  EXPECT_EQ(fwd, kPerThread);
+  EXPECT_EQ(bwd, kPerThread);
+  EXPECT_EQ(empty_release, 2 * kPerThread / 10);
+  std::filesystem::remove(path);
+}
+
+TEST(DelayLog, UnwritablePathThrows) {
+  EXPECT_THROW(DelayLog("/nonexistent_dir_for_test/delays.csv"), std::runtime_error);
+}
+
+TEST(Seeds, StreamsDifferAndAreReproducible) {
+  std::set<std::uint64_t> s;
+  for (std::uint64_t seed : {0ull, 1ull, 2ull})
+    for (auto st : {SeedStream::kForwardDelay, SeedStream::kForwardLoss, SeedStream::kBackwardDelay,
+                    SeedStream::kBackwardLoss})
+      s.insert(derive_seed(seed, st));
+  EXPECT_EQ(s.size(), 12u);
+  EXPECT_EQ(derive_seed(7, SeedStream::kForwardDelay), derive_seed(7, SeedStream::kForwardDelay));
+}
+
+TEST(TopicName, PrefixIsCheckedAgainstCycloneRules) {
+  EXPECT_EQ(topic_name("teleop", "master_state"), "teleop/master_state");
+  EXPECT_EQ(topic_name("lab/run_3", "env_estimate"), "lab/run_3/env_estimate");
+  EXPECT_THROW(topic_name("tele-op", "master_state"), std::invalid_argument);
+  EXPECT_THROW(topic_name("3d", "master_state"), std::invalid_argument);
+}
