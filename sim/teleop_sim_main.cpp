@@ -7,6 +7,8 @@
 #include <fstream>
 #include <iostream>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 
 #include "teleop/config/config_loader.hpp"
@@ -50,15 +52,21 @@ int main(int argc, char** argv) {
     teleop::ClosedLoopSim sim(cfg);
     teleop::TelemetryWriter telemetry((fs::path(out_dir) / "telemetry.csv").string(), teleop::TelemetrySide::kBoth);
     const auto t0 = std::chrono::steady_clock::now();
+    // One progress line, updated in place on a terminal; on a pipe or file, a line every 10 %.
     const bool show_progress = !quiet && cfg.run.duration_s >= 5.0;
+    const bool tty = isatty(fileno(stderr));
+    int last_decile = -1;
     sim.run(&telemetry, [&](double t) {
       if (!show_progress) return;
+      const int decile = static_cast<int>(10.0 * t / cfg.run.duration_s);
+      if (!tty && decile == last_decile) return;
+      last_decile = decile;
       const auto& r = sim.last_record();
-      std::fprintf(stderr, "\r  t = %7.1f / %.1f s   e_ps = [% .2e, % .2e]   theta_ext_hat = [%.2f, %.1f, %.3f]   ", t,
-                   cfg.run.duration_s, r.e_ps[0], r.e_ps[1], r.theta_ext_hat[0], r.theta_ext_hat[1],
-                   r.theta_ext_hat[2]);
+      std::fprintf(stderr, "%s  t = %7.1f / %.1f s   e_ps = [% .2e, % .2e]   theta_ext_hat = [%.2f, %.1f, %.3f]%s",
+                   tty ? "\r" : "", t, cfg.run.duration_s, r.e_ps[0], r.e_ps[1], r.theta_ext_hat[0],
+                   r.theta_ext_hat[1], r.theta_ext_hat[2], tty ? "   " : "\n");
     });
-    if (show_progress) std::fprintf(stderr, "\n");
+    if (show_progress && tty) std::fprintf(stderr, "\n");
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json summary = sim.summary();
     summary["name"] = cfg.run.name;

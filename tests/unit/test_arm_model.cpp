@@ -120,3 +120,19 @@ TEST(TwoLinkArm, InertiaMatchesKineticEnergyOfPointMasses) {
     EXPECT_NEAR(0.5 * qd.dot(arm.inertia(q, kTheta) * qd), T, 1e-12);
   }
 }
+
+TEST(TwoLinkArm, FusedForwardDynamicsMatchesTheGenericSolve) {
+  // The override must equal the interface's reference M^-1 (tau - C qdot - G), with and without G.
+  TwoLinkArm arm;
+  const teleop::ArmModel<2, 5>& generic = arm;
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 500; ++k) {
+    const JVec q = rand_vec(rng, M_PI), qdot = rand_vec(rng, 3), tau = rand_vec(rng, 20);
+    for (bool g : {true, false}) {
+      JVec rhs = tau - arm.coriolis(q, qdot, kTheta) * qdot;
+      if (g) rhs -= arm.gravity(q, kTheta);
+      const JVec ref = arm.inertia(q, kTheta).ldlt().solve(rhs);
+      EXPECT_NEAR((generic.forward_dynamics(q, qdot, tau, kTheta, g) - ref).norm(), 0.0, 1e-9 * (1 + ref.norm()));
+    }
+  }
+}

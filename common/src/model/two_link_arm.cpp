@@ -54,4 +54,24 @@ TwoLinkArm::Regressor TwoLinkArm::regressor(const JVec& q, const JVec& qdot, con
   return Y;
 }
 
+TwoLinkArm::JVec TwoLinkArm::forward_dynamics(const JVec& q, const JVec& qdot, const JVec& tau,
+                                              const PVec& th, bool with_gravity) const {
+  double s1, c1, s2, c2;
+  ::sincos(q(0), &s1, &c1);
+  ::sincos(q(1), &s2, &c2);
+  // M (4.1)
+  const double m11 = th(0) + 2.0 * th(1) * c2, m12 = th(2) + th(1) * c2, m22 = th(2);
+  // C qdot is the same for both Coriolis forms (digest C2): h [-(2 q1d + q2d) q2d, q1d^2].
+  const double h = th(1) * s2;
+  double b1 = tau(0) + h * (2.0 * qdot(0) + qdot(1)) * qdot(1);
+  double b2 = tau(1) - h * qdot(0) * qdot(0);
+  if (with_gravity) {
+    const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
+    b1 -= g_ * (th(3) * c12 + th(4) * c1);
+    b2 -= g_ * th(3) * c12;
+  }
+  const double det = m11 * m22 - m12 * m12;
+  return JVec((m22 * b1 - m12 * b2) / det, (m11 * b2 - m12 * b1) / det);
+}
+
 }  // namespace teleop

@@ -40,8 +40,8 @@ ArmState SimulatedArm::read() {
   return s;
 }
 
-SimulatedArm::JVec SimulatedArm::qddot(double t, const JVec& q, const JVec& qdot) const {
-  const JVec tau = tau_ + interaction_->on_arm(t, q, qdot) + disturbance_.at(t);
+SimulatedArm::JVec SimulatedArm::qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const {
+  const JVec tau = tau_ + interaction_->on_arm(t, q, qdot) + delta;
   return model_.forward_dynamics(q, qdot, tau, theta_);
 }
 
@@ -49,9 +49,12 @@ void SimulatedArm::advance(double dt) {
   using X = Vec<2 * kArmJoints>;  // x = [q; qdot]
   X x;
   x << q_, qdot_;
-  const auto f = [this](double t, const X& s) {
+  // Delta(t) at the three RK4 time points, evaluated once each (k2 and k3 share t + dt/2).
+  const JVec d0 = disturbance_.at(t_), d_half = disturbance_.at(t_ + dt / 2), d1 = disturbance_.at(t_ + dt);
+  const auto f = [&](double t, const X& s) {
+    const JVec& delta = t == t_ ? d0 : (t == t_ + dt ? d1 : d_half);
     X d;
-    d << s.tail<kArmJoints>(), qddot(t, s.head<kArmJoints>(), s.tail<kArmJoints>());
+    d << s.tail<kArmJoints>(), qddot(t, s.head<kArmJoints>(), s.tail<kArmJoints>(), delta);
     return d;
   };
   x = rk4_step(f, t_, x, dt);

@@ -29,8 +29,7 @@ class TargetImpedance {
 
   /// qddot_d at a state for the given inputs.
   JVec acceleration(const State& s, const JVec& tau_hum, const EnvVec& theta_ext) const {
-    const JVec rhs = tau_hum - env_torque(s, theta_ext) - model_.coriolis(s.q_d, s.qdot_d, theta_) * s.qdot_d;
-    return model_.inertia(s.q_d, theta_).ldlt().solve(rhs);
+    return model_.forward_dynamics(s.q_d, s.qdot_d, tau_hum - env_torque(s, theta_ext), theta_, /*with_gravity=*/false);
   }
 
   /// Advance the target by dt with tau_hum and theta_ext held (RK4).

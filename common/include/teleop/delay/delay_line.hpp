@@ -54,9 +54,11 @@ class DelayLine {
     Entry e;
     std::uint64_t order;
   };
-  static bool later(const Slot& a, const Slot& b) {  // min-heap on (due, order)
-    return a.e.due > b.e.due || (a.e.due == b.e.due && a.order > b.order);
-  }
+  struct Later {  // min-heap on (due, order); a functor so the heap operations inline it
+    bool operator()(const Slot& a, const Slot& b) const {
+      return a.e.due > b.e.due || (a.e.due == b.e.due && a.order > b.order);
+    }
+  };
   std::unique_ptr<DelayProcess> process_;
   double loss_;
   std::mt19937_64 loss_rng_;
@@ -97,7 +99,7 @@ typename DelayLine<Payload>::PushResult DelayLine<Payload>::push(double t_send, 
   Slot s{Entry{t_send, t_arrival, requested, std::max(t_send + requested, t_arrival), seq, payload},
          order_++};
   heap_.push_back(std::move(s));
-  std::push_heap(heap_.begin(), heap_.end(), &DelayLine::later);
+  std::push_heap(heap_.begin(), heap_.end(), Later{});
   return PushResult::kQueued;
 }
 
@@ -106,7 +108,7 @@ template <class F>
 std::size_t DelayLine<Payload>::release_due(double t_now, F&& f) {
   std::size_t n = 0;
   while (!heap_.empty() && heap_.front().e.due <= t_now) {
-    std::pop_heap(heap_.begin(), heap_.end(), &DelayLine::later);
+    std::pop_heap(heap_.begin(), heap_.end(), Later{});
     f(static_cast<const Entry&>(heap_.back().e));
     heap_.pop_back();
     ++n;

@@ -29,9 +29,13 @@ class ArmModel {
   virtual Regressor regressor(const JVec& q, const JVec& qdot, const JVec& qdot_o,
                               const JVec& qddot_o) const = 0;
 
-  /// Forward dynamics: qddot = M^-1 (tau - C qdot - G).
-  JVec forward_dynamics(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& theta) const {
-    return inertia(q, theta).ldlt().solve(tau - coriolis(q, qdot, theta) * qdot - gravity(q, theta));
+  /// Forward dynamics: qddot = M^-1 (tau - C qdot - G), or without G (the target model, G_d = 0).
+  /// Arms may override it with a fused closed form; the generic one is the reference.
+  virtual JVec forward_dynamics(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& theta,
+                                bool with_gravity = true) const {
+    JVec rhs = tau - coriolis(q, qdot, theta) * qdot;
+    if (with_gravity) rhs -= gravity(q, theta);
+    return inertia(q, theta).ldlt().solve(rhs);
   }
 };
 

@@ -19,6 +19,9 @@ class TwoLinkArm final : public ArmModel<2, 5> {
   JVec gravity(const JVec& q, const PVec& theta) const override;                        // G (4.1, C1)
   Regressor regressor(const JVec& q, const JVec& qdot, const JVec& qdot_o,
                       const JVec& qddot_o) const override;                              // Y (4.3, 3.10)
+  /// Fused closed form of M^-1 (tau - C qdot - G): two sincos calls and an explicit 2x2 solve.
+  JVec forward_dynamics(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& theta,
+                        bool with_gravity = true) const override;
 
   double g() const { return g_; }
   CoriolisForm form() const { return form_; }

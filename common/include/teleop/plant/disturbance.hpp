@@ -12,8 +12,14 @@ class Disturbance {
   explicit Disturbance(const DisturbanceConfig& cfg) : cfg_(cfg) {}
   Vec<kArmJoints> at(double t) const {
     Vec<kArmJoints> d;
-    for (int j = 0; j < kArmJoints; ++j)
-      d(j) = cfg_.amplitude[j] * std::sin(6.283185307179586 * t / cfg_.period_s[j] + cfg_.phase_rad[j]);
+    double s_prev = 0.0;
+    for (int j = 0; j < kArmJoints; ++j) {
+      // Joints with the same period and phase (the thesis's case) share one sin evaluation.
+      const bool same = j > 0 && cfg_.period_s[j] == cfg_.period_s[j - 1] && cfg_.phase_rad[j] == cfg_.phase_rad[j - 1];
+      const double s = same ? s_prev : std::sin(6.283185307179586 * t / cfg_.period_s[j] + cfg_.phase_rad[j]);
+      d(j) = cfg_.amplitude[j] * s;
+      s_prev = s;
+    }
     return d;
   }
 

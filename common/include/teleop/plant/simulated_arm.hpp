@@ -69,7 +69,7 @@ class SimulatedArm final : public ArmDriver {
   const TwoLinkArm::PVec& theta() const { return theta_; }
 
  private:
-  JVec qddot(double t, const JVec& q, const JVec& qdot) const;
+  JVec qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const;
   TwoLinkArm model_;
   TwoLinkArm::PVec theta_;
   Disturbance disturbance_;

@@ -1,0 +1,109 @@
+// Human operator inputs (4.1, digest 3), environment (2.7, 4.2), disturbance (4.4) and the simulated plant (2.15, 2.16).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "teleop/plant/simulated_arm.hpp"
+
+using namespace teleop;
+using J = Vec<2>;
+
+TEST(HumanOperator, SineHasConfiguredPeriodAmplitudeAndZeroMean) {
+  HumanInputConfig c;  // Case 1: sin(0.1 pi t), sin(pi t / 5)
+  HumanOperator h(c);
+  double mean0 = 0, peak0 = 0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const double t = 20.0 * k / n;
+    const J a = h.torque(t), b = h.torque(t + 20.0);
+    EXPECT_NEAR(a(0), b(0), 1e-9);                       // period 20 s
+    EXPECT_NEAR(a(1), h.torque(t + 10.0)(1), 1e-9);      // period 10 s
+    mean0 += a(0) / n;
+    peak0 = std::max(peak0, std::fabs(a(0)));
+  }
+  EXPECT_NEAR(mean0, 0.0, 1e-3);
+  EXPECT_NEAR(peak0, 1.0, 1e-6);
+}
+
+TEST(HumanOperator, SquareTakesOnlyPlusMinusAmplitude) {
+  HumanInputConfig c;
+  c.kind = HumanInputConfig::Kind::kSquare;
+  c.amplitude = {1.5, 0.5};
+  HumanOperator h(c);
+  int pos = 0, neg = 0;
+  for (int k = 1; k < 4000; ++k) {
+    const J a = h.torque(k * 0.01 + 1e-4);
+    EXPECT_TRUE(a(0) == 1.5 || a(0) == -1.5);
+    EXPECT_TRUE(a(1) == 0.5 || a(1) == -0.5);
+    (a(0) > 0 ? pos : neg)++;
+  }
+  EXPECT_NEAR(static_cast<double>(pos) / (pos + neg), 0.5, 0.01);  // 50 % duty cycle
+}
+
+TEST(HumanOperator, StepAndZero) {
+  HumanInputConfig c;
+  c.kind = HumanInputConfig::Kind::kStep;
+  c.step_time_s = {1.0, 2.0};
+  HumanOperator h(c);
+  EXPECT_EQ(h.torque(0.5), J(0, 0));
+  EXPECT_EQ(h.torque(1.5), J(1, 0));
+  EXPECT_EQ(h.torque(2.5), J(1, 1));
+  c.kind = HumanInputConfig::Kind::kZero;
+  EXPECT_EQ(HumanOperator(c).torque(3.0), J(0, 0));
+}
+
+TEST(HumanOperator, CsvReplayInterpolatesLinearlyAndHolds) {
+  HumanInputConfig c;
+  c.kind = HumanInputConfig::Kind::kCsv;
+  c.csv_t = {0.0, 1.0, 3.0};
+  c.csv_tau = {{0.0, 1.0}, {2.0, 1.0}, {-2.0, 0.0}};
+  HumanOperator h(c);
+  EXPECT_NEAR(h.torque(0.5)(0), 1.0, 1e-12);
+  EXPECT_NEAR(h.torque(2.0)(0), 0.0, 1e-12);
+  EXPECT_NEAR(h.torque(2.0)(1), 0.5, 1e-12);
+  EXPECT_EQ(h.torque(10.0), J(-2.0, 0.0));
+  EXPECT_EQ(h.torque(-1.0), J(0.0, 1.0));
+  c.csv_t.clear();
+  c.csv_tau.clear();
+  EXPECT_THROW(HumanOperator{c}, std::invalid_argument);
+}
+
+TEST(Environment, SpringDamperAndContactBoundary) {
+  EnvironmentConfig c;  // foam: B = 4.5, K = 100, C = -0.2
+  Environment env(c);
+  EXPECT_NEAR(env.torque(J(0.01, -0.02), J(0.1, 0.0))(0), 4.5 * 0.1 + 100 * 0.01 - 0.2, 1e-12);
+  EXPECT_NEAR(env.torque(J(0.01, -0.02), J(0.1, 0.0))(1), 100 * -0.02 - 0.2, 1e-12);
+  c.contact_enabled = true;
+  c.q_contact = {0.0, 0.0};
+  Environment wall(c);
+  EXPECT_EQ(wall.torque(J(-0.1, 0.05), J(1.0, 1.0))(0), 0.0);  // away from the foam
+  EXPECT_GT(wall.torque(J(-0.1, 0.05), J(1.0, 1.0))(1), 0.0);
+  EXPECT_FALSE(wall.in_contact(J(-0.1, 0.05))(0));
+}
+
+TEST(SimulatedArm, ConservesEnergyWithoutInputsAndDamping) {
+  // No actuator torque, no disturbance, zero human input: E = T + U is conserved by the plant.
+  ExperimentConfig cfg;
+  cfg.disturbance.amplitude = {0.0, 0.0};
+  cfg.human.kind = HumanInputConfig::Kind::kZero;
+  cfg.master.q0 = {0.3, -0.5};
+  auto arm = SimulatedArm::make_master(cfg);
+  const auto& m = arm->model();
+  auto energy = [&](const ArmState& s) {
+    const double U = cfg.arm.g * ((cfg.arm.m1 + cfg.arm.m2) * cfg.arm.l1 * std::sin(s.q(0)) +
+                                  cfg.arm.m2 * cfg.arm.l2 * std::sin(s.q(0) + s.q(1)));
+    return 0.5 * s.qdot.dot(m.inertia(s.q, arm->theta()) * s.qdot) + U;
+  };
+  const double E0 = energy(arm->read());
+  for (int k = 0; k < 2000; ++k) arm->advance(1e-3);
+  EXPECT_NEAR(energy(arm->read()), E0, 1e-6 * std::fabs(E0) + 1e-9);
+  EXPECT_GT(arm->read().qdot.norm(), 0.1);  // it did move (falls under gravity)
+}
+
+TEST(SimulatedArm, SlaveFeelsTheEnvironmentAndReportsIt) {
+  ExperimentConfig cfg;
+  cfg.slave.q0 = {0.05, 0.0};
+  auto arm = SimulatedArm::make_slave(cfg);
+  const ArmState s = arm->read();
+  EXPECT_NEAR(s.tau_interaction(0), 100 * 0.05 - 0.2, 1e-12);  // sensor: tau_ext
+}
