@@ -15,7 +15,9 @@ SlaveSide::SlaveSide(const ExperimentConfig& cfg, double dt)
       q_m0_(to_vec(cfg.master.q0)),
       filter_(cfg.slave.Z_r, dt, q_m0_),
       estimator_(cfg.estimator),
-      law_(model_, make_law_gains(cfg.slave), initial_theta_hat(cfg.slave, cfg.arm)) {}
+      law_(model_, make_law_gains(cfg.slave), initial_theta_hat(cfg.slave, cfg.arm)),
+      source_(cfg.estimator.source),
+      observer_(cfg.arm.g, TwoLinkArm::theta_from(cfg.arm), cfg.estimator.observer_gain) {}
 
 SlaveSide::Output SlaveSide::step(const ArmState& s, const JVec* q_m_rx) {
   Output o;
@@ -27,11 +29,18 @@ SlaveSide::Output SlaveSide::step(const ArmState& s, const JVec* q_m_rx) {
   const JVec qdot_so = o.v - K1_.cwiseProduct(o.e_ps);       // (3.22)
   const JVec qddot_so = o.a - K1_.cwiseProduct(e_ps_dot);
   // Estimate first (3.38 - 3.44), then the torque with the new estimate.
-  estimator_.update(dt_, s.q, s.qdot, s.tau_interaction, s.in_contact);
+  // The measurement: the plant's sensor (as in the thesis's simulation), or the momentum observer
+  // driven by the torque applied over the last period (no force sensor; contact not known).
+  observer_.update(dt_, s.q, s.qdot, last_tau_s_);
+  const bool sensor = source_ == MeasurementSource::kSensor;
+  o.tau_ext_meas = sensor ? s.tau_interaction : observer_.tau_ext();
+  estimator_.update(dt_, s.q, s.qdot, o.tau_ext_meas,
+                    sensor ? s.in_contact : Eigen::Matrix<bool, kArmJoints, 1>::Constant(true));
   o.tau_ext_hat = estimator_.torque_estimate(s.q, s.qdot);  // (3.41)
   const auto r = law_.step(s.q, s.qdot, qdot_so, qddot_so, dt_);
   o.delta_s = r.delta;
   o.tau_s = -r.u + o.tau_ext_hat;  // (3.28)
+  last_tau_s_ = o.tau_s;
   filter_.advance(o.q_m_rx);
   return o;
 }

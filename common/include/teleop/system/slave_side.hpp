@@ -4,6 +4,7 @@
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/control/adaptive_robust_law.hpp"
 #include "teleop/control/environment_estimator.hpp"
+#include "teleop/control/momentum_observer.hpp"
 #include "teleop/control/reference_filter.hpp"
 #include "teleop/model/two_link_arm.hpp"
 #include "teleop/plant/arm_driver.hpp"
@@ -22,6 +23,7 @@ class SlaveSide {
     JVec e_ps;           ///< q_s - q_m(t - T1) (3.21)
     JVec delta_s;        ///< (3.21, 3.22)
     JVec tau_ext_hat;    ///< (3.41) with the updated estimate
+    JVec tau_ext_meas;   ///< what the estimator used: the sensor reading or the observer's output
   };
 
   SlaveSide(const ExperimentConfig& cfg, double dt);
@@ -42,6 +44,9 @@ class SlaveSide {
   ReferenceFilter<kArmJoints> filter_;
   EnvironmentEstimator<kArmJoints> estimator_;
   AdaptiveRobustLaw<kArmJoints, 5> law_;
+  MeasurementSource source_;
+  MomentumObserver observer_;
+  JVec last_tau_s_ = JVec::Zero();
 };
 
 }  // namespace teleop

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Runs the whole test suite from nothing: installs missing Debian packages (setup.sh, as root),
+# builds everything into build/ (build.sh), then runs CTest (unit, simulator, tools, DDS, end to end).
+# Usage: launch_scripts/test.sh [--build-dir DIR] [extra ctest arguments, e.g. -L unit or -R ClosedLoop]
+set -euo pipefail
+SCRIPT_DIR=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")" && pwd -P)
+REPO_ROOT=$(cd -- "${SCRIPT_DIR}/.." && pwd -P)
+BUILD_DIR="${REPO_ROOT}/build"
+if [[ "${1:-}" == "--build-dir" ]]; then
+  BUILD_DIR=$2
+  shift 2
+fi
+"${SCRIPT_DIR}/build.sh" --build-dir "${BUILD_DIR}"
+cd "${BUILD_DIR}"
+# Unit tests run two at a time; the end-to-end tests are marked RUN_SERIAL.
+exec ctest --output-on-failure --timeout 600 -j2 "$@"

@@ -1,0 +1,55 @@
+// Momentum observer (digest C6): converges to a constant external torque with rate K_o, and to
+// tau_ext - Delta when a disturbance acts, without acceleration measurement.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "teleop/control/momentum_observer.hpp"
+#include "teleop/util/rk4.hpp"
+
+using namespace teleop;
+using J = Vec<2>;
+
+namespace {
+const TwoLinkArm kArm;
+const TwoLinkArm::PVec kTheta = TwoLinkArm::theta_from(4.0, 0.5, 0.5, 0.5);
+
+// Arm under a PD torque tau_applied while the world pushes with -tau_ext (2.16).
+template <class Ext>
+double worst_error_after(double K_o, Ext tau_ext, double t_check, double T) {
+  MomentumObserver obs(9.81, kTheta, K_o);
+  Vec<4> x;
+  x << 0.2, -0.1, 0.0, 0.0;
+  const double dt = 1e-3;
+  double worst = 0.0;
+  J tau = J::Zero();
+  for (int k = 0; k <= static_cast<int>(T / dt); ++k) {
+    const double t = k * dt;
+    const J q = x.head<2>(), qdot = x.tail<2>();
+    obs.update(dt, q, qdot, tau);  // tau acted over the last period
+    if (t >= t_check) worst = std::max(worst, (obs.tau_ext() - tau_ext(t)).norm());
+    tau = kArm.gravity(q, kTheta) - 5.0 * q - 1.0 * qdot + J(std::sin(2 * t), std::cos(3 * t));
+    auto f = [&](double s, const Vec<4>& y) {
+      Vec<4> d;
+      d << y.tail<2>(), kArm.forward_dynamics(y.head<2>(), y.tail<2>(), tau - tau_ext(s), kTheta);
+      return d;
+    };
+    x = rk4_step(f, t, x, dt);
+  }
+  return worst;
+}
+}  // namespace
+
+TEST(MomentumObserver, ConvergesToConstantExternalTorque) {
+  const auto ext = [](double) { return J(0.8, -0.3); };
+  // After 10 time constants the first-order error has decayed; the residual is the O(dt) discretisation.
+  EXPECT_LT(worst_error_after(50.0, ext, 0.2, 3.0), 0.02);
+}
+
+TEST(MomentumObserver, TracksSlowlyVaryingTorqueWithFirstOrderLag) {
+  const auto ext = [](double t) { return J(std::sin(0.5 * t), 0.5 * std::cos(0.3 * t)); };
+  // Lag error of a first-order filter at bandwidth 50 rad/s on a 0.5 rad/s signal: ~1 %.
+  EXPECT_LT(worst_error_after(50.0, ext, 0.2, 6.0), 0.03);
+  // A lower gain tracks worse: the bandwidth is really K_o.
+  EXPECT_GT(worst_error_after(2.0, ext, 0.2, 6.0), 0.1);
+}
