@@ -5,17 +5,18 @@
 namespace teleop {
 
 namespace {
-std::string num(const nlohmann::json& v, const char* fmt = "%.4g") {
-  if (v.is_null()) return "never";
+// null: "never" for times (a settling time that was never reached), "n/a" for anything else.
+std::string num(const nlohmann::json& v, const char* fmt = "%.4g", const char* null_text = "n/a") {
+  if (v.is_null()) return null_text;
   if (!v.is_number()) return "-";
   char b[64];
   std::snprintf(b, sizeof b, fmt, v.get<double>());
   return b;
 }
-std::string arr(const nlohmann::json& j, const char* key, const char* fmt = "%.4g") {
+std::string arr(const nlohmann::json& j, const char* key, const char* fmt = "%.4g", const char* null_text = "n/a") {
   if (!j.contains(key) || !j[key].is_array()) return "-";
   std::string s = "[";
-  for (std::size_t i = 0; i < j[key].size(); ++i) s += (i ? ", " : "") + num(j[key][i], fmt);
+  for (std::size_t i = 0; i < j[key].size(); ++i) s += (i ? ", " : "") + num(j[key][i], fmt, null_text);
   return s + "]";
 }
 std::string range(const nlohmann::json& j, const char* key) {
@@ -54,10 +55,10 @@ std::string format_result_table(const nlohmann::json& s) {
          num(s.value("seed", nlohmann::json()), "%.0f") + " ==\n";
   row(("e_pm rms (last " + win + " s)").c_str(), arr(s, "e_pm_rms", "%.2e") + " rad");
   row("e_pm max |e|", arr(s, "e_pm_max_abs", "%.2e") + " rad");
-  row("e_pm settles at", arr(s, "e_pm_settle_s", "%.2f") + " s");
+  row("e_pm settles at", arr(s, "e_pm_settle_s", "%.2f", "never") + " s");
   row(("e_ps rms (last " + win + " s)").c_str(), arr(s, "e_ps_rms", "%.2e") + " rad");
   row("e_ps max |e|", arr(s, "e_ps_max_abs", "%.2e") + " rad");
-  row("e_ps settles at", arr(s, "e_ps_settle_s", "%.2f") + " s");
+  row("e_ps settles at", arr(s, "e_ps_settle_s", "%.2f", "never") + " s");
   row("q_d range (final)", range(s, "q_d_range") + " rad");
   row("theta_ext_hat final", arr(s, "theta_ext_final") + "  (true " + arr(s, "theta_ext_true") + ")");
   row("theta_m_hat final", arr(s, "theta_m_final"));
