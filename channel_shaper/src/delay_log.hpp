@@ -26,7 +26,8 @@ struct DelayRecord {
 class DelayLog {
  public:
   /// Opens `path` (truncating) and writes the header; throws std::runtime_error on failure.
-  DelayLog(const std::string& path, std::size_t ring_capacity = 1u << 15);
+  /// The default ring holds 8192 records: ~4 s of both directions at 1 kHz (0.45 MB).
+  DelayLog(const std::string& path, std::size_t ring_capacity = 1u << 13);
   ~DelayLog();
   DelayLog(const DelayLog&) = delete;
   DelayLog& operator=(const DelayLog&) = delete;

@@ -1,0 +1,101 @@
+// dds_feed: publishes <prefix>/master_state (q_m, 2 joints) and, unless --forward-only,
+// <prefix>/env_estimate (theta_ext_hat) at --rate Hz with CLOCK_REALTIME source stamps, the
+// way the nodes feed channel_shaper. Waits until every writer is matched before sending.
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "bench_clock.hpp"
+#include "teleop/dds/dds.hpp"
+#include "teleop_msgs.h"
+
+namespace {
+std::atomic<int> g_stop{0};
+extern "C" void on_signal(int sig) { g_stop.store(sig); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  int domain = 0;
+  std::string prefix = "teleop", dds_config;
+  double rate = 1000.0, seconds = 10.0, match_timeout = 10.0;
+  std::uint64_t count = 0;
+  std::optional<std::int64_t> start_ns;
+  bool forward_only = false;
+  CLI::App app{"dds_feed: publish master_state/env_estimate at a fixed rate"};
+  app.add_option("--domain", domain, "DDS domain")->capture_default_str();
+  app.add_option("--prefix", prefix, "topic prefix")->capture_default_str();
+  app.add_option("--rate", rate, "samples per second per topic")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seconds", seconds, "how long to publish")->capture_default_str();
+  app.add_option("--count", count, "number of samples per topic (overrides --seconds)");
+  app.add_option("--start-at-ns", start_ns, "experiment start for t_exp (default: now)");
+  app.add_option("--match-timeout", match_timeout, "s to wait for readers")->capture_default_str();
+  app.add_option("--dds-config", dds_config, "Cyclone XML file (default: CYCLONEDDS_URI)");
+  app.add_flag("--forward-only", forward_only, "publish master_state only");
+  CLI11_PARSE(app, argc, argv);
+  if (!dds_config.empty()) setenv("CYCLONEDDS_URI", ("file://" + dds_config).c_str(), 1);
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  namespace tdds = teleop::dds;
+  try {
+    tdds::Participant pp(domain);
+    tdds::Topic<teleop_msgs_MasterState> tf(pp, prefix + "/master_state", teleop_msgs_MasterState_desc);
+    tdds::Topic<teleop_msgs_EnvEstimate> tb(pp, prefix + "/env_estimate", teleop_msgs_EnvEstimate_desc);
+    tdds::Qos q;
+    q.reliable(DDS_MSECS(10)).keep_all();
+    tdds::Writer<teleop_msgs_MasterState> wf(pp, tf, q);
+    std::optional<tdds::Writer<teleop_msgs_EnvEstimate>> wb;
+    if (!forward_only) wb.emplace(pp, tb, q);
+    const auto to = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(match_timeout));
+    if (!wf.wait_for_match(1, to) || (wb && !wb->wait_for_match(1, to))) {
+      std::fprintf(stderr, "dds_feed: no reader matched within %.1f s\n", match_timeout);
+      return 1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the reverse discovery settle
+    const std::uint64_t n = count ? count : static_cast<std::uint64_t>(std::llround(seconds * rate));
+    const std::int64_t t0 = start_ns ? *start_ns : teleop::bench::realtime_ns();
+    teleop::bench::Ticker tick(static_cast<std::int64_t>(std::llround(1e9 / rate)));
+    std::uint64_t failures = 0, i = 0;
+    for (; i < n && !g_stop.load(); ++i) {
+      const std::int64_t stamp = teleop::bench::realtime_ns();
+      const double t = (stamp - t0) * 1e-9;
+      teleop_msgs_MasterState m{};
+      m.seq = i;
+      m.source_stamp_ns = stamp;
+      m.t_exp = t;
+      m.n_joints = 2;
+      m.q[0] = std::sin(t);
+      m.q[1] = std::cos(t);
+      if (wf.write(m, stamp) != DDS_RETCODE_OK) ++failures;
+      if (wb) {
+        teleop_msgs_EnvEstimate e{};
+        e.seq = i;
+        e.source_stamp_ns = stamp;
+        e.t_exp = t;
+        e.theta_ext[0] = 4.5;
+        e.theta_ext[1] = 100.0;
+        e.theta_ext[2] = -0.2;
+        if (wb->write(e, stamp) != DDS_RETCODE_OK) ++failures;
+      }
+      tick.wait();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // retransmissions before leaving
+    std::fprintf(stderr, "dds_feed: published %llu samples per topic, %llu write failures\n",
+                 static_cast<unsigned long long>(i), static_cast<unsigned long long>(failures));
+    return failures ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dds_feed: %s\n", e.what());
+    return 1;
+  }
+}

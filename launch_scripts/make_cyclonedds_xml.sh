@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Renders config/cyclonedds/unicast_template.xml for one host of a multi-host run.
+# Usage: launch_scripts/make_cyclonedds_xml.sh --iface NAME_OR_ADDR --peer ADDR [--peer ADDR ...]
+#                                               [--out FILE] [--no-self] [--template FILE]
+#   --iface   this host's interface name (eth0) or IPv4 address (10.0.0.1)
+#   --peer    another host (IPv4 address or hostname, optional :port); repeat per host
+#   --out     output file (default: stdout); use it with CYCLONEDDS_URI=file://FILE
+#   --no-self do not add this host's own address as a peer. By default it is added, because with
+#             multicast off, processes on the same host only find each other through it (checked
+#             with Cyclone 0.10.2: with only remote peers two local processes never matched).
+set -euo pipefail
+
+SCRIPT_DIR=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")" && pwd -P)
+TEMPLATE="${SCRIPT_DIR}/../config/cyclonedds/unicast_template.xml"
+IFACE=""
+OUT=""
+SELF=1
+PEERS=()
+
+usage() { sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+die() { echo "make_cyclonedds_xml.sh: $*" >&2; exit 2; }
+need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
+
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --iface) need_value "$@"; IFACE=$2; shift 2 ;;
+    --peer) need_value "$@"; PEERS+=("$2"); shift 2 ;;
+    --out) need_value "$@"; OUT=$2; shift 2 ;;
+    --template) need_value "$@"; TEMPLATE=$2; shift 2 ;;
+    --no-self) SELF=0; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) usage >&2; die "unknown argument '$1'" ;;
+  esac
+done
+
+[[ -n "${IFACE}" ]] || die "--iface is required"
+[[ ${#PEERS[@]} -gt 0 ]] || die "at least one --peer is required (for one host use config/cyclonedds/loopback.xml)"
+[[ -r "${TEMPLATE}" ]] || die "template '${TEMPLATE}' not readable"
+
+ipv4_re='^([0-9]{1,3}\.){3}[0-9]{1,3}$'
+peer_re='^[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?(:[0-9]{1,5})?$'
+if [[ "${IFACE}" =~ ${ipv4_re} ]]; then
+  IFACE_ATTR="address=\"${IFACE}\""
+  SELF_ADDR=${IFACE}
+else
+  [[ "${IFACE}" =~ ^[A-Za-z0-9_.:@-]{1,15}$ ]] || die "--iface '${IFACE}' is neither an IPv4 address nor an interface name"
+  IFACE_ATTR="name=\"${IFACE}\""
+  SELF_ADDR=""
+  if [[ ${SELF} -eq 1 ]]; then
+    command -v ip > /dev/null || die "'ip' not found: give --iface as an address, or use --no-self"
+    SELF_ADDR=$(ip -4 -o addr show dev "${IFACE}" 2> /dev/null | awk '{split($4, a, "/"); print a[1]; exit}' || true)
+    [[ -n "${SELF_ADDR}" ]] || die "interface '${IFACE}' has no IPv4 address (give --iface as an address, or --no-self)"
+  fi
+fi
+
+PEER_XML=""
+add_peer() {
+  PEER_XML+="        <Peer Address=\"$1\"/>"$'\n'
+}
+for p in "${PEERS[@]}"; do
+  [[ "${p}" =~ ${peer_re} ]] || die "--peer '${p}' is not an IPv4 address or hostname (optionally :port)"
+  add_peer "${p}"
+done
+if [[ ${SELF} -eq 1 ]]; then
+  add_peer "${SELF_ADDR}"
+fi
+PEER_XML=${PEER_XML%$'\n'}
+
+rendered=$(IFACE_ATTR="${IFACE_ATTR}" PEER_XML="${PEER_XML}" awk '
+  { gsub(/@IFACE@/, ENVIRON["IFACE_ATTR"]) }
+  /@PEERS@/ { print ENVIRON["PEER_XML"]; next }
+  { print }' "${TEMPLATE}")
+if grep -q '@[A-Z]*@' <<< "${rendered}"; then die "template '${TEMPLATE}' has placeholders left after rendering"; fi
+
+if [[ -n "${OUT}" ]]; then
+  mkdir -p -- "$(dirname -- "${OUT}")"
+  printf '%s\n' "${rendered}" > "${OUT}"
+else
+  printf '%s\n' "${rendered}"
+fi
