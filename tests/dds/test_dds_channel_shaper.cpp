@@ -302,7 +302,10 @@ TEST_F(ChannelShaper, SigtermStopsItPromptlyAndWritesTheSummary) {
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(shaper.wait(5s), 0) << read_file(dir_ / "shaper.log");
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s);
-  // It deleted its participant: our writer sees the reader leave well before the 1 s lease.
+  // It deleted its participant: our writer sees the reader leave well before the 1 s lease
+  // would expire (allow 500 ms for our receive thread to process the goodbye).
+  const auto gone_by = std::chrono::steady_clock::now() + 500ms;
+  while (wf.matched_count() > 0 && std::chrono::steady_clock::now() < gone_by) std::this_thread::sleep_for(1ms);
   EXPECT_EQ(wf.matched_count(), 0u);
   const auto summary = nlohmann::json::parse(read_file(dir_ / "out" / "summary.json"));
   EXPECT_EQ(summary["exit_reason"], "SIGTERM");
