@@ -14,7 +14,7 @@
 #include "direction_channel.hpp"
 #include "msg_traits.hpp"
 #include "process_usage.hpp"
-#include "seeds.hpp"
+#include "teleop/util/seed.hpp"
 #include "shaper_clock.hpp"
 #include "summary.hpp"
 #include "teleop/dds/participant.hpp"

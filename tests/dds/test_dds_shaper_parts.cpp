@@ -14,11 +14,13 @@
 #include "delay_log.hpp"
 #include "direction_channel.hpp"
 #include "release_stats.hpp"
-#include "seeds.hpp"
+#include "teleop/util/seed.hpp"
 #include "shaper.hpp"
 #include "slot_pool.hpp"
 
 using namespace teleop::shaper;
+using teleop::derive_seed;
+using teleop::SeedStream;
 
 TEST(LatencyHistogram, QuantilesBracketExactOrderStatistics) {
   std::mt19937_64 rng(3);
