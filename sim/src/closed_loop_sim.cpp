@@ -1,5 +1,7 @@
 #include "teleop/sim/closed_loop_sim.hpp"
 
+#include "teleop/util/array_eigen.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -12,11 +14,6 @@ namespace {
 std::size_t channel_capacity(const DelayProcessConfig& c, double rate_hz, std::uint64_t seed) {
   const double max_delay = make_delay_process(c, seed)->max_delay();
   return static_cast<std::size_t>(std::ceil(rate_hz * (max_delay + 1.0))) + 16;
-}
-
-template <std::size_t K, class V>
-void copy_to(std::array<double, K>& dst, const V& src) {
-  for (std::size_t i = 0; i < K; ++i) dst[i] = src(static_cast<int>(i));
 }
 
 }  // namespace

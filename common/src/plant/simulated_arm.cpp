@@ -1,12 +1,10 @@
 #include "teleop/plant/simulated_arm.hpp"
 
+#include "teleop/util/array_eigen.hpp"
+
 #include "teleop/util/rk4.hpp"
 
 namespace teleop {
-
-namespace {
-Vec<kArmJoints> to_vec(const JointArray& a) { return Vec<kArmJoints>(a[0], a[1]); }
-}  // namespace
 
 SimulatedArm::SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist,
                            std::unique_ptr<Interaction> interaction, const JVec& q0, const JVec& qdot0,

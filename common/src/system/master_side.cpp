@@ -1,26 +1,23 @@
 #include "teleop/system/master_side.hpp"
 
-namespace teleop {
+#include "teleop/util/array_eigen.hpp"
 
-namespace {
-Vec<kArmJoints> to_vec(const JointArray& a) { return Vec<kArmJoints>(a[0], a[1]); }
-TwoLinkArm::PVec to_pvec(const ArmParamArray& a) { return TwoLinkArm::PVec(a.data()); }
-}  // namespace
+namespace teleop {
 
 AdaptiveRobustLaw<kArmJoints, 5>::Gains make_law_gains(const ArmControllerConfig& c) {
   AdaptiveRobustLaw<kArmJoints, 5>::Gains g;
   g.K2 = to_vec(c.K2);
   g.Kd = to_vec(c.Kd);
-  g.gamma = to_pvec(c.gamma);
+  g.gamma = to_vec(c.gamma);
   g.boundary_layer = c.boundary_layer;
   g.sign = c.adaptive_law;
   g.order = c.update_order;
-  if (c.projection.enabled) g.projection = ParamBox<5>{to_pvec(c.projection.min), to_pvec(c.projection.max)};
+  if (c.projection.enabled) g.projection = ParamBox<5>{to_vec(c.projection.min), to_vec(c.projection.max)};
   return g;
 }
 
 TwoLinkArm::PVec initial_theta_hat(const ArmControllerConfig& c, const ArmConfig& arm) {
-  return c.theta_hat0_set ? to_pvec(c.theta_hat0) : TwoLinkArm::theta_from(arm);
+  return c.theta_hat0_set ? to_vec(c.theta_hat0) : TwoLinkArm::theta_from(arm);
 }
 
 MasterSide::MasterSide(const ExperimentConfig& cfg, double dt)
@@ -28,7 +25,7 @@ MasterSide::MasterSide(const ExperimentConfig& cfg, double dt)
       model_(cfg.arm.g, cfg.arm.coriolis),
       K1_(to_vec(cfg.master.K1)),
       theta_ext0_(cfg.estimator.theta0[0], cfg.estimator.theta0[1], cfg.estimator.theta0[2]),
-      target_(model_, cfg.target.theta_set ? to_pvec(cfg.target.theta) : TwoLinkArm::theta_from(cfg.arm),
+      target_(model_, cfg.target.theta_set ? to_vec(cfg.target.theta) : TwoLinkArm::theta_from(cfg.arm),
               {to_vec(cfg.master.q0), to_vec(cfg.master.qdot0)}),
       law_(model_, make_law_gains(cfg.master), initial_theta_hat(cfg.master, cfg.arm)) {}
 

@@ -1,12 +1,10 @@
 #include "teleop/system/slave_side.hpp"
 
+#include "teleop/util/array_eigen.hpp"
+
 #include "teleop/system/master_side.hpp"
 
 namespace teleop {
-
-namespace {
-Vec<kArmJoints> to_vec(const JointArray& a) { return Vec<kArmJoints>(a[0], a[1]); }
-}  // namespace
 
 SlaveSide::SlaveSide(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
