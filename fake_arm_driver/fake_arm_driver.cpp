@@ -1,0 +1,32 @@
+// fake_arm_driver: the simulated arm of one side as an external process over DDS, so the nodes'
+// `--arm external` path can be run and tested without hardware (contract: master_node/README.md).
+//   fake_arm_driver --config FILE [--set k=v ...] --side master|slave --start-at-ns N
+//                   [--duration S] [--phase F] [--out DIR] [--dds-config FILE]
+#include <CLI/CLI.hpp>
+
+#include "driver_run.hpp"
+
+int main(int argc, char** argv) {
+  teleop::fake_arm::DriverOptions opt;
+  CLI::App app{"fake_arm_driver: a SimulatedArm published as an external arm driver over DDS"};
+  app.add_option("--config", opt.config_path, "experiment YAML")->required();
+  app.add_option("--set", opt.sets, "override a config key: key.path=value, repeatable");
+  app.add_option("--side", opt.side, "which arm: master (human attached) or slave (environment attached)")
+      ->required()
+      ->check(CLI::IsMember({"master", "slave"}));
+  app.add_option("--start-at-ns", opt.start_at_ns, "common experiment start, CLOCK_REALTIME ns")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--duration", opt.duration_s, "override run.duration_s (s)")->check(CLI::PositiveNumber);
+  app.add_option("--phase", opt.phase, "tick offset after the node's ticks, in periods")
+      ->check(CLI::Range(0.0, 0.95))
+      ->capture_default_str();
+  app.add_option("--out", opt.out_dir, "folder for summary.json (optional)");
+  app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;
+  }
+  return teleop::fake_arm::run_driver(opt);
+}

@@ -1,0 +1,72 @@
+#pragma once
+// DdsArmDriver: the node's side of an external arm driver process (ArmDriver over DDS).
+// The driver publishes ArmStateMsg on <prefix>/<side>/arm_state at the control rate; a
+// listener validates each state and queues it (Inbox, no lock, no allocation); begin_tick(t)
+// takes the states that had arrived by t and keeps the newest (by t_exp), read() returns it,
+// and write(tau) publishes ArmCommand{t_exp = t, tau} on <prefix>/<side>/arm_command at once.
+// The torque is the actuator torque (for the master the node sends -tau_m, 2.15).
+// The IDL has no contact flag: on the slave the contact mask comes from the configured
+// environment boundary (environment.contact), as the simulated environment computes it.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "teleop/config/experiment_config.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/topic.hpp"
+#include "teleop/dds/writer.hpp"
+#include "teleop/delay/receiver.hpp"
+#include "teleop/node/arm_messages.hpp"
+#include "teleop/plant/arm_driver.hpp"
+#include "teleop/plant/environment.hpp"
+#include "teleop/runtime/experiment_clock.hpp"
+#include "teleop/runtime/inbox.hpp"
+#include "teleop/util/running_stats.hpp"
+#include "teleop_msgs.h"
+
+namespace teleop::node {
+
+class DdsArmDriver final : public ArmDriver {
+ public:
+  using JVec = Vec<kArmJoints>;
+  /// side: "master" or "slave". `clock` must outlive this object.
+  DdsArmDriver(const dds::Participant& participant, const ExperimentConfig& cfg, const std::string& side,
+               const runtime::ExperimentClock& clock, const runtime::SampleLimits& limits);
+  ~DdsArmDriver() override;
+
+  /// The driver is there: command reader and state writer matched, and a first state arrived.
+  bool ready() const;
+  /// Start of tick k at experiment time t: take the states that arrived by t.
+  void begin_tick(std::uint64_t k, double t);
+  ArmState read() override;
+  void write(const JVec& tau_actuator) override;
+
+  const std::string& state_topic() const { return state_topic_name_; }
+  const std::string& command_topic() const { return command_topic_name_; }
+  /// Counters: states received/invalid, ticks without this tick's state, state age, commands.
+  nlohmann::json stats_json() const;
+
+ private:
+  std::string state_topic_name_, command_topic_name_;
+  bool slave_;
+  Environment env_;
+  ArmState initial_;
+  const runtime::ExperimentClock& clock_;
+  runtime::SampleLimits limits_;
+  double dt_;
+  dds::Topic<teleop_msgs_ArmStateMsg> state_topic_;
+  dds::Topic<teleop_msgs_ArmCommand> command_topic_;
+  dds::Writer<teleop_msgs_ArmCommand> command_writer_;
+  runtime::Inbox<kArmStateValues> inbox_;
+  LatestSampleReceiver<ArmStateValues> latest_;
+  std::uint64_t k_ = 0;
+  double t_ = 0.0;
+  std::uint64_t ticks_ = 0, stale_ticks_ = 0, no_state_ticks_ = 0, sent_ = 0, send_errors_ = 0;
+  RunningStats state_age_;
+  std::optional<dds::Reader<teleop_msgs_ArmStateMsg>> state_reader_;  // last: its listener goes first
+};
+
+}  // namespace teleop::node

@@ -1,0 +1,405 @@
+#pragma once
+// run_node<Traits>(argc, argv): the whole life of master_node / slave_node.
+//  1. Command line and config (node_options.hpp); OUT/config.yaml, OUT/node.log.
+//  2. Experiment clock from --start-at-ns; DDS participant, the raw output writer, the delayed
+//     input reader (a listener validates each sample and queues it in a preallocated Inbox),
+//     the arm (SimulatedArm or DdsArmDriver). Waits (bounded) for the channel_shaper and the arm
+//     driver to match, so the first samples are not lost.
+//  3. The control loop on a FixedRateLoop at run.rate_hz from the common start, run.duration_s
+//     long: per tick k (t = k dt) take the samples that arrived by t, Core::tick(k) (the
+//     simulator's per-step computation of this side), publish the output (dds_write_ts with
+//     CLOCK_REALTIME, t_exp = t), queue a decimated telemetry row for the writer thread. No file
+//     I/O, no lock, no blocking DDS call, no C++ heap allocation (counted) inside the loop.
+//  4. Stops at the end, on SIGINT/SIGTERM or on divergence; deletes the DDS entities; writes
+//     OUT/summary.json (side report keys + timing, messages, start sections).
+// Traits (master_node/master_traits.hpp, slave_node/slave_traits.hpp) supply:
+//   kName, kSide, kTelemetry, kOutSuffix, kInSuffix, kInValues, Core, OutMsg, InMsg, out_desc(),
+//   in_desc(), make_sim_arm(cfg), unpack(msg, arrival_rt, limits, values) -> SampleFault,
+//   offer(core, arrival), fill(out_msg, k, t, stamp, core), status(row) -> std::string.
+#include <sched.h>
+#include <sys/prctl.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/logger.h>
+
+#include "teleop/config/config_loader.hpp"
+#include "teleop/dds/error.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/topic.hpp"
+#include "teleop/dds/writer.hpp"
+#include "teleop/node/dds_arm_driver.hpp"
+#include "teleop/node/node_options.hpp"
+#include "teleop/node/node_qos.hpp"
+#include "teleop/node/topics.hpp"
+#include "teleop/report/side_report.hpp"
+#include "teleop/runtime/alloc_counter.hpp"
+#include "teleop/runtime/cpu_usage.hpp"
+#include "teleop/runtime/experiment_clock.hpp"
+#include "teleop/runtime/fixed_rate_loop.hpp"
+#include "teleop/runtime/inbox.hpp"
+#include "teleop/runtime/stop_signal.hpp"
+#include "teleop/runtime/telemetry_sink.hpp"
+
+namespace teleop::node {
+
+/// A start time further in the past than this is refused (the loop would have to catch up).
+constexpr double kMaxLateStartS = 2.0;
+
+template <class Tr>
+class NodeRun {
+ public:
+  static constexpr int N = Tr::kInValues;
+
+  NodeRun(const NodeOptions& opt, const ExperimentConfig& cfg) : opt_(opt), cfg_(cfg), inbox_(16384) {}
+  ~NodeRun() { close_dds(); }
+
+  int run() {
+    namespace fs = std::filesystem;
+    const auto wall0 = std::chrono::steady_clock::now();
+    std::error_code ec;
+    fs::create_directories(opt_.out_dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "%s: cannot create --out folder %s: %s\n", Tr::kName, opt_.out_dir.c_str(),
+                   ec.message().c_str());
+      return kExitRuntime;
+    }
+    out_ = fs::path(opt_.out_dir);
+    log_ = make_node_logger(Tr::kSide, (out_ / "node.log").string(), opt_.log_level);
+    try {
+      const int rc = run_logged();
+      write_summary(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+      return rc;
+    } catch (const std::invalid_argument& e) {
+      log_->error("{}", e.what());
+      return kExitUsage;
+    } catch (const dds::DdsError& e) {
+      log_->error("DDS error: {}", e.what());
+      return kExitRuntime;
+    } catch (const std::exception& e) {
+      log_->error("error: {}", e.what());
+      return kExitRuntime;
+    }
+  }
+
+ private:
+  int run_logged() {
+    std::ofstream(out_ / "config.yaml") << to_yaml(cfg_);
+    runtime::install_stop_handlers();
+    use_dds_config(opt_.dds_config);
+    clock_.emplace(opt_.start_at_ns);
+    const double t_now = clock_->now();
+    if (t_now > kMaxLateStartS)
+      throw std::invalid_argument("--start-at-ns lies " + std::to_string(t_now) + " s in the past (limit " +
+                                  std::to_string(kMaxLateStartS) + " s): give a start time in the future");
+    limits_.start_realtime_ns = opt_.start_at_ns;
+    limits_.future_tolerance_ns = static_cast<std::int64_t>(std::llround(opt_.future_tolerance_ms * 1e6));
+    dt_ = 1.0 / cfg_.run.rate_hz;
+    steps_ = static_cast<std::uint64_t>(std::llround(cfg_.run.duration_s * cfg_.run.rate_hz));
+    decimation_ = std::max<std::uint64_t>(1, std::llround(cfg_.run.rate_hz / cfg_.run.telemetry_rate_hz));
+
+    open_dds();
+    log_->info("{} s at {} Hz ({} ticks) from the start in {:.3f} s; arm {}; domain {}; out {} -> in {}",
+               cfg_.run.duration_s, cfg_.run.rate_hz, steps_, -t_now, opt_.arm, cfg_.dds.domain,
+               writer_->topic_name(), reader_->topic_name());
+    if (!wait_for_peers()) return kExitRuntime;
+    if (runtime::stop_requested()) {
+      stopped_by_ = runtime::stop_signal_name();
+      log_->warn("stopped by {} before the start", stopped_by_);
+      close_dds();
+      return kExitOk;
+    }
+    sink_.emplace((out_ / "telemetry.csv").string(), Tr::kTelemetry, 4096,
+                  [this](const TelemetryRecord* r) { on_status(r); });
+    control_loop();
+    sink_->stop();
+    close_dds();  // peers see us leave at once; the listener stops counting here
+    if (core_->diverged()) {
+      log_->error("DIVERGED: {}", core_->divergence());
+      return kExitDiverged;
+    }
+    log_->info("done ({}): {} ticks, overruns {}, late wake-ups {}, stalls > 10 ms {}, loop allocations {}",
+               stopped_by_, ticks_done_, timing_["overruns"].template get<std::uint64_t>(),
+               timing_["late_wakeups"].template get<std::uint64_t>(),
+               timing_["stalls_over_10ms"].template get<std::uint64_t>(), loop_allocations_);
+    return kExitOk;
+  }
+
+  void open_dds() {
+    participant_.emplace(cfg_.dds.domain);
+    out_topic_.emplace(*participant_, topic_name(cfg_.dds.topic_prefix, Tr::kOutSuffix), Tr::out_desc());
+    in_topic_.emplace(*participant_, topic_name(cfg_.dds.topic_prefix, Tr::kInSuffix), Tr::in_desc());
+    writer_.emplace(*participant_, *out_topic_, raw_writer_qos());
+    if (opt_.external_arm()) {
+      ext_arm_ = std::make_unique<DdsArmDriver>(*participant_, cfg_, Tr::kSide, *clock_, limits_);
+      arm_ = ext_arm_.get();
+    } else {
+      sim_arm_ = Tr::make_sim_arm(cfg_);
+      arm_ = sim_arm_.get();
+    }
+    core_.emplace(cfg_, *arm_, sim_arm_.get());
+    reader_.emplace(*participant_, *in_topic_, delayed_reader_qos(),
+                    [this](const typename Tr::InMsg& m, const dds_sample_info_t&) { on_sample(m); });
+  }
+
+  // Cyclone's receive thread: validate, stamp the arrival, queue. No lock, no allocation.
+  void on_sample(const typename Tr::InMsg& m) {
+    const std::int64_t now_rt = runtime::realtime_ns();
+    runtime::Arrival<N> a;
+    const runtime::SampleFault fault = Tr::unpack(m, now_rt, limits_, a.values);
+    if (fault != runtime::SampleFault::kNone) {
+      inbox_.reject(fault);
+      return;
+    }
+    a.t_exp = m.t_exp;
+    a.t_send = clock_->t_of_realtime(m.source_stamp_ns);
+    a.t_arrival = clock_->now();
+    a.seq = m.seq;
+    inbox_.accept(a);
+  }
+
+  void close_dds() {
+    if (ext_arm_) ext_arm_stats_ = ext_arm_->stats_json();
+    if (reader_ && clock_) closed_t_ = clock_->now();
+    reader_.reset();  // removes the listener first
+    ext_arm_.reset();
+    writer_.reset();
+    in_topic_.reset();
+    out_topic_.reset();
+    participant_.reset();
+  }
+
+  /// Waits until the shaper (both topics) and the arm driver matched, at most until the start
+  /// (the channel may join later: what is sent before is lost and shows in the counts) and, for
+  /// the external arm, which the loop cannot run without, at most --match-timeout from now.
+  bool wait_for_peers() {
+    const std::int64_t t0 = runtime::monotonic_ns();
+    const std::int64_t start_mono = clock_->start_monotonic_ns() - 20'000'000;
+    const std::int64_t hard = t0 + static_cast<std::int64_t>(opt_.match_timeout_s * 1e9);
+    bool peers = false, arm_ok = false;
+    for (;;) {
+      peers = writer_->matched_count() > 0 && reader_->matched_count() > 0;
+      arm_ok = !ext_arm_ || ext_arm_->ready();
+      if ((peers && arm_ok) || runtime::stop_requested()) break;
+      const std::int64_t now = runtime::monotonic_ns();
+      if (now >= hard) break;
+      if (now >= start_mono && arm_ok) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    match_wait_s_ = 1e-9 * static_cast<double>(runtime::monotonic_ns() - t0);
+    matched_before_start_ = peers && clock_->now() < 0.0;
+    if (!peers)
+      log_->warn("channel not matched before the start ({} matched reader(s) on {}, {} matched writer(s) on {}): "
+                 "is channel_shaper running on domain {}? Samples sent before it joins are lost",
+                 writer_->matched_count(), writer_->topic_name(), reader_->matched_count(), reader_->topic_name(),
+                 cfg_.dds.domain);
+    else
+      log_->info("channel matched after {:.3f} s, {:.3f} s before the start", match_wait_s_, -clock_->now());
+    if (ext_arm_ && !arm_ok && !runtime::stop_requested()) {
+      log_->error("no external arm driver within {} s: expected ArmStateMsg on {} and a reader of {} "
+                  "(start fake_arm_driver --side {} or a real driver)",
+                  opt_.match_timeout_s, ext_arm_->state_topic(), ext_arm_->command_topic(), Tr::kSide);
+      return false;
+    }
+    return true;
+  }
+
+  void prepare_loop_thread() {
+    prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);  // wake within ~1 us of the deadline, not 50 us later
+    if (opt_.rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = opt_.rt_priority;
+      if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+        log_->warn("SCHED_FIFO priority {} not granted ({}); running with normal priority", opt_.rt_priority,
+                   std::strerror(errno));
+      else
+        log_->info("control loop runs SCHED_FIFO priority {}", opt_.rt_priority);
+    }
+  }
+
+  void control_loop() {
+    prepare_loop_thread();
+    runtime::FixedRateLoop loop(clock_->start_monotonic_ns(), cfg_.run.rate_hz,
+                                runtime::MissedTickPolicy::kRunBackToBack, &runtime::stop_flag());
+    runtime::CpuSample cpu0 = runtime::cpu_sample();  // retaken at tick 0: the run, not the wait before it
+    runtime::alloc::reset();
+    runtime::alloc::arm();  // from here to the end of the loop every operator new is counted
+    auto offer = [this](const runtime::Arrival<N>& a) { Tr::offer(*core_, a); };
+    typename Tr::OutMsg out;
+    runtime::LoopTick tk;
+    while (ticks_done_ < steps_ && loop.wait_next(tk)) {
+      if (tk.k == 0) {
+        first_tick_rt_ = runtime::realtime_ns();
+        cpu0 = runtime::cpu_sample();
+      }
+      const double t = static_cast<double>(tk.k) * dt_;
+      if (ext_arm_) ext_arm_->begin_tick(tk.k, t);
+      inbox_.drain_until(t, offer);
+      const TelemetryRecord& rec = core_->tick(tk.k);
+      const std::int64_t stamp = runtime::realtime_ns();
+      Tr::fill(out, tk.k, t, stamp, *core_);
+      if (writer_->write(out, stamp) == DDS_RETCODE_OK) ++sent_;
+      else ++send_errors_;
+      ++ticks_done_;
+      const bool diverged = core_->diverged();
+      if (tk.k % decimation_ == 0 || diverged) sink_->push(rec);
+      loop.end_tick();
+      status_overruns_.store(loop.overruns(), std::memory_order_relaxed);
+      status_late_.store(loop.late_wakeups(), std::memory_order_relaxed);
+      status_stalls_.store(loop.stats().stalls(), std::memory_order_relaxed);
+      if (diverged) break;
+    }
+    runtime::alloc::disarm();
+    loop_allocations_ = runtime::alloc::count();
+    loop_end_rt_ = runtime::realtime_ns();
+    const runtime::CpuUse cpu = runtime::cpu_use(cpu0, runtime::cpu_sample());
+    stopped_by_ = core_->diverged()               ? "diverged"
+                  : ticks_done_ >= steps_         ? "completed"
+                  : runtime::stop_requested()     ? runtime::stop_signal_name()
+                                                  : "stopped";
+    timing_ = loop.timing_json();
+    timing_["cpu_percent"] = cpu.process_percent;
+    timing_["loop_thread_cpu_percent"] = cpu.thread_percent;
+    timing_["cpu"] = cpu.to_json();
+    timing_["loop_heap_allocations"] = loop_allocations_;
+    timing_["alloc_counter_active"] = runtime::alloc::counter_active();
+  }
+
+  // Telemetry writer thread, about once a second: OUT/status.txt and rate-limited warnings.
+  void on_status(const TelemetryRecord* r) {
+    std::string text = r ? Tr::status(*r) : std::string("t=nan");
+    char b[160];
+    std::snprintf(b, sizeof b, " overruns=%llu late=%llu stalls=%llu invalid=%llu\n",
+                  static_cast<unsigned long long>(status_overruns_.load(std::memory_order_relaxed)),
+                  static_cast<unsigned long long>(status_late_.load(std::memory_order_relaxed)),
+                  static_cast<unsigned long long>(status_stalls_.load(std::memory_order_relaxed)),
+                  static_cast<unsigned long long>(inbox_.invalid_total()));
+    text += b;
+    runtime::write_file_atomically((out_ / "status.txt").string(), text);
+    const std::uint64_t invalid = inbox_.invalid_total();
+    if (invalid > warned_invalid_) {
+      log_->warn("dropped {} invalid sample(s) on {} in the last second (last: {}); {} so far", invalid - warned_invalid_,
+                 Tr::kInSuffix, runtime::to_string(inbox_.last_fault()), invalid);
+      warned_invalid_ = invalid;
+    }
+  }
+
+  nlohmann::json messages_json() const {
+    nlohmann::json invalid = nlohmann::json::object();
+    for (int f = 1; f < runtime::kSampleFaultKinds; ++f)
+      invalid[runtime::to_string(static_cast<runtime::SampleFault>(f))] =
+          inbox_.invalid(static_cast<runtime::SampleFault>(f));
+    const auto& rx = core_->receiver();
+    return {{"topic_out", topic_name(cfg_.dds.topic_prefix, Tr::kOutSuffix)},
+            {"topic_in", topic_name(cfg_.dds.topic_prefix, Tr::kInSuffix)},
+            {"sent", sent_},
+            {"send_errors", send_errors_},
+            {"arrived", inbox_.received() + inbox_.overflow() + inbox_.invalid_total()},
+            {"received", inbox_.received()},
+            {"accepted", rx.accepted()},
+            {"dropped_stale", rx.dropped_stale()},
+            {"dropped_duplicate", rx.dropped_duplicate()},
+            {"dropped_invalid", inbox_.invalid_total()},
+            {"invalid_by_kind", invalid},
+            {"inbox_overflow", inbox_.overflow()},
+            {"pending_at_end", inbox_.pending()}};
+  }
+
+  void write_summary(double process_wall_s) {
+    if (!core_) return;  // failed before the loop existed: nothing to report
+    nlohmann::json j = {{"side", Tr::kSide}, {"name", cfg_.run.name}, {"config", cfg_.source_file}, {"arm", opt_.arm}};
+    j.update(core_->report_json());
+    const Environment env(cfg_.environment);  // the true [B, K, C] (4.2), as the simulator reports it
+    j["theta_ext_true"] = {env.theta()(0), env.theta()(1), env.theta()(2)};
+    const double t_end = static_cast<double>(ticks_done_) * dt_;
+    const double loop_wall = first_tick_rt_ ? 1e-9 * static_cast<double>(loop_end_rt_ - first_tick_rt_) + dt_ : 0.0;
+    j["duration_s"] = cfg_.run.duration_s;
+    j["rate_hz"] = cfg_.run.rate_hz;
+    j["seed"] = cfg_.run.seed;
+    j["window_s"] = cfg_.run.window_s;
+    j["t_end_s"] = t_end;
+    j["steps"] = ticks_done_;
+    j["steps_planned"] = steps_;
+    j["diverged"] = core_->diverged();
+    if (core_->diverged()) j["divergence"] = core_->divergence();
+    j["stopped_by"] = stopped_by_;
+    j["wall_s"] = loop_wall;  // first tick to the end of the last tick
+    j["realtime_factor"] = loop_wall > 0.0 ? nlohmann::json(t_end / loop_wall) : nlohmann::json(nullptr);
+    j["process_wall_s"] = process_wall_s;
+    j["timing"] = timing_;
+    j["messages"] = messages_json();
+    j["start"] = {{"start_at_ns", opt_.start_at_ns},
+                  {"first_tick_realtime_ns", first_tick_rt_},
+                  {"start_error_us", first_tick_rt_ ? nlohmann::json(1e-3 * static_cast<double>(first_tick_rt_ - opt_.start_at_ns))
+                                                    : nlohmann::json(nullptr)},
+                  {"matched_before_start", matched_before_start_},
+                  {"match_wait_s", match_wait_s_},
+                  {"clock_offset_ns", clock_ ? clock_->offset_ns() : 0},
+                  {"reader_closed_t_s", json_number(closed_t_)}};  // arrivals are counted until then
+    j["telemetry"] = {{"rows", sink_ ? sink_->written() : 0},
+                      {"dropped", sink_ ? sink_->dropped() : 0},
+                      {"decimation", decimation_}};
+    if (ext_arm_stats_.is_object()) j["arm_link"] = ext_arm_stats_;
+    std::ofstream f(out_ / "summary.json");
+    f << j.dump(2) << "\n";
+    if (!f) log_->error("cannot write {}", (out_ / "summary.json").string());
+  }
+
+  const NodeOptions& opt_;
+  const ExperimentConfig cfg_;
+  std::filesystem::path out_;
+  std::shared_ptr<spdlog::logger> log_;
+  std::optional<runtime::ExperimentClock> clock_;
+  runtime::SampleLimits limits_;
+  runtime::Inbox<N> inbox_;  // outlives the reader whose listener fills it
+  double dt_ = 0.0;
+  std::uint64_t steps_ = 0, decimation_ = 1, ticks_done_ = 0, sent_ = 0, send_errors_ = 0, loop_allocations_ = 0;
+  std::int64_t first_tick_rt_ = 0, loop_end_rt_ = 0;
+  double match_wait_s_ = 0.0, closed_t_ = TelemetryRecord::kNaN;
+  bool matched_before_start_ = false;
+  std::string stopped_by_ = "not_started";
+  nlohmann::json timing_ = nlohmann::json::object(), ext_arm_stats_;
+  std::atomic<std::uint64_t> status_overruns_{0}, status_late_{0}, status_stalls_{0};
+  std::uint64_t warned_invalid_ = 0;  // telemetry thread only
+  std::unique_ptr<SimulatedArm> sim_arm_;
+  ArmDriver* arm_ = nullptr;
+  std::optional<typename Tr::Core> core_;
+  std::optional<runtime::TelemetrySink> sink_;
+  // DDS entities, parent first; close_dds() deletes them children first.
+  std::optional<dds::Participant> participant_;
+  std::optional<dds::Topic<typename Tr::OutMsg>> out_topic_;
+  std::optional<dds::Topic<typename Tr::InMsg>> in_topic_;
+  std::optional<dds::Writer<typename Tr::OutMsg>> writer_;
+  std::unique_ptr<DdsArmDriver> ext_arm_;
+  std::optional<dds::Reader<typename Tr::InMsg>> reader_;
+};
+
+/// main() of a node.
+template <class Tr>
+int run_node(int argc, char** argv) {
+  NodeOptions opt;
+  if (const int rc = parse_node_options(Tr::kName, argc, argv, opt); rc >= 0) return rc;
+  ExperimentConfig cfg;
+  try {
+    cfg = load_node_config(opt);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "%s: config error: %s\n", Tr::kName, e.what());
+    return kExitUsage;
+  }
+  return NodeRun<Tr>(opt, cfg).run();
+}
+
+}  // namespace teleop::node

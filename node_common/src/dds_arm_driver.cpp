@@ -1,0 +1,110 @@
+#include "teleop/node/dds_arm_driver.hpp"
+
+#include <cmath>
+
+#include "teleop/node/node_qos.hpp"
+#include "teleop/node/topics.hpp"
+#include "teleop/report/side_report.hpp"
+
+namespace teleop::node {
+
+DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const ExperimentConfig& cfg, const std::string& side,
+                           const runtime::ExperimentClock& clock, const runtime::SampleLimits& limits)
+    : state_topic_name_(arm_topic_name(cfg.dds.topic_prefix, side, kArmState)),
+      command_topic_name_(arm_topic_name(cfg.dds.topic_prefix, side, kArmCommand)),
+      slave_(side == "slave"),
+      env_(cfg.environment),
+      clock_(clock),
+      limits_(limits),  // allow_before_start is set below: the initial state is sent before the start
+      dt_(1.0 / cfg.run.rate_hz),
+      state_topic_(participant, state_topic_name_, teleop_msgs_ArmStateMsg_desc),
+      command_topic_(participant, command_topic_name_, teleop_msgs_ArmCommand_desc),
+      command_writer_(participant, command_topic_, arm_command_writer_qos()),
+      inbox_(4096),
+      latest_(ReceiverPolicy::kNewestByStamp) {
+  limits_.allow_before_start = true;
+  if (side != "master" && side != "slave")
+    throw std::invalid_argument("DdsArmDriver: side must be 'master' or 'slave', got '" + side + "'");
+  const ArmControllerConfig& c = slave_ ? static_cast<const ArmControllerConfig&>(cfg.slave) : cfg.master;
+  initial_.q = JVec(c.q0[0], c.q0[1]);
+  initial_.qdot = JVec(c.qdot0[0], c.qdot0[1]);
+  state_reader_.emplace(participant, state_topic_, arm_state_reader_qos(),
+                        [this](const teleop_msgs_ArmStateMsg& m, const dds_sample_info_t&) {
+                          // Cyclone's receive thread: validate, stamp, queue. No lock, no allocation.
+                          const std::int64_t now_rt = runtime::realtime_ns();
+                          runtime::Arrival<kArmStateValues> a;
+                          const auto fault = unpack_arm_state(m, now_rt, limits_, a.values);
+                          if (fault != runtime::SampleFault::kNone) {
+                            inbox_.reject(fault);
+                            return;
+                          }
+                          a.t_exp = m.t_exp;
+                          a.t_send = clock_.t_of_realtime(m.source_stamp_ns);
+                          a.t_arrival = clock_.now();
+                          a.seq = m.seq;
+                          inbox_.accept(a);
+                        });
+}
+
+DdsArmDriver::~DdsArmDriver() { state_reader_.reset(); }
+
+bool DdsArmDriver::ready() const {
+  return command_writer_.matched_count() > 0 && state_reader_->matched_count() > 0 &&
+         (latest_.has_value() || inbox_.pending() > 0);
+}
+
+void DdsArmDriver::begin_tick(std::uint64_t k, double t) {
+  k_ = k;
+  t_ = t;
+  // The driver's initial state (t_exp = 0) arrives before the start, so tick 0 finds it.
+  inbox_.drain_until(t, [this](const runtime::Arrival<kArmStateValues>& a) { latest_.offer(a.t_exp, a.values); });
+}
+
+ArmState DdsArmDriver::read() {
+  ++ticks_;
+  if (!latest_.has_value()) {
+    ++no_state_ticks_;
+    ArmState s = initial_;
+    s.t = t_;
+    s.in_contact = slave_ ? env_.in_contact(s.q) : s.in_contact;
+    return s;
+  }
+  const ArmStateValues& v = latest_.value();
+  ArmState s;
+  s.t = latest_.stamp();
+  for (int j = 0; j < kArmJoints; ++j) {
+    s.q(j) = v[static_cast<std::size_t>(j)];
+    s.qdot(j) = v[static_cast<std::size_t>(kArmJoints + j)];
+    s.tau_interaction(j) = v[static_cast<std::size_t>(2 * kArmJoints + j)];
+  }
+  if (slave_) s.in_contact = env_.in_contact(s.q);
+  const double age = t_ - s.t;
+  state_age_.add(age);
+  if (age > 0.5 * dt_) ++stale_ticks_;  // this tick's state had not arrived: an older one is used
+  return s;
+}
+
+void DdsArmDriver::write(const JVec& tau_actuator) {
+  teleop_msgs_ArmCommand m;
+  const std::int64_t stamp = runtime::realtime_ns();
+  fill_arm_command(m, k_, stamp, t_, tau_actuator);
+  if (command_writer_.write(m, stamp) == DDS_RETCODE_OK) ++sent_;
+  else ++send_errors_;
+}
+
+nlohmann::json DdsArmDriver::stats_json() const {
+  return {{"state_topic", state_topic_name_},
+          {"command_topic", command_topic_name_},
+          {"states_received", inbox_.received()},
+          {"states_invalid", inbox_.invalid_total()},
+          {"states_overflow", inbox_.overflow()},
+          {"ticks", ticks_},
+          {"ticks_with_older_state", stale_ticks_},
+          {"ticks_without_state", no_state_ticks_},
+          {"state_age_mean_s", json_number(state_age_.mean())},
+          {"state_age_max_s", json_number(state_age_.max())},
+          {"commands_sent", sent_},
+          {"command_send_errors", send_errors_}};
+}
+
+}  // namespace teleop::node

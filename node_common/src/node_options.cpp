@@ -1,0 +1,76 @@
+#include "teleop/node/node_options.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include "teleop/config/config_loader.hpp"
+
+namespace teleop::node {
+
+int parse_node_options(const std::string& program, int argc, char** argv, NodeOptions& opt) {
+  CLI::App app{program + ": one side of the distributed teleoperation runtime (reads the experiment YAML, "
+                         "runs its control loop at run.rate_hz over DDS)"};
+  app.add_option("--config", opt.config_path, "experiment YAML (e.g. config/case1_sine.yaml)")->required();
+  app.add_option("--set", opt.sets, "override a config key: key.path=value (YAML value), repeatable");
+  app.add_option("--out", opt.out_dir, "output folder (telemetry.csv, summary.json, config.yaml, log)")->required();
+  app.add_option("--start-at-ns", opt.start_at_ns, "common experiment start, CLOCK_REALTIME ns (date +%s%N)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--duration", opt.duration_s, "override run.duration_s (s)")->check(CLI::PositiveNumber);
+  app.add_option("--arm", opt.arm, "simulated (built-in plant) or external (arm driver over DDS)")
+      ->check(CLI::IsMember({"simulated", "external"}))
+      ->capture_default_str();
+  app.add_option("--match-timeout", opt.match_timeout_s, "longest wait for peers and the arm driver (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--future-tolerance-ms", opt.future_tolerance_ms,
+                 "accept source stamps up to this far in the future (clock offset between hosts)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--rt-priority", opt.rt_priority, "SCHED_FIFO priority of the control loop (0: normal)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
+  app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
+  app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  return -1;
+}
+
+ExperimentConfig load_node_config(const NodeOptions& opt) {
+  std::vector<std::string> sets = opt.sets;
+  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + std::to_string(opt.duration_s));
+  return load_experiment_config(opt.config_path, sets);
+}
+
+void use_dds_config(const std::string& path) {
+  if (path.empty()) return;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(path, ec);
+  if (ec || !fs::is_regular_file(abs)) throw std::invalid_argument("--dds-config '" + path + "' is not a readable file");
+  setenv("CYCLONEDDS_URI", ("file://" + abs.string()).c_str(), 1);
+}
+
+std::shared_ptr<spdlog::logger> make_node_logger(const std::string& name, const std::string& file,
+                                                 const std::string& level) {
+  auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  auto log_file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(file, true);
+  auto logger = std::make_shared<spdlog::logger>(name, spdlog::sinks_init_list{console, log_file});
+  logger->set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%n] [%l] %v");
+  logger->set_level(spdlog::level::from_str(level));
+  logger->flush_on(spdlog::level::info);
+  return logger;
+}
+
+}  // namespace teleop::node

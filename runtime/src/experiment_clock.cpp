@@ -1,0 +1,41 @@
+#include "teleop/runtime/experiment_clock.hpp"
+
+#include <time.h>
+
+#include <cmath>
+
+namespace teleop::runtime {
+
+namespace {
+std::int64_t read(clockid_t id) {
+  timespec ts;
+  clock_gettime(id, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+}  // namespace
+
+std::int64_t monotonic_ns() { return read(CLOCK_MONOTONIC); }
+std::int64_t realtime_ns() { return read(CLOCK_REALTIME); }
+
+ExperimentClock::ExperimentClock(std::int64_t start_realtime_ns) : start_rt_(start_realtime_ns) {
+  // Bracket a realtime read between two monotonic reads; keep the tightest of a few tries so a
+  // preemption between the reads does not bias the offset.
+  std::int64_t best_width = -1;
+  offset_ = 0;
+  for (int i = 0; i < 8; ++i) {
+    const std::int64_t m0 = monotonic_ns();
+    const std::int64_t r = realtime_ns();
+    const std::int64_t m1 = monotonic_ns();
+    if (best_width < 0 || m1 - m0 < best_width) {
+      best_width = m1 - m0;
+      offset_ = r - (m0 + (m1 - m0) / 2);
+    }
+  }
+  start_mono_ = start_rt_ - offset_;
+}
+
+std::int64_t ExperimentClock::monotonic_of(double t) const {
+  return start_mono_ + static_cast<std::int64_t>(std::llround(t * 1e9));
+}
+
+}  // namespace teleop::runtime

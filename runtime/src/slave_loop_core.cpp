@@ -1,0 +1,79 @@
+#include "teleop/runtime/slave_loop_core.hpp"
+
+#include <cmath>
+
+#include "teleop/runtime/divergence.hpp"
+
+namespace teleop::runtime {
+
+namespace {
+template <std::size_t K, class V>
+void copy_to(std::array<double, K>& dst, const V& src) {
+  for (std::size_t i = 0; i < K; ++i) dst[i] = src(static_cast<int>(i));
+}
+}  // namespace
+
+SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm)
+    : bound_(cfg.run.divergence_bound),
+      dt_(1.0 / cfg.run.rate_hz),
+      arm_(arm),
+      sim_arm_(sim_arm),
+      side_(cfg, dt_),
+      rx_(cfg.channel.policy),
+      report_(cfg.run) {}
+
+bool SlaveLoopCore::offer(double t_send, double sample_delay, const JVec& q_m) {
+  if (!rx_.offer(t_send, q_m)) return false;
+  last_sample_delay_ = sample_delay;
+  sample_delay_.add(sample_delay);
+  return true;
+}
+
+const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
+  const double t = static_cast<double>(k) * dt_;
+  const ArmState ss = arm_.read();
+  const auto so = side_.step(ss, rx_.has_value() ? &rx_.value() : nullptr);
+  arm_.write(so.tau_s);  // (3.28)
+
+  rec_.t = t;
+  copy_to(rec_.q_s, ss.q);
+  copy_to(rec_.q_m_rx, so.q_m_rx);
+  copy_to(rec_.e_ps, so.e_ps);
+  copy_to(rec_.tau_s, so.tau_s);
+  copy_to(rec_.tau_ext, ss.tau_interaction);
+  copy_to(rec_.tau_ext_hat, so.tau_ext_hat);
+  copy_to(rec_.theta_ext_hat, side_.theta_ext_hat());
+  copy_to(rec_.theta_s_hat, side_.theta_s_hat());
+  rec_.delay_fwd_sample = last_sample_delay_;
+  rec_.delay_fwd_eff = rx_.age(t);
+  report_.observe(rec_, dt_);
+
+  check_divergence(ss);
+  if (sim_arm_) sim_arm_->advance(dt_);
+  return rec_;
+}
+
+void SlaveLoopCore::check_divergence(const ArmState& ss) {
+  if (!divergence_.empty()) return;
+  const double bound = bound_, t = rec_.t;
+  const Eigen::Map<const Vec<kArmJoints>> tau_s(rec_.tau_s.data());
+  diverged_entry("q_s", ss.q, t, bound, divergence_) || diverged_entry("qdot_s", ss.qdot, t, bound, divergence_) ||
+      diverged_entry("tau_s", tau_s, t, bound, divergence_) ||
+      diverged_entry("theta_s_hat", side_.theta_s_hat(), t, bound, divergence_) ||
+      diverged_entry("theta_ext_hat", side_.theta_ext_hat(), t, bound, divergence_);
+}
+
+nlohmann::json SlaveLoopCore::report_json() const {
+  SlaveReport r = report_;
+  r.delay_fwd.dropped_stale = rx_.dropped_stale() + rx_.dropped_duplicate();
+  nlohmann::json j = r.to_json();
+  auto& d = j["delay_fwd"];
+  d["sample_mean_s"] = json_number(sample_delay_.mean());
+  d["sample_max_s"] = json_number(sample_delay_.max());
+  d["accepted"] = rx_.accepted();
+  d["dropped_duplicate"] = rx_.dropped_duplicate();
+  d["lost"] = nullptr;
+  return j;
+}
+
+}  // namespace teleop::runtime

@@ -1,0 +1,32 @@
+# End-to-end tests of the distributed runtime (launch_scripts/run.sh with the real binaries of
+# this build tree; checks in e2e_run.py, which states the bounds and why). Each takes ~30-40 s of
+# wall time and runs alone (RUN_SERIAL: they measure timing). Private DDS domains 211/212.
+if(NOT (TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET merge_summaries
+        AND TARGET fake_arm_driver AND TARGET teleop_sim))
+  return()
+endif()
+get_filename_component(TELEOP_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+set(E2E_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_run.py)
+set(E2E_RUNS ${CMAKE_CURRENT_BINARY_DIR}/runs)
+
+add_test(NAME e2e_runtime_simulated_arms
+         COMMAND ${E2E_PY} runtime --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/simulated
+                 --domain 211 --arm simulated --plot)
+set_tests_properties(e2e_runtime_simulated_arms PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120
+                     FIXTURES_SETUP e2e_simulated_run)
+
+add_test(NAME e2e_runtime_external_arms
+         COMMAND ${E2E_PY} runtime --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/external
+                 --domain 212 --arm external)
+set_tests_properties(e2e_runtime_external_arms PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)
+
+# The simulator on the same config, against the same bounds and against the run above.
+add_test(NAME e2e_sim_matches_runtime
+         COMMAND ${E2E_PY} sim --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/sim
+                 --runtime-dir ${E2E_RUNS}/simulated)
+set_tests_properties(e2e_sim_matches_runtime PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
+                     FIXTURES_REQUIRED e2e_simulated_run)
+
+add_test(NAME e2e_bad_config_names_the_key
+         COMMAND ${E2E_PY} badconfig --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/badconfig)
+set_tests_properties(e2e_bad_config_names_the_key PROPERTIES LABELS e2e TIMEOUT 60)

@@ -1,0 +1,214 @@
+#!/usr/bin/python3
+"""End-to-end checks of the distributed runtime (tests/e2e/CMakeLists.txt registers them).
+
+  e2e_run.py runtime --repo R --build B --out DIR --domain N [--arm external] [--plot]
+      launch_scripts/run.sh (real channel_shaper, slave_node, master_node, and fake_arm_driver
+      with --arm external) for the E2E config, then checks DIR/summary.json.
+  e2e_run.py sim --repo R --build B --out DIR --runtime-dir RDIR
+      teleop_sim with the same config; checks its summary against the same bounds and against
+      the runtime run in RDIR.
+  e2e_run.py badconfig --build B --out DIR
+      a node given a bad key exits non-zero and names the key.
+
+The config: config/case1_sine.yaml, 25 s, smooth random delays of 0-0.5 s both ways, final
+window 10 s. Bounds (justified from teleop_sim on this config, seeds 1-3: e_pm rms <= 5.4e-4,
+e_ps rms <= 4.9e-4 rad per joint; the motion spans ~0.03 rad; theta_ext_hat K ~72 at 25 s):
+  * e_pm and e_ps rms over the final window < 2e-3 rad per joint: ~4x the simulator's figures,
+    room for the runtime's stalls (tens of ms here), one-tick arrival quantisation and, with
+    external arms, ticks where the driver applied an older command (a 12 s external run gave
+    e_pm rms 7.7e-4), while a loop whose tracking failed is off by the motion (~1e-2).
+  * e_ps alone cannot see a dead forward channel (the slave then tracks q_m(0) = 0 perfectly),
+    so the slave's position range in the final window must span the master's target range
+    (within 25 %), and the master must use a received theta_ext_hat within 10 % of the
+    slave's final one, with K_hat moved away from theta0 (50) by more than 10.
+  * effective forward/backward delay within 20 ms + 10 % of the requested mean (smooth delays
+    keep the order, so the sample in use is about as old as the requested delay).
+  * every process exited 0, not diverged, message counts add up, shaper release-error median
+    < 1 ms both ways (a median: robust to the VM's stalls), start skew < 100 ms, real-time
+    factor within 5 % of 1.
+"""
+
+import argparse
+import glob
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+CONFIG = "config/case1_sine.yaml"
+DURATION = "25"
+SETS = [
+    "channel.forward.process=smooth", "channel.forward.max_s=0.5",
+    "channel.backward.process=smooth", "channel.backward.max_s=0.5",
+    "run.window_s=10",
+]
+RMS_BOUND = 2e-3
+
+
+class Checker:
+    def __init__(self, label):
+        self.label = label
+        self.failures = []
+
+    def check(self, ok, what):
+        print(f"  [{'ok' if ok else 'FAIL'}] {self.label}: {what}")
+        if not ok:
+            self.failures.append(what)
+
+    def done(self):
+        if self.failures:
+            print(f"{self.label}: {len(self.failures)} check(s) failed", file=sys.stderr)
+            return 1
+        print(f"{self.label}: all checks passed")
+        return 0
+
+
+def finite(x):
+    return isinstance(x, (int, float)) and math.isfinite(x)
+
+
+def check_convergence(c, s):
+    """Bounds every run of this config must meet (simulator or runtime)."""
+    c.check(s.get("diverged") is False, f"not diverged ({s.get('divergence', '')})")
+    for key in ("e_pm_rms", "e_ps_rms"):
+        v = s.get(key, [])
+        c.check(len(v) == 2 and all(finite(x) and x < RMS_BOUND for x in v), f"{key} {v} < {RMS_BOUND} rad per joint")
+    qd, qs = s.get("q_d_range"), s.get("q_s_range")
+    for j in range(2):
+        wd, ws = qd[j][1] - qd[j][0], qs[j][1] - qs[j][0]
+        c.check(wd > 0.005 and abs(ws - wd) < 0.25 * wd,
+                f"joint {j + 1}: slave range {ws:.4f} rad spans the master's target range {wd:.4f} rad (25 %)")
+    rx, est = s.get("theta_ext_rx_final"), s.get("theta_ext_final")
+    c.check(all(finite(x) for x in rx + est) and all(abs(a - b) <= 0.1 * abs(b) + 0.05 for a, b in zip(rx, est)),
+            f"master uses theta_ext_hat {rx} ~ slave's final {est} (10 %)")
+    c.check(est[1] > 60.0, f"K_hat moved from theta0 50 towards 100 (final {est[1]:.1f})")
+    for d in ("delay_fwd", "delay_bwd"):
+        req, eff = s[d].get("requested_mean_s"), s[d].get("effective_mean_s")
+        c.check(finite(req) and finite(eff) and abs(eff - req) <= 0.02 + 0.1 * req,
+                f"{d}: effective mean {eff} ~ requested mean {req}")
+
+
+def run_runtime(args):
+    out = os.path.abspath(args.out)
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [os.path.join(args.repo, "launch_scripts", "run.sh"), CONFIG, "--duration", DURATION, "--out", out,
+           "--build-dir", args.build, "--no-build", "--arm", args.arm]
+    if not args.plot:
+        cmd.append("--no-plot")
+    for s in SETS + [f"dds.domain={args.domain}", f"dds.topic_prefix=e2e_{args.arm}"]:
+        cmd += ["--set", s]
+    print("$ " + " ".join(cmd), flush=True)
+    rc = subprocess.call(cmd, cwd="/")  # run.sh must work from any directory
+    c = Checker(f"runtime ({args.arm} arms)")
+    c.check(rc == 0, f"run.sh exit status {rc} == 0")
+    path = os.path.join(out, "summary.json")
+    if not os.path.isfile(path):
+        c.check(False, f"{path} written")
+        return c.done()
+    with open(path) as f:
+        s = json.load(f)
+    check_convergence(c, s)
+    codes = s.get("exit_codes", {})
+    expected = {"master", "slave", "shaper"} | ({"arm_master", "arm_slave"} if args.arm == "external" else set())
+    c.check(set(codes) == expected and s.get("all_exited_ok") is True, f"every process exited 0: {codes}")
+    cc = s.get("counts_check", {})
+    c.check(cc.get("ok") is True, "message counts add up: " +
+            ", ".join(f"{d}: sent {cc[d]['sent']} = delivered {cc[d]['delivered']} + lost {cc[d]['lost']} + "
+                      f"in flight {cc[d]['in_flight_at_end']} + after close {cc[d]['released_after_receiver_closed']}"
+                      for d in ("fwd", "bwd") if d in cc))
+    for d in ("fwd", "bwd"):
+        sent = cc.get(d, {}).get("sent", 0)
+        c.check(sent == 25000, f"{d}: the sender published one sample per tick ({sent} of 25000)")
+        med = s["shaper"][d]["release_error_us"]["median"]
+        c.check(finite(med) and med < 1000.0, f"shaper {d} release error median {med} us < 1 ms")
+    for side in ("master", "slave"):
+        p = s[side]
+        c.check(p.get("stopped_by") == "completed" and p.get("steps") == 25000, f"{side} ran all 25000 ticks")
+        c.check(p["timing"].get("loop_heap_allocations") == 0 and p["timing"].get("alloc_counter_active") is True,
+                f"{side} loop made no heap allocation (counted)")
+        c.check(p["messages"].get("dropped_invalid") == 0, f"{side}: no invalid sample")
+        if args.arm == "external":
+            link = p.get("arm_link", {})
+            c.check(link.get("states_received", 0) >= 25000 and link.get("ticks_without_state") == 0,
+                    f"{side} got the external arm's state at every tick ({link.get('states_received')} states)")
+    c.check(finite(s.get("start_skew_us")) and s["start_skew_us"] < 1e5, f"start skew {s.get('start_skew_us')} us")
+    rf = s.get("realtime_factor")
+    c.check(finite(rf) and abs(rf - 1.0) < 0.05, f"real-time factor {rf} ~ 1")
+    if args.plot:
+        pngs = glob.glob(os.path.join(out, "plots", "*.png"))
+        c.check(len(pngs) > 0, f"figures rendered ({len(pngs)} png in {out}/plots)")
+    return c.done()
+
+
+def run_sim(args):
+    out = os.path.abspath(args.out)
+    shutil.rmtree(out, ignore_errors=True)
+    sim = os.path.join(args.build, "sim", "teleop_sim")
+    cmd = [sim, "--config", os.path.join(args.repo, CONFIG), "--duration", DURATION, "--out", out, "--quiet"]
+    for s in SETS:
+        cmd += ["--set", s]
+    print("$ " + " ".join(cmd), flush=True)
+    rc = subprocess.call(cmd)
+    c = Checker("teleop_sim vs runtime")
+    c.check(rc == 0, f"teleop_sim exit status {rc} == 0")
+    with open(os.path.join(out, "summary.json")) as f:
+        sim_s = json.load(f)
+    check_convergence(c, sim_s)
+    rpath = os.path.join(os.path.abspath(args.runtime_dir), "summary.json")
+    if not os.path.isfile(rpath):
+        c.check(False, f"runtime summary {rpath} exists (the runtime test ran first)")
+        return c.done()
+    with open(rpath) as f:
+        rt = json.load(f)
+    check_convergence(c, rt)
+    # Same config, same delay-process seeds: the two estimates end up close.
+    se, re_ = sim_s["theta_ext_final"], rt["theta_ext_final"]
+    c.check(all(abs(a - b) <= 0.1 * abs(b) + 0.05 for a, b in zip(re_, se)),
+            f"runtime theta_ext_hat {re_} within 10 % of the simulator's {se}")
+    for d in ("delay_fwd", "delay_bwd"):
+        a, b = rt[d]["requested_mean_s"], sim_s[d]["requested_mean_s"]
+        c.check(abs(a - b) <= 0.1 * b, f"{d}: runtime requested mean {a:.4f} s ~ simulator's {b:.4f} s (same seed)")
+    return c.done()
+
+
+def run_badconfig(args):
+    c = Checker("bad config")
+    out = os.path.abspath(args.out)
+    shutil.rmtree(out, ignore_errors=True)
+    cases = [
+        ("master_node/master_node", "master.K1=oops", "master.K1"),
+        ("slave_node/slave_node", "slave.bogus=1", "slave.bogus"),
+        ("fake_arm_driver/fake_arm_driver", "run.rate_hz=-5", "run.rate_hz"),
+    ]
+    import time
+    start = str(time.time_ns() + 30_000_000_000)
+    for binary, bad, key in cases:
+        cmd = [os.path.join(args.build, binary), "--config", os.path.join(args.repo, CONFIG), "--set", bad,
+               "--start-at-ns", start]
+        cmd += ["--side", "slave"] if "fake_arm" in binary else ["--out", out]
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+        name = os.path.basename(binary)
+        c.check(p.returncode != 0, f"{name} --set {bad}: exit status {p.returncode} != 0")
+        c.check(key in p.stderr, f"{name} names the key '{key}' (stderr: {p.stderr.strip()[:200]})")
+    return c.done()
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("mode", choices=["runtime", "sim", "badconfig"])
+    ap.add_argument("--repo", default=os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--domain", type=int, default=211)
+    ap.add_argument("--arm", choices=["simulated", "external"], default="simulated")
+    ap.add_argument("--plot", action="store_true")
+    ap.add_argument("--runtime-dir")
+    args = ap.parse_args()
+    args.build = os.path.abspath(args.build)
+    return {"runtime": run_runtime, "sim": run_sim, "badconfig": run_badconfig}[args.mode](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

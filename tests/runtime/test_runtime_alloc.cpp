@@ -1,0 +1,89 @@
+// The loop-side operations of a node make no C++ heap allocation: the node cores' ticks and
+// offers, the Inbox, the TelemetrySink push. Verified with the counting operator new that the
+// nodes also use at run time (summary: timing.loop_heap_allocations).
+#include <unistd.h>
+
+#include <filesystem>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "teleop/config/config_loader.hpp"
+#include "teleop/runtime/alloc_counter.hpp"
+#include "teleop/runtime/experiment_clock.hpp"
+#include "teleop/runtime/fixed_rate_loop.hpp"
+#include "teleop/runtime/inbox.hpp"
+#include "teleop/runtime/master_loop_core.hpp"
+#include "teleop/runtime/slave_loop_core.hpp"
+#include "teleop/runtime/telemetry_sink.hpp"
+
+namespace teleop::runtime {
+namespace {
+
+TEST(AllocCounter, CountsOnlyTheArmedThread) {
+  ASSERT_TRUE(alloc::counter_active()) << "the counting operator new is not the one in use";
+  alloc::reset();
+  {
+    alloc::Scope scope;
+    std::vector<int> v(100);  // one allocation
+    v.push_back(1);           // a reallocation
+  }
+  EXPECT_EQ(alloc::count(), 2u);
+  std::vector<int> unarmed(10);
+  EXPECT_EQ(alloc::count(), 2u);
+  alloc::reset();
+  EXPECT_EQ(alloc::count(), 0u);
+}
+
+TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
+  const ExperimentConfig cfg = load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                                                      {"run.duration_s=2", "run.window_s=1"});
+  auto m_arm = SimulatedArm::make_master(cfg);
+  auto s_arm = SimulatedArm::make_slave(cfg);
+  MasterLoopCore master(cfg, *m_arm, m_arm.get());
+  SlaveLoopCore slave(cfg, *s_arm, s_arm.get());
+  Inbox<2> inbox(64);
+  const auto dir = std::filesystem::temp_directory_path() / ("teleop_alloc_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  TelemetrySink sink((dir / "t.csv").string(), TelemetrySide::kBoth, 4096);
+  auto offer = [&](const Arrival<2>& a) { slave.offer(a.t_exp, a.t_arrival - a.t_send, Vec<2>(a.values[0], a.values[1])); };
+
+  alloc::reset();
+  {
+    alloc::Scope scope;
+    for (std::uint64_t k = 0; k < 2000; ++k) {
+      const double t = 1e-3 * static_cast<double>(k);
+      master.offer(t - 0.1, 0.1, slave.theta_ext_hat());
+      const TelemetryRecord& mr = master.tick(k);
+      Arrival<2> a;
+      a.t_exp = a.t_send = t;
+      a.t_arrival = t;
+      a.values = {master.q_m()(0), master.q_m()(1)};
+      inbox.accept(a);
+      inbox.drain_until(t, offer);
+      slave.tick(k);
+      if (k % 10 == 0) sink.push(mr);
+    }
+  }
+  EXPECT_EQ(alloc::count(), 0u);
+  sink.stop();
+  EXPECT_EQ(sink.written(), 200u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(AllocCounter, FixedRateLoopAllocatesNothingPerTick) {
+  FixedRateLoop loop(monotonic_ns(), 2000.0, MissedTickPolicy::kRunBackToBack);
+  LoopTick tk;
+  alloc::reset();
+  {
+    alloc::Scope scope;
+    for (int i = 0; i < 100; ++i) {
+      ASSERT_TRUE(loop.wait_next(tk));
+      loop.end_tick();
+    }
+  }
+  EXPECT_EQ(alloc::count(), 0u);
+}
+
+}  // namespace
+}  // namespace teleop::runtime

@@ -1,0 +1,118 @@
+// FixedRateLoop: absolute deadlines, the two missed-tick policies and their counters, stop.
+// Only lower bounds on timing (a stall we cause ourselves), never tight upper bounds: the VM
+// has host stalls of tens of ms, which can only add to the counts checked here.
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "teleop/runtime/experiment_clock.hpp"
+#include "teleop/runtime/fixed_rate_loop.hpp"
+
+namespace teleop::runtime {
+namespace {
+
+constexpr double kRate = 1000.0;
+constexpr std::int64_t kPeriod = 1'000'000;
+
+void stall_ms(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
+
+TEST(FixedRateLoop, DeadlinesAreAbsoluteAndNeverEarly) {
+  const std::int64_t start = monotonic_ns() + 5 * kPeriod;
+  FixedRateLoop loop(start, kRate, MissedTickPolicy::kRunBackToBack);
+  LoopTick tk;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    ASSERT_TRUE(loop.wait_next(tk));
+    EXPECT_EQ(tk.k, k);
+    EXPECT_EQ(tk.deadline_ns, start + static_cast<std::int64_t>(k) * kPeriod);  // no drift with work time
+    EXPECT_GE(tk.wake_ns, tk.deadline_ns);  // TIMER_ABSTIME never wakes early
+    loop.end_tick();
+  }
+  EXPECT_EQ(loop.ticks(), 200u);
+  EXPECT_EQ(loop.skipped(), 0u);
+  EXPECT_EQ(loop.stats().lateness().count(), 200u);
+  EXPECT_EQ(loop.stats().period().count(), 199u);
+}
+
+TEST(FixedRateLoop, BackToBackRunsEveryMissedTickAndCountsIt) {
+  FixedRateLoop loop(monotonic_ns() + 2 * kPeriod, kRate, MissedTickPolicy::kRunBackToBack);
+  LoopTick tk;
+  std::uint64_t expected_k = 0;
+  for (int i = 0; i < 60; ++i) {
+    ASSERT_TRUE(loop.wait_next(tk));
+    EXPECT_EQ(tk.k, expected_k++);  // no tick is skipped
+    if (tk.k == 5) stall_ms(30);    // work of tick 5 ends >= 29 periods after tick 6's deadline
+    loop.end_tick();
+  }
+  EXPECT_EQ(loop.skipped(), 0u);
+  EXPECT_GE(loop.overruns(), 1u);        // tick 5 at least (and the late ones behind it)
+  EXPECT_GE(loop.late_wakeups(), 25u);   // ticks 6.. ran > 1 period after their deadline
+  EXPECT_GE(loop.max_burst(), 25u);
+  EXPECT_GE(loop.stats().stalls(), 1u);  // the 30 ms between wake-ups 5 and 6
+  EXPECT_GE(loop.stats().period().max_us(), 29000.0);
+  EXPECT_GE(loop.stats().work().max_us(), 29000.0);
+}
+
+TEST(FixedRateLoop, SkipPolicyDropsMissedTicksAndCountsThem) {
+  FixedRateLoop loop(monotonic_ns() + 2 * kPeriod, kRate, MissedTickPolicy::kSkip);
+  LoopTick tk;
+  std::uint64_t last_k = 0;
+  bool jumped = false;
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(loop.wait_next(tk));
+    if (i > 0) {
+      EXPECT_GT(tk.k, last_k);
+      if (tk.k > last_k + 1) jumped = true;
+    }
+    last_k = tk.k;
+    if (tk.k == 5) stall_ms(30);
+    loop.end_tick();
+  }
+  EXPECT_TRUE(jumped);
+  EXPECT_GE(loop.skipped(), 25u);
+  EXPECT_EQ(loop.ticks(), 20u);
+  EXPECT_EQ(last_k + 1, loop.ticks() + loop.skipped());  // every index either ran or was counted
+}
+
+TEST(FixedRateLoop, StopFlagEndsAFarSleep) {
+  std::atomic<bool> stop{false};
+  FixedRateLoop loop(monotonic_ns() + 10'000'000'000LL, kRate, MissedTickPolicy::kRunBackToBack, &stop);
+  std::thread t([&] {
+    stall_ms(100);
+    stop.store(true);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  LoopTick tk;
+  EXPECT_FALSE(loop.wait_next(tk));
+  t.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));  // not the 10 s deadline
+  EXPECT_EQ(loop.ticks(), 0u);
+}
+
+TEST(FixedRateLoop, RejectsBadRates) {
+  EXPECT_THROW(FixedRateLoop(0, 0.0, MissedTickPolicy::kSkip), std::invalid_argument);
+  EXPECT_THROW(FixedRateLoop(0, -5.0, MissedTickPolicy::kSkip), std::invalid_argument);
+  EXPECT_THROW(FixedRateLoop(0, 1e9, MissedTickPolicy::kSkip), std::invalid_argument);
+}
+
+TEST(FixedRateLoop, NonIntegerPeriodsKeepExactNominalTimes) {
+  FixedRateLoop loop(1000, 300.0, MissedTickPolicy::kRunBackToBack);
+  EXPECT_EQ(loop.deadline_of(0), 1000);
+  EXPECT_EQ(loop.deadline_of(300), 1000 + 1'000'000'000LL);  // k / rate exactly, no accumulated rounding
+  EXPECT_EQ(loop.deadline_of(3000), 1000 + 10'000'000'000LL);
+}
+
+TEST(ExperimentClock, MapsTheCommonStartOntoTheMonotonicClock) {
+  const std::int64_t start_rt = realtime_ns() + 1'000'000'000LL;
+  const ExperimentClock clock(start_rt);
+  EXPECT_DOUBLE_EQ(clock.t_of_realtime(start_rt), 0.0);
+  EXPECT_NEAR(clock.now(), -1.0, 0.5);
+  EXPECT_NEAR(clock.t_of_realtime(realtime_ns()), clock.now(), 0.05);  // both views agree
+  EXPECT_EQ(clock.monotonic_of(0.0), clock.start_monotonic_ns());
+  EXPECT_EQ(clock.monotonic_of(2.5), clock.start_monotonic_ns() + 2'500'000'000LL);
+  EXPECT_EQ(clock.start_monotonic_ns() + clock.offset_ns(), start_rt);
+}
+
+}  // namespace
+}  // namespace teleop::runtime

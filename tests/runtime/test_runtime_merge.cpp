@@ -1,0 +1,146 @@
+// merge_summaries' library: the merged summary has every key of the simulator's summary, the
+// message accounting catches each kind of mismatch, and delays.csv bounds what must have arrived.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "merge.hpp"
+#include "release_log.hpp"
+#include "teleop/config/config_loader.hpp"
+#include "teleop/sim/closed_loop_sim.hpp"
+#include "teleop/sim/result_table.hpp"
+
+namespace teleop::merge {
+namespace {
+
+using nlohmann::json;
+
+json shaper_dir(std::int64_t received, std::int64_t released, std::int64_t lost, std::int64_t in_flight) {
+  return {{"received", received}, {"released", released},     {"lost", lost},
+          {"overflow", 0},        {"in_flight_at_end", in_flight}, {"malformed", 0},
+          {"process_errors", 0},  {"requested_delay_s", {{"mean", 0.25}, {"max", 0.49}}},
+          {"release_error_us", {{"median", 40.0}, {"p99", 500.0}, {"max", 6000.0}}}};
+}
+
+json node_messages(std::int64_t sent, std::int64_t arrived) {
+  return {{"sent", sent},        {"arrived", arrived},    {"dropped_stale", 0},
+          {"dropped_duplicate", 0}, {"dropped_invalid", 0}};
+}
+
+// Node summaries cut from a short simulator run, so they carry the real report keys.
+struct Inputs {
+  json master, slave, shaper, sim;
+};
+Inputs make_inputs() {
+  const ExperimentConfig cfg = load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                                                      {"run.duration_s=2", "run.window_s=1"});
+  ClosedLoopSim sim(cfg);
+  sim.run(nullptr);
+  Inputs in;
+  in.sim = sim.summary();
+  json run = {{"duration_s", 2.0}, {"rate_hz", 1000.0}, {"seed", 1}, {"window_s", 1.0}, {"diverged", false},
+              {"t_end_s", 2.0},    {"steps", 2000},     {"wall_s", 2.001}};
+  in.master = run;
+  in.slave = run;
+  for (const char* k : {"e_pm_rms", "e_pm_max_abs", "e_pm_settle_s", "q_d_range", "theta_m_final",
+                        "theta_ext_rx_final", "tau_m_peak", "delay_bwd"})
+    in.master[k] = in.sim[k];
+  for (const char* k : {"e_ps_rms", "e_ps_max_abs", "e_ps_settle_s", "q_s_range", "theta_ext_final",
+                        "theta_s_final", "tau_s_peak", "delay_fwd", "theta_ext_true"})
+    in.slave[k] = in.sim[k];
+  in.master["messages"] = node_messages(2000, 1990);
+  in.slave["messages"] = node_messages(2000, 1980);
+  in.master["start"] = {{"first_tick_realtime_ns", 1000000000100000LL}, {"reader_closed_t_s", 2.0105}};
+  in.slave["start"] = {{"first_tick_realtime_ns", 1000000000000000LL}, {"reader_closed_t_s", 2.0105}};
+  in.shaper = {{"fwd", shaper_dir(2000, 2000, 0, 0)}, {"bwd", shaper_dir(2000, 2000, 0, 0)}};
+  return in;
+}
+
+TEST(MergeSummaries, HasEveryKeyOfTheSimulatorSummary) {
+  const Inputs in = make_inputs();
+  MergeInputs mi;
+  mi.master = in.master;
+  mi.slave = in.slave;
+  mi.shaper = in.shaper;
+  const json m = merge_summaries(mi);
+  for (const auto& [key, value] : in.sim.items()) EXPECT_TRUE(m.contains(key)) << "missing " << key;
+  for (const char* k : {"requested_mean_s", "requested_max_s", "effective_mean_s", "effective_max_s", "lost",
+                        "dropped_stale"}) {
+    EXPECT_TRUE(m["delay_fwd"].contains(k)) << k;
+    EXPECT_TRUE(m["delay_bwd"].contains(k)) << k;
+  }
+  EXPECT_EQ(m["e_ps_rms"], in.sim["e_ps_rms"]);
+  EXPECT_EQ(m["e_pm_rms"], in.sim["e_pm_rms"]);
+  EXPECT_DOUBLE_EQ(m["delay_fwd"]["requested_mean_s"].get<double>(), 0.25);  // from the shaper
+  EXPECT_NEAR(m["start_skew_us"].get<double>(), 100.0, 1e-6);
+  EXPECT_NEAR(m["realtime_factor"].get<double>(), 2.0 / 2.001, 1e-12);
+  EXPECT_TRUE(m["counts_check"]["ok"].get<bool>());
+  const std::string table = teleop::format_result_table(m);
+  EXPECT_NE(table.find("e_ps rms"), std::string::npos);
+  EXPECT_NE(format_runtime_lines(m).find("messages fwd"), std::string::npos);
+}
+
+TEST(MergeSummaries, MissingKeysAreNamed) {
+  Inputs in = make_inputs();
+  in.slave.erase("e_ps_rms");
+  MergeInputs mi;
+  mi.master = in.master;
+  mi.slave = in.slave;
+  mi.shaper = in.shaper;
+  try {
+    merge_summaries(mi);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("e_ps_rms"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CheckCounts, EachKindOfMismatchFails) {
+  const Inputs in = make_inputs();
+  auto check = [&](json sender, json receiver, json shaper) {
+    return check_counts("fwd", sender, receiver, shaper, nullptr)["ok"].get<bool>();
+  };
+  EXPECT_TRUE(check(in.master, in.slave, in.shaper));
+  json sh = in.shaper;
+  sh["fwd"]["received"] = 1999;  // one sample never reached the shaper
+  sh["fwd"]["released"] = 1999;
+  EXPECT_FALSE(check(in.master, in.slave, sh));
+  sh = in.shaper;
+  sh["fwd"]["released"] = 1990;  // the shaper's own balance is off by 10
+  EXPECT_FALSE(check(in.master, in.slave, sh));
+  sh["fwd"]["lost"] = 7;
+  sh["fwd"]["in_flight_at_end"] = 3;  // ... until lost + in flight account for them
+  EXPECT_TRUE(check(in.master, in.slave, sh));
+  json slave = in.slave;
+  slave["messages"]["arrived"] = 2001;  // more arrived than were released
+  EXPECT_FALSE(check(in.master, slave, in.shaper));
+}
+
+TEST(CheckCounts, DelaysCsvBoundsWhatMustHaveArrived) {
+  const Inputs in = make_inputs();
+  const auto path = std::filesystem::temp_directory_path() / ("teleop_delays_" + std::to_string(::getpid()) + ".csv");
+  {
+    std::ofstream f(path);
+    f << "direction,seq,send_stamp,arrival,due,release,requested_delay\n";
+    for (int i = 0; i < 2000; ++i) f << "fwd," << i << ",0,0,0," << 0.001 * i << ",0.1\n";
+    f << "fwd,2000,0,0,0,,0.1\n";  // lost: no release
+  }
+  const ReleaseLog log = read_release_log(path.string());
+  EXPECT_EQ(log.fwd.size(), 2000u);
+  EXPECT_EQ(log.released_by("fwd", 0.0995), 100u);
+  // Receiver closed at 2.0105 s: everything released by 1.9105 s (1911 samples) must have arrived.
+  json slave = in.slave;
+  slave["messages"]["arrived"] = 1980;
+  EXPECT_TRUE(check_counts("fwd", in.master, slave, in.shaper, &log)["ok"].get<bool>());
+  slave["messages"]["arrived"] = 1900;
+  const json c = check_counts("fwd", in.master, slave, in.shaper, &log);
+  EXPECT_FALSE(c["ok"].get<bool>());
+  EXPECT_EQ(c["released_before_close_minus_margin"].get<std::int64_t>(), 1911);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace teleop::merge

@@ -1,0 +1,92 @@
+// SpscRing (bounded, lock-free, FIFO across two threads) and Inbox (arrival-time gate, counters).
+#include <cmath>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "teleop/runtime/inbox.hpp"
+#include "teleop/runtime/spsc_ring.hpp"
+
+namespace teleop::runtime {
+namespace {
+
+TEST(SpscRing, FifoAndBounded) {
+  SpscRing<int> r(5);
+  EXPECT_EQ(r.capacity(), 8u);  // rounded up to a power of two
+  for (int i = 0; i < 8; ++i) EXPECT_TRUE(r.try_push(i));
+  EXPECT_FALSE(r.try_push(99));  // full: nothing overwritten
+  EXPECT_EQ(r.size(), 8u);
+  int v = -1;
+  for (int i = 0; i < 8; ++i) {
+    ASSERT_TRUE(r.try_pop(v));
+    EXPECT_EQ(v, i);
+  }
+  EXPECT_FALSE(r.try_pop(v));
+  EXPECT_EQ(r.front(), nullptr);
+  EXPECT_THROW(SpscRing<int>(0), std::invalid_argument);
+}
+
+TEST(SpscRing, TwoThreadsKeepOrderAndLoseNothing) {
+  constexpr std::uint64_t kN = 300000;
+  SpscRing<std::uint64_t> r(64);  // small: the producer often finds it full
+  std::thread producer([&] {
+    for (std::uint64_t i = 0; i < kN; ++i)
+      while (!r.try_push(i)) std::this_thread::yield();
+  });
+  std::uint64_t expected = 0, bad = 0;
+  while (expected < kN) {
+    if (const std::uint64_t* v = r.front()) {
+      if (*v != expected) ++bad;
+      r.pop();
+      ++expected;
+    } else {
+      std::this_thread::yield();
+    }
+  }
+  producer.join();
+  EXPECT_EQ(bad, 0u);
+  EXPECT_EQ(r.size(), 0u);
+}
+
+Arrival<2> arrival(double t_arrival, double t_exp, double q) {
+  Arrival<2> a;
+  a.t_arrival = t_arrival;
+  a.t_exp = t_exp;
+  a.t_send = t_exp;
+  a.values = {q, -q};
+  return a;
+}
+
+TEST(Inbox, DrainsOnlyWhatArrivedByTheTickTime) {
+  Inbox<2> in(16);
+  in.accept(arrival(0.0005, 0.0, 1.0));
+  in.accept(arrival(0.0012, 0.001, 2.0));
+  in.accept(arrival(0.0031, 0.002, 3.0));
+  std::vector<double> seen;
+  auto f = [&](const Arrival<2>& a) { seen.push_back(a.values[0]); };
+  EXPECT_EQ(in.drain_until(0.001, f), 1u);  // tick at t = 1 ms: only the first had arrived
+  EXPECT_EQ(in.drain_until(0.002, f), 1u);
+  EXPECT_EQ(in.drain_until(0.003, f), 0u);  // arrived at 3.1 ms: waits for the next tick
+  EXPECT_EQ(in.pending(), 1u);
+  EXPECT_EQ(in.drain_until(0.004, f), 1u);
+  EXPECT_EQ(seen, (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_EQ(in.received(), 3u);
+  EXPECT_EQ(in.consumed(), 3u);
+}
+
+TEST(Inbox, CountsOverflowAndInvalidByKind) {
+  Inbox<2> in(2);
+  for (int i = 0; i < 5; ++i) in.accept(arrival(0.0, 0.0, i));
+  EXPECT_EQ(in.received(), 2u);
+  EXPECT_EQ(in.overflow(), 3u);
+  in.reject(SampleFault::kCount);
+  in.reject(SampleFault::kNonFinite);
+  in.reject(SampleFault::kNonFinite);
+  EXPECT_EQ(in.invalid(SampleFault::kNonFinite), 2u);
+  EXPECT_EQ(in.invalid(SampleFault::kCount), 1u);
+  EXPECT_EQ(in.invalid_total(), 3u);
+  EXPECT_EQ(in.last_fault(), SampleFault::kNonFinite);
+}
+
+}  // namespace
+}  // namespace teleop::runtime

@@ -1,0 +1,72 @@
+// merge_summaries: one distributed run's summaries -> DIR/summary.json in the simulator's layout,
+// and the simulator's result table on stdout.
+//   merge_summaries --master M.json --slave S.json --shaper SH.json [--delays SH/delays.csv]
+//                   --out OUT.json [--exit-code name=code ...] [--launch-wall-s W]
+// Exit codes: 0 merged and the message counts add up, 1 merged but the counts do not add up,
+// 2 bad input.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+
+#include "merge.hpp"
+#include "teleop/sim/result_table.hpp"
+
+namespace {
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot open " + path);
+  try {
+    return nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"merge_summaries: merges master_node, slave_node and channel_shaper summaries"};
+  std::string master, slave, shaper, delays, out;
+  std::vector<std::string> codes;
+  double launch_wall = -1.0;
+  app.add_option("--master", master, "master_node summary.json")->required();
+  app.add_option("--slave", slave, "slave_node summary.json")->required();
+  app.add_option("--shaper", shaper, "channel_shaper summary.json")->required();
+  app.add_option("--delays", delays, "channel_shaper delays.csv (checks what must have been delivered)");
+  app.add_option("--out", out, "merged summary.json")->required();
+  app.add_option("--exit-code", codes, "name=code of a process, repeatable");
+  app.add_option("--launch-wall-s", launch_wall, "wall time of the whole launch (s)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    teleop::merge::MergeInputs in;
+    in.master = read_json(master);
+    in.slave = read_json(slave);
+    in.shaper = read_json(shaper);
+    std::optional<teleop::merge::ReleaseLog> log;
+    if (!delays.empty()) {
+      log = teleop::merge::read_release_log(delays);
+      in.releases = &*log;
+    }
+    for (const std::string& c : codes) {
+      const auto eq = c.find('=');
+      if (eq == std::string::npos || eq == 0) throw std::runtime_error("--exit-code '" + c + "': expected name=code");
+      in.exit_codes[c.substr(0, eq)] = std::stoi(c.substr(eq + 1));
+    }
+    in.launch_wall_s = launch_wall;
+    const nlohmann::json merged = teleop::merge::merge_summaries(in);
+    std::ofstream f(out);
+    f << merged.dump(2) << "\n";
+    if (!f) throw std::runtime_error("cannot write " + out);
+    std::cout << teleop::format_result_table(merged) << teleop::merge::format_runtime_lines(merged);
+    return merged["counts_check"]["ok"].get<bool>() ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "merge_summaries: %s\n", e.what());
+    return 2;
+  }
+}

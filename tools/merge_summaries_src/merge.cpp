@@ -1,0 +1,197 @@
+#include "merge.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace teleop::merge {
+
+namespace {
+
+using nlohmann::json;
+
+const json& need(const json& j, const std::string& key, const std::string& what) {
+  if (!j.is_object() || !j.contains(key)) throw std::runtime_error(what + " summary has no '" + key + "'");
+  return j.at(key);
+}
+
+std::int64_t count(const json& j, const std::string& key, const std::string& what) {
+  const json& v = need(j, key, what);
+  if (!v.is_number_integer()) throw std::runtime_error(what + " summary: '" + key + "' is not an integer count");
+  return v.get<std::int64_t>();
+}
+
+const char* kMasterKeys[] = {"e_pm_rms", "e_pm_max_abs", "e_pm_settle_s", "q_d_range",
+                             "theta_m_final", "theta_ext_rx_final", "tau_m_peak"};
+const char* kSlaveKeys[] = {"e_ps_rms", "e_ps_max_abs", "e_ps_settle_s", "q_s_range",
+                            "theta_ext_final", "theta_s_final", "tau_s_peak"};
+const char* kProcessKeys[] = {"stopped_by", "steps", "steps_planned", "t_end_s", "wall_s", "realtime_factor",
+                              "process_wall_s", "arm", "timing", "messages", "start", "telemetry", "arm_link"};
+
+json process_section(const json& node) {
+  json s = json::object();
+  for (const char* k : kProcessKeys)
+    if (node.contains(k)) s[k] = node[k];
+  return s;
+}
+
+// delay_<dir> of the merged summary: requested and lost from the shaper, effective from the receiver.
+json delay_section(const json& receiver_delay, const json& shaper_dir) {
+  json d = receiver_delay;
+  const json& req = need(shaper_dir, "requested_delay_s", "shaper direction");
+  d["requested_mean_s"] = req.value("mean", json());
+  d["requested_max_s"] = req.value("max", json());
+  d["lost"] = need(shaper_dir, "lost", "shaper direction");
+  d["overflow"] = shaper_dir.value("overflow", json());
+  d["in_flight_at_end"] = shaper_dir.value("in_flight_at_end", json());
+  d["release_error_us"] = shaper_dir.value("release_error_us", json());
+  return d;
+}
+
+}  // namespace
+
+json check_counts(const std::string& dir, const json& sender, const json& receiver, const json& shaper,
+                  const ReleaseLog* releases, double margin_s) {
+  const json& sm = need(sender, "messages", dir + " sender");
+  const json& rm = need(receiver, "messages", dir + " receiver");
+  const json& sh = need(shaper, dir, "shaper");
+  const std::int64_t sent = count(sm, "sent", dir + " sender messages");
+  const std::int64_t received = count(sh, "received", "shaper " + dir);
+  const std::int64_t released = count(sh, "released", "shaper " + dir);
+  const std::int64_t lost = count(sh, "lost", "shaper " + dir);
+  const std::int64_t overflow = count(sh, "overflow", "shaper " + dir);
+  const std::int64_t in_flight = count(sh, "in_flight_at_end", "shaper " + dir);
+  const std::int64_t malformed = count(sh, "malformed", "shaper " + dir);
+  const std::int64_t process_errors = count(sh, "process_errors", "shaper " + dir);
+  const std::int64_t delivered = count(rm, "arrived", dir + " receiver messages");
+  json c = {{"sent", sent},
+            {"received_by_shaper", received},
+            {"not_received_by_shaper", sent - received},
+            {"released", released},
+            {"lost", lost},
+            {"overflow", overflow},
+            {"in_flight_at_end", in_flight},
+            {"malformed", malformed},
+            {"process_errors", process_errors},
+            {"delivered", delivered},
+            {"released_after_receiver_closed", released - delivered},
+            {"dropped_stale", count(rm, "dropped_stale", dir + " receiver messages") +
+                                  count(rm, "dropped_duplicate", dir + " receiver messages")},
+            {"dropped_invalid", count(rm, "dropped_invalid", dir + " receiver messages")}};
+  const bool shaper_got_all = sent == received;
+  const bool shaper_balance = received == released + lost + overflow + in_flight + malformed + process_errors;
+  bool delivered_ok = delivered >= 0 && delivered <= released;
+  const json closed = receiver.contains("start") ? receiver["start"].value("reader_closed_t_s", json()) : json();
+  if (releases && closed.is_number()) {
+    const auto must = static_cast<std::int64_t>(releases->released_by(dir, closed.get<double>() - margin_s));
+    c["released_before_close_minus_margin"] = must;
+    c["margin_s"] = margin_s;
+    delivered_ok = delivered_ok && delivered >= must;
+  }
+  c["shaper_got_all"] = shaper_got_all;
+  c["shaper_balance"] = shaper_balance;
+  c["delivered_ok"] = delivered_ok;
+  c["ok"] = shaper_got_all && shaper_balance && delivered_ok;
+  return c;
+}
+
+json merge_summaries(const MergeInputs& in) {
+  const json& m = in.master;
+  const json& s = in.slave;
+  const json& sh = in.shaper;
+  json out = json::object();
+  out["name"] = m.value("name", std::string("run"));
+  out["config"] = m.value("config", std::string());
+  for (const char* k : {"duration_s", "rate_hz", "seed", "window_s"}) out[k] = need(m, k, "master");
+  if (s.value("duration_s", 0.0) != m.value("duration_s", 0.0) || s.value("rate_hz", 0.0) != m.value("rate_hz", 0.0))
+    out["warning"] = "master and slave ran different duration_s / rate_hz";
+  for (const char* k : kMasterKeys) out[k] = need(m, k, "master");
+  for (const char* k : kSlaveKeys) out[k] = need(s, k, "slave");
+  out["theta_ext_true"] = s.contains("theta_ext_true") ? s["theta_ext_true"] : m.value("theta_ext_true", json());
+  out["delay_fwd"] = delay_section(need(s, "delay_fwd", "slave"), need(sh, "fwd", "shaper"));
+  out["delay_bwd"] = delay_section(need(m, "delay_bwd", "master"), need(sh, "bwd", "shaper"));
+
+  const bool diverged = need(m, "diverged", "master").get<bool>() || need(s, "diverged", "slave").get<bool>();
+  out["diverged"] = diverged;
+  std::string why;
+  if (m.contains("divergence")) why += "master: " + m["divergence"].get<std::string>();
+  if (s.contains("divergence")) why += std::string(why.empty() ? "" : "; ") + "slave: " + s["divergence"].get<std::string>();
+  if (!why.empty()) out["divergence"] = why;
+
+  const double wall = std::max(m.value("wall_s", 0.0), s.value("wall_s", 0.0));
+  const double t_end = std::min(m.value("t_end_s", 0.0), s.value("t_end_s", 0.0));
+  out["t_end_s"] = t_end;
+  out["steps"] = std::min(m.value("steps", std::int64_t{0}), s.value("steps", std::int64_t{0}));
+  out["wall_s"] = wall;
+  out["realtime_factor"] = wall > 0.0 ? json(t_end / wall) : json(nullptr);
+  if (in.launch_wall_s >= 0.0) out["launch_wall_s"] = in.launch_wall_s;
+
+  const json ms = need(m, "start", "master"), ss = need(s, "start", "slave");
+  const json mt = ms.value("first_tick_realtime_ns", json()), st = ss.value("first_tick_realtime_ns", json());
+  out["start_skew_us"] = (mt.is_number_integer() && st.is_number_integer() && mt.get<std::int64_t>() > 0 &&
+                          st.get<std::int64_t>() > 0)
+                             ? json(1e-3 * std::fabs(static_cast<double>(mt.get<std::int64_t>() - st.get<std::int64_t>())))
+                             : json(nullptr);
+
+  out["master"] = process_section(m);
+  out["slave"] = process_section(s);
+  out["shaper"] = {{"fwd", need(sh, "fwd", "shaper")},
+                   {"bwd", need(sh, "bwd", "shaper")},
+                   {"process", sh.value("process", json())},
+                   {"exit_reason", sh.value("exit_reason", json())},
+                   {"csv", sh.value("csv", json())}};
+  const json fwd = check_counts("fwd", m, s, sh, in.releases);
+  const json bwd = check_counts("bwd", s, m, sh, in.releases);
+  out["counts_check"] = {{"fwd", fwd}, {"bwd", bwd}, {"ok", fwd["ok"].get<bool>() && bwd["ok"].get<bool>()}};
+  if (!in.exit_codes.empty()) {
+    json codes = json::object();
+    bool all_zero = true;
+    for (const auto& [name, code] : in.exit_codes) {
+      codes[name] = code;
+      all_zero = all_zero && code == 0;
+    }
+    out["exit_codes"] = codes;
+    out["all_exited_ok"] = all_zero;
+  }
+  return out;
+}
+
+std::string format_runtime_lines(const json& j) {
+  std::string out;
+  char b[512];
+  auto num = [](const json& v, const char* key) {
+    return v.is_object() && v.contains(key) && v[key].is_number() ? v[key].get<double>() : std::nan("");
+  };
+  for (const char* side : {"master", "slave"}) {
+    const json& t = j[side].value("timing", json::object());
+    std::snprintf(b, sizeof b,
+                  "  %-24s period median %.0f us p99 %.0f p99.9 %.0f max %.0f; lateness median %.0f us; "
+                  "overruns %.0f, late %.0f, stalls>10ms %.0f; cpu %.1f %%\n",
+                  (std::string(side) + " loop").c_str(), num(t["period_us"], "median"), num(t["period_us"], "p99"),
+                  num(t["period_us"], "p99_9"), num(t["period_us"], "max"), num(t["lateness_us"], "median"),
+                  num(t, "overruns"), num(t, "late_wakeups"), num(t, "stalls_over_10ms"), num(t, "cpu_percent"));
+    out += b;
+  }
+  for (const char* dir : {"fwd", "bwd"}) {
+    const json& r = j["shaper"][dir].value("release_error_us", json::object());
+    std::snprintf(b, sizeof b, "  %-24s median %.0f us, p99 %.0f us, max %.0f us\n",
+                  (std::string("shaper release err ") + dir).c_str(), num(r, "median"), num(r, "p99"), num(r, "max"));
+    out += b;
+  }
+  std::snprintf(b, sizeof b, "  %-24s %.0f us\n", "start skew (first ticks)", num(j, "start_skew_us"));
+  out += b;
+  for (const char* dir : {"fwd", "bwd"}) {
+    const json& c = j["counts_check"][dir];
+    std::snprintf(b, sizeof b,
+                  "  %-24s sent %.0f = shaper %.0f; released %.0f + lost %.0f + in flight %.0f; delivered %.0f "
+                  "(+%.0f after close): %s\n",
+                  (std::string("messages ") + dir).c_str(), num(c, "sent"), num(c, "received_by_shaper"),
+                  num(c, "released"), num(c, "lost"), num(c, "in_flight_at_end"), num(c, "delivered"),
+                  num(c, "released_after_receiver_closed"), c.value("ok", false) ? "ok" : "MISMATCH");
+    out += b;
+  }
+  return out;
+}
+
+}  // namespace teleop::merge
