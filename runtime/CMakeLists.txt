@@ -10,3 +10,9 @@ file(GLOB TELEOP_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 add_library(teleop_runtime STATIC ${TELEOP_RUNTIME_SOURCES})
 target_include_directories(teleop_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(teleop_runtime PUBLIC teleop_core nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
+# Count malloc/calloc/realloc of the armed thread too (alloc_counter.hpp); turn off for builds
+# with a sanitizer, which interposes malloc itself.
+option(TELEOP_COUNT_MALLOC "Interpose malloc to count the control loop's C allocations (glibc)" ON)
+if(TELEOP_COUNT_MALLOC)
+  target_compile_definitions(teleop_runtime PRIVATE TELEOP_COUNT_MALLOC)
+endif()

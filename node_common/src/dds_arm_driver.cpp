@@ -20,6 +20,7 @@ DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const Experiment
       state_topic_(participant, state_topic_name_, teleop_msgs_ArmStateMsg_desc),
       command_topic_(participant, command_topic_name_, teleop_msgs_ArmCommand_desc),
       command_writer_(participant, command_topic_, arm_command_writer_qos()),
+      command_pub_(command_writer_, 256),
       inbox_(4096),
       latest_(ReceiverPolicy::kNewestByStamp) {
   limits_.allow_before_start = true;
@@ -46,7 +47,10 @@ DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const Experiment
                         });
 }
 
-DdsArmDriver::~DdsArmDriver() { state_reader_.reset(); }
+DdsArmDriver::~DdsArmDriver() {
+  state_reader_.reset();
+  command_pub_.stop();
+}
 
 bool DdsArmDriver::ready() const {
   return command_writer_.matched_count() > 0 && state_reader_->matched_count() > 0 &&
@@ -88,8 +92,7 @@ void DdsArmDriver::write(const JVec& tau_actuator) {
   teleop_msgs_ArmCommand m;
   const std::int64_t stamp = runtime::realtime_ns();
   fill_arm_command(m, k_, stamp, t_, tau_actuator);
-  if (command_writer_.write(m, stamp) == DDS_RETCODE_OK) ++sent_;
-  else ++send_errors_;
+  command_pub_.publish(m);
 }
 
 nlohmann::json DdsArmDriver::stats_json() const {
@@ -103,8 +106,9 @@ nlohmann::json DdsArmDriver::stats_json() const {
           {"ticks_without_state", no_state_ticks_},
           {"state_age_mean_s", json_number(state_age_.mean())},
           {"state_age_max_s", json_number(state_age_.max())},
-          {"commands_sent", sent_},
-          {"command_send_errors", send_errors_}};
+          {"commands_sent", command_pub_.sent()},
+          {"command_send_errors", command_pub_.send_errors()},
+          {"command_publish_overflow", command_pub_.overflow()}};
 }
 
 }  // namespace teleop::node

@@ -7,7 +7,7 @@ namespace teleop::runtime::alloc {
 
 namespace {
 thread_local bool t_armed = false;
-thread_local std::uint64_t t_count = 0;
+thread_local std::uint64_t t_count = 0, t_malloc_count = 0;
 
 inline void note() {
   if (t_armed) ++t_count;
@@ -40,7 +40,23 @@ void* allocate_aligned(std::size_t n, std::size_t align) {
 void arm() { t_armed = true; }
 void disarm() { t_armed = false; }
 std::uint64_t count() { return t_count; }
-void reset() { t_count = 0; }
+std::uint64_t malloc_count() { return t_malloc_count; }
+void reset() { t_count = t_malloc_count = 0; }
+void note_malloc() {
+  if (t_armed) ++t_malloc_count;
+}
+
+bool malloc_counter_active() {
+  const bool was_armed = t_armed;
+  const std::uint64_t before = t_malloc_count;
+  t_armed = true;
+  void* volatile p = std::malloc(24);
+  std::free(p);
+  const bool seen = t_malloc_count > before;
+  t_malloc_count = before;
+  t_armed = was_armed;
+  return seen;
+}
 
 bool counter_active() {
   const bool was_armed = t_armed;
@@ -55,6 +71,31 @@ bool counter_active() {
 }
 
 }  // namespace teleop::runtime::alloc
+
+#if defined(TELEOP_COUNT_MALLOC) && defined(__GLIBC__)
+// glibc's implementations under their internal names; the definitions below take precedence over
+// libc's for the whole program (symbol interposition) and only add the thread-local count.
+extern "C" {
+void* __libc_malloc(std::size_t n);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t n);
+void __libc_free(void* p);
+
+void* malloc(std::size_t n) {
+  teleop::runtime::alloc::note_malloc();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  teleop::runtime::alloc::note_malloc();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) {
+  teleop::runtime::alloc::note_malloc();
+  return __libc_realloc(p, n);
+}
+void free(void* p) { __libc_free(p); }
+}
+#endif
 
 using teleop::runtime::alloc::allocate;
 using teleop::runtime::alloc::allocate_aligned;

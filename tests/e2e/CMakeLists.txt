@@ -1,6 +1,6 @@
 # End-to-end tests of the distributed runtime (launch_scripts/run.sh with the real binaries of
 # this build tree; checks in e2e_run.py, which states the bounds and why). Each takes ~30-40 s of
-# wall time and runs alone (RUN_SERIAL: they measure timing). Private DDS domains 211/212.
+# wall time and runs alone (RUN_SERIAL: they measure timing). Private DDS domains 211-213.
 if(NOT (TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET merge_summaries
         AND TARGET fake_arm_driver AND TARGET teleop_sim))
   return()
@@ -30,3 +30,9 @@ set_tests_properties(e2e_sim_matches_runtime PROPERTIES LABELS e2e RUN_SERIAL TR
 add_test(NAME e2e_bad_config_names_the_key
          COMMAND ${E2E_PY} badconfig --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/badconfig)
 set_tests_properties(e2e_bad_config_names_the_key PROPERTIES LABELS e2e TIMEOUT 60)
+
+# SIGTERM to run.sh mid-run: all processes stop cleanly, summaries are still written and merged.
+add_test(NAME e2e_sigterm_stops_cleanly
+         COMMAND ${E2E_PY} interrupt --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/interrupt
+                 --domain 213)
+set_tests_properties(e2e_sigterm_stops_cleanly PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)

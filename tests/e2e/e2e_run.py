@@ -9,6 +9,9 @@
       the runtime run in RDIR.
   e2e_run.py badconfig --build B --out DIR
       a node given a bad key exits non-zero and names the key.
+  e2e_run.py interrupt --repo R --build B --out DIR --domain N
+      SIGTERM to run.sh mid-run: every process stops, still writes its summary, run.sh merges
+      them and exits 130.
 
 The config: config/case1_sine.yaml, 25 s, smooth random delays of 0-0.5 s both ways, final
 window 10 s. Bounds (justified from teleop_sim on this config, seeds 1-3: e_pm rms <= 5.4e-4,
@@ -195,9 +198,45 @@ def run_badconfig(args):
     return c.done()
 
 
+def run_interrupt(args):
+    import signal
+    import time
+    out = os.path.abspath(args.out)
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [os.path.join(args.repo, "launch_scripts", "run.sh"), CONFIG, "--duration", "30", "--out", out,
+           "--build-dir", args.build, "--no-build", "--no-plot",
+           "--set", f"dds.domain={args.domain}", "--set", "dds.topic_prefix=e2e_interrupt", "--set", "run.window_s=5"]
+    print("$ " + " ".join(cmd), flush=True)
+    p = subprocess.Popen(cmd, cwd="/")
+    time.sleep(8.0)  # the run started ~3 s after launch: interrupt ~5 s in
+    p.send_signal(signal.SIGTERM)
+    rc = p.wait(timeout=60)
+    c = Checker("interrupt")
+    c.check(rc == 130, f"run.sh exit status {rc} == 130 after SIGTERM")
+    for side in ("master", "slave"):
+        path = os.path.join(out, side, "summary.json")
+        if not os.path.isfile(path):
+            c.check(False, f"{side} wrote its summary")
+            continue
+        with open(path) as f:
+            s = json.load(f)
+        c.check(s.get("stopped_by") == "SIGTERM", f"{side} stopped by SIGTERM (stopped_by {s.get('stopped_by')})")
+        c.check(0 < s.get("steps", 0) < 30000, f"{side} ran part of the run ({s.get('steps')} ticks)")
+    path = os.path.join(out, "summary.json")
+    if os.path.isfile(path):
+        with open(path) as f:
+            m = json.load(f)
+        c.check(m.get("shaper", {}).get("exit_reason") == "SIGTERM", "the shaper stopped on SIGTERM")
+        c.check(m.get("all_exited_ok") is True, f"every process exited 0 after SIGTERM: {m.get('exit_codes')}")
+        c.check(m.get("counts_check", {}).get("ok") is True, "message counts add up after the interrupt")
+    else:
+        c.check(False, "run.sh merged the summaries")
+    return c.done()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mode", choices=["runtime", "sim", "badconfig"])
+    ap.add_argument("mode", choices=["runtime", "sim", "badconfig", "interrupt"])
     ap.add_argument("--repo", default=os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
     ap.add_argument("--build", required=True)
     ap.add_argument("--out", required=True)
@@ -207,7 +246,8 @@ def main():
     ap.add_argument("--runtime-dir")
     args = ap.parse_args()
     args.build = os.path.abspath(args.build)
-    return {"runtime": run_runtime, "sim": run_sim, "badconfig": run_badconfig}[args.mode](args)
+    return {"runtime": run_runtime, "sim": run_sim, "badconfig": run_badconfig,
+            "interrupt": run_interrupt}[args.mode](args)
 
 
 if __name__ == "__main__":

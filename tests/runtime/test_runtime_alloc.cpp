@@ -3,6 +3,7 @@
 // nodes also use at run time (summary: timing.loop_heap_allocations).
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <vector>
 
@@ -33,6 +34,21 @@ TEST(AllocCounter, CountsOnlyTheArmedThread) {
   EXPECT_EQ(alloc::count(), 2u);
   alloc::reset();
   EXPECT_EQ(alloc::count(), 0u);
+}
+
+TEST(AllocCounter, MallocIsCountedToo) {
+  if (!alloc::malloc_counter_active()) GTEST_SKIP() << "built without TELEOP_COUNT_MALLOC";
+  alloc::reset();
+  {
+    alloc::Scope scope;
+    void* volatile p = std::malloc(100);
+    std::free(p);
+    void* volatile q = std::calloc(4, 8);
+    q = std::realloc(q, 64);
+    std::free(q);
+  }
+  EXPECT_EQ(alloc::malloc_count(), 3u);
+  EXPECT_EQ(alloc::count(), 0u);  // no operator new among them
 }
 
 TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
@@ -66,6 +82,7 @@ TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
     }
   }
   EXPECT_EQ(alloc::count(), 0u);
+  EXPECT_EQ(alloc::malloc_count(), 0u);
   sink.stop();
   EXPECT_EQ(sink.written(), 200u);
   std::filesystem::remove_all(dir);

@@ -3,7 +3,8 @@
 // The driver publishes ArmStateMsg on <prefix>/<side>/arm_state at the control rate; a
 // listener validates each state and queues it (Inbox, no lock, no allocation); begin_tick(t)
 // takes the states that had arrived by t and keeps the newest (by t_exp), read() returns it,
-// and write(tau) publishes ArmCommand{t_exp = t, tau} on <prefix>/<side>/arm_command at once.
+// and write(tau) queues ArmCommand{t_exp = t, tau} for <prefix>/<side>/arm_command, which a
+// publisher thread writes at once (publisher.hpp: no DDS call in the control loop).
 // The torque is the actuator torque (for the master the node sends -tau_m, 2.15).
 // The IDL has no contact flag: on the slave the contact mask comes from the configured
 // environment boundary (environment.contact), as the simulated environment computes it.
@@ -20,6 +21,7 @@
 #include "teleop/dds/writer.hpp"
 #include "teleop/delay/receiver.hpp"
 #include "teleop/node/arm_messages.hpp"
+#include "teleop/node/publisher.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/plant/environment.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
@@ -43,6 +45,8 @@ class DdsArmDriver final : public ArmDriver {
   void begin_tick(std::uint64_t k, double t);
   ArmState read() override;
   void write(const JVec& tau_actuator) override;
+  /// Writes the queued commands and stops the publisher thread (before stats_json()).
+  void stop() { command_pub_.stop(); }
 
   const std::string& state_topic() const { return state_topic_name_; }
   const std::string& command_topic() const { return command_topic_name_; }
@@ -60,11 +64,12 @@ class DdsArmDriver final : public ArmDriver {
   dds::Topic<teleop_msgs_ArmStateMsg> state_topic_;
   dds::Topic<teleop_msgs_ArmCommand> command_topic_;
   dds::Writer<teleop_msgs_ArmCommand> command_writer_;
+  Publisher<teleop_msgs_ArmCommand> command_pub_;
   runtime::Inbox<kArmStateValues> inbox_;
   LatestSampleReceiver<ArmStateValues> latest_;
   std::uint64_t k_ = 0;
   double t_ = 0.0;
-  std::uint64_t ticks_ = 0, stale_ticks_ = 0, no_state_ticks_ = 0, sent_ = 0, send_errors_ = 0;
+  std::uint64_t ticks_ = 0, stale_ticks_ = 0, no_state_ticks_ = 0;
   RunningStats state_age_;
   std::optional<dds::Reader<teleop_msgs_ArmStateMsg>> state_reader_;  // last: its listener goes first
 };

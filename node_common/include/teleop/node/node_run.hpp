@@ -7,9 +7,10 @@
 //     driver to match, so the first samples are not lost.
 //  3. The control loop on a FixedRateLoop at run.rate_hz from the common start, run.duration_s
 //     long: per tick k (t = k dt) take the samples that arrived by t, Core::tick(k) (the
-//     simulator's per-step computation of this side), publish the output (dds_write_ts with
-//     CLOCK_REALTIME, t_exp = t), queue a decimated telemetry row for the writer thread. No file
-//     I/O, no lock, no blocking DDS call, no C++ heap allocation (counted) inside the loop.
+//     simulator's per-step computation of this side), hand the output (stamped CLOCK_REALTIME,
+//     t_exp = t) to the publisher thread (dds_write_ts there), queue a decimated telemetry row for
+//     the writer thread. No file I/O, no lock, no DDS call, no heap allocation (operator new and
+//     malloc counted) inside the loop.
 //  4. Stops at the end, on SIGINT/SIGTERM or on divergence; deletes the DDS entities; writes
 //     OUT/summary.json (side report keys + timing, messages, start sections).
 // Traits (master_node/master_traits.hpp, slave_node/slave_traits.hpp) supply:
@@ -44,6 +45,7 @@
 #include "teleop/node/dds_arm_driver.hpp"
 #include "teleop/node/node_options.hpp"
 #include "teleop/node/node_qos.hpp"
+#include "teleop/node/publisher.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/runtime/alloc_counter.hpp"
@@ -131,10 +133,11 @@ class NodeRun {
       log_->error("DIVERGED: {}", core_->divergence());
       return kExitDiverged;
     }
-    log_->info("done ({}): {} ticks, overruns {}, late wake-ups {}, stalls > 10 ms {}, loop allocations {}",
+    log_->info("done ({}): {} ticks, overruns {}, late wake-ups {}, stalls > 10 ms {}, loop allocations {} "
+               "(operator new) / {} (malloc)",
                stopped_by_, ticks_done_, timing_["overruns"].template get<std::uint64_t>(),
                timing_["late_wakeups"].template get<std::uint64_t>(),
-               timing_["stalls_over_10ms"].template get<std::uint64_t>(), loop_allocations_);
+               timing_["stalls_over_10ms"].template get<std::uint64_t>(), loop_allocations_, loop_mallocs_);
     return kExitOk;
   }
 
@@ -143,6 +146,7 @@ class NodeRun {
     out_topic_.emplace(*participant_, topic_name(cfg_.dds.topic_prefix, Tr::kOutSuffix), Tr::out_desc());
     in_topic_.emplace(*participant_, topic_name(cfg_.dds.topic_prefix, Tr::kInSuffix), Tr::in_desc());
     writer_.emplace(*participant_, *out_topic_, raw_writer_qos());
+    publisher_.emplace(*writer_);
     if (opt_.external_arm()) {
       ext_arm_ = std::make_unique<DdsArmDriver>(*participant_, cfg_, Tr::kSide, *clock_, limits_);
       arm_ = ext_arm_.get();
@@ -172,7 +176,17 @@ class NodeRun {
   }
 
   void close_dds() {
-    if (ext_arm_) ext_arm_stats_ = ext_arm_->stats_json();
+    if (publisher_) {
+      publisher_->stop();  // writes what the loop queued
+      sent_ = publisher_->sent();
+      send_errors_ = publisher_->send_errors();
+      publish_overflow_ = publisher_->overflow();
+      publisher_.reset();
+    }
+    if (ext_arm_) {
+      ext_arm_->stop();
+      ext_arm_stats_ = ext_arm_->stats_json();
+    }
     if (reader_ && clock_) closed_t_ = clock_->now();
     reader_.reset();  // removes the listener first
     ext_arm_.reset();
@@ -251,8 +265,7 @@ class NodeRun {
       const TelemetryRecord& rec = core_->tick(tk.k);
       const std::int64_t stamp = runtime::realtime_ns();
       Tr::fill(out, tk.k, t, stamp, *core_);
-      if (writer_->write(out, stamp) == DDS_RETCODE_OK) ++sent_;
-      else ++send_errors_;
+      publisher_->publish(out);
       ++ticks_done_;
       const bool diverged = core_->diverged();
       if (tk.k % decimation_ == 0 || diverged) sink_->push(rec);
@@ -264,6 +277,7 @@ class NodeRun {
     }
     runtime::alloc::disarm();
     loop_allocations_ = runtime::alloc::count();
+    loop_mallocs_ = runtime::alloc::malloc_count();
     loop_end_rt_ = runtime::realtime_ns();
     const runtime::CpuUse cpu = runtime::cpu_use(cpu0, runtime::cpu_sample());
     stopped_by_ = core_->diverged()               ? "diverged"
@@ -276,6 +290,8 @@ class NodeRun {
     timing_["cpu"] = cpu.to_json();
     timing_["loop_heap_allocations"] = loop_allocations_;
     timing_["alloc_counter_active"] = runtime::alloc::counter_active();
+    timing_["loop_malloc_calls"] = loop_mallocs_;
+    timing_["malloc_counter_active"] = runtime::alloc::malloc_counter_active();
   }
 
   // Telemetry writer thread, about once a second: OUT/status.txt and rate-limited warnings.
@@ -307,6 +323,7 @@ class NodeRun {
             {"topic_in", topic_name(cfg_.dds.topic_prefix, Tr::kInSuffix)},
             {"sent", sent_},
             {"send_errors", send_errors_},
+            {"publish_overflow", publish_overflow_},
             {"arrived", inbox_.received() + inbox_.overflow() + inbox_.invalid_total()},
             {"received", inbox_.received()},
             {"accepted", rx.accepted()},
@@ -366,7 +383,8 @@ class NodeRun {
   runtime::SampleLimits limits_;
   runtime::Inbox<N> inbox_;  // outlives the reader whose listener fills it
   double dt_ = 0.0;
-  std::uint64_t steps_ = 0, decimation_ = 1, ticks_done_ = 0, sent_ = 0, send_errors_ = 0, loop_allocations_ = 0;
+  std::uint64_t steps_ = 0, decimation_ = 1, ticks_done_ = 0, sent_ = 0, send_errors_ = 0, publish_overflow_ = 0;
+  std::uint64_t loop_allocations_ = 0, loop_mallocs_ = 0;
   std::int64_t first_tick_rt_ = 0, loop_end_rt_ = 0;
   double match_wait_s_ = 0.0, closed_t_ = TelemetryRecord::kNaN;
   bool matched_before_start_ = false;
@@ -383,6 +401,7 @@ class NodeRun {
   std::optional<dds::Topic<typename Tr::OutMsg>> out_topic_;
   std::optional<dds::Topic<typename Tr::InMsg>> in_topic_;
   std::optional<dds::Writer<typename Tr::OutMsg>> writer_;
+  std::optional<Publisher<typename Tr::OutMsg>> publisher_;  // its thread writes with writer_
   std::unique_ptr<DdsArmDriver> ext_arm_;
   std::optional<dds::Reader<typename Tr::InMsg>> reader_;
 };

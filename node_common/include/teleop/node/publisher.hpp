@@ -1,0 +1,81 @@
+#pragma once
+// Publisher<T>: takes DDS writes off the control loop. The loop publish()es a message into a
+// preallocated SpscRing and posts a semaphore (no lock, no allocation, no DDS call); a publisher
+// thread waits on the semaphore and writes each queued message with dds_write_ts, its
+// source_stamp_ns as the source timestamp (taken by the loop at the tick). Cyclone's write path
+// allocates (2-5 mallocs per write, measured) and takes the writer's lock, which the receive
+// thread also takes for acknowledgements: neither may happen in the loop.
+#include <semaphore.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdint>
+#include <stdexcept>
+#include <thread>
+
+#include "teleop/dds/writer.hpp"
+#include "teleop/runtime/spsc_ring.hpp"
+
+namespace teleop::node {
+
+template <typename T>
+class Publisher {
+ public:
+  /// `writer` must outlive this object (stop() or the destructor joins the thread).
+  explicit Publisher(dds::Writer<T>& writer, std::size_t capacity = 1024) : writer_(writer), ring_(capacity) {
+    if (sem_init(&sem_, 0, 0) != 0) throw std::runtime_error("Publisher: sem_init failed");
+    thread_ = std::thread([this] { run(); });
+  }
+  ~Publisher() {
+    stop();
+    sem_destroy(&sem_);
+  }
+  Publisher(const Publisher&) = delete;
+  Publisher& operator=(const Publisher&) = delete;
+
+  /// Loop thread (the single producer): queue `msg`; false (counted in overflow()) if the ring is full.
+  bool publish(const T& msg) {
+    if (!ring_.try_push(msg)) {
+      overflow_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    sem_post(&sem_);
+    return true;
+  }
+
+  /// Writes what is queued, then ends the thread (idempotent).
+  void stop() {
+    if (!thread_.joinable()) return;
+    stop_.store(true, std::memory_order_release);
+    sem_post(&sem_);
+    thread_.join();
+  }
+
+  std::uint64_t sent() const { return sent_.load(std::memory_order_relaxed); }
+  std::uint64_t send_errors() const { return errors_.load(std::memory_order_relaxed); }
+  std::uint64_t overflow() const { return overflow_.load(std::memory_order_relaxed); }
+  const std::string& topic_name() const { return writer_.topic_name(); }
+
+ private:
+  void run() {
+    for (;;) {
+      while (sem_wait(&sem_) != 0 && errno == EINTR) {
+      }
+      while (const T* m = ring_.front()) {
+        if (writer_.write(*m, m->source_stamp_ns) == DDS_RETCODE_OK) sent_.fetch_add(1, std::memory_order_relaxed);
+        else errors_.fetch_add(1, std::memory_order_relaxed);
+        ring_.pop();
+      }
+      if (stop_.load(std::memory_order_acquire) && ring_.size() == 0) return;
+    }
+  }
+
+  dds::Writer<T>& writer_;
+  runtime::SpscRing<T> ring_;
+  sem_t sem_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> sent_{0}, errors_{0}, overflow_{0};
+  std::thread thread_;
+};
+
+}  // namespace teleop::node
