@@ -17,9 +17,18 @@ The config: config/case1_sine.yaml, 25 s, smooth random delays of 0-0.5 s both w
 window 10 s. Bounds (justified from teleop_sim on this config, seeds 1-3: e_pm rms <= 5.4e-4,
 e_ps rms <= 4.9e-4 rad per joint; the motion spans ~0.03 rad; theta_ext_hat K ~72 at 25 s):
   * e_pm and e_ps rms over the final window < 2e-3 rad per joint: ~4x the simulator's figures,
-    room for the runtime's stalls (tens of ms here), one-tick arrival quantisation and, with
-    external arms, ticks where the driver applied an older command (a 12 s external run gave
-    e_pm rms 7.7e-4), while a loop whose tracking failed is off by the motion (~1e-2).
+    room for one-tick arrival quantisation, while a loop whose tracking failed is off by the
+    motion (~1e-2). With simulated arms the plant advances in lockstep with the loop, so host
+    stalls cannot disturb it (the runtime reproduces the simulator to 4 digits here).
+  * With external arms (fake_arm_driver, a separate process ticking half a period after the
+    node) the plant no longer waits for the loop: on ~2 % of the ticks here the command or the
+    state misses its half period (a one-tick actuation delay), which the sgn switching of
+    (3.12)/(3.28) turns into a larger ripple (e_pm joint 2: 95th percentile of |e| 1.7e-3 in
+    this test, 2.8e-3 in a 30 s run with 0-2 s delays and a 15 ms stall; max |e| 1.1e-2 after
+    that stall, when the plant kept the last torque). So with external arms: rms < 5e-3 and the
+    95th percentile of |e| in the final window (telemetry.csv) < 5e-3 rad, robust to a few
+    stalls, still 2x below the motion amplitude (0.015 rad) and far below a failed loop, whose
+    other symptoms (no tracking of the master, no estimate back) the checks below catch.
   * e_ps alone cannot see a dead forward channel (the slave then tracks q_m(0) = 0 perfectly),
     so the slave's position range in the final window must span the master's target range
     (within 25 %), and the master must use a received theta_ext_hat within 10 % of the
@@ -48,6 +57,8 @@ SETS = [
     "run.window_s=10",
 ]
 RMS_BOUND = 2e-3
+RMS_BOUND_EXTERNAL = 5e-3
+P95_BOUND_EXTERNAL = 5e-3
 
 
 class Checker:
@@ -72,12 +83,28 @@ def finite(x):
     return isinstance(x, (int, float)) and math.isfinite(x)
 
 
-def check_convergence(c, s):
+def window_p95(csv_path, prefix, t_from):
+    """95th percentile of |prefix_j| per joint over rows with t >= t_from (telemetry.csv)."""
+    import csv
+    cols = [[], []]
+    with open(csv_path) as f:
+        for row in csv.DictReader(f):
+            if float(row["t"]) >= t_from:
+                for j in range(2):
+                    cols[j].append(abs(float(row[f"{prefix}_{j + 1}"])))
+    out = []
+    for v in cols:
+        v.sort()
+        out.append(v[min(len(v) - 1, int(math.ceil(0.95 * len(v))) - 1)] if v else float("nan"))
+    return out
+
+
+def check_convergence(c, s, rms_bound=RMS_BOUND):
     """Bounds every run of this config must meet (simulator or runtime)."""
     c.check(s.get("diverged") is False, f"not diverged ({s.get('divergence', '')})")
     for key in ("e_pm_rms", "e_ps_rms"):
         v = s.get(key, [])
-        c.check(len(v) == 2 and all(finite(x) and x < RMS_BOUND for x in v), f"{key} {v} < {RMS_BOUND} rad per joint")
+        c.check(len(v) == 2 and all(finite(x) and x < rms_bound for x in v), f"{key} {v} < {rms_bound} rad per joint")
     qd, qs = s.get("q_d_range"), s.get("q_s_range")
     for j in range(2):
         wd, ws = qd[j][1] - qd[j][0], qs[j][1] - qs[j][0]
@@ -112,7 +139,14 @@ def run_runtime(args):
         return c.done()
     with open(path) as f:
         s = json.load(f)
-    check_convergence(c, s)
+    external = args.arm == "external"
+    check_convergence(c, s, RMS_BOUND_EXTERNAL if external else RMS_BOUND)
+    if external:
+        t_from = s["duration_s"] - s["window_s"]
+        for side, prefix in (("master", "e_pm"), ("slave", "e_ps")):
+            p95 = window_p95(os.path.join(out, side, "telemetry.csv"), prefix, t_from)
+            c.check(all(finite(x) and x < P95_BOUND_EXTERNAL for x in p95),
+                    f"{prefix} 95th percentile of |e| in the final window {p95} < {P95_BOUND_EXTERNAL} rad")
     codes = s.get("exit_codes", {})
     expected = {"master", "slave", "shaper"} | ({"arm_master", "arm_slave"} if args.arm == "external" else set())
     c.check(set(codes) == expected and s.get("all_exited_ok") is True, f"every process exited 0: {codes}")
