@@ -36,3 +36,14 @@ add_test(NAME e2e_sigterm_stops_cleanly
          COMMAND ${E2E_PY} interrupt --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/interrupt
                  --domain 213)
 set_tests_properties(e2e_sigterm_stops_cleanly PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)
+
+# A real master_node against a test program in the shaper's place: invalid inputs are dropped,
+# counted by kind and warned about (rate-limited), valid ones are used.
+add_executable(test_e2e_node_inputs test_e2e_node_inputs.cpp)
+target_link_libraries(test_e2e_node_inputs PRIVATE teleop_node GTest::gtest_main)
+target_compile_definitions(test_e2e_node_inputs PRIVATE MASTER_NODE_EXE="$<TARGET_FILE:master_node>"
+                           TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(test_e2e_node_inputs master_node)
+add_test(NAME e2e_master_node_input_validation COMMAND test_e2e_node_inputs)
+set_tests_properties(e2e_master_node_input_validation PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
+                     ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)

@@ -1,0 +1,156 @@
+// A real master_node process against this test in the channel_shaper's place (private domain 214):
+// the test reads the node's raw q_m stream and writes the delayed theta_ext_hat stream, mixing
+// valid samples with invalid ones (non-finite values, stamps in the future, before the start).
+// Checks: every invalid sample is dropped and counted by kind, a rate-limited warning is logged,
+// the valid ones are used (the master ends with the last estimate sent), one q_m per tick arrives.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/topic.hpp"
+#include "teleop/dds/writer.hpp"
+#include "teleop/node/node_qos.hpp"
+#include "teleop/runtime/experiment_clock.hpp"
+#include "teleop_msgs.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using teleop::runtime::realtime_ns;
+
+constexpr int kDomain = 214;
+constexpr const char* kPrefix = "e2e_inputs";
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+int wait_exit(pid_t pid, std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);  // our own child, by pid
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+teleop_msgs_EnvEstimate estimate(std::int64_t stamp, double t_exp, double B, double K, double C) {
+  teleop_msgs_EnvEstimate m{};
+  m.source_stamp_ns = stamp;
+  m.t_exp = t_exp;
+  m.theta_ext[0] = B;
+  m.theta_ext[1] = K;
+  m.theta_ext[2] = C;
+  return m;
+}
+
+TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
+  const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "node_inputs";
+  fs::remove_all(out);
+  const std::int64_t start = realtime_ns() + 2'500'000'000LL;
+  const double duration = 2.0;
+
+  teleop::dds::Participant p(kDomain);
+  teleop::dds::Topic<teleop_msgs_MasterState> raw(p, std::string(kPrefix) + "/master_state", teleop_msgs_MasterState_desc);
+  teleop::dds::Topic<teleop_msgs_EnvEstimate> delayed(p, std::string(kPrefix) + "/env_estimate_delayed",
+                                                      teleop_msgs_EnvEstimate_desc);
+  std::atomic<std::uint64_t> q_m_received{0};
+  std::atomic<bool> q_m_ok{true};
+  teleop::dds::Qos rq;
+  rq.reliable().keep_all();
+  teleop::dds::Reader<teleop_msgs_MasterState> reader(p, raw, rq, [&](const teleop_msgs_MasterState& m,
+                                                                      const dds_sample_info_t& si) {
+    ++q_m_received;
+    if (m.n_joints != 2 || si.source_timestamp != m.source_stamp_ns || !std::isfinite(m.q[0])) q_m_ok = false;
+  });
+  teleop::dds::Writer<teleop_msgs_EnvEstimate> writer(p, delayed, teleop::node::raw_writer_qos());
+
+  const pid_t pid = spawn({MASTER_NODE_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                           "--set", "dds.domain=" + std::to_string(kDomain), "--set",
+                           std::string("dds.topic_prefix=") + kPrefix, "--set", "run.window_s=1", "--duration",
+                           std::to_string(duration), "--out", out.string(), "--start-at-ns", std::to_string(start)});
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(writer.wait_for_match(1, std::chrono::seconds(10))) << "master_node's reader did not match";
+  ASSERT_TRUE(reader.wait_for_match(1, std::chrono::seconds(10))) << "master_node's writer did not match";
+
+  // Wait for t = 0.3 s, then send: 20 valid estimates, and 10 invalid ones of three kinds.
+  while (realtime_ns() < start + 300'000'000) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int valid = 0;
+  auto t_now = [&] { return 1e-9 * static_cast<double>(realtime_ns() - start); };
+  auto send = [&](const teleop_msgs_EnvEstimate& m) { ASSERT_EQ(writer.write(m, m.source_stamp_ns), DDS_RETCODE_OK); };
+  for (int i = 0; i < 10; ++i) {
+    const std::int64_t now = realtime_ns();
+    send(estimate(now, t_now(), 3.0, 80.0 + i, -0.1));
+    ++valid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (int i = 0; i < 3; ++i) send(estimate(realtime_ns(), t_now(), nan, 80.0, 0.0));              // non_finite
+  for (int i = 0; i < 3; ++i) send(estimate(realtime_ns() + 1'000'000'000LL, t_now(), 3, 80, 0));   // future stamp
+  for (int i = 0; i < 2; ++i) send(estimate(realtime_ns(), t_now() + 1.0, 3, 80, 0));               // t_exp ahead
+  for (int i = 0; i < 2; ++i) send(estimate(start - 1'000'000'000LL, -1.0, 3, 80, 0));              // before start
+  for (int i = 0; i < 10; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    send(estimate(realtime_ns(), t_now(), 4.5, 100.0, -0.2));  // the last valid one: [4.5, 100, -0.2]
+    ++valid;
+  }
+
+  const int rc = wait_exit(pid, std::chrono::seconds(30));
+  EXPECT_EQ(rc, 0);
+  std::ifstream f(out / "summary.json");
+  ASSERT_TRUE(f) << "no summary";
+  const nlohmann::json s = nlohmann::json::parse(f);
+  const auto& m = s["messages"];
+  EXPECT_EQ(m["dropped_invalid"], 10);
+  EXPECT_EQ(m["invalid_by_kind"]["non_finite"], 3);
+  EXPECT_EQ(m["invalid_by_kind"]["future_stamp"], 5);
+  EXPECT_EQ(m["invalid_by_kind"]["bad_time"], 2);
+  EXPECT_EQ(m["received"], valid);  // every valid sample arrived and was queued
+  EXPECT_EQ(m["accepted"].get<int>() + m["dropped_stale"].get<int>() + m["dropped_duplicate"].get<int>(), valid);
+  EXPECT_EQ(s["theta_ext_rx_final"], nlohmann::json({4.5, 100.0, -0.2}));  // the valid ones were used
+  EXPECT_EQ(s["steps"], 2000);
+  EXPECT_EQ(m["sent"], 2000);
+  EXPECT_EQ(q_m_received.load(), 2000u);  // one q_m per tick reached the "shaper"
+  EXPECT_TRUE(q_m_ok.load());
+  EXPECT_TRUE(s["start"]["matched_before_start"].get<bool>());
+
+  std::ifstream logf(out / "node.log");
+  std::stringstream log;
+  log << logf.rdbuf();
+  const std::string text = log.str();
+  EXPECT_NE(text.find("invalid sample"), std::string::npos) << text;
+  // Rate-limited: the 10 invalid samples, sent within ~10 ms, give one warning line, not ten.
+  std::size_t warnings = 0;
+  for (std::size_t pos = 0; (pos = text.find("invalid sample", pos)) != std::string::npos; ++pos) ++warnings;
+  EXPECT_LE(warnings, 2u);
+}
+
+}  // namespace
