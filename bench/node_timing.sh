@@ -2,7 +2,7 @@
 # Timing of the distributed runtime on this host: channel_shaper + slave_node + master_node at
 # 1 kHz for ~60 s (launch_scripts/run.sh, simulated arms), then each process's period and
 # wake-up lateness statistics, overruns, stalls and CPU use, read from their summaries.
-# Usage: bench/node_timing.sh [--duration S] [--arm simulated|external] [--out DIR]
+# Usage: bench/node_timing.sh [--duration S] [--arm simulated|external] [--rt-priority P] [--out DIR]
 #                             [--build-dir DIR] [--no-build] [CONFIG]
 set -euo pipefail
 
@@ -20,6 +20,7 @@ while [[ $# -gt 0 ]]; do
     --out) OUT=$2; shift 2 ;;
     --build-dir) RUN_ARGS+=(--build-dir "$2"); shift 2 ;;
     --no-build) RUN_ARGS+=(--no-build); shift ;;
+    --rt-priority) RUN_ARGS+=(--rt-priority "$2"); shift 2 ;;
     -h|--help) sed -n '2,6p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "node_timing.sh: unknown option '$1'" >&2; exit 2 ;;
     *) CONFIG=$1; shift ;;

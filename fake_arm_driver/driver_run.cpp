@@ -1,7 +1,11 @@
 #include "driver_run.hpp"
 
+#include <sched.h>
+#include <semaphore.h>
 #include <sys/prctl.h>
+#include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,7 +31,8 @@
 #include "teleop/report/side_report.hpp"
 #include "teleop/runtime/cpu_usage.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
-#include "teleop/runtime/fixed_rate_loop.hpp"
+#include "teleop/runtime/period_stats.hpp"
+#include "teleop/runtime/us_histogram.hpp"
 #include "teleop/runtime/inbox.hpp"
 #include "teleop/runtime/stop_signal.hpp"
 #include "teleop/util/running_stats.hpp"
@@ -41,10 +46,20 @@ constexpr const char* kName = "fake_arm_driver";
 struct Counters {
   std::uint64_t ticks = 0, states_sent = 0, state_send_errors = 0;
   std::uint64_t on_time = 0;   ///< the command of this tick's time (t_exp = t_k) was applied
-  std::uint64_t older = 0;     ///< an older command was applied (this tick's had not arrived)
+  std::uint64_t older = 0;     ///< the deadline passed first: an older command was applied
+  std::uint64_t newer = 0;     ///< the driver was behind: a command of a later tick was applied
   std::uint64_t none = 0;      ///< no command yet: zero torque
+  std::uint64_t behind = 0;    ///< ticks started after their deadline (the driver itself was late)
   RunningStats command_age;    ///< t_k - t_exp of the applied command (s)
 };
+
+/// Sleeps until the listener posts `sem` or CLOCK_MONOTONIC reaches deadline_ns.
+void wait_until(sem_t& sem, std::int64_t deadline_ns) {
+  timespec ts;
+  ts.tv_sec = static_cast<time_t>(deadline_ns / 1000000000LL);
+  ts.tv_nsec = static_cast<long>(deadline_ns % 1000000000LL);
+  sem_clockwait(&sem, CLOCK_MONOTONIC, &ts);  // EINTR / ETIMEDOUT: the caller re-checks
+}
 
 int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
   namespace fs = std::filesystem;
@@ -60,8 +75,11 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
   auto arm = opt.side == "master" ? SimulatedArm::make_master(cfg) : SimulatedArm::make_slave(cfg);
 
   runtime::Inbox<kArmJoints> inbox(4096);
+  sem_t arrived;
+  if (sem_init(&arrived, 0, 0) != 0) throw std::runtime_error("sem_init failed");
   Counters c;
-  nlohmann::json timing;
+  runtime::UsHistogram tick_offset, lateness;  // tick time after t_k; after the deadline when behind
+  runtime::CpuUse cpu;
   std::string stopped_by = "completed";
   {
     dds::Participant participant(cfg.dds.domain);
@@ -85,52 +103,75 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
           a.t_arrival = clock.now();
           a.seq = m.seq;
           inbox.accept(a);
+          sem_post(&arrived);
         });
 
     teleop_msgs_ArmStateMsg msg;
     std::int64_t stamp = runtime::realtime_ns();
     node::fill_arm_state(msg, 0, stamp, 0.0, arm->read());  // the initial state, t_exp = 0
     if (state_writer.write(msg, stamp) != DDS_RETCODE_OK) ++c.state_send_errors;
-    std::fprintf(stderr, "%s: %s arm on %s / %s, %llu ticks at %g Hz, phase %.2f period, start in %.3f s\n", kName,
-                 opt.side.c_str(), state_topic.name().c_str(), command_topic.name().c_str(),
-                 static_cast<unsigned long long>(steps), cfg.run.rate_hz, opt.phase, -clock.now());
+    std::fprintf(stderr, "%s: %s arm on %s / %s, %llu ticks at %g Hz, command deadline %.2f period, start in %.3f s\n",
+                 kName, opt.side.c_str(), state_topic.name().c_str(), command_topic.name().c_str(),
+                 static_cast<unsigned long long>(steps), cfg.run.rate_hz, opt.command_deadline, -clock.now());
 
     prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
-    const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * dt));
-    runtime::FixedRateLoop loop(clock.start_monotonic_ns() + static_cast<std::int64_t>(std::llround(opt.phase * period_ns)),
-                                cfg.run.rate_hz, runtime::MissedTickPolicy::kRunBackToBack, &runtime::stop_flag());
+    if (opt.rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = opt.rt_priority;
+      if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+        std::fprintf(stderr, "%s: SCHED_FIFO priority %d not granted; running with normal priority\n", kName,
+                     opt.rt_priority);
+    }
     LatestSampleReceiver<node::ArmCommandValues> latest(ReceiverPolicy::kNewestByStamp);
     auto offer = [&](const runtime::Arrival<kArmJoints>& a) { latest.offer(a.t_exp, a.values); };
-    const runtime::CpuSample cpu0 = runtime::cpu_sample();
-    runtime::LoopTick tk;
-    while (c.ticks < steps && loop.wait_next(tk)) {
-      const double t = static_cast<double>(tk.k) * dt;
-      inbox.drain_until(t + opt.phase * dt, offer);
+    auto has_command_of = [&](double t) { return latest.has_value() && latest.stamp() >= t - 0.25 * dt; };
+    runtime::CpuSample cpu0 = runtime::cpu_sample();
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      const double t = static_cast<double>(k) * dt;
+      const std::int64_t t_k_ns = clock.monotonic_of(t);
+      const std::int64_t deadline = clock.monotonic_of(t + opt.command_deadline * dt);
+      if (k == 0) {  // sleep to the start in slices, watching for a stop signal
+        while (!runtime::stop_requested() && runtime::monotonic_ns() < t_k_ns)
+          wait_until(arrived, std::min(t_k_ns, runtime::monotonic_ns() + 50'000'000));
+        cpu0 = runtime::cpu_sample();
+      }
+      const std::int64_t entered = runtime::monotonic_ns();
+      if (entered > deadline) {
+        ++c.behind;
+        lateness.add_ns(entered - deadline);
+      }
+      for (;;) {  // the command of t_k, or the deadline
+        inbox.drain_until(1e300, offer);
+        if (runtime::stop_requested() || has_command_of(t) || runtime::monotonic_ns() >= deadline) break;
+        wait_until(arrived, deadline);
+      }
+      if (runtime::stop_requested()) {
+        stopped_by = runtime::stop_signal_name();
+        break;
+      }
+      tick_offset.add_ns(runtime::monotonic_ns() - t_k_ns);
       Vec<kArmJoints> tau = Vec<kArmJoints>::Zero();
       if (latest.has_value()) {
         tau << latest.value()[0], latest.value()[1];
         const double age = t - latest.stamp();
         c.command_age.add(age);
-        if (std::fabs(age) < 0.25 * dt) ++c.on_time;
-        else ++c.older;
+        if (age > 0.25 * dt) ++c.older;
+        else if (age < -0.25 * dt) ++c.newer;
+        else ++c.on_time;
       } else {
         ++c.none;
       }
       arm->write(tau);
       arm->advance(dt);
       stamp = runtime::realtime_ns();
-      node::fill_arm_state(msg, tk.k + 1, stamp, static_cast<double>(tk.k + 1) * dt, arm->read());
+      node::fill_arm_state(msg, k + 1, stamp, static_cast<double>(k + 1) * dt, arm->read());
       if (state_writer.write(msg, stamp) == DDS_RETCODE_OK) ++c.states_sent;
       else ++c.state_send_errors;
       ++c.ticks;
-      loop.end_tick();
     }
-    if (c.ticks < steps && runtime::stop_requested()) stopped_by = runtime::stop_signal_name();
-    timing = loop.timing_json();
-    const runtime::CpuUse cpu = runtime::cpu_use(cpu0, runtime::cpu_sample());
-    timing["cpu_percent"] = cpu.process_percent;
-    timing["loop_thread_cpu_percent"] = cpu.thread_percent;
+    cpu = runtime::cpu_use(cpu0, runtime::cpu_sample());
   }  // reader (listener) first, then writer, topics, participant
+  sem_destroy(&arrived);
 
   std::fprintf(stderr, "%s: %s: %llu ticks (%s), commands on time %llu, older %llu, none %llu, invalid %llu\n", kName,
                opt.side.c_str(), static_cast<unsigned long long>(c.ticks), stopped_by.c_str(),
@@ -143,7 +184,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
         {"stopped_by", stopped_by},
         {"ticks", c.ticks},
         {"steps_planned", steps},
-        {"phase", opt.phase},
+        {"command_deadline", opt.command_deadline},
         {"states_sent", c.states_sent},
         {"state_send_errors", c.state_send_errors},
         {"commands",
@@ -151,10 +192,16 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
           {"invalid", inbox.invalid_total()},
           {"applied_on_time", c.on_time},
           {"applied_older", c.older},
+          {"applied_newer", c.newer},
           {"none_yet", c.none},
           {"age_mean_s", json_number(c.command_age.mean())},
           {"age_max_s", json_number(c.command_age.max())}}},
-        {"timing", timing}};
+        {"timing",
+         {{"tick_after_t_k_us", runtime::PeriodStats::summary_json(tick_offset)},
+          {"ticks_behind", c.behind},
+          {"behind_us", runtime::PeriodStats::summary_json(lateness)},
+          {"cpu_percent", cpu.process_percent},
+          {"cpu", cpu.to_json()}}}};
     std::ofstream(fs::path(opt.out_dir) / "summary.json") << j.dump(2) << "\n";
   }
   return 0;

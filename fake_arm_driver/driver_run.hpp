@@ -1,12 +1,16 @@
 #pragma once
 // One fake arm driver run: the SimulatedArm of one side (make_master: human attached;
-// make_slave: environment attached) on a FixedRateLoop at run.rate_hz, phase-shifted by half a
-// period after the node's ticks. Tick k, at (k + 1/2) dt:
-//   take the newest ArmCommand (the node computed it at t_k = k dt from the state of t_k),
-//   apply it, advance the plant from t_k to t_k + dt (RK4), publish ArmStateMsg{t_exp = t_k + dt}.
-// So the node's tick k + 1 finds the state of its own time, and the loop computes what the
-// simulator computes whenever each message makes its half period. Before the start it publishes
-// the initial state (t_exp = 0; transient-local, so a node that joins later still gets it).
+// make_slave: environment attached) at run.rate_hz. Tick k (k = 0, 1, ...):
+//   wait for the node's ArmCommand of t_k = k dt (t_exp = t_k), at most until (k + d) dt with
+//   d = --command-deadline (0.9); apply the newest command then (the one of t_k, or an older one
+//   when it came too late: counted), advance the plant from t_k to t_k + dt (RK4), publish
+//   ArmStateMsg{t_exp = t_k + dt} at once.
+// So the node's tick k + 1 finds the state of its own time as long as the round trip (command
+// out, state back) fits in d periods, and the loop computes what the simulator computes. When
+// the node is late the plant advances anyway with the last torque, as a real arm would; after a
+// stall of the driver itself the missed ticks run back to back (the plant catches up with the
+// clock). Before the start it publishes the initial state (t_exp = 0; transient-local, so a
+// node that joins later still gets it).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,7 +23,8 @@ struct DriverOptions {
   std::string side;       ///< "master" or "slave"
   std::int64_t start_at_ns = 0;
   double duration_s = 0.0;  ///< > 0 overrides run.duration_s
-  double phase = 0.5;       ///< tick offset after the node's ticks, in periods, in [0, 1)
+  double command_deadline = 0.9;  ///< latest point of tick k, in periods after t_k, in (0, 1)
+  int rt_priority = 0;      ///< > 0: SCHED_FIFO priority of the driver's loop
   std::string out_dir;      ///< summary.json (optional)
   std::string dds_config;
 };

@@ -1,7 +1,7 @@
 // fake_arm_driver: the simulated arm of one side as an external process over DDS, so the nodes'
 // `--arm external` path can be run and tested without hardware (contract: master_node/README.md).
 //   fake_arm_driver --config FILE [--set k=v ...] --side master|slave --start-at-ns N
-//                   [--duration S] [--phase F] [--out DIR] [--dds-config FILE]
+//                   [--duration S] [--command-deadline F] [--rt-priority P] [--out DIR] [--dds-config FILE]
 #include <CLI/CLI.hpp>
 
 #include "driver_run.hpp"
@@ -18,8 +18,12 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::PositiveNumber);
   app.add_option("--duration", opt.duration_s, "override run.duration_s (s)")->check(CLI::PositiveNumber);
-  app.add_option("--phase", opt.phase, "tick offset after the node's ticks, in periods")
-      ->check(CLI::Range(0.0, 0.95))
+  app.add_option("--command-deadline", opt.command_deadline,
+                 "tick k waits for the command of t_k at most this many periods after t_k")
+      ->check(CLI::Range(0.05, 0.95))
+      ->capture_default_str();
+  app.add_option("--rt-priority", opt.rt_priority, "SCHED_FIFO priority of the driver's loop (0: normal)")
+      ->check(CLI::Range(0, 99))
       ->capture_default_str();
   app.add_option("--out", opt.out_dir, "folder for summary.json (optional)");
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");

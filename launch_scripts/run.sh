@@ -24,9 +24,10 @@ BUILD_DIR="${REPO_ROOT}/build"
 DO_BUILD=1
 DO_PLOT=1
 SETS=()
+RT_PRIORITY=0
 START_LEAD_NS=3000000000
 
-usage() { sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "run.sh: $*" >&2; exit 1; }
 need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
 
@@ -36,6 +37,7 @@ while [[ $# -gt 0 ]]; do
     --out) need_value "$@"; OUT=$2; shift 2 ;;
     --set) need_value "$@"; SETS+=("$2"); shift 2 ;;
     --arm) need_value "$@"; ARM=$2; shift 2 ;;
+    --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-build) DO_BUILD=0; shift ;;
     --no-plot) DO_PLOT=0; shift ;;
@@ -46,6 +48,7 @@ while [[ $# -gt 0 ]]; do
 done
 
 case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or external, got '${ARM}'" ;; esac
+[[ "${RT_PRIORITY}" =~ ^[0-9]+$ && ${RT_PRIORITY} -le 98 ]] || die "--rt-priority must be 0..98, got '${RT_PRIORITY}'"
 if [[ -n "${DURATION}" ]] && ! [[ "${DURATION}" =~ ^[0-9]+([.][0-9]+)?$ ]]; then
   die "--duration must be a positive number of seconds, got '${DURATION}'"
 fi
@@ -87,6 +90,14 @@ done
 mkdir -p -- "${OUT}"
 OUT=$(cd -- "${OUT}" && pwd -P)
 export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://${REPO_ROOT}/config/cyclonedds/loopback.xml}"
+NODE_RT=()
+if [[ ${RT_PRIORITY} -gt 0 ]]; then
+  NODE_RT=(--rt-priority "${RT_PRIORITY}")
+  # Cyclone's receive thread runs the listeners that hand samples to the loops: real-time too, one
+  # thread for all sockets so the priority applies (notes on Cyclone 0.10: recvUC cannot be named).
+  recv_prio=$(( RT_PRIORITY > 1 ? RT_PRIORITY - 1 : 1 ))
+  CYCLONEDDS_URI+=",<Threads><Thread Name=\"recv\"><Scheduling><Class>realtime</Class><Priority>${recv_prio}</Priority></Scheduling></Thread></Threads><Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>"
+fi
 
 ARGS=(--config "${CONFIG}")
 for s in "${SETS[@]}"; do ARGS+=(--set "$s"); done
@@ -123,11 +134,11 @@ trap on_signal INT TERM
 
 launch shaper "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}"
 if [[ "${ARM}" == external ]]; then
-  launch arm_slave "${ARM_BIN}" "${ARGS[@]}" --side slave --out "${OUT}/arm_slave" --start-at-ns "${START}"
-  launch arm_master "${ARM_BIN}" "${ARGS[@]}" --side master --out "${OUT}/arm_master" --start-at-ns "${START}"
+  launch arm_slave "${ARM_BIN}" "${ARGS[@]}" --side slave --out "${OUT}/arm_slave" --start-at-ns "${START}" "${NODE_RT[@]}"
+  launch arm_master "${ARM_BIN}" "${ARGS[@]}" --side master --out "${OUT}/arm_master" --start-at-ns "${START}" "${NODE_RT[@]}"
 fi
-launch slave "${SLAVE_BIN}" "${ARGS[@]}" --out "${OUT}/slave" --start-at-ns "${START}" --arm "${ARM}"
-launch master "${MASTER_BIN}" "${ARGS[@]}" --out "${OUT}/master" --start-at-ns "${START}" --arm "${ARM}"
+launch slave "${SLAVE_BIN}" "${ARGS[@]}" --out "${OUT}/slave" --start-at-ns "${START}" --arm "${ARM}" "${NODE_RT[@]}"
+launch master "${MASTER_BIN}" "${ARGS[@]}" --out "${OUT}/master" --start-at-ns "${START}" --arm "${ARM}" "${NODE_RT[@]}"
 
 # key=value from a node's status.txt (written about once a second by the node).
 status_value() {

@@ -20,13 +20,17 @@ e_ps rms <= 4.9e-4 rad per joint; the motion spans ~0.03 rad; theta_ext_hat K ~7
     room for one-tick arrival quantisation, while a loop whose tracking failed is off by the
     motion (~1e-2). With simulated arms the plant advances in lockstep with the loop, so host
     stalls cannot disturb it (the runtime reproduces the simulator to 4 digits here).
-  * With external arms (fake_arm_driver, a separate process ticking half a period after the
-    node) the plant no longer waits for the loop: on ~2 % of the ticks here the command or the
-    state misses its half period (a one-tick actuation delay), which the sgn switching of
-    (3.12)/(3.28) turns into a larger ripple (e_pm joint 2: 95th percentile of |e| 1.7e-3 in
-    this test, 2.8e-3 in a 30 s run with 0-2 s delays and a 15 ms stall; max |e| 1.1e-2 after
-    that stall, when the plant kept the last torque). So with external arms: rms < 5e-3 and the
-    95th percentile of |e| in the final window (telemetry.csv) < 5e-3 rad, robust to a few
+  * With external arms (fake_arm_driver, a separate process) the plant no longer waits for the
+    loop: when the round trip command -> state misses its 0.9 ms the plant gets a one-tick
+    actuation delay, which the sgn switching of (3.12)/(3.28) turns into a larger ripple and a
+    faster drift of the unprojected arm-parameter estimates (digest 10; the simulator's own
+    theta_s_hat_3 reaches 5 by 120 s). Measured without real-time scheduling: ~2 % of ticks
+    missed, e_pm joint 2 95th percentile of |e| 1.7e-3, and one run under CPU contention from
+    other jobs went unstable at 22 s. With SCHED_FIFO (run.sh --rt-priority 40: loops, publisher
+    threads, drivers, Cyclone's receive thread) 0.7 % missed and e_pm rms 5.9e-4 (simulated
+    arms: 5.3e-4). So this test runs with --rt-priority 40 (we run as root here; without the
+    privilege the processes warn and run normally) and the external bounds are rms < 5e-3 and
+    95th percentile of |e| in the final window (telemetry.csv) < 5e-3 rad: robust to a few
     stalls, still 2x below the motion amplitude (0.015 rad) and far below a failed loop, whose
     other symptoms (no tracking of the master, no estimate back) the checks below catch.
   * e_ps alone cannot see a dead forward channel (the slave then tracks q_m(0) = 0 perfectly),
@@ -127,6 +131,8 @@ def run_runtime(args):
            "--build-dir", args.build, "--no-build", "--arm", args.arm]
     if not args.plot:
         cmd.append("--no-plot")
+    if args.arm == "external":
+        cmd += ["--rt-priority", "40"]
     for s in SETS + [f"dds.domain={args.domain}", f"dds.topic_prefix=e2e_{args.arm}"]:
         cmd += ["--set", s]
     print("$ " + " ".join(cmd), flush=True)

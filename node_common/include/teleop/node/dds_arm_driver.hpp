@@ -47,6 +47,8 @@ class DdsArmDriver final : public ArmDriver {
   void write(const JVec& tau_actuator) override;
   /// Writes the queued commands and stops the publisher thread (before stats_json()).
   void stop() { command_pub_.stop(); }
+  /// SCHED_FIFO priority of the command publisher thread; false if not permitted.
+  bool set_realtime(int priority) { return command_pub_.set_realtime(priority); }
 
   const std::string& state_topic() const { return state_topic_name_; }
   const std::string& command_topic() const { return command_topic_name_; }

@@ -236,11 +236,14 @@ class NodeRun {
     if (opt_.rt_priority > 0) {
       sched_param sp{};
       sp.sched_priority = opt_.rt_priority;
-      if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
-        log_->warn("SCHED_FIFO priority {} not granted ({}); running with normal priority", opt_.rt_priority,
-                   std::strerror(errno));
+      const bool loop_ok = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
+      const int err = errno;
+      const bool pub_ok = publisher_->set_realtime(opt_.rt_priority) && (!ext_arm_ || ext_arm_->set_realtime(opt_.rt_priority));
+      if (!loop_ok || !pub_ok)
+        log_->warn("SCHED_FIFO priority {} not granted to the {} ({}); running with normal priority", opt_.rt_priority,
+                   loop_ok ? "publisher thread" : "control loop", std::strerror(loop_ok ? EPERM : err));
       else
-        log_->info("control loop runs SCHED_FIFO priority {}", opt_.rt_priority);
+        log_->info("control loop and publisher thread run SCHED_FIFO priority {}", opt_.rt_priority);
     }
   }
 

@@ -5,6 +5,8 @@
 // source_stamp_ns as the source timestamp (taken by the loop at the tick). Cyclone's write path
 // allocates (2-5 mallocs per write, measured) and takes the writer's lock, which the receive
 // thread also takes for acknowledgements: neither may happen in the loop.
+#include <pthread.h>
+#include <sched.h>
 #include <semaphore.h>
 
 #include <atomic>
@@ -49,6 +51,15 @@ class Publisher {
     stop_.store(true, std::memory_order_release);
     sem_post(&sem_);
     thread_.join();
+  }
+
+  /// SCHED_FIFO `priority` for the publisher thread (the loop's, so the hop adds no preemption).
+  /// False if not permitted.
+  bool set_realtime(int priority) {
+    if (!thread_.joinable()) return false;
+    sched_param sp{};
+    sp.sched_priority = priority;
+    return pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &sp) == 0;
   }
 
   std::uint64_t sent() const { return sent_.load(std::memory_order_relaxed); }
