@@ -10,7 +10,7 @@
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/runtime/inbox.hpp"
-#include "teleop/runtime/master_loop_core.hpp"
+#include "teleop/system/master_loop_core.hpp"
 #include "teleop/runtime/sample_check.hpp"
 #include "teleop_msgs.h"
 
@@ -23,7 +23,7 @@ struct MasterTraits {
   static constexpr const char* kOutSuffix = kMasterStateRaw;
   static constexpr const char* kInSuffix = kEnvEstimateDelayed;
   static constexpr int kInValues = kEnvParams;  // theta_ext_hat = [B, K, C] (3.38)
-  using Core = runtime::MasterLoopCore;
+  using Core = MasterLoopCore;
   using OutMsg = teleop_msgs_MasterState;
   using InMsg = teleop_msgs_EnvEstimate;
 

@@ -11,7 +11,7 @@
 #include "teleop/report/telemetry.hpp"
 #include "teleop/runtime/inbox.hpp"
 #include "teleop/runtime/sample_check.hpp"
-#include "teleop/runtime/slave_loop_core.hpp"
+#include "teleop/system/slave_loop_core.hpp"
 #include "teleop_msgs.h"
 
 namespace teleop::node {
@@ -23,7 +23,7 @@ struct SlaveTraits {
   static constexpr const char* kOutSuffix = kEnvEstimateRaw;
   static constexpr const char* kInSuffix = kMasterStateDelayed;
   static constexpr int kInValues = kArmJoints;  // q_m
-  using Core = runtime::SlaveLoopCore;
+  using Core = SlaveLoopCore;
   using OutMsg = teleop_msgs_EnvEstimate;
   using InMsg = teleop_msgs_MasterState;
 

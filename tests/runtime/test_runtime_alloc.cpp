@@ -14,8 +14,8 @@
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/fixed_rate_loop.hpp"
 #include "teleop/runtime/inbox.hpp"
-#include "teleop/runtime/master_loop_core.hpp"
-#include "teleop/runtime/slave_loop_core.hpp"
+#include "teleop/system/master_loop_core.hpp"
+#include "teleop/system/slave_loop_core.hpp"
 #include "teleop/runtime/telemetry_sink.hpp"
 
 namespace teleop::runtime {

@@ -9,8 +9,8 @@
 
 #include "teleop/config/config_loader.hpp"
 #include "teleop/delay/delay_line.hpp"
-#include "teleop/runtime/master_loop_core.hpp"
-#include "teleop/runtime/slave_loop_core.hpp"
+#include "teleop/system/master_loop_core.hpp"
+#include "teleop/system/slave_loop_core.hpp"
 #include "teleop/sim/closed_loop_sim.hpp"
 #include "teleop/util/seed.hpp"
 

@@ -49,6 +49,19 @@ void for_each_column(const TelemetryRecord& r, TelemetrySide side, F&& f) {
 
 }  // namespace
 
+void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& s) {
+  dst.q_s = s.q_s;
+  dst.q_m_rx = s.q_m_rx;
+  dst.e_ps = s.e_ps;
+  dst.tau_s = s.tau_s;
+  dst.tau_ext = s.tau_ext;
+  dst.tau_ext_hat = s.tau_ext_hat;
+  dst.theta_ext_hat = s.theta_ext_hat;
+  dst.theta_s_hat = s.theta_s_hat;
+  dst.delay_fwd_sample = s.delay_fwd_sample;
+  dst.delay_fwd_eff = s.delay_fwd_eff;
+}
+
 std::vector<std::string> TelemetryWriter::columns(TelemetrySide side) {
   std::vector<std::string> names;
   for_each_column(TelemetryRecord{}, side, [&](const char* n, int i, double) {

@@ -28,6 +28,9 @@ struct TelemetryRecord {
   double delay_fwd_sample = kNaN, delay_fwd_eff = kNaN;
 };
 
+/// Copy the slave side's columns of `slave` into `dst` (the simulator joins both sides' rows).
+void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& slave);
+
 /// Which columns a writer emits.
 enum class TelemetrySide { kMaster, kSlave, kBoth };
 

@@ -1,6 +1,7 @@
 #pragma once
-// The whole closed loop in one process: master arm + master side, forward delay channel, slave arm +
-// slave side, backward delay channel. Deterministic for a seed, as fast as the CPU allows.
+// The whole closed loop in one process: the master side's and the slave side's loop cores (the
+// same per-tick computation master_node and slave_node run) joined by the two delay channels
+// that channel_shaper implements in the runtime. Deterministic for a seed, faster than real time.
 #include <functional>
 #include <memory>
 #include <string>
@@ -9,12 +10,11 @@
 
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/delay/delay_line.hpp"
-#include "teleop/delay/receiver.hpp"
 #include "teleop/plant/simulated_arm.hpp"
-#include "teleop/report/side_report.hpp"
 #include "teleop/report/telemetry.hpp"
-#include "teleop/system/master_side.hpp"
-#include "teleop/system/slave_side.hpp"
+#include "teleop/system/master_loop_core.hpp"
+#include "teleop/system/slave_loop_core.hpp"
+#include "teleop/util/running_stats.hpp"
 
 namespace teleop {
 
@@ -26,11 +26,11 @@ class ClosedLoopSim {
   /// One control period at t = step_index * dt. Returns false once a state diverged.
   bool step();
   /// Run to the configured duration (or divergence), streaming decimated rows to `telemetry`
-  /// (may be null) and calling `progress(t)` about once per simulated second (may be empty).
+  /// (may be null) and calling `progress(t)` once per simulated second (may be empty).
   void run(TelemetryWriter* telemetry, const std::function<void(double)>& progress = {});
 
-  /// Summary keys of the issue (per-side keys plus run keys); wall_s/realtime_factor are added by
-  /// the caller that measured them.
+  /// Summary keys of both sides plus the run and channel keys; wall_s/realtime_factor are added
+  /// by the caller that measured them.
   nlohmann::json summary() const;
 
   double t() const { return static_cast<double>(k_) * dt_; }
@@ -38,24 +38,19 @@ class ClosedLoopSim {
   std::uint64_t total_steps() const { return n_steps_; }
   bool diverged() const { return !divergence_.empty(); }
   const std::string& divergence() const { return divergence_; }
+  /// Both sides' columns of the last step.
   const TelemetryRecord& last_record() const { return rec_; }
 
  private:
-  void check_divergence(const ArmState& ms, const ArmState& ss);
-
   ExperimentConfig cfg_;
   double dt_;
   std::uint64_t n_steps_, k_ = 0, decimation_;
   std::unique_ptr<SimulatedArm> master_arm_, slave_arm_;
-  MasterSide master_;
-  SlaveSide slave_;
+  MasterLoopCore master_;
+  SlaveLoopCore slave_;
   DelayLine<JVec> fwd_;    // q_m, T1
   DelayLine<EnvVec> bwd_;  // theta_ext_hat, T2
-  LatestSampleReceiver<JVec> fwd_rx_;
-  LatestSampleReceiver<EnvVec> bwd_rx_;
-  double fwd_last_sample_delay_ = TelemetryRecord::kNaN, bwd_last_sample_delay_ = TelemetryRecord::kNaN;
-  MasterReport master_report_;
-  SlaveReport slave_report_;
+  RunningStats fwd_requested_, bwd_requested_;
   TelemetryRecord rec_;
   std::string divergence_;
 };

@@ -1,17 +1,12 @@
-#include "teleop/runtime/slave_loop_core.hpp"
+#include "teleop/system/slave_loop_core.hpp"
 
 #include <cmath>
 
-#include "teleop/runtime/divergence.hpp"
+#include "teleop/util/array_eigen.hpp"
 
-namespace teleop::runtime {
+#include "teleop/system/divergence.hpp"
 
-namespace {
-template <std::size_t K, class V>
-void copy_to(std::array<double, K>& dst, const V& src) {
-  for (std::size_t i = 0; i < K; ++i) dst[i] = src(static_cast<int>(i));
-}
-}  // namespace
+namespace teleop {
 
 SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm)
     : bound_(cfg.run.divergence_bound),
@@ -76,4 +71,4 @@ nlohmann::json SlaveLoopCore::report_json() const {
   return j;
 }
 
-}  // namespace teleop::runtime
+}  // namespace teleop

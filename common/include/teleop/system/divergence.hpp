@@ -5,7 +5,7 @@
 #include <sstream>
 #include <string>
 
-namespace teleop::runtime {
+namespace teleop {
 
 /// If some entry of `v` is bad, sets `message` (when still empty) and returns true.
 template <class V>
@@ -24,4 +24,4 @@ bool diverged_entry(const char* name, const V& v, double t, double bound, std::s
   return false;
 }
 
-}  // namespace teleop::runtime
+}  // namespace teleop

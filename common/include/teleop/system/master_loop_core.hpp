@@ -1,6 +1,6 @@
 #pragma once
-// MasterLoopCore: one control period of the master node, exactly the master half of the
-// simulator's step (sim/src/closed_loop_sim.cpp): receive theta_ext_hat(t - T2) (offer), read the
+// MasterLoopCore: one control period of the master side, used by master_node and by the
+// in-process simulator (sim/src/closed_loop_sim.cpp): receive theta_ext_hat(t - T2) (offer), read the
 // arm, MasterSide::step (3.12), write the actuator torque -tau_m (2.15), record, report, check
 // divergence, advance the simulated plant. No DDS, no clocks: the node supplies k and arrivals.
 #include <cstdint>
@@ -17,7 +17,7 @@
 #include "teleop/system/master_side.hpp"
 #include "teleop/util/running_stats.hpp"
 
-namespace teleop::runtime {
+namespace teleop {
 
 class MasterLoopCore {
  public:
@@ -59,4 +59,4 @@ class MasterLoopCore {
   std::string divergence_;
 };
 
-}  // namespace teleop::runtime
+}  // namespace teleop

@@ -1,6 +1,6 @@
 #pragma once
-// SlaveLoopCore: one control period of the slave node, exactly the slave half of the simulator's
-// step (sim/src/closed_loop_sim.cpp): receive q_m(t - T1) (offer), read the arm, SlaveSide::step
+// SlaveLoopCore: one control period of the slave side, used by slave_node and by the simulator
+// (sim/src/closed_loop_sim.cpp): receive q_m(t - T1) (offer), read the arm, SlaveSide::step
 // (reference filter, estimator 3.38 - 3.44, controller 3.28), write tau_s, record, report, check
 // divergence, advance the simulated plant. No DDS, no clocks.
 #include <cstdint>
@@ -17,7 +17,7 @@
 #include "teleop/system/slave_side.hpp"
 #include "teleop/util/running_stats.hpp"
 
-namespace teleop::runtime {
+namespace teleop {
 
 class SlaveLoopCore {
  public:
@@ -56,4 +56,4 @@ class SlaveLoopCore {
   std::string divergence_;
 };
 
-}  // namespace teleop::runtime
+}  // namespace teleop
