@@ -14,20 +14,17 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       arm_(arm),
       sim_arm_(sim_arm),
       side_(cfg, dt_),
-      rx_(cfg.channel.policy),
+      input_(cfg.channel.policy),
       report_(cfg.run) {}
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const EnvVec& theta_ext_hat) {
-  if (!rx_.offer(t_send, theta_ext_hat)) return false;
-  last_sample_delay_ = sample_delay;
-  sample_delay_.add(sample_delay);
-  return true;
+  return input_.offer(t_send, sample_delay, theta_ext_hat);
 }
 
 const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ms = arm_.read();
-  const auto mo = side_.step(ms, rx_.has_value() ? &rx_.value() : nullptr);
+  const auto mo = side_.step(ms, input_.current());
   arm_.write(mo.tau_actuator);  // -tau_m (2.15)
   q_m_ = ms.q;
 
@@ -39,8 +36,8 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   copy_to(rec_.tau_m, mo.tau_m);
   copy_to(rec_.theta_ext_rx, mo.theta_ext_used);
   copy_to(rec_.theta_m_hat, side_.theta_m_hat());
-  rec_.delay_bwd_sample = last_sample_delay_;
-  rec_.delay_bwd_eff = rx_.age(t);
+  rec_.delay_bwd_sample = input_.last_sample_delay();
+  rec_.delay_bwd_eff = input_.age(t);
   report_.observe(rec_, dt_);
 
   check_divergence(ms);
@@ -59,15 +56,8 @@ void MasterLoopCore::check_divergence(const ArmState& ms) {
 }
 
 nlohmann::json MasterLoopCore::report_json() const {
-  MasterReport r = report_;
-  r.delay_bwd.dropped_stale = rx_.dropped_stale() + rx_.dropped_duplicate();
-  nlohmann::json j = r.to_json();
-  auto& d = j["delay_bwd"];
-  d["sample_mean_s"] = json_number(sample_delay_.mean());  // arrival - send of each sample taken into use
-  d["sample_max_s"] = json_number(sample_delay_.max());
-  d["accepted"] = rx_.accepted();
-  d["dropped_duplicate"] = rx_.dropped_duplicate();
-  d["lost"] = nullptr;  // only the channel knows (merged from the shaper)
+  nlohmann::json j = report_.to_json();
+  input_.annotate(j["delay_bwd"]);
   return j;
 }
 

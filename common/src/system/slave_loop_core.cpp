@@ -14,20 +14,17 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       arm_(arm),
       sim_arm_(sim_arm),
       side_(cfg, dt_),
-      rx_(cfg.channel.policy),
+      input_(cfg.channel.policy),
       report_(cfg.run) {}
 
 bool SlaveLoopCore::offer(double t_send, double sample_delay, const JVec& q_m) {
-  if (!rx_.offer(t_send, q_m)) return false;
-  last_sample_delay_ = sample_delay;
-  sample_delay_.add(sample_delay);
-  return true;
+  return input_.offer(t_send, sample_delay, q_m);
 }
 
 const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ss = arm_.read();
-  const auto so = side_.step(ss, rx_.has_value() ? &rx_.value() : nullptr);
+  const auto so = side_.step(ss, input_.current());
   arm_.write(so.tau_s);  // (3.28)
 
   rec_.t = t;
@@ -39,8 +36,8 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   copy_to(rec_.tau_ext_hat, so.tau_ext_hat);
   copy_to(rec_.theta_ext_hat, side_.theta_ext_hat());
   copy_to(rec_.theta_s_hat, side_.theta_s_hat());
-  rec_.delay_fwd_sample = last_sample_delay_;
-  rec_.delay_fwd_eff = rx_.age(t);
+  rec_.delay_fwd_sample = input_.last_sample_delay();
+  rec_.delay_fwd_eff = input_.age(t);
   report_.observe(rec_, dt_);
 
   check_divergence(ss);
@@ -59,15 +56,8 @@ void SlaveLoopCore::check_divergence(const ArmState& ss) {
 }
 
 nlohmann::json SlaveLoopCore::report_json() const {
-  SlaveReport r = report_;
-  r.delay_fwd.dropped_stale = rx_.dropped_stale() + rx_.dropped_duplicate();
-  nlohmann::json j = r.to_json();
-  auto& d = j["delay_fwd"];
-  d["sample_mean_s"] = json_number(sample_delay_.mean());
-  d["sample_max_s"] = json_number(sample_delay_.max());
-  d["accepted"] = rx_.accepted();
-  d["dropped_duplicate"] = rx_.dropped_duplicate();
-  d["lost"] = nullptr;
+  nlohmann::json j = report_.to_json();
+  input_.annotate(j["delay_fwd"]);
   return j;
 }
 

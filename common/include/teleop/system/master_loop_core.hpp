@@ -9,11 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "teleop/config/experiment_config.hpp"
-#include "teleop/delay/receiver.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/report/telemetry.hpp"
+#include "teleop/system/delayed_input.hpp"
 #include "teleop/system/master_side.hpp"
 #include "teleop/util/running_stats.hpp"
 
@@ -37,8 +37,8 @@ class MasterLoopCore {
   const JVec& q_m() const { return q_m_; }  ///< measured at the last tick: what the node sends
   bool diverged() const { return !divergence_.empty(); }
   const std::string& divergence() const { return divergence_; }
-  const LatestSampleReceiver<EnvVec>& receiver() const { return rx_; }
-  const RunningStats& sample_delay() const { return sample_delay_; }
+  const LatestSampleReceiver<EnvVec>& receiver() const { return input_.receiver(); }
+  const RunningStats& sample_delay() const { return input_.sample_delay(); }
   /// MasterReport keys (delay_bwd with effective and per-sample delays, dropped_stale).
   nlohmann::json report_json() const;
 
@@ -50,9 +50,7 @@ class MasterLoopCore {
   ArmDriver& arm_;
   SimulatedArm* sim_arm_;
   MasterSide side_;
-  LatestSampleReceiver<EnvVec> rx_;
-  double last_sample_delay_ = TelemetryRecord::kNaN;
-  RunningStats sample_delay_;
+  DelayedInput<EnvVec> input_;
   MasterReport report_;
   TelemetryRecord rec_;
   JVec q_m_ = JVec::Zero();

@@ -9,11 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "teleop/config/experiment_config.hpp"
-#include "teleop/delay/receiver.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/report/telemetry.hpp"
+#include "teleop/system/delayed_input.hpp"
 #include "teleop/system/slave_side.hpp"
 #include "teleop/util/running_stats.hpp"
 
@@ -35,8 +35,8 @@ class SlaveLoopCore {
   const EnvVec& theta_ext_hat() const { return side_.theta_ext_hat(); }
   bool diverged() const { return !divergence_.empty(); }
   const std::string& divergence() const { return divergence_; }
-  const LatestSampleReceiver<JVec>& receiver() const { return rx_; }
-  const RunningStats& sample_delay() const { return sample_delay_; }
+  const LatestSampleReceiver<JVec>& receiver() const { return input_.receiver(); }
+  const RunningStats& sample_delay() const { return input_.sample_delay(); }
   /// SlaveReport keys (delay_fwd with effective and per-sample delays, dropped_stale).
   nlohmann::json report_json() const;
 
@@ -48,9 +48,7 @@ class SlaveLoopCore {
   ArmDriver& arm_;
   SimulatedArm* sim_arm_;
   SlaveSide side_;
-  LatestSampleReceiver<JVec> rx_;
-  double last_sample_delay_ = TelemetryRecord::kNaN;
-  RunningStats sample_delay_;
+  DelayedInput<JVec> input_;
   SlaveReport report_;
   TelemetryRecord rec_;
   std::string divergence_;
