@@ -14,7 +14,7 @@ DelayLog::DelayLog(const std::string& path, std::size_t ring_capacity) : path_(p
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot open '" + path + "' for writing: " + std::strerror(errno));
   std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
-  std::fputs("direction,seq,send_stamp,arrival,due,release,requested_delay\n", f_);
+  std::fputs("direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp\n", f_);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -64,11 +64,12 @@ void DelayLog::write_batch(const DelayRecord* recs, std::size_t n) {
     const DelayRecord& r = recs[i];
     int rc;
     if (r.released)
-      rc = std::fprintf(f_, "%s,%llu,%.9f,%.9f,%.9f,%.9f,%.9f\n", to_string(r.dir),
-                        static_cast<unsigned long long>(r.seq), r.send, r.arrival, r.due, r.release, r.requested);
+      rc = std::fprintf(f_, "%s,%llu,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", to_string(r.dir),
+                        static_cast<unsigned long long>(r.seq), r.send, r.arrival, r.due, r.release, r.requested,
+                        r.t_exp);
     else
-      rc = std::fprintf(f_, "%s,%llu,%.9f,%.9f,%.9f,,%.9f\n", to_string(r.dir),
-                        static_cast<unsigned long long>(r.seq), r.send, r.arrival, r.due, r.requested);
+      rc = std::fprintf(f_, "%s,%llu,%.9f,%.9f,%.9f,,%.9f,%.9f\n", to_string(r.dir),
+                        static_cast<unsigned long long>(r.seq), r.send, r.arrival, r.due, r.requested, r.t_exp);
     if (rc < 0) write_failed_ = true;
   }
 }

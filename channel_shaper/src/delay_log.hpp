@@ -1,6 +1,7 @@
 #pragma once
-// DelayLog: streams OUT/delays.csv (`direction,seq,send_stamp,arrival,due,release,requested_delay`,
-// seconds since the experiment start; lost samples have an empty release). Producers (the DDS
+// DelayLog: streams OUT/delays.csv (`direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp`,
+// seconds since the experiment start; lost samples have an empty release; t_exp is the sender's
+// nominal tick time, the argument of T(t): `tools/delays_to_trace` turns it into a replay trace). Producers (the DDS
 // listener and the release threads) only copy a record into a bounded ring; a writer thread
 // formats and writes it, so no file I/O happens on the relay path and nothing accumulates.
 #include <condition_variable>
@@ -21,6 +22,7 @@ struct DelayRecord {
   bool released = false;  // false: lost (release column empty)
   std::uint64_t seq = 0;
   double send = 0.0, arrival = 0.0, due = 0.0, release = 0.0, requested = 0.0;
+  double t_exp = 0.0;  // nominal send time (the delay process's argument)
 };
 
 class DelayLog {

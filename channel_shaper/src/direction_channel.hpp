@@ -3,7 +3,11 @@
 //   raw topic --(listener, Cyclone recv thread)--> DelayLine<slot index> + SlotPool
 //   release thread: sleeps until the earliest due time, republishes on the delayed topic with
 //   dds_write_ts(original source stamp), logs every sample to delays.csv.
-// Experiment time: t = (source_stamp_ns - start_ns) * 1e-9; due = t_send + T(t_send) (2.8).
+// Time: a sample is keyed by its nominal tick time t_exp (the sender's k * dt), exactly as the
+// simulator keys it: T is evaluated at t_exp and due = t_exp + T(t_exp) (2.8), no earlier than its
+// arrival. So the runtime's channel is the simulator's channel up to the release error, the
+// smooth process keeps order even when a node catches up after a stall, and a logged run replays
+// exactly through the trace process. (t_send = (source_stamp_ns - start_ns) * 1e-9 is logged too.)
 #include <sys/prctl.h>
 
 #include <chrono>
@@ -122,8 +126,8 @@ class DirectionChannel {
         return;
       }
       const double t_send = exp_time(m.source_stamp_ns, prm_.start_ns);
-      double t_key = t_send;  // DelayProcess requires non-decreasing send times
-      if (has_last_ && t_send < last_t_key_) {
+      double t_key = std::isfinite(m.t_exp) ? m.t_exp : t_send;  // DelayProcess needs non-decreasing times
+      if (has_last_ && t_key < last_t_key_) {
         ++stats_.stamp_regressions;
         t_key = last_t_key_;
       }
@@ -155,7 +159,7 @@ class DirectionChannel {
         notify = !prev_due || due < *prev_due;  // a new earliest sample: wake the release thread
       } else {
         if (slot != SlotPool::kNoSlot) pool_->release(slot);
-        rec = DelayRecord{prm_.dir, false, m.seq, t_send, t_arrival, due, 0.0, requested};
+        rec = DelayRecord{prm_.dir, false, m.seq, t_send, t_arrival, due, 0.0, requested, t_key};
         log_lost = true;
       }
     }
@@ -194,7 +198,7 @@ class DirectionChannel {
         if (writer_.write(out, pool_->stamp(s)) != DDS_RETCODE_OK) ++stats_.write_errors;
         stats_.release_error.add(t_release - e.due);
         log_.add(DelayRecord{prm_.dir, true, e.seq, exp_time(pool_->stamp(s), prm_.start_ns), e.t_arrival, e.due,
-                             t_release, e.requested});
+                             t_release, e.requested, pool_->t_exp(s)});
       }
       lk.lock();
       for (const Entry& e : batch) pool_->release(e.payload);

@@ -257,7 +257,7 @@ TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
   std::ifstream csv(dir_ / "out" / "delays.csv");
   std::string line;
   ASSERT_TRUE(std::getline(csv, line));
-  EXPECT_EQ(line, "direction,seq,send_stamp,arrival,due,release,requested_delay");
+  EXPECT_EQ(line, "direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp");
   std::map<std::string, std::set<std::uint64_t>> seqs;
   std::map<std::string, std::uint64_t> lost_lines;
   while (std::getline(csv, line)) {
@@ -265,13 +265,14 @@ TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) f.push_back(cell);
-    if (f.size() == 6) f.push_back("");  // getline drops a trailing empty cell only; not expected
-    ASSERT_EQ(f.size(), 7u) << line;
+    ASSERT_EQ(f.size(), 8u) << line;
     ASSERT_TRUE(f[0] == "fwd" || f[0] == "bwd") << line;
     EXPECT_TRUE(seqs[f[0]].insert(std::stoull(f[1])).second) << "duplicate " << line;
     const double send = std::stod(f[2]), due = std::stod(f[4]), requested = std::stod(f[6]);
+    const double t_exp = std::stod(f[7]);
     EXPECT_NEAR(requested, kDelay, 1e-12);
-    EXPECT_NEAR(due, send + kDelay, 1e-6);
+    EXPECT_NEAR(due, t_exp + kDelay, 1e-6);  // keyed by the nominal send time, as in the simulator
+    EXPECT_NEAR(t_exp, send, 1e-6);          // this test stamps t_exp from the source stamp
     if (f[5].empty()) {
       ++lost_lines[f[0]];
     } else {

@@ -109,10 +109,10 @@ TEST(DelayLog, StreamsOneLinePerRecordFromSeveralThreads) {
   std::ifstream f(path);
   std::string line;
   ASSERT_TRUE(std::getline(f, line));
-  EXPECT_EQ(line, "direction,seq,send_stamp,arrival,due,release,requested_delay");
+  EXPECT_EQ(line, "direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp");
   int fwd = 0, bwd = 0, empty_release = 0;
   while (std::getline(f, line)) {
-    ASSERT_EQ(std::count(line.begin(), line.end(), ','), 6) << line;
+    ASSERT_EQ(std::count(line.begin(), line.end(), ','), 7) << line;
     if (line.rfind("fwd,", 0) == 0) ++fwd;
     if (line.rfind("bwd,", 0) == 0) ++bwd;
     if (line.find(",,") != std::string::npos) ++empty_release;
