@@ -54,6 +54,10 @@ import subprocess
 import sys
 
 CONFIG = "config/case1_sine.yaml"
+# External arms: the boundary layer sat(delta/phi) instead of sgn (digest 10), the mitigation the
+# README recommends for real arms, whose actuation is not in lockstep with the loop either. With
+# sgn, 1 run in 3 failed the bounds here when a stall delayed commands (ripple and drift grow).
+EXTERNAL_SETS = ["master.boundary_layer=0.05", "slave.boundary_layer=0.05"]
 DURATION = "25"
 SETS = [
     "channel.forward.process=smooth", "channel.forward.max_s=0.5",
@@ -131,9 +135,11 @@ def run_runtime(args):
            "--build-dir", args.build, "--no-build", "--arm", args.arm]
     if not args.plot:
         cmd.append("--no-plot")
+    sets = SETS + [f"dds.domain={args.domain}", f"dds.topic_prefix=e2e_{args.arm}"]
     if args.arm == "external":
         cmd += ["--rt-priority", "40"]
-    for s in SETS + [f"dds.domain={args.domain}", f"dds.topic_prefix=e2e_{args.arm}"]:
+        sets += EXTERNAL_SETS
+    for s in sets:
         cmd += ["--set", s]
     print("$ " + " ".join(cmd), flush=True)
     rc = subprocess.call(cmd, cwd="/")  # run.sh must work from any directory

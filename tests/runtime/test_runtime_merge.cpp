@@ -124,9 +124,9 @@ TEST(CheckCounts, DelaysCsvBoundsWhatMustHaveArrived) {
   const auto path = std::filesystem::temp_directory_path() / ("teleop_delays_" + std::to_string(::getpid()) + ".csv");
   {
     std::ofstream f(path);
-    f << "direction,seq,send_stamp,arrival,due,release,requested_delay\n";
-    for (int i = 0; i < 2000; ++i) f << "fwd," << i << ",0,0,0," << 0.001 * i << ",0.1\n";
-    f << "fwd,2000,0,0,0,,0.1\n";  // lost: no release
+    f << "direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp\n";
+    for (int i = 0; i < 2000; ++i) f << "fwd," << i << ",0,0,0," << 0.001 * i << ",0.1,0\n";
+    f << "fwd,2000,0,0,0,,0.1,0\n";  // lost: no release
   }
   const ReleaseLog log = read_release_log(path.string());
   EXPECT_EQ(log.fwd.size(), 2000u);

@@ -18,24 +18,36 @@ ReleaseLog read_release_log(const std::string& path) {
   ReleaseLog log;
   std::string line;
   int n = 0;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cols;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) cols.push_back(c);
+    if (!l.empty() && l.back() == ',') cols.emplace_back();
+    return cols;
+  };
+  // Columns are found by name in the header, so columns added later (t_exp) do not matter.
   std::getline(f, line);
   ++n;
-  if (line.rfind("direction,", 0) != 0) throw std::runtime_error(path + ":1: expected the delays.csv header");
+  const std::vector<std::string> header = split(line);
+  const auto find = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::runtime_error(path + ":1: delays.csv header has no '" + name + "' column");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t i_dir = find("direction"), i_rel = find("release");
   while (std::getline(f, line)) {
     ++n;
     if (line.empty()) continue;
-    std::vector<std::string> cols;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cols.push_back(c);
-    if (line.back() == ',') cols.emplace_back();
-    if (cols.size() != 7 || (cols[0] != "fwd" && cols[0] != "bwd"))
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected 7 columns starting with fwd or bwd");
-    if (cols[5].empty()) continue;  // lost
+    const std::vector<std::string> cols = split(line);
+    if (cols.size() != header.size() || (cols[i_dir] != "fwd" && cols[i_dir] != "bwd"))
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected " + std::to_string(header.size()) +
+                               " columns with direction fwd or bwd");
+    if (cols[i_rel].empty()) continue;  // lost
     try {
-      (cols[0] == "fwd" ? log.fwd : log.bwd).push_back(std::stod(cols[5]));
+      (cols[i_dir] == "fwd" ? log.fwd : log.bwd).push_back(std::stod(cols[i_rel]));
     } catch (const std::exception&) {
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": release '" + cols[5] + "' is not a number");
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": release '" + cols[i_rel] + "' is not a number");
     }
   }
   std::sort(log.fwd.begin(), log.fwd.end());
