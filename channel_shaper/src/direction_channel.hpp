@@ -118,7 +118,7 @@ class DirectionChannel {
     DelayRecord rec;
     bool log_lost = false, notify = false;
     {
-      std::lock_guard<std::mutex> lk(mu_);
+      std::unique_lock<std::mutex> lk(mu_);
       ++stats_.received;
       if (m.source_stamp_ns != si.source_timestamp) ++stats_.stamp_mismatch;
       if (n > prm_.width) {
@@ -140,6 +140,7 @@ class DirectionChannel {
         std::copy(v, v + n, pool_->values(slot));
       }
       const std::optional<double> prev_due = line_->next_due();
+      const bool line_was_empty = line_->in_flight() == 0;
       double requested = 0.0;
       typename DelayLine<std::uint32_t>::PushResult r;
       try {
@@ -155,7 +156,19 @@ class DirectionChannel {
       last_t_key_ = t_key;
       stats_.requested.add(requested);
       const double due = std::max(t_key + requested, t_arrival);
-      if (r == DelayLine<std::uint32_t>::PushResult::kQueued) {
+      if (r == DelayLine<std::uint32_t>::PushResult::kQueued && line_was_empty && due <= t_arrival) {
+        // Fast path (zero or already elapsed delay, nothing else held): publish from here instead
+        // of waking the release thread, which saves its ~40-50 us wake-up. The line held only this
+        // sample, so order is kept; wmu_ is taken before mu_ is released, as the release thread does.
+        Entry e{};
+        line_->release_due(t_arrival, [&](const Entry& x) { e = x; });
+        std::unique_lock<std::mutex> wl(wmu_);
+        lk.unlock();
+        publish(e, fast_out_);
+        wl.unlock();
+        lk.lock();
+        pool_->release(e.payload);
+      } else if (r == DelayLine<std::uint32_t>::PushResult::kQueued) {
         notify = !prev_due || due < *prev_due;  // a new earliest sample: wake the release thread
       } else {
         if (slot != SlotPool::kNoSlot) pool_->release(slot);
@@ -167,9 +180,22 @@ class DirectionChannel {
     if (log_lost) log_.add(rec);
   }
 
+  using Entry = typename DelayLine<std::uint32_t>::Entry;
+
+  // Republish one released sample with its original source stamp and log it. Caller holds wmu_
+  // and owns the entry's slot (it is released from the pool only afterwards).
+  void publish(const Entry& e, Msg& out) {
+    const std::uint32_t s = e.payload;
+    Traits::rebuild(out, e.seq, pool_->stamp(s), pool_->t_exp(s), pool_->values(s), pool_->count(s));
+    const double t_release = exp_time(realtime_ns(), prm_.start_ns);
+    if (writer_.write(out, pool_->stamp(s)) != DDS_RETCODE_OK) ++stats_.write_errors;
+    stats_.release_error.add(t_release - e.due);
+    log_.add(DelayRecord{prm_.dir, true, e.seq, exp_time(pool_->stamp(s), prm_.start_ns), e.t_arrival, e.due,
+                         t_release, e.requested, pool_->t_exp(s)});
+  }
+
   void release_loop() {
     prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);  // wake within ~us of the deadline, not 50 us later
-    using Entry = typename DelayLine<std::uint32_t>::Entry;
     std::vector<Entry> batch;
     batch.reserve(1024);
     Msg out{};
@@ -190,16 +216,10 @@ class DirectionChannel {
       }
       batch.clear();
       line_->release_due(now, [&](const Entry& e) { batch.push_back(e); });
+      std::unique_lock<std::mutex> wl(wmu_);  // before mu_ is released: writes stay in release order
       lk.unlock();  // the slots of `batch` are ours until released below
-      for (const Entry& e : batch) {
-        const std::uint32_t s = e.payload;
-        Traits::rebuild(out, e.seq, pool_->stamp(s), pool_->t_exp(s), pool_->values(s), pool_->count(s));
-        const double t_release = exp_time(realtime_ns(), prm_.start_ns);
-        if (writer_.write(out, pool_->stamp(s)) != DDS_RETCODE_OK) ++stats_.write_errors;
-        stats_.release_error.add(t_release - e.due);
-        log_.add(DelayRecord{prm_.dir, true, e.seq, exp_time(pool_->stamp(s), prm_.start_ns), e.t_arrival, e.due,
-                             t_release, e.requested, pool_->t_exp(s)});
-      }
+      for (const Entry& e : batch) publish(e, out);
+      wl.unlock();
       lk.lock();
       for (const Entry& e : batch) pool_->release(e.payload);
     }
@@ -209,11 +229,13 @@ class DirectionChannel {
   DelayLog& log_;
   dds::Topic<Msg> raw_topic_, delayed_topic_;
   dds::Writer<Msg> writer_;
-  std::mutex mu_;  // guards line_, pool_ free list, stats_ counters written by on_sample, stop_
+  std::mutex mu_;   // guards line_, pool_ free list, stats_ counters written by on_sample, stop_
+  std::mutex wmu_;  // guards writer_, fast_out_, stats_.release_error/write_errors; taken after mu_
+  Msg fast_out_{};  // the listener's fast-path message buffer
   std::condition_variable cv_;
   std::unique_ptr<DelayLine<std::uint32_t>> line_;
   std::unique_ptr<SlotPool> pool_;
-  DirectionStats stats_;  // release_error and write_errors: release thread only
+  DirectionStats stats_;  // release_error and write_errors: under wmu_
   bool stop_ = false, has_last_ = false;
   double last_t_key_ = 0.0;
   std::thread thread_;
