@@ -46,9 +46,6 @@ struct DirectionParams {
   std::int64_t start_ns = 0; ///< CLOCK_REALTIME ns of t = 0
 };
 
-/// Samples that may be in flight at once: rate * (max delay + 1 s of slack) + 256.
-std::size_t in_flight_capacity(double rate_hz, double max_delay_s);
-
 /// QoS of the raw-topic readers. Reliable: the network must not lose anything (the only loss
 /// is the configured one). KEEP_ALL: a sample is never overwritten in the reader history even
 /// if the listener is briefly held up (keep-last-N drops the oldest samples during stalls,
@@ -76,7 +73,7 @@ class DirectionChannel {
                                   std::to_string(Traits::kMaxValues) + "]");
     auto process = make_delay_process(prm.process, prm.delay_seed);
     stats_.max_delay_s = process->max_delay();
-    stats_.capacity = in_flight_capacity(prm.rate_hz, stats_.max_delay_s);
+    stats_.capacity = delay_line_capacity(prm.rate_hz, stats_.max_delay_s);
     line_ = std::make_unique<DelayLine<std::uint32_t>>(std::move(process), prm.process.loss, prm.loss_seed,
                                                        stats_.capacity);
     pool_ = std::make_unique<SlotPool>(stats_.capacity, prm.width);

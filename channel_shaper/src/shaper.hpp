@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "teleop/dds/topic.hpp"
 #include "teleop/config/experiment_config.hpp"
 
 namespace teleop::shaper {
@@ -20,8 +21,8 @@ struct ShaperOptions {
   double grace_s = 1.0;                  ///< keep releasing this long after start + duration
 };
 
-/// "<prefix>/<suffix>", checked against Cyclone's topic name rules; throws std::invalid_argument.
-std::string topic_name(const std::string& prefix, const std::string& suffix);
+/// `prefix/suffix`, validated (the DDS layer's one definition).
+using dds::topic_name;
 
 /// Runs until start + duration + grace or until `stop_signal` becomes non-zero (its value is
 /// reported as the exit reason). Writes OUT/delays.csv and OUT/summary.json. Throws on setup errors.

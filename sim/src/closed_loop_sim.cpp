@@ -7,13 +7,6 @@
 
 namespace teleop {
 
-namespace {
-std::size_t channel_capacity(const DelayProcessConfig& c, double rate_hz) {
-  const double max_delay = make_delay_process(c, 0)->max_delay();
-  return static_cast<std::size_t>(std::ceil(rate_hz * (max_delay + 1.0))) + 16;
-}
-}  // namespace
-
 ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg)
     : cfg_(cfg),
       dt_(1.0 / cfg.run.rate_hz),
@@ -25,10 +18,10 @@ ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg)
       slave_(cfg, *slave_arm_, slave_arm_.get()),
       fwd_(make_delay_process(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardDelay)),
            cfg.channel.forward.loss, derive_seed(cfg.run.seed, SeedStream::kForwardLoss),
-           channel_capacity(cfg.channel.forward, cfg.run.rate_hz)),
+           delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.forward, 0)->max_delay())),
       bwd_(make_delay_process(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardDelay)),
            cfg.channel.backward.loss, derive_seed(cfg.run.seed, SeedStream::kBackwardLoss),
-           channel_capacity(cfg.channel.backward, cfg.run.rate_hz)) {}
+           delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.backward, 0)->max_delay())) {}
 
 bool ClosedLoopSim::step() {
   if (diverged() || k_ >= n_steps_) return false;

@@ -21,6 +21,7 @@
 using namespace teleop::shaper;
 using teleop::derive_seed;
 using teleop::SeedStream;
+using teleop::delay_line_capacity;
 
 TEST(LatencyHistogram, QuantilesBracketExactOrderStatistics) {
   std::mt19937_64 rng(3);
@@ -78,10 +79,10 @@ TEST(SlotPool, HandsOutEachSlotOnceUntilReleased) {
 }
 
 TEST(InFlightCapacity, CoversRateTimesMaxDelay) {
-  EXPECT_GE(in_flight_capacity(1000.0, 200.0), 200000u);
-  EXPECT_GE(in_flight_capacity(1000.0, 0.0), 1u);
-  EXPECT_THROW(in_flight_capacity(0.0, 1.0), std::invalid_argument);
-  EXPECT_THROW(in_flight_capacity(1000.0, std::nan("")), std::invalid_argument);
+  EXPECT_GE(delay_line_capacity(1000.0, 200.0), 200000u);
+  EXPECT_GE(delay_line_capacity(1000.0, 0.0), 1u);
+  EXPECT_THROW(delay_line_capacity(0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(delay_line_capacity(1000.0, std::nan("")), std::invalid_argument);
 }
 
 TEST(DelayLog, StreamsOneLinePerRecordFromSeveralThreads) {

@@ -34,7 +34,7 @@ ExperimentConfig config(const std::vector<std::string>& extra) {
 }
 
 std::size_t capacity(const DelayProcessConfig& c, double rate) {
-  return static_cast<std::size_t>(std::ceil(rate * (make_delay_process(c, 0)->max_delay() + 1.0))) + 16;
+  return delay_line_capacity(rate, make_delay_process(c, 0)->max_delay());
 }
 
 // Both node cores and the simulator's channel: DelayLines with the simulator's seeds, released at

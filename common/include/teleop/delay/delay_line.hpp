@@ -2,6 +2,7 @@
 // A one-direction delay channel: holds each sample until send time + T(send time), with loss.
 // Header-only template; storage is reserved up front, so push/release never allocate.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -13,6 +14,16 @@
 #include "teleop/delay/delay_process.hpp"
 
 namespace teleop {
+
+/// Samples a DelayLine must hold at rate_hz when delays reach max_delay_s: one second of margin
+/// plus a fixed slack. Throws std::invalid_argument for a non-positive rate or a bad delay.
+inline std::size_t delay_line_capacity(double rate_hz, double max_delay_s) {
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
+    throw std::invalid_argument("delay_line_capacity: rate_hz must be finite and > 0");
+  if (!(max_delay_s >= 0.0) || !std::isfinite(max_delay_s))
+    throw std::invalid_argument("delay_line_capacity: max delay must be finite and >= 0");
+  return static_cast<std::size_t>(std::ceil(rate_hz * (max_delay_s + 1.0))) + 256;
+}
 
 template <typename Payload>
 class DelayLine {

@@ -16,6 +16,9 @@ namespace teleop::dds {
 /// Cyclone 0.10.2 accepts topic names made of letters, digits, '_' and '/', not starting with
 /// a digit (checked here: '-', '.', ':', ' ', '*', '?' are rejected with BAD_PARAMETER).
 bool is_valid_topic_name(const std::string& name);
+/// `prefix/suffix`, checked with is_valid_topic_name; throws std::invalid_argument naming the
+/// prefix (dds.topic_prefix) when Cyclone would reject the result.
+std::string topic_name(const std::string& prefix, const std::string& suffix);
 
 template <typename T>
 class Topic {

@@ -10,6 +10,8 @@
 //   <prefix>/S/arm_command         node -> driver (ArmCommand)
 #include <string>
 
+#include "teleop/dds/topic.hpp"
+
 namespace teleop::node {
 
 inline constexpr const char* kMasterStateRaw = "master_state";
@@ -19,8 +21,8 @@ inline constexpr const char* kEnvEstimateDelayed = "env_estimate_delayed";
 inline constexpr const char* kArmState = "arm_state";
 inline constexpr const char* kArmCommand = "arm_command";
 
-/// "<prefix>/<suffix>"; throws std::invalid_argument naming dds.topic_prefix if Cyclone would reject it.
-std::string topic_name(const std::string& prefix, const std::string& suffix);
+/// `prefix/suffix`, validated (the DDS layer's one definition).
+using dds::topic_name;
 /// "<prefix>/<side>/<suffix>" (side "master" or "slave").
 std::string arm_topic_name(const std::string& prefix, const std::string& side, const std::string& suffix);
 
