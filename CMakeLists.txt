@@ -10,6 +10,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Developers' rebuilds go through ccache when it is installed (CI builds without it).
+find_program(TELEOP_CCACHE ccache)
+if(TELEOP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${TELEOP_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${TELEOP_CCACHE})
+endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
