@@ -55,6 +55,9 @@ inline constexpr EnumName<DelayProcessConfig::Kind> kProcessNames[] = {
     {DelayProcessConfig::Kind::kSmooth, "smooth"},
     {DelayProcessConfig::Kind::kTrace, "trace"}};
 
+inline constexpr EnumName<DriverSafeAction> kDriverSafeActionNames[] = {
+    {DriverSafeAction::kHoldDamped, "hold_damped"}, {DriverSafeAction::kZeroTorque, "zero_torque"}};
+
 template <class E, std::size_t N>
 const char* enum_name(E value, const EnumName<E> (&names)[N]) {
   for (const auto& n : names)
@@ -87,6 +90,14 @@ void visit_arm_controller(V& v, A& a) {
   });
   v.list("q0", a.q0, Shape::kListOrScalar);
   v.list("qdot0", a.qdot0, Shape::kListOrScalar);
+}
+
+template <class V, class L>
+void visit_arm_limits(V& v, L& l) {
+  v.list("tau_max", l.tau_max, Shape::kListOrScalar);
+  v.list("qdot_max", l.qdot_max, Shape::kListOrScalar);
+  v.list("q_min", l.q_min, Shape::kListOrScalar);
+  v.list("q_max", l.q_max, Shape::kListOrScalar);
 }
 
 template <class V, class D>
@@ -165,6 +176,18 @@ void visit_experiment(V& v, Cfg& c) {
     v.enumeration("policy", c.channel.policy, kPolicyNames);
     v.section("forward", [&] { visit_delay_process(v, c.channel.forward); });
     v.section("backward", [&] { visit_delay_process(v, c.channel.backward); });
+  });
+  v.section("safety", [&] {
+    v.section("master", [&] { visit_arm_limits(v, c.safety.master); });
+    v.section("slave", [&] { visit_arm_limits(v, c.safety.slave); });
+    v.field("jump_margin_rad", c.safety.jump_margin_rad);
+    v.list("hold_kp", c.safety.hold_kp, Shape::kListOrScalar);
+    v.list("hold_kd", c.safety.hold_kd, Shape::kListOrScalar);
+    v.field("ramp_s", c.safety.ramp_s);
+    v.field("fault_log_ticks", c.safety.fault_log_ticks);
+    v.field("driver_deadline_periods", c.safety.driver_deadline_periods);
+    v.enumeration("driver_safe_action", c.safety.driver_safe_action, kDriverSafeActionNames);
+    v.list("driver_damping", c.safety.driver_damping, Shape::kListOrScalar);
   });
   v.section("dds", [&] {
     v.field("domain", c.dds.domain);

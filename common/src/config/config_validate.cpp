@@ -238,6 +238,41 @@ void check_delay(const Checks& c, const std::string& dir, const DelayProcessConf
   }
 }
 
+void check_limits(const Checks& c, const std::string& side, const ArmLimitsConfig& l,
+                  const ArmControllerConfig& a) {  // issue 6 §1
+  const std::string k = "safety." + side;
+  c.greater(k + ".tau_max", l.tau_max, 0.0);
+  c.greater(k + ".qdot_max", l.qdot_max, 0.0);
+  c.ordered(k + ".q_min", l.q_min, k + ".q_max", l.q_max);
+  for (std::size_t i = 0; i < l.q_min.size(); ++i)
+    if (!(l.q_min[i] < l.q_max[i]))
+      c.fail(k + ".q_min", "must be < " + k + ".q_max element-wise (got " + indexed("q_min", i) + "=" +
+                               format_double(l.q_min[i]) + ", " + indexed("q_max", i) + "=" +
+                               format_double(l.q_max[i]) + ")");
+  c.inside(k + ".q_min", k + ".q_max", "must contain the initial position " + side + ".q0", "q0", a.q0,
+           k + ".q_min", l.q_min, k + ".q_max", l.q_max);
+  for (std::size_t i = 0; i < a.qdot0.size(); ++i)
+    if (!(std::abs(a.qdot0[i]) < l.qdot_max[i]))
+      c.fail(k + ".qdot_max", "must exceed |" + side + ".qdot0| element-wise (got " + indexed("qdot0", i) + "=" +
+                                  format_double(a.qdot0[i]) + ")");
+}
+
+void check_safety(const Checks& c, const ExperimentConfig& cfg) {
+  const SafetyConfig& s = cfg.safety;
+  check_limits(c, "master", s.master, cfg.master);
+  check_limits(c, "slave", s.slave, cfg.slave);
+  c.at_least("safety.jump_margin_rad", s.jump_margin_rad, 0.0);
+  c.at_least("safety.hold_kp", s.hold_kp, 0.0);
+  c.at_least("safety.hold_kd", s.hold_kd, 0.0);
+  c.at_least("safety.ramp_s", s.ramp_s, 0.0);
+  if (s.fault_log_ticks < 1 || s.fault_log_ticks > 100000)
+    c.fail("safety.fault_log_ticks", "must be in 1..100000 (got " + std::to_string(s.fault_log_ticks) + ")");
+  if (s.driver_deadline_periods < 1 || s.driver_deadline_periods > 100000)
+    c.fail("safety.driver_deadline_periods",
+           "must be in 1..100000 (got " + std::to_string(s.driver_deadline_periods) + ")");
+  c.at_least("safety.driver_damping", s.driver_damping, 0.0);
+}
+
 void check_dds(const Checks& c, const DdsConfig& d) {
   if (d.domain < 0 || d.domain > 232)
     c.fail("dds.domain", "must be a DDS domain id in 0..232 (got " + std::to_string(d.domain) + ")");
@@ -267,6 +302,7 @@ void validate(const ExperimentConfig& cfg) {
   check_estimator(c, cfg.estimator);
   check_delay(c, "channel.forward", cfg.channel.forward);
   check_delay(c, "channel.backward", cfg.channel.backward);
+  check_safety(c, cfg);
   check_dds(c, cfg.dds);
 }
 

@@ -116,6 +116,38 @@ struct RunConfig {
   double divergence_bound = 1e3;   // |state| above this (or non-finite) = diverged
 };
 
+/// Limits of one arm (issue 6 §1). Commands are saturated at tau_max (counted); a measured
+/// |qdot| above qdot_max or q outside [q_min, q_max] is a fault (safe stop). Received positions
+/// outside [q_min, q_max] are dropped on the wire. Defaults sit well above the thesis's peaks
+/// (tau about 34 / 12 N m, |q| about 0.03 rad) so the default experiments are unaffected.
+struct ArmLimitsConfig {
+  JointArray tau_max{100.0, 50.0};   // N m, per joint
+  JointArray qdot_max{3.0, 3.0};     // rad/s
+  JointArray q_min{-2.9, -2.9};      // rad: joint limits
+  JointArray q_max{2.9, 2.9};
+};
+
+/// What an arm driver does when its command stream stops (the driver-contract deadline).
+enum class DriverSafeAction { kHoldDamped, kZeroTorque };
+
+struct SafetyConfig {  // issue 6: bounded commands, plausibility on the wire, safe modes
+  ArmLimitsConfig master, slave;
+  /// A received position may move at most qdot_max * (t_exp - t_exp_last) + jump_margin_rad
+  /// from the last accepted sample of the same stream.
+  double jump_margin_rad = 0.05;
+  /// Safe mode (hold with damping): tau = G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot, saturated.
+  JointArray hold_kp{20.0, 5.0};     // N m/rad
+  JointArray hold_kd{5.0, 1.0};      // N m s/rad
+  /// Leaving safe mode: the reference ramps from the held position to the live one over ramp_s.
+  double ramp_s = 1.0;
+  /// Ticks of state kept for the fault record in summary.json (libfranka's ControlException log).
+  std::uint64_t fault_log_ticks = 50;
+  /// Arm-driver deadline: no fresh command (driver) or state (node) for this many periods.
+  std::uint64_t driver_deadline_periods = 20;
+  DriverSafeAction driver_safe_action = DriverSafeAction::kHoldDamped;
+  JointArray driver_damping{5.0, 1.0};  // N m s/rad: the driver's hold_damped action, tau = -d qdot
+};
+
 struct DdsConfig {  // used by the DDS runtime (issue 3); the simulator ignores it
   int domain = 0;
   std::string topic_prefix = "teleop";
@@ -133,6 +165,7 @@ struct ExperimentConfig {
   SlaveConfig slave;
   EstimatorConfig estimator;
   ChannelConfig channel;
+  SafetyConfig safety;
   DdsConfig dds;
 };
 

@@ -1,6 +1,8 @@
 #pragma once
 // Hardware-interface split (as in ros2_control): a node reads the arm's state and writes a torque
 // command. Implemented by the built-in simulated arm and by the DDS proxy of an external driver.
+#include <cstdint>
+
 #include "teleop/types.hpp"
 #include "teleop/config/experiment_config.hpp"
 
@@ -13,6 +15,9 @@ struct ArmState {
   JVec qdot = JVec::Zero();           ///< joint velocities (rad/s)
   JVec tau_interaction = JVec::Zero();  ///< measured interaction torque: tau_hum (master) / tau_ext (slave)
   Eigen::Matrix<bool, kArmJoints, 1> in_contact = Eigen::Matrix<bool, kArmJoints, 1>::Constant(true);
+  /// Control periods since the driver last delivered a fresh state (0: fresh for this tick).
+  /// A core that sees safety.driver_deadline_periods or more stops safely (issue 6 §1).
+  std::uint64_t periods_since_update = 0;
 };
 
 class ArmDriver {
