@@ -42,7 +42,7 @@ TEST(FixedRateLoop, BackToBackRunsEveryMissedTickAndCountsIt) {
   for (int i = 0; i < 60; ++i) {
     ASSERT_TRUE(loop.wait_next(tk));
     EXPECT_EQ(tk.k, expected_k++);  // no tick is skipped
-    if (tk.k == 5) stall_ms(30);    // work of tick 5 ends >= 29 periods after tick 6's deadline
+    if (i == 5) stall_ms(30);  // by iteration: a host stall may already have skipped index 5    // work of tick 5 ends >= 29 periods after tick 6's deadline
     loop.end_tick();
   }
   EXPECT_EQ(loop.skipped(), 0u);
@@ -66,7 +66,7 @@ TEST(FixedRateLoop, SkipPolicyDropsMissedTicksAndCountsThem) {
       if (tk.k > last_k + 1) jumped = true;
     }
     last_k = tk.k;
-    if (tk.k == 5) stall_ms(30);
+    if (i == 5) stall_ms(30);  // by iteration: a host stall may already have skipped index 5
     loop.end_tick();
   }
   EXPECT_TRUE(jumped);
