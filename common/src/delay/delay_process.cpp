@@ -40,4 +40,9 @@ std::unique_ptr<DelayProcess> make_delay_process(const DelayProcessConfig& cfg, 
                               std::to_string(static_cast<int>(cfg.kind)));
 }
 
+LossModel make_loss_model(const DelayProcessConfig& cfg, std::uint64_t seed) {
+  if (cfg.loss_model == LossModelKind::kGilbertElliott) return LossModel::gilbert_elliott(cfg.ge, seed, cfg.outage);
+  return LossModel::bernoulli(cfg.loss, seed, cfg.outage);
+}
+
 }  // namespace teleop

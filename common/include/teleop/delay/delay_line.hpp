@@ -1,5 +1,6 @@
 #pragma once
-// A one-direction delay channel: holds each sample until send time + T(send time), with loss.
+// A one-direction delay channel: holds each sample until send time + T(send time), with loss
+// decided by a LossModel (Bernoulli or Gilbert-Elliott, plus outage windows).
 // Header-only template; storage is reserved up front, so push/release never allocate.
 #include <algorithm>
 #include <cmath>
@@ -7,11 +8,12 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
-#include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "teleop/delay/delay_process.hpp"
+#include "teleop/delay/loss_model.hpp"
 
 namespace teleop {
 
@@ -39,12 +41,15 @@ class DelayLine {
   enum class PushResult { kQueued, kLost, kOverflow };
 
   /// `capacity`: samples that may be in flight at once (e.g. rate * max_delay + margin).
-  DelayLine(std::unique_ptr<DelayProcess> process, double loss, std::uint64_t loss_seed,
-            std::size_t capacity);
+  DelayLine(std::unique_ptr<DelayProcess> process, LossModel loss, std::size_t capacity);
+  /// Independent loss with probability `loss` (LossModel::bernoulli).
+  DelayLine(std::unique_ptr<DelayProcess> process, double loss, std::uint64_t loss_seed, std::size_t capacity)
+      : DelayLine(std::move(process), LossModel::bernoulli(loss, loss_seed), capacity) {}
 
-  /// Draw T(t_send) (always, so the delay sequence does not depend on loss), then lose the
-  /// sample with probability `loss` or queue it. kOverflow means capacity was exceeded: the
-  /// sample is not queued and overflow() counts it (callers treat it as an error).
+  /// Draw T(t_send) (always, so the delay sequence does not depend on loss), then advance the
+  /// loss model once (one sample, in push order) and lose the sample or queue it. kOverflow means
+  /// capacity was exceeded: the sample is not queued and overflow() counts it (callers treat it
+  /// as an error).
   PushResult push(double t_send, double t_arrival, std::uint64_t seq, const Payload& payload,
                   double* requested_out = nullptr);
 
@@ -56,9 +61,10 @@ class DelayLine {
   std::size_t in_flight() const { return heap_.size(); }
   std::size_t capacity() const { return capacity_; }
   std::uint64_t pushed() const { return pushed_; }
-  std::uint64_t lost() const { return lost_; }
+  std::uint64_t lost() const { return loss_.lost(); }
   std::uint64_t released() const { return released_; }
   std::uint64_t overflow() const { return overflow_; }
+  const LossModel& loss_model() const { return loss_; }
 
  private:
   struct Slot {
@@ -71,21 +77,17 @@ class DelayLine {
     }
   };
   std::unique_ptr<DelayProcess> process_;
-  double loss_;
-  std::mt19937_64 loss_rng_;
-  std::uniform_real_distribution<double> unit_{0.0, 1.0};
+  LossModel loss_;
   std::size_t capacity_;
   std::vector<Slot> heap_;
-  std::uint64_t order_ = 0, pushed_ = 0, lost_ = 0, released_ = 0, overflow_ = 0;
+  std::uint64_t order_ = 0, pushed_ = 0, released_ = 0, overflow_ = 0;
 };
 
 // ---- implementation ----
 template <typename Payload>
-DelayLine<Payload>::DelayLine(std::unique_ptr<DelayProcess> process, double loss,
-                              std::uint64_t loss_seed, std::size_t capacity)
-    : process_(std::move(process)), loss_(loss), loss_rng_(loss_seed), capacity_(capacity) {
+DelayLine<Payload>::DelayLine(std::unique_ptr<DelayProcess> process, LossModel loss, std::size_t capacity)
+    : process_(std::move(process)), loss_(std::move(loss)), capacity_(capacity) {
   if (!process_) throw std::invalid_argument("DelayLine: null delay process");
-  if (!(loss >= 0.0 && loss < 1.0)) throw std::invalid_argument("DelayLine: loss must be in [0, 1)");
   if (capacity == 0) throw std::invalid_argument("DelayLine: capacity must be positive");
   heap_.reserve(capacity);
 }
@@ -98,11 +100,7 @@ typename DelayLine<Payload>::PushResult DelayLine<Payload>::push(double t_send, 
   ++pushed_;
   const double requested = process_->delay_at(t_send);
   if (requested_out) *requested_out = requested;
-  const bool lose = loss_ > 0.0 && unit_(loss_rng_) < loss_;
-  if (lose) {
-    ++lost_;
-    return PushResult::kLost;
-  }
+  if (loss_.lose(t_send)) return PushResult::kLost;
   if (heap_.size() >= capacity_) {
     ++overflow_;
     return PushResult::kOverflow;

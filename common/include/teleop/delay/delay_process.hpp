@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "teleop/delay/loss_model.hpp"
+
 namespace teleop {
 
 /// Configuration of one direction's delay process. `kind` selects which fields matter.
@@ -20,7 +22,10 @@ struct DelayProcessConfig {
   double max_rate = 0.5;    ///< kSmooth: bound r on |dT/dt|, 0 < r < 1 (order kept)
   std::string trace_path;   ///< kTrace: CSV with header `t,delay` (seconds)
   std::vector<double> trace_t, trace_delay;  ///< kTrace: filled from the CSV by the config loader (or tests)
-  double loss = 0.0;        ///< independent loss probability per sample, in [0, 1)
+  double loss = 0.0;        ///< loss_model bernoulli: independent loss probability per sample, in [0, 1)
+  LossModelKind loss_model = LossModelKind::kBernoulli;
+  GilbertElliottParams ge;          ///< loss_model gilbert_elliott: the two-state chain
+  std::vector<OutageWindow> outage; ///< windows of t_send in which every sample is lost (ordered, disjoint)
 };
 
 const char* to_string(DelayProcessConfig::Kind kind);
@@ -37,5 +42,8 @@ class DelayProcess {
 
 /// Build the process described by `cfg`, seeded with `seed` (reproducible).
 std::unique_ptr<DelayProcess> make_delay_process(const DelayProcessConfig& cfg, std::uint64_t seed);
+
+/// Build the loss model of `cfg` (loss_model, loss or ge, outage), seeded with the direction's loss seed.
+LossModel make_loss_model(const DelayProcessConfig& cfg, std::uint64_t seed);
 
 }  // namespace teleop
