@@ -101,7 +101,10 @@ channel:                    # T1: q_m master -> slave; T2: theta_ext_hat slave -
     hold_s: 1.0             # s: used only by process piecewise
     max_rate: 0.5           # |dT/dt| <= 0.5 < 1: samples arrive in order (digest 9)
     trace_path: ""          # used only by process trace (header t,delay)
+    loss_model: bernoulli   # independent loss (gilbert_elliott: bursts from the ge chain)
     loss: 0.0               # loss probability per sample (the thesis has none)
+    ge: {p_good_to_bad: 0.0, p_bad_to_good: 1.0, loss_good: 0.0, loss_bad: 1.0}  # used only by gilbert_elliott
+    outage: []              # [[start_s, end_s], ...] of t_exp in which every sample is lost
   backward:                 # T2(t)
     process: smooth         # (digest 9)
     value_s: 0.0
@@ -110,7 +113,10 @@ channel:                    # T1: q_m master -> slave; T2: theta_ext_hat slave -
     hold_s: 1.0
     max_rate: 0.5           # (digest 9)
     trace_path: ""
+    loss_model: bernoulli
     loss: 0.0
+    ge: {p_good_to_bad: 0.0, p_bad_to_good: 1.0, loss_good: 0.0, loss_bad: 1.0}
+    outage: []
 
 dds:                        # DDS runtime only; the simulator ignores it
   domain: 0                 # DDS domain id, 0..232

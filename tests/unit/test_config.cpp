@@ -210,7 +210,7 @@ TEST_P(ShippedConfig, LoadsAndListsEveryKey) {
 
 INSTANTIATE_TEST_SUITE_P(All, ShippedConfig,
                          ::testing::Values("case1_sine.yaml", "case2_square.yaml", "mismatch_5pct.yaml",
-                                           "delay200.yaml"));
+                                           "delay200.yaml", "bursty_loss.yaml"));
 
 TEST(ShippedConfigs, Case1IsTheDefaultExperiment) {
   ExperimentConfig c = load_experiment_config(kConfigDir + "/case1_sine.yaml");
@@ -236,6 +236,26 @@ TEST(ShippedConfigs, MismatchStartsFivePercentLow) {
     for (int i = 0; i < kArmParams; ++i)  // the thesis rounds 0.11875 to 0.1188
       EXPECT_NEAR(a->theta_hat0[i], 0.95 * theta[i], 1e-4) << i;
   }
+}
+
+TEST(ShippedConfigs, BurstyLossIsCase1WithGilbertElliottLossAndOneOutage) {
+  const ExperimentConfig c = load_experiment_config(kConfigDir + "/bursty_loss.yaml");
+  const ExperimentConfig case1 = load_experiment_config(kConfigDir + "/case1_sine.yaml");
+  for (const DelayProcessConfig* d : {&c.channel.forward, &c.channel.backward}) {
+    EXPECT_EQ(d->loss_model, LossModelKind::kGilbertElliott);
+    const double pi_b = d->ge.p_good_to_bad / (d->ge.p_good_to_bad + d->ge.p_bad_to_good);
+    EXPECT_NEAR(pi_b * d->ge.loss_bad + (1.0 - pi_b) * d->ge.loss_good, 0.2, 1e-12);  // 20 % average loss
+    EXPECT_NEAR(1.0 / d->ge.p_bad_to_good, 50.0, 1e-9);                                // mean burst, samples
+    ASSERT_EQ(d->outage.size(), 1u);
+    EXPECT_DOUBLE_EQ(d->outage[0].end_s - d->outage[0].start_s, 2.0);
+    EXPECT_LT(d->outage[0].end_s, c.run.duration_s);
+  }
+  ExperimentConfig same = c;  // everything else is Case 1
+  same.run.name = case1.run.name;
+  same.source_file = case1.source_file;
+  same.channel.forward = case1.channel.forward;
+  same.channel.backward = case1.channel.backward;
+  EXPECT_EQ(to_yaml(same), to_yaml(case1));
 }
 
 TEST(ShippedConfigs, Delay200UsesOrderKeepingLongDelays) {
@@ -336,6 +356,23 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"channel:\n  forward:\n    hold_s: 0\n", "channel.forward.hold_s", "must be > 0"},
         BadCase{"channel:\n  forward:\n    loss: 1\n", "channel.forward.loss", "[0, 1)"},
         BadCase{"channel:\n  backward:\n    loss: -0.1\n", "channel.backward.loss", "[0, 1)"},
+        BadCase{"channel:\n  forward:\n    loss_model: gilbert\n", "channel.forward.loss_model",
+                "bernoulli|gilbert_elliott"},
+        BadCase{"channel:\n  forward:\n    ge: {p_good_to_bad: 1.5}\n", "channel.forward.ge.p_good_to_bad", "[0, 1]"},
+        BadCase{"channel:\n  backward:\n    ge: {p_bad_to_good: 0}\n", "channel.backward.ge.p_bad_to_good",
+                "never ends"},
+        BadCase{"channel:\n  forward:\n    ge: {loss_good: 1}\n", "channel.forward.ge.loss_good", "[0, 1)"},
+        BadCase{"channel:\n  forward:\n    ge: {loss_bad: -0.5}\n", "channel.forward.ge.loss_bad", "[0, 1]"},
+        BadCase{"channel:\n  forward:\n    outage: [[5, 4]]\n", "channel.forward.outage",
+                "window [0] = [5, 4): start_s must be < end_s"},
+        BadCase{"channel:\n  forward:\n    outage: [[1, 3], [2, 4]]\n", "channel.forward.outage",
+                "window [1] = [2, 4): windows must be in time order and must not overlap"},
+        BadCase{"channel:\n  backward:\n    outage: [[-1, 2]]\n", "channel.backward.outage", "start_s must be >= 0"},
+        BadCase{"channel:\n  forward:\n    outage: [[1, 2, 3]]\n", "channel.forward.outage",
+                "element [0]: expected a pair [start_s, end_s], got a list of 3"},
+        BadCase{"channel:\n  forward:\n    outage: [1, 2]\n", "channel.forward.outage", "expected a pair"},
+        BadCase{"channel:\n  forward:\n    outage: 5\n", "channel.forward.outage", "expected a list of"},
+        BadCase{"channel:\n  forward:\n    outage: [[1, .inf]]\n", "channel.forward.outage", "finite"},
         BadCase{"estimator:\n  nu: -0.1\n", "estimator.nu", ">= 0"},
         BadCase{"estimator:\n  alpha: -1\n", "estimator.alpha", ">= 0"},
         BadCase{"estimator:\n  beta_max: 0\n", "estimator.beta_max", "must be > 0"},
@@ -565,6 +602,16 @@ void expect_same(const ExperimentConfig& a, const ExperimentConfig& b) {
     EXPECT_EQ(x.trace_t, y.trace_t);
     EXPECT_EQ(x.trace_delay, y.trace_delay);
     EXPECT_EQ(x.loss, y.loss);
+    EXPECT_EQ(x.loss_model, y.loss_model);
+    EXPECT_EQ(x.ge.p_good_to_bad, y.ge.p_good_to_bad);
+    EXPECT_EQ(x.ge.p_bad_to_good, y.ge.p_bad_to_good);
+    EXPECT_EQ(x.ge.loss_good, y.ge.loss_good);
+    EXPECT_EQ(x.ge.loss_bad, y.ge.loss_bad);
+    ASSERT_EQ(x.outage.size(), y.outage.size());
+    for (std::size_t i = 0; i < x.outage.size(); ++i) {
+      EXPECT_EQ(x.outage[i].start_s, y.outage[i].start_s) << i;
+      EXPECT_EQ(x.outage[i].end_s, y.outage[i].end_s) << i;
+    }
   }
   EXPECT_EQ(a.dds.domain, b.dds.domain);
   EXPECT_EQ(a.dds.topic_prefix, b.dds.topic_prefix);
@@ -618,6 +665,9 @@ ExperimentConfig everything_changed() {
   c.channel.forward.max_rate = 0.9;
   c.channel.forward.trace_path = "/nonexistent/unused_trace.csv";
   c.channel.forward.loss = 0.05;
+  c.channel.forward.loss_model = LossModelKind::kGilbertElliott;
+  c.channel.forward.ge = {0.1 + 0.2, 1.0 / 3.0, 1e-9, 1.0};
+  c.channel.forward.outage = {{0.0, 1e-3}, {1e-3, 2.5}, {1.0 / 3.0 + 10.0, 1e5}};
   c.channel.backward.kind = DelayProcessConfig::Kind::kConstant;
   c.channel.backward.value_s = 1.75;
   c.channel.backward.min_s = 1.0;
@@ -626,6 +676,7 @@ ExperimentConfig everything_changed() {
   c.channel.backward.max_rate = 0.01;
   c.channel.backward.trace_path = "/nonexistent/unused_trace2.csv";
   c.channel.backward.loss = 0.999;
+  c.channel.backward.ge = {1.0, 1.0, 0.999, 0.0};  // loss_model stays bernoulli: ge is kept anyway
   c.dds = {232, "lab/teleop_2"};
   return c;
 }
@@ -646,7 +697,8 @@ TEST(ConfigRoundTrip, EveryFieldSurvives) {
 
 TEST(ConfigRoundTrip, DefaultsAndShippedConfigs) {
   expect_same(ExperimentConfig{}, parse_experiment_config(to_yaml(ExperimentConfig{}), "d.yaml"));
-  for (const char* name : {"case1_sine.yaml", "case2_square.yaml", "mismatch_5pct.yaml", "delay200.yaml"}) {
+  for (const char* name :
+       {"case1_sine.yaml", "case2_square.yaml", "mismatch_5pct.yaml", "delay200.yaml", "bursty_loss.yaml"}) {
     SCOPED_TRACE(name);
     const ExperimentConfig c = load_experiment_config(kConfigDir + "/" + name);
     expect_same(c, parse_experiment_config(to_yaml(c), c.source_file));

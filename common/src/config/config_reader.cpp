@@ -131,6 +131,23 @@ class YamlReader {
     is_set = true;
   }
 
+  void windows(const char* key, std::vector<OutageWindow>& out) {
+    const YAML::Node* n = lookup(key);
+    if (!n) return;
+    const std::string path = child_path(key);
+    out.clear();
+    if (n->IsNull()) return;
+    if (!n->IsSequence()) fail(path, "expected a list of [start_s, end_s] pairs, got " + describe(*n), *n);
+    for (std::size_t i = 0; i < n->size(); ++i) {
+      const YAML::Node w = (*n)[i];
+      const std::string element = "element [" + std::to_string(i) + "]";
+      if (!w.IsSequence() || w.size() != 2)
+        fail(path, element + ": expected a pair [start_s, end_s], got " +
+                       (w.IsSequence() ? "a list of " + std::to_string(w.size()) : describe(w)), w);
+      out.push_back({to_double(path, w[0], element + " start_s"), to_double(path, w[1], element + " end_s")});
+    }
+  }
+
   template <class E, std::size_t N>
   void enumeration(const char* key, E& out, const EnumName<E> (&names)[N]) {
     const YAML::Node* n = lookup(key);

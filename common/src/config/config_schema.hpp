@@ -8,6 +8,7 @@
 //   field(key, T& value)               T = std::string, double, std::uint64_t, int, bool
 //   list(key, std::array<double,N>&, Shape)
 //   optional_list(key, bool& is_set, std::array<double,N>&)   null/absent = not set
+//   windows(key, std::vector<OutageWindow>&)   a list of [start_s, end_s] pairs; null = none
 //   enumeration(key, E& value, const EnumName<E> (&names)[N])
 // Cfg may be const (writer, checks) or not (reader).
 #include <cstddef>
@@ -54,6 +55,8 @@ inline constexpr EnumName<DelayProcessConfig::Kind> kProcessNames[] = {
     {DelayProcessConfig::Kind::kPiecewise, "piecewise"},
     {DelayProcessConfig::Kind::kSmooth, "smooth"},
     {DelayProcessConfig::Kind::kTrace, "trace"}};
+inline constexpr EnumName<LossModelKind> kLossModelNames[] = {
+    {LossModelKind::kBernoulli, "bernoulli"}, {LossModelKind::kGilbertElliott, "gilbert_elliott"}};
 
 template <class E, std::size_t N>
 const char* enum_name(E value, const EnumName<E> (&names)[N]) {
@@ -98,7 +101,15 @@ void visit_delay_process(V& v, D& d) {
   v.field("hold_s", d.hold_s);
   v.field("max_rate", d.max_rate);
   v.field("trace_path", d.trace_path);
+  v.enumeration("loss_model", d.loss_model, kLossModelNames);
   v.field("loss", d.loss);
+  v.section("ge", [&] {  // Gilbert-Elliott two-state chain, per sample
+    v.field("p_good_to_bad", d.ge.p_good_to_bad);
+    v.field("p_bad_to_good", d.ge.p_bad_to_good);
+    v.field("loss_good", d.ge.loss_good);
+    v.field("loss_bad", d.ge.loss_bad);
+  });
+  v.windows("outage", d.outage);
 }
 
 template <class V, class Cfg>

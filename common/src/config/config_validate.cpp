@@ -51,6 +51,12 @@ class FiniteCheck {
   void optional_list(const char* key, bool is_set, const std::array<double, N>& v) {
     if (is_set) list(key, v, config_detail::Shape::kList);
   }
+  void windows(const char* key, const std::vector<OutageWindow>& w) {
+    for (std::size_t i = 0; i < w.size(); ++i)
+      if (!std::isfinite(w[i].start_s) || !std::isfinite(w[i].end_s))
+        throw ConfigError(file_, child(key), "must be finite (got " + indexed(key, i) + "=[" +
+                                                 format_double(w[i].start_s) + ", " + format_double(w[i].end_s) + "])");
+  }
   template <class E, std::size_t N>
   void enumeration(const char*, const E&, const config_detail::EnumName<E> (&)[N]) {}
 
@@ -207,6 +213,33 @@ void check_estimator(const Checks& c, const EstimatorConfig& e) {  // (3.38)-(3.
   c.greater("estimator.observer_gain", e.observer_gain, 0.0);
 }
 
+void check_probability(const Checks& c, const std::string& key, double p, bool one_allowed, const char* why) {
+  if (!(p >= 0.0 && (one_allowed ? p <= 1.0 : p < 1.0)))
+    c.fail(key, std::string("must be in [0, ") + (one_allowed ? "1]" : "1)") + why + " (got " + format_double(p) + ")");
+}
+
+/// The Gilbert-Elliott chain and the outage windows (checked whatever loss_model is).
+void check_loss_model(const Checks& c, const std::string& dir, const DelayProcessConfig& d) {
+  const std::string ge = dir + ".ge.";
+  check_probability(c, ge + "p_good_to_bad", d.ge.p_good_to_bad, true, "");
+  check_probability(c, ge + "p_bad_to_good", d.ge.p_bad_to_good, true, "");
+  if (!(d.ge.p_bad_to_good > 0.0))
+    c.fail(ge + "p_bad_to_good", "must be > 0, or the bad state never ends (got " + format_double(d.ge.p_bad_to_good) + ")");
+  check_probability(c, ge + "loss_good", d.ge.loss_good, false, ": the good state must let samples through");
+  check_probability(c, ge + "loss_bad", d.ge.loss_bad, true, "");
+  const std::string key = dir + ".outage";
+  for (std::size_t i = 0; i < d.outage.size(); ++i) {
+    const OutageWindow& w = d.outage[i];
+    const std::string at = "window [" + std::to_string(i) + "] = [" + format_double(w.start_s) + ", " +
+                           format_double(w.end_s) + ")";
+    if (!(w.start_s >= 0.0)) c.fail(key, at + ": start_s must be >= 0");
+    if (!(w.start_s < w.end_s)) c.fail(key, at + ": start_s must be < end_s");
+    if (i > 0 && w.start_s < d.outage[i - 1].end_s)
+      c.fail(key, at + ": windows must be in time order and must not overlap (window [" + std::to_string(i - 1) +
+                      "] ends at " + format_double(d.outage[i - 1].end_s) + ")");
+  }
+}
+
 void check_delay(const Checks& c, const std::string& dir, const DelayProcessConfig& d) {  // (2.8)
   c.at_least(dir + ".value_s", d.value_s, 0.0);
   c.at_least(dir + ".min_s", d.min_s, 0.0);
@@ -220,6 +253,7 @@ void check_delay(const Checks& c, const std::string& dir, const DelayProcessConf
                                   format_double(d.max_rate) + ")");
   if (!(d.loss >= 0.0 && d.loss < 1.0))
     c.fail(dir + ".loss", "must be in [0, 1) (got " + format_double(d.loss) + ")");
+  check_loss_model(c, dir, d);
   if (d.kind != DelayProcessConfig::Kind::kTrace) return;
   const std::string key = dir + ".trace_path";
   if (d.trace_t.empty()) c.fail(key, "the process is trace but no samples are loaded (trace_t is empty)");

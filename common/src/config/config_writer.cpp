@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -47,6 +48,12 @@ class YamlWriter {
       list(key, v, config_detail::Shape::kList);
     else
       out_ << YAML::Key << key << YAML::Value << YAML::Null;
+  }
+  void windows(const char* key, const std::vector<OutageWindow>& w) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const OutageWindow& x : w)
+      out_ << YAML::Flow << YAML::BeginSeq << format_double(x.start_s) << format_double(x.end_s) << YAML::EndSeq;
+    out_ << YAML::EndSeq;
   }
   template <class E, std::size_t N>
   void enumeration(const char* key, E v, const config_detail::EnumName<E> (&names)[N]) {

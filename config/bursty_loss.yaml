@@ -1,0 +1,127 @@
+# Bursty loss (issue 6): Case 1 (section 4.5) with Gilbert-Elliott loss both ways (mean burst 50
+# samples, 20 % average loss) and one 2 s outage of both directions. Every key is listed; see
+# config/README.md.
+# Equation numbers are the thesis's; "digest Cn" are the project's resolutions of the
+# thesis's contradictions (shared/spec/thesis-digest.md).
+
+run:
+  name: bursty_loss
+  duration_s: 60            # long enough for K_hat's tens-of-seconds convergence (digest 7)
+  rate_hz: 1000             # control and simulation rate, 1 kHz (digest 8)
+  seed: 1                   # seeds the delay processes and losses (reproducible runs)
+  telemetry_rate_hz: 100    # rate of logged samples (<= rate_hz)
+  window_s: 20              # the summary's "final window": the last 20 s
+  settle_threshold: 0.001   # rad: |e| below this counts as settled (ripple ~1e-3 rad, digest 10)
+  divergence_bound: 1000    # |state| above this (or non-finite) = diverged
+
+arm:                        # point masses at the link ends (4.3); master and slave identical
+  m1: 4.0                   # kg (4.3)
+  m2: 0.5                   # kg (4.3)
+  l1: 0.5                   # m (4.3)
+  l2: 0.5                   # m (4.3)
+  g: 9.81                   # m/s^2; also in G1's second term (digest C1)
+  coriolis: christoffel     # C = h [[-q2dot, -(q1dot+q2dot)], [q1dot, 0]] (digest C2); "printed" = thesis form
+
+disturbance:                # Delta_m = Delta_s = 3 sin(4 pi t / 3) on both joints (4.4)
+  amplitude: [3.0, 3.0]     # N m (4.4)
+  period_s: [1.5, 1.5]      # s: 2 pi / (4 pi / 3) (4.4)
+  phase_rad: [0.0, 0.0]     # rad (4.4: none)
+
+human:                      # tau_hum, Case 1 (4.2, 4.5)
+  kind: sine                # tau_hum = [sin(0.1 pi t), sin(pi t / 5)] (4.2)
+  amplitude: [1.0, 1.0]     # N m (4.5: "magnitude of 1N")
+  period_s: [20.0, 10.0]    # s: 0.1 pi and 0.2 pi rad/s (4.2)
+  offset: [0.0, 0.0]        # N m added to the waveform (none in the thesis)
+  step_time_s: [1.0, 1.0]   # s: used only by kind step
+  csv_path: ""              # used only by kind csv (header t,tau1,tau2)
+
+environment:                # tau_ext_j = B q_s_j_dot + K q_s_j + C, "foam" (2.7, 4.2)
+  B: 4.5                    # N m s/rad (4.2)
+  K: 100.0                  # N m/rad (4.2)
+  C: -0.2                   # N m (4.2)
+  contact:                  # optional boundary: contact only where q_s_j >= q_contact_j (digest 4)
+    enabled: false          # the thesis's simulation is always in contact
+    q_contact: [0.0, 0.0]   # rad
+
+target:                     # target impedance M_d qddot_d + C_d qdot_d = tau_hum - tau_ext_hat (3.3, digest 5)
+  theta: null               # null: M_d, C_d from the nominal arm's true theta (4.3), G_d = 0 (digest 5)
+
+master:                     # adaptive robust controller (3.1)-(3.17)
+  K1: [1.0, 1.0]            # K_m1 (4.4)
+  K2: [1.0, 1.0]            # K_m2 (4.4)
+  Kd: [5.0, 5.0]            # K_Delta_m, above |Delta| = 3 (4.4)
+  gamma: [40, 40, 40, 40, 40]   # Gamma_m = 40 I (4.4)
+  theta_hat0: null          # null: start from the true theta (digest 8: the thesis gives none)
+  adaptive_law: resolved    # theta_hat_dot = +Gamma Y^T delta (digest C3); "printed" = (3.17), diverges
+  update_order: update_first  # update theta_hat, then torque with the new estimate (digest 5)
+  boundary_layer: 0.0       # 0: sgn(delta) as in (3.12); phi > 0: sat(delta / phi) (digest 10)
+  projection:               # optional box projection of theta_m_hat (digest 10; not in the thesis)
+    enabled: false
+    min: [0.0, 0.0, 0.0, 0.0, 0.0]
+    max: [0.0, 0.0, 0.0, 0.0, 0.0]
+  q0: [0.0, 0.0]            # rad: from rest at q = 0 (digest 8)
+  qdot0: [0.0, 0.0]         # rad/s
+
+slave:                      # adaptive robust controller (3.21)-(3.28)
+  K1: [1.0, 1.0]            # K_s1 (4.4)
+  K2: [1.0, 1.0]            # K_s2 (4.4)
+  Kd: [5.0, 5.0]            # K_Delta_s (4.4)
+  gamma: [60, 60, 60, 60, 60]   # Gamma_s = 60 I (4.4)
+  theta_hat0: null          # null: start from the true theta (digest 8)
+  adaptive_law: resolved    # digest C3, as on the master side
+  update_order: update_first  # digest 5
+  boundary_layer: 0.0       # digest 10
+  projection:               # digest 10
+    enabled: false
+    min: [0.0, 0.0, 0.0, 0.0, 0.0]
+    max: [0.0, 0.0, 0.0, 0.0, 0.0]
+  q0: [0.0, 0.0]            # rad (digest 8)
+  qdot0: [0.0, 0.0]         # rad/s
+  Z_r: 0.05                 # s: H_r = 1/(Z_r s + 1)^2; the printed "Z_r = 20" is impossible (digest C8)
+
+estimator:                  # environment estimator (3.38)-(3.44), values of 4.4
+  nu: 0.02                  # forgetting factor (4.4)
+  alpha: 0.1                # normalisation (4.4)
+  beta_max: 5000            # covariance bound (4.4)
+  gamma0: 100               # Gamma_ext(0) = 100 I (4.4)
+  theta0: [2.0, 50.0, 0.0]  # theta_ext_hat(0) = [B, K, C], Case 1 (4.4)
+  min: [0.0, 0.0, -10.0]    # [B, K, C] lower bounds (digest C5; printed [-10]*3 excludes K = 100)
+  max: [20.0, 200.0, 10.0]  # [B, K, C] upper bounds (digest C5)
+  sign: resolved            # s = -sum Y eps / (1 + alpha Y^T Gamma Y) (digest C4); "printed" drops the minus
+  source: sensor            # tau_ext reported by the plant, as in the thesis's simulation (digest C6)
+  observer_gain: 50         # 1/s: momentum observer bandwidth, used by source observer (digest C6)
+
+channel:                    # T1: q_m master -> slave; T2: theta_ext_hat slave -> master (2.8)
+  policy: newest            # keep the sample with the newest send stamp (digest 9)
+  forward:                  # T1(t)
+    process: uniform        # independent per-sample delay, uniform in [min_s, max_s] (4.4, digest 9)
+    value_s: 0.0            # s: used only by process constant
+    min_s: 0.0              # s (4.4: random in [0, 2] s)
+    max_s: 2.0              # s (4.4)
+    hold_s: 1.0             # s: used only by process piecewise
+    max_rate: 0.5           # |dT/dt| bound, used only by process smooth
+    trace_path: ""          # used only by process trace (header t,delay)
+    loss_model: gilbert_elliott  # bursty loss from a two-state chain (the thesis has no loss)
+    loss: 0.0               # used only by loss_model bernoulli
+    ge:                     # pi_b = 0.005 / (0.005 + 0.02) = 0.2: 20 % of samples lost on average
+      p_good_to_bad: 0.005  # per sample: a burst starts every 200 samples on average
+      p_bad_to_good: 0.02   # per sample: mean burst 1 / 0.02 = 50 samples (50 ms at 1 kHz)
+      loss_good: 0.0
+      loss_bad: 1.0
+    outage: [[30, 32]]      # s of t_exp: every sample sent in [30, 32) is lost
+  backward:                 # T2(t)
+    process: uniform        # (4.4, digest 9)
+    value_s: 0.0
+    min_s: 0.0              # s (4.4)
+    max_s: 2.0              # s (4.4)
+    hold_s: 1.0
+    max_rate: 0.5
+    trace_path: ""
+    loss_model: gilbert_elliott
+    loss: 0.0
+    ge: {p_good_to_bad: 0.005, p_bad_to_good: 0.02, loss_good: 0.0, loss_bad: 1.0}
+    outage: [[30, 32]]      # the same outage cuts both directions
+
+dds:                        # DDS runtime only; the simulator ignores it
+  domain: 0                 # DDS domain id, 0..232
+  topic_prefix: teleop      # topics are named from this prefix
