@@ -74,8 +74,9 @@ class DirectionChannel {
     auto process = make_delay_process(prm.process, prm.delay_seed);
     stats_.max_delay_s = process->max_delay();
     stats_.capacity = delay_line_capacity(prm.rate_hz, stats_.max_delay_s);
-    line_ = std::make_unique<DelayLine<std::uint32_t>>(std::move(process), prm.process.loss, prm.loss_seed,
-                                                       stats_.capacity);
+    line_ = std::make_unique<DelayLine<std::uint32_t>>(
+        std::move(process), make_loss_model(prm.process, prm.loss_seed), stats_.capacity);
+    stats_.loss_model = prm.process.loss_model;
     pool_ = std::make_unique<SlotPool>(stats_.capacity, prm.width);
     // From here on the listener may run; samples simply queue until the release thread starts.
     reader_.emplace(p, raw_topic_, raw_reader_qos(),
@@ -98,6 +99,8 @@ class DirectionChannel {
     std::lock_guard<std::mutex> lk(mu_);
     stats_.in_flight_at_end = line_->in_flight();
     stats_.lost = line_->lost();
+    stats_.lost_in_outage = line_->loss_model().lost_in_outage();
+    stats_.bad_state_fraction = line_->loss_model().bad_state_fraction();
     stats_.overflow = line_->overflow();
     stats_.released = line_->released();
   }

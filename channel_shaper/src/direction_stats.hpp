@@ -4,13 +4,17 @@
 #include <cstdint>
 
 #include "release_stats.hpp"
+#include "teleop/delay/loss_model.hpp"
 
 namespace teleop::shaper {
 
 struct DirectionStats {
   std::uint64_t received = 0;           ///< valid samples taken from the raw topic
   std::uint64_t released = 0;           ///< popped at their due time and written (write_errors included)
-  std::uint64_t lost = 0;               ///< dropped by the channel's loss draw
+  std::uint64_t lost = 0;               ///< dropped by the channel's loss model (outages included)
+  std::uint64_t lost_in_outage = 0;     ///< of those, sent inside an outage window
+  LossModelKind loss_model = LossModelKind::kBernoulli;
+  double bad_state_fraction = 0.0;      ///< gilbert_elliott: samples drawn in the bad state / received
   std::uint64_t overflow = 0;           ///< dropped because capacity samples were already in flight
   std::uint64_t in_flight_at_end = 0;   ///< still held when the shaper stopped
   std::uint64_t malformed = 0;          ///< more values than the pool width (dropped, not logged)

@@ -7,10 +7,12 @@ namespace teleop::shaper {
 
 nlohmann::ordered_json direction_json(const DirectionStats& s) {
   const LatencyHistogram& h = s.release_error;
-  return {
+  nlohmann::ordered_json j = {
       {"received", s.received},
       {"released", s.released},
       {"lost", s.lost},
+      {"loss_model", to_string(s.loss_model)},
+      {"lost_in_outage", s.lost_in_outage},
       {"overflow", s.overflow},
       {"in_flight_at_end", s.in_flight_at_end},
       {"malformed", s.malformed},
@@ -29,6 +31,8 @@ nlohmann::ordered_json direction_json(const DirectionStats& s) {
         {"mean", h.mean_us()},
         {"negative", h.negatives()}}},
   };
+  if (s.loss_model == LossModelKind::kGilbertElliott) j["bad_state_fraction"] = s.bad_state_fraction;
+  return j;
 }
 
 nlohmann::ordered_json summary_json(const RunInfo& run, const DirectionStats& fwd, const DirectionStats& bwd,

@@ -17,10 +17,10 @@ ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg)
       master_(cfg, *master_arm_, master_arm_.get()),
       slave_(cfg, *slave_arm_, slave_arm_.get()),
       fwd_(make_delay_process(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardDelay)),
-           cfg.channel.forward.loss, derive_seed(cfg.run.seed, SeedStream::kForwardLoss),
+           make_loss_model(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardLoss)),
            delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.forward, 0)->max_delay())),
       bwd_(make_delay_process(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardDelay)),
-           cfg.channel.backward.loss, derive_seed(cfg.run.seed, SeedStream::kBackwardLoss),
+           make_loss_model(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardLoss)),
            delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.backward, 0)->max_delay())) {}
 
 bool ClosedLoopSim::step() {
@@ -66,11 +66,16 @@ nlohmann::json ClosedLoopSim::summary() const {
                       {"t_end_s", t()},                    {"steps", k_}};
   j.update(master_.report_json());
   j.update(slave_.report_json());
-  // The channel's part of the delay reports: what was requested, lost, and still in flight.
+  // The channel's part of the delay reports: what was requested, lost (and by which model), and
+  // still in flight.
   auto channel = [](nlohmann::json& d, const RunningStats& req, const auto& line) {
     d["requested_mean_s"] = json_number(req.mean());
     d["requested_max_s"] = json_number(req.max());
     d["lost"] = line.lost();
+    const LossModel& loss = line.loss_model();
+    d["loss_model"] = to_string(loss.kind());
+    d["lost_in_outage"] = loss.lost_in_outage();
+    if (loss.kind() == LossModelKind::kGilbertElliott) d["bad_state_fraction"] = loss.bad_state_fraction();
     d["in_flight_at_end"] = line.in_flight();
   };
   channel(j["delay_fwd"], fwd_requested_, fwd_);

@@ -38,7 +38,12 @@ std::string delay(const nlohmann::json& j, const char* key) {
                 num(d.value("effective_max_s", nlohmann::json())).c_str(),
                 num(d.value("lost", nlohmann::json()), "%.0f").c_str(),
                 num(d.value("dropped_stale", nlohmann::json()), "%.0f").c_str());
-  return b;
+  std::string out = b;
+  // The loss model when it is not the default independent one, and outage losses when there were any.
+  if (d.value("loss_model", std::string()) == "gilbert_elliott")
+    out += "  (gilbert_elliott, bad state " + num(d.value("bad_state_fraction", nlohmann::json()), "%.3f") + ")";
+  if (d.value("lost_in_outage", 0.0) > 0.0) out += "  in outage " + num(d["lost_in_outage"], "%.0f");
+  return out;
 }
 }  // namespace
 

@@ -20,8 +20,8 @@ if(TARGET channel_shaper)
 
   # Starts the real channel_shaper binary on a private domain and measures its delayed stream.
   add_executable(test_dds_channel_shaper test_dds_channel_shaper.cpp)
-  target_link_libraries(test_dds_channel_shaper PRIVATE teleop_dds teleop_msgs nlohmann_json::nlohmann_json
-                        GTest::gtest_main)
+  target_link_libraries(test_dds_channel_shaper PRIVATE teleop_dds teleop_msgs teleop_core
+                        nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(test_dds_channel_shaper PRIVATE TEST_DDS_DOMAIN=202
                              CHANNEL_SHAPER_EXE="$<TARGET_FILE:channel_shaper>"
                              TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")

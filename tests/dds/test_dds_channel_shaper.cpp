@@ -1,5 +1,6 @@
 // Starts the real channel_shaper binary on a private domain, feeds both raw topics at 1 kHz
-// and checks the delayed streams it republishes: a constant 0.2 s delay with 1 % loss.
+// and checks the delayed streams it republishes: a constant 0.2 s delay with 1 % loss, and
+// Gilbert-Elliott loss with an outage (the same lost samples as the simulator's for the seed).
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -21,11 +22,15 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "teleop/config/config_loader.hpp"
 #include "teleop/dds/dds.hpp"
+#include "teleop/delay/delay_process.hpp"
+#include "teleop/util/seed.hpp"
 #include "teleop_msgs.h"
 
 extern char** environ;
@@ -297,6 +302,7 @@ TEST_F(ChannelShaper, SigtermStopsItPromptlyAndWritesTheSummary) {
   teleop_msgs_MasterState m{};
   m.n_joints = 2;
   m.source_stamp_ns = realtime_ns();
+  m.t_exp = (m.source_stamp_ns - start_ns) * 1e-9;  // due 0.2 s from now, not from start_ns (discovery may take that)
   ASSERT_EQ(wf.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
   std::this_thread::sleep_for(100ms);
   shaper.signal(SIGTERM);
@@ -333,5 +339,90 @@ TEST_F(ChannelShaper, BadCommandLineAndConfigGiveNonZeroExit) {
                     (dir_ / "c.log").string());
     EXPECT_EQ(p.wait(10s), 2);
     EXPECT_NE(read_file(dir_ / "c.log").find("--dds-config"), std::string::npos);
+  }
+}
+
+TEST_F(ChannelShaper, GilbertElliottLossAndOutageLoseTheSimulatorsSamples) {
+  // Bursty loss (mean burst 20 samples, 20 % average) and an outage of t_exp in [0.5, 0.8) both
+  // ways. Samples carry the nominal t_exp = k * dt, as the nodes send them, so the shaper keys its
+  // loss model exactly as the simulator does; its lost set must be the simulator's for this seed.
+  std::ofstream(dir_ / "exp.yaml")
+      << "run:\n  name: shaper_ge\n  duration_s: 60\n  rate_hz: 1000\n  seed: 23\n"
+      << "channel:\n"
+      << "  forward: {process: constant, value_s: 0.05, loss_model: gilbert_elliott,\n"
+      << "            ge: {p_good_to_bad: 0.0125, p_bad_to_good: 0.05, loss_good: 0.0, loss_bad: 1.0},\n"
+      << "            outage: [[0.5, 0.8]]}\n"
+      << "  backward: {process: constant, value_s: 0.05, loss_model: gilbert_elliott,\n"
+      << "             ge: {p_good_to_bad: 0.0125, p_bad_to_good: 0.05, loss_good: 0.02, loss_bad: 0.9},\n"
+      << "             outage: [[0.5, 0.8]]}\n"
+      << "dds:\n  domain: " << kDomain << "\n  topic_prefix: " << prefix_ << "\n";
+  const teleop::ExperimentConfig cfg = teleop::load_experiment_config((dir_ / "exp.yaml").string());
+  constexpr int kSamples = 2000;
+  constexpr double kDt = 1e-3, kDuration = 10.0;  // discovery + 2-3 s of sending + slack under load
+  const std::int64_t start_ns = realtime_ns();
+  ShaperProcess shaper(shaper_args(start_ns, kDuration), (dir_ / "shaper.log").string());
+  ASSERT_TRUE(shaper.started());
+
+  tdds::Domain domain(kDomain, kDdsXml);
+  tdds::Participant pp(kDomain);
+  tdds::Topic<teleop_msgs_MasterState> raw_f(pp, prefix_ + "/master_state", teleop_msgs_MasterState_desc);
+  tdds::Topic<teleop_msgs_EnvEstimate> raw_b(pp, prefix_ + "/env_estimate", teleop_msgs_EnvEstimate_desc);
+  tdds::Qos wq;
+  wq.reliable(DDS_SECS(1)).keep_all();  // t_exp is nominal: a write held up by flow control changes nothing
+  tdds::Writer<teleop_msgs_MasterState> wf(pp, raw_f, wq);
+  tdds::Writer<teleop_msgs_EnvEstimate> wb(pp, raw_b, wq);
+  ASSERT_TRUE(wf.wait_for_match(1, 5s) && wb.wait_for_match(1, 5s)) << read_file(dir_ / "shaper.log");
+  for (int i = 0; i < kSamples; ++i) {
+    const std::int64_t stamp = realtime_ns();
+    teleop_msgs_MasterState m{};
+    m.seq = static_cast<std::uint64_t>(i);
+    m.source_stamp_ns = stamp;
+    m.t_exp = i * kDt;
+    m.n_joints = 2;
+    teleop_msgs_EnvEstimate e{};
+    e.seq = m.seq;
+    e.source_stamp_ns = stamp;
+    e.t_exp = m.t_exp;
+    ASSERT_EQ(wf.write(m, stamp), DDS_RETCODE_OK);
+    ASSERT_EQ(wb.write(e, stamp), DDS_RETCODE_OK);
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_EQ(shaper.wait(std::chrono::milliseconds(static_cast<int>(kDuration * 1000) + 8000)), 0)
+      << read_file(dir_ / "shaper.log");
+
+  // delays.csv: the lost set of each direction (empty release column).
+  std::map<std::string, std::set<std::uint64_t>> lost, logged;
+  std::ifstream csv(dir_ / "out" / "delays.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    ASSERT_EQ(f.size(), 8u) << line;
+    logged[f[0]].insert(std::stoull(f[1]));
+    if (f[5].empty()) lost[f[0]].insert(std::stoull(f[1]));
+  }
+  const auto summary = nlohmann::json::parse(read_file(dir_ / "out" / "summary.json"));
+  const std::tuple<const char*, const teleop::DelayProcessConfig*, teleop::SeedStream> dirs[] = {
+      {"fwd", &cfg.channel.forward, teleop::SeedStream::kForwardLoss},
+      {"bwd", &cfg.channel.backward, teleop::SeedStream::kBackwardLoss}};
+  for (const auto& [name, dcfg, stream] : dirs) {
+    SCOPED_TRACE(name);
+    // The simulator's channel: the same loss model, seed stream and nominal send times.
+    teleop::LossModel sim = teleop::make_loss_model(*dcfg, teleop::derive_seed(cfg.run.seed, stream));
+    std::set<std::uint64_t> sim_lost;
+    for (int i = 0; i < kSamples; ++i)
+      if (sim.lose(i * kDt)) sim_lost.insert(static_cast<std::uint64_t>(i));
+    EXPECT_EQ(logged[name].size(), static_cast<std::size_t>(kSamples));
+    EXPECT_EQ(lost[name], sim_lost);
+    for (std::uint64_t k = 500; k < 800; ++k) EXPECT_EQ(lost[name].count(k), 1u) << "outage sample " << k;
+    EXPECT_GT(sim_lost.size(), 300u + 100u);  // the outage and the bursts
+    const auto& s = summary[name];
+    EXPECT_EQ(s["loss_model"], "gilbert_elliott");
+    EXPECT_EQ(s["lost"].get<std::uint64_t>(), sim.lost());
+    EXPECT_EQ(s["lost_in_outage"].get<std::uint64_t>(), sim.lost_in_outage());
+    EXPECT_DOUBLE_EQ(s["bad_state_fraction"].get<double>(), sim.bad_state_fraction());
   }
 }

@@ -47,10 +47,10 @@ struct NodePair {
         master(cfg, *m_arm, m_arm.get()),
         slave(cfg, *s_arm, s_arm.get()),
         fwd(make_delay_process(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardDelay)),
-            cfg.channel.forward.loss, derive_seed(cfg.run.seed, SeedStream::kForwardLoss),
+            make_loss_model(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardLoss)),
             capacity(cfg.channel.forward, cfg.run.rate_hz)),
         bwd(make_delay_process(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardDelay)),
-            cfg.channel.backward.loss, derive_seed(cfg.run.seed, SeedStream::kBackwardLoss),
+            make_loss_model(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardLoss)),
             capacity(cfg.channel.backward, cfg.run.rate_hz)) {}
 
   void tick(std::uint64_t k) {
@@ -116,6 +116,15 @@ TEST(NodeCoresMatchSimulator, SmoothDelaysLossAndLatestArrivalPolicy) {
   expect_equivalent(config({"channel.forward.process=smooth", "channel.forward.max_s=0.5",
                             "channel.backward.process=piecewise", "channel.backward.max_s=0.3",
                             "channel.forward.loss=0.2", "channel.policy=latest_arrival", "run.seed=7"}));
+}
+
+TEST(NodeCoresMatchSimulator, GilbertElliottLossAndOutage) {
+  // Bursty loss both ways (mean burst 50 samples, 20 % average) and a 1 s outage of the forward
+  // direction inside the 4 s run.
+  expect_equivalent(config({"channel.forward.loss_model=gilbert_elliott", "channel.forward.ge.p_good_to_bad=0.005",
+                            "channel.forward.ge.p_bad_to_good=0.02", "channel.forward.outage=[[1.5,2.5]]",
+                            "channel.backward.loss_model=gilbert_elliott", "channel.backward.ge.p_good_to_bad=0.005",
+                            "channel.backward.ge.p_bad_to_good=0.02", "run.seed=3"}));
 }
 
 TEST(NodeCoresMatchSimulator, DivergenceIsReportedLikeTheSimulator) {

@@ -83,6 +83,28 @@ TEST(MergeSummaries, HasEveryKeyOfTheSimulatorSummary) {
   EXPECT_NE(format_runtime_lines(m).find("messages fwd"), std::string::npos);
 }
 
+TEST(MergeSummaries, LossModelComesFromTheShaper) {
+  Inputs in = make_inputs();
+  for (const char* k : {"loss_model", "lost_in_outage", "bad_state_fraction"}) in.slave["delay_fwd"].erase(k);
+  in.shaper["fwd"]["loss_model"] = "gilbert_elliott";
+  in.shaper["fwd"]["lost_in_outage"] = 300;
+  in.shaper["fwd"]["bad_state_fraction"] = 0.1875;
+  in.shaper["bwd"]["loss_model"] = "bernoulli";
+  in.shaper["bwd"]["lost_in_outage"] = 0;
+  MergeInputs mi;
+  mi.master = in.master;
+  mi.slave = in.slave;
+  mi.shaper = in.shaper;
+  const json m = merge_summaries(mi);
+  EXPECT_EQ(m["delay_fwd"]["loss_model"], "gilbert_elliott");
+  EXPECT_EQ(m["delay_fwd"]["lost_in_outage"], 300);
+  EXPECT_EQ(m["delay_fwd"]["bad_state_fraction"], 0.1875);
+  EXPECT_EQ(m["delay_bwd"]["loss_model"], "bernoulli");
+  EXPECT_FALSE(m["delay_bwd"].contains("bad_state_fraction"));
+  const std::string table = teleop::format_result_table(m);
+  EXPECT_NE(table.find("(gilbert_elliott, bad state 0.188)  in outage 300"), std::string::npos) << table;
+}
+
 TEST(MergeSummaries, MissingKeysAreNamed) {
   Inputs in = make_inputs();
   in.slave.erase("e_ps_rms");

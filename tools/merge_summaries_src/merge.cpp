@@ -36,13 +36,16 @@ json process_section(const json& node) {
   return s;
 }
 
-// delay_<dir> of the merged summary: requested and lost from the shaper, effective from the receiver.
+// delay_<dir> of the merged summary: requested, lost and the loss model from the shaper, effective
+// from the receiver.
 json delay_section(const json& receiver_delay, const json& shaper_dir) {
   json d = receiver_delay;
   const json& req = need(shaper_dir, "requested_delay_s", "shaper direction");
   d["requested_mean_s"] = req.value("mean", json());
   d["requested_max_s"] = req.value("max", json());
   d["lost"] = need(shaper_dir, "lost", "shaper direction");
+  for (const char* k : {"loss_model", "lost_in_outage", "bad_state_fraction"})  // as the simulator reports them
+    if (shaper_dir.contains(k)) d[k] = shaper_dir[k];
   d["overflow"] = shaper_dir.value("overflow", json());
   d["in_flight_at_end"] = shaper_dir.value("in_flight_at_end", json());
   d["release_error_us"] = shaper_dir.value("release_error_us", json());

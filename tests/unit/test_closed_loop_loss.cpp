@@ -1,0 +1,112 @@
+// Closed-loop runs of the simulator under sample loss (issue 6 section 4 "Loss"): independent
+// 30 % loss both ways, Gilbert-Elliott bursts (mean 50 samples, 20 % average) and a 2 s outage.
+// The bound on the final window is relative to the loss-free run of the same seed, per joint.
+// The receiver holds the newest sample (digest 9), so loss only lengthens the effective delay
+// (measured, Case 1 seed 1: mean 0.055 s loss-free, 0.066-0.077 s with loss; max 0.19 s, 0.5 s
+// in 50-sample bursts, 2.03 s across the outage), still inside the 0-2 s delays the loop is built
+// for (§4.5), so the final-window tracking barely moves: measured e_ps rms ratios to the loss-free
+// run are 0.98-1.15. kLossFactor = 1.5 leaves three times that change as margin.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "teleop/config/config_loader.hpp"
+#include "teleop/sim/closed_loop_sim.hpp"
+
+namespace teleop {
+namespace {
+
+constexpr double kLossFactor = 1.5;   // final-window e_ps rms against the loss-free run
+constexpr double kCase1Bound = 2e-3;  // rad, the loss-free Case 1 bound (sgn ripple, digest 10)
+
+nlohmann::json run(const std::vector<std::string>& extra) {
+  std::vector<std::string> sets = {"run.duration_s=300", "run.window_s=20"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  ClosedLoopSim sim(load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml", sets));
+  sim.run(nullptr);
+  return sim.summary();
+}
+
+double max_of(const nlohmann::json& a) {
+  double m = 0.0;
+  for (const auto& v : a) m = std::max(m, v.is_null() ? INFINITY : v.get<double>());
+  return m;
+}
+
+const nlohmann::json& loss_free() {
+  static const nlohmann::json s = run({});
+  return s;
+}
+
+void expect_converged_like_loss_free(const nlohmann::json& s) {
+  ASSERT_FALSE(s["diverged"].get<bool>()) << s.dump(2);
+  for (int j = 0; j < 2; ++j) {
+    const double ref = loss_free()["e_ps_rms"][j].get<double>();
+    EXPECT_LT(s["e_ps_rms"][j].get<double>(), kLossFactor * ref) << "joint " << j + 1 << ", loss-free " << ref;
+  }
+  EXPECT_LT(max_of(s["e_ps_rms"]), kCase1Bound);
+  EXPECT_LT(max_of(s["e_pm_rms"]), kCase1Bound);
+  // theta_ext_hat still reaches the environment [4.5, 100, -0.2] (as in the loss-free test).
+  EXPECT_NEAR(s["theta_ext_final"][1].get<double>(), 100.0, 2.0);
+}
+
+double lost_fraction(const nlohmann::json& s, const char* dir) {
+  return s[dir]["lost"].get<double>() / s["steps"].get<double>();
+}
+
+TEST(ClosedLoopLoss, LossFreeReferenceConverges) {
+  const nlohmann::json& s = loss_free();
+  ASSERT_FALSE(s["diverged"].get<bool>());
+  EXPECT_EQ(s["delay_fwd"]["lost"], 0u);
+  EXPECT_EQ(s["delay_fwd"]["loss_model"], "bernoulli");
+  EXPECT_FALSE(s["delay_fwd"].contains("bad_state_fraction"));
+  EXPECT_LT(max_of(s["e_ps_rms"]), kCase1Bound);
+}
+
+TEST(ClosedLoopLoss, IndependentThirtyPercentBothWays) {
+  const auto s = run({"channel.forward.loss=0.3", "channel.backward.loss=0.3"});
+  // 300 000 samples: a binomial count within 5 standard deviations (0.0042).
+  EXPECT_NEAR(lost_fraction(s, "delay_fwd"), 0.3, 0.005);
+  EXPECT_NEAR(lost_fraction(s, "delay_bwd"), 0.3, 0.005);
+  expect_converged_like_loss_free(s);
+}
+
+TEST(ClosedLoopLoss, GilbertElliottBurstsOfFiftySamples) {
+  const auto s = run({"channel.forward.loss_model=gilbert_elliott", "channel.forward.ge.p_good_to_bad=0.005",
+                      "channel.forward.ge.p_bad_to_good=0.02", "channel.backward.loss_model=gilbert_elliott",
+                      "channel.backward.ge.p_good_to_bad=0.005", "channel.backward.ge.p_bad_to_good=0.02"});
+  for (const char* dir : {"delay_fwd", "delay_bwd"}) {
+    SCOPED_TRACE(dir);
+    EXPECT_EQ(s[dir]["loss_model"], "gilbert_elliott");
+    // pi_b = 0.2; the state is correlated, integrated autocorrelation (1 + rho) / (1 - rho) = 79
+    // with rho = 1 - p_gb - p_bg: 5 standard errors are sqrt(0.16 * 79 / 300000) * 5 = 0.032.
+    EXPECT_NEAR(s[dir]["bad_state_fraction"].get<double>(), 0.2, 0.035);
+    EXPECT_DOUBLE_EQ(lost_fraction(s, dir), s[dir]["bad_state_fraction"].get<double>());  // loss_bad 1, good 0
+  }
+  expect_converged_like_loss_free(s);
+}
+
+TEST(ClosedLoopLoss, TwoSecondOutageBothWaysRecovers) {
+  // The outage ends 8 s before the final window [280, 300] s.
+  const auto s = run({"channel.forward.outage=[[270,272]]", "channel.backward.outage=[[270,272]]"});
+  for (const char* dir : {"delay_fwd", "delay_bwd"}) {
+    EXPECT_NEAR(s[dir]["lost_in_outage"].get<double>(), 2000.0, 1.0) << dir;  // 2 s at 1 kHz
+    EXPECT_EQ(s[dir]["lost"], s[dir]["lost_in_outage"]) << dir;
+  }
+  expect_converged_like_loss_free(s);
+}
+
+TEST(ClosedLoopLoss, BurstyLossConfigCase) {
+  // config/bursty_loss.yaml as shipped (GE both ways, outage [30, 32) s), run long enough to converge.
+  ClosedLoopSim sim(load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/bursty_loss.yaml",
+                                           {"run.duration_s=300", "run.window_s=20"}));
+  sim.run(nullptr);
+  const nlohmann::json s = sim.summary();
+  EXPECT_NEAR(s["delay_fwd"]["lost_in_outage"].get<double>(), 2000.0, 1.0);
+  expect_converged_like_loss_free(s);
+}
+
+}  // namespace
+}  // namespace teleop
