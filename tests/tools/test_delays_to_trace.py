@@ -1,4 +1,5 @@
-"""delays_to_trace + the trace process: a run's logged delays replay exactly in teleop_sim."""
+"""delays_to_trace + the trace process: a run's logged delays replay exactly in teleop_sim, and with
+the run's loss keys and seed the replay loses the same samples."""
 import csv
 import json
 import os
@@ -71,6 +72,34 @@ class DelaysToTrace(unittest.TestCase):
                 s = json.load(f)
             self.assertAlmostEqual(s["delay_fwd"]["requested_mean_s"], sum(req) / len(req), places=9)
             self.assertAlmostEqual(s["delay_fwd"]["requested_max_s"], max(req), places=9)
+
+    @unittest.skipUnless(SIM, "TELEOP_SIM not set (run through CTest)")
+    def test_replay_with_bursty_loss_and_outage_loses_the_same_samples(self):
+        # Loss is drawn apart from the delays: replaying a run's delays with the run's loss keys and
+        # seed loses the samples the run lost (the shaper's delays.csv lost set is the simulator's).
+        with tempfile.TemporaryDirectory() as d:
+            n, dt = 3000, 0.001
+            write_delays(os.path.join(d, "delays.csv"), n, dt, random.Random(5))
+            trace = os.path.join(d, "fwd.csv")
+            subprocess.run([TOOL, os.path.join(d, "delays.csv"), "--direction", "fwd", "--out", trace], check=True,
+                           capture_output=True)
+            loss = ["channel.forward.loss_model=gilbert_elliott", "channel.forward.ge.p_good_to_bad=0.005",
+                    "channel.forward.ge.p_bad_to_good=0.02", "channel.forward.outage=[[1,1.5]]", "run.seed=9"]
+            runs = {}
+            for name, process in (("original", ["channel.forward.process=uniform", "channel.forward.max_s=0.5"]),
+                                  ("replay", ["channel.forward.process=trace", "channel.forward.max_s=0.5",
+                                              f"channel.forward.trace_path={trace}"])):
+                out = os.path.join(d, name)
+                sets = [f"run.duration_s={n * dt}", "run.window_s=1"] + process + loss
+                subprocess.run([SIM, "--config", os.path.join(ROOT, "config", "case1_sine.yaml"), "--quiet",
+                                "--out", out] + [a for s in sets for a in ("--set", s)], check=True,
+                               capture_output=True)
+                with open(os.path.join(out, "summary.json")) as f:
+                    runs[name] = json.load(f)["delay_fwd"]
+            for key in ("loss_model", "lost", "lost_in_outage", "bad_state_fraction"):
+                self.assertEqual(runs["replay"][key], runs["original"][key], key)
+            self.assertEqual(runs["replay"]["lost_in_outage"], 500)  # t_exp in [1, 1.5) at 1 kHz
+            self.assertGreater(runs["replay"]["lost"], 500)  # and the bursts
 
 
 if __name__ == "__main__":
