@@ -147,6 +147,54 @@ double median(std::vector<double> v) {
   return v.empty() ? NAN : v[v.size() / 2];
 }
 
+/// The test's side of the raw topics: the domain, a participant and a reliable keep-all writer per
+/// direction that blocks up to `max_blocking` on flow control.
+struct RawFeed {
+  RawFeed(const std::string& prefix, dds_duration_t max_blocking)
+      : domain(kDomain, kDdsXml),
+        pp(kDomain),
+        raw_f(pp, prefix + "/master_state", teleop_msgs_MasterState_desc),
+        raw_b(pp, prefix + "/env_estimate", teleop_msgs_EnvEstimate_desc),
+        wf(pp, raw_f, qos(max_blocking)),
+        wb(pp, raw_b, qos(max_blocking)) {}
+  static tdds::Qos qos(dds_duration_t max_blocking) {
+    tdds::Qos q;
+    q.reliable(max_blocking).keep_all();
+    return q;
+  }
+  tdds::Domain domain;
+  tdds::Participant pp;
+  tdds::Topic<teleop_msgs_MasterState> raw_f;
+  tdds::Topic<teleop_msgs_EnvEstimate> raw_b;
+  tdds::Writer<teleop_msgs_MasterState> wf;
+  tdds::Writer<teleop_msgs_EnvEstimate> wb;
+};
+
+/// The rows of a shaper's delays.csv after its header, split into their 8 columns (the release
+/// column, f[5], is empty for a lost sample).
+std::vector<std::vector<std::string>> delay_rows(const fs::path& path) {
+  std::ifstream csv(path);
+  std::string line;
+  std::vector<std::vector<std::string>> rows;
+  if (!std::getline(csv, line)) {
+    ADD_FAILURE() << path << " is empty";
+    return rows;
+  }
+  EXPECT_EQ(line, "direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp");
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    if (f.size() != 8 || (f[0] != "fwd" && f[0] != "bwd")) {
+      ADD_FAILURE() << "bad delays.csv line: " << line;
+      continue;
+    }
+    rows.push_back(std::move(f));
+  }
+  return rows;
+}
+
 }  // namespace
 
 TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
@@ -156,16 +204,12 @@ TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
   ShaperProcess shaper(shaper_args(start_ns, kDuration), (dir_ / "shaper.log").string());
   ASSERT_TRUE(shaper.started());
 
-  tdds::Domain domain(kDomain, kDdsXml);
-  tdds::Participant pp(kDomain);
-  tdds::Topic<teleop_msgs_MasterState> raw_f(pp, prefix_ + "/master_state", teleop_msgs_MasterState_desc);
+  RawFeed feed(prefix_, DDS_MSECS(10));
+  tdds::Participant& pp = feed.pp;
+  tdds::Writer<teleop_msgs_MasterState>& wf = feed.wf;
+  tdds::Writer<teleop_msgs_EnvEstimate>& wb = feed.wb;
   tdds::Topic<teleop_msgs_MasterState> del_f(pp, prefix_ + "/master_state_delayed", teleop_msgs_MasterState_desc);
-  tdds::Topic<teleop_msgs_EnvEstimate> raw_b(pp, prefix_ + "/env_estimate", teleop_msgs_EnvEstimate_desc);
   tdds::Topic<teleop_msgs_EnvEstimate> del_b(pp, prefix_ + "/env_estimate_delayed", teleop_msgs_EnvEstimate_desc);
-  tdds::Qos wq;
-  wq.reliable(DDS_MSECS(10)).keep_all();
-  tdds::Writer<teleop_msgs_MasterState> wf(pp, raw_f, wq);
-  tdds::Writer<teleop_msgs_EnvEstimate> wb(pp, raw_b, wq);
 
   std::mutex mu;
   std::vector<Received> got_f, got_b;
@@ -259,20 +303,10 @@ TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
   }
 
   // delays.csv: one line per sample and direction; empty release exactly for the lost ones.
-  std::ifstream csv(dir_ / "out" / "delays.csv");
-  std::string line;
-  ASSERT_TRUE(std::getline(csv, line));
-  EXPECT_EQ(line, "direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp");
   std::map<std::string, std::set<std::uint64_t>> seqs;
   std::map<std::string, std::uint64_t> lost_lines;
-  while (std::getline(csv, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) f.push_back(cell);
-    ASSERT_EQ(f.size(), 8u) << line;
-    ASSERT_TRUE(f[0] == "fwd" || f[0] == "bwd") << line;
-    EXPECT_TRUE(seqs[f[0]].insert(std::stoull(f[1])).second) << "duplicate " << line;
+  for (const auto& f : delay_rows(dir_ / "out" / "delays.csv")) {
+    EXPECT_TRUE(seqs[f[0]].insert(std::stoull(f[1])).second) << "duplicate seq " << f[1];
     const double send = std::stod(f[2]), due = std::stod(f[4]), requested = std::stod(f[6]);
     const double t_exp = std::stod(f[7]);
     EXPECT_NEAR(requested, kDelay, 1e-12);
@@ -281,7 +315,7 @@ TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
     if (f[5].empty()) {
       ++lost_lines[f[0]];
     } else {
-      EXPECT_GE(std::stod(f[5]), due) << line;
+      EXPECT_GE(std::stod(f[5]), due) << "seq " << f[1];
     }
   }
   for (const char* name : {"fwd", "bwd"}) {
@@ -363,14 +397,9 @@ TEST_F(ChannelShaper, GilbertElliottLossAndOutageLoseTheSimulatorsSamples) {
   ShaperProcess shaper(shaper_args(start_ns, kDuration), (dir_ / "shaper.log").string());
   ASSERT_TRUE(shaper.started());
 
-  tdds::Domain domain(kDomain, kDdsXml);
-  tdds::Participant pp(kDomain);
-  tdds::Topic<teleop_msgs_MasterState> raw_f(pp, prefix_ + "/master_state", teleop_msgs_MasterState_desc);
-  tdds::Topic<teleop_msgs_EnvEstimate> raw_b(pp, prefix_ + "/env_estimate", teleop_msgs_EnvEstimate_desc);
-  tdds::Qos wq;
-  wq.reliable(DDS_SECS(1)).keep_all();  // t_exp is nominal: a write held up by flow control changes nothing
-  tdds::Writer<teleop_msgs_MasterState> wf(pp, raw_f, wq);
-  tdds::Writer<teleop_msgs_EnvEstimate> wb(pp, raw_b, wq);
+  RawFeed feed(prefix_, DDS_SECS(1));  // t_exp is nominal: a write held up by flow control changes nothing
+  auto& wf = feed.wf;
+  auto& wb = feed.wb;
   ASSERT_TRUE(wf.wait_for_match(1, 5s) && wb.wait_for_match(1, 5s)) << read_file(dir_ / "shaper.log");
   for (int i = 0; i < kSamples; ++i) {
     const std::int64_t stamp = realtime_ns();
@@ -392,15 +421,7 @@ TEST_F(ChannelShaper, GilbertElliottLossAndOutageLoseTheSimulatorsSamples) {
 
   // delays.csv: the lost set of each direction (empty release column).
   std::map<std::string, std::set<std::uint64_t>> lost, logged;
-  std::ifstream csv(dir_ / "out" / "delays.csv");
-  std::string line;
-  ASSERT_TRUE(std::getline(csv, line));
-  while (std::getline(csv, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) f.push_back(cell);
-    ASSERT_EQ(f.size(), 8u) << line;
+  for (const auto& f : delay_rows(dir_ / "out" / "delays.csv")) {
     logged[f[0]].insert(std::stoull(f[1]));
     if (f[5].empty()) lost[f[0]].insert(std::stoull(f[1]));
   }

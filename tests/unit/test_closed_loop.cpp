@@ -3,26 +3,17 @@
 
 #include <cmath>
 
-#include "teleop/config/config_loader.hpp"
-#include "teleop/sim/closed_loop_sim.hpp"
+#include "closed_loop_run.hpp"
 
 using teleop::ClosedLoopSim;
 using teleop::ExperimentConfig;
 
 namespace {
 ExperimentConfig load(const std::string& name, const std::vector<std::string>& sets = {}) {
-  return teleop::load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/" + name, sets);
+  return teleop::test::load_shipped(name, sets);
 }
-nlohmann::json run(const ExperimentConfig& cfg) {
-  ClosedLoopSim sim(cfg);
-  sim.run(nullptr);
-  return sim.summary();
-}
-double max_of(const nlohmann::json& a) {
-  double m = 0.0;
-  for (const auto& v : a) m = std::max(m, v.is_null() ? INFINITY : v.get<double>());
-  return m;
-}
+nlohmann::json run(const ExperimentConfig& cfg) { return teleop::test::run_to_end(cfg); }
+using teleop::test::max_of;
 }  // namespace
 
 TEST(ClosedLoop, Case1WithUpToTwoSecondDelaysConverges) {

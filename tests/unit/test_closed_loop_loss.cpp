@@ -8,31 +8,25 @@
 // run are 0.98-1.15. kLossFactor = 1.5 leaves three times that change as margin.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <string>
 #include <vector>
 
-#include "teleop/config/config_loader.hpp"
-#include "teleop/sim/closed_loop_sim.hpp"
+#include "closed_loop_run.hpp"
 
 namespace teleop {
 namespace {
 
+using test::max_of;
+
 constexpr double kLossFactor = 1.5;   // final-window e_ps rms against the loss-free run
 constexpr double kCase1Bound = 2e-3;  // rad, the loss-free Case 1 bound (sgn ripple, digest 10)
 
-nlohmann::json run(const std::vector<std::string>& extra) {
-  std::vector<std::string> sets = {"run.duration_s=300", "run.window_s=20"};
-  sets.insert(sets.end(), extra.begin(), extra.end());
-  ClosedLoopSim sim(load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml", sets));
-  sim.run(nullptr);
-  return sim.summary();
-}
+const std::vector<std::string> kLong = {"run.duration_s=300", "run.window_s=20"};  // theta_ext_hat converges
 
-double max_of(const nlohmann::json& a) {
-  double m = 0.0;
-  for (const auto& v : a) m = std::max(m, v.is_null() ? INFINITY : v.get<double>());
-  return m;
+nlohmann::json run(const std::vector<std::string>& extra, const char* config = "case1_sine.yaml") {
+  std::vector<std::string> sets = kLong;
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return test::run_to_end(test::load_shipped(config, sets));
 }
 
 const nlohmann::json& loss_free() {
@@ -100,10 +94,7 @@ TEST(ClosedLoopLoss, TwoSecondOutageBothWaysRecovers) {
 
 TEST(ClosedLoopLoss, BurstyLossConfigCase) {
   // config/bursty_loss.yaml as shipped (GE both ways, outage [30, 32) s), run long enough to converge.
-  ClosedLoopSim sim(load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/bursty_loss.yaml",
-                                           {"run.duration_s=300", "run.window_s=20"}));
-  sim.run(nullptr);
-  const nlohmann::json s = sim.summary();
+  const nlohmann::json s = run({}, "bursty_loss.yaml");
   EXPECT_NEAR(s["delay_fwd"]["lost_in_outage"].get<double>(), 2000.0, 1.0);
   expect_converged_like_loss_free(s);
 }
