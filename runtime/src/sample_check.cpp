@@ -1,6 +1,7 @@
 #include "teleop/runtime/sample_check.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace teleop::runtime {
 
@@ -11,8 +12,55 @@ const char* to_string(SampleFault f) {
     case SampleFault::kNonFinite: return "non_finite";
     case SampleFault::kFutureStamp: return "future_stamp";
     case SampleFault::kBadTime: return "bad_time";
+    case SampleFault::kOutOfRange: return "out_of_range";
+    case SampleFault::kJump: return "jump";
+    case SampleFault::kForeignWriter: return "foreign_writer";
+    case SampleFault::kDuplicateSeq: return "duplicate_seq";
+    case SampleFault::kOldSeq: return "old_seq";
   }
   return "unknown";
+}
+
+std::string describe(SampleFault f, const FaultDetail& d, const char* const* value_names) {
+  char name[64] = "value";
+  if (d.index >= 0) {
+    if (value_names) std::snprintf(name, sizeof name, "%s", value_names[d.index]);
+    else std::snprintf(name, sizeof name, "value[%d]", d.index);
+  }
+  const auto ull = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+  char b[256];
+  switch (f) {
+    case SampleFault::kOutOfRange:
+      std::snprintf(b, sizeof b, "%s: %s = %.6g outside [%.6g, %.6g]", to_string(f), name, d.value, d.lo, d.hi);
+      break;
+    case SampleFault::kJump:
+      std::snprintf(b, sizeof b, "%s: %s moved %.6g from the last accepted sample (%.6g s apart), bound %.6g",
+                    to_string(f), name, d.value, d.dt, d.hi);
+      break;
+    case SampleFault::kNonFinite:
+      std::snprintf(b, sizeof b, "%s: %s = %g", to_string(f), name, d.value);
+      break;
+    case SampleFault::kForeignWriter:
+      std::snprintf(b, sizeof b, "%s: publication handle %llx, the stream is locked to %llx", to_string(f),
+                    ull(d.id), ull(d.ref_id));
+      break;
+    case SampleFault::kDuplicateSeq:
+      std::snprintf(b, sizeof b, "%s: seq %llu again", to_string(f), ull(d.id));
+      break;
+    case SampleFault::kOldSeq:
+      std::snprintf(b, sizeof b, "%s: seq %llu with a newer stamp than the last accepted seq %llu", to_string(f),
+                    ull(d.id), ull(d.ref_id));
+      break;
+    default:
+      std::snprintf(b, sizeof b, "%s", to_string(f));
+  }
+  return b;
+}
+
+nlohmann::json invalid_by_kind(const FaultCounts& c) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int f = 1; f < kSampleFaultKinds; ++f) j[to_string(static_cast<SampleFault>(f))] = c.get(static_cast<SampleFault>(f));
+  return j;
 }
 
 SampleFault check_sample(std::uint32_t count, std::uint32_t expected, const double* values, std::int64_t stamp_ns,

@@ -29,12 +29,17 @@ class Inbox {
   explicit Inbox(std::size_t capacity) : ring_(capacity) {}
 
   // ---- producer (one thread) ----
-  void accept(const Item& a) {
-    if (ring_.try_push(a)) received_.fetch_add(1, std::memory_order_relaxed);
-    else overflow_.fetch_add(1, std::memory_order_relaxed);
+  /// Queues a valid sample; false (counted as overflow) when the ring is full.
+  bool accept(const Item& a) {
+    if (ring_.try_push(a)) {
+      received_.fetch_add(1, std::memory_order_relaxed);
+      return true;
+    }
+    overflow_.fetch_add(1, std::memory_order_relaxed);
+    return false;
   }
   void reject(SampleFault f) {
-    invalid_[static_cast<int>(f)].fetch_add(1, std::memory_order_relaxed);
+    invalid_.add(f);
     last_fault_.store(static_cast<std::uint8_t>(f), std::memory_order_relaxed);
   }
 
@@ -58,19 +63,16 @@ class Inbox {
   std::uint64_t received() const { return received_.load(std::memory_order_relaxed); }  ///< valid, queued
   std::uint64_t overflow() const { return overflow_.load(std::memory_order_relaxed); }  ///< valid, ring full
   std::uint64_t consumed() const { return consumed_.load(std::memory_order_relaxed); }
-  std::uint64_t invalid(SampleFault f) const { return invalid_[static_cast<int>(f)].load(std::memory_order_relaxed); }
-  std::uint64_t invalid_total() const {
-    std::uint64_t n = 0;
-    for (int i = 1; i < kSampleFaultKinds; ++i) n += invalid_[i].load(std::memory_order_relaxed);
-    return n;
-  }
+  std::uint64_t invalid(SampleFault f) const { return invalid_.get(f); }
+  std::uint64_t invalid_total() const { return invalid_.total(); }
+  const FaultCounts& invalid_counts() const { return invalid_; }
   SampleFault last_fault() const { return static_cast<SampleFault>(last_fault_.load(std::memory_order_relaxed)); }
   std::size_t pending() const { return ring_.size(); }
 
  private:
   SpscRing<Item> ring_;
   std::atomic<std::uint64_t> received_{0}, overflow_{0}, consumed_{0};
-  std::array<std::atomic<std::uint64_t>, kSampleFaultKinds> invalid_{};
+  FaultCounts invalid_;
   std::atomic<std::uint8_t> last_fault_{0};
 };
 

@@ -1,0 +1,112 @@
+#pragma once
+// StreamCheck<N>: the stateful plausibility checks of one received stream (issue 6 §1), after the
+// per-sample checks of sample_check.hpp and before a sample is queued for the loop:
+//  1. writer: only the writer locked by WriterLock ("foreign_writer");
+//  2. box: lo <= v <= hi for every value ("out_of_range");
+//  3. sequence, relative to the newest accepted sample by t_exp (the receiver's newest-by-stamp
+//     order): the same seq again is "duplicate_seq"; a sample newer by t_exp with a lower seq is
+//     "old_seq". A sample older by t_exp is late, not invalid: it goes on and the receiver counts
+//     it as dropped_stale (with per-sample random delays the channel releases samples out of order
+//     by design; the shaper keeps the original seq and t_exp, so seq order = t_exp order);
+//  4. jump (if enabled): |v - v_ref| <= rate * |t_exp - t_ref| + margin against the newest
+//     accepted sample; |t_exp - t_ref| makes the bound hold for late (older) samples too.
+// A new writer lock starts the sequence afresh; the jump reference is kept (the same arm can
+// move only so fast whoever reports it). The first sample of a stream has no jump reference.
+// Listener thread only (not thread-safe); no allocation.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "teleop/runtime/sample_check.hpp"
+#include "teleop/runtime/writer_lock.hpp"
+
+namespace teleop::runtime {
+
+template <int N>
+struct StreamBounds {
+  std::array<double, N> lo, hi;   ///< box, inclusive
+  bool jump = false;              ///< apply the jump bound
+  std::array<double, N> rate{};   ///< |dv/dt| bound of each value (units/s)
+  double jump_margin = 0.0;       ///< added to rate * |dt|
+
+  StreamBounds() {
+    lo.fill(-std::numeric_limits<double>::infinity());
+    hi.fill(std::numeric_limits<double>::infinity());
+  }
+};
+
+template <int N>
+class StreamCheck {
+ public:
+  using Values = std::array<double, N>;
+  StreamCheck(const StreamBounds<N>& b, WriterLock& lock) : b_(b), lock_(lock) {}
+
+  /// kNone if the sample may be queued; else the reason, with `d` filled for the log.
+  SampleFault check(std::uint64_t writer, std::uint64_t seq, double t_exp, const Values& v, FaultDetail& d) {
+    switch (lock_.accept(writer)) {
+      case WriterLock::Result::kForeign:
+        d.id = writer;
+        d.ref_id = lock_.locked();
+        return SampleFault::kForeignWriter;
+      case WriterLock::Result::kNewLock: has_seq_ = false; break;
+      case WriterLock::Result::kLocked: break;
+    }
+    for (int i = 0; i < N; ++i) {
+      const double x = v[static_cast<std::size_t>(i)];
+      if (!(x >= b_.lo[static_cast<std::size_t>(i)] && x <= b_.hi[static_cast<std::size_t>(i)])) {
+        d.index = i;
+        d.value = x;
+        d.lo = b_.lo[static_cast<std::size_t>(i)];
+        d.hi = b_.hi[static_cast<std::size_t>(i)];
+        return SampleFault::kOutOfRange;
+      }
+    }
+    if (has_seq_) {
+      d.id = seq;
+      d.ref_id = seq_;
+      if (seq == seq_) return SampleFault::kDuplicateSeq;
+      if (t_exp > seq_t_ && seq < seq_) return SampleFault::kOldSeq;
+    }
+    if (b_.jump && has_ref_) {
+      const double dt = std::abs(t_exp - ref_t_);
+      for (int i = 0; i < N; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const double bound = b_.rate[k] * dt + b_.jump_margin;  // the rate bound over |dt|
+        const double moved = std::abs(v[k] - ref_[k]);
+        if (!(moved <= bound)) {
+          d.index = i;
+          d.value = moved;
+          d.hi = bound;
+          d.dt = dt;
+          return SampleFault::kJump;
+        }
+      }
+    }
+    return SampleFault::kNone;
+  }
+
+  /// The sample passed and was queued: it becomes the reference if it is the newest by t_exp.
+  void accepted(std::uint64_t seq, double t_exp, const Values& v) {
+    if (!has_seq_ || t_exp > seq_t_) {
+      seq_ = seq;
+      seq_t_ = t_exp;
+      has_seq_ = true;
+    }
+    if (!has_ref_ || t_exp > ref_t_) {
+      ref_ = v;
+      ref_t_ = t_exp;
+      has_ref_ = true;
+    }
+  }
+
+ private:
+  StreamBounds<N> b_;
+  WriterLock& lock_;
+  bool has_seq_ = false, has_ref_ = false;
+  std::uint64_t seq_ = 0;
+  double seq_t_ = 0.0, ref_t_ = 0.0;
+  Values ref_{};
+};
+
+}  // namespace teleop::runtime

@@ -1,0 +1,222 @@
+// The stateful wire checks of one stream (issue 6 §1): box bounds just inside/outside, the jump
+// bound with late (older t_exp) samples, the sequence rules against the newest accepted sample,
+// the writer lock, and SampleGate / DropLog: counts by reason, a burst logged in a few lines.
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "teleop/runtime/experiment_clock.hpp"
+#include "teleop/runtime/sample_gate.hpp"
+#include "teleop/runtime/stream_check.hpp"
+#include "teleop/runtime/writer_lock.hpp"
+
+namespace teleop::runtime {
+namespace {
+
+using V = std::array<double, 2>;
+constexpr std::uint64_t kW = 7, kOther = 9;  // two publication handles
+
+StreamBounds<2> bounds() {  // box [-1, 2] x [-3, 3], 3 rad/s + 0.05 rad
+  StreamBounds<2> b;
+  b.lo = {-1.0, -3.0};
+  b.hi = {2.0, 3.0};
+  b.jump = true;
+  b.rate = {3.0, 3.0};
+  b.jump_margin = 0.05;
+  return b;
+}
+
+/// check() and, when it passes, accepted(): what SampleGate does.
+SampleFault offer(StreamCheck<2>& c, std::uint64_t w, std::uint64_t seq, double t, V v) {
+  FaultDetail d;
+  const SampleFault f = c.check(w, seq, t, v, d);
+  if (f == SampleFault::kNone) c.accepted(seq, t, v);
+  return f;
+}
+
+TEST(StreamCheck, BoxJustInsideAndOutside) {
+  WriterLock lock;
+  StreamBounds<2> b = bounds();
+  b.jump = false;
+  StreamCheck<2> c(b, lock);
+  EXPECT_EQ(offer(c, kW, 1, 0.1, {-1.0, 3.0}), SampleFault::kNone);  // on the bounds: inside
+  EXPECT_EQ(offer(c, kW, 2, 0.2, {2.0, -3.0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 3, 0.3, {2.0 + 1e-9, 0.0}), SampleFault::kOutOfRange);
+  EXPECT_EQ(offer(c, kW, 4, 0.4, {0.0, -3.0 - 1e-9}), SampleFault::kOutOfRange);
+  EXPECT_EQ(offer(c, kW, 5, 0.5, {1e6, 0.0}), SampleFault::kOutOfRange);
+  FaultDetail d;
+  EXPECT_EQ(c.check(kW, 6, 0.6, {0.0, 1e300}, d), SampleFault::kOutOfRange);
+  EXPECT_EQ(d.index, 1);
+  EXPECT_EQ(d.value, 1e300);
+  EXPECT_EQ(d.hi, 3.0);
+}
+
+TEST(StreamCheck, JumpBoundHoldsForLateSamplesToo) {
+  WriterLock lock;
+  StreamCheck<2> c(bounds(), lock);
+  EXPECT_EQ(offer(c, kW, 100, 1.0, {0.0, 0.0}), SampleFault::kNone);  // the first: no reference
+  // 0.1 s later: 3 * 0.1 + 0.05 = 0.35 allowed.
+  EXPECT_EQ(offer(c, kW, 200, 1.1, {0.34, 0.0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 201, 1.101, {0.34 + 0.003 + 0.05 + 1e-6, 0.0}), SampleFault::kJump);
+  // A late sample (t_exp 0.9, 0.2 s before the newest at 1.1): bound 3 * 0.2 + 0.05 = 0.65 from 0.34.
+  EXPECT_EQ(offer(c, kW, 50, 0.9, {0.34 - 0.64, 0.0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 49, 0.9, {0.34 - 0.66, 0.0}), SampleFault::kJump);
+  // The late sample did not become the reference: the next one is measured from t = 1.1.
+  EXPECT_EQ(offer(c, kW, 202, 1.11, {0.34 + 0.03 + 0.049, 0.0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 203, 1.11 + 1e-3, {0.34 + 0.03 + 0.049 + 0.003 + 0.051, 0.0}), SampleFault::kJump);
+}
+
+TEST(StreamCheck, SequenceRulesAgainstTheNewestByStamp) {
+  WriterLock lock;
+  StreamBounds<2> b = bounds();
+  b.jump = false;
+  StreamCheck<2> c(b, lock);
+  EXPECT_EQ(offer(c, kW, 10, 0.010, {0, 0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 10, 0.011, {0, 0}), SampleFault::kDuplicateSeq);  // same seq, any stamp
+  EXPECT_EQ(offer(c, kW, 10, 0.009, {0, 0}), SampleFault::kDuplicateSeq);
+  EXPECT_EQ(offer(c, kW, 9, 0.020, {0, 0}), SampleFault::kOldSeq);  // newer stamp, lower seq: a replay
+  // Out of order by design (per-sample delays): late samples pass, for the receiver to count stale.
+  EXPECT_EQ(offer(c, kW, 14, 0.014, {0, 0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 12, 0.012, {0, 0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 11, 0.011, {0, 0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 14, 0.015, {0, 0}), SampleFault::kDuplicateSeq);  // the newest is still 14
+  EXPECT_EQ(offer(c, kW, 13, 0.016, {0, 0}), SampleFault::kOldSeq);
+  EXPECT_EQ(offer(c, kW, 16, 0.016, {0, 0}), SampleFault::kNone);
+}
+
+TEST(StreamCheck, SimulatedRandomDelaysGiveNoSequenceDrops) {
+  // 1 kHz, seq = k, t_exp = k dt, each delayed uniformly in [0, 2] s (case1_sine): arrivals in
+  // delay order are far out of order; none may be dropped as invalid.
+  WriterLock lock;
+  StreamCheck<2> c(bounds(), lock);
+  struct S { double arrival; std::uint64_t k; };
+  std::vector<S> s;
+  std::uint64_t x = 88172645463325252ULL;  // xorshift: deterministic
+  for (std::uint64_t k = 0; k < 20000; ++k) {
+    x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+    s.push_back({k * 1e-3 + 2.0 * static_cast<double>(x % 1000000) / 1e6, k});
+  }
+  std::sort(s.begin(), s.end(), [](const S& a, const S& b) { return a.arrival < b.arrival; });
+  int invalid = 0, late = 0;
+  double newest = -1.0;
+  for (const S& e : s) {
+    const double t = static_cast<double>(e.k) * 1e-3;
+    const V q{0.01 * std::sin(0.1 * M_PI * t), 0.0};
+    if (offer(c, kW, e.k, t, q) != SampleFault::kNone) ++invalid;
+    if (t < newest) ++late;
+    newest = std::max(newest, t);
+  }
+  EXPECT_EQ(invalid, 0);
+  EXPECT_GT(late, 15000);  // most arrive after a newer one: the receiver's dropped_stale
+}
+
+TEST(StreamCheck, WriterLockRefusesOthersUntilReleased) {
+  WriterLock lock;
+  StreamBounds<2> b = bounds();
+  b.jump = false;
+  StreamCheck<2> c(b, lock);
+  EXPECT_EQ(offer(c, kW, 5, 0.005, {0, 0}), SampleFault::kNone);
+  EXPECT_EQ(lock.locked(), kW);
+  FaultDetail d;
+  EXPECT_EQ(c.check(kOther, 6, 0.006, {0, 0}, d), SampleFault::kForeignWriter);
+  EXPECT_EQ(d.id, kOther);
+  EXPECT_EQ(d.ref_id, kW);
+  EXPECT_EQ(lock.foreign(), 1u);
+  EXPECT_FALSE(lock.release_if(kOther));  // a lost writer that is not the locked one changes nothing
+  EXPECT_TRUE(lock.release());
+  // The next writer locks, and its sequence starts afresh (seq 1 after 5 is fine).
+  EXPECT_EQ(offer(c, kOther, 1, 0.010, {0, 0}), SampleFault::kNone);
+  EXPECT_EQ(lock.locked(), kOther);
+  EXPECT_EQ(offer(c, kW, 7, 0.011, {0, 0}), SampleFault::kForeignWriter);
+  EXPECT_EQ(lock.locks(), 2u);
+  EXPECT_EQ(lock.releases(), 1u);
+  EXPECT_TRUE(lock.release_if(kOther));
+  EXPECT_FALSE(lock.release());  // nothing locked
+}
+
+TEST(StreamCheck, ANewLockKeepsTheJumpReference) {
+  WriterLock lock;
+  StreamCheck<2> c(bounds(), lock);
+  EXPECT_EQ(offer(c, kW, 1, 1.0, {0.0, 0.0}), SampleFault::kNone);
+  lock.release();
+  EXPECT_EQ(offer(c, kOther, 1, 1.001, {1.0, 0.0}), SampleFault::kJump);  // the same arm cannot teleport
+  EXPECT_EQ(offer(c, kOther, 2, 1.002, {0.01, 0.0}), SampleFault::kNone);
+}
+
+TEST(SampleGate, CountsByReasonAndLogsABurstInAFewLines) {
+  const ExperimentClock clock(realtime_ns());
+  Inbox<2> inbox(64);
+  std::mutex mu;
+  std::vector<std::string> lines;
+  {
+    StreamBounds<2> b = bounds();
+    b.jump = false;
+    SampleGate<2> gate(inbox, b, clock, "test/stream", nullptr, [&](const std::string& l) {
+      std::lock_guard<std::mutex> lk(mu);
+      lines.push_back(l);
+    });
+    auto arrival = [](std::uint64_t seq, double t, V v) {
+      Arrival<2> a;
+      a.seq = seq;
+      a.t_exp = t;
+      a.values = v;
+      return a;
+    };
+    EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(1, 0.001, {0, 0})), SampleFault::kNone);
+    for (int i = 0; i < 500; ++i)  // a burst: 500 drops of two kinds within a few ms
+      gate.receive(SampleFault::kNone, i % 2 ? kOther : kW, arrival(2 + i, 0.002 + 1e-3 * i, {1e6, 0}));
+    EXPECT_EQ(gate.receive(SampleFault::kNonFinite, kW, arrival(900, 0.9, {std::nan(""), 0})), SampleFault::kNonFinite);
+    EXPECT_EQ(inbox.received(), 1u);
+    EXPECT_EQ(inbox.invalid(SampleFault::kOutOfRange), 250u);
+    EXPECT_EQ(inbox.invalid(SampleFault::kForeignWriter), 250u);
+    EXPECT_EQ(inbox.invalid(SampleFault::kNonFinite), 1u);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1300));  // a quiet second: the burst has stopped
+    EXPECT_EQ(gate.log_bursts(), 1u);
+  }
+  // The first line at once, with the reason and the value; the end after a quiet second, with the
+  // totals (a summary line between them only if the wake-up came before the burst's last drop + 1 s).
+  ASSERT_GE(lines.size(), 2u);
+  ASSERT_LE(lines.size(), 3u) << lines[1];
+  EXPECT_NE(lines[0].find("test/stream"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("out_of_range: value[0] = 1e+06 outside [-1, 2]"), std::string::npos) << lines[0];
+  const std::string& end = lines.back();
+  EXPECT_NE(end.find("drops stopped"), std::string::npos) << end;
+  EXPECT_NE(end.find("501 in this burst since t="), std::string::npos) << end;
+  EXPECT_NE(end.find("(non_finite 1, out_of_range 250, foreign_writer 250)"), std::string::npos) << end;
+}
+
+TEST(SampleGate, AContinuingBurstGivesOneLinePerSecond) {
+  const ExperimentClock clock(realtime_ns());
+  Inbox<2> inbox(64);
+  std::mutex mu;
+  std::vector<std::string> lines;
+  {
+    SampleGate<2> gate(inbox, bounds(), clock, "s", nullptr, [&](const std::string& l) {
+      std::lock_guard<std::mutex> lk(mu);
+      lines.push_back(l);
+    });
+    Arrival<2> a;
+    a.values = {5.0, 0.0};
+    for (int i = 0; i < 250; ++i) {  // 2.5 s of drops, one per 10 ms
+      a.seq = static_cast<std::uint64_t>(i);
+      a.t_exp = 1e-2 * i;
+      gate.receive(SampleFault::kNone, kW, a);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }  // closed during the burst: summed up
+  std::lock_guard<std::mutex> lk(mu);
+  ASSERT_GE(lines.size(), 3u);
+  ASSERT_LE(lines.size(), 5u);  // first, about two per-second lines, the end: not 250
+  EXPECT_NE(lines.front().find("first dropped"), std::string::npos);
+  EXPECT_NE(lines[1].find("dropped in the last 1.0 s (out_of_range"), std::string::npos) << lines[1];
+  EXPECT_NE(lines.back().find("250 in this burst"), std::string::npos) << lines.back();
+}
+
+}  // namespace
+}  // namespace teleop::runtime
