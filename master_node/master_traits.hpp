@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "teleop/node/plausibility.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/telemetry.hpp"
@@ -36,6 +37,9 @@ struct MasterTraits {
     for (int i = 0; i < kInValues; ++i) v[static_cast<std::size_t>(i)] = m.theta_ext[i];
     return runtime::check_sample(kInValues, kInValues, v.data(), m.source_stamp_ns, m.t_exp, arrival_rt, limits);
   }
+  /// What the listener lets through (issue 6 §1): inside the estimator's box.
+  static runtime::StreamBounds<kInValues> in_bounds(const ExperimentConfig& cfg) { return theta_ext_bounds(cfg); }
+  static constexpr const char* const* kInNames = kThetaExtNames;
   static void offer(Core& core, const runtime::Arrival<kInValues>& a) {
     core.offer(a.t_exp, a.t_arrival - a.t_send, EnvVec(a.values[0], a.values[1], a.values[2]));
   }

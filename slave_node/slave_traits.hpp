@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "teleop/node/plausibility.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/telemetry.hpp"
@@ -37,6 +38,9 @@ struct SlaveTraits {
     for (int i = 0; i < kInValues; ++i) v[static_cast<std::size_t>(i)] = m.q[i];
     return runtime::check_sample(m.n_joints, kInValues, v.data(), m.source_stamp_ns, m.t_exp, arrival_rt, limits);
   }
+  /// What the listener lets through (issue 6 §1): inside the master's joint limits, bounded jumps.
+  static runtime::StreamBounds<kInValues> in_bounds(const ExperimentConfig& cfg) { return q_m_bounds(cfg); }
+  static constexpr const char* const* kInNames = kQmNames;
   static void offer(Core& core, const runtime::Arrival<kInValues>& a) {
     core.offer(a.t_exp, a.t_arrival - a.t_send, Vec<kArmJoints>(a.values[0], a.values[1]));
   }

@@ -16,11 +16,9 @@ runtime::SampleFault unpack_arm_state(const teleop_msgs_ArmStateMsg& m, std::int
 
 runtime::SampleFault unpack_arm_command(const teleop_msgs_ArmCommand& m, std::int64_t arrival_realtime_ns,
                                         const runtime::SampleLimits& limits, ArmCommandValues& out) {
-  const auto fault = runtime::check_sample(m.n_joints, kArmJoints, m.tau, m.source_stamp_ns, m.t_exp,
-                                           arrival_realtime_ns, limits);
-  if (fault == runtime::SampleFault::kNone)
-    for (int j = 0; j < kArmJoints; ++j) out[static_cast<std::size_t>(j)] = m.tau[j];
-  return fault;
+  for (int j = 0; j < kArmJoints; ++j) out[static_cast<std::size_t>(j)] = m.tau[j];  // also when refused: for the log
+  return runtime::check_sample(m.n_joints, kArmJoints, m.tau, m.source_stamp_ns, m.t_exp, arrival_realtime_ns,
+                               limits);
 }
 
 void fill_arm_state(teleop_msgs_ArmStateMsg& m, std::uint64_t seq, std::int64_t stamp_ns, double t,

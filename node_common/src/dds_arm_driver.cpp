@@ -1,15 +1,18 @@
 #include "teleop/node/dds_arm_driver.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "teleop/node/node_qos.hpp"
+#include "teleop/node/plausibility.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/report/side_report.hpp"
 
 namespace teleop::node {
 
 DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const ExperimentConfig& cfg, const std::string& side,
-                           const runtime::ExperimentClock& clock, const runtime::SampleLimits& limits)
+                           const runtime::ExperimentClock& clock, const runtime::SampleLimits& limits,
+                           runtime::DropLog::Sink drop_sink)
     : state_topic_name_(arm_topic_name(cfg.dds.topic_prefix, side, kArmState)),
       command_topic_name_(arm_topic_name(cfg.dds.topic_prefix, side, kArmCommand)),
       slave_(side == "slave"),
@@ -22,7 +25,9 @@ DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const Experiment
       command_writer_(participant, command_topic_, arm_command_writer_qos()),
       command_pub_(command_writer_, 256),
       inbox_(4096),
-      latest_(ReceiverPolicy::kNewestByStamp) {
+      gate_(inbox_, arm_state_bounds(cfg, side), clock, state_topic_name_, kArmStateNames, std::move(drop_sink)),
+      latest_(ReceiverPolicy::kNewestByStamp),
+      deadline_periods_(cfg.safety.driver_deadline_periods) {
   limits_.allow_before_start = true;
   if (side != "master" && side != "slave")
     throw std::invalid_argument("DdsArmDriver: side must be 'master' or 'slave', got '" + side + "'");
@@ -30,20 +35,16 @@ DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const Experiment
   initial_.q = JVec(c.q0[0], c.q0[1]);
   initial_.qdot = JVec(c.qdot0[0], c.qdot0[1]);
   state_reader_.emplace(participant, state_topic_, arm_state_reader_qos(),
-                        [this](const teleop_msgs_ArmStateMsg& m, const dds_sample_info_t&) {
+                        [this](const teleop_msgs_ArmStateMsg& m, const dds_sample_info_t& si) {
                           // Cyclone's receive thread: validate, stamp, queue. No lock, no allocation.
                           const std::int64_t now_rt = runtime::realtime_ns();
                           runtime::Arrival<kArmStateValues> a;
                           const auto fault = unpack_arm_state(m, now_rt, limits_, a.values);
-                          if (fault != runtime::SampleFault::kNone) {
-                            inbox_.reject(fault);
-                            return;
-                          }
                           a.t_exp = m.t_exp;
                           a.t_send = clock_.t_of_realtime(m.source_stamp_ns);
                           a.t_arrival = clock_.now();
                           a.seq = m.seq;
-                          inbox_.accept(a);
+                          gate_.receive(fault, si.publication_handle, a);
                         });
 }
 
@@ -64,6 +65,19 @@ void DdsArmDriver::begin_tick(std::uint64_t k, double t) {
   inbox_.drain_until(t, [this](const runtime::Arrival<kArmStateValues>& a) { latest_.offer(a.t_exp, a.values); });
 }
 
+void DdsArmDriver::count_deadline(std::uint64_t periods) {
+  max_periods_since_update_ = std::max(max_periods_since_update_, periods);
+  const bool past = periods >= deadline_periods_;
+  if (past) {
+    ++deadline_ticks_;
+    if (!past_deadline_) {
+      ++deadline_events_;
+      if (std::isnan(first_deadline_t_)) first_deadline_t_ = t_;
+    }
+  }
+  past_deadline_ = past;
+}
+
 ArmState DdsArmDriver::read() {
   ++ticks_;
   if (!latest_.has_value()) {
@@ -71,6 +85,8 @@ ArmState DdsArmDriver::read() {
     ArmState s = initial_;
     s.t = t_;
     s.in_contact = slave_ ? env_.in_contact(s.q) : s.in_contact;
+    s.periods_since_update = k_ + 1;  // no state since the start: the initial state is announced for t = 0
+    count_deadline(s.periods_since_update);
     return s;
   }
   const ArmStateValues& v = latest_.value();
@@ -85,6 +101,9 @@ ArmState DdsArmDriver::read() {
   const double age = t_ - s.t;
   state_age_.add(age);
   if (age > 0.5 * dt_) ++stale_ticks_;  // this tick's state had not arrived: an older one is used
+  // The state of t_k is fresh for tick k; each period it is not renewed adds one.
+  s.periods_since_update = age > 0.5 * dt_ ? static_cast<std::uint64_t>(std::llround(age / dt_)) : 0;
+  count_deadline(s.periods_since_update);
   return s;
 }
 
@@ -100,12 +119,19 @@ nlohmann::json DdsArmDriver::stats_json() const {
           {"command_topic", command_topic_name_},
           {"states_received", inbox_.received()},
           {"states_invalid", inbox_.invalid_total()},
+          {"states_invalid_by_kind", invalid_by_kind(inbox_.invalid_counts())},
+          {"writer_locks", gate_.writer_lock().locks()},
           {"states_overflow", inbox_.overflow()},
           {"ticks", ticks_},
           {"ticks_with_older_state", stale_ticks_},
           {"ticks_without_state", no_state_ticks_},
           {"state_age_mean_s", json_number(state_age_.mean())},
           {"state_age_max_s", json_number(state_age_.max())},
+          {"deadline_periods", deadline_periods_},
+          {"ticks_past_deadline", deadline_ticks_},
+          {"deadline_events", deadline_events_},
+          {"first_deadline_t_s", json_number(first_deadline_t_)},
+          {"max_periods_since_update", max_periods_since_update_},
           {"commands_sent", command_pub_.sent()},
           {"command_send_errors", command_pub_.send_errors()},
           {"command_publish_overflow", command_pub_.overflow()}};

@@ -47,3 +47,25 @@ add_dependencies(test_e2e_node_inputs master_node)
 add_test(NAME e2e_master_node_input_validation COMMAND test_e2e_node_inputs)
 set_tests_properties(e2e_master_node_input_validation PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
                      ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)
+
+# A real slave_node against a test program in the shaper's place (domain 221): implausible q_m,
+# repeated or older seqs and a second writer's samples are dropped by reason and never used.
+add_executable(test_e2e_slave_inputs test_e2e_slave_inputs.cpp)
+target_link_libraries(test_e2e_slave_inputs PRIVATE teleop_node GTest::gtest_main)
+target_compile_definitions(test_e2e_slave_inputs PRIVATE SLAVE_NODE_EXE="$<TARGET_FILE:slave_node>"
+                           TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(test_e2e_slave_inputs slave_node)
+add_test(NAME e2e_slave_node_wire_checks COMMAND test_e2e_slave_inputs)
+set_tests_properties(e2e_slave_node_wire_checks PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
+                     ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)
+
+# fake_arm_driver against a test program in the node's place (domain 222): the deadline's safe
+# action within 20 periods, release of a gone node's writer, refusal of an out-of-range command.
+add_executable(test_e2e_driver_deadline test_e2e_driver_deadline.cpp)
+target_link_libraries(test_e2e_driver_deadline PRIVATE teleop_node GTest::gtest_main)
+target_compile_definitions(test_e2e_driver_deadline PRIVATE FAKE_ARM_DRIVER_EXE="$<TARGET_FILE:fake_arm_driver>"
+                           TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(test_e2e_driver_deadline fake_arm_driver)
+add_test(NAME e2e_driver_deadline COMMAND test_e2e_driver_deadline)
+set_tests_properties(e2e_driver_deadline PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
+                     ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)

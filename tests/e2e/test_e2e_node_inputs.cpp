@@ -1,7 +1,8 @@
 // A real master_node process against this test in the channel_shaper's place (private domain 214):
 // the test reads the node's raw q_m stream and writes the delayed theta_ext_hat stream, mixing
-// valid samples with invalid ones (non-finite values, stamps in the future, before the start).
-// Checks: every invalid sample is dropped and counted by kind, a rate-limited warning is logged,
+// valid samples with invalid ones (non-finite values, stamps in the future, before the start,
+// theta_ext outside the estimator's box).
+// Checks: every invalid sample is dropped and counted by kind, a burst is logged in a few lines,
 // the valid ones are used (the master ends with the last estimate sent), one q_m per tick arrives.
 #include <spawn.h>
 #include <sys/wait.h>
@@ -63,7 +64,9 @@ int wait_exit(pid_t pid, std::chrono::seconds timeout) {
 }
 
 teleop_msgs_EnvEstimate estimate(std::int64_t stamp, double t_exp, double B, double K, double C) {
+  static std::uint64_t seq = 0;  // increasing, as the shaper forwards the slave's
   teleop_msgs_EnvEstimate m{};
+  m.seq = ++seq;
   m.source_stamp_ns = stamp;
   m.t_exp = t_exp;
   m.theta_ext[0] = B;
@@ -117,6 +120,8 @@ TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
   for (int i = 0; i < 3; ++i) send(estimate(realtime_ns() + 1'000'000'000LL, t_now(), 3, 80, 0));   // future stamp
   for (int i = 0; i < 2; ++i) send(estimate(realtime_ns(), t_now() + 1.0, 3, 80, 0));               // t_exp ahead
   for (int i = 0; i < 2; ++i) send(estimate(start - 1'000'000'000LL, -1.0, 3, 80, 0));              // before start
+  send(estimate(realtime_ns(), t_now(), 3.0, 500.0, -0.1));  // K beyond estimator.max (200): out_of_range
+  send(estimate(realtime_ns(), t_now(), -0.5, 80.0, -0.1));  // B below estimator.min (0)
   for (int i = 0; i < 10; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     send(estimate(realtime_ns(), t_now(), 4.5, 100.0, -0.2));  // the last valid one: [4.5, 100, -0.2]
@@ -129,7 +134,8 @@ TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
   ASSERT_TRUE(f) << "no summary";
   const nlohmann::json s = nlohmann::json::parse(f);
   const auto& m = s["messages"];
-  EXPECT_EQ(m["dropped_invalid"], 10);
+  EXPECT_EQ(m["dropped_invalid"], 12);
+  EXPECT_EQ(m["invalid_by_kind"]["out_of_range"], 2);
   EXPECT_EQ(m["invalid_by_kind"]["non_finite"], 3);
   EXPECT_EQ(m["invalid_by_kind"]["future_stamp"], 5);
   EXPECT_EQ(m["invalid_by_kind"]["bad_time"], 2);
@@ -146,11 +152,13 @@ TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
   std::stringstream log;
   log << logf.rdbuf();
   const std::string text = log.str();
-  EXPECT_NE(text.find("invalid sample"), std::string::npos) << text;
-  // Rate-limited: the 10 invalid samples, sent within ~10 ms, give one warning line, not ten.
+  EXPECT_NE(text.find("invalid samples on e2e_inputs/env_estimate_delayed: first dropped"), std::string::npos) << text;
+  EXPECT_NE(text.find("non_finite: theta_ext[0] (B) = nan"), std::string::npos) << text;  // the first one, at once
+  // One burst: the 12 invalid samples, sent within ~10 ms, give a first line and an end line, not twelve.
   std::size_t warnings = 0;
-  for (std::size_t pos = 0; (pos = text.find("invalid sample", pos)) != std::string::npos; ++pos) ++warnings;
-  EXPECT_LE(warnings, 2u);
+  for (std::size_t pos = 0; (pos = text.find("invalid samples on", pos)) != std::string::npos; ++pos) ++warnings;
+  EXPECT_LE(warnings, 3u) << text;
+  EXPECT_NE(text.find("drops stopped"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -16,7 +16,8 @@ constexpr int kArmStateValues = 3 * kArmJoints;
 using ArmStateValues = std::array<double, kArmStateValues>;
 using ArmCommandValues = std::array<double, kArmJoints>;
 
-/// Validates (joint count, finite values, stamps) and packs; kNone when valid.
+/// Validates (joint count, finite values, stamps) and packs (also when invalid); kNone when valid.
+/// The plausibility bounds of each stream are in plausibility.hpp (runtime::SampleGate).
 runtime::SampleFault unpack_arm_state(const teleop_msgs_ArmStateMsg& m, std::int64_t arrival_realtime_ns,
                                       const runtime::SampleLimits& limits, ArmStateValues& out);
 runtime::SampleFault unpack_arm_command(const teleop_msgs_ArmCommand& m, std::int64_t arrival_realtime_ns,

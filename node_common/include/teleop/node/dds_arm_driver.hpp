@@ -5,10 +5,15 @@
 // takes the states that had arrived by t and keeps the newest (by t_exp), read() returns it,
 // and write(tau) queues ArmCommand{t_exp = t, tau} for <prefix>/<side>/arm_command, which a
 // publisher thread writes at once (publisher.hpp: no DDS call in the control loop).
+// Each state passes runtime::SampleGate first (one driver writer, seq, plausible values:
+// plausibility.hpp); read() sets ArmState::periods_since_update, the periods since the newest
+// state's own time, and counts the ticks at or past safety.driver_deadline_periods (the core
+// stops safely there).
 // The torque is the actuator torque (for the master the node sends -tau_m, 2.15).
 // The IDL has no contact flag: on the slave the contact mask comes from the configured
 // environment boundary (environment.contact), as the simulated environment computes it.
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -26,6 +31,7 @@
 #include "teleop/plant/environment.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/inbox.hpp"
+#include "teleop/runtime/sample_gate.hpp"
 #include "teleop/util/running_stats.hpp"
 #include "teleop_msgs.h"
 
@@ -34,9 +40,10 @@ namespace teleop::node {
 class DdsArmDriver final : public ArmDriver {
  public:
   using JVec = Vec<kArmJoints>;
-  /// side: "master" or "slave". `clock` must outlive this object.
+  /// side: "master" or "slave". `clock` must outlive this object. drop_sink: the drop log's lines.
   DdsArmDriver(const dds::Participant& participant, const ExperimentConfig& cfg, const std::string& side,
-               const runtime::ExperimentClock& clock, const runtime::SampleLimits& limits);
+               const runtime::ExperimentClock& clock, const runtime::SampleLimits& limits,
+               runtime::DropLog::Sink drop_sink);
   ~DdsArmDriver() override;
 
   /// The driver is there: command reader and state writer matched, and a first state arrived.
@@ -52,10 +59,13 @@ class DdsArmDriver final : public ArmDriver {
 
   const std::string& state_topic() const { return state_topic_name_; }
   const std::string& command_topic() const { return command_topic_name_; }
-  /// Counters: states received/invalid, ticks without this tick's state, state age, commands.
+  /// Counters: states received/invalid (by kind), ticks without this tick's state, state age,
+  /// deadline ticks, commands.
   nlohmann::json stats_json() const;
 
  private:
+  void count_deadline(std::uint64_t periods);
+
   std::string state_topic_name_, command_topic_name_;
   bool slave_;
   Environment env_;
@@ -68,10 +78,15 @@ class DdsArmDriver final : public ArmDriver {
   dds::Writer<teleop_msgs_ArmCommand> command_writer_;
   Publisher<teleop_msgs_ArmCommand> command_pub_;
   runtime::Inbox<kArmStateValues> inbox_;
+  runtime::SampleGate<kArmStateValues> gate_;
   LatestSampleReceiver<ArmStateValues> latest_;
   std::uint64_t k_ = 0;
   double t_ = 0.0;
+  std::uint64_t deadline_periods_;
   std::uint64_t ticks_ = 0, stale_ticks_ = 0, no_state_ticks_ = 0;
+  std::uint64_t deadline_ticks_ = 0, deadline_events_ = 0, max_periods_since_update_ = 0;
+  double first_deadline_t_ = std::numeric_limits<double>::quiet_NaN();
+  bool past_deadline_ = false;
   RunningStats state_age_;
   std::optional<dds::Reader<teleop_msgs_ArmStateMsg>> state_reader_;  // last: its listener goes first
 };

@@ -16,6 +16,7 @@
 // Traits (master_node/master_traits.hpp, slave_node/slave_traits.hpp) supply:
 //   kName, kSide, kTelemetry, kOutSuffix, kInSuffix, kInValues, Core, OutMsg, InMsg, out_desc(),
 //   in_desc(), make_sim_arm(cfg), unpack(msg, arrival_rt, limits, values) -> SampleFault,
+//   in_bounds(cfg) -> StreamBounds (what is plausible on the input, plausibility.hpp), kInNames,
 //   offer(core, arrival), fill(out_msg, k, t, stamp, core), status(row) -> std::string.
 #include <sched.h>
 #include <sys/prctl.h>
@@ -53,6 +54,7 @@
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/fixed_rate_loop.hpp"
 #include "teleop/runtime/inbox.hpp"
+#include "teleop/runtime/sample_gate.hpp"
 #include "teleop/runtime/stop_signal.hpp"
 #include "teleop/runtime/telemetry_sink.hpp"
 
@@ -148,31 +150,31 @@ class NodeRun {
     writer_.emplace(*participant_, *out_topic_, raw_writer_qos());
     publisher_.emplace(*writer_);
     if (opt_.external_arm()) {
-      ext_arm_ = std::make_unique<DdsArmDriver>(*participant_, cfg_, Tr::kSide, *clock_, limits_);
+      ext_arm_ = std::make_unique<DdsArmDriver>(*participant_, cfg_, Tr::kSide, *clock_, limits_,
+                                                [this](const std::string& line) { log_->warn("{}", line); });
       arm_ = ext_arm_.get();
     } else {
       sim_arm_ = Tr::make_sim_arm(cfg_);
       arm_ = sim_arm_.get();
     }
     core_.emplace(cfg_, *arm_, sim_arm_.get());
+    gate_.emplace(inbox_, Tr::in_bounds(cfg_), *clock_, topic_name(cfg_.dds.topic_prefix, Tr::kInSuffix), Tr::kInNames,
+                  [this](const std::string& line) { log_->warn("{}", line); });
     reader_.emplace(*participant_, *in_topic_, delayed_reader_qos(),
-                    [this](const typename Tr::InMsg& m, const dds_sample_info_t&) { on_sample(m); });
+                    [this](const typename Tr::InMsg& m, const dds_sample_info_t& si) { on_sample(m, si); });
   }
 
-  // Cyclone's receive thread: validate, stamp the arrival, queue. No lock, no allocation.
-  void on_sample(const typename Tr::InMsg& m) {
+  // Cyclone's receive thread: validate (per sample, then the stream's writer, box, seq and jump
+  // checks: runtime/sample_gate.hpp), stamp the arrival, queue. No lock, no allocation.
+  void on_sample(const typename Tr::InMsg& m, const dds_sample_info_t& si) {
     const std::int64_t now_rt = runtime::realtime_ns();
     runtime::Arrival<N> a;
     const runtime::SampleFault fault = Tr::unpack(m, now_rt, limits_, a.values);
-    if (fault != runtime::SampleFault::kNone) {
-      inbox_.reject(fault);
-      return;
-    }
     a.t_exp = m.t_exp;
     a.t_send = clock_->t_of_realtime(m.source_stamp_ns);
     a.t_arrival = clock_->now();
     a.seq = m.seq;
-    inbox_.accept(a);
+    gate_->receive(fault, si.publication_handle, a);
   }
 
   void close_dds() {
@@ -189,6 +191,11 @@ class NodeRun {
     }
     if (reader_ && clock_) closed_t_ = clock_->now();
     reader_.reset();  // removes the listener first
+    if (gate_) {
+      writer_locks_ = gate_->writer_lock().locks();
+      writer_releases_ = gate_->writer_lock().releases();
+    }
+    gate_.reset();  // its drop log sums up a burst still going
     ext_arm_.reset();
     writer_.reset();
     in_topic_.reset();
@@ -307,20 +314,10 @@ class NodeRun {
                   static_cast<unsigned long long>(status_stalls_.load(std::memory_order_relaxed)),
                   static_cast<unsigned long long>(inbox_.invalid_total()));
     text += b;
-    runtime::write_file_atomically((out_ / "status.txt").string(), text);
-    const std::uint64_t invalid = inbox_.invalid_total();
-    if (invalid > warned_invalid_) {
-      log_->warn("dropped {} invalid sample(s) on {} in the last second (last: {}); {} so far", invalid - warned_invalid_,
-                 Tr::kInSuffix, runtime::to_string(inbox_.last_fault()), invalid);
-      warned_invalid_ = invalid;
-    }
+    runtime::write_file_atomically((out_ / "status.txt").string(), text);  // drops: gate_'s DropLog
   }
 
   nlohmann::json messages_json() const {
-    nlohmann::json invalid = nlohmann::json::object();
-    for (int f = 1; f < runtime::kSampleFaultKinds; ++f)
-      invalid[runtime::to_string(static_cast<runtime::SampleFault>(f))] =
-          inbox_.invalid(static_cast<runtime::SampleFault>(f));
     const auto& rx = core_->receiver();
     return {{"topic_out", topic_name(cfg_.dds.topic_prefix, Tr::kOutSuffix)},
             {"topic_in", topic_name(cfg_.dds.topic_prefix, Tr::kInSuffix)},
@@ -333,7 +330,8 @@ class NodeRun {
             {"dropped_stale", rx.dropped_stale()},
             {"dropped_duplicate", rx.dropped_duplicate()},
             {"dropped_invalid", inbox_.invalid_total()},
-            {"invalid_by_kind", invalid},
+            {"invalid_by_kind", runtime::invalid_by_kind(inbox_.invalid_counts())},
+            {"writer_lock", {{"locks", writer_locks_}, {"releases", writer_releases_}}},
             {"inbox_overflow", inbox_.overflow()},
             {"pending_at_end", inbox_.pending()}};
   }
@@ -385,6 +383,7 @@ class NodeRun {
   std::optional<runtime::ExperimentClock> clock_;
   runtime::SampleLimits limits_;
   runtime::Inbox<N> inbox_;  // outlives the reader whose listener fills it
+  std::optional<runtime::SampleGate<N>> gate_;  // the listener's checks; also outlives the reader
   double dt_ = 0.0;
   std::uint64_t steps_ = 0, decimation_ = 1, ticks_done_ = 0, sent_ = 0, send_errors_ = 0, publish_overflow_ = 0;
   std::uint64_t loop_allocations_ = 0, loop_mallocs_ = 0;
@@ -394,7 +393,7 @@ class NodeRun {
   std::string stopped_by_ = "not_started";
   nlohmann::json timing_ = nlohmann::json::object(), ext_arm_stats_;
   std::atomic<std::uint64_t> status_overruns_{0}, status_late_{0}, status_stalls_{0};
-  std::uint64_t warned_invalid_ = 0;  // telemetry thread only
+  std::uint64_t writer_locks_ = 0, writer_releases_ = 0;  // of gate_, kept when it closes
   std::unique_ptr<SimulatedArm> sim_arm_;
   ArmDriver* arm_ = nullptr;
   std::optional<typename Tr::Core> core_;

@@ -1,0 +1,39 @@
+#pragma once
+// What is plausible on each received stream (issue 6 §1), from the config: the bounds that
+// runtime::SampleGate applies before a sample may reach a controller, the estimator or an arm.
+//   q_m on the slave         [safety.master.q_min, q_max], jump <= safety.master.qdot_max |dt| + safety.jump_margin_rad
+//   theta_ext_hat on master  [estimator.min, estimator.max] (the estimator's own projection box, 3.44)
+//   arm state from a driver  q within the side's joint limits +- kArmStateQMarginRad,
+//                            |qdot| <= kArmStateQdotFactor * qdot_max, |tau_interaction| <= kInteractionTauFactor * tau_max
+//   arm command at a driver  |tau| <= the side's tau_max (refused, never clipped)
+// The split with the loop core's safe stop: a state beyond the limits but within these margins
+// reaches the core, which stops safely (its fault, logged with the state); one beyond them is not
+// a measurement (a sensor or transport error) and is dropped here, so the state's age grows and
+// the core stops at the driver deadline (ArmState::periods_since_update).
+#include <string>
+
+#include "teleop/config/experiment_config.hpp"
+#include "teleop/node/arm_messages.hpp"
+#include "teleop/runtime/stream_check.hpp"
+
+namespace teleop::node {
+
+constexpr double kArmStateQMarginRad = 0.1;   ///< beyond a joint limit a reading may lie
+constexpr double kArmStateQdotFactor = 2.0;   ///< a reading above twice qdot_max is implausible
+constexpr double kInteractionTauFactor = 10.0;  ///< a measured torque beyond 10 tau_max is not one
+
+/// The limits of "master" or "slave" (throws std::invalid_argument otherwise).
+const ArmLimitsConfig& arm_limits(const ExperimentConfig& cfg, const std::string& side);
+
+runtime::StreamBounds<kArmJoints> q_m_bounds(const ExperimentConfig& cfg);
+runtime::StreamBounds<kEnvParams> theta_ext_bounds(const ExperimentConfig& cfg);
+runtime::StreamBounds<kArmStateValues> arm_state_bounds(const ExperimentConfig& cfg, const std::string& side);
+runtime::StreamBounds<kArmJoints> arm_command_bounds(const ExperimentConfig& cfg, const std::string& side);
+
+/// Value names for the drop log, in each stream's packing order.
+extern const char* const kQmNames[kArmJoints];
+extern const char* const kThetaExtNames[kEnvParams];
+extern const char* const kArmStateNames[kArmStateValues];
+extern const char* const kArmCommandNames[kArmJoints];
+
+}  // namespace teleop::node

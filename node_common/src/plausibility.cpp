@@ -1,0 +1,65 @@
+#include "teleop/node/plausibility.hpp"
+
+#include <stdexcept>
+
+namespace teleop::node {
+
+const char* const kQmNames[kArmJoints] = {"q_m[0]", "q_m[1]"};
+const char* const kThetaExtNames[kEnvParams] = {"theta_ext[0] (B)", "theta_ext[1] (K)", "theta_ext[2] (C)"};
+const char* const kArmStateNames[kArmStateValues] = {"q[0]",    "q[1]",    "qdot[0]",
+                                                     "qdot[1]", "tau_ext[0]", "tau_ext[1]"};
+const char* const kArmCommandNames[kArmJoints] = {"tau[0]", "tau[1]"};
+
+const ArmLimitsConfig& arm_limits(const ExperimentConfig& cfg, const std::string& side) {
+  if (side == "master") return cfg.safety.master;
+  if (side == "slave") return cfg.safety.slave;
+  throw std::invalid_argument("arm_limits: side must be 'master' or 'slave', got '" + side + "'");
+}
+
+runtime::StreamBounds<kArmJoints> q_m_bounds(const ExperimentConfig& cfg) {
+  const ArmLimitsConfig& m = cfg.safety.master;  // q_m is the master's position: its joint limits
+  runtime::StreamBounds<kArmJoints> b;
+  for (std::size_t j = 0; j < kArmJoints; ++j) {
+    b.lo[j] = m.q_min[j];
+    b.hi[j] = m.q_max[j];
+    b.rate[j] = m.qdot_max[j];
+  }
+  b.jump = true;
+  b.jump_margin = cfg.safety.jump_margin_rad;
+  return b;
+}
+
+runtime::StreamBounds<kEnvParams> theta_ext_bounds(const ExperimentConfig& cfg) {
+  runtime::StreamBounds<kEnvParams> b;  // the estimator projects theta_ext_hat into this box (3.44)
+  for (std::size_t i = 0; i < kEnvParams; ++i) {
+    b.lo[i] = cfg.estimator.min[i];
+    b.hi[i] = cfg.estimator.max[i];
+  }
+  return b;
+}
+
+runtime::StreamBounds<kArmStateValues> arm_state_bounds(const ExperimentConfig& cfg, const std::string& side) {
+  const ArmLimitsConfig& l = arm_limits(cfg, side);
+  runtime::StreamBounds<kArmStateValues> b;
+  for (std::size_t j = 0; j < kArmJoints; ++j) {
+    b.lo[j] = l.q_min[j] - kArmStateQMarginRad;
+    b.hi[j] = l.q_max[j] + kArmStateQMarginRad;
+    b.lo[kArmJoints + j] = -kArmStateQdotFactor * l.qdot_max[j];
+    b.hi[kArmJoints + j] = kArmStateQdotFactor * l.qdot_max[j];
+    b.lo[2 * kArmJoints + j] = -kInteractionTauFactor * l.tau_max[j];
+    b.hi[2 * kArmJoints + j] = kInteractionTauFactor * l.tau_max[j];
+  }
+  return b;
+}
+
+runtime::StreamBounds<kArmJoints> arm_command_bounds(const ExperimentConfig& cfg, const std::string& side) {
+  const ArmLimitsConfig& l = arm_limits(cfg, side);
+  runtime::StreamBounds<kArmJoints> b;
+  for (std::size_t j = 0; j < kArmJoints; ++j) {
+    b.lo[j] = -l.tau_max[j];
+    b.hi[j] = l.tau_max[j];
+  }
+  return b;
+}
+
+}  // namespace teleop::node

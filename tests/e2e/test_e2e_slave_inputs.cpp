@@ -1,0 +1,201 @@
+// A real slave_node process against this test in the channel_shaper's place (private domain 221):
+// the test writes the delayed q_m stream with one writer (the "shaper") and a second writer (an
+// intruder sending plausible values), and mixes in implausible samples: q_m = 1e6, a jump, a
+// repeated seq, a lower seq with a newer stamp. Checks (issue 6 §1): each is dropped and counted
+// by reason, the valid samples are used, none of the bad values ever shows in the telemetry's
+// q_m_rx (logged every tick), and the drops are logged as bursts, not per sample.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/topic.hpp"
+#include "teleop/dds/writer.hpp"
+#include "teleop/node/node_qos.hpp"
+#include "teleop/runtime/experiment_clock.hpp"
+#include "teleop_msgs.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using teleop::runtime::realtime_ns;
+
+constexpr int kDomain = 221;
+constexpr const char* kPrefix = "e2e_slave_inputs";
+constexpr double kValidMax = 0.02;  // every valid q_m sent is below this; every bad one above
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+int wait_exit(pid_t pid, std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);  // our own child, by pid
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+teleop_msgs_MasterState q_m(std::uint64_t seq, std::int64_t stamp, double t_exp, double q0, double q1) {
+  teleop_msgs_MasterState m{};
+  m.seq = seq;
+  m.source_stamp_ns = stamp;
+  m.t_exp = t_exp;
+  m.n_joints = 2;
+  m.q[0] = q0;
+  m.q[1] = q1;
+  return m;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t pos = 0; (pos = text.find(what, pos)) != std::string::npos; ++pos) ++n;
+  return n;
+}
+
+TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
+  const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "slave_inputs";
+  fs::remove_all(out);
+  const std::int64_t start = realtime_ns() + 2'500'000'000LL;
+  const double duration = 2.0;
+
+  teleop::dds::Participant p(kDomain);
+  teleop::dds::Topic<teleop_msgs_EnvEstimate> raw(p, std::string(kPrefix) + "/env_estimate", teleop_msgs_EnvEstimate_desc);
+  teleop::dds::Topic<teleop_msgs_MasterState> delayed(p, std::string(kPrefix) + "/master_state_delayed",
+                                                      teleop_msgs_MasterState_desc);
+  teleop::dds::Qos rq;
+  rq.reliable().keep_all();
+  teleop::dds::Reader<teleop_msgs_EnvEstimate> reader(p, raw, rq);  // the slave waits for a reader of its output
+  teleop::dds::Writer<teleop_msgs_MasterState> shaper(p, delayed, teleop::node::raw_writer_qos());
+  teleop::dds::Participant intruder_p(kDomain);  // another process, as an attacker would be
+  teleop::dds::Topic<teleop_msgs_MasterState> delayed2(intruder_p, std::string(kPrefix) + "/master_state_delayed",
+                                                       teleop_msgs_MasterState_desc);
+  teleop::dds::Writer<teleop_msgs_MasterState> intruder(intruder_p, delayed2, teleop::node::raw_writer_qos());
+
+  const pid_t pid = spawn({SLAVE_NODE_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                           "--set", "dds.domain=" + std::to_string(kDomain), "--set",
+                           std::string("dds.topic_prefix=") + kPrefix, "--set", "run.window_s=1", "--set",
+                           "run.telemetry_rate_hz=1000", "--duration", std::to_string(duration), "--out", out.string(),
+                           "--start-at-ns", std::to_string(start)});
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(shaper.wait_for_match(1, std::chrono::seconds(10))) << "slave_node's reader did not match";
+  ASSERT_TRUE(intruder.wait_for_match(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(reader.wait_for_match(1, std::chrono::seconds(10))) << "slave_node's writer did not match";
+
+  while (realtime_ns() < start + 200'000'000) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  auto t_now = [&] { return 1e-9 * static_cast<double>(realtime_ns() - start); };
+  auto send = [](teleop::dds::Writer<teleop_msgs_MasterState>& w, const teleop_msgs_MasterState& m) {
+    ASSERT_EQ(w.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
+  };
+  std::uint64_t seq = 100;
+  int valid = 0;
+  auto send_valid = [&](int i) {
+    send(shaper, q_m(++seq, realtime_ns(), t_now(), 0.001 * (i % 10), -0.0005 * (i % 10)));
+    ++valid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  };
+  for (int i = 0; i < 20; ++i) send_valid(i);
+  // Each bad sample is followed by 30 ms without a valid one: had it been used, ~30 telemetry rows show it.
+  auto pause = [] { std::this_thread::sleep_for(std::chrono::milliseconds(30)); };
+  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(++seq, realtime_ns(), t_now(), 1e6, 0.0));    // out_of_range
+  send_valid(0);
+  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(++seq, realtime_ns(), t_now(), 0.5, 0.0));    // jump
+  send_valid(1);
+  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(seq, realtime_ns(), t_now(), 0.04, 0.0));     // duplicate_seq
+  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(seq - 5, realtime_ns(), t_now(), 0.045, 0.0));  // old_seq
+  send_valid(2);
+  for (int i = 0; i < 20; ++i) {  // plausible values from a second writer, with its own increasing seq
+    send(intruder, q_m(1'000'000 + i, realtime_ns(), t_now(), 0.03, 0.03));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  for (int i = 0; i < 20; ++i) send_valid(i);
+  send(shaper, q_m(++seq, realtime_ns(), t_now(), 0.012, -0.007));  // the last valid one
+  ++valid;
+
+  const int rc = wait_exit(pid, std::chrono::seconds(30));
+  EXPECT_EQ(rc, 0);
+  std::ifstream f(out / "summary.json");
+  ASSERT_TRUE(f) << "no summary";
+  const nlohmann::json s = nlohmann::json::parse(f);
+  const auto& m = s["messages"];
+  const auto& k = m["invalid_by_kind"];
+  EXPECT_EQ(k["out_of_range"], 3);
+  EXPECT_EQ(k["jump"], 3);
+  EXPECT_EQ(k["duplicate_seq"], 3);
+  EXPECT_EQ(k["old_seq"], 3);
+  EXPECT_EQ(k["foreign_writer"], 20);
+  EXPECT_EQ(m["dropped_invalid"], 32);
+  EXPECT_EQ(m["received"], valid);
+  EXPECT_EQ(m["writer_lock"]["locks"], 1);
+  EXPECT_EQ(m["accepted"].get<int>() + m["dropped_stale"].get<int>() + m["dropped_duplicate"].get<int>(), valid);
+
+  // q_m_rx of every tick: only values the shaper sent validly, never 1e6, 0.5, 0.04, 0.045 or 0.03.
+  std::ifstream tf(out / "telemetry.csv");
+  std::string header;
+  ASSERT_TRUE(std::getline(tf, header));
+  std::vector<int> cols;
+  {
+    std::stringstream hs(header);
+    std::string name;
+    for (int i = 0; std::getline(hs, name, ','); ++i)
+      if (name.rfind("q_m_rx", 0) == 0) cols.push_back(i);
+  }
+  ASSERT_EQ(cols.size(), 2u) << header;
+  int rows = 0, rows_with_q = 0;
+  double last0 = std::nan("");
+  for (std::string line; std::getline(tf, line); ++rows) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    for (int c : cols) {
+      const double v = std::stod(cells.at(static_cast<std::size_t>(c)));
+      if (std::isnan(v)) continue;  // before the first sample
+      ++rows_with_q;
+      EXPECT_LT(std::abs(v), kValidMax) << "row " << rows << ": " << line;
+    }
+    last0 = std::stod(cells.at(static_cast<std::size_t>(cols[0])));
+  }
+  EXPECT_GE(rows, 1900);  // one row per tick
+  EXPECT_GT(rows_with_q, 2 * 1000);
+  EXPECT_DOUBLE_EQ(last0, 0.012);  // the last valid sample is in use at the end
+
+  const std::string log = read_text(out / "node.log");
+  EXPECT_NE(log.find("first dropped"), std::string::npos) << log;
+  EXPECT_NE(log.find("out_of_range: q_m[0] = 1e+06 outside [-2.9, 2.9]"), std::string::npos) << log;
+  EXPECT_LE(count_of(log, "invalid samples on"), 8u) << log;  // bursts, not 32 lines
+}
+
+}  // namespace
