@@ -6,13 +6,16 @@
 #include <time.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,8 +27,11 @@
 #include "teleop/dds/writer.hpp"
 #include "teleop/delay/receiver.hpp"
 #include "teleop/node/arm_messages.hpp"
+#include "teleop/node/command_deadline.hpp"
+#include "teleop/node/driver_safe_action.hpp"
 #include "teleop/node/node_options.hpp"
 #include "teleop/node/node_qos.hpp"
+#include "teleop/node/plausibility.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/side_report.hpp"
@@ -34,6 +40,7 @@
 #include "teleop/runtime/period_stats.hpp"
 #include "teleop/runtime/us_histogram.hpp"
 #include "teleop/runtime/inbox.hpp"
+#include "teleop/runtime/sample_gate.hpp"
 #include "teleop/runtime/stop_signal.hpp"
 #include "teleop/util/running_stats.hpp"
 
@@ -48,10 +55,30 @@ struct Counters {
   std::uint64_t on_time = 0;   ///< the command of this tick's time (t_exp = t_k) was applied
   std::uint64_t older = 0;     ///< the deadline passed first: an older command was applied
   std::uint64_t newer = 0;     ///< the driver was behind: a command of a later tick was applied
-  std::uint64_t none = 0;      ///< no command yet: zero torque
+  std::uint64_t none = 0;      ///< no command yet: the safe action
+  std::uint64_t deadline = 0;  ///< no fresh command for driver_deadline_periods: the safe action
+  std::uint64_t refused = 0;   ///< the node's newest command was refused: the safe action
+  std::uint64_t resumes = 0, writer_releases = 0;
   std::uint64_t behind = 0;    ///< ticks started after their deadline (the driver itself was late)
   RunningStats command_age;    ///< t_k - t_exp of the applied command (s)
 };
+
+/// One entry into the safe action (the first kMaxEntries are kept for the summary).
+struct SafeEntry {
+  double t = 0.0, clock_t = 0.0, command_t = 0.0;  ///< tick time, experiment clock then, newest command's t_exp
+  node::CommandDeadline::Reason reason = node::CommandDeadline::Reason::kNone;
+};
+constexpr std::size_t kMaxEntries = 16;
+
+/// True if the publication `handle` is still matched by `reader` (a DDS call: not in a hot path).
+bool still_matched(dds_entity_t reader, std::uint64_t handle) {
+  dds_instance_handle_t hs[16];
+  const dds_return_t n = dds_get_matched_publications(reader, hs, 16);
+  if (n < 0 || n > 16) return true;  // unknown: keep the lock
+  for (dds_return_t i = 0; i < n; ++i)
+    if (hs[i] == handle) return true;
+  return false;
+}
 
 /// Sleeps until the listener posts `sem` or CLOCK_MONOTONIC reaches deadline_ns.
 void wait_until(sem_t& sem, std::int64_t deadline_ns) {
@@ -59,6 +86,16 @@ void wait_until(sem_t& sem, std::int64_t deadline_ns) {
   ts.tv_sec = static_cast<time_t>(deadline_ns / 1000000000LL);
   ts.tv_nsec = static_cast<long>(deadline_ns % 1000000000LL);
   sem_clockwait(&sem, CLOCK_MONOTONIC, &ts);  // EINTR / ETIMEDOUT: the caller re-checks
+}
+
+nlohmann::json entries_json(const std::vector<SafeEntry>& entries) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const SafeEntry& e : entries)
+    a.push_back({{"t_s", e.t},
+                 {"clock_t_s", e.clock_t},
+                 {"newest_command_t_s", json_number(e.command_t)},
+                 {"reason", node::CommandDeadline::to_string(e.reason)}});
+  return a;
 }
 
 int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
@@ -75,6 +112,9 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
   auto arm = opt.side == "master" ? SimulatedArm::make_master(cfg) : SimulatedArm::make_slave(cfg);
 
   runtime::Inbox<kArmJoints> inbox(4096);
+  std::atomic<double> refused_t{std::numeric_limits<double>::quiet_NaN()};  // arrival of the newest refused command
+  std::vector<SafeEntry> entries;
+  entries.reserve(kMaxEntries);
   sem_t arrived;
   if (sem_init(&arrived, 0, 0) != 0) throw std::runtime_error("sem_init failed");
   Counters c;
@@ -88,31 +128,39 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
     const dds::Topic<teleop_msgs_ArmCommand> command_topic(
         participant, node::arm_topic_name(cfg.dds.topic_prefix, opt.side, node::kArmCommand), teleop_msgs_ArmCommand_desc);
     dds::Writer<teleop_msgs_ArmStateMsg> state_writer(participant, state_topic, node::arm_state_writer_qos());
+    // Commands: one node writer, seq order, |tau| <= safety.<side>.tau_max (plausibility.hpp).
+    runtime::SampleGate<kArmJoints> gate(inbox, node::arm_command_bounds(cfg, opt.side), clock, command_topic.name(),
+                                         node::kArmCommandNames, [](const std::string& line) {
+                                           std::fprintf(stderr, "%s: %s\n", kName, line.c_str());
+                                         });
     dds::Reader<teleop_msgs_ArmCommand> command_reader(
         participant, command_topic, node::arm_command_reader_qos(),
-        [&](const teleop_msgs_ArmCommand& m, const dds_sample_info_t&) {
+        [&](const teleop_msgs_ArmCommand& m, const dds_sample_info_t& si) {
           const std::int64_t now_rt = runtime::realtime_ns();
           runtime::Arrival<kArmJoints> a;
           const auto fault = node::unpack_arm_command(m, now_rt, limits, a.values);
-          if (fault != runtime::SampleFault::kNone) {
-            inbox.reject(fault);
-            return;
-          }
           a.t_exp = m.t_exp;
           a.t_send = clock.t_of_realtime(m.source_stamp_ns);
           a.t_arrival = clock.now();
           a.seq = m.seq;
-          inbox.accept(a);
-          sem_post(&arrived);
+          const auto f = gate.receive(fault, si.publication_handle, a);
+          // A refused command of the node (anything but another writer's) means the safe action.
+          if (f != runtime::SampleFault::kNone && f != runtime::SampleFault::kForeignWriter)
+            refused_t.store(a.t_arrival, std::memory_order_release);
+          if (f != runtime::SampleFault::kForeignWriter) sem_post(&arrived);
         });
 
     teleop_msgs_ArmStateMsg msg;
     std::int64_t stamp = runtime::realtime_ns();
     node::fill_arm_state(msg, 0, stamp, 0.0, arm->read());  // the initial state, t_exp = 0
     if (state_writer.write(msg, stamp) != DDS_RETCODE_OK) ++c.state_send_errors;
-    std::fprintf(stderr, "%s: %s arm on %s / %s, %llu ticks at %g Hz, command deadline %.2f period, start in %.3f s\n",
+    std::fprintf(stderr,
+                 "%s: %s arm on %s / %s, %llu ticks at %g Hz, command deadline %.2f period, safe action %s after "
+                 "%llu periods without a fresh command, start in %.3f s\n",
                  kName, opt.side.c_str(), state_topic.name().c_str(), command_topic.name().c_str(),
-                 static_cast<unsigned long long>(steps), cfg.run.rate_hz, opt.command_deadline, -clock.now());
+                 static_cast<unsigned long long>(steps), cfg.run.rate_hz, opt.command_deadline,
+                 node::to_string(cfg.safety.driver_safe_action),
+                 static_cast<unsigned long long>(cfg.safety.driver_deadline_periods), -clock.now());
 
     prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
     if (opt.rt_priority > 0) {
@@ -124,7 +172,12 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
     }
     LatestSampleReceiver<node::ArmCommandValues> latest(ReceiverPolicy::kNewestByStamp);
     auto offer = [&](const runtime::Arrival<kArmJoints>& a) { latest.offer(a.t_exp, a.values); };
-    auto has_command_of = [&](double t) { return latest.has_value() && latest.stamp() >= t - 0.25 * dt; };
+    auto has_command_of = [&](double t) {
+      return (latest.has_value() && latest.stamp() >= t - 0.25 * dt) ||
+             refused_t.load(std::memory_order_acquire) >= t - 0.25 * dt;  // refused: no point waiting
+    };
+    node::CommandDeadline watch(cfg.safety.driver_deadline_periods, dt);
+    const double kNaN = std::numeric_limits<double>::quiet_NaN();
     runtime::CpuSample cpu0 = runtime::cpu_sample();
     for (std::uint64_t k = 0; k < steps; ++k) {
       const double t = static_cast<double>(k) * dt;
@@ -151,7 +204,10 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
       }
       tick_offset.add_ns(runtime::monotonic_ns() - t_k_ns);
       Vec<kArmJoints> tau = Vec<kArmJoints>::Zero();
-      if (latest.has_value()) {
+      const double command_t = latest.has_value() ? latest.stamp() : kNaN;
+      using Reason = node::CommandDeadline::Reason;
+      const Reason why = watch.decide(t, command_t, refused_t.load(std::memory_order_acquire));
+      if (why == Reason::kNone) {
         tau << latest.value()[0], latest.value()[1];
         const double age = t - latest.stamp();
         c.command_age.add(age);
@@ -159,7 +215,30 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
         else if (age < -0.25 * dt) ++c.newer;
         else ++c.on_time;
       } else {
-        ++c.none;
+        tau = node::driver_safe_torque(cfg.safety, arm->read().qdot);
+        if (why == Reason::kNoCommandYet) ++c.none;
+        else if (why == Reason::kDeadline) ++c.deadline;
+        else ++c.refused;
+      }
+      if (watch.entered()) {
+        const SafeEntry e{t, clock.now(), command_t, why};
+        if (entries.size() < kMaxEntries) entries.push_back(e);
+        std::fprintf(stderr, "%s: %s: safe action %s at t=%.3f s (clock %.4f s): %s (newest valid command t_exp=%.3f s)\n",
+                     kName, opt.side.c_str(), node::to_string(cfg.safety.driver_safe_action), t, e.clock_t,
+                     why == Reason::kDeadline ? "no fresh command for the deadline periods" : "command refused",
+                     command_t);
+      }
+      if (watch.resumed()) {
+        ++c.resumes;
+        std::fprintf(stderr, "%s: %s: commands resumed at t=%.3f s (command t_exp=%.3f s)\n", kName,
+                     opt.side.c_str(), t, command_t);
+      }
+      // The node is gone (its writer unmatched): let the next node's writer lock the stream.
+      if (why == Reason::kDeadline && gate.writer_lock().locked() != runtime::WriterLock::kNone &&
+          !still_matched(command_reader.handle(), gate.writer_lock().locked()) && gate.writer_lock().release()) {
+        ++c.writer_releases;
+        std::fprintf(stderr, "%s: %s: the node's command writer is gone at t=%.3f s: the next writer may lock\n",
+                     kName, opt.side.c_str(), t);
       }
       arm->write(tau);
       arm->advance(dt);
@@ -173,10 +252,13 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
   }  // reader (listener) first, then writer, topics, participant
   sem_destroy(&arrived);
 
-  std::fprintf(stderr, "%s: %s: %llu ticks (%s), commands on time %llu, older %llu, none %llu, invalid %llu\n", kName,
-               opt.side.c_str(), static_cast<unsigned long long>(c.ticks), stopped_by.c_str(),
+  std::fprintf(stderr,
+               "%s: %s: %llu ticks (%s), commands on time %llu, older %llu, none %llu, invalid %llu; safe action "
+               "ticks: deadline %llu, refused %llu\n",
+               kName, opt.side.c_str(), static_cast<unsigned long long>(c.ticks), stopped_by.c_str(),
                static_cast<unsigned long long>(c.on_time), static_cast<unsigned long long>(c.older),
-               static_cast<unsigned long long>(c.none), static_cast<unsigned long long>(inbox.invalid_total()));
+               static_cast<unsigned long long>(c.none), static_cast<unsigned long long>(inbox.invalid_total()),
+               static_cast<unsigned long long>(c.deadline), static_cast<unsigned long long>(c.refused));
   if (!opt.out_dir.empty()) {
     fs::create_directories(opt.out_dir);
     const nlohmann::json j = {
@@ -190,12 +272,22 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
         {"commands",
          {{"received", inbox.received()},
           {"invalid", inbox.invalid_total()},
+          {"invalid_by_kind", runtime::invalid_by_kind(inbox.invalid_counts())},
+          {"writer_releases", c.writer_releases},
           {"applied_on_time", c.on_time},
           {"applied_older", c.older},
           {"applied_newer", c.newer},
           {"none_yet", c.none},
           {"age_mean_s", json_number(c.command_age.mean())},
           {"age_max_s", json_number(c.command_age.max())}}},
+        {"safe_action",
+         {{"action", node::to_string(cfg.safety.driver_safe_action)},
+          {"deadline_periods", cfg.safety.driver_deadline_periods},
+          {"ticks_no_command_yet", c.none},
+          {"ticks_deadline", c.deadline},
+          {"ticks_refused", c.refused},
+          {"resumes", c.resumes},
+          {"entries", entries_json(entries)}}},
         {"timing",
          {{"tick_after_t_k_us", runtime::PeriodStats::summary_json(tick_offset)},
           {"ticks_behind", c.behind},

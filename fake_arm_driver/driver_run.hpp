@@ -11,6 +11,12 @@
 // stall of the driver itself the missed ticks run back to back (the plant catches up with the
 // clock). Before the start it publishes the initial state (t_exp = 0; transient-local, so a
 // node that joins later still gets it).
+// The driver contract's deadline (issue 6 §1, node/command_deadline.hpp): with no fresh command
+// for safety.driver_deadline_periods periods, after a refused command (|tau| > tau_max,
+// non-finite: runtime::SampleGate), and before the first command it applies
+// safety.driver_safe_action (hold_damped: -driver_damping qdot, or zero torque), logs entry and
+// resumption on stderr and counts them; once the silent node's writer is unmatched it releases
+// the writer lock so the next node's commands are accepted.
 #include <cstdint>
 #include <string>
 #include <vector>

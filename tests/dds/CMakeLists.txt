@@ -28,3 +28,10 @@ if(TARGET channel_shaper)
   add_dependencies(test_dds_channel_shaper channel_shaper)
   gtest_discover_tests(test_dds_channel_shaper DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120)
 endif()
+
+if(TARGET teleop_node)
+  # Pure parts of the nodes' wire checks: stream bounds from the config, the driver deadline.
+  add_executable(test_node_wire_parts test_node_wire_parts.cpp)
+  target_link_libraries(test_node_wire_parts PRIVATE teleop_node GTest::gtest_main)
+  gtest_discover_tests(test_node_wire_parts DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
+endif()

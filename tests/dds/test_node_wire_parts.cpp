@@ -1,0 +1,113 @@
+// Pure parts of the nodes' wire checks (issue 6 §1): the bounds each stream gets from the config
+// (plausibility.hpp), the arm driver's deadline decision (command_deadline.hpp) and safe torque.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "teleop/node/command_deadline.hpp"
+#include "teleop/node/driver_safe_action.hpp"
+#include "teleop/node/plausibility.hpp"
+
+namespace teleop::node {
+namespace {
+
+using Reason = CommandDeadline::Reason;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+ExperimentConfig config() {
+  ExperimentConfig c;
+  c.safety.master.q_min = {-1.5, -2.5};
+  c.safety.master.q_max = {1.0, 2.0};
+  c.safety.master.qdot_max = {2.0, 4.0};
+  c.safety.slave.q_min = {-0.5, -0.6};
+  c.safety.slave.q_max = {0.7, 0.8};
+  c.safety.slave.qdot_max = {1.0, 1.5};
+  c.safety.slave.tau_max = {30.0, 10.0};
+  c.safety.jump_margin_rad = 0.02;
+  c.estimator.min = {0.0, 1.0, -3.0};
+  c.estimator.max = {10.0, 300.0, 3.0};
+  return c;
+}
+
+bool inside(const runtime::StreamBounds<6>& b, std::size_t i, double v) { return v >= b.lo[i] && v <= b.hi[i]; }
+
+TEST(Plausibility, QmUsesTheMastersLimitsAndJumpBound) {
+  const auto b = q_m_bounds(config());
+  EXPECT_EQ(b.lo[0], -1.5);
+  EXPECT_EQ(b.hi[1], 2.0);
+  EXPECT_TRUE(b.jump);
+  EXPECT_EQ(b.rate[1], 4.0);
+  EXPECT_EQ(b.jump_margin, 0.02);
+}
+
+TEST(Plausibility, ThetaExtUsesTheEstimatorBox) {
+  const auto b = theta_ext_bounds(config());
+  EXPECT_EQ(b.lo[1], 1.0);
+  EXPECT_EQ(b.hi[1], 300.0);
+  EXPECT_EQ(b.lo[2], -3.0);
+  EXPECT_FALSE(b.jump);
+}
+
+TEST(Plausibility, ArmStateMarginsAreStated) {
+  const auto b = arm_state_bounds(config(), "slave");
+  EXPECT_TRUE(inside(b, 0, 0.7 + kArmStateQMarginRad - 1e-9));  // q just beyond the limit: for the core
+  EXPECT_FALSE(inside(b, 0, 0.7 + kArmStateQMarginRad + 1e-9));
+  EXPECT_TRUE(inside(b, 3, -kArmStateQdotFactor * 1.5 + 1e-9));  // qdot
+  EXPECT_FALSE(inside(b, 3, -kArmStateQdotFactor * 1.5 - 1e-9));
+  EXPECT_TRUE(inside(b, 4, kInteractionTauFactor * 30.0));  // tau_ext
+  EXPECT_FALSE(inside(b, 5, kInteractionTauFactor * 10.0 + 1e-6));
+  EXPECT_FALSE(arm_state_bounds(config(), "master").lo[0] == b.lo[0]);  // each side its own limits
+  EXPECT_THROW(arm_state_bounds(config(), "left"), std::invalid_argument);
+}
+
+TEST(Plausibility, ArmCommandIsTheTorqueLimit) {
+  const auto b = arm_command_bounds(config(), "slave");
+  EXPECT_EQ(b.lo[0], -30.0);
+  EXPECT_EQ(b.hi[1], 10.0);
+}
+
+TEST(CommandDeadline, SafeActionAfterExactlyTheDeadlinePeriods) {
+  const double dt = 1e-3;
+  CommandDeadline w(20, dt);
+  EXPECT_EQ(w.decide(0.0, kNaN, kNaN), Reason::kNoCommandYet);
+  EXPECT_FALSE(w.entered());
+  EXPECT_EQ(w.decide(0.001, 0.001, kNaN), Reason::kNone);
+  EXPECT_FALSE(w.resumed());  // starting is not resuming
+  // Last command at t = 0.5; ticks 0.501 .. 0.519 apply it (19 periods), 0.520 is the deadline.
+  EXPECT_EQ(w.decide(0.5, 0.5, kNaN), Reason::kNone);
+  for (int k = 501; k <= 519; ++k) EXPECT_EQ(w.decide(k * dt, 0.5, kNaN), Reason::kNone) << k;
+  EXPECT_EQ(w.decide(0.520, 0.5, kNaN), Reason::kDeadline);
+  EXPECT_TRUE(w.entered());
+  EXPECT_EQ(w.decide(0.521, 0.5, kNaN), Reason::kDeadline);
+  EXPECT_FALSE(w.entered());  // entered once
+  EXPECT_EQ(w.decide(0.600, 0.600, kNaN), Reason::kNone);
+  EXPECT_TRUE(w.resumed());
+}
+
+TEST(CommandDeadline, ARefusedCommandHoldsUntilAValidNewerOne) {
+  CommandDeadline w(20, 1e-3);
+  EXPECT_EQ(w.decide(1.000, 1.000, kNaN), Reason::kNone);
+  EXPECT_EQ(w.decide(1.001, 1.000, 1.0012), Reason::kRefused);  // the command of 1.001 was refused
+  EXPECT_TRUE(w.entered());
+  EXPECT_EQ(w.decide(1.002, 1.000, 1.0012), Reason::kRefused);  // an older valid one is not used
+  EXPECT_EQ(w.decide(1.003, 1.003, 1.0012), Reason::kNone);
+  EXPECT_TRUE(w.resumed());
+  EXPECT_EQ(w.decide(0.0, kNaN, 0.0), Reason::kRefused);  // refused before any valid one
+}
+
+TEST(DriverSafeAction, HoldDampedOpposesTheVelocityZeroTorqueIsZero) {
+  SafetyConfig s;
+  s.driver_damping = {5.0, 1.0};
+  const Vec<kArmJoints> qdot(0.2, -0.3);
+  s.driver_safe_action = DriverSafeAction::kHoldDamped;
+  const Vec<kArmJoints> tau = driver_safe_torque(s, qdot);
+  EXPECT_DOUBLE_EQ(tau(0), -1.0);
+  EXPECT_DOUBLE_EQ(tau(1), 0.3);
+  EXPECT_LT(tau.dot(qdot), 0.0);  // removes energy
+  s.driver_safe_action = DriverSafeAction::kZeroTorque;
+  EXPECT_EQ(driver_safe_torque(s, qdot), Vec<kArmJoints>::Zero());
+}
+
+}  // namespace
+}  // namespace teleop::node
