@@ -57,7 +57,12 @@ CONFIG = "config/case1_sine.yaml"
 # External arms: the boundary layer sat(delta/phi) instead of sgn (digest 10), the mitigation the
 # README recommends for real arms, whose actuation is not in lockstep with the loop either. With
 # sgn, 1 run in 3 failed the bounds here when a stall delayed commands (ripple and drift grow).
-EXTERNAL_SETS = ["master.boundary_layer=0.05", "slave.boundary_layer=0.05"]
+# The arm drivers' deadline (safety.driver_deadline_periods, 20 = 20 ms) is raised to 500 ms here:
+# this test checks tracking through the external-arm path, and this shared 2-vCPU VM stalls all
+# processes for ~100 ms about once per 25 s run under load (measured 101-106 ms, twice in a row),
+# which at 20 periods correctly puts the drivers into their safe action (the run then ends, as a
+# real arm would stop). The deadline itself is tested by e2e_driver_deadline.
+EXTERNAL_SETS = ["master.boundary_layer=0.05", "slave.boundary_layer=0.05", "safety.driver_deadline_periods=500"]
 DURATION = "25"
 SETS = [
     "channel.forward.process=smooth", "channel.forward.max_s=0.5",

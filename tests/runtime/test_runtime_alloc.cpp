@@ -1,5 +1,5 @@
 // The loop-side operations of a node make no C++ heap allocation: the node cores' ticks and
-// offers, the Inbox, the TelemetrySink push. Verified with the counting operator new that the
+// offers, the Inbox, the TelemetrySink push, and the listener's SampleGate (accepts and drops). Verified with the counting operator new that the
 // nodes also use at run time (summary: timing.loop_heap_allocations).
 #include <unistd.h>
 
@@ -14,6 +14,7 @@
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/fixed_rate_loop.hpp"
 #include "teleop/runtime/inbox.hpp"
+#include "teleop/runtime/sample_gate.hpp"
 #include "teleop/system/master_loop_core.hpp"
 #include "teleop/system/slave_loop_core.hpp"
 #include "teleop/runtime/telemetry_sink.hpp"
@@ -86,6 +87,34 @@ TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
   sink.stop();
   EXPECT_EQ(sink.written(), 200u);
   std::filesystem::remove_all(dir);
+}
+
+TEST(AllocCounter, SampleGateAllocatesNothingOnTheListenerPath) {
+  const ExperimentClock clock(realtime_ns());
+  Inbox<2> inbox(4096);
+  StreamBounds<2> b;
+  b.lo = {-1.0, -1.0};
+  b.hi = {1.0, 1.0};
+  b.jump = true;
+  b.rate = {3.0, 3.0};
+  b.jump_margin = 0.05;
+  std::size_t lines = 0;
+  SampleGate<2> gate(inbox, b, clock, "alloc/stream", nullptr, [&](const std::string&) { ++lines; });
+  alloc::reset();
+  {
+    alloc::Scope scope;  // this thread plays Cyclone's receive thread
+    for (std::uint64_t k = 0; k < 3000; ++k) {
+      Arrival<2> a;
+      a.seq = k % 7 == 3 ? k - 1 : k;  // some repeated seqs
+      a.t_exp = 1e-3 * static_cast<double>(k);
+      a.values = {k % 11 == 5 ? 1e6 : 0.001, 0.0};  // some out of range
+      gate.receive(k % 13 == 0 ? SampleFault::kNonFinite : SampleFault::kNone, k % 17 == 0 ? 2 : 1, a);
+    }
+  }
+  EXPECT_EQ(alloc::count(), 0u);
+  EXPECT_EQ(alloc::malloc_count(), 0u);
+  EXPECT_GT(inbox.invalid_total(), 700u);  // the drops were taken: the path ran
+  EXPECT_GT(inbox.received(), 2000u);
 }
 
 TEST(AllocCounter, FixedRateLoopAllocatesNothingPerTick) {
