@@ -35,3 +35,11 @@ if(TARGET teleop_node)
   target_link_libraries(test_node_wire_parts PRIVATE teleop_node GTest::gtest_main)
   gtest_discover_tests(test_node_wire_parts DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+if(TARGET teleop_node)
+  # DdsArmDriver against an in-process driver (domain 224): periods_since_update, deadline counts.
+  add_executable(test_dds_arm_proxy_deadline test_dds_arm_proxy_deadline.cpp)
+  target_link_libraries(test_dds_arm_proxy_deadline PRIVATE teleop_node GTest::gtest_main)
+  gtest_discover_tests(test_dds_arm_proxy_deadline DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60
+                       ENVIRONMENT CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds/loopback.xml)
+endif()

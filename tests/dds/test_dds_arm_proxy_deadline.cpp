@@ -1,0 +1,97 @@
+// DdsArmDriver (the node's proxy of an external arm driver) against an in-process test driver
+// (private domain 224): ArmState::periods_since_update is 0 while a state arrives for every
+// tick and counts the periods once the driver falls silent; the ticks at or past
+// safety.driver_deadline_periods are counted in stats_json (issue 6 §1); an implausible state
+// (qdot beyond 2 qdot_max) is dropped by reason and not used.
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/topic.hpp"
+#include "teleop/dds/writer.hpp"
+#include "teleop/node/arm_messages.hpp"
+#include "teleop/node/dds_arm_driver.hpp"
+#include "teleop/node/node_qos.hpp"
+#include "teleop/node/topics.hpp"
+#include "teleop/runtime/experiment_clock.hpp"
+
+namespace teleop::node {
+namespace {
+
+constexpr int kDomain = 224;
+constexpr double kDt = 1e-2;  // 100 Hz: margins of 5 ms for the state to arrive (this VM stalls)
+
+void sleep_to(const runtime::ExperimentClock& clock, double t) {
+  const std::int64_t ns = clock.monotonic_of(t);
+  timespec ts{static_cast<time_t>(ns / 1000000000LL), static_cast<long>(ns % 1000000000LL)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+TEST(DdsArmProxy, PeriodsSinceUpdateAndTheDeadline) {
+  ExperimentConfig cfg;
+  cfg.dds.domain = kDomain;
+  cfg.dds.topic_prefix = "dds_arm_proxy_deadline";
+  cfg.run.rate_hz = 1.0 / kDt;
+  cfg.safety.driver_deadline_periods = 20;
+  const std::int64_t start = runtime::realtime_ns() + 1'000'000'000LL;
+  const runtime::ExperimentClock clock(start);
+  runtime::SampleLimits limits;
+  limits.start_realtime_ns = start;
+
+  dds::Participant p(kDomain);
+  const dds::Topic<teleop_msgs_ArmStateMsg> st(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmState),
+                                                teleop_msgs_ArmStateMsg_desc);
+  const dds::Topic<teleop_msgs_ArmCommand> ct(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmCommand),
+                                               teleop_msgs_ArmCommand_desc);
+  dds::Writer<teleop_msgs_ArmStateMsg> driver(p, st, arm_state_writer_qos());
+  dds::Reader<teleop_msgs_ArmCommand> commands(p, ct, arm_command_reader_qos());
+  std::vector<std::string> lines;
+  DdsArmDriver proxy(p, cfg, "slave", clock, limits, [&](const std::string& l) { lines.push_back(l); });
+  ASSERT_TRUE(driver.wait_for_match(1, std::chrono::seconds(5)));
+
+  constexpr int kLastState = 40, kTicks = 80;
+  std::vector<std::uint64_t> periods;
+  ArmState s;
+  for (int k = 0; k <= kTicks; ++k) {
+    const double t = k * kDt;
+    if (k <= kLastState) {  // the state of t_k, published just before t_k
+      sleep_to(clock, t - 0.5 * kDt);
+      s.q << 0.01, 0.0;
+      s.qdot << (k == 10 ? 7.0 : 0.0), 0.0;  // k = 10: 7 rad/s > 2 * 3 rad/s, implausible
+      teleop_msgs_ArmStateMsg m;
+      fill_arm_state(m, static_cast<std::uint64_t>(k), runtime::realtime_ns(), t, s);
+      ASSERT_EQ(driver.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
+    }
+    sleep_to(clock, t + 0.3 * kDt);
+    proxy.begin_tick(static_cast<std::uint64_t>(k), t);
+    const ArmState r = proxy.read();
+    EXPECT_LT(std::abs(r.qdot(0)), 1.0) << "the implausible state was used at tick " << k;
+    periods.push_back(r.periods_since_update);
+  }
+  int fresh = 0;
+  for (int k = 0; k <= kLastState; ++k) fresh += periods[static_cast<std::size_t>(k)] == 0 ? 1 : 0;
+  EXPECT_GE(fresh, kLastState - 3);  // a state per tick (a late arrival on this VM costs one)
+  EXPECT_GE(periods[10], 1u);        // tick 10's state was dropped: an older one is in use
+  for (int k = kLastState + 1; k <= kTicks; ++k)
+    EXPECT_EQ(periods[static_cast<std::size_t>(k)], static_cast<std::uint64_t>(k - kLastState)) << k;
+
+  const nlohmann::json j = proxy.stats_json();
+  EXPECT_EQ(j["deadline_periods"], 20);
+  EXPECT_EQ(j["ticks_past_deadline"], kTicks - (kLastState + 20) + 1);  // ticks 60 .. 80
+  EXPECT_EQ(j["deadline_events"], 1);
+  EXPECT_NEAR(j["first_deadline_t_s"].get<double>(), (kLastState + 20) * kDt, 1e-9);
+  EXPECT_EQ(j["max_periods_since_update"], kTicks - kLastState);
+  EXPECT_EQ(j["states_invalid_by_kind"]["out_of_range"], 1);
+}
+
+}  // namespace
+}  // namespace teleop::node
