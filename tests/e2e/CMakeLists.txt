@@ -37,35 +37,28 @@ add_test(NAME e2e_sigterm_stops_cleanly
                  --domain 213)
 set_tests_properties(e2e_sigterm_stops_cleanly PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)
 
-# A real master_node against a test program in the shaper's place: invalid inputs are dropped,
-# counted by kind and warned about (rate-limited), valid ones are used.
-add_executable(test_e2e_node_inputs test_e2e_node_inputs.cpp)
-target_link_libraries(test_e2e_node_inputs PRIVATE teleop_node GTest::gtest_main)
-target_compile_definitions(test_e2e_node_inputs PRIVATE MASTER_NODE_EXE="$<TARGET_FILE:master_node>"
-                           TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-add_dependencies(test_e2e_node_inputs master_node)
-add_test(NAME e2e_master_node_input_validation COMMAND test_e2e_node_inputs)
-set_tests_properties(e2e_master_node_input_validation PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
-                     ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)
+# A GoogleTest program that starts one real binary (`program`, passed as the define `<DEFINE>`).
+function(teleop_program_test test_name source program define)
+  get_filename_component(exe ${source} NAME_WE)
+  add_executable(${exe} ${source})
+  target_link_libraries(${exe} PRIVATE teleop_node GTest::gtest_main)
+  target_compile_definitions(${exe} PRIVATE ${define}="$<TARGET_FILE:${program}>"
+                             TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(${exe} ${program})
+  add_test(NAME ${test_name} COMMAND ${exe})
+  set_tests_properties(${test_name} PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
+                       ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)
+endfunction()
+
+# A real master_node against a test program in the shaper's place (domain 214): invalid inputs
+# (also theta_ext outside the estimator's box) are dropped, counted by kind and logged as a burst,
+# valid ones are used.
+teleop_program_test(e2e_master_node_input_validation test_e2e_node_inputs.cpp master_node MASTER_NODE_EXE)
 
 # A real slave_node against a test program in the shaper's place (domain 221): implausible q_m,
 # repeated or older seqs and a second writer's samples are dropped by reason and never used.
-add_executable(test_e2e_slave_inputs test_e2e_slave_inputs.cpp)
-target_link_libraries(test_e2e_slave_inputs PRIVATE teleop_node GTest::gtest_main)
-target_compile_definitions(test_e2e_slave_inputs PRIVATE SLAVE_NODE_EXE="$<TARGET_FILE:slave_node>"
-                           TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-add_dependencies(test_e2e_slave_inputs slave_node)
-add_test(NAME e2e_slave_node_wire_checks COMMAND test_e2e_slave_inputs)
-set_tests_properties(e2e_slave_node_wire_checks PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
-                     ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)
+teleop_program_test(e2e_slave_node_wire_checks test_e2e_slave_inputs.cpp slave_node SLAVE_NODE_EXE)
 
 # fake_arm_driver against a test program in the node's place (domain 222): the deadline's safe
 # action within 20 periods, release of a gone node's writer, refusal of an out-of-range command.
-add_executable(test_e2e_driver_deadline test_e2e_driver_deadline.cpp)
-target_link_libraries(test_e2e_driver_deadline PRIVATE teleop_node GTest::gtest_main)
-target_compile_definitions(test_e2e_driver_deadline PRIVATE FAKE_ARM_DRIVER_EXE="$<TARGET_FILE:fake_arm_driver>"
-                           TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-add_dependencies(test_e2e_driver_deadline fake_arm_driver)
-add_test(NAME e2e_driver_deadline COMMAND test_e2e_driver_deadline)
-set_tests_properties(e2e_driver_deadline PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
-                     ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)
+teleop_program_test(e2e_driver_deadline test_e2e_driver_deadline.cpp fake_arm_driver FAKE_ARM_DRIVER_EXE)

@@ -4,13 +4,9 @@
 // theta_ext outside the estimator's box).
 // Checks: every invalid sample is dropped and counted by kind, a burst is logged in a few lines,
 // the valid ones are used (the master ends with the last estimate sent), one q_m per tick arrives.
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -29,39 +25,18 @@
 #include "teleop/dds/writer.hpp"
 #include "teleop/node/node_qos.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
+#include "e2e_process.hpp"
 #include "teleop_msgs.h"
-
-extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
+using teleop::e2e::spawn;
+using teleop::e2e::wait_exit;
 using teleop::runtime::realtime_ns;
 
 constexpr int kDomain = 214;
 constexpr const char* kPrefix = "e2e_inputs";
-
-pid_t spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
-}
-
-int wait_exit(pid_t pid, std::chrono::seconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  int status = 0;
-  while (std::chrono::steady_clock::now() < end) {
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);  // our own child, by pid
-  waitpid(pid, &status, 0);
-  return -1;
-}
 
 teleop_msgs_EnvEstimate estimate(std::int64_t stamp, double t_exp, double B, double K, double C) {
   static std::uint64_t seq = 0;  // increasing, as the shaper forwards the slave's
@@ -148,16 +123,11 @@ TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
   EXPECT_TRUE(q_m_ok.load());
   EXPECT_TRUE(s["start"]["matched_before_start"].get<bool>());
 
-  std::ifstream logf(out / "node.log");
-  std::stringstream log;
-  log << logf.rdbuf();
-  const std::string text = log.str();
+  const std::string text = teleop::e2e::read_text((out / "node.log").string());
   EXPECT_NE(text.find("invalid samples on e2e_inputs/env_estimate_delayed: first dropped"), std::string::npos) << text;
   EXPECT_NE(text.find("non_finite: theta_ext[0] (B) = nan"), std::string::npos) << text;  // the first one, at once
   // One burst: the 12 invalid samples, sent within ~10 ms, give a first line and an end line, not twelve.
-  std::size_t warnings = 0;
-  for (std::size_t pos = 0; (pos = text.find("invalid samples on", pos)) != std::string::npos; ++pos) ++warnings;
-  EXPECT_LE(warnings, 3u) << text;
+  EXPECT_LE(teleop::e2e::count_of(text, "invalid samples on"), 3u) << text;
   EXPECT_NE(text.find("drops stopped"), std::string::npos) << text;
 }
 

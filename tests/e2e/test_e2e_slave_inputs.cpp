@@ -4,12 +4,8 @@
 // repeated seq, a lower seq with a newer stamp. Checks (issue 6 §1): each is dropped and counted
 // by reason, the valid samples are used, none of the bad values ever shows in the telemetry's
 // q_m_rx (logged every tick), and the drops are logged as bursts, not per sample.
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -27,40 +23,19 @@
 #include "teleop/dds/writer.hpp"
 #include "teleop/node/node_qos.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
+#include "e2e_process.hpp"
 #include "teleop_msgs.h"
-
-extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
+using teleop::e2e::spawn;
+using teleop::e2e::wait_exit;
 using teleop::runtime::realtime_ns;
 
 constexpr int kDomain = 221;
 constexpr const char* kPrefix = "e2e_slave_inputs";
 constexpr double kValidMax = 0.02;  // every valid q_m sent is below this; every bad one above
-
-pid_t spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
-}
-
-int wait_exit(pid_t pid, std::chrono::seconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  int status = 0;
-  while (std::chrono::steady_clock::now() < end) {
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);  // our own child, by pid
-  waitpid(pid, &status, 0);
-  return -1;
-}
 
 teleop_msgs_MasterState q_m(std::uint64_t seq, std::int64_t stamp, double t_exp, double q0, double q1) {
   teleop_msgs_MasterState m{};
@@ -71,19 +46,6 @@ teleop_msgs_MasterState q_m(std::uint64_t seq, std::int64_t stamp, double t_exp,
   m.q[0] = q0;
   m.q[1] = q1;
   return m;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::size_t count_of(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t pos = 0; (pos = text.find(what, pos)) != std::string::npos; ++pos) ++n;
-  return n;
 }
 
 TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
@@ -192,10 +154,10 @@ TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
   EXPECT_GT(rows_with_q, 2 * 1000);
   EXPECT_DOUBLE_EQ(last0, 0.012);  // the last valid sample is in use at the end
 
-  const std::string log = read_text(out / "node.log");
+  const std::string log = teleop::e2e::read_text((out / "node.log").string());
   EXPECT_NE(log.find("first dropped"), std::string::npos) << log;
   EXPECT_NE(log.find("out_of_range: q_m[0] = 1e+06 outside [-2.9, 2.9]"), std::string::npos) << log;
-  EXPECT_LE(count_of(log, "invalid samples on"), 8u) << log;  // bursts, not 32 lines
+  EXPECT_LE(teleop::e2e::count_of(log, "invalid samples on"), 8u) << log;  // bursts, not 32 lines
 }
 
 }  // namespace

@@ -32,6 +32,12 @@ StreamBounds<2> bounds() {  // box [-1, 2] x [-3, 3], 3 rad/s + 0.05 rad
   return b;
 }
 
+StreamBounds<2> box_only() {
+  StreamBounds<2> b = bounds();
+  b.jump = false;
+  return b;
+}
+
 /// check() and, when it passes, accepted(): what SampleGate does.
 SampleFault offer(StreamCheck<2>& c, std::uint64_t w, std::uint64_t seq, double t, V v) {
   FaultDetail d;
@@ -42,9 +48,7 @@ SampleFault offer(StreamCheck<2>& c, std::uint64_t w, std::uint64_t seq, double 
 
 TEST(StreamCheck, BoxJustInsideAndOutside) {
   WriterLock lock;
-  StreamBounds<2> b = bounds();
-  b.jump = false;
-  StreamCheck<2> c(b, lock);
+  StreamCheck<2> c(box_only(), lock);
   EXPECT_EQ(offer(c, kW, 1, 0.1, {-1.0, 3.0}), SampleFault::kNone);  // on the bounds: inside
   EXPECT_EQ(offer(c, kW, 2, 0.2, {2.0, -3.0}), SampleFault::kNone);
   EXPECT_EQ(offer(c, kW, 3, 0.3, {2.0 + 1e-9, 0.0}), SampleFault::kOutOfRange);
@@ -74,9 +78,7 @@ TEST(StreamCheck, JumpBoundHoldsForLateSamplesToo) {
 
 TEST(StreamCheck, SequenceRulesAgainstTheNewestByStamp) {
   WriterLock lock;
-  StreamBounds<2> b = bounds();
-  b.jump = false;
-  StreamCheck<2> c(b, lock);
+  StreamCheck<2> c(box_only(), lock);
   EXPECT_EQ(offer(c, kW, 10, 0.010, {0, 0}), SampleFault::kNone);
   EXPECT_EQ(offer(c, kW, 10, 0.011, {0, 0}), SampleFault::kDuplicateSeq);  // same seq, any stamp
   EXPECT_EQ(offer(c, kW, 10, 0.009, {0, 0}), SampleFault::kDuplicateSeq);
@@ -118,9 +120,7 @@ TEST(StreamCheck, SimulatedRandomDelaysGiveNoSequenceDrops) {
 
 TEST(StreamCheck, WriterLockRefusesOthersUntilReleased) {
   WriterLock lock;
-  StreamBounds<2> b = bounds();
-  b.jump = false;
-  StreamCheck<2> c(b, lock);
+  StreamCheck<2> c(box_only(), lock);
   EXPECT_EQ(offer(c, kW, 5, 0.005, {0, 0}), SampleFault::kNone);
   EXPECT_EQ(lock.locked(), kW);
   FaultDetail d;
@@ -155,9 +155,7 @@ TEST(SampleGate, CountsByReasonAndLogsABurstInAFewLines) {
   std::mutex mu;
   std::vector<std::string> lines;
   {
-    StreamBounds<2> b = bounds();
-    b.jump = false;
-    SampleGate<2> gate(inbox, b, clock, "test/stream", nullptr, [&](const std::string& l) {
+    SampleGate<2> gate(inbox, box_only(), clock, "test/stream", nullptr, [&](const std::string& l) {
       std::lock_guard<std::mutex> lk(mu);
       lines.push_back(l);
     });

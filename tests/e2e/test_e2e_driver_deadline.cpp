@@ -1,0 +1,131 @@
+// fake_arm_driver's deadline (issue 6 §1), against this test in the slave node's place (private
+// domain 222). The "node" commands every 1 ms tick until t = 0.5 s and then goes away (its writer
+// is deleted, as when the node exits); a second "node" commands from t = 0.8 s, with one command
+// beyond safety.slave.tau_max at t = 1.2 s. Checks: the driver enters its safe action 20 periods
+// after the last command (experiment time), on the clock within 20 ms + a 30 ms scheduling margin
+// (2 shared vCPUs), says so on stderr, lets the second node's writer lock once the first is gone,
+// resumes, refuses the out-of-range command (counted, safe action, not clipped) and resumes again.
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/topic.hpp"
+#include "teleop/dds/writer.hpp"
+#include "teleop/node/arm_messages.hpp"
+#include "teleop/node/node_qos.hpp"
+#include "teleop/node/topics.hpp"
+#include "teleop/runtime/experiment_clock.hpp"
+#include "e2e_process.hpp"
+#include "teleop_msgs.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using teleop::e2e::spawn;
+using teleop::e2e::wait_exit;
+using teleop::runtime::realtime_ns;
+
+constexpr int kDomain = 222;
+constexpr const char* kPrefix = "e2e_driver_deadline";
+constexpr double kDt = 1e-3;
+constexpr double kSchedulingMarginS = 0.030;
+
+void sleep_to(const teleop::runtime::ExperimentClock& clock, double t) {
+  const std::int64_t ns = clock.monotonic_of(t);
+  timespec ts{static_cast<time_t>(ns / 1000000000LL), static_cast<long>(ns % 1000000000LL)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
+  const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "driver_deadline";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::int64_t start = realtime_ns() + 2'000'000'000LL;
+  const teleop::runtime::ExperimentClock clock(start);
+
+  teleop::dds::Participant p(kDomain);
+  const teleop::dds::Topic<teleop_msgs_ArmStateMsg> state_topic(
+      p, teleop::node::arm_topic_name(kPrefix, "slave", teleop::node::kArmState), teleop_msgs_ArmStateMsg_desc);
+  const teleop::dds::Topic<teleop_msgs_ArmCommand> command_topic(
+      p, teleop::node::arm_topic_name(kPrefix, "slave", teleop::node::kArmCommand), teleop_msgs_ArmCommand_desc);
+  teleop::dds::Reader<teleop_msgs_ArmStateMsg> states(p, state_topic, teleop::node::arm_state_reader_qos());
+  std::optional<teleop::dds::Writer<teleop_msgs_ArmCommand>> node;
+  node.emplace(p, command_topic, teleop::node::arm_command_writer_qos());
+
+  const pid_t pid = spawn({FAKE_ARM_DRIVER_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                           "--set", "dds.domain=" + std::to_string(kDomain), "--set",
+                           std::string("dds.topic_prefix=") + kPrefix, "--side", "slave", "--duration", "1.5",
+                           "--out", out.string(), "--start-at-ns", std::to_string(start)},
+                          (out / "stderr.txt").string());
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(node->wait_for_match(1, std::chrono::seconds(10))) << "the driver's command reader did not match";
+  ASSERT_TRUE(states.wait_for_match(1, std::chrono::seconds(10)));
+
+  auto command = [&](std::uint64_t k, double tau0) {
+    teleop_msgs_ArmCommand m;
+    teleop::node::fill_arm_command(m, k, realtime_ns(), static_cast<double>(k) * kDt, teleop::Vec<2>(tau0, 0.0));
+    ASSERT_EQ(node->write(m, m.source_stamp_ns), DDS_RETCODE_OK);
+  };
+  std::uint64_t k = 0;
+  for (; k <= 500; ++k) {  // the first node: t = 0 .. 0.5 s
+    sleep_to(clock, static_cast<double>(k) * kDt);
+    command(k, 0.1);
+  }
+  const double t_last = 0.5;
+  node.reset();  // the node is gone
+  node.emplace(p, command_topic, teleop::node::arm_command_writer_qos());
+  ASSERT_TRUE(node->wait_for_match(1, std::chrono::seconds(2)));
+  for (k = 800; k < 1500; ++k) {  // the second node from t = 0.8 s; one command of 1e3 N m at t = 1.2 s
+    sleep_to(clock, static_cast<double>(k) * kDt);
+    command(k, k == 1200 ? 1e3 : 0.1);
+  }
+  const int rc = wait_exit(pid, std::chrono::seconds(20));
+  EXPECT_EQ(rc, 0);
+  std::ifstream f(out / "summary.json");
+  ASSERT_TRUE(f) << "no driver summary";
+  const nlohmann::json s = nlohmann::json::parse(f);
+  const auto& sa = s["safe_action"];
+  EXPECT_EQ(sa["action"], "hold_damped");
+  EXPECT_EQ(sa["deadline_periods"], 20);
+
+  const nlohmann::json* deadline = nullptr;
+  const nlohmann::json* refused = nullptr;
+  for (const auto& e : sa["entries"]) {
+    if (e["reason"] == "deadline" && std::abs(e["newest_command_t_s"].get<double>() - t_last) < 1e-9) deadline = &e;
+    if (e["reason"] == "refused_command" && std::abs(e["t_s"].get<double>() - 1.2) < 1.5e-3) refused = &e;
+  }
+  ASSERT_NE(deadline, nullptr) << sa.dump(2);
+  EXPECT_NEAR((*deadline)["t_s"].get<double>() - t_last, 20 * kDt, 0.25 * kDt);  // exactly 20 periods
+  const double late = (*deadline)["clock_t_s"].get<double>() - t_last;
+  EXPECT_GE(late, 20 * kDt);
+  EXPECT_LE(late, 20 * kDt + kSchedulingMarginS) << "entered " << late << " s after the last command";
+  ASSERT_NE(refused, nullptr) << sa.dump(2);
+  // From 0.52 s until the second node's first command at 0.8 s (minus stalls of this test's sender).
+  EXPECT_GE(sa["ticks_deadline"].get<int>(), 270);
+  EXPECT_GE(sa["ticks_refused"].get<int>(), 1);
+  EXPECT_GE(sa["resumes"].get<int>(), 2);
+  EXPECT_EQ(s["commands"]["invalid_by_kind"]["out_of_range"], 1);
+  EXPECT_EQ(s["commands"]["invalid_by_kind"]["foreign_writer"], 0);  // the second node was let in
+  EXPECT_EQ(s["commands"]["writer_releases"], 1);
+
+  const std::string err = teleop::e2e::read_text((out / "stderr.txt").string());
+  EXPECT_NE(err.find("safe action hold_damped at t=0.520 s"), std::string::npos) << err;
+  EXPECT_NE(err.find("commands resumed at t=0.8"), std::string::npos) << err;
+  EXPECT_NE(err.find("out_of_range: tau[0] = 1000 outside [-100, 100]"), std::string::npos) << err;
+}
+
+}  // namespace
