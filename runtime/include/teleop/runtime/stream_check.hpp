@@ -10,7 +10,8 @@
 //     by design; the shaper keeps the original seq and t_exp, so seq order = t_exp order);
 //  4. jump (if enabled): |v - v_ref| <= rate * |t_exp - t_ref| + margin against the newest
 //     accepted sample; |t_exp - t_ref| makes the bound hold for late (older) samples too.
-// A new writer lock starts the sequence afresh; the jump reference is kept (the same arm can
+// The writer of the first sample that reaches check() is locked (before its values are checked:
+// the lock is about who sends, not what). A new writer lock starts the sequence afresh; the jump reference is kept (the same arm can
 // move only so fast whoever reports it). The first sample of a stream has no jump reference.
 // Listener thread only (not thread-safe); no allocation.
 #include <array>
