@@ -119,7 +119,7 @@ nlohmann::json DdsArmDriver::stats_json() const {
           {"command_topic", command_topic_name_},
           {"states_received", inbox_.received()},
           {"states_invalid", inbox_.invalid_total()},
-          {"states_invalid_by_kind", invalid_by_kind(inbox_.invalid_counts())},
+          {"states_invalid_by_kind", runtime::invalid_by_kind(inbox_.invalid_counts())},
           {"writer_locks", gate_.writer_lock().locks()},
           {"states_overflow", inbox_.overflow()},
           {"ticks", ticks_},
