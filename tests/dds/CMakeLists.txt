@@ -28,3 +28,18 @@ if(TARGET channel_shaper)
   add_dependencies(test_dds_channel_shaper channel_shaper)
   gtest_discover_tests(test_dds_channel_shaper DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120)
 endif()
+
+if(TARGET teleop_node)
+  # Pure parts of the nodes' wire checks: stream bounds from the config, the driver deadline.
+  add_executable(test_node_wire_parts test_node_wire_parts.cpp)
+  target_link_libraries(test_node_wire_parts PRIVATE teleop_node GTest::gtest_main)
+  gtest_discover_tests(test_node_wire_parts DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
+endif()
+
+if(TARGET teleop_node)
+  # DdsArmDriver against an in-process driver (domain 224): periods_since_update, deadline counts.
+  add_executable(test_dds_arm_proxy_deadline test_dds_arm_proxy_deadline.cpp)
+  target_link_libraries(test_dds_arm_proxy_deadline PRIVATE teleop_node GTest::gtest_main)
+  gtest_discover_tests(test_dds_arm_proxy_deadline DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60
+                       ENVIRONMENT CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds/loopback.xml)
+endif()
