@@ -8,4 +8,4 @@ target_link_libraries(channel_shaper_lib PUBLIC teleop_core teleop_dds teleop_ms
                       Threads::Threads)
 
 add_executable(channel_shaper src/main.cpp)
-target_link_libraries(channel_shaper PRIVATE channel_shaper_lib CLI11::CLI11)
+target_link_libraries(channel_shaper PRIVATE channel_shaper_lib teleop_cli)

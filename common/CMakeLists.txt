@@ -5,3 +5,9 @@ add_library(teleop_core STATIC ${TELEOP_CORE_SOURCES})
 target_include_directories(teleop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(teleop_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
 target_compile_definitions(teleop_core PUBLIC EIGEN_MPL2_ONLY)
+
+# teleop_cli: the command-line helper every program's main uses (teleop/util/cli.hpp over
+# CLI11, and the exit-code table teleop/exit_codes.hpp). Header-only.
+add_library(teleop_cli INTERFACE)
+target_include_directories(teleop_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(teleop_cli INTERFACE CLI11::CLI11)

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "teleop/dds/error.hpp"
 #include "teleop/dds/participant.hpp"
@@ -32,6 +33,7 @@
 #include "teleop/runtime/cpu_usage.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/period_stats.hpp"
+#include "teleop/util/cli.hpp"
 #include "teleop/runtime/us_histogram.hpp"
 #include "teleop/runtime/inbox.hpp"
 #include "teleop/runtime/stop_signal.hpp"
@@ -211,25 +213,27 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
 
 int run_driver(const DriverOptions& opt) {
   std::vector<std::string> sets = opt.sets;
-  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + std::to_string(opt.duration_s));
+  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + cli::format_number(opt.duration_s));
   ExperimentConfig cfg;
   try {
-    cfg = load_experiment_config(opt.config_path, sets);
+    cfg = load_experiment_config(opt.config_path, sets, [](const ExperimentConfig& c) {
+      check_rate_at_most(c, config_limits::kMaxNodeRateHz, "the driver's loop");
+    });
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s: config error: %s\n", kName, e.what());
-    return 1;
+    return kExitUsage;
   }
   try {
     return run(opt, cfg);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s: %s\n", kName, e.what());
-    return 1;
+    return kExitUsage;
   } catch (const dds::DdsError& e) {
     std::fprintf(stderr, "%s: DDS error: %s\n", kName, e.what());
-    return 2;
+    return kExitPeer;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", kName, e.what());
-    return 2;
+    return kExitRuntime;
   }
 }
 

@@ -29,7 +29,8 @@ struct DriverOptions {
   std::string dds_config;
 };
 
-/// Exit codes: 0 done (also after SIGINT/SIGTERM), 1 bad command line or config, 2 runtime error.
+/// Exit codes (teleop/exit_codes.hpp): 0 done (also after SIGINT/SIGTERM), 1 bad command line or
+/// config, 2 runtime error, 4 DDS error.
 int run_driver(const DriverOptions& opt);
 
 }  // namespace teleop::fake_arm

@@ -2,9 +2,12 @@
 // `--arm external` path can be run and tested without hardware (contract: master_node/README.md).
 //   fake_arm_driver --config FILE [--set k=v ...] --side master|slave --start-at-ns N
 //                   [--duration S] [--command-deadline F] [--rt-priority P] [--out DIR] [--dds-config FILE]
-#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <limits>
 
 #include "driver_run.hpp"
+#include "teleop/config/config_limits.hpp"
+#include "teleop/util/cli.hpp"
 
 int main(int argc, char** argv) {
   teleop::fake_arm::DriverOptions opt;
@@ -16,21 +19,18 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"master", "slave"}));
   app.add_option("--start-at-ns", opt.start_at_ns, "common experiment start, CLOCK_REALTIME ns")
       ->required()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--duration", opt.duration_s, "override run.duration_s (s)")->check(CLI::PositiveNumber);
+      ->transform(teleop::cli::integer_in(1, std::numeric_limits<std::int64_t>::max()));
+  app.add_option("--duration", opt.duration_s, "override run.duration_s (s)")
+      ->check(teleop::cli::number_in(0.0, teleop::config_limits::kMaxDurationS, true));
   app.add_option("--command-deadline", opt.command_deadline,
                  "tick k waits for the command of t_k at most this many periods after t_k")
-      ->check(CLI::Range(0.05, 0.95))
+      ->check(teleop::cli::number_in(0.05, 0.95))
       ->capture_default_str();
   app.add_option("--rt-priority", opt.rt_priority, "SCHED_FIFO priority of the driver's loop (0: normal)")
-      ->check(CLI::Range(0, 99))
+      ->transform(teleop::cli::integer_in(0, 99))
       ->capture_default_str();
   app.add_option("--out", opt.out_dir, "folder for summary.json (optional)");
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;
-  }
+  if (const int rc = teleop::cli::parse(app, "fake_arm_driver", argc, argv); rc >= 0) return rc;
   return teleop::fake_arm::run_driver(opt);
 }

@@ -232,7 +232,7 @@ if [[ -f "${OUT}/master/summary.json" && -f "${OUT}/slave/summary.json" && -f "$
   "${MERGE_BIN}" "${merge_args[@]}" || mrc=$?
   case ${mrc} in
     0) MERGE_OK=1 ;;
-    1) echo "run.sh: the message counts do not add up (counts_check in ${OUT}/summary.json)" >&2 ;;
+    3) echo "run.sh: the message counts do not add up (counts_check in ${OUT}/summary.json)" >&2 ;;
     *) echo "run.sh: merge_summaries failed (status ${mrc})" >&2 ;;
   esac
 else

@@ -9,6 +9,7 @@ PACKAGES=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools
   python3 python3-matplotlib python3-numpy
+  clang libclang-rt-14-dev
 )
 
 # Prints the packages of PACKAGES that dpkg does not report as "install ok installed".

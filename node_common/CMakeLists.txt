@@ -7,5 +7,5 @@ endif()
 file(GLOB TELEOP_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(teleop_node STATIC ${TELEOP_NODE_SOURCES})
 target_include_directories(teleop_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(teleop_node PUBLIC teleop_runtime teleop_core teleop_dds teleop_msgs CLI11::CLI11
+target_link_libraries(teleop_node PUBLIC teleop_runtime teleop_core teleop_dds teleop_msgs teleop_cli
                       spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)

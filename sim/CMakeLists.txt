@@ -6,6 +6,6 @@ target_include_directories(teleop_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(teleop_sim_lib PUBLIC teleop_core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/teleop_sim_main.cpp)
   add_executable(teleop_sim teleop_sim_main.cpp)
-  target_link_libraries(teleop_sim PRIVATE teleop_sim_lib CLI11::CLI11)
+  target_link_libraries(teleop_sim PRIVATE teleop_sim_lib teleop_cli)
   # Place the binary at build/sim/teleop_sim (the README and launch scripts use that path).
 endif()

@@ -1,6 +1,6 @@
 // teleop_sim: the closed loop (master, delay channel, slave) in one process, deterministic for a seed.
 //   teleop_sim --config FILE [--set key.path=value ...] [--duration S] [--seed N] --out DIR
-// Exit codes: 0 ok, 1 bad command line or config, 2 I/O error, 3 the run diverged.
+// Exit codes (teleop/exit_codes.hpp): 0 ok, 1 bad command line or config, 2 I/O error, 3 the run diverged.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -9,35 +9,38 @@
 
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
-
+#include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
+#include "teleop/exit_codes.hpp"
 #include "teleop/sim/closed_loop_sim.hpp"
 #include "teleop/sim/result_table.hpp"
+#include "teleop/util/cli.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"teleop_sim: in-process simulation of delayed bilateral teleoperation (master, channel, slave)"};
   std::string config_path, out_dir;
   std::vector<std::string> sets;
   double duration = 0.0;
-  std::int64_t seed = -1;
+  std::uint64_t seed = 0;
   bool quiet = false;
   app.add_option("--config", config_path, "experiment YAML (e.g. config/case1_sine.yaml)")->required();
   app.add_option("--set", sets, "override a config key: key.path=value (YAML value), repeatable");
-  app.add_option("--duration", duration, "override run.duration_s (s)")->check(CLI::PositiveNumber);
-  app.add_option("--seed", seed, "override run.seed")->check(CLI::NonNegativeNumber);
+  auto* duration_opt = app.add_option("--duration", duration, "override run.duration_s (s)")
+                           ->check(teleop::cli::number_in(0.0, teleop::config_limits::kMaxDurationS, true));
+  auto* seed_opt = app.add_option("--seed", seed, "override run.seed (64-bit unsigned)")
+                       ->transform(teleop::cli::unsigned64());
   app.add_option("--out", out_dir, "output folder (telemetry.csv, summary.json, config.yaml)")->required();
   app.add_flag("--quiet", quiet, "no progress line");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = teleop::cli::parse(app, "teleop_sim", argc, argv); rc >= 0) return rc;
 
-  if (duration > 0.0) sets.push_back("run.duration_s=" + std::to_string(duration));
-  if (seed >= 0) sets.push_back("run.seed=" + std::to_string(seed));
+  if (duration_opt->count() > 0) sets.push_back("run.duration_s=" + teleop::cli::format_number(duration));
+  if (seed_opt->count() > 0) sets.push_back("run.seed=" + std::to_string(seed));
   teleop::ExperimentConfig cfg;
   try {
     cfg = teleop::load_experiment_config(config_path, sets);
   } catch (const teleop::ConfigError& e) {
     std::fprintf(stderr, "teleop_sim: config error: %s\n", e.what());
-    return 1;
+    return teleop::kExitUsage;
   }
 
   namespace fs = std::filesystem;
@@ -45,7 +48,7 @@ int main(int argc, char** argv) {
   fs::create_directories(out_dir, ec);
   if (ec) {
     std::fprintf(stderr, "teleop_sim: cannot create output folder %s: %s\n", out_dir.c_str(), ec.message().c_str());
-    return 2;
+    return teleop::kExitRuntime;
   }
   try {
     std::ofstream(fs::path(out_dir) / "config.yaml") << teleop::to_yaml(cfg);
@@ -78,11 +81,11 @@ int main(int argc, char** argv) {
     std::cout << "output: " << fs::path(out_dir).string() << "/{telemetry.csv,summary.json,config.yaml}\n";
     if (sim.diverged()) {
       std::fprintf(stderr, "teleop_sim: DIVERGED: %s\n", sim.divergence().c_str());
-      return 3;
+      return teleop::kExitFault;
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "teleop_sim: error: %s\n", e.what());
-    return 2;
+    return teleop::kExitRuntime;
   }
-  return 0;
+  return teleop::kExitOk;
 }

@@ -8,14 +8,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <string>
 #include <thread>
 
-#include <CLI/CLI.hpp>
-
 #include "bench_clock.hpp"
 #include "teleop/dds/dds.hpp"
+#include "teleop/exit_codes.hpp"
+#include "teleop/util/cli.hpp"
 #include "teleop_msgs.h"
 
 namespace {
@@ -31,16 +32,24 @@ int main(int argc, char** argv) {
   std::optional<std::int64_t> start_ns;
   bool forward_only = false;
   CLI::App app{"dds_feed: publish master_state/env_estimate at a fixed rate"};
-  app.add_option("--domain", domain, "DDS domain")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain")->capture_default_str()->transform(teleop::cli::integer_in(0, 232));
   app.add_option("--prefix", prefix, "topic prefix")->capture_default_str();
-  app.add_option("--rate", rate, "samples per second per topic")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--seconds", seconds, "how long to publish")->capture_default_str();
-  app.add_option("--count", count, "number of samples per topic (overrides --seconds)");
-  app.add_option("--start-at-ns", start_ns, "experiment start for t_exp (default: now)");
-  app.add_option("--match-timeout", match_timeout, "s to wait for readers")->capture_default_str();
+  app.add_option("--rate", rate, "samples per second per topic")
+      ->capture_default_str()
+      ->check(teleop::cli::number_in(0.0, 100000.0, true));
+  app.add_option("--seconds", seconds, "how long to publish")
+      ->capture_default_str()
+      ->check(teleop::cli::number_in(0.0, 1e6, true));
+  app.add_option("--count", count, "number of samples per topic (overrides --seconds)")
+      ->transform(teleop::cli::integer_in(1, 1'000'000'000));
+  app.add_option("--start-at-ns", start_ns, "experiment start for t_exp (default: now)")
+      ->transform(teleop::cli::integer_in(1, std::numeric_limits<std::int64_t>::max()));
+  app.add_option("--match-timeout", match_timeout, "s to wait for readers")
+      ->capture_default_str()
+      ->check(teleop::cli::number_in(0.0, 3600.0, true));
   app.add_option("--dds-config", dds_config, "Cyclone XML file (default: CYCLONEDDS_URI)");
   app.add_flag("--forward-only", forward_only, "publish master_state only");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = teleop::cli::parse(app, "dds_feed", argc, argv); rc >= 0) return rc;
   if (!dds_config.empty()) setenv("CYCLONEDDS_URI", ("file://" + dds_config).c_str(), 1);
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -60,7 +69,7 @@ int main(int argc, char** argv) {
     const auto to = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(match_timeout));
     if (!wf.wait_for_match(1, to) || (wb && !wb->wait_for_match(1, to))) {
       std::fprintf(stderr, "dds_feed: no reader matched within %.1f s\n", match_timeout);
-      return 1;
+      return teleop::kExitPeer;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the reverse discovery settle
     const std::uint64_t n = count ? count : static_cast<std::uint64_t>(std::llround(seconds * rate));
@@ -93,9 +102,9 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // retransmissions before leaving
     std::fprintf(stderr, "dds_feed: published %llu samples per topic, %llu write failures\n",
                  static_cast<unsigned long long>(i), static_cast<unsigned long long>(failures));
-    return failures ? 1 : 0;
+    return failures ? teleop::kExitPeer : teleop::kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_feed: %s\n", e.what());
-    return 1;
+    return teleop::kExitRuntime;
   }
 }

@@ -24,11 +24,12 @@
 #include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "bench_clock.hpp"
 #include "teleop/dds/dds.hpp"
+#include "teleop/exit_codes.hpp"
+#include "teleop/util/cli.hpp"
 #include "teleop_msgs.h"
 
 extern char** environ;
@@ -124,15 +125,21 @@ int main(int argc, char** argv) {
   std::string out_dir = "/tmp/dds_latency_bench";
   std::string shaper_exe = CHANNEL_SHAPER_EXE, feed_exe = DDS_FEED_EXE;
   CLI::App app{"dds_latency_bench: one-way latency, direct DDS hop vs. through channel_shaper at zero delay"};
-  app.add_option("--samples", samples, "measured samples per hop")->capture_default_str();
-  app.add_option("--warmup", warmup, "samples discarded first")->capture_default_str();
-  app.add_option("--rate", rate, "Hz")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--domain", domain, "DDS domain (keep it private)")->capture_default_str();
+  app.add_option("--samples", samples, "measured samples per hop")
+      ->capture_default_str()
+      ->transform(teleop::cli::integer_in(1, 100'000'000));
+  app.add_option("--warmup", warmup, "samples discarded first")
+      ->capture_default_str()
+      ->transform(teleop::cli::integer_in(0, 100'000'000));
+  app.add_option("--rate", rate, "Hz")->capture_default_str()->check(teleop::cli::number_in(0.0, 100000.0, true));
+  app.add_option("--domain", domain, "DDS domain (keep it private)")
+      ->capture_default_str()
+      ->transform(teleop::cli::integer_in(0, 232));
   app.add_option("--dds-config", dds_config, "Cyclone XML for all processes")->capture_default_str();
   app.add_option("--out", out_dir, "work directory (shaper output, logs)")->capture_default_str();
   app.add_option("--shaper", shaper_exe, "channel_shaper binary")->capture_default_str();
   app.add_option("--feed", feed_exe, "dds_feed binary")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = teleop::cli::parse(app, "dds_latency_bench", argc, argv); rc >= 0) return rc;
 
   try {
     fs::create_directories(out_dir);
@@ -204,9 +211,9 @@ int main(int argc, char** argv) {
                 shaper_summary["process"]["vm_hwm_kb"].get<long long>(),
                 shaper_summary["process"]["cpu_user_s"].get<double>(),
                 shaper_summary["process"]["cpu_system_s"].get<double>(), shaper_summary["process"]["wall_s"].get<double>());
-    return 0;
+    return teleop::kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_latency_bench: %s\n", e.what());
-    return 1;
+    return teleop::kExitRuntime;
   }
 }

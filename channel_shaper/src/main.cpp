@@ -1,18 +1,22 @@
 // channel_shaper: the communication channel of the DDS runtime (thesis 2.8). Relays
 // <prefix>/master_state -> <prefix>/master_state_delayed (T1) and <prefix>/env_estimate ->
 // <prefix>/env_estimate_delayed (T2), holding every sample until t_send + T(t_send), with loss.
-// Exit codes: 0 done, 1 runtime error, 2 bad command line or config, 3 DDS error.
+// Exit codes (teleop/exit_codes.hpp): 0 done, 1 bad command line or config, 2 runtime error,
+// 4 DDS error.
 #include <signal.h>
 
 #include <atomic>
 #include <cstdio>
 #include <stdexcept>
 
-#include <CLI/CLI.hpp>
+#include <limits>
 
 #include "shaper.hpp"
+#include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "teleop/dds/error.hpp"
+#include "teleop/exit_codes.hpp"
+#include "teleop/util/cli.hpp"
 
 namespace {
 
@@ -38,32 +42,35 @@ int main(int argc, char** argv) {
   app.add_option("--config", opt.config_path, "experiment YAML")->required();
   app.add_option("--set", opt.overrides, "override key.path=value (repeatable)");
   app.add_option("--out", opt.out_dir, "output directory (delays.csv, summary.json)")->required();
-  app.add_option("--start-at-ns", opt.start_ns, "CLOCK_REALTIME ns of the common experiment start (default: now)");
-  app.add_option("--duration", opt.duration_s, "experiment duration in s (default: run.duration_s)");
-  app.add_option("--grace", opt.grace_s, "keep running this long after start + duration (s)")->capture_default_str();
+  app.add_option("--start-at-ns", opt.start_ns, "CLOCK_REALTIME ns of the common experiment start (default: now)")
+      ->transform(teleop::cli::integer_in(1, std::numeric_limits<std::int64_t>::max()));
+  app.add_option("--duration", opt.duration_s, "experiment duration in s (default: run.duration_s)")
+      ->check(teleop::cli::number_in(0.0, teleop::config_limits::kMaxDurationS, true));
+  app.add_option("--grace", opt.grace_s, "keep running this long after start + duration (s)")
+      ->check(teleop::cli::number_in(0.0, 3600.0))
+      ->capture_default_str();
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const int rc = teleop::cli::parse(app, "channel_shaper", argc, argv); rc >= 0) return rc;
 
   install_stop_handlers();
   try {
-    const teleop::ExperimentConfig cfg = teleop::load_experiment_config(opt.config_path, opt.overrides);
+    const teleop::ExperimentConfig cfg =
+        teleop::load_experiment_config(opt.config_path, opt.overrides, [](const teleop::ExperimentConfig& c) {
+          teleop::check_rate_at_most(c, teleop::config_limits::kMaxNodeRateHz, "the shaper's release loop");
+        });
     teleop::shaper::run_shaper(opt, cfg, g_stop_signal);
   } catch (const teleop::ConfigError& e) {
     std::fprintf(stderr, "channel_shaper: config error: %s\n", e.what());
-    return 2;
+    return teleop::kExitUsage;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "channel_shaper: %s\n", e.what());
-    return 2;
+    return teleop::kExitUsage;
   } catch (const teleop::dds::DdsError& e) {
     std::fprintf(stderr, "channel_shaper: DDS error: %s\n", e.what());
-    return 3;
+    return teleop::kExitPeer;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "channel_shaper: error: %s\n", e.what());
-    return 1;
+    return teleop::kExitRuntime;
   }
-  return 0;
+  return teleop::kExitOk;
 }

@@ -2,13 +2,15 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
+#include "teleop/util/cli.hpp"
 
 namespace teleop::node {
 
@@ -20,37 +22,35 @@ int parse_node_options(const std::string& program, int argc, char** argv, NodeOp
   app.add_option("--out", opt.out_dir, "output folder (telemetry.csv, summary.json, config.yaml, log)")->required();
   app.add_option("--start-at-ns", opt.start_at_ns, "common experiment start, CLOCK_REALTIME ns (date +%s%N)")
       ->required()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--duration", opt.duration_s, "override run.duration_s (s)")->check(CLI::PositiveNumber);
+      ->transform(cli::integer_in(1, std::numeric_limits<std::int64_t>::max()));
+  app.add_option("--duration", opt.duration_s, "override run.duration_s (s)")
+      ->check(cli::number_in(0.0, config_limits::kMaxDurationS, true));
   app.add_option("--arm", opt.arm, "simulated (built-in plant) or external (arm driver over DDS)")
       ->check(CLI::IsMember({"simulated", "external"}))
       ->capture_default_str();
   app.add_option("--match-timeout", opt.match_timeout_s, "longest wait for peers and the arm driver (s)")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::number_in(0.0, 3600.0, true))
       ->capture_default_str();
   app.add_option("--future-tolerance-ms", opt.future_tolerance_ms,
                  "accept source stamps up to this far in the future (clock offset between hosts)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli::number_in(0.0, 10000.0))
       ->capture_default_str();
   app.add_option("--rt-priority", opt.rt_priority, "SCHED_FIFO priority of the control loop (0: normal)")
-      ->check(CLI::Range(0, 99))
+      ->transform(cli::integer_in(0, 99))
       ->capture_default_str();
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
   app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
-  return -1;
+  return cli::parse(app, program, argc, argv);
 }
 
 ExperimentConfig load_node_config(const NodeOptions& opt) {
   std::vector<std::string> sets = opt.sets;
-  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + std::to_string(opt.duration_s));
-  return load_experiment_config(opt.config_path, sets);
+  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + cli::format_number(opt.duration_s));
+  return load_experiment_config(opt.config_path, sets, [](const ExperimentConfig& cfg) {
+    check_rate_at_most(cfg, config_limits::kMaxNodeRateHz, "a node's control loop");
+  });
 }
 
 void use_dds_config(const std::string& path) {

@@ -20,8 +20,8 @@ add_test(NAME sim_cli.config_error_exit_status COMMAND ${SIM} --config ${CFG} --
 set_tests_properties(sim_cli.config_error_exit_status PROPERTIES WILL_FAIL TRUE LABELS sim)
 # A short good run writes its three files, and the printed-sign run reports divergence with exit 3.
 add_test(NAME sim_cli.short_run_writes_outputs
-         COMMAND sh -c "${SIM} --config ${CFG} --duration 2 --quiet --out ${OUT}/ok && test -s ${OUT}/ok/telemetry.csv && test -s ${OUT}/ok/summary.json && test -s ${OUT}/ok/config.yaml")
+         COMMAND sh -c "${SIM} --config ${CFG} --duration 2 --set run.window_s=1 --quiet --out ${OUT}/ok && test -s ${OUT}/ok/telemetry.csv && test -s ${OUT}/ok/summary.json && test -s ${OUT}/ok/config.yaml")
 set_tests_properties(sim_cli.short_run_writes_outputs PROPERTIES LABELS sim)
 add_test(NAME sim_cli.printed_sign_reports_divergence
-         COMMAND sh -c "${SIM} --config ${CFG} --duration 5 --quiet --set master.adaptive_law=printed --out ${OUT}/div; test $? -eq 3 && grep -q '\"diverged\": true' ${OUT}/div/summary.json")
+         COMMAND sh -c "${SIM} --config ${CFG} --duration 5 --set run.window_s=1 --quiet --set master.adaptive_law=printed --out ${OUT}/div; test $? -eq 3 && grep -q '\"diverged\": true' ${OUT}/div/summary.json")
 set_tests_properties(sim_cli.printed_sign_reports_divergence PROPERTIES LABELS sim)

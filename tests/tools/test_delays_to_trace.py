@@ -51,6 +51,24 @@ class DelaysToTrace(unittest.TestCase):
             self.assertNotEqual(r.returncode, 0)
             self.assertIn("t_exp", r.stderr)
 
+    def test_bad_command_line_is_a_usage_error(self):
+        r = subprocess.run([TOOL, "--direction", "sideways"], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 1)  # exit_codes.hpp: usage error, not argparse's 2
+        self.assertIn("delays_to_trace: usage error: argument --direction: invalid choice", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+
+    def test_non_finite_delay_is_refused_naming_the_line(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "delays.csv")
+            with open(p, "w") as f:
+                f.write("direction,requested_delay,t_exp\nfwd,0.1,0.0\nfwd,nan,0.001\n")
+            out = os.path.join(d, "x.csv")
+            r = subprocess.run([TOOL, p, "--direction", "fwd", "--out", out], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 2)  # a malformed input file
+            self.assertIn(f"{p}:3: ", r.stderr)
+            self.assertIn("finite", r.stderr)
+            self.assertFalse(os.path.exists(out))
+
     @unittest.skipUnless(SIM, "TELEOP_SIM not set (run through CTest)")
     def test_simulator_replays_the_logged_delays_exactly(self):
         with tempfile.TemporaryDirectory() as d:

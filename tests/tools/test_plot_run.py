@@ -151,8 +151,14 @@ class TestFailures(PlotRunCase):
     def test_bad_format_is_a_usage_error(self):
         synthetic_run.make_sim_run(self.tmp, duration=2.0)
         result = run_plot(self.tmp, "--format", "bmp")
-        self.assertEqual(result.returncode, 2)
-        self.assertIn("invalid choice", result.stderr)
+        self.assertEqual(result.returncode, 1)  # exit_codes.hpp: usage error
+        self.assertIn("plot_run: usage error: argument --format: invalid choice", result.stderr)
+        self.assertIn("--help", result.stderr)
+
+    def test_unreadable_run_is_an_io_error(self):
+        result = run_plot(os.path.join(self.tmp, "absent"))
+        self.assertEqual(result.returncode, 2)  # exit_codes.hpp: I/O error
+        self.assertIn("plot_run: error:", result.stderr)
 
 
 class TestHelpers(unittest.TestCase):

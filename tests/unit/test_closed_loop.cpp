@@ -54,13 +54,13 @@ TEST(ClosedLoop, Case1DesiredTrajectoryBandMatchesThesisOnceConverged) {
 }
 
 TEST(ClosedLoop, PrintedAdaptiveLawSignDiverges) {
-  const auto s = run(load("case1_sine.yaml", {"run.duration_s=10", "master.adaptive_law=printed"}));
+  const auto s = run(load("case1_sine.yaml", {"run.duration_s=10", "run.window_s=5", "master.adaptive_law=printed"}));
   EXPECT_TRUE(s["diverged"].get<bool>());
   EXPECT_LT(s["t_end_s"].get<double>(), 10.0);
 }
 
 TEST(ClosedLoop, PrintedSlaveAdaptiveLawSignDiverges) {
-  const auto s = run(load("case1_sine.yaml", {"run.duration_s=10", "slave.adaptive_law=printed"}));
+  const auto s = run(load("case1_sine.yaml", {"run.duration_s=10", "run.window_s=5", "slave.adaptive_law=printed"}));
   EXPECT_TRUE(s["diverged"].get<bool>());
 }
 

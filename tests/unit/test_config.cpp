@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "teleop/io/csv_table.hpp"
 
@@ -145,8 +147,8 @@ TEST(ConfigDefaults, StructDefaultsAreTheDigestValues) {
   EXPECT_NO_THROW(validate(c));
 }
 
-TEST(ConfigDefaults, EmptyYamlGivesTheDigestValues) {
-  const ExperimentConfig c = parse_experiment_config("", "empty.yaml");
+TEST(ConfigDefaults, EmptyMapGivesTheDigestValues) {
+  const ExperimentConfig c = parse_experiment_config("{}\n", "empty.yaml");
   expect_digest_defaults(c);
   EXPECT_EQ(c.source_file, "empty.yaml");
 }
@@ -319,7 +321,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"master:\n  Kd: [5, -0.5]\n", "master.Kd", "must be >= 0"},
         BadCase{"master:\n  gamma: 0\n", "master.gamma", "must be > 0"},
         BadCase{"slave:\n  Z_r: 0\n", "slave.Z_r", "must be > 0"},
-        BadCase{"run:\n  rate_hz: 0\n", "run.rate_hz", "must be > 0"},
+        BadCase{"run:\n  rate_hz: 0\n", "run.rate_hz", "must be in [1, 100000]"},
         BadCase{"run:\n  duration_s: -1\n", "run.duration_s", "must be > 0"},
         BadCase{"run:\n  telemetry_rate_hz: 0\n", "run.telemetry_rate_hz", "must be > 0"},
         BadCase{"run:\n  telemetry_rate_hz: 2000\n", "run.telemetry_rate_hz", "<= run.rate_hz"},
@@ -356,6 +358,140 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"dds:\n  domain: -1\n", "dds.domain", "0..232"},
         BadCase{"disturbance:\n  period_s: [1.5, 0]\n", "disturbance.period_s", "must be > 0"},
         BadCase{"target:\n  theta: [0.1, 0.5, 0.125, 0.25, 2.25]\n", "target.theta", "positive-definite"}));
+
+// Derived bounds and caps (config_limits.hpp, delay_line.hpp): the run stays finite in time and memory.
+INSTANTIATE_TEST_SUITE_P(
+    Caps, BadConfig,
+    ::testing::Values(
+        BadCase{"run:\n  rate_hz: 0.5\n", "run.rate_hz", "must be in [1, 100000] (got 0.5)"},  // was SIGFPE
+        BadCase{"run:\n  rate_hz: 1e9\n", "run.rate_hz", "must be in [1, 100000]"},             // was bad_alloc
+        BadCase{"run:\n  duration_s: 2e6\n", "run.duration_s", "must be <= 1e+06 (got 2e+06)"},
+        BadCase{"run:\n  duration_s: 1e300\n", "run.duration_s", "within +-1e+12"},
+        BadCase{"run:\n  rate_hz: 100000\n  duration_s: 20000\n  window_s: 1\n", "run.duration_s",
+                "gives 2e+09 ticks at run.rate_hz = 100000, more than 1e+09"},
+        BadCase{"run:\n  duration_s: 10\n  window_s: 20\n", "run.window_s", "must be <= run.duration_s (got 20 > 10)"},
+        BadCase{"channel:\n  forward:\n    max_s: 1e5\n", "channel.forward.max_s", "memory cap of 4000000"},
+        BadCase{"channel:\n  backward:\n    process: constant\n    value_s: 5000\n", "channel.backward.value_s",
+                "delay line of 5001256 samples"},
+        BadCase{"run:\n  rate_hz: 100000\n  duration_s: 60\nchannel:\n  forward:\n    max_s: 100\n",
+                "channel.forward.max_s", "about 40 s at this rate"},
+        BadCase{"channel:\n  forward:\n    process: piecewise\n    hold_s: 1e-9\n", "channel.forward.hold_s",
+                "must be >= one period"},
+        BadCase{"channel:\n  forward:\n    process: smooth\n    min_s: 0\n    max_s: 1e-12\n", "channel.forward.max_s",
+                "redraws many times per period"},
+        BadCase{"human:\n  amplitude: [1, 1e13]\n", "human.amplitude", "amplitude[1]=1e+13"},
+        BadCase{"run:\n  seed: 18446744073709551616\n", "run.seed", "64-bit"}));
+
+/// Runs `f` (which must throw ConfigError) and returns its message.
+std::string config_error_text(const std::function<void()>& f) { return expect_config_error(f).what(); }
+
+TEST(ConfigText, EmptyOrCommentOnlyTextIsAnError) {
+  for (const std::string text : {"", "\n\n", "# only a comment\n  # and another\n", "---\n", "%YAML 1.2\n---\n"}) {
+    const ConfigError e = expect_config_error([&] { parse_experiment_config(text, "empty.yaml"); });
+    EXPECT_EQ(e.key_path(), "");
+    EXPECT_NE(std::string(e.what()).find("empty.yaml: is empty"), std::string::npos) << e.what();
+  }
+  TempDir dir;  // from a file too, and --set values cannot stand in for the file's content
+  const std::string path = dir.write("empty.yaml", "# nothing\n");
+  EXPECT_NE(config_error_text([&] { load_experiment_config(path, {"run.seed=3"}); }).find("is empty"),
+            std::string::npos);
+}
+
+TEST(ConfigText, OneDocumentOnly) {
+  ConfigError e = expect_config_error([] { parse_experiment_config("run: {seed: 1}\n---\nrun: {seed: 2}\n", "two.yaml"); });
+  EXPECT_EQ(e.line(), 2) << e.what();
+  EXPECT_NE(std::string(e.what()).find("more than one YAML document"), std::string::npos) << e.what();
+  e = expect_config_error([] { parse_experiment_config("run: {seed: 1}\n...\narm: {m1: 4}\n", "end.yaml"); });
+  EXPECT_EQ(e.line(), 3) << e.what();
+  e = expect_config_error([] { parse_experiment_config("---\n---\nrun: {seed: 2}\n", "markers.yaml"); });
+  EXPECT_EQ(e.line(), 2) << e.what();
+  // One marked document, a trailing end marker, and "---" inside a string or a block scalar are fine.
+  EXPECT_EQ(parse_experiment_config("%YAML 1.2\n---\nrun: {seed: 3}\n...\n", "one.yaml").run.seed, 3u);
+  EXPECT_EQ(parse_experiment_config("run:\n  name: \"a\n  --- b\"\n", "q.yaml").run.name, "a --- b");
+  EXPECT_EQ(parse_experiment_config("run:\n  name: |\n    x\n    ---\n", "b.yaml").run.name, "x\n---\n");
+}
+
+TEST(ConfigText, SizeCapIsCheckedBeforeParsing) {
+  std::string big = "run: {seed: 1}\n";
+  while (big.size() <= config_limits::kMaxConfigBytes) big += "# padding padding padding padding padding\n";
+  const ConfigError e = expect_config_error([&] { parse_experiment_config(big, "big.yaml"); });
+  EXPECT_NE(std::string(e.what()).find("more than the 1048576 bytes (1 MiB)"), std::string::npos) << e.what();
+  // A 50 MB file is refused at once, naming its real size (only the cap + 1 bytes are read).
+  TempDir dir;
+  const std::string path = (dir.path() / "huge.yaml").string();
+  {
+    std::ofstream f(path);
+    const std::string line(1023, 'a');
+    for (int i = 0; i < 50 * 1024; ++i) f << "k" << i << ": " << line << "\n";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string what = config_error_text([&] { load_experiment_config(path); });
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  EXPECT_NE(what.find("is " + std::to_string(fs::file_size(path)) + " bytes"), std::string::npos) << what;
+}
+
+TEST(ConfigText, NestingCapCountsBlocksListsAndBrackets) {
+  const auto nested_flow = [](int depth) { return "run:\n  name: " + std::string(depth, '[') + std::string(depth, ']') + "\n"; };
+  ConfigError e = expect_config_error([&] { parse_experiment_config(nested_flow(40), "flow.yaml"); });
+  EXPECT_EQ(e.line(), 2) << e.what();
+  EXPECT_NE(std::string(e.what()).find("nests deeper than 32 levels"), std::string::npos) << e.what();
+  // Under the cap the text reaches the schema, which names the key.
+  EXPECT_EQ(expect_config_error([&] { parse_experiment_config(nested_flow(20), "flow.yaml"); }).key_path(), "run.name");
+  std::string block = "run:\n";
+  for (int d = 1; d <= 40; ++d) block += std::string(2 * d, ' ') + "k" + std::to_string(d) + ":\n";
+  EXPECT_NE(config_error_text([&] { parse_experiment_config(block, "block.yaml"); }).find("nests deeper"), std::string::npos);
+  std::string dashes = "run:\n  name:\n";
+  for (int d = 0; d < 40; ++d) dashes += "- ";
+  EXPECT_NE(config_error_text([&] { parse_experiment_config(dashes + "x\n", "seq.yaml"); }).find("nests deeper"),
+            std::string::npos);
+  // A block scalar's own indentation is text, not nesting.
+  std::string text = "run:\n  name: |\n";
+  for (int d = 1; d <= 40; ++d) text += std::string(4 + d, ' ') + "x\n";
+  EXPECT_NO_THROW(parse_experiment_config(text, "scalar.yaml"));
+}
+
+TEST(ConfigText, ManyKeysLoadInLinearTime) {
+  // ~1 MiB of keys in one section: the duplicate and unknown-key checks use hash sets.
+  std::string text = "run:\n";
+  int n = 0;
+  while (text.size() < config_limits::kMaxConfigBytes - 64) text += "  key" + std::to_string(n++) + ": 1\n";
+  text += "  key7: 2\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  const ConfigError e = expect_config_error([&] { parse_experiment_config(text, "keys.yaml"); });
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0) << n << " keys";
+  EXPECT_EQ(e.key_path(), "run.key7");
+  EXPECT_EQ(e.line(), n + 2);
+  EXPECT_NE(std::string(e.what()).find("duplicate key (first given on line 9)"), std::string::npos) << e.what();
+}
+
+TEST(ConfigText, OverrideValuesAreCappedToo) {
+  const std::string path = kConfigDir + "/case1_sine.yaml";
+  ConfigError e = expect_config_error([&] { load_experiment_config(path, {"run.name=" + std::string(40, '[')}); });
+  EXPECT_EQ(e.key_path(), "run.name");
+  EXPECT_NE(std::string(e.what()).find("the value nests deeper"), std::string::npos) << e.what();
+  e = expect_config_error(
+      [&] { load_experiment_config(path, {"run.name=" + std::string(config_limits::kMaxConfigBytes + 1, 'x')}); });
+  EXPECT_NE(std::string(e.what()).find("the value is 1048577 bytes"), std::string::npos);
+  e = expect_config_error([&] { load_experiment_config(path, {"run.seed=1\n---\n2"}); });
+  EXPECT_NE(std::string(e.what()).find("more than one YAML document"), std::string::npos) << e.what();
+  EXPECT_EQ(load_experiment_config(path, {"human.csv_path="}).human.csv_path, "");  // an empty value stays allowed
+}
+
+TEST(ConfigText, FullSeedRangeAndExtraChecksNameTheLine) {
+  EXPECT_EQ(parse_experiment_config("run: {seed: 18446744073709551615}\n", "s.yaml").run.seed,
+            18446744073709551615ull);
+  TempDir dir;
+  const std::string path = dir.write("fast.yaml", "run:\n  name: x\n  rate_hz: 50000\n");
+  const auto node_rate = [](const ExperimentConfig& c) { check_rate_at_most(c, 10000.0, "a node's control loop"); };
+  EXPECT_NO_THROW(load_experiment_config(path));  // the simulator may run at 50 kHz
+  ConfigError e = expect_config_error([&] { load_experiment_config(path, {}, node_rate); });
+  EXPECT_EQ(e.line(), 3) << e.what();
+  EXPECT_NE(std::string(e.what()).find("run.rate_hz: must be <= 10000 Hz for a node's control loop (got 50000)"),
+            std::string::npos)
+      << e.what();
+  e = expect_config_error([&] { load_experiment_config(kConfigDir + "/case1_sine.yaml", {"run.rate_hz=20000"}, node_rate); });
+  EXPECT_NE(std::string(e.what()).find("(from --set run.rate_hz=20000)"), std::string::npos) << e.what();
+}
 
 TEST(ConfigErrors, RangeErrorPointsAtTheLine) {
   TempDir dir;

@@ -10,5 +10,5 @@ target_include_directories(teleop_merge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(teleop_merge PUBLIC teleop_sim_lib nlohmann_json::nlohmann_json)
 
 add_executable(merge_summaries main.cpp)
-target_link_libraries(merge_summaries PRIVATE teleop_merge CLI11::CLI11)
+target_link_libraries(merge_summaries PRIVATE teleop_merge teleop_cli)
 set_target_properties(merge_summaries PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)

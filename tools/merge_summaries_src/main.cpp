@@ -2,17 +2,17 @@
 // and the simulator's result table on stdout.
 //   merge_summaries --master M.json --slave S.json --shaper SH.json [--delays SH/delays.csv]
 //                   --out OUT.json [--exit-code name=code ...] [--launch-wall-s W]
-// Exit codes: 0 merged and the message counts add up, 1 merged but the counts do not add up,
-// 2 bad input.
+// Exit codes (teleop/exit_codes.hpp): 0 merged and the message counts add up, 1 bad command
+// line, 2 unreadable or malformed input, 3 merged but the counts do not add up (a fault of the run).
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <optional>
 
-#include <CLI/CLI.hpp>
-
 #include "merge.hpp"
+#include "teleop/exit_codes.hpp"
 #include "teleop/sim/result_table.hpp"
+#include "teleop/util/cli.hpp"
 
 namespace {
 nlohmann::json read_json(const std::string& path) {
@@ -37,11 +37,20 @@ int main(int argc, char** argv) {
   app.add_option("--delays", delays, "channel_shaper delays.csv (checks what must have been delivered)");
   app.add_option("--out", out, "merged summary.json")->required();
   app.add_option("--exit-code", codes, "name=code of a process, repeatable");
-  app.add_option("--launch-wall-s", launch_wall, "wall time of the whole launch (s)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+  app.add_option("--launch-wall-s", launch_wall, "wall time of the whole launch (s)")
+      ->check(teleop::cli::number_in(0.0, 1e9));
+  if (const int rc = teleop::cli::parse(app, "merge_summaries", argc, argv); rc >= 0) return rc;
+  // name=code with a decimal code in [0, 255] (an exit status).
+  for (const std::string& c : codes) {
+    const auto eq = c.find('=');
+    const std::string code = eq == std::string::npos ? "" : c.substr(eq + 1);
+    bool digits = !code.empty() && code.size() <= 3;
+    for (char ch : code) digits = digits && ch >= '0' && ch <= '9';
+    if (eq == std::string::npos || eq == 0 || !digits || std::stoi(code) > 255) {
+      teleop::cli::print_usage_error("merge_summaries",
+                                     "--exit-code: expected name=code with code in [0, 255] (got '" + c + "')");
+      return teleop::kExitUsage;
+    }
   }
   try {
     teleop::merge::MergeInputs in;
@@ -55,7 +64,6 @@ int main(int argc, char** argv) {
     }
     for (const std::string& c : codes) {
       const auto eq = c.find('=');
-      if (eq == std::string::npos || eq == 0) throw std::runtime_error("--exit-code '" + c + "': expected name=code");
       in.exit_codes[c.substr(0, eq)] = std::stoi(c.substr(eq + 1));
     }
     in.launch_wall_s = launch_wall;
@@ -64,9 +72,9 @@ int main(int argc, char** argv) {
     f << merged.dump(2) << "\n";
     if (!f) throw std::runtime_error("cannot write " + out);
     std::cout << teleop::format_result_table(merged) << teleop::merge::format_runtime_lines(merged);
-    return merged["counts_check"]["ok"].get<bool>() ? 0 : 1;
+    return merged["counts_check"]["ok"].get<bool>() ? teleop::kExitOk : teleop::kExitFault;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "merge_summaries: %s\n", e.what());
-    return 2;
+    return teleop::kExitRuntime;
   }
 }

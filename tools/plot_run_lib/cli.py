@@ -1,8 +1,9 @@
 """Command line: plot_run RUN_DIR [--out DIR] [--format png]."""
 
-import argparse
 import os
 import sys
+
+from teleop_cli import EXIT_OK, EXIT_RUNTIME, ArgumentParser
 
 from .fig_delays import delay_rows
 from .fig_errors import error_rows
@@ -16,7 +17,7 @@ FORMATS = ("png", "pdf", "svg")
 
 
 def parse_args(argv):
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog="plot_run",
         description="Plot the telemetry of one teleoperation run: RUN_DIR/telemetry.csv (simulator) or "
                     "RUN_DIR/{master,slave}/telemetry.csv (distributed), plus RUN_DIR/shaper/delays.csv "
@@ -45,13 +46,13 @@ def main(argv=None):
         run = RunData(args.run_dir)
     except RunDataError as err:
         print(f"plot_run: error: {err}", file=sys.stderr)
-        return 1
+        return EXIT_RUNTIME
     out_dir = args.out or os.path.join(args.run_dir, "plots")
     try:
         os.makedirs(out_dir, exist_ok=True)
     except OSError as err:
         print(f"plot_run: error: cannot create output directory {out_dir}: {err.strerror}", file=sys.stderr)
-        return 1
+        return EXIT_RUNTIME
     run_name = os.path.basename(os.path.normpath(os.path.abspath(args.run_dir)))
     written = []
     for stem, title, rows in figures(run):
@@ -64,7 +65,7 @@ def main(argv=None):
         warn(f"absent telemetry column(s), their traces were skipped: {', '.join(sorted(run.missing))}")
     if not written:
         print(f"plot_run: error: {args.run_dir}: telemetry has no plottable column", file=sys.stderr)
-        return 1
+        return EXIT_RUNTIME
     for path in written:
         print(f"plot_run: wrote {path}")
-    return 0
+    return EXIT_OK

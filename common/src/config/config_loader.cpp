@@ -4,14 +4,16 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
 #include "config_context.hpp"
 #include "config_external.hpp"
 #include "config_overrides.hpp"
+#include "config_prescan.hpp"
 #include "config_reader.hpp"
+#include "config_text.hpp"
+#include "teleop/config/config_limits.hpp"
 
 namespace teleop {
 namespace {
@@ -35,8 +37,9 @@ ConfigError::ConfigError(std::string file, std::string key_path, std::string det
       line_(line) {}
 
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source_name,
-                                         const std::vector<std::string>& overrides) {
+                                         const std::vector<std::string>& overrides, const ExtraCheck& extra_check) {
   config_detail::ParseContext ctx(source_name);
+  config_detail::prescan_yaml_text(yaml_text, source_name, "", "", {});
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -56,22 +59,42 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   config_detail::load_external_data(cfg, ctx);
   try {
     validate(cfg);
+    if (extra_check) extra_check(cfg);
   } catch (const ConfigError& e) {
     ctx.rethrow_located(e);
   }
   return cfg;
 }
 
-ExperimentConfig load_experiment_config(const std::string& path, const std::vector<std::string>& overrides) {
+ExperimentConfig load_experiment_config(const std::string& path, const std::vector<std::string>& overrides,
+                                        const ExtraCheck& extra_check) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw ConfigError(path, "", "no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError(path, "", "not a regular file");
+  if (!fs::exists(path, ec)) throw ConfigError(path, "", "no such file");
+  if (!fs::is_regular_file(path, ec)) throw ConfigError(path, "", "not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", std::string("cannot open file (") + std::strerror(errno) + ")");
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read one byte past the cap, so a larger file is refused without reading all of it.
+  std::string text(config_limits::kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw ConfigError(path, "", "read error");
-  return parse_experiment_config(text.str(), path, overrides);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > config_limits::kMaxConfigBytes) {
+    const auto size = fs::file_size(path, ec);
+    throw ConfigError(path, "",
+                      "is " + (ec ? std::string("more than ") + std::to_string(config_limits::kMaxConfigBytes)
+                                  : std::to_string(size)) +
+                          " bytes, more than the " + std::to_string(config_limits::kMaxConfigBytes) +
+                          " bytes (1 MiB) a config may have");
+  }
+  return parse_experiment_config(text, path, overrides, extra_check);
+}
+
+void check_rate_at_most(const ExperimentConfig& cfg, double max_rate_hz, const std::string& what) {
+  if (cfg.run.rate_hz > max_rate_hz)
+    throw ConfigError(cfg.source_file.empty() ? "<config>" : cfg.source_file, "run.rate_hz",
+                      "must be <= " + config_detail::format_double(max_rate_hz) + " Hz for " + what + " (got " +
+                          config_detail::format_double(cfg.run.rate_hz) + ")");
 }
 
 }  // namespace teleop

@@ -2,6 +2,8 @@
 
 #include <cctype>
 
+#include "config_prescan.hpp"
+
 namespace teleop::config_detail {
 namespace {
 
@@ -43,8 +45,11 @@ void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx) {
       if (!valid_segment(seg))
         throw ConfigError(ctx.source(), o.key_path,
                           "override '" + text + "': the key must be dot-separated names like master.K1");
+    const std::string value_text = text.substr(eq + 1);
+    prescan_yaml_text(value_text, ctx.source(), o.key_path, "override '" + text.substr(0, 60) + "': the value ",
+                      {/*allow_empty=*/true});
     try {
-      o.value = YAML::Load(text.substr(eq + 1));
+      o.value = YAML::Load(value_text);
     } catch (const YAML::Exception& e) {
       throw ConfigError(ctx.source(), o.key_path,
                         "override '" + text + "': the value is not valid YAML (" + e.msg + ")");

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -154,10 +156,12 @@ class YamlReader {
     std::string key;
     YAML::Node key_node, value;
   };
-  struct Frame {
+  struct Frame {  // hash lookups, so a section with many keys costs linear time
     std::string path;
-    std::vector<Entry> entries;
-    std::vector<std::string> known;
+    std::vector<Entry> entries;                      ///< in file order
+    std::unordered_map<std::string, std::size_t> index;  ///< key -> entries position
+    std::vector<std::string> known;                  ///< the schema's keys, in schema order
+    std::unordered_set<std::string> known_set;
   };
 
   std::string child_path(const char* key) const {
@@ -175,11 +179,12 @@ class YamlReader {
     if (map.IsMap()) {
       for (const auto& kv : map) {
         const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<non-scalar key>");
-        const std::string key_path = f.path.empty() ? key : f.path + "." + key;
-        for (const Entry& e : f.entries)
-          if (e.key == key)
-            ctx_.fail(key_path, "duplicate key (first given on line " + std::to_string(line_of(e.key_node)) + ")",
-                      line_of(kv.first));
+        const auto [it, fresh] = f.index.emplace(key, f.entries.size());
+        if (!fresh)
+          ctx_.fail(f.path.empty() ? key : f.path + "." + key,
+                    "duplicate key (first given on line " + std::to_string(line_of(f.entries[it->second].key_node)) +
+                        ")",
+                    line_of(kv.first));
         f.entries.push_back({key, kv.first, kv.second});
       }
     }
@@ -190,9 +195,7 @@ class YamlReader {
   void pop() {
     const Frame& f = frames_.back();
     for (const Entry& e : f.entries) {
-      bool known = false;
-      for (const auto& k : f.known) known = known || k == e.key;
-      if (!known) {
+      if (f.known_set.count(e.key) == 0) {
         std::string choices;
         for (const auto& k : f.known) choices += (choices.empty() ? "" : ", ") + k;
         ctx_.fail(f.path.empty() ? e.key : f.path + "." + e.key,
@@ -206,13 +209,12 @@ class YamlReader {
   // The node of `key` in the current section (nullptr if absent); marks the key as known.
   const YAML::Node* lookup(const char* key) {
     Frame& f = frames_.back();
-    f.known.emplace_back(key);
-    for (const Entry& e : f.entries)
-      if (e.key == key) {
-        ctx_.record_line(child_path(key), line_of(e.value.IsNull() ? e.key_node : e.value));
-        return &e.value;
-      }
-    return nullptr;
+    if (f.known_set.insert(key).second) f.known.emplace_back(key);
+    const auto it = f.index.find(key);
+    if (it == f.index.end()) return nullptr;
+    const Entry& e = f.entries[it->second];
+    ctx_.record_line(child_path(key), line_of(e.value.IsNull() ? e.key_node : e.value));
+    return &e.value;
   }
 
   static std::string describe(const YAML::Node& n) {

@@ -1,4 +1,5 @@
 // validate(): range and consistency rules of ExperimentConfig (config/README.md lists them).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -7,12 +8,15 @@
 
 #include "config_schema.hpp"
 #include "config_text.hpp"
+#include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
+#include "teleop/delay/delay_line.hpp"
 
 namespace teleop {
 namespace {
 
 using config_detail::format_double;
+namespace limits = config_limits;
 
 std::string last_segment(const std::string& key) {
   const auto dot = key.rfind('.');
@@ -35,17 +39,12 @@ class FiniteCheck {
     body();
     path_ = saved;
   }
-  void field(const char* key, double v) {
-    if (!std::isfinite(v)) throw ConfigError(file_, child(key), "must be finite (got " + format_double(v) + ")");
-  }
+  void field(const char* key, double v) { check(key, v, ""); }
   template <class T>
   void field(const char*, const T&) {}  // strings, integers, bools cannot be non-finite
   template <std::size_t N>
   void list(const char* key, const std::array<double, N>& v, config_detail::Shape) {
-    for (std::size_t i = 0; i < N; ++i)
-      if (!std::isfinite(v[i]))
-        throw ConfigError(file_, child(key),
-                          "must be finite (got " + indexed(key, i) + "=" + format_double(v[i]) + ")");
+    for (std::size_t i = 0; i < N; ++i) check(key, v[i], indexed(key, i) + "=");
   }
   template <std::size_t N>
   void optional_list(const char* key, bool is_set, const std::array<double, N>& v) {
@@ -56,6 +55,14 @@ class FiniteCheck {
 
  private:
   std::string child(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  // Finite, and |v| <= kMaxMagnitude (no quantity of the experiment comes near it; products of
+  // larger values overflow).
+  void check(const char* key, double v, const std::string& name) const {
+    if (!std::isfinite(v)) throw ConfigError(file_, child(key), "must be finite (got " + name + format_double(v) + ")");
+    if (std::fabs(v) > limits::kMaxMagnitude)
+      throw ConfigError(file_, child(key), "must be within +-" + format_double(limits::kMaxMagnitude) + " (got " +
+                                               name + format_double(v) + ")");
+  }
   const std::string& file_;
   std::string path_;
 };
@@ -74,6 +81,13 @@ class Checks {
   }
   void at_least(const std::string& key, double v, double lo) const {
     if (!(v >= lo)) fail(key, "must be >= " + format_double(lo) + " (got " + format_double(v) + ")");
+  }
+  void at_most(const std::string& key, double v, double hi) const {
+    if (!(v <= hi)) fail(key, "must be <= " + format_double(hi) + " (got " + format_double(v) + ")");
+  }
+  void within(const std::string& key, double v, double lo, double hi) const {
+    if (!(v >= lo && v <= hi))
+      fail(key, "must be in [" + format_double(lo) + ", " + format_double(hi) + "] (got " + format_double(v) + ")");
   }
   template <std::size_t N>
   void greater(const std::string& key, const std::array<double, N>& v, double lo) const {
@@ -125,13 +139,20 @@ ArmParamArray true_theta(const ArmConfig& a) {
 
 void check_run(const Checks& c, const RunConfig& r) {
   if (r.name.empty()) c.fail("run.name", "must not be empty");
+  c.within("run.rate_hz", r.rate_hz, limits::kMinRateHz, limits::kMaxRateHz);
   c.greater("run.duration_s", r.duration_s, 0.0);
-  c.greater("run.rate_hz", r.rate_hz, 0.0);
+  c.at_most("run.duration_s", r.duration_s, limits::kMaxDurationS);
+  if (r.duration_s * r.rate_hz > limits::kMaxTicks)  // periods per run
+    c.fail("run.duration_s", "gives " + format_double(r.duration_s * r.rate_hz) + " ticks at run.rate_hz = " +
+                                 format_double(r.rate_hz) + ", more than " + format_double(limits::kMaxTicks));
   c.greater("run.telemetry_rate_hz", r.telemetry_rate_hz, 0.0);
   if (r.telemetry_rate_hz > r.rate_hz)
     c.fail("run.telemetry_rate_hz", "must be <= run.rate_hz (got " + format_double(r.telemetry_rate_hz) +
                                         " > " + format_double(r.rate_hz) + ")");
   c.greater("run.window_s", r.window_s, 0.0);
+  if (r.window_s > r.duration_s)
+    c.fail("run.window_s", "must be <= run.duration_s (got " + format_double(r.window_s) + " > " +
+                               format_double(r.duration_s) + "); the final window lies inside the run");
   c.greater("run.settle_threshold", r.settle_threshold, 0.0);
   c.greater("run.divergence_bound", r.divergence_bound, 0.0);
 }
@@ -207,6 +228,44 @@ void check_estimator(const Checks& c, const EstimatorConfig& e) {  // (3.38)-(3.
   c.greater("estimator.observer_gain", e.observer_gain, 0.0);
 }
 
+/// The largest delay the process of `d` can give (DelayProcess::max_delay without building it).
+double max_delay_of(const DelayProcessConfig& d) {
+  using Kind = DelayProcessConfig::Kind;
+  switch (d.kind) {
+    case Kind::kConstant: return d.value_s;
+    case Kind::kTrace: {
+      double m = 0.0;
+      for (double v : d.trace_delay) m = std::max(m, v);
+      return m;
+    }
+    default: return d.max_s;
+  }
+}
+
+/// Derived bounds of one direction at run.rate_hz: the samples its delay line must hold
+/// (delay_line_capacity) against the memory cap, and redraws per tick.
+void check_delay_load(const Checks& c, const std::string& dir, const DelayProcessConfig& d, double rate_hz) {
+  using Kind = DelayProcessConfig::Kind;
+  const std::string bound_key = dir + (d.kind == Kind::kConstant ? ".value_s"
+                                       : d.kind == Kind::kTrace  ? ".trace_path"
+                                                                 : ".max_s");
+  const double max_delay = max_delay_of(d);
+  const double samples = delay_line_samples(rate_hz, max_delay);
+  if (samples > static_cast<double>(kMaxDelayLineSamples))
+    c.fail(bound_key, "a delay of up to " + format_double(max_delay) + " s at run.rate_hz = " +
+                          format_double(rate_hz) + " needs a delay line of " + format_double(samples) +
+                          " samples, more than the memory cap of " + std::to_string(kMaxDelayLineSamples) +
+                          " (about " + format_double(std::ceil(kMaxDelayLineSamples / rate_hz)) + " s at this rate)");
+  const double dt = 1.0 / rate_hz;
+  if (d.kind == Kind::kPiecewise && d.hold_s < dt)  // a redraw per sample at most
+    c.fail(dir + ".hold_s", "must be >= one period 1/run.rate_hz = " + format_double(dt) + " s (got " +
+                                format_double(d.hold_s) + "); use process: uniform for a new delay per sample");
+  if (d.kind == Kind::kSmooth && d.max_s > d.min_s && d.max_s - d.min_s < d.max_rate * dt)
+    c.fail(dir + ".max_s", "max_s - min_s (" + format_double(d.max_s - d.min_s) +
+                               " s) must be 0 or >= max_rate/run.rate_hz = " + format_double(d.max_rate * dt) +
+                               " s, else the smooth process redraws many times per period");
+}
+
 void check_delay(const Checks& c, const std::string& dir, const DelayProcessConfig& d) {  // (2.8)
   c.at_least(dir + ".value_s", d.value_s, 0.0);
   c.at_least(dir + ".min_s", d.min_s, 0.0);
@@ -267,6 +326,8 @@ void validate(const ExperimentConfig& cfg) {
   check_estimator(c, cfg.estimator);
   check_delay(c, "channel.forward", cfg.channel.forward);
   check_delay(c, "channel.backward", cfg.channel.backward);
+  check_delay_load(c, "channel.forward", cfg.channel.forward, cfg.run.rate_hz);
+  check_delay_load(c, "channel.backward", cfg.channel.backward, cfg.run.rate_hz);
   check_dds(c, cfg.dds);
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 namespace teleop {
@@ -80,15 +81,38 @@ std::vector<double> CsvTable::column(const std::string& name) const {
 }
 
 CsvTable read_csv_table(const std::string& path, const std::vector<std::string>& expected_columns) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw CsvError(path, 0, 0, std::string("cannot open file (") + std::strerror(errno) + ")");
+  // A regular file of at most the cap (not /dev/zero, not a FIFO), sized before it is read.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw CsvError(path, 0, 0, "not a regular file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw CsvError(path, 0, 0, "cannot read its size (" + ec.message() + ")");
+  if (size > kMaxCsvBytes)
+    throw CsvError(path, 0, 0, "is " + std::to_string(size) + " bytes, more than " + std::to_string(kMaxCsvBytes) +
+                                   " bytes (256 MiB), the cap of a CSV input");
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw CsvError(path, 0, 0, "read error");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return parse_csv_table(text, path, expected_columns);
+}
+
+CsvTable parse_csv_table(const std::string& text, const std::string& path,
+                         const std::vector<std::string>& expected_columns) {
+  if (text.size() > kMaxCsvBytes)
+    throw CsvError(path, 0, 0, "is " + std::to_string(text.size()) + " bytes, more than " +
+                                   std::to_string(kMaxCsvBytes) + " bytes (256 MiB), the cap of a CSV input");
   CsvTable table;
   table.path = path;
   table.header = expected_columns;
   bool have_header = false;
-  std::string raw;
   int line_no = 0;
-  while (std::getline(in, raw)) {
+  for (std::size_t pos = 0; pos < text.size();) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    const std::string raw = text.substr(pos, eol - pos);
+    pos = eol + 1;
     ++line_no;
     const std::string line = trim(raw);
     if (line.empty() || line[0] == '#') continue;
@@ -112,7 +136,6 @@ CsvTable read_csv_table(const std::string& path, const std::vector<std::string>&
     table.rows.push_back(std::move(row));
     table.row_line.push_back(line_no);
   }
-  if (in.bad()) throw CsvError(path, line_no, 0, "read error");
   if (!have_header) throw CsvError(path, 0, 0, "empty file (expected header '" + join(expected_columns) + "')");
   if (table.rows.empty()) throw CsvError(path, 0, 0, "no data rows after the header");
   return table;

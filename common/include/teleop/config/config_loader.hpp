@@ -2,6 +2,7 @@
 // Strict YAML loader, validator and dumper for ExperimentConfig (experiment_config.hpp).
 // Layout and every key: config/README.md. Unknown keys, wrong types and out-of-range values
 // are errors naming the file and the full key path.
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,23 +29,35 @@ class ConfigError : public std::runtime_error {
   int line_;
 };
 
-/// Reads and validates `path`. `overrides` are `key.path=value` strings (e.g. from `--set`);
+/// A check a program adds after validate() (e.g. its loop's rate bound). It throws ConfigError
+/// naming the key; the loader adds the file line, or the --set that gave the key.
+using ExtraCheck = std::function<void(const ExperimentConfig&)>;
+
+/// Reads and validates `path`. The text is refused before parsing when it is empty (or only
+/// comments), larger than config_limits::kMaxConfigBytes, nested deeper than kMaxConfigDepth,
+/// or holds more than one YAML document. `overrides` are `key.path=value` strings (e.g. from `--set`);
 /// the value is parsed as YAML (`master.K1=[2,2]`, `run.seed=7`, `master.theta_hat0=null`)
 /// and replaces the file's value before validation. Relative CSV paths (human.csv_path,
 /// channel.*.trace_path) resolve against the YAML file's directory, or against the current
 /// directory when they come from an override; the loader stores them absolute and reads them
 /// into csv_t/csv_tau and trace_t/trace_delay. Throws ConfigError.
 ExperimentConfig load_experiment_config(const std::string& path,
-                                        const std::vector<std::string>& overrides = {});
+                                        const std::vector<std::string>& overrides = {},
+                                        const ExtraCheck& extra_check = {});
 
 /// As load_experiment_config, from YAML text; `source_name` is used in messages, as
 /// source_file, and (its directory) as the base for relative CSV paths.
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source_name,
-                                         const std::vector<std::string>& overrides = {});
+                                         const std::vector<std::string>& overrides = {},
+                                         const ExtraCheck& extra_check = {});
 
 /// Range and consistency checks of a config (also one built in code). The file named in
 /// errors is cfg.source_file (or "<config>"). Throws ConfigError.
 void validate(const ExperimentConfig& cfg);
+
+/// Throws ConfigError on run.rate_hz unless it is <= max_rate_hz; `what` names the loop in the
+/// message ("a node's control loop").
+void check_rate_at_most(const ExperimentConfig& cfg, double max_rate_hz, const std::string& what);
 
 /// The fully resolved config as YAML, in the layout the loader reads. Every key is written
 /// (theta_hat0 / target.theta as null when not set); CSV data is not inlined, its absolute

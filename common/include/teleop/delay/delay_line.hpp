@@ -9,20 +9,35 @@
 #include <optional>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "teleop/delay/delay_process.hpp"
 
 namespace teleop {
 
+/// Memory cap of one delay line, in samples (a sample is ~100 bytes in the simulator and the
+/// shaper: ~400 MB). The config loader refuses configs that need more (config/README.md).
+constexpr std::size_t kMaxDelayLineSamples = 4'000'000;
+
+/// delay_line_capacity() as a double, so a caller can compare it with the cap before any cast.
+inline double delay_line_samples(double rate_hz, double max_delay_s) {
+  return std::ceil(rate_hz * (max_delay_s + 1.0)) + 256.0;
+}
+
 /// Samples a DelayLine must hold at rate_hz when delays reach max_delay_s: one second of margin
-/// plus a fixed slack. Throws std::invalid_argument for a non-positive rate or a bad delay.
+/// plus a fixed slack. Throws std::invalid_argument for a non-positive rate, a bad delay, or a
+/// capacity above kMaxDelayLineSamples.
 inline std::size_t delay_line_capacity(double rate_hz, double max_delay_s) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
     throw std::invalid_argument("delay_line_capacity: rate_hz must be finite and > 0");
   if (!(max_delay_s >= 0.0) || !std::isfinite(max_delay_s))
     throw std::invalid_argument("delay_line_capacity: max delay must be finite and >= 0");
-  return static_cast<std::size_t>(std::ceil(rate_hz * (max_delay_s + 1.0))) + 256;
+  const double samples = delay_line_samples(rate_hz, max_delay_s);
+  if (samples > static_cast<double>(kMaxDelayLineSamples))
+    throw std::invalid_argument("delay_line_capacity: " + std::to_string(samples) + " samples exceed the cap of " +
+                                std::to_string(kMaxDelayLineSamples));
+  return static_cast<std::size_t>(samples);
 }
 
 template <typename Payload>

@@ -38,7 +38,15 @@ struct CsvTable {
 /// (names separated by commas, spaces around names ignored); every further line must hold
 /// exactly one finite number per column. Blank lines and lines starting with '#' are skipped;
 /// CRLF line ends are accepted. At least one data row is required. Throws CsvError.
+/// Files larger than kMaxCsvBytes are refused before they are parsed.
 CsvTable read_csv_table(const std::string& path, const std::vector<std::string>& expected_columns);
+
+/// As read_csv_table, from the text of a file; `path` names it in errors.
+CsvTable parse_csv_table(const std::string& text, const std::string& path,
+                         const std::vector<std::string>& expected_columns);
+
+/// Size cap of a CSV input (human input, delay trace): 256 MiB, about 10 million rows.
+constexpr std::size_t kMaxCsvBytes = std::size_t{256} << 20;
 
 /// Throws CsvError (naming the line and column) unless column `name` strictly increases.
 void require_strictly_increasing(const CsvTable& table, const std::string& name);

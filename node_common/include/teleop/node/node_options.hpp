@@ -3,8 +3,9 @@
 //   <node> --config FILE [--set k=v ...] --out DIR --start-at-ns N [--duration S]
 //          [--arm simulated|external] [--match-timeout S] [--future-tolerance-ms MS]
 //          [--rt-priority P] [--dds-config FILE] [--log-level L]
-// Exit codes of the nodes: 0 done (also after SIGINT/SIGTERM), 1 bad command line or config,
-// 2 runtime error (I/O, DDS, no external arm driver), 3 the run diverged.
+// Exit codes of the nodes (teleop/exit_codes.hpp): 0 done (also after SIGINT/SIGTERM), 1 bad
+// command line or config, 2 I/O or runtime error, 3 the run diverged, 4 DDS error or no
+// external arm driver.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -13,10 +14,9 @@
 #include <spdlog/logger.h>
 
 #include "teleop/config/experiment_config.hpp"
+#include "teleop/exit_codes.hpp"
 
 namespace teleop::node {
-
-constexpr int kExitOk = 0, kExitUsage = 1, kExitRuntime = 2, kExitDiverged = 3;
 
 struct NodeOptions {
   std::string config_path;
@@ -35,7 +35,8 @@ struct NodeOptions {
 
 /// Parses the command line. Returns -1 to go on, else the exit code (0 after --help).
 int parse_node_options(const std::string& program, int argc, char** argv, NodeOptions& opt);
-/// The experiment config with --set and --duration applied. Throws ConfigError.
+/// The experiment config with --set and --duration applied, and run.rate_hz checked against
+/// what a node's loop can do (config_limits::kMaxNodeRateHz). Throws ConfigError.
 ExperimentConfig load_node_config(const NodeOptions& opt);
 /// Points CYCLONEDDS_URI at `path` (no-op when empty). Throws std::invalid_argument if unreadable.
 void use_dds_config(const std::string& path);

@@ -90,7 +90,7 @@ class NodeRun {
       return kExitUsage;
     } catch (const dds::DdsError& e) {
       log_->error("DDS error: {}", e.what());
-      return kExitRuntime;
+      return kExitPeer;
     } catch (const std::exception& e) {
       log_->error("error: {}", e.what());
       return kExitRuntime;
@@ -117,7 +117,7 @@ class NodeRun {
     log_->info("{} s at {} Hz ({} ticks) from the start in {:.3f} s; arm {}; domain {}; out {} -> in {}",
                cfg_.run.duration_s, cfg_.run.rate_hz, steps_, -t_now, opt_.arm, cfg_.dds.domain,
                writer_->topic_name(), reader_->topic_name());
-    if (!wait_for_peers()) return kExitRuntime;
+    if (!wait_for_peers()) return kExitPeer;  // no external arm driver
     if (runtime::stop_requested()) {
       stopped_by_ = runtime::stop_signal_name();
       log_->warn("stopped by {} before the start", stopped_by_);
@@ -131,7 +131,7 @@ class NodeRun {
     close_dds();  // peers see us leave at once; the listener stops counting here
     if (core_->diverged()) {
       log_->error("DIVERGED: {}", core_->divergence());
-      return kExitDiverged;
+      return kExitFault;
     }
     log_->info("done ({}): {} ticks, overruns {}, late wake-ups {}, stalls > 10 ms {}, loop allocations {} "
                "(operator new) / {} (malloc)",
