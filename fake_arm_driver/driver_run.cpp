@@ -24,6 +24,7 @@
 #include "teleop/dds/topic.hpp"
 #include "teleop/dds/writer.hpp"
 #include "teleop/delay/receiver.hpp"
+#include "teleop/exit_codes.hpp"
 #include "teleop/node/arm_messages.hpp"
 #include "teleop/node/node_options.hpp"
 #include "teleop/node/node_qos.hpp"
@@ -33,7 +34,7 @@
 #include "teleop/runtime/cpu_usage.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/period_stats.hpp"
-#include "teleop/util/cli.hpp"
+#include "teleop/util/format_number.hpp"
 #include "teleop/runtime/us_histogram.hpp"
 #include "teleop/runtime/inbox.hpp"
 #include "teleop/runtime/stop_signal.hpp"
@@ -213,7 +214,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
 
 int run_driver(const DriverOptions& opt) {
   std::vector<std::string> sets = opt.sets;
-  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + cli::format_number(opt.duration_s));
+  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + format_number(opt.duration_s));
   ExperimentConfig cfg;
   try {
     cfg = load_experiment_config(opt.config_path, sets, [](const ExperimentConfig& c) {

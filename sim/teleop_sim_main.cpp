@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress line");
   if (const int rc = teleop::cli::parse(app, "teleop_sim", argc, argv); rc >= 0) return rc;
 
-  if (duration_opt->count() > 0) sets.push_back("run.duration_s=" + teleop::cli::format_number(duration));
+  if (duration_opt->count() > 0) sets.push_back("run.duration_s=" + teleop::format_number(duration));
   if (seed_opt->count() > 0) sets.push_back("run.seed=" + std::to_string(seed));
   teleop::ExperimentConfig cfg;
   try {

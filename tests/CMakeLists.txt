@@ -16,3 +16,11 @@ foreach(dir ${TELEOP_TEST_DIRS})
     add_subdirectory(${dir})
   endif()
 endforeach()
+# A bounded libFuzzer run of the config loader, the CSV reader and the wire-sample check
+# (tests/fuzz/run_fuzz.sh builds them with clang into build/fuzz and runs each for 20 s).
+find_program(TELEOP_CLANGXX clang++)
+if(TELEOP_CLANGXX)
+  add_test(NAME fuzz.short_run
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzz.sh --seconds 20 --build-dir ${PROJECT_BINARY_DIR}/fuzz)
+  set_tests_properties(fuzz.short_run PROPERTIES LABELS fuzz TIMEOUT 900)
+endif()

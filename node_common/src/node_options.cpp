@@ -47,7 +47,7 @@ int parse_node_options(const std::string& program, int argc, char** argv, NodeOp
 
 ExperimentConfig load_node_config(const NodeOptions& opt) {
   std::vector<std::string> sets = opt.sets;
-  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + cli::format_number(opt.duration_s));
+  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + format_number(opt.duration_s));
   return load_experiment_config(opt.config_path, sets, [](const ExperimentConfig& cfg) {
     check_rate_at_most(cfg, config_limits::kMaxNodeRateHz, "a node's control loop");
   });

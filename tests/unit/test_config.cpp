@@ -380,6 +380,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"channel:\n  forward:\n    process: smooth\n    min_s: 0\n    max_s: 1e-12\n", "channel.forward.max_s",
                 "redraws many times per period"},
         BadCase{"human:\n  amplitude: [1, 1e13]\n", "human.amplitude", "amplitude[1]=1e+13"},
+        BadCase{"run:\n  telemetry_rate_hz: 1e-300\n", "run.telemetry_rate_hz", "must be >= run.rate_hz / 1e+09"},
+        BadCase{"disturbance:\n  period_s: [1.5, 1e-300]\n", "disturbance.period_s",
+                "must be >= 2/run.rate_hz = 0.002 s, two samples per period (got period_s[1]=1e-300)"},
+        BadCase{"human:\n  period_s: 0.001\n", "human.period_s", "two samples per period"},
         BadCase{"run:\n  seed: 18446744073709551616\n", "run.seed", "64-bit"}));
 
 /// Runs `f` (which must throw ConfigError) and returns its message.

@@ -93,8 +93,8 @@ ExperimentConfig load_experiment_config(const std::string& path, const std::vect
 void check_rate_at_most(const ExperimentConfig& cfg, double max_rate_hz, const std::string& what) {
   if (cfg.run.rate_hz > max_rate_hz)
     throw ConfigError(cfg.source_file.empty() ? "<config>" : cfg.source_file, "run.rate_hz",
-                      "must be <= " + config_detail::format_double(max_rate_hz) + " Hz for " + what + " (got " +
-                          config_detail::format_double(cfg.run.rate_hz) + ")");
+                      "must be <= " + config_detail::format_number(max_rate_hz) + " Hz for " + what + " (got " +
+                          config_detail::format_number(cfg.run.rate_hz) + ")");
 }
 
 }  // namespace teleop

@@ -1,22 +1,14 @@
 #pragma once
 // Private text helpers of the config loader: number formatting and "did you mean" suggestions.
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "teleop/util/format_number.hpp"
+
 namespace teleop::config_detail {
 
-/// Shortest decimal text that parses back to exactly `v` (so to_yaml round-trips).
-inline std::string format_double(double v) {
-  char buf[40];
-  for (int precision = 6; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
+using teleop::format_number;  // shortest exact decimal text (to_yaml round-trips)
 
 /// Levenshtein distance (insert, delete, substitute), case-sensitive.
 inline std::size_t edit_distance(const std::string& a, const std::string& b) {

@@ -15,7 +15,7 @@
 namespace teleop {
 namespace {
 
-using config_detail::format_double;
+using config_detail::format_number;
 namespace limits = config_limits;
 
 std::string last_segment(const std::string& key) {
@@ -58,10 +58,10 @@ class FiniteCheck {
   // Finite, and |v| <= kMaxMagnitude (no quantity of the experiment comes near it; products of
   // larger values overflow).
   void check(const char* key, double v, const std::string& name) const {
-    if (!std::isfinite(v)) throw ConfigError(file_, child(key), "must be finite (got " + name + format_double(v) + ")");
+    if (!std::isfinite(v)) throw ConfigError(file_, child(key), "must be finite (got " + name + format_number(v) + ")");
     if (std::fabs(v) > limits::kMaxMagnitude)
-      throw ConfigError(file_, child(key), "must be within +-" + format_double(limits::kMaxMagnitude) + " (got " +
-                                               name + format_double(v) + ")");
+      throw ConfigError(file_, child(key), "must be within +-" + format_number(limits::kMaxMagnitude) + " (got " +
+                                               name + format_number(v) + ")");
   }
   const std::string& file_;
   std::string path_;
@@ -77,31 +77,40 @@ class Checks {
   }
 
   void greater(const std::string& key, double v, double lo) const {
-    if (!(v > lo)) fail(key, "must be > " + format_double(lo) + " (got " + format_double(v) + ")");
+    if (!(v > lo)) fail(key, "must be > " + format_number(lo) + " (got " + format_number(v) + ")");
   }
   void at_least(const std::string& key, double v, double lo) const {
-    if (!(v >= lo)) fail(key, "must be >= " + format_double(lo) + " (got " + format_double(v) + ")");
+    if (!(v >= lo)) fail(key, "must be >= " + format_number(lo) + " (got " + format_number(v) + ")");
   }
   void at_most(const std::string& key, double v, double hi) const {
-    if (!(v <= hi)) fail(key, "must be <= " + format_double(hi) + " (got " + format_double(v) + ")");
+    if (!(v <= hi)) fail(key, "must be <= " + format_number(hi) + " (got " + format_number(v) + ")");
   }
   void within(const std::string& key, double v, double lo, double hi) const {
     if (!(v >= lo && v <= hi))
-      fail(key, "must be in [" + format_double(lo) + ", " + format_double(hi) + "] (got " + format_double(v) + ")");
+      fail(key, "must be in [" + format_number(lo) + ", " + format_number(hi) + "] (got " + format_number(v) + ")");
   }
   template <std::size_t N>
   void greater(const std::string& key, const std::array<double, N>& v, double lo) const {
     for (std::size_t i = 0; i < N; ++i)
       if (!(v[i] > lo))
-        fail(key, "must be > " + format_double(lo) + " element-wise (got " + indexed(key, i) + "=" +
-                      format_double(v[i]) + ")");
+        fail(key, "must be > " + format_number(lo) + " element-wise (got " + indexed(key, i) + "=" +
+                      format_number(v[i]) + ")");
   }
   template <std::size_t N>
   void at_least(const std::string& key, const std::array<double, N>& v, double lo) const {
     for (std::size_t i = 0; i < N; ++i)
       if (!(v[i] >= lo))
-        fail(key, "must be >= " + format_double(lo) + " element-wise (got " + indexed(key, i) + "=" +
-                      format_double(v[i]) + ")");
+        fail(key, "must be >= " + format_number(lo) + " element-wise (got " + indexed(key, i) + "=" +
+                      format_number(v[i]) + ")");
+  }
+  /// Every period >= 2 / rate_hz: two samples per period at least (Nyquist).
+  template <std::size_t N>
+  void at_least_nyquist(const std::string& key, const std::array<double, N>& period, double rate_hz) const {
+    const double lo = 2.0 / rate_hz;
+    for (std::size_t i = 0; i < N; ++i)
+      if (period[i] < lo)
+        fail(key, "must be >= 2/run.rate_hz = " + format_number(lo) + " s, two samples per period (got " +
+                      indexed(key, i) + "=" + format_number(period[i]) + ")");
   }
   /// min <= max element-wise; the error names min_key.
   template <std::size_t N>
@@ -110,7 +119,7 @@ class Checks {
     for (std::size_t i = 0; i < N; ++i)
       if (lo[i] > hi[i])
         fail(min_key, "must be <= " + max_key + " element-wise (got " + indexed(min_key, i) + "=" +
-                          format_double(lo[i]) + " > " + indexed(max_key, i) + "=" + format_double(hi[i]) + ")");
+                          format_number(lo[i]) + " > " + indexed(max_key, i) + "=" + format_number(hi[i]) + ")");
   }
   /// lo <= x <= hi element-wise. A value below lo fails `below_key`, above hi fails `above_key`;
   /// `claim` is the rule ("must contain ..."), `x_name` names x in the message.
@@ -119,11 +128,11 @@ class Checks {
               const std::string& x_name, const std::array<double, N>& x, const std::string& min_key,
               const std::array<double, N>& lo, const std::string& max_key, const std::array<double, N>& hi) const {
     for (std::size_t i = 0; i < N; ++i) {
-      const std::string xi = x_name + "[" + std::to_string(i) + "]=" + format_double(x[i]);
+      const std::string xi = x_name + "[" + std::to_string(i) + "]=" + format_number(x[i]);
       if (x[i] < lo[i])
-        fail(below_key, claim + " (got " + xi + " < " + indexed(min_key, i) + "=" + format_double(lo[i]) + ")");
+        fail(below_key, claim + " (got " + xi + " < " + indexed(min_key, i) + "=" + format_number(lo[i]) + ")");
       if (x[i] > hi[i])
-        fail(above_key, claim + " (got " + xi + " > " + indexed(max_key, i) + "=" + format_double(hi[i]) + ")");
+        fail(above_key, claim + " (got " + xi + " > " + indexed(max_key, i) + "=" + format_number(hi[i]) + ")");
     }
   }
 
@@ -143,16 +152,20 @@ void check_run(const Checks& c, const RunConfig& r) {
   c.greater("run.duration_s", r.duration_s, 0.0);
   c.at_most("run.duration_s", r.duration_s, limits::kMaxDurationS);
   if (r.duration_s * r.rate_hz > limits::kMaxTicks)  // periods per run
-    c.fail("run.duration_s", "gives " + format_double(r.duration_s * r.rate_hz) + " ticks at run.rate_hz = " +
-                                 format_double(r.rate_hz) + ", more than " + format_double(limits::kMaxTicks));
+    c.fail("run.duration_s", "gives " + format_number(r.duration_s * r.rate_hz) + " ticks at run.rate_hz = " +
+                                 format_number(r.rate_hz) + ", more than " + format_number(limits::kMaxTicks));
   c.greater("run.telemetry_rate_hz", r.telemetry_rate_hz, 0.0);
   if (r.telemetry_rate_hz > r.rate_hz)
-    c.fail("run.telemetry_rate_hz", "must be <= run.rate_hz (got " + format_double(r.telemetry_rate_hz) +
-                                        " > " + format_double(r.rate_hz) + ")");
+    c.fail("run.telemetry_rate_hz", "must be <= run.rate_hz (got " + format_number(r.telemetry_rate_hz) +
+                                        " > " + format_number(r.rate_hz) + ")");
+  if (r.rate_hz / r.telemetry_rate_hz > limits::kMaxTicks)  // the decimation fits a tick count
+    c.fail("run.telemetry_rate_hz", "must be >= run.rate_hz / " + format_number(limits::kMaxTicks) + " = " +
+                                        format_number(r.rate_hz / limits::kMaxTicks) + " (got " +
+                                        format_number(r.telemetry_rate_hz) + ")");
   c.greater("run.window_s", r.window_s, 0.0);
   if (r.window_s > r.duration_s)
-    c.fail("run.window_s", "must be <= run.duration_s (got " + format_double(r.window_s) + " > " +
-                               format_double(r.duration_s) + "); the final window lies inside the run");
+    c.fail("run.window_s", "must be <= run.duration_s (got " + format_number(r.window_s) + " > " +
+                               format_number(r.duration_s) + "); the final window lies inside the run");
   c.greater("run.settle_threshold", r.settle_threshold, 0.0);
   c.greater("run.divergence_bound", r.divergence_bound, 0.0);
 }
@@ -178,7 +191,7 @@ void check_human(const Checks& c, const HumanInputConfig& h) {  // tau_hum (4.2)
       c.fail(key, "sample " + std::to_string(i) + " is not finite");
     if (i > 0 && !(h.csv_t[i] > h.csv_t[i - 1]))
       c.fail(key, "csv_t must be strictly increasing (csv_t[" + std::to_string(i) + "]=" +
-                      format_double(h.csv_t[i]) + " after " + format_double(h.csv_t[i - 1]) + ")");
+                      format_number(h.csv_t[i]) + " after " + format_number(h.csv_t[i - 1]) + ")");
   }
 }
 
@@ -220,8 +233,8 @@ void check_estimator(const Checks& c, const EstimatorConfig& e) {  // (3.38)-(3.
   c.greater("estimator.beta_max", e.beta_max, 0.0);
   c.greater("estimator.gamma0", e.gamma0, 0.0);
   if (e.gamma0 > e.beta_max)
-    c.fail("estimator.gamma0", "must be <= estimator.beta_max (got " + format_double(e.gamma0) + " > " +
-                                   format_double(e.beta_max) + ")");
+    c.fail("estimator.gamma0", "must be <= estimator.beta_max (got " + format_number(e.gamma0) + " > " +
+                                   format_number(e.beta_max) + ")");
   c.ordered("estimator.min", e.min, "estimator.max", e.max);
   c.inside("estimator.theta0", "estimator.theta0", "must lie inside [estimator.min, estimator.max]", "theta0",
            e.theta0, "estimator.min", e.min, "estimator.max", e.max);
@@ -252,17 +265,17 @@ void check_delay_load(const Checks& c, const std::string& dir, const DelayProces
   const double max_delay = max_delay_of(d);
   const double samples = delay_line_samples(rate_hz, max_delay);
   if (samples > static_cast<double>(kMaxDelayLineSamples))
-    c.fail(bound_key, "a delay of up to " + format_double(max_delay) + " s at run.rate_hz = " +
-                          format_double(rate_hz) + " needs a delay line of " + format_double(samples) +
+    c.fail(bound_key, "a delay of up to " + format_number(max_delay) + " s at run.rate_hz = " +
+                          format_number(rate_hz) + " needs a delay line of " + format_number(samples) +
                           " samples, more than the memory cap of " + std::to_string(kMaxDelayLineSamples) +
-                          " (about " + format_double(std::ceil(kMaxDelayLineSamples / rate_hz)) + " s at this rate)");
+                          " (about " + format_number(std::ceil(kMaxDelayLineSamples / rate_hz)) + " s at this rate)");
   const double dt = 1.0 / rate_hz;
   if (d.kind == Kind::kPiecewise && d.hold_s < dt)  // a redraw per sample at most
-    c.fail(dir + ".hold_s", "must be >= one period 1/run.rate_hz = " + format_double(dt) + " s (got " +
-                                format_double(d.hold_s) + "); use process: uniform for a new delay per sample");
+    c.fail(dir + ".hold_s", "must be >= one period 1/run.rate_hz = " + format_number(dt) + " s (got " +
+                                format_number(d.hold_s) + "); use process: uniform for a new delay per sample");
   if (d.kind == Kind::kSmooth && d.max_s > d.min_s && d.max_s - d.min_s < d.max_rate * dt)
-    c.fail(dir + ".max_s", "max_s - min_s (" + format_double(d.max_s - d.min_s) +
-                               " s) must be 0 or >= max_rate/run.rate_hz = " + format_double(d.max_rate * dt) +
+    c.fail(dir + ".max_s", "max_s - min_s (" + format_number(d.max_s - d.min_s) +
+                               " s) must be 0 or >= max_rate/run.rate_hz = " + format_number(d.max_rate * dt) +
                                " s, else the smooth process redraws many times per period");
 }
 
@@ -271,14 +284,14 @@ void check_delay(const Checks& c, const std::string& dir, const DelayProcessConf
   c.at_least(dir + ".min_s", d.min_s, 0.0);
   c.at_least(dir + ".max_s", d.max_s, 0.0);
   if (d.min_s > d.max_s)
-    c.fail(dir + ".min_s", "must be <= " + dir + ".max_s (got " + format_double(d.min_s) + " > " +
-                               format_double(d.max_s) + ")");
+    c.fail(dir + ".min_s", "must be <= " + dir + ".max_s (got " + format_number(d.min_s) + " > " +
+                               format_number(d.max_s) + ")");
   c.greater(dir + ".hold_s", d.hold_s, 0.0);
   if (!(d.max_rate > 0.0 && d.max_rate < 1.0))
     c.fail(dir + ".max_rate", "must be in (0, 1) so the order of samples is kept (got " +
-                                  format_double(d.max_rate) + ")");
+                                  format_number(d.max_rate) + ")");
   if (!(d.loss >= 0.0 && d.loss < 1.0))
-    c.fail(dir + ".loss", "must be in [0, 1) (got " + format_double(d.loss) + ")");
+    c.fail(dir + ".loss", "must be in [0, 1) (got " + format_number(d.loss) + ")");
   if (d.kind != DelayProcessConfig::Kind::kTrace) return;
   const std::string key = dir + ".trace_path";
   if (d.trace_t.empty()) c.fail(key, "the process is trace but no samples are loaded (trace_t is empty)");
@@ -290,10 +303,10 @@ void check_delay(const Checks& c, const std::string& dir, const DelayProcessConf
       c.fail(key, "sample " + std::to_string(i) + " is not finite");
     if (i > 0 && !(d.trace_t[i] > d.trace_t[i - 1]))
       c.fail(key, "trace_t must be strictly increasing (trace_t[" + std::to_string(i) + "]=" +
-                      format_double(d.trace_t[i]) + " after " + format_double(d.trace_t[i - 1]) + ")");
+                      format_number(d.trace_t[i]) + " after " + format_number(d.trace_t[i - 1]) + ")");
     if (d.trace_delay[i] < 0.0)
       c.fail(key, "delays must be >= 0 (got trace_delay[" + std::to_string(i) + "]=" +
-                      format_double(d.trace_delay[i]) + ")");
+                      format_number(d.trace_delay[i]) + ")");
   }
 }
 
@@ -318,6 +331,9 @@ void validate(const ExperimentConfig& cfg) {
   check_arm(c, cfg.arm);
   c.greater("disturbance.period_s", cfg.disturbance.period_s, 0.0);  // (4.4)
   check_human(c, cfg.human);
+  // A period shorter than two samples cannot be represented at run.rate_hz (Nyquist).
+  c.at_least_nyquist("disturbance.period_s", cfg.disturbance.period_s, cfg.run.rate_hz);
+  c.at_least_nyquist("human.period_s", cfg.human.period_s, cfg.run.rate_hz);
   check_environment(c, cfg.environment);
   check_target(c, cfg.target);
   check_controller(c, "master", cfg.master, cfg.arm);

@@ -13,7 +13,7 @@
 namespace teleop {
 namespace {
 
-using config_detail::format_double;
+using config_detail::format_number;
 
 /// Schema visitor emitting each key once; numbers in shortest round-trip form.
 class YamlWriter {
@@ -29,7 +29,7 @@ class YamlWriter {
   void field(const char* key, const std::string& v) {
     out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << v;
   }
-  void field(const char* key, double v) { out_ << YAML::Key << key << YAML::Value << format_double(v); }
+  void field(const char* key, double v) { out_ << YAML::Key << key << YAML::Value << format_number(v); }
   void field(const char* key, std::uint64_t v) {
     out_ << YAML::Key << key << YAML::Value << std::to_string(v);
   }
@@ -38,7 +38,7 @@ class YamlWriter {
   template <std::size_t N>
   void list(const char* key, const std::array<double, N>& v, config_detail::Shape) {
     out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (double x : v) out_ << format_double(x);
+    for (double x : v) out_ << format_number(x);
     out_ << YAML::EndSeq;
   }
   template <std::size_t N>

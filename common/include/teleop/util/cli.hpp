@@ -8,24 +8,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "teleop/exit_codes.hpp"
+#include "teleop/util/format_number.hpp"
 
 namespace teleop::cli {
-
-/// Shortest decimal text that parses back to exactly `v` (bounds in messages, values in --set).
-inline std::string format_number(double v) {
-  char buf[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
 
 /// `<program>: usage error: <what>` and the --help pointer, on stderr.
 inline void print_usage_error(const std::string& program, const std::string& what) {

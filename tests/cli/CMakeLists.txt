@@ -1,0 +1,118 @@
+# Bad input to every program is refused with the exit status of teleop/exit_codes.hpp (0 ok,
+# 1 usage or config, 2 I/O, 3 fault, 4 peer or DDS) and a message naming what is wrong.
+# None of these starts a DDS participant except cli.shaper.dds_error (domain 231, this
+# suite's own).
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
+set(DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(CFG ${PROJECT_SOURCE_DIR}/config/case1_sine.yaml)
+set(OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
+
+# cli_test(NAME LABEL CODE REGEX COMMAND...)
+function(cli_test name label code regex)
+  add_test(NAME cli.${name} COMMAND ${EXPECT} ${code} "${regex}" ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS ${label} TIMEOUT 90)
+endfunction()
+
+# ---- teleop_sim
+set(SIM $<TARGET_FILE:teleop_sim>)
+cli_test(sim.help sim 0 "--duration" ${SIM} --help)
+cli_test(sim.unknown_option sim 1 "^teleop_sim: usage error: .*--bogus" ${SIM} --config ${CFG} --out ${OUT}/s --bogus)
+cli_test(sim.missing_out sim 1 "teleop_sim: usage error: --out is required" ${SIM} --config ${CFG})
+cli_test(sim.duration_nan sim 1 "teleop_sim: usage error: --duration: must be a finite number in \\(0, 1e\\+06\\] \\(got 'nan'\\)"
+         ${SIM} --config ${CFG} --duration nan --out ${OUT}/s)
+cli_test(sim.duration_huge sim 1 "--duration: must be a finite number in \\(0, 1e\\+06\\] \\(got '1e300'\\)"
+         ${SIM} --config ${CFG} --duration 1e300 --out ${OUT}/s)
+cli_test(sim.duration_text sim 1 "--duration: must be a finite number" ${SIM} --config ${CFG} --duration 5s --out ${OUT}/s)
+cli_test(sim.seed_negative sim 1 "--seed: must be a decimal integer in \\[0, 18446744073709551615\\] \\(got '-1'\\)"
+         ${SIM} --config ${CFG} --seed -1 --out ${OUT}/s)
+cli_test(sim.seed_above_64_bits sim 1 "--seed: must be a decimal integer .*got '18446744073709551616'"
+         ${SIM} --config ${CFG} --seed 18446744073709551616 --out ${OUT}/s)
+# The full uint64 range reaches the run unchanged (it was clamped to 2^63 - 1).
+cli_test(sim.seed_full_range sim 0 "\"seed\": 18446744073709551615"
+         sh -c "${SIM} --config ${CFG} --duration 0.5 --set run.window_s=0.5 --quiet --seed 18446744073709551615 --out ${OUT}/seed >/dev/null && cat ${OUT}/seed/summary.json")
+cli_test(sim.rate_below_one sim 1 "teleop_sim: config error: .*run.rate_hz: must be in \\[1, 100000\\] \\(got 0.5\\)"
+         ${SIM} --config ${CFG} --set run.rate_hz=0.5 --out ${OUT}/s)
+cli_test(sim.rate_huge sim 1 "run.rate_hz: must be in \\[1, 100000\\]" ${SIM} --config ${CFG} --set run.rate_hz=1e12 --out ${OUT}/s)
+cli_test(sim.delay_over_memory_cap sim 1 "channel.forward.max_s: .*more than the memory cap"
+         ${SIM} --config ${CFG} --set channel.forward.max_s=1e9 --out ${OUT}/s)
+cli_test(sim.window_longer_than_run sim 1 "run.window_s: must be <= run.duration_s \\(got 20 > 2\\)"
+         ${SIM} --config ${CFG} --duration 2 --out ${OUT}/s)
+cli_test(sim.two_documents sim 1 "two_documents.yaml:3: holds more than one YAML document"
+         ${SIM} --config ${DATA}/two_documents.yaml --out ${OUT}/s)
+cli_test(sim.comments_only sim 1 "comments_only.yaml: is empty" ${SIM} --config ${DATA}/comments_only.yaml --out ${OUT}/s)
+cli_test(sim.duplicate_key sim 1 "duplicate_key.yaml:1: run.seed: duplicate key"
+         ${SIM} --config ${DATA}/duplicate_key.yaml --out ${OUT}/s)
+cli_test(sim.unwritable_out sim 2 "teleop_sim: cannot create output folder" ${SIM} --config ${CFG} --out /proc/teleop_cli_test)
+
+# ---- the DDS programs (the command line and the config are checked before any DDS entity)
+if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET fake_arm_driver)
+  foreach(node master_node slave_node)
+    set(NODE $<TARGET_FILE:${node}>)
+    set(ARGS --config ${CFG} --out ${OUT}/${node} --start-at-ns 1)
+    cli_test(${node}.help sim 0 "--start-at-ns" ${NODE} --help)
+    cli_test(${node}.missing_start sim 1 "^${node}: usage error: --start-at-ns is required" ${NODE} --config ${CFG} --out ${OUT}/n)
+    cli_test(${node}.start_negative sim 1 "--start-at-ns: must be a decimal integer in \\[1, 9223372036854775807\\]"
+             ${NODE} --config ${CFG} --out ${OUT}/n --start-at-ns -5)
+    cli_test(${node}.duration_inf sim 1 "${node}: usage error: --duration: must be a finite number in \\(0, 1e\\+06\\]"
+             ${NODE} ${ARGS} --duration inf)
+    cli_test(${node}.match_timeout_nan sim 1 "--match-timeout: must be a finite number in \\(0, 3600\\]"
+             ${NODE} ${ARGS} --match-timeout nan)
+    cli_test(${node}.rt_priority sim 1 "--rt-priority: must be a decimal integer in \\[0, 99\\] \\(got '100'\\)"
+             ${NODE} ${ARGS} --rt-priority 100)
+    cli_test(${node}.arm_choice sim 1 "${node}: usage error: --arm" ${NODE} ${ARGS} --arm robot)
+    cli_test(${node}.rate_above_loop sim 1
+             "${node}: config error: .*run.rate_hz: must be <= 10000 Hz for a node's control loop \\(got 20000\\) \\(from --set run.rate_hz=20000\\)"
+             ${NODE} ${ARGS} --set run.rate_hz=20000)
+    cli_test(${node}.two_documents sim 1 "${node}: config error: .*two_documents.yaml:3: holds more than one YAML document"
+             ${NODE} --config ${DATA}/two_documents.yaml --out ${OUT}/n --start-at-ns 1)
+  endforeach()
+
+  set(SHAPER $<TARGET_FILE:channel_shaper>)
+  cli_test(shaper.help sim 0 "--grace" ${SHAPER} --help)
+  cli_test(shaper.missing_config sim 1 "^channel_shaper: usage error: --config is required" ${SHAPER} --out ${OUT}/sh)
+  cli_test(shaper.grace_nan sim 1 "--grace: must be a finite number in \\[0, 3600\\]" ${SHAPER} --config ${CFG} --out ${OUT}/sh --grace nan)
+  cli_test(shaper.duration_zero sim 1 "--duration: must be a finite number in \\(0, 1e\\+06\\] \\(got '0'\\)"
+           ${SHAPER} --config ${CFG} --out ${OUT}/sh --duration 0)
+  cli_test(shaper.bad_config sim 1 "channel_shaper: config error: .*channel.backward.loss: must be in \\[0, 1\\)"
+           ${SHAPER} --config ${CFG} --out ${OUT}/sh --set channel.backward.loss=1)
+  cli_test(shaper.rate_above_loop sim 1 "run.rate_hz: must be <= 10000 Hz for the shaper's release loop"
+           ${SHAPER} --config ${CFG} --out ${OUT}/sh --set run.rate_hz=50000)
+  # A DDS failure is 4: a Cyclone XML that does not parse (domain 231 of this suite).
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/broken_cyclonedds.xml "<CycloneDDS><Domain><NoSuchElement/></Domain></CycloneDDS>\n")
+  cli_test(shaper.dds_error sim 4 "channel_shaper: DDS error"
+           ${SHAPER} --config ${CFG} --out ${OUT}/sh --set dds.domain=231 --duration 1 --grace 0
+           --dds-config ${CMAKE_CURRENT_BINARY_DIR}/broken_cyclonedds.xml)
+
+  set(DRIVER $<TARGET_FILE:fake_arm_driver>)
+  set(DARGS --config ${CFG} --side slave --start-at-ns 1)
+  cli_test(driver.help sim 0 "--command-deadline" ${DRIVER} --help)
+  cli_test(driver.side_choice sim 1 "^fake_arm_driver: usage error: --side" ${DRIVER} --config ${CFG} --side left --start-at-ns 1)
+  cli_test(driver.deadline_range sim 1 "--command-deadline: must be a finite number in \\[0.05, 0.95\\] \\(got '1'\\)"
+           ${DRIVER} ${DARGS} --command-deadline 1)
+  cli_test(driver.duration_nan sim 1 "--duration: must be a finite number" ${DRIVER} ${DARGS} --duration nan)
+  cli_test(driver.bad_config sim 1 "fake_arm_driver: config error: .*run.telemetry_rate_hz: must be <= run.rate_hz"
+           ${DRIVER} ${DARGS} --set run.telemetry_rate_hz=5000)
+endif()
+
+# ---- merge_summaries
+if(TARGET merge_summaries)
+  set(MERGE $<TARGET_FILE:merge_summaries>)
+  set(J ${CMAKE_CURRENT_BINARY_DIR}/empty.json)
+  file(WRITE ${J} "{}\n")
+  cli_test(merge.missing_option tools 1 "^merge_summaries: usage error: --master is required" ${MERGE} --slave ${J} --shaper ${J} --out ${OUT}/m.json)
+  cli_test(merge.exit_code_text tools 1 "merge_summaries: usage error: --exit-code: expected name=code with code in \\[0, 255\\] \\(got 'shaper=abc'\\)"
+           ${MERGE} --master ${J} --slave ${J} --shaper ${J} --out ${OUT}/m.json --exit-code shaper=abc)
+  cli_test(merge.wall_nan tools 1 "--launch-wall-s: must be a finite number" ${MERGE} --master ${J} --slave ${J} --shaper ${J}
+           --out ${OUT}/m.json --launch-wall-s nan)
+  cli_test(merge.unreadable_input tools 2 "merge_summaries: cannot open .*absent.json" ${MERGE} --master ${OUT}/absent.json
+           --slave ${J} --shaper ${J} --out ${OUT}/m.json)
+endif()
+
+# ---- the bench programs' own options (bench/ is added after tests/: test the option, not the target)
+if(TELEOP_BUILD_BENCH AND TARGET channel_shaper)
+  cli_test(bench.feed_rate_nan tools 1 "^dds_feed: usage error: --rate: must be a finite number in \\(0, 100000\\]"
+           $<TARGET_FILE:dds_feed> --rate nan)
+  cli_test(bench.feed_domain tools 1 "--domain: must be a decimal integer in \\[0, 232\\]" $<TARGET_FILE:dds_feed> --domain 300)
+  cli_test(bench.latency_samples tools 1 "^dds_latency_bench: usage error: --samples: must be a decimal integer"
+           $<TARGET_FILE:dds_latency_bench> --samples -1)
+endif()

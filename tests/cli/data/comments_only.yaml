@@ -1,0 +1,3 @@
+# a config with only comments
+
+   # nothing else

@@ -1,0 +1,1 @@
+run: {seed: 1, seed: 2}

@@ -1,0 +1,5 @@
+run:
+  seed: 1
+---
+run:
+  seed: 2

@@ -1,0 +1,32 @@
+# libFuzzer targets, a project of their own built with clang (tests/fuzz/run_fuzz.sh):
+#   fuzz_config        the YAML config loader from text, with --set overrides (common/src/config)
+#   fuzz_csv           the CSV reader, the loader's checks on it and the trace delay process
+#   fuzz_sample_check  the wire-sample validation and the Inbox (runtime/sample_check, inbox)
+# Only the few sources the targets need are compiled, with ASan and UBSan (no recovery).
+cmake_minimum_required(VERSION 3.16)
+project(teleop_fuzz CXX)
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "tests/fuzz needs clang (libFuzzer): CXX=clang++ cmake -S tests/fuzz -B <dir>")
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+find_package(yaml-cpp REQUIRED)
+
+get_filename_component(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+set(SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+add_compile_options(-O1 -g ${SAN})
+add_link_options(${SAN})
+include_directories(${ROOT}/common/include ${ROOT}/runtime/include)
+
+file(GLOB CONFIG_SOURCES ${ROOT}/common/src/config/*.cpp)
+file(GLOB DELAY_SOURCES ${ROOT}/common/src/delay/*.cpp)
+# The core's parsing code; -fsanitize=fuzzer-no-link would be enough, the targets link libFuzzer.
+add_library(fuzz_core STATIC ${CONFIG_SOURCES} ${DELAY_SOURCES} ${ROOT}/common/src/io/csv_table.cpp)
+target_compile_options(fuzz_core PRIVATE -fsanitize=fuzzer-no-link)
+target_link_libraries(fuzz_core PUBLIC yaml-cpp)
+
+add_executable(fuzz_config fuzz_config.cpp)
+target_link_libraries(fuzz_config PRIVATE fuzz_core)
+add_executable(fuzz_csv fuzz_csv.cpp)
+target_link_libraries(fuzz_csv PRIVATE fuzz_core)
+add_executable(fuzz_sample_check fuzz_sample_check.cpp ${ROOT}/runtime/src/sample_check.cpp)
