@@ -31,7 +31,11 @@ done
 [[ "${JOBS}" =~ ^[1-9][0-9]*$ ]] || die "--jobs must be a positive integer, got '${JOBS}'"
 [[ ${#TARGETS[@]} -gt 0 ]] || TARGETS=(fuzz_config fuzz_csv fuzz_sample_check)
 command -v clang++ > /dev/null || die "clang++ not found (launch_scripts/setup.sh installs clang and libclang-rt-14-dev)"
+mkdir -p -- "${BUILD_DIR}"
+BUILD_DIR=$(cd -- "${BUILD_DIR}" && pwd -P)  # absolute: the targets run inside their work folder
 WORK=${WORK:-${BUILD_DIR}/work}
+mkdir -p -- "${WORK}"
+WORK=$(cd -- "${WORK}" && pwd -P)
 
 GEN=()
 command -v ninja > /dev/null && GEN=(-G Ninja)

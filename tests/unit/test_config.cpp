@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -384,6 +385,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"disturbance:\n  period_s: [1.5, 1e-300]\n", "disturbance.period_s",
                 "must be >= 2/run.rate_hz = 0.002 s, two samples per period (got period_s[1]=1e-300)"},
         BadCase{"human:\n  period_s: 0.001\n", "human.period_s", "two samples per period"},
+        // Found by fuzz_config: a name that is not UTF-8 did not survive config.yaml (to_yaml).
+        BadCase{"run:\n  name: mismatch_5p\x97\x97\n", "run.name", "UTF-8 text without control characters (byte 11 is not)"},
+        BadCase{"run:\n  name: \"a\\tb\"\n", "run.name", "without control characters (byte 1 is not)"},
         BadCase{"run:\n  seed: 18446744073709551616\n", "run.seed", "64-bit"}));
 
 /// Runs `f` (which must throw ConfigError) and returns its message.
@@ -412,7 +416,11 @@ TEST(ConfigText, OneDocumentOnly) {
   // One marked document, a trailing end marker, and "---" inside a string or a block scalar are fine.
   EXPECT_EQ(parse_experiment_config("%YAML 1.2\n---\nrun: {seed: 3}\n...\n", "one.yaml").run.seed, 3u);
   EXPECT_EQ(parse_experiment_config("run:\n  name: \"a\n  --- b\"\n", "q.yaml").run.name, "a --- b");
-  EXPECT_EQ(parse_experiment_config("run:\n  name: |\n    x\n    ---\n", "b.yaml").run.name, "x\n---\n");
+  // A block scalar holding "---" is one document: yaml-cpp reads it, and the schema refuses the
+  // newline in a name (a control character), naming the key.
+  e = expect_config_error([] { parse_experiment_config("run:\n  name: |\n    x\n    ---\n", "b.yaml"); });
+  EXPECT_EQ(e.key_path(), "run.name") << e.what();
+  EXPECT_NE(std::string(e.what()).find("control characters"), std::string::npos) << e.what();
 }
 
 TEST(ConfigText, SizeCapIsCheckedBeforeParsing) {
@@ -451,21 +459,37 @@ TEST(ConfigText, NestingCapCountsBlocksListsAndBrackets) {
   // A block scalar's own indentation is text, not nesting.
   std::string text = "run:\n  name: |\n";
   for (int d = 1; d <= 40; ++d) text += std::string(4 + d, ' ') + "x\n";
-  EXPECT_NO_THROW(parse_experiment_config(text, "scalar.yaml"));
+  const ConfigError scalar = expect_config_error([&] { parse_experiment_config(text, "scalar.yaml"); });
+  EXPECT_NE(std::string(scalar.what()).find("run.name: must be UTF-8 text without control characters"),
+            std::string::npos)
+      << scalar.what();  // past the nesting cap, refused by the schema for its newlines
 }
 
-TEST(ConfigText, ManyKeysLoadInLinearTime) {
-  // ~1 MiB of keys in one section: the duplicate and unknown-key checks use hash sets.
+/// `bytes` of distinct keys in one section, then a repeat of key7; returns the seconds the
+/// loader takes to refuse it and checks the error names the repeat.
+double time_to_refuse_duplicate(std::size_t bytes) {
   std::string text = "run:\n";
   int n = 0;
-  while (text.size() < config_limits::kMaxConfigBytes - 64) text += "  key" + std::to_string(n++) + ": 1\n";
+  while (text.size() < bytes) text += "  key" + std::to_string(n++) + ": 1\n";
   text += "  key7: 2\n";
   const auto t0 = std::chrono::steady_clock::now();
   const ConfigError e = expect_config_error([&] { parse_experiment_config(text, "keys.yaml"); });
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0) << n << " keys";
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(e.key_path(), "run.key7");
   EXPECT_EQ(e.line(), n + 2);
   EXPECT_NE(std::string(e.what()).find("duplicate key (first given on line 9)"), std::string::npos) << e.what();
+  return s;
+}
+
+TEST(ConfigText, ManyKeysLoadInLinearTime) {
+  // The duplicate and unknown-key checks use hash sets: 4x the keys cost about 4x the time (a
+  // pairwise check, as before, costs 16x). Best of three against the machine's load.
+  double quarter = 1e9, full = 1e9;
+  for (int i = 0; i < 3; ++i) {
+    quarter = std::min(quarter, time_to_refuse_duplicate(config_limits::kMaxConfigBytes / 4 - 64));
+    full = std::min(full, time_to_refuse_duplicate(config_limits::kMaxConfigBytes - 64));
+  }
+  EXPECT_LT(full, 8.0 * quarter + 0.05) << "1/4 MiB: " << quarter << " s, 1 MiB: " << full << " s";
 }
 
 TEST(ConfigText, OverrideValuesAreCappedToo) {

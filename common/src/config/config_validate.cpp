@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,31 @@ std::string indexed(const std::string& key, std::size_t i) {
   return last_segment(key) + "[" + std::to_string(i) + "]";
 }
 
+/// Position of the first byte that is a control character or not part of valid UTF-8 (no
+/// overlong forms, no surrogates), npos if none.
+std::size_t invalid_text_at(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    if (b < 0x20 || b == 0x7f) return i;
+    if (b < 0x80) {
+      ++i;
+      continue;
+    }
+    const int n = (b & 0xe0) == 0xc0 ? 2 : (b & 0xf0) == 0xe0 ? 3 : (b & 0xf8) == 0xf0 ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return i;
+    std::uint32_t cp = b & (0x7f >> n);
+    for (int k = 1; k < n; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if ((c & 0xc0) != 0x80) return i;
+      cp = (cp << 6) | (c & 0x3f);
+    }
+    const std::uint32_t min_cp[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min_cp[n] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff) || (cp >= 0x80 && cp < 0xa0)) return i;
+    i += n;
+  }
+  return std::string::npos;
+}
+
 /// Schema visitor: every number of the config must be finite (a config built in code may not be).
 class FiniteCheck {
  public:
@@ -40,8 +66,14 @@ class FiniteCheck {
     path_ = saved;
   }
   void field(const char* key, double v) { check(key, v, ""); }
+  // Strings: valid UTF-8 without control characters, so to_yaml writes them back unchanged.
+  void field(const char* key, const std::string& v) {
+    if (const std::size_t at = invalid_text_at(v); at != std::string::npos)
+      throw ConfigError(file_, child(key), "must be UTF-8 text without control characters (byte " +
+                                               std::to_string(at) + " is not)");
+  }
   template <class T>
-  void field(const char*, const T&) {}  // strings, integers, bools cannot be non-finite
+  void field(const char*, const T&) {}  // integers, bools cannot be non-finite
   template <std::size_t N>
   void list(const char* key, const std::array<double, N>& v, config_detail::Shape) {
     for (std::size_t i = 0; i < N; ++i) check(key, v[i], indexed(key, i) + "=");
