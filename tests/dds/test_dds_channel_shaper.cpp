@@ -318,20 +318,20 @@ TEST_F(ChannelShaper, SigtermStopsItPromptlyAndWritesTheSummary) {
 TEST_F(ChannelShaper, BadCommandLineAndConfigGiveNonZeroExit) {
   {
     ShaperProcess p({"--config", (dir_ / "exp.yaml").string()}, (dir_ / "a.log").string());  // no --out
-    EXPECT_EQ(p.wait(10s), 2);
+    EXPECT_EQ(p.wait(10s), 1);  // kExitUsage (teleop/exit_codes.hpp)
   }
   {
     ShaperProcess p({"--config", (dir_ / "exp.yaml").string(), "--out", (dir_ / "o").string(), "--set",
                      "channel.forward.loss=1.5"},
                     (dir_ / "b.log").string());
-    EXPECT_EQ(p.wait(10s), 2);
+    EXPECT_EQ(p.wait(10s), 1);  // kExitUsage (teleop/exit_codes.hpp)
     EXPECT_NE(read_file(dir_ / "b.log").find("channel.forward.loss"), std::string::npos) << read_file(dir_ / "b.log");
   }
   {
     ShaperProcess p({"--config", (dir_ / "exp.yaml").string(), "--out", (dir_ / "o").string(), "--dds-config",
                      (dir_ / "missing.xml").string()},
                     (dir_ / "c.log").string());
-    EXPECT_EQ(p.wait(10s), 2);
+    EXPECT_EQ(p.wait(10s), 1);  // kExitUsage (teleop/exit_codes.hpp)
     EXPECT_NE(read_file(dir_ / "c.log").find("--dds-config"), std::string::npos);
   }
 }

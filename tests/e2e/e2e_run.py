@@ -8,7 +8,7 @@
       teleop_sim with the same config; checks its summary against the same bounds and against
       the runtime run in RDIR.
   e2e_run.py badconfig --build B --out DIR
-      a node given a bad key exits non-zero and names the key.
+      a node given a bad key exits 1 (exit_codes.hpp) and names the key.
   e2e_run.py interrupt --repo R --build B --out DIR --domain N
       SIGTERM to run.sh mid-run: every process stops, still writes its summary, run.sh merges
       them and exits 130.
@@ -239,7 +239,7 @@ def run_badconfig(args):
         cmd += ["--side", "slave"] if "fake_arm" in binary else ["--out", out]
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
         name = os.path.basename(binary)
-        c.check(p.returncode != 0, f"{name} --set {bad}: exit status {p.returncode} != 0")
+        c.check(p.returncode == 1, f"{name} --set {bad}: exit status {p.returncode} == 1 (exit_codes.hpp: config error)")
         c.check(key in p.stderr, f"{name} names the key '{key}' (stderr: {p.stderr.strip()[:200]})")
     return c.done()
 
