@@ -1,18 +1,23 @@
 // validate(): range and consistency rules of ExperimentConfig (config/README.md lists them).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "config_schema.hpp"
 #include "config_text.hpp"
+#include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
+#include "teleop/delay/delay_line.hpp"
 
 namespace teleop {
 namespace {
 
-using config_detail::format_double;
+using config_detail::format_number;
+namespace limits = config_limits;
 
 std::string last_segment(const std::string& key) {
   const auto dot = key.rfind('.');
@@ -21,6 +26,31 @@ std::string last_segment(const std::string& key) {
 
 std::string indexed(const std::string& key, std::size_t i) {
   return last_segment(key) + "[" + std::to_string(i) + "]";
+}
+
+/// Position of the first byte that is a control character or not part of valid UTF-8 (no
+/// overlong forms, no surrogates), npos if none.
+std::size_t invalid_text_at(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    if (b < 0x20 || b == 0x7f) return i;
+    if (b < 0x80) {
+      ++i;
+      continue;
+    }
+    const int n = (b & 0xe0) == 0xc0 ? 2 : (b & 0xf0) == 0xe0 ? 3 : (b & 0xf8) == 0xf0 ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return i;
+    std::uint32_t cp = b & (0x7f >> n);
+    for (int k = 1; k < n; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if ((c & 0xc0) != 0x80) return i;
+      cp = (cp << 6) | (c & 0x3f);
+    }
+    const std::uint32_t min_cp[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min_cp[n] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff) || (cp >= 0x80 && cp < 0xa0)) return i;
+    i += n;
+  }
+  return std::string::npos;
 }
 
 /// Schema visitor: every number of the config must be finite (a config built in code may not be).
@@ -35,17 +65,18 @@ class FiniteCheck {
     body();
     path_ = saved;
   }
-  void field(const char* key, double v) {
-    if (!std::isfinite(v)) throw ConfigError(file_, child(key), "must be finite (got " + format_double(v) + ")");
+  void field(const char* key, double v) { check(key, v, ""); }
+  // Strings: valid UTF-8 without control characters, so to_yaml writes them back unchanged.
+  void field(const char* key, const std::string& v) {
+    if (const std::size_t at = invalid_text_at(v); at != std::string::npos)
+      throw ConfigError(file_, child(key), "must be UTF-8 text without control characters (byte " +
+                                               std::to_string(at) + " is not)");
   }
   template <class T>
-  void field(const char*, const T&) {}  // strings, integers, bools cannot be non-finite
+  void field(const char*, const T&) {}  // integers, bools cannot be non-finite
   template <std::size_t N>
   void list(const char* key, const std::array<double, N>& v, config_detail::Shape) {
-    for (std::size_t i = 0; i < N; ++i)
-      if (!std::isfinite(v[i]))
-        throw ConfigError(file_, child(key),
-                          "must be finite (got " + indexed(key, i) + "=" + format_double(v[i]) + ")");
+    for (std::size_t i = 0; i < N; ++i) check(key, v[i], indexed(key, i) + "=");
   }
   template <std::size_t N>
   void optional_list(const char* key, bool is_set, const std::array<double, N>& v) {
@@ -55,13 +86,21 @@ class FiniteCheck {
     for (std::size_t i = 0; i < w.size(); ++i)
       if (!std::isfinite(w[i].start_s) || !std::isfinite(w[i].end_s))
         throw ConfigError(file_, child(key), "must be finite (got " + indexed(key, i) + "=[" +
-                                                 format_double(w[i].start_s) + ", " + format_double(w[i].end_s) + "])");
+                                                 format_number(w[i].start_s) + ", " + format_number(w[i].end_s) + "])");
   }
   template <class E, std::size_t N>
   void enumeration(const char*, const E&, const config_detail::EnumName<E> (&)[N]) {}
 
  private:
   std::string child(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  // Finite, and |v| <= kMaxMagnitude (no quantity of the experiment comes near it; products of
+  // larger values overflow).
+  void check(const char* key, double v, const std::string& name) const {
+    if (!std::isfinite(v)) throw ConfigError(file_, child(key), "must be finite (got " + name + format_number(v) + ")");
+    if (std::fabs(v) > limits::kMaxMagnitude)
+      throw ConfigError(file_, child(key), "must be within +-" + format_number(limits::kMaxMagnitude) + " (got " +
+                                               name + format_number(v) + ")");
+  }
   const std::string& file_;
   std::string path_;
 };
@@ -76,24 +115,40 @@ class Checks {
   }
 
   void greater(const std::string& key, double v, double lo) const {
-    if (!(v > lo)) fail(key, "must be > " + format_double(lo) + " (got " + format_double(v) + ")");
+    if (!(v > lo)) fail(key, "must be > " + format_number(lo) + " (got " + format_number(v) + ")");
   }
   void at_least(const std::string& key, double v, double lo) const {
-    if (!(v >= lo)) fail(key, "must be >= " + format_double(lo) + " (got " + format_double(v) + ")");
+    if (!(v >= lo)) fail(key, "must be >= " + format_number(lo) + " (got " + format_number(v) + ")");
+  }
+  void at_most(const std::string& key, double v, double hi) const {
+    if (!(v <= hi)) fail(key, "must be <= " + format_number(hi) + " (got " + format_number(v) + ")");
+  }
+  void within(const std::string& key, double v, double lo, double hi) const {
+    if (!(v >= lo && v <= hi))
+      fail(key, "must be in [" + format_number(lo) + ", " + format_number(hi) + "] (got " + format_number(v) + ")");
   }
   template <std::size_t N>
   void greater(const std::string& key, const std::array<double, N>& v, double lo) const {
     for (std::size_t i = 0; i < N; ++i)
       if (!(v[i] > lo))
-        fail(key, "must be > " + format_double(lo) + " element-wise (got " + indexed(key, i) + "=" +
-                      format_double(v[i]) + ")");
+        fail(key, "must be > " + format_number(lo) + " element-wise (got " + indexed(key, i) + "=" +
+                      format_number(v[i]) + ")");
   }
   template <std::size_t N>
   void at_least(const std::string& key, const std::array<double, N>& v, double lo) const {
     for (std::size_t i = 0; i < N; ++i)
       if (!(v[i] >= lo))
-        fail(key, "must be >= " + format_double(lo) + " element-wise (got " + indexed(key, i) + "=" +
-                      format_double(v[i]) + ")");
+        fail(key, "must be >= " + format_number(lo) + " element-wise (got " + indexed(key, i) + "=" +
+                      format_number(v[i]) + ")");
+  }
+  /// Every period >= 2 / rate_hz: two samples per period at least (Nyquist).
+  template <std::size_t N>
+  void at_least_nyquist(const std::string& key, const std::array<double, N>& period, double rate_hz) const {
+    const double lo = 2.0 / rate_hz;
+    for (std::size_t i = 0; i < N; ++i)
+      if (period[i] < lo)
+        fail(key, "must be >= 2/run.rate_hz = " + format_number(lo) + " s, two samples per period (got " +
+                      indexed(key, i) + "=" + format_number(period[i]) + ")");
   }
   /// min <= max element-wise; the error names min_key.
   template <std::size_t N>
@@ -102,7 +157,7 @@ class Checks {
     for (std::size_t i = 0; i < N; ++i)
       if (lo[i] > hi[i])
         fail(min_key, "must be <= " + max_key + " element-wise (got " + indexed(min_key, i) + "=" +
-                          format_double(lo[i]) + " > " + indexed(max_key, i) + "=" + format_double(hi[i]) + ")");
+                          format_number(lo[i]) + " > " + indexed(max_key, i) + "=" + format_number(hi[i]) + ")");
   }
   /// lo <= x <= hi element-wise. A value below lo fails `below_key`, above hi fails `above_key`;
   /// `claim` is the rule ("must contain ..."), `x_name` names x in the message.
@@ -111,11 +166,11 @@ class Checks {
               const std::string& x_name, const std::array<double, N>& x, const std::string& min_key,
               const std::array<double, N>& lo, const std::string& max_key, const std::array<double, N>& hi) const {
     for (std::size_t i = 0; i < N; ++i) {
-      const std::string xi = x_name + "[" + std::to_string(i) + "]=" + format_double(x[i]);
+      const std::string xi = x_name + "[" + std::to_string(i) + "]=" + format_number(x[i]);
       if (x[i] < lo[i])
-        fail(below_key, claim + " (got " + xi + " < " + indexed(min_key, i) + "=" + format_double(lo[i]) + ")");
+        fail(below_key, claim + " (got " + xi + " < " + indexed(min_key, i) + "=" + format_number(lo[i]) + ")");
       if (x[i] > hi[i])
-        fail(above_key, claim + " (got " + xi + " > " + indexed(max_key, i) + "=" + format_double(hi[i]) + ")");
+        fail(above_key, claim + " (got " + xi + " > " + indexed(max_key, i) + "=" + format_number(hi[i]) + ")");
     }
   }
 
@@ -131,13 +186,24 @@ ArmParamArray true_theta(const ArmConfig& a) {
 
 void check_run(const Checks& c, const RunConfig& r) {
   if (r.name.empty()) c.fail("run.name", "must not be empty");
+  c.within("run.rate_hz", r.rate_hz, limits::kMinRateHz, limits::kMaxRateHz);
   c.greater("run.duration_s", r.duration_s, 0.0);
-  c.greater("run.rate_hz", r.rate_hz, 0.0);
+  c.at_most("run.duration_s", r.duration_s, limits::kMaxDurationS);
+  if (r.duration_s * r.rate_hz > limits::kMaxTicks)  // periods per run
+    c.fail("run.duration_s", "gives " + format_number(r.duration_s * r.rate_hz) + " ticks at run.rate_hz = " +
+                                 format_number(r.rate_hz) + ", more than " + format_number(limits::kMaxTicks));
   c.greater("run.telemetry_rate_hz", r.telemetry_rate_hz, 0.0);
   if (r.telemetry_rate_hz > r.rate_hz)
-    c.fail("run.telemetry_rate_hz", "must be <= run.rate_hz (got " + format_double(r.telemetry_rate_hz) +
-                                        " > " + format_double(r.rate_hz) + ")");
+    c.fail("run.telemetry_rate_hz", "must be <= run.rate_hz (got " + format_number(r.telemetry_rate_hz) +
+                                        " > " + format_number(r.rate_hz) + ")");
+  if (r.rate_hz / r.telemetry_rate_hz > limits::kMaxTicks)  // the decimation fits a tick count
+    c.fail("run.telemetry_rate_hz", "must be >= run.rate_hz / " + format_number(limits::kMaxTicks) + " = " +
+                                        format_number(r.rate_hz / limits::kMaxTicks) + " (got " +
+                                        format_number(r.telemetry_rate_hz) + ")");
   c.greater("run.window_s", r.window_s, 0.0);
+  if (r.window_s > r.duration_s)
+    c.fail("run.window_s", "must be <= run.duration_s (got " + format_number(r.window_s) + " > " +
+                               format_number(r.duration_s) + "); the final window lies inside the run");
   c.greater("run.settle_threshold", r.settle_threshold, 0.0);
   c.greater("run.divergence_bound", r.divergence_bound, 0.0);
 }
@@ -163,7 +229,7 @@ void check_human(const Checks& c, const HumanInputConfig& h) {  // tau_hum (4.2)
       c.fail(key, "sample " + std::to_string(i) + " is not finite");
     if (i > 0 && !(h.csv_t[i] > h.csv_t[i - 1]))
       c.fail(key, "csv_t must be strictly increasing (csv_t[" + std::to_string(i) + "]=" +
-                      format_double(h.csv_t[i]) + " after " + format_double(h.csv_t[i - 1]) + ")");
+                      format_number(h.csv_t[i]) + " after " + format_number(h.csv_t[i - 1]) + ")");
   }
 }
 
@@ -205,8 +271,8 @@ void check_estimator(const Checks& c, const EstimatorConfig& e) {  // (3.38)-(3.
   c.greater("estimator.beta_max", e.beta_max, 0.0);
   c.greater("estimator.gamma0", e.gamma0, 0.0);
   if (e.gamma0 > e.beta_max)
-    c.fail("estimator.gamma0", "must be <= estimator.beta_max (got " + format_double(e.gamma0) + " > " +
-                                   format_double(e.beta_max) + ")");
+    c.fail("estimator.gamma0", "must be <= estimator.beta_max (got " + format_number(e.gamma0) + " > " +
+                                   format_number(e.beta_max) + ")");
   c.ordered("estimator.min", e.min, "estimator.max", e.max);
   c.inside("estimator.theta0", "estimator.theta0", "must lie inside [estimator.min, estimator.max]", "theta0",
            e.theta0, "estimator.min", e.min, "estimator.max", e.max);
@@ -215,7 +281,7 @@ void check_estimator(const Checks& c, const EstimatorConfig& e) {  // (3.38)-(3.
 
 void check_probability(const Checks& c, const std::string& key, double p, bool one_allowed, const char* why) {
   if (!(p >= 0.0 && (one_allowed ? p <= 1.0 : p < 1.0)))
-    c.fail(key, std::string("must be in [0, ") + (one_allowed ? "1]" : "1)") + why + " (got " + format_double(p) + ")");
+    c.fail(key, std::string("must be in [0, ") + (one_allowed ? "1]" : "1)") + why + " (got " + format_number(p) + ")");
 }
 
 /// The Gilbert-Elliott chain and the outage windows (checked whatever loss_model is).
@@ -224,20 +290,58 @@ void check_loss_model(const Checks& c, const std::string& dir, const DelayProces
   check_probability(c, ge + "p_good_to_bad", d.ge.p_good_to_bad, true, "");
   check_probability(c, ge + "p_bad_to_good", d.ge.p_bad_to_good, true, "");
   if (!(d.ge.p_bad_to_good > 0.0))
-    c.fail(ge + "p_bad_to_good", "must be > 0, or the bad state never ends (got " + format_double(d.ge.p_bad_to_good) + ")");
+    c.fail(ge + "p_bad_to_good", "must be > 0, or the bad state never ends (got " + format_number(d.ge.p_bad_to_good) + ")");
   check_probability(c, ge + "loss_good", d.ge.loss_good, false, ": the good state must let samples through");
   check_probability(c, ge + "loss_bad", d.ge.loss_bad, true, "");
   const std::string key = dir + ".outage";
   for (std::size_t i = 0; i < d.outage.size(); ++i) {
     const OutageWindow& w = d.outage[i];
-    const std::string at = "window [" + std::to_string(i) + "] = [" + format_double(w.start_s) + ", " +
-                           format_double(w.end_s) + ")";
+    const std::string at = "window [" + std::to_string(i) + "] = [" + format_number(w.start_s) + ", " +
+                           format_number(w.end_s) + ")";
     if (!(w.start_s >= 0.0)) c.fail(key, at + ": start_s must be >= 0");
     if (!(w.start_s < w.end_s)) c.fail(key, at + ": start_s must be < end_s");
     if (i > 0 && w.start_s < d.outage[i - 1].end_s)
       c.fail(key, at + ": windows must be in time order and must not overlap (window [" + std::to_string(i - 1) +
-                      "] ends at " + format_double(d.outage[i - 1].end_s) + ")");
+                      "] ends at " + format_number(d.outage[i - 1].end_s) + ")");
   }
+}
+
+/// The largest delay the process of `d` can give (DelayProcess::max_delay without building it).
+double max_delay_of(const DelayProcessConfig& d) {
+  using Kind = DelayProcessConfig::Kind;
+  switch (d.kind) {
+    case Kind::kConstant: return d.value_s;
+    case Kind::kTrace: {
+      double m = 0.0;
+      for (double v : d.trace_delay) m = std::max(m, v);
+      return m;
+    }
+    default: return d.max_s;
+  }
+}
+
+/// Derived bounds of one direction at run.rate_hz: the samples its delay line must hold
+/// (delay_line_capacity) against the memory cap, and redraws per tick.
+void check_delay_load(const Checks& c, const std::string& dir, const DelayProcessConfig& d, double rate_hz) {
+  using Kind = DelayProcessConfig::Kind;
+  const std::string bound_key = dir + (d.kind == Kind::kConstant ? ".value_s"
+                                       : d.kind == Kind::kTrace  ? ".trace_path"
+                                                                 : ".max_s");
+  const double max_delay = max_delay_of(d);
+  const double samples = delay_line_samples(rate_hz, max_delay);
+  if (samples > static_cast<double>(kMaxDelayLineSamples))
+    c.fail(bound_key, "a delay of up to " + format_number(max_delay) + " s at run.rate_hz = " +
+                          format_number(rate_hz) + " needs a delay line of " + format_number(samples) +
+                          " samples, more than the memory cap of " + std::to_string(kMaxDelayLineSamples) +
+                          " (about " + format_number(std::ceil(kMaxDelayLineSamples / rate_hz)) + " s at this rate)");
+  const double dt = 1.0 / rate_hz;
+  if (d.kind == Kind::kPiecewise && d.hold_s < dt)  // a redraw per sample at most
+    c.fail(dir + ".hold_s", "must be >= one period 1/run.rate_hz = " + format_number(dt) + " s (got " +
+                                format_number(d.hold_s) + "); use process: uniform for a new delay per sample");
+  if (d.kind == Kind::kSmooth && d.max_s > d.min_s && d.max_s - d.min_s < d.max_rate * dt)
+    c.fail(dir + ".max_s", "max_s - min_s (" + format_number(d.max_s - d.min_s) +
+                               " s) must be 0 or >= max_rate/run.rate_hz = " + format_number(d.max_rate * dt) +
+                               " s, else the smooth process redraws many times per period");
 }
 
 void check_delay(const Checks& c, const std::string& dir, const DelayProcessConfig& d) {  // (2.8)
@@ -245,14 +349,14 @@ void check_delay(const Checks& c, const std::string& dir, const DelayProcessConf
   c.at_least(dir + ".min_s", d.min_s, 0.0);
   c.at_least(dir + ".max_s", d.max_s, 0.0);
   if (d.min_s > d.max_s)
-    c.fail(dir + ".min_s", "must be <= " + dir + ".max_s (got " + format_double(d.min_s) + " > " +
-                               format_double(d.max_s) + ")");
+    c.fail(dir + ".min_s", "must be <= " + dir + ".max_s (got " + format_number(d.min_s) + " > " +
+                               format_number(d.max_s) + ")");
   c.greater(dir + ".hold_s", d.hold_s, 0.0);
   if (!(d.max_rate > 0.0 && d.max_rate < 1.0))
     c.fail(dir + ".max_rate", "must be in (0, 1) so the order of samples is kept (got " +
-                                  format_double(d.max_rate) + ")");
+                                  format_number(d.max_rate) + ")");
   if (!(d.loss >= 0.0 && d.loss < 1.0))
-    c.fail(dir + ".loss", "must be in [0, 1) (got " + format_double(d.loss) + ")");
+    c.fail(dir + ".loss", "must be in [0, 1) (got " + format_number(d.loss) + ")");
   check_loss_model(c, dir, d);
   if (d.kind != DelayProcessConfig::Kind::kTrace) return;
   const std::string key = dir + ".trace_path";
@@ -265,10 +369,10 @@ void check_delay(const Checks& c, const std::string& dir, const DelayProcessConf
       c.fail(key, "sample " + std::to_string(i) + " is not finite");
     if (i > 0 && !(d.trace_t[i] > d.trace_t[i - 1]))
       c.fail(key, "trace_t must be strictly increasing (trace_t[" + std::to_string(i) + "]=" +
-                      format_double(d.trace_t[i]) + " after " + format_double(d.trace_t[i - 1]) + ")");
+                      format_number(d.trace_t[i]) + " after " + format_number(d.trace_t[i - 1]) + ")");
     if (d.trace_delay[i] < 0.0)
       c.fail(key, "delays must be >= 0 (got trace_delay[" + std::to_string(i) + "]=" +
-                      format_double(d.trace_delay[i]) + ")");
+                      format_number(d.trace_delay[i]) + ")");
   }
 }
 
@@ -281,14 +385,14 @@ void check_limits(const Checks& c, const std::string& side, const ArmLimitsConfi
   for (std::size_t i = 0; i < l.q_min.size(); ++i)
     if (!(l.q_min[i] < l.q_max[i]))
       c.fail(k + ".q_min", "must be < " + k + ".q_max element-wise (got " + indexed("q_min", i) + "=" +
-                               format_double(l.q_min[i]) + ", " + indexed("q_max", i) + "=" +
-                               format_double(l.q_max[i]) + ")");
+                               format_number(l.q_min[i]) + ", " + indexed("q_max", i) + "=" +
+                               format_number(l.q_max[i]) + ")");
   c.inside(k + ".q_min", k + ".q_max", "must contain the initial position " + side + ".q0", "q0", a.q0,
            k + ".q_min", l.q_min, k + ".q_max", l.q_max);
   for (std::size_t i = 0; i < a.qdot0.size(); ++i)
     if (!(std::abs(a.qdot0[i]) < l.qdot_max[i]))
       c.fail(k + ".qdot_max", "must exceed |" + side + ".qdot0| element-wise (got " + indexed("qdot0", i) + "=" +
-                                  format_double(a.qdot0[i]) + ")");
+                                  format_number(a.qdot0[i]) + ")");
 }
 
 void check_safety(const Checks& c, const ExperimentConfig& cfg) {
@@ -328,6 +432,9 @@ void validate(const ExperimentConfig& cfg) {
   check_arm(c, cfg.arm);
   c.greater("disturbance.period_s", cfg.disturbance.period_s, 0.0);  // (4.4)
   check_human(c, cfg.human);
+  // A period shorter than two samples cannot be represented at run.rate_hz (Nyquist).
+  c.at_least_nyquist("disturbance.period_s", cfg.disturbance.period_s, cfg.run.rate_hz);
+  c.at_least_nyquist("human.period_s", cfg.human.period_s, cfg.run.rate_hz);
   check_environment(c, cfg.environment);
   check_target(c, cfg.target);
   check_controller(c, "master", cfg.master, cfg.arm);
@@ -337,6 +444,8 @@ void validate(const ExperimentConfig& cfg) {
   check_delay(c, "channel.forward", cfg.channel.forward);
   check_delay(c, "channel.backward", cfg.channel.backward);
   check_safety(c, cfg);
+  check_delay_load(c, "channel.forward", cfg.channel.forward, cfg.run.rate_hz);
+  check_delay_load(c, "channel.backward", cfg.channel.backward, cfg.run.rate_hz);
   check_dds(c, cfg.dds);
 }
 
