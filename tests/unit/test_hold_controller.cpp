@@ -1,0 +1,74 @@
+// HoldController (issue 6 §1, §2): on the simulated arm (exact gravity, no external torque, no
+// disturbance) the hold law started from a moving state never increases
+// V = 1/2 qdot^T M qdot + 1/2 (q_hold - q)^T K_p (q_hold - q), and the arm comes to rest at q_hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "teleop/control/hold_controller.hpp"
+#include "teleop/plant/simulated_arm.hpp"
+
+namespace teleop {
+namespace {
+
+using V2 = Vec<2>;
+
+class NoInteraction final : public Interaction {
+ public:
+  JVec on_arm(double, const JVec&, const JVec&) const override { return JVec::Zero(); }
+  JVec measured(double, const JVec&, const JVec&) const override { return JVec::Zero(); }
+  Eigen::Matrix<bool, kArmJoints, 1> in_contact(const JVec&) const override {
+    return Eigen::Matrix<bool, kArmJoints, 1>::Constant(false);
+  }
+};
+
+TEST(HoldController, EnergyNonIncreasingFromAMovingStateAndSettlesAtTheHold) {
+  ArmConfig arm;
+  DisturbanceConfig none;
+  none.amplitude = {0.0, 0.0};
+  const V2 q0(0.3, -0.2), qdot0(1.5, -2.0), q_hold(0.1, 0.05), kp(20.0, 5.0), kd(5.0, 1.0);
+  SimulatedArm plant(arm, none, std::make_unique<NoInteraction>(), q0, qdot0);
+  const TwoLinkArm& model = plant.model();
+  HoldController<2, 5> hold(model, kp, kd);
+  const double dt = 1e-3;
+  auto energy = [&](const ArmState& s) {
+    const V2 e = q_hold - s.q;
+    return 0.5 * s.qdot.dot(model.inertia(s.q, plant.theta()) * s.qdot) + 0.5 * e.dot(kp.cwiseProduct(e));
+  };
+  ArmState s = plant.read();
+  const double V0 = energy(s);
+  double V = V0, max_rise = 0.0;
+  for (int k = 0; k < 20000; ++k) {  // 20 s
+    plant.write(hold.torque(s.q, s.qdot, q_hold, plant.theta()));
+    plant.advance(dt);
+    s = plant.read();
+    const double Vn = energy(s);
+    max_rise = std::max(max_rise, Vn - V);
+    V = Vn;
+  }
+  // Non-increasing up to the zero-order hold of the torque over a period (O(dt^2) per step).
+  EXPECT_LT(max_rise, 1e-6 * V0);
+  EXPECT_LT(V, 1e-6 * V0);
+  EXPECT_LT((s.q - q_hold).norm(), 1e-3);
+  EXPECT_LT(s.qdot.norm(), 1e-3);
+}
+
+TEST(HoldController, NonFiniteStateGivesZeroTorqueAndNonFiniteEstimateDropsGravity) {
+  ArmConfig arm;
+  TwoLinkArm model(arm.g, arm.coriolis);
+  HoldController<2, 5> hold(model, V2(20.0, 5.0), V2(5.0, 1.0));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto theta = TwoLinkArm::theta_from(arm);
+  EXPECT_EQ(hold.torque(V2(nan, 0.0), V2::Zero(), V2::Zero(), theta), V2::Zero());
+  EXPECT_EQ(hold.torque(V2::Zero(), V2(0.0, INFINITY), V2::Zero(), theta), V2::Zero());
+  TwoLinkArm::PVec bad = theta;
+  bad(2) = nan;
+  const V2 q(0.1, 0.2), qdot(0.3, -0.1), qh(0.0, 0.0);
+  const V2 pd = V2(20.0, 5.0).cwiseProduct(qh - q) - V2(5.0, 1.0).cwiseProduct(qdot);
+  EXPECT_TRUE(hold.torque(q, qdot, qh, bad).isApprox(pd));
+  EXPECT_TRUE(hold.torque(q, qdot, qh, theta).isApprox(pd + model.gravity(q, theta)));
+}
+
+}  // namespace
+}  // namespace teleop
