@@ -70,6 +70,12 @@ std::vector<std::string> TelemetryWriter::columns(TelemetrySide side) {
   return names;
 }
 
+std::vector<double> TelemetryWriter::values(const TelemetryRecord& r, TelemetrySide side) {
+  std::vector<double> v;
+  for_each_column(r, side, [&](const char*, int, double x) { v.push_back(x); });
+  return v;
+}
+
 TelemetryWriter::TelemetryWriter(const std::string& path, TelemetrySide side) : side_(side), path_(path) {
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot open telemetry file " + path + ": " + std::strerror(errno));

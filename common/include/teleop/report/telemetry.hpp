@@ -45,6 +45,8 @@ class TelemetryWriter {
   void write(const TelemetryRecord& r);
   /// Column names in order, for this side (header of the file).
   static std::vector<std::string> columns(TelemetrySide side);
+  /// The row's values in the order of columns(side) (for reports such as the fault log).
+  static std::vector<double> values(const TelemetryRecord& r, TelemetrySide side);
   std::uint64_t rows() const { return rows_; }
 
  private:

@@ -1,0 +1,137 @@
+#pragma once
+// SafetySupervisor: the bookkeeping half of a loop core's safety layer (issue 6 §1, §2). It holds
+// the safety state and its transitions (time, from, to, reason; the last kTransitionsKept and a
+// total), the latched fault (first out-of-bound or non-finite value, with its time and value),
+// the time in safe mode, and the fault log: the last fault_log_ticks rows before and at the fault
+// (libfranka's ControlException log). Everything is allocated at construction; checks, transitions
+// and end_tick allocate nothing. Pure: the time is passed in.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "teleop/config/experiment_config.hpp"
+#include "teleop/report/telemetry.hpp"
+
+namespace teleop {
+
+enum class SafetyState : std::uint8_t {
+  kNormal,         ///< the controller of the thesis runs
+  kSafeHold,       ///< slave: input stream ended or lost; hold with damping, adaptation frozen
+  kEstimateStale,  ///< master: no fresh theta_ext_hat; the target keeps the last one
+  kFault,          ///< latched: hold with damping (or zero torque), everything frozen to the end
+};
+/// "normal", "safe_hold", "estimate_stale", "fault".
+const char* to_string(SafetyState s);
+
+/// Why a fault latched. kNonFinite and kDivergence are the simulator's divergence rule
+/// (run.divergence_bound); kLimit is a safe stop on a joint limit (safety.<side>.*); kStale is an
+/// arm state older than safety.driver_deadline_periods.
+enum class FaultKind : std::uint8_t { kNonFinite, kDivergence, kLimit, kStale };
+const char* to_string(FaultKind k);
+
+struct SafetyTransition {
+  double t = 0.0;
+  SafetyState from = SafetyState::kNormal, to = SafetyState::kNormal;
+  std::array<char, 96> reason{};
+};
+
+/// One fault-log row: the tick's telemetry plus what telemetry does not carry.
+struct FaultLogRow {
+  TelemetryRecord rec;
+  std::array<double, kArmJoints> qdot{TelemetryRecord::kNaN, TelemetryRecord::kNaN};
+  std::array<double, kArmJoints> tau_applied{TelemetryRecord::kNaN, TelemetryRecord::kNaN};  ///< what reached the arm
+  std::uint64_t periods_since_update = 0;
+  SafetyState state = SafetyState::kNormal;
+};
+
+class SafetySupervisor {
+ public:
+  static constexpr std::size_t kTransitionsKept = 64;
+
+  /// log_ticks >= 1 rows of fault log (safety.fault_log_ticks); side picks the log's columns.
+  SafetySupervisor(std::uint64_t log_ticks, TelemetrySide side, double dt);
+
+  SafetyState state() const { return state_; }
+  /// Records a change of state (no-op if `to` is the current state). A latched fault is final.
+  void transition(double t, SafetyState to, const char* reason);
+
+  // Checks: each latches the first fault (and enters kFault) and returns true if `v` is bad.
+  // `what` names the value in the thesis's terms (q_s, tau_m, theta_ext_hat, ...).
+  template <class V>
+  bool check_finite_bound(double t, const char* what, const V& v, double bound) {
+    for (int i = 0; i < static_cast<int>(v.size()); ++i) {
+      const double x = v(i);
+      if (!std::isfinite(x)) return latch(t, FaultKind::kNonFinite, what, i, x, -bound, bound);
+      if (std::fabs(x) > bound) return latch(t, FaultKind::kDivergence, what, i, x, -bound, bound);
+    }
+    return false;
+  }
+  template <class V, class W>
+  bool check_range(double t, const char* what, const V& v, const W& lo, const W& hi) {
+    for (int i = 0; i < static_cast<int>(v.size()); ++i)
+      if (!(v(i) >= lo(i) && v(i) <= hi(i))) return latch(t, FaultKind::kLimit, what, i, v(i), lo(i), hi(i));
+    return false;
+  }
+  template <class V, class W>
+  bool check_abs(double t, const char* what, const V& v, const W& max) {
+    for (int i = 0; i < static_cast<int>(v.size()); ++i)
+      if (!(std::fabs(v(i)) <= max(i))) return latch(t, FaultKind::kLimit, what, i, v(i), -max(i), max(i));
+    return false;
+  }
+  /// periods >= deadline: the arm's state is stale.
+  bool check_stale(double t, std::uint64_t periods, std::uint64_t deadline);
+
+  bool faulted() const { return fault_.latched; }
+  /// The simulator's divergence rule fired (non-finite, or above run.divergence_bound).
+  bool diverged() const {
+    return fault_.latched && (fault_.kind == FaultKind::kNonFinite || fault_.kind == FaultKind::kDivergence);
+  }
+  /// "" or "tau_s[1] = 1.9e+22 at t = 0.5 s (bound 1000)" (the simulator's divergence format).
+  const std::string& fault() const { return message_; }
+  double fault_time() const { return fault_.t; }
+
+  /// Once per tick, after the command was written: time in safe mode, and the fault log (kept
+  /// until the fault, then frozen so it ends with the faulting tick).
+  void end_tick(const FaultLogRow& row);
+
+  std::uint64_t transitions() const { return transitions_total_; }
+  /// The latest transition (a default one before any).
+  const SafetyTransition& last_transition() const;
+  std::uint64_t safe_mode_ticks() const { return safe_ticks_; }
+  /// Rows in the fault log, oldest first (copied; for reports and tests, not for the loop).
+  std::vector<FaultLogRow> fault_log() const;
+
+  /// state, transitions_total, transitions [{t, from, to, reason}], safe_mode_ticks, safe_mode_s,
+  /// fault (null or {t, kind, what, joint, value, bound, message}), fault_log (null or
+  /// {columns, rows}).
+  nlohmann::json to_json() const;
+
+ private:
+  struct Fault {
+    bool latched = false;
+    double t = 0.0;
+    FaultKind kind = FaultKind::kNonFinite;
+    const char* what = "";
+    int index = 0;
+    double value = 0.0, lo = 0.0, hi = 0.0;
+  };
+  bool latch(double t, FaultKind kind, const char* what, int index, double value, double lo, double hi);
+
+  TelemetrySide side_;
+  double dt_;
+  SafetyState state_ = SafetyState::kNormal;
+  std::array<SafetyTransition, kTransitionsKept> transitions_{};
+  std::uint64_t transitions_total_ = 0;
+  std::uint64_t safe_ticks_ = 0;
+  Fault fault_;
+  std::string message_;
+  std::vector<FaultLogRow> log_;
+  std::size_t log_next_ = 0, log_size_ = 0;
+  bool log_frozen_ = false;
+};
+
+}  // namespace teleop

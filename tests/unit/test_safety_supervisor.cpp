@@ -1,0 +1,100 @@
+// SafetySupervisor (issue 6 §1, §2): the fault log holds the last N ticks in order and ends with
+// the faulting tick; the first fault is latched with its value and time; transitions are kept
+// (the last 64) and counted; time in safe mode is counted per tick.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "teleop/system/safety_supervisor.hpp"
+#include "teleop/types.hpp"
+
+namespace teleop {
+namespace {
+
+using V2 = Vec<2>;
+
+FaultLogRow row(double t) {
+  FaultLogRow r;
+  r.rec.t = t;
+  r.rec.q_s = {t, -t};
+  return r;
+}
+
+TEST(SafetySupervisor, FaultLogHoldsTheLastNTicksInOrderEndingAtTheFault) {
+  const std::uint64_t n = 7;
+  SafetySupervisor s(n, TelemetrySide::kSlave, 1e-3);
+  for (int k = 0; k < 30; ++k) s.end_tick(row(k));
+  EXPECT_TRUE(s.check_finite_bound(30.0, "q_s", V2(1.0, 5e3), 1e3));
+  s.end_tick(row(30));  // the faulting tick
+  for (int k = 31; k < 40; ++k) s.end_tick(row(k));  // after the fault: not logged
+  const auto log = s.fault_log();
+  ASSERT_EQ(log.size(), n);
+  for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(log[i].rec.t, 30.0 - static_cast<double>(n - 1 - i));
+  const auto j = s.to_json();
+  ASSERT_EQ(j["fault_log"]["rows"].size(), n);
+  EXPECT_EQ(j["fault_log"]["columns"][0], "t");
+  EXPECT_EQ(j["fault_log"]["rows"][n - 1][0].get<double>(), 30.0);
+  EXPECT_EQ(j["fault"]["what"], "q_s");
+  EXPECT_EQ(j["fault"]["joint"], 2);
+  EXPECT_EQ(j["fault"]["value"].get<double>(), 5e3);
+  EXPECT_EQ(j["fault"]["kind"], "divergence");
+  EXPECT_EQ(s.fault(), "q_s[2] = 5000 at t = 30 s (bound 1000)");
+}
+
+TEST(SafetySupervisor, ShortRunLogsOnlyWhatHappened) {
+  SafetySupervisor s(50, TelemetrySide::kMaster, 1e-3);
+  for (int k = 0; k < 3; ++k) s.end_tick(row(k));
+  EXPECT_FALSE(s.faulted());
+  EXPECT_TRUE(s.to_json()["fault"].is_null());
+  EXPECT_EQ(s.fault_log().size(), 3u);
+}
+
+TEST(SafetySupervisor, FirstFaultIsLatchedAndFinal) {
+  SafetySupervisor s(4, TelemetrySide::kSlave, 1e-3);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(s.check_range(1.0, "q_s", V2(0.0, 1.0), V2(-1.0, -1.0), V2(1.0, 1.0)));
+  EXPECT_TRUE(s.check_abs(2.0, "qdot_s", V2(0.0, -3.5), V2(3.0, 3.0)));
+  EXPECT_TRUE(s.check_finite_bound(3.0, "tau_s", V2(nan, 0.0), 1e3));  // already faulted: kept the first
+  EXPECT_TRUE(s.faulted());
+  EXPECT_FALSE(s.diverged());  // a joint limit is a safe stop, not the divergence rule
+  EXPECT_EQ(s.fault_time(), 2.0);
+  EXPECT_EQ(s.fault(), "qdot_s[2] = -3.5 at t = 2 s (limit [-3, 3])");
+  s.transition(4.0, SafetyState::kNormal, "live");
+  EXPECT_EQ(s.state(), SafetyState::kFault);
+  EXPECT_EQ(s.transitions(), 1u);
+  EXPECT_EQ(std::string(s.last_transition().reason.data()), "limit: qdot_s");
+}
+
+TEST(SafetySupervisor, StaleStateAndNonFiniteAreReported) {
+  SafetySupervisor a(4, TelemetrySide::kSlave, 1e-3), b(4, TelemetrySide::kSlave, 1e-3);
+  EXPECT_FALSE(a.check_stale(0.1, 19, 20));
+  EXPECT_TRUE(a.check_stale(0.2, 20, 20));
+  EXPECT_EQ(a.to_json()["fault"]["kind"], "stale_state");
+  EXPECT_TRUE(b.check_finite_bound(0.5, "q_m_rx", V2(0.0, std::numeric_limits<double>::infinity()), 1e3));
+  EXPECT_TRUE(b.diverged());
+  EXPECT_TRUE(b.to_json()["fault"]["value"].is_null());  // JSON has no inf: null, the message says it
+  EXPECT_EQ(b.fault(), "q_m_rx[2] = inf at t = 0.5 s (bound 1000)");
+}
+
+TEST(SafetySupervisor, TransitionsKeepTheLast64AndCountAllAndSafeTimeAccumulates) {
+  SafetySupervisor s(4, TelemetrySide::kSlave, 0.01);
+  s.transition(0.0, SafetyState::kNormal, "no-op");  // not a change
+  EXPECT_EQ(s.transitions(), 0u);
+  for (int i = 0; i < 100; ++i) {
+    s.transition(i, i % 2 ? SafetyState::kNormal : SafetyState::kSafeHold, i % 2 ? "live" : "ended");
+    s.end_tick(row(i));
+  }
+  EXPECT_EQ(s.transitions(), 100u);
+  const auto j = s.to_json();
+  ASSERT_EQ(j["transitions"].size(), SafetySupervisor::kTransitionsKept);
+  EXPECT_EQ(j["transitions"][0]["t"].get<double>(), 100.0 - 64.0);
+  EXPECT_EQ(j["transitions"][63]["t"].get<double>(), 99.0);
+  EXPECT_EQ(j["transitions"][63]["to"], "normal");
+  EXPECT_EQ(j["transitions"][63]["from"], "safe_hold");
+  EXPECT_EQ(s.safe_mode_ticks(), 50u);  // the ticks ended in safe_hold
+  EXPECT_DOUBLE_EQ(j["safe_mode_s"].get<double>(), 0.5);
+}
+
+}  // namespace
+}  // namespace teleop
