@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <limits>
 #include <filesystem>
 #include <vector>
 
@@ -86,6 +87,39 @@ TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
   sink.stop();
   EXPECT_EQ(sink.written(), 200u);
   std::filesystem::remove_all(dir);
+}
+
+TEST(AllocCounter, SafetyPathsAllocateNothing) {
+  // Stream end, hold, resume with the ramp, estimate stale, then a fault on each side (message,
+  // transition, fault log): all inside ticks, none of it allocates.
+  const ExperimentConfig cfg = load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                                                      {"run.duration_s=4", "run.window_s=1"});
+  auto m_arm = SimulatedArm::make_master(cfg);
+  auto s_arm = SimulatedArm::make_slave(cfg);
+  MasterLoopCore master(cfg, *m_arm, m_arm.get());
+  SlaveLoopCore slave(cfg, *s_arm, s_arm.get());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  alloc::reset();
+  {
+    alloc::Scope scope;
+    for (std::uint64_t k = 0; k < 4000; ++k) {
+      const double t = 1e-3 * static_cast<double>(k);
+      if (k == 500) slave.set_input_stream(t, InputStream::kEnded, "end of stream");
+      if (k == 500) master.set_input_stream(t, InputStream::kChannelLost, "channel lost");
+      if (k == 1500) slave.set_input_stream(t, InputStream::kLive, "live again");
+      if (k == 1500) master.set_input_stream(t, InputStream::kLive, "live again");
+      master.offer(t, 0.0, k == 3500 ? EnvVec(nan, 0.0, 0.0) : slave.theta_ext_hat());
+      master.tick(k);
+      if (k < 500 || k >= 1500) slave.offer(t, 0.0, k == 3000 ? Vec<2>(1e300, 0.0) : master.q_m());
+      slave.tick(k);
+    }
+  }
+  EXPECT_EQ(alloc::count(), 0u);
+  EXPECT_EQ(alloc::malloc_count(), 0u);
+  EXPECT_TRUE(master.faulted());
+  EXPECT_TRUE(slave.faulted());
+  EXPECT_EQ(slave.transitions(), 3u);   // safe_hold, normal, fault
+  EXPECT_EQ(master.transitions(), 3u);  // estimate_stale, normal, fault
 }
 
 TEST(AllocCounter, FixedRateLoopAllocatesNothingPerTick) {

@@ -118,9 +118,10 @@ TEST(NodeCoresMatchSimulator, SmoothDelaysLossAndLatestArrivalPolicy) {
                             "channel.forward.loss=0.2", "channel.policy=latest_arrival", "run.seed=7"}));
 }
 
-TEST(NodeCoresMatchSimulator, DivergenceIsReportedLikeTheSimulator) {
-  // The printed adaptive law diverges (digest C3): the node core of the side whose value left the
-  // bound stops at the same step with the simulator's message.
+TEST(NodeCoresMatchSimulator, RunAwayIsStoppedLikeTheSimulator) {
+  // The printed adaptive law runs away (digest C3): a safety check stops it (a joint-velocity
+  // limit or the divergence bound). The node core of the side that tripped latches the same
+  // fault at the same step, with the simulator's message.
   const ExperimentConfig cfg = config({"master.adaptive_law=printed", "slave.adaptive_law=printed",
                                        "run.duration_s=120", "run.window_s=10"});
   ClosedLoopSim sim(cfg);
@@ -129,16 +130,19 @@ TEST(NodeCoresMatchSimulator, DivergenceIsReportedLikeTheSimulator) {
   for (; k < sim.total_steps(); ++k) {
     const bool ok = sim.step();
     nodes.tick(k);
-    if (!ok) break;
-    ASSERT_FALSE(nodes.master.diverged() || nodes.slave.diverged()) << "a node core diverged alone at step " << k;
+    ASSERT_EQ(sim.faulted(), nodes.master.faulted() || nodes.slave.faulted()) << "step " << k;
+    ASSERT_EQ(sim.diverged(), nodes.master.diverged() || nodes.slave.diverged()) << "step " << k;
+    if (!ok || sim.faulted()) break;
   }
-  ASSERT_TRUE(sim.diverged()) << "the printed law did not diverge in 120 s: pick another diverging setting";
-  EXPECT_GE(k, 10u) << "diverged at once: " << sim.divergence();  // a real run-away, not a bad start
-  const std::string& why = sim.divergence();
-  const bool master_value = why.rfind("q_m", 0) == 0 || why.rfind("qdot_m", 0) == 0 || why.rfind("q_d", 0) == 0 ||
-                            why.rfind("tau_m", 0) == 0 || why.rfind("theta_m_hat", 0) == 0;
-  const auto& side_div = master_value ? nodes.master.divergence() : nodes.slave.divergence();
-  EXPECT_EQ(side_div, why);
+  ASSERT_TRUE(sim.faulted()) << "the printed law was not stopped in 120 s: pick another run-away setting";
+  EXPECT_GE(k, 10u) << "stopped at once: " << sim.fault();  // a real run-away, not a bad start
+  const std::string why = sim.fault();
+  const bool master_side = why.rfind("master: ", 0) == 0;
+  ASSERT_TRUE(master_side || why.rfind("slave: ", 0) == 0) << why;
+  EXPECT_EQ(why, master_side ? "master: " + nodes.master.fault() : "slave: " + nodes.slave.fault());
+  if (master_side) {
+    EXPECT_EQ(sim.divergence(), nodes.master.divergence());
+  }
 }
 
 }  // namespace

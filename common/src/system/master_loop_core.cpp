@@ -4,9 +4,9 @@
 
 #include "teleop/util/array_eigen.hpp"
 
-#include "teleop/system/divergence.hpp"
-
 namespace teleop {
+
+const std::string MasterLoopCore::kNoFault;
 
 MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm)
     : bound_(cfg.run.divergence_bound),
@@ -15,49 +15,106 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       sim_arm_(sim_arm),
       side_(cfg, dt_),
       input_(cfg.channel.policy),
-      report_(cfg.run) {}
+      report_(cfg.run),
+      q_min_(to_vec(cfg.safety.master.q_min)),
+      q_max_(to_vec(cfg.safety.master.q_max)),
+      qdot_max_(to_vec(cfg.safety.master.qdot_max)),
+      deadline_(cfg.safety.driver_deadline_periods),
+      limiter_(to_vec(cfg.safety.master.tau_max)),
+      hold_(side_.model(), to_vec(cfg.safety.hold_kp), to_vec(cfg.safety.hold_kd)),
+      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_),
+      theta_good_(side_.theta_m_hat()) {}
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const EnvVec& theta_ext_hat) {
   return input_.offer(t_send, sample_delay, theta_ext_hat);
 }
 
+void MasterLoopCore::set_input_stream(double t, InputStream s, const char* reason) {
+  if (s == stream_) return;
+  stream_ = s;
+  safety_.transition(t, s == InputStream::kLive ? SafetyState::kNormal : SafetyState::kEstimateStale, reason);
+}
+
+void MasterLoopCore::check_state(double t, const ArmState& ms) {
+  // The simulator's divergence order first (q_m, qdot_m), then the safety limits.
+  safety_.check_finite_bound(t, "q_m", ms.q, bound_) || safety_.check_finite_bound(t, "qdot_m", ms.qdot, bound_) ||
+      safety_.check_finite_bound(t, "tau_hum", ms.tau_interaction, bound_) ||
+      safety_.check_stale(t, ms.periods_since_update, deadline_) ||
+      safety_.check_range(t, "q_m", ms.q, q_min_, q_max_) || safety_.check_abs(t, "qdot_m", ms.qdot, qdot_max_);
+}
+
+MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
+  const EnvVec* rx = input_.current();
+  if (rx && safety_.check_finite_bound(t, "theta_ext_rx", *rx, bound_)) return JVec::Zero();
+  const auto mo = side_.step(ms, rx);
+  copy_to(rec_.q_d, mo.q_d);
+  copy_to(rec_.e_pm, mo.e_pm);
+  copy_to(rec_.theta_ext_rx, mo.theta_ext_used);
+  // What the step computed, in the simulator's divergence order, before anything is written.
+  if (safety_.check_finite_bound(t, "q_d", mo.q_d, bound_) ||
+      safety_.check_finite_bound(t, "qdot_d", mo.qdot_d, bound_) ||
+      safety_.check_finite_bound(t, "tau_m", mo.tau_m, bound_) ||
+      safety_.check_finite_bound(t, "theta_m_hat", side_.theta_m_hat(), bound_))
+    return JVec::Zero();
+  theta_good_ = side_.theta_m_hat();
+  return mo.tau_actuator;  // -tau_m (2.15)
+}
+
 const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ms = arm_.read();
-  const auto mo = side_.step(ms, input_.current());
-  arm_.write(mo.tau_actuator);  // -tau_m (2.15)
-  q_m_ = ms.q;
-
-  rec_.t = t;
-  copy_to(rec_.q_d, mo.q_d);
-  copy_to(rec_.q_m, ms.q);
-  copy_to(rec_.e_pm, mo.e_pm);
-  copy_to(rec_.tau_hum, ms.tau_interaction);
-  copy_to(rec_.tau_m, mo.tau_m);
-  copy_to(rec_.theta_ext_rx, mo.theta_ext_used);
-  copy_to(rec_.theta_m_hat, side_.theta_m_hat());
-  rec_.delay_bwd_sample = input_.last_sample_delay();
-  rec_.delay_bwd_eff = input_.age(t);
-  report_.observe(rec_, dt_);
-
-  check_divergence(ms);
+  check_state(t, ms);
+  JVec tau_act = safety_.faulted() ? JVec::Zero() : track(t, ms);
+  if (safety_.faulted()) {  // from the faulting tick on: hold where the arm was (zero if not finite)
+    if (!fault_hold_set_) q_fault_ = ms.q;
+    fault_hold_set_ = true;
+    tau_act = hold_.torque(ms.q, ms.qdot, q_fault_, theta_good_);
+  }
+  if (safety_.state() == SafetyState::kEstimateStale) ++stale_ticks_;
+  const JVec tau_applied = limiter_.saturate(tau_act);  // safety.master.tau_max
+  arm_.write(tau_applied);
+  if (ms.q.allFinite()) q_m_ = ms.q;
+  record(t, ms, tau_act, tau_applied);
   if (sim_arm_) sim_arm_->advance(dt_);
   return rec_;
 }
 
-void MasterLoopCore::check_divergence(const ArmState& ms) {
-  if (!divergence_.empty()) return;
-  const double bound = bound_, t = rec_.t;
-  const Eigen::Map<const Vec<kArmJoints>> tau_m(rec_.tau_m.data()), q_d(rec_.q_d.data());
-  // The simulator's order, restricted to the master's values.
-  diverged_entry("q_m", ms.q, t, bound, divergence_) || diverged_entry("qdot_m", ms.qdot, t, bound, divergence_) ||
-      diverged_entry("q_d", q_d, t, bound, divergence_) || diverged_entry("tau_m", tau_m, t, bound, divergence_) ||
-      diverged_entry("theta_m_hat", side_.theta_m_hat(), t, bound, divergence_);
+void MasterLoopCore::record(double t, const ArmState& ms, const JVec& tau_act, const JVec& tau_applied) {
+  rec_.t = t;
+  if (safety_.faulted()) {  // the target is frozen where it was
+    copy_to(rec_.q_d, side_.target().q_d);
+    copy_to(rec_.e_pm, ms.q - side_.target().q_d);
+  }
+  copy_to(rec_.q_m, ms.q);
+  copy_to(rec_.tau_hum, ms.tau_interaction);
+  copy_to(rec_.tau_m, -tau_act);  // the command before saturation, as tau_m (2.15)
+  copy_to(rec_.theta_m_hat, side_.theta_m_hat());
+  rec_.delay_bwd_sample = input_.last_sample_delay();
+  rec_.delay_bwd_eff = input_.age(rec_.t);
+  report_.observe(rec_, dt_);
+  row_.rec = rec_;
+  copy_to(row_.qdot, ms.qdot);
+  copy_to(row_.tau_applied, tau_applied);
+  row_.periods_since_update = ms.periods_since_update;
+  row_.state = safety_.state();
+  safety_.end_tick(row_);
+}
+
+nlohmann::json MasterLoopCore::safety_json() const {
+  nlohmann::json j = safety_.to_json();
+  j["stream"] = to_string(stream_);
+  j["estimate_stale"] = safety_.state() == SafetyState::kEstimateStale;
+  j["estimate_stale_ticks"] = stale_ticks_;
+  j["saturated_ticks"] = limiter_.saturated();
+  j["tau_max"] = nlohmann::json::array();
+  for (int i = 0; i < kArmJoints; ++i) j["tau_max"].push_back(limiter_.tau_max()(i));
+  return j;
 }
 
 nlohmann::json MasterLoopCore::report_json() const {
   nlohmann::json j = report_.to_json();
   input_.annotate(j["delay_bwd"]);
+  j["safety"] = safety_json();
   return j;
 }
 

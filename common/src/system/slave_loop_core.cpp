@@ -1,12 +1,13 @@
 #include "teleop/system/slave_loop_core.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "teleop/util/array_eigen.hpp"
 
-#include "teleop/system/divergence.hpp"
-
 namespace teleop {
+
+const std::string SlaveLoopCore::kNoFault;
 
 SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm)
     : bound_(cfg.run.divergence_bound),
@@ -15,49 +16,139 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       sim_arm_(sim_arm),
       side_(cfg, dt_),
       input_(cfg.channel.policy),
-      report_(cfg.run) {}
+      report_(cfg.run),
+      q_min_(to_vec(cfg.safety.slave.q_min)),
+      q_max_(to_vec(cfg.safety.slave.q_max)),
+      qdot_max_(to_vec(cfg.safety.slave.qdot_max)),
+      q_m_min_(to_vec(cfg.safety.master.q_min)),
+      q_m_max_(to_vec(cfg.safety.master.q_max)),
+      deadline_(cfg.safety.driver_deadline_periods),
+      limiter_(to_vec(cfg.safety.slave.tau_max)),
+      hold_(side_.model(), to_vec(cfg.safety.hold_kp), to_vec(cfg.safety.hold_kd)),
+      ramp_(cfg.safety.ramp_s),
+      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_),
+      theta_good_(side_.theta_s_hat()) {}
 
 bool SlaveLoopCore::offer(double t_send, double sample_delay, const JVec& q_m) {
   return input_.offer(t_send, sample_delay, q_m);
 }
 
+void SlaveLoopCore::set_input_stream(double t, InputStream s, const char* reason) {
+  if (s == stream_) return;
+  stream_ = s;
+  if (safety_.faulted()) return;  // the fault hold is final
+  if (s != InputStream::kLive) {
+    resume_pending_ = false;
+    ramp_.stop();
+    if (safety_.state() != SafetyState::kSafeHold) hold_set_ = false;  // hold where the arm is at entry
+    safety_.transition(t, SafetyState::kSafeHold, reason);
+  } else if (safety_.state() == SafetyState::kSafeHold) {
+    resume_pending_ = true;  // leave at the first sample accepted from now on
+    accepted_at_resume_ = input_.receiver().accepted();
+    std::snprintf(resume_reason_.data(), resume_reason_.size(), "%s", reason ? reason : "");
+  }
+}
+
+void SlaveLoopCore::check_state(double t, const ArmState& ss) {
+  // The simulator's divergence order first (q_s, qdot_s), then the safety limits.
+  safety_.check_finite_bound(t, "q_s", ss.q, bound_) || safety_.check_finite_bound(t, "qdot_s", ss.qdot, bound_) ||
+      safety_.check_finite_bound(t, "tau_ext", ss.tau_interaction, bound_) ||
+      safety_.check_stale(t, ss.periods_since_update, deadline_) ||
+      safety_.check_range(t, "q_s", ss.q, q_min_, q_max_) || safety_.check_abs(t, "qdot_s", ss.qdot, qdot_max_);
+}
+
+SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
+  const JVec* rx = input_.current();
+  if (rx && (safety_.check_finite_bound(t, "q_m_rx", *rx, bound_) ||
+             safety_.check_range(t, "q_m_rx", *rx, q_m_min_, q_m_max_)))
+    return JVec::Zero();
+  JVec q_ref;
+  if (rx) q_ref = ramp_.blend(t, *rx);  // the received q_m, or the ramp towards it after a hold
+  const auto so = side_.step(ss, rx ? &q_ref : nullptr);
+  q_ref_ = so.q_m_rx;
+  tau_ext_hat_ = so.tau_ext_hat;
+  copy_to(rec_.e_ps, so.e_ps);
+  // What the step computed, in the simulator's divergence order, before anything is written.
+  if (safety_.check_finite_bound(t, "tau_s", so.tau_s, bound_) ||
+      safety_.check_finite_bound(t, "theta_s_hat", side_.theta_s_hat(), bound_) ||
+      safety_.check_finite_bound(t, "theta_ext_hat", side_.theta_ext_hat(), bound_) ||
+      safety_.check_finite_bound(t, "v", side_.filter_v(), bound_))
+    return JVec::Zero();
+  theta_good_ = side_.theta_s_hat();
+  return so.tau_s;  // (3.28)
+}
+
 const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ss = arm_.read();
-  const auto so = side_.step(ss, input_.current());
-  arm_.write(so.tau_s);  // (3.28)
+  check_state(t, ss);
+  if (!safety_.faulted() && resume_pending_ && input_.receiver().accepted() > accepted_at_resume_) {
+    resume_pending_ = false;
+    safety_.transition(t, SafetyState::kNormal, resume_reason_.data());
+    if (hold_set_) ramp_.start(t, q_hold_);  // from the held position to the live one over safety.ramp_s
+  }
 
+  JVec tau_cmd = JVec::Zero();
+  if (!safety_.faulted() && safety_.state() == SafetyState::kSafeHold) {
+    if (!hold_set_) q_hold_ = ss.q;
+    hold_set_ = true;
+    side_.hold_step(ss, q_hold_);  // adaptation and estimator frozen
+    q_ref_ = q_hold_;
+    tau_ext_hat_ = side_.estimator().torque_estimate(ss.q, ss.qdot);
+    copy_to(rec_.e_ps, ss.q - q_hold_);
+    tau_cmd = hold_.torque(ss.q, ss.qdot, q_hold_, theta_good_);
+  } else if (!safety_.faulted()) {
+    tau_cmd = track(t, ss);
+  }
+  if (safety_.faulted()) {  // from the faulting tick on: hold where the arm was (zero if not finite)
+    if (!fault_hold_set_) q_fault_ = ss.q;
+    fault_hold_set_ = true;
+    q_ref_ = q_fault_;
+    copy_to(rec_.e_ps, ss.q - q_fault_);
+    tau_cmd = hold_.torque(ss.q, ss.qdot, q_fault_, theta_good_);
+  }
+  const JVec tau_applied = limiter_.saturate(tau_cmd);  // safety.slave.tau_max
+  arm_.write(tau_applied);
+  side_.set_applied_torque(tau_applied);
+  record(t, ss, tau_cmd, tau_applied);
+  if (sim_arm_) sim_arm_->advance(dt_);
+  return rec_;
+}
+
+void SlaveLoopCore::record(double t, const ArmState& ss, const JVec& tau_cmd, const JVec& tau_applied) {
   rec_.t = t;
   copy_to(rec_.q_s, ss.q);
-  copy_to(rec_.q_m_rx, so.q_m_rx);
-  copy_to(rec_.e_ps, so.e_ps);
-  copy_to(rec_.tau_s, so.tau_s);
+  copy_to(rec_.q_m_rx, q_ref_);
+  copy_to(rec_.tau_s, tau_cmd);
   copy_to(rec_.tau_ext, ss.tau_interaction);
-  copy_to(rec_.tau_ext_hat, so.tau_ext_hat);
+  copy_to(rec_.tau_ext_hat, tau_ext_hat_);
   copy_to(rec_.theta_ext_hat, side_.theta_ext_hat());
   copy_to(rec_.theta_s_hat, side_.theta_s_hat());
   rec_.delay_fwd_sample = input_.last_sample_delay();
   rec_.delay_fwd_eff = input_.age(t);
   report_.observe(rec_, dt_);
-
-  check_divergence(ss);
-  if (sim_arm_) sim_arm_->advance(dt_);
-  return rec_;
+  row_.rec = rec_;
+  copy_to(row_.qdot, ss.qdot);
+  copy_to(row_.tau_applied, tau_applied);
+  row_.periods_since_update = ss.periods_since_update;
+  row_.state = safety_.state();
+  safety_.end_tick(row_);
 }
 
-void SlaveLoopCore::check_divergence(const ArmState& ss) {
-  if (!divergence_.empty()) return;
-  const double bound = bound_, t = rec_.t;
-  const Eigen::Map<const Vec<kArmJoints>> tau_s(rec_.tau_s.data());
-  diverged_entry("q_s", ss.q, t, bound, divergence_) || diverged_entry("qdot_s", ss.qdot, t, bound, divergence_) ||
-      diverged_entry("tau_s", tau_s, t, bound, divergence_) ||
-      diverged_entry("theta_s_hat", side_.theta_s_hat(), t, bound, divergence_) ||
-      diverged_entry("theta_ext_hat", side_.theta_ext_hat(), t, bound, divergence_);
+nlohmann::json SlaveLoopCore::safety_json() const {
+  nlohmann::json j = safety_.to_json();
+  j["stream"] = to_string(stream_);
+  j["ramp_active"] = ramp_.active();
+  j["saturated_ticks"] = limiter_.saturated();
+  j["tau_max"] = nlohmann::json::array();
+  for (int i = 0; i < kArmJoints; ++i) j["tau_max"].push_back(limiter_.tau_max()(i));
+  return j;
 }
 
 nlohmann::json SlaveLoopCore::report_json() const {
   nlohmann::json j = report_.to_json();
   input_.annotate(j["delay_fwd"]);
+  j["safety"] = safety_json();
   return j;
 }
 

@@ -43,4 +43,9 @@ SlaveSide::Output SlaveSide::step(const ArmState& s, const JVec* q_m_rx) {
   return o;
 }
 
+void SlaveSide::hold_step(const ArmState& s, const JVec& q_ref) {
+  observer_.update(dt_, s.q, s.qdot, last_tau_s_);
+  filter_.advance(q_ref);
+}
+
 }  // namespace teleop

@@ -1,20 +1,38 @@
 #pragma once
 // MasterLoopCore: one control period of the master side, used by master_node and by the
 // in-process simulator (sim/src/closed_loop_sim.cpp): receive theta_ext_hat(t - T2) (offer), read the
-// arm, MasterSide::step (3.12), write the actuator torque -tau_m (2.15), record, report, check
-// divergence, advance the simulated plant. No DDS, no clocks: the node supplies k and arrivals.
+// arm, check it, MasterSide::step (§3.3, 3.12), check what it computed, saturate, write the
+// actuator torque -tau_m (2.15), record, report, advance the simulated plant. No DDS, no clocks:
+// the node supplies k and arrivals.
+//
+// Safety (issue 6 §1, §2): a non-finite or out-of-bound value in the tick (arm state, received
+// theta_ext_hat, target state, torque, estimate), a joint limit (safety.master.*) or a stale arm
+// state latches a fault; from that tick on the actuators get the hold torque around the position
+// at the fault, G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot (zero if the state is not finite),
+// and neither adaptation nor the target advance. Every command is saturated at
+// safety.master.tau_max.
+//
+// Operator side when the backward stream ends or is lost (set_input_stream kEnded/kChannelLost):
+// the target impedance keeps running with the last theta_ext_hat received, so the operator still
+// moves the master freely and feels the last estimated environment; the core flags this as
+// "estimate_stale" (a safety state with its transitions and tick count) until the stream is live
+// again. Nothing else changes: the master arm is never held because the slave went away.
 #include <cstdint>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "teleop/config/experiment_config.hpp"
+#include "teleop/control/hold_controller.hpp"
+#include "teleop/control/torque_limiter.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/system/delayed_input.hpp"
+#include "teleop/system/input_status.hpp"
 #include "teleop/system/master_side.hpp"
+#include "teleop/system/safety_supervisor.hpp"
 #include "teleop/util/running_stats.hpp"
 
 namespace teleop {
@@ -26,24 +44,47 @@ class MasterLoopCore {
   /// `arm` is read and written every tick; `sim_arm` (null for an external arm) is advanced by
   /// dt after each tick, as the simulator does.
   MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm);
+  MasterLoopCore(const MasterLoopCore&) = delete;
+  MasterLoopCore& operator=(const MasterLoopCore&) = delete;
 
   /// An estimate theta_ext_hat sent at t_send (its nominal experiment time) has arrived;
   /// sample_delay = arrival - send (s). Returns true if it became the one in use.
   bool offer(double t_send, double sample_delay, const EnvVec& theta_ext_hat);
   /// Tick k, t = k dt. Returns the row (master columns filled; the slave's stay NaN).
   const TelemetryRecord& tick(std::uint64_t k);
+  /// The state of the backward stream, set by the node before tick k whenever it changes
+  /// (idempotent). kEnded / kChannelLost: estimate_stale; kLive: normal. `reason` is copied.
+  void set_input_stream(double t, InputStream s, const char* reason);
 
   double dt() const { return dt_; }
-  const JVec& q_m() const { return q_m_; }  ///< measured at the last tick: what the node sends
-  bool diverged() const { return !divergence_.empty(); }
-  const std::string& divergence() const { return divergence_; }
+  const JVec& q_m() const { return q_m_; }  ///< measured at the last tick (last finite one): what the node sends
+  const MasterSide::PVec& theta_m_hat() const { return side_.theta_m_hat(); }
+  /// Divergence (the simulator's rule: non-finite or above run.divergence_bound): the run stops.
+  bool diverged() const { return safety_.diverged(); }
+  const std::string& divergence() const { return safety_.diverged() ? safety_.fault() : kNoFault; }
+  /// Any latched fault (divergence, joint limit, stale arm state): the run ends with kExitFault.
+  bool faulted() const { return safety_.faulted(); }
+  const std::string& fault() const { return safety_.fault(); }
+  /// estimate_stale or fault.
+  bool in_safe_mode() const { return safety_.state() != SafetyState::kNormal; }
+  bool estimate_stale() const { return safety_.state() == SafetyState::kEstimateStale; }
+  InputStream input_stream() const { return stream_; }
+  std::uint64_t transitions() const { return safety_.transitions(); }
+  const SafetyTransition& last_transition() const { return safety_.last_transition(); }
+  const SafetySupervisor& safety() const { return safety_; }
+  const TorqueLimiter<kArmJoints>& limiter() const { return limiter_; }
   const LatestSampleReceiver<EnvVec>& receiver() const { return input_.receiver(); }
   const RunningStats& sample_delay() const { return input_.sample_delay(); }
-  /// MasterReport keys (delay_bwd with effective and per-sample delays, dropped_stale).
+  /// The supervisor's keys plus stream, estimate_stale_ticks, saturated_ticks, tau_max.
+  nlohmann::json safety_json() const;
+  /// MasterReport keys (delay_bwd with effective and per-sample delays, dropped_stale) and "safety".
   nlohmann::json report_json() const;
 
  private:
-  void check_divergence(const ArmState& ms);
+  static const std::string kNoFault;
+  void check_state(double t, const ArmState& ms);
+  JVec track(double t, const ArmState& ms);  // normal mode: MasterSide::step and its checks
+  void record(double t, const ArmState& ms, const JVec& tau_actuator, const JVec& tau_applied);
 
   double bound_;  // run.divergence_bound
   double dt_;
@@ -54,7 +95,18 @@ class MasterLoopCore {
   MasterReport report_;
   TelemetryRecord rec_;
   JVec q_m_ = JVec::Zero();
-  std::string divergence_;
+  // safety
+  JVec q_min_, q_max_, qdot_max_;  // safety.master
+  std::uint64_t deadline_;         // safety.driver_deadline_periods
+  TorqueLimiter<kArmJoints> limiter_;
+  HoldController<kArmJoints, kArmParams> hold_;
+  SafetySupervisor safety_;
+  InputStream stream_ = InputStream::kLive;
+  std::uint64_t stale_ticks_ = 0;
+  bool fault_hold_set_ = false;
+  JVec q_fault_ = JVec::Zero();
+  MasterSide::PVec theta_good_;  // theta_m_hat of the last tick that passed the checks (G_hat)
+  FaultLogRow row_;
 };
 
 }  // namespace teleop

@@ -33,6 +33,7 @@ class MasterSide {
 
   const PVec& theta_m_hat() const { return law_.theta_hat(); }
   const TargetImpedance<kArmJoints, 5>::State& target() const { return target_.state(); }
+  const TwoLinkArm& model() const { return model_; }
 
  private:
   double dt_;

@@ -1,19 +1,35 @@
 #pragma once
 // SlaveLoopCore: one control period of the slave side, used by slave_node and by the simulator
-// (sim/src/closed_loop_sim.cpp): receive q_m(t - T1) (offer), read the arm, SlaveSide::step
-// (reference filter, estimator 3.38 - 3.44, controller 3.28), write tau_s, record, report, check
-// divergence, advance the simulated plant. No DDS, no clocks.
+// (sim/src/closed_loop_sim.cpp): receive q_m(t - T1) (offer), read the arm, check it, SlaveSide::step
+// (reference filter, estimator 3.38 - 3.44, controller 3.28), check what it computed, saturate,
+// write tau_s, record, report, advance the simulated plant. No DDS, no clocks.
+//
+// Safety (issue 6 §1, §2): a non-finite or out-of-bound value in the tick (arm state, received
+// q_m, filter, estimates, torque), a joint limit (safety.slave.q_min/q_max/qdot_max) or a stale
+// arm state latches a fault; from that tick on the arm gets the hold torque around the position
+// at the fault, G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot (zero if the state is not finite),
+// and nothing adapts any more. When the input stream ends or is lost (set_input_stream) the slave
+// holds the same way with adaptation and estimator frozen (the theta_ext_hat it sends back is the
+// frozen one); once the stream is live again and a new sample has been accepted, it tracks again
+// with the filter input ramped from the held position to the received one over safety.ramp_s.
+// Every command is saturated at safety.slave.tau_max.
+#include <array>
 #include <cstdint>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "teleop/config/experiment_config.hpp"
+#include "teleop/control/hold_controller.hpp"
+#include "teleop/control/reference_ramp.hpp"
+#include "teleop/control/torque_limiter.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/system/delayed_input.hpp"
+#include "teleop/system/input_status.hpp"
+#include "teleop/system/safety_supervisor.hpp"
 #include "teleop/system/slave_side.hpp"
 #include "teleop/util/running_stats.hpp"
 
@@ -24,24 +40,48 @@ class SlaveLoopCore {
   using JVec = Vec<kArmJoints>;
 
   SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm);
+  SlaveLoopCore(const SlaveLoopCore&) = delete;
+  SlaveLoopCore& operator=(const SlaveLoopCore&) = delete;
 
   /// q_m sent at t_send (nominal experiment time) has arrived; sample_delay = arrival - send.
   bool offer(double t_send, double sample_delay, const JVec& q_m);
   /// Tick k, t = k dt. Returns the row (slave columns filled; the master's stay NaN).
   const TelemetryRecord& tick(std::uint64_t k);
+  /// The state of the forward stream, set by the node before tick k whenever it changes
+  /// (idempotent). kEnded / kChannelLost: safe hold; kLive: back to tracking after the next
+  /// accepted sample. `reason` is copied (up to 95 characters). t = experiment time.
+  void set_input_stream(double t, InputStream s, const char* reason);
 
   double dt() const { return dt_; }
-  /// theta_ext_hat after the last tick (3.38): what the node sends back.
+  /// theta_ext_hat after the last tick (3.38): what the node sends back (frozen in safe mode).
   const EnvVec& theta_ext_hat() const { return side_.theta_ext_hat(); }
-  bool diverged() const { return !divergence_.empty(); }
-  const std::string& divergence() const { return divergence_; }
+  const SlaveSide::PVec& theta_s_hat() const { return side_.theta_s_hat(); }
+  /// The reference-filter input of the last tick: q_m(t - T1), the ramp towards it, or the hold.
+  const JVec& reference_input() const { return q_ref_; }
+  /// Divergence (the simulator's rule: non-finite or above run.divergence_bound): the run stops.
+  bool diverged() const { return safety_.diverged(); }
+  const std::string& divergence() const { return safety_.diverged() ? safety_.fault() : kNoFault; }
+  /// Any latched fault (divergence, joint limit, stale arm state): the run ends with kExitFault.
+  bool faulted() const { return safety_.faulted(); }
+  const std::string& fault() const { return safety_.fault(); }
+  bool in_safe_mode() const { return safety_.state() != SafetyState::kNormal; }
+  InputStream input_stream() const { return stream_; }
+  std::uint64_t transitions() const { return safety_.transitions(); }
+  const SafetyTransition& last_transition() const { return safety_.last_transition(); }
+  const SafetySupervisor& safety() const { return safety_; }
+  const TorqueLimiter<kArmJoints>& limiter() const { return limiter_; }
   const LatestSampleReceiver<JVec>& receiver() const { return input_.receiver(); }
   const RunningStats& sample_delay() const { return input_.sample_delay(); }
-  /// SlaveReport keys (delay_fwd with effective and per-sample delays, dropped_stale).
+  /// The supervisor's keys plus stream, saturated_ticks, tau_max, ramp_active.
+  nlohmann::json safety_json() const;
+  /// SlaveReport keys (delay_fwd with effective and per-sample delays, dropped_stale) and "safety".
   nlohmann::json report_json() const;
 
  private:
-  void check_divergence(const ArmState& ss);
+  static const std::string kNoFault;
+  void check_state(double t, const ArmState& ss);
+  JVec track(double t, const ArmState& ss);  // normal mode: SlaveSide::step and its checks
+  void record(double t, const ArmState& ss, const JVec& tau_cmd, const JVec& tau_applied);
 
   double bound_;  // run.divergence_bound
   double dt_;
@@ -51,7 +91,23 @@ class SlaveLoopCore {
   DelayedInput<JVec> input_;
   SlaveReport report_;
   TelemetryRecord rec_;
-  std::string divergence_;
+  // safety
+  JVec q_min_, q_max_, qdot_max_;        // safety.slave
+  JVec q_m_min_, q_m_max_;               // safety.master: the range of a received q_m
+  std::uint64_t deadline_;               // safety.driver_deadline_periods
+  TorqueLimiter<kArmJoints> limiter_;
+  HoldController<kArmJoints, kArmParams> hold_;
+  ReferenceRamp<kArmJoints> ramp_;
+  SafetySupervisor safety_;
+  InputStream stream_ = InputStream::kLive;
+  bool resume_pending_ = false;          // live again: leave the hold at the next accepted sample
+  std::uint64_t accepted_at_resume_ = 0;
+  std::array<char, 96> resume_reason_{};
+  bool hold_set_ = false, fault_hold_set_ = false;
+  JVec q_hold_ = JVec::Zero(), q_fault_ = JVec::Zero(), q_ref_ = JVec::Zero();
+  SlaveSide::PVec theta_good_;           // theta_s_hat of the last tick that passed the checks (G_hat)
+  JVec tau_ext_hat_ = JVec::Zero();
+  FaultLogRow row_;
 };
 
 }  // namespace teleop

@@ -28,13 +28,24 @@ class SlaveSide {
 
   SlaveSide(const ExperimentConfig& cfg, double dt);
 
-  /// One control period. q_m_rx: latest received master position, or nullptr before the first
-  /// arrives (then the master's configured initial position is used). Estimate first, then torque.
+  /// One control period. q_m_rx: latest received master position (or the ramp towards it after
+  /// a safe mode), or nullptr before the first arrives (then the master's configured initial
+  /// position is used). Estimate first, then torque.
   Output step(const ArmState& measured, const JVec* q_m_rx);
+  /// A period in safe mode (issue 6 §2): adaptation (theta_s_hat) and the estimator
+  /// (theta_ext_hat) are frozen; the reference filter is driven by q_ref (the held position) so
+  /// that it is at rest there when tracking resumes; the momentum observer keeps integrating.
+  void hold_step(const ArmState& measured, const JVec& q_ref);
+  /// The torque that actually reached the arm this period (saturated, or the safe torque): the
+  /// momentum observer's input for the next period.
+  void set_applied_torque(const JVec& tau) { last_tau_s_ = tau; }
 
   const PVec& theta_s_hat() const { return law_.theta_hat(); }
   const EnvVec& theta_ext_hat() const { return estimator_.theta_hat(); }
   const EnvironmentEstimator<kArmJoints>& estimator() const { return estimator_; }
+  const TwoLinkArm& model() const { return model_; }
+  /// Filtered reference velocity (H_r output), for the safety checks.
+  JVec filter_v() const { return filter_.v(); }
 
  private:
   double dt_;

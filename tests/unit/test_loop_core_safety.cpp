@@ -1,0 +1,306 @@
+// The loop cores' safety layer (issue 6 §1, §2), through a recording arm driver: whatever arrives
+// or is measured, every command that reaches the arm is finite and within tau_max; a fault holds
+// with adaptation frozen bit for bit; a stream end holds, a resume leaves only after a new sample
+// and ramps the filter input without a jump; the master keeps the last estimate and flags it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "teleop/config/config_loader.hpp"
+#include "teleop/system/master_loop_core.hpp"
+#include "teleop/system/slave_loop_core.hpp"
+#include "teleop/util/array_eigen.hpp"
+
+namespace teleop {
+namespace {
+
+using V2 = Vec<2>;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+ExperimentConfig config(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> sets = {"run.duration_s=10", "run.window_s=2"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml", sets);
+}
+
+// Forwards to a simulated arm, records every command, and can corrupt what it reports.
+class RecordingDriver final : public ArmDriver {
+ public:
+  explicit RecordingDriver(SimulatedArm& arm) : arm_(arm) {}
+  ArmState read() override {
+    ArmState s = arm_.read();
+    if (corrupt) corrupt(s);
+    return s;
+  }
+  void write(const V2& tau) override {
+    written.push_back(tau);
+    arm_.write(tau);
+  }
+  std::function<void(ArmState&)> corrupt;
+  std::vector<V2> written;
+
+ private:
+  SimulatedArm& arm_;
+};
+
+template <int P>
+bool same_bits(const Vec<P>& a, const Vec<P>& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * P) == 0; }
+
+void expect_bounded(const std::vector<V2>& written, const JointArray& tau_max) {
+  ASSERT_FALSE(written.empty());
+  for (std::size_t k = 0; k < written.size(); ++k)
+    for (int j = 0; j < 2; ++j) {
+      ASSERT_TRUE(std::isfinite(written[k](j))) << "tick " << k;
+      ASSERT_LE(std::fabs(written[k](j)), tau_max[static_cast<std::size_t>(j)]) << "tick " << k;
+    }
+}
+
+// The slave fed with the master's initial position, then one bad sample at tick 500.
+struct SlaveRig {
+  explicit SlaveRig(const ExperimentConfig& c)
+      : cfg(c), arm(SimulatedArm::make_slave(cfg)), driver(*arm), core(cfg, driver, arm.get()) {}
+  double t(std::uint64_t k) const { return static_cast<double>(k) * core.dt(); }
+  V2 live(double t) const { return V2(0.01 * std::sin(t), 0.01 * std::cos(t)); }  // a master motion
+  ExperimentConfig cfg;
+  std::unique_ptr<SimulatedArm> arm;
+  RecordingDriver driver;
+  SlaveLoopCore core;
+};
+
+void run_with_bad_sample(const ExperimentConfig& cfg, double bad, const char* expect_what, bool expect_diverged) {
+  SlaveRig r(cfg);
+  for (std::uint64_t k = 0; k < 1500; ++k) {
+    const double t = r.t(k);
+    r.core.offer(t, 0.0, k == 500 ? V2(bad, 0.0) : r.live(t));
+    r.core.tick(k);
+    ASSERT_EQ(r.core.faulted(), k >= 500) << "tick " << k;
+  }
+  expect_bounded(r.driver.written, cfg.safety.slave.tau_max);
+  EXPECT_EQ(r.core.fault().rfind(expect_what, 0), 0u) << r.core.fault();
+  EXPECT_EQ(r.core.diverged(), expect_diverged);
+  const auto j = r.core.safety_json();
+  EXPECT_EQ(j["state"], "fault");
+  EXPECT_NEAR(j["fault"]["t"].get<double>(), 0.5, 1e-12);
+  EXPECT_EQ(j["fault_log"]["rows"].size(), cfg.safety.fault_log_ticks);
+  // The hold after the fault: the arm stays near where it was (no run-away), torque small.
+  EXPECT_LT((r.arm->read().q - r.core.reference_input()).cwiseAbs().maxCoeff(), 0.1);
+}
+
+TEST(SlaveSafety, ReceivedOutOfRangePositionNeverReachesTheArm) {
+  run_with_bad_sample(config(), 3.0, "q_m_rx[1] = 3 at t = 0.5 s (limit [-2.9, 2.9])", false);  // safety.master.q_max
+  run_with_bad_sample(config(), 1e6, "q_m_rx[1] = 1e+06 at t = 0.5 s (bound 1000)", true);  // run.divergence_bound
+}
+
+TEST(SlaveSafety, HugeFinitePositionPastTheRangeCheckIsStoppedOnTheDivergingTick) {
+  // With joint limits wide enough to let 500 rad in, the torque of that tick is the divergence:
+  // the command of that very tick is already the safe one.
+  run_with_bad_sample(config({"safety.master.q_min=-1e7", "safety.master.q_max=1e7"}), 500.0, "tau_s[1]", true);
+}
+
+TEST(SlaveSafety, Position1e300AndNaNNeverReachTheArm) {
+  run_with_bad_sample(config(), 1e300, "q_m_rx[1] = 1e+300", true);
+  run_with_bad_sample(config(), kNaN, "q_m_rx[1] = nan", true);
+}
+
+TEST(SlaveSafety, NonFiniteArmStateGivesZeroTorqueAndFreezesAdaptation) {
+  SlaveRig r(config());
+  SlaveSide::PVec theta_at_fault;
+  EnvVec ext_at_fault;
+  for (std::uint64_t k = 0; k < 1000; ++k) {
+    if (k == 400) r.driver.corrupt = [](ArmState& s) { s.qdot(1) = kNaN; };
+    if (k == 410) r.driver.corrupt = nullptr;  // the driver recovers: the fault stays latched
+    r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
+    r.core.tick(k);
+    if (k == 400) {
+      EXPECT_EQ(r.driver.written.back(), V2::Zero());
+      theta_at_fault = r.core.theta_s_hat();
+      ext_at_fault = r.core.theta_ext_hat();
+    }
+    if (k > 400) {
+      ASSERT_TRUE(same_bits(r.core.theta_s_hat(), theta_at_fault));
+      ASSERT_TRUE(same_bits(r.core.theta_ext_hat(), ext_at_fault));
+    }
+  }
+  expect_bounded(r.driver.written, r.cfg.safety.slave.tau_max);
+  EXPECT_TRUE(r.core.diverged());
+  EXPECT_EQ(r.core.fault(), "qdot_s[2] = nan at t = 0.4 s (bound 1000)");
+}
+
+TEST(SlaveSafety, StaleArmStateAndVelocityLimitAreSafeStops) {
+  SlaveRig stale(config());
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    if (k == 100) stale.driver.corrupt = [&](ArmState& s) { s.periods_since_update = stale.cfg.safety.driver_deadline_periods; };
+    stale.core.offer(stale.t(k), 0.0, stale.live(stale.t(k)));
+    stale.core.tick(k);
+  }
+  EXPECT_TRUE(stale.core.faulted());
+  EXPECT_FALSE(stale.core.diverged());
+  EXPECT_EQ(stale.core.safety_json()["fault"]["kind"], "stale_state");
+  expect_bounded(stale.driver.written, stale.cfg.safety.slave.tau_max);
+
+  SlaveRig fast(config());
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    if (k == 100) fast.driver.corrupt = [](ArmState& s) { s.qdot(0) = 3.5; };
+    fast.core.offer(fast.t(k), 0.0, fast.live(fast.t(k)));
+    fast.core.tick(k);
+  }
+  EXPECT_EQ(fast.core.fault(), "qdot_s[1] = 3.5 at t = 0.1 s (limit [-3, 3])");
+  EXPECT_FALSE(fast.core.diverged());
+}
+
+TEST(SlaveSafety, StreamEndHoldsFrozenThenResumesWithoutAJump) {
+  // Without the thesis's Delta(t) (3 N m, which a PD hold cannot reject: see the README), the
+  // hold's static error is the environment's torque over hold_kp.
+  const ExperimentConfig cfg = config({"safety.ramp_s=0.5", "disturbance.amplitude=[0, 0]"});
+  SlaveRig r(cfg);
+  const double dt = r.core.dt();
+  std::uint64_t k = 0;
+  for (; k < 2000; ++k) {  // 2 s of tracking
+    r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
+    r.core.tick(k);
+  }
+  ASSERT_FALSE(r.core.in_safe_mode());
+  r.core.set_input_stream(r.t(k), InputStream::kEnded, "end of stream delivered");
+  r.core.set_input_stream(r.t(k), InputStream::kEnded, "again");  // idempotent
+  EXPECT_TRUE(r.core.in_safe_mode());
+  EXPECT_EQ(r.core.transitions(), 1u);
+  const SlaveSide::PVec theta = r.core.theta_s_hat();
+  const EnvVec ext = r.core.theta_ext_hat();
+  const V2 q_entry = r.arm->read().q;
+  for (; k < 4000; ++k) {  // 2 s of hold: nothing arrives
+    r.core.tick(k);
+    ASSERT_TRUE(same_bits(r.core.theta_s_hat(), theta)) << "adaptation moved in safe mode at tick " << k;
+    ASSERT_TRUE(same_bits(r.core.theta_ext_hat(), ext)) << "estimator moved in safe mode at tick " << k;
+    ASSERT_EQ(r.core.reference_input(), q_entry);
+  }
+  // Held near the entry position, against the environment's spring: |K q + C| / hold_kp at most.
+  const ArmState held = r.arm->read();
+  for (int j = 0; j < 2; ++j)
+    EXPECT_LT(std::fabs(held.q(j) - q_entry(j)), std::fabs(held.tau_interaction(j)) / cfg.safety.hold_kp[j] + 1e-4);
+  EXPECT_LT(r.arm->read().qdot.norm(), 1e-3);
+
+  // Live again: still holding until a sample has been accepted.
+  r.core.set_input_stream(r.t(k), InputStream::kLive, "stream live again");
+  for (int i = 0; i < 50; ++i, ++k) r.core.tick(k);
+  EXPECT_TRUE(r.core.in_safe_mode());
+  ASSERT_TRUE(same_bits(r.core.theta_s_hat(), theta));
+  // Samples flow: the first accepted one ends the hold; the filter input ramps.
+  V2 prev = r.core.reference_input();
+  double max_excess = -1.0;
+  const std::uint64_t k_resume = k;
+  for (; k < k_resume + 1000; ++k) {
+    const double t = r.t(k);
+    r.core.offer(t, 0.0, r.live(t));
+    r.core.tick(k);
+    const V2 step = r.core.reference_input() - prev;
+    const V2 live_step = r.live(t) - r.live(t - dt);
+    for (int j = 0; j < 2; ++j)
+      max_excess = std::max(max_excess, std::fabs(step(j)) - (std::fabs(r.live(t)(j) - q_entry(j)) * dt / 0.5 +
+                                                            std::fabs(live_step(j)) + 1e-15));
+    prev = r.core.reference_input();
+  }
+  EXPECT_LE(max_excess, 0.0);
+  EXPECT_FALSE(r.core.in_safe_mode());
+  EXPECT_EQ(r.core.reference_input(), r.live(r.t(k - 1)));  // the ramp is over: the live sample
+  EXPECT_FALSE(same_bits(r.core.theta_s_hat(), theta)) << "adaptation did not resume";
+  expect_bounded(r.driver.written, cfg.safety.slave.tau_max);
+  const auto j = r.core.safety_json();
+  ASSERT_EQ(j["transitions_total"], 2);
+  EXPECT_EQ(j["transitions"][0]["to"], "safe_hold");
+  EXPECT_EQ(j["transitions"][0]["reason"], "end of stream delivered");
+  EXPECT_NEAR(j["transitions"][0]["t"].get<double>(), 2.0, 1e-12);
+  EXPECT_EQ(j["transitions"][1]["to"], "normal");
+  EXPECT_NEAR(j["transitions"][1]["t"].get<double>(), r.t(k_resume), 1e-12);
+  EXPECT_EQ(j["safe_mode_ticks"], 2050);
+  EXPECT_FALSE(r.core.faulted());
+}
+
+TEST(SlaveSafety, ChannelLossWhileHoldingKeepsTheHoldPosition) {
+  SlaveRig r(config());
+  std::uint64_t k = 0;
+  for (; k < 500; ++k) {
+    r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
+    r.core.tick(k);
+  }
+  r.core.set_input_stream(r.t(k), InputStream::kEnded, "ended");
+  for (int i = 0; i < 200; ++i, ++k) r.core.tick(k);
+  const V2 hold = r.core.reference_input();
+  r.core.set_input_stream(r.t(k), InputStream::kChannelLost, "shaper gone");
+  for (int i = 0; i < 200; ++i, ++k) r.core.tick(k);
+  EXPECT_EQ(r.core.reference_input(), hold);
+  EXPECT_EQ(r.core.transitions(), 1u);
+  EXPECT_EQ(r.core.safety_json()["stream"], "channel_lost");
+}
+
+TEST(MasterSafety, StaleEstimateKeepsTheLastOneFlagsItAndCounts) {
+  const ExperimentConfig cfg = config();
+  auto arm = SimulatedArm::make_master(cfg);
+  RecordingDriver driver(*arm);
+  MasterLoopCore core(cfg, driver, arm.get());
+  const EnvVec last(3.0, 70.0, -0.1);
+  std::uint64_t k = 0;
+  for (; k < 1000; ++k) {
+    core.offer(k * core.dt(), 0.0, k < 999 ? EnvVec(2.0, 50.0, 0.0) : last);
+    core.tick(k);
+  }
+  core.set_input_stream(k * core.dt(), InputStream::kChannelLost, "channel_shaper gone");
+  EXPECT_TRUE(core.estimate_stale());
+  EXPECT_TRUE(core.in_safe_mode());
+  double q_d_lo = 1e9, q_d_hi = -1e9;
+  for (int i = 0; i < 2000; ++i, ++k) {
+    const TelemetryRecord& rec = core.tick(k);
+    ASSERT_EQ(to_vec(rec.theta_ext_rx), last);
+    q_d_lo = std::min(q_d_lo, rec.q_d[0]);
+    q_d_hi = std::max(q_d_hi, rec.q_d[0]);
+  }
+  EXPECT_GT(q_d_hi - q_d_lo, 1e-4) << "the target impedance stopped while the estimate was stale";
+  core.set_input_stream(k * core.dt(), InputStream::kLive, "live");
+  core.tick(k++);
+  EXPECT_FALSE(core.estimate_stale());
+  const auto j = core.safety_json();
+  EXPECT_EQ(j["estimate_stale_ticks"], 2000);
+  EXPECT_EQ(j["transitions_total"], 2);
+  EXPECT_EQ(j["transitions"][0]["to"], "estimate_stale");
+  EXPECT_EQ(j["transitions"][0]["reason"], "channel_shaper gone");
+  EXPECT_FALSE(core.faulted());
+  expect_bounded(driver.written, cfg.safety.master.tau_max);
+}
+
+TEST(MasterSafety, NonFiniteEstimateNeverReachesTheArm) {
+  const ExperimentConfig cfg = config();
+  auto arm = SimulatedArm::make_master(cfg);
+  RecordingDriver driver(*arm);
+  MasterLoopCore core(cfg, driver, arm.get());
+  for (std::uint64_t k = 0; k < 1000; ++k) {
+    core.offer(k * core.dt(), 0.0, k == 300 ? EnvVec(kNaN, 50.0, 0.0) : EnvVec(2.0, 50.0, 0.0));
+    core.tick(k);
+  }
+  EXPECT_EQ(core.fault(), "theta_ext_rx[1] = nan at t = 0.3 s (bound 1000)");
+  expect_bounded(driver.written, cfg.safety.master.tau_max);
+  EXPECT_TRUE(core.q_m().allFinite());
+}
+
+TEST(MasterSafety, SaturationIsCountedPerJoint) {
+  // A tau_max below the thesis's torques: every tick is clamped and counted, the bound holds.
+  const ExperimentConfig cfg = config({"safety.master.tau_max=[30, 50]"});
+  auto arm = SimulatedArm::make_master(cfg);
+  RecordingDriver driver(*arm);
+  MasterLoopCore core(cfg, driver, arm.get());
+  std::array<std::uint64_t, 2> over{};
+  for (std::uint64_t k = 0; k < 2000; ++k) {
+    const TelemetryRecord& rec = core.tick(k);  // tau_m: the command before saturation
+    for (std::size_t j = 0; j < 2; ++j) over[j] += std::fabs(rec.tau_m[j]) > cfg.safety.master.tau_max[j];
+  }
+  EXPECT_FALSE(core.faulted());
+  expect_bounded(driver.written, cfg.safety.master.tau_max);
+  EXPECT_EQ(core.limiter().saturated(), over);
+  EXPECT_GT(over[0], 100u);
+  EXPECT_EQ(over[1], 0u);
+}
+
+}  // namespace
+}  // namespace teleop
