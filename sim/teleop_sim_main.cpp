@@ -1,6 +1,7 @@
 // teleop_sim: the closed loop (master, delay channel, slave) in one process, deterministic for a seed.
 //   teleop_sim --config FILE [--set key.path=value ...] [--duration S] [--seed N] --out DIR
-// Exit codes: 0 ok, 1 bad command line or config, 2 I/O error, 3 the run diverged.
+// Exit codes: 0 ok, 1 bad command line or config, 2 I/O error, 3 the run diverged or a side
+// stopped safely after a fault.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -78,6 +79,10 @@ int main(int argc, char** argv) {
     std::cout << "output: " << fs::path(out_dir).string() << "/{telemetry.csv,summary.json,config.yaml}\n";
     if (sim.diverged()) {
       std::fprintf(stderr, "teleop_sim: DIVERGED: %s\n", sim.divergence().c_str());
+      return 3;
+    }
+    if (sim.faulted()) {  // a safe stop (joint limit, stale state): the side held to the end
+      std::fprintf(stderr, "teleop_sim: FAULT (safe stop): %s\n", sim.fault().c_str());
       return 3;
     }
   } catch (const std::exception& e) {

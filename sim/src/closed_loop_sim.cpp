@@ -66,6 +66,7 @@ nlohmann::json ClosedLoopSim::summary() const {
                       {"t_end_s", t()},                    {"steps", k_}};
   j.update(master_.report_json());
   j.update(slave_.report_json());
+  j["safety"] = {{"master", master_.safety_json()}, {"slave", slave_.safety_json()}};
   // The channel's part of the delay reports: what was requested, lost, and still in flight.
   auto channel = [](nlohmann::json& d, const RunningStats& req, const auto& line) {
     d["requested_mean_s"] = json_number(req.mean());
@@ -79,7 +80,15 @@ nlohmann::json ClosedLoopSim::summary() const {
   j["theta_ext_true"] = {th(0), th(1), th(2)};
   j["diverged"] = diverged();
   if (diverged()) j["divergence"] = divergence_;
+  j["faulted"] = faulted();
+  j["fault"] = faulted() ? nlohmann::json(fault()) : nlohmann::json(nullptr);
   return j;
+}
+
+std::string ClosedLoopSim::fault() const {
+  if (master_.faulted()) return "master: " + master_.fault();
+  if (slave_.faulted()) return "slave: " + slave_.fault();
+  return divergence_;  // a channel overflow
 }
 
 }  // namespace teleop

@@ -22,6 +22,11 @@ set_tests_properties(sim_cli.config_error_exit_status PROPERTIES WILL_FAIL TRUE 
 add_test(NAME sim_cli.short_run_writes_outputs
          COMMAND sh -c "${SIM} --config ${CFG} --duration 2 --quiet --out ${OUT}/ok && test -s ${OUT}/ok/telemetry.csv && test -s ${OUT}/ok/summary.json && test -s ${OUT}/ok/config.yaml")
 set_tests_properties(sim_cli.short_run_writes_outputs PROPERTIES LABELS sim)
-add_test(NAME sim_cli.printed_sign_reports_divergence
-         COMMAND sh -c "${SIM} --config ${CFG} --duration 5 --quiet --set master.adaptive_law=printed --out ${OUT}/div; test $? -eq 3 && grep -q '\"diverged\": true' ${OUT}/div/summary.json")
-set_tests_properties(sim_cli.printed_sign_reports_divergence PROPERTIES LABELS sim)
+# The printed sign runs away and is stopped by the safety layer: exit 3, the fault in summary.json.
+add_test(NAME sim_cli.printed_sign_reports_fault
+         COMMAND sh -c "${SIM} --config ${CFG} --duration 5 --quiet --set master.adaptive_law=printed --out ${OUT}/div; test $? -eq 3 && grep -q '\"faulted\": true' ${OUT}/div/summary.json")
+set_tests_properties(sim_cli.printed_sign_reports_fault PROPERTIES LABELS sim)
+# A safe stop (joint-velocity limit) is not a divergence: the run goes to its end, holding, and exits 3.
+add_test(NAME sim_cli.safe_stop_exits_3
+         COMMAND sh -c "${SIM} --config ${CFG} --duration 2 --quiet --set safety.slave.qdot_max=0.001 --out ${OUT}/stop; test $? -eq 3 && grep -q '\"diverged\": false' ${OUT}/stop/summary.json && grep -q '\"t_end_s\": 2.0' ${OUT}/stop/summary.json")
+set_tests_properties(sim_cli.safe_stop_exits_3 PROPERTIES LABELS sim)

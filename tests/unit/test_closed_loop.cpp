@@ -53,15 +53,28 @@ TEST(ClosedLoop, Case1DesiredTrajectoryBandMatchesThesisOnceConverged) {
   }
 }
 
-TEST(ClosedLoop, PrintedAdaptiveLawSignDiverges) {
+// The printed sign runs away within a second; the safety layer stops it (a joint-velocity limit
+// or the divergence bound, whichever trips first) and the run ends as a fault.
+TEST(ClosedLoop, PrintedAdaptiveLawSignRunsAwayAndIsStopped) {
   const auto s = run(load("case1_sine.yaml", {"run.duration_s=10", "master.adaptive_law=printed"}));
-  EXPECT_TRUE(s["diverged"].get<bool>());
-  EXPECT_LT(s["t_end_s"].get<double>(), 10.0);
+  EXPECT_TRUE(s["faulted"].get<bool>());
+  EXPECT_LT(s["safety"]["master"]["fault"]["t"].get<double>(), 1.0);
 }
 
-TEST(ClosedLoop, PrintedSlaveAdaptiveLawSignDiverges) {
+TEST(ClosedLoop, PrintedSlaveAdaptiveLawSignRunsAwayAndIsStopped) {
   const auto s = run(load("case1_sine.yaml", {"run.duration_s=10", "slave.adaptive_law=printed"}));
+  EXPECT_TRUE(s["faulted"].get<bool>());
+  EXPECT_LT(s["safety"]["slave"]["fault"]["t"].get<double>(), 1.0);
+}
+
+TEST(ClosedLoop, PrintedSignWithoutJointLimitsStillDiverges) {
+  // With the velocity and position limits out of the way, the divergence bound stops the run as before.
+  const auto s = run(load("case1_sine.yaml", {"run.duration_s=10", "master.adaptive_law=printed",
+                                              "safety.master.qdot_max=1e9", "safety.slave.qdot_max=1e9",
+                                              "safety.master.q_min=-1e9", "safety.master.q_max=1e9",
+                                              "safety.slave.q_min=-1e9", "safety.slave.q_max=1e9"}));
   EXPECT_TRUE(s["diverged"].get<bool>());
+  EXPECT_LT(s["t_end_s"].get<double>(), 10.0);
 }
 
 TEST(ClosedLoop, DeterministicForASeedAndDifferentForAnother) {

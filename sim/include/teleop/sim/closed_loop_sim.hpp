@@ -23,14 +23,16 @@ class ClosedLoopSim {
   using JVec = Vec<kArmJoints>;
   explicit ClosedLoopSim(const ExperimentConfig& cfg);
 
-  /// One control period at t = step_index * dt. Returns false once a state diverged.
+  /// One control period at t = step_index * dt. Returns false once a state diverged (the
+  /// simulator's rule); after any other fault (a joint limit: safe stop) the run goes on with
+  /// the faulted side holding, and ends with faulted() true.
   bool step();
   /// Run to the configured duration (or divergence), streaming decimated rows to `telemetry`
   /// (may be null) and calling `progress(t)` once per simulated second (may be empty).
   void run(TelemetryWriter* telemetry, const std::function<void(double)>& progress = {});
 
-  /// Summary keys of both sides plus the run and channel keys; wall_s/realtime_factor are added
-  /// by the caller that measured them.
+  /// Summary keys of both sides plus the run and channel keys, "safety": {master, slave} and
+  /// faulted/fault; wall_s/realtime_factor are added by the caller that measured them.
   nlohmann::json summary() const;
 
   double t() const { return static_cast<double>(k_) * dt_; }
@@ -38,6 +40,16 @@ class ClosedLoopSim {
   std::uint64_t total_steps() const { return n_steps_; }
   bool diverged() const { return !divergence_.empty(); }
   const std::string& divergence() const { return divergence_; }
+  /// A side latched a fault (divergence included): teleop_sim exits with kExitFault.
+  bool faulted() const { return diverged() || master_.faulted() || slave_.faulted(); }
+  /// "" or the first side's fault message ("master: ..." / "slave: ...").
+  std::string fault() const;
+  /// The two loop cores, for tests that drive the stream state (set_input_stream) in process;
+  /// the simulator itself always has live streams.
+  MasterLoopCore& master_core() { return master_; }
+  SlaveLoopCore& slave_core() { return slave_; }
+  const MasterLoopCore& master_core() const { return master_; }
+  const SlaveLoopCore& slave_core() const { return slave_; }
   /// Both sides' columns of the last step.
   const TelemetryRecord& last_record() const { return rec_; }
 
