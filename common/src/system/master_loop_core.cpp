@@ -92,22 +92,14 @@ void MasterLoopCore::record(double t, const ArmState& ms, const JVec& tau_act, c
   rec_.delay_bwd_sample = input_.last_sample_delay();
   rec_.delay_bwd_eff = input_.age(rec_.t);
   report_.observe(rec_, dt_);
-  row_.rec = rec_;
-  copy_to(row_.qdot, ms.qdot);
-  copy_to(row_.tau_applied, tau_applied);
-  row_.periods_since_update = ms.periods_since_update;
-  row_.state = safety_.state();
-  safety_.end_tick(row_);
+  safety_.end_tick(rec_, ms, tau_applied);
 }
 
 nlohmann::json MasterLoopCore::safety_json() const {
-  nlohmann::json j = safety_.to_json();
+  nlohmann::json j = safety_.to_json(limiter_);
   j["stream"] = to_string(stream_);
   j["estimate_stale"] = safety_.state() == SafetyState::kEstimateStale;
   j["estimate_stale_ticks"] = stale_ticks_;
-  j["saturated_ticks"] = limiter_.saturated();
-  j["tau_max"] = nlohmann::json::array();
-  for (int i = 0; i < kArmJoints; ++i) j["tau_max"].push_back(limiter_.tau_max()(i));
   return j;
 }
 

@@ -82,12 +82,31 @@ void SafetySupervisor::end_tick(const FaultLogRow& row) {
   if (fault_.latched) log_frozen_ = true;  // the log ends with the faulting tick
 }
 
+void SafetySupervisor::end_tick(const TelemetryRecord& rec, const ArmState& measured, const Vec<kArmJoints>& tau) {
+  row_.rec = rec;
+  for (int i = 0; i < kArmJoints; ++i) {
+    row_.qdot[static_cast<std::size_t>(i)] = measured.qdot(i);
+    row_.tau_applied[static_cast<std::size_t>(i)] = tau(i);
+  }
+  row_.periods_since_update = measured.periods_since_update;
+  row_.state = state_;
+  end_tick(row_);
+}
+
 std::vector<FaultLogRow> SafetySupervisor::fault_log() const {
   std::vector<FaultLogRow> rows;
   rows.reserve(log_size_);
   const std::size_t first = (log_next_ + log_.size() - log_size_) % log_.size();
   for (std::size_t i = 0; i < log_size_; ++i) rows.push_back(log_[(first + i) % log_.size()]);
   return rows;
+}
+
+nlohmann::json SafetySupervisor::to_json(const TorqueLimiter<kArmJoints>& limiter) const {
+  nlohmann::json j = to_json();
+  j["saturated_ticks"] = limiter.saturated();
+  j["tau_max"] = nlohmann::json::array();
+  for (int i = 0; i < kArmJoints; ++i) j["tau_max"].push_back(limiter.tau_max()(i));
+  return j;
 }
 
 nlohmann::json SafetySupervisor::to_json() const {

@@ -127,21 +127,13 @@ void SlaveLoopCore::record(double t, const ArmState& ss, const JVec& tau_cmd, co
   rec_.delay_fwd_sample = input_.last_sample_delay();
   rec_.delay_fwd_eff = input_.age(t);
   report_.observe(rec_, dt_);
-  row_.rec = rec_;
-  copy_to(row_.qdot, ss.qdot);
-  copy_to(row_.tau_applied, tau_applied);
-  row_.periods_since_update = ss.periods_since_update;
-  row_.state = safety_.state();
-  safety_.end_tick(row_);
+  safety_.end_tick(rec_, ss, tau_applied);
 }
 
 nlohmann::json SlaveLoopCore::safety_json() const {
-  nlohmann::json j = safety_.to_json();
+  nlohmann::json j = safety_.to_json(limiter_);
   j["stream"] = to_string(stream_);
   j["ramp_active"] = ramp_.active();
-  j["saturated_ticks"] = limiter_.saturated();
-  j["tau_max"] = nlohmann::json::array();
-  for (int i = 0; i < kArmJoints; ++i) j["tau_max"].push_back(limiter_.tau_max()(i));
   return j;
 }
 

@@ -106,7 +106,6 @@ class MasterLoopCore {
   bool fault_hold_set_ = false;
   JVec q_fault_ = JVec::Zero();
   MasterSide::PVec theta_good_;  // theta_m_hat of the last tick that passed the checks (G_hat)
-  FaultLogRow row_;
 };
 
 }  // namespace teleop

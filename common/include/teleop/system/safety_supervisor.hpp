@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "teleop/config/experiment_config.hpp"
+#include "teleop/control/torque_limiter.hpp"
+#include "teleop/plant/arm_driver.hpp"
 #include "teleop/report/telemetry.hpp"
 
 namespace teleop {
@@ -97,6 +99,8 @@ class SafetySupervisor {
   /// Once per tick, after the command was written: time in safe mode, and the fault log (kept
   /// until the fault, then frozen so it ends with the faulting tick).
   void end_tick(const FaultLogRow& row);
+  /// The same from the tick's parts: its row, the arm state read and the torque written.
+  void end_tick(const TelemetryRecord& rec, const ArmState& measured, const Vec<kArmJoints>& tau_applied);
 
   std::uint64_t transitions() const { return transitions_total_; }
   /// The latest transition (a default one before any).
@@ -109,6 +113,8 @@ class SafetySupervisor {
   /// fault (null or {t, kind, what, joint, value, bound, message}), fault_log (null or
   /// {columns, rows}).
   nlohmann::json to_json() const;
+  /// to_json() plus the limiter's saturated_ticks and tau_max.
+  nlohmann::json to_json(const TorqueLimiter<kArmJoints>& limiter) const;
 
  private:
   struct Fault {
@@ -132,6 +138,7 @@ class SafetySupervisor {
   std::vector<FaultLogRow> log_;
   std::size_t log_next_ = 0, log_size_ = 0;
   bool log_frozen_ = false;
+  FaultLogRow row_;  // assembled by end_tick(rec, measured, tau_applied)
 };
 
 }  // namespace teleop

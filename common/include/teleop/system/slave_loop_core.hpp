@@ -107,7 +107,6 @@ class SlaveLoopCore {
   JVec q_hold_ = JVec::Zero(), q_fault_ = JVec::Zero(), q_ref_ = JVec::Zero();
   SlaveSide::PVec theta_good_;           // theta_s_hat of the last tick that passed the checks (G_hat)
   JVec tau_ext_hat_ = JVec::Zero();
-  FaultLogRow row_;
 };
 
 }  // namespace teleop
