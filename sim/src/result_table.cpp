@@ -69,7 +69,23 @@ std::string format_result_table(const nlohmann::json& s) {
   if (s.contains("wall_s"))
     row("wall time", num(s["wall_s"], "%.3f") + " s (" + num(s.value("realtime_factor", nlohmann::json()), "%.0f") +
                          "x real time)");
+  // Safety keys (issue 6): {"safety": {"master": {...}, "slave": {...}}}, as the simulator writes them.
+  const nlohmann::json none;
+  const auto& safety = s.contains("safety") && s["safety"].is_object() ? s["safety"] : none;
+  auto side = [&](const char* name) -> const nlohmann::json& {
+    return safety.contains(name) && safety[name].is_object() ? safety[name] : none;
+  };
+  if (!side("master").is_null() && !side("slave").is_null()) {
+    const auto &m = side("master"), &sl = side("slave");
+    row("saturated ticks m / s", arr(m, "saturated_ticks", "%.0f") + " / " + arr(sl, "saturated_ticks", "%.0f"));
+    row("safe mode m / s", num(m.value("safe_mode_s", nlohmann::json()), "%.3f") + " s (" +
+                               num(m.value("transitions_total", nlohmann::json()), "%.0f") + " transitions) / " +
+                               num(sl.value("safe_mode_s", nlohmann::json()), "%.3f") + " s (" +
+                               num(sl.value("transitions_total", nlohmann::json()), "%.0f") + " transitions)");
+  }
   row("diverged", s.value("diverged", false) ? "YES: " + s.value("divergence", std::string()) : "no");
+  if (s.value("faulted", false) && s.contains("fault") && s["fault"].is_string())
+    row("fault", s["fault"].get<std::string>());
   return out;
 }
 
