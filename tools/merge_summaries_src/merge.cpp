@@ -118,6 +118,23 @@ json merge_summaries(const MergeInputs& in) {
   if (m.contains("divergence")) why += "master: " + m["divergence"].get<std::string>();
   if (s.contains("divergence")) why += std::string(why.empty() ? "" : "; ") + "slave: " + s["divergence"].get<std::string>();
   if (!why.empty()) out["divergence"] = why;
+  // Safety (issue 6): each node's "safety" section side by side, as the simulator writes them, and
+  // the first fault ("master: ..." / "slave: ...").
+  const json none;
+  const json& msafe = m.contains("safety") ? m["safety"] : none;
+  const json& ssafe = s.contains("safety") ? s["safety"] : none;
+  out["safety"] = {{"master", msafe}, {"slave", ssafe}};
+  auto fault_of = [](const json& safety) -> std::string {
+    if (!safety.is_object() || !safety.value("faulted", false)) return "";
+    const json& f = safety.contains("fault") ? safety["fault"] : json();
+    return f.is_object() ? f.value("message", std::string("fault")) : std::string("fault");
+  };
+  const std::string mf = fault_of(msafe), sf = fault_of(ssafe);
+  out["faulted"] = diverged || !mf.empty() || !sf.empty();
+  out["fault"] = !mf.empty()  ? json("master: " + mf)
+                 : !sf.empty() ? json("slave: " + sf)
+                 : diverged    ? json(why)
+                               : json(nullptr);
 
   const double wall = std::max(m.value("wall_s", 0.0), s.value("wall_s", 0.0));
   const double t_end = std::min(m.value("t_end_s", 0.0), s.value("t_end_s", 0.0));
