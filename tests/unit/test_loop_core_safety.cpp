@@ -130,6 +130,24 @@ TEST(SlaveSafety, NonFiniteArmStateGivesZeroTorqueAndFreezesAdaptation) {
   EXPECT_EQ(r.core.fault(), "qdot_s[2] = nan at t = 0.4 s (bound 1000)");
 }
 
+TEST(SlaveSafety, NonFinitePositionHoldsAtTheFirstFiniteOneAfterwards) {
+  SlaveRig r(config());
+  V2 first_finite;
+  for (std::uint64_t k = 0; k < 600; ++k) {
+    if (k == 400) r.driver.corrupt = [](ArmState& s) { s.q(0) = kNaN; };
+    if (k == 410) r.driver.corrupt = nullptr;
+    if (k == 410) first_finite = r.arm->read().q;
+    r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
+    r.core.tick(k);
+    if (k >= 400 && k < 410) {
+      ASSERT_EQ(r.driver.written.back(), V2::Zero()) << "tick " << k;
+    }
+  }
+  EXPECT_EQ(r.core.reference_input(), first_finite);  // held there, not at NaN (zero torque for ever)
+  EXPECT_NE(r.driver.written.back(), V2::Zero());
+  expect_bounded(r.driver.written, r.cfg.safety.slave.tau_max);
+}
+
 TEST(SlaveSafety, StaleArmStateAndVelocityLimitAreSafeStops) {
   SlaveRig stale(config());
   for (std::uint64_t k = 0; k < 300; ++k) {

@@ -66,7 +66,7 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   check_state(t, ms);
   JVec tau_act = safety_.faulted() ? JVec::Zero() : track(t, ms);
   if (safety_.faulted()) {  // from the faulting tick on: hold where the arm was (zero if not finite)
-    if (!fault_hold_set_) q_fault_ = ms.q;
+    if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ms.q;  // the first finite position
     fault_hold_set_ = true;
     tau_act = hold_.torque(ms.q, ms.qdot, q_fault_, theta_good_);
   }

@@ -101,7 +101,7 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
     tau_cmd = track(t, ss);
   }
   if (safety_.faulted()) {  // from the faulting tick on: hold where the arm was (zero if not finite)
-    if (!fault_hold_set_) q_fault_ = ss.q;
+    if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ss.q;  // the first finite position
     fault_hold_set_ = true;
     q_ref_ = q_fault_;
     copy_to(rec_.e_ps, ss.q - q_fault_);
