@@ -16,10 +16,7 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       side_(cfg, dt_),
       input_(cfg.channel.policy),
       report_(cfg.run),
-      q_min_(to_vec(cfg.safety.master.q_min)),
-      q_max_(to_vec(cfg.safety.master.q_max)),
-      qdot_max_(to_vec(cfg.safety.master.qdot_max)),
-      deadline_(cfg.safety.driver_deadline_periods),
+      limits_(ArmStateLimits::from(cfg.safety.master, cfg)),
       limiter_(to_vec(cfg.safety.master.tau_max)),
       hold_(side_.model(), to_vec(cfg.safety.hold_kp), to_vec(cfg.safety.hold_kd)),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_),
@@ -33,14 +30,6 @@ void MasterLoopCore::set_input_stream(double t, InputStream s, const char* reaso
   if (s == stream_) return;
   stream_ = s;
   safety_.transition(t, s == InputStream::kLive ? SafetyState::kNormal : SafetyState::kEstimateStale, reason);
-}
-
-void MasterLoopCore::check_state(double t, const ArmState& ms) {
-  // The simulator's divergence order first (q_m, qdot_m), then the safety limits.
-  safety_.check_finite_bound(t, "q_m", ms.q, bound_) || safety_.check_finite_bound(t, "qdot_m", ms.qdot, bound_) ||
-      safety_.check_finite_bound(t, "tau_hum", ms.tau_interaction, bound_) ||
-      safety_.check_stale(t, ms.periods_since_update, deadline_) ||
-      safety_.check_range(t, "q_m", ms.q, q_min_, q_max_) || safety_.check_abs(t, "qdot_m", ms.qdot, qdot_max_);
 }
 
 MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
@@ -63,7 +52,7 @@ MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
 const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ms = arm_.read();
-  check_state(t, ms);
+  safety_.check_arm_state(t, ms, limits_, {"q_m", "qdot_m", "tau_hum"});
   JVec tau_act = safety_.faulted() ? JVec::Zero() : track(t, ms);
   if (safety_.faulted()) {  // from the faulting tick on: hold where the arm was (zero if not finite)
     if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ms.q;  // the first finite position

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "teleop/report/side_report.hpp"
+#include "teleop/util/array_eigen.hpp"
 
 namespace teleop {
 
@@ -71,6 +72,20 @@ bool SafetySupervisor::check_stale(double t, std::uint64_t periods, std::uint64_
   if (periods < deadline) return false;
   return latch(t, FaultKind::kStale, "arm_state_age", 0, static_cast<double>(periods), 0.0,
                static_cast<double>(deadline));
+}
+
+ArmStateLimits ArmStateLimits::from(const ArmLimitsConfig& side, const ExperimentConfig& cfg) {
+  return {to_vec(side.q_min), to_vec(side.q_max), to_vec(side.qdot_max), cfg.run.divergence_bound,
+          cfg.safety.driver_deadline_periods};
+}
+
+bool SafetySupervisor::check_arm_state(double t, const ArmState& s, const ArmStateLimits& lim,
+                                       const ArmStateNames& n) {
+  return check_finite_bound(t, n.q, s.q, lim.divergence_bound) ||
+         check_finite_bound(t, n.qdot, s.qdot, lim.divergence_bound) ||
+         check_finite_bound(t, n.tau_interaction, s.tau_interaction, lim.divergence_bound) ||
+         check_stale(t, s.periods_since_update, lim.deadline_periods) || check_range(t, n.q, s.q, lim.q_min, lim.q_max) ||
+         check_abs(t, n.qdot, s.qdot, lim.qdot_max);
 }
 
 void SafetySupervisor::end_tick(const FaultLogRow& row) {

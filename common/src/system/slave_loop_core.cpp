@@ -17,12 +17,9 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       side_(cfg, dt_),
       input_(cfg.channel.policy),
       report_(cfg.run),
-      q_min_(to_vec(cfg.safety.slave.q_min)),
-      q_max_(to_vec(cfg.safety.slave.q_max)),
-      qdot_max_(to_vec(cfg.safety.slave.qdot_max)),
+      limits_(ArmStateLimits::from(cfg.safety.slave, cfg)),
       q_m_min_(to_vec(cfg.safety.master.q_min)),
       q_m_max_(to_vec(cfg.safety.master.q_max)),
-      deadline_(cfg.safety.driver_deadline_periods),
       limiter_(to_vec(cfg.safety.slave.tau_max)),
       hold_(side_.model(), to_vec(cfg.safety.hold_kp), to_vec(cfg.safety.hold_kd)),
       ramp_(cfg.safety.ramp_s),
@@ -49,14 +46,6 @@ void SlaveLoopCore::set_input_stream(double t, InputStream s, const char* reason
   }
 }
 
-void SlaveLoopCore::check_state(double t, const ArmState& ss) {
-  // The simulator's divergence order first (q_s, qdot_s), then the safety limits.
-  safety_.check_finite_bound(t, "q_s", ss.q, bound_) || safety_.check_finite_bound(t, "qdot_s", ss.qdot, bound_) ||
-      safety_.check_finite_bound(t, "tau_ext", ss.tau_interaction, bound_) ||
-      safety_.check_stale(t, ss.periods_since_update, deadline_) ||
-      safety_.check_range(t, "q_s", ss.q, q_min_, q_max_) || safety_.check_abs(t, "qdot_s", ss.qdot, qdot_max_);
-}
-
 SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
   const JVec* rx = input_.current();
   if (rx && (safety_.check_finite_bound(t, "q_m_rx", *rx, bound_) ||
@@ -81,7 +70,7 @@ SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
 const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ss = arm_.read();
-  check_state(t, ss);
+  safety_.check_arm_state(t, ss, limits_, {"q_s", "qdot_s", "tau_ext"});
   if (!safety_.faulted() && resume_pending_ && input_.receiver().accepted() > accepted_at_resume_) {
     resume_pending_ = false;
     safety_.transition(t, SafetyState::kNormal, resume_reason_.data());

@@ -82,7 +82,6 @@ class MasterLoopCore {
 
  private:
   static const std::string kNoFault;
-  void check_state(double t, const ArmState& ms);
   JVec track(double t, const ArmState& ms);  // normal mode: MasterSide::step and its checks
   void record(double t, const ArmState& ms, const JVec& tau_actuator, const JVec& tau_applied);
 
@@ -96,8 +95,7 @@ class MasterLoopCore {
   TelemetryRecord rec_;
   JVec q_m_ = JVec::Zero();
   // safety
-  JVec q_min_, q_max_, qdot_max_;  // safety.master
-  std::uint64_t deadline_;         // safety.driver_deadline_periods
+  ArmStateLimits limits_;  // safety.master, run.divergence_bound, safety.driver_deadline_periods
   TorqueLimiter<kArmJoints> limiter_;
   HoldController<kArmJoints, kArmParams> hold_;
   SafetySupervisor safety_;

@@ -50,6 +50,18 @@ struct FaultLogRow {
   SafetyState state = SafetyState::kNormal;
 };
 
+/// What a measured arm state is checked against (safety.<side>, run.divergence_bound).
+struct ArmStateLimits {
+  Vec<kArmJoints> q_min, q_max, qdot_max;
+  double divergence_bound;
+  std::uint64_t deadline_periods;  // safety.driver_deadline_periods
+  static ArmStateLimits from(const ArmLimitsConfig& side, const ExperimentConfig& cfg);
+};
+/// The names of one side's measured values in fault messages (thesis terms).
+struct ArmStateNames {
+  const char *q, *qdot, *tau_interaction;
+};
+
 class SafetySupervisor {
  public:
   static constexpr std::size_t kTransitionsKept = 64;
@@ -86,6 +98,9 @@ class SafetySupervisor {
   }
   /// periods >= deadline: the arm's state is stale.
   bool check_stale(double t, std::uint64_t periods, std::uint64_t deadline);
+  /// A measured state: the simulator's divergence order first (q, qdot), the interaction torque,
+  /// its age, then the joint limits (a safe stop).
+  bool check_arm_state(double t, const ArmState& s, const ArmStateLimits& lim, const ArmStateNames& names);
 
   bool faulted() const { return fault_.latched; }
   /// The simulator's divergence rule fired (non-finite, or above run.divergence_bound).

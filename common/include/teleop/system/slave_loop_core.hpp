@@ -79,7 +79,6 @@ class SlaveLoopCore {
 
  private:
   static const std::string kNoFault;
-  void check_state(double t, const ArmState& ss);
   JVec track(double t, const ArmState& ss);  // normal mode: SlaveSide::step and its checks
   void record(double t, const ArmState& ss, const JVec& tau_cmd, const JVec& tau_applied);
 
@@ -92,9 +91,8 @@ class SlaveLoopCore {
   SlaveReport report_;
   TelemetryRecord rec_;
   // safety
-  JVec q_min_, q_max_, qdot_max_;        // safety.slave
+  ArmStateLimits limits_;                // safety.slave, run.divergence_bound, driver deadline
   JVec q_m_min_, q_m_max_;               // safety.master: the range of a received q_m
-  std::uint64_t deadline_;               // safety.driver_deadline_periods
   TorqueLimiter<kArmJoints> limiter_;
   HoldController<kArmJoints, kArmParams> hold_;
   ReferenceRamp<kArmJoints> ramp_;
