@@ -15,6 +15,12 @@ ListenerHandle::ListenerHandle(dds_on_data_available_fn fn, void* arg) : l(dds_c
   dds_lset_data_available_arg(l, fn, arg, true);
 }
 
+void ListenerHandle::add_writer_status(dds_on_subscription_matched_fn matched, dds_on_liveliness_changed_fn liveliness,
+                                       void* arg) {
+  dds_lset_subscription_matched_arg(l, matched, arg, true);
+  dds_lset_liveliness_changed_arg(l, liveliness, arg, true);
+}
+
 ListenerHandle::~ListenerHandle() { dds_delete_listener(l); }
 
 }  // namespace teleop::dds

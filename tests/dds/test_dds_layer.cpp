@@ -2,9 +2,11 @@
 // ParticipantIndex none: other test processes cannot see it; notes section 1).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -128,6 +130,57 @@ TEST_F(DdsLayer, ListenerDeliversEverySampleInOrderAndStopsAfterDestruction) {
   std::lock_guard<std::mutex> lk(mu);
   ASSERT_EQ(got.size(), static_cast<std::size_t>(kN));
   for (int i = 0; i < kN; ++i) EXPECT_EQ(got[static_cast<std::size_t>(i)], static_cast<std::uint64_t>(i));
+}
+
+// The writer-status callback names each writer by the handle its samples carry, reports it alive
+// on match and not alive when it is deleted, and only after that writer's last sample.
+TEST_F(DdsLayer, WriterStatusNamesEachWriterAndFollowsItsLastSample) {
+  tdds::Topic<teleop_msgs_MasterState> topic(pp_, "test/writer_status", teleop_msgs_MasterState_desc);
+  std::mutex mu;
+  std::vector<std::string> events;  // "s<seq>@<handle>" for samples, "+<handle>" / "-<handle>" for status
+  auto cb = [&](const teleop_msgs_MasterState& m, const dds_sample_info_t& si) {
+    std::lock_guard<std::mutex> lk(mu);
+    events.push_back("s" + std::to_string(m.seq) + "@" + std::to_string(si.publication_handle));
+  };
+  auto wcb = [&](const tdds::WriterStatus& st) {
+    std::lock_guard<std::mutex> lk(mu);
+    events.push_back((st.alive ? "+" : "-") + std::to_string(st.publication));
+  };
+  auto count = [&](const std::string& e) {
+    std::lock_guard<std::mutex> lk(mu);
+    return std::count(events.begin(), events.end(), e);
+  };
+  tdds::Reader<teleop_msgs_MasterState> r(pp_, topic, reliable_all(), cb, wcb);
+  dds_instance_handle_t h1 = 0, h2 = 0;
+  {
+    tdds::Writer<teleop_msgs_MasterState> w1(pp_, topic, tdds::Qos().reliable().keep_all());
+    h1 = w1.instance_handle();
+    ASSERT_TRUE(eventually([&] { return count("+" + std::to_string(h1)) == 1; }));
+    tdds::Writer<teleop_msgs_MasterState> w2(pp_, topic, tdds::Qos().reliable().keep_all());
+    h2 = w2.instance_handle();
+    ASSERT_NE(h1, h2);
+    ASSERT_TRUE(eventually([&] { return count("+" + std::to_string(h2)) == 1; }));
+    for (std::uint64_t i = 0; i < 20; ++i) ASSERT_EQ(w1.write(make_state(i), 1 + static_cast<std::int64_t>(i)), DDS_RETCODE_OK);
+    ASSERT_EQ(w2.write(make_state(100), 200), DDS_RETCODE_OK);
+    ASSERT_EQ(w1.wait_for_acks(2s), DDS_RETCODE_OK);
+  }  // w2 deleted, then w1
+  ASSERT_TRUE(eventually([&] { return count("-" + std::to_string(h1)) == 1 && count("-" + std::to_string(h2)) == 1; }));
+  std::this_thread::sleep_for(50ms);  // nothing more may come
+  std::vector<std::string> ev;
+  {
+    std::lock_guard<std::mutex> lk(mu);
+    ev = events;
+  }
+  const auto pos = [&](const std::string& e) { return std::find(ev.begin(), ev.end(), e) - ev.begin(); };
+  const std::string sh1 = "@" + std::to_string(h1);
+  for (std::uint64_t i = 0; i < 20; ++i) {
+    ASSERT_EQ(count("s" + std::to_string(i) + sh1), 1) << "sample " << i << " of writer 1, by its handle";
+    EXPECT_LT(pos("s" + std::to_string(i) + sh1), pos("-" + std::to_string(h1)));
+    EXPECT_GT(pos("s" + std::to_string(i) + sh1), pos("+" + std::to_string(h1)));
+  }
+  EXPECT_EQ(count("s100@" + std::to_string(h2)), 1);
+  EXPECT_LT(pos("s100@" + std::to_string(h2)), pos("-" + std::to_string(h2)));
+  EXPECT_EQ(ev.size(), 21u + 4u) << "one alive and one not-alive per writer, no duplicates";
 }
 
 TEST_F(DdsLayer, OnDataInstalledLaterAlsoGetsSamplesQueuedBefore) {

@@ -10,6 +10,12 @@
 //   (callbacks are serialized; keep them short, non-blocking and non-throwing: an exception
 //   escaping a listener callback calls std::terminate). The listener is removed
 //   (dds_set_listener waits for a running callback to finish) before the callback state dies.
+// * on writer status (optional): wcb(WriterStatus) runs on a Cyclone thread when a writer of the
+//   topic matches (alive) or goes away (not alive: deleted, or its participant's lease expired
+//   after a kill -9 or a stop), and when a matched writer's liveliness is lost or regained. The
+//   samples that writer had delivered are handed to the on-data callback first, under the same
+//   lock, so "writer gone" always follows its last sample. (The NOT_ALIVE invalid samples that
+//   accompany a writer's end are still skipped: this status carries the same news, per writer.)
 #include <dds/dds.h>
 
 #include <chrono>
@@ -32,10 +38,17 @@ namespace teleop::dds {
 /// Reliable, keep-last-1, volatile.
 Qos default_reader_qos();
 
-/// RAII dds_listener_t with only on_data_available set.
+/// A change of one matched writer as a reader sees it.
+struct WriterStatus {
+  dds_instance_handle_t publication = 0;  ///< the writer: dds_sample_info_t::publication_handle of its samples
+  bool alive = false;  ///< true: matched or liveliness regained; false: unmatched or not alive
+};
+
+/// RAII dds_listener_t with on_data_available set (and, optionally, the writer-status callbacks).
 struct ListenerHandle {
   ListenerHandle(dds_on_data_available_fn fn, void* arg);
   ~ListenerHandle();
+  void add_writer_status(dds_on_subscription_matched_fn matched, dds_on_liveliness_changed_fn liveliness, void* arg);
   ListenerHandle(const ListenerHandle&) = delete;
   ListenerHandle& operator=(const ListenerHandle&) = delete;
   dds_listener_t* l;
@@ -45,6 +58,7 @@ template <typename T>
 class Reader {
  public:
   using Callback = std::function<void(const T& sample, const dds_sample_info_t& info)>;
+  using WriterStatusCallback = std::function<void(const WriterStatus&)>;
 
   Reader(const Participant& participant, const Topic<T>& topic, const Qos& qos = default_reader_qos())
       : state_(std::make_unique<State>(topic)), e_(create(participant, topic, qos, nullptr)) {}
@@ -52,6 +66,12 @@ class Reader {
   /// Creates the reader with the callback already installed, so no sample can precede it.
   Reader(const Participant& participant, const Topic<T>& topic, const Qos& qos, Callback cb)
       : state_(std::make_unique<State>(topic, std::move(cb))),
+        e_(create(participant, topic, qos, state_.get())) {}
+
+  /// Also reports writer status changes to `wcb` (see the file comment), installed at creation.
+  Reader(const Participant& participant, const Topic<T>& topic, const Qos& qos, Callback cb,
+         WriterStatusCallback wcb)
+      : state_(std::make_unique<State>(topic, std::move(cb), std::move(wcb))),
         e_(create(participant, topic, qos, state_.get())) {}
 
   ~Reader() { destroy(); }
@@ -120,6 +140,7 @@ class Reader {
     }
     if (!state_->cb) return;
     ListenerHandle lh(&Reader::on_data_available, state_.get());
+    if (state_->wcb) lh.add_writer_status(&Reader::on_matched, &Reader::on_liveliness, state_.get());
     check(dds_set_listener(e_.handle(), lh.l), "dds_set_listener('" + state_->topic_name + "')");
     drain(e_.handle(), *state_);
   }
@@ -140,8 +161,9 @@ class Reader {
 
  private:
   struct State {
-    explicit State(const Topic<T>& t, Callback c = {})
-        : topic_name(t.name()), desc(&t.descriptor()), fixed_size(t.fixed_size()), cb(std::move(c)) {}
+    explicit State(const Topic<T>& t, Callback c = {}, WriterStatusCallback w = {})
+        : topic_name(t.name()), desc(&t.descriptor()), fixed_size(t.fixed_size()), cb(std::move(c)),
+          wcb(std::move(w)) {}
     ~State() {
       if (!fixed_size)
         for (auto& s : scratch) dds_sample_free(&s, desc, DDS_FREE_CONTENTS);
@@ -151,6 +173,7 @@ class Reader {
     bool fixed_size;
     std::mutex mu;  // serializes callback invocations (listener thread vs on_data())
     Callback cb;
+    WriterStatusCallback wcb;
     T scratch[8]{};  // the listener takes into these, so it allocates nothing for fixed-size T
   };
 
@@ -160,6 +183,7 @@ class Reader {
       return check(dds_create_reader(participant.handle(), topic.handle(), qos.get(), nullptr),
                    "dds_create_reader('" + topic.name() + "')");
     ListenerHandle lh(&Reader::on_data_available, listener_state);
+    if (listener_state->wcb) lh.add_writer_status(&Reader::on_matched, &Reader::on_liveliness, listener_state);
     return check(dds_create_reader(participant.handle(), topic.handle(), qos.get(), lh.l),
                  "dds_create_reader('" + topic.name() + "')");
   }
@@ -167,11 +191,34 @@ class Reader {
   // Runs on Cyclone's thread: an exception must not unwind through the C library.
   static void on_data_available(dds_entity_t rd, void* arg) noexcept { drain(rd, *static_cast<State*>(arg)); }
 
+  // Subscription matched: +1 a writer matched, -1 one went away (deleted, lease expired).
+  static void on_matched(dds_entity_t rd, const dds_subscription_matched_status_t st, void* arg) noexcept {
+    if (st.current_count_change != 0) writer_status(rd, *static_cast<State*>(arg), st.last_publication_handle,
+                                                    st.current_count_change > 0);
+  }
+  // Liveliness lost or regained while matched (a writer liveliness lease shorter than the
+  // participant's); a writer's plain arrival and departure are reported by on_matched.
+  static void on_liveliness(dds_entity_t rd, const dds_liveliness_changed_status_t st, void* arg) noexcept {
+    if (st.not_alive_count_change > 0 && st.alive_count_change < 0)
+      writer_status(rd, *static_cast<State*>(arg), st.last_publication_handle, false);
+    else if (st.not_alive_count_change < 0 && st.alive_count_change > 0)
+      writer_status(rd, *static_cast<State*>(arg), st.last_publication_handle, true);
+  }
+  static void writer_status(dds_entity_t rd, State& s, dds_instance_handle_t pub, bool alive) {
+    std::lock_guard<std::mutex> lk(s.mu);
+    drain_locked(rd, s);  // the writer's delivered samples first
+    if (s.wcb) s.wcb(WriterStatus{pub, alive});
+  }
+
   static void drain(dds_entity_t rd, State& s) {
+    std::lock_guard<std::mutex> lk(s.mu);
+    drain_locked(rd, s);
+  }
+
+  static void drain_locked(dds_entity_t rd, State& s) {
     constexpr std::size_t kN = sizeof(s.scratch) / sizeof(s.scratch[0]);
     void* ptrs[kN];
     dds_sample_info_t si[kN];
-    std::lock_guard<std::mutex> lk(s.mu);
     if (!s.cb) return;
     for (;;) {
       for (std::size_t i = 0; i < kN; ++i) ptrs[i] = &s.scratch[i];

@@ -44,6 +44,12 @@ class Writer {
     return dds_write_ts(e_.handle(), &sample, static_cast<dds_time_t>(source_stamp_ns));
   }
 
+  /// Blocks until every matched reliable reader acknowledged what was written, at most
+  /// `timeout`: a last message is flushed before the writer is deleted. DDS_RETCODE_OK or _TIMEOUT.
+  dds_return_t wait_for_acks(std::chrono::nanoseconds timeout) const {
+    return dds_wait_for_acks(e_.handle(), static_cast<dds_duration_t>(timeout.count()));
+  }
+
   std::uint32_t matched_count() const { return writer_matched_count(e_.handle()); }
   /// Wait (polling) until at least `n` readers are matched; false on timeout.
   bool wait_for_match(std::uint32_t n, std::chrono::nanoseconds timeout) const {
