@@ -2,6 +2,7 @@
 // independence of T from loss, bookkeeping identity, capacity overflow, no allocation in steady use.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -110,6 +111,50 @@ TEST(delay_line, EqualDueTimesReleaseInPushOrderAndArrivalClampsDue) {
     EXPECT_DOUBLE_EQ(e.requested, 0.2);
   });
   EXPECT_EQ(line.in_flight(), 0u);
+}
+
+// The end marker leaves after every sample held when it was pushed (reordering delays, 30 % loss
+// that must not touch it, a full line), at the latest due among them, and does not shift the
+// delay draws of the samples pushed after it.
+TEST(delay_line, MarkerLeavesAfterEverySampleHeldAndIsNeverLost) {
+  Line line = make_line(cfg_of(Kind::kUniform, 0.0, 0.5), 5, 0.3, 300);
+  Line twin = make_line(cfg_of(Kind::kUniform, 0.0, 0.5), 5, 0.3, 300);  // the same without a marker
+  double latest_due = 0.0;
+  std::size_t i = 0;
+  for (; i < 500; ++i) {  // 350 kept of 500: more than the capacity, so some overflow; the marker is pushed anyway
+    double req = 0.0;
+    if (line.push(t_of(i), t_of(i), i, Sample{}, &req) == Line::PushResult::kQueued)
+      latest_due = std::max(latest_due, t_of(i) + req);
+    (void)twin.push(t_of(i), t_of(i), i, Sample{});
+  }
+  ASSERT_GT(line.overflow(), 0u);
+  const std::size_t held = line.in_flight();
+  const double t_end = t_of(i);
+  const double due = line.push_marker(t_end, t_end, 999'999, Sample{});
+  EXPECT_EQ(due, std::max(latest_due, t_end));
+  EXPECT_EQ(line.in_flight(), held + 1);
+  for (std::size_t j = 0; j < 50; ++j) {  // a new stream after the end: same delays as without the marker
+    double a = 0.0, b = 0.0;
+    (void)line.push(t_of(i + j), t_of(i + j), i + j, Sample{}, &a);
+    (void)twin.push(t_of(i + j), t_of(i + j), i + j, Sample{}, &b);
+    EXPECT_EQ(a, b);
+  }
+  std::size_t before = 0;
+  bool seen = false;
+  line.release_due(1e9, [&](const Line::Entry& e) {
+    if (e.seq == 999'999) seen = true;
+    else if (!seen && e.seq < 500) ++before;
+  });
+  EXPECT_TRUE(seen);
+  EXPECT_EQ(before, held);
+}
+
+// An empty line releases the marker at once.
+TEST(delay_line, MarkerOnAnEmptyLineIsDueNow) {
+  Line line = make_line(cfg_of(Kind::kConstant, 0.0, 1.0), 2);
+  EXPECT_EQ(line.push_marker(3.0, 3.25, 7, Sample{}), 3.25);
+  std::size_t n = line.release_due(3.25, [](const Line::Entry& e) { EXPECT_EQ(e.seq, 7u); });
+  EXPECT_EQ(n, 1u);
 }
 
 TEST(delay_line, SmoothProcessKeepsSendOrder) {

@@ -48,6 +48,13 @@ class DelayLine {
   PushResult push(double t_send, double t_arrival, std::uint64_t seq, const Payload& payload,
                   double* requested_out = nullptr);
 
+  /// An in-band marker (the end of the stream, §2.8's channel carrying its sender's end): no
+  /// delay draw (the delay sequence of the samples is unchanged), no loss, no capacity check
+  /// (the vector may grow once when the line is full). Its due is the latest due of the entries
+  /// held now, no earlier than t_now, and ties release it after them, so it leaves after every
+  /// sample queued before it. Returns its due time; pushed(), lost() do not count it.
+  double push_marker(double t_send, double t_now, std::uint64_t seq, const Payload& payload);
+
   /// Call f(const Entry&) for every entry with due <= t_now, in due order (ties by push order).
   template <class F>
   std::size_t release_due(double t_now, F&& f);
@@ -112,6 +119,15 @@ typename DelayLine<Payload>::PushResult DelayLine<Payload>::push(double t_send, 
   heap_.push_back(std::move(s));
   std::push_heap(heap_.begin(), heap_.end(), Later{});
   return PushResult::kQueued;
+}
+
+template <typename Payload>
+double DelayLine<Payload>::push_marker(double t_send, double t_now, std::uint64_t seq, const Payload& payload) {
+  double due = t_now;
+  for (const Slot& s : heap_) due = std::max(due, s.e.due);  // a min-heap: the latest is anywhere
+  heap_.push_back(Slot{Entry{t_send, t_now, 0.0, due, seq, payload}, order_++});
+  std::push_heap(heap_.begin(), heap_.end(), Later{});
+  return due;
 }
 
 template <typename Payload>
