@@ -8,6 +8,12 @@
 // arrival. So the runtime's channel is the simulator's channel up to the release error, the
 // smooth process keeps order even when a node catches up after a stall, and a logged run replays
 // exactly through the trace process. (t_send = (source_stamp_ns - start_ns) * 1e-9 is logged too.)
+// The end of a stream travels in-band (README "how the slave learns the stream has ended"): one
+// raw writer is locked (RawWriterLock); its END_OF_STREAM message, or a marker synthesised when
+// it is lost without one (the reader's writer status: unmatched / not alive), is queued with
+// DelayLine::push_marker, so it is released after every sample of that stream still held,
+// never lost, and written with the flags on the delayed topic. Markers are not in delays.csv
+// nor in the sample counts (received, released, in_flight_at_end), which stay the data's.
 #include <sys/prctl.h>
 
 #include <chrono>
@@ -24,6 +30,7 @@
 
 #include "delay_log.hpp"
 #include "direction_stats.hpp"
+#include "raw_writer_lock.hpp"
 #include "shaper_clock.hpp"
 #include "slot_pool.hpp"
 #include "teleop/dds/participant.hpp"
@@ -33,6 +40,7 @@
 #include "teleop/dds/writer.hpp"
 #include "teleop/delay/delay_line.hpp"
 #include "teleop/delay/delay_process.hpp"
+#include "teleop_msgs.h"
 
 namespace teleop::shaper {
 
@@ -76,10 +84,11 @@ class DirectionChannel {
     stats_.capacity = delay_line_capacity(prm.rate_hz, stats_.max_delay_s);
     line_ = std::make_unique<DelayLine<std::uint32_t>>(std::move(process), prm.process.loss, prm.loss_seed,
                                                        stats_.capacity);
-    pool_ = std::make_unique<SlotPool>(stats_.capacity, prm.width);
+    pool_ = std::make_unique<SlotPool>(stats_.capacity + kMarkerSlots, prm.width);
     // From here on the listener may run; samples simply queue until the release thread starts.
-    reader_.emplace(p, raw_topic_, raw_reader_qos(),
-                    [this](const Msg& m, const dds_sample_info_t& si) { on_sample(m, si); });
+    reader_.emplace(
+        p, raw_topic_, raw_reader_qos(), [this](const Msg& m, const dds_sample_info_t& si) { on_sample(m, si); },
+        [this](const dds::WriterStatus& st) { on_writer(st); });
     thread_ = std::thread([this] { release_loop(); });
   }
   ~DirectionChannel() { stop(); }
@@ -96,10 +105,23 @@ class DirectionChannel {
     cv_.notify_all();
     if (thread_.joinable()) thread_.join();
     std::lock_guard<std::mutex> lk(mu_);
-    stats_.in_flight_at_end = line_->in_flight();
+    const std::uint64_t markers_held = lock_.ends() - stats_.marker_overflow - stats_.ends_released;
+    stats_.in_flight_at_end = line_->in_flight() - markers_held;
     stats_.lost = line_->lost();
     stats_.overflow = line_->overflow();
-    stats_.released = line_->released();
+    stats_.released = line_->released() - stats_.ends_released;
+    stats_.foreign_writer = lock_.foreign();
+    stats_.ends_in_flight_at_end = markers_held;
+    stats_.stream = lock_.to_json();
+  }
+
+  /// Logs (stderr) when the node reading the delayed topic matches or unmatches; call now and then.
+  void poll_matches() {
+    const std::uint32_t n = writer_.matched_count();
+    if (n == delayed_readers_) return;
+    std::fprintf(stderr, "channel_shaper %s: t=%.3f: %u reader(s) of %s matched (was %u)\n", to_string(prm_.dir),
+                 exp_time(realtime_ns(), prm_.start_ns), n, prm_.delayed_topic.c_str(), delayed_readers_);
+    delayed_readers_ = n;
   }
 
   /// Valid after stop().
@@ -108,6 +130,42 @@ class DirectionChannel {
   std::uint32_t delayed_matched() const { return writer_.matched_count(); }
 
  private:
+  static constexpr std::uint32_t kMarkerSlots = 16;  ///< pool slots beyond the line's capacity, for markers
+
+  // Cyclone thread: a raw writer matched or was lost. Its delivered samples came first (Reader).
+  void on_writer(const dds::WriterStatus& st) {
+    const double t = exp_time(realtime_ns(), prm_.start_ns);
+    bool synthesised = false;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      ++(st.alive ? stats_.writers_matched : stats_.writers_lost);
+      if (!st.alive && st.publication == lock_.locked()) {  // lost without its END_OF_STREAM
+        queue_end(last_seq_ + 1, realtime_ns(), last_t_exp_, t, true);
+        synthesised = true;
+      }
+    }
+    std::fprintf(stderr, "channel_shaper %s: t=%.3f: writer %llx of %s %s%s\n", to_string(prm_.dir), t,
+                 static_cast<unsigned long long>(st.publication), prm_.raw_topic.c_str(),
+                 st.alive ? "matched" : "lost (unmatched or not alive)",
+                 synthesised ? "; it was the locked stream: end-of-stream marker synthesised, in-band" : "");
+    if (synthesised) cv_.notify_one();
+  }
+
+  // Caller holds mu_. Queues the locked stream's end marker behind everything held.
+  void queue_end(std::uint64_t seq, std::int64_t stamp, double t_exp, double t_now, bool synthesised) {
+    lock_.end(t_now, synthesised);
+    const std::uint32_t slot = pool_->acquire();
+    if (slot == SlotPool::kNoSlot) {  // kMarkerSlots markers already held: cannot happen short of a flood
+      ++stats_.marker_overflow;
+      return;
+    }
+    pool_->stamp(slot) = stamp;
+    pool_->t_exp(slot) = t_exp;
+    pool_->flags(slot) = teleop_msgs_FLAG_END_OF_STREAM;
+    pool_->count(slot) = 0;
+    line_->push_marker(t_exp, t_now, seq, slot);
+  }
+
   // Cyclone receive thread: short, non-blocking, never throws.
   void on_sample(const Msg& m, const dds_sample_info_t& si) {
     const double t_arrival = exp_time(realtime_ns(), prm_.start_ns);
@@ -116,7 +174,16 @@ class DirectionChannel {
     bool log_lost = false, notify = false;
     {
       std::unique_lock<std::mutex> lk(mu_);
+      if (!lock_.admit(si.publication_handle, t_arrival)) return;  // a foreign writer: dropped, counted
+      if (Traits::flags(m) & teleop_msgs_FLAG_END_OF_STREAM) {
+        queue_end(m.seq, m.source_stamp_ns, m.t_exp, t_arrival, false);
+        lk.unlock();
+        cv_.notify_one();
+        return;
+      }
       ++stats_.received;
+      last_seq_ = m.seq;
+      last_t_exp_ = m.t_exp;
       if (m.source_stamp_ns != si.source_timestamp) ++stats_.stamp_mismatch;
       if (n > prm_.width) {
         ++stats_.malformed;
@@ -132,6 +199,7 @@ class DirectionChannel {
       if (slot != SlotPool::kNoSlot) {
         pool_->stamp(slot) = m.source_stamp_ns;
         pool_->t_exp(slot) = m.t_exp;
+        pool_->flags(slot) = Traits::flags(m);
         pool_->count(slot) = static_cast<std::uint8_t>(n);
         const double* v = Traits::values(m);
         std::copy(v, v + n, pool_->values(slot));
@@ -183,9 +251,16 @@ class DirectionChannel {
   // and owns the entry's slot (it is released from the pool only afterwards).
   void publish(const Entry& e, Msg& out) {
     const std::uint32_t s = e.payload;
-    Traits::rebuild(out, e.seq, pool_->stamp(s), pool_->t_exp(s), pool_->values(s), pool_->count(s));
+    Traits::rebuild(out, e.seq, pool_->stamp(s), pool_->t_exp(s), pool_->flags(s), pool_->values(s), pool_->count(s));
     const double t_release = exp_time(realtime_ns(), prm_.start_ns);
     if (writer_.write(out, pool_->stamp(s)) != DDS_RETCODE_OK) ++stats_.write_errors;
+    if (pool_->flags(s) & teleop_msgs_FLAG_END_OF_STREAM) {  // a marker: counted apart, not in delays.csv
+      std::fprintf(stderr, "channel_shaper %s: t=%.3f: end-of-stream marker released on %s (due %.3f)\n",
+                   to_string(prm_.dir), t_release, prm_.delayed_topic.c_str(), e.due);
+      ++stats_.ends_released;
+      if (stats_.end_release_t.size() < RawWriterLock::kMaxEvents) stats_.end_release_t.push_back(t_release);
+      return;
+    }
     stats_.release_error.add(t_release - e.due);
     log_.add(DelayRecord{prm_.dir, true, e.seq, exp_time(pool_->stamp(s), prm_.start_ns), e.t_arrival, e.due,
                          t_release, e.requested, pool_->t_exp(s)});
@@ -227,14 +302,17 @@ class DirectionChannel {
   dds::Topic<Msg> raw_topic_, delayed_topic_;
   dds::Writer<Msg> writer_;
   std::mutex mu_;   // guards line_, pool_ free list, stats_ counters written by on_sample, stop_
-  std::mutex wmu_;  // guards writer_, fast_out_, stats_.release_error/write_errors; taken after mu_
+  std::mutex wmu_;  // guards writer_, fast_out_, stats_.release_error/write_errors/ends_released/end_release_t; after mu_
   Msg fast_out_{};  // the listener's fast-path message buffer
   std::condition_variable cv_;
   std::unique_ptr<DelayLine<std::uint32_t>> line_;
   std::unique_ptr<SlotPool> pool_;
   DirectionStats stats_;  // release_error and write_errors: under wmu_
+  RawWriterLock lock_;    // under mu_
   bool stop_ = false, has_last_ = false;
-  double last_t_key_ = 0.0;
+  double last_t_key_ = 0.0, last_t_exp_ = 0.0;  // last_*: the locked stream's last sample
+  std::uint64_t last_seq_ = 0;
+  std::uint32_t delayed_readers_ = 0;  // poll_matches() only
   std::thread thread_;
   std::optional<dds::Reader<Msg>> reader_;  // declared last: destroyed (listener removed) first
 };

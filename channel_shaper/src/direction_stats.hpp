@@ -2,6 +2,9 @@
 // Counters and distributions of one shaper direction, reported in summary.json.
 #include <cstddef>
 #include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "release_stats.hpp"
 
@@ -18,6 +21,14 @@ struct DirectionStats {
   std::uint64_t stamp_mismatch = 0;     ///< msg.source_stamp_ns != sample info source_timestamp
   std::uint64_t process_errors = 0;     ///< delay process threw (sample dropped, not logged)
   std::uint64_t write_errors = 0;       ///< dds_write_ts on the delayed topic did not return OK
+  std::uint64_t foreign_writer = 0;     ///< samples of a raw writer other than the locked one (dropped)
+  std::uint64_t writers_matched = 0;    ///< raw writers that matched
+  std::uint64_t writers_lost = 0;       ///< raw writers unmatched or not alive
+  std::uint64_t ends_released = 0;      ///< end-of-stream markers written on the delayed topic
+  std::uint64_t ends_in_flight_at_end = 0;
+  std::uint64_t marker_overflow = 0;    ///< markers not queued: kMarkerSlots already held
+  std::vector<double> end_release_t;    ///< when each marker was written (s), the first 256
+  nlohmann::ordered_json stream;        ///< RawWriterLock::to_json(): locks, ends, events
   std::size_t capacity = 0;             ///< samples that may be in flight at once
   double max_delay_s = 0.0;             ///< the delay process's bound
   RunningStat requested;                ///< T(t_send) of every received sample (s)

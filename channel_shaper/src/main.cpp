@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   app.add_option("--duration", opt.duration_s, "experiment duration in s (default: run.duration_s)");
   app.add_option("--grace", opt.grace_s, "keep running this long after start + duration (s)")->capture_default_str();
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
+  app.add_flag("--join", opt.join,
+               "join a running experiment (a restart): --start-at-ns may lie in the past; the channel relays "
+               "from now on and locks the running nodes' writers");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

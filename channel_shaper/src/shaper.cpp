@@ -54,6 +54,15 @@ void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std
     throw std::invalid_argument("--duration must be finite and > 0 (got " + std::to_string(duration_s) + ")");
   if (!(opt.grace_s >= 0.0) || !std::isfinite(opt.grace_s))
     throw std::invalid_argument("--grace must be finite and >= 0");
+  const double t_now = exp_time(realtime_ns(), start_ns);
+  if (t_now > kMaxLateStartS && !opt.join)
+    throw std::invalid_argument("--start-at-ns lies " + std::to_string(t_now) + " s in the past (limit " +
+                                std::to_string(kMaxLateStartS) +
+                                " s): give a start time in the future, or --join to join a running experiment");
+  if (opt.join && t_now >= duration_s + opt.grace_s)
+    throw std::invalid_argument("--join: the experiment started at --start-at-ns ended " +
+                                std::to_string(t_now - duration_s) + " s ago (duration " + std::to_string(duration_s) +
+                                " s)");
 
   RunInfo run;
   run.config_file = cfg.source_file;
@@ -62,6 +71,8 @@ void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std
   run.start_ns = start_ns;
   run.duration_s = duration_s;
   run.grace_s = opt.grace_s;
+  run.joined = opt.join;
+  run.joined_at_s = t_now;
   run.raw_fwd = topic_name(cfg.dds.topic_prefix, MasterStateTraits::kRawSuffix);
   run.delayed_fwd = topic_name(cfg.dds.topic_prefix, MasterStateTraits::kDelayedSuffix);
   run.raw_bwd = topic_name(cfg.dds.topic_prefix, EnvEstimateTraits::kRawSuffix);
@@ -107,6 +118,7 @@ void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std
                  cfg.dds.domain, run.raw_fwd.c_str(), run.delayed_fwd.c_str(), to_string(fwd.process.kind),
                  forward.stats().capacity, run.raw_bwd.c_str(), run.delayed_bwd.c_str(),
                  to_string(bwd.process.kind), backward.stats().capacity, (deadline_ns - realtime_ns()) * 1e-9);
+    if (opt.join) std::fprintf(stderr, "channel_shaper: joined the running experiment at t=%.3f s\n", t_now);
     run.exit_reason = "deadline";
     for (;;) {
       if (const int sig = stop_signal.load()) {
@@ -115,6 +127,8 @@ void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std
       }
       const std::int64_t left = deadline_ns - realtime_ns();
       if (left <= 0) break;
+      forward.poll_matches();
+      backward.poll_matches();
       std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(left, 20'000'000)));
     }
     forward.stop();

@@ -19,10 +19,14 @@ struct ShaperOptions {
   std::optional<double> duration_s;      ///< default: run.duration_s
   std::string dds_config;                ///< XML file; default: CYCLONEDDS_URI as set
   double grace_s = 1.0;                  ///< keep releasing this long after start + duration
+  bool join = false;                     ///< --join: the start may lie in the past (a restart mid-run)
 };
 
 /// `prefix/suffix`, validated (the DDS layer's one definition).
 using dds::topic_name;
+
+/// Without --join a start further in the past than this is refused (as the nodes do).
+constexpr double kMaxLateStartS = 2.0;
 
 /// Runs until start + duration + grace or until `stop_signal` becomes non-zero (its value is
 /// reported as the exit reason). Writes OUT/delays.csv and OUT/summary.json. Throws on setup errors.

@@ -1,6 +1,6 @@
 #pragma once
 // SlotPool: preallocated payload storage of the channel shaper. Each slot holds one sample's
-// source stamp, t_exp, value count and up to `width` doubles (q_m or theta_ext_hat); the
+// source stamp, t_exp, flags (FLAG_*), value count and up to `width` doubles (q_m or theta_ext_hat); the
 // DelayLine carries only the slot index, so 200 s of 1 kHz traffic stays small.
 // Not thread-safe: the caller serializes acquire/release.
 #include <cstddef>
@@ -16,7 +16,7 @@ class SlotPool {
   static constexpr std::uint32_t kNoSlot = 0xFFFFFFFFu;
 
   SlotPool(std::size_t capacity, std::uint32_t width)
-      : width_(width), stamp_(capacity), t_exp_(capacity), count_(capacity), values_(capacity * width) {
+      : width_(width), stamp_(capacity), t_exp_(capacity), flags_(capacity), count_(capacity), values_(capacity * width) {
     if (capacity == 0 || capacity >= kNoSlot)
       throw std::invalid_argument("SlotPool: capacity must be in [1, 2^32-1), got " + std::to_string(capacity));
     if (width == 0 || width > 255) throw std::invalid_argument("SlotPool: width must be in [1, 255]");
@@ -39,6 +39,7 @@ class SlotPool {
 
   std::int64_t& stamp(std::uint32_t i) { return stamp_[i]; }
   double& t_exp(std::uint32_t i) { return t_exp_[i]; }
+  std::uint32_t& flags(std::uint32_t i) { return flags_[i]; }
   std::uint8_t& count(std::uint32_t i) { return count_[i]; }
   double* values(std::uint32_t i) { return values_.data() + static_cast<std::size_t>(i) * width_; }
 
@@ -46,6 +47,7 @@ class SlotPool {
   std::uint32_t width_;
   std::vector<std::int64_t> stamp_;
   std::vector<double> t_exp_;
+  std::vector<std::uint32_t> flags_;
   std::vector<std::uint8_t> count_;
   std::vector<double> values_;
   std::vector<std::uint32_t> free_;

@@ -5,6 +5,15 @@
 
 namespace teleop::shaper {
 
+nlohmann::ordered_json stream_json(const DirectionStats& s) {
+  nlohmann::ordered_json j = s.stream.is_object() ? s.stream : nlohmann::ordered_json::object();
+  j["ends_released"] = s.ends_released;
+  j["ends_in_flight_at_end"] = s.ends_in_flight_at_end;
+  j["marker_overflow"] = s.marker_overflow;
+  j["end_release_t"] = s.end_release_t;
+  return j;
+}
+
 nlohmann::ordered_json direction_json(const DirectionStats& s) {
   const LatencyHistogram& h = s.release_error;
   return {
@@ -18,6 +27,9 @@ nlohmann::ordered_json direction_json(const DirectionStats& s) {
       {"stamp_mismatch", s.stamp_mismatch},
       {"process_errors", s.process_errors},
       {"write_errors", s.write_errors},
+      {"dropped", {{"foreign_writer", s.foreign_writer}}},
+      {"writers", {{"matched", s.writers_matched}, {"lost", s.writers_lost}}},
+      {"stream", stream_json(s)},
       {"capacity", s.capacity},
       {"max_delay_s", s.max_delay_s},
       {"requested_delay_s", {{"mean", s.requested.mean()}, {"max", s.requested.max}}},
@@ -44,6 +56,7 @@ nlohmann::ordered_json summary_json(const RunInfo& run, const DirectionStats& fw
       {"duration_s", run.duration_s},
       {"grace_s", run.grace_s},
       {"exit_reason", run.exit_reason},
+      {"joined_at_s", run.joined ? nlohmann::ordered_json(run.joined_at_s) : nlohmann::ordered_json(nullptr)},
       {"csv", {{"records", run.csv_records}, {"dropped", run.csv_dropped}}},
       {"fwd", direction_json(fwd)},
       {"bwd", direction_json(bwd)},

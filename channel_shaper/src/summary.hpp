@@ -17,9 +17,13 @@ struct RunInfo {
   double duration_s = 0.0, grace_s = 0.0, wall_s = 0.0;
   std::string exit_reason;  ///< "deadline" or the signal name
   std::uint64_t csv_records = 0, csv_dropped = 0;
+  bool joined = false;      ///< --join: started into a running experiment
+  double joined_at_s = 0.0; ///< experiment time when it started
 };
 
 nlohmann::ordered_json direction_json(const DirectionStats& s);
+/// The "stream" part of a direction: locked writers, ends received / synthesised / released.
+nlohmann::ordered_json stream_json(const DirectionStats& s);
 nlohmann::ordered_json summary_json(const RunInfo& run, const DirectionStats& fwd, const DirectionStats& bwd,
                             const ProcessUsage& usage);
 /// Writes `j` (pretty) to `path`; throws std::runtime_error on failure.

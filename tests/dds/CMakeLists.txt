@@ -28,3 +28,19 @@ if(TARGET channel_shaper)
   add_dependencies(test_dds_channel_shaper channel_shaper)
   gtest_discover_tests(test_dds_channel_shaper DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120)
 endif()
+
+if(TARGET channel_shaper)
+  # The end of a stream through the real shaper (issue 6 §2): in-band END marker, synthesised on
+  # kill -9 of the sender, foreign writers ignored, a restarted writer locked. Domain 226.
+  add_executable(stream_sender stream_sender.cpp)
+  target_link_libraries(stream_sender PRIVATE teleop_dds teleop_msgs)
+  add_executable(test_dds_shaper_stream test_dds_shaper_stream.cpp)
+  target_link_libraries(test_dds_shaper_stream PRIVATE teleop_dds teleop_msgs nlohmann_json::nlohmann_json
+                        GTest::gtest_main)
+  target_compile_definitions(test_dds_shaper_stream PRIVATE TEST_DDS_DOMAIN=226
+                             CHANNEL_SHAPER_EXE="$<TARGET_FILE:channel_shaper>"
+                             STREAM_SENDER_EXE="$<TARGET_FILE:stream_sender>"
+                             TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(test_dds_shaper_stream channel_shaper stream_sender)
+  gtest_discover_tests(test_dds_shaper_stream DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60 RUN_SERIAL TRUE)
+endif()

@@ -1,12 +1,7 @@
 // Starts the real channel_shaper binary on a private domain, feeds both raw topics at 1 kHz
 // and checks the delayed streams it republishes: a constant 0.2 s delay with 1 % loss.
 #include <gtest/gtest.h>
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -25,10 +20,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "spawned_process.hpp"
 #include "teleop/dds/dds.hpp"
 #include "teleop_msgs.h"
-
-extern char** environ;
 
 namespace fs = std::filesystem;
 namespace tdds = teleop::dds;
@@ -40,19 +34,9 @@ constexpr dds_domainid_t kDomain = TEST_DDS_DOMAIN;
 constexpr double kDelay = 0.2;
 constexpr double kLoss = 0.01;
 
-// Discovery over lo between processes (unlike the hermetic in-process config): unicast peers,
-// ParticipantIndex auto; the private domain id keeps it apart from other tests.
-const char* kDdsXml = R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any">
-  <General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General>
-  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>50</MaxAutoParticipantIndex>
-    <Peers><Peer Address="127.0.0.1"/></Peers><LeaseDuration>1 s</LeaseDuration></Discovery>
-</Domain></CycloneDDS>)";
-
-std::int64_t realtime_ns() {
-  timespec ts;
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
+using teleop::test::read_file;
+using teleop::test::realtime_ns;
+const char* const kDdsXml = teleop::test::kLoopbackDdsXml;
 
 struct Received {
   std::uint64_t seq;
@@ -60,54 +44,10 @@ struct Received {
   double v0;
 };
 
-class ShaperProcess {
- public:
-  ShaperProcess(const std::vector<std::string>& args, const std::string& log_path) {
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(CHANNEL_SHAPER_EXE));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    const int rc = posix_spawn(&pid_, CHANNEL_SHAPER_EXE, &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) pid_ = -1;
-  }
-  ~ShaperProcess() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool started() const { return pid_ > 0; }
-  void signal(int sig) const { kill(pid_, sig); }
-  /// Exit status, or -1 if still running after `timeout`.
-  int wait(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    for (;;) {
-      int st = 0;
-      if (waitpid(pid_, &st, WNOHANG) == pid_) {
-        exited_ = true;
-        return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-      }
-      if (std::chrono::steady_clock::now() > end) return -1;
-      std::this_thread::sleep_for(10ms);
-    }
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool exited_ = false;
+struct ShaperProcess : teleop::test::SpawnedProcess {
+  ShaperProcess(const std::vector<std::string>& args, const std::string& log_path)
+      : SpawnedProcess(CHANNEL_SHAPER_EXE, args, log_path) {}
 };
-
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 class ChannelShaper : public ::testing::Test {
  protected:
