@@ -20,8 +20,8 @@ const char* to_string(MissedTickPolicy p) {
 }
 
 FixedRateLoop::FixedRateLoop(std::int64_t start_mono_ns, double rate_hz, MissedTickPolicy policy,
-                             const std::atomic<bool>* stop)
-    : start_ns_(start_mono_ns), rate_hz_(rate_hz), policy_(policy), stop_(stop) {
+                             const std::atomic<bool>* stop, std::uint64_t first_k)
+    : start_ns_(start_mono_ns), rate_hz_(rate_hz), policy_(policy), stop_(stop), next_k_(first_k) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz) || rate_hz > 1e6)
     throw std::invalid_argument("FixedRateLoop: rate_hz must be in (0, 1e6], got " + std::to_string(rate_hz));
   period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));

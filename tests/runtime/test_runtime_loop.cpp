@@ -35,6 +35,23 @@ TEST(FixedRateLoop, DeadlinesAreAbsoluteAndNeverEarly) {
   EXPECT_EQ(loop.stats().period().count(), 199u);
 }
 
+// A loop joining a running experiment (a node restarted with --join) starts at first_k on the
+// experiment's own deadlines: the ticks before it are neither run, nor late, nor skipped.
+TEST(FixedRateLoop, FirstTickOfAJoiningLoopKeepsTheCommonDeadlines) {
+  const std::int64_t start = monotonic_ns() - 495 * kPeriod;  // tick 500 is due 5 ms from now
+  FixedRateLoop loop(start, kRate, MissedTickPolicy::kRunBackToBack, nullptr, 500);
+  LoopTick tk;
+  for (std::uint64_t k = 500; k < 520; ++k) {
+    ASSERT_TRUE(loop.wait_next(tk));
+    EXPECT_EQ(tk.k, k);
+    EXPECT_EQ(tk.deadline_ns, start + static_cast<std::int64_t>(k) * kPeriod);
+    EXPECT_GE(tk.wake_ns, tk.deadline_ns);
+    loop.end_tick();
+  }
+  EXPECT_EQ(loop.ticks(), 20u);
+  EXPECT_EQ(loop.skipped(), 0u);
+}
+
 TEST(FixedRateLoop, BackToBackRunsEveryMissedTickAndCountsIt) {
   FixedRateLoop loop(monotonic_ns() + 2 * kPeriod, kRate, MissedTickPolicy::kRunBackToBack);
   LoopTick tk;

@@ -34,8 +34,9 @@ class FixedRateLoop {
   static constexpr std::int64_t kStopPollNs = 50'000'000;  ///< longest sleep slice while `stop` is watched
 
   /// start_mono_ns: deadline of tick 0. `stop` (may be null) ends wait_next() early when set.
+  /// first_k: the first tick run (a node joining a running experiment starts at ceil(now / dt)).
   FixedRateLoop(std::int64_t start_mono_ns, double rate_hz, MissedTickPolicy policy,
-                const std::atomic<bool>* stop = nullptr);
+                const std::atomic<bool>* stop = nullptr, std::uint64_t first_k = 0);
 
   /// Sleeps until the next tick's deadline and fills `tick`. Returns false (no tick started) if
   /// `stop` became true. Call end_tick() when the tick's work is done.
