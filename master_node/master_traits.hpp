@@ -22,6 +22,7 @@ struct MasterTraits {
   static constexpr TelemetrySide kTelemetry = TelemetrySide::kMaster;
   static constexpr const char* kOutSuffix = kMasterStateRaw;
   static constexpr const char* kInSuffix = kEnvEstimateDelayed;
+  static constexpr const char* kEndedReason = "slave estimate stream ended (end-of-stream marker)";
   static constexpr int kInValues = kEnvParams;  // theta_ext_hat = [B, K, C] (3.38)
   using Core = MasterLoopCore;
   using OutMsg = teleop_msgs_MasterState;

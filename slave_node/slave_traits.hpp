@@ -22,6 +22,7 @@ struct SlaveTraits {
   static constexpr TelemetrySide kTelemetry = TelemetrySide::kSlave;
   static constexpr const char* kOutSuffix = kEnvEstimateRaw;
   static constexpr const char* kInSuffix = kMasterStateDelayed;
+  static constexpr const char* kEndedReason = "master stream ended (end-of-stream marker)";
   static constexpr int kInValues = kArmJoints;  // q_m
   using Core = SlaveLoopCore;
   using OutMsg = teleop_msgs_EnvEstimate;

@@ -39,6 +39,9 @@ int parse_node_options(const std::string& program, int argc, char** argv, NodeOp
   app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
+  app.add_flag("--join", opt.join,
+               "join a running experiment (a restart with the same --start-at-ns): the start may lie in the past, "
+               "the loop starts at tick ceil(now / dt), the arm from its configured initial state");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,7 +2,7 @@
 // Command line shared by master_node and slave_node:
 //   <node> --config FILE [--set k=v ...] --out DIR --start-at-ns N [--duration S]
 //          [--arm simulated|external] [--match-timeout S] [--future-tolerance-ms MS]
-//          [--rt-priority P] [--dds-config FILE] [--log-level L]
+//          [--rt-priority P] [--dds-config FILE] [--log-level L] [--join]
 // Exit codes of the nodes: 0 done (also after SIGINT/SIGTERM), 1 bad command line or config,
 // 2 runtime error (I/O, DDS, no external arm driver), 3 the run diverged.
 #include <cstdint>
@@ -30,6 +30,7 @@ struct NodeOptions {
   int rt_priority = 0;            ///< > 0: SCHED_FIFO priority of the loop thread (if permitted)
   std::string dds_config;         ///< Cyclone XML; default CYCLONEDDS_URI
   std::string log_level = "info";
+  bool join = false;              ///< restart into a running experiment: start in the past allowed
   bool external_arm() const { return arm == "external"; }
 };
 

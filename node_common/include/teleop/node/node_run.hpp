@@ -11,12 +11,19 @@
 //     t_exp = t) to the publisher thread (dds_write_ts there), queue a decimated telemetry row for
 //     the writer thread. No file I/O, no lock, no DDS call, no heap allocation (operator new and
 //     malloc counted) inside the loop.
-//  4. Stops at the end, on SIGINT/SIGTERM or on divergence; deletes the DDS entities; writes
-//     OUT/summary.json (side report keys + timing, messages, start sections).
+//     The input stream's status (StreamWatch, issue 6 §2): an END_OF_STREAM marker from the
+//     channel writer is queued like a sample and, drained at its arrival, makes the loop call
+//     core.set_input_stream(t, kEnded, ...); the loss of the channel writer (an atomic set by the
+//     listener) -> kChannelLost at once; the first sample after either -> kLive.
+//     --join: a restart into the running experiment, from tick ceil(now / dt).
+//  4. Stops at the end, on SIGINT/SIGTERM or on divergence; writes its END_OF_STREAM marker
+//     (flushed: acknowledged or 0.5 s), deletes the DDS entities; writes OUT/summary.json (side
+//     report keys + timing, messages, start, stream and safety sections).
 // Traits (master_node/master_traits.hpp, slave_node/slave_traits.hpp) supply:
 //   kName, kSide, kTelemetry, kOutSuffix, kInSuffix, kInValues, Core, OutMsg, InMsg, out_desc(),
 //   in_desc(), make_sim_arm(cfg), unpack(msg, arrival_rt, limits, values) -> SampleFault,
-//   offer(core, arrival), fill(out_msg, k, t, stamp, core), status(row) -> std::string.
+//   offer(core, arrival), fill(out_msg, k, t, stamp, core), status(row) -> std::string,
+//   kEndedReason (the input stream's end, for the log and the core).
 #include <sched.h>
 #include <sys/prctl.h>
 
@@ -46,6 +53,7 @@
 #include "teleop/node/node_options.hpp"
 #include "teleop/node/node_qos.hpp"
 #include "teleop/node/publisher.hpp"
+#include "teleop/node/stream_watch.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/runtime/alloc_counter.hpp"
@@ -104,9 +112,10 @@ class NodeRun {
     use_dds_config(opt_.dds_config);
     clock_.emplace(opt_.start_at_ns);
     const double t_now = clock_->now();
-    if (t_now > kMaxLateStartS)
+    if (t_now > kMaxLateStartS && !opt_.join)
       throw std::invalid_argument("--start-at-ns lies " + std::to_string(t_now) + " s in the past (limit " +
-                                  std::to_string(kMaxLateStartS) + " s): give a start time in the future");
+                                  std::to_string(kMaxLateStartS) +
+                                  " s): give a start time in the future, or --join to join a running experiment");
     limits_.start_realtime_ns = opt_.start_at_ns;
     limits_.future_tolerance_ns = static_cast<std::int64_t>(std::llround(opt_.future_tolerance_ms * 1e6));
     dt_ = 1.0 / cfg_.run.rate_hz;
@@ -118,6 +127,15 @@ class NodeRun {
                cfg_.run.duration_s, cfg_.run.rate_hz, steps_, -t_now, opt_.arm, cfg_.dds.domain,
                writer_->topic_name(), reader_->topic_name());
     if (!wait_for_peers()) return kExitRuntime;
+    if (opt_.join) {
+      first_k_ = static_cast<std::uint64_t>(std::max(0.0, std::ceil(clock_->now() / dt_)));
+      if (first_k_ >= steps_)
+        throw std::invalid_argument("--join: the experiment started at --start-at-ns is over (t = " +
+                                    std::to_string(clock_->now()) + " s, duration " +
+                                    std::to_string(cfg_.run.duration_s) + " s)");
+      log_->info("joining the running experiment at tick {} (t = {:.3f} s); the arm starts from its initial state",
+                 first_k_, static_cast<double>(first_k_) * dt_);
+    }
     if (runtime::stop_requested()) {
       stopped_by_ = runtime::stop_signal_name();
       log_->warn("stopped by {} before the start", stopped_by_);
@@ -155,14 +173,33 @@ class NodeRun {
       arm_ = sim_arm_.get();
     }
     core_.emplace(cfg_, *arm_, sim_arm_.get());
-    reader_.emplace(*participant_, *in_topic_, delayed_reader_qos(),
-                    [this](const typename Tr::InMsg& m, const dds_sample_info_t&) { on_sample(m); });
+    reader_.emplace(
+        *participant_, *in_topic_, delayed_reader_qos(),
+        [this](const typename Tr::InMsg& m, const dds_sample_info_t& si) { on_sample(m, si); },
+        [this](const dds::WriterStatus& st) { on_channel_writer(st); });
   }
 
+  // Cyclone thread: a writer of the delayed topic matched or was lost (after its last sample).
+  void on_channel_writer(const dds::WriterStatus& st) { stream_.on_writer(st, clock_->now()); }
+
   // Cyclone's receive thread: validate, stamp the arrival, queue. No lock, no allocation.
-  void on_sample(const typename Tr::InMsg& m) {
+  void on_sample(const typename Tr::InMsg& m, const dds_sample_info_t& si) {
     const std::int64_t now_rt = runtime::realtime_ns();
     runtime::Arrival<N> a;
+    if (m.flags & teleop_msgs_FLAG_END_OF_STREAM) {  // in-band end marker: no values, in order
+      if (!stream_.from_channel(si.publication_handle)) {
+        stream_.foreign_end();
+        return;
+      }
+      a.flags = m.flags;
+      a.t_exp = m.t_exp;
+      a.t_send = clock_->t_of_realtime(m.source_stamp_ns);
+      a.t_arrival = clock_->now();
+      a.seq = m.seq;
+      inbox_.accept_marker(a);
+      return;
+    }
+    (void)stream_.from_channel(si.publication_handle);
     const runtime::SampleFault fault = Tr::unpack(m, now_rt, limits_, a.values);
     if (fault != runtime::SampleFault::kNone) {
       inbox_.reject(fault);
@@ -182,6 +219,7 @@ class NodeRun {
       send_errors_ = publisher_->send_errors();
       publish_overflow_ = publisher_->overflow();
       publisher_.reset();
+      send_end_of_stream();
     }
     if (ext_arm_) {
       ext_arm_->stop();
@@ -194,6 +232,25 @@ class NodeRun {
     in_topic_.reset();
     out_topic_.reset();
     participant_.reset();
+  }
+
+  /// The last message of this node's stream (issue 6 §2): END_OF_STREAM after the last tick's
+  /// sample, flushed (acknowledged by the channel, at most 0.5 s) before the writer is deleted.
+  void send_end_of_stream() {
+    if (!writer_ || ticks_done_ == 0) return;
+    typename Tr::OutMsg m{};
+    m.seq = first_k_ + ticks_done_;  // the last sample's seq + 1
+    m.source_stamp_ns = runtime::realtime_ns();
+    m.t_exp = static_cast<double>(first_k_ + ticks_done_ - 1) * dt_;
+    m.flags = teleop_msgs_FLAG_END_OF_STREAM;
+    const dds_return_t w = writer_->write(m, m.source_stamp_ns);
+    const dds_return_t acked = w == DDS_RETCODE_OK ? writer_->wait_for_acks(std::chrono::milliseconds(500)) : w;
+    end_sent_ = w == DDS_RETCODE_OK;
+    if (log_) {
+      if (acked == DDS_RETCODE_OK) log_->info("end-of-stream marker sent on {} (seq {}), acknowledged", writer_->topic_name(), m.seq);
+      else log_->warn("end-of-stream marker on {} (seq {}): {}", writer_->topic_name(), m.seq,
+                      w == DDS_RETCODE_OK ? "not acknowledged within 0.5 s" : dds_strretcode(w));
+    }
   }
 
   /// Waits until the shaper (both topics) and the arm driver matched, at most until the start
@@ -210,7 +267,7 @@ class NodeRun {
       if ((peers && arm_ok) || runtime::stop_requested()) break;
       const std::int64_t now = runtime::monotonic_ns();
       if (now >= hard) break;
-      if (now >= start_mono && arm_ok) break;
+      if (now >= start_mono && arm_ok && !opt_.join) break;  // joining: the experiment runs, wait for the peers
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     match_wait_s_ = 1e-9 * static_cast<double>(runtime::monotonic_ns() - t0);
@@ -250,21 +307,32 @@ class NodeRun {
   void control_loop() {
     prepare_loop_thread();
     runtime::FixedRateLoop loop(clock_->start_monotonic_ns(), cfg_.run.rate_hz,
-                                runtime::MissedTickPolicy::kRunBackToBack, &runtime::stop_flag());
+                                runtime::MissedTickPolicy::kRunBackToBack, &runtime::stop_flag(), first_k_);
     runtime::CpuSample cpu0 = runtime::cpu_sample();  // retaken at tick 0: the run, not the wait before it
     runtime::alloc::reset();
     runtime::alloc::arm();  // from here to the end of the loop every operator new is counted
-    auto offer = [this](const runtime::Arrival<N>& a) { Tr::offer(*core_, a); };
+    double t = 0.0;
+    auto offer = [this, &t](const runtime::Arrival<N>& a) {
+      if (a.flags & teleop_msgs_FLAG_END_OF_STREAM) {
+        stream_to(t, InputStream::kEnded, Tr::kEndedReason);
+        return;
+      }
+      if (stream_.state() != InputStream::kLive) stream_to(t, InputStream::kLive, "live samples resumed");
+      Tr::offer(*core_, a);
+    };
     typename Tr::OutMsg out;
     runtime::LoopTick tk;
-    while (ticks_done_ < steps_ && loop.wait_next(tk)) {
-      if (tk.k == 0) {
+    const std::uint64_t ticks_planned = steps_ - first_k_;
+    while (ticks_done_ < ticks_planned && loop.wait_next(tk)) {
+      if (tk.k == first_k_) {
         first_tick_rt_ = runtime::realtime_ns();
         cpu0 = runtime::cpu_sample();
       }
-      const double t = static_cast<double>(tk.k) * dt_;
+      t = static_cast<double>(tk.k) * dt_;
       if (ext_arm_) ext_arm_->begin_tick(tk.k, t);
       inbox_.drain_until(t, offer);
+      double t_lost = 0.0;
+      if (stream_.take_lost(t_lost)) stream_to(t, InputStream::kChannelLost, "channel_shaper gone");
       const TelemetryRecord& rec = core_->tick(tk.k);
       const std::int64_t stamp = runtime::realtime_ns();
       Tr::fill(out, tk.k, t, stamp, *core_);
@@ -284,7 +352,7 @@ class NodeRun {
     loop_end_rt_ = runtime::realtime_ns();
     const runtime::CpuUse cpu = runtime::cpu_use(cpu0, runtime::cpu_sample());
     stopped_by_ = core_->diverged()               ? "diverged"
-                  : ticks_done_ >= steps_         ? "completed"
+                  : ticks_done_ >= ticks_planned  ? "completed"
                   : runtime::stop_requested()     ? runtime::stop_signal_name()
                                                   : "stopped";
     timing_ = loop.timing_json();
@@ -297,8 +365,14 @@ class NodeRun {
     timing_["malloc_counter_active"] = runtime::alloc::malloc_counter_active();
   }
 
+  // Loop thread: a change of the input stream's status, to the core and the transition table.
+  void stream_to(double t, InputStream s, const char* reason) {
+    if (stream_.transition(t, s, reason)) core_->set_input_stream(t, s, reason);
+  }
+
   // Telemetry writer thread, about once a second: OUT/status.txt and rate-limited warnings.
   void on_status(const TelemetryRecord* r) {
+    stream_.log_new(*log_);
     std::string text = r ? Tr::status(*r) : std::string("t=nan");
     char b[160];
     std::snprintf(b, sizeof b, " overruns=%llu late=%llu stalls=%llu invalid=%llu\n",
@@ -327,7 +401,7 @@ class NodeRun {
             {"sent", sent_},
             {"send_errors", send_errors_},
             {"publish_overflow", publish_overflow_},
-            {"arrived", inbox_.received() + inbox_.overflow() + inbox_.invalid_total()},
+            {"arrived", inbox_.received() + inbox_.overflow() + inbox_.invalid_total()},  // samples, not markers
             {"received", inbox_.received()},
             {"accepted", rx.accepted()},
             {"dropped_stale", rx.dropped_stale()},
@@ -344,7 +418,8 @@ class NodeRun {
     j.update(core_->report_json());
     const Environment env(cfg_.environment);  // the true [B, K, C] (4.2), as the simulator reports it
     j["theta_ext_true"] = {env.theta()(0), env.theta()(1), env.theta()(2)};
-    const double t_end = static_cast<double>(ticks_done_) * dt_;
+    stream_.log_new(*log_);
+    const double t_end = static_cast<double>(first_k_ + ticks_done_) * dt_;
     const double loop_wall = first_tick_rt_ ? 1e-9 * static_cast<double>(loop_end_rt_ - first_tick_rt_) + dt_ : 0.0;
     j["duration_s"] = cfg_.run.duration_s;
     j["rate_hz"] = cfg_.run.rate_hz;
@@ -352,7 +427,8 @@ class NodeRun {
     j["window_s"] = cfg_.run.window_s;
     j["t_end_s"] = t_end;
     j["steps"] = ticks_done_;
-    j["steps_planned"] = steps_;
+    j["steps_planned"] = steps_ - first_k_;
+    j["joined_at_s"] = opt_.join ? nlohmann::json(static_cast<double>(first_k_) * dt_) : nlohmann::json(nullptr);
     j["diverged"] = core_->diverged();
     if (core_->diverged()) j["divergence"] = core_->divergence();
     j["stopped_by"] = stopped_by_;
@@ -361,9 +437,14 @@ class NodeRun {
     j["process_wall_s"] = process_wall_s;
     j["timing"] = timing_;
     j["messages"] = messages_json();
+    j["stream"] = stream_.to_json();
+    j["stream"]["end_markers_received"] = inbox_.markers();
+    j["stream"]["end_marker_sent"] = end_sent_;
+    j["safety"] = core_->safety_json();
     j["start"] = {{"start_at_ns", opt_.start_at_ns},
                   {"first_tick_realtime_ns", first_tick_rt_},
-                  {"start_error_us", first_tick_rt_ ? nlohmann::json(1e-3 * static_cast<double>(first_tick_rt_ - opt_.start_at_ns))
+                  {"start_error_us", first_tick_rt_ ? nlohmann::json(1e-3 * static_cast<double>(first_tick_rt_ - opt_.start_at_ns) -
+                                                                     1e6 * static_cast<double>(first_k_) * dt_)
                                                     : nlohmann::json(nullptr)},
                   {"matched_before_start", matched_before_start_},
                   {"match_wait_s", match_wait_s_},
@@ -387,6 +468,9 @@ class NodeRun {
   runtime::Inbox<N> inbox_;  // outlives the reader whose listener fills it
   double dt_ = 0.0;
   std::uint64_t steps_ = 0, decimation_ = 1, ticks_done_ = 0, sent_ = 0, send_errors_ = 0, publish_overflow_ = 0;
+  std::uint64_t first_k_ = 0;  // > 0 with --join
+  bool end_sent_ = false;
+  StreamWatch stream_;
   std::uint64_t loop_allocations_ = 0, loop_mallocs_ = 0;
   std::int64_t first_tick_rt_ = 0, loop_end_rt_ = 0;
   double match_wait_s_ = 0.0, closed_t_ = TelemetryRecord::kNaN;

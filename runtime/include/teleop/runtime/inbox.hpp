@@ -19,6 +19,7 @@ struct Arrival {
   double t_send = 0.0;     ///< sender's source stamp as experiment time (s)
   double t_arrival = 0.0;  ///< receiver's experiment time at arrival (s)
   std::uint64_t seq = 0;
+  std::uint32_t flags = 0;  ///< the wire's FLAG_*: an end-of-stream marker carries no values
   std::array<double, N> values{};
 };
 
@@ -31,6 +32,11 @@ class Inbox {
   // ---- producer (one thread) ----
   void accept(const Item& a) {
     if (ring_.try_push(a)) received_.fetch_add(1, std::memory_order_relaxed);
+    else overflow_.fetch_add(1, std::memory_order_relaxed);
+  }
+  /// An in-band marker (end of stream): queued in order with the samples, counted apart.
+  void accept_marker(const Item& a) {
+    if (ring_.try_push(a)) markers_.fetch_add(1, std::memory_order_relaxed);
     else overflow_.fetch_add(1, std::memory_order_relaxed);
   }
   void reject(SampleFault f) {
@@ -57,6 +63,7 @@ class Inbox {
   // ---- counters ----
   std::uint64_t received() const { return received_.load(std::memory_order_relaxed); }  ///< valid, queued
   std::uint64_t overflow() const { return overflow_.load(std::memory_order_relaxed); }  ///< valid, ring full
+  std::uint64_t markers() const { return markers_.load(std::memory_order_relaxed); }  ///< markers queued
   std::uint64_t consumed() const { return consumed_.load(std::memory_order_relaxed); }
   std::uint64_t invalid(SampleFault f) const { return invalid_[static_cast<int>(f)].load(std::memory_order_relaxed); }
   std::uint64_t invalid_total() const {
@@ -69,7 +76,7 @@ class Inbox {
 
  private:
   SpscRing<Item> ring_;
-  std::atomic<std::uint64_t> received_{0}, overflow_{0}, consumed_{0};
+  std::atomic<std::uint64_t> received_{0}, overflow_{0}, consumed_{0}, markers_{0};
   std::array<std::atomic<std::uint64_t>, kSampleFaultKinds> invalid_{};
   std::atomic<std::uint8_t> last_fault_{0};
 };
