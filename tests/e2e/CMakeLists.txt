@@ -47,3 +47,18 @@ add_dependencies(test_e2e_node_inputs master_node)
 add_test(NAME e2e_master_node_input_validation COMMAND test_e2e_node_inputs)
 set_tests_properties(e2e_master_node_input_validation PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
                      ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)
+
+# Faults (issue 6 §2, §4; e2e_faults.py states the bounds and why): kill -9 of master_node (the
+# slave plays out the in-flight samples, then "ended"), kill -9 of the shaper and a --join
+# restart, kill -9 of slave_node and a --join restart, SIGSTOP of the shaper for 3 s
+# ("channel_lost", then "live"). Domains 227-230.
+set(E2E_FAULTS_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_faults.py)
+foreach(scenario_domain master_kill:227 shaper_restart:228 shaper_stop:229 slave_restart:230)
+  string(REPLACE ":" ";" sd ${scenario_domain})
+  list(GET sd 0 scenario)
+  list(GET sd 1 domain)
+  add_test(NAME e2e_fault_${scenario}
+           COMMAND ${E2E_FAULTS_PY} ${scenario} --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
+                   --out ${E2E_RUNS}/faults --domain ${domain})
+  set_tests_properties(e2e_fault_${scenario} PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)
+endforeach()

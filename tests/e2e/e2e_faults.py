@@ -1,0 +1,277 @@
+#!/usr/bin/python3
+"""Faults of the distributed runtime (issue 6 §2, §4): the end of a stream and the loss of a peer.
+
+  e2e_faults.py SCENARIO --repo R --build B --out DIR --domain N
+
+Starts channel_shaper, slave_node and master_node (simulated arms) itself, as run.sh does (a
+common start ~3 s ahead, config/cyclonedds/loopback.xml: 1 s participant lease), injects the
+fault at a fixed experiment time and checks the summaries the survivors write:
+
+  master_kill     forward delay constant 2 s. kill -9 of master_node at t = 5 s. The slave plays out
+                  the samples in flight and enters "ended" only when the end marker the shaper
+                  synthesises (lease expiry, ~1 s) is released behind them: the marker's due is the
+                  latest due of the samples held (kill + 2 s), no earlier than the detection
+                  (kill + ~1 s), so the entry is at kill + max(delay, lease) = kill + 2 s (+0.6 s
+                  margin for the lease jitter and the VM's stalls), and not before the last sample
+                  was delivered (every sample the shaper released reached the slave).
+  shaper_restart  delays constant 0.1 s. kill -9 of channel_shaper at t = 5 s: both nodes enter
+                  "channel_lost" within the lease + 0.6 s; a new shaper started with --join at
+                  t = 7 s: both nodes are "live" again within 4 s of it (discovery), and the slave
+                  tracks again: e_ps rms over the final 5 s < 2e-3 rad (e2e_run.py's bound).
+  slave_restart   delays constant 0.1 s. kill -9 of slave_node at t = 5 s and a new one with --join at
+                  t = 7 s: the master sees the slave's estimate stream end (a synthesised marker, lease
+                  + 0.1 s + 0.6 s margin) and live again within 4 s of the restart; the new slave says
+                  it joined at t ~ 7 s (+ discovery, < 4 s), runs the remaining ticks and tracks:
+                  e_ps rms over the final 5 s < 2e-3 rad.
+  shaper_stop     delays constant 0.1 s. SIGSTOP of channel_shaper at t = 5 s for 3 s (lease 1 s):
+                  both nodes enter "channel_lost" within lease + 0.6 s of the stop, and "live"
+                  within 4 s of the SIGCONT (Cyclone rediscovers the stopped participant).
+
+Every scenario: the survivors exit 0 after running all their ticks, no NaN in any telemetry.csv
+(the delay_* columns only until a first sample arrived: no age yet), and every stream transition
+is in node.log.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from e2e_run import Checker  # noqa: E402
+
+CONFIG = "config/case1_sine.yaml"
+LEASE_S = 1.0
+START_LEAD_S = 3.0
+
+
+class Run:
+    def __init__(self, args, name, duration, sets):
+        self.args, self.duration = args, duration
+        self.out = os.path.abspath(os.path.join(args.out, name))
+        shutil.rmtree(self.out, ignore_errors=True)
+        os.makedirs(self.out)
+        self.start_ns = time.time_ns() + int(START_LEAD_S * 1e9)
+        self.common = ["--config", os.path.join(args.repo, CONFIG), "--duration", str(duration),
+                       "--set", f"dds.domain={args.domain}", "--set", f"dds.topic_prefix=faults_{name}",
+                       "--set", "run.window_s=5"]
+        for s in sets:
+            self.common += ["--set", s]
+        self.env = dict(os.environ, CYCLONEDDS_URI="file://" + os.path.join(args.repo, "config/cyclonedds/loopback.xml"))
+        self.procs = {}
+
+    def launch(self, name, binary, extra):
+        cmd = [os.path.join(self.args.build, binary)] + self.common + ["--out", os.path.join(self.out, name),
+                                                                        "--start-at-ns", str(self.start_ns)] + extra
+        log = open(os.path.join(self.out, name + ".log"), "w")
+        print("$ " + " ".join(cmd), flush=True)
+        self.procs[name] = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=self.env)
+
+    def start_all(self):
+        self.launch("shaper", "channel_shaper/channel_shaper", [])
+        self.launch("slave", "slave_node/slave_node", [])
+        self.launch("master", "master_node/master_node", [])
+
+    def t_now(self):
+        return (time.time_ns() - self.start_ns) * 1e-9
+
+    def at(self, t):
+        """Sleeps until experiment time t; returns the experiment time reached."""
+        while self.t_now() < t:
+            time.sleep(min(0.01, max(0.0, t - self.t_now())))
+        return self.t_now()
+
+    def wait_all(self, timeout):
+        codes = {}
+        end = time.time() + timeout
+        for name, p in self.procs.items():
+            try:
+                codes[name] = p.wait(timeout=max(1.0, end - time.time()))
+            except subprocess.TimeoutExpired:
+                p.kill()
+                codes[name] = "hung"
+        return codes
+
+    def summary(self, name):
+        path = os.path.join(self.out, name, "summary.json")
+        if not os.path.isfile(path):
+            return None
+        with open(path) as f:
+            return json.load(f)
+
+
+def no_nan(c, run, sides=("master", "slave")):
+    """Every value of every telemetry.csv finite; the delay columns (delay_*) are NaN by definition
+    until a first sample has arrived (no age yet), and only there."""
+    for side in sides:
+        path = os.path.join(run.out, side, "telemetry.csv")
+        if not os.path.isfile(path):
+            continue
+        bad, rows, seen, cut = [], 0, set(), 0
+        with open(path) as f:
+            for row in csv.DictReader(f):
+                if None in row.values() or "" in row.values():
+                    cut += 1  # the last line of a killed process may be cut short
+                    continue
+                rows += 1
+                for k, v in row.items():
+                    x = float(v)
+                    if math.isfinite(x):
+                        seen.add(k)
+                    elif not k.startswith("delay_") or k in seen:
+                        bad.append((row["t"], k))
+        c.check(rows > 0 and not bad and cut <= 1, f"{side} telemetry.csv: {rows} rows, no NaN ({bad[:3]}), {cut} cut short")
+
+
+def events(s, to):
+    return [e["t"] for e in s.get("stream", {}).get("events", []) if e["to"] == to]
+
+
+def logged(run, side, word):
+    path = os.path.join(run.out, side, "node.log")
+    return os.path.isfile(path) and any(f"input stream {word}" in line for line in open(path))
+
+
+def check_survivor(c, run, codes, side, planned):
+    s = run.summary(side)
+    c.check(s is not None, f"{side} wrote its summary")
+    if s is None:
+        return None
+    c.check(codes.get(side) == 0, f"{side} exit status {codes.get(side)} == 0")
+    c.check(s.get("stopped_by") == "completed" and s.get("steps") == planned,
+            f"{side} ran all its ticks ({s.get('steps')} of {planned}, {s.get('stopped_by')})")
+    return s
+
+
+def master_kill(args):
+    run = Run(args, "master_kill", 14, ["channel.forward.process=constant", "channel.forward.value_s=2.0",
+                                         "channel.backward.process=constant", "channel.backward.value_s=0.1"])
+    run.start_all()
+    t_kill = run.at(5.0)
+    run.procs["master"].send_signal(signal.SIGKILL)
+    codes = run.wait_all(40)
+    c = Checker("master_kill")
+    c.check(codes.get("master") == -signal.SIGKILL, f"master killed ({codes.get('master')})")
+    s = check_survivor(c, run, codes, "slave", 14000)
+    sh = run.summary("shaper")
+    if s is None or sh is None:
+        c.check(sh is not None, "shaper wrote its summary")
+        return c.done()
+    ended = events(s, "ended")
+    lo, hi = t_kill + 2.0 - 0.05, t_kill + max(2.0, LEASE_S) + 0.6
+    c.check(len(ended) == 1 and lo <= ended[0] <= hi,
+            f"slave entered 'ended' once at {ended} s, within [{lo:.3f}, {hi:.3f}] (kill at {t_kill:.3f} s + delay 2 s)")
+    c.check(events(s, "channel_lost") == [] and events(s, "live") == [], "no other transition on the slave")
+    c.check(s["stream"].get("state_at_end") == "ended", "slave's stream ended at the end of the run")
+    fwd = sh["fwd"]
+    c.check(fwd["stream"].get("ends_synthesised") == 1 and fwd["stream"].get("ends_released") == 1,
+            f"the shaper synthesised one end marker and released it ({fwd['stream']})")
+    rel_t = fwd["stream"].get("end_release_t", [])
+    c.check(len(rel_t) == 1 and abs(rel_t[0] - ended[0]) < 0.05 if ended else False,
+            f"the slave's entry {ended} is the marker's release {rel_t} (+ one tick)")
+    c.check(s["messages"]["arrived"] == fwd["released"],
+            f"every sample released before the marker reached the slave ({s['messages']['arrived']} of {fwd['released']})")
+    c.check(logged(run, "slave", "ended"), "slave logged the transition")
+    no_nan(c, run)
+    return c.done()
+
+
+def shaper_fault(args, name, inject, restore):
+    run = Run(args, name, 16, ["channel.forward.process=constant", "channel.forward.value_s=0.1",
+                               "channel.backward.process=constant", "channel.backward.value_s=0.1"])
+    run.start_all()
+    t_fault = run.at(5.0)
+    inject(run)
+    t_back = run.at(t_fault + 2.0 if name == "shaper_restart" else t_fault + 3.0)
+    restore(run)
+    codes = run.wait_all(40)
+    c = Checker(name)
+    print(f"  fault at t = {t_fault:.3f} s, restored at t = {t_back:.3f} s", flush=True)
+    for side in ("slave", "master"):
+        s = check_survivor(c, run, codes, side, 16000)
+        if s is None:
+            continue
+        lost, live = events(s, "channel_lost"), events(s, "live")
+        c.check(len(lost) >= 1 and t_fault + 0.3 <= lost[0] <= t_fault + LEASE_S + 0.6,
+                f"{side} entered 'channel_lost' at {lost} s, within lease + 0.6 s of the fault at {t_fault:.3f} s")
+        c.check(len(live) >= 1 and t_back <= live[-1] <= t_back + 4.0,
+                f"{side} live again at {live} s, within 4 s of t = {t_back:.3f} s")
+        c.check(s["stream"].get("state_at_end") == "live", f"{side} live at the end")
+        c.check(logged(run, side, "channel_lost") and logged(run, side, "live"), f"{side} logged the transitions")
+        if side == "slave":
+            rms = s.get("e_ps_rms", [])
+            c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"slave tracks again: e_ps rms, final 5 s {rms} < 2e-3")
+    no_nan(c, run)
+    return c.done()
+
+
+def slave_restart(args):
+    run = Run(args, "slave_restart", 16, ["channel.forward.process=constant", "channel.forward.value_s=0.1",
+                                          "channel.backward.process=constant", "channel.backward.value_s=0.1"])
+    run.start_all()
+    t_kill = run.at(5.0)
+    run.procs["slave"].send_signal(signal.SIGKILL)
+    run.procs["slave"].wait()
+    run.procs["slave_killed"] = run.procs.pop("slave")
+    t_back = run.at(7.0)
+    run.launch("slave2", "slave_node/slave_node", ["--join"])
+    codes = run.wait_all(40)
+    c = Checker("slave_restart")
+    m = check_survivor(c, run, codes, "master", 16000)
+    s2 = run.summary("slave2")
+    c.check(s2 is not None and codes.get("slave2") == 0, f"the restarted slave exited {codes.get('slave2')}")
+    if m is not None:
+        ended, live = events(m, "ended"), events(m, "live")
+        c.check(len(ended) == 1 and t_kill + 0.3 <= ended[0] <= t_kill + LEASE_S + 0.1 + 0.6,
+                f"master: slave's estimate stream ended at {ended} s (kill at {t_kill:.3f} s)")
+        c.check(len(live) == 1 and t_back <= live[0] <= t_back + 4.0, f"master: live again at {live} s")
+    if s2 is not None:
+        j = s2.get("joined_at_s")
+        c.check(isinstance(j, (int, float)) and t_back <= j <= t_back + 4.0, f"the new slave joined at t = {j} s")
+        planned = 16000 - round(j * 1000) if isinstance(j, (int, float)) else -1
+        c.check(s2.get("stopped_by") == "completed" and s2.get("steps") == planned,
+                f"the new slave ran the remaining {s2.get('steps')} of {planned} ticks")
+        rms = s2.get("e_ps_rms", [])
+        c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"the new slave tracks: e_ps rms, final 5 s {rms} < 2e-3")
+    no_nan(c, run, ("master", "slave2"))
+    return c.done()
+
+
+def shaper_restart(args):
+    def kill(run):
+        run.procs["shaper"].send_signal(signal.SIGKILL)
+        run.procs["shaper"].wait()
+        run.procs["shaper_killed"] = run.procs.pop("shaper")
+
+    def restart(run):
+        run.launch("shaper2", "channel_shaper/channel_shaper", ["--join"])
+    rc = shaper_fault(args, "shaper_restart", kill, restart)
+    return rc
+
+
+def shaper_stop(args):
+    return shaper_fault(args, "shaper_stop", lambda run: run.procs["shaper"].send_signal(signal.SIGSTOP),
+                        lambda run: run.procs["shaper"].send_signal(signal.SIGCONT))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scenario", choices=["master_kill", "shaper_restart", "slave_restart", "shaper_stop"])
+    ap.add_argument("--repo", default=os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--domain", type=int, required=True)
+    args = ap.parse_args()
+    args.build = os.path.abspath(args.build)
+    return {"master_kill": master_kill, "shaper_restart": shaper_restart, "slave_restart": slave_restart,
+            "shaper_stop": shaper_stop}[args.scenario](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
