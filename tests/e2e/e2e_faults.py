@@ -26,6 +26,15 @@ fault at a fixed experiment time and checks the summaries the survivors write:
   shaper_stop     delays constant 0.1 s. SIGSTOP of channel_shaper at t = 5 s for 3 s (lease 1 s):
                   both nodes enter "channel_lost" within lease + 0.6 s of the stop, and "live"
                   within 4 s of the SIGCONT (Cyclone rediscovers the stopped participant).
+                  Measured (Cyclone 0.10.2, loopback, lease 1 s): the nodes drop the stopped shaper at
+                  stop + 1.00 s (lease expiry fires: "channel_lost" at t = 6.00 s); after SIGCONT the
+                  shaper itself first expires the nodes' proxies (it heard nothing for 3 s: both raw
+                  writers "lost" at cont + 5 ms, end markers synthesised and released, but no node
+                  is matched any more, so none receives them), then both sides rediscover each
+                  other within ~25 ms, with new publication handles, and the nodes are "live" at
+                  cont + 28 ms. Samples due while the shaper was stopped are released at SIGCONT,
+                  before the nodes are matched again: they are lost (counted by the shaper as
+                  released, missing from the nodes' arrivals).
 
 Every scenario: the survivors exit 0 after running all their ticks, no NaN in any telemetry.csv
 (the delay_* columns only until a first sample arrived: no age yet), and every stream transition
