@@ -85,6 +85,7 @@ class DirectionChannel {
     line_ = std::make_unique<DelayLine<std::uint32_t>>(std::move(process), prm.process.loss, prm.loss_seed,
                                                        stats_.capacity);
     pool_ = std::make_unique<SlotPool>(stats_.capacity + kMarkerSlots, prm.width);
+    stats_.end_release_t.reserve(RawWriterLock::kMaxEvents);  // the release thread never allocates for it
     // From here on the listener may run; samples simply queue until the release thread starts.
     reader_.emplace(
         p, raw_topic_, raw_reader_qos(), [this](const Msg& m, const dds_sample_info_t& si) { on_sample(m, si); },

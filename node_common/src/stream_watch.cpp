@@ -25,6 +25,9 @@ nlohmann::json StreamWatch::to_json() const {
           {"resumes", by_status_[static_cast<std::size_t>(InputStream::kLive)]},
           {"channel_writers_matched", writers_matched_.load(std::memory_order_relaxed)},
           {"end_markers_from_other_writers", foreign_ends_.load(std::memory_order_relaxed)},
+          {"last_channel_loss_seen_by_listener_t",
+           lost_gen_.load(std::memory_order_acquire) ? nlohmann::json(lost_t_.load(std::memory_order_relaxed))
+                                                     : nlohmann::json(nullptr)},
           {"events", ev}};
 }
 

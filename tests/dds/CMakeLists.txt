@@ -43,4 +43,11 @@ if(TARGET channel_shaper)
                              TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(test_dds_shaper_stream channel_shaper stream_sender)
   gtest_discover_tests(test_dds_shaper_stream DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60 RUN_SERIAL TRUE)
+
+  # The node's StreamWatch and the shaper's RawWriterLock: pure logic, no DDS traffic.
+  if(TARGET teleop_node)
+    add_executable(test_dds_stream_watch test_dds_stream_watch.cpp)
+    target_link_libraries(test_dds_stream_watch PRIVATE teleop_node channel_shaper_lib GTest::gtest_main)
+    gtest_discover_tests(test_dds_stream_watch DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60)
+  endif()
 endif()

@@ -53,7 +53,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from e2e_run import Checker  # noqa: E402
+from e2e_run import Checker, add_common_args, parse  # noqa: E402
 
 CONFIG = "config/case1_sine.yaml"
 LEASE_S = 1.0
@@ -158,9 +158,20 @@ def check_survivor(c, run, codes, side, planned):
     return s
 
 
+def constant_delays(fwd_s, bwd_s):
+    return ["channel.forward.process=constant", f"channel.forward.value_s={fwd_s}",
+            "channel.backward.process=constant", f"channel.backward.value_s={bwd_s}"]
+
+
+def kill9(run, name):
+    """kill -9 of process `name`; it is kept (as name_killed) out of the exit-status checks."""
+    run.procs[name].send_signal(signal.SIGKILL)
+    run.procs[name].wait()
+    run.procs[name + "_killed"] = run.procs.pop(name)
+
+
 def master_kill(args):
-    run = Run(args, "master_kill", 14, ["channel.forward.process=constant", "channel.forward.value_s=2.0",
-                                         "channel.backward.process=constant", "channel.backward.value_s=0.1"])
+    run = Run(args, "master_kill", 14, constant_delays(2.0, 0.1))
     run.start_all()
     t_kill = run.at(5.0)
     run.procs["master"].send_signal(signal.SIGKILL)
@@ -192,8 +203,7 @@ def master_kill(args):
 
 
 def shaper_fault(args, name, inject, restore):
-    run = Run(args, name, 16, ["channel.forward.process=constant", "channel.forward.value_s=0.1",
-                               "channel.backward.process=constant", "channel.backward.value_s=0.1"])
+    run = Run(args, name, 16, constant_delays(0.1, 0.1))
     run.start_all()
     t_fault = run.at(5.0)
     inject(run)
@@ -221,13 +231,10 @@ def shaper_fault(args, name, inject, restore):
 
 
 def slave_restart(args):
-    run = Run(args, "slave_restart", 16, ["channel.forward.process=constant", "channel.forward.value_s=0.1",
-                                          "channel.backward.process=constant", "channel.backward.value_s=0.1"])
+    run = Run(args, "slave_restart", 16, constant_delays(0.1, 0.1))
     run.start_all()
     t_kill = run.at(5.0)
-    run.procs["slave"].send_signal(signal.SIGKILL)
-    run.procs["slave"].wait()
-    run.procs["slave_killed"] = run.procs.pop("slave")
+    kill9(run, "slave")
     t_back = run.at(7.0)
     run.launch("slave2", "slave_node/slave_node", ["--join"])
     codes = run.wait_all(40)
@@ -253,15 +260,8 @@ def slave_restart(args):
 
 
 def shaper_restart(args):
-    def kill(run):
-        run.procs["shaper"].send_signal(signal.SIGKILL)
-        run.procs["shaper"].wait()
-        run.procs["shaper_killed"] = run.procs.pop("shaper")
-
-    def restart(run):
-        run.launch("shaper2", "channel_shaper/channel_shaper", ["--join"])
-    rc = shaper_fault(args, "shaper_restart", kill, restart)
-    return rc
+    return shaper_fault(args, "shaper_restart", lambda run: kill9(run, "shaper"),
+                        lambda run: run.launch("shaper2", "channel_shaper/channel_shaper", ["--join"]))
 
 
 def shaper_stop(args):
@@ -272,12 +272,8 @@ def shaper_stop(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenario", choices=["master_kill", "shaper_restart", "slave_restart", "shaper_stop"])
-    ap.add_argument("--repo", default=os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--domain", type=int, required=True)
-    args = ap.parse_args()
-    args.build = os.path.abspath(args.build)
+    add_common_args(ap)
+    args = parse(ap)
     return {"master_kill": master_kill, "shaper_restart": shaper_restart, "slave_restart": slave_restart,
             "shaper_stop": shaper_stop}[args.scenario](args)
 

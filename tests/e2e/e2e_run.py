@@ -280,18 +280,28 @@ def run_interrupt(args):
     return c.done()
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mode", choices=["runtime", "sim", "badconfig", "interrupt"])
+def add_common_args(ap, domain_default=None):
+    """--repo, --build, --out, --domain: the options every e2e script takes."""
     ap.add_argument("--repo", default=os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
     ap.add_argument("--build", required=True)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--domain", type=int, default=211)
+    ap.add_argument("--domain", type=int, default=domain_default, required=domain_default is None)
+
+
+def parse(ap):
+    args = ap.parse_args()
+    args.build = os.path.abspath(args.build)
+    return args
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("mode", choices=["runtime", "sim", "badconfig", "interrupt"])
+    add_common_args(ap, domain_default=211)
     ap.add_argument("--arm", choices=["simulated", "external"], default="simulated")
     ap.add_argument("--plot", action="store_true")
     ap.add_argument("--runtime-dir")
-    args = ap.parse_args()
-    args.build = os.path.abspath(args.build)
+    args = parse(ap)
     return {"runtime": run_runtime, "sim": run_sim, "badconfig": run_badconfig,
             "interrupt": run_interrupt}[args.mode](args)
 

@@ -331,8 +331,7 @@ class NodeRun {
       t = static_cast<double>(tk.k) * dt_;
       if (ext_arm_) ext_arm_->begin_tick(tk.k, t);
       inbox_.drain_until(t, offer);
-      double t_lost = 0.0;
-      if (stream_.take_lost(t_lost)) stream_to(t, InputStream::kChannelLost, "channel_shaper gone");
+      if (stream_.take_lost()) stream_to(t, InputStream::kChannelLost, "channel_shaper gone");
       const TelemetryRecord& rec = core_->tick(tk.k);
       const std::int64_t stamp = runtime::realtime_ns();
       Tr::fill(out, tk.k, t, stamp, *core_);

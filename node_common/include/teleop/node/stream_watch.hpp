@@ -47,12 +47,11 @@ class StreamWatch {
   void foreign_end() { foreign_ends_.fetch_add(1, std::memory_order_relaxed); }
 
   // ---- loop side ----
-  /// True once per loss of the channel writer; `t_listener` = when the listener saw it.
-  bool take_lost(double& t_listener) {
+  /// True once per loss of the channel writer (the listener's time of it is in the summary).
+  bool take_lost() {
     const std::uint64_t g = lost_gen_.load(std::memory_order_acquire);
     if (g == seen_gen_) return false;
     seen_gen_ = g;
-    t_listener = lost_t_.load(std::memory_order_relaxed);
     return true;
   }
   InputStream state() const { return state_; }
