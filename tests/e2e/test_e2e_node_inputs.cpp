@@ -82,12 +82,18 @@ TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
   teleop::dds::Topic<teleop_msgs_MasterState> raw(p, std::string(kPrefix) + "/master_state", teleop_msgs_MasterState_desc);
   teleop::dds::Topic<teleop_msgs_EnvEstimate> delayed(p, std::string(kPrefix) + "/env_estimate_delayed",
                                                       teleop_msgs_EnvEstimate_desc);
-  std::atomic<std::uint64_t> q_m_received{0};
+  std::atomic<std::uint64_t> q_m_received{0}, ends_received{0}, after_end{0};
   std::atomic<bool> q_m_ok{true};
   teleop::dds::Qos rq;
   rq.reliable().keep_all();
   teleop::dds::Reader<teleop_msgs_MasterState> reader(p, raw, rq, [&](const teleop_msgs_MasterState& m,
                                                                       const dds_sample_info_t& si) {
+    if (ends_received.load() > 0) ++after_end;
+    if (m.flags & teleop_msgs_FLAG_END_OF_STREAM) {  // the node's last message (issue 6 §2)
+      ++ends_received;
+      if (m.seq != 2000 || si.source_timestamp != m.source_stamp_ns) q_m_ok = false;
+      return;
+    }
     ++q_m_received;
     if (m.n_joints != 2 || si.source_timestamp != m.source_stamp_ns || !std::isfinite(m.q[0])) q_m_ok = false;
   });
@@ -140,6 +146,9 @@ TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
   EXPECT_EQ(m["sent"], 2000);
   EXPECT_EQ(q_m_received.load(), 2000u);  // one q_m per tick reached the "shaper"
   EXPECT_TRUE(q_m_ok.load());
+  EXPECT_EQ(ends_received.load(), 1u) << "the stream ends with one END_OF_STREAM message (seq 2000)";
+  EXPECT_EQ(after_end.load(), 0u) << "nothing after it";
+  EXPECT_EQ(s["stream"]["end_marker_sent"], true);
   EXPECT_TRUE(s["start"]["matched_before_start"].get<bool>());
 
   std::ifstream logf(out / "node.log");
