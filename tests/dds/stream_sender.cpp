@@ -1,7 +1,7 @@
 // stream_sender: a stand-in for master_node's raw writer in the shaper's stream tests, as a
 // separate process so that it can be killed (kill -9) or stopped.
 //   stream_sender DOMAIN PREFIX START_NS COUNT SEQ0 MODE DONE_FILE
-// Waits (10 s at most) for a reader of PREFIX/master_state, writes COUNT MasterState samples at
+// Waits (10 s at most) for a reader of PREFIX/master_state (+0.3 s), writes COUNT MasterState samples at
 // 1 kHz (seq SEQ0.., t_exp from START_NS, q = [seq / 1000, -1]), then by MODE: "end" writes the
 // END_OF_STREAM message, waits for its acknowledgement and exits 0; "hold" stays (to be killed).
 // DONE_FILE is created when the samples (and the marker) are written. CYCLONEDDS_URI as set.
@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "stream_sender: no reader of %s/master_state within 10 s\n", prefix.c_str());
     return 2;
   }
+  // The reader's side of a match can lag the writer's: a volatile reader misses what is written
+  // before it knows the writer (seen here: the first sample of 500 lost, 1 run in 4).
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   timespec next;
   clock_gettime(CLOCK_MONOTONIC, &next);
   teleop_msgs_MasterState m{};
