@@ -14,7 +14,6 @@
 #include "teleop/report/side_report.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/system/delayed_input.hpp"
-#include "teleop/system/input_status.hpp"
 #include "teleop/system/master_side.hpp"
 #include "teleop/util/running_stats.hpp"
 
@@ -43,23 +42,6 @@ class MasterLoopCore {
   /// MasterReport keys (delay_bwd with effective and per-sample delays, dropped_stale).
   nlohmann::json report_json() const;
 
-  // PLACEHOLDER core API (lead drops this at merge; branch safetycore implements it): only
-  // records the input stream status the node reports, so the node code compiles and is observable.
-  void set_input_stream(double t, InputStream s, const char* reason) {
-    (void)reason;
-    if (s == stream_) return;
-    stream_ = s;
-    stream_t_ = t;
-    ++stream_transitions_;
-  }
-  bool in_safe_mode() const { return stream_ != InputStream::kLive; }
-  bool faulted() const { return false; }
-  std::uint64_t transitions() const { return stream_transitions_; }
-  nlohmann::json safety_json() const {
-    return {{"placeholder", true}, {"input_stream", to_string(stream_)}, {"since_t", stream_t_},
-            {"transitions", stream_transitions_}};
-  }
-
  private:
   void check_divergence(const ArmState& ms);
 
@@ -73,9 +55,6 @@ class MasterLoopCore {
   TelemetryRecord rec_;
   JVec q_m_ = JVec::Zero();
   std::string divergence_;
-  InputStream stream_ = InputStream::kLive;  // PLACEHOLDER (see set_input_stream)
-  double stream_t_ = 0.0;
-  std::uint64_t stream_transitions_ = 0;
 };
 
 }  // namespace teleop
