@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
       ->check(teleop::cli::number_in(0.0, 3600.0))
       ->capture_default_str();
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
+  app.add_flag("--join", opt.join,
+               "join a running experiment (a restart): --start-at-ns may lie in the past; the channel relays "
+               "from now on and locks the running nodes' writers");
   if (const int rc = teleop::cli::parse(app, "channel_shaper", argc, argv); rc >= 0) return rc;
 
   install_stop_handlers();

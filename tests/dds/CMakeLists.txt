@@ -43,3 +43,26 @@ if(TARGET teleop_node)
   gtest_discover_tests(test_dds_arm_proxy_deadline DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60
                        ENVIRONMENT CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds/loopback.xml)
 endif()
+
+if(TARGET channel_shaper)
+  # The end of a stream through the real shaper (issue 6 §2): in-band END marker, synthesised on
+  # kill -9 of the sender, foreign writers ignored, a restarted writer locked. Domain 226.
+  add_executable(stream_sender stream_sender.cpp)
+  target_link_libraries(stream_sender PRIVATE teleop_dds teleop_msgs)
+  add_executable(test_dds_shaper_stream test_dds_shaper_stream.cpp)
+  target_link_libraries(test_dds_shaper_stream PRIVATE teleop_dds teleop_msgs nlohmann_json::nlohmann_json
+                        GTest::gtest_main)
+  target_compile_definitions(test_dds_shaper_stream PRIVATE TEST_DDS_DOMAIN=226
+                             CHANNEL_SHAPER_EXE="$<TARGET_FILE:channel_shaper>"
+                             STREAM_SENDER_EXE="$<TARGET_FILE:stream_sender>"
+                             TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(test_dds_shaper_stream channel_shaper stream_sender)
+  gtest_discover_tests(test_dds_shaper_stream DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60 RUN_SERIAL TRUE)
+
+  # The node's StreamWatch and the shaper's RawWriterLock: pure logic, no DDS traffic.
+  if(TARGET teleop_node)
+    add_executable(test_dds_stream_watch test_dds_stream_watch.cpp)
+    target_link_libraries(test_dds_stream_watch PRIVATE teleop_node channel_shaper_lib GTest::gtest_main)
+    gtest_discover_tests(test_dds_stream_watch DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60)
+  endif()
+endif()
