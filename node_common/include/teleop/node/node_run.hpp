@@ -57,12 +57,14 @@
 #include "teleop/node/stream_watch.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/report/side_report.hpp"
+#include "teleop/system/safety_supervisor.hpp"
 #include "teleop/runtime/alloc_counter.hpp"
 #include "teleop/runtime/cpu_usage.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/fixed_rate_loop.hpp"
 #include "teleop/runtime/inbox.hpp"
 #include "teleop/runtime/sample_gate.hpp"
+#include "teleop/runtime/spsc_ring.hpp"
 #include "teleop/runtime/stop_signal.hpp"
 #include "teleop/runtime/telemetry_sink.hpp"
 
@@ -148,9 +150,14 @@ class NodeRun {
                   [this](const TelemetryRecord* r) { on_status(r); });
     control_loop();
     sink_->stop();
+    log_safety_transitions();  // what the telemetry thread had not logged yet
     close_dds();  // peers see us leave at once; the listener stops counting here
     if (core_->diverged()) {
       log_->error("DIVERGED: {}", core_->divergence());
+      return kExitFault;
+    }
+    if (core_->faulted()) {  // a safe stop: the arm was held with damping from the fault on
+      log_->error("SAFE STOP: {}", core_->fault());
       return kExitFault;
     }
     log_->info("done ({}): {} ticks, overruns {}, late wake-ups {}, stalls > 10 ms {}, loop allocations {} "
@@ -345,6 +352,10 @@ class NodeRun {
       inbox_.drain_until(t, offer);
       if (stream_.take_lost()) stream_to(t, InputStream::kChannelLost, "channel_shaper gone");
       const TelemetryRecord& rec = core_->tick(tk.k);
+      if (core_->transitions() != safety_seen_) {  // the telemetry thread logs it (no I/O here)
+        safety_seen_ = core_->transitions();
+        if (!safety_log_.try_push(core_->last_transition())) ++safety_log_overflow_;
+      }
       const std::int64_t stamp = runtime::realtime_ns();
       Tr::fill(out, tk.k, t, stamp, *core_);
       publisher_->publish(out);
@@ -381,9 +392,21 @@ class NodeRun {
     if (stream_.transition(t, s, reason)) core_->set_input_stream(t, s, reason);
   }
 
+  // Telemetry thread (and once after the loop): the core's safety transitions queued by the loop.
+  // summary.json has all of them; the log shows the last one of each tick that had any.
+  void log_safety_transitions() {
+    while (const SafetyTransition* x = safety_log_.front()) {
+      const bool worse = x->to != SafetyState::kNormal;
+      log_->log(worse ? spdlog::level::warn : spdlog::level::info, "safety: t={:.3f} s {} -> {}: {}", x->t,
+                to_string(x->from), to_string(x->to), x->reason.data());
+      safety_log_.pop();
+    }
+  }
+
   // Telemetry writer thread, about once a second: OUT/status.txt and rate-limited warnings.
   void on_status(const TelemetryRecord* r) {
     stream_.log_new(*log_);
+    log_safety_transitions();
     std::string text = r ? Tr::status(*r) : std::string("t=nan");
     char b[160];
     std::snprintf(b, sizeof b, " overruns=%llu late=%llu stalls=%llu invalid=%llu\n",
@@ -472,6 +495,8 @@ class NodeRun {
   double dt_ = 0.0;
   std::uint64_t steps_ = 0, decimation_ = 1, ticks_done_ = 0, sent_ = 0, send_errors_ = 0, publish_overflow_ = 0;
   std::uint64_t first_k_ = 0;  // > 0 with --join
+  std::uint64_t safety_seen_ = 0, safety_log_overflow_ = 0;  // loop thread
+  runtime::SpscRing<SafetyTransition> safety_log_{64};       // loop -> telemetry thread
   bool end_sent_ = false;
   StreamWatch stream_;
   std::uint64_t loop_allocations_ = 0, loop_mallocs_ = 0;
