@@ -112,5 +112,9 @@ channel:                    # T1: q_m master -> slave; T2: theta_ext_hat slave -
     loss: 0.0
 
 dds:                        # DDS runtime only; the simulator ignores it
-  domain: 0                 # DDS domain id, 0..232
+  domain: 0                 # DDS domain id, 0..232 (233..252: config/cyclonedds/high_domains.xml)
   topic_prefix: teleop      # topics are named from this prefix
+
+security:                   # the secure DDS profile (README "Secure profile"); the simulator ignores it
+  enabled: false            # true: DDS Security (authentication, access control, encryption)
+  dir: ""                   # the folder launch_scripts/make_security.sh wrote

@@ -352,8 +352,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"slave:\n  projection:\n    enabled: true\n    min: [1.3, 0, 0, 0, 0]\n    max: [2, 1, 1, 1, 3]\n",
                 "slave.projection.min", "true theta"},
         BadCase{"master:\n  boundary_layer: -0.01\n", "master.boundary_layer", ">= 0"},
-        BadCase{"dds:\n  domain: 233\n", "dds.domain", "0..232"},
-        BadCase{"dds:\n  domain: -1\n", "dds.domain", "0..232"},
+        BadCase{"dds:\n  domain: 253\n", "dds.domain", "0..252"},
+        BadCase{"dds:\n  domain: -1\n", "dds.domain", "0..252"},
         BadCase{"disturbance:\n  period_s: [1.5, 0]\n", "disturbance.period_s", "must be > 0"},
         BadCase{"target:\n  theta: [0.1, 0.5, 0.125, 0.25, 2.25]\n", "target.theta", "positive-definite"}));
 
@@ -568,6 +568,8 @@ void expect_same(const ExperimentConfig& a, const ExperimentConfig& b) {
   }
   EXPECT_EQ(a.dds.domain, b.dds.domain);
   EXPECT_EQ(a.dds.topic_prefix, b.dds.topic_prefix);
+  EXPECT_EQ(a.security.enabled, b.security.enabled);
+  EXPECT_EQ(a.security.dir, b.security.dir);
 }
 
 /// Every field moved off its default (to awkward values: many digits, tiny, large).
@@ -626,7 +628,8 @@ ExperimentConfig everything_changed() {
   c.channel.backward.max_rate = 0.01;
   c.channel.backward.trace_path = "/nonexistent/unused_trace2.csv";
   c.channel.backward.loss = 0.999;
-  c.dds = {232, "lab/teleop_2"};
+  c.dds = {252, "lab/teleop_2"};
+  c.security = {false, "/nonexistent/unused_security"};  // enabled: see test_config_security.cpp
   return c;
 }
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "teleop/config/security_files.hpp"
 #include "teleop/io/csv_table.hpp"
 
 namespace teleop::config_detail {
@@ -52,12 +53,27 @@ void load_trace_csv(DelayProcessConfig& d, const std::string& key, const ParseCo
   }
 }
 
+// security.dir: the folder of make_security.sh; every process needs its shared files.
+void check_security_dir(SecurityConfig& s, const ParseContext& ctx) {
+  const std::string key = "security.dir";
+  auto fail = [&](const std::string& detail) { ctx.rethrow_located(ConfigError(ctx.source(), key, detail)); };
+  if (!s.dir.empty()) s.dir = resolve(s.dir, key, ctx);
+  if (!s.enabled) return;
+  if (s.dir.empty()) fail("required when security.enabled is true (the folder make_security.sh wrote)");
+  std::error_code ec;
+  if (!fs::is_directory(s.dir, ec)) fail("no such folder: " + s.dir);
+  for (const std::string& name : shared_security_file_names())
+    if (!fs::is_regular_file(fs::path(s.dir) / name, ec))
+      fail("missing " + (fs::path(s.dir) / name).string() + " (run launch_scripts/make_security.sh)");
+}
+
 }  // namespace
 
 void load_external_data(ExperimentConfig& cfg, const ParseContext& ctx) {
   load_human_csv(cfg.human, ctx);
   load_trace_csv(cfg.channel.forward, "channel.forward.trace_path", ctx);
   load_trace_csv(cfg.channel.backward, "channel.backward.trace_path", ctx);
+  check_security_dir(cfg.security, ctx);
 }
 
 }  // namespace teleop::config_detail

@@ -170,6 +170,10 @@ void visit_experiment(V& v, Cfg& c) {
     v.field("domain", c.dds.domain);
     v.field("topic_prefix", c.dds.topic_prefix);
   });
+  v.section("security", [&] {
+    v.field("enabled", c.security.enabled);
+    v.field("dir", c.security.dir);
+  });
 }
 
 }  // namespace teleop::config_detail

@@ -239,13 +239,24 @@ void check_delay(const Checks& c, const std::string& dir, const DelayProcessConf
 }
 
 void check_dds(const Checks& c, const DdsConfig& d) {
-  if (d.domain < 0 || d.domain > 232)
-    c.fail("dds.domain", "must be a DDS domain id in 0..232 (got " + std::to_string(d.domain) + ")");
+  // 0..232 with Cyclone's default ports; 233..252 need config/cyclonedds/high_domains.xml (its ports).
+  if (d.domain < 0 || d.domain > 252)
+    c.fail("dds.domain", "must be a DDS domain id in 0..252 (got " + std::to_string(d.domain) +
+                             "; above 232 also add config/cyclonedds/high_domains.xml to CYCLONEDDS_URI)");
   if (d.topic_prefix.empty()) c.fail("dds.topic_prefix", "must not be empty");
   for (char ch : d.topic_prefix)
     if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
           ch == '/'))
       c.fail("dds.topic_prefix", "may contain only letters, digits, '_' and '/' (got '" + d.topic_prefix + "')");
+}
+
+void check_security(const Checks& c, const SecurityConfig& s, const DdsConfig& d) {
+  if (!s.enabled) return;
+  if (s.dir.empty()) c.fail("security.dir", "required when security.enabled is true (the folder make_security.sh wrote)");
+  // DDS Security's governance and permissions name domain ids 0..230 (Cyclone 0.10 refuses more).
+  if (d.domain > 230)
+    c.fail("dds.domain", "must be <= 230 with security.enabled (DDS Security's domain ids; got " +
+                             std::to_string(d.domain) + ")");
 }
 
 }  // namespace
@@ -268,6 +279,7 @@ void validate(const ExperimentConfig& cfg) {
   check_delay(c, "channel.forward", cfg.channel.forward);
   check_delay(c, "channel.backward", cfg.channel.backward);
   check_dds(c, cfg.dds);
+  check_security(c, cfg.security, cfg.dds);
 }
 
 }  // namespace teleop

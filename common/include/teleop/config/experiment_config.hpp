@@ -121,6 +121,12 @@ struct DdsConfig {  // used by the DDS runtime (issue 3); the simulator ignores 
   std::string topic_prefix = "teleop";
 };
 
+/// The optional secure DDS profile (DDS Security); the simulator ignores it.
+struct SecurityConfig {
+  bool enabled = false;
+  std::string dir;  // what launch_scripts/make_security.sh wrote (security_files.hpp)
+};
+
 struct ExperimentConfig {
   std::string source_file;  // where it was loaded from (for messages)
   RunConfig run;
@@ -134,6 +140,7 @@ struct ExperimentConfig {
   EstimatorConfig estimator;
   ChannelConfig channel;
   DdsConfig dds;
+  SecurityConfig security;
 };
 
 }  // namespace teleop
