@@ -26,6 +26,7 @@
 #include "teleop/node/arm_messages.hpp"
 #include "teleop/node/node_options.hpp"
 #include "teleop/node/node_qos.hpp"
+#include "teleop/node/secure_participant.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/side_report.hpp"
@@ -82,7 +83,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
   runtime::CpuUse cpu;
   std::string stopped_by = "completed";
   {
-    dds::Participant participant(cfg.dds.domain);
+    const dds::Participant participant = node::open_participant(cfg, "arm_" + opt.side);
     const dds::Topic<teleop_msgs_ArmStateMsg> state_topic(
         participant, node::arm_topic_name(cfg.dds.topic_prefix, opt.side, node::kArmState), teleop_msgs_ArmStateMsg_desc);
     const dds::Topic<teleop_msgs_ArmCommand> command_topic(
@@ -215,6 +216,7 @@ int run_driver(const DriverOptions& opt) {
   ExperimentConfig cfg;
   try {
     cfg = load_experiment_config(opt.config_path, sets);
+    check_security_identity(cfg, "arm_" + opt.side);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s: config error: %s\n", kName, e.what());
     return 1;

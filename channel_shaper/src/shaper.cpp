@@ -19,6 +19,7 @@
 #include "summary.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/dds/topic.hpp"
+#include "teleop/node/secure_participant.hpp"
 
 namespace teleop::shaper {
 
@@ -95,7 +96,7 @@ void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std
 
   DirectionStats fwd_stats, bwd_stats;
   {
-    dds::Participant participant(cfg.dds.domain);
+    const dds::Participant participant = node::open_participant(cfg, "shaper");
     DirectionChannel<MasterStateTraits> forward(participant, fwd, log);
     DirectionChannel<EnvEstimateTraits> backward(participant, bwd, log);
 

@@ -65,6 +65,11 @@ Qos& Qos::ignore_local(dds_ignorelocal_kind_t kind) {
   dds_qset_ignorelocal(q_, kind);
   return *this;
 }
+Qos& Qos::property(const std::string& name, const std::string& value) {
+  dds_qset_prop(q_, name.c_str(), value.c_str());  // copies both strings
+  return *this;
+}
+
 Qos& Qos::partitions(const std::vector<std::string>& names) {
   std::vector<const char*> ps;
   ps.reserve(names.size());

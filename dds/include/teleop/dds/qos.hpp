@@ -30,6 +30,8 @@ class Qos {
   Qos& ignore_local(dds_ignorelocal_kind_t kind);
   Qos& partition(const std::string& name) { return partitions({name}); }
   Qos& partitions(const std::vector<std::string>& names);
+  /// A named string property (dds_qset_prop), e.g. the participant's "dds.sec.*" security settings.
+  Qos& property(const std::string& name, const std::string& value);
   /// DDS_LENGTH_UNLIMITED (-1) for no limit.
   Qos& resource_limits(int max_samples, int max_instances, int max_samples_per_instance);
 

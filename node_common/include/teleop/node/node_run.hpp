@@ -46,6 +46,7 @@
 #include "teleop/node/node_options.hpp"
 #include "teleop/node/node_qos.hpp"
 #include "teleop/node/publisher.hpp"
+#include "teleop/node/secure_participant.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/runtime/alloc_counter.hpp"
@@ -142,7 +143,7 @@ class NodeRun {
   }
 
   void open_dds() {
-    participant_.emplace(cfg_.dds.domain);
+    participant_.emplace(open_participant(cfg_, Tr::kSide));
     out_topic_.emplace(*participant_, topic_name(cfg_.dds.topic_prefix, Tr::kOutSuffix), Tr::out_desc());
     in_topic_.emplace(*participant_, topic_name(cfg_.dds.topic_prefix, Tr::kInSuffix), Tr::in_desc());
     writer_.emplace(*participant_, *out_topic_, raw_writer_qos());
@@ -417,6 +418,7 @@ int run_node(int argc, char** argv) {
   ExperimentConfig cfg;
   try {
     cfg = load_node_config(opt);
+    check_security_identity(cfg, Tr::kSide);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s: config error: %s\n", Tr::kName, e.what());
     return kExitUsage;
