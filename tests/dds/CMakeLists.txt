@@ -28,3 +28,25 @@ if(TARGET channel_shaper)
   add_dependencies(test_dds_channel_shaper channel_shaper)
   gtest_discover_tests(test_dds_channel_shaper DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 120)
 endif()
+
+if(TARGET channel_shaper AND TARGET teleop_node)
+  # The secure DDS profile (README "Secure profile"): dds_intruder publishes plausible MasterState
+  # samples with or without credentials, dds_probe_reader counts what a slave-side reader gets per
+  # writing participant; security_intruders.py runs them against the real channel_shaper.
+  # Domain: DDS Security takes ids 0..230 only, so this helper's range (241-245) cannot be used;
+  # id 220 (assigned to nobody) with config/cyclonedds/high_domains.xml, whose ports put it in the
+  # unused gap after default-mapped domain 199: no other run on this host can share its ports.
+  foreach(prog dds_intruder dds_probe_reader)
+    add_executable(${prog} ${prog}.cpp)
+    target_link_libraries(${prog} PRIVATE teleop_node)
+  endforeach()
+  get_filename_component(TELEOP_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+  add_test(NAME dds_security_intruders
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/security_intruders.py --repo ${TELEOP_ROOT}
+                   --shaper $<TARGET_FILE:channel_shaper> --intruder $<TARGET_FILE:dds_intruder>
+                   --reader $<TARGET_FILE:dds_probe_reader> --out ${CMAKE_CURRENT_BINARY_DIR}/security_run
+                   --domain 220)
+  set_tests_properties(dds_security_intruders PROPERTIES LABELS dds RUN_SERIAL TRUE TIMEOUT 120
+                       ENVIRONMENT "CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml,file://${TELEOP_ROOT}/config/cyclonedds/high_domains.xml")
+  add_dependencies(dds_probe_reader channel_shaper dds_intruder)
+endif()
