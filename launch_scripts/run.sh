@@ -3,10 +3,12 @@
 # --arm external, one fake_arm_driver per side), a common start ~3 s ahead, one progress line,
 # then the merged summary (DIR/summary.json), the result table and the figures (DIR/plots).
 # Usage: launch_scripts/run.sh [CONFIG] [--duration S] [--out DIR] [--set key=value ...]
-#                              [--arm simulated|external] [--build-dir DIR] [--no-build] [--no-plot]
+#                              [--arm simulated|external] [--build-dir DIR] [--no-build] [--no-plot] [--secure]
 #   CONFIG       experiment YAML (default config/case1_sine.yaml)
 #   --out        run folder (default runs/<config-name>-<timestamp>): master/ slave/ shaper/, logs
 #   --set        config override for every process, repeatable (e.g. --set dds.domain=7)
+#   --secure     the secure DDS profile: make_security.sh writes DIR/security (keys, certificates,
+#                governance, permissions), every process runs with security.enabled on it
 #   --build-dir  where the binaries are (default build/); --no-build: do not (re)build first
 # CYCLONEDDS_URI defaults to config/cyclonedds/loopback.xml. Ctrl-C stops all processes (their
 # summaries are still written and merged). Exit status: 0 if every process exited 0 and the
@@ -25,9 +27,10 @@ DO_BUILD=1
 DO_PLOT=1
 SETS=()
 RT_PRIORITY=0
+SECURE=0
 START_LEAD_NS=3000000000
 
-usage() { sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "run.sh: $*" >&2; exit 1; }
 need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
 
@@ -41,6 +44,7 @@ while [[ $# -gt 0 ]]; do
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-build) DO_BUILD=0; shift ;;
     --no-plot) DO_PLOT=0; shift ;;
+    --secure) SECURE=1; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) usage >&2; die "unknown option '$1'" ;;
     *) [[ -z "${CONFIG}" ]] || die "only one CONFIG may be given (got '${CONFIG}' and '$1')"; CONFIG=$1; shift ;;
@@ -99,13 +103,24 @@ if [[ ${RT_PRIORITY} -gt 0 ]]; then
   CYCLONEDDS_URI+=",<Threads><Thread Name=\"recv\"><Scheduling><Class>realtime</Class><Priority>${recv_prio}</Priority></Scheduling></Thread></Threads><Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>"
 fi
 
+if [[ ${SECURE} -eq 1 ]]; then
+  # The permissions name the topics, so they need the run's dds.topic_prefix: the last --set of it,
+  # else the config file's (dds: section), else the default.
+  PREFIX=teleop
+  file_prefix=$(awk '/^dds:/{d=1; next} /^[^ #]/{d=0} d && $1=="topic_prefix:"{print $2; exit}' "${CONFIG}" | tr -d "\"'")
+  [[ -z "${file_prefix}" ]] || PREFIX=${file_prefix}
+  for s in "${SETS[@]}"; do [[ "$s" != dds.topic_prefix=* ]] || PREFIX=${s#dds.topic_prefix=}; done
+  "${SCRIPT_DIR}/make_security.sh" --out "${OUT}/security" --prefix "${PREFIX}" > "${OUT}/security.log"
+  SETS+=("security.enabled=true" "security.dir=${OUT}/security")
+fi
+
 ARGS=(--config "${CONFIG}")
 for s in "${SETS[@]}"; do ARGS+=(--set "$s"); done
 [[ -z "${DURATION}" ]] || ARGS+=(--duration "${DURATION}")
 
 START=$(( $(date +%s%N) + START_LEAD_NS ))
 T0=$(date +%s%N)
-echo "run.sh: ${NAME} (${ARM} arms) -> ${OUT}"
+echo "run.sh: ${NAME} (${ARM} arms$([[ ${SECURE} -eq 0 ]] || echo ", secure DDS profile")) -> ${OUT}"
 echo "run.sh: CYCLONEDDS_URI=${CYCLONEDDS_URI}; common start at ${START} ns (in $(( START_LEAD_NS / 1000000000 )) s)"
 
 NAMES=()
