@@ -27,7 +27,6 @@
 namespace {
 
 using namespace teleop;
-constexpr int kExitPeerFailure = 4;  // the project's exit-code table: peer or DDS failure
 
 struct Options {
   int domain = 0;
@@ -49,8 +48,7 @@ void sleep_until_rt(std::int64_t t_ns) {
 int run(const Options& o) {
   nlohmann::json out = {{"topic", o.topic}, {"secure", !o.sec.dir.empty()}, {"identity", o.sec.identity},
                         {"created", false}, {"matched_max", 0}, {"written", 0}, {"write_errors", 0}};
-  int rc = 0;
-  try {
+  return probe::run_and_report(out, [&] {
     const dds::Participant pp = probe::open_probe_participant(o.domain, o.sec);
     dds_guid_t guid;
     dds::check(dds_get_guid(pp.handle(), &guid), "dds_get_guid");
@@ -87,12 +85,7 @@ int run(const Options& o) {
     out["written"] = written;
     out["write_errors"] = errors;
     sleep_until_rt(runtime::realtime_ns() + 300000000);  // let reliable retransmissions finish
-  } catch (const dds::DdsError& e) {
-    out["error"] = e.what();
-    rc = kExitPeerFailure;
-  }
-  std::printf("%s\n", out.dump().c_str());
-  return rc;
+  });
 }
 
 }  // namespace
@@ -100,19 +93,13 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"dds_intruder: publishes plausible MasterState samples on one topic (secure-profile test)"};
-  app.add_option("--domain", o.domain, "DDS domain id")->required()->check(CLI::Range(0, 252));
-  app.add_option("--topic", o.topic, "topic, e.g. teleop/master_state_delayed")->required();
+  probe::add_common_options(app, o.domain, o.topic, o.sec);
   app.add_option("--rate", o.rate_hz, "samples per second")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--count", o.count, "samples to write")->check(CLI::Range(1L, 10000000L));
   app.add_option("--amplitude", o.amplitude, "q_m amplitude, rad")->check(CLI::Range(0.0, 10.0));
   app.add_option("--match-wait", o.match_wait_s, "wait this long for a reader before writing, s")
       ->check(CLI::Range(0.0, 60.0));
   app.add_option("--start-at-ns", o.start_ns, "CLOCK_REALTIME ns of the first sample (default now)");
-  probe::add_security_options(app, o.sec);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? node::kExitOk : node::kExitUsage;
-  }
+  if (const int rc = probe::parse_or_exit(app, argc, argv); rc >= 0) return rc;
   return run(o);
 }

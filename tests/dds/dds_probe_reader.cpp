@@ -27,7 +27,6 @@
 namespace {
 
 using namespace teleop;
-constexpr int kExitPeerFailure = 4;  // the project's exit-code table: peer or DDS failure
 
 struct Options {
   int domain = 0;
@@ -44,8 +43,7 @@ struct PerWriter {
 
 int run(const Options& o) {
   nlohmann::json out = {{"topic", o.topic}, {"secure", !o.sec.dir.empty()}, {"identity", o.sec.identity}};
-  int rc = 0;
-  try {
+  return probe::run_and_report(out, [&] {
     const dds::Participant pp = probe::open_probe_participant(o.domain, o.sec);
     const dds::Topic<teleop_msgs_MasterState> topic(pp, o.topic, teleop_msgs_MasterState_desc);
     std::mutex mu;
@@ -87,13 +85,7 @@ int run(const Options& o) {
     out["total"] = total;
     out["by_participant"] = by;
     out["matched_max"] = matched_max;
-  } catch (const dds::DdsError& e) {
-    out["created"] = false;
-    out["error"] = e.what();
-    rc = kExitPeerFailure;
-  }
-  std::printf("%s\n", out.dump().c_str());
-  return rc;
+  });
 }
 
 }  // namespace
@@ -101,14 +93,8 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"dds_probe_reader: counts MasterState samples per writing participant (secure-profile test)"};
-  app.add_option("--domain", o.domain, "DDS domain id")->required()->check(CLI::Range(0, 252));
-  app.add_option("--topic", o.topic, "topic, e.g. teleop/master_state_delayed")->required();
+  probe::add_common_options(app, o.domain, o.topic, o.sec);
   app.add_option("--duration", o.duration_s, "how long to listen, s")->check(CLI::Range(0.1, 600.0));
-  probe::add_security_options(app, o.sec);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? node::kExitOk : node::kExitUsage;
-  }
+  if (const int rc = probe::parse_or_exit(app, argc, argv); rc >= 0) return rc;
   return run(o);
 }

@@ -5,16 +5,22 @@
 #include <dds/dds.h>
 
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "teleop/config/security_files.hpp"
+#include "teleop/dds/error.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/node/node_options.hpp"
 #include "teleop/node/secure_participant.hpp"
 
 namespace teleop::probe {
+
+constexpr int kExitPeerFailure = 4;  // the project's exit-code table: peer or DDS failure
 
 struct SecurityOptions {
   std::string dir, identity;  // make_security.sh folder and identity; empty dir: no security
@@ -53,6 +59,38 @@ inline dds::Participant open_probe_participant(dds_domainid_t domain, const Secu
   if (!f) return dds::Participant(domain);
   const dds::Qos q = node::security_qos(*f);
   return dds::Participant(domain, &q);
+}
+
+/// --domain, --topic and the security options, which both programs take.
+inline void add_common_options(CLI::App& app, int& domain, std::string& topic, SecurityOptions& s) {
+  app.add_option("--domain", domain, "DDS domain id")->required()->check(CLI::Range(0, 252));
+  app.add_option("--topic", topic, "topic, e.g. teleop/master_state_delayed")->required();
+  add_security_options(app, s);
+}
+
+/// CLI11's parse; -1 to go on, else the exit status (0 after --help, kExitUsage for an error).
+inline int parse_or_exit(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? node::kExitOk : node::kExitUsage;
+  }
+  return -1;
+}
+
+/// Runs `body` (which fills `out`), prints `out` as one JSON line; a refused participant, topic,
+/// reader or writer sets created=false and error, and gives kExitPeerFailure.
+inline int run_and_report(nlohmann::json& out, const std::function<void()>& body) {
+  int rc = node::kExitOk;
+  try {
+    body();
+  } catch (const dds::DdsError& e) {
+    out["created"] = false;
+    out["error"] = e.what();
+    rc = kExitPeerFailure;
+  }
+  std::printf("%s\n", out.dump().c_str());
+  return rc;
 }
 
 inline std::string guid_hex(const dds_guid_t& g) {
