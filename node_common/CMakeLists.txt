@@ -1,4 +1,5 @@
-# teleop_node: what master_node, slave_node and fake_arm_driver share on the DDS side: topic names,
+# teleop_node: what master_node, slave_node and fake_arm_driver share on the DDS side (channel_shaper
+# uses only open_participant, the secure DDS profile): topic names,
 # QoS, the DDS proxy of an external arm driver (DdsArmDriver), command-line options, logging and
 # the node run itself (run_node<Traits>). Added by master_node/CMakeLists.txt; guarded.
 if(TARGET teleop_node)
