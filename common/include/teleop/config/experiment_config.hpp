@@ -153,6 +153,12 @@ struct DdsConfig {  // used by the DDS runtime (issue 3); the simulator ignores 
   std::string topic_prefix = "teleop";
 };
 
+/// The optional secure DDS profile (DDS Security); the simulator ignores it.
+struct SecurityConfig {
+  bool enabled = false;
+  std::string dir;  // what launch_scripts/make_security.sh wrote (security_files.hpp)
+};
+
 struct ExperimentConfig {
   std::string source_file;  // where it was loaded from (for messages)
   RunConfig run;
@@ -167,6 +173,7 @@ struct ExperimentConfig {
   ChannelConfig channel;
   SafetyConfig safety;
   DdsConfig dds;
+  SecurityConfig security;
 };
 
 }  // namespace teleop
