@@ -10,17 +10,19 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include "teleop/config/security_files.hpp"
 #include "teleop/dds/error.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/exit_codes.hpp"
 #include "teleop/node/node_options.hpp"
 #include "teleop/node/secure_participant.hpp"
+#include "teleop/util/cli.hpp"
 
 namespace teleop::probe {
 
-constexpr int kExitPeerFailure = 4;  // the project's exit-code table: peer or DDS failure
 
 struct SecurityOptions {
   std::string dir, identity;  // make_security.sh folder and identity; empty dir: no security
@@ -68,26 +70,19 @@ inline void add_common_options(CLI::App& app, int& domain, std::string& topic, S
   add_security_options(app, s);
 }
 
-/// CLI11's parse; -1 to go on, else the exit status (0 after --help, kExitUsage for an error).
-inline int parse_or_exit(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? node::kExitOk : node::kExitUsage;
-  }
-  return -1;
-}
+/// The project's parse (teleop/util/cli.hpp); -1 to go on, else the exit status.
+inline int parse_or_exit(CLI::App& app, int argc, char** argv) { return cli::parse(app, app.get_name(), argc, argv); }
 
 /// Runs `body` (which fills `out`), prints `out` as one JSON line; a refused participant, topic,
-/// reader or writer sets created=false and error, and gives kExitPeerFailure.
+/// reader or writer sets created=false and error, and gives kExitPeer.
 inline int run_and_report(nlohmann::json& out, const std::function<void()>& body) {
-  int rc = node::kExitOk;
+  int rc = kExitOk;
   try {
     body();
   } catch (const dds::DdsError& e) {
     out["created"] = false;
     out["error"] = e.what();
-    rc = kExitPeerFailure;
+    rc = kExitPeer;
   }
   std::printf("%s\n", out.dump().c_str());
   return rc;
