@@ -122,6 +122,29 @@ channel:                    # T1: q_m master -> slave; T2: theta_ext_hat slave -
     ge: {p_good_to_bad: 0.005, p_bad_to_good: 0.02, loss_good: 0.0, loss_bad: 1.0}
     outage: [[30, 32]]      # the same outage cuts both directions
 
+safety:                     # bounded commands, safe stops, safe modes (issue 6; config/README.md)
+  master:                   # limits of the master arm
+    tau_max: [100, 50]      # N m; commands are saturated here (thesis peaks about 34 / 12)
+    qdot_max: [3, 3]        # rad/s; above it: safe stop
+    q_min: [-2.9, -2.9]     # rad; joint limits: outside them, safe stop
+    q_max: [2.9, 2.9]
+  slave:                    # limits of the slave arm
+    tau_max: [100, 50]
+    qdot_max: [3, 3]
+    q_min: [-2.9, -2.9]
+    q_max: [2.9, 2.9]
+  jump_margin_rad: 0.05     # rad; wire check: allowed jump beyond qdot_max * dt from the last sample
+  hold_kp: [20, 5]          # N m/rad; safe hold G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot
+  hold_kd: [5, 1]           # N m s/rad
+  ramp_s: 1.0               # s; leaving the slave's safe hold, the reference ramps to the live q_m
+  fault_log_ticks: 50       # ticks of state kept for the fault record in summary.json
+  driver_deadline_periods: 20   # arm state / command older than this: safe stop / safe action
+  driver_safe_action: hold_damped  # hold_damped | zero_torque: an arm driver's action at its deadline
+  driver_damping: [5, 1]    # N m s/rad; hold_damped: tau = -driver_damping qdot
+
 dds:                        # DDS runtime only; the simulator ignores it
   domain: 0                 # DDS domain id, 0..232
   topic_prefix: teleop      # topics are named from this prefix
+security:                   # the secure DDS profile (README "Secure profile"); the simulator ignores it
+  enabled: false            # true: DDS Security (authentication, access control, encryption)
+  dir: ""                   # the folder launch_scripts/make_security.sh wrote

@@ -48,12 +48,16 @@ int run(const Options& o) {
     const dds::Topic<teleop_msgs_MasterState> topic(pp, o.topic, teleop_msgs_MasterState_desc);
     std::mutex mu;
     std::map<dds_instance_handle_t, PerWriter> writers;
-    std::uint64_t total = 0;
+    std::uint64_t total = 0, end_markers = 0;
     dds_entity_t rd = 0;
     dds::Reader<teleop_msgs_MasterState> reader(pp, topic, node::delayed_reader_qos());
     rd = reader.handle();
     reader.on_data([&](const teleop_msgs_MasterState& m, const dds_sample_info_t& info) {
       const std::lock_guard<std::mutex> lock(mu);
+      if (m.flags & teleop_msgs_FLAG_END_OF_STREAM) {  // the in-band end marker carries no sample
+        ++end_markers;
+        return;
+      }
       ++total;
       PerWriter& w = writers[info.publication_handle];
       if (w.participant.empty()) {  // first sample of this writer: who is it?
@@ -83,6 +87,7 @@ int run(const Options& o) {
       e["q_abs_max"] = std::max(e["q_abs_max"].get<double>(), w.q_abs_max);
     }
     out["total"] = total;
+    out["end_markers"] = end_markers;  // END_OF_STREAM messages (not samples)
     out["by_participant"] = by;
     out["matched_max"] = matched_max;
   });

@@ -142,6 +142,32 @@ def events(s, to):
     return [e["t"] for e in s.get("stream", {}).get("events", []) if e["to"] == to]
 
 
+def safety_events(s, to):
+    """Times at which the control core's safety state became `to` (summary "safety")."""
+    return [e["t"] for e in (s.get("safety") or {}).get("transitions", []) if e["to"] == to]
+
+
+def check_core_follows(c, side, s, stream_t, state, back_t=None):
+    """The core entered `state` at the stream transition (the same tick, or the next) and, with
+    back_t, returned to normal at the stream's return to live; no fault, commands within tau_max."""
+    ent = safety_events(s, state)
+    c.check(len(ent) >= 1 and stream_t is not None and abs(ent[0] - stream_t) <= 2e-3,
+            f"{side} core entered {state} at {ent} s, with the stream transition at {stream_t} s")
+    if back_t is not None:
+        norm = [t for t in safety_events(s, "normal") if ent and t > ent[0]]
+        c.check(len(norm) >= 1 and norm[-1] >= back_t - 2e-3,
+                f"{side} core back to normal at {norm} s, not before the stream was live at {back_t} s")
+    sf = s.get("safety") or {}
+    c.check(sf.get("faulted") is False, f"{side} core not faulted ({(sf.get('fault') or {}).get('message')})")
+    c.check((sf.get("safe_mode_s") or 0) > 0 if state == "safe_hold" else True,
+            f"{side} core time in safe mode {sf.get('safe_mode_s')} s")
+
+
+def telemetry_rows(run, side):
+    with open(os.path.join(run.out, side, "telemetry.csv")) as f:
+        return list(csv.DictReader(f))
+
+
 def logged(run, side, word):
     path = os.path.join(run.out, side, "node.log")
     return os.path.isfile(path) and any(f"input stream {word}" in line for line in open(path))
@@ -198,6 +224,22 @@ def master_kill(args):
     c.check(s["messages"]["arrived"] == fwd["released"],
             f"every sample released before the marker reached the slave ({s['messages']['arrived']} of {fwd['released']})")
     c.check(logged(run, "slave", "ended"), "slave logged the transition")
+    check_core_follows(c, "slave", s, ended[0] if ended else None, "safe_hold")
+    safe_s = (s.get("safety") or {}).get("safe_mode_s") or 0
+    c.check(ended and abs(safe_s - (14.0 - ended[0])) < 0.05,
+            f"slave held from the end of the stream to the end of the run ({safe_s:.3f} s)")
+    # Held with damping: q_s stays near the position at the entry, and every command is bounded.
+    rows = telemetry_rows(run, "slave")
+    if ended:
+        held = [r for r in rows if float(r["t"]) >= ended[0] + 0.5]
+        at = min(rows, key=lambda r: abs(float(r["t"]) - ended[0]))
+        dev = [max(abs(float(r[f"q_s_{j}"]) - float(at[f"q_s_{j}"])) for r in held) for j in (1, 2)] if held else []
+        # 0.1 rad: the thesis's disturbance (3 N m) against hold_kp = [20, 5] N m/rad moves a held
+        # joint by at most 3/5 = 0.6 rad statically without damping; measured swing ~0.05 rad.
+        c.check(len(dev) == 2 and all(d < 0.1 for d in dev), f"slave holds position in safe mode (|q_s - q_hold| max {dev} rad)")
+    tau_max = (s.get("safety") or {}).get("tau_max", [100.0, 50.0])
+    peak = [max(abs(float(r[f"tau_s_{j}"])) for r in rows) for j in (1, 2)]
+    c.check(all(p <= m for p, m in zip(peak, tau_max)), f"slave commands within tau_max {tau_max}: peak {peak}")
     no_nan(c, run)
     return c.done()
 
@@ -223,6 +265,8 @@ def shaper_fault(args, name, inject, restore):
                 f"{side} live again at {live} s, within 4 s of t = {t_back:.3f} s")
         c.check(s["stream"].get("state_at_end") == "live", f"{side} live at the end")
         c.check(logged(run, side, "channel_lost") and logged(run, side, "live"), f"{side} logged the transitions")
+        check_core_follows(c, side, s, lost[0] if lost else None, "safe_hold" if side == "slave" else "estimate_stale",
+                           live[-1] if live else t_back)
         if side == "slave":
             rms = s.get("e_ps_rms", [])
             c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"slave tracks again: e_ps rms, final 5 s {rms} < 2e-3")
@@ -247,6 +291,7 @@ def slave_restart(args):
         c.check(len(ended) == 1 and t_kill + 0.3 <= ended[0] <= t_kill + LEASE_S + 0.1 + 0.6,
                 f"master: slave's estimate stream ended at {ended} s (kill at {t_kill:.3f} s)")
         c.check(len(live) == 1 and t_back <= live[0] <= t_back + 4.0, f"master: live again at {live} s")
+        check_core_follows(c, "master", m, ended[0] if ended else None, "estimate_stale", live[0] if live else t_back)
     if s2 is not None:
         j = s2.get("joined_at_s")
         c.check(isinstance(j, (int, float)) and t_back <= j <= t_back + 4.0, f"the new slave joined at t = {j} s")

@@ -68,7 +68,7 @@ TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
 
   const pid_t pid = spawn({FAKE_ARM_DRIVER_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
                            "--set", "dds.domain=" + std::to_string(kDomain), "--set",
-                           std::string("dds.topic_prefix=") + kPrefix, "--side", "slave", "--duration", "1.5",
+                           std::string("dds.topic_prefix=") + kPrefix, "--side", "slave", "--duration", "1.5", "--set", "run.window_s=1",
                            "--out", out.string(), "--start-at-ns", std::to_string(start)},
                           (out / "stderr.txt").string());
   ASSERT_GT(pid, 0);

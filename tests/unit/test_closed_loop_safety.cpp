@@ -75,7 +75,7 @@ TEST(SimulatorSafety, StreamEndHoldsTheSlaveAndResumes) {
 }
 
 TEST(SimulatorSafety, SafeStopRunsToTheEndAndIsAFaultNotADivergence) {
-  ClosedLoopSim sim(load("case1_sine.yaml", {"run.duration_s=5", "safety.slave.qdot_max=0.001"}));
+  ClosedLoopSim sim(load("case1_sine.yaml", {"run.duration_s=5", "run.window_s=2", "safety.slave.qdot_max=0.001"}));
   sim.run(nullptr);
   const auto s = sim.summary();
   EXPECT_TRUE(sim.faulted());

@@ -58,7 +58,7 @@ ConfigError load_error(const std::string& path, const std::vector<std::string>& 
 }
 
 TEST(ConfigSecurity, OffByDefaultAndWrittenOut) {
-  const ExperimentConfig c = parse_experiment_config("", "d.yaml");
+  const ExperimentConfig c = parse_experiment_config("{}", "d.yaml");
   EXPECT_FALSE(c.security.enabled);
   EXPECT_TRUE(c.security.dir.empty());
   EXPECT_NE(to_yaml(c).find("security:\n  enabled: false\n"), std::string::npos) << to_yaml(c);
