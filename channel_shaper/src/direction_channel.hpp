@@ -99,7 +99,10 @@ class DirectionChannel {
 
   /// Stop receiving (listener removed), stop the release thread, count what is still in flight.
   void stop() {
-    reader_.reset();
+    if (reader_) {
+      reader_.reset();  // the listener is gone: nothing is received after this time
+      stats_.reader_closed_t_s = exp_time(realtime_ns(), prm_.start_ns);
+    }
     {
       std::lock_guard<std::mutex> lk(mu_);
       stop_ = true;

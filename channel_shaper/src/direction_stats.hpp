@@ -20,6 +20,7 @@ struct DirectionStats {
   double bad_state_fraction = 0.0;      ///< gilbert_elliott: samples drawn in the bad state / received
   std::uint64_t overflow = 0;           ///< dropped because capacity samples were already in flight
   std::uint64_t in_flight_at_end = 0;   ///< still held when the shaper stopped
+  double reader_closed_t_s = 0.0;       ///< experiment time its raw reader stopped (nothing received after)
   std::uint64_t malformed = 0;          ///< more values than the pool width (dropped, not logged)
   std::uint64_t stamp_regressions = 0;  ///< source stamp older than the previous one (keyed at the previous)
   std::uint64_t stamp_mismatch = 0;     ///< msg.source_stamp_ns != sample info source_timestamp

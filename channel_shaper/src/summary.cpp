@@ -24,6 +24,7 @@ nlohmann::ordered_json direction_json(const DirectionStats& s) {
       {"lost_in_outage", s.lost_in_outage},
       {"overflow", s.overflow},
       {"in_flight_at_end", s.in_flight_at_end},
+      {"reader_closed_t_s", s.reader_closed_t_s},
       {"malformed", s.malformed},
       {"stamp_regressions", s.stamp_regressions},
       {"stamp_mismatch", s.stamp_mismatch},

@@ -141,6 +141,30 @@ TEST(CheckCounts, EachKindOfMismatchFails) {
   EXPECT_FALSE(check(in.master, slave, in.shaper));
 }
 
+TEST(CheckCounts, SamplesSentAfterTheShaperStoppedListeningMayBeMissing) {
+  // An interrupt stops every process at once: the sender's last ticks may come after the
+  // shaper's raw reader closed. Those (and only those, within the 0.1 s margin) may be missing.
+  const Inputs in = make_inputs();
+  json master = in.master;
+  master["t_end_s"] = 2.0;
+  master["rate_hz"] = 1000.0;
+  json sh = in.shaper;
+  sh["fwd"]["received"] = 1990;  // the last 10 samples (t_exp 1.990 .. 1.999 s) never reached it
+  sh["fwd"]["released"] = 1990;
+  sh["fwd"]["reader_closed_t_s"] = 1.995;  // closed 5 ms before the sender's end
+  json c = check_counts("fwd", master, in.slave, sh, nullptr);
+  EXPECT_TRUE(c["ok"].get<bool>());
+  EXPECT_EQ(c["sent_after_shaper_closed_max"].get<std::int64_t>(), 105);  // (2.0 - (1.995 - 0.1)) * 1000
+  sh["fwd"]["reader_closed_t_s"] = 3.0;  // closed after the end (the normal case): none may miss
+  c = check_counts("fwd", master, in.slave, sh, nullptr);
+  EXPECT_FALSE(c["ok"].get<bool>());
+  EXPECT_EQ(c["sent_after_shaper_closed_max"].get<std::int64_t>(), 0);
+  sh["fwd"]["reader_closed_t_s"] = 1.0;  // closed 1 s early: 1100 may miss, 10 did
+  sh["fwd"]["received"] = 2001;          // but never more received than sent
+  sh["fwd"]["released"] = 2001;
+  EXPECT_FALSE(check_counts("fwd", master, in.slave, sh, nullptr)["ok"].get<bool>());
+}
+
 TEST(CheckCounts, DelaysCsvBoundsWhatMustHaveArrived) {
   const Inputs in = make_inputs();
   const auto path = std::filesystem::temp_directory_path() / ("teleop_delays_" + std::to_string(::getpid()) + ".csv");

@@ -82,7 +82,19 @@ json check_counts(const std::string& dir, const json& sender, const json& receiv
             {"dropped_stale", count(rm, "dropped_stale", dir + " receiver messages") +
                                   count(rm, "dropped_duplicate", dir + " receiver messages")},
             {"dropped_invalid", count(rm, "dropped_invalid", dir + " receiver messages")}};
-  const bool shaper_got_all = sent == received;
+  // After an interrupt the shaper may stop listening before the sender's last ticks: samples
+  // sent (nominal time t_exp = k dt) after its raw reader closed, less a margin, cannot have
+  // been received. In a normal run the shaper closes after the end (grace) and none may miss.
+  std::int64_t may_miss = 0;
+  const json sh_closed = sh.value("reader_closed_t_s", json());
+  const json t_end = sender.value("t_end_s", json()), rate = sender.value("rate_hz", json());
+  if (sh_closed.is_number() && t_end.is_number() && rate.is_number()) {
+    const double from = sh_closed.get<double>() - margin_s;
+    may_miss = std::max<std::int64_t>(
+        0, static_cast<std::int64_t>(std::ceil((t_end.get<double>() - from) * rate.get<double>())));
+    c["sent_after_shaper_closed_max"] = may_miss;
+  }
+  const bool shaper_got_all = received <= sent && sent - received <= may_miss;
   const bool shaper_balance = received == released + lost + overflow + in_flight + malformed + process_errors;
   bool delivered_ok = delivered >= 0 && delivered <= released;
   const json closed = receiver.contains("start") ? receiver["start"].value("reader_closed_t_s", json()) : json();
