@@ -8,6 +8,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools iceoryx openssl
+  liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
   python3 python3-matplotlib python3-numpy
   clang libclang-rt-14-dev
 )
