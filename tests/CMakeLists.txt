@@ -11,6 +11,11 @@ endfunction()
 # Every tests/unit/test_*.cpp (tests/sim/test_sim_*.cpp: the same, label sim).
 file(GLOB TELEOP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
 teleop_gtests(unit ${TELEOP_UNIT_TESTS})
+# Orocos KDL and kdl_parser: the independent oracle of the serial-chain dynamics, test-only
+# (the code under test, teleop/model/serial_chain.hpp, never uses KDL).
+find_package(orocos_kdl CONFIG REQUIRED)
+find_library(TELEOP_KDL_PARSER_LIB kdl_parser REQUIRED)
+target_link_libraries(test_chain_kdl PRIVATE ${TELEOP_KDL_PARSER_LIB} ${orocos_kdl_LIBRARIES})
 set(TELEOP_TEST_DIRS sim tools cli)
 if(TELEOP_BUILD_DDS)
   list(APPEND TELEOP_TEST_DIRS dds runtime e2e)

@@ -1,0 +1,19 @@
+#pragma once
+// A SerialChain from a URDF file (parsed with urdfdom), between two links of its tree.
+#include <string>
+
+#include "teleop/model/model_error.hpp"
+#include "teleop/model/serial_chain.hpp"
+
+namespace teleop {
+
+/// The chain of joints from base_link down to tip_link. Revolute and continuous joints move,
+/// fixed joints fold into the next transform (and their links' inertials into the link before);
+/// prismatic, floating and planar joints are refused. Every link from the first movable joint's
+/// child to tip_link needs an <inertial> (mass 0 only when written). Gravity: (0, 0, -9.81) in the
+/// base_link frame (URDF has none; REP 103, z up). Throws ModelError naming the file and the
+/// link or joint at fault: missing or unparsable file, link not in the file, tip not below base,
+/// a refused joint, a link without inertial, no movable joint, more than kMaxJoints.
+SerialChain load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link);
+
+}  // namespace teleop
