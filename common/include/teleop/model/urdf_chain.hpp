@@ -11,7 +11,8 @@ namespace teleop {
 /// fixed joints fold into the next transform (and their links' inertials into the link before);
 /// prismatic, floating and planar joints are refused. Every link from the first movable joint's
 /// child to tip_link needs an <inertial> (mass 0 only when written). Gravity: (0, 0, -9.81) in the
-/// base_link frame (URDF has none; REP 103, z up). Throws ModelError naming the file and the
+/// base_link frame (URDF has none; REP 103, z up). Limits from <limit>: continuous joints have
+/// q in (-inf, inf); a velocity or effort absent or 0 means no limit (+inf). Throws ModelError naming the file and the
 /// link or joint at fault: missing or unparsable file, link not in the file, tip not below base,
 /// a refused joint, a link without inertial, no movable joint, more than kMaxJoints.
 SerialChain load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link);

@@ -1,0 +1,108 @@
+// load_urdf_chain refuses bad URDFs with a ModelError naming the file and the link or joint at fault.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "teleop/model/urdf_chain.hpp"
+
+namespace {
+
+const char* kInertial = R"(<inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)";
+
+std::string link(const std::string& name, bool inertial = true) {
+  return "<link name=\"" + name + "\">" + (inertial ? kInertial : "") + "</link>\n";
+}
+std::string joint(const std::string& name, const std::string& type, const std::string& parent, const std::string& child) {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+         "\"/><origin xyz=\"0 0 0.1\"/><axis xyz=\"0 0 1\"/>" +
+         "<limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"1\"/></joint>\n";
+}
+std::string write(const std::string& file, const std::string& body) {
+  const std::string path = ::testing::TempDir() + file;
+  std::ofstream(path) << "<?xml version=\"1.0\"?>\n<robot name=\"bad\">\n" << body << "</robot>\n";
+  return path;
+}
+// A chain base - l1 - ... - l<n> of revolute joints j1..j<n>.
+std::string chain_body(int n) {
+  std::string body = link("base", false);
+  for (int i = 1; i <= n; ++i)
+    body += link("l" + std::to_string(i)) + joint("j" + std::to_string(i), "revolute", i == 1 ? "base" : "l" + std::to_string(i - 1), "l" + std::to_string(i));
+  return body;
+}
+
+// The message of the ModelError thrown by the load, or "" if none.
+std::string error_of(const std::string& path, const std::string& base, const std::string& tip) {
+  try {
+    teleop::load_urdf_chain(path, base, tip);
+  } catch (const teleop::ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(UrdfChainErrors, AGoodChainLoads) {
+  const teleop::SerialChain c = teleop::load_urdf_chain(write("good.urdf", chain_body(3)), "base", "l3");
+  EXPECT_EQ(c.n, 3);
+  EXPECT_EQ(c.joint_names, (std::vector<std::string>{"j1", "j2", "j3"}));
+  EXPECT_DOUBLE_EQ(c.tau_max(0), 10.0);
+}
+
+TEST(UrdfChainErrors, MissingFile) {
+  const std::string msg = error_of("/nonexistent/arm.urdf", "base", "tip");
+  EXPECT_NE(msg.find("/nonexistent/arm.urdf"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("cannot open"), std::string::npos) << msg;
+}
+
+TEST(UrdfChainErrors, UnparsableFile) {
+  const std::string path = ::testing::TempDir() + "garbage.urdf";
+  std::ofstream(path) << "not xml <<<";
+  EXPECT_NE(error_of(path, "base", "l1").find("cannot parse"), std::string::npos);
+}
+
+TEST(UrdfChainErrors, LinkNotInTheFile) {
+  const std::string path = write("missing_link.urdf", chain_body(2));
+  std::string msg = error_of(path, "base", "gripper");
+  EXPECT_NE(msg.find("tip_link 'gripper'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  msg = error_of(path, "world", "l2");
+  EXPECT_NE(msg.find("base_link 'world'"), std::string::npos) << msg;
+}
+
+TEST(UrdfChainErrors, TipNotBelowBase) {
+  const std::string msg = error_of(write("reversed.urdf", chain_body(2)), "l2", "l1");
+  EXPECT_NE(msg.find("not below base_link 'l2'"), std::string::npos) << msg;
+}
+
+TEST(UrdfChainErrors, PrismaticJointNamed) {
+  const std::string body = link("base", false) + link("l1") + joint("j1", "revolute", "base", "l1") + link("l2") +
+                           joint("slider", "prismatic", "l1", "l2");
+  const std::string msg = error_of(write("prismatic.urdf", body), "base", "l2");
+  EXPECT_NE(msg.find("joint 'slider' is prismatic"), std::string::npos) << msg;
+}
+
+TEST(UrdfChainErrors, FloatingJointNamed) {
+  const std::string body = link("base", false) + link("l1") + joint("free", "floating", "base", "l1");
+  EXPECT_NE(error_of(write("floating.urdf", body), "base", "l1").find("joint 'free' is floating"), std::string::npos);
+}
+
+TEST(UrdfChainErrors, LinkWithoutInertialNamed) {
+  const std::string body = link("base", false) + link("l1", false) + joint("j1", "revolute", "base", "l1");
+  const std::string msg = error_of(write("no_inertial.urdf", body), "base", "l1");
+  EXPECT_NE(msg.find("link 'l1' has no <inertial>"), std::string::npos) << msg;
+}
+
+TEST(UrdfChainErrors, OnlyFixedJoints) {
+  const std::string body = link("base", false) + link("l1") + joint("weld", "fixed", "base", "l1");
+  EXPECT_NE(error_of(write("fixed_only.urdf", body), "base", "l1").find("no revolute joint"), std::string::npos);
+}
+
+TEST(UrdfChainErrors, MoreThanSixteenJoints) {
+  const std::string path = write("seventeen.urdf", chain_body(17));
+  const std::string msg = error_of(path, "base", "l17");
+  EXPECT_NE(msg.find("17 movable joints"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("kMaxJoints = 16"), std::string::npos) << msg;
+  EXPECT_EQ(teleop::load_urdf_chain(path, "base", "l16").n, 16);  // the capacity itself loads
+}
