@@ -7,6 +7,7 @@
 #include <kdl_parser/kdl_parser.hpp>
 
 #include <cstdio>
+#include <fstream>
 
 #include "chain_test_util.hpp"
 
@@ -17,10 +18,10 @@ using teleop::JointVec;
 
 struct KdlOracle {
   KDL::Chain chain;
-  KdlOracle(const std::string& file, const std::string& base, const std::string& tip, const Eigen::Vector3d& g) {
+  KdlOracle(const std::string& path, const std::string& base, const std::string& tip, const Eigen::Vector3d& g) {
     KDL::Tree tree;
-    if (!kdl_parser::treeFromFile(chain_test::model_path(file), tree)) throw std::runtime_error("kdl_parser: " + file);
-    if (!tree.getChain(base, tip, chain)) throw std::runtime_error("KDL getChain: " + file);
+    if (!kdl_parser::treeFromFile(path, tree)) throw std::runtime_error("kdl_parser: " + path);
+    if (!tree.getChain(base, tip, chain)) throw std::runtime_error("KDL getChain: " + path);
     dyn = std::make_unique<KDL::ChainDynParam>(chain, KDL::Vector(g.x(), g.y(), g.z()));
   }
   std::unique_ptr<KDL::ChainDynParam> dyn;
@@ -47,9 +48,10 @@ struct KdlOracle {
 };
 
 // Largest deviations over random states, printed for the report and checked against 1e-9.
-void compare_with_kdl(const teleop::SerialChain& chain, const std::string& file, const std::string& base,
-                      const std::string& tip, std::uint64_t seed) {
-  KdlOracle kdl(file, base, tip, chain.gravity);
+void compare_with_kdl(const std::string& path, const std::string& base, const std::string& tip, std::uint64_t seed) {
+  const teleop::SerialChain chain = teleop::load_urdf_chain(path, base, tip);
+  const std::string file = path.substr(path.rfind('/') + 1);
+  KdlOracle kdl(path, base, tip, chain.gravity);
   ASSERT_EQ(static_cast<int>(kdl.chain.getNrOfJoints()), chain.n);
   teleop::ChainData d(chain);
   std::mt19937_64 rng(seed);
@@ -81,10 +83,43 @@ void compare_with_kdl(const teleop::SerialChain& chain, const std::string& file,
 
 }  // namespace
 
-TEST(ChainKdl, TwoLinkUrdfAgreesWithKdl) {
-  compare_with_kdl(chain_test::two_link(), "two_link.urdf", "base", "link2", 11);
-}
+TEST(ChainKdl, TwoLinkUrdfAgreesWithKdl) { compare_with_kdl(chain_test::model_path("two_link.urdf"), "base", "link2", 11); }
 
 TEST(ChainKdl, PandaAgreesWithKdl) {
-  compare_with_kdl(chain_test::panda(), "panda.urdf", "panda_link0", "panda_link8", 12);
+  compare_with_kdl(chain_test::model_path("panda.urdf"), "panda_link0", "panda_link8", 12);
+}
+
+// The loader's folding: fixed joints with rotations between movable ones, massive links behind
+// them, inertial origins with rpy, a tilted axis, a continuous joint, a side branch off the path.
+TEST(ChainKdl, FixedJointsAndInertialFramesAgreeWithKdl) {
+  auto inertial = [](const char* xyz, const char* rpy, const char* m, const char* I) {
+    return std::string("<inertial><origin xyz=\"") + xyz + "\" rpy=\"" + rpy + "\"/><mass value=\"" + m +
+           "\"/><inertia " + I + "/></inertial>";
+  };
+  const char* I1 = R"(ixx="0.02" ixy="0.001" ixz="-0.002" iyy="0.03" iyz="0.0015" izz="0.015")";
+  const char* I2 = R"(ixx="0.01" ixy="0" ixz="0.001" iyy="0.012" iyz="0" izz="0.008")";
+  auto link = [](const std::string& name, const std::string& in) { return "<link name=\"" + name + "\">" + in + "</link>\n"; };
+  auto joint = [](const char* name, const char* type, const char* parent, const char* child, const char* xyz,
+                  const char* rpy, const char* axis) {
+    return std::string("<joint name=\"") + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+           "\"/><child link=\"" + child + "\"/><origin xyz=\"" + xyz + "\" rpy=\"" + rpy + "\"/><axis xyz=\"" + axis +
+           "\"/><limit lower=\"-2\" upper=\"2\" effort=\"50\" velocity=\"3\"/></joint>\n";
+  };
+  std::string body = link("world", "") + link("mount", inertial("0 0 0.05", "0 0 0", "2", I1)) +
+                     joint("weld", "fixed", "world", "mount", "0.1 0 0.2", "0.3 0 0.5", "1 0 0") +
+                     link("l1", inertial("0.05 0.02 0.1", "0.2 -0.4 0.7", "1.5", I1)) +
+                     joint("j1", "revolute", "mount", "l1", "0 0 0.1", "0 0 0", "0 0 1") +
+                     link("l1b", inertial("0.1 0 0", "0.5 0.1 -0.3", "0.7", I2)) +
+                     joint("bracket", "fixed", "l1", "l1b", "0.2 0.05 0.3", "1.0 0.2 -0.4", "1 0 0") +
+                     link("side", inertial("0 0 0", "0 0 0", "5", I1)) +
+                     joint("branch", "fixed", "l1", "side", "0 0.3 0", "0 0 0", "1 0 0") +
+                     link("l2", inertial("0.2 -0.03 0.01", "0 0.3 0", "1.1", I1)) +
+                     joint("j2", "revolute", "l1b", "l2", "0.3 0 0", "-1.2 0 0.3", "0.6 0 0.8") +
+                     link("l3", inertial("0.01 0.1 -0.05", "0.1 0.2 0.3", "0.9", I2)) +
+                     joint("j3", "continuous", "l2", "l3", "0.25 0.1 0", "0 1.5707963267948966 0", "0 1 0") +
+                     link("tool", inertial("0 0 0.04", "0 0 0", "0.4", I2)) +
+                     joint("flange", "fixed", "l3", "tool", "0 0 0.1", "0.7 0 0", "1 0 0");
+  const std::string path = ::testing::TempDir() + "folded.urdf";
+  std::ofstream(path) << "<?xml version=\"1.0\"?>\n<robot name=\"folded\">\n" << body << "</robot>\n";
+  compare_with_kdl(path, "world", "tool", 13);
 }
