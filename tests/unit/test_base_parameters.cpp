@@ -43,29 +43,25 @@ void check_reduction(const SerialChain& chain, const BaseParameters& b, std::uin
   }
 }
 
+// The rank measured with the default options equals the expected one, and the reduction holds.
+void expect_rank(const char* name, const SerialChain& chain, int rank, std::uint64_t seed) {
+  const BaseParameters b = teleop::chain_base_parameters(chain);
+  print(name, b);
+  EXPECT_EQ(b.size(), rank);
+  check_reduction(chain, b, seed);
+}
+
 }  // namespace
 
 // Two parallel axes normal to gravity: link 1 keeps I_yy, m c_x, m c_z (regrouped with link 2's mass
 // terms), link 2 keeps I_yy, m c_x, m c_z: 6. The thesis's 5 parameters (4.3) are a subset of these
 // directions: with the masses on the link axes m c_z = 0, and th2 = l1 th4 is a relation of
 // the point-mass model, not of the regressor (test_chain_two_link.cpp maps the one onto the other).
-TEST(BaseParameters, TwoLinkUrdfHasSixBaseParameters) {
-  const SerialChain chain = chain_test::two_link();
-  const BaseParameters b = teleop::chain_base_parameters(chain);
-  print("two_link", b);
-  EXPECT_EQ(b.size(), 6);
-  check_reduction(chain, b, 31);
-}
+TEST(BaseParameters, TwoLinkUrdfHasSixBaseParameters) { expect_rank("two_link", chain_test::two_link(), 6, 31); }
 
 // The Panda's known count: 43 dynamic coefficients without friction (Gaz et al. 2019; the authors'
 // matlab/parameters_retrieval/get_Panda_coefficients_expanded.m lists 43 plus 21 friction terms).
-TEST(BaseParameters, PandaHas43BaseParameters) {
-  const SerialChain chain = chain_test::panda();
-  const BaseParameters b = teleop::chain_base_parameters(chain);
-  print("panda", b);
-  EXPECT_EQ(b.size(), 43);
-  check_reduction(chain, b, 32);
-}
+TEST(BaseParameters, PandaHas43BaseParameters) { expect_rank("panda", chain_test::panda(), 43, 32); }
 
 // Another seed and sample count may pick other (equally valid) columns, never another rank.
 TEST(BaseParameters, RankDoesNotDependOnTheSamples) {
