@@ -106,3 +106,12 @@ TEST(UrdfChainErrors, MoreThanSixteenJoints) {
   EXPECT_NE(msg.find("kMaxJoints = 16"), std::string::npos) << msg;
   EXPECT_EQ(teleop::load_urdf_chain(path, "base", "l16").n, 16);  // the capacity itself loads
 }
+
+TEST(UrdfChainErrors, ImpossibleInertiaNamed) {
+  // principal moments 0.1, 0.1, 0.5: 0.5 > 0.1 + 0.1 (triangle inequality of a rigid body)
+  const std::string body = link("base", false) +
+                           R"(<link name="rod"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.5"/></inertial></link>)" +
+                           joint("j1", "revolute", "base", "rod");
+  const std::string msg = error_of(write("bad_inertia.urdf", body), "base", "rod");
+  EXPECT_NE(msg.find("link 'rod' has an inertia that no rigid body has"), std::string::npos) << msg;
+}

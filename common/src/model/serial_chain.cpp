@@ -92,6 +92,7 @@ void set_configuration(const SerialChain& chain, ChainData& d, const JointVec& q
 // reference velocity v_o,i (qdot_o) and reference acceleration a_o,i (qddot_o; -g at the base).
 void forward_pass(const SerialChain& chain, ChainData& d, const JointVec& qdot, const JointVec& qdot_o,
                   const JointVec& qddot_o, bool with_gravity) {
+  assert(qdot.size() == chain.n && qdot_o.size() == chain.n && qddot_o.size() == chain.n);
   Spatial v = Spatial::Zero(), v_o = Spatial::Zero(), a_o = Spatial::Zero();
   if (with_gravity) a_o.tail<3>() = -chain.gravity;
   for (int i = 0; i < chain.n; ++i) {
@@ -179,6 +180,7 @@ const RegressorMat& chain_regressor(const SerialChain& chain, ChainData& d, cons
 const JointVec& chain_inverse_dynamics(const SerialChain& chain, ChainData& d, const JointVec& q,
                                        const JointVec& qdot, const JointVec& qdot_o, const JointVec& qddot_o,
                                        const ParamVec& pi) {
+  assert(pi.size() == chain.params());
   set_configuration(chain, d, q);
   inverse_pass(chain, d, qdot, qdot_o, qddot_o, pi, true, d.tau);
   return d.tau;
@@ -221,6 +223,7 @@ const JointVec& chain_forward_dynamics(const SerialChain& chain, ChainData& d, c
   inverse_pass(chain, d, qdot, qdot, d.zero, pi, with_gravity, d.rhs);  // C qdot (+ G)
   d.rhs = tau - d.rhs;
   d.ldlt.compute(d.M);
+  assert(d.ldlt.info() == Eigen::Success && d.ldlt.isPositive());  // M SPD (Property 1): a bug if not
   d.qddot = d.ldlt.solve(d.rhs);
   return d.qddot;
 }

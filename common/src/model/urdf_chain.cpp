@@ -1,6 +1,9 @@
 #include "teleop/model/urdf_chain.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+
+#include <algorithm>
 
 #include <cmath>
 #include <fstream>
@@ -41,6 +44,12 @@ void add_inertial(const std::string& path, const urdf::Link& link, const Pose& T
   const Pose com = T.then(to_pose(in.origin));  // inertial frame in the joint frame
   Eigen::Matrix3d I_c;
   I_c << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  // A physical rigid body: principal moments >= 0 and each at most the sum of the other two.
+  const Eigen::Vector3d J = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I_c).eigenvalues();
+  const double tol = 1e-12 * std::max(1.0, J.cwiseAbs().maxCoeff());
+  if (J.minCoeff() < -tol || J(2) > J(0) + J(1) + tol)
+    fail(path, "link '" + link.name + "' has an inertia that no rigid body has (principal moments " +
+                   std::to_string(J(0)) + ", " + std::to_string(J(1)) + ", " + std::to_string(J(2)) + ")");
   const Eigen::Vector3d c = com.p;
   const Eigen::Matrix3d I_o =
       com.R * I_c * com.R.transpose() + in.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
