@@ -146,9 +146,9 @@ ChainData::ChainData(const SerialChain& chain) {
     v_o[i].setZero();
     a_o[i].setZero();
     f[i].setZero();
-    A_back[i].setZero();
   }
   A.setZero();
+  F.setZero();
 }
 
 const RegressorMat& chain_regressor(const SerialChain& chain, ChainData& d, const JointVec& q,
@@ -166,7 +166,7 @@ const RegressorMat& chain_regressor(const SerialChain& chain, ChainData& d, cons
     for (int c = 0; c < kLinkInertialParams; ++c)
       d.A.col(c) += 0.5 * (cross_force(v, Kvo.col(c)) + cross_force(v_o, Kv.col(c)));
     // tau_j gets s_j' (^jX_i)' f_i for every joint j <= i (backward pass, Y is block upper triangular).
-    LinkRegressor& F = d.A_back[i];
+    LinkRegressor& F = d.F;
     F = d.A;
     for (int j = i; j >= 0; --j) {
       d.Y.block<1, kLinkInertialParams>(j, kLinkInertialParams * i) = chain.axis[j].transpose() * F.topRows<3>();

@@ -41,8 +41,7 @@ struct ChainData {
   explicit ChainData(const SerialChain& chain);
   std::array<Eigen::Matrix3d, kMaxJoints> R;   // rotation parent -> joint i frame at the current q
   std::array<Spatial, kMaxJoints> v, v_o, a_o, f;  // velocity, reference velocity and acceleration, force
-  Eigen::Matrix<double, 6, kLinkInertialParams> A;      // one link's force regressor
-  std::array<Eigen::Matrix<double, 6, kLinkInertialParams>, kMaxJoints> A_back;  // A moved down the chain
+  Eigen::Matrix<double, 6, kLinkInertialParams> A, F;  // one link's force regressor, and F moved down the chain
   JointVec zero, unit, tau, g, qddot, rhs;
   JointMat M, C;
   RegressorMat Y;
