@@ -286,6 +286,10 @@ class YamlReader {
 }  // namespace
 
 void read_experiment(const YAML::Node& root, ParseContext& ctx, ExperimentConfig& cfg) {
+  // A `pairs` list is the launchers' (launch_scripts/lib/pairs.py): they write one config per pair.
+  if (root.IsMap() && root["pairs"])
+    ctx.fail("pairs", "the launcher (launch_scripts/run.sh, run_hosts.sh) expands a pairs list into one config per "
+                      "pair: give a program one pair's config (OUT/pairs/<name>/config.yaml)", line_of(root["pairs"]));
   YamlReader reader(ctx, root);
   visit_experiment(reader, cfg);
   reader.finish();
