@@ -1,5 +1,6 @@
 #include "teleop/node/node_options.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -19,9 +20,13 @@ int parse_node_options(const std::string& program, int argc, char** argv, NodeOp
                          "runs its control loop at run.rate_hz over DDS)"};
   app.add_option("--config", opt.config_path, "experiment YAML (e.g. config/case1_sine.yaml)")->required();
   app.add_option("--set", opt.sets, "override a config key: key.path=value (YAML value), repeatable");
-  app.add_option("--out", opt.out_dir, "output folder (telemetry.csv, summary.json, config.yaml, log)")->required();
+  // --check-config only loads and checks the config (the launchers, before starting anything).
+  const bool check_only = std::any_of(argv + 1, argv + argc, [](const char* a) { return std::string(a) == "--check-config"; });
+  app.add_flag("--check-config", opt.check_config,
+               "only load and check the config (with --set, --duration) as a run would, then exit 0 or 1; starts nothing");
+  app.add_option("--out", opt.out_dir, "output folder (telemetry.csv, summary.json, config.yaml, log)")->required(!check_only);
   app.add_option("--start-at-ns", opt.start_at_ns, "common experiment start, CLOCK_REALTIME ns (date +%s%N)")
-      ->required()
+      ->required(!check_only)
       ->transform(cli::integer_in(1, std::numeric_limits<std::int64_t>::max()));
   app.add_option("--duration", opt.duration_s, "override run.duration_s (s)")
       ->check(cli::number_in(0.0, config_limits::kMaxDurationS, true));

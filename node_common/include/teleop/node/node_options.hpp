@@ -3,6 +3,7 @@
 //   <node> --config FILE [--set k=v ...] --out DIR --start-at-ns N [--duration S]
 //          [--arm simulated|external] [--match-timeout S] [--future-tolerance-ms MS]
 //          [--rt-priority P] [--dds-config FILE] [--log-level L] [--join]
+//   <node> --config FILE [--set k=v ...] [--duration S] --check-config   (checks the config, runs nothing)
 // Exit codes of the nodes (teleop/exit_codes.hpp): 0 done (also after SIGINT/SIGTERM), 1 bad
 // command line or config, 2 I/O or runtime error, 3 the run diverged or stopped safely after a fault, 4 DDS error or no
 // external arm driver.
@@ -31,6 +32,7 @@ struct NodeOptions {
   std::string dds_config;         ///< Cyclone XML; default CYCLONEDDS_URI
   std::string log_level = "info";
   bool join = false;              ///< restart into a running experiment: start in the past allowed
+  bool check_config = false;      ///< --check-config: load and check the config, run nothing
   bool external_arm() const { return arm == "external"; }
 };
 

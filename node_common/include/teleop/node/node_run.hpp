@@ -538,6 +538,10 @@ int run_node(int argc, char** argv) {
     std::fprintf(stderr, "%s: config error: %s\n", Side::kName, e.what());
     return kExitUsage;
   }
+  if (opt.check_config) {  // --check-config: the config loads and passes every check; nothing runs
+    std::printf("%s: config ok: %s\n", Side::kName, opt.config_path.c_str());
+    return kExitOk;
+  }
   return Side::with_traits(cfg.controller.type, [&](auto traits) { return NodeRun<decltype(traits)>(opt, cfg).run(); });
 }
 
