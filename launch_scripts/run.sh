@@ -4,7 +4,8 @@
 # then the merged summary (DIR/summary.json), the result table and the figures (DIR/plots).
 # Usage: launch_scripts/run.sh [CONFIG] [--duration S] [--out DIR] [--set key=value ...]
 #                              [--arm simulated|external] [--build-dir DIR] [--no-build] [--no-plot] [--secure] [--shm]
-#   CONFIG       experiment YAML (default config/case1_sine.yaml)
+#   CONFIG       experiment YAML (default config/case1_sine.yaml); with a top-level `pairs` list, one
+#                shaper + slave + master per pair (README "Many pairs"; launch_scripts/lib/pairs.py)
 #   --out        run folder (default runs/<config-name>-<timestamp>): master/ slave/ shaper/, logs
 #   --set        config override for every process, repeatable (e.g. --set dds.domain=7)
 #   --secure     the secure DDS profile: make_security.sh writes DIR/security (keys, certificates,
@@ -14,8 +15,8 @@
 #                renders DIR/cyclonedds-shm.xml, stops RouDi at the end; DIR/summary.json "transport"
 #                says which hops really used it (tools/transport_report; the others fell back to UDP)
 # CYCLONEDDS_URI defaults to config/cyclonedds/loopback.xml. Ctrl-C stops all processes (their
-# summaries are still written and merged). Exit status: 0 if every process exited 0 and the
-# message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise.
+# summaries are still written and merged; with pairs, any process failing stops them too). Exit
+# status: 0 if every process exited 0 and the message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise.
 set -euo pipefail
 
 SCRIPT_DIR=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")" && pwd -P)
@@ -37,7 +38,9 @@ START_LEAD_NS=3000000000
 PROG=run.sh
 # shellcheck source=lib/run_common.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
-usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+# shellcheck source=lib/run_pairs.sh
+source "${SCRIPT_DIR}/lib/run_pairs.sh"
+usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -91,6 +94,15 @@ done
 [[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-$(date +%Y%m%d-%H%M%S)"
 mkdir -p -- "${OUT}"
 OUT=$(cd -- "${OUT}" && pwd -P)
+pairs_plan "${MASTER_BIN}"
+if pairs_mode; then
+  not_with_pairs() { die "$1 is not supported with a pairs list (yet): the pairs run with simulated arms over UDP"; }
+  [[ "${ARM}" == simulated ]] || not_with_pairs "--arm external"
+  [[ ${SECURE} -eq 0 ]] || not_with_pairs --secure
+  [[ ${SHM} -eq 0 ]] || not_with_pairs --shm
+  START_LEAD_NS=$(( (2 + ${#PAIR_NAMES[@]}) * 1000000000 ))  # ~0.3 s of process start each on 2 vCPUs, and margin
+  STOP_ON_FAILURE=1
+fi
 if [[ ${SHM} -eq 1 ]]; then
   command -v iox-roudi > /dev/null || die "--shm needs iox-roudi (Debian package iceoryx: launch_scripts/setup.sh)"
   if [[ -n "${CYCLONEDDS_URI:-}" ]]; then
@@ -165,6 +177,25 @@ on_signal() {
   stop_all
 }
 trap on_signal INT TERM
+
+if pairs_mode; then
+  for i in "${!PAIR_NAMES[@]}"; do
+    p=${PAIR_NAMES[$i]}
+    PARGS=(--config "${PAIR_CONFIGS[$i]}" "${ARGS[@]:2}")  # ARGS without the base --config
+    launch "pairs/${p}/shaper" "${SHAPER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/shaper" --start-at-ns "${START}"
+    launch "pairs/${p}/slave" "${SLAVE_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/slave" --start-at-ns "${START}" \
+      --arm simulated "${NODE_RT[@]}"
+    launch "pairs/${p}/master" "${MASTER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/master" --start-at-ns "${START}" \
+      --arm simulated "${NODE_RT[@]}"
+  done
+  TOTAL="${DURATION}"
+  watch_run "" ""
+  wait_all
+  trap - INT TERM
+  WALL=$(awk -v a="${T0}" -v b="$(date +%s%N)" 'BEGIN{printf "%.3f", (b - a) / 1e9}')
+  merge_pairs "${MERGE_BIN}" "${WALL}"
+  finish_pairs "${DO_PLOT}" "${WALL}" "${INTERRUPTED}"
+fi
 
 launch shaper "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}"
 if [[ "${ARM}" == external ]]; then

@@ -1,7 +1,11 @@
 # shellcheck shell=bash
 # Shell pieces shared by run.sh (one host) and run_hosts.sh (several hosts); sourced, not run.
 # The caller sets PROG (its name for messages), REPO_ROOT, and for the run functions the arrays
-# NAMES / PIDS (one entry per launched process), OUT, START (ns) and TOTAL (s, may be empty).
+# NAMES / PIDS (one entry per launched process), OUT, START (ns) and TOTAL (s, may be empty); with a
+# pairs list, PAIR_NAMES (lib/run_pairs.sh: a process is then named pairs/<pair>/<role>).
+
+# pairs_mode: true when the run has a pairs list (PAIR_NAMES set by lib/run_pairs.sh's pairs_plan).
+pairs_mode() { [[ -n "${PAIR_NAMES[*]+x}" && ${#PAIR_NAMES[@]} -gt 0 ]]; }
 
 die() { echo "${PROG}: $*" >&2; exit 1; }
 need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
@@ -47,23 +51,28 @@ status_value() {
 }
 alive() { kill -0 "$1" 2> /dev/null; }
 
-# run_total: TOTAL from the master's resolved config (OUT/master/config.yaml) when not given.
+# run_total: TOTAL from the master's resolved config (OUT/master/config.yaml; with pairs, the first
+# pair's) when not given.
 run_total() {
-  if [[ -z "${TOTAL}" && -f "${OUT}/master/config.yaml" ]]; then
-    TOTAL=$(awk '/^run:/{r=1; next} /^[^ ]/{r=0} r && $1=="duration_s:"{print $2; exit}' "${OUT}/master/config.yaml")
+  local f="${OUT}/master/config.yaml"
+  ! pairs_mode || f="${OUT}/pairs/${PAIR_NAMES[0]}/master/config.yaml"
+  if [[ -z "${TOTAL}" && -f "${f}" ]]; then
+    TOTAL=$(awk '/^run:/{r=1; next} /^[^ ]/{r=0} r && $1=="duration_s:"{print $2; exit}' "${f}")
   fi
 }
 
-# progress_line MASTER_STATUS SLAVE_STATUS: elapsed/total, e_ps, theta_ext_hat, delays, overruns.
+# progress_line MASTER_STATUS SLAVE_STATUS: elapsed/total, e_ps, theta_ext_hat, delays, overruns
+# (with pairs: lib/run_pairs.sh's pairs_progress_line, one e_ps per pair).
 progress_line() {
-  local ms=$1 ss=$2 now elapsed
-  now=$(date +%s%N)
-  elapsed=$(awk -v n="${now}" -v s="${START}" 'BEGIN{printf "%.1f", (n - s) / 1e9}')
+  if pairs_mode; then pairs_progress_line; return; fi
+  local ms=$1 ss=$2 elapsed
+  elapsed=$(elapsed_s)
   printf '  t %s/%s s | e_ps %s | theta_ext_hat %s | eff delay fwd %s bwd %s s | overruns m %s s %s' \
     "${elapsed}" "${TOTAL:-?}" "$(status_value "${ss}" e_ps)" "$(status_value "${ss}" theta_ext_hat)" \
     "$(status_value "${ss}" eff_fwd)" "$(status_value "${ms}" eff_bwd)" \
     "$(status_value "${ms}" overruns)" "$(status_value "${ss}" overruns)"
 }
+elapsed_s() { awk -v n="$(date +%s%N)" -v s="${START}" 'BEGIN{printf "%.1f", (n - s) / 1e9}'; }
 
 # watch_run MASTER_STATUS SLAVE_STATUS: one progress line (a refreshed line on a terminal, else one
 # line every 5 s) until both nodes ended. Calls stop_all (the caller's) 30 s after the planned end,
@@ -75,7 +84,7 @@ watch_run() {
   node_alive() {
     local j
     for j in "${!NAMES[@]}"; do
-      case "${NAMES[$j]}" in master|slave) alive "${PIDS[$j]}" && return 0 ;; esac
+      case "${NAMES[$j]}" in master|slave|*/master|*/slave) alive "${PIDS[$j]}" && return 0 ;; esac
     done
     return 1
   }
@@ -150,23 +159,26 @@ wait_all() {
 
 # merge_run MERGE_BIN WALL [EXTRA MERGE OPTIONS...]: OUT/summary.json from the three summaries with
 # the exit codes (CODE) and the launch wall time; prints the result table. Sets MERGE_OK=1 on success.
+# MERGE_DIR=D MERGE_PREFIX=P (one pair): merges D/ instead, with the processes named P<name>.
 merge_run() {
-  local merge_bin=$1 wall=$2 n mrc=0
+  local merge_bin=$1 wall=$2 n mrc=0 dir=${MERGE_DIR:-${OUT}} prefix=${MERGE_PREFIX:-}
   shift 2
   MERGE_OK=0
-  if [[ ! -f "${OUT}/master/summary.json" || ! -f "${OUT}/slave/summary.json" || ! -f "${OUT}/shaper/summary.json" ]]; then
-    echo "${PROG}: not all summaries were written; nothing merged" >&2
+  if [[ ! -f "${dir}/master/summary.json" || ! -f "${dir}/slave/summary.json" || ! -f "${dir}/shaper/summary.json" ]]; then
+    echo "${PROG}: ${prefix}not all summaries were written; nothing merged" >&2
     return 0
   fi
-  local args=(--master "${OUT}/master/summary.json" --slave "${OUT}/slave/summary.json"
-              --shaper "${OUT}/shaper/summary.json" --out "${OUT}/summary.json" --launch-wall-s "${wall}" "$@")
-  [[ -f "${OUT}/shaper/delays.csv" ]] && args+=(--delays "${OUT}/shaper/delays.csv")
-  for n in "${NAMES[@]}"; do args+=(--exit-code "${n}=${CODE[$n]}"); done
+  local args=(--master "${dir}/master/summary.json" --slave "${dir}/slave/summary.json"
+              --shaper "${dir}/shaper/summary.json" --out "${dir}/summary.json" --launch-wall-s "${wall}" "$@")
+  [[ -f "${dir}/shaper/delays.csv" ]] && args+=(--delays "${dir}/shaper/delays.csv")
+  for n in "${NAMES[@]}"; do
+    [[ "${n}" != "${prefix}"* || "${n#"${prefix}"}" == */* ]] || args+=(--exit-code "${n#"${prefix}"}=${CODE[$n]}")
+  done
   "${merge_bin}" "${args[@]}" || mrc=$?
   case ${mrc} in
     0) MERGE_OK=1 ;;
-    3) echo "${PROG}: the message counts do not add up (counts_check in ${OUT}/summary.json)" >&2 ;;
-    *) echo "${PROG}: merge_summaries failed (status ${mrc})" >&2 ;;
+    3) echo "${PROG}: ${prefix}the message counts do not add up (counts_check in ${dir}/summary.json)" >&2 ;;
+    *) echo "${PROG}: ${prefix}merge_summaries failed (status ${mrc})" >&2 ;;
   esac
 }
 
