@@ -7,9 +7,11 @@
 #   HOSTS.yaml   which host runs master / slave / shaper and how to reach it (schema and example:
 #                config/hosts/example.yaml; launch_scripts/lib/hosts_file.py)
 #   CONFIG       experiment YAML inside this repository (default config/case1_sine.yaml); every host
-#                reads it at the same path in its own checkout
+#                reads it at the same path in its own checkout. With a pairs list (README "Many pairs"),
+#                every pair's shaper/slave/master on the hosts of `roles`, or of the hosts file's `pairs`
+#                entry for it; each pair's config is checked here and sent to its hosts
 #   --out        run folder here (default runs/<config-name>-hosts-<timestamp>)
-#   --lead       seconds from the checks to the common start (default 10)
+#   --lead       seconds from the checks to the common start (default 10; with pairs 10 + 2 per pair after the first)
 #   --max-clock-offset-ms  overrides the hosts file's max_clock_offset_ms
 #   --build-dir  this host's build (merge_summaries) and the hosts' default build_dir; relative to the
 #                repository (default build)
@@ -26,14 +28,16 @@ REPO_ROOT=$(cd -- "${SCRIPT_DIR}/.." && pwd -P)
 PROG=run_hosts.sh
 # shellcheck source=lib/run_common.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
-usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+# shellcheck source=lib/run_pairs.sh
+source "${SCRIPT_DIR}/lib/run_pairs.sh"
+usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 HOSTS=""
 CONFIG=""
 DURATION=""
 OUT=""
 BUILD_DIR=build
-LEAD_S=10
+LEAD_S=""
 MAX_OFFSET=""
 DO_PLOT=1
 RT_PRIORITY=0
@@ -64,7 +68,7 @@ done
 check_duration "${DURATION}"
 check_rt_priority "${RT_PRIORITY}"
 [[ ${RT_PRIORITY} -eq 0 ]] || NODE_OPTS+=(--rt-priority "${RT_PRIORITY}")
-if ! [[ "${LEAD_S}" =~ ^[0-9]+([.][0-9]+)?$ ]] || (( ${LEAD_S%.*} < 2 )); then
+if [[ -n "${LEAD_S}" ]] && { ! [[ "${LEAD_S}" =~ ^[0-9]+([.][0-9]+)?$ ]] || (( ${LEAD_S%.*} < 2 )); }; then
   die "--lead must be at least 2 s, got '${LEAD_S}'"
 fi
 resolve_config "${CONFIG}"
@@ -73,30 +77,65 @@ LOCAL_BUILD=${BUILD_DIR}
 MERGE_BIN="${LOCAL_BUILD}/tools/merge_summaries"
 [[ -x "${MERGE_BIN}" ]] || die "missing ${MERGE_BIN} (launch_scripts/build.sh --target merge_summaries, or --build-dir)"
 
-# The hosts file, checked by the helper: per role HOST_/REACH_/ADDR_/IFACE_/REPO_/BUILD_/RUNS_/PEERS_,
-# and DOMAIN, TOTAL, CONFIG_REL.
+[[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-hosts-$(date +%Y%m%d-%H%M%S)"
+mkdir -p -- "${OUT}"
+OUT=$(cd -- "${OUT}" && pwd -P)
+RUNID="$(basename -- "${OUT}")-$(date +%Y%m%d-%H%M%S)-$$"  # the folder on each host, under its runs_dir
+pairs_plan "${LOCAL_BUILD}/master_node/master_node"
+# Process start through a reach command took 0.7-7 s on this loaded 2-vCPU VM (netns); with pairs
+# several start at once.
+[[ -n "${LEAD_S}" ]] || LEAD_S=$(( 10 + 2 * (${#PAIR_NAMES[@]} > 1 ? ${#PAIR_NAMES[@]} - 1 : 0) ))
+
+# The hosts file, checked by the helper: per role HOST_/REACH_/ADDR_/IFACE_/REPO_/BUILD_/RUNS_/PEERS_
+# (with pairs, per pair index i too: HOST_master_0, ...), and DOMAIN, TOTAL, CONFIG_REL.
 HELPER=("/usr/bin/python3" "${SCRIPT_DIR}/lib/hosts_file.py")
 HARGS=("${HOSTS}" --repo "${REPO_ROOT}" --config "${CONFIG}" --build-dir "${BUILD_DIR}")
 for s in "${SETS[@]}"; do HARGS+=(--set "$s"); done
 [[ -z "${DURATION}" ]] || HARGS+=(--duration "${DURATION}")
 [[ -z "${MAX_OFFSET}" ]] || HARGS+=(--max-clock-offset-ms "${MAX_OFFSET}")
+! pairs_mode || HARGS+=(--pairs-json "${OUT}/pairs.json")
 PLAN=$("${HELPER[@]}" plan "${HARGS[@]}") || exit 1
 eval "${PLAN}"
 ROLES=(shaper slave master)
+# One unit per process: its role, the suffix of its plan variables, its name (a pair's: pairs/P/ROLE),
+# its folder under RUNID on its host and here under OUT.
+U_ROLE=() U_SFX=() U_NAME=() U_SUB=() U_PAIR=()
+if pairs_mode; then
+  for i in "${!PAIR_NAMES[@]}"; do
+    for role in "${ROLES[@]}"; do
+      U_ROLE+=("${role}"); U_SFX+=("_${i}"); U_NAME+=("pairs/${PAIR_NAMES[$i]}/${role}")
+      U_SUB+=("/pairs/${PAIR_NAMES[$i]}"); U_PAIR+=("${PAIR_NAMES[$i]}")
+    done
+  done
+else
+  for role in "${ROLES[@]}"; do U_ROLE+=("${role}"); U_SFX+=(""); U_NAME+=("${role}"); U_SUB+=(""); U_PAIR+=(""); done
+fi
 
-[[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-hosts-$(date +%Y%m%d-%H%M%S)"
-mkdir -p -- "${OUT}"
-OUT=$(cd -- "${OUT}" && pwd -P)
-RUNID="$(basename -- "${OUT}")-$(date +%Y%m%d-%H%M%S)-$$"  # the folder on each host, under its runs_dir
-
-echo "${PROG}: ${NAME} on ${HOST_NAMES[*]} (master ${HOST_master}, slave ${HOST_slave}, shaper ${HOST_shaper}) -> ${OUT}"
+echo "${PROG}: ${NAME} on ${HOST_NAMES[*]} (master ${HOST_master}, slave ${HOST_slave}, shaper ${HOST_shaper}$(
+  pairs_mode && echo "; ${#PAIR_NAMES[@]} pairs, placed by roles and the hosts file's pairs")) -> ${OUT}"
 echo "${PROG}: checking the hosts: git commit, ${CONFIG_REL}, binaries, UDP ports of domain ${DOMAIN}, clocks"
 "${HELPER[@]}" check "${HARGS[@]}" --out "${OUT}/hosts.json" || exit 1
 
-remote_dir() { local -n runs="RUNS_$1"; printf '%s' "${runs}/${RUNID}"; }
+remote_dir() { local -n runs="RUNS_${U_ROLE[$1]}${U_SFX[$1]}"; printf '%s' "${runs}/${RUNID}${U_SUB[$1]}"; }  # of unit $1
 q() { printf '%q' "$1"; }
-# on ROLE SCRIPT: runs SCRIPT with bash on ROLE's host through its reach command (script on stdin).
-on() { local -n reach="REACH_$1"; "${reach[@]}" bash -s <<< "$2"; }
+# on UNIT SCRIPT: runs SCRIPT with bash on the unit's host through its reach command (script on stdin).
+on() { local -n reach="REACH_${U_ROLE[$1]}${U_SFX[$1]}"; "${reach[@]}" bash -s <<< "$2"; }
+
+# U_TEXT[u]: a pair's config as its process's host reads it (lib/pairs.py render: relative paths
+# against that host's checkout), rendered before the common start is fixed.
+U_TEXT=()
+declare -A RENDERED  # pair|repo -> text
+for u in "${!U_ROLE[@]}"; do
+  U_TEXT+=("")
+  [[ -n "${U_PAIR[$u]}" ]] || continue
+  repo_var="REPO_${U_ROLE[$u]}${U_SFX[$u]}"
+  key="${U_PAIR[$u]}|${!repo_var}"
+  if [[ -z "${RENDERED[${key}]+x}" ]]; then
+    RENDERED[${key}]=$(/usr/bin/python3 "${SCRIPT_DIR}/lib/pairs.py" render "${CONFIG}" --pair "${U_PAIR[$u]}" \
+      --config-dir "${!repo_var}/$(dirname -- "${CONFIG_REL}")") || die "pair ${U_PAIR[$u]}: cannot render its config"
+  fi
+  U_TEXT[$u]=${RENDERED[${key}]}
+done
 
 START=$(awk -v n="$(date +%s%N)" -v l="${LEAD_S}" 'BEGIN{printf "%.0f", n + l * 1e9}')
 T0=$(date +%s%N)
@@ -105,43 +144,55 @@ echo "${PROG}: common start at ${START} ns (in ${LEAD_S} s); folders on the host
 NAMES=()
 PIDS=()
 MONITORS=()
-# The process of ROLE: its start script on its host; its pid (the start scripts exec the binary)
-# in DIR/ROLE.pid there, its output in OUT/ROLE.log here.
-launch_role() {
-  local role=$1 dir
-  dir=$(remote_dir "${role}")
-  local -n peers="PEERS_${role}" repo="REPO_${role}" iface="IFACE_${role}" build="BUILD_${role}"
-  local args=("launch_scripts/start_${role}.sh" "${CONFIG_REL}" --start-at-ns "${START}" --iface "${iface}"
+# The process of unit U: its start script on its host; its pid (the start scripts exec the binary)
+# in DIR/ROLE.pid there, its output in OUT/NAME.log here. A pair's process gets the pair's config
+# (lib/pairs.py render, relative paths against that host's checkout), written to DIR/config.yaml.
+launch_unit() {
+  local u=$1 role=${U_ROLE[$1]} dir config=${CONFIG_REL} script=""
+  dir=$(remote_dir "$u")
+  local -n peers="PEERS_${role}${U_SFX[$u]}" repo="REPO_${role}${U_SFX[$u]}" iface="IFACE_${role}${U_SFX[$u]}" \
+           build="BUILD_${role}${U_SFX[$u]}"
+  if [[ -n "${U_PAIR[$u]}" ]]; then
+    config="${dir}/config.yaml"
+    script="mkdir -p $(q "${dir}") && cat > $(q "${config}") <<'TELEOP_PAIR_CONFIG_END'
+${U_TEXT[$u]}
+TELEOP_PAIR_CONFIG_END
+"
+  fi
+  local args=("launch_scripts/start_${role}.sh" "${config}" --start-at-ns "${START}" --iface "${iface}"
               --out "${dir}" --build-dir "${build}") p s
   for p in "${peers[@]}"; do args+=(--peer "$p"); done
   for s in "${SETS[@]}"; do args+=(--set "$s"); done
   [[ -z "${DURATION}" ]] || args+=(--duration "${DURATION}")
   [[ "${role}" == shaper ]] || args+=("${NODE_OPTS[@]}")
-  local script="cd $(q "${repo}") && mkdir -p $(q "${dir}") && echo \$\$ > $(q "${dir}/${role}.pid") && exec"
+  script+="cd $(q "${repo}") && mkdir -p $(q "${dir}") && echo \$\$ > $(q "${dir}/${role}.pid") && exec"
   for p in "${args[@]}"; do script+=" $(q "$p")"; done
-  on "${role}" "${script}" > "${OUT}/${role}.log" 2>&1 &
-  NAMES+=("${role}")
+  mkdir -p -- "$(dirname -- "${OUT}/${U_NAME[$u]}")"
+  on "$u" "${script}" > "${OUT}/${U_NAME[$u]}.log" 2>&1 &
+  NAMES+=("${U_NAME[$u]}")
   PIDS+=("$!")
 }
-# The node's status.txt, once a second while it runs, into OUT/.ROLE.status (for the progress line).
+# A node's status.txt, once a second while it runs, into OUT/<its folder>/.ROLE.status (the progress line).
 monitor_status() {
-  local role=$1 dir
-  dir=$(remote_dir "${role}")
+  local u=$1 role=${U_ROLE[$1]} dir
+  dir=$(remote_dir "$u")
   local script="p=$(q "${dir}/${role}.pid"); f=$(q "${dir}/${role}/status.txt")
 for i in \$(seq 200); do [ -s \"\$p\" ] && break; sleep 0.1; done
 pid=\$(cat \"\$p\" 2>/dev/null) || exit 0
 while kill -0 \"\$pid\" 2>/dev/null; do [ -f \"\$f\" ] && cat \"\$f\"; echo; sleep 1; done"
-  (on "${role}" "${script}" 2> /dev/null | while IFS= read -r line; do
-     [[ -z "${line}" ]] || printf '%s\n' "${line}" > "${OUT}/.${role}.status"
+  local status="${OUT}${U_SUB[$u]}/.${role}.status"
+  (on "$u" "${script}" 2> /dev/null | while IFS= read -r line; do
+     [[ -z "${line}" ]] || printf '%s\n' "${line}" > "${status}"
    done) &
   MONITORS+=("$!")
 }
+pair_status() { printf '%s' "${OUT}/pairs/$1/.$2.status"; }
 
 INTERRUPTED=0
 stop_all() {  # SIGTERM to every process, on its host (through the reach command: works for ssh too)
-  local role stoppers=()
-  for role in "${ROLES[@]}"; do
-    on "${role}" "kill -TERM \$(cat $(q "$(remote_dir "${role}")/${role}.pid") 2>/dev/null) 2>/dev/null; true" \
+  local u stoppers=()
+  for u in "${!U_ROLE[@]}"; do
+    on "$u" "kill -TERM \$(cat $(q "$(remote_dir "$u")/${U_ROLE[$u]}.pid") 2>/dev/null) 2>/dev/null; true" \
       > /dev/null 2>&1 &
     stoppers+=("$!")
   done
@@ -155,9 +206,8 @@ on_signal() {
 }
 trap on_signal INT TERM
 
-for role in "${ROLES[@]}"; do launch_role "${role}"; done
-monitor_status master
-monitor_status slave
+for u in "${!U_ROLE[@]}"; do launch_unit "$u"; done
+for u in "${!U_ROLE[@]}"; do [[ "${U_ROLE[$u]}" == shaper ]] || monitor_status "$u"; done
 
 STOP_ON_FAILURE=1 watch_run "${OUT}/.master.status" "${OUT}/.slave.status"
 wait_all
@@ -165,13 +215,18 @@ wait "${MONITORS[@]}" 2> /dev/null || true  # they end with their node
 trap - INT TERM
 
 # Bring the folders home: tar over the reach command's pipe (ssh and netns alike).
-for role in "${ROLES[@]}"; do
-  dir=$(remote_dir "${role}")
-  host_var="HOST_${role}"
-  if ! on "${role}" "cd $(q "${dir}") && tar cf - ${role} cyclonedds-${role}.xml" | tar xf - -C "${OUT}"; then
+for u in "${!U_ROLE[@]}"; do
+  role=${U_ROLE[$u]}
+  dir=$(remote_dir "$u")
+  host_var="HOST_${role}${U_SFX[$u]}"
+  if ! on "$u" "cd $(q "${dir}") && tar cf - ${role} cyclonedds-${role}.xml" | tar xf - -C "${OUT}${U_SUB[$u]}"; then
     echo "${PROG}: could not collect ${dir}/${role} from host ${!host_var}" >&2
   fi
 done
 WALL=$(awk -v a="${T0}" -v b="$(date +%s%N)" 'BEGIN{printf "%.3f", (b - a) / 1e9}')
+if pairs_mode; then
+  merge_pairs "${MERGE_BIN}" "${WALL}" --hosts "${OUT}/hosts.json"
+  finish_pairs "${DO_PLOT}" "${WALL}" "${INTERRUPTED}"
+fi
 merge_run "${MERGE_BIN}" "${WALL}" --hosts "${OUT}/hosts.json"
 plot_and_finish "${DO_PLOT}" "${WALL}" "${INTERRUPTED}"

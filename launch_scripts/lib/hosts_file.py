@@ -3,8 +3,12 @@
 the clocks.
 
   hosts_file.py plan HOSTS.yaml --repo R --config C [--set k=v ...] [--duration S] [--build-dir B]
+                [--pairs-json OUT/pairs.json]
       checks the hosts file and prints bash assignments for run_hosts.sh (per role: host, reach
       command, address, interface, repo, build dir, runs dir, peers; the run's domain and duration).
+      With --pairs-json (a config with a pairs list, launch_scripts/lib/pairs.py): the same per pair
+      index i and role, suffixed _i (HOST_master_0, ...), each pair placed by `roles` and its own
+      entry under `pairs`.
   hosts_file.py check HOSTS.yaml --repo R --config C [...] --out HOSTS.json [--max-clock-offset-ms X]
       one session per host through its reach command: the clock offset (round trips), the git
       commit and uncommitted changes, the config's hash, the binaries, the run's UDP ports; writes
@@ -21,6 +25,8 @@ Schema (config/hosts/example.yaml; README "Multi-host experiments"):
       build_dir: build         # relative to repo, or absolute (default: run_hosts.sh --build-dir, else build)
       runs_dir: runs/remote    # where the processes write, relative to repo or absolute
   roles: {master: NAME, slave: NAME, shaper: NAME}   # required, each a host above
+  pairs:                       # optional, a config with a pairs list: where a pair's processes run
+    PAIR: {slave: NAME}        # (any of the three roles; the others as under roles)
   max_clock_offset_ms: 1.0     # refuse to start when a host's clock may differ more (default 1.0)
 """
 
@@ -43,7 +49,7 @@ ROLES = ("shaper", "slave", "master")
 BINARIES = {"master": "master_node/master_node", "slave": "slave_node/slave_node",
             "shaper": "channel_shaper/channel_shaper"}
 HOST_KEYS = {"address", "iface", "reach", "repo", "build_dir", "runs_dir"}
-TOP_KEYS = {"hosts", "roles", "max_clock_offset_ms"}
+TOP_KEYS = {"hosts", "roles", "pairs", "max_clock_offset_ms"}
 DEFAULT_MAX_OFFSET_MS = 1.0
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 IPV4_RE = re.compile(r"^([0-9]{1,3}\.){3}[0-9]{1,3}$")
@@ -71,8 +77,9 @@ def _under(repo, p):
     return p if os.path.isabs(p) else os.path.join(repo, p)
 
 
-def load_hosts(path, repo_default, build_default="build"):
-    """The checked hosts file: {'hosts': {name: {...}}, 'roles': {role: name}, 'max_clock_offset_ms'}."""
+def load_hosts(path, repo_default, build_default="build", pair_names=None):
+    """The checked hosts file: {'hosts': {name: {...}}, 'roles': {role: name}, 'max_clock_offset_ms'}
+    and, with pair_names (the config's pairs), 'pairs': [{role: name} per pair]."""
     try:
         with open(path) as f:
             doc = yaml.safe_load(f)
@@ -133,17 +140,44 @@ def load_hosts(path, repo_default, build_default="build"):
     used = {roles[r] for r in ROLES}
     if len(used) == 1:
         raise HostsError(f"{path}: roles: all three on host '{roles['master']}': use launch_scripts/run.sh there")
-    return {"hosts": {n: hosts[n] for n in hosts if n in used}, "roles": {r: roles[r] for r in ROLES},
-            "max_clock_offset_ms": float(bound)}
+    placed = doc.get("pairs") or {}
+    if not isinstance(placed, dict):
+        raise HostsError(f"{path}: pairs: must be a map of pair name to {{master|slave|shaper: HOST}}")
+    if placed and pair_names is None:
+        raise HostsError(f"{path}: pairs: the config has no pairs list to place")
+    pair_roles = []
+    for name in pair_names or []:
+        over = placed.get(name) or {}
+        if not isinstance(over, dict):
+            raise HostsError(f"{path}: pairs.{name}: must be a map of role to host")
+        _unknown(path, f"pairs.{name}", over, set(ROLES))
+        for r, h in over.items():
+            if h not in hosts:
+                raise HostsError(f"{path}: pairs.{name}.{r}: '{h}' is not a host under 'hosts' ({', '.join(sorted(hosts))})")
+        pr = {r: over.get(r, roles[r]) for r in ROLES}
+        if len(set(pr.values())) == 1:
+            raise HostsError(f"{path}: pairs.{name}: all three on host '{pr['master']}': place one process elsewhere")
+        pair_roles.append(pr)
+        used |= set(pr.values())
+    unknown_pairs = sorted(set(placed) - set(pair_names or []))
+    if unknown_pairs:
+        raise HostsError(f"{path}: pairs.{unknown_pairs[0]}: not a pair of the config ({', '.join(pair_names)})")
+    out = {"hosts": {n: hosts[n] for n in hosts if n in used}, "roles": {r: roles[r] for r in ROLES},
+           "max_clock_offset_ms": float(bound)}
+    if pair_names is not None:
+        out["pairs"] = pair_roles
+    return out
 
 
-def peers_of(plan, role):
-    """The addresses of the other hosts of the run (make_cyclonedds_xml.sh adds this host's own)."""
-    me = plan["roles"][role]
+def peers_of(plan, role, roles=None):
+    """The addresses of the other hosts of the run (of a pair: its `roles`); make_cyclonedds_xml.sh
+    adds this host's own."""
+    roles = roles or plan["roles"]
+    me = roles[role]
     out = []
     for r in ROLES:
-        a = plan["hosts"][plan["roles"][r]]["address"]
-        if plan["roles"][r] != me and a not in out:
+        a = plan["hosts"][roles[r]]["address"]
+        if roles[r] != me and a not in out:
             out.append(a)
     return out
 
@@ -337,8 +371,9 @@ def check_hosts(plan, repo, config_rel, domain, rounds, timeout_s):
     bound = plan["max_clock_offset_ms"]
     report = {"launcher": {"hostname": socket.gethostname(), "repo": repo, "commit": commit},
               "max_clock_offset_ms": bound, "domain": domain, "udp_ports": [lo, hi], "hosts": {}}
+    placements = plan.get("pairs") or [plan["roles"]]
     for name, host in plan["hosts"].items():
-        roles = [r for r in ROLES if plan["roles"][r] == name]
+        roles = [r for r in ROLES if any(pr[r] == name for pr in placements)]
         entry = {"address": host["address"], "roles": roles, "reach": shlex.join(host["reach"])}
         report["hosts"][name] = entry
         try:
@@ -390,14 +425,17 @@ def shell_plan(plan, domain, total):
     out = [f"DOMAIN={domain}", f"TOTAL={q(format(total, 'g'))}",
            f"MAX_CLOCK_OFFSET_MS={q(format(plan['max_clock_offset_ms'], 'g'))}",
            "HOST_NAMES=(" + " ".join(q(n) for n in plan["hosts"]) + ")"]
-    for r in ROLES:
-        name = plan["roles"][r]
-        h = plan["hosts"][name]
-        out += [f"HOST_{r}={q(name)}",
-                f"REACH_{r}=(" + " ".join(q(a) for a in h["reach"]) + ")",
-                f"ADDR_{r}={q(h['address'])}", f"IFACE_{r}={q(h['iface'])}", f"REPO_{r}={q(h['repo'])}",
-                f"BUILD_{r}={q(h['build_dir'])}", f"RUNS_{r}={q(h['runs_dir'])}",
-                f"PEERS_{r}=(" + " ".join(q(p) for p in peers_of(plan, r)) + ")"]
+    units = [("", plan["roles"])] + [(f"_{i}", pr) for i, pr in enumerate(plan.get("pairs") or [])]
+    for sfx, roles in units:
+        for r in ROLES:
+            name = roles[r]
+            h = plan["hosts"][name]
+            v = r + sfx
+            out += [f"HOST_{v}={q(name)}",
+                    f"REACH_{v}=(" + " ".join(q(a) for a in h["reach"]) + ")",
+                    f"ADDR_{v}={q(h['address'])}", f"IFACE_{v}={q(h['iface'])}", f"REPO_{v}={q(h['repo'])}",
+                    f"BUILD_{v}={q(h['build_dir'])}", f"RUNS_{v}={q(h['runs_dir'])}",
+                    f"PEERS_{v}=(" + " ".join(q(p) for p in peers_of(plan, r, roles)) + ")"]
     return "\n".join(out) + "\n"
 
 
@@ -414,11 +452,18 @@ def main():
     ap.add_argument("--rounds", type=int, default=10, help="clock round trips per host")
     ap.add_argument("--timeout", type=float, default=30.0, help="s to wait for a host's answer")
     ap.add_argument("--out", help="check: HOSTS.json")
+    ap.add_argument("--pairs-json", help="OUT/pairs.json of a config with a pairs list (launch_scripts/lib/pairs.py)")
     args = ap.parse_args()
     repo = os.path.realpath(args.repo)
     prog = "run_hosts.sh"
     try:
-        plan = load_hosts(args.hosts, repo, args.build_dir)
+        pair_names, pair_domains = None, {}
+        if args.pairs_json:
+            with open(args.pairs_json) as f:
+                pairs = json.load(f)["pairs"]
+            pair_names = [p["name"] for p in pairs]
+            pair_domains = {p["name"]: p["domain"] for p in pairs}
+        plan = load_hosts(args.hosts, repo, args.build_dir, pair_names)
         if args.max_clock_offset_ms is not None:
             if not args.max_clock_offset_ms > 0:
                 raise HostsError(f"--max-clock-offset-ms must be positive (got {args.max_clock_offset_ms:g})")
@@ -429,6 +474,10 @@ def main():
             raise HostsError(f"config '{config}' is not inside the repository {repo}: the hosts read it at the "
                              "same path in their checkout")
         domain, total = run_parameters(config, args.sets, args.duration)
+        for name, d in pair_domains.items():  # the checks (UDP ports) are of one domain
+            if d != domain:
+                raise HostsError(f"{args.config}: pair '{name}': dds.domain {d} differs from the run's {domain}: "
+                                 "run_hosts.sh runs every pair in one domain")
         if args.mode == "plan":
             sys.stdout.write(shell_plan(plan, domain, total) + f"CONFIG_REL={shlex.quote(config_rel)}\n")
             return teleop_cli.EXIT_OK

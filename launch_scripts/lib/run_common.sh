@@ -162,10 +162,11 @@ wait_all() {
 # MERGE_DIR=D MERGE_PREFIX=P (one pair): merges D/ instead, with the processes named P<name>.
 merge_run() {
   local merge_bin=$1 wall=$2 n mrc=0 dir=${MERGE_DIR:-${OUT}} prefix=${MERGE_PREFIX:-}
+  local who=${prefix:+${prefix%/}: }
   shift 2
   MERGE_OK=0
   if [[ ! -f "${dir}/master/summary.json" || ! -f "${dir}/slave/summary.json" || ! -f "${dir}/shaper/summary.json" ]]; then
-    echo "${PROG}: ${prefix}not all summaries were written; nothing merged" >&2
+    echo "${PROG}: ${who}not all summaries were written; nothing merged" >&2
     return 0
   fi
   local args=(--master "${dir}/master/summary.json" --slave "${dir}/slave/summary.json"
@@ -177,8 +178,8 @@ merge_run() {
   "${merge_bin}" "${args[@]}" || mrc=$?
   case ${mrc} in
     0) MERGE_OK=1 ;;
-    3) echo "${PROG}: ${prefix}the message counts do not add up (counts_check in ${dir}/summary.json)" >&2 ;;
-    *) echo "${PROG}: ${prefix}merge_summaries failed (status ${mrc})" >&2 ;;
+    3) echo "${PROG}: ${who}the message counts do not add up (counts_check in ${dir}/summary.json)" >&2 ;;
+    *) echo "${PROG}: ${who}merge_summaries failed (status ${mrc})" >&2 ;;
   esac
 }
 
