@@ -23,6 +23,7 @@ A pair's topic prefix (dds.topic_prefix after the pair's overrides and the run's
 its own: the pairs share the DDS domain unless a pair sets dds.domain.
 """
 
+import copy
 import json
 import os
 import re
@@ -135,7 +136,7 @@ def expand(config):
             raise PairsError(f"{where}.name: '{name}' is also pairs[{seen[name]}]'s: every pair needs its own name")
         seen[name] = i
         over = {k: v for k, v in p.items() if k != "name"}
-        out.append((name, merge(doc, over)))
+        out.append((name, merge(copy.deepcopy(doc), over)))  # each pair its own copy of the base
     return out
 
 
