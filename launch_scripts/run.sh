@@ -40,7 +40,7 @@ PROG=run.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in

@@ -30,7 +30,7 @@ PROG=run_hosts.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 HOSTS=""
 CONFIG=""
