@@ -66,7 +66,7 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
     cli_test(${node}.two_documents sim 1 "${node}: config error: .*two_documents.yaml:3: holds more than one YAML document"
              ${NODE} --config ${DATA}/two_documents.yaml --out ${OUT}/n --start-at-ns 1)
     # --check-config (the launchers' check of every pair): no --out or --start-at-ns needed, starts nothing.
-    cli_test(${node}.check_config_ok sim 0 "^${node}: config ok: " ${NODE} --config ${CFG} --check-config --duration 5)
+    cli_test(${node}.check_config_ok sim 0 "^${node}: config ok: " ${NODE} --config ${CFG} --check-config --duration 30)
     cli_test(${node}.check_config_bad sim 1 "${node}: config error: .*run.rate_hz: must be <= 10000 Hz"
              ${NODE} --config ${CFG} --check-config --set run.rate_hz=20000)
     cli_test(${node}.pairs_list_refused sim 1
