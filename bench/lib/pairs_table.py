@@ -16,24 +16,12 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from teleop_cli import EXIT_RUNTIME, EXIT_USAGE, fail  # noqa: E402
+from teleop_cli import EXIT_USAGE, fail  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from rates_table import load, ratio, shaper_cpu  # noqa: E402
 
 LATE_TARGET_PERCENT = 0.1
 RELEASE_P50_TARGET_US = 50.0
-
-
-def load(path):
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError) as e:
-        fail("pairs_table.py", EXIT_RUNTIME, f"cannot read {path}: {e}")
-
-
-def shaper_cpu(sh):
-    p = sh.get("process") or {}
-    wall = p.get("wall_s") or 0.0
-    return 100.0 * (p.get("cpu_user_s", 0.0) + p.get("cpu_system_s", 0.0)) / wall if wall else math.nan
 
 
 def measure(bare, run_dir):
@@ -67,12 +55,6 @@ def measure(bare, run_dir):
             "late_worst": max(late), "cpu_node": statistics.median(cpu_node), "cpu_shaper": statistics.median(cpu_shaper),
             "cpu_total": sum(cpu_node) + sum(cpu_shaper), "p50_worst": max(p50), "p50_median": statistics.median(p50),
             "p99_worst": max(p99)}
-
-
-def ratio(a, b):
-    if b == 0:
-        return "inf" if a > 0 else "1.0"
-    return f"{a / b:.2f}"
 
 
 COLUMNS = [("pairs", 5), ("bare late %", 11), ("nodes late % p50", 16), ("worst", 6), ("x bare", 6),

@@ -105,12 +105,18 @@ foreach(type_domain wave:203 hashemzadeh:204 tdpa:205)
 endforeach()
 # A pairs list (issue 9 "Many pairs"; e2e_pairs.py states the checks): run.sh with three pairs of
 # different seeds and delays, each against teleop_sim on its expanded config (domain 206); bad
-# pairs lists refused before any process starts (domain 209).
+# pairs lists refused before any process starts (no DDS process: domain 209 too).
 set(E2E_PAIRS_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_pairs.py)
 add_test(NAME e2e_pairs_run
          COMMAND ${E2E_PAIRS_PY} run --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/pairs
                  --domain 206)
 set_tests_properties(e2e_pairs_run PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)
+# run_hosts.sh with the pairs of config/pairs/three_pairs.yaml on three "hosts" that are this machine
+# (reach env, loopback), one pair placed by the hosts file (domain 209).
+add_test(NAME e2e_pairs_run_hosts
+         COMMAND ${E2E_PAIRS_PY} hosts --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/pairs_hosts
+                 --domain 209)
+set_tests_properties(e2e_pairs_run_hosts PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)
 add_test(NAME e2e_pairs_refused
          COMMAND ${E2E_PAIRS_PY} refuse --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/pairs_refused --domain 209)

@@ -15,6 +15,12 @@
           their shapers' drawn delays (delays.csv) and their slaves' telemetry must differ; c's
           constant 0.2 s forward delay is what its shaper applied (every delay 0.2 s) and what its
           slave saw (effective mean within 20 ms).
+  e2e_pairs.py hosts --repo R --build B --out DIR --domain N
+      launch_scripts/run_hosts.sh with config/pairs/three_pairs.yaml (8 s) on three "hosts" that are
+      this machine (reach `env`, loopback, each its own runs_dir), pair c placed by the hosts file's
+      pairs entry: run_hosts.sh exits 0, one row per pair, every pair's counts ok and processes 0;
+      each process ran on its host (its folder and the config sent to it in that host's runs_dir:
+      c's slave on h3, the others' on h2) and the config sent is the pair's expanded config.
   e2e_pairs.py refuse --repo R --build B --out DIR --domain N
       bad pairs lists are refused before any process starts (no process folder, no process log):
       two pairs with one topic prefix (run.sh exits 1 naming both pairs and dds.topic_prefix); a
@@ -26,11 +32,13 @@ import argparse
 import csv
 import glob
 import json
-import math
 import os
 import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from e2e_run import Checker, add_common_args, finite, parse  # noqa: E402
 
 DURATION = "8"
 TICKS = 8000
@@ -60,29 +68,6 @@ pairs:
 """
 
 
-class Checker:
-    def __init__(self, label):
-        self.label = label
-        self.failures = []
-
-    def check(self, ok, what):
-        print(f"  [{'ok' if ok else 'FAIL'}] {self.label}: {what}", flush=True)
-        if not ok:
-            self.failures.append(what)
-        return ok
-
-    def done(self):
-        if self.failures:
-            print(f"{self.label}: {len(self.failures)} check(s) failed", file=sys.stderr)
-            return 1
-        print(f"{self.label}: all checks passed")
-        return 0
-
-
-def finite(x):
-    return isinstance(x, (int, float)) and math.isfinite(x)
-
-
 def run_sh(repo, build, config, out, domain, extra=()):
     cmd = [os.path.join(repo, "launch_scripts", "run.sh"), config, "--duration", DURATION, "--out", out,
            "--build-dir", build, "--no-build", "--no-plot", "--set", f"dds.domain={domain}", *extra]
@@ -91,6 +76,14 @@ def run_sh(repo, build, config, out, domain, extra=()):
     sys.stdout.write(p.stdout)
     sys.stderr.write(p.stderr)
     return p
+
+
+def table_rows(c, stdout, n):
+    """The first words of the n lines after the one table's header (tools/pairs_table)."""
+    lines = stdout.splitlines()
+    head = [i for i, ln in enumerate(lines) if ln.startswith("pair ")]
+    c.check(len(head) == 1, f"one table (header lines: {len(head)})")
+    return [ln.split()[0] for ln in lines[head[0] + 1:head[0] + 1 + n] if ln.split()] if len(head) == 1 else []
 
 
 def column(path, name):
@@ -150,12 +143,8 @@ def cmd_run(args):
     p = run_sh(args.repo, os.path.abspath(args.build), config, os.path.join(out, "run"), args.domain)
     run = os.path.join(out, "run")
     c.check(p.returncode == 0, f"run.sh exit status {p.returncode} == 0")
-    lines = p.stdout.splitlines()
-    head = [i for i, ln in enumerate(lines) if ln.startswith("pair ")]
-    c.check(len(head) == 1, f"one table (header lines: {len(head)})")
-    if head:
-        rows = [ln.split()[0] for ln in lines[head[0] + 1:head[0] + 1 + len(PAIRS)]]
-        c.check(rows == list(PAIRS), f"one row per pair, in order: {rows}")
+    rows = table_rows(c, p.stdout, len(PAIRS))
+    c.check(rows == list(PAIRS), f"one row per pair, in order: {rows}")
     summary = os.path.join(run, "summary.json")
     if not c.check(os.path.isfile(summary), f"{summary} written"):
         return c.done()
@@ -223,15 +212,69 @@ def cmd_refuse(args):
     return c.done()
 
 
+HOSTS = """hosts:
+  h1: {{address: 127.0.0.1, iface: lo, reach: env, runs_dir: {out}/h1}}
+  h2: {{address: 127.0.0.1, iface: lo, reach: env, runs_dir: {out}/h2}}
+  h3: {{address: 127.0.0.1, iface: lo, reach: env, runs_dir: {out}/h3}}
+roles: {{master: h1, slave: h2, shaper: h3}}
+pairs:
+  c: {{slave: h3, shaper: h2}}
+"""
+
+
+def cmd_hosts(args):
+    c = Checker("pairs on hosts")
+    out = os.path.abspath(args.out)
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    hosts = os.path.join(out, "hosts.yaml")
+    with open(hosts, "w") as f:
+        f.write(HOSTS.format(out=out))
+    run = os.path.join(out, "run")
+    cmd = [os.path.join(args.repo, "launch_scripts", "run_hosts.sh"), hosts, "config/pairs/three_pairs.yaml",
+           "--duration", DURATION, "--set", "run.window_s=4", "--set", f"dds.domain={args.domain}",
+           "--build-dir", os.path.abspath(args.build), "--out", run, "--no-plot"]
+    print("$ " + " ".join(cmd), flush=True)
+    p = subprocess.run(cmd, cwd=args.repo, capture_output=True, text=True)
+    sys.stdout.write(p.stdout)
+    sys.stderr.write(p.stderr)
+    c.check(p.returncode == 0, f"run_hosts.sh exit status {p.returncode} == 0")
+    rows = table_rows(c, p.stdout, len(PAIRS))
+    c.check(rows == list(PAIRS), f"one row per pair, in order: {rows}")
+    for name in PAIRS:
+        path = os.path.join(run, "pairs", name, "summary.json")
+        if not c.check(os.path.isfile(path), f"{name}: merged summary"):
+            continue
+        s = read_json(path)
+        c.check(s.get("counts_check", {}).get("ok") is True, f"{name}: message counts add up")
+        c.check(s.get("exit_codes") == {"master": 0, "slave": 0, "shaper": 0},
+                f"{name}: every process exited 0 ({s.get('exit_codes')})")
+        c.check(s.get("master", {}).get("steps") == TICKS, f"{name}: master ran all {TICKS} ticks")
+        where = {"master": "h1", "slave": "h3" if name == "c" else "h2", "shaper": "h2" if name == "c" else "h3"}
+        for role, host in where.items():
+            sent = glob.glob(os.path.join(out, host, "*", "pairs", name, "config.yaml"))
+            ran = glob.glob(os.path.join(out, host, "*", "pairs", name, role, "summary.json"))
+            c.check(len(sent) == 1 and len(ran) == 1, f"{name}: {role} ran on {host} with the config sent there")
+            if sent:
+                with open(sent[0]) as f:
+                    got = yaml_load(f.read())
+                with open(os.path.join(run, "pairs", name, "config.yaml")) as f:
+                    want = yaml_load(f.read())
+                c.check(got == want, f"{name}: the config sent to {host} is the pair's expanded config")
+    return c.done()
+
+
+def yaml_load(text):
+    import yaml
+    return yaml.safe_load(text)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mode", choices=["run", "refuse"])
-    ap.add_argument("--repo", default=os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--domain", type=int, required=True)
-    args = ap.parse_args()
-    return cmd_run(args) if args.mode == "run" else cmd_refuse(args)
+    ap.add_argument("mode", choices=["run", "hosts", "refuse"])
+    add_common_args(ap)
+    args = parse(ap)
+    return {"run": cmd_run, "hosts": cmd_hosts, "refuse": cmd_refuse}[args.mode](args)
 
 
 if __name__ == "__main__":

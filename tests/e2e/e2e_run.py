@@ -83,6 +83,7 @@ class Checker:
         print(f"  [{'ok' if ok else 'FAIL'}] {self.label}: {what}")
         if not ok:
             self.failures.append(what)
+        return ok
 
     def done(self):
         if self.failures:
