@@ -4,6 +4,7 @@
 # then the merged summary (DIR/summary.json), the result table and the figures (DIR/plots).
 # Usage: launch_scripts/run.sh [CONFIG] [--duration S] [--out DIR] [--set key=value ...]
 #                              [--arm simulated|external] [--build-dir DIR] [--no-build] [--no-plot] [--secure] [--shm]
+#                              [--rt-priority P] [--shaper-rt-priority P]
 #   CONFIG       experiment YAML (default config/case1_sine.yaml); with a top-level `pairs` list, one
 #                shaper + slave + master per pair (README "Many pairs"; launch_scripts/lib/pairs.py)
 #   --out        run folder (default runs/<config-name>-<timestamp>): master/ slave/ shaper/, logs
@@ -11,6 +12,7 @@
 #   --secure     the secure DDS profile: make_security.sh writes DIR/security (keys, certificates,
 #                governance, permissions), every process runs with security.enabled on it
 #   --build-dir  where the binaries are (default build/); --no-build: do not (re)build first
+#   --shaper-rt-priority  runs every channel_shaper under `chrt -f P` (all its threads SCHED_FIFO P; needs root)
 #   --shm        Cyclone's shared-memory transport (iceoryx): starts iox-roudi (launch_scripts/roudi.sh),
 #                renders DIR/cyclonedds-shm.xml, stops RouDi at the end; DIR/summary.json "transport"
 #                says which hops really used it (tools/transport_report; the others fell back to UDP)
@@ -31,6 +33,7 @@ DO_BUILD=1
 DO_PLOT=1
 SETS=()
 RT_PRIORITY=0
+SHAPER_RT=0
 SECURE=0
 SHM=0
 START_LEAD_NS=3000000000
@@ -40,7 +43,7 @@ PROG=run.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -49,6 +52,7 @@ while [[ $# -gt 0 ]]; do
     --set) need_value "$@"; SETS+=("$2"); shift 2 ;;
     --arm) need_value "$@"; ARM=$2; shift 2 ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-build) DO_BUILD=0; shift ;;
     --no-plot) DO_PLOT=0; shift ;;
@@ -64,6 +68,9 @@ case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or exter
 # Samples over shared memory bypass DDS Security's access control and encryption.
 [[ ${SHM} -eq 0 || ${SECURE} -eq 0 ]] || die "--shm and --secure cannot be combined (shared memory bypasses DDS Security)"
 check_rt_priority "${RT_PRIORITY}"
+check_rt_priority "${SHAPER_RT}"
+SHAPER_PREFIX=()
+[[ ${SHAPER_RT} -eq 0 ]] || SHAPER_PREFIX=(chrt -f "${SHAPER_RT}")
 check_duration "${DURATION}"
 resolve_config "${CONFIG}"
 
@@ -182,7 +189,7 @@ if pairs_mode; then
   for i in "${!PAIR_NAMES[@]}"; do
     p=${PAIR_NAMES[$i]}
     PARGS=(--config "${PAIR_CONFIGS[$i]}" "${ARGS[@]:2}")  # ARGS without the base --config
-    launch "pairs/${p}/shaper" "${SHAPER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/shaper" --start-at-ns "${START}"
+    launch "pairs/${p}/shaper" "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/shaper" --start-at-ns "${START}"
     launch "pairs/${p}/slave" "${SLAVE_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/slave" --start-at-ns "${START}" \
       --arm simulated "${NODE_RT[@]}"
     launch "pairs/${p}/master" "${MASTER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/master" --start-at-ns "${START}" \
@@ -197,7 +204,7 @@ if pairs_mode; then
   finish_pairs "${DO_PLOT}" "${WALL}" "${INTERRUPTED}"
 fi
 
-launch shaper "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}"
+launch shaper "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}"
 if [[ "${ARM}" == external ]]; then
   launch arm_slave "${ARM_BIN}" "${ARGS[@]}" --side slave --out "${OUT}/arm_slave" --start-at-ns "${START}" "${NODE_RT[@]}"
   launch arm_master "${ARM_BIN}" "${ARGS[@]}" --side master --out "${OUT}/arm_master" --start-at-ns "${START}" "${NODE_RT[@]}"
