@@ -154,7 +154,8 @@ launch_unit() {
            build="BUILD_${role}${U_SFX[$u]}"
   if [[ -n "${U_PAIR[$u]}" ]]; then
     config="${dir}/config.yaml"
-    script="mkdir -p $(q "${dir}") && cat > $(q "${config}") <<'TELEOP_PAIR_CONFIG_END'
+    # Written to a file of its own, then renamed: a pair's other process on this host may be reading it.
+    script="mkdir -p $(q "${dir}") && cat > $(q "${config}.${role}") <<'TELEOP_PAIR_CONFIG_END' && mv -f $(q "${config}.${role}") $(q "${config}")
 ${U_TEXT[$u]}
 TELEOP_PAIR_CONFIG_END
 "
