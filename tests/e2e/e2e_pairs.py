@@ -78,6 +78,14 @@ def run_sh(repo, build, config, out, domain, extra=()):
     return p
 
 
+def fresh_dir(path):
+    """path, absolute, emptied."""
+    out = os.path.abspath(path)
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    return out
+
+
 def table_rows(c, stdout, n):
     """The first words of the n lines after the one table's header (tools/pairs_table)."""
     lines = stdout.splitlines()
@@ -134,9 +142,7 @@ def check_pair(c, build, out, name, domain):
 
 def cmd_run(args):
     c = Checker("pairs")
-    out = os.path.abspath(args.out)
-    shutil.rmtree(out, ignore_errors=True)
-    os.makedirs(out)
+    out = fresh_dir(args.out)
     config = os.path.join(out, "e2e_pairs.yaml")
     with open(config, "w") as f:
         f.write(CONFIG)
@@ -179,9 +185,7 @@ def nothing_started(c, run, what):
 
 def cmd_refuse(args):
     c = Checker("pairs refused")
-    out = os.path.abspath(args.out)
-    shutil.rmtree(out, ignore_errors=True)
-    os.makedirs(out)
+    out = fresh_dir(args.out)
     build = os.path.abspath(args.build)
     dup = os.path.join(out, "dup_prefix.yaml")
     with open(dup, "w") as f:
@@ -224,9 +228,7 @@ pairs:
 
 def cmd_hosts(args):
     c = Checker("pairs on hosts")
-    out = os.path.abspath(args.out)
-    shutil.rmtree(out, ignore_errors=True)
-    os.makedirs(out)
+    out = fresh_dir(args.out)
     hosts = os.path.join(out, "hosts.yaml")
     with open(hosts, "w") as f:
         f.write(HOSTS.format(out=out))
