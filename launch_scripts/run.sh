@@ -4,18 +4,21 @@
 # then the merged summary (DIR/summary.json), the result table and the figures (DIR/plots).
 # Usage: launch_scripts/run.sh [CONFIG] [--duration S] [--out DIR] [--set key=value ...]
 #                              [--arm simulated|external] [--build-dir DIR] [--no-build] [--no-plot] [--secure] [--shm]
-#   CONFIG       experiment YAML (default config/case1_sine.yaml)
+#                              [--rt-priority P] [--shaper-rt-priority P]
+#   CONFIG       experiment YAML (default config/case1_sine.yaml); with a top-level `pairs` list, one
+#                shaper + slave + master per pair (README "Many pairs"; launch_scripts/lib/pairs.py)
 #   --out        run folder (default runs/<config-name>-<timestamp>): master/ slave/ shaper/, logs
 #   --set        config override for every process, repeatable (e.g. --set dds.domain=7)
 #   --secure     the secure DDS profile: make_security.sh writes DIR/security (keys, certificates,
 #                governance, permissions), every process runs with security.enabled on it
 #   --build-dir  where the binaries are (default build/); --no-build: do not (re)build first
+#   --shaper-rt-priority  runs every channel_shaper under `chrt -f P` (all its threads SCHED_FIFO P; needs root)
 #   --shm        Cyclone's shared-memory transport (iceoryx): starts iox-roudi (launch_scripts/roudi.sh),
 #                renders DIR/cyclonedds-shm.xml, stops RouDi at the end; DIR/summary.json "transport"
 #                says which hops really used it (tools/transport_report; the others fell back to UDP)
 # CYCLONEDDS_URI defaults to config/cyclonedds/loopback.xml. Ctrl-C stops all processes (their
-# summaries are still written and merged). Exit status: 0 if every process exited 0 and the
-# message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise.
+# summaries are still written and merged; with pairs, any process failing stops them too). Exit
+# status: 0 if every process exited 0 and the message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise.
 set -euo pipefail
 
 SCRIPT_DIR=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")" && pwd -P)
@@ -30,6 +33,7 @@ DO_BUILD=1
 DO_PLOT=1
 SETS=()
 RT_PRIORITY=0
+SHAPER_RT=0
 SECURE=0
 SHM=0
 START_LEAD_NS=3000000000
@@ -37,7 +41,9 @@ START_LEAD_NS=3000000000
 PROG=run.sh
 # shellcheck source=lib/run_common.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
-usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+# shellcheck source=lib/run_pairs.sh
+source "${SCRIPT_DIR}/lib/run_pairs.sh"
+usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -46,6 +52,7 @@ while [[ $# -gt 0 ]]; do
     --set) need_value "$@"; SETS+=("$2"); shift 2 ;;
     --arm) need_value "$@"; ARM=$2; shift 2 ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-build) DO_BUILD=0; shift ;;
     --no-plot) DO_PLOT=0; shift ;;
@@ -61,6 +68,9 @@ case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or exter
 # Samples over shared memory bypass DDS Security's access control and encryption.
 [[ ${SHM} -eq 0 || ${SECURE} -eq 0 ]] || die "--shm and --secure cannot be combined (shared memory bypasses DDS Security)"
 check_rt_priority "${RT_PRIORITY}"
+check_rt_priority "${SHAPER_RT}"
+SHAPER_PREFIX=()
+[[ ${SHAPER_RT} -eq 0 ]] || SHAPER_PREFIX=(chrt -f "${SHAPER_RT}")
 check_duration "${DURATION}"
 resolve_config "${CONFIG}"
 
@@ -91,6 +101,15 @@ done
 [[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-$(date +%Y%m%d-%H%M%S)"
 mkdir -p -- "${OUT}"
 OUT=$(cd -- "${OUT}" && pwd -P)
+pairs_plan "${MASTER_BIN}"
+if pairs_mode; then
+  not_with_pairs() { die "$1 is not supported with a pairs list (yet): the pairs run with simulated arms over UDP"; }
+  [[ "${ARM}" == simulated ]] || not_with_pairs "--arm external"
+  [[ ${SECURE} -eq 0 ]] || not_with_pairs --secure
+  [[ ${SHM} -eq 0 ]] || not_with_pairs --shm
+  START_LEAD_NS=$(( (2 + ${#PAIR_NAMES[@]}) * 1000000000 ))  # ~0.3 s of process start each on 2 vCPUs, and margin
+  STOP_ON_FAILURE=1
+fi
 if [[ ${SHM} -eq 1 ]]; then
   command -v iox-roudi > /dev/null || die "--shm needs iox-roudi (Debian package iceoryx: launch_scripts/setup.sh)"
   if [[ -n "${CYCLONEDDS_URI:-}" ]]; then
@@ -166,7 +185,26 @@ on_signal() {
 }
 trap on_signal INT TERM
 
-launch shaper "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}"
+if pairs_mode; then
+  for i in "${!PAIR_NAMES[@]}"; do
+    p=${PAIR_NAMES[$i]}
+    PARGS=(--config "${PAIR_CONFIGS[$i]}" "${ARGS[@]:2}")  # ARGS without the base --config
+    launch "pairs/${p}/shaper" "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/shaper" --start-at-ns "${START}"
+    launch "pairs/${p}/slave" "${SLAVE_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/slave" --start-at-ns "${START}" \
+      --arm simulated "${NODE_RT[@]}"
+    launch "pairs/${p}/master" "${MASTER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/master" --start-at-ns "${START}" \
+      --arm simulated "${NODE_RT[@]}"
+  done
+  TOTAL="${DURATION}"
+  watch_run "" ""
+  wait_all
+  trap - INT TERM
+  WALL=$(awk -v a="${T0}" -v b="$(date +%s%N)" 'BEGIN{printf "%.3f", (b - a) / 1e9}')
+  merge_pairs "${MERGE_BIN}" "${WALL}"
+  finish_pairs "${DO_PLOT}" "${WALL}" "${INTERRUPTED}"
+fi
+
+launch shaper "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}"
 if [[ "${ARM}" == external ]]; then
   launch arm_slave "${ARM_BIN}" "${ARGS[@]}" --side slave --out "${OUT}/arm_slave" --start-at-ns "${START}" "${NODE_RT[@]}"
   launch arm_master "${ARM_BIN}" "${ARGS[@]}" --side master --out "${OUT}/arm_master" --start-at-ns "${START}" "${NODE_RT[@]}"
