@@ -14,7 +14,8 @@
 #include <vector>
 
 #include "teleop/config/config_loader.hpp"
-#include "teleop/model/two_link_arm.hpp"
+#include "arm_fixture.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/plant/environment.hpp"
 #include "teleop/plant/human_operator.hpp"
 #include "teleop/plant/simulated_arm.hpp"
@@ -125,8 +126,8 @@ inline LoopResult run_loop(const ExperimentConfig& cfg, int ticks, const std::fu
   TdpaMaster master(cfg, dt);
   TdpaSlave slave(cfg, dt);
   SafetySupervisor sup_m(64, TelemetrySide::kMaster, dt), sup_s(64, TelemetrySide::kSlave, dt);
-  const TwoLinkArm model(cfg.arm.g, cfg.arm.coriolis);
-  const auto theta = TwoLinkArm::theta_from(cfg.arm);
+  const test::ModelEval model{ArmModel::two_link(cfg.arm.g, cfg.arm.coriolis)};
+  const auto theta = arm_theta(cfg.arm);
   const bool gc = cfg.arm.model == ArmModelKind::kTwoLink && cfg.controller.tdpa.gravity_compensation;
   auto G = [&](const V2& q) { return gc ? V2(model.gravity(q, theta)) : V2(V2::Zero()); };
 

@@ -8,19 +8,20 @@
 #include <cmath>
 
 #include "teleop/control/adaptive_robust_law.hpp"
-#include "teleop/model/two_link_arm.hpp"
+#include "arm_fixture.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/util/rk4.hpp"
 
 #include "lyapunov_trace.hpp"
 
 using namespace teleop;
-using Law = AdaptiveRobustLaw<2, 5>;
+using Law = AdaptiveRobustLaw;
 using J = Vec<2>;
 using P = Vec<5>;
 
 namespace {
-const TwoLinkArm kArm;
-const P kTheta = TwoLinkArm::theta_from(4.0, 0.5, 0.5, 0.5);
+const test::ModelEval kArm{ArmModel::two_link()};
+const P kTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
 
 struct Trace : test::LyapunovTrace {
   bool in_box = true;
@@ -88,7 +89,7 @@ TEST(AdaptiveRobustLaw, PrintedSignDiverges) {
 
 TEST(AdaptiveRobustLaw, ProjectionKeepsEstimatesInTheirBounds) {
   auto g = gains(400.0, UpdateOrder::kUpdateFirst, 0.0);  // sgn chattering drives drift
-  g.projection = ParamBox<5>{0.9 * kTheta, 1.1 * kTheta};
+  g.projection = ArmParamBox{0.9 * kTheta, 1.1 * kTheta};
   const Trace tr = regulate(g, kTheta, 5.0);
   EXPECT_TRUE(tr.finite);
   EXPECT_TRUE(tr.in_box);

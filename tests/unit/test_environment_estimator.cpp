@@ -8,13 +8,14 @@
 
 using teleop::EnvironmentEstimator;
 using teleop::EnvVec;
-using teleop::EstimatorConfig;
-using Est = EnvironmentEstimator<2>;
-using J = Est::JVec;
+using teleop::EstimatorParams;
+using Est = EnvironmentEstimator;
+using J = teleop::Vec<2>;
+using JMask = Eigen::Matrix<bool, 2, 1>;
 
 namespace {
 const EnvVec kTrue(4.5, 100.0, -0.2);
-const Est::JMask kAll = Est::JMask::Constant(true);
+const JMask kAll = JMask::Constant(true);
 
 // A persistently exciting slave motion: several frequencies per joint (3.45 holds).
 void motion(double t, J& q, J& qdot) {
@@ -40,7 +41,7 @@ void run(Est& est, double T, F&& on_step) {
 }  // namespace
 
 TEST(EnvironmentEstimator, ConvergesUnderPersistentExcitation) {
-  EstimatorConfig cfg;  // digest values: theta0 = [2, 50, 0], bounds [0,20] x [0,200] x [-10,10]
+  EstimatorParams cfg;  // digest values: theta0 = [2, 50, 0], bounds [0,20] x [0,200] x [-10,10]
   Est est(cfg);
   const double e0 = (est.theta_hat() - kTrue).norm();
   run(est, 300.0, [](const Est&) {});
@@ -50,7 +51,7 @@ TEST(EnvironmentEstimator, ConvergesUnderPersistentExcitation) {
 }
 
 TEST(EnvironmentEstimator, TorqueEstimateUsesRegressor) {
-  EstimatorConfig cfg;
+  EstimatorParams cfg;
   Est est(cfg);
   const J q(0.01, -0.02), qdot(0.3, 0.1);
   // (3.41): tau_ext_hat_j = [qdot_j, q_j, 1] . theta_hat with theta_hat(0) = [2, 50, 0]
@@ -59,8 +60,8 @@ TEST(EnvironmentEstimator, TorqueEstimateUsesRegressor) {
 }
 
 TEST(EnvironmentEstimator, NeverLeavesItsBoxAndSettlesOnTheNearestFace) {
-  EstimatorConfig cfg;
-  cfg.max = {20.0, 80.0, 10.0};  // the true K = 100 lies outside: K_hat must stop at 80
+  EstimatorParams cfg;
+  cfg.max = EnvVec(20.0, 80.0, 10.0);  // the true K = 100 lies outside: K_hat must stop at 80
   Est est(cfg);
   bool inside = true;
   run(est, 200.0, [&](const Est& e) { inside = inside && e.box().contains(e.theta_hat()); });
@@ -70,17 +71,17 @@ TEST(EnvironmentEstimator, NeverLeavesItsBoxAndSettlesOnTheNearestFace) {
 
 TEST(EnvironmentEstimator, CovarianceStaysBoundedWithoutExcitation) {
   // No contact, no excitation: forgetting grows Gamma until lambda_max passes beta_max, then it freezes.
-  EstimatorConfig cfg;
+  EstimatorParams cfg;
   cfg.beta_max = 500.0;
   Est est(cfg);
   const double dt = 1e-3;
-  for (int k = 0; k < 200000; ++k) est.update(dt, J::Zero(), J::Zero(), J::Zero(), Est::JMask::Constant(false));
+  for (int k = 0; k < 200000; ++k) est.update(dt, J::Zero(), J::Zero(), J::Zero(), JMask::Constant(false));
   EXPECT_GT(est.lambda_max(), cfg.beta_max);
   EXPECT_LT(est.lambda_max(), cfg.beta_max * (1 + cfg.nu * dt) + 1e-9);
 }
 
 TEST(EnvironmentEstimator, PrintedSignDrivesTheEstimateAway) {
-  EstimatorConfig cfg;
+  EstimatorParams cfg;
   cfg.sign = teleop::EstimatorSign::kPrinted;
   Est est(cfg);
   const double e0 = (est.theta_hat() - kTrue).norm();
@@ -90,14 +91,14 @@ TEST(EnvironmentEstimator, PrintedSignDrivesTheEstimateAway) {
 }
 
 TEST(EnvironmentEstimator, JointsOutOfContactContributeNothing) {
-  EstimatorConfig cfg;
+  EstimatorParams cfg;
   Est a(cfg), b(cfg);
   const J q(0.01, 0.02), qdot(0.1, 0.2);
-  Est::JMask only_first;
+  JMask only_first;
   only_first << true, false;
   // b gets garbage on joint 2, which is out of contact: both estimators must agree.
   for (int k = 0; k < 1000; ++k) {
-    a.update(1e-3, J(q(0), q(0)), J(qdot(0), qdot(0)), J(1.0, 1.0), Est::JMask(only_first));
+    a.update(1e-3, J(q(0), q(0)), J(qdot(0), qdot(0)), J(1.0, 1.0), JMask(only_first));
     b.update(1e-3, q, qdot, J(1.0, 123.0), only_first);
   }
   EXPECT_NEAR((a.theta_hat() - b.theta_hat()).norm(), 0.0, 1e-12);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 
+#include "arm_fixture.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/system/hashemzadeh_controller.hpp"
 #include "teleop/util/array_eigen.hpp"
@@ -167,7 +168,7 @@ TEST(HashemzadehController, HoldFreezesTheEstimateAndGravityHatUsesTheLastGoodOn
   const auto before = sl.theta_s_hat();
   sl.hold_step(a, a.q, rec);
   EXPECT_EQ(sl.theta_s_hat(), before);
-  const TwoLinkArm arm(c.arm.g, c.arm.coriolis);
+  const test::ModelEval arm{ArmModel::two_link(c.arm.g, c.arm.coriolis)};
   EXPECT_NEAR((sl.gravity_hat(a.q) - arm.gravity(a.q, to_vec(c.slave.theta_hat0))).norm(), 0.0, 1e-12);
   BackwardSample b;
   sl.fill(a, b);
@@ -191,8 +192,8 @@ TEST(HashemzadehController, AtRestTheAdaptationAbsorbsTheInteractionTorquesIntoT
   ASSERT_FALSE(l.sup_m.faulted() || l.sup_s.faulted());
   EXPECT_LT(l.ms.qdot.norm() + l.ss.qdot.norm(), 1e-4);
   EXPECT_LT((l.ms.q - l.ss.q).norm(), 1e-4);
-  const TwoLinkArm arm(c.arm.g, c.arm.coriolis);
-  const auto theta = TwoLinkArm::theta_from(c.arm);
+  const test::ModelEval arm{ArmModel::two_link(c.arm.g, c.arm.coriolis)};
+  const auto theta = arm_theta(c.arm);
   const J tau_hum(1.0, 0.5);
   EXPECT_LT((arm.gravity(l.ms.q, l.master.theta_m_hat()) - arm.gravity(l.ms.q, theta) + tau_hum).norm(), 1e-3);
   EXPECT_LT((arm.gravity(l.ss.q, l.slave.theta_s_hat()) - arm.gravity(l.ss.q, theta) - l.ss.tau_interaction).norm(), 1e-3);

@@ -1,5 +1,5 @@
 // The adaptive controller of §6.2 (6.11)-(6.14) with the derived law theta_hat_dot = +Gamma Y^T eps:
-// - the regressor identity (3.10) for the error arguments: M edot + C e + G = -Y(q, qdot, e, edot) theta;
+// - the regressor identity for the error arguments: M edot + C e + G = Y(q, qdot, e, edot) theta (-Y_th of (3.10));
 // - the closed-loop error equation M epsdot + C eps = -Y theta_tilde - tau_bar with the actuator
 //   torque -u on the plant (6.10);
 // - free motion without delay (tau_hum = tau_ext = 0, T = 0, Delta = 0): e_pm, e_ps -> 0 and the
@@ -13,18 +13,19 @@
 #include <random>
 
 #include "teleop/control/hashemzadeh_law.hpp"
-#include "teleop/model/two_link_arm.hpp"
+#include "arm_fixture.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/util/rk4.hpp"
 
 #include "lyapunov_trace.hpp"
 
 using namespace teleop;
-using Law = HashemzadehLaw<2, 5>;
+using Law = HashemzadehLaw;
 using J = Vec<2>;
 using P = Vec<5>;
 
 namespace {
-const P kTheta = TwoLinkArm::theta_from(4.0, 0.5, 0.5, 0.5);
+const P kTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
 
 J random_vec(std::mt19937& rng, double scale) {
   std::uniform_real_distribution<double> d(-scale, scale);
@@ -33,6 +34,8 @@ J random_vec(std::mt19937& rng, double scale) {
 
 Law::Params params(double gamma, double phi) {
   Law::Params p;
+  p.K = J::Constant(3.0);        // 3 I (6.13)
+  p.K_delta = J::Constant(3.0);
   p.gamma = P::Constant(gamma);
   p.boundary_layer = phi;
   return p;
@@ -44,7 +47,7 @@ struct Trace : test::LyapunovTrace {
 
 // Master and slave of (6.10) in free motion with T = 0 and Delta = 0, each with its own law.
 Trace free_motion(const Law::Params& pm, const Law::Params& ps, double T_end, double dt = 1e-3) {
-  const TwoLinkArm arm;
+  const test::ModelEval arm{ArmModel::two_link()};
   Law master(arm, pm, 0.8 * kTheta), slave(arm, ps, 1.2 * kTheta);
   Vec<4> xm, xs;
   xm << 0.3, -0.2, 0.0, 0.0;
@@ -82,12 +85,12 @@ Trace free_motion(const Law::Params& pm, const Law::Params& ps, double T_end, do
 TEST(HashemzadehLaw, RegressorIdentityForTheErrorArguments) {
   std::mt19937 rng(7);
   for (const auto form : {CoriolisForm::kChristoffel, CoriolisForm::kPrinted}) {
-    const TwoLinkArm arm(9.81, form);
+    const test::ModelEval arm{ArmModel::two_link(9.81, form)};
     for (int i = 0; i < 200; ++i) {
       const J q = random_vec(rng, 3.0), qdot = random_vec(rng, 2.0);
       const J e = random_vec(rng, 3.0) - q, edot = random_vec(rng, 2.0) - qdot;  // q_r - q, qdot_r - qdot
       const J lhs = arm.inertia(q, kTheta) * edot + arm.coriolis(q, qdot, kTheta) * e + arm.gravity(q, kTheta);
-      EXPECT_NEAR((lhs + arm.regressor(q, qdot, e, edot) * kTheta).norm(), 0.0, 1e-12);
+      EXPECT_NEAR((lhs - arm.regressor(q, qdot, e, edot) * kTheta).norm(), 0.0, 1e-12);  // Y theta = M edot + C e + G
     }
   }
 }
@@ -96,7 +99,7 @@ TEST(HashemzadehLaw, ClosedLoopErrorEquationHasTheDerivedSign) {
   // Plant M qddot + C qdot + G = -u (both sides of 6.10 in free motion). Then eps = qdot - e,
   // epsdot = qddot - edot, and M epsdot + C eps = -Y(q, qdot, e, edot) (theta_hat - theta) - tau_bar.
   std::mt19937 rng(11);
-  const TwoLinkArm arm;
+  const test::ModelEval arm{ArmModel::two_link()};
   for (int i = 0; i < 100; ++i) {
     Law law(arm, params(1e-12, 0.1), kTheta + 0.3 * P::Ones());  // Gamma tiny: theta_hat fixed this step
     const J q = random_vec(rng, 2.0), qdot = random_vec(rng, 1.5);
@@ -106,7 +109,7 @@ TEST(HashemzadehLaw, ClosedLoopErrorEquationHasTheDerivedSign) {
     const J qddot = arm.forward_dynamics(q, qdot, -out.u, kTheta);
     const J eps = qdot - e.e_p, epsdot = qddot - e.edot_p;
     const J lhs = arm.inertia(q, kTheta) * epsdot + arm.coriolis(q, qdot, kTheta) * eps;
-    const J rhs = -arm.regressor(q, qdot, e.e_p, e.edot_p) * (law.theta_hat() - kTheta) - out.tau_bar;
+    const J rhs = arm.regressor(q, qdot, e.e_p, e.edot_p) * (law.theta_hat() - kTheta) - out.tau_bar;  // -Y_th = Y (3.10)
     EXPECT_NEAR((lhs - rhs).norm(), 0.0, 1e-9);
     EXPECT_NEAR((out.eps - eps).norm(), 0.0, 1e-15);
   }
@@ -137,7 +140,7 @@ TEST(HashemzadehLaw, FlippedAdaptiveSignMakesTheLyapunovFunctionGrow) {
 }
 
 TEST(HashemzadehLaw, QuotientIsThePrintedOneOutsideTheFloorAndBoundedInside) {
-  const TwoLinkArm arm;
+  const test::ModelEval arm{ArmModel::two_link()};
   auto p = params(40.0, 0.0);
   p.eps_min = 0.05;
   const Law law(arm, p, kTheta);
@@ -159,7 +162,7 @@ TEST(HashemzadehLaw, QuotientIsThePrintedOneOutsideTheFloorAndBoundedInside) {
 }
 
 TEST(HashemzadehLaw, RejectsANonPositiveFloor) {
-  const TwoLinkArm arm;
+  const test::ModelEval arm{ArmModel::two_link()};
   auto p = params(40.0, 0.0);
   p.eps_min = 0.0;
   EXPECT_THROW(Law(arm, p, kTheta), std::invalid_argument);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "arm_fixture.hpp"
 #include "teleop/control/hold_controller.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 
@@ -29,8 +30,8 @@ TEST(HoldController, EnergyNonIncreasingFromAMovingStateAndSettlesAtTheHold) {
   none.amplitude = {0.0, 0.0};
   const V2 q0(0.3, -0.2), qdot0(1.5, -2.0), q_hold(0.1, 0.05), kp(20.0, 5.0), kd(5.0, 1.0);
   SimulatedArm plant(arm, none, std::make_unique<NoInteraction>(), q0, qdot0);
-  const TwoLinkArm& model = plant.model();
-  HoldController<2> hold(kp, kd);
+  const test::ModelEval model{plant.model()};
+  HoldController hold(kp, kd);
   const double dt = 1e-3;
   auto energy = [&](const ArmState& s) {
     const V2 e = q_hold - s.q;
@@ -56,10 +57,10 @@ TEST(HoldController, EnergyNonIncreasingFromAMovingStateAndSettlesAtTheHold) {
 
 TEST(HoldController, NonFiniteStateGivesZeroTorqueAndNonFiniteEstimateDropsGravity) {
   ArmConfig arm;
-  TwoLinkArm model(arm.g, arm.coriolis);
-  HoldController<2> hold(V2(20.0, 5.0), V2(5.0, 1.0));
+  test::ModelEval model{ArmModel::two_link(arm.g, arm.coriolis)};
+  HoldController hold(V2(20.0, 5.0), V2(5.0, 1.0));
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const auto theta = TwoLinkArm::theta_from(arm);
+  const auto theta = arm_theta(arm);
   const V2 q(0.1, 0.2), qdot(0.3, -0.1), qh(0.0, 0.0);
   const V2 g = model.gravity(q, theta);
   EXPECT_EQ(hold.torque(V2(nan, 0.0), V2::Zero(), V2::Zero(), g), V2::Zero());

@@ -20,7 +20,7 @@ namespace teleop {
 namespace {
 
 // theta_s_hat of an arc slave (the core itself is controller-agnostic).
-TwoLinkArm::PVec arc_theta_s_hat(const SlaveLoopCore& core) {
+ParamVec arc_theta_s_hat(const SlaveLoopCore& core) {
   return dynamic_cast<const ArcSlave&>(core.controller()).side().theta_s_hat();
 }
 
@@ -53,8 +53,10 @@ class RecordingDriver final : public ArmDriver {
   SimulatedArm& arm_;
 };
 
-template <int P>
-bool same_bits(const Vec<P>& a, const Vec<P>& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * P) == 0; }
+template <class A, class B>
+bool same_bits(const A& a, const B& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
 
 void expect_bounded(const std::vector<V2>& written, const JointArray& tau_max) {
   ASSERT_FALSE(written.empty());
@@ -114,7 +116,7 @@ TEST(SlaveSafety, Position1e300AndNaNNeverReachTheArm) {
 
 TEST(SlaveSafety, NonFiniteArmStateGivesZeroTorqueAndFreezesAdaptation) {
   SlaveRig r(config());
-  TwoLinkArm::PVec theta_at_fault;
+  ParamVec theta_at_fault;
   EnvVec ext_at_fault;
   for (std::uint64_t k = 0; k < 1000; ++k) {
     if (k == 400) r.driver.corrupt = [](ArmState& s) { s.qdot(1) = kNaN; };
@@ -192,7 +194,7 @@ TEST(SlaveSafety, StreamEndHoldsFrozenThenResumesWithoutAJump) {
   r.core.set_input_stream(r.t(k), InputStream::kEnded, "again");  // idempotent
   EXPECT_TRUE(r.core.in_safe_mode());
   EXPECT_EQ(r.core.transitions(), 1u);
-  const TwoLinkArm::PVec theta = arc_theta_s_hat(r.core);
+  const ParamVec theta = arc_theta_s_hat(r.core);
   const EnvVec ext = r.core.theta_ext_hat();
   const V2 q_entry = r.arm->read().q;
   for (; k < 4000; ++k) {  // 2 s of hold: nothing arrives
@@ -321,7 +323,7 @@ TEST(MasterSafety, SaturationIsCountedPerJoint) {
   }
   EXPECT_FALSE(core.faulted());
   expect_bounded(driver.written, cfg.safety.master.tau_max);
-  EXPECT_EQ(core.limiter().saturated(), over);
+  EXPECT_EQ(core.limiter().saturated(), std::vector<std::uint64_t>(over.begin(), over.end()));
   EXPECT_GT(over[0], 100u);
   EXPECT_EQ(over[1], 0u);
 }

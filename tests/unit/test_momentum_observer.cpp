@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "arm_fixture.hpp"
 #include "teleop/control/momentum_observer.hpp"
 #include "teleop/util/rk4.hpp"
 
@@ -11,13 +12,13 @@ using namespace teleop;
 using J = Vec<2>;
 
 namespace {
-const TwoLinkArm kArm;
-const TwoLinkArm::PVec kTheta = TwoLinkArm::theta_from(4.0, 0.5, 0.5, 0.5);
+const test::ModelEval kArm{ArmModel::two_link()};
+const ParamVec kTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
 
 // Arm under a PD torque tau_applied while the world pushes with -tau_ext (2.16).
 template <class Ext>
 double worst_error_after(double K_o, Ext tau_ext, double t_check, double T) {
-  MomentumObserver obs(9.81, kTheta, K_o);
+  MomentumObserver obs(kArm, kTheta, K_o);
   Vec<4> x;
   x << 0.2, -0.1, 0.0, 0.0;
   const double dt = 1e-3;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "arm_fixture.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 
 using namespace teleop;
@@ -88,7 +89,7 @@ TEST(SimulatedArm, ConservesEnergyWithoutInputsAndDamping) {
   cfg.human.kind = HumanInputConfig::Kind::kZero;
   cfg.master.q0 = {0.3, -0.5};
   auto arm = SimulatedArm::make_master(cfg);
-  const auto& m = arm->model();
+  const test::ModelEval m{arm->model()};
   auto energy = [&](const ArmState& s) {
     const double U = cfg.arm.g * ((cfg.arm.m1 + cfg.arm.m2) * cfg.arm.l1 * std::sin(s.q(0)) +
                                   cfg.arm.m2 * cfg.arm.l2 * std::sin(s.q(0) + s.q(1)));

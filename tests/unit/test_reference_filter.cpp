@@ -5,8 +5,8 @@
 
 #include "teleop/control/reference_filter.hpp"
 
-using Filter = teleop::ReferenceFilter<2>;
-using J = Filter::JVec;
+using Filter = teleop::ReferenceFilter;
+using J = teleop::Vec<2>;
 
 TEST(ReferenceFilter, StepResponseMatchesContinuousTimeSolution) {
   // y(t) = u (1 - (1 + t/Z) e^{-t/Z}), v = u t/Z^2 e^{-t/Z} for a unit step from rest.

@@ -15,7 +15,7 @@ using V2 = Vec<2>;
 
 TEST(ReferenceRamp, NoJumpAndBoundedStepForAMovingLivePosition) {
   const double dt = 1e-3, ramp_s = 0.5, t0 = 3.0;
-  ReferenceRamp<2> ramp(ramp_s);
+  ReferenceRamp ramp(ramp_s);
   const V2 q_hold(0.2, -0.1);
   ramp.start(t0, q_hold);
   auto live = [](double t) { return V2(0.01 * std::sin(2.0 * t), -0.3 + 0.02 * std::cos(3.0 * t)); };
@@ -39,14 +39,14 @@ TEST(ReferenceRamp, NoJumpAndBoundedStepForAMovingLivePosition) {
 }
 
 TEST(ReferenceRamp, ZeroDurationTakesTheLivePositionAtOnce) {
-  ReferenceRamp<2> ramp(0.0);
+  ReferenceRamp ramp(0.0);
   ramp.start(1.0, V2(1.0, 1.0));
   EXPECT_FALSE(ramp.active());
   EXPECT_EQ(ramp.blend(1.0, V2(0.5, 0.25)), V2(0.5, 0.25));
 }
 
 TEST(ReferenceRamp, InactiveRampPassesTheInputThrough) {
-  ReferenceRamp<2> ramp(1.0);
+  ReferenceRamp ramp(1.0);
   const V2 x(0.123, -4.5);
   EXPECT_EQ(ramp.blend(7.0, x), x);
 }

@@ -18,7 +18,7 @@ using V2 = Vec<2>;
 TEST(TdpaPortEnergy, InMinusOutIsTheWorkAndBothOnlyGrow) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
-  PortEnergy<2> port;
+  PortEnergy port(2);
   V2 work = V2::Zero();
   for (int k = 0; k < 10000; ++k) {
     const V2 e(u(rng), u(rng)), dq(u(rng) * 1e-3, u(rng) * 1e-3);
@@ -36,12 +36,12 @@ TEST(TdpaPortEnergy, InMinusOutIsTheWorkAndBothOnlyGrow) {
 }
 
 TEST(TdpaPortEnergy, NonFiniteWorkIsRejected) {
-  PortEnergy<2> port;
+  PortEnergy port(2);
   EXPECT_THROW(port.add_work(V2(std::nan(""), 0.0), V2(1e-3, 0.0)), std::logic_error);
 }
 
-PassivityControllerParams<2> params(double alpha_max, bool enabled = true, double dt = 1e-3) {
-  PassivityControllerParams<2> p;
+PassivityControllerParams params(double alpha_max, bool enabled = true, double dt = 1e-3) {
+  PassivityControllerParams p;
   p.alpha_max = V2::Constant(alpha_max);
   p.enabled = enabled;
   p.dt = dt;
@@ -50,7 +50,7 @@ PassivityControllerParams<2> params(double alpha_max, bool enabled = true, doubl
 
 TEST(TdpaPassivityController, OutputNeverExceedsTheObservedEnergyAndEffortKeepsItsSign) {
   const double dt = 1e-3;
-  const PassivityController<2> pc(params(1e12, true, dt));
+  const PassivityController pc(params(1e12, true, dt));
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> ue(-50.0, 50.0), uv(-0.5, 0.5), uw(-1e-2, 2e-2);
   int acted = 0;
@@ -79,7 +79,7 @@ TEST(TdpaPassivityController, OutputNeverExceedsTheObservedEnergyAndEffortKeepsI
 }
 
 TEST(TdpaPassivityController, DisabledOnlyObserves) {
-  const PassivityController<2> pc(params(1e12, false));
+  const PassivityController pc(params(1e12, false));
   const auto r = pc.apply(V2(10.0, -10.0), V2(-1.0, 1.0), V2(-5.0, -5.0));
   EXPECT_EQ(r.effort, V2(10.0, -10.0));
   EXPECT_EQ(r.alpha, V2::Zero());
@@ -87,7 +87,7 @@ TEST(TdpaPassivityController, DisabledOnlyObserves) {
 
 TEST(TdpaPassivityController, AlphaMaxBoundsTheDampingAndIsReported) {
   const double dt = 1e-3;
-  const PassivityController<2> pc(params(100.0, true, dt));
+  const PassivityController pc(params(100.0, true, dt));
   // Output 10 N m * 0.01 rad/s * 1 ms = 1e-4 J per period with nothing observed: alpha = 1e5 needed.
   const auto r = pc.apply(V2(-10.0, 0.0), V2(0.01, 0.0), V2::Zero());
   EXPECT_EQ(r.saturated, 1);
@@ -97,14 +97,14 @@ TEST(TdpaPassivityController, AlphaMaxBoundsTheDampingAndIsReported) {
 }
 
 TEST(TdpaPassivityController, RejectsBadParameters) {
-  EXPECT_THROW(PassivityController<2>(params(1.0, true, 0.0)), std::invalid_argument);
-  EXPECT_THROW(PassivityController<2>(params(-1.0)), std::invalid_argument);
-  EXPECT_THROW(PassivityController<2>(params(std::nan(""))), std::invalid_argument);
+  EXPECT_THROW(PassivityController(params(1.0, true, 0.0)), std::invalid_argument);
+  EXPECT_THROW(PassivityController(params(-1.0)), std::invalid_argument);
+  EXPECT_THROW(PassivityController(params(std::nan(""))), std::invalid_argument);
 }
 
 TEST(TdpaParallelPassivityController, OutputIsExactlyTheBudgetWhenItActsAndTheVelocityKeepsItsSign) {
   const double dt = 1e-3;
-  const ParallelPassivityController<2> pc(true, dt);
+  const ParallelPassivityController pc(true, dt);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> uf(-50.0, 50.0), uv(-0.5, 0.5), uw(-1e-2, 2e-2), ukd(0.0, 20.0);
   int acted = 0;
@@ -131,14 +131,14 @@ TEST(TdpaParallelPassivityController, OutputIsExactlyTheBudgetWhenItActsAndTheVe
 }
 
 TEST(TdpaParallelPassivityController, DisabledOnlyObserves) {
-  const ParallelPassivityController<2> pc(false, 1e-3);
+  const ParallelPassivityController pc(false, 1e-3);
   const auto r = pc.apply(V2(50.0, 50.0), V2(10.0, 10.0), V2(1.0, 1.0), V2(-1.0, -1.0));
   EXPECT_EQ(r.velocity, V2(1.0, 1.0));
-  EXPECT_THROW(ParallelPassivityController<2>(true, 0.0), std::invalid_argument);
+  EXPECT_THROW(ParallelPassivityController(true, 0.0), std::invalid_argument);
 }
 
 TEST(TdpaPassivityController, ObserverIsReceivedInputMinusOwnOutput) {
-  EXPECT_EQ(PassivityController<2>::observe(V2(3.0, 1.0), V2(1.0, 2.0)), V2(2.0, -1.0));
+  EXPECT_EQ(PassivityController::observe(V2(3.0, 1.0), V2(1.0, 2.0)), V2(2.0, -1.0));
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ using V2 = Vec<2>;
 
 TEST(TorqueLimiter, BoundHoldsForRandomInputsIncludingNonFinite) {
   const V2 tau_max(100.0, 50.0);
-  TorqueLimiter<2> lim(tau_max);
+  TorqueLimiter lim(tau_max);
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> exponent(-3.0, 300.0), unit(-1.0, 1.0);
   std::uniform_int_distribution<int> special(0, 19);
@@ -41,13 +41,13 @@ TEST(TorqueLimiter, BoundHoldsForRandomInputsIncludingNonFinite) {
       }
     }
   }
-  EXPECT_EQ(lim.saturated(), expected);
+  EXPECT_EQ(lim.saturated(), std::vector<std::uint64_t>(expected.begin(), expected.end()));
   EXPECT_GT(expected[0], 0u);
 }
 
 TEST(TorqueLimiter, RefusesBadLimits) {
-  EXPECT_THROW(TorqueLimiter<2>(V2(0.0, 1.0)), std::invalid_argument);
-  EXPECT_THROW(TorqueLimiter<2>(V2(1.0, std::numeric_limits<double>::quiet_NaN())), std::invalid_argument);
+  EXPECT_THROW(TorqueLimiter(V2(0.0, 1.0)), std::invalid_argument);
+  EXPECT_THROW(TorqueLimiter(V2(1.0, std::numeric_limits<double>::quiet_NaN())), std::invalid_argument);
 }
 
 }  // namespace

@@ -50,8 +50,8 @@ struct WaveLoop {
     TelemetryRecord mrec, srec;
     const V2 tau_m = master.step(ms, brx, mc, mrec);
     const V2 tau_s = slave.step(ss, frx, sc, srec);
-    const double p = WaveMasterPort<2>::power_in(master.port_velocity(), master.port()) -
-                     WaveSlavePort<2>::power_out(slave.port());
+    const double p = WaveMasterPort::power_in(master.port_velocity(), master.port()) -
+                     WaveSlavePort::power_out(slave.port());
     if (frx) fwd.pop_front();
     if (brx) bwd.pop_front();
     ForwardSample f;

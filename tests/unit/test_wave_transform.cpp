@@ -27,11 +27,11 @@ TEST(WaveTransform, DecodeInvertsEncodeAndBackTo1e12) {
   std::mt19937 g(7);
   for (int i = 0; i < 1000; ++i) {
     const V2 b = random_vec(g, 0.01, 100.0), xdot = random_vec(g, -5.0, 5.0), F = random_vec(g, -50.0, 50.0);
-    const auto w = wave_encode<2>(b, xdot, F);
-    const auto p = wave_decode<2>(b, w.u, w.v);
+    const auto w = wave_encode(b, xdot, F);
+    const auto p = wave_decode(b, w.u, w.v);
     EXPECT_LT((p.xdot - xdot).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + xdot.cwiseAbs().maxCoeff()));
     EXPECT_LT((p.F - F).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + F.cwiseAbs().maxCoeff()));
-    const auto w2 = wave_encode<2>(b, p.xdot, p.F);  // and the other way round: onto as well
+    const auto w2 = wave_encode(b, p.xdot, p.F);  // and the other way round: onto as well
     EXPECT_LT((w2.u - w.u).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + w.u.cwiseAbs().maxCoeff()));
     EXPECT_LT((w2.v - w.v).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + w.v.cwiseAbs().maxCoeff()));
     // (6.1): the power carried is the difference of the two waves' powers.
@@ -43,22 +43,22 @@ TEST(WaveTransform, PortsAreTheTransformWithTheirCausality) {
   std::mt19937 g(11);
   for (int i = 0; i < 1000; ++i) {
     const V2 b = random_vec(g, 0.1, 20.0), kv = random_vec(g, 0.0, 50.0);
-    const WaveMasterPort<2> master(b);
-    const WaveSlavePort<2> slave(b, kv);
+    const WaveMasterPort master(b);
+    const WaveSlavePort slave(b, kv);
     const V2 qdot_m = random_vec(g, -3.0, 3.0), v_m = random_vec(g, -5.0, 5.0);
     const auto m = master.step(qdot_m, v_m);
-    const auto wm = wave_encode<2>(b, qdot_m, m.F);  // (6.2) at the master's power pair
+    const auto wm = wave_encode(b, qdot_m, m.F);  // (6.2) at the master's power pair
     EXPECT_LT((wm.u - m.u).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + m.u.cwiseAbs().maxCoeff()));
     EXPECT_LT((wm.v - v_m).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + v_m.cwiseAbs().maxCoeff()));
     const V2 u_s = random_vec(g, -5.0, 5.0), qdot_s = random_vec(g, -3.0, 3.0);
     const auto s = slave.step(u_s, qdot_s);
-    const auto ws = wave_encode<2>(b, s.qdot_sd, s.F);  // (6.2) at the slave's power pair
+    const auto ws = wave_encode(b, s.qdot_sd, s.F);  // (6.2) at the slave's power pair
     EXPECT_LT((ws.u - u_s).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + u_s.cwiseAbs().maxCoeff()));
     EXPECT_LT((ws.v - s.v).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + s.v.cwiseAbs().maxCoeff()));
     // The local loop: F_s = kv (qdot_sd - qdot_s).
     EXPECT_LT((s.F - kv.cwiseProduct(s.qdot_sd - qdot_s)).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + s.F.norm()));
-    EXPECT_NEAR(WaveMasterPort<2>::power_in(qdot_m, m), 0.5 * (m.u.squaredNorm() - v_m.squaredNorm()), 1e-10);
-    EXPECT_NEAR(WaveSlavePort<2>::power_out(s), 0.5 * (u_s.squaredNorm() - s.v.squaredNorm()), 1e-10);
+    EXPECT_NEAR(WaveMasterPort::power_in(qdot_m, m), 0.5 * (m.u.squaredNorm() - v_m.squaredNorm()), 1e-10);
+    EXPECT_NEAR(WaveSlavePort::power_out(s), 0.5 * (u_s.squaredNorm() - s.v.squaredNorm()), 1e-10);
   }
 }
 
@@ -70,8 +70,8 @@ TEST(WaveChannel, ConstantDelayStoresExactlyTheWavesInFlight) {
   const double dt = 1e-3;
   const int D = 700;  // T = 0.7 s, in whole periods
   const V2 b(2.0, 5.0), kv(20.0, 10.0);
-  const WaveMasterPort<2> master(b);
-  const WaveSlavePort<2> slave(b, kv);
+  const WaveMasterPort master(b);
+  const WaveSlavePort slave(b, kv);
   std::vector<V2> u_m, v_s;  // what each side sent, one entry per period
   double E = 0.0, E_min = 0.0, worst = 0.0;
   for (int k = 0; k < 20000; ++k) {
@@ -82,7 +82,7 @@ TEST(WaveChannel, ConstantDelayStoresExactlyTheWavesInFlight) {
     const auto s = slave.step(u_s, slave_velocity(t));
     u_m.push_back(m.u);
     v_s.push_back(s.v);
-    E += (WaveMasterPort<2>::power_in(master_velocity(t), m) - WaveSlavePort<2>::power_out(s)) * dt;
+    E += (WaveMasterPort::power_in(master_velocity(t), m) - WaveSlavePort::power_out(s)) * dt;
     double in_flight = 0.0;
     for (int i = std::max(0, k - D + 1); i <= k; ++i) in_flight += 0.5 * (u_m[i].squaredNorm() + v_s[i].squaredNorm()) * dt;
     worst = std::max(worst, std::abs(E - in_flight) / (1.0 + in_flight));
@@ -123,8 +123,8 @@ VaryingRun run_varying(bool lozano_gain) {
   const double dt = 1e-4;
   const int steps = 120000;  // 12 s
   const V2 b(2.0, 5.0), kv(20.0, 10.0);
-  const WaveMasterPort<2> master(b);
-  const WaveSlavePort<2> slave(b, kv);
+  const WaveMasterPort master(b);
+  const WaveSlavePort slave(b, kv);
   std::vector<V2> u_m, v_s;
   u_m.reserve(steps + 1);
   v_s.reserve(steps + 1);
@@ -141,7 +141,7 @@ VaryingRun run_varying(bool lozano_gain) {
     const auto s = slave.step(u_s, slave_velocity(t));
     u_m.push_back(m.u);
     v_s.push_back(s.v);
-    const double P = WaveMasterPort<2>::power_in(master_velocity(t), m) - WaveSlavePort<2>::power_out(s);
+    const double P = WaveMasterPort::power_in(master_velocity(t), m) - WaveSlavePort::power_out(s);
     if (k > 0) E += 0.5 * (P + P_prev) * dt;  // trapezoid, as the in-flight integrals
     P_prev = P;
     r.E_min = std::min(r.E_min, E);

@@ -24,12 +24,23 @@ using Mat = Eigen::Matrix<double, R, C>;
 using JointVec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxJoints, 1>;
 /// M(q), C(q, qdot), gains: n x n.
 using JointMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxJoints, kMaxJoints>;
+/// [q; qdot] of an arm for the integrators: 2 n entries.
+using JointStateVec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2 * kMaxJoints, 1>;
 /// Per-joint flags (in_contact).
 using JointMask = Eigen::Matrix<bool, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxJoints, 1>;
 /// theta, theta_hat, Gamma's diagonal: P entries (P = the model's parameter count).
 using ParamVec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxArmParams, 1>;
 /// Y(q, qdot, qdot_o, qddot_o): n x P.
 using RegressorMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxJoints, kMaxArmParams>;
+
+/// Which C(q, qdot) the two-link model uses (digest C2).
+enum class CoriolisForm { kChristoffel, kPrinted };
+
+/// Which plant the arms are (master and slave identical); ArmModel (model/arm_model.hpp).
+enum class ArmModelKind {
+  kTwoLink,  ///< the planar two-link arm of §4.3, (2.10)
+  kLinear,   ///< decoupled J qddot + B qdot = tau per joint, the plants of §6.1 (6.8), (6.9)
+};
 
 /// Environment parameter vector theta_ext = [B, K, C] (2.7, 4.2).
 constexpr int kEnvParams = 3;

@@ -10,8 +10,9 @@ SimulatedArm::SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist,
                            std::unique_ptr<Interaction> interaction, const JVec& q0, const JVec& qdot0,
                            double t0)
     : kind_(arm.model),
-      model_(arm.g, arm.coriolis),
-      theta_(TwoLinkArm::theta_from(arm)),
+      model_(arm_model(arm)),
+      data_(model_),
+      theta_(arm_theta(arm)),
       J_(to_vec(arm.J)),
       B_(to_vec(arm.damping)),
       disturbance_(dist),
@@ -44,7 +45,7 @@ ArmState SimulatedArm::read() {
 SimulatedArm::JVec SimulatedArm::qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const {
   const JVec tau = tau_ + interaction_->on_arm(t, q, qdot) + delta;
   if (kind_ == ArmModelKind::kLinear) return (tau - B_.cwiseProduct(qdot)).cwiseQuotient(J_);  // (6.8)
-  return model_.forward_dynamics(q, qdot, tau, theta_);
+  return forward_dynamics(model_, data_, q, qdot, tau, theta_);
 }
 
 void SimulatedArm::advance(double dt) {

@@ -6,9 +6,10 @@
 
 namespace teleop {
 
-Vec<kArmJoints> gravity_of_estimate(const TwoLinkArm& model, const Vec<kArmJoints>& q, const TwoLinkArm::PVec& theta) {
-  if (!theta.allFinite()) return Vec<kArmJoints>::Constant(std::numeric_limits<double>::quiet_NaN());
-  return model.gravity(q, theta);
+JointVec gravity_of_estimate(const ArmModel& model, const JointVec& q, const ParamVec& theta) {
+  if (!theta.allFinite()) return JointVec::Constant(model.joints(), std::numeric_limits<double>::quiet_NaN());
+  ArmData data(model);  // on a hold only: a workspace of its own keeps the controllers' const
+  return gravity(model, data, q, theta);
 }
 
 ArcMaster::ArcMaster(const ExperimentConfig& cfg, double dt) : side_(cfg, dt), theta_good_(side_.theta_m_hat()) {}

@@ -8,7 +8,7 @@ namespace teleop {
 
 namespace {
 using JVec = Vec<kArmJoints>;
-using Law = HashemzadehLaw<kArmJoints, kArmParams>;
+using Law = HashemzadehLaw;
 
 JVec finite_or(const JVec& v, const JVec& fallback) { return v.allFinite() ? v : fallback; }
 }  // namespace
@@ -33,12 +33,13 @@ Law::Errors hashemzadeh_errors(const ArmState& arm, const JVec& q_r, const JVec&
 
 HashemzadehMaster::HashemzadehMaster(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
-      model_(cfg.arm.g, cfg.arm.coriolis),
+      model_(arm_model(cfg.arm)),
+      data_(model_),
       law_(model_, hashemzadeh_params(cfg.controller.hashemzadeh, cfg.controller.hashemzadeh.gamma_m),
            initial_theta_hat(cfg.master, cfg.arm)),  // theta_hat0 or the true theta (§5.2 mismatch)
       q_r0_(to_vec(cfg.slave.q0)),
       qdot_r0_(to_vec(cfg.slave.qdot0)),
-      theta_nominal_(TwoLinkArm::theta_from(cfg.arm)),
+      theta_nominal_(arm_theta(cfg.arm)),
       theta_good_(law_.theta_hat()),
       qdot_last_(to_vec(cfg.master.qdot0)) {}
 
@@ -49,7 +50,7 @@ JVec HashemzadehMaster::step(const ArmState& arm, const BackwardSample* rx, Tick
   const auto e = hashemzadeh_errors(arm, q_r, qdot_r);
   const auto o = law_.step(arm.q, arm.qdot, e, dt_);
   const JVec tau_m = o.u;  // (6.11)
-  tau_fb_ = tau_m + model_.gravity(arm.q, theta_nominal_);  // what the hand feels
+  tau_fb_ = tau_m + gravity(model_, data_, arm.q, theta_nominal_);  // what the hand feels
   copy_to(rec.q_d, q_r);
   copy_to(rec.e_pm, -e.e_p);  // q_m - q_s(t - T2)
   copy_to(rec.theta_m_hat, law_.theta_hat());
@@ -71,7 +72,8 @@ JVec HashemzadehMaster::gravity_hat(const JVec& q) const { return gravity_of_est
 
 HashemzadehSlave::HashemzadehSlave(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
-      model_(cfg.arm.g, cfg.arm.coriolis),
+      model_(arm_model(cfg.arm)),
+      data_(model_),
       law_(model_, hashemzadeh_params(cfg.controller.hashemzadeh, cfg.controller.hashemzadeh.gamma_s),
            initial_theta_hat(cfg.slave, cfg.arm)),
       q_r0_(to_vec(cfg.master.q0)),

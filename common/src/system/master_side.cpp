@@ -4,29 +4,29 @@
 
 namespace teleop {
 
-AdaptiveRobustLaw<kArmJoints, 5>::Gains make_law_gains(const ArmControllerConfig& c) {
-  AdaptiveRobustLaw<kArmJoints, 5>::Gains g;
+AdaptiveRobustLaw::Gains make_law_gains(const ArmControllerConfig& c) {
+  AdaptiveRobustLaw::Gains g;
   g.K2 = to_vec(c.K2);
   g.Kd = to_vec(c.Kd);
   g.gamma = to_vec(c.gamma);
   g.boundary_layer = c.boundary_layer;
   g.sign = c.adaptive_law;
   g.order = c.update_order;
-  if (c.projection.enabled) g.projection = ParamBox<5>{to_vec(c.projection.min), to_vec(c.projection.max)};
+  if (c.projection.enabled) g.projection = ArmParamBox{to_vec(c.projection.min), to_vec(c.projection.max)};
   return g;
 }
 
-TwoLinkArm::PVec initial_theta_hat(const ArmControllerConfig& c, const ArmConfig& arm) {
-  return c.theta_hat0_set ? to_vec(c.theta_hat0) : TwoLinkArm::theta_from(arm);
+ParamVec initial_theta_hat(const ArmControllerConfig& c, const ArmConfig& arm) {
+  return c.theta_hat0_set ? ParamVec(to_vec(c.theta_hat0)) : arm_theta(arm);
 }
 
 MasterSide::MasterSide(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
-      model_(cfg.arm.g, cfg.arm.coriolis),
+      model_(arm_model(cfg.arm)),
       K1_(to_vec(cfg.master.K1)),
       theta_ext0_(cfg.estimator.theta0[0], cfg.estimator.theta0[1], cfg.estimator.theta0[2]),
-      target_(model_, cfg.target.theta_set ? to_vec(cfg.target.theta) : TwoLinkArm::theta_from(cfg.arm),
-              {to_vec(cfg.master.q0), to_vec(cfg.master.qdot0)}),
+      target_(model_, cfg.target.theta_set ? ParamVec(to_vec(cfg.target.theta)) : arm_theta(cfg.arm),
+              TargetImpedance::State{to_vec(cfg.master.q0), to_vec(cfg.master.qdot0)}),
       law_(model_, make_law_gains(cfg.master), initial_theta_hat(cfg.master, cfg.arm)) {}
 
 MasterSide::Output MasterSide::step(const ArmState& m, const EnvVec* theta_ext_rx) {
@@ -36,7 +36,7 @@ MasterSide::Output MasterSide::step(const ArmState& m, const EnvVec* theta_ext_r
   o.q_d = s.q_d;
   o.qdot_d = s.qdot_d;
   o.qddot_d = target_.acceleration(s, m.tau_interaction, o.theta_ext_used);
-  o.tau_env_hat = TargetImpedance<kArmJoints, 5>::env_torque(s, o.theta_ext_used);
+  o.tau_env_hat = TargetImpedance::env_torque(s, o.theta_ext_used);
   o.e_pm = m.q - o.q_d;                                           // (3.2)
   const JVec e_pm_dot = m.qdot - o.qdot_d;                        // (3.3)
   const JVec qdot_mo = o.qdot_d - K1_.cwiseProduct(o.e_pm);       // (3.4)

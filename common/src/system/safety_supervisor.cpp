@@ -116,7 +116,7 @@ std::vector<FaultLogRow> SafetySupervisor::fault_log() const {
   return rows;
 }
 
-nlohmann::json SafetySupervisor::to_json(const TorqueLimiter<kArmJoints>& limiter) const {
+nlohmann::json SafetySupervisor::to_json(const TorqueLimiter& limiter) const {
   nlohmann::json j = to_json();
   j["saturated_ticks"] = limiter.saturated();
   j["tau_max"] = nlohmann::json::array();

@@ -6,16 +6,29 @@
 
 namespace teleop {
 
+EstimatorParams estimator_params(const EstimatorConfig& c) {
+  EstimatorParams p;
+  p.nu = c.nu;
+  p.alpha = c.alpha;
+  p.beta_max = c.beta_max;
+  p.gamma0 = c.gamma0;
+  p.theta0 = EnvVec(c.theta0[0], c.theta0[1], c.theta0[2]);
+  p.min = EnvVec(c.min[0], c.min[1], c.min[2]);
+  p.max = EnvVec(c.max[0], c.max[1], c.max[2]);
+  p.sign = c.sign;
+  return p;
+}
+
 SlaveSide::SlaveSide(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
-      model_(cfg.arm.g, cfg.arm.coriolis),
+      model_(arm_model(cfg.arm)),
       K1_(to_vec(cfg.slave.K1)),
       q_m0_(to_vec(cfg.master.q0)),
       filter_(cfg.slave.Z_r, dt, q_m0_),
-      estimator_(cfg.estimator),
+      estimator_(estimator_params(cfg.estimator)),
       law_(model_, make_law_gains(cfg.slave), initial_theta_hat(cfg.slave, cfg.arm)),
       source_(cfg.estimator.source),
-      observer_(cfg.arm.g, TwoLinkArm::theta_from(cfg.arm), cfg.estimator.observer_gain) {}
+      observer_(model_, arm_theta(cfg.arm), cfg.estimator.observer_gain) {}
 
 SlaveSide::Output SlaveSide::step(const ArmState& s, const JVec* q_m_rx) {
   Output o;
@@ -31,9 +44,9 @@ SlaveSide::Output SlaveSide::step(const ArmState& s, const JVec* q_m_rx) {
   // driven by the torque applied over the last period (no force sensor; contact not known).
   observer_.update(dt_, s.q, s.qdot, last_tau_s_);
   const bool sensor = source_ == MeasurementSource::kSensor;
-  o.tau_ext_meas = sensor ? s.tau_interaction : observer_.tau_ext();
+  o.tau_ext_meas = sensor ? JointVec(s.tau_interaction) : observer_.tau_ext();
   estimator_.update(dt_, s.q, s.qdot, o.tau_ext_meas,
-                    sensor ? s.in_contact : Eigen::Matrix<bool, kArmJoints, 1>::Constant(true));
+                    sensor ? JointMask(s.in_contact) : JointMask::Constant(s.q.size(), true));
   o.tau_ext_hat = estimator_.torque_estimate(s.q, s.qdot);  // (3.41)
   const auto r = law_.step(s.q, s.qdot, qdot_so, qddot_so, dt_);
   o.delta_s = r.delta;

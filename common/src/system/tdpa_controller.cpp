@@ -6,8 +6,8 @@
 namespace teleop {
 namespace {
 
-PassivityControllerParams<kArmJoints> series_params(const TdpaConfig& c, double dt) {
-  PassivityControllerParams<kArmJoints> p;
+PassivityControllerParams series_params(const TdpaConfig& c, double dt) {
+  PassivityControllerParams p;
   p.alpha_max = to_vec(c.alpha_max);
   p.enabled = c.passivity_controller;
   p.dt = dt;
@@ -26,13 +26,8 @@ Vec<kArmJoints> drift_gain(const TdpaConfig& c) {
 
 }  // namespace
 
-TdpaGravity::TdpaGravity(const ExperimentConfig& cfg)
-    : model_(cfg.arm.g, cfg.arm.coriolis),
-      theta_(TwoLinkArm::theta_from(cfg.arm)),
-      on_(cfg.arm.model == ArmModelKind::kTwoLink && cfg.controller.tdpa.gravity_compensation) {}
-
 TdpaMaster::TdpaMaster(const ExperimentConfig& cfg, double dt)
-    : gravity_(cfg), damping_(to_vec(cfg.controller.tdpa.master_damping)), pc_(series_params(cfg.controller.tdpa, dt)) {}
+    : gravity_(cfg.arm, cfg.controller.tdpa.gravity_compensation), damping_(to_vec(cfg.controller.tdpa.master_damping)), pc_(series_params(cfg.controller.tdpa, dt)) {}
 
 TdpaMaster::JVec TdpaMaster::step(const ArmState& arm, const BackwardSample* rx, TickChecks& checks,
                                   TelemetryRecord& rec) {
@@ -42,7 +37,7 @@ TdpaMaster::JVec TdpaMaster::step(const ArmState& arm, const BackwardSample* rx,
   const JVec f_rx = rx ? rx->effort : JVec::Zero();    // F_s(t - T2)
   const JVec e_s_in = rx ? rx->energy : JVec::Zero();  // E_s^in(t - T2)
   if (checks.bad("F_s_rx", f_rx) || checks.bad("E_s_in_rx", e_s_in)) return JVec::Zero();
-  observed_ = PassivityController<kArmJoints>::observe(e_s_in, energy_.out());  // W_m (TDPN)
+  observed_ = PassivityController::observe(e_s_in, energy_.out());  // W_m (TDPN)
   const auto r = pc_.apply(f_rx, arm.qdot, observed_);  // F_m = F_s + alpha_m qdot_m
   alpha_ = r.alpha;
   saturated_ += static_cast<std::uint64_t>(r.saturated);
@@ -65,7 +60,7 @@ TdpaSlave::TdpaSlave(const ExperimentConfig& cfg, double dt)
     : kp_(to_vec(cfg.controller.tdpa.kp)),
       kd_(to_vec(cfg.controller.tdpa.kd)),
       drift_(drift_gain(cfg.controller.tdpa)),
-      gravity_(cfg),
+      gravity_(cfg.arm, cfg.controller.tdpa.gravity_compensation),
       pc_(cfg.controller.tdpa.passivity_controller, dt),
       dt_(dt) {}
 
@@ -82,7 +77,7 @@ TdpaSlave::JVec TdpaSlave::step(const ArmState& arm, const ForwardSample* rx, Ti
     f_s_.setZero();
     return JVec::Zero();
   }
-  observed_ = PassivityController<kArmJoints>::observe(e_m_in, energy_.out());  // W_s (TDPN)
+  observed_ = PassivityController::observe(e_m_in, energy_.out());  // W_s (TDPN)
   const JVec f0 = kp_.cwiseProduct(q_r_ - arm.q) - kd_.cwiseProduct(arm.qdot);  // F_s = f0 + K_d v_r
   const auto r = pc_.apply(f0, kd_, v_d, observed_);                             // v_r = lambda v_d
   lambda_ = r.lambda;

@@ -19,13 +19,8 @@ void no_slave_estimates(TelemetryRecord& rec) {
 }
 }  // namespace
 
-WaveGravity::WaveGravity(const ExperimentConfig& cfg)
-    : on_(cfg.controller.wave.gravity_compensation && cfg.arm.model == ArmModelKind::kTwoLink),
-      model_(cfg.arm.g, cfg.arm.coriolis),
-      theta_(TwoLinkArm::theta_from(cfg.arm)) {}
-
 WaveMaster::WaveMaster(const ExperimentConfig& cfg, double /*dt*/)
-    : port_(to_vec(cfg.controller.wave.b)), gravity_(cfg) {}
+    : port_(to_vec(cfg.controller.wave.b)), gravity_(cfg.arm, cfg.controller.wave.gravity_compensation) {}
 
 WaveMaster::JVec WaveMaster::step(const ArmState& arm, const BackwardSample* rx, TickChecks& checks,
                                   TelemetryRecord& rec) {
@@ -49,7 +44,8 @@ void WaveMaster::fill(const ArmState& /*arm*/, ForwardSample& out) const {
 }
 
 WaveSlave::WaveSlave(const ExperimentConfig& cfg, double /*dt*/)
-    : port_(to_vec(cfg.controller.wave.b), to_vec(cfg.controller.wave.slave_kv)), gravity_(cfg) {}
+    : port_(to_vec(cfg.controller.wave.b), to_vec(cfg.controller.wave.slave_kv)),
+      gravity_(cfg.arm, cfg.controller.wave.gravity_compensation) {}
 
 WaveSlave::JVec WaveSlave::step(const ArmState& arm, const ForwardSample* rx, TickChecks& checks,
                                 TelemetryRecord& rec) {
@@ -68,7 +64,7 @@ WaveSlave::JVec WaveSlave::step(const ArmState& arm, const ForwardSample* rx, Ti
 
 void WaveSlave::hold_step(const ArmState& /*arm*/, const JVec& /*q_hold*/, TelemetryRecord& rec) {
   no_slave_estimates(rec);
-  out_ = {JVec::Zero(), JVec::Zero(), WaveSlavePort<kArmJoints>::matched_termination()};
+  out_ = {JVec::Zero(), JVec::Zero(), port_.matched_termination()};
 }
 
 void WaveSlave::fill(const ArmState& arm, BackwardSample& out) const {

@@ -9,6 +9,8 @@
 
 #include "teleop/delay/delay_process.hpp"
 #include "teleop/delay/receiver.hpp"
+#include "teleop/control/options.hpp"
+#include "teleop/types.hpp"
 
 namespace teleop {
 
@@ -19,22 +21,7 @@ using JointArray = std::array<double, kArmJoints>;
 using ArmParamArray = std::array<double, kArmParams>;
 using EnvParamArray = std::array<double, 3>;  ///< [B, K, C]
 
-/// Which C(q, qdot) the model uses (digest C2).
-enum class CoriolisForm { kChristoffel, kPrinted };
-/// Sign of the arm-parameter adaptive law (digest C3): resolved is +Gamma Y^T delta.
-enum class AdaptiveLawSign { kResolved, kPrinted };
-/// Sign of the estimator's s (digest C4): resolved is s = -sum Y eps / (1 + alpha Y^T Gamma Y).
-enum class EstimatorSign { kResolved, kPrinted };
-/// Where the estimator's tau_ext measurement comes from (digest C6).
-enum class MeasurementSource { kSensor, kObserver };
-/// Order of estimate update and torque computation (digest section 5).
-enum class UpdateOrder { kUpdateFirst, kTorqueFirst };
 
-/// Which plant the arms are (master and slave identical).
-enum class ArmModelKind {
-  kTwoLink,  ///< the planar two-link arm of §4.3, (2.10)
-  kLinear,   ///< decoupled J qddot + B qdot = tau per joint, the plants of §6.1 (6.8), (6.9)
-};
 
 struct ArmConfig {  // (4.3): point masses at the link ends
   ArmModelKind model = ArmModelKind::kTwoLink;

@@ -1,7 +1,11 @@
 #pragma once
-// Projection of an adaptation direction onto a box of parameter bounds (3.39), in the Gamma metric.
+// Projection of an adaptation direction onto a box of parameter bounds (3.39), in the Gamma metric:
+// the full metric for the 3-parameter environment estimator, the diagonal one for the arm laws
+// (Gamma diagonal, P up to kMaxArmParams: no P x P matrix).
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+
+#include "teleop/types.hpp"
 
 namespace teleop {
 
@@ -10,6 +14,14 @@ template <int P>
 struct ParamBox {
   Eigen::Matrix<double, P, 1> lo, hi;
   bool contains(const Eigen::Matrix<double, P, 1>& x) const {
+    return ((x - lo).array() >= 0.0).all() && ((hi - x).array() >= 0.0).all();
+  }
+};
+
+/// Box [lo, hi] for an arm's parameter estimate (length P of the model).
+struct ArmParamBox {
+  ParamVec lo, hi;
+  bool contains(const ParamVec& x) const {
     return ((x - lo).array() >= 0.0).all() && ((hi - x).array() >= 0.0).all();
   }
 };
@@ -58,9 +70,23 @@ Eigen::Matrix<double, P, 1> project_box(const Eigen::Matrix<double, P, 1>& theta
   return result;
 }
 
+/// Proj(zeta) of (3.39) for a diagonal Gamma: Gamma N (N^T Gamma N)^-1 N^T zeta is then the
+/// outward component itself, so each component on an active face that points outward becomes 0
+/// and the others are unchanged (one pass; no active-set iteration, no P x P matrix). In place.
+inline void project_box_diagonal(const ParamVec& theta_hat, ParamVec& zeta, const ArmParamBox& box) {
+  for (int i = 0; i < zeta.size(); ++i) {
+    const bool up = theta_hat(i) >= box.hi(i) && zeta(i) > 0.0;
+    const bool down = theta_hat(i) <= box.lo(i) && zeta(i) < 0.0;
+    if (up || down) zeta(i) = 0.0;
+  }
+}
+
 /// Discrete-time guard: clip into the box.
 template <int P>
 void clip_to_box(Eigen::Matrix<double, P, 1>& theta_hat, const ParamBox<P>& box) {
+  theta_hat = theta_hat.cwiseMax(box.lo).cwiseMin(box.hi);
+}
+inline void clip_to_box(ParamVec& theta_hat, const ArmParamBox& box) {
   theta_hat = theta_hat.cwiseMax(box.lo).cwiseMin(box.hi);
 }
 

@@ -1,49 +1,50 @@
 #pragma once
 // Projected least-squares estimator of theta_ext = [B, K, C] (3.38 - 3.44, digest 7).
 // Per joint j: Y_j = [qdot_s_j, q_s_j, 1], eps_j = Y_j^T theta_hat - tau_ext_j (3.41, 3.42).
-// Both joints share theta_ext, so the per-joint terms are summed.
+// All n joints share theta_ext, so the per-joint terms are summed.
 #include <Eigen/Eigenvalues>
 
-#include "teleop/config/experiment_config.hpp"
 #include "teleop/control/box_projection.hpp"
+#include "teleop/control/options.hpp"
 #include "teleop/types.hpp"
 
 namespace teleop {
 
-template <int N>
+/// The estimator's constants (§4.4 values, digest C5 bounds), mapped from the config in system/.
+struct EstimatorParams {
+  double nu = 0.02, alpha = 0.1, beta_max = 5000.0, gamma0 = 100.0;
+  EnvVec theta0{2.0, 50.0, 0.0};
+  EnvVec min{0.0, 0.0, -10.0};
+  EnvVec max{20.0, 200.0, 10.0};
+  EstimatorSign sign = EstimatorSign::kResolved;
+};
+
 class EnvironmentEstimator {
  public:
-  using JVec = Vec<N>;
   using GammaMat = Mat<kEnvParams, kEnvParams>;
-  using JMask = Eigen::Matrix<bool, N, 1>;
 
-  explicit EnvironmentEstimator(const EstimatorConfig& cfg)
-      : nu_(cfg.nu), alpha_(cfg.alpha), beta_max_(cfg.beta_max),
-        sign_(cfg.sign == EstimatorSign::kResolved ? -1.0 : 1.0) {
-    for (int i = 0; i < kEnvParams; ++i) {
-      theta_hat_(i) = cfg.theta0[i];
-      box_.lo(i) = cfg.min[i];
-      box_.hi(i) = cfg.max[i];
-    }
-    Gamma_ = GammaMat::Identity() * cfg.gamma0;
+  explicit EnvironmentEstimator(const EstimatorParams& p)
+      : nu_(p.nu), alpha_(p.alpha), beta_max_(p.beta_max), sign_(p.sign == EstimatorSign::kResolved ? -1.0 : 1.0),
+        theta_hat_(p.theta0), box_{p.min, p.max} {
+    Gamma_ = GammaMat::Identity() * p.gamma0;
   }
 
   /// Regressor of joint j: Y_ext_j = [qdot_s_j, q_s_j, 1] (3.41).
   static EnvVec regressor(double q, double qdot) { return EnvVec(qdot, q, 1.0); }
 
-  /// tau_ext_hat_j = Y_ext_j^T theta_hat (3.41).
-  JVec torque_estimate(const JVec& q, const JVec& qdot) const {
-    JVec t;
-    for (int j = 0; j < N; ++j) t(j) = regressor(q(j), qdot(j)).dot(theta_hat_);
+  /// tau_ext_hat_j = Y_ext_j^T theta_hat (3.41), for the n joints of q.
+  JointVec torque_estimate(const JointVec& q, const JointVec& qdot) const {
+    JointVec t(q.size());
+    for (int j = 0; j < q.size(); ++j) t(j) = regressor(q(j), qdot(j)).dot(theta_hat_);
     return t;
   }
 
   /// One estimator period of length dt with the measured tau_ext (sensor or observer).
   /// Joints with in_contact(j) == false contribute nothing (optional contact boundary).
-  void update(double dt, const JVec& q, const JVec& qdot, const JVec& tau_ext, const JMask& in_contact) {
+  void update(double dt, const JointVec& q, const JointVec& qdot, const JointVec& tau_ext, const JointMask& in_contact) {
     EnvVec s = EnvVec::Zero();
     GammaMat info = GammaMat::Zero();
-    for (int j = 0; j < N; ++j) {
+    for (int j = 0; j < q.size(); ++j) {
       if (!in_contact(j)) continue;
       const EnvVec Y = regressor(q(j), qdot(j));
       const EnvVec GY = Gamma_ * Y;

@@ -4,7 +4,7 @@
 //   e_p  = q_r(t - T) - q                       position error to the delayed remote side (6.12)
 //   e_v  = qdot_r(t - T) - qdot                 velocity error (6.14)
 //   eps  = qdot - e_p                           (6.14)
-//   u    = Y(q, qdot, e_p, edot_p) theta_hat + tau_bar,   Y theta_hat = -(M_hat edot_p + C_hat e_p + g_hat)
+//   u    = Y_th(q, qdot, e_p, edot_p) theta_hat + tau_bar,   Y_th theta_hat = -(M_hat edot_p + C_hat e_p + g_hat)
 //   tau_bar = K eps - 1/2 edot_p - 1/2 e_v
 //             - e_v^T (e_p + edot_p - e_v) / (2 max(|eps|^2, eps_min^2)) eps + K_Delta sgn(eps)   (6.13)
 //   theta_hat_dot = +Gamma Y^T eps              derived (§6.2 prints no law; docs/controllers/hashemzadeh.md)
@@ -22,17 +22,15 @@
 
 namespace teleop {
 
-template <int N, int P>
 class HashemzadehLaw {
  public:
-  using Model = ArmModel<N, P>;
-  using JVec = Vec<N>;
-  using PVec = Vec<P>;
+  using JVec = JointVec;
+  using PVec = ParamVec;
 
   struct Params {
-    JVec K = JVec::Constant(3.0);        ///< K_m / K_s = 3 I (6.13)
-    JVec K_delta = JVec::Constant(3.0);  ///< K_Delta_m / K_Delta_s = 3 I (6.13)
-    PVec gamma = PVec::Constant(40.0);   ///< diagonal of Gamma (not given in §6.2)
+    JVec K;        ///< K_m / K_s, n entries (3 I in (6.13))
+    JVec K_delta;  ///< K_Delta_m / K_Delta_s, n entries (3 I in (6.13))
+    PVec gamma;    ///< diagonal of Gamma, P entries (not given in §6.2)
     double boundary_layer = 0.0;         ///< phi > 0: sat(eps / phi) instead of sgn(eps)
     double eps_min = 0.05;               ///< rad/s, > 0: floor of |eps| in the quotient of (6.13)
     bool flipped_sign = false;           ///< true: theta_hat_dot = -Gamma Y^T eps (the wrong sign, for tests)
@@ -52,7 +50,7 @@ class HashemzadehLaw {
     JVec eps;      ///< qdot - e_p (6.14)
   };
 
-  HashemzadehLaw(const Model& model, const Params& p, const PVec& theta_hat0)
+  HashemzadehLaw(const ArmModel& model, const Params& p, const PVec& theta_hat0)
       : p_(checked(p)), law_(model, robust_gains(p_), theta_hat0) {}
 
   /// One control period of length dt at the measured (q, qdot). Updates theta_hat, then the torque.
@@ -63,7 +61,7 @@ class HashemzadehLaw {
     o.eps = r.delta;
     const JVec coupling = coupling_terms(o.eps, e);
     o.tau_bar = coupling + p_.K.cwiseProduct(o.eps);
-    for (int i = 0; i < N; ++i) o.tau_bar(i) += p_.K_delta(i) * robust_switch(o.eps(i), p_.boundary_layer);
+    for (int i = 0; i < o.eps.size(); ++i) o.tau_bar(i) += p_.K_delta(i) * robust_switch(o.eps(i), p_.boundary_layer);
     o.u = r.u + coupling;
     return o;
   }
@@ -83,8 +81,8 @@ class HashemzadehLaw {
     if (!(p.eps_min > 0.0)) throw std::invalid_argument("HashemzadehLaw: eps_min must be > 0");
     return p;
   }
-  static typename AdaptiveRobustLaw<N, P>::Gains robust_gains(const Params& p) {
-    typename AdaptiveRobustLaw<N, P>::Gains g;
+  static AdaptiveRobustLaw::Gains robust_gains(const Params& p) {
+    AdaptiveRobustLaw::Gains g;
     g.K2 = p.K;
     g.Kd = p.K_delta;
     g.gamma = p.gamma;
@@ -95,7 +93,7 @@ class HashemzadehLaw {
   }
 
   Params p_;
-  AdaptiveRobustLaw<N, P> law_;
+  AdaptiveRobustLaw law_;
 };
 
 }  // namespace teleop

@@ -10,17 +10,16 @@
 
 namespace teleop {
 
-template <int N>
 class HoldController {
  public:
-  using JVec = Vec<N>;
+  using JVec = JointVec;
 
   HoldController(const JVec& kp, const JVec& kd) : kp_(kp), kd_(kd) {}
 
   /// Actuator torque holding q_hold. g_hat: G_hat(q) from the frozen estimate; a non-finite one
   /// drops the gravity term (pure PD with damping) rather than poisoning the command.
   JVec torque(const JVec& q, const JVec& qdot, const JVec& q_hold, const JVec& g_hat) const {
-    if (!q.allFinite() || !qdot.allFinite() || !q_hold.allFinite()) return JVec::Zero();
+    if (!q.allFinite() || !qdot.allFinite() || !q_hold.allFinite()) return JVec::Zero(q.size());
     JVec tau = kp_.cwiseProduct(q_hold - q) - kd_.cwiseProduct(qdot);
     if (g_hat.allFinite()) tau += g_hat;
     return tau;

@@ -17,18 +17,16 @@
 
 namespace teleop {
 
-template <int N>
 struct PassivityControllerParams {
-  Vec<N> alpha_max = Vec<N>::Constant(1e6);  ///< largest series damping per joint (N m s/rad), >= 0
+  JointVec alpha_max;  ///< largest series damping per joint (N m s/rad), >= 0; n entries
   bool enabled = true;                      ///< false: observe only, the effort passes unchanged
   double dt = 1e-3;                         ///< control period (s), > 0
 };
 
-template <int N>
 class PassivityController {
  public:
-  using JVec = Vec<N>;
-  using Params = PassivityControllerParams<N>;
+  using JVec = JointVec;
+  using Params = PassivityControllerParams;
 
   struct Result {
     JVec effort;      ///< e' = e + alpha qdot, the effort the port applies this period
@@ -38,7 +36,7 @@ class PassivityController {
 
   explicit PassivityController(const Params& p) : p_(p) {
     if (!(p.dt > 0.0) || !std::isfinite(p.dt)) throw std::invalid_argument("PassivityController: dt must be > 0");
-    for (int j = 0; j < N; ++j)
+    for (int j = 0; j < p.alpha_max.size(); ++j)
       if (!(p.alpha_max(j) >= 0.0) || !std::isfinite(p.alpha_max(j)))
         throw std::invalid_argument("PassivityController: alpha_max must be finite and >= 0");
   }
@@ -50,9 +48,9 @@ class PassivityController {
   /// observer W before the period: where -e qdot dt > max(W, 0), alpha = (-e qdot dt - max(W, 0)) /
   /// (qdot^2 dt), so -e' qdot dt = max(W, 0) and |alpha qdot| <= |e| (e' lies between e and 0).
   Result apply(const JVec& e, const JVec& qdot, const JVec& W) const {
-    Result r{e, JVec::Zero(), 0};
+    Result r{e, JVec::Zero(e.size()), 0};
     if (!p_.enabled) return r;
-    for (int j = 0; j < N; ++j) {
+    for (int j = 0; j < e.size(); ++j) {
       const double out_pred = -e(j) * qdot(j) * p_.dt, budget = std::max(W(j), 0.0);
       const double v2dt = qdot(j) * qdot(j) * p_.dt;
       if (!(out_pred > budget) || !(v2dt > 0.0)) continue;
@@ -80,10 +78,9 @@ class PassivityController {
 /// F(v') v' dt; where F(v) v dt > max(W, 0), v' = lambda v with the largest lambda in [0, 1] that
 /// makes it exactly max(W, 0). The diverted part (1 - lambda) v is the element's flow, its
 /// dissipation the excess; the velocity is never reversed, so no bound on the element is needed.
-template <int N>
 class ParallelPassivityController {
  public:
-  using JVec = Vec<N>;
+  using JVec = JointVec;
   struct Result {
     JVec velocity;  ///< v' = lambda v
     JVec lambda;    ///< 1 where nothing was dissipated
@@ -95,9 +92,9 @@ class ParallelPassivityController {
 
   /// Needs kd >= 0 per joint; W is the observer before the period (J).
   Result apply(const JVec& f0, const JVec& kd, const JVec& v, const JVec& W) const {
-    Result r{v, JVec::Ones()};
+    Result r{v, JVec::Ones(v.size())};
     if (!enabled_) return r;
-    for (int j = 0; j < N; ++j) {
+    for (int j = 0; j < v.size(); ++j) {
       const double budget = std::max(W(j), 0.0);
       const double a = kd(j) * v(j) * v(j) * dt_, b = f0(j) * v(j) * dt_;  // output(lambda) = a lambda^2 + b lambda
       if (a + b <= budget) continue;

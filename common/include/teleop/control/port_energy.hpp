@@ -11,14 +11,15 @@
 
 namespace teleop {
 
-template <int N>
 class PortEnergy {
  public:
-  using JVec = Vec<N>;
+  using JVec = JointVec;
+  /// n joints, both energies zero.
+  explicit PortEnergy(int n) : in_(JVec::Zero(n)), out_(JVec::Zero(n)) {}
 
   /// Adds one period's work e_j dq_j per joint (e held over the period, dq its displacement).
   void add_work(const JVec& e, const JVec& dq) {
-    for (int j = 0; j < N; ++j) {
+    for (int j = 0; j < in_.size(); ++j) {
       const double w = e(j) * dq(j);
       if (!std::isfinite(w)) throw std::logic_error("PortEnergy: non-finite work (effort or displacement)");
       if (w > 0.0)
@@ -32,7 +33,7 @@ class PortEnergy {
   const JVec& out() const { return out_; }  ///< E^out: energy taken out of the network so far, per joint (J)
 
  private:
-  JVec in_ = JVec::Zero(), out_ = JVec::Zero();
+  JVec in_, out_;
 };
 
 }  // namespace teleop

@@ -9,13 +9,12 @@
 
 namespace teleop {
 
-template <int N>
 class ReferenceFilter {
  public:
-  using JVec = Vec<N>;
+  using JVec = JointVec;
 
-  /// Z_r > 0 (s), dt > 0 (s). The filter starts at rest at y0.
-  ReferenceFilter(double Z_r, double dt, const JVec& y0) : Z_(Z_r), y_(y0), v_(JVec::Zero()) {
+  /// Z_r > 0 (s), dt > 0 (s). The filter starts at rest at y0 (n entries).
+  ReferenceFilter(double Z_r, double dt, const JVec& y0) : Z_(Z_r), y_(y0), v_(JVec::Zero(y0.size())) {
     if (!(Z_r > 0.0)) throw std::invalid_argument("ReferenceFilter: Z_r must be > 0");
     if (!(dt > 0.0)) throw std::invalid_argument("ReferenceFilter: dt must be > 0");
     // A = [[0, 1], [-1/Z^2, -2/Z]] has the double eigenvalue l = -1/Z, so
@@ -32,7 +31,7 @@ class ReferenceFilter {
 
   /// Advance one step with u held: x+ = x_ss + Phi (x - x_ss), x_ss = [u, 0].
   void advance(const JVec& u) {
-    for (int j = 0; j < N; ++j) {
+    for (int j = 0; j < y_.size(); ++j) {
       const double ey = y_(j) - u(j), ev = v_(j);
       y_(j) = u(j) + phi_(0, 0) * ey + phi_(0, 1) * ev;
       v_(j) = phi_(1, 0) * ey + phi_(1, 1) * ev;

@@ -10,10 +10,9 @@
 
 namespace teleop {
 
-template <int N>
 class ReferenceRamp {
  public:
-  using JVec = Vec<N>;
+  using JVec = JointVec;
 
   /// ramp_s >= 0 (s); 0 means the live position is taken at once.
   explicit ReferenceRamp(double ramp_s) : ramp_s_(ramp_s) {}
@@ -43,7 +42,7 @@ class ReferenceRamp {
  private:
   double ramp_s_;
   double t0_ = 0.0;
-  JVec from_ = JVec::Zero();
+  JVec from_;
   bool active_ = false;
 };
 

@@ -7,51 +7,48 @@
 
 namespace teleop {
 
-template <int N, int P>
 class TargetImpedance {
  public:
-  using Model = ArmModel<N, P>;
-  using JVec = Vec<N>;
-  using PVec = Vec<P>;
-
   struct State {
-    JVec q_d = JVec::Zero(), qdot_d = JVec::Zero();
+    JointVec q_d, qdot_d;  // n entries
   };
 
-  /// theta_nominal: the nominal arm's parameters used for M_d, C_d.
-  TargetImpedance(const Model& model, const PVec& theta_nominal, const State& initial)
-      : model_(model), theta_(theta_nominal), state_(initial) {}
+  /// theta_nominal: the nominal arm's parameters used for M_d, C_d (P entries); initial: n entries.
+  TargetImpedance(const ArmModel& model, const ParamVec& theta_nominal, const State& initial)
+      : model_(model), data_(model_), theta_(theta_nominal), state_(initial) {}
 
   /// Environment torque rebuilt from theta_ext_hat = [B, K, C] at (q_d, qdot_d) (digest 5).
-  static JVec env_torque(const State& s, const EnvVec& theta_ext) {
-    return theta_ext(0) * s.qdot_d + theta_ext(1) * s.q_d + JVec::Constant(theta_ext(2));
+  static JointVec env_torque(const State& s, const EnvVec& theta_ext) {
+    return theta_ext(0) * s.qdot_d + theta_ext(1) * s.q_d + JointVec::Constant(s.q_d.size(), theta_ext(2));
   }
 
   /// qddot_d at a state for the given inputs.
-  JVec acceleration(const State& s, const JVec& tau_hum, const EnvVec& theta_ext) const {
-    return model_.forward_dynamics(s.q_d, s.qdot_d, tau_hum - env_torque(s, theta_ext), theta_, /*with_gravity=*/false);
+  JointVec acceleration(const State& s, const JointVec& tau_hum, const EnvVec& theta_ext) const {
+    return forward_dynamics(model_, data_, s.q_d, s.qdot_d, tau_hum - env_torque(s, theta_ext), theta_,
+                            /*with_gravity=*/false);
   }
 
   /// Advance the target by dt with tau_hum and theta_ext held (RK4).
-  void advance(double dt, const JVec& tau_hum, const EnvVec& theta_ext) {
-    using X = Vec<2 * N>;  // x = [q_d; qdot_d]
-    X x;
+  void advance(double dt, const JointVec& tau_hum, const EnvVec& theta_ext) {
+    const int n = model_.joints();
+    JointStateVec x(2 * n);  // x = [q_d; qdot_d]
     x << state_.q_d, state_.qdot_d;
-    const auto f = [&](double, const X& s) {
-      X d;
-      d << s.template tail<N>(), acceleration(State{s.template head<N>(), s.template tail<N>()}, tau_hum, theta_ext);
+    const auto f = [&](double, const JointStateVec& s) {
+      JointStateVec d(2 * n);
+      d << s.tail(n), acceleration(State{s.head(n), s.tail(n)}, tau_hum, theta_ext);
       return d;
     };
     x = rk4_step(f, 0.0, x, dt);
-    state_.q_d = x.template head<N>();
-    state_.qdot_d = x.template tail<N>();
+    state_.q_d = x.head(n);
+    state_.qdot_d = x.tail(n);
   }
 
   const State& state() const { return state_; }
 
  private:
-  const Model& model_;
-  PVec theta_;
+  ArmModel model_;
+  mutable ArmData data_;  // workspace of the const evaluations
+  ParamVec theta_;
   State state_;
 };
 

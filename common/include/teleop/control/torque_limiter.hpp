@@ -2,7 +2,7 @@
 // Per-joint command saturation (issue 6 §1): every torque that reaches an arm is clamped to
 // [-tau_max, tau_max] and each clamped joint-tick is counted. A non-finite entry cannot reach the
 // arm: it becomes 0 and is counted as well (the caller has already latched a fault for it).
-#include <array>
+#include <vector>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -11,22 +11,23 @@
 
 namespace teleop {
 
-template <int N>
 class TorqueLimiter {
  public:
-  using JVec = Vec<N>;
+  using JVec = JointVec;
 
   /// tau_max > 0 per joint (N m).
-  explicit TorqueLimiter(const JVec& tau_max) : tau_max_(tau_max) {
-    for (int j = 0; j < N; ++j)
+  explicit TorqueLimiter(const JVec& tau_max)
+      : tau_max_(tau_max), saturated_(static_cast<std::size_t>(tau_max.size()), 0),
+        non_finite_(static_cast<std::size_t>(tau_max.size()), 0) {
+    for (int j = 0; j < tau_max.size(); ++j)
       if (!(tau_max(j) > 0.0) || !std::isfinite(tau_max(j)))
         throw std::invalid_argument("TorqueLimiter: tau_max must be finite and > 0");
   }
 
   /// sat(tau) per joint; counts the joints that were clamped (or non-finite) this call.
   JVec saturate(const JVec& tau) {
-    JVec out;
-    for (int j = 0; j < N; ++j) {
+    JVec out(tau.size());
+    for (int j = 0; j < tau.size(); ++j) {
       const double x = tau(j), lim = tau_max_(j);
       if (!std::isfinite(x)) {
         out(j) = 0.0;
@@ -44,13 +45,13 @@ class TorqueLimiter {
 
   const JVec& tau_max() const { return tau_max_; }
   /// Ticks in which joint j was clamped (non-finite ones included).
-  const std::array<std::uint64_t, N>& saturated() const { return saturated_; }
-  const std::array<std::uint64_t, N>& non_finite() const { return non_finite_; }
+  const std::vector<std::uint64_t>& saturated() const { return saturated_; }
+  const std::vector<std::uint64_t>& non_finite() const { return non_finite_; }
 
  private:
   JVec tau_max_;
-  std::array<std::uint64_t, N> saturated_{};
-  std::array<std::uint64_t, N> non_finite_{};
+  std::vector<std::uint64_t> saturated_;  // sized at construction, never resized
+  std::vector<std::uint64_t> non_finite_;
 };
 
 }  // namespace teleop

@@ -4,7 +4,7 @@
 // §6.1 (6.8)); integrated with fixed-step RK4, the actuator torque held over the step.
 #include <memory>
 
-#include "teleop/model/two_link_arm.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/plant/disturbance.hpp"
 #include "teleop/plant/environment.hpp"
@@ -67,9 +67,9 @@ class SimulatedArm final : public ArmDriver {
 
   double t() const { return t_; }
   ArmModelKind kind() const { return kind_; }
-  /// The two-link model and its true theta (two_link; unused by the linear plant).
-  const TwoLinkArm& model() const { return model_; }
-  const TwoLinkArm::PVec& theta() const { return theta_; }
+  /// The arm model and its true theta.
+  const ArmModel& model() const { return model_; }
+  const ParamVec& theta() const { return theta_; }
   /// J and B of the linear plant (6.9).
   const JVec& inertia_linear() const { return J_; }
   const JVec& damping_linear() const { return B_; }
@@ -77,8 +77,9 @@ class SimulatedArm final : public ArmDriver {
  private:
   JVec qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const;
   ArmModelKind kind_;
-  TwoLinkArm model_;
-  TwoLinkArm::PVec theta_;
+  ArmModel model_;
+  mutable ArmData data_;  // workspace of the right-hand side
+  ParamVec theta_;
   JVec J_, B_;
   Disturbance disturbance_;
   std::unique_ptr<Interaction> interaction_;

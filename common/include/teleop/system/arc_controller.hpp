@@ -38,8 +38,8 @@ class ArcSlave final : public SlaveController {
   SlaveSide::PVec theta_good_;  // theta_s_hat of the last period that passed the checks (G_hat)
 };
 
-/// G_hat(q) of the two-link model for an estimate; NaN when the estimate is not finite, so the
+/// G_hat(q) of the arm model for an estimate; NaN when the estimate is not finite, so the
 /// hold drops the gravity term (HoldController).
-Vec<kArmJoints> gravity_of_estimate(const TwoLinkArm& model, const Vec<kArmJoints>& q, const TwoLinkArm::PVec& theta);
+JointVec gravity_of_estimate(const ArmModel& model, const JointVec& q, const ParamVec& theta);
 
 }  // namespace teleop

@@ -4,17 +4,17 @@
 // the master sends (q_m, qdot_m), the slave (q_s, qdot_s) (link_sample.hpp). edot_p is formed from
 // the received velocity, edot_p = e_v (the (1 - Tdot) factor taken as 1; docs/controllers/hashemzadeh.md).
 #include "teleop/control/hashemzadeh_law.hpp"
-#include "teleop/model/two_link_arm.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/system/side_controller.hpp"
 
 namespace teleop {
 
 /// The law's parameters of one side from controller.hashemzadeh (gamma: gamma_m or gamma_s).
-HashemzadehLaw<kArmJoints, kArmParams>::Params hashemzadeh_params(const HashemzadehConfig& c,
+HashemzadehLaw::Params hashemzadeh_params(const HashemzadehConfig& c,
                                                                   const ArmParamArray& gamma);
 
 /// The errors of (6.12), (6.14) of one side from its measured state and the remote sample in use.
-HashemzadehLaw<kArmJoints, kArmParams>::Errors hashemzadeh_errors(const ArmState& arm, const Vec<kArmJoints>& q_r,
+HashemzadehLaw::Errors hashemzadeh_errors(const ArmState& arm, const Vec<kArmJoints>& q_r,
                                                                   const Vec<kArmJoints>& qdot_r);
 
 class HashemzadehMaster final : public MasterController {
@@ -27,17 +27,18 @@ class HashemzadehMaster final : public MasterController {
   void fill(const ArmState& arm, ForwardSample& out) const override;
   JVec gravity_hat(const JVec& q) const override;
 
-  const TwoLinkArm::PVec& theta_m_hat() const { return law_.theta_hat(); }
+  const ParamVec& theta_m_hat() const { return law_.theta_hat(); }
   /// What the operator is made to feel: tau_m + G(q_m) with the nominal arm's gravity, the part
   /// of the master's command beyond holding the arm up (= tau_hum - M qddot_m - C qdot_m by (6.10)).
   const JVec& tau_fb() const { return tau_fb_; }
 
  private:
   double dt_;
-  TwoLinkArm model_;
-  HashemzadehLaw<kArmJoints, kArmParams> law_;
+  ArmModel model_;
+  ArmData data_;
+  HashemzadehLaw law_;
   JVec q_r0_, qdot_r0_;
-  TwoLinkArm::PVec theta_nominal_, theta_good_;
+  ParamVec theta_nominal_, theta_good_;
   JVec tau_fb_ = JVec::Zero();
   JVec qdot_last_ = JVec::Zero();  // the last finite measured qdot_m, sent when a reading is not finite
 };
@@ -53,15 +54,16 @@ class HashemzadehSlave final : public SlaveController {
   void fill(const ArmState& arm, BackwardSample& out) const override;
   JVec gravity_hat(const JVec& q) const override;
 
-  const TwoLinkArm::PVec& theta_s_hat() const { return law_.theta_hat(); }
+  const ParamVec& theta_s_hat() const { return law_.theta_hat(); }
 
  private:
   void record(TelemetryRecord& rec) const;
   double dt_;
-  TwoLinkArm model_;
-  HashemzadehLaw<kArmJoints, kArmParams> law_;
+  ArmModel model_;
+  ArmData data_;
+  HashemzadehLaw law_;
   JVec q_r0_, qdot_r0_;
-  TwoLinkArm::PVec theta_good_;
+  ParamVec theta_good_;
   JVec q_last_, qdot_last_;  // the last finite measured state, sent when a reading is not finite
 };
 

@@ -80,7 +80,7 @@ class MasterLoopCore {
   std::uint64_t transitions() const { return safety_.transitions(); }
   const SafetyTransition& last_transition() const { return safety_.last_transition(); }
   const SafetySupervisor& safety() const { return safety_; }
-  const TorqueLimiter<kArmJoints>& limiter() const { return limiter_; }
+  const TorqueLimiter& limiter() const { return limiter_; }
   const LatestSampleReceiver<BackwardSample>& receiver() const { return input_.receiver(); }
   const RunningStats& sample_delay() const { return input_.sample_delay(); }
   /// The supervisor's keys plus stream, estimate_stale_ticks, saturated_ticks, tau_max.
@@ -106,8 +106,8 @@ class MasterLoopCore {
   double energy_ = 0.0;  // E_m
   // safety
   ArmStateLimits limits_;  // safety.master, run.divergence_bound, safety.driver_deadline_periods
-  TorqueLimiter<kArmJoints> limiter_;
-  HoldController<kArmJoints> hold_;
+  TorqueLimiter limiter_;
+  HoldController hold_;
   SafetySupervisor safety_;
   InputStream stream_ = InputStream::kLive;
   std::uint64_t stale_ticks_ = 0;

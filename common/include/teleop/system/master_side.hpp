@@ -4,7 +4,7 @@
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/control/adaptive_robust_law.hpp"
 #include "teleop/control/target_impedance.hpp"
-#include "teleop/model/two_link_arm.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/plant/arm_driver.hpp"
 
 namespace teleop {
@@ -12,7 +12,7 @@ namespace teleop {
 class MasterSide {
  public:
   using JVec = Vec<kArmJoints>;
-  using PVec = TwoLinkArm::PVec;
+  using PVec = ParamVec;
 
   struct Output {
     JVec tau_m;           ///< controller torque (3.12)
@@ -32,21 +32,21 @@ class MasterSide {
   Output step(const ArmState& measured, const EnvVec* theta_ext_rx);
 
   const PVec& theta_m_hat() const { return law_.theta_hat(); }
-  const TargetImpedance<kArmJoints, 5>::State& target() const { return target_.state(); }
-  const TwoLinkArm& model() const { return model_; }
+  const TargetImpedance::State& target() const { return target_.state(); }
+  const ArmModel& model() const { return model_; }
 
  private:
   double dt_;
-  TwoLinkArm model_;
+  ArmModel model_;
   JVec K1_;
   EnvVec theta_ext0_;
-  TargetImpedance<kArmJoints, 5> target_;
-  AdaptiveRobustLaw<kArmJoints, 5> law_;
+  TargetImpedance target_;
+  AdaptiveRobustLaw law_;
 };
 
 /// Gains of one side's adaptive robust law from its config section (shared by master and slave).
-AdaptiveRobustLaw<kArmJoints, 5>::Gains make_law_gains(const ArmControllerConfig& c);
+AdaptiveRobustLaw::Gains make_law_gains(const ArmControllerConfig& c);
 /// theta_hat(0): the configured one, or the true theta of the arm.
-TwoLinkArm::PVec initial_theta_hat(const ArmControllerConfig& c, const ArmConfig& arm);
+ParamVec initial_theta_hat(const ArmControllerConfig& c, const ArmConfig& arm);
 
 }  // namespace teleop

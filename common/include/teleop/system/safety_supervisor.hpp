@@ -129,7 +129,7 @@ class SafetySupervisor {
   /// {columns, rows}).
   nlohmann::json to_json() const;
   /// to_json() plus the limiter's saturated_ticks and tau_max.
-  nlohmann::json to_json(const TorqueLimiter<kArmJoints>& limiter) const;
+  nlohmann::json to_json(const TorqueLimiter& limiter) const;
 
  private:
   struct Fault {

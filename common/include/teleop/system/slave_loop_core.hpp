@@ -79,7 +79,7 @@ class SlaveLoopCore {
   std::uint64_t transitions() const { return safety_.transitions(); }
   const SafetyTransition& last_transition() const { return safety_.last_transition(); }
   const SafetySupervisor& safety() const { return safety_; }
-  const TorqueLimiter<kArmJoints>& limiter() const { return limiter_; }
+  const TorqueLimiter& limiter() const { return limiter_; }
   const LatestSampleReceiver<ForwardSample>& receiver() const { return input_.receiver(); }
   const RunningStats& sample_delay() const { return input_.sample_delay(); }
   /// The supervisor's keys plus stream, saturated_ticks, tau_max, ramp_active.
@@ -107,9 +107,9 @@ class SlaveLoopCore {
   // safety
   ArmStateLimits limits_;                // safety.slave, run.divergence_bound, driver deadline
   JVec q_m_min_, q_m_max_;               // safety.master: the range of a received q_m
-  TorqueLimiter<kArmJoints> limiter_;
-  HoldController<kArmJoints> hold_;
-  ReferenceRamp<kArmJoints> ramp_;
+  TorqueLimiter limiter_;
+  HoldController hold_;
+  ReferenceRamp ramp_;
   SafetySupervisor safety_;
   InputStream stream_ = InputStream::kLive;
   bool resume_pending_ = false;          // live again: leave the hold at the next accepted sample

@@ -6,7 +6,7 @@
 #include "teleop/control/environment_estimator.hpp"
 #include "teleop/control/momentum_observer.hpp"
 #include "teleop/control/reference_filter.hpp"
-#include "teleop/model/two_link_arm.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/plant/arm_driver.hpp"
 
 namespace teleop {
@@ -14,7 +14,7 @@ namespace teleop {
 class SlaveSide {
  public:
   using JVec = Vec<kArmJoints>;
-  using PVec = TwoLinkArm::PVec;
+  using PVec = ParamVec;
 
   struct Output {
     JVec tau_s;          ///< controller torque = actuator torque (3.28)
@@ -42,22 +42,25 @@ class SlaveSide {
 
   const PVec& theta_s_hat() const { return law_.theta_hat(); }
   const EnvVec& theta_ext_hat() const { return estimator_.theta_hat(); }
-  const EnvironmentEstimator<kArmJoints>& estimator() const { return estimator_; }
-  const TwoLinkArm& model() const { return model_; }
+  const EnvironmentEstimator& estimator() const { return estimator_; }
+  const ArmModel& model() const { return model_; }
   /// Filtered reference velocity (H_r output), for the safety checks.
   JVec filter_v() const { return filter_.v(); }
 
  private:
   double dt_;
-  TwoLinkArm model_;
+  ArmModel model_;
   JVec K1_;
   JVec q_m0_;
-  ReferenceFilter<kArmJoints> filter_;
-  EnvironmentEstimator<kArmJoints> estimator_;
-  AdaptiveRobustLaw<kArmJoints, 5> law_;
+  ReferenceFilter filter_;
+  EnvironmentEstimator estimator_;
+  AdaptiveRobustLaw law_;
   MeasurementSource source_;
   MomentumObserver observer_;
   JVec last_tau_s_ = JVec::Zero();
 };
+
+/// The estimator's constants from the config's estimator section (3.38 - 3.44).
+EstimatorParams estimator_params(const EstimatorConfig& c);
 
 }  // namespace teleop

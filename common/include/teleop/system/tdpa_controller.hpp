@@ -12,23 +12,10 @@
 
 #include "teleop/control/passivity_controller.hpp"
 #include "teleop/control/port_energy.hpp"
-#include "teleop/model/two_link_arm.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/system/side_controller.hpp"
 
 namespace teleop {
-
-/// G(q) of the nominal arm (4.1) if the plant is two_link and controller.tdpa.gravity_compensation.
-class TdpaGravity {
- public:
-  using JVec = Vec<kArmJoints>;
-  explicit TdpaGravity(const ExperimentConfig& cfg);
-  JVec operator()(const JVec& q) const { return on_ ? model_.gravity(q, theta_) : JVec::Zero(); }
-
- private:
-  TwoLinkArm model_;
-  TwoLinkArm::PVec theta_;
-  bool on_;
-};
 
 class TdpaMaster final : public MasterController {
  public:
@@ -40,16 +27,16 @@ class TdpaMaster final : public MasterController {
   void fill(const ArmState& arm, ForwardSample& out) const override;
   JVec gravity_hat(const JVec& q) const override { return gravity_(q); }
 
-  const PortEnergy<kArmJoints>& energy() const { return energy_; }
+  const PortEnergy& energy() const { return energy_; }
   const JVec& observed() const { return observed_; }  ///< W_m = E_s^in(received) - E_m^out before this period
   const JVec& alpha() const { return alpha_; }
   std::uint64_t saturated() const { return saturated_; }  ///< joint-periods where alpha hit alpha_max
 
  private:
-  TdpaGravity gravity_;
+  NominalGravity gravity_;
   JVec damping_;  // controller.tdpa.master_damping
-  PassivityController<kArmJoints> pc_;
-  PortEnergy<kArmJoints> energy_;
+  PassivityController pc_;
+  PortEnergy energy_{kArmJoints};
   JVec e_prev_ = JVec::Zero(), q_prev_ = JVec::Zero();
   JVec observed_ = JVec::Zero(), alpha_ = JVec::Zero();
   std::uint64_t saturated_ = 0;
@@ -69,16 +56,16 @@ class TdpaSlave final : public SlaveController {
   void fill(const ArmState& arm, BackwardSample& out) const override;
   JVec gravity_hat(const JVec& q) const override { return gravity_(q); }
 
-  const PortEnergy<kArmJoints>& energy() const { return energy_; }
+  const PortEnergy& energy() const { return energy_; }
   const JVec& observed() const { return observed_; }  ///< W_s = E_m^in(received) - E_s^out before this period
   const JVec& reference() const { return q_r_; }      ///< q_r, advanced to the end of the period
   const JVec& lambda() const { return lambda_; }
 
  private:
   JVec kp_, kd_, drift_;
-  TdpaGravity gravity_;
-  ParallelPassivityController<kArmJoints> pc_;
-  PortEnergy<kArmJoints> energy_;
+  NominalGravity gravity_;
+  ParallelPassivityController pc_;
+  PortEnergy energy_{kArmJoints};
   JVec q_r_ = JVec::Zero(), f_s_ = JVec::Zero();
   JVec observed_ = JVec::Zero(), lambda_ = JVec::Ones();
   double dt_;

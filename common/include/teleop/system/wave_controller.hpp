@@ -4,23 +4,11 @@
 // WaveSlave decodes u_s into a velocity command tracked by a local velocity loop and returns v_s.
 // On the two_link plant both sides add G(q) of the nominal arm (controller.wave.gravity_compensation).
 #include "teleop/control/wave_transform.hpp"
-#include "teleop/model/two_link_arm.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/system/side_controller.hpp"
 
 namespace teleop {
 
-/// G(q) of the nominal arm, or zero (linear plant, or compensation off).
-class WaveGravity {
- public:
-  using JVec = Vec<kArmJoints>;
-  explicit WaveGravity(const ExperimentConfig& cfg);
-  JVec operator()(const JVec& q) const { return on_ ? model_.gravity(q, theta_) : JVec::Zero(); }
-
- private:
-  bool on_;
-  TwoLinkArm model_;
-  TwoLinkArm::PVec theta_;
-};
 
 class WaveMaster final : public MasterController {
  public:
@@ -32,13 +20,13 @@ class WaveMaster final : public MasterController {
   JVec gravity_hat(const JVec& q) const override { return gravity_(q); }
 
   /// The port's last output (F_m, u_m) and the velocity it was computed from, for energy checks.
-  const WaveMasterPort<kArmJoints>::Output& port() const { return out_; }
+  const WaveMasterPort::Output& port() const { return out_; }
   const JVec& port_velocity() const { return qdot_; }
 
  private:
-  WaveMasterPort<kArmJoints> port_;
-  WaveGravity gravity_;
-  WaveMasterPort<kArmJoints>::Output out_{JVec::Zero(), JVec::Zero()};
+  WaveMasterPort port_;
+  NominalGravity gravity_;
+  WaveMasterPort::Output out_{JVec::Zero(), JVec::Zero()};
   JVec qdot_ = JVec::Zero();
   mutable bool stepped_ = false;
 };
@@ -53,12 +41,12 @@ class WaveSlave final : public SlaveController {
   JVec gravity_hat(const JVec& q) const override { return gravity_(q); }
 
   /// The port's last output (qdot_sd, F_s, v_s), for energy checks (zero after a hold period).
-  const WaveSlavePort<kArmJoints>::Output& port() const { return out_; }
+  const WaveSlavePort::Output& port() const { return out_; }
 
  private:
-  WaveSlavePort<kArmJoints> port_;
-  WaveGravity gravity_;
-  WaveSlavePort<kArmJoints>::Output out_{JVec::Zero(), JVec::Zero(), JVec::Zero()};
+  WaveSlavePort port_;
+  NominalGravity gravity_;
+  WaveSlavePort::Output out_{JVec::Zero(), JVec::Zero(), JVec::Zero()};
 };
 
 }  // namespace teleop
