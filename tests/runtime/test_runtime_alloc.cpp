@@ -10,7 +10,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "teleop/config/config_loader.hpp"
+#include "teleop/control/adaptive_robust_law.hpp"
+#include "teleop/control/momentum_observer.hpp"
 #include "teleop/runtime/alloc_counter.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/fixed_rate_loop.hpp"
@@ -167,3 +171,42 @@ TEST(AllocCounter, FixedRateLoopAllocatesNothingPerTick) {
 
 }  // namespace
 }  // namespace teleop::runtime
+
+namespace teleop {
+
+// The run-time-sized control core (issue 8): the model's free functions, the adaptive robust law
+// with projection and the momentum observer make no allocation after construction, for a
+// 7-joint arm as for the two-link one.
+TEST(AllocCounter, ArmModelAndLawsDoNotAllocateForAnyN) {
+  for (const ArmModel& model : {ArmModel::two_link(), ArmModel::linear(7)}) {
+    const int n = model.joints(), P = model.params();
+    const ParamVec theta = ParamVec::Constant(P, 1.5);
+    ArmData data(model);
+    AdaptiveRobustLaw::Gains g;
+    g.K2 = JointVec::Constant(n, 1.0);
+    g.Kd = JointVec::Constant(n, 5.0);
+    g.gamma = ParamVec::Constant(P, 40.0);
+    g.projection = ArmParamBox{0.5 * theta, 2.0 * theta};
+    AdaptiveRobustLaw law(model, g, theta);
+    MomentumObserver observer(model, theta, 50.0);
+    const JointVec q = JointVec::LinSpaced(n, -0.5, 0.5), qdot = JointVec::Constant(n, 0.2);
+    double sink = 0.0;
+    runtime::alloc::reset();
+    {
+      runtime::alloc::Scope scope;
+      for (int k = 0; k < 100; ++k) {
+        sink += inertia(model, data, q, theta).sum() + coriolis(model, data, q, qdot, theta).sum();
+        sink += gravity(model, data, q, theta).sum() + damping(model, data, qdot, theta).sum();
+        sink += forward_dynamics(model, data, q, qdot, qdot, theta).sum();
+        sink += regressor(model, data, q, qdot, qdot, q).sum();
+        sink += law.step(q, qdot, 0.5 * qdot, q, 1e-3).u.sum();
+        observer.update(1e-3, q, qdot, qdot);
+        sink += observer.tau_ext().sum();
+      }
+    }
+    EXPECT_EQ(runtime::alloc::count(), 0u) << "n = " << n;
+    EXPECT_TRUE(std::isfinite(sink));
+  }
+}
+
+}  // namespace teleop
