@@ -231,6 +231,26 @@ class TestHelpers(unittest.TestCase):
             t, y = run_data.RunData(run_dir).series("q_s_1")
             np.testing.assert_array_equal(y, [1.0, 2.0, 3.0])
 
+    def test_joint_panels_follow_the_telemetry_for_any_n(self):
+        # A 3-joint run (e.g. arm.model linear with arm.J of length 3): one panel row per joint,
+        # named by the joint columns, and the two-link run keeps its two rows.
+        from plot_run_lib import cli
+        for n in (3, 2):
+            with tempfile.TemporaryDirectory() as run_dir:
+                names = ["t"] + [f"{c}_{j}" for c in ("q_m", "q_s", "q_d", "q_m_rx", "e_pm", "e_ps")
+                                 for j in range(1, n + 1)]
+                with open(os.path.join(run_dir, "telemetry.csv"), "w", encoding="utf-8") as handle:
+                    handle.write(",".join(names) + "\n")
+                    for k in range(5):
+                        handle.write(",".join(str(0.1 * k + i) for i in range(len(names))) + "\n")
+                run = run_data.RunData(run_dir)
+                self.assertEqual(run.joint_indices(), tuple(range(1, n + 1)))
+                figs = {stem: rows for stem, _title, rows in cli.figures(run)}
+                self.assertEqual(len(figs["positions"]), n)
+                self.assertEqual(len(figs["tracking_errors"]), n)
+                self.assertEqual(len(figs["torques"]), n)
+                self.assertIn(f"Joint {n} positions", figs["positions"][-1][0].title)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -38,10 +38,12 @@ def parse_args(argv):
 def figures(run):
     """(file stem, title, rows) of every figure."""
     t_start, t_end = run.time_span()
+    joints = run.joint_indices()
     return [
-        ("positions", "Joint positions", position_rows()),
-        ("tracking_errors", "Tracking errors", error_rows(t_start, t_end, run.config_value("run.window_s"))),
-        ("torques", "Torques", torque_rows()),
+        ("positions", "Joint positions", position_rows(joints)),
+        ("tracking_errors", "Tracking errors",
+         error_rows(t_start, t_end, run.config_value("run.window_s"), joints)),
+        ("torques", "Torques", torque_rows(joints)),
         ("estimates", "Parameter estimates", estimate_rows(run.theta_ext_true)),
         ("delays", "Communication delays", delay_rows(run.shaper)),
     ]

@@ -5,7 +5,7 @@ import numpy as np
 
 from .panels import Panel, Trace
 
-JOINTS = (1, 2)
+JOINTS = (1, 2)  # when the telemetry names no joint (run_data.joint_indices)
 
 
 def final_window(t_start, t_end, window_s=None):
@@ -30,10 +30,10 @@ def _with_rms(name):
     return label
 
 
-def error_rows(t_start, t_end, window_s=None):
+def error_rows(t_start, t_end, window_s=None, joints=JOINTS):
     window = final_window(t_start, t_end, window_s)
     rows = []
-    for j in JOINTS:
+    for j in joints:
         full = Panel(
             f"Joint {j} tracking errors, whole run", "error [rad]",
             [Trace(f"e_pm_{j}", r"$e_{pm} = q_m - q_d$", color="C0"),

@@ -2,12 +2,12 @@
 
 from .panels import Panel, Trace
 
-JOINTS = (1, 2)
+JOINTS = (1, 2)  # when the telemetry names no joint (run_data.joint_indices)
 
 
-def position_rows():
+def position_rows(joints=JOINTS):
     rows = []
-    for j in JOINTS:
+    for j in joints:
         rows.append([Panel(
             f"Joint {j} positions", f"$q_{j}$ [rad]",
             [Trace(f"q_d_{j}", r"$q_d$ (target impedance, 3.3)", color="k", linestyle="--", linewidth=1.3),

@@ -3,13 +3,13 @@ its estimate tau_ext_hat of 3.41), per joint."""
 
 from .panels import Panel, Trace
 
-JOINTS = (1, 2)
+JOINTS = (1, 2)  # when the telemetry names no joint (run_data.joint_indices)
 SMOOTH_S = 0.5  # the sgn terms of 3.12 / 3.28 chatter; the moving mean shows the mean control effort
 
 
-def torque_rows():
+def torque_rows(joints=JOINTS):
     rows = []
-    for j in JOINTS:
+    for j in joints:
         master = Panel(
             f"Joint {j}, master side", "torque [N m]",
             [Trace(f"tau_m_{j}", r"$\tau_m$ (master control)", color="C0", linewidth=0.7, alpha=0.5),

@@ -165,6 +165,11 @@ class RunData:
                     found.add(int(match.group(1)))
         return sorted(found)
 
+    def joint_indices(self):
+        """The joints 1..n the telemetry has columns for (q_m_k or q_s_k), any n; (1, 2) when none."""
+        found = sorted(set(self.indices("q_m")) | set(self.indices("q_s")))
+        return tuple(found) if found else (1, 2)
+
     def has_finite(self, name):
         """True when some source holds `name` with at least one finite value (records nothing)."""
         return any(source.finite_count(name) > 0 for source in self.sources)
