@@ -44,8 +44,7 @@ ArmState SimulatedArm::read() {
 
 SimulatedArm::JVec SimulatedArm::qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const {
   const JVec tau = tau_ + interaction_->on_arm(t, q, qdot) + delta;
-  if (kind_ == ArmModelKind::kLinear) return (tau - B_.cwiseProduct(qdot)).cwiseQuotient(J_);  // (6.8)
-  return forward_dynamics(model_, data_, q, qdot, tau, theta_);
+  return forward_dynamics(model_, data_, q, qdot, tau, theta_);  // (2.15, 2.16) or (6.8)
 }
 
 void SimulatedArm::advance(double dt) {
