@@ -36,7 +36,8 @@ struct Result {
   double rate_hz = 0.0, duration_s = 0.0;
   int rt_priority = 0;
   std::uint64_t ticks = 0, late = 0, stalls = 0, max_burst = 0;
-  UsHistogram period_error, lateness;
+  PeriodStats stats;             // the loop's own: period error and lateness, as in the nodes' summaries
+  nlohmann::json period_error;   // FixedRateLoop::period_error_json()
 };
 
 Result run(double rate_hz, double duration_s, int rt_priority) {
@@ -51,17 +52,13 @@ Result run(double rate_hz, double duration_s, int rt_priority) {
                      &teleop::runtime::stop_flag());
   const auto n_ticks = static_cast<std::uint64_t>(std::llround(duration_s * rate_hz));
   teleop::runtime::LoopTick tick;
-  std::int64_t last_wake = 0;
-  for (std::uint64_t i = 0; i < n_ticks && loop.wait_next(tick); ++i) {
-    if (i > 0) r.period_error.add_ns(std::llabs(tick.wake_ns - last_wake - loop.period_ns()));
-    r.lateness.add_ns(tick.wake_ns - tick.deadline_ns);
-    last_wake = tick.wake_ns;
-    loop.end_tick();
-  }
+  for (std::uint64_t i = 0; i < n_ticks && loop.wait_next(tick); ++i) loop.end_tick();
   r.ticks = loop.ticks();
   r.late = loop.late_wakeups();
   r.stalls = loop.stats().stalls();
   r.max_burst = loop.max_burst();
+  r.stats = loop.stats();
+  r.period_error = loop.period_error_json();
   return r;
 }
 
@@ -71,8 +68,8 @@ nlohmann::json to_json(const Result& r) {
           {"duration_s", r.duration_s},
           {"rt_priority", r.rt_priority},
           {"ticks", r.ticks},
-          {"period_error_us", PeriodStats::summary_json(r.period_error)},
-          {"lateness_us", PeriodStats::summary_json(r.lateness)},
+          {"period_error_us", r.period_error},
+          {"lateness_us", PeriodStats::summary_json(r.stats.lateness())},
           {"late_ticks", r.late},
           {"late_fraction", frac},
           {"max_burst", r.max_burst},
@@ -85,9 +82,11 @@ void print_table(const Result& r) {
               r.rt_priority > 0 ? ("SCHED_FIFO " + std::to_string(r.rt_priority)).c_str() : "normal priority",
               static_cast<unsigned long long>(r.ticks));
   std::printf("  period error |period - %.1f us|: median %.1f us, p99 %.1f us, max %.1f us\n", 1e6 / r.rate_hz,
-              r.period_error.quantile_us(0.5), r.period_error.quantile_us(0.99), r.period_error.max_us());
-  std::printf("  lateness (wake - deadline): median %.1f us, p99 %.1f us, max %.1f us\n", r.lateness.quantile_us(0.5),
-              r.lateness.quantile_us(0.99), r.lateness.max_us());
+              r.stats.period_error().quantile_us(0.5), r.stats.period_error().quantile_us(0.99),
+              r.stats.period_error().max_us());
+  const UsHistogram& late = r.stats.lateness();
+  std::printf("  lateness (wake - deadline): median %.1f us, p99 %.1f us, max %.1f us\n", late.quantile_us(0.5),
+              late.quantile_us(0.99), late.max_us());
   std::printf("  late ticks (> 1 period late): %llu (%.3f %%), longest burst %llu\n",
               static_cast<unsigned long long>(r.late), 100.0 * frac, static_cast<unsigned long long>(r.max_burst));
   std::printf("  stalls > 10 ms: %llu\n", static_cast<unsigned long long>(r.stalls));

@@ -3,8 +3,9 @@
 // direction (node_common's link_wire.hpp: MasterStateLink, WaveForwardLink, EnvEstimateLink,
 // WaveBackwardLink, SlaveStateLink), chosen by controller.type; the pool keeps its flat values.
 //   raw topic --(listener, Cyclone recv thread)--> DelayLine<slot index> + SlotPool
-//   release thread: sleeps until the earliest due time, republishes on the delayed topic with
-//   dds_write_ts(original source stamp), logs every sample to delays.csv.
+//   ReleaseThread (one for both directions, release_thread.hpp): sleeps until the earliest due
+//   time, then release_due(now) republishes every sample due on the delayed topic with
+//   dds_write_ts(original source stamp) and logs it to delays.csv.
 // Time: a sample is keyed by its nominal tick time t_exp (the sender's k * dt), exactly as the
 // simulator keys it: T is evaluated at t_exp and due = t_exp + T(t_exp) (2.8), no earlier than its
 // arrival. So the runtime's channel is the simulator's channel up to the release error, the
@@ -20,19 +21,18 @@
 
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "delay_log.hpp"
 #include "direction_stats.hpp"
 #include "raw_writer_lock.hpp"
+#include "release_thread.hpp"
 #include "shaper_clock.hpp"
 #include "slot_pool.hpp"
 #include "teleop/dds/participant.hpp"
@@ -72,9 +72,11 @@ class DirectionChannel {
  public:
   using Msg = typename Traits::Msg;
 
-  DirectionChannel(const dds::Participant& p, const DirectionParams& prm, DelayLog& log)
+  /// Registers itself with `release` (which must not be started yet and must outlive stop_receiving()).
+  DirectionChannel(const dds::Participant& p, const DirectionParams& prm, DelayLog& log, ReleaseThread& release)
       : prm_(prm),
         log_(log),
+        release_(release),
         raw_topic_(p, prm.raw_topic, Traits::descriptor()),
         delayed_topic_(p, prm.delayed_topic, Traits::descriptor()),
         writer_(p, delayed_topic_, delayed_writer_qos()) {
@@ -88,30 +90,30 @@ class DirectionChannel {
     line_ = std::make_unique<DelayLine<std::uint32_t>>(
         std::move(process), make_loss_model(prm.process, prm.loss_seed), stats_.capacity);
     stats_.loss_model = prm.process.loss_model;
+    stats_.period_s = 1.0 / prm.rate_hz;
     pool_ = std::make_unique<SlotPool>(stats_.capacity + kMarkerSlots, static_cast<std::uint32_t>(Traits::kValues));
     stats_.end_release_t.reserve(RawWriterLock::kMaxEvents);  // the release thread never allocates for it
+    batch_.reserve(kMaxBatch);
+    release.add({[this] { return next_due(); }, [this](double now) { return release_due(now); }});
     // From here on the listener may run; samples simply queue until the release thread starts.
     reader_.emplace(
         p, raw_topic_, raw_reader_qos(), [this](const Msg& m, const dds_sample_info_t& si) { on_sample(m, si); },
         [this](const dds::WriterStatus& st) { on_writer(st); });
-    thread_ = std::thread([this] { release_loop(); });
   }
-  ~DirectionChannel() { stop(); }
+  ~DirectionChannel() { stop_receiving(); }
   DirectionChannel(const DirectionChannel&) = delete;
   DirectionChannel& operator=(const DirectionChannel&) = delete;
 
-  /// Stop receiving (listener removed), stop the release thread, count what is still in flight.
-  void stop() {
-    if (reader_) {
-      reader_.reset();  // the listener is gone: nothing is received after this time
-      stats_.reader_closed_t_s = exp_time(realtime_ns(), prm_.start_ns);
-    }
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    if (thread_.joinable()) thread_.join();
+  /// Stop receiving: the listener is removed, nothing is received after this time.
+  void stop_receiving() {
+    if (!reader_) return;
+    reader_.reset();
+    stats_.reader_closed_t_s = exp_time(realtime_ns(), prm_.start_ns);
+  }
+
+  /// Count what is still in flight. Call after stop_receiving() and after the ReleaseThread stopped.
+  void finish() {
+    stop_receiving();
     std::lock_guard<std::mutex> lk(mu_);
     const std::uint64_t markers_held = lock_.ends() - stats_.marker_overflow - stats_.ends_released;
     stats_.in_flight_at_end = line_->in_flight() - markers_held;
@@ -158,7 +160,7 @@ class DirectionChannel {
                  static_cast<unsigned long long>(st.publication), prm_.raw_topic.c_str(),
                  st.alive ? "matched" : "lost (unmatched or not alive)",
                  synthesised ? "; it was the locked stream: end-of-stream marker synthesised, in-band" : "");
-    if (synthesised) cv_.notify_one();
+    if (synthesised) release_.wake();
   }
 
   // Caller holds mu_. Queues the locked stream's end marker behind everything held.
@@ -188,7 +190,7 @@ class DirectionChannel {
       if (Traits::flags(m) & teleop_msgs_FLAG_END_OF_STREAM) {
         queue_end(m.seq, m.source_stamp_ns, m.t_exp, t_arrival, false);
         lk.unlock();
-        cv_.notify_one();
+        release_.wake();
         return;
       }
       ++stats_.received;
@@ -257,7 +259,7 @@ class DirectionChannel {
         }
       }
     }
-    if (notify) cv_.notify_one();
+    if (notify) release_.wake();
     if (log_lost) log_.add(rec);
   }
 
@@ -279,60 +281,55 @@ class DirectionChannel {
       if (stats_.end_release_t.size() < RawWriterLock::kMaxEvents) stats_.end_release_t.push_back(t_release);
       return;
     }
-    stats_.release_error.add(t_release - e.due);
+    const double err = t_release - e.due;
+    stats_.release_error.add_s(err);
+    if (err > stats_.period_s) ++stats_.release_late;
     log_.add(DelayRecord{prm_.dir, true, e.seq, exp_time(pool_->stamp(s), prm_.start_ns), e.t_arrival, e.due,
                          t_release, e.requested, pool_->t_exp(s)});
   }
 
-  void release_loop() {
-    prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);  // wake within ~us of the deadline, not 50 us later
-    std::vector<Entry> batch;
-    batch.reserve(1024);
-    Msg out{};
+  // ReleaseThread: the earliest due time held.
+  std::optional<double> next_due() {
+    std::lock_guard<std::mutex> lk(mu_);
+    return line_->next_due();
+  }
+
+  // ReleaseThread: publish every sample due by `now`, in due order; returns the count. batch_ is
+  // reserved for kMaxBatch (it grows, once, only after a stall longer than that).
+  std::size_t release_due(double now) {
     std::unique_lock<std::mutex> lk(mu_);
-    while (!stop_) {
-      const std::optional<double> next = line_->next_due();
-      if (!next) {
-        cv_.wait(lk);
-        continue;
-      }
-      const double now = exp_time(realtime_ns(), prm_.start_ns);
-      if (now < *next) {
-        const auto deadline = std::chrono::system_clock::time_point(
-            std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                std::chrono::nanoseconds(realtime_of(*next, prm_.start_ns))));
-        cv_.wait_until(lk, deadline);
-        continue;
-      }
-      batch.clear();
-      line_->release_due(now, [&](const Entry& e) { batch.push_back(e); });
-      std::unique_lock<std::mutex> wl(wmu_);  // before mu_ is released: writes stay in release order
-      lk.unlock();  // the slots of `batch` are ours until released below
-      for (const Entry& e : batch) publish(e, out);
-      wl.unlock();
-      lk.lock();
-      for (const Entry& e : batch) pool_->release(e.payload);
-    }
+    batch_.clear();
+    line_->release_due(now, [&](const Entry& e) { batch_.push_back(e); });
+    if (batch_.empty()) return 0;
+    std::unique_lock<std::mutex> wl(wmu_);  // before mu_ is released: writes stay in release order
+    lk.unlock();  // the slots of batch_ are ours until released below
+    for (const Entry& e : batch_) publish(e, out_);
+    wl.unlock();
+    lk.lock();
+    for (const Entry& e : batch_) pool_->release(e.payload);
+    return batch_.size();
   }
 
   const DirectionParams prm_;
   DelayLog& log_;
+  ReleaseThread& release_;
   dds::Topic<Msg> raw_topic_, delayed_topic_;
   dds::Writer<Msg> writer_;
-  std::mutex mu_;   // guards line_, pool_ free list, stats_ counters written by on_sample, stop_
+  std::mutex mu_;   // guards line_, pool_ free list, stats_ counters written by on_sample
   std::mutex wmu_;  // guards writer_, fast_out_, stats_.release_error/write_errors/ends_released/end_release_t; after mu_
   Msg fast_out_{};  // the listener's fast-path message buffer
-  std::condition_variable cv_;
+  Msg out_{};       // the release thread's message buffer
+  static constexpr std::size_t kMaxBatch = 1024;
+  std::vector<Entry> batch_;  // the release thread's; reserved kMaxBatch
   std::unique_ptr<DelayLine<std::uint32_t>> line_;
   std::unique_ptr<SlotPool> pool_;
   DirectionStats stats_;  // release_error and write_errors: under wmu_
   RawWriterLock lock_;    // under mu_
-  bool stop_ = false, has_last_ = false;
+  bool has_last_ = false;
   double last_t_key_ = 0.0, last_t_exp_ = 0.0;  // last_*: the locked stream's last sample
   std::uint64_t last_seq_ = 0;
   std::uint64_t slot_overflow_ = 0;   // samples dropped with no free slot (under mu_)
   std::uint32_t delayed_readers_ = 0;  // poll_matches() only
-  std::thread thread_;
   std::optional<dds::Reader<Msg>> reader_;  // declared last: destroyed (listener removed) first
 };
 

@@ -6,8 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "release_stats.hpp"
 #include "teleop/delay/loss_model.hpp"
+#include "teleop/runtime/us_histogram.hpp"
+#include "teleop/util/running_stats.hpp"
 
 namespace teleop::shaper {
 
@@ -36,8 +37,10 @@ struct DirectionStats {
   nlohmann::ordered_json stream;        ///< RawWriterLock::to_json(): locks, ends, events
   std::size_t capacity = 0;             ///< samples that may be in flight at once
   double max_delay_s = 0.0;             ///< the delay process's bound
-  RunningStat requested;                ///< T(t_send) of every received sample (s)
-  LatencyHistogram release_error;       ///< release - due
+  RunningStats requested;               ///< T(t_send) of every received sample (s)
+  double period_s = 1e-3;               ///< 1 / run.rate_hz: a release later than this is late
+  runtime::UsHistogram release_error;   ///< release - due (the one histogram kit, runtime/)
+  std::uint64_t release_late = 0;       ///< releases more than one period after their due time
 };
 
 }  // namespace teleop::shaper

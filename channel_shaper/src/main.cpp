@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
   app.add_option("--grace", opt.grace_s, "keep running this long after start + duration (s)")
       ->check(teleop::cli::number_in(0.0, 3600.0))
       ->capture_default_str();
+  app.add_option("--rt-priority", opt.rt_priority, "SCHED_FIFO priority of the release thread (0: normal)")
+      ->transform(teleop::cli::integer_in(0, 98))
+      ->capture_default_str();
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
   app.add_flag("--join", opt.join,
                "join a running experiment (a restart): --start-at-ns may lie in the past; the channel relays "

@@ -13,6 +13,7 @@
 #include "delay_log.hpp"
 #include "direction_channel.hpp"
 #include "process_usage.hpp"
+#include "release_thread.hpp"
 #include "teleop/util/seed.hpp"
 #include "shaper_clock.hpp"
 #include "summary.hpp"
@@ -89,10 +90,16 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
   bwd.width = Bwd::kMaxCount;
 
   DirectionStats fwd_stats, bwd_stats;
+  nlohmann::ordered_json release_json;
   {
     const dds::Participant participant = node::open_participant(cfg, "shaper");
-    DirectionChannel<Fwd> forward(participant, fwd, log);
-    DirectionChannel<Bwd> backward(participant, bwd, log);
+    ReleaseThread release(start_ns);  // one thread releases both directions
+    DirectionChannel<Fwd> forward(participant, fwd, log, release);
+    DirectionChannel<Bwd> backward(participant, bwd, log, release);
+    release.start(opt.rt_priority);
+    if (opt.rt_priority > 0 && !release.rt_granted())
+      std::fprintf(stderr, "channel_shaper: warning: SCHED_FIFO priority %d not granted to the release thread (%s); "
+                   "running with normal priority\n", opt.rt_priority, release.rt_error().c_str());
 
     const std::int64_t deadline_ns =
         start_ns + static_cast<std::int64_t>(std::llround((duration_s + opt.grace_s) * 1e9));
@@ -115,8 +122,12 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
       backward.poll_matches();
       std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(left, 20'000'000)));
     }
-    forward.stop();
-    backward.stop();
+    forward.stop_receiving();
+    backward.stop_receiving();
+    release.stop();
+    forward.finish();
+    backward.finish();
+    release_json = release.to_json();
     fwd_stats = forward.stats();
     bwd_stats = backward.stats();
   }  // channels, then the participant, are deleted here: peers see us leave at once
@@ -126,7 +137,7 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
   run.csv_dropped = log.dropped();
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   write_json_file((fs::path(opt.out_dir) / "summary.json").string(),
-                  summary_json(run, fwd_stats, bwd_stats, read_process_usage()));
+                  summary_json(run, fwd_stats, bwd_stats, read_process_usage(), release_json));
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ struct ShaperOptions {
   std::string dds_config;                ///< XML file; default: CYCLONEDDS_URI as set
   double grace_s = 1.0;                  ///< keep releasing this long after start + duration
   bool join = false;                     ///< --join: the start may lie in the past (a restart mid-run)
+  int rt_priority = 0;                   ///< --rt-priority: SCHED_FIFO priority of the release thread (0: normal)
 };
 
 /// `prefix/suffix`, validated (the DDS layer's one definition).

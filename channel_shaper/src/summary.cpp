@@ -15,7 +15,7 @@ nlohmann::ordered_json stream_json(const DirectionStats& s) {
 }
 
 nlohmann::ordered_json direction_json(const DirectionStats& s) {
-  const LatencyHistogram& h = s.release_error;
+  const runtime::UsHistogram& h = s.release_error;
   nlohmann::ordered_json j = {
       {"received", s.received},
       {"released", s.released},
@@ -35,21 +35,25 @@ nlohmann::ordered_json direction_json(const DirectionStats& s) {
       {"stream", stream_json(s)},
       {"capacity", s.capacity},
       {"max_delay_s", s.max_delay_s},
-      {"requested_delay_s", {{"mean", s.requested.mean()}, {"max", s.requested.max}}},
+      {"requested_delay_s", {{"mean", s.requested.count() ? s.requested.mean() : 0.0},
+                             {"max", s.requested.count() ? s.requested.max() : 0.0}}},
       {"release_error_us",
        {{"count", h.count()},
         {"median", h.quantile_us(0.5)},
         {"p99", h.quantile_us(0.99)},
         {"max", h.max_us()},
         {"mean", h.mean_us()},
-        {"negative", h.negatives()}}},
+        {"negative", h.negatives()},
+        {"late", s.release_late},  // more than one period (1 / run.rate_hz) after due
+        {"late_threshold_us", 1e6 * s.period_s},
+        {"histogram", h.log_bins_json()}}},
   };
   if (s.loss_model == LossModelKind::kGilbertElliott) j["bad_state_fraction"] = s.bad_state_fraction;
   return j;
 }
 
 nlohmann::ordered_json summary_json(const RunInfo& run, const DirectionStats& fwd, const DirectionStats& bwd,
-                            const ProcessUsage& usage) {
+                                    const ProcessUsage& usage, const nlohmann::ordered_json& release) {
   return {
       {"config_file", run.config_file},
       {"out_dir", run.out_dir},
@@ -65,6 +69,7 @@ nlohmann::ordered_json summary_json(const RunInfo& run, const DirectionStats& fw
       {"csv", {{"records", run.csv_records}, {"dropped", run.csv_dropped}}},
       {"fwd", direction_json(fwd)},
       {"bwd", direction_json(bwd)},
+      {"release_thread", release},
       {"process",
        {{"vm_hwm_kb", usage.vm_hwm_kb},
         {"vm_rss_kb", usage.vm_rss_kb},

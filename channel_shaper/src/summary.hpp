@@ -24,8 +24,9 @@ struct RunInfo {
 nlohmann::ordered_json direction_json(const DirectionStats& s);
 /// The "stream" part of a direction: locked writers, ends received / synthesised / released.
 nlohmann::ordered_json stream_json(const DirectionStats& s);
+/// release: ReleaseThread::to_json() (the release path's counters and timing).
 nlohmann::ordered_json summary_json(const RunInfo& run, const DirectionStats& fwd, const DirectionStats& bwd,
-                            const ProcessUsage& usage);
+                                    const ProcessUsage& usage, const nlohmann::ordered_json& release);
 /// Writes `j` (pretty) to `path`; throws std::runtime_error on failure.
 void write_json_file(const std::string& path, const nlohmann::ordered_json& j);
 

@@ -25,6 +25,7 @@ FixedRateLoop::FixedRateLoop(std::int64_t start_mono_ns, double rate_hz, MissedT
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz) || rate_hz > 1e6)
     throw std::invalid_argument("FixedRateLoop: rate_hz must be in (0, 1e6], got " + std::to_string(rate_hz));
   period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
+  stats_.set_nominal_ns(period_ns_);
 }
 
 std::int64_t FixedRateLoop::deadline_of(std::uint64_t k) const {
@@ -85,6 +86,13 @@ void FixedRateLoop::end_tick() {
   if (end > deadline_of(current_.k + 1)) ++overruns_;
 }
 
+nlohmann::json FixedRateLoop::period_error_json() const {
+  nlohmann::json j = PeriodStats::summary_json(stats_.period_error(), true);
+  j["late_ticks"] = late_;  // ticks started more than one period after their deadline
+  j["late_fraction"] = ticks_ ? static_cast<double>(late_) / static_cast<double>(ticks_) : 0.0;
+  return j;
+}
+
 nlohmann::json FixedRateLoop::timing_json() const {
   return {{"rate_hz", rate_hz_},
           {"policy", to_string(policy_)},
@@ -95,6 +103,7 @@ nlohmann::json FixedRateLoop::timing_json() const {
           {"skipped", skipped_},
           {"stalls_over_10ms", stats_.stalls()},
           {"period_us", PeriodStats::summary_json(stats_.period())},
+          {"period_error_us", period_error_json()},
           {"lateness_us", PeriodStats::summary_json(stats_.lateness())},
           {"work_us", PeriodStats::summary_json(stats_.work())}};
 }

@@ -15,6 +15,22 @@ int UsHistogram::bin_of(std::int64_t ns) {
   return kFineBins + kCoarseBins;
 }
 
+int UsHistogram::log_bin_of(std::int64_t ns) {
+  if (ns < 1000) return 0;                       // below 1 us
+  if (ns >= 1'000'000'000LL) return kLogBins - 1;  // 1 s and above
+  int b = 1 + static_cast<int>(std::floor(kLogPerDecade * std::log10(1e-3 * static_cast<double>(ns))));
+  // log10 rounding at an exact edge: keep the value inside [edge(b), edge(b+1)).
+  const double us = 1e-3 * static_cast<double>(ns);
+  if (b > 1 && us < log_edge_us(b)) --b;
+  if (b < kLogBins - 2 && us >= log_edge_us(b + 1)) ++b;
+  return std::clamp(b, 1, kLogBins - 2);
+}
+
+double UsHistogram::log_edge_us(int b) {
+  if (b <= 0) return 0.0;
+  return std::pow(10.0, static_cast<double>(b - 1) / kLogPerDecade);
+}
+
 double UsHistogram::upper_edge_us(int bin) {
   if (bin < kFineBins) return bin + 1.0;
   return kFineBins + 100.0 * (bin - kFineBins + 1);
@@ -26,10 +42,19 @@ void UsHistogram::add_ns(std::int64_t ns) {
     ns = 0;
   }
   ++bins_[static_cast<std::size_t>(bin_of(ns))];
+  ++log_bins_[static_cast<std::size_t>(log_bin_of(ns))];
   if (count_ == 0 || ns > max_ns_) max_ns_ = ns;
   if (count_ == 0 || ns < min_ns_) min_ns_ = ns;
   ++count_;
   sum_us_ += 1e-3 * static_cast<double>(ns);
+}
+
+void UsHistogram::add_s(double seconds) {
+  if (!(seconds >= 0.0)) {  // negative or NaN
+    add_ns(-1);
+    return;
+  }
+  add_ns(static_cast<std::int64_t>(std::llround(std::min(seconds, 9e9) * 1e9)));
 }
 
 double UsHistogram::mean_us() const { return count_ ? sum_us_ / static_cast<double>(count_) : 0.0; }
@@ -47,6 +72,15 @@ double UsHistogram::quantile_us(double q) const {
     }
   }
   return max_us();
+}
+
+nlohmann::json UsHistogram::log_bins_json() const {
+  nlohmann::json edges = nlohmann::json::array(), counts = nlohmann::json::array();
+  for (int b = 0; b < kLogBins; ++b) {
+    edges.push_back(std::round(log_edge_us(b) * 1000.0) / 1000.0);
+    counts.push_back(log_bins_[static_cast<std::size_t>(b)]);
+  }
+  return {{"edges_us", edges}, {"counts", counts}};
 }
 
 }  // namespace teleop::runtime

@@ -1,4 +1,4 @@
-// Pure parts of channel_shaper: latency histogram, slot pool, streamed CSV log, seeds, names.
+// Pure parts of channel_shaper: slot pool, streamed CSV log, seeds, names.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +13,6 @@
 
 #include "delay_log.hpp"
 #include "direction_channel.hpp"
-#include "release_stats.hpp"
 #include "teleop/util/seed.hpp"
 #include "shaper.hpp"
 #include "slot_pool.hpp"
@@ -22,43 +21,6 @@ using namespace teleop::shaper;
 using teleop::derive_seed;
 using teleop::SeedStream;
 using teleop::delay_line_capacity;
-
-TEST(LatencyHistogram, QuantilesBracketExactOrderStatistics) {
-  std::mt19937_64 rng(3);
-  std::exponential_distribution<double> d(1.0 / 300e-6);  // mean 300 us, tail into the coarse bins
-  std::vector<double> xs;
-  LatencyHistogram h;
-  for (int i = 0; i < 20000; ++i) {
-    const double x = d(rng);
-    xs.push_back(x);
-    h.add(x);
-  }
-  std::sort(xs.begin(), xs.end());
-  for (double q : {0.5, 0.9, 0.99, 0.999}) {
-    const double exact_us = xs[static_cast<std::size_t>(std::ceil(q * xs.size())) - 1] * 1e6;
-    const double got = h.quantile_us(q);
-    const double resolution = exact_us < 10000.0 ? 1.0 : 100.0;
-    EXPECT_GE(got, exact_us - 1e-9) << q;  // upper bin edge
-    EXPECT_LE(got, exact_us + resolution) << q;
-  }
-  EXPECT_NEAR(h.max_us(), xs.back() * 1e6, 1e-6);
-  double sum = 0;
-  for (double x : xs) sum += x;
-  EXPECT_NEAR(h.mean_us(), sum / xs.size() * 1e6, 1e-6);
-  EXPECT_EQ(h.count(), xs.size());
-}
-
-TEST(LatencyHistogram, NegativeAndHugeValuesAreCountedNotLost) {
-  LatencyHistogram h;
-  h.add(-1e-3);
-  h.add(5.0);  // beyond the 1 s range: last bin, exact max kept
-  EXPECT_EQ(h.negatives(), 1u);
-  EXPECT_EQ(h.count(), 2u);
-  EXPECT_DOUBLE_EQ(h.max_us(), 5e6);
-  EXPECT_DOUBLE_EQ(h.quantile_us(1.0), 5e6);
-  EXPECT_LE(h.quantile_us(0.5), 1.0);
-  EXPECT_EQ(LatencyHistogram().quantile_us(0.5), 0.0);
-}
 
 TEST(SlotPool, HandsOutEachSlotOnceUntilReleased) {
   SlotPool p(100, 3);

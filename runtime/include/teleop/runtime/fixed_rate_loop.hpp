@@ -57,6 +57,9 @@ class FixedRateLoop {
   const PeriodStats& stats() const { return stats_; }
   /// Counters and histograms as the summary's "timing" section (us).
   nlohmann::json timing_json() const;
+  /// |period - nominal| (median, p99, p99_9, max, mean, count, log-spaced histogram) with the
+  /// late ticks (started > 1 period after their deadline) and their fraction of the ticks.
+  nlohmann::json period_error_json() const;
 
  private:
   std::int64_t start_ns_;
