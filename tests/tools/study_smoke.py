@@ -4,6 +4,7 @@ and --jobs 2 giving identical metrics, and a report that holds every claim id. N
 
 import csv
 import json
+import math
 import os
 import shutil
 import struct
@@ -19,7 +20,7 @@ REPO = os.path.dirname(os.path.dirname(HERE))
 STUDY = os.path.join(REPO, "tools", "teleop_study")
 REPORT = os.path.join(REPO, "tools", "make_reproduction_report")
 CLAIMS = os.path.join(REPO, "tools", "teleop_study_lib", "claims.yaml")
-STUDIES = ("ch4", "ch5.1", "ch5.2", "ch5.3", "ch6", "contact")
+STUDIES = ("ch4", "ch5.1", "ch5.2", "ch5.3", "ch6", "contact", "rate")
 STATUSES = {"ok", "diverged", "safe stop", "not available"}
 
 
@@ -111,6 +112,19 @@ class StudySmoke(unittest.TestCase):
         self.assertTrue(logs)
         for key, variants in logs.items():
             self.assertEqual(len(variants), 1, f"{key}: controllers ran on different traces")
+
+    def test_rate_study_runs_each_setting_at_its_rate(self):
+        with open(os.path.join(self.out2, "rate", "metrics.csv"), newline="") as handle:
+            rows = list(csv.DictReader(handle))
+        self.assertEqual(sorted({r["case"] for r in rows}), ["case1", "delay200"])
+        for row in rows:
+            self.assertEqual(row["status"], "ok", row["setting"])
+            wanted = float(row["setting"].split("_")[-1][:-2])  # case1_10000hz -> 10000
+            self.assertEqual(float(row["rate_hz"]), wanted, row["setting"])  # the summary's rate, not the label's
+            for key in ("theta_m_drift", "theta_s_drift", "theta_m_error", "theta_s_error", "e_ps_rms_norm"):
+                self.assertTrue(math.isfinite(float(row[key])) and float(row[key]) >= 0.0, f"{row['setting']} {key}")
+        with open(os.path.join(self.out2, "rate", "table.md")) as handle:
+            self.assertIn("What the rate buys", handle.read())
 
     def test_report_holds_every_claim(self):
         doc = os.path.join(self.tmp, "doc", "REPRODUCTION.md")

@@ -63,6 +63,8 @@ def settings_of(study, study_dir, durations):
     if study == "ch6":
         duration, _ = durations.of("ch6")
         return studies.ch6(durations, record_ch6_traces(os.path.join(study_dir, "traces"), duration))
+    if study == "rate":
+        return studies.rate(durations)
     return studies.contact(durations)
 
 

@@ -11,6 +11,7 @@ import numpy as np
 from plot_run_lib.run_data import RunData, RunDataError
 
 from . import metrics as m
+from .rate import rate_metrics
 from .studies import CONTACT_Q
 
 RANGE_SIGNALS = ("q_d", "q_m", "q_s", "e_ps", "tau_ext", "tau_ext_hat")
@@ -178,4 +179,7 @@ def evaluate(setting, run_dir, code):
     delay_metrics(out, summary)
     if setting.case == "contact":
         contact_metrics(out, run, CONTACT_Q)
+    if setting.study == "rate":
+        rate_metrics(out, run, setting.window_s)
+        out["rate_hz"] = float(summary.get("rate_hz", NAN)) if summary else NAN  # the rate teleop_sim really ran
     return out

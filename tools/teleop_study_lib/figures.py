@@ -12,6 +12,7 @@ from plot_run_lib.run_data import RunData, RunDataError
 import matplotlib.pyplot as plt  # noqa: E402
 
 from . import metrics as m
+from .rate import rate_figure
 from .studies import CONTACT_Q
 
 DPI = 90
@@ -116,7 +117,11 @@ def study_figures(study, study_dir, settings, codes, fig_dir):
         if selected and overlay(selected, label_of, spec, title, path, ncols):
             written.append(path)
 
-    if study == "ch4":
+    if study == "rate":  # metric against the rate, not an overlay in time
+        path = os.path.join(fig_dir, "rate_drift_tracking.png")
+        if rate_figure(study_dir, path):
+            written.append(path)
+    elif study == "ch4":
         emit("ch4_cases_tracking_errors", [r for r in runs if r[0].group == "cases"], lambda s: s.value, ERR_PANELS,
              "Chapter 4: Case 1 and Case 2, squared tracking errors")
         emit("ch4_printed_forms_e_ps", [r for r in runs if r[0].group == "printed"] +

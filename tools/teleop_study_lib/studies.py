@@ -2,6 +2,7 @@
 (digest §8), the §5.2 mismatch, the §5.3 200 s delay, the chapter-6 controllers on recorded delay
 traces, the contact profile). Full durations reproduce the thesis; --quick shortens every run."""
 
+from .rate import RATES_HZ, TELEMETRY_HZ
 from .settings import Setting
 
 CASE1 = "config/case1_sine.yaml"
@@ -11,12 +12,14 @@ DELAY200 = "config/delay200.yaml"
 
 CONTROLLERS = ("arc", "wave", "hashemzadeh", "tdpa")  # controller.type (issue 7)
 VARIANTS = CONTROLLERS + ("wave@linear",)  # wave variables on the linear plants J qddot + B qdot = tau (6.8), (6.9)
-STUDIES = ("ch4", "ch5.1", "ch5.2", "ch5.3", "ch6", "contact")
+STUDIES = ("ch4", "ch5.1", "ch5.2", "ch5.3", "ch6", "contact", "rate")
 
 # (full duration, full final window) per study; K_hat needs ~300 s to reach 100 (digest §7).
 FULL = {"ch4": (300.0, 20.0), "printed": (60.0, 20.0), "ch5.1": (120.0, 20.0), "ch5.2": (300.0, 20.0),
-        "ch5.3": (600.0, 100.0), "ch6": (120.0, 20.0), "contact": (60.0, 20.0)}
-QUICK = {"ch4": 6.0, "printed": 3.0, "ch5.1": 6.0, "ch5.2": 6.0, "ch5.3": 10.0, "ch6": 6.0, "contact": 6.0}
+        "ch5.3": (600.0, 100.0), "ch6": (120.0, 20.0), "contact": (60.0, 20.0), "rate": (120.0, 20.0),
+        "rate200": (600.0, 100.0)}
+QUICK = {"ch4": 6.0, "printed": 3.0, "ch5.1": 6.0, "ch5.2": 6.0, "ch5.3": 10.0, "ch6": 6.0, "contact": 6.0,
+         "rate": 4.0, "rate200": 4.0}
 
 GAMMA_SWEEP = (0.5, 2.0, 200.0)                 # §5.1.1 (5.4)
 K_SWEEP = (0.02, 0.1, 0.2, 0.5, 2.0)            # §5.1.2 (5.10)
@@ -163,4 +166,16 @@ def contact(dur):
                        sets=CONTACT_SETS + CONTACT_PRIOR0 + channel_sets(CONTACT_DELAYS["const_0.5s"]), group="arc",
                        value="const_0.5s, theta_ext_hat(0) = 0", controller="arc", case="contact",
                        delay="const_0.5s_prior0"))
+    return out
+
+
+def rate(dur):
+    """Case 1 and the 200 s-delay case (smooth T(t), config/delay200.yaml) at every rate of RATES_HZ."""
+    out = []
+    for case, config, kind, delay in (("case1", CASE1, "rate", "uniform_2"), ("delay200", DELAY200, "rate200", "smooth_200")):
+        d, w = dur.of(kind)
+        for hz in RATES_HZ:
+            out.append(Setting("rate", f"{case}_{hz}hz", config, d, w, group=case, value=f"{hz / 1000:g} kHz",
+                               case=case, delay=delay,
+                               sets=[f"run.rate_hz={hz}", f"run.telemetry_rate_hz={TELEMETRY_HZ}"]))
     return out
