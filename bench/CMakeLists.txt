@@ -13,3 +13,8 @@ endif()
 if(TELEOP_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
   add_subdirectory(dds)
 endif()
+# shaper_fill: the shaper's memory with full delay lines, in-process (no DDS traffic, not a test).
+if(TARGET channel_shaper_lib)
+  add_executable(shaper_fill shaper_fill.cpp)
+  target_link_libraries(shaper_fill PRIVATE channel_shaper_lib teleop_cli)
+endif()

@@ -31,6 +31,7 @@
 
 #include "delay_log.hpp"
 #include "direction_stats.hpp"
+#include "held_sample_memory.hpp"
 #include "raw_writer_lock.hpp"
 #include "release_thread.hpp"
 #include "shaper_clock.hpp"
@@ -86,12 +87,15 @@ class DirectionChannel {
                                   std::to_string(Traits::kMaxCount) + "]");
     auto process = make_delay_process(prm.process, prm.delay_seed);
     stats_.max_delay_s = process->max_delay();
-    stats_.capacity = delay_line_capacity(prm.rate_hz, stats_.max_delay_s);
-    line_ = std::make_unique<DelayLine<std::uint32_t>>(
-        std::move(process), make_loss_model(prm.process, prm.loss_seed), stats_.capacity);
+    stats_.memory = HeldSampleMemory::plan(prm.rate_hz, stats_.max_delay_s, static_cast<std::uint32_t>(Traits::kValues));
+    stats_.capacity = stats_.memory.capacity;
+    HeldSamples held = allocate_held_samples(stats_.memory, std::move(process),  // refused now, not part-way
+                                             make_loss_model(prm.process, prm.loss_seed), to_string(prm.dir),
+                                             prm.rate_hz, stats_.max_delay_s);
+    line_ = std::move(held.line);
+    pool_ = std::move(held.pool);
     stats_.loss_model = prm.process.loss_model;
     stats_.period_s = 1.0 / prm.rate_hz;
-    pool_ = std::make_unique<SlotPool>(stats_.capacity + kMarkerSlots, static_cast<std::uint32_t>(Traits::kValues));
     stats_.end_release_t.reserve(RawWriterLock::kMaxEvents);  // the release thread never allocates for it
     batch_.reserve(kMaxBatch);
     release.add({[this] { return next_due(); }, [this](double now) { return release_due(now); }});
@@ -142,7 +146,7 @@ class DirectionChannel {
   std::uint32_t delayed_matched() const { return writer_.matched_count(); }
 
  private:
-  static constexpr std::uint32_t kMarkerSlots = 16;  ///< pool slots beyond the line's capacity, for markers
+  static constexpr std::uint32_t kMarkerSlots = HeldSampleMemory::kMarkerSlots;
 
   // Cyclone thread: a raw writer matched or was lost. Its delivered samples came first (Reader).
   void on_writer(const dds::WriterStatus& st) {

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "held_sample_memory.hpp"
 #include "teleop/delay/loss_model.hpp"
 #include "teleop/runtime/us_histogram.hpp"
 #include "teleop/util/running_stats.hpp"
@@ -36,6 +37,7 @@ struct DirectionStats {
   std::vector<double> end_release_t;    ///< when each marker was written (s), the first 256
   nlohmann::ordered_json stream;        ///< RawWriterLock::to_json(): locks, ends, events
   std::size_t capacity = 0;             ///< samples that may be in flight at once
+  HeldSampleMemory memory;              ///< bytes per held sample, reserved at start
   double max_delay_s = 0.0;             ///< the delay process's bound
   RunningStats requested;               ///< T(t_send) of every received sample (s)
   double period_s = 1e-3;               ///< 1 / run.rate_hz: a release later than this is late

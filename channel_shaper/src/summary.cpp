@@ -34,6 +34,7 @@ nlohmann::ordered_json direction_json(const DirectionStats& s) {
       {"writers", {{"matched", s.writers_matched}, {"lost", s.writers_lost}}},
       {"stream", stream_json(s)},
       {"capacity", s.capacity},
+      {"memory", s.memory.to_json()},
       {"max_delay_s", s.max_delay_s},
       {"requested_delay_s", {{"mean", s.requested.count() ? s.requested.mean() : 0.0},
                              {"max", s.requested.count() ? s.requested.max() : 0.0}}},
