@@ -4,13 +4,13 @@
 # invocation, channel_shaper + slave_node + master_node (launch_scripts/run.sh, simulated arms) at
 # that rate; then one row per rate: period, late ticks per node and their ratio to the bare loop's
 # (target <= 1.5), CPU per process, the shaper's release error (bench/lib/rates_table.py).
-# Usage: bench/rates.sh [--rates 1000,2000,4000,10000] [--duration S] [--rt-priority P]
+# Usage: bench/rates.sh [--rates 1000,2000,4000,10000] [--duration S] [--rt-priority P[,P...]]
 #                       [--build-dir DIR] [--domain N] [--out DIR]
 #   --rates        comma-separated Hz, each 1..10000 (the nodes' limit, config_limits kMaxNodeRateHz)
 #   --duration     seconds per measurement, bare loop and run alike (default 20)
-#   --rt-priority  SCHED_FIFO priority for the bare loop and every process (default 0: normal)
+#   --rt-priority  SCHED_FIFO priorities for the bare loop and every process, e.g. 0,40 (0: normal; default 0)
 #   --domain       DDS domain id for the runs (default 0)
-#   --out          folder for DIR/<rate>/ (run folders) and DIR/bare_<rate>.json (default runs/rates-<timestamp>)
+#   --out          folder for DIR/p<prio>/<rate>/ (run folders) and DIR/p<prio>/bare_<rate>.json (default runs/rates-<timestamp>)
 # The binaries must be built (launch_scripts/build.sh). Exit status: 0 if every bare loop and run
 # succeeded; 1 on a usage error; 2 if a measurement failed (the rows measured are still printed).
 set -euo pipefail
@@ -48,7 +48,11 @@ for r in "${RATE_LIST[@]}"; do
 done
 [[ "${DURATION}" =~ ^[0-9]+([.][0-9]+)?$ ]] && awk -v d="${DURATION}" 'BEGIN{exit !(d > 0)}' ||
   die "--duration must be a positive number of seconds, got '${DURATION}'"
-[[ "${RT_PRIORITY}" =~ ^[0-9]+$ && ${RT_PRIORITY} -le 98 ]] || die "--rt-priority must be 0..98, got '${RT_PRIORITY}'"
+[[ "${RT_PRIORITY}" =~ ^[0-9]+(,[0-9]+)*$ ]] || die "--rt-priority must be comma-separated 0..98, got '${RT_PRIORITY}'"
+IFS=, read -r -a PRIO_LIST <<< "${RT_PRIORITY}"
+for p in "${PRIO_LIST[@]}"; do
+  [[ $((10#$p)) -le 98 ]] || die "--rt-priority: ${p} is outside 0..98"
+done
 [[ "${DOMAIN}" =~ ^[0-9]+$ && ${DOMAIN} -le 232 ]] || die "--domain must be 0..232, got '${DOMAIN}'"
 BARE="${BUILD_DIR}/bench/bare_loop"
 [[ -x "${BARE}" ]] || { echo "rates.sh: ${BARE} not found: build first (launch_scripts/build.sh)" >&2; exit 2; }
@@ -60,21 +64,25 @@ echo "rates.sh: ${RATES} Hz, ${DURATION} s each, rt-priority ${RT_PRIORITY}, dom
      "load average $(cut -d' ' -f1-3 /proc/loadavg) at the start; ${OUT}"
 status=0
 ROWS=()
-for r in "${RATE_LIST[@]}"; do
-  echo "rates.sh: ${r} Hz: bare loop" >&2
-  if ! "${BARE}" --rate "${r}" --duration "${DURATION}" --rt-priority "${RT_PRIORITY}" --json > "${OUT}/bare_${r}.json"; then
-    echo "rates.sh: ${r} Hz: bare_loop failed" >&2; status=2; continue
-  fi
-  echo "rates.sh: ${r} Hz: three processes (log ${OUT}/${r}.run.log)" >&2
-  rc=0
-  "${REPO_ROOT}/launch_scripts/run.sh" --no-build --no-plot --build-dir "${BUILD_DIR}" --rt-priority "${RT_PRIORITY}" \
-    --set "run.rate_hz=${r}" --set run.telemetry_rate_hz=100 --set "run.duration_s=${DURATION}" \
-    --set "run.window_s=${WINDOW}" --set "dds.domain=${DOMAIN}" --out "${OUT}/${r}" > "${OUT}/${r}.run.log" 2>&1 || rc=$?
-  if [[ ! -f "${OUT}/${r}/summary.json" ]]; then
-    echo "rates.sh: ${r} Hz: run.sh failed (status ${rc}), no summary; see ${OUT}/${r}.run.log" >&2; status=2; continue
-  fi
-  [[ ${rc} -eq 0 ]] || { echo "rates.sh: ${r} Hz: run.sh status ${rc} (row printed; see ${OUT}/${r}.run.log)" >&2; status=2; }
-  ROWS+=("${OUT}/bare_${r}.json" "${OUT}/${r}/summary.json")
+for p in "${PRIO_LIST[@]}"; do
+  mkdir -p -- "${OUT}/p${p}"
+  for r in "${RATE_LIST[@]}"; do
+    dir="${OUT}/p${p}"
+    echo "rates.sh: ${r} Hz, rt-priority ${p}: bare loop" >&2
+    if ! "${BARE}" --rate "${r}" --duration "${DURATION}" --rt-priority "${p}" --json > "${dir}/bare_${r}.json"; then
+      echo "rates.sh: ${r} Hz, rt-priority ${p}: bare_loop failed" >&2; status=2; continue
+    fi
+    echo "rates.sh: ${r} Hz, rt-priority ${p}: three processes (log ${dir}/${r}.run.log)" >&2
+    rc=0
+    "${REPO_ROOT}/launch_scripts/run.sh" --no-build --no-plot --build-dir "${BUILD_DIR}" --rt-priority "${p}" \
+      --set "run.rate_hz=${r}" --set run.telemetry_rate_hz=100 --set "run.duration_s=${DURATION}" \
+      --set "run.window_s=${WINDOW}" --set "dds.domain=${DOMAIN}" --out "${dir}/${r}" > "${dir}/${r}.run.log" 2>&1 || rc=$?
+    if [[ ! -f "${dir}/${r}/summary.json" ]]; then
+      echo "rates.sh: ${r} Hz: run.sh failed (status ${rc}), no summary; see ${dir}/${r}.run.log" >&2; status=2; continue
+    fi
+    [[ ${rc} -eq 0 ]] || { echo "rates.sh: ${r} Hz: run.sh status ${rc} (row printed; see ${dir}/${r}.run.log)" >&2; status=2; }
+    ROWS+=("${dir}/bare_${r}.json" "${dir}/${r}/summary.json")
+  done
 done
 echo "load average $(cut -d' ' -f1-3 /proc/loadavg) at the end"
 [[ ${#ROWS[@]} -eq 0 ]] || /usr/bin/python3 "${SCRIPT_DIR}/lib/rates_table.py" "${ROWS[@]}"

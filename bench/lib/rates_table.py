@@ -1,10 +1,11 @@
-"""The table of bench/rates.sh: one row per rate from bare_loop's --json and the run's merged summary.json.
+"""The table of bench/rates.sh: one row per (priority, rate) from bare_loop's --json and the run's merged summary.json.
 
 Usage: rates_table.py BARE_JSON SUMMARY_JSON [BARE_JSON SUMMARY_JSON ...]
 Late ticks are ticks started more than one period after their deadline, the same definition in the
 bare loop (late_ticks) and the nodes (timing.late_wakeups); "x bare" is the node's late fraction over
-the bare loop's (target <= 1.5). The nodes record the period itself (timing.period_us), the bare loop
-the period error |period - 1/rate| (period_error_us).
+the bare loop's (target <= 1.5). Period error is |period - 1/rate| (period_error_us) in both: the
+same FixedRateLoop statistics. The shaper's release error is release - due; "late" counts releases
+more than one period after due; ovf the samples dropped for want of room.
 """
 import json
 import math
@@ -40,11 +41,21 @@ def shaper_cpu(sh):
 
 
 # (header, width) per column; the two header lines are the same cells as the rows.
-COLUMNS = [("rate Hz", 7), ("bare err p50", 12), ("p99 us", 7), ("late", 6), ("%", 6),
-           ("master p50", 10), ("p99 us", 7), ("late", 6), ("%", 6), ("x bare", 6), ("cpu %", 6),
-           ("slave p50", 10), ("p99 us", 7), ("late", 6), ("%", 6), ("x bare", 6), ("cpu %", 6),
-           ("shaper cpu %", 12), ("fwd err p50", 11), ("p99 us", 7), ("bwd err p50", 11), ("p99 us", 7), ("counts", 6)]
+COLUMNS = [("prio", 4), ("rate Hz", 7), ("bare err p50", 12), ("p99 us", 7), ("late", 6), ("%", 6),
+           ("master err p50", 14), ("p99 us", 7), ("late", 6), ("%", 6), ("x bare", 6), ("cpu %", 6),
+           ("slave err p50", 13), ("p99 us", 7), ("late", 6), ("%", 6), ("x bare", 6), ("cpu %", 6),
+           ("shaper cpu %", 12), ("fwd rel p50", 11), ("p99 us", 7), ("late %", 6), ("bwd rel p50", 11), ("p99 us", 7),
+           ("late %", 6), ("ovf", 6), ("counts", 6)]
 X_BARE = [i for i, (h, _) in enumerate(COLUMNS) if h == "x bare"]  # the master's and the slave's ratio
+RATE = 1
+
+
+def node_error(t):
+    """The node's period error block; older summaries held only the period (then: period - 1/rate)."""
+    if "period_error_us" in t:
+        return t["period_error_us"]["median"], t["period_error_us"]["p99"]
+    nominal = 1e6 / t["rate_hz"]
+    return abs(t["period_us"]["median"] - nominal), abs(t["period_us"]["p99"] - nominal)
 
 
 def row(bare, m):
@@ -52,18 +63,23 @@ def row(bare, m):
     if abs(bare["rate_hz"] - rate) > 1e-9:
         fail("rates_table.py", EXIT_USAGE, f"bare loop at {bare['rate_hz']} Hz paired with a run at {rate} Hz")
     b_frac = bare["late_fraction"]
-    cells = [f"{rate:.0f}", f"{bare['period_error_us']['median']:.0f}", f"{bare['period_error_us']['p99']:.0f}",
-             f"{bare['late_ticks']}", f"{100 * b_frac:.2f}"]
+    cells = [f"{bare.get('rt_priority', 0)}", f"{rate:.0f}", f"{bare['period_error_us']['median']:.0f}",
+             f"{bare['period_error_us']['p99']:.0f}", f"{bare['late_ticks']}", f"{100 * b_frac:.2f}"]
     for side in ("master", "slave"):
         t = m[side]["timing"]
         frac = t["late_wakeups"] / t["ticks"] if t["ticks"] else math.nan
-        cells += [f"{t['period_us']['median']:.0f}", f"{t['period_us']['p99']:.0f}", f"{t['late_wakeups']}",
-                  f"{100 * frac:.2f}", ratio(frac, b_frac), f"{t['cpu_percent']:.1f}"]
+        p50, p99 = node_error(t)
+        cells += [f"{p50:.0f}", f"{p99:.0f}", f"{t['late_wakeups']}", f"{100 * frac:.2f}", ratio(frac, b_frac),
+                  f"{t['cpu_percent']:.1f}"]
     sh = m["shaper"]
     cells.append(f"{shaper_cpu(sh):.1f}")
+    overflow = 0
     for d in ("fwd", "bwd"):
         r = sh[d]["release_error_us"]
-        cells += [f"{r['median']:.0f}", f"{r['p99']:.0f}"]
+        late = 100.0 * r["late"] / r["count"] if r.get("count") and "late" in r else math.nan
+        cells += [f"{r['median']:.0f}", f"{r['p99']:.0f}", f"{late:.2f}"]
+        overflow += sh[d].get("overflow", 0)
+    cells.append(f"{overflow}")
     cells.append("ok" if m["counts_check"]["ok"] and m["all_exited_ok"] else "FAIL")
     return cells
 
@@ -75,15 +91,16 @@ def line(cells):
 def main(argv):
     if len(argv) < 2 or len(argv) % 2:
         fail("rates_table.py", EXIT_USAGE, "expected pairs BARE_JSON SUMMARY_JSON")
-    print("bare: the bare loop's period error |period - 1/rate|; master / slave: their period; late: ticks started "
-          "> 1 period late; x bare: late fraction / the bare loop's (target <= 1.5); err: shaper release error")
+    print("prio: SCHED_FIFO priority (0: normal); err: period error |period - 1/rate| (bare loop, master, slave); "
+          "late: ticks started > 1 period late; x bare: late fraction / the bare loop's (target <= 1.5); "
+          "rel: the shaper's release error (late %: releases > 1 period after due); ovf: shaper overflows")
     print(line([h for h, _ in COLUMNS]))
     verdicts = []
     for i in range(0, len(argv), 2):
         cells = row(load(argv[i]), load(argv[i + 1]))
         print(line(cells))
         worst = max(math.inf if c == "inf" else float(c) for c in (cells[i] for i in X_BARE))
-        verdicts.append(f"{cells[0]} Hz {'met' if worst <= 1.5 else 'missed'} ({worst:.2f})")
+        verdicts.append(f"{cells[RATE]} Hz prio {cells[0]} {'met' if worst <= 1.5 else 'missed'} ({worst:.2f})")
     print("late ticks <= 1.5x the bare loop's, the worse node: " + ", ".join(verdicts))
     print("(shaper cpu: over its whole process, start wait and grace included)")
     return 0
