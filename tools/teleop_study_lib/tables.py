@@ -126,7 +126,7 @@ EXTRA_COLUMNS = {  # study -> (title, [(header, metric)]) of a second table
                  ("t_conv e_ps [s]", "e_ps_t_conv")]),
     "rate": ("What the rate buys: estimate drift over the final window w, distance from the true theta at the end, "
              "tracking (theta_hat(0) = theta: theta_hat0 null)",
-             [("rate [Hz]", "rate_hz"), ("||th_m(T) - th_m(T-w)||", "theta_m_drift"),
+             [("||th_m(T) - th_m(T-w)||", "theta_m_drift"),
               ("||th_s(T) - th_s(T-w)||", "theta_s_drift"), ("||th_m(T) - th||", "theta_m_error"),
               ("||th_s(T) - th||", "theta_s_error"), ("RMS ||e_ps|| final [rad]", "e_ps_rms_norm")]),
 }
