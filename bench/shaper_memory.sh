@@ -85,8 +85,10 @@ wait "${FEED_PID}" || feed_rc=$?
 shaper_rc=0
 wait "${SHAPER_PID}" || shaper_rc=$?
 trap - EXIT
-[[ ${feed_rc} -eq 0 ]] || { cat "${OUT}/feed.log" >&2; die "dds_feed failed (${feed_rc})"; }
 [[ ${shaper_rc} -eq 0 ]] || { cat "${OUT}/shaper.log" >&2; die "channel_shaper failed (${shaper_rc})"; }
+# A feed that could not write every sample (e.g. write timeouts at 10 kHz) still leaves a shaper
+# summary worth reading: print it, then exit 2.
+[[ ${feed_rc} -eq 0 ]] || { tail -3 "${OUT}/feed.log" >&2; echo "shaper_memory.sh: dds_feed failed (${feed_rc})" >&2; }
 
 /usr/bin/python3 - "${OUT}/shaper/summary.json" << 'PY'
 import json, sys
@@ -96,6 +98,11 @@ for d in ("fwd", "bwd"):
     x = s[d]
     print(f"{d}: received {x['received']}, released {x['released']}, in flight at end {x['in_flight_at_end']}, "
           f"overflow {x['overflow']}, capacity {x['capacity']}, release error median {x['release_error_us']['median']} us")
+    if "memory" in x:
+        mem = x["memory"]
+        print(f"  {mem['bytes_per_held_sample']} B per held sample (line {mem['line_bytes_per_sample']} + pool "
+              f"{mem['pool_bytes_per_slot']}), {mem['reserved_mb']:.0f} MB at full occupancy")
 print(f"VmHWM {p['vm_hwm_kb']} kB ({p['vm_hwm_kb'] / 1024:.1f} MiB), CPU {p['cpu_user_s'] + p['cpu_system_s']:.1f} s "
       f"over {p['wall_s']:.1f} s wall; delays.csv records {s['csv']['records']} (dropped {s['csv']['dropped']})")
 PY
+exit $(( feed_rc == 0 ? 0 : 2 ))
