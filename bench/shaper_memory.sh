@@ -75,8 +75,8 @@ echo "shaper pid ${SHAPER_PID}, feeding both directions at ${RATE} Hz for ${SECO
 while kill -0 "${FEED_PID}" 2> /dev/null; do
   sleep 10
   if [[ -r "/proc/${SHAPER_PID}/status" ]]; then
-    rss=$(awk '/^VmRSS:/ { print $2 }' "/proc/${SHAPER_PID}/status")
-    hwm=$(awk '/^VmHWM:/ { print $2 }' "/proc/${SHAPER_PID}/status")
+    rss=$(awk '/^VmRSS:/ { print $2 }' "/proc/${SHAPER_PID}/status" 2> /dev/null) || break  # it just exited
+    hwm=$(awk '/^VmHWM:/ { print $2 }' "/proc/${SHAPER_PID}/status" 2> /dev/null) || break
     echo "  t=$(( ($(date +%s%N) - START_NS) / 1000000000 )) s  VmRSS ${rss} kB  VmHWM ${hwm} kB"
   fi
 done
