@@ -97,6 +97,10 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
     DirectionChannel<Fwd> forward(participant, fwd, log, release);
     DirectionChannel<Bwd> backward(participant, bwd, log, release);
     release.start(opt.rt_priority);
+    struct StopFirst {  // on any exit from this scope the thread stops before the channels it calls go
+      ReleaseThread& r;
+      ~StopFirst() { r.stop(); }
+    } stop_first{release};
     if (opt.rt_priority > 0 && !release.rt_granted())
       std::fprintf(stderr, "channel_shaper: warning: SCHED_FIFO priority %d not granted to the release thread (%s); "
                    "running with normal priority\n", opt.rt_priority, release.rt_error().c_str());
