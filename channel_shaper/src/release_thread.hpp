@@ -47,6 +47,7 @@ class ReleaseThread {
   void start(int rt_priority) {
     rt_requested_ = rt_priority;
     thread_ = std::thread([this] { loop(); });
+    pthread_setname_np(thread_.native_handle(), "release");  // per-thread CPU in /proc/PID/task/*/comm
     if (rt_priority > 0) {
       sched_param sp{};
       sp.sched_priority = rt_priority;
