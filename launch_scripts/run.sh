@@ -189,7 +189,8 @@ if pairs_mode; then
   for i in "${!PAIR_NAMES[@]}"; do
     p=${PAIR_NAMES[$i]}
     PARGS=(--config "${PAIR_CONFIGS[$i]}" "${ARGS[@]:2}")  # ARGS without the base --config
-    launch "pairs/${p}/shaper" "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/shaper" --start-at-ns "${START}"
+    launch "pairs/${p}/shaper" "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/shaper" --start-at-ns "${START}" \
+      "${NODE_RT[@]}"
     launch "pairs/${p}/slave" "${SLAVE_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/slave" --start-at-ns "${START}" \
       --arm simulated "${NODE_RT[@]}"
     launch "pairs/${p}/master" "${MASTER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/master" --start-at-ns "${START}" \
@@ -204,7 +205,7 @@ if pairs_mode; then
   finish_pairs "${DO_PLOT}" "${WALL}" "${INTERRUPTED}"
 fi
 
-launch shaper "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}"
+launch shaper "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}" "${NODE_RT[@]}"
 if [[ "${ARM}" == external ]]; then
   launch arm_slave "${ARM_BIN}" "${ARGS[@]}" --side slave --out "${OUT}/arm_slave" --start-at-ns "${START}" "${NODE_RT[@]}"
   launch arm_master "${ARM_BIN}" "${ARGS[@]}" --side master --out "${OUT}/arm_master" --start-at-ns "${START}" "${NODE_RT[@]}"
