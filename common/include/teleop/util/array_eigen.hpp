@@ -1,5 +1,5 @@
 #pragma once
-// Conversions between the config/telemetry std::arrays and the core's fixed-size Eigen vectors.
+// Conversions between the config/telemetry lists and the core's Eigen vectors.
 #include <array>
 #include <cstddef>
 
@@ -15,6 +15,23 @@ Vec<static_cast<int>(K)> to_vec(const std::array<double, K>& a) {
 template <std::size_t K, class V>
 void copy_to(std::array<double, K>& dst, const V& src) {
   for (std::size_t i = 0; i < K; ++i) dst[i] = src(static_cast<int>(i));
+}
+
+/// A config list (std::array or std::vector of double) as a run-time-sized joint vector (types.hpp).
+/// The list's length is the joint count n; the config loader has checked it against the model.
+template <class List>
+JointVec to_joint_vec(const List& list) {
+  JointVec v(static_cast<Eigen::Index>(list.size()));
+  for (std::size_t i = 0; i < list.size(); ++i) v(static_cast<Eigen::Index>(i)) = list[i];
+  return v;
+}
+
+/// A config list as a run-time-sized parameter vector (length P of the arm's parameterisation).
+template <class List>
+ParamVec to_param_vec(const List& list) {
+  ParamVec v(static_cast<Eigen::Index>(list.size()));
+  for (std::size_t i = 0; i < list.size(); ++i) v(static_cast<Eigen::Index>(i)) = list[i];
+  return v;
 }
 
 }  // namespace teleop
