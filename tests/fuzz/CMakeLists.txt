@@ -11,6 +11,7 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
 
 get_filename_component(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 set(SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -23,7 +24,7 @@ file(GLOB DELAY_SOURCES ${ROOT}/common/src/delay/*.cpp)
 # The core's parsing code; -fsanitize=fuzzer-no-link would be enough, the targets link libFuzzer.
 add_library(fuzz_core STATIC ${CONFIG_SOURCES} ${DELAY_SOURCES} ${ROOT}/common/src/io/csv_table.cpp)
 target_compile_options(fuzz_core PRIVATE -fsanitize=fuzzer-no-link)
-target_link_libraries(fuzz_core PUBLIC yaml-cpp)
+target_link_libraries(fuzz_core PUBLIC yaml-cpp Eigen3::Eigen)
 
 add_executable(fuzz_config fuzz_config.cpp)
 target_link_libraries(fuzz_config PRIVATE fuzz_core)
