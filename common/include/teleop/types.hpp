@@ -40,6 +40,7 @@ enum class CoriolisForm { kChristoffel, kPrinted };
 enum class ArmModelKind {
   kTwoLink,  ///< the planar two-link arm of §4.3, (2.10)
   kLinear,   ///< decoupled J qddot + B qdot = tau per joint, the plants of §6.1 (6.8), (6.9)
+  kChain,    ///< a serial chain of revolute joints from a URDF (model/serial_chain.hpp, arm.model urdf)
 };
 
 /// Environment parameter vector theta_ext = [B, K, C] (2.7, 4.2).

@@ -16,8 +16,13 @@ void need_size(const char* what, long got, int want) {
 }  // namespace
 
 AdaptiveRobustLaw::AdaptiveRobustLaw(const ArmModel& model, const Gains& gains, const ParamVec& theta_hat0)
-    : model_(model), data_(model_), gains_(gains), theta_hat_(theta_hat0), rate_(ParamVec::Zero(model.params())) {
-  const int n = model.joints(), P = model.params();
+    : model_(model),
+      data_(model_),
+      gains_(gains),
+      theta_hat_(theta_hat0),
+      rate_(ParamVec::Zero(model.base_params())),
+      Y_th_(RegressorMat::Zero(model.joints(), model.base_params())) {
+  const int n = model.joints(), P = model.base_params();  // P_b: the adapted base parameters
   need_size("K2", gains.K2.size(), n);
   need_size("Kd", gains.Kd.size(), n);
   need_size("gamma", gains.gamma.size(), P);
@@ -30,7 +35,7 @@ AdaptiveRobustLaw::AdaptiveRobustLaw(const ArmModel& model, const Gains& gains, 
 
 AdaptiveRobustLaw::Output AdaptiveRobustLaw::step(const JointVec& q, const JointVec& qdot, const JointVec& qdot_o,
                                                   const JointVec& qddot_o, double dt) {
-  Y_th_ = -regressor(model_, data_, q, qdot, qdot_o, qddot_o);  // thesis sign (3.10): Y_th theta = -(M a + C v + G)
+  Y_th_ = -base_regressor(model_, data_, q, qdot, qdot_o, qddot_o);  // (3.10): Y_th theta_b = -(M a + C v + G)
   Output out;
   out.delta = qdot - qdot_o;
   if (gains_.order == UpdateOrder::kUpdateFirst) {

@@ -6,13 +6,43 @@
 
 namespace teleop {
 
-ArmModel ArmModel::two_link(double g, CoriolisForm form) { return ArmModel(ArmModelKind::kTwoLink, 2, 5, g, form); }
+ArmModel ArmModel::two_link(double g, CoriolisForm form) {
+  ArmModel m(ArmModelKind::kTwoLink, 2, 5, g, form);
+  m.compute_base();
+  return m;
+}
 
 ArmModel ArmModel::linear(int n) {
   if (n < 1 || n > kMaxJoints)
     throw std::invalid_argument("ArmModel::linear: n must be in [1, " + std::to_string(kMaxJoints) + "] (got " +
                                 std::to_string(n) + ")");
-  return ArmModel(ArmModelKind::kLinear, n, 2 * n, 0.0, CoriolisForm::kChristoffel);
+  ArmModel m(ArmModelKind::kLinear, n, 2 * n, 0.0, CoriolisForm::kChristoffel);
+  m.compute_base();
+  return m;
+}
+
+ArmModel ArmModel::chain(SerialChain chain) {
+  if (chain.n < 1 || chain.n > kMaxJoints || chain.pi.size() != chain.params())
+    throw std::invalid_argument("ArmModel::chain: '" + chain.name + "' has n = " + std::to_string(chain.n) +
+                                " and " + std::to_string(chain.pi.size()) + " parameters (want 1..16 joints, 10 per link)");
+  ArmModel m(ArmModelKind::kChain, chain.n, chain.params(), chain.gravity.norm(), CoriolisForm::kChristoffel);
+  m.chain_ = std::make_shared<const SerialChain>(std::move(chain));
+  m.compute_base();
+  return m;
+}
+
+void ArmModel::compute_base() {
+  if (kind_ == ArmModelKind::kChain) {
+    base_ = std::make_shared<const BaseParameters>(chain_base_parameters(*chain_));
+    return;
+  }
+  // Closed forms: q in [-pi, pi] per joint (both are 2 pi periodic in q).
+  const ArmModel self = *this;
+  ArmData d(self);
+  const RegressorFn fn = [&](const JointVec& q, const JointVec& qd, const JointVec& v, const JointVec& a,
+                             RegressorMat& Y) { Y = regressor(self, d, q, qd, v, a); };
+  base_ = std::make_shared<const BaseParameters>(
+      compute_base_parameters(n_, p_, JointVec::Constant(n_, -M_PI), JointVec::Constant(n_, M_PI), fn));
 }
 
 ParamVec ArmModel::two_link_theta(double m1, double m2, double l1, double l2) {
@@ -33,9 +63,14 @@ ArmData::ArmData(const ArmModel& m)
       G(JointVec::Zero(m.joints())),
       damping(JointVec::Zero(m.joints())),
       qddot(JointVec::Zero(m.joints())),
-      Y(RegressorMat::Zero(m.joints(), m.params())) {}
+      zero_n(JointVec::Zero(m.joints())),
+      Y(RegressorMat::Zero(m.joints(), m.params())),
+      Y_b(RegressorMat::Zero(m.joints(), m.params())) {
+  if (m.serial_chain()) chain.emplace(*m.serial_chain());
+}
 
 const JointMat& inertia(const ArmModel& m, ArmData& d, const JointVec& q, const ParamVec& th) {
+  if (m.kind() == ArmModelKind::kChain) return chain_inertia(*m.serial_chain(), *d.chain, q, th);
   if (m.kind() == ArmModelKind::kLinear) {
     d.M.setZero();
     d.M.diagonal() = th.head(m.joints());
@@ -48,6 +83,7 @@ const JointMat& inertia(const ArmModel& m, ArmData& d, const JointVec& q, const 
 }
 
 const JointMat& coriolis(const ArmModel& m, ArmData& d, const JointVec& q, const JointVec& qdot, const ParamVec& th) {
+  if (m.kind() == ArmModelKind::kChain) return chain_coriolis(*m.serial_chain(), *d.chain, q, qdot, th);
   if (m.kind() == ArmModelKind::kLinear) {
     d.C.setZero();  // no coupling between the joints
     return d.C;
@@ -64,6 +100,7 @@ const JointMat& coriolis(const ArmModel& m, ArmData& d, const JointVec& q, const
 }
 
 const JointVec& gravity(const ArmModel& m, ArmData& d, const JointVec& q, const ParamVec& th) {
+  if (m.kind() == ArmModelKind::kChain) return chain_gravity(*m.serial_chain(), *d.chain, q, th);
   if (m.kind() == ArmModelKind::kLinear) {
     d.G.setZero();
     return d.G;
@@ -77,7 +114,7 @@ const JointVec& damping(const ArmModel& m, ArmData& d, const JointVec& v, const 
   if (m.kind() == ArmModelKind::kLinear) {
     d.damping = th.tail(m.joints()).cwiseProduct(v);  // B qdot (6.8)
   } else {
-    d.damping.setZero();
+    d.damping.setZero();  // two_link, chain: no joint friction modelled
   }
   return d.damping;
 }
@@ -118,12 +155,15 @@ const JointVec& forward_dynamics(const ArmModel& m, ArmData& d, const JointVec& 
       for (int j = 0; j < n; ++j) d.qddot(j) = (tau(j) - th(n + j) * qdot(j)) / th(j);
       break;
     }
+    case ArmModelKind::kChain:
+      return chain_forward_dynamics(*m.serial_chain(), *d.chain, q, qdot, tau, th, with_gravity);
   }
   return d.qddot;
 }
 
 const RegressorMat& regressor(const ArmModel& m, ArmData& d, const JointVec& q, const JointVec& qdot,
                               const JointVec& v, const JointVec& a) {
+  if (m.kind() == ArmModelKind::kChain) return chain_regressor(*m.serial_chain(), *d.chain, q, qdot, v, a);
   if (m.kind() == ArmModelKind::kLinear) {
     const int n = m.joints();
     d.Y.setZero();
@@ -143,6 +183,19 @@ const RegressorMat& regressor(const ArmModel& m, ArmData& d, const JointVec& q, 
   d.Y << a(0), y12, a(1), g * c12, g * c1,  //
       0.0, a(0) * c2 + qdot(0) * v(0) * s2, a(0) + a(1), g * c12, 0.0;
   return d.Y;
+}
+
+const RegressorMat& base_regressor(const ArmModel& m, ArmData& d, const JointVec& q, const JointVec& qdot,
+                                   const JointVec& v, const JointVec& a) {
+  m.base().select(regressor(m, d, q, qdot, v, a), d.Y_b);
+  return d.Y_b;
+}
+
+const JointVec& base_gravity(const ArmModel& m, ArmData& d, const JointVec& q, const ParamVec& th_b) {
+  if (m.base_is_full()) return gravity(m, d, q, th_b);  // theta_b = theta: the closed form, exactly
+  d.zero_n.setZero(m.joints());
+  d.G.noalias() = base_regressor(m, d, q, d.zero_n, d.zero_n, d.zero_n).lazyProduct(th_b);  // Y_b(q, 0, 0, 0) theta_b
+  return d.G;
 }
 
 }  // namespace teleop

@@ -9,7 +9,7 @@ namespace teleop {
 JointVec gravity_of_estimate(const ArmModel& model, const JointVec& q, const ParamVec& theta) {
   if (!theta.allFinite()) return JointVec::Constant(model.joints(), std::numeric_limits<double>::quiet_NaN());
   ArmData data(model);  // on a hold only: a workspace of its own keeps the controllers' const
-  return gravity(model, data, q, theta);
+  return base_gravity(model, data, q, theta);  // theta: the base parameters the laws adapt
 }
 
 ArcMaster::ArcMaster(const ExperimentConfig& cfg, double dt) : side_(cfg, dt), theta_good_(side_.theta_m_hat()) {}

@@ -17,7 +17,7 @@ AdaptiveRobustLaw::Gains make_law_gains(const ArmControllerConfig& c) {
 }
 
 ParamVec initial_theta_hat(const ArmControllerConfig& c, const ArmConfig& arm) {
-  return c.theta_hat0_set ? ParamVec(to_vec(c.theta_hat0)) : arm_theta(arm);
+  return c.theta_hat0_set ? ParamVec(to_vec(c.theta_hat0)) : arm_base_theta(arm);  // theta_b (= theta for two_link)
 }
 
 MasterSide::MasterSide(const ExperimentConfig& cfg, double dt)

@@ -4,7 +4,10 @@
 //   delta = qdot - qdot_o                                  (3.1, 3.22)
 //   theta_hat_dot = +Gamma Y_th^T delta  (resolved sign; digest C3; printed: -Gamma Y_th^T delta)
 //   u = Y_th theta_hat + K2 delta + Kd sgn(delta)
-// Master: tau_m = u + tau_hum. Slave: tau_s = -u + tau_ext_hat. Sized by the model (n, P).
+// Master: tau_m = u + tau_hum. Slave: tau_s = -u + tau_ext_hat. Sized by the model: n joints and
+// P_b = model.base_params() adapted parameters, theta_hat the base parameters theta_b
+// (model.base().reduce(theta)) and Y_th = -Y_b = -Y[:, base().columns] (Y theta = Y_b theta_b).
+// For two_link and linear the base set is the whole theta in order.
 #include <optional>
 
 #include "teleop/control/box_projection.hpp"
@@ -17,7 +20,7 @@ class AdaptiveRobustLaw {
  public:
   struct Gains {
     JointVec K2, Kd;          // n entries
-    ParamVec gamma;           // diagonal of Gamma, P entries
+    ParamVec gamma;           // diagonal of Gamma, P_b entries
     double boundary_layer = 0.0;
     AdaptiveLawSign sign = AdaptiveLawSign::kResolved;
     UpdateOrder order = UpdateOrder::kUpdateFirst;
@@ -29,7 +32,8 @@ class AdaptiveRobustLaw {
     JointVec delta;    // delta = qdot - qdot_o
   };
 
-  /// Throws std::invalid_argument if a gain or theta_hat0 does not have the model's size.
+  /// theta_hat0: P_b base parameters. Throws std::invalid_argument if a gain or theta_hat0 does not
+  /// have the model's size (n, P_b).
   AdaptiveRobustLaw(const ArmModel& model, const Gains& gains, const ParamVec& theta_hat0);
 
   /// One control period of length dt at the measured state (q, qdot) with the reference
@@ -49,7 +53,7 @@ class AdaptiveRobustLaw {
   ArmData data_;
   Gains gains_;
   ParamVec theta_hat_, rate_;
-  RegressorMat Y_th_;  // -Y (3.10)
+  RegressorMat Y_th_;  // -Y_b (3.10)
 };
 
 }  // namespace teleop

@@ -30,7 +30,7 @@ class HashemzadehLaw {
   struct Params {
     JVec K;        ///< K_m / K_s, n entries (3 I in (6.13))
     JVec K_delta;  ///< K_Delta_m / K_Delta_s, n entries (3 I in (6.13))
-    PVec gamma;    ///< diagonal of Gamma, P entries (not given in §6.2)
+    PVec gamma;    ///< diagonal of Gamma, P_b entries (base parameters, as AdaptiveRobustLaw; not given in §6.2)
     double boundary_layer = 0.0;         ///< phi > 0: sat(eps / phi) instead of sgn(eps)
     double eps_min = 0.05;               ///< rad/s, > 0: floor of |eps| in the quotient of (6.13)
     bool flipped_sign = false;           ///< true: theta_hat_dot = -Gamma Y^T eps (the wrong sign, for tests)
@@ -50,6 +50,7 @@ class HashemzadehLaw {
     JVec eps;      ///< qdot - e_p (6.14)
   };
 
+  /// theta_hat0: the model's P_b base parameters (model.base().reduce(theta)).
   HashemzadehLaw(const ArmModel& model, const Params& p, const PVec& theta_hat0)
       : p_(checked(p)), law_(model, robust_gains(p_), theta_hat0) {}
 

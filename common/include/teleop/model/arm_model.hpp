@@ -7,6 +7,14 @@
 // This is the regressor convention of Pinocchio and KDL; the thesis's (3.10) writes -Y theta.
 // Results live in ArmData and stay valid until the next call with the same ArmData. Nothing
 // allocates after ArmData's construction (bounded Eigen types, types.hpp).
+// Every model carries its base parameters (base_parameters.hpp): the adaptive laws adapt
+// theta_b = base().reduce(theta) with Y_b = Y[:, base().columns]; for two_link and linear the
+// base set is the whole theta in order (their regressors have full column rank).
+#include <memory>
+#include <optional>
+
+#include "teleop/model/base_parameters.hpp"
+#include "teleop/model/serial_chain.hpp"
 #include "teleop/types.hpp"
 
 namespace teleop {
@@ -19,6 +27,9 @@ class ArmModel {
   /// Decoupled J_j qddot_j + B_j qdot_j = tau_j, the plants of §6.1 (6.8), (6.9);
   /// theta = [J_1..J_n, B_1..B_n]. 1 <= n <= kMaxJoints.
   static ArmModel linear(int n);
+  /// A serial chain (urdf_chain.hpp), shared and immutable; theta: its 10 n standard parameters
+  /// (serial_chain.hpp), chain.pi the true ones. C(q, qdot): the chain's Christoffel-consistent one.
+  static ArmModel chain(SerialChain chain);
 
   /// theta = [l2^2 m2 + l1^2 (m1+m2), l1 l2 m2, l2^2 m2, l2 m2, l1 (m1+m2)] (4.3).
   static ParamVec two_link_theta(double m1, double m2, double l1, double l2);
@@ -37,24 +48,35 @@ class ArmModel {
   int params() const { return p_; }  ///< P, the length of theta
   double g() const { return g_; }    ///< gravity (two_link), m/s^2
   CoriolisForm coriolis_form() const { return form_; }
-  /// True if G(q) can be non-zero (the two-link arm; the linear plant has no gravity).
-  bool has_gravity() const { return kind_ == ArmModelKind::kTwoLink; }
+  /// True if G(q) can be non-zero (two-link arm, serial chain; the linear plant has no gravity).
+  bool has_gravity() const { return kind_ != ArmModelKind::kLinear; }
+  /// The serial chain (kind kChain), or nullptr.
+  const SerialChain* serial_chain() const { return chain_.get(); }
+  /// The base parameters of the regressor (Gautier 1990, base_parameters.hpp): P_b = base().size().
+  const BaseParameters& base() const { return *base_; }
+  int base_params() const { return base_->size(); }  ///< P_b
+  /// True if the base set is the whole theta in order (theta_b = theta).
+  bool base_is_full() const { return base_->others.empty(); }
 
  private:
   ArmModel(ArmModelKind kind, int n, int p, double g, CoriolisForm form)
       : kind_(kind), n_(n), p_(p), g_(g), form_(form) {}
+  void compute_base();
   ArmModelKind kind_;
   int n_, p_;
   double g_;
   CoriolisForm form_;
+  std::shared_ptr<const SerialChain> chain_;
+  std::shared_ptr<const BaseParameters> base_;
 };
 
 /// Workspace of one model: every result of the free functions lives here.
 struct ArmData {
   explicit ArmData(const ArmModel& model);
   JointMat M, C;
-  JointVec G, damping, qddot;
-  RegressorMat Y;
+  JointVec G, damping, qddot, zero_n;
+  RegressorMat Y, Y_b;
+  std::optional<ChainData> chain;  // kind kChain
 };
 
 inline int joints(const ArmModel& model) { return model.joints(); }
@@ -75,5 +97,11 @@ const JointVec& forward_dynamics(const ArmModel& model, ArmData& data, const Joi
 /// Y(q, qdot, qdot_o, qddot_o), n x P, with Y theta = M qddot_o + C(q, qdot) qdot_o + D qdot_o + G.
 const RegressorMat& regressor(const ArmModel& model, ArmData& data, const JointVec& q, const JointVec& qdot,
                               const JointVec& qdot_o, const JointVec& qddot_o);
+
+/// Y_b(q, qdot, qdot_o, qddot_o) = Y[:, base().columns], n x P_b: Y_b theta_b = Y theta.
+const RegressorMat& base_regressor(const ArmModel& model, ArmData& data, const JointVec& q, const JointVec& qdot,
+                                   const JointVec& qdot_o, const JointVec& qddot_o);
+/// G(q) from base parameters: Y_b(q, 0, 0, 0) theta_b (gravity(q, theta_b) when theta_b = theta).
+const JointVec& base_gravity(const ArmModel& model, ArmData& data, const JointVec& q, const ParamVec& theta_b);
 
 }  // namespace teleop
