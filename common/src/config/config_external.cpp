@@ -4,6 +4,7 @@
 
 #include "teleop/config/security_files.hpp"
 #include "teleop/io/csv_table.hpp"
+#include "teleop/model/urdf_chain.hpp"
 
 namespace teleop::config_detail {
 namespace {
@@ -67,9 +68,24 @@ void check_security_dir(SecurityConfig& s, const ParseContext& ctx) {
       fail("missing " + (fs::path(s.dir) / name).string() + " (run launch_scripts/make_security.sh)");
 }
 
+// arm.urdf_path (model urdf): the chain base_link -> tip_link must load (urdf_chain.hpp).
+void check_urdf_arm(ArmConfig& a, const ParseContext& ctx) {
+  if (!a.urdf_path.empty()) a.urdf_path = resolve(a.urdf_path, "arm.urdf_path", ctx);
+  if (a.model != ArmModelKind::kChain) return;
+  if (a.urdf_path.empty()) ctx.fail("arm.urdf_path", "required when arm.model is urdf");
+  if (a.base_link.empty()) ctx.fail("arm.base_link", "required when arm.model is urdf");
+  if (a.tip_link.empty()) ctx.fail("arm.tip_link", "required when arm.model is urdf");
+  try {
+    (void)load_urdf_chain(a.urdf_path, a.base_link, a.tip_link);
+  } catch (const ModelError& e) {
+    ctx.fail("arm.urdf_path", e.what());
+  }
+}
+
 }  // namespace
 
 void load_external_data(ExperimentConfig& cfg, const ParseContext& ctx) {
+  check_urdf_arm(cfg.arm, ctx);
   load_human_csv(cfg.human, ctx);
   load_trace_csv(cfg.channel.forward, "channel.forward.trace_path", ctx);
   load_trace_csv(cfg.channel.backward, "channel.backward.trace_path", ctx);

@@ -59,7 +59,7 @@ inline constexpr EnumName<LossModelKind> kLossModelNames[] = {
     {LossModelKind::kBernoulli, "bernoulli"}, {LossModelKind::kGilbertElliott, "gilbert_elliott"}};
 
 inline constexpr EnumName<ArmModelKind> kArmModelNames[] = {
-    {ArmModelKind::kTwoLink, "two_link"}, {ArmModelKind::kLinear, "linear"}};
+    {ArmModelKind::kTwoLink, "two_link"}, {ArmModelKind::kLinear, "linear"}, {ArmModelKind::kChain, "urdf"}};
 inline constexpr EnumName<ControllerType> kControllerNames[] = {{ControllerType::kArc, "arc"},
                                                                {ControllerType::kWave, "wave"},
                                                                {ControllerType::kHashemzadeh, "hashemzadeh"},
@@ -152,6 +152,9 @@ void visit_experiment(V& v, Cfg& c) {
     v.enumeration("coriolis", c.arm.coriolis, kCoriolisNames);
     v.list("J", c.arm.J, Shape::kListOrScalar);
     v.list("damping", c.arm.damping, Shape::kListOrScalar);
+    v.field("urdf_path", c.arm.urdf_path);
+    v.field("base_link", c.arm.base_link);
+    v.field("tip_link", c.arm.tip_link);
   });
   v.section("disturbance", [&] {
     v.list("amplitude", c.disturbance.amplitude, Shape::kListOrScalar);

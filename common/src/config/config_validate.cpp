@@ -231,12 +231,12 @@ void check_controller(const Checks& c, const ControllerConfig& k, const ArmConfi
   c.at_least("controller.tdpa.kd", k.tdpa.kd, 0.0);
   c.at_least("controller.tdpa.master_damping", k.tdpa.master_damping, 0.0);
   c.at_least("controller.tdpa.alpha_max", k.tdpa.alpha_max, 0.0);
-  // arc and hashemzadeh adapt the two-link arm's parameters through its regressor (4.3).
-  const bool needs_two_link = k.type == ControllerType::kArc || k.type == ControllerType::kHashemzadeh;
-  if (needs_two_link && arm.model != ArmModelKind::kTwoLink)
+  // arc and hashemzadeh adapt a rigid arm's (base) parameters through its regressor (4.3, 3.10).
+  const bool needs_rigid = k.type == ControllerType::kArc || k.type == ControllerType::kHashemzadeh;
+  if (needs_rigid && arm.model == ArmModelKind::kLinear)
     c.fail("controller.type", std::string(k.type == ControllerType::kArc ? "arc" : "hashemzadeh") +
-                                  " adapts the two-link arm's parameters (4.3) and needs arm.model two_link "
-                                  "(got linear; wave and tdpa run on either)");
+                                  " adapts a rigid arm's parameters (4.3) and needs arm.model two_link or urdf "
+                                  "(got linear; wave and tdpa run on any)");
 }
 
 void check_human(const Checks& c, const HumanInputConfig& h) {  // tau_hum (4.2)

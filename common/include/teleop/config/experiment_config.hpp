@@ -29,6 +29,8 @@ struct ArmConfig {  // (4.3): point masses at the link ends
   CoriolisForm coriolis = CoriolisForm::kChristoffel;
   JointArray J{4.0, 3.0};        ///< linear: J_m = J_s = diag(4, 3) (6.9), kg m^2
   JointArray damping{2.0, 2.0};  ///< linear: B_m = B_s = 2 I (6.9), N m s/rad
+  std::string urdf_path;         ///< urdf: the arm's URDF (relative to the config file's folder; absolute after loading)
+  std::string base_link, tip_link;  ///< urdf: the chain from base_link down to tip_link (urdf_chain.hpp)
 };
 
 struct DisturbanceConfig {  // Delta(t) = amplitude * sin(2 pi t / period + phase) per joint (4.4)

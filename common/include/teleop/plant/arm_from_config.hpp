@@ -5,10 +5,16 @@
 
 namespace teleop {
 
-/// arm.model two_link: ArmModel::two_link(arm.g, arm.coriolis); linear: ArmModel::linear(n), n = length of arm.J.
+/// arm.model two_link: ArmModel::two_link(arm.g, arm.coriolis); linear: ArmModel::linear(n), n = length of arm.J;
+/// urdf: ArmModel::chain of load_urdf_chain(arm.urdf_path, arm.base_link, arm.tip_link).
+/// Throws ModelError naming arm.urdf_path and the file when the chain does not load.
 ArmModel arm_model(const ArmConfig& arm);
-/// The true theta of that model: (4.3) from the masses and lengths, or [J; B] of the linear plant.
+/// The true theta of that model: (4.3) from the masses and lengths, [J; B] of the linear plant,
+/// or the chain's standard parameters (its URDF inertials).
 ParamVec arm_theta(const ArmConfig& arm);
+/// The true base parameters theta_b = base().reduce(theta) the adaptive laws start from (= theta for
+/// two_link and linear).
+ParamVec arm_base_theta(const ArmConfig& arm);
 
 }  // namespace teleop
 
