@@ -33,6 +33,7 @@ enable_testing()
 
 add_subdirectory(common)
 add_subdirectory(sim)
+add_subdirectory(tools/arm_gains_src)
 if(TELEOP_BUILD_DDS)
   find_package(CycloneDDS 0.10 REQUIRED)
   foreach(dir idl dds master_node slave_node channel_shaper)

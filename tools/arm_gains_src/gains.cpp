@@ -1,0 +1,71 @@
+#include "gains.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+namespace teleop::gains {
+
+namespace {
+
+// Largest |root| of M s^2 + B s + K (the joint's free motion against the environment).
+double largest_root(double M, double B, double K) {
+  const std::complex<double> disc = std::sqrt(std::complex<double>(B * B - 4.0 * M * K, 0.0));
+  return std::max(std::abs((-B + disc) / (2.0 * M)), std::abs((-B - disc) / (2.0 * M)));
+}
+
+}  // namespace
+
+Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, const Environment& env) {
+  const int n = model.joints(), Pb = model.base_params();
+  ArmData data(model);
+  Result r;
+  r.joints.resize(n);
+  r.base_columns = model.base().columns;
+  const JointMat M0 = inertia(model, data, d.q0, theta);
+  for (int j = 0; j < n; ++j) r.joints[j].M_jj = r.joints[j].M_jj_min = M0(j, j);
+  // Nominal motion q = q0 + A sin(w t) on every joint, followed exactly (qdot_o = qdot, qddot_o = qddot).
+  const double w = 2.0 * M_PI / d.period;
+  std::vector<double> sum_sq(Pb, 0.0);
+  for (int k = 0; k < d.samples; ++k) {
+    const double t = d.period * k / d.samples;
+    const JointVec q = d.q0 + JointVec::Constant(n, d.amplitude * std::sin(w * t));
+    const JointVec qd = JointVec::Constant(n, d.amplitude * w * std::cos(w * t));
+    const JointVec qdd = JointVec::Constant(n, -d.amplitude * w * w * std::sin(w * t));
+    const JointMat& M = inertia(model, data, q, theta);
+    for (int j = 0; j < n; ++j) r.joints[j].M_jj_min = std::min(r.joints[j].M_jj_min, M(j, j));
+    const RegressorMat& Yb = base_regressor(model, data, q, qd, qd, qdd);
+    for (int c = 0; c < Pb; ++c) sum_sq[c] += Yb.col(c).squaredNorm();
+  }
+  for (int c = 0; c < Pb; ++c) {
+    const double rms = std::sqrt(sum_sq[c] / (static_cast<double>(d.samples) * n));
+    r.column_rms.push_back(rms);
+    r.gamma.push_back(rms > 0.0 ? d.gamma_scale / (rms * rms) : 0.0);
+  }
+  // Environment per joint against RK4's bound, and the largest scaling of (B, K) that passes.
+  for (int j = 0; j < n; ++j) {
+    JointGains& g = r.joints[j];
+    g.K1 = d.pole;
+    g.K2 = g.M_jj / d.tau_v;
+    g.Kd = 5.0 / 3.0 * d.disturbance;
+    g.operator_amplitude = d.amplitude * std::hypot(env.K - g.M_jj * w * w, env.B * w);  // |K - M w^2 + i B w| A
+    g.B_over_M = env.B / g.M_jj_min;
+    g.omega_K = std::sqrt(env.K / g.M_jj_min);
+    g.lambda_dt = largest_root(g.M_jj_min, env.B, env.K) * env.dt;
+    g.stiff = g.lambda_dt > kRk4Bound;
+  }
+  // |lambda| grows monotonically with s for M s^2 + s B p + s K: bisect the largest passing s.
+  auto passes = [&](double s) {
+    for (const JointGains& g : r.joints)
+      if (largest_root(g.M_jj_min, s * env.B, s * env.K) * env.dt > kRk4Bound) return false;
+    return true;
+  };
+  if (!passes(1.0)) {
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 60; ++it) (passes(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+    r.env_scale = lo;
+  }
+  return r;
+}
+
+}  // namespace teleop::gains

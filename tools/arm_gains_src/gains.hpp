@@ -1,0 +1,50 @@
+#pragma once
+// The gain procedure of docs/arms/panda.md for the adaptive robust controller (3.12, 3.28) on any
+// arm model, from a few stated design numbers. Pure computation on the model (no files).
+#include <vector>
+
+#include "teleop/model/arm_model.hpp"
+
+namespace teleop::gains {
+
+/// The stated design numbers.
+struct Design {
+  JointVec q0;              ///< nominal configuration (rad)
+  double pole = 1.0;        ///< position pole K1 (1/s): e_dot = -K1 e (3.4)
+  double tau_v = 0.1;       ///< velocity time constant (s): K2_j = M_jj(q0) / tau_v
+  double disturbance = 3.0; ///< bound on |Delta_j| (N m); K_d = 5/3 of it (the thesis's 5 : 3, (4.4))
+  double amplitude = 0.2;   ///< target amplitude of the nominal motion per joint (rad)
+  double period = 20.0;     ///< period of the nominal motion and the operator's sine (s)
+  double gamma_scale = 1.0; ///< Gamma_k = gamma_scale / rms(Y_b column k)^2
+  int samples = 200;        ///< points of one period of the nominal trajectory
+};
+
+/// The environment tau_ext = B qdot + K q + C per joint (2.7) and the integrator's step.
+struct Environment {
+  double B = 4.5, K = 100.0;
+  double dt = 1e-3;         ///< RK4 step (1 / run.rate_hz)
+};
+
+struct JointGains {
+  double M_jj = 0.0, M_jj_min = 0.0;  ///< M_jj(q0), and its smallest value along the nominal motion
+  double K1 = 0.0, K2 = 0.0, Kd = 0.0;
+  double operator_amplitude = 0.0;    ///< tau_hum amplitude for the target amplitude (N m)
+  double B_over_M = 0.0, omega_K = 0.0;  ///< B / M_jj_min (1/s), sqrt(K / M_jj_min) (rad/s)
+  double lambda_dt = 0.0;             ///< largest |eigenvalue| dt of M s^2 + B s + K
+  bool stiff = false;                 ///< lambda_dt above the RK4 bound
+};
+
+struct Result {
+  std::vector<JointGains> joints;
+  std::vector<int> base_columns;      ///< the base parameters' columns of the full theta
+  std::vector<double> column_rms, gamma;  ///< per base parameter
+  double env_scale = 1.0;             ///< largest s <= 1 with (s B, s K) not stiff at any joint
+};
+
+/// RK4's stability bound on |lambda h| (the real axis: 2.785; the imaginary axis: 2 sqrt 2).
+constexpr double kRk4Bound = 2.785;
+
+/// Runs the procedure. theta: the model's true parameters.
+Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, const Environment& env);
+
+}  // namespace teleop::gains

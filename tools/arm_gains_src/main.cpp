@@ -1,0 +1,90 @@
+// arm_gains CONFIG: the gain procedure of docs/arms/panda.md for the config's arm model, from the
+// stated design numbers (options, defaults shown by --help). Prints per joint K1, K2, K_d, the
+// operator amplitude and the RK4 stiffness check of the environment at the config's rate, and
+// Gamma per base parameter.
+// Exit codes (teleop/exit_codes.hpp): 0 printed, 1 bad command line or config, 2 the model does not load.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "gains.hpp"
+#include "teleop/config/config_loader.hpp"
+#include "teleop/exit_codes.hpp"
+#include "teleop/model/model_error.hpp"
+#include "teleop/plant/arm_from_config.hpp"
+#include "teleop/util/cli.hpp"
+
+using namespace teleop;
+
+int main(int argc, char** argv) {
+  CLI::App app{"arm_gains: gains of the adaptive robust controller for the config's arm (docs/arms/panda.md)"};
+  std::string config;
+  std::vector<double> q0;
+  gains::Design d;
+  app.add_option("CONFIG", config, "experiment config (its arm, run.rate_hz and environment are used)")->required();
+  app.add_option("--q0", q0, "nominal configuration, n entries (rad); default: the middle of the joint limits (urdf), else 0");
+  app.add_option("--pole", d.pole, "position pole K1 (1/s)")->capture_default_str();
+  app.add_option("--tau-v", d.tau_v, "velocity time constant (s): K2 = M_jj(q0) / tau_v")->capture_default_str();
+  app.add_option("--disturbance", d.disturbance, "disturbance bound (N m): K_d = 5/3 of it")->capture_default_str();
+  app.add_option("--amplitude", d.amplitude, "target amplitude per joint (rad)")->capture_default_str();
+  app.add_option("--period", d.period, "period of the nominal motion and the operator's sine (s)")->capture_default_str();
+  app.add_option("--gamma-scale", d.gamma_scale, "Gamma_k = scale / rms(Y_b column k)^2")->capture_default_str();
+  if (const int rc = cli::parse(app, "arm_gains", argc, argv); rc >= 0) return rc;
+  if (!(d.pole > 0 && d.tau_v > 0 && d.disturbance >= 0 && d.amplitude >= 0 && d.period > 0 && d.gamma_scale > 0)) {
+    cli::print_usage_error("arm_gains", "--pole, --tau-v, --period, --gamma-scale must be > 0, --disturbance, --amplitude >= 0");
+    return kExitUsage;
+  }
+  ExperimentConfig cfg;
+  try {
+    cfg = load_experiment_config(config);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "arm_gains: %s\n", e.what());
+    return kExitUsage;
+  }
+  try {
+    const ArmModel model = arm_model(cfg.arm);
+    const ParamVec theta = arm_theta(cfg.arm);
+    const int n = model.joints();
+    if (!q0.empty() && static_cast<int>(q0.size()) != n) {
+      cli::print_usage_error("arm_gains", "--q0 has " + std::to_string(q0.size()) + " entries, the arm has " +
+                                              std::to_string(n) + " joints");
+      return kExitUsage;
+    }
+    d.q0 = JointVec::Zero(n);
+    if (!q0.empty()) {
+      for (int j = 0; j < n; ++j) d.q0(j) = q0[j];
+    } else if (const SerialChain* c = model.serial_chain()) {
+      for (int j = 0; j < n; ++j)
+        d.q0(j) = std::isfinite(c->q_min(j)) && std::isfinite(c->q_max(j)) ? 0.5 * (c->q_min(j) + c->q_max(j)) : 0.0;
+    }
+    const gains::Environment env{cfg.environment.B, cfg.environment.K, 1.0 / cfg.run.rate_hz};
+    const gains::Result r = gains::compute(model, theta, d, env);
+    std::printf("arm: n = %d, P = %d, P_b = %d; design: pole %g 1/s, tau_v %g s, disturbance %g N m, amplitude %g rad, "
+                "period %g s, gamma scale %g\n",
+                n, model.params(), model.base_params(), d.pole, d.tau_v, d.disturbance, d.amplitude, d.period,
+                d.gamma_scale);
+    std::printf("environment B %g N m s/rad, K %g N m/rad, RK4 step %g s (bound |lambda dt| <= %.3f)\n", env.B, env.K,
+                env.dt, gains::kRk4Bound);
+    std::printf("%5s %8s %10s %10s %6s %9s %7s %11s %9s %9s %10s %s\n", "joint", "q0", "M_jj(q0)", "M_jj_min", "K1",
+                "K2", "K_d", "amplitude", "B/M", "sqrt(K/M)", "|lam|dt", "environment");
+    for (int j = 0; j < n; ++j) {
+      const auto& g = r.joints[j];
+      std::printf("%5d %8.4f %10.5f %10.5f %6.3f %9.4f %7.3f %11.4f %9.2f %9.2f %10.4f %s\n", j + 1, d.q0(j), g.M_jj,
+                  g.M_jj_min, g.K1, g.K2, g.Kd, g.operator_amplitude, g.B_over_M, g.omega_K, g.lambda_dt,
+                  g.stiff ? "STIFF" : "ok");
+    }
+    if (r.env_scale < 1.0)
+      std::printf("environment stiff for RK4 at this rate: use B <= %.4g, K <= %.4g (scale %.4f) or a higher rate\n",
+                  r.env_scale * env.B, r.env_scale * env.K, r.env_scale);
+    else
+      std::printf("environment: B %g, K %g on every joint (not stiff at this rate)\n", env.B, env.K);
+    std::printf("%5s %7s %12s %12s\n", "base", "column", "rms(Y_b)", "gamma");
+    for (std::size_t k = 0; k < r.gamma.size(); ++k)
+      std::printf("%5zu %7d %12.5g %12.5g\n", k + 1, r.base_columns[k], r.column_rms[k], r.gamma[k]);
+    return kExitOk;
+  } catch (const ModelError& e) {
+    std::fprintf(stderr, "arm_gains: %s: %s\n", config.c_str(), e.what());
+    return kExitRuntime;
+  }
+}
