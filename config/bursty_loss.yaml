@@ -15,7 +15,7 @@ run:
   divergence_bound: 1000    # |state| above this (or non-finite) = diverged
 
 arm:                        # point masses at the link ends (4.3); master and slave identical
-  model: two_link           # two_link: the planar arm of 4.3; linear: J qddot + B qdot = tau per joint (6.8)
+  model: two_link           # two_link: the planar arm of 4.3; linear: J qddot + B qdot = tau per joint (6.8); urdf: a serial chain
   m1: 4.0                   # kg (4.3)
   m2: 0.5                   # kg (4.3)
   l1: 0.5                   # m (4.3)
@@ -24,6 +24,9 @@ arm:                        # point masses at the link ends (4.3); master and sl
   coriolis: christoffel     # C = h [[-q2dot, -(q1dot+q2dot)], [q1dot, 0]] (digest C2); "printed" = thesis form
   J: [4.0, 3.0]             # kg m^2, linear model only: J_m = J_s = diag(4, 3) (6.9)
   damping: [2.0, 2.0]       # N m s/rad, linear model only: B_m = B_s = 2 I (6.9)
+  urdf_path: ""             # urdf model only: the arm's URDF, relative to this file's folder (models/README.md)
+  base_link: ""             # urdf model only: the chain from this link ...
+  tip_link: ""              # ... down to this one
 
 disturbance:                # Delta_m = Delta_s = 3 sin(4 pi t / 3) on both joints (4.4)
   amplitude: [3.0, 3.0]     # N m (4.4)

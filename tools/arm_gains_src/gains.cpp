@@ -4,6 +4,8 @@
 #include <cmath>
 #include <complex>
 
+#include <Eigen/Eigenvalues>
+
 namespace teleop::gains {
 
 namespace {
@@ -42,6 +44,20 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
     r.column_rms.push_back(rms);
     r.gamma.push_back(rms > 0.0 ? d.gamma_scale / (rms * rms) : 0.0);
   }
+  // The explicit update's per-step gain dt M^-1 Y_b Gamma Y_b^T along the same motion.
+  for (int k = 0; k < d.samples; ++k) {
+    const double t = d.period * k / d.samples;
+    const JointVec q = d.q0 + JointVec::Constant(n, d.amplitude * std::sin(w * t));
+    const JointVec qd = JointVec::Constant(n, d.amplitude * w * std::cos(w * t));
+    const JointVec qdd = JointVec::Constant(n, -d.amplitude * w * w * std::sin(w * t));
+    const JointMat M = inertia(model, data, q, theta);
+    const RegressorMat& Yb = base_regressor(model, data, q, qd, qd, qdd);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+    for (int c = 0; c < Pb; ++c) A += r.gamma[c] * Yb.col(c) * Yb.col(c).transpose();
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(A, Eigen::MatrixXd(M), Eigen::EigenvaluesOnly);
+    r.adapt_step = std::max(r.adapt_step, env.dt * es.eigenvalues().maxCoeff());
+  }
+  r.gamma_scale_for_bound = r.adapt_step > 0.0 ? d.gamma_scale * kAdaptStep / r.adapt_step : 0.0;
   // Environment per joint against RK4's bound, and the largest scaling of (B, K) that passes.
   for (int j = 0; j < n; ++j) {
     JointGains& g = r.joints[j];

@@ -39,7 +39,14 @@ struct Result {
   std::vector<int> base_columns;      ///< the base parameters' columns of the full theta
   std::vector<double> column_rms, gamma;  ///< per base parameter
   double env_scale = 1.0;             ///< largest s <= 1 with (s B, s K) not stiff at any joint
+  /// Largest eigenvalue of dt M^-1 Y_b Gamma Y_b^T along the nominal motion: the per-step gain of the
+  /// explicit theta_hat update seen as a torque loop (3.17); the procedure wants it <= kAdaptStep.
+  double adapt_step = 0.0;
+  double gamma_scale_for_bound = 0.0;  ///< the gamma_scale that puts adapt_step at kAdaptStep
 };
+
+/// Stated bound on adapt_step (a tenth of the explicit Euler update's stability limit, 2).
+constexpr double kAdaptStep = 0.1;
 
 /// RK4's stability bound on |lambda h| (the real axis: 2.785; the imaginary axis: 2 sqrt 2).
 constexpr double kRk4Bound = 2.785;

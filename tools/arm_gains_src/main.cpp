@@ -79,6 +79,10 @@ int main(int argc, char** argv) {
                   r.env_scale * env.B, r.env_scale * env.K, r.env_scale);
     else
       std::printf("environment: B %g, K %g on every joint (not stiff at this rate)\n", env.B, env.K);
+    std::printf("adaptation: largest dt lambda(M^-1 Y_b Gamma Y_b^T) along the motion %.4g (bound %.2g): %s; "
+                "--gamma-scale %.4g puts it at the bound\n",
+                r.adapt_step, gains::kAdaptStep, r.adapt_step <= gains::kAdaptStep ? "ok" : "TOO FAST",
+                r.gamma_scale_for_bound);
     std::printf("%5s %7s %12s %12s\n", "base", "column", "rms(Y_b)", "gamma");
     for (std::size_t k = 0; k < r.gamma.size(); ++k)
       std::printf("%5zu %7d %12.5g %12.5g\n", k + 1, r.base_columns[k], r.column_rms[k], r.gamma[k]);
