@@ -39,10 +39,12 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
     const RegressorMat& Yb = base_regressor(model, data, q, qd, qd, qdd);
     for (int c = 0; c < Pb; ++c) sum_sq[c] += Yb.col(c).squaredNorm();
   }
+  for (int c = 0; c < Pb; ++c) r.column_rms.push_back(std::sqrt(sum_sq[c] / (static_cast<double>(d.samples) * n)));
+  const double floor = d.rms_floor * *std::max_element(r.column_rms.begin(), r.column_rms.end());
   for (int c = 0; c < Pb; ++c) {
-    const double rms = std::sqrt(sum_sq[c] / (static_cast<double>(d.samples) * n));
-    r.column_rms.push_back(rms);
-    r.gamma.push_back(rms > 0.0 ? d.gamma_scale / (rms * rms) : 0.0);
+    const double rms = std::max(r.column_rms[c], floor);
+    r.floored.push_back(r.column_rms[c] < floor);
+    r.gamma.push_back(d.gamma_scale / (rms * rms));
   }
   // The explicit update's per-step gain dt M^-1 Y_b Gamma Y_b^T along the same motion.
   for (int k = 0; k < d.samples; ++k) {

@@ -15,7 +15,8 @@ struct Design {
   double disturbance = 3.0; ///< bound on |Delta_j| (N m); K_d = 5/3 of it (the thesis's 5 : 3, (4.4))
   double amplitude = 0.2;   ///< target amplitude of the nominal motion per joint (rad)
   double period = 20.0;     ///< period of the nominal motion and the operator's sine (s)
-  double gamma_scale = 1.0; ///< Gamma_k = gamma_scale / rms(Y_b column k)^2
+  double gamma_scale = 1.0; ///< Gamma_k = gamma_scale / max(rms(Y_b column k), floor)^2
+  double rms_floor = 0.01;  ///< floor = rms_floor * the largest column RMS (columns the motion hardly excites)
   int samples = 200;        ///< points of one period of the nominal trajectory
 };
 
@@ -38,6 +39,7 @@ struct Result {
   std::vector<JointGains> joints;
   std::vector<int> base_columns;      ///< the base parameters' columns of the full theta
   std::vector<double> column_rms, gamma;  ///< per base parameter
+  std::vector<bool> floored;          ///< the column's RMS was below the floor
   double env_scale = 1.0;             ///< largest s <= 1 with (s B, s K) not stiff at any joint
   /// Largest eigenvalue of dt M^-1 Y_b Gamma Y_b^T along the nominal motion: the per-step gain of the
   /// explicit theta_hat update seen as a torque loop (3.17); the procedure wants it <= kAdaptStep.

@@ -23,16 +23,17 @@ int main(int argc, char** argv) {
   std::vector<double> q0;
   gains::Design d;
   app.add_option("CONFIG", config, "experiment config (its arm, run.rate_hz and environment are used)")->required();
-  app.add_option("--q0", q0, "nominal configuration, n entries (rad); default: the middle of the joint limits (urdf), else 0");
+  app.add_option("--q0", q0, "nominal configuration, n entries (rad); default: the middle of the joint limits (urdf), else 0")->delimiter(',');
   app.add_option("--pole", d.pole, "position pole K1 (1/s)")->capture_default_str();
   app.add_option("--tau-v", d.tau_v, "velocity time constant (s): K2 = M_jj(q0) / tau_v")->capture_default_str();
   app.add_option("--disturbance", d.disturbance, "disturbance bound (N m): K_d = 5/3 of it")->capture_default_str();
   app.add_option("--amplitude", d.amplitude, "target amplitude per joint (rad)")->capture_default_str();
   app.add_option("--period", d.period, "period of the nominal motion and the operator's sine (s)")->capture_default_str();
-  app.add_option("--gamma-scale", d.gamma_scale, "Gamma_k = scale / rms(Y_b column k)^2")->capture_default_str();
+  app.add_option("--gamma-scale", d.gamma_scale, "Gamma_k = scale / max(rms(Y_b column k), floor)^2")->capture_default_str();
+  app.add_option("--rms-floor", d.rms_floor, "floor of the column RMS, as a fraction of the largest")->capture_default_str();
   if (const int rc = cli::parse(app, "arm_gains", argc, argv); rc >= 0) return rc;
-  if (!(d.pole > 0 && d.tau_v > 0 && d.disturbance >= 0 && d.amplitude >= 0 && d.period > 0 && d.gamma_scale > 0)) {
-    cli::print_usage_error("arm_gains", "--pole, --tau-v, --period, --gamma-scale must be > 0, --disturbance, --amplitude >= 0");
+  if (!(d.pole > 0 && d.tau_v > 0 && d.disturbance >= 0 && d.amplitude >= 0 && d.period > 0 && d.gamma_scale > 0 && d.rms_floor > 0 && d.rms_floor <= 1)) {
+    cli::print_usage_error("arm_gains", "--pole, --tau-v, --period, --gamma-scale must be > 0, --disturbance, --amplitude >= 0, --rms-floor in (0, 1]");
     return kExitUsage;
   }
   ExperimentConfig cfg;
@@ -61,9 +62,9 @@ int main(int argc, char** argv) {
     const gains::Environment env{cfg.environment.B, cfg.environment.K, 1.0 / cfg.run.rate_hz};
     const gains::Result r = gains::compute(model, theta, d, env);
     std::printf("arm: n = %d, P = %d, P_b = %d; design: pole %g 1/s, tau_v %g s, disturbance %g N m, amplitude %g rad, "
-                "period %g s, gamma scale %g\n",
+                "period %g s, gamma scale %g, RMS floor %g\n",
                 n, model.params(), model.base_params(), d.pole, d.tau_v, d.disturbance, d.amplitude, d.period,
-                d.gamma_scale);
+                d.gamma_scale, d.rms_floor);
     std::printf("environment B %g N m s/rad, K %g N m/rad, RK4 step %g s (bound |lambda dt| <= %.3f)\n", env.B, env.K,
                 env.dt, gains::kRk4Bound);
     std::printf("%5s %8s %10s %10s %6s %9s %7s %11s %9s %9s %10s %s\n", "joint", "q0", "M_jj(q0)", "M_jj_min", "K1",
@@ -81,11 +82,15 @@ int main(int argc, char** argv) {
       std::printf("environment: B %g, K %g on every joint (not stiff at this rate)\n", env.B, env.K);
     std::printf("adaptation: largest dt lambda(M^-1 Y_b Gamma Y_b^T) along the motion %.4g (bound %.2g): %s; "
                 "--gamma-scale %.4g puts it at the bound\n",
-                r.adapt_step, gains::kAdaptStep, r.adapt_step <= gains::kAdaptStep ? "ok" : "TOO FAST",
+                r.adapt_step, gains::kAdaptStep, r.adapt_step <= gains::kAdaptStep * (1 + 1e-9) ? "ok" : "TOO FAST",
                 r.gamma_scale_for_bound);
     std::printf("%5s %7s %12s %12s\n", "base", "column", "rms(Y_b)", "gamma");
     for (std::size_t k = 0; k < r.gamma.size(); ++k)
-      std::printf("%5zu %7d %12.5g %12.5g\n", k + 1, r.base_columns[k], r.column_rms[k], r.gamma[k]);
+      std::printf("%5zu %7d %12.5g %12.5g%s\n", k + 1, r.base_columns[k], r.column_rms[k], r.gamma[k],
+                  r.floored[k] ? "  (below the RMS floor: hardly excited by the motion)" : "");
+    std::printf("gamma:");
+    for (double g : r.gamma) std::printf(" %.4g", g);
+    std::printf("\n");
     return kExitOk;
   } catch (const ModelError& e) {
     std::fprintf(stderr, "arm_gains: %s: %s\n", config.c_str(), e.what());
