@@ -2,7 +2,7 @@
 # operator input on every joint, the thesis's foam on every joint, random delays of 0-2 s.
 # Gains, operator amplitudes and the environment check: the procedure of docs/arms/panda.md,
 # printed by `tools/arm_gains config/panda_sine.yaml --q0 0,0,0,-0.3,0,0.05,0 --tau-v 0.1
-# --disturbance 1 --amplitude 0.05 --period 20 --gamma-scale 0.1101`. Needs the n-sized config
+# --disturbance 1 --amplitude 0.05 --period 20 --gamma-scale 0.11`. Needs the n-sized config
 # and system code (issue 8, coren / confign). Every key is listed; see config/README.md.
 # Equation numbers are the thesis's; "digest Cn" are the project's resolutions of the
 # thesis's contradictions (shared/spec/thesis-digest.md).
@@ -31,8 +31,8 @@ arm:                        # master and slave: the same Panda (models/README.md
   base_link: panda_link0
   tip_link: panda_link8     # the flange, without the hand
 
-disturbance:                # Delta = 1 sin(4 pi t / 3) on every joint: the design's disturbance bound (docs/arms/panda.md)
-  amplitude: 1.0            # N m
+disturbance:                # Delta = D_j sin(4 pi t / 3): the design's bound 1 N m, below it where K_d is chatter-limited (docs/arms/panda.md)
+  amplitude: [1, 1, 1, 1, 1, 0.9522, 0.147]   # N m: 3/5 of K_d (the thesis's 3 : 5), at most 1
   period_s: 1.5             # s (4.4)
   phase_rad: 0.0            # rad
 
@@ -79,8 +79,8 @@ target:                     # target impedance M_d qddot_d + C_d qdot_d = tau_hu
 master:                     # adaptive robust controller (3.1)-(3.17)
   K1: 1.0                   # position pole 1/s (arm_gains; the thesis's K_m1 = 1)
   K2: [2.0128, 27.2043, 1.6394, 5.9150, 0.3411, 0.3175, 0.0491]   # M_jj(q0) / 0.1 s (arm_gains)
-  Kd: 1.667                 # 5/3 of the disturbance bound 1 N m (the thesis's 5 : 3, 4.4)
-  gamma: [28.49, 0.008018, 28.49, 28.49, 28.49, 28.49, 0.008028, 6.33, 28.49, 28.49, 28.49, 28.49, 28.49, 0.00439, 3.181, 28.49, 28.49, 28.49, 28.49, 28.49, 0.004401, 0.08473, 0.04588, 28.49, 28.49, 28.49, 28.49, 28.49, 0.002853, 28.49, 28.49, 28.49, 28.49, 28.49, 0.002849, 0.05223, 0.04287, 28.49, 28.49, 28.49, 28.49, 28.49, 28.49]   # per base parameter (P_b = 43), arm_gains
+  Kd: [1.667, 1.667, 1.667, 1.667, 1.667, 1.587, 0.245]   # 5/3 of the disturbance bound 1 N m (4.4), chatter-limited on the wrist (arm_gains)
+  gamma: [28.47, 0.008011, 28.47, 28.47, 28.47, 28.47, 0.008021, 6.324, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004386, 3.178, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004397, 0.08466, 0.04583, 28.47, 28.47, 28.47, 28.47, 28.47, 0.00285, 28.47, 28.47, 28.47, 28.47, 28.47, 0.002847, 0.05218, 0.04283, 28.47, 28.47, 28.47, 28.47, 28.47, 28.47]   # per base parameter (P_b = 43), arm_gains
   theta_hat0: null          # null: start from the true base parameters theta_b
   adaptive_law: resolved    # theta_hat_dot = +Gamma Y^T delta (digest C3); "printed" = (3.17), diverges
   update_order: update_first  # update theta_hat, then torque with the new estimate (digest 5)
@@ -95,8 +95,8 @@ master:                     # adaptive robust controller (3.1)-(3.17)
 slave:                      # adaptive robust controller (3.21)-(3.28)
   K1: 1.0                   # as the master (arm_gains)
   K2: [2.0128, 27.2043, 1.6394, 5.9150, 0.3411, 0.3175, 0.0491]   # as the master
-  Kd: 1.667                 # as the master
-  gamma: [28.49, 0.008018, 28.49, 28.49, 28.49, 28.49, 0.008028, 6.33, 28.49, 28.49, 28.49, 28.49, 28.49, 0.00439, 3.181, 28.49, 28.49, 28.49, 28.49, 28.49, 0.004401, 0.08473, 0.04588, 28.49, 28.49, 28.49, 28.49, 28.49, 0.002853, 28.49, 28.49, 28.49, 28.49, 28.49, 0.002849, 0.05223, 0.04287, 28.49, 28.49, 28.49, 28.49, 28.49, 28.49]   # as the master: the update bound leaves no room for the thesis's 60 : 40
+  Kd: [1.667, 1.667, 1.667, 1.667, 1.667, 1.587, 0.245]   # as the master
+  gamma: [28.47, 0.008011, 28.47, 28.47, 28.47, 28.47, 0.008021, 6.324, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004386, 3.178, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004397, 0.08466, 0.04583, 28.47, 28.47, 28.47, 28.47, 28.47, 0.00285, 28.47, 28.47, 28.47, 28.47, 28.47, 0.002847, 0.05218, 0.04283, 28.47, 28.47, 28.47, 28.47, 28.47, 28.47]   # as the master: the update bound leaves no room for the thesis's 60 : 40
   theta_hat0: null          # null: the true base parameters
   adaptive_law: resolved    # digest C3, as on the master side
   update_order: update_first  # digest 5

@@ -16,6 +16,8 @@ teleop_gtests(unit ${TELEOP_UNIT_TESTS})
 find_package(orocos_kdl CONFIG REQUIRED)
 find_library(TELEOP_KDL_PARSER_LIB kdl_parser REQUIRED)
 target_link_libraries(test_chain_kdl PRIVATE ${TELEOP_KDL_PARSER_LIB} ${orocos_kdl_LIBRARIES})
+# The gain procedure of tools/arm_gains (tools/arm_gains_src).
+target_link_libraries(test_arm_gains PRIVATE teleop_arm_gains)
 set(TELEOP_TEST_DIRS sim tools cli)
 if(TELEOP_BUILD_DDS)
   list(APPEND TELEOP_TEST_DIRS dds runtime e2e)

@@ -65,7 +65,10 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
     JointGains& g = r.joints[j];
     g.K1 = d.pole;
     g.K2 = g.M_jj / d.tau_v;
-    g.Kd = 5.0 / 3.0 * d.disturbance;
+    g.Kd_max = kChatter * g.M_jj_min / env.dt;
+    g.Kd = 5.0 / 3.0 * d.disturbance;  // the thesis's 5 : 3 (4.4)
+    g.kd_limited = g.Kd > g.Kd_max;
+    if (g.kd_limited) g.Kd = g.Kd_max;
     g.operator_amplitude = d.amplitude * std::hypot(env.K - g.M_jj * w * w, env.B * w);  // |K - M w^2 + i B w| A
     g.B_over_M = env.B / g.M_jj_min;
     g.omega_K = std::sqrt(env.K / g.M_jj_min);

@@ -31,6 +31,8 @@ struct JointGains {
   double K1 = 0.0, K2 = 0.0, Kd = 0.0;
   double operator_amplitude = 0.0;    ///< tau_hum amplitude for the target amplitude (N m)
   double B_over_M = 0.0, omega_K = 0.0;  ///< B / M_jj_min (1/s), sqrt(K / M_jj_min) (rad/s)
+  double Kd_max = 0.0;                ///< kChatter M_jj_min / dt: the sgn term's velocity step per tick bound
+  bool kd_limited = false;            ///< 5/3 of the disturbance bound was above Kd_max (Kd = Kd_max)
   double lambda_dt = 0.0;             ///< largest |eigenvalue| dt of M s^2 + B s + K
   bool stiff = false;                 ///< lambda_dt above the RK4 bound
 };
@@ -46,6 +48,10 @@ struct Result {
   double adapt_step = 0.0;
   double gamma_scale_for_bound = 0.0;  ///< the gamma_scale that puts adapt_step at kAdaptStep
 };
+
+/// Stated bound on the velocity step K_d dt / M_jj of the switching term per tick (rad/s): a
+/// larger one chatters (the wrist of the Panda at 1 kHz).
+constexpr double kChatter = 0.05;
 
 /// Stated bound on adapt_step (a tenth of the explicit Euler update's stability limit, 2).
 constexpr double kAdaptStep = 0.1;

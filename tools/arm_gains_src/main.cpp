@@ -71,9 +71,10 @@ int main(int argc, char** argv) {
                 "K2", "K_d", "amplitude", "B/M", "sqrt(K/M)", "|lam|dt", "environment");
     for (int j = 0; j < n; ++j) {
       const auto& g = r.joints[j];
-      std::printf("%5d %8.4f %10.5f %10.5f %6.3f %9.4f %7.3f %11.4f %9.2f %9.2f %10.4f %s\n", j + 1, d.q0(j), g.M_jj,
+      std::printf("%5d %8.4f %10.5f %10.5f %6.3f %9.4f %7.3f %11.4f %9.2f %9.2f %10.4f %s%s\n", j + 1, d.q0(j), g.M_jj,
                   g.M_jj_min, g.K1, g.K2, g.Kd, g.operator_amplitude, g.B_over_M, g.omega_K, g.lambda_dt,
-                  g.stiff ? "STIFF" : "ok");
+                  g.stiff ? "STIFF" : "ok",
+                  g.kd_limited ? "  (K_d chatter-limited: disturbance bound at this rate 3/5 K_d)" : "");
     }
     if (r.env_scale < 1.0)
       std::printf("environment stiff for RK4 at this rate: use B <= %.4g, K <= %.4g (scale %.4f) or a higher rate\n",

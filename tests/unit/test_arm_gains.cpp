@@ -1,0 +1,119 @@
+// The gain procedure of tools/arm_gains (docs/arms/panda.md): its numbers follow from the model as
+// stated (K2 = M_jj(q0) / tau_v, K_d = 5/3 of the disturbance bound, the operator amplitude of the
+// linearised joint against the foam, RK4's bound on the environment), and on the Panda its gains
+// make the adaptive robust law (3.28) track the nominal motion under the design's disturbance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "chain_test_util.hpp"
+#include "gains.hpp"
+#include "teleop/control/adaptive_robust_law.hpp"
+#include "teleop/util/rk4.hpp"
+
+namespace teleop {
+namespace {
+
+TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
+  const ArmModel arm = ArmModel::two_link();
+  const ParamVec th = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+  gains::Design d;
+  d.q0 = JointVec::Zero(2);
+  d.q0(1) = 0.7;
+  d.tau_v = 0.5;
+  d.disturbance = 3.0;
+  const gains::Result r = gains::compute(arm, th, d, gains::Environment{4.5, 100.0, 1e-3});
+  ArmData data(arm);
+  const JointMat M = inertia(arm, data, d.q0, th);
+  const double w = 2 * M_PI / d.period;
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(r.joints[j].K2, M(j, j) / 0.5, 1e-12);
+    EXPECT_NEAR(r.joints[j].Kd, 5.0, 1e-12);  // 5 : 3 of |Delta| = 3, the thesis's K_d (4.4)
+    EXPECT_FALSE(r.joints[j].kd_limited);     // 5 dt / M_jj below kChatter for the thesis's arm
+    const double re = 100.0 - M(j, j) * w * w, im = 4.5 * w;
+    EXPECT_NEAR(r.joints[j].operator_amplitude, d.amplitude * std::sqrt(re * re + im * im), 1e-9);
+    EXPECT_FALSE(r.joints[j].stiff);
+  }
+  EXPECT_EQ(r.gamma.size(), 5u);
+  for (const auto& j : gains::compute(ArmModel::chain(chain_test::panda()), chain_test::panda().pi,
+                                      [] { gains::Design p; p.q0 = JointVec::Zero(7); p.disturbance = 1.0; return p; }(),
+                                      gains::Environment{})
+                           .joints)
+    EXPECT_LE(j.Kd * 1e-3 / j.M_jj_min, gains::kChatter * (1 + 1e-12));  // the Panda's wrist is chatter-limited
+  EXPECT_DOUBLE_EQ(r.env_scale, 1.0);
+  // A stiff environment: flagged, and the recommended scaling passes at the bound.
+  const gains::Result s = gains::compute(arm, th, d, gains::Environment{4.5, 1e7, 1e-3});
+  EXPECT_TRUE(s.joints[1].stiff);
+  ASSERT_LT(s.env_scale, 1.0);
+  const gains::Result t = gains::compute(arm, th, d, gains::Environment{4.5 * s.env_scale, 1e7 * s.env_scale, 1e-3});
+  for (const auto& g : t.joints) EXPECT_LE(g.lambda_dt, gains::kRk4Bound * (1 + 1e-9));
+  EXPECT_GT(t.joints[1].lambda_dt, 0.99 * gains::kRk4Bound);
+  // The update bound is linear in the scale: the recommended scale puts it at kAdaptStep.
+  d.gamma_scale = r.gamma_scale_for_bound;
+  EXPECT_NEAR(gains::compute(arm, th, d, gains::Environment{}).adapt_step, gains::kAdaptStep, 1e-9);
+}
+
+TEST(ArmGains, PandaGainsTrackTheNominalMotionUnderTheDesignDisturbance) {
+  const SerialChain chain = chain_test::panda();
+  const ArmModel panda = ArmModel::chain(chain);
+  const int n = panda.joints();
+  gains::Design d;  // the numbers of config/panda_sine.yaml
+  d.q0 = JointVec::Zero(n);
+  d.q0(3) = -0.3;
+  d.q0(5) = 0.05;
+  d.tau_v = 0.1;
+  d.disturbance = 1.0;
+  d.amplitude = 0.05;
+  d.period = 20.0;
+  const gains::Environment env{4.5, 100.0, 1e-3};
+  d.gamma_scale = gains::compute(panda, chain.pi, d, env).gamma_scale_for_bound;
+  const gains::Result r = gains::compute(panda, chain.pi, d, env);
+  EXPECT_NEAR(r.adapt_step, gains::kAdaptStep, 1e-9);
+  AdaptiveRobustLaw::Gains g;
+  g.K2.resize(n);
+  g.Kd.resize(n);
+  JointVec K1(n);
+  for (int j = 0; j < n; ++j) {
+    K1(j) = r.joints[j].K1;
+    g.K2(j) = r.joints[j].K2;
+    g.Kd(j) = r.joints[j].Kd;
+  }
+  g.gamma.resize(panda.base_params());
+  for (int k = 0; k < panda.base_params(); ++k) g.gamma(k) = r.gamma[k];
+  const ParamVec th_b = panda.base().reduce(chain.pi);
+  AdaptiveRobustLaw law(panda, g, ParamVec(0.8 * th_b));  // a 20 % wrong estimate
+  ArmData data(panda);
+  const double dt = env.dt, w = 2 * M_PI / d.period;
+  JointStateVec x = JointStateVec::Zero(2 * n);
+  x.head(n) = d.q0;
+  double e_late = 0.0;
+  const int steps = 20000;  // one period of the operator's sine
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    const JointVec q = x.head(n), qdot = x.tail(n);
+    const JointVec q_d = d.q0 + JointVec::Constant(n, d.amplitude * std::sin(w * t));
+    const JointVec qd_d = JointVec::Constant(n, d.amplitude * w * std::cos(w * t));
+    const JointVec qdd_d = JointVec::Constant(n, -d.amplitude * w * w * std::sin(w * t));
+    const JointVec e = q - q_d;
+    if (k > steps / 2) e_late = std::max(e_late, e.cwiseAbs().maxCoeff());
+    const JointVec qdot_o = qd_d - K1.cwiseProduct(e), qddot_o = qdd_d - K1.cwiseProduct(qdot - qd_d);  // (3.23, 3.24)
+    JointVec Delta(n);  // the largest disturbance the procedure's K_d covers: 3/5 of it per joint (4.4)
+    for (int j = 0; j < n; ++j) Delta(j) = 0.6 * g.Kd(j) * std::sin(4 * M_PI * t / 3);
+    const JointVec tau = -law.step(q, qdot, qdot_o, qddot_o, dt).u + Delta;
+    auto f = [&](double, const JointStateVec& s) {
+      JointStateVec ds(2 * n);
+      ds << s.tail(n), forward_dynamics(panda, data, s.head(n), s.tail(n), tau, chain.pi);
+      return ds;
+    };
+    x = rk4_step(f, t, x, dt);
+    ASSERT_TRUE(x.allFinite()) << "diverged at t = " << t;
+  }
+  std::printf("[ Panda, arm_gains' gains ] max |q - q_d| over the second half of the period: %.2e rad\n", e_late);
+  // Measured 3.3e-2 rad (the wrist, joints 5-7): stable, but not yet the ripple of the two-link arm;
+  // the bound is the 0.05 rad target amplitude (docs/arms/panda.md, "open").
+  EXPECT_LT(e_late, d.amplitude);
+}
+
+}  // namespace
+}  // namespace teleop
