@@ -16,6 +16,17 @@ double largest_root(double M, double B, double K) {
   return std::max(std::abs((-B + disc) / (2.0 * M)), std::abs((-B - disc) / (2.0 * M)));
 }
 
+// The nominal motion q = q0 + A sin(w t) on every joint, and its derivatives, at sample k of one period.
+struct Nominal {
+  JointVec q, qd, qdd;
+  Nominal(const Design& d, int n, int k) {
+    const double w = 2.0 * M_PI / d.period, t = d.period * k / d.samples;
+    q = d.q0 + JointVec::Constant(n, d.amplitude * std::sin(w * t));
+    qd = JointVec::Constant(n, d.amplitude * w * std::cos(w * t));
+    qdd = JointVec::Constant(n, -d.amplitude * w * w * std::sin(w * t));
+  }
+};
+
 }  // namespace
 
 Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, const Environment& env) {
@@ -26,17 +37,14 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
   r.base_columns = model.base().columns;
   const JointMat M0 = inertia(model, data, d.q0, theta);
   for (int j = 0; j < n; ++j) r.joints[j].M_jj = r.joints[j].M_jj_min = M0(j, j);
-  // Nominal motion q = q0 + A sin(w t) on every joint, followed exactly (qdot_o = qdot, qddot_o = qddot).
+  // Along the nominal motion, followed exactly (qdot_o = qdot, qddot_o = qddot).
   const double w = 2.0 * M_PI / d.period;
   std::vector<double> sum_sq(Pb, 0.0);
   for (int k = 0; k < d.samples; ++k) {
-    const double t = d.period * k / d.samples;
-    const JointVec q = d.q0 + JointVec::Constant(n, d.amplitude * std::sin(w * t));
-    const JointVec qd = JointVec::Constant(n, d.amplitude * w * std::cos(w * t));
-    const JointVec qdd = JointVec::Constant(n, -d.amplitude * w * w * std::sin(w * t));
-    const JointMat& M = inertia(model, data, q, theta);
+    const Nominal s(d, n, k);
+    const JointMat& M = inertia(model, data, s.q, theta);
     for (int j = 0; j < n; ++j) r.joints[j].M_jj_min = std::min(r.joints[j].M_jj_min, M(j, j));
-    const RegressorMat& Yb = base_regressor(model, data, q, qd, qd, qdd);
+    const RegressorMat& Yb = base_regressor(model, data, s.q, s.qd, s.qd, s.qdd);
     for (int c = 0; c < Pb; ++c) sum_sq[c] += Yb.col(c).squaredNorm();
   }
   for (int c = 0; c < Pb; ++c) r.column_rms.push_back(std::sqrt(sum_sq[c] / (static_cast<double>(d.samples) * n)));
@@ -48,12 +56,9 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
   }
   // The explicit update's per-step gain dt M^-1 Y_b Gamma Y_b^T along the same motion.
   for (int k = 0; k < d.samples; ++k) {
-    const double t = d.period * k / d.samples;
-    const JointVec q = d.q0 + JointVec::Constant(n, d.amplitude * std::sin(w * t));
-    const JointVec qd = JointVec::Constant(n, d.amplitude * w * std::cos(w * t));
-    const JointVec qdd = JointVec::Constant(n, -d.amplitude * w * w * std::sin(w * t));
-    const JointMat M = inertia(model, data, q, theta);
-    const RegressorMat& Yb = base_regressor(model, data, q, qd, qd, qdd);
+    const Nominal s(d, n, k);
+    const JointMat M = inertia(model, data, s.q, theta);
+    const RegressorMat& Yb = base_regressor(model, data, s.q, s.qd, s.qd, s.qdd);
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
     for (int c = 0; c < Pb; ++c) A += r.gamma[c] * Yb.col(c) * Yb.col(c).transpose();
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(A, Eigen::MatrixXd(M), Eigen::EigenvaluesOnly);
