@@ -53,7 +53,7 @@ struct RunFigures {
 RunFigures run(const ExperimentConfig& cfg) {
   ClosedLoopSim sim(cfg);
   const double dt = 1.0 / cfg.run.rate_hz;
-  const V2 kv = to_vec(cfg.controller.wave.slave_kv);
+  const V2 kv = to_joint_vec(cfg.controller.wave.slave_kv);
   RunFigures f;
   double E = 0.0;
   while (sim.step()) {

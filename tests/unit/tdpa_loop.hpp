@@ -39,7 +39,7 @@ inline ExperimentConfig config(const std::vector<std::string>& extra = {}) {
 class LinearArm {
  public:
   LinearArm(const ArmConfig& a, std::function<V2(double, const V2&, const V2&)> interaction)
-      : J_(to_vec(a.J)), B_(to_vec(a.damping)), interaction_(std::move(interaction)) {}
+      : J_(to_joint_vec(a.J)), B_(to_joint_vec(a.damping)), interaction_(std::move(interaction)) {}
   ArmState read() const {
     ArmState s;
     s.t = t_;

@@ -70,6 +70,10 @@ template <std::size_t N>
 void expect_array_eq(const char* what, const std::array<double, N>& a, const std::array<double, N>& b) {
   expect_array_eq(what, a.data(), b.data(), N);
 }
+void expect_array_eq(const char* what, const std::vector<double>& a, const std::vector<double>& b) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  expect_array_eq(what, a.data(), b.data(), a.size());
+}
 
 // ---------------------------------------------------------------------------------------------
 // Defaults: the digest's values (sections 2-9), written here from the digest, not the code.
@@ -161,7 +165,7 @@ TEST(ConfigDefaults, EmptySectionsKeepDefaults) {
 TEST(ConfigDefaults, DefaultArmGivesTheDigestTheta) {
   // The digest's theta = [1.25, 0.125, 0.125, 0.25, 2.25] must lie in projection bounds built
   // tightly around it, and must fall outside when any one bound is moved past it.
-  const ArmParamArray theta{1.25, 0.125, 0.125, 0.25, 2.25};
+  const ParamList theta{1.25, 0.125, 0.125, 0.25, 2.25};
   ExperimentConfig c;
   c.master.projection.enabled = true;
   for (int i = 0; i < kArmParams; ++i) {
@@ -232,7 +236,7 @@ TEST(ShippedConfigs, Case2IsSquareFromZeroEstimate) {
 
 TEST(ShippedConfigs, MismatchStartsFivePercentLow) {
   const ExperimentConfig c = load_experiment_config(kConfigDir + "/mismatch_5pct.yaml");
-  const ArmParamArray theta{1.25, 0.125, 0.125, 0.25, 2.25};  // (4.3)
+  const ParamList theta{1.25, 0.125, 0.125, 0.25, 2.25};  // (4.3)
   for (const ArmControllerConfig* a : {static_cast<const ArmControllerConfig*>(&c.master),
                                        static_cast<const ArmControllerConfig*>(&c.slave)}) {
     ASSERT_TRUE(a->theta_hat0_set);
@@ -624,8 +628,8 @@ TEST(ConfigOverrides, SetValuesParsedAsYaml) {
       kConfigDir + "/case1_sine.yaml",
       {"master.K1=[2,2]", "run.seed=7", "slave.Kd=0.5", "run.name=my run", "channel.forward.process=constant",
        "estimator.theta0=[1, 2, 3]", "run.seed=8"});
-  expect_array_eq("K1", c.master.K1, JointArray{2.0, 2.0});
-  expect_array_eq("Kd", c.slave.Kd, JointArray{0.5, 0.5});  // scalar: both joints
+  expect_array_eq("K1", c.master.K1, JointList{2.0, 2.0});
+  expect_array_eq("Kd", c.slave.Kd, JointList{0.5, 0.5});  // scalar: both joints
   EXPECT_EQ(c.run.seed, 8u);                                // the later override wins
   EXPECT_EQ(c.run.name, "my run");
   EXPECT_EQ(c.channel.forward.kind, DelayProcessConfig::Kind::kConstant);
@@ -888,8 +892,8 @@ TEST(ConfigCsv, RelativePathsResolveAgainstTheYamlDirectory) {
   const ExperimentConfig c = load_experiment_config(path);
   EXPECT_EQ(c.human.csv_t, (std::vector<double>{0.0, 0.5, 2.0}));
   ASSERT_EQ(c.human.csv_tau.size(), 3u);
-  EXPECT_EQ(c.human.csv_tau[1], (JointArray{1.0, 0.2}));
-  EXPECT_EQ(c.human.csv_tau[2], (JointArray{3.0, 4.0}));
+  EXPECT_EQ(c.human.csv_tau[1], (JointList{1.0, 0.2}));
+  EXPECT_EQ(c.human.csv_tau[2], (JointList{3.0, 4.0}));
   EXPECT_EQ(c.channel.forward.trace_t, (std::vector<double>{0.0, 10.0}));
   EXPECT_EQ(c.channel.forward.trace_delay, (std::vector<double>{0.1, 1.5}));
   EXPECT_TRUE(fs::path(c.human.csv_path).is_absolute());

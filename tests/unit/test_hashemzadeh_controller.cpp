@@ -134,7 +134,7 @@ TEST(HashemzadehController, BeforeTheFirstSampleEachSideTracksTheOthersConfigure
   TickChecks checks(s, 0.0, 1000.0);
   TelemetryRecord rec;
   ArmState a;
-  a.q = to_vec(c.master.q0);
+  a.q = to_joint_vec(c.master.q0);
   m.step(a, nullptr, checks, rec);
   EXPECT_DOUBLE_EQ(rec.q_d[0], c.slave.q0[0]);
   EXPECT_DOUBLE_EQ(rec.q_d[1], c.slave.q0[1]);
@@ -169,7 +169,7 @@ TEST(HashemzadehController, HoldFreezesTheEstimateAndGravityHatUsesTheLastGoodOn
   sl.hold_step(a, a.q, rec);
   EXPECT_EQ(sl.theta_s_hat(), before);
   const test::ModelEval arm{ArmModel::two_link(c.arm.g, c.arm.coriolis)};
-  EXPECT_NEAR((sl.gravity_hat(a.q) - arm.gravity(a.q, to_vec(c.slave.theta_hat0))).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((sl.gravity_hat(a.q) - arm.gravity(a.q, to_param_vec(c.slave.theta_hat0))).norm(), 0.0, 1e-12);
   BackwardSample b;
   sl.fill(a, b);
   EXPECT_EQ(b.q, a.q);

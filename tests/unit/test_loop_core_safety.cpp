@@ -58,7 +58,7 @@ bool same_bits(const A& a, const B& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
 }
 
-void expect_bounded(const std::vector<V2>& written, const JointArray& tau_max) {
+void expect_bounded(const std::vector<V2>& written, const JointList& tau_max) {
   ASSERT_FALSE(written.empty());
   for (std::size_t k = 0; k < written.size(); ++k)
     for (int j = 0; j < 2; ++j) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "teleop/config/arm_size.hpp"
 #include "teleop/config/security_files.hpp"
 #include "teleop/io/csv_table.hpp"
 
@@ -17,20 +18,22 @@ std::string resolve(const std::string& path, const std::string& key, const Parse
   return fs::absolute(base / p).lexically_normal().string();
 }
 
-// human.csv_path: header t,tau1,tau2; t strictly increasing (tau_hum, 4.1).
-void load_human_csv(HumanInputConfig& h, const ParseContext& ctx) {
+// human.csv_path: header t,tau1..taun (n joints); t strictly increasing (tau_hum, 4.1).
+void load_human_csv(HumanInputConfig& h, int joints, const ParseContext& ctx) {
   const std::string key = "human.csv_path";
   if (!h.csv_path.empty()) h.csv_path = resolve(h.csv_path, key, ctx);
   if (h.kind != HumanInputConfig::Kind::kCsv) return;
   if (h.csv_path.empty()) ctx.fail(key, "required when human.kind is csv");
   try {
-    const CsvTable table = read_csv_table(h.csv_path, {"t", "tau1", "tau2"});
+    std::vector<std::string> header{"t"};
+    for (int j = 1; j <= joints; ++j) header.push_back("tau" + std::to_string(j));
+    const CsvTable table = read_csv_table(h.csv_path, header);
     require_strictly_increasing(table, "t");
     h.csv_t.clear();
     h.csv_tau.clear();
     for (const auto& row : table.rows) {
       h.csv_t.push_back(row[0]);
-      h.csv_tau.push_back({row[1], row[2]});
+      h.csv_tau.emplace_back(row.begin() + 1, row.begin() + 1 + joints);
     }
   } catch (const CsvError& e) {
     ctx.fail(key, e.what());
@@ -70,7 +73,7 @@ void check_security_dir(SecurityConfig& s, const ParseContext& ctx) {
 }  // namespace
 
 void load_external_data(ExperimentConfig& cfg, const ParseContext& ctx) {
-  load_human_csv(cfg.human, ctx);
+  load_human_csv(cfg.human, arm_joint_count(cfg.arm), ctx);
   load_trace_csv(cfg.channel.forward, "channel.forward.trace_path", ctx);
   load_trace_csv(cfg.channel.backward, "channel.backward.trace_path", ctx);
   check_security_dir(cfg.security, ctx);

@@ -1,5 +1,6 @@
 #include "config_reader.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cerrno>
@@ -15,6 +16,7 @@
 
 #include "config_schema.hpp"
 #include "config_text.hpp"
+#include "teleop/config/arm_size.hpp"
 
 namespace teleop::config_detail {
 namespace {
@@ -43,7 +45,8 @@ bool looks_non_finite(const std::string& s) {
 /// Walks the schema over a YAML map tree. One frame per open section.
 class YamlReader {
  public:
-  YamlReader(ParseContext& ctx, const YAML::Node& root) : ctx_(ctx) {
+  /// `arm` is the config's arm section, read before any list sized by it (n, P: arm_size.hpp).
+  YamlReader(ParseContext& ctx, const YAML::Node& root, const ArmConfig& arm) : ctx_(ctx), arm_(arm) {
     if (root.IsDefined() && !root.IsNull() && !root.IsMap())
       ctx_.fail("", std::string("the top level must be a map of sections (run, arm, ...), got ") +
                         kind_name(root), line_of(root));
@@ -120,16 +123,61 @@ class YamlReader {
     if (const YAML::Node* n = lookup(key)) read_list(child_path(key), *n, out, shape);
   }
 
-  template <std::size_t N>
-  void optional_list(const char* key, bool& is_set, std::array<double, N>& out) {
+  /// A list sized by the arm (Shape kJoints, kParams, kJointsOfArm). Absent: the default, which
+  /// must have the arm's length or be uniform (then broadcast); a two-link default is refused.
+  void list(const char* key, std::vector<double>& out, Shape shape) {
+    const std::string path = child_path(key);
+    const YAML::Node* n = lookup(key);
+    if (shape == Shape::kJointsOfArm && arm_.model == ArmModelKind::kLinear) {  // its length is n (6.9)
+      if (!n) return;
+      if (!n->IsSequence() || n->size() == 0)
+        fail(path, "expected a list of numbers, one per joint (with arm.model linear its length is the joint "
+                   "count n), got " + (n->IsSequence() ? std::string("an empty list") : describe(*n)), *n);
+      if (n->size() > static_cast<std::size_t>(kMaxJoints))
+        fail(path, "at most " + std::to_string(kMaxJoints) + " joints, got a list of " + std::to_string(n->size()), *n);
+      out = read_numbers(path, *n);
+      return;
+    }
+    const bool per_joint = shape != Shape::kParams;
+    const std::size_t want =
+        static_cast<std::size_t>(per_joint ? arm_joint_count(arm_) : arm_param_count(arm_));
+    const std::string what = per_joint ? "per joint, n = " + std::to_string(want) + " for this arm"
+                                       : "per arm parameter, P = " + std::to_string(want) + " for this arm";
+    if (!n) {
+      if (out.size() == want) return;
+      if (!out.empty() && std::all_of(out.begin(), out.end(), [&](double x) { return x == out[0]; })) {
+        out.assign(want, out[0]);  // a uniform default: the same value for every joint (parameter)
+        return;
+      }
+      ctx_.fail(path, "the default " + format_list(out) + " is the two-link arm's; set " + std::to_string(want) +
+                          " values (or one) for this arm (" + what + ")");
+    }
+    if (n->IsScalar()) {
+      out.assign(want, to_double(path, *n, ""));
+      return;
+    }
+    const std::string expect = "expected a list of " + std::to_string(want) + " numbers (" + what + ") or one number";
+    if (!n->IsSequence()) fail(path, expect + ", got " + describe(*n), *n);
+    if (n->size() != want) fail(path, expect + ", got a list of " + std::to_string(n->size()), *n);
+    out = read_numbers(path, *n);
+  }
+
+  /// A parameter list (length P) that may be unset: absent keeps it, null unsets it (empty).
+  void optional_list(const char* key, bool& is_set, std::vector<double>& out) {
     const YAML::Node* n = lookup(key);
     if (!n) return;
     if (n->IsNull()) {  // explicit null: not set
       is_set = false;
-      out = {};
+      out.clear();
       return;
     }
-    read_list(child_path(key), *n, out, Shape::kList);
+    const std::string path = child_path(key);
+    const std::size_t want = static_cast<std::size_t>(arm_param_count(arm_));
+    const std::string expect = "expected a list of " + std::to_string(want) +
+                               " numbers (per arm parameter, P = " + std::to_string(want) + " for this arm) or null";
+    if (!n->IsSequence()) fail(path, expect + ", got " + describe(*n), *n);
+    if (n->size() != want) fail(path, expect + ", got a list of " + std::to_string(n->size()), *n);
+    out = read_numbers(path, *n);
     is_set = true;
   }
 
@@ -263,14 +311,21 @@ class YamlReader {
     return s[0] == '+' ? s.substr(1) : s;
   }
 
+  std::vector<double> read_numbers(const std::string& path, const YAML::Node& n) const {
+    std::vector<double> v(n.size());
+    for (std::size_t i = 0; i < n.size(); ++i) v[i] = to_double(path, n[i], "element [" + std::to_string(i) + "]");
+    return v;
+  }
+
+  static std::string format_list(const std::vector<double>& v) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_number(v[i]);
+    return s + "]";
+  }
+
   template <std::size_t N>
-  void read_list(const std::string& path, const YAML::Node& n, std::array<double, N>& out, Shape shape) const {
-    const std::string want = "a list of " + std::to_string(N) + " numbers" +
-                             (shape == Shape::kListOrScalar ? " or one number" : "");
-    if (n.IsScalar() && shape == Shape::kListOrScalar) {
-      out.fill(to_double(path, n, ""));
-      return;
-    }
+  void read_list(const std::string& path, const YAML::Node& n, std::array<double, N>& out, Shape) const {
+    const std::string want = "a list of " + std::to_string(N) + " numbers";
     if (!n.IsSequence()) fail(path, "expected " + want + ", got " + describe(n), n);
     if (n.size() != N)
       fail(path, "expected " + want + ", got a list of " + std::to_string(n.size()), n);
@@ -280,6 +335,7 @@ class YamlReader {
   }
 
   ParseContext& ctx_;
+  const ArmConfig& arm_;
   std::vector<Frame> frames_;
 };
 
@@ -290,7 +346,7 @@ void read_experiment(const YAML::Node& root, ParseContext& ctx, ExperimentConfig
   if (root.IsMap() && root["pairs"])
     ctx.fail("pairs", "the launcher (launch_scripts/run.sh, run_hosts.sh) expands a pairs list into one config per "
                       "pair: give a program one pair's config (OUT/pairs/<name>/config.yaml)", line_of(root["pairs"]));
-  YamlReader reader(ctx, root);
+  YamlReader reader(ctx, root, cfg.arm);
   visit_experiment(reader, cfg);
   reader.finish();
 }

@@ -6,8 +6,9 @@
 // A visitor V provides:
 //   section(key, body)                 nested map; body() visits its fields
 //   field(key, T& value)               T = std::string, double, std::uint64_t, int, bool
-//   list(key, std::array<double,N>&, Shape)
-//   optional_list(key, bool& is_set, std::array<double,N>&)   null/absent = not set
+//   list(key, std::array<double,N>&, Shape::kList)           exactly N numbers
+//   list(key, std::vector<double>&, Shape)                   sized by the arm: n joints or P parameters
+//   optional_list(key, bool& is_set, std::vector<double>&)   P numbers; null/absent = not set (empty)
 //   windows(key, std::vector<OutageWindow>&)   a list of [start_s, end_s] pairs; null = none
 //   enumeration(key, E& value, const EnumName<E> (&names)[N])
 // Cfg may be const (writer, checks) or not (reader).
@@ -21,8 +22,10 @@ namespace teleop::config_detail {
 
 /// How a numeric list may be written in YAML.
 enum class Shape {
-  kList,          ///< exactly N numbers
-  kListOrScalar,  ///< N numbers, or one number meaning all N
+  kList,         ///< exactly N numbers (a std::array)
+  kJoints,       ///< n numbers (one per joint, arm_joint_count), or one number meaning all n
+  kParams,       ///< P numbers (arm_param_count), or one number meaning all P
+  kJointsOfArm,  ///< arm.J: for arm.model linear its length is n (a list); else as kJoints
 };
 
 template <class E>
@@ -85,29 +88,29 @@ std::string enum_choices(const EnumName<E> (&names)[N]) {
 /// master and slave share the controller keys (3.12, 3.28).
 template <class V, class A>
 void visit_arm_controller(V& v, A& a) {
-  v.list("K1", a.K1, Shape::kListOrScalar);
-  v.list("K2", a.K2, Shape::kListOrScalar);
-  v.list("Kd", a.Kd, Shape::kListOrScalar);
-  v.list("gamma", a.gamma, Shape::kListOrScalar);
+  v.list("K1", a.K1, Shape::kJoints);
+  v.list("K2", a.K2, Shape::kJoints);
+  v.list("Kd", a.Kd, Shape::kJoints);
+  v.list("gamma", a.gamma, Shape::kParams);
   v.optional_list("theta_hat0", a.theta_hat0_set, a.theta_hat0);
   v.enumeration("adaptive_law", a.adaptive_law, kAdaptiveLawNames);
   v.enumeration("update_order", a.update_order, kUpdateOrderNames);
   v.field("boundary_layer", a.boundary_layer);
   v.section("projection", [&] {
     v.field("enabled", a.projection.enabled);
-    v.list("min", a.projection.min, Shape::kList);
-    v.list("max", a.projection.max, Shape::kList);
+    v.list("min", a.projection.min, Shape::kParams);
+    v.list("max", a.projection.max, Shape::kParams);
   });
-  v.list("q0", a.q0, Shape::kListOrScalar);
-  v.list("qdot0", a.qdot0, Shape::kListOrScalar);
+  v.list("q0", a.q0, Shape::kJoints);
+  v.list("qdot0", a.qdot0, Shape::kJoints);
 }
 
 template <class V, class L>
 void visit_arm_limits(V& v, L& l) {
-  v.list("tau_max", l.tau_max, Shape::kListOrScalar);
-  v.list("qdot_max", l.qdot_max, Shape::kListOrScalar);
-  v.list("q_min", l.q_min, Shape::kListOrScalar);
-  v.list("q_max", l.q_max, Shape::kListOrScalar);
+  v.list("tau_max", l.tau_max, Shape::kJoints);
+  v.list("qdot_max", l.qdot_max, Shape::kJoints);
+  v.list("q_min", l.q_min, Shape::kJoints);
+  v.list("q_max", l.q_max, Shape::kJoints);
 }
 
 template <class V, class D>
@@ -150,20 +153,20 @@ void visit_experiment(V& v, Cfg& c) {
     v.field("l2", c.arm.l2);
     v.field("g", c.arm.g);
     v.enumeration("coriolis", c.arm.coriolis, kCoriolisNames);
-    v.list("J", c.arm.J, Shape::kListOrScalar);
-    v.list("damping", c.arm.damping, Shape::kListOrScalar);
+    v.list("J", c.arm.J, Shape::kJointsOfArm);
+    v.list("damping", c.arm.damping, Shape::kJoints);
   });
   v.section("disturbance", [&] {
-    v.list("amplitude", c.disturbance.amplitude, Shape::kListOrScalar);
-    v.list("period_s", c.disturbance.period_s, Shape::kListOrScalar);
-    v.list("phase_rad", c.disturbance.phase_rad, Shape::kListOrScalar);
+    v.list("amplitude", c.disturbance.amplitude, Shape::kJoints);
+    v.list("period_s", c.disturbance.period_s, Shape::kJoints);
+    v.list("phase_rad", c.disturbance.phase_rad, Shape::kJoints);
   });
   v.section("human", [&] {
     v.enumeration("kind", c.human.kind, kHumanKindNames);
-    v.list("amplitude", c.human.amplitude, Shape::kListOrScalar);
-    v.list("period_s", c.human.period_s, Shape::kListOrScalar);
-    v.list("offset", c.human.offset, Shape::kListOrScalar);
-    v.list("step_time_s", c.human.step_time_s, Shape::kListOrScalar);
+    v.list("amplitude", c.human.amplitude, Shape::kJoints);
+    v.list("period_s", c.human.period_s, Shape::kJoints);
+    v.list("offset", c.human.offset, Shape::kJoints);
+    v.list("step_time_s", c.human.step_time_s, Shape::kJoints);
     v.field("csv_path", c.human.csv_path);
   });
   v.section("environment", [&] {
@@ -172,30 +175,30 @@ void visit_experiment(V& v, Cfg& c) {
     v.field("C", c.environment.C);
     v.section("contact", [&] {
       v.field("enabled", c.environment.contact_enabled);
-      v.list("q_contact", c.environment.q_contact, Shape::kListOrScalar);
+      v.list("q_contact", c.environment.q_contact, Shape::kJoints);
     });
   });
   v.section("controller", [&] {
     v.enumeration("type", c.controller.type, kControllerNames);
     v.section("wave", [&] {
-      v.list("b", c.controller.wave.b, Shape::kListOrScalar);
-      v.list("slave_kv", c.controller.wave.slave_kv, Shape::kListOrScalar);
+      v.list("b", c.controller.wave.b, Shape::kJoints);
+      v.list("slave_kv", c.controller.wave.slave_kv, Shape::kJoints);
       v.field("gravity_compensation", c.controller.wave.gravity_compensation);
     });
     v.section("hashemzadeh", [&] {
-      v.list("K", c.controller.hashemzadeh.K, Shape::kListOrScalar);
-      v.list("K_delta", c.controller.hashemzadeh.K_delta, Shape::kListOrScalar);
-      v.list("gamma_m", c.controller.hashemzadeh.gamma_m, Shape::kListOrScalar);
-      v.list("gamma_s", c.controller.hashemzadeh.gamma_s, Shape::kListOrScalar);
+      v.list("K", c.controller.hashemzadeh.K, Shape::kJoints);
+      v.list("K_delta", c.controller.hashemzadeh.K_delta, Shape::kJoints);
+      v.list("gamma_m", c.controller.hashemzadeh.gamma_m, Shape::kParams);
+      v.list("gamma_s", c.controller.hashemzadeh.gamma_s, Shape::kParams);
       v.field("boundary_layer", c.controller.hashemzadeh.boundary_layer);
       v.field("eps_min", c.controller.hashemzadeh.eps_min);
     });
     v.section("tdpa", [&] {
-      v.list("kp", c.controller.tdpa.kp, Shape::kListOrScalar);
-      v.list("kd", c.controller.tdpa.kd, Shape::kListOrScalar);
+      v.list("kp", c.controller.tdpa.kp, Shape::kJoints);
+      v.list("kd", c.controller.tdpa.kd, Shape::kJoints);
       v.field("passivity_controller", c.controller.tdpa.passivity_controller);
-      v.list("master_damping", c.controller.tdpa.master_damping, Shape::kListOrScalar);
-      v.list("alpha_max", c.controller.tdpa.alpha_max, Shape::kListOrScalar);
+      v.list("master_damping", c.controller.tdpa.master_damping, Shape::kJoints);
+      v.list("alpha_max", c.controller.tdpa.alpha_max, Shape::kJoints);
       v.field("gravity_compensation", c.controller.tdpa.gravity_compensation);
     });
   });
@@ -226,13 +229,13 @@ void visit_experiment(V& v, Cfg& c) {
     v.section("master", [&] { visit_arm_limits(v, c.safety.master); });
     v.section("slave", [&] { visit_arm_limits(v, c.safety.slave); });
     v.field("jump_margin_rad", c.safety.jump_margin_rad);
-    v.list("hold_kp", c.safety.hold_kp, Shape::kListOrScalar);
-    v.list("hold_kd", c.safety.hold_kd, Shape::kListOrScalar);
+    v.list("hold_kp", c.safety.hold_kp, Shape::kJoints);
+    v.list("hold_kd", c.safety.hold_kd, Shape::kJoints);
     v.field("ramp_s", c.safety.ramp_s);
     v.field("fault_log_ticks", c.safety.fault_log_ticks);
     v.field("driver_deadline_periods", c.safety.driver_deadline_periods);
     v.enumeration("driver_safe_action", c.safety.driver_safe_action, kDriverSafeActionNames);
-    v.list("driver_damping", c.safety.driver_damping, Shape::kListOrScalar);
+    v.list("driver_damping", c.safety.driver_damping, Shape::kJoints);
   });
   v.section("dds", [&] {
     v.field("domain", c.dds.domain);

@@ -9,6 +9,7 @@
 
 #include "config_schema.hpp"
 #include "config_text.hpp"
+#include "teleop/config/arm_size.hpp"
 #include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "teleop/delay/delay_line.hpp"
@@ -54,6 +55,54 @@ std::size_t invalid_text_at(const std::string& s) {
 }
 
 /// Schema visitor: every number of the config must be finite (a config built in code may not be).
+/// Every list sized by the arm has its length: n per joint, P per parameter (arm_size.hpp).
+/// The loader sizes them; this catches configs built in code.
+class SizeCheck {
+ public:
+  SizeCheck(const std::string& file, const ArmConfig& arm)
+      : file_(file),
+        n_(static_cast<std::size_t>(arm_joint_count(arm))),
+        p_(static_cast<std::size_t>(arm_param_count(arm))) {}
+
+  template <class Body>
+  void section(const char* key, Body&& body) {
+    const std::string saved = path_;
+    path_ = child(key);
+    body();
+    path_ = saved;
+  }
+  template <class T>
+  void field(const char*, const T&) {}
+  template <std::size_t N>
+  void list(const char*, const std::array<double, N>&, config_detail::Shape) {}  // fixed length
+  void list(const char* key, const std::vector<double>& v, config_detail::Shape shape) {
+    if (shape == config_detail::Shape::kParams)
+      need(key, v.size(), p_, "per arm parameter, P");
+    else
+      need(key, v.size(), n_, "per joint, n");
+  }
+  void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
+    if (is_set) need(key, v.size(), p_, "per arm parameter, P");
+  }
+  void windows(const char*, const std::vector<OutageWindow>&) {}
+  template <class E, std::size_t N>
+  void enumeration(const char*, const E&, const config_detail::EnumName<E> (&)[N]) {}
+
+ private:
+  std::string child(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  void need(const char* key, std::size_t got, std::size_t want, const char* what) const {
+    if (got == 0 && want == 0)
+      throw ConfigError(file_, child(key), "the arm has no joints (arm.J is empty)");
+    if (got != want)
+      throw ConfigError(file_, child(key), "has " + std::to_string(got) + " values, expected " +
+                                               std::to_string(want) + " (" + what + " = " + std::to_string(want) +
+                                               " for this arm)");
+  }
+  const std::string& file_;
+  std::string path_;
+  std::size_t n_, p_;
+};
+
 class FiniteCheck {
  public:
   explicit FiniteCheck(const std::string& file) : file_(file) {}
@@ -74,12 +123,11 @@ class FiniteCheck {
   }
   template <class T>
   void field(const char*, const T&) {}  // integers, bools cannot be non-finite
-  template <std::size_t N>
-  void list(const char* key, const std::array<double, N>& v, config_detail::Shape) {
-    for (std::size_t i = 0; i < N; ++i) check(key, v[i], indexed(key, i) + "=");
+  template <class List>
+  void list(const char* key, const List& v, config_detail::Shape) {
+    for (std::size_t i = 0; i < v.size(); ++i) check(key, v[i], indexed(key, i) + "=");
   }
-  template <std::size_t N>
-  void optional_list(const char* key, bool is_set, const std::array<double, N>& v) {
+  void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
     if (is_set) list(key, v, config_detail::Shape::kList);
   }
   void windows(const char* key, const std::vector<OutageWindow>& w) {
@@ -127,45 +175,44 @@ class Checks {
     if (!(v >= lo && v <= hi))
       fail(key, "must be in [" + format_number(lo) + ", " + format_number(hi) + "] (got " + format_number(v) + ")");
   }
-  template <std::size_t N>
-  void greater(const std::string& key, const std::array<double, N>& v, double lo) const {
-    for (std::size_t i = 0; i < N; ++i)
+  template <class List>
+  void greater(const std::string& key, const List& v, double lo) const {
+    for (std::size_t i = 0; i < v.size(); ++i)
       if (!(v[i] > lo))
         fail(key, "must be > " + format_number(lo) + " element-wise (got " + indexed(key, i) + "=" +
                       format_number(v[i]) + ")");
   }
-  template <std::size_t N>
-  void at_least(const std::string& key, const std::array<double, N>& v, double lo) const {
-    for (std::size_t i = 0; i < N; ++i)
+  template <class List>
+  void at_least(const std::string& key, const List& v, double lo) const {
+    for (std::size_t i = 0; i < v.size(); ++i)
       if (!(v[i] >= lo))
         fail(key, "must be >= " + format_number(lo) + " element-wise (got " + indexed(key, i) + "=" +
                       format_number(v[i]) + ")");
   }
   /// Every period >= 2 / rate_hz: two samples per period at least (Nyquist).
-  template <std::size_t N>
-  void at_least_nyquist(const std::string& key, const std::array<double, N>& period, double rate_hz) const {
+  template <class List>
+  void at_least_nyquist(const std::string& key, const List& period, double rate_hz) const {
     const double lo = 2.0 / rate_hz;
-    for (std::size_t i = 0; i < N; ++i)
+    for (std::size_t i = 0; i < period.size(); ++i)
       if (period[i] < lo)
         fail(key, "must be >= 2/run.rate_hz = " + format_number(lo) + " s, two samples per period (got " +
                       indexed(key, i) + "=" + format_number(period[i]) + ")");
   }
   /// min <= max element-wise; the error names min_key.
-  template <std::size_t N>
-  void ordered(const std::string& min_key, const std::array<double, N>& lo, const std::string& max_key,
-               const std::array<double, N>& hi) const {
-    for (std::size_t i = 0; i < N; ++i)
+  template <class List>  // lo and hi have one length (checked by SizeCheck)
+  void ordered(const std::string& min_key, const List& lo, const std::string& max_key, const List& hi) const {
+    for (std::size_t i = 0; i < lo.size(); ++i)
       if (lo[i] > hi[i])
         fail(min_key, "must be <= " + max_key + " element-wise (got " + indexed(min_key, i) + "=" +
                           format_number(lo[i]) + " > " + indexed(max_key, i) + "=" + format_number(hi[i]) + ")");
   }
   /// lo <= x <= hi element-wise. A value below lo fails `below_key`, above hi fails `above_key`;
   /// `claim` is the rule ("must contain ..."), `x_name` names x in the message.
-  template <std::size_t N>
+  template <class List>  // x, lo and hi have one length (checked by SizeCheck)
   void inside(const std::string& below_key, const std::string& above_key, const std::string& claim,
-              const std::string& x_name, const std::array<double, N>& x, const std::string& min_key,
-              const std::array<double, N>& lo, const std::string& max_key, const std::array<double, N>& hi) const {
-    for (std::size_t i = 0; i < N; ++i) {
+              const std::string& x_name, const List& x, const std::string& min_key, const List& lo,
+              const std::string& max_key, const List& hi) const {
+    for (std::size_t i = 0; i < x.size(); ++i) {
       const std::string xi = x_name + "[" + std::to_string(i) + "]=" + format_number(x[i]);
       if (x[i] < lo[i])
         fail(below_key, claim + " (got " + xi + " < " + indexed(min_key, i) + "=" + format_number(lo[i]) + ")");
@@ -178,8 +225,14 @@ class Checks {
   std::string file_;
 };
 
-/// theta of the point-mass two-link arm (4.3): [l2^2 m2 + l1^2 (m1+m2), l1 l2 m2, l2^2 m2, l2 m2, l1 (m1+m2)].
-ArmParamArray true_theta(const ArmConfig& a) {
+/// The arm's true theta: two-link point masses (4.3) [l2^2 m2 + l1^2 (m1+m2), l1 l2 m2, l2^2 m2, l2 m2,
+/// l1 (m1+m2)]; linear [J, damping] (6.9).
+ParamList true_theta(const ArmConfig& a) {
+  if (a.model == ArmModelKind::kLinear) {
+    ParamList th = a.J;
+    th.insert(th.end(), a.damping.begin(), a.damping.end());
+    return th;
+  }
   return {a.l2 * a.l2 * a.m2 + a.l1 * a.l1 * (a.m1 + a.m2), a.l1 * a.l2 * a.m2, a.l2 * a.l2 * a.m2,
           a.l2 * a.m2, a.l1 * (a.m1 + a.m2)};
 }
@@ -248,7 +301,11 @@ void check_human(const Checks& c, const HumanInputConfig& h) {  // tau_hum (4.2)
     c.fail(key, "csv_t has " + std::to_string(h.csv_t.size()) + " samples but csv_tau has " +
                     std::to_string(h.csv_tau.size()));
   for (std::size_t i = 0; i < h.csv_t.size(); ++i) {
-    if (!std::isfinite(h.csv_t[i]) || !std::isfinite(h.csv_tau[i][0]) || !std::isfinite(h.csv_tau[i][1]))
+    if (h.csv_tau[i].size() != h.period_s.size())
+      c.fail(key, "sample " + std::to_string(i) + " has " + std::to_string(h.csv_tau[i].size()) +
+                      " torques, expected one per joint (" + std::to_string(h.period_s.size()) + ")");
+    if (!std::isfinite(h.csv_t[i]) ||
+        !std::all_of(h.csv_tau[i].begin(), h.csv_tau[i].end(), [](double x) { return std::isfinite(x); }))
       c.fail(key, "sample " + std::to_string(i) + " is not finite");
     if (i > 0 && !(h.csv_t[i] > h.csv_t[i - 1]))
       c.fail(key, "csv_t must be strictly increasing (csv_t[" + std::to_string(i) + "]=" +
@@ -261,8 +318,8 @@ void check_environment(const Checks& c, const EnvironmentConfig& e) {  // (2.7)
   c.at_least("environment.K", e.K, 0.0);
 }
 
-void check_target(const Checks& c, const TargetConfig& t) {
-  if (!t.theta_set) return;
+void check_target(const Checks& c, const TargetConfig& t, const ArmConfig& arm) {
+  if (!t.theta_set || arm.model != ArmModelKind::kTwoLink) return;
   // M_d(q) of (2.10) with this theta: det = th1 th3 - th3^2 - th2^2 cos^2 q2, M_d22 = th3.
   const auto& th = t.theta;
   if (!(th[2] > 0.0 && th[0] * th[2] - th[2] * th[2] - th[1] * th[1] > 0.0))
@@ -459,6 +516,8 @@ void check_security(const Checks& c, const SecurityConfig& s, const DdsConfig& d
 
 void validate(const ExperimentConfig& cfg) {
   const std::string file = cfg.source_file.empty() ? "<config>" : cfg.source_file;
+  SizeCheck sizes(file, cfg.arm);  // first: the checks below index lists of one length
+  config_detail::visit_experiment(sizes, cfg);
   FiniteCheck finite(file);
   config_detail::visit_experiment(finite, cfg);
   const Checks c(file);
@@ -471,7 +530,7 @@ void validate(const ExperimentConfig& cfg) {
   c.at_least_nyquist("disturbance.period_s", cfg.disturbance.period_s, cfg.run.rate_hz);
   c.at_least_nyquist("human.period_s", cfg.human.period_s, cfg.run.rate_hz);
   check_environment(c, cfg.environment);
-  check_target(c, cfg.target);
+  check_target(c, cfg.target, cfg.arm);
   check_controller(c, "master", cfg.master, cfg.arm);
   check_controller(c, "slave", cfg.slave, cfg.arm);
   c.greater("slave.Z_r", cfg.slave.Z_r, 0.0);  // H_r = 1/(Z_r s + 1)^2, digest C8

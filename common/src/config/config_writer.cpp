@@ -36,14 +36,13 @@ class YamlWriter {
   }
   void field(const char* key, int v) { out_ << YAML::Key << key << YAML::Value << std::to_string(v); }
   void field(const char* key, bool v) { out_ << YAML::Key << key << YAML::Value << (v ? "true" : "false"); }
-  template <std::size_t N>
-  void list(const char* key, const std::array<double, N>& v, config_detail::Shape) {
+  template <class List>  // std::array or std::vector: every element, the resolved length
+  void list(const char* key, const List& v, config_detail::Shape) {
     out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (double x : v) out_ << format_number(x);
     out_ << YAML::EndSeq;
   }
-  template <std::size_t N>
-  void optional_list(const char* key, bool is_set, const std::array<double, N>& v) {
+  void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
     if (is_set)
       list(key, v, config_detail::Shape::kList);
     else

@@ -10,7 +10,7 @@ ArmModel arm_model(const ArmConfig& arm) {
 }
 
 ParamVec arm_theta(const ArmConfig& arm) {
-  if (arm.model == ArmModelKind::kLinear) return ArmModel::linear_theta(to_vec(arm.J), to_vec(arm.damping));
+  if (arm.model == ArmModelKind::kLinear) return ArmModel::linear_theta(to_joint_vec(arm.J), to_joint_vec(arm.damping));
   return ArmModel::two_link_theta(arm.m1, arm.m2, arm.l1, arm.l2);
 }
 

@@ -13,8 +13,8 @@ SimulatedArm::SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist,
       model_(arm_model(arm)),
       data_(model_),
       theta_(arm_theta(arm)),
-      J_(to_vec(arm.J)),
-      B_(to_vec(arm.damping)),
+      J_(to_joint_vec(arm.J)),
+      B_(to_joint_vec(arm.damping)),
       disturbance_(dist),
       interaction_(std::move(interaction)),
       q_(q0),
@@ -23,13 +23,13 @@ SimulatedArm::SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist,
 
 std::unique_ptr<SimulatedArm> SimulatedArm::make_master(const ExperimentConfig& cfg) {
   return std::make_unique<SimulatedArm>(cfg.arm, cfg.disturbance, std::make_unique<HumanInteraction>(cfg.human),
-                                        to_vec(cfg.master.q0), to_vec(cfg.master.qdot0));
+                                        to_joint_vec(cfg.master.q0), to_joint_vec(cfg.master.qdot0));
 }
 
 std::unique_ptr<SimulatedArm> SimulatedArm::make_slave(const ExperimentConfig& cfg) {
   return std::make_unique<SimulatedArm>(cfg.arm, cfg.disturbance,
                                         std::make_unique<EnvironmentInteraction>(cfg.environment),
-                                        to_vec(cfg.slave.q0), to_vec(cfg.slave.qdot0));
+                                        to_joint_vec(cfg.slave.q0), to_joint_vec(cfg.slave.qdot0));
 }
 
 ArmState SimulatedArm::read() {

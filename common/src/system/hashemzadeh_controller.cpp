@@ -13,11 +13,11 @@ using Law = HashemzadehLaw;
 JVec finite_or(const JVec& v, const JVec& fallback) { return v.allFinite() ? v : fallback; }
 }  // namespace
 
-Law::Params hashemzadeh_params(const HashemzadehConfig& c, const ArmParamArray& gamma) {
+Law::Params hashemzadeh_params(const HashemzadehConfig& c, const ParamList& gamma) {
   Law::Params p;
-  p.K = to_vec(c.K);
-  p.K_delta = to_vec(c.K_delta);
-  p.gamma = to_vec(gamma);
+  p.K = to_joint_vec(c.K);
+  p.K_delta = to_joint_vec(c.K_delta);
+  p.gamma = to_param_vec(gamma);
   p.boundary_layer = c.boundary_layer;
   p.eps_min = c.eps_min;
   return p;
@@ -37,11 +37,11 @@ HashemzadehMaster::HashemzadehMaster(const ExperimentConfig& cfg, double dt)
       data_(model_),
       law_(model_, hashemzadeh_params(cfg.controller.hashemzadeh, cfg.controller.hashemzadeh.gamma_m),
            initial_theta_hat(cfg.master, cfg.arm)),  // theta_hat0 or the true theta (§5.2 mismatch)
-      q_r0_(to_vec(cfg.slave.q0)),
-      qdot_r0_(to_vec(cfg.slave.qdot0)),
+      q_r0_(to_joint_vec(cfg.slave.q0)),
+      qdot_r0_(to_joint_vec(cfg.slave.qdot0)),
       theta_nominal_(arm_theta(cfg.arm)),
       theta_good_(law_.theta_hat()),
-      qdot_last_(to_vec(cfg.master.qdot0)) {}
+      qdot_last_(to_joint_vec(cfg.master.qdot0)) {}
 
 JVec HashemzadehMaster::step(const ArmState& arm, const BackwardSample* rx, TickChecks& checks,
                              TelemetryRecord& rec) {
@@ -76,11 +76,11 @@ HashemzadehSlave::HashemzadehSlave(const ExperimentConfig& cfg, double dt)
       data_(model_),
       law_(model_, hashemzadeh_params(cfg.controller.hashemzadeh, cfg.controller.hashemzadeh.gamma_s),
            initial_theta_hat(cfg.slave, cfg.arm)),
-      q_r0_(to_vec(cfg.master.q0)),
-      qdot_r0_(to_vec(cfg.master.qdot0)),
+      q_r0_(to_joint_vec(cfg.master.q0)),
+      qdot_r0_(to_joint_vec(cfg.master.qdot0)),
       theta_good_(law_.theta_hat()),
-      q_last_(to_vec(cfg.slave.q0)),
-      qdot_last_(to_vec(cfg.slave.qdot0)) {}
+      q_last_(to_joint_vec(cfg.slave.q0)),
+      qdot_last_(to_joint_vec(cfg.slave.qdot0)) {}
 
 void HashemzadehSlave::record(TelemetryRecord& rec) const {
   copy_to(rec.theta_s_hat, law_.theta_hat());

@@ -19,8 +19,8 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       input_(cfg.channel.policy),
       report_(cfg.run),
       limits_(ArmStateLimits::from(cfg.safety.master, cfg)),
-      limiter_(to_vec(cfg.safety.master.tau_max)),
-      hold_(to_vec(cfg.safety.hold_kp), to_vec(cfg.safety.hold_kd)),
+      limiter_(to_joint_vec(cfg.safety.master.tau_max)),
+      hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd)),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_) {}
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const BackwardSample& s) {

@@ -75,7 +75,7 @@ bool SafetySupervisor::check_stale(double t, std::uint64_t periods, std::uint64_
 }
 
 ArmStateLimits ArmStateLimits::from(const ArmLimitsConfig& side, const ExperimentConfig& cfg) {
-  return {to_vec(side.q_min), to_vec(side.q_max), to_vec(side.qdot_max), cfg.run.divergence_bound,
+  return {to_joint_vec(side.q_min), to_joint_vec(side.q_max), to_joint_vec(side.qdot_max), cfg.run.divergence_bound,
           cfg.safety.driver_deadline_periods};
 }
 

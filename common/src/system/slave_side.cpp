@@ -22,8 +22,8 @@ EstimatorParams estimator_params(const EstimatorConfig& c) {
 SlaveSide::SlaveSide(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
       model_(arm_model(cfg.arm)),
-      K1_(to_vec(cfg.slave.K1)),
-      q_m0_(to_vec(cfg.master.q0)),
+      K1_(to_joint_vec(cfg.slave.K1)),
+      q_m0_(to_joint_vec(cfg.master.q0)),
       filter_(cfg.slave.Z_r, dt, q_m0_),
       estimator_(estimator_params(cfg.estimator)),
       law_(model_, make_law_gains(cfg.slave), initial_theta_hat(cfg.slave, cfg.arm)),

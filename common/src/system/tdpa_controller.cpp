@@ -8,7 +8,7 @@ namespace {
 
 PassivityControllerParams series_params(const TdpaConfig& c, double dt) {
   PassivityControllerParams p;
-  p.alpha_max = to_vec(c.alpha_max);
+  p.alpha_max = to_joint_vec(c.alpha_max);
   p.enabled = c.passivity_controller;
   p.dt = dt;
   return p;
@@ -27,7 +27,7 @@ Vec<kArmJoints> drift_gain(const TdpaConfig& c) {
 }  // namespace
 
 TdpaMaster::TdpaMaster(const ExperimentConfig& cfg, double dt)
-    : gravity_(cfg.arm, cfg.controller.tdpa.gravity_compensation), damping_(to_vec(cfg.controller.tdpa.master_damping)), pc_(series_params(cfg.controller.tdpa, dt)) {}
+    : gravity_(cfg.arm, cfg.controller.tdpa.gravity_compensation), damping_(to_joint_vec(cfg.controller.tdpa.master_damping)), pc_(series_params(cfg.controller.tdpa, dt)) {}
 
 TdpaMaster::JVec TdpaMaster::step(const ArmState& arm, const BackwardSample* rx, TickChecks& checks,
                                   TelemetryRecord& rec) {
@@ -57,8 +57,8 @@ void TdpaMaster::fill(const ArmState& arm, ForwardSample& out) const {
 }
 
 TdpaSlave::TdpaSlave(const ExperimentConfig& cfg, double dt)
-    : kp_(to_vec(cfg.controller.tdpa.kp)),
-      kd_(to_vec(cfg.controller.tdpa.kd)),
+    : kp_(to_joint_vec(cfg.controller.tdpa.kp)),
+      kd_(to_joint_vec(cfg.controller.tdpa.kd)),
       drift_(drift_gain(cfg.controller.tdpa)),
       gravity_(cfg.arm, cfg.controller.tdpa.gravity_compensation),
       pc_(cfg.controller.tdpa.passivity_controller, dt),

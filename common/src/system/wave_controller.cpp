@@ -20,7 +20,7 @@ void no_slave_estimates(TelemetryRecord& rec) {
 }  // namespace
 
 WaveMaster::WaveMaster(const ExperimentConfig& cfg, double /*dt*/)
-    : port_(to_vec(cfg.controller.wave.b)), gravity_(cfg.arm, cfg.controller.wave.gravity_compensation) {}
+    : port_(to_joint_vec(cfg.controller.wave.b)), gravity_(cfg.arm, cfg.controller.wave.gravity_compensation) {}
 
 WaveMaster::JVec WaveMaster::step(const ArmState& arm, const BackwardSample* rx, TickChecks& checks,
                                   TelemetryRecord& rec) {
@@ -44,7 +44,7 @@ void WaveMaster::fill(const ArmState& /*arm*/, ForwardSample& out) const {
 }
 
 WaveSlave::WaveSlave(const ExperimentConfig& cfg, double /*dt*/)
-    : port_(to_vec(cfg.controller.wave.b), to_vec(cfg.controller.wave.slave_kv)),
+    : port_(to_joint_vec(cfg.controller.wave.b), to_joint_vec(cfg.controller.wave.slave_kv)),
       gravity_(cfg.arm, cfg.controller.wave.gravity_compensation) {}
 
 WaveSlave::JVec WaveSlave::step(const ArmState& arm, const ForwardSample* rx, TickChecks& checks,

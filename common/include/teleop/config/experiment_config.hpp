@@ -17,67 +17,68 @@ namespace teleop {
 constexpr int kArmJoints = 2;   ///< the thesis's planar two-link arm
 constexpr int kArmParams = 5;   ///< theta = [th1..th5] (4.3)
 
-using JointArray = std::array<double, kArmJoints>;
-using ArmParamArray = std::array<double, kArmParams>;
+/// A per-joint list, length n = arm_joint_count(arm) (arm_size.hpp); a scalar in YAML means all n.
+using JointList = std::vector<double>;
+/// A list over the arm's parameters, length P = arm_param_count(arm) (two_link 5 (4.3), linear 2n).
+using ParamList = std::vector<double>;
 using EnvParamArray = std::array<double, 3>;  ///< [B, K, C]
-
 
 
 struct ArmConfig {  // (4.3): point masses at the link ends
   ArmModelKind model = ArmModelKind::kTwoLink;
   double m1 = 4.0, m2 = 0.5, l1 = 0.5, l2 = 0.5, g = 9.81;
   CoriolisForm coriolis = CoriolisForm::kChristoffel;
-  JointArray J{4.0, 3.0};        ///< linear: J_m = J_s = diag(4, 3) (6.9), kg m^2
-  JointArray damping{2.0, 2.0};  ///< linear: B_m = B_s = 2 I (6.9), N m s/rad
+  JointList J{4.0, 3.0};        ///< linear: J_m = J_s = diag(4, 3) (6.9), kg m^2
+  JointList damping{2.0, 2.0};  ///< linear: B_m = B_s = 2 I (6.9), N m s/rad
 };
 
 struct DisturbanceConfig {  // Delta(t) = amplitude * sin(2 pi t / period + phase) per joint (4.4)
-  JointArray amplitude{3.0, 3.0};
-  JointArray period_s{1.5, 1.5};  // 3 sin(4 pi t / 3)
-  JointArray phase_rad{0.0, 0.0};
+  JointList amplitude{3.0, 3.0};
+  JointList period_s{1.5, 1.5};  // 3 sin(4 pi t / 3)
+  JointList phase_rad{0.0, 0.0};
 };
 
 struct HumanInputConfig {  // tau_hum (4.1)
   enum class Kind { kSine, kSquare, kStep, kZero, kCsv };
   Kind kind = Kind::kSine;
-  JointArray amplitude{1.0, 1.0};
-  JointArray period_s{20.0, 10.0};   // sine/square: sin(0.1 pi t), sin(pi t / 5)
-  JointArray offset{0.0, 0.0};
-  JointArray step_time_s{1.0, 1.0};  // step: amplitude from step_time on
-  std::string csv_path;              // csv: header `t,tau1,tau2`, linear interpolation, held after end
+  JointList amplitude{1.0, 1.0};
+  JointList period_s{20.0, 10.0};   // sine/square: sin(0.1 pi t), sin(pi t / 5)
+  JointList offset{0.0, 0.0};
+  JointList step_time_s{1.0, 1.0};  // step: amplitude from step_time on
+  std::string csv_path;              // csv: header `t,tau1..taun`, linear interpolation, held after end
   std::vector<double> csv_t;         // filled by the loader
-  std::vector<JointArray> csv_tau;
+  std::vector<JointList> csv_tau;
 };
 
 struct EnvironmentConfig {  // tau_ext_j = B qdot_j + K q_j + C (2.7, 4.2)
   double B = 4.5, K = 100.0, C = -0.2;
   bool contact_enabled = false;    // optional boundary: contact only where q_j >= q_contact_j
-  JointArray q_contact{0.0, 0.0};
+  JointList q_contact{0.0, 0.0};
 };
 
 struct ProjectionConfig {  // optional box projection of an arm-parameter estimate (digest 10)
   bool enabled = false;
-  ArmParamArray min{}, max{};
+  ParamList min = ParamList(kArmParams, 0.0), max = ParamList(kArmParams, 0.0);
 };
 
 /// Gains and adaptation of one side's adaptive robust controller (3.12 master, 3.28 slave).
 struct ArmControllerConfig {
-  JointArray K1{1.0, 1.0};     // K_m1 / K_s1 (3.1, 3.21)
-  JointArray K2{1.0, 1.0};     // K_m2 / K_s2
-  JointArray Kd{5.0, 5.0};     // K_Delta_m / K_Delta_s
-  ArmParamArray gamma{40, 40, 40, 40, 40};  // Gamma_m (or Gamma_s) diagonal
+  JointList K1{1.0, 1.0};     // K_m1 / K_s1 (3.1, 3.21)
+  JointList K2{1.0, 1.0};     // K_m2 / K_s2
+  JointList Kd{5.0, 5.0};     // K_Delta_m / K_Delta_s
+  ParamList gamma{40, 40, 40, 40, 40};  // Gamma_m (or Gamma_s) diagonal
   bool theta_hat0_set = false;               // false: start from the true theta
-  ArmParamArray theta_hat0{};
+  ParamList theta_hat0;  ///< empty when not set
   AdaptiveLawSign adaptive_law = AdaptiveLawSign::kResolved;
   UpdateOrder update_order = UpdateOrder::kUpdateFirst;
   double boundary_layer = 0.0;  // phi > 0: sat(delta/phi) instead of sgn(delta)
   ProjectionConfig projection;
-  JointArray q0{0.0, 0.0}, qdot0{0.0, 0.0};  // initial plant state
+  JointList q0{0.0, 0.0}, qdot0{0.0, 0.0};  // initial plant state
 };
 
 struct TargetConfig {  // target impedance, G_d = 0 (digest 5)
   bool theta_set = false;  // false: the nominal arm's true theta
-  ArmParamArray theta{};
+  ParamList theta;  ///< empty when not set
 };
 
 struct SlaveConfig : ArmControllerConfig {
@@ -106,26 +107,26 @@ enum class ControllerType {
 };
 
 struct WaveConfig {  // §6.1
-  JointArray b{2.0, 2.0};         ///< characteristic impedance b of (6.2), N m s/rad
-  JointArray slave_kv{20.0, 20.0};  ///< slave's local velocity loop on the decoded velocity command, N m s/rad
+  JointList b{2.0, 2.0};         ///< characteristic impedance b of (6.2), N m s/rad
+  JointList slave_kv{20.0, 20.0};  ///< slave's local velocity loop on the decoded velocity command, N m s/rad
   bool gravity_compensation = true;  ///< two_link plant: both sides add G(q) of the nominal arm
 };
 
 struct HashemzadehConfig {  // §6.2
-  JointArray K{3.0, 3.0};        ///< K_m = K_s = 3 I (6.13)
-  JointArray K_delta{3.0, 3.0};  ///< K_Delta_m = K_Delta_s = 3 I (6.13)
-  ArmParamArray gamma_m{40, 40, 40, 40, 40};  ///< adaptation gains: not given in §6.2; Gamma_m of §4.4
-  ArmParamArray gamma_s{60, 60, 60, 60, 60};  ///< Gamma_s of §4.4
+  JointList K{3.0, 3.0};        ///< K_m = K_s = 3 I (6.13)
+  JointList K_delta{3.0, 3.0};  ///< K_Delta_m = K_Delta_s = 3 I (6.13)
+  ParamList gamma_m{40, 40, 40, 40, 40};  ///< adaptation gains: not given in §6.2; Gamma_m of §4.4
+  ParamList gamma_s{60, 60, 60, 60, 60};  ///< Gamma_s of §4.4
   double boundary_layer = 0.0;   ///< phi > 0: sat(eps/phi) instead of sgn(eps)
   double eps_min = 0.05;         ///< rad/s: floor of |eps| in the quotient of (6.13) (docs/controllers/hashemzadeh.md)
 };
 
 struct TdpaConfig {  // position-force architecture with a passivity observer/controller per port
-  JointArray kp{200.0, 100.0};   ///< slave's coupling on the received master position, N m/rad
-  JointArray kd{20.0, 10.0};     ///< and on the received master velocity, N m s/rad
+  JointList kp{200.0, 100.0};   ///< slave's coupling on the received master position, N m/rad
+  JointList kd{20.0, 10.0};     ///< and on the received master velocity, N m s/rad
   bool passivity_controller = true;  ///< false: the observer runs, nothing dissipates (to show why it is needed)
-  JointArray master_damping{20.0, 5.0};  ///< local viscous damping on the master, outside the channel, N m s/rad (docs/controllers/tdpa.md)
-  JointArray alpha_max{1.0e6, 1.0e6};  ///< master series damping bound, N m s/rad (docs/controllers/tdpa.md: |alpha qdot| <= |F_s| by construction; 1e6 cancels tau_max = 100 N m down to 1e-4 rad/s)
+  JointList master_damping{20.0, 5.0};  ///< local viscous damping on the master, outside the channel, N m s/rad (docs/controllers/tdpa.md)
+  JointList alpha_max{1.0e6, 1.0e6};  ///< master series damping bound, N m s/rad (docs/controllers/tdpa.md: |alpha qdot| <= |F_s| by construction; 1e6 cancels tau_max = 100 N m down to 1e-4 rad/s)
   bool gravity_compensation = true;  ///< two_link plant: both sides add G(q) of the nominal arm
 };
 
@@ -158,10 +159,10 @@ struct RunConfig {
 /// outside [q_min, q_max] are dropped on the wire. Defaults sit well above the thesis's peaks
 /// (tau about 34 / 12 N m, |q| about 0.03 rad) so the default experiments are unaffected.
 struct ArmLimitsConfig {
-  JointArray tau_max{100.0, 50.0};   // N m, per joint
-  JointArray qdot_max{3.0, 3.0};     // rad/s
-  JointArray q_min{-2.9, -2.9};      // rad: joint limits
-  JointArray q_max{2.9, 2.9};
+  JointList tau_max{100.0, 50.0};   // N m, per joint
+  JointList qdot_max{3.0, 3.0};     // rad/s
+  JointList q_min{-2.9, -2.9};      // rad: joint limits
+  JointList q_max{2.9, 2.9};
 };
 
 /// What an arm driver does when its command stream stops (the driver-contract deadline).
@@ -173,8 +174,8 @@ struct SafetyConfig {  // issue 6: bounded commands, plausibility on the wire, s
   /// from the last accepted sample of the same stream.
   double jump_margin_rad = 0.05;
   /// Safe mode (hold with damping): tau = G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot, saturated.
-  JointArray hold_kp{20.0, 5.0};     // N m/rad
-  JointArray hold_kd{5.0, 1.0};      // N m s/rad
+  JointList hold_kp{20.0, 5.0};     // N m/rad
+  JointList hold_kd{5.0, 1.0};      // N m s/rad
   /// Leaving safe mode: the reference ramps from the held position to the live one over ramp_s.
   double ramp_s = 1.0;
   /// Ticks of state kept for the fault record in summary.json (libfranka's ControlException log).
@@ -182,7 +183,7 @@ struct SafetyConfig {  // issue 6: bounded commands, plausibility on the wire, s
   /// Arm-driver deadline: no fresh command (driver) or state (node) for this many periods.
   std::uint64_t driver_deadline_periods = 20;
   DriverSafeAction driver_safe_action = DriverSafeAction::kHoldDamped;
-  JointArray driver_damping{5.0, 1.0};  // N m s/rad: the driver's hold_damped action, tau = -d qdot
+  JointList driver_damping{5.0, 1.0};  // N m s/rad: the driver's hold_damped action, tau = -d qdot
 };
 
 struct DdsConfig {  // used by the DDS runtime (issue 3); the simulator ignores it

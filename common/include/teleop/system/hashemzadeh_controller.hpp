@@ -11,7 +11,7 @@ namespace teleop {
 
 /// The law's parameters of one side from controller.hashemzadeh (gamma: gamma_m or gamma_s).
 HashemzadehLaw::Params hashemzadeh_params(const HashemzadehConfig& c,
-                                                                  const ArmParamArray& gamma);
+                                                                  const ParamList& gamma);
 
 /// The errors of (6.12), (6.14) of one side from its measured state and the remote sample in use.
 HashemzadehLaw::Errors hashemzadeh_errors(const ArmState& arm, const Vec<kArmJoints>& q_r,

@@ -1,0 +1,15 @@
+#pragma once
+// The sizes of an experiment: n joints and P arm parameters, from the arm section alone.
+// The config loader sizes every per-joint list (JointList) to n and every parameter list
+// (ParamList) to P with these (experiment_config.hpp).
+#include "teleop/config/experiment_config.hpp"
+
+namespace teleop {
+
+/// n: two_link 2 (4.3); linear the length of arm.J (6.9).
+int arm_joint_count(const ArmConfig& arm);
+
+/// P, the length of theta: two_link 5 (4.3); linear 2n, theta = [J, damping].
+int arm_param_count(const ArmConfig& arm);
+
+}  // namespace teleop
