@@ -18,4 +18,8 @@ int arm_param_count(const ArmConfig& arm) {
   return 0;
 }
 
+bool adapts_arm_params(ControllerType type) {
+  return type == ControllerType::kArc || type == ControllerType::kHashemzadeh;
+}
+
 }  // namespace teleop

@@ -45,8 +45,9 @@ bool looks_non_finite(const std::string& s) {
 /// Walks the schema over a YAML map tree. One frame per open section.
 class YamlReader {
  public:
-  /// `arm` is the config's arm section, read before any list sized by it (n, P: arm_size.hpp).
-  YamlReader(ParseContext& ctx, const YAML::Node& root, const ArmConfig& arm) : ctx_(ctx), arm_(arm) {
+  /// `cfg` is the config being read: its arm section and controller type come before any list sized by them.
+  YamlReader(ParseContext& ctx, const YAML::Node& root, const ExperimentConfig& cfg)
+      : ctx_(ctx), arm_(cfg.arm), controller_(cfg.controller) {
     if (root.IsDefined() && !root.IsNull() && !root.IsMap())
       ctx_.fail("", std::string("the top level must be a map of sections (run, arm, ...), got ") +
                         kind_name(root), line_of(root));
@@ -139,6 +140,12 @@ class YamlReader {
       return;
     }
     const bool per_joint = shape != Shape::kParams;
+    if (!per_joint && !adapts_arm_params(controller_.type)) {  // unused by wave / tdpa: kept as written
+      if (n && n->IsScalar()) out.assign(out.size(), to_double(path, *n, ""));
+      else if (n && n->IsSequence()) out = read_numbers(path, *n);
+      else if (n) fail(path, "expected a list of numbers or one number, got " + describe(*n), *n);
+      return;
+    }
     const std::size_t want =
         static_cast<std::size_t>(per_joint ? arm_joint_count(arm_) : arm_param_count(arm_));
     const std::string what = per_joint ? "per joint, n = " + std::to_string(want) + " for this arm"
@@ -172,6 +179,12 @@ class YamlReader {
       return;
     }
     const std::string path = child_path(key);
+    if (!adapts_arm_params(controller_.type)) {  // unused by wave / tdpa: kept as written
+      if (!n->IsSequence()) fail(path, "expected a list of numbers or null, got " + describe(*n), *n);
+      out = read_numbers(path, *n);
+      is_set = true;
+      return;
+    }
     const std::size_t want = static_cast<std::size_t>(arm_param_count(arm_));
     const std::string expect = "expected a list of " + std::to_string(want) +
                                " numbers (per arm parameter, P = " + std::to_string(want) + " for this arm) or null";
@@ -336,6 +349,7 @@ class YamlReader {
 
   ParseContext& ctx_;
   const ArmConfig& arm_;
+  const ControllerConfig& controller_;
   std::vector<Frame> frames_;
 };
 
@@ -346,7 +360,7 @@ void read_experiment(const YAML::Node& root, ParseContext& ctx, ExperimentConfig
   if (root.IsMap() && root["pairs"])
     ctx.fail("pairs", "the launcher (launch_scripts/run.sh, run_hosts.sh) expands a pairs list into one config per "
                       "pair: give a program one pair's config (OUT/pairs/<name>/config.yaml)", line_of(root["pairs"]));
-  YamlReader reader(ctx, root, cfg.arm);
+  YamlReader reader(ctx, root, cfg);
   visit_experiment(reader, cfg);
   reader.finish();
 }

@@ -59,8 +59,9 @@ std::size_t invalid_text_at(const std::string& s) {
 /// The loader sizes them; this catches configs built in code.
 class SizeCheck {
  public:
-  SizeCheck(const std::string& file, const ArmConfig& arm)
+  SizeCheck(const std::string& file, const ArmConfig& arm, ControllerType type)
       : file_(file),
+        params_used_(adapts_arm_params(type)),
         n_(static_cast<std::size_t>(arm_joint_count(arm))),
         p_(static_cast<std::size_t>(arm_param_count(arm))) {}
 
@@ -76,13 +77,14 @@ class SizeCheck {
   template <std::size_t N>
   void list(const char*, const std::array<double, N>&, config_detail::Shape) {}  // fixed length
   void list(const char* key, const std::vector<double>& v, config_detail::Shape shape) {
-    if (shape == config_detail::Shape::kParams)
-      need(key, v.size(), p_, "per arm parameter, P");
-    else
+    if (shape == config_detail::Shape::kParams) {
+      if (params_used_) need(key, v.size(), p_, "per arm parameter, P");
+    } else {
       need(key, v.size(), n_, "per joint, n");
+    }
   }
   void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
-    if (is_set) need(key, v.size(), p_, "per arm parameter, P");
+    if (is_set && params_used_) need(key, v.size(), p_, "per arm parameter, P");
   }
   void windows(const char*, const std::vector<OutageWindow>&) {}
   template <class E, std::size_t N>
@@ -99,6 +101,7 @@ class SizeCheck {
                                                " for this arm)");
   }
   const std::string& file_;
+  bool params_used_;
   std::string path_;
   std::size_t n_, p_;
 };
@@ -334,13 +337,13 @@ void check_controller(const Checks& c, const std::string& side, const ArmControl
   c.at_least(side + ".Kd", a.Kd, 0.0);
   c.greater(side + ".gamma", a.gamma, 0.0);
   c.at_least(side + ".boundary_layer", a.boundary_layer, 0.0);
-  if (!a.projection.enabled) return;
+  if (!a.projection.enabled || a.projection.min.size() != a.projection.max.size()) return;  // sized: SizeCheck
   const std::string min_key = side + ".projection.min", max_key = side + ".projection.max";
   c.ordered(min_key, a.projection.min, max_key, a.projection.max);
-  if (a.theta_hat0_set)
+  if (a.theta_hat0_set && a.theta_hat0.size() == a.projection.min.size())
     c.inside(min_key, max_key, "must contain the initial estimate " + side + ".theta_hat0", "theta_hat0",
              a.theta_hat0, min_key, a.projection.min, max_key, a.projection.max);
-  else  // the estimate starts from the true theta
+  else if (!a.theta_hat0_set && true_theta(arm).size() == a.projection.min.size())  // starts from the true theta
     c.inside(min_key, max_key, "must contain the true theta of (4.3) (the initial estimate: theta_hat0 is not set)",
              "theta", true_theta(arm), min_key, a.projection.min, max_key, a.projection.max);
 }
@@ -516,7 +519,7 @@ void check_security(const Checks& c, const SecurityConfig& s, const DdsConfig& d
 
 void validate(const ExperimentConfig& cfg) {
   const std::string file = cfg.source_file.empty() ? "<config>" : cfg.source_file;
-  SizeCheck sizes(file, cfg.arm);  // first: the checks below index lists of one length
+  SizeCheck sizes(file, cfg.arm, cfg.controller.type);  // first: the checks below index lists of one length
   config_detail::visit_experiment(sizes, cfg);
   FiniteCheck finite(file);
   config_detail::visit_experiment(finite, cfg);

@@ -12,4 +12,9 @@ int arm_joint_count(const ArmConfig& arm);
 /// P, the length of theta: two_link 5 (4.3); linear 2n, theta = [J, damping].
 int arm_param_count(const ArmConfig& arm);
 
+/// True when the bilateral controller adapts the arm's parameters (arc (3.12)/(3.28), hashemzadeh
+/// (6.13)): only then are the parameter lists (gamma, theta_hat0, projection, target.theta,
+/// hashemzadeh gamma_m/gamma_s) sized to P; wave and tdpa use none of them and keep them as written.
+bool adapts_arm_params(ControllerType type);
+
 }  // namespace teleop
