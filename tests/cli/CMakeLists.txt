@@ -42,6 +42,11 @@ cli_test(sim.two_documents sim 1 "two_documents.yaml:3: holds more than one YAML
 cli_test(sim.comments_only sim 1 "comments_only.yaml: is empty" ${SIM} --config ${DATA}/comments_only.yaml --out ${OUT}/s)
 cli_test(sim.duplicate_key sim 1 "duplicate_key.yaml:1: run.seed: duplicate key"
          ${SIM} --config ${DATA}/duplicate_key.yaml --out ${OUT}/s)
+# Lists are sized by the arm (n joints, P parameters): a wrong length names the key, the length and n.
+cli_test(sim.set_list_wrong_length sim 1 "teleop_sim: config error: .*master.K1: .*expected a list of 2 numbers \\(per joint, n = 2 for this arm\\) or one number, got a list of 3"
+         ${SIM} --config ${CFG} --set master.K1=[1,2,3] --out ${OUT}/s)
+cli_test(sim.three_joints_two_link_lists sim 1 "teleop_sim: config error: .*expected a list of 3 numbers \\(per joint, n = 3 for this arm\\)"
+         ${SIM} --config ${CFG} --set arm.model=linear --set arm.J=[4,3,2] --set controller.type=wave --out ${OUT}/s)
 cli_test(sim.unwritable_out sim 2 "teleop_sim: cannot create output folder" ${SIM} --config ${CFG} --out /proc/teleop_cli_test)
 
 # ---- the DDS programs (the command line and the config are checked before any DDS entity)
