@@ -38,34 +38,38 @@ def load_summary(run_dir):
 
 
 def _joint_series(run, name):
-    a, b = run.series(f"{name}_1"), run.series(f"{name}_2")
-    if a is None or b is None:
+    """(t, [y_1..y_n]) of name_1..name_n over the telemetry's joints (RunData.joint_indices), or None."""
+    found = [run.series(f"{name}_{j}") for j in run.joint_indices()]
+    if any(f is None for f in found):
         return None
-    return a[0], a[1], b[1]
+    return found[0][0], [f[1] for f in found]
 
 
 def error_metrics(out, run, name, window_s):
     """||e||^2 (5.7) of e_pm or e_ps: final-window bounds, t_conv, transient peaks."""
     found = _joint_series(run, name)
-    keys = ("sq_min", "sq_max", "t_conv", "t_conv_1", "t_conv_2", "sq_peak_0_3", "sq_peak_0_5", "rms_1", "rms_2")
+    joints = run.joint_indices()
+    keys = ("sq_min", "sq_max", "t_conv", *(f"t_conv_{j}" for j in joints), "sq_peak_0_3", "sq_peak_0_5",
+            *(f"rms_{j}" for j in joints))
     if found is None:
         out.update({f"{name}_{k}": NAN for k in keys})
         return
-    t, e1, e2 = found
-    sq = m.squared_norm(e1, e2)
+    t, e = found
+    sq = m.squared_norm(*e)
     out[f"{name}_sq_min"], out[f"{name}_sq_max"] = m.bounds(t, sq, window_s)
     out[f"{name}_t_conv"] = m.convergence_time(t, sq, window_s)
     out[f"{name}_sq_peak_0_3"] = m.peak_in(t, sq, 0.0, 3.0)
     out[f"{name}_sq_peak_0_5"] = m.peak_in(t, sq, 0.0, 5.0)
-    for j, e in ((1, e1), (2, e2)):  # per joint, as §4.5 reports them
-        out[f"{name}_t_conv_{j}"] = m.convergence_time(t, e ** 2, window_s)
+    for j, ej in zip(joints, e):  # per joint, as §4.5 reports them
+        out[f"{name}_t_conv_{j}"] = m.convergence_time(t, ej ** 2, window_s)
     final = m.final_mask(t, window_s)
-    out[f"{name}_rms_1"], out[f"{name}_rms_2"] = m.rms(e1, final), m.rms(e2, final)
+    for j, ej in zip(joints, e):
+        out[f"{name}_rms_{j}"] = m.rms(ej, final)
 
 
 def range_metrics(out, run, window_s):
     for name in RANGE_SIGNALS:
-        for j in (1, 2):
+        for j in run.joint_indices():
             found = run.series(f"{name}_{j}")
             lo = hi = NAN
             if found is not None:
@@ -75,7 +79,7 @@ def range_metrics(out, run, window_s):
 
 def peak_metrics(out, run):
     for name in ("tau_m", "tau_s"):
-        for j in (1, 2):
+        for j in run.joint_indices():
             found = run.series(f"{name}_{j}")
             if found is None or not np.isfinite(found[1]).any():
                 for key in ("peak", "peak_t", "peak_early", "peak_t_early"):
@@ -108,14 +112,17 @@ def contact_metrics(out, run, q_contact):
     actuators delivered to the arms (<= 0 for a passive two-port: its maximum shows a violation)."""
     found = _joint_series(run, "e_ps")
     qs = _joint_series(run, "q_s")
-    out.update({k: NAN for k in ("contact_t", "e_ps_rms_free", "e_ps_rms_contact", "force_rms_1", "force_rms_2",
-                                 "energy_final", "energy_max")})
+    joints = run.joint_indices()
+    out.update({k: NAN for k in ("contact_t", "e_ps_rms_free", "e_ps_rms_contact",
+                                 *(f"force_rms_{j}" for j in joints), "energy_final", "energy_max")})
     if found is None or qs is None:
         return
-    t, e1, e2 = found
-    touching = (qs[1] >= q_contact[0]) | (qs[2] >= q_contact[1])
+    t, e = found
+    touching = np.zeros(t.shape, bool)
+    for qj, contact_j in zip(qs[1], q_contact):  # q_contact per joint (the study's foam boundary)
+        touching |= qj >= contact_j
     first = np.flatnonzero(touching)
-    norm = np.sqrt(m.squared_norm(e1, e2))
+    norm = np.sqrt(m.squared_norm(*e))
     if first.size:
         out["contact_t"] = float(t[first[0]])
         free = t < out["contact_t"]
@@ -123,7 +130,7 @@ def contact_metrics(out, run, q_contact):
         out["e_ps_rms_contact"] = m.rms(norm, ~free)
     else:
         out["e_ps_rms_free"] = m.rms(norm)
-    for j in (1, 2):
+    for j in joints:
         ext = run.series(f"tau_ext_{j}")
         fb = run.series(f"tau_fb_{j}") if run.has(f"tau_fb_{j}") else run.series(f"tau_fb{j}")
         if ext is not None and fb is not None:

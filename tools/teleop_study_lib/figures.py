@@ -36,8 +36,8 @@ def column(name):
 
 def sq_norm(name):
     def get(run):
-        a, b = run.series(f"{name}_1"), run.series(f"{name}_2")
-        return None if a is None or b is None else (a[0], m.squared_norm(a[1], b[1]))
+        found = [run.series(f"{name}_{j}") for j in run.joint_indices()]  # the telemetry's joints
+        return None if any(f is None for f in found) else (found[0][0], m.squared_norm(*(f[1] for f in found)))
     return get
 
 

@@ -15,9 +15,9 @@ import numpy as np
 CONV_FACTOR = 2.0
 
 
-def squared_norm(e1, e2):
-    """||e||^2 = e_joint1^2 + e_joint2^2 (5.7)."""
-    return np.asarray(e1, float) ** 2 + np.asarray(e2, float) ** 2
+def squared_norm(*joints):
+    """||e||^2 = e_joint1^2 + ... + e_jointn^2 (5.7), one array per joint."""
+    return sum(np.asarray(e, float) ** 2 for e in joints)
 
 
 def final_mask(t, window_s):
