@@ -16,6 +16,7 @@
 
 #include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
+#include "expect_config_error.hpp"
 #include "teleop/io/csv_table.hpp"
 
 namespace teleop {
@@ -52,16 +53,6 @@ class TempDir {
   fs::path path_;
 };
 
-/// Runs `f`, which must throw ConfigError; returns it.
-ConfigError expect_config_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected a ConfigError";
-  return ConfigError("", "", "");
-}
 
 void expect_array_eq(const char* what, const double* a, const double* b, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) EXPECT_DOUBLE_EQ(a[i], b[i]) << what << "[" << i << "]";

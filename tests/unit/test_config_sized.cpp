@@ -8,6 +8,7 @@
 
 #include "teleop/config/arm_size.hpp"
 #include "teleop/config/config_loader.hpp"
+#include "expect_config_error.hpp"
 
 namespace teleop {
 namespace {
@@ -28,15 +29,6 @@ const std::string kLinear3 =
     "  hold_kd: 1\n"
     "  driver_damping: [5, 1, 1]\n";
 
-ConfigError expect_config_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected a ConfigError";
-  return ConfigError("", "", "");
-}
 
 TEST(ArmSize, CountsJointsAndParameters) {
   ArmConfig a;

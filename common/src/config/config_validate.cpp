@@ -54,17 +54,9 @@ std::size_t invalid_text_at(const std::string& s) {
   return std::string::npos;
 }
 
-/// Schema visitor: every number of the config must be finite (a config built in code may not be).
-/// Every list sized by the arm has its length: n per joint, P per parameter (arm_size.hpp).
-/// The loader sizes them; this catches configs built in code.
-class SizeCheck {
+/// A schema visitor's key path: section() keeps the dotted path of the key being visited.
+class KeyPathWalker {
  public:
-  SizeCheck(const std::string& file, const ArmConfig& arm, ControllerType type)
-      : file_(file),
-        params_used_(adapts_arm_params(type)),
-        n_(static_cast<std::size_t>(arm_joint_count(arm))),
-        p_(static_cast<std::size_t>(arm_param_count(arm))) {}
-
   template <class Body>
   void section(const char* key, Body&& body) {
     const std::string saved = path_;
@@ -72,6 +64,24 @@ class SizeCheck {
     body();
     path_ = saved;
   }
+
+ protected:
+  std::string child(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+
+ private:
+  std::string path_;
+};
+
+/// Every list sized by the arm has its length: n per joint, P per parameter (arm_size.hpp).
+/// The loader sizes them; this catches configs built in code.
+class SizeCheck : public KeyPathWalker {
+ public:
+  SizeCheck(const std::string& file, const ArmConfig& arm, ControllerType type)
+      : file_(file),
+        params_used_(adapts_arm_params(type)),
+        n_(static_cast<std::size_t>(arm_joint_count(arm))),
+        p_(static_cast<std::size_t>(arm_param_count(arm))) {}
+
   template <class T>
   void field(const char*, const T&) {}
   template <std::size_t N>
@@ -91,7 +101,6 @@ class SizeCheck {
   void enumeration(const char*, const E&, const config_detail::EnumName<E> (&)[N]) {}
 
  private:
-  std::string child(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
   void need(const char* key, std::size_t got, std::size_t want, const char* what) const {
     if (got == 0 && want == 0)
       throw ConfigError(file_, child(key), "the arm has no joints (arm.J is empty)");
@@ -102,21 +111,14 @@ class SizeCheck {
   }
   const std::string& file_;
   bool params_used_;
-  std::string path_;
   std::size_t n_, p_;
 };
 
-class FiniteCheck {
+/// Schema visitor: every number of the config must be finite (a config built in code may not be).
+class FiniteCheck : public KeyPathWalker {
  public:
   explicit FiniteCheck(const std::string& file) : file_(file) {}
 
-  template <class Body>
-  void section(const char* key, Body&& body) {
-    const std::string saved = path_;
-    path_ = child(key);
-    body();
-    path_ = saved;
-  }
   void field(const char* key, double v) { check(key, v, ""); }
   // Strings: valid UTF-8 without control characters, so to_yaml writes them back unchanged.
   void field(const char* key, const std::string& v) {
@@ -143,7 +145,6 @@ class FiniteCheck {
   void enumeration(const char*, const E&, const config_detail::EnumName<E> (&)[N]) {}
 
  private:
-  std::string child(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
   // Finite, and |v| <= kMaxMagnitude (no quantity of the experiment comes near it; products of
   // larger values overflow).
   void check(const char* key, double v, const std::string& name) const {
@@ -153,7 +154,6 @@ class FiniteCheck {
                                                name + format_number(v) + ")");
   }
   const std::string& file_;
-  std::string path_;
 };
 
 /// Range rules; each failure names the full key path.
