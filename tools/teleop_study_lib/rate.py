@@ -52,9 +52,9 @@ def rate_metrics(out, run, window_s):
         out[f"theta_{side}_error"] = float(np.linalg.norm(end - true))
         norm_true = float(np.linalg.norm(true))
         out[f"theta_{side}_drift_rel"] = out[f"theta_{side}_drift"] / norm_true if norm_true > 0 else NAN
-    e1, e2 = run.series("e_ps_1"), run.series("e_ps_2")
-    if e1 is not None and e2 is not None:
-        out["e_ps_rms_norm"] = m.rms(np.sqrt(m.squared_norm(e1[1], e2[1])), m.final_mask(e1[0], window_s))
+    e = [run.series(f"e_ps_{j}") for j in run.joint_indices()]  # the telemetry's joints
+    if all(ej is not None for ej in e):
+        out["e_ps_rms_norm"] = m.rms(np.sqrt(m.squared_norm(*(ej[1] for ej in e))), m.final_mask(e[0][0], window_s))
 
 
 def rate_figure(study_dir, path):
