@@ -6,7 +6,7 @@
 #include <string>
 
 #include "teleop/config/config_loader.hpp"
-#include "teleop/plant/arm_counts.hpp"
+#include "teleop/config/arm_size.hpp"
 #include "teleop/plant/arm_from_config.hpp"
 
 namespace teleop {
@@ -14,10 +14,16 @@ namespace {
 
 const std::string kConfigDir = std::string(TELEOP_SOURCE_DIR) + "/config";
 
+// The two-link arm's non-uniform defaults must be set for a 7-joint arm (one value broadcasts).
+const std::string kSevenJointValues =
+    "human: {period_s: 20}\n"
+    "controller: {tdpa: {kp: 100, kd: 10, master_damping: 5}}\n"
+    "safety: {master: {tau_max: 12}, slave: {tau_max: 12}, hold_kp: 5, hold_kd: 1, driver_damping: 1}\n";
+
 ExperimentConfig panda(const std::string& extra = "") {
   // Relative to the source's folder (config/): ../models/panda.urdf.
   return parse_experiment_config("arm:\n  model: urdf\n  urdf_path: ../models/panda.urdf\n  base_link: panda_link0\n"
-                                 "  tip_link: panda_link8\n" + extra,
+                                 "  tip_link: panda_link8\n" + kSevenJointValues + extra,
                                  kConfigDir + "/panda_test.yaml");
 }
 

@@ -13,4 +13,8 @@ namespace teleop::config_detail {
 /// Throws ConfigError naming the key; its message contains the CSV file, line and column.
 void load_external_data(ExperimentConfig& cfg, const ParseContext& ctx);
 
+/// arm.model urdf: makes arm.urdf_path absolute (as the CSV paths) and loads the chain
+/// base_link -> tip_link once, so its errors name arm.urdf_path / base_link / tip_link.
+void check_urdf_arm(ArmConfig& a, const ParseContext& ctx);
+
 }  // namespace teleop::config_detail

@@ -26,7 +26,7 @@ ArmModel arm_model(const ArmConfig& arm) {
 
 ParamVec arm_theta(const ArmConfig& arm) {
   switch (arm.model) {
-    case ArmModelKind::kLinear: return ArmModel::linear_theta(to_vec(arm.J), to_vec(arm.damping));
+    case ArmModelKind::kLinear: return ArmModel::linear_theta(to_joint_vec(arm.J), to_joint_vec(arm.damping));
     case ArmModelKind::kChain: return load_arm_chain(arm).pi;
     case ArmModelKind::kTwoLink: break;
   }

@@ -1,0 +1,22 @@
+#pragma once
+// The sizes of an experiment: n joints and P arm parameters, from the arm section alone.
+// The config loader sizes every per-joint list (JointList) to n and every parameter list
+// (ParamList) to P with these (experiment_config.hpp).
+#include "teleop/config/experiment_config.hpp"
+
+namespace teleop {
+
+/// n: two_link 2 (4.3); linear the length of arm.J (6.9); urdf the chain's movable joints
+/// (arm.urdf_path must be absolute: the loader makes it so when the arm section ends).
+int arm_joint_count(const ArmConfig& arm);
+
+/// P, the length of the adapted theta: two_link 5 (4.3); linear 2n, theta = [J, damping]; urdf the
+/// chain's base parameters P_b (base_parameters.hpp: 6 for two_link.urdf, 43 for panda.urdf).
+int arm_param_count(const ArmConfig& arm);
+
+/// True when the bilateral controller adapts the arm's parameters (arc (3.12)/(3.28), hashemzadeh
+/// (6.13)): only then are the parameter lists (gamma, theta_hat0, projection, target.theta,
+/// hashemzadeh gamma_m/gamma_s) sized to P; wave and tdpa use none of them and keep them as written.
+bool adapts_arm_params(ControllerType type);
+
+}  // namespace teleop
