@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
   try {
     std::ofstream(fs::path(out_dir) / "config.yaml") << teleop::to_yaml(cfg);
     teleop::ClosedLoopSim sim(cfg);
-    teleop::TelemetryWriter telemetry((fs::path(out_dir) / "telemetry.csv").string(), teleop::TelemetrySide::kBoth);
+    teleop::TelemetryWriter telemetry((fs::path(out_dir) / "telemetry.csv").string(), teleop::TelemetrySide::kBoth,
+                                      sim.joints(), sim.params());
     const auto t0 = std::chrono::steady_clock::now();
     // One progress line, updated in place on a terminal; on a pipe or file, a line every 10 %.
     const bool show_progress = !quiet && cfg.run.duration_s >= 5.0;

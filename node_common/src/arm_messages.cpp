@@ -36,13 +36,13 @@ void fill_arm_state(teleop_msgs_ArmStateMsg& m, std::uint64_t seq, std::int64_t 
 }
 
 void fill_arm_command(teleop_msgs_ArmCommand& m, std::uint64_t seq, std::int64_t stamp_ns, double t,
-                      const Vec<kArmJoints>& tau) {
+                      const JointVec& tau) {
   m = teleop_msgs_ArmCommand{};
   m.seq = seq;
   m.source_stamp_ns = stamp_ns;
   m.t_exp = t;
-  m.n_joints = kArmJoints;
-  for (int j = 0; j < kArmJoints; ++j) m.tau[j] = tau(j);
+  m.n_joints = static_cast<std::uint32_t>(tau.size());
+  for (int j = 0; j < tau.size() && j < teleop_msgs_MAX_JOINTS; ++j) m.tau[j] = tau(j);
 }
 
 }  // namespace teleop::node

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "teleop/node/node_qos.hpp"
+#include "teleop/util/array_eigen.hpp"
 #include "teleop/node/plausibility.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/report/side_report.hpp"
@@ -32,8 +33,9 @@ DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const Experiment
   if (side != "master" && side != "slave")
     throw std::invalid_argument("DdsArmDriver: side must be 'master' or 'slave', got '" + side + "'");
   const ArmControllerConfig& c = slave_ ? static_cast<const ArmControllerConfig&>(cfg.slave) : cfg.master;
-  initial_.q = JVec(c.q0[0], c.q0[1]);
-  initial_.qdot = JVec(c.qdot0[0], c.qdot0[1]);
+  initial_ = ArmState(kArmJoints);
+  initial_.q = to_joint_vec(c.q0);
+  initial_.qdot = to_joint_vec(c.qdot0);
   state_reader_.emplace(participant, state_topic_, arm_state_reader_qos(),
                         [this](const teleop_msgs_ArmStateMsg& m, const dds_sample_info_t& si) {
                           // Cyclone's receive thread: validate, stamp, queue. No lock, no allocation.
@@ -90,7 +92,7 @@ ArmState DdsArmDriver::read() {
     return s;
   }
   const ArmStateValues& v = latest_.value();
-  ArmState s;
+  ArmState s(kArmJoints);  // the ArmState wire message's n (arm_messages.cpp)
   s.t = latest_.stamp();
   for (int j = 0; j < kArmJoints; ++j) {
     s.q(j) = v[static_cast<std::size_t>(j)];

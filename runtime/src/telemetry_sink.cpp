@@ -5,9 +5,9 @@
 
 namespace teleop::runtime {
 
-TelemetrySink::TelemetrySink(const std::string& path, TelemetrySide side, std::size_t capacity, StatusFn on_status,
-                             double status_period_s)
-    : writer_(std::make_unique<TelemetryWriter>(path, side)),
+TelemetrySink::TelemetrySink(const std::string& path, TelemetrySide side, int n, int p, std::size_t capacity,
+                             StatusFn on_status, double status_period_s)
+    : writer_(std::make_unique<TelemetryWriter>(path, side, n, p)),
       ring_(capacity),
       on_status_(std::move(on_status)),
       status_period_s_(status_period_s) {

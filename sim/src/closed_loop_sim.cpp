@@ -21,7 +21,8 @@ ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg)
            delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.forward, 0)->max_delay())),
       bwd_(make_delay_process(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardDelay)),
            make_loss_model(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardLoss)),
-           delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.backward, 0)->max_delay())) {}
+           delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.backward, 0)->max_delay())),
+      rec_(master_arm_->model().joints(), master_arm_->model().params()) {}
 
 bool ClosedLoopSim::step() {
   if (diverged() || k_ >= n_steps_) return false;

@@ -39,7 +39,7 @@ double down(double x) { return std::nextafter(x, -kInf); }
 
 /// A sample whose every field has its own values, so a swapped or lost field shows.
 ForwardSample forward() {
-  ForwardSample s;
+  ForwardSample s(kArmJoints);
   s.q << 0.125, -0.25;
   s.qdot << 1.5, -2.75;
   s.w << 3.0625, -4.5;
@@ -47,7 +47,7 @@ ForwardSample forward() {
   return s;
 }
 BackwardSample backward() {
-  BackwardSample s;
+  BackwardSample s(kArmJoints);
   s.theta_ext << 1.5, 72.0, -0.5;
   s.q << 0.375, -0.0625;
   s.qdot << -0.5, 0.875;
@@ -72,7 +72,7 @@ TEST(LinkWire, MasterStateCarriesQQdotEnergy) {
   EXPECT_EQ(r.q, s.q);
   EXPECT_EQ(r.qdot, s.qdot);
   EXPECT_EQ(r.energy, s.energy);
-  EXPECT_EQ(r.w, ForwardSample::JVec::Zero());  // not on this type (wave's)
+  EXPECT_EQ(r.w, ForwardSample::JVec::Zero(kArmJoints));  // not on this type (wave's)
   teleop_msgs_MasterState m{};
   MasterStateLink::put(MasterStateLink::values(s).data(), MasterStateLink::kMaxCount, m);
   EXPECT_EQ(m.n_joints, static_cast<std::uint32_t>(kArmJoints));
@@ -84,11 +84,11 @@ TEST(LinkWire, WaveVariablesCarryTheWaveAndThePosition) {
   const ForwardSample f = forward(), rf = through_wire<WaveForwardLink>(f);
   EXPECT_EQ(rf.w, f.w);
   EXPECT_EQ(rf.q, f.q);
-  EXPECT_EQ(rf.qdot, ForwardSample::JVec::Zero());
+  EXPECT_EQ(rf.qdot, ForwardSample::JVec::Zero(kArmJoints));
   const BackwardSample b = backward(), rb = through_wire<WaveBackwardLink>(b);
   EXPECT_EQ(rb.w, b.w);
   EXPECT_EQ(rb.q, b.q);
-  EXPECT_EQ(rb.effort, BackwardSample::JVec::Zero());
+  EXPECT_EQ(rb.effort, BackwardSample::JVec::Zero(kArmJoints));
   EXPECT_EQ(rb.theta_ext, EnvVec::Zero());
 }
 
@@ -98,13 +98,13 @@ TEST(LinkWire, SlaveStateCarriesQQdotEffortEnergy) {
   EXPECT_EQ(r.qdot, s.qdot);
   EXPECT_EQ(r.effort, s.effort);
   EXPECT_EQ(r.energy, s.energy);
-  EXPECT_EQ(r.w, BackwardSample::JVec::Zero());
+  EXPECT_EQ(r.w, BackwardSample::JVec::Zero(kArmJoints));
 }
 
 TEST(LinkWire, EnvEstimateCarriesThetaExt) {
   const BackwardSample s = backward(), r = through_wire<EnvEstimateLink>(s);
   EXPECT_EQ(r.theta_ext, s.theta_ext);
-  EXPECT_EQ(r.q, BackwardSample::JVec::Zero());
+  EXPECT_EQ(r.q, BackwardSample::JVec::Zero(kArmJoints));
 }
 
 TEST(LinkWire, ArcForwardPathUnchangedQmIsTheFirstValues) {
@@ -148,7 +148,7 @@ TEST(LinkWireBounds, WaveBoundIsTheLargestWaveOfASenderWithinItsLimits) {
 }
 
 TEST(LinkWireBounds, MasterStateAgainstTheMastersLimits) {
-  const auto base = MasterStateLink::values(ForwardSample{});
+  const auto base = MasterStateLink::values(ForwardSample(kArmJoints));
   expect_edge<MasterStateLink>(base, 0, 1.0);    // q_m[0] <= q_max
   expect_edge<MasterStateLink>(base, 1, -2.5);   // q_m[1] >= q_min
   expect_edge<MasterStateLink>(base, 2, kWireQdotFactor * 2.0);    // qdot_m[0]
@@ -157,7 +157,7 @@ TEST(LinkWireBounds, MasterStateAgainstTheMastersLimits) {
 }
 
 TEST(LinkWireBounds, SlaveStateAgainstTheSlavesLimits) {
-  const auto base = SlaveStateLink::values(BackwardSample{});
+  const auto base = SlaveStateLink::values(BackwardSample(kArmJoints));
   expect_edge<SlaveStateLink>(base, 0, 0.7);                          // q_s[0]: the slave's q_max
   expect_edge<SlaveStateLink>(base, 3, -kWireQdotFactor * 1.5);       // qdot_s[1]
   expect_edge<SlaveStateLink>(base, 4, 30.0);                         // F_s[0] <= tau_max
@@ -166,11 +166,11 @@ TEST(LinkWireBounds, SlaveStateAgainstTheSlavesLimits) {
 }
 
 TEST(LinkWireBounds, WaveVariablesAgainstTheSendersBAndLimits) {
-  const auto f = WaveForwardLink::values(ForwardSample{});
+  const auto f = WaveForwardLink::values(ForwardSample(kArmJoints));
   expect_edge<WaveForwardLink>(f, 0, wave_bound(2.0, kWireQdotFactor * 2.0, 40.0));   // u_m[0]: master
   expect_edge<WaveForwardLink>(f, 1, -wave_bound(8.0, kWireQdotFactor * 4.0, 20.0));  // u_m[1]
   expect_edge<WaveForwardLink>(f, 2, -1.5);                                           // q_m[0]
-  const auto b = WaveBackwardLink::values(BackwardSample{});
+  const auto b = WaveBackwardLink::values(BackwardSample(kArmJoints));
   expect_edge<WaveBackwardLink>(b, 0, -wave_bound(2.0, kWireQdotFactor * 1.0, 30.0));  // v_s[0]: slave
   expect_edge<WaveBackwardLink>(b, 1, wave_bound(8.0, kWireQdotFactor * 1.5, 10.0));   // v_s[1]
   expect_edge<WaveBackwardLink>(b, 3, 0.8);                                            // q_s[1]

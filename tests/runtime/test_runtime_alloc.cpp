@@ -67,7 +67,7 @@ TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
   Inbox<2> inbox(64);
   const auto dir = std::filesystem::temp_directory_path() / ("teleop_alloc_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  TelemetrySink sink((dir / "t.csv").string(), TelemetrySide::kBoth, 4096);
+  TelemetrySink sink((dir / "t.csv").string(), TelemetrySide::kBoth, 2, 5, 4096);
   auto offer = [&](const Arrival<2>& a) { slave.offer(a.t_exp, a.t_arrival - a.t_send, Vec<2>(a.values[0], a.values[1])); };
 
   alloc::reset();
@@ -143,7 +143,7 @@ TEST(AllocCounter, SafetyPathsAllocateNothing) {
       if (k == 1500) master.set_input_stream(t, InputStream::kLive, "live again");
       master.offer(t, 0.0, k == 3500 ? EnvVec(nan, 0.0, 0.0) : slave.theta_ext_hat());
       master.tick(k);
-      if (k < 500 || k >= 1500) slave.offer(t, 0.0, k == 3000 ? Vec<2>(1e300, 0.0) : master.q_m());
+      if (k < 500 || k >= 1500) slave.offer(t, 0.0, k == 3000 ? JointVec(Vec<2>(1e300, 0.0)) : master.q_m());
       slave.tick(k);
     }
   }

@@ -34,6 +34,13 @@ bool same(const std::array<double, K>& a, const std::array<double, K>& b) {
     if (!same(a[i], b[i])) return false;
   return true;
 }
+template <class V>  // JointVec / ParamVec columns: same length, same bits
+bool same(const Eigen::MatrixBase<V>& a, const Eigen::MatrixBase<V>& b) {
+  if (a.size() != b.size()) return false;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (!same(a(i), b(i))) return false;
+  return true;
+}
 
 ExperimentConfig config(const std::vector<std::string>& extra) {
   std::vector<std::string> sets = {"run.duration_s=4", "run.window_s=2"};

@@ -143,7 +143,7 @@ inline LoopResult run_loop(const ExperimentConfig& cfg, int ticks, const std::fu
       if (j + d_b(j) <= k) { sb = j; break; }
     for (int j = k - 1; j >= std::max(sf + 1, 0); --j)
       if (j + d_f(j) <= k) { sf = j; break; }
-    TelemetryRecord rec_m, rec_s;
+    TelemetryRecord rec_m{kArmJoints, kArmParams}, rec_s{kArmJoints, kArmParams};
     TickChecks cm(sup_m, t, cfg.run.divergence_bound), cs(sup_s, t, cfg.run.divergence_bound);
     const V2 tau_m_act = master.step(am, sb >= 0 ? &bwd[sb] : nullptr, cm, rec_m);  // -tau_m (2.15)
     ForwardSample f;
@@ -167,7 +167,7 @@ inline LoopResult run_loop(const ExperimentConfig& cfg, int ticks, const std::fu
     // The ports' efforts: master F_m = tau_m + G = G - (actuator torque) (2.15); the slave end
     // of the channel -F_s (the force it sent) over the reference's motion in this period.
     const V2 e_m = G(am.q) - tau_m_act, e_s = -b.effort;
-    const V2 dq_r = slave.reference() - (k == 0 ? as.q : q_r_prev);
+    const V2 dq_r = slave.reference() - (k == 0 ? V2(as.q) : q_r_prev);
     q_r_prev = slave.reference();
     r.m.e_in.push_back(r.m.in);
     r.m.e_out.push_back(r.m.out);

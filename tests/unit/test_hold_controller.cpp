@@ -17,11 +17,9 @@ using V2 = Vec<2>;
 
 class NoInteraction final : public Interaction {
  public:
-  JVec on_arm(double, const JVec&, const JVec&) const override { return JVec::Zero(); }
-  JVec measured(double, const JVec&, const JVec&) const override { return JVec::Zero(); }
-  Eigen::Matrix<bool, kArmJoints, 1> in_contact(const JVec&) const override {
-    return Eigen::Matrix<bool, kArmJoints, 1>::Constant(false);
-  }
+  JVec on_arm(double, const JVec& q, const JVec&) const override { return JVec::Zero(q.size()); }
+  JVec measured(double, const JVec& q, const JVec&) const override { return JVec::Zero(q.size()); }
+  JointMask in_contact(const JVec& q) const override { return JointMask::Constant(q.size(), false); }
 };
 
 TEST(HoldController, EnergyNonIncreasingFromAMovingStateAndSettlesAtTheHold) {

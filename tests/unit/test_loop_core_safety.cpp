@@ -42,7 +42,7 @@ class RecordingDriver final : public ArmDriver {
     if (corrupt) corrupt(s);
     return s;
   }
-  void write(const V2& tau) override {
+  void write(const JointVec& tau) override {
     written.push_back(tau);
     arm_.write(tau);
   }
@@ -362,11 +362,11 @@ void run_with_bad_field(const std::string& type, bool forward, int field, double
       ForwardSample f = p.master.out();
       if (k == 300) {
         if (forward) {
-          Vec<2>* fields[] = {&f.q, &f.qdot, &f.w, &f.energy};
+          JointVec* fields[] = {&f.q, &f.qdot, &f.w, &f.energy};
           (*fields[field])(1) = bad;
         } else {
           if (field == 0) b.theta_ext(1) = bad;
-          Vec<2>* fields[] = {nullptr, &b.q, &b.qdot, &b.w, &b.effort, &b.energy};
+          JointVec* fields[] = {nullptr, &b.q, &b.qdot, &b.w, &b.effort, &b.energy};
           if (field > 0) (*fields[field])(1) = bad;
         }
       }

@@ -17,7 +17,7 @@ using V2 = Vec<2>;
 FaultLogRow row(double t) {
   FaultLogRow r;
   r.rec.t = t;
-  r.rec.q_s = {t, -t};
+  r.rec.q_s = Vec<2>(t, -t);
   return r;
 }
 

@@ -13,10 +13,11 @@ HumanOperator::HumanOperator(const HumanInputConfig& cfg) : cfg_(cfg) {
   }
 }
 
-Vec<kArmJoints> HumanOperator::torque(double t) const {
-  Vec<kArmJoints> tau;
+JointVec HumanOperator::torque(double t) const {
+  const int n = static_cast<int>(cfg_.amplitude.size());
+  JointVec tau(n);
   constexpr double kTwoPi = 6.283185307179586;
-  for (int j = 0; j < kArmJoints; ++j) {
+  for (int j = 0; j < n; ++j) {
     const double a = cfg_.amplitude[j], w = kTwoPi / cfg_.period_s[j];
     double v = 0.0;
     switch (cfg_.kind) {

@@ -1,5 +1,8 @@
 #include "teleop/plant/simulated_arm.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "teleop/util/array_eigen.hpp"
 
 #include "teleop/util/rk4.hpp"
@@ -13,23 +16,30 @@ SimulatedArm::SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist,
       model_(arm_model(arm)),
       data_(model_),
       theta_(arm_theta(arm)),
-      J_(to_vec(arm.J)),
-      B_(to_vec(arm.damping)),
+      J_(to_joint_vec(arm.J)),
+      B_(to_joint_vec(arm.damping)),
       disturbance_(dist),
       interaction_(std::move(interaction)),
       q_(q0),
       qdot_(qdot0),
-      t_(t0) {}
+      tau_(JVec::Zero(model_.joints())),
+      t_(t0) {
+  const int n = model_.joints();
+  if (q0.size() != n || qdot0.size() != n)
+    throw std::invalid_argument("SimulatedArm: q0 / qdot0 have " + std::to_string(q0.size()) + " / " +
+                                std::to_string(qdot0.size()) + " entries, the arm model has " + std::to_string(n) +
+                                " joints");
+}
 
 std::unique_ptr<SimulatedArm> SimulatedArm::make_master(const ExperimentConfig& cfg) {
   return std::make_unique<SimulatedArm>(cfg.arm, cfg.disturbance, std::make_unique<HumanInteraction>(cfg.human),
-                                        to_vec(cfg.master.q0), to_vec(cfg.master.qdot0));
+                                        to_joint_vec(cfg.master.q0), to_joint_vec(cfg.master.qdot0));
 }
 
 std::unique_ptr<SimulatedArm> SimulatedArm::make_slave(const ExperimentConfig& cfg) {
   return std::make_unique<SimulatedArm>(cfg.arm, cfg.disturbance,
                                         std::make_unique<EnvironmentInteraction>(cfg.environment),
-                                        to_vec(cfg.slave.q0), to_vec(cfg.slave.qdot0));
+                                        to_joint_vec(cfg.slave.q0), to_joint_vec(cfg.slave.qdot0));
 }
 
 ArmState SimulatedArm::read() {
@@ -48,20 +58,21 @@ SimulatedArm::JVec SimulatedArm::qddot(double t, const JVec& q, const JVec& qdot
 }
 
 void SimulatedArm::advance(double dt) {
-  using X = Vec<2 * kArmJoints>;  // x = [q; qdot]
-  X x;
+  using X = JointStateVec;  // x = [q; qdot]
+  const Eigen::Index n = q_.size();
+  X x(2 * n);
   x << q_, qdot_;
   // Delta(t) at the three RK4 time points, evaluated once each (k2 and k3 share t + dt/2).
   const JVec d0 = disturbance_.at(t_), d_half = disturbance_.at(t_ + dt / 2), d1 = disturbance_.at(t_ + dt);
   const auto f = [&](double t, const X& s) {
     const JVec& delta = t == t_ ? d0 : (t == t_ + dt ? d1 : d_half);
-    X d;
-    d << s.tail<kArmJoints>(), qddot(t, s.head<kArmJoints>(), s.tail<kArmJoints>(), delta);
+    X d(2 * n);
+    d << s.tail(n), qddot(t, s.head(n), s.tail(n), delta);
     return d;
   };
   x = rk4_step(f, t_, x, dt);
-  q_ = x.head<kArmJoints>();
-  qdot_ = x.tail<kArmJoints>();
+  q_ = x.head(n);
+  qdot_ = x.tail(n);
   t_ += dt;
 }
 

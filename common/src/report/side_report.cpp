@@ -7,21 +7,21 @@ namespace teleop {
 nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 namespace {
-template <std::size_t K>
-nlohmann::json json_array(const std::array<double, K>& a) {
+template <class V>  // std::array or a run-time-sized Eigen vector
+nlohmann::json json_array(const V& a) {
   nlohmann::json j = nlohmann::json::array();
-  for (double v : a) j.push_back(json_number(v));
+  for (int i = 0; i < static_cast<int>(a.size()); ++i) j.push_back(json_number(a[i]));
   return j;
 }
-nlohmann::json range_json(const std::array<RunningStats, kArmJoints>& s) {
+nlohmann::json range_json(const std::array<RunningStats, kMaxJoints>& s, int n) {
   nlohmann::json j = nlohmann::json::array();
-  for (const auto& r : s) j.push_back({json_number(r.min()), json_number(r.max())});
+  for (int i = 0; i < n; ++i) j.push_back({json_number(s[i].min()), json_number(s[i].max())});
   return j;
 }
 }  // namespace
 
 void ErrorStats::add(double t, const J& e, double dt) {
-  for (int j = 0; j < kArmJoints; ++j) {
+  for (int j = 0; j < n_; ++j) {
     if (t >= window_start_) window_[j].add(std::fabs(e[j]));  // rms(|e|) = rms(e); max = max |e|
     if (!(std::fabs(e[j]) < threshold_)) {  // also catches NaN
       settled_now_[j] = false;
@@ -34,17 +34,17 @@ void ErrorStats::add(double t, const J& e, double dt) {
 
 nlohmann::json ErrorStats::rms_json() const {
   nlohmann::json j = nlohmann::json::array();
-  for (const auto& w : window_) j.push_back(json_number(w.rms()));
+  for (int i = 0; i < n_; ++i) j.push_back(json_number(window_[i].rms()));
   return j;
 }
 nlohmann::json ErrorStats::max_abs_json() const {
   nlohmann::json j = nlohmann::json::array();
-  for (const auto& w : window_) j.push_back(json_number(w.max()));
+  for (int i = 0; i < n_; ++i) j.push_back(json_number(window_[i].max()));
   return j;
 }
 nlohmann::json ErrorStats::settle_json() const {
   nlohmann::json j = nlohmann::json::array();
-  for (int k = 0; k < kArmJoints; ++k) j.push_back(settled_now_[k] ? json_number(settle_[k]) : nlohmann::json(nullptr));
+  for (int k = 0; k < n_; ++k) j.push_back(settled_now_[k] ? json_number(settle_[k]) : nlohmann::json(nullptr));
   return j;
 }
 
@@ -57,12 +57,15 @@ nlohmann::json DelayReport::to_json() const {
           {"dropped_stale", dropped_stale}};
 }
 
-MasterReport::MasterReport(const RunConfig& run)
-    : window_start_(run.duration_s - run.window_s), e_pm_(window_start_, run.settle_threshold) {}
+MasterReport::MasterReport(const RunConfig& run, int n)
+    : window_start_(run.duration_s - run.window_s),
+      n_(n),
+      e_pm_(window_start_, run.settle_threshold, n),
+      tau_m_peak_(JointVec::Zero(n)) {}
 
 void MasterReport::observe(const TelemetryRecord& r, double dt) {
   e_pm_.add(r.t, r.e_pm, dt);
-  for (int j = 0; j < kArmJoints; ++j) {
+  for (int j = 0; j < n_; ++j) {
     if (r.t >= window_start_) q_d_window_[j].add(r.q_d[j]);
     tau_m_peak_[j] = std::max(tau_m_peak_[j], std::fabs(r.tau_m[j]));
   }
@@ -72,17 +75,20 @@ void MasterReport::observe(const TelemetryRecord& r, double dt) {
 
 nlohmann::json MasterReport::to_json() const {
   return {{"e_pm_rms", e_pm_.rms_json()},           {"e_pm_max_abs", e_pm_.max_abs_json()},
-          {"e_pm_settle_s", e_pm_.settle_json()},   {"q_d_range", range_json(q_d_window_)},
+          {"e_pm_settle_s", e_pm_.settle_json()},   {"q_d_range", range_json(q_d_window_, n_)},
           {"theta_m_final", json_array(last_.theta_m_hat)}, {"theta_ext_rx_final", json_array(last_.theta_ext_rx)},
           {"tau_m_peak", json_array(tau_m_peak_)},  {"delay_bwd", delay_bwd.to_json()}};
 }
 
-SlaveReport::SlaveReport(const RunConfig& run)
-    : window_start_(run.duration_s - run.window_s), e_ps_(window_start_, run.settle_threshold) {}
+SlaveReport::SlaveReport(const RunConfig& run, int n)
+    : window_start_(run.duration_s - run.window_s),
+      n_(n),
+      e_ps_(window_start_, run.settle_threshold, n),
+      tau_s_peak_(JointVec::Zero(n)) {}
 
 void SlaveReport::observe(const TelemetryRecord& r, double dt) {
   e_ps_.add(r.t, r.e_ps, dt);
-  for (int j = 0; j < kArmJoints; ++j) {
+  for (int j = 0; j < n_; ++j) {
     if (r.t >= window_start_) q_s_window_[j].add(r.q_s[j]);
     tau_s_peak_[j] = std::max(tau_s_peak_[j], std::fabs(r.tau_s[j]));
   }
@@ -92,7 +98,7 @@ void SlaveReport::observe(const TelemetryRecord& r, double dt) {
 
 nlohmann::json SlaveReport::to_json() const {
   return {{"e_ps_rms", e_ps_.rms_json()},         {"e_ps_max_abs", e_ps_.max_abs_json()},
-          {"e_ps_settle_s", e_ps_.settle_json()}, {"q_s_range", range_json(q_s_window_)},
+          {"e_ps_settle_s", e_ps_.settle_json()}, {"q_s_range", range_json(q_s_window_, n_)},
           {"theta_ext_final", json_array(last_.theta_ext_hat)}, {"theta_s_final", json_array(last_.theta_s_hat)},
           {"tau_s_peak", json_array(tau_s_peak_)}, {"delay_fwd", delay_fwd.to_json()}};
 }

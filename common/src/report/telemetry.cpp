@@ -17,7 +17,7 @@ template <class F>
 void for_each_column(const TelemetryRecord& r, TelemetrySide side, F&& f) {
   // f(name, index, value): index 0 for scalars, 1-based for array elements. No allocation here.
   auto arr = [&](const char* name, const auto& a) {
-    for (std::size_t i = 0; i < a.size(); ++i) f(name, static_cast<int>(i + 1), a[i]);
+    for (int i = 0; i < static_cast<int>(a.size()); ++i) f(name, i + 1, a[i]);
   };
   f("t", 0, r.t);
   if (has_master(side)) arr("q_d", r.q_d);
@@ -55,6 +55,24 @@ void for_each_column(const TelemetryRecord& r, TelemetrySide side, F&& f) {
 
 }  // namespace
 
+TelemetryRecord::TelemetryRecord(int n, int p)
+    : q_d(J::Constant(n, kNaN)),
+      q_m(J::Constant(n, kNaN)),
+      e_pm(J::Constant(n, kNaN)),
+      tau_hum(J::Constant(n, kNaN)),
+      tau_m(J::Constant(n, kNaN)),
+      theta_m_hat(ParamVec::Constant(p, kNaN)),
+      qdot_m(J::Constant(n, kNaN)),
+      tau_fb(J::Constant(n, kNaN)),
+      q_s(J::Constant(n, kNaN)),
+      q_m_rx(J::Constant(n, kNaN)),
+      e_ps(J::Constant(n, kNaN)),
+      tau_s(J::Constant(n, kNaN)),
+      tau_ext(J::Constant(n, kNaN)),
+      tau_ext_hat(J::Constant(n, kNaN)),
+      theta_s_hat(ParamVec::Constant(p, kNaN)),
+      qdot_s(J::Constant(n, kNaN)) {}
+
 void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& s) {
   dst.q_s = s.q_s;
   dst.q_m_rx = s.q_m_rx;
@@ -70,9 +88,9 @@ void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& s) {
   dst.E_s = s.E_s;
 }
 
-std::vector<std::string> TelemetryWriter::columns(TelemetrySide side) {
+std::vector<std::string> TelemetryWriter::columns(TelemetrySide side, int n, int p) {
   std::vector<std::string> names;
-  for_each_column(TelemetryRecord{}, side, [&](const char* n, int i, double) {
+  for_each_column(TelemetryRecord(n, p), side, [&](const char* n, int i, double) {
     names.push_back(i ? std::string(n) + "_" + std::to_string(i) : std::string(n));
   });
   return names;
@@ -84,10 +102,10 @@ std::vector<double> TelemetryWriter::values(const TelemetryRecord& r, TelemetryS
   return v;
 }
 
-TelemetryWriter::TelemetryWriter(const std::string& path, TelemetrySide side) : side_(side), path_(path) {
+TelemetryWriter::TelemetryWriter(const std::string& path, TelemetrySide side, int n, int p) : side_(side), path_(path) {
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot open telemetry file " + path + ": " + std::strerror(errno));
-  const auto names = columns(side);
+  const auto names = columns(side, n, p);
   for (std::size_t i = 0; i < names.size(); ++i) std::fprintf(f_, "%s%s", i ? "," : "", names[i].c_str());
   std::fputc('\n', f_);
 }

@@ -24,7 +24,7 @@ ArcMaster::JVec ArcMaster::step(const ArmState& ms, const BackwardSample* rx, Ti
   // What the step computed, in the simulator's divergence order, before anything is written.
   if (c.bad("q_d", mo.q_d) || c.bad("qdot_d", mo.qdot_d) || c.bad("tau_m", mo.tau_m) ||
       c.bad("theta_m_hat", side_.theta_m_hat()))
-    return JVec::Zero();
+    return JVec::Zero(ms.q.size());
   theta_good_ = side_.theta_m_hat();
   return mo.tau_actuator;  // -tau_m (2.15)
 }
@@ -48,7 +48,7 @@ ArcSlave::JVec ArcSlave::step(const ArmState& ss, const ForwardSample* rx, TickC
   copy_to(rec.theta_s_hat, side_.theta_s_hat());
   if (c.bad("tau_s", so.tau_s) || c.bad("theta_s_hat", side_.theta_s_hat()) ||
       c.bad("theta_ext_hat", side_.theta_ext_hat()) || c.bad("v", side_.filter_v()))
-    return JVec::Zero();
+    return JVec::Zero(ss.q.size());
   theta_good_ = side_.theta_s_hat();
   return so.tau_s;  // (3.28)
 }

@@ -7,7 +7,7 @@
 namespace teleop {
 
 namespace {
-using JVec = Vec<kArmJoints>;
+using JVec = JointVec;
 using Law = HashemzadehLaw;
 
 JVec finite_or(const JVec& v, const JVec& fallback) { return v.allFinite() ? v : fallback; }
@@ -15,9 +15,9 @@ JVec finite_or(const JVec& v, const JVec& fallback) { return v.allFinite() ? v :
 
 Law::Params hashemzadeh_params(const HashemzadehConfig& c, const ArmParamArray& gamma) {
   Law::Params p;
-  p.K = to_vec(c.K);
-  p.K_delta = to_vec(c.K_delta);
-  p.gamma = to_vec(gamma);
+  p.K = to_joint_vec(c.K);
+  p.K_delta = to_joint_vec(c.K_delta);
+  p.gamma = to_param_vec(gamma);
   p.boundary_layer = c.boundary_layer;
   p.eps_min = c.eps_min;
   return p;
@@ -37,11 +37,12 @@ HashemzadehMaster::HashemzadehMaster(const ExperimentConfig& cfg, double dt)
       data_(model_),
       law_(model_, hashemzadeh_params(cfg.controller.hashemzadeh, cfg.controller.hashemzadeh.gamma_m),
            initial_theta_hat(cfg.master, cfg.arm)),  // theta_hat0 or the true theta (§5.2 mismatch)
-      q_r0_(to_vec(cfg.slave.q0)),
-      qdot_r0_(to_vec(cfg.slave.qdot0)),
+      q_r0_(to_joint_vec(cfg.slave.q0)),
+      qdot_r0_(to_joint_vec(cfg.slave.qdot0)),
       theta_nominal_(arm_theta(cfg.arm)),
       theta_good_(law_.theta_hat()),
-      qdot_last_(to_vec(cfg.master.qdot0)) {}
+      tau_fb_(JVec::Zero(model_.joints())),
+      qdot_last_(to_joint_vec(cfg.master.qdot0)) {}
 
 JVec HashemzadehMaster::step(const ArmState& arm, const BackwardSample* rx, TickChecks& checks,
                              TelemetryRecord& rec) {
@@ -59,7 +60,7 @@ JVec HashemzadehMaster::step(const ArmState& arm, const BackwardSample* rx, Tick
   // The received sample itself was checked by the core.
   if (checks.bad("eps_m", o.eps) || checks.bad("tau_m", tau_m) || checks.bad("theta_m_hat", law_.theta_hat()) ||
       checks.bad("tau_fb", tau_fb_))
-    return JVec::Zero();
+    return JVec::Zero(arm.q.size());
   theta_good_ = law_.theta_hat();
   return -tau_m;  // (6.10): the master's actuator applies -tau_m
 }
@@ -76,15 +77,15 @@ HashemzadehSlave::HashemzadehSlave(const ExperimentConfig& cfg, double dt)
       data_(model_),
       law_(model_, hashemzadeh_params(cfg.controller.hashemzadeh, cfg.controller.hashemzadeh.gamma_s),
            initial_theta_hat(cfg.slave, cfg.arm)),
-      q_r0_(to_vec(cfg.master.q0)),
-      qdot_r0_(to_vec(cfg.master.qdot0)),
+      q_r0_(to_joint_vec(cfg.master.q0)),
+      qdot_r0_(to_joint_vec(cfg.master.qdot0)),
       theta_good_(law_.theta_hat()),
-      q_last_(to_vec(cfg.slave.q0)),
-      qdot_last_(to_vec(cfg.slave.qdot0)) {}
+      q_last_(to_joint_vec(cfg.slave.q0)),
+      qdot_last_(to_joint_vec(cfg.slave.qdot0)) {}
 
 void HashemzadehSlave::record(TelemetryRecord& rec) const {
   copy_to(rec.theta_s_hat, law_.theta_hat());
-  rec.tau_ext_hat = TelemetryRecord::kNaNJ;
+  rec.tau_ext_hat.setConstant(TelemetryRecord::kNaN);
   rec.theta_ext_hat = {TelemetryRecord::kNaN, TelemetryRecord::kNaN, TelemetryRecord::kNaN};
 }
 
@@ -97,7 +98,7 @@ JVec HashemzadehSlave::step(const ArmState& arm, const ForwardSample* rx, TickCh
   const JVec tau_s = -o.u;  // (6.11)
   record(rec);
   if (checks.bad("eps_s", o.eps) || checks.bad("tau_s", tau_s) || checks.bad("theta_s_hat", law_.theta_hat()))
-    return JVec::Zero();
+    return JVec::Zero(arm.q.size());
   theta_good_ = law_.theta_hat();
   return tau_s;  // (6.10): the slave's actuator applies tau_s
 }

@@ -12,23 +12,28 @@ const std::string MasterLoopCore::kNoFault;
 MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm)
     : bound_(cfg.run.divergence_bound),
       dt_(1.0 / cfg.run.rate_hz),
+      n_(experiment_joints(cfg)),
       arm_(arm),
       sim_arm_(sim_arm),
       type_(cfg.controller.type),
       ctrl_(make_master_controller(cfg, dt_)),
       input_(cfg.channel.policy),
-      report_(cfg.run),
+      report_(cfg.run, n_),
       limits_(ArmStateLimits::from(cfg.safety.master, cfg)),
-      limiter_(to_vec(cfg.safety.master.tau_max)),
-      hold_(to_vec(cfg.safety.hold_kp), to_vec(cfg.safety.hold_kd)),
-      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_) {}
+      limiter_(to_joint_vec(cfg.safety.master.tau_max)),
+      hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd)),
+      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_),
+      q_fault_(JVec::Zero(n_)) {
+  rec_ = TelemetryRecord(n_, arm_model(cfg.arm).params());
+  out_ = ForwardSample(n_);
+}
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const BackwardSample& s) {
   return input_.offer(t_send, sample_delay, s);
 }
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const EnvVec& theta_ext_hat) {
-  BackwardSample s;
+  BackwardSample s(n_);
   s.theta_ext = theta_ext_hat;
   return offer(t_send, sample_delay, s);
 }
@@ -48,7 +53,7 @@ MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
              safety_.check_finite_bound(t, "v_m", rx->w, bound_) ||
              safety_.check_finite_bound(t, "F_s_rx", rx->effort, bound_) ||
              safety_.check_finite_bound(t, "E_s_rx", rx->energy, bound_)))
-    return JVec::Zero();
+    return JVec::Zero(n_);
   TickChecks checks(safety_, t, bound_);
   return ctrl_->step(ms, rx, checks, rec_);
 }
@@ -57,7 +62,7 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ms = arm_.read();
   safety_.check_arm_state(t, ms, limits_, {"q_m", "qdot_m", "tau_hum"});
-  JVec tau_act = safety_.faulted() ? JVec::Zero() : track(t, ms);
+  JVec tau_act = safety_.faulted() ? JVec::Zero(n_) : track(t, ms);
   if (safety_.faulted()) {  // from the faulting tick on: hold where the arm was (zero if not finite)
     if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ms.q;  // the first finite position
     fault_hold_set_ = true;

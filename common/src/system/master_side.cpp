@@ -6,27 +6,27 @@ namespace teleop {
 
 AdaptiveRobustLaw::Gains make_law_gains(const ArmControllerConfig& c) {
   AdaptiveRobustLaw::Gains g;
-  g.K2 = to_vec(c.K2);
-  g.Kd = to_vec(c.Kd);
-  g.gamma = to_vec(c.gamma);
+  g.K2 = to_joint_vec(c.K2);
+  g.Kd = to_joint_vec(c.Kd);
+  g.gamma = to_param_vec(c.gamma);
   g.boundary_layer = c.boundary_layer;
   g.sign = c.adaptive_law;
   g.order = c.update_order;
-  if (c.projection.enabled) g.projection = ArmParamBox{to_vec(c.projection.min), to_vec(c.projection.max)};
+  if (c.projection.enabled) g.projection = ArmParamBox{to_param_vec(c.projection.min), to_param_vec(c.projection.max)};
   return g;
 }
 
 ParamVec initial_theta_hat(const ArmControllerConfig& c, const ArmConfig& arm) {
-  return c.theta_hat0_set ? ParamVec(to_vec(c.theta_hat0)) : arm_theta(arm);
+  return c.theta_hat0_set ? to_param_vec(c.theta_hat0) : arm_theta(arm);
 }
 
 MasterSide::MasterSide(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
       model_(arm_model(cfg.arm)),
-      K1_(to_vec(cfg.master.K1)),
+      K1_(to_joint_vec(cfg.master.K1)),
       theta_ext0_(cfg.estimator.theta0[0], cfg.estimator.theta0[1], cfg.estimator.theta0[2]),
-      target_(model_, cfg.target.theta_set ? ParamVec(to_vec(cfg.target.theta)) : arm_theta(cfg.arm),
-              TargetImpedance::State{to_vec(cfg.master.q0), to_vec(cfg.master.qdot0)}),
+      target_(model_, cfg.target.theta_set ? to_param_vec(cfg.target.theta) : arm_theta(cfg.arm),
+              TargetImpedance::State{to_joint_vec(cfg.master.q0), to_joint_vec(cfg.master.qdot0)}),
       law_(model_, make_law_gains(cfg.master), initial_theta_hat(cfg.master, cfg.arm)) {}
 
 MasterSide::Output MasterSide::step(const ArmState& m, const EnvVec* theta_ext_rx) {

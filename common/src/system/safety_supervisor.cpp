@@ -75,7 +75,7 @@ bool SafetySupervisor::check_stale(double t, std::uint64_t periods, std::uint64_
 }
 
 ArmStateLimits ArmStateLimits::from(const ArmLimitsConfig& side, const ExperimentConfig& cfg) {
-  return {to_vec(side.q_min), to_vec(side.q_max), to_vec(side.qdot_max), cfg.run.divergence_bound,
+  return {to_joint_vec(side.q_min), to_joint_vec(side.q_max), to_joint_vec(side.qdot_max), cfg.run.divergence_bound,
           cfg.safety.driver_deadline_periods};
 }
 
@@ -97,12 +97,10 @@ void SafetySupervisor::end_tick(const FaultLogRow& row) {
   if (fault_.latched) log_frozen_ = true;  // the log ends with the faulting tick
 }
 
-void SafetySupervisor::end_tick(const TelemetryRecord& rec, const ArmState& measured, const Vec<kArmJoints>& tau) {
+void SafetySupervisor::end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau) {
   row_.rec = rec;
-  for (int i = 0; i < kArmJoints; ++i) {
-    row_.qdot[static_cast<std::size_t>(i)] = measured.qdot(i);
-    row_.tau_applied[static_cast<std::size_t>(i)] = tau(i);
-  }
+  row_.qdot = measured.qdot;  // capacity-bounded: no allocation
+  row_.tau_applied = tau;
   row_.periods_since_update = measured.periods_since_update;
   row_.state = state_;
   end_tick(row_);
@@ -120,7 +118,7 @@ nlohmann::json SafetySupervisor::to_json(const TorqueLimiter& limiter) const {
   nlohmann::json j = to_json();
   j["saturated_ticks"] = limiter.saturated();
   j["tau_max"] = nlohmann::json::array();
-  for (int i = 0; i < kArmJoints; ++i) j["tau_max"].push_back(limiter.tau_max()(i));
+  for (int i = 0; i < limiter.tau_max().size(); ++i) j["tau_max"].push_back(limiter.tau_max()(i));
   return j;
 }
 
@@ -150,13 +148,15 @@ nlohmann::json SafetySupervisor::to_json() const {
                 {"value", json_number(fault_.value)},
                 {"bound", {json_number(fault_.lo), json_number(fault_.hi)}},
                 {"message", message_}};
-  std::vector<std::string> cols = TelemetryWriter::columns(side_);
-  for (int i = 1; i <= kArmJoints; ++i) cols.push_back("qdot_" + std::to_string(i));
-  for (int i = 1; i <= kArmJoints; ++i) cols.push_back("tau_applied_" + std::to_string(i));
+  const std::vector<FaultLogRow> log = fault_log();
+  const int n = log.empty() ? 0 : log.front().rec.joints(), p = log.empty() ? 0 : log.front().rec.params();
+  std::vector<std::string> cols = TelemetryWriter::columns(side_, n, p);
+  for (int i = 1; i <= n; ++i) cols.push_back("qdot_" + std::to_string(i));
+  for (int i = 1; i <= n; ++i) cols.push_back("tau_applied_" + std::to_string(i));
   cols.push_back("periods_since_update");
   cols.push_back("state");
   nlohmann::json rows = nlohmann::json::array();
-  for (const FaultLogRow& r : fault_log()) {
+  for (const FaultLogRow& r : log) {
     nlohmann::json row = nlohmann::json::array();
     for (double x : TelemetryWriter::values(r.rec, side_)) row.push_back(json_number(x));
     for (double x : r.qdot) row.push_back(json_number(x));

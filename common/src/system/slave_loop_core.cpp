@@ -13,27 +13,34 @@ const std::string SlaveLoopCore::kNoFault;
 SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm)
     : bound_(cfg.run.divergence_bound),
       dt_(1.0 / cfg.run.rate_hz),
+      n_(experiment_joints(cfg)),
       arm_(arm),
       sim_arm_(sim_arm),
       type_(cfg.controller.type),
       ctrl_(make_slave_controller(cfg, dt_)),
-      q_m0_(to_vec(cfg.master.q0)),
+      q_m0_(to_joint_vec(cfg.master.q0)),
       input_(cfg.channel.policy),
-      report_(cfg.run),
+      report_(cfg.run, n_),
       limits_(ArmStateLimits::from(cfg.safety.slave, cfg)),
-      q_m_min_(to_vec(cfg.safety.master.q_min)),
-      q_m_max_(to_vec(cfg.safety.master.q_max)),
-      limiter_(to_vec(cfg.safety.slave.tau_max)),
-      hold_(to_vec(cfg.safety.hold_kp), to_vec(cfg.safety.hold_kd)),
+      q_m_min_(to_joint_vec(cfg.safety.master.q_min)),
+      q_m_max_(to_joint_vec(cfg.safety.master.q_max)),
+      limiter_(to_joint_vec(cfg.safety.slave.tau_max)),
+      hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd)),
       ramp_(cfg.safety.ramp_s),
-      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_) {}
+      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_),
+      q_hold_(JVec::Zero(n_)),
+      q_fault_(JVec::Zero(n_)),
+      q_ref_(JVec::Zero(n_)) {
+  rec_ = TelemetryRecord(n_, arm_model(cfg.arm).params());
+  out_ = BackwardSample(n_);
+}
 
 bool SlaveLoopCore::offer(double t_send, double sample_delay, const ForwardSample& s) {
   return input_.offer(t_send, sample_delay, s);
 }
 
 bool SlaveLoopCore::offer(double t_send, double sample_delay, const JVec& q_m) {
-  ForwardSample s;
+  ForwardSample s(n_);
   s.q = q_m;
   return offer(t_send, sample_delay, s);
 }
@@ -62,7 +69,7 @@ SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
              safety_.check_finite_bound(t, "qdot_m_rx", rx->qdot, bound_) ||
              safety_.check_finite_bound(t, "u_s", rx->w, bound_) ||
              safety_.check_finite_bound(t, "E_m_rx", rx->energy, bound_)))
-    return JVec::Zero();
+    return JVec::Zero(n_);
   ForwardSample ref;
   if (rx) {
     ref = *rx;
@@ -84,7 +91,7 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
     if (hold_set_) ramp_.start(t, q_hold_);  // from the held position to the live one over safety.ramp_s
   }
 
-  JVec tau_cmd = JVec::Zero();
+  JVec tau_cmd = JVec::Zero(n_);
   if (!safety_.faulted() && safety_.state() == SafetyState::kSafeHold) {
     if (!hold_set_) q_hold_ = ss.q;
     hold_set_ = true;

@@ -22,13 +22,14 @@ EstimatorParams estimator_params(const EstimatorConfig& c) {
 SlaveSide::SlaveSide(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
       model_(arm_model(cfg.arm)),
-      K1_(to_vec(cfg.slave.K1)),
-      q_m0_(to_vec(cfg.master.q0)),
+      K1_(to_joint_vec(cfg.slave.K1)),
+      q_m0_(to_joint_vec(cfg.master.q0)),
       filter_(cfg.slave.Z_r, dt, q_m0_),
       estimator_(estimator_params(cfg.estimator)),
       law_(model_, make_law_gains(cfg.slave), initial_theta_hat(cfg.slave, cfg.arm)),
       source_(cfg.estimator.source),
-      observer_(model_, arm_theta(cfg.arm), cfg.estimator.observer_gain) {}
+      observer_(model_, arm_theta(cfg.arm), cfg.estimator.observer_gain),
+      last_tau_s_(JVec::Zero(model_.joints())) {}
 
 SlaveSide::Output SlaveSide::step(const ArmState& s, const JVec* q_m_rx) {
   Output o;

@@ -10,10 +10,12 @@ namespace teleop {
 class Disturbance {
  public:
   explicit Disturbance(const DisturbanceConfig& cfg) : cfg_(cfg) {}
-  Vec<kArmJoints> at(double t) const {
-    Vec<kArmJoints> d;
+  /// Delta(t) with one entry per configured joint (n = the lists' length).
+  JointVec at(double t) const {
+    const int n = static_cast<int>(cfg_.amplitude.size());
+    JointVec d(n);
     double s_prev = 0.0;
-    for (int j = 0; j < kArmJoints; ++j) {
+    for (int j = 0; j < n; ++j) {
       // Joints with the same period and phase (the thesis's case) share one sin evaluation.
       const bool same = j > 0 && cfg_.period_s[j] == cfg_.period_s[j - 1] && cfg_.phase_rad[j] == cfg_.phase_rad[j - 1];
       const double s = same ? s_prev : std::sin(6.283185307179586 * t / cfg_.period_s[j] + cfg_.phase_rad[j]);

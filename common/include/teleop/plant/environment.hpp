@@ -8,20 +8,20 @@ namespace teleop {
 
 class Environment {
  public:
-  using JVec = Vec<kArmJoints>;
-  using JMask = Eigen::Matrix<bool, kArmJoints, 1>;
+  using JVec = JointVec;
+  using JMask = JointMask;
   explicit Environment(const EnvironmentConfig& cfg) : cfg_(cfg) {}
 
   JMask in_contact(const JVec& q) const {
-    JMask m;
-    for (int j = 0; j < kArmJoints; ++j) m(j) = !cfg_.contact_enabled || q(j) >= cfg_.q_contact[j];
+    JMask m(q.size());
+    for (int j = 0; j < q.size(); ++j) m(j) = !cfg_.contact_enabled || q(j) >= cfg_.q_contact[j];
     return m;
   }
   /// tau_ext (4.2): the torque the environment exerts against the slave.
   JVec torque(const JVec& q, const JVec& qdot) const {
     const JMask c = in_contact(q);
-    JVec tau;
-    for (int j = 0; j < kArmJoints; ++j) tau(j) = c(j) ? cfg_.B * qdot(j) + cfg_.K * q(j) + cfg_.C : 0.0;
+    JVec tau(q.size());
+    for (int j = 0; j < q.size(); ++j) tau(j) = c(j) ? cfg_.B * qdot(j) + cfg_.K * q(j) + cfg_.C : 0.0;
     return tau;
   }
   EnvVec theta() const { return EnvVec(cfg_.B, cfg_.K, cfg_.C); }

@@ -9,7 +9,8 @@ class HumanOperator {
  public:
   explicit HumanOperator(const HumanInputConfig& cfg);
   /// tau_hum at time t (s since the experiment start).
-  Vec<kArmJoints> torque(double t) const;
+  /// n entries, n = the configured lists' length.
+  JointVec torque(double t) const;
 
  private:
   HumanInputConfig cfg_;

@@ -15,13 +15,13 @@ namespace teleop {
 /// What the outside world does to the arm: the human on the master, the environment on the slave.
 class Interaction {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   virtual ~Interaction() = default;
   /// Torque acting on the arm's joints (enters the plant with a + sign).
   virtual JVec on_arm(double t, const JVec& q, const JVec& qdot) const = 0;
   /// What a torque sensor reports (tau_hum, or tau_ext with the thesis's sign).
   virtual JVec measured(double t, const JVec& q, const JVec& qdot) const = 0;
-  virtual Eigen::Matrix<bool, kArmJoints, 1> in_contact(const JVec& q) const = 0;
+  virtual JointMask in_contact(const JVec& q) const = 0;
 };
 
 /// Master: M qddot + C qdot + G = tau_hum - tau_m + Delta_m (2.15); the actuator applies -tau_m.
@@ -30,9 +30,7 @@ class HumanInteraction final : public Interaction {
   explicit HumanInteraction(const HumanInputConfig& cfg) : human_(cfg) {}
   JVec on_arm(double t, const JVec&, const JVec&) const override { return human_.torque(t); }
   JVec measured(double t, const JVec&, const JVec&) const override { return human_.torque(t); }
-  Eigen::Matrix<bool, kArmJoints, 1> in_contact(const JVec&) const override {
-    return Eigen::Matrix<bool, kArmJoints, 1>::Constant(true);
-  }
+  JointMask in_contact(const JVec& q) const override { return JointMask::Constant(q.size(), true); }
 
  private:
   HumanOperator human_;
@@ -44,7 +42,7 @@ class EnvironmentInteraction final : public Interaction {
   explicit EnvironmentInteraction(const EnvironmentConfig& cfg) : env_(cfg) {}
   JVec on_arm(double, const JVec& q, const JVec& qdot) const override { return -env_.torque(q, qdot); }
   JVec measured(double, const JVec& q, const JVec& qdot) const override { return env_.torque(q, qdot); }
-  Eigen::Matrix<bool, kArmJoints, 1> in_contact(const JVec& q) const override { return env_.in_contact(q); }
+  JointMask in_contact(const JVec& q) const override { return env_.in_contact(q); }
 
  private:
   Environment env_;
@@ -52,7 +50,7 @@ class EnvironmentInteraction final : public Interaction {
 
 class SimulatedArm final : public ArmDriver {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist, std::unique_ptr<Interaction> interaction,
                const JVec& q0, const JVec& qdot0, double t0 = 0.0);
 
@@ -83,7 +81,7 @@ class SimulatedArm final : public ArmDriver {
   JVec J_, B_;
   Disturbance disturbance_;
   std::unique_ptr<Interaction> interaction_;
-  JVec q_, qdot_, tau_ = JVec::Zero();
+  JVec q_, qdot_, tau_;
   double t_;
 };
 

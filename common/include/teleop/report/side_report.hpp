@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "teleop/config/experiment_config.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/util/running_stats.hpp"
 
@@ -17,8 +18,12 @@ namespace teleop {
 /// time (first time after which |e| < threshold for the rest of the run).
 class ErrorStats {
  public:
-  using J = std::array<double, kArmJoints>;
-  ErrorStats(double window_start, double threshold) : window_start_(window_start), threshold_(threshold) {}
+  using J = JointVec;
+  /// n joints (1 <= n <= kMaxJoints).
+  ErrorStats(double window_start, double threshold, int n) : window_start_(window_start), threshold_(threshold), n_(n) {
+    settle_.fill(0.0);
+    settled_now_.fill(true);
+  }
   void add(double t, const J& e, double dt);
   nlohmann::json rms_json() const;
   nlohmann::json max_abs_json() const;
@@ -26,9 +31,10 @@ class ErrorStats {
 
  private:
   double window_start_, threshold_;
-  std::array<RunningStats, kArmJoints> window_;
-  std::array<double, kArmJoints> settle_{0.0, 0.0};  // time after the last violation
-  std::array<bool, kArmJoints> settled_now_{true, true};
+  int n_;
+  std::array<RunningStats, kMaxJoints> window_;  // the first n_ are used
+  std::array<double, kMaxJoints> settle_;        // time after the last violation
+  std::array<bool, kMaxJoints> settled_now_;
 };
 
 /// Delay statistics of one direction: requested per-sample delays, effective delay (age of the
@@ -41,7 +47,8 @@ struct DelayReport {
 
 class MasterReport {
  public:
-  MasterReport(const RunConfig& run);
+  /// n joints of the arm model.
+  MasterReport(const RunConfig& run, int n);
   void observe(const TelemetryRecord& r, double dt);
   DelayReport delay_bwd;
   /// Keys: e_pm_rms, e_pm_max_abs, e_pm_settle_s, q_d_range, theta_m_final, theta_ext_rx_final,
@@ -50,15 +57,16 @@ class MasterReport {
 
  private:
   double window_start_;
+  int n_;
   ErrorStats e_pm_;
-  std::array<RunningStats, kArmJoints> q_d_window_;
-  std::array<double, kArmJoints> tau_m_peak_{0.0, 0.0};
+  std::array<RunningStats, kMaxJoints> q_d_window_;  // the first n_ are used
+  JointVec tau_m_peak_;
   TelemetryRecord last_;
 };
 
 class SlaveReport {
  public:
-  SlaveReport(const RunConfig& run);
+  SlaveReport(const RunConfig& run, int n);
   void observe(const TelemetryRecord& r, double dt);
   DelayReport delay_fwd;
   /// Keys: e_ps_rms, e_ps_max_abs, e_ps_settle_s, q_s_range, theta_ext_final, theta_s_final,
@@ -67,9 +75,10 @@ class SlaveReport {
 
  private:
   double window_start_;
+  int n_;
   ErrorStats e_ps_;
-  std::array<RunningStats, kArmJoints> q_s_window_;
-  std::array<double, kArmJoints> tau_s_peak_{0.0, 0.0};
+  std::array<RunningStats, kMaxJoints> q_s_window_;  // the first n_ are used
+  JointVec tau_s_peak_;
   TelemetryRecord last_;
 };
 

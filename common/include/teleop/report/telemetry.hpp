@@ -2,34 +2,41 @@
 // One telemetry row of the closed loop and its CSV columns (shared by teleop_sim and the nodes).
 // Joint and parameter indices in column names are 1-based, as in the thesis.
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "teleop/config/experiment_config.hpp"
+#include "teleop/types.hpp"
 
 namespace teleop {
 
+/// Per-joint columns have n entries (the arm model's joints), theta columns P (its params()); both
+/// fixed at construction, in capacity-bounded vectors, so copying a row never allocates.
 struct TelemetryRecord {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  using J = std::array<double, kArmJoints>;
-  static constexpr J kNaNJ{kNaN, kNaN};
+  using J = JointVec;
+  TelemetryRecord() = default;
+  /// Every column NaN: n per-joint entries, P entries per theta.
+  TelemetryRecord(int n, int p);
+  int joints() const { return static_cast<int>(q_m.size()); }
+  int params() const { return static_cast<int>(theta_m_hat.size()); }
   double t = kNaN;
   // master side
-  J q_d = kNaNJ, q_m = kNaNJ, e_pm = kNaNJ, tau_hum = kNaNJ, tau_m = kNaNJ;
+  J q_d, q_m, e_pm, tau_hum, tau_m;
   std::array<double, 3> theta_ext_rx{kNaN, kNaN, kNaN};
-  std::array<double, kArmParams> theta_m_hat{kNaN, kNaN, kNaN, kNaN, kNaN};
+  ParamVec theta_m_hat;
   double delay_bwd_sample = kNaN, delay_bwd_eff = kNaN;
-  J qdot_m = kNaNJ;
-  J tau_fb = kNaNJ;   ///< the environment torque the operator is made to feel (each controller says which)
+  J qdot_m;
+  J tau_fb;           ///< the environment torque the operator is made to feel (each controller says which)
   double E_m = kNaN;  ///< energy the master's actuators have delivered to the arm, integral of tau . qdot (J)
   // slave side
-  J q_s = kNaNJ, q_m_rx = kNaNJ, e_ps = kNaNJ, tau_s = kNaNJ, tau_ext = kNaNJ, tau_ext_hat = kNaNJ;
+  J q_s, q_m_rx, e_ps, tau_s, tau_ext, tau_ext_hat;
   std::array<double, 3> theta_ext_hat{kNaN, kNaN, kNaN};
-  std::array<double, kArmParams> theta_s_hat{kNaN, kNaN, kNaN, kNaN, kNaN};
+  ParamVec theta_s_hat;
   double delay_fwd_sample = kNaN, delay_fwd_eff = kNaN;
-  J qdot_s = kNaNJ;
+  J qdot_s;
   double E_s = kNaN;  ///< energy the slave's actuators have delivered to the arm (J); E_m + E_s <= 0 when passive
 };
 
@@ -42,14 +49,15 @@ enum class TelemetrySide { kMaster, kSlave, kBoth };
 /// Streams decimated rows to a CSV file. The file is opened (and its header written) at construction.
 class TelemetryWriter {
  public:
-  TelemetryWriter(const std::string& path, TelemetrySide side);
+  /// n joints, P parameters: the columns name_1..name_n and theta_*_1..theta_*_P.
+  TelemetryWriter(const std::string& path, TelemetrySide side, int n, int p);
   ~TelemetryWriter();
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
 
   void write(const TelemetryRecord& r);
   /// Column names in order, for this side (header of the file).
-  static std::vector<std::string> columns(TelemetrySide side);
+  static std::vector<std::string> columns(TelemetrySide side, int n, int p);
   /// The row's values in the order of columns(side) (for reports such as the fault log).
   static std::vector<double> values(const TelemetryRecord& r, TelemetrySide side);
   std::uint64_t rows() const { return rows_; }

@@ -14,8 +14,8 @@ HashemzadehLaw::Params hashemzadeh_params(const HashemzadehConfig& c,
                                                                   const ArmParamArray& gamma);
 
 /// The errors of (6.12), (6.14) of one side from its measured state and the remote sample in use.
-HashemzadehLaw::Errors hashemzadeh_errors(const ArmState& arm, const Vec<kArmJoints>& q_r,
-                                                                  const Vec<kArmJoints>& qdot_r);
+HashemzadehLaw::Errors hashemzadeh_errors(const ArmState& arm, const JointVec& q_r,
+                                                                  const JointVec& qdot_r);
 
 class HashemzadehMaster final : public MasterController {
  public:
@@ -39,8 +39,8 @@ class HashemzadehMaster final : public MasterController {
   HashemzadehLaw law_;
   JVec q_r0_, qdot_r0_;
   ParamVec theta_nominal_, theta_good_;
-  JVec tau_fb_ = JVec::Zero();
-  JVec qdot_last_ = JVec::Zero();  // the last finite measured qdot_m, sent when a reading is not finite
+  JVec tau_fb_;
+  JVec qdot_last_;  // the last finite measured qdot_m, sent when a reading is not finite
 };
 
 class HashemzadehSlave final : public SlaveController {

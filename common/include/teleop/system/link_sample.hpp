@@ -18,22 +18,28 @@
 
 namespace teleop {
 
+// Every joint vector has the arm model's n entries; ForwardSample(n) / BackwardSample(n) are all zero.
 struct ForwardSample {  // master -> slave
-  using JVec = Vec<kArmJoints>;
-  JVec q = JVec::Zero();       ///< q_m (rad)
-  JVec qdot = JVec::Zero();    ///< qdot_m (rad/s)
-  JVec w = JVec::Zero();       ///< wave variable u_m (sqrt(N m rad/s)... (6.2) units: sqrt(W))
-  JVec energy = JVec::Zero();  ///< energy the master port has put into the channel so far, per joint (J)
+  using JVec = JointVec;
+  ForwardSample() = default;
+  explicit ForwardSample(int n) : q(JVec::Zero(n)), qdot(JVec::Zero(n)), w(JVec::Zero(n)), energy(JVec::Zero(n)) {}
+  JVec q;       ///< q_m (rad)
+  JVec qdot;    ///< qdot_m (rad/s)
+  JVec w;       ///< wave variable u_m (sqrt(N m rad/s)... (6.2) units: sqrt(W))
+  JVec energy;  ///< energy the master port has put into the channel so far, per joint (J)
 };
 
 struct BackwardSample {  // slave -> master
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
+  BackwardSample() = default;
+  explicit BackwardSample(int n)
+      : q(JVec::Zero(n)), qdot(JVec::Zero(n)), w(JVec::Zero(n)), effort(JVec::Zero(n)), energy(JVec::Zero(n)) {}
   EnvVec theta_ext = EnvVec::Zero();  ///< theta_ext_hat = [B, K, C] (3.38)
-  JVec q = JVec::Zero();              ///< q_s (rad)
-  JVec qdot = JVec::Zero();           ///< qdot_s (rad/s)
-  JVec w = JVec::Zero();              ///< wave variable v_s (6.2)
-  JVec effort = JVec::Zero();         ///< force (torque) the slave side returns, e.g. F_s (N m)
-  JVec energy = JVec::Zero();         ///< energy the slave port has put into the channel so far, per joint (J)
+  JVec q;              ///< q_s (rad)
+  JVec qdot;           ///< qdot_s (rad/s)
+  JVec w;              ///< wave variable v_s (6.2)
+  JVec effort;         ///< force (torque) the slave side returns, e.g. F_s (N m)
+  JVec energy;         ///< energy the slave port has put into the channel so far, per joint (J)
 };
 
 }  // namespace teleop

@@ -42,7 +42,7 @@ namespace teleop {
 
 class MasterLoopCore {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
 
   /// `arm` is read and written every tick; `sim_arm` (null for an external arm) is advanced by
   /// dt after each tick, as the simulator does.
@@ -95,6 +95,7 @@ class MasterLoopCore {
 
   double bound_;  // run.divergence_bound
   double dt_;
+  int n_;  // the arm model's joints: every per-joint vector below has n_ entries
   ArmDriver& arm_;
   SimulatedArm* sim_arm_;
   ControllerType type_;
@@ -112,7 +113,7 @@ class MasterLoopCore {
   InputStream stream_ = InputStream::kLive;
   std::uint64_t stale_ticks_ = 0;
   bool fault_hold_set_ = false;
-  JVec q_fault_ = JVec::Zero();
+  JVec q_fault_;
 };
 
 }  // namespace teleop

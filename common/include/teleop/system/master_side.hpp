@@ -11,7 +11,7 @@ namespace teleop {
 
 class MasterSide {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   using PVec = ParamVec;
 
   struct Output {

@@ -44,15 +44,15 @@ struct SafetyTransition {
 /// One fault-log row: the tick's telemetry plus what telemetry does not carry.
 struct FaultLogRow {
   TelemetryRecord rec;
-  std::array<double, kArmJoints> qdot{TelemetryRecord::kNaN, TelemetryRecord::kNaN};
-  std::array<double, kArmJoints> tau_applied{TelemetryRecord::kNaN, TelemetryRecord::kNaN};  ///< what reached the arm
+  JointVec qdot;         ///< n entries, as the row's per-joint columns
+  JointVec tau_applied;  ///< what reached the arm
   std::uint64_t periods_since_update = 0;
   SafetyState state = SafetyState::kNormal;
 };
 
 /// What a measured arm state is checked against (safety.<side>, run.divergence_bound).
 struct ArmStateLimits {
-  Vec<kArmJoints> q_min, q_max, qdot_max;
+  JointVec q_min, q_max, qdot_max;
   double divergence_bound;
   std::uint64_t deadline_periods;  // safety.driver_deadline_periods
   static ArmStateLimits from(const ArmLimitsConfig& side, const ExperimentConfig& cfg);
@@ -115,7 +115,7 @@ class SafetySupervisor {
   /// until the fault, then frozen so it ends with the faulting tick).
   void end_tick(const FaultLogRow& row);
   /// The same from the tick's parts: its row, the arm state read and the torque written.
-  void end_tick(const TelemetryRecord& rec, const ArmState& measured, const Vec<kArmJoints>& tau_applied);
+  void end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau_applied);
 
   std::uint64_t transitions() const { return transitions_total_; }
   /// The latest transition (a default one before any).

@@ -10,11 +10,15 @@
 // made by make_master_controller / make_slave_controller (controller_factory.hpp).
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/plant/arm_driver.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/system/link_sample.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 
 namespace teleop {
+
+/// n of an experiment: the arm model's joints (every per-joint vector of a side has n entries).
+inline int experiment_joints(const ExperimentConfig& cfg) { return arm_model(cfg.arm).joints(); }
 
 /// The supervisor's finite/bound check on what a controller computed in the period at t.
 class TickChecks {
@@ -35,7 +39,7 @@ class TickChecks {
 
 class MasterController {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   MasterController() = default;
   MasterController(const MasterController&) = delete;
   MasterController& operator=(const MasterController&) = delete;
@@ -60,7 +64,7 @@ class MasterController {
 
 class SlaveController {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   SlaveController() = default;
   SlaveController(const SlaveController&) = delete;
   SlaveController& operator=(const SlaveController&) = delete;

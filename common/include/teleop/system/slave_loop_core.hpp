@@ -42,7 +42,7 @@ namespace teleop {
 
 class SlaveLoopCore {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
 
   SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm);
   SlaveLoopCore(const SlaveLoopCore&) = delete;
@@ -94,6 +94,7 @@ class SlaveLoopCore {
 
   double bound_;  // run.divergence_bound
   double dt_;
+  int n_;  // the arm model's joints: every per-joint vector below has n_ entries
   ArmDriver& arm_;
   SimulatedArm* sim_arm_;
   ControllerType type_;
@@ -116,7 +117,7 @@ class SlaveLoopCore {
   std::uint64_t accepted_at_resume_ = 0;
   std::array<char, 96> resume_reason_{};
   bool hold_set_ = false, fault_hold_set_ = false;
-  JVec q_hold_ = JVec::Zero(), q_fault_ = JVec::Zero(), q_ref_ = JVec::Zero();
+  JVec q_hold_, q_fault_, q_ref_;
 };
 
 }  // namespace teleop

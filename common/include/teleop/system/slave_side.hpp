@@ -13,7 +13,7 @@ namespace teleop {
 
 class SlaveSide {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   using PVec = ParamVec;
 
   struct Output {
@@ -57,7 +57,7 @@ class SlaveSide {
   AdaptiveRobustLaw law_;
   MeasurementSource source_;
   MomentumObserver observer_;
-  JVec last_tau_s_ = JVec::Zero();
+  JVec last_tau_s_;
 };
 
 /// The estimator's constants from the config's estimator section (3.38 - 3.44).

@@ -36,9 +36,9 @@ class TdpaMaster final : public MasterController {
   NominalGravity gravity_;
   JVec damping_;  // controller.tdpa.master_damping
   PassivityController pc_;
-  PortEnergy energy_{kArmJoints};
-  JVec e_prev_ = JVec::Zero(), q_prev_ = JVec::Zero();
-  JVec observed_ = JVec::Zero(), alpha_ = JVec::Zero();
+  PortEnergy energy_;
+  JVec e_prev_, q_prev_;
+  JVec observed_, alpha_;
   std::uint64_t saturated_ = 0;
   bool connected_ = false;  ///< e_prev_ was applied over the period that ends now
 };
@@ -65,9 +65,9 @@ class TdpaSlave final : public SlaveController {
   JVec kp_, kd_, drift_;
   NominalGravity gravity_;
   ParallelPassivityController pc_;
-  PortEnergy energy_{kArmJoints};
-  JVec q_r_ = JVec::Zero(), f_s_ = JVec::Zero();
-  JVec observed_ = JVec::Zero(), lambda_ = JVec::Ones();
+  PortEnergy energy_;
+  JVec q_r_, f_s_;
+  JVec observed_, lambda_;
   double dt_;
   bool started_ = false;  ///< q_r_ has been set from a measured q_s
 };

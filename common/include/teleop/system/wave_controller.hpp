@@ -26,8 +26,8 @@ class WaveMaster final : public MasterController {
  private:
   WaveMasterPort port_;
   NominalGravity gravity_;
-  WaveMasterPort::Output out_{JVec::Zero(), JVec::Zero()};
-  JVec qdot_ = JVec::Zero();
+  WaveMasterPort::Output out_;
+  JVec qdot_;
   mutable bool stepped_ = false;
 };
 
@@ -46,7 +46,7 @@ class WaveSlave final : public SlaveController {
  private:
   WaveSlavePort port_;
   NominalGravity gravity_;
-  WaveSlavePort::Output out_{JVec::Zero(), JVec::Zero(), JVec::Zero()};
+  WaveSlavePort::Output out_;
 };
 
 }  // namespace teleop

@@ -17,6 +17,16 @@ void copy_to(std::array<double, K>& dst, const V& src) {
   for (std::size_t i = 0; i < K; ++i) dst[i] = src(static_cast<int>(i));
 }
 
+/// Telemetry's run-time-sized columns (report/telemetry.hpp): take src's size and values.
+template <class V>
+void copy_to(JointVec& dst, const V& src) {
+  dst = src;
+}
+template <class V>
+void copy_to(ParamVec& dst, const V& src) {
+  dst = src;
+}
+
 /// A config list (std::array or std::vector of double) as a run-time-sized joint vector (types.hpp).
 /// The list's length is the joint count n; the config loader has checked it against the model.
 template <class List>

@@ -28,6 +28,6 @@ void fill_arm_state(teleop_msgs_ArmStateMsg& m, std::uint64_t seq, std::int64_t 
                     const ArmState& s);
 /// Message of an actuator torque computed at the tick of experiment time t.
 void fill_arm_command(teleop_msgs_ArmCommand& m, std::uint64_t seq, std::int64_t stamp_ns, double t,
-                      const Vec<kArmJoints>& tau);
+                      const JointVec& tau);
 
 }  // namespace teleop::node

@@ -39,7 +39,7 @@ namespace teleop::node {
 
 class DdsArmDriver final : public ArmDriver {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   /// side: "master" or "slave". `clock` must outlive this object. drop_sink: the drop log's lines.
   DdsArmDriver(const dds::Participant& participant, const ExperimentConfig& cfg, const std::string& side,
                const runtime::ExperimentClock& clock, const runtime::SampleLimits& limits,

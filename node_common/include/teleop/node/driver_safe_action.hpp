@@ -9,10 +9,10 @@
 
 namespace teleop::node {
 
-inline Vec<kArmJoints> driver_safe_torque(const SafetyConfig& s, const Vec<kArmJoints>& qdot) {
-  Vec<kArmJoints> tau = Vec<kArmJoints>::Zero();
+inline JointVec driver_safe_torque(const SafetyConfig& s, const JointVec& qdot) {
+  JointVec tau = JointVec::Zero(qdot.size());
   if (s.driver_safe_action == DriverSafeAction::kHoldDamped)
-    for (int j = 0; j < kArmJoints; ++j) tau(j) = -s.driver_damping[static_cast<std::size_t>(j)] * qdot(j);
+    for (int j = 0; j < qdot.size(); ++j) tau(j) = -s.driver_damping[static_cast<std::size_t>(j)] * qdot(j);
   return tau;
 }
 

@@ -17,12 +17,14 @@
 #include <cstdint>
 #include <iterator>
 #include <stdexcept>
+#include <string>
 
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/node/plausibility.hpp"
 #include "teleop/node/topics.hpp"
 #include "teleop/runtime/stream_check.hpp"
 #include "teleop/system/link_sample.hpp"
+#include "teleop/system/side_controller.hpp"
 #include "teleop_msgs.h"
 
 namespace teleop::node {
@@ -36,11 +38,20 @@ void set_header(Msg& m, std::uint64_t seq, std::int64_t stamp_ns, double t_exp, 
   m.flags = flags;
 }
 
+/// The codecs still carry kArmJoints joints per field: an arm model of another n is refused at
+/// the node's start (config error) rather than sent truncated.
+inline void require_wire_joints(const ExperimentConfig& cfg) {
+  const int n = experiment_joints(cfg);
+  if (n != kArmJoints)
+    throw std::invalid_argument("arm: the nodes' wire codecs carry " + std::to_string(kArmJoints) +
+                                " joints; the arm model has " + std::to_string(n) + " (teleop_sim runs any n)");
+}
+
 /// One per-joint array of a message and the link-sample field it carries.
 template <class Msg, class Sample>
 struct JointField {
   double (Msg::*msg)[teleop_msgs_MAX_JOINTS];
-  Vec<kArmJoints> Sample::*sample;
+  JointVec Sample::*sample;
   LinkValue kind;
 };
 
@@ -76,13 +87,14 @@ struct JointLink : Spec {
     return v;
   }
   static Sample sample(const Values& v) {
-    Sample s;
+    Sample s(kArmJoints);
     for (int f = 0; f < kFields; ++f)
       for (int j = 0; j < kArmJoints; ++j) (s.*(Spec::kFields[f].sample))(j) = v[static_cast<std::size_t>(f * kArmJoints + j)];
     return s;
   }
   /// Each value against the sender's limits (plausibility.hpp); positions with the jump bound.
   static runtime::StreamBounds<kValues> bounds(const ExperimentConfig& cfg) {
+    require_wire_joints(cfg);
     runtime::StreamBounds<kValues> b;
     for (int f = 0; f < kFields; ++f)
       for (int j = 0; j < kArmJoints; ++j) {
@@ -181,11 +193,14 @@ struct EnvEstimateLink {
   }
   static Values values(const Sample& s) { return {s.theta_ext(0), s.theta_ext(1), s.theta_ext(2)}; }
   static Sample sample(const Values& v) {
-    Sample s;
+    Sample s(kArmJoints);
     s.theta_ext = EnvVec(v[0], v[1], v[2]);
     return s;
   }
-  static runtime::StreamBounds<kValues> bounds(const ExperimentConfig& cfg) { return theta_ext_bounds(cfg); }
+  static runtime::StreamBounds<kValues> bounds(const ExperimentConfig& cfg) {
+    require_wire_joints(cfg);
+    return theta_ext_bounds(cfg);
+  }
 };
 
 /// The codecs of one controller.type, forward and backward.

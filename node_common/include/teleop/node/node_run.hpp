@@ -149,7 +149,7 @@ class NodeRun {
       close_dds();
       return kExitOk;
     }
-    sink_.emplace((out_ / "telemetry.csv").string(), Tr::kTelemetry, 4096,
+    sink_.emplace((out_ / "telemetry.csv").string(), Tr::kTelemetry, experiment_joints(cfg_), arm_model(cfg_.arm).params(), 4096,
                   [this](const TelemetryRecord* r) { on_status(r); });
     control_loop();
     sink_->stop();

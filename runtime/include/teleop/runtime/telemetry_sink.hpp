@@ -20,7 +20,8 @@ class TelemetrySink {
   using StatusFn = std::function<void(const TelemetryRecord* last_row)>;  ///< null before the first row
 
   /// Opens `path` now (throws std::runtime_error if it cannot) and starts the writer thread.
-  TelemetrySink(const std::string& path, TelemetrySide side, std::size_t capacity = 4096,
+  /// n joints and P parameters size the columns (TelemetryWriter).
+  TelemetrySink(const std::string& path, TelemetrySide side, int n, int p, std::size_t capacity = 4096,
                 StatusFn on_status = {}, double status_period_s = 1.0);
   ~TelemetrySink();
   TelemetrySink(const TelemetrySink&) = delete;

@@ -20,7 +20,7 @@ namespace teleop {
 
 class ClosedLoopSim {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   explicit ClosedLoopSim(const ExperimentConfig& cfg);
 
   /// One control period at t = step_index * dt. Returns false once a state diverged (the
@@ -50,6 +50,9 @@ class ClosedLoopSim {
   SlaveLoopCore& slave_core() { return slave_; }
   const MasterLoopCore& master_core() const { return master_; }
   const SlaveLoopCore& slave_core() const { return slave_; }
+  /// n and P of the arm model: the telemetry's per-joint and theta column counts.
+  int joints() const { return rec_.joints(); }
+  int params() const { return rec_.params(); }
   /// Both sides' columns of the last step.
   const TelemetryRecord& last_record() const { return rec_; }
 
