@@ -70,13 +70,14 @@ void MasterReport::observe(const TelemetryRecord& r, double dt) {
     tau_m_peak_[j] = std::max(tau_m_peak_[j], std::fabs(r.tau_m[j]));
   }
   delay_bwd.effective.add(r.delay_bwd_eff);
-  last_ = r;
+  theta_final_ = r.theta_m_hat;  // the finals only: a whole row is n- and P-sized
+  theta_ext_final_ = r.theta_ext_rx;
 }
 
 nlohmann::json MasterReport::to_json() const {
   return {{"e_pm_rms", e_pm_.rms_json()},           {"e_pm_max_abs", e_pm_.max_abs_json()},
           {"e_pm_settle_s", e_pm_.settle_json()},   {"q_d_range", range_json(q_d_window_, n_)},
-          {"theta_m_final", json_array(last_.theta_m_hat)}, {"theta_ext_rx_final", json_array(last_.theta_ext_rx)},
+          {"theta_m_final", json_array(theta_final_)}, {"theta_ext_rx_final", json_array(theta_ext_final_)},
           {"tau_m_peak", json_array(tau_m_peak_)},  {"delay_bwd", delay_bwd.to_json()}};
 }
 
@@ -93,13 +94,14 @@ void SlaveReport::observe(const TelemetryRecord& r, double dt) {
     tau_s_peak_[j] = std::max(tau_s_peak_[j], std::fabs(r.tau_s[j]));
   }
   delay_fwd.effective.add(r.delay_fwd_eff);
-  last_ = r;
+  theta_final_ = r.theta_s_hat;
+  theta_ext_final_ = r.theta_ext_hat;
 }
 
 nlohmann::json SlaveReport::to_json() const {
   return {{"e_ps_rms", e_ps_.rms_json()},         {"e_ps_max_abs", e_ps_.max_abs_json()},
           {"e_ps_settle_s", e_ps_.settle_json()}, {"q_s_range", range_json(q_s_window_, n_)},
-          {"theta_ext_final", json_array(last_.theta_ext_hat)}, {"theta_s_final", json_array(last_.theta_s_hat)},
+          {"theta_ext_final", json_array(theta_ext_final_)}, {"theta_s_final", json_array(theta_final_)},
           {"tau_s_peak", json_array(tau_s_peak_)}, {"delay_fwd", delay_fwd.to_json()}};
 }
 

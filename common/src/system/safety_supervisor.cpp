@@ -91,19 +91,24 @@ bool SafetySupervisor::check_arm_state(double t, const ArmState& s, const ArmSta
 void SafetySupervisor::end_tick(const FaultLogRow& row) {
   if (state_ != SafetyState::kNormal) ++safe_ticks_;
   if (log_frozen_) return;
-  log_[log_next_] = row;
+  if (&log_[log_next_] != &row) log_[log_next_] = row;  // end_tick(rec, ...) wrote it in place
   log_next_ = (log_next_ + 1) % log_.size();
   if (log_size_ < log_.size()) ++log_size_;
   if (fault_.latched) log_frozen_ = true;  // the log ends with the faulting tick
 }
 
 void SafetySupervisor::end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau) {
-  row_.rec = rec;
-  row_.qdot = measured.qdot;  // capacity-bounded: no allocation
-  row_.tau_applied = tau;
-  row_.periods_since_update = measured.periods_since_update;
-  row_.state = state_;
-  end_tick(row_);
+  if (log_frozen_) {  // as end_tick(row), without assembling a row nobody keeps
+    if (state_ != SafetyState::kNormal) ++safe_ticks_;
+    return;
+  }
+  FaultLogRow& row = log_[log_next_];  // written in place: a row is n- and P-sized
+  row.rec = rec;
+  row.qdot = measured.qdot;  // capacity-bounded: no allocation
+  row.tau_applied = tau;
+  row.periods_since_update = measured.periods_since_update;
+  row.state = state_;
+  end_tick(row);
 }
 
 std::vector<FaultLogRow> SafetySupervisor::fault_log() const {

@@ -61,7 +61,8 @@ class MasterReport {
   ErrorStats e_pm_;
   std::array<RunningStats, kMaxJoints> q_d_window_;  // the first n_ are used
   JointVec tau_m_peak_;
-  TelemetryRecord last_;
+  ParamVec theta_final_;                   // theta_m_hat of the last row
+  std::array<double, kEnvParams> theta_ext_final_{};  // theta_ext_rx of the last row
 };
 
 class SlaveReport {
@@ -79,7 +80,8 @@ class SlaveReport {
   ErrorStats e_ps_;
   std::array<RunningStats, kMaxJoints> q_s_window_;  // the first n_ are used
   JointVec tau_s_peak_;
-  TelemetryRecord last_;
+  ParamVec theta_final_;                   // theta_s_hat of the last row
+  std::array<double, kEnvParams> theta_ext_final_{};  // theta_ext_hat of the last row
 };
 
 /// NaN/inf become JSON null.

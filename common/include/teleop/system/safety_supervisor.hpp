@@ -153,7 +153,6 @@ class SafetySupervisor {
   std::vector<FaultLogRow> log_;
   std::size_t log_next_ = 0, log_size_ = 0;
   bool log_frozen_ = false;
-  FaultLogRow row_;  // assembled by end_tick(rec, measured, tau_applied)
 };
 
 }  // namespace teleop
