@@ -17,7 +17,7 @@ AdaptiveRobustLaw::Gains make_law_gains(const ArmControllerConfig& c) {
 }
 
 ParamVec initial_theta_hat(const ArmControllerConfig& c, const ArmConfig& arm) {
-  return c.theta_hat0_set ? ParamVec(to_param_vec(c.theta_hat0)) : arm_base_theta(arm);  // theta_b (= theta for two_link)
+  return c.theta_hat0_set ? to_param_vec(c.theta_hat0) : arm_base_theta(arm);  // theta_b (= theta for two_link)
 }
 
 MasterSide::MasterSide(const ExperimentConfig& cfg, double dt)
@@ -25,7 +25,7 @@ MasterSide::MasterSide(const ExperimentConfig& cfg, double dt)
       model_(arm_model(cfg.arm)),
       K1_(to_joint_vec(cfg.master.K1)),
       theta_ext0_(cfg.estimator.theta0[0], cfg.estimator.theta0[1], cfg.estimator.theta0[2]),
-      target_(model_, cfg.target.theta_set ? ParamVec(to_param_vec(cfg.target.theta)) : arm_theta(cfg.arm),
+      target_(model_, cfg.target.theta_set ? to_param_vec(cfg.target.theta) : arm_theta(cfg.arm),
               TargetImpedance::State{to_joint_vec(cfg.master.q0), to_joint_vec(cfg.master.qdot0)}),
       law_(model_, make_law_gains(cfg.master), initial_theta_hat(cfg.master, cfg.arm)) {}
 

@@ -91,21 +91,24 @@ bool SafetySupervisor::check_arm_state(double t, const ArmState& s, const ArmSta
 void SafetySupervisor::end_tick(const FaultLogRow& row) {
   if (state_ != SafetyState::kNormal) ++safe_ticks_;
   if (log_frozen_) return;
-  log_[log_next_] = row;
+  if (&log_[log_next_] != &row) log_[log_next_] = row;  // end_tick(rec, ...) wrote it in place
   log_next_ = (log_next_ + 1) % log_.size();
   if (log_size_ < log_.size()) ++log_size_;
   if (fault_.latched) log_frozen_ = true;  // the log ends with the faulting tick
 }
 
-void SafetySupervisor::end_tick(const TelemetryRecord& rec, const ArmState& measured, const Vec<kArmJoints>& tau) {
-  row_.rec = rec;
-  for (int i = 0; i < kArmJoints; ++i) {
-    row_.qdot[static_cast<std::size_t>(i)] = measured.qdot(i);
-    row_.tau_applied[static_cast<std::size_t>(i)] = tau(i);
+void SafetySupervisor::end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau) {
+  if (log_frozen_) {  // as end_tick(row), without assembling a row nobody keeps
+    if (state_ != SafetyState::kNormal) ++safe_ticks_;
+    return;
   }
-  row_.periods_since_update = measured.periods_since_update;
-  row_.state = state_;
-  end_tick(row_);
+  FaultLogRow& row = log_[log_next_];  // written in place: a row is n- and P-sized
+  row.rec = rec;
+  row.qdot = measured.qdot;  // capacity-bounded: no allocation
+  row.tau_applied = tau;
+  row.periods_since_update = measured.periods_since_update;
+  row.state = state_;
+  end_tick(row);
 }
 
 std::vector<FaultLogRow> SafetySupervisor::fault_log() const {
@@ -120,7 +123,7 @@ nlohmann::json SafetySupervisor::to_json(const TorqueLimiter& limiter) const {
   nlohmann::json j = to_json();
   j["saturated_ticks"] = limiter.saturated();
   j["tau_max"] = nlohmann::json::array();
-  for (int i = 0; i < kArmJoints; ++i) j["tau_max"].push_back(limiter.tau_max()(i));
+  for (int i = 0; i < limiter.tau_max().size(); ++i) j["tau_max"].push_back(limiter.tau_max()(i));
   return j;
 }
 
@@ -150,13 +153,15 @@ nlohmann::json SafetySupervisor::to_json() const {
                 {"value", json_number(fault_.value)},
                 {"bound", {json_number(fault_.lo), json_number(fault_.hi)}},
                 {"message", message_}};
-  std::vector<std::string> cols = TelemetryWriter::columns(side_);
-  for (int i = 1; i <= kArmJoints; ++i) cols.push_back("qdot_" + std::to_string(i));
-  for (int i = 1; i <= kArmJoints; ++i) cols.push_back("tau_applied_" + std::to_string(i));
+  const std::vector<FaultLogRow> log = fault_log();
+  const int n = log.empty() ? 0 : log.front().rec.joints(), p = log.empty() ? 0 : log.front().rec.params();
+  std::vector<std::string> cols = TelemetryWriter::columns(side_, n, p);
+  for (int i = 1; i <= n; ++i) cols.push_back("qdot_" + std::to_string(i));
+  for (int i = 1; i <= n; ++i) cols.push_back("tau_applied_" + std::to_string(i));
   cols.push_back("periods_since_update");
   cols.push_back("state");
   nlohmann::json rows = nlohmann::json::array();
-  for (const FaultLogRow& r : fault_log()) {
+  for (const FaultLogRow& r : log) {
     nlohmann::json row = nlohmann::json::array();
     for (double x : TelemetryWriter::values(r.rec, side_)) row.push_back(json_number(x));
     for (double x : r.qdot) row.push_back(json_number(x));

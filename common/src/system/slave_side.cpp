@@ -28,7 +28,8 @@ SlaveSide::SlaveSide(const ExperimentConfig& cfg, double dt)
       estimator_(estimator_params(cfg.estimator)),
       law_(model_, make_law_gains(cfg.slave), initial_theta_hat(cfg.slave, cfg.arm)),
       source_(cfg.estimator.source),
-      observer_(model_, arm_theta(cfg.arm), cfg.estimator.observer_gain) {}
+      observer_(model_, arm_theta(cfg.arm), cfg.estimator.observer_gain),
+      last_tau_s_(JVec::Zero(model_.joints())) {}
 
 SlaveSide::Output SlaveSide::step(const ArmState& s, const JVec* q_m_rx) {
   Output o;

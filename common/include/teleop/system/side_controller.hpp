@@ -8,13 +8,18 @@
 // Implementations: ArcMaster/ArcSlave (§3.3-§3.5), WaveMaster/WaveSlave (§6.1),
 // HashemzadehMaster/HashemzadehSlave (§6.2), TdpaMaster/TdpaSlave (time-domain passivity);
 // made by make_master_controller / make_slave_controller (controller_factory.hpp).
+#include "teleop/config/arm_size.hpp"
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/plant/arm_driver.hpp"
+#include "teleop/plant/arm_from_config.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/system/link_sample.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 
 namespace teleop {
+
+/// n of an experiment: the arm model's joints (every per-joint vector of a side has n entries).
+inline int experiment_joints(const ExperimentConfig& cfg) { return arm_joint_count(cfg.arm); }  // n (config/arm_size.hpp)
 
 /// The supervisor's finite/bound check on what a controller computed in the period at t.
 class TickChecks {
@@ -35,7 +40,7 @@ class TickChecks {
 
 class MasterController {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   MasterController() = default;
   MasterController(const MasterController&) = delete;
   MasterController& operator=(const MasterController&) = delete;
@@ -60,7 +65,7 @@ class MasterController {
 
 class SlaveController {
  public:
-  using JVec = Vec<kArmJoints>;
+  using JVec = JointVec;
   SlaveController() = default;
   SlaveController(const SlaveController&) = delete;
   SlaveController& operator=(const SlaveController&) = delete;
