@@ -12,6 +12,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED CONFIG)
 
 get_filename_component(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 set(SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -21,10 +22,13 @@ include_directories(${ROOT}/common/include ${ROOT}/runtime/include)
 
 file(GLOB CONFIG_SOURCES ${ROOT}/common/src/config/*.cpp)
 file(GLOB DELAY_SOURCES ${ROOT}/common/src/delay/*.cpp)
+# The loader sizes lists by the arm model (config/arm_size: a urdf arm's chain and base parameters).
+file(GLOB MODEL_SOURCES ${ROOT}/common/src/model/*.cpp)
 # The core's parsing code; -fsanitize=fuzzer-no-link would be enough, the targets link libFuzzer.
-add_library(fuzz_core STATIC ${CONFIG_SOURCES} ${DELAY_SOURCES} ${ROOT}/common/src/io/csv_table.cpp)
+add_library(fuzz_core STATIC ${CONFIG_SOURCES} ${DELAY_SOURCES} ${MODEL_SOURCES} ${ROOT}/common/src/io/csv_table.cpp)
 target_compile_options(fuzz_core PRIVATE -fsanitize=fuzzer-no-link)
-target_link_libraries(fuzz_core PUBLIC yaml-cpp Eigen3::Eigen)
+target_include_directories(fuzz_core PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(fuzz_core PUBLIC yaml-cpp Eigen3::Eigen ${urdfdom_LIBRARIES})
 
 add_executable(fuzz_config fuzz_config.cpp)
 target_link_libraries(fuzz_config PRIVATE fuzz_core)
