@@ -8,7 +8,8 @@
 // Each row also counts the samples Cyclone handed over on one of its network receive threads
 // ("recv*"): with shared memory they come from the iceoryx listener thread instead, so the count
 // shows which transport really carried them. --keep-last N: reader and feed KEEP_LAST N instead of
-// the shaper's KEEP_ALL (shared memory takes KEEP_LAST only). --json FILE: the rows as JSON.
+// the shaper's KEEP_ALL, the shaper's raw reader too (shared memory takes KEEP_LAST only; at most
+// 256, iceoryx's queue). --json FILE: the rows as JSON.
 #include <pthread.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -167,9 +168,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "work directory (shaper output, logs)")->capture_default_str();
   app.add_option("--shaper", shaper_exe, "channel_shaper binary")->capture_default_str();
   app.add_option("--feed", feed_exe, "dds_feed binary")->capture_default_str();
-  app.add_option("--keep-last", keep_last, "reader and feed KEEP_LAST N (0: KEEP_ALL, as the shaper's reader)")
+  app.add_option("--keep-last", keep_last, "reader, feed and the shaper's raw reader KEEP_LAST N (0: KEEP_ALL)")
       ->capture_default_str()
-      ->transform(teleop::cli::integer_in(0, 100000));
+      ->transform(teleop::cli::integer_in(0, 256));
   app.add_option("--json", json_out, "also write the results to this JSON file");
   if (const int rc = teleop::cli::parse(app, "dds_latency_bench", argc, argv); rc >= 0) return rc;
 
@@ -206,9 +207,12 @@ int main(int argc, char** argv) {
                           << "  backward: {process: constant, value_s: 0.0, loss: 0.0}\n"
                           << "dds:\n  domain: " << domain << "\n  topic_prefix: bench_shaped\n";
       const double run_s = static_cast<double>(total) / rate + 60.0;  // stopped by SIGTERM when done
-      const pid_t shaper = spawn({shaper_exe, "--config", yaml, "--out", out_dir + "/shaper", "--duration",
-                                  std::to_string(run_s), "--dds-config", dds_abs},
-                                 out_dir + "/shaper.log");
+      // --keep-last N: the shaper's raw reader too (channel_shaper --raw-keep-last), so that
+      // shared memory can carry both hops, as run.sh --shm runs it.
+      std::vector<std::string> shaper_args = {shaper_exe, "--config", yaml, "--out", out_dir + "/shaper", "--duration",
+                                              std::to_string(run_s), "--dds-config", dds_abs};
+      if (keep_last > 0) shaper_args.insert(shaper_args.end(), {"--raw-keep-last", std::to_string(keep_last)});
+      const pid_t shaper = spawn(shaper_args, out_dir + "/shaper.log");
       tdds::Topic<teleop_msgs_MasterState> t(pp, "bench_shaped/master_state_delayed", teleop_msgs_MasterState_desc);
       tdds::Reader<teleop_msgs_MasterState> r(pp, t, reader_qos(keep_last), [&](const auto& m, const auto& si) { shaped.on_sample(m, si); });
       if (!r.wait_for_match(1, 10s)) {
@@ -240,7 +244,8 @@ int main(int argc, char** argv) {
                                 {"dds_config", dds_abs},
                                 {"direct", to_json(direct.result())},
                                 {"via_shaper", to_json(shaped.result())},
-                                {"shaper_release_error_us", shaper_summary["fwd"]["release_error_us"]}};
+                                {"shaper_release_error_us", shaper_summary["fwd"]["release_error_us"]},
+                                {"shaper_raw_reader", shaper_summary["fwd"]["raw_reader"]}};
       std::ofstream jf(json_out);
       jf << j.dump(2) << "\n";
       if (!jf) throw std::runtime_error("cannot write --json " + json_out);

@@ -32,6 +32,7 @@
 #include "delay_log.hpp"
 #include "direction_stats.hpp"
 #include "held_sample_memory.hpp"
+#include "raw_history.hpp"
 #include "raw_writer_lock.hpp"
 #include "release_thread.hpp"
 #include "shaper_clock.hpp"
@@ -56,14 +57,20 @@ struct DirectionParams {
   double rate_hz = 1000.0;   ///< expected sample rate, sizes the buffers
   std::uint32_t width = 1;   ///< joints (count) per sample: more is malformed
   std::int64_t start_ns = 0; ///< CLOCK_REALTIME ns of t = 0
+  int raw_keep_last = 0;     ///< raw reader history: 0 KEEP_ALL, else KEEP_LAST of this depth
 };
 
 /// QoS of the raw-topic readers. Reliable: the network must not lose anything (the only loss
-/// is the configured one). KEEP_ALL: a sample is never overwritten in the reader history even
-/// if the listener is briefly held up (keep-last-N drops the oldest samples during stalls,
-/// notes section 2); the listener runs on the receive thread and drains the history at every
-/// arrival, so it stays near empty and the writer's flow control bounds it otherwise.
-dds::Qos raw_reader_qos();
+/// is the configured one). keep_last 0, KEEP_ALL (over UDP, the default): a sample is never
+/// overwritten in the reader history even if the listener is briefly held up (keep-last-N drops
+/// the oldest samples during stalls, notes section 2); the listener runs on the receive thread and
+/// drains the history at every arrival, so it stays near empty and the writer's flow control
+/// bounds it otherwise. keep_last N > 0 (channel_shaper --raw-keep-last, run.sh --shm): Cyclone
+/// 0.10 carries only KEEP_LAST readers over shared memory, whose iceoryx queue holds N samples, so
+/// a reader stalled longer than N periods loses the oldest: counted as seq gaps (DirectionStats::
+/// raw_missing), never silent. Throws std::invalid_argument outside [0, kMaxRawKeepLast].
+dds::Qos raw_reader_qos(int keep_last);
+
 /// QoS of the delayed-topic writers: reliable with a 10 ms blocking bound, keep-last 500
 /// (0.5 s at 1 kHz for retransmissions; keep-last never blocks on a stalled reader).
 dds::Qos delayed_writer_qos();
@@ -96,12 +103,13 @@ class DirectionChannel {
     pool_ = std::move(held.pool);
     stats_.loss_model = prm.process.loss_model;
     stats_.period_s = 1.0 / prm.rate_hz;
+    stats_.raw_history = raw_history_name(prm.raw_keep_last);
     stats_.end_release_t.reserve(RawWriterLock::kMaxEvents);  // the release thread never allocates for it
     batch_.reserve(kMaxBatch);
     release.add({[this] { return next_due(); }, [this](double now) { return release_due(now); }});
     // From here on the listener may run; samples simply queue until the release thread starts.
     reader_.emplace(
-        p, raw_topic_, raw_reader_qos(), [this](const Msg& m, const dds_sample_info_t& si) { on_sample(m, si); },
+        p, raw_topic_, raw_reader_qos(prm.raw_keep_last), [this](const Msg& m, const dds_sample_info_t& si) { on_sample(m, si); },
         [this](const dds::WriterStatus& st) { on_writer(st); });
   }
   ~DirectionChannel() { stop_receiving(); }
@@ -158,6 +166,7 @@ class DirectionChannel {
       if (!st.alive && st.publication == lock_.locked()) {  // lost without its END_OF_STREAM
         queue_end(last_seq_ + 1, realtime_ns(), last_t_exp_, t, true);
         synthesised = true;
+        has_seq_ = false;
       }
     }
     std::fprintf(stderr, "channel_shaper %s: t=%.3f: writer %llx of %s %s%s\n", to_string(prm_.dir), t,
@@ -192,12 +201,15 @@ class DirectionChannel {
       std::unique_lock<std::mutex> lk(mu_);
       if (!lock_.admit(si.publication_handle, t_arrival)) return;  // a foreign writer: dropped, counted
       if (Traits::flags(m) & teleop_msgs_FLAG_END_OF_STREAM) {
+        note_seq(m.seq, t_arrival);  // the marker's seq is the last sample's + 1: a lost tail shows
+        has_seq_ = false;            // a restarted node's stream counts afresh
         queue_end(m.seq, m.source_stamp_ns, m.t_exp, t_arrival, false);
         lk.unlock();
         release_.wake();
         return;
       }
       ++stats_.received;
+      note_seq(m.seq, t_arrival);
       last_seq_ = m.seq;
       last_t_exp_ = m.t_exp;
       if (m.source_stamp_ns != si.source_timestamp) ++stats_.stamp_mismatch;
@@ -267,6 +279,23 @@ class DirectionChannel {
     if (log_lost) log_.add(rec);
   }
 
+  // Caller holds mu_. The locked stream's seq runs k, k+1, ... (one sample a tick): a jump is
+  // samples that never reached this reader (a KEEP_LAST history overwritten during a stall, or the
+  // node's own publish overflow), counted as raw_missing; the first gap is logged.
+  void note_seq(std::uint64_t seq, double t_arrival) {
+    if (has_seq_ && seq > last_seq_ + 1) {
+      const std::uint64_t missing = seq - last_seq_ - 1;
+      if (stats_.raw_gaps++ == 0)
+        std::fprintf(stderr, "channel_shaper %s: t=%.3f: %llu sample(s) missing on %s before seq %llu (raw reader %s)\n",
+                     to_string(prm_.dir), t_arrival, static_cast<unsigned long long>(missing), prm_.raw_topic.c_str(),
+                     static_cast<unsigned long long>(seq), stats_.raw_history.c_str());
+      stats_.raw_missing += missing;
+    } else if (has_seq_ && seq <= last_seq_) {
+      ++stats_.raw_seq_repeats;
+    }
+    has_seq_ = true;
+  }
+
   using Entry = typename DelayLine<std::uint32_t>::Entry;
 
   // Republish one released sample with its original source stamp and log it. Caller holds wmu_
@@ -330,6 +359,7 @@ class DirectionChannel {
   DirectionStats stats_;  // release_error and write_errors: under wmu_
   RawWriterLock lock_;    // under mu_
   bool has_last_ = false;
+  bool has_seq_ = false;  // last_seq_ holds a received sample's seq
   double last_t_key_ = 0.0, last_t_exp_ = 0.0;  // last_*: the locked stream's last sample
   std::uint64_t last_seq_ = 0;
   std::uint64_t slot_overflow_ = 0;   // samples dropped with no free slot (under mu_)

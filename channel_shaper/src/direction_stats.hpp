@@ -2,6 +2,7 @@
 // Counters and distributions of one shaper direction, reported in summary.json.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,10 @@ namespace teleop::shaper {
 
 struct DirectionStats {
   std::uint64_t received = 0;           ///< valid samples taken from the raw topic
+  std::string raw_history = "keep_all"; ///< the raw reader's history QoS ("keep_last N": shared memory)
+  std::uint64_t raw_missing = 0;        ///< seq numbers skipped in the locked stream (never received)
+  std::uint64_t raw_gaps = 0;           ///< jumps in seq (each one or more missing samples)
+  std::uint64_t raw_seq_repeats = 0;    ///< seq not above the previous one (a repeat or reorder)
   std::uint64_t released = 0;           ///< popped at their due time and written (write_errors included)
   std::uint64_t lost = 0;               ///< dropped by the channel's loss model (outages included)
   std::uint64_t lost_in_outage = 0;     ///< of those, sent inside an outage window

@@ -11,6 +11,7 @@
 
 #include <limits>
 
+#include "raw_history.hpp"
 #include "shaper.hpp"
 #include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
@@ -51,6 +52,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--rt-priority", opt.rt_priority, "SCHED_FIFO priority of the release thread (0: normal)")
       ->transform(teleop::cli::integer_in(0, 98))
+      ->capture_default_str();
+  app.add_option("--raw-keep-last", opt.raw_keep_last,
+                 "raw readers KEEP_LAST N instead of KEEP_ALL (0), so that Cyclone's shared memory can carry "
+                 "them (run.sh --shm: 256); a stall longer than N periods loses samples, counted as raw_reader.missing")
+      ->transform(teleop::cli::integer_in(0, teleop::shaper::kMaxRawKeepLast))
       ->capture_default_str();
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
   app.add_flag("--join", opt.join,

@@ -13,6 +13,7 @@
 #include "delay_log.hpp"
 #include "direction_channel.hpp"
 #include "process_usage.hpp"
+#include "raw_history.hpp"
 #include "release_thread.hpp"
 #include "teleop/util/seed.hpp"
 #include "shaper_clock.hpp"
@@ -80,6 +81,7 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
   fwd.rate_hz = cfg.run.rate_hz;
   fwd.width = Fwd::kMaxCount;
   fwd.start_ns = start_ns;
+  fwd.raw_keep_last = opt.raw_keep_last;
   DirectionParams bwd = fwd;
   bwd.dir = Direction::kBackward;
   bwd.raw_topic = run.raw_bwd;
@@ -108,9 +110,9 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
     const std::int64_t deadline_ns =
         start_ns + static_cast<std::int64_t>(std::llround((duration_s + opt.grace_s) * 1e9));
     std::fprintf(stderr,
-                 "channel_shaper: domain %d, %s -> %s (%s, capacity %zu), %s -> %s (%s, capacity %zu); "
+                 "channel_shaper: domain %d, raw readers %s, %s -> %s (%s, capacity %zu), %s -> %s (%s, capacity %zu); "
                  "stops %.3f s from now\n",
-                 cfg.dds.domain, run.raw_fwd.c_str(), run.delayed_fwd.c_str(), to_string(fwd.process.kind),
+                 cfg.dds.domain, raw_history_name(opt.raw_keep_last).c_str(), run.raw_fwd.c_str(), run.delayed_fwd.c_str(), to_string(fwd.process.kind),
                  forward.stats().capacity, run.raw_bwd.c_str(), run.delayed_bwd.c_str(),
                  to_string(bwd.process.kind), backward.stats().capacity, (deadline_ns - realtime_ns()) * 1e-9);
     if (opt.join) std::fprintf(stderr, "channel_shaper: joined the running experiment at t=%.3f s\n", t_now);

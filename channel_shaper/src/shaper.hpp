@@ -21,6 +21,7 @@ struct ShaperOptions {
   double grace_s = 1.0;                  ///< keep releasing this long after start + duration
   bool join = false;                     ///< --join: the start may lie in the past (a restart mid-run)
   int rt_priority = 0;                   ///< --rt-priority: SCHED_FIFO priority of the release thread (0: normal)
+  int raw_keep_last = 0;                 ///< --raw-keep-last: raw readers KEEP_LAST N (0: KEEP_ALL)
 };
 
 /// `prefix/suffix`, validated (the DDS layer's one definition).

@@ -18,6 +18,10 @@ nlohmann::ordered_json direction_json(const DirectionStats& s) {
   const runtime::UsHistogram& h = s.release_error;
   nlohmann::ordered_json j = {
       {"received", s.received},
+      {"raw_reader", {{"history", s.raw_history},
+                      {"missing", s.raw_missing},  // seq gaps: samples that never reached the shaper
+                      {"gaps", s.raw_gaps},
+                      {"seq_repeats", s.raw_seq_repeats}}},
       {"released", s.released},
       {"lost", s.lost},
       {"loss_model", to_string(s.loss_model)},
