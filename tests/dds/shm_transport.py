@@ -3,12 +3,16 @@
 hops used it (CTest dds_shm_transport, label dds; run it under flock /tmp/teleop-dds.lock).
 
 1. Ground truth, per sample: dds_latency_bench counts the samples Cyclone handed over on its
-   network receive threads. With shared memory and KEEP_LAST, none of them (direct, and the
-   shaper's delayed hop); with shared memory and KEEP_ALL, all of them (Cyclone falls back to UDP);
-   over loopback UDP, all of them (so the count can fail).
-2. run.sh --shm: a short run exits 0 with its counts adding up, the summary's "transport" has the
-   delayed hops on shared memory and names the shaper's KEEP_ALL raw reader as what keeps the raw
-   hops on UDP, and RouDi is stopped afterwards.
+   network receive threads. With shared memory and KEEP_LAST, none of them (direct, and through
+   the shaper, whose raw reader is then KEEP_LAST too: both hops); with shared memory and KEEP_ALL,
+   all of them (Cyclone falls back to UDP); over loopback UDP, all of them (so the count can fail).
+2. run.sh --shm: a short run exits 0 with its counts adding up, the summary's "transport" has all
+   four hops (master -> shaper -> slave, slave -> shaper -> master) on shared memory, the shaper's
+   raw readers report KEEP_LAST 256 with nothing missing, and RouDi is stopped afterwards.
+3. A stalled shaper (SIGSTOP for STALL_S, far longer than its raw reader's STALL_DEPTH periods)
+   while dds_feed sends at 1 kHz: over shared memory with KEEP_LAST the samples lost in the stall
+   are counted in the shaper's summary (fwd.raw_reader.missing > 0, received + missing = sent);
+   over UDP with KEEP_ALL (the default) the same stall loses nothing (missing 0, all received).
 Skipped (exit 77, the reason printed) where iox-roudi is missing, another RouDi runs on this host,
 or RouDi cannot start here.
 """
@@ -20,6 +24,9 @@ import subprocess
 import sys
 
 SKIP = 77
+STALL_DEPTH = 16      # the stalled shaper's --raw-keep-last (and the feed's KEEP_LAST)
+STALL_S = 0.4         # 400 periods at 1 kHz: 25x the depth
+STALL_COUNT = 3000    # samples the feed sends (3 s)
 
 
 def skip(reason):
@@ -43,6 +50,46 @@ def bench(args, xml, keep_last, name):
         raise SystemExit(f"FAIL: dds_latency_bench ({name}) exited {p.returncode}")
     with open(out + ".json") as f:
         return json.load(f)
+
+
+def stalled_shaper(args, xml, keep_last, name):
+    """Shaper (raw reader KEEP_LAST keep_last, 0: KEEP_ALL) SIGSTOPped for STALL_S while dds_feed
+    sends STALL_COUNT samples at 1 kHz; returns the shaper's fwd summary section."""
+    import signal
+    import time
+    out = os.path.join(args.out, name)
+    os.makedirs(out, exist_ok=True)
+    yaml_path = os.path.join(out, "shaper.yaml")
+    with open(yaml_path, "w") as f:
+        f.write("run:\n  name: shm_stall\n  rate_hz: 1000\n"
+                "channel:\n  forward: {process: constant, value_s: 0.0, loss: 0.0}\n"
+                "  backward: {process: constant, value_s: 0.0, loss: 0.0}\n"
+                f"dds:\n  domain: {args.bench_domain}\n  topic_prefix: shm_stall\n")
+    shaper = os.path.join(args.build_dir, "channel_shaper", "channel_shaper")
+    feed = os.path.join(os.path.dirname(args.bench), "dds_feed")
+    with open(os.path.join(out, "shaper.log"), "w") as slog, open(os.path.join(out, "feed.log"), "w") as flog:
+        sp = subprocess.Popen([shaper, "--config", yaml_path, "--out", os.path.join(out, "shaper"), "--duration", "60",
+                               "--dds-config", xml, "--raw-keep-last", str(keep_last)], stderr=slog, stdout=slog)
+        time.sleep(1.0)
+        t0 = time.monotonic()
+        fp = subprocess.Popen([feed, "--domain", str(args.bench_domain), "--prefix", "shm_stall", "--forward-only",
+                               "--count", str(STALL_COUNT), "--keep-last", str(keep_last), "--dds-config", xml],
+                              stderr=flog, stdout=flog)
+        time.sleep(1.5)  # matched (+0.2 s) and well into the sending
+        sp.send_signal(signal.SIGSTOP)
+        time.sleep(STALL_S)
+        sp.send_signal(signal.SIGCONT)
+        frc = fp.wait(timeout=60)
+        feed_s = time.monotonic() - t0
+        time.sleep(0.5)
+        sp.send_signal(signal.SIGTERM)
+        src = sp.wait(timeout=30)
+    if frc != 0 or src != 0:
+        raise SystemExit(f"FAIL: stall run {name}: dds_feed exited {frc}, channel_shaper {src} (logs in {out})")
+    with open(os.path.join(out, "shaper", "summary.json")) as f:
+        fwd = json.load(f)["fwd"]
+    print(f"{name}: feed took {feed_s:.2f} s; shaper fwd received {fwd['received']}, raw_reader {fwd['raw_reader']}")
+    return fwd
 
 
 def main():
@@ -75,9 +122,11 @@ def main():
     try:
         shm = bench(args, shm_xml, 256, "shm_keep_last")
         shm_all = bench(args, shm_xml, 0, "shm_keep_all")
+        stall_shm = stalled_shaper(args, shm_xml, STALL_DEPTH, "stall_shm_keep_last")
     finally:
         subprocess.run([roudi, "stop", "--dir", rdir], check=False)
     udp = bench(args, udp_xml, 256, "udp_keep_last")
+    stall_udp = stalled_shaper(args, udp_xml, 0, "stall_udp_keep_all")
     for hop in ("direct", "via_shaper"):
         r = shm[hop]
         check(r["received"] == 300 and r["on_network_thread"] == 0,
@@ -91,6 +140,18 @@ def main():
     check(r["received"] == 300 and r["on_network_thread"] == 300,
           f"loopback UDP, direct: {r['on_network_thread']}/{r['received']} by a network thread (want 300/300)",
           failures)
+
+    # 3. the stalled shaper: counted loss over shared memory, none with KEEP_ALL over UDP
+    rr = stall_shm["raw_reader"]
+    check(rr["history"] == f"keep_last {STALL_DEPTH}" and rr["missing"] > 0 and rr["gaps"] >= 1,
+          f"shm, KEEP_LAST {STALL_DEPTH}, shaper stalled {STALL_S} s: {rr['missing']} missing in {rr['gaps']} gap(s) "
+          "counted (want > 0)", failures)
+    check(stall_shm["received"] + rr["missing"] == STALL_COUNT,
+          f"shm stall: received {stall_shm['received']} + missing {rr['missing']} = {STALL_COUNT} sent", failures)
+    rr = stall_udp["raw_reader"]
+    check(rr["history"] == "keep_all" and rr["missing"] == 0 and stall_udp["received"] == STALL_COUNT,
+          f"UDP, KEEP_ALL, shaper stalled {STALL_S} s: received {stall_udp['received']}/{STALL_COUNT}, "
+          f"missing {rr['missing']} (want all, 0)", failures)
 
     # 2. run.sh --shm
     run_dir = os.path.join(args.out, "run")
@@ -107,17 +168,17 @@ def main():
     tr = summary.get("transport", {})
     check(tr.get("requested") == "shm", f"summary transport.requested = {tr.get('requested')} (want shm)", failures)
     hops = {(h["topic"], h["writer"], h["reader"]): h for h in tr.get("hops", [])}
-    want = {("teleop/master_state_delayed", "shaper", "slave"): "shm",
-            ("teleop/env_estimate_delayed", "shaper", "master"): "shm",
-            ("teleop/master_state", "master", "shaper"): "udp",
-            ("teleop/env_estimate", "slave", "shaper"): "udp"}
-    for key, transport in want.items():
+    want = [("teleop/master_state", "master", "shaper"), ("teleop/master_state_delayed", "shaper", "slave"),
+            ("teleop/env_estimate", "slave", "shaper"), ("teleop/env_estimate_delayed", "shaper", "master")]
+    for key in want:
         h = hops.get(key)
-        check(h is not None and h["transport"] == transport,
-              f"hop {key[0]} {key[1]} -> {key[2]}: {h and h['transport']} (want {transport})", failures)
-        if h is not None and transport == "udp":
-            check(any("shaper reader: history KEEP_ALL" in b for b in h["blocked_by"]),
-                  f"hop {key[0]}: blocked by {h['blocked_by']} (want the shaper reader's KEEP_ALL)", failures)
+        check(h is not None and h["transport"] == "shm",
+              f"hop {key[0]} {key[1]} -> {key[2]}: {h and h['transport']} "
+              f"{h and h['blocked_by']} (want shm)", failures)
+    for d in ("fwd", "bwd"):
+        rr = summary.get("shaper", {}).get(d, {}).get("raw_reader", {})
+        check(rr.get("history") == "keep_last 256" and rr.get("missing") == 0,
+              f"run.sh --shm: shaper {d} raw reader {rr} (want keep_last 256, none missing)", failures)
     check(subprocess.run([roudi, "status"], capture_output=True).returncode == 2,
           "RouDi stopped after run.sh --shm", failures)
     if failures:
