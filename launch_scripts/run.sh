@@ -6,16 +6,20 @@
 #                              [--arm simulated|external] [--build-dir DIR] [--no-build] [--no-plot] [--secure] [--shm]
 #                              [--rt-priority P] [--shaper-rt-priority P]
 #   CONFIG       experiment YAML (default config/case1_sine.yaml); with a top-level `pairs` list, one
-#                shaper + slave + master per pair (README "Many pairs"; launch_scripts/lib/pairs.py)
+#                shaper + slave + master (+ the two arm drivers with --arm external) per pair, every
+#                option below applying to each pair (README "Many pairs"; launch_scripts/lib/pairs.py)
 #   --out        run folder (default runs/<config-name>-<timestamp>): master/ slave/ shaper/, logs
 #   --set        config override for every process, repeatable (e.g. --set dds.domain=7)
 #   --secure     the secure DDS profile: make_security.sh writes DIR/security (keys, certificates,
-#                governance, permissions), every process runs with security.enabled on it
+#                governance, permissions), every process runs with security.enabled on it (with pairs:
+#                DIR/pairs/<pair>/security per pair, its permissions naming only its topic prefix)
 #   --build-dir  where the binaries are (default build/); --no-build: do not (re)build first
 #   --shaper-rt-priority  runs every channel_shaper under `chrt -f P` (all its threads SCHED_FIFO P; needs root)
 #   --shm        Cyclone's shared-memory transport (iceoryx): starts iox-roudi (launch_scripts/roudi.sh),
-#                renders DIR/cyclonedds-shm.xml, stops RouDi at the end; DIR/summary.json "transport"
-#                says which hops really used it (tools/transport_report; the others fell back to UDP)
+#                renders DIR/cyclonedds-shm.xml, runs the shaper's raw readers KEEP_LAST 256 (so all four
+#                hops can use it; a shaper stall over 256 periods is counted as raw_reader.missing),
+#                stops RouDi at the end; DIR/summary.json "transport" (per pair with pairs) says which
+#                hops really used it (tools/transport_report; the others fell back to UDP)
 # CYCLONEDDS_URI defaults to config/cyclonedds/loopback.xml. Ctrl-C stops all processes (their
 # summaries are still written and merged; with pairs, any process failing stops them too). Exit
 # status: 0 if every process exited 0 and the message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise.
@@ -43,7 +47,7 @@ PROG=run.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -65,7 +69,8 @@ while [[ $# -gt 0 ]]; do
 done
 
 case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or external, got '${ARM}'" ;; esac
-# Samples over shared memory bypass DDS Security's access control and encryption.
+# Samples over shared memory bypass DDS Security's access control and encryption (Cyclone 0.10 hands
+# them to iceoryx unencrypted, to any process of the host): refused rather than a "secure" run that is not.
 [[ ${SHM} -eq 0 || ${SECURE} -eq 0 ]] || die "--shm and --secure cannot be combined (shared memory bypasses DDS Security)"
 check_rt_priority "${RT_PRIORITY}"
 check_rt_priority "${SHAPER_RT}"
@@ -103,13 +108,15 @@ mkdir -p -- "${OUT}"
 OUT=$(cd -- "${OUT}" && pwd -P)
 pairs_plan "${MASTER_BIN}"
 if pairs_mode; then
-  not_with_pairs() { die "$1 is not supported with a pairs list (yet): the pairs run with simulated arms over UDP"; }
-  [[ "${ARM}" == simulated ]] || not_with_pairs "--arm external"
-  [[ ${SECURE} -eq 0 ]] || not_with_pairs --secure
-  [[ ${SHM} -eq 0 ]] || not_with_pairs --shm
-  START_LEAD_NS=$(( (2 + ${#PAIR_NAMES[@]}) * 1000000000 ))  # ~0.3 s of process start each on 2 vCPUs, and margin
+  # ~0.3 s of process start each on 2 vCPUs (3 per pair, 5 with the arm drivers), and margin.
+  per_pair=3
+  [[ "${ARM}" != external ]] || per_pair=5
+  START_LEAD_NS=$(( (2 + (${#PAIR_NAMES[@]} * per_pair + 2) / 3) * 1000000000 ))
   STOP_ON_FAILURE=1
 fi
+SHAPER_OPTS=()
+# Cyclone 0.10 puts only KEEP_LAST readers on shared memory; 256 is iceoryx's largest queue.
+[[ ${SHM} -eq 0 ]] || SHAPER_OPTS=(--raw-keep-last 256)
 if [[ ${SHM} -eq 1 ]]; then
   command -v iox-roudi > /dev/null || die "--shm needs iox-roudi (Debian package iceoryx: launch_scripts/setup.sh)"
   if [[ -n "${CYCLONEDDS_URI:-}" ]]; then
@@ -126,7 +133,15 @@ if [[ ${RT_PRIORITY} -gt 0 ]]; then
   CYCLONEDDS_URI+=",$(rt_cyclone_fragment "${RT_PRIORITY}")"  # Cyclone's receive thread real-time too
 fi
 
-if [[ ${SECURE} -eq 1 ]]; then
+if [[ ${SECURE} -eq 1 ]] && pairs_mode; then
+  # One CA set and identities per pair: a pair's permissions name only its own topic prefix, so
+  # the pairs cannot read or write each other's topics.
+  for i in "${!PAIR_NAMES[@]}"; do
+    d="${OUT}/pairs/${PAIR_NAMES[$i]}/security"
+    "${SCRIPT_DIR}/make_security.sh" --out "${d}" --prefix "${PAIR_PREFIXES[$i]}" > "${d}.log" ||
+      die "pair ${PAIR_NAMES[$i]}: make_security.sh failed (see ${d}.log)"
+  done
+elif [[ ${SECURE} -eq 1 ]]; then
   # The permissions name the topics, so they need the run's dds.topic_prefix: the last --set of it,
   # else the config file's (dds: section), else the default.
   PREFIX=teleop
@@ -163,8 +178,10 @@ launch() {  # launch NAME COMMAND...: background process, output in OUT/NAME.log
   local name=$1; shift
   local uri=${CYCLONEDDS_URI}
   # --shm: each process traces its endpoints (QoS) and their iceoryx attachment for transport_report.
-  [[ ${SHM} -eq 0 ]] ||
+  if [[ ${SHM} -eq 1 ]]; then
+    mkdir -p -- "$(dirname -- "${OUT}/dds_trace/${name}.log")"
     uri+=",<Tracing><Category>shm,discovery</Category><OutputFile>${OUT}/dds_trace/${name}.log</OutputFile></Tracing>"
+  fi
   CYCLONEDDS_URI=${uri} "$@" > "${OUT}/${name}.log" 2>&1 &
   NAMES+=("${name}")
   PIDS+=("$!")
@@ -185,27 +202,50 @@ on_signal() {
 }
 trap on_signal INT TERM
 
+# transport_into DIR TRACE_DIR: which transport carried each hop, into DIR/summary.json ("transport").
+transport_into() {
+  local dir=$1 traces=$2 args=()
+  [[ -f "${dir}/summary.json" ]] && args=(--summary "${dir}/summary.json")
+  if [[ ${SHM} -eq 1 ]]; then
+    "${REPO_ROOT}/tools/transport_report" "${traces}" "${args[@]}" ||
+      echo "run.sh: transport_report failed for ${dir}: which hops used shared memory is unknown" >&2
+  else
+    "${REPO_ROOT}/tools/transport_report" --shm-off "${args[@]}" > /dev/null ||
+      echo "run.sh: transport_report failed: ${dir}/summary.json has no transport section" >&2
+  fi
+}
+
 if pairs_mode; then
   for i in "${!PAIR_NAMES[@]}"; do
     p=${PAIR_NAMES[$i]}
     PARGS=(--config "${PAIR_CONFIGS[$i]}" "${ARGS[@]:2}")  # ARGS without the base --config
+    [[ ${SECURE} -eq 0 ]] || PARGS+=(--set security.enabled=true --set "security.dir=${OUT}/pairs/${p}/security")
     launch "pairs/${p}/shaper" "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/shaper" --start-at-ns "${START}" \
-      "${NODE_RT[@]}"
+      "${SHAPER_OPTS[@]}" "${NODE_RT[@]}"
+    if [[ "${ARM}" == external ]]; then
+      for side in slave master; do
+        launch "pairs/${p}/arm_${side}" "${ARM_BIN}" "${PARGS[@]}" --side "${side}" --out "${OUT}/pairs/${p}/arm_${side}" \
+          --start-at-ns "${START}" "${NODE_RT[@]}"
+      done
+    fi
     launch "pairs/${p}/slave" "${SLAVE_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/slave" --start-at-ns "${START}" \
-      --arm simulated "${NODE_RT[@]}"
+      --arm "${ARM}" "${NODE_RT[@]}"
     launch "pairs/${p}/master" "${MASTER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/master" --start-at-ns "${START}" \
-      --arm simulated "${NODE_RT[@]}"
+      --arm "${ARM}" "${NODE_RT[@]}"
   done
   TOTAL="${DURATION}"
   watch_run "" ""
   wait_all
   trap - INT TERM
+  [[ ${SHM} -eq 0 ]] || "${SCRIPT_DIR}/roudi.sh" stop --dir "${OUT}/roudi" || true
   WALL=$(awk -v a="${T0}" -v b="$(date +%s%N)" 'BEGIN{printf "%.3f", (b - a) / 1e9}')
   merge_pairs "${MERGE_BIN}" "${WALL}"
+  for p in "${PAIR_NAMES[@]}"; do transport_into "${OUT}/pairs/${p}" "${OUT}/dds_trace/pairs/${p}"; done
   finish_pairs "${DO_PLOT}" "${WALL}" "${INTERRUPTED}"
 fi
 
-launch shaper "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}" "${NODE_RT[@]}"
+launch shaper "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}" \
+  "${SHAPER_OPTS[@]}" "${NODE_RT[@]}"
 if [[ "${ARM}" == external ]]; then
   launch arm_slave "${ARM_BIN}" "${ARGS[@]}" --side slave --out "${OUT}/arm_slave" --start-at-ns "${START}" "${NODE_RT[@]}"
   launch arm_master "${ARM_BIN}" "${ARGS[@]}" --side master --out "${OUT}/arm_master" --start-at-ns "${START}" "${NODE_RT[@]}"
@@ -221,15 +261,6 @@ trap - INT TERM
 WALL=$(awk -v a="${T0}" -v b="$(date +%s%N)" 'BEGIN{printf "%.3f", (b - a) / 1e9}')
 merge_run "${MERGE_BIN}" "${WALL}"
 
-# Which transport carried each hop, into the merged summary ("transport").
-transport_args=()
-[[ -f "${OUT}/summary.json" ]] && transport_args=(--summary "${OUT}/summary.json")
-if [[ ${SHM} -eq 1 ]]; then
-  "${REPO_ROOT}/tools/transport_report" "${OUT}/dds_trace" "${transport_args[@]}" ||
-    echo "run.sh: transport_report failed: which hops used shared memory is unknown" >&2
-else
-  "${REPO_ROOT}/tools/transport_report" --shm-off "${transport_args[@]}" > /dev/null ||
-    echo "run.sh: transport_report failed: the summary has no transport section" >&2
-fi
+transport_into "${OUT}" "${OUT}/dds_trace"
 
 plot_and_finish "${DO_PLOT}" "${WALL}" "${INTERRUPTED}"

@@ -10,9 +10,11 @@ the clocks.
       index i and role, suffixed _i (HOST_master_0, ...), each pair placed by `roles` and its own
       entry under `pairs`.
   hosts_file.py check HOSTS.yaml --repo R --config C [...] --out HOSTS.json [--max-clock-offset-ms X]
+                [--arm external]
       one session per host through its reach command: the clock offset (round trips), the git
-      commit and uncommitted changes, the config's hash, the binaries, the run's UDP ports; writes
-      HOSTS.json (merged into the summary) and exits 1 naming every problem.
+      commit and uncommitted changes, the config's hash, the binaries (with --arm external also
+      fake_arm_driver on the nodes' hosts), the run's UDP ports; writes HOSTS.json (merged into the
+      summary) and exits 1 naming every problem.
 
 Schema (config/hosts/example.yaml; README "Multi-host experiments"):
   hosts:                       # one entry per machine, keyed by a name
@@ -47,7 +49,7 @@ import yaml  # noqa: E402
 
 ROLES = ("shaper", "slave", "master")
 BINARIES = {"master": "master_node/master_node", "slave": "slave_node/slave_node",
-            "shaper": "channel_shaper/channel_shaper"}
+            "shaper": "channel_shaper/channel_shaper", "arm": "fake_arm_driver/fake_arm_driver"}
 HOST_KEYS = {"address", "iface", "reach", "repo", "build_dir", "runs_dir"}
 TOP_KEYS = {"hosts", "roles", "pairs", "max_clock_offset_ms"}
 DEFAULT_MAX_OFFSET_MS = 1.0
@@ -351,18 +353,19 @@ def file_sha256(path):
         return hashlib.sha256(f.read()).hexdigest()
 
 
-def probe_script(host, roles, config_rel):
+def probe_script(host, roles, config_rel, external_arm=False):
     q = shlex.quote
     lines = [f"cd {q(host['repo'])} 2>/dev/null || {{ echo 'repo=missing'; exit 0; }}"] + GIT_LINES + [
              f"echo \"config=$(sha256sum < {q(config_rel)} 2>/dev/null | cut -c1-64)\""]
-    for r in roles:
+    binaries = list(roles) + (["arm"] if external_arm and ("master" in roles or "slave" in roles) else [])
+    for r in binaries:
         b = os.path.join(host["build_dir"], BINARIES[r])
         lines.append(f"[ -x {q(b)} ] && echo 'bin_ok={r}' || echo 'bin_missing={r}'")
     lines += ["echo @udp", "cat /proc/net/udp /proc/net/udp6 2>/dev/null", "echo @end"]
     return lines
 
 
-def check_hosts(plan, repo, config_rel, domain, rounds, timeout_s):
+def check_hosts(plan, repo, config_rel, domain, rounds, timeout_s, external_arm=False):
     """(report for HOSTS.json, list of problems)."""
     problems = []
     commit, diff = git_state(repo)
@@ -379,7 +382,7 @@ def check_hosts(plan, repo, config_rel, domain, rounds, timeout_s):
         try:
             s = Session(host["reach"], timeout_s)
             entry.update(measure_clock(s, rounds))
-            for line in probe_script(host, roles, config_rel):
+            for line in probe_script(host, roles, config_rel, external_arm):
                 s.send(line)
             facts, udp = {}, []
             while True:
@@ -452,6 +455,8 @@ def main():
     ap.add_argument("--rounds", type=int, default=10, help="clock round trips per host")
     ap.add_argument("--timeout", type=float, default=30.0, help="s to wait for a host's answer")
     ap.add_argument("--out", help="check: HOSTS.json")
+    ap.add_argument("--arm", choices=["simulated", "external"], default="simulated",
+                    help="check: external also needs fake_arm_driver on the nodes' hosts")
     ap.add_argument("--pairs-json", help="OUT/pairs.json of a config with a pairs list (launch_scripts/lib/pairs.py)")
     args = ap.parse_args()
     repo = os.path.realpath(args.repo)
@@ -481,7 +486,8 @@ def main():
         if args.mode == "plan":
             sys.stdout.write(shell_plan(plan, domain, total) + f"CONFIG_REL={shlex.quote(config_rel)}\n")
             return teleop_cli.EXIT_OK
-        report, problems = check_hosts(plan, repo, config_rel, domain, args.rounds, args.timeout)
+        report, problems = check_hosts(plan, repo, config_rel, domain, args.rounds, args.timeout,
+                                       args.arm == "external")
     except HostsError as e:
         teleop_cli.fail(prog, teleop_cli.EXIT_USAGE, str(e))
     for name, e in report["hosts"].items():

@@ -8,7 +8,11 @@ Used by launch_scripts/run.sh and run_hosts.sh before anything starts.
       the pair's overrides merged in, relative paths made absolute) and OUT/pairs.json, refuses
       duplicate names and topic prefixes, checks every pair's config with `BIN --check-config`
       (the nodes' own loader, with the run's --set and --duration), and prints bash assignments
-      PAIR_NAMES=(...) PAIR_CONFIGS=(...). Exit 1 naming the pair and the key of every problem.
+      PAIR_NAMES=(...) PAIR_CONFIGS=(...) PAIR_PREFIXES=(...) (each pair's dds.topic_prefix after the
+      --set overrides). Exit 1 naming the pair and the key of every problem.
+  pairs.py prefix CONFIG [--set k=v ...]
+      CONFIG's dds.topic_prefix after the --set overrides (a config without pairs; the secure
+      profile's permissions name it).
   pairs.py render CONFIG --pair NAME --config-dir DIR
       one pair's config on stdout with its relative paths made absolute against DIR (another
       host's checkout of CONFIG's folder; run_hosts.sh).
@@ -177,7 +181,7 @@ def plan(args):
     config = os.path.realpath(args.config)
     pairs = expand(config)
     if not pairs:
-        return "PAIR_NAMES=()\nPAIR_CONFIGS=()\n"
+        return "PAIR_NAMES=()\nPAIR_CONFIGS=()\nPAIR_PREFIXES=()\n"
     check_prefixes(args.config, pairs, args.sets)
     problems, rows, paths = [], [], []
     for i, (name, doc) in enumerate(pairs):
@@ -202,7 +206,8 @@ def plan(args):
         f.write("\n")
     q = shlex.quote
     return (f"PAIR_NAMES=({' '.join(q(n) for n, _ in pairs)})\n"
-            f"PAIR_CONFIGS=({' '.join(q(p) for p in paths)})\n")
+            f"PAIR_CONFIGS=({' '.join(q(p) for p in paths)})\n"
+            f"PAIR_PREFIXES=({' '.join(q(str(r['topic_prefix'])) for r in rows)})\n")
 
 
 def render(args):
@@ -214,7 +219,7 @@ def render(args):
 
 def main():
     ap = teleop_cli.ArgumentParser(prog="pairs.py", description=__doc__.splitlines()[0])
-    ap.add_argument("mode", choices=["plan", "render"])
+    ap.add_argument("mode", choices=["plan", "render", "prefix"])
     ap.add_argument("config")
     ap.add_argument("--out", help="plan: the run folder")
     ap.add_argument("--check-bin", help="plan: a node binary with --check-config (build/master_node/master_node)")
@@ -225,7 +230,10 @@ def main():
     args = ap.parse_args()
     prog = os.environ.get("TELEOP_PROG", "pairs.py")
     try:
-        if args.mode == "plan":
+        if args.mode == "prefix":
+            doc = load_yaml(os.path.realpath(args.config))
+            print(value_after_sets(doc if isinstance(doc, dict) else {}, args.sets, "dds.topic_prefix", DEFAULT_PREFIX))
+        elif args.mode == "plan":
             if not args.out or not args.check_bin:
                 ap.error("plan needs --out and --check-bin")
             sys.stdout.write(plan(args))

@@ -4,13 +4,14 @@
 # folder is OUT/pairs/<pair>/ (config.yaml, master/ slave/ shaper/, their logs, summary.json,
 # result.txt, plots/). The caller sets REPO_ROOT, SCRIPT_DIR, PROG, OUT, CONFIG, SETS, DURATION.
 
-# pairs_plan CHECK_BIN: PAIR_NAMES / PAIR_CONFIGS from CONFIG's pairs list (empty without one: a
+# pairs_plan CHECK_BIN: PAIR_NAMES / PAIR_CONFIGS / PAIR_PREFIXES from CONFIG's pairs list (empty without one: a
 # config with no top-level `pairs:` line is not read here at all). Exits 1, nothing started, when
 # a pair is refused (lib/pairs.py names the pair and the key).
 pairs_plan() {
   local check_bin=$1 plan s args=()
   PAIR_NAMES=()
   PAIR_CONFIGS=()
+  PAIR_PREFIXES=()
   grep -q '^pairs[[:space:]]*:' "${CONFIG}" || return 0
   [[ -x "${check_bin}" ]] || die "missing ${check_bin}: it checks every pair's config before the start (build first)"
   args=(plan "${CONFIG}" --out "${OUT}" --check-bin "${check_bin}")
