@@ -3,6 +3,7 @@
 # host the hosts file names, then the merged summary, the result table and the figures, as run.sh.
 # Usage: launch_scripts/run_hosts.sh HOSTS.yaml [CONFIG] [--duration S] [--out DIR] [--set key=value ...]
 #          [--lead S] [--max-clock-offset-ms X] [--build-dir DIR] [--no-plot]
+#          [--arm simulated|external] [--secure] [--shm]
 #          [--rt-priority P] [--match-timeout S] [--future-tolerance-ms MS]
 #   HOSTS.yaml   which host runs master / slave / shaper and how to reach it (schema and example:
 #                config/hosts/example.yaml; launch_scripts/lib/hosts_file.py)
@@ -15,7 +16,14 @@
 #   --max-clock-offset-ms  overrides the hosts file's max_clock_offset_ms
 #   --build-dir  this host's build (merge_summaries) and the hosts' default build_dir; relative to the
 #                repository (default build)
-#   --rt-priority, --match-timeout, --future-tolerance-ms: passed to both nodes (start_master.sh --help)
+#   --arm external  one fake_arm_driver per node (per pair), on the node's host (start_process.sh arm_master)
+#   --secure     the secure DDS profile: make_security.sh writes OUT/security here (with pairs, one per
+#                pair), and each process's host gets only the shared files and that process's own
+#                identity, in its run folder (the CA keys stay here)
+#   --shm        refused: shared memory joins processes of one host only and run_hosts.sh places the
+#                roles on hosts; use run.sh --shm on one host
+#   --rt-priority, --match-timeout, --future-tolerance-ms: passed to both nodes (start_master.sh --help);
+#                --rt-priority to the arm drivers too
 # First every host is checked through its reach command (same git commit and uncommitted changes,
 # same config, binaries built, the domain's UDP ports free) and its clock offset measured; nothing
 # starts if any check fails or an offset may exceed the bound. Ctrl-C, SIGTERM or any process failing
@@ -30,7 +38,7 @@ PROG=run_hosts.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,31p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 HOSTS=""
 CONFIG=""
@@ -41,6 +49,8 @@ LEAD_S=""
 MAX_OFFSET=""
 DO_PLOT=1
 RT_PRIORITY=0
+ARM=simulated
+SECURE=0
 SETS=()
 NODE_OPTS=()
 while [[ $# -gt 0 ]]; do
@@ -52,6 +62,9 @@ while [[ $# -gt 0 ]]; do
     --max-clock-offset-ms) need_value "$@"; MAX_OFFSET=$2; shift 2 ;;
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-plot) DO_PLOT=0; shift ;;
+    --arm) need_value "$@"; ARM=$2; shift 2 ;;
+    --secure) SECURE=1; shift ;;
+    --shm) die "--shm is for one host (run.sh --shm): Cyclone's shared memory joins only processes on the same host, and run_hosts.sh runs the roles on the hosts file's hosts" ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --match-timeout|--future-tolerance-ms) need_value "$@"; NODE_OPTS+=("$1" "$2"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
@@ -67,7 +80,10 @@ done
 [[ -f "${HOSTS}" ]] || die "hosts file '${HOSTS}' not found"
 check_duration "${DURATION}"
 check_rt_priority "${RT_PRIORITY}"
-[[ ${RT_PRIORITY} -eq 0 ]] || NODE_OPTS+=(--rt-priority "${RT_PRIORITY}")
+case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or external, got '${ARM}'" ;; esac
+ARM_OPTS=()
+[[ ${RT_PRIORITY} -eq 0 ]] || { NODE_OPTS+=(--rt-priority "${RT_PRIORITY}"); ARM_OPTS+=(--rt-priority "${RT_PRIORITY}"); }
+NODE_OPTS+=(--arm "${ARM}")
 if [[ -n "${LEAD_S}" ]] && { ! [[ "${LEAD_S}" =~ ^[0-9]+([.][0-9]+)?$ ]] || (( ${LEAD_S%.*} < 2 )); }; then
   die "--lead must be at least 2 s, got '${LEAD_S}'"
 fi
@@ -93,30 +109,41 @@ HARGS=("${HOSTS}" --repo "${REPO_ROOT}" --config "${CONFIG}" --build-dir "${BUIL
 for s in "${SETS[@]}"; do HARGS+=(--set "$s"); done
 [[ -z "${DURATION}" ]] || HARGS+=(--duration "${DURATION}")
 [[ -z "${MAX_OFFSET}" ]] || HARGS+=(--max-clock-offset-ms "${MAX_OFFSET}")
+[[ "${ARM}" == simulated ]] || HARGS+=(--arm external)  # the check: fake_arm_driver built on the nodes' hosts
 ! pairs_mode || HARGS+=(--pairs-json "${OUT}/pairs.json")
 PLAN=$("${HELPER[@]}" plan "${HARGS[@]}") || exit 1
 eval "${PLAN}"
 ROLES=(shaper slave master)
-# One unit per process: its role, the suffix of its plan variables, its name (a pair's: pairs/P/ROLE),
-# its folder under RUNID on its host and here under OUT.
-U_ROLE=() U_SFX=() U_NAME=() U_SUB=() U_PAIR=()
-if pairs_mode; then
-  for i in "${!PAIR_NAMES[@]}"; do
-    for role in "${ROLES[@]}"; do
-      U_ROLE+=("${role}"); U_SFX+=("_${i}"); U_NAME+=("pairs/${PAIR_NAMES[$i]}/${role}")
-      U_SUB+=("/pairs/${PAIR_NAMES[$i]}"); U_PAIR+=("${PAIR_NAMES[$i]}")
-    done
+# One unit per process: its role (whose plan variables place it: an arm driver runs on its node's
+# host), its kind (the process: shaper, slave, master, arm_slave, arm_master), the suffix of its plan
+# variables, its name (a pair's: pairs/P/KIND), its folder under RUNID on its host and here under OUT.
+U_ROLE=() U_KIND=() U_SFX=() U_NAME=() U_SUB=() U_PAIR=()
+add_unit() {  # add_unit ROLE KIND SFX PAIR
+  U_ROLE+=("$1"); U_KIND+=("$2"); U_SFX+=("$3"); U_PAIR+=("$4")
+  if [[ -n "$4" ]]; then U_NAME+=("pairs/$4/$2"); U_SUB+=("/pairs/$4"); else U_NAME+=("$2"); U_SUB+=(""); fi
+}
+add_units() {  # add_units SFX PAIR: the processes of one pair (or of the run)
+  local role
+  for role in "${ROLES[@]}"; do
+    add_unit "${role}" "${role}" "$1" "$2"
+    [[ "${ARM}" == simulated || "${role}" == shaper ]] || add_unit "${role}" "arm_${role}" "$1" "$2"
   done
+}
+if pairs_mode; then
+  for i in "${!PAIR_NAMES[@]}"; do add_units "_${i}" "${PAIR_NAMES[$i]}"; done
 else
-  for role in "${ROLES[@]}"; do U_ROLE+=("${role}"); U_SFX+=(""); U_NAME+=("${role}"); U_SUB+=(""); U_PAIR+=(""); done
+  add_units "" ""
 fi
 
 echo "${PROG}: ${NAME} on ${HOST_NAMES[*]} (master ${HOST_master}, slave ${HOST_slave}, shaper ${HOST_shaper}$(
-  pairs_mode && echo "; ${#PAIR_NAMES[@]} pairs, placed by roles and the hosts file's pairs")) -> ${OUT}"
+  pairs_mode && echo "; ${#PAIR_NAMES[@]} pairs, placed by roles and the hosts file's pairs")$(
+  [[ "${ARM}" == simulated ]] || echo "; external arms on the nodes' hosts")$(
+  [[ ${SECURE} -eq 0 ]] || echo "; secure DDS profile")) -> ${OUT}"
 echo "${PROG}: checking the hosts: git commit, ${CONFIG_REL}, binaries, UDP ports of domain ${DOMAIN}, clocks"
 "${HELPER[@]}" check "${HARGS[@]}" --out "${OUT}/hosts.json" || exit 1
 
 remote_dir() { local -n runs="RUNS_${U_ROLE[$1]}${U_SFX[$1]}"; printf '%s' "${runs}/${RUNID}${U_SUB[$1]}"; }  # of unit $1
+pid_file() { printf '%s' "$(remote_dir "$1")/${U_KIND[$1]}.pid"; }  # where unit $1's host keeps its pid
 q() { printf '%q' "$1"; }
 # on UNIT SCRIPT: runs SCRIPT with bash on the unit's host through its reach command (script on stdin).
 on() { local -n reach="REACH_${U_ROLE[$1]}${U_SFX[$1]}"; "${reach[@]}" bash -s <<< "$2"; }
@@ -137,6 +164,38 @@ for u in "${!U_ROLE[@]}"; do
   U_TEXT[$u]=${RENDERED[${key}]}
 done
 
+# --secure: the files here (one set per pair: a pair's permissions name only its topic prefix), then
+# to each process's host only what that process needs (security_files.cpp: the shared files and
+# its own identity), in DIR/security there, before the common start is fixed.
+U_SECURITY=()
+SET_ARGS=()
+for s in "${SETS[@]}"; do SET_ARGS+=(--set "$s"); done
+if [[ ${SECURE} -eq 1 ]]; then
+  command -v base64 > /dev/null || die "--secure needs base64 here (coreutils) to send the certificates"
+  for u in "${!U_ROLE[@]}"; do
+    local_sec="${OUT}${U_SUB[$u]}/security"
+    if [[ ! -f "${local_sec}/governance.p7s" ]]; then
+      if [[ -n "${U_PAIR[$u]}" ]]; then
+        for i in "${!PAIR_NAMES[@]}"; do [[ "${PAIR_NAMES[$i]}" != "${U_PAIR[$u]}" ]] || prefix=${PAIR_PREFIXES[$i]}; done
+      else
+        prefix=$(/usr/bin/python3 "${SCRIPT_DIR}/lib/pairs.py" prefix "${CONFIG}" "${SET_ARGS[@]}") ||
+          die "cannot read dds.topic_prefix of ${CONFIG}"
+      fi
+      "${SCRIPT_DIR}/make_security.sh" --out "${local_sec}" --prefix "${prefix}" > "${local_sec}.log" ||
+        die "make_security.sh failed (see ${local_sec}.log)"
+    fi
+    k=${U_KIND[$u]}
+    dir=$(remote_dir "$u")
+    payload=$(tar cf - -C "${local_sec}" identity_ca.pem permissions_ca.pem governance.p7s \
+                "${k}_cert.pem" "${k}_key.pem" "${k}_permissions.p7s" | base64 -w 0) ||
+      die "cannot pack the security files of ${U_NAME[$u]}"
+    on "$u" "umask 077 && mkdir -p $(q "${dir}/security_${k}") && echo $(q "${payload}") | base64 -d | tar xf - -C $(q "${dir}/security_${k}")" ||
+      die "could not send the security files of ${U_NAME[$u]} to its host"
+    U_SECURITY[$u]="${dir}/security_${k}"
+  done
+  echo "${PROG}: secure DDS profile: certificates made in ${OUT}$(pairs_mode && echo "/pairs/<pair>")/security, each host got its processes' identities"
+fi
+
 START=$(awk -v n="$(date +%s%N)" -v l="${LEAD_S}" 'BEGIN{printf "%.0f", n + l * 1e9}')
 T0=$(date +%s%N)
 echo "${PROG}: common start at ${START} ns (in ${LEAD_S} s); folders on the hosts: <runs_dir>/${RUNID}"
@@ -148,25 +207,29 @@ MONITORS=()
 # in DIR/ROLE.pid there, its output in OUT/NAME.log here. A pair's process gets the pair's config
 # (lib/pairs.py render, relative paths against that host's checkout), written to DIR/config.yaml.
 launch_unit() {
-  local u=$1 role=${U_ROLE[$1]} dir config=${CONFIG_REL} script=""
+  local u=$1 role=${U_ROLE[$1]} kind=${U_KIND[$1]} dir config=${CONFIG_REL} script=""
   dir=$(remote_dir "$u")
   local -n peers="PEERS_${role}${U_SFX[$u]}" repo="REPO_${role}${U_SFX[$u]}" iface="IFACE_${role}${U_SFX[$u]}" \
            build="BUILD_${role}${U_SFX[$u]}"
   if [[ -n "${U_PAIR[$u]}" ]]; then
     config="${dir}/config.yaml"
     # Written to a file of its own, then renamed: a pair's other process on this host may be reading it.
-    script="mkdir -p $(q "${dir}") && cat > $(q "${config}.${role}") <<'TELEOP_PAIR_CONFIG_END' && mv -f $(q "${config}.${role}") $(q "${config}")
+    script="mkdir -p $(q "${dir}") && cat > $(q "${config}.${kind}") <<'TELEOP_PAIR_CONFIG_END' && mv -f $(q "${config}.${kind}") $(q "${config}")
 ${U_TEXT[$u]}
 TELEOP_PAIR_CONFIG_END
 "
   fi
-  local args=("launch_scripts/start_${role}.sh" "${config}" --start-at-ns "${START}" --iface "${iface}"
+  local args=("launch_scripts/start_process.sh" "${kind}" "${config}" --start-at-ns "${START}" --iface "${iface}"
               --out "${dir}" --build-dir "${build}") p s
   for p in "${peers[@]}"; do args+=(--peer "$p"); done
   for s in "${SETS[@]}"; do args+=(--set "$s"); done
+  [[ -z "${U_SECURITY[$u]:-}" ]] || args+=(--set security.enabled=true --set "security.dir=${U_SECURITY[$u]}")
   [[ -z "${DURATION}" ]] || args+=(--duration "${DURATION}")
-  [[ "${role}" == shaper ]] || args+=("${NODE_OPTS[@]}")
-  script+="cd $(q "${repo}") && mkdir -p $(q "${dir}") && echo \$\$ > $(q "${dir}/${role}.pid") && exec"
+  case "${kind}" in
+    master|slave) args+=("${NODE_OPTS[@]}") ;;
+    arm_*) args+=("${ARM_OPTS[@]}") ;;
+  esac
+  script+="cd $(q "${repo}") && mkdir -p $(q "${dir}") && echo \$\$ > $(q "$(pid_file "$u")") && exec"
   for p in "${args[@]}"; do script+=" $(q "$p")"; done
   mkdir -p -- "$(dirname -- "${OUT}/${U_NAME[$u]}")"
   on "$u" "${script}" > "${OUT}/${U_NAME[$u]}.log" 2>&1 &
@@ -177,7 +240,7 @@ TELEOP_PAIR_CONFIG_END
 monitor_status() {
   local u=$1 role=${U_ROLE[$1]} dir
   dir=$(remote_dir "$u")
-  local script="p=$(q "${dir}/${role}.pid"); f=$(q "${dir}/${role}/status.txt")
+  local script="p=$(q "$(pid_file "$u")"); f=$(q "${dir}/${role}/status.txt")
 for i in \$(seq 200); do [ -s \"\$p\" ] && break; sleep 0.1; done
 pid=\$(cat \"\$p\" 2>/dev/null) || exit 0
 while kill -0 \"\$pid\" 2>/dev/null; do [ -f \"\$f\" ] && cat \"\$f\"; echo; sleep 1; done"
@@ -193,7 +256,7 @@ INTERRUPTED=0
 stop_all() {  # SIGTERM to every process, on its host (through the reach command: works for ssh too)
   local u stoppers=()
   for u in "${!U_ROLE[@]}"; do
-    on "$u" "kill -TERM \$(cat $(q "$(remote_dir "$u")/${U_ROLE[$u]}.pid") 2>/dev/null) 2>/dev/null; true" \
+    on "$u" "kill -TERM \$(cat $(q "$(pid_file "$u")") 2>/dev/null) 2>/dev/null; true" \
       > /dev/null 2>&1 &
     stoppers+=("$!")
   done
@@ -208,7 +271,7 @@ on_signal() {
 trap on_signal INT TERM
 
 for u in "${!U_ROLE[@]}"; do launch_unit "$u"; done
-for u in "${!U_ROLE[@]}"; do [[ "${U_ROLE[$u]}" == shaper ]] || monitor_status "$u"; done
+for u in "${!U_ROLE[@]}"; do [[ "${U_KIND[$u]}" != master && "${U_KIND[$u]}" != slave ]] || monitor_status "$u"; done
 
 STOP_ON_FAILURE=1 watch_run "${OUT}/.master.status" "${OUT}/.slave.status"
 wait_all
@@ -217,11 +280,11 @@ trap - INT TERM
 
 # Bring the folders home: tar over the reach command's pipe (ssh and netns alike).
 for u in "${!U_ROLE[@]}"; do
-  role=${U_ROLE[$u]}
+  kind=${U_KIND[$u]}
   dir=$(remote_dir "$u")
-  host_var="HOST_${role}${U_SFX[$u]}"
-  if ! on "$u" "cd $(q "${dir}") && tar cf - ${role} cyclonedds-${role}.xml" | tar xf - -C "${OUT}${U_SUB[$u]}"; then
-    echo "${PROG}: could not collect ${dir}/${role} from host ${!host_var}" >&2
+  host_var="HOST_${U_ROLE[$u]}${U_SFX[$u]}"
+  if ! on "$u" "cd $(q "${dir}") && tar cf - ${kind} cyclonedds-${kind}.xml" | tar xf - -C "${OUT}${U_SUB[$u]}"; then
+    echo "${PROG}: could not collect ${dir}/${kind} from host ${!host_var}" >&2
   fi
 done
 WALL=$(awk -v a="${T0}" -v b="$(date +%s%N)" 'BEGIN{printf "%.3f", (b - a) / 1e9}')

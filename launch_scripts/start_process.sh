@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# One process of a multi-host run (used by start_master.sh, start_slave.sh, start_shaper.sh):
+# One process of a multi-host run (used by start_master.sh, start_slave.sh, start_shaper.sh, and
+# by run_hosts.sh --arm external for arm_master / arm_slave, the fake_arm_driver of each side):
 # renders a unicast Cyclone DDS config for this host with make_cyclonedds_xml.sh, then execs the
 # binary with it. Every host gets the same CONFIG, --set overrides and --start-at-ns.
-# Usage: start_process.sh master|slave|shaper [CONFIG] --start-at-ns N --peer ADDR [--peer ADDR ...]
+# Usage: start_process.sh master|slave|shaper|arm_master|arm_slave [CONFIG] --start-at-ns N --peer ADDR [--peer ADDR ...]
 #          --iface NAME|ADDR [--out DIR] [--duration S] [--set key=value ...] [--build-dir DIR]
 #          [--dds-xml FILE] [--join] [--shm]
 #          nodes only: [--arm simulated|external] [--match-timeout S] [--future-tolerance-ms MS]
-#                      [--rt-priority P] [--log-level L]        shaper only: [--grace S]
+#                      [--log-level L]      nodes and arm drivers: [--rt-priority P]      shaper only: [--grace S]
 #   CONFIG         experiment YAML (default config/case1_sine.yaml)
 #   --start-at-ns  the common start, CLOCK_REALTIME ns, identical on all hosts (clocks synchronised)
 #   --peer         another host running a process of this run (IPv4 or hostname), repeatable
@@ -18,7 +19,8 @@
 #   --shm          render with Cyclone's shared-memory transport for the processes on this host (needs
 #                  a RouDi running here: launch_scripts/roudi.sh start --dir D, and stop it after them)
 #   --rt-priority  also runs Cyclone's receive thread with SCHED_FIFO P-1 (as run.sh does)
-#   the other options go to the binary unchanged (master_node --help, channel_shaper --help)
+#   the other options go to the binary unchanged (master_node --help, channel_shaper --help,
+#   fake_arm_driver --help; an arm driver gets --side from its kind)
 set -euo pipefail
 
 SCRIPT_DIR=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")" && pwd -P)
@@ -26,13 +28,14 @@ REPO_ROOT=$(cd -- "${SCRIPT_DIR}/.." && pwd -P)
 PROG=start_process.sh
 # shellcheck source=lib/run_common.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
-usage() { sed -n '2,21p' "${SCRIPT_DIR}/start_process.sh" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,23p' "${SCRIPT_DIR}/start_process.sh" | sed 's/^# \{0,1\}//'; }
 
 KIND=${1:-}
 case "${KIND}" in
   master|slave|shaper) PROG="start_${KIND}.sh"; shift ;;
+  arm_master|arm_slave) PROG="start_process.sh ${KIND}"; shift ;;
   -h|--help) usage; exit 0 ;;
-  *) usage >&2; die "first argument must be master, slave or shaper (got '${KIND}')" ;;
+  *) usage >&2; die "first argument must be master, slave, shaper, arm_master or arm_slave (got '${KIND}')" ;;
 esac
 
 CONFIG=""
@@ -48,7 +51,7 @@ PEERS=()
 SETS=()
 PASS=()  # options passed to the binary unchanged
 RT_PRIORITY=0
-node_only() { [[ "${KIND}" != shaper ]] || die "$1 is a node option: channel_shaper has no $1"; }
+node_only() { [[ "${KIND}" == master || "${KIND}" == slave ]] || die "$1 is a node option: the ${KIND} process has no $1"; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --start-at-ns) need_value "$@"; START=$2; shift 2 ;;
@@ -57,12 +60,13 @@ while [[ $# -gt 0 ]]; do
     --out) need_value "$@"; OUT=$2; shift 2 ;;
     --duration) need_value "$@"; DURATION=$2; shift 2 ;;
     --set) need_value "$@"; SETS+=("$2"); shift 2 ;;
-    --arm) need_value "$@"; ARM=$2; shift 2 ;;
+    --arm) node_only "$1"; need_value "$@"; ARM=$2; shift 2 ;;
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --dds-xml) need_value "$@"; DDS_XML=$2; shift 2 ;;
     --shm) SHM=1; shift ;;
     --match-timeout|--future-tolerance-ms|--log-level) node_only "$1"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
-    --rt-priority) node_only "$1"; need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --rt-priority) [[ "${KIND}" != shaper ]] || die "--rt-priority is an option of the nodes and arm drivers here, not of the shaper"
+      need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --grace) [[ "${KIND}" == shaper ]] || die "--grace is a channel_shaper option"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
     --join) PASS+=("$1"); shift ;;
     -h|--help) usage; exit 0 ;;
@@ -73,7 +77,7 @@ done
 
 [[ "${START}" =~ ^[0-9]+$ ]] || die "--start-at-ns N is required (CLOCK_REALTIME ns, e.g. \$(( \$(date +%s%N) + 30000000000 )) for 30 s ahead)"
 now=$(date +%s%N)
-(( START > now )) || echo "start_${KIND}.sh: warning: the start time lies $(( (now - START) / 1000000 )) ms in the past" >&2
+(( START > now )) || echo "${PROG}: warning: the start time lies $(( (now - START) / 1000000 )) ms in the past" >&2
 case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or external" ;; esac
 check_rt_priority "${RT_PRIORITY}"
 [[ ${RT_PRIORITY} -eq 0 ]] || PASS+=(--rt-priority "${RT_PRIORITY}")
@@ -83,6 +87,7 @@ case "${KIND}" in
   master) BIN="${BUILD_DIR}/master_node/master_node" ;;
   slave) BIN="${BUILD_DIR}/slave_node/slave_node" ;;
   shaper) BIN="${BUILD_DIR}/channel_shaper/channel_shaper" ;;
+  arm_*) BIN="${BUILD_DIR}/fake_arm_driver/fake_arm_driver" ;;
 esac
 [[ -x "${BIN}" ]] || die "missing binary ${BIN} (build with launch_scripts/build.sh, or give --build-dir)"
 
@@ -111,7 +116,10 @@ export CYCLONEDDS_URI="file://${DDS_XML}"
 ARGS=(--config "${CONFIG}" --out "${OUT}/${KIND}" --start-at-ns "${START}")
 for s in "${SETS[@]}"; do ARGS+=(--set "$s"); done
 [[ -z "${DURATION}" ]] || ARGS+=(--duration "${DURATION}")
-[[ "${KIND}" == shaper ]] || ARGS+=(--arm "${ARM}")
+case "${KIND}" in
+  master|slave) ARGS+=(--arm "${ARM}") ;;
+  arm_*) ARGS+=(--side "${KIND#arm_}") ;;
+esac
 ARGS+=("${PASS[@]}")
-echo "start_${KIND}.sh: CYCLONEDDS_URI=${CYCLONEDDS_URI}; start in $(( (START - now) / 1000000 )) ms; output ${OUT}/${KIND}" >&2
+echo "${PROG}: CYCLONEDDS_URI=${CYCLONEDDS_URI}; start in $(( (START - now) / 1000000 )) ms; output ${OUT}/${KIND}" >&2
 exec "${BIN}" "${ARGS[@]}"

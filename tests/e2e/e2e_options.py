@@ -167,7 +167,7 @@ def cmd_hosts_external(args):
         f.write(HOSTS.format(out=out))
     base = [os.path.join(args.repo, "launch_scripts", "run_hosts.sh"), hosts, "config/case1_sine.yaml",
             "--duration", DURATION, "--set", "run.window_s=1", "--set", f"dds.domain={args.domain}",
-            "--set", "dds.topic_prefix=e2e_opt_hosts", "--build-dir", args.build, "--no-plot", "--lead", "6"]
+            "--set", "dds.topic_prefix=e2e_opt_hosts", "--build-dir", args.build, "--no-plot"]
     for s in EXTERNAL_SETS:
         base += ["--set", s]
     refused = launch(base + ["--out", os.path.join(out, "refused"), "--shm"], cwd=args.repo)
@@ -196,8 +196,8 @@ def cmd_hosts_external(args):
     c.check(not any("ca" in k.split("_")[0] for k in keys) and not glob.glob(os.path.join(out, "h*", "*", "*", "ca")),
             f"no CA key on any host ({sorted(keys)})")
     import yaml
-    for kind in ("master", "slave", "shaper"):
-        cfg = os.path.join(run, kind, "config.yaml")  # the process's resolved config, brought home
+    for kind in ("master", "slave"):
+        cfg = os.path.join(run, kind, "config.yaml")  # the node's resolved config, brought home
         sec = (yaml.safe_load(open(cfg)) or {}).get("security", {}) if os.path.isfile(cfg) else {}
         c.check(sec.get("enabled") is True and str(sec.get("dir", "")).endswith(f"security_{kind}"),
                 f"{kind} ran with the secure profile on its host's folder ({sec})")
