@@ -3,8 +3,9 @@
 # (dds_feed -> reader) and through channel_shaper at T = 0, with build/bench/dds/dds_latency_bench.
 # Usage: bench/shm_latency.sh [--build-dir DIR] [--samples N] [--rate HZ] [--domain D] [--out DIR]
 #   Three runs: UDP with the shaper's KEEP_ALL reader QoS (the project's default), UDP and SHM
-#   with KEEP_LAST 256 (shared memory takes KEEP_LAST only). Through the shaper, the first hop
-#   (feed -> shaper) stays on UDP in every run: the shaper's raw reader is KEEP_ALL. The column
+#   with KEEP_LAST 256 (shared memory takes KEEP_LAST only) on the feed, the reader and the
+#   shaper's raw reader (channel_shaper --raw-keep-last 256, as run.sh --shm runs it), so through
+#   the shaper both hops (feed -> shaper -> reader) use shared memory in the SHM run. The column
 #   "net thread" counts samples handed over by Cyclone's network receive threads (0 = all by SHM).
 # Needs iox-roudi (Debian package iceoryx); starts and stops its own RouDi (launch_scripts/roudi.sh).
 # Exit status: 0 done, 1 usage, 2 a run failed, 4 another RouDi runs on this host.

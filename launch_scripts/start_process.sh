@@ -65,7 +65,7 @@ while [[ $# -gt 0 ]]; do
     --dds-xml) need_value "$@"; DDS_XML=$2; shift 2 ;;
     --shm) SHM=1; shift ;;
     --match-timeout|--future-tolerance-ms|--log-level) node_only "$1"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
-    --rt-priority) [[ "${KIND}" != shaper ]] || die "--rt-priority is an option of the nodes and arm drivers here, not of the shaper"
+    --rt-priority) [[ "${KIND}" != shaper ]] || die "--rt-priority is a node option: channel_shaper has no --rt-priority"
       need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --grace) [[ "${KIND}" == shaper ]] || die "--grace is a channel_shaper option"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
     --join) PASS+=("$1"); shift ;;

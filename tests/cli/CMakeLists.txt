@@ -179,5 +179,12 @@ cli_test(run_hosts.config_outside_repo tools 1 "config '${OUTSIDE_CFG}' is not i
 cli_test(run_hosts.lead tools 1 "^run_hosts.sh: --lead must be at least 2 s, got '1'" ${LS}/run_hosts.sh ${HOSTS_NS} --lead 1)
 cli_test(start_shaper.node_option tools 1 "^start_shaper.sh: --rt-priority is a node option: channel_shaper has no --rt-priority"
          ${LS}/start_shaper.sh --rt-priority 10)
+cli_test(shaper.raw_keep_last tools 1 "^channel_shaper: usage error: --raw-keep-last: must be a decimal integer in \\[0, 256\\] \\(got '300'\\)"
+         $<TARGET_FILE:channel_shaper> --config ${PROJECT_SOURCE_DIR}/config/case1_sine.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/rk --raw-keep-last 300)
+cli_test(run_hosts.shm tools 1 "^run_hosts.sh: --shm is for one host \\(run.sh --shm\\): Cyclone's shared memory joins only processes on the same host"
+         ${LS}/run_hosts.sh ${HOSTS_NS} --shm)
+cli_test(run_hosts.arm tools 1 "^run_hosts.sh: --arm must be simulated or external, got 'real'" ${LS}/run_hosts.sh ${HOSTS_NS} --arm real)
+cli_test(start_arm.node_option tools 1 "^start_process.sh arm_master: --match-timeout is a node option: the arm_master process has no --match-timeout"
+         ${LS}/start_process.sh arm_master --match-timeout 5)
 cli_test(start_master.grace tools 1 "^start_master.sh: --grace is a channel_shaper option" ${LS}/start_master.sh --grace 2)
 cli_test(start_slave.help tools 0 "--future-tolerance-ms MS" ${LS}/start_slave.sh --help)
