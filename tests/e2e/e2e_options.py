@@ -23,13 +23,13 @@ registers them; README "What works with what").
 
 import argparse
 import glob
-import json
 import os
 import shutil
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from e2e_pairs import fresh_dir, loopback_hosts, read_json  # noqa: E402
 from e2e_run import Checker, add_common_args, check_run, parse  # noqa: E402
 
 SKIP = 77
@@ -56,18 +56,6 @@ roles: {{master: h1, slave: h2, shaper: h3}}
 """
 HOPS = (("master_state", "master", "shaper"), ("master_state_delayed", "shaper", "slave"),
         ("env_estimate", "slave", "shaper"), ("env_estimate_delayed", "shaper", "master"))
-
-
-def fresh_dir(path):
-    out = os.path.abspath(path)
-    shutil.rmtree(out, ignore_errors=True)
-    os.makedirs(out)
-    return out
-
-
-def read_json(path):
-    with open(path) as f:
-        return json.load(f)
 
 
 def launch(cmd, cwd="/"):
@@ -161,10 +149,7 @@ def cmd_pairs_external(args):
 
 def cmd_hosts_external(args):
     c = Checker("run_hosts + --arm external --secure")
-    out = fresh_dir(args.out)
-    hosts = os.path.join(out, "hosts.yaml")
-    with open(hosts, "w") as f:
-        f.write(HOSTS.format(out=out))
+    out, hosts = loopback_hosts(args.out, HOSTS)
     base = [os.path.join(args.repo, "launch_scripts", "run_hosts.sh"), hosts, "config/case1_sine.yaml",
             "--duration", DURATION, "--set", "run.window_s=1", "--set", f"dds.domain={args.domain}",
             "--set", "dds.topic_prefix=e2e_opt_hosts", "--build-dir", args.build, "--no-plot"]

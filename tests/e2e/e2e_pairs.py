@@ -226,12 +226,18 @@ pairs:
 """
 
 
-def cmd_hosts(args):
-    c = Checker("pairs on hosts")
-    out = fresh_dir(args.out)
+def loopback_hosts(out, template):
+    """(out emptied, OUT/hosts.yaml written from template with {out} filled in)."""
+    out = fresh_dir(out)
     hosts = os.path.join(out, "hosts.yaml")
     with open(hosts, "w") as f:
-        f.write(HOSTS.format(out=out))
+        f.write(template.format(out=out))
+    return out, hosts
+
+
+def cmd_hosts(args):
+    c = Checker("pairs on hosts")
+    out, hosts = loopback_hosts(args.out, HOSTS)
     run = os.path.join(out, "run")
     cmd = [os.path.join(args.repo, "launch_scripts", "run_hosts.sh"), hosts, "config/pairs/three_pairs.yaml",
            "--duration", DURATION, "--set", "run.window_s=4", "--set", f"dds.domain={args.domain}",
