@@ -20,8 +20,8 @@
 #   --secure     the secure DDS profile: make_security.sh writes OUT/security here (with pairs, one per
 #                pair), and each process's host gets only the shared files and that process's own
 #                identity, in its run folder (the CA keys stay here)
-#   --shm        refused: shared memory joins processes of one host only and run_hosts.sh places the
-#                roles on hosts; use run.sh --shm on one host
+#   --shm        refused, naming why: shared memory joins processes of one host only (one RouDi per
+#                host, and Cyclone 0.10 cannot tell hosts apart without a MAC address); use run.sh --shm
 #   --rt-priority, --match-timeout, --future-tolerance-ms: passed to both nodes (start_master.sh --help);
 #                --rt-priority to the arm drivers too
 # First every host is checked through its reach command (same git commit and uncommitted changes,
@@ -64,7 +64,7 @@ while [[ $# -gt 0 ]]; do
     --no-plot) DO_PLOT=0; shift ;;
     --arm) need_value "$@"; ARM=$2; shift 2 ;;
     --secure) SECURE=1; shift ;;
-    --shm) die "--shm is for one host (run.sh --shm): Cyclone's shared memory joins only processes on the same host, and run_hosts.sh runs the roles on the hosts file's hosts" ;;
+    --shm) die "--shm is for one host (run.sh --shm): Cyclone's shared memory joins only processes on the same host; across the hosts file's hosts every host would need its own RouDi, and Cyclone 0.10 tells hosts apart by an iceoryx address that is all zeros on an interface without a MAC address (lo here), so a hop between two hosts could be taken for a local one. Not supported" ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --match-timeout|--future-tolerance-ms) need_value "$@"; NODE_OPTS+=("$1" "$2"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
@@ -166,7 +166,7 @@ done
 
 # --secure: the files here (one set per pair: a pair's permissions name only its topic prefix), then
 # to each process's host only what that process needs (security_files.cpp: the shared files and
-# its own identity), in DIR/security there, before the common start is fixed.
+# its own identity), in <run folder>/security_<process> there, before the common start is fixed.
 U_SECURITY=()
 SET_ARGS=()
 for s in "${SETS[@]}"; do SET_ARGS+=(--set "$s"); done
