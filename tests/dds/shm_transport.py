@@ -12,7 +12,9 @@ hops used it (CTest dds_shm_transport, label dds; run it under flock /tmp/teleop
 3. A stalled shaper (SIGSTOP for STALL_S, far longer than its raw reader's STALL_DEPTH periods)
    while dds_feed sends at 1 kHz: over shared memory with KEEP_LAST the samples lost in the stall
    are counted in the shaper's summary (fwd.raw_reader.missing > 0, received + missing = sent);
-   over UDP with KEEP_ALL (the default) the same stall loses nothing (missing 0, all received).
+   over UDP the same stall loses nothing, with KEEP_ALL (the default) and with KEEP_LAST on both
+   ends alike (Cyclone's reliable writer keeps what the stopped reader has not acknowledged, whatever
+   the depth, and the listener drains each retransmitted sample on arrival): the loss is iceoryx's.
 Skipped (exit 77, the reason printed) where iox-roudi is missing, another RouDi runs on this host,
 or RouDi cannot start here.
 """
@@ -127,6 +129,7 @@ def main():
         subprocess.run([roudi, "stop", "--dir", rdir], check=False)
     udp = bench(args, udp_xml, 256, "udp_keep_last")
     stall_udp = stalled_shaper(args, udp_xml, 0, "stall_udp_keep_all")
+    stall_udp_kl = stalled_shaper(args, udp_xml, STALL_DEPTH, "stall_udp_keep_last")
     for hop in ("direct", "via_shaper"):
         r = shm[hop]
         check(r["received"] == 300 and r["on_network_thread"] == 0,
@@ -148,6 +151,10 @@ def main():
           "counted (want > 0)", failures)
     check(stall_shm["received"] + rr["missing"] == STALL_COUNT,
           f"shm stall: received {stall_shm['received']} + missing {rr['missing']} = {STALL_COUNT} sent", failures)
+    rr = stall_udp_kl["raw_reader"]
+    check(rr["history"] == f"keep_last {STALL_DEPTH}" and rr["missing"] == 0 and stall_udp_kl["received"] == STALL_COUNT,
+          f"UDP, KEEP_LAST {STALL_DEPTH}, shaper stalled {STALL_S} s: received {stall_udp_kl['received']}/{STALL_COUNT}, "
+          f"missing {rr['missing']} (want all, 0: reliable UDP retransmits)", failures)
     rr = stall_udp["raw_reader"]
     check(rr["history"] == "keep_all" and rr["missing"] == 0 and stall_udp["received"] == STALL_COUNT,
           f"UDP, KEEP_ALL, shaper stalled {STALL_S} s: received {stall_udp['received']}/{STALL_COUNT}, "
