@@ -57,6 +57,18 @@ class HostsFileTest(unittest.TestCase):
         self.assertEqual(hf.peers_of(p, "master"), ["lab-b.example"])
         self.assertEqual(hf.peers_of(p, "slave"), ["10.0.0.1"])
 
+    def test_external_arms_need_the_driver_on_the_nodes_hosts_only(self):
+        host = {"repo": "/r", "build_dir": "/b"}
+
+        def probed(roles, external):
+            return [ln.split("[ -x ")[1].split(" ]")[0] for ln in hf.probe_script(host, roles, "c.yaml", external)
+                    if ln.startswith("[ -x ")]
+        self.assertEqual(probed(["master", "shaper"], False), ["/b/master_node/master_node",
+                                                               "/b/channel_shaper/channel_shaper"])
+        self.assertIn("/b/fake_arm_driver/fake_arm_driver", probed(["slave"], True))
+        self.assertIn("/b/fake_arm_driver/fake_arm_driver", probed(["master", "shaper"], True))
+        self.assertEqual(probed(["shaper"], True), ["/b/channel_shaper/channel_shaper"])
+
     def test_errors_name_the_key(self):
         self.assertIn("hosts.a.address: required", self.error("hosts: {a: {iface: eth0}}\nroles: {master: a}"))
         self.assertIn("hosts.a: unknown key 'adress'", self.error("hosts: {a: {adress: 1.2.3.4}}\nroles: {master: a}"))

@@ -117,6 +117,20 @@ pairs:
                                              "dds.topic_prefix", "teleop"), "r")
         self.assertEqual(pl.value_after_sets({}, [], "dds.domain", 0), 0)
 
+    def test_plan_prints_each_pairs_prefix_and_prefix_takes_the_sets(self):
+        config = self.write("pairs:\n  - {name: a, dds: {topic_prefix: pa}}\n  - {name: b}\n")
+        out = os.path.dirname(config)
+        check_bin = self.write("#!/bin/sh\nexit 0\n", "check.sh")
+        os.chmod(check_bin, 0o755)
+        r = subprocess.run([sys.executable, os.path.join(HERE, "..", "..", "launch_scripts", "lib", "pairs.py"), "plan",
+                            config, "--out", out, "--check-bin", check_bin], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("PAIR_PREFIXES=(pa teleop)", r.stdout)
+        r = subprocess.run([sys.executable, os.path.join(HERE, "..", "..", "launch_scripts", "lib", "pairs.py"),
+                            "prefix", self.write("dds: {topic_prefix: x}\n"), "--set", "dds.topic_prefix=y"],
+                           capture_output=True, text=True)
+        self.assertEqual(r.stdout.strip(), "y")
+
 
 HOSTS = """
 hosts:
