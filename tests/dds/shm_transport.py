@@ -8,7 +8,10 @@ hops used it (CTest dds_shm_transport, label dds; run it under flock /tmp/teleop
    all of them (Cyclone falls back to UDP); over loopback UDP, all of them (so the count can fail).
 2. run.sh --shm: a short run exits 0 with its counts adding up, the summary's "transport" has all
    four hops (master -> shaper -> slave, slave -> shaper -> master) on shared memory, the shaper's
-   raw readers report KEEP_LAST 256 with nothing missing, and RouDi is stopped afterwards.
+   raw readers report KEEP_LAST 256 with nothing missing, and RouDi is stopped afterwards. With
+   --arm external the same four hops use shared memory and the arm drivers' hops UDP (run.sh keeps
+   shared memory off in the drivers: over it their initial state came too late, README "What works
+   with what").
 3. A stalled shaper (SIGSTOP for STALL_S, far longer than its raw reader's STALL_DEPTH periods)
    while dds_feed sends at 1 kHz: over shared memory with KEEP_LAST the samples lost in the stall
    are counted in the shaper's summary (fwd.raw_reader.missing > 0, received + missing = sent);
@@ -29,6 +32,8 @@ SKIP = 77
 STALL_DEPTH = 16      # the stalled shaper's --raw-keep-last (and the feed's KEEP_LAST)
 STALL_S = 0.4         # 400 periods at 1 kHz: 25x the depth
 STALL_COUNT = 3000    # samples the feed sends (3 s)
+# run.sh --arm external's stabilising keys, as tests/e2e/e2e_run.py's external-arm run uses them.
+EXTERNAL_SETS = ["master.boundary_layer=0.05", "slave.boundary_layer=0.05", "safety.driver_deadline_periods=500"]
 
 
 def skip(reason):
@@ -188,6 +193,30 @@ def main():
               f"run.sh --shm: shaper {d} raw reader {rr} (want keep_last 256, none missing)", failures)
     check(subprocess.run([roudi, "status"], capture_output=True).returncode == 2,
           "RouDi stopped after run.sh --shm", failures)
+
+    # 4. run.sh --shm --arm external: the channel's four hops on shared memory, the arm drivers' on UDP
+    ext_dir = os.path.join(args.out, "run_external")
+    cmd = [os.path.join(args.repo, "launch_scripts", "run.sh"), "--shm", "--arm", "external", "--duration", "3",
+           "--set", "run.window_s=1", "--set", f"dds.domain={args.run_domain}", "--no-build", "--no-plot",
+           "--build-dir", args.build_dir, "--out", ext_dir]
+    for kv in EXTERNAL_SETS:
+        cmd += ["--set", kv]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120,
+                       env={k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"})
+    print(p.stdout[-2500:], p.stderr[-2000:])
+    check(p.returncode == 0, f"run.sh --shm --arm external exit status {p.returncode} (want 0)", failures)
+    with open(os.path.join(ext_dir, "summary.json")) as f:
+        hops = {(h["topic"], h["writer"], h["reader"]): h for h in json.load(f).get("transport", {}).get("hops", [])}
+    for key in want:
+        h = hops.get(key)
+        check(h is not None and h["transport"] == "shm", f"--arm external: hop {key[0]} {key[1]} -> {key[2]}: "
+              f"{h and h['transport']} (want shm)", failures)
+    for side in ("master", "slave"):
+        for key in ((f"teleop/{side}/arm_command", side, f"arm_{side}"), (f"teleop/{side}/arm_state", f"arm_{side}", side)):
+            h = hops.get(key)
+            check(h is not None and h["transport"] == "udp" and any("not enabled" in b for b in h["blocked_by"]),
+                  f"--arm external: hop {key[0]} {key[1]} -> {key[2]}: {h and h['transport']} {h and h['blocked_by']} "
+                  "(want udp: shared memory off in the arm driver)", failures)
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1
