@@ -32,7 +32,8 @@ SKIP = 77
 STALL_DEPTH = 16      # the stalled shaper's --raw-keep-last (and the feed's KEEP_LAST)
 STALL_S = 0.4         # 400 periods at 1 kHz: 25x the depth
 STALL_COUNT = 3000    # samples the feed sends (3 s)
-# run.sh --arm external's stabilising keys, as tests/e2e/e2e_run.py's external-arm run uses them.
+# run.sh --arm external's stabilising keys and --rt-priority 40, as tests/e2e/e2e_run.py's external-arm
+# run uses them (without, the loop went unstable under this VM's load: tests/e2e/e2e_options.py).
 EXTERNAL_SETS = ["master.boundary_layer=0.05", "slave.boundary_layer=0.05", "safety.driver_deadline_periods=500"]
 
 
@@ -196,7 +197,8 @@ def main():
 
     # 4. run.sh --shm --arm external: the channel's four hops on shared memory, the arm drivers' on UDP
     ext_dir = os.path.join(args.out, "run_external")
-    cmd = [os.path.join(args.repo, "launch_scripts", "run.sh"), "--shm", "--arm", "external", "--duration", "3",
+    cmd = [os.path.join(args.repo, "launch_scripts", "run.sh"), "--shm", "--arm", "external", "--rt-priority", "40",
+           "--duration", "3",
            "--set", "run.window_s=1", "--set", f"dds.domain={args.run_domain}", "--no-build", "--no-plot",
            "--build-dir", args.build_dir, "--out", ext_dir]
     for kv in EXTERNAL_SETS:

@@ -46,8 +46,12 @@ pairs:
   - {name: b, dds: {topic_prefix: e2e_opt_b}, run: {seed: 22}}
 """
 # The arm drivers' deadline raised as in e2e_run.py (the load of a 2-vCPU machine running five
-# processes per pair); the boundary layer of e2e_run.py's external-arm run.
+# processes per pair); the boundary layer of e2e_run.py's external-arm run; and, as there, the
+# processes real-time: without it, on this VM beside other jobs (load average 7-9), a node's arm
+# state was older than a tick on 15-33 % of the ticks and the loop went unstable (qdot over its
+# 3 rad/s limit, 2 of 4 runs; teleop_sim on the same config: |qdot| <= 0.05 rad/s).
 EXTERNAL_SETS = ["master.boundary_layer=0.05", "slave.boundary_layer=0.05", "safety.driver_deadline_periods=500"]
+EXTERNAL_RT = ["--rt-priority", "40"]
 HOSTS = """hosts:
   h1: {{address: 127.0.0.1, iface: lo, reach: env, runs_dir: {out}/h1}}
   h2: {{address: 127.0.0.1, iface: lo, reach: env, runs_dir: {out}/h2}}
@@ -128,7 +132,7 @@ def check_arm_links(c, s, who):
 def cmd_pairs_external(args):
     c = Checker("pairs + --arm external")
     out = fresh_dir(args.out)
-    extra = ["--arm", "external"]
+    extra = ["--arm", "external", *EXTERNAL_RT, "--shaper-rt-priority", "40"]
     for s in EXTERNAL_SETS:
         extra += ["--set", s]
     p, run = run_pairs(args, out, extra)
@@ -160,7 +164,7 @@ def cmd_hosts_external(args):
             f"run_hosts.sh --shm refused (exit {refused.returncode}), saying why: {refused.stderr.strip()[-200:]}")
     c.check(not os.path.exists(os.path.join(out, "refused", "hosts.json")), "--shm: nothing checked or started")
     run = os.path.join(out, "run")
-    p = launch(base + ["--out", run, "--arm", "external", "--secure"], cwd=args.repo)
+    p = launch(base + ["--out", run, "--arm", "external", "--secure", *EXTERNAL_RT], cwd=args.repo)
     c.check(p.returncode == 0, f"run_hosts.sh --arm external --secure: exit status {p.returncode} == 0")
     path = os.path.join(run, "summary.json")
     if not c.check(os.path.isfile(path), f"merged summary {path}"):
