@@ -2,11 +2,14 @@
 # Makes the files of the secure DDS profile (DDS Security: authentication, access control,
 # encryption) with openssl: an identity CA, a permissions CA, one identity (key + certificate) and
 # one signed permissions document per process, and the signed governance document.
-# Usage: launch_scripts/make_security.sh --out DIR [--prefix teleop] [--domain N]
+# Usage: launch_scripts/make_security.sh --out DIR [--prefix teleop] [--domain N] [--unit NAME]
 #   --out     folder to write (created; mode 700). Give it to the processes as security.dir.
 #   --prefix  dds.topic_prefix of the runs the permissions are for (default teleop)
 #   --domain  the only DDS domain the governance and permissions cover (default: all, 0..230;
 #             DDS Security's domain ids stop at 230: Cyclone 0.10's parser refuses higher ones)
+#   --unit    the identities' subjects get OU=NAME (O=teleop, OU=NAME, CN=master): with a pairs list
+#             every pair's folder holds the same CAs (copied into it before) and its own unit, so the
+#             pairs authenticate each other but a pair's key cannot be used with another's permissions
 # Idempotent: existing CA and identity keys are kept; the XML documents are rewritten and signed
 # again only when their content changes. The CA keys are in DIR/ca/: keep that folder off the hosts
 # that run the processes (a host needs identity_ca.pem, permissions_ca.pem, governance.p7s and its
@@ -17,6 +20,7 @@ set -euo pipefail
 OUT=""
 PREFIX=teleop
 DOMAIN=""
+UNIT=""
 die() { echo "make_security.sh: $*" >&2; exit 1; }
 usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
@@ -26,6 +30,7 @@ while [[ $# -gt 0 ]]; do
     --out) need_value "$@"; OUT=$2; shift 2 ;;
     --prefix) need_value "$@"; PREFIX=$2; shift 2 ;;
     --domain) need_value "$@"; DOMAIN=$2; shift 2 ;;
+    --unit) need_value "$@"; UNIT=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown argument '$1'" ;;
   esac
@@ -34,6 +39,8 @@ done
 # The same rule as dds.topic_prefix (config/README.md): letters, digits, '_', '/'.
 [[ "${PREFIX}" =~ ^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$ ]] ||
   die "--prefix '${PREFIX}' is not a valid topic prefix (letters, digits, '_', '/'; not starting with a digit)"
+[[ -z "${UNIT}" || "${UNIT}" =~ ^[A-Za-z0-9][A-Za-z0-9._-]*$ ]] ||
+  die "--unit '${UNIT}' must be a name of letters, digits, '.', '_', '-'"
 if [[ -n "${DOMAIN}" ]]; then
   [[ "${DOMAIN}" =~ ^[0-9]+$ && ${DOMAIN} -le 230 ]] ||
     die "--domain must be 0..230 (DDS Security's domain ids; Cyclone refuses higher ones), got '${DOMAIN}'"
@@ -49,6 +56,7 @@ OUT=$(cd -- "${OUT}" && pwd -P)
 cd -- "${OUT}"
 
 ORG="/O=teleop"
+SUBJECT_PREFIX="${ORG}${UNIT:+/OU=${UNIT}}"  # the identities'; the CAs' subjects are ORG's
 IDENTITIES=(master slave shaper arm_master arm_slave)
 
 # Each identity's topics: "pub:SUFFIX" or "sub:SUFFIX", SUFFIX after "<prefix>/". Default DENY.
@@ -87,8 +95,9 @@ make_identity() {  # make_identity NAME: NAME_key.pem, NAME_cert.pem signed by t
   [[ -s "${n}_key.pem" ]] || openssl genrsa -out "${n}_key.pem" 2048 2> /dev/null
   if [[ ! -s "${n}_cert.pem" ]] ||
      ! openssl verify -CAfile identity_ca.pem "${n}_cert.pem" > /dev/null 2>&1 ||
-     [[ "$(openssl x509 -noout -pubkey -in "${n}_cert.pem")" != "$(openssl pkey -pubout -in "${n}_key.pem")" ]]; then
-    openssl req -new -key "${n}_key.pem" -out "ca/${n}.csr" -subj "${ORG}/CN=${n}"
+     [[ "$(openssl x509 -noout -pubkey -in "${n}_cert.pem")" != "$(openssl pkey -pubout -in "${n}_key.pem")" ]] ||
+     [[ "$(openssl x509 -noout -subject -nameopt compat -in "${n}_cert.pem" | sed 's/^subject=//')" != "${SUBJECT_PREFIX}/CN=${n}" ]]; then
+    openssl req -new -key "${n}_key.pem" -out "ca/${n}.csr" -subj "${SUBJECT_PREFIX}/CN=${n}"
     openssl x509 -req -CA identity_ca.pem -CAkey ca/identity_ca_key.pem -CAcreateserial -CAserial ca/identity_ca.srl \
       -days 3650 -in "ca/${n}.csr" -out "${n}_cert.pem" 2> /dev/null
   fi
@@ -176,4 +185,4 @@ for n in "${IDENTITIES[@]}"; do
   sign_if_changed "${n}_permissions" "$(permissions_xml "${n}")"
 done
 rm -f ca/*.csr
-echo "make_security.sh: ${OUT} (prefix '${PREFIX}', domain ${DOMAIN:-0..230}; identities ${IDENTITIES[*]})"
+echo "make_security.sh: ${OUT} (prefix '${PREFIX}', domain ${DOMAIN:-0..230}; identities ${IDENTITIES[*]}${UNIT:+ in unit ${UNIT}})"

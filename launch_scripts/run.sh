@@ -12,7 +12,8 @@
 #   --set        config override for every process, repeatable (e.g. --set dds.domain=7)
 #   --secure     the secure DDS profile: make_security.sh writes DIR/security (keys, certificates,
 #                governance, permissions), every process runs with security.enabled on it (with pairs:
-#                DIR/pairs/<pair>/security per pair, its permissions naming only its topic prefix)
+#                DIR/pairs/<pair>/security per pair: the run's CAs, the pair's own identities and
+#                permissions naming only its topic prefix)
 #   --build-dir  where the binaries are (default build/); --no-build: do not (re)build first
 #   --shaper-rt-priority  runs every channel_shaper under `chrt -f P` (all its threads SCHED_FIFO P; needs root)
 #   --shm        Cyclone's shared-memory transport (iceoryx): starts iox-roudi (launch_scripts/roudi.sh),
@@ -134,13 +135,7 @@ if [[ ${RT_PRIORITY} -gt 0 ]]; then
 fi
 
 if [[ ${SECURE} -eq 1 ]] && pairs_mode; then
-  # One CA set and identities per pair: a pair's permissions name only its own topic prefix, so
-  # the pairs cannot read or write each other's topics.
-  for i in "${!PAIR_NAMES[@]}"; do
-    d="${OUT}/pairs/${PAIR_NAMES[$i]}/security"
-    "${SCRIPT_DIR}/make_security.sh" --out "${d}" --prefix "${PAIR_PREFIXES[$i]}" > "${d}.log" ||
-      die "pair ${PAIR_NAMES[$i]}: make_security.sh failed (see ${d}.log)"
-  done
+  pairs_security  # lib/run_pairs.sh: one folder per pair, its identities and permissions its own
 elif [[ ${SECURE} -eq 1 ]]; then
   # The permissions name the topics, so they need the run's dds.topic_prefix: the last --set of it,
   # else the config file's (dds: section), else the default.

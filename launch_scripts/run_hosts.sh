@@ -164,7 +164,7 @@ for u in "${!U_ROLE[@]}"; do
   U_TEXT[$u]=${RENDERED[${key}]}
 done
 
-# --secure: the files here (one set per pair: a pair's permissions name only its topic prefix), then
+# --secure: the files here (one folder per pair: a pair's identities and permissions its own), then
 # to each process's host only what that process needs (security_files.cpp: the shared files and
 # its own identity), in <run folder>/security_<process> there, before the common start is fixed.
 U_SECURITY=()
@@ -172,18 +172,16 @@ SET_ARGS=()
 for s in "${SETS[@]}"; do SET_ARGS+=(--set "$s"); done
 if [[ ${SECURE} -eq 1 ]]; then
   command -v base64 > /dev/null || die "--secure needs base64 here (coreutils) to send the certificates"
+  if pairs_mode; then
+    pairs_security  # lib/run_pairs.sh: OUT/pairs/<pair>/security, the run's CAs, the pair's identities
+  else
+    prefix=$(/usr/bin/python3 "${SCRIPT_DIR}/lib/pairs.py" prefix "${CONFIG}" "${SET_ARGS[@]}") ||
+      die "cannot read dds.topic_prefix of ${CONFIG}"
+    "${SCRIPT_DIR}/make_security.sh" --out "${OUT}/security" --prefix "${prefix}" > "${OUT}/security.log" ||
+      die "make_security.sh failed (see ${OUT}/security.log)"
+  fi
   for u in "${!U_ROLE[@]}"; do
     local_sec="${OUT}${U_SUB[$u]}/security"
-    if [[ ! -f "${local_sec}/governance.p7s" ]]; then
-      if [[ -n "${U_PAIR[$u]}" ]]; then
-        for i in "${!PAIR_NAMES[@]}"; do [[ "${PAIR_NAMES[$i]}" != "${U_PAIR[$u]}" ]] || prefix=${PAIR_PREFIXES[$i]}; done
-      else
-        prefix=$(/usr/bin/python3 "${SCRIPT_DIR}/lib/pairs.py" prefix "${CONFIG}" "${SET_ARGS[@]}") ||
-          die "cannot read dds.topic_prefix of ${CONFIG}"
-      fi
-      "${SCRIPT_DIR}/make_security.sh" --out "${local_sec}" --prefix "${prefix}" > "${local_sec}.log" ||
-        die "make_security.sh failed (see ${local_sec}.log)"
-    fi
     k=${U_KIND[$u]}
     dir=$(remote_dir "$u")
     payload=$(tar cf - -C "${local_sec}" identity_ca.pem permissions_ca.pem governance.p7s \

@@ -72,3 +72,23 @@ finish_pairs() {
   if [[ ${FAILED} -ne 0 || ${MERGE_OK} -ne 1 || ${trc} -ne 0 ]]; then exit 1; fi
   exit 0
 }
+
+# pairs_security: with --secure, DIR/pairs/<pair>/security for every pair: one identity CA and one
+# permissions CA for the run (made in the first pair's folder, their keys and certificates copied
+# into the others), each pair its own identities (subject OU=<pair>: make_security.sh --unit) and
+# permissions naming only its topic prefix. So the pairs authenticate each other (no failing
+# handshakes between them) but cannot use each other's topics, nor one pair's key another's
+# permissions. Exits 1 naming the pair when make_security.sh fails.
+pairs_security() {
+  local i d first="${OUT}/pairs/${PAIR_NAMES[0]}/security"
+  for i in "${!PAIR_NAMES[@]}"; do
+    d="${OUT}/pairs/${PAIR_NAMES[$i]}/security"
+    if [[ ${i} -gt 0 ]]; then
+      mkdir -p -m 700 -- "${d}/ca"
+      cp -p -- "${first}/ca/identity_ca_key.pem" "${first}/ca/permissions_ca_key.pem" "${d}/ca/"
+      cp -p -- "${first}/identity_ca.pem" "${first}/permissions_ca.pem" "${d}/"
+    fi
+    "${SCRIPT_DIR}/make_security.sh" --out "${d}" --prefix "${PAIR_PREFIXES[$i]}" --unit "${PAIR_NAMES[$i]}" \
+      > "${d}.log" || die "pair ${PAIR_NAMES[$i]}: make_security.sh failed (see ${d}.log)"
+  done
+}
