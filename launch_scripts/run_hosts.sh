@@ -12,7 +12,8 @@
 #                every pair's shaper/slave/master on the hosts of `roles`, or of the hosts file's `pairs`
 #                entry for it; each pair's config is checked here and sent to its hosts
 #   --out        run folder here (default runs/<config-name>-hosts-<timestamp>)
-#   --lead       seconds from the checks to the common start (default 10; with pairs 10 + 2 per pair after the first)
+#   --lead       seconds from the checks to the common start (default 10, + 1 per process after the first
+#                three: pairs and --arm external start more)
 #   --max-clock-offset-ms  overrides the hosts file's max_clock_offset_ms
 #   --build-dir  this host's build (merge_summaries) and the hosts' default build_dir; relative to the
 #                repository (default build)
@@ -99,8 +100,12 @@ OUT=$(cd -- "${OUT}" && pwd -P)
 RUNID="$(basename -- "${OUT}")-$(date +%Y%m%d-%H%M%S)-$$"  # the folder on each host, under its runs_dir
 pairs_plan "${LOCAL_BUILD}/master_node/master_node"
 # Process start through a reach command took 0.7-7 s on this loaded 2-vCPU VM (netns); with pairs
-# several start at once.
-[[ -n "${LEAD_S}" ]] || LEAD_S=$(( 10 + 2 * (${#PAIR_NAMES[@]} > 1 ? ${#PAIR_NAMES[@]} - 1 : 0) ))
+# and arm drivers several start at once: 10 s, and 1 s per process after the first three (two pairs
+# with external arms, 10 processes, took over 15 s to start here).
+PER_PAIR=3
+[[ "${ARM}" == simulated ]] || PER_PAIR=5
+N_PROCS=$(( (${#PAIR_NAMES[@]} > 0 ? ${#PAIR_NAMES[@]} : 1) * PER_PAIR ))
+[[ -n "${LEAD_S}" ]] || LEAD_S=$(( 10 + N_PROCS - 3 ))
 
 # The hosts file, checked by the helper: per role HOST_/REACH_/ADDR_/IFACE_/REPO_/BUILD_/RUNS_/PEERS_
 # (with pairs, per pair index i too: HOST_master_0, ...), and DOMAIN, TOTAL, CONFIG_REL.
