@@ -40,7 +40,7 @@ human:                      # tau_hum = offset + amplitude sin(2 pi t / 20 s) pe
   kind: sine
   amplitude: [4.9995, 4.9871, 4.9997, 4.9976, 5.0003, 5.0003, 5.0005]   # N m: 0.05 rad of target motion against the foam (arm_gains)
   period_s: 20.0            # s: the design's period
-  offset: [-0.2, -0.2, -0.2, -30.2, -0.2, 4.8, -0.2]   # N m: K q0 + C holds the target at q0 against the foam
+  offset: [-0.2, -0.2, -0.2, -30.2, -0.2, 4.8, -0.2]   # N m: K_hat0 q0 + C_hat0, the torque the master displays at q0 at t = 0: holds the target at rest (arm_gains rule 7)
   step_time_s: 1.0          # s: used only by kind step
   csv_path: ""              # used only by kind csv
 
@@ -114,7 +114,7 @@ estimator:                  # environment estimator (3.38)-(3.44), values of 4.4
   alpha: 0.1                # normalisation (4.4)
   beta_max: 5000            # covariance bound (4.4)
   gamma0: 100               # Gamma_ext(0) = 100 I (4.4)
-  theta0: [2.0, 50.0, 0.0]  # theta_ext_hat(0) = [B, K, C], Case 1 (4.4)
+  theta0: [2.0, 100.0, -0.2]  # [B, K, C]: K, C fitted to the slave's torque at rest at q0, B the prior of Case 1 (4.4) (arm_gains rule 7, docs/arms/panda.md)
   min: [0.0, 0.0, -10.0]    # [B, K, C] lower bounds (digest C5; printed [-10]*3 excludes K = 100)
   max: [20.0, 200.0, 10.0]  # [B, K, C] upper bounds (digest C5)
   sign: resolved            # s = -sum Y eps / (1 + alpha Y^T Gamma Y) (digest C4); "printed" drops the minus

@@ -54,6 +54,37 @@ TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
   EXPECT_NEAR(gains::compute(arm, th, d, gains::Environment{}).adapt_step, gains::kAdaptStep, 1e-9);
 }
 
+// Rule 7: the fitted theta_ext_hat(0) predicts the slave's measured torque at rest at q0 on every
+// joint (so the estimator starts with no error, (3.41) with eps_j = 0), the hold equals that torque,
+// and the prior's imbalance is the hold minus the prior's prediction; with all q0_j equal only C is
+// identifiable and K keeps the prior.
+TEST(ArmGains, StartFitPredictsTheRestTorqueAndHoldsTheTarget) {
+  const ArmModel arm = ArmModel::two_link();
+  const ParamVec th = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+  gains::Design d;
+  d.q0 = JointVec::Zero(2);
+  d.q0(0) = 0.1;
+  d.q0(1) = -0.3;
+  const gains::Environment env{4.5, 100.0, 1e-3, -0.2};
+  const gains::Result r = gains::compute(arm, th, d, env);
+  const gains::Start s = gains::start(d.q0, env, 2.0, 50.0, 0.0, r.joints);
+  EXPECT_TRUE(s.K_fitted);
+  EXPECT_EQ(s.B0, 2.0);  // unobservable at rest: the prior
+  for (int j = 0; j < 2; ++j) {
+    const double measured = env.K * d.q0(j) + env.C;  // tau_ext_j at rest (2.7)
+    EXPECT_NEAR(s.K0 * d.q0(j) + s.C0 - measured, 0.0, 1e-12);
+    EXPECT_NEAR(s.hold[j], measured, 1e-12);
+    EXPECT_NEAR(s.prior_imbalance[j], measured - 50.0 * d.q0(j), 1e-12);
+    EXPECT_NEAR(s.prior_accel[j] * r.joints[j].M_jj, s.prior_imbalance[j], 1e-12);
+  }
+  d.q0 = JointVec::Constant(2, 0.2);  // K q0 + C is one number: K stays the prior, C absorbs the rest
+  const gains::Start e = gains::start(d.q0, env, 2.0, 50.0, 0.0, gains::compute(arm, th, d, env).joints);
+  EXPECT_FALSE(e.K_fitted);
+  EXPECT_EQ(e.K0, 50.0);
+  EXPECT_NEAR(e.K0 * 0.2 + e.C0, env.K * 0.2 + env.C, 1e-12);
+  EXPECT_NEAR(e.prior_imbalance[0], env.K * 0.2 + env.C - 50.0 * 0.2, 1e-12);
+}
+
 TEST(ArmGains, PandaGainsTrackTheNominalMotionUnderTheDesignDisturbance) {
   const SerialChain chain = chain_test::panda();
   const ArmModel panda = ArmModel::chain(chain);

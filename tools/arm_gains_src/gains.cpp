@@ -94,4 +94,24 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
   return r;
 }
 
+Start start(const JointVec& q0, const Environment& env, double B_p, double K_p, double C_p,
+            const std::vector<JointGains>& gains) {
+  const int n = static_cast<int>(q0.size());
+  Start s;
+  s.B0 = B_p;
+  // Normal equations of min sum_j (K q0_j + C - tau_j)^2, tau_j = K_true q0_j + C_true (3.41 at rest).
+  const Eigen::ArrayXd q = q0.array();
+  const double mean = q.mean(), var = (q - mean).square().sum();
+  const Eigen::ArrayXd tau = env.K * q + env.C;
+  s.K_fitted = var > 1e-12 * std::max(1.0, q.square().sum());
+  s.K0 = s.K_fitted ? ((q - mean) * (tau - tau.mean())).sum() / var : K_p;
+  s.C0 = (tau - s.K0 * q).mean();
+  for (int j = 0; j < n; ++j) {
+    s.hold.push_back(s.K0 * q0(j) + s.C0);
+    s.prior_imbalance.push_back(s.hold[j] - (K_p * q0(j) + C_p));
+    s.prior_accel.push_back(s.prior_imbalance[j] / gains[j].M_jj);
+  }
+  return s;
+}
+
 }  // namespace teleop::gains

@@ -24,7 +24,23 @@ struct Design {
 struct Environment {
   double B = 4.5, K = 100.0;
   double dt = 1e-3;         ///< RK4 step (1 / run.rate_hz)
+  double C = -0.2;          ///< N m (4.2): only the start (rule 7) uses it
 };
+
+/// The start (rule 7): both arms at rest at q0, the slave on the foam. The estimator's theta_ext_hat(0)
+/// is the least-squares fit of the slave's measured tau_ext_j(q0) = K q0_j + C over the joints with the
+/// regressor [qdot_j, q_j, 1] = [0, q0_j, 1] (3.41): K and C where the q0_j differ, C alone where they
+/// are all equal (K keeps the prior), B keeps the prior (unobservable at rest). The operator's hold
+/// torque is the torque the master then displays at q0: it holds the target at rest at t = 0.
+struct Start {
+  double B0 = 0.0, K0 = 0.0, C0 = 0.0;  ///< the fitted theta_ext_hat(0) = [B, K, C]
+  bool K_fitted = false;                 ///< false: all q0_j equal, K0 is the prior's
+  std::vector<double> hold;              ///< offset_j = K0 q0_j + C0 (N m)
+  /// The target's net torque at t = 0 with the prior instead: hold_j - (K_p q0_j + C_p) (N m), and the
+  /// acceleration it gives the target, imbalance_j / M_jj(q0) (rad/s^2).
+  std::vector<double> prior_imbalance, prior_accel;
+};
+
 
 struct JointGains {
   double M_jj = 0.0, M_jj_min = 0.0;  ///< M_jj(q0), and its smallest value along the nominal motion
@@ -61,5 +77,10 @@ constexpr double kRk4Bound = 2.785;
 
 /// Runs the procedure. theta: the model's true parameters.
 Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, const Environment& env);
+
+/// Rule 7 for the configuration q0, the true environment and the prior [B_p, K_p, C_p] (the config's
+/// estimator.theta0); gains: compute()'s joints (for M_jj(q0)).
+Start start(const JointVec& q0, const Environment& env, double B_p, double K_p, double C_p,
+            const std::vector<JointGains>& gains);
 
 }  // namespace teleop::gains

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
       for (int j = 0; j < n; ++j)
         d.q0(j) = std::isfinite(c->q_min(j)) && std::isfinite(c->q_max(j)) ? 0.5 * (c->q_min(j) + c->q_max(j)) : 0.0;
     }
-    const gains::Environment env{cfg.environment.B, cfg.environment.K, 1.0 / cfg.run.rate_hz};
+    const gains::Environment env{cfg.environment.B, cfg.environment.K, 1.0 / cfg.run.rate_hz, cfg.environment.C};
     const gains::Result r = gains::compute(model, theta, d, env);
     std::printf("arm: n = %d, P = %d, P_b = %d; design: pole %g 1/s, tau_v %g s, disturbance %g N m, amplitude %g rad, "
                 "period %g s, gamma scale %g, RMS floor %g\n",
@@ -76,6 +76,17 @@ int main(int argc, char** argv) {
                   g.stiff ? "STIFF" : "ok",
                   g.kd_limited ? "  (K_d chatter-limited: disturbance bound at this rate 3/5 K_d)" : "");
     }
+    const auto& p = cfg.estimator.theta0;
+    const gains::Start st = gains::start(d.q0, env, p[0], p[1], p[2], r.joints);
+    std::printf("start (rule 7): estimator.theta0 = [%.6g, %.6g, %.6g] (the slave's torque at rest at q0 fitted%s; B "
+                "keeps the config's prior)\n",
+                st.B0, st.K0, st.C0, st.K_fitted ? "" : ", K kept: all q0 equal");
+    std::printf("  human.offset (hold at q0):");
+    for (double h : st.hold) std::printf(" %.6g", h);
+    std::printf("\n  with the config's theta0 [%g, %g, %g] instead, the target's net torque at t = 0 (N m) / acceleration (rad/s^2):",
+                p[0], p[1], p[2]);
+    for (std::size_t j = 0; j < st.hold.size(); ++j) std::printf(" %.3g/%.3g", st.prior_imbalance[j], st.prior_accel[j]);
+    std::printf("\n");
     if (r.env_scale < 1.0)
       std::printf("environment stiff for RK4 at this rate: use B <= %.4g, K <= %.4g (scale %.4f) or a higher rate\n",
                   r.env_scale * env.B, r.env_scale * env.K, r.env_scale);
