@@ -10,6 +10,7 @@
 #include "teleop/delay/delay_process.hpp"
 #include "teleop/delay/receiver.hpp"
 #include "teleop/control/options.hpp"
+#include "teleop/plant/plant_params.hpp"
 #include "teleop/types.hpp"
 
 namespace teleop {
@@ -32,30 +33,6 @@ struct ArmConfig {  // (4.3): point masses at the link ends
   JointList damping{2.0, 2.0};  ///< linear: B_m = B_s = 2 I (6.9), N m s/rad
   std::string urdf_path;         ///< urdf: the arm's URDF (relative to the config file's folder; absolute after loading)
   std::string base_link, tip_link;  ///< urdf: the chain from base_link down to tip_link (urdf_chain.hpp)
-};
-
-struct DisturbanceConfig {  // Delta(t) = amplitude * sin(2 pi t / period + phase) per joint (4.4)
-  JointList amplitude{3.0, 3.0};
-  JointList period_s{1.5, 1.5};  // 3 sin(4 pi t / 3)
-  JointList phase_rad{0.0, 0.0};
-};
-
-struct HumanInputConfig {  // tau_hum (4.1)
-  enum class Kind { kSine, kSquare, kStep, kZero, kCsv };
-  Kind kind = Kind::kSine;
-  JointList amplitude{1.0, 1.0};
-  JointList period_s{20.0, 10.0};   // sine/square: sin(0.1 pi t), sin(pi t / 5)
-  JointList offset{0.0, 0.0};
-  JointList step_time_s{1.0, 1.0};  // step: amplitude from step_time on
-  std::string csv_path;              // csv: header `t,tau1..taun`, linear interpolation, held after end
-  std::vector<double> csv_t;         // filled by the loader
-  std::vector<JointList> csv_tau;
-};
-
-struct EnvironmentConfig {  // tau_ext_j = B qdot_j + K q_j + C (2.7, 4.2)
-  double B = 4.5, K = 100.0, C = -0.2;
-  bool contact_enabled = false;    // optional boundary: contact only where q_j >= q_contact_j
-  JointList q_contact{0.0, 0.0};
 };
 
 struct ProjectionConfig {  // optional box projection of an arm-parameter estimate (digest 10)

@@ -4,7 +4,6 @@
 #include <cstdint>
 
 #include "teleop/types.hpp"
-#include "teleop/config/experiment_config.hpp"
 
 namespace teleop {
 

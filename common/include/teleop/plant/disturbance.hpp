@@ -2,7 +2,7 @@
 // Modelling error and external disturbance Delta(t) = A sin(2 pi t / T + phase) per joint (4.4).
 #include <cmath>
 
-#include "teleop/config/experiment_config.hpp"
+#include "teleop/plant/plant_params.hpp"
 #include "teleop/types.hpp"
 
 namespace teleop {

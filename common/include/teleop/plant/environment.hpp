@@ -1,7 +1,7 @@
 #pragma once
 // Spring-damper environment in contact with the slave (2.7, 4.2): tau_ext_j = B qdot_j + K q_j + C,
 // optionally only where q_j >= q_contact_j (no interaction away from the foam).
-#include "teleop/config/experiment_config.hpp"
+#include "teleop/plant/plant_params.hpp"
 #include "teleop/types.hpp"
 
 namespace teleop {

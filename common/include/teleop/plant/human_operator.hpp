@@ -1,6 +1,6 @@
 #pragma once
 // Human operator torque tau_hum(t) (4.1, digest 3): sine, square, step, zero or a CSV replay.
-#include "teleop/config/experiment_config.hpp"
+#include "teleop/plant/plant_params.hpp"
 #include "teleop/types.hpp"
 
 namespace teleop {

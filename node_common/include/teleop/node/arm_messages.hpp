@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 
+#include "teleop/config/experiment_config.hpp"  // kArmJoints
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/runtime/sample_check.hpp"
 #include "teleop_msgs.h"
