@@ -54,6 +54,28 @@ TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
   EXPECT_NEAR(gains::compute(arm, th, d, gains::Environment{}).adapt_step, gains::kAdaptStep, 1e-9);
 }
 
+// The coupled switching step: at rest (amplitude 0) it is dt |M^-1(q0)| K_d, and never below the
+// per-joint estimate dt K_d,j / M_jj of rule 3, as (M^-1)_jj >= 1 / M_jj for any SPD M.
+TEST(ArmGains, CoupledSwitchingStepIsAtLeastThePerJointOne) {
+  const ArmModel arm = ArmModel::two_link();
+  const ParamVec th = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+  gains::Design d;
+  d.q0 = JointVec::Zero(2);
+  d.q0(1) = 0.3;
+  d.amplitude = 0.0;
+  const gains::Environment env{4.5, 100.0, 1e-3};
+  const gains::Result r = gains::compute(arm, th, d, env);
+  ArmData data(arm);
+  const Eigen::Matrix2d M = inertia(arm, data, d.q0, th);
+  const Eigen::Matrix2d Mi = M.inverse();
+  for (int j = 0; j < 2; ++j) {
+    const double direct = env.dt * (std::abs(Mi(j, 0)) * r.joints[0].Kd + std::abs(Mi(j, 1)) * r.joints[1].Kd);
+    EXPECT_NEAR(r.joints[j].switch_step, direct, 1e-12);
+    EXPECT_GE(r.joints[j].switch_step, env.dt * r.joints[j].Kd / M(j, j));
+    EXPECT_EQ(r.joints[j].switch_coupled, direct > gains::kChatter);
+  }
+}
+
 // Rule 7: the fitted theta_ext_hat(0) predicts the slave's measured torque at rest at q0 on every
 // joint (so the estimator starts with no error, (3.41) with eps_j = 0), the hold equals that torque,
 // and the prior's imbalance is the hold minus the prior's prediction; with all q0_j equal only C is

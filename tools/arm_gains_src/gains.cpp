@@ -80,6 +80,16 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
     g.lambda_dt = largest_root(g.M_jj_min, env.B, env.K) * env.dt;
     g.stiff = g.lambda_dt > kRk4Bound;
   }
+  // The coupled velocity step of the switching terms, dt |M^-1| K_d, along the nominal motion.
+  JointVec Kd(n);
+  for (int j = 0; j < n; ++j) Kd(j) = r.joints[j].Kd;
+  for (int k = 0; k < d.samples; ++k) {
+    const Nominal s(d, n, k);
+    const Eigen::MatrixXd Minv = Eigen::MatrixXd(inertia(model, data, s.q, theta)).inverse();
+    const Eigen::VectorXd step = env.dt * Minv.cwiseAbs() * Eigen::VectorXd(Kd);
+    for (int j = 0; j < n; ++j) r.joints[j].switch_step = std::max(r.joints[j].switch_step, step(j));
+  }
+  for (JointGains& g : r.joints) g.switch_coupled = g.switch_step > kChatter * (1.0 + 1e-9);
   // |lambda| grows monotonically with s for M s^2 + s B p + s K: bisect the largest passing s.
   auto passes = [&](double s) {
     for (const JointGains& g : r.joints)

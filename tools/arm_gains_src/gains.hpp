@@ -49,6 +49,11 @@ struct JointGains {
   double B_over_M = 0.0, omega_K = 0.0;  ///< B / M_jj_min (1/s), sqrt(K / M_jj_min) (rad/s)
   double Kd_max = 0.0;                ///< kChatter M_jj_min / dt: the sgn term's velocity step per tick bound
   bool kd_limited = false;            ///< 5/3 of the disturbance bound was above Kd_max (Kd = Kd_max)
+  /// The switching terms' velocity step on this joint per tick with the coupling of the joints,
+  /// dt (|M^-1| K_d)_j, largest along the nominal motion (rad/s): rule 3 bounds it with M_jj only,
+  /// which understates it where M^-1 couples the joints (the Panda's roll joints 1, 3, 5, 7 near q = 0).
+  double switch_step = 0.0;
+  bool switch_coupled = false;        ///< switch_step above kChatter
   double lambda_dt = 0.0;             ///< largest |eigenvalue| dt of M s^2 + B s + K
   bool stiff = false;                 ///< lambda_dt above the RK4 bound
 };

@@ -87,6 +87,10 @@ int main(int argc, char** argv) {
                 p[0], p[1], p[2]);
     for (std::size_t j = 0; j < st.hold.size(); ++j) std::printf(" %.3g/%.3g", st.prior_imbalance[j], st.prior_accel[j]);
     std::printf("\n");
+    std::printf("switching step with the coupling, dt (|M^-1| K_d)_j along the motion (rad/s; rule 3 wants <= %g):",
+                gains::kChatter);
+    for (const auto& g : r.joints) std::printf(" %.3g%s", g.switch_step, g.switch_coupled ? "!" : "");
+    std::printf("\n");
     if (r.env_scale < 1.0)
       std::printf("environment stiff for RK4 at this rate: use B <= %.4g, K <= %.4g (scale %.4f) or a higher rate\n",
                   r.env_scale * env.B, r.env_scale * env.K, r.env_scale);
