@@ -15,12 +15,20 @@
 namespace teleop {
 namespace {
 
-TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
-  const ArmModel arm = ArmModel::two_link();
-  const ParamVec th = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+// The thesis's arm (4.3) and a design at q0 = [0, q2].
+const ArmModel kTwoLink = ArmModel::two_link();
+const ParamVec kTwoLinkTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+gains::Design two_link_design(double q2) {
   gains::Design d;
   d.q0 = JointVec::Zero(2);
-  d.q0(1) = 0.7;
+  d.q0(1) = q2;
+  return d;
+}
+
+TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
+  const ArmModel& arm = kTwoLink;
+  const ParamVec& th = kTwoLinkTheta;
+  gains::Design d = two_link_design(0.7);
   d.tau_v = 0.5;
   d.disturbance = 3.0;
   const gains::Result r = gains::compute(arm, th, d, gains::Environment{4.5, 100.0, 1e-3});
@@ -57,11 +65,9 @@ TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
 // The coupled switching step: at rest (amplitude 0) it is dt |M^-1(q0)| K_d, and never below the
 // per-joint estimate dt K_d,j / M_jj of rule 3, as (M^-1)_jj >= 1 / M_jj for any SPD M.
 TEST(ArmGains, CoupledSwitchingStepIsAtLeastThePerJointOne) {
-  const ArmModel arm = ArmModel::two_link();
-  const ParamVec th = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
-  gains::Design d;
-  d.q0 = JointVec::Zero(2);
-  d.q0(1) = 0.3;
+  const ArmModel& arm = kTwoLink;
+  const ParamVec& th = kTwoLinkTheta;
+  gains::Design d = two_link_design(0.3);
   d.amplitude = 0.0;
   const gains::Environment env{4.5, 100.0, 1e-3};
   const gains::Result r = gains::compute(arm, th, d, env);
@@ -81,12 +87,10 @@ TEST(ArmGains, CoupledSwitchingStepIsAtLeastThePerJointOne) {
 // and the prior's imbalance is the hold minus the prior's prediction; with all q0_j equal only C is
 // identifiable and K keeps the prior.
 TEST(ArmGains, StartFitPredictsTheRestTorqueAndHoldsTheTarget) {
-  const ArmModel arm = ArmModel::two_link();
-  const ParamVec th = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
-  gains::Design d;
-  d.q0 = JointVec::Zero(2);
+  const ArmModel& arm = kTwoLink;
+  const ParamVec& th = kTwoLinkTheta;
+  gains::Design d = two_link_design(-0.3);
   d.q0(0) = 0.1;
-  d.q0(1) = -0.3;
   const gains::Environment env{4.5, 100.0, 1e-3, -0.2};
   const gains::Result r = gains::compute(arm, th, d, env);
   const gains::Start s = gains::start(d.q0, env, 2.0, 50.0, 0.0, r.joints);
