@@ -1,9 +1,10 @@
 # Two Franka Emika Panda arms (models/panda.urdf, 7 joints) in Case 1's setting (§4.5): a sine
 # operator input on every joint, the thesis's foam on every joint, random delays of 0-2 s.
-# Gains, operator amplitudes and the environment check: the procedure of docs/arms/panda.md,
-# printed by `tools/arm_gains config/panda_sine.yaml --q0 0,0,0,-0.3,0,0.05,0 --tau-v 0.1
-# --disturbance 1 --amplitude 0.05 --period 20 --gamma-scale 0.11`. Needs the n-sized config
-# and system code (issue 8, coren / confign). Every key is listed; see config/README.md.
+# Gains, operator amplitudes, the environment check and the start (estimator.theta0, human.offset:
+# rule 7): the procedure of docs/arms/panda.md, printed by `tools/arm_gains config/panda_sine.yaml
+# --q0 0,0,0,-0.3,0,0.05,0 --tau-v 0.1 --disturbance 1 --amplitude 0.05 --period 20
+# --gamma-scale 0.11`. Runs 60 s with no fault (tests/sim/test_sim_panda.cpp: 30 s with stated
+# bounds). Every key is listed; see config/README.md.
 # Equation numbers are the thesis's; "digest Cn" are the project's resolutions of the
 # thesis's contradictions (shared/spec/thesis-digest.md).
 
