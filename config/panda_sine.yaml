@@ -32,8 +32,8 @@ arm:                        # master and slave: the same Panda (models/README.md
   base_link: panda_link0
   tip_link: panda_link8     # the flange, without the hand
 
-disturbance:                # Delta = D_j sin(4 pi t / 3): the design's bound 1 N m, below it where K_d is chatter-limited (docs/arms/panda.md)
-  amplitude: [1, 1, 1, 1, 1, 0.9522, 0.147]   # N m: 3/5 of K_d (the thesis's 3 : 5), at most 1
+disturbance:                # Delta = D_j sin(4 pi t / 3): the design's bound 1 N m, below it where K_d is chatter-limited (rules 3a, 3b of docs/arms/panda.md)
+  amplitude: [0.5382, 0.981, 0.4002, 0.9336, 0.3534, 0.8742, 0.0726]   # N m: 3/5 of K_d (the thesis's 3 : 5), at most 1
   period_s: 1.5             # s (4.4)
   phase_rad: 0.0            # rad
 
@@ -80,7 +80,7 @@ target:                     # target impedance M_d qddot_d + C_d qdot_d = tau_hu
 master:                     # adaptive robust controller (3.1)-(3.17)
   K1: 1.0                   # position pole 1/s (arm_gains; the thesis's K_m1 = 1)
   K2: [2.0128, 27.2043, 1.6394, 5.9150, 0.3411, 0.3175, 0.0491]   # M_jj(q0) / 0.1 s (arm_gains)
-  Kd: [1.667, 1.667, 1.667, 1.667, 1.667, 1.587, 0.245]   # 5/3 of the disturbance bound 1 N m (4.4), chatter-limited on the wrist (arm_gains)
+  Kd: [0.897, 1.635, 0.667, 1.556, 0.589, 1.457, 0.121]   # 5/3 of the disturbance bound 1 N m (4.4), chatter-limited per joint (rule 3a: 6, 7) and with the joints' coupling (rule 3b: all) (arm_gains)
   gamma: [28.47, 0.008011, 28.47, 28.47, 28.47, 28.47, 0.008021, 6.324, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004386, 3.178, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004397, 0.08466, 0.04583, 28.47, 28.47, 28.47, 28.47, 28.47, 0.00285, 28.47, 28.47, 28.47, 28.47, 28.47, 0.002847, 0.05218, 0.04283, 28.47, 28.47, 28.47, 28.47, 28.47, 28.47]   # per base parameter (P_b = 43), arm_gains
   theta_hat0: null          # null: start from the true base parameters theta_b
   adaptive_law: resolved    # theta_hat_dot = +Gamma Y^T delta (digest C3); "printed" = (3.17), diverges
@@ -96,7 +96,7 @@ master:                     # adaptive robust controller (3.1)-(3.17)
 slave:                      # adaptive robust controller (3.21)-(3.28)
   K1: 1.0                   # as the master (arm_gains)
   K2: [2.0128, 27.2043, 1.6394, 5.9150, 0.3411, 0.3175, 0.0491]   # as the master
-  Kd: [1.667, 1.667, 1.667, 1.667, 1.667, 1.587, 0.245]   # as the master
+  Kd: [0.897, 1.635, 0.667, 1.556, 0.589, 1.457, 0.121]   # as the master
   gamma: [28.47, 0.008011, 28.47, 28.47, 28.47, 28.47, 0.008021, 6.324, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004386, 3.178, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004397, 0.08466, 0.04583, 28.47, 28.47, 28.47, 28.47, 28.47, 0.00285, 28.47, 28.47, 28.47, 28.47, 28.47, 0.002847, 0.05218, 0.04283, 28.47, 28.47, 28.47, 28.47, 28.47, 28.47]   # as the master: the update bound leaves no room for the thesis's 60 : 40
   theta_hat0: null          # null: the true base parameters
   adaptive_law: resolved    # digest C3, as on the master side

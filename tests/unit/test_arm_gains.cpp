@@ -62,13 +62,16 @@ TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
   EXPECT_NEAR(gains::compute(arm, th, d, gains::Environment{}).adapt_step, gains::kAdaptStep, 1e-9);
 }
 
-// The coupled switching step: at rest (amplitude 0) it is dt |M^-1(q0)| K_d, and never below the
-// per-joint estimate dt K_d,j / M_jj of rule 3, as (M^-1)_jj >= 1 / M_jj for any SPD M.
-TEST(ArmGains, CoupledSwitchingStepIsAtLeastThePerJointOne) {
+// The coupled switching step (rule 3b): at rest (amplitude 0) it is dt |M^-1(q0)| K_d for the final
+// K_d, never below the per-joint dt K_d,j / M_jj of rule 3a ((M^-1)_jj >= 1 / M_jj for any SPD M),
+// and never above kChatterCoupled. The thesis's arm keeps its K_d = 5; on the Panda the rule lowers
+// K_d only as far as needed (a row ends at the bound) and never raises it.
+TEST(ArmGains, CoupledSwitchingStepIsBoundedAndAtLeastThePerJointOne) {
   const ArmModel& arm = kTwoLink;
   const ParamVec& th = kTwoLinkTheta;
   gains::Design d = two_link_design(0.3);
   d.amplitude = 0.0;
+  d.disturbance = 3.0;
   const gains::Environment env{4.5, 100.0, 1e-3};
   const gains::Result r = gains::compute(arm, th, d, env);
   ArmData data(arm);
@@ -78,8 +81,26 @@ TEST(ArmGains, CoupledSwitchingStepIsAtLeastThePerJointOne) {
     const double direct = env.dt * (std::abs(Mi(j, 0)) * r.joints[0].Kd + std::abs(Mi(j, 1)) * r.joints[1].Kd);
     EXPECT_NEAR(r.joints[j].switch_step, direct, 1e-12);
     EXPECT_GE(r.joints[j].switch_step, env.dt * r.joints[j].Kd / M(j, j));
-    EXPECT_EQ(r.joints[j].switch_coupled, direct > gains::kChatter);
+    EXPECT_LE(r.joints[j].switch_step, gains::kChatterCoupled * (1 + 1e-9));
+    EXPECT_NEAR(r.joints[j].Kd, 5.0, 1e-12);  // the thesis's K_d passes both bounds
+    EXPECT_FALSE(r.joints[j].kd_coupled);
   }
+  gains::Design p;
+  p.q0 = JointVec::Zero(7);
+  p.q0(3) = -0.3;
+  p.disturbance = 1.0;
+  p.amplitude = 0.05;
+  const gains::Result pr = gains::compute(ArmModel::chain(chain_test::panda()), chain_test::panda().pi, p, env);
+  double largest = 0.0;
+  bool lowered = false;
+  for (const auto& j : pr.joints) {
+    EXPECT_LE(j.switch_step, gains::kChatterCoupled * (1 + 1e-9));
+    EXPECT_LE(j.Kd, 5.0 / 3.0 * p.disturbance + 1e-12);
+    largest = std::max(largest, j.switch_step);
+    lowered = lowered || j.kd_coupled;
+  }
+  EXPECT_TRUE(lowered);  // near q = 0 the Panda's joints 1, 3, 5, 7 couple strongly
+  EXPECT_NEAR(largest, gains::kChatterCoupled, 1e-6 * gains::kChatterCoupled);
 }
 
 // Rule 7: the fitted theta_ext_hat(0) predicts the slave's measured torque at rest at q0 on every

@@ -80,16 +80,35 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
     g.lambda_dt = largest_root(g.M_jj_min, env.B, env.K) * env.dt;
     g.stiff = g.lambda_dt > kRk4Bound;
   }
-  // The coupled velocity step of the switching terms, dt |M^-1| K_d, along the nominal motion.
-  JointVec Kd(n);
-  for (int j = 0; j < n; ++j) Kd(j) = r.joints[j].Kd;
+  // Rule 3b: the coupled velocity step dt W K_d, W = the largest |M^-1| along the nominal motion.
+  // While a joint's step is above kChatterCoupled, each such row takes its excess off the joints in
+  // proportion to their share of that row's step (K_d only decreases; the steps reach the bound).
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
   for (int k = 0; k < d.samples; ++k) {
     const Nominal s(d, n, k);
-    const Eigen::MatrixXd Minv = Eigen::MatrixXd(inertia(model, data, s.q, theta)).inverse();
-    const Eigen::VectorXd step = env.dt * Minv.cwiseAbs() * Eigen::VectorXd(Kd);
-    for (int j = 0; j < n; ++j) r.joints[j].switch_step = std::max(r.joints[j].switch_step, step(j));
+    W = W.cwiseMax(Eigen::MatrixXd(inertia(model, data, s.q, theta)).inverse().cwiseAbs());
   }
-  for (JointGains& g : r.joints) g.switch_coupled = g.switch_step > kChatter * (1.0 + 1e-9);
+  Eigen::VectorXd Kd(n);
+  for (int j = 0; j < n; ++j) Kd(j) = r.joints[j].Kd;
+  const Eigen::VectorXd Kd_3a = Kd;
+  for (int it = 0; it < 100000; ++it) {
+    const Eigen::VectorXd step = env.dt * W * Kd;
+    if (step.maxCoeff() <= kChatterCoupled * (1.0 + 1e-9)) break;
+    Eigen::VectorXd f = Eigen::VectorXd::Ones(n);
+    for (int i = 0; i < n; ++i) {
+      if (step(i) <= kChatterCoupled) continue;
+      for (int j = 0; j < n; ++j)
+        f(j) = std::min(f(j), 1.0 - env.dt * W(i, j) * Kd(j) / step(i) * (1.0 - kChatterCoupled / step(i)));
+    }
+    Kd = Kd.cwiseProduct(f);
+  }
+  const Eigen::VectorXd step = env.dt * W * Kd;
+  for (int j = 0; j < n; ++j) {
+    JointGains& g = r.joints[j];
+    g.kd_coupled = Kd(j) < Kd_3a(j) * (1.0 - 1e-12);
+    g.Kd = Kd(j);
+    g.switch_step = step(j);
+  }
   // |lambda| grows monotonically with s for M s^2 + s B p + s K: bisect the largest passing s.
   auto passes = [&](double s) {
     for (const JointGains& g : r.joints)

@@ -50,10 +50,11 @@ struct JointGains {
   double Kd_max = 0.0;                ///< kChatter M_jj_min / dt: the sgn term's velocity step per tick bound
   bool kd_limited = false;            ///< 5/3 of the disturbance bound was above Kd_max (Kd = Kd_max)
   /// The switching terms' velocity step on this joint per tick with the coupling of the joints,
-  /// dt (|M^-1| K_d)_j, largest along the nominal motion (rad/s): rule 3 bounds it with M_jj only,
-  /// which understates it where M^-1 couples the joints (the Panda's roll joints 1, 3, 5, 7 near q = 0).
+  /// dt (W K_d)_j with W the largest |M^-1| along the nominal motion (rad/s), for the final K_d:
+  /// rule 3a bounds it with M_jj only, which understates it where M^-1 couples the joints (the
+  /// Panda's joints 1, 3, 5, 7 near q = 0); rule 3b bounds it by kChatterCoupled.
   double switch_step = 0.0;
-  bool switch_coupled = false;        ///< switch_step above kChatter
+  bool kd_coupled = false;            ///< rule 3b lowered K_d below rule 3a's
   double lambda_dt = 0.0;             ///< largest |eigenvalue| dt of M s^2 + B s + K
   bool stiff = false;                 ///< lambda_dt above the RK4 bound
 };
@@ -73,6 +74,10 @@ struct Result {
 /// Stated bound on the velocity step K_d dt / M_jj of the switching term per tick (rad/s): a
 /// larger one chatters (the wrist of the Panda at 1 kHz).
 constexpr double kChatter = 0.05;
+
+/// Stated bound on the coupled step dt (|M^-1| K_d)_j (rad/s), rule 3b: the thesis's arm at its
+/// K_d = 5 at 1 kHz has 0.07 on joint 2 (q = 0) and tracks to the 1e-3 rad ripple (digest 10).
+constexpr double kChatterCoupled = 0.08;
 
 /// Stated bound on adapt_step (a tenth of the explicit Euler update's stability limit, 2).
 constexpr double kAdaptStep = 0.1;

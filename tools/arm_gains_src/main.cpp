@@ -74,7 +74,9 @@ int main(int argc, char** argv) {
       std::printf("%5d %8.4f %10.5f %10.5f %6.3f %9.4f %7.3f %11.4f %9.2f %9.2f %10.4f %s%s\n", j + 1, d.q0(j), g.M_jj,
                   g.M_jj_min, g.K1, g.K2, g.Kd, g.operator_amplitude, g.B_over_M, g.omega_K, g.lambda_dt,
                   g.stiff ? "STIFF" : "ok",
-                  g.kd_limited ? "  (K_d chatter-limited: disturbance bound at this rate 3/5 K_d)" : "");
+                  g.kd_limited   ? "  (K_d chatter-limited, rule 3a)"
+                  : g.kd_coupled ? "  (K_d lowered by the coupling, rule 3b)"
+                                 : "");
     }
     const auto& p = cfg.estimator.theta0;
     const gains::Start st = gains::start(d.q0, env, p[0], p[1], p[2], r.joints);
@@ -87,10 +89,13 @@ int main(int argc, char** argv) {
                 p[0], p[1], p[2]);
     for (std::size_t j = 0; j < st.hold.size(); ++j) std::printf(" %.3g/%.3g", st.prior_imbalance[j], st.prior_accel[j]);
     std::printf("\n");
-    std::printf("switching step with the coupling, dt (|M^-1| K_d)_j along the motion (rad/s; rule 3 wants <= %g):",
-                gains::kChatter);
-    for (const auto& g : r.joints) std::printf(" %.3g%s", g.switch_step, g.switch_coupled ? "!" : "");
-    std::printf("\n");
+    std::printf("switching step with the coupling, dt (|M^-1| K_d)_j along the motion (rad/s; rule 3b: <= %g):",
+                gains::kChatterCoupled);
+    for (const auto& g : r.joints) std::printf(" %.3g", g.switch_step);
+    std::printf("\nK_d lowered by the coupling (rule 3b) on joints:");
+    for (std::size_t j = 0; j < r.joints.size(); ++j)
+      if (r.joints[j].kd_coupled) std::printf(" %zu", j + 1);
+    std::printf("  (the disturbance these K_d cover: 3/5 K_d)\n");
     if (r.env_scale < 1.0)
       std::printf("environment stiff for RK4 at this rate: use B <= %.4g, K <= %.4g (scale %.4f) or a higher rate\n",
                   r.env_scale * env.B, r.env_scale * env.K, r.env_scale);
