@@ -103,6 +103,24 @@ TEST(ArmGains, CoupledSwitchingStepIsBoundedAndAtLeastThePerJointOne) {
   EXPECT_NEAR(largest, gains::kChatterCoupled, 1e-6 * gains::kChatterCoupled);
 }
 
+// Rule 8: at rest (amplitude 0) the budget is |K q0_j + C| + K_d,j + |G_j(q0)|, and the motion only adds.
+TEST(ArmGains, TorqueBudgetIsTheFoamTheSwitchingTermAndTheWeight) {
+  gains::Design d = two_link_design(0.4);
+  d.q0(0) = -0.2;
+  d.amplitude = 0.0;
+  const gains::Environment env{4.5, 100.0, 1e-3, -0.2};
+  const gains::Result r = gains::compute(kTwoLink, kTwoLinkTheta, d, env);
+  const std::vector<double> rest = gains::torque_budget(kTwoLink, kTwoLinkTheta, d, env, r.joints);
+  ArmData data(kTwoLink);
+  const JointVec G = gravity(kTwoLink, data, d.q0, kTwoLinkTheta);
+  d.amplitude = 0.05;
+  const std::vector<double> moving = gains::torque_budget(kTwoLink, kTwoLinkTheta, d, env, r.joints);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(rest[j], std::abs(env.K * d.q0(j) + env.C) + r.joints[j].Kd + std::abs(G(j)), 1e-12);
+    EXPECT_GE(moving[j], rest[j]);
+  }
+}
+
 // Rule 7: the fitted theta_ext_hat(0) predicts the slave's measured torque at rest at q0 on every
 // joint (so the estimator starts with no error, (3.41) with eps_j = 0), the hold equals that torque,
 // and the prior's imbalance is the hold minus the prior's prediction; with all q0_j equal only C is

@@ -143,4 +143,18 @@ Start start(const JointVec& q0, const Environment& env, double B_p, double K_p, 
   return s;
 }
 
+std::vector<double> torque_budget(const ArmModel& model, const ParamVec& theta, const Design& d,
+                                  const Environment& env, const std::vector<JointGains>& gains) {
+  const int n = model.joints();
+  ArmData data(model);
+  std::vector<double> need(n, 0.0);
+  for (int k = 0; k < d.samples; ++k) {
+    const Nominal s(d, n, k);
+    const JointVec& G = gravity(model, data, s.q, theta);
+    for (int j = 0; j < n; ++j)
+      need[j] = std::max(need[j], std::abs(env.K * s.q(j) + env.B * s.qd(j) + env.C) + gains[j].Kd + std::abs(G(j)));
+  }
+  return need;
+}
+
 }  // namespace teleop::gains

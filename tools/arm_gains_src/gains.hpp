@@ -93,4 +93,10 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
 Start start(const JointVec& q0, const Environment& env, double B_p, double K_p, double C_p,
             const std::vector<JointGains>& gains);
 
+/// Rule 8, the slave's torque budget: the largest |K q_j + B qdot_j + C| + K_d,j + |G_j(q)| along the
+/// nominal motion (N m): the foam the slave holds (2.7), its switching term and its weight. Compare
+/// with safety.slave.tau_max; above it the slave saturates by design. gains: compute()'s joints.
+std::vector<double> torque_budget(const ArmModel& model, const ParamVec& theta, const Design& d,
+                                  const Environment& env, const std::vector<JointGains>& gains);
+
 }  // namespace teleop::gains

@@ -96,6 +96,13 @@ int main(int argc, char** argv) {
     for (std::size_t j = 0; j < r.joints.size(); ++j)
       if (r.joints[j].kd_coupled) std::printf(" %zu", j + 1);
     std::printf("  (the disturbance these K_d cover: 3/5 K_d)\n");
+    const std::vector<double> need = gains::torque_budget(model, theta, d, env, r.joints);
+    std::printf("slave torque budget (rule 8), max |K q + B qdot + C| + K_d + |G| along the motion / safety.slave.tau_max (N m):");
+    for (int j = 0; j < n; ++j) {
+      const double cap = j < static_cast<int>(cfg.safety.slave.tau_max.size()) ? cfg.safety.slave.tau_max[j] : 0.0;
+      std::printf(" %.3g/%.3g%s", need[j], cap, need[j] > cap ? "!" : "");
+    }
+    std::printf("\n");
     if (r.env_scale < 1.0)
       std::printf("environment stiff for RK4 at this rate: use B <= %.4g, K <= %.4g (scale %.4f) or a higher rate\n",
                   r.env_scale * env.B, r.env_scale * env.K, r.env_scale);
