@@ -1,9 +1,10 @@
 # Two Franka Emika Panda arms (models/panda.urdf, 7 joints) in Case 1's setting (§4.5): a sine
 # operator input on every joint, the thesis's foam on every joint, random delays of 0-2 s.
-# Gains, operator amplitudes and the environment check: the procedure of docs/arms/panda.md,
-# printed by `tools/arm_gains config/panda_sine.yaml --q0 0,0,0,-0.3,0,0.05,0 --tau-v 0.1
-# --disturbance 1 --amplitude 0.05 --period 20 --gamma-scale 0.11`. Needs the n-sized config
-# and system code (issue 8, coren / confign). Every key is listed; see config/README.md.
+# Gains, operator amplitudes, the environment check and the start (estimator.theta0, human.offset:
+# rule 7): the procedure of docs/arms/panda.md, printed by `tools/arm_gains config/panda_sine.yaml
+# --q0 0,0,0,-0.3,0,0.05,0 --tau-v 0.1 --disturbance 1 --amplitude 0.05 --period 20
+# --gamma-scale 0.11`. Runs 60 s with no fault (tests/sim/test_sim_panda.cpp: 30 s with stated
+# bounds). Every key is listed; see config/README.md.
 # Equation numbers are the thesis's; "digest Cn" are the project's resolutions of the
 # thesis's contradictions (shared/spec/thesis-digest.md).
 
@@ -31,8 +32,8 @@ arm:                        # master and slave: the same Panda (models/README.md
   base_link: panda_link0
   tip_link: panda_link8     # the flange, without the hand
 
-disturbance:                # Delta = D_j sin(4 pi t / 3): the design's bound 1 N m, below it where K_d is chatter-limited (docs/arms/panda.md)
-  amplitude: [1, 1, 1, 1, 1, 0.9522, 0.147]   # N m: 3/5 of K_d (the thesis's 3 : 5), at most 1
+disturbance:                # Delta = D_j sin(4 pi t / 3): the design's bound 1 N m, below it where K_d is chatter-limited (rules 3a, 3b of docs/arms/panda.md)
+  amplitude: [0.5382, 0.981, 0.4002, 0.9336, 0.3534, 0.8742, 0.0726]   # N m: 3/5 of K_d (the thesis's 3 : 5), at most 1
   period_s: 1.5             # s (4.4)
   phase_rad: 0.0            # rad
 
@@ -40,7 +41,7 @@ human:                      # tau_hum = offset + amplitude sin(2 pi t / 20 s) pe
   kind: sine
   amplitude: [4.9995, 4.9871, 4.9997, 4.9976, 5.0003, 5.0003, 5.0005]   # N m: 0.05 rad of target motion against the foam (arm_gains)
   period_s: 20.0            # s: the design's period
-  offset: [-0.2, -0.2, -0.2, -30.2, -0.2, 4.8, -0.2]   # N m: K q0 + C holds the target at q0 against the foam
+  offset: [-0.2, -0.2, -0.2, -30.2, -0.2, 4.8, -0.2]   # N m: K_hat0 q0 + C_hat0, the torque the master displays at q0 at t = 0: holds the target at rest (arm_gains rule 7)
   step_time_s: 1.0          # s: used only by kind step
   csv_path: ""              # used only by kind csv
 
@@ -79,7 +80,7 @@ target:                     # target impedance M_d qddot_d + C_d qdot_d = tau_hu
 master:                     # adaptive robust controller (3.1)-(3.17)
   K1: 1.0                   # position pole 1/s (arm_gains; the thesis's K_m1 = 1)
   K2: [2.0128, 27.2043, 1.6394, 5.9150, 0.3411, 0.3175, 0.0491]   # M_jj(q0) / 0.1 s (arm_gains)
-  Kd: [1.667, 1.667, 1.667, 1.667, 1.667, 1.587, 0.245]   # 5/3 of the disturbance bound 1 N m (4.4), chatter-limited on the wrist (arm_gains)
+  Kd: [0.897, 1.635, 0.667, 1.556, 0.589, 1.457, 0.121]   # 5/3 of the disturbance bound 1 N m (4.4), chatter-limited per joint (rule 3a: 6, 7) and with the joints' coupling (rule 3b: all) (arm_gains)
   gamma: [28.47, 0.008011, 28.47, 28.47, 28.47, 28.47, 0.008021, 6.324, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004386, 3.178, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004397, 0.08466, 0.04583, 28.47, 28.47, 28.47, 28.47, 28.47, 0.00285, 28.47, 28.47, 28.47, 28.47, 28.47, 0.002847, 0.05218, 0.04283, 28.47, 28.47, 28.47, 28.47, 28.47, 28.47]   # per base parameter (P_b = 43), arm_gains
   theta_hat0: null          # null: start from the true base parameters theta_b
   adaptive_law: resolved    # theta_hat_dot = +Gamma Y^T delta (digest C3); "printed" = (3.17), diverges
@@ -95,7 +96,7 @@ master:                     # adaptive robust controller (3.1)-(3.17)
 slave:                      # adaptive robust controller (3.21)-(3.28)
   K1: 1.0                   # as the master (arm_gains)
   K2: [2.0128, 27.2043, 1.6394, 5.9150, 0.3411, 0.3175, 0.0491]   # as the master
-  Kd: [1.667, 1.667, 1.667, 1.667, 1.667, 1.587, 0.245]   # as the master
+  Kd: [0.897, 1.635, 0.667, 1.556, 0.589, 1.457, 0.121]   # as the master
   gamma: [28.47, 0.008011, 28.47, 28.47, 28.47, 28.47, 0.008021, 6.324, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004386, 3.178, 28.47, 28.47, 28.47, 28.47, 28.47, 0.004397, 0.08466, 0.04583, 28.47, 28.47, 28.47, 28.47, 28.47, 0.00285, 28.47, 28.47, 28.47, 28.47, 28.47, 0.002847, 0.05218, 0.04283, 28.47, 28.47, 28.47, 28.47, 28.47, 28.47]   # as the master: the update bound leaves no room for the thesis's 60 : 40
   theta_hat0: null          # null: the true base parameters
   adaptive_law: resolved    # digest C3, as on the master side
@@ -114,7 +115,7 @@ estimator:                  # environment estimator (3.38)-(3.44), values of 4.4
   alpha: 0.1                # normalisation (4.4)
   beta_max: 5000            # covariance bound (4.4)
   gamma0: 100               # Gamma_ext(0) = 100 I (4.4)
-  theta0: [2.0, 50.0, 0.0]  # theta_ext_hat(0) = [B, K, C], Case 1 (4.4)
+  theta0: [2.0, 100.0, -0.2]  # [B, K, C]: K, C fitted to the slave's torque at rest at q0, B the prior of Case 1 (4.4) (arm_gains rule 7, docs/arms/panda.md)
   min: [0.0, 0.0, -10.0]    # [B, K, C] lower bounds (digest C5; printed [-10]*3 excludes K = 100)
   max: [20.0, 200.0, 10.0]  # [B, K, C] upper bounds (digest C5)
   sign: resolved            # s = -sum Y eps / (1 + alpha Y^T Gamma Y) (digest C4); "printed" drops the minus

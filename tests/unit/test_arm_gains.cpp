@@ -15,12 +15,20 @@
 namespace teleop {
 namespace {
 
-TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
-  const ArmModel arm = ArmModel::two_link();
-  const ParamVec th = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+// The thesis's arm (4.3) and a design at q0 = [0, q2].
+const ArmModel kTwoLink = ArmModel::two_link();
+const ParamVec kTwoLinkTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+gains::Design two_link_design(double q2) {
   gains::Design d;
   d.q0 = JointVec::Zero(2);
-  d.q0(1) = 0.7;
+  d.q0(1) = q2;
+  return d;
+}
+
+TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
+  const ArmModel& arm = kTwoLink;
+  const ParamVec& th = kTwoLinkTheta;
+  gains::Design d = two_link_design(0.7);
   d.tau_v = 0.5;
   d.disturbance = 3.0;
   const gains::Result r = gains::compute(arm, th, d, gains::Environment{4.5, 100.0, 1e-3});
@@ -52,6 +60,94 @@ TEST(ArmGains, NumbersFollowFromTheModelAsStated) {
   // The update bound is linear in the scale: the recommended scale puts it at kAdaptStep.
   d.gamma_scale = r.gamma_scale_for_bound;
   EXPECT_NEAR(gains::compute(arm, th, d, gains::Environment{}).adapt_step, gains::kAdaptStep, 1e-9);
+}
+
+// The coupled switching step (rule 3b): at rest (amplitude 0) it is dt |M^-1(q0)| K_d for the final
+// K_d, never below the per-joint dt K_d,j / M_jj of rule 3a ((M^-1)_jj >= 1 / M_jj for any SPD M),
+// and never above kChatterCoupled. The thesis's arm keeps its K_d = 5; on the Panda the rule lowers
+// K_d only as far as needed (a row ends at the bound) and never raises it.
+TEST(ArmGains, CoupledSwitchingStepIsBoundedAndAtLeastThePerJointOne) {
+  const ArmModel& arm = kTwoLink;
+  const ParamVec& th = kTwoLinkTheta;
+  gains::Design d = two_link_design(0.3);
+  d.amplitude = 0.0;
+  d.disturbance = 3.0;
+  const gains::Environment env{4.5, 100.0, 1e-3};
+  const gains::Result r = gains::compute(arm, th, d, env);
+  ArmData data(arm);
+  const Eigen::Matrix2d M = inertia(arm, data, d.q0, th);
+  const Eigen::Matrix2d Mi = M.inverse();
+  for (int j = 0; j < 2; ++j) {
+    const double direct = env.dt * (std::abs(Mi(j, 0)) * r.joints[0].Kd + std::abs(Mi(j, 1)) * r.joints[1].Kd);
+    EXPECT_NEAR(r.joints[j].switch_step, direct, 1e-12);
+    EXPECT_GE(r.joints[j].switch_step, env.dt * r.joints[j].Kd / M(j, j));
+    EXPECT_LE(r.joints[j].switch_step, gains::kChatterCoupled * (1 + 1e-9));
+    EXPECT_NEAR(r.joints[j].Kd, 5.0, 1e-12);  // the thesis's K_d passes both bounds
+    EXPECT_FALSE(r.joints[j].kd_coupled);
+  }
+  gains::Design p;
+  p.q0 = JointVec::Zero(7);
+  p.q0(3) = -0.3;
+  p.disturbance = 1.0;
+  p.amplitude = 0.05;
+  const gains::Result pr = gains::compute(ArmModel::chain(chain_test::panda()), chain_test::panda().pi, p, env);
+  double largest = 0.0;
+  bool lowered = false;
+  for (const auto& j : pr.joints) {
+    EXPECT_LE(j.switch_step, gains::kChatterCoupled * (1 + 1e-9));
+    EXPECT_LE(j.Kd, 5.0 / 3.0 * p.disturbance + 1e-12);
+    largest = std::max(largest, j.switch_step);
+    lowered = lowered || j.kd_coupled;
+  }
+  EXPECT_TRUE(lowered);  // near q = 0 the Panda's joints 1, 3, 5, 7 couple strongly
+  EXPECT_NEAR(largest, gains::kChatterCoupled, 1e-6 * gains::kChatterCoupled);
+}
+
+// Rule 8: at rest (amplitude 0) the budget is |K q0_j + C| + K_d,j + |G_j(q0)|, and the motion only adds.
+TEST(ArmGains, TorqueBudgetIsTheFoamTheSwitchingTermAndTheWeight) {
+  gains::Design d = two_link_design(0.4);
+  d.q0(0) = -0.2;
+  d.amplitude = 0.0;
+  const gains::Environment env{4.5, 100.0, 1e-3, -0.2};
+  const gains::Result r = gains::compute(kTwoLink, kTwoLinkTheta, d, env);
+  const std::vector<double> rest = gains::torque_budget(kTwoLink, kTwoLinkTheta, d, env, r.joints);
+  ArmData data(kTwoLink);
+  const JointVec G = gravity(kTwoLink, data, d.q0, kTwoLinkTheta);
+  d.amplitude = 0.05;
+  const std::vector<double> moving = gains::torque_budget(kTwoLink, kTwoLinkTheta, d, env, r.joints);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(rest[j], std::abs(env.K * d.q0(j) + env.C) + r.joints[j].Kd + std::abs(G(j)), 1e-12);
+    EXPECT_GE(moving[j], rest[j]);
+  }
+}
+
+// Rule 7: the fitted theta_ext_hat(0) predicts the slave's measured torque at rest at q0 on every
+// joint (so the estimator starts with no error, (3.41) with eps_j = 0), the hold equals that torque,
+// and the prior's imbalance is the hold minus the prior's prediction; with all q0_j equal only C is
+// identifiable and K keeps the prior.
+TEST(ArmGains, StartFitPredictsTheRestTorqueAndHoldsTheTarget) {
+  const ArmModel& arm = kTwoLink;
+  const ParamVec& th = kTwoLinkTheta;
+  gains::Design d = two_link_design(-0.3);
+  d.q0(0) = 0.1;
+  const gains::Environment env{4.5, 100.0, 1e-3, -0.2};
+  const gains::Result r = gains::compute(arm, th, d, env);
+  const gains::Start s = gains::start(d.q0, env, 2.0, 50.0, 0.0, r.joints);
+  EXPECT_TRUE(s.K_fitted);
+  EXPECT_EQ(s.B0, 2.0);  // unobservable at rest: the prior
+  for (int j = 0; j < 2; ++j) {
+    const double measured = env.K * d.q0(j) + env.C;  // tau_ext_j at rest (2.7)
+    EXPECT_NEAR(s.K0 * d.q0(j) + s.C0 - measured, 0.0, 1e-12);
+    EXPECT_NEAR(s.hold[j], measured, 1e-12);
+    EXPECT_NEAR(s.prior_imbalance[j], measured - 50.0 * d.q0(j), 1e-12);
+    EXPECT_NEAR(s.prior_accel[j] * r.joints[j].M_jj, s.prior_imbalance[j], 1e-12);
+  }
+  d.q0 = JointVec::Constant(2, 0.2);  // K q0 + C is one number: K stays the prior, C absorbs the rest
+  const gains::Start e = gains::start(d.q0, env, 2.0, 50.0, 0.0, gains::compute(arm, th, d, env).joints);
+  EXPECT_FALSE(e.K_fitted);
+  EXPECT_EQ(e.K0, 50.0);
+  EXPECT_NEAR(e.K0 * 0.2 + e.C0, env.K * 0.2 + env.C, 1e-12);
+  EXPECT_NEAR(e.prior_imbalance[0], env.K * 0.2 + env.C - 50.0 * 0.2, 1e-12);
 }
 
 TEST(ArmGains, PandaGainsTrackTheNominalMotionUnderTheDesignDisturbance) {

@@ -80,6 +80,35 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
     g.lambda_dt = largest_root(g.M_jj_min, env.B, env.K) * env.dt;
     g.stiff = g.lambda_dt > kRk4Bound;
   }
+  // Rule 3b: the coupled velocity step dt W K_d, W = the largest |M^-1| along the nominal motion.
+  // While a joint's step is above kChatterCoupled, each such row takes its excess off the joints in
+  // proportion to their share of that row's step (K_d only decreases; the steps reach the bound).
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < d.samples; ++k) {
+    const Nominal s(d, n, k);
+    W = W.cwiseMax(Eigen::MatrixXd(inertia(model, data, s.q, theta)).inverse().cwiseAbs());
+  }
+  Eigen::VectorXd Kd(n);
+  for (int j = 0; j < n; ++j) Kd(j) = r.joints[j].Kd;
+  const Eigen::VectorXd Kd_3a = Kd;
+  for (int it = 0; it < 100000; ++it) {
+    const Eigen::VectorXd step = env.dt * W * Kd;
+    if (step.maxCoeff() <= kChatterCoupled * (1.0 + 1e-9)) break;
+    Eigen::VectorXd f = Eigen::VectorXd::Ones(n);
+    for (int i = 0; i < n; ++i) {
+      if (step(i) <= kChatterCoupled) continue;
+      for (int j = 0; j < n; ++j)
+        f(j) = std::min(f(j), 1.0 - env.dt * W(i, j) * Kd(j) / step(i) * (1.0 - kChatterCoupled / step(i)));
+    }
+    Kd = Kd.cwiseProduct(f);
+  }
+  const Eigen::VectorXd step = env.dt * W * Kd;
+  for (int j = 0; j < n; ++j) {
+    JointGains& g = r.joints[j];
+    g.kd_coupled = Kd(j) < Kd_3a(j) * (1.0 - 1e-12);
+    g.Kd = Kd(j);
+    g.switch_step = step(j);
+  }
   // |lambda| grows monotonically with s for M s^2 + s B p + s K: bisect the largest passing s.
   auto passes = [&](double s) {
     for (const JointGains& g : r.joints)
@@ -92,6 +121,40 @@ Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, co
     r.env_scale = lo;
   }
   return r;
+}
+
+Start start(const JointVec& q0, const Environment& env, double B_p, double K_p, double C_p,
+            const std::vector<JointGains>& gains) {
+  const int n = static_cast<int>(q0.size());
+  Start s;
+  s.B0 = B_p;
+  // Normal equations of min sum_j (K q0_j + C - tau_j)^2, tau_j = K_true q0_j + C_true (3.41 at rest).
+  const Eigen::ArrayXd q = q0.array();
+  const double mean = q.mean(), var = (q - mean).square().sum();
+  const Eigen::ArrayXd tau = env.K * q + env.C;
+  s.K_fitted = var > 1e-12 * std::max(1.0, q.square().sum());
+  s.K0 = s.K_fitted ? ((q - mean) * (tau - tau.mean())).sum() / var : K_p;
+  s.C0 = (tau - s.K0 * q).mean();
+  for (int j = 0; j < n; ++j) {
+    s.hold.push_back(s.K0 * q0(j) + s.C0);
+    s.prior_imbalance.push_back(s.hold[j] - (K_p * q0(j) + C_p));
+    s.prior_accel.push_back(s.prior_imbalance[j] / gains[j].M_jj);
+  }
+  return s;
+}
+
+std::vector<double> torque_budget(const ArmModel& model, const ParamVec& theta, const Design& d,
+                                  const Environment& env, const std::vector<JointGains>& gains) {
+  const int n = model.joints();
+  ArmData data(model);
+  std::vector<double> need(n, 0.0);
+  for (int k = 0; k < d.samples; ++k) {
+    const Nominal s(d, n, k);
+    const JointVec& G = gravity(model, data, s.q, theta);
+    for (int j = 0; j < n; ++j)
+      need[j] = std::max(need[j], std::abs(env.K * s.q(j) + env.B * s.qd(j) + env.C) + gains[j].Kd + std::abs(G(j)));
+  }
+  return need;
 }
 
 }  // namespace teleop::gains

@@ -24,7 +24,23 @@ struct Design {
 struct Environment {
   double B = 4.5, K = 100.0;
   double dt = 1e-3;         ///< RK4 step (1 / run.rate_hz)
+  double C = -0.2;          ///< N m (4.2): only the start (rule 7) uses it
 };
+
+/// The start (rule 7): both arms at rest at q0, the slave on the foam. The estimator's theta_ext_hat(0)
+/// is the least-squares fit of the slave's measured tau_ext_j(q0) = K q0_j + C over the joints with the
+/// regressor [qdot_j, q_j, 1] = [0, q0_j, 1] (3.41): K and C where the q0_j differ, C alone where they
+/// are all equal (K keeps the prior), B keeps the prior (unobservable at rest). The operator's hold
+/// torque is the torque the master then displays at q0: it holds the target at rest at t = 0.
+struct Start {
+  double B0 = 0.0, K0 = 0.0, C0 = 0.0;  ///< the fitted theta_ext_hat(0) = [B, K, C]
+  bool K_fitted = false;                 ///< false: all q0_j equal, K0 is the prior's
+  std::vector<double> hold;              ///< offset_j = K0 q0_j + C0 (N m)
+  /// The target's net torque at t = 0 with the prior instead: hold_j - (K_p q0_j + C_p) (N m), and the
+  /// acceleration it gives the target, imbalance_j / M_jj(q0) (rad/s^2).
+  std::vector<double> prior_imbalance, prior_accel;
+};
+
 
 struct JointGains {
   double M_jj = 0.0, M_jj_min = 0.0;  ///< M_jj(q0), and its smallest value along the nominal motion
@@ -33,6 +49,12 @@ struct JointGains {
   double B_over_M = 0.0, omega_K = 0.0;  ///< B / M_jj_min (1/s), sqrt(K / M_jj_min) (rad/s)
   double Kd_max = 0.0;                ///< kChatter M_jj_min / dt: the sgn term's velocity step per tick bound
   bool kd_limited = false;            ///< 5/3 of the disturbance bound was above Kd_max (Kd = Kd_max)
+  /// The switching terms' velocity step on this joint per tick with the coupling of the joints,
+  /// dt (W K_d)_j with W the largest |M^-1| along the nominal motion (rad/s), for the final K_d:
+  /// rule 3a bounds it with M_jj only, which understates it where M^-1 couples the joints (the
+  /// Panda's joints 1, 3, 5, 7 near q = 0); rule 3b bounds it by kChatterCoupled.
+  double switch_step = 0.0;
+  bool kd_coupled = false;            ///< rule 3b lowered K_d below rule 3a's
   double lambda_dt = 0.0;             ///< largest |eigenvalue| dt of M s^2 + B s + K
   bool stiff = false;                 ///< lambda_dt above the RK4 bound
 };
@@ -53,6 +75,10 @@ struct Result {
 /// larger one chatters (the wrist of the Panda at 1 kHz).
 constexpr double kChatter = 0.05;
 
+/// Stated bound on the coupled step dt (|M^-1| K_d)_j (rad/s), rule 3b: the thesis's arm at its
+/// K_d = 5 at 1 kHz has 0.07 on joint 2 (q = 0) and tracks to the 1e-3 rad ripple (digest 10).
+constexpr double kChatterCoupled = 0.08;
+
 /// Stated bound on adapt_step (a tenth of the explicit Euler update's stability limit, 2).
 constexpr double kAdaptStep = 0.1;
 
@@ -61,5 +87,16 @@ constexpr double kRk4Bound = 2.785;
 
 /// Runs the procedure. theta: the model's true parameters.
 Result compute(const ArmModel& model, const ParamVec& theta, const Design& d, const Environment& env);
+
+/// Rule 7 for the configuration q0, the true environment and the prior [B_p, K_p, C_p] (the config's
+/// estimator.theta0); gains: compute()'s joints (for M_jj(q0)).
+Start start(const JointVec& q0, const Environment& env, double B_p, double K_p, double C_p,
+            const std::vector<JointGains>& gains);
+
+/// Rule 8, the slave's torque budget: the largest |K q_j + B qdot_j + C| + K_d,j + |G_j(q)| along the
+/// nominal motion (N m): the foam the slave holds (2.7), its switching term and its weight. Compare
+/// with safety.slave.tau_max; above it the slave saturates by design. gains: compute()'s joints.
+std::vector<double> torque_budget(const ArmModel& model, const ParamVec& theta, const Design& d,
+                                  const Environment& env, const std::vector<JointGains>& gains);
 
 }  // namespace teleop::gains
