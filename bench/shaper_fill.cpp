@@ -94,8 +94,8 @@ int main(int argc, char** argv) {
     nlohmann::json out = {{"rate_hz", cfg.run.rate_hz}, {"rss_start_kb", rss_kb()}};
     teleop::node::with_links(cfg.controller.type, [&](auto links) {
       using L = decltype(links);
-      out["fwd"] = fill("fwd", cfg.channel.forward, cfg.run.rate_hz, static_cast<std::uint32_t>(L::Forward::kValues), keep);
-      out["bwd"] = fill("bwd", cfg.channel.backward, cfg.run.rate_hz, static_cast<std::uint32_t>(L::Backward::kValues), keep);
+      out["fwd"] = fill("fwd", cfg.channel.forward, cfg.run.rate_hz, L::Forward::width(teleop::node::wire_joints(cfg)), keep);
+      out["bwd"] = fill("bwd", cfg.channel.backward, cfg.run.rate_hz, L::Backward::width(teleop::node::wire_joints(cfg)), keep);
     });
     out["rss_end_kb"] = rss_kb();
     out["vm_hwm_kb"] = rss_kb("VmHWM:");

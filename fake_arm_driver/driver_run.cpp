@@ -36,6 +36,7 @@
 #include "teleop/node/plausibility.hpp"
 #include "teleop/node/secure_participant.hpp"
 #include "teleop/node/topics.hpp"
+#include "teleop/node/value_names.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/runtime/cpu_usage.hpp"
@@ -115,7 +116,10 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
   const auto steps = static_cast<std::uint64_t>(std::llround(cfg.run.duration_s * cfg.run.rate_hz));
   auto arm = opt.side == "master" ? SimulatedArm::make_master(cfg) : SimulatedArm::make_slave(cfg);
 
-  runtime::Inbox<kArmJoints> inbox(4096);
+  const int n = node::wire_joints(cfg);  // the plant is the config's arm model: commands of n torques
+  runtime::Inbox inbox(4096, static_cast<std::uint32_t>(n));
+  std::vector<double> rx_values(static_cast<std::size_t>(n), 0.0);  // the listener's unpack buffer
+  const node::ValueNames command_names = node::arm_command_names(n);
   std::atomic<double> refused_t{std::numeric_limits<double>::quiet_NaN()};  // arrival of the newest refused command
   std::vector<SafeEntry> entries;
   entries.reserve(kMaxEntries);
@@ -133,21 +137,24 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
         participant, node::arm_topic_name(cfg.dds.topic_prefix, opt.side, node::kArmCommand), teleop_msgs_ArmCommand_desc);
     dds::Writer<teleop_msgs_ArmStateMsg> state_writer(participant, state_topic, node::arm_state_writer_qos());
     // Commands: one node writer, seq order, |tau| <= safety.<side>.tau_max (plausibility.hpp).
-    runtime::SampleGate<kArmJoints> gate(inbox, node::arm_command_bounds(cfg, opt.side), clock, command_topic.name(),
-                                         node::kArmCommandNames, [](const std::string& line) {
+    runtime::SampleGate gate(inbox, node::arm_command_bounds(cfg, opt.side), clock, command_topic.name(),
+                             command_names.data(), [](const std::string& line) {
                                            std::fprintf(stderr, "%s: %s\n", kName, line.c_str());
                                          });
     dds::Reader<teleop_msgs_ArmCommand> command_reader(
         participant, command_topic, node::arm_command_reader_qos(),
         [&](const teleop_msgs_ArmCommand& m, const dds_sample_info_t& si) {
           const std::int64_t now_rt = runtime::realtime_ns();
-          runtime::Arrival<kArmJoints> a;
-          const auto fault = node::unpack_arm_command(m, now_rt, limits, a.values);
+          runtime::FaultDetail d;
+          const auto fault = node::unpack_arm_command(m, n, now_rt, limits, rx_values.data(), d);
+          runtime::Arrival a;
           a.t_exp = m.t_exp;
           a.t_send = clock.t_of_realtime(m.source_stamp_ns);
           a.t_arrival = clock.now();
           a.seq = m.seq;
-          const auto f = gate.receive(fault, si.publication_handle, a);
+          a.width = static_cast<std::uint32_t>(n);
+          a.values = rx_values.data();
+          const auto f = gate.receive(fault, si.publication_handle, a, d);
           // A refused command of the node (anything but another writer's) means the safe action.
           if (f != runtime::SampleFault::kNone && f != runtime::SampleFault::kForeignWriter)
             refused_t.store(a.t_arrival, std::memory_order_release);
@@ -174,8 +181,8 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
         std::fprintf(stderr, "%s: SCHED_FIFO priority %d not granted; running with normal priority\n", kName,
                      opt.rt_priority);
     }
-    LatestSampleReceiver<node::ArmCommandValues> latest(ReceiverPolicy::kNewestByStamp);
-    auto offer = [&](const runtime::Arrival<kArmJoints>& a) { latest.offer(a.t_exp, a.values); };
+    LatestSampleReceiver<JointVec> latest(ReceiverPolicy::kNewestByStamp);
+    auto offer = [&](const runtime::Arrival& a) { latest.offer(a.t_exp, Eigen::Map<const JointVec>(a.values, n)); };
     auto has_command_of = [&](double t) {
       return (latest.has_value() && latest.stamp() >= t - 0.25 * dt) ||
              refused_t.load(std::memory_order_acquire) >= t - 0.25 * dt;  // refused: no point waiting
@@ -207,12 +214,12 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
         break;
       }
       tick_offset.add_ns(runtime::monotonic_ns() - t_k_ns);
-      Vec<kArmJoints> tau = Vec<kArmJoints>::Zero();
+      JointVec tau = JointVec::Zero(n);
       const double command_t = latest.has_value() ? latest.stamp() : kNaN;
       using Reason = node::CommandDeadline::Reason;
       const Reason why = watch.decide(t, command_t, refused_t.load(std::memory_order_acquire));
       if (why == Reason::kNone) {
-        tau << latest.value()[0], latest.value()[1];
+        tau = latest.value();
         const double age = t - latest.stamp();
         c.command_age.add(age);
         if (age > 0.25 * dt) ++c.older;

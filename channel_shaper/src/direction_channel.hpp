@@ -54,7 +54,7 @@ struct DirectionParams {
   DelayProcessConfig process;
   std::uint64_t delay_seed = 0, loss_seed = 0;
   double rate_hz = 1000.0;   ///< expected sample rate, sizes the buffers
-  std::uint32_t width = 1;   ///< joints (count) per sample: more is malformed
+  std::uint32_t width = 1;   ///< joints (count) per sample, the arm's n (Traits::count_for): more is malformed
   std::int64_t start_ns = 0; ///< CLOCK_REALTIME ns of t = 0
 };
 
@@ -87,7 +87,7 @@ class DirectionChannel {
                                   std::to_string(Traits::kMaxCount) + "]");
     auto process = make_delay_process(prm.process, prm.delay_seed);
     stats_.max_delay_s = process->max_delay();
-    stats_.memory = HeldSampleMemory::plan(prm.rate_hz, stats_.max_delay_s, static_cast<std::uint32_t>(Traits::kValues));
+    stats_.memory = HeldSampleMemory::plan(prm.rate_hz, stats_.max_delay_s, Traits::width(static_cast<int>(prm.width)));
     stats_.capacity = stats_.memory.capacity;
     HeldSamples held = allocate_held_samples(stats_.memory, std::move(process),  // refused now, not part-way
                                              make_loss_model(prm.process, prm.loss_seed), to_string(prm.dir),
@@ -224,7 +224,7 @@ class DirectionChannel {
         pool_->t_exp(slot) = m.t_exp;
         pool_->flags(slot) = Traits::flags(m);
         pool_->count(slot) = static_cast<std::uint8_t>(n);
-        Traits::get(m, pool_->values(slot));
+        Traits::get(m, static_cast<int>(prm_.width), pool_->values(slot));
         const std::optional<double> prev_due = line_->next_due();
         const bool line_was_empty = line_->in_flight() == 0;
         double requested = 0.0;
@@ -275,7 +275,7 @@ class DirectionChannel {
     const std::uint32_t s = e.payload;
     out = Msg{};
     node::set_header(out, e.seq, pool_->stamp(s), pool_->t_exp(s), pool_->flags(s));
-    Traits::put(pool_->values(s), pool_->count(s), out);
+    Traits::put(pool_->values(s), static_cast<int>(prm_.width), pool_->count(s), out);
     const double t_release = exp_time(realtime_ns(), prm_.start_ns);
     if (writer_.write(out, pool_->stamp(s)) != DDS_RETCODE_OK) ++stats_.write_errors;
     if (pool_->flags(s) & teleop_msgs_FLAG_END_OF_STREAM) {  // a marker: counted apart, not in delays.csv

@@ -78,7 +78,7 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
   fwd.delay_seed = derive_seed(cfg.run.seed, SeedStream::kForwardDelay);
   fwd.loss_seed = derive_seed(cfg.run.seed, SeedStream::kForwardLoss);
   fwd.rate_hz = cfg.run.rate_hz;
-  fwd.width = Fwd::kMaxCount;
+  fwd.width = Fwd::count_for(node::wire_joints(cfg));  // the arm model's n (EnvEstimate: 3)
   fwd.start_ns = start_ns;
   DirectionParams bwd = fwd;
   bwd.dir = Direction::kBackward;
@@ -87,7 +87,7 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
   bwd.process = cfg.channel.backward;
   bwd.delay_seed = derive_seed(cfg.run.seed, SeedStream::kBackwardDelay);
   bwd.loss_seed = derive_seed(cfg.run.seed, SeedStream::kBackwardLoss);
-  bwd.width = Bwd::kMaxCount;
+  bwd.width = Bwd::count_for(node::wire_joints(cfg));
 
   DirectionStats fwd_stats, bwd_stats;
   nlohmann::ordered_json release_json;

@@ -2,23 +2,36 @@
 
 namespace teleop::node {
 
-runtime::SampleFault unpack_arm_state(const teleop_msgs_ArmStateMsg& m, std::int64_t arrival_realtime_ns,
-                                      const runtime::SampleLimits& limits, ArmStateValues& out) {
-  if (m.n_joints != static_cast<std::uint32_t>(kArmJoints)) return runtime::SampleFault::kCount;
-  for (int j = 0; j < kArmJoints; ++j) {
-    out[static_cast<std::size_t>(j)] = m.q[j];
-    out[static_cast<std::size_t>(kArmJoints + j)] = m.qdot[j];
-    out[static_cast<std::size_t>(2 * kArmJoints + j)] = m.tau_ext[j];
-  }
-  return runtime::check_sample(kArmStateValues, kArmStateValues, out.data(), m.source_stamp_ns, m.t_exp,
-                               arrival_realtime_ns, limits);
+namespace {
+
+/// n_joints must be the arm's n (and within the arrays): else wrong_count, with both in `d`.
+bool count_ok(std::uint32_t n_joints, int n, runtime::FaultDetail& d) {
+  if (n_joints == static_cast<std::uint32_t>(n) && n <= teleop_msgs_MAX_JOINTS) return true;
+  d.id = n_joints;
+  d.ref_id = static_cast<std::uint64_t>(n);
+  return false;
 }
 
-runtime::SampleFault unpack_arm_command(const teleop_msgs_ArmCommand& m, std::int64_t arrival_realtime_ns,
-                                        const runtime::SampleLimits& limits, ArmCommandValues& out) {
-  for (int j = 0; j < kArmJoints; ++j) out[static_cast<std::size_t>(j)] = m.tau[j];  // also when refused: for the log
-  return runtime::check_sample(m.n_joints, kArmJoints, m.tau, m.source_stamp_ns, m.t_exp, arrival_realtime_ns,
-                               limits);
+}  // namespace
+
+runtime::SampleFault unpack_arm_state(const teleop_msgs_ArmStateMsg& m, int n, std::int64_t arrival_realtime_ns,
+                                      const runtime::SampleLimits& limits, double* out, runtime::FaultDetail& d) {
+  for (int j = 0; j < n; ++j) {  // also when refused: for the log
+    out[j] = m.q[j];
+    out[n + j] = m.qdot[j];
+    out[2 * n + j] = m.tau_ext[j];
+  }
+  if (!count_ok(m.n_joints, n, d)) return runtime::SampleFault::kCount;
+  const auto w = static_cast<std::uint32_t>(arm_state_width(n));
+  return runtime::check_sample(w, w, out, m.source_stamp_ns, m.t_exp, arrival_realtime_ns, limits);
+}
+
+runtime::SampleFault unpack_arm_command(const teleop_msgs_ArmCommand& m, int n, std::int64_t arrival_realtime_ns,
+                                        const runtime::SampleLimits& limits, double* out, runtime::FaultDetail& d) {
+  for (int j = 0; j < n; ++j) out[j] = m.tau[j];  // also when refused: for the log
+  if (!count_ok(m.n_joints, n, d)) return runtime::SampleFault::kCount;
+  const auto w = static_cast<std::uint32_t>(n);
+  return runtime::check_sample(w, w, out, m.source_stamp_ns, m.t_exp, arrival_realtime_ns, limits);
 }
 
 void fill_arm_state(teleop_msgs_ArmStateMsg& m, std::uint64_t seq, std::int64_t stamp_ns, double t,
@@ -27,8 +40,9 @@ void fill_arm_state(teleop_msgs_ArmStateMsg& m, std::uint64_t seq, std::int64_t 
   m.seq = seq;
   m.source_stamp_ns = stamp_ns;
   m.t_exp = t;
-  m.n_joints = kArmJoints;
-  for (int j = 0; j < kArmJoints; ++j) {
+  const int n = static_cast<int>(s.q.size());
+  m.n_joints = static_cast<std::uint32_t>(n);
+  for (int j = 0; j < n && j < teleop_msgs_MAX_JOINTS; ++j) {
     m.q[j] = s.q(j);
     m.qdot[j] = s.qdot(j);
     m.tau_ext[j] = s.tau_interaction(j);

@@ -25,28 +25,34 @@ DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const Experiment
       command_topic_(participant, command_topic_name_, teleop_msgs_ArmCommand_desc),
       command_writer_(participant, command_topic_, arm_command_writer_qos()),
       command_pub_(command_writer_, 256),
-      inbox_(4096),
-      gate_(inbox_, arm_state_bounds(cfg, side), clock, state_topic_name_, kArmStateNames, std::move(drop_sink)),
+      n_(arm_joint_count(cfg.arm)),
+      rx_values_(static_cast<std::size_t>(arm_state_width(n_)), 0.0),
+      names_(arm_state_names(n_)),
+      inbox_(4096, static_cast<std::uint32_t>(arm_state_width(n_))),
+      gate_(inbox_, arm_state_bounds(cfg, side), clock, state_topic_name_, names_.data(), std::move(drop_sink)),
       latest_(ReceiverPolicy::kNewestByStamp),
       deadline_periods_(cfg.safety.driver_deadline_periods) {
   limits_.allow_before_start = true;
   if (side != "master" && side != "slave")
     throw std::invalid_argument("DdsArmDriver: side must be 'master' or 'slave', got '" + side + "'");
   const ArmControllerConfig& c = slave_ ? static_cast<const ArmControllerConfig&>(cfg.slave) : cfg.master;
-  initial_ = ArmState(kArmJoints);
+  initial_ = ArmState(n_);
   initial_.q = to_joint_vec(c.q0);
   initial_.qdot = to_joint_vec(c.qdot0);
   state_reader_.emplace(participant, state_topic_, arm_state_reader_qos(),
                         [this](const teleop_msgs_ArmStateMsg& m, const dds_sample_info_t& si) {
                           // Cyclone's receive thread: validate, stamp, queue. No lock, no allocation.
                           const std::int64_t now_rt = runtime::realtime_ns();
-                          runtime::Arrival<kArmStateValues> a;
-                          const auto fault = unpack_arm_state(m, now_rt, limits_, a.values);
+                          runtime::FaultDetail d;
+                          const auto fault = unpack_arm_state(m, n_, now_rt, limits_, rx_values_.data(), d);
+                          runtime::Arrival a;
                           a.t_exp = m.t_exp;
                           a.t_send = clock_.t_of_realtime(m.source_stamp_ns);
                           a.t_arrival = clock_.now();
                           a.seq = m.seq;
-                          gate_.receive(fault, si.publication_handle, a);
+                          a.width = static_cast<std::uint32_t>(rx_values_.size());
+                          a.values = rx_values_.data();
+                          gate_.receive(fault, si.publication_handle, a, d);
                         });
 }
 
@@ -64,7 +70,15 @@ void DdsArmDriver::begin_tick(std::uint64_t k, double t) {
   k_ = k;
   t_ = t;
   // The driver's initial state (t_exp = 0) arrives before the start, so tick 0 finds it.
-  inbox_.drain_until(t, [this](const runtime::Arrival<kArmStateValues>& a) { latest_.offer(a.t_exp, a.values); });
+  inbox_.drain_until(t, [this](const runtime::Arrival& a) {
+    JointStateValues v{JointVec(n_), JointVec(n_), JointVec(n_)};
+    for (int j = 0; j < n_; ++j) {  // q, qdot, tau_ext at j, n + j, 2n + j (arm_messages.cpp)
+      v.q(j) = a.values[j];
+      v.qdot(j) = a.values[n_ + j];
+      v.tau_ext(j) = a.values[2 * n_ + j];
+    }
+    latest_.offer(a.t_exp, v);
+  });
 }
 
 void DdsArmDriver::count_deadline(std::uint64_t periods) {
@@ -91,14 +105,12 @@ ArmState DdsArmDriver::read() {
     count_deadline(s.periods_since_update);
     return s;
   }
-  const ArmStateValues& v = latest_.value();
-  ArmState s(kArmJoints);  // the ArmState wire message's n (arm_messages.cpp)
+  const JointStateValues& v = latest_.value();
+  ArmState s(n_);
   s.t = latest_.stamp();
-  for (int j = 0; j < kArmJoints; ++j) {
-    s.q(j) = v[static_cast<std::size_t>(j)];
-    s.qdot(j) = v[static_cast<std::size_t>(kArmJoints + j)];
-    s.tau_interaction(j) = v[static_cast<std::size_t>(2 * kArmJoints + j)];
-  }
+  s.q = v.q;
+  s.qdot = v.qdot;
+  s.tau_interaction = v.tau_ext;
   if (slave_) s.in_contact = env_.in_contact(s.q);
   const double age = t_ - s.t;
   state_age_.add(age);

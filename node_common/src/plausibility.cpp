@@ -6,11 +6,20 @@
 
 namespace teleop::node {
 
-const char* const kQmNames[kArmJoints] = {"q_m[0]", "q_m[1]"};
 const char* const kThetaExtNames[kEnvParams] = {"theta_ext[0] (B)", "theta_ext[1] (K)", "theta_ext[2] (C)"};
-const char* const kArmStateNames[kArmStateValues] = {"q[0]",    "q[1]",    "qdot[0]",
-                                                     "qdot[1]", "tau_ext[0]", "tau_ext[1]"};
-const char* const kArmCommandNames[kArmJoints] = {"tau[0]", "tau[1]"};
+
+ValueNames q_m_names(int n) {
+  const char* f[] = {"q_m"};
+  return ValueNames(f, 1, n);
+}
+ValueNames arm_state_names(int n) {
+  const char* f[] = {"q", "qdot", "tau_ext"};
+  return ValueNames(f, 3, n);
+}
+ValueNames arm_command_names(int n) {
+  const char* f[] = {"tau"};
+  return ValueNames(f, 1, n);
+}
 
 const ArmLimitsConfig& arm_limits(const ExperimentConfig& cfg, const std::string& side) {
   if (side == "master") return cfg.safety.master;
@@ -39,10 +48,11 @@ ValueBound link_value_bound(const ExperimentConfig& cfg, const std::string& send
   throw std::invalid_argument("link_value_bound: unknown value kind");
 }
 
-runtime::StreamBounds<kArmJoints> q_m_bounds(const ExperimentConfig& cfg) {
+runtime::StreamBounds q_m_bounds(const ExperimentConfig& cfg) {
   const ArmLimitsConfig& m = cfg.safety.master;  // q_m is the master's position: its joint limits
-  runtime::StreamBounds<kArmJoints> b;
-  for (std::size_t j = 0; j < kArmJoints; ++j) {
+  const auto n = static_cast<std::size_t>(arm_joint_count(cfg.arm));
+  runtime::StreamBounds b(n);
+  for (std::size_t j = 0; j < n; ++j) {
     b.lo[j] = m.q_min[j];
     b.hi[j] = m.q_max[j];
     b.rate[j] = m.qdot_max[j];
@@ -52,8 +62,8 @@ runtime::StreamBounds<kArmJoints> q_m_bounds(const ExperimentConfig& cfg) {
   return b;
 }
 
-runtime::StreamBounds<kEnvParams> theta_ext_bounds(const ExperimentConfig& cfg) {
-  runtime::StreamBounds<kEnvParams> b;  // the estimator projects theta_ext_hat into this box (3.44)
+runtime::StreamBounds theta_ext_bounds(const ExperimentConfig& cfg) {
+  runtime::StreamBounds b(kEnvParams);  // the estimator projects theta_ext_hat into this box (3.44)
   for (std::size_t i = 0; i < kEnvParams; ++i) {
     b.lo[i] = cfg.estimator.min[i];
     b.hi[i] = cfg.estimator.max[i];
@@ -61,24 +71,26 @@ runtime::StreamBounds<kEnvParams> theta_ext_bounds(const ExperimentConfig& cfg) 
   return b;
 }
 
-runtime::StreamBounds<kArmStateValues> arm_state_bounds(const ExperimentConfig& cfg, const std::string& side) {
+runtime::StreamBounds arm_state_bounds(const ExperimentConfig& cfg, const std::string& side) {
   const ArmLimitsConfig& l = arm_limits(cfg, side);
-  runtime::StreamBounds<kArmStateValues> b;
-  for (std::size_t j = 0; j < kArmJoints; ++j) {
+  const auto n = static_cast<std::size_t>(arm_joint_count(cfg.arm));
+  runtime::StreamBounds b(arm_state_width(static_cast<int>(n)));
+  for (std::size_t j = 0; j < n; ++j) {  // q, qdot, tau_ext of joint j at j, n + j, 2n + j
     b.lo[j] = l.q_min[j] - kArmStateQMarginRad;
     b.hi[j] = l.q_max[j] + kArmStateQMarginRad;
-    b.lo[kArmJoints + j] = -kArmStateQdotFactor * l.qdot_max[j];
-    b.hi[kArmJoints + j] = kArmStateQdotFactor * l.qdot_max[j];
-    b.lo[2 * kArmJoints + j] = -kInteractionTauFactor * l.tau_max[j];
-    b.hi[2 * kArmJoints + j] = kInteractionTauFactor * l.tau_max[j];
+    b.lo[n + j] = -kArmStateQdotFactor * l.qdot_max[j];
+    b.hi[n + j] = kArmStateQdotFactor * l.qdot_max[j];
+    b.lo[2 * n + j] = -kInteractionTauFactor * l.tau_max[j];
+    b.hi[2 * n + j] = kInteractionTauFactor * l.tau_max[j];
   }
   return b;
 }
 
-runtime::StreamBounds<kArmJoints> arm_command_bounds(const ExperimentConfig& cfg, const std::string& side) {
+runtime::StreamBounds arm_command_bounds(const ExperimentConfig& cfg, const std::string& side) {
   const ArmLimitsConfig& l = arm_limits(cfg, side);
-  runtime::StreamBounds<kArmJoints> b;
-  for (std::size_t j = 0; j < kArmJoints; ++j) {
+  const auto n = static_cast<std::size_t>(arm_joint_count(cfg.arm));
+  runtime::StreamBounds b(n);
+  for (std::size_t j = 0; j < n; ++j) {
     b.lo[j] = -l.tau_max[j];
     b.hi[j] = l.tau_max[j];
   }

@@ -44,6 +44,9 @@ std::string describe(SampleFault f, const FaultDetail& d, const char* const* val
       std::snprintf(b, sizeof b, "%s: publication handle %llx, the stream is locked to %llx", to_string(f),
                     ull(d.id), ull(d.ref_id));
       break;
+    case SampleFault::kCount:
+      std::snprintf(b, sizeof b, "%s: %llu announced, %llu expected", to_string(f), ull(d.id), ull(d.ref_id));
+      break;
     case SampleFault::kDuplicateSeq:
       std::snprintf(b, sizeof b, "%s: seq %llu again", to_string(f), ull(d.id));
       break;

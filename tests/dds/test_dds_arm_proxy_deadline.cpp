@@ -60,7 +60,7 @@ TEST(DdsArmProxy, PeriodsSinceUpdateAndTheDeadline) {
 
   constexpr int kLastState = 40, kTicks = 80;
   std::vector<std::uint64_t> periods;
-  ArmState s(kArmJoints);
+  ArmState s(2);  // the config's default arm: the two_link
   for (int k = 0; k <= kTicks; ++k) {
     const double t = k * kDt;
     if (k <= kLastState) {  // the state of t_k, published just before t_k

@@ -1,10 +1,15 @@
-// The wire codecs of the link samples (issue 7, node_common/link_wire.hpp): every field a wire type
-// carries makes the round trip sample -> message -> sample bit for bit, and the receiver's bounds
-// (issue 6 §1, plausibility.hpp) let a value one ulp inside pass and drop one ulp outside, against
-// the sender's limits: positions (joint limits, jump), velocities (kWireQdotFactor qdot_max),
-// wave variables ((b qdot_max + tau_max)/sqrt(2b), 6.2), efforts (tau_max), energies (finite).
+// The wire codecs of the link samples (issue 7, node_common/link_wire.hpp), for the 2-link (n = 2)
+// and a 7-joint arm (n = 7): every field a wire type carries makes the round trip
+// sample -> message -> sample bit for bit, the entries past n stay zero, a message whose n_joints
+// is not the model's n (one more, one less, a 17-joint claim) is refused as wrong_count, and the
+// receiver's bounds (issue 6 §1, plausibility.hpp) let a value one ulp inside pass and drop one
+// ulp outside, against the sender's limits, for the first and the last joint: positions (joint
+// limits, jump), velocities (kWireQdotFactor qdot_max), wave variables
+// ((b qdot_max + tau_max)/sqrt(2b), 6.2), efforts (tau_max), energies (finite).
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +17,7 @@
 #include "teleop/runtime/sample_check.hpp"
 #include "teleop/runtime/stream_check.hpp"
 #include "teleop/system/master_loop_core.hpp"
+#include "teleop/system/slave_loop_core.hpp"
 
 namespace teleop::node {
 namespace {
@@ -19,123 +25,244 @@ namespace {
 using runtime::SampleFault;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-ExperimentConfig config() {
+/// Limits that differ per joint and per side (joint j's values grow with j), for an arm of n
+/// joints: the two_link for n = 2, the linear model of n joints otherwise.
+ExperimentConfig config(int n) {
   ExperimentConfig c;
-  c.safety.master.q_min = {-1.5, -2.5};
-  c.safety.master.q_max = {1.0, 2.0};
-  c.safety.master.qdot_max = {2.0, 4.0};
-  c.safety.master.tau_max = {40.0, 20.0};
-  c.safety.slave.q_min = {-0.5, -0.6};
-  c.safety.slave.q_max = {0.7, 0.8};
-  c.safety.slave.qdot_max = {1.0, 1.5};
-  c.safety.slave.tau_max = {30.0, 10.0};
+  if (n != 2) {
+    c.arm.model = ArmModelKind::kLinear;
+    c.arm.J.assign(n, 1.0);
+    c.arm.damping.assign(n, 2.0);
+  }
+  for (ArmLimitsConfig* l : {&c.safety.master, &c.safety.slave})
+    for (JointList* v : {&l->q_min, &l->q_max, &l->qdot_max, &l->tau_max}) v->resize(n);
+  c.controller.wave.b.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const double s = 1.0 + 0.25 * j;
+    c.safety.master.q_min[j] = -1.5 * s;
+    c.safety.master.q_max[j] = 1.0 * s;
+    c.safety.master.qdot_max[j] = 2.0 * s;
+    c.safety.master.tau_max[j] = 40.0 / s;
+    c.safety.slave.q_min[j] = -0.5 * s;
+    c.safety.slave.q_max[j] = 0.7 * s;
+    c.safety.slave.qdot_max[j] = 1.0 * s;
+    c.safety.slave.tau_max[j] = 30.0 / s;
+    c.controller.wave.b[j] = 2.0 * s;
+  }
   c.safety.jump_margin_rad = 0.02;
-  c.controller.wave.b = {2.0, 8.0};
   return c;
 }
 
 double up(double x) { return std::nextafter(x, kInf); }
 double down(double x) { return std::nextafter(x, -kInf); }
 
-/// A sample whose every field has its own values, so a swapped or lost field shows.
-ForwardSample forward() {
-  ForwardSample s(kArmJoints);
-  s.q << 0.125, -0.25;
-  s.qdot << 1.5, -2.75;
-  s.w << 3.0625, -4.5;
-  s.energy << 0.03125, -7.0;
+/// A sample whose every field and joint has its own value, so a swapped or lost entry shows.
+ForwardSample forward(int n) {
+  ForwardSample s(n);
+  for (int j = 0; j < n; ++j) {
+    s.q(j) = 0.125 * (j + 1);
+    s.qdot(j) = -1.5 - j;
+    s.w(j) = 3.0625 + 0.5 * j;
+    s.energy(j) = -0.03125 * (j + 2);
+  }
   return s;
 }
-BackwardSample backward() {
-  BackwardSample s(kArmJoints);
+BackwardSample backward(int n) {
+  BackwardSample s(n);
   s.theta_ext << 1.5, 72.0, -0.5;
-  s.q << 0.375, -0.0625;
-  s.qdot << -0.5, 0.875;
-  s.w << -1.25, 2.5;
-  s.effort << 9.5, -3.25;
-  s.energy << -0.015625, 4.0;
+  for (int j = 0; j < n; ++j) {
+    s.q(j) = -0.0625 * (j + 1);
+    s.qdot(j) = 0.875 + j;
+    s.w(j) = -1.25 - 0.25 * j;
+    s.effort(j) = 9.5 - 2.0 * j;
+    s.energy(j) = 4.0 + 0.5 * j;
+  }
   return s;
 }
 
-/// put -> get: what arrives, as the receiver's sample.
+/// pack -> get -> sample: what arrives, as the receiver's sample.
 template <class L>
-typename L::Sample through_wire(const typename L::Sample& s) {
+typename L::Sample through_wire(const typename L::Sample& s, int n) {
   typename L::Msg m{};
-  L::put(L::values(s).data(), L::kMaxCount, m);
-  typename L::Values v{};
-  L::get(m, v.data());
-  return L::sample(v);
+  L::pack(s, n, m);
+  std::vector<double> v(L::width(n), std::nan(""));
+  L::get(m, n, v.data());
+  return L::sample(v.data(), n);
 }
 
-TEST(LinkWire, MasterStateCarriesQQdotEnergy) {
-  const ForwardSample s = forward(), r = through_wire<MasterStateLink>(s);
+class LinkWire : public ::testing::TestWithParam<int> {
+ protected:
+  const int n = GetParam();
+};
+
+TEST_P(LinkWire, MasterStateCarriesQQdotEnergy) {
+  const ForwardSample s = forward(n), r = through_wire<MasterStateLink>(s, n);
   EXPECT_EQ(r.q, s.q);
   EXPECT_EQ(r.qdot, s.qdot);
   EXPECT_EQ(r.energy, s.energy);
-  EXPECT_EQ(r.w, ForwardSample::JVec::Zero(kArmJoints));  // not on this type (wave's)
+  EXPECT_EQ(r.w, JointVec::Zero(n));  // not on this type (wave's)
   teleop_msgs_MasterState m{};
-  MasterStateLink::put(MasterStateLink::values(s).data(), MasterStateLink::kMaxCount, m);
-  EXPECT_EQ(m.n_joints, static_cast<std::uint32_t>(kArmJoints));
-  EXPECT_EQ(m.qdot[1], -2.75);
-  EXPECT_EQ(m.energy[0], 0.03125);
+  MasterStateLink::pack(s, n, m);
+  EXPECT_EQ(m.n_joints, static_cast<std::uint32_t>(n));
+  EXPECT_EQ(m.qdot[n - 1], -1.5 - (n - 1));
+  EXPECT_EQ(m.energy[0], -0.0625);
+  for (int j = n; j < teleop_msgs_MAX_JOINTS; ++j) EXPECT_EQ(m.q[j], 0.0) << "entry " << j << " past n";
 }
 
-TEST(LinkWire, WaveVariablesCarryTheWaveAndThePosition) {
-  const ForwardSample f = forward(), rf = through_wire<WaveForwardLink>(f);
+TEST_P(LinkWire, WaveVariablesCarryTheWaveAndThePosition) {
+  const ForwardSample f = forward(n), rf = through_wire<WaveForwardLink>(f, n);
   EXPECT_EQ(rf.w, f.w);
   EXPECT_EQ(rf.q, f.q);
-  EXPECT_EQ(rf.qdot, ForwardSample::JVec::Zero(kArmJoints));
-  const BackwardSample b = backward(), rb = through_wire<WaveBackwardLink>(b);
+  EXPECT_EQ(rf.qdot, JointVec::Zero(n));
+  const BackwardSample b = backward(n), rb = through_wire<WaveBackwardLink>(b, n);
   EXPECT_EQ(rb.w, b.w);
   EXPECT_EQ(rb.q, b.q);
-  EXPECT_EQ(rb.effort, BackwardSample::JVec::Zero(kArmJoints));
+  EXPECT_EQ(rb.effort, JointVec::Zero(n));
   EXPECT_EQ(rb.theta_ext, EnvVec::Zero());
 }
 
-TEST(LinkWire, SlaveStateCarriesQQdotEffortEnergy) {
-  const BackwardSample s = backward(), r = through_wire<SlaveStateLink>(s);
+TEST_P(LinkWire, SlaveStateCarriesQQdotEffortEnergy) {
+  const BackwardSample s = backward(n), r = through_wire<SlaveStateLink>(s, n);
   EXPECT_EQ(r.q, s.q);
   EXPECT_EQ(r.qdot, s.qdot);
   EXPECT_EQ(r.effort, s.effort);
   EXPECT_EQ(r.energy, s.energy);
-  EXPECT_EQ(r.w, BackwardSample::JVec::Zero(kArmJoints));
+  EXPECT_EQ(r.w, JointVec::Zero(n));
 }
 
-TEST(LinkWire, EnvEstimateCarriesThetaExt) {
-  const BackwardSample s = backward(), r = through_wire<EnvEstimateLink>(s);
+TEST_P(LinkWire, EnvEstimateCarriesThetaExtForAnyN) {
+  const BackwardSample s = backward(n), r = through_wire<EnvEstimateLink>(s, n);
   EXPECT_EQ(r.theta_ext, s.theta_ext);
-  EXPECT_EQ(r.q, BackwardSample::JVec::Zero(kArmJoints));
+  EXPECT_EQ(r.q, JointVec::Zero(n));
+  EXPECT_EQ(EnvEstimateLink::width(n), 3u);
 }
 
-TEST(LinkWire, ArcForwardPathUnchangedQmIsTheFirstValues) {
-  // arc's slave reads q_m where it always was: values 0 and 1, named q_m[j].
-  EXPECT_STREQ(MasterStateLink::kNames[0], "q_m[0]");
-  EXPECT_STREQ(MasterStateLink::kNames[1], "q_m[1]");
-  const auto v = MasterStateLink::values(forward());
-  EXPECT_EQ(v[0], 0.125);
-  EXPECT_EQ(v[1], -0.25);
+TEST_P(LinkWire, FlatValuesAreFieldByFieldAndNamedPerJoint) {
+  // value f * n + j is field f of joint j: arc's slave reads q_m as the first n values.
+  teleop_msgs_MasterState m{};
+  MasterStateLink::pack(forward(n), n, m);
+  std::vector<double> v(MasterStateLink::width(n));
+  ASSERT_EQ(v.size(), static_cast<std::size_t>(3 * n));
+  MasterStateLink::get(m, n, v.data());
+  EXPECT_EQ(v[n - 1], 0.125 * n);            // q_m[n-1]
+  EXPECT_EQ(v[n], -1.5);                     // qdot_m[0]
+  EXPECT_EQ(v[2 * n + n - 1], -0.03125 * (n + 1));  // E_m_in[n-1]
+  const ValueNames names = MasterStateLink::names(n);
+  ASSERT_EQ(names.size(), v.size());
+  EXPECT_EQ(names[0], "q_m[0]");
+  EXPECT_EQ(names[n - 1], "q_m[" + std::to_string(n - 1) + "]");
+  EXPECT_EQ(names[2 * n], "E_m_in[0]");
+  EXPECT_STREQ(SlaveStateLink::names(n).data()[2 * n + 1], "F_s[1]");
+}
+
+TEST_P(LinkWire, PutWritesCountJointsAtStrideN) {
+  // channel_shaper's path: the flat values of stride n back into a message with the received count.
+  const BackwardSample s = backward(n);
+  teleop_msgs_SlaveState in{}, out{};
+  SlaveStateLink::pack(s, n, in);
+  std::vector<double> v(SlaveStateLink::width(n));
+  SlaveStateLink::get(in, n, v.data());
+  SlaveStateLink::put(v.data(), n, in.n_joints, out);
+  EXPECT_EQ(std::memcmp(&in, &out, sizeof in), 0);
+  teleop_msgs_SlaveState fewer{};
+  SlaveStateLink::put(v.data(), n, static_cast<std::uint32_t>(n - 1), fewer);  // a short count is forwarded as short
+  EXPECT_EQ(fewer.n_joints, static_cast<std::uint32_t>(n - 1));
+  EXPECT_EQ(fewer.effort[n - 2], s.effort(n - 2));
+  EXPECT_EQ(fewer.effort[n - 1], 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Joints, LinkWire, ::testing::Values(2, 7), [](const auto& i) {
+  return "n" + std::to_string(i.param);
+});
+
+// ---- the receiver's unpack: n_joints must be the model's n ----
+
+struct MasterSide {
+  using Core = MasterLoopCore;
+};
+struct SlaveSide {
+  using Core = SlaveLoopCore;
+};
+using MasterRx = LinkTraits<MasterSide, MasterStateLink, SlaveStateLink>;
+using SlaveRx = LinkTraits<SlaveSide, SlaveStateLink, MasterStateLink>;
+using WaveRx = LinkTraits<SlaveSide, WaveBackwardLink, WaveForwardLink>;
+
+template <class Rx, class Msg>
+SampleFault unpack(const Msg& m, int n, runtime::FaultDetail& d) {
+  std::vector<double> v(Rx::in_width(n));
+  return Rx::unpack(m, n, 1'000'000, runtime::SampleLimits{}, v.data(), d);
+}
+
+TEST_P(LinkWire, AnotherJointCountIsRefusedAsWrongCountWithBothCounts) {
+  teleop_msgs_SlaveState m{};
+  SlaveStateLink::pack(backward(n), n, m);
+  m.source_stamp_ns = 1'000'000;
+  m.t_exp = 0.001;
+  runtime::FaultDetail d;
+  ASSERT_EQ(unpack<MasterRx>(m, n, d), SampleFault::kNone);
+  for (const std::uint32_t claim : {static_cast<std::uint32_t>(n + 1), static_cast<std::uint32_t>(n - 1), 0u, 17u,
+                                    0xffffffffu}) {
+    m.n_joints = claim;
+    runtime::FaultDetail dc;
+    EXPECT_EQ(unpack<MasterRx>(m, n, dc), SampleFault::kCount) << "n_joints " << claim;
+    EXPECT_EQ(dc.id, claim);
+    EXPECT_EQ(dc.ref_id, static_cast<std::uint64_t>(n));
+    EXPECT_EQ(runtime::describe(SampleFault::kCount, dc, nullptr),
+              "wrong_count: " + std::to_string(claim) + " announced, " + std::to_string(n) + " expected");
+  }
+  // The same message of n joints to a receiver of another model is refused too.
+  m.n_joints = static_cast<std::uint32_t>(n);
+  EXPECT_EQ(unpack<MasterRx>(m, n == 2 ? 7 : 2, d), SampleFault::kCount);
+  teleop_msgs_MasterState f{};
+  MasterStateLink::pack(forward(n), n, f);
+  f.source_stamp_ns = 1'000'000;
+  f.n_joints = 17;  // more than the arrays carry
+  EXPECT_EQ(unpack<SlaveRx>(f, n, d), SampleFault::kCount);
+  teleop_msgs_WaveVariable w{};
+  WaveForwardLink::pack(forward(n), n, w);
+  w.n_joints = static_cast<std::uint32_t>(n + 1);
+  EXPECT_EQ(unpack<WaveRx>(w, n, d), SampleFault::kCount);
+}
+
+TEST_P(LinkWire, NonFiniteValueOfTheLastJointIsDroppedBeforeTheBounds) {
+  teleop_msgs_SlaveState m{};
+  SlaveStateLink::pack(backward(n), n, m);
+  m.source_stamp_ns = 1'000'000;
+  m.t_exp = 0.001;
+  std::vector<double> v(MasterRx::in_width(n));
+  runtime::FaultDetail d;
+  EXPECT_EQ(MasterRx::unpack(m, n, 1'000'000, runtime::SampleLimits{}, v.data(), d), SampleFault::kNone);
+  EXPECT_EQ(v[2 * n + n - 1], 9.5 - 2.0 * (n - 1));  // F_s[n-1]
+  m.energy[n - 1] = kInf;
+  EXPECT_EQ(MasterRx::unpack(m, n, 1'000'000, runtime::SampleLimits{}, v.data(), d), SampleFault::kNonFinite);
+  m.energy[n - 1] = 0.0;
+  m.energy[n] = kInf;  // past n: not a value of this arm, never read
+  EXPECT_EQ(MasterRx::unpack(m, n, 1'000'000, runtime::SampleLimits{}, v.data(), d), SampleFault::kNone);
 }
 
 // ---- bounds ----
 
-/// A fresh stream check of codec L's bounds: the verdict on a sample whose value i is x (the
-/// others at the valid sample `base`).
+/// A fresh stream check of codec L's bounds for n joints: the verdict on a sample whose value i
+/// is x (the others at zero, a valid sample).
 template <class L>
-SampleFault verdict(const typename L::Values& base, std::size_t i, double x) {
+SampleFault verdict(int n, std::size_t i, double x) {
   runtime::WriterLock lock;
-  runtime::StreamCheck<L::kValues> c(L::bounds(config()), lock);
-  typename L::Values v = base;
+  const runtime::StreamBounds b = L::bounds(config(n));
+  EXPECT_EQ(b.width(), L::width(n));
+  runtime::StreamCheck c(b, lock);
+  std::vector<double> v(L::width(n), 0.0);
   v[i] = x;
   runtime::FaultDetail d;
-  return c.check(1, 1, 0.0, v, d);
+  return c.check(1, 1, 0.0, v.data(), d);
 }
 
 template <class L>
-void expect_edge(const typename L::Values& base, std::size_t i, double edge) {
+void expect_edge(int n, std::size_t i, double edge) {
+  const std::string name = L::names(n)[i];
   const double inside = edge > 0 ? down(edge) : up(edge), outside = edge > 0 ? up(edge) : down(edge);
-  EXPECT_EQ(verdict<L>(base, i, edge), SampleFault::kNone) << L::kNames[i] << " at " << edge;
-  EXPECT_EQ(verdict<L>(base, i, inside), SampleFault::kNone) << L::kNames[i] << " one ulp inside " << edge;
-  EXPECT_EQ(verdict<L>(base, i, outside), SampleFault::kOutOfRange) << L::kNames[i] << " one ulp outside " << edge;
+  EXPECT_EQ(verdict<L>(n, i, edge), SampleFault::kNone) << name << " at " << edge;
+  EXPECT_EQ(verdict<L>(n, i, inside), SampleFault::kNone) << name << " one ulp inside " << edge;
+  EXPECT_EQ(verdict<L>(n, i, outside), SampleFault::kOutOfRange) << name << " one ulp outside " << edge;
 }
 
 TEST(LinkWireBounds, WaveBoundIsTheLargestWaveOfASenderWithinItsLimits) {
@@ -147,72 +274,65 @@ TEST(LinkWireBounds, WaveBoundIsTheLargestWaveOfASenderWithinItsLimits) {
   EXPECT_THROW(wave_bound(0.0, qdot, tau), std::invalid_argument);
 }
 
-TEST(LinkWireBounds, MasterStateAgainstTheMastersLimits) {
-  const auto base = MasterStateLink::values(ForwardSample(kArmJoints));
-  expect_edge<MasterStateLink>(base, 0, 1.0);    // q_m[0] <= q_max
-  expect_edge<MasterStateLink>(base, 1, -2.5);   // q_m[1] >= q_min
-  expect_edge<MasterStateLink>(base, 2, kWireQdotFactor * 2.0);    // qdot_m[0]
-  expect_edge<MasterStateLink>(base, 3, -kWireQdotFactor * 4.0);   // qdot_m[1]
-  EXPECT_EQ(verdict<MasterStateLink>(base, 4, 1e300), SampleFault::kNone);  // energy: finite, any size
+/// Limit of joint j as config(n) sets it: base * (1 + 0.25 j) (or / for the torques).
+double s_of(int j) { return 1.0 + 0.25 * j; }
+
+TEST_P(LinkWire, MasterStateAgainstTheMastersLimits) {
+  const int l = n - 1;  // the last joint (joint 7 of the 7-joint arm)
+  const auto at = [&](int f, int j) { return static_cast<std::size_t>(f * n + j); };
+  expect_edge<MasterStateLink>(n, at(0, 0), 1.0);                 // q_m[0] <= q_max
+  expect_edge<MasterStateLink>(n, at(0, l), -1.5 * s_of(l));      // q_m[n-1] >= q_min
+  expect_edge<MasterStateLink>(n, at(1, l), kWireQdotFactor * 2.0 * s_of(l));  // qdot_m[n-1]
+  expect_edge<MasterStateLink>(n, at(1, 0), -kWireQdotFactor * 2.0);          // qdot_m[0]
+  EXPECT_EQ(verdict<MasterStateLink>(n, at(2, l), 1e300), SampleFault::kNone);  // energy: finite, any size
 }
 
-TEST(LinkWireBounds, SlaveStateAgainstTheSlavesLimits) {
-  const auto base = SlaveStateLink::values(BackwardSample(kArmJoints));
-  expect_edge<SlaveStateLink>(base, 0, 0.7);                          // q_s[0]: the slave's q_max
-  expect_edge<SlaveStateLink>(base, 3, -kWireQdotFactor * 1.5);       // qdot_s[1]
-  expect_edge<SlaveStateLink>(base, 4, 30.0);                         // F_s[0] <= tau_max
-  expect_edge<SlaveStateLink>(base, 5, -10.0);                        // F_s[1]
-  EXPECT_EQ(verdict<SlaveStateLink>(base, 7, -1e300), SampleFault::kNone);  // E_s_in
+TEST_P(LinkWire, SlaveStateAgainstTheSlavesLimits) {
+  const int l = n - 1;
+  const auto at = [&](int f, int j) { return static_cast<std::size_t>(f * n + j); };
+  expect_edge<SlaveStateLink>(n, at(0, l), 0.7 * s_of(l));                  // q_s[n-1]: the slave's q_max
+  expect_edge<SlaveStateLink>(n, at(1, l), -kWireQdotFactor * 1.0 * s_of(l));  // qdot_s[n-1]
+  expect_edge<SlaveStateLink>(n, at(2, 0), 30.0);                           // F_s[0] <= tau_max
+  expect_edge<SlaveStateLink>(n, at(2, l), -30.0 / s_of(l));                // F_s[n-1]
+  EXPECT_EQ(verdict<SlaveStateLink>(n, at(3, l), -1e300), SampleFault::kNone);  // E_s_in
 }
 
-TEST(LinkWireBounds, WaveVariablesAgainstTheSendersBAndLimits) {
-  const auto f = WaveForwardLink::values(ForwardSample(kArmJoints));
-  expect_edge<WaveForwardLink>(f, 0, wave_bound(2.0, kWireQdotFactor * 2.0, 40.0));   // u_m[0]: master
-  expect_edge<WaveForwardLink>(f, 1, -wave_bound(8.0, kWireQdotFactor * 4.0, 20.0));  // u_m[1]
-  expect_edge<WaveForwardLink>(f, 2, -1.5);                                           // q_m[0]
-  const auto b = WaveBackwardLink::values(BackwardSample(kArmJoints));
-  expect_edge<WaveBackwardLink>(b, 0, -wave_bound(2.0, kWireQdotFactor * 1.0, 30.0));  // v_s[0]: slave
-  expect_edge<WaveBackwardLink>(b, 1, wave_bound(8.0, kWireQdotFactor * 1.5, 10.0));   // v_s[1]
-  expect_edge<WaveBackwardLink>(b, 3, 0.8);                                            // q_s[1]
+TEST_P(LinkWire, WaveVariablesAgainstTheSendersBAndLimits) {
+  const int l = n - 1;
+  const auto at = [&](int f, int j) { return static_cast<std::size_t>(f * n + j); };
+  expect_edge<WaveForwardLink>(n, at(0, 0), wave_bound(2.0, kWireQdotFactor * 2.0, 40.0));  // u_m[0]: master
+  expect_edge<WaveForwardLink>(n, at(0, l),
+                               -wave_bound(2.0 * s_of(l), kWireQdotFactor * 2.0 * s_of(l), 40.0 / s_of(l)));
+  expect_edge<WaveForwardLink>(n, at(1, l), -1.5 * s_of(l));  // q_m[n-1]
+  expect_edge<WaveBackwardLink>(n, at(0, l),
+                                wave_bound(2.0 * s_of(l), kWireQdotFactor * 1.0 * s_of(l), 30.0 / s_of(l)));  // v_s
+  expect_edge<WaveBackwardLink>(n, at(1, l), 0.7 * s_of(l));  // q_s[n-1]
 }
 
-TEST(LinkWireBounds, PositionsJumpBoundedVelocitiesAndWavesNot) {
+TEST_P(LinkWire, EnvEstimateAgainstTheEstimatorBoxForAnyN) {
+  const ExperimentConfig c = config(n);
+  expect_edge<EnvEstimateLink>(n, 1, c.estimator.max[1]);  // K
+  expect_edge<EnvEstimateLink>(n, 0, c.estimator.min[0]);  // B
+}
+
+TEST_P(LinkWire, PositionsJumpBoundedVelocitiesAndWavesNot) {
+  const int l = n - 1;
   runtime::WriterLock lock;
-  runtime::StreamCheck<MasterStateLink::kValues> c(MasterStateLink::bounds(config()), lock);
+  runtime::StreamCheck c(MasterStateLink::bounds(config(n)), lock);
   runtime::FaultDetail d;
-  MasterStateLink::Values v{};
-  ASSERT_EQ(c.check(1, 1, 0.0, v, d), SampleFault::kNone);
-  c.accepted(1, 0.0, v);
-  // 1 ms later: qdot_m[0] from 0 to its bound is a plausible step; q_m[0] by 2 * 0.001 + 0.02 is
-  // the edge of the jump bound, one ulp further is a jump.
-  v[2] = kWireQdotFactor * 2.0;
-  EXPECT_EQ(c.check(1, 2, 0.001, v, d), SampleFault::kNone);
-  v[0] = down(2.0 * 0.001 + 0.02);
-  EXPECT_EQ(c.check(1, 2, 0.001, v, d), SampleFault::kNone);
-  v[0] = up(2.0 * 0.001 + 0.02);
-  EXPECT_EQ(c.check(1, 2, 0.001, v, d), SampleFault::kJump);
-  EXPECT_EQ(d.index, 0);
-}
-
-struct TestSide {
-  using Core = MasterLoopCore;
-};
-using MasterRx = LinkTraits<TestSide, MasterStateLink, SlaveStateLink>;
-
-TEST(LinkWireBounds, NonFiniteEnergyOrWrongJointCountIsDroppedBeforeTheBounds) {
-  teleop_msgs_SlaveState m{};
-  SlaveStateLink::put(SlaveStateLink::values(backward()).data(), SlaveStateLink::kMaxCount, m);
-  m.source_stamp_ns = 1'000'000;
-  m.t_exp = 0.001;
-  std::array<double, SlaveStateLink::kValues> v{};
-  runtime::SampleLimits lim;
-  EXPECT_EQ(MasterRx::unpack(m, 1'000'000, lim, v), SampleFault::kNone);
-  EXPECT_EQ(v[5], -3.25);  // F_s[1]
-  m.energy[1] = kInf;
-  EXPECT_EQ(MasterRx::unpack(m, 1'000'000, lim, v), SampleFault::kNonFinite);
-  m.energy[1] = 0.0;
-  m.n_joints = kArmJoints + 1;
-  EXPECT_EQ(MasterRx::unpack(m, 1'000'000, lim, v), SampleFault::kCount);
+  std::vector<double> v(MasterStateLink::width(n), 0.0);
+  ASSERT_EQ(c.check(1, 1, 0.0, v.data(), d), SampleFault::kNone);
+  c.accepted(1, 0.0, v.data());
+  // 1 ms later: qdot_m[n-1] from 0 to its bound is a plausible step; q_m[n-1] by
+  // qdot_max 0.001 + 0.02 is the edge of the jump bound, one ulp further is a jump.
+  const double rate = 2.0 * s_of(l);
+  v[static_cast<std::size_t>(n + l)] = kWireQdotFactor * rate;
+  EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kNone);
+  v[static_cast<std::size_t>(l)] = down(rate * 0.001 + 0.02);
+  EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kNone);
+  v[static_cast<std::size_t>(l)] = up(rate * 0.001 + 0.02);
+  EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kJump);
+  EXPECT_EQ(d.index, l);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ ExperimentConfig config() {
   return c;
 }
 
-bool inside(const runtime::StreamBounds<6>& b, std::size_t i, double v) { return v >= b.lo[i] && v <= b.hi[i]; }
+bool inside(const runtime::StreamBounds& b, std::size_t i, double v) { return v >= b.lo[i] && v <= b.hi[i]; }
 
 TEST(Plausibility, QmUsesTheMastersLimitsAndJumpBound) {
   const auto b = q_m_bounds(config());
@@ -67,6 +67,66 @@ TEST(Plausibility, ArmCommandIsTheTorqueLimit) {
   EXPECT_EQ(b.hi[1], 10.0);
 }
 
+/// A 7-joint arm (the linear model), joint j's limits growing with j.
+ExperimentConfig seven_joints() {
+  ExperimentConfig c;
+  const int n = 7;
+  c.arm.model = ArmModelKind::kLinear;
+  c.arm.J.assign(n, 1.0);
+  c.arm.damping.assign(n, 2.0);
+  for (ArmLimitsConfig* l : {&c.safety.master, &c.safety.slave}) {
+    l->q_min.resize(n), l->q_max.resize(n), l->qdot_max.resize(n), l->tau_max.resize(n);
+    for (int j = 0; j < n; ++j) {
+      l->q_min[j] = -1.0 - 0.1 * j;
+      l->q_max[j] = 1.0 + 0.1 * j;
+      l->qdot_max[j] = 2.0 + j;
+      l->tau_max[j] = 80.0 - 10.0 * j;
+    }
+  }
+  c.safety.slave.q_max[6] = 2.75;  // the slave's own joint 7
+  c.safety.jump_margin_rad = 0.02;
+  return c;
+}
+
+double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
+double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
+
+/// The bound at value i is exactly `lo` and `hi`: one ulp inside passes, one ulp outside does not.
+void expect_box(const runtime::StreamBounds& b, std::size_t i, double lo, double hi) {
+  EXPECT_TRUE(inside(b, i, lo) && inside(b, i, up(lo)) && !inside(b, i, down(lo))) << "value " << i << " lo " << lo;
+  EXPECT_TRUE(inside(b, i, hi) && inside(b, i, down(hi)) && !inside(b, i, up(hi))) << "value " << i << " hi " << hi;
+}
+
+TEST(Plausibility, SevenJointsBoundJoint7OneUlpInsideAndOutside) {
+  const ExperimentConfig c = seven_joints();
+  const auto qm = q_m_bounds(c);
+  ASSERT_EQ(qm.width(), 7u);
+  expect_box(qm, 6, -1.6, 1.6);  // q_m[6]: the master's limits
+  EXPECT_EQ(qm.rate[6], 8.0);
+  const auto st = arm_state_bounds(c, "slave");
+  ASSERT_EQ(st.width(), 21u);  // q, qdot, tau_ext of 7 joints
+  expect_box(st, 6, -1.6 - kArmStateQMarginRad, 2.75 + kArmStateQMarginRad);             // q[6]
+  expect_box(st, 13, -kArmStateQdotFactor * 8.0, kArmStateQdotFactor * 8.0);            // qdot[6]
+  expect_box(st, 20, -kInteractionTauFactor * 20.0, kInteractionTauFactor * 20.0);      // tau_ext[6]
+  const auto cmd = arm_command_bounds(c, "master");
+  ASSERT_EQ(cmd.width(), 7u);
+  expect_box(cmd, 6, -20.0, 20.0);  // tau[6] <= tau_max
+  expect_box(cmd, 0, -80.0, 80.0);
+}
+
+TEST(Plausibility, NamesAreBuiltForTheArmsN) {
+  const ValueNames q = q_m_names(7), st = arm_state_names(7), cmd = arm_command_names(7);
+  ASSERT_EQ(q.size(), 7u);
+  EXPECT_STREQ(q.data()[6], "q_m[6]");
+  ASSERT_EQ(st.size(), 21u);
+  EXPECT_STREQ(st.data()[7], "qdot[0]");
+  EXPECT_STREQ(st.data()[20], "tau_ext[6]");
+  EXPECT_STREQ(cmd.data()[6], "tau[6]");
+  const ValueNames copy = st;  // a copy points at its own strings
+  EXPECT_STREQ(copy.data()[20], "tau_ext[6]");
+  EXPECT_NE(copy.data()[20], st.data()[20]);
+}
+
 TEST(CommandDeadline, SafeActionAfterExactlyTheDeadlinePeriods) {
   const double dt = 1e-3;
   CommandDeadline w(20, dt);
@@ -99,14 +159,14 @@ TEST(CommandDeadline, ARefusedCommandHoldsUntilAValidNewerOne) {
 TEST(DriverSafeAction, HoldDampedOpposesTheVelocityZeroTorqueIsZero) {
   SafetyConfig s;
   s.driver_damping = {5.0, 1.0};
-  const Vec<kArmJoints> qdot(0.2, -0.3);
+  const JointVec qdot = (JointVec(2) << 0.2, -0.3).finished();
   s.driver_safe_action = DriverSafeAction::kHoldDamped;
-  const Vec<kArmJoints> tau = driver_safe_torque(s, qdot);
+  const JointVec tau = driver_safe_torque(s, qdot);
   EXPECT_DOUBLE_EQ(tau(0), -1.0);
   EXPECT_DOUBLE_EQ(tau(1), 0.3);
   EXPECT_LT(tau.dot(qdot), 0.0);  // removes energy
   s.driver_safe_action = DriverSafeAction::kZeroTorque;
-  EXPECT_EQ(driver_safe_torque(s, qdot), Vec<kArmJoints>::Zero());
+  EXPECT_EQ(driver_safe_torque(s, qdot), JointVec::Zero(2));
 }
 
 }  // namespace

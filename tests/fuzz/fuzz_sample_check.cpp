@@ -17,7 +17,7 @@
 
 namespace {
 
-constexpr int kValues = 3;  // theta_ext_hat = [B, K, C]; the largest payload of the nodes
+constexpr int kValues = 3;  // values per sample checked here (theta_ext_hat = [B, K, C])
 
 void require(bool ok) {
   if (!ok) std::abort();
@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   limits.future_tolerance_ns = in.ConsumeIntegralInRange<std::int64_t>(0, 10'000'000'000);       // <= 10 s
   limits.allow_before_start = in.ConsumeBool();
   const std::uint32_t expected = in.ConsumeIntegralInRange<std::uint32_t>(1, kValues);
-  teleop::runtime::Inbox<kValues> inbox(4);
+  teleop::runtime::Inbox inbox(4, expected);
   std::uint64_t offered = 0;
   while (in.remaining_bytes() > 0 && offered < 64) {
     const std::uint32_t count = in.ConsumeIntegral<std::uint32_t>();  // n_joints on the wire
@@ -51,14 +51,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     require(count == expected && std::isfinite(t_exp));
     for (std::uint32_t i = 0; i < expected; ++i) require(std::isfinite(values[i]));
     require(stamp_ns <= now_ns + limits.future_tolerance_ns);
-    teleop::runtime::Arrival<kValues> a;
+    teleop::runtime::Arrival a;
     a.t_exp = t_exp;
     a.t_arrival = 1e-9 * static_cast<double>(now_ns - limits.start_realtime_ns);
-    for (std::uint32_t i = 0; i < expected; ++i) a.values[i] = values[i];
+    a.width = expected;
+    a.values = values;
     inbox.accept(a);
     if (in.ConsumeBool())
-      inbox.drain_until(std::numeric_limits<double>::infinity(), [](const auto& item) {
-        for (double v : item.values) require(std::isfinite(v));
+      inbox.drain_until(std::numeric_limits<double>::infinity(), [&](const auto& item) {
+        require(item.width == expected);
+        for (std::uint32_t i = 0; i < item.width; ++i) require(std::isfinite(item.values[i]));
       });
   }
   require(inbox.received() + inbox.overflow() + inbox.invalid_total() == offered);

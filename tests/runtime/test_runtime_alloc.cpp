@@ -64,11 +64,11 @@ TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
   auto s_arm = SimulatedArm::make_slave(cfg);
   MasterLoopCore master(cfg, *m_arm, m_arm.get());
   SlaveLoopCore slave(cfg, *s_arm, s_arm.get());
-  Inbox<2> inbox(64);
+  Inbox inbox(64, 2);
   const auto dir = std::filesystem::temp_directory_path() / ("teleop_alloc_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   TelemetrySink sink((dir / "t.csv").string(), TelemetrySide::kBoth, 2, 5, 4096);
-  auto offer = [&](const Arrival<2>& a) { slave.offer(a.t_exp, a.t_arrival - a.t_send, Vec<2>(a.values[0], a.values[1])); };
+  auto offer = [&](const Arrival& a) { slave.offer(a.t_exp, a.t_arrival - a.t_send, Vec<2>(a.values[0], a.values[1])); };
 
   alloc::reset();
   {
@@ -77,10 +77,12 @@ TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
       const double t = 1e-3 * static_cast<double>(k);
       master.offer(t - 0.1, 0.1, slave.theta_ext_hat());
       const TelemetryRecord& mr = master.tick(k);
-      Arrival<2> a;
+      const double q[2] = {master.q_m()(0), master.q_m()(1)};
+      Arrival a;
       a.t_exp = a.t_send = t;
       a.t_arrival = t;
-      a.values = {master.q_m()(0), master.q_m()(1)};
+      a.width = 2;
+      a.values = q;
       inbox.accept(a);
       inbox.drain_until(t, offer);
       slave.tick(k);
@@ -96,23 +98,25 @@ TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
 
 TEST(AllocCounter, SampleGateAllocatesNothingOnTheListenerPath) {
   const ExperimentClock clock(realtime_ns());
-  Inbox<2> inbox(4096);
-  StreamBounds<2> b;
+  Inbox inbox(4096, 2);
+  StreamBounds b(2);
   b.lo = {-1.0, -1.0};
   b.hi = {1.0, 1.0};
   b.jump = true;
   b.rate = {3.0, 3.0};
   b.jump_margin = 0.05;
   std::size_t lines = 0;
-  SampleGate<2> gate(inbox, b, clock, "alloc/stream", nullptr, [&](const std::string&) { ++lines; });
+  SampleGate gate(inbox, b, clock, "alloc/stream", nullptr, [&](const std::string&) { ++lines; });
   alloc::reset();
   {
     alloc::Scope scope;  // this thread plays Cyclone's receive thread
     for (std::uint64_t k = 0; k < 3000; ++k) {
-      Arrival<2> a;
+      const double v[2] = {k % 11 == 5 ? 1e6 : 0.001, 0.0};  // some out of range
+      Arrival a;
       a.seq = k % 7 == 3 ? k - 1 : k;  // some repeated seqs
       a.t_exp = 1e-3 * static_cast<double>(k);
-      a.values = {k % 11 == 5 ? 1e6 : 0.001, 0.0};  // some out of range
+      a.width = 2;
+      a.values = v;
       gate.receive(k % 13 == 0 ? SampleFault::kNonFinite : SampleFault::kNone, k % 17 == 0 ? 2 : 1, a);
     }
   }

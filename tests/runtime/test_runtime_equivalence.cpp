@@ -9,6 +9,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -25,7 +26,6 @@
 namespace teleop::runtime {
 namespace {
 
-using JVec = Vec<kArmJoints>;
 
 bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0; }
 template <std::size_t K>
@@ -57,45 +57,48 @@ std::size_t capacity(const DelayProcessConfig& c, double rate) {
 // DelayLine; at release the receiver's stream checks run (as at arrival) and Rx offers them.
 template <class Tx, class Rx>
 struct WirePath {
-  static constexpr int N = Rx::kInValues;
-  using Values = std::array<double, N>;
+  using Values = std::vector<double>;  // Rx::in_width(n) values (a test: the heap is fine here)
   static_assert(std::is_same_v<typename Tx::OutMsg, typename Rx::InMsg>, "one wire type per direction");
 
   WirePath(const ExperimentConfig& cfg, const DelayProcessConfig& dir, SeedStream delay, SeedStream loss)
       : line(make_delay_process(dir, derive_seed(cfg.run.seed, delay)), make_loss_model(dir, derive_seed(cfg.run.seed, loss)),
              delay_line_capacity(cfg.run.rate_hz, make_delay_process(dir, 0)->max_delay())),
-        check(Rx::in_bounds(cfg), lock) {}
+        n(experiment_joints(cfg)), names(Rx::in_names(n)), check(Rx::in_bounds(cfg), lock) {}
 
   void send(std::uint64_t k, double t, const typename Tx::Core& core) {
     const std::int64_t stamp = static_cast<std::int64_t>(k) * 1'000'000 + 1;  // CLOCK_REALTIME stand-in (ns)
     typename Tx::OutMsg m;
-    Tx::fill(m, k, t, stamp, core);
-    Values v{};
-    const SampleFault f = Rx::unpack(m, stamp, SampleLimits{}, v);
+    Tx::fill(m, k, t, stamp, core, n);
+    Values v(Rx::in_width(n), 0.0);
+    FaultDetail d;
+    const SampleFault f = Rx::unpack(m, n, stamp, SampleLimits{}, v.data(), d);
     if (f != SampleFault::kNone && faults++ < 3) ADD_FAILURE() << "tick " << k << ": sample dropped: " << to_string(f);
     line.push(t, t, k, v);
   }
   void release(double t, typename Rx::Core& core) {
     line.release_due(t, [&](const auto& e) {
       FaultDetail d;
-      const SampleFault f = check.check(1, e.seq, e.t_send, e.payload, d);
+      const SampleFault f = check.check(1, e.seq, e.t_send, e.payload.data(), d);
       if (f != SampleFault::kNone && faults++ < 3)
         ADD_FAILURE() << "t=" << t << ": sample of t_exp " << e.t_send << " dropped at arrival: "
-                      << describe(f, d, Rx::kInNames);
-      check.accepted(e.seq, e.t_send, e.payload);
-      Arrival<N> a;
+                      << describe(f, d, names.data());
+      check.accepted(e.seq, e.t_send, e.payload.data());
+      Arrival a;
       a.t_exp = e.t_send;
       a.t_send = e.t_send;
       a.t_arrival = t;
       a.seq = e.seq;
-      a.values = e.payload;
-      Rx::offer(core, a);
+      a.width = static_cast<std::uint32_t>(e.payload.size());
+      a.values = e.payload.data();
+      Rx::offer(core, a, n);
     });
   }
 
   DelayLine<Values> line;
   WriterLock lock;
-  StreamCheck<N> check;
+  int n;
+  node::ValueNames names;
+  StreamCheck check;
   std::uint64_t faults = 0;
 };
 

@@ -1,4 +1,5 @@
 // SpscRing (bounded, lock-free, FIFO across two threads) and Inbox (arrival-time gate, counters).
+#include <array>
 #include <cmath>
 #include <thread>
 
@@ -48,22 +49,30 @@ TEST(SpscRing, TwoThreadsKeepOrderAndLoseNothing) {
   EXPECT_EQ(r.size(), 0u);
 }
 
-Arrival<2> arrival(double t_arrival, double t_exp, double q) {
-  Arrival<2> a;
+/// An arrival of two values {q, -q}, held in `buf` (the listener's buffer).
+Arrival arrival(double t_arrival, double t_exp, double q, std::array<double, 2>& buf) {
+  buf = {q, -q};
+  Arrival a;
   a.t_arrival = t_arrival;
   a.t_exp = t_exp;
   a.t_send = t_exp;
-  a.values = {q, -q};
+  a.width = 2;
+  a.values = buf.data();
   return a;
 }
 
 TEST(Inbox, DrainsOnlyWhatArrivedByTheTickTime) {
-  Inbox<2> in(16);
-  in.accept(arrival(0.0005, 0.0, 1.0));
-  in.accept(arrival(0.0012, 0.001, 2.0));
-  in.accept(arrival(0.0031, 0.002, 3.0));
+  Inbox in(16, 2);
+  std::array<double, 2> buf;
+  in.accept(arrival(0.0005, 0.0, 1.0, buf));
+  in.accept(arrival(0.0012, 0.001, 2.0, buf));  // the inbox copied the values: buf may be reused
+  in.accept(arrival(0.0031, 0.002, 3.0, buf));
   std::vector<double> seen;
-  auto f = [&](const Arrival<2>& a) { seen.push_back(a.values[0]); };
+  auto f = [&](const Arrival& a) {
+    ASSERT_EQ(a.width, 2u);
+    EXPECT_EQ(a.values[1], -a.values[0]);
+    seen.push_back(a.values[0]);
+  };
   EXPECT_EQ(in.drain_until(0.001, f), 1u);  // tick at t = 1 ms: only the first had arrived
   EXPECT_EQ(in.drain_until(0.002, f), 1u);
   EXPECT_EQ(in.drain_until(0.003, f), 0u);  // arrived at 3.1 ms: waits for the next tick
@@ -75,8 +84,9 @@ TEST(Inbox, DrainsOnlyWhatArrivedByTheTickTime) {
 }
 
 TEST(Inbox, CountsOverflowAndInvalidByKind) {
-  Inbox<2> in(2);
-  for (int i = 0; i < 5; ++i) in.accept(arrival(0.0, 0.0, i));
+  Inbox in(2, 2);
+  std::array<double, 2> buf;
+  for (int i = 0; i < 5; ++i) in.accept(arrival(0.0, 0.0, i, buf));
   EXPECT_EQ(in.received(), 2u);
   EXPECT_EQ(in.overflow(), 3u);
   in.reject(SampleFault::kCount);

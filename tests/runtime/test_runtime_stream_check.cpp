@@ -22,8 +22,8 @@ namespace {
 using V = std::array<double, 2>;
 constexpr std::uint64_t kW = 7, kOther = 9;  // two publication handles
 
-StreamBounds<2> bounds() {  // box [-1, 2] x [-3, 3], 3 rad/s + 0.05 rad
-  StreamBounds<2> b;
+StreamBounds bounds() {  // box [-1, 2] x [-3, 3], 3 rad/s + 0.05 rad
+  StreamBounds b(2);
   b.lo = {-1.0, -3.0};
   b.hi = {2.0, 3.0};
   b.jump = true;
@@ -32,30 +32,30 @@ StreamBounds<2> bounds() {  // box [-1, 2] x [-3, 3], 3 rad/s + 0.05 rad
   return b;
 }
 
-StreamBounds<2> box_only() {
-  StreamBounds<2> b = bounds();
+StreamBounds box_only() {
+  StreamBounds b = bounds();
   b.jump = false;
   return b;
 }
 
 /// check() and, when it passes, accepted(): what SampleGate does.
-SampleFault offer(StreamCheck<2>& c, std::uint64_t w, std::uint64_t seq, double t, V v) {
+SampleFault offer(StreamCheck& c, std::uint64_t w, std::uint64_t seq, double t, V v) {
   FaultDetail d;
-  const SampleFault f = c.check(w, seq, t, v, d);
-  if (f == SampleFault::kNone) c.accepted(seq, t, v);
+  const SampleFault f = c.check(w, seq, t, v.data(), d);
+  if (f == SampleFault::kNone) c.accepted(seq, t, v.data());
   return f;
 }
 
 TEST(StreamCheck, BoxJustInsideAndOutside) {
   WriterLock lock;
-  StreamCheck<2> c(box_only(), lock);
+  StreamCheck c(box_only(), lock);
   EXPECT_EQ(offer(c, kW, 1, 0.1, {-1.0, 3.0}), SampleFault::kNone);  // on the bounds: inside
   EXPECT_EQ(offer(c, kW, 2, 0.2, {2.0, -3.0}), SampleFault::kNone);
   EXPECT_EQ(offer(c, kW, 3, 0.3, {2.0 + 1e-9, 0.0}), SampleFault::kOutOfRange);
   EXPECT_EQ(offer(c, kW, 4, 0.4, {0.0, -3.0 - 1e-9}), SampleFault::kOutOfRange);
   EXPECT_EQ(offer(c, kW, 5, 0.5, {1e6, 0.0}), SampleFault::kOutOfRange);
   FaultDetail d;
-  EXPECT_EQ(c.check(kW, 6, 0.6, {0.0, 1e300}, d), SampleFault::kOutOfRange);
+  EXPECT_EQ(c.check(kW, 6, 0.6, V{0.0, 1e300}.data(), d), SampleFault::kOutOfRange);
   EXPECT_EQ(d.index, 1);
   EXPECT_EQ(d.value, 1e300);
   EXPECT_EQ(d.hi, 3.0);
@@ -63,7 +63,7 @@ TEST(StreamCheck, BoxJustInsideAndOutside) {
 
 TEST(StreamCheck, JumpBoundHoldsForLateSamplesToo) {
   WriterLock lock;
-  StreamCheck<2> c(bounds(), lock);
+  StreamCheck c(bounds(), lock);
   EXPECT_EQ(offer(c, kW, 100, 1.0, {0.0, 0.0}), SampleFault::kNone);  // the first: no reference
   // 0.1 s later: 3 * 0.1 + 0.05 = 0.35 allowed.
   EXPECT_EQ(offer(c, kW, 200, 1.1, {0.34, 0.0}), SampleFault::kNone);
@@ -78,10 +78,10 @@ TEST(StreamCheck, JumpBoundHoldsForLateSamplesToo) {
 
 TEST(StreamCheck, AnInfiniteRateMeansNoJumpBoundForThatValue) {
   // A sample of positions and velocities: the jump bound holds for value 0 only.
-  StreamBounds<2> b = bounds();
+  StreamBounds b = bounds();
   b.rate[1] = std::numeric_limits<double>::infinity();
   WriterLock lock;
-  StreamCheck<2> c(b, lock);
+  StreamCheck c(b, lock);
   EXPECT_EQ(offer(c, kW, 1, 1.0, {0.0, -3.0}), SampleFault::kNone);
   EXPECT_EQ(offer(c, kW, 2, 1.001, {0.0, 3.0}), SampleFault::kNone);  // full box in 1 ms: no jump bound
   EXPECT_EQ(offer(c, kW, 3, 1.002, {0.5, 3.0}), SampleFault::kJump);  // value 0 still bounded
@@ -90,7 +90,7 @@ TEST(StreamCheck, AnInfiniteRateMeansNoJumpBoundForThatValue) {
 
 TEST(StreamCheck, SequenceRulesAgainstTheNewestByStamp) {
   WriterLock lock;
-  StreamCheck<2> c(box_only(), lock);
+  StreamCheck c(box_only(), lock);
   EXPECT_EQ(offer(c, kW, 10, 0.010, {0, 0}), SampleFault::kNone);
   EXPECT_EQ(offer(c, kW, 10, 0.011, {0, 0}), SampleFault::kDuplicateSeq);  // same seq, any stamp
   EXPECT_EQ(offer(c, kW, 10, 0.009, {0, 0}), SampleFault::kDuplicateSeq);
@@ -108,7 +108,7 @@ TEST(StreamCheck, SimulatedRandomDelaysGiveNoSequenceDrops) {
   // 1 kHz, seq = k, t_exp = k dt, each delayed uniformly in [0, 2] s (case1_sine): arrivals in
   // delay order are far out of order; none may be dropped as invalid.
   WriterLock lock;
-  StreamCheck<2> c(bounds(), lock);
+  StreamCheck c(bounds(), lock);
   struct S { double arrival; std::uint64_t k; };
   std::vector<S> s;
   std::uint64_t x = 88172645463325252ULL;  // xorshift: deterministic
@@ -132,11 +132,11 @@ TEST(StreamCheck, SimulatedRandomDelaysGiveNoSequenceDrops) {
 
 TEST(StreamCheck, WriterLockRefusesOthersUntilReleased) {
   WriterLock lock;
-  StreamCheck<2> c(box_only(), lock);
+  StreamCheck c(box_only(), lock);
   EXPECT_EQ(offer(c, kW, 5, 0.005, {0, 0}), SampleFault::kNone);
   EXPECT_EQ(lock.locked(), kW);
   FaultDetail d;
-  EXPECT_EQ(c.check(kOther, 6, 0.006, {0, 0}, d), SampleFault::kForeignWriter);
+  EXPECT_EQ(c.check(kOther, 6, 0.006, V{0, 0}.data(), d), SampleFault::kForeignWriter);
   EXPECT_EQ(d.id, kOther);
   EXPECT_EQ(d.ref_id, kW);
   EXPECT_EQ(lock.foreign(), 1u);
@@ -154,7 +154,7 @@ TEST(StreamCheck, WriterLockRefusesOthersUntilReleased) {
 
 TEST(StreamCheck, ANewLockKeepsTheJumpReference) {
   WriterLock lock;
-  StreamCheck<2> c(bounds(), lock);
+  StreamCheck c(bounds(), lock);
   EXPECT_EQ(offer(c, kW, 1, 1.0, {0.0, 0.0}), SampleFault::kNone);
   lock.release();
   EXPECT_EQ(offer(c, kOther, 1, 1.001, {1.0, 0.0}), SampleFault::kJump);  // the same arm cannot teleport
@@ -163,19 +163,22 @@ TEST(StreamCheck, ANewLockKeepsTheJumpReference) {
 
 TEST(SampleGate, CountsByReasonAndLogsABurstInAFewLines) {
   const ExperimentClock clock(realtime_ns());
-  Inbox<2> inbox(64);
+  Inbox inbox(64, 2);
   std::mutex mu;
   std::vector<std::string> lines;
   {
-    SampleGate<2> gate(inbox, box_only(), clock, "test/stream", nullptr, [&](const std::string& l) {
+    SampleGate gate(inbox, box_only(), clock, "test/stream", nullptr, [&](const std::string& l) {
       std::lock_guard<std::mutex> lk(mu);
       lines.push_back(l);
     });
-    auto arrival = [](std::uint64_t seq, double t, V v) {
-      Arrival<2> a;
+    V held{};  // the listener's buffer
+    auto arrival = [&held](std::uint64_t seq, double t, V v) {
+      held = v;
+      Arrival a;
       a.seq = seq;
       a.t_exp = t;
-      a.values = v;
+      a.width = 2;
+      a.values = held.data();
       return a;
     };
     EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(1, 0.001, {0, 0})), SampleFault::kNone);
@@ -203,16 +206,18 @@ TEST(SampleGate, CountsByReasonAndLogsABurstInAFewLines) {
 
 TEST(SampleGate, AContinuingBurstGivesOneLinePerSecond) {
   const ExperimentClock clock(realtime_ns());
-  Inbox<2> inbox(64);
+  Inbox inbox(64, 2);
   std::mutex mu;
   std::vector<std::string> lines;
   {
-    SampleGate<2> gate(inbox, bounds(), clock, "s", nullptr, [&](const std::string& l) {
+    SampleGate gate(inbox, bounds(), clock, "s", nullptr, [&](const std::string& l) {
       std::lock_guard<std::mutex> lk(mu);
       lines.push_back(l);
     });
-    Arrival<2> a;
-    a.values = {5.0, 0.0};
+    const V v{5.0, 0.0};
+    Arrival a;
+    a.width = 2;
+    a.values = v.data();
     for (int i = 0; i < 250; ++i) {  // 2.5 s of drops, one per 10 ms
       a.seq = static_cast<std::uint64_t>(i);
       a.t_exp = 1e-2 * i;

@@ -12,10 +12,13 @@
 // The torque is the actuator torque (for the master the node sends -tau_m, 2.15).
 // The IDL has no contact flag: on the slave the contact mask comes from the configured
 // environment boundary (environment.contact), as the simulated environment computes it.
+// Sized by the arm model's n joints (experiment_joints) at construction: a state of another
+// n_joints is refused (wrong_count).
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +30,7 @@
 #include "teleop/delay/receiver.hpp"
 #include "teleop/node/arm_messages.hpp"
 #include "teleop/node/publisher.hpp"
+#include "teleop/node/value_names.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/plant/environment.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
@@ -36,6 +40,11 @@
 #include "teleop_msgs.h"
 
 namespace teleop::node {
+
+/// One arm state as the loop keeps it: q, qdot, tau_ext of n joints (fixed capacity, no heap).
+struct JointStateValues {
+  JointVec q, qdot, tau_ext;
+};
 
 class DdsArmDriver final : public ArmDriver {
  public:
@@ -77,9 +86,12 @@ class DdsArmDriver final : public ArmDriver {
   dds::Topic<teleop_msgs_ArmCommand> command_topic_;
   dds::Writer<teleop_msgs_ArmCommand> command_writer_;
   Publisher<teleop_msgs_ArmCommand> command_pub_;
-  runtime::Inbox<kArmStateValues> inbox_;
-  runtime::SampleGate<kArmStateValues> gate_;
-  LatestSampleReceiver<ArmStateValues> latest_;
+  const int n_;                   // joints: the states' n_joints
+  std::vector<double> rx_values_;  // the listener's unpack buffer (arm_state_width(n_))
+  const ValueNames names_;         // for gate_'s drop log
+  runtime::Inbox inbox_;
+  runtime::SampleGate gate_;
+  LatestSampleReceiver<JointStateValues> latest_;
   std::uint64_t k_ = 0;
   double t_ = 0.0;
   std::uint64_t deadline_periods_;

@@ -7,13 +7,15 @@
 //   EnvEstimateLink   bwd  EnvEstimate   theta_ext_hat (env_estimate)                  arc
 //   WaveBackwardLink  bwd  WaveVariable  v_s, q_s (wave_bwd)                           wave
 //   SlaveStateLink    bwd  SlaveState    q_s, qdot_s, F_s, E_s^in (slave_state)        hashemzadeh, tdpa
-// A codec flattens every field its type carries to kValues doubles, field by field (value
-// f * kArmJoints + j is field f of joint j, named kNames[f * kArmJoints + j]): values(sample) and
-// sample(values) for the loop, get(msg) and put(values, count, msg) for the wire, bounds(cfg) for the
-// listener's checks (plausibility.hpp, against the sender's limits). The nodes (link_traits.hpp) and
-// channel_shaper (its slot pool keeps the flat values) share them; with_links(type, f) is the one
-// mapping from controller.type to the pair of codecs.
-#include <array>
+// A codec flattens every field its type carries to width(n) doubles for an arm of n joints
+// (the model's, at run time), field by field: value f * n + j is field f of joint j, named
+// "<field>[j]" (names(n)). pack(sample, n, msg) and sample(values, n) for the loop,
+// get(msg, n, values) and put(values, n, count, msg) for the wire, bounds(cfg) for the listener's
+// checks (plausibility.hpp, against the sender's limits). The messages keep fixed arrays of
+// MAX_JOINTS (idl/): a sender writes n_joints = n and the first n entries (the rest zero); a
+// receiver refuses n_joints != n as wrong_count, never truncated or padded. The nodes
+// (link_traits.hpp) and channel_shaper (its slot pool keeps the flat values) share them;
+// with_links(type, f) is the one mapping from controller.type to the pair of codecs.
 #include <cstdint>
 #include <iterator>
 #include <stdexcept>
@@ -38,14 +40,8 @@ void set_header(Msg& m, std::uint64_t seq, std::int64_t stamp_ns, double t_exp, 
   m.flags = flags;
 }
 
-/// The codecs still carry kArmJoints joints per field: an arm model of another n is refused at
-/// the node's start (config error) rather than sent truncated.
-inline void require_wire_joints(const ExperimentConfig& cfg) {
-  const int n = experiment_joints(cfg);
-  if (n != kArmJoints)
-    throw std::invalid_argument("arm: the nodes' wire codecs carry " + std::to_string(kArmJoints) +
-                                " joints; the arm model has " + std::to_string(n) + " (teleop_sim runs any n)");
-}
+/// The most values a sample of any codec carries: SlaveState's 4 fields x MAX_JOINTS.
+constexpr int kMaxWireValues = 4 * teleop_msgs_MAX_JOINTS;
 
 /// One per-joint array of a message and the link-sample field it carries.
 template <class Msg, class Sample>
@@ -53,52 +49,58 @@ struct JointField {
   double (Msg::*msg)[teleop_msgs_MAX_JOINTS];
   JointVec Sample::*sample;
   LinkValue kind;
+  const char* name;  ///< in the drop log: "<name>[j]"
 };
 
 /// A codec for a message of per-joint arrays and n_joints (Spec: Msg, Sample, kSender, kRawSuffix,
-/// kDelayedSuffix, kFields, kNames, descriptor()).
+/// kDelayedSuffix, kFields, descriptor()).
 template <class Spec>
 struct JointLink : Spec {
   using Msg = typename Spec::Msg;
   using Sample = typename Spec::Sample;
   static constexpr int kFields = static_cast<int>(std::size(Spec::kFields));
-  static constexpr int kValues = kFields * kArmJoints;
-  static constexpr std::uint32_t kMaxCount = kArmJoints;  ///< n_joints of a valid sample
-  using Values = std::array<double, kValues>;
-  static_assert(kArmJoints <= teleop_msgs_MAX_JOINTS, "the arm has more joints than the wire types carry");
+  static constexpr std::uint32_t kMaxCount = teleop_msgs_MAX_JOINTS;  ///< the most n_joints a message carries
+  static_assert(kFields * teleop_msgs_MAX_JOINTS <= kMaxWireValues, "kMaxWireValues is the largest codec's");
 
+  /// Values per sample of an arm of n joints.
+  static std::uint32_t width(int n) { return static_cast<std::uint32_t>(kFields * n); }
+  /// n_joints of a valid sample of an arm of n joints.
+  static std::uint32_t count_for(int n) { return static_cast<std::uint32_t>(n); }
   static std::uint32_t count(const Msg& m) { return m.n_joints; }
   static std::uint32_t flags(const Msg& m) { return m.flags; }
-  /// The first kArmJoints entries of each field (whatever n_joints says: the receiver checks it).
-  static void get(const Msg& m, double* v) {
+  /// The first n entries of each field, n <= kMaxCount (whatever n_joints says: the receiver checks it).
+  static void get(const Msg& m, int n, double* v) {
     for (int f = 0; f < kFields; ++f)
-      for (int j = 0; j < kArmJoints; ++j) v[f * kArmJoints + j] = (m.*(Spec::kFields[f].msg))[j];
+      for (int j = 0; j < n; ++j) v[f * n + j] = (m.*(Spec::kFields[f].msg))[j];
   }
-  /// The values of `n` joints (n <= kMaxCount) and n_joints = n; the header is set apart.
-  static void put(const double* v, std::uint32_t n, Msg& m) {
-    m.n_joints = n;
+  /// Values of stride n (n <= kMaxCount) into the first min(count, n) entries of each field,
+  /// n_joints = count; the header is set apart. The nodes put count = n; channel_shaper forwards
+  /// the count it received.
+  static void put(const double* v, int n, std::uint32_t count, Msg& m) {
+    m.n_joints = count;
+    const int k = count < static_cast<std::uint32_t>(n) ? static_cast<int>(count) : n;
     for (int f = 0; f < kFields; ++f)
-      for (std::uint32_t j = 0; j < n && j < kMaxCount; ++j) (m.*(Spec::kFields[f].msg))[j] = v[f * kArmJoints + j];
+      for (int j = 0; j < k; ++j) (m.*(Spec::kFields[f].msg))[j] = v[f * n + j];
   }
-  static Values values(const Sample& s) {
-    Values v{};
+  /// The sample of an arm of n joints into m (n_joints = n, the first n entries; the rest as m had them).
+  static void pack(const Sample& s, int n, Msg& m) {
+    m.n_joints = static_cast<std::uint32_t>(n);
     for (int f = 0; f < kFields; ++f)
-      for (int j = 0; j < kArmJoints; ++j) v[static_cast<std::size_t>(f * kArmJoints + j)] = (s.*(Spec::kFields[f].sample))(j);
-    return v;
+      for (int j = 0; j < n; ++j) (m.*(Spec::kFields[f].msg))[j] = (s.*(Spec::kFields[f].sample))(j);
   }
-  static Sample sample(const Values& v) {
-    Sample s(kArmJoints);
+  static Sample sample(const double* v, int n) {
+    Sample s(n);
     for (int f = 0; f < kFields; ++f)
-      for (int j = 0; j < kArmJoints; ++j) (s.*(Spec::kFields[f].sample))(j) = v[static_cast<std::size_t>(f * kArmJoints + j)];
+      for (int j = 0; j < n; ++j) (s.*(Spec::kFields[f].sample))(j) = v[f * n + j];
     return s;
   }
   /// Each value against the sender's limits (plausibility.hpp); positions with the jump bound.
-  static runtime::StreamBounds<kValues> bounds(const ExperimentConfig& cfg) {
-    require_wire_joints(cfg);
-    runtime::StreamBounds<kValues> b;
+  static runtime::StreamBounds bounds(const ExperimentConfig& cfg) {
+    const int n = wire_joints(cfg);
+    runtime::StreamBounds b(width(n));
     for (int f = 0; f < kFields; ++f)
-      for (int j = 0; j < kArmJoints; ++j) {
-        const auto i = static_cast<std::size_t>(f * kArmJoints + j);
+      for (int j = 0; j < n; ++j) {
+        const auto i = static_cast<std::size_t>(f * n + j);
         const ValueBound vb = link_value_bound(cfg, Spec::kSender, Spec::kFields[f].kind, static_cast<std::size_t>(j));
         b.lo[i] = vb.lo;
         b.hi[i] = vb.hi;
@@ -107,6 +109,12 @@ struct JointLink : Spec {
       }
     b.jump_margin = cfg.safety.jump_margin_rad;
     return b;
+  }
+  /// "q_m[0]", ..., in packing order.
+  static ValueNames names(int n) {
+    const char* fields[kFields];
+    for (int f = 0; f < kFields; ++f) fields[f] = Spec::kFields[f].name;
+    return ValueNames(fields, kFields, n);
   }
 };
 
@@ -118,10 +126,9 @@ struct MasterState {
   static constexpr const char* kSender = "master";
   static constexpr const char* kRawSuffix = kMasterStateRaw;
   static constexpr const char* kDelayedSuffix = kMasterStateDelayed;
-  static constexpr JointField<Msg, Sample> kFields[] = {{&Msg::q, &Sample::q, LinkValue::kPosition},
-                                                        {&Msg::qdot, &Sample::qdot, LinkValue::kVelocity},
-                                                        {&Msg::energy, &Sample::energy, LinkValue::kEnergy}};
-  static constexpr const char* kNames[] = {"q_m[0]", "q_m[1]", "qdot_m[0]", "qdot_m[1]", "E_m_in[0]", "E_m_in[1]"};
+  static constexpr JointField<Msg, Sample> kFields[] = {{&Msg::q, &Sample::q, LinkValue::kPosition, "q_m"},
+                                                        {&Msg::qdot, &Sample::qdot, LinkValue::kVelocity, "qdot_m"},
+                                                        {&Msg::energy, &Sample::energy, LinkValue::kEnergy, "E_m_in"}};
   static const dds_topic_descriptor_t& descriptor() { return teleop_msgs_MasterState_desc; }
 };
 
@@ -131,9 +138,8 @@ struct WaveForward {
   static constexpr const char* kSender = "master";
   static constexpr const char* kRawSuffix = kWaveForwardRaw;
   static constexpr const char* kDelayedSuffix = kWaveForwardDelayed;
-  static constexpr JointField<Msg, Sample> kFields[] = {{&Msg::w, &Sample::w, LinkValue::kWave},
-                                                        {&Msg::q, &Sample::q, LinkValue::kPosition}};
-  static constexpr const char* kNames[] = {"u_m[0]", "u_m[1]", "q_m[0]", "q_m[1]"};
+  static constexpr JointField<Msg, Sample> kFields[] = {{&Msg::w, &Sample::w, LinkValue::kWave, "u_m"},
+                                                        {&Msg::q, &Sample::q, LinkValue::kPosition, "q_m"}};
   static const dds_topic_descriptor_t& descriptor() { return teleop_msgs_WaveVariable_desc; }
 };
 
@@ -143,9 +149,8 @@ struct WaveBackward {
   static constexpr const char* kSender = "slave";
   static constexpr const char* kRawSuffix = kWaveBackwardRaw;
   static constexpr const char* kDelayedSuffix = kWaveBackwardDelayed;
-  static constexpr JointField<Msg, Sample> kFields[] = {{&Msg::w, &Sample::w, LinkValue::kWave},
-                                                        {&Msg::q, &Sample::q, LinkValue::kPosition}};
-  static constexpr const char* kNames[] = {"v_s[0]", "v_s[1]", "q_s[0]", "q_s[1]"};
+  static constexpr JointField<Msg, Sample> kFields[] = {{&Msg::w, &Sample::w, LinkValue::kWave, "v_s"},
+                                                        {&Msg::q, &Sample::q, LinkValue::kPosition, "q_s"}};
   static const dds_topic_descriptor_t& descriptor() { return teleop_msgs_WaveVariable_desc; }
 };
 
@@ -155,12 +160,10 @@ struct SlaveState {
   static constexpr const char* kSender = "slave";
   static constexpr const char* kRawSuffix = kSlaveStateRaw;
   static constexpr const char* kDelayedSuffix = kSlaveStateDelayed;
-  static constexpr JointField<Msg, Sample> kFields[] = {{&Msg::q, &Sample::q, LinkValue::kPosition},
-                                                        {&Msg::qdot, &Sample::qdot, LinkValue::kVelocity},
-                                                        {&Msg::effort, &Sample::effort, LinkValue::kEffort},
-                                                        {&Msg::energy, &Sample::energy, LinkValue::kEnergy}};
-  static constexpr const char* kNames[] = {"q_s[0]", "q_s[1]", "qdot_s[0]", "qdot_s[1]",
-                                           "F_s[0]", "F_s[1]", "E_s_in[0]", "E_s_in[1]"};
+  static constexpr JointField<Msg, Sample> kFields[] = {{&Msg::q, &Sample::q, LinkValue::kPosition, "q_s"},
+                                                        {&Msg::qdot, &Sample::qdot, LinkValue::kVelocity, "qdot_s"},
+                                                        {&Msg::effort, &Sample::effort, LinkValue::kEffort, "F_s"},
+                                                        {&Msg::energy, &Sample::energy, LinkValue::kEnergy, "E_s_in"}};
   static const dds_topic_descriptor_t& descriptor() { return teleop_msgs_SlaveState_desc; }
 };
 
@@ -171,36 +174,35 @@ using WaveForwardLink = JointLink<link_spec::WaveForward>;
 using WaveBackwardLink = JointLink<link_spec::WaveBackward>;
 using SlaveStateLink = JointLink<link_spec::SlaveState>;
 
-/// arc's backward link: theta_ext_hat = [B, K, C] (3.38), a fixed three (no n_joints).
+/// arc's backward link: theta_ext_hat = [B, K, C] (3.38), a fixed three (no n_joints) for any n.
 struct EnvEstimateLink {
   using Msg = teleop_msgs_EnvEstimate;
   using Sample = BackwardSample;
-  static constexpr int kValues = kEnvParams;
   static constexpr std::uint32_t kMaxCount = kEnvParams;
-  using Values = std::array<double, kValues>;
   static constexpr const char* kRawSuffix = kEnvEstimateRaw;
   static constexpr const char* kDelayedSuffix = kEnvEstimateDelayed;
-  static constexpr const char* const* kNames = kThetaExtNames;
   static const dds_topic_descriptor_t& descriptor() { return teleop_msgs_EnvEstimate_desc; }
 
+  static std::uint32_t width(int) { return kEnvParams; }
+  static std::uint32_t count_for(int) { return kMaxCount; }
   static std::uint32_t count(const Msg&) { return kMaxCount; }
   static std::uint32_t flags(const Msg& m) { return m.flags; }
-  static void get(const Msg& m, double* v) {
-    for (int i = 0; i < kValues; ++i) v[i] = m.theta_ext[i];
+  static void get(const Msg& m, int, double* v) {
+    for (int i = 0; i < kEnvParams; ++i) v[i] = m.theta_ext[i];
   }
-  static void put(const double* v, std::uint32_t n, Msg& m) {
-    for (std::uint32_t i = 0; i < n && i < kMaxCount; ++i) m.theta_ext[i] = v[i];
+  static void put(const double* v, int, std::uint32_t count, Msg& m) {
+    for (std::uint32_t i = 0; i < count && i < kMaxCount; ++i) m.theta_ext[i] = v[i];
   }
-  static Values values(const Sample& s) { return {s.theta_ext(0), s.theta_ext(1), s.theta_ext(2)}; }
-  static Sample sample(const Values& v) {
-    Sample s(kArmJoints);
+  static void pack(const Sample& s, int, Msg& m) {
+    for (int i = 0; i < kEnvParams; ++i) m.theta_ext[i] = s.theta_ext(i);
+  }
+  static Sample sample(const double* v, int n) {
+    Sample s(n);
     s.theta_ext = EnvVec(v[0], v[1], v[2]);
     return s;
   }
-  static runtime::StreamBounds<kValues> bounds(const ExperimentConfig& cfg) {
-    require_wire_joints(cfg);
-    return theta_ext_bounds(cfg);
-  }
+  static runtime::StreamBounds bounds(const ExperimentConfig& cfg) { return theta_ext_bounds(cfg); }
+  static ValueNames names(int) { return ValueNames::whole(kThetaExtNames, kEnvParams); }
 };
 
 /// The codecs of one controller.type, forward and backward.

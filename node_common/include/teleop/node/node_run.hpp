@@ -20,11 +20,12 @@
 //     (flushed: acknowledged or 0.5 s), deletes the DDS entities; writes OUT/summary.json (side
 //     report keys + timing, messages, start, stream and safety sections).
 // Traits (LinkTraits<Side, Out, In>, link_traits.hpp, one per side and pair of wire types) supply:
-//   kName, kSide, kTelemetry, kOutSuffix, kInSuffix, kInValues, Core, OutMsg, InMsg, out_desc(),
-//   in_desc(), make_sim_arm(cfg), unpack(msg, arrival_rt, limits, values) -> SampleFault,
-//   in_bounds(cfg) -> StreamBounds (what is plausible on the input, plausibility.hpp), kInNames,
-//   offer(core, arrival), fill(out_msg, k, t, stamp, core), status(row) -> std::string,
-//   kEndedReason (the input stream's end, for the log and the core).
+//   kName, kSide, kTelemetry, kOutSuffix, kInSuffix, Core, OutMsg, InMsg, out_desc(), in_desc(),
+//   make_sim_arm(cfg), in_width(n), in_names(n), unpack(msg, n, arrival_rt, limits, values, detail)
+//   -> SampleFault, in_bounds(cfg) -> StreamBounds (what is plausible on the input,
+//   plausibility.hpp), offer(core, arrival, n), fill(out_msg, k, t, stamp, core, n),
+//   status(row) -> std::string, kEndedReason (the input stream's end, for the log and the core).
+// n is the arm model's joint count (experiment_joints): every buffer is sized by it at start.
 // run_node<Side> picks them from controller.type after the config is loaded (Side::with_traits:
 // master_node/master_traits.hpp, slave_node/slave_traits.hpp).
 #include <sched.h>
@@ -42,6 +43,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/logger.h>
@@ -79,9 +81,9 @@ constexpr double kMaxLateStartS = 2.0;
 template <class Tr>
 class NodeRun {
  public:
-  static constexpr int N = Tr::kInValues;
-
-  NodeRun(const NodeOptions& opt, const ExperimentConfig& cfg) : opt_(opt), cfg_(cfg), inbox_(16384) {}
+  NodeRun(const NodeOptions& opt, const ExperimentConfig& cfg)
+      : opt_(opt), cfg_(cfg), n_(wire_joints(cfg)), rx_values_(Tr::in_width(n_), 0.0), in_names_(Tr::in_names(n_)),
+        inbox_(16384, Tr::in_width(n_)) {}
   ~NodeRun() { close_dds(); }
 
   int run() {
@@ -186,7 +188,7 @@ class NodeRun {
       arm_ = sim_arm_.get();
     }
     core_.emplace(cfg_, *arm_, sim_arm_.get());
-    gate_.emplace(inbox_, Tr::in_bounds(cfg_), *clock_, topic_name(cfg_.dds.topic_prefix, Tr::kInSuffix), Tr::kInNames,
+    gate_.emplace(inbox_, Tr::in_bounds(cfg_), *clock_, topic_name(cfg_.dds.topic_prefix, Tr::kInSuffix), in_names_.data(),
                   [this](const std::string& line) { log_->warn("{}", line); });
     reader_.emplace(
         *participant_, *in_topic_, delayed_reader_qos(),
@@ -206,7 +208,7 @@ class NodeRun {
   // checks: runtime/sample_gate.hpp), stamp the arrival, queue. No lock, no allocation.
   void on_sample(const typename Tr::InMsg& m, const dds_sample_info_t& si) {
     const std::int64_t now_rt = runtime::realtime_ns();
-    runtime::Arrival<N> a;
+    runtime::Arrival a;
     if (m.flags & teleop_msgs_FLAG_END_OF_STREAM) {  // in-band end marker: no values, in order
       if (!stream_.from_channel(si.publication_handle)) {
         stream_.foreign_end();
@@ -221,12 +223,15 @@ class NodeRun {
       return;
     }
     (void)stream_.from_channel(si.publication_handle);
-    const runtime::SampleFault fault = Tr::unpack(m, now_rt, limits_, a.values);
+    runtime::FaultDetail d;
+    const runtime::SampleFault fault = Tr::unpack(m, n_, now_rt, limits_, rx_values_.data(), d);
     a.t_exp = m.t_exp;
     a.t_send = clock_->t_of_realtime(m.source_stamp_ns);
     a.t_arrival = clock_->now();
     a.seq = m.seq;
-    gate_->receive(fault, si.publication_handle, a);
+    a.width = static_cast<std::uint32_t>(rx_values_.size());
+    a.values = rx_values_.data();
+    gate_->receive(fault, si.publication_handle, a, d);
   }
 
   void close_dds() {
@@ -335,13 +340,13 @@ class NodeRun {
     runtime::alloc::reset();
     runtime::alloc::arm();  // from here to the end of the loop every operator new is counted
     double t = 0.0;
-    auto offer = [this, &t](const runtime::Arrival<N>& a) {
+    auto offer = [this, &t](const runtime::Arrival& a) {
       if (a.flags & teleop_msgs_FLAG_END_OF_STREAM) {
         stream_to(t, InputStream::kEnded, Tr::kEndedReason);
         return;
       }
       if (stream_.state() != InputStream::kLive) stream_to(t, InputStream::kLive, "live samples resumed");
-      Tr::offer(*core_, a);
+      Tr::offer(*core_, a, n_);
     };
     typename Tr::OutMsg out;
     runtime::LoopTick tk;
@@ -361,7 +366,7 @@ class NodeRun {
         if (!safety_log_.try_push(core_->last_transition())) ++safety_log_overflow_;
       }
       const std::int64_t stamp = runtime::realtime_ns();
-      Tr::fill(out, tk.k, t, stamp, *core_);
+      Tr::fill(out, tk.k, t, stamp, *core_, n_);
       publisher_->publish(out);
       ++ticks_done_;
       const bool diverged = core_->diverged();
@@ -494,8 +499,11 @@ class NodeRun {
   std::shared_ptr<spdlog::logger> log_;
   std::optional<runtime::ExperimentClock> clock_;
   runtime::SampleLimits limits_;
-  runtime::Inbox<N> inbox_;  // outlives the reader whose listener fills it
-  std::optional<runtime::SampleGate<N>> gate_;  // the listener's checks; also outlives the reader
+  const int n_;                   // the arm model's joints: the wire's n_joints
+  std::vector<double> rx_values_;  // the listener's unpack buffer (in_width(n_) values)
+  const ValueNames in_names_;      // the input's value names, for gate_'s drop log
+  runtime::Inbox inbox_;  // outlives the reader whose listener fills it
+  std::optional<runtime::SampleGate> gate_;  // the listener's checks; also outlives the reader
   double dt_ = 0.0;
   std::uint64_t steps_ = 0, decimation_ = 1, ticks_done_ = 0, sent_ = 0, send_errors_ = 0, publish_overflow_ = 0;
   std::uint64_t first_k_ = 0;  // > 0 with --join

@@ -19,8 +19,10 @@
 // the core stops at the driver deadline (ArmState::periods_since_update).
 #include <string>
 
+#include "teleop/config/arm_size.hpp"
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/node/arm_messages.hpp"
+#include "teleop/node/value_names.hpp"
 #include "teleop/runtime/stream_check.hpp"
 
 namespace teleop::node {
@@ -52,15 +54,16 @@ ValueBound link_value_bound(const ExperimentConfig& cfg, const std::string& send
 /// The limits of "master" or "slave" (throws std::invalid_argument otherwise).
 const ArmLimitsConfig& arm_limits(const ExperimentConfig& cfg, const std::string& side);
 
-runtime::StreamBounds<kArmJoints> q_m_bounds(const ExperimentConfig& cfg);
-runtime::StreamBounds<kEnvParams> theta_ext_bounds(const ExperimentConfig& cfg);
-runtime::StreamBounds<kArmStateValues> arm_state_bounds(const ExperimentConfig& cfg, const std::string& side);
-runtime::StreamBounds<kArmJoints> arm_command_bounds(const ExperimentConfig& cfg, const std::string& side);
+// Sized by the arm model's n joints (experiment_joints(cfg)); value order as the unpack packs it.
+runtime::StreamBounds q_m_bounds(const ExperimentConfig& cfg);
+runtime::StreamBounds theta_ext_bounds(const ExperimentConfig& cfg);
+runtime::StreamBounds arm_state_bounds(const ExperimentConfig& cfg, const std::string& side);
+runtime::StreamBounds arm_command_bounds(const ExperimentConfig& cfg, const std::string& side);
 
-/// Value names for the drop log, in each stream's packing order.
-extern const char* const kQmNames[kArmJoints];
+/// Value names for the drop log, in each stream's packing order, for an arm of n joints.
 extern const char* const kThetaExtNames[kEnvParams];
-extern const char* const kArmStateNames[kArmStateValues];
-extern const char* const kArmCommandNames[kArmJoints];
+ValueNames q_m_names(int n);           ///< "q_m[j]"
+ValueNames arm_state_names(int n);     ///< "q[j]", "qdot[j]", "tau_ext[j]"
+ValueNames arm_command_names(int n);   ///< "tau[j]"
 
 }  // namespace teleop::node

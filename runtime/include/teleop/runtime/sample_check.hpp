@@ -37,7 +37,7 @@ struct FaultDetail {
   double value = std::numeric_limits<double>::quiet_NaN();
   double lo = std::numeric_limits<double>::quiet_NaN(), hi = std::numeric_limits<double>::quiet_NaN();
   double dt = std::numeric_limits<double>::quiet_NaN();  ///< jump: |t_exp - t_exp of the reference|
-  std::uint64_t id = 0, ref_id = 0;  ///< seq / publication handle, and the reference one
+  std::uint64_t id = 0, ref_id = 0;  ///< seq / publication handle / count announced, and the reference (expected) one
 };
 /// One-line description, e.g. "out_of_range: q_m[0] = 1e+06 outside [-2.9, 2.9]". Allocates.
 std::string describe(SampleFault f, const FaultDetail& d, const char* const* value_names);

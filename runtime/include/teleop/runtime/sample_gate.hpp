@@ -1,11 +1,13 @@
 #pragma once
-// SampleGate<N>: what every receiver does with an arrived sample on its listener thread (issue 6
+// SampleGate: what every receiver does with an arrived sample on its listener thread (issue 6
 // §1): the per-sample checks' verdict (sample_check.hpp, from the unpack), then the stream's
 // writer / box / sequence / jump checks (stream_check.hpp); a valid sample goes into the Inbox
 // for the loop, a dropped one is counted by reason (Inbox::invalid_counts) and noted in the
-// DropLog (a burst is logged once). No lock, no allocation on this path.
+// DropLog (a burst is logged once). Sized by the inbox's width (values per sample, run time);
+// no lock, no allocation on this path.
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 #include "teleop/runtime/drop_log.hpp"
@@ -15,21 +17,31 @@
 
 namespace teleop::runtime {
 
-template <int N>
 class SampleGate {
  public:
-  /// `inbox` and `clock` must outlive the gate; value_names: N names in static storage.
-  SampleGate(Inbox<N>& inbox, const StreamBounds<N>& bounds, const ExperimentClock& clock, std::string stream,
+  /// `inbox` and `clock` must outlive the gate; value_names: inbox.width() names that outlive it
+  /// (or nullptr). Throws std::invalid_argument if the bounds' width is not the inbox's.
+  SampleGate(Inbox& inbox, const StreamBounds& bounds, const ExperimentClock& clock, std::string stream,
              const char* const* value_names, DropLog::Sink sink)
       : inbox_(inbox), check_(bounds, lock_),
-        log_(std::move(stream), inbox.invalid_counts(), clock, value_names, std::move(sink)) {}
+        log_(std::move(stream), inbox.invalid_counts(), clock, value_names, std::move(sink)) {
+    if (bounds.width() != inbox.width())
+      throw std::invalid_argument("SampleGate: bounds for " + std::to_string(bounds.width()) +
+                                  " values, inbox of " + std::to_string(inbox.width()));
+  }
 
-  /// `basic`: the per-sample verdict; `writer`: dds_sample_info_t::publication_handle.
-  /// Returns why the sample was dropped, or kNone when it passed (then queued, or counted as
-  /// inbox overflow when the ring was full).
-  SampleFault receive(SampleFault basic, std::uint64_t writer, const Arrival<N>& a) {
-    FaultDetail d;
+  /// `basic`: the per-sample verdict, with `basic_detail` (e.g. the announced and expected counts
+  /// of a wrong_count); `writer`: dds_sample_info_t::publication_handle. A sample of another
+  /// width than the inbox's is wrong_count. Returns why the sample was dropped, or kNone when it
+  /// passed (then queued, or counted as inbox overflow when the ring was full).
+  SampleFault receive(SampleFault basic, std::uint64_t writer, const Arrival& a, FaultDetail basic_detail = {}) {
+    FaultDetail d = basic_detail;
     SampleFault f = basic;
+    if (f == SampleFault::kNone && a.width != inbox_.width()) {
+      f = SampleFault::kCount;
+      d.id = a.width;
+      d.ref_id = inbox_.width();
+    }
     if (f == SampleFault::kNone) f = check_.check(writer, a.seq, a.t_exp, a.values, d);
     else if (f == SampleFault::kNonFinite) first_non_finite(a, d);
     if (f != SampleFault::kNone) {
@@ -47,18 +59,19 @@ class SampleGate {
   std::uint64_t log_bursts() const { return log_.bursts(); }
 
  private:
-  static void first_non_finite(const Arrival<N>& a, FaultDetail& d) {
-    for (int i = 0; i < N; ++i)
-      if (!std::isfinite(a.values[static_cast<std::size_t>(i)])) {
-        d.index = i;
-        d.value = a.values[static_cast<std::size_t>(i)];
+  static void first_non_finite(const Arrival& a, FaultDetail& d) {
+    if (a.values == nullptr) return;
+    for (std::uint32_t i = 0; i < a.width; ++i)
+      if (!std::isfinite(a.values[i])) {
+        d.index = static_cast<int>(i);
+        d.value = a.values[i];
         return;
       }
   }
 
-  Inbox<N>& inbox_;
+  Inbox& inbox_;
   WriterLock lock_;
-  StreamCheck<N> check_;
+  StreamCheck check_;
   DropLog log_;  // last: its thread reads the counters above
 };
 

@@ -34,12 +34,19 @@ class SpscRing {
 
   /// Producer: false (nothing stored) if the ring is full.
   bool try_push(const T& v) {
+    return try_emplace([&v](T& slot, std::size_t) { slot = v; });
+  }
+  /// Producer: fill(T& slot, std::size_t index) writes the next slot in place before it is
+  /// published; index in [0, capacity()) names the slot, for storage a caller keeps beside the
+  /// ring (one entry per slot, e.g. Inbox's values). False (fill not called) if the ring is full.
+  template <class Fill>
+  bool try_emplace(Fill&& fill) {
     const std::size_t h = head_.load(std::memory_order_relaxed);
     if (h - tail_cache_ == slots_.size()) {
       tail_cache_ = tail_.load(std::memory_order_acquire);
       if (h - tail_cache_ == slots_.size()) return false;
     }
-    slots_[h & mask_] = v;
+    fill(slots_[h & mask_], h & mask_);
     head_.store(h + 1, std::memory_order_release);
     return true;
   }

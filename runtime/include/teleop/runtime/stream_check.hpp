@@ -1,5 +1,5 @@
 #pragma once
-// StreamCheck<N>: the stateful plausibility checks of one received stream (issue 6 §1), after the
+// StreamCheck: the stateful plausibility checks of one received stream (issue 6 §1), after the
 // per-sample checks of sample_check.hpp and before a sample is queued for the loop:
 //  1. writer: only the writer locked by WriterLock ("foreign_writer");
 //  2. box: lo <= v <= hi for every value ("out_of_range");
@@ -14,38 +14,47 @@
 // The writer of the first sample that reaches check() is locked (before its values are checked:
 // the lock is about who sends, not what). A new writer lock starts the sequence afresh; the jump reference is kept (the same arm can
 // move only so fast whoever reports it). The first sample of a stream has no jump reference.
-// Listener thread only (not thread-safe); no allocation.
-#include <array>
+// Sized at construction by the bounds' width (values per sample); listener thread only (not
+// thread-safe); no allocation after construction.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <vector>
 
 #include "teleop/runtime/sample_check.hpp"
 #include "teleop/runtime/writer_lock.hpp"
 
 namespace teleop::runtime {
 
-template <int N>
+/// The box and jump bounds of one stream, one entry per value (width() of them).
 struct StreamBounds {
-  std::array<double, N> lo, hi;   ///< box, inclusive
-  bool jump = false;              ///< apply the jump bound
-  std::array<double, N> rate{};   ///< |dv/dt| bound of each value (units/s); +inf: none
-  double jump_margin = 0.0;       ///< added to rate * |dt|
+  std::vector<double> lo, hi;   ///< box, inclusive
+  bool jump = false;            ///< apply the jump bound
+  std::vector<double> rate;     ///< |dv/dt| bound of each value (units/s); +inf: none
+  double jump_margin = 0.0;     ///< added to rate * |dt|
 
-  StreamBounds() {
-    lo.fill(-std::numeric_limits<double>::infinity());
-    hi.fill(std::numeric_limits<double>::infinity());
-  }
+  /// `width` values, each unbounded (box [-inf, inf], rate 0 and no jump check until set).
+  explicit StreamBounds(std::size_t width = 0)
+      : lo(width, -std::numeric_limits<double>::infinity()),
+        hi(width, std::numeric_limits<double>::infinity()),
+        rate(width, 0.0) {}
+  std::size_t width() const { return lo.size(); }
 };
 
-template <int N>
 class StreamCheck {
  public:
-  using Values = std::array<double, N>;
-  StreamCheck(const StreamBounds<N>& b, WriterLock& lock) : b_(b), lock_(lock) {}
+  /// Copies `b` (throws std::invalid_argument if its lo, hi and rate differ in length).
+  StreamCheck(const StreamBounds& b, WriterLock& lock) : b_(b), lock_(lock), ref_(b.width(), 0.0) {
+    if (b.hi.size() != b.width() || b.rate.size() != b.width())
+      throw std::invalid_argument("StreamBounds: lo, hi and rate must have one entry per value");
+  }
+  std::size_t width() const { return b_.width(); }
 
   /// kNone if the sample may be queued; else the reason, with `d` filled for the log.
-  SampleFault check(std::uint64_t writer, std::uint64_t seq, double t_exp, const Values& v, FaultDetail& d) {
+  /// `v`: width() values.
+  SampleFault check(std::uint64_t writer, std::uint64_t seq, double t_exp, const double* v, FaultDetail& d) {
     switch (lock_.accept(writer)) {
       case WriterLock::Result::kForeign:
         d.id = writer;
@@ -54,7 +63,8 @@ class StreamCheck {
       case WriterLock::Result::kNewLock: has_seq_ = false; break;
       case WriterLock::Result::kLocked: break;
     }
-    for (int i = 0; i < N; ++i) {
+    const int n = static_cast<int>(b_.width());
+    for (int i = 0; i < n; ++i) {
       const double x = v[static_cast<std::size_t>(i)];
       if (!(x >= b_.lo[static_cast<std::size_t>(i)] && x <= b_.hi[static_cast<std::size_t>(i)])) {
         d.index = i;
@@ -72,7 +82,7 @@ class StreamCheck {
     }
     if (b_.jump && has_ref_) {
       const double dt = std::abs(t_exp - ref_t_);
-      for (int i = 0; i < N; ++i) {
+      for (int i = 0; i < n; ++i) {
         const auto k = static_cast<std::size_t>(i);
         if (b_.rate[k] == std::numeric_limits<double>::infinity()) continue;
         const double bound = b_.rate[k] * dt + b_.jump_margin;  // the rate bound over |dt|
@@ -90,26 +100,26 @@ class StreamCheck {
   }
 
   /// The sample passed and was queued: it becomes the reference if it is the newest by t_exp.
-  void accepted(std::uint64_t seq, double t_exp, const Values& v) {
+  void accepted(std::uint64_t seq, double t_exp, const double* v) {
     if (!has_seq_ || t_exp > seq_t_) {
       seq_ = seq;
       seq_t_ = t_exp;
       has_seq_ = true;
     }
     if (!has_ref_ || t_exp > ref_t_) {
-      ref_ = v;
+      std::copy(v, v + ref_.size(), ref_.begin());
       ref_t_ = t_exp;
       has_ref_ = true;
     }
   }
 
  private:
-  StreamBounds<N> b_;
+  const StreamBounds b_;
   WriterLock& lock_;
   bool has_seq_ = false, has_ref_ = false;
   std::uint64_t seq_ = 0;
   double seq_t_ = 0.0, ref_t_ = 0.0;
-  Values ref_{};
+  std::vector<double> ref_;  // width() values, allocated at construction
 };
 
 }  // namespace teleop::runtime
