@@ -57,7 +57,7 @@ void expect_bounds(const ExperimentConfig& cfg) {
               o.e_m_in_at_w_m_min, o.q_s_max, s["tau_m_peak"].dump().c_str(), s["tau_s_peak"].dump().c_str());
   EXPECT_FALSE(s["diverged"].get<bool>());
   EXPECT_TRUE(s["fault"].is_null()) << s["fault"];  // with the master's local damping the whole case runs
-  for (int j = 0; j < kArmJoints; ++j) {
+  for (int j = 0; j < experiment_joints(cfg); ++j) {
     const auto i = static_cast<std::size_t>(j);
     EXPECT_LE(s["tau_m_peak"][i].get<double>(), cfg.safety.master.tau_max[i]);
     EXPECT_LE(s["tau_s_peak"][i].get<double>(), cfg.safety.slave.tau_max[i]);

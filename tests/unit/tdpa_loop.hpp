@@ -27,6 +27,7 @@
 namespace teleop::tdpa_test {
 
 using V2 = Vec<2>;
+constexpr int kTwoLinkJoints = 2, kTwoLinkParams = 5;  ///< the case's arm: the thesis's two_link, theta (4.3)
 
 inline ExperimentConfig config(const std::vector<std::string>& extra = {}) {
   // No local master damping: these loops check the channel's energy bookkeeping at the ports.
@@ -143,7 +144,7 @@ inline LoopResult run_loop(const ExperimentConfig& cfg, int ticks, const std::fu
       if (j + d_b(j) <= k) { sb = j; break; }
     for (int j = k - 1; j >= std::max(sf + 1, 0); --j)
       if (j + d_f(j) <= k) { sf = j; break; }
-    TelemetryRecord rec_m{kArmJoints, kArmParams}, rec_s{kArmJoints, kArmParams};
+    TelemetryRecord rec_m{kTwoLinkJoints, kTwoLinkParams}, rec_s{kTwoLinkJoints, kTwoLinkParams};
     TickChecks cm(sup_m, t, cfg.run.divergence_bound), cs(sup_s, t, cfg.run.divergence_bound);
     const V2 tau_m_act = master.step(am, sb >= 0 ? &bwd[sb] : nullptr, cm, rec_m);  // -tau_m (2.15)
     ForwardSample f;

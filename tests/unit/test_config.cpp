@@ -25,6 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int kTwoLinkJoints = 2;  ///< the defaults' and case1's arm: the thesis's two_link
+constexpr int kTwoLinkParams = 5;  ///< its theta = [th1..th5] (4.3)
 const std::string kConfigDir = std::string(TELEOP_SOURCE_DIR) + "/config";
 
 /// A fresh directory per test, removed afterwards.
@@ -78,7 +80,7 @@ void expect_digest_defaults(const ExperimentConfig& c) {
   EXPECT_DOUBLE_EQ(c.arm.g, 9.81);
   EXPECT_EQ(c.arm.coriolis, CoriolisForm::kChristoffel);  // digest C2
   // Delta = 3 sin(4 pi t / 3): amplitude 3, angular frequency 4 pi / 3 (4.4).
-  for (int j = 0; j < kArmJoints; ++j) {
+  for (int j = 0; j < kTwoLinkJoints; ++j) {
     EXPECT_DOUBLE_EQ(c.disturbance.amplitude[j], 3.0);
     EXPECT_NEAR(2.0 * kPi / c.disturbance.period_s[j], 4.0 * kPi / 3.0, 1e-12);
     EXPECT_DOUBLE_EQ(c.disturbance.phase_rad[j], 0.0);
@@ -99,7 +101,7 @@ void expect_digest_defaults(const ExperimentConfig& c) {
   // Gains (4.4, digest 8).
   for (const ArmControllerConfig* a : {static_cast<const ArmControllerConfig*>(&c.master),
                                        static_cast<const ArmControllerConfig*>(&c.slave)}) {
-    for (int j = 0; j < kArmJoints; ++j) {
+    for (int j = 0; j < kTwoLinkJoints; ++j) {
       EXPECT_DOUBLE_EQ(a->K1[j], 1.0);
       EXPECT_DOUBLE_EQ(a->K2[j], 1.0);
       EXPECT_DOUBLE_EQ(a->Kd[j], 5.0);
@@ -112,7 +114,7 @@ void expect_digest_defaults(const ExperimentConfig& c) {
     EXPECT_DOUBLE_EQ(a->boundary_layer, 0.0);
     EXPECT_FALSE(a->projection.enabled);
   }
-  for (int i = 0; i < kArmParams; ++i) {
+  for (int i = 0; i < kTwoLinkParams; ++i) {
     EXPECT_DOUBLE_EQ(c.master.gamma[i], 40.0);
     EXPECT_DOUBLE_EQ(c.slave.gamma[i], 60.0);
   }
@@ -159,12 +161,12 @@ TEST(ConfigDefaults, DefaultArmGivesTheDigestTheta) {
   const ParamList theta{1.25, 0.125, 0.125, 0.25, 2.25};
   ExperimentConfig c;
   c.master.projection.enabled = true;
-  for (int i = 0; i < kArmParams; ++i) {
+  for (int i = 0; i < kTwoLinkParams; ++i) {
     c.master.projection.min[i] = theta[i] - 1e-9;
     c.master.projection.max[i] = theta[i] + 1e-9;
   }
   EXPECT_NO_THROW(validate(c));
-  for (int i = 0; i < kArmParams; ++i) {
+  for (int i = 0; i < kTwoLinkParams; ++i) {
     ExperimentConfig low = c, high = c;
     low.master.projection.max[i] = theta[i] - 1e-6;
     high.master.projection.min[i] = theta[i] + 1e-6;
@@ -231,7 +233,7 @@ TEST(ShippedConfigs, MismatchStartsFivePercentLow) {
   for (const ArmControllerConfig* a : {static_cast<const ArmControllerConfig*>(&c.master),
                                        static_cast<const ArmControllerConfig*>(&c.slave)}) {
     ASSERT_TRUE(a->theta_hat0_set);
-    for (int i = 0; i < kArmParams; ++i)  // the thesis rounds 0.11875 to 0.1188
+    for (int i = 0; i < kTwoLinkParams; ++i)  // the thesis rounds 0.11875 to 0.1188
       EXPECT_NEAR(a->theta_hat0[i], 0.95 * theta[i], 1e-4) << i;
   }
 }

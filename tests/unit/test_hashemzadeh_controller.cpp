@@ -17,6 +17,7 @@ using J = Vec<2>;
 
 namespace {
 constexpr double kDt = 1e-3;
+constexpr int kTwoLinkJoints = 2, kTwoLinkParams = 5;  ///< the thesis's two_link and its theta (4.3)
 
 ExperimentConfig free_motion_config() {
   ExperimentConfig c;
@@ -52,10 +53,10 @@ struct Loop {
       const ForwardSample* frx = static_cast<int>(fwd.size()) >= d ? &fwd.front() : nullptr;
       tau_m_act = master.step(ms, brx, cm, rec_m);
       tau_s_act = slave.step(ss, frx, cs, rec_s);
-      ForwardSample f(kArmJoints);
+      ForwardSample f(kTwoLinkJoints);
       f.q = ms.q;
       master.fill(ms, f);
-      BackwardSample b(kArmJoints);
+      BackwardSample b(kTwoLinkJoints);
       slave.fill(ss, b);
       if (static_cast<int>(fwd.size()) >= d) fwd.pop_front();
       if (static_cast<int>(bwd.size()) >= d) bwd.pop_front();
@@ -75,7 +76,7 @@ struct Loop {
   SafetySupervisor sup_m, sup_s;
   std::deque<ForwardSample> fwd;
   std::deque<BackwardSample> bwd;
-  TelemetryRecord rec_m{kArmJoints, kArmParams}, rec_s{kArmJoints, kArmParams};
+  TelemetryRecord rec_m{kTwoLinkJoints, kTwoLinkParams}, rec_s{kTwoLinkJoints, kTwoLinkParams};
   BackwardSample b_used;  // the backward sample the master used in the last period
   ArmState ms, ss;
   J tau_m_act = J::Zero(), tau_s_act = J::Zero();
@@ -132,8 +133,8 @@ TEST(HashemzadehController, BeforeTheFirstSampleEachSideTracksTheOthersConfigure
   HashemzadehMaster m(c, kDt);
   SafetySupervisor s(10, TelemetrySide::kMaster, kDt);
   TickChecks checks(s, 0.0, 1000.0);
-  TelemetryRecord rec(kArmJoints, kArmParams);
-  ArmState a(kArmJoints);
+  TelemetryRecord rec(kTwoLinkJoints, kTwoLinkParams);
+  ArmState a(kTwoLinkJoints);
   a.q = to_joint_vec(c.master.q0);
   m.step(a, nullptr, checks, rec);
   EXPECT_DOUBLE_EQ(rec.q_d[0], c.slave.q0[0]);
@@ -145,9 +146,9 @@ TEST(HashemzadehController, AComputedValueAboveTheBoundLatchesAFaultAndGivesZero
   HashemzadehSlave sl(c, kDt);
   SafetySupervisor s(10, TelemetrySide::kSlave, kDt);
   TickChecks checks(s, 0.5, 1000.0);
-  TelemetryRecord rec(kArmJoints, kArmParams);
-  ArmState a(kArmJoints);
-  ForwardSample rx(kArmJoints);
+  TelemetryRecord rec(kTwoLinkJoints, kTwoLinkParams);
+  ArmState a(kTwoLinkJoints);
+  ForwardSample rx(kTwoLinkJoints);
   rx.q = J(0.1, 0.1);
   rx.qdot = J(900.0, 0.0);  // below the bound 1000 (the core passes it), M_hat edot_p in tau_s is not
   const J tau = sl.step(a, &rx, checks, rec);
@@ -161,8 +162,8 @@ TEST(HashemzadehController, HoldFreezesTheEstimateAndGravityHatUsesTheLastGoodOn
   c.slave.theta_hat0_set = true;
   c.slave.theta_hat0 = {1.0, 0.1, 0.1, 0.2, 2.0};
   HashemzadehSlave sl(c, kDt);
-  TelemetryRecord rec(kArmJoints, kArmParams);
-  ArmState a(kArmJoints);
+  TelemetryRecord rec(kTwoLinkJoints, kTwoLinkParams);
+  ArmState a(kTwoLinkJoints);
   a.q = J(0.2, -0.3);
   a.qdot = J(0.5, 0.1);
   const auto before = sl.theta_s_hat();
@@ -170,7 +171,7 @@ TEST(HashemzadehController, HoldFreezesTheEstimateAndGravityHatUsesTheLastGoodOn
   EXPECT_EQ(sl.theta_s_hat(), before);
   const test::ModelEval arm{ArmModel::two_link(c.arm.g, c.arm.coriolis)};
   EXPECT_NEAR((sl.gravity_hat(a.q) - arm.gravity(a.q, to_param_vec(c.slave.theta_hat0))).norm(), 0.0, 1e-12);
-  BackwardSample b(kArmJoints);
+  BackwardSample b(kTwoLinkJoints);
   sl.fill(a, b);
   EXPECT_EQ(b.q, a.q);
 }
@@ -206,7 +207,7 @@ TEST(HashemzadehController, EdotPFromTheReceivedVelocityIsExactForAConstantDelay
   auto q_r = [](double t) { return J(std::sin(1.3 * t), 0.4 * std::cos(0.7 * t)); };
   auto qdot_r = [](double t) { return J(1.3 * std::cos(1.3 * t), -0.28 * std::sin(0.7 * t)); };
   auto local = [](double t) {
-    ArmState a(kArmJoints);
+    ArmState a(kTwoLinkJoints);
     a.q = J(0.2 * t * t, std::sin(2.0 * t));
     a.qdot = J(0.4 * t, 2.0 * std::cos(2.0 * t));
     return a;

@@ -18,6 +18,7 @@ namespace teleop {
 namespace {
 
 using V2 = Vec<2>;
+constexpr int kTwoLinkJoints = 2, kTwoLinkParams = 5;  ///< the thesis's two_link and its theta (4.3)
 
 ExperimentConfig linear_config() {
   ExperimentConfig c;
@@ -54,10 +55,10 @@ struct WaveLoop {
                      WaveSlavePort::power_out(slave.port());
     if (frx) fwd.pop_front();
     if (brx) bwd.pop_front();
-    ForwardSample f(kArmJoints);
+    ForwardSample f(kTwoLinkJoints);
     f.q = ms.q;
     master.fill(ms, f);
-    BackwardSample b(kArmJoints);
+    BackwardSample b(kTwoLinkJoints);
     slave.fill(ss, b);
     fwd.push_back(f);
     bwd.push_back(b);
@@ -159,18 +160,18 @@ TEST(WaveController, NonFiniteWaveFaultsAndHoldsSendNothing) {
   WaveMaster m(c, 1e-3);
   WaveSlave s(c, 1e-3);
   SafetySupervisor ms(1, TelemetrySide::kMaster, 1e-3), ss(1, TelemetrySide::kSlave, 1e-3);
-  ArmState arm(kArmJoints);
+  ArmState arm(kTwoLinkJoints);
   arm.qdot = V2(0.3, -0.2);
-  TelemetryRecord rec(kArmJoints, kArmParams);
+  TelemetryRecord rec(kTwoLinkJoints, kTwoLinkParams);
   // A normal step sends a non-zero u_m; a period without a step (fault hold) sends zero.
   TickChecks mc(ms, 0.0, 1000.0);
-  BackwardSample b(kArmJoints);
+  BackwardSample b(kTwoLinkJoints);
   b.w = V2(0.1, 0.2);
   EXPECT_NE(m.step(arm, &b, mc, rec), V2::Zero());
   EXPECT_TRUE(std::isnan(rec.q_d[0]) && std::isnan(rec.theta_m_hat[0]));
   EXPECT_EQ(rec.tau_fb[0], m.port().F(0));  // the operator feels F_m
   EXPECT_EQ(rec.tau_fb[1], m.port().F(1));
-  ForwardSample f(kArmJoints);
+  ForwardSample f(kTwoLinkJoints);
   m.fill(arm, f);
   EXPECT_NE(f.w, V2::Zero());
   m.fill(arm, f);
@@ -182,10 +183,10 @@ TEST(WaveController, NonFiniteWaveFaultsAndHoldsSendNothing) {
   EXPECT_NE(ms.fault().find("v_m"), std::string::npos) << ms.fault();
   // The slave: u_s non-finite faults as u_s; after a hold period it sends v_s = 0.
   TickChecks sc(ss, 0.0, 1000.0);
-  ForwardSample fr(kArmJoints);
+  ForwardSample fr(kTwoLinkJoints);
   fr.w = V2(0.5, -0.5);
   EXPECT_NE(s.step(arm, &fr, sc, rec), V2::Zero());
-  BackwardSample out(kArmJoints);
+  BackwardSample out(kTwoLinkJoints);
   s.fill(arm, out);
   EXPECT_NE(out.w, V2::Zero());
   s.hold_step(arm, V2::Zero(), rec);

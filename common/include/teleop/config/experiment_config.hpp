@@ -14,9 +14,6 @@
 
 namespace teleop {
 
-constexpr int kArmJoints = 2;   ///< the thesis's planar two-link arm
-constexpr int kArmParams = 5;   ///< theta = [th1..th5] (4.3)
-
 /// A per-joint list, length n = arm_joint_count(arm) (arm_size.hpp); a scalar in YAML means all n.
 using JointList = std::vector<double>;
 /// A list over the arm's parameters, length P = arm_param_count(arm) (two_link 5 (4.3), linear 2n).
@@ -60,7 +57,7 @@ struct EnvironmentConfig {  // tau_ext_j = B qdot_j + K q_j + C (2.7, 4.2)
 
 struct ProjectionConfig {  // optional box projection of an arm-parameter estimate (digest 10)
   bool enabled = false;
-  ParamList min = ParamList(kArmParams, 0.0), max = ParamList(kArmParams, 0.0);
+  ParamList min{0.0, 0.0, 0.0, 0.0, 0.0}, max{0.0, 0.0, 0.0, 0.0, 0.0};  // the two_link's theta (4.3); sized by P on load
 };
 
 /// Gains and adaptation of one side's adaptive robust controller (3.12 master, 3.28 slave).
