@@ -1,7 +1,9 @@
 // SpscRing (bounded, lock-free, FIFO across two threads) and Inbox (arrival-time gate, counters).
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -96,6 +98,41 @@ TEST(Inbox, CountsOverflowAndInvalidByKind) {
   EXPECT_EQ(in.invalid(SampleFault::kCount), 1u);
   EXPECT_EQ(in.invalid_total(), 3u);
   EXPECT_EQ(in.last_fault(), SampleFault::kNonFinite);
+}
+
+TEST(Inbox, SizedAtConstructionRefusesAnotherWidthAndKeepsEachSlotsValues) {
+  // 7 values per sample (e.g. q_m of a 7-joint arm); the ring wraps several times.
+  Inbox in(4, 7);
+  EXPECT_EQ(in.width(), 7u);
+  std::array<double, 7> buf{};
+  Arrival a;
+  a.width = 7;
+  a.values = buf.data();
+  std::vector<double> seen;
+  for (int round = 0; round < 5; ++round) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 7; ++j) buf[static_cast<std::size_t>(j)] = 100.0 * round + 10.0 * i + j;
+      ASSERT_TRUE(in.accept(a));
+    }
+    in.drain_until(1.0, [&](const Arrival& x) {
+      ASSERT_EQ(x.width, 7u);
+      seen.insert(seen.end(), x.values, x.values + 7);
+    });
+  }
+  ASSERT_EQ(seen.size(), 5u * 3u * 7u);
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    const std::size_t round = k / 21, i = (k / 7) % 3, j = k % 7;
+    EXPECT_EQ(seen[k], 100.0 * round + 10.0 * i + j) << k;
+  }
+  // Another width is refused as wrong_count, never truncated or padded into a slot.
+  std::array<double, 6> six{};
+  Arrival b;
+  b.width = 6;
+  b.values = six.data();
+  EXPECT_FALSE(in.accept(b));
+  EXPECT_EQ(in.invalid(SampleFault::kCount), 1u);
+  EXPECT_EQ(in.pending(), 0u);
+  EXPECT_THROW(Inbox(4, 0), std::invalid_argument);
 }
 
 }  // namespace

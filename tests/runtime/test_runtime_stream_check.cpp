@@ -233,5 +233,32 @@ TEST(SampleGate, AContinuingBurstGivesOneLinePerSecond) {
   EXPECT_NE(lines.back().find("250 in this burst"), std::string::npos) << lines.back();
 }
 
+TEST(SampleGate, SizedByTheInboxRefusesAnotherWidthAsWrongCount) {
+  const ExperimentClock clock(realtime_ns());
+  Inbox inbox(8, 2);
+  EXPECT_THROW(SampleGate(inbox, StreamBounds(3), clock, "s", nullptr, [](const std::string&) {}), std::invalid_argument);
+  std::vector<std::string> lines;
+  {
+    SampleGate gate(inbox, box_only(), clock, "s", nullptr, [&](const std::string& l) { lines.push_back(l); });
+    const double v[3] = {0.0, 0.0, 0.0};
+    Arrival a;
+    a.seq = 1;
+    a.width = 3;  // a 3-value sample on a 2-value stream
+    a.values = v;
+    EXPECT_EQ(gate.receive(SampleFault::kNone, kW, a), SampleFault::kCount);
+    a.width = 2;
+    EXPECT_EQ(gate.receive(SampleFault::kNone, kW, a), SampleFault::kNone);
+    FaultDetail d;  // the unpack's own verdict, with what arrived and what was expected
+    d.id = 7;
+    d.ref_id = 2;
+    a.seq = 2;
+    EXPECT_EQ(gate.receive(SampleFault::kCount, kW, a, d), SampleFault::kCount);
+  }
+  EXPECT_EQ(inbox.invalid(SampleFault::kCount), 2u);
+  EXPECT_EQ(inbox.received(), 1u);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines[0].find("wrong_count: 3 announced, 2 expected"), std::string::npos) << lines[0];
+}
+
 }  // namespace
 }  // namespace teleop::runtime
