@@ -63,6 +63,11 @@ teleop_program_test(e2e_slave_node_wire_checks test_e2e_slave_inputs.cpp slave_n
 # action within 20 periods, release of a gone node's writer, refusal of an out-of-range command.
 teleop_program_test(e2e_driver_deadline test_e2e_driver_deadline.cpp fake_arm_driver FAKE_ARM_DRIVER_EXE)
 
+# fake_arm_driver for the 7-joint Panda (issue 8) against a test program in the node's place
+# (domain 218): 7-joint states, the config's own plant under the commanded torque, a 2- and a
+# 17-joint command refused as wrong_count.
+teleop_program_test(e2e_driver_seven_joints test_e2e_driver_seven_joints.cpp fake_arm_driver FAKE_ARM_DRIVER_EXE)
+
 # Faults (issue 6 §2, §4; e2e_faults.py states the bounds and why): kill -9 of master_node (the
 # slave plays out the in-flight samples, then "ended"), kill -9 of the shaper and a --join
 # restart, kill -9 of slave_node and a --join restart, SIGSTOP of the shaper for 3 s
@@ -121,3 +126,11 @@ add_test(NAME e2e_pairs_refused
          COMMAND ${E2E_PAIRS_PY} refuse --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/pairs_refused --domain 209)
 set_tests_properties(e2e_pairs_refused PROPERTIES LABELS e2e TIMEOUT 60)
+
+# The 7-joint Panda through the runtime (issue 8; e2e_panda.py states the bounds and why): run.sh on
+# config/panda_sine.yaml for 20 s under its 0-2 s delays, then teleop_sim on the same config:
+# exit codes, counts, no safe stop, e_ps RMS per joint < A w T_max, runtime ~ simulator. Domain 217.
+add_test(NAME e2e_panda_runtime
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_panda.py --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/runs/panda --domain 217)
+set_tests_properties(e2e_panda_runtime PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)

@@ -1,9 +1,11 @@
 #pragma once
 // What the e2e tests that start one real program need: spawn it (stderr to a file if asked),
-// wait for its exit with a timeout (then SIGKILL, by pid: only our own child), read a file.
+// wait for its exit with a timeout (then SIGKILL, by pid: only our own child), read a file, sleep
+// to an experiment time.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <time.h>
 
 #include <chrono>
 #include <csignal>
@@ -12,6 +14,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "teleop/runtime/experiment_clock.hpp"
 
 extern char** environ;
 
@@ -56,6 +60,14 @@ inline std::size_t count_of(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t pos = 0; (pos = text.find(what, pos)) != std::string::npos; ++pos) ++n;
   return n;
+}
+
+/// Sleeps until experiment time t of `clock` (CLOCK_MONOTONIC, absolute).
+inline void sleep_to(const runtime::ExperimentClock& clock, double t) {
+  const std::int64_t ns = clock.monotonic_of(t);
+  timespec ts{static_cast<time_t>(ns / 1000000000LL), static_cast<long>(ns % 1000000000LL)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
 }
 
 }  // namespace teleop::e2e

@@ -5,8 +5,6 @@
 // after the last command (experiment time), on the clock within 20 ms + a 30 ms scheduling margin
 // (2 shared vCPUs), says so on stderr, lets the second node's writer lock once the first is gone,
 // resumes, refuses the out-of-range command (counted, safe action, not clipped) and resumes again.
-#include <time.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -34,6 +32,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using teleop::e2e::sleep_to;
 using teleop::e2e::spawn;
 using teleop::e2e::wait_exit;
 using teleop::runtime::realtime_ns;
@@ -42,13 +41,6 @@ constexpr int kDomain = 222;
 constexpr const char* kPrefix = "e2e_driver_deadline";
 constexpr double kDt = 1e-3;
 constexpr double kSchedulingMarginS = 0.030;
-
-void sleep_to(const teleop::runtime::ExperimentClock& clock, double t) {
-  const std::int64_t ns = clock.monotonic_of(t);
-  timespec ts{static_cast<time_t>(ns / 1000000000LL), static_cast<long>(ns % 1000000000LL)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
 
 TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
   const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "driver_deadline";
