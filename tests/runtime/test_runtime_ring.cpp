@@ -1,6 +1,9 @@
 // SpscRing (bounded, lock-free, FIFO across two threads) and Inbox (arrival-time gate, counters).
+#include <array>
 #include <cmath>
+#include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -48,22 +51,30 @@ TEST(SpscRing, TwoThreadsKeepOrderAndLoseNothing) {
   EXPECT_EQ(r.size(), 0u);
 }
 
-Arrival<2> arrival(double t_arrival, double t_exp, double q) {
-  Arrival<2> a;
+/// An arrival of two values {q, -q}, held in `buf` (the listener's buffer).
+Arrival arrival(double t_arrival, double t_exp, double q, std::array<double, 2>& buf) {
+  buf = {q, -q};
+  Arrival a;
   a.t_arrival = t_arrival;
   a.t_exp = t_exp;
   a.t_send = t_exp;
-  a.values = {q, -q};
+  a.width = 2;
+  a.values = buf.data();
   return a;
 }
 
 TEST(Inbox, DrainsOnlyWhatArrivedByTheTickTime) {
-  Inbox<2> in(16);
-  in.accept(arrival(0.0005, 0.0, 1.0));
-  in.accept(arrival(0.0012, 0.001, 2.0));
-  in.accept(arrival(0.0031, 0.002, 3.0));
+  Inbox in(16, 2);
+  std::array<double, 2> buf;
+  in.accept(arrival(0.0005, 0.0, 1.0, buf));
+  in.accept(arrival(0.0012, 0.001, 2.0, buf));  // the inbox copied the values: buf may be reused
+  in.accept(arrival(0.0031, 0.002, 3.0, buf));
   std::vector<double> seen;
-  auto f = [&](const Arrival<2>& a) { seen.push_back(a.values[0]); };
+  auto f = [&](const Arrival& a) {
+    ASSERT_EQ(a.width, 2u);
+    EXPECT_EQ(a.values[1], -a.values[0]);
+    seen.push_back(a.values[0]);
+  };
   EXPECT_EQ(in.drain_until(0.001, f), 1u);  // tick at t = 1 ms: only the first had arrived
   EXPECT_EQ(in.drain_until(0.002, f), 1u);
   EXPECT_EQ(in.drain_until(0.003, f), 0u);  // arrived at 3.1 ms: waits for the next tick
@@ -75,8 +86,9 @@ TEST(Inbox, DrainsOnlyWhatArrivedByTheTickTime) {
 }
 
 TEST(Inbox, CountsOverflowAndInvalidByKind) {
-  Inbox<2> in(2);
-  for (int i = 0; i < 5; ++i) in.accept(arrival(0.0, 0.0, i));
+  Inbox in(2, 2);
+  std::array<double, 2> buf;
+  for (int i = 0; i < 5; ++i) in.accept(arrival(0.0, 0.0, i, buf));
   EXPECT_EQ(in.received(), 2u);
   EXPECT_EQ(in.overflow(), 3u);
   in.reject(SampleFault::kCount);
@@ -86,6 +98,41 @@ TEST(Inbox, CountsOverflowAndInvalidByKind) {
   EXPECT_EQ(in.invalid(SampleFault::kCount), 1u);
   EXPECT_EQ(in.invalid_total(), 3u);
   EXPECT_EQ(in.last_fault(), SampleFault::kNonFinite);
+}
+
+TEST(Inbox, SizedAtConstructionRefusesAnotherWidthAndKeepsEachSlotsValues) {
+  // 7 values per sample (e.g. q_m of a 7-joint arm); the ring wraps several times.
+  Inbox in(4, 7);
+  EXPECT_EQ(in.width(), 7u);
+  std::array<double, 7> buf{};
+  Arrival a;
+  a.width = 7;
+  a.values = buf.data();
+  std::vector<double> seen;
+  for (int round = 0; round < 5; ++round) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 7; ++j) buf[static_cast<std::size_t>(j)] = 100.0 * round + 10.0 * i + j;
+      ASSERT_TRUE(in.accept(a));
+    }
+    in.drain_until(1.0, [&](const Arrival& x) {
+      ASSERT_EQ(x.width, 7u);
+      seen.insert(seen.end(), x.values, x.values + 7);
+    });
+  }
+  ASSERT_EQ(seen.size(), 5u * 3u * 7u);
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    const std::size_t round = k / 21, i = (k / 7) % 3, j = k % 7;
+    EXPECT_EQ(seen[k], 100.0 * round + 10.0 * i + j) << k;
+  }
+  // Another width is refused as wrong_count, never truncated or padded into a slot.
+  std::array<double, 6> six{};
+  Arrival b;
+  b.width = 6;
+  b.values = six.data();
+  EXPECT_FALSE(in.accept(b));
+  EXPECT_EQ(in.invalid(SampleFault::kCount), 1u);
+  EXPECT_EQ(in.pending(), 0u);
+  EXPECT_THROW(Inbox(4, 0), std::invalid_argument);
 }
 
 }  // namespace
