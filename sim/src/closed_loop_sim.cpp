@@ -22,7 +22,30 @@ ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg)
       bwd_(make_delay_process(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardDelay)),
            make_loss_model(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardLoss)),
            delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.backward, 0)->max_delay())),
+      fwd_pool_(fwd_.capacity() + 1),  // + the sample being pushed
+      bwd_pool_(bwd_.capacity() + 1),
       rec_(master_arm_->model().joints(), master_arm_->model().base_params()) {}
+
+namespace {
+// Push the sample sent at t (its index in the pool) into the line; true on an overflow.
+template <typename Sample>
+bool push(DelayLine<std::uint32_t>& line, SamplePool<Sample>& pool, double t, std::uint64_t k, const Sample& s,
+          double* requested) {
+  const std::uint32_t slot = pool.put(s);
+  const auto r = line.push(t, t, k, slot, requested);
+  if (r != DelayLine<std::uint32_t>::PushResult::kQueued) pool.release(slot);
+  return r == DelayLine<std::uint32_t>::PushResult::kOverflow;
+}
+}  // namespace
+
+const TelemetryRecord& ClosedLoopSim::last_record() const {
+  if (!rec_joined_) {
+    rec_ = *mr_;
+    take_slave_columns(rec_, *sr_);
+    rec_joined_ = true;
+  }
+  return rec_;
+}
 
 bool ClosedLoopSim::step() {
   if (diverged() || k_ >= n_steps_) return false;
@@ -31,22 +54,25 @@ bool ClosedLoopSim::step() {
 
   // Master: what arrived on the backward channel by t, the control period, send q_m(t) (and the
   // controller's forward fields).
-  bwd_.release_due(t, [&](const auto& e) { master_.offer(e.t_send, t - e.t_send, e.payload); });
-  const TelemetryRecord& mr = master_.tick(k_);
-  if (fwd_.push(t, t, k_, master_.out(), &requested) == DelayLine<ForwardSample>::PushResult::kOverflow)
-    divergence_ = "forward channel overflow";
+  bwd_.release_due(t, [&](const auto& e) {
+    master_.offer(e.t_send, t - e.t_send, bwd_pool_.at(e.payload));
+    bwd_pool_.release(e.payload);
+  });
+  mr_ = &master_.tick(k_);
+  if (push(fwd_, fwd_pool_, t, k_, master_.out(), &requested)) divergence_ = "forward channel overflow";
   fwd_requested_.add(requested);
 
   // Slave: what arrived on the forward channel by t, the control period, send its backward sample
   // (arc: theta_ext_hat(t)).
-  fwd_.release_due(t, [&](const auto& e) { slave_.offer(e.t_send, t - e.t_send, e.payload); });
-  const TelemetryRecord& sr = slave_.tick(k_);
-  if (bwd_.push(t, t, k_, slave_.out(), &requested) == DelayLine<BackwardSample>::PushResult::kOverflow)
-    divergence_ = "backward channel overflow";
+  fwd_.release_due(t, [&](const auto& e) {
+    slave_.offer(e.t_send, t - e.t_send, fwd_pool_.at(e.payload));
+    fwd_pool_.release(e.payload);
+  });
+  sr_ = &slave_.tick(k_);
+  if (push(bwd_, bwd_pool_, t, k_, slave_.out(), &requested)) divergence_ = "backward channel overflow";
   bwd_requested_.add(requested);
 
-  rec_ = mr;
-  take_slave_columns(rec_, sr);
+  rec_joined_ = false;
   if (divergence_.empty()) divergence_ = master_.diverged() ? master_.divergence() : slave_.divergence();
   ++k_;
   return !diverged();
@@ -57,7 +83,7 @@ void ClosedLoopSim::run(TelemetryWriter* telemetry, const std::function<void(dou
   while (k_ < n_steps_) {
     const std::uint64_t k = k_;
     const bool ok = step();
-    if (telemetry && (k % decimation_ == 0 || !ok)) telemetry->write(rec_);
+    if (telemetry && mr_ && (k % decimation_ == 0 || !ok)) telemetry->write(*mr_, *sr_);
     if (!ok) break;
     if (progress && k_ % progress_every == 0) progress(t());
   }

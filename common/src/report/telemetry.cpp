@@ -1,6 +1,7 @@
 #include "teleop/report/telemetry.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -13,44 +14,46 @@ bool has_master(TelemetrySide s) { return s != TelemetrySide::kSlave; }
 bool has_slave(TelemetrySide s) { return s != TelemetrySide::kMaster; }
 
 // Visits (name, value) of every column of `side` in order; the single place columns are defined.
+// The master's columns (and t) come from m, the slave's from s (the same row, or the two loop
+// cores' rows in the simulator).
 template <class F>
-void for_each_column(const TelemetryRecord& r, TelemetrySide side, F&& f) {
+void for_each_column(const TelemetryRecord& m, const TelemetryRecord& s, TelemetrySide side, F&& f) {
   // f(name, index, value): index 0 for scalars, 1-based for array elements. No allocation here.
   auto arr = [&](const char* name, const auto& a) {
     for (int i = 0; i < static_cast<int>(a.size()); ++i) f(name, i + 1, a[i]);
   };
-  f("t", 0, r.t);
-  if (has_master(side)) arr("q_d", r.q_d);
-  if (has_master(side)) arr("q_m", r.q_m);
-  if (has_slave(side)) arr("q_s", r.q_s);
-  if (has_slave(side)) arr("q_m_rx", r.q_m_rx);
-  if (has_master(side)) arr("e_pm", r.e_pm);
-  if (has_slave(side)) arr("e_ps", r.e_ps);
-  if (has_master(side)) arr("tau_hum", r.tau_hum);
-  if (has_master(side)) arr("tau_m", r.tau_m);
+  f("t", 0, m.t);
+  if (has_master(side)) arr("q_d", m.q_d);
+  if (has_master(side)) arr("q_m", m.q_m);
+  if (has_slave(side)) arr("q_s", s.q_s);
+  if (has_slave(side)) arr("q_m_rx", s.q_m_rx);
+  if (has_master(side)) arr("e_pm", m.e_pm);
+  if (has_slave(side)) arr("e_ps", s.e_ps);
+  if (has_master(side)) arr("tau_hum", m.tau_hum);
+  if (has_master(side)) arr("tau_m", m.tau_m);
   if (has_slave(side)) {
-    arr("tau_s", r.tau_s);
-    arr("tau_ext", r.tau_ext);
-    arr("tau_ext_hat", r.tau_ext_hat);
-    arr("theta_ext_hat", r.theta_ext_hat);
+    arr("tau_s", s.tau_s);
+    arr("tau_ext", s.tau_ext);
+    arr("tau_ext_hat", s.tau_ext_hat);
+    arr("theta_ext_hat", s.theta_ext_hat);
   }
-  if (has_master(side)) arr("theta_ext_rx", r.theta_ext_rx);
-  if (has_master(side)) arr("theta_m_hat", r.theta_m_hat);
-  if (has_slave(side)) arr("theta_s_hat", r.theta_s_hat);
+  if (has_master(side)) arr("theta_ext_rx", m.theta_ext_rx);
+  if (has_master(side)) arr("theta_m_hat", m.theta_m_hat);
+  if (has_slave(side)) arr("theta_s_hat", s.theta_s_hat);
   if (has_slave(side)) {
-    f("delay_fwd_sample", 0, r.delay_fwd_sample);
-    f("delay_fwd_eff", 0, r.delay_fwd_eff);
+    f("delay_fwd_sample", 0, s.delay_fwd_sample);
+    f("delay_fwd_eff", 0, s.delay_fwd_eff);
   }
   if (has_master(side)) {
-    f("delay_bwd_sample", 0, r.delay_bwd_sample);
-    f("delay_bwd_eff", 0, r.delay_bwd_eff);
+    f("delay_bwd_sample", 0, m.delay_bwd_sample);
+    f("delay_bwd_eff", 0, m.delay_bwd_eff);
   }
   // issue 7: velocities, the rendered environment torque and the actuators' energy, for every controller
-  if (has_master(side)) arr("qdot_m", r.qdot_m);
-  if (has_slave(side)) arr("qdot_s", r.qdot_s);
-  if (has_master(side)) arr("tau_fb", r.tau_fb);
-  if (has_master(side)) f("E_m", 0, r.E_m);
-  if (has_slave(side)) f("E_s", 0, r.E_s);
+  if (has_master(side)) arr("qdot_m", m.qdot_m);
+  if (has_slave(side)) arr("qdot_s", s.qdot_s);
+  if (has_master(side)) arr("tau_fb", m.tau_fb);
+  if (has_master(side)) f("E_m", 0, m.E_m);
+  if (has_slave(side)) f("E_s", 0, s.E_s);
 }
 
 }  // namespace
@@ -90,7 +93,8 @@ void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& s) {
 
 std::vector<std::string> TelemetryWriter::columns(TelemetrySide side, int n, int p) {
   std::vector<std::string> names;
-  for_each_column(TelemetryRecord(n, p), side, [&](const char* n, int i, double) {
+  const TelemetryRecord nan_row(n, p);
+  for_each_column(nan_row, nan_row, side, [&](const char* n, int i, double) {
     names.push_back(i ? std::string(n) + "_" + std::to_string(i) : std::string(n));
   });
   return names;
@@ -98,31 +102,40 @@ std::vector<std::string> TelemetryWriter::columns(TelemetrySide side, int n, int
 
 std::vector<double> TelemetryWriter::values(const TelemetryRecord& r, TelemetrySide side) {
   std::vector<double> v;
-  for_each_column(r, side, [&](const char*, int, double x) { v.push_back(x); });
+  for_each_column(r, r, side, [&](const char*, int, double x) { v.push_back(x); });
   return v;
 }
 
 TelemetryWriter::TelemetryWriter(const std::string& path, TelemetrySide side, int n, int p) : side_(side), path_(path) {
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot open telemetry file " + path + ": " + std::strerror(errno));
+  std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
   const auto names = columns(side, n, p);
   for (std::size_t i = 0; i < names.size(); ++i) std::fprintf(f_, "%s%s", i ? "," : "", names[i].c_str());
   std::fputc('\n', f_);
+  row_.resize(names.size() * kMaxNumberChars + 1);
 }
 
 TelemetryWriter::~TelemetryWriter() {
   if (f_) std::fclose(f_);
 }
 
-void TelemetryWriter::write(const TelemetryRecord& r) {
-  bool first = true;
-  for_each_column(r, side_, [&](const char*, int, double v) {
-    if (!first) std::fputc(',', f_);
-    first = false;
-    if (std::isnan(v)) std::fputs("nan", f_);
-    else std::fprintf(f_, "%.9g", v);
+void TelemetryWriter::write(const TelemetryRecord& r) { write(r, r); }
+
+void TelemetryWriter::write(const TelemetryRecord& master, const TelemetryRecord& slave) {
+  char* p = row_.data();
+  char* const end = p + row_.size();
+  for_each_column(master, slave, side_, [&](const char*, int, double v) {
+    if (std::isnan(v)) {
+      std::memcpy(p, "nan,", 4);
+      p += 4;
+    } else {  // the same characters as printf's %.9g (C++17 [charconv.to.chars])
+      p = std::to_chars(p, end, v, std::chars_format::general, 9).ptr;
+      *p++ = ',';
+    }
   });
-  std::fputc('\n', f_);
+  p[-1] = '\n';  // every row has the column t
+  std::fwrite(row_.data(), 1, static_cast<std::size_t>(p - row_.data()), f_);
   ++rows_;
 }
 

@@ -56,6 +56,9 @@ class TelemetryWriter {
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
 
   void write(const TelemetryRecord& r);
+  /// One row with the master's columns (and t) from `master`, the slave's from `slave`: the
+  /// simulator writes its two loop cores' rows by reference, without joining them.
+  void write(const TelemetryRecord& master, const TelemetryRecord& slave);
   /// Column names in order, for this side (header of the file).
   static std::vector<std::string> columns(TelemetrySide side, int n, int p);
   /// The row's values in the order of columns(side) (for reports such as the fault log).
@@ -63,7 +66,9 @@ class TelemetryWriter {
   std::uint64_t rows() const { return rows_; }
 
  private:
+  static constexpr std::size_t kMaxNumberChars = 32;  // "-1.23456789e-308," is 16
   std::FILE* f_ = nullptr;
+  std::vector<char> row_;  // one formatted row, sized for the columns at construction
   TelemetrySide side_;
   std::uint64_t rows_ = 0;
   std::string path_;

@@ -12,6 +12,7 @@
 #include "teleop/delay/delay_line.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/telemetry.hpp"
+#include "teleop/sim/sample_pool.hpp"
 #include "teleop/system/master_loop_core.hpp"
 #include "teleop/system/slave_loop_core.hpp"
 #include "teleop/util/running_stats.hpp"
@@ -53,8 +54,9 @@ class ClosedLoopSim {
   /// n and P of the arm model: the telemetry's per-joint and theta column counts.
   int joints() const { return rec_.joints(); }
   int params() const { return rec_.params(); }
-  /// Both sides' columns of the last step.
-  const TelemetryRecord& last_record() const { return rec_; }
+  /// Both sides' columns of the last step (joined on demand: the loop itself writes telemetry
+  /// from the two cores' rows by reference).
+  const TelemetryRecord& last_record() const;
 
  private:
   ExperimentConfig cfg_;
@@ -63,10 +65,14 @@ class ClosedLoopSim {
   std::unique_ptr<SimulatedArm> master_arm_, slave_arm_;
   MasterLoopCore master_;
   SlaveLoopCore slave_;
-  DelayLine<ForwardSample> fwd_;   // T1: q_m and the controller's forward fields
-  DelayLine<BackwardSample> bwd_;  // T2: arc's theta_ext_hat, or the controller's backward fields
+  DelayLine<std::uint32_t> fwd_;  // T1: q_m and the controller's forward fields (index into fwd_pool_)
+  DelayLine<std::uint32_t> bwd_;  // T2: arc's theta_ext_hat, or the controller's backward fields
+  SamplePool<ForwardSample> fwd_pool_;
+  SamplePool<BackwardSample> bwd_pool_;
   RunningStats fwd_requested_, bwd_requested_;
-  TelemetryRecord rec_;
+  const TelemetryRecord *mr_ = nullptr, *sr_ = nullptr;  // the cores' rows of the last step
+  mutable TelemetryRecord rec_;                          // last_record(): both sides joined
+  mutable bool rec_joined_ = true;
   std::string divergence_;
 };
 
