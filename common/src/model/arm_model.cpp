@@ -125,8 +125,7 @@ namespace {
 // explicit 2x2 solve.
 void two_link_forward(const ArmModel& m, ArmData& d, const JointVec& q, const JointVec& qdot, const JointVec& tau,
                       const ParamVec& th, bool with_gravity) {
-  double s1, c1, s2, c2;
-  ::sincos(q(0), &s1, &c1);
+  double s2, c2;
   ::sincos(q(1), &s2, &c2);
   // M (4.1)
   const double m11 = th(0) + 2.0 * th(1) * c2, m12 = th(2) + th(1) * c2, m22 = th(2);
@@ -134,7 +133,9 @@ void two_link_forward(const ArmModel& m, ArmData& d, const JointVec& q, const Jo
   const double h = th(1) * s2;
   double b1 = tau(0) + h * (2.0 * qdot(0) + qdot(1)) * qdot(1);
   double b2 = tau(1) - h * qdot(0) * qdot(0);
-  if (with_gravity) {
+  if (with_gravity) {  // the target model (G_d = 0) needs no q1 trigonometry
+    double s1, c1;
+    ::sincos(q(0), &s1, &c1);
     const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
     b1 -= m.g() * (th(3) * c12 + th(4) * c1);
     b2 -= m.g() * th(3) * c12;

@@ -63,7 +63,9 @@ void SimulatedArm::advance(double dt) {
   X x(2 * n);
   x << q_, qdot_;
   // Delta(t) at the three RK4 time points, evaluated once each (k2 and k3 share t + dt/2).
-  const JVec d0 = disturbance_.at(t_), d_half = disturbance_.at(t_ + dt / 2), d1 = disturbance_.at(t_ + dt);
+  // The last step's end point is this step's start: Delta(t) is not evaluated twice.
+  const JVec d0 = t_delta_end_ == t_ ? delta_end_ : disturbance_.at(t_);
+  const JVec d_half = disturbance_.at(t_ + dt / 2), d1 = disturbance_.at(t_ + dt);
   const auto f = [&](double t, const X& s) {
     const JVec& delta = t == t_ ? d0 : (t == t_ + dt ? d1 : d_half);
     X d(2 * n);
@@ -73,6 +75,8 @@ void SimulatedArm::advance(double dt) {
   x = rk4_step(f, t_, x, dt);
   q_ = x.head(n);
   qdot_ = x.tail(n);
+  delta_end_ = d1;
+  t_delta_end_ = t_ + dt;
   t_ += dt;
 }
 

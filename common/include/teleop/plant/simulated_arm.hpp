@@ -2,6 +2,7 @@
 // Simulated arm plant (2.15, 2.16): M qddot + C qdot + G = tau_actuator + tau_interaction_on_arm + Delta(t)
 // (arm.model two_link), or per joint J qddot + B qdot = the same right-hand side (arm.model linear,
 // §6.1 (6.8)); integrated with fixed-step RK4, the actuator torque held over the step.
+#include <limits>
 #include <memory>
 
 #include "teleop/plant/arm_from_config.hpp"
@@ -28,12 +29,22 @@ class Interaction {
 class HumanInteraction final : public Interaction {
  public:
   explicit HumanInteraction(const HumanInputConfig& cfg) : human_(cfg) {}
-  JVec on_arm(double t, const JVec&, const JVec&) const override { return human_.torque(t); }
-  JVec measured(double t, const JVec&, const JVec&) const override { return human_.torque(t); }
+  JVec on_arm(double t, const JVec&, const JVec&) const override { return at(t); }
+  JVec measured(double t, const JVec&, const JVec&) const override { return at(t); }
   JointMask in_contact(const JVec& q) const override { return JointMask::Constant(q.size(), true); }
 
  private:
+  // tau_hum(t), kept for the last t: the read at t, RK4's k1 at t, its k2 and k3 at t + dt/2 share it.
+  const JVec& at(double t) const {
+    if (!(t == t_last_)) {
+      tau_last_ = human_.torque(t);
+      t_last_ = t;
+    }
+    return tau_last_;
+  }
   HumanOperator human_;
+  mutable double t_last_ = std::numeric_limits<double>::quiet_NaN();
+  mutable JVec tau_last_;
 };
 
 /// Slave: M qddot + C qdot + G = tau_s - tau_ext + Delta_s (2.16).
@@ -83,6 +94,8 @@ class SimulatedArm final : public ArmDriver {
   std::unique_ptr<Interaction> interaction_;
   JVec q_, qdot_, tau_;
   double t_;
+  JVec delta_end_;  // Delta at the end of the last step (t_), the next step's first RK4 point
+  double t_delta_end_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace teleop
