@@ -52,7 +52,7 @@ ArmState SimulatedArm::read() {
   return s;
 }
 
-SimulatedArm::JVec SimulatedArm::qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const {
+const SimulatedArm::JVec& SimulatedArm::qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const {
   const JVec tau = tau_ + interaction_->on_arm(t, q, qdot) + delta;
   return forward_dynamics(model_, data_, q, qdot, tau, theta_);  // (2.15, 2.16) or (6.8)
 }
@@ -60,24 +60,43 @@ SimulatedArm::JVec SimulatedArm::qddot(double t, const JVec& q, const JVec& qdot
 void SimulatedArm::advance(double dt) {
   using X = JointStateVec;  // x = [q; qdot]
   const Eigen::Index n = q_.size();
-  X x(2 * n);
-  x << q_, qdot_;
   // Delta(t) at the three RK4 time points, evaluated once each (k2 and k3 share t + dt/2).
   // The last step's end point is this step's start: Delta(t) is not evaluated twice.
   const JVec d0 = t_delta_end_ == t_ ? delta_end_ : disturbance_.at(t_);
   const JVec d_half = disturbance_.at(t_ + dt / 2), d1 = disturbance_.at(t_ + dt);
-  const auto f = [&](double t, const X& s) {
-    const JVec& delta = t == t_ ? d0 : (t == t_ + dt ? d1 : d_half);
-    X d(2 * n);
-    d << s.tail(n), qddot(t, s.head(n), s.tail(n), delta);
-    return d;
-  };
-  x = rk4_step(f, t_, x, dt);
-  q_ = x.head(n);
-  qdot_ = x.tail(n);
+  if (n == 2) {  // the two-link arm: the same RK4 on a fixed-size [q; qdot] (no run-time-sized temporaries)
+    advance2(dt, d0, d_half, d1);
+  } else {
+    X x(2 * n);
+    x << q_, qdot_;
+    const auto f = [&](double t, const X& s) {
+      const JVec& delta = t == t_ ? d0 : (t == t_ + dt ? d1 : d_half);
+      X d(2 * n);
+      d << s.tail(n), qddot(t, s.head(n), s.tail(n), delta);
+      return d;
+    };
+    x = rk4_step(f, t_, x, dt);
+    q_ = x.head(n);
+    qdot_ = x.tail(n);
+  }
   delta_end_ = d1;
   t_delta_end_ = t_ + dt;
   t_ += dt;
+}
+
+void SimulatedArm::advance2(double dt, const JVec& d0, const JVec& d_half, const JVec& d1) {
+  using X = Vec<4>;  // [q1, q2, qdot1, qdot2]
+  JVec q(2), qdot(2);
+  const auto f = [&](double t, const X& s) {
+    const JVec& delta = t == t_ ? d0 : (t == t_ + dt ? d1 : d_half);
+    q << s(0), s(1);
+    qdot << s(2), s(3);
+    const JVec& a = qddot(t, q, qdot, delta);
+    return X(s(2), s(3), a(0), a(1));
+  };
+  const X x = rk4_step(f, t_, X(q_(0), q_(1), qdot_(0), qdot_(1)), dt);
+  q_ << x(0), x(1);
+  qdot_ << x(2), x(3);
 }
 
 }  // namespace teleop

@@ -31,6 +31,7 @@ class TargetImpedance {
   /// Advance the target by dt with tau_hum and theta_ext held (RK4).
   void advance(double dt, const JointVec& tau_hum, const EnvVec& theta_ext) {
     const int n = model_.joints();
+    if (n == 2) return advance2(dt, tau_hum, theta_ext);
     JointStateVec x(2 * n);  // x = [q_d; qdot_d]
     x << state_.q_d, state_.qdot_d;
     const auto f = [&](double, const JointStateVec& s) {
@@ -46,6 +47,21 @@ class TargetImpedance {
   const State& state() const { return state_; }
 
  private:
+  // n = 2 (the two-link arm): the same RK4 on a fixed-size [q_d; qdot_d].
+  void advance2(double dt, const JointVec& tau_hum, const EnvVec& theta_ext) {
+    using X = Vec<4>;
+    State s{JointVec(2), JointVec(2)};
+    const auto f = [&](double, const X& x) {
+      s.q_d << x(0), x(1);
+      s.qdot_d << x(2), x(3);
+      const JointVec a = acceleration(s, tau_hum, theta_ext);
+      return X(x(2), x(3), a(0), a(1));
+    };
+    const X x = rk4_step(f, 0.0, X(state_.q_d(0), state_.q_d(1), state_.qdot_d(0), state_.qdot_d(1)), dt);
+    state_.q_d << x(0), x(1);
+    state_.qdot_d << x(2), x(3);
+  }
+
   ArmModel model_;
   mutable ArmData data_;  // workspace of the const evaluations
   ParamVec theta_;

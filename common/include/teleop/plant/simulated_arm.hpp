@@ -84,7 +84,8 @@ class SimulatedArm final : public ArmDriver {
   const JVec& damping_linear() const { return B_; }
 
  private:
-  JVec qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const;
+  const JVec& qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const;
+  void advance2(double dt, const JVec& d0, const JVec& d_half, const JVec& d1);  // n = 2
   ArmModelKind kind_;
   ArmModel model_;
   mutable ArmData data_;  // workspace of the right-hand side
