@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "teleop/util/bounded_copy.hpp"
+
 namespace teleop {
 
 namespace {
@@ -77,18 +79,58 @@ TelemetryRecord::TelemetryRecord(int n, int p)
       qdot_s(J::Constant(n, kNaN)) {}
 
 void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& s) {
-  dst.q_s = s.q_s;
-  dst.q_m_rx = s.q_m_rx;
-  dst.e_ps = s.e_ps;
-  dst.tau_s = s.tau_s;
-  dst.tau_ext = s.tau_ext;
-  dst.tau_ext_hat = s.tau_ext_hat;
+  assign_bounded(dst.q_s, s.q_s);
+  assign_bounded(dst.q_m_rx, s.q_m_rx);
+  assign_bounded(dst.e_ps, s.e_ps);
+  assign_bounded(dst.tau_s, s.tau_s);
+  assign_bounded(dst.tau_ext, s.tau_ext);
+  assign_bounded(dst.tau_ext_hat, s.tau_ext_hat);
   dst.theta_ext_hat = s.theta_ext_hat;
-  dst.theta_s_hat = s.theta_s_hat;
+  assign_bounded(dst.theta_s_hat, s.theta_s_hat);
   dst.delay_fwd_sample = s.delay_fwd_sample;
   dst.delay_fwd_eff = s.delay_fwd_eff;
-  dst.qdot_s = s.qdot_s;
+  assign_bounded(dst.qdot_s, s.qdot_s);
   dst.E_s = s.E_s;
+}
+
+// Every field once: the master's in operator=, the slave's in take_slave_columns. The struct's
+// layout, member by member: a field added to TelemetryRecord stops the build here until it is copied.
+namespace {
+struct RecordLayout {
+  double t;
+  JointVec q_d, q_m, e_pm, tau_hum, tau_m;
+  std::array<double, 3> theta_ext_rx;
+  ParamVec theta_m_hat;
+  double delay_bwd_sample, delay_bwd_eff;
+  JointVec qdot_m, tau_fb;
+  double E_m;
+  JointVec q_s, q_m_rx, e_ps, tau_s, tau_ext, tau_ext_hat;
+  std::array<double, 3> theta_ext_hat;
+  ParamVec theta_s_hat;
+  double delay_fwd_sample, delay_fwd_eff;
+  JointVec qdot_s;
+  double E_s;
+};
+}  // namespace
+static_assert(sizeof(TelemetryRecord) == sizeof(RecordLayout),
+              "TelemetryRecord gained or lost a field: update operator= and take_slave_columns");
+TelemetryRecord& TelemetryRecord::operator=(const TelemetryRecord& o) {
+  if (this == &o) return *this;
+  t = o.t;
+  assign_bounded(q_d, o.q_d);
+  assign_bounded(q_m, o.q_m);
+  assign_bounded(e_pm, o.e_pm);
+  assign_bounded(tau_hum, o.tau_hum);
+  assign_bounded(tau_m, o.tau_m);
+  theta_ext_rx = o.theta_ext_rx;
+  assign_bounded(theta_m_hat, o.theta_m_hat);
+  delay_bwd_sample = o.delay_bwd_sample;
+  delay_bwd_eff = o.delay_bwd_eff;
+  assign_bounded(qdot_m, o.qdot_m);
+  assign_bounded(tau_fb, o.tau_fb);
+  E_m = o.E_m;
+  take_slave_columns(*this, o);
+  return *this;
 }
 
 std::vector<std::string> TelemetryWriter::columns(TelemetrySide side, int n, int p) {

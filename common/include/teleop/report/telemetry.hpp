@@ -20,6 +20,9 @@ struct TelemetryRecord {
   TelemetryRecord() = default;
   /// Every column NaN: n per-joint entries, P entries per theta.
   TelemetryRecord(int n, int p);
+  /// Field by field with assign_bounded (util/bounded_copy.hpp): rows are copied every tick.
+  TelemetryRecord(const TelemetryRecord& o) { *this = o; }
+  TelemetryRecord& operator=(const TelemetryRecord& o);
   int joints() const { return static_cast<int>(q_m.size()); }
   int params() const { return static_cast<int>(theta_m_hat.size()); }
   double t = kNaN;

@@ -15,6 +15,7 @@
 //   controller; the wave scheme does not use it for control.
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/types.hpp"
+#include "teleop/util/bounded_copy.hpp"
 
 namespace teleop {
 
@@ -23,6 +24,15 @@ struct ForwardSample {  // master -> slave
   using JVec = JointVec;
   ForwardSample() = default;
   explicit ForwardSample(int n) : q(JVec::Zero(n)), qdot(JVec::Zero(n)), w(JVec::Zero(n)), energy(JVec::Zero(n)) {}
+  // Copied several times a tick (channel, receiver): element by element (util/bounded_copy.hpp).
+  ForwardSample(const ForwardSample& o) { *this = o; }
+  ForwardSample& operator=(const ForwardSample& o) {
+    assign_bounded(q, o.q);
+    assign_bounded(qdot, o.qdot);
+    assign_bounded(w, o.w);
+    assign_bounded(energy, o.energy);
+    return *this;
+  }
   JVec q;       ///< q_m (rad)
   JVec qdot;    ///< qdot_m (rad/s)
   JVec w;       ///< wave variable u_m (sqrt(N m rad/s)... (6.2) units: sqrt(W))
@@ -34,6 +44,16 @@ struct BackwardSample {  // slave -> master
   BackwardSample() = default;
   explicit BackwardSample(int n)
       : q(JVec::Zero(n)), qdot(JVec::Zero(n)), w(JVec::Zero(n)), effort(JVec::Zero(n)), energy(JVec::Zero(n)) {}
+  BackwardSample(const BackwardSample& o) { *this = o; }
+  BackwardSample& operator=(const BackwardSample& o) {
+    theta_ext = o.theta_ext;
+    assign_bounded(q, o.q);
+    assign_bounded(qdot, o.qdot);
+    assign_bounded(w, o.w);
+    assign_bounded(effort, o.effort);
+    assign_bounded(energy, o.energy);
+    return *this;
+  }
   EnvVec theta_ext = EnvVec::Zero();  ///< theta_ext_hat = [B, K, C] (3.38)
   JVec q;              ///< q_s (rad)
   JVec qdot;           ///< qdot_s (rad/s)
