@@ -174,7 +174,8 @@ const RegressorMat& regressor(const ArmModel& m, ArmData& d, const JointVec& q, 
     }
     return d.Y;
   }
-  const double c2 = std::cos(q(1)), s2 = std::sin(q(1));
+  double s2, c2;
+  ::sincos(q(1), &s2, &c2);
   const double c1 = std::cos(q(0)), c12 = std::cos(q(0) + q(1));
   const double g = m.g();
   // Column 2 is the only one that depends on the Coriolis form.
@@ -188,6 +189,7 @@ const RegressorMat& regressor(const ArmModel& m, ArmData& d, const JointVec& q, 
 
 const RegressorMat& base_regressor(const ArmModel& m, ArmData& d, const JointVec& q, const JointVec& qdot,
                                    const JointVec& v, const JointVec& a) {
+  if (m.base_is_full()) return regressor(m, d, q, qdot, v, a);  // Y_b = Y: no column copy
   m.base().select(regressor(m, d, q, qdot, v, a), d.Y_b);
   return d.Y_b;
 }

@@ -98,7 +98,8 @@ const JointVec& forward_dynamics(const ArmModel& model, ArmData& data, const Joi
 const RegressorMat& regressor(const ArmModel& model, ArmData& data, const JointVec& q, const JointVec& qdot,
                               const JointVec& qdot_o, const JointVec& qddot_o);
 
-/// Y_b(q, qdot, qdot_o, qddot_o) = Y[:, base().columns], n x P_b: Y_b theta_b = Y theta.
+/// Y_b(q, qdot, qdot_o, qddot_o) = Y[:, base().columns], n x P_b: Y_b theta_b = Y theta (data.Y itself
+/// when the base set is the whole theta in order).
 const RegressorMat& base_regressor(const ArmModel& model, ArmData& data, const JointVec& q, const JointVec& qdot,
                                    const JointVec& qdot_o, const JointVec& qddot_o);
 /// G(q) from base parameters: Y_b(q, 0, 0, 0) theta_b (gravity(q, theta_b) when theta_b = theta).
