@@ -1,11 +1,11 @@
 #include "teleop/report/telemetry.hpp"
 
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
+#include "teleop/io/format_g9.hpp"
 #include "teleop/util/bounded_copy.hpp"
 
 namespace teleop {
@@ -166,13 +166,12 @@ void TelemetryWriter::write(const TelemetryRecord& r) { write(r, r); }
 
 void TelemetryWriter::write(const TelemetryRecord& master, const TelemetryRecord& slave) {
   char* p = row_.data();
-  char* const end = p + row_.size();
   for_each_column(master, slave, side_, [&](const char*, int, double v) {
     if (std::isnan(v)) {
       std::memcpy(p, "nan,", 4);
       p += 4;
-    } else {  // the same characters as printf's %.9g (C++17 [charconv.to.chars])
-      p = std::to_chars(p, end, v, std::chars_format::general, 9).ptr;
+    } else {
+      p = format_g9(p, v);  // printf's %.9g
       *p++ = ',';
     }
   });
