@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The wall time of a whole teleop_sim process (startup, config, the loop, telemetry, summary), the
-# median of N runs, optionally against a baseline binary in the same invocation (runs interleaved),
+# The wall and CPU time of a whole teleop_sim process (startup, config, the loop, telemetry,
+# summary), medians of N runs, optionally against a baseline binary in the same invocation (runs interleaved),
 # and with --baseline a check that both write the same telemetry.csv and summary.json (wall_s and
 # realtime_factor left out).
 # Usage: bench/sim_wall.sh [--sim BIN] [--baseline BIN] [--runs N] [--duration S] [--config FILE]
@@ -55,17 +55,17 @@ fi
 WORK=$(mktemp -d /tmp/sim_wall.XXXXXX)
 trap 'rm -rf "${WORK}"' EXIT
 
-# run BIN OUT: one process; prints its wall time in seconds (the simulator's own exit status is kept).
+# run BIN OUT: one process; prints its wall and CPU (user + sys) time in microseconds (the
+# simulator's own exit status 3, a fault, is accepted: the figure is the process's time).
 run() {
-  local t0 t1 rc=0
-  t0=$(date +%s%N)
-  "$1" --config "${CONFIG}" --duration "${DURATION}" "${SETS[@]}" --quiet --out "$2" >/dev/null 2>"$2.err" || rc=$?
-  t1=$(date +%s%N)
+  local rc=0 times
+  times=$( { TIMEFORMAT='%3R %3U %3S'; time "$1" --config "${CONFIG}" --duration "${DURATION}" "${SETS[@]}" --quiet \
+             --out "$2" >/dev/null 2>"$2.err" || rc=$?; } 2>&1 )
   if [[ ${rc} -ne 0 && ${rc} -ne 3 ]]; then
     echo "sim_wall.sh: $1 failed (exit ${rc}): $(head -c 300 "$2.err")" >&2
     exit 2
   fi
-  echo $(( (t1 - t0) / 1000 ))
+  echo "${times}" | awk '{printf "%d %d\n", $1 * 1e6, ($2 + $3) * 1e6}'
 }
 
 # same DIR_A DIR_B: telemetry.csv byte for byte, summary.json without the timing fields.
@@ -96,14 +96,17 @@ if [[ -n "${BASE}" ]]; then
 fi
 [[ ${CHECK_ONLY} -eq 1 ]] && exit 0
 
-median() { sort -n | awk '{v[NR] = $1} END {m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "median %.1f ms, min %.1f, max %.1f (%d runs)", m / 1000, v[1] / 1000, v[NR] / 1000, NR}'; }
+median() { sort -n | awk '{v[NR] = $1} END {m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "median %.1f ms, min %.1f, max %.1f", m / 1000, v[1] / 1000, v[NR] / 1000}'; }
+report() {  # report NAME FILE: wall and CPU medians of the runs in FILE
+  echo "$1: wall $(cut -d' ' -f1 <"$2" | median); CPU $(cut -d' ' -f2 <"$2" | median) ($(wc -l <"$2") runs)"
+}
 : >"${WORK}/sim.us"
 : >"${WORK}/base.us"
 for ((i = 0; i < RUNS; ++i)); do
   run "${SIM}" "${WORK}/sim" >>"${WORK}/sim.us"
   [[ -n "${BASE}" ]] && run "${BASE}" "${WORK}/base" >>"${WORK}/base.us"
 done
-echo "load: $(uptime | sed 's/.*load average/load average/')"
-echo "${SIM}: $(median <"${WORK}/sim.us")"
-[[ -n "${BASE}" ]] && echo "${BASE}: $(median <"${WORK}/base.us")"
+echo "load: $(uptime | sed 's/.*load average/load average/') ($(nproc) CPUs)"
+report "${SIM}" "${WORK}/sim.us"
+[[ -n "${BASE}" ]] && report "${BASE}" "${WORK}/base.us"
 exit 0
