@@ -3,6 +3,7 @@
 // (the last 64) and counted; time in safe mode is counted per tick.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -40,6 +41,35 @@ TEST(SafetySupervisor, FaultLogHoldsTheLastNTicksInOrderEndingAtTheFault) {
   EXPECT_EQ(j["fault"]["value"].get<double>(), 5e3);
   EXPECT_EQ(j["fault"]["kind"], "divergence");
   EXPECT_EQ(s.fault(), "q_s[2] = 5000 at t = 30 s (bound 1000)");
+}
+
+// The log as the loop cores fill it (end_tick(rec, state, tau)): each side's columns, sized by
+// that side's n and P, with the values of the tick, whatever the other side's columns hold.
+TEST(SafetySupervisor, FaultLogColumnsAndRowsAreTheSidesOwn) {
+  for (const TelemetrySide side : {TelemetrySide::kMaster, TelemetrySide::kSlave}) {
+    SafetySupervisor s(3, side, 1e-3);
+    ArmState measured(2);
+    measured.qdot << 0.5, -0.5;
+    TelemetryRecord rec(2, 5);
+    for (int k = 0; k < 4; ++k) {
+      rec.t = k;
+      rec.q_m << k, -k;
+      rec.q_s << 10.0 * k, -10.0 * k;
+      s.end_tick(rec, measured, Vec<2>(1.0, 2.0));
+    }
+    EXPECT_TRUE(s.check_finite_bound(4.0, "q", V2(0.0, 5e3), 1e3));
+    s.end_tick(rec, measured, Vec<2>(1.0, 2.0));
+    const auto j = s.to_json()["fault_log"];
+    const auto cols = TelemetryWriter::columns(side, 2, 5);
+    ASSERT_EQ(j["columns"].size(), cols.size() + 2 * 2 + 2);  // + qdot, tau_applied, periods, state
+    const std::string q = side == TelemetrySide::kMaster ? "q_m_1" : "q_s_1";
+    const auto at = std::find(cols.begin(), cols.end(), q) - cols.begin();
+    const double scale = side == TelemetrySide::kMaster ? 1.0 : 10.0;
+    for (const auto& r : j["rows"]) {
+      ASSERT_EQ(r.size(), j["columns"].size());
+      EXPECT_EQ(r[at].get<double>(), scale * r[0].get<double>());  // this tick's value
+    }
+  }
 }
 
 TEST(SafetySupervisor, ShortRunLogsOnlyWhatHappened) {

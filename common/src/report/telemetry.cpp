@@ -93,7 +93,7 @@ void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& s) {
   dst.E_s = s.E_s;
 }
 
-// Every field once: the master's in operator=, the slave's in take_slave_columns. The struct's
+// Every field once: the master's (and t) in take_master_columns, the slave's in take_slave_columns. The struct's
 // layout, member by member: a field added to TelemetryRecord stops the build here until it is copied.
 namespace {
 struct RecordLayout {
@@ -113,22 +113,32 @@ struct RecordLayout {
 };
 }  // namespace
 static_assert(sizeof(TelemetryRecord) == sizeof(RecordLayout),
-              "TelemetryRecord gained or lost a field: update operator= and take_slave_columns");
+              "TelemetryRecord gained or lost a field: update take_master_columns or take_slave_columns");
+void take_master_columns(TelemetryRecord& dst, const TelemetryRecord& m) {
+  dst.t = m.t;
+  assign_bounded(dst.q_d, m.q_d);
+  assign_bounded(dst.q_m, m.q_m);
+  assign_bounded(dst.e_pm, m.e_pm);
+  assign_bounded(dst.tau_hum, m.tau_hum);
+  assign_bounded(dst.tau_m, m.tau_m);
+  dst.theta_ext_rx = m.theta_ext_rx;
+  assign_bounded(dst.theta_m_hat, m.theta_m_hat);
+  dst.delay_bwd_sample = m.delay_bwd_sample;
+  dst.delay_bwd_eff = m.delay_bwd_eff;
+  assign_bounded(dst.qdot_m, m.qdot_m);
+  assign_bounded(dst.tau_fb, m.tau_fb);
+  dst.E_m = m.E_m;
+}
+
+void take_columns(TelemetryRecord& dst, const TelemetryRecord& src, TelemetrySide side) {
+  if (has_master(side)) take_master_columns(dst, src);
+  else dst.t = src.t;
+  if (has_slave(side)) take_slave_columns(dst, src);
+}
+
 TelemetryRecord& TelemetryRecord::operator=(const TelemetryRecord& o) {
   if (this == &o) return *this;
-  t = o.t;
-  assign_bounded(q_d, o.q_d);
-  assign_bounded(q_m, o.q_m);
-  assign_bounded(e_pm, o.e_pm);
-  assign_bounded(tau_hum, o.tau_hum);
-  assign_bounded(tau_m, o.tau_m);
-  theta_ext_rx = o.theta_ext_rx;
-  assign_bounded(theta_m_hat, o.theta_m_hat);
-  delay_bwd_sample = o.delay_bwd_sample;
-  delay_bwd_eff = o.delay_bwd_eff;
-  assign_bounded(qdot_m, o.qdot_m);
-  assign_bounded(tau_fb, o.tau_fb);
-  E_m = o.E_m;
+  take_master_columns(*this, o);
   take_slave_columns(*this, o);
   return *this;
 }

@@ -5,6 +5,7 @@
 
 #include "teleop/report/side_report.hpp"
 #include "teleop/util/array_eigen.hpp"
+#include "teleop/util/bounded_copy.hpp"
 
 namespace teleop {
 
@@ -103,9 +104,9 @@ void SafetySupervisor::end_tick(const TelemetryRecord& rec, const ArmState& meas
     return;
   }
   FaultLogRow& row = log_[log_next_];  // written in place: a row is n- and P-sized
-  row.rec = rec;
-  row.qdot = measured.qdot;  // capacity-bounded: no allocation
-  row.tau_applied = tau;
+  take_columns(row.rec, rec, side_);  // the columns the log reports (t and this side's)
+  assign_bounded(row.qdot, measured.qdot);  // capacity-bounded: no allocation
+  assign_bounded(row.tau_applied, tau);
   row.periods_since_update = measured.periods_since_update;
   row.state = state_;
   end_tick(row);
@@ -154,7 +155,11 @@ nlohmann::json SafetySupervisor::to_json() const {
                 {"bound", {json_number(fault_.lo), json_number(fault_.hi)}},
                 {"message", message_}};
   const std::vector<FaultLogRow> log = fault_log();
-  const int n = log.empty() ? 0 : log.front().rec.joints(), p = log.empty() ? 0 : log.front().rec.params();
+  // Sizes from this side's columns (the log copies only those).
+  const TelemetryRecord* r0 = log.empty() ? nullptr : &log.front().rec;
+  const bool slave = side_ == TelemetrySide::kSlave;
+  const int n = !r0 ? 0 : static_cast<int>(slave ? r0->q_s.size() : r0->q_m.size());
+  const int p = !r0 ? 0 : static_cast<int>(slave ? r0->theta_s_hat.size() : r0->theta_m_hat.size());
   std::vector<std::string> cols = TelemetryWriter::columns(side_, n, p);
   for (int i = 1; i <= n; ++i) cols.push_back("qdot_" + std::to_string(i));
   for (int i = 1; i <= n; ++i) cols.push_back("tau_applied_" + std::to_string(i));

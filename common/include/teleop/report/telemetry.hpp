@@ -45,9 +45,14 @@ struct TelemetryRecord {
 
 /// Copy the slave side's columns of `slave` into `dst` (the simulator joins both sides' rows).
 void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& slave);
+/// Copy t and the master side's columns of `master` into `dst`.
+void take_master_columns(TelemetryRecord& dst, const TelemetryRecord& master);
 
 /// Which columns a writer emits.
 enum class TelemetrySide { kMaster, kSlave, kBoth };
+
+/// Copy the columns a writer of `side` emits (kBoth: the whole row).
+void take_columns(TelemetryRecord& dst, const TelemetryRecord& src, TelemetrySide side);
 
 /// Streams decimated rows to a CSV file. The file is opened (and its header written) at construction.
 class TelemetryWriter {

@@ -43,7 +43,7 @@ struct SafetyTransition {
 
 /// One fault-log row: the tick's telemetry plus what telemetry does not carry.
 struct FaultLogRow {
-  TelemetryRecord rec;
+  TelemetryRecord rec;   ///< t and the supervisor's side's columns (the others are not copied)
   JointVec qdot;         ///< n entries, as the row's per-joint columns
   JointVec tau_applied;  ///< what reached the arm
   std::uint64_t periods_since_update = 0;
