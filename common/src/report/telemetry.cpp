@@ -93,8 +93,9 @@ void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& s) {
   dst.E_s = s.E_s;
 }
 
-// Every field once: the master's (and t) in take_master_columns, the slave's in take_slave_columns. The struct's
-// layout, member by member: a field added to TelemetryRecord stops the build here until it is copied.
+// Every field once: t and the master's in take_master_columns, the slave's in take_slave_columns.
+// RecordLayout is the struct member by member: a field added to TelemetryRecord stops the build
+// here until it is copied too.
 namespace {
 struct RecordLayout {
   double t;
@@ -114,6 +115,7 @@ struct RecordLayout {
 }  // namespace
 static_assert(sizeof(TelemetryRecord) == sizeof(RecordLayout),
               "TelemetryRecord gained or lost a field: update take_master_columns or take_slave_columns");
+
 void take_master_columns(TelemetryRecord& dst, const TelemetryRecord& m) {
   dst.t = m.t;
   assign_bounded(dst.q_d, m.q_d);
@@ -176,7 +178,10 @@ void TelemetryWriter::write(const TelemetryRecord& r) { write(r, r); }
 
 void TelemetryWriter::write(const TelemetryRecord& master, const TelemetryRecord& slave) {
   char* p = row_.data();
+  const char* const end = p + row_.size();
   for_each_column(master, slave, side_, [&](const char*, int, double v) {
+    if (static_cast<std::size_t>(end - p) < kMaxNumberChars)  // a row with more columns than the header
+      throw std::logic_error("telemetry row for " + path_ + " has more columns than its header");
     if (std::isnan(v)) {
       std::memcpy(p, "nan,", 4);
       p += 4;
