@@ -20,6 +20,9 @@ struct TelemetryRecord {
   TelemetryRecord() = default;
   /// Every column NaN: n per-joint entries, P entries per theta.
   TelemetryRecord(int n, int p);
+  /// Field by field with assign_bounded (util/bounded_copy.hpp): rows are copied every tick.
+  TelemetryRecord(const TelemetryRecord& o) { *this = o; }
+  TelemetryRecord& operator=(const TelemetryRecord& o);
   int joints() const { return static_cast<int>(q_m.size()); }
   int params() const { return static_cast<int>(theta_m_hat.size()); }
   double t = kNaN;
@@ -42,9 +45,14 @@ struct TelemetryRecord {
 
 /// Copy the slave side's columns of `slave` into `dst` (the simulator joins both sides' rows).
 void take_slave_columns(TelemetryRecord& dst, const TelemetryRecord& slave);
+/// Copy t and the master side's columns of `master` into `dst`.
+void take_master_columns(TelemetryRecord& dst, const TelemetryRecord& master);
 
 /// Which columns a writer emits.
 enum class TelemetrySide { kMaster, kSlave, kBoth };
+
+/// Copy the columns a writer of `side` emits (kBoth: the whole row).
+void take_columns(TelemetryRecord& dst, const TelemetryRecord& src, TelemetrySide side);
 
 /// Streams decimated rows to a CSV file. The file is opened (and its header written) at construction.
 class TelemetryWriter {
@@ -56,6 +64,9 @@ class TelemetryWriter {
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
 
   void write(const TelemetryRecord& r);
+  /// One row with the master's columns (and t) from `master`, the slave's from `slave`: the
+  /// simulator writes its two loop cores' rows by reference, without joining them.
+  void write(const TelemetryRecord& master, const TelemetryRecord& slave);
   /// Column names in order, for this side (header of the file).
   static std::vector<std::string> columns(TelemetrySide side, int n, int p);
   /// The row's values in the order of columns(side) (for reports such as the fault log).
@@ -63,7 +74,9 @@ class TelemetryWriter {
   std::uint64_t rows() const { return rows_; }
 
  private:
+  static constexpr std::size_t kMaxNumberChars = 32;  // "-1.23456789e-308," is 16
   std::FILE* f_ = nullptr;
+  std::vector<char> row_;  // one formatted row, sized for the columns at construction
   TelemetrySide side_;
   std::uint64_t rows_ = 0;
   std::string path_;
