@@ -8,6 +8,7 @@
 #include <string>
 
 #include "teleop/node/link_traits.hpp"
+#include "teleop/node/status_line.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/system/master_loop_core.hpp"
@@ -23,10 +24,7 @@ struct MasterSideTraits {
 
   static std::unique_ptr<SimulatedArm> make_sim_arm(const ExperimentConfig& cfg) { return SimulatedArm::make_master(cfg); }
   static std::string status(const TelemetryRecord& r) {
-    char b[256];
-    std::snprintf(b, sizeof b, "t=%.3f e_pm=%.3e,%.3e theta_ext_rx=%.4g,%.4g,%.4g eff_bwd=%.4f", r.t, r.e_pm[0],
-                  r.e_pm[1], r.theta_ext_rx[0], r.theta_ext_rx[1], r.theta_ext_rx[2], r.delay_bwd_eff);
-    return b;
+    return status_line(r.t, "e_pm", r.e_pm, "theta_ext_rx", r.theta_ext_rx, "eff_bwd", r.delay_bwd_eff);
   }
   /// The node's traits for the links L of a controller.type (link_wire.hpp's Links).
   template <class L>

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "teleop/node/link_traits.hpp"
+#include "teleop/node/status_line.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/system/slave_loop_core.hpp"
@@ -24,10 +25,7 @@ struct SlaveSideTraits {
 
   static std::unique_ptr<SimulatedArm> make_sim_arm(const ExperimentConfig& cfg) { return SimulatedArm::make_slave(cfg); }
   static std::string status(const TelemetryRecord& r) {
-    char b[256];
-    std::snprintf(b, sizeof b, "t=%.3f e_ps=%.3e,%.3e theta_ext_hat=%.4g,%.4g,%.4g eff_fwd=%.4f", r.t, r.e_ps[0],
-                  r.e_ps[1], r.theta_ext_hat[0], r.theta_ext_hat[1], r.theta_ext_hat[2], r.delay_fwd_eff);
-    return b;
+    return status_line(r.t, "e_ps", r.e_ps, "theta_ext_hat", r.theta_ext_hat, "eff_fwd", r.delay_fwd_eff);
   }
   /// The node's traits for the links L of a controller.type (link_wire.hpp's Links).
   template <class L>

@@ -8,6 +8,7 @@
 #include "teleop/node/command_deadline.hpp"
 #include "teleop/node/driver_safe_action.hpp"
 #include "teleop/node/plausibility.hpp"
+#include "teleop/node/status_line.hpp"
 
 namespace teleop::node {
 namespace {
@@ -125,6 +126,20 @@ TEST(Plausibility, NamesAreBuiltForTheArmsN) {
   const ValueNames copy = st;  // a copy points at its own strings
   EXPECT_STREQ(copy.data()[20], "tau_ext[6]");
   EXPECT_NE(copy.data()[20], st.data()[20]);
+}
+
+TEST(StatusLine, CarriesEveryJointOfTheArm) {
+  // The launchers' progress line shows what status.txt holds: all n joints, not the first two.
+  teleop::JointVec e(7);
+  for (int j = 0; j < 7; ++j) e[j] = (j + 1) * 1e-3;
+  const double theta[3] = {4.5, 100.0, -0.2};
+  const std::string s = teleop::node::status_line(1.5, "e_ps", e, "theta_ext_hat", theta, "eff_fwd", 0.25);
+  EXPECT_EQ(s, "t=1.500 e_ps=1.000e-03,2.000e-03,3.000e-03,4.000e-03,5.000e-03,6.000e-03,7.000e-03 "
+               "theta_ext_hat=4.5,100,-0.2 eff_fwd=0.2500");
+  teleop::JointVec e2(2);
+  e2 << -1.0, 2.0;
+  EXPECT_EQ(teleop::node::status_line(0.0, "e_pm", e2, "theta_ext_rx", theta, "eff_bwd", 0.0),
+            "t=0.000 e_pm=-1.000e+00,2.000e+00 theta_ext_rx=4.5,100,-0.2 eff_bwd=0.0000");
 }
 
 TEST(CommandDeadline, SafeActionAfterExactlyTheDeadlinePeriods) {
