@@ -174,11 +174,6 @@ launch() {  # launch NAME COMMAND...: background process, output in OUT/NAME.log
   local uri=${CYCLONEDDS_URI}
   # --shm: each process traces its endpoints (QoS) and their iceoryx attachment for transport_report.
   if [[ ${SHM} -eq 1 ]]; then
-    # The arm drivers stay on UDP (shared memory off in their process, so the arm hops are UDP):
-    # over shared memory the driver's initial state (transient-local, written before the start)
-    # reached the node only at the start, so its first tick came ~0.5 s late and the catch-up ticks
-    # on stale states diverged within 0.2 s (measured; README "What works with what").
-    [[ "${name##*/}" != arm_* ]] || uri+=",<SharedMemory><Enable>false</Enable></SharedMemory>"
     mkdir -p -- "$(dirname -- "${OUT}/dds_trace/${name}.log")"
     uri+=",<Tracing><Category>shm,discovery</Category><OutputFile>${OUT}/dds_trace/${name}.log</OutputFile></Tracing>"
   fi

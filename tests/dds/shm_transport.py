@@ -9,9 +9,8 @@ hops used it (CTest dds_shm_transport, label dds; run it under flock /tmp/teleop
 2. run.sh --shm: a short run exits 0 with its counts adding up, the summary's "transport" has all
    four hops (master -> shaper -> slave, slave -> shaper -> master) on shared memory, the shaper's
    raw readers report KEEP_LAST 256 with nothing missing, and RouDi is stopped afterwards. With
-   --arm external the same four hops use shared memory and the arm drivers' hops UDP (run.sh keeps
-   shared memory off in the drivers: over it their initial state came too late, README "What works
-   with what").
+   --arm external all eight hops use shared memory (the four of the channel and each node's
+   arm_state / arm_command with its driver).
 3. A stalled shaper (SIGSTOP for STALL_S, far longer than its raw reader's STALL_DEPTH periods)
    while dds_feed sends at 1 kHz: over shared memory with KEEP_LAST the samples lost in the stall
    are counted in the shaper's summary (fwd.raw_reader.missing > 0, received + missing = sent);
@@ -195,7 +194,7 @@ def main():
     check(subprocess.run([roudi, "status"], capture_output=True).returncode == 2,
           "RouDi stopped after run.sh --shm", failures)
 
-    # 4. run.sh --shm --arm external: the channel's four hops on shared memory, the arm drivers' on UDP
+    # 4. run.sh --shm --arm external: all eight hops on shared memory (the channel's and the arm drivers')
     ext_dir = os.path.join(args.out, "run_external")
     cmd = [os.path.join(args.repo, "launch_scripts", "run.sh"), "--shm", "--arm", "external", "--rt-priority", "40",
            "--duration", "3",
@@ -216,9 +215,9 @@ def main():
     for side in ("master", "slave"):
         for key in ((f"teleop/{side}/arm_command", side, f"arm_{side}"), (f"teleop/{side}/arm_state", f"arm_{side}", side)):
             h = hops.get(key)
-            check(h is not None and h["transport"] == "udp" and any("not enabled" in b for b in h["blocked_by"]),
-                  f"--arm external: hop {key[0]} {key[1]} -> {key[2]}: {h and h['transport']} {h and h['blocked_by']} "
-                  "(want udp: shared memory off in the arm driver)", failures)
+            check(h is not None and h["transport"] == "shm",
+                  f"--arm external: hop {key[0]} {key[1]} -> {key[2]}: {h and h['transport']} {h and h.get('blocked_by')} "
+                  "(want shm: the arm drivers' hops too)", failures)
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1

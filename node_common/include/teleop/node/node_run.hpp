@@ -135,6 +135,10 @@ class NodeRun {
     log_->info("{} s at {} Hz ({} ticks) from the start in {:.3f} s; arm {}; domain {}; out {} -> in {}",
                cfg_.run.duration_s, cfg_.run.rate_hz, steps_, -t_now, opt_.arm, cfg_.dds.domain,
                writer_->topic_name(), reader_->topic_name());
+    // The telemetry ring (4096 capacity-sized rows, ~20 MB written at construction) is set up before
+    // the wait, not after it: done after, it made the first tick late by up to 0.5 s under load.
+    sink_.emplace((out_ / "telemetry.csv").string(), Tr::kTelemetry, experiment_joints(cfg_), arm_model(cfg_.arm).base_params(), 4096,
+                  [this](const TelemetryRecord* r) { on_status(r); });
     if (!wait_for_peers()) return kExitPeer;  // no external arm driver
     if (opt_.join) {
       first_k_ = static_cast<std::uint64_t>(std::max(0.0, std::ceil(clock_->now() / dt_)));
@@ -148,11 +152,10 @@ class NodeRun {
     if (runtime::stop_requested()) {
       stopped_by_ = runtime::stop_signal_name();
       log_->warn("stopped by {} before the start", stopped_by_);
+      sink_->stop();  // telemetry.csv: the header only
       close_dds();
       return kExitOk;
     }
-    sink_.emplace((out_ / "telemetry.csv").string(), Tr::kTelemetry, experiment_joints(cfg_), arm_model(cfg_.arm).base_params(), 4096,
-                  [this](const TelemetryRecord* r) { on_status(r); });
     control_loop();
     sink_->stop();
     log_safety_transitions();  // what the telemetry thread had not logged yet
