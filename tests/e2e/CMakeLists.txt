@@ -128,7 +128,7 @@ add_test(NAME e2e_pairs_refused
 set_tests_properties(e2e_pairs_refused PROPERTIES LABELS e2e TIMEOUT 60)
 # The launchers' options together (issue 9; e2e_options.py states the checks; README "What works
 # with what"): run.sh with two pairs and --shm (all four hops of each pair on shared memory; skipped
-# without iox-roudi), and with --arm external (domain 223 / 225); run_hosts.sh with --arm external and
+# without iox-roudi), with --arm external and with --secure (domain 223 / 225 / 225); run_hosts.sh with --arm external and
 # --secure on three loopback "hosts", and --shm refused (domain 223 again: RUN_SERIAL, one at a time).
 set(E2E_OPTIONS_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_options.py)
 add_test(NAME e2e_pairs_shm
@@ -139,6 +139,10 @@ add_test(NAME e2e_pairs_external_arms
          COMMAND ${E2E_OPTIONS_PY} pairs_external --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/pairs_external --domain 225)
 set_tests_properties(e2e_pairs_external_arms PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)
+add_test(NAME e2e_pairs_secure
+         COMMAND ${E2E_OPTIONS_PY} pairs_secure --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
+                 --out ${E2E_RUNS}/pairs_secure --domain 225)
+set_tests_properties(e2e_pairs_secure PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)
 add_test(NAME e2e_run_hosts_external_secure
          COMMAND ${E2E_OPTIONS_PY} hosts_external --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/hosts_external --domain 223)

@@ -13,6 +13,11 @@ registers them; README "What works with what").
       run.sh with two pairs and --arm external, 3 s: exit 0, per pair five processes (the two
       fake_arm_drivers too) exited 0, check_run, each node got its own pair's arm state at every tick
       (its arm_link), and each driver ran on the pair's topic prefix.
+  e2e_options.py pairs_secure --repo R --build B --out DIR --domain N
+      run.sh with two pairs and --secure, 3 s: exit 0, per pair every process exited 0, check_run, each
+      process ran with security enabled on its own pair's folder (its written config), the pairs share
+      the run's identity CA, each identity certificate names its pair (OU=<pair>) and each pair's
+      permissions name only its own topic prefix.
   e2e_options.py hosts_external --repo R --build B --out DIR --domain N
       run_hosts.sh on three loopback "hosts" (reach env, each its own runs_dir) with --arm external
       and --secure, 3 s: exit 0, five processes exited 0, check_run, the nodes got the arm state at
@@ -193,13 +198,44 @@ def cmd_hosts_external(args):
     return c.done()
 
 
+def cmd_pairs_secure(args):
+    c = Checker("pairs + --secure")
+    out = fresh_dir(args.out)
+    p, run = run_pairs(args, out, ["--secure"])
+    c.check(p.returncode == 0, f"run.sh --secure with {len(PAIRS)} pairs: exit status {p.returncode} == 0")
+    cas = set()
+    for name in PAIRS:
+        s = pair_summary(c, run, name)
+        if s is None:
+            continue
+        check_run(c, s, TICKS, {"master", "slave", "shaper"})
+        sec = os.path.join(run, "pairs", name, "security")
+        other = [q for q in PAIRS if q != name]
+        for role in ("master", "slave"):
+            cfg = open(os.path.join(run, "pairs", name, role, "config.yaml")).read()
+            c.check("enabled: true" in cfg and f'dir: "{sec}"' in cfg,
+                    f"{name}: {role} ran with security enabled on {sec} (its config.yaml)")
+        for role in ("master", "slave", "shaper"):
+            cert = os.path.join(sec, f"{role}_cert.pem")
+            subj = subprocess.run(["openssl", "x509", "-noout", "-subject", "-in", cert],
+                                  capture_output=True, text=True).stdout
+            c.check(f"OU = {name}," in subj or f"OU={name}," in subj, f"{name}: {role}'s identity names its pair ({subj.strip()})")
+            perm = open(os.path.join(sec, f"{role}_permissions.xml")).read()
+            c.check(f"e2e_opt_{name}/" in perm and not any(f"e2e_opt_{q}/" in perm for q in other),
+                    f"{name}: {role}'s permissions name e2e_opt_{name}/ and no other pair's prefix")
+        with open(os.path.join(sec, "identity_ca.pem"), "rb") as f:
+            cas.add(f.read())
+    c.check(len(cas) == 1, f"the pairs share the run's identity CA ({len(cas)} distinct)")
+    return c.done()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mode", choices=["pairs_shm", "pairs_external", "hosts_external"])
+    ap.add_argument("mode", choices=["pairs_shm", "pairs_external", "pairs_secure", "hosts_external"])
     add_common_args(ap)
     args = parse(ap)
     return {"pairs_shm": cmd_pairs_shm, "pairs_external": cmd_pairs_external,
-            "hosts_external": cmd_hosts_external}[args.mode](args)
+            "pairs_secure": cmd_pairs_secure, "hosts_external": cmd_hosts_external}[args.mode](args)
 
 
 if __name__ == "__main__":
