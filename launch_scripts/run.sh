@@ -74,7 +74,7 @@ case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or exter
 # them to iceoryx unencrypted, to any process of the host): refused rather than a "secure" run that is not.
 [[ ${SHM} -eq 0 || ${SECURE} -eq 0 ]] || die "--shm and --secure cannot be combined (shared memory bypasses DDS Security)"
 check_rt_priority "${RT_PRIORITY}"
-check_rt_priority "${SHAPER_RT}"
+check_rt_priority "${SHAPER_RT}" --shaper-rt-priority
 SHAPER_PREFIX=()
 [[ ${SHAPER_RT} -eq 0 ]] || SHAPER_PREFIX=(chrt -f "${SHAPER_RT}")
 check_duration "${DURATION}"

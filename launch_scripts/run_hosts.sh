@@ -4,7 +4,7 @@
 # Usage: launch_scripts/run_hosts.sh HOSTS.yaml [CONFIG] [--duration S] [--out DIR] [--set key=value ...]
 #          [--lead S] [--max-clock-offset-ms X] [--build-dir DIR] [--no-plot]
 #          [--arm simulated|external] [--secure] [--shm]
-#          [--rt-priority P] [--match-timeout S] [--future-tolerance-ms MS]
+#          [--rt-priority P] [--shaper-rt-priority P] [--match-timeout S] [--future-tolerance-ms MS]
 #   HOSTS.yaml   which host runs master / slave / shaper and how to reach it (schema and example:
 #                config/hosts/example.yaml; launch_scripts/lib/hosts_file.py)
 #   CONFIG       experiment YAML inside this repository (default config/case1_sine.yaml); every host
@@ -24,7 +24,9 @@
 #   --shm        refused, naming why: shared memory joins processes of one host only (one RouDi per
 #                host, and Cyclone 0.10 cannot tell hosts apart without a MAC address); use run.sh --shm
 #   --rt-priority, --match-timeout, --future-tolerance-ms: passed to both nodes (start_master.sh --help);
-#                --rt-priority to the arm drivers too
+#                --rt-priority to the arm drivers and the shaper's release thread too (as run.sh)
+#   --shaper-rt-priority  runs every channel_shaper under `chrt -f P` on its host (all its threads
+#                SCHED_FIFO P; start_process.sh --process-rt-priority), as run.sh
 # First every host is checked through its reach command (same git commit and uncommitted changes,
 # same config, binaries built, the domain's UDP ports free) and its clock offset measured; nothing
 # starts if any check fails or an offset may exceed the bound. Ctrl-C, SIGTERM or any process failing
@@ -39,7 +41,7 @@ PROG=run_hosts.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,31p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,34p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 HOSTS=""
 CONFIG=""
@@ -50,6 +52,7 @@ LEAD_S=""
 MAX_OFFSET=""
 DO_PLOT=1
 RT_PRIORITY=0
+SHAPER_RT=0
 ARM=simulated
 SECURE=0
 SETS=()
@@ -67,6 +70,7 @@ while [[ $# -gt 0 ]]; do
     --secure) SECURE=1; shift ;;
     --shm) die "--shm is for one host (run.sh --shm): Cyclone's shared memory joins only processes on the same host; across the hosts file's hosts every host would need its own RouDi, and Cyclone 0.10 tells hosts apart by an iceoryx address that is all zeros on an interface without a MAC address (lo here), so a hop between two hosts could be taken for a local one. Not supported" ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
     --match-timeout|--future-tolerance-ms) need_value "$@"; NODE_OPTS+=("$1" "$2"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) usage >&2; die "unknown option '$1'" ;;
@@ -81,9 +85,13 @@ done
 [[ -f "${HOSTS}" ]] || die "hosts file '${HOSTS}' not found"
 check_duration "${DURATION}"
 check_rt_priority "${RT_PRIORITY}"
+check_rt_priority "${SHAPER_RT}" --shaper-rt-priority
 case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or external, got '${ARM}'" ;; esac
 ARM_OPTS=()
-[[ ${RT_PRIORITY} -eq 0 ]] || { NODE_OPTS+=(--rt-priority "${RT_PRIORITY}"); ARM_OPTS+=(--rt-priority "${RT_PRIORITY}"); }
+SHAPER_OPTS=()
+[[ ${RT_PRIORITY} -eq 0 ]] || { NODE_OPTS+=(--rt-priority "${RT_PRIORITY}"); ARM_OPTS+=(--rt-priority "${RT_PRIORITY}")
+                                SHAPER_OPTS+=(--rt-priority "${RT_PRIORITY}"); }
+[[ ${SHAPER_RT} -eq 0 ]] || SHAPER_OPTS+=(--process-rt-priority "${SHAPER_RT}")
 NODE_OPTS+=(--arm "${ARM}")
 if [[ -n "${LEAD_S}" ]] && { ! [[ "${LEAD_S}" =~ ^[0-9]+([.][0-9]+)?$ ]] || (( ${LEAD_S%.*} < 2 )); }; then
   die "--lead must be at least 2 s, got '${LEAD_S}'"
@@ -231,6 +239,7 @@ TELEOP_PAIR_CONFIG_END
   case "${kind}" in
     master|slave) args+=("${NODE_OPTS[@]}") ;;
     arm_*) args+=("${ARM_OPTS[@]}") ;;
+    shaper) args+=("${SHAPER_OPTS[@]}") ;;
   esac
   script+="cd $(q "${repo}") && mkdir -p $(q "${dir}") && echo \$\$ > $(q "$(pid_file "$u")") && exec"
   for p in "${args[@]}"; do script+=" $(q "$p")"; done

@@ -6,8 +6,9 @@
 # Usage: start_process.sh master|slave|shaper|arm_master|arm_slave [CONFIG] --start-at-ns N --peer ADDR [--peer ADDR ...]
 #          --iface NAME|ADDR [--out DIR] [--duration S] [--set key=value ...] [--build-dir DIR]
 #          [--dds-xml FILE] [--join] [--shm]
+#          [--rt-priority P] [--process-rt-priority P]
 #          nodes only: [--arm simulated|external] [--match-timeout S] [--future-tolerance-ms MS]
-#                      [--log-level L]      nodes and arm drivers: [--rt-priority P]      shaper only: [--grace S]
+#                      [--log-level L]      shaper only: [--grace S]
 #   CONFIG         experiment YAML (default config/case1_sine.yaml)
 #   --start-at-ns  the common start, CLOCK_REALTIME ns, identical on all hosts (clocks synchronised)
 #   --peer         another host running a process of this run (IPv4 or hostname), repeatable
@@ -18,7 +19,10 @@
 #   --dds-xml      use this Cyclone XML instead of rendering one (then --peer/--iface are not needed)
 #   --shm          render with Cyclone's shared-memory transport for the processes on this host (needs
 #                  a RouDi running here: launch_scripts/roudi.sh start --dir D, and stop it after them)
-#   --rt-priority  also runs Cyclone's receive thread with SCHED_FIFO P-1 (as run.sh does)
+#   --rt-priority  the process's loop (a node's, a driver's) or release thread (the shaper's) with
+#                  SCHED_FIFO P, and Cyclone's receive thread with SCHED_FIFO P-1 (as run.sh does)
+#   --process-rt-priority  runs the whole process under `chrt -f P`: every thread SCHED_FIFO P (run.sh's
+#                  --shaper-rt-priority for the shaper, which otherwise starves beside real-time nodes)
 #   the other options go to the binary unchanged (master_node --help, channel_shaper --help,
 #   fake_arm_driver --help; an arm driver gets --side from its kind)
 set -euo pipefail
@@ -51,6 +55,7 @@ PEERS=()
 SETS=()
 PASS=()  # options passed to the binary unchanged
 RT_PRIORITY=0
+PROCESS_RT=0
 node_only() { [[ "${KIND}" == master || "${KIND}" == slave ]] || die "$1 is a node option: the ${KIND} process has no $1"; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -65,8 +70,8 @@ while [[ $# -gt 0 ]]; do
     --dds-xml) need_value "$@"; DDS_XML=$2; shift 2 ;;
     --shm) SHM=1; shift ;;
     --match-timeout|--future-tolerance-ms|--log-level) node_only "$1"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
-    --rt-priority) [[ "${KIND}" != shaper ]] || die "--rt-priority is a node option: channel_shaper has no --rt-priority"
-      need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --process-rt-priority) need_value "$@"; PROCESS_RT=$2; shift 2 ;;
     --grace) [[ "${KIND}" == shaper ]] || die "--grace is a channel_shaper option"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
     --join) PASS+=("$1"); shift ;;
     -h|--help) usage; exit 0 ;;
@@ -75,12 +80,15 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 
+check_rt_priority "${RT_PRIORITY}"
+check_rt_priority "${PROCESS_RT}" --process-rt-priority
 [[ "${START}" =~ ^[0-9]+$ ]] || die "--start-at-ns N is required (CLOCK_REALTIME ns, e.g. \$(( \$(date +%s%N) + 30000000000 )) for 30 s ahead)"
 now=$(date +%s%N)
 (( START > now )) || echo "${PROG}: warning: the start time lies $(( (now - START) / 1000000 )) ms in the past" >&2
 case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or external" ;; esac
-check_rt_priority "${RT_PRIORITY}"
 [[ ${RT_PRIORITY} -eq 0 ]] || PASS+=(--rt-priority "${RT_PRIORITY}")
+PREFIX=()
+[[ ${PROCESS_RT} -eq 0 ]] || PREFIX=(chrt -f "${PROCESS_RT}")
 resolve_config "${CONFIG}"
 
 case "${KIND}" in
@@ -121,5 +129,6 @@ case "${KIND}" in
   arm_*) ARGS+=(--side "${KIND#arm_}") ;;
 esac
 ARGS+=("${PASS[@]}")
+[[ ${PROCESS_RT} -eq 0 ]] || echo "${PROG}: every thread of ${KIND} SCHED_FIFO ${PROCESS_RT} (chrt -f ${PROCESS_RT})" >&2
 echo "${PROG}: CYCLONEDDS_URI=${CYCLONEDDS_URI}; start in $(( (START - now) / 1000000 )) ms; output ${OUT}/${KIND}" >&2
-exec "${BIN}" "${ARGS[@]}"
+exec "${PREFIX[@]}" "${BIN}" "${ARGS[@]}"

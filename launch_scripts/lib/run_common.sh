@@ -27,8 +27,8 @@ check_duration() {
     die "--duration must be a positive number of seconds, got '$1'"
   fi
 }
-check_rt_priority() {
-  [[ "$1" =~ ^[0-9]+$ && $1 -le 98 ]] || die "--rt-priority must be 0..98, got '$1'"
+check_rt_priority() {  # check_rt_priority VALUE [OPTION]: OPTION (default --rt-priority) names it in the error
+  [[ "$1" =~ ^[0-9]+$ && $1 -le 98 ]] || die "${2:---rt-priority} must be 0..98, got '$1'"
 }
 
 # rt_cyclone_fragment P: the CYCLONEDDS_URI fragment that runs Cyclone's receive thread with

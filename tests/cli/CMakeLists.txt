@@ -177,8 +177,12 @@ file(WRITE ${OUTSIDE_CFG} "{}\n")
 cli_test(run_hosts.config_outside_repo tools 1 "config '${OUTSIDE_CFG}' is not inside the repository"
          ${LS}/run_hosts.sh ${HOSTS_NS} ${OUTSIDE_CFG} --build-dir ${CMAKE_BINARY_DIR})
 cli_test(run_hosts.lead tools 1 "^run_hosts.sh: --lead must be at least 2 s, got '1'" ${LS}/run_hosts.sh ${HOSTS_NS} --lead 1)
-cli_test(start_shaper.node_option tools 1 "^start_shaper.sh: --rt-priority is a node option: channel_shaper has no --rt-priority"
-         ${LS}/start_shaper.sh --rt-priority 10)
+cli_test(start_shaper.node_option tools 1 "^start_shaper.sh: --match-timeout is a node option: the shaper process has no --match-timeout"
+         ${LS}/start_shaper.sh --match-timeout 10)
+cli_test(start_shaper.process_rt_priority tools 1 "^start_shaper.sh: --process-rt-priority must be 0..98, got '99'"
+         ${LS}/start_shaper.sh --process-rt-priority 99)
+cli_test(run_hosts.shaper_rt_priority tools 1 "^run_hosts.sh: --shaper-rt-priority must be 0..98, got 'x'"
+         ${LS}/run_hosts.sh ${HOSTS_NS} --shaper-rt-priority x)
 cli_test(shaper.raw_keep_last tools 1 "^channel_shaper: usage error: --raw-keep-last: must be a decimal integer in \\[0, 256\\] \\(got '300'\\)"
          $<TARGET_FILE:channel_shaper> --config ${PROJECT_SOURCE_DIR}/config/case1_sine.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/rk --raw-keep-last 300)
 cli_test(run_hosts.shm tools 1 "^run_hosts.sh: --shm is for one host \\(run.sh --shm\\): Cyclone's shared memory joins only processes on the same host"
