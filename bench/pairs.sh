@@ -7,12 +7,13 @@
 # shapers' release error p50 / p99, counts; and the largest N that holds the target (every node
 # <= 0.1 % late ticks and every shaper's release error p50 <= 50 us; bench/lib/pairs_table.py).
 # Usage: bench/pairs.sh [--pairs 1,2,3,4,6,8] [--duration S] [--rate HZ] [--rt-priority P]
-#                       [--shaper-rt-priority P] [--build-dir DIR] [--domain N] [--out DIR]
+#                       [--shaper-rt-priority P] [--shaper-spin-us US] [--build-dir DIR] [--domain N] [--out DIR]
 #   --pairs        comma-separated pair counts, each 1..16 (default 1,2,3,4,6,8)
 #   --duration     seconds per measurement, bare loop and run alike (default 20)
 #   --rate         Hz of the loops (default 1000)
 #   --rt-priority  SCHED_FIFO priority for the bare loop and the nodes (default 0: normal)
 #   --shaper-rt-priority  SCHED_FIFO priority for the shapers (run.sh: chrt -f P; default 0: normal)
+#   --shaper-spin-us  the shapers wake US before each due time and spin to it (run.sh --shaper-spin-us; default 0)
 #   --domain       DDS domain id for the runs (default 0)
 #   --out          folder for DIR/<N>/ (config, run folder, bare loop JSON) (default runs/pairs-bench-<timestamp>)
 # The binaries must be built (launch_scripts/build.sh). Exit status: 0 if every bare loop and run
@@ -26,11 +27,12 @@ DURATION=20
 RATE=1000
 RT_PRIORITY=0
 SHAPER_RT=0
+SHAPER_SPIN=0
 BUILD_DIR="${REPO_ROOT}/build"
 DOMAIN=0
 OUT=""
 
-usage() { sed -n '9,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '9,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "pairs.sh: usage error: $*" >&2; exit 1; }
 need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
 
@@ -41,6 +43,7 @@ while [[ $# -gt 0 ]]; do
     --rate) need_value "$@"; RATE=$2; shift 2 ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
+    --shaper-spin-us) need_value "$@"; SHAPER_SPIN=$2; shift 2 ;;
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --domain) need_value "$@"; DOMAIN=$2; shift 2 ;;
     --out) need_value "$@"; OUT=$2; shift 2 ;;
@@ -59,6 +62,7 @@ done
 [[ "${RATE}" =~ ^[0-9]+$ && ${RATE} -ge 1 && ${RATE} -le 10000 ]] || die "--rate must be 1..10000 Hz, got '${RATE}'"
 [[ "${RT_PRIORITY}" =~ ^[0-9]+$ && ${RT_PRIORITY} -le 98 ]] || die "--rt-priority must be 0..98, got '${RT_PRIORITY}'"
 [[ "${SHAPER_RT}" =~ ^[0-9]+$ && ${SHAPER_RT} -le 98 ]] || die "--shaper-rt-priority must be 0..98, got '${SHAPER_RT}'"
+[[ "${SHAPER_SPIN}" =~ ^[0-9]+$ && ${SHAPER_SPIN} -le 1000 ]] || die "--shaper-spin-us must be 0..1000, got '${SHAPER_SPIN}'"
 [[ "${DOMAIN}" =~ ^[0-9]+$ && ${DOMAIN} -le 232 ]] || die "--domain must be 0..232, got '${DOMAIN}'"
 BARE="${BUILD_DIR}/bench/bare_loop"
 [[ -x "${BARE}" ]] || { echo "pairs.sh: ${BARE} not found: build first (launch_scripts/build.sh)" >&2; exit 2; }
@@ -83,7 +87,7 @@ write_config() {
   } > "$2"
 }
 
-echo "pairs.sh: ${COUNTS} pairs at ${RATE} Hz, ${DURATION} s each, rt-priority ${RT_PRIORITY} (shapers ${SHAPER_RT}), domain ${DOMAIN};" \
+echo "pairs.sh: ${COUNTS} pairs at ${RATE} Hz, ${DURATION} s each, rt-priority ${RT_PRIORITY} (shapers ${SHAPER_RT}, spin ${SHAPER_SPIN} us), domain ${DOMAIN};" \
      "$(nproc) CPUs, load average $(cut -d' ' -f1-3 /proc/loadavg) at the start; ${OUT}"
 status=0
 ROWS=()
@@ -97,7 +101,7 @@ for n in "${COUNT_LIST[@]}"; do
   echo "pairs.sh: ${n} pairs: $((3 * n)) processes (log ${OUT}/${n}/run.log)" >&2
   rc=0
   "${REPO_ROOT}/launch_scripts/run.sh" "${OUT}/${n}/pairs.yaml" --no-build --no-plot --build-dir "${BUILD_DIR}" \
-    --rt-priority "${RT_PRIORITY}" --shaper-rt-priority "${SHAPER_RT}" --duration "${DURATION}" --set "dds.domain=${DOMAIN}" --out "${OUT}/${n}/run" \
+    --rt-priority "${RT_PRIORITY}" --shaper-rt-priority "${SHAPER_RT}" --shaper-spin-us "${SHAPER_SPIN}" --duration "${DURATION}" --set "dds.domain=${DOMAIN}" --out "${OUT}/${n}/run" \
     > "${OUT}/${n}/run.log" 2>&1 || rc=$?
   if [[ ! -f "${OUT}/${n}/run/summary.json" ]]; then
     echo "pairs.sh: ${n} pairs: run.sh failed (status ${rc}), no summary; see ${OUT}/${n}/run.log" >&2; status=2; continue

@@ -4,7 +4,7 @@
 # then the merged summary (DIR/summary.json), the result table and the figures (DIR/plots).
 # Usage: launch_scripts/run.sh [CONFIG] [--duration S] [--out DIR] [--set key=value ...]
 #                              [--arm simulated|external] [--build-dir DIR] [--no-build] [--no-plot] [--secure] [--shm]
-#                              [--rt-priority P] [--shaper-rt-priority P]
+#                              [--rt-priority P] [--shaper-rt-priority P] [--shaper-spin-us US]
 #   CONFIG       experiment YAML (default config/case1_sine.yaml); with a top-level `pairs` list, one
 #                shaper + slave + master (+ the two arm drivers with --arm external) per pair, every
 #                option below applying to each pair (README "Many pairs"; launch_scripts/lib/pairs.py)
@@ -16,6 +16,8 @@
 #                permissions naming only its topic prefix)
 #   --build-dir  where the binaries are (default build/); --no-build: do not (re)build first
 #   --shaper-rt-priority  runs every channel_shaper under `chrt -f P` (all its threads SCHED_FIFO P; needs root)
+#   --shaper-spin-us  every channel_shaper wakes US before each due time and spins to it (its
+#                --release-spin-us: the host's wake-up latency paid before the release, not after)
 #   --shm        Cyclone's shared-memory transport (iceoryx): starts iox-roudi (launch_scripts/roudi.sh),
 #                renders DIR/cyclonedds-shm.xml, runs the shaper's raw readers KEEP_LAST 256 (so all four
 #                hops can use it; a shaper stall over 256 periods is counted as raw_reader.missing),
@@ -39,6 +41,7 @@ DO_PLOT=1
 SETS=()
 RT_PRIORITY=0
 SHAPER_RT=0
+SHAPER_SPIN=0
 SECURE=0
 SHM=0
 START_LEAD_NS=3000000000
@@ -48,7 +51,7 @@ PROG=run.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,28p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -58,6 +61,7 @@ while [[ $# -gt 0 ]]; do
     --arm) need_value "$@"; ARM=$2; shift 2 ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
+    --shaper-spin-us) need_value "$@"; SHAPER_SPIN=$2; shift 2 ;;
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-build) DO_BUILD=0; shift ;;
     --no-plot) DO_PLOT=0; shift ;;
@@ -75,6 +79,8 @@ case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or exter
 [[ ${SHM} -eq 0 || ${SECURE} -eq 0 ]] || die "--shm and --secure cannot be combined (shared memory bypasses DDS Security)"
 check_rt_priority "${RT_PRIORITY}"
 check_rt_priority "${SHAPER_RT}" --shaper-rt-priority
+[[ "${SHAPER_SPIN}" =~ ^[0-9]+$ && ${SHAPER_SPIN} -le 1000 ]] ||
+  die "--shaper-spin-us must be 0..1000 (us; channel_shaper --release-spin-us), got '${SHAPER_SPIN}'"
 SHAPER_PREFIX=()
 [[ ${SHAPER_RT} -eq 0 ]] || SHAPER_PREFIX=(chrt -f "${SHAPER_RT}")
 check_duration "${DURATION}"
@@ -118,6 +124,7 @@ fi
 SHAPER_OPTS=()
 # Cyclone 0.10 puts only KEEP_LAST readers on shared memory; 256 is iceoryx's largest queue.
 [[ ${SHM} -eq 0 ]] || SHAPER_OPTS=(--raw-keep-last 256)
+[[ ${SHAPER_SPIN} -eq 0 ]] || SHAPER_OPTS+=(--release-spin-us "${SHAPER_SPIN}")
 if [[ ${SHM} -eq 1 ]]; then
   command -v iox-roudi > /dev/null || die "--shm needs iox-roudi (Debian package iceoryx: launch_scripts/setup.sh)"
   if [[ -n "${CYCLONEDDS_URI:-}" ]]; then

@@ -4,7 +4,8 @@
 # Usage: launch_scripts/run_hosts.sh HOSTS.yaml [CONFIG] [--duration S] [--out DIR] [--set key=value ...]
 #          [--lead S] [--max-clock-offset-ms X] [--build-dir DIR] [--no-plot]
 #          [--arm simulated|external] [--secure] [--shm]
-#          [--rt-priority P] [--shaper-rt-priority P] [--match-timeout S] [--future-tolerance-ms MS]
+#          [--rt-priority P] [--shaper-rt-priority P] [--shaper-spin-us US] [--match-timeout S]
+#          [--future-tolerance-ms MS]
 #   HOSTS.yaml   which host runs master / slave / shaper and how to reach it (schema and example:
 #                config/hosts/example.yaml; launch_scripts/lib/hosts_file.py)
 #   CONFIG       experiment YAML inside this repository (default config/case1_sine.yaml); every host
@@ -27,6 +28,8 @@
 #                --rt-priority to the arm drivers and the shaper's release thread too (as run.sh)
 #   --shaper-rt-priority  runs every channel_shaper under `chrt -f P` on its host (all its threads
 #                SCHED_FIFO P; start_process.sh --process-rt-priority), as run.sh
+#   --shaper-spin-us  every shaper wakes US before each due time and spins to it (channel_shaper
+#                --release-spin-us), as run.sh
 # First every host is checked through its reach command (same git commit and uncommitted changes,
 # same config, binaries built, the domain's UDP ports free) and its clock offset measured; nothing
 # starts if any check fails or an offset may exceed the bound. Ctrl-C, SIGTERM or any process failing
@@ -41,7 +44,7 @@ PROG=run_hosts.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,34p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,37p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 HOSTS=""
 CONFIG=""
@@ -53,6 +56,7 @@ MAX_OFFSET=""
 DO_PLOT=1
 RT_PRIORITY=0
 SHAPER_RT=0
+SHAPER_SPIN=0
 ARM=simulated
 SECURE=0
 SETS=()
@@ -71,6 +75,7 @@ while [[ $# -gt 0 ]]; do
     --shm) die "--shm is for one host (run.sh --shm): Cyclone's shared memory joins only processes on the same host; across the hosts file's hosts every host would need its own RouDi, and Cyclone 0.10 tells hosts apart by an iceoryx address that is all zeros on an interface without a MAC address (lo here), so a hop between two hosts could be taken for a local one. Not supported" ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
+    --shaper-spin-us) need_value "$@"; SHAPER_SPIN=$2; shift 2 ;;
     --match-timeout|--future-tolerance-ms) need_value "$@"; NODE_OPTS+=("$1" "$2"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) usage >&2; die "unknown option '$1'" ;;
@@ -86,12 +91,15 @@ done
 check_duration "${DURATION}"
 check_rt_priority "${RT_PRIORITY}"
 check_rt_priority "${SHAPER_RT}" --shaper-rt-priority
+[[ "${SHAPER_SPIN}" =~ ^[0-9]+$ && ${SHAPER_SPIN} -le 1000 ]] ||
+  die "--shaper-spin-us must be 0..1000 (us; channel_shaper --release-spin-us), got '${SHAPER_SPIN}'"
 case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or external, got '${ARM}'" ;; esac
 ARM_OPTS=()
 SHAPER_OPTS=()
 [[ ${RT_PRIORITY} -eq 0 ]] || { NODE_OPTS+=(--rt-priority "${RT_PRIORITY}"); ARM_OPTS+=(--rt-priority "${RT_PRIORITY}")
                                 SHAPER_OPTS+=(--rt-priority "${RT_PRIORITY}"); }
 [[ ${SHAPER_RT} -eq 0 ]] || SHAPER_OPTS+=(--process-rt-priority "${SHAPER_RT}")
+[[ ${SHAPER_SPIN} -eq 0 ]] || SHAPER_OPTS+=(--release-spin-us "${SHAPER_SPIN}")
 NODE_OPTS+=(--arm "${ARM}")
 if [[ -n "${LEAD_S}" ]] && { ! [[ "${LEAD_S}" =~ ^[0-9]+([.][0-9]+)?$ ]] || (( ${LEAD_S%.*} < 2 )); }; then
   die "--lead must be at least 2 s, got '${LEAD_S}'"

@@ -8,7 +8,7 @@
 #          [--dds-xml FILE] [--join] [--shm]
 #          [--rt-priority P] [--process-rt-priority P]
 #          nodes only: [--arm simulated|external] [--match-timeout S] [--future-tolerance-ms MS]
-#                      [--log-level L]      shaper only: [--grace S]
+#                      [--log-level L]      shaper only: [--grace S] [--release-spin-us US]
 #   CONFIG         experiment YAML (default config/case1_sine.yaml)
 #   --start-at-ns  the common start, CLOCK_REALTIME ns, identical on all hosts (clocks synchronised)
 #   --peer         another host running a process of this run (IPv4 or hostname), repeatable
@@ -72,7 +72,7 @@ while [[ $# -gt 0 ]]; do
     --match-timeout|--future-tolerance-ms|--log-level) node_only "$1"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --process-rt-priority) need_value "$@"; PROCESS_RT=$2; shift 2 ;;
-    --grace) [[ "${KIND}" == shaper ]] || die "--grace is a channel_shaper option"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
+    --grace|--release-spin-us) [[ "${KIND}" == shaper ]] || die "$1 is a channel_shaper option"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
     --join) PASS+=("$1"); shift ;;
     -h|--help) usage; exit 0 ;;
     -*) usage >&2; die "unknown option '$1'" ;;

@@ -7,7 +7,10 @@ the same definition in the bare loop (late_ticks) and the nodes (timing.late_wak
 the worst node's late fraction over the bare loop's. CPU: each node process's (timing.cpu_percent),
 each shaper process's over its whole life (start wait and grace included), and the sum of all 3N
 processes in % of one CPU. Release error: the worst pair's and direction's p50 and p99. The target
-(issue 9): every node <= 0.1 % late ticks and every release error p50 <= 50 us.
+(issue 9): every node <= 0.1 % late ticks and every release error p50 <= 50 us. A host whose own bare
+loop is late more often than that cannot hold it with any load, so the table also judges the nodes
+against the host ("vs host": every node <= max(0.1 %, 1.5x the bare loop's late ticks), the ratio the
+issue sets for the rates, and the same release error bound).
 """
 import json
 import math
@@ -22,6 +25,7 @@ from rates_table import load, ratio, shaper_cpu  # noqa: E402
 
 LATE_TARGET_PERCENT = 0.1
 RELEASE_P50_TARGET_US = 50.0
+HOST_RATIO = 1.5  # the rates target: nodes' late ticks at most 1.5x the bare loop's
 
 
 def measure(bare, run_dir):
@@ -59,16 +63,22 @@ def measure(bare, run_dir):
 
 COLUMNS = [("pairs", 5), ("bare late %", 11), ("nodes late % p50", 16), ("worst", 6), ("x bare", 6),
            ("cpu node %", 10), ("shaper %", 8), ("total %", 7), ("rel err p50 med", 15), ("worst us", 8),
-           ("p99 worst us", 12), ("pairs ok", 8), ("target", 6)]
+           ("p99 worst us", 12), ("pairs ok", 8), ("target", 6), ("vs host", 7)]
 
 
 def line(cells):
     return " ".join(c.rjust(w) for c, (_, w) in zip(cells, COLUMNS))
 
 
-def held(m):
-    return (m.get("merged") == m["pairs"] and m["ok"] == m["pairs"] and m["late_worst"] <= LATE_TARGET_PERCENT
+def held(m, late_bound=LATE_TARGET_PERCENT):
+    """Every pair merged and ok, every node's late ticks <= late_bound %, every release error p50 in bound."""
+    return (m.get("merged") == m["pairs"] and m["ok"] == m["pairs"] and m["late_worst"] <= late_bound
             and m["p50_worst"] <= RELEASE_P50_TARGET_US)
+
+
+def held_vs_host(m):
+    """held() with the late-tick bound raised to HOST_RATIO x this host's bare loop where that is above 0.1 %."""
+    return held(m, max(LATE_TARGET_PERCENT, HOST_RATIO * m["bare_late"]))
 
 
 def main(argv):
@@ -78,20 +88,25 @@ def main(argv):
           f"the bare loop's; cpu: % of one CPU; target: every node <= {LATE_TARGET_PERCENT} % late and every "
           f"release error p50 <= {RELEASE_P50_TARGET_US:.0f} us")
     print(line([h for h, _ in COLUMNS]))
-    largest = 0
+    largest = largest_host = 0
     for i in range(0, len(argv), 2):
         m = measure(load(argv[i]), argv[i + 1])
         if not m.get("merged"):
             print(f"{m['pairs']:>5} no pair merged")
             continue
-        ok = held(m)
+        ok, ok_host = held(m), held_vs_host(m)
         if ok:
             largest = max(largest, m["pairs"])
+        if ok_host:
+            largest_host = max(largest_host, m["pairs"])
         print(line([str(m["pairs"]), f"{m['bare_late']:.2f}", f"{m['late_median']:.2f}", f"{m['late_worst']:.2f}",
                     ratio(m["late_worst"], m["bare_late"]), f"{m['cpu_node']:.1f}", f"{m['cpu_shaper']:.1f}",
                     f"{m['cpu_total']:.0f}", f"{m['p50_median']:.0f}", f"{m['p50_worst']:.0f}",
-                    f"{m['p99_worst']:.0f}", f"{m['ok']}/{m['pairs']}", "held" if ok else "missed"]))
+                    f"{m['p99_worst']:.0f}", f"{m['ok']}/{m['pairs']}", "held" if ok else "missed",
+                    "held" if ok_host else "missed"]))
     print(f"largest pair count that held the target: {largest if largest else 'none'}")
+    print(f"largest pair count that held it against this host's own jitter (late <= max({LATE_TARGET_PERCENT} %, "
+          f"{HOST_RATIO}x the bare loop's)): {largest_host if largest_host else 'none'}")
     return 0
 
 

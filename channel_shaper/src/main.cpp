@@ -58,6 +58,11 @@ int main(int argc, char** argv) {
                  "them (run.sh --shm: 256); a stall longer than N periods loses samples, counted as raw_reader.missing")
       ->transform(teleop::cli::integer_in(0, teleop::shaper::kMaxRawKeepLast))
       ->capture_default_str();
+  app.add_option("--release-spin-us", opt.release_spin_us,
+                 "wake this many us before each due time and spin on the clock until it, so the host's wake-up "
+                 "latency is paid before the release, not after (costs up to that much CPU per release; 0: sleep)")
+      ->transform(teleop::cli::integer_in(0, teleop::shaper::kMaxReleaseSpinUs))
+      ->capture_default_str();
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
   app.add_flag("--join", opt.join,
                "join a running experiment (a restart): --start-at-ns may lie in the past; the channel relays "

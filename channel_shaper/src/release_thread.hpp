@@ -44,6 +44,11 @@ class ReleaseThread {
   void add(Source s) { sources_.push_back(std::move(s)); }
 
   /// Starts the thread; rt_priority > 0 asks for SCHED_FIFO (the answer is in rt_granted()).
+  /// Wake this long before a due time and spin on the clock until it (0: sleep to the due time). The
+  /// host's wake-up latency (~40 us here, a bare loop's median lateness) is then paid before the due time
+  /// instead of after it, for up to spin_ns of busy CPU per release. Call before start().
+  void set_spin_ns(std::int64_t spin_ns) { spin_ns_ = spin_ns; }
+
   void start(int rt_priority) {
     rt_requested_ = rt_priority;
     thread_ = std::thread([this] { loop(); });
@@ -85,6 +90,8 @@ class ReleaseThread {
             {"sources", sources_.size()},
             {"rt_priority_requested", rt_requested_},
             {"rt_granted", rt_granted_},
+            {"spin_us", 1e-3 * static_cast<double>(spin_ns_)},
+            {"spins", spins_},
             {"wakeups", wakeups_},
             {"woken_early", woken_early_},
             {"batches", batches_},
@@ -124,11 +131,19 @@ class ReleaseThread {
         pending_ = false;
         continue;
       }
+      if (next && spin_ns_ > 0 && realtime_of(*next, start_ns_) - t0 <= spin_ns_) {
+        lk.unlock();  // within the spin window: a sample arriving meanwhile is seen by the next scan
+        const std::int64_t due_ns = realtime_of(*next, start_ns_);
+        while (realtime_ns() < due_ns) {
+        }
+        ++spins_;
+        continue;
+      }
       sleeping_ = true;
       if (next) {
         const auto deadline = std::chrono::system_clock::time_point(
             std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                std::chrono::nanoseconds(realtime_of(*next, start_ns_))));
+                std::chrono::nanoseconds(realtime_of(*next, start_ns_) - spin_ns_)));
         cv_.wait_until(lk, deadline, [this] { return stop_ || pending_; });
       } else {
         cv_.wait(lk, [this] { return stop_ || pending_; });
@@ -149,6 +164,8 @@ class ReleaseThread {
   int rt_requested_ = 0;
   bool rt_granted_ = false;
   std::string rt_error_;
+  std::int64_t spin_ns_ = 0;
+  std::uint64_t spins_ = 0;  // the thread's
   std::uint64_t wakeups_ = 0, woken_early_ = 0, batches_ = 0, released_ = 0, max_batch_ = 0;  // the thread's
   std::int64_t busy_ns_ = 0;
   runtime::UsHistogram batch_work_;

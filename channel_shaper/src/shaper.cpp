@@ -98,6 +98,7 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
     ReleaseThread release(start_ns);  // one thread releases both directions
     DirectionChannel<Fwd> forward(participant, fwd, log, release);
     DirectionChannel<Bwd> backward(participant, bwd, log, release);
+    release.set_spin_ns(1000 * static_cast<std::int64_t>(opt.release_spin_us));
     release.start(opt.rt_priority);
     struct StopFirst {  // on any exit from this scope the thread stops before the channels it calls go
       ReleaseThread& r;

@@ -11,6 +11,9 @@
 
 namespace teleop::shaper {
 
+/// --release-spin-us at most 1 ms: a longer spin would burn a period of CPU per release at 1 kHz.
+constexpr int kMaxReleaseSpinUs = 1000;
+
 struct ShaperOptions {
   std::string config_path;
   std::vector<std::string> overrides;
@@ -22,6 +25,7 @@ struct ShaperOptions {
   bool join = false;                     ///< --join: the start may lie in the past (a restart mid-run)
   int rt_priority = 0;                   ///< --rt-priority: SCHED_FIFO priority of the release thread (0: normal)
   int raw_keep_last = 0;                 ///< --raw-keep-last: raw readers KEEP_LAST N (0: KEEP_ALL)
+  int release_spin_us = 0;               ///< --release-spin-us: spin this long before each due time (0: sleep)
 };
 
 /// `prefix/suffix`, validated (the DDS layer's one definition).

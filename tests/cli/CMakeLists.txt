@@ -183,6 +183,10 @@ cli_test(start_shaper.process_rt_priority tools 1 "^start_shaper.sh: --process-r
          ${LS}/start_shaper.sh --process-rt-priority 99)
 cli_test(run_hosts.shaper_rt_priority tools 1 "^run_hosts.sh: --shaper-rt-priority must be 0..98, got 'x'"
          ${LS}/run_hosts.sh ${HOSTS_NS} --shaper-rt-priority x)
+cli_test(launch.run_shaper_spin tools 1 "^run.sh: --shaper-spin-us must be 0..1000 \\(us; channel_shaper --release-spin-us\\), got '-5'"
+         ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --no-build --shaper-spin-us -5)
+cli_test(shaper.release_spin tools 1 "^channel_shaper: usage error: --release-spin-us: must be a decimal integer in \\[0, 1000\\] \\(got '1001'\\)"
+         $<TARGET_FILE:channel_shaper> --config ${PROJECT_SOURCE_DIR}/config/case1_sine.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/rs --release-spin-us 1001)
 cli_test(shaper.raw_keep_last tools 1 "^channel_shaper: usage error: --raw-keep-last: must be a decimal integer in \\[0, 256\\] \\(got '300'\\)"
          $<TARGET_FILE:channel_shaper> --config ${PROJECT_SOURCE_DIR}/config/case1_sine.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/rk --raw-keep-last 300)
 cli_test(run_hosts.shm tools 1 "^run_hosts.sh: --shm is for one host \\(run.sh --shm\\): Cyclone's shared memory joins only processes on the same host"

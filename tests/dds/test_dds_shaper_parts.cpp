@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <mutex>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "delay_log.hpp"
+#include "release_thread.hpp"
 #include "direction_channel.hpp"
 #include "teleop/util/seed.hpp"
 #include "shaper.hpp"
@@ -105,4 +108,61 @@ TEST(TopicName, PrefixIsCheckedAgainstCycloneRules) {
   EXPECT_EQ(topic_name("lab/run_3", "env_estimate"), "lab/run_3/env_estimate");
   EXPECT_THROW(topic_name("tele-op", "master_state"), std::invalid_argument);
   EXPECT_THROW(topic_name("3d", "master_state"), std::invalid_argument);
+}
+
+// The release thread's contract (the channel's exactness): every held sample is released once, never
+// before its due time, whether the thread sleeps to the due time or wakes early and spins (spin_ns).
+// Due times are 300 random instants in 0.3 s after the start; the callback records release - due.
+namespace {
+struct FakeLine {
+  std::mutex mu;
+  std::vector<double> due;  // sorted, not yet released
+  std::vector<double> early_by, late_by;
+  std::optional<double> next() {
+    std::lock_guard<std::mutex> lk(mu);
+    if (due.empty()) return std::nullopt;
+    return due.front();
+  }
+  std::size_t release(double now, std::int64_t start_ns) {
+    std::lock_guard<std::mutex> lk(mu);
+    const double t = exp_time(realtime_ns(), start_ns);  // the clock after `now`, as publish() reads it
+    std::size_t n = 0;
+    while (!due.empty() && due.front() <= now) {
+      (t < due.front() ? early_by : late_by).push_back(std::abs(t - due.front()));
+      due.erase(due.begin());
+      ++n;
+    }
+    return n;
+  }
+};
+
+void run_release_thread(std::int64_t spin_ns, FakeLine& line) {
+  const std::int64_t start_ns = realtime_ns() + 20'000'000;  // 20 ms ahead
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> at(0.0, 0.3);
+  for (int i = 0; i < 300; ++i) line.due.push_back(at(rng));
+  std::sort(line.due.begin(), line.due.end());
+  ReleaseThread rt(start_ns);
+  rt.set_spin_ns(spin_ns);
+  rt.add({[&] { return line.next(); }, [&](double now) { return line.release(now, start_ns); }});
+  rt.start(0);
+  for (int i = 0; i < 400 && line.next(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  rt.stop();
+}
+}  // namespace
+
+TEST(ReleaseThread, ReleasesEverySampleOnceNeverEarlySleeping) {
+  FakeLine line;
+  run_release_thread(0, line);
+  EXPECT_TRUE(line.due.empty());
+  EXPECT_EQ(line.late_by.size(), 300u);
+  EXPECT_TRUE(line.early_by.empty()) << "released " << line.early_by.size() << " samples early";
+}
+
+TEST(ReleaseThread, ReleasesEverySampleOnceNeverEarlySpinning) {
+  FakeLine line;
+  run_release_thread(200'000, line);  // wake 200 us early, spin to the due time
+  EXPECT_TRUE(line.due.empty());
+  EXPECT_EQ(line.late_by.size(), 300u);
+  EXPECT_TRUE(line.early_by.empty()) << "released " << line.early_by.size() << " samples early";
 }

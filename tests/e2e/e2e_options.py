@@ -169,13 +169,19 @@ def cmd_hosts_external(args):
             f"run_hosts.sh --shm refused (exit {refused.returncode}), saying why: {refused.stderr.strip()[-200:]}")
     c.check(not os.path.exists(os.path.join(out, "refused", "hosts.json")), "--shm: nothing checked or started")
     run = os.path.join(out, "run")
-    p = launch(base + ["--out", run, "--arm", "external", "--secure", *EXTERNAL_RT, "--shaper-rt-priority", "40"],
+    p = launch(base + ["--out", run, "--arm", "external", "--secure", *EXTERNAL_RT, "--shaper-rt-priority", "40",
+                           "--shaper-spin-us", "50"],
                cwd=args.repo)
     c.check(p.returncode == 0, f"run_hosts.sh --arm external --secure: exit status {p.returncode} == 0")
     log = os.path.join(run, "shaper.log")
     text = open(log).read() if os.path.isfile(log) else ""
     c.check("every thread of shaper SCHED_FIFO 40" in text,
             f"--shaper-rt-priority reached the shaper's host (start_process.sh ran it under chrt -f 40: {log})")
+    sh = os.path.join(run, "shaper", "summary.json")
+    spin = read_json(sh).get("release_thread", {}) if os.path.isfile(sh) else {}
+    c.check(spin.get("spin_us") == 50 and spin.get("spins", 0) > 0,
+            f"--shaper-spin-us reached the shaper (its release thread spun to the due times: {spin.get('spin_us')} us, "
+            f"{spin.get('spins')} spins)")
     path = os.path.join(run, "summary.json")
     if not c.check(os.path.isfile(path), f"merged summary {path}"):
         return c.done()
