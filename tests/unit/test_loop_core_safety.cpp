@@ -21,7 +21,7 @@ namespace {
 
 // theta_s_hat of an arc slave (the core itself is controller-agnostic).
 ParamVec arc_theta_s_hat(const SlaveLoopCore& core) {
-  return dynamic_cast<const ArcSlave&>(core.controller()).side().theta_s_hat();
+  return dynamic_cast<const ArcSlave&>(core.controller()).theta_s_hat();
 }
 
 using V2 = Vec<2>;

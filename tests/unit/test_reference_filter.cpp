@@ -1,14 +1,27 @@
-// H_r(s) = 1/(Z_r s + 1)^2 (3.4.1): unit DC gain, exact step response, derivative of a ramp.
+// H_r(s) = 1/(Z_r s + 1)^2 (3.4.1): unit DC gain, exact step response, derivative of a ramp, on
+// both instantiations (joint_count.hpp): the two-link arm's fixed-size one and the run-time-sized one.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include "teleop/control/reference_filter.hpp"
 
-using Filter = teleop::ReferenceFilter;
 using J = teleop::Vec<2>;
 
-TEST(ReferenceFilter, StepResponseMatchesContinuousTimeSolution) {
+namespace {
+template <class T>
+class ReferenceFilterN : public ::testing::Test {
+ protected:
+  using Filter = teleop::ReferenceFilterT<T::value>;
+};
+using Instantiations = ::testing::Types<std::integral_constant<int, teleop::kTwoLinkN>,
+                                        std::integral_constant<int, teleop::kDynamicJoints>>;
+}  // namespace
+TYPED_TEST_SUITE(ReferenceFilterN, Instantiations);
+
+TYPED_TEST(ReferenceFilterN, StepResponseMatchesContinuousTimeSolution) {
+  using Filter = typename TestFixture::Filter;
   // y(t) = u (1 - (1 + t/Z) e^{-t/Z}), v = u t/Z^2 e^{-t/Z} for a unit step from rest.
   const double Z = 0.05, dt = 1e-3;
   Filter f(Z, dt, J::Zero());
@@ -23,7 +36,8 @@ TEST(ReferenceFilter, StepResponseMatchesContinuousTimeSolution) {
   }
 }
 
-TEST(ReferenceFilter, UnitDcGain) {
+TYPED_TEST(ReferenceFilterN, UnitDcGain) {
+  using Filter = typename TestFixture::Filter;
   Filter f(0.05, 1e-3, J::Zero());
   const J u(0.3, -0.7);
   for (int k = 0; k < 5000; ++k) f.advance(u);
@@ -32,7 +46,8 @@ TEST(ReferenceFilter, UnitDcGain) {
   EXPECT_NEAR(f.a(u).norm(), 0.0, 1e-9);
 }
 
-TEST(ReferenceFilter, RampDerivativeAndLag) {
+TYPED_TEST(ReferenceFilterN, RampDerivativeAndLag) {
+  using Filter = typename TestFixture::Filter;
   // For u = r t the output settles to y = r (t - 2 Z), v = r, a = 0.
   const double Z = 0.05, dt = 1e-3, r = 0.4;
   Filter f(Z, dt, J::Zero());
@@ -45,7 +60,8 @@ TEST(ReferenceFilter, RampDerivativeAndLag) {
   EXPECT_NEAR(f.a(u)(1), 0.0, 0.5 * r / Z);  // within the staircase ripple
 }
 
-TEST(ReferenceFilter, RejectsNonPositiveTimeConstant) {
+TYPED_TEST(ReferenceFilterN, RejectsNonPositiveTimeConstant) {
+  using Filter = typename TestFixture::Filter;
   EXPECT_THROW(Filter(0.0, 1e-3, J::Zero()), std::invalid_argument);
   EXPECT_THROW(Filter(-1.0, 1e-3, J::Zero()), std::invalid_argument);
 }

@@ -1,5 +1,7 @@
 #include "teleop/model/arm_model.hpp"
 
+#include "teleop/model/two_link_terms.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -76,9 +78,7 @@ const JointMat& inertia(const ArmModel& m, ArmData& d, const JointVec& q, const 
     d.M.diagonal() = th.head(m.joints());
     return d.M;
   }
-  const double c2 = std::cos(q(1));  // M (4.1)
-  d.M << th(0) + 2.0 * th(1) * c2, th(2) + th(1) * c2,  //
-      th(2) + th(1) * c2, th(2);
+  two_link::inertia(q, th, d.M);  // M (4.1)
   return d.M;
 }
 
@@ -88,14 +88,7 @@ const JointMat& coriolis(const ArmModel& m, ArmData& d, const JointVec& q, const
     d.C.setZero();  // no coupling between the joints
     return d.C;
   }
-  const double h = th(1) * std::sin(q(1));
-  if (m.coriolis_form() == CoriolisForm::kChristoffel) {  // digest C2: Mdot - 2C skew-symmetric
-    d.C << -h * qdot(1), -h * (qdot(0) + qdot(1)),  //
-        h * qdot(0), 0.0;
-  } else {  // printed form of 4.1: same C qdot, not skew-symmetric
-    d.C << -2.0 * h * qdot(1), -h * qdot(1),  //
-        h * qdot(0), 0.0;
-  }
+  two_link::coriolis(q, qdot, th, m.coriolis_form(), d.C);  // digest C2
   return d.C;
 }
 
@@ -105,8 +98,7 @@ const JointVec& gravity(const ArmModel& m, ArmData& d, const JointVec& q, const 
     d.G.setZero();
     return d.G;
   }
-  const double c12 = std::cos(q(0) + q(1));
-  d.G << m.g() * (th(3) * c12 + th(4) * std::cos(q(0))), m.g() * th(3) * c12;  // digest C1: g on both terms
+  two_link::gravity(q, th, m.g(), d.G);  // (4.1), digest C1
   return d.G;
 }
 
@@ -119,38 +111,10 @@ const JointVec& damping(const ArmModel& m, ArmData& d, const JointVec& v, const 
   return d.damping;
 }
 
-namespace {
-
-// Fused closed form of M^-1 (tau - C qdot - G) of the two-link arm: two sincos calls and an
-// explicit 2x2 solve.
-void two_link_forward(const ArmModel& m, ArmData& d, const JointVec& q, const JointVec& qdot, const JointVec& tau,
-                      const ParamVec& th, bool with_gravity) {
-  double s2, c2;
-  ::sincos(q(1), &s2, &c2);
-  // M (4.1)
-  const double m11 = th(0) + 2.0 * th(1) * c2, m12 = th(2) + th(1) * c2, m22 = th(2);
-  // C qdot is the same for both Coriolis forms (digest C2): h [-(2 q1d + q2d) q2d, q1d^2].
-  const double h = th(1) * s2;
-  double b1 = tau(0) + h * (2.0 * qdot(0) + qdot(1)) * qdot(1);
-  double b2 = tau(1) - h * qdot(0) * qdot(0);
-  if (with_gravity) {  // the target model (G_d = 0) needs no q1 trigonometry
-    double s1, c1;
-    ::sincos(q(0), &s1, &c1);
-    const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
-    b1 -= m.g() * (th(3) * c12 + th(4) * c1);
-    b2 -= m.g() * th(3) * c12;
-  }
-  const double det = m11 * m22 - m12 * m12;
-  d.qddot(0) = (m22 * b1 - m12 * b2) / det;
-  d.qddot(1) = (m11 * b2 - m12 * b1) / det;
-}
-
-}  // namespace
-
 const JointVec& forward_dynamics(const ArmModel& m, ArmData& d, const JointVec& q, const JointVec& qdot,
                                  const JointVec& tau, const ParamVec& th, bool with_gravity) {
   switch (m.kind()) {
-    case ArmModelKind::kTwoLink: two_link_forward(m, d, q, qdot, tau, th, with_gravity); break;
+    case ArmModelKind::kTwoLink: two_link::forward(q, qdot, tau, th, m.g(), with_gravity, d.qddot); break;
     case ArmModelKind::kLinear: {
       const int n = m.joints();  // (6.8): qddot_j = (tau_j - B_j qdot_j) / J_j
       for (int j = 0; j < n; ++j) d.qddot(j) = (tau(j) - th(n + j) * qdot(j)) / th(j);
@@ -174,16 +138,7 @@ const RegressorMat& regressor(const ArmModel& m, ArmData& d, const JointVec& q, 
     }
     return d.Y;
   }
-  double s2, c2;
-  ::sincos(q(1), &s2, &c2);
-  const double c1 = std::cos(q(0)), c12 = std::cos(q(0) + q(1));
-  const double g = m.g();
-  // Column 2 is the only one that depends on the Coriolis form.
-  const double y12 = (m.coriolis_form() == CoriolisForm::kChristoffel)
-                         ? (2.0 * a(0) + a(1)) * c2 - s2 * (qdot(1) * v(0) + (qdot(0) + qdot(1)) * v(1))
-                         : (2.0 * a(0) + a(1)) * c2 - s2 * (qdot(1) * v(1) + 2.0 * v(0) * qdot(1));
-  d.Y << a(0), y12, a(1), g * c12, g * c1,  //
-      0.0, a(0) * c2 + qdot(0) * v(0) * s2, a(0) + a(1), g * c12, 0.0;
+  two_link::regressor(q, qdot, v, a, m.g(), m.coriolis_form(), d.Y);  // (4.1, 4.3)
   return d.Y;
 }
 

@@ -12,9 +12,22 @@ JointVec gravity_of_estimate(const ArmModel& model, const JointVec& q, const Par
   return base_gravity(model, data, q, theta);  // theta: the base parameters the laws adapt
 }
 
-ArcMaster::ArcMaster(const ExperimentConfig& cfg, double dt) : side_(cfg, dt), theta_good_(side_.theta_m_hat()) {}
+std::unique_ptr<ArcMaster> make_arc_master(const ExperimentConfig& cfg, double dt) {
+  if (cfg.arm.model == ArmModelKind::kTwoLink) return std::make_unique<ArcMasterT<kTwoLinkN>>(cfg, dt);
+  return std::make_unique<ArcMasterT<kDynamicJoints>>(cfg, dt);
+}
 
-ArcMaster::JVec ArcMaster::step(const ArmState& ms, const BackwardSample* rx, TickChecks& c, TelemetryRecord& rec) {
+std::unique_ptr<ArcSlave> make_arc_slave(const ExperimentConfig& cfg, double dt) {
+  if (cfg.arm.model == ArmModelKind::kTwoLink) return std::make_unique<ArcSlaveT<kTwoLinkN>>(cfg, dt);
+  return std::make_unique<ArcSlaveT<kDynamicJoints>>(cfg, dt);
+}
+
+template <int N>
+ArcMasterT<N>::ArcMasterT(const ExperimentConfig& cfg, double dt) : side_(cfg, dt), theta_good_(side_.theta_m_hat()) {}
+
+template <int N>
+typename ArcMasterT<N>::JVec ArcMasterT<N>::step(const ArmState& ms, const BackwardSample* rx, TickChecks& c,
+                                                 TelemetryRecord& rec) {
   const auto mo = side_.step(ms, rx ? &rx->theta_ext : nullptr);
   copy_to(rec.q_d, mo.q_d);
   copy_to(rec.e_pm, mo.e_pm);
@@ -29,19 +42,27 @@ ArcMaster::JVec ArcMaster::step(const ArmState& ms, const BackwardSample* rx, Ti
   return mo.tau_actuator;  // -tau_m (2.15)
 }
 
-void ArcMaster::fill(const ArmState&, ForwardSample&) const {}  // q_m only, set by the core
+template <int N>
+void ArcMasterT<N>::fill(const ArmState&, ForwardSample&) const {}  // q_m only, set by the core
 
-ArcMaster::JVec ArcMaster::gravity_hat(const JVec& q) const { return gravity_of_estimate(side_.model(), q, theta_good_); }
+template <int N>
+typename ArcMasterT<N>::JVec ArcMasterT<N>::gravity_hat(const JVec& q) const {
+  return gravity_of_estimate(side_.model(), q, theta_good_);
+}
 
-void ArcMaster::record_frozen(const ArmState& ms, TelemetryRecord& rec) const {
+template <int N>
+void ArcMasterT<N>::record_frozen(const ArmState& ms, TelemetryRecord& rec) const {
   copy_to(rec.q_d, side_.target().q_d);  // the target is frozen where it was
-  copy_to(rec.e_pm, ms.q - side_.target().q_d);
+  copy_to(rec.e_pm, ms.q - JointVec(side_.target().q_d));
   copy_to(rec.theta_m_hat, side_.theta_m_hat());
 }
 
-ArcSlave::ArcSlave(const ExperimentConfig& cfg, double dt) : side_(cfg, dt), theta_good_(side_.theta_s_hat()) {}
+template <int N>
+ArcSlaveT<N>::ArcSlaveT(const ExperimentConfig& cfg, double dt) : side_(cfg, dt), theta_good_(side_.theta_s_hat()) {}
 
-ArcSlave::JVec ArcSlave::step(const ArmState& ss, const ForwardSample* rx, TickChecks& c, TelemetryRecord& rec) {
+template <int N>
+typename ArcSlaveT<N>::JVec ArcSlaveT<N>::step(const ArmState& ss, const ForwardSample* rx, TickChecks& c,
+                                               TelemetryRecord& rec) {
   const auto so = side_.step(ss, rx ? &rx->q : nullptr);
   copy_to(rec.tau_ext_hat, so.tau_ext_hat);
   copy_to(rec.theta_ext_hat, side_.theta_ext_hat());
@@ -53,15 +74,27 @@ ArcSlave::JVec ArcSlave::step(const ArmState& ss, const ForwardSample* rx, TickC
   return so.tau_s;  // (3.28)
 }
 
-void ArcSlave::hold_step(const ArmState& ss, const JVec& q_hold, TelemetryRecord& rec) {
+template <int N>
+void ArcSlaveT<N>::hold_step(const ArmState& ss, const JVec& q_hold, TelemetryRecord& rec) {
   side_.hold_step(ss, q_hold);  // adaptation and estimator frozen
   copy_to(rec.tau_ext_hat, side_.estimator().torque_estimate(ss.q, ss.qdot));
   copy_to(rec.theta_ext_hat, side_.theta_ext_hat());
   copy_to(rec.theta_s_hat, side_.theta_s_hat());
 }
 
-void ArcSlave::fill(const ArmState&, BackwardSample& out) const { out.theta_ext = side_.theta_ext_hat(); }
+template <int N>
+void ArcSlaveT<N>::fill(const ArmState&, BackwardSample& out) const {
+  out.theta_ext = side_.theta_ext_hat();
+}
 
-ArcSlave::JVec ArcSlave::gravity_hat(const JVec& q) const { return gravity_of_estimate(side_.model(), q, theta_good_); }
+template <int N>
+typename ArcSlaveT<N>::JVec ArcSlaveT<N>::gravity_hat(const JVec& q) const {
+  return gravity_of_estimate(side_.model(), q, theta_good_);
+}
+
+template class ArcMasterT<kTwoLinkN>;
+template class ArcMasterT<kDynamicJoints>;
+template class ArcSlaveT<kTwoLinkN>;
+template class ArcSlaveT<kDynamicJoints>;
 
 }  // namespace teleop

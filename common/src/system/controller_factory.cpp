@@ -18,7 +18,7 @@ namespace {
 
 std::unique_ptr<MasterController> make_master_controller(const ExperimentConfig& cfg, double dt) {
   switch (cfg.controller.type) {
-    case ControllerType::kArc: return std::make_unique<ArcMaster>(cfg, dt);
+    case ControllerType::kArc: return make_arc_master(cfg, dt);
     case ControllerType::kWave: return std::make_unique<WaveMaster>(cfg, dt);
     case ControllerType::kHashemzadeh: return std::make_unique<HashemzadehMaster>(cfg, dt);
     case ControllerType::kTdpa: return std::make_unique<TdpaMaster>(cfg, dt);
@@ -29,7 +29,7 @@ std::unique_ptr<MasterController> make_master_controller(const ExperimentConfig&
 
 std::unique_ptr<SlaveController> make_slave_controller(const ExperimentConfig& cfg, double dt) {
   switch (cfg.controller.type) {
-    case ControllerType::kArc: return std::make_unique<ArcSlave>(cfg, dt);
+    case ControllerType::kArc: return make_arc_slave(cfg, dt);
     case ControllerType::kWave: return std::make_unique<WaveSlave>(cfg, dt);
     case ControllerType::kHashemzadeh: return std::make_unique<HashemzadehSlave>(cfg, dt);
     case ControllerType::kTdpa: return std::make_unique<TdpaSlave>(cfg, dt);

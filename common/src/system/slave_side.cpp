@@ -19,7 +19,8 @@ EstimatorParams estimator_params(const EstimatorConfig& c) {
   return p;
 }
 
-SlaveSide::SlaveSide(const ExperimentConfig& cfg, double dt)
+template <int N>
+SlaveSideT<N>::SlaveSideT(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
       model_(arm_model(cfg.arm)),
       K1_(to_joint_vec(cfg.slave.K1)),
@@ -31,25 +32,26 @@ SlaveSide::SlaveSide(const ExperimentConfig& cfg, double dt)
       observer_(model_, arm_theta(cfg.arm), cfg.estimator.observer_gain),
       last_tau_s_(JVec::Zero(model_.joints())) {}
 
-SlaveSide::Output SlaveSide::step(const ArmState& s, const JVec* q_m_rx) {
+template <int N>
+typename SlaveSideT<N>::Output SlaveSideT<N>::step(const JVec& q, const JVec& qdot, const JVec& tau_ext,
+                                                   const JMask& in_contact, const JVec* q_m_rx) {
   Output o;
   o.q_m_rx = q_m_rx ? *q_m_rx : q_m0_;
   o.v = filter_.v();
   o.a = filter_.a(o.q_m_rx);
-  o.e_ps = s.q - o.q_m_rx;                                   // (3.21), raw received sample
-  const JVec e_ps_dot = s.qdot - o.v;
+  o.e_ps = q - o.q_m_rx;                                     // (3.21), raw received sample
+  const JVec e_ps_dot = qdot - o.v;
   const JVec qdot_so = o.v - K1_.cwiseProduct(o.e_ps);       // (3.22)
   const JVec qddot_so = o.a - K1_.cwiseProduct(e_ps_dot);
   // Estimate first (3.38 - 3.44), then the torque with the new estimate.
   // The measurement: the plant's sensor (as in the thesis's simulation), or the momentum observer
   // driven by the torque applied over the last period (no force sensor; contact not known).
-  observer_.update(dt_, s.q, s.qdot, last_tau_s_);
   const bool sensor = source_ == MeasurementSource::kSensor;
-  o.tau_ext_meas = sensor ? JointVec(s.tau_interaction) : observer_.tau_ext();
-  estimator_.update(dt_, s.q, s.qdot, o.tau_ext_meas,
-                    sensor ? JointMask(s.in_contact) : JointMask::Constant(s.q.size(), true));
-  o.tau_ext_hat = estimator_.torque_estimate(s.q, s.qdot);  // (3.41)
-  const auto r = law_.step(s.q, s.qdot, qdot_so, qddot_so, dt_);
+  if (!sensor) observer_.update(dt_, q, qdot, last_tau_s_);
+  o.tau_ext_meas = sensor ? tau_ext : observer_.tau_ext();
+  estimator_.update(dt_, q, qdot, o.tau_ext_meas, sensor ? in_contact : JMask(JMask::Constant(q.size(), true)));
+  o.tau_ext_hat = estimator_.torque_estimate(q, qdot);  // (3.41)
+  const auto r = law_.step(q, qdot, qdot_so, qddot_so, dt_);
   o.delta_s = r.delta;
   o.tau_s = -r.u + o.tau_ext_hat;  // (3.28)
   last_tau_s_ = o.tau_s;
@@ -57,9 +59,13 @@ SlaveSide::Output SlaveSide::step(const ArmState& s, const JVec* q_m_rx) {
   return o;
 }
 
-void SlaveSide::hold_step(const ArmState& s, const JVec& q_ref) {
-  observer_.update(dt_, s.q, s.qdot, last_tau_s_);
-  filter_.advance(q_ref);
+template <int N>
+void SlaveSideT<N>::hold_step(const ArmState& s, const JointVec& q_ref) {
+  if (source_ != MeasurementSource::kSensor) observer_.update(dt_, to_n<N>(s.q), to_n<N>(s.qdot), last_tau_s_);
+  filter_.advance(to_n<N>(q_ref));
 }
+
+template class SlaveSideT<kTwoLinkN>;
+template class SlaveSideT<kDynamicJoints>;
 
 }  // namespace teleop

@@ -72,13 +72,18 @@ Eigen::Matrix<double, P, 1> project_box(const Eigen::Matrix<double, P, 1>& theta
 
 /// Proj(zeta) of (3.39) for a diagonal Gamma: Gamma N (N^T Gamma N)^-1 N^T zeta is then the
 /// outward component itself, so each component on an active face that points outward becomes 0
-/// and the others are unchanged (one pass; no active-set iteration, no P x P matrix). In place.
-inline void project_box_diagonal(const ParamVec& theta_hat, ParamVec& zeta, const ArmParamBox& box) {
+/// and the others are unchanged (one pass; no active-set iteration, no P x P matrix). In place;
+/// any parameter-vector type (fixed P for the two-link arm, ParamVec otherwise).
+template <class PV>
+void project_box_diagonal(const PV& theta_hat, PV& zeta, const PV& lo, const PV& hi) {
   for (int i = 0; i < zeta.size(); ++i) {
-    const bool up = theta_hat(i) >= box.hi(i) && zeta(i) > 0.0;
-    const bool down = theta_hat(i) <= box.lo(i) && zeta(i) < 0.0;
+    const bool up = theta_hat(i) >= hi(i) && zeta(i) > 0.0;
+    const bool down = theta_hat(i) <= lo(i) && zeta(i) < 0.0;
     if (up || down) zeta(i) = 0.0;
   }
+}
+inline void project_box_diagonal(const ParamVec& theta_hat, ParamVec& zeta, const ArmParamBox& box) {
+  project_box_diagonal(theta_hat, zeta, box.lo, box.hi);
 }
 
 /// Discrete-time guard: clip into the box.
@@ -86,8 +91,10 @@ template <int P>
 void clip_to_box(Eigen::Matrix<double, P, 1>& theta_hat, const ParamBox<P>& box) {
   theta_hat = theta_hat.cwiseMax(box.lo).cwiseMin(box.hi);
 }
-inline void clip_to_box(ParamVec& theta_hat, const ArmParamBox& box) {
-  theta_hat = theta_hat.cwiseMax(box.lo).cwiseMin(box.hi);
+template <class PV>
+void clip_to_box(PV& theta_hat, const PV& lo, const PV& hi) {
+  theta_hat = theta_hat.cwiseMax(lo).cwiseMin(hi);
 }
+inline void clip_to_box(ParamVec& theta_hat, const ArmParamBox& box) { clip_to_box(theta_hat, box.lo, box.hi); }
 
 }  // namespace teleop

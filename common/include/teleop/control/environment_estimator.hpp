@@ -33,15 +33,18 @@ class EnvironmentEstimator {
   static EnvVec regressor(double q, double qdot) { return EnvVec(qdot, q, 1.0); }
 
   /// tau_ext_hat_j = Y_ext_j^T theta_hat (3.41), for the n joints of q.
-  JointVec torque_estimate(const JointVec& q, const JointVec& qdot) const {
-    JointVec t(q.size());
+  /// Any joint-vector type (joint_count.hpp): the result has q's type.
+  template <class JV>
+  JV torque_estimate(const JV& q, const JV& qdot) const {
+    JV t(q.size());
     for (int j = 0; j < q.size(); ++j) t(j) = regressor(q(j), qdot(j)).dot(theta_hat_);
     return t;
   }
 
   /// One estimator period of length dt with the measured tau_ext (sensor or observer).
   /// Joints with in_contact(j) == false contribute nothing (optional contact boundary).
-  void update(double dt, const JointVec& q, const JointVec& qdot, const JointVec& tau_ext, const JointMask& in_contact) {
+  template <class JV, class JM>
+  void update(double dt, const JV& q, const JV& qdot, const JV& tau_ext, const JM& in_contact) {
     EnvVec s = EnvVec::Zero();
     GammaMat info = GammaMat::Zero();
     for (int j = 0; j < q.size(); ++j) {

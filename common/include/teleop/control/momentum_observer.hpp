@@ -6,25 +6,28 @@
 // r tends to Delta - tau_ext, so tau_ext_obs = -r: needs no acceleration and no force sensor, and it
 // sees any unmodelled disturbance Delta as part of the interaction torque. D: the linear plant's
 // damping (6.8), zero for the two-link arm.
-#include "teleop/model/arm_model.hpp"
+// A template on the joint count N (joint_count.hpp); MomentumObserver is the run-time-sized one.
+#include "teleop/joint_count.hpp"
+#include "teleop/model/arm_eval.hpp"
 
 namespace teleop {
 
-class MomentumObserver {
+template <int N>
+class MomentumObserverT {
  public:
-  using JVec = JointVec;
-  using PVec = ParamVec;
+  using JVec = JointVecN<N>;
+  using PVec = ParamVecN<N>;
 
   /// model: the arm (its Christoffel form is used whatever C the controllers use); gain K_o > 0
   /// (1/s); theta: the model parameters the observer trusts.
-  MomentumObserver(const ArmModel& model, const PVec& theta, double gain)
-      : model_(model.with_coriolis(CoriolisForm::kChristoffel)), data_(model_), theta_(theta), K_(gain),
+  MomentumObserverT(const ArmModel& model, const ParamVec& theta, double gain)
+      : arm_(model.with_coriolis(CoriolisForm::kChristoffel)), theta_(theta), K_(gain),
         p_(JVec::Zero(model.joints())), p0_(p_), integral_(p_), beta_(p_), r_(p_) {}
 
   /// Update with the state at the end of a period of length dt during which tau_applied acted.
   /// The first call only initialises p(0).
   void update(double dt, const JVec& q, const JVec& qdot, const JVec& tau_applied) {
-    p_.noalias() = inertia(model_, data_, q, theta_) * qdot;
+    p_.noalias() = arm_.inertia(q, theta_) * qdot;
     if (!initialised_) {
       p0_ = p_;
       integral_.setZero();
@@ -32,9 +35,9 @@ class MomentumObserver {
       initialised_ = true;
       return;
     }
-    beta_.noalias() = coriolis(model_, data_, q, qdot, theta_).transpose() * qdot;
-    beta_ -= gravity(model_, data_, q, theta_);
-    beta_ -= damping(model_, data_, qdot, theta_);
+    beta_.noalias() = arm_.coriolis(q, qdot, theta_).transpose() * qdot;
+    beta_ -= arm_.gravity(q, theta_);
+    beta_ -= arm_.damping(qdot, theta_);
     integral_ += dt * (tau_applied + beta_ + r_);
     r_ = K_ * (p_ - p0_ - integral_);
   }
@@ -43,12 +46,13 @@ class MomentumObserver {
   JVec tau_ext() const { return -r_; }
 
  private:
-  ArmModel model_;
-  ArmData data_;
+  ArmEval<N> arm_;
   PVec theta_;
   double K_;
   bool initialised_ = false;
   JVec p_, p0_, integral_, beta_, r_;
 };
+
+using MomentumObserver = MomentumObserverT<kDynamicJoints>;
 
 }  // namespace teleop

@@ -1,6 +1,7 @@
 #pragma once
 // The master side's control block (3.3): target impedance -> q_d, adaptive robust controller (3.12).
-// Pure: the caller passes the measured arm state and the latest received theta_ext_hat.
+// Pure: the caller passes the measured arm state and the latest received theta_ext_hat. A template
+// on the joint count N (joint_count.hpp), instantiated in master_side.cpp for 2 and kDynamicJoints.
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/control/adaptive_robust_law.hpp"
 #include "teleop/control/target_impedance.hpp"
@@ -9,10 +10,12 @@
 
 namespace teleop {
 
-class MasterSide {
+template <int N>
+class MasterSideT {
  public:
-  using JVec = JointVec;
-  using PVec = ParamVec;
+  using JVec = JointVecN<N>;
+  using PVec = ParamVecN<N>;
+  using Target = TargetImpedanceT<N>;
 
   struct Output {
     JVec tau_m;           ///< controller torque (3.12)
@@ -25,14 +28,19 @@ class MasterSide {
   };
 
   /// dt = 1 / rate: the fixed control period.
-  MasterSide(const ExperimentConfig& cfg, double dt);
+  MasterSideT(const ExperimentConfig& cfg, double dt);
 
-  /// One control period at the measured state; theta_ext_rx is the latest received estimate or
-  /// nullptr before the first arrives (then theta_ext_hat(0) is used). Advances the target to t + dt.
-  Output step(const ArmState& measured, const EnvVec* theta_ext_rx);
+  /// One control period at the measured q_m, qdot_m, tau_hum; theta_ext_rx is the latest received
+  /// estimate or nullptr before the first arrives (then theta_ext_hat(0) is used). Advances the
+  /// target to t + dt.
+  Output step(const JVec& q, const JVec& qdot, const JVec& tau_hum, const EnvVec* theta_ext_rx);
+  /// The same from an arm reading (n entries).
+  Output step(const ArmState& measured, const EnvVec* theta_ext_rx) {
+    return step(to_n<N>(measured.q), to_n<N>(measured.qdot), to_n<N>(measured.tau_interaction), theta_ext_rx);
+  }
 
   const PVec& theta_m_hat() const { return law_.theta_hat(); }
-  const TargetImpedance::State& target() const { return target_.state(); }
+  const typename Target::State& target() const { return target_.state(); }
   const ArmModel& model() const { return model_; }
 
  private:
@@ -40,9 +48,13 @@ class MasterSide {
   ArmModel model_;
   JVec K1_;
   EnvVec theta_ext0_;
-  TargetImpedance target_;
-  AdaptiveRobustLaw law_;
+  Target target_;
+  AdaptiveRobustLawT<N> law_;
 };
+
+using MasterSide = MasterSideT<kDynamicJoints>;
+extern template class MasterSideT<kTwoLinkN>;
+extern template class MasterSideT<kDynamicJoints>;
 
 /// Gains of one side's adaptive robust law from its config section (shared by master and slave).
 AdaptiveRobustLaw::Gains make_law_gains(const ArmControllerConfig& c);

@@ -1,0 +1,89 @@
+#pragma once
+// The two-link arm's closed forms (2.10, 4.1, 4.3) on any Eigen vector type: the run-time-sized
+// ArmModel functions (arm_model.cpp) and the fixed-size hot path (arm_eval.hpp) both call these,
+// so there is one 2-link code path with two instantiations. th: the 5 of (4.3); g: gravity.
+#include <cmath>
+
+#include "teleop/types.hpp"
+
+namespace teleop::two_link {
+
+/// M(q) (4.1).
+template <class Q, class Th, class M>
+void inertia(const Q& q, const Th& th, M& out) {
+  const double c2 = std::cos(q(1));
+  out(0, 0) = th(0) + 2.0 * th(1) * c2;
+  out(0, 1) = th(2) + th(1) * c2;
+  out(1, 0) = th(2) + th(1) * c2;
+  out(1, 1) = th(2);
+}
+
+/// C(q, qdot) in the Christoffel form (digest C2: Mdot - 2C skew-symmetric) or the printed one of (4.1).
+template <class Q, class Th, class C>
+void coriolis(const Q& q, const Q& qdot, const Th& th, CoriolisForm form, C& out) {
+  const double h = th(1) * std::sin(q(1));
+  if (form == CoriolisForm::kChristoffel) {
+    out(0, 0) = -h * qdot(1);
+    out(0, 1) = -h * (qdot(0) + qdot(1));
+  } else {  // same C qdot, not skew-symmetric
+    out(0, 0) = -2.0 * h * qdot(1);
+    out(0, 1) = -h * qdot(1);
+  }
+  out(1, 0) = h * qdot(0);
+  out(1, 1) = 0.0;
+}
+
+/// G(q) (4.1, digest C1: g on both terms).
+template <class Q, class Th, class G>
+void gravity(const Q& q, const Th& th, double g, G& out) {
+  const double c12 = std::cos(q(0) + q(1));
+  out(0) = g * (th(3) * c12 + th(4) * std::cos(q(0)));
+  out(1) = g * th(3) * c12;
+}
+
+/// qddot = M^-1 (tau - C qdot - G), fused: two sincos calls and an explicit 2x2 solve; without G
+/// for the target model (G_d = 0, digest 5), which needs no q1 trigonometry.
+template <class Q, class Th, class A>
+void forward(const Q& q, const Q& qdot, const Q& tau, const Th& th, double g, bool with_gravity, A& qddot) {
+  double s2, c2;
+  ::sincos(q(1), &s2, &c2);
+  const double m11 = th(0) + 2.0 * th(1) * c2, m12 = th(2) + th(1) * c2, m22 = th(2);  // M (4.1)
+  // C qdot is the same for both Coriolis forms (digest C2): h [-(2 q1d + q2d) q2d, q1d^2].
+  const double h = th(1) * s2;
+  double b1 = tau(0) + h * (2.0 * qdot(0) + qdot(1)) * qdot(1);
+  double b2 = tau(1) - h * qdot(0) * qdot(0);
+  if (with_gravity) {
+    double s1, c1;
+    ::sincos(q(0), &s1, &c1);
+    const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
+    b1 -= g * (th(3) * c12 + th(4) * c1);
+    b2 -= g * th(3) * c12;
+  }
+  const double det = m11 * m22 - m12 * m12;
+  qddot(0) = (m22 * b1 - m12 * b2) / det;
+  qddot(1) = (m11 * b2 - m12 * b1) / det;
+}
+
+/// Y(q, qdot, v, a), 2 x 5, with Y theta = M a + C(q, qdot) v + G (arm_model.hpp's convention).
+template <class Q, class Y>
+void regressor(const Q& q, const Q& qdot, const Q& v, const Q& a, double g, CoriolisForm form, Y& out) {
+  double s2, c2;
+  ::sincos(q(1), &s2, &c2);
+  const double c1 = std::cos(q(0)), c12 = std::cos(q(0) + q(1));
+  // Column 2 is the only one that depends on the Coriolis form.
+  const double y12 = (form == CoriolisForm::kChristoffel)
+                         ? (2.0 * a(0) + a(1)) * c2 - s2 * (qdot(1) * v(0) + (qdot(0) + qdot(1)) * v(1))
+                         : (2.0 * a(0) + a(1)) * c2 - s2 * (qdot(1) * v(1) + 2.0 * v(0) * qdot(1));
+  out(0, 0) = a(0);
+  out(0, 1) = y12;
+  out(0, 2) = a(1);
+  out(0, 3) = g * c12;
+  out(0, 4) = g * c1;
+  out(1, 0) = 0.0;
+  out(1, 1) = a(0) * c2 + qdot(0) * v(0) * s2;
+  out(1, 2) = a(0) + a(1);
+  out(1, 3) = g * c12;
+  out(1, 4) = 0.0;
+}
+
+}  // namespace teleop::two_link
