@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "teleop/model/two_link_terms.hpp"
 #include "teleop/util/array_eigen.hpp"
 
 #include "teleop/util/rk4.hpp"
@@ -86,12 +87,20 @@ void SimulatedArm::advance(double dt) {
 
 void SimulatedArm::advance2(double dt, const JVec& d0, const JVec& d_half, const JVec& d1) {
   using X = Vec<4>;  // [q1, q2, qdot1, qdot2]
-  JVec q(2), qdot(2);
+  using V = Vec<2>;
+  const V tau(tau_(0), tau_(1));
+  const bool two_link = kind_ == ArmModelKind::kTwoLink;
   const auto f = [&](double t, const X& s) {
     const JVec& delta = t == t_ ? d0 : (t == t_ + dt ? d1 : d_half);
-    q << s(0), s(1);
-    qdot << s(2), s(3);
-    const JVec& a = qddot(t, q, qdot, delta);
+    const V q(s(0), s(1)), qdot(s(2), s(3));
+    const V u = tau + interaction_->on_arm2(t, q, qdot) + V(delta(0), delta(1));  // (2.15, 2.16)
+    V a;
+    if (two_link) {
+      two_link::forward(q, qdot, u, theta_, model_.g(), /*with_gravity=*/true, a);  // (2.15, 2.16)
+    } else {
+      const JVec& r = forward_dynamics(model_, data_, JVec(q), JVec(qdot), JVec(u), theta_);  // (6.8)
+      a << r(0), r(1);
+    }
     return X(s(2), s(3), a(0), a(1));
   };
   const X x = rk4_step(f, t_, X(q_(0), q_(1), qdot_(0), qdot_(1)), dt);

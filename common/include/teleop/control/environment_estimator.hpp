@@ -60,10 +60,19 @@ class EnvironmentEstimator {
     theta_hat_ += dt * project_box<kEnvParams>(theta_hat_, Gamma_ * s, Gamma_, box_);
     clip_to_box<kEnvParams>(theta_hat_, box_);
     // (3.43): Gamma_dot = nu Gamma - info while lambda_max(Gamma) <= beta_max, else frozen.
-    if (lambda_max() <= beta_max_) {
+    if (lambda_max_at_most(beta_max_)) {
       Gamma_ += dt * (nu_ * Gamma_ - info);
       Gamma_ = 0.5 * (Gamma_ + Gamma_.transpose()).eval();
     }
+  }
+
+  /// lambda_max(Gamma) <= bound. The eigenvalues only where Gershgorin's bound (the largest
+  /// absolute row sum, >= lambda_max) does not already decide it, with a margin far above the
+  /// eigensolver's rounding, so the answer is the eigensolver's.
+  bool lambda_max_at_most(double bound) const {
+    const double gershgorin = Gamma_.cwiseAbs().rowwise().sum().maxCoeff();
+    if (gershgorin <= bound * (1.0 - 1e-9)) return true;
+    return lambda_max() <= bound;
   }
 
   double lambda_max() const {

@@ -18,10 +18,14 @@ class Environment {
     return m;
   }
   /// tau_ext (4.2): the torque the environment exerts against the slave.
-  JVec torque(const JVec& q, const JVec& qdot) const {
-    const JMask c = in_contact(q);
-    JVec tau(q.size());
-    for (int j = 0; j < q.size(); ++j) tau(j) = c(j) ? cfg_.B * qdot(j) + cfg_.K * q(j) + cfg_.C : 0.0;
+  /// Any joint-vector type (JointVec, or Vec<2> in the two-link arm's RK4); the result has q's type.
+  template <class V>
+  V torque(const V& q, const V& qdot) const {
+    V tau(q.size());
+    for (int j = 0; j < q.size(); ++j) {
+      const bool c = !cfg_.contact_enabled || q(j) >= cfg_.q_contact[j];
+      tau(j) = c ? cfg_.B * qdot(j) + cfg_.K * q(j) + cfg_.C : 0.0;
+    }
     return tau;
   }
   EnvVec theta() const { return EnvVec(cfg_.B, cfg_.K, cfg_.C); }

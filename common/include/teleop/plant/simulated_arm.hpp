@@ -20,6 +20,11 @@ class Interaction {
   virtual ~Interaction() = default;
   /// Torque acting on the arm's joints (enters the plant with a + sign).
   virtual JVec on_arm(double t, const JVec& q, const JVec& qdot) const = 0;
+  /// The same on a two-joint arm's fixed-size state (SimulatedArm's n = 2 RK4).
+  virtual Vec<2> on_arm2(double t, const Vec<2>& q, const Vec<2>& qdot) const {
+    const JVec tau = on_arm(t, JVec(q), JVec(qdot));
+    return Vec<2>(tau(0), tau(1));
+  }
   /// What a torque sensor reports (tau_hum, or tau_ext with the thesis's sign).
   virtual JVec measured(double t, const JVec& q, const JVec& qdot) const = 0;
   virtual JointMask in_contact(const JVec& q) const = 0;
@@ -30,6 +35,10 @@ class HumanInteraction final : public Interaction {
  public:
   explicit HumanInteraction(const HumanInputConfig& cfg) : human_(cfg) {}
   JVec on_arm(double t, const JVec&, const JVec&) const override { return at(t); }
+  Vec<2> on_arm2(double t, const Vec<2>&, const Vec<2>&) const override {
+    const JVec& tau = at(t);
+    return Vec<2>(tau(0), tau(1));
+  }
   JVec measured(double t, const JVec&, const JVec&) const override { return at(t); }
   JointMask in_contact(const JVec& q) const override { return JointMask::Constant(q.size(), true); }
 
@@ -52,6 +61,7 @@ class EnvironmentInteraction final : public Interaction {
  public:
   explicit EnvironmentInteraction(const EnvironmentConfig& cfg) : env_(cfg) {}
   JVec on_arm(double, const JVec& q, const JVec& qdot) const override { return -env_.torque(q, qdot); }
+  Vec<2> on_arm2(double, const Vec<2>& q, const Vec<2>& qdot) const override { return -env_.torque(q, qdot); }
   JVec measured(double, const JVec& q, const JVec& qdot) const override { return env_.torque(q, qdot); }
   JointMask in_contact(const JVec& q) const override { return env_.in_contact(q); }
 
