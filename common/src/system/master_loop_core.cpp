@@ -46,14 +46,17 @@ void MasterLoopCore::set_input_stream(double t, InputStream s, const char* reaso
 
 MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
   const BackwardSample* rx = input_.current();
-  // Every field of the sample in use (those a scheme does not send are zero).
-  if (rx && (safety_.check_finite_bound(t, "theta_ext_rx", rx->theta_ext, bound_) ||
+  // Every field of the sample in use (those a scheme does not send are zero), once per accepted
+  // sample: one that passed stays good (the bounds are fixed), a bad one latches at its first tick.
+  const std::uint64_t accepted = input_.receiver().accepted();
+  if (rx && accepted != rx_checked_ && (safety_.check_finite_bound(t, "theta_ext_rx", rx->theta_ext, bound_) ||
              safety_.check_finite_bound(t, "q_s_rx", rx->q, bound_) ||
              safety_.check_finite_bound(t, "qdot_s_rx", rx->qdot, bound_) ||
              safety_.check_finite_bound(t, "v_m", rx->w, bound_) ||
              safety_.check_finite_bound(t, "F_s_rx", rx->effort, bound_) ||
              safety_.check_finite_bound(t, "E_s_rx", rx->energy, bound_)))
     return JVec::Zero(n_);
+  rx_checked_ = accepted;
   TickChecks checks(safety_, t, bound_);
   return ctrl_->step(ms, rx, checks, rec_);
 }

@@ -63,22 +63,27 @@ void SlaveLoopCore::set_input_stream(double t, InputStream s, const char* reason
 
 SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
   const ForwardSample* rx = input_.current();
-  // Every field of the sample in use (those a scheme does not send are zero).
-  if (rx && (safety_.check_finite_bound(t, "q_m_rx", rx->q, bound_) ||
+  // Every field of the sample in use (those a scheme does not send are zero), once per accepted
+  // sample: one that passed stays good (the bounds are fixed), a bad one latches at its first tick.
+  const std::uint64_t accepted = input_.receiver().accepted();
+  if (rx && accepted != rx_checked_ && (safety_.check_finite_bound(t, "q_m_rx", rx->q, bound_) ||
              safety_.check_range(t, "q_m_rx", rx->q, q_m_min_, q_m_max_) ||
              safety_.check_finite_bound(t, "qdot_m_rx", rx->qdot, bound_) ||
              safety_.check_finite_bound(t, "u_s", rx->w, bound_) ||
              safety_.check_finite_bound(t, "E_m_rx", rx->energy, bound_)))
     return JVec::Zero(n_);
-  ForwardSample ref;
-  if (rx) {
-    ref = *rx;
-    ref.q = ramp_.blend(t, rx->q);  // the received q_m, or the ramp towards it after a hold
+  rx_checked_ = accepted;
+  // The received q_m, or the ramp towards it after a hold (a copy only while a ramp runs).
+  const ForwardSample* in_use = rx;
+  if (rx && ramp_.active()) {
+    ramp_ref_ = *rx;
+    ramp_ref_.q = ramp_.blend(t, rx->q);
+    in_use = &ramp_ref_;
   }
-  q_ref_ = rx ? ref.q : q_m0_;
+  q_ref_ = in_use ? in_use->q : q_m0_;
   copy_to(rec_.e_ps, ss.q - q_ref_);  // (3.21), the reference in use
   TickChecks checks(safety_, t, bound_);
-  return ctrl_->step(ss, rx ? &ref : nullptr, checks, rec_);
+  return ctrl_->step(ss, in_use, checks, rec_);
 }
 
 const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {

@@ -111,6 +111,7 @@ class MasterLoopCore {
   HoldController hold_;
   SafetySupervisor safety_;
   InputStream stream_ = InputStream::kLive;
+  std::uint64_t rx_checked_ = 0;  // the receiver's accepted() when the sample in use passed its checks
   std::uint64_t stale_ticks_ = 0;
   bool fault_hold_set_ = false;
   JVec q_fault_;

@@ -113,11 +113,13 @@ class SlaveLoopCore {
   ReferenceRamp ramp_;
   SafetySupervisor safety_;
   InputStream stream_ = InputStream::kLive;
+  std::uint64_t rx_checked_ = 0;  // the receiver's accepted() when the sample in use passed its checks
   bool resume_pending_ = false;          // live again: leave the hold at the next accepted sample
   std::uint64_t accepted_at_resume_ = 0;
   std::array<char, 96> resume_reason_{};
   bool hold_set_ = false, fault_hold_set_ = false;
   JVec q_hold_, q_fault_, q_ref_;
+  ForwardSample ramp_ref_;  // the sample in use with q on the ramp (while one runs)
 };
 
 }  // namespace teleop
