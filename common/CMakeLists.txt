@@ -1,5 +1,5 @@
 # The core library in two parts (issue 8, ../shared/notes/style.md):
-# - teleop_math: the control core's math, depending on Eigen only: types.hpp, model/ (not the
+# - teleop_math: the control core's math, depending on Eigen only: types.hpp, joint_count.hpp, model/ (not the
 #   URDF loader), control/, delay/, the plant's pieces (arm_driver, disturbance, environment,
 #   human_operator, plant_params) and util/ (not cli.hpp). No YAML, JSON, logging, URDF parsing or
 #   config headers (checked: the test math.includes_only_math, cmake/check_math_includes.cmake).
@@ -20,7 +20,7 @@ file(GLOB_RECURSE TELEOP_MATH_FILES CONFIGURE_DEPENDS
      ${TELEOP_INC}/model/*.hpp ${TELEOP_INC}/control/*.hpp ${TELEOP_INC}/delay/*.hpp ${TELEOP_INC}/plant/*.hpp
      ${TELEOP_INC}/util/*.hpp
      ${TELEOP_SRC}/model/*.[ch]pp ${TELEOP_SRC}/control/*.[ch]pp ${TELEOP_SRC}/delay/*.[ch]pp ${TELEOP_SRC}/plant/*.[ch]pp)
-list(APPEND TELEOP_MATH_FILES ${TELEOP_INC}/types.hpp)
+list(APPEND TELEOP_MATH_FILES ${TELEOP_INC}/types.hpp ${TELEOP_INC}/joint_count.hpp)
 list(REMOVE_ITEM TELEOP_MATH_FILES ${TELEOP_EXPERIMENT_IN_MATH_DIRS})
 set(TELEOP_MATH_SOURCES ${TELEOP_MATH_FILES})
 list(FILTER TELEOP_MATH_SOURCES INCLUDE REGEX "\\.cpp$")

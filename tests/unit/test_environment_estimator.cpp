@@ -103,3 +103,31 @@ TEST(EnvironmentEstimator, JointsOutOfContactContributeNothing) {
   }
   EXPECT_NEAR((a.theta_hat() - b.theta_hat()).norm(), 0.0, 1e-12);
 }
+
+TEST(EnvironmentEstimator, GershgorinShortcutGivesTheEigenvalueTestsAnswer) {
+  // lambda_max_at_most(b) skips the eigensolver only where the row-sum bound decides; along an
+  // excited run and a forgetting one, for bounds below, at and above lambda_max, it answers as
+  // lambda_max() <= b does, and both outcomes occur.
+  for (const bool excited : {true, false}) {
+    EstimatorParams cfg;
+    cfg.beta_max = 1e9;  // Gamma keeps its update: the test probes the bound, not the freeze
+    Est est(cfg);
+    int below = 0, above = 0;
+    const double dt = 1e-3;
+    J q, qdot;
+    for (int k = 0; k < 20000; ++k) {
+      motion(k * dt, q, qdot);
+      if (excited) est.update(dt, q, qdot, tau_of(q, qdot, kTrue), kAll);
+      else est.update(dt, J::Zero(), J::Zero(), J::Zero(), JMask::Constant(false));
+      if (k % 97 != 0) continue;
+      const double l = est.lambda_max();
+      for (const double f : {0.5, 0.999999, 1.0, 1.000001, 1.2, 2.0, 3.5}) {
+        const bool expected = l <= f * l;
+        ASSERT_EQ(est.lambda_max_at_most(f * l), expected) << "lambda_max " << l << ", bound " << f * l;
+        (expected ? below : above) += 1;
+      }
+    }
+    EXPECT_GT(below, 0);
+    EXPECT_GT(above, 0);
+  }
+}
