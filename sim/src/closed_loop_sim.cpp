@@ -73,7 +73,8 @@ bool ClosedLoopSim::step() {
   bwd_requested_.add(requested);
 
   rec_joined_ = false;
-  if (divergence_.empty()) divergence_ = master_.diverged() ? master_.divergence() : slave_.divergence();
+  if (divergence_.empty() && (master_.diverged() || slave_.diverged()))
+    divergence_ = master_.diverged() ? master_.divergence() : slave_.divergence();
   ++k_;
   return !diverged();
 }
