@@ -4,6 +4,7 @@
 // and ArmData. N = 2: the two-link arm (4.1, 4.3) on fixed-size types through the same closed
 // forms (two_link_terms.hpp). Results stay valid until the next call of the same function.
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "teleop/joint_count.hpp"
@@ -24,7 +25,8 @@ class ArmEval {
   explicit ArmEval(const ArmModel& model) : model_(model), data_(model_) {
     if constexpr (N != kDynamicJoints) {
       if (model.kind() != ArmModelKind::kTwoLink)
-        throw std::invalid_argument("ArmEval<2>: the fixed-size instantiation is the two_link arm's");
+        throw std::invalid_argument(std::string("ArmEval<2>: the fixed-size instantiation takes arm.model two_link only (got ") +
+                                    (model.kind() == ArmModelKind::kLinear ? "linear" : "urdf") + ")");
     }
   }
 
@@ -33,39 +35,51 @@ class ArmEval {
   /// M(q) (Property 1).
   const JMat& inertia(const JVec& q, const PVec& th) {
     if constexpr (N == kDynamicJoints) return teleop::inertia(model_, data_, q, th);
-    two_link::inertia(q, th, data_.M);
-    return data_.M;
+    else {
+      two_link::inertia(q, th, data_.M);
+      return data_.M;
+    }
   }
   /// C(q, qdot) of the model's form (digest C2).
   const JMat& coriolis(const JVec& q, const JVec& qdot, const PVec& th) {
     if constexpr (N == kDynamicJoints) return teleop::coriolis(model_, data_, q, qdot, th);
-    two_link::coriolis(q, qdot, th, model_.coriolis_form(), data_.C);
-    return data_.C;
+    else {
+      two_link::coriolis(q, qdot, th, model_.coriolis_form(), data_.C);
+      return data_.C;
+    }
   }
   /// G(q) (4.1).
   const JVec& gravity(const JVec& q, const PVec& th) {
     if constexpr (N == kDynamicJoints) return teleop::gravity(model_, data_, q, th);
-    two_link::gravity(q, th, model_.g(), data_.G);
-    return data_.G;
+    else {
+      two_link::gravity(q, th, model_.g(), data_.G);
+      return data_.G;
+    }
   }
   /// D v: zero for the two-link arm.
   const JVec& damping(const JVec& v, const PVec& th) {
     if constexpr (N == kDynamicJoints) return teleop::damping(model_, data_, v, th);
-    data_.damping.setZero();
-    return data_.damping;
+    else {
+      data_.damping.setZero();
+      return data_.damping;
+    }
   }
   /// M^-1 (tau - C qdot - D qdot - G), without G for the target model.
   const JVec& forward_dynamics(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& th,
                                bool with_gravity = true) {
     if constexpr (N == kDynamicJoints) return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
-    two_link::forward(q, qdot, tau, th, model_.g(), with_gravity, data_.qddot);
-    return data_.qddot;
+    else {
+      two_link::forward(q, qdot, tau, th, model_.g(), with_gravity, data_.qddot);
+      return data_.qddot;
+    }
   }
   /// Y_b(q, qdot, v, a) (the two-link arm's base set is its whole theta: Y_b = Y).
   const YMat& base_regressor(const JVec& q, const JVec& qdot, const JVec& v, const JVec& a) {
     if constexpr (N == kDynamicJoints) return teleop::base_regressor(model_, data_, q, qdot, v, a);
-    two_link::regressor(q, qdot, v, a, model_.g(), model_.coriolis_form(), data_.Y);
-    return data_.Y;
+    else {
+      two_link::regressor(q, qdot, v, a, model_.g(), model_.coriolis_form(), data_.Y);
+      return data_.Y;
+    }
   }
 
  private:

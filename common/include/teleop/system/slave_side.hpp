@@ -44,7 +44,8 @@ class SlaveSideT {
   }
   /// A period in safe mode (issue 6 §2): adaptation (theta_s_hat) and the estimator
   /// (theta_ext_hat) are frozen; the reference filter is driven by q_ref (the held position) so
-  /// that it is at rest there when tracking resumes; the momentum observer keeps integrating.
+  /// that it is at rest there when tracking resumes; the momentum observer (estimator.source
+  /// observer) keeps integrating.
   void hold_step(const ArmState& measured, const JointVec& q_ref);
   /// The torque that actually reached the arm this period (saturated, or the safe torque): the
   /// momentum observer's input for the next period.
