@@ -33,15 +33,18 @@ class EnvironmentEstimator {
   static EnvVec regressor(double q, double qdot) { return EnvVec(qdot, q, 1.0); }
 
   /// tau_ext_hat_j = Y_ext_j^T theta_hat (3.41), for the n joints of q.
-  JointVec torque_estimate(const JointVec& q, const JointVec& qdot) const {
-    JointVec t(q.size());
+  /// Any joint-vector type (joint_count.hpp): the result has q's type.
+  template <class JV>
+  JV torque_estimate(const JV& q, const JV& qdot) const {
+    JV t(q.size());
     for (int j = 0; j < q.size(); ++j) t(j) = regressor(q(j), qdot(j)).dot(theta_hat_);
     return t;
   }
 
   /// One estimator period of length dt with the measured tau_ext (sensor or observer).
   /// Joints with in_contact(j) == false contribute nothing (optional contact boundary).
-  void update(double dt, const JointVec& q, const JointVec& qdot, const JointVec& tau_ext, const JointMask& in_contact) {
+  template <class JV, class JM>
+  void update(double dt, const JV& q, const JV& qdot, const JV& tau_ext, const JM& in_contact) {
     EnvVec s = EnvVec::Zero();
     GammaMat info = GammaMat::Zero();
     for (int j = 0; j < q.size(); ++j) {
@@ -57,10 +60,19 @@ class EnvironmentEstimator {
     theta_hat_ += dt * project_box<kEnvParams>(theta_hat_, Gamma_ * s, Gamma_, box_);
     clip_to_box<kEnvParams>(theta_hat_, box_);
     // (3.43): Gamma_dot = nu Gamma - info while lambda_max(Gamma) <= beta_max, else frozen.
-    if (lambda_max() <= beta_max_) {
+    if (lambda_max_at_most(beta_max_)) {
       Gamma_ += dt * (nu_ * Gamma_ - info);
       Gamma_ = 0.5 * (Gamma_ + Gamma_.transpose()).eval();
     }
+  }
+
+  /// lambda_max(Gamma) <= bound. The eigenvalues only where Gershgorin's bound (the largest
+  /// absolute row sum, >= lambda_max) does not already decide it, with a margin far above the
+  /// eigensolver's rounding, so the answer is the eigensolver's.
+  bool lambda_max_at_most(double bound) const {
+    const double gershgorin = Gamma_.cwiseAbs().rowwise().sum().maxCoeff();
+    if (gershgorin <= bound * (1.0 - 1e-9)) return true;
+    return lambda_max() <= bound;
   }
 
   double lambda_max() const {
