@@ -5,7 +5,7 @@ file(GLOB SHAPER_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*
 list(FILTER SHAPER_LIB_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(channel_shaper_lib STATIC ${SHAPER_LIB_SOURCES})
 target_include_directories(channel_shaper_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# teleop_node: open_participant (the secure DDS profile) only.
+# teleop_node: open_participant (the secure DDS profile) and the UDP receive buffer report only.
 target_link_libraries(channel_shaper_lib PUBLIC teleop_core teleop_dds teleop_node teleop_msgs nlohmann_json::nlohmann_json
                       Threads::Threads)
 

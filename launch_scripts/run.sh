@@ -48,6 +48,8 @@ PROG=run.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
+# shellcheck source=lib/rcvbuf.sh
+source "${SCRIPT_DIR}/lib/rcvbuf.sh"
 usage() { sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
@@ -133,6 +135,7 @@ if [[ ${RT_PRIORITY} -gt 0 ]]; then
   NODE_RT=(--rt-priority "${RT_PRIORITY}")
   CYCLONEDDS_URI+=",$(rt_cyclone_fragment "${RT_PRIORITY}")"  # Cyclone's receive thread real-time too
 fi
+rcvbuf_check "${PROG}" "${CYCLONEDDS_URI}"  # the UDP receive buffer asked for against net.core.rmem_max
 
 if [[ ${SECURE} -eq 1 ]] && pairs_mode; then
   pairs_security  # lib/run_pairs.sh: one folder per pair, its identities and permissions its own

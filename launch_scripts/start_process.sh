@@ -28,6 +28,8 @@ REPO_ROOT=$(cd -- "${SCRIPT_DIR}/.." && pwd -P)
 PROG=start_process.sh
 # shellcheck source=lib/run_common.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
+# shellcheck source=lib/rcvbuf.sh
+source "${SCRIPT_DIR}/lib/rcvbuf.sh"
 usage() { sed -n '2,23p' "${SCRIPT_DIR}/start_process.sh" | sed 's/^# \{0,1\}//'; }
 
 KIND=${1:-}
@@ -112,6 +114,7 @@ fi
 DDS_XML=$(cd -- "$(dirname -- "${DDS_XML}")" && pwd -P)/$(basename -- "${DDS_XML}")
 export CYCLONEDDS_URI="file://${DDS_XML}"
 [[ ${RT_PRIORITY} -eq 0 ]] || CYCLONEDDS_URI+=",$(rt_cyclone_fragment "${RT_PRIORITY}")"
+rcvbuf_check "${PROG}" "${CYCLONEDDS_URI}"  # this host's net.core.rmem_max against the buffer asked for
 
 ARGS=(--config "${CONFIG}" --out "${OUT}/${KIND}" --start-at-ns "${START}")
 for s in "${SETS[@]}"; do ARGS+=(--set "$s"); done

@@ -5,7 +5,9 @@ Late ticks are ticks started more than one period after their deadline, the same
 bare loop (late_ticks) and the nodes (timing.late_wakeups); "x bare" is the node's late fraction over
 the bare loop's (target <= 1.5). Period error is |period - 1/rate| (period_error_us) in both: the
 same FixedRateLoop statistics. The shaper's release error is release - due; "late" counts releases
-more than one period after due; ovf the samples dropped for want of room.
+more than one period after due; ovf the samples dropped for want of room. "rx %" is the share of
+the samples the nodes wrote that the shaper received (counts_check; the worse direction), "rcvbuf"
+the host's UDP RcvbufErrors during the run (udp_counters.json, written by rates.sh beside the summary).
 """
 import json
 import math
@@ -45,7 +47,7 @@ COLUMNS = [("prio", 4), ("rate Hz", 7), ("bare err p50", 12), ("p99 us", 7), ("l
            ("master err p50", 14), ("p99 us", 7), ("late", 6), ("%", 6), ("x bare", 6), ("cpu %", 6),
            ("slave err p50", 13), ("p99 us", 7), ("late", 6), ("%", 6), ("x bare", 6), ("cpu %", 6),
            ("shaper cpu %", 12), ("fwd rel p50", 11), ("p99 us", 7), ("late %", 6), ("bwd rel p50", 11), ("p99 us", 7),
-           ("late %", 6), ("ovf", 6), ("counts", 6)]
+           ("late %", 6), ("ovf", 6), ("rx %", 6), ("rcvbuf", 7), ("counts", 6)]
 X_BARE = [i for i, (h, _) in enumerate(COLUMNS) if h == "x bare"]  # the master's and the slave's ratio
 RATE = 1
 
@@ -58,7 +60,25 @@ def node_error(t):
     return abs(t["period_us"]["median"] - nominal), abs(t["period_us"]["p99"] - nominal)
 
 
-def row(bare, m):
+def received_percent(m):
+    """The share of the samples the nodes wrote that reached the shaper, the worse direction."""
+    shares = []
+    for d in ("fwd", "bwd"):
+        c = m["counts_check"][d]
+        shares.append(100.0 * c["received_by_shaper"] / c["sent"] if c.get("sent") else math.nan)
+    return min(shares)
+
+
+def rcvbuf_errors(summary_path):
+    """The host's UDP RcvbufErrors during the run (bench/rates.sh's udp_counters.json beside the
+    summary; '-' when absent)."""
+    path = os.path.join(os.path.dirname(summary_path), "udp_counters.json")
+    if not os.path.exists(path):
+        return "-"
+    return f"{load(path)['rcvbuf_errors']}"
+
+
+def row(bare, m, summary_path):
     rate = m["rate_hz"]
     if abs(bare["rate_hz"] - rate) > 1e-9:
         fail("rates_table.py", EXIT_USAGE, f"bare loop at {bare['rate_hz']} Hz paired with a run at {rate} Hz")
@@ -80,6 +100,8 @@ def row(bare, m):
         cells += [f"{r['median']:.0f}", f"{r['p99']:.0f}", f"{late:.2f}"]
         overflow += sh[d].get("overflow", 0)
     cells.append(f"{overflow}")
+    cells.append(f"{received_percent(m):.1f}")
+    cells.append(rcvbuf_errors(summary_path))
     cells.append("ok" if m["counts_check"]["ok"] and m["all_exited_ok"] else "FAIL")
     return cells
 
@@ -93,11 +115,13 @@ def main(argv):
         fail("rates_table.py", EXIT_USAGE, "expected pairs BARE_JSON SUMMARY_JSON")
     print("prio: SCHED_FIFO priority (0: normal); err: period error |period - 1/rate| (bare loop, master, slave); "
           "late: ticks started > 1 period late; x bare: late fraction / the bare loop's (target <= 1.5); "
-          "rel: the shaper's release error (late %: releases > 1 period after due); ovf: shaper overflows")
+          "rel: the shaper's release error (late %: releases > 1 period after due); ovf: shaper overflows; "
+          "rx %: the nodes' samples the shaper received (worse direction); rcvbuf: the host's UDP receive-buffer "
+          "drops during the run (netstat -su; any process)")
     print(line([h for h, _ in COLUMNS]))
     verdicts = []
     for i in range(0, len(argv), 2):
-        cells = row(load(argv[i]), load(argv[i + 1]))
+        cells = row(load(argv[i]), load(argv[i + 1]), argv[i + 1])
         print(line(cells))
         worst = max(math.inf if c == "inf" else float(c) for c in (cells[i] for i in X_BARE))
         verdicts.append(f"{cells[RATE]} Hz prio {cells[0]} {'met' if worst <= 1.5 else 'missed'} ({worst:.2f})")

@@ -22,6 +22,7 @@
 #include "teleop/dds/topic.hpp"
 #include "teleop/node/link_wire.hpp"
 #include "teleop/node/secure_participant.hpp"
+#include "teleop/node/udp_buffers.hpp"
 
 namespace teleop::shaper {
 
@@ -95,6 +96,9 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
   nlohmann::ordered_json release_json;
   {
     const dds::Participant participant = node::open_participant(cfg, "shaper");
+    bool buffers_short = false;  // two raw streams in at run.rate_hz each
+    const std::string buffers = node::udp_buffer_line(node::udp_receive_buffers(), 2.0 * cfg.run.rate_hz, buffers_short);
+    std::fprintf(stderr, "channel_shaper: %s%s\n", buffers_short ? "warning: " : "", buffers.c_str());
     ReleaseThread release(start_ns);  // one thread releases both directions
     DirectionChannel<Fwd> forward(participant, fwd, log, release);
     DirectionChannel<Bwd> backward(participant, bwd, log, release);

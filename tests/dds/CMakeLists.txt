@@ -38,6 +38,10 @@ if(TARGET teleop_node)
   add_executable(test_node_link_wire test_node_link_wire.cpp)
   target_link_libraries(test_node_link_wire PRIVATE teleop_node GTest::gtest_main)
   gtest_discover_tests(test_node_link_wire DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
+  # The processes' UDP receive buffer report (node_common/udp_buffers.hpp): own sockets only, no DDS.
+  add_executable(test_node_udp_buffers test_node_udp_buffers.cpp)
+  target_link_libraries(test_node_udp_buffers PRIVATE teleop_node GTest::gtest_main)
+  gtest_discover_tests(test_node_udp_buffers DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
 if(TARGET teleop_node)
@@ -104,4 +108,14 @@ if(TARGET channel_shaper AND TARGET teleop_node AND TELEOP_BUILD_BENCH)
                    --build-dir ${PROJECT_BINARY_DIR} --bench $<TARGET_FILE:dds_latency_bench>
                    --out ${CMAKE_CURRENT_BINARY_DIR}/shm_transport)
   set_tests_properties(dds_shm_transport PROPERTIES LABELS dds RUN_SERIAL TRUE TIMEOUT 240 SKIP_RETURN_CODE 77)
+endif()
+
+if(TARGET channel_shaper AND TARGET master_node AND TARGET slave_node AND TARGET merge_summaries)
+  # The UDP receive buffers for 10 kHz (issue 9, "Higher rates"): the Cyclone configs ask for 4 MiB,
+  # and in a 3 s run.sh the processes report that the kernel gave their sockets that. Domain 232.
+  get_filename_component(TELEOP_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+  add_test(NAME dds_udp_rcvbuf
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/udp_rcvbuf.py --repo ${TELEOP_ROOT}
+                   --build-dir ${PROJECT_BINARY_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/udp_rcvbuf --domain 232)
+  set_tests_properties(dds_udp_rcvbuf PROPERTIES LABELS dds RUN_SERIAL TRUE TIMEOUT 120)
 endif()

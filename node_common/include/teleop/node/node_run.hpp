@@ -61,6 +61,7 @@
 #include "teleop/node/secure_participant.hpp"
 #include "teleop/node/stream_watch.hpp"
 #include "teleop/node/topics.hpp"
+#include "teleop/node/udp_buffers.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 #include "teleop/runtime/alloc_counter.hpp"
@@ -132,6 +133,7 @@ class NodeRun {
     decimation_ = std::max<std::uint64_t>(1, std::llround(cfg_.run.rate_hz / cfg_.run.telemetry_rate_hz));
 
     open_dds();
+    log_udp_buffers();
     log_->info("{} s at {} Hz ({} ticks) from the start in {:.3f} s; arm {}; domain {}; out {} -> in {}",
                cfg_.run.duration_s, cfg_.run.rate_hz, steps_, -t_now, opt_.arm, cfg_.dds.domain,
                writer_->topic_name(), reader_->topic_name());
@@ -197,6 +199,15 @@ class NodeRun {
         *participant_, *in_topic_, delayed_reader_qos(),
         [this](const typename Tr::InMsg& m, const dds_sample_info_t& si) { on_sample(m, si); },
         [this](const dds::WriterStatus& st) { on_channel_writer(st); });
+  }
+
+  // Cyclone's UDP sockets exist now: what their kernel receive buffers hold of this node's input
+  // (the delayed stream, and the arm state with an external driver) at run.rate_hz.
+  void log_udp_buffers() {
+    bool warn = false;
+    const double per_s = cfg_.run.rate_hz * (opt_.external_arm() ? 2.0 : 1.0);
+    const std::string line = udp_buffer_line(udp_receive_buffers(), per_s, warn);
+    log_->log(warn ? spdlog::level::warn : spdlog::level::info, "{}", line);
   }
 
   // Cyclone thread: a writer of the delayed topic matched or was lost (after its last sample).
