@@ -6,13 +6,14 @@
 # (target <= 1.5), CPU per process, the shaper's release error, the share of the nodes' samples the
 # shaper received and the host's UDP receive-buffer drops during the run (bench/lib/rates_table.py).
 # Usage: bench/rates.sh [--rates 1000,2000,4000,10000] [--duration S] [--rt-priority P[,P...]]
-#                       [--build-dir DIR] [--domain N] [--out DIR] [--shm]
+#                       [--build-dir DIR] [--domain N] [--out DIR] [--shm] [--cpus MASTER/SLAVE/SHAPER]
 #   --rates        comma-separated Hz, each 1..10000 (the nodes' limit, config_limits kMaxNodeRateHz)
 #   --duration     seconds per measurement, bare loop and run alike (default 20)
 #   --rt-priority  SCHED_FIFO priorities for the bare loop and every process, e.g. 0,40 (0: normal; default 0)
 #   --domain       DDS domain id for the runs (default 0)
 #   --out          folder for DIR/p<prio>/<rate>/ (run folders) and DIR/p<prio>/bare_<rate>.json (default runs/rates-<timestamp>)
 #   --shm          the runs over Cyclone's shared memory (run.sh --shm: iceoryx, needs iox-roudi)
+#   --cpus         run.sh --cpus: each process's threads pinned (e.g. 0/1/-); the bare loop stays unpinned
 # The binaries must be built (launch_scripts/build.sh). Exit status: 0 if every bare loop and run
 # succeeded; 1 on a usage error; 2 if a measurement failed (the rows measured are still printed).
 set -euo pipefail
@@ -26,8 +27,9 @@ BUILD_DIR="${REPO_ROOT}/build"
 DOMAIN=0
 OUT=""
 SHM=()
+CPUS=()
 
-usage() { sed -n '8,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '8,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "rates.sh: usage error: $*" >&2; exit 1; }
 need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
 
@@ -40,6 +42,7 @@ while [[ $# -gt 0 ]]; do
     --domain) need_value "$@"; DOMAIN=$2; shift 2 ;;
     --out) need_value "$@"; OUT=$2; shift 2 ;;
     --shm) SHM=(--shm); shift ;;
+    --cpus) need_value "$@"; CPUS=(--cpus "$2"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown argument '$1'" ;;
   esac
@@ -64,7 +67,7 @@ BARE="${BUILD_DIR}/bench/bare_loop"
 mkdir -p -- "${OUT}"
 WINDOW=$(awk -v d="${DURATION}" 'BEGIN{print d / 2}')
 
-echo "rates.sh: ${RATES} Hz, ${DURATION} s each, rt-priority ${RT_PRIORITY}, domain ${DOMAIN}$([[ ${#SHM[@]} -eq 0 ]] || echo ", shared memory"); $(nproc) CPUs," \
+echo "rates.sh: ${RATES} Hz, ${DURATION} s each, rt-priority ${RT_PRIORITY}, domain ${DOMAIN}$([[ ${#SHM[@]} -eq 0 ]] || echo ", shared memory")$([[ ${#CPUS[@]} -eq 0 ]] || echo ", CPUs ${CPUS[1]}"); $(nproc) CPUs," \
      "load average $(cut -d' ' -f1-3 /proc/loadavg) at the start; ${OUT}"
 # The host's UDP counters (/proc/net/snmp: InDatagrams OutDatagrams RcvbufErrors), before and after
 # each run: RcvbufErrors counts datagrams the kernel dropped for a full socket receive buffer (any
@@ -87,7 +90,7 @@ for p in "${PRIO_LIST[@]}"; do
     echo "rates.sh: ${r} Hz, rt-priority ${p}: three processes (log ${dir}/${r}.run.log)" >&2
     rc=0
     udp0=$(udp_counters)
-    "${REPO_ROOT}/launch_scripts/run.sh" --no-build --no-plot --build-dir "${BUILD_DIR}" --rt-priority "${p}" "${SHM[@]}" \
+    "${REPO_ROOT}/launch_scripts/run.sh" --no-build --no-plot --build-dir "${BUILD_DIR}" --rt-priority "${p}" "${SHM[@]}" "${CPUS[@]}" \
       --set "run.rate_hz=${r}" --set run.telemetry_rate_hz=100 --set "run.duration_s=${DURATION}" \
       --set "run.window_s=${WINDOW}" --set "dds.domain=${DOMAIN}" --out "${dir}/${r}" > "${dir}/${r}.run.log" 2>&1 || rc=$?
     udp_delta "${udp0}" "$(udp_counters)" > "${dir}/${r}/udp_counters.json" || true

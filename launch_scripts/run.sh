@@ -4,7 +4,7 @@
 # then the merged summary (DIR/summary.json), the result table and the figures (DIR/plots).
 # Usage: launch_scripts/run.sh [CONFIG] [--duration S] [--out DIR] [--set key=value ...]
 #                              [--arm simulated|external] [--build-dir DIR] [--no-build] [--no-plot] [--secure] [--shm]
-#                              [--rt-priority P] [--shaper-rt-priority P]
+#                              [--rt-priority P] [--shaper-rt-priority P] [--cpus MASTER/SLAVE/SHAPER]
 #   CONFIG       experiment YAML (default config/case1_sine.yaml); with a top-level `pairs` list, one
 #                shaper + slave + master (+ the two arm drivers with --arm external) per pair, every
 #                option below applying to each pair (README "Many pairs"; launch_scripts/lib/pairs.py)
@@ -16,6 +16,8 @@
 #                permissions naming only its topic prefix)
 #   --build-dir  where the binaries are (default build/); --no-build: do not (re)build first
 #   --shaper-rt-priority  runs every channel_shaper under `chrt -f P` (all its threads SCHED_FIFO P; needs root)
+#   --cpus       pins every thread of each process to CPUs (`taskset -c`; an arm driver with its node), e.g.
+#                0/1/- : master on CPU 0, slave on 1, the shaper unpinned ('-'); lists as taskset's (0-1, 0,2)
 #   --shm        Cyclone's shared-memory transport (iceoryx): starts iox-roudi (launch_scripts/roudi.sh),
 #                renders DIR/cyclonedds-shm.xml, runs the shaper's raw readers KEEP_LAST 256 (so all four
 #                hops can use it; a shaper stall over 256 periods is counted as raw_reader.missing),
@@ -41,6 +43,7 @@ RT_PRIORITY=0
 SHAPER_RT=0
 SECURE=0
 SHM=0
+CPUS=""
 START_LEAD_NS=3000000000
 
 PROG=run.sh
@@ -50,7 +53,7 @@ source "${SCRIPT_DIR}/lib/run_common.sh"
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
 # shellcheck source=lib/rcvbuf.sh
 source "${SCRIPT_DIR}/lib/rcvbuf.sh"
-usage() { sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,28p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -60,6 +63,7 @@ while [[ $# -gt 0 ]]; do
     --arm) need_value "$@"; ARM=$2; shift 2 ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
+    --cpus) need_value "$@"; CPUS=$2; shift 2 ;;
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-build) DO_BUILD=0; shift ;;
     --no-plot) DO_PLOT=0; shift ;;
@@ -77,8 +81,9 @@ case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or exter
 [[ ${SHM} -eq 0 || ${SECURE} -eq 0 ]] || die "--shm and --secure cannot be combined (shared memory bypasses DDS Security)"
 check_rt_priority "${RT_PRIORITY}"
 check_rt_priority "${SHAPER_RT}"
-SHAPER_PREFIX=()
-[[ ${SHAPER_RT} -eq 0 ]] || SHAPER_PREFIX=(chrt -f "${SHAPER_RT}")
+cpu_pins "${CPUS}"  # lib/run_common.sh: MASTER_PIN, SLAVE_PIN, SHAPER_PIN (taskset prefixes)
+SHAPER_PREFIX=("${SHAPER_PIN[@]}")
+[[ ${SHAPER_RT} -eq 0 ]] || SHAPER_PREFIX+=(chrt -f "${SHAPER_RT}")
 check_duration "${DURATION}"
 resolve_config "${CONFIG}"
 
@@ -222,13 +227,15 @@ if pairs_mode; then
       "${SHAPER_OPTS[@]}" "${NODE_RT[@]}"
     if [[ "${ARM}" == external ]]; then
       for side in slave master; do
-        launch "pairs/${p}/arm_${side}" "${ARM_BIN}" "${PARGS[@]}" --side "${side}" --out "${OUT}/pairs/${p}/arm_${side}" \
+        pin=("${SLAVE_PIN[@]}")
+        [[ ${side} == slave ]] || pin=("${MASTER_PIN[@]}")
+        launch "pairs/${p}/arm_${side}" "${pin[@]}" "${ARM_BIN}" "${PARGS[@]}" --side "${side}" --out "${OUT}/pairs/${p}/arm_${side}" \
           --start-at-ns "${START}" "${NODE_RT[@]}"
       done
     fi
-    launch "pairs/${p}/slave" "${SLAVE_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/slave" --start-at-ns "${START}" \
+    launch "pairs/${p}/slave" "${SLAVE_PIN[@]}" "${SLAVE_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/slave" --start-at-ns "${START}" \
       --arm "${ARM}" "${NODE_RT[@]}"
-    launch "pairs/${p}/master" "${MASTER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/master" --start-at-ns "${START}" \
+    launch "pairs/${p}/master" "${MASTER_PIN[@]}" "${MASTER_BIN}" "${PARGS[@]}" --out "${OUT}/pairs/${p}/master" --start-at-ns "${START}" \
       --arm "${ARM}" "${NODE_RT[@]}"
   done
   TOTAL="${DURATION}"
@@ -245,11 +252,11 @@ fi
 launch shaper "${SHAPER_PREFIX[@]}" "${SHAPER_BIN}" "${ARGS[@]}" --out "${OUT}/shaper" --start-at-ns "${START}" \
   "${SHAPER_OPTS[@]}" "${NODE_RT[@]}"
 if [[ "${ARM}" == external ]]; then
-  launch arm_slave "${ARM_BIN}" "${ARGS[@]}" --side slave --out "${OUT}/arm_slave" --start-at-ns "${START}" "${NODE_RT[@]}"
-  launch arm_master "${ARM_BIN}" "${ARGS[@]}" --side master --out "${OUT}/arm_master" --start-at-ns "${START}" "${NODE_RT[@]}"
+  launch arm_slave "${SLAVE_PIN[@]}" "${ARM_BIN}" "${ARGS[@]}" --side slave --out "${OUT}/arm_slave" --start-at-ns "${START}" "${NODE_RT[@]}"
+  launch arm_master "${MASTER_PIN[@]}" "${ARM_BIN}" "${ARGS[@]}" --side master --out "${OUT}/arm_master" --start-at-ns "${START}" "${NODE_RT[@]}"
 fi
-launch slave "${SLAVE_BIN}" "${ARGS[@]}" --out "${OUT}/slave" --start-at-ns "${START}" --arm "${ARM}" "${NODE_RT[@]}"
-launch master "${MASTER_BIN}" "${ARGS[@]}" --out "${OUT}/master" --start-at-ns "${START}" --arm "${ARM}" "${NODE_RT[@]}"
+launch slave "${SLAVE_PIN[@]}" "${SLAVE_BIN}" "${ARGS[@]}" --out "${OUT}/slave" --start-at-ns "${START}" --arm "${ARM}" "${NODE_RT[@]}"
+launch master "${MASTER_PIN[@]}" "${MASTER_BIN}" "${ARGS[@]}" --out "${OUT}/master" --start-at-ns "${START}" --arm "${ARM}" "${NODE_RT[@]}"
 
 TOTAL="${DURATION}"
 watch_run "${OUT}/master/status.txt" "${OUT}/slave/status.txt"

@@ -31,6 +31,29 @@ check_rt_priority() {
   [[ "$1" =~ ^[0-9]+$ && $1 -le 98 ]] || die "--rt-priority must be 0..98, got '$1'"
 }
 
+# cpu_pins SPEC: MASTER_PIN, SLAVE_PIN, SHAPER_PIN, the `taskset -c LIST` prefix of each process
+# (empty: unpinned) from SPEC = MASTER/SLAVE/SHAPER, each a CPU list (0, 0-1, 0,2) or '-'; empty
+# SPEC: none pinned. A CPU this host does not have is refused. Pinning a node's threads (loop,
+# publisher, Cyclone's) to one CPU saves it the cross-CPU wake-ups of every tick (README "Benchmarks").
+cpu_pins() {
+  MASTER_PIN=(); SLAVE_PIN=(); SHAPER_PIN=()
+  [[ -n "$1" ]] || return 0
+  local parts=() i n c ncpu
+  IFS=/ read -r -a parts <<< "$1"
+  [[ ${#parts[@]} -eq 3 ]] || die "--cpus must be MASTER/SLAVE/SHAPER (e.g. 0/1/-), got '$1'"
+  ncpu=$(nproc)
+  for i in 0 1 2; do
+    [[ "${parts[$i]}" != - ]] || continue
+    [[ "${parts[$i]}" =~ ^[0-9]+(-[0-9]+)?(,[0-9]+(-[0-9]+)?)*$ ]] ||
+      die "--cpus: '${parts[$i]}' is not a CPU list (0, 0-1, 0,2) nor '-'"
+    for n in $(tr ',-' '  ' <<< "${parts[$i]}"); do
+      (( 10#$n < ncpu )) || die "--cpus: CPU ${n} does not exist (this host has ${ncpu}: 0-$((ncpu - 1)))"
+    done
+    c=(taskset -c "${parts[$i]}")
+    case $i in 0) MASTER_PIN=("${c[@]}") ;; 1) SLAVE_PIN=("${c[@]}") ;; 2) SHAPER_PIN=("${c[@]}") ;; esac
+  done
+}
+
 # rt_cyclone_fragment P: the CYCLONEDDS_URI fragment that runs Cyclone's receive thread with
 # SCHED_FIFO P-1. It runs the listeners that hand samples to the loops; one thread for all sockets
 # so the priority applies (notes on Cyclone 0.10: recvUC cannot be named).

@@ -161,6 +161,10 @@ cli_test(launch.roudi_action tools 1 "^roudi.sh: first argument must be start, s
 cli_test(launch.roudi_start_no_dir tools 1 "^roudi.sh: start needs --dir DIR" ${PROJECT_SOURCE_DIR}/launch_scripts/roudi.sh start)
 cli_test(launch.run_shm_secure tools 1 "^run.sh: --shm and --secure cannot be combined"
          ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --shm --secure --no-build)
+cli_test(launch.run_cpus_missing_cpu tools 1 "^run.sh: --cpus: CPU 4096 does not exist"
+         ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --cpus 0/4096/- --no-build)
+cli_test(launch.run_cpus_form tools 1 "^run.sh: --cpus must be MASTER/SLAVE/SHAPER"
+         ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --cpus 0,1 --no-build)
 
 # ---- run_hosts.sh and the start scripts (nothing starts: refused before any host is reached)
 set(LS ${PROJECT_SOURCE_DIR}/launch_scripts)
