@@ -112,7 +112,8 @@ endif()
 
 if(TARGET channel_shaper AND TARGET master_node AND TARGET slave_node AND TARGET merge_summaries)
   # The UDP receive buffers for 10 kHz (issue 9, "Higher rates"): the Cyclone configs ask for 4 MiB,
-  # and in a 3 s run.sh the processes report that the kernel gave their sockets that. Domain 232.
+  # in a 3 s run.sh the processes report that the kernel gave their sockets that, and run.sh --cpus
+  # pins the nodes' threads. Domain 232.
   get_filename_component(TELEOP_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
   add_test(NAME dds_udp_rcvbuf
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/udp_rcvbuf.py --repo ${TELEOP_ROOT}

@@ -12,6 +12,9 @@ get them (CTest dds_udp_rcvbuf, label dds; run it under flock /tmp/teleop-dds.lo
    process's log reports the receive buffers its own UDP sockets really have
    (node_common/udp_buffers.hpp, read back from the kernel): at least twice
    min(4 MiB, net.core.rmem_max).
+3. The same run has `--cpus M/S/-` (master and slave on different CPUs where the host has two): while
+   it runs, every thread of the master and of the slave is allowed only its CPU, the shaper's what
+   this test was allowed.
 A 10 kHz run is not part of the test: on this shared 2-vCPU VM its counts check does not hold
 reliably (with --rt-priority the shaper's receive thread is starved; README, "Benchmarks"); it is
 measured by bench/rates.sh instead.
@@ -23,6 +26,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 import xml.etree.ElementTree as ET
 
 MIN_REQUEST = 4 * 1024 * 1024
@@ -88,14 +92,48 @@ def buffer_line(log_path):
     return (int(m.group(1)), int(m.group(2))) if m else None
 
 
+def thread_cpus(out, role):
+    """{Cpus_allowed_list of each thread} of the running process of `role` in run folder `out`, or None."""
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                argv = f.read().split(b"\0")
+            if os.path.join(out, role).encode() not in argv or b"--out" not in argv:
+                continue
+            cpus = set()
+            for tid in os.listdir(f"/proc/{pid}/task"):
+                with open(f"/proc/{pid}/task/{tid}/status") as f:
+                    cpus |= {line.split()[1] for line in f if line.startswith("Cpus_allowed_list:")}
+            return cpus
+        except OSError:
+            continue
+    return None
+
+
 def check_run(args, failures):
     out = os.path.abspath(args.out)
     shutil.rmtree(out, ignore_errors=True)
     cmd = [os.path.join(args.repo, "launch_scripts", "run.sh"), "config/case1_sine.yaml", "--duration", DURATION,
            "--out", out, "--build-dir", args.build_dir, "--no-build", "--no-plot", "--set", "run.window_s=2",
            "--set", f"dds.domain={args.domain}", "--set", "dds.topic_prefix=rcvbuf"]
+    ncpu = os.cpu_count() or 1
+    master_cpu, slave_cpu = str(min(1, ncpu - 1)), "0"
+    cmd += ["--cpus", f"{master_cpu}/{slave_cpu}/-"]
     print("$ " + " ".join(cmd), flush=True)
-    rc = subprocess.call(cmd, cwd="/")
+    p = subprocess.Popen(cmd, cwd="/")
+    seen = {}
+    while p.poll() is None and len(seen) < 3:  # each process's thread affinities, once all three run
+        for role in ("master", "slave", "shaper"):
+            if role not in seen:
+                cpus = thread_cpus(out, role)
+                if cpus:
+                    seen[role] = cpus
+        time.sleep(0.2)
+    rc = p.wait()
+    with open("/proc/self/status") as f:  # unpinned: the shaper keeps the mask it was started with
+        everything = next(line.split()[1] for line in f if line.startswith("Cpus_allowed_list:"))
+    for role, want in (("master", {master_cpu}), ("slave", {slave_cpu}), ("shaper", {everything})):
+        check(seen.get(role) == want, f"{role}: its threads' CPUs {seen.get(role)} == {want} (--cpus)", failures)
     check(rc == 0, f"run.sh exit status {rc} == 0", failures)
     try:
         with open(os.path.join(out, "summary.json")) as f:
