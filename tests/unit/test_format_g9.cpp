@@ -24,7 +24,7 @@ std::string printf_g9(double v) {
 
 TEST(FormatG9, MatchesPrintfOnRandomMagnitudesTiesAndRoundedDecimals) {
   std::mt19937_64 rng(20261215);
-  std::uniform_real_distribution<double> exponent(-6.0, 11.0), sign(-1.0, 1.0);
+  std::uniform_real_distribution<double> exponent(-16.0, 11.0), sign(-1.0, 1.0);
   for (int i = 0; i < 300000; ++i) {
     double v = std::copysign(std::pow(10.0, exponent(rng)), sign(rng));
     if (i % 3 == 1) v = std::ldexp(std::round(std::ldexp(v, 30 - std::ilogb(v))), std::ilogb(v) - 30);  // exact ties

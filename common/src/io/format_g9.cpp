@@ -3,51 +3,86 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace teleop {
 
 namespace {
 constexpr int kDigits = 9;  // %.9g
-// 10^k, k = 0..13: exact in a double.
-constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13};
+constexpr int kMinFastE = -14, kMaxFastE = 8;  // 10^(8-E) exact in a double for these E
+// 10^k, k = 0..22: exact in a double.
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+// The double nearest 10^k, k = -15..9 (kTen[k + 15]); 1e-k is 1.0 / 1e k, a correctly rounded quotient.
+constexpr double kTen[] = {1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3,
+                           1e-2,  1e-1,  1e0,   1e1,   1e2,   1e3,   1e4,   1e5,  1e6,  1e7,  1e8,  1e9};
+double ten(int k) { return kTen[k + 15]; }
+// "00" .. "99".
+constexpr char kPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
 
 char* exact(char* out, double v) { return std::to_chars(out, out + 24, v, std::chars_format::general, kDigits).ptr; }
+
+// The 9 decimal digits of d (1e8 <= d < 1e9) at b[0..8].
+void nine_digits(std::uint32_t d, char* b) {
+  b[8] = static_cast<char>('0' + d % 10);
+  d /= 10;
+  for (int i = 3; i >= 0; --i, d /= 100) std::memcpy(b + 2 * i, kPairs + 2 * (d % 100), 2);
+}
 }  // namespace
 
 char* format_g9(char* out, double v) {
   const double a = std::fabs(v);
-  if (!(a >= 1e-4 && a < 1e9)) return exact(out, v);  // %g's style e, zero, inf, subnormals
-  // E = floor(log10 a), from the table (1e-4 <= a < 1e9: E in [-4, 8]).
-  int e = 8;
-  while (e > -4 && a < (e >= 0 ? kPow10[e] : 1.0 / kPow10[-e])) --e;
+  if (!(a >= ten(kMinFastE) && a < 1e9)) return exact(out, v);  // zero, inf, tiny and huge: to_chars
+  // E = floor(log10 a): from the binary exponent (log10 2 ~ 78913 / 2^18), then the table.
+  std::uint64_t bits;
+  std::memcpy(&bits, &a, sizeof bits);
+  const int be = static_cast<int>(bits >> 52) - 1023;
+  int e = (be * 78913) >> 18;  // floor(be log10 2): E or E - 1
+  if (a >= ten(e + 1)) ++e;
+  if (a < ten(e)) --e;
+  if (e < kMinFastE || e > kMaxFastE) return exact(out, v);
   const double scaled = a * kPow10[8 - e];  // in [1e8, 1e9): one rounding (10^(8-E) is exact)
-  const double whole = std::floor(scaled), frac = scaled - whole;
-  // A misjudged E (1/10^k is not exact) shows as scaled outside [1e8, 1e9).
-  if (std::fabs(frac - 0.5) <= 1e-6 || scaled < 1e8 || scaled >= 1e9) return exact(out, v);
-  std::uint64_t d = static_cast<std::uint64_t>(whole) + (frac > 0.5 ? 1 : 0);
+  if (scaled < 1e8 || scaled >= 1e9) return exact(out, v);  // a misjudged E
+  const std::uint32_t whole = static_cast<std::uint32_t>(scaled);  // floor: scaled is positive
+  const double frac = scaled - whole;
+  if (std::fabs(frac - 0.5) <= 1e-6) return exact(out, v);  // within 1e-6 of a midpoint
+  std::uint32_t d = whole + (frac > 0.5 ? 1 : 0);
   if (d == 1000000000u) {  // rounded up to the next power of ten
-    if (e == 8) return exact(out, v);  // 1e+09: style e
     d = 100000000u;
     ++e;
   }
-  char digits[kDigits];
-  for (int i = kDigits - 1; i >= 0; --i, d /= 10) digits[i] = static_cast<char>('0' + d % 10);
+  if (e > kMaxFastE) return exact(out, v);  // 1e+09: style e with a positive exponent
+  char b[16];
+  nine_digits(d, b);
   int n = kDigits;
-  while (n > 1 && digits[n - 1] == '0') --n;  // %g drops trailing zeros
+  while (n > 1 && b[n - 1] == '0') --n;  // %g drops trailing zeros
   if (v < 0) *out++ = '-';
-  if (e >= 0) {  // style f with 8 - E decimals
-    for (int i = 0; i <= e; ++i) *out++ = digits[i];
-    if (n > e + 1) {
-      *out++ = '.';
-      for (int i = e + 1; i < n; ++i) *out++ = digits[i];
-    }
-  } else {
-    *out++ = '0';
-    *out++ = '.';
-    for (int i = 0; i < -e - 1; ++i) *out++ = '0';
-    for (int i = 0; i < n; ++i) *out++ = digits[i];
+  if (e >= 0) {  // style f with 8 - E decimals: b[0..E], then '.' and the rest when there is one
+    std::memcpy(out, b, 9);
+    if (n <= e + 1) return out + e + 1;
+    out[e + 1] = '.';
+    std::memcpy(out + e + 2, b + e + 1, 8);
+    return out + n + 1;
   }
-  return out;
+  if (e >= -4) {  // style f: "0.", -E - 1 zeros, the n digits
+    std::memcpy(out, "0.000", 5);
+    std::memcpy(out + 1 - e, b, 9);
+    return out + 1 - e + n;
+  }
+  // style e (E in [-14, -5]): d[.ddd]e-XX
+  out[0] = b[0];
+  char* p = out + 1;
+  if (n > 1) {
+    *p = '.';
+    std::memcpy(p + 1, b + 1, 8);
+    p += n;
+  }
+  std::memcpy(p, "e-", 2);
+  std::memcpy(p + 2, kPairs + 2 * (-e), 2);
+  return p + 4;
 }
 
 }  // namespace teleop
