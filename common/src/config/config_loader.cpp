@@ -1,5 +1,6 @@
 #include "teleop/config/config_loader.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -74,11 +75,17 @@ ExperimentConfig load_experiment_config(const std::string& path, const std::vect
   if (!fs::is_regular_file(path, ec)) throw ConfigError(path, "", "not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, "", std::string("cannot open file (") + std::strerror(errno) + ")");
-  // Read one byte past the cap, so a larger file is refused without reading all of it.
-  std::string text(config_limits::kMaxConfigBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  // Read one byte past the cap, so a larger file is refused without reading all of it; in chunks,
+  // so the buffer grows with the file, not to the cap.
+  const std::size_t want = config_limits::kMaxConfigBytes + 1;
+  std::string text;
+  char chunk[1 << 14];
+  while (text.size() < want) {
+    in.read(chunk, static_cast<std::streamsize>(std::min(sizeof chunk, want - text.size())));
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (!in) break;
+  }
   if (in.bad()) throw ConfigError(path, "", "read error");
-  text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > config_limits::kMaxConfigBytes) {
     const auto size = fs::file_size(path, ec);
     throw ConfigError(path, "",
