@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The wall and CPU time of a whole teleop_sim process (startup, config, the loop, telemetry,
 # summary), medians of N runs, optionally against a baseline binary in the same invocation (runs interleaved),
-# and with --baseline a check that both write the same telemetry.csv and summary.json (wall_s and
-# realtime_factor left out).
+# and with --baseline a check that both write the same telemetry.csv, config.yaml and summary.json
+# (wall_s and realtime_factor left out).
 # Usage: bench/sim_wall.sh [--sim BIN] [--baseline BIN] [--runs N] [--duration S] [--config FILE]
 #                          [--set key=value]... [--check-only]
 #   defaults: --sim build/sim/teleop_sim, --runs 10, --duration 60, --config config/case1_sine.yaml
@@ -71,6 +71,7 @@ run() {
 # same DIR_A DIR_B: telemetry.csv byte for byte, summary.json without the timing fields.
 same() {
   cmp -s "$1/telemetry.csv" "$2/telemetry.csv" || { echo "telemetry.csv differs"; return 1; }
+  cmp -s "$1/config.yaml" "$2/config.yaml" || { echo "config.yaml differs"; return 1; }
   /usr/bin/python3 - "$1/summary.json" "$2/summary.json" <<'EOF' || return 1
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])

@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
   try {
     std::ofstream(fs::path(out_dir) / "config.yaml") << teleop::to_yaml(cfg);
     teleop::ClosedLoopSim sim(cfg);
+    // The rows are formatted and written by the writer's thread while the loop runs.
     teleop::TelemetryWriter telemetry((fs::path(out_dir) / "telemetry.csv").string(), teleop::TelemetrySide::kBoth,
-                                      sim.joints(), sim.params());
+                                      sim.joints(), sim.params(), teleop::TelemetryWriter::Formatting::kBackground);
     const auto t0 = std::chrono::steady_clock::now();
     // One progress line, updated in place on a terminal; on a pipe or file, a line every 10 %.
     const bool show_progress = !quiet && cfg.run.duration_s >= 5.0;
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
                    r.theta_ext_hat[1], r.theta_ext_hat[2], tty ? "   " : "\n");
     });
     if (show_progress && tty) std::fprintf(stderr, "\n");
+    telemetry.close();  // every row written (throws on a write error)
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json summary = sim.summary();
     summary["name"] = cfg.run.name;

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "row_blocks.hpp"
 #include "teleop/io/format_g9.hpp"
 #include "teleop/util/bounded_copy.hpp"
 
@@ -160,39 +161,87 @@ std::vector<double> TelemetryWriter::values(const TelemetryRecord& r, TelemetryS
   return v;
 }
 
-TelemetryWriter::TelemetryWriter(const std::string& path, TelemetrySide side, int n, int p) : side_(side), path_(path) {
+TelemetryWriter::TelemetryWriter(const std::string& path, TelemetrySide side, int n, int p, Formatting formatting)
+    : side_(side), path_(path) {
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot open telemetry file " + path + ": " + std::strerror(errno));
   std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
   const auto names = columns(side, n, p);
   for (std::size_t i = 0; i < names.size(); ++i) std::fprintf(f_, "%s%s", i ? "," : "", names[i].c_str());
   std::fputc('\n', f_);
-  row_.resize(names.size() * kMaxNumberChars + 1);
+  columns_ = names.size();
+  row_.resize(columns_);
+  if (formatting == Formatting::kBackground)
+    blocks_ = std::make_unique<report_detail::RowBlocks>(
+        columns_, [this](const double* values, std::size_t rows) { format_rows(values, rows); });
 }
 
 TelemetryWriter::~TelemetryWriter() {
-  if (f_) std::fclose(f_);
+  try {
+    close();
+  } catch (const std::exception&) {  // the owner that wants the error calls close() itself
+  }
+}
+
+void TelemetryWriter::close() {
+  if (!f_) return;
+  std::string error;
+  try {
+    if (blocks_) blocks_->finish();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  blocks_.reset();
+  const bool failed = std::ferror(f_) != 0;
+  const bool close_failed = std::fclose(f_) != 0;
+  f_ = nullptr;
+  if (error.empty() && (failed || close_failed))
+    error = "cannot write telemetry file " + path_ + ": " + std::strerror(errno);
+  if (!error.empty()) throw std::runtime_error(error);
 }
 
 void TelemetryWriter::write(const TelemetryRecord& r) { write(r, r); }
 
-void TelemetryWriter::write(const TelemetryRecord& master, const TelemetryRecord& slave) {
-  char* p = row_.data();
-  const char* const end = p + row_.size();
+void TelemetryWriter::gather(const TelemetryRecord& master, const TelemetryRecord& slave, double* row) const {
+  std::size_t i = 0;
   for_each_column(master, slave, side_, [&](const char*, int, double v) {
-    if (static_cast<std::size_t>(end - p) < kMaxNumberChars)  // a row with more columns than the header
+    if (i == columns_)  // a row with more columns than the header
       throw std::logic_error("telemetry row for " + path_ + " has more columns than its header");
-    if (std::isnan(v)) {
-      std::memcpy(p, "nan,", 4);
-      p += 4;
-    } else {
-      p = format_g9(p, v);  // printf's %.9g
-      *p++ = ',';
-    }
+    row[i++] = v;
   });
-  p[-1] = '\n';  // every row has the column t
-  std::fwrite(row_.data(), 1, static_cast<std::size_t>(p - row_.data()), f_);
+  if (i != columns_)
+    throw std::logic_error("telemetry row for " + path_ + " has " + std::to_string(i) + " columns, its header " +
+                           std::to_string(columns_));
+}
+
+void TelemetryWriter::write(const TelemetryRecord& master, const TelemetryRecord& slave) {
+  if (!f_) throw std::logic_error("telemetry file " + path_ + " written after close()");
+  if (blocks_) {
+    gather(master, slave, blocks_->next_row());
+  } else {
+    gather(master, slave, row_.data());
+    format_rows(row_.data(), 1);
+  }
   ++rows_;
+}
+
+void TelemetryWriter::format_rows(const double* values, std::size_t rows) {
+  text_.resize(rows * columns_ * kMaxNumberChars);
+  char* p = text_.data();
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < columns_; ++c) {
+      const double v = *values++;
+      if (std::isnan(v)) {
+        std::memcpy(p, "nan,", 4);
+        p += 4;
+      } else {
+        p = format_g9(p, v);  // printf's %.9g
+        *p++ = ',';
+      }
+    }
+    p[-1] = '\n';  // every row has the column t
+  }
+  std::fwrite(text_.data(), 1, static_cast<std::size_t>(p - text_.data()), f_);
 }
 
 }  // namespace teleop

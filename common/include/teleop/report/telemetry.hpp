@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -54,11 +55,20 @@ enum class TelemetrySide { kMaster, kSlave, kBoth };
 /// Copy the columns a writer of `side` emits (kBoth: the whole row).
 void take_columns(TelemetryRecord& dst, const TelemetryRecord& src, TelemetrySide side);
 
+namespace report_detail {
+class RowBlocks;
+}
+
 /// Streams decimated rows to a CSV file. The file is opened (and its header written) at construction.
 class TelemetryWriter {
  public:
+  /// kInline: write() formats the row and hands it to stdio. kBackground: write() copies the row's
+  /// values, and a thread of the writer formats and writes them (the simulator: its loop does not
+  /// wait for the text); the file's bytes are the same.
+  enum class Formatting { kInline, kBackground };
   /// n joints, P parameters: the columns name_1..name_n and theta_*_1..theta_*_P.
-  TelemetryWriter(const std::string& path, TelemetrySide side, int n, int p);
+  TelemetryWriter(const std::string& path, TelemetrySide side, int n, int p, Formatting formatting = Formatting::kInline);
+  /// close(), with a write error ignored (call close() to see it).
   ~TelemetryWriter();
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
@@ -67,6 +77,9 @@ class TelemetryWriter {
   /// One row with the master's columns (and t) from `master`, the slave's from `slave`: the
   /// simulator writes its two loop cores' rows by reference, without joining them.
   void write(const TelemetryRecord& master, const TelemetryRecord& slave);
+  /// Writes every row, closes the file; throws std::runtime_error naming the file if a write
+  /// failed (a full disk). No write() after it. Idempotent.
+  void close();
   /// Column names in order, for this side (header of the file).
   static std::vector<std::string> columns(TelemetrySide side, int n, int p);
   /// The row's values in the order of columns(side) (for reports such as the fault log).
@@ -74,9 +87,14 @@ class TelemetryWriter {
   std::uint64_t rows() const { return rows_; }
 
  private:
-  static constexpr std::size_t kMaxNumberChars = 32;  // "-1.23456789e-308," is 16
+  static constexpr std::size_t kMaxNumberChars = 32;  // "-1.23456789e-308," is 16; format_g9 needs 24
+  void gather(const TelemetryRecord& master, const TelemetryRecord& slave, double* row) const;
+  void format_rows(const double* values, std::size_t rows);  // text of the rows, to the file
   std::FILE* f_ = nullptr;
-  std::vector<char> row_;  // one formatted row, sized for the columns at construction
+  std::size_t columns_ = 0;
+  std::vector<char> text_;    // formatted rows
+  std::vector<double> row_;   // kInline: the row's values
+  std::unique_ptr<report_detail::RowBlocks> blocks_;  // kBackground
   TelemetrySide side_;
   std::uint64_t rows_ = 0;
   std::string path_;
