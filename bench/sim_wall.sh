@@ -58,14 +58,15 @@ trap 'rm -rf "${WORK}"' EXIT
 # run BIN OUT: one process; prints its wall and CPU (user + sys) time in microseconds (the
 # simulator's own exit status 3, a fault, is accepted: the figure is the process's time).
 run() {
-  local rc=0 times
-  times=$( { TIMEFORMAT='%3R %3U %3S'; time "$1" --config "${CONFIG}" --duration "${DURATION}" "${SETS[@]}" --quiet \
-             --out "$2" >/dev/null 2>"$2.err" || rc=$?; } 2>&1 )
+  local rc=0
+  rm -rf "$2"
+  { TIMEFORMAT='%3R %3U %3S'; time "$1" --config "${CONFIG}" --duration "${DURATION}" "${SETS[@]}" --quiet \
+      --out "$2" >/dev/null 2>"$2.err"; } 2>"$2.time" || rc=$?
   if [[ ${rc} -ne 0 && ${rc} -ne 3 ]]; then
     echo "sim_wall.sh: $1 failed (exit ${rc}): $(head -c 300 "$2.err")" >&2
     exit 2
   fi
-  echo "${times}" | awk '{printf "%d %d\n", $1 * 1e6, ($2 + $3) * 1e6}'
+  tail -n 1 "$2.time" | awk '{printf "%d %d\n", $1 * 1e6, ($2 + $3) * 1e6}'
 }
 
 # same DIR_A DIR_B: telemetry.csv byte for byte, summary.json without the timing fields.
