@@ -63,5 +63,8 @@ void check_rate_at_most(const ExperimentConfig& cfg, double max_rate_hz, const s
 /// (theta_hat0 / target.theta as null when not set); CSV data is not inlined, its absolute
 /// path is. parse_experiment_config(to_yaml(c), c.source_file) reproduces c.
 std::string to_yaml(const ExperimentConfig& cfg);
+/// to_yaml's text from yaml-cpp's emitter. to_yaml builds the same text directly when the config
+/// holds only plain names, numbers and printable ASCII strings, and calls this otherwise.
+std::string to_yaml_emitter(const ExperimentConfig& cfg);
 
 }  // namespace teleop

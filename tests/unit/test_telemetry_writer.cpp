@@ -1,0 +1,83 @@
+// TelemetryWriter (report/telemetry.hpp): the background formatting writes the same bytes as the
+// inline one, across many blocks and for any n, P; a failed write is reported by close().
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "teleop/report/telemetry.hpp"
+
+namespace {
+
+using teleop::TelemetryRecord;
+using teleop::TelemetrySide;
+using teleop::TelemetryWriter;
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Row k: every column a different value (some NaN, some tiny, some negative).
+TelemetryRecord row(int n, int p, int k) {
+  TelemetryRecord r(n, p);
+  r.t = 0.01 * k;
+  double x = 1.0 + k;
+  for (auto* v : {&r.q_d, &r.q_m, &r.e_pm, &r.tau_hum, &r.tau_m, &r.q_s, &r.q_m_rx, &r.e_ps, &r.tau_s, &r.tau_ext,
+                  &r.tau_ext_hat, &r.qdot_m, &r.qdot_s, &r.tau_fb})
+    for (int i = 0; i < n; ++i) (*v)[i] = (x *= -1.37) * 1e-7;
+  for (int i = 0; i < p; ++i) r.theta_m_hat[i] = r.theta_s_hat[i] = std::sin(k + i) * 1e3;
+  r.theta_ext_hat = {1.0 / (k + 1), 2.0, k % 7 == 0 ? TelemetryRecord::kNaN : -3.0};
+  r.delay_fwd_sample = 0.5 + 1e-9 * k;
+  r.E_m = -k * 1e-5;
+  return r;
+}
+
+void write_rows(const fs::path& path, TelemetryWriter::Formatting f, int n, int p, int rows) {
+  TelemetryWriter w(path.string(), TelemetrySide::kBoth, n, p, f);
+  for (int k = 0; k < rows; ++k) {
+    const TelemetryRecord r = row(n, p, k);
+    w.write(r);
+  }
+  EXPECT_EQ(w.rows(), static_cast<std::uint64_t>(rows));
+  w.close();
+}
+
+TEST(TelemetryWriter, BackgroundFormattingWritesTheInlineBytes) {
+  const fs::path dir = fs::temp_directory_path() / ("telemetry_writer_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const auto& [n, p, rows] : {std::tuple{2, 5, 3000}, std::tuple{7, 70, 1500}, std::tuple{1, 1, 1}, std::tuple{2, 5, 0}}) {
+    write_rows(dir / "inline.csv", TelemetryWriter::Formatting::kInline, n, p, rows);
+    write_rows(dir / "background.csv", TelemetryWriter::Formatting::kBackground, n, p, rows);
+    const std::string a = read(dir / "inline.csv"), b = read(dir / "background.csv");
+    EXPECT_EQ(a, b) << "n = " << n << ", P = " << p;
+    std::size_t lines = 0;
+    for (char c : a) lines += c == '\n';
+    EXPECT_EQ(lines, static_cast<std::size_t>(rows) + 1) << "n = " << n;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(TelemetryWriter, CloseReportsAFullDisk) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  for (auto f : {TelemetryWriter::Formatting::kInline, TelemetryWriter::Formatting::kBackground}) {
+    TelemetryWriter w("/dev/full", TelemetrySide::kBoth, 2, 5, f);
+    for (int k = 0; k < 2000; ++k) w.write(row(2, 5, k));
+    try {
+      w.close();
+      ADD_FAILURE() << "close() did not report the failed write";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(w.write(row(2, 5, 0)), std::logic_error);  // no row after close()
+  }
+}
+
+}  // namespace
