@@ -5,12 +5,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <yaml-cpp/yaml.h>
 
 #include "config_context.hpp"
 #include "config_external.hpp"
 #include "config_overrides.hpp"
+#include "config_plain_yaml.hpp"
 #include "config_prescan.hpp"
 #include "config_reader.hpp"
 #include "config_text.hpp"
@@ -37,23 +39,15 @@ ConfigError::ConfigError(std::string file, std::string key_path, std::string det
       detail_(std::move(detail)),
       line_(line) {}
 
-ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source_name,
-                                         const std::vector<std::string>& overrides, const ExtraCheck& extra_check) {
-  config_detail::ParseContext ctx(source_name);
-  config_detail::prescan_yaml_text(yaml_text, source_name, "", "", {});
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(source_name, "",
-                      "YAML syntax error at column " + std::to_string(e.mark.column + 1) + ": " + e.msg,
-                      e.mark.line + 1);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source_name, "", std::string("cannot parse YAML: ") + e.what());
-  }
-  config_detail::parse_overrides(overrides, ctx);
-  config_detail::apply_overrides(root, ctx);
+namespace {
 
+// The config from a parsed tree: overrides applied, read through the schema, external data
+// loaded, validated. plain_values: the overrides' values through parse_plain_yaml_value too.
+ExperimentConfig read_config(YAML::Node root, const std::string& source_name, const std::vector<std::string>& overrides,
+                             const ExtraCheck& extra_check, bool plain_values) {
+  config_detail::ParseContext ctx(source_name);
+  config_detail::parse_overrides(overrides, ctx, plain_values);
+  config_detail::apply_overrides(root, ctx);
   ExperimentConfig cfg;
   cfg.source_file = source_name;
   config_detail::read_experiment(root, ctx, cfg);
@@ -65,6 +59,32 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
     ctx.rethrow_located(e);
   }
   return cfg;
+}
+
+}  // namespace
+
+ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& source_name,
+                                         const std::vector<std::string>& overrides, const ExtraCheck& extra_check) {
+  config_detail::prescan_yaml_text(yaml_text, source_name, "", "", {});
+  // The configs' usual YAML without yaml-cpp's scanner; a config it refuses is read again below,
+  // through YAML::Load, whose nodes carry the line numbers the message names.
+  if (std::optional<YAML::Node> root = config_detail::parse_plain_yaml(yaml_text)) {
+    try {
+      return read_config(*root, source_name, overrides, extra_check, true);
+    } catch (const ConfigError&) {
+    }
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source_name, "",
+                      "YAML syntax error at column " + std::to_string(e.mark.column + 1) + ": " + e.msg,
+                      e.mark.line + 1);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name, "", std::string("cannot parse YAML: ") + e.what());
+  }
+  return read_config(root, source_name, overrides, extra_check, false);
 }
 
 ExperimentConfig load_experiment_config(const std::string& path, const std::vector<std::string>& overrides,

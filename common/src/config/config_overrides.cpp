@@ -1,7 +1,9 @@
 #include "config_overrides.hpp"
 
 #include <cctype>
+#include <optional>
 
+#include "config_plain_yaml.hpp"
 #include "config_prescan.hpp"
 
 namespace teleop::config_detail {
@@ -33,7 +35,7 @@ bool valid_segment(const std::string& s) {
 
 }  // namespace
 
-void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx) {
+void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx, bool plain_values) {
   for (const std::string& text : texts) {
     const auto eq = text.find('=');
     if (eq == std::string::npos)
@@ -48,8 +50,10 @@ void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx) {
     const std::string value_text = text.substr(eq + 1);
     prescan_yaml_text(value_text, ctx.source(), o.key_path, "override '" + text.substr(0, 60) + "': the value ",
                       {/*allow_empty=*/true});
+    std::optional<YAML::Node> plain;
+    if (plain_values) plain = parse_plain_yaml_value(value_text);
     try {
-      o.value = YAML::Load(value_text);
+      o.value = plain ? *plain : YAML::Load(value_text);
     } catch (const YAML::Exception& e) {
       throw ConfigError(ctx.source(), o.key_path,
                         "override '" + text + "': the value is not valid YAML (" + e.msg + ")");

@@ -10,7 +10,8 @@
 namespace teleop::config_detail {
 
 /// Parses each `key.path=value` (value as YAML) into ctx.overrides(). Throws ConfigError.
-void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx);
+/// plain_values: values in the subset of config_plain_yaml.hpp without YAML::Load.
+void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx, bool plain_values = false);
 
 /// Sets every override's value in `root` (a map, or null: then it becomes one), creating
 /// missing sections; later overrides win. Unknown keys are left for the strict reader to
