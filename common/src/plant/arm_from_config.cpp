@@ -1,5 +1,8 @@
 #include "teleop/plant/arm_from_config.hpp"
 
+#include <mutex>
+#include <optional>
+
 #include "teleop/model/urdf_chain.hpp"
 #include "teleop/util/array_eigen.hpp"
 
@@ -21,7 +24,14 @@ ArmModel arm_model(const ArmConfig& arm) {
     case ArmModelKind::kChain: return ArmModel::chain(load_arm_chain(arm));
     case ArmModelKind::kTwoLink: break;
   }
-  return ArmModel::two_link(arm.g, arm.coriolis);
+  // A process builds the model ~8 times (arms, sides, loop cores); the base parameters' numerical
+  // identification (~0.4 M instructions) runs once per (g, coriolis): the last model is kept
+  // (ArmModel is immutable, its copies share the base parameters).
+  static std::mutex mutex;
+  static std::optional<ArmModel> last;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (!last || last->g() != arm.g || last->coriolis_form() != arm.coriolis) last = ArmModel::two_link(arm.g, arm.coriolis);
+  return *last;
 }
 
 ParamVec arm_theta(const ArmConfig& arm) {
