@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The wall and CPU time of a whole teleop_sim process (startup, config, the loop, telemetry,
-# summary), medians of N runs, optionally against a baseline binary in the same invocation (runs interleaved),
-# and with --baseline a check that both write the same telemetry.csv, config.yaml and summary.json
+# summary): medians of N runs, the fixed cost (a 10 ms run) and the rest per step, optionally
+# against a baseline binary in the same invocation (runs interleaved), and with --baseline a check that both write the same telemetry.csv, config.yaml and summary.json
 # (wall_s and realtime_factor left out).
 # Usage: bench/sim_wall.sh [--sim BIN] [--baseline BIN] [--runs N] [--duration S] [--config FILE]
 #                          [--set key=value]... [--check-only]
@@ -57,16 +57,19 @@ trap 'rm -rf "${WORK}"' EXIT
 
 # run BIN OUT: one process; prints its wall and CPU (user + sys) time in microseconds (the
 # simulator's own exit status 3, a fault, is accepted: the figure is the process's time).
+# run BIN OUT [DURATION [--set k=v ...]]: DURATION defaults to --duration's.
 run() {
-  local rc=0
-  rm -rf "$2"
-  { TIMEFORMAT='%3R %3U %3S'; time "$1" --config "${CONFIG}" --duration "${DURATION}" "${SETS[@]}" --quiet \
-      --out "$2" >/dev/null 2>"$2.err"; } 2>"$2.time" || rc=$?
+  local rc=0 bin=$1 out=$2 duration=${3:-${DURATION}}
+  shift 2
+  [[ $# -gt 0 ]] && shift
+  rm -rf "${out}"
+  { TIMEFORMAT='%3R %3U %3S'; time "${bin}" --config "${CONFIG}" --duration "${duration}" "${SETS[@]}" "$@" --quiet \
+      --out "${out}" >/dev/null 2>"${out}.err"; } 2>"${out}.time" || rc=$?
   if [[ ${rc} -ne 0 && ${rc} -ne 3 ]]; then
-    echo "sim_wall.sh: $1 failed (exit ${rc}): $(head -c 300 "$2.err")" >&2
+    echo "sim_wall.sh: ${bin} failed (exit ${rc}): $(head -c 300 "${out}.err")" >&2
     exit 2
   fi
-  tail -n 1 "$2.time" | awk '{printf "%d %d\n", $1 * 1e6, ($2 + $3) * 1e6}'
+  tail -n 1 "${out}.time" | awk '{printf "%d %d\n", $1 * 1e6, ($2 + $3) * 1e6}'
 }
 
 # same DIR_A DIR_B: telemetry.csv byte for byte, summary.json without the timing fields.
@@ -98,17 +101,31 @@ if [[ -n "${BASE}" ]]; then
 fi
 [[ ${CHECK_ONLY} -eq 1 ]] && exit 0
 
+median_of() { sort -n | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
 median() { sort -n | awk '{v[NR] = $1} END {m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "median %.1f ms, min %.1f, max %.1f", m / 1000, v[1] / 1000, v[NR] / 1000}'; }
-report() {  # report NAME FILE: wall and CPU medians of the runs in FILE
-  echo "$1: wall $(cut -d' ' -f1 <"$2" | median); CPU $(cut -d' ' -f2 <"$2" | median) ($(wc -l <"$2") runs)"
+# report NAME TAG: wall and CPU medians of the runs, the fixed cost (a 10 ms run: startup, config,
+# setup, files, exit) and the rest per control step.
+report() {
+  local f="${WORK}/$2.us" fixed="${WORK}/$2.fixed.us" steps
+  steps=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["steps"])' "${WORK}/$2/summary.json")
+  echo "$1: wall $(cut -d' ' -f1 <"${f}" | median); CPU $(cut -d' ' -f2 <"${f}" | median) ($(wc -l <"${f}") runs)"
+  local w0 w1 c0 c1
+  w1=$(cut -d' ' -f1 <"${f}" | median_of); c1=$(cut -d' ' -f2 <"${f}" | median_of)
+  w0=$(cut -d' ' -f1 <"${fixed}" | median_of); c0=$(cut -d' ' -f2 <"${fixed}" | median_of)
+  awk -v w0="${w0}" -v w1="${w1}" -v c0="${c0}" -v c1="${c1}" -v n="${steps}" 'BEGIN {
+    printf "  fixed cost (a 10 ms run): wall %.1f ms, CPU %.1f ms; the rest per step (%d steps): wall %.3f us, CPU %.3f us\n",
+           w0 / 1000, c0 / 1000, n, (w1 - w0) / n, (c1 - c0) / n }'
 }
-: >"${WORK}/sim.us"
-: >"${WORK}/base.us"
+for tag in sim base; do : >"${WORK}/${tag}.us"; : >"${WORK}/${tag}.fixed.us"; done
 for ((i = 0; i < RUNS; ++i)); do
   run "${SIM}" "${WORK}/sim" >>"${WORK}/sim.us"
   [[ -n "${BASE}" ]] && run "${BASE}" "${WORK}/base" >>"${WORK}/base.us"
 done
+for ((i = 0; i < RUNS; ++i)); do
+  run "${SIM}" "${WORK}/sim_fixed" 0.01 --set run.window_s=0.01 >>"${WORK}/sim.fixed.us"
+  [[ -n "${BASE}" ]] && run "${BASE}" "${WORK}/base_fixed" 0.01 --set run.window_s=0.01 >>"${WORK}/base.fixed.us"
+done
 echo "load: $(uptime | sed 's/.*load average/load average/') ($(nproc) CPUs)"
-report "${SIM}" "${WORK}/sim.us"
-[[ -n "${BASE}" ]] && report "${BASE}" "${WORK}/base.us"
+report "${SIM}" sim
+if [[ -n "${BASE}" ]]; then report "${BASE}" base; fi
 exit 0
