@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The wall and CPU time of a whole teleop_sim process (startup, config, the loop, telemetry,
 # summary): medians of N runs, the fixed cost (a 10 ms run) and the rest per step, optionally
-# against a baseline binary in the same invocation (runs interleaved), and with --baseline a check that both write the same telemetry.csv, config.yaml and summary.json
-# (wall_s and realtime_factor left out).
+# against a baseline binary in the same invocation (runs interleaved), and with --baseline a
+# check that both write the same telemetry.csv, config.yaml and summary.json (wall_s, realtime_factor out).
 # Usage: bench/sim_wall.sh [--sim BIN] [--baseline BIN] [--runs N] [--duration S] [--config FILE]
 #                          [--set key=value]... [--check-only]
 #   defaults: --sim build/sim/teleop_sim, --runs 10, --duration 60, --config config/case1_sine.yaml
