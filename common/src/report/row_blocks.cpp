@@ -26,11 +26,12 @@ void RowBlocks::hand_over() {
   std::unique_lock<std::mutex> lock(m_);
   full_.emplace_back(std::move(cur_), cur_rows_);
   cv_.notify_all();
-  cv_.wait(lock, [&] { return !free_.empty() || blocks_ < kMaxBlocks || failed_; });
+  // The consumer returns every block, consumed or (after a failure) not: the wait ends.
+  cv_.wait(lock, [&] { return !free_.empty() || blocks_ < kMaxBlocks; });
   if (!free_.empty()) {
     cur_ = std::move(free_.back());
     free_.pop_back();
-  } else {  // a new block (or, after a failure, one the consumer will never see)
+  } else {
     ++blocks_;
     cur_.assign(rows_per_block_ * columns_, 0.0);
   }
