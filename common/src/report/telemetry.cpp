@@ -226,8 +226,13 @@ void TelemetryWriter::write(const TelemetryRecord& master, const TelemetryRecord
 }
 
 void TelemetryWriter::format_rows(const double* values, std::size_t rows) {
-  text_.resize(rows * columns_ * kMaxNumberChars);
-  char* p = text_.data();
+  const std::size_t need = rows * columns_ * kMaxNumberChars;
+  if (need > text_capacity_) {
+    text_.reset(new char[need]);
+    text_capacity_ = need;
+  }
+  char* const text = text_.get();
+  char* p = text;
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t c = 0; c < columns_; ++c) {
       const double v = *values++;
@@ -241,7 +246,7 @@ void TelemetryWriter::format_rows(const double* values, std::size_t rows) {
     }
     p[-1] = '\n';  // every row has the column t
   }
-  std::fwrite(text_.data(), 1, static_cast<std::size_t>(p - text_.data()), f_);
+  std::fwrite(text, 1, static_cast<std::size_t>(p - text), f_);
 }
 
 }  // namespace teleop

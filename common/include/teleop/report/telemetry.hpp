@@ -92,7 +92,8 @@ class TelemetryWriter {
   void format_rows(const double* values, std::size_t rows);  // text of the rows, to the file
   std::FILE* f_ = nullptr;
   std::size_t columns_ = 0;
-  std::vector<char> text_;    // formatted rows
+  std::unique_ptr<char[]> text_;  // formatted rows (not zero-filled: pages are touched as they are written)
+  std::size_t text_capacity_ = 0;
   std::vector<double> row_;   // kInline: the row's values
   std::unique_ptr<report_detail::RowBlocks> blocks_;  // kBackground
   TelemetrySide side_;
