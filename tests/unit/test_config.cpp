@@ -3,7 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +21,13 @@
 
 namespace teleop {
 namespace {
+
+/// This thread's CPU time in s (CLOCK_THREAD_CPUTIME_ID): what a computation costs, whatever the load.
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 namespace fs = std::filesystem;
 
@@ -471,9 +478,9 @@ TEST(ConfigText, SizeCapIsCheckedBeforeParsing) {
     const std::string line(1023, 'a');
     for (int i = 0; i < 50 * 1024; ++i) f << "k" << i << ": " << line << "\n";
   }
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_cpu_s();  // CPU time, not wall: other jobs on the machine do not count
   const std::string what = config_error_text([&] { load_experiment_config(path); });
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  EXPECT_LT(thread_cpu_s() - t0, 2.0);
   EXPECT_NE(what.find("is " + std::to_string(fs::file_size(path)) + " bytes"), std::string::npos) << what;
 }
 
@@ -507,9 +514,9 @@ double time_to_refuse_duplicate(std::size_t bytes) {
   int n = 0;
   while (text.size() < bytes) text += "  key" + std::to_string(n++) + ": 1\n";
   text += "  key7: 2\n";
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_cpu_s();
   const ConfigError e = expect_config_error([&] { parse_experiment_config(text, "keys.yaml"); });
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double s = thread_cpu_s() - t0;
   EXPECT_EQ(e.key_path(), "run.key7");
   EXPECT_EQ(e.line(), n + 2);
   EXPECT_NE(std::string(e.what()).find("duplicate key (first given on line 9)"), std::string::npos) << e.what();
@@ -518,7 +525,8 @@ double time_to_refuse_duplicate(std::size_t bytes) {
 
 TEST(ConfigText, ManyKeysLoadInLinearTime) {
   // The duplicate and unknown-key checks use hash sets: 4x the keys cost about 4x the time (a
-  // pairwise check, as before, costs 16x). Best of three against the machine's load.
+  // pairwise check, as before, costs 16x). This thread's CPU time, best of three, so that other jobs
+  // preempting it do not count.
   double quarter = 1e9, full = 1e9;
   for (int i = 0; i < 3; ++i) {
     quarter = std::min(quarter, time_to_refuse_duplicate(config_limits::kMaxConfigBytes / 4 - 64));
