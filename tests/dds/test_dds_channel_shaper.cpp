@@ -391,11 +391,13 @@ TEST_F(ChannelShaper, GilbertElliottLossAndOutageLoseTheSimulatorsSamples) {
 
 namespace {
 
-/// One direction of a relay check: a raw writer and a reader of the delayed copy of message M.
+/// One direction of a relay check: a raw writer and a reader of the delayed copy of message M. The
+/// writer may block up to 1 s on flow control: the check is of fields, not timing, and a 10 ms bound
+/// made a write time out (DDS_RETCODE_TIMEOUT) once in CI while the fuzz test loaded both cores.
 template <class M>
 struct Hop {
   Hop(tdds::Participant& pp, const std::string& raw, const std::string& delayed, const dds_topic_descriptor_t& desc)
-      : raw_t(pp, raw, desc), del_t(pp, delayed, desc), w(pp, raw_t, RawFeed::qos(DDS_MSECS(10))),
+      : raw_t(pp, raw, desc), del_t(pp, delayed, desc), w(pp, raw_t, RawFeed::qos(DDS_SECS(1))),
         r(pp, del_t, RawFeed::qos(DDS_MSECS(10)), [this](const M& m, const dds_sample_info_t&) {
           std::lock_guard<std::mutex> lk(mu);
           got.push_back(m);
