@@ -90,13 +90,18 @@ void SimulatedArm::advance2(double dt, const JVec& d0, const JVec& d_half, const
   using V = Vec<2>;
   const V tau(tau_(0), tau_(1));
   const bool two_link = kind_ == ArmModelKind::kTwoLink;
+  // The stages evaluate at q + c dt k, close to the step's q: their sin and cos follow from the
+  // step's by the angle sum (sincos_near.hpp), glibc's only at the step's q (and as the fallback).
+  const V q0(q_(0), q_(1));
+  const two_link::TrigAnchor anchor = two_link ? two_link::trig_anchor(q0) : two_link::TrigAnchor{};
   const auto f = [&](double t, const X& s) {
     const JVec& delta = t == t_ ? d0 : (t == t_ + dt ? d1 : d_half);
     const V q(s(0), s(1)), qdot(s(2), s(3));
     const V u = tau + interaction_->on_arm2(t, q, qdot) + V(delta(0), delta(1));  // (2.15, 2.16)
     V a;
     if (two_link) {
-      two_link::forward(q, qdot, u, theta_, model_.g(), /*with_gravity=*/true, a);  // (2.15, 2.16)
+      two_link::forward(two_link::trig_near(anchor, q), qdot, u, theta_, model_.g(), /*with_gravity=*/true,
+                        a);  // (2.15, 2.16)
     } else {
       const JVec& r = forward_dynamics(model_, data_, JVec(q), JVec(qdot), JVec(u), theta_);  // (6.8)
       a << r(0), r(1);

@@ -3,10 +3,35 @@
 // ArmModel functions (arm_model.cpp) and the fixed-size hot path (arm_eval.hpp) both call these,
 // so there is one 2-link code path with two instantiations. th: the 5 of (4.3); g: gravity.
 #include <cmath>
+#include <limits>
 
 #include "teleop/types.hpp"
+#include "teleop/util/sincos_near.hpp"
 
 namespace teleop::two_link {
+
+/// sin and cos of q1 and q2: all the trigonometry of the closed forms (cos(q1 + q2) by the angle sum).
+struct Trig {
+  SinCos q1, q2;
+};
+/// glibc's, at q.
+template <class Q>
+Trig trig_of(const Q& q) {
+  return Trig{sincos_of(q(0)), sincos_of(q(1))};
+}
+/// q with glibc's trigonometry: the anchor of trig_near.
+struct TrigAnchor {
+  SinCosAnchor q1, q2;
+};
+template <class Q>
+TrigAnchor trig_anchor(const Q& q) {
+  return TrigAnchor{sincos_anchor(q(0)), sincos_anchor(q(1))};
+}
+/// At q near the anchor (sincos_near.hpp): RK4's stages around the step's q.
+template <class Q>
+Trig trig_near(const TrigAnchor& a, const Q& q) {
+  return Trig{sincos_near(a.q1, q(0)), sincos_near(a.q2, q(1))};
+}
 
 /// M(q) (4.1).
 template <class Q, class Th, class M>
@@ -41,27 +66,31 @@ void gravity(const Q& q, const Th& th, double g, G& out) {
   out(1) = g * th(3) * c12;
 }
 
-/// qddot = M^-1 (tau - C qdot - G), fused: two sincos calls and an explicit 2x2 solve; without G
-/// for the target model (G_d = 0, digest 5), which needs no q1 trigonometry.
+/// qddot = M^-1 (tau - C qdot - G), fused, from the trigonometry t of q: an explicit 2x2 solve; without
+/// G for the target model (G_d = 0, digest 5), which needs no q1 trigonometry (t.q1 unused).
 template <class Q, class Th, class A>
-void forward(const Q& q, const Q& qdot, const Q& tau, const Th& th, double g, bool with_gravity, A& qddot) {
-  double s2, c2;
-  ::sincos(q(1), &s2, &c2);
+void forward(const Trig& t, const Q& qdot, const Q& tau, const Th& th, double g, bool with_gravity, A& qddot) {
+  const double s2 = t.q2.s, c2 = t.q2.c;
   const double m11 = th(0) + 2.0 * th(1) * c2, m12 = th(2) + th(1) * c2, m22 = th(2);  // M (4.1)
   // C qdot is the same for both Coriolis forms (digest C2): h [-(2 q1d + q2d) q2d, q1d^2].
   const double h = th(1) * s2;
   double b1 = tau(0) + h * (2.0 * qdot(0) + qdot(1)) * qdot(1);
   double b2 = tau(1) - h * qdot(0) * qdot(0);
   if (with_gravity) {
-    double s1, c1;
-    ::sincos(q(0), &s1, &c1);
-    const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
+    const double c1 = t.q1.c, c12 = c1 * c2 - t.q1.s * s2;  // cos(q1 + q2)
     b1 -= g * (th(3) * c12 + th(4) * c1);
     b2 -= g * th(3) * c12;
   }
   const double det = m11 * m22 - m12 * m12;
   qddot(0) = (m22 * b1 - m12 * b2) / det;
   qddot(1) = (m11 * b2 - m12 * b1) / det;
+}
+/// The same at q (glibc's sincos of q2, and of q1 with gravity).
+template <class Q, class Th, class A>
+void forward(const Q& q, const Q& qdot, const Q& tau, const Th& th, double g, bool with_gravity, A& qddot) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const Trig t{with_gravity ? sincos_of(q(0)) : SinCos{kNaN, kNaN}, sincos_of(q(1))};
+  forward(t, qdot, tau, th, g, with_gravity, qddot);
 }
 
 /// Y(q, qdot, v, a), 2 x 5, with Y theta = M a + C(q, qdot) v + G (arm_model.hpp's convention).

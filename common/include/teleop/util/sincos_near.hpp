@@ -1,0 +1,68 @@
+#pragma once
+// sin and cos of an angle x close to an angle x0 whose sin and cos are known (issue 9, the
+// simulator: RK4's stages evaluate at q + c h k, within c h |k| of the step's q). By the angle sum
+//   sin(x0 + d) = sin x0 + (cos x0 sin d - sin x0 (1 - cos d))
+//   cos(x0 + d) = cos x0 - (cos x0 (1 - cos d) + sin x0 sin d),      d = x - x0,
+// with sin d and 1 - cos d from their Taylor series. For |d| <= 2^-6 the series to d^7 (sin d) and
+// d^6 (1 - cos d) are exact to rounding: the first omitted terms are d^9/9! <= 2^-54/362880, 1e-20 of
+// |d|, and d^8/8! <= 2^-48/40320 < 1e-19 absolute. The correction (the bracket, at most
+// |d| (1 + |d|) in size) is rounded to a few units of its own size, so where |d| <= min(|sin x0|,
+// |cos x0|) / 16 it is below 1/15 of the known value and the result is within 2 ulp of glibc's.
+// Elsewhere (|d| above either bound, x near a zero of sin or cos, non-finite x) glibc's sincos is
+// called instead. The one bound, min(2^-6, min(|sin x0|, |cos x0|) / 16), is computed once per x0.
+// Tested against glibc in tests/unit/test_sincos_near.cpp.
+#include <algorithm>
+#include <cmath>
+
+namespace teleop {
+
+struct SinCos {
+  double s, c;  // sin x, cos x
+};
+
+/// glibc's sin and cos of x.
+inline SinCos sincos_of(double x) {
+  SinCos r;
+  ::sincos(x, &r.s, &r.c);
+  return r;
+}
+
+/// The bound on |x - x0| below which the series is used, far from the zeros of sin and cos.
+constexpr double kSinCosNearBound = 0.015625;  // 2^-6
+
+/// An angle x0 with glibc's sin and cos, and the bound on |x - x0| for the series (above).
+struct SinCosAnchor {
+  double x0;
+  SinCos at;
+  double bound;  // min(2^-6, min(|sin x0|, |cos x0|) / 16); NaN x0: NaN (never met)
+};
+
+inline SinCosAnchor sincos_anchor(double x0) {
+  const SinCos at = sincos_of(x0);
+  return SinCosAnchor{x0, at, std::min(kSinCosNearBound, std::min(std::fabs(at.s), std::fabs(at.c)) * 0.0625)};
+}
+
+/// The series step of sincos_near: out = sin x, cos x from the anchor if |x - x0| is within its bound
+/// (or x = x0); false, out untouched, otherwise.
+inline bool sincos_series(const SinCosAnchor& a, double x, SinCos& out) {
+  const double d = x - a.x0;
+  if (d == 0.0) {  // x = x0 (RK4's first stage)
+    out = a.at;
+    return true;
+  }
+  if (!(std::fabs(d) <= a.bound)) return false;  // far, near a zero, or NaN
+  const double d2 = d * d;
+  const double sin_d = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0)));  // to d^7
+  const double vers_d = d2 * (0.5 + d2 * (-1.0 / 24.0 + d2 * (1.0 / 720.0)));               // 1 - cos d, to d^6
+  out = SinCos{a.at.s + (a.at.c * sin_d - a.at.s * vers_d), a.at.c - (a.at.c * vers_d + a.at.s * sin_d)};
+  return true;
+}
+
+/// sin x and cos x from the anchor by the angle sum; glibc's where the series is not exact to rounding.
+inline SinCos sincos_near(const SinCosAnchor& a, double x) {
+  SinCos r;
+  if (!sincos_series(a, x, r)) r = sincos_of(x);
+  return r;
+}
+
+}  // namespace teleop

@@ -1,0 +1,104 @@
+// sincos_near (util/sincos_near.hpp) against glibc: the angle-sum series agrees with glibc's sin and
+// cos to <= 1 ulp (2 asserted) wherever it is used (|x - x0| <= min(2^-6, min(|sin x0|, |cos x0|) / 16), 2 million random pairs over |x| <= 64 and
+// 1 million near the zeros of sin and cos), and glibc's result is returned exactly elsewhere.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include "teleop/util/sincos_near.hpp"
+
+namespace {
+using teleop::SinCos;
+
+// |a - b| in units in the last place of b.
+double ulps(double a, double b) {
+  const double ulp = std::nextafter(std::fabs(b), std::numeric_limits<double>::infinity()) - std::fabs(b);
+  return std::fabs(a - b) / ulp;
+}
+
+struct Tally {
+  double max_ulp = 0.0;
+  long series = 0, total = 0;
+  void check(double x0, double x) {
+    const teleop::SinCosAnchor a = teleop::sincos_anchor(x0);
+    const SinCos ref = teleop::sincos_of(x);
+    SinCos r{};
+    ++total;
+    if (teleop::sincos_series(a, x, r)) {
+      ++series;
+      max_ulp = std::max({max_ulp, ulps(r.s, ref.s), ulps(r.c, ref.c)});
+    }
+    const SinCos n = teleop::sincos_near(a, x);
+    if (!teleop::sincos_series(a, x, r)) {  // the fallback is glibc's, bit for bit
+      EXPECT_EQ(n.s, ref.s);
+      EXPECT_EQ(n.c, ref.c);
+    }
+  }
+};
+
+// Offsets as RK4 makes them: x = x0 + c h k rounded, |c h k| log-uniform in [2^-40, 2^-6], either sign.
+double offset(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> e(-40.0, -6.0);
+  const double d = std::exp2(e(rng));
+  return (rng() & 1) ? d : -d;
+}
+}  // namespace
+
+TEST(SinCosNear, SeriesWithinTwoUlpOfGlibc) {
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> x0s(-64.0, 64.0);
+  Tally t;
+  for (int i = 0; i < 2000000; ++i) {
+    const double x0 = x0s(rng);
+    t.check(x0, x0 + offset(rng));
+  }
+  std::printf("uniform x0: max %.3f ulp, series on %ld of %ld\n", t.max_ulp, t.series, t.total);
+  EXPECT_LE(t.max_ulp, 2.0);
+  EXPECT_GT(t.series, t.total * 98 / 100);  // the fallback is rare away from the zeros
+}
+
+TEST(SinCosNear, NearTheZerosOfSinAndCos) {
+  // x0 within 2^-4 of k pi / 2, |k| <= 40, and the small angles the two-link plants run at (|q| ~ 0.01).
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> k(-40, 40);
+  std::uniform_real_distribution<double> near(-0.0625, 0.0625);
+  Tally t;
+  for (int i = 0; i < 1000000; ++i) {
+    const double x0 = k(rng) * (M_PI / 2) + near(rng);
+    t.check(x0, x0 + offset(rng));
+  }
+  std::printf("near zeros: max %.3f ulp, series on %ld of %ld\n", t.max_ulp, t.series, t.total);
+  EXPECT_LE(t.max_ulp, 2.0);
+  EXPECT_GT(t.series, 0);
+  EXPECT_LT(t.series, t.total);  // the cancellation guard was taken too
+}
+
+TEST(SinCosNear, GlibcAboveTheBoundAndForNonFinite) {
+  const double x0 = 0.7;  // min(|sin|, |cos|) / 16 > 2^-6: the bound is 2^-6
+  const teleop::SinCosAnchor a = teleop::sincos_anchor(x0);
+  EXPECT_EQ(a.bound, teleop::kSinCosNearBound);
+  SinCos r{};
+  const double up = x0 + 0.015625;  // exactly representable: x - x0 = 2^-6
+  EXPECT_TRUE(teleop::sincos_series(a, up, r));
+  EXPECT_FALSE(teleop::sincos_series(a, std::nextafter(up, 1.0), r));
+  for (double x : {x0 + 0.02, x0 - 1.0, 100.0}) {
+    const SinCos n = teleop::sincos_near(a, x), ref = teleop::sincos_of(x);
+    EXPECT_EQ(n.s, ref.s);
+    EXPECT_EQ(n.c, ref.c);
+  }
+  // Near a zero of sin: the bound shrinks to |sin x0| / 16.
+  const teleop::SinCosAnchor z = teleop::sincos_anchor(1e-3);
+  EXPECT_EQ(z.bound, std::sin(1e-3) / 16);
+  EXPECT_FALSE(teleop::sincos_series(z, 1e-3 + 1e-4, r));
+  EXPECT_TRUE(teleop::sincos_series(z, 1e-3 + 5e-5, r));
+  const SinCos nan = teleop::sincos_near(a, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(std::isnan(nan.s) && std::isnan(nan.c));
+  const SinCos inf = teleop::sincos_near(a, std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(inf.s) && std::isnan(inf.c));
+  const SinCos same = teleop::sincos_near(teleop::sincos_anchor(0.0), 0.0);  // d = 0: the anchor's values
+  EXPECT_EQ(same.s, 0.0);
+  EXPECT_EQ(same.c, 1.0);
+}
