@@ -31,16 +31,23 @@ class TargetImpedanceT {
     return arm_.forward_dynamics(s.q_d, s.qdot_d, tau_hum - env_torque(s, theta_ext), theta_, /*with_gravity=*/false);
   }
 
+  /// The same at a state near the last acceleration() call's (RK4's stages; ArmEval::forward_dynamics_near).
+  JVec acceleration_near(const State& s, const JVec& tau_hum, const EnvVec& theta_ext) const {
+    return arm_.forward_dynamics_near(s.q_d, s.qdot_d, tau_hum - env_torque(s, theta_ext), theta_,
+                                      /*with_gravity=*/false);
+  }
+
   /// Advance the target by dt with tau_hum and theta_ext held (RK4).
   void advance(double dt, const JVec& tau_hum, const EnvVec& theta_ext) {
     advance(dt, tau_hum, theta_ext, acceleration(state_, tau_hum, theta_ext));
   }
-  /// The same, with qddot_now = acceleration(state(), tau_hum, theta_ext) already evaluated (RK4's k1).
+  /// The same, with qddot_now = acceleration(state(), tau_hum, theta_ext) already evaluated (RK4's k1),
+  /// the last acceleration() call: the stages' trigonometry follows from that call's (sincos_near.hpp).
   void advance(double dt, const JVec& tau_hum, const EnvVec& theta_ext, const JVec& qddot_now) {
     const int n = static_cast<int>(state_.q_d.size());
     const auto f = [&](double, const X& x) {
       const State s{head(x, n), tail(x, n)};
-      return join(s.qdot_d, acceleration(s, tau_hum, theta_ext));
+      return join(s.qdot_d, acceleration_near(s, tau_hum, theta_ext));
     };
     const X x = rk4_step_from(f, 0.0, join(state_.q_d, state_.qdot_d), dt, join(state_.qdot_d, qddot_now));
     state_.q_d = head(x, n);

@@ -3,6 +3,7 @@
 // hot path's view of arm_model.hpp. N = kDynamicJoints: any ArmModel through its free functions
 // and ArmData. N = 2: the two-link arm (4.1, 4.3) on fixed-size types through the same closed
 // forms (two_link_terms.hpp). Results stay valid until the next call of the same function.
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -69,7 +70,21 @@ class ArmEval {
                                bool with_gravity = true) {
     if constexpr (N == kDynamicJoints) return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
     else {
-      two_link::forward(q, qdot, tau, th, model_.g(), with_gravity, data_.qddot);
+      data_.anchor = two_link::TrigAnchor{with_gravity ? sincos_anchor(q(0)) : kNoAnchor, sincos_anchor(q(1))};
+      two_link::forward(two_link::Trig{data_.anchor.q1.at, data_.anchor.q2.at}, qdot, tau, th, model_.g(), with_gravity,
+                        data_.qddot);
+      return data_.qddot;
+    }
+  }
+  /// The same at a q near the last forward_dynamics call's (RK4's stages): N = 2 takes the
+  /// trigonometry from that call's by the angle sum (sincos_near.hpp); N = kDynamicJoints as forward_dynamics.
+  const JVec& forward_dynamics_near(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& th,
+                                    bool with_gravity = true) {
+    if constexpr (N == kDynamicJoints) return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
+    else {
+      const two_link::Trig t{with_gravity ? sincos_near(data_.anchor.q1, q(0)) : SinCos{},
+                             sincos_near(data_.anchor.q2, q(1))};
+      two_link::forward(t, qdot, tau, th, model_.g(), with_gravity, data_.qddot);
       return data_.qddot;
     }
   }
@@ -83,11 +98,15 @@ class ArmEval {
   }
 
  private:
+  // No anchor: NaN, so sincos_near falls back to glibc.
+  static constexpr SinCosAnchor kNoAnchor{std::numeric_limits<double>::quiet_NaN(), SinCos{0.0, 0.0},
+                                          std::numeric_limits<double>::quiet_NaN()};
   struct FixedData {  // N = 2: the results, fixed size
     explicit FixedData(const ArmModel&) {}
     JMat M, C;
     JVec G, damping, qddot;
     YMat Y;
+    two_link::TrigAnchor anchor{kNoAnchor, kNoAnchor};  // the last forward_dynamics call's q
   };
   ArmModel model_;
   std::conditional_t<N == kDynamicJoints, ArmData, FixedData> data_;
