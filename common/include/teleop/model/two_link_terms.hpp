@@ -96,9 +96,9 @@ void forward(const Q& q, const Q& qdot, const Q& tau, const Th& th, double g, bo
 /// Y(q, qdot, v, a), 2 x 5, with Y theta = M a + C(q, qdot) v + G (arm_model.hpp's convention).
 template <class Q, class Y>
 void regressor(const Q& q, const Q& qdot, const Q& v, const Q& a, double g, CoriolisForm form, Y& out) {
-  double s2, c2;
-  ::sincos(q(1), &s2, &c2);
-  const double c1 = std::cos(q(0)), c12 = std::cos(q(0) + q(1));
+  const Trig t = trig_of(q);  // one sincos per angle
+  const double s2 = t.q2.s, c2 = t.q2.c, c1 = t.q1.c;
+  const double c12 = c1 * c2 - t.q1.s * s2;  // cos(q1 + q2) by the angle sum
   // Column 2 is the only one that depends on the Coriolis form.
   const double y12 = (form == CoriolisForm::kChristoffel)
                          ? (2.0 * a(0) + a(1)) * c2 - s2 * (qdot(1) * v(0) + (qdot(0) + qdot(1)) * v(1))
