@@ -1,6 +1,8 @@
 // sincos_near (util/sincos_near.hpp) against glibc: the angle-sum series agrees with glibc's sin and
-// cos to <= 1 ulp (2 asserted) wherever it is used (|x - x0| <= min(2^-6, min(|sin x0|, |cos x0|) / 16), 2 million random pairs over |x| <= 64 and
-// 1 million near the zeros of sin and cos), and glibc's result is returned exactly elsewhere.
+// cos to <= 2 ulp wherever it is used (|x - x0| <= min(2^-6, min(|sin x0|, |cos x0|) / 16); 2 million
+// random pairs, half over |x0| <= 64 and half over |x0| <= pi/4, and 1 million near the zeros of sin
+// and cos), and sincos_of's result exactly elsewhere. The anchors' sin and cos are sincos_of's:
+// sincos_small.hpp's polynomials for |x0| <= pi/4, glibc's beyond.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,7 +26,8 @@ struct Tally {
   long series = 0, total = 0;
   void check(double x0, double x) {
     const teleop::SinCosAnchor a = teleop::sincos_anchor(x0);
-    const SinCos ref = teleop::sincos_of(x);
+    SinCos ref;
+    ::sincos(x, &ref.s, &ref.c);  // glibc
     SinCos r{};
     ++total;
     if (teleop::sincos_series(a, x, r)) {
@@ -32,9 +35,10 @@ struct Tally {
       max_ulp = std::max({max_ulp, ulps(r.s, ref.s), ulps(r.c, ref.c)});
     }
     const SinCos n = teleop::sincos_near(a, x);
-    if (!teleop::sincos_series(a, x, r)) {  // the fallback is glibc's, bit for bit
-      EXPECT_EQ(n.s, ref.s);
-      EXPECT_EQ(n.c, ref.c);
+    if (!teleop::sincos_series(a, x, r)) {  // the fallback is sincos_of's, bit for bit
+      const SinCos f = teleop::sincos_of(x);
+      EXPECT_EQ(n.s, f.s);
+      EXPECT_EQ(n.c, f.c);
     }
   }
 };
@@ -49,13 +53,13 @@ double offset(std::mt19937_64& rng) {
 
 TEST(SinCosNear, SeriesWithinTwoUlpOfGlibc) {
   std::mt19937_64 rng(20261215);
-  std::uniform_real_distribution<double> x0s(-64.0, 64.0);
+  std::uniform_real_distribution<double> x0s(-64.0, 64.0), small(-M_PI / 4, M_PI / 4);
   Tally t;
   for (int i = 0; i < 2000000; ++i) {
-    const double x0 = x0s(rng);
+    const double x0 = (i & 1) ? x0s(rng) : small(rng);
     t.check(x0, x0 + offset(rng));
   }
-  std::printf("uniform x0: max %.3f ulp, series on %ld of %ld\n", t.max_ulp, t.series, t.total);
+  std::printf("uniform x0 (|x0| <= 64, <= pi/4): max %.3f ulp, series on %ld of %ld\n", t.max_ulp, t.series, t.total);
   EXPECT_LE(t.max_ulp, 2.0);
   EXPECT_GT(t.series, t.total * 98 / 100);  // the fallback is rare away from the zeros
 }

@@ -8,11 +8,14 @@
 // |d|, and d^8/8! <= 2^-48/40320 < 1e-19 absolute. The correction (the bracket, at most
 // |d| (1 + |d|) in size) is rounded to a few units of its own size, so where |d| <= min(|sin x0|,
 // |cos x0|) / 16 it is below 1/15 of the known value and the result is within 2 ulp of glibc's.
-// Elsewhere (|d| above either bound, x near a zero of sin or cos, non-finite x) glibc's sincos is
-// called instead. The one bound, min(2^-6, min(|sin x0|, |cos x0|) / 16), is computed once per x0.
+// Elsewhere (|d| above either bound, x near a zero of sin or cos, non-finite x) sincos_of is called
+// instead. The one bound, min(2^-6, min(|sin x0|, |cos x0|) / 16), is computed once per x0.
+// sincos_of: sincos_small.hpp's polynomials for |x| <= pi/4 (< 1 ulp from glibc), glibc's beyond.
 // Tested against glibc in tests/unit/test_sincos_near.cpp.
 #include <algorithm>
 #include <cmath>
+
+#include "teleop/util/sincos_small.hpp"
 
 namespace teleop {
 
@@ -20,10 +23,10 @@ struct SinCos {
   double s, c;  // sin x, cos x
 };
 
-/// glibc's sin and cos of x.
+/// sin x and cos x: sincos_small.hpp's polynomials for |x| <= pi/4, glibc's sincos otherwise.
 inline SinCos sincos_of(double x) {
   SinCos r;
-  ::sincos(x, &r.s, &r.c);
+  sincos_small(x, &r.s, &r.c);
   return r;
 }
 
