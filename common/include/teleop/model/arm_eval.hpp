@@ -65,28 +65,31 @@ class ArmEval {
       return data_.damping;
     }
   }
-  /// M^-1 (tau - C qdot - D qdot - G), without G for the target model.
+  /// M^-1 (tau - C qdot - D qdot - G), without G for the target model. The two-link arm (either N)
+  /// keeps q and its trigonometry as the anchor of forward_dynamics_near.
   const JVec& forward_dynamics(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& th,
                                bool with_gravity = true) {
-    if constexpr (N == kDynamicJoints) return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
-    else {
-      data_.anchor = two_link::TrigAnchor{with_gravity ? sincos_anchor(q(0)) : kNoAnchor, sincos_anchor(q(1))};
-      two_link::forward(two_link::Trig{data_.anchor.q1.at, data_.anchor.q2.at}, qdot, tau, th, model_.g(), with_gravity,
-                        data_.qddot);
-      return data_.qddot;
+    if constexpr (N == kDynamicJoints) {
+      if (model_.kind() != ArmModelKind::kTwoLink)
+        return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
     }
+    anchor_ = two_link::TrigAnchor{with_gravity ? sincos_anchor(q(0)) : kNoAnchor, sincos_anchor(q(1))};
+    two_link::forward(two_link::Trig{anchor_.q1.at, anchor_.q2.at}, qdot, tau, th, model_.g(), with_gravity,
+                      data_.qddot);
+    return data_.qddot;
   }
-  /// The same at a q near the last forward_dynamics call's (RK4's stages): N = 2 takes the
-  /// trigonometry from that call's by the angle sum (sincos_near.hpp); N = kDynamicJoints as forward_dynamics.
+  /// The same at a q near the last forward_dynamics call's (RK4's stages): the two-link arm takes the
+  /// trigonometry from that call's by the angle sum (sincos_near.hpp; either N, so both instantiations
+  /// agree bit for bit); the other models as forward_dynamics.
   const JVec& forward_dynamics_near(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& th,
                                     bool with_gravity = true) {
-    if constexpr (N == kDynamicJoints) return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
-    else {
-      const two_link::Trig t{with_gravity ? sincos_near(data_.anchor.q1, q(0)) : SinCos{},
-                             sincos_near(data_.anchor.q2, q(1))};
-      two_link::forward(t, qdot, tau, th, model_.g(), with_gravity, data_.qddot);
-      return data_.qddot;
+    if constexpr (N == kDynamicJoints) {
+      if (model_.kind() != ArmModelKind::kTwoLink)
+        return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
     }
+    const two_link::Trig t{with_gravity ? sincos_near(anchor_.q1, q(0)) : SinCos{}, sincos_near(anchor_.q2, q(1))};
+    two_link::forward(t, qdot, tau, th, model_.g(), with_gravity, data_.qddot);
+    return data_.qddot;
   }
   /// Y_b(q, qdot, v, a) (the two-link arm's base set is its whole theta: Y_b = Y).
   const YMat& base_regressor(const JVec& q, const JVec& qdot, const JVec& v, const JVec& a) {
@@ -106,10 +109,10 @@ class ArmEval {
     JMat M, C;
     JVec G, damping, qddot;
     YMat Y;
-    two_link::TrigAnchor anchor{kNoAnchor, kNoAnchor};  // the last forward_dynamics call's q
   };
   ArmModel model_;
   std::conditional_t<N == kDynamicJoints, ArmData, FixedData> data_;
+  two_link::TrigAnchor anchor_{kNoAnchor, kNoAnchor};  // the two-link arm: the last forward_dynamics call's q
 };
 
 }  // namespace teleop
