@@ -106,3 +106,20 @@ TEST(SinCosNear, GlibcAboveTheBoundAndForNonFinite) {
   EXPECT_EQ(same.s, 0.0);
   EXPECT_EQ(same.c, 1.0);
 }
+
+TEST(SinCosNear, SineNearAlongAPhaseRamp) {
+  // sin(w t + phi) at the RK4 time points of 60 s at 1 kHz (t, t + dt/2, t + dt), the inputs' use:
+  // every value within 2 ulp of glibc's (one angle-sum step from an anchor, nothing accumulates).
+  for (const double w : {0.1 * M_PI, 0.2 * M_PI, 4.0 * M_PI / 3.0, 100.0}) {
+    teleop::SineNear sine;
+    double worst = 0.0;
+    for (int k = 0; k < 60000; ++k) {
+      for (const double t : {k * 1e-3, k * 1e-3 + 5e-4, (k + 1) * 1e-3}) {
+        const double x = w * t + 0.3;
+        worst = std::max(worst, ulps(sine(x), std::sin(x)));
+      }
+    }
+    std::printf("SineNear, w = %g rad/s: max %.3f ulp over 60 s\n", w, worst);
+    EXPECT_LE(worst, 2.0) << w;
+  }
+}

@@ -6,7 +6,9 @@
 
 namespace teleop {
 
-HumanOperator::HumanOperator(const HumanInputConfig& cfg) : cfg_(cfg) {
+HumanOperator::HumanOperator(const HumanInputConfig& cfg) : cfg_(cfg), sine_(cfg.amplitude.size()) {
+  constexpr double kTwoPi = 6.283185307179586;
+  for (double T : cfg_.period_s) w_.push_back(kTwoPi / T);
   if (cfg_.kind == HumanInputConfig::Kind::kCsv) {
     if (cfg_.csv_t.empty() || cfg_.csv_t.size() != cfg_.csv_tau.size())
       throw std::invalid_argument("HumanOperator: csv input has no samples (human.csv_path)");
@@ -16,14 +18,13 @@ HumanOperator::HumanOperator(const HumanInputConfig& cfg) : cfg_(cfg) {
 JointVec HumanOperator::torque(double t) const {
   const int n = static_cast<int>(cfg_.amplitude.size());
   JointVec tau(n);
-  constexpr double kTwoPi = 6.283185307179586;
   for (int j = 0; j < n; ++j) {
-    const double a = cfg_.amplitude[j], w = kTwoPi / cfg_.period_s[j];
+    const double a = cfg_.amplitude[j];
     double v = 0.0;
     switch (cfg_.kind) {
-      case HumanInputConfig::Kind::kSine: v = a * std::sin(w * t); break;
+      case HumanInputConfig::Kind::kSine: v = a * sine_[j](w_[j] * t); break;
       case HumanInputConfig::Kind::kSquare: {
-        const double s = std::sin(w * t);
+        const double s = sine_[j](w_[j] * t);
         v = a * ((s > 0.0) - (s < 0.0));
         break;
       }

@@ -14,6 +14,7 @@
 // Tested against glibc in tests/unit/test_sincos_near.cpp.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "teleop/util/sincos_small.hpp"
 
@@ -67,5 +68,23 @@ inline SinCos sincos_near(const SinCosAnchor& a, double x) {
   if (!sincos_series(a, x, r)) r = sincos_of(x);
   return r;
 }
+
+/// sin x along a slowly moving angle (the phase w t + phi of a sine input at the RK4 time points of
+/// consecutive steps): the series from the last anchor while x is within its bound, else a new
+/// anchor (sincos_of). Each value is one angle-sum step from a sincos_of value, never from another
+/// series value, so errors do not accumulate: every result is within 2 ulp of glibc's sin x.
+class SineNear {
+ public:
+  double operator()(double x) {
+    SinCos r;
+    if (sincos_series(anchor_, x, r)) return r.s;
+    anchor_ = sincos_anchor(x);
+    return anchor_.at.s;
+  }
+
+ private:
+  SinCosAnchor anchor_{std::numeric_limits<double>::quiet_NaN(), SinCos{0.0, 0.0},
+                       std::numeric_limits<double>::quiet_NaN()};
+};
 
 }  // namespace teleop
