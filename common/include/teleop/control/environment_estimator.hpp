@@ -51,10 +51,10 @@ class EnvironmentEstimator {
       if (!in_contact(j)) continue;
       const EnvVec Y = regressor(q(j), qdot(j));
       const EnvVec GY = Gamma_ * Y;
-      const double norm = 1.0 + alpha_ * Y.dot(GY);
-      const double eps = Y.dot(theta_hat_) - tau_ext(j);  // (3.42)
-      s += sign_ * Y * eps / norm;                          // (3.44), sign per digest C4
-      info += GY * GY.transpose() / norm;                   // Gamma Y Y^T Gamma / (1 + alpha Y^T Gamma Y)
+      const double inv_norm = 1.0 / (1.0 + alpha_ * Y.dot(GY));  // one division per joint
+      const double eps = Y.dot(theta_hat_) - tau_ext(j);          // (3.42)
+      s += (sign_ * eps * inv_norm) * Y;                            // (3.44), sign per digest C4
+      info.noalias() += (inv_norm * GY) * GY.transpose();          // Gamma Y Y^T Gamma / (1 + alpha Y^T Gamma Y)
     }
     // (3.38, 3.39): theta_hat_dot = Proj(Gamma s), then the discrete-time guard.
     theta_hat_ += dt * project_box<kEnvParams>(theta_hat_, Gamma_ * s, Gamma_, box_);

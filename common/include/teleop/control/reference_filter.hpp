@@ -29,7 +29,7 @@ class ReferenceFilterT {
   /// Filtered position y, velocity v and acceleration a for the current input u (before advance).
   const JVec& y() const { return y_; }
   const JVec& v() const { return v_; }
-  JVec a(const JVec& u) const { return (u - y_ - 2.0 * Z_ * v_) / (Z_ * Z_); }
+  JVec a(const JVec& u) const { return (u - y_ - 2.0 * Z_ * v_) * inv_Z2_; }
 
   /// Advance one step with u held: x+ = x_ss + Phi (x - x_ss), x_ss = [u, 0].
   void advance(const JVec& u) {
@@ -41,7 +41,7 @@ class ReferenceFilterT {
   }
 
  private:
-  double Z_;
+  double Z_, inv_Z2_ = 1.0 / (Z_ * Z_);  // 1 / Z_r^2
   Mat<2, 2> phi_;
   JVec y_, v_;
 };

@@ -81,9 +81,9 @@ void forward(const Trig& t, const Q& qdot, const Q& tau, const Th& th, double g,
     b1 -= g * (th(3) * c12 + th(4) * c1);
     b2 -= g * th(3) * c12;
   }
-  const double det = m11 * m22 - m12 * m12;
-  qddot(0) = (m22 * b1 - m12 * b2) / det;
-  qddot(1) = (m11 * b2 - m12 * b1) / det;
+  const double inv_det = 1.0 / (m11 * m22 - m12 * m12);  // one division for both rows
+  qddot(0) = (m22 * b1 - m12 * b2) * inv_det;
+  qddot(1) = (m11 * b2 - m12 * b1) * inv_det;
 }
 /// The same at q (glibc's sincos of q2, and of q1 with gravity).
 template <class Q, class Th, class A>
