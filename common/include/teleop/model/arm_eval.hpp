@@ -69,27 +69,14 @@ class ArmEval {
   /// keeps q and its trigonometry as the anchor of forward_dynamics_near.
   const JVec& forward_dynamics(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& th,
                                bool with_gravity = true) {
-    if constexpr (N == kDynamicJoints) {
-      if (model_.kind() != ArmModelKind::kTwoLink)
-        return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
-    }
-    anchor_ = two_link::TrigAnchor{with_gravity ? sincos_anchor(q(0)) : kNoAnchor, sincos_anchor(q(1))};
-    two_link::forward(two_link::Trig{anchor_.q1.at, anchor_.q2.at}, qdot, tau, th, model_.g(), with_gravity,
-                      data_.qddot);
-    return data_.qddot;
+    return forward(q, qdot, tau, th, with_gravity, /*near=*/false);
   }
   /// The same at a q near the last forward_dynamics call's (RK4's stages): the two-link arm takes the
   /// trigonometry from that call's by the angle sum (sincos_near.hpp; either N, so both instantiations
   /// agree bit for bit); the other models as forward_dynamics.
   const JVec& forward_dynamics_near(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& th,
                                     bool with_gravity = true) {
-    if constexpr (N == kDynamicJoints) {
-      if (model_.kind() != ArmModelKind::kTwoLink)
-        return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
-    }
-    const two_link::Trig t{with_gravity ? sincos_near(anchor_.q1, q(0)) : SinCos{}, sincos_near(anchor_.q2, q(1))};
-    two_link::forward(t, qdot, tau, th, model_.g(), with_gravity, data_.qddot);
-    return data_.qddot;
+    return forward(q, qdot, tau, th, with_gravity, /*near=*/true);
   }
   /// Y_b(q, qdot, v, a) (the two-link arm's base set is its whole theta: Y_b = Y).
   const YMat& base_regressor(const JVec& q, const JVec& qdot, const JVec& v, const JVec& a) {
@@ -101,6 +88,22 @@ class ArmEval {
   }
 
  private:
+  const JVec& forward(const JVec& q, const JVec& qdot, const JVec& tau, const PVec& th, bool with_gravity, bool near) {
+    if constexpr (N == kDynamicJoints) {
+      if (model_.kind() != ArmModelKind::kTwoLink)
+        return teleop::forward_dynamics(model_, data_, q, qdot, tau, th, with_gravity);
+    }
+    two_link::Trig t;
+    if (near) {
+      t = two_link::Trig{with_gravity ? sincos_near(anchor_.q1, q(0)) : SinCos{}, sincos_near(anchor_.q2, q(1))};
+    } else {
+      anchor_ = Anchor{with_gravity ? sincos_anchor(q(0)) : kNoAnchor, sincos_anchor(q(1))};
+      t = two_link::Trig{anchor_.q1.at, anchor_.q2.at};
+    }
+    two_link::forward(t, qdot, tau, th, model_.g(), with_gravity, data_.qddot);
+    return data_.qddot;
+  }
+
   // No anchor: NaN, so sincos_near falls back to glibc.
   static constexpr SinCosAnchor kNoAnchor{std::numeric_limits<double>::quiet_NaN(), SinCos{0.0, 0.0},
                                           std::numeric_limits<double>::quiet_NaN()};
@@ -112,7 +115,10 @@ class ArmEval {
   };
   ArmModel model_;
   std::conditional_t<N == kDynamicJoints, ArmData, FixedData> data_;
-  two_link::TrigAnchor anchor_{kNoAnchor, kNoAnchor};  // the two-link arm: the last forward_dynamics call's q
+  struct Anchor {
+    SinCosAnchor q1, q2;  // q1: kNoAnchor without gravity (not needed)
+  };
+  Anchor anchor_{kNoAnchor, kNoAnchor};  // the two-link arm: the last forward_dynamics call's q
 };
 
 }  // namespace teleop
