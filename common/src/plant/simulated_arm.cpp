@@ -91,7 +91,7 @@ void SimulatedArm::advance2(double dt, const JVec& d0, const JVec& d_half, const
   const V tau(tau_(0), tau_(1));
   const bool two_link = kind_ == ArmModelKind::kTwoLink;
   // The stages evaluate at q + c dt k, close to the step's q: their sin and cos follow from the
-  // step's by the angle sum (sincos_near.hpp), glibc's only at the step's q (and as the fallback).
+  // step's by the angle sum (sincos_near.hpp), sincos_of only at the step's q (and as the fallback).
   const V q0(q_(0), q_(1));
   const two_link::TrigAnchor anchor = two_link ? two_link::trig_anchor(q0) : two_link::TrigAnchor{};
   const auto f = [&](double t, const X& s) {

@@ -104,7 +104,7 @@ class ArmEval {
     return data_.qddot;
   }
 
-  // No anchor: NaN, so sincos_near falls back to glibc.
+  // No anchor: NaN, so sincos_near falls back to sincos_of.
   static constexpr SinCosAnchor kNoAnchor{std::numeric_limits<double>::quiet_NaN(), SinCos{0.0, 0.0},
                                           std::numeric_limits<double>::quiet_NaN()};
   struct FixedData {  // N = 2: the results, fixed size

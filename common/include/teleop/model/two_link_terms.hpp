@@ -14,12 +14,12 @@ namespace teleop::two_link {
 struct Trig {
   SinCos q1, q2;
 };
-/// glibc's, at q.
+/// sincos_of's at q (sincos_small.hpp's polynomials for |q_j| <= pi/4, glibc's beyond).
 template <class Q>
 Trig trig_of(const Q& q) {
   return Trig{sincos_of(q(0)), sincos_of(q(1))};
 }
-/// q with glibc's trigonometry: the anchor of trig_near.
+/// q with sincos_of's trigonometry: the anchor of trig_near.
 struct TrigAnchor {
   SinCosAnchor q1, q2;
 };
@@ -85,7 +85,7 @@ void forward(const Trig& t, const Q& qdot, const Q& tau, const Th& th, double g,
   qddot(0) = (m22 * b1 - m12 * b2) * inv_det;
   qddot(1) = (m11 * b2 - m12 * b1) * inv_det;
 }
-/// The same at q (glibc's sincos of q2, and of q1 with gravity).
+/// The same at q (sincos_of q2, and of q1 with gravity).
 template <class Q, class Th, class A>
 void forward(const Q& q, const Q& qdot, const Q& tau, const Th& th, double g, bool with_gravity, A& qddot) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

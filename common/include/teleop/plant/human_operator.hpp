@@ -1,8 +1,8 @@
 #pragma once
 // Human operator torque tau_hum(t) (4.1, digest 3): sine, square, step, zero or a CSV replay.
-#include "teleop/plant/plant_params.hpp"
 #include <vector>
 
+#include "teleop/plant/plant_params.hpp"
 #include "teleop/types.hpp"
 #include "teleop/util/sincos_near.hpp"
 

@@ -34,7 +34,7 @@ inline SinCos sincos_of(double x) {
 /// The bound on |x - x0| below which the series is used, far from the zeros of sin and cos.
 constexpr double kSinCosNearBound = 0.015625;  // 2^-6
 
-/// An angle x0 with glibc's sin and cos, and the bound on |x - x0| for the series (above).
+/// An angle x0 with sincos_of's sin and cos, and the bound on |x - x0| for the series (above).
 struct SinCosAnchor {
   double x0;
   SinCos at;
@@ -62,7 +62,7 @@ inline bool sincos_series(const SinCosAnchor& a, double x, SinCos& out) {
   return true;
 }
 
-/// sin x and cos x from the anchor by the angle sum; glibc's where the series is not exact to rounding.
+/// sin x and cos x from the anchor by the angle sum; sincos_of where the series is not exact to rounding.
 inline SinCos sincos_near(const SinCosAnchor& a, double x) {
   SinCos r;
   if (!sincos_series(a, x, r)) r = sincos_of(x);
