@@ -22,8 +22,8 @@ ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg)
       bwd_(make_delay_process(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardDelay)),
            make_loss_model(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardLoss)),
            delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.backward, 0)->max_delay())),
-      fwd_pool_(fwd_.capacity() + 1),  // + the sample being pushed
-      bwd_pool_(bwd_.capacity() + 1),
+      fwd_pool_(fwd_.capacity() + 1, master_arm_->model().joints()),  // + the sample being pushed
+      bwd_pool_(bwd_.capacity() + 1, master_arm_->model().joints()),
       rec_(master_arm_->model().joints(), master_arm_->model().base_params()) {}
 
 namespace {
@@ -55,7 +55,7 @@ bool ClosedLoopSim::step() {
   // Master: what arrived on the backward channel by t, the control period, send q_m(t) (and the
   // controller's forward fields).
   bwd_.release_due(t, [&](const auto& e) {
-    master_.offer(e.t_send, t - e.t_send, bwd_pool_.at(e.payload));
+    master_.offer_with(e.t_send, t - e.t_send, [&](BackwardSample& s) { bwd_pool_.get(e.payload, s); });
     bwd_pool_.release(e.payload);
   });
   mr_ = &master_.tick(k_);
@@ -65,7 +65,7 @@ bool ClosedLoopSim::step() {
   // Slave: what arrived on the forward channel by t, the control period, send its backward sample
   // (arc: theta_ext_hat(t)).
   fwd_.release_due(t, [&](const auto& e) {
-    slave_.offer(e.t_send, t - e.t_send, fwd_pool_.at(e.payload));
+    slave_.offer_with(e.t_send, t - e.t_send, [&](ForwardSample& s) { fwd_pool_.get(e.payload, s); });
     fwd_pool_.release(e.payload);
   });
   sr_ = &slave_.tick(k_);

@@ -21,6 +21,12 @@ class LatestSampleReceiver {
 
   /// Offer an arrived sample with source stamp `t_send`. Returns true if it became current.
   bool offer(double t_send, const Payload& p) {
+    return offer_with(t_send, [&](Payload& v) { v = p; });
+  }
+  /// The same decision; fill(Payload&) writes the sample in place only when it becomes current
+  /// (the simulator unpacks its held samples so, and a dropped one costs no copy).
+  template <class Fill>
+  bool offer_with(double t_send, Fill&& fill) {
     if (has_ && policy_ == ReceiverPolicy::kNewestByStamp) {
       if (t_send == stamp_) {
         ++dropped_duplicate_;
@@ -31,7 +37,7 @@ class LatestSampleReceiver {
         return false;
       }
     }
-    value_ = p;
+    fill(value_);
     stamp_ = t_send;
     has_ = true;
     ++accepted_;

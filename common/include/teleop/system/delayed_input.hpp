@@ -19,7 +19,12 @@ class DelayedInput {
   /// A sample sent at t_send (its nominal experiment time) arrived sample_delay = arrival - send
   /// later. Returns true if it became the one in use.
   bool offer(double t_send, double sample_delay, const Payload& value) {
-    if (!rx_.offer(t_send, value)) return false;
+    return offer_with(t_send, sample_delay, [&](Payload& v) { v = value; });
+  }
+  /// The same; fill(Payload&) writes the sample only if it is taken into use (LatestSampleReceiver::offer_with).
+  template <class Fill>
+  bool offer_with(double t_send, double sample_delay, Fill&& fill) {
+    if (!rx_.offer_with(t_send, fill)) return false;
     last_sample_delay_ = sample_delay;
     sample_delay_.add(sample_delay);
     return true;

@@ -13,7 +13,10 @@
 //
 // * measurement only: carried so that e_ps = q_s - q_m(t - T1) is recorded the same way for every
 //   controller; the wave scheme does not use it for control.
+#include <initializer_list>
+
 #include "teleop/config/experiment_config.hpp"
+#include "teleop/report/packed_values.hpp"
 #include "teleop/types.hpp"
 #include "teleop/util/bounded_copy.hpp"
 
@@ -32,6 +35,20 @@ struct ForwardSample {  // master -> slave
     assign_bounded(w, o.w);
     assign_bounded(energy, o.energy);
     return *this;
+  }
+  /// Doubles of a packed sample of n joints (the simulator's delay lines hold samples packed, n-sized).
+  static constexpr int packed_size(int n) { return 4 * n; }
+  /// The fields in order q, qdot, w, energy, n each (every field has n entries).
+  void pack(double* dst, int n) const { n == 2 ? pack_n<2>(dst, n) : pack_n<0>(dst, n); }
+  /// The inverse of pack(): every field n entries.
+  void unpack(const double* src, int n) { n == 2 ? unpack_n<2>(src, n) : unpack_n<0>(src, n); }
+  template <int N>  // pack_values: N > 0 fixes n
+  void pack_n(double* dst, int n) const {
+    for (const JVec* v : {&q, &qdot, &w, &energy}) dst = pack_values<N>(dst, *v, n);
+  }
+  template <int N>
+  void unpack_n(const double* src, int n) {
+    for (JVec* v : {&q, &qdot, &w, &energy}) src = unpack_values<N>(src, *v, n);
   }
   JVec q;       ///< q_m (rad)
   JVec qdot;    ///< qdot_m (rad/s)
@@ -53,6 +70,22 @@ struct BackwardSample {  // slave -> master
     assign_bounded(effort, o.effort);
     assign_bounded(energy, o.energy);
     return *this;
+  }
+  /// Doubles of a packed sample of n joints: theta_ext, then five n-entry fields.
+  static constexpr int packed_size(int n) { return 3 + 5 * n; }
+  /// theta_ext, then q, qdot, w, effort, energy, n each (every field has n entries).
+  void pack(double* dst, int n) const { n == 2 ? pack_n<2>(dst, n) : pack_n<0>(dst, n); }
+  /// The inverse of pack(): every joint field n entries.
+  void unpack(const double* src, int n) { n == 2 ? unpack_n<2>(src, n) : unpack_n<0>(src, n); }
+  template <int N>  // pack_values: N > 0 fixes n
+  void pack_n(double* dst, int n) const {
+    for (int i = 0; i < 3; ++i) *dst++ = theta_ext(i);
+    for (const JVec* v : {&q, &qdot, &w, &effort, &energy}) dst = pack_values<N>(dst, *v, n);
+  }
+  template <int N>
+  void unpack_n(const double* src, int n) {
+    for (int i = 0; i < 3; ++i) theta_ext(i) = *src++;
+    for (JVec* v : {&q, &qdot, &w, &effort, &energy}) src = unpack_values<N>(src, *v, n);
   }
   EnvVec theta_ext = EnvVec::Zero();  ///< theta_ext_hat = [B, K, C] (3.38)
   JVec q;              ///< q_s (rad)

@@ -53,6 +53,12 @@ class MasterLoopCore {
   /// A backward sample sent at t_send (its nominal experiment time) has arrived;
   /// sample_delay = arrival - send (s). Returns true if it became the one in use.
   bool offer(double t_send, double sample_delay, const BackwardSample& s);
+  /// The same, the sample written in place by fill(BackwardSample&) only if it is taken into use (the
+  /// simulator's packed samples: a stale one is never unpacked).
+  template <class Fill>
+  bool offer_with(double t_send, double sample_delay, Fill&& fill) {
+    return input_.offer_with(t_send, sample_delay, fill);
+  }
   /// arc's backward sample: theta_ext_hat only.
   bool offer(double t_send, double sample_delay, const EnvVec& theta_ext_hat);
   /// Tick k, t = k dt. Returns the row (master columns filled; the slave's stay NaN).

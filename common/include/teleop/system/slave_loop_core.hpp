@@ -50,6 +50,12 @@ class SlaveLoopCore {
 
   /// A forward sample sent at t_send (nominal experiment time) has arrived; sample_delay = arrival - send.
   bool offer(double t_send, double sample_delay, const ForwardSample& s);
+  /// The same, the sample written in place by fill(ForwardSample&) only if it is taken into use (the
+  /// simulator's packed samples: a stale one is never unpacked).
+  template <class Fill>
+  bool offer_with(double t_send, double sample_delay, Fill&& fill) {
+    return input_.offer_with(t_send, sample_delay, fill);
+  }
   /// arc's forward sample: q_m only.
   bool offer(double t_send, double sample_delay, const JVec& q_m);
   /// Tick k, t = k dt. Returns the row (slave columns filled; the master's stay NaN).
