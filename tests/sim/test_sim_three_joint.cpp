@@ -106,7 +106,7 @@ TEST(ThreeJoint, ReportsHaveOneEntryPerJoint) {
 }
 
 TEST(ThreeJoint, FaultLogColumnsAndRowsFollowN) {
-  SafetySupervisor s(4, TelemetrySide::kSlave, 1e-3);
+  SafetySupervisor s(4, TelemetrySide::kSlave, 1e-3, kN, kP);
   ArmState a(kN);
   a.qdot = JointVec::LinSpaced(kN, 0.1, 0.3);
   TelemetryRecord r(kN, kP);

@@ -126,7 +126,8 @@ inline LoopResult run_loop(const ExperimentConfig& cfg, int ticks, const std::fu
   Plants p(cfg);
   TdpaMaster master(cfg, dt);
   TdpaSlave slave(cfg, dt);
-  SafetySupervisor sup_m(64, TelemetrySide::kMaster, dt), sup_s(64, TelemetrySide::kSlave, dt);
+  SafetySupervisor sup_m(64, TelemetrySide::kMaster, dt, kTwoLinkJoints, kTwoLinkParams);
+  SafetySupervisor sup_s(64, TelemetrySide::kSlave, dt, kTwoLinkJoints, kTwoLinkParams);
   const test::ModelEval model{ArmModel::two_link(cfg.arm.g, cfg.arm.coriolis)};
   const auto theta = arm_theta(cfg.arm);
   const bool gc = cfg.arm.model == ArmModelKind::kTwoLink && cfg.controller.tdpa.gravity_compensation;

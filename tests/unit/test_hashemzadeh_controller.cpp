@@ -38,8 +38,8 @@ struct Loop {
         slave_arm(SimulatedArm::make_slave(c)),
         master(c, kDt),
         slave(c, kDt),
-        sup_m(10, TelemetrySide::kMaster, kDt),
-        sup_s(10, TelemetrySide::kSlave, kDt) {}
+        sup_m(10, TelemetrySide::kMaster, kDt, kTwoLinkJoints, kTwoLinkParams),
+        sup_s(10, TelemetrySide::kSlave, kDt, kTwoLinkJoints, kTwoLinkParams) {}
 
   // n periods with a delay of d periods each way (d >= 1: the sample of the previous period at least).
   void run(int n, int d) {
@@ -131,7 +131,7 @@ TEST(HashemzadehController, TelemetryColumnsOfTheScheme) {
 TEST(HashemzadehController, BeforeTheFirstSampleEachSideTracksTheOthersConfiguredStart) {
   auto c = free_motion_config();
   HashemzadehMaster m(c, kDt);
-  SafetySupervisor s(10, TelemetrySide::kMaster, kDt);
+  SafetySupervisor s(10, TelemetrySide::kMaster, kDt, kTwoLinkJoints, kTwoLinkParams);
   TickChecks checks(s, 0.0, 1000.0);
   TelemetryRecord rec(kTwoLinkJoints, kTwoLinkParams);
   ArmState a(kTwoLinkJoints);
@@ -144,7 +144,7 @@ TEST(HashemzadehController, BeforeTheFirstSampleEachSideTracksTheOthersConfigure
 TEST(HashemzadehController, AComputedValueAboveTheBoundLatchesAFaultAndGivesZeroTorque) {
   auto c = free_motion_config();
   HashemzadehSlave sl(c, kDt);
-  SafetySupervisor s(10, TelemetrySide::kSlave, kDt);
+  SafetySupervisor s(10, TelemetrySide::kSlave, kDt, kTwoLinkJoints, kTwoLinkParams);
   TickChecks checks(s, 0.5, 1000.0);
   TelemetryRecord rec(kTwoLinkJoints, kTwoLinkParams);
   ArmState a(kTwoLinkJoints);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "teleop/system/safety_supervisor.hpp"
 #include "teleop/types.hpp"
@@ -15,23 +16,33 @@ namespace {
 
 using V2 = Vec<2>;
 
-FaultLogRow row(double t) {
+FaultLogRow row(double t) {  // a 2-joint, 5-parameter row
   FaultLogRow r;
+  r.rec = TelemetryRecord(2, 5);
   r.rec.t = t;
   r.rec.q_s = Vec<2>(t, -t);
+  r.qdot = Vec<2>(0.5 * t, 0.0);
+  r.tau_applied = Vec<2>(1.0, -t);
   return r;
 }
 
 TEST(SafetySupervisor, FaultLogHoldsTheLastNTicksInOrderEndingAtTheFault) {
   const std::uint64_t n = 7;
-  SafetySupervisor s(n, TelemetrySide::kSlave, 1e-3);
+  SafetySupervisor s(n, TelemetrySide::kSlave, 1e-3, 2, 5);
   for (int k = 0; k < 30; ++k) s.end_tick(row(k));
   EXPECT_TRUE(s.check_finite_bound(30.0, "q_s", V2(1.0, 5e3), 1e3));
   s.end_tick(row(30));  // the faulting tick
   for (int k = 31; k < 40; ++k) s.end_tick(row(k));  // after the fault: not logged
   const auto log = s.fault_log();
   ASSERT_EQ(log.size(), n);
-  for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(log[i].rec.t, 30.0 - static_cast<double>(n - 1 - i));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 30.0 - static_cast<double>(n - 1 - i);
+    EXPECT_EQ(log[i].rec.t, t);
+    EXPECT_EQ(log[i].rec.q_s, Vec<2>(t, -t));  // the packed row unpacked: every part of its tick
+    EXPECT_EQ(log[i].qdot, Vec<2>(0.5 * t, 0.0));
+    EXPECT_EQ(log[i].tau_applied, Vec<2>(1.0, -t));
+    EXPECT_TRUE(std::isnan(log[i].rec.e_ps(0)));
+  }
   const auto j = s.to_json();
   ASSERT_EQ(j["fault_log"]["rows"].size(), n);
   EXPECT_EQ(j["fault_log"]["columns"][0], "t");
@@ -47,7 +58,7 @@ TEST(SafetySupervisor, FaultLogHoldsTheLastNTicksInOrderEndingAtTheFault) {
 // that side's n and P, with the values of the tick, whatever the other side's columns hold.
 TEST(SafetySupervisor, FaultLogColumnsAndRowsAreTheSidesOwn) {
   for (const TelemetrySide side : {TelemetrySide::kMaster, TelemetrySide::kSlave}) {
-    SafetySupervisor s(3, side, 1e-3);
+    SafetySupervisor s(3, side, 1e-3, 2, 5);
     ArmState measured(2);
     measured.qdot << 0.5, -0.5;
     TelemetryRecord rec(2, 5);
@@ -72,8 +83,21 @@ TEST(SafetySupervisor, FaultLogColumnsAndRowsAreTheSidesOwn) {
   }
 }
 
+// A row of other sizes than the log's is a bug of the caller, not a row silently cut.
+TEST(SafetySupervisor, RefusesARowOfOtherSizes) {
+  SafetySupervisor s(4, TelemetrySide::kSlave, 1e-3, 2, 5);
+  FaultLogRow r = row(0.0);
+  r.rec = TelemetryRecord(3, 5);
+  EXPECT_THROW(s.end_tick(r), std::logic_error);
+  r = row(0.0);
+  r.qdot = Vec<3>(0.0, 0.0, 0.0);
+  EXPECT_THROW(s.end_tick(r), std::logic_error);
+  EXPECT_THROW(SafetySupervisor(4, TelemetrySide::kSlave, 1e-3, 0, 5), std::invalid_argument);
+  EXPECT_EQ(s.log_row_width(), TelemetryWriter::columns(TelemetrySide::kSlave, 2, 5).size() + 4);
+}
+
 TEST(SafetySupervisor, ShortRunLogsOnlyWhatHappened) {
-  SafetySupervisor s(50, TelemetrySide::kMaster, 1e-3);
+  SafetySupervisor s(50, TelemetrySide::kMaster, 1e-3, 2, 5);
   for (int k = 0; k < 3; ++k) s.end_tick(row(k));
   EXPECT_FALSE(s.faulted());
   EXPECT_TRUE(s.to_json()["fault"].is_null());
@@ -81,7 +105,7 @@ TEST(SafetySupervisor, ShortRunLogsOnlyWhatHappened) {
 }
 
 TEST(SafetySupervisor, FirstFaultIsLatchedAndFinal) {
-  SafetySupervisor s(4, TelemetrySide::kSlave, 1e-3);
+  SafetySupervisor s(4, TelemetrySide::kSlave, 1e-3, 2, 5);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(s.check_range(1.0, "q_s", V2(0.0, 1.0), V2(-1.0, -1.0), V2(1.0, 1.0)));
   EXPECT_TRUE(s.check_abs(2.0, "qdot_s", V2(0.0, -3.5), V2(3.0, 3.0)));
@@ -97,7 +121,7 @@ TEST(SafetySupervisor, FirstFaultIsLatchedAndFinal) {
 }
 
 TEST(SafetySupervisor, StaleStateAndNonFiniteAreReported) {
-  SafetySupervisor a(4, TelemetrySide::kSlave, 1e-3), b(4, TelemetrySide::kSlave, 1e-3);
+  SafetySupervisor a(4, TelemetrySide::kSlave, 1e-3, 2, 5), b(4, TelemetrySide::kSlave, 1e-3, 2, 5);
   EXPECT_FALSE(a.check_stale(0.1, 19, 20));
   EXPECT_TRUE(a.check_stale(0.2, 20, 20));
   EXPECT_EQ(a.to_json()["fault"]["kind"], "stale_state");
@@ -108,7 +132,7 @@ TEST(SafetySupervisor, StaleStateAndNonFiniteAreReported) {
 }
 
 TEST(SafetySupervisor, TransitionsKeepTheLast64AndCountAllAndSafeTimeAccumulates) {
-  SafetySupervisor s(4, TelemetrySide::kSlave, 0.01);
+  SafetySupervisor s(4, TelemetrySide::kSlave, 0.01, 2, 5);
   s.transition(0.0, SafetyState::kNormal, "no-op");  // not a change
   EXPECT_EQ(s.transitions(), 0u);
   for (int i = 0; i < 100; ++i) {

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "teleop/report/telemetry.hpp"
 
@@ -80,4 +82,35 @@ TEST(TelemetryWriter, CloseReportsAFullDisk) {
   }
 }
 
+}  // namespace
+
+namespace {
+// pack_side (the fault log's per-tick gather) and assign_values write and read the values in the
+// order of columns(side), the same values as values(): every field distinct, for two n, P.
+TEST(TelemetryWriter, PackSideIsValuesInColumnOrderAndAssignValuesInvertsIt) {
+  for (const auto& [n, p] : {std::pair<int, int>{2, 5}, {7, 10}}) {
+    TelemetryRecord r = row(n, p, 3);
+    r.theta_ext_rx = {7.0, 8.0, 9.0};
+    r.delay_fwd_eff = 0.25;
+    r.delay_bwd_sample = 0.125;
+    r.delay_bwd_eff = 0.0625;
+    r.E_s = 4.5;
+    for (const TelemetrySide side : {TelemetrySide::kMaster, TelemetrySide::kSlave}) {
+      const std::vector<double> expect = TelemetryWriter::values(r, side);
+      ASSERT_EQ(expect.size(), TelemetryWriter::columns(side, n, p).size());
+      std::vector<double> got(expect.size() + 1, -1.0);
+      EXPECT_EQ(TelemetryWriter::pack_side(r, side, got.data()), expect.size());
+      EXPECT_EQ(got.back(), -1.0);  // nothing past the side's columns
+      for (std::size_t i = 0; i < expect.size(); ++i)
+        EXPECT_TRUE(got[i] == expect[i] || (std::isnan(got[i]) && std::isnan(expect[i]))) << "column " << i;
+      TelemetryRecord back(n, p);
+      EXPECT_EQ(TelemetryWriter::assign_values(back, side, got.data(), expect.size()), expect.size());
+      const std::vector<double> again = TelemetryWriter::values(back, side);
+      for (std::size_t i = 0; i < expect.size(); ++i)
+        EXPECT_TRUE(again[i] == expect[i] || (std::isnan(again[i]) && std::isnan(expect[i]))) << "column " << i;
+    }
+    double out[8];
+    EXPECT_THROW(TelemetryWriter::pack_side(r, TelemetrySide::kBoth, out), std::invalid_argument);
+  }
+}
 }  // namespace

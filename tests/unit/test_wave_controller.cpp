@@ -37,8 +37,8 @@ struct WaveLoop {
         slave(c, dt),
         marm(SimulatedArm::make_master(c)),
         sarm(SimulatedArm::make_slave(c)),
-        msafety(1, TelemetrySide::kMaster, dt),
-        ssafety(1, TelemetrySide::kSlave, dt) {}
+        msafety(1, TelemetrySide::kMaster, dt, kTwoLinkJoints, kTwoLinkParams),
+        ssafety(1, TelemetrySide::kSlave, dt, kTwoLinkJoints, kTwoLinkParams) {}
 
   /// One period: both sides step on the samples that arrive now, send, and the plants advance.
   /// Returns P_in_master - P_out_slave of this period.
@@ -159,7 +159,8 @@ TEST(WaveController, NonFiniteWaveFaultsAndHoldsSendNothing) {
   const ExperimentConfig c = linear_config();
   WaveMaster m(c, 1e-3);
   WaveSlave s(c, 1e-3);
-  SafetySupervisor ms(1, TelemetrySide::kMaster, 1e-3), ss(1, TelemetrySide::kSlave, 1e-3);
+  SafetySupervisor ms(1, TelemetrySide::kMaster, 1e-3, kTwoLinkJoints, kTwoLinkParams);
+  SafetySupervisor ss(1, TelemetrySide::kSlave, 1e-3, kTwoLinkJoints, kTwoLinkParams);
   ArmState arm(kTwoLinkJoints);
   arm.qdot = V2(0.3, -0.2);
   TelemetryRecord rec(kTwoLinkJoints, kTwoLinkParams);

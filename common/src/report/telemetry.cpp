@@ -7,6 +7,7 @@
 
 #include "row_blocks.hpp"
 #include "teleop/io/format_g9.hpp"
+#include "teleop/report/packed_values.hpp"
 #include "teleop/util/bounded_copy.hpp"
 
 namespace teleop {
@@ -18,11 +19,11 @@ bool has_slave(TelemetrySide s) { return s != TelemetrySide::kMaster; }
 
 // Visits (name, value) of every column of `side` in order; the single place columns are defined.
 // The master's columns (and t) come from m, the slave's from s (the same row, or the two loop
-// cores' rows in the simulator).
-template <class F>
-void for_each_column(const TelemetryRecord& m, const TelemetryRecord& s, TelemetrySide side, F&& f) {
+// cores' rows in the simulator). R is TelemetryRecord or const TelemetryRecord: f may write the values.
+template <class R, class F>
+void for_each_column(R& m, R& s, TelemetrySide side, F&& f) {
   // f(name, index, value): index 0 for scalars, 1-based for array elements. No allocation here.
-  auto arr = [&](const char* name, const auto& a) {
+  auto arr = [&](const char* name, auto& a) {
     for (int i = 0; i < static_cast<int>(a.size()); ++i) f(name, i + 1, a[i]);
   };
   f("t", 0, m.t);
@@ -159,6 +160,61 @@ std::vector<double> TelemetryWriter::values(const TelemetryRecord& r, TelemetryS
   std::vector<double> v;
   for_each_column(r, r, side, [&](const char*, int, double x) { v.push_back(x); });
   return v;
+}
+
+std::size_t TelemetryWriter::values(const TelemetryRecord& r, TelemetrySide side, double* out, std::size_t max) {
+  std::size_t i = 0;
+  for_each_column(r, r, side, [&](const char*, int, double x) {
+    if (i < max) out[i] = x;
+    ++i;
+  });
+  return i;
+}
+
+namespace {
+template <int N>  // N > 0: r has N joints (pack_values)
+std::size_t pack_side_n(const TelemetryRecord& r, TelemetrySide side, double* out) {
+  // for_each_column's order of one side's columns, written out (the fault log packs a row a tick).
+  const int n = r.joints(), p = r.params();
+  double* d = out;
+  *d++ = r.t;
+  if (side == TelemetrySide::kMaster) {
+    for (const JointVec* v : {&r.q_d, &r.q_m, &r.e_pm, &r.tau_hum, &r.tau_m}) d = pack_values<N>(d, *v, n);
+    d = pack_values<3>(d, r.theta_ext_rx, 3);
+    d = pack_values<0>(d, r.theta_m_hat, p);
+    *d++ = r.delay_bwd_sample;
+    *d++ = r.delay_bwd_eff;
+    d = pack_values<N>(d, r.qdot_m, n);
+    d = pack_values<N>(d, r.tau_fb, n);
+    *d++ = r.E_m;
+  } else if (side == TelemetrySide::kSlave) {
+    for (const JointVec* v : {&r.q_s, &r.q_m_rx, &r.e_ps, &r.tau_s, &r.tau_ext, &r.tau_ext_hat})
+      d = pack_values<N>(d, *v, n);
+    d = pack_values<3>(d, r.theta_ext_hat, 3);
+    d = pack_values<0>(d, r.theta_s_hat, p);
+    *d++ = r.delay_fwd_sample;
+    *d++ = r.delay_fwd_eff;
+    d = pack_values<N>(d, r.qdot_s, n);
+    *d++ = r.E_s;
+  } else {
+    throw std::invalid_argument("TelemetryWriter::pack_side: one side, not both");
+  }
+  return static_cast<std::size_t>(d - out);
+}
+}  // namespace
+
+std::size_t TelemetryWriter::pack_side(const TelemetryRecord& r, TelemetrySide side, double* out) {
+  return r.joints() == 2 ? pack_side_n<2>(r, side, out) : pack_side_n<0>(r, side, out);
+}
+
+std::size_t TelemetryWriter::assign_values(TelemetryRecord& r, TelemetrySide side, const double* values,
+                                           std::size_t count) {
+  std::size_t i = 0;
+  for_each_column(r, r, side, [&](const char*, int, double& x) {
+    if (i < count) x = values[i];
+    ++i;
+  });
+  return i;
 }
 
 TelemetryWriter::TelemetryWriter(const std::string& path, TelemetrySide side, int n, int p, Formatting formatting)

@@ -19,14 +19,13 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       ctrl_(make_master_controller(cfg, dt_)),
       input_(cfg.channel.policy),
       report_(cfg.run, n_),
+      rec_(n_, arm_model(cfg.arm).base_params()),
+      out_(n_),
       limits_(ArmStateLimits::from(cfg.safety.master, cfg)),
       limiter_(to_joint_vec(cfg.safety.master.tau_max)),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd)),
-      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_),
-      q_fault_(JVec::Zero(n_)) {
-  rec_ = TelemetryRecord(n_, arm_model(cfg.arm).base_params());
-  out_ = ForwardSample(n_);
-}
+      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_, n_, rec_.params()),
+      q_fault_(JVec::Zero(n_)) {}
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const BackwardSample& s) {
   return input_.offer(t_send, sample_delay, s);

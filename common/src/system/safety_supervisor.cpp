@@ -2,10 +2,11 @@
 
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 
+#include "teleop/report/packed_values.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/util/array_eigen.hpp"
-#include "teleop/util/bounded_copy.hpp"
 
 namespace teleop {
 
@@ -29,8 +30,22 @@ const char* to_string(FaultKind k) {
   return "unknown";
 }
 
-SafetySupervisor::SafetySupervisor(std::uint64_t log_ticks, TelemetrySide side, double dt)
-    : side_(side), dt_(dt), log_(static_cast<std::size_t>(log_ticks < 1 ? 1 : log_ticks)) {
+SafetySupervisor::SafetySupervisor(std::uint64_t log_ticks, TelemetrySide side, double dt, int n, int p)
+    : side_(side),
+      dt_(dt),
+      n_(n),
+      p_(p),
+      columns_(TelemetryWriter::columns(side, n, p).size()),
+      width_(columns_ + 2 * static_cast<std::size_t>(n)),
+      log_rows_(static_cast<std::size_t>(log_ticks < 1 ? 1 : log_ticks)),
+      log_values_(log_rows_ * width_),
+      log_periods_(log_rows_),
+      log_states_(log_rows_) {
+  if (side == TelemetrySide::kBoth) throw std::invalid_argument("SafetySupervisor: the log is one side's");
+  if (n < 1 || n > kMaxJoints || p < 0 || p > kMaxArmParams)
+    throw std::invalid_argument("SafetySupervisor: n = " + std::to_string(n) + ", p = " + std::to_string(p) +
+                                " outside [1, " + std::to_string(kMaxJoints) + "], [0, " +
+                                std::to_string(kMaxArmParams) + "]");
   message_.reserve(256);  // the fault message is formatted into it without allocating
 }
 
@@ -89,34 +104,57 @@ bool SafetySupervisor::check_arm_state(double t, const ArmState& s, const ArmSta
          check_abs(t, n.qdot, s.qdot, lim.qdot_max);
 }
 
-void SafetySupervisor::end_tick(const FaultLogRow& row) {
+void SafetySupervisor::log_row(const TelemetryRecord& rec, const JointVec& qdot, const JointVec& tau_applied,
+                               std::uint64_t periods, SafetyState state) {
   if (state_ != SafetyState::kNormal) ++safe_ticks_;
-  if (log_frozen_) return;
-  if (&log_[log_next_] != &row) log_[log_next_] = row;  // end_tick(rec, ...) wrote it in place
-  log_next_ = (log_next_ + 1) % log_.size();
-  if (log_size_ < log_.size()) ++log_size_;
+  if (log_frozen_) return;  // no row assembled that nobody keeps
+  const bool slave = side_ == TelemetrySide::kSlave;
+  const auto& q = slave ? rec.q_s : rec.q_m;  // the row's sizes: this side's vectors are n_ and p_ long
+  const auto& theta = slave ? rec.theta_s_hat : rec.theta_m_hat;
+  if (rec.joints() != n_ || q.size() != n_ || rec.params() != p_ || theta.size() != p_ || qdot.size() != n_ ||
+      tau_applied.size() != n_)
+    throw std::logic_error("SafetySupervisor: a fault-log row of " + std::to_string(q.size()) + " joints, " +
+                           std::to_string(theta.size()) + " parameters, qdot " + std::to_string(qdot.size()) +
+                           ", tau " + std::to_string(tau_applied.size()) + "; the log's are " + std::to_string(n_) +
+                           " and " + std::to_string(p_));
+  double* row = log_values_.data() + log_next_ * width_;
+  TelemetryWriter::pack_side(rec, side_, row);
+  double* d = row + columns_;
+  if (n_ == 2)
+    pack_values<2>(pack_values<2>(d, qdot, n_), tau_applied, n_);
+  else
+    pack_values<0>(pack_values<0>(d, qdot, n_), tau_applied, n_);
+  log_periods_[log_next_] = periods;
+  log_states_[log_next_] = state;
+  if (++log_next_ == log_rows_) log_next_ = 0;
+  if (log_size_ < log_rows_) ++log_size_;
   if (fault_.latched) log_frozen_ = true;  // the log ends with the faulting tick
 }
 
+void SafetySupervisor::end_tick(const FaultLogRow& row) {
+  log_row(row.rec, row.qdot, row.tau_applied, row.periods_since_update, row.state);
+}
+
 void SafetySupervisor::end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau) {
-  if (log_frozen_) {  // as end_tick(row), without assembling a row nobody keeps
-    if (state_ != SafetyState::kNormal) ++safe_ticks_;
-    return;
-  }
-  FaultLogRow& row = log_[log_next_];  // written in place: a row is n- and P-sized
-  take_columns(row.rec, rec, side_);  // the columns the log reports (t and this side's)
-  assign_bounded(row.qdot, measured.qdot);  // capacity-bounded: no allocation
-  assign_bounded(row.tau_applied, tau);
-  row.periods_since_update = measured.periods_since_update;
-  row.state = state_;
-  end_tick(row);
+  log_row(rec, measured.qdot, tau, measured.periods_since_update, state_);
 }
 
 std::vector<FaultLogRow> SafetySupervisor::fault_log() const {
   std::vector<FaultLogRow> rows;
   rows.reserve(log_size_);
-  const std::size_t first = (log_next_ + log_.size() - log_size_) % log_.size();
-  for (std::size_t i = 0; i < log_size_; ++i) rows.push_back(log_[(first + i) % log_.size()]);
+  const std::size_t first = (log_next_ + log_rows_ - log_size_) % log_rows_;
+  for (std::size_t i = 0; i < log_size_; ++i) {
+    const std::size_t k = (first + i) % log_rows_;
+    const double* v = log_values_.data() + k * width_;
+    FaultLogRow r;
+    r.rec = TelemetryRecord(n_, p_);
+    TelemetryWriter::assign_values(r.rec, side_, v, columns_);
+    r.qdot = Eigen::Map<const JointVec>(v + columns_, n_);
+    r.tau_applied = Eigen::Map<const JointVec>(v + columns_ + n_, n_);
+    r.periods_since_update = log_periods_[k];
+    r.state = log_states_[k];
+    rows.push_back(std::move(r));
+  }
   return rows;
 }
 
@@ -154,25 +192,20 @@ nlohmann::json SafetySupervisor::to_json() const {
                 {"value", json_number(fault_.value)},
                 {"bound", {json_number(fault_.lo), json_number(fault_.hi)}},
                 {"message", message_}};
-  const std::vector<FaultLogRow> log = fault_log();
-  // Sizes from this side's columns (the log copies only those).
-  const TelemetryRecord* r0 = log.empty() ? nullptr : &log.front().rec;
-  const bool slave = side_ == TelemetrySide::kSlave;
-  const int n = !r0 ? 0 : static_cast<int>(slave ? r0->q_s.size() : r0->q_m.size());
-  const int p = !r0 ? 0 : static_cast<int>(slave ? r0->theta_s_hat.size() : r0->theta_m_hat.size());
-  std::vector<std::string> cols = TelemetryWriter::columns(side_, n, p);
-  for (int i = 1; i <= n; ++i) cols.push_back("qdot_" + std::to_string(i));
-  for (int i = 1; i <= n; ++i) cols.push_back("tau_applied_" + std::to_string(i));
+  std::vector<std::string> cols = TelemetryWriter::columns(side_, n_, p_);
+  for (int i = 1; i <= n_; ++i) cols.push_back("qdot_" + std::to_string(i));
+  for (int i = 1; i <= n_; ++i) cols.push_back("tau_applied_" + std::to_string(i));
   cols.push_back("periods_since_update");
   cols.push_back("state");
   nlohmann::json rows = nlohmann::json::array();
-  for (const FaultLogRow& r : log) {
+  const std::size_t first = (log_next_ + log_rows_ - log_size_) % log_rows_;
+  for (std::size_t i = 0; i < log_size_; ++i) {
+    const std::size_t k = (first + i) % log_rows_;
+    const double* v = log_values_.data() + k * width_;
     nlohmann::json row = nlohmann::json::array();
-    for (double x : TelemetryWriter::values(r.rec, side_)) row.push_back(json_number(x));
-    for (double x : r.qdot) row.push_back(json_number(x));
-    for (double x : r.tau_applied) row.push_back(json_number(x));
-    row.push_back(r.periods_since_update);
-    row.push_back(to_string(r.state));
+    for (std::size_t c = 0; c < width_; ++c) row.push_back(json_number(v[c]));
+    row.push_back(log_periods_[k]);
+    row.push_back(to_string(log_states_[k]));
     rows.push_back(std::move(row));
   }
   j["fault_log"] = {{"columns", cols}, {"rows", std::move(rows)}};

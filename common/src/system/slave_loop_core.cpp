@@ -21,19 +21,18 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       q_m0_(to_joint_vec(cfg.master.q0)),
       input_(cfg.channel.policy),
       report_(cfg.run, n_),
+      rec_(n_, arm_model(cfg.arm).base_params()),  // theta columns: the adapted theta_b
+      out_(n_),
       limits_(ArmStateLimits::from(cfg.safety.slave, cfg)),
       q_m_min_(to_joint_vec(cfg.safety.master.q_min)),
       q_m_max_(to_joint_vec(cfg.safety.master.q_max)),
       limiter_(to_joint_vec(cfg.safety.slave.tau_max)),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd)),
       ramp_(cfg.safety.ramp_s),
-      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_),
+      safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_, n_, rec_.params()),
       q_hold_(JVec::Zero(n_)),
       q_fault_(JVec::Zero(n_)),
-      q_ref_(JVec::Zero(n_)) {
-  rec_ = TelemetryRecord(n_, arm_model(cfg.arm).base_params());  // theta columns: the adapted theta_b
-  out_ = BackwardSample(n_);
-}
+      q_ref_(JVec::Zero(n_)) {}
 
 bool SlaveLoopCore::offer(double t_send, double sample_delay, const ForwardSample& s) {
   return input_.offer(t_send, sample_delay, s);

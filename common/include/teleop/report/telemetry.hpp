@@ -84,6 +84,16 @@ class TelemetryWriter {
   static std::vector<std::string> columns(TelemetrySide side, int n, int p);
   /// The row's values in the order of columns(side) (for reports such as the fault log).
   static std::vector<double> values(const TelemetryRecord& r, TelemetrySide side);
+  /// The same into out[0, max) without allocating; returns the row's number of values (those past
+  /// max are not written).
+  static std::size_t values(const TelemetryRecord& r, TelemetrySide side, double* out, std::size_t max);
+  /// values(r, side, out, max) for one side (kMaster or kSlave) of a row whose every per-joint vector
+  /// has r.joints() entries and both theta vectors r.params(), without the per-value checks: for a
+  /// row a tick. out holds columns(side, n, p).size() values; returns how many were written.
+  static std::size_t pack_side(const TelemetryRecord& r, TelemetrySide side, double* out);
+  /// The inverse: the columns of `side` of r (sized n, P beforehand) from values[0, count) in the
+  /// order of columns(side); returns the row's number of values (those past count are left).
+  static std::size_t assign_values(TelemetryRecord& r, TelemetrySide side, const double* values, std::size_t count);
   std::uint64_t rows() const { return rows_; }
 
  private:

@@ -3,8 +3,9 @@
 // the safety state and its transitions (time, from, to, reason; the last kTransitionsKept and a
 // total), the latched fault (first out-of-bound or non-finite value, with its time and value),
 // the time in safe mode, and the fault log: the last fault_log_ticks rows before and at the fault
-// (libfranka's ControlException log). Everything is allocated at construction; checks, transitions
-// and end_tick allocate nothing. Pure: the time is passed in.
+// (libfranka's ControlException log), kept packed: per row the side's telemetry values, qdot and
+// tau_applied (n and P sized, not capacity sized). Everything is allocated at construction; checks,
+// transitions and end_tick allocate nothing. Pure: the time is passed in.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -66,8 +67,9 @@ class SafetySupervisor {
  public:
   static constexpr std::size_t kTransitionsKept = 64;
 
-  /// log_ticks >= 1 rows of fault log (safety.fault_log_ticks); side picks the log's columns.
-  SafetySupervisor(std::uint64_t log_ticks, TelemetrySide side, double dt);
+  /// log_ticks >= 1 rows of fault log (safety.fault_log_ticks); side picks the log's columns, n
+  /// (joints) and p (theta entries) their sizes: every logged row must have them (else std::logic_error).
+  SafetySupervisor(std::uint64_t log_ticks, TelemetrySide side, double dt, int n, int p);
 
   SafetyState state() const { return state_; }
   /// Records a change of state (no-op if `to` is the current state). A latched fault is final.
@@ -116,6 +118,8 @@ class SafetySupervisor {
   void end_tick(const FaultLogRow& row);
   /// The same from the tick's parts: its row, the arm state read and the torque written.
   void end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau_applied);
+  /// Doubles per packed log row: the side's telemetry columns, then qdot and tau_applied (n each).
+  std::size_t log_row_width() const { return width_; }
 
   std::uint64_t transitions() const { return transitions_total_; }
   /// The latest transition (a default one before any).
@@ -141,6 +145,8 @@ class SafetySupervisor {
     double value = 0.0, lo = 0.0, hi = 0.0;
   };
   bool latch(double t, FaultKind kind, const char* what, int index, double value, double lo, double hi);
+  void log_row(const TelemetryRecord& rec, const JointVec& qdot, const JointVec& tau_applied, std::uint64_t periods,
+               SafetyState state);
 
   TelemetrySide side_;
   double dt_;
@@ -150,7 +156,13 @@ class SafetySupervisor {
   std::uint64_t safe_ticks_ = 0;
   Fault fault_;
   std::string message_;
-  std::vector<FaultLogRow> log_;
+  int n_, p_;
+  std::size_t columns_;                 // the side's telemetry columns (TelemetryWriter::columns)
+  std::size_t width_;                   // columns_ + 2 n_
+  std::size_t log_rows_;                // safety.fault_log_ticks
+  std::vector<double> log_values_;      // log_rows_ rows of width_
+  std::vector<std::uint64_t> log_periods_;
+  std::vector<SafetyState> log_states_;
   std::size_t log_next_ = 0, log_size_ = 0;
   bool log_frozen_ = false;
 };
