@@ -17,7 +17,9 @@ namespace teleop::report_detail {
 class RowBlocks {
  public:
   static constexpr std::size_t kMaxBlocks = 4;
-  static constexpr std::size_t kBlockValues = 8192;  ///< doubles per block (64 KiB), whole rows
+  /// Doubles per block (16 KiB), whole rows: small, so the few blocks in use touch few pages (a
+  /// page fault costs ~12 us on the benchmark VM) and a block's text stays small too.
+  static constexpr std::size_t kBlockValues = 2048;
   /// consume(values, rows) runs on the consumer thread for each block, in order; an exception it
   /// throws stops the consumer and is rethrown by finish().
   using Consume = std::function<void(const double* values, std::size_t rows)>;
