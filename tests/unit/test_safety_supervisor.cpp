@@ -152,3 +152,49 @@ TEST(SafetySupervisor, TransitionsKeepTheLast64AndCountAllAndSafeTimeAccumulates
 
 }  // namespace
 }  // namespace teleop
+
+namespace teleop {
+namespace {
+// check_arm_state's one-pass test of the common tick decides only "all pass": every single bad
+// value (each kind, each joint, n = 2 and 7) still latches its own fault, in the checks' order.
+TEST(SafetySupervisor, ArmStateChecksLatchEveryKindOfBadValueOnEveryJoint) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (const int n : {2, 7}) {
+    ArmStateLimits lim{JointVec::Constant(n, -1.0), JointVec::Constant(n, 1.0), JointVec::Constant(n, 2.0), 1e3, 5};
+    const ArmStateNames names{"q_s", "qdot_s", "tau_ext"};
+    struct Bad {
+      int field;  // 0 q, 1 qdot, 2 tau_interaction
+      double value;
+      const char* what;
+      FaultKind kind;
+    };
+    const Bad bads[] = {{0, nan, "q_s", FaultKind::kNonFinite},     {0, -inf, "q_s", FaultKind::kNonFinite},
+                        {0, 2e3, "q_s", FaultKind::kDivergence},    {0, 1.5, "q_s", FaultKind::kLimit},
+                        {0, -1.5, "q_s", FaultKind::kLimit},        {1, nan, "qdot_s", FaultKind::kNonFinite},
+                        {1, -3.0, "qdot_s", FaultKind::kLimit},     {1, 1e4, "qdot_s", FaultKind::kDivergence},
+                        {2, inf, "tau_ext", FaultKind::kNonFinite}, {2, -5e3, "tau_ext", FaultKind::kDivergence}};
+    for (const Bad& bad : bads) {
+      for (int j = 0; j < n; ++j) {
+        SafetySupervisor s(4, TelemetrySide::kSlave, 1e-3, n, 5);
+        ArmState a(n);
+        a.q = JointVec::Constant(n, 0.5);
+        a.qdot = JointVec::Constant(n, -1.5);
+        a.tau_interaction = JointVec::Constant(n, 900.0);
+        EXPECT_FALSE(s.check_arm_state(0.0, a, lim, names));  // at the edges, inside
+        (bad.field == 0 ? a.q : bad.field == 1 ? a.qdot : a.tau_interaction)(j) = bad.value;
+        EXPECT_TRUE(s.check_arm_state(1.0, a, lim, names)) << bad.what << "[" << j << "] = " << bad.value;
+        const auto f = s.to_json()["fault"];
+        EXPECT_EQ(f["what"], bad.what);
+        EXPECT_EQ(f["joint"], j + 1);
+        EXPECT_EQ(f["kind"], to_string(bad.kind));
+      }
+    }
+    SafetySupervisor s(4, TelemetrySide::kSlave, 1e-3, n, 5);
+    ArmState a(n);
+    a.periods_since_update = 5;
+    EXPECT_TRUE(s.check_arm_state(0.0, a, lim, names));
+    EXPECT_EQ(s.to_json()["fault"]["kind"], "stale_state");
+  }
+}
+}  // namespace
+}  // namespace teleop

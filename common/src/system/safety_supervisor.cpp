@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "teleop/report/packed_values.hpp"
@@ -95,8 +96,32 @@ ArmStateLimits ArmStateLimits::from(const ArmLimitsConfig& side, const Experimen
           cfg.safety.driver_deadline_periods};
 }
 
+namespace {
+// Every check of check_arm_state passes, in one pass without early exits (the common tick): each
+// value finite and within the bound (NaN fails every comparison), q in [q_min, q_max], |qdot| <=
+// qdot_max, the state fresh. N > 0 fixes n == N (unrolled). Decides nothing else: when false, the
+// checks run one by one and latch the first fault as before.
+template <int N>
+bool arm_state_passes(const ArmState& s, const ArmStateLimits& lim) {
+  const int n = N > 0 ? N : static_cast<int>(s.q.size());
+  const double b = lim.divergence_bound, inf = std::numeric_limits<double>::infinity();
+  bool ok = s.periods_since_update < lim.deadline_periods;
+  for (int i = 0; i < n; ++i) {
+    const double q = s.q[i], qd = s.qdot[i], tau = std::fabs(s.tau_interaction[i]);
+    const double aq = std::fabs(q), aqd = std::fabs(qd);
+    ok &= (aq < inf) & (aq <= b) & (aqd < inf) & (aqd <= b) & (tau < inf) & (tau <= b);
+    ok &= (q >= lim.q_min[i]) & (q <= lim.q_max[i]) & (aqd <= lim.qdot_max[i]);
+  }
+  return ok;
+}
+}  // namespace
+
 bool SafetySupervisor::check_arm_state(double t, const ArmState& s, const ArmStateLimits& lim,
                                        const ArmStateNames& n) {
+  const bool sized = s.q.size() == s.qdot.size() && s.q.size() == s.tau_interaction.size() &&
+                     s.q.size() == lim.q_min.size() && s.q.size() == lim.q_max.size() &&
+                     s.q.size() == lim.qdot_max.size();
+  if (sized && (s.q.size() == 2 ? arm_state_passes<2>(s, lim) : arm_state_passes<0>(s, lim))) return false;
   return check_finite_bound(t, n.q, s.q, lim.divergence_bound) ||
          check_finite_bound(t, n.qdot, s.qdot, lim.divergence_bound) ||
          check_finite_bound(t, n.tau_interaction, s.tau_interaction, lim.divergence_bound) ||
