@@ -1,7 +1,7 @@
 #pragma once
 // The shaper's memory per direction, counted from its data structures (issue 9: bounded at 10 kHz
 // with 200 s delays both ways, 4 million samples in flight). A held sample costs
-//   DelayLine slot: Entry (t_send, t_arrival, requested, due, seq, payload = slot index) + order
+//   DelayLine:      heap key (due, order and slot) + slab slot (t_send, t_arrival, requested, seq, payload = slot index)
 //   SlotPool slot:  stamp + t_exp + flags + count + `width` doubles (the codec's flat values) + free-list index
 // Capacity rule: capacity = ceil(rate_hz * (max_delay_s + 1 s)) + 256 samples (delay_line_capacity,
 // at most kMaxDelayLineSamples, refused by the config loader above), the pool kMarkerSlots more.
@@ -35,8 +35,8 @@ struct HeldSampleMemory {
   std::size_t pool_slots = 0;  ///< capacity + marker slots
   std::uint32_t width = 0;     ///< doubles per pool slot
 
-  /// The line's heap element: Entry plus the insertion order that breaks ties of equal due times.
-  static constexpr std::size_t kLineBytes = sizeof(DelayLine<std::uint32_t>::Entry) + sizeof(std::uint64_t);
+  /// The line's bytes per held sample: its heap key and its slab slot (DelayLine::bytes_per_held).
+  static constexpr std::size_t kLineBytes = DelayLine<std::uint32_t>::bytes_per_held();
   /// stamp (int64) + t_exp (double) + flags (uint32) + count (uint8) + free-list index (uint32).
   static constexpr std::size_t kPoolFixedBytes = 8 + 8 + 4 + 1 + 4;
 

@@ -113,6 +113,63 @@ TEST(delay_line, EqualDueTimesReleaseInPushOrderAndArrivalClampsDue) {
   EXPECT_EQ(line.in_flight(), 0u);
 }
 
+// Against a reference queue (every held entry, the earliest (due, push order) first): a piecewise
+// process and arrival clamps make many equal dues, releases between pushes reuse slab slots, and
+// every released entry carries its own fields. Also across a drained line (the order restarts).
+TEST(delay_line, ReleaseSequenceIsTheReferenceOrderWithTiesAndReusedSlots) {
+  Line line = make_line(cfg_of(Kind::kPiecewise, 0.0, 0.05), 5, 0.2);
+  struct Ref {
+    double due;
+    std::uint64_t push;
+    std::uint64_t seq;
+    double t_send, t_arrival, requested;
+  };
+  std::vector<Ref> ref;
+  std::uint64_t pushes = 0;
+  std::size_t released = 0;
+  for (std::size_t i = 0; i < 6000; ++i) {
+    const double t = t_of(i / 3);  // three pushes per stamp: ties of t_send and of due
+    const double arrival = (i % 7 == 0) ? t + 0.03 : t;  // some arrive late: due clamped, more ties
+    double requested = 0.0;
+    const Sample smp{{static_cast<double>(i), -static_cast<double>(i)}};
+    if (line.push(t, arrival, i, smp, &requested) == Line::PushResult::kQueued)
+      ref.push_back({std::max(t + requested, arrival), pushes++, i, t, arrival, requested});
+    if (i % 5 == 0 || i == 2999) {  // i == 2999: drain the line (the order restarts from 0)
+      const double now = i == 2999 ? 1e9 : t;
+      std::stable_sort(ref.begin(), ref.end(), [](const Ref& a, const Ref& b) {
+        return a.due < b.due || (a.due == b.due && a.push < b.push);
+      });
+      std::size_t k = 0;
+      line.release_due(now, [&](const Line::Entry& e) {
+        ASSERT_LT(k, ref.size());
+        const Ref& r = ref[k++];
+        EXPECT_EQ(e.seq, r.seq);
+        EXPECT_EQ(e.due, r.due);
+        EXPECT_EQ(e.t_send, r.t_send);
+        EXPECT_EQ(e.t_arrival, r.t_arrival);
+        EXPECT_EQ(e.requested, r.requested);
+        EXPECT_EQ(e.payload.q[0], static_cast<double>(r.seq));
+        EXPECT_LE(e.due, now);
+      });
+      for (std::size_t j = 0; j < k; ++j) EXPECT_LE(ref[j].due, now);
+      if (k < ref.size()) EXPECT_GT(ref[k].due, now);  // nothing due was kept
+      released += k;
+      ref.erase(ref.begin(), ref.begin() + static_cast<std::ptrdiff_t>(k));
+      EXPECT_EQ(line.in_flight(), ref.size());
+    }
+  }
+  EXPECT_GT(released, 3000u);
+  EXPECT_EQ(line.released(), released);
+}
+
+// A held sample costs a 16-byte heap key and a slot without its due: no more than a heap of whole
+// entries with their push order did (the shaper's stated bytes per held sample).
+TEST(delay_line, BytesPerHeldSampleAreAKeyAndASlot) {
+  using Indexed = DelayLine<std::uint32_t>;
+  EXPECT_LE(Indexed::bytes_per_held(), sizeof(Indexed::Entry) + sizeof(std::uint64_t));
+  EXPECT_EQ(Indexed::bytes_per_held(), 56u);
+}
+
 // The end marker leaves after every sample held when it was pushed (reordering delays, 30 % loss
 // that must not touch it, a full line), at the latest due among them, and does not shift the
 // delay draws of the samples pushed after it.

@@ -1,7 +1,10 @@
 #pragma once
 // A one-direction delay channel: holds each sample until send time + T(send time), with loss
 // decided by a LossModel (Bernoulli or Gilbert-Elliott, plus outage windows).
-// Header-only template; storage is reserved up front, so push/release never allocate.
+// Header-only template; storage is reserved up front, so push/release never allocate. The heap
+// orders 16-byte keys (due, push order and slot); a held sample's other fields stay in a slab
+// slot, so a heap step moves a key, not the sample (the same bytes per held sample as a heap of
+// whole entries: a key and a slot without the due).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -87,23 +90,45 @@ class DelayLine {
   std::uint64_t released() const { return released_; }
   std::uint64_t overflow() const { return overflow_; }
   const LossModel& loss_model() const { return loss_; }
+  /// Bytes the line holds per sample in flight (its heap key and its slot).
+  static constexpr std::size_t bytes_per_held();
 
  private:
-  struct Slot {
-    Entry e;
-    std::uint64_t order;
+  struct Held {  // an Entry without its due (in the key); a free slot's seq links the next free one
+    double t_send, t_arrival, requested;
+    std::uint64_t seq;
+    Payload payload;
   };
+  // (due, order) is a strict total order (order is unique among held samples), so the release
+  // sequence is that of any correct min-queue. The order sits in the high 40 bits of order_slot,
+  // the slot in the low 24, so comparing order_slot compares the orders.
+  struct Key {
+    double due;
+    std::uint64_t order_slot;
+  };
+  static constexpr int kSlotBits = 24;
+  static constexpr std::uint64_t kSlotMask = (std::uint64_t{1} << kSlotBits) - 1;
+  static constexpr std::uint64_t kOrderLimit = std::uint64_t{1} << (64 - kSlotBits);
+  static constexpr std::uint32_t kNoSlot = UINT32_MAX;
   struct Later {  // min-heap on (due, order); a functor so the heap operations inline it
-    bool operator()(const Slot& a, const Slot& b) const {
-      return a.e.due > b.e.due || (a.e.due == b.e.due && a.order > b.order);
+    bool operator()(const Key& a, const Key& b) const {
+      return a.due > b.due || (a.due == b.due && a.order_slot > b.order_slot);
     }
   };
+  void queue(double due, const Held& h);  // into a slot, its key into the heap
   std::unique_ptr<DelayProcess> process_;
   LossModel loss_;
   std::size_t capacity_;
-  std::vector<Slot> heap_;
+  std::vector<Key> heap_;
+  std::vector<Held> slab_;
+  std::uint32_t free_ = kNoSlot;  // the first free slot of slab_
   std::uint64_t order_ = 0, pushed_ = 0, released_ = 0, overflow_ = 0;
 };
+
+template <typename Payload>
+constexpr std::size_t DelayLine<Payload>::bytes_per_held() {
+  return sizeof(Key) + sizeof(Held);
+}
 
 // ---- implementation ----
 template <typename Payload>
@@ -111,7 +136,28 @@ DelayLine<Payload>::DelayLine(std::unique_ptr<DelayProcess> process, LossModel l
     : process_(std::move(process)), loss_(std::move(loss)), capacity_(capacity) {
   if (!process_) throw std::invalid_argument("DelayLine: null delay process");
   if (capacity == 0) throw std::invalid_argument("DelayLine: capacity must be positive");
+  if (capacity > kSlotMask / 2)  // room for the markers beyond it
+    throw std::invalid_argument("DelayLine: capacity " + std::to_string(capacity) + " above " +
+                                std::to_string(kSlotMask / 2));
   heap_.reserve(capacity);
+  slab_.reserve(capacity);
+}
+
+template <typename Payload>
+void DelayLine<Payload>::queue(double due, const Held& h) {
+  if (heap_.empty()) order_ = 0;  // orders matter among held samples only
+  if (order_ >= kOrderLimit) throw std::length_error("DelayLine: 2^40 samples in flight without a pause");
+  std::uint32_t slot = free_;
+  if (slot != kNoSlot) {
+    free_ = static_cast<std::uint32_t>(slab_[slot].seq);
+    slab_[slot] = h;
+  } else {
+    if (slab_.size() > kSlotMask) throw std::length_error("DelayLine: 2^24 slots in use");
+    slot = static_cast<std::uint32_t>(slab_.size());
+    slab_.push_back(h);  // within the reserve, but for markers on a full line
+  }
+  heap_.push_back(Key{due, (order_++ << kSlotBits) | slot});
+  std::push_heap(heap_.begin(), heap_.end(), Later{});
 }
 
 template <typename Payload>
@@ -127,19 +173,15 @@ typename DelayLine<Payload>::PushResult DelayLine<Payload>::push(double t_send, 
     ++overflow_;
     return PushResult::kOverflow;
   }
-  Slot s{Entry{t_send, t_arrival, requested, std::max(t_send + requested, t_arrival), seq, payload},
-         order_++};
-  heap_.push_back(std::move(s));
-  std::push_heap(heap_.begin(), heap_.end(), Later{});
+  queue(std::max(t_send + requested, t_arrival), Held{t_send, t_arrival, requested, seq, payload});
   return PushResult::kQueued;
 }
 
 template <typename Payload>
 double DelayLine<Payload>::push_marker(double t_send, double t_now, std::uint64_t seq, const Payload& payload) {
   double due = t_now;
-  for (const Slot& s : heap_) due = std::max(due, s.e.due);  // a min-heap: the latest is anywhere
-  heap_.push_back(Slot{Entry{t_send, t_now, 0.0, due, seq, payload}, order_++});
-  std::push_heap(heap_.begin(), heap_.end(), Later{});
+  for (const Key& k : heap_) due = std::max(due, k.due);  // a min-heap: the latest is anywhere
+  queue(due, Held{t_send, t_now, 0.0, seq, payload});
   return due;
 }
 
@@ -147,10 +189,16 @@ template <typename Payload>
 template <class F>
 std::size_t DelayLine<Payload>::release_due(double t_now, F&& f) {
   std::size_t n = 0;
-  while (!heap_.empty() && heap_.front().e.due <= t_now) {
+  while (!heap_.empty() && heap_.front().due <= t_now) {
     std::pop_heap(heap_.begin(), heap_.end(), Later{});
-    f(static_cast<const Entry&>(heap_.back().e));
+    const Key k = heap_.back();
     heap_.pop_back();
+    const auto slot = static_cast<std::uint32_t>(k.order_slot & kSlotMask);
+    Held& h = slab_[slot];
+    const Entry e{h.t_send, h.t_arrival, h.requested, k.due, h.seq, h.payload};
+    h.seq = free_;  // the slot is free from here on
+    free_ = slot;
+    f(e);
     ++n;
   }
   released_ += n;
@@ -160,7 +208,7 @@ std::size_t DelayLine<Payload>::release_due(double t_now, F&& f) {
 template <typename Payload>
 std::optional<double> DelayLine<Payload>::next_due() const {
   if (heap_.empty()) return std::nullopt;
-  return heap_.front().e.due;
+  return heap_.front().due;
 }
 
 }  // namespace teleop
