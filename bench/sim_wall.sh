@@ -2,7 +2,8 @@
 # The wall and CPU time of a whole teleop_sim process (startup, config, the loop, telemetry,
 # summary): medians of N runs, the fixed cost (a 10 ms run) and the rest per step, optionally
 # against a baseline binary in the same invocation (runs interleaved), and with --baseline a
-# check that both write the same telemetry.csv, config.yaml and summary.json (wall_s, realtime_factor out).
+# check that both write the same telemetry.csv, config.yaml and summary.json (wall_s, realtime_factor out);
+# when they differ, tools/compare_runs.py says by how much, and only --check-only stops (exit 3).
 # Usage: bench/sim_wall.sh [--sim BIN] [--baseline BIN] [--runs N] [--duration S] [--config FILE]
 #                          [--set key=value]... [--check-only]
 #   defaults: --sim build/sim/teleop_sim, --runs 10, --duration 60, --config config/case1_sine.yaml
@@ -96,7 +97,12 @@ if [[ -n "${BASE}" ]]; then
     echo "outputs: identical to the baseline ($(basename "${CONFIG}") ${SETS[*]:-} ${DURATION} s)"
   else
     echo "outputs: DIFFERENT from the baseline ($(basename "${CONFIG}") ${SETS[*]:-} ${DURATION} s)"
-    exit 3
+    # How far apart (rounding level or not) and whether the events match: tools/compare_runs.py.
+    /usr/bin/python3 "${REPO_ROOT}/tools/compare_runs.py" "${WORK}/sim" "${WORK}/base" >"${WORK}/compare.txt" || true
+    head -n 12 "${WORK}/compare.txt"
+    tail -n 2 "${WORK}/compare.txt"
+    [[ ${CHECK_ONLY} -eq 1 ]] && exit 3
+    echo "(timing goes on; --check-only exits 3 here)"
   fi
 fi
 [[ ${CHECK_ONLY} -eq 1 ]] && exit 0
