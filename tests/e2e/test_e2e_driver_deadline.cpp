@@ -81,7 +81,11 @@ TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
   node.reset();  // the node is gone
   node.emplace(p, command_topic, teleop::node::arm_command_writer_qos());
   ASSERT_TRUE(node->wait_for_match(1, std::chrono::seconds(2)));
-  for (k = 800; k < 1500; ++k) {  // the second node from t = 0.8 s; one command of 1e3 N m at t = 1.2 s
+  // The second node from t = 0.8 s; one command of 1e3 N m at t = 1.2 s, then none for 15 periods (fewer
+  // than the 20 of the deadline): the refusal holds until a valid newer command arrives, so without the
+  // gap a driver tick delayed past the next command's arrival (a host stall) would never see it.
+  for (k = 800; k < 1500; ++k) {
+    if (k > 1200 && k <= 1215) continue;
     sleep_to(clock, static_cast<double>(k) * kDt);
     command(k, k == 1200 ? 1e3 : 0.1);
   }
