@@ -174,7 +174,9 @@ std::size_t TelemetryWriter::values(const TelemetryRecord& r, TelemetrySide side
 namespace {
 template <int N>  // N > 0: r has N joints (pack_values)
 std::size_t pack_side_n(const TelemetryRecord& r, TelemetrySide side, double* out) {
-  // for_each_column's order of one side's columns, written out (the fault log packs a row a tick).
+  // for_each_column's order of one side's columns, written out (the fault log packs a row a tick):
+  // 330 instructions per closed-loop step fewer than visiting for_each_column (callgrind, session 10).
+  // TelemetryWriter.PackSideIsValuesInColumnOrderAndAssignValuesInvertsIt keeps the two orders equal.
   const int n = r.joints(), p = r.params();
   double* d = out;
   *d++ = r.t;
