@@ -18,3 +18,6 @@ if(TARGET channel_shaper_lib)
   add_executable(shaper_fill shaper_fill.cpp)
   target_link_libraries(shaper_fill PRIVATE channel_shaper_lib teleop_cli)
 endif()
+# step_count: a fixed number of closed-loop steps for bench/step_instructions.sh (callgrind; not a test).
+add_executable(step_count step_count.cpp)
+target_link_libraries(step_count PRIVATE teleop_sim_lib)

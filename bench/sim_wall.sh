@@ -99,8 +99,11 @@ if [[ -n "${BASE}" ]]; then
     echo "outputs: DIFFERENT from the baseline ($(basename "${CONFIG}") ${SETS[*]:-} ${DURATION} s)"
     # How far apart (rounding level or not) and whether the events match: tools/compare_runs.py.
     /usr/bin/python3 "${REPO_ROOT}/tools/compare_runs.py" "${WORK}/sim" "${WORK}/base" >"${WORK}/compare.txt" || true
-    head -n 12 "${WORK}/compare.txt"
-    tail -n 2 "${WORK}/compare.txt"
+    if [[ $(wc -l <"${WORK}/compare.txt") -le 14 ]]; then
+      cat "${WORK}/compare.txt"
+    else
+      head -n 12 "${WORK}/compare.txt"; echo "  ..."; tail -n 2 "${WORK}/compare.txt"
+    fi
     [[ ${CHECK_ONLY} -eq 1 ]] && exit 3
     echo "(timing goes on; --check-only exits 3 here)"
   fi
