@@ -11,6 +11,7 @@ PACKAGES=(
   liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
   python3 python3-matplotlib python3-numpy
   clang libclang-rt-14-dev
+  valgrind
 )
 
 # Prints the packages of PACKAGES that dpkg does not report as "install ok installed".
