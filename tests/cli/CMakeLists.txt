@@ -48,6 +48,16 @@ cli_test(sim.set_list_wrong_length sim 1 "teleop_sim: config error: .*master.K1:
 cli_test(sim.three_joints_two_link_lists sim 1 "teleop_sim: config error: .*expected a list of 3 numbers \\(per joint, n = 3 for this arm\\)"
          ${SIM} --config ${CFG} --set arm.model=linear --set arm.J=[4,3,2] --set controller.type=wave --out ${OUT}/s)
 cli_test(sim.unwritable_out sim 2 "teleop_sim: cannot create output folder" ${SIM} --config ${CFG} --out /proc/teleop_cli_test)
+# The simulator's load path (common/CMakeLists.txt, TELEOP_LEAN_STARTUP): no urdfdom, console_bridge,
+# tinyxml or libyaml-cpp.so at startup; a URDF arm reads its file through the plugin beside the binary.
+cli_test(sim.lean_load_path sim 0 "^libstdc\\+\\+\\.so\\.6 libm\\.so\\.6 libgcc_s\\.so\\.1 libc\\.so\\.6 $"
+         sh -c "readelf -d ${SIM} | sed -n 's/.*(NEEDED).*\\[\\(.*\\)\\]/\\1/p' | tr '\\n' ' '")
+cli_test(sim.urdf_arm_through_plugin sim 0 "e_pm rms .*\\[[^],]+(, [^],]+){6}\\]"
+         ${SIM} --config ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml --duration 0.2 --set run.window_s=0.2 --quiet
+         --out ${OUT}/urdf_plugin)
+cli_test(sim.urdf_plugin_bad_file sim 1 "teleop_sim: config error: .*arm.urdf_path: URDF ${DATA}/no_limit.urdf: urdfdom cannot parse the file"
+         ${SIM} --config ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml --set arm.urdf_path=${DATA}/no_limit.urdf
+         --out ${OUT}/s)
 
 # ---- the DDS programs (the command line and the config are checked before any DDS entity)
 if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET fake_arm_driver)

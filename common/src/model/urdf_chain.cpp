@@ -10,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include <urdf_parser/urdf_parser.h>
+#include "../urdf_read/urdf_record.hpp"
 
 namespace teleop {
 namespace {
@@ -21,10 +21,14 @@ struct Pose {
   Pose then(const Pose& b) const { return {R * b.R, p + R * b.p}; }  // this * b
 };
 
-Pose to_pose(const urdf::Pose& u) {
+using urdf_read::JointKind;
+using urdf_read::JointRecord;
+using urdf_read::LinkRecord;
+
+Pose to_pose(const urdf_read::PoseRecord& u) {
   Pose out;
-  out.R = Eigen::Quaterniond(u.rotation.w, u.rotation.x, u.rotation.y, u.rotation.z).normalized().toRotationMatrix();
-  out.p = Eigen::Vector3d(u.position.x, u.position.y, u.position.z);
+  out.R = Eigen::Quaterniond(u.qw, u.qx, u.qy, u.qz).normalized().toRotationMatrix();
+  out.p = Eigen::Vector3d(u.x, u.y, u.z);
   return out;
 }
 
@@ -34,14 +38,14 @@ Pose to_pose(const urdf::Pose& u) {
 
 // Adds the inertial of one link, whose frame is at pose T in the joint frame, to pi_i: mass, first
 // moment m c and the inertia tensor about the joint frame origin (parallel axis theorem).
-void add_inertial(const std::string& path, const urdf::Link& link, const Pose& T, ParamVec& pi, int i) {
-  if (!link.inertial) fail(path, "link '" + link.name + "' has no <inertial> (write mass 0 for a massless link)");
-  const urdf::Inertial& in = *link.inertial;
+void add_inertial(const std::string& path, const LinkRecord& link, const Pose& T, ParamVec& pi, int i) {
+  if (!link.has_inertial) fail(path, "link '" + link.name + "' has no <inertial> (write mass 0 for a massless link)");
+  const LinkRecord& in = link;
   const double vals[7] = {in.mass, in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz};
   for (double x : vals)
     if (!std::isfinite(x)) fail(path, "link '" + link.name + "' has a non-finite inertial value");
   if (in.mass < 0.0) fail(path, "link '" + link.name + "' has a negative mass " + std::to_string(in.mass));
-  const Pose com = T.then(to_pose(in.origin));  // inertial frame in the joint frame
+  const Pose com = T.then(to_pose(in.inertial_origin));  // inertial frame in the joint frame
   Eigen::Matrix3d I_c;
   I_c << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   // A physical rigid body: principal moments >= 0 and each at most the sum of the other two.
@@ -68,37 +72,41 @@ void add_inertial(const std::string& path, const urdf::Link& link, const Pose& T
 
 SerialChain load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link) {
   if (!std::ifstream(path).good()) fail(path, "cannot open the file");
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
-  if (!model) fail(path, "urdfdom cannot parse the file");
-  if (!model->getLink(base_link)) fail(path, "base_link '" + base_link + "' is not a link of robot '" + model->getName() + "'");
-  if (!model->getLink(tip_link)) fail(path, "tip_link '" + tip_link + "' is not a link of robot '" + model->getName() + "'");
+  urdf_read::UrdfRecord model;
+  std::string error;
+  if (!urdf_read::read_urdf_record(path, model, error)) fail(path, error);
+  const std::string robot = "' is not a link of robot '" + model.robot_name + "'";
+  if (!model.link(base_link)) fail(path, "base_link '" + base_link + robot);
+  if (!model.link(tip_link)) fail(path, "tip_link '" + tip_link + robot);
 
   // The joints from tip up to base, then reversed.
-  std::vector<urdf::JointConstSharedPtr> joints;
-  urdf::LinkConstSharedPtr link = model->getLink(tip_link);
+  std::vector<const JointRecord*> joints;
+  const LinkRecord* link = model.link(tip_link);
   while (link->name != base_link) {
-    if (!link->parent_joint) fail(path, "tip_link '" + tip_link + "' is not below base_link '" + base_link + "'");
-    joints.push_back(link->parent_joint);
-    link = model->getLink(link->parent_joint->parent_link_name);
+    if (link->parent_joint < 0) fail(path, "tip_link '" + tip_link + "' is not below base_link '" + base_link + "'");
+    const JointRecord* j = &model.joints[static_cast<std::size_t>(link->parent_joint)];
+    joints.push_back(j);
+    link = model.link(j->parent_link);
+    if (!link) fail(path, "joint '" + j->name + "' names a parent link '" + j->parent_link + "' not in the file");
   }
-  std::vector<urdf::JointConstSharedPtr> path_joints(joints.rbegin(), joints.rend());
+  std::vector<const JointRecord*> path_joints(joints.rbegin(), joints.rend());
 
   SerialChain chain;
-  chain.name = model->getName();
+  chain.name = model.robot_name;
   int n = 0;
   for (const auto& j : path_joints) {
-    switch (j->type) {
-      case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS:
+    switch (j->kind) {
+      case JointKind::kRevolute:
+      case JointKind::kContinuous:
         ++n;
         break;
-      case urdf::Joint::FIXED:
+      case JointKind::kFixed:
         break;
-      case urdf::Joint::PRISMATIC:
+      case JointKind::kPrismatic:
         fail(path, "joint '" + j->name + "' is prismatic (only revolute, continuous and fixed joints are supported)");
-      case urdf::Joint::FLOATING:
+      case JointKind::kFloating:
         fail(path, "joint '" + j->name + "' is floating (only revolute, continuous and fixed joints are supported)");
-      case urdf::Joint::PLANAR:
+      case JointKind::kPlanar:
         fail(path, "joint '" + j->name + "' is planar (only revolute, continuous and fixed joints are supported)");
       default:
         fail(path, "joint '" + j->name + "' has an unknown type");
@@ -119,24 +127,25 @@ SerialChain load_urdf_chain(const std::string& path, const std::string& base_lin
   Pose T;      // current link frame in the last movable joint's frame (the base frame before joint 0)
   int i = -1;  // the last movable joint so far
   for (const auto& j : path_joints) {
-    const Pose origin = T.then(to_pose(j->parent_to_joint_origin_transform));
-    const urdf::LinkConstSharedPtr child = model->getLink(j->child_link_name);
-    if (j->type == urdf::Joint::FIXED) {
+    const Pose origin = T.then(to_pose(j->origin));
+    const LinkRecord* child = model.link(j->child_link);
+    if (!child) fail(path, "joint '" + j->name + "' names a child link '" + j->child_link + "' not in the file");
+    if (j->kind == JointKind::kFixed) {
       T = origin;  // folded into the next transform
     } else {
       ++i;
-      const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
+      const Eigen::Vector3d axis(j->axis[0], j->axis[1], j->axis[2]);
       if (!(axis.norm() > 1e-9)) fail(path, "joint '" + j->name + "' has a zero axis");
       chain.joint_names.push_back(j->name);
       chain.R0[i] = origin.R;
       chain.p0[i] = origin.p;
       chain.axis[i] = axis.normalized();
-      const bool continuous = j->type == urdf::Joint::CONTINUOUS;
-      if (!continuous && !j->limits) fail(path, "revolute joint '" + j->name + "' has no <limit>");
-      chain.q_min(i) = continuous ? -inf : j->limits->lower;
-      chain.q_max(i) = continuous ? inf : j->limits->upper;
-      chain.qdot_max(i) = j->limits && j->limits->velocity > 0.0 ? j->limits->velocity : inf;
-      chain.tau_max(i) = j->limits && j->limits->effort > 0.0 ? j->limits->effort : inf;
+      const bool continuous = j->kind == JointKind::kContinuous;
+      if (!continuous && !j->has_limits) fail(path, "revolute joint '" + j->name + "' has no <limit>");
+      chain.q_min(i) = continuous ? -inf : j->lower;
+      chain.q_max(i) = continuous ? inf : j->upper;
+      chain.qdot_max(i) = j->has_limits && j->velocity > 0.0 ? j->velocity : inf;
+      chain.tau_max(i) = j->has_limits && j->effort > 0.0 ? j->effort : inf;
       if (!(chain.q_min(i) < chain.q_max(i)))
         fail(path, "joint '" + j->name + "' has lower limit >= upper limit");
       T = Pose{};
