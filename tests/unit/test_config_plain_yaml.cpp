@@ -1,6 +1,6 @@
 // The loader's YAML subset parser (common/src/config/config_plain_yaml.hpp) against YAML::Load:
-// every document it accepts gives YAML::Load's tree (types, tags, styles, scalars, key order,
-// duplicates), and documents outside the subset give nullopt (the loader then uses YAML::Load).
+// every document it accepts gives from_yaml(YAML::Load)'s tree (kinds, quoted or not, scalars, key
+// order, duplicates, lines), and documents outside the subset give nullopt (the loader then uses YAML::Load).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 #include "../../common/src/config/config_plain_yaml.hpp"
 
 namespace {
@@ -19,21 +21,32 @@ namespace {
 using teleop::config_detail::parse_plain_yaml;
 using teleop::config_detail::parse_plain_yaml_value;
 
-std::string tree(const YAML::Node& n) {  // every property the reader can see, but marks
-  std::string s = std::to_string(static_cast<int>(n.Type())) + "<" + n.Tag() + ">";
-  switch (n.Type()) {
-    case YAML::NodeType::Scalar: return s + "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      s += "[" + std::to_string(static_cast<int>(n.Style()));
-      for (const auto& e : n) s += " " + tree(e);
-      return s + "]";
-    case YAML::NodeType::Map:
-      s += "{" + std::to_string(static_cast<int>(n.Style()));
-      for (const auto& kv : n) s += " " + tree(kv.first) + ": " + tree(kv.second);
-      return s + "}";
+using teleop::config_detail::ConfigNode;
+using teleop::config_detail::from_yaml;
+
+// Every property the reader can see: kind, quoted, text, keys in order with duplicates, and the
+// lines of keys and values (a null's line is left out: yaml-cpp marks an empty value at the next token).
+std::string tree(const ConfigNode& n) {
+  std::string s = std::to_string(static_cast<int>(n.kind));
+  if (!n.key.empty() || n.key_line) s = n.key + "@" + std::to_string(n.key_line) + ": " + s;
+  if (!n.is_null()) s += "@" + std::to_string(n.line);
+  switch (n.kind) {
+    case ConfigNode::Kind::kScalar: return s + (n.quoted ? "\"" : "'") + n.text + "'";
+    case ConfigNode::Kind::kSequence:
+    case ConfigNode::Kind::kMap:
+      s += n.is_map() ? "{" : "[";
+      for (const auto& e : n.children) s += " " + tree(e);
+      return s + (n.is_map() ? "}" : "]");
     default: return s;
   }
 }
+
+void strip_lines(ConfigNode& n) {
+  n.line = n.key_line = 0;
+  for (auto& c : n.children) strip_lines(c);
+}
+
+std::string yaml_tree(const std::string& text) { return tree(from_yaml(YAML::Load(text))); }
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -50,7 +63,7 @@ TEST(PlainYaml, ShippedConfigsGiveYamlLoadsTree) {
     const auto plain = parse_plain_yaml(text);
     if (!plain) continue;  // outside the subset (a block list, ...)
     ++parsed;
-    EXPECT_EQ(tree(*plain), tree(YAML::Load(text))) << e.path();
+    EXPECT_EQ(tree(*plain), yaml_tree(text)) << e.path();
   }
   EXPECT_GE(parsed, 6);  // case1, case2, panda, ... are inside it
 }
@@ -72,7 +85,7 @@ TEST(PlainYaml, SubsetDocumentsGiveYamlLoadsTree) {
       continue;
     }
     ASSERT_TRUE(plain) << text;
-    EXPECT_EQ(tree(*plain), tree(YAML::Load(text))) << text;
+    EXPECT_EQ(tree(*plain), yaml_tree(text)) << text;
   }
 }
 
@@ -90,7 +103,9 @@ TEST(PlainYaml, OverrideValues) {
   for (const char* v : {"60", "[1, 2]", "\"s\"", "~", "two_link", "-1e-3", "[[0, 1], [2, 3]]", "[]", "x # c", "{a: 1}"}) {
     const auto plain = parse_plain_yaml_value(v);
     ASSERT_TRUE(plain) << v;
-    EXPECT_EQ(tree(*plain), tree(YAML::Load(v))) << v;
+    ConfigNode loaded = from_yaml(YAML::Load(v));
+    strip_lines(loaded);  // an override's value has no lines (YAML::Load marks line 1 of its text)
+    EXPECT_EQ(tree(*plain), tree(loaded)) << v;
   }
   for (const char* v : {"", "{a:1}", "'s'", "a b", "a: 1", "1\n2"}) EXPECT_FALSE(parse_plain_yaml_value(v)) << v;
 }
@@ -186,9 +201,9 @@ TEST(PlainYaml, RandomDocumentsNearTheSubsetGiveYamlLoadsTreeOrAreLeftToIt) {
     gen.noisy = i % 2 == 1;
     const std::string text = gen.document();
     const auto plain = parse_plain_yaml(text);
-    std::optional<YAML::Node> loaded;
+    std::optional<ConfigNode> loaded;
     try {
-      loaded = YAML::Load(text);
+      loaded = from_yaml(YAML::Load(text));
     } catch (const YAML::Exception&) {
       ++refused_by_yaml;
     }

@@ -6,8 +6,7 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
+#include "config_tree.hpp"
 #include "teleop/config/config_loader.hpp"
 
 namespace teleop::config_detail {
@@ -16,7 +15,7 @@ namespace teleop::config_detail {
 struct Override {
   std::string key_path;  ///< "master.K1"
   std::string text;      ///< the original "master.K1=[2,2]"
-  YAML::Node value;      ///< the value, parsed as YAML
+  ConfigNode value;      ///< the value, parsed as YAML
 };
 
 class ParseContext {
@@ -42,11 +41,5 @@ class ParseContext {
   std::vector<Override> overrides_;
   std::map<std::string, int> lines_;
 };
-
-/// 1-based line of a node, 0 if it has none (e.g. a node created in code).
-inline int line_of(const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  return m.is_null() ? 0 : m.line + 1;
-}
 
 }  // namespace teleop::config_detail

@@ -43,8 +43,9 @@ namespace {
 
 // The config from a parsed tree: overrides applied, read through the schema, external data
 // loaded, validated. plain_values: the overrides' values through parse_plain_yaml_value too.
-ExperimentConfig read_config(YAML::Node root, const std::string& source_name, const std::vector<std::string>& overrides,
-                             const ExtraCheck& extra_check, bool plain_values) {
+ExperimentConfig read_config(config_detail::ConfigNode root, const std::string& source_name,
+                             const std::vector<std::string>& overrides, const ExtraCheck& extra_check,
+                             bool plain_values) {
   config_detail::ParseContext ctx(source_name);
   config_detail::parse_overrides(overrides, ctx, plain_values);
   config_detail::apply_overrides(root, ctx);
@@ -68,15 +69,15 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   config_detail::prescan_yaml_text(yaml_text, source_name, "", "", {});
   // The configs' usual YAML without yaml-cpp's scanner; a config it refuses is read again below,
   // through YAML::Load, whose nodes carry the line numbers the message names.
-  if (std::optional<YAML::Node> root = config_detail::parse_plain_yaml(yaml_text)) {
+  if (std::optional<config_detail::ConfigNode> root = config_detail::parse_plain_yaml(yaml_text)) {
     try {
-      return read_config(*root, source_name, overrides, extra_check, true);
+      return read_config(std::move(*root), source_name, overrides, extra_check, true);
     } catch (const ConfigError&) {
     }
   }
-  YAML::Node root;
+  config_detail::ConfigNode root;
   try {
-    root = YAML::Load(yaml_text);
+    root = config_detail::from_yaml(YAML::Load(yaml_text));
   } catch (const YAML::ParserException& e) {
     throw ConfigError(source_name, "",
                       "YAML syntax error at column " + std::to_string(e.mark.column + 1) + ": " + e.msg,
@@ -84,7 +85,7 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   } catch (const YAML::Exception& e) {
     throw ConfigError(source_name, "", std::string("cannot parse YAML: ") + e.what());
   }
-  return read_config(root, source_name, overrides, extra_check, false);
+  return read_config(std::move(root), source_name, overrides, extra_check, false);
 }
 
 ExperimentConfig load_experiment_config(const std::string& path, const std::vector<std::string>& overrides,

@@ -3,6 +3,8 @@
 #include <cctype>
 #include <optional>
 
+#include <yaml-cpp/yaml.h>
+
 #include "config_plain_yaml.hpp"
 #include "config_prescan.hpp"
 
@@ -50,10 +52,10 @@ void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx, b
     const std::string value_text = text.substr(eq + 1);
     prescan_yaml_text(value_text, ctx.source(), o.key_path, "override '" + text.substr(0, 60) + "': the value ",
                       {/*allow_empty=*/true});
-    std::optional<YAML::Node> plain;
+    std::optional<ConfigNode> plain;
     if (plain_values) plain = parse_plain_yaml_value(value_text);
     try {
-      o.value = plain ? *plain : YAML::Load(value_text);
+      o.value = plain ? std::move(*plain) : from_yaml(YAML::Load(value_text));
     } catch (const YAML::Exception& e) {
       throw ConfigError(ctx.source(), o.key_path,
                         "override '" + text + "': the value is not valid YAML (" + e.msg + ")");
@@ -62,28 +64,41 @@ void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx, b
   }
 }
 
-void apply_overrides(YAML::Node& root, const ParseContext& ctx) {
+void apply_overrides(ConfigNode& root, const ParseContext& ctx) {
   const auto& overrides = ctx.overrides();
   if (overrides.empty()) return;
-  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  if (!root.IsMap()) throw ConfigError(ctx.source(), "", "the top level must be a map of sections");
+  if (root.is_null()) root.kind = ConfigNode::Kind::kMap;
+  if (!root.is_map()) throw ConfigError(ctx.source(), "", "the top level must be a map of sections");
+  // A map's entry `key` (its first, as yaml-cpp's operator[] finds it), appended (no line) if absent.
+  const auto entry = [](ConfigNode& map, const std::string& key) -> ConfigNode& {
+    if (ConfigNode* e = map.find(key)) return *e;
+    ConfigNode e;
+    e.key = key;
+    map.children.push_back(std::move(e));
+    return map.children.back();
+  };
   for (const Override& o : overrides) {
     const auto parts = split_path(o.key_path);
-    YAML::Node cur = root;
+    ConfigNode* cur = &root;
     std::string path;
     for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
       path += (i ? "." : "") + parts[i];
-      YAML::Node child = cur[parts[i]];
-      if (!child.IsDefined() || child.IsNull()) {
-        cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
-        child.reset(cur[parts[i]]);
-      } else if (!child.IsMap()) {
+      ConfigNode& child = entry(*cur, parts[i]);
+      if (child.is_null()) {  // absent or empty: a new section (no line: the override's)
+        child.kind = ConfigNode::Kind::kMap;
+        child.line = 0;
+      } else if (!child.is_map()) {
         throw ConfigError(ctx.source(), path,
                           "is not a section, cannot set " + o.key_path + " (from --set " + o.text + ")");
       }
-      cur.reset(child);
+      cur = &child;
     }
-    cur[parts.back()] = o.value;
+    ConfigNode& target = entry(*cur, parts.back());
+    std::string key = std::move(target.key);  // the entry keeps its key and key line, takes the value
+    const int key_line = target.key_line;
+    target = o.value;
+    target.key = std::move(key);
+    target.key_line = key_line;
   }
 }
 

@@ -3,9 +3,8 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "config_context.hpp"
+#include "config_tree.hpp"
 
 namespace teleop::config_detail {
 
@@ -16,6 +15,6 @@ void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx, b
 /// Sets every override's value in `root` (a map, or null: then it becomes one), creating
 /// missing sections; later overrides win. Unknown keys are left for the strict reader to
 /// report (blaming the override). Throws ConfigError if a path goes through a non-section.
-void apply_overrides(YAML::Node& root, const ParseContext& ctx);
+void apply_overrides(ConfigNode& root, const ParseContext& ctx);
 
 }  // namespace teleop::config_detail

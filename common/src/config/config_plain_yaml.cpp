@@ -20,41 +20,54 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-YAML::Node null_node() { return YAML::Node(YAML::NodeType::Null); }  // YAML::Load's null: no tag
+using Kind = ConfigNode::Kind;
 
-YAML::Node scalar(std::string_view s, const char* tag) {
-  YAML::Node n{std::string(s)};
-  n.SetTag(tag);
+ConfigNode node(Kind kind, int line) {
+  ConfigNode n;
+  n.kind = kind;
+  n.line = line;
   return n;
 }
 
-// A plain scalar of the subset (letters, digits, _ . + - / ~), or a null word.
-std::optional<YAML::Node> plain(std::string_view s) {
-  if (s.empty() || s == "-") return std::nullopt;
-  for (char c : s)
-    if (!plain_char(c)) return std::nullopt;
-  if (null_word(s)) return null_node();
-  return scalar(s, "?");
+ConfigNode scalar(std::string_view s, bool quoted, int line) {
+  ConfigNode n = node(Kind::kScalar, line);
+  n.quoted = quoted;
+  n.text.assign(s.data(), s.size());
+  return n;
 }
 
-std::optional<YAML::Node> flow_item(std::string_view s, std::size_t& pos);
+// `value` as the entry `key` of a map.
+void add_entry(ConfigNode& map, std::string_view key, int key_line, ConfigNode value) {
+  value.key.assign(key.data(), key.size());
+  value.key_line = key_line;
+  map.children.push_back(std::move(value));
+}
+
+// A plain scalar of the subset (letters, digits, _ . + - / ~), or a null word.
+bool plain(std::string_view s, int line, ConfigNode& out) {
+  if (s.empty() || s == "-") return false;
+  for (char c : s)
+    if (!plain_char(c)) return false;
+  out = null_word(s) ? node(Kind::kNull, line) : scalar(s, false, line);
+  return true;
+}
+
+bool flow_item(std::string_view s, std::size_t& pos, int line, ConfigNode& out);
 
 void skip_spaces(std::string_view s, std::size_t& pos) {
   while (pos < s.size() && s[pos] == ' ') ++pos;
 }
 
 // [a, b, [c, d]] or {k: v, ...} from pos (at the bracket), on one line; pos ends past the closing one.
-std::optional<YAML::Node> flow_collection(std::string_view s, std::size_t& pos) {
+bool flow_collection(std::string_view s, std::size_t& pos, int line, ConfigNode& c) {
   const bool is_map = s[pos] == '{';
   const char close = is_map ? '}' : ']';
-  YAML::Node c(is_map ? YAML::NodeType::Map : YAML::NodeType::Sequence);
-  c.SetTag("?");
-  c.SetStyle(YAML::EmitterStyle::Flow);
+  c = node(is_map ? Kind::kMap : Kind::kSequence, line);
   ++pos;
   skip_spaces(s, pos);
   if (pos < s.size() && s[pos] == close) {
     ++pos;
-    return c;
+    return true;
   }
   for (;;) {
     skip_spaces(s, pos);
@@ -63,50 +76,49 @@ std::optional<YAML::Node> flow_collection(std::string_view s, std::size_t& pos) 
       const std::size_t start = pos;
       while (pos < s.size() && key_char(s[pos])) ++pos;
       key = s.substr(start, pos - start);
-      if (key.empty() || null_word(key) || pos + 1 >= s.size() || s[pos] != ':' || s[pos + 1] != ' ') return std::nullopt;
+      if (key.empty() || null_word(key) || pos + 1 >= s.size() || s[pos] != ':' || s[pos + 1] != ' ') return false;
       ++pos;
       skip_spaces(s, pos);
     }
-    auto item = flow_item(s, pos);
-    if (!item) return std::nullopt;
-    if (is_map) c.force_insert(scalar(key, "?"), *item);
-    else c.push_back(*item);
+    ConfigNode item;
+    if (!flow_item(s, pos, line, item)) return false;
+    if (is_map) add_entry(c, key, line, std::move(item));
+    else c.children.push_back(std::move(item));
     skip_spaces(s, pos);
-    if (pos >= s.size()) return std::nullopt;
+    if (pos >= s.size()) return false;
     if (s[pos] == close) {
       ++pos;
-      return c;
+      return true;
     }
-    if (s[pos] != ',') return std::nullopt;
+    if (s[pos] != ',') return false;
     ++pos;
   }
 }
 
-std::optional<YAML::Node> flow_item(std::string_view s, std::size_t& pos) {
-  if (pos >= s.size()) return std::nullopt;
-  if (s[pos] == '[' || s[pos] == '{') return flow_collection(s, pos);
+bool flow_item(std::string_view s, std::size_t& pos, int line, ConfigNode& out) {
+  if (pos >= s.size()) return false;
+  if (s[pos] == '[' || s[pos] == '{') return flow_collection(s, pos, line, out);
   const std::size_t start = pos;
   while (pos < s.size() && plain_char(s[pos])) ++pos;
-  return plain(s.substr(start, pos - start));
+  return plain(s.substr(start, pos - start), line, out);
 }
 
 // A value after "key:" (comment removed, trimmed, not empty).
-std::optional<YAML::Node> value(std::string_view v) {
+bool value(std::string_view v, int line, ConfigNode& out) {
   if (v.front() == '"') {
     const std::size_t close = v.find('"', 1);
-    if (close != v.size() - 1) return std::nullopt;
+    if (close != v.size() - 1) return false;
     const std::string_view inner = v.substr(1, close - 1);
     for (char c : inner)
-      if (c < 0x20 || c > 0x7e || c == '\\') return std::nullopt;  // escapes, non-ASCII: YAML::Load
-    return scalar(inner, "!");
+      if (c < 0x20 || c > 0x7e || c == '\\') return false;  // escapes, non-ASCII: YAML::Load
+    out = scalar(inner, true, line);
+    return true;
   }
   if (v.front() == '[' || v.front() == '{') {
     std::size_t pos = 0;
-    auto c = flow_collection(v, pos);
-    if (!c || pos != v.size()) return std::nullopt;
-    return c;
+    return flow_collection(v, pos, line, out) && pos == v.size();
   }
-  return plain(v);
+  return plain(v, line, out);
 }
 
 // The text before a comment (a '#' after a space, outside a "string"), trimmed.
@@ -127,48 +139,47 @@ bool clean(std::string_view text) {
   return true;
 }
 
-YAML::Node block_map() {
-  YAML::Node m(YAML::NodeType::Map);
-  m.SetTag("?");
-  m.SetStyle(YAML::EmitterStyle::Block);
-  return m;
-}
-
 }  // namespace
 
-std::optional<YAML::Node> parse_plain_yaml(const std::string& text) {
+std::optional<ConfigNode> parse_plain_yaml(const std::string& text) {
   if (!clean(text)) return std::nullopt;
+  ConfigNode root = node(Kind::kMap, 0);
   struct Level {
     int indent;
-    YAML::Node map;
+    ConfigNode* map;  // the deepest open map is the last; only it grows, so the others stay put
   };
   std::vector<Level> open;
   // A key whose value was empty: a map if the next line is deeper, else null.
   bool pending = false;
-  int pending_indent = 0;
+  int pending_indent = 0, pending_line = 0;
   std::string_view pending_key;
   const std::string_view all(text);
+  int line_no = 0;
   for (std::size_t pos = 0; pos <= all.size();) {
     std::size_t eol = all.find('\n', pos);
     if (eol == std::string_view::npos) eol = all.size();
     const std::string_view line = all.substr(pos, eol - pos);
     pos = eol + 1;
+    ++line_no;
     std::size_t ind = 0;
     while (ind < line.size() && line[ind] == ' ') ++ind;
     const std::string_view rest = line.substr(ind);
     if (rest.empty() || rest.front() == '#') continue;
     const int indent = static_cast<int>(ind);
     if (pending) {
-      if (indent > pending_indent) {
-        YAML::Node child = block_map();
-        open.back().map.force_insert(scalar(pending_key, "?"), child);
-        open.push_back({indent, child});
+      ConfigNode& parent = *open.back().map;
+      if (indent > pending_indent) {  // a block map, marked (as YAML::Load marks it) at its first key
+        add_entry(parent, pending_key, pending_line, node(Kind::kMap, line_no));
+        open.push_back({indent, &parent.children.back()});
       } else {
-        open.back().map.force_insert(scalar(pending_key, "?"), null_node());
+        add_entry(parent, pending_key, pending_line, node(Kind::kNull, pending_line));
       }
       pending = false;
     }
-    if (open.empty()) open.push_back({indent, block_map()});
+    if (open.empty()) {
+      root.line = line_no;
+      open.push_back({indent, &root});
+    }
     while (open.size() > 1 && open.back().indent > indent) open.pop_back();
     if (open.back().indent != indent) return std::nullopt;  // not a level that is open (or above the root)
     std::size_t k = 0;
@@ -181,23 +192,26 @@ std::optional<YAML::Node> parse_plain_yaml(const std::string& text) {
     if (v.empty()) {
       pending = true;
       pending_indent = indent;
+      pending_line = line_no;
       pending_key = key;
       continue;
     }
-    auto node = value(v);
-    if (!node) return std::nullopt;
-    open.back().map.force_insert(scalar(key, "?"), *node);
+    ConfigNode n;
+    if (!value(v, line_no, n)) return std::nullopt;
+    add_entry(*open.back().map, key, line_no, std::move(n));
   }
   if (open.empty()) return std::nullopt;
-  if (pending) open.back().map.force_insert(scalar(pending_key, "?"), null_node());
-  return open.front().map;
+  if (pending) add_entry(*open.back().map, pending_key, pending_line, node(Kind::kNull, pending_line));
+  return root;
 }
 
-std::optional<YAML::Node> parse_plain_yaml_value(const std::string& text) {
+std::optional<ConfigNode> parse_plain_yaml_value(const std::string& text) {
   if (!clean(text) || text.find('\n') != std::string::npos) return std::nullopt;
   const std::string_view v = strip_comment(text);
   if (v.empty()) return std::nullopt;
-  return value(v);
+  ConfigNode n;
+  if (!value(v, 0, n)) return std::nullopt;
+  return n;
 }
 
 }  // namespace teleop::config_detail

@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "config_schema.hpp"
 #include "config_text.hpp"
 #include "teleop/config/arm_size.hpp"
@@ -23,19 +25,22 @@
 namespace teleop::config_detail {
 namespace {
 
-const char* kind_name(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Null: return "an empty value";
+using Node = ConfigNode;
+
+const char* kind_name(const Node& n) {
+  switch (n.kind) {
+    case Node::Kind::kSequence: return "a list";
+    case Node::Kind::kMap: return "a map";
+    case Node::Kind::kNull: return "an empty value";
     default: return "a scalar";
   }
 }
 
 // A scalar written in quotes (or tagged !!str) is a string, even if it looks like a number.
-bool is_explicit_string(const YAML::Node& n) {
-  return n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str";
-}
+bool is_explicit_string(const Node& n) { return n.quoted; }
+
+// YAML's booleans as yaml-cpp decodes them (y, yes, true, on, ... in its case forms).
+bool decode_bool(const std::string& s, bool& out) { return YAML::convert<bool>::decode(YAML::Node(s), out); }
 
 bool looks_non_finite(const std::string& s) {
   std::string t;
@@ -48,24 +53,24 @@ bool looks_non_finite(const std::string& s) {
 class YamlReader {
  public:
   /// `cfg` is the config being read: its arm section and controller type come before any list sized by them.
-  YamlReader(ParseContext& ctx, const YAML::Node& root, ExperimentConfig& cfg)
+  YamlReader(ParseContext& ctx, const Node& root, ExperimentConfig& cfg)
       : ctx_(ctx), arm_(cfg.arm), controller_(cfg.controller), arm_mut_(cfg.arm) {
-    if (root.IsDefined() && !root.IsNull() && !root.IsMap())
+    if (!root.is_null() && !root.is_map())
       ctx_.fail("", std::string("the top level must be a map of sections (run, arm, ...), got ") +
-                        kind_name(root), line_of(root));
-    push("", root.IsMap() ? root : YAML::Node());
+                        kind_name(root), root.line);
+    push("", root.is_map() ? &root : nullptr);
   }
 
   void finish() { pop(); }
 
   template <class Body>
   void section(const char* key, Body&& body) {
-    const YAML::Node* n = lookup(key);
+    const Node* n = lookup(key);
     const std::string path = child_path(key);
-    YAML::Node map;  // absent or empty section: visit with no entries, keeping defaults
-    if (n && !n->IsNull()) {
-      if (!n->IsMap()) fail(path, std::string("expected a section (a map of keys), got ") + kind_name(*n), *n);
-      map = *n;
+    const Node* map = nullptr;  // absent or empty section: visit with no entries, keeping defaults
+    if (n && !n->is_null()) {
+      if (!n->is_map()) fail(path, std::string("expected a section (a map of keys), got ") + kind_name(*n), *n);
+      map = n;
     }
     push(path, map);
     body();
@@ -75,31 +80,31 @@ class YamlReader {
   }
 
   void field(const char* key, std::string& out) {
-    if (const YAML::Node* n = lookup(key)) {
-      if (n->IsNull()) {
+    if (const Node* n = lookup(key)) {
+      if (n->is_null()) {
         out.clear();
-      } else if (!n->IsScalar()) {
+      } else if (!n->is_scalar()) {
         fail(child_path(key), std::string("expected a string, got ") + kind_name(*n), *n);
       } else {
-        out = n->Scalar();
+        out = n->text;
       }
     }
   }
 
   void field(const char* key, double& out) {
-    if (const YAML::Node* n = lookup(key)) out = to_double(child_path(key), *n, "");
+    if (const Node* n = lookup(key)) out = to_double(child_path(key), *n, "");
   }
 
   void field(const char* key, bool& out) {
-    const YAML::Node* n = lookup(key);
+    const Node* n = lookup(key);
     if (!n) return;
     const std::string path = child_path(key);
-    if (!n->IsScalar() || is_explicit_string(*n) || !YAML::convert<bool>::decode(*n, out))
+    if (!n->is_scalar() || is_explicit_string(*n) || !decode_bool(n->text, out))
       fail(path, "expected true or false, got " + describe(*n), *n);
   }
 
   void field(const char* key, std::uint64_t& out) {
-    const YAML::Node* n = lookup(key);
+    const Node* n = lookup(key);
     if (!n) return;
     const std::string path = child_path(key);
     const std::string s = integer_text(path, *n);
@@ -112,7 +117,7 @@ class YamlReader {
   }
 
   void field(const char* key, int& out) {
-    const YAML::Node* n = lookup(key);
+    const Node* n = lookup(key);
     if (!n) return;
     const std::string path = child_path(key);
     const std::string s = integer_text(path, *n);
@@ -125,35 +130,36 @@ class YamlReader {
 
   template <std::size_t N>
   void list(const char* key, std::array<double, N>& out, Shape shape) {
-    if (const YAML::Node* n = lookup(key)) read_list(child_path(key), *n, out, shape);
+    if (const Node* n = lookup(key)) read_list(child_path(key), *n, out, shape);
   }
 
   /// A list sized by the arm (Shape kJoints, kParams, kJointsOfArm). Absent: the default, which
   /// must have the arm's length or be uniform (then broadcast); a two-link default is refused.
   void list(const char* key, std::vector<double>& out, Shape shape) {
     const std::string path = child_path(key);
-    const YAML::Node* n = lookup(key);
+    const Node* n = lookup(key);
     const bool linear_only = shape == Shape::kJointsOfArm || shape == Shape::kLinearJoints;
     if (linear_only && arm_.model != ArmModelKind::kLinear) {  // arm.J / arm.damping: unused, kept as written
-      if (n && n->IsScalar()) out.assign(out.size(), to_double(path, *n, ""));
-      else if (n && n->IsSequence()) out = read_numbers(path, *n);
+      if (n && n->is_scalar()) out.assign(out.size(), to_double(path, *n, ""));
+      else if (n && n->is_sequence()) out = read_numbers(path, *n);
       else if (n) fail(path, "expected a list of numbers or one number, got " + describe(*n), *n);
       return;
     }
     if (shape == Shape::kJointsOfArm) {  // arm.model linear: its length is n (6.9)
       if (!n) return;
-      if (!n->IsSequence() || n->size() == 0)
+      if (!n->is_sequence() || n->children.empty())
         fail(path, "expected a list of numbers, one per joint (with arm.model linear its length is the joint "
-                   "count n), got " + (n->IsSequence() ? std::string("an empty list") : describe(*n)), *n);
-      if (n->size() > static_cast<std::size_t>(kMaxJoints))
-        fail(path, "at most " + std::to_string(kMaxJoints) + " joints, got a list of " + std::to_string(n->size()), *n);
+                   "count n), got " + (n->is_sequence() ? std::string("an empty list") : describe(*n)), *n);
+      if (n->children.size() > static_cast<std::size_t>(kMaxJoints))
+        fail(path, "at most " + std::to_string(kMaxJoints) + " joints, got a list of " +
+                       std::to_string(n->children.size()), *n);
       out = read_numbers(path, *n);
       return;
     }
     const bool per_joint = shape != Shape::kParams;
     if (!per_joint && !adapts_arm_params(controller_.type)) {  // unused by wave / tdpa: kept as written
-      if (n && n->IsScalar()) out.assign(out.size(), to_double(path, *n, ""));
-      else if (n && n->IsSequence()) out = read_numbers(path, *n);
+      if (n && n->is_scalar()) out.assign(out.size(), to_double(path, *n, ""));
+      else if (n && n->is_sequence()) out = read_numbers(path, *n);
       else if (n) fail(path, "expected a list of numbers or one number, got " + describe(*n), *n);
       return;
     }
@@ -170,28 +176,28 @@ class YamlReader {
       ctx_.fail(path, "the default " + format_list(out) + " is the two-link arm's; set " + std::to_string(want) +
                           " values (or one) for this arm (" + what + ")");
     }
-    if (n->IsScalar()) {
+    if (n->is_scalar()) {
       out.assign(want, to_double(path, *n, ""));
       return;
     }
     const std::string expect = "expected a list of " + std::to_string(want) + " numbers (" + what + ") or one number";
-    if (!n->IsSequence()) fail(path, expect + ", got " + describe(*n), *n);
-    if (n->size() != want) fail(path, expect + ", got a list of " + std::to_string(n->size()), *n);
+    if (!n->is_sequence()) fail(path, expect + ", got " + describe(*n), *n);
+    if (n->children.size() != want) fail(path, expect + ", got a list of " + std::to_string(n->children.size()), *n);
     out = read_numbers(path, *n);
   }
 
   /// A parameter list (length P) that may be unset: absent keeps it, null unsets it (empty).
   void optional_list(const char* key, bool& is_set, std::vector<double>& out) {
-    const YAML::Node* n = lookup(key);
+    const Node* n = lookup(key);
     if (!n) return;
-    if (n->IsNull()) {  // explicit null: not set
+    if (n->is_null()) {  // explicit null: not set
       is_set = false;
       out.clear();
       return;
     }
     const std::string path = child_path(key);
     if (!adapts_arm_params(controller_.type)) {  // unused by wave / tdpa: kept as written
-      if (!n->IsSequence()) fail(path, "expected a list of numbers or null, got " + describe(*n), *n);
+      if (!n->is_sequence()) fail(path, "expected a list of numbers or null, got " + describe(*n), *n);
       out = read_numbers(path, *n);
       is_set = true;
       return;
@@ -199,52 +205,50 @@ class YamlReader {
     const std::size_t want = static_cast<std::size_t>(arm_param_count(arm_));
     const std::string expect = "expected a list of " + std::to_string(want) +
                                " numbers (per arm parameter, P = " + std::to_string(want) + " for this arm) or null";
-    if (!n->IsSequence()) fail(path, expect + ", got " + describe(*n), *n);
-    if (n->size() != want) fail(path, expect + ", got a list of " + std::to_string(n->size()), *n);
+    if (!n->is_sequence()) fail(path, expect + ", got " + describe(*n), *n);
+    if (n->children.size() != want) fail(path, expect + ", got a list of " + std::to_string(n->children.size()), *n);
     out = read_numbers(path, *n);
     is_set = true;
   }
 
   void windows(const char* key, std::vector<OutageWindow>& out) {
-    const YAML::Node* n = lookup(key);
+    const Node* n = lookup(key);
     if (!n) return;
     const std::string path = child_path(key);
     out.clear();
-    if (n->IsNull()) return;
-    if (!n->IsSequence()) fail(path, "expected a list of [start_s, end_s] pairs, got " + describe(*n), *n);
-    for (std::size_t i = 0; i < n->size(); ++i) {
-      const YAML::Node w = (*n)[i];
+    if (n->is_null()) return;
+    if (!n->is_sequence()) fail(path, "expected a list of [start_s, end_s] pairs, got " + describe(*n), *n);
+    for (std::size_t i = 0; i < n->children.size(); ++i) {
+      const Node& w = n->children[i];
       const std::string element = "element [" + std::to_string(i) + "]";
-      if (!w.IsSequence() || w.size() != 2)
+      if (!w.is_sequence() || w.children.size() != 2)
         fail(path, element + ": expected a pair [start_s, end_s], got " +
-                       (w.IsSequence() ? "a list of " + std::to_string(w.size()) : describe(w)), w);
-      out.push_back({to_double(path, w[0], element + " start_s"), to_double(path, w[1], element + " end_s")});
+                       (w.is_sequence() ? "a list of " + std::to_string(w.children.size()) : describe(w)), w);
+      out.push_back({to_double(path, w.children[0], element + " start_s"),
+                     to_double(path, w.children[1], element + " end_s")});
     }
   }
 
   template <class E, std::size_t N>
   void enumeration(const char* key, E& out, const EnumName<E> (&names)[N]) {
-    const YAML::Node* n = lookup(key);
+    const Node* n = lookup(key);
     if (!n) return;
     const std::string path = child_path(key);
-    if (!n->IsScalar()) fail(path, "expected one of " + enum_choices(names) + ", got " + kind_name(*n), *n);
+    if (!n->is_scalar()) fail(path, "expected one of " + enum_choices(names) + ", got " + kind_name(*n), *n);
     std::vector<std::string> choices;
     for (const auto& e : names) {
-      if (n->Scalar() == e.name) {
+      if (n->text == e.name) {
         out = e.value;
         return;
       }
       choices.push_back(e.name);
     }
-    fail(path, "must be one of " + enum_choices(names) + " (got '" + n->Scalar() + "')" +
-                   suggestion(n->Scalar(), choices), *n);
+    fail(path, "must be one of " + enum_choices(names) + " (got '" + n->text + "')" + suggestion(n->text, choices),
+         *n);
   }
 
  private:
-  struct Entry {
-    std::string key;
-    YAML::Node key_node, value;
-  };
+  using Entry = const Node*;  ///< a map entry: its key, key_line and value
   struct Frame {  // hash lookups, so a section with many keys costs linear time
     std::string path;
     std::vector<Entry> entries;                      ///< in file order
@@ -258,23 +262,22 @@ class YamlReader {
     return p.empty() ? std::string(key) : p + "." + key;
   }
 
-  [[noreturn]] void fail(const std::string& path, const std::string& detail, const YAML::Node& at) const {
-    ctx_.fail(path, detail, line_of(at));
+  [[noreturn]] void fail(const std::string& path, const std::string& detail, const Node& at) const {
+    ctx_.fail(path, detail, at.line);
   }
 
-  void push(std::string path, const YAML::Node& map) {
+  void push(std::string path, const Node* map) {
     Frame f;
     f.path = std::move(path);
-    if (map.IsMap()) {
-      for (const auto& kv : map) {
-        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<non-scalar key>");
-        const auto [it, fresh] = f.index.emplace(key, f.entries.size());
+    if (map) {
+      f.entries.reserve(map->children.size());
+      for (const Node& e : map->children) {
+        const auto [it, fresh] = f.index.emplace(e.key, f.entries.size());
         if (!fresh)
-          ctx_.fail(f.path.empty() ? key : f.path + "." + key,
-                    "duplicate key (first given on line " + std::to_string(line_of(f.entries[it->second].key_node)) +
-                        ")",
-                    line_of(kv.first));
-        f.entries.push_back({key, kv.first, kv.second});
+          ctx_.fail(f.path.empty() ? e.key : f.path + "." + e.key,
+                    "duplicate key (first given on line " + std::to_string(f.entries[it->second]->key_line) + ")",
+                    e.key_line);
+        f.entries.push_back(&e);
       }
     }
     frames_.push_back(std::move(f));
@@ -283,38 +286,37 @@ class YamlReader {
   // Closes the current section: every key in it must have been asked for.
   void pop() {
     const Frame& f = frames_.back();
-    for (const Entry& e : f.entries) {
-      if (f.known_set.count(e.key) == 0) {
+    for (const Entry e : f.entries) {
+      if (f.known_set.count(e->key) == 0) {
         std::string choices;
         for (const auto& k : f.known) choices += (choices.empty() ? "" : ", ") + k;
-        ctx_.fail(f.path.empty() ? e.key : f.path + "." + e.key,
-                  "unknown key" + suggestion(e.key, f.known) + "; known keys here: " + choices,
-                  line_of(e.key_node));
+        ctx_.fail(f.path.empty() ? e->key : f.path + "." + e->key,
+                  "unknown key" + suggestion(e->key, f.known) + "; known keys here: " + choices, e->key_line);
       }
     }
     frames_.pop_back();
   }
 
   // The node of `key` in the current section (nullptr if absent); marks the key as known.
-  const YAML::Node* lookup(const char* key) {
+  const Node* lookup(const char* key) {
     Frame& f = frames_.back();
     if (f.known_set.insert(key).second) f.known.emplace_back(key);
     const auto it = f.index.find(key);
     if (it == f.index.end()) return nullptr;
-    const Entry& e = f.entries[it->second];
-    ctx_.record_line(child_path(key), line_of(e.value.IsNull() ? e.key_node : e.value));
-    return &e.value;
+    const Node* e = f.entries[it->second];
+    ctx_.record_line(child_path(key), e->is_null() ? e->key_line : e->line);
+    return e;
   }
 
-  static std::string describe(const YAML::Node& n) {
-    if (!n.IsScalar()) return kind_name(n);
-    return (is_explicit_string(n) ? "the string '" : "'") + n.Scalar() + "'";
+  static std::string describe(const Node& n) {
+    if (!n.is_scalar()) return kind_name(n);
+    return (is_explicit_string(n) ? "the string '" : "'") + n.text + "'";
   }
 
-  double to_double(const std::string& path, const YAML::Node& n, const std::string& element) const {
+  double to_double(const std::string& path, const Node& n, const std::string& element) const {
     const std::string where = element.empty() ? "" : element + ": ";
-    if (!n.IsScalar()) fail(path, where + "expected a number, got " + kind_name(n), n);
-    const std::string& s = n.Scalar();
+    if (!n.is_scalar()) fail(path, where + "expected a number, got " + kind_name(n), n);
+    const std::string& s = n.text;
     if (is_explicit_string(n)) fail(path, where + "expected a number, got the string '" + s + "'", n);
     char* end = nullptr;
     const double v = s.empty() ? 0.0 : std::strtod(s.c_str(), &end);
@@ -325,9 +327,9 @@ class YamlReader {
     return v;
   }
 
-  std::string integer_text(const std::string& path, const YAML::Node& n) const {
-    if (!n.IsScalar() || is_explicit_string(n)) fail(path, "expected an integer, got " + describe(n), n);
-    const std::string& s = n.Scalar();
+  std::string integer_text(const std::string& path, const Node& n) const {
+    if (!n.is_scalar() || is_explicit_string(n)) fail(path, "expected an integer, got " + describe(n), n);
+    const std::string& s = n.text;
     std::size_t i = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
     if (i == s.size()) fail(path, "expected an integer, got '" + s + "'", n);
     for (; i < s.size(); ++i)
@@ -335,9 +337,10 @@ class YamlReader {
     return s[0] == '+' ? s.substr(1) : s;
   }
 
-  std::vector<double> read_numbers(const std::string& path, const YAML::Node& n) const {
-    std::vector<double> v(n.size());
-    for (std::size_t i = 0; i < n.size(); ++i) v[i] = to_double(path, n[i], "element [" + std::to_string(i) + "]");
+  std::vector<double> read_numbers(const std::string& path, const Node& n) const {
+    std::vector<double> v(n.children.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      v[i] = to_double(path, n.children[i], "element [" + std::to_string(i) + "]");
     return v;
   }
 
@@ -348,13 +351,14 @@ class YamlReader {
   }
 
   template <std::size_t N>
-  void read_list(const std::string& path, const YAML::Node& n, std::array<double, N>& out, Shape) const {
+  void read_list(const std::string& path, const Node& n, std::array<double, N>& out, Shape) const {
     const std::string want = "a list of " + std::to_string(N) + " numbers";
-    if (!n.IsSequence()) fail(path, "expected " + want + ", got " + describe(n), n);
-    if (n.size() != N)
-      fail(path, "expected " + want + ", got a list of " + std::to_string(n.size()), n);
+    if (!n.is_sequence()) fail(path, "expected " + want + ", got " + describe(n), n);
+    if (n.children.size() != N)
+      fail(path, "expected " + want + ", got a list of " + std::to_string(n.children.size()), n);
     std::array<double, N> v{};
-    for (std::size_t i = 0; i < N; ++i) v[i] = to_double(path, n[i], "element [" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < N; ++i)
+      v[i] = to_double(path, n.children[i], "element [" + std::to_string(i) + "]");
     out = v;
   }
 
@@ -367,11 +371,11 @@ class YamlReader {
 
 }  // namespace
 
-void read_experiment(const YAML::Node& root, ParseContext& ctx, ExperimentConfig& cfg) {
+void read_experiment(const ConfigNode& root, ParseContext& ctx, ExperimentConfig& cfg) {
   // A `pairs` list is the launchers' (launch_scripts/lib/pairs.py): they write one config per pair.
-  if (root.IsMap() && root["pairs"])
+  if (const ConfigNode* pairs = root.is_map() ? root.find("pairs") : nullptr)
     ctx.fail("pairs", "the launcher (launch_scripts/run.sh, run_hosts.sh) expands a pairs list into one config per "
-                      "pair: give a program one pair's config (OUT/pairs/<name>/config.yaml)", line_of(root["pairs"]));
+                      "pair: give a program one pair's config (OUT/pairs/<name>/config.yaml)", pairs->line);
   YamlReader reader(ctx, root, cfg);
   visit_experiment(reader, cfg);
   reader.finish();
