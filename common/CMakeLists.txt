@@ -39,29 +39,17 @@ target_link_libraries(teleop_core PUBLIC teleop_math nlohmann_json::nlohmann_jso
 # urdfdom: load_urdf_chain (teleop/model/urdf_chain.hpp) reads URDF files through read_urdf_record
 # (src/urdf_read/), defined twice:
 # - teleop_urdf_direct: urdfdom linked into the program (loaded at startup with console_bridge, tinyxml);
-# - teleop_urdf_plugin_loader: dlopen of the plugin teleop_urdf_reader (libteleop_urdf_reader.so beside
-#   the program) on the first URDF arm, so urdfdom is off the load path of every other run.
-# A program with the target property TELEOP_LEAN_STARTUP ON gets the plugin loader and yaml-cpp's static
-# archive (one shared library fewer), every other one the direct reader and libyaml-cpp.so
-# (sim/CMakeLists.txt: teleop_sim; the figures in its commit).
+# - teleop_urdf_reexec: no urdfdom; on the first URDF arm the process execs <program>_urdf, the same
+#   program built with teleop_urdf_direct, with the same arguments.
+# A program with the target property TELEOP_LEAN_STARTUP ON gets the re-exec and yaml-cpp's static
+# archive, and links libstdc++ and libgcc statically (sim/CMakeLists.txt: teleop_sim, whose NEEDED list is
+# then libm and libc; the figures in its commits); every other one the direct reader and libyaml-cpp.so.
 find_package(urdfdom REQUIRED CONFIG)
 set(TELEOP_URDF_READ ${TELEOP_SRC}/urdf_read)
 add_library(teleop_urdf_direct STATIC ${TELEOP_URDF_READ}/read_urdfdom.cpp)
 target_include_directories(teleop_urdf_direct PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(teleop_urdf_direct PRIVATE ${urdfdom_LIBRARIES})
-add_library(teleop_urdf_reader MODULE ${TELEOP_URDF_READ}/read_urdfdom.cpp)
-target_compile_definitions(teleop_urdf_reader PRIVATE TELEOP_URDF_PLUGIN)
-target_include_directories(teleop_urdf_reader PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(teleop_urdf_reader PRIVATE ${urdfdom_LIBRARIES})
-set_target_properties(teleop_urdf_reader PROPERTIES PREFIX "lib" OUTPUT_NAME teleop_urdf_reader
-                                                    CXX_VISIBILITY_PRESET hidden)
-add_library(teleop_urdf_plugin_loader STATIC ${TELEOP_URDF_READ}/read_plugin.cpp)
-# glibc >= 2.34 has dlopen in libc: no libdl (one more library to load) unless it is needed.
-include(CheckSymbolExists)
-check_symbol_exists(dlopen dlfcn.h TELEOP_DLOPEN_IN_LIBC)
-if(NOT TELEOP_DLOPEN_IN_LIBC)
-  target_link_libraries(teleop_urdf_plugin_loader PRIVATE ${CMAKE_DL_LIBS})
-endif()
+add_library(teleop_urdf_reexec STATIC ${TELEOP_URDF_READ}/read_reexec.cpp)
 # yaml-cpp's static archive (Debian's libyaml-cpp-dev ships it); without it, the shared library.
 find_library(TELEOP_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
 if(TELEOP_YAML_CPP_ARCHIVE)
@@ -74,7 +62,7 @@ else()
 endif()
 set(TELEOP_LEAN "$<BOOL:$<TARGET_PROPERTY:TELEOP_LEAN_STARTUP>>")
 target_link_libraries(teleop_core PUBLIC "$<IF:${TELEOP_LEAN},teleop_yaml_cpp_static,yaml-cpp>"
-                                         "$<IF:${TELEOP_LEAN},teleop_urdf_plugin_loader,teleop_urdf_direct>")
+                                         "$<IF:${TELEOP_LEAN},teleop_urdf_reexec,teleop_urdf_direct>")
 
 # The check: every math file includes only the standard library, Eigen and other math files.
 string(REPLACE ";" "|" TELEOP_MATH_FILES_ARG "${TELEOP_MATH_FILES}")

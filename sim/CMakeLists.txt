@@ -5,11 +5,15 @@ add_library(teleop_sim_lib STATIC ${TELEOP_SIM_SOURCES})
 target_include_directories(teleop_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(teleop_sim_lib PUBLIC teleop_core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/teleop_sim_main.cpp)
+  # teleop_sim: a lean load path (common/CMakeLists.txt, TELEOP_LEAN_STARTUP): yaml-cpp, libstdc++ and
+  # libgcc linked in, no urdfdom; a URDF arm makes it exec teleop_sim_urdf (the same main with urdfdom,
+  # libstdc++.so), which is built with it.
   add_executable(teleop_sim teleop_sim_main.cpp)
   target_link_libraries(teleop_sim PRIVATE teleop_sim_lib teleop_cli)
-  # A lean load path (common/CMakeLists.txt): yaml-cpp static, urdfdom in the plugin beside the binary.
   set_target_properties(teleop_sim PROPERTIES TELEOP_LEAN_STARTUP ON)
-  set_target_properties(teleop_urdf_reader PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  add_dependencies(teleop_sim teleop_urdf_reader)
-  # Place the binary at build/sim/teleop_sim (the README and launch scripts use that path).
+  target_link_options(teleop_sim PRIVATE -static-libstdc++ -static-libgcc)
+  add_executable(teleop_sim_urdf teleop_sim_main.cpp)
+  target_link_libraries(teleop_sim_urdf PRIVATE teleop_sim_lib teleop_cli)
+  add_dependencies(teleop_sim teleop_sim_urdf)
+  # Place the binaries at build/sim/ (the README and launch scripts use build/sim/teleop_sim).
 endif()

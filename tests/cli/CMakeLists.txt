@@ -48,16 +48,20 @@ cli_test(sim.set_list_wrong_length sim 1 "teleop_sim: config error: .*master.K1:
 cli_test(sim.three_joints_two_link_lists sim 1 "teleop_sim: config error: .*expected a list of 3 numbers \\(per joint, n = 3 for this arm\\)"
          ${SIM} --config ${CFG} --set arm.model=linear --set arm.J=[4,3,2] --set controller.type=wave --out ${OUT}/s)
 cli_test(sim.unwritable_out sim 2 "teleop_sim: cannot create output folder" ${SIM} --config ${CFG} --out /proc/teleop_cli_test)
-# The simulator's load path (common/CMakeLists.txt, TELEOP_LEAN_STARTUP): no urdfdom, console_bridge,
-# tinyxml or libyaml-cpp.so at startup; a URDF arm reads its file through the plugin beside the binary.
-cli_test(sim.lean_load_path sim 0 "^libstdc\\+\\+\\.so\\.6 libm\\.so\\.6 libgcc_s\\.so\\.1 libc\\.so\\.6 $"
+# The simulator's load path (common/CMakeLists.txt, TELEOP_LEAN_STARTUP): libm, libc and the loader (no
+# libstdc++.so, urdfdom, console_bridge, tinyxml, libyaml-cpp.so); a URDF arm execs teleop_sim_urdf,
+# whose output and messages are teleop_sim's.
+cli_test(sim.lean_load_path sim 0 "^libm\\.so\\.6 libc\\.so\\.6 ld-linux-x86-64\\.so\\.2 $"
          sh -c "readelf -d ${SIM} | sed -n 's/.*(NEEDED).*\\[\\(.*\\)\\]/\\1/p' | tr '\\n' ' '")
-cli_test(sim.urdf_arm_through_plugin sim 0 "e_pm rms .*\\[[^],]+(, [^],]+){6}\\]"
+cli_test(sim.urdf_arm_through_reexec sim 0 "e_pm rms .*\\[[^],]+(, [^],]+){6}\\]"
          ${SIM} --config ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml --duration 0.2 --set run.window_s=0.2 --quiet
-         --out ${OUT}/urdf_plugin)
-cli_test(sim.urdf_plugin_bad_file sim 1 "teleop_sim: config error: .*arm.urdf_path: URDF ${DATA}/no_limit.urdf: urdfdom cannot parse the file"
+         --out ${OUT}/urdf_reexec)
+cli_test(sim.urdf_reexec_bad_file sim 1 "teleop_sim: config error: .*arm.urdf_path: URDF ${DATA}/no_limit.urdf: urdfdom cannot parse the file"
          ${SIM} --config ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml --set arm.urdf_path=${DATA}/no_limit.urdf
          --out ${OUT}/s)
+# Without teleop_sim_urdf beside it, a URDF arm is refused with its path (a copy of teleop_sim alone).
+cli_test(sim.urdf_without_urdf_build sim 1 "teleop_sim: config error: .*cannot start ${OUT}/lone/teleop_sim_urdf \\(No such file"
+         sh -c "mkdir -p ${OUT}/lone && cp ${SIM} ${OUT}/lone/teleop_sim && ${OUT}/lone/teleop_sim --config ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml --out ${OUT}/s")
 
 # ---- the DDS programs (the command line and the config are checked before any DDS entity)
 if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET fake_arm_driver)

@@ -1,5 +1,4 @@
-// The URDF file through urdfdom, into a UrdfRecord (urdf_record.hpp). Built twice: into the
-// plugin (libteleop_urdf_reader.so, entry teleop_urdf_read_v1) and into teleop_urdf_direct.
+// read_urdf_record (urdf_record.hpp) with urdfdom linked in: the file through urdfdom, into a UrdfRecord.
 #include <exception>
 #include <map>
 
@@ -75,15 +74,6 @@ bool read_with_urdfdom(const std::string& path, UrdfRecord& out, std::string& er
 }  // namespace
 }  // namespace teleop::urdf_read
 
-#ifdef TELEOP_URDF_PLUGIN
-// The plugin's entry: a C name for dlsym, C++ types (same compiler and libstdc++ as the caller).
-extern "C" __attribute__((visibility("default"))) bool teleop_urdf_read_v1(const std::string& path,
-                                                                          teleop::urdf_read::UrdfRecord& out,
-                                                                          std::string& error) {
-  return teleop::urdf_read::read_with_urdfdom(path, out, error);
-}
-#else
 bool teleop::urdf_read::read_urdf_record(const std::string& path, UrdfRecord& out, std::string& error) {
   return read_with_urdfdom(path, out, error);
 }
-#endif

@@ -1,7 +1,7 @@
 #pragma once
 // Private: what load_urdf_chain needs of a URDF file, as urdfdom read it (names, joint types,
-// origins, axes, limits, inertials), in plain types, so that urdfdom itself can live in a plugin
-// (read_plugin.cpp) that a program loads only when an arm is a URDF one.
+// origins, axes, limits, inertials), in plain types, so that urdfdom stays out of a program that
+// runs only non-URDF arms (read_reexec.cpp).
 #include <string>
 #include <vector>
 
@@ -45,12 +45,10 @@ struct UrdfRecord {
 };
 
 /// Reads `path` with urdfdom. false (and `error` set) when urdfdom cannot parse it; never throws.
-/// Defined twice: read_direct.cpp (urdfdom linked in) and read_plugin.cpp (urdfdom in the plugin).
+/// Defined twice: read_urdfdom.cpp (urdfdom linked in) and read_reexec.cpp (the process becomes
+/// the program's build with urdfdom, <executable>kUrdfProgramSuffix, and does not return).
 bool read_urdf_record(const std::string& path, UrdfRecord& out, std::string& error);
 
-/// The one function the plugin exports (read_urdfdom.cpp), looked up by read_plugin.cpp.
-using ReadEntry = bool (*)(const std::string& path, UrdfRecord& out, std::string& error);
-inline constexpr const char* kPluginEntry = "teleop_urdf_read_v1";
-inline constexpr const char* kPluginFile = "libteleop_urdf_reader.so";
+inline constexpr const char* kUrdfProgramSuffix = "_urdf";
 
 }  // namespace teleop::urdf_read
