@@ -30,6 +30,10 @@ class ParseContext {
   const Override* override_for(const std::string& key) const;
   /// Remember that `key` was read from 1-based `line` of the file.
   void record_line(const std::string& key, int line) { lines_[key] = line; }
+  /// false: a pass whose errors are discarded (the subset parser's: the loader reads the text again
+  /// through YAML::Load for the message), so the reader need not record lines.
+  bool records_lines() const { return records_lines_; }
+  void set_records_lines(bool on) { records_lines_ = on; }
 
   /// Throws ConfigError for `key`, blaming the override that set it if any, else the line.
   [[noreturn]] void fail(const std::string& key, const std::string& detail, int line = 0) const;
@@ -40,6 +44,7 @@ class ParseContext {
   std::string source_;
   std::vector<Override> overrides_;
   std::map<std::string, int> lines_;
+  bool records_lines_ = true;
 };
 
 }  // namespace teleop::config_detail

@@ -42,11 +42,13 @@ ConfigError::ConfigError(std::string file, std::string key_path, std::string det
 namespace {
 
 // The config from a parsed tree: overrides applied, read through the schema, external data
-// loaded, validated. plain_values: the overrides' values through parse_plain_yaml_value too.
+// loaded, validated. plain_values: the subset parser's pass (override values through
+// parse_plain_yaml_value too; lines not recorded, since its errors are discarded).
 ExperimentConfig read_config(config_detail::ConfigNode root, const std::string& source_name,
                              const std::vector<std::string>& overrides, const ExtraCheck& extra_check,
                              bool plain_values) {
   config_detail::ParseContext ctx(source_name);
+  ctx.set_records_lines(!plain_values);  // the subset parser's pass: an error is read again for its message
   config_detail::parse_overrides(overrides, ctx, plain_values);
   config_detail::apply_overrides(root, ctx);
   ExperimentConfig cfg;

@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <string_view>
 #include <unordered_map>
-#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -251,10 +251,10 @@ class YamlReader {
   using Entry = const Node*;  ///< a map entry: its key, key_line and value
   struct Frame {  // hash lookups, so a section with many keys costs linear time
     std::string path;
-    std::vector<Entry> entries;                      ///< in file order
-    std::unordered_map<std::string, std::size_t> index;  ///< key -> entries position
-    std::vector<std::string> known;                  ///< the schema's keys, in schema order
-    std::unordered_set<std::string> known_set;
+    std::vector<Entry> entries;                               ///< in file order
+    std::vector<char> asked;                                  ///< per entry: the schema asked for its key
+    std::unordered_map<std::string_view, std::size_t> index;  ///< key (the tree's text) -> entries position
+    std::vector<const char*> known;  ///< the keys the schema asked for (its literals), in schema order
   };
 
   std::string child_path(const char* key) const {
@@ -271,6 +271,7 @@ class YamlReader {
     f.path = std::move(path);
     if (map) {
       f.entries.reserve(map->children.size());
+      f.asked.assign(map->children.size(), 0);
       for (const Node& e : map->children) {
         const auto [it, fresh] = f.index.emplace(e.key, f.entries.size());
         if (!fresh)
@@ -286,13 +287,16 @@ class YamlReader {
   // Closes the current section: every key in it must have been asked for.
   void pop() {
     const Frame& f = frames_.back();
-    for (const Entry e : f.entries) {
-      if (f.known_set.count(e->key) == 0) {
-        std::string choices;
-        for (const auto& k : f.known) choices += (choices.empty() ? "" : ", ") + k;
-        ctx_.fail(f.path.empty() ? e->key : f.path + "." + e->key,
-                  "unknown key" + suggestion(e->key, f.known) + "; known keys here: " + choices, e->key_line);
-      }
+    for (std::size_t i = 0; i < f.entries.size(); ++i) {
+      if (f.asked[i]) continue;
+      const Entry e = f.entries[i];
+      std::vector<std::string> known;  // each once, in the order first asked
+      for (const char* k : f.known)
+        if (std::find(known.begin(), known.end(), k) == known.end()) known.emplace_back(k);
+      std::string choices;
+      for (const auto& k : known) choices += (choices.empty() ? "" : ", ") + k;
+      ctx_.fail(f.path.empty() ? e->key : f.path + "." + e->key,
+                "unknown key" + suggestion(e->key, known) + "; known keys here: " + choices, e->key_line);
     }
     frames_.pop_back();
   }
@@ -300,11 +304,12 @@ class YamlReader {
   // The node of `key` in the current section (nullptr if absent); marks the key as known.
   const Node* lookup(const char* key) {
     Frame& f = frames_.back();
-    if (f.known_set.insert(key).second) f.known.emplace_back(key);
-    const auto it = f.index.find(key);
+    f.known.push_back(key);
+    const auto it = f.index.find(std::string_view(key));
     if (it == f.index.end()) return nullptr;
+    f.asked[it->second] = 1;
     const Node* e = f.entries[it->second];
-    ctx_.record_line(child_path(key), e->is_null() ? e->key_line : e->line);
+    if (ctx_.records_lines()) ctx_.record_line(child_path(key), e->is_null() ? e->key_line : e->line);
     return e;
   }
 
