@@ -43,7 +43,8 @@ target_link_libraries(teleop_core PUBLIC teleop_math nlohmann_json::nlohmann_jso
 #   program built with teleop_urdf_direct, with the same arguments.
 # A program with the target property TELEOP_LEAN_STARTUP ON gets the re-exec and yaml-cpp's static
 # archive, and links libstdc++ and libgcc statically (sim/CMakeLists.txt: teleop_sim, whose NEEDED list is
-# then libm and libc; the figures in its commits); every other one the direct reader and libyaml-cpp.so.
+# then libm, libc and ld-linux; the figures in its commits); every other one the direct reader and
+# libyaml-cpp.so.
 find_package(urdfdom REQUIRED CONFIG)
 set(TELEOP_URDF_READ ${TELEOP_SRC}/urdf_read)
 add_library(teleop_urdf_direct STATIC ${TELEOP_URDF_READ}/read_urdfdom.cpp)

@@ -28,9 +28,8 @@ bool read_urdf_record(const std::string&, UrdfRecord&, std::string& error) {
   const std::string urdf_program = exe.string() + kUrdfProgramSuffix;
   // This process's arguments, NUL-separated, as it was started.
   std::ifstream in("/proc/self/cmdline", std::ios::binary);
-  const std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string args((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::vector<char*> argv;
-  std::string args = cmdline;
   for (std::size_t start = 0; start < args.size();) {
     argv.push_back(&args[start]);
     start = args.find('\0', start);
