@@ -24,6 +24,8 @@ file(GLOB CONFIG_SOURCES ${ROOT}/common/src/config/*.cpp)
 file(GLOB DELAY_SOURCES ${ROOT}/common/src/delay/*.cpp)
 # The loader sizes lists by the arm model (config/arm_size: a urdf arm's chain and base parameters).
 file(GLOB MODEL_SOURCES ${ROOT}/common/src/model/*.cpp)
+# urdf_chain.cpp reads the file through read_urdf_record: the urdfdom one (common/src/urdf_read).
+list(APPEND MODEL_SOURCES ${ROOT}/common/src/urdf_read/read_urdfdom.cpp)
 # The core's parsing code; -fsanitize=fuzzer-no-link would be enough, the targets link libFuzzer.
 add_library(fuzz_core STATIC ${CONFIG_SOURCES} ${DELAY_SOURCES} ${MODEL_SOURCES} ${ROOT}/common/src/io/csv_table.cpp)
 target_compile_options(fuzz_core PRIVATE -fsanitize=fuzzer-no-link)
