@@ -31,13 +31,39 @@ target_compile_definitions(teleop_math PUBLIC EIGEN_MPL2_ONLY)
 
 file(GLOB_RECURSE TELEOP_CORE_SOURCES CONFIGURE_DEPENDS ${TELEOP_SRC}/*.cpp)
 list(REMOVE_ITEM TELEOP_CORE_SOURCES ${TELEOP_MATH_SOURCES})
+list(FILTER TELEOP_CORE_SOURCES EXCLUDE REGEX "/src/urdf_read/")
 add_library(teleop_core STATIC ${TELEOP_CORE_SOURCES})
 target_include_directories(teleop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# urdfdom: load_urdf_chain (teleop/model/urdf_chain.hpp) parses arm models.
+target_link_libraries(teleop_core PUBLIC teleop_math nlohmann_json::nlohmann_json spdlog::spdlog)
+
+# urdfdom: load_urdf_chain (teleop/model/urdf_chain.hpp) reads URDF files through read_urdf_record
+# (src/urdf_read/), defined twice:
+# - teleop_urdf_direct: urdfdom linked into the program (loaded at startup with console_bridge, tinyxml);
+# - teleop_urdf_reexec: no urdfdom; on the first URDF arm the process execs <program>_urdf, the same
+#   program built with teleop_urdf_direct, with the same arguments.
+# A program with the target property TELEOP_LEAN_STARTUP ON gets the re-exec and yaml-cpp's static
+# archive, and links libstdc++ and libgcc statically (sim/CMakeLists.txt: teleop_sim, whose NEEDED list is
+# then libm, libc and ld-linux; the figures in its commits); every other one the direct reader and
+# libyaml-cpp.so.
 find_package(urdfdom REQUIRED CONFIG)
-target_link_libraries(teleop_core PUBLIC teleop_math yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
-target_include_directories(teleop_core PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(teleop_core PRIVATE ${urdfdom_LIBRARIES})
+set(TELEOP_URDF_READ ${TELEOP_SRC}/urdf_read)
+add_library(teleop_urdf_direct STATIC ${TELEOP_URDF_READ}/read_urdfdom.cpp)
+target_include_directories(teleop_urdf_direct PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(teleop_urdf_direct PRIVATE ${urdfdom_LIBRARIES})
+add_library(teleop_urdf_reexec STATIC ${TELEOP_URDF_READ}/read_reexec.cpp)
+# yaml-cpp's static archive (Debian's libyaml-cpp-dev ships it); without it, the shared library.
+find_library(TELEOP_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
+if(TELEOP_YAML_CPP_ARCHIVE)
+  add_library(teleop_yaml_cpp_static STATIC IMPORTED)
+  set_target_properties(teleop_yaml_cpp_static PROPERTIES IMPORTED_LOCATION ${TELEOP_YAML_CPP_ARCHIVE}
+                        INTERFACE_INCLUDE_DIRECTORIES "$<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>")
+else()
+  add_library(teleop_yaml_cpp_static INTERFACE)
+  target_link_libraries(teleop_yaml_cpp_static INTERFACE yaml-cpp)
+endif()
+set(TELEOP_LEAN "$<BOOL:$<TARGET_PROPERTY:TELEOP_LEAN_STARTUP>>")
+target_link_libraries(teleop_core PUBLIC "$<IF:${TELEOP_LEAN},teleop_yaml_cpp_static,yaml-cpp>"
+                                         "$<IF:${TELEOP_LEAN},teleop_urdf_reexec,teleop_urdf_direct>")
 
 # The check: every math file includes only the standard library, Eigen and other math files.
 string(REPLACE ";" "|" TELEOP_MATH_FILES_ARG "${TELEOP_MATH_FILES}")

@@ -6,8 +6,7 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
+#include "config_tree.hpp"
 #include "teleop/config/config_loader.hpp"
 
 namespace teleop::config_detail {
@@ -16,7 +15,7 @@ namespace teleop::config_detail {
 struct Override {
   std::string key_path;  ///< "master.K1"
   std::string text;      ///< the original "master.K1=[2,2]"
-  YAML::Node value;      ///< the value, parsed as YAML
+  ConfigNode value;      ///< the value, parsed as YAML
 };
 
 class ParseContext {
@@ -31,6 +30,10 @@ class ParseContext {
   const Override* override_for(const std::string& key) const;
   /// Remember that `key` was read from 1-based `line` of the file.
   void record_line(const std::string& key, int line) { lines_[key] = line; }
+  /// false: a pass whose errors are discarded (the subset parser's: the loader reads the text again
+  /// through YAML::Load for the message), so the reader need not record lines.
+  bool records_lines() const { return records_lines_; }
+  void set_records_lines(bool on) { records_lines_ = on; }
 
   /// Throws ConfigError for `key`, blaming the override that set it if any, else the line.
   [[noreturn]] void fail(const std::string& key, const std::string& detail, int line = 0) const;
@@ -41,12 +44,7 @@ class ParseContext {
   std::string source_;
   std::vector<Override> overrides_;
   std::map<std::string, int> lines_;
+  bool records_lines_ = true;
 };
-
-/// 1-based line of a node, 0 if it has none (e.g. a node created in code).
-inline int line_of(const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  return m.is_null() ? 0 : m.line + 1;
-}
 
 }  // namespace teleop::config_detail
