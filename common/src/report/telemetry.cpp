@@ -172,28 +172,38 @@ std::size_t TelemetryWriter::values(const TelemetryRecord& r, TelemetrySide side
 }
 
 namespace {
-template <int N>  // N > 0: r has N joints (pack_values)
+template <int N, int P>  // N > 0: r has N joints, P > 0: P parameters (pack_values)
 std::size_t pack_side_n(const TelemetryRecord& r, TelemetrySide side, double* out) {
   // for_each_column's order of one side's columns, written out (the fault log packs a row a tick):
-  // 330 instructions per closed-loop step fewer than visiting for_each_column (callgrind, session 10).
-  // TelemetryWriter.PackSideIsValuesInColumnOrderAndAssignValuesInvertsIt keeps the two orders equal.
+  // 330 instructions per closed-loop step fewer than visiting for_each_column (callgrind, session 10);
+  // each vector by its own call with n and P fixed (the two-link row: every copy unrolled), 2 x 69
+  // fewer again (session 11). TelemetryWriter.PackSideIsValuesInColumnOrderAndAssignValuesInvertsIt
+  // keeps the two orders equal.
   const int n = r.joints(), p = r.params();
   double* d = out;
   *d++ = r.t;
   if (side == TelemetrySide::kMaster) {
-    for (const JointVec* v : {&r.q_d, &r.q_m, &r.e_pm, &r.tau_hum, &r.tau_m}) d = pack_values<N>(d, *v, n);
+    d = pack_values<N>(d, r.q_d, n);
+    d = pack_values<N>(d, r.q_m, n);
+    d = pack_values<N>(d, r.e_pm, n);
+    d = pack_values<N>(d, r.tau_hum, n);
+    d = pack_values<N>(d, r.tau_m, n);
     d = pack_values<3>(d, r.theta_ext_rx, 3);
-    d = pack_values<0>(d, r.theta_m_hat, p);
+    d = pack_values<P>(d, r.theta_m_hat, p);
     *d++ = r.delay_bwd_sample;
     *d++ = r.delay_bwd_eff;
     d = pack_values<N>(d, r.qdot_m, n);
     d = pack_values<N>(d, r.tau_fb, n);
     *d++ = r.E_m;
   } else if (side == TelemetrySide::kSlave) {
-    for (const JointVec* v : {&r.q_s, &r.q_m_rx, &r.e_ps, &r.tau_s, &r.tau_ext, &r.tau_ext_hat})
-      d = pack_values<N>(d, *v, n);
+    d = pack_values<N>(d, r.q_s, n);
+    d = pack_values<N>(d, r.q_m_rx, n);
+    d = pack_values<N>(d, r.e_ps, n);
+    d = pack_values<N>(d, r.tau_s, n);
+    d = pack_values<N>(d, r.tau_ext, n);
+    d = pack_values<N>(d, r.tau_ext_hat, n);
     d = pack_values<3>(d, r.theta_ext_hat, 3);
-    d = pack_values<0>(d, r.theta_s_hat, p);
+    d = pack_values<P>(d, r.theta_s_hat, p);
     *d++ = r.delay_fwd_sample;
     *d++ = r.delay_fwd_eff;
     d = pack_values<N>(d, r.qdot_s, n);
@@ -206,7 +216,8 @@ std::size_t pack_side_n(const TelemetryRecord& r, TelemetrySide side, double* ou
 }  // namespace
 
 std::size_t TelemetryWriter::pack_side(const TelemetryRecord& r, TelemetrySide side, double* out) {
-  return r.joints() == 2 ? pack_side_n<2>(r, side, out) : pack_side_n<0>(r, side, out);
+  if (r.joints() == 2) return r.params() == 5 ? pack_side_n<2, 5>(r, side, out) : pack_side_n<2, 0>(r, side, out);
+  return pack_side_n<0, 0>(r, side, out);
 }
 
 std::size_t TelemetryWriter::assign_values(TelemetryRecord& r, TelemetrySide side, const double* values,

@@ -10,9 +10,14 @@ namespace teleop {
 /// dst[0, n) = v[0, n); returns dst + n.
 template <int N, class V>
 inline double* pack_values(double* dst, const V& v, int n) {
-  const int m = N > 0 ? N : n;
-  for (int i = 0; i < m; ++i) dst[i] = v[i];
-  return dst + m;
+  if constexpr (N > 0) {  // as fixed-size Eigen maps: copied in SSE pairs (a loop of scalars may alias)
+    Eigen::Map<Eigen::Matrix<double, N, 1>> to(dst);
+    to = Eigen::Map<const Eigen::Matrix<double, N, 1>>(&v[0]);
+    return dst + N;
+  } else {
+    for (int i = 0; i < n; ++i) dst[i] = v[i];
+    return dst + n;
+  }
 }
 
 /// v = src[0, n) (v resized to n: no allocation); returns src + n.
