@@ -196,5 +196,31 @@ TEST(SafetySupervisor, ArmStateChecksLatchEveryKindOfBadValueOnEveryJoint) {
     EXPECT_EQ(s.to_json()["fault"]["kind"], "stale_state");
   }
 }
+// An infinite bound and infinite limits: every finite value passes the one-pass test, and an
+// infinite one still latches kNonFinite (the one-pass test takes "<= bound" as "finite" too).
+TEST(SafetySupervisor, ArmStateChecksWithInfiniteBoundsStillCatchInfinity) {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const int n : {2, 7}) {
+    const ArmStateLimits lim{JointVec::Constant(n, -inf), JointVec::Constant(n, inf), JointVec::Constant(n, inf), inf, 5};
+    const ArmStateNames names{"q_m", "qdot_m", "tau_hum"};
+    for (int field = 0; field < 3; ++field) {
+      for (int j = 0; j < n; ++j) {
+        SafetySupervisor s(4, TelemetrySide::kMaster, 1e-3, n, 5);
+        ArmState a(n);
+        a.q = JointVec::Constant(n, -1e300);
+        a.qdot = JointVec::Constant(n, 1e300);
+        a.tau_interaction = JointVec::Constant(n, std::numeric_limits<double>::max());
+        EXPECT_FALSE(s.check_arm_state(0.0, a, lim, names));
+        (field == 0 ? a.q : field == 1 ? a.qdot : a.tau_interaction)(j) = field == 1 ? -inf : inf;
+        EXPECT_TRUE(s.check_arm_state(1.0, a, lim, names));
+        const auto f = s.to_json()["fault"];
+        EXPECT_EQ(f["what"], field == 0 ? "q_m" : field == 1 ? "qdot_m" : "tau_hum");
+        EXPECT_EQ(f["joint"], j + 1);
+        EXPECT_EQ(f["kind"], "non_finite");
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace teleop
