@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "teleop/util/bounded_copy.hpp"
+
 namespace teleop {
 
 nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -20,15 +22,18 @@ nlohmann::json range_json(const std::array<RunningStats, kMaxJoints>& s, int n) 
 }
 }  // namespace
 
-void ErrorStats::add(double t, const J& e, double dt) {
-  for (int j = 0; j < n_; ++j) {
-    if (t >= window_start_) window_[j].add(std::fabs(e[j]));  // rms(|e|) = rms(e); max = max |e|
-    if (!(std::fabs(e[j]) < threshold_)) {  // also catches NaN
-      settled_now_[j] = false;
-      settle_[j] = t + dt;  // earliest candidate: the next step
-    } else {
-      settled_now_[j] = true;
-    }
+void ErrorStats::add(double t, const J& e, double dt) { n_ == 2 ? add_n<2>(t, e, dt) : add_n<0>(t, e, dt); }
+
+template <int N>  // N > 0: n_ == N (unrolled)
+void ErrorStats::add_n(double t, const J& e, double dt) {
+  const int n = N > 0 ? N : n_;
+  const bool in_window = t >= window_start_;
+  for (int j = 0; j < n; ++j) {
+    const double a = std::fabs(e[j]);
+    if (in_window) window_[j].add(a);  // rms(|e|) = rms(e); max = max |e|
+    const bool settled = a < threshold_;  // false for NaN
+    settled_now_[j] = settled;
+    if (!settled) settle_[j] = t + dt;  // earliest candidate: the next step
   }
 }
 
@@ -63,14 +68,19 @@ MasterReport::MasterReport(const RunConfig& run, int n)
       e_pm_(window_start_, run.settle_threshold, n),
       tau_m_peak_(JointVec::Zero(n)) {}
 
-void MasterReport::observe(const TelemetryRecord& r, double dt) {
-  e_pm_.add(r.t, r.e_pm, dt);
-  for (int j = 0; j < n_; ++j) {
-    if (r.t >= window_start_) q_d_window_[j].add(r.q_d[j]);
+void MasterReport::observe(const TelemetryRecord& r, double dt) { n_ == 2 ? observe_n<2>(r, dt) : observe_n<0>(r, dt); }
+
+template <int N>  // N > 0: n_ == N (unrolled)
+void MasterReport::observe_n(const TelemetryRecord& r, double dt) {
+  const int n = N > 0 ? N : n_;
+  e_pm_.add_n<N>(r.t, r.e_pm, dt);
+  const bool in_window = r.t >= window_start_;
+  for (int j = 0; j < n; ++j) {
+    if (in_window) q_d_window_[j].add(r.q_d[j]);
     tau_m_peak_[j] = std::max(tau_m_peak_[j], std::fabs(r.tau_m[j]));
   }
   delay_bwd.effective.add(r.delay_bwd_eff);
-  theta_final_ = r.theta_m_hat;  // the finals only: a whole row is n- and P-sized
+  assign_bounded(theta_final_, r.theta_m_hat);  // the finals only: a whole row is n- and P-sized
   theta_ext_final_ = r.theta_ext_rx;
 }
 
@@ -87,14 +97,19 @@ SlaveReport::SlaveReport(const RunConfig& run, int n)
       e_ps_(window_start_, run.settle_threshold, n),
       tau_s_peak_(JointVec::Zero(n)) {}
 
-void SlaveReport::observe(const TelemetryRecord& r, double dt) {
-  e_ps_.add(r.t, r.e_ps, dt);
-  for (int j = 0; j < n_; ++j) {
-    if (r.t >= window_start_) q_s_window_[j].add(r.q_s[j]);
+void SlaveReport::observe(const TelemetryRecord& r, double dt) { n_ == 2 ? observe_n<2>(r, dt) : observe_n<0>(r, dt); }
+
+template <int N>  // N > 0: n_ == N (unrolled)
+void SlaveReport::observe_n(const TelemetryRecord& r, double dt) {
+  const int n = N > 0 ? N : n_;
+  e_ps_.add_n<N>(r.t, r.e_ps, dt);
+  const bool in_window = r.t >= window_start_;
+  for (int j = 0; j < n; ++j) {
+    if (in_window) q_s_window_[j].add(r.q_s[j]);
     tau_s_peak_[j] = std::max(tau_s_peak_[j], std::fabs(r.tau_s[j]));
   }
   delay_fwd.effective.add(r.delay_fwd_eff);
-  theta_final_ = r.theta_s_hat;
+  assign_bounded(theta_final_, r.theta_s_hat);
   theta_ext_final_ = r.theta_ext_hat;
 }
 

@@ -25,6 +25,8 @@ class ErrorStats {
     settled_now_.fill(true);
   }
   void add(double t, const J& e, double dt);
+  template <int N>  // add() with n == N (N > 0) or n at run time (N == 0)
+  void add_n(double t, const J& e, double dt);
   nlohmann::json rms_json() const;
   nlohmann::json max_abs_json() const;
   nlohmann::json settle_json() const;  // null entries where the error never settled
@@ -56,6 +58,8 @@ class MasterReport {
   nlohmann::json to_json() const;
 
  private:
+  template <int N>
+  void observe_n(const TelemetryRecord& r, double dt);
   double window_start_;
   int n_;
   ErrorStats e_pm_;
@@ -75,6 +79,8 @@ class SlaveReport {
   nlohmann::json to_json() const;
 
  private:
+  template <int N>
+  void observe_n(const TelemetryRecord& r, double dt);
   double window_start_;
   int n_;
   ErrorStats e_ps_;
