@@ -4,6 +4,7 @@
 
 #include "teleop/system/controller_factory.hpp"
 #include "teleop/util/array_eigen.hpp"
+#include "teleop/util/bounded_copy.hpp"
 
 namespace teleop {
 
@@ -60,22 +61,27 @@ MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
   return ctrl_->step(ms, rx, checks, rec_);
 }
 
+MasterLoopCore::JVec MasterLoopCore::fault_torque(const ArmState& ms) {
+  // From the faulting tick on: hold where the arm was (zero if not finite).
+  if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ms.q;  // the first finite position
+  fault_hold_set_ = true;
+  return hold_.torque(ms.q, ms.qdot, q_fault_, ctrl_->gravity_hat(ms.q));
+}
+
 const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ms = arm_.read();
   safety_.check_arm_state(t, ms, limits_, {"q_m", "qdot_m", "tau_hum"});
-  JVec tau_act = safety_.faulted() ? JVec::Zero(n_) : track(t, ms);
-  if (safety_.faulted()) {  // from the faulting tick on: hold where the arm was (zero if not finite)
-    if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ms.q;  // the first finite position
-    fault_hold_set_ = true;
-    tau_act = hold_.torque(ms.q, ms.qdot, q_fault_, ctrl_->gravity_hat(ms.q));
-  }
+  // Not faulted here: this tick's arm state passed every check (finite q, qdot).
+  const bool state_ok = !safety_.faulted();
+  JVec tau_act = state_ok ? track(t, ms) : fault_torque(ms);
+  if (state_ok && safety_.faulted()) tau_act = fault_torque(ms);  // track latched a fault
   if (safety_.state() == SafetyState::kEstimateStale) ++stale_ticks_;
   const JVec tau_applied = limiter_.saturate(tau_act);  // safety.master.tau_max
   arm_.write(tau_applied);
-  if (ms.q.allFinite()) out_.q = ms.q;  // q_m: the last finite measurement
+  if (state_ok || ms.q.allFinite()) assign_bounded(out_.q, ms.q);  // q_m: the last finite measurement
   ctrl_->fill(ms, out_);
-  if (tau_applied.allFinite() && ms.qdot.allFinite()) energy_ += tau_applied.dot(ms.qdot) * dt_;
+  if (tau_applied.allFinite() && (state_ok || ms.qdot.allFinite())) energy_ += tau_applied.dot(ms.qdot) * dt_;
   record(t, ms, tau_act, tau_applied);
   if (sim_arm_) sim_arm_->advance(dt_);
   return rec_;

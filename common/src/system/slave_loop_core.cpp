@@ -85,42 +85,47 @@ SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
   return ctrl_->step(ss, in_use, checks, rec_);
 }
 
+SlaveLoopCore::JVec SlaveLoopCore::fault_torque(const ArmState& ss) {
+  // From the faulting tick on: hold where the arm was (zero if not finite).
+  if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ss.q;  // the first finite position
+  fault_hold_set_ = true;
+  q_ref_ = q_fault_;
+  copy_to(rec_.e_ps, ss.q - q_fault_);
+  return hold_.torque(ss.q, ss.qdot, q_fault_, ctrl_->gravity_hat(ss.q));
+}
+
 const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ss = arm_.read();
   safety_.check_arm_state(t, ss, limits_, {"q_s", "qdot_s", "tau_ext"});
-  if (!safety_.faulted() && resume_pending_ && input_.receiver().accepted() > accepted_at_resume_) {
+  // Not faulted here: this tick's arm state passed every check (finite q, qdot).
+  const bool state_ok = !safety_.faulted();
+  if (state_ok && resume_pending_ && input_.receiver().accepted() > accepted_at_resume_) {
     resume_pending_ = false;
     safety_.transition(t, SafetyState::kNormal, resume_reason_.data());
     if (hold_set_) ramp_.start(t, q_hold_);  // from the held position to the live one over safety.ramp_s
   }
 
-  JVec tau_cmd = JVec::Zero(n_);
-  if (!safety_.faulted() && safety_.state() == SafetyState::kSafeHold) {
-    if (!hold_set_) q_hold_ = ss.q;
-    hold_set_ = true;
-    ctrl_->hold_step(ss, q_hold_, rec_);  // adaptation and estimator frozen
-    q_ref_ = q_hold_;
-    copy_to(rec_.e_ps, ss.q - q_hold_);
-    tau_cmd = hold_.torque(ss.q, ss.qdot, q_hold_, ctrl_->gravity_hat(ss.q));
-  } else if (!safety_.faulted()) {
-    tau_cmd = track(t, ss);
-  }
-  if (safety_.faulted()) {  // from the faulting tick on: hold where the arm was (zero if not finite)
-    if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ss.q;  // the first finite position
-    fault_hold_set_ = true;
-    q_ref_ = q_fault_;
-    copy_to(rec_.e_ps, ss.q - q_fault_);
-    tau_cmd = hold_.torque(ss.q, ss.qdot, q_fault_, ctrl_->gravity_hat(ss.q));
-  }
+  JVec tau_cmd = !state_ok ? fault_torque(ss) : safety_.state() == SafetyState::kSafeHold ? safe_hold_torque(ss)
+                                                                                         : track(t, ss);
+  if (state_ok && safety_.faulted()) tau_cmd = fault_torque(ss);  // track latched a fault
   const JVec tau_applied = limiter_.saturate(tau_cmd);  // safety.slave.tau_max
   arm_.write(tau_applied);
   ctrl_->set_applied_torque(tau_applied);
   ctrl_->fill(ss, out_);
-  if (tau_applied.allFinite() && ss.qdot.allFinite()) energy_ += tau_applied.dot(ss.qdot) * dt_;
+  if (tau_applied.allFinite() && (state_ok || ss.qdot.allFinite())) energy_ += tau_applied.dot(ss.qdot) * dt_;
   record(t, ss, tau_cmd, tau_applied);
   if (sim_arm_) sim_arm_->advance(dt_);
   return rec_;
+}
+
+SlaveLoopCore::JVec SlaveLoopCore::safe_hold_torque(const ArmState& ss) {
+  if (!hold_set_) q_hold_ = ss.q;
+  hold_set_ = true;
+  ctrl_->hold_step(ss, q_hold_, rec_);  // adaptation and estimator frozen
+  q_ref_ = q_hold_;
+  copy_to(rec_.e_ps, ss.q - q_hold_);
+  return hold_.torque(ss.q, ss.qdot, q_hold_, ctrl_->gravity_hat(ss.q));
 }
 
 void SlaveLoopCore::record(double t, const ArmState& ss, const JVec& tau_cmd, const JVec& tau_applied) {

@@ -96,6 +96,8 @@ class SlaveLoopCore {
  private:
   static const std::string kNoFault;
   JVec track(double t, const ArmState& ss);  // normal mode: the controller's step and the checks
+  JVec safe_hold_torque(const ArmState& ss);  // safe hold (input stream ended or lost), adaptation frozen
+  JVec fault_torque(const ArmState& ss);      // the fault hold around the first finite position
   void record(double t, const ArmState& ss, const JVec& tau_cmd, const JVec& tau_applied);
 
   double bound_;  // run.divergence_bound
