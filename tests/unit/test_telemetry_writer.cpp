@@ -88,7 +88,7 @@ namespace {
 // pack_side (the fault log's per-tick gather) and assign_values write and read the values in the
 // order of columns(side), the same values as values(): every field distinct, for two n, P.
 TEST(TelemetryWriter, PackSideIsValuesInColumnOrderAndAssignValuesInvertsIt) {
-  for (const auto& [n, p] : {std::pair<int, int>{2, 5}, {7, 10}}) {
+  for (const auto& [n, p] : {std::pair<int, int>{2, 5}, {2, 3}, {7, 10}}) {
     TelemetryRecord r = row(n, p, 3);
     r.theta_ext_rx = {7.0, 8.0, 9.0};
     r.delay_fwd_eff = 0.25;

@@ -7,6 +7,7 @@
 
 #include "row_blocks.hpp"
 #include "teleop/io/format_g9.hpp"
+#include "teleop/report/pack_side.hpp"
 #include "teleop/report/packed_values.hpp"
 #include "teleop/util/bounded_copy.hpp"
 
@@ -171,53 +172,8 @@ std::size_t TelemetryWriter::values(const TelemetryRecord& r, TelemetrySide side
   return i;
 }
 
-namespace {
-template <int N, int P>  // N > 0: r has N joints, P > 0: P parameters (pack_values)
-std::size_t pack_side_n(const TelemetryRecord& r, TelemetrySide side, double* out) {
-  // for_each_column's order of one side's columns, written out (the fault log packs a row a tick):
-  // 330 instructions per closed-loop step fewer than visiting for_each_column (callgrind, session 10);
-  // each vector by its own call with n and P fixed (the two-link row: every copy unrolled), 2 x 69
-  // fewer again (session 11). TelemetryWriter.PackSideIsValuesInColumnOrderAndAssignValuesInvertsIt
-  // keeps the two orders equal.
-  const int n = r.joints(), p = r.params();
-  double* d = out;
-  *d++ = r.t;
-  if (side == TelemetrySide::kMaster) {
-    d = pack_values<N>(d, r.q_d, n);
-    d = pack_values<N>(d, r.q_m, n);
-    d = pack_values<N>(d, r.e_pm, n);
-    d = pack_values<N>(d, r.tau_hum, n);
-    d = pack_values<N>(d, r.tau_m, n);
-    d = pack_values<3>(d, r.theta_ext_rx, 3);
-    d = pack_values<P>(d, r.theta_m_hat, p);
-    *d++ = r.delay_bwd_sample;
-    *d++ = r.delay_bwd_eff;
-    d = pack_values<N>(d, r.qdot_m, n);
-    d = pack_values<N>(d, r.tau_fb, n);
-    *d++ = r.E_m;
-  } else if (side == TelemetrySide::kSlave) {
-    d = pack_values<N>(d, r.q_s, n);
-    d = pack_values<N>(d, r.q_m_rx, n);
-    d = pack_values<N>(d, r.e_ps, n);
-    d = pack_values<N>(d, r.tau_s, n);
-    d = pack_values<N>(d, r.tau_ext, n);
-    d = pack_values<N>(d, r.tau_ext_hat, n);
-    d = pack_values<3>(d, r.theta_ext_hat, 3);
-    d = pack_values<P>(d, r.theta_s_hat, p);
-    *d++ = r.delay_fwd_sample;
-    *d++ = r.delay_fwd_eff;
-    d = pack_values<N>(d, r.qdot_s, n);
-    *d++ = r.E_s;
-  } else {
-    throw std::invalid_argument("TelemetryWriter::pack_side: one side, not both");
-  }
-  return static_cast<std::size_t>(d - out);
-}
-}  // namespace
-
 std::size_t TelemetryWriter::pack_side(const TelemetryRecord& r, TelemetrySide side, double* out) {
-  if (r.joints() == 2) return r.params() == 5 ? pack_side_n<2, 5>(r, side, out) : pack_side_n<2, 0>(r, side, out);
-  return pack_side_n<0, 0>(r, side, out);
+  return static_cast<std::size_t>(pack_side_of(r, side, out) - out);
 }
 
 std::size_t TelemetryWriter::assign_values(TelemetryRecord& r, TelemetrySide side, const double* values,

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "teleop/report/pack_side.hpp"
 #include "teleop/report/packed_values.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/util/array_eigen.hpp"
@@ -158,13 +159,15 @@ void SafetySupervisor::log_row(const TelemetryRecord& rec, const JointVec& qdot,
                            std::to_string(theta.size()) + " parameters, qdot " + std::to_string(qdot.size()) +
                            ", tau " + std::to_string(tau_applied.size()) + "; the log's are " + std::to_string(n_) +
                            " and " + std::to_string(p_));
-  double* row = log_values_.data() + log_next_ * width_;
-  TelemetryWriter::pack_side(rec, side_, row);
-  double* d = row + columns_;
-  if (n_ == 2)
+  double* const row = log_values_.data() + log_next_ * width_;
+  double* const d = row + columns_;  // pack_side_n writes columns_ values (the sizes checked above)
+  if (n_ == 2) {
+    p_ == 5 ? pack_side_n<2, 5>(rec, side_, row) : pack_side_n<2, 0>(rec, side_, row);
     pack_values<2>(pack_values<2>(d, qdot, n_), tau_applied, n_);
-  else
+  } else {
+    pack_side_n<0, 0>(rec, side_, row);
     pack_values<0>(pack_values<0>(d, qdot, n_), tau_applied, n_);
+  }
   log_periods_[log_next_] = periods;
   log_states_[log_next_] = state;
   if (++log_next_ == log_rows_) log_next_ = 0;
