@@ -2,6 +2,7 @@
 
 #include <limits>
 
+#include "teleop/report/row_columns.hpp"
 #include "teleop/util/array_eigen.hpp"
 
 namespace teleop {
@@ -29,11 +30,11 @@ template <int N>
 typename ArcMasterT<N>::JVec ArcMasterT<N>::step(const ArmState& ms, const BackwardSample* rx, TickChecks& c,
                                                  TelemetryRecord& rec) {
   const auto mo = side_.step(ms, rx ? &rx->theta_ext : nullptr);
-  copy_to(rec.q_d, mo.q_d);
-  copy_to(rec.e_pm, mo.e_pm);
+  set_column(rec.q_d, mo.q_d);
+  set_column(rec.e_pm, mo.e_pm);
   copy_to(rec.theta_ext_rx, mo.theta_ext_used);
-  copy_to(rec.tau_fb, mo.tau_env_hat);  // the operator feels the rebuilt environment (digest 5)
-  copy_to(rec.theta_m_hat, side_.theta_m_hat());
+  set_column(rec.tau_fb, mo.tau_env_hat);  // the operator feels the rebuilt environment (digest 5)
+  set_column(rec.theta_m_hat, side_.theta_m_hat());
   // What the step computed, in the simulator's divergence order, before anything is written.
   if (c.bad("q_d", mo.q_d) || c.bad("qdot_d", mo.qdot_d) || c.bad("tau_m", mo.tau_m) ||
       c.bad("theta_m_hat", side_.theta_m_hat()))
@@ -64,9 +65,9 @@ template <int N>
 typename ArcSlaveT<N>::JVec ArcSlaveT<N>::step(const ArmState& ss, const ForwardSample* rx, TickChecks& c,
                                                TelemetryRecord& rec) {
   const auto so = side_.step(ss, rx ? &rx->q : nullptr);
-  copy_to(rec.tau_ext_hat, so.tau_ext_hat);
+  set_column(rec.tau_ext_hat, so.tau_ext_hat);
   copy_to(rec.theta_ext_hat, side_.theta_ext_hat());
-  copy_to(rec.theta_s_hat, side_.theta_s_hat());
+  set_column(rec.theta_s_hat, side_.theta_s_hat());
   if (c.bad("tau_s", so.tau_s) || c.bad("theta_s_hat", side_.theta_s_hat()) ||
       c.bad("theta_ext_hat", side_.theta_ext_hat()) || c.bad("v", side_.filter_v()))
     return JVec::Zero(ss.q.size());

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
+#include "teleop/report/row_columns.hpp"
 #include "teleop/system/controller_factory.hpp"
 #include "teleop/util/array_eigen.hpp"
-#include "teleop/util/bounded_copy.hpp"
 
 namespace teleop {
 
@@ -79,7 +79,7 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   if (safety_.state() == SafetyState::kEstimateStale) ++stale_ticks_;
   const JVec tau_applied = limiter_.saturate(tau_act);  // safety.master.tau_max
   arm_.write(tau_applied);
-  if (state_ok || ms.q.allFinite()) assign_bounded(out_.q, ms.q);  // q_m: the last finite measurement
+  if (state_ok || ms.q.allFinite()) set_column(out_.q, ms.q);  // q_m: the last finite measurement
   ctrl_->fill(ms, out_);
   if (tau_applied.allFinite() && (state_ok || ms.qdot.allFinite())) energy_ += tau_applied.dot(ms.qdot) * dt_;
   record(t, ms, tau_act, tau_applied);
@@ -90,10 +90,10 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
 void MasterLoopCore::record(double t, const ArmState& ms, const JVec& tau_act, const JVec& tau_applied) {
   rec_.t = t;
   if (safety_.faulted()) ctrl_->record_frozen(ms, rec_);  // e.g. arc's target, frozen where it was
-  copy_to(rec_.q_m, ms.q);
-  copy_to(rec_.qdot_m, ms.qdot);
-  copy_to(rec_.tau_hum, ms.tau_interaction);
-  copy_to(rec_.tau_m, -tau_act);  // the command before saturation, as tau_m (2.15)
+  set_column(rec_.q_m, ms.q);
+  set_column(rec_.qdot_m, ms.qdot);
+  set_column(rec_.tau_hum, ms.tau_interaction);
+  set_column_negated(rec_.tau_m, tau_act);  // the command before saturation, as tau_m (2.15)
   rec_.E_m = energy_;
   rec_.delay_bwd_sample = input_.last_sample_delay();
   rec_.delay_bwd_eff = input_.age(rec_.t);

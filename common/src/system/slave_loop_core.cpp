@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "teleop/report/row_columns.hpp"
 #include "teleop/system/controller_factory.hpp"
 #include "teleop/util/array_eigen.hpp"
 
@@ -79,8 +80,8 @@ SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
     ramp_ref_.q = ramp_.blend(t, rx->q);
     in_use = &ramp_ref_;
   }
-  q_ref_ = in_use ? in_use->q : q_m0_;
-  copy_to(rec_.e_ps, ss.q - q_ref_);  // (3.21), the reference in use
+  set_column(q_ref_, in_use ? in_use->q : q_m0_);
+  set_column_difference(rec_.e_ps, ss.q, q_ref_);  // (3.21), the reference in use
   TickChecks checks(safety_, t, bound_);
   return ctrl_->step(ss, in_use, checks, rec_);
 }
@@ -130,11 +131,11 @@ SlaveLoopCore::JVec SlaveLoopCore::safe_hold_torque(const ArmState& ss) {
 
 void SlaveLoopCore::record(double t, const ArmState& ss, const JVec& tau_cmd, const JVec& tau_applied) {
   rec_.t = t;
-  copy_to(rec_.q_s, ss.q);
-  copy_to(rec_.qdot_s, ss.qdot);
-  copy_to(rec_.q_m_rx, q_ref_);
-  copy_to(rec_.tau_s, tau_cmd);
-  copy_to(rec_.tau_ext, ss.tau_interaction);
+  set_column(rec_.q_s, ss.q);
+  set_column(rec_.qdot_s, ss.qdot);
+  set_column(rec_.q_m_rx, q_ref_);
+  set_column(rec_.tau_s, tau_cmd);
+  set_column(rec_.tau_ext, ss.tau_interaction);
   rec_.E_s = energy_;
   rec_.delay_fwd_sample = input_.last_sample_delay();
   rec_.delay_fwd_eff = input_.age(t);
