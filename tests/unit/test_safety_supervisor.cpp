@@ -222,5 +222,41 @@ TEST(SafetySupervisor, ArmStateChecksWithInfiniteBoundsStillCatchInfinity) {
   }
 }
 
+// The one-pass test of fixed-size checks (all_finite_within) against the plain definition
+// (every value finite and |x| <= bound), over values at and around the bound, the infinities,
+// NaN, DBL_MAX, -0 and subnormals, every K from 1 to 6, every position, and three bounds.
+template <int K>
+void expect_all_finite_within_is_the_definition(double bound) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const double big = std::numeric_limits<double>::max(), tiny = std::numeric_limits<double>::denorm_min();
+  const double values[] = {0.0, -0.0, tiny, -tiny, 1.0, -1.0, bound, -bound, std::nextafter(bound, inf),
+                           -std::nextafter(bound, inf), std::nextafter(bound, 0.0), big, -big, inf, -inf, nan};
+  for (const double fill : {0.0, -bound, std::nextafter(bound, 0.0)}) {
+    for (int pos = 0; pos < K; ++pos) {
+      for (const double x : values) {
+        Eigen::Matrix<double, K, 1> v = Eigen::Matrix<double, K, 1>::Constant(fill);
+        v(pos) = x;
+        bool expect = true;
+        for (int i = 0; i < K; ++i) expect = expect && std::isfinite(v(i)) && std::fabs(v(i)) <= bound;
+        EXPECT_EQ(all_finite_within<K>(v.data(), bound), expect) << "K " << K << " pos " << pos << " x " << x
+                                                                 << " fill " << fill << " bound " << bound;
+        // The supervisor's verdict is the definition's either way.
+        SafetySupervisor s(2, TelemetrySide::kMaster, 1e-3, 2, 5);
+        EXPECT_EQ(s.check_finite_bound(0.0, "v", v, bound), !expect);
+      }
+    }
+  }
+}
+
+TEST(SafetySupervisor, FixedSizeOnePassCheckIsFiniteAndWithinTheBound) {
+  for (const double bound : {1000.0, 1.0, std::numeric_limits<double>::infinity()}) {
+    expect_all_finite_within_is_the_definition<1>(bound);
+    expect_all_finite_within_is_the_definition<2>(bound);
+    expect_all_finite_within_is_the_definition<3>(bound);
+    expect_all_finite_within_is_the_definition<4>(bound);
+    expect_all_finite_within_is_the_definition<5>(bound);
+    expect_all_finite_within_is_the_definition<6>(bound);
+  }
+}
 }  // namespace
 }  // namespace teleop

@@ -6,9 +6,12 @@
 // (libfranka's ControlException log), kept packed: per row the side's telemetry values, qdot and
 // tau_applied (n and P sized, not capacity sized). Everything is allocated at construction; checks,
 // transitions and end_tick allocate nothing. Pure: the time is passed in.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -63,6 +66,27 @@ struct ArmStateNames {
   const char *q, *qdot, *tau_interaction;
 };
 
+/// Every x[0, K) finite and |x| <= bound, in pairs (GCC/Clang vector types: SSE2 compares) and
+/// without early exits: |x| <= min(bound, DBL_MAX) is both (NaN fails it). Sound, not exact: a
+/// NaN bound passes nothing. The supervisor's checks look at the values one by one only when false.
+template <int K>
+inline bool all_finite_within(const double* x, double bound) {
+  typedef double V2 __attribute__((vector_size(16)));
+  typedef long long M2 __attribute__((vector_size(16)));
+  const double b = std::min(bound, std::numeric_limits<double>::max());
+  const V2 bb = {b, b};
+  const M2 sign = (M2)(V2){-0.0, -0.0};
+  M2 m = {-1, -1};
+  for (int i = 0; i + 2 <= K; i += 2) {
+    V2 v;
+    std::memcpy(&v, x + i, sizeof v);
+    m &= (V2)((M2)v & ~sign) <= bb;
+  }
+  bool ok = (m[0] & m[1]) != 0;
+  if constexpr (K % 2 == 1) ok &= std::fabs(x[K - 1]) <= b;
+  return ok;
+}
+
 class SafetySupervisor {
  public:
   static constexpr std::size_t kTransitionsKept = 64;
@@ -79,6 +103,9 @@ class SafetySupervisor {
   // `what` names the value in the thesis's terms (q_s, tau_m, theta_ext_hat, ...).
   template <class V>
   bool check_finite_bound(double t, const char* what, const V& v, double bound) {
+    if constexpr (V::SizeAtCompileTime != Eigen::Dynamic && (V::Flags & Eigen::DirectAccessBit) != 0 &&
+                  V::InnerStrideAtCompileTime == 1)
+      if (all_finite_within<V::SizeAtCompileTime>(v.data(), bound)) return false;  // the common tick
     for (int i = 0; i < static_cast<int>(v.size()); ++i) {
       const double x = v(i);
       if (!std::isfinite(x)) return latch(t, FaultKind::kNonFinite, what, i, x, -bound, bound);
