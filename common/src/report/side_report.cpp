@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "teleop/util/bounded_copy.hpp"
+#include "teleop/report/row_columns.hpp"
 
 namespace teleop {
 
@@ -80,7 +80,7 @@ void MasterReport::observe_n(const TelemetryRecord& r, double dt) {
     tau_m_peak_[j] = std::max(tau_m_peak_[j], std::fabs(r.tau_m[j]));
   }
   delay_bwd.effective.add(r.delay_bwd_eff);
-  assign_bounded(theta_final_, r.theta_m_hat);  // the finals only: a whole row is n- and P-sized
+  set_column(theta_final_, r.theta_m_hat);  // the finals only: a whole row is n- and P-sized
   theta_ext_final_ = r.theta_ext_rx;
 }
 
@@ -109,7 +109,7 @@ void SlaveReport::observe_n(const TelemetryRecord& r, double dt) {
     tau_s_peak_[j] = std::max(tau_s_peak_[j], std::fabs(r.tau_s[j]));
   }
   delay_fwd.effective.add(r.delay_fwd_eff);
-  assign_bounded(theta_final_, r.theta_s_hat);
+  set_column(theta_final_, r.theta_s_hat);
   theta_ext_final_ = r.theta_ext_hat;
 }
 

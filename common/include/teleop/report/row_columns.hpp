@@ -1,8 +1,8 @@
 #pragma once
 // A vector into a telemetry row's column (report/telemetry.hpp) and the loop cores' per-tick
-// copies: dst takes src's size and values. n = 2 (the two-link arm) by one SSE pair and a
-// fixed-size source by fixed-size moves, not Eigen's run-time-sized copy loop (~13 instructions
-// for two joints, callgrind); any other n as Eigen assigns it.
+// copies: dst takes src's size and values. n = 2 (the two-link arm) by one SSE pair, P = 5 by
+// three moves, a fixed-size source by fixed-size moves, not Eigen's run-time-sized copy loop
+// (~13 instructions for two joints, callgrind); any other size as Eigen assigns it.
 #include "teleop/types.hpp"
 
 namespace teleop {
@@ -20,6 +20,10 @@ inline void set_column(Dst& dst, const V& src) {
     dst.resize(2);
     Eigen::Map<Eigen::Vector2d> to(dst.data());
     to = Eigen::Map<const Eigen::Vector2d>(src.data());
+  } else if (src.size() == 5) {  // P of the two-link arm (4.3)
+    dst.resize(5);
+    Eigen::Map<Eigen::Matrix<double, 5, 1>> to(dst.data());
+    to = Eigen::Map<const Eigen::Matrix<double, 5, 1>>(src.data());
   } else {
     dst = src;
   }
