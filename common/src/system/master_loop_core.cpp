@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "actuator_power.hpp"
 #include "teleop/report/row_columns.hpp"
 #include "teleop/system/controller_factory.hpp"
 #include "teleop/util/array_eigen.hpp"
@@ -81,7 +82,7 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   arm_.write(tau_applied);
   if (state_ok || ms.q.allFinite()) set_column(out_.q, ms.q);  // q_m: the last finite measurement
   ctrl_->fill(ms, out_);
-  if (tau_applied.allFinite() && (state_ok || ms.qdot.allFinite())) energy_ += tau_applied.dot(ms.qdot) * dt_;
+  if (double power; system_detail::finite_power(tau_applied, ms.qdot, power)) energy_ += power * dt_;
   record(t, ms, tau_act, tau_applied);
   if (sim_arm_) sim_arm_->advance(dt_);
   return rec_;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "actuator_power.hpp"
 #include "teleop/report/row_columns.hpp"
 #include "teleop/system/controller_factory.hpp"
 #include "teleop/util/array_eigen.hpp"
@@ -114,7 +115,7 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   arm_.write(tau_applied);
   ctrl_->set_applied_torque(tau_applied);
   ctrl_->fill(ss, out_);
-  if (tau_applied.allFinite() && (state_ok || ss.qdot.allFinite())) energy_ += tau_applied.dot(ss.qdot) * dt_;
+  if (double power; system_detail::finite_power(tau_applied, ss.qdot, power)) energy_ += power * dt_;
   record(t, ss, tau_cmd, tau_applied);
   if (sim_arm_) sim_arm_->advance(dt_);
   return rec_;
