@@ -61,7 +61,7 @@ count() {
     "${bin}" "${CONFIG}" "${WARMUP}" "${STEPS}" "${SETS[@]}" >"${WORK}/$2.log" 2>&1 \
     || { echo "step_instructions.sh: ${bin} failed:" >&2; tail -n 5 "${WORK}/$2.log" >&2; exit 2; }
   local total
-  total=$(callgrind_annotate "${out}" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1; exit}')
+  total=$(callgrind_annotate "${out}" 2>/dev/null | awk '/PROGRAM TOTALS/ && !done {gsub(",", "", $1); print $1; done = 1}')
   awk -v t="${total}" -v n="${STEPS}" -v b="$1" 'BEGIN {printf "%s: %.0f instructions per step (%d steps after the warm-up)\n", b, t / n, n}'
   if [[ "${TOP}" -gt 0 ]]; then
     callgrind_annotate --inclusive=no "${out}" 2>/dev/null | awk -v n="${STEPS}" -v k="${TOP}" '
