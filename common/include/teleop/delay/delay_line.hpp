@@ -16,34 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "teleop/delay/channel_admission.hpp"
 #include "teleop/delay/delay_process.hpp"
 #include "teleop/delay/loss_model.hpp"
 
 namespace teleop {
-
-/// Memory cap of one delay line, in samples (a sample is ~100 bytes in the simulator and the
-/// shaper: ~400 MB). The config loader refuses configs that need more (config/README.md).
-constexpr std::size_t kMaxDelayLineSamples = 4'000'000;
-
-/// delay_line_capacity() as a double, so a caller can compare it with the cap before any cast.
-inline double delay_line_samples(double rate_hz, double max_delay_s) {
-  return std::ceil(rate_hz * (max_delay_s + 1.0)) + 256.0;
-}
-
-/// Samples a DelayLine must hold at rate_hz when delays reach max_delay_s: one second of margin
-/// plus a fixed slack. Throws std::invalid_argument for a non-positive rate, a bad delay, or a
-/// capacity above kMaxDelayLineSamples.
-inline std::size_t delay_line_capacity(double rate_hz, double max_delay_s) {
-  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
-    throw std::invalid_argument("delay_line_capacity: rate_hz must be finite and > 0");
-  if (!(max_delay_s >= 0.0) || !std::isfinite(max_delay_s))
-    throw std::invalid_argument("delay_line_capacity: max delay must be finite and >= 0");
-  const double samples = delay_line_samples(rate_hz, max_delay_s);
-  if (samples > static_cast<double>(kMaxDelayLineSamples))
-    throw std::invalid_argument("delay_line_capacity: " + std::to_string(samples) + " samples exceed the cap of " +
-                                std::to_string(kMaxDelayLineSamples));
-  return static_cast<std::size_t>(samples);
-}
 
 template <typename Payload>
 class DelayLine {
@@ -56,7 +33,7 @@ class DelayLine {
     std::uint64_t seq = 0;
     Payload payload{};
   };
-  enum class PushResult { kQueued, kLost, kOverflow };
+  using PushResult = ChannelPushResult;
 
   /// `capacity`: samples that may be in flight at once (e.g. rate * max_delay + margin).
   DelayLine(std::unique_ptr<DelayProcess> process, LossModel loss, std::size_t capacity);
@@ -84,12 +61,12 @@ class DelayLine {
 
   std::optional<double> next_due() const;
   std::size_t in_flight() const { return heap_.size(); }
-  std::size_t capacity() const { return capacity_; }
-  std::uint64_t pushed() const { return pushed_; }
-  std::uint64_t lost() const { return loss_.lost(); }
+  std::size_t capacity() const { return admit_.capacity(); }
+  std::uint64_t pushed() const { return admit_.pushed(); }
+  std::uint64_t lost() const { return admit_.lost(); }
   std::uint64_t released() const { return released_; }
-  std::uint64_t overflow() const { return overflow_; }
-  const LossModel& loss_model() const { return loss_; }
+  std::uint64_t overflow() const { return admit_.overflow(); }
+  const LossModel& loss_model() const { return admit_.loss_model(); }
   /// Bytes the line holds per sample in flight (its heap key and its slot).
   static constexpr std::size_t bytes_per_held();
 
@@ -116,13 +93,11 @@ class DelayLine {
     }
   };
   void queue(double due, const Held& h);  // into a slot, its key into the heap
-  std::unique_ptr<DelayProcess> process_;
-  LossModel loss_;
-  std::size_t capacity_;
+  ChannelAdmission admit_;  // the delay and loss draws, the capacity rule
   std::vector<Key> heap_;
   std::vector<Held> slab_;
   std::uint32_t free_ = kNoSlot;  // the first free slot of slab_
-  std::uint64_t order_ = 0, pushed_ = 0, released_ = 0, overflow_ = 0;
+  std::uint64_t order_ = 0, released_ = 0;
 };
 
 template <typename Payload>
@@ -133,9 +108,7 @@ constexpr std::size_t DelayLine<Payload>::bytes_per_held() {
 // ---- implementation ----
 template <typename Payload>
 DelayLine<Payload>::DelayLine(std::unique_ptr<DelayProcess> process, LossModel loss, std::size_t capacity)
-    : process_(std::move(process)), loss_(std::move(loss)), capacity_(capacity) {
-  if (!process_) throw std::invalid_argument("DelayLine: null delay process");
-  if (capacity == 0) throw std::invalid_argument("DelayLine: capacity must be positive");
+    : admit_("DelayLine", std::move(process), std::move(loss), capacity) {
   if (capacity > kSlotMask / 2)  // room for the markers beyond it
     throw std::invalid_argument("DelayLine: capacity " + std::to_string(capacity) + " above " +
                                 std::to_string(kSlotMask / 2));
@@ -165,16 +138,12 @@ typename DelayLine<Payload>::PushResult DelayLine<Payload>::push(double t_send, 
                                                                  std::uint64_t seq,
                                                                  const Payload& payload,
                                                                  double* requested_out) {
-  ++pushed_;
-  const double requested = process_->delay_at(t_send);
+  double requested = 0.0;
+  const PushResult r = admit_.admit(t_send, heap_.size(), requested);
   if (requested_out) *requested_out = requested;
-  if (loss_.lose(t_send)) return PushResult::kLost;
-  if (heap_.size() >= capacity_) {
-    ++overflow_;
-    return PushResult::kOverflow;
-  }
-  queue(std::max(t_send + requested, t_arrival), Held{t_send, t_arrival, requested, seq, payload});
-  return PushResult::kQueued;
+  if (r == PushResult::kQueued)
+    queue(channel_due(t_send, requested, t_arrival), Held{t_send, t_arrival, requested, seq, payload});
+  return r;
 }
 
 template <typename Payload>
