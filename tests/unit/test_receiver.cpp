@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "teleop/delay/delay_line.hpp"
@@ -37,6 +38,22 @@ TEST(receiver, LatestArrivalAcceptsEverything) {
   EXPECT_EQ(rx.dropped_stale() + rx.dropped_duplicate(), 0u);
   EXPECT_EQ(rx.stamp(), 0.5);  // it may go back in time: that is the point of this policy
   EXPECT_EQ(rx.value(), 5);
+}
+
+// count_stale adds what offer() of older stamps would add, and only where they would be stale.
+TEST(receiver, CountStaleAddsOlderArrivalsWithoutOfferingThem) {
+  LatestSampleReceiver<int> offered, counted;
+  EXPECT_THROW(counted.count_stale(1), std::logic_error);  // no sample in use: the next one is accepted
+  counted.count_stale(0);
+  for (auto* rx : {&offered, &counted}) rx->offer(5.0, 1);
+  for (double t : {1.0, 2.0, 4.5}) offered.offer(t, 0);
+  counted.count_stale(3);
+  EXPECT_EQ(counted.dropped_stale(), offered.dropped_stale());
+  EXPECT_EQ(counted.accepted(), offered.accepted());
+  EXPECT_EQ(counted.stamp(), offered.stamp());
+  LatestSampleReceiver<int> latest(ReceiverPolicy::kLatestArrival);
+  latest.offer(5.0, 1);
+  EXPECT_THROW(latest.count_stale(1), std::logic_error);  // it would accept them
 }
 
 TEST(receiver, AgeIsTheEffectiveDelay) {

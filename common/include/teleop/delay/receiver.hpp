@@ -2,6 +2,7 @@
 // Receiver policy for a control input arriving over a delayed channel (digest section 9).
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 
 namespace teleop {
 
@@ -42,6 +43,16 @@ class LatestSampleReceiver {
     has_ = true;
     ++accepted_;
     return true;
+  }
+
+  /// n arrivals older than the sample in use, counted stale as offer() would count them without
+  /// being offered (NewestDelayLine drops them at push). std::logic_error before a first sample
+  /// or under kLatestArrival, where they would not be stale.
+  void count_stale(std::uint64_t n) {
+    if (n == 0) return;
+    if (!has_ || policy_ != ReceiverPolicy::kNewestByStamp)
+      throw std::logic_error("LatestSampleReceiver: stale arrivals counted without a newer sample in use");
+    dropped_stale_ += n;
   }
 
   bool has_value() const { return has_; }

@@ -30,6 +30,9 @@ class DelayedInput {
     return true;
   }
 
+  /// n arrivals known stale without being offered (LatestSampleReceiver::count_stale).
+  void count_stale(std::uint64_t n) { rx_.count_stale(n); }
+
   /// The sample in use, or nullptr before the first arrival.
   const Payload* current() const { return rx_.has_value() ? &rx_.value() : nullptr; }
   /// Effective delay at t: the age of the sample in use (NaN before the first).

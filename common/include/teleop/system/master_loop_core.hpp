@@ -59,6 +59,8 @@ class MasterLoopCore {
   bool offer_with(double t_send, double sample_delay, Fill&& fill) {
     return input_.offer_with(t_send, sample_delay, fill);
   }
+  /// n arrivals the simulator's NewestDelayLine dropped at push, due now: stale (DelayedInput::count_stale).
+  void count_stale(std::uint64_t n) { input_.count_stale(n); }
   /// arc's backward sample: theta_ext_hat only.
   bool offer(double t_send, double sample_delay, const EnvVec& theta_ext_hat);
   /// Tick k, t = k dt. Returns the row (master columns filled; the slave's stay NaN).

@@ -56,6 +56,8 @@ class SlaveLoopCore {
   bool offer_with(double t_send, double sample_delay, Fill&& fill) {
     return input_.offer_with(t_send, sample_delay, fill);
   }
+  /// n arrivals the simulator's NewestDelayLine dropped at push, due now: stale (DelayedInput::count_stale).
+  void count_stale(std::uint64_t n) { input_.count_stale(n); }
   /// arc's forward sample: q_m only.
   bool offer(double t_send, double sample_delay, const JVec& q_m);
   /// Tick k, t = k dt. Returns the row (slave columns filled; the master's stay NaN).
