@@ -1,0 +1,163 @@
+#pragma once
+// The simulator's delay line in front of a newest-by-stamp receiver (ReceiverPolicy::kNewestByStamp):
+// the same delay and loss draws, capacity rule, release times, in-flight and stale counts as
+// DelayLine + LatestSampleReceiver, with the held samples in a FIFO instead of a heap.
+// Exact because a sample due strictly after a later-pushed one is released after it (DelayLine's
+// order is (due, push order)) and then always arrives stale: it is dropped at push and counted in
+// flight, then stale, at the step DelayLine would release it. The samples still held rise in both
+// push order and due, so a push pops the back while back.due > due and a release pops the front.
+// Releases come once per step k at t = k dt (k = 0, 1, 2, ...), the simulator's grid; a sample
+// reaches the line when it is sent (in process) and stamps rise strictly (one sample per step), so
+// no release is a duplicate. The caller keeps each held sample's payload in its slot (slots():
+// ring positions, stable while the sample is held).
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "teleop/delay/channel_admission.hpp"
+
+namespace teleop {
+
+class NewestDelayLine {
+ public:
+  using PushResult = ChannelPushResult;
+  struct Entry {  // trivial: the ring is allocated without being written
+    double t_send;  ///< source stamp (s)
+    double due;     ///< channel_due(t_send, T(t_send), t_send)
+    std::uint64_t seq;
+  };
+
+  /// `capacity`: samples in flight at once (held, and dropped but not yet due); `dt`: the step.
+  NewestDelayLine(std::unique_ptr<DelayProcess> process, LossModel loss, std::size_t capacity, double dt);
+  NewestDelayLine(const NewestDelayLine&) = delete;
+  NewestDelayLine& operator=(const NewestDelayLine&) = delete;
+
+  /// A sample sent (and arriving) at t_send, above every earlier stamp (else
+  /// std::invalid_argument): the admission's draws (ChannelAdmission::admit), then queued at the
+  /// back after dropping every held sample due strictly later. `requested_out`: T(t_send).
+  PushResult push(double t_send, std::uint64_t seq, double* requested_out = nullptr);
+  /// The slot of the sample the last push queued (its payload's place until it is released).
+  std::size_t last_slot() const { return back_ == 0 ? slots_ - 1 : back_ - 1; }
+
+  /// Step k (= next_step(), else std::logic_error) at t = k dt: f(const Entry&, slot) for every
+  /// held sample with due <= t, in push order (= due order). Returns the samples dropped at push
+  /// that DelayLine would release now: the receiver counts them stale (a newer one came first).
+  template <class F>
+  std::uint64_t release_step(std::uint64_t k, F&& f);
+
+  std::uint64_t next_step() const { return next_step_; }
+  /// Held plus dropped-not-yet-due: DelayLine::in_flight().
+  std::size_t in_flight() const { return held_ + dropped_pending_; }
+  std::size_t held() const { return held_; }
+  std::size_t slots() const { return slots_; }
+  std::size_t capacity() const { return admit_.capacity(); }
+  std::uint64_t pushed() const { return admit_.pushed(); }
+  std::uint64_t lost() const { return admit_.lost(); }
+  std::uint64_t overflow() const { return admit_.overflow(); }
+  /// Samples DelayLine would have released so far (held ones released and dropped ones due).
+  std::uint64_t released() const { return released_ + stale_; }
+  /// Dropped samples that came due so far (release_step's returns summed).
+  std::uint64_t stale() const { return stale_; }
+  const LossModel& loss_model() const { return admit_.loss_model(); }
+
+ private:
+  std::size_t prev(std::size_t i) const { return i == 0 ? slots_ - 1 : i - 1; }
+  void drop_back();  // the back sample: counted in flight until its release step
+
+  ChannelAdmission admit_;  // the delay and loss draws, the capacity rule (shared with DelayLine)
+  double dt_, rate_;                 // the step and 1 / dt (an estimate's factor only)
+  std::size_t slots_;                // ring size = capacity (held <= in flight <= capacity)
+  std::unique_ptr<Entry[]> ring_;    // held samples in [front_, back_), wrapping
+  std::size_t front_ = 0, back_ = 0, held_ = 0;
+  std::vector<std::uint32_t> due_drops_;  // dropped samples per release step, a ring from next_step_
+  std::size_t due_head_ = 0;              // due_drops_'s entry of next_step_
+  std::size_t dropped_pending_ = 0;
+  std::uint64_t next_step_ = 0, released_ = 0, stale_ = 0;
+  double last_send_ = -std::numeric_limits<double>::infinity();
+};
+
+// ---- implementation ----
+inline NewestDelayLine::NewestDelayLine(std::unique_ptr<DelayProcess> process, LossModel loss, std::size_t capacity,
+                                        double dt)
+    : admit_("NewestDelayLine", std::move(process), std::move(loss), capacity), dt_(dt), rate_(1.0 / dt), slots_(capacity) {
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("NewestDelayLine: dt must be finite and > 0 (got " + std::to_string(dt) + ")");
+  if (capacity > kMaxDelayLineSamples)
+    throw std::invalid_argument("NewestDelayLine: capacity " + std::to_string(capacity) + " above " +
+                                std::to_string(kMaxDelayLineSamples));
+  // A dropped sample is due within max_delay of its push: steps ahead of next_step_, plus rounding.
+  const double horizon = std::ceil(admit_.process().max_delay() / dt) + 3.0;
+  if (!(horizon <= static_cast<double>(kMaxDelayLineSamples)))
+    throw std::invalid_argument("NewestDelayLine: max delay / dt = " + std::to_string(horizon) + " steps above " +
+                                std::to_string(kMaxDelayLineSamples));
+  ring_.reset(new Entry[slots_]);
+  due_drops_.assign(static_cast<std::size_t>(horizon), 0);
+}
+
+inline void NewestDelayLine::drop_back() {
+  back_ = prev(back_);
+  --held_;
+  const double due = ring_[back_].due;
+  // Its release step: the first m >= next_step_ with due <= m dt, found by release_step's own
+  // comparison from an estimate (due / dt, truncated), whatever the rounding of the estimate.
+  const auto n = static_cast<std::int64_t>(next_step_);
+  const auto span = static_cast<std::int64_t>(due_drops_.size());
+  const double x = due * rate_;
+  if (!(x < static_cast<double>(n + span)))
+    throw std::logic_error("NewestDelayLine: a sample due at " + std::to_string(due) + " s, beyond the max delay");
+  std::int64_t m = x > static_cast<double>(n) ? static_cast<std::int64_t>(x) : n;
+  while (m > n && due <= static_cast<double>(m - 1) * dt_) --m;
+  while (!(due <= static_cast<double>(m) * dt_)) ++m;
+  if (m - n >= span) throw std::logic_error("NewestDelayLine: a sample due beyond the step horizon");
+  auto i = static_cast<std::size_t>(m - n) + due_head_;
+  if (i >= due_drops_.size()) i -= due_drops_.size();
+  ++due_drops_[i];
+  ++dropped_pending_;
+}
+
+inline NewestDelayLine::PushResult NewestDelayLine::push(double t_send, std::uint64_t seq, double* requested_out) {
+  if (!(t_send > last_send_))
+    throw std::invalid_argument("NewestDelayLine: t_send " + std::to_string(t_send) + " not above the last " +
+                                std::to_string(last_send_));
+  last_send_ = t_send;
+  double requested = 0.0;
+  const PushResult r = admit_.admit(t_send, in_flight(), requested);
+  if (requested_out) *requested_out = requested;
+  if (r != PushResult::kQueued) return r;
+  const double due = channel_due(t_send, requested, t_send);
+  while (held_ != 0 && ring_[prev(back_)].due > due) drop_back();  // strictly: a tie releases in push order
+  ring_[back_] = Entry{t_send, due, seq};
+  if (++back_ == slots_) back_ = 0;
+  ++held_;
+  return r;
+}
+
+template <class F>
+std::uint64_t NewestDelayLine::release_step(std::uint64_t k, F&& f) {
+  if (k != next_step_)
+    throw std::logic_error("NewestDelayLine: release at step " + std::to_string(k) + ", expected " +
+                           std::to_string(next_step_));
+  const double t = static_cast<double>(k) * dt_;
+  while (held_ != 0 && ring_[front_].due <= t) {
+    const std::size_t slot = front_;
+    if (++front_ == slots_) front_ = 0;
+    --held_;
+    ++released_;
+    f(static_cast<const Entry&>(ring_[slot]), slot);
+  }
+  const std::uint32_t due_now = due_drops_[due_head_];
+  due_drops_[due_head_] = 0;
+  if (++due_head_ == due_drops_.size()) due_head_ = 0;
+  dropped_pending_ -= due_now;
+  stale_ += due_now;
+  ++next_step_;
+  return due_now;
+}
+
+}  // namespace teleop
