@@ -7,7 +7,7 @@
 
 namespace teleop {
 
-ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg)
+ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg, SimChannelLine line)
     : cfg_(cfg),
       dt_(1.0 / cfg.run.rate_hz),
       n_steps_(static_cast<std::uint64_t>(std::llround(cfg.run.duration_s * cfg.run.rate_hz))),
@@ -16,27 +16,13 @@ ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg)
       slave_arm_(SimulatedArm::make_slave(cfg)),
       master_(cfg, *master_arm_, master_arm_.get()),
       slave_(cfg, *slave_arm_, slave_arm_.get()),
-      fwd_(make_delay_process(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardDelay)),
-           make_loss_model(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardLoss)),
-           delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.forward, 0)->max_delay())),
-      bwd_(make_delay_process(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardDelay)),
-           make_loss_model(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardLoss)),
-           delay_line_capacity(cfg.run.rate_hz, make_delay_process(cfg.channel.backward, 0)->max_delay())),
-      fwd_pool_(fwd_.capacity() + 1, master_arm_->model().joints()),  // + the sample being pushed
-      bwd_pool_(bwd_.capacity() + 1, master_arm_->model().joints()),
+      fwd_(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardDelay),
+           derive_seed(cfg.run.seed, SeedStream::kForwardLoss), cfg.run.rate_hz, master_arm_->model().joints(),
+           cfg.channel.policy, line),
+      bwd_(cfg.channel.backward, derive_seed(cfg.run.seed, SeedStream::kBackwardDelay),
+           derive_seed(cfg.run.seed, SeedStream::kBackwardLoss), cfg.run.rate_hz, master_arm_->model().joints(),
+           cfg.channel.policy, line),
       rec_(master_arm_->model().joints(), master_arm_->model().base_params()) {}
-
-namespace {
-// Push the sample sent at t (its index in the pool) into the line; true on an overflow.
-template <typename Sample>
-bool push(DelayLine<std::uint32_t>& line, SamplePool<Sample>& pool, double t, std::uint64_t k, const Sample& s,
-          double* requested) {
-  const std::uint32_t slot = pool.put(s);
-  const auto r = line.push(t, t, k, slot, requested);
-  if (r != DelayLine<std::uint32_t>::PushResult::kQueued) pool.release(slot);
-  return r == DelayLine<std::uint32_t>::PushResult::kOverflow;
-}
-}  // namespace
 
 const TelemetryRecord& ClosedLoopSim::last_record() const {
   if (!rec_joined_) {
@@ -54,22 +40,16 @@ bool ClosedLoopSim::step() {
 
   // Master: what arrived on the backward channel by t, the control period, send q_m(t) (and the
   // controller's forward fields).
-  bwd_.release_due(t, [&](const auto& e) {
-    master_.offer_with(e.t_send, t - e.t_send, [&](BackwardSample& s) { bwd_pool_.get(e.payload, s); });
-    bwd_pool_.release(e.payload);
-  });
+  bwd_.release(k_, t, master_);
   mr_ = &master_.tick(k_);
-  if (push(fwd_, fwd_pool_, t, k_, master_.out(), &requested)) divergence_ = "forward channel overflow";
+  if (fwd_.push(k_, t, master_.out(), requested)) divergence_ = "forward channel overflow";
   fwd_requested_.add(requested);
 
   // Slave: what arrived on the forward channel by t, the control period, send its backward sample
   // (arc: theta_ext_hat(t)).
-  fwd_.release_due(t, [&](const auto& e) {
-    slave_.offer_with(e.t_send, t - e.t_send, [&](ForwardSample& s) { fwd_pool_.get(e.payload, s); });
-    fwd_pool_.release(e.payload);
-  });
+  fwd_.release(k_, t, slave_);
   sr_ = &slave_.tick(k_);
-  if (push(bwd_, bwd_pool_, t, k_, slave_.out(), &requested)) divergence_ = "backward channel overflow";
+  if (bwd_.push(k_, t, slave_.out(), requested)) divergence_ = "backward channel overflow";
   bwd_requested_.add(requested);
 
   rec_joined_ = false;

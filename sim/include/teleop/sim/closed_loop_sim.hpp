@@ -9,10 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "teleop/config/experiment_config.hpp"
-#include "teleop/delay/delay_line.hpp"
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/telemetry.hpp"
-#include "teleop/sim/sample_pool.hpp"
+#include "teleop/sim/sim_channel.hpp"
 #include "teleop/system/master_loop_core.hpp"
 #include "teleop/system/slave_loop_core.hpp"
 #include "teleop/util/running_stats.hpp"
@@ -22,7 +21,9 @@ namespace teleop {
 class ClosedLoopSim {
  public:
   using JVec = JointVec;
-  explicit ClosedLoopSim(const ExperimentConfig& cfg);
+  /// `line`: kDelayLine runs both channels on DelayLine whatever the receiver policy (the
+  /// reference tests compare the default with).
+  explicit ClosedLoopSim(const ExperimentConfig& cfg, SimChannelLine line = SimChannelLine::kByPolicy);
 
   /// One control period at t = step_index * dt. Returns false once a state diverged (the
   /// simulator's rule); after any other fault (a joint limit: safe stop) the run goes on with
@@ -65,10 +66,8 @@ class ClosedLoopSim {
   std::unique_ptr<SimulatedArm> master_arm_, slave_arm_;
   MasterLoopCore master_;
   SlaveLoopCore slave_;
-  DelayLine<std::uint32_t> fwd_;  // T1: q_m and the controller's forward fields (index into fwd_pool_)
-  DelayLine<std::uint32_t> bwd_;  // T2: arc's theta_ext_hat, or the controller's backward fields
-  SamplePool<ForwardSample> fwd_pool_;
-  SamplePool<BackwardSample> bwd_pool_;
+  SimChannel<ForwardSample> fwd_;   // T1: q_m and the controller's forward fields
+  SimChannel<BackwardSample> bwd_;  // T2: arc's theta_ext_hat, or the controller's backward fields
   RunningStats fwd_requested_, bwd_requested_;
   const TelemetryRecord *mr_ = nullptr, *sr_ = nullptr;  // the cores' rows of the last step
   mutable TelemetryRecord rec_;                          // last_record(): both sides joined
