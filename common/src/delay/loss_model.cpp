@@ -46,7 +46,8 @@ const char* to_string(LossModelKind kind) {
 
 LossModel::LossModel(LossModelKind kind, double loss, const GilbertElliottParams& ge, std::uint64_t seed,
                      std::vector<OutageWindow> outage)
-    : kind_(kind), loss_(loss), ge_(ge), outage_(std::move(outage)), rng_(seed) {
+    : kind_(kind), loss_(loss), ge_(ge), outage_(std::move(outage)), rng_(seed),
+      lossless_(kind == LossModelKind::kBernoulli && !(loss > 0.0) && outage_.empty()) {
   require_windows(outage_);
 }
 
@@ -74,8 +75,7 @@ bool LossModel::in_outage(double t_send) const {
   return it != outage_.end() && it->start_s <= t_send;
 }
 
-bool LossModel::lose(double t_send) {
-  ++samples_;
+bool LossModel::drawn_or_outage(double t_send) {
   bool drawn = false;
   if (kind_ == LossModelKind::kBernoulli) {
     drawn = loss_ > 0.0 && unit_(rng_) < loss_;  // the draw DelayLine made before loss models existed

@@ -37,7 +37,10 @@ class LossModel {
 
   /// Advance the model by one sample sent at t_send; true if the sample is lost. The random draws
   /// do not depend on the outage windows, so adding a window changes nothing outside it.
-  bool lose(double t_send);
+  bool lose(double t_send) {
+    ++samples_;
+    return !lossless_ && drawn_or_outage(t_send);  // Bernoulli 0 without outages: no draw, kept
+  }
 
   LossModelKind kind() const { return kind_; }
   std::uint64_t samples() const { return samples_; }
@@ -52,6 +55,8 @@ class LossModel {
   LossModel(LossModelKind kind, double loss, const GilbertElliottParams& ge, std::uint64_t seed,
             std::vector<OutageWindow> outage);
   bool in_outage(double t_send) const;
+  bool drawn_or_outage(double t_send);  // lose() but for the sample count
+
 
   LossModelKind kind_;
   double loss_;
@@ -60,6 +65,7 @@ class LossModel {
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> unit_{0.0, 1.0};  // Bernoulli: the draw DelayLine always used
   bool bad_ = false;
+  bool lossless_;  // Bernoulli with loss 0 and no outage window: never a draw, never a loss
   std::uint64_t samples_ = 0, lost_ = 0, lost_in_outage_ = 0, bad_samples_ = 0;
 };
 
