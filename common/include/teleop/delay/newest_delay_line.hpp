@@ -10,15 +10,10 @@
 // reaches the line when it is sent (in process) and stamps rise strictly (one sample per step), so
 // no release is a duplicate. The caller keeps each held sample's payload in its slot (slots():
 // ring positions, stable while the sample is held).
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <stdexcept>
-#include <string>
-#include <utility>
-#include <vector>
 
 #include "teleop/delay/channel_admission.hpp"
 
@@ -69,80 +64,28 @@ class NewestDelayLine {
  private:
   std::size_t prev(std::size_t i) const { return i == 0 ? slots_ - 1 : i - 1; }
   void drop_back();  // the back sample: counted in flight until its release step
+  [[noreturn]] void fail_step(std::uint64_t k) const;  // the errors, out of the hot paths
+  [[noreturn]] void fail_stamp(double t_send) const;
+  [[noreturn]] static void fail_due(double due);
 
   ChannelAdmission admit_;  // the delay and loss draws, the capacity rule (shared with DelayLine)
   double dt_, rate_;                 // the step and 1 / dt (an estimate's factor only)
   std::size_t slots_;                // ring size = capacity (held <= in flight <= capacity)
   std::unique_ptr<Entry[]> ring_;    // held samples in [front_, back_), wrapping
   std::size_t front_ = 0, back_ = 0, held_ = 0;
-  std::vector<std::uint32_t> due_drops_;  // dropped samples per release step, a ring from next_step_
-  std::size_t due_head_ = 0;              // due_drops_'s entry of next_step_
+  std::size_t span_;                           // steps a dropped sample can be ahead of next_step_
+  std::unique_ptr<std::uint32_t[]> due_drops_;  // dropped samples per release step, a ring of span_
+  std::size_t due_head_ = 0;                   // due_drops_'s entry of next_step_
   std::size_t dropped_pending_ = 0;
   std::uint64_t next_step_ = 0, released_ = 0, stale_ = 0;
   double last_send_ = -std::numeric_limits<double>::infinity();
 };
 
-// ---- implementation ----
-inline NewestDelayLine::NewestDelayLine(std::unique_ptr<DelayProcess> process, LossModel loss, std::size_t capacity,
-                                        double dt)
-    : admit_("NewestDelayLine", std::move(process), std::move(loss), capacity), dt_(dt), rate_(1.0 / dt), slots_(capacity) {
-  if (!(dt > 0.0) || !std::isfinite(dt))
-    throw std::invalid_argument("NewestDelayLine: dt must be finite and > 0 (got " + std::to_string(dt) + ")");
-  if (capacity > kMaxDelayLineSamples)
-    throw std::invalid_argument("NewestDelayLine: capacity " + std::to_string(capacity) + " above " +
-                                std::to_string(kMaxDelayLineSamples));
-  // A dropped sample is due within max_delay of its push: steps ahead of next_step_, plus rounding.
-  const double horizon = std::ceil(admit_.process().max_delay() / dt) + 3.0;
-  if (!(horizon <= static_cast<double>(kMaxDelayLineSamples)))
-    throw std::invalid_argument("NewestDelayLine: max delay / dt = " + std::to_string(horizon) + " steps above " +
-                                std::to_string(kMaxDelayLineSamples));
-  ring_.reset(new Entry[slots_]);
-  due_drops_.assign(static_cast<std::size_t>(horizon), 0);
-}
-
-inline void NewestDelayLine::drop_back() {
-  back_ = prev(back_);
-  --held_;
-  const double due = ring_[back_].due;
-  // Its release step: the first m >= next_step_ with due <= m dt, found by release_step's own
-  // comparison from an estimate (due / dt, truncated), whatever the rounding of the estimate.
-  const auto n = static_cast<std::int64_t>(next_step_);
-  const auto span = static_cast<std::int64_t>(due_drops_.size());
-  const double x = due * rate_;
-  if (!(x < static_cast<double>(n + span)))
-    throw std::logic_error("NewestDelayLine: a sample due at " + std::to_string(due) + " s, beyond the max delay");
-  std::int64_t m = x > static_cast<double>(n) ? static_cast<std::int64_t>(x) : n;
-  while (m > n && due <= static_cast<double>(m - 1) * dt_) --m;
-  while (!(due <= static_cast<double>(m) * dt_)) ++m;
-  if (m - n >= span) throw std::logic_error("NewestDelayLine: a sample due beyond the step horizon");
-  auto i = static_cast<std::size_t>(m - n) + due_head_;
-  if (i >= due_drops_.size()) i -= due_drops_.size();
-  ++due_drops_[i];
-  ++dropped_pending_;
-}
-
-inline NewestDelayLine::PushResult NewestDelayLine::push(double t_send, std::uint64_t seq, double* requested_out) {
-  if (!(t_send > last_send_))
-    throw std::invalid_argument("NewestDelayLine: t_send " + std::to_string(t_send) + " not above the last " +
-                                std::to_string(last_send_));
-  last_send_ = t_send;
-  double requested = 0.0;
-  const PushResult r = admit_.admit(t_send, in_flight(), requested);
-  if (requested_out) *requested_out = requested;
-  if (r != PushResult::kQueued) return r;
-  const double due = channel_due(t_send, requested, t_send);
-  while (held_ != 0 && ring_[prev(back_)].due > due) drop_back();  // strictly: a tie releases in push order
-  ring_[back_] = Entry{t_send, due, seq};
-  if (++back_ == slots_) back_ = 0;
-  ++held_;
-  return r;
-}
-
+// ---- implementation (push and the constructor: common/src/delay/newest_delay_line.cpp) ----
 template <class F>
 std::uint64_t NewestDelayLine::release_step(std::uint64_t k, F&& f) {
   if (k != next_step_)
-    throw std::logic_error("NewestDelayLine: release at step " + std::to_string(k) + ", expected " +
-                           std::to_string(next_step_));
+    fail_step(k);
   const double t = static_cast<double>(k) * dt_;
   while (held_ != 0 && ring_[front_].due <= t) {
     const std::size_t slot = front_;
@@ -153,7 +96,7 @@ std::uint64_t NewestDelayLine::release_step(std::uint64_t k, F&& f) {
   }
   const std::uint32_t due_now = due_drops_[due_head_];
   due_drops_[due_head_] = 0;
-  if (++due_head_ == due_drops_.size()) due_head_ = 0;
+  if (++due_head_ == span_) due_head_ = 0;
   dropped_pending_ -= due_now;
   stale_ += due_now;
   ++next_step_;
