@@ -86,7 +86,7 @@ struct Accepted {
 };
 
 struct Exercised {
-  std::uint64_t dropped = 0, overflow = 0;  // dropped at push (due or not), overflows
+  std::uint64_t dropped = 0, overflow = 0, grown = 0;  // dropped at push (due or not), overflows, ring growths
 };
 
 // One run of both pairs to `stop` steps; every mismatch is a gtest failure naming the step.
@@ -95,7 +95,7 @@ void run_both(const Scenario& sc, std::uint64_t seed, std::uint64_t stop, Exerci
   const std::size_t cap =
       sc.capacity ? sc.capacity : delay_line_capacity(sc.rate_hz, make_delay_process(sc.channel, 0)->max_delay());
   DelayLine<std::uint64_t> ref(make_delay_process(sc.channel, seed), make_loss_model(sc.channel, seed + 1), cap);
-  NewestDelayLine line(make_delay_process(sc.channel, seed), make_loss_model(sc.channel, seed + 1), cap, dt);
+  NewestDelayLine line(make_delay_process(sc.channel, seed), make_loss_model(sc.channel, seed + 1), cap, dt, 2);
   Rx ref_rx, rx;
   std::vector<Accepted> ref_acc, acc;
   auto push = [&](std::uint64_t k, double t) {
@@ -103,14 +103,20 @@ void run_both(const Scenario& sc, std::uint64_t seed, std::uint64_t stop, Exerci
     const auto r0 = ref.push(t, t, k, k, &ref_req);  // in process: arrival = send
     const auto r1 = line.push(t, k, &req);
     ASSERT_EQ(r0, r1) << "push result at step " << k;
+    if (r1 == NewestDelayLine::PushResult::kQueued) {  // a payload of its own, kept through the ring's growth
+      line.last_payload()[0] = static_cast<double>(k);
+      line.last_payload()[1] = -t;
+    }
     ASSERT_EQ(ref_req, req) << "T(t) at step " << k;
   };
   auto release = [&](std::uint64_t k, double t) {
     ref.release_due(t, [&](const DelayLine<std::uint64_t>::Entry& e) {
       if (ref_rx.offer(e.t_send, e.payload)) ref_acc.push_back({e.t_send, k});
     });
-    const std::uint64_t stale = line.release_step(k, [&](const NewestDelayLine::Entry& e, std::size_t) {
+    const std::uint64_t stale = line.release_step(k, [&](const NewestDelayLine::Entry& e, const double* p) {
       EXPECT_LE(e.due, t) << "released before due at step " << k;
+      EXPECT_EQ(p[0], static_cast<double>(e.seq)) << "payload of sample " << e.seq;
+      EXPECT_EQ(p[1], -e.t_send) << "payload of sample " << e.seq;
       if (rx.offer(e.t_send, e.seq)) acc.push_back({e.t_send, k});
     });
     rx.count_stale(stale);
@@ -137,6 +143,7 @@ void run_both(const Scenario& sc, std::uint64_t seed, std::uint64_t stop, Exerci
   EXPECT_EQ(line.released(), rx.accepted() + rx.dropped_stale()) << "every released sample offered or counted";
   ex.dropped += line.stale() + (line.in_flight() - line.held());
   ex.overflow += line.overflow();
+  ex.grown += line.slots() > 256 ? 1 : 0;
 }
 
 TEST(newest_delay_line, SameAcceptedSamplesAndCountsAsDelayLineWithTheReceiver) {
@@ -154,6 +161,9 @@ TEST(newest_delay_line, SameAcceptedSamplesAndCountsAsDelayLineWithTheReceiver) 
     const bool keeps_order = sc.channel.kind == Kind::kSmooth || sc.channel.kind == Kind::kConstant;
     EXPECT_EQ(ex.dropped > 0, !keeps_order) << sc.name << ": " << ex.dropped << " dropped at push";
     EXPECT_EQ(ex.overflow > 0, sc.capacity != 0) << sc.name << ": " << ex.overflow << " overflows";
+    if (sc.channel.kind == Kind::kSmooth || sc.name.rfind("trace_ties", 0) == 0) {  // hundreds held at once
+      EXPECT_GT(ex.grown, 0u) << sc.name << ": the ring never grew past 256 slots";
+    }
   }
 }
 
@@ -172,7 +182,7 @@ TEST(newest_delay_line, EqualDuesAreBothHeldAndReleasedInPushOrder) {
   auto run_to = [&](std::uint64_t k_end) {
     while (line.next_step() <= k_end)
       stale += line.release_step(line.next_step(),
-                                 [&](const NewestDelayLine::Entry& e, std::size_t) { seqs.push_back(e.seq); });
+                                 [&](const NewestDelayLine::Entry& e, const double*) { seqs.push_back(e.seq); });
   };
   run_to(4);
   EXPECT_EQ(seqs, (std::vector<std::uint64_t>{0, 1}));
@@ -189,10 +199,10 @@ TEST(newest_delay_line, DroppedSampleCountsAtItsReleaseStepAndNotBefore) {
   EXPECT_EQ(line.held(), 1u);
   std::uint64_t k = 0;
   for (; k < 10; ++k) {
-    EXPECT_EQ(line.release_step(k, [](const NewestDelayLine::Entry&, std::size_t) {}), 0u) << k;
+    EXPECT_EQ(line.release_step(k, [](const NewestDelayLine::Entry&, const double*) {}), 0u) << k;
     EXPECT_EQ(line.in_flight(), k < 2 ? 2u : 1u) << k;
   }
-  EXPECT_EQ(line.release_step(k, [](const NewestDelayLine::Entry&, std::size_t) {}), 1u);
+  EXPECT_EQ(line.release_step(k, [](const NewestDelayLine::Entry&, const double*) {}), 1u);
   EXPECT_EQ(line.in_flight(), 0u);
   EXPECT_EQ(line.stale(), 1u);
 }
@@ -202,9 +212,9 @@ TEST(newest_delay_line, RefusesStampsThatDoNotRiseAndStepsOutOfOrder) {
                        1e-3);
   line.push(0.0, 0);
   EXPECT_THROW(line.push(0.0, 1), std::invalid_argument);
-  EXPECT_THROW(line.release_step(1, [](const NewestDelayLine::Entry&, std::size_t) {}), std::logic_error);
-  line.release_step(0, [](const NewestDelayLine::Entry&, std::size_t) {});
-  EXPECT_THROW(line.release_step(0, [](const NewestDelayLine::Entry&, std::size_t) {}), std::logic_error);
+  EXPECT_THROW(line.release_step(1, [](const NewestDelayLine::Entry&, const double*) {}), std::logic_error);
+  line.release_step(0, [](const NewestDelayLine::Entry&, const double*) {});
+  EXPECT_THROW(line.release_step(0, [](const NewestDelayLine::Entry&, const double*) {}), std::logic_error);
   EXPECT_THROW(NewestDelayLine(make_delay_process(process(Kind::kUniform, 0.0, 0.1), 1), LossModel::bernoulli(0.0, 0),
                                200, 0.0),
                std::invalid_argument);

@@ -1,5 +1,6 @@
 #include "teleop/delay/newest_delay_line.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -8,11 +9,13 @@
 namespace teleop {
 
 NewestDelayLine::NewestDelayLine(std::unique_ptr<DelayProcess> process, LossModel loss, std::size_t capacity,
-                                 double dt)
+                                 double dt, std::size_t payload_width)
     : admit_("NewestDelayLine", std::move(process), std::move(loss), capacity),
       dt_(dt),
       rate_(1.0 / dt),
-      slots_(capacity) {
+      slots_(capacity),
+      used_(std::min<std::size_t>(capacity, 256)),
+      width_(payload_width) {
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw std::invalid_argument("NewestDelayLine: dt must be finite and > 0 (got " + std::to_string(dt) + ")");
   if (capacity > kMaxDelayLineSamples)
@@ -23,7 +26,10 @@ NewestDelayLine::NewestDelayLine(std::unique_ptr<DelayProcess> process, LossMode
   if (!(horizon <= static_cast<double>(kMaxDelayLineSamples)))
     throw std::invalid_argument("NewestDelayLine: max delay / dt = " + std::to_string(horizon) + " steps above " +
                                 std::to_string(kMaxDelayLineSamples));
+  if (payload_width > 1024)
+    throw std::invalid_argument("NewestDelayLine: payload_width " + std::to_string(payload_width) + " above 1024");
   ring_.reset(new Entry[slots_]);
+  payload_.reset(new double[slots_ * width_]);
   span_ = static_cast<std::size_t>(horizon);
   due_drops_.reset(new std::uint32_t[span_]());
 }
@@ -57,10 +63,25 @@ NewestDelayLine::PushResult NewestDelayLine::push(double t_send, std::uint64_t s
   if (r != PushResult::kQueued) return r;
   const double due = channel_due(t_send, requested, t_send);
   while (held_ != 0 && ring_[prev(back_)].due > due) drop_back();  // strictly: a tie releases in push order
+  if (held_ == used_) grow();  // held_ < capacity = slots_ here: the admission refused a full line
   ring_[back_] = Entry{t_send, due, seq};
-  if (++back_ == slots_) back_ = 0;
+  if (++back_ == used_) back_ = 0;
   ++held_;
   return r;
+}
+
+void NewestDelayLine::grow() {
+  const std::size_t size = std::min(2 * used_, slots_);
+  if (front_ == 0) {  // [0, used_) in order: the new slots follow
+    back_ = used_;
+  } else {  // [front_, used_) then [0, back_ = front_): the first part moves to the new end
+    const std::size_t moved = size - used_;
+    std::copy_backward(ring_.get() + front_, ring_.get() + used_, ring_.get() + size);
+    std::copy_backward(payload_.get() + front_ * width_, payload_.get() + used_ * width_,
+                       payload_.get() + size * width_);
+    front_ += moved;
+  }
+  used_ = size;
 }
 
 void NewestDelayLine::fail_step(std::uint64_t k) const {

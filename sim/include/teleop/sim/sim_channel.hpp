@@ -1,7 +1,7 @@
 #pragma once
 // One direction of the simulator's channel: its delay line and the samples it holds, packed
 // (Sample::pack: n entries per field). Behind a newest-by-stamp receiver (every thesis case) a
-// NewestDelayLine whose slots hold the packed samples; behind latest_arrival, or when a test asks
+// NewestDelayLine holding the packed samples beside its entries; behind latest_arrival, or when a test asks
 // for the reference, the shaper's DelayLine with a SamplePool. Chosen once, at construction.
 #include <cstdint>
 #include <memory>
@@ -48,8 +48,7 @@ class SimChannel {
  private:
   int n_;
   std::size_t width_;  // Sample::packed_size(n_)
-  std::optional<NewestDelayLine> newest_;
-  std::unique_ptr<double[]> packed_;  // newest_: slot i's sample at i * width_ (not zero-filled)
+  std::optional<NewestDelayLine> newest_;  // holding the samples packed
   std::optional<DelayLine<std::uint32_t>> heap_;  // else: the payload is a pool_ slot
   std::optional<SamplePool<Sample>> pool_;
 };
@@ -62,8 +61,8 @@ SimChannel<Sample>::SimChannel(const DelayProcessConfig& c, std::uint64_t delay_
   if (n < 1) throw std::invalid_argument("SimChannel: joints must be >= 1, got " + std::to_string(n));
   const std::size_t capacity = delay_line_capacity(rate_hz, make_delay_process(c, 0)->max_delay());
   if (line == SimChannelLine::kByPolicy && policy == ReceiverPolicy::kNewestByStamp) {
-    newest_.emplace(make_delay_process(c, delay_seed), make_loss_model(c, loss_seed), capacity, 1.0 / rate_hz);
-    packed_.reset(new double[newest_->slots() * width_]);
+    newest_.emplace(make_delay_process(c, delay_seed), make_loss_model(c, loss_seed), capacity, 1.0 / rate_hz,
+                    width_);
   } else {
     heap_.emplace(make_delay_process(c, delay_seed), make_loss_model(c, loss_seed), capacity);
     pool_.emplace(capacity + 1, n);  // + the sample being pushed
@@ -77,7 +76,7 @@ bool SimChannel<Sample>::push(std::uint64_t k, double t, const Sample& s, double
       throw std::invalid_argument("SimChannel: a sample of " + std::to_string(s.q.size()) + " joints on a line of " +
                                   std::to_string(n_));
     const auto r = newest_->push(t, k, &requested);
-    if (r == NewestDelayLine::PushResult::kQueued) s.pack(packed_.get() + newest_->last_slot() * width_, n_);
+    if (r == NewestDelayLine::PushResult::kQueued) s.pack(newest_->last_payload(), n_);
     return r == NewestDelayLine::PushResult::kOverflow;
   }
   const std::uint32_t slot = pool_->put(s);
@@ -90,8 +89,8 @@ template <typename Sample>
 template <class Core>
 void SimChannel<Sample>::release(std::uint64_t k, double t, Core& core) {
   if (newest_) {
-    const std::uint64_t stale = newest_->release_step(k, [&](const NewestDelayLine::Entry& e, std::size_t slot) {
-      core.offer_with(e.t_send, t - e.t_send, [&](Sample& s) { s.unpack(packed_.get() + slot * width_, n_); });
+    const std::uint64_t stale = newest_->release_step(k, [&](const NewestDelayLine::Entry& e, const double* packed) {
+      core.offer_with(e.t_send, t - e.t_send, [&](Sample& s) { s.unpack(packed, n_); });
     });
     core.count_stale(stale);
     return;
