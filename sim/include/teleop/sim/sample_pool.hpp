@@ -1,6 +1,7 @@
 #pragma once
-// The samples held by one of the simulator's delay lines. The line's heap orders small entries
-// whose payload is an index into this pool, and the pool keeps each sample packed (Sample::pack:
+// The samples held by one of the simulator's DelayLines (SimChannel's latest_arrival path: the
+// newest-by-stamp path's NewestDelayLine holds its samples itself). The line's heap orders small
+// entries whose payload is an index into this pool, and the pool keeps each sample packed (Sample::pack:
 // its fields' n entries, no capacity padding): 13 doubles for a 2-joint BackwardSample instead of
 // the ~0.7 KB of a capacity-sized one, so a run touches few pages and a put copies little.
 // channel_shaper keeps its samples apart from its line the same way. Storage is allocated at
