@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "teleop/delay/delay_line.hpp"
+#include "delay_config_util.hpp"
 #include "teleop/delay/delay_process.hpp"
 
 // ---- allocation counter for this test executable (counts only while g_count_allocs is set) ----
@@ -45,13 +46,7 @@ struct Sample {
 using Line = DelayLine<Sample>;
 
 DelayProcessConfig cfg_of(Kind kind, double lo, double hi) {
-  DelayProcessConfig c;
-  c.kind = kind;
-  c.value_s = hi;
-  c.min_s = lo;
-  c.max_s = hi;
-  c.hold_s = 0.5;
-  c.max_rate = 0.5;
+  DelayProcessConfig c = test::delay_config(kind, lo, hi, 0.5);
   if (kind == Kind::kTrace) {
     c.trace_t = {0.0, 5.0, 10.0, 20.0};
     c.trace_delay = {lo, hi, lo, hi};

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "delay_config_util.hpp"
 #include "teleop/delay/delay_line.hpp"
 #include "teleop/delay/delay_process.hpp"
 #include "teleop/delay/newest_delay_line.hpp"
@@ -32,16 +33,7 @@ struct Scenario {
   bool release_first = false;  ///< the backward direction's order: release, then push
 };
 
-DelayProcessConfig process(Kind kind, double lo, double hi) {
-  DelayProcessConfig c;
-  c.kind = kind;
-  c.value_s = hi;
-  c.min_s = lo;
-  c.max_s = hi;
-  c.hold_s = 0.25;
-  c.max_rate = 0.5;
-  return c;
-}
+DelayProcessConfig process(Kind kind, double lo, double hi) { return test::delay_config(kind, lo, hi, 0.25); }
 
 DelayProcessConfig trace(std::vector<double> t, std::vector<double> d) {
   DelayProcessConfig c = process(Kind::kTrace, 0.0, 0.0);
