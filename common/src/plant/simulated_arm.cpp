@@ -21,10 +21,13 @@ SimulatedArm::SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist,
       B_(to_joint_vec(arm.damping)),
       disturbance_(dist),
       interaction_(std::move(interaction)),
+      human_(dynamic_cast<const HumanInteraction*>(interaction_.get())),
+      env_(dynamic_cast<const EnvironmentInteraction*>(interaction_.get())),
       q_(q0),
       qdot_(qdot0),
       tau_(JVec::Zero(model_.joints())),
-      t_(t0) {
+      t_(t0),
+      delta_end_(JVec::Zero(model_.joints())) {
   const int n = model_.joints();
   if (q0.size() != n || qdot0.size() != n)
     throw std::invalid_argument("SimulatedArm: q0 / qdot0 have " + std::to_string(q0.size()) + " / " +
@@ -48,8 +51,16 @@ ArmState SimulatedArm::read() {
   s.t = t_;
   s.q = q_;
   s.qdot = qdot_;
-  s.tau_interaction = interaction_->measured(t_, q_, qdot_);
-  s.in_contact = interaction_->in_contact(q_);
+  if (human_) {  // the final classes: no virtual call
+    s.tau_interaction = human_->measured(t_, q_, qdot_);
+    s.in_contact = human_->in_contact(q_);
+  } else if (env_) {
+    s.tau_interaction = env_->measured(t_, q_, qdot_);
+    s.in_contact = env_->in_contact(q_);
+  } else {
+    s.tau_interaction = interaction_->measured(t_, q_, qdot_);
+    s.in_contact = interaction_->in_contact(q_);
+  }
   return s;
 }
 
@@ -58,16 +69,26 @@ const SimulatedArm::JVec& SimulatedArm::qddot(double t, const JVec& q, const JVe
   return forward_dynamics(model_, data_, q, qdot, tau, theta_);  // (2.15, 2.16) or (6.8)
 }
 
+template <class V>
+void SimulatedArm::delta_start(V& d0) const {
+  if (t_delta_end_ == t_) {
+    for (int j = 0; j < d0.size(); ++j) d0(j) = delta_end_(j);
+  } else {
+    disturbance_.at_into(t_, d0);
+  }
+}
+
 void SimulatedArm::advance(double dt) {
   using X = JointStateVec;  // x = [q; qdot]
   const Eigen::Index n = q_.size();
-  // Delta(t) at the three RK4 time points, evaluated once each (k2 and k3 share t + dt/2).
-  // The last step's end point is this step's start: Delta(t) is not evaluated twice.
-  const JVec d0 = t_delta_end_ == t_ ? delta_end_ : disturbance_.at(t_);
-  const JVec d_half = disturbance_.at(t_ + dt / 2), d1 = disturbance_.at(t_ + dt);
   if (n == 2) {  // the two-link arm: the same RK4 on a fixed-size [q; qdot] (no run-time-sized temporaries)
-    advance2(dt, d0, d_half, d1);
+    advance2(dt);
   } else {
+    // Delta(t) at the three RK4 time points, evaluated once each (k2 and k3 share t + dt/2).
+    // The last step's end point is this step's start: Delta(t) is not evaluated twice.
+    JVec d0(n);
+    delta_start(d0);
+    const JVec d_half = disturbance_.at(t_ + dt / 2), d1 = disturbance_.at(t_ + dt);
     X x(2 * n);
     x << q_, qdot_;
     const auto f = [&](double t, const X& s) {
@@ -79,25 +100,51 @@ void SimulatedArm::advance(double dt) {
     x = rk4_step(f, t_, x, dt);
     q_ = x.head(n);
     qdot_ = x.tail(n);
+    delta_end_ = d1;
   }
-  delta_end_ = d1;
   t_delta_end_ = t_ + dt;
   t_ += dt;
 }
 
-void SimulatedArm::advance2(double dt, const JVec& d0, const JVec& d_half, const JVec& d1) {
+void SimulatedArm::advance2(double dt) {
+  using V = Vec<2>;
+  // Delta(t) at RK4's three time points t, t + dt/2, t + dt, evaluated once each (k2 and k3 share
+  // t + dt/2); the last step's end point is this step's start.
+  V d[3];
+  delta_start(d[0]);
+  disturbance_.at_into(t_ + dt / 2, d[1]);
+  disturbance_.at_into(t_ + dt, d[2]);
+  const V tau(tau_(0), tau_(1));
+  const double tp[3] = {t_, t_ + dt / 2, t_ + dt};
+  if (human_) {  // tau_hum depends on t only: the right-hand side's torque once per time point
+    V u[3];
+    for (int p = 0; p < 3; ++p) {
+      const JVec& h = human_->at(tp[p]);
+      u[p] = tau + V(h(0), h(1)) + d[p];  // (2.15)
+    }
+    integrate2(dt, [&](int p, const V&, const V&) { return u[p]; });
+  } else if (env_) {
+    integrate2(dt, [&](int p, const V& q, const V& qdot) { return V(tau + env_->on_arm2(tp[p], q, qdot) + d[p]); });
+  } else {
+    integrate2(dt, [&](int p, const V& q, const V& qdot) {
+      return V(tau + interaction_->on_arm2(tp[p], q, qdot) + d[p]);  // (2.15, 2.16)
+    });
+  }
+  delta_end_ << d[2](0), d[2](1);
+}
+
+template <class U>
+void SimulatedArm::integrate2(double dt, const U& u_at) {
   using X = Vec<4>;  // [q1, q2, qdot1, qdot2]
   using V = Vec<2>;
-  const V tau(tau_(0), tau_(1));
   const bool two_link = kind_ == ArmModelKind::kTwoLink;
   // The stages evaluate at q + c dt k, close to the step's q: their sin and cos follow from the
   // step's by the angle sum (sincos_near.hpp), sincos_of only at the step's q (and as the fallback).
   const V q0(q_(0), q_(1));
   const two_link::TrigAnchor anchor = two_link ? two_link::trig_anchor(q0) : two_link::TrigAnchor{};
-  const auto f = [&](double t, const X& s) {
-    const JVec& delta = t == t_ ? d0 : (t == t_ + dt ? d1 : d_half);
+  const auto f = [&](int p, const X& s) {
     const V q(s(0), s(1)), qdot(s(2), s(3));
-    const V u = tau + interaction_->on_arm2(t, q, qdot) + V(delta(0), delta(1));  // (2.15, 2.16)
+    const V u = u_at(p, q, qdot);  // (2.15, 2.16)
     V a;
     if (two_link) {
       two_link::forward(two_link::trig_near(anchor, q), qdot, u, theta_, model_.g(), /*with_gravity=*/true,
@@ -108,7 +155,7 @@ void SimulatedArm::advance2(double dt, const JVec& d0, const JVec& d_half, const
     }
     return X(s(2), s(3), a(0), a(1));
   };
-  const X x = rk4_step(f, t_, X(q_(0), q_(1), qdot_(0), qdot_(1)), dt);
+  const X x = rk4_step_points(f, X(q_(0), q_(1), qdot_(0), qdot_(1)), dt);
   q_ << x(0), x(1);
   qdot_ << x(2), x(3);
 }

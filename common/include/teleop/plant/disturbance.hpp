@@ -13,25 +13,32 @@ class Disturbance {
  public:
   explicit Disturbance(const DisturbanceConfig& cfg) : cfg_(cfg), sine_(cfg.amplitude.size()) {
     for (double T : cfg_.period_s) w_.push_back(6.283185307179586 / T);
+    // Joints with the same period and phase as the previous one (the thesis's case) share its sin.
+    for (std::size_t j = 0; j < cfg_.amplitude.size(); ++j)
+      same_.push_back(j > 0 && cfg_.period_s[j] == cfg_.period_s[j - 1] && cfg_.phase_rad[j] == cfg_.phase_rad[j - 1]);
   }
   /// Delta(t) with one entry per configured joint (n = the lists' length).
   JointVec at(double t) const {
-    const int n = static_cast<int>(cfg_.amplitude.size());
-    JointVec d(n);
-    double s_prev = 0.0;
-    for (int j = 0; j < n; ++j) {
-      // Joints with the same period and phase (the thesis's case) share one sin evaluation.
-      const bool same = j > 0 && cfg_.period_s[j] == cfg_.period_s[j - 1] && cfg_.phase_rad[j] == cfg_.phase_rad[j - 1];
-      const double s = same ? s_prev : sine_[j](w_[j] * t + cfg_.phase_rad[j]);
-      d(j) = cfg_.amplitude[j] * s;
-      s_prev = s;
-    }
+    JointVec d(joints());
+    at_into(t, d);
     return d;
   }
+  /// The same into d (n entries: JointVec, or Vec<2> in the two-link arm's RK4).
+  template <class V>
+  void at_into(double t, V& d) const {
+    const int n = joints();
+    double s = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (!same_[j]) s = sine_[j](w_[j] * t + cfg_.phase_rad[j]);
+      d(j) = cfg_.amplitude[j] * s;
+    }
+  }
+  int joints() const { return static_cast<int>(cfg_.amplitude.size()); }
 
  private:
   DisturbanceConfig cfg_;
   std::vector<double> w_;  // 2 pi / period_s, rad/s
+  std::vector<char> same_;  // joint j shares joint j - 1's sin
   // sin of each joint's phase near its last anchor (sincos_near.hpp): within 2 ulp of glibc's sin.
   mutable std::vector<SineNear> sine_;
 };

@@ -33,7 +33,7 @@ class Interaction {
 /// Master: M qddot + C qdot + G = tau_hum - tau_m + Delta_m (2.15); the actuator applies -tau_m.
 class HumanInteraction final : public Interaction {
  public:
-  explicit HumanInteraction(const HumanInputConfig& cfg) : human_(cfg) {}
+  explicit HumanInteraction(const HumanInputConfig& cfg) : human_(cfg), tau_last_(JVec::Zero(human_.joints())) {}
   JVec on_arm(double t, const JVec&, const JVec&) const override { return at(t); }
   Vec<2> on_arm2(double t, const Vec<2>&, const Vec<2>&) const override {
     const JVec& tau = at(t);
@@ -42,15 +42,17 @@ class HumanInteraction final : public Interaction {
   JVec measured(double t, const JVec&, const JVec&) const override { return at(t); }
   JointMask in_contact(const JVec& q) const override { return JointMask::Constant(q.size(), true); }
 
- private:
-  // tau_hum(t), kept for the last t: the read at t, RK4's k1 at t, its k2 and k3 at t + dt/2 share it.
+  /// tau_hum(t), kept for the last t: the read at t, RK4's k1 at t, its k2 and k3 at t + dt/2 share it.
+  /// Valid until the next call.
   const JVec& at(double t) const {
     if (!(t == t_last_)) {
-      tau_last_ = human_.torque(t);
+      human_.torque_into(t, tau_last_);
       t_last_ = t;
     }
     return tau_last_;
   }
+
+ private:
   HumanOperator human_;
   mutable double t_last_ = std::numeric_limits<double>::quiet_NaN();
   mutable JVec tau_last_;
@@ -95,7 +97,14 @@ class SimulatedArm final : public ArmDriver {
 
  private:
   const JVec& qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const;
-  void advance2(double dt, const JVec& d0, const JVec& d_half, const JVec& d1);  // n = 2
+  void advance2(double dt);  // n = 2: Delta, tau_hum per RK4 point, the interaction without a virtual call
+  /// RK4 on the fixed-size [q; qdot] of n = 2; u_at(point, q, qdot): the right-hand side's torque at RK4's
+  /// time point (0: t, 1: t + dt/2, 2: t + dt).
+  template <class U>
+  void integrate2(double dt, const U& u_at);
+  /// Delta at t: the last step's end point when t is that point, else evaluated.
+  template <class V>
+  void delta_start(V& d0) const;
   ArmModelKind kind_;
   ArmModel model_;
   mutable ArmData data_;  // workspace of the right-hand side
@@ -103,6 +112,9 @@ class SimulatedArm final : public ArmDriver {
   JVec J_, B_;
   Disturbance disturbance_;
   std::unique_ptr<Interaction> interaction_;
+  // interaction_ as its final class when it is one of the two (found once): calls without a vtable.
+  const HumanInteraction* human_ = nullptr;
+  const EnvironmentInteraction* env_ = nullptr;
   JVec q_, qdot_, tau_;
   double t_;
   JVec delta_end_;  // Delta at the end of the last step (t_), the next step's first RK4 point
