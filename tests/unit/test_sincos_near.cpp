@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -122,4 +124,47 @@ TEST(SinCosNear, SineNearAlongAPhaseRamp) {
     std::printf("SineNear, w = %g rad/s: max %.3f ulp over 60 s\n", w, worst);
     EXPECT_LE(worst, 2.0) << w;
   }
+}
+
+// Bits of a double (EXPECT_EQ on doubles would take -0.0 == 0.0 and fail NaN == NaN).
+static std::uint64_t bits(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+TEST(SinCosNear, PairIsTheScalarOneBitForBit) {
+  // sincos_near2 (both angles' series in one SSE2 register) against sincos_near of each angle: the
+  // same bits, in the series, at x = x0, beyond the bound, near the zeros of sin, at -0.0 and NaN.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> x0d(-3.0, 3.0), small(-0.02, 0.02), tiny(-1e-4, 1e-4);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  long both_series = 0;
+  auto check = [&](double a0, double xa, double b0, double xb) {
+    const teleop::SinCosAnchor a = teleop::sincos_anchor(a0), b = teleop::sincos_anchor(b0);
+    SinCos ra{}, rb{}, t{};
+    teleop::sincos_near2(a, b, xa, xb, ra, rb);
+    const SinCos sa = teleop::sincos_near(a, xa), sb = teleop::sincos_near(b, xb);
+    EXPECT_EQ(bits(ra.s), bits(sa.s)) << a0 << " " << xa;
+    EXPECT_EQ(bits(ra.c), bits(sa.c)) << a0 << " " << xa;
+    EXPECT_EQ(bits(rb.s), bits(sb.s)) << b0 << " " << xb;
+    EXPECT_EQ(bits(rb.c), bits(sb.c)) << b0 << " " << xb;
+    both_series += teleop::sincos_series(a, xa, t) && teleop::sincos_series(b, xb, t);
+  };
+  for (int i = 0; i < 1000000; ++i) {
+    const double a0 = x0d(rng), b0 = x0d(rng);
+    auto& d = (i % 2) ? tiny : small;
+    check(a0, a0 + d(rng), b0, b0 + d(rng));
+    if (i % 10 == 0) check(a0, a0, b0, b0 + d(rng));  // one lane at its anchor
+  }
+  EXPECT_GT(both_series, 500000);  // the paired series ran
+  for (const double z : {0.0, -0.0, 1e-300, -1e-300}) {
+    check(z, z, 0.3, 0.3 + 1e-4);
+    check(0.3, 0.3 + 1e-4, z, z);
+    check(z, z, z, z);
+  }
+  check(0.3, nan, 0.2, 0.2 + 1e-4);
+  check(0.3, 0.3 + 1e-4, nan, nan);
+  check(nan, 0.1, 0.2, 0.2);
+  check(0.3, std::numeric_limits<double>::infinity(), 0.2, 0.2 + 1e-4);
 }

@@ -135,29 +135,35 @@ void SimulatedArm::advance2(double dt) {
 
 template <class U>
 void SimulatedArm::integrate2(double dt, const U& u_at) {
-  using X = Vec<4>;  // [q1, q2, qdot1, qdot2]
   using V = Vec<2>;
   const bool two_link = kind_ == ArmModelKind::kTwoLink;
   // The stages evaluate at q + c dt k, close to the step's q: their sin and cos follow from the
   // step's by the angle sum (sincos_near.hpp), sincos_of only at the step's q (and as the fallback).
   const V q0(q_(0), q_(1));
   const two_link::TrigAnchor anchor = two_link ? two_link::trig_anchor(q0) : two_link::TrigAnchor{};
-  const auto f = [&](int p, const X& s) {
-    const V q(s(0), s(1)), qdot(s(2), s(3));
-    const V u = u_at(p, q, qdot);  // (2.15, 2.16)
-    V a;
-    if (two_link) {
-      two_link::forward(two_link::trig_near(anchor, q), qdot, u, theta_, model_.g(), /*with_gravity=*/true,
-                        a);  // (2.15, 2.16)
-    } else {
-      const JVec& r = forward_dynamics(model_, data_, JVec(q), JVec(qdot), JVec(u), theta_);  // (6.8)
-      a << r(0), r(1);
-    }
-    return X(s(2), s(3), a(0), a(1));
-  };
-  const X x = rk4_step_points(f, X(q_(0), q_(1), qdot_(0), qdot_(1)), dt);
-  q_ << x(0), x(1);
-  qdot_ << x(2), x(3);
+  Vec<5> th = Vec<5>::Zero();  // the two-link arm's theta (4.3), fixed size for the stages
+  if (two_link) th = theta_.head<5>();
+  const double g = model_.g();
+  double x[4] = {q_(0), q_(1), qdot_(0), qdot_(1)};  // [q1, q2, qdot1, qdot2]
+  rk4_step_points(
+      [&](int p, const double(&s)[4], double(&k)[4]) {
+        const V q(s[0], s[1]), qdot(s[2], s[3]);
+        const V u = u_at(p, q, qdot);  // (2.15, 2.16)
+        V a;
+        if (two_link) {
+          two_link::forward(two_link::trig_near(anchor, q), qdot, u, th, g, /*with_gravity=*/true, a);  // (2.15, 2.16)
+        } else {
+          const JVec& r = forward_dynamics(model_, data_, JVec(q), JVec(qdot), JVec(u), theta_);  // (6.8)
+          a << r(0), r(1);
+        }
+        k[0] = s[2];
+        k[1] = s[3];
+        k[2] = a(0);
+        k[3] = a(1);
+      },
+      x, dt);
+  q_ << x[0], x[1];
+  qdot_ << x[2], x[3];
 }
 
 }  // namespace teleop

@@ -30,7 +30,9 @@ TrigAnchor trig_anchor(const Q& q) {
 /// At q near the anchor (sincos_near.hpp): RK4's stages around the step's q.
 template <class Q>
 Trig trig_near(const TrigAnchor& a, const Q& q) {
-  return Trig{sincos_near(a.q1, q(0)), sincos_near(a.q2, q(1))};
+  Trig t;
+  sincos_near2(a.q1, a.q2, q(0), q(1), t.q1, t.q2);  // both angles' series at once
+  return t;
 }
 
 /// M(q) (4.1).

@@ -15,6 +15,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "teleop/util/sincos_small.hpp"
 
@@ -67,6 +70,45 @@ inline SinCos sincos_near(const SinCosAnchor& a, double x) {
   SinCos r;
   if (!sincos_series(a, x, r)) r = sincos_of(x);
   return r;
+}
+
+/// sincos_near of two angles, each near its own anchor (the two-link arm's q1 and q2 in RK4's stages):
+/// the series of both in the two lanes of one SSE2 register, the same IEEE operations in the same
+/// order per lane as sincos_series, so each result is sincos_near's bit for bit (a lane with x = x0
+/// takes the anchor's values, as there). Either angle outside its bound: sincos_near of each.
+inline void sincos_near2(const SinCosAnchor& a, const SinCosAnchor& b, double xa, double xb, SinCos& ra, SinCos& rb) {
+#if defined(__SSE2__)
+  const __m128d d = _mm_sub_pd(_mm_set_pd(xb, xa), _mm_set_pd(b.x0, a.x0));
+  const __m128d abs_d = _mm_andnot_pd(_mm_set1_pd(-0.0), d);
+  const __m128d at_x0 = _mm_cmpeq_pd(d, _mm_setzero_pd());
+  const __m128d near = _mm_or_pd(at_x0, _mm_cmple_pd(abs_d, _mm_set_pd(b.bound, a.bound)));  // NaN: false
+  if (_mm_movemask_pd(near) != 3) {
+    ra = sincos_near(a, xa);
+    rb = sincos_near(b, xb);
+    return;
+  }
+  const __m128d s0 = _mm_set_pd(b.at.s, a.at.s), c0 = _mm_set_pd(b.at.c, a.at.c);
+  const __m128d d2 = _mm_mul_pd(d, d);
+  // sin d = d + d d2 (-1/6 + d2 (1/120 + d2 (-1/5040))), 1 - cos d = d2 (1/2 + d2 (-1/24 + d2 / 720))
+  __m128d p = _mm_add_pd(_mm_set1_pd(1.0 / 120.0), _mm_mul_pd(d2, _mm_set1_pd(-1.0 / 5040.0)));
+  p = _mm_add_pd(_mm_set1_pd(-1.0 / 6.0), _mm_mul_pd(d2, p));
+  const __m128d sin_d = _mm_add_pd(d, _mm_mul_pd(_mm_mul_pd(d, d2), p));
+  __m128d v = _mm_add_pd(_mm_set1_pd(-1.0 / 24.0), _mm_mul_pd(d2, _mm_set1_pd(1.0 / 720.0)));
+  v = _mm_add_pd(_mm_set1_pd(0.5), _mm_mul_pd(d2, v));
+  const __m128d vers_d = _mm_mul_pd(d2, v);
+  __m128d s = _mm_add_pd(s0, _mm_sub_pd(_mm_mul_pd(c0, sin_d), _mm_mul_pd(s0, vers_d)));
+  __m128d c = _mm_sub_pd(c0, _mm_add_pd(_mm_mul_pd(c0, vers_d), _mm_mul_pd(s0, sin_d)));
+  s = _mm_or_pd(_mm_and_pd(at_x0, s0), _mm_andnot_pd(at_x0, s));  // x = x0: the anchor's values
+  c = _mm_or_pd(_mm_and_pd(at_x0, c0), _mm_andnot_pd(at_x0, c));
+  double sv[2], cv[2];
+  _mm_storeu_pd(sv, s);
+  _mm_storeu_pd(cv, c);
+  ra = SinCos{sv[0], cv[0]};
+  rb = SinCos{sv[1], cv[1]};
+#else
+  ra = sincos_near(a, xa);
+  rb = sincos_near(b, xb);
+#endif
 }
 
 /// sin x along a slowly moving angle (the phase w t + phi of a sine input at the RK4 time points of
