@@ -43,6 +43,7 @@ Eigen::Matrix<double, P, 1> project_box(const Eigen::Matrix<double, P, 1>& theta
     if (theta_hat(i) >= box.hi(i)) outward(i) = 1.0;
     else if (theta_hat(i) <= box.lo(i)) outward(i) = -1.0;
   }
+  if ((outward.array() == 0.0).all()) return zeta;  // inside the box: no active face (the loop's first pass)
   Eigen::Matrix<bool, P, 1> active = Eigen::Matrix<bool, P, 1>::Constant(false);
   Vec result = zeta;
   for (int iter = 0; iter <= P; ++iter) {
