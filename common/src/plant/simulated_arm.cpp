@@ -51,12 +51,13 @@ ArmState SimulatedArm::read() {
   s.t = t_;
   s.q = q_;
   s.qdot = qdot_;
-  if (human_) {  // the final classes: no virtual call
-    s.tau_interaction = human_->measured(t_, q_, qdot_);
-    s.in_contact = human_->in_contact(q_);
+  if (human_) {  // the final classes, into s: no virtual call, no temporary
+    s.tau_interaction = human_->at(t_);  // tau_hum (2.15)
+    s.in_contact.setConstant(q_.size(), true);
   } else if (env_) {
-    s.tau_interaction = env_->measured(t_, q_, qdot_);
-    s.in_contact = env_->in_contact(q_);
+    s.tau_interaction.resize(q_.size());
+    env_->environment().torque_into(q_, qdot_, s.tau_interaction);  // tau_ext (2.16, 4.2)
+    env_->environment().in_contact_into(q_, s.in_contact);
   } else {
     s.tau_interaction = interaction_->measured(t_, q_, qdot_);
     s.in_contact = interaction_->in_contact(q_);

@@ -14,19 +14,29 @@ class Environment {
 
   JMask in_contact(const JVec& q) const {
     JMask m(q.size());
-    for (int j = 0; j < q.size(); ++j) m(j) = !cfg_.contact_enabled || q(j) >= cfg_.q_contact[j];
+    in_contact_into(q, m);
     return m;
+  }
+  /// The same into m (q's size).
+  void in_contact_into(const JVec& q, JMask& m) const {
+    m.resize(q.size());
+    for (int j = 0; j < q.size(); ++j) m(j) = !cfg_.contact_enabled || q(j) >= cfg_.q_contact[j];
   }
   /// tau_ext (4.2): the torque the environment exerts against the slave.
   /// Any joint-vector type (JointVec, or Vec<2> in the two-link arm's RK4); the result has q's type.
   template <class V>
   V torque(const V& q, const V& qdot) const {
     V tau(q.size());
+    torque_into(q, qdot, tau);
+    return tau;
+  }
+  /// The same into tau (q's size).
+  template <class V>
+  void torque_into(const V& q, const V& qdot, V& tau) const {
     for (int j = 0; j < q.size(); ++j) {
       const bool c = !cfg_.contact_enabled || q(j) >= cfg_.q_contact[j];
       tau(j) = c ? cfg_.B * qdot(j) + cfg_.K * q(j) + cfg_.C : 0.0;
     }
-    return tau;
   }
   EnvVec theta() const { return EnvVec(cfg_.B, cfg_.K, cfg_.C); }
 

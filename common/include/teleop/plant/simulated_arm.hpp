@@ -66,6 +66,7 @@ class EnvironmentInteraction final : public Interaction {
   Vec<2> on_arm2(double, const Vec<2>& q, const Vec<2>& qdot) const override { return -env_.torque(q, qdot); }
   JVec measured(double, const JVec& q, const JVec& qdot) const override { return env_.torque(q, qdot); }
   JointMask in_contact(const JVec& q) const override { return env_.in_contact(q); }
+  const Environment& environment() const { return env_; }
 
  private:
   Environment env_;
