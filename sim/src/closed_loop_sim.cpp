@@ -13,7 +13,7 @@ ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg)
       n_steps_(static_cast<std::uint64_t>(std::llround(cfg.run.duration_s * cfg.run.rate_hz))),
       decimation_(std::max<std::uint64_t>(1, std::llround(cfg.run.rate_hz / cfg.run.telemetry_rate_hz))),
       master_arm_(SimulatedArm::make_master(cfg)),
-      slave_arm_(SimulatedArm::make_slave(cfg)),
+      slave_arm_(SimulatedArm::make_slave(cfg, *master_arm_)),  // one Delta(t) for both plants
       master_(cfg, *master_arm_, master_arm_.get()),
       slave_(cfg, *slave_arm_, slave_arm_.get()),
       fwd_(make_delay_process(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardDelay)),

@@ -108,3 +108,32 @@ TEST(SimulatedArm, SlaveFeelsTheEnvironmentAndReportsIt) {
   const ArmState s = arm->read();
   EXPECT_NEAR(s.tau_interaction(0), 100 * 0.05 - 0.2, 1e-12);  // sensor: tau_ext
 }
+
+TEST(SimulatedArm, SharedDisturbanceGivesEachArmTheSameDeltaAsItsOwn) {
+  // The simulator's slave shares the master's Delta(t) (evaluated once per time point for both):
+  // each arm's trajectory is the one it has with a Delta of its own, bit for bit.
+  ExperimentConfig cfg;
+  cfg.master.q0 = {0.2, -0.1};
+  cfg.slave.q0 = {0.05, 0.02};
+  auto master = SimulatedArm::make_master(cfg);
+  auto slave = SimulatedArm::make_slave(cfg, *master);
+  auto master_own = SimulatedArm::make_master(cfg);
+  auto slave_own = SimulatedArm::make_slave(cfg);
+  for (auto* a : {master.get(), slave.get(), master_own.get(), slave_own.get()}) a->write(J(0.3, -0.2));
+  for (int k = 0; k < 3000; ++k) {
+    master->advance(1e-3);
+    slave->advance(1e-3);
+    master_own->advance(1e-3);
+    slave_own->advance(1e-3);
+  }
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_EQ(master->read().q(j), master_own->read().q(j));
+    EXPECT_EQ(slave->read().q(j), slave_own->read().q(j));
+    EXPECT_EQ(slave->read().qdot(j), slave_own->read().qdot(j));
+  }
+  EXPECT_NE(master->read().q(0), slave->read().q(0));  // two different arms
+  // Delta itself: the kept points give the values a fresh evaluation gives.
+  Disturbance d(cfg.disturbance), fresh(cfg.disturbance);
+  for (const double t : {0.1, 0.2, 0.1, 0.3, 0.2, 0.3}) EXPECT_EQ(d.at(t), Disturbance(cfg.disturbance).at(t)) << t;
+  EXPECT_NEAR(fresh.at(0.125)(0), 3.0 * std::sin(4.0 * M_PI / 3.0 * 0.125), 1e-15);  // (4.4)
+}

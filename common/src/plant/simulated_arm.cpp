@@ -13,13 +13,19 @@ namespace teleop {
 SimulatedArm::SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist,
                            std::unique_ptr<Interaction> interaction, const JVec& q0, const JVec& qdot0,
                            double t0)
+    : SimulatedArm(arm, std::make_shared<const Disturbance>(dist), std::move(interaction), q0, qdot0, t0) {}
+
+SimulatedArm::SimulatedArm(const ArmConfig& arm, std::shared_ptr<const Disturbance> dist,
+                           std::unique_ptr<Interaction> interaction, const JVec& q0, const JVec& qdot0,
+                           double t0)
     : kind_(arm.model),
       model_(arm_model(arm)),
       data_(model_),
       theta_(arm_theta(arm)),
       J_(to_joint_vec(arm.J)),
       B_(to_joint_vec(arm.damping)),
-      disturbance_(dist),
+      disturbance_ptr_(std::move(dist)),
+      disturbance_(*disturbance_ptr_),
       interaction_(std::move(interaction)),
       human_(dynamic_cast<const HumanInteraction*>(interaction_.get())),
       env_(dynamic_cast<const EnvironmentInteraction*>(interaction_.get())),
@@ -38,6 +44,12 @@ SimulatedArm::SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist,
 std::unique_ptr<SimulatedArm> SimulatedArm::make_master(const ExperimentConfig& cfg) {
   return std::make_unique<SimulatedArm>(cfg.arm, cfg.disturbance, std::make_unique<HumanInteraction>(cfg.human),
                                         to_joint_vec(cfg.master.q0), to_joint_vec(cfg.master.qdot0));
+}
+
+std::unique_ptr<SimulatedArm> SimulatedArm::make_slave(const ExperimentConfig& cfg, const SimulatedArm& master) {
+  return std::make_unique<SimulatedArm>(cfg.arm, master.disturbance_ptr_,
+                                        std::make_unique<EnvironmentInteraction>(cfg.environment),
+                                        to_joint_vec(cfg.slave.q0), to_joint_vec(cfg.slave.qdot0));
 }
 
 std::unique_ptr<SimulatedArm> SimulatedArm::make_slave(const ExperimentConfig& cfg) {

@@ -23,15 +23,24 @@ class Disturbance {
     at_into(t, d);
     return d;
   }
-  /// The same into d (n entries: JointVec, or Vec<2> in the two-link arm's RK4).
+  /// The same into d (n entries: JointVec, or Vec<2> in the two-link arm's RK4). The last two
+  /// time points are kept: arms that share this Delta (master and slave, one step's t + dt/2 and
+  /// t + dt each) evaluate it once per point.
   template <class V>
   void at_into(double t, V& d) const {
     const int n = joints();
-    double s = 0.0;
-    for (int j = 0; j < n; ++j) {
-      if (!same_[j]) s = sine_[j](w_[j] * t + cfg_.phase_rad[j]);
-      d(j) = cfg_.amplitude[j] * s;
+    int m = t == memo_t_[0] ? 0 : (t == memo_t_[1] ? 1 : -1);
+    if (m < 0) {
+      m = memo_next_;
+      memo_next_ ^= 1;
+      memo_t_[m] = t;
+      double s = 0.0;
+      for (int j = 0; j < n; ++j) {
+        if (!same_[j]) s = sine_[j](w_[j] * t + cfg_.phase_rad[j]);
+        memo_[m](j) = cfg_.amplitude[j] * s;
+      }
     }
+    for (int j = 0; j < n; ++j) d(j) = memo_[m](j);
   }
   int joints() const { return static_cast<int>(cfg_.amplitude.size()); }
 
@@ -41,6 +50,9 @@ class Disturbance {
   std::vector<char> same_;  // joint j shares joint j - 1's sin
   // sin of each joint's phase near its last anchor (sincos_near.hpp): within 2 ulp of glibc's sin.
   mutable std::vector<SineNear> sine_;
+  mutable double memo_t_[2] = {std::nan(""), std::nan("")};  // the last two t (NaN: none)
+  mutable JointVec memo_[2] = {JointVec::Zero(joints()), JointVec::Zero(joints())};
+  mutable int memo_next_ = 0;  // the slot the next new t takes
 };
 
 }  // namespace teleop

@@ -77,10 +77,16 @@ class SimulatedArm final : public ArmDriver {
   using JVec = JointVec;
   SimulatedArm(const ArmConfig& arm, const DisturbanceConfig& dist, std::unique_ptr<Interaction> interaction,
                const JVec& q0, const JVec& qdot0, double t0 = 0.0);
+  /// The same with a Delta(t) shared with another arm (the same function of t for both plants).
+  SimulatedArm(const ArmConfig& arm, std::shared_ptr<const Disturbance> dist, std::unique_ptr<Interaction> interaction,
+               const JVec& q0, const JVec& qdot0, double t0 = 0.0);
 
   /// Simulated master arm (human operator attached) or slave arm (environment attached).
   static std::unique_ptr<SimulatedArm> make_master(const ExperimentConfig& cfg);
   static std::unique_ptr<SimulatedArm> make_slave(const ExperimentConfig& cfg);
+  /// The slave arm sharing the master's Delta(t) (2.15, 2.16: one disturbance config for both
+  /// plants), evaluated once per time point for the two (the simulator's arms).
+  static std::unique_ptr<SimulatedArm> make_slave(const ExperimentConfig& cfg, const SimulatedArm& master);
 
   ArmState read() override;
   void write(const JVec& tau_actuator) override { tau_ = tau_actuator; }
@@ -111,7 +117,8 @@ class SimulatedArm final : public ArmDriver {
   mutable ArmData data_;  // workspace of the right-hand side
   ParamVec theta_;
   JVec J_, B_;
-  Disturbance disturbance_;
+  std::shared_ptr<const Disturbance> disturbance_ptr_;  // Delta(t), possibly shared with the other arm
+  const Disturbance& disturbance_;
   std::unique_ptr<Interaction> interaction_;
   // interaction_ as its final class when it is one of the two (found once): calls without a vtable.
   const HumanInteraction* human_ = nullptr;
