@@ -1,7 +1,8 @@
 # cmake -DINCLUDE_ROOT=<common/include> -DFILES="a|b|..." -P check_math_includes.cmake
 # Fails (and names file, line and include) when a file of the math library (common/CMakeLists.txt:
 # teleop_math) includes anything but the C++ standard library, Eigen, or another math file: no
-# yaml-cpp, nlohmann, spdlog, urdfdom, CLI11, and no config/, io/, report/, system/ header. As every
+# yaml-cpp, nlohmann, spdlog, urdfdom, CLI11, and no config/, io/, report/, system/ header (the
+# compiler's SIMD intrinsics headers, *intrin.h, count as the standard library's). As every
 # teleop header a math file includes must itself be a math file, the check covers the closure.
 if(NOT DEFINED INCLUDE_ROOT OR NOT DEFINED FILES)
   message(FATAL_ERROR "check_math_includes: pass -DINCLUDE_ROOT=... and -DFILES=a|b|...")
@@ -39,8 +40,8 @@ foreach(f ${files})
       if(found EQUAL -1)
         set(why "a teleop header outside the math library (config/, io/, report/, system/, the URDF loader, ...)")
       endif()
-    elseif(inc MATCHES "^(Eigen|unsupported/Eigen)/" OR inc MATCHES "^[a-z_]+$")
-      # Eigen, or a standard C++ header
+    elseif(inc MATCHES "^(Eigen|unsupported/Eigen)/" OR inc MATCHES "^[a-z_]+$" OR inc MATCHES "^[a-z]+intrin\\.h$")
+      # Eigen, a standard C++ header, or the compiler's SIMD intrinsics (emmintrin.h: sincos_near.hpp)
     elseif(kind STREQUAL "\"" AND EXISTS ${dir}/${inc})
       list(FIND files ${dir}/${inc} found)
       if(found EQUAL -1)
