@@ -44,3 +44,31 @@ TEST(Rk4, TimeArgumentIsUsed) {
   for (int k = 0; k < 300; ++k) x = teleop::rk4_step(f, k * h, x, h);
   EXPECT_NEAR(x(0), std::sin(3.0), 1e-10);
 }
+
+TEST(Rk4, StagePointsOnAnArrayAreRk4StepBitForBit) {
+  // rk4_step_points (the plants' loop form, f told the time point) against rk4_step on the same
+  // time-dependent oscillator: the same state, bit for bit, over 2000 steps; the points are t,
+  // t + h/2 (k2 and k3) and t + h.
+  const double w = 20.0, z = 0.1, h = 1e-3;
+  auto rhs = [&](double t, double x0, double x1) { return -2 * z * w * x1 - w * w * x0 + std::cos(3.0 * t); };
+  X x(1.0, 0.0);
+  double a[2] = {1.0, 0.0};
+  int points[3] = {0, 0, 0};
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * h;
+    x = teleop::rk4_step([&](double tt, const X& s) { return X(s(1), rhs(tt, s(0), s(1))); }, t, x, h);
+    const double tp[3] = {t, t + h / 2, t + h};
+    teleop::rk4_step_points(
+        [&](int p, const double(&s)[2], double(&d)[2]) {
+          ++points[p];
+          d[0] = s[1];
+          d[1] = rhs(tp[p], s[0], s[1]);
+        },
+        a, h);
+    ASSERT_EQ(a[0], x(0)) << k;
+    ASSERT_EQ(a[1], x(1)) << k;
+  }
+  EXPECT_EQ(points[0], 2000);
+  EXPECT_EQ(points[1], 4000);
+  EXPECT_EQ(points[2], 2000);
+}
