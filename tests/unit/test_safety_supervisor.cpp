@@ -7,7 +7,11 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "teleop/report/telemetry.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 #include "teleop/types.hpp"
 
@@ -79,6 +83,68 @@ TEST(SafetySupervisor, FaultLogColumnsAndRowsAreTheSidesOwn) {
     for (const auto& r : j["rows"]) {
       ASSERT_EQ(r.size(), j["columns"].size());
       EXPECT_EQ(r[at].get<double>(), scale * r[0].get<double>());  // this tick's value
+    }
+  }
+}
+
+// Every value of a dumped row is its tick's: each of the side's telemetry columns (in the order
+// of TelemetryWriter::values, the CSV's), qdot, tau_applied, the state's age (exact, past 2^53)
+// and the safety state, for the two-link row and run-time n and P, on a ring that wrapped.
+TEST(SafetySupervisor, FaultLogRowsAreEveryValueOfTheirTick) {
+  for (const auto& [n, p] : {std::pair<int, int>{2, 5}, {2, 3}, {3, 15}}) {
+    for (const TelemetrySide side : {TelemetrySide::kMaster, TelemetrySide::kSlave}) {
+      const std::size_t kept = 4;
+      SafetySupervisor s(kept, side, 1e-3, n, p);
+      const std::size_t both = TelemetryWriter::columns(TelemetrySide::kBoth, n, p).size();
+      std::vector<std::vector<double>> expect;  // per tick: the row the dump must show
+      std::vector<std::uint64_t> periods;
+      std::vector<std::string> states;
+      const int ticks = 11;
+      for (int k = 0; k < ticks; ++k) {
+        TelemetryRecord rec(n, p);
+        std::vector<double> v(both);
+        for (std::size_t c = 0; c < both; ++c) v[c] = 1000.0 * k + static_cast<double>(c) + 0.25;  // all distinct
+        ASSERT_EQ(TelemetryWriter::assign_values(rec, TelemetrySide::kBoth, v.data(), both), both);
+        ArmState measured(n);
+        for (int i = 0; i < n; ++i) measured.qdot(i) = -1000.0 * k - i - 0.5;
+        measured.periods_since_update = (std::uint64_t{1} << 60) + 3 * k + 1;  // not a double's integer
+        JointVec tau(n);
+        for (int i = 0; i < n; ++i) tau(i) = -2000.0 * k - i - 0.75;
+        if (k == 6) s.transition(k * 1e-3, SafetyState::kSafeHold, "ended");
+        if (k == ticks - 1) {
+          EXPECT_TRUE(s.check_finite_bound(k * 1e-3, "q", V2(0.0, 5e3), 1e3));
+        }
+        s.end_tick(rec, measured, tau);
+        std::vector<double> row = TelemetryWriter::values(rec, side);
+        for (int i = 0; i < n; ++i) row.push_back(measured.qdot(i));
+        for (int i = 0; i < n; ++i) row.push_back(tau(i));
+        expect.push_back(row);
+        periods.push_back(measured.periods_since_update);
+        states.push_back(to_string(s.state()));
+      }
+      s.end_tick(TelemetryRecord(n, p), ArmState(n), JointVec::Zero(n));  // after the fault: not logged
+      const auto j = s.to_json()["fault_log"];
+      const auto log = s.fault_log();
+      ASSERT_EQ(j["rows"].size(), kept);
+      ASSERT_EQ(log.size(), kept);
+      ASSERT_EQ(j["columns"].size(), expect[0].size() + 2);
+      for (std::size_t r = 0; r < kept; ++r) {
+        const std::size_t k = ticks - kept + r;
+        const auto& got = j["rows"][r];
+        ASSERT_EQ(got.size(), expect[k].size() + 2);
+        for (std::size_t c = 0; c < expect[k].size(); ++c)
+          EXPECT_EQ(got[c].get<double>(), expect[k][c]) << "n " << n << " row " << r << " column " << j["columns"][c];
+        EXPECT_EQ(got[expect[k].size()].get<std::uint64_t>(), periods[k]);
+        EXPECT_EQ(got[expect[k].size() + 1], states[k]);
+        const std::vector<double> back = TelemetryWriter::values(log[r].rec, side);  // fault_log(): the same
+        for (std::size_t c = 0; c < back.size(); ++c) EXPECT_EQ(back[c], expect[k][c]) << "column " << c;
+        for (int i = 0; i < n; ++i) {
+          EXPECT_EQ(log[r].qdot(i), expect[k][back.size() + i]);
+          EXPECT_EQ(log[r].tau_applied(i), expect[k][back.size() + n + i]);
+        }
+        EXPECT_EQ(log[r].periods_since_update, periods[k]);
+        EXPECT_EQ(to_string(log[r].state), states[k]);
+      }
     }
   }
 }

@@ -40,16 +40,27 @@ SafetySupervisor::SafetySupervisor(std::uint64_t log_ticks, TelemetrySide side, 
       p_(p),
       columns_(TelemetryWriter::columns(side, n, p).size()),
       width_(columns_ + 2 * static_cast<std::size_t>(n)),
+      stride_(width_ + 2),
       log_rows_(static_cast<std::size_t>(log_ticks < 1 ? 1 : log_ticks)),
-      log_values_(log_rows_ * width_),
-      log_periods_(log_rows_),
-      log_states_(log_rows_) {
+      log_values_(log_rows_ * stride_),
+      log_end_(log_values_.size()) {
   if (side == TelemetrySide::kBoth) throw std::invalid_argument("SafetySupervisor: the log is one side's");
   if (n < 1 || n > kMaxJoints || p < 0 || p > kMaxArmParams)
     throw std::invalid_argument("SafetySupervisor: n = " + std::to_string(n) + ", p = " + std::to_string(p) +
                                 " outside [1, " + std::to_string(kMaxJoints) + "], [0, " +
                                 std::to_string(kMaxArmParams) + "]");
   message_.reserve(256);  // the fault message is formatted into it without allocating
+  // The row's packing for this side, n and P: (2, 5) the two-link arm, (2, run time), run time.
+  const bool master = side == TelemetrySide::kMaster;
+  if (n == 2 && p == 5)
+    log_row_ = master ? &SafetySupervisor::log_row_n<2, 5, TelemetrySide::kMaster>
+                      : &SafetySupervisor::log_row_n<2, 5, TelemetrySide::kSlave>;
+  else if (n == 2)
+    log_row_ = master ? &SafetySupervisor::log_row_n<2, 0, TelemetrySide::kMaster>
+                      : &SafetySupervisor::log_row_n<2, 0, TelemetrySide::kSlave>;
+  else
+    log_row_ = master ? &SafetySupervisor::log_row_n<0, 0, TelemetrySide::kMaster>
+                      : &SafetySupervisor::log_row_n<0, 0, TelemetrySide::kSlave>;
 }
 
 void SafetySupervisor::transition(double t, SafetyState to, const char* reason) {
@@ -146,57 +157,65 @@ bool SafetySupervisor::check_arm_state(double t, const ArmState& s, const ArmSta
          check_abs(t, n.qdot, s.qdot, lim.qdot_max);
 }
 
-void SafetySupervisor::log_row(const TelemetryRecord& rec, const JointVec& qdot, const JointVec& tau_applied,
-                               std::uint64_t periods, SafetyState state) {
-  if (state_ != SafetyState::kNormal) ++safe_ticks_;
-  if (log_frozen_) return;  // no row assembled that nobody keeps
-  const bool slave = side_ == TelemetrySide::kSlave;
-  const auto& q = slave ? rec.q_s : rec.q_m;  // the row's sizes: this side's vectors are n_ and p_ long
-  const auto& theta = slave ? rec.theta_s_hat : rec.theta_m_hat;
-  if (rec.joints() != n_ || q.size() != n_ || rec.params() != p_ || theta.size() != p_ || qdot.size() != n_ ||
-      tau_applied.size() != n_)
-    throw std::logic_error("SafetySupervisor: a fault-log row of " + std::to_string(q.size()) + " joints, " +
-                           std::to_string(theta.size()) + " parameters, qdot " + std::to_string(qdot.size()) +
-                           ", tau " + std::to_string(tau_applied.size()) + "; the log's are " + std::to_string(n_) +
-                           " and " + std::to_string(p_));
-  double* const row = log_values_.data() + log_next_ * width_;
-  double* const d = row + columns_;  // pack_side_n writes columns_ values (the sizes checked above)
-  if (n_ == 2) {
-    p_ == 5 ? pack_side_n<2, 5>(rec, side_, row) : pack_side_n<2, 0>(rec, side_, row);
-    pack_values<2>(pack_values<2>(d, qdot, n_), tau_applied, n_);
-  } else {
-    pack_side_n<0, 0>(rec, side_, row);
-    pack_values<0>(pack_values<0>(d, qdot, n_), tau_applied, n_);
+void SafetySupervisor::throw_row_sizes(int n, int p, int n_qdot, int n_tau) const {
+  throw std::logic_error("SafetySupervisor: a fault-log row of " + std::to_string(n) + " joints, " +
+                         std::to_string(p) + " parameters, qdot " + std::to_string(n_qdot) + ", tau " +
+                         std::to_string(n_tau) + "; the log's are " + std::to_string(n_) + " and " +
+                         std::to_string(p_));
+}
+
+template <int N, int P, TelemetrySide S>
+void SafetySupervisor::log_row_n(const TelemetryRecord& rec, const JointVec& qdot, const JointVec& tau_applied,
+                                 std::uint64_t periods, SafetyState state) {
+  const auto& q = S == TelemetrySide::kSlave ? rec.q_s : rec.q_m;  // the row's sizes: this side's n_ and p_
+  const auto& theta = S == TelemetrySide::kSlave ? rec.theta_s_hat : rec.theta_m_hat;
+  const Eigen::Index n = N > 0 ? N : n_, p = P > 0 ? P : p_;  // N, P: n_ and p_ (chosen so at construction)
+  // rec.joints() and rec.params() are q_m's and theta_m_hat's sizes: one branch for the six.
+  if (((rec.q_m.size() ^ n) | (q.size() ^ n) | (rec.theta_m_hat.size() ^ p) | (theta.size() ^ p) |
+       (qdot.size() ^ n) | (tau_applied.size() ^ n)) != 0)
+    throw_row_sizes(static_cast<int>(q.size()), static_cast<int>(theta.size()), static_cast<int>(qdot.size()),
+                    static_cast<int>(tau_applied.size()));
+  double* const row = log_values_.data() + log_next_;
+  double* d = pack_side_s<N, P, S>(rec, row);  // columns_ values (the sizes checked above)
+  d = pack_values<N>(pack_values<N>(d, qdot, static_cast<int>(n)), tau_applied, static_cast<int>(n));
+  std::memcpy(d, &periods, sizeof periods);  // its bits: read back exactly
+  d[1] = static_cast<double>(state);
+  log_next_ += stride_;
+  if (log_next_ == log_end_) {
+    log_next_ = 0;
+    log_full_ = true;
   }
-  log_periods_[log_next_] = periods;
-  log_states_[log_next_] = state;
-  if (++log_next_ == log_rows_) log_next_ = 0;
-  if (log_size_ < log_rows_) ++log_size_;
   if (fault_.latched) log_frozen_ = true;  // the log ends with the faulting tick
 }
 
 void SafetySupervisor::end_tick(const FaultLogRow& row) {
-  log_row(row.rec, row.qdot, row.tau_applied, row.periods_since_update, row.state);
+  if (state_ != SafetyState::kNormal) ++safe_ticks_;
+  if (!log_frozen_) (this->*log_row_)(row.rec, row.qdot, row.tau_applied, row.periods_since_update, row.state);
 }
 
-void SafetySupervisor::end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau) {
-  log_row(rec, measured.qdot, tau, measured.periods_since_update, state_);
+namespace {
+std::uint64_t logged_periods(const double* v) {  // the bits log_row_n stored
+  std::uint64_t p;
+  std::memcpy(&p, v, sizeof p);
+  return p;
 }
+SafetyState logged_state(const double* v) { return static_cast<SafetyState>(static_cast<int>(*v)); }
+}  // namespace
 
 std::vector<FaultLogRow> SafetySupervisor::fault_log() const {
   std::vector<FaultLogRow> rows;
-  rows.reserve(log_size_);
-  const std::size_t first = (log_next_ + log_rows_ - log_size_) % log_rows_;
-  for (std::size_t i = 0; i < log_size_; ++i) {
+  const std::size_t size = log_size(), first = first_log_row();
+  rows.reserve(size);
+  for (std::size_t i = 0; i < size; ++i) {
     const std::size_t k = (first + i) % log_rows_;
-    const double* v = log_values_.data() + k * width_;
+    const double* v = log_values_.data() + k * stride_;
     FaultLogRow r;
     r.rec = TelemetryRecord(n_, p_);
     TelemetryWriter::assign_values(r.rec, side_, v, columns_);
     r.qdot = Eigen::Map<const JointVec>(v + columns_, n_);
     r.tau_applied = Eigen::Map<const JointVec>(v + columns_ + n_, n_);
-    r.periods_since_update = log_periods_[k];
-    r.state = log_states_[k];
+    r.periods_since_update = logged_periods(v + width_);
+    r.state = logged_state(v + width_ + 1);
     rows.push_back(std::move(r));
   }
   return rows;
@@ -242,14 +261,14 @@ nlohmann::json SafetySupervisor::to_json() const {
   cols.push_back("periods_since_update");
   cols.push_back("state");
   nlohmann::json rows = nlohmann::json::array();
-  const std::size_t first = (log_next_ + log_rows_ - log_size_) % log_rows_;
-  for (std::size_t i = 0; i < log_size_; ++i) {
+  const std::size_t size = log_size(), first = first_log_row();
+  for (std::size_t i = 0; i < size; ++i) {
     const std::size_t k = (first + i) % log_rows_;
-    const double* v = log_values_.data() + k * width_;
+    const double* v = log_values_.data() + k * stride_;
     nlohmann::json row = nlohmann::json::array();
     for (std::size_t c = 0; c < width_; ++c) row.push_back(json_number(v[c]));
-    row.push_back(log_periods_[k]);
-    row.push_back(to_string(log_states_[k]));
+    row.push_back(logged_periods(v + width_));
+    row.push_back(to_string(logged_state(v + width_ + 1)));
     rows.push_back(std::move(row));
   }
   j["fault_log"] = {{"columns", cols}, {"rows", std::move(rows)}};

@@ -9,19 +9,21 @@
 
 namespace teleop {
 
+/// One side's columns (S = kMaster or kSlave, fixed at compile time: the fault log knows its side).
 /// N > 0: r has N joints, P > 0: P parameters (else r.joints(), r.params()); every per-joint
 /// vector of the side has r.joints() entries and its theta r.params(). Returns out + the count.
-template <int N, int P>  // N > 0: r has N joints, P > 0: P parameters (pack_values)
-inline double* pack_side_n(const TelemetryRecord& r, TelemetrySide side, double* out) {
+template <int N, int P, TelemetrySide S>
+inline double* pack_side_s(const TelemetryRecord& r, double* out) {
   // for_each_column's order of one side's columns, written out (the fault log packs a row a tick):
   // 330 instructions per closed-loop step fewer than visiting for_each_column (callgrind, session 10);
   // each vector by its own call with n and P fixed (the two-link row: every copy unrolled), 2 x 69
   // fewer again (session 11). TelemetryWriter.PackSideIsValuesInColumnOrderAndAssignValuesInvertsIt
   // keeps the two orders equal.
-  const int n = r.joints(), p = r.params();
+  static_assert(S != TelemetrySide::kBoth, "pack_side_s: one side");
+  const int n = N > 0 ? N : r.joints(), p = P > 0 ? P : r.params();
   double* d = out;
   *d++ = r.t;
-  if (side == TelemetrySide::kMaster) {
+  if constexpr (S == TelemetrySide::kMaster) {
     d = pack_values<N>(d, r.q_d, n);
     d = pack_values<N>(d, r.q_m, n);
     d = pack_values<N>(d, r.e_pm, n);
@@ -34,7 +36,7 @@ inline double* pack_side_n(const TelemetryRecord& r, TelemetrySide side, double*
     d = pack_values<N>(d, r.qdot_m, n);
     d = pack_values<N>(d, r.tau_fb, n);
     *d++ = r.E_m;
-  } else if (side == TelemetrySide::kSlave) {
+  } else {
     d = pack_values<N>(d, r.q_s, n);
     d = pack_values<N>(d, r.q_m_rx, n);
     d = pack_values<N>(d, r.e_ps, n);
@@ -47,10 +49,16 @@ inline double* pack_side_n(const TelemetryRecord& r, TelemetrySide side, double*
     *d++ = r.delay_fwd_eff;
     d = pack_values<N>(d, r.qdot_s, n);
     *d++ = r.E_s;
-  } else {
-    throw std::invalid_argument("TelemetryWriter::pack_side: one side, not both");
   }
   return d;
+}
+
+/// pack_side_s with the side at run time (kBoth: std::invalid_argument).
+template <int N, int P>
+inline double* pack_side_n(const TelemetryRecord& r, TelemetrySide side, double* out) {
+  if (side == TelemetrySide::kMaster) return pack_side_s<N, P, TelemetrySide::kMaster>(r, out);
+  if (side == TelemetrySide::kSlave) return pack_side_s<N, P, TelemetrySide::kSlave>(r, out);
+  throw std::invalid_argument("TelemetryWriter::pack_side: one side, not both");
 }
 
 /// pack_side_n with N and P picked from the row: (2, 5) the two-link arm, (2, run time), run time.

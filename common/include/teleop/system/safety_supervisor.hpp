@@ -3,8 +3,9 @@
 // the safety state and its transitions (time, from, to, reason; the last kTransitionsKept and a
 // total), the latched fault (first out-of-bound or non-finite value, with its time and value),
 // the time in safe mode, and the fault log: the last fault_log_ticks rows before and at the fault
-// (libfranka's ControlException log), kept packed: per row the side's telemetry values, qdot and
-// tau_applied (n and P sized, not capacity sized). Everything is allocated at construction; checks,
+// (libfranka's ControlException log), kept packed: per row the side's telemetry values, qdot,
+// tau_applied (n and P sized, not capacity sized), the state's age and the safety state, by one
+// packing function chosen at construction for the side, n and P. Everything is allocated at construction; checks,
 // transitions and end_tick allocate nothing. Pure: the time is passed in.
 #include <algorithm>
 #include <array>
@@ -143,8 +144,12 @@ class SafetySupervisor {
   /// Once per tick, after the command was written: time in safe mode, and the fault log (kept
   /// until the fault, then frozen so it ends with the faulting tick).
   void end_tick(const FaultLogRow& row);
-  /// The same from the tick's parts: its row, the arm state read and the torque written.
-  void end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau_applied);
+  /// The same from the tick's parts: its row, the arm state read and the torque written (the
+  /// loop cores' call, every tick: inline, the row packed by one call).
+  void end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau_applied) {
+    if (state_ != SafetyState::kNormal) ++safe_ticks_;
+    if (!log_frozen_) (this->*log_row_)(rec, measured.qdot, tau_applied, measured.periods_since_update, state_);
+  }
   /// Doubles per packed log row: the side's telemetry columns, then qdot and tau_applied (n each).
   std::size_t log_row_width() const { return width_; }
 
@@ -172,8 +177,15 @@ class SafetySupervisor {
     double value = 0.0, lo = 0.0, hi = 0.0;
   };
   bool latch(double t, FaultKind kind, const char* what, int index, double value, double lo, double hi);
-  void log_row(const TelemetryRecord& rec, const JointVec& qdot, const JointVec& tau_applied, std::uint64_t periods,
-               SafetyState state);
+  // One row into the log, the sizes checked (else std::logic_error); N > 0 fixes n == N, P > 0 p == P.
+  using LogRow = void (SafetySupervisor::*)(const TelemetryRecord&, const JointVec&, const JointVec&, std::uint64_t,
+                                            SafetyState);
+  template <int N, int P, TelemetrySide S>
+  void log_row_n(const TelemetryRecord& rec, const JointVec& qdot, const JointVec& tau_applied, std::uint64_t periods,
+                 SafetyState state);
+  [[noreturn]] void throw_row_sizes(int n, int p, int n_qdot, int n_tau) const;
+  std::size_t log_size() const { return log_full_ ? log_rows_ : log_next_ / stride_; }
+  std::size_t first_log_row() const { return log_full_ ? log_next_ / stride_ : 0; }  // the oldest row's index
 
   TelemetrySide side_;
   double dt_;
@@ -186,12 +198,14 @@ class SafetySupervisor {
   int n_, p_;
   std::size_t columns_;                 // the side's telemetry columns (TelemetryWriter::columns)
   std::size_t width_;                   // columns_ + 2 n_
+  std::size_t stride_;                  // width_ + 2: periods_since_update (its bits), the state
   std::size_t log_rows_;                // safety.fault_log_ticks
-  std::vector<double> log_values_;      // log_rows_ rows of width_
-  std::vector<std::uint64_t> log_periods_;
-  std::vector<SafetyState> log_states_;
-  std::size_t log_next_ = 0, log_size_ = 0;
+  std::vector<double> log_values_;      // log_rows_ rows of stride_
+  std::size_t log_end_;                 // log_values_.size()
+  std::size_t log_next_ = 0;            // offset of the next row in log_values_
+  bool log_full_ = false;               // the ring wrapped: log_rows_ rows kept, else log_next_ / stride_
   bool log_frozen_ = false;
+  LogRow log_row_;
 };
 
 }  // namespace teleop
