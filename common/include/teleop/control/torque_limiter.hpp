@@ -27,6 +27,14 @@ class TorqueLimiter {
   /// sat(tau) per joint; counts the joints that were clamped (or non-finite) this call.
   JVec saturate(const JVec& tau) {
     JVec out(tau.size());
+    if (tau.size() == 2 && tau_max_.size() == 2) {  // n = 2, both inside (so finite, NaN fails): unchanged
+      const double x0 = tau[0], x1 = tau[1];
+      if ((std::fabs(x0) <= tau_max_[0]) & (std::fabs(x1) <= tau_max_[1])) {
+        out[0] = x0;
+        out[1] = x1;
+        return out;
+      }
+    }
     for (int j = 0; j < tau.size(); ++j) {
       const double x = tau(j), lim = tau_max_(j);
       if (!std::isfinite(x)) {
