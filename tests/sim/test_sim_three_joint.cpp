@@ -96,7 +96,7 @@ TEST(ThreeJoint, ReportsHaveOneEntryPerJoint) {
   r.tau_m(2) = 7.0;
   r.q_d = JointVec::Zero(kN);
   m.observe(r, 1e-3);
-  const auto j = m.to_json();
+  const auto j = m.to_json(r);
   ASSERT_EQ(j["e_pm_max_abs"].size(), static_cast<std::size_t>(kN));
   EXPECT_DOUBLE_EQ(j["e_pm_max_abs"][2].get<double>(), 4.0);
   EXPECT_DOUBLE_EQ(j["e_pm_max_abs"][0].get<double>(), 0.0);

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 
-#include "teleop/report/row_columns.hpp"
+#if defined(__SSE2__)
+#include <emmintrin.h>  // the x86-64 baseline
+#endif
 
 namespace teleop {
 
@@ -14,6 +16,26 @@ nlohmann::json json_array(const V& a) {
   nlohmann::json j = nlohmann::json::array();
   for (int i = 0; i < static_cast<int>(a.size()); ++i) j.push_back(json_number(a[i]));
   return j;
+}
+// The finals of the row observed last: before any row, [] and three zeros.
+nlohmann::json theta_final_json(bool observed, const ParamVec& theta) {
+  return observed ? json_array(theta) : nlohmann::json::array();
+}
+nlohmann::json theta_ext_final_json(bool observed, const std::array<double, kEnvParams>& theta) {
+  return json_array(observed ? theta : std::array<double, kEnvParams>{});
+}
+// max(peak, |x|) per joint: n = 2 by one SSE2 pair (maxpd(|x|, peak) keeps peak for a NaN, as
+// std::max(peak, |x|) does: the same bits), any other n one by one.
+template <int N>
+void update_peak(JointVec& peak, const JointVec& x, int n) {
+#if defined(__SSE2__)
+  if constexpr (N == 2) {
+    const __m128d a = _mm_andnot_pd(_mm_set1_pd(-0.0), _mm_loadu_pd(x.data()));
+    _mm_storeu_pd(peak.data(), _mm_max_pd(a, _mm_loadu_pd(peak.data())));
+    return;
+  }
+#endif
+  for (int j = 0; j < (N > 0 ? N : n); ++j) peak[j] = std::max(peak[j], std::fabs(x[j]));
 }
 nlohmann::json range_json(const std::array<RunningStats, kMaxJoints>& s, int n) {
   nlohmann::json j = nlohmann::json::array();
@@ -75,19 +97,18 @@ void MasterReport::observe_n(const TelemetryRecord& r, double dt) {
   const int n = N > 0 ? N : n_;
   e_pm_.add_n<N>(r.t, r.e_pm, dt);
   const bool in_window = r.t >= window_start_;
-  for (int j = 0; j < n; ++j) {
-    if (in_window) q_d_window_[j].add(r.q_d[j]);
-    tau_m_peak_[j] = std::max(tau_m_peak_[j], std::fabs(r.tau_m[j]));
-  }
+  if (in_window)
+    for (int j = 0; j < n; ++j) q_d_window_[j].add(r.q_d[j]);
+  update_peak<N>(tau_m_peak_, r.tau_m, n);
   delay_bwd.effective.add(r.delay_bwd_eff);
-  set_column(theta_final_, r.theta_m_hat);  // the finals only: a whole row is n- and P-sized
-  theta_ext_final_ = r.theta_ext_rx;
+  observed_ = true;  // the finals: to_json(last)
 }
 
-nlohmann::json MasterReport::to_json() const {
+nlohmann::json MasterReport::to_json(const TelemetryRecord& last) const {
   return {{"e_pm_rms", e_pm_.rms_json()},           {"e_pm_max_abs", e_pm_.max_abs_json()},
           {"e_pm_settle_s", e_pm_.settle_json()},   {"q_d_range", range_json(q_d_window_, n_)},
-          {"theta_m_final", json_array(theta_final_)}, {"theta_ext_rx_final", json_array(theta_ext_final_)},
+          {"theta_m_final", theta_final_json(observed_, last.theta_m_hat)},
+          {"theta_ext_rx_final", theta_ext_final_json(observed_, last.theta_ext_rx)},
           {"tau_m_peak", json_array(tau_m_peak_)},  {"delay_bwd", delay_bwd.to_json()}};
 }
 
@@ -104,19 +125,18 @@ void SlaveReport::observe_n(const TelemetryRecord& r, double dt) {
   const int n = N > 0 ? N : n_;
   e_ps_.add_n<N>(r.t, r.e_ps, dt);
   const bool in_window = r.t >= window_start_;
-  for (int j = 0; j < n; ++j) {
-    if (in_window) q_s_window_[j].add(r.q_s[j]);
-    tau_s_peak_[j] = std::max(tau_s_peak_[j], std::fabs(r.tau_s[j]));
-  }
+  if (in_window)
+    for (int j = 0; j < n; ++j) q_s_window_[j].add(r.q_s[j]);
+  update_peak<N>(tau_s_peak_, r.tau_s, n);
   delay_fwd.effective.add(r.delay_fwd_eff);
-  set_column(theta_final_, r.theta_s_hat);
-  theta_ext_final_ = r.theta_ext_hat;
+  observed_ = true;
 }
 
-nlohmann::json SlaveReport::to_json() const {
+nlohmann::json SlaveReport::to_json(const TelemetryRecord& last) const {
   return {{"e_ps_rms", e_ps_.rms_json()},         {"e_ps_max_abs", e_ps_.max_abs_json()},
           {"e_ps_settle_s", e_ps_.settle_json()}, {"q_s_range", range_json(q_s_window_, n_)},
-          {"theta_ext_final", json_array(theta_ext_final_)}, {"theta_s_final", json_array(theta_final_)},
+          {"theta_ext_final", theta_ext_final_json(observed_, last.theta_ext_hat)},
+          {"theta_s_final", theta_final_json(observed_, last.theta_s_hat)},
           {"tau_s_peak", json_array(tau_s_peak_)}, {"delay_fwd", delay_fwd.to_json()}};
 }
 

@@ -111,7 +111,7 @@ nlohmann::json MasterLoopCore::safety_json() const {
 }
 
 nlohmann::json MasterLoopCore::report_json() const {
-  nlohmann::json j = report_.to_json();
+  nlohmann::json j = report_.to_json(rec_);  // rec_: the row observed last
   input_.annotate(j["delay_bwd"]);
   j["safety"] = safety_json();
   return j;

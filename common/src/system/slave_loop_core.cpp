@@ -152,7 +152,7 @@ nlohmann::json SlaveLoopCore::safety_json() const {
 }
 
 nlohmann::json SlaveLoopCore::report_json() const {
-  nlohmann::json j = report_.to_json();
+  nlohmann::json j = report_.to_json(rec_);  // rec_: the row observed last
   input_.annotate(j["delay_fwd"]);
   j["safety"] = safety_json();
   return j;

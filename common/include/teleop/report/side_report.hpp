@@ -54,8 +54,9 @@ class MasterReport {
   void observe(const TelemetryRecord& r, double dt);
   DelayReport delay_bwd;
   /// Keys: e_pm_rms, e_pm_max_abs, e_pm_settle_s, q_d_range, theta_m_final, theta_ext_rx_final,
-  /// tau_m_peak, delay_bwd.
-  nlohmann::json to_json() const;
+  /// tau_m_peak, delay_bwd. `last` is the row observed last: the finals are its theta_m_hat and
+  /// theta_ext_rx (the loop core passes its own row: nothing is copied per tick for them).
+  nlohmann::json to_json(const TelemetryRecord& last) const;
 
  private:
   template <int N>
@@ -65,8 +66,7 @@ class MasterReport {
   ErrorStats e_pm_;
   std::array<RunningStats, kMaxJoints> q_d_window_;  // the first n_ are used
   JointVec tau_m_peak_;
-  ParamVec theta_final_;                   // theta_m_hat of the last row
-  std::array<double, kEnvParams> theta_ext_final_{};  // theta_ext_rx of the last row
+  bool observed_ = false;  // a row was observed (else the finals are [] and zeros, as before any row)
 };
 
 class SlaveReport {
@@ -75,8 +75,9 @@ class SlaveReport {
   void observe(const TelemetryRecord& r, double dt);
   DelayReport delay_fwd;
   /// Keys: e_ps_rms, e_ps_max_abs, e_ps_settle_s, q_s_range, theta_ext_final, theta_s_final,
-  /// tau_s_peak, delay_fwd.
-  nlohmann::json to_json() const;
+  /// tau_s_peak, delay_fwd. `last` is the row observed last: the finals are its theta_ext_hat and
+  /// theta_s_hat (the loop core passes its own row).
+  nlohmann::json to_json(const TelemetryRecord& last) const;
 
  private:
   template <int N>
@@ -86,8 +87,7 @@ class SlaveReport {
   ErrorStats e_ps_;
   std::array<RunningStats, kMaxJoints> q_s_window_;  // the first n_ are used
   JointVec tau_s_peak_;
-  ParamVec theta_final_;                   // theta_s_hat of the last row
-  std::array<double, kEnvParams> theta_ext_final_{};  // theta_ext_hat of the last row
+  bool observed_ = false;
 };
 
 /// NaN/inf become JSON null.
