@@ -10,6 +10,7 @@
 namespace teleop {
 
 const std::string MasterLoopCore::kNoFault;
+const ArmStateNames MasterLoopCore::kArmStateNames{"q_m", "qdot_m", "tau_hum"};
 
 MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm)
     : bound_(cfg.run.divergence_bound),
@@ -72,7 +73,7 @@ MasterLoopCore::JVec MasterLoopCore::fault_torque(const ArmState& ms) {
 const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ms = arm_.read();
-  safety_.check_arm_state(t, ms, limits_, {"q_m", "qdot_m", "tau_hum"});
+  safety_.check_arm_state(t, ms, limits_, kArmStateNames);
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();
   JVec tau_act = state_ok ? track(t, ms) : fault_torque(ms);

@@ -11,6 +11,7 @@
 namespace teleop {
 
 const std::string SlaveLoopCore::kNoFault;
+const ArmStateNames SlaveLoopCore::kArmStateNames{"q_s", "qdot_s", "tau_ext"};
 
 SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm)
     : bound_(cfg.run.divergence_bound),
@@ -99,7 +100,7 @@ SlaveLoopCore::JVec SlaveLoopCore::fault_torque(const ArmState& ss) {
 const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ss = arm_.read();
-  safety_.check_arm_state(t, ss, limits_, {"q_s", "qdot_s", "tau_ext"});
+  safety_.check_arm_state(t, ss, limits_, kArmStateNames);
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();
   if (state_ok && resume_pending_ && input_.receiver().accepted() > accepted_at_resume_) {

@@ -98,6 +98,7 @@ class MasterLoopCore {
 
  private:
   static const std::string kNoFault;
+  static const ArmStateNames kArmStateNames;  // the measured values in fault messages
   JVec track(double t, const ArmState& ms);  // normal mode: the controller's step and the checks
   JVec fault_torque(const ArmState& ms);     // the fault hold around the first finite position
   void record(double t, const ArmState& ms, const JVec& tau_actuator, const JVec& tau_applied);

@@ -97,6 +97,7 @@ class SlaveLoopCore {
 
  private:
   static const std::string kNoFault;
+  static const ArmStateNames kArmStateNames;  // the measured values in fault messages
   JVec track(double t, const ArmState& ss);  // normal mode: the controller's step and the checks
   JVec safe_hold_torque(const ArmState& ss);  // safe hold (input stream ended or lost), adaptation frozen
   JVec fault_torque(const ArmState& ss);      // the fault hold around the first finite position
