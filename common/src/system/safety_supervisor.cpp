@@ -109,47 +109,8 @@ ArmStateLimits ArmStateLimits::from(const ArmLimitsConfig& side, const Experimen
           cfg.safety.driver_deadline_periods};
 }
 
-namespace {
-// Every check of check_arm_state passes, in one pass without early exits (the common tick): each
-// value finite and within the bound, q in [q_min, q_max], |qdot| <= qdot_max, the state fresh.
-// Sound, not exact: true only if every check passes (NaN fails every comparison; min(bound,
-// DBL_MAX) makes "<= bound" also "finite", a NaN bound stays NaN); when false, the checks run one
-// by one and latch the first fault, if any. N > 0 fixes n == N (unrolled).
-template <int N>
-bool arm_state_passes(const ArmState& s, const ArmStateLimits& lim) {
-  const double b = std::min(lim.divergence_bound, std::numeric_limits<double>::max());
-  bool ok = s.periods_since_update < lim.deadline_periods;
-  if constexpr (N == 2) {  // both joints at once (GCC/Clang vector types: SSE2 compares, -1 where true)
-    typedef double V2 __attribute__((vector_size(16)));
-    typedef long long M2 __attribute__((vector_size(16)));
-    const auto load = [](const JointVec& v) {
-      V2 r;
-      std::memcpy(&r, v.data(), sizeof r);
-      return r;
-    };
-    const auto abs = [](V2 v) { return (V2)((M2)v & ~(M2)(V2){-0.0, -0.0}); };  // clears the sign bits
-    const V2 q = load(s.q), aqd = abs(load(s.qdot)), atau = abs(load(s.tau_interaction)), bb = {b, b};
-    const M2 m = (abs(q) <= bb) & (aqd <= bb) & (atau <= bb) & (q >= load(lim.q_min)) & (q <= load(lim.q_max)) &
-                 (aqd <= load(lim.qdot_max));
-    return ok & ((m[0] & m[1]) != 0);
-  } else {
-    const int n = N > 0 ? N : static_cast<int>(s.q.size());
-    for (int i = 0; i < n; ++i) {
-      const double q = s.q[i], aqd = std::fabs(s.qdot[i]);
-      ok &= (std::fabs(q) <= b) & (aqd <= b) & (std::fabs(s.tau_interaction[i]) <= b);
-      ok &= (q >= lim.q_min[i]) & (q <= lim.q_max[i]) & (aqd <= lim.qdot_max[i]);
-    }
-    return ok;
-  }
-}
-}  // namespace
-
-bool SafetySupervisor::check_arm_state(double t, const ArmState& s, const ArmStateLimits& lim,
-                                       const ArmStateNames& n) {
-  const bool sized = s.q.size() == s.qdot.size() && s.q.size() == s.tau_interaction.size() &&
-                     s.q.size() == lim.q_min.size() && s.q.size() == lim.q_max.size() &&
-                     s.q.size() == lim.qdot_max.size();
-  if (sized && (s.q.size() == 2 ? arm_state_passes<2>(s, lim) : arm_state_passes<0>(s, lim))) return false;
+bool SafetySupervisor::check_arm_state_each(double t, const ArmState& s, const ArmStateLimits& lim,
+                                            const ArmStateNames& n) {
   return check_finite_bound(t, n.q, s.q, lim.divergence_bound) ||
          check_finite_bound(t, n.qdot, s.qdot, lim.divergence_bound) ||
          check_finite_bound(t, n.tau_interaction, s.tau_interaction, lim.divergence_bound) ||

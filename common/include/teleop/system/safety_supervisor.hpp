@@ -67,6 +67,41 @@ struct ArmStateNames {
   const char *q, *qdot, *tau_interaction;
 };
 
+namespace safety_detail {
+// Every check of check_arm_state passes, in one pass without early exits (the common tick): each
+// value finite and within the bound, q in [q_min, q_max], |qdot| <= qdot_max, the state fresh.
+// Sound, not exact: true only if every check passes (NaN fails every comparison; min(bound,
+// DBL_MAX) makes "<= bound" also "finite", a NaN bound stays NaN); when false, the checks run one
+// by one and latch the first fault, if any. N > 0 fixes n == N (unrolled). Inline: every tick.
+template <int N>
+inline bool arm_state_passes(const ArmState& s, const ArmStateLimits& lim) {
+  const double b = std::min(lim.divergence_bound, std::numeric_limits<double>::max());
+  bool ok = s.periods_since_update < lim.deadline_periods;
+  if constexpr (N == 2) {  // both joints at once (GCC/Clang vector types: SSE2 compares, -1 where true)
+    typedef double V2 __attribute__((vector_size(16)));
+    typedef long long M2 __attribute__((vector_size(16)));
+    const auto load = [](const JointVec& v) {
+      V2 r;
+      std::memcpy(&r, v.data(), sizeof r);
+      return r;
+    };
+    const auto abs = [](V2 v) { return (V2)((M2)v & ~(M2)(V2){-0.0, -0.0}); };  // clears the sign bits
+    const V2 q = load(s.q), aqd = abs(load(s.qdot)), atau = abs(load(s.tau_interaction)), bb = {b, b};
+    const M2 m = (abs(q) <= bb) & (aqd <= bb) & (atau <= bb) & (q >= load(lim.q_min)) & (q <= load(lim.q_max)) &
+                 (aqd <= load(lim.qdot_max));
+    return ok & ((m[0] & m[1]) != 0);
+  } else {
+    const int n = N > 0 ? N : static_cast<int>(s.q.size());
+    for (int i = 0; i < n; ++i) {
+      const double q = s.q[i], aqd = std::fabs(s.qdot[i]);
+      ok &= (std::fabs(q) <= b) & (aqd <= b) & (std::fabs(s.tau_interaction[i]) <= b);
+      ok &= (q >= lim.q_min[i]) & (q <= lim.q_max[i]) & (aqd <= lim.qdot_max[i]);
+    }
+    return ok;
+  }
+}
+}  // namespace safety_detail
+
 /// Every x[0, K) finite and |x| <= bound, in pairs (GCC/Clang vector types: SSE2 compares) and
 /// without early exits: |x| <= min(bound, DBL_MAX) is both (NaN fails it). Sound, not exact: a
 /// NaN bound passes nothing. The supervisor's checks look at the values one by one only when false.
@@ -129,8 +164,15 @@ class SafetySupervisor {
   /// periods >= deadline: the arm's state is stale.
   bool check_stale(double t, std::uint64_t periods, std::uint64_t deadline);
   /// A measured state: the simulator's divergence order first (q, qdot), the interaction torque,
-  /// its age, then the joint limits (a safe stop).
-  bool check_arm_state(double t, const ArmState& s, const ArmStateLimits& lim, const ArmStateNames& names);
+  /// its age, then the joint limits (a safe stop). The common tick (all pass) by one inline pass.
+  bool check_arm_state(double t, const ArmState& s, const ArmStateLimits& lim, const ArmStateNames& names) {
+    const Eigen::Index n = s.q.size();
+    const bool sized = n == s.qdot.size() && n == s.tau_interaction.size() && n == lim.q_min.size() &&
+                       n == lim.q_max.size() && n == lim.qdot_max.size();
+    if (sized && (n == 2 ? safety_detail::arm_state_passes<2>(s, lim) : safety_detail::arm_state_passes<0>(s, lim)))
+      return false;
+    return check_arm_state_each(t, s, lim, names);
+  }
 
   bool faulted() const { return fault_.latched; }
   /// The simulator's divergence rule fired (non-finite, or above run.divergence_bound).
@@ -177,6 +219,8 @@ class SafetySupervisor {
     double value = 0.0, lo = 0.0, hi = 0.0;
   };
   bool latch(double t, FaultKind kind, const char* what, int index, double value, double lo, double hi);
+  // check_arm_state's checks one by one: the first bad value latches.
+  bool check_arm_state_each(double t, const ArmState& s, const ArmStateLimits& lim, const ArmStateNames& names);
   // One row into the log, the sizes checked (else std::logic_error); N > 0 fixes n == N, P > 0 p == P.
   using LogRow = void (SafetySupervisor::*)(const TelemetryRecord&, const JointVec&, const JointVec&, std::uint64_t,
                                             SafetyState);
