@@ -39,7 +39,8 @@ TEST(ActuatorPower, IsTheDotProductOfFiniteVectorsAndNothingOtherwise) {
       double expect = tau(0) * qdot(0);
       for (int i = 1; i < n; ++i) expect += tau(i) * qdot(i);
       const double want = n == 2 ? expect : tau.dot(qdot);  // n = 2: the same two products and sum
-      EXPECT_TRUE(power == want || (std::isnan(power) && std::isnan(want))) << power << " vs " << want;  // overflow: inf, NaN
+      // A product may overflow: inf, or NaN for inf - inf (the same in both).
+      EXPECT_TRUE(power == want || (std::isnan(power) && std::isnan(want))) << power << " vs " << want;
     }
   }
   EXPECT_GT(finite_seen, 1000);

@@ -5,8 +5,8 @@
 // the time in safe mode, and the fault log: the last fault_log_ticks rows before and at the fault
 // (libfranka's ControlException log), kept packed: per row the side's telemetry values, qdot,
 // tau_applied (n and P sized, not capacity sized), the state's age and the safety state, by one
-// packing function chosen at construction for the side, n and P. Everything is allocated at construction; checks,
-// transitions and end_tick allocate nothing. Pure: the time is passed in.
+// packing function chosen at construction for the side, n and P. Everything is allocated at
+// construction; checks, transitions and end_tick allocate nothing. Pure: the time is passed in.
 #include <algorithm>
 #include <array>
 #include <cmath>
