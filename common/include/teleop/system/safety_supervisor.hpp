@@ -3,9 +3,10 @@
 // the safety state and its transitions (time, from, to, reason; the last kTransitionsKept and a
 // total), the latched fault (first out-of-bound or non-finite value, with its time and value),
 // the time in safe mode, and the fault log: the last fault_log_ticks rows before and at the fault
-// (libfranka's ControlException log), kept packed: per row the side's telemetry values, qdot and
-// tau_applied (n and P sized, not capacity sized). Everything is allocated at construction; checks,
-// transitions and end_tick allocate nothing. Pure: the time is passed in.
+// (libfranka's ControlException log), kept packed: per row the side's telemetry values, qdot,
+// tau_applied (n and P sized, not capacity sized), the state's age and the safety state, by one
+// packing function chosen at construction for the side, n and P. Everything is allocated at
+// construction; checks, transitions and end_tick allocate nothing. Pure: the time is passed in.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -65,6 +66,41 @@ struct ArmStateLimits {
 struct ArmStateNames {
   const char *q, *qdot, *tau_interaction;
 };
+
+namespace safety_detail {
+// Every check of check_arm_state passes, in one pass without early exits (the common tick): each
+// value finite and within the bound, q in [q_min, q_max], |qdot| <= qdot_max, the state fresh.
+// Sound, not exact: true only if every check passes (NaN fails every comparison; min(bound,
+// DBL_MAX) makes "<= bound" also "finite", a NaN bound stays NaN); when false, the checks run one
+// by one and latch the first fault, if any. N > 0 fixes n == N (unrolled). Inline: every tick.
+template <int N>
+inline bool arm_state_passes(const ArmState& s, const ArmStateLimits& lim) {
+  const double b = std::min(lim.divergence_bound, std::numeric_limits<double>::max());
+  bool ok = s.periods_since_update < lim.deadline_periods;
+  if constexpr (N == 2) {  // both joints at once (GCC/Clang vector types: SSE2 compares, -1 where true)
+    typedef double V2 __attribute__((vector_size(16)));
+    typedef long long M2 __attribute__((vector_size(16)));
+    const auto load = [](const JointVec& v) {
+      V2 r;
+      std::memcpy(&r, v.data(), sizeof r);
+      return r;
+    };
+    const auto abs = [](V2 v) { return (V2)((M2)v & ~(M2)(V2){-0.0, -0.0}); };  // clears the sign bits
+    const V2 q = load(s.q), aqd = abs(load(s.qdot)), atau = abs(load(s.tau_interaction)), bb = {b, b};
+    const M2 m = (abs(q) <= bb) & (aqd <= bb) & (atau <= bb) & (q >= load(lim.q_min)) & (q <= load(lim.q_max)) &
+                 (aqd <= load(lim.qdot_max));
+    return ok & ((m[0] & m[1]) != 0);
+  } else {
+    const int n = N > 0 ? N : static_cast<int>(s.q.size());
+    for (int i = 0; i < n; ++i) {
+      const double q = s.q[i], aqd = std::fabs(s.qdot[i]);
+      ok &= (std::fabs(q) <= b) & (aqd <= b) & (std::fabs(s.tau_interaction[i]) <= b);
+      ok &= (q >= lim.q_min[i]) & (q <= lim.q_max[i]) & (aqd <= lim.qdot_max[i]);
+    }
+    return ok;
+  }
+}
+}  // namespace safety_detail
 
 /// Every x[0, K) finite and |x| <= bound, in pairs (GCC/Clang vector types: SSE2 compares) and
 /// without early exits: |x| <= min(bound, DBL_MAX) is both (NaN fails it). Sound, not exact: a
@@ -128,8 +164,15 @@ class SafetySupervisor {
   /// periods >= deadline: the arm's state is stale.
   bool check_stale(double t, std::uint64_t periods, std::uint64_t deadline);
   /// A measured state: the simulator's divergence order first (q, qdot), the interaction torque,
-  /// its age, then the joint limits (a safe stop).
-  bool check_arm_state(double t, const ArmState& s, const ArmStateLimits& lim, const ArmStateNames& names);
+  /// its age, then the joint limits (a safe stop). The common tick (all pass) by one inline pass.
+  bool check_arm_state(double t, const ArmState& s, const ArmStateLimits& lim, const ArmStateNames& names) {
+    const Eigen::Index n = s.q.size();
+    const bool sized = n == s.qdot.size() && n == s.tau_interaction.size() && n == lim.q_min.size() &&
+                       n == lim.q_max.size() && n == lim.qdot_max.size();
+    if (sized && (n == 2 ? safety_detail::arm_state_passes<2>(s, lim) : safety_detail::arm_state_passes<0>(s, lim)))
+      return false;
+    return check_arm_state_each(t, s, lim, names);
+  }
 
   bool faulted() const { return fault_.latched; }
   /// The simulator's divergence rule fired (non-finite, or above run.divergence_bound).
@@ -143,8 +186,12 @@ class SafetySupervisor {
   /// Once per tick, after the command was written: time in safe mode, and the fault log (kept
   /// until the fault, then frozen so it ends with the faulting tick).
   void end_tick(const FaultLogRow& row);
-  /// The same from the tick's parts: its row, the arm state read and the torque written.
-  void end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau_applied);
+  /// The same from the tick's parts: its row, the arm state read and the torque written (the
+  /// loop cores' call, every tick: inline, the row packed by one call).
+  void end_tick(const TelemetryRecord& rec, const ArmState& measured, const JointVec& tau_applied) {
+    if (state_ != SafetyState::kNormal) ++safe_ticks_;
+    if (!log_frozen_) (this->*log_row_)(rec, measured.qdot, tau_applied, measured.periods_since_update, state_);
+  }
   /// Doubles per packed log row: the side's telemetry columns, then qdot and tau_applied (n each).
   std::size_t log_row_width() const { return width_; }
 
@@ -172,8 +219,17 @@ class SafetySupervisor {
     double value = 0.0, lo = 0.0, hi = 0.0;
   };
   bool latch(double t, FaultKind kind, const char* what, int index, double value, double lo, double hi);
-  void log_row(const TelemetryRecord& rec, const JointVec& qdot, const JointVec& tau_applied, std::uint64_t periods,
-               SafetyState state);
+  // check_arm_state's checks one by one: the first bad value latches.
+  bool check_arm_state_each(double t, const ArmState& s, const ArmStateLimits& lim, const ArmStateNames& names);
+  // One row into the log, the sizes checked (else std::logic_error); N > 0 fixes n == N, P > 0 p == P.
+  using LogRow = void (SafetySupervisor::*)(const TelemetryRecord&, const JointVec&, const JointVec&, std::uint64_t,
+                                            SafetyState);
+  template <int N, int P, TelemetrySide S>
+  void log_row_n(const TelemetryRecord& rec, const JointVec& qdot, const JointVec& tau_applied, std::uint64_t periods,
+                 SafetyState state);
+  [[noreturn]] void throw_row_sizes(int n, int p, int n_qdot, int n_tau) const;
+  std::size_t log_size() const { return log_full_ ? log_rows_ : log_next_ / stride_; }
+  std::size_t first_log_row() const { return log_full_ ? log_next_ / stride_ : 0; }  // the oldest row's index
 
   TelemetrySide side_;
   double dt_;
@@ -186,12 +242,14 @@ class SafetySupervisor {
   int n_, p_;
   std::size_t columns_;                 // the side's telemetry columns (TelemetryWriter::columns)
   std::size_t width_;                   // columns_ + 2 n_
+  std::size_t stride_;                  // width_ + 2: periods_since_update (its bits), the state
   std::size_t log_rows_;                // safety.fault_log_ticks
-  std::vector<double> log_values_;      // log_rows_ rows of width_
-  std::vector<std::uint64_t> log_periods_;
-  std::vector<SafetyState> log_states_;
-  std::size_t log_next_ = 0, log_size_ = 0;
+  std::vector<double> log_values_;      // log_rows_ rows of stride_
+  std::size_t log_end_;                 // log_values_.size()
+  std::size_t log_next_ = 0;            // offset of the next row in log_values_
+  bool log_full_ = false;               // the ring wrapped: log_rows_ rows kept, else log_next_ / stride_
   bool log_frozen_ = false;
+  LogRow log_row_;
 };
 
 }  // namespace teleop
