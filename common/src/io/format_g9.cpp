@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "teleop/io/eight_digits.hpp"
+
 namespace teleop {
 
 namespace {
@@ -17,19 +19,23 @@ constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8
 constexpr double kTen[] = {1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3,
                            1e-2,  1e-1,  1e0,   1e1,   1e2,   1e3,   1e4,   1e5,  1e6,  1e7,  1e8,  1e9};
 double ten(int k) { return kTen[k + 15]; }
-// "00" .. "99".
+// "00" .. "99" (the exponent of style e).
 constexpr char kPairs[] =
     "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "eight_digits' word is stored byte by byte");
 
 char* exact(char* out, double v) { return std::to_chars(out, out + 24, v, std::chars_format::general, kDigits).ptr; }
 
-// The 9 decimal digits of d (1e8 <= d < 1e9) at b[0..8].
-void nine_digits(std::uint32_t d, char* b) {
-  b[8] = static_cast<char>('0' + d % 10);
-  d /= 10;
-  for (int i = 3; i >= 0; --i, d /= 100) std::memcpy(b + 2 * i, kPairs + 2 * (d % 100), 2);
+// The 9 decimal digits of d (1e8 <= d < 1e9) at b[0..8]; returns how many remain without trailing zeros.
+int nine_digits(std::uint32_t d, char* b) {
+  const std::uint32_t first = d / 100000000u;
+  const std::uint64_t rest = io_detail::eight_digits(d - first * 100000000u);
+  b[0] = static_cast<char>('0' + first);
+  const std::uint64_t chars = rest + 0x3030303030303030ull;  // '0' added to each digit byte
+  std::memcpy(b + 1, &chars, 8);
+  return kDigits - io_detail::trailing_zero_digits(rest);  // %g drops trailing zeros
 }
 }  // namespace
 
@@ -56,9 +62,7 @@ char* format_g9(char* out, double v) {
   }
   if (e > kMaxFastE) return exact(out, v);  // 1e+09: style e with a positive exponent
   char b[16];
-  nine_digits(d, b);
-  int n = kDigits;
-  while (n > 1 && b[n - 1] == '0') --n;  // %g drops trailing zeros
+  const int n = nine_digits(d, b);
   if (v < 0) *out++ = '-';
   if (e >= 0) {  // style f with 8 - E decimals: b[0..E], then '.' and the rest when there is one
     std::memcpy(out, b, 9);
