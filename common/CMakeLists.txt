@@ -34,7 +34,8 @@ list(REMOVE_ITEM TELEOP_CORE_SOURCES ${TELEOP_MATH_SOURCES})
 list(FILTER TELEOP_CORE_SOURCES EXCLUDE REGEX "/src/urdf_read/")
 add_library(teleop_core STATIC ${TELEOP_CORE_SOURCES})
 target_include_directories(teleop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(teleop_core PUBLIC teleop_math nlohmann_json::nlohmann_json spdlog::spdlog)
+# No spdlog: nothing in common/ logs (runtime/ and node_common/ link it), and teleop_sim links statically.
+target_link_libraries(teleop_core PUBLIC teleop_math nlohmann_json::nlohmann_json)
 
 # urdfdom: load_urdf_chain (teleop/model/urdf_chain.hpp) reads URDF files through read_urdf_record
 # (src/urdf_read/), defined twice:

@@ -48,11 +48,17 @@ cli_test(sim.set_list_wrong_length sim 1 "teleop_sim: config error: .*master.K1:
 cli_test(sim.three_joints_two_link_lists sim 1 "teleop_sim: config error: .*expected a list of 3 numbers \\(per joint, n = 3 for this arm\\)"
          ${SIM} --config ${CFG} --set arm.model=linear --set arm.J=[4,3,2] --set controller.type=wave --out ${OUT}/s)
 cli_test(sim.unwritable_out sim 2 "teleop_sim: cannot create output folder" ${SIM} --config ${CFG} --out /proc/teleop_cli_test)
-# The simulator's load path (common/CMakeLists.txt, TELEOP_LEAN_STARTUP): libm, libc and the loader (no
+# The simulator's load path (common/CMakeLists.txt, TELEOP_LEAN_STARTUP; sim/CMakeLists.txt): a static
+# PIE (no shared object, no loader) where the toolchain links one, else libm, libc and the loader (no
 # libstdc++.so, urdfdom, console_bridge, tinyxml, libyaml-cpp.so); a URDF arm execs teleop_sim_urdf,
 # whose output and messages are teleop_sim's.
-cli_test(sim.lean_load_path sim 0 "^libm\\.so\\.6 libc\\.so\\.6 ld-linux-x86-64\\.so\\.2 $"
-         sh -c "readelf -d ${SIM} | sed -n 's/.*(NEEDED).*\\[\\(.*\\)\\]/\\1/p' | tr '\\n' ' '")
+if(TELEOP_SIM_STATIC_PIE)
+  cli_test(sim.lean_load_path sim 0 "^needed: interpreter: 0 type: DYN$"
+           sh -c "echo needed: $(readelf -d ${SIM} | sed -n 's/.*(NEEDED).*\\[\\(.*\\)\\]/\\1/p') interpreter: $(readelf -lW ${SIM} | grep -c 'program interpreter') type: $(readelf -h ${SIM} | sed -n 's/^ *Type: *\\([A-Z]*\\).*/\\1/p')")
+else()
+  cli_test(sim.lean_load_path sim 0 "^libm\\.so\\.6 libc\\.so\\.6 ld-linux-x86-64\\.so\\.2 $"
+           sh -c "readelf -d ${SIM} | sed -n 's/.*(NEEDED).*\\[\\(.*\\)\\]/\\1/p' | tr '\\n' ' '")
+endif()
 cli_test(sim.urdf_arm_through_reexec sim 0 "e_pm rms .*\\[[^],]+(, [^],]+){6}\\]"
          ${SIM} --config ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml --duration 0.2 --set run.window_s=0.2 --quiet
          --out ${OUT}/urdf_reexec)
