@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -63,6 +64,34 @@ TEST(TelemetryWriter, BackgroundFormattingWritesTheInlineBytes) {
     std::size_t lines = 0;
     for (char c : a) lines += c == '\n';
     EXPECT_EQ(lines, static_cast<std::size_t>(rows) + 1) << "n = " << n;
+  }
+  fs::remove_all(dir);
+}
+
+// The file is the header (columns()) and, per row, printf's "%.9g" of values() ("nan" for NaN),
+// comma-separated: built here with snprintf, for both formattings and enough rows for many flushes.
+TEST(TelemetryWriter, FileIsTheHeaderAndPrintfG9OfEveryValue) {
+  const fs::path dir = fs::temp_directory_path() / ("telemetry_printf_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const auto& [n, p, rows] : {std::tuple{2, 5, 2500}, std::tuple{7, 70, 400}}) {
+    std::string expected;
+    const auto names = TelemetryWriter::columns(TelemetrySide::kBoth, n, p);
+    for (std::size_t i = 0; i < names.size(); ++i) expected += (i ? "," : "") + names[i];
+    expected += "\n";
+    for (int k = 0; k < rows; ++k) {
+      const auto values = TelemetryWriter::values(row(n, p, k), TelemetrySide::kBoth);
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.9g", values[i]);
+        expected += (i ? "," : "") + std::string(std::isnan(values[i]) ? "nan" : buf);
+      }
+      expected += "\n";
+    }
+    for (auto f : {TelemetryWriter::Formatting::kInline, TelemetryWriter::Formatting::kBackground}) {
+      write_rows(dir / "t.csv", f, n, p, rows);
+      EXPECT_EQ(read(dir / "t.csv"), expected) << "n = " << n << ", P = " << p;
+    }
+    EXPECT_GT(expected.size(), 2u << 16) << "fewer bytes than the writer's buffer holds";
   }
   fs::remove_all(dir);
 }

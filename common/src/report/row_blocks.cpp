@@ -22,12 +22,35 @@ double* RowBlocks::next_row() {
   return cur_.data() + columns_ * cur_rows_++;
 }
 
+std::uint64_t RowBlocks::wakeups() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return wakeups_;
+}
+
+std::uint64_t RowBlocks::producer_waits() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return producer_waits_count_;
+}
+
+void RowBlocks::wake_consumer() {
+  if (!consumer_waits_) return;  // running, or already woken: it looks at full_ before it waits again
+  consumer_waits_ = false;
+  consumer_cv_.notify_one();
+}
+
 void RowBlocks::hand_over() {
   std::unique_lock<std::mutex> lock(m_);
   full_.emplace_back(std::move(cur_), cur_rows_);
-  cv_.notify_all();
-  // The consumer returns every block, consumed or (after a failure) not: the wait ends.
-  cv_.wait(lock, [&] { return !free_.empty() || blocks_ < kMaxBlocks; });
+  if (free_.empty() && blocks_ == kMaxBlocks) {
+    // The consumer returns every block, consumed or (after a failure) not: the wait ends.
+    producer_waits_ = true;
+    ++producer_waits_count_;
+    wake_consumer();
+    producer_cv_.wait(lock, [&] { return !free_.empty(); });
+    producer_waits_ = false;
+  } else if (full_.size() >= kWakeBlocks) {
+    wake_consumer();
+  }
   if (!free_.empty()) {
     cur_ = std::move(free_.back());
     free_.pop_back();
@@ -39,26 +62,31 @@ void RowBlocks::hand_over() {
 }
 
 void RowBlocks::run() {
+  std::deque<Block> taken;
   std::unique_lock<std::mutex> lock(m_);
   for (;;) {
-    cv_.wait(lock, [&] { return !full_.empty() || done_; });
-    if (full_.empty()) return;  // done, and every block consumed
-    auto block = std::move(full_.front());
-    full_.pop_front();
+    while (!(full_.size() >= kWakeBlocks || (producer_waits_ && !full_.empty()) || done_)) {
+      consumer_waits_ = true;  // wake_consumer() clears it when it notifies
+      consumer_cv_.wait(lock);
+    }
+    consumer_waits_ = false;
+    if (full_.empty()) return;  // done (the only way past the wait with no block), every block consumed
+    ++wakeups_;
+    taken.swap(full_);  // every full block, in order
     lock.unlock();
-    if (!failed_) {
+    for (auto& block : taken) {
+      if (failed_) break;
       try {
         consume_(block.first.data(), block.second);
       } catch (...) {
-        lock.lock();
-        error_ = std::current_exception();
+        error_ = std::current_exception();  // read by finish() after the join
         failed_ = true;
-        lock.unlock();
       }
     }
     lock.lock();
-    free_.push_back(std::move(block.first));
-    cv_.notify_all();
+    for (auto& block : taken) free_.push_back(std::move(block.first));
+    taken.clear();
+    if (producer_waits_) producer_cv_.notify_one();
   }
 }
 
@@ -69,7 +97,7 @@ void RowBlocks::finish() {
     if (cur_rows_ > 0) full_.emplace_back(std::move(cur_), cur_rows_);
     cur_rows_ = 0;
     done_ = true;
-    cv_.notify_all();
+    wake_consumer();
   }
   worker_.join();
   if (error_) std::rethrow_exception(error_);

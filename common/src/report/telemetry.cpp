@@ -1,9 +1,13 @@
 #include "teleop/report/telemetry.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "row_blocks.hpp"
 #include "teleop/io/format_g9.hpp"
@@ -188,13 +192,17 @@ std::size_t TelemetryWriter::assign_values(TelemetryRecord& r, TelemetrySide sid
 
 TelemetryWriter::TelemetryWriter(const std::string& path, TelemetrySide side, int n, int p, Formatting formatting)
     : side_(side), path_(path) {
-  f_ = std::fopen(path.c_str(), "w");
-  if (!f_) throw std::runtime_error("cannot open telemetry file " + path + ": " + std::strerror(errno));
-  std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) throw std::runtime_error("cannot open telemetry file " + path + ": " + std::strerror(errno));
   const auto names = columns(side, n, p);
-  for (std::size_t i = 0; i < names.size(); ++i) std::fprintf(f_, "%s%s", i ? "," : "", names[i].c_str());
-  std::fputc('\n', f_);
   columns_ = names.size();
+  buffer_capacity_ = std::max(kBufferBytes, 2 * columns_ * kMaxNumberChars);  // room for a row, always
+  buffer_.reset(new char[buffer_capacity_]);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i) append(",", 1);
+    append(names[i].data(), names[i].size());
+  }
+  append("\n", 1);
   row_.resize(columns_);
   if (formatting == Formatting::kBackground)
     blocks_ = std::make_unique<report_detail::RowBlocks>(
@@ -209,7 +217,7 @@ TelemetryWriter::~TelemetryWriter() {
 }
 
 void TelemetryWriter::close() {
-  if (!f_) return;
+  if (fd_ < 0) return;
   std::string error;
   try {
     if (blocks_) blocks_->finish();
@@ -217,12 +225,39 @@ void TelemetryWriter::close() {
     error = e.what();
   }
   blocks_.reset();
-  const bool failed = std::ferror(f_) != 0;
-  const bool close_failed = std::fclose(f_) != 0;
-  f_ = nullptr;
-  if (error.empty() && (failed || close_failed))
-    error = "cannot write telemetry file " + path_ + ": " + std::strerror(errno);
+  flush();
+  if (::close(fd_) != 0 && write_errno_ == 0) write_errno_ = errno;
+  fd_ = -1;
+  if (error.empty() && write_errno_ != 0)
+    error = "cannot write telemetry file " + path_ + ": " + std::strerror(write_errno_);
   if (!error.empty()) throw std::runtime_error(error);
+}
+
+void TelemetryWriter::append(const char* text, std::size_t size) {
+  while (size > 0) {
+    if (buffer_used_ == buffer_capacity_) flush();
+    const std::size_t n = std::min(size, buffer_capacity_ - buffer_used_);
+    std::memcpy(buffer_.get() + buffer_used_, text, n);
+    buffer_used_ += n;
+    text += n;
+    size -= n;
+  }
+}
+
+void TelemetryWriter::flush() {
+  const char* p = buffer_.get();
+  std::size_t left = buffer_used_;
+  buffer_used_ = 0;
+  while (left > 0 && write_errno_ == 0) {  // after a failure the rows are dropped: close() reports it
+    const ssize_t n = ::write(fd_, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      write_errno_ = n < 0 ? errno : EIO;
+      break;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
 }
 
 void TelemetryWriter::write(const TelemetryRecord& r) { write(r, r); }
@@ -240,7 +275,7 @@ void TelemetryWriter::gather(const TelemetryRecord& master, const TelemetryRecor
 }
 
 void TelemetryWriter::write(const TelemetryRecord& master, const TelemetryRecord& slave) {
-  if (!f_) throw std::logic_error("telemetry file " + path_ + " written after close()");
+  if (fd_ < 0) throw std::logic_error("telemetry file " + path_ + " written after close()");
   if (blocks_) {
     gather(master, slave, blocks_->next_row());
   } else {
@@ -251,14 +286,11 @@ void TelemetryWriter::write(const TelemetryRecord& master, const TelemetryRecord
 }
 
 void TelemetryWriter::format_rows(const double* values, std::size_t rows) {
-  const std::size_t need = rows * columns_ * kMaxNumberChars;
-  if (need > text_capacity_) {
-    text_.reset(new char[need]);
-    text_capacity_ = need;
-  }
-  char* const text = text_.get();
-  char* p = text;
+  const std::size_t row_chars = columns_ * kMaxNumberChars;  // at most, with format_g9's 24 bytes of room
   for (std::size_t r = 0; r < rows; ++r) {
+    if (buffer_capacity_ - buffer_used_ < row_chars) flush();
+    char* const start = buffer_.get() + buffer_used_;
+    char* p = start;
     for (std::size_t c = 0; c < columns_; ++c) {
       const double v = *values++;
       if (std::isnan(v)) {
@@ -270,8 +302,8 @@ void TelemetryWriter::format_rows(const double* values, std::size_t rows) {
       }
     }
     p[-1] = '\n';  // every row has the column t
+    buffer_used_ += static_cast<std::size_t>(p - start);
   }
-  std::fwrite(text, 1, static_cast<std::size_t>(p - text), f_);
 }
 
 }  // namespace teleop

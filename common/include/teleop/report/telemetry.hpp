@@ -3,7 +3,6 @@
 // Joint and parameter indices in column names are 1-based, as in the thesis.
 #include <array>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <memory>
 #include <string>
@@ -98,12 +97,17 @@ class TelemetryWriter {
 
  private:
   static constexpr std::size_t kMaxNumberChars = 32;  // "-1.23456789e-308," is 16; format_g9 needs 24
+  /// The file's buffer: one write(2) each time it fills (a 60 s Case 1: ~60 writes of 3.7 MB).
+  static constexpr std::size_t kBufferBytes = std::size_t{1} << 16;
   void gather(const TelemetryRecord& master, const TelemetryRecord& slave, double* row) const;
-  void format_rows(const double* values, std::size_t rows);  // text of the rows, to the file
-  std::FILE* f_ = nullptr;
+  void format_rows(const double* values, std::size_t rows);  // text of the rows, to the buffer
+  void append(const char* text, std::size_t size);  // to the buffer, through flush()
+  void flush();  // the buffer to the file; the first error is kept for close()
+  int fd_ = -1;
+  int write_errno_ = 0;  // of the first failed write, 0 if none
   std::size_t columns_ = 0;
-  std::unique_ptr<char[]> text_;  // formatted rows (not zero-filled: pages are touched as they are written)
-  std::size_t text_capacity_ = 0;
+  std::unique_ptr<char[]> buffer_;  // not zero-filled: pages are touched as they are written
+  std::size_t buffer_capacity_ = 0, buffer_used_ = 0;
   std::vector<double> row_;   // kInline: the row's values
   std::unique_ptr<report_detail::RowBlocks> blocks_;  // kBackground
   TelemetrySide side_;
