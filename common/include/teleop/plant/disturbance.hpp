@@ -40,7 +40,7 @@ class Disturbance {
         memo_[m](j) = cfg_.amplitude[j] * s;
       }
     }
-    for (int j = 0; j < n; ++j) d(j) = memo_[m](j);
+    for (int j = 0; j < d.size(); ++j) d(j) = memo_[m](j);  // d has n entries; Vec<2>: unrolled, no memcpy
   }
   int joints() const { return static_cast<int>(cfg_.amplitude.size()); }
 
