@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "arm_fixture.hpp"
 #include "teleop/plant/simulated_arm.hpp"
@@ -136,4 +138,55 @@ TEST(SimulatedArm, SharedDisturbanceGivesEachArmTheSameDeltaAsItsOwn) {
   Disturbance d(cfg.disturbance), fresh(cfg.disturbance);
   for (const double t : {0.1, 0.2, 0.1, 0.3, 0.2, 0.3}) EXPECT_EQ(d.at(t), Disturbance(cfg.disturbance).at(t)) << t;
   EXPECT_NEAR(fresh.at(0.125)(0), 3.0 * std::sin(4.0 * M_PI / 3.0 * 0.125), 1e-15);  // (4.4)
+}
+
+// Bits of a double (EXPECT_EQ on doubles would take -0.0 == 0.0).
+static std::uint64_t bits_of(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+TEST(SimulatedArm, ReadingCarriesSinCosOfItsOwnQAndTheStepRenewsThem) {
+  // The two-link arm's reading has sincos_of(q1), sincos_of(q2) of that reading's q (its RK4
+  // anchor, evaluated once per q): after every step they follow the new q, bit for bit.
+  ExperimentConfig cfg;
+  cfg.master.q0 = {0.3, -0.5};
+  auto arm = SimulatedArm::make_master(cfg);
+  arm->write(J(0.4, -0.1));
+  double moved = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    const ArmState s = arm->read();
+    ASSERT_TRUE(s.trig_known);
+    for (int j = 0; j < 2; ++j) {
+      const SinCos want = sincos_of(s.q(j));
+      ASSERT_EQ(bits_of(s.trig_q[j].s), bits_of(want.s)) << "sin q" << j + 1 << " at step " << k;
+      ASSERT_EQ(bits_of(s.trig_q[j].c), bits_of(want.c)) << "cos q" << j + 1 << " at step " << k;
+    }
+    const double q1 = s.q(0);
+    arm->advance(1e-3);
+    moved += std::fabs(arm->read().q(0) - q1);
+  }
+  EXPECT_GT(moved, 1e-3);  // q changed: the cached values were renewed, not kept
+  cfg.arm.model = ArmModelKind::kLinear;  // no two-link trigonometry
+  EXPECT_FALSE(SimulatedArm::make_master(cfg)->read().trig_known);
+}
+
+TEST(SimulatedArm, TrajectoryDoesNotDependOnWhenItIsRead) {
+  // read() evaluates the step's anchor early; the step takes it or evaluates it itself: the same bits.
+  ExperimentConfig cfg;
+  cfg.master.q0 = {0.2, -0.4};
+  auto read_every = SimulatedArm::make_master(cfg);
+  auto read_never = SimulatedArm::make_master(cfg);
+  for (auto* a : {read_every.get(), read_never.get()}) a->write(J(0.3, -0.2));
+  for (int k = 0; k < 2000; ++k) {
+    if (k % 3 != 2) (void)read_every->read();
+    read_every->advance(1e-3);
+    read_never->advance(1e-3);
+  }
+  const ArmState a = read_every->read(), b = read_never->read();
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_EQ(bits_of(a.q(j)), bits_of(b.q(j)));
+    EXPECT_EQ(bits_of(a.qdot(j)), bits_of(b.qdot(j)));
+  }
 }
