@@ -190,3 +190,37 @@ TEST(SimulatedArm, TrajectoryDoesNotDependOnWhenItIsRead) {
     EXPECT_EQ(bits_of(a.qdot(j)), bits_of(b.qdot(j)));
   }
 }
+
+TEST(HumanOperator, TwoTimesInOnePassEqualTwoCallsBitForBit) {
+  // torque_into2 (the plant's RK4 points t + dt/2, t + dt) against torque_into at each, for every kind.
+  using Kind = HumanInputConfig::Kind;
+  for (const Kind kind : {Kind::kSine, Kind::kSquare, Kind::kStep, Kind::kZero}) {
+    HumanInputConfig c;
+    c.kind = kind;
+    c.amplitude = {1.0, 0.7};
+    c.offset = {0.1, -0.2};
+    const HumanOperator paired(c), single(c);
+    for (int k = 0; k < 60000; ++k) {
+      const double ta = k * 1e-3 + 5e-4, tb = (k + 1) * 1e-3;
+      J a, b, a1, b1;
+      paired.torque_into2(ta, tb, a, b);
+      single.torque_into(ta, a1);
+      single.torque_into(tb, b1);
+      for (int j = 0; j < 2; ++j) {
+        ASSERT_EQ(bits_of(a(j)), bits_of(a1(j))) << static_cast<int>(kind) << " joint " << j << " at " << ta;
+        ASSERT_EQ(bits_of(b(j)), bits_of(b1(j))) << static_cast<int>(kind) << " joint " << j << " at " << tb;
+      }
+    }
+  }
+}
+
+TEST(HumanInteraction, PairKeepsTheLaterTimeAndANewTimeIsEvaluated) {
+  HumanInputConfig c;  // Case 1's sines
+  const HumanInteraction h(c);
+  const HumanOperator fresh(c);
+  J a, b;
+  h.at2(0.2505, 0.251, a, b);
+  EXPECT_EQ(JointVec(h.at(0.251)), JointVec(b));  // the step's end point: the kept value
+  EXPECT_EQ(JointVec(h.at(0.3)), fresh.torque(0.3));  // another t: evaluated, not the kept one
+  EXPECT_NE(JointVec(h.at(0.3)), JointVec(b));
+}

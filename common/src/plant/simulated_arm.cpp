@@ -137,11 +137,12 @@ void SimulatedArm::advance2(double dt) {
   const V tau(tau_(0), tau_(1));
   const double tp[3] = {t_, t_ + dt / 2, t_ + dt};
   if (human_) {  // tau_hum depends on t only: the right-hand side's torque once per time point
+    V h[3];
+    const JVec& h0 = human_->at(tp[0]);  // the last reading's (t)
+    h[0] << h0(0), h0(1);
+    human_->at2(tp[1], tp[2], h[1], h[2]);
     V u[3];
-    for (int p = 0; p < 3; ++p) {
-      const JVec& h = human_->at(tp[p]);
-      u[p] = tau + V(h(0), h(1)) + d[p];  // (2.15)
-    }
+    for (int p = 0; p < 3; ++p) u[p] = tau + h[p] + d[p];  // (2.15)
     integrate2(dt, [&](int p, const V&, const V&) { return u[p]; });
   } else if (env_) {
     integrate2(dt, [&](int p, const V& q, const V& qdot) { return V(tau + env_->on_arm2(tp[p], q, qdot) + d[p]); });

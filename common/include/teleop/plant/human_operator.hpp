@@ -21,6 +21,10 @@ class HumanOperator {
   /// The same into tau (n entries: JointVec, or Vec<2> in the two-link arm's RK4).
   template <class V>
   void torque_into(double t, V& tau) const;
+  /// torque_into at two times (RK4's t + dt/2 and t + dt) in one pass over the joints: the same
+  /// values, each joint's sine at ta before tb as two torque_into calls take them.
+  template <class V>
+  void torque_into2(double ta, double tb, V& tau_a, V& tau_b) const;
   int joints() const { return static_cast<int>(cfg_.amplitude.size()); }
 
  private:
@@ -57,6 +61,27 @@ void HumanOperator::torque_into(double t, V& tau) const {
     case Kind::kCsv:
       for (int j = 0; j < n; ++j) tau(j) = csv_at(t, j) + off[j];
       break;
+  }
+}
+
+template <class V>
+void HumanOperator::torque_into2(double ta, double tb, V& tau_a, V& tau_b) const {
+  using Kind = HumanInputConfig::Kind;
+  const bool square = cfg_.kind == Kind::kSquare;
+  if (!square && cfg_.kind != Kind::kSine) {
+    torque_into(ta, tau_a);
+    torque_into(tb, tau_b);
+    return;
+  }
+  const int n = joints();
+  const double* a = cfg_.amplitude.data();
+  const double* off = cfg_.offset.data();
+  const auto wave = [square](double s) { return square ? static_cast<double>((s > 0.0) - (s < 0.0)) : s; };
+  for (int j = 0; j < n; ++j) {
+    SineNear& sine = sine_[j];
+    const double sa = sine(w_[j] * ta), sb = sine(w_[j] * tb);
+    tau_a(j) = a[j] * wave(sa) + off[j];
+    tau_b(j) = a[j] * wave(sb) + off[j];
   }
 }
 

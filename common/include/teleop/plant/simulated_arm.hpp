@@ -43,6 +43,13 @@ class HumanInteraction final : public Interaction {
   JVec measured(double t, const JVec&, const JVec&) const override { return at(t); }
   JointMask in_contact(const JVec& q) const override { return JointMask::Constant(q.size(), true); }
 
+  /// tau_hum at RK4's t + dt/2 and t + dt of one step (one pass over the joints); tb is kept as the
+  /// last t (the next reading's and step's start).
+  void at2(double ta, double tb, Vec<2>& tau_a, Vec<2>& tau_b) const {
+    human_.torque_into2(ta, tb, tau_a, tau_b);
+    tau_last_ << tau_b(0), tau_b(1);
+    t_last_ = tb;
+  }
   /// tau_hum(t), kept for the last t: the read at t, RK4's k1 at t, its k2 and k3 at t + dt/2 share it.
   /// Valid until the next call.
   const JVec& at(double t) const {
