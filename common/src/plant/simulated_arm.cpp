@@ -63,6 +63,12 @@ ArmState SimulatedArm::read() {
   s.t = t_;
   s.q = q_;
   s.qdot = qdot_;
+  if (kind_ == ArmModelKind::kTwoLink && q_.size() == 2) {  // the RK4 anchor at q_: sincos_of(q1), sincos_of(q2)
+    const two_link::TrigAnchor& a = anchor2();
+    s.trig_known = true;
+    s.trig_q[0] = a.q1.at;
+    s.trig_q[1] = a.q2.at;
+  }
   if (human_) {  // the final classes, into s: no virtual call, no temporary
     s.tau_interaction = human_->at(t_);  // tau_hum (2.15)
     s.in_contact.setConstant(q_.size(), true);
@@ -115,6 +121,7 @@ void SimulatedArm::advance(double dt) {
     qdot_ = x.tail(n);
     delta_end_ = d1;
   }
+  anchor_valid_ = false;  // q_ moved
   t_delta_end_ = t_ + dt;
   t_ += dt;
 }
@@ -130,11 +137,12 @@ void SimulatedArm::advance2(double dt) {
   const V tau(tau_(0), tau_(1));
   const double tp[3] = {t_, t_ + dt / 2, t_ + dt};
   if (human_) {  // tau_hum depends on t only: the right-hand side's torque once per time point
+    V h[3];
+    const JVec& h0 = human_->at(tp[0]);  // the last reading's (t)
+    h[0] << h0(0), h0(1);
+    human_->at2(tp[1], tp[2], h[1], h[2]);
     V u[3];
-    for (int p = 0; p < 3; ++p) {
-      const JVec& h = human_->at(tp[p]);
-      u[p] = tau + V(h(0), h(1)) + d[p];  // (2.15)
-    }
+    for (int p = 0; p < 3; ++p) u[p] = tau + h[p] + d[p];  // (2.15)
     integrate2(dt, [&](int p, const V&, const V&) { return u[p]; });
   } else if (env_) {
     integrate2(dt, [&](int p, const V& q, const V& qdot) { return V(tau + env_->on_arm2(tp[p], q, qdot) + d[p]); });
@@ -152,8 +160,7 @@ void SimulatedArm::integrate2(double dt, const U& u_at) {
   const bool two_link = kind_ == ArmModelKind::kTwoLink;
   // The stages evaluate at q + c dt k, close to the step's q: their sin and cos follow from the
   // step's by the angle sum (sincos_near.hpp), sincos_of only at the step's q (and as the fallback).
-  const V q0(q_(0), q_(1));
-  const two_link::TrigAnchor anchor = two_link ? two_link::trig_anchor(q0) : two_link::TrigAnchor{};
+  const two_link::TrigAnchor anchor = two_link ? anchor2() : two_link::TrigAnchor{};
   Vec<5> th = Vec<5>::Zero();  // the two-link arm's theta (4.3), fixed size for the stages
   if (two_link) th = theta_.head<5>();
   const double g = model_.g();
