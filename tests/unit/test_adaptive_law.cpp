@@ -149,29 +149,6 @@ TEST(AdaptiveRobustLaw, TwoLinkInstantiationMatchesTheRunTimeSizedOneBitForBit) 
   }
 }
 
-// An arm reading's sincos_of(q1), sincos_of(q2) (ArmState::trig_q) in place of the regressor's own:
-// the same u and theta_hat bit for bit; other values change u (the two-link law does take them).
-TEST(AdaptiveRobustLaw, ReadingsTrigonometryGivesTheSameStepBitForBit) {
-  auto g = gains(400.0, UpdateOrder::kUpdateFirst, 0.0);
-  g.projection = ArmParamBox{0.9 * kTheta, 1.1 * kTheta};
-  AdaptiveRobustLawT<kTwoLinkN> own(kArm, g, kTheta), given(kArm, g, kTheta), wrong(kArm, g, kTheta);
-  int differs = 0;
-  for (int k = 0; k < 3000; ++k) {
-    const double t = 1e-3 * k;
-    const J q(0.3 * std::sin(t), -0.2 * std::cos(2 * t)), qdot(0.3 * std::cos(t), 0.4 * std::sin(2 * t));
-    const J v(0.1 * std::sin(3 * t), 0.2), a(std::cos(t), -std::sin(5 * t));
-    const SinCos trig[2] = {sincos_of(q(0)), sincos_of(q(1))};
-    const SinCos off[2] = {sincos_of(q(0) + 0.01), trig[1]};
-    const J u_own = own.step(q, qdot, v, a, 1e-3).u;
-    const J u_given = given.step(q, qdot, v, a, 1e-3, trig).u;
-    const J u_wrong = wrong.step(q, qdot, v, a, 1e-3, off).u;
-    for (int i = 0; i < 2; ++i) ASSERT_EQ(u_own(i), u_given(i)) << "u[" << i << "] at step " << k;
-    for (int i = 0; i < 5; ++i) ASSERT_EQ(own.theta_hat()(i), given.theta_hat()(i)) << "theta_hat at step " << k;
-    differs += u_wrong != u_own;
-  }
-  EXPECT_GT(differs, 2900);
-}
-
 TEST(AdaptiveRobustLaw, TwoLinkInstantiationRefusesOtherArms) {
   AdaptiveRobustGains g;
   g.K2 = J(1, 1);

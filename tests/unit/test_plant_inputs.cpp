@@ -2,8 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 
 #include "arm_fixture.hpp"
 #include "teleop/plant/simulated_arm.hpp"
@@ -147,33 +145,9 @@ static std::uint64_t bits_of(double x) {
   return b;
 }
 
-TEST(SimulatedArm, ReadingCarriesSinCosOfItsOwnQAndTheStepRenewsThem) {
-  // The two-link arm's reading has sincos_of(q1), sincos_of(q2) of that reading's q (its RK4
-  // anchor, evaluated once per q): after every step they follow the new q, bit for bit.
-  ExperimentConfig cfg;
-  cfg.master.q0 = {0.3, -0.5};
-  auto arm = SimulatedArm::make_master(cfg);
-  arm->write(J(0.4, -0.1));
-  double moved = 0.0;
-  for (int k = 0; k < 500; ++k) {
-    const ArmState s = arm->read();
-    ASSERT_TRUE(s.trig_known);
-    for (int j = 0; j < 2; ++j) {
-      const SinCos want = sincos_of(s.q(j));
-      ASSERT_EQ(bits_of(s.trig_q[j].s), bits_of(want.s)) << "sin q" << j + 1 << " at step " << k;
-      ASSERT_EQ(bits_of(s.trig_q[j].c), bits_of(want.c)) << "cos q" << j + 1 << " at step " << k;
-    }
-    const double q1 = s.q(0);
-    arm->advance(1e-3);
-    moved += std::fabs(arm->read().q(0) - q1);
-  }
-  EXPECT_GT(moved, 1e-3);  // q changed: the cached values were renewed, not kept
-  cfg.arm.model = ArmModelKind::kLinear;  // no two-link trigonometry
-  EXPECT_FALSE(SimulatedArm::make_master(cfg)->read().trig_known);
-}
-
 TEST(SimulatedArm, TrajectoryDoesNotDependOnWhenItIsRead) {
-  // read() evaluates the step's anchor early; the step takes it or evaluates it itself: the same bits.
+  // read() has no effect on the state: the same bits however often the arm is read (its caches
+  // of tau_hum and Delta are keyed by t, not by who asked first).
   ExperimentConfig cfg;
   cfg.master.q0 = {0.2, -0.4};
   auto read_every = SimulatedArm::make_master(cfg);

@@ -40,8 +40,8 @@ AdaptiveRobustLawT<N>::AdaptiveRobustLawT(const ArmModel& model, const Gains& ga
 template <int N>
 typename AdaptiveRobustLawT<N>::Output AdaptiveRobustLawT<N>::step(const JVec& q, const JVec& qdot,
                                                                      const JVec& qdot_o, const JVec& qddot_o,
-                                                                     double dt, const SinCos* trig_q) {
-  Y_th_ = -arm_.base_regressor(q, qdot, qdot_o, qddot_o, trig_q);  // (3.10): Y_th theta_b = -(M a + C v + G)
+                                                                     double dt) {
+  Y_th_ = -arm_.base_regressor(q, qdot, qdot_o, qddot_o);  // (3.10): Y_th theta_b = -(M a + C v + G)
   Output out;
   out.delta = qdot - qdot_o;
   if (gains_.order == UpdateOrder::kUpdateFirst) {

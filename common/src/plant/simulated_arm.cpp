@@ -63,12 +63,6 @@ ArmState SimulatedArm::read() {
   s.t = t_;
   s.q = q_;
   s.qdot = qdot_;
-  if (kind_ == ArmModelKind::kTwoLink && q_.size() == 2) {  // the RK4 anchor at q_: sincos_of(q1), sincos_of(q2)
-    const two_link::TrigAnchor& a = anchor2();
-    s.trig_known = true;
-    s.trig_q[0] = a.q1.at;
-    s.trig_q[1] = a.q2.at;
-  }
   if (human_) {  // the final classes, into s: no virtual call, no temporary
     s.tau_interaction = human_->at(t_);  // tau_hum (2.15)
     s.in_contact.setConstant(q_.size(), true);
@@ -121,7 +115,6 @@ void SimulatedArm::advance(double dt) {
     qdot_ = x.tail(n);
     delta_end_ = d1;
   }
-  anchor_valid_ = false;  // q_ moved
   t_delta_end_ = t_ + dt;
   t_ += dt;
 }
@@ -160,7 +153,8 @@ void SimulatedArm::integrate2(double dt, const U& u_at) {
   const bool two_link = kind_ == ArmModelKind::kTwoLink;
   // The stages evaluate at q + c dt k, close to the step's q: their sin and cos follow from the
   // step's by the angle sum (sincos_near.hpp), sincos_of only at the step's q (and as the fallback).
-  const two_link::TrigAnchor anchor = two_link ? anchor2() : two_link::TrigAnchor{};
+  const V q0(q_(0), q_(1));
+  const two_link::TrigAnchor anchor = two_link ? two_link::trig_anchor(q0) : two_link::TrigAnchor{};
   Vec<5> th = Vec<5>::Zero();  // the two-link arm's theta (4.3), fixed size for the stages
   if (two_link) th = theta_.head<5>();
   const double g = model_.g();

@@ -32,7 +32,7 @@ MasterSideT<N>::MasterSideT(const ExperimentConfig& cfg, double dt)
 
 template <int N>
 typename MasterSideT<N>::Output MasterSideT<N>::step(const JVec& q, const JVec& qdot, const JVec& tau_hum,
-                                                     const EnvVec* theta_ext_rx, const SinCos* trig_q) {
+                                                     const EnvVec* theta_ext_rx) {
   Output o;
   o.theta_ext_used = theta_ext_rx ? *theta_ext_rx : theta_ext0_;
   const auto& s = target_.state();
@@ -44,7 +44,7 @@ typename MasterSideT<N>::Output MasterSideT<N>::step(const JVec& q, const JVec& 
   const JVec e_pm_dot = qdot - o.qdot_d;                          // (3.3)
   const JVec qdot_mo = o.qdot_d - K1_.cwiseProduct(o.e_pm);       // (3.4)
   const JVec qddot_mo = o.qddot_d - K1_.cwiseProduct(e_pm_dot);   // (3.5)
-  const auto r = law_.step(q, qdot, qdot_mo, qddot_mo, dt_, trig_q);
+  const auto r = law_.step(q, qdot, qdot_mo, qddot_mo, dt_);
   o.delta_m = r.delta;
   o.tau_m = r.u + tau_hum;   // (3.12): Y theta_hat + tau_hum + K_m2 delta + K_dm sgn(delta)
   o.tau_actuator = -o.tau_m;  // (2.15)

@@ -34,8 +34,7 @@ SlaveSideT<N>::SlaveSideT(const ExperimentConfig& cfg, double dt)
 
 template <int N>
 typename SlaveSideT<N>::Output SlaveSideT<N>::step(const JVec& q, const JVec& qdot, const JVec& tau_ext,
-                                                   const JMask& in_contact, const JVec* q_m_rx,
-                                                   const SinCos* trig_q) {
+                                                   const JMask& in_contact, const JVec* q_m_rx) {
   Output o;
   o.q_m_rx = q_m_rx ? *q_m_rx : q_m0_;
   o.v = filter_.v();
@@ -52,7 +51,7 @@ typename SlaveSideT<N>::Output SlaveSideT<N>::step(const JVec& q, const JVec& qd
   o.tau_ext_meas = sensor ? tau_ext : observer_.tau_ext();
   estimator_.update(dt_, q, qdot, o.tau_ext_meas, sensor ? in_contact : JMask(JMask::Constant(q.size(), true)));
   o.tau_ext_hat = estimator_.torque_estimate(q, qdot);  // (3.41)
-  const auto r = law_.step(q, qdot, qdot_so, qddot_so, dt_, trig_q);
+  const auto r = law_.step(q, qdot, qdot_so, qddot_so, dt_);
   o.delta_s = r.delta;
   o.tau_s = -r.u + o.tau_ext_hat;  // (3.28)
   last_tau_s_ = o.tau_s;

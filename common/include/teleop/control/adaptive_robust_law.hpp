@@ -47,10 +47,8 @@ class AdaptiveRobustLawT {
 
   /// One control period of length dt at the measured state (q, qdot) with the reference
   /// velocity qdot_o and acceleration qddot_o. Updates theta_hat (before or after the torque,
-  /// per gains.order) and returns u. trig_q: sincos_of(q1), sincos_of(q2) if the caller has them
-  /// (ArmState::trig_q; the two-link arm's regressor takes them), else nullptr.
-  Output step(const JVec& q, const JVec& qdot, const JVec& qdot_o, const JVec& qddot_o, double dt,
-              const SinCos* trig_q = nullptr);
+  /// per gains.order) and returns u.
+  Output step(const JVec& q, const JVec& qdot, const JVec& qdot_o, const JVec& qddot_o, double dt);
 
   const PVec& theta_hat() const { return theta_hat_; }
   const Gains& gains() const { return gains_; }

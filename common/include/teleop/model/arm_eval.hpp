@@ -78,13 +78,11 @@ class ArmEval {
                                     bool with_gravity = true) {
     return forward(q, qdot, tau, th, with_gravity, /*near=*/true);
   }
-  /// Y_b(q, qdot, v, a) (the two-link arm's base set is its whole theta: Y_b = Y). trig_q: sincos_of
-  /// of q1, q2 if known (N = 2 takes them; the run-time-sized path evaluates its own).
-  const YMat& base_regressor(const JVec& q, const JVec& qdot, const JVec& v, const JVec& a,
-                             const SinCos* trig_q = nullptr) {
+  /// Y_b(q, qdot, v, a) (the two-link arm's base set is its whole theta: Y_b = Y).
+  const YMat& base_regressor(const JVec& q, const JVec& qdot, const JVec& v, const JVec& a) {
     if constexpr (N == kDynamicJoints) return teleop::base_regressor(model_, data_, q, qdot, v, a);
     else {
-      two_link::regressor(q, qdot, v, a, model_.g(), model_.coriolis_form(), data_.Y, trig_q);
+      two_link::regressor(q, qdot, v, a, model_.g(), model_.coriolis_form(), data_.Y);
       return data_.Y;
     }
   }

@@ -96,11 +96,9 @@ void forward(const Q& q, const Q& qdot, const Q& tau, const Th& th, double g, bo
 }
 
 /// Y(q, qdot, v, a), 2 x 5, with Y theta = M a + C(q, qdot) v + G (arm_model.hpp's convention).
-/// trig_q: trig_of(q) if the caller has it (an arm reading's, ArmState::trig_q), else nullptr.
 template <class Q, class Y>
-void regressor(const Q& q, const Q& qdot, const Q& v, const Q& a, double g, CoriolisForm form, Y& out,
-               const SinCos* trig_q = nullptr) {
-  const Trig t = trig_q ? Trig{trig_q[0], trig_q[1]} : trig_of(q);  // one sincos per angle
+void regressor(const Q& q, const Q& qdot, const Q& v, const Q& a, double g, CoriolisForm form, Y& out) {
+  const Trig t = trig_of(q);  // one sincos per angle
   const double s2 = t.q2.s, c2 = t.q2.c, c1 = t.q1.c;
   const double c12 = c1 * c2 - t.q1.s * s2;  // cos(q1 + q2) by the angle sum
   // Column 2 is the only one that depends on the Coriolis form.

@@ -4,7 +4,6 @@
 #include <cstdint>
 
 #include "teleop/types.hpp"
-#include "teleop/util/sincos_near.hpp"
 
 namespace teleop {
 
@@ -24,11 +23,6 @@ struct ArmState {
   /// Control periods since the driver last delivered a fresh state (0: fresh for this tick).
   /// A core that sees safety.driver_deadline_periods or more stops safely (issue 6 §1).
   std::uint64_t periods_since_update = 0;
-  /// sincos_of(q1), sincos_of(q2) of this reading's q when the driver has them (the simulated
-  /// two-link arm: its RK4 anchor at q); a two-link law then takes them instead of evaluating them
-  /// again (the same bits). False: unknown (other drivers, n != 2).
-  bool trig_known = false;
-  SinCos trig_q[2] = {};
 };
 
 class ArmDriver {

@@ -5,7 +5,6 @@
 #include <limits>
 #include <memory>
 
-#include "teleop/model/two_link_terms.hpp"
 #include "teleop/plant/arm_from_config.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/plant/disturbance.hpp"
@@ -120,16 +119,6 @@ class SimulatedArm final : public ArmDriver {
   /// Delta at t: the last step's end point when t is that point, else evaluated.
   template <class V>
   void delta_start(V& d0) const;
-  /// The two-link arm's trig_anchor(q_): evaluated once per q_ (by read() or the step, whichever comes
-  /// first), then the RK4 stages' anchor and the reading's trig_q.
-  const two_link::TrigAnchor& anchor2() {
-    if (!anchor_valid_) {
-      anchor_.q1 = sincos_anchor(q_(0));  // two_link::trig_anchor(q_)
-      anchor_.q2 = sincos_anchor(q_(1));
-      anchor_valid_ = true;
-    }
-    return anchor_;
-  }
   ArmModelKind kind_;
   ArmModel model_;
   mutable ArmData data_;  // workspace of the right-hand side
@@ -143,8 +132,6 @@ class SimulatedArm final : public ArmDriver {
   const EnvironmentInteraction* env_ = nullptr;
   JVec q_, qdot_, tau_;
   double t_;
-  two_link::TrigAnchor anchor_{};  // trig_anchor(q_) when anchor_valid_ (two_link, n = 2)
-  bool anchor_valid_ = false;      // false whenever q_ changes
   JVec delta_end_;  // Delta at the end of the last step (t_), the next step's first RK4 point
   double t_delta_end_ = std::numeric_limits<double>::quiet_NaN();
 };

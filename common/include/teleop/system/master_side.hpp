@@ -32,13 +32,11 @@ class MasterSideT {
 
   /// One control period at the measured q_m, qdot_m, tau_hum; theta_ext_rx is the latest received
   /// estimate or nullptr before the first arrives (then theta_ext_hat(0) is used). Advances the
-  /// target to t + dt. trig_q: sincos_of(q1), sincos_of(q2) if known (the law's regressor), else nullptr.
-  Output step(const JVec& q, const JVec& qdot, const JVec& tau_hum, const EnvVec* theta_ext_rx,
-              const SinCos* trig_q = nullptr);
-  /// The same from an arm reading (n entries), with the reading's trigonometry of q if it has it.
+  /// target to t + dt.
+  Output step(const JVec& q, const JVec& qdot, const JVec& tau_hum, const EnvVec* theta_ext_rx);
+  /// The same from an arm reading (n entries).
   Output step(const ArmState& measured, const EnvVec* theta_ext_rx) {
-    return step(to_n<N>(measured.q), to_n<N>(measured.qdot), to_n<N>(measured.tau_interaction), theta_ext_rx,
-                measured.trig_known ? measured.trig_q : nullptr);
+    return step(to_n<N>(measured.q), to_n<N>(measured.qdot), to_n<N>(measured.tau_interaction), theta_ext_rx);
   }
 
   const PVec& theta_m_hat() const { return law_.theta_hat(); }

@@ -35,16 +35,12 @@ class SlaveSideT {
   /// latest received master position (or the ramp towards it after a safe mode), or nullptr before
   /// the first arrives (then the master's configured initial position is used). Estimate first,
   /// then torque.
-  /// trig_q: sincos_of(q1), sincos_of(q2) if known (the law's regressor), else nullptr.
-  Output step(const JVec& q, const JVec& qdot, const JVec& tau_ext, const JMask& in_contact, const JVec* q_m_rx,
-              const SinCos* trig_q = nullptr);
-  /// The same from an arm reading (n entries), with the reading's trigonometry of q if it has it.
+  Output step(const JVec& q, const JVec& qdot, const JVec& tau_ext, const JMask& in_contact, const JVec* q_m_rx);
+  /// The same from an arm reading (n entries).
   Output step(const ArmState& s, const JointVec* q_m_rx) {
-    const SinCos* trig = s.trig_known ? s.trig_q : nullptr;
-    if (!q_m_rx)
-      return step(to_n<N>(s.q), to_n<N>(s.qdot), to_n<N>(s.tau_interaction), mask(s.in_contact), nullptr, trig);
+    if (!q_m_rx) return step(to_n<N>(s.q), to_n<N>(s.qdot), to_n<N>(s.tau_interaction), mask(s.in_contact), nullptr);
     const JVec q_m = to_n<N>(*q_m_rx);
-    return step(to_n<N>(s.q), to_n<N>(s.qdot), to_n<N>(s.tau_interaction), mask(s.in_contact), &q_m, trig);
+    return step(to_n<N>(s.q), to_n<N>(s.qdot), to_n<N>(s.tau_interaction), mask(s.in_contact), &q_m);
   }
   /// A period in safe mode (issue 6 §2): adaptation (theta_s_hat) and the estimator
   /// (theta_ext_hat) are frozen; the reference filter is driven by q_ref (the held position) so
