@@ -144,7 +144,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
     dds::Reader<teleop_msgs_ArmCommand> command_reader(
         participant, command_topic, node::arm_command_reader_qos(),
         [&](const teleop_msgs_ArmCommand& m, const dds_sample_info_t& si) {
-          const std::int64_t now_rt = runtime::realtime_ns();
+          const std::int64_t now_rt = runtime::stamp_ns();
           runtime::FaultDetail d;
           const auto fault = node::unpack_arm_command(m, n, now_rt, limits, rx_values.data(), d);
           runtime::Arrival a;
@@ -162,7 +162,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
         });
 
     teleop_msgs_ArmStateMsg msg;
-    std::int64_t stamp = runtime::realtime_ns();
+    std::int64_t stamp = runtime::stamp_ns();
     node::fill_arm_state(msg, 0, stamp, 0.0, arm->read());  // the initial state, t_exp = 0
     if (state_writer.write(msg, stamp) != DDS_RETCODE_OK) ++c.state_send_errors;
     std::fprintf(stderr,
@@ -253,7 +253,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
       }
       arm->write(tau);
       arm->advance(dt);
-      stamp = runtime::realtime_ns();
+      stamp = runtime::stamp_ns();
       node::fill_arm_state(msg, k + 1, stamp, static_cast<double>(k + 1) * dt, arm->read());
       if (state_writer.write(msg, stamp) == DDS_RETCODE_OK) ++c.states_sent;
       else ++c.state_send_errors;

@@ -1,17 +1,15 @@
 #pragma once
-// Clocks for the DDS benchmarks: CLOCK_REALTIME stamps (as the nodes use) and a 1 kHz-style
+// Clocks for the DDS benchmarks: stamps on the nodes' stamp clock and a 1 kHz-style
 // absolute-deadline ticker on CLOCK_MONOTONIC.
 #include <time.h>
 
 #include <cstdint>
 
+#include "teleop/runtime/experiment_clock.hpp"
+
 namespace teleop::bench {
 
-inline std::int64_t realtime_ns() {
-  timespec ts;
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
+using runtime::stamp_ns;  // the stamp clock the nodes use (CLOCK_REALTIME's scale, read through CLOCK_MONOTONIC)
 
 /// Sleeps until successive absolute deadlines `period_ns` apart (no drift).
 class Ticker {

@@ -83,11 +83,11 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the reverse discovery settle
     const std::uint64_t n = count ? count : static_cast<std::uint64_t>(std::llround(seconds * rate));
-    const std::int64_t t0 = start_ns ? *start_ns : teleop::bench::realtime_ns();
+    const std::int64_t t0 = start_ns ? *start_ns : teleop::bench::stamp_ns();
     teleop::bench::Ticker tick(static_cast<std::int64_t>(std::llround(1e9 / rate)));
     std::uint64_t failures = 0, i = 0;
     for (; i < n && !g_stop.load(); ++i) {
-      const std::int64_t stamp = teleop::bench::realtime_ns();
+      const std::int64_t stamp = teleop::bench::stamp_ns();
       const double t = (stamp - t0) * 1e-9;
       teleop_msgs_MasterState m{};
       m.seq = i;

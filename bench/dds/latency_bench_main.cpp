@@ -78,7 +78,7 @@ class LatencySink {
  public:
   LatencySink(std::uint64_t warmup, std::uint64_t n) : warmup_(warmup), n_(n), lat_us_(n, NAN) {}
   void on_sample(const teleop_msgs_MasterState& m, const dds_sample_info_t& si) {
-    const std::int64_t now = teleop::bench::realtime_ns();
+    const std::int64_t now = teleop::bench::stamp_ns();
     if (m.seq < warmup_ || m.seq >= warmup_ + n_) return;
     const bool net = on_network_receive_thread();
     std::lock_guard<std::mutex> lk(mu_);

@@ -120,7 +120,7 @@ class DirectionChannel {
   void stop_receiving() {
     if (!reader_) return;
     reader_.reset();
-    stats_.reader_closed_t_s = exp_time(realtime_ns(), prm_.start_ns);
+    stats_.reader_closed_t_s = exp_time(stamp_ns(), prm_.start_ns);
   }
 
   /// Count what is still in flight. Call after stop_receiving() and after the ReleaseThread stopped.
@@ -144,7 +144,7 @@ class DirectionChannel {
     const std::uint32_t n = writer_.matched_count();
     if (n == delayed_readers_) return;
     std::fprintf(stderr, "channel_shaper %s: t=%.3f: %u reader(s) of %s matched (was %u)\n", to_string(prm_.dir),
-                 exp_time(realtime_ns(), prm_.start_ns), n, prm_.delayed_topic.c_str(), delayed_readers_);
+                 exp_time(stamp_ns(), prm_.start_ns), n, prm_.delayed_topic.c_str(), delayed_readers_);
     delayed_readers_ = n;
   }
 
@@ -158,13 +158,13 @@ class DirectionChannel {
 
   // Cyclone thread: a raw writer matched or was lost. Its delivered samples came first (Reader).
   void on_writer(const dds::WriterStatus& st) {
-    const double t = exp_time(realtime_ns(), prm_.start_ns);
+    const double t = exp_time(stamp_ns(), prm_.start_ns);
     bool synthesised = false;
     {
       std::lock_guard<std::mutex> lk(mu_);
       ++(st.alive ? stats_.writers_matched : stats_.writers_lost);
       if (!st.alive && st.publication == lock_.locked()) {  // lost without its END_OF_STREAM
-        queue_end(last_seq_ + 1, realtime_ns(), last_t_exp_, t, true);
+        queue_end(last_seq_ + 1, stamp_ns(), last_t_exp_, t, true);
         synthesised = true;
         has_seq_ = false;
       }
@@ -193,7 +193,7 @@ class DirectionChannel {
 
   // Cyclone receive thread: short, non-blocking, never throws.
   void on_sample(const Msg& m, const dds_sample_info_t& si) {
-    const double t_arrival = exp_time(realtime_ns(), prm_.start_ns);
+    const double t_arrival = exp_time(stamp_ns(), prm_.start_ns);
     const std::uint32_t n = Traits::count(m);
     DelayRecord rec;
     bool log_lost = false, notify = false;
@@ -305,7 +305,7 @@ class DirectionChannel {
     out = Msg{};
     node::set_header(out, e.seq, pool_->stamp(s), pool_->t_exp(s), pool_->flags(s));
     Traits::put(pool_->values(s), static_cast<int>(prm_.width), pool_->count(s), out);
-    const double t_release = exp_time(realtime_ns(), prm_.start_ns);
+    const double t_release = exp_time(stamp_ns(), prm_.start_ns);
     if (writer_.write(out, pool_->stamp(s)) != DDS_RETCODE_OK) ++stats_.write_errors;
     if (pool_->flags(s) & teleop_msgs_FLAG_END_OF_STREAM) {  // a marker: counted apart, not in delays.csv
       std::fprintf(stderr, "channel_shaper %s: t=%.3f: end-of-stream marker released on %s (due %.3f)\n",

@@ -112,12 +112,12 @@ class ReleaseThread {
         const std::optional<double> d = s.next_due();
         if (d && (!next || *d < *next)) next = d;
       }
-      const std::int64_t t0 = realtime_ns();
+      const std::int64_t t0 = stamp_ns();
       const double now = exp_time(t0, start_ns_);
       if (next && *next <= now) {  // one batch per source: everything due by now
         std::size_t n = 0;
         for (const Source& s : sources_) n += s.release(now);
-        const std::int64_t t1 = realtime_ns();
+        const std::int64_t t1 = stamp_ns();
         busy_ns_ += t1 - t0;
         batch_work_.add_ns(t1 - t0);
         ++batches_;
@@ -131,19 +131,20 @@ class ReleaseThread {
         pending_ = false;
         continue;
       }
-      if (next && spin_ns_ > 0 && realtime_of(*next, start_ns_) - t0 <= spin_ns_) {
+      if (next && spin_ns_ > 0 && stamp_of(*next, start_ns_) - t0 <= spin_ns_) {
         lk.unlock();  // within the spin window: a sample arriving meanwhile is seen by the next scan
-        const std::int64_t due_ns = realtime_of(*next, start_ns_);
-        while (realtime_ns() < due_ns) {
+        const std::int64_t due_ns = stamp_of(*next, start_ns_);
+        while (stamp_ns() < due_ns) {
         }
         ++spins_;
         continue;
       }
       sleeping_ = true;
       if (next) {
-        const auto deadline = std::chrono::system_clock::time_point(
-            std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                std::chrono::nanoseconds(realtime_of(*next, start_ns_) - spin_ns_)));
+        // steady_clock is CLOCK_MONOTONIC: the due time's stamp, mapped back (no realtime step moves it).
+        const auto deadline = std::chrono::steady_clock::time_point(
+            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                std::chrono::nanoseconds(runtime::monotonic_of_stamp(stamp_of(*next, start_ns_) - spin_ns_))));
         cv_.wait_until(lk, deadline, [this] { return stop_ || pending_; });
       } else {
         cv_.wait(lk, [this] { return stop_ || pending_; });

@@ -119,7 +119,7 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
                  "stops %.3f s from now\n",
                  cfg.dds.domain, raw_history_name(opt.raw_keep_last).c_str(), run.raw_fwd.c_str(), run.delayed_fwd.c_str(), to_string(fwd.process.kind),
                  forward.stats().capacity, run.raw_bwd.c_str(), run.delayed_bwd.c_str(),
-                 to_string(bwd.process.kind), backward.stats().capacity, (deadline_ns - realtime_ns()) * 1e-9);
+                 to_string(bwd.process.kind), backward.stats().capacity, (deadline_ns - stamp_ns()) * 1e-9);
     if (opt.join) std::fprintf(stderr, "channel_shaper: joined the running experiment at t=%.3f s\n", t_now);
     run.exit_reason = "deadline";
     for (;;) {
@@ -127,7 +127,7 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
         run.exit_reason = signal_name(sig);
         break;
       }
-      const std::int64_t left = deadline_ns - realtime_ns();
+      const std::int64_t left = deadline_ns - stamp_ns();
       if (left <= 0) break;
       forward.poll_matches();
       backward.poll_matches();
@@ -155,14 +155,14 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
 
 void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std::atomic<int>& stop_signal) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const std::int64_t start_ns = opt.start_ns ? *opt.start_ns : realtime_ns();
+  const std::int64_t start_ns = opt.start_ns ? *opt.start_ns : stamp_ns();
   const double duration_s = opt.duration_s ? *opt.duration_s : cfg.run.duration_s;
   if (start_ns <= 0) throw std::invalid_argument("--start-at-ns must be a positive CLOCK_REALTIME ns value");
   if (!(duration_s > 0.0) || !std::isfinite(duration_s))
     throw std::invalid_argument("--duration must be finite and > 0 (got " + std::to_string(duration_s) + ")");
   if (!(opt.grace_s >= 0.0) || !std::isfinite(opt.grace_s))
     throw std::invalid_argument("--grace must be finite and >= 0");
-  const double t_now = exp_time(realtime_ns(), start_ns);
+  const double t_now = exp_time(stamp_ns(), start_ns);
   if (t_now > kMaxLateStartS && !opt.join)
     throw std::invalid_argument("--start-at-ns lies " + std::to_string(t_now) + " s in the past (limit " +
                                 std::to_string(kMaxLateStartS) +

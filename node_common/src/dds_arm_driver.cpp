@@ -42,7 +42,7 @@ DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const Experiment
   state_reader_.emplace(participant, state_topic_, arm_state_reader_qos(),
                         [this](const teleop_msgs_ArmStateMsg& m, const dds_sample_info_t& si) {
                           // Cyclone's receive thread: validate, stamp, queue. No lock, no allocation.
-                          const std::int64_t now_rt = runtime::realtime_ns();
+                          const std::int64_t now_rt = runtime::stamp_ns();
                           runtime::FaultDetail d;
                           const auto fault = unpack_arm_state(m, n_, now_rt, limits_, rx_values_.data(), d);
                           runtime::Arrival a;
@@ -123,7 +123,7 @@ ArmState DdsArmDriver::read() {
 
 void DdsArmDriver::write(const JVec& tau_actuator) {
   teleop_msgs_ArmCommand m;
-  const std::int64_t stamp = runtime::realtime_ns();
+  const std::int64_t stamp = runtime::stamp_ns();
   fill_arm_command(m, k_, stamp, t_, tau_actuator);
   command_pub_.publish(m);
 }

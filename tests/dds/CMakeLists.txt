@@ -20,7 +20,7 @@ if(TARGET channel_shaper)
 
   # Starts the real channel_shaper binary on a private domain and measures its delayed stream.
   add_executable(test_dds_channel_shaper test_dds_channel_shaper.cpp)
-  target_link_libraries(test_dds_channel_shaper PRIVATE teleop_dds teleop_msgs teleop_core
+  target_link_libraries(test_dds_channel_shaper PRIVATE teleop_dds teleop_msgs teleop_core teleop_runtime
                         nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(test_dds_channel_shaper PRIVATE TEST_DDS_DOMAIN=202
                              CHANNEL_SHAPER_EXE="$<TARGET_FILE:channel_shaper>"
@@ -56,9 +56,9 @@ if(TARGET channel_shaper)
   # The end of a stream through the real shaper (issue 6 §2): in-band END marker, synthesised on
   # kill -9 of the sender, foreign writers ignored, a restarted writer locked. Domain 226.
   add_executable(stream_sender stream_sender.cpp)
-  target_link_libraries(stream_sender PRIVATE teleop_dds teleop_msgs)
+  target_link_libraries(stream_sender PRIVATE teleop_dds teleop_msgs teleop_runtime)
   add_executable(test_dds_shaper_stream test_dds_shaper_stream.cpp)
-  target_link_libraries(test_dds_shaper_stream PRIVATE teleop_dds teleop_msgs nlohmann_json::nlohmann_json
+  target_link_libraries(test_dds_shaper_stream PRIVATE teleop_dds teleop_msgs teleop_runtime nlohmann_json::nlohmann_json
                         GTest::gtest_main)
   target_compile_definitions(test_dds_shaper_stream PRIVATE TEST_DDS_DOMAIN=226
                              CHANNEL_SHAPER_EXE="$<TARGET_FILE:channel_shaper>"

@@ -39,9 +39,10 @@ struct Options {
   probe::SecurityOptions sec;
 };
 
-void sleep_until_rt(std::int64_t t_ns) {
+void sleep_until_rt(std::int64_t stamp) {  // a stamp-clock instant, slept to on CLOCK_MONOTONIC
+  const std::int64_t t_ns = runtime::monotonic_of_stamp(stamp);
   timespec ts{static_cast<time_t>(t_ns / 1000000000), static_cast<long>(t_ns % 1000000000)};
-  while (clock_nanosleep(CLOCK_REALTIME, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
   }
 }
 
@@ -57,19 +58,19 @@ int run(const Options& o) {
     dds::Writer<teleop_msgs_MasterState> writer(pp, topic, node::raw_writer_qos());
     out["created"] = true;
     // Wait (bounded) for a reader to match, as a real intruder would, then write regardless.
-    const std::int64_t start = o.start_ns > 0 ? o.start_ns : runtime::realtime_ns();
-    const std::int64_t match_deadline = runtime::realtime_ns() + static_cast<std::int64_t>(o.match_wait_s * 1e9);
+    const std::int64_t start = o.start_ns > 0 ? o.start_ns : runtime::stamp_ns();
+    const std::int64_t match_deadline = runtime::stamp_ns() + static_cast<std::int64_t>(o.match_wait_s * 1e9);
     std::uint32_t matched_max = 0;
-    while (runtime::realtime_ns() < std::max(match_deadline, start) && matched_max == 0) {
+    while (runtime::stamp_ns() < std::max(match_deadline, start) && matched_max == 0) {
       matched_max = std::max(matched_max, writer.matched_count());
-      sleep_until_rt(runtime::realtime_ns() + 10000000);
+      sleep_until_rt(runtime::stamp_ns() + 10000000);
     }
-    sleep_until_rt(std::max(start, runtime::realtime_ns()));
+    sleep_until_rt(std::max(start, runtime::stamp_ns()));
     const double dt = 1.0 / o.rate_hz;
     long written = 0, errors = 0;
     for (long k = 0; k < o.count; ++k) {
       sleep_until_rt(start + static_cast<std::int64_t>(std::llround(k * dt * 1e9)));
-      const std::int64_t now = runtime::realtime_ns();
+      const std::int64_t now = runtime::stamp_ns();
       teleop_msgs_MasterState m{};
       m.seq = static_cast<unsigned long long>(k + 1);
       m.source_stamp_ns = now;
@@ -84,7 +85,7 @@ int run(const Options& o) {
     out["matched_max"] = matched_max;
     out["written"] = written;
     out["write_errors"] = errors;
-    sleep_until_rt(runtime::realtime_ns() + 300000000);  // let reliable retransmissions finish
+    sleep_until_rt(runtime::stamp_ns() + 300000000);  // let reliable retransmissions finish
   });
 }
 

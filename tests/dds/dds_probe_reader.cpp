@@ -71,8 +71,8 @@ int run(const Options& o) {
     });
     out["created"] = true;
     std::uint32_t matched_max = 0;
-    const std::int64_t end = runtime::realtime_ns() + static_cast<std::int64_t>(o.duration_s * 1e9);
-    while (runtime::realtime_ns() < end) {
+    const std::int64_t end = runtime::stamp_ns() + static_cast<std::int64_t>(o.duration_s * 1e9);
+    while (runtime::stamp_ns() < end) {
       matched_max = std::max(matched_max, reader.matched_count());
       const timespec ts{0, 20000000};
       nanosleep(&ts, nullptr);

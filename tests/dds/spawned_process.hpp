@@ -20,6 +20,8 @@
 
 extern char** environ;
 
+#include "teleop/runtime/experiment_clock.hpp"
+
 namespace teleop::test {
 
 // Discovery over lo between processes (unlike the hermetic in-process config): unicast peers,
@@ -31,11 +33,7 @@ inline const char* kLoopbackDdsXml = R"(<CycloneDDS xmlns="https://cdds.io/confi
     <Peers><Peer Address="127.0.0.1"/></Peers><LeaseDuration>1 s</LeaseDuration></Discovery>
 </Domain></CycloneDDS>)";
 
-inline std::int64_t realtime_ns() {
-  timespec ts;
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
+using runtime::stamp_ns;  // the stamp clock the nodes and the shaper read (runtime/experiment_clock.hpp)
 
 inline std::string read_file(const std::filesystem::path& p) {
   std::ifstream f(p);

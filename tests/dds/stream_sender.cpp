@@ -15,17 +15,10 @@
 #include <thread>
 
 #include "teleop/dds/dds.hpp"
+#include "teleop/runtime/experiment_clock.hpp"
 #include "teleop_msgs.h"
 
-namespace {
-
-std::int64_t realtime_ns() {
-  timespec ts;
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-
-}  // namespace
+using teleop::runtime::stamp_ns;  // the stamp clock the nodes and the shaper read
 
 int main(int argc, char** argv) {
   if (argc != 8) {
@@ -60,7 +53,7 @@ int main(int argc, char** argv) {
   for (long i = 0; i < count; ++i) {
     m = teleop_msgs_MasterState{};
     m.seq = seq0 + static_cast<std::uint64_t>(i);
-    m.source_stamp_ns = realtime_ns();
+    m.source_stamp_ns = stamp_ns();
     m.t_exp = static_cast<double>(m.source_stamp_ns - start_ns) * 1e-9;
     m.n_joints = 2;
     m.q[0] = static_cast<double>(m.seq) * 1e-3;
@@ -76,13 +69,13 @@ int main(int argc, char** argv) {
   if (mode == "end") {
     teleop_msgs_MasterState e{};
     e.seq = m.seq + 1;
-    e.source_stamp_ns = realtime_ns();
+    e.source_stamp_ns = stamp_ns();
     e.t_exp = m.t_exp;
     e.flags = teleop_msgs_FLAG_END_OF_STREAM;
     if (w.write(e, e.source_stamp_ns) != DDS_RETCODE_OK || w.wait_for_acks(std::chrono::seconds(2)) != DDS_RETCODE_OK)
       std::fprintf(stderr, "stream_sender: end-of-stream marker not acknowledged\n");
   }
-  std::ofstream(done) << realtime_ns() << "\n";
+  std::ofstream(done) << stamp_ns() << "\n";
   std::fprintf(stderr, "stream_sender: %ld samples written%s\n", count, mode == "end" ? " and the end marker" : "");
   if (mode == "hold")
     for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));

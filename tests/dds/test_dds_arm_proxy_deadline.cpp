@@ -42,7 +42,7 @@ TEST(DdsArmProxy, PeriodsSinceUpdateAndTheDeadline) {
   cfg.dds.topic_prefix = "dds_arm_proxy_deadline";
   cfg.run.rate_hz = 1.0 / kDt;
   cfg.safety.driver_deadline_periods = 20;
-  const std::int64_t start = runtime::realtime_ns() + 1'000'000'000LL;
+  const std::int64_t start = runtime::stamp_ns() + 1'000'000'000LL;
   const runtime::ExperimentClock clock(start);
   runtime::SampleLimits limits;
   limits.start_realtime_ns = start;
@@ -68,7 +68,7 @@ TEST(DdsArmProxy, PeriodsSinceUpdateAndTheDeadline) {
       s.q << 0.01, 0.0;
       s.qdot << (k == 10 ? 7.0 : 0.0), 0.0;  // k = 10: 7 rad/s > 2 * 3 rad/s, implausible
       teleop_msgs_ArmStateMsg m;
-      fill_arm_state(m, static_cast<std::uint64_t>(k), runtime::realtime_ns(), t, s);
+      fill_arm_state(m, static_cast<std::uint64_t>(k), runtime::stamp_ns(), t, s);
       ASSERT_EQ(driver.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
     }
     sleep_to(clock, t + 0.3 * kDt);

@@ -41,7 +41,7 @@ constexpr double kDelay = 0.2;
 constexpr double kLoss = 0.01;
 
 using teleop::test::read_file;
-using teleop::test::realtime_ns;
+using teleop::test::stamp_ns;
 const char* const kDdsXml = teleop::test::kLoopbackDdsXml;
 
 struct Received {
@@ -141,7 +141,7 @@ std::vector<std::vector<std::string>> delay_rows(const fs::path& path) {
 TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
   constexpr int kSamples = 2000;
   constexpr double kDuration = 6.0;  // discovery (< 1 s here) + 2 s of sending + delay + slack
-  const std::int64_t start_ns = realtime_ns();
+  const std::int64_t start_ns = stamp_ns();
   ShaperProcess shaper(shaper_args(start_ns, kDuration), (dir_ / "shaper.log").string());
   ASSERT_TRUE(shaper.started());
 
@@ -159,12 +159,12 @@ TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
   tdds::Qos rq;
   rq.reliable().keep_all();
   tdds::Reader<teleop_msgs_MasterState> rf(pp, del_f, rq, [&](const teleop_msgs_MasterState& m, const dds_sample_info_t& si) {
-    const std::int64_t now = realtime_ns();
+    const std::int64_t now = stamp_ns();
     std::lock_guard<std::mutex> lk(mu);
     got_f.push_back({m.seq, m.source_stamp_ns, si.source_timestamp, now, m.q[0]});
   });
   tdds::Reader<teleop_msgs_EnvEstimate> rb(pp, del_b, rq, [&](const teleop_msgs_EnvEstimate& m, const dds_sample_info_t& si) {
-    const std::int64_t now = realtime_ns();
+    const std::int64_t now = stamp_ns();
     std::lock_guard<std::mutex> lk(mu);
     got_b.push_back({m.seq, m.source_stamp_ns, si.source_timestamp, now, m.theta_ext[1]});
   });
@@ -177,7 +177,7 @@ TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
   timespec next;
   clock_gettime(CLOCK_MONOTONIC, &next);
   for (int i = 0; i < kSamples; ++i) {
-    const std::int64_t stamp = realtime_ns();
+    const std::int64_t stamp = stamp_ns();
     teleop_msgs_MasterState m{};
     m.seq = static_cast<std::uint64_t>(i);
     m.source_stamp_ns = stamp;
@@ -201,7 +201,7 @@ TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
     }
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
   }
-  const double sent_until = (realtime_ns() - start_ns) * 1e-9;
+  const double sent_until = (stamp_ns() - start_ns) * 1e-9;
   ASSERT_EQ(write_failures, 0);
   ASSERT_LT(sent_until + kDelay + 0.2, kDuration) << "sending took too long for the shaper's run time";
 
@@ -266,7 +266,7 @@ TEST_F(ChannelShaper, ConstantDelayWithLossBothDirections) {
 }
 
 TEST_F(ChannelShaper, SigtermStopsItPromptlyAndWritesTheSummary) {
-  const std::int64_t start_ns = realtime_ns();
+  const std::int64_t start_ns = stamp_ns();
   ShaperProcess shaper(shaper_args(start_ns, 60.0), (dir_ / "shaper.log").string());
   ASSERT_TRUE(shaper.started());
   tdds::Domain domain(kDomain, kDdsXml);
@@ -276,7 +276,7 @@ TEST_F(ChannelShaper, SigtermStopsItPromptlyAndWritesTheSummary) {
   ASSERT_TRUE(wf.wait_for_match(1, 5s)) << read_file(dir_ / "shaper.log");  // the shaper is up
   teleop_msgs_MasterState m{};
   m.n_joints = 2;
-  m.source_stamp_ns = realtime_ns();
+  m.source_stamp_ns = stamp_ns();
   m.t_exp = (m.source_stamp_ns - start_ns) * 1e-9;  // due 0.2 s from now, not from start_ns (discovery may take that)
   ASSERT_EQ(wf.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
   std::this_thread::sleep_for(100ms);
@@ -334,7 +334,7 @@ TEST_F(ChannelShaper, GilbertElliottLossAndOutageLoseTheSimulatorsSamples) {
   const teleop::ExperimentConfig cfg = teleop::load_experiment_config((dir_ / "exp.yaml").string());
   constexpr int kSamples = 2000;
   constexpr double kDt = 1e-3, kDuration = 10.0;  // discovery + 2-3 s of sending + slack under load
-  const std::int64_t start_ns = realtime_ns();
+  const std::int64_t start_ns = stamp_ns();
   ShaperProcess shaper(shaper_args(start_ns, kDuration), (dir_ / "shaper.log").string());
   ASSERT_TRUE(shaper.started());
 
@@ -343,7 +343,7 @@ TEST_F(ChannelShaper, GilbertElliottLossAndOutageLoseTheSimulatorsSamples) {
   auto& wb = feed.wb;
   ASSERT_TRUE(wf.wait_for_match(1, 5s) && wb.wait_for_match(1, 5s)) << read_file(dir_ / "shaper.log");
   for (int i = 0; i < kSamples; ++i) {
-    const std::int64_t stamp = realtime_ns();
+    const std::int64_t stamp = stamp_ns();
     teleop_msgs_MasterState m{};
     m.seq = static_cast<std::uint64_t>(i);
     m.source_stamp_ns = stamp;
@@ -445,7 +445,7 @@ TEST_F(ChannelShaper, RelaysEveryFieldOfTheComparisonControllersWireTypes) {
                                      << "  backward: {process: constant, value_s: 0.05}\n"
                                      << "dds:\n  domain: " << kDomain << "\n  topic_prefix: " << prefix << "\n";
     fs::remove_all(dir_ / "out");
-    const std::int64_t start_ns = realtime_ns();
+    const std::int64_t start_ns = stamp_ns();
     constexpr double kDuration = 3.0;
     ShaperProcess shaper(shaper_args(start_ns, kDuration), (dir_ / ("shaper_" + type + ".log")).string());
     ASSERT_TRUE(shaper.started());
@@ -456,7 +456,7 @@ TEST_F(ChannelShaper, RelaysEveryFieldOfTheComparisonControllersWireTypes) {
                   bwd.r.wait_for_match(1, 5s))
           << read_file(dir_ / ("shaper_" + type + ".log"));
       for (int i = 0; i < kSamples; ++i) {
-        const std::int64_t stamp = realtime_ns();
+        const std::int64_t stamp = stamp_ns();
         const double t = (stamp - start_ns) * 1e-9;
         ASSERT_EQ(fwd.w.write(make_f(i, stamp, t), stamp), DDS_RETCODE_OK);
         ASSERT_EQ(bwd.w.write(make_b(i, stamp, t), stamp), DDS_RETCODE_OK);
@@ -466,7 +466,7 @@ TEST_F(ChannelShaper, RelaysEveryFieldOfTheComparisonControllersWireTypes) {
         using M = std::decay_t<decltype(hop.got.front())>;
         M m{};
         m.seq = kSamples;
-        m.source_stamp_ns = realtime_ns();
+        m.source_stamp_ns = stamp_ns();
         m.t_exp = (m.source_stamp_ns - start_ns) * 1e-9;
         m.flags = teleop_msgs_FLAG_END_OF_STREAM;
         ASSERT_EQ(hop.w.write(m, m.source_stamp_ns), DDS_RETCODE_OK);

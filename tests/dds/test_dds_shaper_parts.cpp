@@ -125,7 +125,7 @@ struct FakeLine {
   }
   std::size_t release(double now, std::int64_t start_ns) {
     std::lock_guard<std::mutex> lk(mu);
-    const double t = exp_time(realtime_ns(), start_ns);  // the clock after `now`, as publish() reads it
+    const double t = exp_time(stamp_ns(), start_ns);  // the clock after `now`, as publish() reads it
     std::size_t n = 0;
     while (!due.empty() && due.front() <= now) {
       (t < due.front() ? early_by : late_by).push_back(std::abs(t - due.front()));
@@ -137,7 +137,7 @@ struct FakeLine {
 };
 
 void run_release_thread(std::int64_t spin_ns, FakeLine& line) {
-  const std::int64_t start_ns = realtime_ns() + 20'000'000;  // 20 ms ahead
+  const std::int64_t start_ns = stamp_ns() + 20'000'000;  // 20 ms ahead
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> at(0.0, 0.3);
   for (int i = 0; i < 300; ++i) line.due.push_back(at(rng));

@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 namespace tdds = teleop::dds;
 using namespace std::chrono_literals;
 using teleop::test::read_file;
-using teleop::test::realtime_ns;
+using teleop::test::stamp_ns;
 using teleop::test::SpawnedProcess;
 
 namespace {
@@ -58,7 +58,7 @@ class ShaperStream : public ::testing::Test {
   }
   /// Starts the shaper (constant kDelay forward, `loss`) and a reader of the delayed topic.
   void start(double loss, double duration_s) {
-    start_ns_ = realtime_ns();
+    start_ns_ = stamp_ns();
     std::ofstream(dir_ / "exp.yaml") << "run:\n  name: stream_test\n  duration_s: 60\n  rate_hz: 1000\n  seed: 5\n"
                                      << "channel:\n  forward: {process: constant, value_s: " << kDelay
                                      << ", loss: " << loss << "}\n  backward: {process: constant, value_s: 0.1}\n"
@@ -80,7 +80,7 @@ class ShaperStream : public ::testing::Test {
     rq.reliable().keep_all();
     reader_ = std::make_unique<tdds::Reader<teleop_msgs_MasterState>>(
         *pp_, *del_, rq, [this](const teleop_msgs_MasterState& m, const dds_sample_info_t&) {
-          const std::int64_t now = realtime_ns();
+          const std::int64_t now = stamp_ns();
           std::lock_guard<std::mutex> lk(mu_);
           got_.push_back({m.seq, m.flags, m.source_stamp_ns, now});
         });
@@ -171,7 +171,7 @@ TEST_F(ShaperStream, SynthesisesTheEndAfterKillOfTheSenderBehindTheInFlightSampl
   start(0.0, 20.0);
   auto s = sender("a", 400, 0, "hold");
   ASSERT_TRUE(wait_file("a.done", 15s)) << read_file(dir_ / "a.log");
-  const std::int64_t t_kill = realtime_ns();
+  const std::int64_t t_kill = stamp_ns();
   s->signal(SIGKILL);  // no goodbye: only the 1 s lease tells the shaper
   ASSERT_TRUE(wait_markers(1, 6s)) << read_file(dir_ / "shaper.log");
   const auto g = received();
@@ -201,7 +201,7 @@ TEST_F(ShaperStream, IgnoresAForeignRawWriterAndLocksARestartedOne) {
   for (std::uint64_t i = 0; i < 200; ++i) {
     teleop_msgs_MasterState m{};
     m.seq = 10'000 + i;
-    m.source_stamp_ns = realtime_ns();
+    m.source_stamp_ns = stamp_ns();
     m.t_exp = 1e-9 * static_cast<double>(m.source_stamp_ns - start_ns_);
     m.n_joints = 2;
     ASSERT_EQ(foreign.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
@@ -234,7 +234,7 @@ TEST_F(ShaperStream, IgnoresAForeignRawWriterAndLocksARestartedOne) {
 }
 
 TEST_F(ShaperStream, JoinAllowsAStartInThePastAndItIsRefusedWithout) {
-  start_ns_ = realtime_ns() - 10'000'000'000LL;  // started 10 s ago
+  start_ns_ = stamp_ns() - 10'000'000'000LL;  // started 10 s ago
   std::ofstream(dir_ / "exp.yaml") << "run: {duration_s: 60}\ndds: {domain: " << kDomain << "}\n";
   auto args = [&](bool join) {
     std::vector<std::string> a{"--config", (dir_ / "exp.yaml").string(), "--out", (dir_ / "o").string(),

@@ -66,6 +66,10 @@ class Run:
         self.out = os.path.abspath(os.path.join(args.out, name))
         shutil.rmtree(self.out, ignore_errors=True)
         os.makedirs(self.out)
+        # The processes' stamp clock (runtime/experiment_clock.hpp): CLOCK_REALTIME mapped once onto
+        # CLOCK_MONOTONIC, so the kill times below follow the processes' experiment time even while
+        # the host's realtime clock is being stepped.
+        self.rt_minus_mono_ns = time.time_ns() - time.monotonic_ns()
         self.start_ns = time.time_ns() + int(START_LEAD_S * 1e9)
         self.common = ["--config", os.path.join(args.repo, CONFIG), "--duration", str(duration),
                        "--set", f"dds.domain={args.domain}", "--set", f"dds.topic_prefix=faults_{name}",
@@ -88,7 +92,7 @@ class Run:
         self.launch("master", "master_node/master_node", [])
 
     def t_now(self):
-        return (time.time_ns() - self.start_ns) * 1e-9
+        return (time.monotonic_ns() + self.rt_minus_mono_ns - self.start_ns) * 1e-9
 
     def at(self, t):
         """Sleeps until experiment time t; returns the experiment time reached."""

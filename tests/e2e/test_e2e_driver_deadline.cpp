@@ -35,7 +35,7 @@ namespace fs = std::filesystem;
 using teleop::e2e::sleep_to;
 using teleop::e2e::spawn;
 using teleop::e2e::wait_exit;
-using teleop::runtime::realtime_ns;
+using teleop::runtime::stamp_ns;
 
 constexpr int kDomain = 222;
 constexpr const char* kPrefix = "e2e_driver_deadline";
@@ -46,7 +46,7 @@ TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
   const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "driver_deadline";
   fs::remove_all(out);
   fs::create_directories(out);
-  const std::int64_t start = realtime_ns() + 2'000'000'000LL;
+  const std::int64_t start = stamp_ns() + 2'000'000'000LL;
   const teleop::runtime::ExperimentClock clock(start);
 
   teleop::dds::Participant p(kDomain);
@@ -69,7 +69,7 @@ TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
 
   auto command = [&](std::uint64_t k, double tau0) {
     teleop_msgs_ArmCommand m;
-    teleop::node::fill_arm_command(m, k, realtime_ns(), static_cast<double>(k) * kDt, teleop::Vec<2>(tau0, 0.0));
+    teleop::node::fill_arm_command(m, k, stamp_ns(), static_cast<double>(k) * kDt, teleop::Vec<2>(tau0, 0.0));
     ASSERT_EQ(node->write(m, m.source_stamp_ns), DDS_RETCODE_OK);
   };
   std::uint64_t k = 0;

@@ -38,7 +38,7 @@ namespace fs = std::filesystem;
 using teleop::e2e::sleep_to;
 using teleop::e2e::spawn;
 using teleop::e2e::wait_exit;
-using teleop::runtime::realtime_ns;
+using teleop::runtime::stamp_ns;
 
 constexpr int kDomain = 218;
 constexpr const char* kPrefix = "e2e_driver_seven";
@@ -66,7 +66,7 @@ TEST(FakeArmDriver, SevenJointPandaStatesAndCommands) {
                                          "run.window_s=0.5", "safety.driver_deadline_periods=2000"};
   const teleop::ExperimentConfig cfg = teleop::load_experiment_config(config, sets);
   ASSERT_EQ(teleop::node::wire_joints(cfg), kPandaJoints);
-  const std::int64_t start = realtime_ns() + 2'500'000'000LL;
+  const std::int64_t start = stamp_ns() + 2'500'000'000LL;
   const teleop::runtime::ExperimentClock clock(start);
 
   teleop::dds::Participant p(kDomain);
@@ -98,7 +98,7 @@ TEST(FakeArmDriver, SevenJointPandaStatesAndCommands) {
   for (int j = 0; j < kPandaJoints; ++j) tau(j) = 0.02 * (j + 1) * cfg.safety.slave.tau_max[static_cast<std::size_t>(j)];
   auto command = [&](std::uint64_t k, const teleop::JointVec& t, std::uint32_t n_joints) {
     teleop_msgs_ArmCommand m;
-    teleop::node::fill_arm_command(m, k, realtime_ns(), static_cast<double>(k) * kDt, t);
+    teleop::node::fill_arm_command(m, k, stamp_ns(), static_cast<double>(k) * kDt, t);
     m.n_joints = n_joints;
     ASSERT_EQ(node.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
   };

@@ -33,7 +33,7 @@ namespace {
 namespace fs = std::filesystem;
 using teleop::e2e::spawn;
 using teleop::e2e::wait_exit;
-using teleop::runtime::realtime_ns;
+using teleop::runtime::stamp_ns;
 
 constexpr int kDomain = 214;
 constexpr const char* kPrefix = "e2e_inputs";
@@ -53,7 +53,7 @@ teleop_msgs_EnvEstimate estimate(std::int64_t stamp, double t_exp, double B, dou
 TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
   const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "node_inputs";
   fs::remove_all(out);
-  const std::int64_t start = realtime_ns() + 2'500'000'000LL;
+  const std::int64_t start = stamp_ns() + 2'500'000'000LL;
   const double duration = 2.0;
 
   teleop::dds::Participant p(kDomain);
@@ -86,26 +86,26 @@ TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
   ASSERT_TRUE(reader.wait_for_match(1, std::chrono::seconds(10))) << "master_node's writer did not match";
 
   // Wait for t = 0.3 s, then send: 20 valid estimates, and 10 invalid ones of three kinds.
-  while (realtime_ns() < start + 300'000'000) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  while (stamp_ns() < start + 300'000'000) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   int valid = 0;
-  auto t_now = [&] { return 1e-9 * static_cast<double>(realtime_ns() - start); };
+  auto t_now = [&] { return 1e-9 * static_cast<double>(stamp_ns() - start); };
   auto send = [&](const teleop_msgs_EnvEstimate& m) { ASSERT_EQ(writer.write(m, m.source_stamp_ns), DDS_RETCODE_OK); };
   for (int i = 0; i < 10; ++i) {
-    const std::int64_t now = realtime_ns();
+    const std::int64_t now = stamp_ns();
     send(estimate(now, t_now(), 3.0, 80.0 + i, -0.1));
     ++valid;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  for (int i = 0; i < 3; ++i) send(estimate(realtime_ns(), t_now(), nan, 80.0, 0.0));              // non_finite
-  for (int i = 0; i < 3; ++i) send(estimate(realtime_ns() + 1'000'000'000LL, t_now(), 3, 80, 0));   // future stamp
-  for (int i = 0; i < 2; ++i) send(estimate(realtime_ns(), t_now() + 1.0, 3, 80, 0));               // t_exp ahead
+  for (int i = 0; i < 3; ++i) send(estimate(stamp_ns(), t_now(), nan, 80.0, 0.0));              // non_finite
+  for (int i = 0; i < 3; ++i) send(estimate(stamp_ns() + 1'000'000'000LL, t_now(), 3, 80, 0));   // future stamp
+  for (int i = 0; i < 2; ++i) send(estimate(stamp_ns(), t_now() + 1.0, 3, 80, 0));               // t_exp ahead
   for (int i = 0; i < 2; ++i) send(estimate(start - 1'000'000'000LL, -1.0, 3, 80, 0));              // before start
-  send(estimate(realtime_ns(), t_now(), 3.0, 500.0, -0.1));  // K beyond estimator.max (200): out_of_range
-  send(estimate(realtime_ns(), t_now(), -0.5, 80.0, -0.1));  // B below estimator.min (0)
+  send(estimate(stamp_ns(), t_now(), 3.0, 500.0, -0.1));  // K beyond estimator.max (200): out_of_range
+  send(estimate(stamp_ns(), t_now(), -0.5, 80.0, -0.1));  // B below estimator.min (0)
   for (int i = 0; i < 10; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    send(estimate(realtime_ns(), t_now(), 4.5, 100.0, -0.2));  // the last valid one: [4.5, 100, -0.2]
+    send(estimate(stamp_ns(), t_now(), 4.5, 100.0, -0.2));  // the last valid one: [4.5, 100, -0.2]
     ++valid;
   }
 

@@ -31,7 +31,7 @@ namespace {
 namespace fs = std::filesystem;
 using teleop::e2e::spawn;
 using teleop::e2e::wait_exit;
-using teleop::runtime::realtime_ns;
+using teleop::runtime::stamp_ns;
 
 constexpr int kDomain = 221;
 constexpr const char* kPrefix = "e2e_slave_inputs";
@@ -51,7 +51,7 @@ teleop_msgs_MasterState q_m(std::uint64_t seq, std::int64_t stamp, double t_exp,
 TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
   const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "slave_inputs";
   fs::remove_all(out);
-  const std::int64_t start = realtime_ns() + 2'500'000'000LL;
+  const std::int64_t start = stamp_ns() + 2'500'000'000LL;
   const double duration = 2.0;
 
   teleop::dds::Participant p(kDomain);
@@ -77,34 +77,34 @@ TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
   ASSERT_TRUE(intruder.wait_for_match(1, std::chrono::seconds(10)));
   ASSERT_TRUE(reader.wait_for_match(1, std::chrono::seconds(10))) << "slave_node's writer did not match";
 
-  while (realtime_ns() < start + 200'000'000) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  auto t_now = [&] { return 1e-9 * static_cast<double>(realtime_ns() - start); };
+  while (stamp_ns() < start + 200'000'000) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  auto t_now = [&] { return 1e-9 * static_cast<double>(stamp_ns() - start); };
   auto send = [](teleop::dds::Writer<teleop_msgs_MasterState>& w, const teleop_msgs_MasterState& m) {
     ASSERT_EQ(w.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
   };
   std::uint64_t seq = 100;
   int valid = 0;
   auto send_valid = [&](int i) {
-    send(shaper, q_m(++seq, realtime_ns(), t_now(), 0.001 * (i % 10), -0.0005 * (i % 10)));
+    send(shaper, q_m(++seq, stamp_ns(), t_now(), 0.001 * (i % 10), -0.0005 * (i % 10)));
     ++valid;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   };
   for (int i = 0; i < 20; ++i) send_valid(i);
   // Each bad sample is followed by 30 ms without a valid one: had it been used, ~30 telemetry rows show it.
   auto pause = [] { std::this_thread::sleep_for(std::chrono::milliseconds(30)); };
-  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(++seq, realtime_ns(), t_now(), 1e6, 0.0));    // out_of_range
+  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(++seq, stamp_ns(), t_now(), 1e6, 0.0));    // out_of_range
   send_valid(0);
-  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(++seq, realtime_ns(), t_now(), 0.5, 0.0));    // jump
+  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(++seq, stamp_ns(), t_now(), 0.5, 0.0));    // jump
   send_valid(1);
-  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(seq, realtime_ns(), t_now(), 0.04, 0.0));     // duplicate_seq
-  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(seq - 5, realtime_ns(), t_now(), 0.045, 0.0));  // old_seq
+  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(seq, stamp_ns(), t_now(), 0.04, 0.0));     // duplicate_seq
+  for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(seq - 5, stamp_ns(), t_now(), 0.045, 0.0));  // old_seq
   send_valid(2);
   for (int i = 0; i < 20; ++i) {  // plausible values from a second writer, with its own increasing seq
-    send(intruder, q_m(1'000'000 + i, realtime_ns(), t_now(), 0.03, 0.03));
+    send(intruder, q_m(1'000'000 + i, stamp_ns(), t_now(), 0.03, 0.03));
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   for (int i = 0; i < 20; ++i) send_valid(i);
-  send(shaper, q_m(++seq, realtime_ns(), t_now(), 0.012, -0.007));  // the last valid one
+  send(shaper, q_m(++seq, stamp_ns(), t_now(), 0.012, -0.007));  // the last valid one
   ++valid;
 
   const int rc = wait_exit(pid, std::chrono::seconds(30));

@@ -1,4 +1,5 @@
-// FixedRateLoop: absolute deadlines, the two missed-tick policies and their counters, stop.
+// FixedRateLoop: absolute deadlines, the two missed-tick policies and their counters, stop;
+// ExperimentClock and the stamp clock: one realtime-to-monotonic mapping per process.
 // Only lower bounds on timing (a stall we cause ourselves), never tight upper bounds: the VM
 // has host stalls of tens of ms, which can only add to the counts checked here.
 #include <atomic>
@@ -129,6 +130,37 @@ TEST(ExperimentClock, MapsTheCommonStartOntoTheMonotonicClock) {
   EXPECT_EQ(clock.monotonic_of(0.0), clock.start_monotonic_ns());
   EXPECT_EQ(clock.monotonic_of(2.5), clock.start_monotonic_ns() + 2'500'000'000LL);
   EXPECT_EQ(clock.start_monotonic_ns() + clock.offset_ns(), start_rt);
+}
+
+// One realtime-to-monotonic mapping per process: every ExperimentClock, every stamp and every
+// deadline derived from a stamp use the same offset, so two clocks built at different instants (or
+// across a realtime step between them) agree to the nanosecond, and a stamp's experiment time is
+// the loop's experiment time at that monotonic instant.
+TEST(StampClock, OneMappingForEveryClockStampAndDeadline) {
+  const std::int64_t start_rt = realtime_ns();
+  const ExperimentClock a(start_rt);
+  stall_ms(20);
+  const ExperimentClock b(start_rt);
+  EXPECT_EQ(a.offset_ns(), stamp_offset_ns());
+  EXPECT_EQ(b.offset_ns(), stamp_offset_ns());
+  EXPECT_EQ(a.start_monotonic_ns(), b.start_monotonic_ns());
+  const std::int64_t m = monotonic_ns();
+  EXPECT_EQ(a.t_of_realtime(m + stamp_offset_ns()), a.t_of_monotonic(m));  // exactly: the same instant
+  EXPECT_EQ(monotonic_of_stamp(m + stamp_offset_ns()), m);
+  // The mapping was measured when this test binary loaded: it matches CLOCK_REALTIME now to within
+  // what a slewing or stepped host clock can have moved since (generous: this VM's clock has been
+  // seen running 0.5 % fast while it was being corrected).
+  EXPECT_NEAR(1e-9 * static_cast<double>(stamp_ns() - realtime_ns()), 0.0, 0.5);
+}
+
+// The stamp clock never runs backwards (CLOCK_REALTIME may, when it is stepped).
+TEST(StampClock, NeverRunsBackwards) {
+  std::int64_t last = stamp_ns();
+  for (int i = 0; i < 200000; ++i) {
+    const std::int64_t s = stamp_ns();
+    ASSERT_GE(s, last) << "read " << i;
+    last = s;
+  }
 }
 
 }  // namespace

@@ -221,7 +221,7 @@ class NodeRun {
   // Cyclone's receive thread: validate (per sample, then the stream's writer, box, seq and jump
   // checks: runtime/sample_gate.hpp), stamp the arrival, queue. No lock, no allocation.
   void on_sample(const typename Tr::InMsg& m, const dds_sample_info_t& si) {
-    const std::int64_t now_rt = runtime::realtime_ns();
+    const std::int64_t now_rt = runtime::stamp_ns();
     runtime::Arrival a;
     if (m.flags & teleop_msgs_FLAG_END_OF_STREAM) {  // in-band end marker: no values, in order
       if (!stream_.from_channel(si.publication_handle)) {
@@ -281,7 +281,7 @@ class NodeRun {
     if (!writer_ || ticks_done_ == 0) return;
     typename Tr::OutMsg m{};
     m.seq = first_k_ + ticks_done_;  // the last sample's seq + 1
-    m.source_stamp_ns = runtime::realtime_ns();
+    m.source_stamp_ns = runtime::stamp_ns();
     m.t_exp = static_cast<double>(first_k_ + ticks_done_ - 1) * dt_;
     m.flags = teleop_msgs_FLAG_END_OF_STREAM;
     const dds_return_t w = writer_->write(m, m.source_stamp_ns);
@@ -367,7 +367,7 @@ class NodeRun {
     const std::uint64_t ticks_planned = steps_ - first_k_;
     while (ticks_done_ < ticks_planned && loop.wait_next(tk)) {
       if (tk.k == first_k_) {
-        first_tick_rt_ = runtime::realtime_ns();
+        first_tick_rt_ = runtime::stamp_ns();
         cpu0 = runtime::cpu_sample();
       }
       t = static_cast<double>(tk.k) * dt_;
@@ -379,7 +379,7 @@ class NodeRun {
         safety_seen_ = core_->transitions();
         if (!safety_log_.try_push(core_->last_transition())) ++safety_log_overflow_;
       }
-      const std::int64_t stamp = runtime::realtime_ns();
+      const std::int64_t stamp = runtime::stamp_ns();
       Tr::fill(out, tk.k, t, stamp, *core_, n_);
       publisher_->publish(out);
       ++ticks_done_;
@@ -394,7 +394,7 @@ class NodeRun {
     runtime::alloc::disarm();
     loop_allocations_ = runtime::alloc::count();
     loop_mallocs_ = runtime::alloc::malloc_count();
-    loop_end_rt_ = runtime::realtime_ns();
+    loop_end_rt_ = runtime::stamp_ns();
     const runtime::CpuUse cpu = runtime::cpu_use(cpu0, runtime::cpu_sample());
     stopped_by_ = core_->diverged()               ? "diverged"
                   : ticks_done_ >= ticks_planned  ? "completed"

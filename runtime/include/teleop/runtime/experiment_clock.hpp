@@ -1,15 +1,25 @@
 #pragma once
-// ExperimentClock: the common experiment start of all processes, given as CLOCK_REALTIME ns
-// (the same number on every host, clocks synchronised), mapped once at construction onto this
-// process's CLOCK_MONOTONIC so that deadlines are immune to later realtime steps.
-//   t_exp = (monotonic_now - start_mono) s; the realtime and the monotonic view agree to the
-//   offset measured at construction (a few us).
+// The process's clocks. The common experiment start of all processes is given as CLOCK_REALTIME ns
+// (the same number on every host, clocks synchronised). Each process maps CLOCK_REALTIME onto its
+// CLOCK_MONOTONIC once, when it starts, and from then on reads only CLOCK_MONOTONIC:
+//   stamp_ns()  = monotonic_now + offset (the stamp clock: CLOCK_REALTIME's scale, without its steps)
+//   t_exp       = (monotonic_now - start_mono) s = (stamp_ns() - start_realtime) s
+// Every source stamp a process sends, every age it measures and every deadline it sleeps to reads
+// this one mapping, so a step of CLOCK_REALTIME during a run (a VM's clock correction, chrony's
+// makestep) moves none of them; NTP/PTP slewing changes both clocks' rate alike and is followed.
 #include <cstdint>
 
 namespace teleop::runtime {
 
 std::int64_t monotonic_ns();  ///< CLOCK_MONOTONIC now
-std::int64_t realtime_ns();   ///< CLOCK_REALTIME now
+std::int64_t realtime_ns();   ///< CLOCK_REALTIME now (read only to measure the mapping: use stamp_ns())
+/// CLOCK_REALTIME - CLOCK_MONOTONIC (ns), measured once when the process starts (the tightest of a
+/// few bracketed reads, so a preemption between them does not bias it).
+std::int64_t stamp_offset_ns();
+/// The stamp clock now (ns, CLOCK_REALTIME's scale): CLOCK_MONOTONIC + stamp_offset_ns().
+inline std::int64_t stamp_ns() { return monotonic_ns() + stamp_offset_ns(); }
+/// CLOCK_MONOTONIC ns of a stamp-clock instant (deadlines given on the stamp clock).
+inline std::int64_t monotonic_of_stamp(std::int64_t stamp) { return stamp - stamp_offset_ns(); }
 
 class ExperimentClock {
  public:
@@ -18,7 +28,7 @@ class ExperimentClock {
 
   std::int64_t start_realtime_ns() const { return start_rt_; }
   std::int64_t start_monotonic_ns() const { return start_mono_; }
-  /// realtime - monotonic offset measured at construction (ns).
+  /// realtime - monotonic offset: the process's (stamp_offset_ns()).
   std::int64_t offset_ns() const { return offset_; }
 
   /// Experiment time (s) of a CLOCK_MONOTONIC instant.
