@@ -92,13 +92,20 @@ def buffer_line(log_path):
     return (int(m.group(1)), int(m.group(2))) if m else None
 
 
+BINARY = {"master": b"master_node", "slave": b"slave_node", "shaper": b"channel_shaper"}
+
+
 def thread_cpus(out, role):
-    """{Cpus_allowed_list of each thread} of the running process of `role` in run folder `out`, or None."""
+    """{Cpus_allowed_list of each thread} of the running process of `role` in run folder `out`, or None.
+    Only the node binary itself counts: for a few ms the same argv belongs to `taskset`, which run.sh
+    execs first and which is not pinned until it pins itself and execs the node."""
     for pid in filter(str.isdigit, os.listdir("/proc")):
         try:
             with open(f"/proc/{pid}/cmdline", "rb") as f:
                 argv = f.read().split(b"\0")
             if os.path.join(out, role).encode() not in argv or b"--out" not in argv:
+                continue
+            if os.path.basename(argv[0]) != BINARY[role]:
                 continue
             cpus = set()
             for tid in os.listdir(f"/proc/{pid}/task"):
