@@ -35,6 +35,16 @@ fault at a fixed experiment time and checks the summaries the survivors write:
                   cont + 28 ms. Samples due while the shaper was stopped are released at SIGCONT,
                   before the nodes are matched again: they are lost (counted by the shaper as
                   released, missing from the nodes' arrivals).
+  realtime_step   delays constant 0.3 s forward, 0.2 s backward, 10 s. The host's CLOCK_REALTIME is
+                  corrected during the run, for all three processes alike (tests/e2e/realtime_skew.c,
+                  LD_PRELOAD): from t = 0 it runs 5 ms/s fast (what the guest's clock did in a CI run
+                  of stop 17), at t = 4 s it steps +200 ms and at t = 7 s -300 ms. The processes map
+                  realtime onto CLOCK_MONOTONIC once when they load (runtime::stamp_ns), so none of it
+                  reaches them: every tick runs, every sample arrives (none refused as a future stamp,
+                  none stale, no stream transition), and each node's sample delay is the requested one
+                  (mean within 3 ms, max within 0.15 s: a host stall). Without the one mapping, the
+                  shaper releases early by the skew (mean ~0.1 s short) and late by the -300 ms step.
+                  A probe under the same shim afterwards checks that the shim did act on this host.
 
 Every scenario: the survivors exit 0 after running all their ticks, no NaN in any telemetry.csv
 (the delay_* columns only until a first sample arrived: no age yet), and every stream transition
@@ -53,7 +63,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from e2e_run import Checker, add_common_args, parse  # noqa: E402
+from e2e_run import Checker, add_common_args, finite, parse  # noqa: E402
 
 CONFIG = "config/case1_sine.yaml"
 LEASE_S = 1.0
@@ -308,6 +318,57 @@ def slave_restart(args):
     return c.done()
 
 
+def realtime_step(args):
+    fwd_s, bwd_s, duration = 0.3, 0.2, 10
+    run = Run(args, "realtime_step", duration, constant_delays(fwd_s, bwd_s))
+    s0 = run.start_ns  # real CLOCK_REALTIME ns of t = 0: the processes load ~3 s before
+    skew_env = {"LD_PRELOAD": os.path.join(args.build, "tests", "e2e", "librealtime_skew.so"),
+                "TELEOP_TEST_RT_RAMP_FROM_NS": str(s0), "TELEOP_TEST_RT_RAMP_RATE": "0.005",
+                "TELEOP_TEST_RT_STEPS": f"{s0 + 4_000_000_000}:200000000,{s0 + 7_000_000_000}:-300000000"}
+    run.env = dict(run.env, **skew_env)
+    run.start_all()
+    codes = run.wait_all(duration + START_LEAD_S + 30)
+    c = Checker("realtime_step")
+    # The shim acted: realtime as a process under it sees it, against the real one, now.
+    probe = subprocess.run([sys.executable, "-c", "import time; print(time.time_ns(), time.monotonic_ns())"],
+                           env=run.env, capture_output=True, text=True)
+    real_minus_mono = time.time_ns() - time.monotonic_ns()
+    try:
+        rt, mono = (int(x) for x in probe.stdout.split())
+        seen = (rt - mono - real_minus_mono) * 1e-9
+    except ValueError:
+        seen = float("nan")
+    want = 0.005 * (time.time_ns() - s0) * 1e-9 + 0.2 - 0.3
+    c.check(abs(seen - want) < 0.01, f"the shim moved realtime by {seen:.4f} s (ramp and steps: {want:.4f} s)")
+    c.check(codes.get("shaper") == 0, f"shaper exit status {codes.get('shaper')} == 0")
+    sh = run.summary("shaper") or {}
+    for d in ("fwd", "bwd"):
+        x = sh.get(d) or {}
+        c.check(x.get("received") == duration * 1000 and x.get("released") == duration * 1000 and x.get("lost") == 0
+                and x.get("stamp_regressions") == 0 and x.get("stamp_mismatch") == 0,
+                f"shaper {d}: received and released every sample, no stamp regression or mismatch "
+                f"({ {k: x.get(k) for k in ('received', 'released', 'lost', 'stamp_regressions', 'stamp_mismatch')} })")
+    for side, key, want_s in (("slave", "delay_fwd", fwd_s), ("master", "delay_bwd", bwd_s)):
+        sm = check_survivor(c, run, codes, side, duration * 1000)
+        if sm is None:
+            continue
+        d, msg = sm.get(key) or {}, sm.get("messages") or {}
+        mean, mx = d.get("sample_mean_s"), d.get("sample_max_s")
+        c.check(finite(mean) and want_s <= mean <= want_s + 0.003,
+                f"{side}: sample delay mean {mean} s within 3 ms above the requested {want_s} s")
+        c.check(finite(mx) and mx <= want_s + 0.15, f"{side}: sample delay max {mx} s <= {want_s} + 0.15 s")
+        due = round((duration - want_s) * 1000)  # the samples due before the receiver's last tick
+        c.check((msg.get("arrived") or 0) >= due and msg.get("dropped_invalid") == 0,
+                f"{side}: {msg.get('arrived')} samples arrived (>= the {due} due before its last tick), "
+                f"none refused ({msg.get('invalid_by_kind')})")
+        c.check(d.get("dropped_stale") == 0, f"{side}: none stale ({d.get('dropped_stale')})")
+        c.check(sm.get("stream", {}).get("events") == [], f"{side}: no stream transition ({sm.get('stream', {}).get('events')})")
+        sf = sm.get("safety") or {}
+        c.check(sf.get("transitions_total") == 0 and not sf.get("faulted"), f"{side}: the core stayed normal ({sf.get('transitions')})")
+    no_nan(c, run)
+    return c.done()
+
+
 def shaper_restart(args):
     return shaper_fault(args, "shaper_restart", lambda run: kill9(run, "shaper"),
                         lambda run: run.launch("shaper2", "channel_shaper/channel_shaper", ["--join"]))
@@ -320,11 +381,11 @@ def shaper_stop(args):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("scenario", choices=["master_kill", "shaper_restart", "slave_restart", "shaper_stop"])
+    ap.add_argument("scenario", choices=["master_kill", "shaper_restart", "slave_restart", "shaper_stop", "realtime_step"])
     add_common_args(ap)
     args = parse(ap)
     return {"master_kill": master_kill, "shaper_restart": shaper_restart, "slave_restart": slave_restart,
-            "shaper_stop": shaper_stop}[args.scenario](args)
+            "shaper_stop": shaper_stop, "realtime_step": realtime_step}[args.scenario](args)
 
 
 if __name__ == "__main__":
