@@ -42,8 +42,9 @@ fault at a fixed experiment time and checks the summaries the survivors write:
                   realtime onto CLOCK_MONOTONIC once when they load (runtime::stamp_ns), so none of it
                   reaches them: every tick runs, every sample arrives (none refused as a future stamp,
                   none stale, no stream transition), and each node's sample delay is the requested one
-                  (mean within 3 ms, max within 0.15 s: a host stall). Without the one mapping, the
-                  shaper releases early by the skew (mean ~0.1 s short) and late by the -300 ms step.
+                  (mean within 3 ms, max within 0.15 s: a host stall). Measured with the binaries of
+                  stop 17 (realtime stamps, the shaper on realtime): sample delay means 0.222 s (slave,
+                  0.3 requested) and 0.093 s (master, 0.2): this test fails there.
                   A probe under the same shim afterwards checks that the shim did act on this host.
 
 Every scenario: the survivors exit 0 after running all their ticks, no NaN in any telemetry.csv
