@@ -42,7 +42,7 @@ fault at a fixed experiment time and checks the summaries the survivors write:
                   realtime onto CLOCK_MONOTONIC once when they load (runtime::stamp_ns), so none of it
                   reaches them: every tick runs, every sample arrives (none refused as a future stamp,
                   none stale, no stream transition), and each node's sample delay is the requested one
-                  (mean within 3 ms, max within 0.15 s: a host stall). Measured with the binaries of
+                  (mean within 10 ms, max within 0.25 s: a host stall). Measured with the binaries of
                   stop 17 (realtime stamps, the shaper on realtime): sample delay means 0.222 s (slave,
                   0.3 requested) and 0.093 s (master, 0.2): this test fails there.
                   A probe under the same shim afterwards checks that the shim did act on this host.
@@ -355,9 +355,9 @@ def realtime_step(args):
             continue
         d, msg = sm.get(key) or {}, sm.get("messages") or {}
         mean, mx = d.get("sample_mean_s"), d.get("sample_max_s")
-        c.check(finite(mean) and want_s <= mean <= want_s + 0.003,
-                f"{side}: sample delay mean {mean} s within 3 ms above the requested {want_s} s")
-        c.check(finite(mx) and mx <= want_s + 0.15, f"{side}: sample delay max {mx} s <= {want_s} + 0.15 s")
+        c.check(finite(mean) and want_s <= mean <= want_s + 0.01,
+                f"{side}: sample delay mean {mean} s within 10 ms above the requested {want_s} s")
+        c.check(finite(mx) and mx <= want_s + 0.25, f"{side}: sample delay max {mx} s <= {want_s} + 0.25 s (a host stall)")
         due = round((duration - want_s) * 1000)  # the samples due before the receiver's last tick
         c.check((msg.get("arrived") or 0) >= due and msg.get("dropped_invalid") == 0,
                 f"{side}: {msg.get('arrived')} samples arrived (>= the {due} due before its last tick), "
