@@ -42,7 +42,7 @@ std::int64_t stamp_offset_ns() {
 }
 
 ExperimentClock::ExperimentClock(std::int64_t start_realtime_ns)
-    : start_rt_(start_realtime_ns), start_mono_(start_realtime_ns - stamp_offset_ns()), offset_(stamp_offset_ns()) {}
+    : start_rt_(start_realtime_ns), start_mono_(start_realtime_ns - stamp_offset_ns()) {}
 
 std::int64_t ExperimentClock::monotonic_of(double t) const {
   return start_mono_ + static_cast<std::int64_t>(std::llround(t * 1e9));

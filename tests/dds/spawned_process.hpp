@@ -18,9 +18,9 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
-
 #include "teleop/runtime/experiment_clock.hpp"
+
+extern char** environ;
 
 namespace teleop::test {
 

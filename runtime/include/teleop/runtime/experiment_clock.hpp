@@ -29,7 +29,7 @@ class ExperimentClock {
   std::int64_t start_realtime_ns() const { return start_rt_; }
   std::int64_t start_monotonic_ns() const { return start_mono_; }
   /// realtime - monotonic offset: the process's (stamp_offset_ns()).
-  std::int64_t offset_ns() const { return offset_; }
+  std::int64_t offset_ns() const { return stamp_offset_ns(); }
 
   /// Experiment time (s) of a CLOCK_MONOTONIC instant.
   double t_of_monotonic(std::int64_t mono_ns) const { return 1e-9 * static_cast<double>(mono_ns - start_mono_); }
@@ -41,7 +41,7 @@ class ExperimentClock {
   std::int64_t monotonic_of(double t) const;
 
  private:
-  std::int64_t start_rt_, start_mono_, offset_;
+  std::int64_t start_rt_, start_mono_;
 };
 
 }  // namespace teleop::runtime
