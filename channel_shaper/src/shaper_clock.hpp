@@ -12,10 +12,8 @@ namespace teleop::shaper {
 
 using runtime::stamp_ns;
 
-/// Experiment time (s) of a stamp-clock instant (or a source stamp), given the common start.
-inline double exp_time(std::int64_t stamp, std::int64_t start_ns) {
-  return static_cast<double>(stamp - start_ns) * 1e-9;
-}
+/// Experiment time (s) of a stamp-clock instant (or a source stamp: any int64), given the common start.
+inline double exp_time(std::int64_t stamp, std::int64_t start_ns) { return runtime::seconds_between(stamp, start_ns); }
 
 /// Stamp-clock ns of experiment time t.
 inline std::int64_t stamp_of(double t, std::int64_t start_ns) {

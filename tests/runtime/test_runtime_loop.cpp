@@ -3,6 +3,10 @@
 // Only lower bounds on timing (a stall we cause ourselves), never tight upper bounds: the VM
 // has host stalls of tens of ms, which can only add to the counts checked here.
 #include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
 #include <chrono>
 #include <thread>
 
@@ -151,6 +155,40 @@ TEST(StampClock, OneMappingForEveryClockStampAndDeadline) {
   // what a slewing or stepped host clock can have moved since (generous: this VM's clock has been
   // seen running 0.5 % fast while it was being corrected).
   EXPECT_NEAR(1e-9 * static_cast<double>(stamp_ns() - realtime_ns()), 0.0, 0.5);
+}
+
+// A source stamp from the wire may be any int64: its experiment time is finite, has the right sign
+// and magnitude (against the exact difference in 128-bit integers), is antisymmetric, and is
+// exactly 1e-9 * (a - b) for every difference int64 holds. A wrapped int64 subtraction (the old
+// 1e-9 * (stamp - start)) gives INT64_MIN a positive time of +7.4e9 s.
+TEST(StampClock, TimeOfAnyWireStampIsFiniteSignedAndExact) {
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  const std::int64_t start_rt = 1'797'000'000'000'000'000LL;  // a CLOCK_REALTIME start in 2026
+  const ExperimentClock clock(start_rt);
+  const auto exact = [](std::int64_t a, std::int64_t b) {
+    __extension__ typedef __int128 I128;
+    return 1e-9 * static_cast<double>(static_cast<I128>(a) - static_cast<I128>(b));
+  };
+  for (const std::int64_t stamp : {kMin, kMin + 1, std::int64_t{-1}, std::int64_t{0}, start_rt, kMax - 1, kMax}) {
+    const double t = clock.t_of_realtime(stamp);
+    ASSERT_TRUE(std::isfinite(t)) << stamp;
+    EXPECT_NEAR(t, exact(stamp, start_rt), 1e-15 * std::abs(exact(stamp, start_rt)) + 1e-12) << stamp;
+  }
+  EXPECT_LT(clock.t_of_realtime(kMin), -1.0e10);  // -9.22e9 - 1.797e9 s
+  EXPECT_GT(clock.t_of_realtime(kMax), 7.0e9);
+  EXPECT_EQ(clock.t_of_realtime(start_rt), 0.0);
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 100000; ++i) {
+    const auto a = static_cast<std::int64_t>(rng()), b = static_cast<std::int64_t>(rng());
+    const double s = seconds_between(a, b);
+    ASSERT_NEAR(s, exact(a, b), 1e-15 * std::abs(exact(a, b))) << a << " " << b;
+    ASSERT_EQ(s, -seconds_between(b, a)) << a << " " << b;
+    std::int64_t d = 0;
+    if (!__builtin_sub_overflow(a, b, &d)) {
+      ASSERT_EQ(s, 1e-9 * static_cast<double>(d)) << a << " " << b;
+    }
+  }
 }
 
 // The stamp clock never runs backwards (CLOCK_REALTIME may, when it is stepped).

@@ -20,6 +20,14 @@ std::int64_t stamp_offset_ns();
 inline std::int64_t stamp_ns() { return monotonic_ns() + stamp_offset_ns(); }
 /// CLOCK_MONOTONIC ns of a stamp-clock instant (deadlines given on the stamp clock).
 inline std::int64_t monotonic_of_stamp(std::int64_t stamp) { return stamp - stamp_offset_ns(); }
+/// (a - b) ns in s, for any two int64 ns values: a stamp from the wire may be anything, and its
+/// difference to a local one must not overflow (undefined behaviour). Exact as 1e-9 * (a - b)
+/// whenever a - b fits in int64 (every real stamp); beyond that, rounded (far outside any run).
+inline double seconds_between(std::int64_t a, std::int64_t b) {
+  std::int64_t d = 0;
+  if (!__builtin_sub_overflow(a, b, &d)) return 1e-9 * static_cast<double>(d);
+  return 1e-9 * (static_cast<double>(a) - static_cast<double>(b));
+}
 
 class ExperimentClock {
  public:
@@ -33,8 +41,8 @@ class ExperimentClock {
 
   /// Experiment time (s) of a CLOCK_MONOTONIC instant.
   double t_of_monotonic(std::int64_t mono_ns) const { return 1e-9 * static_cast<double>(mono_ns - start_mono_); }
-  /// Experiment time (s) of a CLOCK_REALTIME stamp (e.g. a remote source stamp).
-  double t_of_realtime(std::int64_t rt_ns) const { return 1e-9 * static_cast<double>(rt_ns - start_rt_); }
+  /// Experiment time (s) of a CLOCK_REALTIME stamp (e.g. a remote source stamp: any int64).
+  double t_of_realtime(std::int64_t rt_ns) const { return seconds_between(rt_ns, start_rt_); }
   /// Experiment time now, from the monotonic clock.
   double now() const { return t_of_monotonic(monotonic_ns()); }
   /// CLOCK_MONOTONIC ns of experiment time t.
