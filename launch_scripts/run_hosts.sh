@@ -25,7 +25,8 @@
 #   --shm        refused, naming why: shared memory joins processes of one host only (one RouDi per
 #                host, and Cyclone 0.10 cannot tell hosts apart without a MAC address); use run.sh --shm
 #   --rt-priority, --match-timeout, --future-tolerance-ms: passed to both nodes (start_master.sh --help);
-#                --rt-priority to the arm drivers and the shaper's release thread too (as run.sh)
+#                --rt-priority to the arm drivers and the shaper's release thread too (as run.sh),
+#                --future-tolerance-ms to the shaper too (the t_exp lead it accepts)
 #   --shaper-rt-priority  runs every channel_shaper under `chrt -f P` on its host (all its threads
 #                SCHED_FIFO P; start_process.sh --process-rt-priority), as run.sh
 #   --shaper-spin-us  every shaper wakes US before each due time and spins to it (channel_shaper
@@ -44,7 +45,7 @@ PROG=run_hosts.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,37p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,38p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 HOSTS=""
 CONFIG=""
@@ -61,6 +62,7 @@ ARM=simulated
 SECURE=0
 SETS=()
 NODE_OPTS=()
+TOLERANCE_OPTS=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --duration) need_value "$@"; DURATION=$2; shift 2 ;;
@@ -76,7 +78,8 @@ while [[ $# -gt 0 ]]; do
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
     --shaper-spin-us) need_value "$@"; SHAPER_SPIN=$2; shift 2 ;;
-    --match-timeout|--future-tolerance-ms) need_value "$@"; NODE_OPTS+=("$1" "$2"); shift 2 ;;
+    --match-timeout) need_value "$@"; NODE_OPTS+=("$1" "$2"); shift 2 ;;
+    --future-tolerance-ms) need_value "$@"; NODE_OPTS+=("$1" "$2"); TOLERANCE_OPTS=("$1" "$2"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) usage >&2; die "unknown option '$1'" ;;
     *)
@@ -95,7 +98,7 @@ check_rt_priority "${SHAPER_RT}" --shaper-rt-priority
   die "--shaper-spin-us must be 0..1000 (us; channel_shaper --release-spin-us), got '${SHAPER_SPIN}'"
 case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or external, got '${ARM}'" ;; esac
 ARM_OPTS=()
-SHAPER_OPTS=()
+SHAPER_OPTS=("${TOLERANCE_OPTS[@]}")
 [[ ${RT_PRIORITY} -eq 0 ]] || { NODE_OPTS+=(--rt-priority "${RT_PRIORITY}"); ARM_OPTS+=(--rt-priority "${RT_PRIORITY}")
                                 SHAPER_OPTS+=(--rt-priority "${RT_PRIORITY}"); }
 [[ ${SHAPER_RT} -eq 0 ]] || SHAPER_OPTS+=(--process-rt-priority "${SHAPER_RT}")

@@ -6,8 +6,8 @@
 # Usage: start_process.sh master|slave|shaper|arm_master|arm_slave [CONFIG] --start-at-ns N --peer ADDR [--peer ADDR ...]
 #          --iface NAME|ADDR [--out DIR] [--duration S] [--set key=value ...] [--build-dir DIR]
 #          [--dds-xml FILE] [--join] [--shm]
-#          [--rt-priority P] [--process-rt-priority P]
-#          nodes only: [--arm simulated|external] [--match-timeout S] [--future-tolerance-ms MS]
+#          [--rt-priority P] [--process-rt-priority P] [--future-tolerance-ms MS]
+#          nodes only: [--arm simulated|external] [--match-timeout S]
 #                      [--log-level L]      shaper only: [--grace S] [--release-spin-us US]
 #   CONFIG         experiment YAML (default config/case1_sine.yaml)
 #   --start-at-ns  the common start, CLOCK_REALTIME ns, identical on all hosts (clocks synchronised)
@@ -71,7 +71,9 @@ while [[ $# -gt 0 ]]; do
     --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
     --dds-xml) need_value "$@"; DDS_XML=$2; shift 2 ;;
     --shm) SHM=1; shift ;;
-    --match-timeout|--future-tolerance-ms|--log-level) node_only "$1"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
+    --match-timeout|--log-level) node_only "$1"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
+    --future-tolerance-ms) [[ "${KIND}" != arm_* ]] || die "$1 is an option of the nodes and the shaper"
+                           need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
     --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
     --process-rt-priority) need_value "$@"; PROCESS_RT=$2; shift 2 ;;
     --grace|--release-spin-us) [[ "${KIND}" == shaper ]] || die "$1 is a channel_shaper option"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;

@@ -58,6 +58,7 @@ struct DirectionParams {
   std::uint32_t width = 1;   ///< joints (count) per sample, the arm's n (Traits::count_for): more is malformed
   std::int64_t start_ns = 0; ///< CLOCK_REALTIME ns of t = 0
   int raw_keep_last = 0;     ///< raw reader history: 0 KEEP_ALL, else KEEP_LAST of this depth
+  double future_tolerance_s = 0.02;  ///< a t_exp further ahead of this shaper's clock is dropped (bad_time)
 };
 
 /// QoS of the raw-topic readers. Reliable: the network must not lose anything (the only loss
@@ -217,8 +218,17 @@ class DirectionChannel {
         ++stats_.malformed;
         return;
       }
+      // The key is t_exp (2.8). One that cannot be (not finite, or ahead of this shaper's clock by
+      // more than the tolerance: a sender whose start or clock differs) is dropped and counted: keyed,
+      // it would move the delay process's time on, and every later sample (keyed no earlier than the
+      // one before) would be held as long. The receiving node would refuse it as well (bad time or
+      // future stamp).
+      if (!std::isfinite(m.t_exp) || m.t_exp > t_arrival + prm_.future_tolerance_s) {
+        if (stats_.bad_time++ == 0) warn_bad_time(m.seq, m.t_exp, t_arrival);
+        return;
+      }
       const double t_send = exp_time(m.source_stamp_ns, prm_.start_ns);
-      double t_key = std::isfinite(m.t_exp) ? m.t_exp : t_send;  // DelayProcess needs non-decreasing times
+      double t_key = m.t_exp;  // DelayProcess needs non-decreasing times
       if (has_last_ && t_key < last_t_key_) {
         ++stats_.stamp_regressions;
         t_key = last_t_key_;
@@ -277,6 +287,20 @@ class DirectionChannel {
     }
     if (notify) release_.wake();
     if (log_lost) log_.add(rec);
+  }
+
+  // Caller holds mu_. The first sample dropped for its time (bad_time), with what is wrong with it.
+  void warn_bad_time(std::uint64_t seq, double t_exp, double t_arrival) const {
+    const auto s = static_cast<unsigned long long>(seq);
+    if (!std::isfinite(t_exp))
+      std::fprintf(stderr, "channel_shaper %s: t=%.3f: seq %llu: t_exp is %f: dropped (dropped.bad_time counts it)\n",
+                   to_string(prm_.dir), t_arrival, s, t_exp);
+    else
+      std::fprintf(stderr,
+                   "channel_shaper %s: t=%.3f: seq %llu: t_exp %.3f s is %.3f s ahead of this shaper's clock "
+                   "(--future-tolerance-ms %g): dropped (dropped.bad_time counts it); does the sender's "
+                   "--start-at-ns or host clock differ from this shaper's?\n",
+                   to_string(prm_.dir), t_arrival, s, t_exp, t_exp - t_arrival, 1e3 * prm_.future_tolerance_s);
   }
 
   // Caller holds mu_. The locked stream's seq runs k, k+1, ... (one sample a tick): a jump is

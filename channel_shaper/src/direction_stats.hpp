@@ -34,6 +34,7 @@ struct DirectionStats {
   std::uint64_t process_errors = 0;     ///< delay process threw (sample dropped, not logged)
   std::uint64_t write_errors = 0;       ///< dds_write_ts on the delayed topic did not return OK
   std::uint64_t foreign_writer = 0;     ///< samples of a raw writer other than the locked one (dropped)
+  std::uint64_t bad_time = 0;           ///< t_exp not finite or ahead of this clock beyond the tolerance (dropped)
   std::uint64_t writers_matched = 0;    ///< raw writers that matched
   std::uint64_t writers_lost = 0;       ///< raw writers unmatched or not alive
   std::uint64_t ends_released = 0;      ///< end-of-stream markers written on the delayed topic

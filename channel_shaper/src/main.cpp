@@ -63,6 +63,11 @@ int main(int argc, char** argv) {
                  "latency is paid before the release, not after (costs up to that much CPU per release; 0: sleep)")
       ->transform(teleop::cli::integer_in(0, teleop::shaper::kMaxReleaseSpinUs))
       ->capture_default_str();
+  app.add_option("--future-tolerance-ms", opt.future_tolerance_ms,
+                 "a sample whose t_exp lies further ahead of this shaper's clock is dropped and counted "
+                 "(dropped.bad_time): the clock offset between hosts it allows, as the nodes' option of that name")
+      ->check(teleop::cli::number_in(0.0, 10000.0))
+      ->capture_default_str();
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
   app.add_flag("--join", opt.join,
                "join a running experiment (a restart): --start-at-ns may lie in the past; the channel relays "

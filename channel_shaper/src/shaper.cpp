@@ -83,6 +83,7 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
   fwd.width = Fwd::count_for(node::wire_joints(cfg));  // the arm model's n (EnvEstimate: 3)
   fwd.start_ns = start_ns;
   fwd.raw_keep_last = opt.raw_keep_last;
+  fwd.future_tolerance_s = 1e-3 * opt.future_tolerance_ms;
   DirectionParams bwd = fwd;
   bwd.dir = Direction::kBackward;
   bwd.raw_topic = run.raw_bwd;

@@ -26,6 +26,7 @@ struct ShaperOptions {
   int rt_priority = 0;                   ///< --rt-priority: SCHED_FIFO priority of the release thread (0: normal)
   int raw_keep_last = 0;                 ///< --raw-keep-last: raw readers KEEP_LAST N (0: KEEP_ALL)
   int release_spin_us = 0;               ///< --release-spin-us: spin this long before each due time (0: sleep)
+  double future_tolerance_ms = 20.0;     ///< --future-tolerance-ms: how far a sample's t_exp may lead this clock
 };
 
 /// `prefix/suffix`, validated (the DDS layer's one definition).

@@ -34,7 +34,7 @@ nlohmann::ordered_json direction_json(const DirectionStats& s) {
       {"stamp_mismatch", s.stamp_mismatch},
       {"process_errors", s.process_errors},
       {"write_errors", s.write_errors},
-      {"dropped", {{"foreign_writer", s.foreign_writer}}},
+      {"dropped", {{"foreign_writer", s.foreign_writer}, {"bad_time", s.bad_time}}},
       {"writers", {{"matched", s.writers_matched}, {"lost", s.writers_lost}}},
       {"stream", stream_json(s)},
       {"capacity", s.capacity},

@@ -211,6 +211,10 @@ cli_test(launch.run_shaper_spin tools 1 "^run.sh: --shaper-spin-us must be 0..10
          ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --no-build --shaper-spin-us -5)
 cli_test(shaper.release_spin tools 1 "^channel_shaper: usage error: --release-spin-us: must be a decimal integer in \\[0, 1000\\] \\(got '1001'\\)"
          $<TARGET_FILE:channel_shaper> --config ${PROJECT_SOURCE_DIR}/config/case1_sine.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/rs --release-spin-us 1001)
+cli_test(shaper.future_tolerance tools 1 "^channel_shaper: usage error: --future-tolerance-ms: must be a finite number in \\[0, 10000\\] \\(got 'inf'\\)"
+         $<TARGET_FILE:channel_shaper> --config ${PROJECT_SOURCE_DIR}/config/case1_sine.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/ft --future-tolerance-ms inf)
+cli_test(start_arm.future_tolerance tools 1 "^start_process.sh arm_master: --future-tolerance-ms is an option of the nodes and the shaper"
+         ${LS}/start_process.sh arm_master --future-tolerance-ms 20)
 cli_test(shaper.raw_keep_last tools 1 "^channel_shaper: usage error: --raw-keep-last: must be a decimal integer in \\[0, 256\\] \\(got '300'\\)"
          $<TARGET_FILE:channel_shaper> --config ${PROJECT_SOURCE_DIR}/config/case1_sine.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/rk --raw-keep-last 300)
 cli_test(run_hosts.shm tools 1 "^run_hosts.sh: --shm is for one host \\(run.sh --shm\\): Cyclone's shared memory joins only processes on the same host"

@@ -2,7 +2,9 @@
 // released after every sample still in flight (constant 1 s delay: ~1 s after the writer ended)
 // and survives 30 % loss; after kill -9 of the sender the shaper synthesises the marker, still
 // behind the in-flight samples; a foreign raw writer is ignored (counted), and after the locked
-// writer's end a new one (a restarted node) is locked. Senders are stream_sender processes.
+// writer's end a new one (a restarted node) is locked. A sample whose time the shaper cannot key its
+// delay by (t_exp ahead of its clock, or not finite) is dropped and counted, and the samples after
+// it keep their delay. Senders are stream_sender processes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -231,6 +234,61 @@ TEST_F(ShaperStream, IgnoresAForeignRawWriterAndLocksARestartedOne) {
   EXPECT_EQ(fwd["stream"]["writers_locked"], 2u);
   EXPECT_EQ(fwd["stream"]["restarts"], 1u);
   EXPECT_EQ(fwd["stream"]["ends_received"], 2u);
+}
+
+// One sample of the locked writer 1000 s ahead of the shaper's clock (a sender whose start or clock
+// differs), one with a non-finite t_exp and a stamp at the int64 minimum: both are dropped and
+// counted as dropped.bad_time, the first with a warning naming it. Keyed by its t_exp the first one
+// would have moved the delay process's time 1000 s on, and every later sample (keyed no earlier than
+// the previous one) would have been held to the end.
+TEST_F(ShaperStream, DropsASampleItCannotKeyAndKeepsDelayingTheRest) {
+  start(0.0, 20.0);
+  tdds::Qos wq;
+  wq.reliable(DDS_MSECS(10)).keep_all();
+  tdds::Writer<teleop_msgs_MasterState> w(*pp_, *raw_, wq);
+  ASSERT_TRUE(w.wait_for_match(1, 5s));
+  constexpr std::uint64_t kCount = 400, kAhead = 100, kNonFinite = 200;
+  for (std::uint64_t i = 0; i < kCount; ++i) {
+    teleop_msgs_MasterState m{};
+    m.seq = i;
+    m.source_stamp_ns = stamp_ns();
+    m.t_exp = 1e-9 * static_cast<double>(m.source_stamp_ns - start_ns_);
+    m.n_joints = 2;
+    const std::int64_t ts = m.source_stamp_ns;
+    if (i == kAhead) m.t_exp += 1000.0;
+    if (i == kNonFinite) {
+      m.t_exp = std::numeric_limits<double>::quiet_NaN();
+      m.source_stamp_ns = std::numeric_limits<std::int64_t>::min();
+    }
+    ASSERT_EQ(w.write(m, ts), DDS_RETCODE_OK);
+    std::this_thread::sleep_for(2ms);
+  }
+  ASSERT_EQ(w.wait_for_acks(2s), DDS_RETCODE_OK);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kDelay + 5.0);
+  while (received().size() < kCount - 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  std::this_thread::sleep_for(200ms);  // nothing else may come
+  const auto g = received();
+  const auto summary = stop_shaper();
+  const std::string log = read_file(dir_ / "shaper.log");
+  ASSERT_EQ(g.size(), kCount - 2) << log;
+  double worst = 0.0;
+  for (const Got& x : g) {
+    EXPECT_NE(x.seq, kAhead);
+    EXPECT_NE(x.seq, kNonFinite);
+    const double d = 1e-9 * static_cast<double>(x.recv_ns - x.stamp_ns);
+    worst = std::max(worst, std::abs(d - kDelay));
+    EXPECT_GT(d, kDelay - 0.05) << "seq " << x.seq;
+    EXPECT_LT(d, kDelay + 0.5) << "seq " << x.seq;
+  }
+  std::printf("%zu samples delayed by %.1f s, worst deviation %.4f s\n", g.size(), kDelay, worst);
+  const auto& fwd = summary["fwd"];
+  EXPECT_EQ(fwd["received"], kCount);
+  EXPECT_EQ(fwd["released"], kCount - 2);
+  EXPECT_EQ(fwd["in_flight_at_end"], 0u);
+  EXPECT_EQ(fwd["dropped"]["bad_time"], 2u);
+  EXPECT_EQ(fwd["stamp_regressions"], 0u);
+  EXPECT_NE(log.find("seq 100: t_exp"), std::string::npos) << log;
+  EXPECT_NE(log.find("ahead of this shaper's clock"), std::string::npos) << log;
 }
 
 TEST_F(ShaperStream, JoinAllowsAStartInThePastAndItIsRefusedWithout) {
