@@ -48,10 +48,16 @@ ValueBound link_value_bound(const ExperimentConfig& cfg, const std::string& send
   throw std::invalid_argument("link_value_bound: unknown value kind");
 }
 
+runtime::StreamBounds periodic_stream_bounds(const ExperimentConfig& cfg, std::size_t width) {
+  runtime::StreamBounds b(width);
+  b.seq_rate_hz = cfg.run.rate_hz;
+  return b;
+}
+
 runtime::StreamBounds q_m_bounds(const ExperimentConfig& cfg) {
   const ArmLimitsConfig& m = cfg.safety.master;  // q_m is the master's position: its joint limits
   const auto n = static_cast<std::size_t>(arm_joint_count(cfg.arm));
-  runtime::StreamBounds b(n);
+  runtime::StreamBounds b = periodic_stream_bounds(cfg, n);
   for (std::size_t j = 0; j < n; ++j) {
     b.lo[j] = m.q_min[j];
     b.hi[j] = m.q_max[j];
@@ -63,7 +69,7 @@ runtime::StreamBounds q_m_bounds(const ExperimentConfig& cfg) {
 }
 
 runtime::StreamBounds theta_ext_bounds(const ExperimentConfig& cfg) {
-  runtime::StreamBounds b(kEnvParams);  // the estimator projects theta_ext_hat into this box (3.44)
+  runtime::StreamBounds b = periodic_stream_bounds(cfg, kEnvParams);  // the estimator projects theta_ext_hat into this box (3.44)
   for (std::size_t i = 0; i < kEnvParams; ++i) {
     b.lo[i] = cfg.estimator.min[i];
     b.hi[i] = cfg.estimator.max[i];
@@ -74,7 +80,7 @@ runtime::StreamBounds theta_ext_bounds(const ExperimentConfig& cfg) {
 runtime::StreamBounds arm_state_bounds(const ExperimentConfig& cfg, const std::string& side) {
   const ArmLimitsConfig& l = arm_limits(cfg, side);
   const auto n = static_cast<std::size_t>(arm_joint_count(cfg.arm));
-  runtime::StreamBounds b(arm_state_width(static_cast<int>(n)));
+  runtime::StreamBounds b = periodic_stream_bounds(cfg, arm_state_width(static_cast<int>(n)));
   for (std::size_t j = 0; j < n; ++j) {  // q, qdot, tau_ext of joint j at j, n + j, 2n + j
     b.lo[j] = l.q_min[j] - kArmStateQMarginRad;
     b.hi[j] = l.q_max[j] + kArmStateQMarginRad;
@@ -89,7 +95,7 @@ runtime::StreamBounds arm_state_bounds(const ExperimentConfig& cfg, const std::s
 runtime::StreamBounds arm_command_bounds(const ExperimentConfig& cfg, const std::string& side) {
   const ArmLimitsConfig& l = arm_limits(cfg, side);
   const auto n = static_cast<std::size_t>(arm_joint_count(cfg.arm));
-  runtime::StreamBounds b(n);
+  runtime::StreamBounds b = periodic_stream_bounds(cfg, n);
   for (std::size_t j = 0; j < n; ++j) {
     b.lo[j] = -l.tau_max[j];
     b.hi[j] = l.tau_max[j];

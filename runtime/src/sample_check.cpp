@@ -17,6 +17,7 @@ const char* to_string(SampleFault f) {
     case SampleFault::kForeignWriter: return "foreign_writer";
     case SampleFault::kDuplicateSeq: return "duplicate_seq";
     case SampleFault::kOldSeq: return "old_seq";
+    case SampleFault::kSeqJump: return "seq_jump";
   }
   return "unknown";
 }
@@ -53,6 +54,10 @@ std::string describe(SampleFault f, const FaultDetail& d, const char* const* val
     case SampleFault::kOldSeq:
       std::snprintf(b, sizeof b, "%s: seq %llu with a newer stamp than the last accepted seq %llu", to_string(f),
                     ull(d.id), ull(d.ref_id));
+      break;
+    case SampleFault::kSeqJump:
+      std::snprintf(b, sizeof b, "%s: seq %llu after the last accepted seq %llu, %g s of t_exp later", to_string(f),
+                    ull(d.id), ull(d.ref_id), d.dt);
       break;
     default:
       std::snprintf(b, sizeof b, "%s", to_string(f));

@@ -1,7 +1,8 @@
 // A real slave_node process against this test in the channel_shaper's place (private domain 221):
 // the test writes the delayed q_m stream with one writer (the "shaper") and a second writer (an
 // intruder sending plausible values), and mixes in implausible samples: q_m = 1e6, a jump, a
-// repeated seq, a lower seq with a newer stamp. Checks (issue 6 §1): each is dropped and counted
+// repeated seq, a lower seq with a newer stamp, a seq far ahead of its stamp (which, taken as the
+// newest, would have made every later sample old_seq). Checks (issue 6 §1): each is dropped and counted
 // by reason, the valid samples are used, none of the bad values ever shows in the telemetry's
 // q_m_rx (logged every tick), and the drops are logged as bursts, not per sample.
 
@@ -99,6 +100,9 @@ TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
   for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(seq, stamp_ns(), t_now(), 0.04, 0.0));     // duplicate_seq
   for (int i = 0; i < 3; ++i, pause()) send(shaper, q_m(seq - 5, stamp_ns(), t_now(), 0.045, 0.0));  // old_seq
   send_valid(2);
+  for (int i = 0; i < 3; ++i, pause())  // seq_jump: a billion periods ahead in 30 ms
+    send(shaper, q_m(seq + 1'000'000'000 + static_cast<std::uint64_t>(i), stamp_ns(), t_now(), 0.035, 0.0));
+  send_valid(3);
   for (int i = 0; i < 20; ++i) {  // plausible values from a second writer, with its own increasing seq
     send(intruder, q_m(1'000'000 + i, stamp_ns(), t_now(), 0.03, 0.03));
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -118,13 +122,14 @@ TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
   EXPECT_EQ(k["jump"], 3);
   EXPECT_EQ(k["duplicate_seq"], 3);
   EXPECT_EQ(k["old_seq"], 3);
+  EXPECT_EQ(k["seq_jump"], 3);
   EXPECT_EQ(k["foreign_writer"], 20);
-  EXPECT_EQ(m["dropped_invalid"], 32);
+  EXPECT_EQ(m["dropped_invalid"], 35);
   EXPECT_EQ(m["received"], valid);
   EXPECT_EQ(m["writer_lock"]["locks"], 1);
   EXPECT_EQ(m["accepted"].get<int>() + m["dropped_stale"].get<int>() + m["dropped_duplicate"].get<int>(), valid);
 
-  // q_m_rx of every tick: only values the shaper sent validly, never 1e6, 0.5, 0.04, 0.045 or 0.03.
+  // q_m_rx of every tick: only values the shaper sent validly, never 1e6, 0.5, 0.04, 0.045, 0.035 or 0.03.
   std::ifstream tf(out / "telemetry.csv");
   std::string header;
   ASSERT_TRUE(std::getline(tf, header));
@@ -157,7 +162,8 @@ TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
   const std::string log = teleop::e2e::read_text((out / "node.log").string());
   EXPECT_NE(log.find("first dropped"), std::string::npos) << log;
   EXPECT_NE(log.find("out_of_range: q_m[0] = 1e+06 outside [-2.9, 2.9]"), std::string::npos) << log;
-  EXPECT_LE(teleop::e2e::count_of(log, "invalid samples on"), 8u) << log;  // bursts, not 32 lines
+  EXPECT_NE(log.find("seq_jump 3"), std::string::npos) << log;
+  EXPECT_LE(teleop::e2e::count_of(log, "invalid samples on"), 10u) << log;  // bursts, not 35 lines
 }
 
 }  // namespace

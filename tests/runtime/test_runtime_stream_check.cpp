@@ -22,8 +22,9 @@ namespace {
 using V = std::array<double, 2>;
 constexpr std::uint64_t kW = 7, kOther = 9;  // two publication handles
 
-StreamBounds bounds() {  // box [-1, 2] x [-3, 3], 3 rad/s + 0.05 rad
+StreamBounds bounds() {  // box [-1, 2] x [-3, 3], 3 rad/s + 0.05 rad, one sample a ms
   StreamBounds b(2);
+  b.seq_rate_hz = 1000.0;
   b.lo = {-1.0, -3.0};
   b.hi = {2.0, 3.0};
   b.jump = true;
@@ -102,6 +103,39 @@ TEST(StreamCheck, SequenceRulesAgainstTheNewestByStamp) {
   EXPECT_EQ(offer(c, kW, 14, 0.015, {0, 0}), SampleFault::kDuplicateSeq);  // the newest is still 14
   EXPECT_EQ(offer(c, kW, 13, 0.016, {0, 0}), SampleFault::kOldSeq);
   EXPECT_EQ(offer(c, kW, 16, 0.016, {0, 0}), SampleFault::kNone);
+}
+
+// One sample a period (seq = k, t_exp = k / rate): a seq that ran ahead of its t_exp, taken as the
+// newest, would make every later sample old_seq and the stream would be refused for good (without
+// the bound, shown first). It is refused as seq_jump, and the stream goes on; a gap of missing
+// samples (seq and t_exp advance alike) is not a jump.
+TEST(StreamCheck, ASeqAheadOfItsTimeIsRefusedAndTheStreamGoesOn) {
+  constexpr std::uint64_t kHuge = std::numeric_limits<std::uint64_t>::max();
+  {
+    WriterLock lock;
+    StreamBounds b = box_only();
+    b.seq_rate_hz = 0.0;  // no bound: the failure the bound prevents
+    StreamCheck c(b, lock);
+    for (std::uint64_t k = 0; k < 100; ++k) ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone);
+    EXPECT_EQ(offer(c, kW, kHuge, 0.1, {0, 0}), SampleFault::kNone);
+    for (std::uint64_t k = 101; k < 200; ++k) ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kOldSeq);
+  }
+  WriterLock lock;
+  StreamCheck c(box_only(), lock);
+  for (std::uint64_t k = 0; k < 100; ++k) ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone);
+  FaultDetail d;
+  EXPECT_EQ(c.check(kW, kHuge, 0.1, V{0, 0}.data(), d), SampleFault::kSeqJump);
+  EXPECT_EQ(d.id, kHuge);
+  EXPECT_EQ(d.ref_id, 99u);
+  EXPECT_NEAR(d.dt, 0.001, 1e-12);
+  EXPECT_EQ(offer(c, kW, 99 + 1000, 0.1, {0, 0}), SampleFault::kSeqJump);  // 1000 periods in one
+  for (std::uint64_t k = 100; k < 200; ++k) ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone) << k;
+  // 50 periods of missing samples: seq and t_exp advance alike, 1 % and 2 of slack beyond.
+  EXPECT_EQ(offer(c, kW, 249, 0.249, {0, 0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 249 + 53, 0.299, {0, 0}), SampleFault::kNone);        // ceil(1.01 x 50) + 2
+  EXPECT_EQ(offer(c, kW, 302 + 54, 0.299 + 0.05, {0, 0}), SampleFault::kSeqJump);
+  // A t_exp far in the future (refused earlier by check_sample) cannot overflow the bound.
+  EXPECT_EQ(offer(c, kW, kHuge - 1, 1e300, {0, 0}), SampleFault::kNone);
 }
 
 TEST(StreamCheck, SimulatedRandomDelaysGiveNoSequenceDrops) {

@@ -97,7 +97,7 @@ struct JointLink : Spec {
   /// Each value against the sender's limits (plausibility.hpp); positions with the jump bound.
   static runtime::StreamBounds bounds(const ExperimentConfig& cfg) {
     const int n = wire_joints(cfg);
-    runtime::StreamBounds b(width(n));
+    runtime::StreamBounds b = periodic_stream_bounds(cfg, width(n));
     for (int f = 0; f < kFields; ++f)
       for (int j = 0; j < n; ++j) {
         const auto i = static_cast<std::size_t>(f * n + j);

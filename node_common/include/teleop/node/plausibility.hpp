@@ -55,6 +55,9 @@ ValueBound link_value_bound(const ExperimentConfig& cfg, const std::string& send
 const ArmLimitsConfig& arm_limits(const ExperimentConfig& cfg, const std::string& side);
 
 // Sized by the arm model's n joints (experiment_joints(cfg)); value order as the unpack packs it.
+/// `width` unbounded values of a stream of one sample a period (every stream here: the links, the
+/// arm states and commands): seq_rate_hz = run.rate_hz, so a seq that runs ahead of its t_exp is refused.
+runtime::StreamBounds periodic_stream_bounds(const ExperimentConfig& cfg, std::size_t width);
 runtime::StreamBounds q_m_bounds(const ExperimentConfig& cfg);
 runtime::StreamBounds theta_ext_bounds(const ExperimentConfig& cfg);
 runtime::StreamBounds arm_state_bounds(const ExperimentConfig& cfg, const std::string& side);

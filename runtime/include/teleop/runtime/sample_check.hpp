@@ -25,10 +25,11 @@ enum class SampleFault : std::uint8_t {
   kForeignWriter,  ///< from a writer other than the one locked on this stream
   kDuplicateSeq,   ///< the seq of the newest accepted sample again
   kOldSeq,         ///< newer by stamp than the newest accepted sample, with a lower seq
+  kSeqJump,        ///< seq advanced by more periods than t_exp did since the newest accepted sample
 };
-constexpr int kSampleFaultKinds = 10;
+constexpr int kSampleFaultKinds = 11;
 /// "ok", "wrong_count", "non_finite", "future_stamp", "bad_time", "out_of_range", "jump",
-/// "foreign_writer", "duplicate_seq", "old_seq".
+/// "foreign_writer", "duplicate_seq", "old_seq", "seq_jump".
 const char* to_string(SampleFault f);
 
 /// What a dropped sample carried, for the first line of a burst in the log (never on the hot path).

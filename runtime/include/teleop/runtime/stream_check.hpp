@@ -5,9 +5,12 @@
 //  2. box: lo <= v <= hi for every value ("out_of_range");
 //  3. sequence, relative to the newest accepted sample by t_exp (the receiver's newest-by-stamp
 //     order): the same seq again is "duplicate_seq"; a sample newer by t_exp with a lower seq is
-//     "old_seq". A sample older by t_exp is late, not invalid: it goes on and the receiver counts
-//     it as dropped_stale (with per-sample random delays the channel releases samples out of order
-//     by design; the shaper keeps the original seq and t_exp, so seq order = t_exp order);
+//     "old_seq"; one whose seq advanced by more than the periods its t_exp advanced (one sample a
+//     period, rate_hz) is "seq_jump": taken as the reference, a seq far ahead would make every later
+//     sample "old_seq", and the stream would be refused for good. A sample older by t_exp is late,
+//     not invalid: it goes on and the receiver counts it as dropped_stale (with per-sample random
+//     delays the channel releases samples out of order by design; the shaper keeps the original seq
+//     and t_exp, so seq order = t_exp order);
 //  4. jump (if enabled): |v - v_ref| <= rate * |t_exp - t_ref| + margin against the newest
 //     accepted sample; |t_exp - t_ref| makes the bound hold for late (older) samples too. A value
 //     whose rate is +infinity has no jump bound (a velocity next to the positions of a sample).
@@ -34,6 +37,10 @@ struct StreamBounds {
   bool jump = false;            ///< apply the jump bound
   std::vector<double> rate;     ///< |dv/dt| bound of each value (units/s); +inf: none
   double jump_margin = 0.0;     ///< added to rate * |dt|
+  /// Samples per second of t_exp (one a period: run.rate_hz); > 0: a seq may run ahead of the newest
+  /// accepted one by at most ceil(1.01 rate_hz dt) + kSeqSlack over a t_exp advance dt. 0: no bound.
+  double seq_rate_hz = 0.0;
+  static constexpr std::uint64_t kSeqSlack = 2;
 
   /// `width` values, each unbounded (box [-inf, inf], rate 0 and no jump check until set).
   explicit StreamBounds(std::size_t width = 0)
@@ -79,6 +86,10 @@ class StreamCheck {
       d.ref_id = seq_;
       if (seq == seq_) return SampleFault::kDuplicateSeq;
       if (t_exp > seq_t_ && seq < seq_) return SampleFault::kOldSeq;
+      if (b_.seq_rate_hz > 0.0 && t_exp > seq_t_ && seq > seq_ && seq - seq_ > max_seq_advance(t_exp - seq_t_)) {
+        d.dt = t_exp - seq_t_;
+        return SampleFault::kSeqJump;
+      }
     }
     if (b_.jump && has_ref_) {
       const double dt = std::abs(t_exp - ref_t_);
@@ -114,6 +125,13 @@ class StreamCheck {
   }
 
  private:
+  // The most a seq may advance over a t_exp advance of dt > 0 (1 % and kSeqSlack for a sender's
+  // clock and rounding); saturates instead of converting a huge dt out of range.
+  std::uint64_t max_seq_advance(double dt) const {
+    const double periods = std::ceil(1.01 * b_.seq_rate_hz * dt);
+    if (!(periods < 1e18)) return std::numeric_limits<std::uint64_t>::max();
+    return static_cast<std::uint64_t>(periods) + StreamBounds::kSeqSlack;
+  }
   const StreamBounds b_;
   WriterLock& lock_;
   bool has_seq_ = false, has_ref_ = false;
