@@ -116,7 +116,7 @@ ArmState DdsArmDriver::read() {
   state_age_.add(age);
   if (age > 0.5 * dt_) ++stale_ticks_;  // this tick's state had not arrived: an older one is used
   // The state of t_k is fresh for tick k; each period it is not renewed adds one.
-  s.periods_since_update = age > 0.5 * dt_ ? static_cast<std::uint64_t>(std::llround(age / dt_)) : 0;
+  s.periods_since_update = periods_since_update_of(age, dt_);
   count_deadline(s.periods_since_update);
   return s;
 }

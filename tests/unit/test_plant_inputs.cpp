@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "arm_fixture.hpp"
 #include "teleop/plant/simulated_arm.hpp"
@@ -197,4 +199,30 @@ TEST(HumanInteraction, PairKeepsTheLaterTimeAndANewTimeIsEvaluated) {
   EXPECT_EQ(JointVec(h.at(0.251)), JointVec(b));  // the step's end point: the kept value
   EXPECT_EQ(JointVec(h.at(0.3)), fresh.torque(0.3));  // another t: evaluated, not the kept one
   EXPECT_NE(JointVec(h.at(0.3)), JointVec(b));
+}
+
+// The age of an external arm's state in control periods (DdsArmDriver::read, the driver deadline's
+// input): 0 while fresh, the periods rounded, non-decreasing in the age, and defined for any age a
+// wire time can give (a first state announced for t_exp = -1.7e308 before the start: llround of
+// 1.7e311 periods is out of range, and only this platform's LLONG_MIN made it fail safe).
+TEST(ArmDriver, PeriodsSinceUpdateAreDefinedForAnyAge) {
+  const double dt = 1e-3;
+  constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+  EXPECT_EQ(periods_since_update_of(0.0, dt), 0u);
+  EXPECT_EQ(periods_since_update_of(0.5e-3, dt), 0u);
+  EXPECT_EQ(periods_since_update_of(-3.0, dt), 0u);  // a state newer than the tick: fresh
+  EXPECT_EQ(periods_since_update_of(1e-3, dt), 1u);
+  EXPECT_EQ(periods_since_update_of(20e-3, dt), 20u);
+  EXPECT_EQ(periods_since_update_of(1.7e308, dt), kMax);
+  EXPECT_EQ(periods_since_update_of(std::numeric_limits<double>::infinity(), dt), kMax);
+  EXPECT_EQ(periods_since_update_of(std::numeric_limits<double>::quiet_NaN(), dt), kMax);
+  std::uint64_t last = 0;
+  for (double age = 0.0; age < 1e19 * dt; age = age * 1.7 + 1e-4) {
+    const std::uint64_t p = periods_since_update_of(age, dt);
+    EXPECT_GE(p, last) << age;
+    if (age < 1e12 * dt) {
+      EXPECT_LE(std::abs(static_cast<double>(p) - age / dt), 0.5 + 1e-9 * age / dt) << age;
+    }
+    last = p;
+  }
 }

@@ -1,7 +1,9 @@
 #pragma once
 // Hardware-interface split (as in ros2_control): a node reads the arm's state and writes a torque
 // command. Implemented by the built-in simulated arm and by the DDS proxy of an external driver.
+#include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "teleop/types.hpp"
 
@@ -24,6 +26,17 @@ struct ArmState {
   /// A core that sees safety.driver_deadline_periods or more stops safely (issue 6 §1).
   std::uint64_t periods_since_update = 0;
 };
+
+/// ArmState::periods_since_update of a state `age_s` old at a period of `period_s`: 0 when it is
+/// fresh for this tick (age <= half a period), else the periods rounded. Any age gives a defined
+/// count: a NaN age or one beyond 2^63 periods (a wire time far in the past) is the maximum, never an
+/// out-of-range conversion.
+inline std::uint64_t periods_since_update_of(double age_s, double period_s) {
+  if (age_s <= 0.5 * period_s) return 0;
+  const double periods = age_s / period_s;
+  if (!(periods < 9.2e18)) return std::numeric_limits<std::uint64_t>::max();
+  return static_cast<std::uint64_t>(std::llround(periods));
+}
 
 class ArmDriver {
  public:
