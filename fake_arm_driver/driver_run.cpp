@@ -244,8 +244,9 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
         std::fprintf(stderr, "%s: %s: commands resumed at t=%.3f s (command t_exp=%.3f s)\n", kName,
                      opt.side.c_str(), t, command_t);
       }
-      // The node is gone (its writer unmatched): let the next node's writer lock the stream.
-      if (why == Reason::kDeadline && gate.writer_lock().locked() != runtime::WriterLock::kNone &&
+      // The node is gone (its writer unmatched): let the next node's writer lock the stream, whether
+      // its last command timed out or was refused (the refusal holds until then: the safe action).
+      if (why != Reason::kNone && gate.writer_lock().locked() != runtime::WriterLock::kNone &&
           !still_matched(command_reader.handle(), gate.writer_lock().locked()) && gate.writer_lock().release()) {
         ++c.writer_releases;
         std::fprintf(stderr, "%s: %s: the node's command writer is gone at t=%.3f s: the next writer may lock\n",

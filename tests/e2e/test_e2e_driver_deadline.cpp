@@ -1,10 +1,13 @@
 // fake_arm_driver's deadline (issue 6 §1), against this test in the slave node's place (private
 // domain 222). The "node" commands every 1 ms tick until t = 0.5 s and then goes away (its writer
 // is deleted, as when the node exits); a second "node" commands from t = 0.8 s, with one command
-// beyond safety.slave.tau_max at t = 1.2 s. Checks: the driver enters its safe action 20 periods
-// after the last command (experiment time), on the clock within 20 ms + a 30 ms scheduling margin
-// (2 shared vCPUs), says so on stderr, lets the second node's writer lock once the first is gone,
-// resumes, refuses the out-of-range command (counted, safe action, not clipped) and resumes again.
+// beyond safety.slave.tau_max at t = 1.2 s, and goes away at t = 1.5 s right after a last command
+// that is refused; a third "node" commands from t = 1.8 s. Checks: the driver enters its safe action
+// 20 periods after the last command (experiment time), on the clock within 20 ms + a 30 ms scheduling
+// margin (2 shared vCPUs), says so on stderr, lets the second node's writer lock once the first is
+// gone, resumes, refuses the out-of-range command (counted, safe action, not clipped) and resumes
+// again; and after the second node left refused, it lets the third one lock and resumes (it used to
+// release the lock only after a deadline, so a node gone after a refusal locked the arm out for good).
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -60,7 +63,7 @@ TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
 
   const pid_t pid = spawn({FAKE_ARM_DRIVER_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
                            "--set", "dds.domain=" + std::to_string(kDomain), "--set",
-                           std::string("dds.topic_prefix=") + kPrefix, "--side", "slave", "--duration", "1.5", "--set", "run.window_s=1",
+                           std::string("dds.topic_prefix=") + kPrefix, "--side", "slave", "--duration", "2.2", "--set", "run.window_s=1",
                            "--out", out.string(), "--start-at-ns", std::to_string(start)},
                           (out / "stderr.txt").string());
   ASSERT_GT(pid, 0);
@@ -84,10 +87,18 @@ TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
   // The second node from t = 0.8 s; one command of 1e3 N m at t = 1.2 s, then none for 15 periods (fewer
   // than the 20 of the deadline): the refusal holds until a valid newer command arrives, so without the
   // gap a driver tick delayed past the next command's arrival (a host stall) would never see it.
-  for (k = 800; k < 1500; ++k) {
+  for (k = 800; k <= 1500; ++k) {
     if (k > 1200 && k <= 1215) continue;
     sleep_to(clock, static_cast<double>(k) * kDt);
-    command(k, k == 1200 ? 1e3 : 0.1);
+    command(k, k == 1200 || k == 1500 ? 1e3 : 0.1);  // its last command is refused too
+  }
+  ASSERT_EQ(node->wait_for_acks(std::chrono::seconds(1)), DDS_RETCODE_OK);
+  node.reset();  // the second node is gone, the arm in its safe action for the refusal
+  node.emplace(p, command_topic, teleop::node::arm_command_writer_qos());
+  ASSERT_TRUE(node->wait_for_match(1, std::chrono::seconds(2)));
+  for (k = 1800; k < 2200; ++k) {  // the third node
+    sleep_to(clock, static_cast<double>(k) * kDt);
+    command(k, 0.1);
   }
   const int rc = wait_exit(pid, std::chrono::seconds(20));
   EXPECT_EQ(rc, 0);
@@ -114,13 +125,15 @@ TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
   EXPECT_GE(sa["ticks_deadline"].get<int>(), 270);
   EXPECT_GE(sa["ticks_refused"].get<int>(), 1);
   EXPECT_GE(sa["resumes"].get<int>(), 2);
-  EXPECT_EQ(s["commands"]["invalid_by_kind"]["out_of_range"], 1);
-  EXPECT_EQ(s["commands"]["invalid_by_kind"]["foreign_writer"], 0);  // the second node was let in
-  EXPECT_EQ(s["commands"]["writer_releases"], 1);
+  EXPECT_GE(sa["resumes"].get<int>(), 3);
+  EXPECT_EQ(s["commands"]["invalid_by_kind"]["out_of_range"], 2);
+  EXPECT_EQ(s["commands"]["invalid_by_kind"]["foreign_writer"], 0);  // the second and third nodes were let in
+  EXPECT_EQ(s["commands"]["writer_releases"], 2);
 
   const std::string err = teleop::e2e::read_text((out / "stderr.txt").string());
   EXPECT_NE(err.find("safe action hold_damped at t=0.520 s"), std::string::npos) << err;
   EXPECT_NE(err.find("commands resumed at t=0.8"), std::string::npos) << err;
+  EXPECT_NE(err.find("commands resumed at t=1.8"), std::string::npos) << err;
   EXPECT_NE(err.find("out_of_range: tau[0] = 1000 outside [-100, 100]"), std::string::npos) << err;
 }
 

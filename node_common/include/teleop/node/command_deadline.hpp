@@ -27,8 +27,10 @@ class CommandDeadline {
 
   CommandDeadline(std::uint64_t deadline_periods, double dt) : periods_(deadline_periods), dt_(dt) {}
 
-  /// Tick at t. command_t: t_exp of the newest valid command (NaN: none yet); refused_t: t_exp of
-  /// the newest refused one (NaN: none). Returns why the safe action applies (kNone: apply the command).
+  /// Tick at t. command_t: t_exp of the newest valid command (NaN: none yet); refused_t: when the
+  /// newest refused one arrived (experiment time, no earlier than its t_exp; NaN: none), so only a
+  /// valid command stamped after that ends the refusal. Returns why the safe action applies (kNone:
+  /// apply the command).
   Reason decide(double t, double command_t, double refused_t) {
     Reason r = Reason::kNone;
     if (std::isnan(command_t)) r = std::isnan(refused_t) ? Reason::kNoCommandYet : Reason::kRefused;
