@@ -45,6 +45,7 @@
 #include "teleop/delay/delay_line.hpp"
 #include "teleop/delay/delay_process.hpp"
 #include "teleop/node/link_wire.hpp"
+#include "teleop/runtime/stream_check.hpp"
 #include "teleop_msgs.h"
 
 namespace teleop::shaper {
@@ -202,7 +203,7 @@ class DirectionChannel {
       std::unique_lock<std::mutex> lk(mu_);
       if (!lock_.admit(si.publication_handle, t_arrival)) return;  // a foreign writer: dropped, counted
       if (Traits::flags(m) & teleop_msgs_FLAG_END_OF_STREAM) {
-        note_seq(m.seq, t_arrival);  // the marker's seq is the last sample's + 1: a lost tail shows
+        note_seq(m.seq, m.t_exp, t_arrival);  // the marker's seq is the last sample's + 1: a lost tail shows
         has_seq_ = false;            // a restarted node's stream counts afresh
         queue_end(m.seq, m.source_stamp_ns, m.t_exp, t_arrival, false);
         lk.unlock();
@@ -210,9 +211,10 @@ class DirectionChannel {
         return;
       }
       ++stats_.received;
-      note_seq(m.seq, t_arrival);
-      last_seq_ = m.seq;
-      last_t_exp_ = m.t_exp;
+      if (note_seq(m.seq, m.t_exp, t_arrival)) {
+        last_seq_ = m.seq;
+        if (std::isfinite(m.t_exp)) last_t_exp_ = m.t_exp;  // a NaN one (dropped as bad_time) is no reference
+      }
       if (m.source_stamp_ns != si.source_timestamp) ++stats_.stamp_mismatch;
       if (n > prm_.width) {
         ++stats_.malformed;
@@ -305,9 +307,21 @@ class DirectionChannel {
 
   // Caller holds mu_. The locked stream's seq runs k, k+1, ... (one sample a tick): a jump is
   // samples that never reached this reader (a KEEP_LAST history overwritten during a stall, or the
-  // node's own publish overflow), counted as raw_missing; the first gap is logged.
-  void note_seq(std::uint64_t seq, double t_arrival) {
+  // node's own publish overflow), counted as raw_missing; the first gap is logged. A jump larger
+  // than its t_exp advance allows (stream_check.hpp's max_seq_advance) is no gap but a seq that ran
+  // ahead (the nodes refuse it: seq_jump): counted as raw_reader.seq_jumps, and not taken as the
+  // stream's last seq. Returns whether it is taken.
+  bool note_seq(std::uint64_t seq, double t_exp, double t_arrival) {
     if (has_seq_ && seq > last_seq_ + 1) {
+      const double dt = t_exp - last_t_exp_;
+      if (!(dt > 0.0) || seq - last_seq_ > runtime::max_seq_advance(prm_.rate_hz, dt, runtime::StreamBounds::kSeqSlack)) {
+        if (stats_.raw_seq_jumps++ == 0)
+          std::fprintf(stderr, "channel_shaper %s: t=%.3f: seq %llu after seq %llu, %g s of t_exp later, on %s: "
+                       "a seq ahead of its time, not a gap (counted as raw_reader.seq_jumps)\n",
+                       to_string(prm_.dir), t_arrival, static_cast<unsigned long long>(seq),
+                       static_cast<unsigned long long>(last_seq_), dt, prm_.raw_topic.c_str());
+        return false;
+      }
       const std::uint64_t missing = seq - last_seq_ - 1;
       if (stats_.raw_gaps++ == 0)
         std::fprintf(stderr, "channel_shaper %s: t=%.3f: %llu sample(s) missing on %s before seq %llu (raw reader %s)\n",
@@ -318,6 +332,7 @@ class DirectionChannel {
       ++stats_.raw_seq_repeats;
     }
     has_seq_ = true;
+    return true;
   }
 
   using Entry = typename DelayLine<std::uint32_t>::Entry;

@@ -20,6 +20,7 @@ struct DirectionStats {
   std::uint64_t raw_missing = 0;        ///< seq numbers skipped in the locked stream (never received)
   std::uint64_t raw_gaps = 0;           ///< jumps in seq (each one or more missing samples)
   std::uint64_t raw_seq_repeats = 0;    ///< seq not above the previous one (a repeat or reorder)
+  std::uint64_t raw_seq_jumps = 0;      ///< seq ahead of the previous one by more than its t_exp allows
   std::uint64_t released = 0;           ///< popped at their due time and written (write_errors included)
   std::uint64_t lost = 0;               ///< dropped by the channel's loss model (outages included)
   std::uint64_t lost_in_outage = 0;     ///< of those, sent inside an outage window

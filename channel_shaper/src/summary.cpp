@@ -21,7 +21,8 @@ nlohmann::ordered_json direction_json(const DirectionStats& s) {
       {"raw_reader", {{"history", s.raw_history},
                       {"missing", s.raw_missing},  // seq gaps: samples that never reached the shaper
                       {"gaps", s.raw_gaps},
-                      {"seq_repeats", s.raw_seq_repeats}}},
+                      {"seq_repeats", s.raw_seq_repeats},
+                      {"seq_jumps", s.raw_seq_jumps}}},
       {"released", s.released},
       {"lost", s.lost},
       {"loss_model", to_string(s.loss_model)},

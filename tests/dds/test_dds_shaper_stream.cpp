@@ -240,14 +240,16 @@ TEST_F(ShaperStream, IgnoresAForeignRawWriterAndLocksARestartedOne) {
 // differs), one with a non-finite t_exp and a stamp at the int64 minimum: both are dropped and
 // counted as dropped.bad_time, the first with a warning naming it. Keyed by its t_exp the first one
 // would have moved the delay process's time 1000 s on, and every later sample (keyed no earlier than
-// the previous one) would have been held to the end.
+// the previous one) would have been held to the end. One sample with a seq 1e12 ahead is relayed (the
+// nodes judge it: seq_jump) and counted as raw_reader.seq_jumps, not as 1e12 missing samples (seq 300
+// itself is missing).
 TEST_F(ShaperStream, DropsASampleItCannotKeyAndKeepsDelayingTheRest) {
   start(0.0, 20.0);
   tdds::Qos wq;
   wq.reliable(DDS_MSECS(10)).keep_all();
   tdds::Writer<teleop_msgs_MasterState> w(*pp_, *raw_, wq);
   ASSERT_TRUE(w.wait_for_match(1, 5s));
-  constexpr std::uint64_t kCount = 400, kAhead = 100, kNonFinite = 200;
+  constexpr std::uint64_t kCount = 400, kAhead = 100, kNonFinite = 200, kSeqJump = 300;
   for (std::uint64_t i = 0; i < kCount; ++i) {
     teleop_msgs_MasterState m{};
     m.seq = i;
@@ -256,6 +258,7 @@ TEST_F(ShaperStream, DropsASampleItCannotKeyAndKeepsDelayingTheRest) {
     m.n_joints = 2;
     const std::int64_t ts = m.source_stamp_ns;
     if (i == kAhead) m.t_exp += 1000.0;
+    if (i == kSeqJump) m.seq = 1'000'000'000'000ULL + i;
     if (i == kNonFinite) {
       m.t_exp = std::numeric_limits<double>::quiet_NaN();
       m.source_stamp_ns = std::numeric_limits<std::int64_t>::min();
@@ -287,6 +290,9 @@ TEST_F(ShaperStream, DropsASampleItCannotKeyAndKeepsDelayingTheRest) {
   EXPECT_EQ(fwd["in_flight_at_end"], 0u);
   EXPECT_EQ(fwd["dropped"]["bad_time"], 2u);
   EXPECT_EQ(fwd["stamp_regressions"], 0u);
+  EXPECT_EQ(fwd["raw_reader"]["seq_jumps"], 1u);
+  EXPECT_EQ(fwd["raw_reader"]["missing"], 1u);  // seq 300 itself never came (1e12 + 300 did)
+  EXPECT_EQ(fwd["raw_reader"]["seq_repeats"], 0u);
   EXPECT_NE(log.find("seq 100: t_exp"), std::string::npos) << log;
   EXPECT_NE(log.find("ahead of this shaper's clock"), std::string::npos) << log;
 }

@@ -31,6 +31,15 @@
 
 namespace teleop::runtime {
 
+/// The most a seq may advance over a t_exp advance dt > 0 in a stream of one sample a period at
+/// rate_hz: ceil(1.01 rate_hz dt) + slack (1 % and `slack` periods for a sender's clock and
+/// rounding); saturates instead of converting a huge dt out of range.
+inline std::uint64_t max_seq_advance(double rate_hz, double dt, std::uint64_t slack) {
+  const double periods = std::ceil(1.01 * rate_hz * dt);
+  if (!(periods < 1e18)) return std::numeric_limits<std::uint64_t>::max();
+  return static_cast<std::uint64_t>(periods) + slack;
+}
+
 /// The box and jump bounds of one stream, one entry per value (width() of them).
 struct StreamBounds {
   std::vector<double> lo, hi;   ///< box, inclusive
@@ -86,7 +95,8 @@ class StreamCheck {
       d.ref_id = seq_;
       if (seq == seq_) return SampleFault::kDuplicateSeq;
       if (t_exp > seq_t_ && seq < seq_) return SampleFault::kOldSeq;
-      if (b_.seq_rate_hz > 0.0 && t_exp > seq_t_ && seq > seq_ && seq - seq_ > max_seq_advance(t_exp - seq_t_)) {
+      if (b_.seq_rate_hz > 0.0 && t_exp > seq_t_ && seq > seq_ &&
+          seq - seq_ > max_seq_advance(b_.seq_rate_hz, t_exp - seq_t_, StreamBounds::kSeqSlack)) {
         d.dt = t_exp - seq_t_;
         return SampleFault::kSeqJump;
       }
@@ -125,13 +135,6 @@ class StreamCheck {
   }
 
  private:
-  // The most a seq may advance over a t_exp advance of dt > 0 (1 % and kSeqSlack for a sender's
-  // clock and rounding); saturates instead of converting a huge dt out of range.
-  std::uint64_t max_seq_advance(double dt) const {
-    const double periods = std::ceil(1.01 * b_.seq_rate_hz * dt);
-    if (!(periods < 1e18)) return std::numeric_limits<std::uint64_t>::max();
-    return static_cast<std::uint64_t>(periods) + StreamBounds::kSeqSlack;
-  }
   const StreamBounds b_;
   WriterLock& lock_;
   bool has_seq_ = false, has_ref_ = false;
