@@ -211,21 +211,22 @@ class DirectionChannel {
         return;
       }
       ++stats_.received;
+      // The key is t_exp (2.8). One that cannot be (not finite, or ahead of this shaper's clock by
+      // more than the tolerance: a sender whose start or clock differs) is dropped below and counted:
+      // keyed, it would move the delay process's time on, and every later sample (keyed no earlier
+      // than the one before) would be held as long. The receiving node would refuse it as well (bad
+      // time or future stamp). Nor is it the reference of the next seq gap's t_exp advance.
+      const bool bad_time = !std::isfinite(m.t_exp) || m.t_exp > t_arrival + prm_.future_tolerance_s;
       if (note_seq(m.seq, m.t_exp, t_arrival)) {
         last_seq_ = m.seq;
-        if (std::isfinite(m.t_exp)) last_t_exp_ = m.t_exp;  // a NaN one (dropped as bad_time) is no reference
+        if (!bad_time) last_t_exp_ = m.t_exp;
       }
       if (m.source_stamp_ns != si.source_timestamp) ++stats_.stamp_mismatch;
       if (n > prm_.width) {
         ++stats_.malformed;
         return;
       }
-      // The key is t_exp (2.8). One that cannot be (not finite, or ahead of this shaper's clock by
-      // more than the tolerance: a sender whose start or clock differs) is dropped and counted: keyed,
-      // it would move the delay process's time on, and every later sample (keyed no earlier than the
-      // one before) would be held as long. The receiving node would refuse it as well (bad time or
-      // future stamp).
-      if (!std::isfinite(m.t_exp) || m.t_exp > t_arrival + prm_.future_tolerance_s) {
+      if (bad_time) {
         if (stats_.bad_time++ == 0) warn_bad_time(m.seq, m.t_exp, t_arrival);
         return;
       }
