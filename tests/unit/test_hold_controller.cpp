@@ -68,5 +68,19 @@ TEST(HoldController, NonFiniteStateGivesZeroTorqueAndNonFiniteEstimateDropsGravi
   EXPECT_TRUE(hold.torque(q, qdot, qh, g).isApprox(pd + g));
 }
 
+// A finite reading beyond the divergence bound is as unusable as a non-finite one: K_p (q_hold - q)
+// from q = 1e6 rad would be a full-torque command. At the bound itself the hold still acts.
+TEST(HoldController, StateBeyondTheBoundGivesZeroTorque) {
+  const V2 kp(20.0, 5.0), kd(5.0, 1.0);
+  const HoldController hold(kp, kd, 1000.0);
+  EXPECT_EQ(hold.torque(V2(1e6, 0.0), V2::Zero(), V2::Zero(), V2::Zero()), V2::Zero());
+  EXPECT_EQ(hold.torque(V2::Zero(), V2(0.0, -1000.5), V2::Zero(), V2::Zero()), V2::Zero());
+  EXPECT_EQ(hold.torque(V2(-INFINITY, 0.0), V2::Zero(), V2::Zero(), V2::Zero()), V2::Zero());
+  EXPECT_EQ(hold.torque(V2(1000.0, 0.0), V2(0.0, 1000.0), V2::Zero(), V2::Zero()),
+            V2(-20000.0, -1000.0));  // within the bound: the PD, however large (the limiter saturates it)
+  const HoldController unbounded(kp, kd);  // the default: only non-finite states are refused
+  EXPECT_EQ(unbounded.torque(V2(1e6, 0.0), V2::Zero(), V2::Zero(), V2::Zero()), V2(-2e7, 0.0));
+}
+
 }  // namespace
 }  // namespace teleop

@@ -138,22 +138,32 @@ TEST(SlaveSafety, NonFiniteArmStateGivesZeroTorqueAndFreezesAdaptation) {
   EXPECT_EQ(r.core.fault(), "qdot_s[2] = nan at t = 0.4 s (bound 1000)");
 }
 
-TEST(SlaveSafety, NonFinitePositionHoldsAtTheFirstFiniteOneAfterwards) {
-  SlaveRig r(config());
-  V2 first_finite;
-  for (std::uint64_t k = 0; k < 600; ++k) {
-    if (k == 400) r.driver.corrupt = [](ArmState& s) { s.q(0) = kNaN; };
-    if (k == 410) r.driver.corrupt = nullptr;
-    if (k == 410) first_finite = r.arm->read().q;
-    r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
-    r.core.tick(k);
-    if (k >= 400 && k < 410) {
-      ASSERT_EQ(r.driver.written.back(), V2::Zero()) << "tick " << k;
+// The fault hold's position is the last one that passed every check, never the reading that
+// latched the fault: a non-finite one (zero torque while it lasts), or a finite one beyond the
+// divergence bound, which as the hold's target would be a full-torque command for ever.
+TEST(SlaveSafety, BadPositionHoldsAtTheLastOneThatPassed) {
+  for (const double bad : {kNaN, 1e6, -1.7e308}) {
+    SCOPED_TRACE(bad);
+    SlaveRig r(config());
+    V2 last_good;
+    for (std::uint64_t k = 0; k < 1500; ++k) {
+      if (k == 399) last_good = r.arm->read().q;  // what tick 399 reads, the last that passes
+      if (k == 400) r.driver.corrupt = [bad](ArmState& s) { s.q(0) = bad; };
+      if (k == 410) r.driver.corrupt = nullptr;
+      r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
+      r.core.tick(k);
+      if (k >= 400 && k < 410) {
+        ASSERT_EQ(r.driver.written.back(), V2::Zero()) << "tick " << k;  // nothing to hold from
+      }
     }
+    EXPECT_TRUE(r.core.faulted());
+    EXPECT_EQ(r.core.reference_input(), last_good);
+    EXPECT_NE(r.driver.written.back(), V2::Zero());
+    // Held near it against the environment's spring, never by a saturated command.
+    EXPECT_LT((r.arm->read().q - last_good).cwiseAbs().maxCoeff(), 0.1);
+    EXPECT_EQ(r.core.limiter().saturated(), std::vector<std::uint64_t>(2, 0));
+    expect_bounded(r.driver.written, r.cfg.safety.slave.tau_max);
   }
-  EXPECT_EQ(r.core.reference_input(), first_finite);  // held there, not at NaN (zero torque for ever)
-  EXPECT_NE(r.driver.written.back(), V2::Zero());
-  expect_bounded(r.driver.written, r.cfg.safety.slave.tau_max);
 }
 
 TEST(SlaveSafety, StaleArmStateAndVelocityLimitAreSafeStops) {

@@ -26,9 +26,9 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       out_(n_),
       limits_(ArmStateLimits::from(cfg.safety.master, cfg)),
       limiter_(to_joint_vec(cfg.safety.master.tau_max)),
-      hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd)),
+      hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_, n_, rec_.params()),
-      q_fault_(JVec::Zero(n_)) {}
+      fault_anchor_(n_) {}
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const BackwardSample& s) {
   return input_.offer(t_send, sample_delay, s);
@@ -64,16 +64,17 @@ MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
 }
 
 MasterLoopCore::JVec MasterLoopCore::fault_torque(const ArmState& ms) {
-  // From the faulting tick on: hold where the arm was (zero if not finite).
-  if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ms.q;  // the first finite position
-  fault_hold_set_ = true;
-  return hold_.torque(ms.q, ms.qdot, q_fault_, ctrl_->gravity_hat(ms.q));
+  // From the faulting tick on: hold at the last position that passed the checks (zero torque while
+  // there is none, or for a reading nothing can be computed from).
+  const JVec* q_hold = fault_anchor_.hold();
+  if (!q_hold) return JVec::Zero(n_);
+  return hold_.torque(ms.q, ms.qdot, *q_hold, ctrl_->gravity_hat(ms.q));
 }
 
 const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ms = arm_.read();
-  safety_.check_arm_state(t, ms, limits_, kArmStateNames);
+  fault_anchor_.observe(ms.q, !safety_.check_arm_state(t, ms, limits_, kArmStateNames));
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();
   JVec tau_act = state_ok ? track(t, ms) : fault_torque(ms);

@@ -30,11 +30,11 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       q_m_min_(to_joint_vec(cfg.safety.master.q_min)),
       q_m_max_(to_joint_vec(cfg.safety.master.q_max)),
       limiter_(to_joint_vec(cfg.safety.slave.tau_max)),
-      hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd)),
+      hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       ramp_(cfg.safety.ramp_s),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_, n_, rec_.params()),
+      fault_anchor_(n_),
       q_hold_(JVec::Zero(n_)),
-      q_fault_(JVec::Zero(n_)),
       q_ref_(JVec::Zero(n_)) {}
 
 bool SlaveLoopCore::offer(double t_send, double sample_delay, const ForwardSample& s) {
@@ -89,18 +89,19 @@ SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
 }
 
 SlaveLoopCore::JVec SlaveLoopCore::fault_torque(const ArmState& ss) {
-  // From the faulting tick on: hold where the arm was (zero if not finite).
-  if (!fault_hold_set_ || !q_fault_.allFinite()) q_fault_ = ss.q;  // the first finite position
-  fault_hold_set_ = true;
-  q_ref_ = q_fault_;
-  copy_to(rec_.e_ps, ss.q - q_fault_);
-  return hold_.torque(ss.q, ss.qdot, q_fault_, ctrl_->gravity_hat(ss.q));
+  // From the faulting tick on: hold at the last position that passed the checks (zero torque while
+  // there is none, or for a reading nothing can be computed from).
+  const JVec* q_hold = fault_anchor_.hold();
+  if (q_hold) q_ref_ = *q_hold;
+  copy_to(rec_.e_ps, ss.q - q_ref_);
+  if (!q_hold) return JVec::Zero(n_);
+  return hold_.torque(ss.q, ss.qdot, *q_hold, ctrl_->gravity_hat(ss.q));
 }
 
 const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ss = arm_.read();
-  safety_.check_arm_state(t, ss, limits_, kArmStateNames);
+  fault_anchor_.observe(ss.q, !safety_.check_arm_state(t, ss, limits_, kArmStateNames));
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();
   if (state_ok && resume_pending_ && input_.receiver().accepted() > accepted_at_resume_) {

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "teleop/config/experiment_config.hpp"
+#include "teleop/control/fault_hold_anchor.hpp"
 #include "teleop/control/hold_controller.hpp"
 #include "teleop/control/torque_limiter.hpp"
 #include "teleop/plant/arm_driver.hpp"
@@ -100,7 +101,7 @@ class MasterLoopCore {
   static const std::string kNoFault;
   static const ArmStateNames kArmStateNames;  // the measured values in fault messages
   JVec track(double t, const ArmState& ms);  // normal mode: the controller's step and the checks
-  JVec fault_torque(const ArmState& ms);     // the fault hold around the first finite position
+  JVec fault_torque(const ArmState& ms);     // the fault hold around the last position that passed
   void record(double t, const ArmState& ms, const JVec& tau_actuator, const JVec& tau_applied);
 
   double bound_;  // run.divergence_bound
@@ -123,8 +124,7 @@ class MasterLoopCore {
   InputStream stream_ = InputStream::kLive;
   std::uint64_t rx_checked_ = 0;  // the receiver's accepted() when the sample in use passed its checks
   std::uint64_t stale_ticks_ = 0;
-  bool fault_hold_set_ = false;
-  JVec q_fault_;
+  FaultHoldAnchor fault_anchor_;  // the fault hold's position
 };
 
 }  // namespace teleop

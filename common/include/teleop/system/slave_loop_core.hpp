@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "teleop/config/experiment_config.hpp"
+#include "teleop/control/fault_hold_anchor.hpp"
 #include "teleop/control/hold_controller.hpp"
 #include "teleop/control/reference_ramp.hpp"
 #include "teleop/control/torque_limiter.hpp"
@@ -100,7 +101,7 @@ class SlaveLoopCore {
   static const ArmStateNames kArmStateNames;  // the measured values in fault messages
   JVec track(double t, const ArmState& ss);  // normal mode: the controller's step and the checks
   JVec safe_hold_torque(const ArmState& ss);  // safe hold (input stream ended or lost), adaptation frozen
-  JVec fault_torque(const ArmState& ss);      // the fault hold around the first finite position
+  JVec fault_torque(const ArmState& ss);      // the fault hold around the last position that passed
   void record(double t, const ArmState& ss, const JVec& tau_cmd, const JVec& tau_applied);
 
   double bound_;  // run.divergence_bound
@@ -128,8 +129,9 @@ class SlaveLoopCore {
   bool resume_pending_ = false;          // live again: leave the hold at the next accepted sample
   std::uint64_t accepted_at_resume_ = 0;
   std::array<char, 96> resume_reason_{};
-  bool hold_set_ = false, fault_hold_set_ = false;
-  JVec q_hold_, q_fault_, q_ref_;
+  bool hold_set_ = false;
+  FaultHoldAnchor fault_anchor_;  // the fault hold's position
+  JVec q_hold_, q_ref_;
   ForwardSample ramp_ref_;  // the sample in use with q on the ramp (while one runs)
 };
 
