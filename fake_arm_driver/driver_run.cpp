@@ -226,7 +226,8 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
         else if (age < -0.25 * dt) ++c.newer;
         else ++c.on_time;
       } else {
-        tau = node::driver_safe_torque(cfg.safety, arm->read().qdot);
+        tau = node::driver_safe_torque(cfg.safety, opt.side == "master" ? cfg.safety.master : cfg.safety.slave,
+                                        arm->read().qdot);
         if (why == Reason::kNoCommandYet) ++c.none;
         else if (why == Reason::kDeadline) ++c.deadline;
         else ++c.refused;

@@ -176,12 +176,35 @@ TEST(DriverSafeAction, HoldDampedOpposesTheVelocityZeroTorqueIsZero) {
   s.driver_damping = {5.0, 1.0};
   const JointVec qdot = (JointVec(2) << 0.2, -0.3).finished();
   s.driver_safe_action = DriverSafeAction::kHoldDamped;
-  const JointVec tau = driver_safe_torque(s, qdot);
+  const JointVec tau = driver_safe_torque(s, s.slave, qdot);
   EXPECT_DOUBLE_EQ(tau(0), -1.0);
   EXPECT_DOUBLE_EQ(tau(1), 0.3);
   EXPECT_LT(tau.dot(qdot), 0.0);  // removes energy
   s.driver_safe_action = DriverSafeAction::kZeroTorque;
-  EXPECT_EQ(driver_safe_torque(s, qdot), JointVec::Zero(2));
+  EXPECT_EQ(driver_safe_torque(s, s.slave, qdot), JointVec::Zero(2));
+}
+
+// A real arm gets no command beyond its torque bound and none that is not finite from the driver's
+// own action either: a runaway arm (qdot far above qdot_max) gets +-tau_max, a joint whose measured
+// qdot is not finite gets 0; within qdot_max the config keeps the action unsaturated.
+TEST(DriverSafeAction, HoldDampedIsBoundedAndFiniteForAnyMeasuredVelocity) {
+  SafetyConfig s;
+  s.driver_damping = {5.0, 1.0};
+  s.driver_safe_action = DriverSafeAction::kHoldDamped;
+  s.slave.tau_max = {100.0, 50.0};
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double v : {100.0, -1e300, inf, -inf, kNaN, 1e-300}) {
+    const JointVec tau = driver_safe_torque(s, s.slave, (JointVec(2) << v, -v).finished());
+    for (int j = 0; j < 2; ++j) {
+      ASSERT_TRUE(std::isfinite(tau(j))) << v;
+      ASSERT_LE(std::fabs(tau(j)), s.slave.tau_max[static_cast<std::size_t>(j)]) << v;
+      if (std::isfinite(v) && v != 0.0) EXPECT_LE(tau(j) * (j == 0 ? v : -v), 0.0) << v;  // still brakes
+    }
+  }
+  const JointVec runaway = driver_safe_torque(s, s.slave, (JointVec(2) << 100.0, -100.0).finished());
+  EXPECT_EQ(runaway(0), -100.0);
+  EXPECT_EQ(runaway(1), 50.0);
+  EXPECT_EQ(driver_safe_torque(s, s.slave, (JointVec(2) << kNaN, 1.0).finished())(0), 0.0);
 }
 
 }  // namespace

@@ -63,7 +63,9 @@ TEST(ClosedLoop, PrintedSignWithoutJointLimitsStillDiverges) {
   const auto s = run(load("case1_sine.yaml", {"run.duration_s=10", "run.window_s=5", "master.adaptive_law=printed",
                                               "safety.master.qdot_max=1e9", "safety.slave.qdot_max=1e9",
                                               "safety.master.q_min=-1e9", "safety.master.q_max=1e9",
-                                              "safety.slave.q_min=-1e9", "safety.slave.q_max=1e9"}));
+                                              "safety.slave.q_min=-1e9", "safety.slave.q_max=1e9",
+                                              // no driver here; hold_damped must fit tau_max up to qdot_max
+                                              "safety.driver_damping=0"}));
   EXPECT_TRUE(s["diverged"].get<bool>());
   EXPECT_LT(s["t_end_s"].get<double>(), 10.0);
 }

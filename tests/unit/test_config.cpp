@@ -993,5 +993,25 @@ TEST(CsvTable, ReadsColumnsAndReportsLines) {
   }
 }
 
+// The driver's hold_damped action, -driver_damping qdot, must fit the arm's torque bound inside its
+// velocity limit on both sides (a damping of 1000 on a 3 rad/s, 100 N m joint would command 3000 N m).
+TEST(ConfigSafety, DriverDampingThatSaturatesInsideTheVelocityLimitIsRefused) {
+  ExperimentConfig c;
+  c.safety.driver_damping = {100.0 / 3.0, 50.0 / 3.0};  // exactly tau_max at qdot_max: accepted
+  EXPECT_NO_THROW(validate(c));
+  c.safety.driver_damping = {1000.0, 1.0};
+  const ConfigError e = expect_config_error([&] { validate(c); });
+  EXPECT_EQ(e.key_path(), "safety.driver_damping");
+  EXPECT_NE(std::string(e.what()).find("driver_damping[0] * qdot_max[0] = 1000 * 3 = 3000 N m > tau_max[0] = 100"),
+            std::string::npos)
+      << e.what();
+  c.safety.driver_damping = {5.0, 1.0};
+  c.safety.slave.tau_max = {100.0, 2.0};  // the slave's bound: 1 * 3 > 2
+  EXPECT_NE(std::string(expect_config_error([&] { validate(c); }).what()).find("safety.slave.tau_max"),
+            std::string::npos);
+  c.safety.driver_safe_action = DriverSafeAction::kZeroTorque;  // no damping is applied
+  EXPECT_NO_THROW(validate(c));
+}
+
 }  // namespace
 }  // namespace teleop

@@ -483,6 +483,23 @@ void check_limits(const Checks& c, const std::string& side, const ArmLimitsConfi
                                   format_number(a.qdot0[i]) + ")");
 }
 
+// hold_damped's tau = -driver_damping qdot within safety.<side>.tau_max up to qdot_max: a driver's
+// safe action that would saturate inside the velocity limit is a damping no arm can apply.
+void check_driver_damping(const Checks& c, const std::string& side, const SafetyConfig& s) {
+  if (s.driver_safe_action != DriverSafeAction::kHoldDamped) return;
+  const ArmLimitsConfig& l = side == "master" ? s.master : s.slave;
+  const std::size_t n = std::min({s.driver_damping.size(), l.qdot_max.size(), l.tau_max.size()});
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(s.driver_damping[i] * l.qdot_max[i] <= l.tau_max[i]))
+      c.fail("safety.driver_damping",
+             "times safety." + side + ".qdot_max must be <= safety." + side + ".tau_max element-wise: hold_damped "
+             "would command more than the arm's torque bound inside its velocity limit (got " +
+                 indexed("driver_damping", i) + " * " + indexed("qdot_max", i) + " = " +
+                 format_number(s.driver_damping[i]) + " * " + format_number(l.qdot_max[i]) + " = " +
+                 format_number(s.driver_damping[i] * l.qdot_max[i]) + " N m > " + indexed("tau_max", i) + " = " +
+                 format_number(l.tau_max[i]) + ")");
+}
+
 void check_safety(const Checks& c, const ExperimentConfig& cfg) {
   const SafetyConfig& s = cfg.safety;
   check_limits(c, "master", s.master, cfg.master);
@@ -497,6 +514,8 @@ void check_safety(const Checks& c, const ExperimentConfig& cfg) {
     c.fail("safety.driver_deadline_periods",
            "must be in 1..100000 (got " + std::to_string(s.driver_deadline_periods) + ")");
   c.at_least("safety.driver_damping", s.driver_damping, 0.0);
+  check_driver_damping(c, "master", s);
+  check_driver_damping(c, "slave", s);
 }
 
 void check_dds(const Checks& c, const DdsConfig& d) {
