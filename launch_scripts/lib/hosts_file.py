@@ -29,11 +29,15 @@ Schema (config/hosts/example.yaml; README "Multi-host experiments"):
   roles: {master: NAME, slave: NAME, shaper: NAME}   # required, each a host above
   pairs:                       # optional, a config with a pairs list: where a pair's processes run
     PAIR: {slave: NAME}        # (any of the three roles; the others as under roles)
-  max_clock_offset_ms: 1.0     # refuse to start when a host's clock may differ more (default 1.0)
+  max_clock_offset_ms: 1.0     # refuse to start when a host's clock may differ more (default 1.0;
+                               # a finite number > 0)
+The hosts file is YAML 1.2 (010 is ten, 1e3 a number, yes/no strings; a duplicate key is refused).
+Numeric options are range-checked (usage error, exit 1).
 """
 
 import hashlib
 import json
+import math
 import os
 import re
 import select
@@ -53,6 +57,9 @@ BINARIES = {"master": "master_node/master_node", "slave": "slave_node/slave_node
 HOST_KEYS = {"address", "iface", "reach", "repo", "build_dir", "runs_dir"}
 TOP_KEYS = {"hosts", "roles", "pairs", "max_clock_offset_ms"}
 DEFAULT_MAX_OFFSET_MS = 1.0
+MAX_DURATION_S = 1e6  # config_limits.hpp kMaxDurationS
+MAX_ROUNDS = 1000
+MAX_TIMEOUT_S = 3600.0
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 IPV4_RE = re.compile(r"^([0-9]{1,3}\.){3}[0-9]{1,3}$")
 PEER_RE = re.compile(r"^[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?$")
@@ -61,6 +68,72 @@ IFACE_RE = re.compile(r"^[A-Za-z0-9_.:@-]{1,15}$")
 
 class HostsError(Exception):
     """A problem with the hosts file, the config or a host; the message names where."""
+
+
+# Numbers as the C++ programs read them (common/include/teleop/util/cli.hpp, config_reader.cpp):
+# decimal only (010 is ten, no 0x, no 1_000), and a number must be finite.
+DECIMAL_INT_RE = re.compile(r"[-+]?[0-9]+")
+DECIMAL_FLOAT_RE = re.compile(r"[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?")
+NON_FINITE_RE = re.compile(r"[-+]?[.]?(inf|infinity|nan)", re.IGNORECASE)
+
+
+def parse_decimal(text):
+    """The finite number a decimal text spells, else None (inf, nan, 0x10, 1_0, '' all None)."""
+    if not isinstance(text, str) or not DECIMAL_FLOAT_RE.fullmatch(text):
+        return None
+    v = float(text)
+    return v if math.isfinite(v) else None
+
+
+class _HostsLoader(yaml.SafeLoader):
+    """The hosts file as YAML 1.2 (core schema) reads it, as yaml-cpp does: 010 is ten (PyYAML's
+    YAML 1.1 reads it as octal 8), 1e3 a number, yes/no/on/off strings, no timestamps and no merge
+    keys; a duplicate key is an error, not the last value."""
+
+    yaml_implicit_resolvers = {}
+
+
+for _tag, _re, _first in (
+        ("bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
+        ("int", r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$", "-+0123456789"),
+        ("float", r"^(?:[-+]?(?:[.][0-9]+|[0-9]+(?:[.][0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+                  r"|[-+]?[.](?:inf|Inf|INF)|[.](?:nan|NaN|NAN))$", "-+0123456789."),
+        ("null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""])):
+    _HostsLoader.add_implicit_resolver(f"tag:yaml.org,2002:{_tag}", re.compile(_re), list(_first))
+
+
+def _hosts_int(loader, node):
+    v = loader.construct_scalar(node)
+    if v.startswith(("0o", "0x")):
+        return int(v[2:], 8 if v[1] == "o" else 16)
+    return int(v, 10)  # decimal, a leading zero too
+
+
+def _hosts_map(loader, node):
+    seen = {}  # ('<<' has no merge resolver here: a key like any other)
+    for k, _ in node.value:
+        key = loader.construct_object(k)
+        if not isinstance(key, (str, int, float, bool, type(None))):
+            continue  # construct_mapping refuses it
+        if key in seen:
+            raise HostsError(f"line {k.start_mark.line + 1}: duplicate key '{key}' (first on line {seen[key]})")
+        seen[key] = k.start_mark.line + 1
+    return loader.construct_mapping(node)
+
+
+_HostsLoader.add_constructor("tag:yaml.org,2002:int", _hosts_int)
+_HostsLoader.add_constructor("tag:yaml.org,2002:map", _hosts_map)
+
+
+def _positive_ms(where, v):
+    """A hosts-file or command-line bound in ms: a finite number > 0."""
+    try:
+        f = float(v) if not isinstance(v, bool) and isinstance(v, (int, float)) else None
+    except OverflowError:  # an integer beyond a double
+        f = None
+    if f is None or not math.isfinite(f) or not f > 0:
+        raise HostsError(f"{where}: must be a finite positive number of ms (got {v!r})")
+    return f
 
 
 def _unknown(path, where, got, allowed):
@@ -84,9 +157,11 @@ def load_hosts(path, repo_default, build_default="build", pair_names=None):
     and, with pair_names (the config's pairs), 'pairs': [{role: name} per pair]."""
     try:
         with open(path) as f:
-            doc = yaml.safe_load(f)
+            doc = yaml.load(f, Loader=_HostsLoader)
     except OSError as e:
         raise HostsError(f"{path}: cannot read: {e.strerror}")
+    except HostsError as e:
+        raise HostsError(f"{path}: {e}")
     except yaml.YAMLError as e:
         raise HostsError(f"{path}: not valid YAML: {e}")
     if not isinstance(doc, dict):
@@ -136,9 +211,7 @@ def load_hosts(path, repo_default, build_default="build", pair_names=None):
         if roles[r] not in hosts:
             raise HostsError(f"{path}: roles.{r}: '{roles[r]}' is not a host under 'hosts' "
                              f"({', '.join(sorted(hosts))})")
-    bound = doc.get("max_clock_offset_ms", DEFAULT_MAX_OFFSET_MS)
-    if isinstance(bound, bool) or not isinstance(bound, (int, float)) or not bound > 0:
-        raise HostsError(f"{path}: max_clock_offset_ms: must be a positive number of ms (got {bound!r})")
+    bound = _positive_ms(f"{path}: max_clock_offset_ms", doc.get("max_clock_offset_ms", DEFAULT_MAX_OFFSET_MS))
     used = {roles[r] for r in ROLES}
     if len(used) == 1:
         raise HostsError(f"{path}: roles: all three on host '{roles['master']}': use launch_scripts/run.sh there")
@@ -210,8 +283,12 @@ def run_parameters(config, sets, duration):
     if isinstance(domain, bool) or not isinstance(domain, int) or not 0 <= domain <= 232:
         raise HostsError(f"{config}: dds.domain: run_hosts.sh needs a domain in 0..232 (Cyclone's default "
                          f"port mapping), got {domain!r}")
-    total = float(duration) if duration else config_value(config, sets, "run.duration_s", 60.0)
-    return domain, total
+    if duration is not None:
+        v = parse_decimal(duration) if isinstance(duration, str) else duration
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= MAX_DURATION_S:
+            raise HostsError(f"--duration must be a finite number in (0, {MAX_DURATION_S:g}] s (got {duration!r})")
+        return domain, float(v)
+    return domain, config_value(config, sets, "run.duration_s", 60.0)
 
 
 def cyclone_ports(domain, max_participant_index=50):
@@ -314,6 +391,8 @@ def measure_clock(session, rounds):
     clock's resolution (1 us for EPOCHREALTIME)."""
     session.send(CLOCK_ASK)  # the first answer includes the shell's start-up: not a sample
     session.readline()
+    if rounds < 1:
+        raise HostsError(f"the clock needs at least one round trip (got {rounds})")
     best = None
     for _ in range(rounds):
         t0 = time.time_ns()
@@ -442,6 +521,22 @@ def shell_plan(plan, domain, total):
     return "\n".join(out) + "\n"
 
 
+def option_number(ap, name, text, lo, hi=None, unit=""):
+    """A numeric option's value: a finite decimal number in (lo, hi] (hi None: > lo), else a usage
+    error naming the option and the value."""
+    v = parse_decimal(text)
+    if v is None or not lo < v or (hi is not None and v > hi):
+        want = f"in ({lo:g}, {hi:g}]" if hi is not None else f"> {lo:g}"
+        ap.error(f"{name} must be a finite number {want}{unit} (got '{text}')")
+    return v
+
+
+def option_int(ap, name, text, lo, hi):
+    if not DECIMAL_INT_RE.fullmatch(text) or not lo <= int(text, 10) <= hi:
+        ap.error(f"{name} must be an integer in [{lo}, {hi}] (got '{text}')")
+    return int(text, 10)
+
+
 def main():
     ap = teleop_cli.ArgumentParser(prog="hosts_file.py", description=__doc__.splitlines()[0])
     ap.add_argument("mode", choices=["plan", "check"])
@@ -449,16 +544,23 @@ def main():
     ap.add_argument("--repo", required=True, help="the launcher's repository")
     ap.add_argument("--config", required=True, help="experiment YAML inside --repo")
     ap.add_argument("--set", action="append", default=[], dest="sets")
-    ap.add_argument("--duration")
+    ap.add_argument("--duration", help=f"s, (0, {MAX_DURATION_S:g}]: overrides run.duration_s")
     ap.add_argument("--build-dir", default="build", help="default build_dir of the hosts")
-    ap.add_argument("--max-clock-offset-ms", type=float, help="overrides the hosts file's max_clock_offset_ms")
-    ap.add_argument("--rounds", type=int, default=10, help="clock round trips per host")
-    ap.add_argument("--timeout", type=float, default=30.0, help="s to wait for a host's answer")
+    ap.add_argument("--max-clock-offset-ms", help="overrides the hosts file's max_clock_offset_ms (finite, > 0)")
+    ap.add_argument("--rounds", default="10", help=f"clock round trips per host (1..{MAX_ROUNDS})")
+    ap.add_argument("--timeout", default="30", help=f"s to wait for a host's answer ((0, {MAX_TIMEOUT_S:g}])")
     ap.add_argument("--out", help="check: HOSTS.json")
     ap.add_argument("--arm", choices=["simulated", "external"], default="simulated",
                     help="check: external also needs fake_arm_driver on the nodes' hosts")
     ap.add_argument("--pairs-json", help="OUT/pairs.json of a config with a pairs list (launch_scripts/lib/pairs.py)")
     args = ap.parse_args()
+    duration = None if args.duration is None else option_number(ap, "--duration", args.duration, 0, MAX_DURATION_S,
+                                                                unit=" s")
+    max_offset = None
+    if args.max_clock_offset_ms is not None:
+        max_offset = option_number(ap, "--max-clock-offset-ms", args.max_clock_offset_ms, 0, unit=" ms")
+    rounds = option_int(ap, "--rounds", args.rounds, 1, MAX_ROUNDS)
+    timeout_s = option_number(ap, "--timeout", args.timeout, 0, MAX_TIMEOUT_S, unit=" s")
     repo = os.path.realpath(args.repo)
     prog = "run_hosts.sh"
     try:
@@ -469,16 +571,14 @@ def main():
             pair_names = [p["name"] for p in pairs]
             pair_domains = {p["name"]: p["domain"] for p in pairs}
         plan = load_hosts(args.hosts, repo, args.build_dir, pair_names)
-        if args.max_clock_offset_ms is not None:
-            if not args.max_clock_offset_ms > 0:
-                raise HostsError(f"--max-clock-offset-ms must be positive (got {args.max_clock_offset_ms:g})")
-            plan["max_clock_offset_ms"] = args.max_clock_offset_ms
+        if max_offset is not None:
+            plan["max_clock_offset_ms"] = max_offset
         config = os.path.realpath(args.config)
         config_rel = os.path.relpath(config, repo)
         if config_rel.startswith(".."):
             raise HostsError(f"config '{config}' is not inside the repository {repo}: the hosts read it at the "
                              "same path in their checkout")
-        domain, total = run_parameters(config, args.sets, args.duration)
+        domain, total = run_parameters(config, args.sets, duration)
         for name, d in pair_domains.items():  # the checks (UDP ports) are of one domain
             if d != domain:
                 raise HostsError(f"{args.config}: pair '{name}': dds.domain {d} differs from the run's {domain}: "
@@ -486,18 +586,20 @@ def main():
         if args.mode == "plan":
             sys.stdout.write(shell_plan(plan, domain, total) + f"CONFIG_REL={shlex.quote(config_rel)}\n")
             return teleop_cli.EXIT_OK
-        report, problems = check_hosts(plan, repo, config_rel, domain, args.rounds, args.timeout,
-                                       args.arm == "external")
+        report, problems = check_hosts(plan, repo, config_rel, domain, rounds, timeout_s, args.arm == "external")
+        if args.out:
+            try:
+                with open(args.out, "w") as f:
+                    json.dump(report, f, indent=2, allow_nan=False)  # merge_summaries reads strict JSON
+                    f.write("\n")
+            except OSError as e:
+                raise HostsError(f"--out {args.out}: cannot write: {e.strerror}")
     except HostsError as e:
         teleop_cli.fail(prog, teleop_cli.EXIT_USAGE, str(e))
     for name, e in report["hosts"].items():
         if "offset_ms" in e:
             print(f"{prog}: host {name} ({', '.join(e['roles'])}): clock offset {e['offset_ms']:+.3f} ms "
                   f"+-{e['uncertainty_ms']:.3f} (min round trip {e['rtt_ms']:.3f} ms of {e['rounds']})")
-    if args.out:
-        with open(args.out, "w") as f:
-            json.dump(report, f, indent=2)
-            f.write("\n")
     for p in problems:
         print(f"{prog}: {p}", file=sys.stderr)
     if problems:

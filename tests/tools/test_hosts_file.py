@@ -2,13 +2,18 @@
 domain's UDP ports, and the clock offset measured through a reach command (a fake host whose clock
 runs 50 ms ahead)."""
 
+import json
 import os
+import subprocess
 import sys
 import tempfile
 import textwrap
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.realpath(os.path.join(HERE, "..", ".."))
+HELPER = os.path.join(REPO, "launch_scripts", "lib", "hosts_file.py")
+CONFIG = os.path.join(REPO, "config", "case1_sine.yaml")
 sys.path.insert(0, os.path.join(HERE, "..", "..", "launch_scripts", "lib"))
 import hosts_file as hf  # noqa: E402
 
@@ -77,7 +82,7 @@ class HostsFileTest(unittest.TestCase):
         self.assertIn("all three on host 'a'", self.error(GOOD.replace("slave: b", "slave: a")))
         self.assertIn("hosts.b.iface: required", self.error(GOOD.replace("iface: eth1, ", "")))
         self.assertIn("hosts.b.repo: must be an absolute path", self.error(GOOD.replace("/srv/teleop", "srv")))
-        self.assertIn("max_clock_offset_ms: must be a positive", self.error(GOOD + "max_clock_offset_ms: -1\n"))
+        self.assertIn("max_clock_offset_ms: must be a finite positive", self.error(GOOD + "max_clock_offset_ms: -1\n"))
         self.assertIn("hosts.a.reach", self.error(GOOD.replace('"ssh -p 2222 lab@a"', "[]")))
 
     def test_domain_ports_and_overrides(self):
@@ -113,6 +118,89 @@ class HostsFileTest(unittest.TestCase):
             s.readline()
         self.assertIn("no answer within 0.5 s", str(e.exception))
         s.abort()
+
+
+# Two "hosts" on this machine: the reach command `env` runs the probe here (as the audit did).
+LOCAL = f"""
+hosts:
+  a: {{address: 127.0.0.1, reach: [env], repo: {REPO}}}
+  b: {{address: 127.0.0.2, reach: [env], repo: {REPO}}}
+roles: {{master: a, slave: b, shaper: a}}
+"""
+
+
+class NumbersAndDomainTest(unittest.TestCase):
+    """Bad numbers are refused naming the key or option (no traceback, nothing non-finite in
+    HOSTS.json)."""
+
+    def tmp(self, text, suffix=".yaml"):
+        with tempfile.NamedTemporaryFile("w", suffix=suffix, delete=False) as f:
+            f.write(text)
+        self.addCleanup(os.unlink, f.name)
+        return f.name
+
+    def helper(self, mode, hosts_text, *args, config=CONFIG):
+        r = subprocess.run([sys.executable, HELPER, mode, self.tmp(hosts_text), "--repo", REPO, "--config", config,
+                            *args], capture_output=True, text=True, timeout=120)
+        self.assertNotIn("Traceback", r.stderr)
+        return r
+
+    def plan_vars(self, *args, **kw):
+        r = self.helper("plan", LOCAL, *args, **kw)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return dict(line.split("=", 1) for line in r.stdout.splitlines() if "=" in line and "(" not in line)
+
+    def load_error(self, text):
+        with self.assertRaises(hf.HostsError) as e:
+            hf.load_hosts(self.tmp(text), REPO)
+        return str(e.exception)
+
+    def test_non_finite_clock_bound_in_the_hosts_file(self):
+        for v in (".inf", "-.inf", ".nan", ".NaN", "0", "-1", "'1'", "true"):
+            self.assertIn("max_clock_offset_ms: must be a finite positive number of ms",
+                          self.load_error(LOCAL + f"max_clock_offset_ms: {v}\n"), v)
+        r = self.helper("plan", LOCAL + "max_clock_offset_ms: .inf\n")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("max_clock_offset_ms: must be a finite positive number of ms (got inf)", r.stderr)
+
+    def test_hosts_file_numbers_as_yaml_1_2(self):
+        def bound(v):
+            return hf.load_hosts(self.tmp(LOCAL + f"max_clock_offset_ms: {v}\n"), REPO)["max_clock_offset_ms"]
+        self.assertEqual(bound("010"), 10.0)  # PyYAML's YAML 1.1: octal 8
+        self.assertEqual(bound("1e1"), 10.0)  # YAML 1.1: the string '1e1'
+        self.assertEqual(bound("2.5"), 2.5)
+        self.assertIn("duplicate key 'max_clock_offset_ms'",
+                      self.load_error(LOCAL + "max_clock_offset_ms: 5\nmax_clock_offset_ms: 1\n"))
+
+    def test_numeric_options_are_range_checked(self):
+        cases = [("check", "--rounds", "0"), ("check", "--rounds", "-3"), ("check", "--rounds", "1.5"),
+                 ("check", "--rounds", "1001"), ("check", "--timeout", "nan"), ("check", "--timeout", "-1"),
+                 ("check", "--timeout", "0"), ("check", "--timeout", "inf"),
+                 ("plan", "--max-clock-offset-ms", "inf"), ("plan", "--max-clock-offset-ms", "nan"),
+                 ("plan", "--max-clock-offset-ms", "0"), ("plan", "--max-clock-offset-ms", "-2"),
+                 ("plan", "--duration", "nan"), ("plan", "--duration", "0"), ("plan", "--duration", "abc"),
+                 ("plan", "--duration", "2e6")]
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "hosts.json")
+            for mode, opt, v in cases:
+                r = self.helper(mode, LOCAL, opt, v, "--out", out)
+                self.assertEqual(r.returncode, 1, (opt, v, r.stderr))
+                self.assertRegex(r.stderr, f"^hosts_file.py: usage error: {opt} must be .*\\(got '{v}'\\)", (opt, v))
+                self.assertFalse(os.path.exists(out), (opt, v))
+
+    def test_hosts_json_is_strict_json(self):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "hosts.json")
+            r = self.helper("check", LOCAL, "--rounds", "2", "--max-clock-offset-ms", "1e3", "--out", out)
+            self.assertIn(r.returncode, (0, 1), r.stderr)  # 1: this checkout's uncommitted changes, say
+
+            def refuse(c):
+                raise ValueError(c)
+            with open(out) as f:
+                report = json.load(f, parse_constant=refuse)
+        self.assertEqual(report["max_clock_offset_ms"], 1000.0)
+        self.assertEqual(sorted(report["hosts"]), ["a", "b"])
+        self.assertEqual(report["hosts"]["a"]["rounds"], 2)
 
 
 if __name__ == "__main__":
