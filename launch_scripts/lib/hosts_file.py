@@ -32,7 +32,11 @@ Schema (config/hosts/example.yaml; README "Multi-host experiments"):
   max_clock_offset_ms: 1.0     # refuse to start when a host's clock may differ more (default 1.0;
                                # a finite number > 0)
 The hosts file is YAML 1.2 (010 is ten, 1e3 a number, yes/no strings; a duplicate key is refused).
-Numeric options are range-checked (usage error, exit 1).
+The run's domain and duration are read as the nodes will read them: the config (with a pairs list,
+each pair's config from --pairs-json) after the --set overrides, applied as the loader applies them
+(common/src/config/config_overrides.cpp; a map value merged key by key into an existing section),
+the scalars as its reader does (an unquoted decimal integer; a finite number); what the nodes would
+refuse is refused here, naming the key. Numeric options are range-checked (usage error, exit 1).
 """
 
 import hashlib
@@ -257,38 +261,221 @@ def peers_of(plan, role, roles=None):
     return out
 
 
-def config_value(config, sets, key_path, default):
-    """key_path's value in the config file after the --set overrides (the last one wins), as the
-    loader applies them; the nodes validate the value itself."""
-    v = default
+class _ConfigComposer(yaml.SafeLoader):
+    """Composes YAML into nodes without PyYAML's YAML 1.1 typing, keeping each scalar's explicit tag
+    (a scalar's text and whether it is quoted are what the nodes' loader reads)."""
+
+    def compose_scalar_node(self, anchor):
+        tag = self.peek_event().tag
+        node = super().compose_scalar_node(anchor)
+        node.explicit_tag = tag
+        return node
+
+
+YAML_NULLS = ("", "~", "null", "Null", "NULL")
+MAX_CONFIG_DEPTH = 32  # config_limits.hpp kMaxConfigDepth
+SEGMENT_RE = re.compile(r"[A-Za-z0-9_]+")
+
+
+class CNode:
+    """A config value as common/src/config/config_tree.hpp's ConfigNode: kind null, scalar, seq or
+    map; a scalar's text and whether it was quoted (or tagged !!str: a string even if it reads as
+    a number); a map's entries in file order, duplicates kept."""
+
+    def __init__(self, kind, text="", quoted=False, items=None):
+        self.kind, self.text, self.quoted, self.items = kind, text, quoted, items if items is not None else []
+
+
+def _cnode(node, depth=0):
+    if depth > MAX_CONFIG_DEPTH:
+        raise HostsError(f"nests deeper than {MAX_CONFIG_DEPTH} levels")
+    if node is None:
+        return CNode("null")
+    if isinstance(node, yaml.ScalarNode):
+        tag = getattr(node, "explicit_tag", None)
+        quoted = node.style is not None or tag in ("!", "tag:yaml.org,2002:str")
+        if not quoted and node.value in YAML_NULLS:
+            return CNode("null")
+        return CNode("scalar", node.value, quoted)
+    if isinstance(node, yaml.SequenceNode):
+        return CNode("seq", items=[_cnode(e, depth + 1) for e in node.value])
+    items = []
+    for k, v in node.value:
+        key = k.value if isinstance(k, yaml.ScalarNode) else "<non-scalar key>"
+        items.append([key, _cnode(v, depth + 1)])
+    return CNode("map", items=items)
+
+
+def _compose(text):
+    return _cnode(yaml.compose(text, Loader=_ConfigComposer))
+
+
+def _merged(old, new):
+    """An override's value at an existing entry: a map into a map is merged key by key (so a section
+    keeps the keys the override does not name), anything else replaces."""
+    if old is None or old.kind != "map" or new.kind != "map":
+        return new
+    keys = [k for k, _ in new.items]
+    dup = next((k for i, k in enumerate(keys) if k in keys[:i]), None)
+    if dup is not None:
+        raise HostsError(f"duplicate key '{dup}' in the value")
+    out = CNode("map", items=[list(e) for e in old.items])
+    for k, v in new.items:
+        e = next((e for e in out.items if e[0] == k), None)
+        if e is None:
+            out.items.append([k, v])
+        else:
+            e[1] = _merged(e[1], v)
+    return out
+
+
+def apply_sets(root, sets):
+    """root after the --set overrides in order, as common/src/config/config_overrides.cpp applies them
+    (key.path=value, the value YAML; a missing or empty section on the way becomes a map)."""
+    for s in sets:
+        key, eq, value_text = s.partition("=")
+        key = key.strip(" \t")
+        if not eq:
+            raise HostsError(f"--set '{s}': must look like key.path=value")
+        parts = key.split(".")
+        if not all(SEGMENT_RE.fullmatch(p) for p in parts):
+            raise HostsError(f"--set '{s}': the key must be dot-separated names like master.K1")
+        try:
+            value = _compose(value_text)
+        except yaml.YAMLError as e:
+            raise HostsError(f"--set '{s}': the value is not valid YAML ({e})")
+        except HostsError as e:
+            raise HostsError(f"--set '{s}': the value {e}")
+        if root.kind == "null":
+            root = CNode("map")
+        if root.kind != "map":
+            raise HostsError("the top level must be a map of sections")
+        cur, path = root, []
+        for p in parts[:-1]:
+            path.append(p)
+            e = next((e for e in cur.items if e[0] == p), None)
+            if e is None:
+                e = [p, CNode("null")]
+                cur.items.append(e)
+            if e[1].kind == "null":
+                e[1] = CNode("map")
+            elif e[1].kind != "map":
+                raise HostsError(f"{'.'.join(path)}: is not a section, cannot set {key} (from --set {s})")
+            cur = e[1]
+        e = next((e for e in cur.items if e[0] == parts[-1]), None)
+        if e is None:
+            cur.items.append([parts[-1], value])
+        else:
+            try:
+                e[1] = _merged(e[1], value)
+            except HostsError as err:
+                raise HostsError(f"--set '{s}': {err}")
+    return root
+
+
+def resolved_config(config, sets):
+    """The config file's tree after the --set overrides, as the nodes' loader sees it: YAML 1.2
+    scalars as written (010 stays '010', read as ten by the reader), quoted or not."""
     try:
         with open(config) as f:
-            doc = yaml.safe_load(f) or {}
-    except (OSError, yaml.YAMLError) as e:
-        raise HostsError(f"{config}: cannot read the config: {e}")
-    node = doc
+            text = f.read()
+    except OSError as e:
+        raise HostsError(f"{config}: cannot read the config: {e.strerror}")
+    try:
+        root = _compose(text)
+    except yaml.YAMLError as e:
+        raise HostsError(f"{config}: not valid YAML: {e}")
+    except HostsError as e:
+        raise HostsError(f"{config}: {e}")
+    try:
+        return apply_sets(root, sets)
+    except HostsError as e:
+        raise HostsError(f"{config}: {e}")
+
+
+def _lookup(node, key_path):
+    """(the entry at key_path or None when it or a section on the way is absent or empty). A
+    duplicate key or a section that is no map is refused, as the nodes' reader does."""
+    path = []
     for k in key_path.split("."):
-        node = node.get(k) if isinstance(node, dict) else None
-    if node is not None:
-        v = node
-    for s in sets:
-        k, eq, val = s.partition("=")
-        if eq and k == key_path:
-            v = yaml.safe_load(val)
+        if node is None or node.kind == "null":
+            return None
+        if node.kind != "map":
+            where = ".".join(path) or "the top level"
+            raise HostsError(f"{where}: expected a section (a map of keys), got a {node.kind}")
+        path.append(k)
+        found = [v for key, v in node.items if key == k]
+        if len(found) > 1:
+            raise HostsError(f"{'.'.join(path)}: duplicate key")
+        node = found[0] if found else None
+    return node
+
+
+def _describe(n):
+    if n.kind == "scalar":
+        return f"the string '{n.text}'" if n.quoted else f"'{n.text}'"
+    return {"null": "an empty value", "seq": "a list", "map": "a map"}[n.kind]
+
+
+def config_int(root, key_path, default):
+    """An int field as config_reader.cpp reads it: an unquoted decimal integer (a leading zero too)."""
+    n = _lookup(root, key_path)
+    if n is None:
+        return default
+    if n.kind != "scalar" or n.quoted or not DECIMAL_INT_RE.fullmatch(n.text):
+        raise HostsError(f"{key_path}: expected an integer, got {_describe(n)}")
+    return int(n.text, 10)
+
+
+def config_float(root, key_path, default):
+    """A number field as config_reader.cpp reads it (strtod of an unquoted scalar, finite); a hex
+    float, which strtod also reads, is refused here."""
+    n = _lookup(root, key_path)
+    if n is None:
+        return default
+    if n.kind != "scalar" or n.quoted:
+        raise HostsError(f"{key_path}: expected a number, got {_describe(n)}")
+    if NON_FINITE_RE.fullmatch(n.text):
+        raise HostsError(f"{key_path}: must be a finite number (got {n.text})")
+    v = parse_decimal(n.text)
+    if v is None:
+        raise HostsError(f"{key_path}: run_hosts.sh needs a decimal number, got '{n.text}'")
     return v
 
 
-def run_parameters(config, sets, duration):
-    domain = config_value(config, sets, "dds.domain", 0)
-    if isinstance(domain, bool) or not isinstance(domain, int) or not 0 <= domain <= 232:
-        raise HostsError(f"{config}: dds.domain: run_hosts.sh needs a domain in 0..232 (Cyclone's default "
-                         f"port mapping), got {domain!r}")
+def run_domain(config, sets):
+    """dds.domain of the config file after the --set overrides: the domain the nodes will use."""
+    root = resolved_config(config, sets)
+    try:
+        domain = config_int(root, "dds.domain", 0)
+    except HostsError as e:
+        raise HostsError(f"{config}: {e}")
+    if not 0 <= domain <= 232:
+        raise HostsError(f"{config}: dds.domain: run_hosts.sh needs a domain in 0..232 (Cyclone's default port "
+                         f"mapping), got {domain}")
+    return domain
+
+
+def run_duration(config, sets, duration):
+    """The run's duration in s: duration (the --duration option, checked) or run.duration_s of the
+    config file after the --set overrides."""
     if duration is not None:
         v = parse_decimal(duration) if isinstance(duration, str) else duration
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= MAX_DURATION_S:
             raise HostsError(f"--duration must be a finite number in (0, {MAX_DURATION_S:g}] s (got {duration!r})")
-        return domain, float(v)
-    return domain, config_value(config, sets, "run.duration_s", 60.0)
+        return float(v)
+    root = resolved_config(config, sets)
+    try:
+        total = config_float(root, "run.duration_s", 60.0)
+    except HostsError as e:
+        raise HostsError(f"{config}: {e}")
+    if not 0 < total <= MAX_DURATION_S:
+        raise HostsError(f"{config}: run.duration_s: must be in (0, {MAX_DURATION_S:g}] s (got {total:g})")
+    return total
+
+
+def run_parameters(config, sets, duration):
+    return run_domain(config, sets), run_duration(config, sets, duration)
 
 
 def cyclone_ports(domain, max_participant_index=50):
@@ -537,6 +724,18 @@ def option_int(ap, name, text, lo, hi):
     return int(text, 10)
 
 
+def pair_configs(path):
+    """[(name, config path)] of pairs.json (launch_scripts/lib/pairs.py plan)."""
+    try:
+        with open(path) as f:
+            pairs = json.load(f, parse_constant=lambda c: None)["pairs"]
+        return [(p["name"], p["config"]) for p in pairs]
+    except OSError as e:
+        raise HostsError(f"--pairs-json {path}: cannot read: {e.strerror}")
+    except (ValueError, KeyError, TypeError) as e:
+        raise HostsError(f"--pairs-json {path}: not a pairs.json of lib/pairs.py plan ({e!r})")
+
+
 def main():
     ap = teleop_cli.ArgumentParser(prog="hosts_file.py", description=__doc__.splitlines()[0])
     ap.add_argument("mode", choices=["plan", "check"])
@@ -564,13 +763,8 @@ def main():
     repo = os.path.realpath(args.repo)
     prog = "run_hosts.sh"
     try:
-        pair_names, pair_domains = None, {}
-        if args.pairs_json:
-            with open(args.pairs_json) as f:
-                pairs = json.load(f)["pairs"]
-            pair_names = [p["name"] for p in pairs]
-            pair_domains = {p["name"]: p["domain"] for p in pairs}
-        plan = load_hosts(args.hosts, repo, args.build_dir, pair_names)
+        pairs = pair_configs(args.pairs_json) if args.pairs_json else None
+        plan = load_hosts(args.hosts, repo, args.build_dir, None if pairs is None else [n for n, _ in pairs])
         if max_offset is not None:
             plan["max_clock_offset_ms"] = max_offset
         config = os.path.realpath(args.config)
@@ -578,11 +772,18 @@ def main():
         if config_rel.startswith(".."):
             raise HostsError(f"config '{config}' is not inside the repository {repo}: the hosts read it at the "
                              "same path in their checkout")
-        domain, total = run_parameters(config, args.sets, duration)
-        for name, d in pair_domains.items():  # the checks (UDP ports) are of one domain
-            if d != domain:
-                raise HostsError(f"{args.config}: pair '{name}': dds.domain {d} differs from the run's {domain}: "
-                                 "run_hosts.sh runs every pair in one domain")
+        total = run_duration(config, args.sets, duration)
+        if not pairs:
+            domain = run_domain(config, args.sets)
+        else:  # the nodes read their pair's config (with the run's --set); the checks (UDP ports) are of one domain
+            first = None
+            for name, pair_config in pairs:
+                d = run_domain(pair_config, args.sets)
+                if first is None:
+                    first, domain = name, d
+                elif d != domain:
+                    raise HostsError(f"{args.config}: pair '{name}': dds.domain {d} differs from pair '{first}''s "
+                                     f"{domain}: run_hosts.sh runs every pair in one domain")
         if args.mode == "plan":
             sys.stdout.write(shell_plan(plan, domain, total) + f"CONFIG_REL={shlex.quote(config_rel)}\n")
             return teleop_cli.EXIT_OK

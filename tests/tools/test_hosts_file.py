@@ -131,7 +131,7 @@ roles: {{master: a, slave: b, shaper: a}}
 
 class NumbersAndDomainTest(unittest.TestCase):
     """Bad numbers are refused naming the key or option (no traceback, nothing non-finite in
-    HOSTS.json)."""
+    HOSTS.json), and dds.domain is read as the nodes read it (YAML 1.2: 010 is ten; --set maps)."""
 
     def tmp(self, text, suffix=".yaml"):
         with tempfile.NamedTemporaryFile("w", suffix=suffix, delete=False) as f:
@@ -201,6 +201,86 @@ class NumbersAndDomainTest(unittest.TestCase):
         self.assertEqual(report["max_clock_offset_ms"], 1000.0)
         self.assertEqual(sorted(report["hosts"]), ["a", "b"])
         self.assertEqual(report["hosts"]["a"]["rounds"], 2)
+
+    def test_domain_as_the_nodes_read_it(self):
+        cfg = self.tmp("run: {duration_s: 20}\ndds: {domain: 5, topic_prefix: t}\n")
+
+        def domain(*sets, config=cfg):
+            return hf.run_parameters(config, list(sets), None)[0]
+        self.assertEqual(domain("dds.domain=010"), 10)   # yaml-cpp and the reader: decimal
+        self.assertEqual(domain(" dds.domain = +07"), 7)
+        self.assertEqual(domain("dds={domain: 7}"), 7)    # a map for the section
+        self.assertEqual(domain("dds={topic_prefix: x}"), 5)  # merged key by key: the domain stays
+        self.assertEqual(domain("dds.domain=12", "dds={topic_prefix: x}"), 12)
+        self.assertEqual(domain("dds.domain=!!int 9"), 9)
+        self.assertEqual(domain(config=self.tmp("dds:\n  domain: 010\n")), 10)
+        self.assertEqual(domain(config=self.tmp("dds:\n")), 0)
+        self.assertEqual(domain("dds.domain=3", config=self.tmp("{}\n")), 3)
+        for sets, msg in ((["dds.domain='7'"], "dds.domain: expected an integer, got the string '7'"),
+                          (["dds.domain=!!str 7"], "dds.domain: expected an integer, got the string '7'"),
+                          (["dds.domain=0x10"], "dds.domain: expected an integer, got '0x10'"),
+                          (["dds.domain=1_0"], "dds.domain: expected an integer, got '1_0'"),
+                          (["dds.domain=7.0"], "dds.domain: expected an integer, got '7.0'"),
+                          (["dds.domain="], "dds.domain: expected an integer, got an empty value"),
+                          (["dds.domain=[1]"], "dds.domain: expected an integer, got a list"),
+                          (["dds.domain=233"], "run_hosts.sh needs a domain in 0..232"),
+                          (["dds=5"], "dds: expected a section"),
+                          (["dds.domain.x=1"], "dds.domain: is not a section, cannot set dds.domain.x"),
+                          (["dds.domain"], "--set 'dds.domain': must look like key.path=value"),
+                          (["dds.dom ain=1"], "the key must be dot-separated names"),
+                          (["dds={domain: 1, domain: 2}"], "duplicate key 'domain'"),
+                          (["dds.domain=[1"], "the value is not valid YAML")):
+            with self.assertRaises(hf.HostsError, msg=sets) as e:
+                domain(*sets)
+            self.assertIn(msg, str(e.exception))
+            self.assertTrue(str(e.exception).startswith(cfg + ": "), str(e.exception))
+        with self.assertRaises(hf.HostsError) as e:
+            domain(config=self.tmp("dds: {domain: 1, domain: 2}\n"))
+        self.assertIn("dds.domain: duplicate key", str(e.exception))
+
+    def test_duration_as_the_nodes_read_it(self):
+        cfg = self.tmp("run: {duration_s: 1e3}\n")
+        self.assertEqual(hf.run_parameters(cfg, [], None)[1], 1000.0)  # YAML 1.1: the string '1e3'
+        self.assertEqual(hf.run_parameters(cfg, ["run={duration_s: 7}"], None)[1], 7.0)
+        self.assertEqual(hf.run_parameters(cfg, [], 4.0)[1], 4.0)
+        for v, msg in ((".inf", "run.duration_s: must be a finite number (got .inf)"),
+                       ("nan", "run.duration_s: must be a finite number (got nan)"),
+                       ("0", "run.duration_s: must be in (0, 1e+06] s"), ("'5'", "expected a number, got the string")):
+            with self.assertRaises(hf.HostsError) as e:
+                hf.run_parameters(cfg, [f"run.duration_s={v}"], None)
+            self.assertIn(msg, str(e.exception))
+
+    def test_plan_prints_the_nodes_domain(self):
+        self.assertEqual(self.plan_vars("--set", "dds.domain=010")["DOMAIN"], "10")
+        self.assertEqual(self.plan_vars("--set", "dds={domain: 7}")["DOMAIN"], "7")
+        v = self.plan_vars("--set", "run.duration_s=1e2")
+        self.assertEqual((v["DOMAIN"], v["TOTAL"]), ("0", "100"))
+        r = self.helper("plan", LOCAL, "--set", "dds.domain=0x10")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("dds.domain: expected an integer, got '0x10'", r.stderr)
+
+    def test_pairs_domain_from_the_pairs_configs(self):
+        # The nodes of a pair read OUT/pairs/<name>/config.yaml (lib/pairs.py) with the run's --set.
+        with tempfile.TemporaryDirectory() as d:
+            def pairs_json(domains):
+                rows = []
+                for i, text in enumerate(domains):
+                    path = os.path.join(d, f"p{i}.yaml")
+                    with open(path, "w") as f:
+                        f.write(text)
+                    rows.append({"name": f"p{i}", "config": path, "topic_prefix": f"p{i}", "domain": 99})
+                with open(os.path.join(d, "pairs.json"), "w") as f:
+                    json.dump({"config": CONFIG, "pairs": rows}, f)
+                return os.path.join(d, "pairs.json")
+            self.assertEqual(self.plan_vars("--pairs-json", pairs_json(["dds: {domain: 010}\n"] * 2))["DOMAIN"], "10")
+            self.assertEqual(self.plan_vars("--pairs-json", pairs_json(["dds: {domain: 3}\n"] * 2),
+                                            "--set", "dds.domain=011")["DOMAIN"], "11")
+            r = self.helper("plan", LOCAL, "--pairs-json", pairs_json(["dds: {domain: 3}\n", "dds: {domain: 4}\n"]))
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("pair 'p1': dds.domain 4 differs from pair 'p0''s 3", r.stderr)
+            r = self.helper("plan", LOCAL, "--pairs-json", os.path.join(d, "missing.json"))
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("missing.json: cannot read", r.stderr)
 
 
 if __name__ == "__main__":
