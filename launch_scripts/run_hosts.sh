@@ -94,8 +94,14 @@ done
 check_duration "${DURATION}"
 check_rt_priority "${RT_PRIORITY}"
 check_rt_priority "${SHAPER_RT}" --shaper-rt-priority
-[[ "${SHAPER_SPIN}" =~ ^[0-9]+$ && ${SHAPER_SPIN} -le 1000 ]] ||
+# Integers as decimal (10#: bash arithmetic would read a leading zero as octal, 08 an error); from
+# here on in their plain form, as the processes get them.
+RT_PRIORITY=$((10#${RT_PRIORITY}))
+SHAPER_RT=$((10#${SHAPER_RT}))
+if ! [[ "${SHAPER_SPIN}" =~ ^0*[0-9]{1,4}$ ]] || (( 10#${SHAPER_SPIN} > 1000 )); then
   die "--shaper-spin-us must be 0..1000 (us; channel_shaper --release-spin-us), got '${SHAPER_SPIN}'"
+fi
+SHAPER_SPIN=$((10#${SHAPER_SPIN}))
 case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or external, got '${ARM}'" ;; esac
 ARM_OPTS=()
 SHAPER_OPTS=("${TOLERANCE_OPTS[@]}")
@@ -104,8 +110,10 @@ SHAPER_OPTS=("${TOLERANCE_OPTS[@]}")
 [[ ${SHAPER_RT} -eq 0 ]] || SHAPER_OPTS+=(--process-rt-priority "${SHAPER_RT}")
 [[ ${SHAPER_SPIN} -eq 0 ]] || SHAPER_OPTS+=(--release-spin-us "${SHAPER_SPIN}")
 NODE_OPTS+=(--arm "${ARM}")
-if [[ -n "${LEAD_S}" ]] && { ! [[ "${LEAD_S}" =~ ^[0-9]+([.][0-9]+)?$ ]] || (( ${LEAD_S%.*} < 2 )); }; then
-  die "--lead must be at least 2 s, got '${LEAD_S}'"
+if [[ -n "${LEAD_S}" ]]; then
+  [[ "${LEAD_S}" =~ ^0*[0-9]{1,9}([.][0-9]+)?$ ]] ||
+    die "--lead must be a decimal number of s (at least 2, up to 9 digits before the point), got '${LEAD_S}'"
+  (( 10#${LEAD_S%.*} >= 2 )) || die "--lead must be at least 2 s, got '${LEAD_S}'"
 fi
 resolve_config "${CONFIG}"
 LOCAL_BUILD=${BUILD_DIR}

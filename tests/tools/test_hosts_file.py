@@ -283,5 +283,29 @@ class NumbersAndDomainTest(unittest.TestCase):
             self.assertIn("missing.json: cannot read", r.stderr)
 
 
+class RunHostsOptionsTest(unittest.TestCase):
+    """run_hosts.sh reads its integer options as decimal: a leading zero is no bash octal error."""
+
+    def run_hosts(self, *args):
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml") as f:
+            f.write(LOCAL)
+            f.flush()
+            r = subprocess.run(["bash", os.path.join(REPO, "launch_scripts", "run_hosts.sh"), f.name, *args,
+                                "--build-dir", "/nonexistent-build"], capture_output=True, text=True, timeout=60)
+        self.assertNotIn("value too great for base", r.stderr)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        return r.stderr
+
+    def test_leading_zeros(self):
+        missing = "missing /nonexistent-build/tools/merge_summaries"  # the options passed
+        self.assertIn(missing, self.run_hosts("--shaper-spin-us", "08"))
+        self.assertIn(missing, self.run_hosts("--shaper-spin-us", "0999", "--lead", "08"))
+        self.assertIn(missing, self.run_hosts("--lead", "09.5"))
+        self.assertIn("--shaper-spin-us must be 0..1000", self.run_hosts("--shaper-spin-us", "01001"))
+        self.assertIn("--shaper-spin-us must be 0..1000", self.run_hosts("--shaper-spin-us", "99999999999999999999"))
+        self.assertIn("--lead must be at least 2 s, got '01.9'", self.run_hosts("--lead", "01.9"))
+        self.assertIn("--lead must be a decimal number of s", self.run_hosts("--lead", "99999999999999999999"))
+
+
 if __name__ == "__main__":
     unittest.main()
