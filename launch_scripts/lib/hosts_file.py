@@ -29,11 +29,19 @@ Schema (config/hosts/example.yaml; README "Multi-host experiments"):
   roles: {master: NAME, slave: NAME, shaper: NAME}   # required, each a host above
   pairs:                       # optional, a config with a pairs list: where a pair's processes run
     PAIR: {slave: NAME}        # (any of the three roles; the others as under roles)
-  max_clock_offset_ms: 1.0     # refuse to start when a host's clock may differ more (default 1.0)
+  max_clock_offset_ms: 1.0     # refuse to start when a host's clock may differ more (default 1.0;
+                               # a finite number > 0)
+The hosts file is YAML 1.2 (010 is ten, 1e3 a number, yes/no strings; a duplicate key is refused).
+The run's domain and duration are read as the nodes will read them: the config (with a pairs list,
+each pair's config from --pairs-json) after the --set overrides, applied as the loader applies them
+(common/src/config/config_overrides.cpp; a map value merged key by key into an existing section),
+the scalars as its reader does (an unquoted decimal integer; a finite number); what the nodes would
+refuse is refused here, naming the key. Numeric options are range-checked (usage error, exit 1).
 """
 
 import hashlib
 import json
+import math
 import os
 import re
 import select
@@ -53,6 +61,9 @@ BINARIES = {"master": "master_node/master_node", "slave": "slave_node/slave_node
 HOST_KEYS = {"address", "iface", "reach", "repo", "build_dir", "runs_dir"}
 TOP_KEYS = {"hosts", "roles", "pairs", "max_clock_offset_ms"}
 DEFAULT_MAX_OFFSET_MS = 1.0
+MAX_DURATION_S = 1e6  # config_limits.hpp kMaxDurationS
+MAX_ROUNDS = 1000
+MAX_TIMEOUT_S = 3600.0
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 IPV4_RE = re.compile(r"^([0-9]{1,3}\.){3}[0-9]{1,3}$")
 PEER_RE = re.compile(r"^[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?$")
@@ -61,6 +72,72 @@ IFACE_RE = re.compile(r"^[A-Za-z0-9_.:@-]{1,15}$")
 
 class HostsError(Exception):
     """A problem with the hosts file, the config or a host; the message names where."""
+
+
+# Numbers as the C++ programs read them (common/include/teleop/util/cli.hpp, config_reader.cpp):
+# decimal only (010 is ten, no 0x, no 1_000), and a number must be finite.
+DECIMAL_INT_RE = re.compile(r"[-+]?[0-9]+")
+DECIMAL_FLOAT_RE = re.compile(r"[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?")
+NON_FINITE_RE = re.compile(r"[-+]?[.]?(inf|infinity|nan)", re.IGNORECASE)
+
+
+def parse_decimal(text):
+    """The finite number a decimal text spells, else None (inf, nan, 0x10, 1_0, '' all None)."""
+    if not isinstance(text, str) or not DECIMAL_FLOAT_RE.fullmatch(text):
+        return None
+    v = float(text)
+    return v if math.isfinite(v) else None
+
+
+class _HostsLoader(yaml.SafeLoader):
+    """The hosts file as YAML 1.2 (core schema) reads it, as yaml-cpp does: 010 is ten (PyYAML's
+    YAML 1.1 reads it as octal 8), 1e3 a number, yes/no/on/off strings, no timestamps and no merge
+    keys; a duplicate key is an error, not the last value."""
+
+    yaml_implicit_resolvers = {}
+
+
+for _tag, _re, _first in (
+        ("bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
+        ("int", r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$", "-+0123456789"),
+        ("float", r"^(?:[-+]?(?:[.][0-9]+|[0-9]+(?:[.][0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+                  r"|[-+]?[.](?:inf|Inf|INF)|[.](?:nan|NaN|NAN))$", "-+0123456789."),
+        ("null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""])):
+    _HostsLoader.add_implicit_resolver(f"tag:yaml.org,2002:{_tag}", re.compile(_re), list(_first))
+
+
+def _hosts_int(loader, node):
+    v = loader.construct_scalar(node)
+    if v.startswith(("0o", "0x")):
+        return int(v[2:], 8 if v[1] == "o" else 16)
+    return int(v, 10)  # decimal, a leading zero too
+
+
+def _hosts_map(loader, node):
+    seen = {}  # ('<<' has no merge resolver here: a key like any other)
+    for k, _ in node.value:
+        key = loader.construct_object(k)
+        if not isinstance(key, (str, int, float, bool, type(None))):
+            continue  # construct_mapping refuses it
+        if key in seen:
+            raise HostsError(f"line {k.start_mark.line + 1}: duplicate key '{key}' (first on line {seen[key]})")
+        seen[key] = k.start_mark.line + 1
+    return loader.construct_mapping(node)
+
+
+_HostsLoader.add_constructor("tag:yaml.org,2002:int", _hosts_int)
+_HostsLoader.add_constructor("tag:yaml.org,2002:map", _hosts_map)
+
+
+def _positive_ms(where, v):
+    """A hosts-file or command-line bound in ms: a finite number > 0."""
+    try:
+        f = float(v) if not isinstance(v, bool) and isinstance(v, (int, float)) else None
+    except OverflowError:  # an integer beyond a double
+        f = None
+    if f is None or not math.isfinite(f) or not f > 0:
+        raise HostsError(f"{where}: must be a finite positive number of ms (got {v!r})")
+    return f
 
 
 def _unknown(path, where, got, allowed):
@@ -84,9 +161,11 @@ def load_hosts(path, repo_default, build_default="build", pair_names=None):
     and, with pair_names (the config's pairs), 'pairs': [{role: name} per pair]."""
     try:
         with open(path) as f:
-            doc = yaml.safe_load(f)
+            doc = yaml.load(f, Loader=_HostsLoader)
     except OSError as e:
         raise HostsError(f"{path}: cannot read: {e.strerror}")
+    except HostsError as e:
+        raise HostsError(f"{path}: {e}")
     except yaml.YAMLError as e:
         raise HostsError(f"{path}: not valid YAML: {e}")
     if not isinstance(doc, dict):
@@ -136,9 +215,7 @@ def load_hosts(path, repo_default, build_default="build", pair_names=None):
         if roles[r] not in hosts:
             raise HostsError(f"{path}: roles.{r}: '{roles[r]}' is not a host under 'hosts' "
                              f"({', '.join(sorted(hosts))})")
-    bound = doc.get("max_clock_offset_ms", DEFAULT_MAX_OFFSET_MS)
-    if isinstance(bound, bool) or not isinstance(bound, (int, float)) or not bound > 0:
-        raise HostsError(f"{path}: max_clock_offset_ms: must be a positive number of ms (got {bound!r})")
+    bound = _positive_ms(f"{path}: max_clock_offset_ms", doc.get("max_clock_offset_ms", DEFAULT_MAX_OFFSET_MS))
     used = {roles[r] for r in ROLES}
     if len(used) == 1:
         raise HostsError(f"{path}: roles: all three on host '{roles['master']}': use launch_scripts/run.sh there")
@@ -184,34 +261,221 @@ def peers_of(plan, role, roles=None):
     return out
 
 
-def config_value(config, sets, key_path, default):
-    """key_path's value in the config file after the --set overrides (the last one wins), as the
-    loader applies them; the nodes validate the value itself."""
-    v = default
+class _ConfigComposer(yaml.SafeLoader):
+    """Composes YAML into nodes without PyYAML's YAML 1.1 typing, keeping each scalar's explicit tag
+    (a scalar's text and whether it is quoted are what the nodes' loader reads)."""
+
+    def compose_scalar_node(self, anchor):
+        tag = self.peek_event().tag
+        node = super().compose_scalar_node(anchor)
+        node.explicit_tag = tag
+        return node
+
+
+YAML_NULLS = ("", "~", "null", "Null", "NULL")
+MAX_CONFIG_DEPTH = 32  # config_limits.hpp kMaxConfigDepth
+SEGMENT_RE = re.compile(r"[A-Za-z0-9_]+")
+
+
+class CNode:
+    """A config value as common/src/config/config_tree.hpp's ConfigNode: kind null, scalar, seq or
+    map; a scalar's text and whether it was quoted (or tagged !!str: a string even if it reads as
+    a number); a map's entries in file order, duplicates kept."""
+
+    def __init__(self, kind, text="", quoted=False, items=None):
+        self.kind, self.text, self.quoted, self.items = kind, text, quoted, items if items is not None else []
+
+
+def _cnode(node, depth=0):
+    if depth > MAX_CONFIG_DEPTH:
+        raise HostsError(f"nests deeper than {MAX_CONFIG_DEPTH} levels")
+    if node is None:
+        return CNode("null")
+    if isinstance(node, yaml.ScalarNode):
+        tag = getattr(node, "explicit_tag", None)
+        quoted = node.style is not None or tag in ("!", "tag:yaml.org,2002:str")
+        if not quoted and node.value in YAML_NULLS:
+            return CNode("null")
+        return CNode("scalar", node.value, quoted)
+    if isinstance(node, yaml.SequenceNode):
+        return CNode("seq", items=[_cnode(e, depth + 1) for e in node.value])
+    items = []
+    for k, v in node.value:
+        key = k.value if isinstance(k, yaml.ScalarNode) else "<non-scalar key>"
+        items.append([key, _cnode(v, depth + 1)])
+    return CNode("map", items=items)
+
+
+def _compose(text):
+    return _cnode(yaml.compose(text, Loader=_ConfigComposer))
+
+
+def _merged(old, new):
+    """An override's value at an existing entry: a map into a map is merged key by key (so a section
+    keeps the keys the override does not name), anything else replaces."""
+    if old is None or old.kind != "map" or new.kind != "map":
+        return new
+    keys = [k for k, _ in new.items]
+    dup = next((k for i, k in enumerate(keys) if k in keys[:i]), None)
+    if dup is not None:
+        raise HostsError(f"duplicate key '{dup}' in the value")
+    out = CNode("map", items=[list(e) for e in old.items])
+    for k, v in new.items:
+        e = next((e for e in out.items if e[0] == k), None)
+        if e is None:
+            out.items.append([k, v])
+        else:
+            e[1] = _merged(e[1], v)
+    return out
+
+
+def apply_sets(root, sets):
+    """root after the --set overrides in order, as common/src/config/config_overrides.cpp applies them
+    (key.path=value, the value YAML; a missing or empty section on the way becomes a map)."""
+    for s in sets:
+        key, eq, value_text = s.partition("=")
+        key = key.strip(" \t")
+        if not eq:
+            raise HostsError(f"--set '{s}': must look like key.path=value")
+        parts = key.split(".")
+        if not all(SEGMENT_RE.fullmatch(p) for p in parts):
+            raise HostsError(f"--set '{s}': the key must be dot-separated names like master.K1")
+        try:
+            value = _compose(value_text)
+        except yaml.YAMLError as e:
+            raise HostsError(f"--set '{s}': the value is not valid YAML ({e})")
+        except HostsError as e:
+            raise HostsError(f"--set '{s}': the value {e}")
+        if root.kind == "null":
+            root = CNode("map")
+        if root.kind != "map":
+            raise HostsError("the top level must be a map of sections")
+        cur, path = root, []
+        for p in parts[:-1]:
+            path.append(p)
+            e = next((e for e in cur.items if e[0] == p), None)
+            if e is None:
+                e = [p, CNode("null")]
+                cur.items.append(e)
+            if e[1].kind == "null":
+                e[1] = CNode("map")
+            elif e[1].kind != "map":
+                raise HostsError(f"{'.'.join(path)}: is not a section, cannot set {key} (from --set {s})")
+            cur = e[1]
+        e = next((e for e in cur.items if e[0] == parts[-1]), None)
+        if e is None:
+            cur.items.append([parts[-1], value])
+        else:
+            try:
+                e[1] = _merged(e[1], value)
+            except HostsError as err:
+                raise HostsError(f"--set '{s}': {err}")
+    return root
+
+
+def resolved_config(config, sets):
+    """The config file's tree after the --set overrides, as the nodes' loader sees it: YAML 1.2
+    scalars as written (010 stays '010', read as ten by the reader), quoted or not."""
     try:
         with open(config) as f:
-            doc = yaml.safe_load(f) or {}
-    except (OSError, yaml.YAMLError) as e:
-        raise HostsError(f"{config}: cannot read the config: {e}")
-    node = doc
+            text = f.read()
+    except OSError as e:
+        raise HostsError(f"{config}: cannot read the config: {e.strerror}")
+    try:
+        root = _compose(text)
+    except yaml.YAMLError as e:
+        raise HostsError(f"{config}: not valid YAML: {e}")
+    except HostsError as e:
+        raise HostsError(f"{config}: {e}")
+    try:
+        return apply_sets(root, sets)
+    except HostsError as e:
+        raise HostsError(f"{config}: {e}")
+
+
+def _lookup(node, key_path):
+    """(the entry at key_path or None when it or a section on the way is absent or empty). A
+    duplicate key or a section that is no map is refused, as the nodes' reader does."""
+    path = []
     for k in key_path.split("."):
-        node = node.get(k) if isinstance(node, dict) else None
-    if node is not None:
-        v = node
-    for s in sets:
-        k, eq, val = s.partition("=")
-        if eq and k == key_path:
-            v = yaml.safe_load(val)
+        if node is None or node.kind == "null":
+            return None
+        if node.kind != "map":
+            where = ".".join(path) or "the top level"
+            raise HostsError(f"{where}: expected a section (a map of keys), got a {node.kind}")
+        path.append(k)
+        found = [v for key, v in node.items if key == k]
+        if len(found) > 1:
+            raise HostsError(f"{'.'.join(path)}: duplicate key")
+        node = found[0] if found else None
+    return node
+
+
+def _describe(n):
+    if n.kind == "scalar":
+        return f"the string '{n.text}'" if n.quoted else f"'{n.text}'"
+    return {"null": "an empty value", "seq": "a list", "map": "a map"}[n.kind]
+
+
+def config_int(root, key_path, default):
+    """An int field as config_reader.cpp reads it: an unquoted decimal integer (a leading zero too)."""
+    n = _lookup(root, key_path)
+    if n is None:
+        return default
+    if n.kind != "scalar" or n.quoted or not DECIMAL_INT_RE.fullmatch(n.text):
+        raise HostsError(f"{key_path}: expected an integer, got {_describe(n)}")
+    return int(n.text, 10)
+
+
+def config_float(root, key_path, default):
+    """A number field as config_reader.cpp reads it (strtod of an unquoted scalar, finite); a hex
+    float, which strtod also reads, is refused here."""
+    n = _lookup(root, key_path)
+    if n is None:
+        return default
+    if n.kind != "scalar" or n.quoted:
+        raise HostsError(f"{key_path}: expected a number, got {_describe(n)}")
+    if NON_FINITE_RE.fullmatch(n.text):
+        raise HostsError(f"{key_path}: must be a finite number (got {n.text})")
+    v = parse_decimal(n.text)
+    if v is None:
+        raise HostsError(f"{key_path}: run_hosts.sh needs a decimal number, got '{n.text}'")
     return v
 
 
+def run_domain(config, sets):
+    """dds.domain of the config file after the --set overrides: the domain the nodes will use."""
+    root = resolved_config(config, sets)
+    try:
+        domain = config_int(root, "dds.domain", 0)
+    except HostsError as e:
+        raise HostsError(f"{config}: {e}")
+    if not 0 <= domain <= 232:
+        raise HostsError(f"{config}: dds.domain: run_hosts.sh needs a domain in 0..232 (Cyclone's default port "
+                         f"mapping), got {domain}")
+    return domain
+
+
+def run_duration(config, sets, duration):
+    """The run's duration in s: duration (the --duration option, checked) or run.duration_s of the
+    config file after the --set overrides."""
+    if duration is not None:
+        v = parse_decimal(duration) if isinstance(duration, str) else duration
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= MAX_DURATION_S:
+            raise HostsError(f"--duration must be a finite number in (0, {MAX_DURATION_S:g}] s (got {duration!r})")
+        return float(v)
+    root = resolved_config(config, sets)
+    try:
+        total = config_float(root, "run.duration_s", 60.0)
+    except HostsError as e:
+        raise HostsError(f"{config}: {e}")
+    if not 0 < total <= MAX_DURATION_S:
+        raise HostsError(f"{config}: run.duration_s: must be in (0, {MAX_DURATION_S:g}] s (got {total:g})")
+    return total
+
+
 def run_parameters(config, sets, duration):
-    domain = config_value(config, sets, "dds.domain", 0)
-    if isinstance(domain, bool) or not isinstance(domain, int) or not 0 <= domain <= 232:
-        raise HostsError(f"{config}: dds.domain: run_hosts.sh needs a domain in 0..232 (Cyclone's default "
-                         f"port mapping), got {domain!r}")
-    total = float(duration) if duration else config_value(config, sets, "run.duration_s", 60.0)
-    return domain, total
+    return run_domain(config, sets), run_duration(config, sets, duration)
 
 
 def cyclone_ports(domain, max_participant_index=50):
@@ -314,6 +578,8 @@ def measure_clock(session, rounds):
     clock's resolution (1 us for EPOCHREALTIME)."""
     session.send(CLOCK_ASK)  # the first answer includes the shell's start-up: not a sample
     session.readline()
+    if rounds < 1:
+        raise HostsError(f"the clock needs at least one round trip (got {rounds})")
     best = None
     for _ in range(rounds):
         t0 = time.time_ns()
@@ -442,6 +708,34 @@ def shell_plan(plan, domain, total):
     return "\n".join(out) + "\n"
 
 
+def option_number(ap, name, text, lo, hi=None, unit=""):
+    """A numeric option's value: a finite decimal number in (lo, hi] (hi None: > lo), else a usage
+    error naming the option and the value."""
+    v = parse_decimal(text)
+    if v is None or not lo < v or (hi is not None and v > hi):
+        want = f"in ({lo:g}, {hi:g}]" if hi is not None else f"> {lo:g}"
+        ap.error(f"{name} must be a finite number {want}{unit} (got '{text}')")
+    return v
+
+
+def option_int(ap, name, text, lo, hi):
+    if not DECIMAL_INT_RE.fullmatch(text) or not lo <= int(text, 10) <= hi:
+        ap.error(f"{name} must be an integer in [{lo}, {hi}] (got '{text}')")
+    return int(text, 10)
+
+
+def pair_configs(path):
+    """[(name, config path)] of pairs.json (launch_scripts/lib/pairs.py plan)."""
+    try:
+        with open(path) as f:
+            pairs = json.load(f, parse_constant=lambda c: None)["pairs"]
+        return [(p["name"], p["config"]) for p in pairs]
+    except OSError as e:
+        raise HostsError(f"--pairs-json {path}: cannot read: {e.strerror}")
+    except (ValueError, KeyError, TypeError) as e:
+        raise HostsError(f"--pairs-json {path}: not a pairs.json of lib/pairs.py plan ({e!r})")
+
+
 def main():
     ap = teleop_cli.ArgumentParser(prog="hosts_file.py", description=__doc__.splitlines()[0])
     ap.add_argument("mode", choices=["plan", "check"])
@@ -449,55 +743,64 @@ def main():
     ap.add_argument("--repo", required=True, help="the launcher's repository")
     ap.add_argument("--config", required=True, help="experiment YAML inside --repo")
     ap.add_argument("--set", action="append", default=[], dest="sets")
-    ap.add_argument("--duration")
+    ap.add_argument("--duration", help=f"s, (0, {MAX_DURATION_S:g}]: overrides run.duration_s")
     ap.add_argument("--build-dir", default="build", help="default build_dir of the hosts")
-    ap.add_argument("--max-clock-offset-ms", type=float, help="overrides the hosts file's max_clock_offset_ms")
-    ap.add_argument("--rounds", type=int, default=10, help="clock round trips per host")
-    ap.add_argument("--timeout", type=float, default=30.0, help="s to wait for a host's answer")
+    ap.add_argument("--max-clock-offset-ms", help="overrides the hosts file's max_clock_offset_ms (finite, > 0)")
+    ap.add_argument("--rounds", default="10", help=f"clock round trips per host (1..{MAX_ROUNDS})")
+    ap.add_argument("--timeout", default="30", help=f"s to wait for a host's answer ((0, {MAX_TIMEOUT_S:g}])")
     ap.add_argument("--out", help="check: HOSTS.json")
     ap.add_argument("--arm", choices=["simulated", "external"], default="simulated",
                     help="check: external also needs fake_arm_driver on the nodes' hosts")
     ap.add_argument("--pairs-json", help="OUT/pairs.json of a config with a pairs list (launch_scripts/lib/pairs.py)")
     args = ap.parse_args()
+    duration = None if args.duration is None else option_number(ap, "--duration", args.duration, 0, MAX_DURATION_S,
+                                                                unit=" s")
+    max_offset = None
+    if args.max_clock_offset_ms is not None:
+        max_offset = option_number(ap, "--max-clock-offset-ms", args.max_clock_offset_ms, 0, unit=" ms")
+    rounds = option_int(ap, "--rounds", args.rounds, 1, MAX_ROUNDS)
+    timeout_s = option_number(ap, "--timeout", args.timeout, 0, MAX_TIMEOUT_S, unit=" s")
     repo = os.path.realpath(args.repo)
     prog = "run_hosts.sh"
     try:
-        pair_names, pair_domains = None, {}
-        if args.pairs_json:
-            with open(args.pairs_json) as f:
-                pairs = json.load(f)["pairs"]
-            pair_names = [p["name"] for p in pairs]
-            pair_domains = {p["name"]: p["domain"] for p in pairs}
-        plan = load_hosts(args.hosts, repo, args.build_dir, pair_names)
-        if args.max_clock_offset_ms is not None:
-            if not args.max_clock_offset_ms > 0:
-                raise HostsError(f"--max-clock-offset-ms must be positive (got {args.max_clock_offset_ms:g})")
-            plan["max_clock_offset_ms"] = args.max_clock_offset_ms
+        pairs = pair_configs(args.pairs_json) if args.pairs_json else None
+        plan = load_hosts(args.hosts, repo, args.build_dir, None if pairs is None else [n for n, _ in pairs])
+        if max_offset is not None:
+            plan["max_clock_offset_ms"] = max_offset
         config = os.path.realpath(args.config)
         config_rel = os.path.relpath(config, repo)
         if config_rel.startswith(".."):
             raise HostsError(f"config '{config}' is not inside the repository {repo}: the hosts read it at the "
                              "same path in their checkout")
-        domain, total = run_parameters(config, args.sets, args.duration)
-        for name, d in pair_domains.items():  # the checks (UDP ports) are of one domain
-            if d != domain:
-                raise HostsError(f"{args.config}: pair '{name}': dds.domain {d} differs from the run's {domain}: "
-                                 "run_hosts.sh runs every pair in one domain")
+        total = run_duration(config, args.sets, duration)
+        if not pairs:
+            domain = run_domain(config, args.sets)
+        else:  # the nodes read their pair's config (with the run's --set); the checks (UDP ports) are of one domain
+            first = None
+            for name, pair_config in pairs:
+                d = run_domain(pair_config, args.sets)
+                if first is None:
+                    first, domain = name, d
+                elif d != domain:
+                    raise HostsError(f"{args.config}: pair '{name}': dds.domain {d} differs from pair '{first}''s "
+                                     f"{domain}: run_hosts.sh runs every pair in one domain")
         if args.mode == "plan":
             sys.stdout.write(shell_plan(plan, domain, total) + f"CONFIG_REL={shlex.quote(config_rel)}\n")
             return teleop_cli.EXIT_OK
-        report, problems = check_hosts(plan, repo, config_rel, domain, args.rounds, args.timeout,
-                                       args.arm == "external")
+        report, problems = check_hosts(plan, repo, config_rel, domain, rounds, timeout_s, args.arm == "external")
+        if args.out:
+            try:
+                with open(args.out, "w") as f:
+                    json.dump(report, f, indent=2, allow_nan=False)  # merge_summaries reads strict JSON
+                    f.write("\n")
+            except OSError as e:
+                raise HostsError(f"--out {args.out}: cannot write: {e.strerror}")
     except HostsError as e:
         teleop_cli.fail(prog, teleop_cli.EXIT_USAGE, str(e))
     for name, e in report["hosts"].items():
         if "offset_ms" in e:
             print(f"{prog}: host {name} ({', '.join(e['roles'])}): clock offset {e['offset_ms']:+.3f} ms "
                   f"+-{e['uncertainty_ms']:.3f} (min round trip {e['rtt_ms']:.3f} ms of {e['rounds']})")
-    if args.out:
-        with open(args.out, "w") as f:
-            json.dump(report, f, indent=2)
-            f.write("\n")
     for p in problems:
         print(f"{prog}: {p}", file=sys.stderr)
     if problems:
