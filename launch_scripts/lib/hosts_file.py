@@ -55,6 +55,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import teleop_cli  # noqa: E402
 import yaml  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import yaml12  # noqa: E402
+
 ROLES = ("shaper", "slave", "master")
 BINARIES = {"master": "master_node/master_node", "slave": "slave_node/slave_node",
             "shaper": "channel_shaper/channel_shaper", "arm": "fake_arm_driver/fake_arm_driver"}
@@ -89,44 +92,6 @@ def parse_decimal(text):
     return v if math.isfinite(v) else None
 
 
-class _HostsLoader(yaml.SafeLoader):
-    """The hosts file as YAML 1.2 (core schema) reads it, as yaml-cpp does: 010 is ten (PyYAML's
-    YAML 1.1 reads it as octal 8), 1e3 a number, yes/no/on/off strings, no timestamps and no merge
-    keys; a duplicate key is an error, not the last value."""
-
-    yaml_implicit_resolvers = {}
-
-
-for _tag, _re, _first in (
-        ("bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
-        ("int", r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$", "-+0123456789"),
-        ("float", r"^(?:[-+]?(?:[.][0-9]+|[0-9]+(?:[.][0-9]*)?)(?:[eE][-+]?[0-9]+)?"
-                  r"|[-+]?[.](?:inf|Inf|INF)|[.](?:nan|NaN|NAN))$", "-+0123456789."),
-        ("null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""])):
-    _HostsLoader.add_implicit_resolver(f"tag:yaml.org,2002:{_tag}", re.compile(_re), list(_first))
-
-
-def _hosts_int(loader, node):
-    v = loader.construct_scalar(node)
-    if v.startswith(("0o", "0x")):
-        return int(v[2:], 8 if v[1] == "o" else 16)
-    return int(v, 10)  # decimal, a leading zero too
-
-
-def _hosts_map(loader, node):
-    seen = {}  # ('<<' has no merge resolver here: a key like any other)
-    for k, _ in node.value:
-        key = loader.construct_object(k)
-        if not isinstance(key, (str, int, float, bool, type(None))):
-            continue  # construct_mapping refuses it
-        if key in seen:
-            raise HostsError(f"line {k.start_mark.line + 1}: duplicate key '{key}' (first on line {seen[key]})")
-        seen[key] = k.start_mark.line + 1
-    return loader.construct_mapping(node)
-
-
-_HostsLoader.add_constructor("tag:yaml.org,2002:int", _hosts_int)
-_HostsLoader.add_constructor("tag:yaml.org,2002:map", _hosts_map)
 
 
 def _positive_ms(where, v):
@@ -161,10 +126,10 @@ def load_hosts(path, repo_default, build_default="build", pair_names=None):
     and, with pair_names (the config's pairs), 'pairs': [{role: name} per pair]."""
     try:
         with open(path) as f:
-            doc = yaml.load(f, Loader=_HostsLoader)
+            doc = yaml12.load(f)
     except OSError as e:
         raise HostsError(f"{path}: cannot read: {e.strerror}")
-    except HostsError as e:
+    except yaml12.DuplicateKey as e:
         raise HostsError(f"{path}: {e}")
     except yaml.YAMLError as e:
         raise HostsError(f"{path}: not valid YAML: {e}")

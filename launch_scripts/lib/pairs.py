@@ -39,6 +39,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import teleop_cli  # noqa: E402
 import yaml  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import yaml12  # noqa: E402
+
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 # Keys holding a path the loader resolves against the YAML file's folder (config/README.md).
 PATH_KEYS = (("human", "csv_path"), ("channel", "forward", "trace_path"), ("channel", "backward", "trace_path"),
@@ -50,36 +53,16 @@ class PairsError(Exception):
     """A problem with the pairs list; the message names the file, the pair and the key."""
 
 
-class _Loader(yaml.SafeLoader):
-    """YAML as the C++ loader reads it: `1e6` is a number (YAML 1.1 would make it a string), and a
-    duplicate key is an error, not the last value."""
-
-
-_Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9]+[eE][-+]?[0-9]+$"),
-                              list("-+0123456789"))
-
-
-def _mapping(loader, node):
-    seen = {}
-    for k, _ in node.value:
-        key = loader.construct_object(k)
-        if key in seen:
-            raise PairsError(f"line {k.start_mark.line + 1}: duplicate key '{key}' (first on line {seen[key]})")
-        seen[key] = k.start_mark.line + 1
-    return loader.construct_mapping(node)
-
-
-_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping)
 
 
 def load_yaml(path):
     try:
         with open(path) as f:
-            return yaml.load(f, Loader=_Loader)
+            return yaml12.load(f)  # as the C++ loader reads it (YAML 1.2: 010 is ten)
     except OSError as e:
         raise PairsError(f"{path}: cannot read: {e.strerror}")
-    except PairsError as e:
-        raise PairsError(f"{path}:{e}")
+    except yaml12.DuplicateKey as e:
+        raise PairsError(f"{path}: {e}")
     except yaml.YAMLError as e:
         raise PairsError(f"{path}: not valid YAML: {e}")
 
@@ -116,7 +99,10 @@ def value_after_sets(doc, sets, key_path, default):
     for s in sets:
         k, eq, val = s.partition("=")
         if eq and k == key_path:
-            v = yaml.load(val, Loader=_Loader)
+            try:
+                v = yaml12.load(val)
+            except (yaml12.DuplicateKey, yaml.YAMLError) as e:
+                raise PairsError(f"--set {s}: not valid YAML: {e}")
     return v
 
 

@@ -110,6 +110,17 @@ pairs:
             pl.load_yaml(self.write("run: {}\nx: 1\nrun: {}\n"))
         self.assertIn("duplicate key 'run'", str(e.exception))
 
+    def test_a_pairs_config_keeps_the_numbers_the_cpp_loader_reads(self):
+        # YAML 1.2 as yaml-cpp: 010 is ten (YAML 1.1 read octal 8 and wrote domain: 8 into every
+        # pair's config), 1_000 and 1:30 are strings (1000 and 90 in YAML 1.1), yes a string.
+        doc = pl.load_yaml(self.write("dds: {domain: 010}\na: 1_000\nb: 1:30\nc: yes\nd: 0x10\n"))
+        self.assertEqual(doc, {"dds": {"domain": 10}, "a": "1_000", "b": "1:30", "c": "yes", "d": 16})
+        self.assertIn("domain: 10", pl.dump(doc))
+        self.assertEqual(pl.value_after_sets(doc, ["dds.domain=012"], "dds.domain", 0), 12)
+        with self.assertRaises(pl.PairsError) as e:
+            pl.value_after_sets(doc, ["dds.domain={a: 1, a: 2}"], "dds.domain", 0)
+        self.assertIn("--set dds.domain={a: 1, a: 2}: not valid YAML: line 1: duplicate key 'a'", str(e.exception))
+
     def test_value_after_sets_takes_the_last(self):
         doc = {"dds": {"topic_prefix": "p"}}
         self.assertEqual(pl.value_after_sets(doc, [], "dds.topic_prefix", "teleop"), "p")
