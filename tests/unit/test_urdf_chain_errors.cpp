@@ -1,6 +1,7 @@
 // load_urdf_chain refuses bad URDFs with a ModelError naming the file and the link or joint at fault.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -114,4 +115,75 @@ TEST(UrdfChainErrors, ImpossibleInertiaNamed) {
                            joint("j1", "revolute", "base", "rod");
   const std::string msg = error_of(write("bad_inertia.urdf", body), "base", "rod");
   EXPECT_NE(msg.find("link 'rod' has an inertia that no rigid body has"), std::string::npos) << msg;
+}
+
+// A link l<i> of `inertial` below a revolute joint j<i>, in a base - l1 - l2 chain with l1 as kInertial.
+std::string two_links_with(const std::string& l2_inertial) {
+  return link("base", false) + link("l1") + joint("j1", "revolute", "base", "l1") + "<link name=\"l2\">" +
+         l2_inertial + "</link>\n" + joint("j2", "revolute", "l1", "l2");
+}
+
+// urdfdom reports a malformed <inertial> on the console and returns a massless link; the load fails
+// with its report, naming the link.
+TEST(UrdfChainErrors, MalformedInertialMassNamed) {
+  const std::string path = write("comma_mass.urdf", two_links_with(
+      R"(<inertial><mass value="0,5"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"));
+  const std::string msg = error_of(path, "base", "l2");
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("cannot parse"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("0,5"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[l2]"), std::string::npos) << msg;
+}
+
+TEST(UrdfChainErrors, NonFiniteInertialOriginNamed) {
+  const std::string path = write("inf_com.urdf", two_links_with(
+      R"(<inertial><origin xyz="inf 0 0"/><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"));
+  const std::string msg = error_of(path, "base", "l2");
+  EXPECT_NE(msg.find("cannot parse"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("inf"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[l2]"), std::string::npos) << msg;
+}
+
+// Finite numbers whose parallel-axis moments overflow: 1e300 kg at 1e10 m.
+TEST(UrdfChainErrors, OverflowingInertialNamed) {
+  const std::string path = write("huge_inertial.urdf", two_links_with(
+      R"(<inertial><origin xyz="1e10 0 0"/><mass value="1e300"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)"));
+  const std::string msg = error_of(path, "base", "l2");
+  EXPECT_NE(msg.find("link 'l2'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not finite"), std::string::npos) << msg;
+}
+
+// A massless distal link (mass 0, inertia 0): joint j2 moves nothing, M(q) is singular.
+TEST(UrdfChainErrors, SingularInertiaMatrixNamesTheJoint) {
+  const std::string path = write("massless_tip.urdf", two_links_with(
+      R"(<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)"));
+  const std::string msg = error_of(path, "base", "l2");
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("M(q) is not positive definite"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("joint 'j2' moves no mass"), std::string::npos) << msg;
+}
+
+// A massless link that a later joint's link moves with it is fine (models/README.md: mass 0 links);
+// with both axes z (chain_body's joints), j1 - j2 would move nothing, so j2 turns about x here.
+TEST(UrdfChainErrors, MasslessLinkCarryingAMassLoads) {
+  std::string j2 = joint("j2", "revolute", "l1", "l2");
+  j2.replace(j2.find("0 0 1"), 5, "1 0 0");
+  const std::string massless = R"(<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)";
+  const std::string body = link("base", false) + "<link name=\"l1\">" + massless + "</link>\n" +
+                           joint("j1", "revolute", "base", "l1") + link("l2") + j2;
+  EXPECT_EQ(error_of(write("massless_middle.urdf", body), "base", "l2"), "");
+  // Coaxial j1, j2 with all the mass beyond both: turning them against each other moves nothing.
+  const std::string coaxial = link("base", false) + "<link name=\"l1\">" + massless + "</link>\n" +
+                              joint("j1", "revolute", "base", "l1") + link("l2") + joint("j2", "revolute", "l1", "l2");
+  EXPECT_NE(error_of(write("coaxial.urdf", coaxial), "base", "l2").find("not positive definite"), std::string::npos);
+}
+
+// Forward dynamics with a singular M (a chain built past the loader): NaN, never a silent qddot = 0.
+TEST(UrdfChainErrors, ForwardDynamicsOfASingularChainIsNotZero) {
+  teleop::SerialChain c = teleop::load_urdf_chain(write("fd.urdf", chain_body(2)), "base", "l2");
+  c.pi.segment<teleop::kLinkInertialParams>(teleop::kLinkInertialParams).setZero();  // link 2 massless
+  teleop::ChainData d(c);
+  const teleop::JointVec q = teleop::JointVec::Zero(2), tau = teleop::JointVec::Constant(2, 1.0);
+  const teleop::JointVec qddot = teleop::chain_forward_dynamics(c, d, q, q, tau, c.pi);
+  EXPECT_TRUE(std::isnan(qddot(1))) << qddot.transpose();
 }

@@ -71,11 +71,8 @@ BaseParameters compute_base_parameters(int n, int P, const JointVec& q_lo, const
 }
 
 BaseParameters chain_base_parameters(const SerialChain& chain, const BaseParameterOptions& options) {
-  JointVec lo(chain.n), hi(chain.n);
-  for (int j = 0; j < chain.n; ++j) {
-    lo(j) = std::isfinite(chain.q_min(j)) ? chain.q_min(j) : -M_PI;
-    hi(j) = std::isfinite(chain.q_max(j)) ? chain.q_max(j) : M_PI;
-  }
+  JointVec lo, hi;
+  chain_sample_range(chain, lo, hi);
   ChainData data(chain);
   auto fn = [&](const JointVec& q, const JointVec& qdot, const JointVec& qdot_o, const JointVec& qddot_o,
                 RegressorMat& Y) { Y = chain_regressor(chain, data, q, qdot, qdot_o, qddot_o); };

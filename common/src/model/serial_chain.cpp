@@ -1,9 +1,12 @@
 #include "teleop/model/serial_chain.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <cassert>
 #include <cmath>
+#include <limits>
+#include <random>
 
 namespace teleop {
 namespace {
@@ -223,9 +226,51 @@ const JointVec& chain_forward_dynamics(const SerialChain& chain, ChainData& d, c
   inverse_pass(chain, d, qdot, qdot, d.zero, pi, with_gravity, d.rhs);  // C qdot (+ G)
   d.rhs = tau - d.rhs;
   d.ldlt.compute(d.M);
-  assert(d.ldlt.info() == Eigen::Success && d.ldlt.isPositive());  // M SPD (Property 1): a bug if not
+  // M SPD (Property 1); isPositive() alone passes a zero pivot (a joint that moves no mass).
+  if (d.ldlt.info() != Eigen::Success || !(d.ldlt.vectorD().minCoeff() > 0.0)) {
+    d.qddot.setConstant(chain.n, std::numeric_limits<double>::quiet_NaN());  // not a silent 0: a fault
+    return d.qddot;
+  }
   d.qddot = d.ldlt.solve(d.rhs);
   return d.qddot;
+}
+
+void chain_sample_range(const SerialChain& chain, JointVec& lo, JointVec& hi) {
+  lo.resize(chain.n);
+  hi.resize(chain.n);
+  for (int j = 0; j < chain.n; ++j) {
+    lo(j) = std::isfinite(chain.q_min(j)) ? chain.q_min(j) : -M_PI;
+    hi(j) = std::isfinite(chain.q_max(j)) ? chain.q_max(j) : M_PI;
+  }
+}
+
+std::vector<JointVec> chain_sample_configurations(const SerialChain& chain, int count) {
+  JointVec lo, hi;
+  chain_sample_range(chain, lo, hi);
+  std::vector<JointVec> qs{0.5 * (lo + hi)};
+  std::mt19937_64 rng(20261215);  // the seed of base_parameters.hpp
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int s = 1; s < count; ++s) {
+    JointVec q(chain.n);
+    for (int j = 0; j < chain.n; ++j) q(j) = lo(j) + (hi(j) - lo(j)) * unit(rng);
+    qs.push_back(q);
+  }
+  return qs;
+}
+
+SingularInertia chain_singular_inertia(const SerialChain& chain, const ParamVec& pi) {
+  ChainData d(chain);
+  for (const JointVec& q : chain_sample_configurations(chain)) {
+    const Eigen::SelfAdjointEigenSolver<JointMat> eig(chain_inertia(chain, d, q, pi));
+    const auto& lambda = eig.eigenvalues();  // ascending
+    if (eig.info() == Eigen::Success && lambda(0) > 1e-10 * lambda(chain.n - 1)) continue;
+    SingularInertia out;
+    if (eig.info() == Eigen::Success) eig.eigenvectors().col(0).cwiseAbs().maxCoeff(&out.joint);
+    else out.joint = 0;  // M not finite: no null direction to name
+    out.q = q;
+    return out;
+  }
+  return {};
 }
 
 }  // namespace teleop

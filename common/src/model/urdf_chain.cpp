@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 #include "../urdf_read/urdf_record.hpp"
@@ -36,6 +37,29 @@ Pose to_pose(const urdf_read::PoseRecord& u) {
   throw ModelError("URDF " + path + ": " + what);
 }
 
+bool finite_pose(const urdf_read::PoseRecord& u) {
+  for (double x : {u.x, u.y, u.z, u.qw, u.qx, u.qy, u.qz})
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+// Every number of a movable or fixed joint on the chain is finite (the parser's; urdfdom 3 refuses
+// "inf" and "nan" itself, another reader may not).
+void check_finite_joint(const std::string& path, const JointRecord& j) {
+  const double limits[4] = {j.lower, j.upper, j.velocity, j.effort};
+  bool ok = finite_pose(j.origin) && std::isfinite(j.axis[0]) && std::isfinite(j.axis[1]) && std::isfinite(j.axis[2]);
+  for (double x : limits) ok = ok && (!j.has_limits || std::isfinite(x));
+  if (!ok) fail(path, "joint '" + j.name + "' has a non-finite <origin>, <axis> or <limit> value");
+}
+
+std::string q_text(const JointVec& q) {
+  std::ostringstream out;
+  out << "[";
+  for (int j = 0; j < q.size(); ++j) out << (j ? ", " : "") << q(j);
+  out << "]";
+  return out.str();
+}
+
 // Adds the inertial of one link, whose frame is at pose T in the joint frame, to pi_i: mass, first
 // moment m c and the inertia tensor about the joint frame origin (parallel axis theorem).
 void add_inertial(const std::string& path, const LinkRecord& link, const Pose& T, ParamVec& pi, int i) {
@@ -44,6 +68,7 @@ void add_inertial(const std::string& path, const LinkRecord& link, const Pose& T
   const double vals[7] = {in.mass, in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz};
   for (double x : vals)
     if (!std::isfinite(x)) fail(path, "link '" + link.name + "' has a non-finite inertial value");
+  if (!finite_pose(in.inertial_origin)) fail(path, "link '" + link.name + "' has a non-finite inertial <origin>");
   if (in.mass < 0.0) fail(path, "link '" + link.name + "' has a negative mass " + std::to_string(in.mass));
   const Pose com = T.then(to_pose(in.inertial_origin));  // inertial frame in the joint frame
   Eigen::Matrix3d I_c;
@@ -57,6 +82,9 @@ void add_inertial(const std::string& path, const LinkRecord& link, const Pose& T
   const Eigen::Vector3d c = com.p;
   const Eigen::Matrix3d I_o =
       com.R * I_c * com.R.transpose() + in.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+  if (!I_o.allFinite() || !c.allFinite())  // finite inputs whose products overflow
+    fail(path, "link '" + link.name + "' has an inertial whose moments about its joint frame are not finite (mass " +
+                   std::to_string(in.mass) + " at " + std::to_string(c.norm()) + " m)");
   const int o = kLinkInertialParams * i;
   pi(o) += in.mass;
   pi.segment<3>(o + 1) += in.mass * c;
@@ -127,6 +155,7 @@ SerialChain load_urdf_chain(const std::string& path, const std::string& base_lin
   Pose T;      // current link frame in the last movable joint's frame (the base frame before joint 0)
   int i = -1;  // the last movable joint so far
   for (const auto& j : path_joints) {
+    check_finite_joint(path, *j);
     const Pose origin = T.then(to_pose(j->origin));
     const LinkRecord* child = model.link(j->child_link);
     if (!child) fail(path, "joint '" + j->name + "' names a child link '" + j->child_link + "' not in the file");
@@ -152,6 +181,12 @@ SerialChain load_urdf_chain(const std::string& path, const std::string& base_lin
     }
     if (i >= 0) add_inertial(path, *child, T, chain.pi, i);  // links before the first joint do not move
   }
+  if (!chain.pi.allFinite()) fail(path, "the chain's inertial parameters are not finite (a sum of links overflows)");
+  // M(q) SPD (Property 1): forward dynamics needs it; mass 0 links are fine while every joint moves a mass.
+  const SingularInertia singular = chain_singular_inertia(chain, chain.pi);
+  if (singular.joint >= 0)
+    fail(path, "the chain's inertia matrix M(q) is not positive definite at q = " + q_text(singular.q) +
+                   " (joint '" + chain.joint_names[static_cast<std::size_t>(singular.joint)] + "' moves no mass)");
   return chain;
 }
 

@@ -1,7 +1,10 @@
 // read_urdf_record (urdf_record.hpp) with urdfdom linked in: the file through urdfdom, into a UrdfRecord.
 #include <exception>
 #include <map>
+#include <mutex>
+#include <string>
 
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "urdf_record.hpp"
@@ -25,11 +28,56 @@ JointKind kind(int type) {
   }
 }
 
+// urdfdom reports what it cannot read through console_bridge and, for some elements, still returns a
+// model: a malformed <inertial> (mass "0,5", an origin "inf 0 0") becomes a default, massless one.
+// While it parses, this handler takes the place of console_bridge's and keeps the error-level
+// messages (warnings go to the previous handler), so any error fails the read, with urdfdom's text.
+// It catches whatever urdfdom reports, in every element and version, without parsing the XML twice.
+class ErrorCapture : public console_bridge::OutputHandler {
+ public:
+  ErrorCapture() : previous_(console_bridge::getOutputHandler()), level_(console_bridge::getLogLevel()) {
+    if (level_ > console_bridge::CONSOLE_BRIDGE_LOG_ERROR) console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
+    console_bridge::useOutputHandler(this);
+  }
+  ~ErrorCapture() override {
+    console_bridge::useOutputHandler(previous_);
+    console_bridge::setLogLevel(level_);
+  }
+  ErrorCapture(const ErrorCapture&) = delete;
+  ErrorCapture& operator=(const ErrorCapture&) = delete;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char* filename, int line) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      errors_ += (errors_.empty() ? "" : "; ") + text;
+    } else if (previous_) {
+      previous_->log(text, level, filename, line);
+    }
+  }
+  const std::string& errors() const { return errors_; }
+
+ private:
+  console_bridge::OutputHandler* previous_;
+  console_bridge::LogLevel level_;
+  std::string errors_;
+};
+
+std::mutex& console_mutex() {  // console_bridge's handler is one per process
+  static std::mutex m;
+  return m;
+}
+
 bool read_with_urdfdom(const std::string& path, UrdfRecord& out, std::string& error) {
   try {
-    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
-    if (!model) {
-      error = "urdfdom cannot parse the file";
+    urdf::ModelInterfaceSharedPtr model;
+    std::string reported;
+    {
+      const std::lock_guard<std::mutex> lock(console_mutex());
+      ErrorCapture capture;
+      model = urdf::parseURDFFile(path);
+      reported = capture.errors();
+    }
+    if (!model || !reported.empty()) {
+      error = "urdfdom cannot parse the file" + (reported.empty() ? std::string() : " (" + reported + ")");
       return false;
     }
     out = UrdfRecord{};

@@ -63,8 +63,26 @@ const JointMat& chain_coriolis(const SerialChain&, ChainData&, const JointVec& q
                                const ParamVec& pi);
 /// G(q): the gradient of the potential energy.
 const JointVec& chain_gravity(const SerialChain&, ChainData&, const JointVec& q, const ParamVec& pi);
-/// qddot = M^-1 (tau - C qdot - G) by an LDLT of M (without G: the target model, G_d = 0).
+/// qddot = M^-1 (tau - C qdot - G) by an LDLT of M (without G: the target model, G_d = 0). A model
+/// that load_urdf_chain accepted (and a target.theta the config accepted) has M positive definite at
+/// chain_sample_configurations; should M still not be at some q (an LDLT pivot <= 0), qddot is NaN,
+/// never a silent 0: the loops' non-finite checks then fault (safety_supervisor.hpp).
 const JointVec& chain_forward_dynamics(const SerialChain&, ChainData&, const JointVec& q, const JointVec& qdot,
                                        const JointVec& tau, const ParamVec& pi, bool with_gravity = true);
+
+/// The range the samples of q are drawn from: the joint limits, [-pi, pi] for a continuous joint.
+void chain_sample_range(const SerialChain&, JointVec& lo, JointVec& hi);
+/// The configurations of the load-time checks: the middle of chain_sample_range, then count - 1
+/// uniform draws in it from a fixed seed (deterministic).
+std::vector<JointVec> chain_sample_configurations(const SerialChain&, int count = 64);
+
+/// Where M(q) with the parameters pi is not positive definite at a sample configuration.
+struct SingularInertia {
+  int joint = -1;  ///< the joint that moves no mass: the largest entry of M's null direction; -1: M is PD
+  JointVec q;      ///< the first sample configuration where M is not positive definite
+};
+/// M(q) is positive definite when its smallest eigenvalue exceeds 1e-10 times its largest (the
+/// property of 2.10 that forward dynamics needs), checked at every chain_sample_configurations q.
+SingularInertia chain_singular_inertia(const SerialChain&, const ParamVec& pi);
 
 }  // namespace teleop

@@ -14,7 +14,9 @@ namespace teleop {
 /// base_link frame (URDF has none; REP 103, z up). Limits from <limit>: continuous joints have
 /// q in (-inf, inf); a velocity or effort absent or 0 means no limit (+inf). Throws ModelError naming the file and the
 /// link or joint at fault: missing or unparsable file, link not in the file, tip not below base,
-/// a refused joint, a link without inertial, no movable joint, more than kMaxJoints.
+/// a refused joint, a link without inertial, no movable joint, more than kMaxJoints, anything urdfdom
+/// reports as an error, a non-finite value, M(q) not positive definite at chain_sample_configurations
+/// (naming the joint that moves no mass).
 SerialChain load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link);
 
 }  // namespace teleop
