@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "teleop/config/config_loader.hpp"
 #include "teleop/config/arm_size.hpp"
@@ -14,17 +16,32 @@ namespace {
 
 const std::string kConfigDir = std::string(TELEOP_SOURCE_DIR) + "/config";
 
-// The two-link arm's non-uniform defaults must be set for a 7-joint arm (one value broadcasts).
+// The two-link arm's non-uniform defaults must be set for a 7-joint arm (one value broadcasts), and
+// the limits and q0 inside the Panda's <limit> (models/panda.urdf).
+const std::string kPandaLimits =
+    "{tau_max: 12, qdot_max: 2, q_min: [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973], "
+    "q_max: [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973]}";
 const std::string kSevenJointValues =
     "human: {period_s: 20}\n"
     "controller: {tdpa: {kp: 100, kd: 10, master_damping: 5}}\n"
-    "safety: {master: {tau_max: 12}, slave: {tau_max: 12}, hold_kp: 5, hold_kd: 1, driver_damping: 1}\n";
+    "safety: {master: " + kPandaLimits + ", slave: " + kPandaLimits + ", hold_kp: 5, hold_kd: 1, driver_damping: 1}\n"
+    "master: {q0: [0, 0, 0, -0.3, 0, 0.05, 0]}\nslave: {q0: [0, 0, 0, -0.3, 0, 0.05, 0]}\n";
 
-ExperimentConfig panda(const std::string& extra = "") {
+ExperimentConfig panda(const std::vector<std::string>& overrides = {}) {
   // Relative to the source's folder (config/): ../models/panda.urdf.
   return parse_experiment_config("arm:\n  model: urdf\n  urdf_path: ../models/panda.urdf\n  base_link: panda_link0\n"
-                                 "  tip_link: panda_link8\n" + kSevenJointValues + extra,
-                                 kConfigDir + "/panda_test.yaml");
+                                 "  tip_link: panda_link8\n" + kSevenJointValues,
+                                 kConfigDir + "/panda_test.yaml", overrides);
+}
+
+// The ConfigError of panda(overrides): its key and its message.
+std::pair<std::string, std::string> panda_error(const std::vector<std::string>& overrides) {
+  try {
+    panda(overrides);
+  } catch (const ConfigError& e) {
+    return {e.key_path(), e.what()};
+  }
+  return {"", ""};
 }
 
 std::string error_of(const std::string& arm_yaml) {
@@ -77,6 +94,47 @@ TEST(ArmFromConfig, ErrorsNameTheKeyAndTheFile) {
   EXPECT_NE(bad_link.find("panda.urdf"), std::string::npos) << bad_link;
   const std::string no_path = error_of("  model: urdf\n  base_link: a\n  tip_link: b\n");
   EXPECT_NE(no_path.find("arm.urdf_path"), std::string::npos) << no_path;
+}
+
+// The config's safety limits and q0 of a urdf arm lie inside the URDF's own <limit> (effort,
+// velocity, lower/upper); an error names the key, the joint (1-based) and its name, both values and the file.
+TEST(ArmFromConfig, SafetyLimitsAboveTheUrdfsAreRefused) {
+  auto [key, msg] = panda_error({"safety.slave.tau_max=1000"});
+  EXPECT_EQ(key, "safety.slave.tau_max") << msg;
+  for (const char* part : {"tau_max[0]=1000", "effort 87", "joint 1 'panda_joint1'", "models/panda.urdf"})
+    EXPECT_NE(msg.find(part), std::string::npos) << part << " in: " << msg;
+  std::tie(key, msg) = panda_error({"safety.master.tau_max=[87, 87, 87, 87, 12, 12, 13]"});
+  EXPECT_EQ(key, "safety.master.tau_max") << msg;
+  EXPECT_NE(msg.find("joint 7 'panda_joint7'"), std::string::npos) << msg;
+  std::tie(key, msg) = panda_error({"safety.master.qdot_max=10"});
+  EXPECT_EQ(key, "safety.master.qdot_max") << msg;
+  EXPECT_NE(msg.find("velocity 2.175"), std::string::npos) << msg;
+  std::tie(key, msg) = panda_error({"safety.slave.q_max=[2.8973, 1.7628, 2.8973, 3.0, 2.8973, 3.7525, 2.8973]"});
+  EXPECT_EQ(key, "safety.slave.q_max") << msg;
+  for (const char* part : {"q_max[3]=3", "upper -0.0698", "joint 4 'panda_joint4'"})
+    EXPECT_NE(msg.find(part), std::string::npos) << part << " in: " << msg;
+  std::tie(key, msg) = panda_error({"safety.master.q_min=-2.9"});
+  EXPECT_EQ(key, "safety.master.q_min") << msg;
+  EXPECT_NE(msg.find("lower -2.8973"), std::string::npos) << msg;
+}
+
+TEST(ArmFromConfig, StartOutsideTheUrdfsRangeIsRefused) {
+  const auto [key, msg] = panda_error({"safety.slave.q_max=[2.8973, 1.7628, 2.8973, 3.0, 2.8973, 3.7525, 2.8973]",
+                                       "slave.q0=[0, 0, 0, 1.0, 0, 0.05, 0]"});
+  EXPECT_EQ(key, "slave.q0") << msg;
+  for (const char* part : {"q0[3]=1", "-3.0718", "-0.0698", "joint 4 'panda_joint4'", "panda.urdf"})
+    EXPECT_NE(msg.find(part), std::string::npos) << part << " in: " << msg;
+}
+
+// Limits at or inside the URDF's load (the shipped panda_sine.yaml has the datasheet's exactly); a
+// continuous joint without <limit> (two_link.urdf) bounds nothing.
+TEST(ArmFromConfig, LimitsInsideTheUrdfsLoad) {
+  EXPECT_NO_THROW(panda({"safety.slave.tau_max=[87, 87, 87, 87, 12, 12, 12]", "safety.slave.qdot_max=[2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]"}));
+  EXPECT_NO_THROW(load_experiment_config(kConfigDir + "/panda_sine.yaml"));
+  EXPECT_NO_THROW(parse_experiment_config(
+      "arm: {model: urdf, urdf_path: ../models/two_link.urdf, base_link: base, tip_link: link2}\n"
+      "safety: {master: {tau_max: 1e6, qdot_max: 1e3, q_min: -100, q_max: 100}}\n",
+      kConfigDir + "/two_link_urdf.yaml"));
 }
 
 }  // namespace

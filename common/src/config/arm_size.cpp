@@ -1,6 +1,7 @@
 #include "teleop/config/arm_size.hpp"
 
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -11,17 +12,24 @@
 namespace teleop {
 
 namespace {
-/// n and P_b of a URDF chain, loaded once per (file, base_link, tip_link): the loader sizes every
-/// list with them, and the base parameters take a QR of a stacked regressor (base_parameters.hpp).
-std::pair<int, int> chain_sizes(const ArmConfig& arm) {
+/// A URDF chain, its n and P_b, loaded once per (file, base_link, tip_link): the loader sizes every
+/// list with them and checks the limits against it, and the base parameters take a QR of a stacked
+/// regressor (base_parameters.hpp).
+struct LoadedChain {
+  std::shared_ptr<const SerialChain> chain;
+  int n, P_b;
+};
+
+const LoadedChain& loaded_chain(const ArmConfig& arm) {
   static std::mutex mutex;
-  static std::map<std::string, std::pair<int, int>> cache;
+  static std::map<std::string, LoadedChain> cache;  // map: entries stay put
   const std::string key = arm.urdf_path + '\n' + arm.base_link + '\n' + arm.tip_link;
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(key);
   if (it == cache.end()) {
     const ArmModel model = ArmModel::chain(load_urdf_chain(arm.urdf_path, arm.base_link, arm.tip_link));
-    it = cache.emplace(key, std::make_pair(model.joints(), model.base_params())).first;
+    auto chain = std::make_shared<const SerialChain>(*model.serial_chain());
+    it = cache.emplace(key, LoadedChain{std::move(chain), model.joints(), model.base_params()}).first;
   }
   return it->second;
 }
@@ -31,7 +39,7 @@ int arm_joint_count(const ArmConfig& arm) {
   switch (arm.model) {
     case ArmModelKind::kTwoLink: return 2;  // the thesis's planar arm (4.3)
     case ArmModelKind::kLinear: return static_cast<int>(arm.J.size());  // J = diag(arm.J) (6.9)
-    case ArmModelKind::kChain: return chain_sizes(arm).first;  // the chain's movable joints (urdf_chain.hpp)
+    case ArmModelKind::kChain: return loaded_chain(arm).n;  // the chain's movable joints (urdf_chain.hpp)
   }
   return 0;
 }
@@ -40,10 +48,12 @@ int arm_param_count(const ArmConfig& arm) {
   switch (arm.model) {
     case ArmModelKind::kTwoLink: return 5;  // theta = [th1..th5] (4.3)
     case ArmModelKind::kLinear: return 2 * arm_joint_count(arm);  // theta = [J, damping]
-    case ArmModelKind::kChain: return chain_sizes(arm).second;  // the adapted base parameters theta_b
+    case ArmModelKind::kChain: return loaded_chain(arm).P_b;  // the adapted base parameters theta_b
   }
   return 0;
 }
+
+const SerialChain& arm_chain(const ArmConfig& arm) { return *loaded_chain(arm).chain; }
 
 bool adapts_arm_params(ControllerType type) {
   return type == ControllerType::kArc || type == ControllerType::kHashemzadeh;

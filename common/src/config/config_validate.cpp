@@ -483,10 +483,53 @@ void check_limits(const Checks& c, const std::string& side, const ArmLimitsConfi
                                   format_number(a.qdot0[i]) + ")");
 }
 
+/// Joint j of the URDF, for a message: "joint 1 'panda_joint1' in /abs/panda.urdf".
+std::string urdf_joint(const SerialChain& chain, const ArmConfig& arm, int j) {
+  return "joint " + std::to_string(j + 1) + " '" + chain.joint_names[static_cast<std::size_t>(j)] + "' in " +
+         arm.urdf_path;
+}
+
+// A urdf arm's limits and start inside the URDF's own <limit> (effort, velocity, lower/upper): the
+// config may narrow them, never widen them; a continuous joint or an absent effort/velocity (+inf,
+// urdf_chain.hpp) bounds nothing.
+void check_urdf_limits(const Checks& c, const std::string& side, const ArmLimitsConfig& l,
+                       const ArmControllerConfig& a, const ArmConfig& arm) {
+  const SerialChain& chain = arm_chain(arm);
+  const std::string k = "safety." + side;
+  for (int j = 0; j < chain.n; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    const double lower = chain.q_min(j), upper = chain.q_max(j);
+    if (a.q0[i] < lower || a.q0[i] > upper)
+      c.fail(side + ".q0", "must lie inside the URDF's joint range (got " + indexed("q0", i) + "=" +
+                               format_number(a.q0[i]) + " outside [lower " + format_number(lower) + ", upper " +
+                               format_number(upper) + "] of " + urdf_joint(chain, arm, j) + ")");
+    if (l.tau_max[i] > chain.tau_max(j))
+      c.fail(k + ".tau_max", "must be <= the URDF's effort limit (got " + indexed("tau_max", i) + "=" +
+                                 format_number(l.tau_max[i]) + " > effort " + format_number(chain.tau_max(j)) +
+                                 " N m of " + urdf_joint(chain, arm, j) + ")");
+    if (l.qdot_max[i] > chain.qdot_max(j))
+      c.fail(k + ".qdot_max", "must be <= the URDF's velocity limit (got " + indexed("qdot_max", i) + "=" +
+                                  format_number(l.qdot_max[i]) + " > velocity " + format_number(chain.qdot_max(j)) +
+                                  " rad/s of " + urdf_joint(chain, arm, j) + ")");
+    if (l.q_min[i] < lower)
+      c.fail(k + ".q_min", "must be >= the URDF's lower limit (got " + indexed("q_min", i) + "=" +
+                               format_number(l.q_min[i]) + " < lower " + format_number(lower) + " rad of " +
+                               urdf_joint(chain, arm, j) + ")");
+    if (l.q_max[i] > upper)
+      c.fail(k + ".q_max", "must be <= the URDF's upper limit (got " + indexed("q_max", i) + "=" +
+                               format_number(l.q_max[i]) + " > upper " + format_number(upper) + " rad of " +
+                               urdf_joint(chain, arm, j) + ")");
+  }
+}
+
 void check_safety(const Checks& c, const ExperimentConfig& cfg) {
   const SafetyConfig& s = cfg.safety;
   check_limits(c, "master", s.master, cfg.master);
   check_limits(c, "slave", s.slave, cfg.slave);
+  if (cfg.arm.model == ArmModelKind::kChain) {
+    check_urdf_limits(c, "master", s.master, cfg.master, cfg.arm);
+    check_urdf_limits(c, "slave", s.slave, cfg.slave, cfg.arm);
+  }
   c.at_least("safety.jump_margin_rad", s.jump_margin_rad, 0.0);
   c.at_least("safety.hold_kp", s.hold_kp, 0.0);
   c.at_least("safety.hold_kd", s.hold_kd, 0.0);

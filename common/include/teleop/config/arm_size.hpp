@@ -3,6 +3,7 @@
 // The config loader sizes every per-joint list (JointList) to n and every parameter list
 // (ParamList) to P with these (experiment_config.hpp).
 #include "teleop/config/experiment_config.hpp"
+#include "teleop/model/serial_chain.hpp"
 
 namespace teleop {
 
@@ -13,6 +14,9 @@ int arm_joint_count(const ArmConfig& arm);
 /// P, the length of the adapted theta: two_link 5 (4.3); linear 2n, theta = [J, damping]; urdf the
 /// chain's base parameters P_b (base_parameters.hpp: 6 for two_link.urdf, 43 for panda.urdf).
 int arm_param_count(const ArmConfig& arm);
+
+/// The chain of an arm.model urdf arm, as load_urdf_chain read it (loaded once, shared).
+const SerialChain& arm_chain(const ArmConfig& arm);
 
 /// True when the bilateral controller adapts the arm's parameters (arc (3.12)/(3.28), hashemzadeh
 /// (6.13)): only then are the parameter lists (gamma, theta_hat0, projection, target.theta,
