@@ -9,6 +9,7 @@
 
 #include "teleop/config/config_loader.hpp"
 #include "teleop/config/arm_size.hpp"
+#include "expect_config_error.hpp"
 #include "teleop/plant/arm_from_config.hpp"
 
 namespace teleop {
@@ -135,6 +136,35 @@ TEST(ArmFromConfig, LimitsInsideTheUrdfsLoad) {
       "arm: {model: urdf, urdf_path: ../models/two_link.urdf, base_link: base, tip_link: link2}\n"
       "safety: {master: {tau_max: 1e6, qdot_max: 1e3, q_min: -100, q_max: 100}}\n",
       kConfigDir + "/two_link_urdf.yaml"));
+}
+
+// target.theta of a urdf arm: the 10 n standard parameters of M_d, C_d (the chain's true pi when null),
+// M_d positive definite.
+TEST(ArmFromConfig, UrdfTargetThetaIsTheStandardParameters) {
+  const std::string arm = "arm: {model: urdf, urdf_path: ../models/two_link.urdf, base_link: base, tip_link: link2}\n";
+  const std::string name = kConfigDir + "/two_link_urdf.yaml";
+  // two_link.urdf's true pi: link 1 m1 = 4 at x = 0.5, link 2 m2 = 0.5 at x = 0.5 (point masses).
+  const std::string pi = "[4, 2, 0, 0, 0, 0, 0, 1, 0, 1, 0.5, 0.25, 0, 0, 0, 0, 0, 0.125, 0, 0.125]";
+  const ExperimentConfig c = parse_experiment_config(arm + "target: {theta: " + pi + "}\n", name);
+  EXPECT_EQ(c.target.theta.size(), 20u);
+  for (std::size_t k = 0; k < 20; ++k) EXPECT_DOUBLE_EQ(c.target.theta[k], arm_theta(c.arm)(static_cast<Eigen::Index>(k))) << k;
+  // P_b = 6 values, the adapted base parameters, are not what the target takes.
+  const ConfigError short_list = expect_config_error(
+      [&] { parse_experiment_config(arm + "target: {theta: [2.25, 0, 1.125, 0.25, 0, 0.125]}\n", name); });
+  EXPECT_EQ(short_list.key_path(), "target.theta");
+  EXPECT_NE(short_list.detail().find("expected a list of 20 numbers"), std::string::npos) << short_list.what();
+  // A massless link 2: M_d singular.
+  const ConfigError singular = expect_config_error([&] {
+    parse_experiment_config(arm + "target: {theta: [4, 2, 0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}\n", name);
+  });
+  EXPECT_EQ(singular.key_path(), "target.theta");
+  EXPECT_NE(singular.detail().find("positive-definite"), std::string::npos) << singular.what();
+  EXPECT_NE(singular.detail().find("joint 2 'joint2'"), std::string::npos) << singular.what();
+  // M_d = 0 (the audit's 20 zeros).
+  const ConfigError zero = expect_config_error([&] {
+    parse_experiment_config(arm + "target: {theta: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}\n", name);
+  });
+  EXPECT_EQ(zero.key_path(), "target.theta") << zero.what();
 }
 
 }  // namespace

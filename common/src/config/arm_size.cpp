@@ -53,6 +53,11 @@ int arm_param_count(const ArmConfig& arm) {
   return 0;
 }
 
+int arm_target_param_count(const ArmConfig& arm) {
+  if (arm.model == ArmModelKind::kChain) return kLinkInertialParams * arm_joint_count(arm);  // 10 n standard
+  return arm_param_count(arm);  // two_link, linear: theta itself
+}
+
 const SerialChain& arm_chain(const ArmConfig& arm) { return *loaded_chain(arm).chain; }
 
 bool adapts_arm_params(ControllerType type) {

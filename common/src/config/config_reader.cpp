@@ -186,8 +186,9 @@ class YamlReader {
     out = read_numbers(path, *n);
   }
 
-  /// A parameter list (length P) that may be unset: absent keeps it, null unsets it (empty).
-  void optional_list(const char* key, bool& is_set, std::vector<double>& out) {
+  /// A parameter list (length P; kTargetParams: arm_target_param_count) that may be unset: absent
+  /// keeps it, null unsets it (empty).
+  void optional_list(const char* key, bool& is_set, std::vector<double>& out, Shape shape) {
     const Node* n = lookup(key);
     if (!n) return;
     if (n->is_null()) {  // explicit null: not set
@@ -202,9 +203,14 @@ class YamlReader {
       is_set = true;
       return;
     }
-    const std::size_t want = static_cast<std::size_t>(arm_param_count(arm_));
-    const std::string expect = "expected a list of " + std::to_string(want) +
-                               " numbers (per arm parameter, P = " + std::to_string(want) + " for this arm) or null";
+    const bool standard = shape == Shape::kTargetParams && arm_.model == ArmModelKind::kChain;
+    const std::size_t want =
+        static_cast<std::size_t>(shape == Shape::kTargetParams ? arm_target_param_count(arm_) : arm_param_count(arm_));
+    const std::string what = standard ? "the 10 standard parameters [m, m c_x, m c_y, m c_z, I_xx, I_xy, I_xz, I_yy, "
+                                        "I_yz, I_zz] of each link, 10 n = "
+                                      : "per arm parameter, P = ";
+    const std::string expect =
+        "expected a list of " + std::to_string(want) + " numbers (" + what + std::to_string(want) + " for this arm) or null";
     if (!n->is_sequence()) fail(path, expect + ", got " + describe(*n), *n);
     if (n->children.size() != want) fail(path, expect + ", got a list of " + std::to_string(n->children.size()), *n);
     out = read_numbers(path, *n);

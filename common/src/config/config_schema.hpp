@@ -8,7 +8,8 @@
 //   field(key, T& value)               T = std::string, double, std::uint64_t, int, bool
 //   list(key, std::array<double,N>&, Shape::kList)           exactly N numbers
 //   list(key, std::vector<double>&, Shape)                   sized by the arm: n joints or P parameters
-//   optional_list(key, bool& is_set, std::vector<double>&)   P numbers; null/absent = not set (empty)
+//   optional_list(key, bool& is_set, std::vector<double>&, Shape)   Shape kParams (P numbers) or
+//                                      kTargetParams; null/absent = not set (empty)
 //   windows(key, std::vector<OutageWindow>&)   a list of [start_s, end_s] pairs; null = none
 //   enumeration(key, E& value, const EnumName<E> (&names)[N])
 // Cfg may be const (writer, checks) or not (reader).
@@ -27,6 +28,7 @@ enum class Shape {
   kParams,       ///< P numbers (arm_param_count), or one number meaning all P
   kJointsOfArm,  ///< arm.J: for arm.model linear its length is n (a list); else unused, kept as written
   kLinearJoints, ///< arm.damping: for arm.model linear as kJoints; else unused, kept as written
+  kTargetParams, ///< target.theta: arm_target_param_count numbers (urdf: the 10 n standard parameters)
 };
 
 template <class E>
@@ -93,7 +95,7 @@ void visit_arm_controller(V& v, A& a) {
   v.list("K2", a.K2, Shape::kJoints);
   v.list("Kd", a.Kd, Shape::kJoints);
   v.list("gamma", a.gamma, Shape::kParams);
-  v.optional_list("theta_hat0", a.theta_hat0_set, a.theta_hat0);
+  v.optional_list("theta_hat0", a.theta_hat0_set, a.theta_hat0, Shape::kParams);
   v.enumeration("adaptive_law", a.adaptive_law, kAdaptiveLawNames);
   v.enumeration("update_order", a.update_order, kUpdateOrderNames);
   v.field("boundary_layer", a.boundary_layer);
@@ -206,7 +208,7 @@ void visit_experiment(V& v, Cfg& c) {
       v.field("gravity_compensation", c.controller.tdpa.gravity_compensation);
     });
   });
-  v.section("target", [&] { v.optional_list("theta", c.target.theta_set, c.target.theta); });
+  v.section("target", [&] { v.optional_list("theta", c.target.theta_set, c.target.theta, Shape::kTargetParams); });
   v.section("master", [&] { visit_arm_controller(v, c.master); });
   v.section("slave", [&] {
     visit_arm_controller(v, c.slave);

@@ -81,7 +81,9 @@ class SizeCheck : public KeyPathWalker {
         params_used_(adapts_arm_params(type)),
         linear_(arm.model == ArmModelKind::kLinear),
         n_(static_cast<std::size_t>(arm_joint_count(arm))),
-        p_(static_cast<std::size_t>(arm_param_count(arm))) {}
+        p_(static_cast<std::size_t>(arm_param_count(arm))),
+        target_p_(static_cast<std::size_t>(arm_target_param_count(arm))),
+        target_what_(arm.model == ArmModelKind::kChain ? "10 standard parameters per link, 10 n" : "per arm parameter, P") {}
 
   template <class T>
   void field(const char*, const T&) {}
@@ -97,8 +99,10 @@ class SizeCheck : public KeyPathWalker {
       need(key, v.size(), n_, "per joint, n");
     }
   }
-  void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
-    if (is_set && params_used_) need(key, v.size(), p_, "per arm parameter, P");
+  void optional_list(const char* key, bool is_set, const std::vector<double>& v, config_detail::Shape shape) {
+    if (!is_set || !params_used_) return;
+    if (shape == config_detail::Shape::kTargetParams) need(key, v.size(), target_p_, target_what_);
+    else need(key, v.size(), p_, "per arm parameter, P");
   }
   void windows(const char*, const std::vector<OutageWindow>&) {}
   template <class E, std::size_t N>
@@ -116,7 +120,8 @@ class SizeCheck : public KeyPathWalker {
   const std::string& file_;
   bool params_used_;
   bool linear_;
-  std::size_t n_, p_;
+  std::size_t n_, p_, target_p_;
+  const char* target_what_;
 };
 
 /// Schema visitor: every number of the config must be finite (a config built in code may not be).
@@ -137,7 +142,7 @@ class FiniteCheck : public KeyPathWalker {
   void list(const char* key, const List& v, config_detail::Shape) {
     for (std::size_t i = 0; i < v.size(); ++i) check(key, v[i], indexed(key, i) + "=");
   }
-  void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
+  void optional_list(const char* key, bool is_set, const std::vector<double>& v, config_detail::Shape) {
     if (is_set) list(key, v, config_detail::Shape::kList);
   }
   void windows(const char* key, const std::vector<OutageWindow>& w) {
@@ -326,8 +331,27 @@ void check_environment(const Checks& c, const EnvironmentConfig& e) {  // (2.7)
   c.at_least("environment.K", e.K, 0.0);
 }
 
-void check_target(const Checks& c, const TargetConfig& t, const ArmConfig& arm) {
-  if (!t.theta_set || arm.model != ArmModelKind::kTwoLink) return;
+// The chain's M_d(q) with target.theta (its 10 n standard parameters) positive definite at the
+// load-time sample configurations (serial_chain.hpp), as the arm's own M is (load_urdf_chain).
+void check_chain_target(const Checks& c, const TargetConfig& t, const ArmConfig& arm) {
+  const SerialChain& chain = arm_chain(arm);
+  ParamVec pi(static_cast<Eigen::Index>(t.theta.size()));
+  for (std::size_t k = 0; k < t.theta.size(); ++k) pi(static_cast<Eigen::Index>(k)) = t.theta[k];
+  const SingularInertia s = chain_singular_inertia(chain, pi);
+  if (s.joint < 0) return;
+  std::string q = "[";
+  for (int j = 0; j < s.q.size(); ++j) q += (j ? ", " : "") + format_number(s.q(j));
+  c.fail("target.theta", "must give a positive-definite target inertia M_d (2.10): with these standard "
+                         "parameters M_d(q) is not positive definite at q = " + q + "] (joint " +
+                         std::to_string(s.joint + 1) + " '" + chain.joint_names[static_cast<std::size_t>(s.joint)] +
+                         "' moves no mass; " + arm.urdf_path + ")");
+}
+
+void check_target(const Checks& c, const TargetConfig& t, const ArmConfig& arm, ControllerType type) {
+  if (!t.theta_set) return;
+  if (arm.model == ArmModelKind::kChain && adapts_arm_params(type))  // sized by SizeCheck; wave, tdpa: unused
+    return check_chain_target(c, t, arm);
+  if (arm.model != ArmModelKind::kTwoLink) return;
   // M_d(q) of (2.10) with this theta: det = th1 th3 - th3^2 - th2^2 cos^2 q2, M_d22 = th3.
   const auto& th = t.theta;
   if (!(th[2] > 0.0 && th[0] * th[2] - th[2] * th[2] - th[1] * th[1] > 0.0))
@@ -581,7 +605,7 @@ void validate(const ExperimentConfig& cfg) {
   c.at_least_nyquist("disturbance.period_s", cfg.disturbance.period_s, cfg.run.rate_hz);
   c.at_least_nyquist("human.period_s", cfg.human.period_s, cfg.run.rate_hz);
   check_environment(c, cfg.environment);
-  check_target(c, cfg.target, cfg.arm);
+  check_target(c, cfg.target, cfg.arm, cfg.controller.type);
   check_controller(c, "master", cfg.master, cfg.arm);
   check_controller(c, "slave", cfg.slave, cfg.arm);
   c.greater("slave.Z_r", cfg.slave.Z_r, 0.0);  // H_r = 1/(Z_r s + 1)^2, digest C8

@@ -42,7 +42,7 @@ class YamlWriter {
     for (double x : v) out_ << format_number(x);
     out_ << YAML::EndSeq;
   }
-  void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
+  void optional_list(const char* key, bool is_set, const std::vector<double>& v, config_detail::Shape) {
     if (is_set)
       list(key, v, config_detail::Shape::kList);
     else
@@ -103,7 +103,7 @@ class PlainYamlWriter {
     out_ += ": ";
     numbers(v);
   }
-  void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
+  void optional_list(const char* key, bool is_set, const std::vector<double>& v, config_detail::Shape) {
     if (is_set) {
       list(key, v, config_detail::Shape::kList);
     } else {

@@ -15,12 +15,18 @@ int arm_joint_count(const ArmConfig& arm);
 /// chain's base parameters P_b (base_parameters.hpp: 6 for two_link.urdf, 43 for panda.urdf).
 int arm_param_count(const ArmConfig& arm);
 
+/// The length of target.theta, the theta of the target's M_d, C_d (3.3, digest 5) as the model takes
+/// it: two_link 5 and linear 2n (= P); urdf the chain's 10 n standard parameters (serial_chain.hpp:
+/// per link [m, m c, I], the values a URDF's <inertial> gives), not the regrouped base parameters.
+int arm_target_param_count(const ArmConfig& arm);
+
 /// The chain of an arm.model urdf arm, as load_urdf_chain read it (loaded once, shared).
 const SerialChain& arm_chain(const ArmConfig& arm);
 
 /// True when the bilateral controller adapts the arm's parameters (arc (3.12)/(3.28), hashemzadeh
-/// (6.13)): only then are the parameter lists (gamma, theta_hat0, projection, target.theta,
-/// hashemzadeh gamma_m/gamma_s) sized to P; wave and tdpa use none of them and keep them as written.
+/// (6.13)): only then are the parameter lists (gamma, theta_hat0, projection, hashemzadeh
+/// gamma_m/gamma_s) sized to P and target.theta to arm_target_param_count; wave and tdpa use none
+/// of them and keep them as written.
 bool adapts_arm_params(ControllerType type);
 
 }  // namespace teleop
