@@ -54,7 +54,7 @@ struct ArmControllerConfig {
 
 struct TargetConfig {  // target impedance, G_d = 0 (digest 5)
   bool theta_set = false;  // false: the nominal arm's true theta
-  ParamList theta;  ///< empty when not set
+  ParamList theta;  ///< empty when not set; length arm_target_param_count (urdf: the 10 n standard parameters)
 };
 
 struct SlaveConfig : ArmControllerConfig {
