@@ -81,7 +81,9 @@ class SizeCheck : public KeyPathWalker {
         params_used_(adapts_arm_params(type)),
         linear_(arm.model == ArmModelKind::kLinear),
         n_(static_cast<std::size_t>(arm_joint_count(arm))),
-        p_(static_cast<std::size_t>(arm_param_count(arm))) {}
+        p_(static_cast<std::size_t>(arm_param_count(arm))),
+        target_p_(static_cast<std::size_t>(arm_target_param_count(arm))),
+        target_what_(arm.model == ArmModelKind::kChain ? "10 standard parameters per link, 10 n" : "per arm parameter, P") {}
 
   template <class T>
   void field(const char*, const T&) {}
@@ -97,8 +99,10 @@ class SizeCheck : public KeyPathWalker {
       need(key, v.size(), n_, "per joint, n");
     }
   }
-  void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
-    if (is_set && params_used_) need(key, v.size(), p_, "per arm parameter, P");
+  void optional_list(const char* key, bool is_set, const std::vector<double>& v, config_detail::Shape shape) {
+    if (!is_set || !params_used_) return;
+    if (shape == config_detail::Shape::kTargetParams) need(key, v.size(), target_p_, target_what_);
+    else need(key, v.size(), p_, "per arm parameter, P");
   }
   void windows(const char*, const std::vector<OutageWindow>&) {}
   template <class E, std::size_t N>
@@ -116,7 +120,8 @@ class SizeCheck : public KeyPathWalker {
   const std::string& file_;
   bool params_used_;
   bool linear_;
-  std::size_t n_, p_;
+  std::size_t n_, p_, target_p_;
+  const char* target_what_;
 };
 
 /// Schema visitor: every number of the config must be finite (a config built in code may not be).
@@ -137,7 +142,7 @@ class FiniteCheck : public KeyPathWalker {
   void list(const char* key, const List& v, config_detail::Shape) {
     for (std::size_t i = 0; i < v.size(); ++i) check(key, v[i], indexed(key, i) + "=");
   }
-  void optional_list(const char* key, bool is_set, const std::vector<double>& v) {
+  void optional_list(const char* key, bool is_set, const std::vector<double>& v, config_detail::Shape) {
     if (is_set) list(key, v, config_detail::Shape::kList);
   }
   void windows(const char* key, const std::vector<OutageWindow>& w) {
@@ -326,8 +331,27 @@ void check_environment(const Checks& c, const EnvironmentConfig& e) {  // (2.7)
   c.at_least("environment.K", e.K, 0.0);
 }
 
-void check_target(const Checks& c, const TargetConfig& t, const ArmConfig& arm) {
-  if (!t.theta_set || arm.model != ArmModelKind::kTwoLink) return;
+// The chain's M_d(q) with target.theta (its 10 n standard parameters) positive definite at the
+// load-time sample configurations (serial_chain.hpp), as the arm's own M is (load_urdf_chain).
+void check_chain_target(const Checks& c, const TargetConfig& t, const ArmConfig& arm) {
+  const SerialChain& chain = arm_chain(arm);
+  ParamVec pi(static_cast<Eigen::Index>(t.theta.size()));
+  for (std::size_t k = 0; k < t.theta.size(); ++k) pi(static_cast<Eigen::Index>(k)) = t.theta[k];
+  const SingularInertia s = chain_singular_inertia(chain, pi);
+  if (s.joint < 0) return;
+  std::string q = "[";
+  for (int j = 0; j < s.q.size(); ++j) q += (j ? ", " : "") + format_number(s.q(j));
+  c.fail("target.theta", "must give a positive-definite target inertia M_d (2.10): with these standard "
+                         "parameters M_d(q) is not positive definite at q = " + q + "] (joint " +
+                         std::to_string(s.joint + 1) + " '" + chain.joint_names[static_cast<std::size_t>(s.joint)] +
+                         "' moves no mass; " + arm.urdf_path + ")");
+}
+
+void check_target(const Checks& c, const TargetConfig& t, const ArmConfig& arm, ControllerType type) {
+  if (!t.theta_set) return;
+  if (arm.model == ArmModelKind::kChain && adapts_arm_params(type))  // sized by SizeCheck; wave, tdpa: unused
+    return check_chain_target(c, t, arm);
+  if (arm.model != ArmModelKind::kTwoLink) return;
   // M_d(q) of (2.10) with this theta: det = th1 th3 - th3^2 - th2^2 cos^2 q2, M_d22 = th3.
   const auto& th = t.theta;
   if (!(th[2] > 0.0 && th[0] * th[2] - th[2] * th[2] - th[1] * th[1] > 0.0))
@@ -500,10 +524,53 @@ void check_driver_damping(const Checks& c, const std::string& side, const Safety
                  format_number(l.tau_max[i]) + ")");
 }
 
+/// Joint j of the URDF, for a message: "joint 1 'panda_joint1' in /abs/panda.urdf".
+std::string urdf_joint(const SerialChain& chain, const ArmConfig& arm, int j) {
+  return "joint " + std::to_string(j + 1) + " '" + chain.joint_names[static_cast<std::size_t>(j)] + "' in " +
+         arm.urdf_path;
+}
+
+// A urdf arm's limits and start inside the URDF's own <limit> (effort, velocity, lower/upper): the
+// config may narrow them, never widen them; a continuous joint or an absent effort/velocity (+inf,
+// urdf_chain.hpp) bounds nothing.
+void check_urdf_limits(const Checks& c, const std::string& side, const ArmLimitsConfig& l,
+                       const ArmControllerConfig& a, const ArmConfig& arm) {
+  const SerialChain& chain = arm_chain(arm);
+  const std::string k = "safety." + side;
+  for (int j = 0; j < chain.n; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    const double lower = chain.q_min(j), upper = chain.q_max(j);
+    if (a.q0[i] < lower || a.q0[i] > upper)
+      c.fail(side + ".q0", "must lie inside the URDF's joint range (got " + indexed("q0", i) + "=" +
+                               format_number(a.q0[i]) + " outside [lower " + format_number(lower) + ", upper " +
+                               format_number(upper) + "] of " + urdf_joint(chain, arm, j) + ")");
+    if (l.tau_max[i] > chain.tau_max(j))
+      c.fail(k + ".tau_max", "must be <= the URDF's effort limit (got " + indexed("tau_max", i) + "=" +
+                                 format_number(l.tau_max[i]) + " > effort " + format_number(chain.tau_max(j)) +
+                                 " N m of " + urdf_joint(chain, arm, j) + ")");
+    if (l.qdot_max[i] > chain.qdot_max(j))
+      c.fail(k + ".qdot_max", "must be <= the URDF's velocity limit (got " + indexed("qdot_max", i) + "=" +
+                                  format_number(l.qdot_max[i]) + " > velocity " + format_number(chain.qdot_max(j)) +
+                                  " rad/s of " + urdf_joint(chain, arm, j) + ")");
+    if (l.q_min[i] < lower)
+      c.fail(k + ".q_min", "must be >= the URDF's lower limit (got " + indexed("q_min", i) + "=" +
+                               format_number(l.q_min[i]) + " < lower " + format_number(lower) + " rad of " +
+                               urdf_joint(chain, arm, j) + ")");
+    if (l.q_max[i] > upper)
+      c.fail(k + ".q_max", "must be <= the URDF's upper limit (got " + indexed("q_max", i) + "=" +
+                               format_number(l.q_max[i]) + " > upper " + format_number(upper) + " rad of " +
+                               urdf_joint(chain, arm, j) + ")");
+  }
+}
+
 void check_safety(const Checks& c, const ExperimentConfig& cfg) {
   const SafetyConfig& s = cfg.safety;
   check_limits(c, "master", s.master, cfg.master);
   check_limits(c, "slave", s.slave, cfg.slave);
+  if (cfg.arm.model == ArmModelKind::kChain) {
+    check_urdf_limits(c, "master", s.master, cfg.master, cfg.arm);
+    check_urdf_limits(c, "slave", s.slave, cfg.slave, cfg.arm);
+  }
   c.at_least("safety.jump_margin_rad", s.jump_margin_rad, 0.0);
   c.at_least("safety.hold_kp", s.hold_kp, 0.0);
   c.at_least("safety.hold_kd", s.hold_kd, 0.0);
@@ -557,7 +624,7 @@ void validate(const ExperimentConfig& cfg) {
   c.at_least_nyquist("disturbance.period_s", cfg.disturbance.period_s, cfg.run.rate_hz);
   c.at_least_nyquist("human.period_s", cfg.human.period_s, cfg.run.rate_hz);
   check_environment(c, cfg.environment);
-  check_target(c, cfg.target, cfg.arm);
+  check_target(c, cfg.target, cfg.arm, cfg.controller.type);
   check_controller(c, "master", cfg.master, cfg.arm);
   check_controller(c, "slave", cfg.slave, cfg.arm);
   c.greater("slave.Z_r", cfg.slave.Z_r, 0.0);  // H_r = 1/(Z_r s + 1)^2, digest C8
