@@ -4,6 +4,8 @@
 // latched the fault. A sensor glitch reporting q = 1e6 rad must not become the hold's target: K_p
 // (q_hold - q) towards it is a full-torque command. Fixed at the first fault tick; if no state had
 // passed by then, at the first one that passes afterwards (until then there is none: zero torque).
+#include <cstring>
+
 #include "teleop/types.hpp"
 
 namespace teleop {
@@ -13,10 +15,11 @@ class FaultHoldAnchor {
   using JVec = JointVec;
   explicit FaultHoldAnchor(int n) : q_(JVec::Zero(n)) {}
 
-  /// Every tick, before the command: q and whether this tick's arm state passed every check.
+  /// Every tick, before the command: q and whether this tick's arm state passed every check (a
+  /// passing state has the arm's n joints: the checks compare it with the n-sized limits).
   void observe(const JVec& q, bool passed) {
-    if (passed && !fixed_) {
-      q_ = q;
+    if (passed & !fixed_ & (q.size() == q_.size())) {  // every tick: n doubles, no resize
+      std::memcpy(q_.data(), q.data(), sizeof(double) * static_cast<std::size_t>(q_.size()));
       known_ = true;
     }
   }
