@@ -432,6 +432,42 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"run:\n  name: \"a\\tb\"\n", "run.name", "without control characters (byte 1 is not)"},
         BadCase{"run:\n  seed: 18446744073709551616\n", "run.seed", "64-bit"}));
 
+// The loops run llround(duration_s * rate_hz) ticks and log every llround(rate_hz / telemetry_rate_hz)th:
+// what they would round is refused (it ran 0 ticks for 0.0004 s, logged 1000 Hz for 700 Hz).
+INSTANTIATE_TEST_SUITE_P(
+    WholeTicks, BadConfig,
+    ::testing::Values(
+        BadCase{"run:\n  duration_s: 0.0004\n  window_s: 0.0001\n", "run.duration_s",
+                "must be at least one period 1/run.rate_hz = 0.001 s (got 0.0004)"},
+        BadCase{"run:\n  duration_s: 1.2345\n  window_s: 1\n", "run.duration_s",
+                "must be a whole number of periods: run.duration_s * run.rate_hz = 1.2345 * 1000 = 1234.5 ticks"},
+        BadCase{"run:\n  rate_hz: 3\n  duration_s: 1.5\n  window_s: 1\n", "run.duration_s", "= 1.5 * 3 = 4.5 ticks"},
+        BadCase{"run:\n  duration_s: 999999.9995\n  window_s: 1\n", "run.duration_s",  // 1e9 - 0.5 ticks
+                "whole number of periods"},
+        BadCase{"run:\n  duration_s: 1\n  window_s: 0.0005\n", "run.window_s",
+                "must be at least one period 1/run.rate_hz = 0.001 s, else the summary's final window holds no tick "
+                "(got 0.0005)"},
+        BadCase{"run:\n  telemetry_rate_hz: 700\n", "run.telemetry_rate_hz",
+                "must divide run.rate_hz: run.rate_hz / run.telemetry_rate_hz = 1000 / 700 = 1.42857"},
+        BadCase{"run:\n  rate_hz: 1000\n  telemetry_rate_hz: 300\n", "run.telemetry_rate_hz", "1000 / 300 = 3.33333"}));
+
+TEST(ConfigRun, WholeNumbersOfTicksPass) {
+  struct Run {
+    double rate_hz, duration_s, window_s, telemetry_rate_hz;
+  };
+  for (const Run& r : {Run{1000, 60, 20, 100}, Run{1000, 0.1, 0.001, 1000}, Run{1000, 0.001, 0.001, 1},
+                       Run{3, 1.0 / 3, 1.0 / 3, 1}, Run{3, 7, 1.0 / 3, 0.3}, Run{10000, 0.3, 0.0001, 0.1},
+                       Run{1000, 1e6, 20, 100}, Run{7, 3, 3.0 / 7, 7}}) {
+    ExperimentConfig c;
+    c.run.rate_hz = r.rate_hz;
+    c.run.duration_s = r.duration_s;
+    c.run.window_s = r.window_s;
+    c.run.telemetry_rate_hz = r.telemetry_rate_hz;
+    EXPECT_NO_THROW(validate(c)) << r.rate_hz << " Hz, " << r.duration_s << " s, window " << r.window_s
+                                 << " s, telemetry " << r.telemetry_rate_hz << " Hz";
+  }
+}
+
 /// Runs `f` (which must throw ConfigError) and returns its message.
 std::string config_error_text(const std::function<void()>& f) { return expect_config_error(f).what(); }
 

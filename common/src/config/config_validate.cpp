@@ -245,6 +245,37 @@ ParamList true_theta(const ArmConfig& a) {
           a.l2 * a.m2, a.l1 * (a.m1 + a.m2)};
 }
 
+/// Products and ratios of decimal values (60 s * 1000 Hz, 1000 Hz / 100 Hz) miss a whole number by a few
+/// ulps, ~1e-16 relative; 1e-12 leaves room for that and still refuses half a period of a 1e9-tick run.
+constexpr double kWholeTolerance = 1e-12;
+
+/// x is a whole number within a relative kWholeTolerance.
+bool is_whole(double x) { return std::fabs(x - std::round(x)) <= kWholeTolerance * std::max(1.0, std::fabs(x)); }
+
+/// The run's tick count, duration_s * rate_hz, is a whole number of at least one period: the loops run
+/// llround(duration_s * rate_hz) ticks and would round it (0.0004 s at 1 kHz: 0 ticks).
+void check_whole_periods(const Checks& c, const RunConfig& r) {
+  const double period = 1.0 / r.rate_hz;
+  if (r.duration_s < period * (1.0 - kWholeTolerance))
+    c.fail("run.duration_s", "must be at least one period 1/run.rate_hz = " + format_number(period) + " s (got " +
+                                 format_number(r.duration_s) + ")");
+  const double ticks = r.duration_s * r.rate_hz;
+  if (!is_whole(ticks))
+    c.fail("run.duration_s", "must be a whole number of periods: run.duration_s * run.rate_hz = " +
+                                 format_number(r.duration_s) + " * " + format_number(r.rate_hz) + " = " +
+                                 format_number(ticks) + " ticks");
+}
+
+/// rate_hz / telemetry_rate_hz is the logging decimation, a whole number of ticks (700 Hz at 1 kHz
+/// would log every tick, 1000 Hz, while config.yaml says 700).
+void check_decimation(const Checks& c, const RunConfig& r) {
+  const double ratio = r.rate_hz / r.telemetry_rate_hz;
+  if (!is_whole(ratio))
+    c.fail("run.telemetry_rate_hz", "must divide run.rate_hz: run.rate_hz / run.telemetry_rate_hz = " +
+                                        format_number(r.rate_hz) + " / " + format_number(r.telemetry_rate_hz) +
+                                        " = " + format_number(ratio) + " is not a whole number of ticks");
+}
+
 void check_run(const Checks& c, const RunConfig& r) {
   if (r.name.empty()) c.fail("run.name", "must not be empty");
   c.within("run.rate_hz", r.rate_hz, limits::kMinRateHz, limits::kMaxRateHz);
@@ -253,6 +284,7 @@ void check_run(const Checks& c, const RunConfig& r) {
   if (r.duration_s * r.rate_hz > limits::kMaxTicks)  // periods per run
     c.fail("run.duration_s", "gives " + format_number(r.duration_s * r.rate_hz) + " ticks at run.rate_hz = " +
                                  format_number(r.rate_hz) + ", more than " + format_number(limits::kMaxTicks));
+  check_whole_periods(c, r);
   c.greater("run.telemetry_rate_hz", r.telemetry_rate_hz, 0.0);
   if (r.telemetry_rate_hz > r.rate_hz)
     c.fail("run.telemetry_rate_hz", "must be <= run.rate_hz (got " + format_number(r.telemetry_rate_hz) +
@@ -261,7 +293,12 @@ void check_run(const Checks& c, const RunConfig& r) {
     c.fail("run.telemetry_rate_hz", "must be >= run.rate_hz / " + format_number(limits::kMaxTicks) + " = " +
                                         format_number(r.rate_hz / limits::kMaxTicks) + " (got " +
                                         format_number(r.telemetry_rate_hz) + ")");
+  check_decimation(c, r);
   c.greater("run.window_s", r.window_s, 0.0);
+  if (r.window_s < (1.0 - kWholeTolerance) / r.rate_hz)  // the final window [duration - window, duration) holds a tick
+    c.fail("run.window_s", "must be at least one period 1/run.rate_hz = " + format_number(1.0 / r.rate_hz) +
+                               " s, else the summary's final window holds no tick (got " + format_number(r.window_s) +
+                               ")");
   if (r.window_s > r.duration_s)
     c.fail("run.window_s", "must be <= run.duration_s (got " + format_number(r.window_s) + " > " +
                                format_number(r.duration_s) + "); the final window lies inside the run");
