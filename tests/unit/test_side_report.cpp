@@ -85,5 +85,33 @@ TEST(SideReport, TorquePeakIsTheLargestMagnitudeOverEveryRowIgnoringNaN) {
   }
 }
 
+// The final window holds the ticks k dt >= duration_s - window_s: a window of m periods holds m ticks,
+// whatever t = k dt rounds to (at 3 Hz, 2 * (1/3.) < 1 - 1/3.: a one-period window was empty, all null).
+TEST(SideReport, WindowOfWholePeriodsHoldsThatManyTicks) {
+  for (const double rate : {3.0, 7.0, 1000.0}) {
+    for (const int periods : {1, 2}) {
+      RunConfig r;
+      r.rate_hz = rate;
+      r.duration_s = 21.0 / rate;  // 21 ticks
+      r.window_s = periods / rate;
+      const double dt = 1.0 / rate;
+      MasterReport m(r, 2);
+      SlaveReport s(r, 2);
+      for (int k = 0; k < 21; ++k) {
+        TelemetryRecord row_k = row(2, 5, k * dt, 1.0);
+        row_k.e_pm(0) = row_k.e_ps(0) = k;  // the window's max |e| is the last tick's, its rms counts the ticks
+        m.observe(row_k, dt);
+        s.observe(row_k, dt);
+      }
+      const TelemetryRecord last = row(2, 5, 20 * dt, 1.0);
+      const double rms = periods == 1 ? 20.0 : std::sqrt((20.0 * 20.0 + 19.0 * 19.0) / 2.0);
+      ASSERT_TRUE(m.to_json(last)["e_pm_rms"][0].is_number()) << rate << " Hz, " << periods << " periods";
+      ASSERT_TRUE(s.to_json(last)["e_ps_rms"][0].is_number()) << rate << " Hz, " << periods << " periods";
+      EXPECT_NEAR(m.to_json(last)["e_pm_rms"][0].get<double>(), rms, 1e-12) << rate << " Hz, " << periods;
+      EXPECT_NEAR(s.to_json(last)["e_ps_rms"][0].get<double>(), rms, 1e-12) << rate << " Hz, " << periods;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace teleop

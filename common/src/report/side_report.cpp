@@ -42,6 +42,15 @@ nlohmann::json range_json(const std::array<RunningStats, kMaxJoints>& s, int n) 
   for (int i = 0; i < n; ++i) j.push_back({json_number(s[i].min()), json_number(s[i].max())});
   return j;
 }
+// The final window's start: halfway between the last tick before it and its first tick, the first k with
+// k / rate_hz >= duration_s - window_s in exact arithmetic (t = k dt rounds: a one-period window read as
+// t >= duration_s - window_s lost its only tick at 3 Hz), so a window of m periods holds m ticks.
+double final_window_start(const RunConfig& run) {
+  const double x = (run.duration_s - run.window_s) * run.rate_hz;  // ticks before the window
+  const double first = std::ceil(x - 1e-12 * std::max(1.0, std::fabs(x)));
+  return (first - 0.5) / run.rate_hz;
+}
+
 }  // namespace
 
 void ErrorStats::add(double t, const J& e, double dt) { n_ == 2 ? add_n<2>(t, e, dt) : add_n<0>(t, e, dt); }
@@ -85,7 +94,7 @@ nlohmann::json DelayReport::to_json() const {
 }
 
 MasterReport::MasterReport(const RunConfig& run, int n)
-    : window_start_(run.duration_s - run.window_s),
+    : window_start_(final_window_start(run)),
       n_(n),
       e_pm_(window_start_, run.settle_threshold, n),
       tau_m_peak_(JointVec::Zero(n)) {}
@@ -113,7 +122,7 @@ nlohmann::json MasterReport::to_json(const TelemetryRecord& last) const {
 }
 
 SlaveReport::SlaveReport(const RunConfig& run, int n)
-    : window_start_(run.duration_s - run.window_s),
+    : window_start_(final_window_start(run)),
       n_(n),
       e_ps_(window_start_, run.settle_threshold, n),
       tau_s_peak_(JointVec::Zero(n)) {}
