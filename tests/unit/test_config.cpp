@@ -996,7 +996,14 @@ INSTANTIATE_TEST_SUITE_P(
                    "column 2 (delay): must be >= 0"},
         BadCsvCase{kGoodHuman, "t,delay\n0,0.5\n2,1\n1,1\n", "channel.forward.trace_path", "trace.csv", 4,
                    "column 1 (t): must be strictly increasing"},
-        BadCsvCase{kGoodHuman, "t,delay\n0,x\n", "channel.forward.trace_path", "trace.csv", 2, "column 2"}));
+        BadCsvCase{kGoodHuman, "t,delay\n0,x\n", "channel.forward.trace_path", "trace.csv", 2, "column 2"},
+        // The YAML's cap of every number (+-1e12) holds for the CSV values too (1e13 was a DIVERGED run).
+        BadCsvCase{"t,tau1,tau2\n0,1e13,0\n1,1e13,0\n", kGoodTrace, "human.csv_path", "human.csv", 2,
+                   "column 2 (tau1): must be within +-1e+12 (got 1e+13)"},
+        BadCsvCase{"t,tau1,tau2\n-1e300,0,0\n0,0,0\n", kGoodTrace, "human.csv_path", "human.csv", 2,
+                   "column 1 (t): must be within +-1e+12 (got -1e+300)"},
+        BadCsvCase{kGoodHuman, "t,delay\n0,0.5\n2e12,0.5\n", "channel.forward.trace_path", "trace.csv", 3,
+                   "column 1 (t): must be within +-1e+12 (got 2e+12)"}));
 
 TEST(ConfigCsv, MissingCsvFileOrPath) {
   TempDir dir;

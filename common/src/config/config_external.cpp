@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "teleop/config/arm_size.hpp"
+#include "teleop/config/config_limits.hpp"
 #include "teleop/config/security_files.hpp"
 #include "teleop/io/csv_table.hpp"
 #include "teleop/model/urdf_chain.hpp"
@@ -29,6 +30,7 @@ void load_human_csv(HumanInputConfig& h, int joints, const ParseContext& ctx) {
     std::vector<std::string> header{"t"};
     for (int j = 1; j <= joints; ++j) header.push_back("tau" + std::to_string(j));
     const CsvTable table = read_csv_table(h.csv_path, header);
+    require_within(table, config_limits::kMaxMagnitude);  // the cap of every number of the YAML
     require_strictly_increasing(table, "t");
     h.csv_t.clear();
     h.csv_tau.clear();
@@ -48,6 +50,7 @@ void load_trace_csv(DelayProcessConfig& d, const std::string& key, const ParseCo
   if (d.trace_path.empty()) ctx.fail(key, "required when the process is trace");
   try {
     const CsvTable table = read_csv_table(d.trace_path, {"t", "delay"});
+    require_within(table, config_limits::kMaxMagnitude);
     require_strictly_increasing(table, "t");
     require_non_negative(table, "delay");
     d.trace_t = table.column("t");

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "teleop/util/format_number.hpp"
+
 namespace teleop {
 namespace {
 
@@ -158,6 +160,15 @@ void require_non_negative(const CsvTable& table, const std::string& name) {
     if (table.rows[i][c] < 0.0)
       throw CsvError(table.path, table.row_line[i], static_cast<int>(c + 1),
                      "must be >= 0 (got " + num(table.rows[i][c]) + ")", name);
+}
+
+void require_within(const CsvTable& table, double bound) {
+  for (std::size_t i = 0; i < table.rows.size(); ++i)
+    for (std::size_t c = 0; c < table.rows[i].size(); ++c)
+      if (std::fabs(table.rows[i][c]) > bound)
+        throw CsvError(table.path, table.row_line[i], static_cast<int>(c + 1),
+                       "must be within +-" + format_number(bound) + " (got " + format_number(table.rows[i][c]) + ")",
+                       table.header[c]);
 }
 
 }  // namespace teleop

@@ -52,5 +52,7 @@ constexpr std::size_t kMaxCsvBytes = std::size_t{256} << 20;
 void require_strictly_increasing(const CsvTable& table, const std::string& name);
 /// Throws CsvError (naming the line and column) unless every value of column `name` is >= 0.
 void require_non_negative(const CsvTable& table, const std::string& name);
+/// Throws CsvError (naming the line and column) unless every value of every column is within +-bound.
+void require_within(const CsvTable& table, double bound);
 
 }  // namespace teleop
