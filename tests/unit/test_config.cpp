@@ -689,6 +689,56 @@ TEST(ConfigOverrides, CreatesSectionsMissingFromTheFile) {
   EXPECT_EQ(c.run.seed, 2u);
 }
 
+void expect_same(const ExperimentConfig& a, const ExperimentConfig& b);  // below (round trip)
+
+// A map value merges into the section key by key (recursively): the file's other keys stay. It used to
+// replace the section, so the file's constant 0.5 s with 10 % loss became the default uniform 0-2 s.
+TEST(ConfigOverrides, MapValueMergesIntoTheSection) {
+  const std::string file =
+      "run: {duration_s: 10, window_s: 5}\n"
+      "channel:\n  forward: {process: constant, value_s: 0.5, loss: 0.1, loss_model: gilbert_elliott,\n"
+      "            ge: {p_good_to_bad: 0.02, p_bad_to_good: 0.3}}\n";
+  const ExperimentConfig c = parse_experiment_config(
+      file, "ovr.yaml", {"channel.forward={value_s: 0.2, ge: {loss_bad: 0.5}}", "run={seed: 3}"});
+  EXPECT_EQ(c.channel.forward.kind, DelayProcessConfig::Kind::kConstant);
+  EXPECT_DOUBLE_EQ(c.channel.forward.value_s, 0.2);
+  EXPECT_DOUBLE_EQ(c.channel.forward.loss, 0.1);
+  EXPECT_DOUBLE_EQ(c.channel.forward.ge.p_good_to_bad, 0.02);  // recursively: ge keeps its other keys
+  EXPECT_DOUBLE_EQ(c.channel.forward.ge.p_bad_to_good, 0.3);
+  EXPECT_DOUBLE_EQ(c.channel.forward.ge.loss_bad, 0.5);
+  EXPECT_EQ(c.run.seed, 3u);
+  EXPECT_DOUBLE_EQ(c.run.duration_s, 10.0);
+  // The same as one --set per key.
+  expect_same(c, parse_experiment_config(file, "ovr.yaml",
+                                         {"channel.forward.value_s=0.2", "channel.forward.ge.loss_bad=0.5",
+                                          "run.seed=3"}));
+  // Any other value replaces: null empties the section (its keys take their defaults).
+  const ExperimentConfig d = parse_experiment_config(file, "ovr.yaml", {"channel.forward=null"});
+  EXPECT_EQ(d.channel.forward.kind, ExperimentConfig{}.channel.forward.kind);
+  EXPECT_DOUBLE_EQ(d.channel.forward.loss, 0.0);
+}
+
+// After a merge, an error in a key the file set names the file's line, not the override; a key the
+// override set blames it; a relative path the file set resolves against the file's folder.
+TEST(ConfigOverrides, MergedSectionsBlameWhoSetTheKey) {
+  TempDir dir;
+  const std::string path = dir.write("cfg/exp.yaml", "human:\n  csv_path: data/h.csv\nchannel:\n  forward:\n    loss: 1\n");
+  ConfigError e = expect_config_error([&] { load_experiment_config(path, {"channel.forward={value_s: 0.2}"}); });
+  EXPECT_EQ(e.key_path(), "channel.forward.loss") << e.what();
+  EXPECT_EQ(e.line(), 5) << e.what();
+  EXPECT_EQ(std::string(e.what()).find("--set"), std::string::npos) << e.what();
+  e = expect_config_error([&] { load_experiment_config(path, {"channel.forward={loss: 0.5, value_s: -1}"}); });
+  EXPECT_EQ(e.key_path(), "channel.forward.value_s") << e.what();
+  EXPECT_NE(std::string(e.what()).find("(from --set channel.forward={loss: 0.5, value_s: -1})"), std::string::npos)
+      << e.what();
+  e = expect_config_error([&] { load_experiment_config(path, {"channel.forward={loss: 0.5, loss: 0.2}"}); });
+  EXPECT_NE(std::string(e.what()).find("duplicate key"), std::string::npos) << e.what();
+  dir.write("cfg/data/h.csv", "t,tau1,tau2\n0,1,2\n");
+  const ExperimentConfig c = load_experiment_config(path, {"channel.forward.loss=0", "human={kind: csv}"});
+  EXPECT_EQ(c.human.csv_t, (std::vector<double>{0.0}));
+  EXPECT_TRUE(fs::equivalent(c.human.csv_path, dir.path() / "cfg/data/h.csv"));
+}
+
 TEST(ConfigOverrides, UnknownKeysAreErrorsNamingTheKey) {
   const std::string path = kConfigDir + "/case1_sine.yaml";
   ConfigError e = expect_config_error([&] { load_experiment_config(path, {"master.K3=1"}); });

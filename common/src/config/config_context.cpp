@@ -8,12 +8,22 @@ bool is_prefix_path(const std::string& prefix, const std::string& key) {
          key[prefix.size()] == '.';
 }
 
+// Whether `value`, set at a parent of a key, sets the key at `rest` (a dotted path below it): a map
+// value merges (config_overrides.hpp) and sets only the keys it holds; any other value replaces all.
+bool sets_below(const ConfigNode& value, const std::string& rest) {
+  if (!value.is_map()) return true;
+  const auto dot = rest.find('.');
+  const ConfigNode* e = value.find(rest.substr(0, dot));
+  return e && (dot == std::string::npos || sets_below(*e, rest.substr(dot + 1)));
+}
+
 }  // namespace
 
 const Override* ParseContext::override_for(const std::string& key) const {
   if (key.empty()) return nullptr;
   for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
-    if (it->key_path == key || is_prefix_path(it->key_path, key) || is_prefix_path(key, it->key_path))
+    if (it->key_path == key || is_prefix_path(key, it->key_path) ||
+        (is_prefix_path(it->key_path, key) && sets_below(it->value, key.substr(it->key_path.size() + 1))))
       return &*it;
   return nullptr;
 }

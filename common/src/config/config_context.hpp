@@ -26,7 +26,8 @@ class ParseContext {
   std::vector<Override>& overrides() { return overrides_; }
   const std::vector<Override>& overrides() const { return overrides_; }
 
-  /// The (last) override whose key is `key`, a parent of it, or below it; nullptr if none.
+  /// The (last) override whose key is `key`, below it, or a parent of it whose value sets it (a
+  /// map value that holds it, or any other value); nullptr if none.
   const Override* override_for(const std::string& key) const;
   /// Remember that `key` was read from 1-based `line` of the file.
   void record_line(const std::string& key, int line) { lines_[key] = line; }

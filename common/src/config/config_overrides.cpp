@@ -1,5 +1,6 @@
 #include "config_overrides.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <optional>
 
@@ -33,6 +34,39 @@ bool valid_segment(const std::string& s) {
   for (char ch : s)
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') return false;
   return true;
+}
+
+// A map's entry `key` (its first, as yaml-cpp's operator[] finds it), appended (no line) if absent.
+ConfigNode& entry(ConfigNode& map, const std::string& key) {
+  if (ConfigNode* e = map.find(key)) return *e;
+  ConfigNode e;
+  e.key = key;
+  map.children.push_back(std::move(e));
+  return map.children.back();
+}
+
+// Sets `value` at `target`: a map into a section key by key, recursively (as a --set of each key
+// would), so the section's other keys stay; anything else (scalar, list, null) replaces it. The
+// entry keeps its key and key line. A key twice in `value` is appended twice, for the reader's
+// duplicate-key error.
+void set_value(ConfigNode& target, const ConfigNode& value) {
+  if (target.is_map() && value.is_map()) {
+    std::vector<std::string> seen;
+    for (const ConfigNode& e : value.children) {
+      if (std::find(seen.begin(), seen.end(), e.key) != seen.end()) {
+        target.children.push_back(e);
+        continue;
+      }
+      seen.push_back(e.key);
+      set_value(entry(target, e.key), e);
+    }
+    return;
+  }
+  std::string key = std::move(target.key);
+  const int key_line = target.key_line;
+  target = value;
+  target.key = std::move(key);
+  target.key_line = key_line;
 }
 
 }  // namespace
@@ -69,14 +103,6 @@ void apply_overrides(ConfigNode& root, const ParseContext& ctx) {
   if (overrides.empty()) return;
   if (root.is_null()) root.kind = ConfigNode::Kind::kMap;
   if (!root.is_map()) throw ConfigError(ctx.source(), "", "the top level must be a map of sections");
-  // A map's entry `key` (its first, as yaml-cpp's operator[] finds it), appended (no line) if absent.
-  const auto entry = [](ConfigNode& map, const std::string& key) -> ConfigNode& {
-    if (ConfigNode* e = map.find(key)) return *e;
-    ConfigNode e;
-    e.key = key;
-    map.children.push_back(std::move(e));
-    return map.children.back();
-  };
   for (const Override& o : overrides) {
     const auto parts = split_path(o.key_path);
     ConfigNode* cur = &root;
@@ -93,12 +119,7 @@ void apply_overrides(ConfigNode& root, const ParseContext& ctx) {
       }
       cur = &child;
     }
-    ConfigNode& target = entry(*cur, parts.back());
-    std::string key = std::move(target.key);  // the entry keeps its key and key line, takes the value
-    const int key_line = target.key_line;
-    target = o.value;
-    target.key = std::move(key);
-    target.key_line = key_line;
+    set_value(entry(*cur, parts.back()), o.value);
   }
 }
 
