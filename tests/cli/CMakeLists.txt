@@ -37,6 +37,16 @@ cli_test(sim.delay_over_memory_cap sim 1 "channel.forward.max_s: .*more than the
          ${SIM} --config ${CFG} --set channel.forward.max_s=1e9 --out ${OUT}/s)
 cli_test(sim.window_longer_than_run sim 1 "run.window_s: must be <= run.duration_s \\(got 20 > 2\\)"
          ${SIM} --config ${CFG} --duration 2 --out ${OUT}/s)
+# What the loops would round is refused (audit 7-9): the ticks and the logging decimation are whole numbers.
+cli_test(sim.duration_not_whole_periods sim 1
+         "teleop_sim: config error: .*run.duration_s: must be a whole number of periods: run.duration_s \\* run.rate_hz = 1.2345 \\* 1000 = 1234.5 ticks \\(from --set run.duration_s=1.2345\\)"
+         ${SIM} --config ${CFG} --duration 1.2345 --set run.window_s=1 --out ${OUT}/s)
+cli_test(sim.duration_below_one_period sim 1 "run.duration_s: must be at least one period 1/run.rate_hz = 0.001 s \\(got 0.0004\\)"
+         ${SIM} --config ${CFG} --duration 0.0004 --set run.window_s=0.0001 --out ${OUT}/s)
+cli_test(sim.window_below_one_period sim 1 "run.window_s: must be at least one period 1/run.rate_hz = 0.001 s, else the summary's final window holds no tick \\(got 0.0005\\)"
+         ${SIM} --config ${CFG} --duration 1 --set run.window_s=0.0005 --out ${OUT}/s)
+cli_test(sim.telemetry_not_dividing sim 1 "run.telemetry_rate_hz: must divide run.rate_hz: run.rate_hz / run.telemetry_rate_hz = 1000 / 700 = 1.4285"
+         ${SIM} --config ${CFG} --set run.telemetry_rate_hz=700 --out ${OUT}/s)
 cli_test(sim.two_documents sim 1 "two_documents.yaml:3: holds more than one YAML document"
          ${SIM} --config ${DATA}/two_documents.yaml --out ${OUT}/s)
 cli_test(sim.comments_only sim 1 "comments_only.yaml: is empty" ${SIM} --config ${DATA}/comments_only.yaml --out ${OUT}/s)
@@ -94,6 +104,10 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
     cli_test(${node}.check_config_ok sim 0 "^${node}: config ok: " ${NODE} --config ${CFG} --check-config --duration 30)
     cli_test(${node}.check_config_bad sim 1 "${node}: config error: .*run.rate_hz: must be <= 10000 Hz"
              ${NODE} --config ${CFG} --check-config --set run.rate_hz=20000)
+    cli_test(${node}.duration_not_whole_periods sim 1 "${node}: config error: .*run.duration_s: must be a whole number of periods"
+             ${NODE} --config ${CFG} --check-config --duration 30.0005)
+    cli_test(${node}.telemetry_not_dividing sim 1 "${node}: config error: .*run.telemetry_rate_hz: must divide run.rate_hz"
+             ${NODE} --config ${CFG} --check-config --set run.telemetry_rate_hz=300)
     cli_test(${node}.pairs_list_refused sim 1
              "${node}: config error: .*three_pairs.yaml:[0-9]+: pairs: the launcher .* expands a pairs list"
              ${NODE} --config ${PROJECT_SOURCE_DIR}/config/pairs/three_pairs.yaml --check-config)
