@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "driver_run.hpp"
+#include "teleop/config/config_loader.hpp"
 #include "teleop/config/config_limits.hpp"
 #include "teleop/util/cli.hpp"
 
@@ -32,5 +33,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", opt.out_dir, "folder for summary.json (optional)");
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML file (default: CYCLONEDDS_URI)");
   if (const int rc = teleop::cli::parse(app, "fake_arm_driver", argc, argv); rc >= 0) return rc;
+  if (const std::string conflict =
+          opt.duration_s > 0.0 ? teleop::option_conflict("--duration", "run.duration_s", opt.sets) : "";
+      !conflict.empty()) {  // one of them would be dropped
+    teleop::cli::print_usage_error("fake_arm_driver", conflict);
+    return teleop::kExitUsage;
+  }
   return teleop::fake_arm::run_driver(opt);
 }

@@ -34,6 +34,14 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress line");
   if (const int rc = teleop::cli::parse(app, "teleop_sim", argc, argv); rc >= 0) return rc;
 
+  // An option and a --set of its key: refused, one of them would be dropped.
+  for (const auto& [opt, key] : {std::pair{duration_opt, "run.duration_s"}, std::pair{seed_opt, "run.seed"}}) {
+    const std::string conflict = opt->count() > 0 ? teleop::option_conflict(opt->get_name(), key, sets) : "";
+    if (!conflict.empty()) {
+      teleop::cli::print_usage_error("teleop_sim", conflict);
+      return teleop::kExitUsage;
+    }
+  }
   if (duration_opt->count() > 0) sets.push_back("run.duration_s=" + teleop::format_number(duration));
   if (seed_opt->count() > 0) sets.push_back("run.seed=" + std::to_string(seed));
   teleop::ExperimentConfig cfg;

@@ -73,6 +73,12 @@ int main(int argc, char** argv) {
                "join a running experiment (a restart): --start-at-ns may lie in the past; the channel relays "
                "from now on and locks the running nodes' writers");
   if (const int rc = teleop::cli::parse(app, "channel_shaper", argc, argv); rc >= 0) return rc;
+  if (const std::string conflict =
+          opt.duration_s ? teleop::option_conflict("--duration", "run.duration_s", opt.overrides) : "";
+      !conflict.empty()) {  // the shaper would relay for --duration, the config saying otherwise
+    teleop::cli::print_usage_error("channel_shaper", conflict);
+    return teleop::kExitUsage;
+  }
 
   install_stop_handlers();
   try {

@@ -50,7 +50,15 @@ int parse_node_options(const std::string& program, int argc, char** argv, NodeOp
   app.add_flag("--join", opt.join,
                "join a running experiment (a restart with the same --start-at-ns): the start may lie in the past, "
                "the loop starts at tick ceil(now / dt), the arm from its configured initial state");
-  return cli::parse(app, program, argc, argv);
+  if (const int rc = cli::parse(app, program, argc, argv); rc >= 0) return rc;
+  // --duration and a --set of run.duration_s: refused, one of them would be dropped.
+  if (opt.duration_s > 0.0) {
+    if (const std::string conflict = option_conflict("--duration", "run.duration_s", opt.sets); !conflict.empty()) {
+      cli::print_usage_error(program, conflict);
+      return kExitUsage;
+    }
+  }
+  return -1;
 }
 
 ExperimentConfig load_node_config(const NodeOptions& opt) {

@@ -47,6 +47,14 @@ cli_test(sim.window_below_one_period sim 1 "run.window_s: must be at least one p
          ${SIM} --config ${CFG} --duration 1 --set run.window_s=0.0005 --out ${OUT}/s)
 cli_test(sim.telemetry_not_dividing sim 1 "run.telemetry_rate_hz: must divide run.rate_hz: run.rate_hz / run.telemetry_rate_hz = 1000 / 700 = 1.4285"
          ${SIM} --config ${CFG} --set run.telemetry_rate_hz=700 --out ${OUT}/s)
+# An option and a --set of its key: refused, not one of them dropped (audit 15); a section's map value counts.
+cli_test(sim.duration_and_set sim 1
+         "^teleop_sim: usage error: --duration and --set run.duration_s=5 both set run.duration_s; give one of them"
+         ${SIM} --config ${CFG} --set run.duration_s=5 --set run.window_s=0.5 --duration 1 --out ${OUT}/s)
+cli_test(sim.duration_and_run_map sim 1 "usage error: --duration and --set run=\\{duration_s: 5\\} both set run.duration_s"
+         ${SIM} --config ${CFG} "--set=run={duration_s: 5}" --duration 1 --out ${OUT}/s)
+cli_test(sim.seed_and_set sim 1 "^teleop_sim: usage error: --seed and --set run.seed=3 both set run.seed"
+         ${SIM} --config ${CFG} --set run.seed=3 --seed 4 --out ${OUT}/s)
 cli_test(sim.two_documents sim 1 "two_documents.yaml:3: holds more than one YAML document"
          ${SIM} --config ${DATA}/two_documents.yaml --out ${OUT}/s)
 cli_test(sim.comments_only sim 1 "comments_only.yaml: is empty" ${SIM} --config ${DATA}/comments_only.yaml --out ${OUT}/s)
@@ -104,6 +112,8 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
     cli_test(${node}.check_config_ok sim 0 "^${node}: config ok: " ${NODE} --config ${CFG} --check-config --duration 30)
     cli_test(${node}.check_config_bad sim 1 "${node}: config error: .*run.rate_hz: must be <= 10000 Hz"
              ${NODE} --config ${CFG} --check-config --set run.rate_hz=20000)
+    cli_test(${node}.duration_and_set sim 1 "^${node}: usage error: --duration and --set run.duration_s=5 both set run.duration_s"
+             ${NODE} --config ${CFG} --check-config --set run.duration_s=5 --duration 30)
     cli_test(${node}.duration_not_whole_periods sim 1 "${node}: config error: .*run.duration_s: must be a whole number of periods"
              ${NODE} --config ${CFG} --check-config --duration 30.0005)
     cli_test(${node}.telemetry_not_dividing sim 1 "${node}: config error: .*run.telemetry_rate_hz: must divide run.rate_hz"
@@ -121,6 +131,8 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --duration 0)
   cli_test(shaper.bad_config sim 1 "channel_shaper: config error: .*channel.backward.loss: must be in \\[0, 1\\)"
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --set channel.backward.loss=1)
+  cli_test(shaper.duration_and_set sim 1 "^channel_shaper: usage error: --duration and --set run.duration_s=5 both set run.duration_s"
+           ${SHAPER} --config ${CFG} --out ${OUT}/sh --set run.duration_s=5 --duration 1)
   cli_test(shaper.rate_above_loop sim 1 "run.rate_hz: must be <= 10000 Hz for the shaper's release loop"
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --set run.rate_hz=50000)
   # A DDS failure is 4: a Cyclone XML that does not parse (domain 231 of this suite).
@@ -144,6 +156,8 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
   cli_test(driver.deadline_range sim 1 "--command-deadline: must be a finite number in \\[0.05, 0.95\\] \\(got '1'\\)"
            ${DRIVER} ${DARGS} --command-deadline 1)
   cli_test(driver.duration_nan sim 1 "--duration: must be a finite number" ${DRIVER} ${DARGS} --duration nan)
+  cli_test(driver.duration_and_set sim 1 "^fake_arm_driver: usage error: --duration and --set run.duration_s=5 both set run.duration_s"
+           ${DRIVER} ${DARGS} --set run.duration_s=5 --duration 1)
   cli_test(driver.bad_config sim 1 "fake_arm_driver: config error: .*run.telemetry_rate_hz: must be <= run.rate_hz"
            ${DRIVER} ${DARGS} --set run.telemetry_rate_hz=5000)
 endif()

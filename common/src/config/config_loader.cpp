@@ -127,4 +127,19 @@ void check_rate_at_most(const ExperimentConfig& cfg, double max_rate_hz, const s
                           config_detail::format_number(cfg.run.rate_hz) + ")");
 }
 
+std::string option_conflict(const std::string& option, const std::string& key,
+                            const std::vector<std::string>& overrides) {
+  for (const std::string& text : overrides) {
+    config_detail::ParseContext ctx("<command line>");
+    try {
+      config_detail::parse_overrides({text}, ctx);
+    } catch (const ConfigError&) {
+      continue;  // the loader reports it
+    }
+    if (ctx.override_for(key))
+      return option + " and --set " + text + " both set " + key + "; give one of them";
+  }
+  return "";
+}
+
 }  // namespace teleop

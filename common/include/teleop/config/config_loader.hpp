@@ -59,6 +59,12 @@ void validate(const ExperimentConfig& cfg);
 /// message ("a node's control loop").
 void check_rate_at_most(const ExperimentConfig& cfg, double max_rate_hz, const std::string& what);
 
+/// For a command-line option that stands for a key (--duration: run.duration_s): "" unless one of
+/// `overrides` (`key.path=value`, as above) sets `key` too (by its path, or in a section's map
+/// value), else the usage error naming both. Malformed overrides are left to the loader.
+std::string option_conflict(const std::string& option, const std::string& key,
+                            const std::vector<std::string>& overrides);
+
 /// The fully resolved config as YAML, in the layout the loader reads. Every key is written
 /// (theta_hat0 / target.theta as null when not set); CSV data is not inlined, its absolute
 /// path is. parse_experiment_config(to_yaml(c), c.source_file) reproduces c.
