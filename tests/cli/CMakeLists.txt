@@ -160,6 +160,21 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
            ${DRIVER} ${DARGS} --set run.duration_s=5 --duration 1)
   cli_test(driver.bad_config sim 1 "fake_arm_driver: config error: .*run.telemetry_rate_hz: must be <= run.rate_hz"
            ${DRIVER} ${DARGS} --set run.telemetry_rate_hz=5000)
+# ---- arm_gains (its design options and --q0 as the config's numbers: finite, in range; --q0 inside the URDF limits)
+set(GAINS $<TARGET_FILE:arm_gains>)
+set(PANDA ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml)
+cli_test(arm_gains.ok tools 0 "^gamma:" ${GAINS} ${PANDA} --q0 0,0,0,-0.3,0,0.05,0)
+cli_test(arm_gains.q0_nan tools 1
+         "^arm_gains: usage error: --q0: entry 1 must be a finite number in \\[-1e\\+12, 1e\\+12\\] \\(got 'nan'\\)"
+         ${GAINS} ${PANDA} --q0 nan,0,0,-0.3,0,0.05,0)
+cli_test(arm_gains.q0_outside_limits tools 1
+         "^arm_gains: usage error: --q0: entry 4 must lie within the URDF limits \\[-3.0718, -0.0698\\] rad of joint 'panda_joint4' \\(got 5\\)"
+         ${GAINS} ${PANDA} --q0 0,0,0,5,0,0.05,0)
+cli_test(arm_gains.q0_length tools 1 "^arm_gains: usage error: --q0 has 2 entries, the arm has 7 joints" ${GAINS} ${PANDA} --q0 0,0)
+cli_test(arm_gains.pole_inf tools 1 "^arm_gains: usage error: --pole: must be a finite number in \\(0, 1e\\+12\\] \\(got 'inf'\\)"
+         ${GAINS} ${PANDA} --pole inf)
+cli_test(arm_gains.rms_floor tools 1 "--rms-floor: must be a finite number in \\(0, 1\\] \\(got '2'\\)" ${GAINS} ${PANDA} --rms-floor 2)
+
 endif()
 
 # ---- merge_summaries

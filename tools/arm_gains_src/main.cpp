@@ -4,11 +4,13 @@
 // Gamma per base parameter.
 // Exit codes (teleop/exit_codes.hpp): 0 printed, 1 bad command line or config, 2 the model does not load.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
 
 #include "gains.hpp"
+#include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "teleop/exit_codes.hpp"
 #include "teleop/model/model_error.hpp"
@@ -17,25 +19,45 @@
 
 using namespace teleop;
 
+namespace {
+
+constexpr double kMax = config_limits::kMaxMagnitude;  // the config's cap of every number
+
+/// --q0's entries: n finite numbers (n = `joints`), each inside joint j's limits where the model has
+/// them (a URDF chain); else the usage error naming the entry.
+std::string q0_error(const std::vector<std::string>& q0, int joints, const SerialChain* chain) {
+  if (static_cast<int>(q0.size()) != joints)
+    return "--q0 has " + std::to_string(q0.size()) + " entries, the arm has " + std::to_string(joints) + " joints";
+  for (int j = 0; j < joints; ++j) {
+    std::string text = q0[j];
+    const std::string bad = cli::number_in(-kMax, kMax)(text);
+    const std::string entry = "--q0: entry " + std::to_string(j + 1) + " ";
+    if (!bad.empty()) return entry + bad;
+    const double v = std::strtod(text.c_str(), nullptr);
+    if (chain && (v < chain->q_min(j) || v > chain->q_max(j)))
+      return entry + "must lie within the URDF limits [" + format_number(chain->q_min(j)) + ", " +
+             format_number(chain->q_max(j)) + "] rad of joint '" + chain->joint_names[j] + "' (got " + text + ")";
+  }
+  return "";
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"arm_gains: gains of the adaptive robust controller for the config's arm (docs/arms/panda.md)"};
   std::string config;
-  std::vector<double> q0;
+  std::vector<std::string> q0;  // checked once the arm's joints and limits are known
   gains::Design d;
   app.add_option("CONFIG", config, "experiment config (its arm, run.rate_hz and environment are used)")->required();
-  app.add_option("--q0", q0, "nominal configuration, n entries (rad); default: the middle of the joint limits (urdf), else 0")->delimiter(',');
-  app.add_option("--pole", d.pole, "position pole K1 (1/s)")->capture_default_str();
-  app.add_option("--tau-v", d.tau_v, "velocity time constant (s): K2 = M_jj(q0) / tau_v")->capture_default_str();
-  app.add_option("--disturbance", d.disturbance, "disturbance bound (N m): K_d = 5/3 of it")->capture_default_str();
-  app.add_option("--amplitude", d.amplitude, "target amplitude per joint (rad)")->capture_default_str();
-  app.add_option("--period", d.period, "period of the nominal motion and the operator's sine (s)")->capture_default_str();
-  app.add_option("--gamma-scale", d.gamma_scale, "Gamma_k = scale / max(rms(Y_b column k), floor)^2")->capture_default_str();
-  app.add_option("--rms-floor", d.rms_floor, "floor of the column RMS, as a fraction of the largest")->capture_default_str();
+  app.add_option("--q0", q0, "nominal configuration, n entries (rad) within the joint limits; default: the middle of the joint limits (urdf), else 0")->delimiter(',');
+  app.add_option("--pole", d.pole, "position pole K1 (1/s)")->capture_default_str()->check(cli::number_in(0, kMax, true));
+  app.add_option("--tau-v", d.tau_v, "velocity time constant (s): K2 = M_jj(q0) / tau_v")->capture_default_str()->check(cli::number_in(0, kMax, true));
+  app.add_option("--disturbance", d.disturbance, "disturbance bound (N m): K_d = 5/3 of it")->capture_default_str()->check(cli::number_in(0, kMax));
+  app.add_option("--amplitude", d.amplitude, "target amplitude per joint (rad)")->capture_default_str()->check(cli::number_in(0, kMax));
+  app.add_option("--period", d.period, "period of the nominal motion and the operator's sine (s)")->capture_default_str()->check(cli::number_in(0, kMax, true));
+  app.add_option("--gamma-scale", d.gamma_scale, "Gamma_k = scale / max(rms(Y_b column k), floor)^2")->capture_default_str()->check(cli::number_in(0, kMax, true));
+  app.add_option("--rms-floor", d.rms_floor, "floor of the column RMS, as a fraction of the largest")->capture_default_str()->check(cli::number_in(0, 1, true));
   if (const int rc = cli::parse(app, "arm_gains", argc, argv); rc >= 0) return rc;
-  if (!(d.pole > 0 && d.tau_v > 0 && d.disturbance >= 0 && d.amplitude >= 0 && d.period > 0 && d.gamma_scale > 0 && d.rms_floor > 0 && d.rms_floor <= 1)) {
-    cli::print_usage_error("arm_gains", "--pole, --tau-v, --period, --gamma-scale must be > 0, --disturbance, --amplitude >= 0, --rms-floor in (0, 1]");
-    return kExitUsage;
-  }
   ExperimentConfig cfg;
   try {
     cfg = load_experiment_config(config);
@@ -47,14 +69,13 @@ int main(int argc, char** argv) {
     const ArmModel model = arm_model(cfg.arm);
     const ParamVec theta = arm_theta(cfg.arm);
     const int n = model.joints();
-    if (!q0.empty() && static_cast<int>(q0.size()) != n) {
-      cli::print_usage_error("arm_gains", "--q0 has " + std::to_string(q0.size()) + " entries, the arm has " +
-                                              std::to_string(n) + " joints");
+    if (const std::string bad = q0.empty() ? "" : q0_error(q0, n, model.serial_chain()); !bad.empty()) {
+      cli::print_usage_error("arm_gains", bad);
       return kExitUsage;
     }
     d.q0 = JointVec::Zero(n);
     if (!q0.empty()) {
-      for (int j = 0; j < n; ++j) d.q0(j) = q0[j];
+      for (int j = 0; j < n; ++j) d.q0(j) = std::strtod(q0[j].c_str(), nullptr);
     } else if (const SerialChain* c = model.serial_chain()) {
       for (int j = 0; j < n; ++j)
         d.q0(j) = std::isfinite(c->q_min(j)) && std::isfinite(c->q_max(j)) ? 0.5 * (c->q_min(j) + c->q_max(j)) : 0.0;
