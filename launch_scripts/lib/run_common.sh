@@ -22,8 +22,8 @@ resolve_config() {
   NAME=${NAME%.yml}
 }
 
-check_duration() {
-  if [[ -n "$1" ]] && ! [[ "$1" =~ ^[0-9]+([.][0-9]+)?$ ]]; then
+check_duration() {  # empty: not given; else digits with an optional fraction, not zero (0, 0.0, 00)
+  if [[ -n "$1" ]] && { ! [[ "$1" =~ ^[0-9]+([.][0-9]+)?$ ]] || [[ "$1" =~ ^0+([.]0+)?$ ]]; }; then
     die "--duration must be a positive number of seconds, got '$1'"
   fi
 }

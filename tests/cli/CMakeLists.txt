@@ -160,6 +160,8 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
            ${DRIVER} ${DARGS} --set run.duration_s=5 --duration 1)
   cli_test(driver.bad_config sim 1 "fake_arm_driver: config error: .*run.telemetry_rate_hz: must be <= run.rate_hz"
            ${DRIVER} ${DARGS} --set run.telemetry_rate_hz=5000)
+endif()
+
 # ---- arm_gains (its design options and --q0 as the config's numbers: finite, in range; --q0 inside the URDF limits)
 set(GAINS $<TARGET_FILE:arm_gains>)
 set(PANDA ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml)
@@ -174,8 +176,6 @@ cli_test(arm_gains.q0_length tools 1 "^arm_gains: usage error: --q0 has 2 entrie
 cli_test(arm_gains.pole_inf tools 1 "^arm_gains: usage error: --pole: must be a finite number in \\(0, 1e\\+12\\] \\(got 'inf'\\)"
          ${GAINS} ${PANDA} --pole inf)
 cli_test(arm_gains.rms_floor tools 1 "--rms-floor: must be a finite number in \\(0, 1\\] \\(got '2'\\)" ${GAINS} ${PANDA} --rms-floor 2)
-
-endif()
 
 # ---- merge_summaries
 if(TARGET merge_summaries)
@@ -226,6 +226,8 @@ cli_test(launch.run_shm_secure tools 1 "^run.sh: --shm and --secure cannot be co
          ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --shm --secure --no-build)
 cli_test(launch.run_cpus_missing_cpu tools 1 "^run.sh: --cpus: CPU 4096 does not exist"
          ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --cpus 0/4096/- --no-build)
+cli_test(launch.run_duration_zero tools 1 "^run.sh: --duration must be a positive number of seconds, got '0.0'"
+         ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --no-build --duration 0.0)
 cli_test(launch.run_cpus_form tools 1 "^run.sh: --cpus must be MASTER/SLAVE/SHAPER"
          ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --cpus 0,1 --no-build)
 
