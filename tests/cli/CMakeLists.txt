@@ -37,6 +37,24 @@ cli_test(sim.delay_over_memory_cap sim 1 "channel.forward.max_s: .*more than the
          ${SIM} --config ${CFG} --set channel.forward.max_s=1e9 --out ${OUT}/s)
 cli_test(sim.window_longer_than_run sim 1 "run.window_s: must be <= run.duration_s \\(got 20 > 2\\)"
          ${SIM} --config ${CFG} --duration 2 --out ${OUT}/s)
+# What the loops would round is refused (audit 7-9): the ticks and the logging decimation are whole numbers.
+cli_test(sim.duration_not_whole_periods sim 1
+         "teleop_sim: config error: .*run.duration_s: must be a whole number of periods: run.duration_s \\* run.rate_hz = 1.2345 \\* 1000 = 1234.5 ticks \\(from --set run.duration_s=1.2345\\)"
+         ${SIM} --config ${CFG} --duration 1.2345 --set run.window_s=1 --out ${OUT}/s)
+cli_test(sim.duration_below_one_period sim 1 "run.duration_s: must be at least one period 1/run.rate_hz = 0.001 s \\(got 0.0004\\)"
+         ${SIM} --config ${CFG} --duration 0.0004 --set run.window_s=0.0001 --out ${OUT}/s)
+cli_test(sim.window_below_one_period sim 1 "run.window_s: must be at least one period 1/run.rate_hz = 0.001 s, else the summary's final window holds no tick \\(got 0.0005\\)"
+         ${SIM} --config ${CFG} --duration 1 --set run.window_s=0.0005 --out ${OUT}/s)
+cli_test(sim.telemetry_not_dividing sim 1 "run.telemetry_rate_hz: must divide run.rate_hz: run.rate_hz / run.telemetry_rate_hz = 1000 / 700 = 1.4285"
+         ${SIM} --config ${CFG} --set run.telemetry_rate_hz=700 --out ${OUT}/s)
+# An option and a --set of its key: refused, not one of them dropped (audit 15); a section's map value counts.
+cli_test(sim.duration_and_set sim 1
+         "^teleop_sim: usage error: --duration and --set run.duration_s=5 both set run.duration_s; give one of them"
+         ${SIM} --config ${CFG} --set run.duration_s=5 --set run.window_s=0.5 --duration 1 --out ${OUT}/s)
+cli_test(sim.duration_and_run_map sim 1 "usage error: --duration and --set run=\\{duration_s: 5\\} both set run.duration_s"
+         ${SIM} --config ${CFG} "--set=run={duration_s: 5}" --duration 1 --out ${OUT}/s)
+cli_test(sim.seed_and_set sim 1 "^teleop_sim: usage error: --seed and --set run.seed=3 both set run.seed"
+         ${SIM} --config ${CFG} --set run.seed=3 --seed 4 --out ${OUT}/s)
 cli_test(sim.two_documents sim 1 "two_documents.yaml:3: holds more than one YAML document"
          ${SIM} --config ${DATA}/two_documents.yaml --out ${OUT}/s)
 cli_test(sim.comments_only sim 1 "comments_only.yaml: is empty" ${SIM} --config ${DATA}/comments_only.yaml --out ${OUT}/s)
@@ -94,6 +112,12 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
     cli_test(${node}.check_config_ok sim 0 "^${node}: config ok: " ${NODE} --config ${CFG} --check-config --duration 30)
     cli_test(${node}.check_config_bad sim 1 "${node}: config error: .*run.rate_hz: must be <= 10000 Hz"
              ${NODE} --config ${CFG} --check-config --set run.rate_hz=20000)
+    cli_test(${node}.duration_and_set sim 1 "^${node}: usage error: --duration and --set run.duration_s=5 both set run.duration_s"
+             ${NODE} --config ${CFG} --check-config --set run.duration_s=5 --duration 30)
+    cli_test(${node}.duration_not_whole_periods sim 1 "${node}: config error: .*run.duration_s: must be a whole number of periods"
+             ${NODE} --config ${CFG} --check-config --duration 30.0005)
+    cli_test(${node}.telemetry_not_dividing sim 1 "${node}: config error: .*run.telemetry_rate_hz: must divide run.rate_hz"
+             ${NODE} --config ${CFG} --check-config --set run.telemetry_rate_hz=300)
     cli_test(${node}.pairs_list_refused sim 1
              "${node}: config error: .*three_pairs.yaml:[0-9]+: pairs: the launcher .* expands a pairs list"
              ${NODE} --config ${PROJECT_SOURCE_DIR}/config/pairs/three_pairs.yaml --check-config)
@@ -107,6 +131,8 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --duration 0)
   cli_test(shaper.bad_config sim 1 "channel_shaper: config error: .*channel.backward.loss: must be in \\[0, 1\\)"
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --set channel.backward.loss=1)
+  cli_test(shaper.duration_and_set sim 1 "^channel_shaper: usage error: --duration and --set run.duration_s=5 both set run.duration_s"
+           ${SHAPER} --config ${CFG} --out ${OUT}/sh --set run.duration_s=5 --duration 1)
   cli_test(shaper.rate_above_loop sim 1 "run.rate_hz: must be <= 10000 Hz for the shaper's release loop"
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --set run.rate_hz=50000)
   # A DDS failure is 4: a Cyclone XML that does not parse (domain 231 of this suite).
@@ -130,9 +156,26 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
   cli_test(driver.deadline_range sim 1 "--command-deadline: must be a finite number in \\[0.05, 0.95\\] \\(got '1'\\)"
            ${DRIVER} ${DARGS} --command-deadline 1)
   cli_test(driver.duration_nan sim 1 "--duration: must be a finite number" ${DRIVER} ${DARGS} --duration nan)
+  cli_test(driver.duration_and_set sim 1 "^fake_arm_driver: usage error: --duration and --set run.duration_s=5 both set run.duration_s"
+           ${DRIVER} ${DARGS} --set run.duration_s=5 --duration 1)
   cli_test(driver.bad_config sim 1 "fake_arm_driver: config error: .*run.telemetry_rate_hz: must be <= run.rate_hz"
            ${DRIVER} ${DARGS} --set run.telemetry_rate_hz=5000)
 endif()
+
+# ---- arm_gains (its design options and --q0 as the config's numbers: finite, in range; --q0 inside the URDF limits)
+set(GAINS $<TARGET_FILE:arm_gains>)
+set(PANDA ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml)
+cli_test(arm_gains.ok tools 0 "^gamma:" ${GAINS} ${PANDA} --q0 0,0,0,-0.3,0,0.05,0)
+cli_test(arm_gains.q0_nan tools 1
+         "^arm_gains: usage error: --q0: entry 1 must be a finite number in \\[-1e\\+12, 1e\\+12\\] \\(got 'nan'\\)"
+         ${GAINS} ${PANDA} --q0 nan,0,0,-0.3,0,0.05,0)
+cli_test(arm_gains.q0_outside_limits tools 1
+         "^arm_gains: usage error: --q0: entry 4 must lie within the URDF limits \\[-3.0718, -0.0698\\] rad of joint 'panda_joint4' \\(got 5\\)"
+         ${GAINS} ${PANDA} --q0 0,0,0,5,0,0.05,0)
+cli_test(arm_gains.q0_length tools 1 "^arm_gains: usage error: --q0 has 2 entries, the arm has 7 joints" ${GAINS} ${PANDA} --q0 0,0)
+cli_test(arm_gains.pole_inf tools 1 "^arm_gains: usage error: --pole: must be a finite number in \\(0, 1e\\+12\\] \\(got 'inf'\\)"
+         ${GAINS} ${PANDA} --pole inf)
+cli_test(arm_gains.rms_floor tools 1 "--rms-floor: must be a finite number in \\(0, 1\\] \\(got '2'\\)" ${GAINS} ${PANDA} --rms-floor 2)
 
 # ---- merge_summaries
 if(TARGET merge_summaries)
@@ -183,6 +226,8 @@ cli_test(launch.run_shm_secure tools 1 "^run.sh: --shm and --secure cannot be co
          ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --shm --secure --no-build)
 cli_test(launch.run_cpus_missing_cpu tools 1 "^run.sh: --cpus: CPU 4096 does not exist"
          ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --cpus 0/4096/- --no-build)
+cli_test(launch.run_duration_zero tools 1 "^run.sh: --duration must be a positive number of seconds, got '0.0'"
+         ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --no-build --duration 0.0)
 cli_test(launch.run_cpus_form tools 1 "^run.sh: --cpus must be MASTER/SLAVE/SHAPER"
          ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --cpus 0,1 --no-build)
 

@@ -432,6 +432,42 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"run:\n  name: \"a\\tb\"\n", "run.name", "without control characters (byte 1 is not)"},
         BadCase{"run:\n  seed: 18446744073709551616\n", "run.seed", "64-bit"}));
 
+// The loops run llround(duration_s * rate_hz) ticks and log every llround(rate_hz / telemetry_rate_hz)th:
+// what they would round is refused (it ran 0 ticks for 0.0004 s, logged 1000 Hz for 700 Hz).
+INSTANTIATE_TEST_SUITE_P(
+    WholeTicks, BadConfig,
+    ::testing::Values(
+        BadCase{"run:\n  duration_s: 0.0004\n  window_s: 0.0001\n", "run.duration_s",
+                "must be at least one period 1/run.rate_hz = 0.001 s (got 0.0004)"},
+        BadCase{"run:\n  duration_s: 1.2345\n  window_s: 1\n", "run.duration_s",
+                "must be a whole number of periods: run.duration_s * run.rate_hz = 1.2345 * 1000 = 1234.5 ticks"},
+        BadCase{"run:\n  rate_hz: 3\n  duration_s: 1.5\n  window_s: 1\n", "run.duration_s", "= 1.5 * 3 = 4.5 ticks"},
+        BadCase{"run:\n  duration_s: 999999.9995\n  window_s: 1\n", "run.duration_s",  // 1e9 - 0.5 ticks
+                "whole number of periods"},
+        BadCase{"run:\n  duration_s: 1\n  window_s: 0.0005\n", "run.window_s",
+                "must be at least one period 1/run.rate_hz = 0.001 s, else the summary's final window holds no tick "
+                "(got 0.0005)"},
+        BadCase{"run:\n  telemetry_rate_hz: 700\n", "run.telemetry_rate_hz",
+                "must divide run.rate_hz: run.rate_hz / run.telemetry_rate_hz = 1000 / 700 = 1.42857"},
+        BadCase{"run:\n  rate_hz: 1000\n  telemetry_rate_hz: 300\n", "run.telemetry_rate_hz", "1000 / 300 = 3.33333"}));
+
+TEST(ConfigRun, WholeNumbersOfTicksPass) {
+  struct Run {
+    double rate_hz, duration_s, window_s, telemetry_rate_hz;
+  };
+  for (const Run& r : {Run{1000, 60, 20, 100}, Run{1000, 0.1, 0.001, 1000}, Run{1000, 0.001, 0.001, 1},
+                       Run{3, 1.0 / 3, 1.0 / 3, 1}, Run{3, 7, 1.0 / 3, 0.3}, Run{10000, 0.3, 0.0001, 0.1},
+                       Run{1000, 1e6, 20, 100}, Run{7, 3, 3.0 / 7, 7}}) {
+    ExperimentConfig c;
+    c.run.rate_hz = r.rate_hz;
+    c.run.duration_s = r.duration_s;
+    c.run.window_s = r.window_s;
+    c.run.telemetry_rate_hz = r.telemetry_rate_hz;
+    EXPECT_NO_THROW(validate(c)) << r.rate_hz << " Hz, " << r.duration_s << " s, window " << r.window_s
+                                 << " s, telemetry " << r.telemetry_rate_hz << " Hz";
+  }
+}
+
 /// Runs `f` (which must throw ConfigError) and returns its message.
 std::string config_error_text(const std::function<void()>& f) { return expect_config_error(f).what(); }
 
@@ -651,6 +687,56 @@ TEST(ConfigOverrides, CreatesSectionsMissingFromTheFile) {
   EXPECT_EQ(c.dds.domain, 5);
   EXPECT_TRUE(c.environment.contact_enabled);
   EXPECT_EQ(c.run.seed, 2u);
+}
+
+void expect_same(const ExperimentConfig& a, const ExperimentConfig& b);  // below (round trip)
+
+// A map value merges into the section key by key (recursively): the file's other keys stay. It used to
+// replace the section, so the file's constant 0.5 s with 10 % loss became the default uniform 0-2 s.
+TEST(ConfigOverrides, MapValueMergesIntoTheSection) {
+  const std::string file =
+      "run: {duration_s: 10, window_s: 5}\n"
+      "channel:\n  forward: {process: constant, value_s: 0.5, loss: 0.1, loss_model: gilbert_elliott,\n"
+      "            ge: {p_good_to_bad: 0.02, p_bad_to_good: 0.3}}\n";
+  const ExperimentConfig c = parse_experiment_config(
+      file, "ovr.yaml", {"channel.forward={value_s: 0.2, ge: {loss_bad: 0.5}}", "run={seed: 3}"});
+  EXPECT_EQ(c.channel.forward.kind, DelayProcessConfig::Kind::kConstant);
+  EXPECT_DOUBLE_EQ(c.channel.forward.value_s, 0.2);
+  EXPECT_DOUBLE_EQ(c.channel.forward.loss, 0.1);
+  EXPECT_DOUBLE_EQ(c.channel.forward.ge.p_good_to_bad, 0.02);  // recursively: ge keeps its other keys
+  EXPECT_DOUBLE_EQ(c.channel.forward.ge.p_bad_to_good, 0.3);
+  EXPECT_DOUBLE_EQ(c.channel.forward.ge.loss_bad, 0.5);
+  EXPECT_EQ(c.run.seed, 3u);
+  EXPECT_DOUBLE_EQ(c.run.duration_s, 10.0);
+  // The same as one --set per key.
+  expect_same(c, parse_experiment_config(file, "ovr.yaml",
+                                         {"channel.forward.value_s=0.2", "channel.forward.ge.loss_bad=0.5",
+                                          "run.seed=3"}));
+  // Any other value replaces: null empties the section (its keys take their defaults).
+  const ExperimentConfig d = parse_experiment_config(file, "ovr.yaml", {"channel.forward=null"});
+  EXPECT_EQ(d.channel.forward.kind, ExperimentConfig{}.channel.forward.kind);
+  EXPECT_DOUBLE_EQ(d.channel.forward.loss, 0.0);
+}
+
+// After a merge, an error in a key the file set names the file's line, not the override; a key the
+// override set blames it; a relative path the file set resolves against the file's folder.
+TEST(ConfigOverrides, MergedSectionsBlameWhoSetTheKey) {
+  TempDir dir;
+  const std::string path = dir.write("cfg/exp.yaml", "human:\n  csv_path: data/h.csv\nchannel:\n  forward:\n    loss: 1\n");
+  ConfigError e = expect_config_error([&] { load_experiment_config(path, {"channel.forward={value_s: 0.2}"}); });
+  EXPECT_EQ(e.key_path(), "channel.forward.loss") << e.what();
+  EXPECT_EQ(e.line(), 5) << e.what();
+  EXPECT_EQ(std::string(e.what()).find("--set"), std::string::npos) << e.what();
+  e = expect_config_error([&] { load_experiment_config(path, {"channel.forward={loss: 0.5, value_s: -1}"}); });
+  EXPECT_EQ(e.key_path(), "channel.forward.value_s") << e.what();
+  EXPECT_NE(std::string(e.what()).find("(from --set channel.forward={loss: 0.5, value_s: -1})"), std::string::npos)
+      << e.what();
+  e = expect_config_error([&] { load_experiment_config(path, {"channel.forward={loss: 0.5, loss: 0.2}"}); });
+  EXPECT_NE(std::string(e.what()).find("duplicate key"), std::string::npos) << e.what();
+  dir.write("cfg/data/h.csv", "t,tau1,tau2\n0,1,2\n");
+  const ExperimentConfig c = load_experiment_config(path, {"channel.forward.loss=0", "human={kind: csv}"});
+  EXPECT_EQ(c.human.csv_t, (std::vector<double>{0.0}));
+  EXPECT_TRUE(fs::equivalent(c.human.csv_path, dir.path() / "cfg/data/h.csv"));
 }
 
 TEST(ConfigOverrides, UnknownKeysAreErrorsNamingTheKey) {
@@ -960,7 +1046,14 @@ INSTANTIATE_TEST_SUITE_P(
                    "column 2 (delay): must be >= 0"},
         BadCsvCase{kGoodHuman, "t,delay\n0,0.5\n2,1\n1,1\n", "channel.forward.trace_path", "trace.csv", 4,
                    "column 1 (t): must be strictly increasing"},
-        BadCsvCase{kGoodHuman, "t,delay\n0,x\n", "channel.forward.trace_path", "trace.csv", 2, "column 2"}));
+        BadCsvCase{kGoodHuman, "t,delay\n0,x\n", "channel.forward.trace_path", "trace.csv", 2, "column 2"},
+        // The YAML's cap of every number (+-1e12) holds for the CSV values too (1e13 was a DIVERGED run).
+        BadCsvCase{"t,tau1,tau2\n0,1e13,0\n1,1e13,0\n", kGoodTrace, "human.csv_path", "human.csv", 2,
+                   "column 2 (tau1): must be within +-1e+12 (got 1e+13)"},
+        BadCsvCase{"t,tau1,tau2\n-1e300,0,0\n0,0,0\n", kGoodTrace, "human.csv_path", "human.csv", 2,
+                   "column 1 (t): must be within +-1e+12 (got -1e+300)"},
+        BadCsvCase{kGoodHuman, "t,delay\n0,0.5\n2e12,0.5\n", "channel.forward.trace_path", "trace.csv", 3,
+                   "column 1 (t): must be within +-1e+12 (got 2e+12)"}));
 
 TEST(ConfigCsv, MissingCsvFileOrPath) {
   TempDir dir;
