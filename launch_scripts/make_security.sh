@@ -42,7 +42,7 @@ done
 [[ -z "${UNIT}" || "${UNIT}" =~ ^[A-Za-z0-9][A-Za-z0-9._-]*$ ]] ||
   die "--unit '${UNIT}' must be a name of letters, digits, '.', '_', '-'"
 if [[ -n "${DOMAIN}" ]]; then
-  [[ "${DOMAIN}" =~ ^[0-9]+$ && ${DOMAIN} -le 230 ]] ||
+  [[ "${DOMAIN}" =~ ^(0|[1-9][0-9]{0,2})$ && ${DOMAIN} -le 230 ]] ||
     die "--domain must be 0..230 (DDS Security's domain ids; Cyclone refuses higher ones), got '${DOMAIN}'"
   DOMAIN_XML="<id>${DOMAIN}</id>"
 else

@@ -86,7 +86,7 @@ case "${ARM}" in simulated|external) ;; *) die "--arm must be simulated or exter
 [[ ${SHM} -eq 0 || ${SECURE} -eq 0 ]] || die "--shm and --secure cannot be combined (shared memory bypasses DDS Security)"
 check_rt_priority "${RT_PRIORITY}"
 check_rt_priority "${SHAPER_RT}" --shaper-rt-priority
-[[ "${SHAPER_SPIN}" =~ ^[0-9]+$ && ${SHAPER_SPIN} -le 1000 ]] ||
+[[ "${SHAPER_SPIN}" =~ ^(0|[1-9][0-9]{0,3})$ && ${SHAPER_SPIN} -le 1000 ]] ||
   die "--shaper-spin-us must be 0..1000 (us; channel_shaper --release-spin-us), got '${SHAPER_SPIN}'"
 cpu_pins "${CPUS}"  # lib/run_common.sh: MASTER_PIN, SLAVE_PIN, SHAPER_PIN (taskset prefixes)
 SHAPER_PREFIX=("${SHAPER_PIN[@]}")

@@ -28,7 +28,8 @@ check_duration() {  # empty: not given; else digits with an optional fraction, n
   fi
 }
 check_rt_priority() {  # check_rt_priority VALUE [OPTION]: OPTION (default --rt-priority) names it in the error
-  [[ "$1" =~ ^[0-9]+$ && $1 -le 98 ]] || die "${2:---rt-priority} must be 0..98, got '$1'"
+  # Decimal without a leading zero: bash reads 08 as octal (an error, not this message) in -le and -eq.
+  [[ "$1" =~ ^(0|[1-9][0-9]?)$ && $1 -le 98 ]] || die "${2:---rt-priority} must be 0..98, got '$1'"
 }
 
 # cpu_pins SPEC: MASTER_PIN, SLAVE_PIN, SHAPER_PIN, the `taskset -c LIST` prefix of each process

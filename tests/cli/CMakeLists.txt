@@ -250,6 +250,12 @@ cli_test(start_shaper.node_option tools 1 "^start_shaper.sh: --match-timeout is 
          ${LS}/start_shaper.sh --match-timeout 10)
 cli_test(start_shaper.process_rt_priority tools 1 "^start_shaper.sh: --process-rt-priority must be 0..98, got '99'"
          ${LS}/start_shaper.sh --process-rt-priority 99)
+
+# A leading zero is refused by the scripts' own message (bash would read 08 as octal and print its error).
+cli_test(launch.run_rt_priority_leading_zero tools 1 "^run.sh: --rt-priority must be 0..98, got '08'"
+         ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --no-build --rt-priority 08)
+cli_test(launch.run_shaper_spin_leading_zero tools 1 "^run.sh: --shaper-spin-us must be 0..1000 .*got '09'"
+         ${PROJECT_SOURCE_DIR}/launch_scripts/run.sh --no-build --shaper-spin-us 09)
 cli_test(run_hosts.shaper_rt_priority tools 1 "^run_hosts.sh: --shaper-rt-priority must be 0..98, got 'x'"
          ${LS}/run_hosts.sh ${HOSTS_NS} --shaper-rt-priority x)
 cli_test(launch.run_shaper_spin tools 1 "^run.sh: --shaper-spin-us must be 0..1000 \\(us; channel_shaper --release-spin-us\\), got '-5'"

@@ -19,9 +19,9 @@ if ! grep -Eq -- "${regex}" <<< "${out}"; then
   printf 'exit status %s as expected, but the output does not match /%s/:\n%s\n' "${rc}" "${regex}" "${out}" >&2
   exit 1
 fi
-# No leaked CLI11 bound, no uncaught exception.
-if grep -Eq -- '1\.797|terminate called|what\(\):' <<< "${out}"; then
-  printf 'output holds a raw bound or an uncaught exception:\n%s\n' "${out}" >&2
+# No leaked CLI11 bound, no uncaught exception, no bash arithmetic error of a launch script (08 read as octal).
+if grep -Eq -- '1\.797|terminate called|what\(\):|value too great for base|syntax error in expression' <<< "${out}"; then
+  printf 'output holds a raw bound, an uncaught exception or a bash arithmetic error:\n%s\n' "${out}" >&2
   exit 1
 fi
 exit 0
