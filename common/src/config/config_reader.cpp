@@ -173,7 +173,7 @@ class YamlReader {
         out.assign(want, out[0]);  // a uniform default: the same value for every joint (parameter)
         return;
       }
-      ctx_.fail(path, "the default " + format_list(out) + " is the two-link arm's; set " + std::to_string(want) +
+      ctx_.fail(path, "the default " + format_numbers(out) + " is the two-link arm's; set " + std::to_string(want) +
                           " values (or one) for this arm (" + what + ")");
     }
     if (n->is_scalar()) {
@@ -353,12 +353,6 @@ class YamlReader {
     for (std::size_t i = 0; i < v.size(); ++i)
       v[i] = to_double(path, n.children[i], "element [" + std::to_string(i) + "]");
     return v;
-  }
-
-  static std::string format_list(const std::vector<double>& v) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_number(v[i]);
-    return s + "]";
   }
 
   template <std::size_t N>

@@ -376,10 +376,8 @@ void check_chain_target(const Checks& c, const TargetConfig& t, const ArmConfig&
   for (std::size_t k = 0; k < t.theta.size(); ++k) pi(static_cast<Eigen::Index>(k)) = t.theta[k];
   const SingularInertia s = chain_singular_inertia(chain, pi);
   if (s.joint < 0) return;
-  std::string q = "[";
-  for (int j = 0; j < s.q.size(); ++j) q += (j ? ", " : "") + format_number(s.q(j));
   c.fail("target.theta", "must give a positive-definite target inertia M_d (2.10): with these standard "
-                         "parameters M_d(q) is not positive definite at q = " + q + "] (joint " +
+                         "parameters M_d(q) is not positive definite at q = " + format_numbers(s.q) + " (joint " +
                          std::to_string(s.joint + 1) + " '" + chain.joint_names[static_cast<std::size_t>(s.joint)] +
                          "' moves no mass; " + arm.urdf_path + ")");
 }

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 #include "../urdf_read/urdf_record.hpp"
+#include "teleop/util/format_number.hpp"
 
 namespace teleop {
 namespace {
@@ -50,14 +50,6 @@ void check_finite_joint(const std::string& path, const JointRecord& j) {
   bool ok = finite_pose(j.origin) && std::isfinite(j.axis[0]) && std::isfinite(j.axis[1]) && std::isfinite(j.axis[2]);
   for (double x : limits) ok = ok && (!j.has_limits || std::isfinite(x));
   if (!ok) fail(path, "joint '" + j.name + "' has a non-finite <origin>, <axis> or <limit> value");
-}
-
-std::string q_text(const JointVec& q) {
-  std::ostringstream out;
-  out << "[";
-  for (int j = 0; j < q.size(); ++j) out << (j ? ", " : "") << q(j);
-  out << "]";
-  return out.str();
 }
 
 // Adds the inertial of one link, whose frame is at pose T in the joint frame, to pi_i: mass, first
@@ -185,7 +177,7 @@ SerialChain load_urdf_chain(const std::string& path, const std::string& base_lin
   // M(q) SPD (Property 1): forward dynamics needs it; mass 0 links are fine while every joint moves a mass.
   const SingularInertia singular = chain_singular_inertia(chain, chain.pi);
   if (singular.joint >= 0)
-    fail(path, "the chain's inertia matrix M(q) is not positive definite at q = " + q_text(singular.q) +
+    fail(path, "the chain's inertia matrix M(q) is not positive definite at q = " + format_numbers(singular.q) +
                    " (joint '" + chain.joint_names[static_cast<std::size_t>(singular.joint)] + "' moves no mass)");
   return chain;
 }

@@ -31,4 +31,12 @@ inline std::string format_number(double v) {
   return buf;
 }
 
+/// "[a, b, c]" of format_number's texts: any vector with size() and operator[] (std::vector, Eigen).
+template <class V>
+std::string format_numbers(const V& v) {
+  std::string s = "[";
+  for (decltype(v.size()) i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_number(v[i]);
+  return s + "]";
+}
+
 }  // namespace teleop
