@@ -42,15 +42,19 @@ bool ClosedLoopSim::step() {
   // controller's forward fields).
   bwd_.release(k_, t, master_);
   mr_ = &master_.tick(k_);
-  if (fwd_.push(k_, t, master_.out(), requested)) divergence_ = "forward channel overflow";
-  fwd_requested_.add(requested);
+  if (master_.has_out()) {  // nothing until the arm gave a state that passed (published_arm_state.hpp)
+    if (fwd_.push(k_, t, master_.out(), requested)) divergence_ = "forward channel overflow";
+    fwd_requested_.add(requested);
+  }
 
   // Slave: what arrived on the forward channel by t, the control period, send its backward sample
   // (arc: theta_ext_hat(t)).
   fwd_.release(k_, t, slave_);
   sr_ = &slave_.tick(k_);
-  if (bwd_.push(k_, t, slave_.out(), requested)) divergence_ = "backward channel overflow";
-  bwd_requested_.add(requested);
+  if (slave_.has_out()) {
+    if (bwd_.push(k_, t, slave_.out(), requested)) divergence_ = "backward channel overflow";
+    bwd_requested_.add(requested);
+  }
 
   rec_joined_ = false;
   if (divergence_.empty() && (master_.diverged() || slave_.diverged()))

@@ -48,10 +48,6 @@ ExperimentConfig config(const std::vector<std::string>& extra) {
   return load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml", sets);
 }
 
-std::size_t capacity(const DelayProcessConfig& c, double rate) {
-  return delay_line_capacity(rate, make_delay_process(c, 0)->max_delay());
-}
-
 // One direction as the nodes carry it: Tx packs the sender's out() into its wire message and
 // unpacks it as the receiver's listener does (per-sample checks); the values travel in the
 // DelayLine; at release the receiver's stream checks run (as at arrival) and Rx offers them.

@@ -402,6 +402,92 @@ TEST(EveryControllerSafety, BadReceivedFieldNeverReachesTheArm) {
     }
 }
 
+// A side's own arm reading that failed its checks is never sent (published_arm_state.hpp): the
+// faulting side sends the last state that passed, at rest, so the other side tracks a holding arm and
+// keeps running. Before, a master glitch (q = 1e6, or a joint past its limit) went on the wire and
+// the slave refused it with a fault of its own: one glitch stopped both arms.
+struct Sent {
+  JointVec q, qdot;
+};
+
+void run_with_bad_reading(const std::string& type, bool master_side, double bad) {
+  std::vector<std::string> sets = {"controller.type=" + type};
+  if (type == "wave" || type == "tdpa") sets.push_back("arm.model=linear");
+  Pair p(config(sets));
+  RecordingDriver& drv = master_side ? p.m_drv : p.s_drv;
+  SimulatedArm& arm = master_side ? *p.m_arm : *p.s_arm;
+  // Which fields carry this side's own arm state (link_sample.hpp): q always forward, backward not
+  // for arc; qdot for hashemzadeh and tdpa.
+  const bool sends_q = master_side || type != "arc";
+  const bool sends_qdot = type == "hashemzadeh" || type == "tdpa";
+  JointVec last_good;
+  std::vector<JointVec> measured(1000);
+  for (std::uint64_t k = 0; k < 1000; ++k) {
+    const double t = static_cast<double>(k) * p.master.dt();
+    if (k > 0) {
+      ASSERT_TRUE(p.master.has_out() && p.slave.has_out()) << "tick " << k;
+      p.master.offer(t - p.master.dt(), p.master.dt(), p.slave.out());
+      p.slave.offer(t - p.master.dt(), p.master.dt(), p.master.out());
+    }
+    if (k == 300) drv.corrupt = [bad](ArmState& s) { s.q(0) = bad; };
+    if (k == 310) drv.corrupt = nullptr;
+    measured[k] = arm.read().q;  // what this tick reads, before any corruption
+    if (k == 299) last_good = measured[k];
+    p.master.tick(k);
+    p.slave.tick(k);
+    const Sent sent = master_side ? Sent{p.master.out().q, p.master.out().qdot} : Sent{p.slave.out().q, p.slave.out().qdot};
+    if (k >= 300 && k < 310) {
+      if (sends_q) {
+        ASSERT_EQ(sent.q, last_good) << "tick " << k;
+      }
+      if (sends_qdot) {
+        ASSERT_EQ(sent.qdot, JointVec::Zero(2)) << "tick " << k;
+      }
+    } else if (sends_q) {
+      ASSERT_EQ(sent.q, measured[k]) << "tick " << k;  // a reading that passed: sent as it is
+    }
+  }
+  expect_bounded(p.m_drv.written, p.cfg.safety.master.tau_max);
+  expect_bounded(p.s_drv.written, p.cfg.safety.slave.tau_max);
+  EXPECT_TRUE(master_side ? p.master.faulted() : p.slave.faulted());
+  EXPECT_FALSE(master_side ? p.slave.faulted() : p.master.faulted())
+      << (master_side ? p.slave.fault() : p.master.fault());
+}
+
+TEST(EveryControllerSafety, AFailedArmReadingIsNeverSent) {
+  const ExperimentConfig cfg = config();
+  for (const char* type : {"arc", "wave", "hashemzadeh", "tdpa"})
+    for (const bool master_side : {true, false}) {
+      const double past_limit = (master_side ? cfg.safety.master.q_max : cfg.safety.slave.q_max)[0] + 0.3;
+      for (const double bad : {kNaN, 1e6, past_limit}) {
+        SCOPED_TRACE(std::string(type) + (master_side ? " master" : " slave") + " q(0) = " + std::to_string(bad));
+        run_with_bad_reading(type, master_side, bad);
+      }
+    }
+}
+
+// Until its arm has given a state that passed, a side has nothing to send: not zeros, not the
+// failed reading.
+TEST(EveryControllerSafety, NothingIsSentBeforeAStatePassed) {
+  for (const bool master_side : {true, false}) {
+    SCOPED_TRACE(master_side ? "master" : "slave");
+    Pair p(config());
+    (master_side ? p.m_drv : p.s_drv).corrupt = [](ArmState& s) { s.q(1) = 1e6; };
+    for (std::uint64_t k = 0; k < 20; ++k) {
+      if (k == 10) (master_side ? p.m_drv : p.s_drv).corrupt = nullptr;
+      const JointVec q = (master_side ? *p.m_arm : *p.s_arm).read().q;
+      p.master.tick(k);
+      p.slave.tick(k);
+      ASSERT_EQ(master_side ? p.master.has_out() : p.slave.has_out(), k >= 10) << "tick " << k;
+      ASSERT_TRUE(master_side ? p.slave.has_out() : p.master.has_out()) << "tick " << k;
+      if (master_side && k >= 10) {
+        ASSERT_EQ(p.master.out().q, q) << "tick " << k;
+      }
+    }
+    EXPECT_TRUE(master_side ? p.master.faulted() : p.slave.faulted());
+  }
+}
+
 }  // namespace every_controller
 
 }  // namespace

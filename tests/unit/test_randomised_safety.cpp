@@ -164,13 +164,13 @@ void run_chaos(const Case& c, std::uint64_t seed, double p_bad, std::uint64_t ti
     if (m_drv.last_state_finite) {
       ASSERT_TRUE(all_finite(rec->tau_m)) << what << ", master tick " << k;
     }
-    fwd.push_back(send(t, master.out(), n));
+    if (master.has_out()) fwd.push_back(send(t, master.out(), n));  // as the nodes send
     deliver(rng, fwd, t, n, p_bad, slave);
     ASSERT_NO_THROW(rec = &slave.tick(k)) << what << ", tick " << k;
     if (s_drv.last_state_finite) {
       ASSERT_TRUE(all_finite(rec->tau_s)) << what << ", slave tick " << k;
     }
-    bwd.push_back(send(t, slave.out(), n));
+    if (slave.has_out()) bwd.push_back(send(t, slave.out(), n));
     if (fwd.size() > 64) fwd.erase(fwd.begin());
     if (bwd.size() > 64) bwd.erase(bwd.begin());
   }

@@ -28,7 +28,8 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       limiter_(to_joint_vec(cfg.safety.master.tau_max)),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_, n_, rec_.params()),
-      fault_anchor_(n_) {}
+      fault_anchor_(n_),
+      published_(n_) {}
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const BackwardSample& s) {
   return input_.offer(t_send, sample_delay, s);
@@ -74,7 +75,9 @@ MasterLoopCore::JVec MasterLoopCore::fault_torque(const ArmState& ms) {
 const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ms = arm_.read();
-  fault_anchor_.observe(ms.q, !safety_.check_arm_state(t, ms, limits_, kArmStateNames));
+  const bool passed = !safety_.check_arm_state(t, ms, limits_, kArmStateNames);
+  fault_anchor_.observe(ms.q, passed);
+  published_.observe(ms, passed);
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();
   JVec tau_act = state_ok ? track(t, ms) : fault_torque(ms);
@@ -82,8 +85,8 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   if (safety_.state() == SafetyState::kEstimateStale) ++stale_ticks_;
   const JVec tau_applied = limiter_.saturate(tau_act);  // safety.master.tau_max
   arm_.write(tau_applied);
-  if (state_ok || ms.q.allFinite()) set_column(out_.q, ms.q);  // q_m: the last finite measurement
-  ctrl_->fill(ms, out_);
+  set_column(out_.q, published_.state().q);  // q_m: only a state that passed (published_arm_state.hpp)
+  ctrl_->fill(published_.state(), out_);
   if (double power; system_detail::finite_power(tau_applied, ms.qdot, power)) energy_ += power * dt_;
   record(t, ms, tau_act, tau_applied);
   if (sim_arm_) sim_arm_->advance(dt_);

@@ -34,6 +34,7 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       ramp_(cfg.safety.ramp_s),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_, n_, rec_.params()),
       fault_anchor_(n_),
+      published_(n_),
       q_hold_(JVec::Zero(n_)),
       q_ref_(JVec::Zero(n_)) {}
 
@@ -101,7 +102,9 @@ SlaveLoopCore::JVec SlaveLoopCore::fault_torque(const ArmState& ss) {
 const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ss = arm_.read();
-  fault_anchor_.observe(ss.q, !safety_.check_arm_state(t, ss, limits_, kArmStateNames));
+  const bool passed = !safety_.check_arm_state(t, ss, limits_, kArmStateNames);
+  fault_anchor_.observe(ss.q, passed);
+  published_.observe(ss, passed);
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();
   if (state_ok && resume_pending_ && input_.receiver().accepted() > accepted_at_resume_) {
@@ -116,7 +119,7 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const JVec tau_applied = limiter_.saturate(tau_cmd);  // safety.slave.tau_max
   arm_.write(tau_applied);
   ctrl_->set_applied_torque(tau_applied);
-  ctrl_->fill(ss, out_);
+  ctrl_->fill(published_.state(), out_);  // q_s, qdot_s: only a state that passed (published_arm_state.hpp)
   if (double power; system_detail::finite_power(tau_applied, ss.qdot, power)) energy_ += power * dt_;
   record(t, ss, tau_cmd, tau_applied);
   if (sim_arm_) sim_arm_->advance(dt_);

@@ -11,7 +11,8 @@
 // state latches a fault; from that tick on the actuators get the hold torque around the position
 // at the fault, G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot (zero if the state is not finite),
 // and neither adaptation nor the target advance. Every command is saturated at
-// safety.master.tau_max.
+// safety.master.tau_max. Only an arm state that passed every check is sent as q_m (after a failed
+// one, the last that passed, at rest: published_arm_state.hpp).
 //
 // Operator side when the backward stream ends or is lost (set_input_stream kEnded/kChannelLost):
 // the target impedance keeps running with the last theta_ext_hat received, so the operator still
@@ -35,6 +36,7 @@
 #include "teleop/system/delayed_input.hpp"
 #include "teleop/system/input_status.hpp"
 #include "teleop/system/link_sample.hpp"
+#include "teleop/system/published_arm_state.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 #include "teleop/system/side_controller.hpp"
 #include "teleop/util/running_stats.hpp"
@@ -71,9 +73,12 @@ class MasterLoopCore {
   void set_input_stream(double t, InputStream s, const char* reason);
 
   double dt() const { return dt_; }
-  const JVec& q_m() const { return out_.q; }  ///< measured at the last tick (last finite one)
-  /// What the master sends after the last tick (q_m and the controller's fields).
+  /// q_m as sent: measured at the last tick, or the last measurement that passed every check.
+  const JVec& q_m() const { return out_.q; }
+  /// What the master sends after the last tick (q_m and the controller's fields), if has_out().
   const ForwardSample& out() const { return out_; }
+  /// False until an arm state has passed every check: until then there is no sample to send.
+  bool has_out() const { return published_.known(); }
   ControllerType controller_type() const { return type_; }
   const MasterController& controller() const { return *ctrl_; }
   /// Divergence (the simulator's rule: non-finite or above run.divergence_bound): the run stops.
@@ -125,6 +130,7 @@ class MasterLoopCore {
   std::uint64_t rx_checked_ = 0;  // the receiver's accepted() when the sample in use passed its checks
   std::uint64_t stale_ticks_ = 0;
   FaultHoldAnchor fault_anchor_;  // the fault hold's position
+  PublishedArmState published_;   // the arm state out_ is filled from
 };
 
 }  // namespace teleop

@@ -15,7 +15,8 @@
 // holds the same way with adaptation and estimator frozen (the theta_ext_hat it sends back is the
 // frozen one); once the stream is live again and a new sample has been accepted, it tracks again
 // with the filter input ramped from the held position to the received one over safety.ramp_s.
-// Every command is saturated at safety.slave.tau_max.
+// Every command is saturated at safety.slave.tau_max. Only an arm state that passed every check
+// is sent as q_s, qdot_s (after a failed one, the last that passed, at rest: published_arm_state.hpp).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -35,6 +36,7 @@
 #include "teleop/system/delayed_input.hpp"
 #include "teleop/system/input_status.hpp"
 #include "teleop/system/link_sample.hpp"
+#include "teleop/system/published_arm_state.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 #include "teleop/system/side_controller.hpp"
 #include "teleop/util/running_stats.hpp"
@@ -69,8 +71,11 @@ class SlaveLoopCore {
   void set_input_stream(double t, InputStream s, const char* reason);
 
   double dt() const { return dt_; }
-  /// What the slave sends after the last tick (arc: theta_ext_hat, frozen in safe mode).
+  /// What the slave sends after the last tick (arc: theta_ext_hat, frozen in safe mode; q_s, qdot_s
+  /// only from an arm state that passed every check), if has_out().
   const BackwardSample& out() const { return out_; }
+  /// False until an arm state has passed every check: until then there is no sample to send.
+  bool has_out() const { return published_.known(); }
   /// arc: theta_ext_hat after the last tick (3.38).
   const EnvVec& theta_ext_hat() const { return out_.theta_ext; }
   ControllerType controller_type() const { return type_; }
@@ -131,6 +136,7 @@ class SlaveLoopCore {
   std::array<char, 96> resume_reason_{};
   bool hold_set_ = false;
   FaultHoldAnchor fault_anchor_;  // the fault hold's position
+  PublishedArmState published_;   // the arm state out_'s q_s, qdot_s are filled from
   JVec q_hold_, q_ref_;
   ForwardSample ramp_ref_;  // the sample in use with q on the ramp (while one runs)
 };

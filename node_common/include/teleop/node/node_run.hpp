@@ -379,9 +379,11 @@ class NodeRun {
         safety_seen_ = core_->transitions();
         if (!safety_log_.try_push(core_->last_transition())) ++safety_log_overflow_;
       }
-      const std::int64_t stamp = runtime::stamp_ns();
-      Tr::fill(out, tk.k, t, stamp, *core_, n_);
-      publisher_->publish(out);
+      if (core_->has_out()) {  // nothing until the arm gave a state that passed (published_arm_state.hpp)
+        const std::int64_t stamp = runtime::stamp_ns();
+        Tr::fill(out, tk.k, t, stamp, *core_, n_);
+        publisher_->publish(out);
+      }
       ++ticks_done_;
       const bool diverged = core_->diverged();
       if (tk.k % decimation_ == 0 || diverged) sink_->push(rec);
