@@ -28,7 +28,6 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       limiter_(to_joint_vec(cfg.safety.master.tau_max)),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_, n_, rec_.params()),
-      fault_anchor_(n_),
       published_(n_) {}
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const BackwardSample& s) {
@@ -67,7 +66,7 @@ MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
 MasterLoopCore::JVec MasterLoopCore::fault_torque(const ArmState& ms) {
   // From the faulting tick on: hold at the last position that passed the checks (zero torque while
   // there is none, or for a reading nothing can be computed from).
-  const JVec* q_hold = fault_anchor_.hold();
+  const JVec* q_hold = fault_anchor_.hold(published_.last_passed_q());
   if (!q_hold) return JVec::Zero(n_);
   return hold_.torque(ms.q, ms.qdot, *q_hold, ctrl_->gravity_hat(ms.q));
 }
@@ -76,7 +75,6 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ms = arm_.read();
   const bool passed = !safety_.check_arm_state(t, ms, limits_, kArmStateNames);
-  fault_anchor_.observe(ms.q, passed);
   published_.observe(ms, passed);
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();

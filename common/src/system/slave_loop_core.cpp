@@ -33,7 +33,6 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       ramp_(cfg.safety.ramp_s),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_, n_, rec_.params()),
-      fault_anchor_(n_),
       published_(n_),
       q_hold_(JVec::Zero(n_)),
       q_ref_(JVec::Zero(n_)) {}
@@ -92,7 +91,7 @@ SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
 SlaveLoopCore::JVec SlaveLoopCore::fault_torque(const ArmState& ss) {
   // From the faulting tick on: hold at the last position that passed the checks (zero torque while
   // there is none, or for a reading nothing can be computed from).
-  const JVec* q_hold = fault_anchor_.hold();
+  const JVec* q_hold = fault_anchor_.hold(published_.last_passed_q());
   if (q_hold) q_ref_ = *q_hold;
   copy_to(rec_.e_ps, ss.q - q_ref_);
   if (!q_hold) return JVec::Zero(n_);
@@ -103,7 +102,6 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const double t = static_cast<double>(k) * dt_;
   const ArmState ss = arm_.read();
   const bool passed = !safety_.check_arm_state(t, ss, limits_, kArmStateNames);
-  fault_anchor_.observe(ss.q, passed);
   published_.observe(ss, passed);
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();

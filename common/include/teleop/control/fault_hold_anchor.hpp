@@ -4,8 +4,7 @@
 // latched the fault. A sensor glitch reporting q = 1e6 rad must not become the hold's target: K_p
 // (q_hold - q) towards it is a full-torque command. Fixed at the first fault tick; if no state had
 // passed by then, at the first one that passes afterwards (until then there is none: zero torque).
-#include <cstring>
-
+// The last passing position comes from the loop core's PublishedArmState (one copy a tick, shared).
 #include "teleop/types.hpp"
 
 namespace teleop {
@@ -13,26 +12,20 @@ namespace teleop {
 class FaultHoldAnchor {
  public:
   using JVec = JointVec;
-  explicit FaultHoldAnchor(int n) : q_(JVec::Zero(n)) {}
 
-  /// Every tick, before the command: q and whether this tick's arm state passed every check (a
-  /// passing state has the arm's n joints: the checks compare it with the n-sized limits).
-  void observe(const JVec& q, bool passed) {
-    if (passed & !fixed_ & (q.size() == q_.size())) {  // every tick: n doubles, no resize
-      std::memcpy(q_.data(), q.data(), sizeof(double) * static_cast<std::size_t>(q_.size()));
-      known_ = true;
+  /// At every fault tick, with the last position that passed every check (null while none has): the
+  /// hold's position, fixed from the first call that has one, or null while there is none.
+  const JVec* hold(const JVec* last_passed) {
+    if (!fixed_ && last_passed) {
+      q_ = *last_passed;  // once, at the fault
+      fixed_ = true;
     }
-  }
-  /// At every fault tick: the hold's position (fixed from the first call that has one), or null while
-  /// no state has passed.
-  const JVec* hold() {
-    fixed_ = fixed_ || known_;
     return fixed_ ? &q_ : nullptr;
   }
 
  private:
   JVec q_;
-  bool known_ = false, fixed_ = false;
+  bool fixed_ = false;
 };
 
 }  // namespace teleop

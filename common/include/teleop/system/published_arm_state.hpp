@@ -4,7 +4,7 @@
 // non-finite state) latches this side's fault and never reaches the other side: there it would be
 // tracked, or refused with a fault of its own, so that one glitch stopped both arms. In its place
 // the last state that passed is sent, at rest (qdot 0): the other side tracks an arm that holds, as
-// the fault hold holds it (FaultHoldAnchor). Until a state has passed there is nothing to send.
+// the fault hold holds it (FaultHoldAnchor, anchored at last_passed_q()). Until a state has passed there is nothing to send.
 #include "teleop/plant/arm_driver.hpp"
 
 namespace teleop {
@@ -13,7 +13,7 @@ class PublishedArmState {
  public:
   explicit PublishedArmState(int n) : s_(n) {}
 
-  /// Every tick, after the arm-state check; `passed` as for FaultHoldAnchor::observe (a passing
+  /// Every tick, after the arm-state check: `passed`, this tick's state passed every check (a passing
   /// state has the arm's n joints).
   void observe(const ArmState& s, bool passed) {
     const auto n = s_.q.size();
@@ -26,6 +26,8 @@ class PublishedArmState {
   }
   /// A state has passed: there is something to send.
   bool known() const { return known_; }
+  /// The position of the last state that passed, or null while none has (the fault hold's anchor).
+  const JointVec* last_passed_q() const { return known_ ? &s_.q : nullptr; }
   /// The state to send (q and qdot; the other fields are ArmState(n)'s): this tick's if it passed,
   /// else the last that passed with qdot = 0.
   const ArmState& state() const { return s_; }
