@@ -17,6 +17,9 @@ if(TELEOP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${TELEOP_CCACHE})
 endif()
 add_compile_options(-Wall -Wextra)
+# No contraction of a * b + c into an FMA (GCC's default where the target has FMA, e.g. -march=native):
+# the same expression gives the same bits in scalar and SIMD code (util/lanes.hpp), and runs reproduce.
+add_compile_options(-ffp-contract=off)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

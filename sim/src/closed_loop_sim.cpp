@@ -14,8 +14,8 @@ ClosedLoopSim::ClosedLoopSim(const ExperimentConfig& cfg, SimChannelLine line)
       decimation_(std::max<std::uint64_t>(1, std::llround(cfg.run.rate_hz / cfg.run.telemetry_rate_hz))),
       master_arm_(SimulatedArm::make_master(cfg)),
       slave_arm_(SimulatedArm::make_slave(cfg, *master_arm_)),  // one Delta(t) for both plants
-      master_(cfg, *master_arm_, master_arm_.get()),
-      slave_(cfg, *slave_arm_, slave_arm_.get()),
+      master_(cfg, *master_arm_, nullptr),  // the arms are advanced here, together (step())
+      slave_(cfg, *slave_arm_, nullptr),
       fwd_(cfg.channel.forward, derive_seed(cfg.run.seed, SeedStream::kForwardDelay),
            derive_seed(cfg.run.seed, SeedStream::kForwardLoss), cfg.run.rate_hz, master_arm_->model().joints(),
            cfg.channel.policy, line),
@@ -55,6 +55,9 @@ bool ClosedLoopSim::step() {
     if (bwd_.push(k_, t, slave_.out(), requested)) divergence_ = "backward channel overflow";
     bwd_requested_.add(requested);
   }
+  // Both plants from t to t + dt with the torques the ticks wrote: the cores of the nodes advance
+  // their own arm at the end of the tick; here the two RK4s run at once (the same states bit for bit).
+  SimulatedArm::advance_pair(*master_arm_, *slave_arm_, dt_);
 
   rec_joined_ = false;
   if (divergence_.empty() && (master_.diverged() || slave_.diverged()))

@@ -6,6 +6,7 @@
 #include "teleop/model/two_link_terms.hpp"
 #include "teleop/util/array_eigen.hpp"
 
+#include "teleop/util/lanes.hpp"
 #include "teleop/util/rk4.hpp"
 
 namespace teleop {
@@ -119,32 +120,83 @@ void SimulatedArm::advance(double dt) {
   t_ += dt;
 }
 
-void SimulatedArm::advance2(double dt) {
-  using V = Vec<2>;
+void SimulatedArm::step_inputs2(double dt, StepInputs2& in) const {
   // Delta(t) at RK4's three time points t, t + dt/2, t + dt, evaluated once each (k2 and k3 share
   // t + dt/2); the last step's end point is this step's start.
-  V d[3];
-  delta_start(d[0]);
-  disturbance_.at_into(t_ + dt / 2, d[1]);
-  disturbance_.at_into(t_ + dt, d[2]);
-  const V tau(tau_(0), tau_(1));
-  const double tp[3] = {t_, t_ + dt / 2, t_ + dt};
+  delta_start(in.d[0]);
+  disturbance_.at_into(t_ + dt / 2, in.d[1]);
+  disturbance_.at_into(t_ + dt, in.d[2]);
+  in.tau << tau_(0), tau_(1);
+  in.tp[0] = t_;
+  in.tp[1] = t_ + dt / 2;
+  in.tp[2] = t_ + dt;
   if (human_) {  // tau_hum depends on t only: the right-hand side's torque once per time point
-    V h[3];
-    const JVec& h0 = human_->at(tp[0]);  // the last reading's (t)
+    Vec<2> h[3];
+    const JVec& h0 = human_->at(in.tp[0]);  // the last reading's (t)
     h[0] << h0(0), h0(1);
-    human_->at2(tp[1], tp[2], h[1], h[2]);
-    V u[3];
-    for (int p = 0; p < 3; ++p) u[p] = tau + h[p] + d[p];  // (2.15)
-    integrate2(dt, [&](int p, const V&, const V&) { return u[p]; });
-  } else if (env_) {
-    integrate2(dt, [&](int p, const V& q, const V& qdot) { return V(tau + env_->on_arm2(tp[p], q, qdot) + d[p]); });
-  } else {
-    integrate2(dt, [&](int p, const V& q, const V& qdot) {
-      return V(tau + interaction_->on_arm2(tp[p], q, qdot) + d[p]);  // (2.15, 2.16)
-    });
+    human_->at2(in.tp[1], in.tp[2], h[1], h[2]);
+    for (int p = 0; p < 3; ++p) in.u[p] = in.tau + h[p] + in.d[p];  // (2.15)
   }
-  delta_end_ << d[2](0), d[2](1);
+}
+
+inline Vec<2> SimulatedArm::stage_u2(const StepInputs2& in, int p, const Vec<2>& q, const Vec<2>& qdot) const {
+  if (human_) return in.u[p];                                                     // (2.15)
+  if (env_) return Vec<2>(in.tau + env_->on_arm2(in.tp[p], q, qdot) + in.d[p]);  // (2.16)
+  return Vec<2>(in.tau + interaction_->on_arm2(in.tp[p], q, qdot) + in.d[p]);    // (2.15, 2.16)
+}
+
+void SimulatedArm::advance2(double dt) {
+  StepInputs2 in;
+  step_inputs2(dt, in);
+  integrate2(dt, [&](int p, const Vec<2>& q, const Vec<2>& qdot) { return stage_u2(in, p, q, qdot); });
+  delta_end_ << in.d[2](0), in.d[2](1);
+}
+
+void SimulatedArm::advance_pair(SimulatedArm& a, SimulatedArm& b, double dt) {
+  if (&a == &b) throw std::invalid_argument("SimulatedArm::advance_pair: the two arms must be distinct");
+  if (a.kind_ != ArmModelKind::kTwoLink || b.kind_ != ArmModelKind::kTwoLink || a.q_.size() != 2 || b.q_.size() != 2) {
+    a.advance(dt);
+    b.advance(dt);
+    return;
+  }
+  // Each arm's inputs in advance2's order (a's Delta and tau_hum first, then b's), then one RK4 with
+  // arm a in lane 0 and b in lane 1: integrate2's operations, lane by lane (lanes.hpp).
+  StepInputs2 in_a, in_b;
+  a.step_inputs2(dt, in_a);
+  b.step_inputs2(dt, in_b);
+  using two_link::trig_anchor;
+  const two_link::TrigAnchorLanes anchor =
+      two_link::trig_anchor_lanes(trig_anchor(Vec<2>(a.q_(0), a.q_(1))), trig_anchor(Vec<2>(b.q_(0), b.q_(1))));
+  Lanes th[5];
+  for (int i = 0; i < 5; ++i) th[i] = Lanes(a.theta_(i), b.theta_(i));  // the two-link theta (4.3)
+  const Lanes g(a.model_.g(), b.model_.g());
+  Lanes x[4] = {Lanes(a.q_(0), b.q_(0)), Lanes(a.q_(1), b.q_(1)), Lanes(a.qdot_(0), b.qdot_(0)),
+                Lanes(a.qdot_(1), b.qdot_(1))};  // [q1, q2, qdot1, qdot2]
+  rk4_step_points(
+      [&](int p, const Lanes(&s)[4], Lanes(&k)[4]) {
+        const Vec<2> ua = a.human_ ? in_a.u[p]
+                                   : a.stage_u2(in_a, p, Vec<2>(s[0].lane0(), s[1].lane0()),
+                                                Vec<2>(s[2].lane0(), s[3].lane0()));  // (2.15, 2.16)
+        const Vec<2> ub = b.human_ ? in_b.u[p]
+                                   : b.stage_u2(in_b, p, Vec<2>(s[0].lane1(), s[1].lane1()),
+                                                Vec<2>(s[2].lane1(), s[3].lane1()));
+        const two_link::TrigLanes t = two_link::trig_near_lanes(anchor, s[0], s[1]);
+        two_link::forward_terms(t.s1, t.c1, t.s2, t.c2, s[2], s[3], Lanes(ua(0), ub(0)), Lanes(ua(1), ub(1)), th, g,
+                                /*with_gravity=*/true, k[2], k[3]);  // (2.15, 2.16)
+        k[0] = s[2];
+        k[1] = s[3];
+      },
+      x, dt);
+  for (SimulatedArm* arm : {&a, &b}) {
+    const bool lane0 = arm == &a;
+    const auto lane = [lane0](const Lanes& l) { return lane0 ? l.lane0() : l.lane1(); };
+    arm->q_ << lane(x[0]), lane(x[1]);
+    arm->qdot_ << lane(x[2]), lane(x[3]);
+    const StepInputs2& in = lane0 ? in_a : in_b;
+    arm->delta_end_ << in.d[2](0), in.d[2](1);
+    arm->t_delta_end_ = arm->t_ + dt;
+    arm->t_ += dt;
+  }
 }
 
 template <class U>

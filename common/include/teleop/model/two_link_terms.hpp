@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "teleop/types.hpp"
+#include "teleop/util/lanes.hpp"
 #include "teleop/util/sincos_near.hpp"
 
 namespace teleop::two_link {
@@ -33,6 +34,39 @@ Trig trig_near(const TrigAnchor& a, const Q& q) {
   Trig t;
   sincos_near2(a.q1, a.q2, q(0), q(1), t.q1, t.q2);  // both angles' series at once
   return t;
+}
+
+/// Two arms' trigonometry in lanes (lane 0 one arm, lane 1 the other): the simulator's two plants
+/// in one RK4 (SimulatedArm::advance_pair).
+struct TrigLanes {
+  Lanes s1, c1, s2, c2;  // sin, cos of q1 and of q2
+};
+/// Two arms' anchors (trig_anchor of each), with each angle's in lanes for the series.
+struct TrigAnchorLanes {
+  struct Angle {
+    Lanes x0, s, c, bound;
+  };
+  TrigAnchor a, b;
+  Angle q1, q2;
+};
+inline TrigAnchorLanes trig_anchor_lanes(const TrigAnchor& a, const TrigAnchor& b) {
+  const auto angle = [](const SinCosAnchor& x, const SinCosAnchor& y) {
+    return TrigAnchorLanes::Angle{Lanes(x.x0, y.x0), Lanes(x.at.s, y.at.s), Lanes(x.at.c, y.at.c),
+                                  Lanes(x.bound, y.bound)};
+  };
+  return TrigAnchorLanes{a, b, angle(a.q1, b.q1), angle(a.q2, b.q2)};
+}
+/// trig_near of both arms at q1, q2 (lanes): each lane is trig_near's result bit for bit. The four
+/// angles' series in two registers when all four are within their bounds, else trig_near per arm.
+inline TrigLanes trig_near_lanes(const TrigAnchorLanes& a, const Lanes& q1, const Lanes& q2) {
+  TrigLanes t;
+#if defined(__SSE2__)
+  if (sincos_series_lanes(q1.v, a.q1.x0.v, a.q1.s.v, a.q1.c.v, a.q1.bound.v, t.s1.v, t.c1.v) &&
+      sincos_series_lanes(q2.v, a.q2.x0.v, a.q2.s.v, a.q2.c.v, a.q2.bound.v, t.s2.v, t.c2.v))
+    return t;
+#endif
+  const Trig ta = trig_near(a.a, Vec<2>(q1.lane0(), q2.lane0())), tb = trig_near(a.b, Vec<2>(q1.lane1(), q2.lane1()));
+  return TrigLanes{Lanes(ta.q1.s, tb.q1.s), Lanes(ta.q1.c, tb.q1.c), Lanes(ta.q2.s, tb.q2.s), Lanes(ta.q2.c, tb.q2.c)};
 }
 
 /// M(q) (4.1).
@@ -68,24 +102,36 @@ void gravity(const Q& q, const Th& th, double g, G& out) {
   out(1) = g * th(3) * c12;
 }
 
-/// qddot = M^-1 (tau - C qdot - G), fused, from the trigonometry t of q: an explicit 2x2 solve; without
-/// G for the target model (G_d = 0, digest 5), which needs no q1 trigonometry (t.q1 unused).
+/// qddot = M^-1 (tau - C qdot - G), fused, on any scalar S with + - * / (double, or lanes.hpp's Lanes:
+/// two arms at once, each lane the same IEEE operations in the same order): sin and cos of q1 (s1, c1)
+/// and q2 (s2, c2), qdot, tau and th as S. An explicit 2x2 solve; without G for the target model
+/// (G_d = 0, digest 5), which needs no q1 trigonometry (s1, c1 unused).
+template <class S>
+void forward_terms(const S& s1, const S& c1, const S& s2, const S& c2, const S& qd1, const S& qd2, const S& tau1,
+                   const S& tau2, const S (&th)[5], const S& g, bool with_gravity, S& qdd1, S& qdd2) {
+  const S m11 = th[0] + 2.0 * th[1] * c2, m12 = th[2] + th[1] * c2, m22 = th[2];  // M (4.1)
+  // C qdot is the same for both Coriolis forms (digest C2): h [-(2 q1d + q2d) q2d, q1d^2].
+  const S h = th[1] * s2;
+  S b1 = tau1 + h * (2.0 * qd1 + qd2) * qd2;
+  S b2 = tau2 - h * qd1 * qd1;
+  if (with_gravity) {
+    const S c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
+    b1 = b1 - g * (th[3] * c12 + th[4] * c1);
+    b2 = b2 - g * th[3] * c12;
+  }
+  const S inv_det = 1.0 / (m11 * m22 - m12 * m12);  // one division for both rows
+  qdd1 = (m22 * b1 - m12 * b2) * inv_det;
+  qdd2 = (m11 * b2 - m12 * b1) * inv_det;
+}
+
+/// forward_terms from the trigonometry t of q, on Eigen vectors.
 template <class Q, class Th, class A>
 void forward(const Trig& t, const Q& qdot, const Q& tau, const Th& th, double g, bool with_gravity, A& qddot) {
-  const double s2 = t.q2.s, c2 = t.q2.c;
-  const double m11 = th(0) + 2.0 * th(1) * c2, m12 = th(2) + th(1) * c2, m22 = th(2);  // M (4.1)
-  // C qdot is the same for both Coriolis forms (digest C2): h [-(2 q1d + q2d) q2d, q1d^2].
-  const double h = th(1) * s2;
-  double b1 = tau(0) + h * (2.0 * qdot(0) + qdot(1)) * qdot(1);
-  double b2 = tau(1) - h * qdot(0) * qdot(0);
-  if (with_gravity) {
-    const double c1 = t.q1.c, c12 = c1 * c2 - t.q1.s * s2;  // cos(q1 + q2)
-    b1 -= g * (th(3) * c12 + th(4) * c1);
-    b2 -= g * th(3) * c12;
-  }
-  const double inv_det = 1.0 / (m11 * m22 - m12 * m12);  // one division for both rows
-  qddot(0) = (m22 * b1 - m12 * b2) * inv_det;
-  qddot(1) = (m11 * b2 - m12 * b1) * inv_det;
+  const double th5[5] = {th(0), th(1), th(2), th(3), th(4)};
+  double a1, a2;
+  forward_terms(t.q1.s, t.q1.c, t.q2.s, t.q2.c, qdot(0), qdot(1), tau(0), tau(1), th5, g, with_gravity, a1, a2);
+  qddot(0) = a1;
+  qddot(1) = a2;
 }
 /// The same at q (sincos_of q2, and of q1 with gravity).
 template <class Q, class Th, class A>

@@ -99,6 +99,10 @@ class SimulatedArm final : public ArmDriver {
   void write(const JVec& tau_actuator) override { tau_ = tau_actuator; }
   /// Integrate from t to t + dt (RK4) with the last written torque.
   void advance(double dt);
+  /// a.advance(dt) and b.advance(dt) (the simulator's master and slave, both at the same t): for two
+  /// two-link arms one RK4 with a in the first lane of SSE2 registers and b in the second, each lane
+  /// advance()'s operations in the same order, so the states are the same bit for bit.
+  static void advance_pair(SimulatedArm& a, SimulatedArm& b, double dt);
 
   double t() const { return t_; }
   ArmModelKind kind() const { return kind_; }
@@ -112,6 +116,18 @@ class SimulatedArm final : public ArmDriver {
  private:
   const JVec& qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const;
   void advance2(double dt);  // n = 2: Delta, tau_hum per RK4 point, the interaction without a virtual call
+  /// One n = 2 step's right-hand-side inputs at RK4's three time points (0: t, 1: t + dt/2, 2: t + dt).
+  struct StepInputs2 {
+    double tp[3];
+    Vec<2> tau;   // the actuator torque, held over the step
+    Vec<2> d[3];  // Delta (4.4)
+    Vec<2> u[3];  // with a human: tau + tau_hum + Delta, the whole torque (it does not depend on the state)
+  };
+  /// Delta and tau_hum at the three points, in advance2's order (the shared Delta's memo and the
+  /// human's sine anchors see the same calls whichever integrator follows).
+  void step_inputs2(double dt, StepInputs2& in) const;
+  /// The right-hand side's torque at point p and the stage's state (2.15, 2.16).
+  Vec<2> stage_u2(const StepInputs2& in, int p, const Vec<2>& q, const Vec<2>& qdot) const;
   /// RK4 on the fixed-size [q; qdot] of n = 2; u_at(point, q, qdot): the right-hand side's torque at RK4's
   /// time point (0: t, 1: t + dt/2, 2: t + dt).
   template <class U>

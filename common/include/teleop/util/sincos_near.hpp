@@ -72,22 +72,18 @@ inline SinCos sincos_near(const SinCosAnchor& a, double x) {
   return r;
 }
 
-/// sincos_near of two angles, each near its own anchor (the two-link arm's q1 and q2 in RK4's stages):
-/// the series of both in the two lanes of one SSE2 register, the same IEEE operations in the same
-/// order per lane as sincos_series, so each result is sincos_near's bit for bit (a lane with x = x0
-/// takes the anchor's values, as there). Either angle outside its bound: sincos_near of each.
-inline void sincos_near2(const SinCosAnchor& a, const SinCosAnchor& b, double xa, double xb, SinCos& ra, SinCos& rb) {
 #if defined(__SSE2__)
-  const __m128d d = _mm_sub_pd(_mm_set_pd(xb, xa), _mm_set_pd(b.x0, a.x0));
+/// The series of sincos_series in the two lanes of SSE2 registers: x near x0 (lane-wise), the anchors'
+/// sin s0, cos c0 and bounds; the same IEEE operations in the same order per lane as sincos_series, so
+/// each lane is sincos_near's result bit for bit (a lane with x = x0 takes the anchor's values, as there).
+/// Returns false, s and c untouched, when either lane is outside its bound (or NaN).
+inline bool sincos_series_lanes(__m128d x, __m128d x0, __m128d s0, __m128d c0, __m128d bound, __m128d& s,
+                                __m128d& c) {
+  const __m128d d = _mm_sub_pd(x, x0);
   const __m128d abs_d = _mm_andnot_pd(_mm_set1_pd(-0.0), d);
   const __m128d at_x0 = _mm_cmpeq_pd(d, _mm_setzero_pd());
-  const __m128d near = _mm_or_pd(at_x0, _mm_cmple_pd(abs_d, _mm_set_pd(b.bound, a.bound)));  // NaN: false
-  if (_mm_movemask_pd(near) != 3) {
-    ra = sincos_near(a, xa);
-    rb = sincos_near(b, xb);
-    return;
-  }
-  const __m128d s0 = _mm_set_pd(b.at.s, a.at.s), c0 = _mm_set_pd(b.at.c, a.at.c);
+  const __m128d near = _mm_or_pd(at_x0, _mm_cmple_pd(abs_d, bound));  // NaN: false
+  if (_mm_movemask_pd(near) != 3) return false;
   const __m128d d2 = _mm_mul_pd(d, d);
   // sin d = d + d d2 (-1/6 + d2 (1/120 + d2 (-1/5040))), 1 - cos d = d2 (1/2 + d2 (-1/24 + d2 / 720))
   __m128d p = _mm_add_pd(_mm_set1_pd(1.0 / 120.0), _mm_mul_pd(d2, _mm_set1_pd(-1.0 / 5040.0)));
@@ -96,10 +92,26 @@ inline void sincos_near2(const SinCosAnchor& a, const SinCosAnchor& b, double xa
   __m128d v = _mm_add_pd(_mm_set1_pd(-1.0 / 24.0), _mm_mul_pd(d2, _mm_set1_pd(1.0 / 720.0)));
   v = _mm_add_pd(_mm_set1_pd(0.5), _mm_mul_pd(d2, v));
   const __m128d vers_d = _mm_mul_pd(d2, v);
-  __m128d s = _mm_add_pd(s0, _mm_sub_pd(_mm_mul_pd(c0, sin_d), _mm_mul_pd(s0, vers_d)));
-  __m128d c = _mm_sub_pd(c0, _mm_add_pd(_mm_mul_pd(c0, vers_d), _mm_mul_pd(s0, sin_d)));
-  s = _mm_or_pd(_mm_and_pd(at_x0, s0), _mm_andnot_pd(at_x0, s));  // x = x0: the anchor's values
-  c = _mm_or_pd(_mm_and_pd(at_x0, c0), _mm_andnot_pd(at_x0, c));
+  const __m128d sr = _mm_add_pd(s0, _mm_sub_pd(_mm_mul_pd(c0, sin_d), _mm_mul_pd(s0, vers_d)));
+  const __m128d cr = _mm_sub_pd(c0, _mm_add_pd(_mm_mul_pd(c0, vers_d), _mm_mul_pd(s0, sin_d)));
+  s = _mm_or_pd(_mm_and_pd(at_x0, s0), _mm_andnot_pd(at_x0, sr));  // x = x0: the anchor's values
+  c = _mm_or_pd(_mm_and_pd(at_x0, c0), _mm_andnot_pd(at_x0, cr));
+  return true;
+}
+#endif
+
+/// sincos_near of two angles, each near its own anchor (the two-link arm's q1 and q2 in RK4's stages):
+/// the series of both in one SSE2 register (sincos_series_lanes), each result sincos_near's bit for
+/// bit. Either angle outside its bound: sincos_near of each.
+inline void sincos_near2(const SinCosAnchor& a, const SinCosAnchor& b, double xa, double xb, SinCos& ra, SinCos& rb) {
+#if defined(__SSE2__)
+  __m128d s, c;
+  if (!sincos_series_lanes(_mm_set_pd(xb, xa), _mm_set_pd(b.x0, a.x0), _mm_set_pd(b.at.s, a.at.s),
+                           _mm_set_pd(b.at.c, a.at.c), _mm_set_pd(b.bound, a.bound), s, c)) {
+    ra = sincos_near(a, xa);
+    rb = sincos_near(b, xb);
+    return;
+  }
   double sv[2], cv[2];
   _mm_storeu_pd(sv, s);
   _mm_storeu_pd(cv, c);
