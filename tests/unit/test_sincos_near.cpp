@@ -168,3 +168,33 @@ TEST(SinCosNear, PairIsTheScalarOneBitForBit) {
   check(nan, 0.1, 0.2, 0.2);
   check(0.3, std::numeric_limits<double>::infinity(), 0.2, 0.2 + 1e-4);
 }
+
+TEST(SinCosNear, AnchorsInLanesAreTheScalarOnesBitForBit) {
+  // sincos_anchor_lanes (the simulator's paired plants: both arms' anchors at once) against
+  // sincos_anchor of each lane: the same x0, sin, cos and bound bits, with both angles inside pi/4
+  // (the polynomials in lanes), one or both beyond (glibc per lane), at +-0, +-pi/4 and NaN.
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> inside(-0.78, 0.78), wide(-4.0, 4.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto check = [](double x, double y) {
+    const teleop::SinCosAnchorLanes l = teleop::sincos_anchor_lanes(teleop::Lanes(x, y));
+    for (int i = 0; i < 2; ++i) {
+      const teleop::SinCosAnchor got = l.lane(i), want = teleop::sincos_anchor(i == 0 ? x : y);
+      ASSERT_EQ(bits(got.x0), bits(want.x0)) << x << " " << y << " lane " << i;
+      ASSERT_EQ(bits(got.at.s), bits(want.at.s)) << x << " " << y << " lane " << i;
+      ASSERT_EQ(bits(got.at.c), bits(want.at.c)) << x << " " << y << " lane " << i;
+      ASSERT_EQ(bits(got.bound), bits(want.bound)) << x << " " << y << " lane " << i;
+    }
+  };
+  for (int i = 0; i < 200000; ++i) {
+    check(inside(rng), inside(rng));
+    check(wide(rng), inside(rng));
+    check(inside(rng), wide(rng));
+  }
+  const double edge = teleop::kSinCosSmallMax;
+  for (const double z : {0.0, -0.0, 1e-300, edge, -edge, std::nextafter(edge, 1.0), 1.5707963267948966, nan}) {
+    check(z, 0.3);
+    check(0.3, z);
+    check(z, z);
+  }
+}

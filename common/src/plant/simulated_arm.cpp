@@ -164,14 +164,12 @@ void SimulatedArm::advance_pair(SimulatedArm& a, SimulatedArm& b, double dt) {
   StepInputs2 in_a, in_b;
   a.step_inputs2(dt, in_a);
   b.step_inputs2(dt, in_b);
-  using two_link::trig_anchor;
-  const two_link::TrigAnchorLanes anchor =
-      two_link::trig_anchor_lanes(trig_anchor(Vec<2>(a.q_(0), a.q_(1))), trig_anchor(Vec<2>(b.q_(0), b.q_(1))));
   Lanes th[5];
   for (int i = 0; i < 5; ++i) th[i] = Lanes(a.theta_(i), b.theta_(i));  // the two-link theta (4.3)
   const Lanes g(a.model_.g(), b.model_.g());
   Lanes x[4] = {Lanes(a.q_(0), b.q_(0)), Lanes(a.q_(1), b.q_(1)), Lanes(a.qdot_(0), b.qdot_(0)),
                 Lanes(a.qdot_(1), b.qdot_(1))};  // [q1, q2, qdot1, qdot2]
+  const two_link::TrigAnchorLanes anchor = two_link::trig_anchor_lanes(x[0], x[1]);  // trig_anchor of each arm
   rk4_step_points(
       [&](int p, const Lanes(&s)[4], Lanes(&k)[4]) {
         const Vec<2> ua = a.human_ ? in_a.u[p]

@@ -41,20 +41,18 @@ Trig trig_near(const TrigAnchor& a, const Q& q) {
 struct TrigLanes {
   Lanes s1, c1, s2, c2;  // sin, cos of q1 and of q2
 };
-/// Two arms' anchors (trig_anchor of each), with each angle's in lanes for the series.
+/// Two arms' anchors (trig_anchor of each) at q1, q2 in lanes, with each arm's for trig_near.
 struct TrigAnchorLanes {
-  struct Angle {
-    Lanes x0, s, c, bound;
-  };
-  TrigAnchor a, b;
-  Angle q1, q2;
+  SinCosAnchorLanes q1, q2;
+  TrigAnchor a, b;  // lane 0's, lane 1's
 };
-inline TrigAnchorLanes trig_anchor_lanes(const TrigAnchor& a, const TrigAnchor& b) {
-  const auto angle = [](const SinCosAnchor& x, const SinCosAnchor& y) {
-    return TrigAnchorLanes::Angle{Lanes(x.x0, y.x0), Lanes(x.at.s, y.at.s), Lanes(x.at.c, y.at.c),
-                                  Lanes(x.bound, y.bound)};
-  };
-  return TrigAnchorLanes{a, b, angle(a.q1, b.q1), angle(a.q2, b.q2)};
+inline TrigAnchorLanes trig_anchor_lanes(const Lanes& q1, const Lanes& q2) {
+  TrigAnchorLanes t;
+  t.q1 = sincos_anchor_lanes(q1);
+  t.q2 = sincos_anchor_lanes(q2);
+  t.a = TrigAnchor{t.q1.lane(0), t.q2.lane(0)};
+  t.b = TrigAnchor{t.q1.lane(1), t.q2.lane(1)};
+  return t;
 }
 /// trig_near of both arms at q1, q2 (lanes): each lane is trig_near's result bit for bit. The four
 /// angles' series in two registers when all four are within their bounds, else trig_near per arm.
@@ -107,7 +105,7 @@ void gravity(const Q& q, const Th& th, double g, G& out) {
 /// and q2 (s2, c2), qdot, tau and th as S. An explicit 2x2 solve; without G for the target model
 /// (G_d = 0, digest 5), which needs no q1 trigonometry (s1, c1 unused).
 template <class S>
-void forward_terms(const S& s1, const S& c1, const S& s2, const S& c2, const S& qd1, const S& qd2, const S& tau1,
+inline void forward_terms(const S& s1, const S& c1, const S& s2, const S& c2, const S& qd1, const S& qd2, const S& tau1,
                    const S& tau2, const S (&th)[5], const S& g, bool with_gravity, S& qdd1, S& qdd2) {
   const S m11 = th[0] + 2.0 * th[1] * c2, m12 = th[2] + th[1] * c2, m22 = th[2];  // M (4.1)
   // C qdot is the same for both Coriolis forms (digest C2): h [-(2 q1d + q2d) q2d, q1d^2].

@@ -3,6 +3,7 @@
 // each operator is one lane-wise IEEE operation, so an expression on Lanes computes in each lane
 // exactly what the same expression on double computes (no reassociation; no contraction into FMA,
 // which the build turns off: CMakeLists.txt's -ffp-contract=off). Without SSE2, two doubles.
+#include <cmath>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -40,7 +41,19 @@ inline Lanes operator*(const Lanes& a, const Lanes& b) { return Lanes(a.l0 * b.l
 inline Lanes operator/(const Lanes& a, const Lanes& b) { return Lanes(a.l0 / b.l0, a.l1 / b.l1); }
 #endif
 // A double with lanes: the double in both (2.0 * x is 2.0 * each lane).
+inline Lanes operator+(double a, const Lanes& b) { return Lanes::both(a) + b; }
+inline Lanes operator-(double a, const Lanes& b) { return Lanes::both(a) - b; }
 inline Lanes operator*(double a, const Lanes& b) { return Lanes::both(a) * b; }
 inline Lanes operator/(double a, const Lanes& b) { return Lanes::both(a) / b; }
+inline Lanes operator*(const Lanes& a, double b) { return a * Lanes::both(b); }
+
+/// std::fabs and std::min(a, b) (b < a ? b : a, NaN included) of each lane.
+#if defined(__SSE2__)
+inline Lanes abs(const Lanes& a) { return Lanes(_mm_andnot_pd(_mm_set1_pd(-0.0), a.v)); }
+inline Lanes min_std(const Lanes& a, const Lanes& b) { return Lanes(_mm_min_pd(b.v, a.v)); }  // minpd: b < a ? b : a
+#else
+inline Lanes abs(const Lanes& a) { return Lanes(std::fabs(a.l0), std::fabs(a.l1)); }
+inline Lanes min_std(const Lanes& a, const Lanes& b) { return Lanes(b.l0 < a.l0 ? b.l0 : a.l0, b.l1 < a.l1 ? b.l1 : a.l1); }
+#endif
 
 }  // namespace teleop

@@ -19,6 +19,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "teleop/util/lanes.hpp"
 #include "teleop/util/sincos_small.hpp"
 
 namespace teleop {
@@ -49,6 +50,30 @@ inline SinCosAnchor sincos_anchor(double x0) {
   return SinCosAnchor{x0, at, std::min(kSinCosNearBound, std::min(std::fabs(at.s), std::fabs(at.c)) * 0.0625)};
 }
 
+/// Two anchors in lanes (lane i: sincos_anchor of lane i of x0, bit for bit).
+struct SinCosAnchorLanes {
+  Lanes x0, s, c, bound;
+  SinCosAnchor lane(int i) const {
+    return i == 0 ? SinCosAnchor{x0.lane0(), SinCos{s.lane0(), c.lane0()}, bound.lane0()}
+                  : SinCosAnchor{x0.lane1(), SinCos{s.lane1(), c.lane1()}, bound.lane1()};
+  }
+};
+/// sincos_anchor of both lanes: the polynomials in lanes when both angles are within pi/4, else each alone.
+inline SinCosAnchorLanes sincos_anchor_lanes(const Lanes& x0) {
+  SinCosAnchorLanes a;
+  a.x0 = x0;
+  const double x00 = x0.lane0(), x01 = x0.lane1();
+  if (std::fabs(x00) <= kSinCosSmallMax && std::fabs(x01) <= kSinCosSmallMax) {
+    sincos_small_terms(x0, a.s, a.c);
+    a.bound = min_std(Lanes::both(kSinCosNearBound), min_std(abs(a.s), abs(a.c)) * 0.0625);
+  } else {
+    const SinCosAnchor l0 = sincos_anchor(x00), l1 = sincos_anchor(x01);
+    a.s = Lanes(l0.at.s, l1.at.s);
+    a.c = Lanes(l0.at.c, l1.at.c);
+    a.bound = Lanes(l0.bound, l1.bound);
+  }
+  return a;
+}
 /// The series step of sincos_near: out = sin x, cos x from the anchor if |x - x0| is within its bound
 /// (or x = x0); false, out untouched, otherwise.
 inline bool sincos_series(const SinCosAnchor& a, double x, SinCos& out) {
