@@ -47,8 +47,9 @@ class MasterLoopCore {
  public:
   using JVec = JointVec;
 
-  /// `arm` is read and written every tick; `sim_arm` (null for an external arm) is advanced by
-  /// dt after each tick, as the simulator does.
+  /// `arm` is read and written every tick; `sim_arm` (null for an external arm, or for simulated arms
+  /// the caller advances itself: the simulator's SimulatedArm::advance_pair) is advanced by dt after
+  /// each tick.
   MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm);
   MasterLoopCore(const MasterLoopCore&) = delete;
   MasterLoopCore& operator=(const MasterLoopCore&) = delete;

@@ -47,6 +47,8 @@ class SlaveLoopCore {
  public:
   using JVec = JointVec;
 
+  /// As MasterLoopCore's: `sim_arm` (null for an external arm, or for one the caller advances) is
+  /// advanced by dt after each tick.
   SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, SimulatedArm* sim_arm);
   SlaveLoopCore(const SlaveLoopCore&) = delete;
   SlaveLoopCore& operator=(const SlaveLoopCore&) = delete;
