@@ -198,7 +198,9 @@ TEST(DriverSafeAction, HoldDampedIsBoundedAndFiniteForAnyMeasuredVelocity) {
     for (int j = 0; j < 2; ++j) {
       ASSERT_TRUE(std::isfinite(tau(j))) << v;
       ASSERT_LE(std::fabs(tau(j)), s.slave.tau_max[static_cast<std::size_t>(j)]) << v;
-      if (std::isfinite(v) && v != 0.0) EXPECT_LE(tau(j) * (j == 0 ? v : -v), 0.0) << v;  // still brakes
+      if (std::isfinite(v) && v != 0.0) {
+        EXPECT_LE(tau(j) * (j == 0 ? v : -v), 0.0) << v;  // still brakes
+      }
     }
   }
   const JointVec runaway = driver_safe_torque(s, s.slave, (JointVec(2) << 100.0, -100.0).finished());

@@ -188,7 +188,7 @@ TEST(ArmModel, PrintedCoriolisIsNotSkewSymmetricButGivesTheSameCqdot) {
   const ArmModel chris = ArmModel::two_link(9.81, CoriolisForm::kChristoffel);
   const ParamVec th = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
   ArmData dp(printed), dc(chris);
-  const Case cp{"printed", printed, th};
+  const Case cp{"printed", printed, th, {}};  // no U: this case checks C only
   std::mt19937_64 rng(3);
   double worst = 0.0;
   for (int k = 0; k < 200; ++k) {

@@ -147,7 +147,9 @@ TEST(delay_line, ReleaseSequenceIsTheReferenceOrderWithTiesAndReusedSlots) {
         EXPECT_LE(e.due, now);
       });
       for (std::size_t j = 0; j < k; ++j) EXPECT_LE(ref[j].due, now);
-      if (k < ref.size()) EXPECT_GT(ref[k].due, now);  // nothing due was kept
+      if (k < ref.size()) {
+        EXPECT_GT(ref[k].due, now);  // nothing due was kept
+      }
       released += k;
       ref.erase(ref.begin(), ref.begin() + static_cast<std::ptrdiff_t>(k));
       EXPECT_EQ(line.in_flight(), ref.size());
