@@ -335,5 +335,16 @@ TEST_P(LinkWire, PositionsJumpBoundedVelocitiesAndWavesNot) {
   EXPECT_EQ(d.index, l);
 }
 
+TEST(LinkWireGet, MoreJointsThanAMessageCarriesIsACallersErrorNotARead) {
+  // get() copies the receiver's own n entries per field; an n above MAX_JOINTS would read past the
+  // message's arrays, so it throws before reading.
+  teleop_msgs_MasterState m{};
+  std::vector<double> v(MasterStateLink::width(MasterStateLink::kMaxCount + 1));
+  EXPECT_THROW(MasterStateLink::get(m, static_cast<int>(MasterStateLink::kMaxCount) + 1, v.data()),
+               std::invalid_argument);
+  EXPECT_THROW(MasterStateLink::get(m, -1, v.data()), std::invalid_argument);
+  EXPECT_NO_THROW(MasterStateLink::get(m, static_cast<int>(MasterStateLink::kMaxCount), v.data()));
+}
+
 }  // namespace
 }  // namespace teleop::node

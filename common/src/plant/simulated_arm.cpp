@@ -172,6 +172,7 @@ void SimulatedArm::advance_pair(SimulatedArm& a, SimulatedArm& b, double dt) {
   const two_link::TrigAnchorLanes anchor = two_link::trig_anchor_lanes(x[0], x[1]);  // trig_anchor of each arm
   rk4_step_points(
       [&](int p, const Lanes(&s)[4], Lanes(&k)[4]) {
+        // stage_u2 per arm; a human's torque needs no state, so its lanes are not taken apart for it
         const Vec<2> ua = a.human_ ? in_a.u[p]
                                    : a.stage_u2(in_a, p, Vec<2>(s[0].lane0(), s[1].lane0()),
                                                 Vec<2>(s[2].lane0(), s[3].lane0()));  // (2.15, 2.16)

@@ -105,8 +105,9 @@ void gravity(const Q& q, const Th& th, double g, G& out) {
 /// and q2 (s2, c2), qdot, tau and th as S. An explicit 2x2 solve; without G for the target model
 /// (G_d = 0, digest 5), which needs no q1 trigonometry (s1, c1 unused).
 template <class S>
-inline void forward_terms(const S& s1, const S& c1, const S& s2, const S& c2, const S& qd1, const S& qd2, const S& tau1,
-                   const S& tau2, const S (&th)[5], const S& g, bool with_gravity, S& qdd1, S& qdd2) {
+inline void forward_terms(const S& s1, const S& c1, const S& s2, const S& c2, const S& qd1, const S& qd2,
+                          const S& tau1, const S& tau2, const S (&th)[5], const S& g, bool with_gravity, S& qdd1,
+                          S& qdd2) {
   const S m11 = th[0] + 2.0 * th[1] * c2, m12 = th[2] + th[1] * c2, m22 = th[2];  // M (4.1)
   // C qdot is the same for both Coriolis forms (digest C2): h [-(2 q1d + q2d) q2d, q1d^2].
   const S h = th[1] * s2;

@@ -70,6 +70,9 @@ struct JointLink : Spec {
   static std::uint32_t flags(const Msg& m) { return m.flags; }
   /// The first n entries of each field, n <= kMaxCount (whatever n_joints says: the receiver checks it).
   static void get(const Msg& m, int n, double* v) {
+    if (n < 0 || static_cast<std::uint32_t>(n) > kMaxCount)  // the receiver's own n: a caller's error
+      throw std::invalid_argument("JointLink::get: " + std::to_string(n) + " joints, the message carries at most " +
+                                  std::to_string(kMaxCount));
     for (int f = 0; f < kFields; ++f)
       for (int j = 0; j < n; ++j) v[f * n + j] = (m.*(Spec::kFields[f].msg))[j];
   }
