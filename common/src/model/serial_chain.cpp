@@ -131,7 +131,7 @@ void inverse_pass(const SerialChain& chain, ChainData& d, const JointVec& qdot, 
 
 }  // namespace
 
-ChainData::ChainData(const SerialChain& chain) {
+ChainData::ChainData(const SerialChain& chain) : ldlt(chain.n) {  // sized here: no move of an unfactored LDLT
   const int n = chain.n;
   zero = JointVec::Zero(n);
   unit = JointVec::Zero(n);
@@ -142,7 +142,6 @@ ChainData::ChainData(const SerialChain& chain) {
   M = JointMat::Zero(n, n);
   C = JointMat::Zero(n, n);
   Y = RegressorMat::Zero(n, chain.params());
-  ldlt = Eigen::LDLT<JointMat>(n);
   for (int i = 0; i < kMaxJoints; ++i) {
     R[i].setIdentity();
     v[i].setZero();
