@@ -116,8 +116,7 @@ void SimulatedArm::advance(double dt) {
     qdot_ = x.tail(n);
     delta_end_ = d1;
   }
-  t_delta_end_ = t_ + dt;
-  t_ += dt;
+  end_step(dt);
 }
 
 void SimulatedArm::step_inputs2(double dt, StepInputs2& in) const {
@@ -193,8 +192,7 @@ void SimulatedArm::advance_pair(SimulatedArm& a, SimulatedArm& b, double dt) {
     arm->qdot_ << lane(x[2]), lane(x[3]);
     const StepInputs2& in = lane0 ? in_a : in_b;
     arm->delta_end_ << in.d[2](0), in.d[2](1);
-    arm->t_delta_end_ = arm->t_ + dt;
-    arm->t_ += dt;
+    arm->end_step(dt);
   }
 }
 

@@ -116,6 +116,11 @@ class SimulatedArm final : public ArmDriver {
  private:
   const JVec& qddot(double t, const JVec& q, const JVec& qdot, const JVec& delta) const;
   void advance2(double dt);  // n = 2: Delta, tau_hum per RK4 point, the interaction without a virtual call
+  /// t to t + dt, the step's end point kept as the next step's first Delta point (advance, advance_pair).
+  void end_step(double dt) {
+    t_delta_end_ = t_ + dt;
+    t_ += dt;
+  }
   /// One n = 2 step's right-hand-side inputs at RK4's three time points (0: t, 1: t + dt/2, 2: t + dt).
   struct StepInputs2 {
     double tp[3];
