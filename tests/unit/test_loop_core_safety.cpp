@@ -188,6 +188,46 @@ TEST(SlaveSafety, StaleArmStateAndVelocityLimitAreSafeStops) {
   EXPECT_FALSE(fast.core.diverged());
 }
 
+// A driver whose state froze at tick 100 (it keeps applying what it gets, as the audit's did):
+// from the deadline on the core sends nothing, so the driver's own deadline safe action acts with
+// the arm's fresh state, instead of a hold computed from the frozen reading (open loop) that would
+// keep renewing that deadline; the state fresh again, the fault hold commands again.
+template <class Core>
+void expect_no_command_while_stale(const ExperimentConfig& cfg, std::unique_ptr<SimulatedArm> arm,
+                                   const JointList& tau_max) {
+  RecordingDriver driver(*arm);
+  Core core(cfg, driver, arm.get());
+  const std::uint64_t deadline = cfg.safety.driver_deadline_periods;
+  ArmState frozen;
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    if (k == 100) {
+      frozen = arm->read();
+      driver.corrupt = [&](ArmState& s) {
+        const std::uint64_t periods = static_cast<std::uint64_t>(std::llround(s.t / core.dt())) - 100;
+        s = frozen;
+        s.periods_since_update = periods;
+      };
+    }
+    if (k == 200) driver.corrupt = nullptr;
+    core.tick(k);
+    const std::size_t expected = k < 100 + deadline ? k + 1 : k < 200 ? 100 + deadline : k + 1 - (100 - deadline);
+    ASSERT_EQ(driver.written.size(), expected) << "tick " << k;
+  }
+  EXPECT_EQ(core.safety_json()["fault"]["kind"], "stale_state");
+  EXPECT_EQ(core.safety_json()["commands_withheld"], 100 - deadline);
+  expect_bounded(driver.written, tau_max);
+}
+
+TEST(SlaveSafety, AStaleArmStateGetsNoCommandSoTheDriversDeadlineActs) {
+  const ExperimentConfig cfg = config();
+  expect_no_command_while_stale<SlaveLoopCore>(cfg, SimulatedArm::make_slave(cfg), cfg.safety.slave.tau_max);
+}
+
+TEST(MasterSafety, AStaleArmStateGetsNoCommandSoTheDriversDeadlineActs) {
+  const ExperimentConfig cfg = config();
+  expect_no_command_while_stale<MasterLoopCore>(cfg, SimulatedArm::make_master(cfg), cfg.safety.master.tau_max);
+}
+
 TEST(SlaveSafety, StreamEndHoldsFrozenThenResumesWithoutAJump) {
   // Without the thesis's Delta(t) (3 N m, which a PD hold cannot reject: see the README), the
   // hold's static error is the environment's torque over hold_kp.

@@ -42,8 +42,8 @@ double bad_value(std::mt19937_64& rng, double good) {
 // Forwards to a simulated arm and records every command; what it reports is corrupted at random.
 class ChaosDriver final : public ArmDriver {
  public:
-  ChaosDriver(SimulatedArm& arm, double dt, std::uint64_t seed, double p_bad)
-      : arm_(arm), dt_(dt), rng_(seed), p_bad_(p_bad) {}
+  ChaosDriver(SimulatedArm& arm, double dt, std::uint64_t seed, double p_bad, std::uint64_t deadline)
+      : arm_(arm), dt_(dt), rng_(seed), p_bad_(p_bad), deadline_(deadline) {}
   ArmState read() override {
     ArmState s = arm_.read();
     if (!frozen_.q.size() || coin(0.9)) frozen_ = s;  // a state the driver may hand out again (stale)
@@ -61,6 +61,7 @@ class ChaosDriver final : public ArmDriver {
       }
     }
     last_state_finite = s.q.allFinite() && s.qdot.allFinite();
+    stale_reads += s.periods_since_update >= deadline_ ? 1 : 0;  // no command may follow these
     return s;
   }
   void write(const JointVec& tau) override {
@@ -70,6 +71,7 @@ class ChaosDriver final : public ArmDriver {
   }
   std::vector<JointVec> written;
   bool last_state_finite = true;  // the last read's q and qdot
+  std::uint64_t stale_reads = 0;  // states at or past the driver deadline
 
  private:
   bool coin(double p) { return std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < p; }
@@ -77,6 +79,7 @@ class ChaosDriver final : public ArmDriver {
   double dt_;
   std::mt19937_64 rng_;
   double p_bad_;
+  std::uint64_t deadline_;
   ArmState frozen_;
 };
 
@@ -145,7 +148,8 @@ void run_chaos(const Case& c, std::uint64_t seed, double p_bad, std::uint64_t ti
   auto m_arm = SimulatedArm::make_master(cfg);
   auto s_arm = SimulatedArm::make_slave(cfg, *m_arm);
   const double dt = 1.0 / cfg.run.rate_hz;
-  ChaosDriver m_drv(*m_arm, dt, seed * 4 + 1, p_bad), s_drv(*s_arm, dt, seed * 4 + 2, p_bad);
+  const std::uint64_t deadline = cfg.safety.driver_deadline_periods;
+  ChaosDriver m_drv(*m_arm, dt, seed * 4 + 1, p_bad, deadline), s_drv(*s_arm, dt, seed * 4 + 2, p_bad, deadline);
   MasterLoopCore master(cfg, m_drv, nullptr);  // a real arm's wiring: no simulator shortcut
   SlaveLoopCore slave(cfg, s_drv, nullptr);
   const int n = m_arm->model().joints();
@@ -174,8 +178,11 @@ void run_chaos(const Case& c, std::uint64_t seed, double p_bad, std::uint64_t ti
     if (fwd.size() > 64) fwd.erase(fwd.begin());
     if (bwd.size() > 64) bwd.erase(bwd.begin());
   }
-  ASSERT_EQ(m_drv.written.size(), ticks) << what << ": one command a tick";
-  ASSERT_EQ(s_drv.written.size(), ticks) << what << ": one command a tick";
+  // One command a tick, except after a stale state: none then (the driver's deadline acts).
+  ASSERT_EQ(m_drv.written.size(), ticks - m_drv.stale_reads) << what << ": one command a fresh tick";
+  ASSERT_EQ(s_drv.written.size(), ticks - s_drv.stale_reads) << what << ": one command a fresh tick";
+  EXPECT_EQ(master.safety_json()["commands_withheld"], m_drv.stale_reads) << what;
+  EXPECT_EQ(slave.safety_json()["commands_withheld"], s_drv.stale_reads) << what;
   expect_bounded(m_drv.written, cfg.safety.master.tau_max, what + ", master");
   expect_bounded(s_drv.written, cfg.safety.slave.tau_max, what + ", slave");
 }

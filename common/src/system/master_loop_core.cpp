@@ -81,8 +81,9 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   JVec tau_act = state_ok ? track(t, ms) : fault_torque(ms);
   if (state_ok && safety_.faulted()) tau_act = fault_torque(ms);  // track latched a fault
   if (safety_.state() == SafetyState::kEstimateStale) ++stale_ticks_;
-  const JVec tau_applied = limiter_.saturate(tau_act);  // safety.master.tau_max
-  arm_.write(tau_applied);
+  const bool withheld = safety_.withhold_command(ms, limits_);  // a stale state: no command at all
+  const JVec tau_applied = withheld ? JVec::Zero(n_) : limiter_.saturate(tau_act);  // safety.master.tau_max
+  if (!withheld) arm_.write(tau_applied);
   set_column(out_.q, published_.state().q);  // q_m: only a state that passed (published_arm_state.hpp)
   ctrl_->fill(published_.state(), out_);
   if (double power; system_detail::finite_power(tau_applied, ms.qdot, power)) energy_ += power * dt_;

@@ -185,6 +185,7 @@ std::vector<FaultLogRow> SafetySupervisor::fault_log() const {
 nlohmann::json SafetySupervisor::to_json(const TorqueLimiter& limiter) const {
   nlohmann::json j = to_json();
   j["saturated_ticks"] = limiter.saturated();
+  j["commands_withheld"] = withheld_;
   j["tau_max"] = nlohmann::json::array();
   for (int i = 0; i < limiter.tau_max().size(); ++i) j["tau_max"].push_back(limiter.tau_max()(i));
   return j;

@@ -114,8 +114,9 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   JVec tau_cmd = !state_ok ? fault_torque(ss) : safety_.state() == SafetyState::kSafeHold ? safe_hold_torque(ss)
                                                                                          : track(t, ss);
   if (state_ok && safety_.faulted()) tau_cmd = fault_torque(ss);  // track latched a fault
-  const JVec tau_applied = limiter_.saturate(tau_cmd);  // safety.slave.tau_max
-  arm_.write(tau_applied);
+  const bool withheld = safety_.withhold_command(ss, limits_);  // a stale state: no command at all
+  const JVec tau_applied = withheld ? JVec::Zero(n_) : limiter_.saturate(tau_cmd);  // safety.slave.tau_max
+  if (!withheld) arm_.write(tau_applied);
   ctrl_->set_applied_torque(tau_applied);
   ctrl_->fill(published_.state(), out_);  // q_s, qdot_s: only a state that passed (published_arm_state.hpp)
   if (double power; system_detail::finite_power(tau_applied, ss.qdot, power)) energy_ += power * dt_;

@@ -43,7 +43,9 @@ class ArmDriver {
   virtual ~ArmDriver() = default;
   /// Latest state of the arm.
   virtual ArmState read() = 0;
-  /// Actuator torque to apply to the joints until the next write (N m).
+  /// Actuator torque to apply to the joints until the next write (N m). A loop core writes once
+  /// per tick, except while the state read() returns is safety.driver_deadline_periods or more
+  /// periods old: then it writes nothing, and the driver's own deadline safe action takes over.
   virtual void write(const JointVec& tau_actuator) = 0;
 };
 

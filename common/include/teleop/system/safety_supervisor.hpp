@@ -174,6 +174,17 @@ class SafetySupervisor {
     return check_arm_state_each(t, s, lim, names);
   }
 
+  /// No command this tick: the arm's state is at or past the driver deadline (periods_since_update
+  /// >= deadline_periods), so nothing closed-loop can be computed from it (a hold from a frozen
+  /// reading is open loop, and each command would reset the driver's own deadline). The driver's
+  /// deadline safe action then takes over with the arm's fresh state. Counted (commands_withheld).
+  bool withhold_command(const ArmState& s, const ArmStateLimits& lim) {
+    const bool stale = s.periods_since_update >= lim.deadline_periods;
+    withheld_ += stale ? 1u : 0u;
+    return stale;
+  }
+  std::uint64_t commands_withheld() const { return withheld_; }
+
   bool faulted() const { return fault_.latched; }
   /// The simulator's divergence rule fired (non-finite, or above run.divergence_bound).
   bool diverged() const {
@@ -237,6 +248,7 @@ class SafetySupervisor {
   std::array<SafetyTransition, kTransitionsKept> transitions_{};
   std::uint64_t transitions_total_ = 0;
   std::uint64_t safe_ticks_ = 0;
+  std::uint64_t withheld_ = 0;  // ticks without a command (withhold_command)
   Fault fault_;
   std::string message_;
   int n_, p_;
