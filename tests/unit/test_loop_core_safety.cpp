@@ -228,6 +228,30 @@ TEST(MasterSafety, AStaleArmStateGetsNoCommandSoTheDriversDeadlineActs) {
   expect_no_command_while_stale<MasterLoopCore>(cfg, SimulatedArm::make_master(cfg), cfg.safety.master.tau_max);
 }
 
+// The audit's case: with alpha = 0 (refused by the config's checks, set here behind them) one
+// Euler step of (3.43) makes Gamma indefinite; clip_to_box kept theta_ext_hat finite at the box's
+// corners, and nothing fired. The Gamma check latches it at once, and the commands stay bounded.
+TEST(SlaveSafety, AGammaThatIsNoLongerPositiveDefiniteIsAFault) {
+  ExperimentConfig cfg = config();
+  cfg.estimator.alpha = 0.0;
+  cfg.estimator.gamma0 = 1000.0;
+  SlaveRig r(cfg);
+  for (std::uint64_t k = 0; k < 200 && !r.core.faulted(); ++k) {
+    r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
+    r.core.tick(k);
+  }
+  ASSERT_TRUE(r.core.faulted());
+  EXPECT_EQ(r.core.safety_json()["fault"]["what"], "Gamma") << r.core.fault();
+  expect_bounded(r.driver.written, cfg.safety.slave.tau_max);
+  // The thesis's alpha: no fault over the same ticks.
+  SlaveRig ok(config());
+  for (std::uint64_t k = 0; k < 2000; ++k) {
+    ok.core.offer(ok.t(k), 0.0, ok.live(ok.t(k)));
+    ok.core.tick(k);
+  }
+  EXPECT_FALSE(ok.core.faulted()) << ok.core.fault();
+}
+
 TEST(SlaveSafety, StreamEndHoldsFrozenThenResumesWithoutAJump) {
   // Without the thesis's Delta(t) (3 N m, which a PD hold cannot reject: see the README), the
   // hold's static error is the environment's torque over hold_kp.

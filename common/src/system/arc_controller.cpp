@@ -69,7 +69,8 @@ typename ArcSlaveT<N>::JVec ArcSlaveT<N>::step(const ArmState& ss, const Forward
   copy_to(rec.theta_ext_hat, side_.theta_ext_hat());
   set_column(rec.theta_s_hat, side_.theta_s_hat());
   if (c.bad("tau_s", so.tau_s) || c.bad("theta_s_hat", side_.theta_s_hat()) ||
-      c.bad("theta_ext_hat", side_.theta_ext_hat()) || c.bad("v", side_.filter_v()))
+      c.bad("theta_ext_hat", side_.theta_ext_hat()) || c.bad("v", side_.filter_v()) ||
+      c.bad_gain("Gamma", side_.estimator().Gamma(), 2.0 * side_.estimator().beta_max()))  // 3.43, guard overshoot
     return JVec::Zero(ss.q.size());
   theta_good_ = side_.theta_s_hat();
   return so.tau_s;  // (3.28)

@@ -83,6 +83,7 @@ class EnvironmentEstimator {
 
   const EnvVec& theta_hat() const { return theta_hat_; }
   const GammaMat& Gamma() const { return Gamma_; }
+  double beta_max() const { return beta_max_; }
   const ParamBox<kEnvParams>& box() const { return box_; }
 
  private:

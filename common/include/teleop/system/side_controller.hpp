@@ -8,6 +8,8 @@
 // Implementations: ArcMaster/ArcSlave (§3.3-§3.5), WaveMaster/WaveSlave (§6.1),
 // HashemzadehMaster/HashemzadehSlave (§6.2), TdpaMaster/TdpaSlave (time-domain passivity);
 // made by make_master_controller / make_slave_controller (controller_factory.hpp).
+#include <limits>
+
 #include "teleop/config/arm_size.hpp"
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/plant/arm_driver.hpp"
@@ -30,6 +32,18 @@ class TickChecks {
   template <class V>
   bool bad(const char* what, const V& v) {
     return s_.check_finite_bound(t_, what, v, bound_);
+  }
+  /// True (and the fault latched) if the gain matrix G (the estimator's Gamma, 3.43) has a
+  /// non-finite element or one above `bound` in magnitude (a divergence), or a diagonal element
+  /// that is not > 0 (G is no longer positive definite: a limit fault).
+  template <class M>
+  bool bad_gain(const char* what, const M& G, double bound) {
+    using Flat = Eigen::Matrix<double, M::SizeAtCompileTime, 1>;
+    if (s_.check_finite_bound(t_, what, Eigen::Map<const Flat>(G.data(), G.size()), bound)) return true;
+    using Diag = Eigen::Matrix<double, M::RowsAtCompileTime, 1>;
+    const Diag lo = Diag::Constant(G.rows(), std::numeric_limits<double>::min());
+    const Diag hi = Diag::Constant(G.rows(), bound);
+    return s_.check_range(t_, what, G.diagonal(), lo, hi);
   }
   double t() const { return t_; }
 
