@@ -43,7 +43,10 @@ ValueBound link_value_bound(const ExperimentConfig& cfg, const std::string& send
       return {-w, w, kInf};
     }
     case LinkValue::kEffort: return {-l.tau_max[j], l.tau_max[j], kInf};
-    case LinkValue::kEnergy: return {-kInf, kInf, kInf};
+    case LinkValue::kEnergy: {  // E^in (tdpa): the receiver's core latches a divergence beyond this bound
+      const double e = cfg.run.divergence_bound;
+      return {-e, e, kInf};
+    }
   }
   throw std::invalid_argument("link_value_bound: unknown value kind");
 }

@@ -284,7 +284,9 @@ TEST_P(LinkWire, MasterStateAgainstTheMastersLimits) {
   expect_edge<MasterStateLink>(n, at(0, l), -1.5 * s_of(l));      // q_m[n-1] >= q_min
   expect_edge<MasterStateLink>(n, at(1, l), kWireQdotFactor * 2.0 * s_of(l));  // qdot_m[n-1]
   expect_edge<MasterStateLink>(n, at(1, 0), -kWireQdotFactor * 2.0);          // qdot_m[0]
-  EXPECT_EQ(verdict<MasterStateLink>(n, at(2, l), 1e300), SampleFault::kNone);  // energy: finite, any size
+  const double e = ExperimentConfig().run.divergence_bound;  // energy: boxed where the core would diverge
+  expect_edge<MasterStateLink>(n, at(2, l), e);                                 // E_m_in[n-1]
+  expect_edge<MasterStateLink>(n, at(2, 0), -e);
 }
 
 TEST_P(LinkWire, SlaveStateAgainstTheSlavesLimits) {
@@ -294,7 +296,7 @@ TEST_P(LinkWire, SlaveStateAgainstTheSlavesLimits) {
   expect_edge<SlaveStateLink>(n, at(1, l), -kWireQdotFactor * 1.0 * s_of(l));  // qdot_s[n-1]
   expect_edge<SlaveStateLink>(n, at(2, 0), 30.0);                           // F_s[0] <= tau_max
   expect_edge<SlaveStateLink>(n, at(2, l), -30.0 / s_of(l));                // F_s[n-1]
-  EXPECT_EQ(verdict<SlaveStateLink>(n, at(3, l), -1e300), SampleFault::kNone);  // E_s_in
+  expect_edge<SlaveStateLink>(n, at(3, l), -ExperimentConfig().run.divergence_bound);  // E_s_in[n-1]
 }
 
 TEST_P(LinkWire, WaveVariablesAgainstTheSendersBAndLimits) {

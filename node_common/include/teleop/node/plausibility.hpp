@@ -45,7 +45,9 @@ enum class LinkValue { kPosition, kVelocity, kWave, kEffort, kEnergy };
 double wave_bound(double b, double qdot_max, double tau_max);
 
 /// lo, hi and jump rate (+inf: no jump bound) of value `kind` of joint j sent by `sender`
-/// ("master" or "slave").
+/// ("master" or "slave"). An energy (tdpa's E^in) is boxed by run.divergence_bound: beyond it the
+/// receiving core would latch a divergence, so one corrupt sample is dropped (out_of_range) instead
+/// of ending the run.
 struct ValueBound {
   double lo, hi, rate;
 };
