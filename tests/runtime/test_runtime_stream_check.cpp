@@ -106,9 +106,9 @@ TEST(StreamCheck, SequenceRulesAgainstTheNewestByStamp) {
 }
 
 // One sample a period (seq = k, t_exp = k / rate): a seq that ran ahead of its t_exp, taken as the
-// newest, would make every later sample old_seq and the stream would be refused for good (without
-// the bound, shown first). It is refused as seq_jump, and the stream goes on; a gap of missing
-// samples (seq and t_exp advance alike) is not a jump.
+// newest, makes the later samples old_seq until kReanchorRun of them in a row re-anchor the
+// reference (without the bound, shown first). With the bound it is refused as seq_jump, and the
+// stream goes on; a gap of missing samples (seq and t_exp advance alike) is not a jump.
 TEST(StreamCheck, ASeqAheadOfItsTimeIsRefusedAndTheStreamGoesOn) {
   constexpr std::uint64_t kHuge = std::numeric_limits<std::uint64_t>::max();
   {
@@ -118,7 +118,11 @@ TEST(StreamCheck, ASeqAheadOfItsTimeIsRefusedAndTheStreamGoesOn) {
     StreamCheck c(b, lock);
     for (std::uint64_t k = 0; k < 100; ++k) ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone);
     EXPECT_EQ(offer(c, kW, kHuge, 0.1, {0, 0}), SampleFault::kNone);
-    for (std::uint64_t k = 101; k < 200; ++k) ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kOldSeq);
+    for (std::uint64_t k = 101; k < 100 + StreamBounds::kReanchorRun; ++k)
+      ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kOldSeq);
+    for (std::uint64_t k = 100 + StreamBounds::kReanchorRun; k < 200; ++k)
+      ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone) << k;
+    EXPECT_EQ(c.reanchors(), 1u);
   }
   WriterLock lock;
   StreamCheck c(box_only(), lock);
@@ -136,6 +140,37 @@ TEST(StreamCheck, ASeqAheadOfItsTimeIsRefusedAndTheStreamGoesOn) {
   EXPECT_EQ(offer(c, kW, 302 + 54, 0.299 + 0.05, {0, 0}), SampleFault::kSeqJump);
   // A t_exp far in the future (refused earlier by check_sample) cannot overflow the bound.
   EXPECT_EQ(offer(c, kW, kHuge - 1, 1e300, {0, 0}), SampleFault::kNone);
+}
+
+// The audit's case: the first sample after a new lock is not checked, so a seq far ahead (or far
+// behind) of the stream became the reference and refused the rest for good while the node went on
+// with that one sample. kReanchorRun consistent refusals in a row re-anchor it; refusals that do
+// not follow one another (a replayed or scrambled seq) do not.
+TEST(StreamCheck, AnOddFirstSampleCannotRefuseTheStreamForGood) {
+  for (const std::uint64_t odd : {std::uint64_t{1000000000000ULL}, std::uint64_t{0}}) {
+    WriterLock lock;
+    StreamCheck c(box_only(), lock);
+    const std::uint64_t k0 = 5000;  // the stream's own seq = k, t_exp = k ms
+    ASSERT_EQ(offer(c, kW, odd, k0 * 1e-3, {0, 0}), SampleFault::kNone);
+    const SampleFault refused = odd > k0 ? SampleFault::kOldSeq : SampleFault::kSeqJump;
+    for (int i = 1; i < StreamBounds::kReanchorRun; ++i)
+      ASSERT_EQ(offer(c, kW, k0 + i, (k0 + i) * 1e-3, {0, 0}), refused) << i;
+    for (std::uint64_t k = k0 + StreamBounds::kReanchorRun; k < k0 + 100; ++k)
+      ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone) << k;
+    EXPECT_EQ(c.reanchors(), 1u);
+  }
+  // Refused samples that do not follow one another (seq falling, or advancing faster than their
+  // t_exp) never re-anchor.
+  WriterLock lock;
+  StreamCheck c(box_only(), lock);
+  ASSERT_EQ(offer(c, kW, 1000, 1.0, {0, 0}), SampleFault::kNone);
+  for (int i = 1; i <= 50; ++i) {
+    const std::uint64_t seq = i % 2 ? 900 - i : 500 + 9 * i;  // below the reference, never rising in step
+    ASSERT_EQ(offer(c, kW, seq, 1.0 + i * 1e-3, {0, 0}), SampleFault::kOldSeq) << i;
+  }
+  for (int i = 1; i <= 50; ++i)  // above it by far more than their t_exp allows, 1000 apart each
+    ASSERT_EQ(offer(c, kW, 1000000 + 1000 * i, 1.1 + i * 1e-3, {0, 0}), SampleFault::kSeqJump) << i;
+  EXPECT_EQ(c.reanchors(), 0u);
 }
 
 TEST(StreamCheck, SimulatedRandomDelaysGiveNoSequenceDrops) {
@@ -161,6 +196,7 @@ TEST(StreamCheck, SimulatedRandomDelaysGiveNoSequenceDrops) {
     newest = std::max(newest, t);
   }
   EXPECT_EQ(invalid, 0);
+  EXPECT_EQ(c.reanchors(), 0u);
   EXPECT_GT(late, 15000);  // most arrive after a newer one: the receiver's dropped_stale
 }
 
@@ -265,6 +301,32 @@ TEST(SampleGate, AContinuingBurstGivesOneLinePerSecond) {
   EXPECT_NE(lines.front().find("first dropped"), std::string::npos);
   EXPECT_NE(lines[1].find("dropped in the last 1.0 s (out_of_range"), std::string::npos) << lines[1];
   EXPECT_NE(lines.back().find("250 in this burst"), std::string::npos) << lines.back();
+}
+
+// The audit's case: the driver treats the stream's refusals (non-finite, wrong count) as the
+// node's and applies its safe action; another writer's malformed commands must not count as them.
+TEST(SampleGate, AnotherWritersMalformedSamplesAreForeignNotTheStreams) {
+  const ExperimentClock clock(realtime_ns());
+  Inbox inbox(8, 2);
+  SampleGate gate(inbox, box_only(), clock, "s", nullptr, [](const std::string&) {});
+  const double v[2] = {0.0, 0.0};
+  Arrival a;
+  a.width = 2;
+  a.values = v;
+  a.seq = 1;
+  EXPECT_EQ(gate.receive(SampleFault::kNonFinite, kOther, a), SampleFault::kNonFinite) << "no writer locked yet";
+  EXPECT_EQ(gate.writer_lock().locked(), WriterLock::kNone) << "a refused sample took the lock";
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, a), SampleFault::kNone);
+  a.seq = 2;
+  EXPECT_EQ(gate.receive(SampleFault::kNonFinite, kOther, a), SampleFault::kForeignWriter);
+  EXPECT_EQ(gate.receive(SampleFault::kCount, kOther, a), SampleFault::kForeignWriter);
+  a.width = 3;
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kOther, a), SampleFault::kForeignWriter);
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, a), SampleFault::kCount) << "the locked writer's own";
+  a.width = 2;
+  EXPECT_EQ(gate.receive(SampleFault::kNonFinite, kW, a), SampleFault::kNonFinite);
+  EXPECT_EQ(inbox.invalid(SampleFault::kForeignWriter), 3u);
+  EXPECT_EQ(gate.writer_lock().foreign(), 3u);
 }
 
 TEST(SampleGate, SizedByTheInboxRefusesAnotherWidthAsWrongCount) {

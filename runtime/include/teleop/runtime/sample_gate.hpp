@@ -1,7 +1,10 @@
 #pragma once
 // SampleGate: what every receiver does with an arrived sample on its listener thread (issue 6
 // §1): the per-sample checks' verdict (sample_check.hpp, from the unpack), then the stream's
-// writer / box / sequence / jump checks (stream_check.hpp); a valid sample goes into the Inbox
+// writer / box / sequence / jump checks (stream_check.hpp); a sample of another writer than the
+// locked one is foreign_writer whatever it holds (its malformed samples are not the stream's: a
+// receiver acting on the stream's refusals, as the driver's safe action does, ignores them); a
+// valid sample goes into the Inbox
 // for the loop, a dropped one is counted by reason (Inbox::invalid_counts) and noted in the
 // DropLog (a burst is logged once). Sized by the inbox's width (values per sample, run time);
 // no lock, no allocation on this path.
@@ -42,8 +45,16 @@ class SampleGate {
       d.id = a.width;
       d.ref_id = inbox_.width();
     }
-    if (f == SampleFault::kNone) f = check_.check(writer, a.seq, a.t_exp, a.values, d);
-    else if (f == SampleFault::kNonFinite) first_non_finite(a, d);
+    if (f == SampleFault::kNone) {
+      f = check_.check(writer, a.seq, a.t_exp, a.values, d);
+    } else if (lock_.refuses(writer)) {  // another writer's bad sample is not the stream's: foreign
+      d = FaultDetail{};
+      d.id = writer;
+      d.ref_id = lock_.locked();
+      f = SampleFault::kForeignWriter;
+    } else if (f == SampleFault::kNonFinite) {
+      first_non_finite(a, d);
+    }
     if (f != SampleFault::kNone) {
       inbox_.reject(f);
       log_.note(f, d);
@@ -57,6 +68,8 @@ class SampleGate {
   WriterLock& writer_lock() { return lock_; }
   const WriterLock& writer_lock() const { return lock_; }
   std::uint64_t log_bursts() const { return log_.bursts(); }
+  /// Times the stream checks re-anchored the sequence reference (StreamCheck::reanchors).
+  std::uint64_t seq_reanchors() const { return check_.reanchors(); }
 
  private:
   static void first_non_finite(const Arrival& a, FaultDetail& d) {

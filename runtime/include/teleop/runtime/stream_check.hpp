@@ -7,7 +7,11 @@
 //     order): the same seq again is "duplicate_seq"; a sample newer by t_exp with a lower seq is
 //     "old_seq"; one whose seq advanced by more than the periods its t_exp advanced (one sample a
 //     period, rate_hz) is "seq_jump": taken as the reference, a seq far ahead would make every later
-//     sample "old_seq", and the stream would be refused for good. A sample older by t_exp is late,
+//     sample "old_seq", and the stream would be refused for good. The reference can still be the
+//     odd one out (the first sample after a new lock is not checked: a seq far ahead or behind
+//     becomes it): kReanchorRun samples in a row refused by these sequence rules that agree among
+//     themselves (seq and t_exp rising, the seq advance within the same bound) re-anchor it, and
+//     the last of them is checked on as the first of a stream (counted: reanchors()). A sample older by t_exp is late,
 //     not invalid: it goes on and the receiver counts it as dropped_stale (with per-sample random
 //     delays the channel releases samples out of order by design; the shaper keeps the original seq
 //     and t_exp, so seq order = t_exp order);
@@ -50,6 +54,8 @@ struct StreamBounds {
   /// accepted one by at most ceil(1.01 rate_hz dt) + kSeqSlack over a t_exp advance dt. 0: no bound.
   double seq_rate_hz = 0.0;
   static constexpr std::uint64_t kSeqSlack = 2;
+  /// Refused samples in a row, consistent among themselves, that re-anchor the sequence reference.
+  static constexpr int kReanchorRun = 3;
 
   /// `width` values, each unbounded (box [-inf, inf], rate 0 and no jump check until set).
   explicit StreamBounds(std::size_t width = 0)
@@ -76,7 +82,10 @@ class StreamCheck {
         d.id = writer;
         d.ref_id = lock_.locked();
         return SampleFault::kForeignWriter;
-      case WriterLock::Result::kNewLock: has_seq_ = false; break;
+      case WriterLock::Result::kNewLock:
+        has_seq_ = false;
+        run_ = 0;
+        break;
       case WriterLock::Result::kLocked: break;
     }
     const int n = static_cast<int>(b_.width());
@@ -94,11 +103,19 @@ class StreamCheck {
       d.id = seq;
       d.ref_id = seq_;
       if (seq == seq_) return SampleFault::kDuplicateSeq;
-      if (t_exp > seq_t_ && seq < seq_) return SampleFault::kOldSeq;
-      if (b_.seq_rate_hz > 0.0 && t_exp > seq_t_ && seq > seq_ &&
-          seq - seq_ > max_seq_advance(b_.seq_rate_hz, t_exp - seq_t_, StreamBounds::kSeqSlack)) {
+      SampleFault f = SampleFault::kNone;
+      if (t_exp > seq_t_ && seq < seq_) f = SampleFault::kOldSeq;
+      else if (b_.seq_rate_hz > 0.0 && t_exp > seq_t_ && seq > seq_ && !within_seq_advance(seq - seq_, t_exp - seq_t_)) {
         d.dt = t_exp - seq_t_;
-        return SampleFault::kSeqJump;
+        f = SampleFault::kSeqJump;
+      }
+      if (f == SampleFault::kNone) {
+        run_ = 0;
+      } else {
+        if (!refused_run(seq, t_exp)) return f;
+        has_seq_ = false;  // re-anchored: this sample is checked on as the first of a stream
+        run_ = 0;
+        ++reanchors_;
       }
     }
     if (b_.jump && has_ref_) {
@@ -120,6 +137,9 @@ class StreamCheck {
     return SampleFault::kNone;
   }
 
+  /// Times the sequence reference was re-anchored (kReanchorRun consistent refusals in a row).
+  std::uint64_t reanchors() const { return reanchors_; }
+
   /// The sample passed and was queued: it becomes the reference if it is the newest by t_exp.
   void accepted(std::uint64_t seq, double t_exp, const double* v) {
     if (!has_seq_ || t_exp > seq_t_) {
@@ -135,11 +155,28 @@ class StreamCheck {
   }
 
  private:
+  bool within_seq_advance(std::uint64_t advance, double dt) const {
+    return advance <= max_seq_advance(b_.seq_rate_hz, dt, StreamBounds::kSeqSlack);
+  }
+  // A sample the sequence rules refused: true once kReanchorRun in a row follow one another
+  // (seq and t_exp above the previous refused one's, the seq advance within its bound).
+  bool refused_run(std::uint64_t seq, double t_exp) {
+    const bool follows = run_ > 0 && t_exp > run_t_ && seq > run_seq_ &&
+                         (b_.seq_rate_hz <= 0.0 || within_seq_advance(seq - run_seq_, t_exp - run_t_));
+    run_ = follows ? run_ + 1 : 1;
+    run_seq_ = seq;
+    run_t_ = t_exp;
+    return run_ >= StreamBounds::kReanchorRun;
+  }
+
   const StreamBounds b_;
   WriterLock& lock_;
   bool has_seq_ = false, has_ref_ = false;
   std::uint64_t seq_ = 0;
   double seq_t_ = 0.0, ref_t_ = 0.0;
+  int run_ = 0;  // refused_run: refused samples in a row that follow one another
+  std::uint64_t run_seq_ = 0, reanchors_ = 0;
+  double run_t_ = 0.0;
   std::vector<double> ref_;  // width() values, allocated at construction
 };
 

@@ -28,6 +28,14 @@ class WriterLock {
     foreign_.fetch_add(1, std::memory_order_relaxed);
     return Result::kForeign;
   }
+  /// True if another writer than `handle` is locked (counted as a refused sample, as accept()
+  /// counts it); never takes the lock. For a sample refused before accept() would see it.
+  bool refuses(std::uint64_t handle) {
+    const std::uint64_t cur = locked_.load(std::memory_order_acquire);
+    if (cur == kNone || cur == handle) return false;
+    foreign_.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
   /// Frees the stream for the next writer. True if a writer was locked.
   bool release() {
     if (locked_.exchange(kNone, std::memory_order_acq_rel) == kNone) return false;
