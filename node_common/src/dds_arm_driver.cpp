@@ -53,6 +53,12 @@ DdsArmDriver::DdsArmDriver(const dds::Participant& participant, const Experiment
                           a.width = static_cast<std::uint32_t>(rx_values_.size());
                           a.values = rx_values_.data();
                           gate_.receive(fault, si.publication_handle, a, d);
+                        },
+                        // A driver writer lost (deleted, killed: its lease) leaves the writer lock,
+                        // so a restarted driver, whose writer has a new handle, is accepted (its
+                        // states are checked afresh: seq, jump bound from the last accepted state).
+                        [this](const dds::WriterStatus& st) {
+                          if (!st.alive) gate_.writer_lock().release_if(st.publication);
                         });
 }
 
@@ -135,6 +141,8 @@ nlohmann::json DdsArmDriver::stats_json() const {
           {"states_invalid", inbox_.invalid_total()},
           {"states_invalid_by_kind", runtime::invalid_by_kind(inbox_.invalid_counts())},
           {"writer_locks", gate_.writer_lock().locks()},
+          {"writer_releases", gate_.writer_lock().releases()},
+          {"seq_reanchors", gate_.seq_reanchors()},
           {"states_overflow", inbox_.overflow()},
           {"ticks", ticks_},
           {"ticks_with_older_state", stale_ticks_},

@@ -2,11 +2,13 @@
 // (private domain 224): ArmState::periods_since_update is 0 while a state arrives for every
 // tick and counts the periods once the driver falls silent; the ticks at or past
 // safety.driver_deadline_periods are counted in stats_json (issue 6 §1); an implausible state
-// (qdot beyond 2 qdot_max) is dropped by reason and not used.
+// (qdot beyond 2 qdot_max) is dropped by reason and not used; a driver restarted (its writer
+// gone, a new one) is accepted, not refused as a foreign writer for the rest of the run.
 #include <time.h>
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -91,6 +93,59 @@ TEST(DdsArmProxy, PeriodsSinceUpdateAndTheDeadline) {
   EXPECT_NEAR(j["first_deadline_t_s"].get<double>(), (kLastState + 20) * kDt, 1e-9);
   EXPECT_EQ(j["max_periods_since_update"], kTicks - kLastState);
   EXPECT_EQ(j["states_invalid_by_kind"]["out_of_range"], 1);
+}
+
+
+TEST(DdsArmProxy, ARestartedDriversStatesAreAcceptedOnceTheFirstWriterIsGone) {
+  ExperimentConfig cfg;
+  cfg.dds.domain = kDomain;
+  cfg.dds.topic_prefix = "dds_arm_proxy_restart";
+  cfg.run.rate_hz = 1.0 / kDt;
+  const std::int64_t start = runtime::stamp_ns() + 500'000'000LL;
+  const runtime::ExperimentClock clock(start);
+  runtime::SampleLimits limits;
+  limits.start_realtime_ns = start;
+
+  dds::Participant p(kDomain);
+  const dds::Topic<teleop_msgs_ArmStateMsg> st(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmState),
+                                                teleop_msgs_ArmStateMsg_desc);
+  const dds::Topic<teleop_msgs_ArmCommand> ct(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmCommand),
+                                               teleop_msgs_ArmCommand_desc);
+  dds::Reader<teleop_msgs_ArmCommand> commands(p, ct, arm_command_reader_qos());
+  std::optional<dds::Writer<teleop_msgs_ArmStateMsg>> driver;
+  driver.emplace(p, st, arm_state_writer_qos());
+  std::vector<std::string> lines;
+  DdsArmDriver proxy(p, cfg, "slave", clock, limits, [&](const std::string& l) { lines.push_back(l); });
+  ASSERT_TRUE(driver->wait_for_match(1, std::chrono::seconds(5)));
+
+  ArmState s(2);
+  s.q << 0.01, 0.0;
+  s.qdot << 0.0, 0.0;
+  const auto publish_and_read = [&](int k) {
+    const double t = k * kDt;
+    sleep_to(clock, t - 0.5 * kDt);
+    teleop_msgs_ArmStateMsg m;
+    fill_arm_state(m, static_cast<std::uint64_t>(k), runtime::stamp_ns(), t, s);
+    EXPECT_EQ(driver->write(m, m.source_stamp_ns), DDS_RETCODE_OK);
+    sleep_to(clock, t + 0.3 * kDt);
+    proxy.begin_tick(static_cast<std::uint64_t>(k), t);
+    return proxy.read().periods_since_update;
+  };
+  for (int k = 0; k < 20; ++k) publish_and_read(k);
+  driver.reset();  // driver A stops: its writer is deleted
+  for (int i = 0; i < 500 && proxy.stats_json()["writer_releases"] != 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(proxy.stats_json()["writer_releases"], 1) << "the lost writer was not released";
+  driver.emplace(p, st, arm_state_writer_qos());  // driver B, restarted
+  ASSERT_TRUE(driver->wait_for_match(1, std::chrono::seconds(5)));
+  const int resume = static_cast<int>(std::ceil((clock.now() + 0.1) / kDt));  // B's first tick, 0.1 s ahead
+  int fresh = 0;
+  for (int k = resume; k < resume + 20; ++k) fresh += publish_and_read(k) == 0 ? 1 : 0;
+  EXPECT_GE(fresh, 17) << "the restarted driver's states were not used";  // a late arrival costs one
+
+  const nlohmann::json j = proxy.stats_json();
+  EXPECT_EQ(j["writer_locks"], 2);
+  EXPECT_EQ(j["states_invalid_by_kind"]["foreign_writer"], 0) << j.dump();
 }
 
 }  // namespace
