@@ -10,23 +10,62 @@ namespace {
 using teleop::InputStream;
 using teleop::dds::WriterStatus;
 using teleop::node::StreamWatch;
+using teleop::runtime::WriterLock;
 using teleop::shaper::RawWriterLock;
 
-TEST(StreamWatch, OnlyTheChannelWritersLossCountsAndTheNextWriterBecomesTheChannel) {
+TEST(StreamWatch, OnlyTheLockedWritersLossCountsAndTheNextWriterBecomesTheChannel) {
   StreamWatch w;
-  w.on_writer(WriterStatus{11, true}, -2.0);  // the shaper matches first
-  w.on_writer(WriterStatus{22, true}, -1.0);  // an intruder
-  EXPECT_TRUE(w.from_channel(11));
-  EXPECT_FALSE(w.from_channel(22));
-  w.on_writer(WriterStatus{22, false}, 3.0);  // the intruder leaves: not a channel loss
+  WriterLock lock;
+  w.on_writer(WriterStatus{11, true}, -2.0, lock);  // the shaper matches
+  w.on_writer(WriterStatus{22, true}, -1.0, lock);  // an intruder
+  ASSERT_EQ(lock.accept(11), WriterLock::Result::kNewLock);  // the shaper's sample reached the checks
+  EXPECT_TRUE(w.end_from_channel(11, lock));
+  EXPECT_FALSE(w.end_from_channel(22, lock));
+  w.on_writer(WriterStatus{22, false}, 3.0, lock);  // the intruder leaves: not a channel loss
   EXPECT_FALSE(w.take_lost());
-  w.on_writer(WriterStatus{11, false}, 4.0);
+  w.on_writer(WriterStatus{11, false}, 4.0, lock);
   EXPECT_TRUE(w.take_lost());
   EXPECT_FALSE(w.take_lost()) << "one loss is seen once";
-  w.on_writer(WriterStatus{33, true}, 6.0);  // the restarted shaper
-  EXPECT_TRUE(w.from_channel(33));
-  EXPECT_FALSE(w.from_channel(11));
+  EXPECT_EQ(lock.locked(), WriterLock::kNone) << "the lost writer left the lock";
+  w.on_writer(WriterStatus{33, true}, 6.0, lock);  // the restarted shaper
+  ASSERT_EQ(lock.accept(33), WriterLock::Result::kNewLock);
+  EXPECT_TRUE(w.end_from_channel(33, lock));
+  EXPECT_FALSE(w.end_from_channel(11, lock));
   EXPECT_EQ(w.to_json()["last_channel_loss_seen_by_listener_t"], 4.0);
+  EXPECT_EQ(w.to_json()["end_markers_from_other_writers"], 2);
+}
+
+// The audit's case: a second writer matched first and never sent a sample. It must not become
+// the channel: the shaper's end marker and its loss count, and the idle writer's loss does not.
+TEST(StreamWatch, AnIdleWriterThatMatchedFirstIsNotTheChannel) {
+  StreamWatch w;
+  WriterLock lock;
+  w.on_writer(WriterStatus{22, true}, -3.0, lock);  // the idle writer
+  w.on_writer(WriterStatus{11, true}, -2.0, lock);  // the shaper
+  ASSERT_EQ(lock.accept(11), WriterLock::Result::kNewLock);
+  EXPECT_TRUE(w.end_from_channel(11, lock)) << "the shaper's end marker is ignored";
+  EXPECT_FALSE(w.end_from_channel(22, lock));
+  w.on_writer(WriterStatus{11, false}, 1.4, lock);
+  EXPECT_TRUE(w.take_lost()) << "the shaper's loss went unseen";
+  w.on_writer(WriterStatus{33, true}, 2.0, lock);   // a restarted shaper, no sample yet
+  w.on_writer(WriterStatus{22, false}, 5.5, lock);  // the idle writer leaves
+  EXPECT_FALSE(w.take_lost()) << "the idle writer's loss is not the channel's";
+}
+
+// Before any sample reached the checks, the channel is lost when the last matched writer is; a
+// marker from any writer ends the stream then (the safe direction).
+TEST(StreamWatch, WithNoWriterLockedTheLastWritersLossIsTheChannels) {
+  StreamWatch w;
+  WriterLock lock;
+  EXPECT_TRUE(w.end_from_channel(11, lock));
+  w.on_writer(WriterStatus{11, true}, -2.0, lock);
+  w.on_writer(WriterStatus{22, true}, -1.0, lock);
+  w.on_writer(WriterStatus{22, false}, 1.0, lock);
+  EXPECT_FALSE(w.take_lost()) << "a writer is still matched";
+  w.on_writer(WriterStatus{11, false}, 2.0, lock);
+  EXPECT_TRUE(w.take_lost());
+  w.on_writer(WriterStatus{11, false}, 2.5, lock);  // not alive, then unmatched: one loss
+  EXPECT_FALSE(w.take_lost());
 }
 
 TEST(StreamWatch, TransitionsAreRecordedOncePerChangeAndCountedByStatus) {

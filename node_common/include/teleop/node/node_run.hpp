@@ -211,12 +211,9 @@ class NodeRun {
   }
 
   // Cyclone thread: a writer of the delayed topic matched or was lost (after its last sample).
-  // A lost writer also leaves the wire checks' writer lock, so a restarted (or rediscovered)
-  // channel_shaper, whose writer has a new handle, is accepted.
-  void on_channel_writer(const dds::WriterStatus& st) {
-    stream_.on_writer(st, clock_->now());
-    if (!st.alive) gate_->writer_lock().release_if(st.publication);
-  }
+  // The lost writer the wire checks locked leaves the lock (the channel's loss), so a restarted
+  // (or rediscovered) channel_shaper, whose writer has a new handle, is accepted.
+  void on_channel_writer(const dds::WriterStatus& st) { stream_.on_writer(st, clock_->now(), gate_->writer_lock()); }
 
   // Cyclone's receive thread: validate (per sample, then the stream's writer, box, seq and jump
   // checks: runtime/sample_gate.hpp), stamp the arrival, queue. No lock, no allocation.
@@ -224,10 +221,7 @@ class NodeRun {
     const std::int64_t now_rt = runtime::stamp_ns();
     runtime::Arrival a;
     if (m.flags & teleop_msgs_FLAG_END_OF_STREAM) {  // in-band end marker: no values, in order
-      if (!stream_.from_channel(si.publication_handle)) {
-        stream_.foreign_end();
-        return;
-      }
+      if (!stream_.end_from_channel(si.publication_handle, gate_->writer_lock())) return;
       a.flags = m.flags;
       a.t_exp = m.t_exp;
       a.t_send = clock_->t_of_realtime(m.source_stamp_ns);
@@ -236,7 +230,6 @@ class NodeRun {
       inbox_.accept_marker(a);
       return;
     }
-    (void)stream_.from_channel(si.publication_handle);
     runtime::FaultDetail d;
     const runtime::SampleFault fault = Tr::unpack(m, n_, now_rt, limits_, rx_values_.data(), d);
     a.t_exp = m.t_exp;
@@ -266,6 +259,7 @@ class NodeRun {
     if (gate_) {
       writer_locks_ = gate_->writer_lock().locks();
       writer_releases_ = gate_->writer_lock().releases();
+      seq_reanchors_ = gate_->seq_reanchors();
     }
     gate_.reset();  // its drop log sums up a burst still going
     ext_arm_.reset();
@@ -458,6 +452,7 @@ class NodeRun {
             {"dropped_invalid", inbox_.invalid_total()},
             {"invalid_by_kind", runtime::invalid_by_kind(inbox_.invalid_counts())},
             {"writer_lock", {{"locks", writer_locks_}, {"releases", writer_releases_}}},
+            {"seq_reanchors", seq_reanchors_},
             {"inbox_overflow", inbox_.overflow()},
             {"pending_at_end", inbox_.pending()}};
   }
@@ -534,7 +529,7 @@ class NodeRun {
   std::string stopped_by_ = "not_started";
   nlohmann::json timing_ = nlohmann::json::object(), ext_arm_stats_;
   std::atomic<std::uint64_t> status_overruns_{0}, status_late_{0}, status_stalls_{0};
-  std::uint64_t writer_locks_ = 0, writer_releases_ = 0;  // of gate_, kept when it closes
+  std::uint64_t writer_locks_ = 0, writer_releases_ = 0, seq_reanchors_ = 0;  // of gate_, kept when it closes
   std::unique_ptr<SimulatedArm> sim_arm_;
   ArmDriver* arm_ = nullptr;
   std::optional<typename Tr::Core> core_;
