@@ -161,6 +161,7 @@ safety:                     # bounded commands, safe stops, safe modes (issue 6;
     q_min: [-2.9, -2.9]
     q_max: [2.9, 2.9]
   jump_margin_rad: 0.05     # rad; wire check: allowed jump beyond qdot_max * dt from the last sample
+  start_tolerance_rad: 0.05 # rad; the first arm state must lie this close to master.q0, else a fault hold
   hold_kp: [20, 5]          # N m/rad; safe hold G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot
   hold_kd: [5, 1]           # N m s/rad
   ramp_s: 1.0               # s; leaving the slave's safe hold, the reference ramps to the live q_m

@@ -161,6 +161,7 @@ safety:                     # the Panda's datasheet limits (models/panda.urdf <l
     q_min: [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973]
     q_max: [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973]
   jump_margin_rad: 0.05     # rad; wire check: allowed jump beyond qdot_max * dt from the last sample
+  start_tolerance_rad: 0.05 # rad; the first arm state must lie this close to master.q0, else a fault hold
   hold_kp: [5.032, 68.011, 4.099, 14.788, 0.853, 0.794, 0.123]   # N m/rad: 25 M_jj(q0), a 5 rad/s hold
   hold_kd: [2.013, 27.204, 1.639, 5.915, 0.341, 0.318, 0.049]   # N m s/rad: 10 M_jj(q0)
   ramp_s: 1.0               # s; leaving the slave's safe hold, the reference ramps to the live q_m

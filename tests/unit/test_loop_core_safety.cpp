@@ -252,6 +252,43 @@ TEST(SlaveSafety, AGammaThatIsNoLongerPositiveDefiniteIsAFault) {
   EXPECT_FALSE(ok.core.faulted()) << ok.core.fault();
 }
 
+// The audit's case: an arm that is not at master.q0 at the start (a real arm anywhere else, a
+// driver started elsewhere) got a step command that saturated at once. The first state is
+// checked: beyond safety.start_tolerance_rad it is a fault, and the hold keeps the arm where it is.
+template <class Core>
+void expect_start_checked(const char* what, std::unique_ptr<SimulatedArm> (*make)(const ExperimentConfig&),
+                          double offset, bool refused) {
+  // Nothing pushes the arm but the command: no operator, no disturbance, the environment out of reach.
+  std::vector<std::string> quiet = {"human.amplitude=[0, 0]", "disturbance.amplitude=[0, 0]",
+                                    "environment.contact.enabled=true", "environment.contact.q_contact=[1, 1]"};
+  const ExperimentConfig cfg = config(quiet);
+  const std::string side = std::string(what) == "q_m_start" ? "master" : "slave";
+  quiet.push_back(side + ".q0=[" + std::to_string(offset) + ", 0]");
+  const ExperimentConfig elsewhere = config(quiet);
+  auto arm = make(elsewhere);  // the arm starts at q0 + offset on joint 1; the core expects master.q0
+  RecordingDriver driver(*arm);
+  Core core(cfg, driver, arm.get());
+  for (std::uint64_t k = 0; k < 500; ++k) core.tick(k);
+  EXPECT_EQ(core.faulted(), refused) << what << " " << offset << ": " << core.fault();
+  if (refused) {
+    EXPECT_EQ(core.safety_json()["fault"]["what"], what);
+    EXPECT_EQ(core.safety_json()["fault"]["t"], 0.0);
+    EXPECT_NEAR(arm->read().q(0), offset, 0.02) << "the hold moved the arm towards master.q0";
+  }
+  expect_bounded(driver.written, cfg.safety.slave.tau_max);
+}
+
+TEST(MasterSafety, AnArmAwayFromQ0AtTheStartIsAFaultHeldWhereItIs) {
+  expect_start_checked<MasterLoopCore>("q_m_start", &SimulatedArm::make_master, 0.3, true);
+  expect_start_checked<MasterLoopCore>("q_m_start", &SimulatedArm::make_master, -0.06, true);
+  expect_start_checked<MasterLoopCore>("q_m_start", &SimulatedArm::make_master, 0.04, false);
+}
+
+TEST(SlaveSafety, AnArmAwayFromTheStartReferenceIsAFaultHeldWhereItIs) {
+  expect_start_checked<SlaveLoopCore>("q_s_start", &SimulatedArm::make_slave, 0.3, true);
+  expect_start_checked<SlaveLoopCore>("q_s_start", &SimulatedArm::make_slave, 0.04, false);
+}
+
 TEST(SlaveSafety, StreamEndHoldsFrozenThenResumesWithoutAJump) {
   // Without the thesis's Delta(t) (3 N m, which a PD hold cannot reject: see the README), the
   // hold's static error is the environment's torque over hold_kp.

@@ -235,6 +235,7 @@ void visit_experiment(V& v, Cfg& c) {
     v.section("master", [&] { visit_arm_limits(v, c.safety.master); });
     v.section("slave", [&] { visit_arm_limits(v, c.safety.slave); });
     v.field("jump_margin_rad", c.safety.jump_margin_rad);
+    v.field("start_tolerance_rad", c.safety.start_tolerance_rad);
     v.list("hold_kp", c.safety.hold_kp, Shape::kJoints);
     v.list("hold_kd", c.safety.hold_kd, Shape::kJoints);
     v.field("ramp_s", c.safety.ramp_s);

@@ -607,6 +607,7 @@ void check_safety(const Checks& c, const ExperimentConfig& cfg) {
     check_urdf_limits(c, "slave", s.slave, cfg.slave, cfg.arm);
   }
   c.at_least("safety.jump_margin_rad", s.jump_margin_rad, 0.0);
+  c.at_least("safety.start_tolerance_rad", s.start_tolerance_rad, 0.0);
   c.at_least("safety.hold_kp", s.hold_kp, 0.0);
   c.at_least("safety.hold_kd", s.hold_kd, 0.0);
   c.at_least("safety.ramp_s", s.ramp_s, 0.0);

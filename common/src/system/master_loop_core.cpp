@@ -28,6 +28,7 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       limiter_(to_joint_vec(cfg.safety.master.tau_max)),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_, n_, rec_.params()),
+      start_("q_m_start", to_joint_vec(cfg.master.q0), cfg.safety.start_tolerance_rad),
       published_(n_) {}
 
 bool MasterLoopCore::offer(double t_send, double sample_delay, const BackwardSample& s) {
@@ -76,6 +77,7 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const ArmState ms = arm_.read();
   const bool passed = !safety_.check_arm_state(t, ms, limits_, kArmStateNames);
   published_.observe(ms, passed);
+  if (passed) start_.check(safety_, t, ms.q);  // the first state: near master.q0, else a fault hold where it is
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();
   JVec tau_act = state_ok ? track(t, ms) : fault_torque(ms);

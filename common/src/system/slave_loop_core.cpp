@@ -33,6 +33,7 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       ramp_(cfg.safety.ramp_s),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_, n_, rec_.params()),
+      start_("q_s_start", to_joint_vec(cfg.master.q0), cfg.safety.start_tolerance_rad),
       published_(n_),
       q_hold_(JVec::Zero(n_)),
       q_ref_(JVec::Zero(n_)) {}
@@ -103,6 +104,7 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const ArmState ss = arm_.read();
   const bool passed = !safety_.check_arm_state(t, ss, limits_, kArmStateNames);
   published_.observe(ss, passed);
+  if (passed) start_.check(safety_, t, ss.q);  // the first state: near master.q0, else a fault hold where it is
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();
   if (state_ok && resume_pending_ && input_.receiver().accepted() > accepted_at_resume_) {

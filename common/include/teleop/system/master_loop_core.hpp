@@ -39,6 +39,7 @@
 #include "teleop/system/published_arm_state.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 #include "teleop/system/side_controller.hpp"
+#include "teleop/system/start_position_check.hpp"
 #include "teleop/util/running_stats.hpp"
 
 namespace teleop {
@@ -131,6 +132,7 @@ class MasterLoopCore {
   std::uint64_t rx_checked_ = 0;  // the receiver's accepted() when the sample in use passed its checks
   std::uint64_t stale_ticks_ = 0;
   FaultHoldAnchor fault_anchor_;  // the fault hold's position
+  StartPositionCheck start_;      // the first state near master.q0 (safety.start_tolerance_rad)
   PublishedArmState published_;   // the arm state out_ is filled from
 };
 

@@ -39,6 +39,7 @@
 #include "teleop/system/published_arm_state.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 #include "teleop/system/side_controller.hpp"
+#include "teleop/system/start_position_check.hpp"
 #include "teleop/util/running_stats.hpp"
 
 namespace teleop {
@@ -138,6 +139,7 @@ class SlaveLoopCore {
   std::array<char, 96> resume_reason_{};
   bool hold_set_ = false;
   FaultHoldAnchor fault_anchor_;  // the fault hold's position
+  StartPositionCheck start_;      // the first state near master.q0 (safety.start_tolerance_rad)
   PublishedArmState published_;   // the arm state out_'s q_s, qdot_s are filled from
   JVec q_hold_, q_ref_;
   ForwardSample ramp_ref_;  // the sample in use with q on the ramp (while one runs)
