@@ -153,12 +153,13 @@ rcvbuf_check "${PROG}" "${CYCLONEDDS_URI}"  # the UDP receive buffer asked for a
 if [[ ${SECURE} -eq 1 ]] && pairs_mode; then
   pairs_security  # lib/run_pairs.sh: one folder per pair, its identities and permissions its own
 elif [[ ${SECURE} -eq 1 ]]; then
-  # The permissions name the topics, so they need the run's dds.topic_prefix: the last --set of it,
-  # else the config file's (dds: section), else the default.
-  PREFIX=teleop
-  file_prefix=$(awk '/^dds:/{d=1; next} /^[^ #]/{d=0} d && $1=="topic_prefix:"{print $2; exit}' "${CONFIG}" | tr -d "\"'")
-  [[ -z "${file_prefix}" ]] || PREFIX=${file_prefix}
-  for s in "${SETS[@]}"; do [[ "$s" != dds.topic_prefix=* ]] || PREFIX=${s#dds.topic_prefix=}; done
+  # The permissions name the topics, so they need the run's dds.topic_prefix as the processes will
+  # read it: the config file's after the --set overrides, applied as the loader does (in order, a map
+  # value such as --set 'dds={topic_prefix: p}' merged into the section; lib/pairs.py prefix).
+  SET_ARGS=()
+  for s in "${SETS[@]}"; do SET_ARGS+=(--set "$s"); done
+  PREFIX=$(/usr/bin/python3 "${SCRIPT_DIR}/lib/pairs.py" prefix "${CONFIG}" "${SET_ARGS[@]}") ||
+    die "cannot read dds.topic_prefix of ${CONFIG} after the --set overrides (see above)"
   "${SCRIPT_DIR}/make_security.sh" --out "${OUT}/security" --prefix "${PREFIX}" > "${OUT}/security.log"
   SETS+=("security.enabled=true" "security.dir=${OUT}/security")
 fi

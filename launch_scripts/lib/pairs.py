@@ -90,20 +90,39 @@ def absolute_paths(doc, config_dir):
     return doc
 
 
+def after_sets(doc, sets):
+    """doc after the --set overrides, in order, as the nodes' loader applies them
+    (common/src/config/config_overrides.cpp; launch_scripts/lib/hosts_file.py apply_sets): key.path=value
+    with a YAML value, a missing or empty section on the way made a map, and a map value merged key by
+    key into a map already there (`--set 'dds={topic_prefix: x}'` is `--set dds.topic_prefix=x`; the
+    section's other keys stay); anything else replaces."""
+    out = copy.deepcopy(doc) if isinstance(doc, dict) else {}
+    for s in sets:
+        key, eq, val = s.partition("=")
+        parts = key.strip(" \t").split(".")
+        if not eq or not all(re.fullmatch(r"[A-Za-z0-9_]+", p) for p in parts):
+            raise PairsError(f"--set '{s}': must look like key.path=value, the key dot-separated names like master.K1")
+        try:
+            value = yaml12.load(val)
+        except (yaml12.DuplicateKey, yaml.YAMLError) as e:
+            raise PairsError(f"--set {s}: not valid YAML: {e}")
+        node = out
+        for i, k in enumerate(parts[:-1]):
+            if node.get(k) is None:
+                node[k] = {}
+            elif not isinstance(node[k], dict):
+                raise PairsError(f"--set {s}: {'.'.join(parts[:i + 1])} is not a section, cannot set {key}")
+            node = node[k]
+        node[parts[-1]] = merge(node[parts[-1]], value) if parts[-1] in node else value
+    return out
+
+
 def value_after_sets(doc, sets, key_path, default):
-    """key_path's value in doc after the --set overrides (the last one wins, as the loader does)."""
-    node = doc
+    """key_path's value in doc after the --set overrides (after_sets: in order, maps merged key by key)."""
+    node = after_sets(doc, sets)
     for k in key_path.split("."):
         node = node.get(k) if isinstance(node, dict) else None
-    v = default if node is None else node
-    for s in sets:
-        k, eq, val = s.partition("=")
-        if eq and k == key_path:
-            try:
-                v = yaml12.load(val)
-            except (yaml12.DuplicateKey, yaml.YAMLError) as e:
-                raise PairsError(f"--set {s}: not valid YAML: {e}")
-    return v
+    return default if node is None else node
 
 
 def expand(config):
@@ -136,7 +155,8 @@ def check_prefixes(config, pairs, sets):
         prefix = value_after_sets(doc, sets, "dds.topic_prefix", DEFAULT_PREFIX)
         if prefix in seen:
             j, other = seen[prefix]
-            via = " (a --set gives every pair the same)" if any(s.startswith("dds.topic_prefix=") for s in sets) else ""
+            via = (" (a --set gives every pair the same)"
+                   if value_after_sets(doc, [], "dds.topic_prefix", DEFAULT_PREFIX) != prefix else "")
             raise PairsError(f"{config}: pairs[{i}] ({name}): dds.topic_prefix '{prefix}' is also pair '{other}''s "
                              f"(pairs[{j}]){via}: every pair needs its own topic prefix")
         seen[prefix] = (i, name)

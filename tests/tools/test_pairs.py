@@ -128,6 +128,32 @@ pairs:
                                              "dds.topic_prefix", "teleop"), "r")
         self.assertEqual(pl.value_after_sets({}, [], "dds.domain", 0), 0)
 
+    def test_value_after_sets_merges_a_map_value_as_the_loader_does(self):
+        # --set 'dds={topic_prefix: x}' is --set dds.topic_prefix=x for the nodes (the section's other
+        # keys stay): the launchers must see the same prefix, or pairs cross-talk on one prefix.
+        doc = {"dds": {"topic_prefix": "p", "domain": 3}, "run": {"seed": 1}}
+        self.assertEqual(pl.value_after_sets(doc, ["dds={topic_prefix: x}"], "dds.topic_prefix", "teleop"), "x")
+        self.assertEqual(pl.value_after_sets(doc, ["dds={topic_prefix: x}"], "dds.domain", 0), 3)
+        self.assertEqual(pl.value_after_sets(doc, ["dds={domain: 9}"], "dds.topic_prefix", "teleop"), "p")
+        self.assertEqual(pl.value_after_sets(doc, ["dds={topic_prefix: x}", "dds.topic_prefix=y"],
+                                             "dds.topic_prefix", "teleop"), "y")
+        self.assertEqual(pl.value_after_sets({}, ["dds={topic_prefix: x}"], "dds.topic_prefix", "teleop"), "x")
+        self.assertEqual(pl.value_after_sets(doc, ["run={seed: 5}"], "run.seed", None), 5)
+        self.assertEqual(doc["dds"]["topic_prefix"], "p")  # the pair's own config is not changed
+        with self.assertRaises(pl.PairsError) as e:
+            pl.value_after_sets({"dds": 3}, ["dds.topic_prefix=x"], "dds.topic_prefix", "teleop")
+        self.assertIn("dds is not a section", str(e.exception))
+
+    def test_a_map_set_giving_every_pair_one_prefix_is_refused(self):
+        path = self.write("pairs:\n  - {name: a, dds: {topic_prefix: pa}}\n  - {name: b, dds: {topic_prefix: pb}}\n")
+        pairs = pl.expand(path)
+        pl.check_prefixes(path, pairs, ["dds={domain: 7}"])  # the prefixes stay the pairs' own
+        for sets in (["dds={topic_prefix: same}"], ["dds.topic_prefix=same"]):
+            with self.assertRaises(pl.PairsError) as e:
+                pl.check_prefixes(path, pairs, sets)
+            self.assertIn("pairs[1] (b): dds.topic_prefix 'same' is also pair 'a''s (pairs[0]) "
+                          "(a --set gives every pair the same)", str(e.exception))
+
     def test_plan_prints_each_pairs_prefix_and_prefix_takes_the_sets(self):
         config = self.write("pairs:\n  - {name: a, dds: {topic_prefix: pa}}\n  - {name: b}\n")
         out = os.path.dirname(config)
@@ -141,6 +167,11 @@ pairs:
                             "prefix", self.write("dds: {topic_prefix: x}\n"), "--set", "dds.topic_prefix=y"],
                            capture_output=True, text=True)
         self.assertEqual(r.stdout.strip(), "y")
+        # the map form, as run.sh --secure asks for the permissions' prefix
+        r = subprocess.run([sys.executable, os.path.join(HERE, "..", "..", "launch_scripts", "lib", "pairs.py"),
+                            "prefix", self.write("dds: {topic_prefix: x, domain: 3}\n"), "--set", "dds={topic_prefix: foo}"],
+                           capture_output=True, text=True)
+        self.assertEqual((r.returncode, r.stdout.strip()), (0, "foo"), r.stderr)
 
 
 HOSTS = """
