@@ -37,8 +37,9 @@ def parse_args(argv):
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
     parser.add_argument("--jobs", default=str(os.cpu_count() or 1), metavar="N",
                         help="parallel runs (default: the core count)")
-    parser.add_argument("--duration", type=float, metavar="S", help="every run lasts S seconds (final window S/3 at most)")
-    parser.add_argument("--quick", action="store_true", help="short runs (CI smoke test): 3-10 s each")
+    parser.add_argument("--duration", type=float, metavar="S",
+                        help="every run lasts S seconds (final window S/3 at most); not with --quick")
+    parser.add_argument("--quick", action="store_true", help="short runs (CI smoke test): 3-10 s each; not with --duration")
     parser.add_argument("--sim", metavar="PATH", help="teleop_sim binary (default: $TELEOP_SIM, then build/sim/teleop_sim)")
     parser.add_argument("--no-figures", action="store_true", help="tables and metrics only")
     args = parser.parse_args(argv)
@@ -48,6 +49,10 @@ def parse_args(argv):
         parser.error(str(err))
     if args.duration is not None and not 0.1 <= args.duration <= 86400:
         parser.error(f"--duration must be in [0.1, 86400] s, got {args.duration:g}")
+    if args.quick and args.duration is not None:
+        # studies.Durations: --duration S replaces every run's length, --quick's short ones too.
+        parser.error(f"--quick and --duration {args.duration:g} cannot be combined: --duration sets every run "
+                     "to S seconds, --quick to the short per-study lengths (3-10 s); give one of them")
     return args
 
 
