@@ -4,6 +4,7 @@
 #                                               [--out FILE] [--no-self] [--template FILE] [--shm]
 #   --iface   this host's interface name (eth0) or IPv4 address (10.0.0.1)
 #   --peer    another host (IPv4 address or hostname, optional :port); repeat per host
+# Exit status 1 on a bad command line (also an option given twice, except --peer).
 #   --out     output file (default: stdout); use it with CYCLONEDDS_URI=file://FILE
 #   --no-self do not add this host's own address as a peer. By default it is added, because with
 #             multicast off, processes on the same host only find each other through it (checked
@@ -20,16 +21,44 @@ SELF=1
 SHM=0
 PEERS=()
 
-usage() { sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
-die() { echo "make_cyclonedds_xml.sh: $*" >&2; exit 2; }
-need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
+usage() { sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+# Exit 1 on a bad command line, as the other launch scripts (README "Exit codes").
+die() { echo "make_cyclonedds_xml.sh: $*" >&2; exit 1; }
+need_value() {
+  [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"
+  [[ "$2" != --* ]] || die "option $1 needs a value, got the option '$2' (a value may not start with --)"
+}
+declare -A SEEN_OPTIONS=()
+value_once() {  # an option that may be given once (--peer is repeatable)
+  need_value "$@"
+  [[ -z "${SEEN_OPTIONS[$1]+x}" ]] || die "$1 given twice (give it once)"
+  SEEN_OPTIONS[$1]=1
+}
+# valid_ipv4 TEXT: four decimal octets 0..255 (no leading zeros: 010 would be read as octal by some resolvers).
+valid_ipv4() {
+  local IFS=. o octets
+  [[ "$1" =~ ^[0-9]{1,3}(\.[0-9]{1,3}){3}$ ]] || return 1
+  read -r -a octets <<< "$1"
+  for o in "${octets[@]}"; do [[ "${o}" =~ ^(0|[1-9][0-9]*)$ ]] && (( o <= 255 )) || return 1; done
+}
+# valid_host TEXT: a host name (labels of 1-63 letters, digits and inner hyphens, 253 characters at
+# most, not all digits and dots: that must be an IPv4 address).
+valid_host() {
+  local IFS=. label labels
+  [[ ${#1} -le 253 && "$1" =~ ^[A-Za-z0-9.-]+$ && ! "$1" =~ ^[0-9.]+$ ]] || return 1
+  [[ "$1" != .* && "$1" != *. && "$1" != *..* ]] || return 1
+  read -r -a labels <<< "$1"
+  for label in "${labels[@]}"; do
+    [[ ${#label} -le 63 && "${label}" =~ ^[A-Za-z0-9]([A-Za-z0-9-]*[A-Za-z0-9])?$ ]] || return 1
+  done
+}
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --iface) need_value "$@"; IFACE=$2; shift 2 ;;
+    --iface) value_once "$@"; IFACE=$2; shift 2 ;;
     --peer) need_value "$@"; PEERS+=("$2"); shift 2 ;;
-    --out) need_value "$@"; OUT=$2; shift 2 ;;
-    --template) need_value "$@"; TEMPLATE=$2; shift 2 ;;
+    --out) value_once "$@"; OUT=$2; shift 2 ;;
+    --template) value_once "$@"; TEMPLATE=$2; shift 2 ;;
     --no-self) SELF=0; shift ;;
     --shm) SHM=1; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -41,9 +70,8 @@ done
 [[ ${#PEERS[@]} -gt 0 ]] || die "at least one --peer is required (for one host use config/cyclonedds/loopback.xml)"
 [[ -r "${TEMPLATE}" ]] || die "template '${TEMPLATE}' not readable"
 
-ipv4_re='^([0-9]{1,3}\.){3}[0-9]{1,3}$'
-peer_re='^[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?(:[0-9]{1,5})?$'
-if [[ "${IFACE}" =~ ${ipv4_re} ]]; then
+if [[ "${IFACE}" =~ ^[0-9.]+$ ]]; then
+  valid_ipv4 "${IFACE}" || die "--iface '${IFACE}' is not a valid IPv4 address (four numbers 0..255)"
   IFACE_ATTR="address=\"${IFACE}\""
   SELF_ADDR=${IFACE}
 else
@@ -62,7 +90,13 @@ add_peer() {
   PEER_XML+="        <Peer Address=\"$1\"/>"$'\n'
 }
 for p in "${PEERS[@]}"; do
-  [[ "${p}" =~ ${peer_re} ]] || die "--peer '${p}' is not an IPv4 address or hostname (optionally :port)"
+  host=${p%:*} port=""
+  [[ "${p}" != *:* ]] || port=${p##*:}
+  if [[ -n "${port}" || "${p}" == *: ]] && ! { [[ "${port}" =~ ^[1-9][0-9]{0,4}$ ]] && (( port <= 65535 )); }; then
+    die "--peer '${p}': the port must be 1..65535"
+  fi
+  valid_ipv4 "${host}" || valid_host "${host}" ||
+    die "--peer '${p}' is not a valid IPv4 address (four numbers 0..255) or host name (optionally :port)"
   add_peer "${p}"
 done
 if [[ ${SELF} -eq 1 ]]; then

@@ -29,6 +29,7 @@
 # CYCLONEDDS_URI defaults to config/cyclonedds/loopback.xml. Ctrl-C stops all processes (their
 # summaries are still written and merged; with pairs, any process failing stops them too). Exit
 # status: 0 if every process exited 0 and the message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise.
+# A value-taking option may be given once (--set is repeatable), and its value may not start with --.
 set -euo pipefail
 
 SCRIPT_DIR=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")" && pwd -P)
@@ -57,19 +58,19 @@ source "${SCRIPT_DIR}/lib/run_common.sh"
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
 # shellcheck source=lib/rcvbuf.sh
 source "${SCRIPT_DIR}/lib/rcvbuf.sh"
-usage() { sed -n '2,31p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,32p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --duration) need_value "$@"; DURATION=$2; shift 2 ;;
-    --out) need_value "$@"; OUT=$2; shift 2 ;;
+    --duration) value_once "$@"; DURATION=$2; shift 2 ;;
+    --out) value_once "$@"; OUT=$2; shift 2 ;;
     --set) need_value "$@"; SETS+=("$2"); shift 2 ;;
-    --arm) need_value "$@"; ARM=$2; shift 2 ;;
-    --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
-    --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
-    --shaper-spin-us) need_value "$@"; SHAPER_SPIN=$2; shift 2 ;;
-    --cpus) need_value "$@"; CPUS=$2; shift 2 ;;
-    --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
+    --arm) value_once "$@"; ARM=$2; shift 2 ;;
+    --rt-priority) value_once "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --shaper-rt-priority) value_once "$@"; SHAPER_RT=$2; shift 2 ;;
+    --shaper-spin-us) value_once "$@"; SHAPER_SPIN=$2; shift 2 ;;
+    --cpus) value_once "$@"; CPUS=$2; shift 2 ;;
+    --build-dir) value_once "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-build) DO_BUILD=0; shift ;;
     --no-plot) DO_PLOT=0; shift ;;
     --secure) SECURE=1; shift ;;

@@ -35,7 +35,8 @@
 # same config, binaries built, the domain's UDP ports free) and its clock offset measured; nothing
 # starts if any check fails or an offset may exceed the bound. Ctrl-C, SIGTERM or any process failing
 # stops every process (each still writes its summary). Exit status as run.sh: 0 ok, 130 after an
-# interrupt, 1 otherwise.
+# interrupt, 1 otherwise. A value-taking option may be given once (--set is repeatable), and its
+# value may not start with --.
 set -euo pipefail
 
 SCRIPT_DIR=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")" && pwd -P)
@@ -45,7 +46,7 @@ PROG=run_hosts.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,38p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,39p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 HOSTS=""
 CONFIG=""
@@ -65,21 +66,21 @@ NODE_OPTS=()
 TOLERANCE_OPTS=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --duration) need_value "$@"; DURATION=$2; shift 2 ;;
-    --out) need_value "$@"; OUT=$2; shift 2 ;;
+    --duration) value_once "$@"; DURATION=$2; shift 2 ;;
+    --out) value_once "$@"; OUT=$2; shift 2 ;;
     --set) need_value "$@"; SETS+=("$2"); shift 2 ;;
-    --lead) need_value "$@"; LEAD_S=$2; shift 2 ;;
-    --max-clock-offset-ms) need_value "$@"; MAX_OFFSET=$2; shift 2 ;;
-    --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
+    --lead) value_once "$@"; LEAD_S=$2; shift 2 ;;
+    --max-clock-offset-ms) value_once "$@"; MAX_OFFSET=$2; shift 2 ;;
+    --build-dir) value_once "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-plot) DO_PLOT=0; shift ;;
-    --arm) need_value "$@"; ARM=$2; shift 2 ;;
+    --arm) value_once "$@"; ARM=$2; shift 2 ;;
     --secure) SECURE=1; shift ;;
     --shm) die "--shm is for one host (run.sh --shm): Cyclone's shared memory joins only processes on the same host; across the hosts file's hosts every host would need its own RouDi, and Cyclone 0.10 tells hosts apart by an iceoryx address that is all zeros on an interface without a MAC address (lo here), so a hop between two hosts could be taken for a local one. Not supported" ;;
-    --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
-    --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
-    --shaper-spin-us) need_value "$@"; SHAPER_SPIN=$2; shift 2 ;;
-    --match-timeout) need_value "$@"; NODE_OPTS+=("$1" "$2"); shift 2 ;;
-    --future-tolerance-ms) need_value "$@"; NODE_OPTS+=("$1" "$2"); TOLERANCE_OPTS=("$1" "$2"); shift 2 ;;
+    --rt-priority) value_once "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --shaper-rt-priority) value_once "$@"; SHAPER_RT=$2; shift 2 ;;
+    --shaper-spin-us) value_once "$@"; SHAPER_SPIN=$2; shift 2 ;;
+    --match-timeout) value_once "$@"; NODE_OPTS+=("$1" "$2"); shift 2 ;;
+    --future-tolerance-ms) value_once "$@"; NODE_OPTS+=("$1" "$2"); TOLERANCE_OPTS=("$1" "$2"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) usage >&2; die "unknown option '$1'" ;;
     *)

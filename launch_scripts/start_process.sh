@@ -61,22 +61,22 @@ PROCESS_RT=0
 node_only() { [[ "${KIND}" == master || "${KIND}" == slave ]] || die "$1 is a node option: the ${KIND} process has no $1"; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --start-at-ns) need_value "$@"; START=$2; shift 2 ;;
+    --start-at-ns) value_once "$@"; START=$2; shift 2 ;;
     --peer) need_value "$@"; PEERS+=("$2"); shift 2 ;;
-    --iface) need_value "$@"; IFACE=$2; shift 2 ;;
-    --out) need_value "$@"; OUT=$2; shift 2 ;;
-    --duration) need_value "$@"; DURATION=$2; shift 2 ;;
+    --iface) value_once "$@"; IFACE=$2; shift 2 ;;
+    --out) value_once "$@"; OUT=$2; shift 2 ;;
+    --duration) value_once "$@"; DURATION=$2; shift 2 ;;
     --set) need_value "$@"; SETS+=("$2"); shift 2 ;;
-    --arm) node_only "$1"; need_value "$@"; ARM=$2; shift 2 ;;
-    --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
-    --dds-xml) need_value "$@"; DDS_XML=$2; shift 2 ;;
+    --arm) node_only "$1"; value_once "$@"; ARM=$2; shift 2 ;;
+    --build-dir) value_once "$@"; BUILD_DIR=$2; shift 2 ;;
+    --dds-xml) value_once "$@"; DDS_XML=$2; shift 2 ;;
     --shm) SHM=1; shift ;;
-    --match-timeout|--log-level) node_only "$1"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
+    --match-timeout|--log-level) node_only "$1"; value_once "$@"; PASS+=("$1" "$2"); shift 2 ;;
     --future-tolerance-ms) [[ "${KIND}" != arm_* ]] || die "$1 is an option of the nodes and the shaper"
-                           need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
-    --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
-    --process-rt-priority) need_value "$@"; PROCESS_RT=$2; shift 2 ;;
-    --grace|--release-spin-us) [[ "${KIND}" == shaper ]] || die "$1 is a channel_shaper option"; need_value "$@"; PASS+=("$1" "$2"); shift 2 ;;
+                           value_once "$@"; PASS+=("$1" "$2"); shift 2 ;;
+    --rt-priority) value_once "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --process-rt-priority) value_once "$@"; PROCESS_RT=$2; shift 2 ;;
+    --grace|--release-spin-us) [[ "${KIND}" == shaper ]] || die "$1 is a channel_shaper option"; value_once "$@"; PASS+=("$1" "$2"); shift 2 ;;
     --join) PASS+=("$1"); shift ;;
     -h|--help) usage; exit 0 ;;
     -*) usage >&2; die "unknown option '$1'" ;;

@@ -19,7 +19,9 @@ the clocks.
 Schema (config/hosts/example.yaml; README "Multi-host experiments"):
   hosts:                       # one entry per machine, keyed by a name
     NAME:
-      address: 10.0.0.1        # required: how the other hosts reach it (IPv4 or hostname)
+      address: 10.0.0.1        # required: how the other hosts reach it (IPv4 or hostname), its own:
+                               # two hosts with one address are refused (except loopback 127.x.x.x,
+                               # several "hosts" on this machine, as the e2e tests run them)
       iface: eth0              # this host's interface or address for DDS (default: address)
       reach: ssh lab@10.0.0.1  # command prefix that runs a command there (default: ssh NAME);
                                # a string (split as the shell would) or a list
@@ -69,8 +71,20 @@ MAX_ROUNDS = 1000
 MAX_TIMEOUT_S = 3600.0
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 IPV4_RE = re.compile(r"^([0-9]{1,3}\.){3}[0-9]{1,3}$")
-PEER_RE = re.compile(r"^[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?$")
+HOST_LABEL_RE = re.compile(r"^[A-Za-z0-9]([A-Za-z0-9-]{0,61}[A-Za-z0-9])?$")
 IFACE_RE = re.compile(r"^[A-Za-z0-9_.:@-]{1,15}$")
+
+
+def valid_ipv4(text):
+    """Four decimal octets 0..255 without leading zeros (999.1.1.1, 1.2.3 and 01.2.3.4 are not)."""
+    return bool(IPV4_RE.match(text)) and all(o == "0" or (o[0] != "0" and int(o) <= 255) for o in text.split("."))
+
+
+def valid_host_name(text):
+    """A DNS host name: labels of letters, digits and inner hyphens, 253 characters at most, and not
+    all digits and dots (that must be an IPv4 address)."""
+    return (len(text) <= 253 and not re.fullmatch(r"[0-9.]+", text)
+            and all(HOST_LABEL_RE.match(label) for label in text.split(".")))
 
 
 class HostsError(Exception):
@@ -139,7 +153,7 @@ def load_hosts(path, repo_default, build_default="build", pair_names=None):
     for k in ("hosts", "roles"):
         if not isinstance(doc.get(k), dict) or not doc[k]:
             raise HostsError(f"{path}: {k}: required, a non-empty map")
-    hosts = {}
+    hosts, addresses = {}, {}  # addresses: address -> the first host with it
     for name, h in doc["hosts"].items():
         kp = f"hosts.{name}"
         if not isinstance(name, str) or not NAME_RE.match(name):
@@ -150,13 +164,20 @@ def load_hosts(path, repo_default, build_default="build", pair_names=None):
         if "address" not in h:
             raise HostsError(f"{path}: {kp}.address: required (the address the other hosts reach it at)")
         addr = _string(path, kp + ".address", h["address"])
-        if not PEER_RE.match(addr):
-            raise HostsError(f"{path}: {kp}.address: '{addr}' is not an IPv4 address or hostname")
-        iface = h.get("iface", addr if IPV4_RE.match(addr) else None)
+        if not valid_ipv4(addr) and not valid_host_name(addr):
+            raise HostsError(f"{path}: {kp}.address: '{addr}' is not a valid IPv4 address (four numbers 0..255) "
+                             "or host name")
+        iface = h.get("iface", addr if valid_ipv4(addr) else None)
         if iface is None:
             raise HostsError(f"{path}: {kp}.iface: required when the address '{addr}' is not an IPv4 address")
         if not IFACE_RE.match(_string(path, kp + ".iface", iface)):
             raise HostsError(f"{path}: {kp}.iface: '{iface}' is neither an IPv4 address nor an interface name")
+        if re.fullmatch(r"[0-9.]+", iface) and not valid_ipv4(iface):
+            raise HostsError(f"{path}: {kp}.iface: '{iface}' is not a valid IPv4 address (four numbers 0..255)")
+        if addr in addresses and not addr.startswith("127."):
+            raise HostsError(f"{path}: {kp}.address: '{addr}' is also host '{addresses[addr]}''s: each host needs its "
+                             "own address (loopback 127.x.x.x excepted: several \"hosts\" on this machine)")
+        addresses.setdefault(addr, name)
         reach = h.get("reach", ["ssh", "-o", "BatchMode=yes", name])
         if isinstance(reach, str):
             try:

@@ -8,7 +8,21 @@
 pairs_mode() { [[ -n "${PAIR_NAMES[*]+x}" && ${#PAIR_NAMES[@]} -gt 0 ]]; }
 
 die() { echo "${PROG}: $*" >&2; exit 1; }
-need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
+# need_value OPT [VALUE...] ("$@" of the option loop): refuses a missing or empty value, and an
+# option name in its place (`--out --no-plot` would make a folder named --no-plot).
+need_value() {
+  [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"
+  [[ "$2" != --* ]] || die "option $1 needs a value, got the option '$2' (a value may not start with --)"
+}
+# once OPT: refuses a value-taking option given a second time (the last would silently win);
+# --set, --peer are repeatable and do not call it.
+declare -A SEEN_OPTIONS=()
+once() {
+  [[ -z "${SEEN_OPTIONS[$1]+x}" ]] || die "$1 given twice (give it once)"
+  SEEN_OPTIONS[$1]=1
+}
+value_once() { need_value "$@"; once "$1"; }  # the value of an option that may be given once
+
 
 # resolve_config [CONFIG]: sets CONFIG (absolute; default config/case1_sine.yaml, else as given
 # relative to the current directory, else relative to the repository) and NAME (its base name).

@@ -275,3 +275,27 @@ cli_test(start_arm.node_option tools 1 "^start_process.sh arm_master: --match-ti
          ${LS}/start_process.sh arm_master --match-timeout 5)
 cli_test(start_master.grace tools 1 "^start_master.sh: --grace is a channel_shaper option" ${LS}/start_master.sh --grace 2)
 cli_test(start_slave.help tools 0 "--future-tolerance-ms MS" ${LS}/start_slave.sh --help)
+
+# ---- the launchers: repeated options and option names as values (refused before anything starts)
+cli_test(launch.run_duration_twice tools 1 "^run.sh: --duration given twice \\(give it once\\)"
+         ${LS}/run.sh --no-build --duration 30 --duration 2 --out ${OUT}/r3)
+cli_test(launch.run_out_option_as_value tools 1 "^run.sh: option --out needs a value, got the option '--no-plot'"
+         ${LS}/run.sh --no-build --duration 2 --out --no-plot)
+cli_test(run_hosts.duration_twice tools 1 "^run_hosts.sh: --duration given twice" ${LS}/run_hosts.sh ${HOSTS_NS} --duration 5 --duration 6)
+cli_test(run_hosts.lead_option_as_value tools 1 "^run_hosts.sh: option --lead needs a value, got the option '--no-plot'"
+         ${LS}/run_hosts.sh ${HOSTS_NS} --lead --no-plot)
+cli_test(start_shaper.iface_twice tools 1 "^start_shaper.sh: --iface given twice" ${LS}/start_shaper.sh --iface lo --iface eth0)
+cli_test(start_master.out_option_as_value tools 1 "^start_master.sh: option --out needs a value, got the option '--join'"
+         ${LS}/start_master.sh --out --join)
+cli_test(launch.cyclonedds_xml_iface_twice tools 1 "^make_cyclonedds_xml.sh: --iface given twice"
+         ${LS}/make_cyclonedds_xml.sh --iface lo --iface eth0 --peer 127.0.0.1)
+cli_test(launch.cyclonedds_xml_option_as_value tools 1 "^make_cyclonedds_xml.sh: option --out needs a value, got the option '--no-self'"
+         ${LS}/make_cyclonedds_xml.sh --iface lo --peer 127.0.0.1 --out --no-self)
+cli_test(launch.cyclonedds_xml_unknown tools 1 "^make_cyclonedds_xml.sh: unknown argument '--bogus'" ${LS}/make_cyclonedds_xml.sh --bogus)
+cli_test(launch.cyclonedds_xml_bad_peer tools 1 "^make_cyclonedds_xml.sh: --peer '999.1.1.1' is not a valid IPv4 address"
+         ${LS}/make_cyclonedds_xml.sh --iface lo --no-self --peer 999.1.1.1)
+cli_test(launch.cyclonedds_xml_bad_port tools 1 "^make_cyclonedds_xml.sh: --peer '10.0.0.2:70000': the port must be 1..65535"
+         ${LS}/make_cyclonedds_xml.sh --iface lo --no-self --peer 10.0.0.2:70000)
+cli_test(launch.cyclonedds_xml_peers tools 0 "Peer Address=\"10.0.0.2\"/>.*Peer Address=\"lab-b.example:7410\"/>"
+         sh -c "${LS}/make_cyclonedds_xml.sh --iface lo --no-self --peer 10.0.0.2 --peer lab-b.example:7410 | tr -d '\\n'")
+

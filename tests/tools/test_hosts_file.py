@@ -85,6 +85,22 @@ class HostsFileTest(unittest.TestCase):
         self.assertIn("max_clock_offset_ms: must be a finite positive", self.error(GOOD + "max_clock_offset_ms: -1\n"))
         self.assertIn("hosts.a.reach", self.error(GOOD.replace('"ssh -p 2222 lab@a"', "[]")))
 
+    def test_addresses_must_be_valid_and_each_hosts_own(self):
+        for bad in ("999.1.1.1", "10.0.0.256", "1.2.3", "01.2.3.4", "a..b", "-lab", "lab-.example"):
+            self.assertIn(f"hosts.a.address: '{bad}' is not a valid IPv4 address (four numbers 0..255) or host name",
+                          self.error(GOOD.replace("address: 10.0.0.1", f"address: '{bad}', iface: eth0")))
+        self.assertIn("hosts.a.iface: '999.0.0.1' is not a valid IPv4 address",
+                      self.error(GOOD.replace("address: 10.0.0.1", "address: 10.0.0.1, iface: 999.0.0.1")))
+        self.assertIn("hosts.b.address: '10.0.0.1' is also host 'a''s: each host needs its own address",
+                      self.error(GOOD.replace("address: lab-b.example", "address: 10.0.0.1")))
+        self.assertIn("hosts.b.address: 'lab.example' is also host 'a''s",
+                      self.error(GOOD.replace("address: 10.0.0.1", "address: lab.example, iface: eth0")
+                                     .replace("address: lab-b.example", "address: lab.example")))
+        # Several "hosts" that are this machine (the e2e tests' loopback hosts) share 127.0.0.1.
+        p = self.load(GOOD.replace("10.0.0.1", "127.0.0.1").replace("address: lab-b.example", "address: 127.0.0.1"))
+        self.assertEqual(p["hosts"]["b"]["address"], "127.0.0.1")
+        self.assertEqual(self.load(GOOD.replace("10.0.0.1", "10.0.0.255"))["hosts"]["a"]["address"], "10.0.0.255")
+
     def test_domain_ports_and_overrides(self):
         self.assertEqual(hf.cyclone_ports(0), (7400, 7511))
         self.assertEqual(hf.cyclone_ports(207), (59150, 59261))
