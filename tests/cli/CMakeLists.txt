@@ -299,3 +299,22 @@ cli_test(launch.cyclonedds_xml_bad_port tools 1 "^make_cyclonedds_xml.sh: --peer
 cli_test(launch.cyclonedds_xml_peers tools 0 "Peer Address=\"10.0.0.2\"/>.*Peer Address=\"lab-b.example:7410\"/>"
          sh -c "${LS}/make_cyclonedds_xml.sh --iface lo --no-self --peer 10.0.0.2 --peer lab-b.example:7410 | tr -d '\\n'")
 
+
+# ---- merge_summaries: summaries of one run only, each process's exit code once
+if(TARGET merge_summaries)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/start_a.json "{\"start\": {\"start_at_ns\": 1000}, \"start_ns\": 1000}\n")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/start_b.json "{\"start\": {\"start_at_ns\": 2000}, \"start_ns\": 2000}\n")
+  set(SA ${CMAKE_CURRENT_BINARY_DIR}/start_a.json)
+  set(SB ${CMAKE_CURRENT_BINARY_DIR}/start_b.json)
+  cli_test(merge.different_runs tools 1
+           "^merge_summaries: usage error: the summaries are of different runs \\(master start.start_at_ns 1000, slave start.start_at_ns 2000, shaper start_ns 1000\\)"
+           ${MERGE} --master ${SA} --slave ${SB} --shaper ${SA} --out ${OUT}/m.json)
+  cli_test(merge.other_run_than_start tools 1 "^merge_summaries: usage error: the summaries are of another run .* than --start-at-ns 3000"
+           ${MERGE} --master ${SA} --slave ${SA} --shaper ${SA} --out ${OUT}/m.json --start-at-ns 3000)
+  cli_test(merge.start_missing tools 1 "^merge_summaries: usage error: --start-at-ns 1000: the master, slave, shaper summary carries no common start"
+           ${MERGE} --master ${J} --slave ${J} --shaper ${J} --out ${OUT}/m.json --start-at-ns 1000)
+  cli_test(merge.exit_code_twice tools 1 "^merge_summaries: usage error: --exit-code: master given twice \\(master=0 and 'master=1'\\)"
+           ${MERGE} --master ${J} --slave ${J} --shaper ${J} --out ${OUT}/m.json --exit-code master=0 --exit-code master=1)
+  cli_test(merge.exit_code_unknown tools 1 "^merge_summaries: usage error: --exit-code: unknown process 'foo'"
+           ${MERGE} --master ${J} --slave ${J} --shaper ${J} --out ${OUT}/m.json --exit-code foo=0)
+endif()

@@ -214,5 +214,72 @@ TEST(CheckCounts, DelaysCsvBoundsWhatMustHaveArrived) {
   std::filesystem::remove(path);
 }
 
+// A node that stopped short of its planned steps fails the counts verdict (a run cut short, e.g.
+// by the watchdog, is no complete run), unless it diverged (reported as such) or the launcher was
+// interrupted and the node stopped on that signal.
+TEST(MergeSummaries, StepsShortOfThePlanFailTheCounts) {
+  Inputs in = make_inputs();
+  for (json* n : {&in.master, &in.slave}) {
+    (*n)["steps_planned"] = 2000;
+    (*n)["stopped_by"] = "completed";
+  }
+  MergeInputs mi;
+  mi.master = in.master;
+  mi.slave = in.slave;
+  mi.shaper = in.shaper;
+  json m = merge_summaries(mi);
+  EXPECT_TRUE(m["counts_check"]["ok"].get<bool>());
+  EXPECT_TRUE(m["counts_check"]["steps"]["slave"]["complete"].get<bool>());
+  mi.slave["steps"] = 1635;  // stopped by SIGTERM at 1.635 s of a 2 s run
+  mi.slave["stopped_by"] = "SIGTERM";
+  m = merge_summaries(mi);
+  EXPECT_FALSE(m["counts_check"]["ok"].get<bool>());
+  EXPECT_FALSE(m["counts_check"]["steps"]["slave"]["ok"].get<bool>());
+  EXPECT_TRUE(m["counts_check"]["steps"]["master"]["ok"].get<bool>());
+  EXPECT_TRUE(m["counts_check"]["fwd"]["ok"].get<bool>());  // the messages do add up
+  const std::string lines = format_runtime_lines(m);
+  EXPECT_NE(lines.find("steps slave"), std::string::npos) << lines;
+  EXPECT_NE(lines.find("1635 of 2000 planned (stopped by SIGTERM): SHORT"), std::string::npos) << lines;
+  mi.interrupted = true;  // Ctrl-C / SIGTERM to the launcher: stopping early was asked for
+  m = merge_summaries(mi);
+  EXPECT_TRUE(m["counts_check"]["ok"].get<bool>());
+  EXPECT_NE(format_runtime_lines(m).find("short, accepted"), std::string::npos);
+  mi.slave["stopped_by"] = "stopped";  // ... but only a stop on that signal
+  EXPECT_FALSE(merge_summaries(mi)["counts_check"]["ok"].get<bool>());
+  mi.interrupted = false;
+  mi.slave["stopped_by"] = "diverged";
+  EXPECT_TRUE(merge_summaries(mi)["counts_check"]["ok"].get<bool>());
+}
+
+// The three summaries must be of one run: the same common start, and the launcher's when given.
+TEST(MergeSummaries, SummariesOfDifferentRunsAreRefused) {
+  Inputs in = make_inputs();
+  in.master["start"]["start_at_ns"] = 1000000000000000LL;
+  in.slave["start"]["start_at_ns"] = 1000000000000000LL;
+  in.shaper["start_ns"] = 1000000000000000LL;
+  MergeInputs mi;
+  mi.master = in.master;
+  mi.slave = in.slave;
+  mi.shaper = in.shaper;
+  EXPECT_NO_THROW(merge_summaries(mi));
+  mi.start_at_ns = 1000000000000000LL;
+  EXPECT_NO_THROW(merge_summaries(mi));
+  mi.start_at_ns = 2000000000000000LL;  // a previous run's summaries in this run's folder
+  EXPECT_THROW(merge_summaries(mi), MismatchedInputs);
+  mi.start_at_ns = 0;
+  mi.slave["start"]["start_at_ns"] = 1000000000000001LL;
+  try {
+    merge_summaries(mi);
+    FAIL() << "no error";
+  } catch (const MismatchedInputs& e) {
+    EXPECT_NE(std::string(e.what()).find("slave start.start_at_ns 1000000000000001"), std::string::npos) << e.what();
+  }
+  mi.slave = in.slave;
+  mi.shaper.erase("start_ns");  // a summary without its start: compared where known, refused against the launcher's
+  EXPECT_NO_THROW(merge_summaries(mi));
+  mi.start_at_ns = 1000000000000000LL;
+  EXPECT_THROW(merge_summaries(mi), MismatchedInputs);
+}
+
 }  // namespace
 }  // namespace teleop::merge

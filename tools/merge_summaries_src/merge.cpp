@@ -111,10 +111,78 @@ json check_counts(const std::string& dir, const json& sender, const json& receiv
   return c;
 }
 
+json check_steps(const std::string& side, const json& node, bool interrupted) {
+  json c = {{"steps", node.value("steps", json())},
+            {"steps_planned", node.value("steps_planned", json())},
+            {"stopped_by", node.value("stopped_by", json())}};
+  const json& steps = c["steps"];
+  const json& planned = c["steps_planned"];
+  if (!planned.is_number_integer()) {  // an older summary: nothing to check against
+    c["ok"] = true;
+    return c;
+  }
+  if (!steps.is_number_integer()) throw std::runtime_error(side + " summary: 'steps' is not an integer count");
+  const std::string by = c["stopped_by"].is_string() ? c["stopped_by"].get<std::string>() : "";
+  const bool complete = steps.get<std::int64_t>() >= planned.get<std::int64_t>();
+  c["complete"] = complete;
+  c["ok"] = complete || by == "diverged" || (interrupted && (by == "SIGINT" || by == "SIGTERM"));
+  return c;
+}
+
+namespace {
+// The common start of each summary ("master start_at_ns 123"), or "" when it carries none.
+std::string start_of(const json& summary, const char* what, bool node, std::int64_t& ns) {
+  const json v = node ? (summary.contains("start") && summary["start"].is_object()
+                             ? summary["start"].value("start_at_ns", json()) : json())
+                      : summary.value("start_ns", json());
+  if (!v.is_number_integer()) return "";
+  ns = v.get<std::int64_t>();
+  return std::string(what) + (node ? " start.start_at_ns " : " start_ns ") + std::to_string(ns);
+}
+
+// Refuses summaries of different runs: the three must carry the same common start (and the
+// launcher's, when given).
+void check_same_run(const MergeInputs& in) {
+  struct Start {
+    std::string text;
+    std::int64_t ns = 0;
+  };
+  Start st[3];
+  st[0].text = start_of(in.master, "master", true, st[0].ns);
+  st[1].text = start_of(in.slave, "slave", true, st[1].ns);
+  st[2].text = start_of(in.shaper, "shaper", false, st[2].ns);
+  std::string all, missing;
+  bool differ = false;
+  const Start* first = nullptr;
+  const char* names[] = {"master", "slave", "shaper"};
+  for (int i = 0; i < 3; ++i) {
+    if (st[i].text.empty()) {
+      missing += std::string(missing.empty() ? "" : ", ") + names[i];
+      continue;
+    }
+    all += (all.empty() ? "" : ", ") + st[i].text;
+    if (first && first->ns != st[i].ns) differ = true;
+    if (!first) first = &st[i];
+  }
+  if (differ)
+    throw MismatchedInputs("the summaries are of different runs (" + all +
+                           "): give the master, slave and shaper summaries of one run");
+  if (in.start_at_ns > 0) {
+    if (!missing.empty())
+      throw MismatchedInputs("--start-at-ns " + std::to_string(in.start_at_ns) + ": the " + missing +
+                             " summary carries no common start to compare");
+    if (first->ns != in.start_at_ns)
+      throw MismatchedInputs("the summaries are of another run (" + all + ") than --start-at-ns " +
+                             std::to_string(in.start_at_ns) + " (this run's start)");
+  }
+}
+}  // namespace
+
 json merge_summaries(const MergeInputs& in) {
   const json& m = in.master;
   const json& s = in.slave;
   const json& sh = in.shaper;
+  check_same_run(in);
   json out = json::object();
   out["name"] = m.value("name", std::string("run"));
   out["config"] = m.value("config", std::string());
@@ -175,7 +243,13 @@ json merge_summaries(const MergeInputs& in) {
                    {"csv", sh.value("csv", json())}};
   const json fwd = check_counts("fwd", m, s, sh, in.releases);
   const json bwd = check_counts("bwd", s, m, sh, in.releases);
-  out["counts_check"] = {{"fwd", fwd}, {"bwd", bwd}, {"ok", fwd["ok"].get<bool>() && bwd["ok"].get<bool>()}};
+  const json steps = {{"master", check_steps("master", m, in.interrupted)},
+                      {"slave", check_steps("slave", s, in.interrupted)}};
+  out["counts_check"] = {{"fwd", fwd},
+                         {"bwd", bwd},
+                         {"steps", steps},
+                         {"ok", fwd["ok"].get<bool>() && bwd["ok"].get<bool>() && steps["master"]["ok"].get<bool>() &&
+                                    steps["slave"]["ok"].get<bool>()}};
   if (!in.exit_codes.empty()) {
     json codes = json::object();
     bool all_zero = true;
@@ -236,6 +310,16 @@ std::string format_runtime_lines(const json& j) {
                   (std::string("messages ") + dir).c_str(), num(c, "sent"), num(c, "received_by_shaper"),
                   num(c, "released"), num(c, "lost"), num(c, "in_flight_at_end"), num(c, "delivered"),
                   num(c, "released_after_receiver_closed"), c.value("ok", false) ? "ok" : "MISMATCH");
+    out += b;
+  }
+  const json& steps = j["counts_check"].value("steps", json::object());
+  for (const char* side : {"master", "slave"}) {
+    if (!steps.contains(side) || !steps[side]["steps_planned"].is_number_integer()) continue;
+    const json& c = steps[side];
+    const std::string by = c["stopped_by"].is_string() ? c["stopped_by"].get<std::string>() : "?";
+    std::snprintf(b, sizeof b, "  %-24s %.0f of %.0f planned (stopped by %s): %s\n", (std::string("steps ") + side).c_str(),
+                  num(c, "steps"), num(c, "steps_planned"), by.c_str(),
+                  !c.value("ok", false) ? "SHORT" : c.value("complete", false) ? "ok" : "short, accepted");
     out += b;
   }
   return out;
