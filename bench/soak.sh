@@ -2,7 +2,8 @@
 # Soak run (not in CI): the three processes (launch_scripts/run.sh) for a long time while this
 # script samples each process's resident memory (VmRSS) and the nodes' overrun counters every
 # --every seconds into OUT/soak.csv, then prints per process: RSS at the start, at the end, the
-# peak and the growth per 10 minutes, plus overruns, late ticks and the run's result table.
+# peak and the growth per 10 minutes, plus overruns, late ticks and the run's result table. The run's
+# own folder is OUT/run (run.sh wants a fresh one), its output OUT/run.log.
 # Usage: bench/soak.sh [--duration S (default 600)] [--every S (default 5)] [--out DIR]
 #                      [--arm simulated|external] [--build-dir DIR] [--no-build] [--set k=v ...] [CONFIG]
 set -euo pipefail
@@ -26,7 +27,7 @@ while [[ $# -gt 0 ]]; do
     --build-dir) need_value "$@"; RUN_ARGS+=(--build-dir "$2"); shift 2 ;;
     --no-build) RUN_ARGS+=(--no-build); shift ;;
     --set) need_value "$@"; RUN_ARGS+=(--set "$2"); shift 2 ;;
-    -h|--help) sed -n '2,7p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) die "unknown option '$1' (see --help)" ;;
     *) CONFIG=$1; shift ;;
   esac
@@ -37,13 +38,14 @@ done
 mkdir -p -- "${OUT}"
 OUT=$(cd -- "${OUT}" && pwd -P)
 
-"${REPO_ROOT}/launch_scripts/run.sh" "${CONFIG}" --duration "${DURATION}" --out "${OUT}" --no-plot \
+RUN="${OUT}/run"
+"${REPO_ROOT}/launch_scripts/run.sh" "${CONFIG}" --duration "${DURATION}" --out "${RUN}" --no-plot \
   "${RUN_ARGS[@]}" > "${OUT}/run.log" 2>&1 &
 RUN_PID=$!
 trap 'kill -TERM ${RUN_PID} 2>/dev/null || true' INT TERM
 
-# The PID of the process whose --out is OUT/<name> (run.sh starts each with that argument).
-pid_of() { pgrep -f -- "--out ${OUT}/$1( |$)" | head -n 1 || true; }
+# The PID of the process whose --out is RUN/<name> (run.sh starts each with that argument).
+pid_of() { pgrep -f -- "--out ${RUN}/$1( |$)" | head -n 1 || true; }
 rss_kb() { [[ -n "$1" && -r "/proc/$1/status" ]] && awk '/^VmRSS:/{print $2}' "/proc/$1/status" || echo ""; }
 status_value() {  # status_value FILE KEY: KEY=value from a node's status.txt
   [[ -f "$1" ]] && sed -n "s/.*\(^\| \)$2=\([^ ]*\).*/\2/p" "$1" | head -n 1 || true
@@ -56,7 +58,7 @@ while kill -0 "${RUN_PID}" 2>/dev/null; do
   now=$(( $(date +%s) - t0 ))
   m=$(pid_of master); s=$(pid_of slave); sh=$(pid_of shaper)
   if [[ -n "$m$s$sh" ]]; then
-    echo "${now},$(rss_kb "$m"),$(rss_kb "$s"),$(rss_kb "$sh"),$(status_value "${OUT}/master/status.txt" overruns),$(status_value "${OUT}/slave/status.txt" overruns)" >> "${OUT}/soak.csv"
+    echo "${now},$(rss_kb "$m"),$(rss_kb "$s"),$(rss_kb "$sh"),$(status_value "${RUN}/master/status.txt" overruns),$(status_value "${RUN}/slave/status.txt" overruns)" >> "${OUT}/soak.csv"
   fi
   sleep "${EVERY}"
 done
@@ -82,7 +84,7 @@ for p in ("master", "slave", "shaper"):
     slope = sum((t - mt) * (v - mv) for t, v in half) / den if den > 0 else 0.0
     print(f"  {p:<7} RSS start {pts[0][1] / 1024:7.1f} MiB  end {pts[-1][1] / 1024:7.1f} MiB  "
           f"peak {max(v for _, v in pts) / 1024:7.1f} MiB  growth (second half) {slope * 600 / 1024:+.2f} MiB per 10 min")
-path = os.path.join(out, "summary.json")
+path = os.path.join(out, "run", "summary.json")
 if os.path.isfile(path):
     s = json.load(open(path))
     for side in ("master", "slave"):

@@ -9,7 +9,8 @@
 #   CONFIG       experiment YAML (default config/case1_sine.yaml); with a top-level `pairs` list, one
 #                shaper + slave + master (+ the two arm drivers with --arm external) per pair, every
 #                option below applying to each pair (README "Many pairs"; launch_scripts/lib/pairs.py)
-#   --out        run folder (default runs/<config-name>-<timestamp>): master/ slave/ shaper/, logs
+#   --out        run folder (default runs/<config-name>-<timestamp>): master/ slave/ shaper/, logs; it
+#                must not exist or be empty (an earlier run's files are never reused)
 #   --set        config override for every process, repeatable (e.g. --set dds.domain=7)
 #   --secure     the secure DDS profile: make_security.sh writes DIR/security (keys, certificates,
 #                governance, permissions), every process runs with security.enabled on it (with pairs:
@@ -28,7 +29,8 @@
 #                hops really used it (tools/transport_report; the others fell back to UDP)
 # CYCLONEDDS_URI defaults to config/cyclonedds/loopback.xml. Ctrl-C stops all processes (their
 # summaries are still written and merged; with pairs, any process failing stops them too). Exit
-# status: 0 if every process exited 0 and the message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise.
+# status: 0 if every process exited 0 and the message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise
+# (also when the watchdog stopped processes still running 30 s after the planned end).
 # A value-taking option may be given once (--set is repeatable), and its value may not start with --.
 set -euo pipefail
 
@@ -58,7 +60,7 @@ source "${SCRIPT_DIR}/lib/run_common.sh"
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
 # shellcheck source=lib/rcvbuf.sh
 source "${SCRIPT_DIR}/lib/rcvbuf.sh"
-usage() { sed -n '2,32p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,34p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -94,6 +96,9 @@ SHAPER_PREFIX=("${SHAPER_PIN[@]}")
 [[ ${SHAPER_RT} -eq 0 ]] || SHAPER_PREFIX+=(chrt -f "${SHAPER_RT}")
 check_duration "${DURATION}"
 resolve_config "${CONFIG}"
+# A fresh run folder: nothing of an earlier run may be read as this one's (lib/run_common.sh).
+[[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-$(date +%Y%m%d-%H%M%S)"
+fresh_out "${OUT}"
 
 mkdir -p -- "${BUILD_DIR}"
 BUILD_DIR=$(cd -- "${BUILD_DIR}" && pwd -P)
@@ -119,7 +124,6 @@ for b in "${MASTER_BIN}" "${SLAVE_BIN}" "${SHAPER_BIN}" "${MERGE_BIN}"; do
 done
 [[ "${ARM}" != external || -x "${ARM_BIN}" ]] || die "missing binary ${ARM_BIN}"
 
-[[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-$(date +%Y%m%d-%H%M%S)"
 mkdir -p -- "${OUT}"
 OUT=$(cd -- "${OUT}" && pwd -P)
 pairs_plan "${MASTER_BIN}"

@@ -12,7 +12,8 @@
 #                reads it at the same path in its own checkout. With a pairs list (README "Many pairs"),
 #                every pair's shaper/slave/master on the hosts of `roles`, or of the hosts file's `pairs`
 #                entry for it; each pair's config is checked here and sent to its hosts
-#   --out        run folder here (default runs/<config-name>-hosts-<timestamp>)
+#   --out        run folder here (default runs/<config-name>-hosts-<timestamp>); it must not exist or be
+#                empty (an earlier run's files are never reused)
 #   --lead       seconds from the checks to the common start (default 10, + 1 per process after the first
 #                three: pairs and --arm external start more)
 #   --max-clock-offset-ms  overrides the hosts file's max_clock_offset_ms
@@ -35,8 +36,8 @@
 # same config, binaries built, the domain's UDP ports free) and its clock offset measured; nothing
 # starts if any check fails or an offset may exceed the bound. Ctrl-C, SIGTERM or any process failing
 # stops every process (each still writes its summary). Exit status as run.sh: 0 ok, 130 after an
-# interrupt, 1 otherwise. A value-taking option may be given once (--set is repeatable), and its
-# value may not start with --.
+# interrupt, 1 otherwise (also after a watchdog stop). A value-taking option may be given once (--set
+# is repeatable), and its value may not start with --.
 set -euo pipefail
 
 SCRIPT_DIR=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")" && pwd -P)
@@ -46,7 +47,7 @@ PROG=run_hosts.sh
 source "${SCRIPT_DIR}/lib/run_common.sh"
 # shellcheck source=lib/run_pairs.sh
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
-usage() { sed -n '2,39p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,40p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 HOSTS=""
 CONFIG=""
@@ -117,12 +118,14 @@ if [[ -n "${LEAD_S}" ]]; then
   (( 10#${LEAD_S%.*} >= 2 )) || die "--lead must be at least 2 s, got '${LEAD_S}'"
 fi
 resolve_config "${CONFIG}"
+# A fresh run folder here: nothing of an earlier run may be read as this one's (lib/run_common.sh).
+[[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-hosts-$(date +%Y%m%d-%H%M%S)"
+fresh_out "${OUT}"
 LOCAL_BUILD=${BUILD_DIR}
 [[ "${LOCAL_BUILD}" == /* ]] || LOCAL_BUILD="${REPO_ROOT}/${LOCAL_BUILD}"
 MERGE_BIN="${LOCAL_BUILD}/tools/merge_summaries"
 [[ -x "${MERGE_BIN}" ]] || die "missing ${MERGE_BIN} (launch_scripts/build.sh --target merge_summaries, or --build-dir)"
 
-[[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-hosts-$(date +%Y%m%d-%H%M%S)"
 mkdir -p -- "${OUT}"
 OUT=$(cd -- "${OUT}" && pwd -P)
 RUNID="$(basename -- "${OUT}")-$(date +%Y%m%d-%H%M%S)-$$"  # the folder on each host, under its runs_dir

@@ -14,7 +14,7 @@
 #   --peer         another host running a process of this run (IPv4 or hostname), repeatable
 #   --iface        this host's interface (eth0) or address (10.0.0.1)
 #   --out          run folder on this host (default runs/<config>-<kind>-<timestamp>); the process
-#                  writes DIR/<kind>/ and DIR/cyclonedds-<kind>.xml
+#                  writes DIR/<kind>/ (which must not exist or be empty) and DIR/cyclonedds-<kind>.xml
 #   --build-dir    where the binaries are (default build/)
 #   --dds-xml      use this Cyclone XML instead of rendering one (then --peer/--iface are not needed)
 #   --shm          render with Cyclone's shared-memory transport for the processes on this host (needs
@@ -104,6 +104,9 @@ esac
 [[ -x "${BIN}" ]] || die "missing binary ${BIN} (build with launch_scripts/build.sh, or give --build-dir)"
 
 [[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-${KIND}-$(date +%Y%m%d-%H%M%S)"
+# This process's own folder must be fresh (DIR itself is shared: the processes of one host, a pid
+# file, a pair's config.yaml): an earlier run's summary there would be merged as this run's.
+fresh_out "${OUT}/${KIND}" "the ${KIND} folder of --out"
 mkdir -p -- "${OUT}"
 OUT=$(cd -- "${OUT}" && pwd -P)
 

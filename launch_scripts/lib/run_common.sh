@@ -23,6 +23,15 @@ once() {
 }
 value_once() { need_value "$@"; once "$1"; }  # the value of an option that may be given once
 
+# fresh_out DIR OPTION: refuses a DIR that exists and is not empty: what a previous run left there
+# (its config.yaml, summaries) would be read as this run's. Called before anything starts.
+fresh_out() {
+  local d=$1 opt=${2:---out}
+  [[ -e "${d}" || -L "${d}" ]] || return 0
+  [[ -d "${d}" ]] || die "${opt} '${d}' exists and is not a folder: choose another folder"
+  [[ -z "$(ls -A -- "${d}" 2> /dev/null)" ]] ||
+    die "${opt} '${d}' exists and is not empty (a previous run's files would be taken for this run's): choose another folder or remove it"
+}
 
 # resolve_config [CONFIG]: sets CONFIG (absolute; default config/case1_sine.yaml, else as given
 # relative to the current directory, else relative to the repository) and NAME (its base name).
@@ -113,11 +122,13 @@ progress_line() {
 elapsed_s() { awk -v n="$(date +%s%N)" -v s="${START}" 'BEGIN{printf "%.1f", (n - s) / 1e9}'; }
 
 # watch_run MASTER_STATUS SLAVE_STATUS: one progress line (a refreshed line on a terminal, else one
-# line every 5 s) until both nodes ended. Calls stop_all (the caller's) 30 s after the planned end,
-# and, with STOP_ON_FAILURE=1, as soon as any process exited with a non-zero status.
+# line every 5 s) until both nodes ended. Calls stop_all (the caller's) 30 s after the planned end
+# (the watchdog: sets WATCHDOG_STOPPED=1, and the launcher exits 1), and, with STOP_ON_FAILURE=1, as
+# soon as any process exited with a non-zero status.
 watch_run() {
   local ms=$1 ss=$2 tty=0 last_print=0 now_s limit_ns i rc
   declare -gA CODE
+  WATCHDOG_STOPPED=0
   [[ -t 1 ]] && tty=1
   node_alive() {
     local j
@@ -156,7 +167,8 @@ watch_run() {
       limit_ns=$(awk -v s="${START}" -v d="${TOTAL}" 'BEGIN{printf "%.0f", s + (d + 30) * 1e9}')
       if (( $(date +%s%N) > limit_ns )); then
         echo "" >&2
-        echo "${PROG}: processes still running 30 s after the planned end: stopping them" >&2
+        echo "${PROG}: processes still running 30 s after the planned end (${TOTAL} s): stopping them" >&2
+        WATCHDOG_STOPPED=1  # plot_and_finish / finish_pairs: the run failed
         stop_all
         break
       fi
@@ -197,6 +209,9 @@ wait_all() {
 
 # merge_run MERGE_BIN WALL [EXTRA MERGE OPTIONS...]: OUT/summary.json from the three summaries with
 # the exit codes (CODE) and the launch wall time; prints the result table. Sets MERGE_OK=1 on success.
+# merge_summaries gets this run's START (--start-at-ns: a summary of another run is refused) and,
+# after an interrupt (INTERRUPTED=1), --interrupted (a node stopped by the signal before its planned
+# steps is then not a failed count).
 # MERGE_DIR=D MERGE_PREFIX=P (one pair): merges D/ instead, with the processes named P<name>.
 merge_run() {
   local merge_bin=$1 wall=$2 n mrc=0 dir=${MERGE_DIR:-${OUT}} prefix=${MERGE_PREFIX:-}
@@ -208,7 +223,9 @@ merge_run() {
     return 0
   fi
   local args=(--master "${dir}/master/summary.json" --slave "${dir}/slave/summary.json"
-              --shaper "${dir}/shaper/summary.json" --out "${dir}/summary.json" --launch-wall-s "${wall}" "$@")
+              --shaper "${dir}/shaper/summary.json" --out "${dir}/summary.json" --launch-wall-s "${wall}"
+              --start-at-ns "${START}" "$@")
+  [[ ${INTERRUPTED:-0} -eq 0 ]] || args+=(--interrupted)
   [[ -f "${dir}/shaper/delays.csv" ]] && args+=(--delays "${dir}/shaper/delays.csv")
   for n in "${NAMES[@]}"; do
     [[ "${n}" != "${prefix}"* || "${n#"${prefix}"}" == */* ]] || args+=(--exit-code "${n#"${prefix}"}=${CODE[$n]}")
@@ -216,13 +233,22 @@ merge_run() {
   "${merge_bin}" "${args[@]}" || mrc=$?
   case ${mrc} in
     0) MERGE_OK=1 ;;
-    3) echo "${PROG}: ${who}the message counts do not add up (counts_check in ${dir}/summary.json)" >&2 ;;
+    3) echo "${PROG}: ${who}the counts do not add up: messages, or a node's steps short of its plan (counts_check in ${dir}/summary.json)" >&2 ;;
     *) echo "${PROG}: ${who}merge_summaries failed (status ${mrc})" >&2 ;;
   esac
 }
 
+# watchdog_failed: exits 1, saying so, when the watchdog stopped the processes (the run did not end
+# as planned, whatever the processes' own statuses).
+watchdog_failed() {
+  [[ ${WATCHDOG_STOPPED:-0} -eq 1 ]] || return 0
+  echo "${PROG}: FAILED: the watchdog stopped processes still running 30 s after the planned end of ${TOTAL} s" >&2
+  exit 1
+}
+
 # plot_and_finish DO_PLOT WALL INTERRUPTED: the figures (tools/plot_run), the closing line, and the
-# exit status: 130 after an interrupt, 1 if a process failed or the merge did not succeed, else 0.
+# exit status: 130 after an interrupt, 1 if a process failed, the watchdog stopped them or the merge
+# did not succeed, else 0.
 plot_and_finish() {
   local do_plot=$1 wall=$2 interrupted=$3
   if [[ ${do_plot} -eq 1 && -f "${OUT}/master/telemetry.csv" && -f "${OUT}/slave/telemetry.csv" ]]; then
@@ -234,6 +260,7 @@ plot_and_finish() {
   fi
   echo "${PROG}: summary ${OUT}/summary.json; logs ${OUT}/*.log; wall ${wall} s"
   if [[ ${interrupted} -eq 1 ]]; then exit 130; fi
+  watchdog_failed
   if [[ ${FAILED} -ne 0 || ${MERGE_OK} -ne 1 ]]; then exit 1; fi
   exit 0
 }

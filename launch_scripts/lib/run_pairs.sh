@@ -53,7 +53,8 @@ merge_pairs() {
 
 # finish_pairs DO_PLOT WALL INTERRUPTED: figures per pair (OUT/pairs/<pair>/plots), the one table
 # (tools/pairs_table: a row per pair, OUT/summary.json), the closing line and the exit status as
-# plot_and_finish: 130 after an interrupt, 1 if a process failed or a pair did not merge, else 0.
+# plot_and_finish: 130 after an interrupt, 1 if a process failed, the watchdog stopped them or a pair
+# did not merge, else 0.
 finish_pairs() {
   local do_plot=$1 wall=$2 interrupted=$3 p d plotted=0 trc=0
   if [[ ${do_plot} -eq 1 ]]; then
@@ -69,6 +70,7 @@ finish_pairs() {
   [[ ${trc} -le 3 ]] || echo "${PROG}: tools/pairs_table failed (status ${trc})" >&2
   echo "${PROG}: summary ${OUT}/summary.json; per pair ${OUT}/pairs/<pair>/ (summary.json, result.txt, logs); wall ${wall} s"
   if [[ ${interrupted} -eq 1 ]]; then exit 130; fi
+  watchdog_failed
   if [[ ${FAILED} -ne 0 || ${MERGE_OK} -ne 1 || ${trc} -ne 0 ]]; then exit 1; fi
   exit 0
 }

@@ -276,7 +276,22 @@ cli_test(start_arm.node_option tools 1 "^start_process.sh arm_master: --match-ti
 cli_test(start_master.grace tools 1 "^start_master.sh: --grace is a channel_shaper option" ${LS}/start_master.sh --grace 2)
 cli_test(start_slave.help tools 0 "--future-tolerance-ms MS" ${LS}/start_slave.sh --help)
 
-# ---- the launchers: repeated options and option names as values (refused before anything starts)
+# ---- the launchers' run folder, repeated options and option names as values (refused before anything starts)
+set(USED_OUT ${CMAKE_CURRENT_BINARY_DIR}/used_run)  # a previous run's folder: its files must never be read as a new run's
+file(WRITE ${USED_OUT}/master/config.yaml "run: {duration_s: 2}\n")
+file(WRITE ${USED_OUT}/slave/summary.json "{}\n")
+cli_test(launch.run_out_not_empty tools 1 "^run.sh: --out '${USED_OUT}' exists and is not empty .*choose another folder or remove it"
+         ${LS}/run.sh --no-build --build-dir ${CMAKE_BINARY_DIR} --duration 2 --out ${USED_OUT})
+cli_test(run_hosts.out_not_empty tools 1 "^run_hosts.sh: --out '${USED_OUT}' exists and is not empty .*choose another folder or remove it"
+         ${LS}/run_hosts.sh ${HOSTS_NS} --build-dir ${CMAKE_BINARY_DIR} --out ${USED_OUT})
+# start_process.sh: the process's own DIR/<kind>/ (DIR itself is shared by the processes of a host).
+cli_test(start_slave.out_not_empty tools 1 "^start_slave.sh: the slave folder of --out '${USED_OUT}/slave' exists and is not empty"
+         ${LS}/start_slave.sh --start-at-ns 1 --iface lo --peer 127.0.0.1 --build-dir ${CMAKE_BINARY_DIR} --out ${USED_OUT})
+# The watchdog stopping a run that outlives its plan fails the run (stand-in programs that never end: ~35 s).
+cli_test(launch.run_watchdog_fails tools 1
+         "run.sh: processes still running 30 s after the planned end \\(1 s\\): stopping them.*run.sh: FAILED: the watchdog stopped processes"
+         sh -c "rm -rf ${OUT}/watchdog ${OUT}/watchdog_bin && ${CMAKE_CURRENT_SOURCE_DIR}/fake_build.sh ${OUT}/watchdog_bin && ${LS}/run.sh --no-build --no-plot --build-dir ${OUT}/watchdog_bin --duration 1 --out ${OUT}/watchdog")
+set_tests_properties(cli.launch.run_watchdog_fails PROPERTIES TIMEOUT 120)
 cli_test(launch.run_duration_twice tools 1 "^run.sh: --duration given twice \\(give it once\\)"
          ${LS}/run.sh --no-build --duration 30 --duration 2 --out ${OUT}/r3)
 cli_test(launch.run_out_option_as_value tools 1 "^run.sh: option --out needs a value, got the option '--no-plot'"
@@ -298,7 +313,6 @@ cli_test(launch.cyclonedds_xml_bad_port tools 1 "^make_cyclonedds_xml.sh: --peer
          ${LS}/make_cyclonedds_xml.sh --iface lo --no-self --peer 10.0.0.2:70000)
 cli_test(launch.cyclonedds_xml_peers tools 0 "Peer Address=\"10.0.0.2\"/>.*Peer Address=\"lab-b.example:7410\"/>"
          sh -c "${LS}/make_cyclonedds_xml.sh --iface lo --no-self --peer 10.0.0.2 --peer lab-b.example:7410 | tr -d '\\n'")
-
 
 # ---- merge_summaries: summaries of one run only, each process's exit code once
 if(TARGET merge_summaries)
