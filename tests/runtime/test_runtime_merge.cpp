@@ -239,7 +239,7 @@ TEST(MergeSummaries, StepsShortOfThePlanFailTheCounts) {
   EXPECT_TRUE(m["counts_check"]["fwd"]["ok"].get<bool>());  // the messages do add up
   const std::string lines = format_runtime_lines(m);
   EXPECT_NE(lines.find("steps slave"), std::string::npos) << lines;
-  EXPECT_NE(lines.find("1635 of 2000 planned (stopped by SIGTERM): SHORT"), std::string::npos) << lines;
+  EXPECT_NE(lines.find("1635 of 2000 planned (stopped_by SIGTERM): SHORT"), std::string::npos) << lines;
   mi.interrupted = true;  // Ctrl-C / SIGTERM to the launcher: stopping early was asked for
   m = merge_summaries(mi);
   EXPECT_TRUE(m["counts_check"]["ok"].get<bool>());

@@ -317,7 +317,7 @@ std::string format_runtime_lines(const json& j) {
     if (!steps.contains(side) || !steps[side]["steps_planned"].is_number_integer()) continue;
     const json& c = steps[side];
     const std::string by = c["stopped_by"].is_string() ? c["stopped_by"].get<std::string>() : "?";
-    std::snprintf(b, sizeof b, "  %-24s %.0f of %.0f planned (stopped by %s): %s\n", (std::string("steps ") + side).c_str(),
+    std::snprintf(b, sizeof b, "  %-24s %.0f of %.0f planned (stopped_by %s): %s\n", (std::string("steps ") + side).c_str(),
                   num(c, "steps"), num(c, "steps_planned"), by.c_str(),
                   !c.value("ok", false) ? "SHORT" : c.value("complete", false) ? "ok" : "short, accepted");
     out += b;
