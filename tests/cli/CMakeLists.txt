@@ -289,7 +289,7 @@ cli_test(start_slave.out_not_empty tools 1 "^start_slave.sh: the slave folder of
          ${LS}/start_slave.sh --start-at-ns 1 --iface lo --peer 127.0.0.1 --build-dir ${CMAKE_BINARY_DIR} --out ${USED_OUT})
 # The watchdog stopping a run that outlives its plan fails the run (stand-in programs that never end: ~35 s).
 cli_test(launch.run_watchdog_fails tools 1
-         "run.sh: processes still running 30 s after the planned end \\(1 s\\): stopping them.*run.sh: FAILED: the watchdog stopped processes"
+         "^run.sh: FAILED: the watchdog stopped processes still running 30 s after the planned end of 1 s"
          sh -c "rm -rf ${OUT}/watchdog ${OUT}/watchdog_bin && ${CMAKE_CURRENT_SOURCE_DIR}/fake_build.sh ${OUT}/watchdog_bin && ${LS}/run.sh --no-build --no-plot --build-dir ${OUT}/watchdog_bin --duration 1 --out ${OUT}/watchdog")
 set_tests_properties(cli.launch.run_watchdog_fails PROPERTIES TIMEOUT 120)
 cli_test(launch.run_duration_twice tools 1 "^run.sh: --duration given twice \\(give it once\\)"
