@@ -23,14 +23,19 @@ DOMAIN=""
 UNIT=""
 die() { echo "make_security.sh: $*" >&2; exit 1; }
 usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
-need_value() { [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"; }
+need_value() {  # a value, not an option name in its place
+  [[ $# -ge 2 && -n "$2" ]] || die "option $1 needs a value"
+  [[ "$2" != --* ]] || die "option $1 needs a value, got the option '$2' (a value may not start with --)"
+}
+declare -A SEEN_OPTIONS=()
+value_once() { need_value "$@"; [[ -z "${SEEN_OPTIONS[$1]+x}" ]] || die "$1 given twice (give it once)"; SEEN_OPTIONS[$1]=1; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --out) need_value "$@"; OUT=$2; shift 2 ;;
-    --prefix) need_value "$@"; PREFIX=$2; shift 2 ;;
-    --domain) need_value "$@"; DOMAIN=$2; shift 2 ;;
-    --unit) need_value "$@"; UNIT=$2; shift 2 ;;
+    --out) value_once "$@"; OUT=$2; shift 2 ;;
+    --prefix) value_once "$@"; PREFIX=$2; shift 2 ;;
+    --domain) value_once "$@"; DOMAIN=$2; shift 2 ;;
+    --unit) value_once "$@"; UNIT=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown argument '$1'" ;;
   esac

@@ -20,7 +20,12 @@ DIR=""
 
 usage() { sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "roudi.sh: $2" >&2; exit "$1"; }
-need_value() { [[ $# -ge 2 && -n "$2" ]] || die 1 "option $1 needs a value"; }
+need_value() {  # a value, not an option name in its place
+  [[ $# -ge 2 && -n "$2" ]] || die 1 "option $1 needs a value"
+  [[ "$2" != --* ]] || die 1 "option $1 needs a value, got the option '$2' (a value may not start with --)"
+}
+declare -A SEEN_OPTIONS=()
+value_once() { need_value "$@"; [[ -z "${SEEN_OPTIONS[$1]+x}" ]] || die 1 "$1 given twice (give it once)"; SEEN_OPTIONS[$1]=1; }
 
 running() { [[ -e "${LOCK}" ]] && ! flock -n "${LOCK}" true 2> /dev/null; }
 
@@ -28,8 +33,8 @@ ACTION=${1:-}
 [[ $# -gt 0 ]] && shift
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --dir) need_value "$@"; DIR=$2; shift 2 ;;
-    --config) need_value "$@"; CONFIG=$2; shift 2 ;;
+    --dir) value_once "$@"; DIR=$2; shift 2 ;;
+    --config) value_once "$@"; CONFIG=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die 1 "unknown argument '$1'" ;;
   esac

@@ -332,3 +332,8 @@ if(TARGET merge_summaries)
   cli_test(merge.exit_code_unknown tools 1 "^merge_summaries: usage error: --exit-code: unknown process 'foo'"
            ${MERGE} --master ${J} --slave ${J} --shaper ${J} --out ${OUT}/m.json --exit-code foo=0)
 endif()
+cli_test(launch.make_security_option_as_value tools 1 "^make_security.sh: option --prefix needs a value, got the option '--unit'"
+         ${LS}/make_security.sh --out ${OUT}/sec --prefix --unit a)
+cli_test(launch.make_security_out_twice tools 1 "^make_security.sh: --out given twice" ${LS}/make_security.sh --out ${OUT}/sec --out ${OUT}/sec2)
+cli_test(launch.roudi_dir_option_as_value tools 1 "^roudi.sh: option --dir needs a value, got the option '--config'"
+         ${LS}/roudi.sh start --dir --config)
