@@ -258,7 +258,11 @@ plot_and_finish() {
       echo "${PROG}: plotting failed (see ${OUT}/plot.log)" >&2
     fi
   fi
-  echo "${PROG}: summary ${OUT}/summary.json; logs ${OUT}/*.log; wall ${wall} s"
+  if [[ ${MERGE_OK} -eq 1 || -f "${OUT}/summary.json" ]]; then
+    echo "${PROG}: summary ${OUT}/summary.json; logs ${OUT}/*.log; wall ${wall} s"
+  else
+    echo "${PROG}: no summary (nothing merged); logs ${OUT}/*.log; wall ${wall} s"
+  fi
   if [[ ${interrupted} -eq 1 ]]; then exit 130; fi
   watchdog_failed
   if [[ ${FAILED} -ne 0 || ${MERGE_OK} -ne 1 ]]; then exit 1; fi
