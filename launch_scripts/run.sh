@@ -9,7 +9,8 @@
 #   CONFIG       experiment YAML (default config/case1_sine.yaml); with a top-level `pairs` list, one
 #                shaper + slave + master (+ the two arm drivers with --arm external) per pair, every
 #                option below applying to each pair (README "Many pairs"; launch_scripts/lib/pairs.py)
-#   --out        run folder (default runs/<config-name>-<timestamp>): master/ slave/ shaper/, logs
+#   --out        run folder (default runs/<config-name>-<timestamp>): master/ slave/ shaper/, logs; it
+#                must not exist or be empty (an earlier run's files are never reused)
 #   --set        config override for every process, repeatable (e.g. --set dds.domain=7)
 #   --secure     the secure DDS profile: make_security.sh writes DIR/security (keys, certificates,
 #                governance, permissions), every process runs with security.enabled on it (with pairs:
@@ -28,7 +29,9 @@
 #                hops really used it (tools/transport_report; the others fell back to UDP)
 # CYCLONEDDS_URI defaults to config/cyclonedds/loopback.xml. Ctrl-C stops all processes (their
 # summaries are still written and merged; with pairs, any process failing stops them too). Exit
-# status: 0 if every process exited 0 and the message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise.
+# status: 0 if every process exited 0 and the message counts add up; 130 after Ctrl-C/SIGTERM; 1 otherwise
+# (also when the watchdog stopped processes still running 30 s after the planned end).
+# A value-taking option may be given once (--set is repeatable), and its value may not start with --.
 set -euo pipefail
 
 SCRIPT_DIR=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")" && pwd -P)
@@ -57,19 +60,19 @@ source "${SCRIPT_DIR}/lib/run_common.sh"
 source "${SCRIPT_DIR}/lib/run_pairs.sh"
 # shellcheck source=lib/rcvbuf.sh
 source "${SCRIPT_DIR}/lib/rcvbuf.sh"
-usage() { sed -n '2,31p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,34p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --duration) need_value "$@"; DURATION=$2; shift 2 ;;
-    --out) need_value "$@"; OUT=$2; shift 2 ;;
+    --duration) value_once "$@"; DURATION=$2; shift 2 ;;
+    --out) value_once "$@"; OUT=$2; shift 2 ;;
     --set) need_value "$@"; SETS+=("$2"); shift 2 ;;
-    --arm) need_value "$@"; ARM=$2; shift 2 ;;
-    --rt-priority) need_value "$@"; RT_PRIORITY=$2; shift 2 ;;
-    --shaper-rt-priority) need_value "$@"; SHAPER_RT=$2; shift 2 ;;
-    --shaper-spin-us) need_value "$@"; SHAPER_SPIN=$2; shift 2 ;;
-    --cpus) need_value "$@"; CPUS=$2; shift 2 ;;
-    --build-dir) need_value "$@"; BUILD_DIR=$2; shift 2 ;;
+    --arm) value_once "$@"; ARM=$2; shift 2 ;;
+    --rt-priority) value_once "$@"; RT_PRIORITY=$2; shift 2 ;;
+    --shaper-rt-priority) value_once "$@"; SHAPER_RT=$2; shift 2 ;;
+    --shaper-spin-us) value_once "$@"; SHAPER_SPIN=$2; shift 2 ;;
+    --cpus) value_once "$@"; CPUS=$2; shift 2 ;;
+    --build-dir) value_once "$@"; BUILD_DIR=$2; shift 2 ;;
     --no-build) DO_BUILD=0; shift ;;
     --no-plot) DO_PLOT=0; shift ;;
     --secure) SECURE=1; shift ;;
@@ -93,6 +96,9 @@ SHAPER_PREFIX=("${SHAPER_PIN[@]}")
 [[ ${SHAPER_RT} -eq 0 ]] || SHAPER_PREFIX+=(chrt -f "${SHAPER_RT}")
 check_duration "${DURATION}"
 resolve_config "${CONFIG}"
+# A fresh run folder: nothing of an earlier run may be read as this one's (lib/run_common.sh).
+[[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-$(date +%Y%m%d-%H%M%S)"
+fresh_out "${OUT}"
 
 mkdir -p -- "${BUILD_DIR}"
 BUILD_DIR=$(cd -- "${BUILD_DIR}" && pwd -P)
@@ -118,7 +124,6 @@ for b in "${MASTER_BIN}" "${SLAVE_BIN}" "${SHAPER_BIN}" "${MERGE_BIN}"; do
 done
 [[ "${ARM}" != external || -x "${ARM_BIN}" ]] || die "missing binary ${ARM_BIN}"
 
-[[ -n "${OUT}" ]] || OUT="${REPO_ROOT}/runs/${NAME}-$(date +%Y%m%d-%H%M%S)"
 mkdir -p -- "${OUT}"
 OUT=$(cd -- "${OUT}" && pwd -P)
 pairs_plan "${MASTER_BIN}"
@@ -153,12 +158,13 @@ rcvbuf_check "${PROG}" "${CYCLONEDDS_URI}"  # the UDP receive buffer asked for a
 if [[ ${SECURE} -eq 1 ]] && pairs_mode; then
   pairs_security  # lib/run_pairs.sh: one folder per pair, its identities and permissions its own
 elif [[ ${SECURE} -eq 1 ]]; then
-  # The permissions name the topics, so they need the run's dds.topic_prefix: the last --set of it,
-  # else the config file's (dds: section), else the default.
-  PREFIX=teleop
-  file_prefix=$(awk '/^dds:/{d=1; next} /^[^ #]/{d=0} d && $1=="topic_prefix:"{print $2; exit}' "${CONFIG}" | tr -d "\"'")
-  [[ -z "${file_prefix}" ]] || PREFIX=${file_prefix}
-  for s in "${SETS[@]}"; do [[ "$s" != dds.topic_prefix=* ]] || PREFIX=${s#dds.topic_prefix=}; done
+  # The permissions name the topics, so they need the run's dds.topic_prefix as the processes will
+  # read it: the config file's after the --set overrides, applied as the loader does (in order, a map
+  # value such as --set 'dds={topic_prefix: p}' merged into the section; lib/pairs.py prefix).
+  SET_ARGS=()
+  for s in "${SETS[@]}"; do SET_ARGS+=(--set "$s"); done
+  PREFIX=$(/usr/bin/python3 "${SCRIPT_DIR}/lib/pairs.py" prefix "${CONFIG}" "${SET_ARGS[@]}") ||
+    die "cannot read dds.topic_prefix of ${CONFIG} after the --set overrides (see above)"
   "${SCRIPT_DIR}/make_security.sh" --out "${OUT}/security" --prefix "${PREFIX}" > "${OUT}/security.log"
   SETS+=("security.enabled=true" "security.dir=${OUT}/security")
 fi

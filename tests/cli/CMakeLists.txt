@@ -275,3 +275,65 @@ cli_test(start_arm.node_option tools 1 "^start_process.sh arm_master: --match-ti
          ${LS}/start_process.sh arm_master --match-timeout 5)
 cli_test(start_master.grace tools 1 "^start_master.sh: --grace is a channel_shaper option" ${LS}/start_master.sh --grace 2)
 cli_test(start_slave.help tools 0 "--future-tolerance-ms MS" ${LS}/start_slave.sh --help)
+
+# ---- the launchers' run folder, repeated options and option names as values (refused before anything starts)
+set(USED_OUT ${CMAKE_CURRENT_BINARY_DIR}/used_run)  # a previous run's folder: its files must never be read as a new run's
+file(WRITE ${USED_OUT}/master/config.yaml "run: {duration_s: 2}\n")
+file(WRITE ${USED_OUT}/slave/summary.json "{}\n")
+cli_test(launch.run_out_not_empty tools 1 "^run.sh: --out '${USED_OUT}' exists and is not empty .*choose another folder or remove it"
+         ${LS}/run.sh --no-build --build-dir ${CMAKE_BINARY_DIR} --duration 2 --out ${USED_OUT})
+cli_test(run_hosts.out_not_empty tools 1 "^run_hosts.sh: --out '${USED_OUT}' exists and is not empty .*choose another folder or remove it"
+         ${LS}/run_hosts.sh ${HOSTS_NS} --build-dir ${CMAKE_BINARY_DIR} --out ${USED_OUT})
+# start_process.sh: the process's own DIR/<kind>/ (DIR itself is shared by the processes of a host).
+cli_test(start_slave.out_not_empty tools 1 "^start_slave.sh: the slave folder of --out '${USED_OUT}/slave' exists and is not empty"
+         ${LS}/start_slave.sh --start-at-ns 1 --iface lo --peer 127.0.0.1 --build-dir ${CMAKE_BINARY_DIR} --out ${USED_OUT})
+# The watchdog stopping a run that outlives its plan fails the run (stand-in programs that never end: ~35 s).
+cli_test(launch.run_watchdog_fails tools 1
+         "^run.sh: FAILED: the watchdog stopped processes still running 30 s after the planned end of 1 s"
+         sh -c "rm -rf ${OUT}/watchdog ${OUT}/watchdog_bin && ${CMAKE_CURRENT_SOURCE_DIR}/fake_build.sh ${OUT}/watchdog_bin && ${LS}/run.sh --no-build --no-plot --build-dir ${OUT}/watchdog_bin --duration 1 --out ${OUT}/watchdog")
+set_tests_properties(cli.launch.run_watchdog_fails PROPERTIES TIMEOUT 120)
+cli_test(launch.run_duration_twice tools 1 "^run.sh: --duration given twice \\(give it once\\)"
+         ${LS}/run.sh --no-build --duration 30 --duration 2 --out ${OUT}/r3)
+cli_test(launch.run_out_option_as_value tools 1 "^run.sh: option --out needs a value, got the option '--no-plot'"
+         ${LS}/run.sh --no-build --duration 2 --out --no-plot)
+cli_test(run_hosts.duration_twice tools 1 "^run_hosts.sh: --duration given twice" ${LS}/run_hosts.sh ${HOSTS_NS} --duration 5 --duration 6)
+cli_test(run_hosts.lead_option_as_value tools 1 "^run_hosts.sh: option --lead needs a value, got the option '--no-plot'"
+         ${LS}/run_hosts.sh ${HOSTS_NS} --lead --no-plot)
+cli_test(start_shaper.iface_twice tools 1 "^start_shaper.sh: --iface given twice" ${LS}/start_shaper.sh --iface lo --iface eth0)
+cli_test(start_master.out_option_as_value tools 1 "^start_master.sh: option --out needs a value, got the option '--join'"
+         ${LS}/start_master.sh --out --join)
+cli_test(launch.cyclonedds_xml_iface_twice tools 1 "^make_cyclonedds_xml.sh: --iface given twice"
+         ${LS}/make_cyclonedds_xml.sh --iface lo --iface eth0 --peer 127.0.0.1)
+cli_test(launch.cyclonedds_xml_option_as_value tools 1 "^make_cyclonedds_xml.sh: option --out needs a value, got the option '--no-self'"
+         ${LS}/make_cyclonedds_xml.sh --iface lo --peer 127.0.0.1 --out --no-self)
+cli_test(launch.cyclonedds_xml_unknown tools 1 "^make_cyclonedds_xml.sh: unknown argument '--bogus'" ${LS}/make_cyclonedds_xml.sh --bogus)
+cli_test(launch.cyclonedds_xml_bad_peer tools 1 "^make_cyclonedds_xml.sh: --peer '999.1.1.1' is not a valid IPv4 address"
+         ${LS}/make_cyclonedds_xml.sh --iface lo --no-self --peer 999.1.1.1)
+cli_test(launch.cyclonedds_xml_bad_port tools 1 "^make_cyclonedds_xml.sh: --peer '10.0.0.2:70000': the port must be 1..65535"
+         ${LS}/make_cyclonedds_xml.sh --iface lo --no-self --peer 10.0.0.2:70000)
+cli_test(launch.cyclonedds_xml_peers tools 0 "Peer Address=\"10.0.0.2\"/>.*Peer Address=\"lab-b.example:7410\"/>"
+         sh -c "${LS}/make_cyclonedds_xml.sh --iface lo --no-self --peer 10.0.0.2 --peer lab-b.example:7410 | tr -d '\\n'")
+
+# ---- merge_summaries: summaries of one run only, each process's exit code once
+if(TARGET merge_summaries)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/start_a.json "{\"start\": {\"start_at_ns\": 1000}, \"start_ns\": 1000}\n")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/start_b.json "{\"start\": {\"start_at_ns\": 2000}, \"start_ns\": 2000}\n")
+  set(SA ${CMAKE_CURRENT_BINARY_DIR}/start_a.json)
+  set(SB ${CMAKE_CURRENT_BINARY_DIR}/start_b.json)
+  cli_test(merge.different_runs tools 1
+           "^merge_summaries: usage error: the summaries are of different runs \\(master start.start_at_ns 1000, slave start.start_at_ns 2000, shaper start_ns 1000\\)"
+           ${MERGE} --master ${SA} --slave ${SB} --shaper ${SA} --out ${OUT}/m.json)
+  cli_test(merge.other_run_than_start tools 1 "^merge_summaries: usage error: the summaries are of another run .* than --start-at-ns 3000"
+           ${MERGE} --master ${SA} --slave ${SA} --shaper ${SA} --out ${OUT}/m.json --start-at-ns 3000)
+  cli_test(merge.start_missing tools 1 "^merge_summaries: usage error: --start-at-ns 1000: the master, slave, shaper summary carries no common start"
+           ${MERGE} --master ${J} --slave ${J} --shaper ${J} --out ${OUT}/m.json --start-at-ns 1000)
+  cli_test(merge.exit_code_twice tools 1 "^merge_summaries: usage error: --exit-code: master given twice \\(master=0 and 'master=1'\\)"
+           ${MERGE} --master ${J} --slave ${J} --shaper ${J} --out ${OUT}/m.json --exit-code master=0 --exit-code master=1)
+  cli_test(merge.exit_code_unknown tools 1 "^merge_summaries: usage error: --exit-code: unknown process 'foo'"
+           ${MERGE} --master ${J} --slave ${J} --shaper ${J} --out ${OUT}/m.json --exit-code foo=0)
+endif()
+cli_test(launch.make_security_option_as_value tools 1 "^make_security.sh: option --prefix needs a value, got the option '--unit'"
+         ${LS}/make_security.sh --out ${OUT}/sec --prefix --unit a)
+cli_test(launch.make_security_out_twice tools 1 "^make_security.sh: --out given twice" ${LS}/make_security.sh --out ${OUT}/sec --out ${OUT}/sec2)
+cli_test(launch.roudi_dir_option_as_value tools 1 "^roudi.sh: option --dir needs a value, got the option '--config'"
+         ${LS}/roudi.sh start --dir --config)
