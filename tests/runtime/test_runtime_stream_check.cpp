@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/sample_gate.hpp"
 #include "teleop/runtime/stream_check.hpp"
@@ -106,9 +108,9 @@ TEST(StreamCheck, SequenceRulesAgainstTheNewestByStamp) {
 }
 
 // One sample a period (seq = k, t_exp = k / rate): a seq that ran ahead of its t_exp, taken as the
-// newest, makes the later samples old_seq until kReanchorRun of them in a row re-anchor the
-// reference (without the bound, shown first). With the bound it is refused as seq_jump, and the
-// stream goes on; a gap of missing samples (seq and t_exp advance alike) is not a jump.
+// newest, makes the later samples old_seq until enough of them re-anchor the reference (without
+// the bound, shown first). With the bound it is refused as seq_jump, and the stream goes on; a gap
+// of missing samples (seq and t_exp advance alike) is not a jump.
 TEST(StreamCheck, ASeqAheadOfItsTimeIsRefusedAndTheStreamGoesOn) {
   constexpr std::uint64_t kHuge = std::numeric_limits<std::uint64_t>::max();
   {
@@ -118,10 +120,9 @@ TEST(StreamCheck, ASeqAheadOfItsTimeIsRefusedAndTheStreamGoesOn) {
     StreamCheck c(b, lock);
     for (std::uint64_t k = 0; k < 100; ++k) ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone);
     EXPECT_EQ(offer(c, kW, kHuge, 0.1, {0, 0}), SampleFault::kNone);
-    for (std::uint64_t k = 101; k < 100 + StreamBounds::kReanchorRun; ++k)
-      ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kOldSeq);
-    for (std::uint64_t k = 100 + StreamBounds::kReanchorRun; k < 200; ++k)
-      ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone) << k;
+    for (std::uint64_t k = 101; k <= 200; ++k)  // 0.1 s of refusals: the first 100 ms
+      ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kOldSeq) << k;
+    EXPECT_EQ(offer(c, kW, 201, 0.201, {0, 0}), SampleFault::kNone) << "re-anchored after 0.1 s";
     EXPECT_EQ(c.reanchors(), 1u);
   }
   WriterLock lock;
@@ -144,32 +145,54 @@ TEST(StreamCheck, ASeqAheadOfItsTimeIsRefusedAndTheStreamGoesOn) {
 
 // The audit's case: the first sample after a new lock is not checked, so a seq far ahead (or far
 // behind) of the stream became the reference and refused the rest for good while the node went on
-// with that one sample. kReanchorRun consistent refusals in a row re-anchor it; refusals that do
-// not follow one another (a replayed or scrambled seq) do not.
+// with that one sample. Refusals that agree among themselves over kReanchorSpanS re-anchor it, in
+// any arrival order; a short burst of corrupt seqs (three, as e2e_slave_node_wire_checks sends)
+// and refusals that do not agree (scrambled seqs) do not.
 TEST(StreamCheck, AnOddFirstSampleCannotRefuseTheStreamForGood) {
-  for (const std::uint64_t odd : {std::uint64_t{1000000000000ULL}, std::uint64_t{0}}) {
+  for (const bool shuffled : {false, true}) {
+    for (const std::uint64_t odd : {std::uint64_t{1000000000000ULL}, std::uint64_t{0}}) {
+      WriterLock lock;
+      StreamCheck c(box_only(), lock);
+      const std::uint64_t k0 = 5000;  // the stream's own seq = k, t_exp = k ms
+      ASSERT_EQ(offer(c, kW, odd, k0 * 1e-3, {0, 0}), SampleFault::kNone);
+      std::vector<std::uint64_t> ks;
+      for (std::uint64_t k = k0 + 1; k <= k0 + 300; ++k) ks.push_back(k);
+      if (shuffled)  // blocks of 8 reversed: arrivals out of order, as random delays give
+        for (std::size_t i = 0; i + 8 <= ks.size(); i += 8) std::reverse(ks.begin() + i, ks.begin() + i + 8);
+      std::size_t first_pass = ks.size();
+      for (std::size_t i = 0; i < ks.size(); ++i)
+        if (offer(c, kW, ks[i], ks[i] * 1e-3, {0, 0}) == SampleFault::kNone && first_pass == ks.size()) first_pass = i;
+      EXPECT_EQ(c.reanchors(), 1u) << "odd " << odd << (shuffled ? ", shuffled" : "");
+      // The first arrival at which the refusals so far span 0.1 s of t_exp (100 periods).
+      std::size_t span_reached = 0;
+      for (std::uint64_t lo = ks[0], hi = ks[0]; span_reached < ks.size(); ++span_reached) {
+        lo = std::min(lo, ks[span_reached]);
+        hi = std::max(hi, ks[span_reached]);
+        if (hi - lo >= 100) break;
+      }
+      EXPECT_EQ(first_pass, span_reached) << "re-anchored before (or long after) 0.1 s of agreeing refusals";
+    }
+  }
+  {  // three corrupt seqs 30 ms apart, agreeing among themselves: refused, and the stream goes on
     WriterLock lock;
     StreamCheck c(box_only(), lock);
-    const std::uint64_t k0 = 5000;  // the stream's own seq = k, t_exp = k ms
-    ASSERT_EQ(offer(c, kW, odd, k0 * 1e-3, {0, 0}), SampleFault::kNone);
-    const SampleFault refused = odd > k0 ? SampleFault::kOldSeq : SampleFault::kSeqJump;
-    for (int i = 1; i < StreamBounds::kReanchorRun; ++i)
-      ASSERT_EQ(offer(c, kW, k0 + i, (k0 + i) * 1e-3, {0, 0}), refused) << i;
-    for (std::uint64_t k = k0 + StreamBounds::kReanchorRun; k < k0 + 100; ++k)
-      ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone) << k;
-    EXPECT_EQ(c.reanchors(), 1u);
+    for (std::uint64_t k = 0; k < 100; ++k) ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0, 0}), SampleFault::kNone);
+    for (std::uint64_t i = 0; i < 3; ++i)
+      ASSERT_EQ(offer(c, kW, 1000000000 + i, 0.1 + 0.03 * i, {0, 0}), SampleFault::kSeqJump) << i;
+    EXPECT_EQ(offer(c, kW, 160, 0.16, {0, 0}), SampleFault::kNone);
+    EXPECT_EQ(c.reanchors(), 0u);
   }
-  // Refused samples that do not follow one another (seq falling, or advancing faster than their
-  // t_exp) never re-anchor.
+  // Refused samples that do not agree (seq below the reference and not in step with t_exp, or
+  // above it by far more than their t_exp allows, 1000 apart each) never re-anchor.
   WriterLock lock;
   StreamCheck c(box_only(), lock);
   ASSERT_EQ(offer(c, kW, 1000, 1.0, {0, 0}), SampleFault::kNone);
-  for (int i = 1; i <= 50; ++i) {
-    const std::uint64_t seq = i % 2 ? 900 - i : 500 + 9 * i;  // below the reference, never rising in step
-    ASSERT_EQ(offer(c, kW, seq, 1.0 + i * 1e-3, {0, 0}), SampleFault::kOldSeq) << i;
+  for (int i = 1; i <= 300; ++i) {
+    const std::uint64_t seq = i % 2 ? 900 - (i % 97) : 500 + 9 * (i % 50);
+    ASSERT_NE(offer(c, kW, seq, 1.0 + i * 1e-3, {0, 0}), SampleFault::kNone) << i;
   }
-  for (int i = 1; i <= 50; ++i)  // above it by far more than their t_exp allows, 1000 apart each
-    ASSERT_EQ(offer(c, kW, 1000000 + 1000 * i, 1.1 + i * 1e-3, {0, 0}), SampleFault::kSeqJump) << i;
+  for (int i = 1; i <= 300; ++i)
+    ASSERT_EQ(offer(c, kW, 1000000 + 1000 * i, 1.4 + i * 1e-3, {0, 0}), SampleFault::kSeqJump) << i;
   EXPECT_EQ(c.reanchors(), 0u);
 }
 

@@ -9,9 +9,12 @@
 //     period, rate_hz) is "seq_jump": taken as the reference, a seq far ahead would make every later
 //     sample "old_seq", and the stream would be refused for good. The reference can still be the
 //     odd one out (the first sample after a new lock is not checked: a seq far ahead or behind
-//     becomes it): kReanchorRun samples in a row refused by these sequence rules that agree among
-//     themselves (seq and t_exp rising, the seq advance within the same bound) re-anchor it, and
-//     the last of them is checked on as the first of a stream (counted: reanchors()). A sample older by t_exp is late,
+//     becomes it). Refusals by these sequence rules that agree with one another (each against the
+//     first of them: seq and t_exp on the same side, the seq difference within the same bound;
+//     in any arrival order, as random delays deliver them), at least kReanchorRun of them over at
+//     least kReanchorSpanS of t_exp, with no newer sample passing meanwhile, re-anchor it: the last
+//     of them is checked on as the first of a stream (counted: reanchors()). A short burst of
+//     corrupt seqs (a few samples) stays refused. A sample older by t_exp is late,
 //     not invalid: it goes on and the receiver counts it as dropped_stale (with per-sample random
 //     delays the channel releases samples out of order by design; the shaper keeps the original seq
 //     and t_exp, so seq order = t_exp order);
@@ -54,8 +57,9 @@ struct StreamBounds {
   /// accepted one by at most ceil(1.01 rate_hz dt) + kSeqSlack over a t_exp advance dt. 0: no bound.
   double seq_rate_hz = 0.0;
   static constexpr std::uint64_t kSeqSlack = 2;
-  /// Refused samples in a row, consistent among themselves, that re-anchor the sequence reference.
-  static constexpr int kReanchorRun = 3;
+  /// Agreeing sequence refusals, and the t_exp they span (s), that re-anchor the sequence reference.
+  static constexpr int kReanchorRun = 10;
+  static constexpr double kReanchorSpanS = 0.1;
 
   /// `width` values, each unbounded (box [-inf, inf], rate 0 and no jump check until set).
   explicit StreamBounds(std::size_t width = 0)
@@ -110,7 +114,7 @@ class StreamCheck {
         f = SampleFault::kSeqJump;
       }
       if (f == SampleFault::kNone) {
-        run_ = 0;
+        if (t_exp > seq_t_) run_ = 0;  // a newer sample agrees with the reference (a late one says nothing)
       } else {
         if (!refused_run(seq, t_exp)) return f;
         has_seq_ = false;  // re-anchored: this sample is checked on as the first of a stream
@@ -137,7 +141,7 @@ class StreamCheck {
     return SampleFault::kNone;
   }
 
-  /// Times the sequence reference was re-anchored (kReanchorRun consistent refusals in a row).
+  /// Times the sequence reference was re-anchored (agreeing refusals: kReanchorRun, kReanchorSpanS).
   std::uint64_t reanchors() const { return reanchors_; }
 
   /// The sample passed and was queued: it becomes the reference if it is the newest by t_exp.
@@ -158,15 +162,26 @@ class StreamCheck {
   bool within_seq_advance(std::uint64_t advance, double dt) const {
     return advance <= max_seq_advance(b_.seq_rate_hz, dt, StreamBounds::kSeqSlack);
   }
-  // A sample the sequence rules refused: true once kReanchorRun in a row follow one another
-  // (seq and t_exp above the previous refused one's, the seq advance within its bound).
+  // seq and t_exp of two samples of one stream agree: on the same side of each other, the seq
+  // difference within the bound of the t_exp difference.
+  bool agree(std::uint64_t seq_a, double t_a, std::uint64_t seq_b, double t_b) const {
+    if (seq_a == seq_b || t_a == t_b || (seq_a > seq_b) != (t_a > t_b)) return false;
+    return b_.seq_rate_hz <= 0.0 || within_seq_advance(seq_a > seq_b ? seq_a - seq_b : seq_b - seq_a, std::abs(t_a - t_b));
+  }
+  // A sample the sequence rules refused: true once kReanchorRun agreeing with the first of the run
+  // span kReanchorSpanS of t_exp; one that disagrees starts a new run.
   bool refused_run(std::uint64_t seq, double t_exp) {
-    const bool follows = run_ > 0 && t_exp > run_t_ && seq > run_seq_ &&
-                         (b_.seq_rate_hz <= 0.0 || within_seq_advance(seq - run_seq_, t_exp - run_t_));
-    run_ = follows ? run_ + 1 : 1;
-    run_seq_ = seq;
-    run_t_ = t_exp;
-    return run_ >= StreamBounds::kReanchorRun;
+    if (run_ > 0 && agree(seq, t_exp, run_seq_, run_t_)) {
+      ++run_;
+      run_t_min_ = std::min(run_t_min_, t_exp);
+      run_t_max_ = std::max(run_t_max_, t_exp);
+    } else {
+      run_ = 1;
+      run_seq_ = seq;
+      run_t_ = run_t_min_ = run_t_max_ = t_exp;
+    }
+    // (1 - 1e-9: t_exp = k / rate_hz misses a whole 0.1 s span by a few ulps)
+    return run_ >= StreamBounds::kReanchorRun && run_t_max_ - run_t_min_ >= StreamBounds::kReanchorSpanS * (1.0 - 1e-9);
   }
 
   const StreamBounds b_;
@@ -174,9 +189,9 @@ class StreamCheck {
   bool has_seq_ = false, has_ref_ = false;
   std::uint64_t seq_ = 0;
   double seq_t_ = 0.0, ref_t_ = 0.0;
-  int run_ = 0;  // refused_run: refused samples in a row that follow one another
+  int run_ = 0;  // refused_run: refusals that agree with the run's first (run_seq_, run_t_)
   std::uint64_t run_seq_ = 0, reanchors_ = 0;
-  double run_t_ = 0.0;
+  double run_t_ = 0.0, run_t_min_ = 0.0, run_t_max_ = 0.0;
   std::vector<double> ref_;  // width() values, allocated at construction
 };
 
