@@ -38,26 +38,46 @@ void sleep_to(const runtime::ExperimentClock& clock, double t) {
   }
 }
 
-TEST(DdsArmProxy, PeriodsSinceUpdateAndTheDeadline) {
+// The node's side (cfg, clock, the proxy) and the topics a test driver writes and reads, on
+// topic prefix `prefix`, the start `lead_ns` from now.
+struct ProxyRig {
+  static ExperimentConfig config(const std::string& prefix) {
+    ExperimentConfig c;
+    c.dds.domain = kDomain;
+    c.dds.topic_prefix = prefix;
+    c.run.rate_hz = 1.0 / kDt;
+    c.safety.driver_deadline_periods = 20;
+    return c;
+  }
+  static runtime::SampleLimits limits_of(std::int64_t start) {
+    runtime::SampleLimits l;
+    l.start_realtime_ns = start;
+    return l;
+  }
+  ProxyRig(const std::string& prefix, std::int64_t lead_ns)
+      : cfg(config(prefix)),
+        clock(runtime::stamp_ns() + lead_ns),
+        p(kDomain),
+        st(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmState), teleop_msgs_ArmStateMsg_desc),
+        ct(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmCommand), teleop_msgs_ArmCommand_desc),
+        commands(p, ct, arm_command_reader_qos()),
+        proxy(p, cfg, "slave", clock, limits_of(clock.start_realtime_ns()),
+              [this](const std::string& l) { lines.push_back(l); }) {}
   ExperimentConfig cfg;
-  cfg.dds.domain = kDomain;
-  cfg.dds.topic_prefix = "dds_arm_proxy_deadline";
-  cfg.run.rate_hz = 1.0 / kDt;
-  cfg.safety.driver_deadline_periods = 20;
-  const std::int64_t start = runtime::stamp_ns() + 1'000'000'000LL;
-  const runtime::ExperimentClock clock(start);
-  runtime::SampleLimits limits;
-  limits.start_realtime_ns = start;
-
-  dds::Participant p(kDomain);
-  const dds::Topic<teleop_msgs_ArmStateMsg> st(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmState),
-                                                teleop_msgs_ArmStateMsg_desc);
-  const dds::Topic<teleop_msgs_ArmCommand> ct(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmCommand),
-                                               teleop_msgs_ArmCommand_desc);
-  dds::Writer<teleop_msgs_ArmStateMsg> driver(p, st, arm_state_writer_qos());
-  dds::Reader<teleop_msgs_ArmCommand> commands(p, ct, arm_command_reader_qos());
+  runtime::ExperimentClock clock;
+  dds::Participant p;
+  dds::Topic<teleop_msgs_ArmStateMsg> st;
+  dds::Topic<teleop_msgs_ArmCommand> ct;
+  dds::Reader<teleop_msgs_ArmCommand> commands;
   std::vector<std::string> lines;
-  DdsArmDriver proxy(p, cfg, "slave", clock, limits, [&](const std::string& l) { lines.push_back(l); });
+  DdsArmDriver proxy;
+};
+
+TEST(DdsArmProxy, PeriodsSinceUpdateAndTheDeadline) {
+  ProxyRig r("dds_arm_proxy_deadline", 1'000'000'000LL);
+  const runtime::ExperimentClock& clock = r.clock;
+  DdsArmDriver& proxy = r.proxy;
+  dds::Writer<teleop_msgs_ArmStateMsg> driver(r.p, r.st, arm_state_writer_qos());
   ASSERT_TRUE(driver.wait_for_match(1, std::chrono::seconds(5)));
 
   constexpr int kLastState = 40, kTicks = 80;
@@ -97,25 +117,11 @@ TEST(DdsArmProxy, PeriodsSinceUpdateAndTheDeadline) {
 
 
 TEST(DdsArmProxy, ARestartedDriversStatesAreAcceptedOnceTheFirstWriterIsGone) {
-  ExperimentConfig cfg;
-  cfg.dds.domain = kDomain;
-  cfg.dds.topic_prefix = "dds_arm_proxy_restart";
-  cfg.run.rate_hz = 1.0 / kDt;
-  const std::int64_t start = runtime::stamp_ns() + 500'000'000LL;
-  const runtime::ExperimentClock clock(start);
-  runtime::SampleLimits limits;
-  limits.start_realtime_ns = start;
-
-  dds::Participant p(kDomain);
-  const dds::Topic<teleop_msgs_ArmStateMsg> st(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmState),
-                                                teleop_msgs_ArmStateMsg_desc);
-  const dds::Topic<teleop_msgs_ArmCommand> ct(p, arm_topic_name(cfg.dds.topic_prefix, "slave", kArmCommand),
-                                               teleop_msgs_ArmCommand_desc);
-  dds::Reader<teleop_msgs_ArmCommand> commands(p, ct, arm_command_reader_qos());
+  ProxyRig r("dds_arm_proxy_restart", 500'000'000LL);
+  const runtime::ExperimentClock& clock = r.clock;
+  DdsArmDriver& proxy = r.proxy;
   std::optional<dds::Writer<teleop_msgs_ArmStateMsg>> driver;
-  driver.emplace(p, st, arm_state_writer_qos());
-  std::vector<std::string> lines;
-  DdsArmDriver proxy(p, cfg, "slave", clock, limits, [&](const std::string& l) { lines.push_back(l); });
+  driver.emplace(r.p, r.st, arm_state_writer_qos());
   ASSERT_TRUE(driver->wait_for_match(1, std::chrono::seconds(5)));
 
   ArmState s(2);
@@ -136,7 +142,7 @@ TEST(DdsArmProxy, ARestartedDriversStatesAreAcceptedOnceTheFirstWriterIsGone) {
   for (int i = 0; i < 500 && proxy.stats_json()["writer_releases"] != 1; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_EQ(proxy.stats_json()["writer_releases"], 1) << "the lost writer was not released";
-  driver.emplace(p, st, arm_state_writer_qos());  // driver B, restarted
+  driver.emplace(r.p, r.st, arm_state_writer_qos());  // driver B, restarted
   ASSERT_TRUE(driver->wait_for_match(1, std::chrono::seconds(5)));
   const int resume = static_cast<int>(std::ceil((clock.now() + 0.1) / kDt));  // B's first tick, 0.1 s ahead
   int fresh = 0;
