@@ -201,7 +201,10 @@ class DirectionChannel {
     bool log_lost = false, notify = false;
     {
       std::unique_lock<std::mutex> lk(mu_);
-      if (!lock_.admit(si.publication_handle, t_arrival)) return;  // a foreign writer: dropped, counted
+      if (!lock_.admit(si.publication_handle, t_arrival)) {  // a foreign writer: dropped, counted
+        if (lock_.foreign() == 1) warn_first(t_arrival, m.seq, "a sample of another writer than the locked one", "dropped.foreign_writer");
+        return;
+      }
       if (Traits::flags(m) & teleop_msgs_FLAG_END_OF_STREAM) {
         note_seq(m.seq, m.t_exp, t_arrival);  // the marker's seq is the last sample's + 1: a lost tail shows
         has_seq_ = false;            // a restarted node's stream counts afresh
@@ -223,7 +226,12 @@ class DirectionChannel {
       }
       if (m.source_stamp_ns != si.source_timestamp) ++stats_.stamp_mismatch;
       if (n > prm_.width) {
-        ++stats_.malformed;
+        if (stats_.malformed++ == 0) {
+          char what[96];
+          std::snprintf(what, sizeof what, "n_joints %u above the arm's %u", static_cast<unsigned>(n),
+                        static_cast<unsigned>(prm_.width));
+          warn_first(t_arrival, m.seq, what, "malformed");
+        }
         return;
       }
       if (bad_time) {
@@ -241,7 +249,8 @@ class DirectionChannel {
       // sample is dropped and counted as an overflow, never pushed without a slot.
       const std::uint32_t slot = pool_->acquire();
       if (slot == SlotPool::kNoSlot) {
-        ++slot_overflow_;
+        if (slot_overflow_++ == 0 && line_->overflow() == 0)
+          warn_first(t_arrival, m.seq, "every slot held (capacity reached)", "overflow");
         rec = DelayRecord{prm_.dir, false, m.seq, t_send, t_arrival, t_arrival, 0.0, 0.0, t_key};
         log_lost = true;
       } else {
@@ -282,6 +291,8 @@ class DirectionChannel {
         } else if (r == DelayLine<std::uint32_t>::PushResult::kQueued) {
           notify = !prev_due || due < *prev_due;  // a new earliest sample: wake the release thread
         } else {
+          if (r == DelayLine<std::uint32_t>::PushResult::kOverflow && line_->overflow() == 1 && slot_overflow_ == 0)
+            warn_first(t_arrival, m.seq, "the delay line is full (capacity reached)", "overflow");
           pool_->release(slot);
           rec = DelayRecord{prm_.dir, false, m.seq, t_send, t_arrival, due, 0.0, requested, t_key};
           log_lost = true;
@@ -290,6 +301,13 @@ class DirectionChannel {
     }
     if (notify) release_.wake();
     if (log_lost) log_.add(rec);
+  }
+
+  // Caller holds mu_. The first sample dropped for a reason other than its time, with the summary
+  // key that counts the rest (the shaper's drops are all counted; the first of each is logged).
+  void warn_first(double t_arrival, std::uint64_t seq, const char* what, const char* key) const {
+    std::fprintf(stderr, "channel_shaper %s: t=%.3f: seq %llu: %s: dropped (%s counts these; only the first is logged)\n",
+                 to_string(prm_.dir), t_arrival, static_cast<unsigned long long>(seq), what, key);
   }
 
   // Caller holds mu_. The first sample dropped for its time (bad_time), with what is wrong with it.
