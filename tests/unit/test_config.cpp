@@ -14,6 +14,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "teleop/config/arm_size.hpp"
 #include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "expect_config_error.hpp"
@@ -431,6 +432,47 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"run:\n  name: mismatch_5p\x97\x97\n", "run.name", "UTF-8 text without control characters (byte 11 is not)"},
         BadCase{"run:\n  name: \"a\\tb\"\n", "run.name", "without control characters (byte 1 is not)"},
         BadCase{"run:\n  seed: 18446744073709551616\n", "run.seed", "64-bit"}));
+
+// Audit fixes: inputs that passed every check and then crashed, were clamped, or were silently ignored.
+INSTANTIATE_TEST_SUITE_P(
+    ArmModelSizes, BadConfig,
+    ::testing::Values(
+        // g = 0: the two-link regressor loses th4, th5 (3 base parameters); the run crashed in AdaptiveRobustLaw.
+        BadCase{"arm:\n  g: 0\n", "arm.g", "the arm has 3 base parameters, not the 5 that gamma, theta_hat0"},
+        BadCase{"controller:\n  type: hashemzadeh\narm:\n  g: 0\n", "arm.g", "controller.type hashemzadeh"}));
+
+TEST(ConfigAudit, GravityFreeArmRunsWithTheControllersThatAdaptNothing) {
+  for (const char* type : {"wave", "tdpa"})
+    EXPECT_NO_THROW(parse_experiment_config("arm: {g: 0}\ncontroller: {type: " + std::string(type) + "}\n", "g0.yaml"))
+        << type;
+  EXPECT_NO_THROW(parse_experiment_config("arm: {g: 0.001}\n", "small_g.yaml"));
+}
+
+TEST(ConfigAudit, UrdfProjectionBoxMustContainTheTrueBaseParameters) {
+  const std::string panda = kConfigDir + "/panda_sine.yaml";
+  ExperimentConfig c;
+  ASSERT_NO_THROW(c = load_experiment_config(panda));
+  // A box of zeros: the estimates were clamped to 0 from the first step (exit 0).
+  const ConfigError e = expect_config_error([&] {
+    load_experiment_config(panda, {"master.projection.enabled=true", "master.projection.min=0", "master.projection.max=0"});
+  });
+  EXPECT_NE(std::string(e.what()).find("must contain the true base parameters theta_b of "), std::string::npos) << e.what();
+  EXPECT_TRUE(e.key_path() == "master.projection.min" || e.key_path() == "master.projection.max") << e.what();
+  // A box around theta_b is accepted; moving one bound past it is refused, naming that bound.
+  const ParamList theta_b = arm_true_params(c.arm);
+  ASSERT_EQ(theta_b.size(), c.master.gamma.size());
+  c.master.projection.enabled = true;
+  c.master.projection.min = c.master.projection.max = theta_b;
+  for (std::size_t i = 0; i < theta_b.size(); ++i) {
+    c.master.projection.min[i] -= 1e-6 * (1.0 + std::fabs(theta_b[i]));
+    c.master.projection.max[i] += 1e-6 * (1.0 + std::fabs(theta_b[i]));
+  }
+  EXPECT_NO_THROW(validate(c));
+  ExperimentConfig high = c;
+  high.master.projection.min[3] = theta_b[3] + 1.0;
+  high.master.projection.max[3] = theta_b[3] + 2.0;
+  EXPECT_EQ(expect_config_error([&] { validate(high); }).key_path(), "master.projection.min");
+}
 
 // The loops run llround(duration_s * rate_hz) ticks and log every llround(rate_hz / telemetry_rate_hz)th:
 // what they would round is refused (it ran 0 ticks for 0.0004 s, logged 1000 Hz for 700 Hz).
@@ -884,7 +926,7 @@ ExperimentConfig everything_changed() {
   c.arm.m2 = 0.1 + 0.2;  // 0.30000000000000004
   c.arm.l1 = 0.7;
   c.arm.l2 = 1.0 / 3.0;
-  c.arm.g = 0.0;
+  c.arm.g = 0.5;  // > 0: at g = 0 arc would adapt 3 base parameters, not 5 (refused)
   c.arm.coriolis = CoriolisForm::kPrinted;
   c.disturbance = {{1.0, 2.0}, {0.7, 0.9}, {-1.5, 3.14159}};
   c.human.kind = HumanInputConfig::Kind::kStep;

@@ -18,6 +18,7 @@ namespace {
 struct LoadedChain {
   std::shared_ptr<const SerialChain> chain;
   int n, P_b;
+  ParamList theta_b;  ///< the URDF inertials' base parameters, base().reduce(chain.pi)
 };
 
 const LoadedChain& loaded_chain(const ArmConfig& arm) {
@@ -29,7 +30,10 @@ const LoadedChain& loaded_chain(const ArmConfig& arm) {
   if (it == cache.end()) {
     const ArmModel model = ArmModel::chain(load_urdf_chain(arm.urdf_path, arm.base_link, arm.tip_link));
     auto chain = std::make_shared<const SerialChain>(*model.serial_chain());
-    it = cache.emplace(key, LoadedChain{std::move(chain), model.joints(), model.base_params()}).first;
+    const ParamVec theta_b = model.base().reduce(chain->pi);
+    ParamList theta_b_list(theta_b.data(), theta_b.data() + theta_b.size());
+    it = cache.emplace(key, LoadedChain{std::move(chain), model.joints(), model.base_params(), std::move(theta_b_list)})
+             .first;
   }
   return it->second;
 }
@@ -59,6 +63,32 @@ int arm_target_param_count(const ArmConfig& arm) {
 }
 
 const SerialChain& arm_chain(const ArmConfig& arm) { return *loaded_chain(arm).chain; }
+
+ParamList arm_true_params(const ArmConfig& arm) {
+  switch (arm.model) {
+    case ArmModelKind::kTwoLink: {
+      const ParamVec th = ArmModel::two_link_theta(arm.m1, arm.m2, arm.l1, arm.l2);  // (4.3)
+      return ParamList(th.data(), th.data() + th.size());
+    }
+    case ArmModelKind::kLinear: {  // [J, damping] (6.9)
+      ParamList th = arm.J;
+      th.insert(th.end(), arm.damping.begin(), arm.damping.end());
+      return th;
+    }
+    case ArmModelKind::kChain: return loaded_chain(arm).theta_b;
+  }
+  return {};
+}
+
+int two_link_base_param_count(double g, CoriolisForm form) {
+  static std::mutex mutex;
+  static std::map<std::pair<double, int>, int> cache;  // a QR per (g, coriolis), as arm_model keeps
+  const std::pair<double, int> key{g, static_cast<int>(form)};
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, ArmModel::two_link(g, form).base_params()).first;
+  return it->second;
+}
 
 bool adapts_arm_params(ControllerType type) {
   return type == ControllerType::kArc || type == ControllerType::kHashemzadeh;

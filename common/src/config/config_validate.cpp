@@ -238,18 +238,6 @@ class Checks {
   std::string file_;
 };
 
-/// The arm's true theta: two-link point masses (4.3) [l2^2 m2 + l1^2 (m1+m2), l1 l2 m2, l2^2 m2, l2 m2,
-/// l1 (m1+m2)]; linear [J, damping] (6.9).
-ParamList true_theta(const ArmConfig& a) {
-  if (a.model == ArmModelKind::kLinear) {
-    ParamList th = a.J;
-    th.insert(th.end(), a.damping.begin(), a.damping.end());
-    return th;
-  }
-  return {a.l2 * a.l2 * a.m2 + a.l1 * a.l1 * (a.m1 + a.m2), a.l1 * a.l2 * a.m2, a.l2 * a.l2 * a.m2,
-          a.l2 * a.m2, a.l1 * (a.m1 + a.m2)};
-}
-
 /// Products and ratios of decimal values (60 s * 1000 Hz, 1000 Hz / 100 Hz) miss a whole number by a few
 /// ulps, ~1e-16 relative; 1e-12 leaves room for that and still refuses half a period of a 1e9-tick run.
 constexpr double kWholeTolerance = 1e-12;
@@ -311,7 +299,7 @@ void check_run(const Checks& c, const RunConfig& r) {
   c.greater("run.divergence_bound", r.divergence_bound, 0.0);
 }
 
-void check_arm(const Checks& c, const ArmConfig& a) {  // (4.3)
+void check_arm(const Checks& c, const ArmConfig& a, ControllerType type) {  // (4.3)
   c.greater("arm.m1", a.m1, 0.0);
   c.greater("arm.m2", a.m2, 0.0);
   c.greater("arm.l1", a.l1, 0.0);
@@ -319,6 +307,17 @@ void check_arm(const Checks& c, const ArmConfig& a) {  // (4.3)
   c.at_least("arm.g", a.g, 0.0);
   c.greater("arm.J", a.J, 0.0);
   c.at_least("arm.damping", a.damping, 0.0);
+  // The parameter lists of a two-link arm hold the 5 of (4.3); the laws adapt the model's base
+  // parameters, which are 5 only while gravity is in the regressor (th4, th5 appear only in G(q)).
+  if (a.model != ArmModelKind::kTwoLink || !adapts_arm_params(type)) return;
+  const int P_b = two_link_base_param_count(a.g, a.coriolis);
+  if (P_b != arm_param_count(a))
+    c.fail("arm.g", "must be > 0 with arm.model two_link and controller.type " +
+                        std::string(type == ControllerType::kArc ? "arc" : "hashemzadeh") + ": at g = " +
+                        format_number(a.g) + " the gravity parameters th4, th5 of (4.3) leave the regressor, so the "
+                        "arm has " + std::to_string(P_b) + " base parameters, not the " +
+                        std::to_string(arm_param_count(a)) + " that gamma, theta_hat0 and projection hold "
+                        "(wave and tdpa run with g = 0)");
 }
 
 void check_controller(const Checks& c, const ControllerConfig& k, const ArmConfig& arm) {  // issue 7
@@ -407,9 +406,16 @@ void check_controller(const Checks& c, const std::string& side, const ArmControl
   if (a.theta_hat0_set && a.theta_hat0.size() == a.projection.min.size())
     c.inside(min_key, max_key, "must contain the initial estimate " + side + ".theta_hat0", "theta_hat0",
              a.theta_hat0, min_key, a.projection.min, max_key, a.projection.max);
-  else if (!a.theta_hat0_set && true_theta(arm).size() == a.projection.min.size())  // starts from the true theta
-    c.inside(min_key, max_key, "must contain the true theta of (4.3) (the initial estimate: theta_hat0 is not set)",
-             "theta", true_theta(arm), min_key, a.projection.min, max_key, a.projection.max);
+  else if (!a.theta_hat0_set) {  // starts from the true (base) parameters, as initial_theta_hat does
+    const ParamList theta = arm_true_params(arm);
+    if (theta.size() != a.projection.min.size()) return;  // sized: SizeCheck
+    const std::string what = arm.model == ArmModelKind::kChain
+                                 ? "the true base parameters theta_b of " + arm.urdf_path
+                                 : std::string("the true theta of (4.3)");
+    c.inside(min_key, max_key, "must contain " + what + " (the initial estimate: theta_hat0 is not set)",
+             arm.model == ArmModelKind::kChain ? "theta_b" : "theta", theta, min_key, a.projection.min, max_key,
+             a.projection.max);
+  }
 }
 
 void check_estimator(const Checks& c, const EstimatorConfig& e) {  // (3.38)-(3.44), digest C5
@@ -651,7 +657,7 @@ void validate(const ExperimentConfig& cfg) {
   config_detail::visit_experiment(finite, cfg);
   const Checks c(file);
   check_run(c, cfg.run);
-  check_arm(c, cfg.arm);
+  check_arm(c, cfg.arm, cfg.controller.type);
   check_controller(c, cfg.controller, cfg.arm);
   c.greater("disturbance.period_s", cfg.disturbance.period_s, 0.0);  // (4.4)
   check_human(c, cfg.human);

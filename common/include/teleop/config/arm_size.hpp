@@ -23,6 +23,15 @@ int arm_target_param_count(const ArmConfig& arm);
 /// The chain of an arm.model urdf arm, as load_urdf_chain read it (loaded once, shared).
 const SerialChain& arm_chain(const ArmConfig& arm);
 
+/// The arm's true values of the P adapted parameters, the estimates' start when theta_hat0 is null:
+/// two_link theta of (4.3) from m1, m2, l1, l2; linear [J, damping] (6.9); urdf the base parameters
+/// theta_b of the URDF's inertials (what arm_base_theta gives the adaptive laws, base_parameters.hpp).
+ParamList arm_true_params(const ArmConfig& arm);
+
+/// The base-parameter count of ArmModel::two_link(g, form): 5 for g > 0; at g = 0 the gravity
+/// parameters th4, th5 of (4.3) leave the regressor and it is 3 (computed once per (g, form)).
+int two_link_base_param_count(double g, CoriolisForm form);
+
 /// True when the bilateral controller adapts the arm's parameters (arc (3.12)/(3.28), hashemzadeh
 /// (6.13)): only then are the parameter lists (gamma, theta_hat0, projection, hashemzadeh
 /// gamma_m/gamma_s) sized to P and target.theta to arm_target_param_count; wave and tdpa use none
