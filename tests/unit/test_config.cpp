@@ -441,6 +441,31 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"arm:\n  g: 0\n", "arm.g", "the arm has 3 base parameters, not the 5 that gamma, theta_hat0"},
         BadCase{"controller:\n  type: hashemzadeh\narm:\n  g: 0\n", "arm.g", "controller.type hashemzadeh"}));
 
+// Keys of a controller (or loss model) not in use, set off their defaults, were read and ignored.
+INSTANTIATE_TEST_SUITE_P(
+    UnusedKeys, BadConfig,
+    ::testing::Values(
+        BadCase{"controller:\n  type: hashemzadeh\nmaster:\n  projection:\n    enabled: true\n    min: 0\n    max: 10\n",
+                "master.projection.enabled", "is not used by controller.type hashemzadeh; its estimates are not projected"},
+        BadCase{"controller:\n  type: wave\nslave:\n  projection:\n    enabled: true\n", "slave.projection.enabled",
+                "controller.type wave"},
+        BadCase{"controller:\n  type: hashemzadeh\nslave:\n  adaptive_law: printed\n", "slave.adaptive_law", "hashemzadeh"},
+        BadCase{"controller:\n  type: hashemzadeh\nmaster:\n  boundary_layer: 0.01\n", "master.boundary_layer",
+                "hashemzadeh's is controller.hashemzadeh.boundary_layer"},
+        BadCase{"controller:\n  type: hashemzadeh\nmaster:\n  update_order: torque_first\n", "master.update_order", "hashemzadeh"},
+        BadCase{"controller:\n  type: hashemzadeh\nestimator:\n  gamma0: 1000\n", "estimator.gamma0",
+                "no environment estimator"},
+        BadCase{"controller:\n  type: hashemzadeh\ntarget:\n  theta: [1.5, 0.2, 0.15, 0.3, 2.0]\n", "target.theta",
+                "no target model"},
+        BadCase{"controller:\n  type: wave\nslave:\n  Z_r: 0.1\n", "slave.Z_r", "no reference filter"},
+        BadCase{"controller:\n  type: wave\nestimator:\n  source: observer\n", "estimator.source", "wave"},
+        BadCase{"controller:\n  type: tdpa\nmaster:\n  theta_hat0: [1, 0.1, 0.1, 0.2, 2]\n", "master.theta_hat0",
+                "only arc and hashemzadeh read it"},
+        BadCase{"channel:\n  forward:\n    loss_model: gilbert_elliott\n    loss: 0.5\n", "channel.forward.loss",
+                "is not used with channel.forward.loss_model gilbert_elliott (got 0.5)"},
+        BadCase{"channel:\n  backward:\n    ge: {loss_bad: 0.5}\n", "channel.backward.ge.loss_bad",
+                "is not used with channel.backward.loss_model bernoulli"}));
+
 TEST(ConfigAudit, GravityFreeArmRunsWithTheControllersThatAdaptNothing) {
   for (const char* type : {"wave", "tdpa"})
     EXPECT_NO_THROW(parse_experiment_config("arm: {g: 0}\ncontroller: {type: " + std::string(type) + "}\n", "g0.yaml"))
@@ -472,6 +497,16 @@ TEST(ConfigAudit, UrdfProjectionBoxMustContainTheTrueBaseParameters) {
   high.master.projection.min[3] = theta_b[3] + 1.0;
   high.master.projection.max[3] = theta_b[3] + 2.0;
   EXPECT_EQ(expect_config_error([&] { validate(high); }).key_path(), "master.projection.min");
+}
+
+TEST(ConfigAudit, ComparisonsKeepArcsGainsAndTheEstimatorStart) {
+  // hashemzadeh starts from theta_hat0; theta0 (Case 2) and arc's gains (the Panda's) are kept by the
+  // controller comparisons, which change only controller.type.
+  EXPECT_NO_THROW(parse_experiment_config(
+      "controller: {type: hashemzadeh}\nmaster: {theta_hat0: [1, 0.1, 0.1, 0.2, 2], K1: 2}\nestimator: {theta0: [0, 0, 0]}\n",
+      "hz.yaml"));
+  for (const char* type : {"controller.type=wave", "controller.type=hashemzadeh", "controller.type=tdpa"})
+    EXPECT_NO_THROW(load_experiment_config(kConfigDir + "/panda_sine.yaml", {type})) << type;
 }
 
 // The loops run llround(duration_s * rate_hz) ticks and log every llround(rate_hz / telemetry_rate_hz)th:
@@ -738,13 +773,13 @@ void expect_same(const ExperimentConfig& a, const ExperimentConfig& b);  // belo
 TEST(ConfigOverrides, MapValueMergesIntoTheSection) {
   const std::string file =
       "run: {duration_s: 10, window_s: 5}\n"
-      "channel:\n  forward: {process: constant, value_s: 0.5, loss: 0.1, loss_model: gilbert_elliott,\n"
+      "channel:\n  forward: {process: constant, value_s: 0.5, hold_s: 0.7, loss_model: gilbert_elliott,\n"
       "            ge: {p_good_to_bad: 0.02, p_bad_to_good: 0.3}}\n";
   const ExperimentConfig c = parse_experiment_config(
       file, "ovr.yaml", {"channel.forward={value_s: 0.2, ge: {loss_bad: 0.5}}", "run={seed: 3}"});
   EXPECT_EQ(c.channel.forward.kind, DelayProcessConfig::Kind::kConstant);
   EXPECT_DOUBLE_EQ(c.channel.forward.value_s, 0.2);
-  EXPECT_DOUBLE_EQ(c.channel.forward.loss, 0.1);
+  EXPECT_DOUBLE_EQ(c.channel.forward.hold_s, 0.7);  // (not loss: gilbert_elliott refuses one)
   EXPECT_DOUBLE_EQ(c.channel.forward.ge.p_good_to_bad, 0.02);  // recursively: ge keeps its other keys
   EXPECT_DOUBLE_EQ(c.channel.forward.ge.p_bad_to_good, 0.3);
   EXPECT_DOUBLE_EQ(c.channel.forward.ge.loss_bad, 0.5);
@@ -757,7 +792,7 @@ TEST(ConfigOverrides, MapValueMergesIntoTheSection) {
   // Any other value replaces: null empties the section (its keys take their defaults).
   const ExperimentConfig d = parse_experiment_config(file, "ovr.yaml", {"channel.forward=null"});
   EXPECT_EQ(d.channel.forward.kind, ExperimentConfig{}.channel.forward.kind);
-  EXPECT_DOUBLE_EQ(d.channel.forward.loss, 0.0);
+  EXPECT_DOUBLE_EQ(d.channel.forward.hold_s, 1.0);
 }
 
 // After a merge, an error in a key the file set names the file's line, not the override; a key the
@@ -964,7 +999,7 @@ ExperimentConfig everything_changed() {
   c.channel.forward.hold_s = 0.75;
   c.channel.forward.max_rate = 0.9;
   c.channel.forward.trace_path = "/nonexistent/unused_trace.csv";
-  c.channel.forward.loss = 0.05;
+  c.channel.forward.loss = 0.0;  // gilbert_elliott: loss must stay 0 (backward's 0.999 moves it)
   c.channel.forward.loss_model = LossModelKind::kGilbertElliott;
   c.channel.forward.ge = {0.1 + 0.2, 1.0 / 3.0, 1e-9, 1.0};
   c.channel.forward.outage = {{0.0, 1e-3}, {1e-3, 2.5}, {1.0 / 3.0 + 10.0, 1e5}};
@@ -976,7 +1011,7 @@ ExperimentConfig everything_changed() {
   c.channel.backward.max_rate = 0.01;
   c.channel.backward.trace_path = "/nonexistent/unused_trace2.csv";
   c.channel.backward.loss = 0.999;
-  c.channel.backward.ge = {1.0, 1.0, 0.999, 0.0};  // loss_model stays bernoulli: ge is kept anyway
+  // loss_model stays bernoulli: ge stays at its defaults (forward's moves every ge field).
   c.dds = {252, "lab/teleop_2"};
   c.security = {false, "/nonexistent/unused_security"};  // enabled: see test_config_security.cpp
   return c;

@@ -341,6 +341,85 @@ void check_controller(const Checks& c, const ControllerConfig& k, const ArmConfi
                                   "(got linear; wave and tdpa run on any)");
 }
 
+const char* controller_name(ControllerType t) { return config_detail::enum_name(t, config_detail::kControllerNames); }
+
+/// v holds its default d: equal, or every element the value of a uniform default (broadcast to n or P).
+bool is_default_list(const std::vector<double>& v, const std::vector<double>& d) {
+  if (v == d) return true;
+  if (d.empty() || !std::all_of(d.begin(), d.end(), [&](double x) { return x == d[0]; })) return false;
+  return std::all_of(v.begin(), v.end(), [&](double x) { return x == d[0]; });
+}
+
+/// Keys of arc's controllers (master, slave, target, estimator) that another controller.type does not
+/// read: a value other than the default would be ignored silently, so it is refused. Allowed: the gains
+/// K1, K2, Kd, gamma and estimator.theta0, which the shipped configs set for arc (the Panda's tuning,
+/// Case 2's theta_ext_hat(0) = 0) and the controller comparisons keep while changing controller.type;
+/// theta_hat0 with hashemzadeh, whose start it is too.
+class UnusedKeys {
+ public:
+  UnusedKeys(const Checks& c, ControllerType type) : c_(c), type_(type) {}
+
+  void side(const std::string& side, const ArmControllerConfig& a, const ArmControllerConfig& d) const {
+    // K1, K2, Kd and gamma are not checked: an arm's config holds arc's tuned gains (panda_sine.yaml),
+    // and the controller comparisons run that config with another controller.type.
+    if (a.adaptive_law != d.adaptive_law)
+      refuse(side + ".adaptive_law", std::string("'") + config_detail::enum_name(a.adaptive_law, config_detail::kAdaptiveLawNames) + "'");
+    if (a.update_order != d.update_order)
+      refuse(side + ".update_order", std::string("'") + config_detail::enum_name(a.update_order, config_detail::kUpdateOrderNames) + "'");
+    number(side + ".boundary_layer", a.boundary_layer, d.boundary_layer,
+           type_ == ControllerType::kHashemzadeh ? "; hashemzadeh's is controller.hashemzadeh.boundary_layer" : "");
+    if (a.projection.enabled)
+      refuse(side + ".projection.enabled", "true",
+             "; its estimates are not projected, so nothing would keep them inside the box");
+    if (a.theta_hat0_set && type_ != ControllerType::kHashemzadeh)
+      refuse(side + ".theta_hat0", format_numbers(a.theta_hat0), "; it adapts no arm parameters", "arc and hashemzadeh");
+  }
+
+  void number(const std::string& key, double v, double d, const std::string& why = "") const {
+    if (v != d) refuse(key, format_number(v), why);
+  }
+  void list(const std::string& key, const std::vector<double>& v, const std::vector<double>& d,
+            const std::string& why = "") const {
+    if (!is_default_list(v, d)) refuse(key, format_numbers(v), why);
+  }
+  template <std::size_t N>
+  void list(const std::string& key, const std::array<double, N>& v, const std::array<double, N>& d) const {
+    if (v != d) refuse(key, format_numbers(std::vector<double>(v.begin(), v.end())));
+  }
+  void refuse(const std::string& key, const std::string& got, const std::string& why = "",
+              const std::string& readers = "arc") const {
+    c_.fail(key, std::string("is not used by controller.type ") + controller_name(type_) + why + " (only " + readers +
+                     " read" + (readers == "arc" ? "s" : "") + " it; got " + got +
+                     "): leave it at its default, or use controller.type " + readers.substr(0, readers.find(' ')));
+  }
+
+ private:
+  const Checks& c_;
+  ControllerType type_;
+};
+
+void check_unused_controller_keys(const Checks& c, const ExperimentConfig& cfg) {
+  if (cfg.controller.type == ControllerType::kArc) return;
+  const ExperimentConfig d;
+  const UnusedKeys u(c, cfg.controller.type);
+  u.side("master", cfg.master, d.master);
+  u.side("slave", cfg.slave, d.slave);
+  u.number("slave.Z_r", cfg.slave.Z_r, d.slave.Z_r, "; its slave has no reference filter H_r");
+  if (cfg.target.theta_set) u.refuse("target.theta", format_numbers(cfg.target.theta), "; it has no target model");
+  const EstimatorConfig& e = cfg.estimator;
+  const EstimatorConfig& ed = d.estimator;
+  const std::string no_estimator = "; it has no environment estimator";
+  u.number("estimator.nu", e.nu, ed.nu, no_estimator);
+  u.number("estimator.alpha", e.alpha, ed.alpha, no_estimator);
+  u.number("estimator.beta_max", e.beta_max, ed.beta_max, no_estimator);
+  u.number("estimator.gamma0", e.gamma0, ed.gamma0, no_estimator);
+  u.list("estimator.min", e.min, ed.min);
+  u.list("estimator.max", e.max, ed.max);
+  if (e.sign != ed.sign) u.refuse("estimator.sign", "'printed'", no_estimator);
+  if (e.source != ed.source) u.refuse("estimator.source", "'observer'", no_estimator);
+  u.number("estimator.observer_gain", e.observer_gain, ed.observer_gain, no_estimator);
+}
+
 void check_human(const Checks& c, const HumanInputConfig& h) {  // tau_hum (4.2)
   c.greater("human.period_s", h.period_s, 0.0);
   if (h.kind != HumanInputConfig::Kind::kCsv) return;
@@ -456,6 +535,21 @@ void check_loss_model(const Checks& c, const std::string& dir, const DelayProces
     if (i > 0 && w.start_s < d.outage[i - 1].end_s)
       c.fail(key, at + ": windows must be in time order and must not overlap (window [" + std::to_string(i - 1) +
                       "] ends at " + format_number(d.outage[i - 1].end_s) + ")");
+  }
+  // The keys of the other loss model would be ignored: refused unless at their defaults.
+  const GilbertElliottParams ge_default;
+  if (d.loss_model == LossModelKind::kGilbertElliott && d.loss != 0.0)
+    c.fail(dir + ".loss", "is not used with " + dir + ".loss_model gilbert_elliott (got " + format_number(d.loss) +
+                              "): its losses come from " + dir + ".ge; set loss 0, or loss_model bernoulli");
+  if (d.loss_model == LossModelKind::kBernoulli) {
+    const std::pair<const char*, double> keys[] = {{"p_good_to_bad", d.ge.p_good_to_bad - ge_default.p_good_to_bad},
+                                                   {"p_bad_to_good", d.ge.p_bad_to_good - ge_default.p_bad_to_good},
+                                                   {"loss_good", d.ge.loss_good - ge_default.loss_good},
+                                                   {"loss_bad", d.ge.loss_bad - ge_default.loss_bad}};
+    for (const auto& [name, diff] : keys)
+      if (diff != 0.0)
+        c.fail(ge + name, "is not used with " + dir + ".loss_model bernoulli (its losses come from " + dir +
+                             ".loss): leave " + dir + ".ge at its defaults, or set loss_model gilbert_elliott");
   }
 }
 
@@ -659,6 +753,7 @@ void validate(const ExperimentConfig& cfg) {
   check_run(c, cfg.run);
   check_arm(c, cfg.arm, cfg.controller.type);
   check_controller(c, cfg.controller, cfg.arm);
+  check_unused_controller_keys(c, cfg);  // before the side checks: a projection box arc alone would use
   c.greater("disturbance.period_s", cfg.disturbance.period_s, 0.0);  // (4.4)
   check_human(c, cfg.human);
   // A period shorter than two samples cannot be represented at run.rate_hz (Nyquist).
