@@ -2,17 +2,11 @@
 
 #include <stdexcept>
 
+#include "teleop/util/topic_name_rule.hpp"
+
 namespace teleop::dds {
 
-bool is_valid_topic_name(const std::string& name) {
-  if (name.empty() || (name[0] >= '0' && name[0] <= '9')) return false;
-  for (char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '/';
-    if (!ok) return false;
-  }
-  return true;
-}
+bool is_valid_topic_name(const std::string& name) { return is_valid_dds_topic_name(name); }  // the shared rule
 
 std::string topic_name(const std::string& prefix, const std::string& suffix) {
   const std::string name = prefix + "/" + suffix;

@@ -118,6 +118,10 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
              ${NODE} --config ${CFG} --check-config --duration 30.0005)
     cli_test(${node}.telemetry_not_dividing sim 1 "${node}: config error: .*run.telemetry_rate_hz: must divide run.rate_hz"
              ${NODE} --config ${CFG} --check-config --set run.telemetry_rate_hz=300)
+    # A topic prefix --check-config accepts is one Cyclone accepts (teleop/util/topic_name_rule.hpp).
+    cli_test(${node}.check_config_topic_prefix sim 1
+             "${node}: config error: .*dds.topic_prefix: must give topic names Cyclone DDS accepts.*not starting with a digit"
+             ${NODE} --config ${CFG} --check-config --set dds.topic_prefix=9abc)
     cli_test(${node}.pairs_list_refused sim 1
              "${node}: config error: .*three_pairs.yaml:[0-9]+: pairs: the launcher .* expands a pairs list"
              ${NODE} --config ${PROJECT_SOURCE_DIR}/config/pairs/three_pairs.yaml --check-config)

@@ -466,6 +466,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"channel:\n  backward:\n    ge: {loss_bad: 0.5}\n", "channel.backward.ge.loss_bad",
                 "is not used with channel.backward.loss_model bernoulli"}));
 
+// The topic prefix: the runtime's rule (Cyclone's), and no empty path segment.
+INSTANTIATE_TEST_SUITE_P(
+    TopicPrefix, BadConfig,
+    ::testing::Values(
+        BadCase{"dds:\n  topic_prefix: 9abc\n", "dds.topic_prefix", "not starting with a digit (got '9abc')"},
+        BadCase{"dds:\n  topic_prefix: a-b\n", "dds.topic_prefix", "only letters, digits, '_' and '/'"},
+        BadCase{"dds:\n  topic_prefix: /\n", "dds.topic_prefix", "empty path segment"},
+        BadCase{"dds:\n  topic_prefix: abc/\n", "dds.topic_prefix", "empty path segment (no leading, trailing or doubled '/') (got 'abc/')"},
+        BadCase{"dds:\n  topic_prefix: /abc\n", "dds.topic_prefix", "empty path segment"},
+        BadCase{"dds:\n  topic_prefix: a//b\n", "dds.topic_prefix", "empty path segment"},
+        BadCase{"dds:\n  topic_prefix: \"\"\n", "dds.topic_prefix", "must not be empty"}));
+
 TEST(ConfigAudit, GravityFreeArmRunsWithTheControllersThatAdaptNothing) {
   for (const char* type : {"wave", "tdpa"})
     EXPECT_NO_THROW(parse_experiment_config("arm: {g: 0}\ncontroller: {type: " + std::string(type) + "}\n", "g0.yaml"))

@@ -13,6 +13,7 @@
 #include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "teleop/delay/delay_line.hpp"
+#include "teleop/util/topic_name_rule.hpp"
 
 namespace teleop {
 namespace {
@@ -725,11 +726,9 @@ void check_dds(const Checks& c, const DdsConfig& d) {
   if (d.domain < 0 || d.domain > 252)
     c.fail("dds.domain", "must be a DDS domain id in 0..252 (got " + std::to_string(d.domain) +
                              "; above 232 also add config/cyclonedds/high_domains.xml to CYCLONEDDS_URI)");
-  if (d.topic_prefix.empty()) c.fail("dds.topic_prefix", "must not be empty");
-  for (char ch : d.topic_prefix)
-    if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
-          ch == '/'))
-      c.fail("dds.topic_prefix", "may contain only letters, digits, '_' and '/' (got '" + d.topic_prefix + "')");
+  // The runtime's own rule (dds::topic_name), so every prefix accepted here is one Cyclone accepts.
+  if (const std::string problem = topic_prefix_problem(d.topic_prefix); !problem.empty())
+    c.fail("dds.topic_prefix", problem + " (got '" + d.topic_prefix + "')");
 }
 
 void check_security(const Checks& c, const SecurityConfig& s, const DdsConfig& d) {

@@ -14,7 +14,8 @@
 namespace teleop::dds {
 
 /// Cyclone 0.10.2 accepts topic names made of letters, digits, '_' and '/', not starting with
-/// a digit (checked here: '-', '.', ':', ' ', '*', '?' are rejected with BAD_PARAMETER).
+/// a digit (checked here: '-', '.', ':', ' ', '*', '?' are rejected with BAD_PARAMETER); the rule is
+/// teleop/util/topic_name_rule.hpp's, which the config's dds.topic_prefix check uses too.
 bool is_valid_topic_name(const std::string& name);
 /// `prefix/suffix`, checked with is_valid_topic_name; throws std::invalid_argument naming the
 /// prefix (dds.topic_prefix) when Cyclone would reject the result.
