@@ -521,6 +521,44 @@ TEST(ConfigAudit, ComparisonsKeepArcsGainsAndTheEstimatorStart) {
     EXPECT_NO_THROW(load_experiment_config(kConfigDir + "/panda_sine.yaml", {type})) << type;
 }
 
+TEST(ConfigAudit, AliasesCannotExpandPastTheNodeCap) {
+  // 7 levels of 10 aliases: 10^7 nodes from ~330 bytes (1.27 GB before the cap); 12 levels: bad_alloc.
+  for (int levels : {7, 12}) {
+    std::string text = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+    for (int i = 1; i <= levels; ++i) {
+      const std::string p = "*a" + std::to_string(i - 1);
+      text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + p;
+      for (int k = 1; k < 10; ++k) text += ", " + p;
+      text += "]\n";
+    }
+    const double t0 = thread_cpu_s();
+    const ConfigError e = expect_config_error([&] { parse_experiment_config(text, "bomb.yaml"); });
+    EXPECT_LT(thread_cpu_s() - t0, 2.0);
+    EXPECT_NE(std::string(e.what()).find("YAML nodes from " + std::to_string(text.size()) +
+                                         " bytes of text (at most 2 per byte + 16): anchors and aliases"),
+              std::string::npos)
+        << e.what();
+    // The same as a --set value.
+    std::string flow = "[&x [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]";
+    std::string prev = "*x";
+    for (int i = 0; i < levels; ++i) {
+      const std::string anchor = "y" + std::to_string(i);
+      std::string item = "&" + anchor + " [" + prev;
+      for (int k = 1; k < 10; ++k) item += ", " + prev;
+      flow += ", " + item + "]";
+      prev = "*" + anchor;
+    }
+    flow += "]";
+    const ConfigError o = expect_config_error([&] { parse_experiment_config("{}\n", "o.yaml", {"run.name=" + flow}); });
+    EXPECT_EQ(o.key_path(), "run.name") << o.what();
+    EXPECT_NE(std::string(o.what()).find("anchors and aliases"), std::string::npos) << o.what();
+  }
+  // Aliases within the cap are YAML like any other: the slave takes the master's gains.
+  const ExperimentConfig c = parse_experiment_config("master: &gains {K1: 2, K2: 3}\nslave: *gains\n", "alias.yaml");
+  EXPECT_DOUBLE_EQ(c.slave.K1[1], 2.0);
+  EXPECT_DOUBLE_EQ(c.slave.K2[0], 3.0);
+}
+
 // The loops run llround(duration_s * rate_hz) ticks and log every llround(rate_hz / telemetry_rate_hz)th:
 // what they would round is refused (it ran 0 ticks for 0.0004 s, logged 1000 Hz for 700 Hz).
 INSTANTIATE_TEST_SUITE_P(

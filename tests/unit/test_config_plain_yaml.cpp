@@ -46,7 +46,7 @@ void strip_lines(ConfigNode& n) {
   for (auto& c : n.children) strip_lines(c);
 }
 
-std::string yaml_tree(const std::string& text) { return tree(from_yaml(YAML::Load(text))); }
+std::string yaml_tree(const std::string& text) { return tree(from_yaml(YAML::Load(text), teleop::config_detail::yaml_node_cap(text.size()))); }
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -103,7 +103,7 @@ TEST(PlainYaml, OverrideValues) {
   for (const char* v : {"60", "[1, 2]", "\"s\"", "~", "two_link", "-1e-3", "[[0, 1], [2, 3]]", "[]", "x # c", "{a: 1}"}) {
     const auto plain = parse_plain_yaml_value(v);
     ASSERT_TRUE(plain) << v;
-    ConfigNode loaded = from_yaml(YAML::Load(v));
+    ConfigNode loaded = from_yaml(YAML::Load(v), teleop::config_detail::yaml_node_cap(std::string(v).size()));
     strip_lines(loaded);  // an override's value has no lines (YAML::Load marks line 1 of its text)
     EXPECT_EQ(tree(*plain), tree(loaded)) << v;
   }
@@ -203,7 +203,7 @@ TEST(PlainYaml, RandomDocumentsNearTheSubsetGiveYamlLoadsTreeOrAreLeftToIt) {
     const auto plain = parse_plain_yaml(text);
     std::optional<ConfigNode> loaded;
     try {
-      loaded = from_yaml(YAML::Load(text));
+      loaded = from_yaml(YAML::Load(text), teleop::config_detail::yaml_node_cap(text.size()));
     } catch (const YAML::Exception&) {
       ++refused_by_yaml;
     }

@@ -79,7 +79,9 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   }
   config_detail::ConfigNode root;
   try {
-    root = config_detail::from_yaml(YAML::Load(yaml_text));
+    root = config_detail::from_yaml(YAML::Load(yaml_text), config_detail::yaml_node_cap(yaml_text.size()));
+  } catch (const config_detail::TooManyYamlNodes& e) {
+    throw ConfigError(source_name, "", config_detail::too_many_nodes_message(e.cap, yaml_text.size()), e.line);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(source_name, "",
                       "YAML syntax error at column " + std::to_string(e.mark.column + 1) + ": " + e.msg,

@@ -89,7 +89,10 @@ void parse_overrides(const std::vector<std::string>& texts, ParseContext& ctx, b
     std::optional<ConfigNode> plain;
     if (plain_values) plain = parse_plain_yaml_value(value_text);
     try {
-      o.value = plain ? std::move(*plain) : from_yaml(YAML::Load(value_text));
+      o.value = plain ? std::move(*plain) : from_yaml(YAML::Load(value_text), yaml_node_cap(value_text.size()));
+    } catch (const TooManyYamlNodes& e) {
+      throw ConfigError(ctx.source(), o.key_path,
+                        "override '" + text.substr(0, 60) + "': the value " + too_many_nodes_message(e.cap, value_text.size()));
     } catch (const YAML::Exception& e) {
       throw ConfigError(ctx.source(), o.key_path,
                         "override '" + text + "': the value is not valid YAML (" + e.msg + ")");
