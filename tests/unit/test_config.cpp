@@ -478,6 +478,21 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"dds:\n  topic_prefix: a//b\n", "dds.topic_prefix", "empty path segment"},
         BadCase{"dds:\n  topic_prefix: \"\"\n", "dds.topic_prefix", "must not be empty"}));
 
+// YAML the docs do not have: hexadecimal numbers, tags, YAML 1.1 booleans.
+INSTANTIATE_TEST_SUITE_P(
+    Syntax, BadConfig,
+    ::testing::Values(
+        BadCase{"arm:\n  g: 0x1p3\n", "arm.g", "expected a decimal number, got the hexadecimal '0x1p3'"},
+        BadCase{"master:\n  K1: [1, -0X2]\n", "master.K1", "element [1]: expected a decimal number"},
+        BadCase{"run:\n  seed: !!int \"5\"\n", "run.seed", "YAML tags are not supported (got !!int)"},
+        BadCase{"run:\n  seed: !custom 1\n", "run.seed", "YAML tags are not supported (got !custom)"},
+        BadCase{"master:\n  K1: [1, !!float 2]\n", "master.K1", "(got !!float)"},
+        BadCase{"run: !!map\n  seed: 1\n", "run", "YAML tags"},
+        BadCase{"environment:\n  contact:\n    enabled: yes\n", "environment.contact.enabled", "expected true or false, got 'yes'"},
+        BadCase{"master:\n  projection:\n    enabled: on\n", "master.projection.enabled", "got 'on'"},
+        BadCase{"controller:\n  wave:\n    gravity_compensation: off\n", "controller.wave.gravity_compensation", "got 'off'"},
+        BadCase{"security:\n  enabled: True\n", "security.enabled", "got 'True'"}));
+
 TEST(ConfigAudit, GravityFreeArmRunsWithTheControllersThatAdaptNothing) {
   for (const char* type : {"wave", "tdpa"})
     EXPECT_NO_THROW(parse_experiment_config("arm: {g: 0}\ncontroller: {type: " + std::string(type) + "}\n", "g0.yaml"))

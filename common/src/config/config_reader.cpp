@@ -39,8 +39,35 @@ const char* kind_name(const Node& n) {
 // A scalar written in quotes (or tagged !!str) is a string, even if it looks like a number.
 bool is_explicit_string(const Node& n) { return n.quoted; }
 
-// YAML's booleans as yaml-cpp decodes them (y, yes, true, on, ... in its case forms).
-bool decode_bool(const std::string& s, bool& out) { return YAML::convert<bool>::decode(YAML::Node(s), out); }
+// The booleans the docs name, true and false (YAML 1.2's core schema); YAML 1.1's y, yes, on, off ...
+// (which yaml-cpp would decode) are refused, so `enabled: no` is not read as a boolean by accident.
+bool decode_bool(const std::string& s, bool& out) {
+  if (s != "true" && s != "false") return false;
+  out = s == "true";
+  return true;
+}
+
+// A hexadecimal number (0x1p3, -0X10): strtod reads it, YAML's float syntax does not have it.
+bool is_hex_number(const std::string& s) {
+  const std::size_t i = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
+  return s.size() >= i + 2 && s[i] == '0' && (s[i + 1] == 'x' || s[i + 1] == 'X');
+}
+
+// A tag as the user wrote it: !!int for yaml-cpp's tag:yaml.org,2002:int.
+std::string written_tag(const std::string& tag) {
+  const std::string core = "tag:yaml.org,2002:";
+  return tag.compare(0, core.size(), core) == 0 ? "!!" + tag.substr(core.size()) : tag;
+}
+
+// The first node with an explicit YAML tag in n and its list elements (nested lists: outage), or nullptr.
+// Maps are not searched: each of their entries is looked up by itself.
+const ConfigNode* tagged_node(const ConfigNode& n) {
+  if (!n.tag.empty()) return &n;
+  if (n.is_sequence())
+    for (const ConfigNode& e : n.children)
+      if (const ConfigNode* t = tagged_node(e)) return t;
+  return nullptr;
+}
 
 bool looks_non_finite(const std::string& s) {
   std::string t;
@@ -316,6 +343,9 @@ class YamlReader {
     f.asked[it->second] = 1;
     const Node* e = f.entries[it->second];
     if (ctx_.records_lines()) ctx_.record_line(child_path(key), e->is_null() ? e->key_line : e->line);
+    if (const Node* t = tagged_node(*e))  // the schema gives every key its type: a tag would be ignored
+      fail(child_path(key), "YAML tags are not supported (got " + written_tag(t->tag) +
+                                "): write a number or true/false plain, a string plain or in double quotes", *t);
     return e;
   }
 
@@ -335,6 +365,8 @@ class YamlReader {
     if ((parsed && !std::isfinite(v)) || (!parsed && looks_non_finite(s)))
       fail(path, where + "must be a finite number (got " + s + ")", n);
     if (!parsed) fail(path, where + "expected a number, got '" + s + "'", n);
+    if (is_hex_number(s))
+      fail(path, where + "expected a decimal number, got the hexadecimal '" + s + "' (write it in decimal)", n);
     return v;
   }
 
