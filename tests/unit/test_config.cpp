@@ -478,6 +478,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"dds:\n  topic_prefix: a//b\n", "dds.topic_prefix", "empty path segment"},
         BadCase{"dds:\n  topic_prefix: \"\"\n", "dds.topic_prefix", "must not be empty"}));
 
+// The estimator's Euler step keeps Gamma_ext positive definite only for alpha >= n / rate_hz.
+INSTANTIATE_TEST_SUITE_P(
+    EstimatorRate, BadConfig,
+    ::testing::Values(
+        BadCase{"estimator:\n  alpha: 0\n  gamma0: 1000\n", "estimator.alpha",
+                "must be >= n / run.rate_hz = 2 / 1000 = 0.002 (n = the arm's joints): with a smaller alpha one "
+                "estimator period can make Gamma_ext indefinite"},
+        BadCase{"estimator:\n  alpha: 0.0019\n", "estimator.alpha", "(got 0.0019)"},
+        BadCase{"run:\n  rate_hz: 10\n  duration_s: 1\n  window_s: 1\n  telemetry_rate_hz: 10\nestimator:\n  alpha: 0.1\n",
+                "estimator.alpha",
+                "2 / 10 = 0.2"}));
+
 // YAML the docs do not have: hexadecimal numbers, tags, YAML 1.1 booleans.
 INSTANTIATE_TEST_SUITE_P(
     Syntax, BadConfig,
@@ -601,6 +613,7 @@ TEST(ConfigRun, WholeNumbersOfTicksPass) {
                        Run{3, 1.0 / 3, 1.0 / 3, 1}, Run{3, 7, 1.0 / 3, 0.3}, Run{10000, 0.3, 0.0001, 0.1},
                        Run{1000, 1e6, 20, 100}, Run{7, 3, 3.0 / 7, 7}}) {
     ExperimentConfig c;
+    c.estimator.alpha = 1.0;  // >= n / rate_hz = 2/3 at 3 Hz (one estimator period keeps Gamma_ext definite)
     c.run.rate_hz = r.rate_hz;
     c.run.duration_s = r.duration_s;
     c.run.window_s = r.window_s;
@@ -1054,7 +1067,7 @@ ExperimentConfig everything_changed() {
   }
   c.slave.K1 = {4.0, 5.0};  // the two sides differ
   c.slave.Z_r = 0.2;
-  c.estimator = {0.0, 0.0, 100.0, 50.0, {1.0, 2.0, 3.0}, {-1.0, -2.0, -3.0}, {4.0, 5.0, 6.0},
+  c.estimator = {0.0, 0.25, 100.0, 50.0, {1.0, 2.0, 3.0}, {-1.0, -2.0, -3.0}, {4.0, 5.0, 6.0},
                  EstimatorSign::kPrinted, MeasurementSource::kObserver, 12.0};
   c.channel.policy = ReceiverPolicy::kLatestArrival;
   c.channel.forward.kind = DelayProcessConfig::Kind::kPiecewise;

@@ -512,6 +512,19 @@ void check_estimator(const Checks& c, const EstimatorConfig& e) {  // (3.38)-(3.
   c.greater("estimator.observer_gain", e.observer_gain, 0.0);
 }
 
+/// The estimator's Euler step (3.43), Gamma += dt (nu Gamma - sum_j Gamma Y_j Y_j^T Gamma / (1 + alpha Y_j^T
+/// Gamma Y_j)), n terms at dt = 1 / run.rate_hz: each removes less than dt / alpha of Gamma in its own
+/// metric, whatever the regressor Y_j, so Gamma stays positive definite if n dt / alpha <= 1.
+void check_estimator_rate(const Checks& c, const EstimatorConfig& e, double rate_hz, int n) {
+  const double lo = static_cast<double>(n) / rate_hz;
+  if (!(e.alpha >= lo))
+    c.fail("estimator.alpha", "must be >= n / run.rate_hz = " + std::to_string(n) + " / " + format_number(rate_hz) +
+                                  " = " + format_number(lo) + " (n = the arm's joints): with a smaller alpha one "
+                                  "estimator period can make Gamma_ext indefinite (3.43: each joint's normalised term "
+                                  "dt Gamma Y Y^T Gamma / (1 + alpha Y^T Gamma Y) removes up to dt / alpha of Gamma) "
+                                  "(got " + format_number(e.alpha) + ")");
+}
+
 void check_probability(const Checks& c, const std::string& key, double p, bool one_allowed, const char* why) {
   if (!(p >= 0.0 && (one_allowed ? p <= 1.0 : p < 1.0)))
     c.fail(key, std::string("must be in [0, ") + (one_allowed ? "1]" : "1)") + why + " (got " + format_number(p) + ")");
@@ -764,6 +777,8 @@ void validate(const ExperimentConfig& cfg) {
   check_controller(c, "slave", cfg.slave, cfg.arm);
   c.greater("slave.Z_r", cfg.slave.Z_r, 0.0);  // H_r = 1/(Z_r s + 1)^2, digest C8
   check_estimator(c, cfg.estimator);
+  if (cfg.controller.type == ControllerType::kArc)  // only arc's slave runs the estimator
+    check_estimator_rate(c, cfg.estimator, cfg.run.rate_hz, arm_joint_count(cfg.arm));
   check_delay(c, "channel.forward", cfg.channel.forward);
   check_delay(c, "channel.backward", cfg.channel.backward);
   check_safety(c, cfg);
