@@ -107,6 +107,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
   namespace fs = std::filesystem;
   node::use_dds_config(opt.dds_config);
   runtime::install_stop_handlers();
+  runtime::check_start_ahead(opt.start_at_ns);
   const runtime::ExperimentClock clock(opt.start_at_ns);
   if (clock.now() > 2.0)
     throw std::invalid_argument("--start-at-ns lies " + std::to_string(clock.now()) + " s in the past");

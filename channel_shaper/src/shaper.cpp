@@ -159,6 +159,7 @@ void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std
   const std::int64_t start_ns = opt.start_ns ? *opt.start_ns : stamp_ns();
   const double duration_s = opt.duration_s ? *opt.duration_s : cfg.run.duration_s;
   if (start_ns <= 0) throw std::invalid_argument("--start-at-ns must be a positive CLOCK_REALTIME ns value");
+  runtime::check_start_ahead(start_ns);
   if (!(duration_s > 0.0) || !std::isfinite(duration_s))
     throw std::invalid_argument("--duration must be finite and > 0 (got " + std::to_string(duration_s) + ")");
   if (!(opt.grace_s >= 0.0) || !std::isfinite(opt.grace_s))

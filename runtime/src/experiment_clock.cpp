@@ -3,6 +3,8 @@
 #include <time.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace teleop::runtime {
 
@@ -46,6 +48,15 @@ ExperimentClock::ExperimentClock(std::int64_t start_realtime_ns)
 
 std::int64_t ExperimentClock::monotonic_of(double t) const {
   return start_mono_ + static_cast<std::int64_t>(std::llround(t * 1e9));
+}
+
+void check_start_ahead(std::int64_t start_realtime_ns, std::int64_t now_ns) {
+  const double ahead_s = seconds_between(start_realtime_ns, now_ns);
+  if (ahead_s > kMaxStartAheadS)
+    throw std::invalid_argument("--start-at-ns lies " + std::to_string(static_cast<long long>(ahead_s)) +
+                                " s in the future, more than 24 h (" +
+                                std::to_string(static_cast<long long>(kMaxStartAheadS)) +
+                                " s) ahead: give the common start as CLOCK_REALTIME ns shortly after now (date +%s%N)");
 }
 
 }  // namespace teleop::runtime

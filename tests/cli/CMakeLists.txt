@@ -118,6 +118,9 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
              ${NODE} --config ${CFG} --check-config --duration 30.0005)
     cli_test(${node}.telemetry_not_dividing sim 1 "${node}: config error: .*run.telemetry_rate_hz: must divide run.rate_hz"
              ${NODE} --config ${CFG} --check-config --set run.telemetry_rate_hz=300)
+    # Refused at once, not waited for: a start more than 24 h ahead (runtime::check_start_ahead).
+    cli_test(${node}.start_far_ahead sim 1 "--start-at-ns lies [0-9]+ s in the future, more than 24 h"
+             ${NODE} --config ${CFG} --out ${OUT}/${node}_far --start-at-ns 9223372036854775807 --set dds.domain=161)
     # A topic prefix --check-config accepts is one Cyclone accepts (teleop/util/topic_name_rule.hpp).
     cli_test(${node}.check_config_topic_prefix sim 1
              "${node}: config error: .*dds.topic_prefix: must give topic names Cyclone DDS accepts.*not starting with a digit"
@@ -153,6 +156,10 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
            "channel_shaper: error: channel_shaper fwd: cannot allocate the delay line: 2010256 samples x [0-9]+ bytes = [0-9]+ MB \\(run.rate_hz 10000 x \\(max delay 200 s \\+ 1 s\\) \\+ 256\\)"
            sh -c "ulimit -v 600000 && exec ${SHAPER} --config ${CMAKE_CURRENT_BINARY_DIR}/shaper_10khz_200s.yaml --out ${OUT}/shmem --duration 1 --grace 0")
 
+  cli_test(shaper.start_far_ahead sim 1 "^channel_shaper: --start-at-ns lies [0-9]+ s in the future, more than 24 h"
+           ${SHAPER} --config ${CFG} --out ${OUT}/sh_far --set dds.domain=161 --duration 1 --set run.window_s=1
+           --start-at-ns 9223372036854775807)
+
   set(DRIVER $<TARGET_FILE:fake_arm_driver>)
   set(DARGS --config ${CFG} --side slave --start-at-ns 1)
   cli_test(driver.help sim 0 "--command-deadline" ${DRIVER} --help)
@@ -162,6 +169,9 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
   cli_test(driver.duration_nan sim 1 "--duration: must be a finite number" ${DRIVER} ${DARGS} --duration nan)
   cli_test(driver.duration_and_set sim 1 "^fake_arm_driver: usage error: --duration and --set run.duration_s=5 both set run.duration_s"
            ${DRIVER} ${DARGS} --set run.duration_s=5 --duration 1)
+  cli_test(driver.start_far_ahead sim 1 "^fake_arm_driver: .*--start-at-ns lies 7[0-9]{9} s in the future, more than 24 h"
+           ${DRIVER} --config ${CFG} --side master --set dds.domain=161 --duration 1 --set run.window_s=1
+           --start-at-ns 9223372036854775807)
   cli_test(driver.bad_config sim 1 "fake_arm_driver: config error: .*run.telemetry_rate_hz: must be <= run.rate_hz"
            ${DRIVER} ${DARGS} --set run.telemetry_rate_hz=5000)
 endif()

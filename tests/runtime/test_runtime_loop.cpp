@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <chrono>
 #include <thread>
 
@@ -199,6 +201,26 @@ TEST(StampClock, NeverRunsBackwards) {
     ASSERT_GE(s, last) << "read " << i;
     last = s;
   }
+}
+
+// --start-at-ns more than 24 h ahead is refused at once (the nodes, the shaper and fake_arm_driver
+// waited for it: INT64_MAX was "start in 7425951504 s"); up to 24 h, and any past start, pass here.
+TEST(StampClock, StartMoreThanADayAheadIsRefused) {
+  const std::int64_t now = 1'700'000'000'000'000'000;
+  const std::int64_t day = 86'400'000'000'000;
+  EXPECT_NO_THROW(check_start_ahead(now, now));
+  EXPECT_NO_THROW(check_start_ahead(now + day, now));
+  EXPECT_NO_THROW(check_start_ahead(1, now));  // the past is each program's own rule (--join)
+  EXPECT_THROW(check_start_ahead(now + day + 1'000'000'000, now), std::invalid_argument);
+  try {
+    check_start_ahead(std::numeric_limits<std::int64_t>::max(), now);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--start-at-ns lies 7523372036 s in the future, more than 24 h (86400 s)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(check_start_ahead(stamp_ns() + day / 2));  // against the stamp clock by default
 }
 
 }  // namespace

@@ -120,6 +120,7 @@ class NodeRun {
     std::ofstream(out_ / "config.yaml") << to_yaml(cfg_);
     runtime::install_stop_handlers();
     use_dds_config(opt_.dds_config);
+    runtime::check_start_ahead(opt_.start_at_ns);
     clock_.emplace(opt_.start_at_ns);
     const double t_now = clock_->now();
     if (t_now > kMaxLateStartS && !opt_.join)

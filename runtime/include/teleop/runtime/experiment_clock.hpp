@@ -29,6 +29,15 @@ inline double seconds_between(std::int64_t a, std::int64_t b) {
   return 1e-9 * (static_cast<double>(a) - static_cast<double>(b));
 }
 
+/// The furthest ahead of now a common start may lie: 24 h. A start beyond it is a mistake (a wrong
+/// unit, a garbled number), and the process would wait for it without a word.
+constexpr double kMaxStartAheadS = 86400.0;
+
+/// The rule of --start-at-ns for every process (the nodes, channel_shaper, fake_arm_driver): throws
+/// std::invalid_argument naming --start-at-ns when start_realtime_ns lies more than kMaxStartAheadS
+/// after now_ns (the stamp clock).
+void check_start_ahead(std::int64_t start_realtime_ns, std::int64_t now_ns = stamp_ns());
+
 class ExperimentClock {
  public:
   /// start_realtime_ns: CLOCK_REALTIME ns of t_exp = 0 (may lie in the past or the future).
