@@ -151,7 +151,7 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
   # Buffers that cannot be allocated are refused at start, with the sizes and the rule: 10 kHz with
   # 200 s delays needs ~470 MB; the address space is limited to 600 MB (a participant on domain 231).
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/shaper_10khz_200s.yaml
-       "run: {rate_hz: 10000}\nchannel:\n  forward: {process: constant, value_s: 200}\n  backward: {process: constant, value_s: 200}\ndds: {domain: 231, topic_prefix: cli_memory}\n")
+       "run: {rate_hz: 10000}\nchannel:\n  forward: {process: uniform, min_s: 0, max_s: 200}\n  backward: {process: uniform, min_s: 0, max_s: 200}\ndds: {domain: 231, topic_prefix: cli_memory}\n")
   cli_test(shaper.memory_refused_at_start sim 2
            "channel_shaper: error: channel_shaper fwd: cannot allocate the delay line: 2010256 samples x [0-9]+ bytes = [0-9]+ MB \\(run.rate_hz 10000 x \\(max delay 200 s \\+ 1 s\\) \\+ 256\\)"
            sh -c "ulimit -v 600000 && exec ${SHAPER} --config ${CMAKE_CURRENT_BINARY_DIR}/shaper_10khz_200s.yaml --out ${OUT}/shmem --duration 1 --grace 0")

@@ -490,6 +490,22 @@ INSTANTIATE_TEST_SUITE_P(
                 "estimator.alpha",
                 "2 / 10 = 0.2"}));
 
+// Settings the run can never reach.
+INSTANTIATE_TEST_SUITE_P(
+    NoEffect, BadConfig,
+    ::testing::Values(
+        BadCase{"run:\n  duration_s: 1\n  window_s: 1\nchannel:\n  forward: {process: constant, value_s: 50}\n",
+                "channel.forward.value_s",
+                "every delay is at least 50 s, not shorter than the run (run.duration_s = 1 s): no sample sent on "
+                "channel.forward would ever arrive"},
+        BadCase{"run:\n  duration_s: 1\n  window_s: 1\nchannel:\n  backward: {process: smooth, min_s: 1, max_s: 3}\n",
+                "channel.backward.min_s", "at least 1 s"},
+        BadCase{"run:\n  duration_s: 1\n  window_s: 1\nchannel:\n  forward:\n    outage: [[0.2, 0.5], [100, 200]]\n",
+                "channel.forward.outage",
+                "window [1] = [100, 200) starts at or after the end of the run (run.duration_s = 1 s): it would have no effect"},
+        BadCase{"run:\n  duration_s: 1\n  window_s: 1\nhuman:\n  kind: step\n  step_time_s: [0.5, 1e9]\n", "human.step_time_s",
+                "must be < run.duration_s with human.kind step, or the step never happens (got step_time_s[1]=1e+09 >= 1)"}));
+
 // YAML the docs do not have: hexadecimal numbers, tags, YAML 1.1 booleans.
 INSTANTIATE_TEST_SUITE_P(
     Syntax, BadConfig,
@@ -538,6 +554,16 @@ TEST(ConfigAudit, UrdfProjectionBoxMustContainTheTrueBaseParameters) {
   EXPECT_EQ(expect_config_error([&] { validate(high); }).key_path(), "master.projection.min");
 }
 
+TEST(ConfigAudit, LongDelaysPassWhileSomeSampleCanArrive) {
+  // delay200: 0-200 s; a 50 s upper bound in a 1 s run still lets the short delays through.
+  EXPECT_NO_THROW(parse_experiment_config(
+      "run: {duration_s: 1, window_s: 1}\nchannel:\n  forward: {process: uniform, min_s: 0.5, max_s: 50}\n", "long.yaml"));
+  EXPECT_NO_THROW(parse_experiment_config(
+      "run: {duration_s: 1, window_s: 1}\nchannel:\n  forward: {process: constant, value_s: 0.999}\n"
+      "  backward: {outage: [[0.5, 100]]}\nhuman: {kind: step, step_time_s: 0.999}\n",
+      "edge.yaml"));
+}
+
 TEST(ConfigAudit, ComparisonsKeepArcsGainsAndTheEstimatorStart) {
   // hashemzadeh starts from theta_hat0; theta0 (Case 2) and arc's gains (the Panda's) are kept by the
   // controller comparisons, which change only controller.type.
@@ -546,6 +572,27 @@ TEST(ConfigAudit, ComparisonsKeepArcsGainsAndTheEstimatorStart) {
       "hz.yaml"));
   for (const char* type : {"controller.type=wave", "controller.type=hashemzadeh", "controller.type=tdpa"})
     EXPECT_NO_THROW(load_experiment_config(kConfigDir + "/panda_sine.yaml", {type})) << type;
+}
+
+TEST(ConfigAudit, DelayTraceEntirelyOutsideTheRunIsRefused) {
+  TempDir dir;
+  dir.write("late.csv", "t,delay\n100,0.3\n200,0.4\n");
+  dir.write("early.csv", "t,delay\n-5,0.3\n-1,0.4\n");
+  dir.write("inside.csv", "t,delay\n0.5,0.3\n200,0.4\n");
+  const std::string run = "run: {duration_s: 1, window_s: 1}\n";
+  const std::string late = dir.write("late.yaml", run + "channel:\n  forward: {process: trace, trace_path: late.csv}\n");
+  ConfigError e = expect_config_error([&] { load_experiment_config(late); });
+  EXPECT_EQ(e.key_path(), "channel.forward.trace_path") << e.what();
+  EXPECT_NE(std::string(e.what()).find("the trace's times [100, 200] s lie entirely outside the run [0, run.duration_s "
+                                       "= 1 s): the run would see one held delay of 0.3 s"),
+            std::string::npos)
+      << e.what();
+  const std::string early = dir.write("early.yaml", run + "channel:\n  backward: {process: trace, trace_path: early.csv}\n");
+  e = expect_config_error([&] { load_experiment_config(early); });
+  EXPECT_EQ(e.key_path(), "channel.backward.trace_path") << e.what();
+  EXPECT_NE(std::string(e.what()).find("held delay of 0.4 s"), std::string::npos) << e.what();
+  const std::string inside = dir.write("inside.yaml", run + "channel:\n  forward: {process: trace, trace_path: inside.csv}\n");
+  EXPECT_NO_THROW(load_experiment_config(inside));
 }
 
 TEST(ConfigAudit, AliasesCannotExpandPastTheNodeCap) {

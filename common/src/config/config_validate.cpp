@@ -421,8 +421,14 @@ void check_unused_controller_keys(const Checks& c, const ExperimentConfig& cfg) 
   u.number("estimator.observer_gain", e.observer_gain, ed.observer_gain, no_estimator);
 }
 
-void check_human(const Checks& c, const HumanInputConfig& h) {  // tau_hum (4.2)
+void check_human(const Checks& c, const HumanInputConfig& h, double duration_s) {  // tau_hum (4.2)
   c.greater("human.period_s", h.period_s, 0.0);
+  if (h.kind == HumanInputConfig::Kind::kStep)
+    for (std::size_t i = 0; i < h.step_time_s.size(); ++i)
+      if (h.step_time_s[i] >= duration_s)
+        c.fail("human.step_time_s", "must be < run.duration_s with human.kind step, or the step never happens (got " +
+                                        indexed("step_time_s", i) + "=" + format_number(h.step_time_s[i]) +
+                                        " >= " + format_number(duration_s) + ")");
   if (h.kind != HumanInputConfig::Kind::kCsv) return;
   const std::string key = "human.csv_path";
   if (h.csv_t.empty()) c.fail(key, "human.kind is csv but no samples are loaded (csv_t is empty)");
@@ -637,6 +643,40 @@ void check_delay(const Checks& c, const std::string& dir, const DelayProcessConf
   }
 }
 
+/// Settings of one direction that the run can never reach: a delay no sample outlives, an outage
+/// after the end, a trace whose samples all lie outside the run (it would act as one held delay).
+/// A delay longer than the run is fine while some sample can arrive (delay200: 0-200 s in 600 s).
+void check_delay_in_run(const Checks& c, const std::string& dir, const DelayProcessConfig& d, double duration_s) {
+  using Kind = DelayProcessConfig::Kind;
+  const std::string run = "run.duration_s = " + format_number(duration_s) + " s";
+  if (d.kind == Kind::kTrace && !d.trace_t.empty()) {
+    const double t0 = d.trace_t.front(), t1 = d.trace_t.back();
+    if (t0 >= duration_s || t1 < 0.0)
+      c.fail(dir + ".trace_path", "the trace's times [" + format_number(t0) + ", " + format_number(t1) +
+                                      "] s lie entirely outside the run [0, " + run +
+                                      "): the run would see one held delay of " +
+                                      format_number(t0 >= duration_s ? d.trace_delay.front() : d.trace_delay.back()) +
+                                      " s; give a trace that covers the run, or process: constant");
+  }
+  double min_delay = d.min_s;
+  std::string min_key = dir + ".min_s";
+  if (d.kind == Kind::kConstant) {
+    min_delay = d.value_s;
+    min_key = dir + ".value_s";
+  } else if (d.kind == Kind::kTrace) {
+    min_delay = d.trace_delay.empty() ? 0.0 : *std::min_element(d.trace_delay.begin(), d.trace_delay.end());
+    min_key = dir + ".trace_path";
+  }
+  if (min_delay >= duration_s)
+    c.fail(min_key, "every delay is at least " + format_number(min_delay) + " s, not shorter than the run (" + run +
+                        "): no sample sent on " + dir + " would ever arrive");
+  for (std::size_t i = 0; i < d.outage.size(); ++i)
+    if (d.outage[i].start_s >= duration_s)
+      c.fail(dir + ".outage", "window [" + std::to_string(i) + "] = [" + format_number(d.outage[i].start_s) + ", " +
+                                  format_number(d.outage[i].end_s) + ") starts at or after the end of the run (" + run +
+                                  "): it would have no effect");
+}
+
 void check_limits(const Checks& c, const std::string& side, const ArmLimitsConfig& l,
                   const ArmControllerConfig& a) {  // issue 6 §1
   const std::string k = "safety." + side;
@@ -767,7 +807,7 @@ void validate(const ExperimentConfig& cfg) {
   check_controller(c, cfg.controller, cfg.arm);
   check_unused_controller_keys(c, cfg);  // before the side checks: a projection box arc alone would use
   c.greater("disturbance.period_s", cfg.disturbance.period_s, 0.0);  // (4.4)
-  check_human(c, cfg.human);
+  check_human(c, cfg.human, cfg.run.duration_s);
   // A period shorter than two samples cannot be represented at run.rate_hz (Nyquist).
   c.at_least_nyquist("disturbance.period_s", cfg.disturbance.period_s, cfg.run.rate_hz);
   c.at_least_nyquist("human.period_s", cfg.human.period_s, cfg.run.rate_hz);
@@ -784,6 +824,8 @@ void validate(const ExperimentConfig& cfg) {
   check_safety(c, cfg);
   check_delay_load(c, "channel.forward", cfg.channel.forward, cfg.run.rate_hz);
   check_delay_load(c, "channel.backward", cfg.channel.backward, cfg.run.rate_hz);
+  check_delay_in_run(c, "channel.forward", cfg.channel.forward, cfg.run.duration_s);
+  check_delay_in_run(c, "channel.backward", cfg.channel.backward, cfg.run.duration_s);
   check_dds(c, cfg.dds);
   check_security(c, cfg.security, cfg.dds);
 }
