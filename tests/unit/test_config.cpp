@@ -14,6 +14,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "teleop/config/arm_size.hpp"
 #include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "expect_config_error.hpp"
@@ -432,6 +433,206 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"run:\n  name: \"a\\tb\"\n", "run.name", "without control characters (byte 1 is not)"},
         BadCase{"run:\n  seed: 18446744073709551616\n", "run.seed", "64-bit"}));
 
+// Audit fixes: inputs that passed every check and then crashed, were clamped, or were silently ignored.
+INSTANTIATE_TEST_SUITE_P(
+    ArmModelSizes, BadConfig,
+    ::testing::Values(
+        // g = 0: the two-link regressor loses th4, th5 (3 base parameters); the run crashed in AdaptiveRobustLaw.
+        BadCase{"arm:\n  g: 0\n", "arm.g", "the arm has 3 base parameters, not the 5 that gamma, theta_hat0"},
+        BadCase{"controller:\n  type: hashemzadeh\narm:\n  g: 0\n", "arm.g", "controller.type hashemzadeh"}));
+
+// Keys of a controller (or loss model) not in use, set off their defaults, were read and ignored.
+INSTANTIATE_TEST_SUITE_P(
+    UnusedKeys, BadConfig,
+    ::testing::Values(
+        BadCase{"controller:\n  type: hashemzadeh\nmaster:\n  projection:\n    enabled: true\n    min: 0\n    max: 10\n",
+                "master.projection.enabled", "is not used by controller.type hashemzadeh; its estimates are not projected"},
+        BadCase{"controller:\n  type: wave\nslave:\n  projection:\n    enabled: true\n", "slave.projection.enabled",
+                "controller.type wave"},
+        BadCase{"controller:\n  type: hashemzadeh\nslave:\n  adaptive_law: printed\n", "slave.adaptive_law", "hashemzadeh"},
+        BadCase{"controller:\n  type: hashemzadeh\nmaster:\n  boundary_layer: 0.01\n", "master.boundary_layer",
+                "hashemzadeh's is controller.hashemzadeh.boundary_layer"},
+        BadCase{"controller:\n  type: hashemzadeh\nmaster:\n  update_order: torque_first\n", "master.update_order", "hashemzadeh"},
+        BadCase{"controller:\n  type: hashemzadeh\nestimator:\n  gamma0: 1000\n", "estimator.gamma0",
+                "no environment estimator"},
+        BadCase{"controller:\n  type: hashemzadeh\ntarget:\n  theta: [1.5, 0.2, 0.15, 0.3, 2.0]\n", "target.theta",
+                "no target model"},
+        BadCase{"controller:\n  type: wave\nslave:\n  Z_r: 0.1\n", "slave.Z_r", "no reference filter"},
+        BadCase{"controller:\n  type: wave\nestimator:\n  source: observer\n", "estimator.source", "wave"},
+        BadCase{"controller:\n  type: tdpa\nmaster:\n  theta_hat0: [1, 0.1, 0.1, 0.2, 2]\n", "master.theta_hat0",
+                "only arc and hashemzadeh read it"},
+        BadCase{"channel:\n  forward:\n    loss_model: gilbert_elliott\n    loss: 0.5\n", "channel.forward.loss",
+                "is not used with channel.forward.loss_model gilbert_elliott (got 0.5)"},
+        BadCase{"channel:\n  backward:\n    ge: {loss_bad: 0.5}\n", "channel.backward.ge.loss_bad",
+                "is not used with channel.backward.loss_model bernoulli"}));
+
+// The topic prefix: the runtime's rule (Cyclone's), and no empty path segment.
+INSTANTIATE_TEST_SUITE_P(
+    TopicPrefix, BadConfig,
+    ::testing::Values(
+        BadCase{"dds:\n  topic_prefix: 9abc\n", "dds.topic_prefix", "not starting with a digit (got '9abc')"},
+        BadCase{"dds:\n  topic_prefix: a-b\n", "dds.topic_prefix", "only letters, digits, '_' and '/'"},
+        BadCase{"dds:\n  topic_prefix: /\n", "dds.topic_prefix", "empty path segment"},
+        BadCase{"dds:\n  topic_prefix: abc/\n", "dds.topic_prefix", "empty path segment (no leading, trailing or doubled '/') (got 'abc/')"},
+        BadCase{"dds:\n  topic_prefix: /abc\n", "dds.topic_prefix", "empty path segment"},
+        BadCase{"dds:\n  topic_prefix: a//b\n", "dds.topic_prefix", "empty path segment"},
+        BadCase{"dds:\n  topic_prefix: \"\"\n", "dds.topic_prefix", "must not be empty"}));
+
+// The estimator's Euler step keeps Gamma_ext positive definite only for alpha >= n / rate_hz.
+INSTANTIATE_TEST_SUITE_P(
+    EstimatorRate, BadConfig,
+    ::testing::Values(
+        BadCase{"estimator:\n  alpha: 0\n  gamma0: 1000\n", "estimator.alpha",
+                "must be >= n / run.rate_hz = 2 / 1000 = 0.002 (n = the arm's joints): with a smaller alpha one "
+                "estimator period can make Gamma_ext indefinite"},
+        BadCase{"estimator:\n  alpha: 0.0019\n", "estimator.alpha", "(got 0.0019)"},
+        BadCase{"run:\n  rate_hz: 10\n  duration_s: 1\n  window_s: 1\n  telemetry_rate_hz: 10\nestimator:\n  alpha: 0.1\n",
+                "estimator.alpha",
+                "2 / 10 = 0.2"}));
+
+// Settings the run can never reach.
+INSTANTIATE_TEST_SUITE_P(
+    NoEffect, BadConfig,
+    ::testing::Values(
+        BadCase{"run:\n  duration_s: 1\n  window_s: 1\nchannel:\n  forward: {process: constant, value_s: 50}\n",
+                "channel.forward.value_s",
+                "every delay is at least 50 s, not shorter than the run (run.duration_s = 1 s): no sample sent on "
+                "channel.forward would ever arrive"},
+        BadCase{"run:\n  duration_s: 1\n  window_s: 1\nchannel:\n  backward: {process: smooth, min_s: 1, max_s: 3}\n",
+                "channel.backward.min_s", "at least 1 s"},
+        BadCase{"run:\n  duration_s: 1\n  window_s: 1\nchannel:\n  forward:\n    outage: [[0.2, 0.5], [100, 200]]\n",
+                "channel.forward.outage",
+                "window [1] = [100, 200) starts at or after the end of the run (run.duration_s = 1 s): it would have no effect"},
+        BadCase{"run:\n  duration_s: 1\n  window_s: 1\nhuman:\n  kind: step\n  step_time_s: [0.5, 1e9]\n", "human.step_time_s",
+                "must be < run.duration_s with human.kind step, or the step never happens (got step_time_s[1]=1e+09 >= 1)"}));
+
+// YAML the docs do not have: hexadecimal numbers, tags, YAML 1.1 booleans.
+INSTANTIATE_TEST_SUITE_P(
+    Syntax, BadConfig,
+    ::testing::Values(
+        BadCase{"arm:\n  g: 0x1p3\n", "arm.g", "expected a decimal number, got the hexadecimal '0x1p3'"},
+        BadCase{"master:\n  K1: [1, -0X2]\n", "master.K1", "element [1]: expected a decimal number"},
+        BadCase{"run:\n  seed: !!int \"5\"\n", "run.seed", "YAML tags are not supported (got !!int)"},
+        BadCase{"run:\n  seed: !custom 1\n", "run.seed", "YAML tags are not supported (got !custom)"},
+        BadCase{"master:\n  K1: [1, !!float 2]\n", "master.K1", "(got !!float)"},
+        BadCase{"run: !!map\n  seed: 1\n", "run", "YAML tags"},
+        BadCase{"environment:\n  contact:\n    enabled: yes\n", "environment.contact.enabled", "expected true or false, got 'yes'"},
+        BadCase{"master:\n  projection:\n    enabled: on\n", "master.projection.enabled", "got 'on'"},
+        BadCase{"controller:\n  wave:\n    gravity_compensation: off\n", "controller.wave.gravity_compensation", "got 'off'"},
+        BadCase{"security:\n  enabled: True\n", "security.enabled", "got 'True'"}));
+
+TEST(ConfigAudit, GravityFreeArmRunsWithTheControllersThatAdaptNothing) {
+  for (const char* type : {"wave", "tdpa"})
+    EXPECT_NO_THROW(parse_experiment_config("arm: {g: 0}\ncontroller: {type: " + std::string(type) + "}\n", "g0.yaml"))
+        << type;
+  EXPECT_NO_THROW(parse_experiment_config("arm: {g: 0.001}\n", "small_g.yaml"));
+}
+
+TEST(ConfigAudit, UrdfProjectionBoxMustContainTheTrueBaseParameters) {
+  const std::string panda = kConfigDir + "/panda_sine.yaml";
+  ExperimentConfig c;
+  ASSERT_NO_THROW(c = load_experiment_config(panda));
+  // A box of zeros: the estimates were clamped to 0 from the first step (exit 0).
+  const ConfigError e = expect_config_error([&] {
+    load_experiment_config(panda, {"master.projection.enabled=true", "master.projection.min=0", "master.projection.max=0"});
+  });
+  EXPECT_NE(std::string(e.what()).find("must contain the true base parameters theta_b of "), std::string::npos) << e.what();
+  EXPECT_TRUE(e.key_path() == "master.projection.min" || e.key_path() == "master.projection.max") << e.what();
+  // A box around theta_b is accepted; moving one bound past it is refused, naming that bound.
+  const ParamList theta_b = arm_true_params(c.arm);
+  ASSERT_EQ(theta_b.size(), c.master.gamma.size());
+  c.master.projection.enabled = true;
+  c.master.projection.min = c.master.projection.max = theta_b;
+  for (std::size_t i = 0; i < theta_b.size(); ++i) {
+    c.master.projection.min[i] -= 1e-6 * (1.0 + std::fabs(theta_b[i]));
+    c.master.projection.max[i] += 1e-6 * (1.0 + std::fabs(theta_b[i]));
+  }
+  EXPECT_NO_THROW(validate(c));
+  ExperimentConfig high = c;
+  high.master.projection.min[3] = theta_b[3] + 1.0;
+  high.master.projection.max[3] = theta_b[3] + 2.0;
+  EXPECT_EQ(expect_config_error([&] { validate(high); }).key_path(), "master.projection.min");
+}
+
+TEST(ConfigAudit, LongDelaysPassWhileSomeSampleCanArrive) {
+  // delay200: 0-200 s; a 50 s upper bound in a 1 s run still lets the short delays through.
+  EXPECT_NO_THROW(parse_experiment_config(
+      "run: {duration_s: 1, window_s: 1}\nchannel:\n  forward: {process: uniform, min_s: 0.5, max_s: 50}\n", "long.yaml"));
+  EXPECT_NO_THROW(parse_experiment_config(
+      "run: {duration_s: 1, window_s: 1}\nchannel:\n  forward: {process: constant, value_s: 0.999}\n"
+      "  backward: {outage: [[0.5, 100]]}\nhuman: {kind: step, step_time_s: 0.999}\n",
+      "edge.yaml"));
+}
+
+TEST(ConfigAudit, ComparisonsKeepArcsGainsAndTheEstimatorStart) {
+  // hashemzadeh starts from theta_hat0; theta0 (Case 2) and arc's gains (the Panda's) are kept by the
+  // controller comparisons, which change only controller.type.
+  EXPECT_NO_THROW(parse_experiment_config(
+      "controller: {type: hashemzadeh}\nmaster: {theta_hat0: [1, 0.1, 0.1, 0.2, 2], K1: 2}\nestimator: {theta0: [0, 0, 0]}\n",
+      "hz.yaml"));
+  for (const char* type : {"controller.type=wave", "controller.type=hashemzadeh", "controller.type=tdpa"})
+    EXPECT_NO_THROW(load_experiment_config(kConfigDir + "/panda_sine.yaml", {type})) << type;
+}
+
+TEST(ConfigAudit, DelayTraceEntirelyOutsideTheRunIsRefused) {
+  TempDir dir;
+  dir.write("late.csv", "t,delay\n100,0.3\n200,0.4\n");
+  dir.write("early.csv", "t,delay\n-5,0.3\n-1,0.4\n");
+  dir.write("inside.csv", "t,delay\n0.5,0.3\n200,0.4\n");
+  const std::string run = "run: {duration_s: 1, window_s: 1}\n";
+  const std::string late = dir.write("late.yaml", run + "channel:\n  forward: {process: trace, trace_path: late.csv}\n");
+  ConfigError e = expect_config_error([&] { load_experiment_config(late); });
+  EXPECT_EQ(e.key_path(), "channel.forward.trace_path") << e.what();
+  EXPECT_NE(std::string(e.what()).find("the trace's times [100, 200] s lie entirely outside the run [0, run.duration_s "
+                                       "= 1 s): the run would see one held delay of 0.3 s"),
+            std::string::npos)
+      << e.what();
+  const std::string early = dir.write("early.yaml", run + "channel:\n  backward: {process: trace, trace_path: early.csv}\n");
+  e = expect_config_error([&] { load_experiment_config(early); });
+  EXPECT_EQ(e.key_path(), "channel.backward.trace_path") << e.what();
+  EXPECT_NE(std::string(e.what()).find("held delay of 0.4 s"), std::string::npos) << e.what();
+  const std::string inside = dir.write("inside.yaml", run + "channel:\n  forward: {process: trace, trace_path: inside.csv}\n");
+  EXPECT_NO_THROW(load_experiment_config(inside));
+}
+
+TEST(ConfigAudit, AliasesCannotExpandPastTheNodeCap) {
+  // 7 levels of 10 aliases: 10^7 nodes from ~330 bytes (1.27 GB before the cap); 12 levels: bad_alloc.
+  for (int levels : {7, 12}) {
+    std::string text = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+    for (int i = 1; i <= levels; ++i) {
+      const std::string p = "*a" + std::to_string(i - 1);
+      text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + p;
+      for (int k = 1; k < 10; ++k) text += ", " + p;
+      text += "]\n";
+    }
+    const double t0 = thread_cpu_s();
+    const ConfigError e = expect_config_error([&] { parse_experiment_config(text, "bomb.yaml"); });
+    EXPECT_LT(thread_cpu_s() - t0, 2.0);
+    EXPECT_NE(std::string(e.what()).find("YAML nodes from " + std::to_string(text.size()) +
+                                         " bytes of text (at most 2 per byte + 16): anchors and aliases"),
+              std::string::npos)
+        << e.what();
+    // The same as a --set value.
+    std::string flow = "[&x [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]";
+    std::string prev = "*x";
+    for (int i = 0; i < levels; ++i) {
+      const std::string anchor = "y" + std::to_string(i);
+      std::string item = "&" + anchor + " [" + prev;
+      for (int k = 1; k < 10; ++k) item += ", " + prev;
+      flow += ", " + item + "]";
+      prev = "*" + anchor;
+    }
+    flow += "]";
+    const ConfigError o = expect_config_error([&] { parse_experiment_config("{}\n", "o.yaml", {"run.name=" + flow}); });
+    EXPECT_EQ(o.key_path(), "run.name") << o.what();
+    EXPECT_NE(std::string(o.what()).find("anchors and aliases"), std::string::npos) << o.what();
+  }
+  // Aliases within the cap are YAML like any other: the slave takes the master's gains.
+  const ExperimentConfig c = parse_experiment_config("master: &gains {K1: 2, K2: 3}\nslave: *gains\n", "alias.yaml");
+  EXPECT_DOUBLE_EQ(c.slave.K1[1], 2.0);
+  EXPECT_DOUBLE_EQ(c.slave.K2[0], 3.0);
+}
+
 // The loops run llround(duration_s * rate_hz) ticks and log every llround(rate_hz / telemetry_rate_hz)th:
 // what they would round is refused (it ran 0 ticks for 0.0004 s, logged 1000 Hz for 700 Hz).
 INSTANTIATE_TEST_SUITE_P(
@@ -459,6 +660,7 @@ TEST(ConfigRun, WholeNumbersOfTicksPass) {
                        Run{3, 1.0 / 3, 1.0 / 3, 1}, Run{3, 7, 1.0 / 3, 0.3}, Run{10000, 0.3, 0.0001, 0.1},
                        Run{1000, 1e6, 20, 100}, Run{7, 3, 3.0 / 7, 7}}) {
     ExperimentConfig c;
+    c.estimator.alpha = 1.0;  // >= n / rate_hz = 2/3 at 3 Hz (one estimator period keeps Gamma_ext definite)
     c.run.rate_hz = r.rate_hz;
     c.run.duration_s = r.duration_s;
     c.run.window_s = r.window_s;
@@ -696,13 +898,13 @@ void expect_same(const ExperimentConfig& a, const ExperimentConfig& b);  // belo
 TEST(ConfigOverrides, MapValueMergesIntoTheSection) {
   const std::string file =
       "run: {duration_s: 10, window_s: 5}\n"
-      "channel:\n  forward: {process: constant, value_s: 0.5, loss: 0.1, loss_model: gilbert_elliott,\n"
+      "channel:\n  forward: {process: constant, value_s: 0.5, hold_s: 0.7, loss_model: gilbert_elliott,\n"
       "            ge: {p_good_to_bad: 0.02, p_bad_to_good: 0.3}}\n";
   const ExperimentConfig c = parse_experiment_config(
       file, "ovr.yaml", {"channel.forward={value_s: 0.2, ge: {loss_bad: 0.5}}", "run={seed: 3}"});
   EXPECT_EQ(c.channel.forward.kind, DelayProcessConfig::Kind::kConstant);
   EXPECT_DOUBLE_EQ(c.channel.forward.value_s, 0.2);
-  EXPECT_DOUBLE_EQ(c.channel.forward.loss, 0.1);
+  EXPECT_DOUBLE_EQ(c.channel.forward.hold_s, 0.7);  // (not loss: gilbert_elliott refuses one)
   EXPECT_DOUBLE_EQ(c.channel.forward.ge.p_good_to_bad, 0.02);  // recursively: ge keeps its other keys
   EXPECT_DOUBLE_EQ(c.channel.forward.ge.p_bad_to_good, 0.3);
   EXPECT_DOUBLE_EQ(c.channel.forward.ge.loss_bad, 0.5);
@@ -715,7 +917,7 @@ TEST(ConfigOverrides, MapValueMergesIntoTheSection) {
   // Any other value replaces: null empties the section (its keys take their defaults).
   const ExperimentConfig d = parse_experiment_config(file, "ovr.yaml", {"channel.forward=null"});
   EXPECT_EQ(d.channel.forward.kind, ExperimentConfig{}.channel.forward.kind);
-  EXPECT_DOUBLE_EQ(d.channel.forward.loss, 0.0);
+  EXPECT_DOUBLE_EQ(d.channel.forward.hold_s, 1.0);
 }
 
 // After a merge, an error in a key the file set names the file's line, not the override; a key the
@@ -884,7 +1086,7 @@ ExperimentConfig everything_changed() {
   c.arm.m2 = 0.1 + 0.2;  // 0.30000000000000004
   c.arm.l1 = 0.7;
   c.arm.l2 = 1.0 / 3.0;
-  c.arm.g = 0.0;
+  c.arm.g = 0.5;  // > 0: at g = 0 arc would adapt 3 base parameters, not 5 (refused)
   c.arm.coriolis = CoriolisForm::kPrinted;
   c.disturbance = {{1.0, 2.0}, {0.7, 0.9}, {-1.5, 3.14159}};
   c.human.kind = HumanInputConfig::Kind::kStep;
@@ -912,7 +1114,7 @@ ExperimentConfig everything_changed() {
   }
   c.slave.K1 = {4.0, 5.0};  // the two sides differ
   c.slave.Z_r = 0.2;
-  c.estimator = {0.0, 0.0, 100.0, 50.0, {1.0, 2.0, 3.0}, {-1.0, -2.0, -3.0}, {4.0, 5.0, 6.0},
+  c.estimator = {0.0, 0.25, 100.0, 50.0, {1.0, 2.0, 3.0}, {-1.0, -2.0, -3.0}, {4.0, 5.0, 6.0},
                  EstimatorSign::kPrinted, MeasurementSource::kObserver, 12.0};
   c.channel.policy = ReceiverPolicy::kLatestArrival;
   c.channel.forward.kind = DelayProcessConfig::Kind::kPiecewise;
@@ -922,7 +1124,7 @@ ExperimentConfig everything_changed() {
   c.channel.forward.hold_s = 0.75;
   c.channel.forward.max_rate = 0.9;
   c.channel.forward.trace_path = "/nonexistent/unused_trace.csv";
-  c.channel.forward.loss = 0.05;
+  c.channel.forward.loss = 0.0;  // gilbert_elliott: loss must stay 0 (backward's 0.999 moves it)
   c.channel.forward.loss_model = LossModelKind::kGilbertElliott;
   c.channel.forward.ge = {0.1 + 0.2, 1.0 / 3.0, 1e-9, 1.0};
   c.channel.forward.outage = {{0.0, 1e-3}, {1e-3, 2.5}, {1.0 / 3.0 + 10.0, 1e5}};
@@ -934,7 +1136,7 @@ ExperimentConfig everything_changed() {
   c.channel.backward.max_rate = 0.01;
   c.channel.backward.trace_path = "/nonexistent/unused_trace2.csv";
   c.channel.backward.loss = 0.999;
-  c.channel.backward.ge = {1.0, 1.0, 0.999, 0.0};  // loss_model stays bernoulli: ge is kept anyway
+  // loss_model stays bernoulli: ge stays at its defaults (forward's moves every ge field).
   c.dds = {252, "lab/teleop_2"};
   c.security = {false, "/nonexistent/unused_security"};  // enabled: see test_config_security.cpp
   return c;

@@ -13,6 +13,7 @@
 #include "teleop/config/config_limits.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "teleop/delay/delay_line.hpp"
+#include "teleop/util/topic_name_rule.hpp"
 
 namespace teleop {
 namespace {
@@ -238,18 +239,6 @@ class Checks {
   std::string file_;
 };
 
-/// The arm's true theta: two-link point masses (4.3) [l2^2 m2 + l1^2 (m1+m2), l1 l2 m2, l2^2 m2, l2 m2,
-/// l1 (m1+m2)]; linear [J, damping] (6.9).
-ParamList true_theta(const ArmConfig& a) {
-  if (a.model == ArmModelKind::kLinear) {
-    ParamList th = a.J;
-    th.insert(th.end(), a.damping.begin(), a.damping.end());
-    return th;
-  }
-  return {a.l2 * a.l2 * a.m2 + a.l1 * a.l1 * (a.m1 + a.m2), a.l1 * a.l2 * a.m2, a.l2 * a.l2 * a.m2,
-          a.l2 * a.m2, a.l1 * (a.m1 + a.m2)};
-}
-
 /// Products and ratios of decimal values (60 s * 1000 Hz, 1000 Hz / 100 Hz) miss a whole number by a few
 /// ulps, ~1e-16 relative; 1e-12 leaves room for that and still refuses half a period of a 1e9-tick run.
 constexpr double kWholeTolerance = 1e-12;
@@ -311,7 +300,7 @@ void check_run(const Checks& c, const RunConfig& r) {
   c.greater("run.divergence_bound", r.divergence_bound, 0.0);
 }
 
-void check_arm(const Checks& c, const ArmConfig& a) {  // (4.3)
+void check_arm(const Checks& c, const ArmConfig& a, ControllerType type) {  // (4.3)
   c.greater("arm.m1", a.m1, 0.0);
   c.greater("arm.m2", a.m2, 0.0);
   c.greater("arm.l1", a.l1, 0.0);
@@ -319,6 +308,17 @@ void check_arm(const Checks& c, const ArmConfig& a) {  // (4.3)
   c.at_least("arm.g", a.g, 0.0);
   c.greater("arm.J", a.J, 0.0);
   c.at_least("arm.damping", a.damping, 0.0);
+  // The parameter lists of a two-link arm hold the 5 of (4.3); the laws adapt the model's base
+  // parameters, which are 5 only while gravity is in the regressor (th4, th5 appear only in G(q)).
+  if (a.model != ArmModelKind::kTwoLink || !adapts_arm_params(type)) return;
+  const int P_b = two_link_base_param_count(a.g, a.coriolis);
+  if (P_b != arm_param_count(a))
+    c.fail("arm.g", "must be > 0 with arm.model two_link and controller.type " +
+                        std::string(type == ControllerType::kArc ? "arc" : "hashemzadeh") + ": at g = " +
+                        format_number(a.g) + " the gravity parameters th4, th5 of (4.3) leave the regressor, so the "
+                        "arm has " + std::to_string(P_b) + " base parameters, not the " +
+                        std::to_string(arm_param_count(a)) + " that gamma, theta_hat0 and projection hold "
+                        "(wave and tdpa run with g = 0)");
 }
 
 void check_controller(const Checks& c, const ControllerConfig& k, const ArmConfig& arm) {  // issue 7
@@ -342,8 +342,93 @@ void check_controller(const Checks& c, const ControllerConfig& k, const ArmConfi
                                   "(got linear; wave and tdpa run on any)");
 }
 
-void check_human(const Checks& c, const HumanInputConfig& h) {  // tau_hum (4.2)
+const char* controller_name(ControllerType t) { return config_detail::enum_name(t, config_detail::kControllerNames); }
+
+/// v holds its default d: equal, or every element the value of a uniform default (broadcast to n or P).
+bool is_default_list(const std::vector<double>& v, const std::vector<double>& d) {
+  if (v == d) return true;
+  if (d.empty() || !std::all_of(d.begin(), d.end(), [&](double x) { return x == d[0]; })) return false;
+  return std::all_of(v.begin(), v.end(), [&](double x) { return x == d[0]; });
+}
+
+/// Keys of arc's controllers (master, slave, target, estimator) that another controller.type does not
+/// read: a value other than the default would be ignored silently, so it is refused. Allowed: the gains
+/// K1, K2, Kd, gamma and estimator.theta0, which the shipped configs set for arc (the Panda's tuning,
+/// Case 2's theta_ext_hat(0) = 0) and the controller comparisons keep while changing controller.type;
+/// theta_hat0 with hashemzadeh, whose start it is too.
+class UnusedKeys {
+ public:
+  UnusedKeys(const Checks& c, ControllerType type) : c_(c), type_(type) {}
+
+  void side(const std::string& side, const ArmControllerConfig& a, const ArmControllerConfig& d) const {
+    // K1, K2, Kd and gamma are not checked: an arm's config holds arc's tuned gains (panda_sine.yaml),
+    // and the controller comparisons run that config with another controller.type.
+    if (a.adaptive_law != d.adaptive_law)
+      refuse(side + ".adaptive_law", std::string("'") + config_detail::enum_name(a.adaptive_law, config_detail::kAdaptiveLawNames) + "'");
+    if (a.update_order != d.update_order)
+      refuse(side + ".update_order", std::string("'") + config_detail::enum_name(a.update_order, config_detail::kUpdateOrderNames) + "'");
+    number(side + ".boundary_layer", a.boundary_layer, d.boundary_layer,
+           type_ == ControllerType::kHashemzadeh ? "; hashemzadeh's is controller.hashemzadeh.boundary_layer" : "");
+    if (a.projection.enabled)
+      refuse(side + ".projection.enabled", "true",
+             "; its estimates are not projected, so nothing would keep them inside the box");
+    if (a.theta_hat0_set && type_ != ControllerType::kHashemzadeh)
+      refuse(side + ".theta_hat0", format_numbers(a.theta_hat0), "; it adapts no arm parameters", "arc and hashemzadeh");
+  }
+
+  void number(const std::string& key, double v, double d, const std::string& why = "") const {
+    if (v != d) refuse(key, format_number(v), why);
+  }
+  void list(const std::string& key, const std::vector<double>& v, const std::vector<double>& d,
+            const std::string& why = "") const {
+    if (!is_default_list(v, d)) refuse(key, format_numbers(v), why);
+  }
+  template <std::size_t N>
+  void list(const std::string& key, const std::array<double, N>& v, const std::array<double, N>& d) const {
+    if (v != d) refuse(key, format_numbers(std::vector<double>(v.begin(), v.end())));
+  }
+  void refuse(const std::string& key, const std::string& got, const std::string& why = "",
+              const std::string& readers = "arc") const {
+    c_.fail(key, std::string("is not used by controller.type ") + controller_name(type_) + why + " (only " + readers +
+                     " read" + (readers == "arc" ? "s" : "") + " it; got " + got +
+                     "): leave it at its default, or use controller.type " + readers.substr(0, readers.find(' ')));
+  }
+
+ private:
+  const Checks& c_;
+  ControllerType type_;
+};
+
+void check_unused_controller_keys(const Checks& c, const ExperimentConfig& cfg) {
+  if (cfg.controller.type == ControllerType::kArc) return;
+  const ExperimentConfig d;
+  const UnusedKeys u(c, cfg.controller.type);
+  u.side("master", cfg.master, d.master);
+  u.side("slave", cfg.slave, d.slave);
+  u.number("slave.Z_r", cfg.slave.Z_r, d.slave.Z_r, "; its slave has no reference filter H_r");
+  if (cfg.target.theta_set) u.refuse("target.theta", format_numbers(cfg.target.theta), "; it has no target model");
+  const EstimatorConfig& e = cfg.estimator;
+  const EstimatorConfig& ed = d.estimator;
+  const std::string no_estimator = "; it has no environment estimator";
+  u.number("estimator.nu", e.nu, ed.nu, no_estimator);
+  u.number("estimator.alpha", e.alpha, ed.alpha, no_estimator);
+  u.number("estimator.beta_max", e.beta_max, ed.beta_max, no_estimator);
+  u.number("estimator.gamma0", e.gamma0, ed.gamma0, no_estimator);
+  u.list("estimator.min", e.min, ed.min);
+  u.list("estimator.max", e.max, ed.max);
+  if (e.sign != ed.sign) u.refuse("estimator.sign", "'printed'", no_estimator);
+  if (e.source != ed.source) u.refuse("estimator.source", "'observer'", no_estimator);
+  u.number("estimator.observer_gain", e.observer_gain, ed.observer_gain, no_estimator);
+}
+
+void check_human(const Checks& c, const HumanInputConfig& h, double duration_s) {  // tau_hum (4.2)
   c.greater("human.period_s", h.period_s, 0.0);
+  if (h.kind == HumanInputConfig::Kind::kStep)
+    for (std::size_t i = 0; i < h.step_time_s.size(); ++i)
+      if (h.step_time_s[i] >= duration_s)
+        c.fail("human.step_time_s", "must be < run.duration_s with human.kind step, or the step never happens (got " +
+                                        indexed("step_time_s", i) + "=" + format_number(h.step_time_s[i]) +
+                                        " >= " + format_number(duration_s) + ")");
   if (h.kind != HumanInputConfig::Kind::kCsv) return;
   const std::string key = "human.csv_path";
   if (h.csv_t.empty()) c.fail(key, "human.kind is csv but no samples are loaded (csv_t is empty)");
@@ -407,9 +492,16 @@ void check_controller(const Checks& c, const std::string& side, const ArmControl
   if (a.theta_hat0_set && a.theta_hat0.size() == a.projection.min.size())
     c.inside(min_key, max_key, "must contain the initial estimate " + side + ".theta_hat0", "theta_hat0",
              a.theta_hat0, min_key, a.projection.min, max_key, a.projection.max);
-  else if (!a.theta_hat0_set && true_theta(arm).size() == a.projection.min.size())  // starts from the true theta
-    c.inside(min_key, max_key, "must contain the true theta of (4.3) (the initial estimate: theta_hat0 is not set)",
-             "theta", true_theta(arm), min_key, a.projection.min, max_key, a.projection.max);
+  else if (!a.theta_hat0_set) {  // starts from the true (base) parameters, as initial_theta_hat does
+    const ParamList theta = arm_true_params(arm);
+    if (theta.size() != a.projection.min.size()) return;  // sized: SizeCheck
+    const std::string what = arm.model == ArmModelKind::kChain
+                                 ? "the true base parameters theta_b of " + arm.urdf_path
+                                 : std::string("the true theta of (4.3)");
+    c.inside(min_key, max_key, "must contain " + what + " (the initial estimate: theta_hat0 is not set)",
+             arm.model == ArmModelKind::kChain ? "theta_b" : "theta", theta, min_key, a.projection.min, max_key,
+             a.projection.max);
+  }
 }
 
 void check_estimator(const Checks& c, const EstimatorConfig& e) {  // (3.38)-(3.44), digest C5
@@ -424,6 +516,19 @@ void check_estimator(const Checks& c, const EstimatorConfig& e) {  // (3.38)-(3.
   c.inside("estimator.theta0", "estimator.theta0", "must lie inside [estimator.min, estimator.max]", "theta0",
            e.theta0, "estimator.min", e.min, "estimator.max", e.max);
   c.greater("estimator.observer_gain", e.observer_gain, 0.0);
+}
+
+/// The estimator's Euler step (3.43), Gamma += dt (nu Gamma - sum_j Gamma Y_j Y_j^T Gamma / (1 + alpha Y_j^T
+/// Gamma Y_j)), n terms at dt = 1 / run.rate_hz: each removes less than dt / alpha of Gamma in its own
+/// metric, whatever the regressor Y_j, so Gamma stays positive definite if n dt / alpha <= 1.
+void check_estimator_rate(const Checks& c, const EstimatorConfig& e, double rate_hz, int n) {
+  const double lo = static_cast<double>(n) / rate_hz;
+  if (!(e.alpha >= lo))
+    c.fail("estimator.alpha", "must be >= n / run.rate_hz = " + std::to_string(n) + " / " + format_number(rate_hz) +
+                                  " = " + format_number(lo) + " (n = the arm's joints): with a smaller alpha one "
+                                  "estimator period can make Gamma_ext indefinite (3.43: each joint's normalised term "
+                                  "dt Gamma Y Y^T Gamma / (1 + alpha Y^T Gamma Y) removes up to dt / alpha of Gamma) "
+                                  "(got " + format_number(e.alpha) + ")");
 }
 
 void check_probability(const Checks& c, const std::string& key, double p, bool one_allowed, const char* why) {
@@ -450,6 +555,21 @@ void check_loss_model(const Checks& c, const std::string& dir, const DelayProces
     if (i > 0 && w.start_s < d.outage[i - 1].end_s)
       c.fail(key, at + ": windows must be in time order and must not overlap (window [" + std::to_string(i - 1) +
                       "] ends at " + format_number(d.outage[i - 1].end_s) + ")");
+  }
+  // The keys of the other loss model would be ignored: refused unless at their defaults.
+  const GilbertElliottParams ge_default;
+  if (d.loss_model == LossModelKind::kGilbertElliott && d.loss != 0.0)
+    c.fail(dir + ".loss", "is not used with " + dir + ".loss_model gilbert_elliott (got " + format_number(d.loss) +
+                              "): its losses come from " + dir + ".ge; set loss 0, or loss_model bernoulli");
+  if (d.loss_model == LossModelKind::kBernoulli) {
+    const std::pair<const char*, double> keys[] = {{"p_good_to_bad", d.ge.p_good_to_bad - ge_default.p_good_to_bad},
+                                                   {"p_bad_to_good", d.ge.p_bad_to_good - ge_default.p_bad_to_good},
+                                                   {"loss_good", d.ge.loss_good - ge_default.loss_good},
+                                                   {"loss_bad", d.ge.loss_bad - ge_default.loss_bad}};
+    for (const auto& [name, diff] : keys)
+      if (diff != 0.0)
+        c.fail(ge + name, "is not used with " + dir + ".loss_model bernoulli (its losses come from " + dir +
+                             ".loss): leave " + dir + ".ge at its defaults, or set loss_model gilbert_elliott");
   }
 }
 
@@ -521,6 +641,40 @@ void check_delay(const Checks& c, const std::string& dir, const DelayProcessConf
       c.fail(key, "delays must be >= 0 (got trace_delay[" + std::to_string(i) + "]=" +
                       format_number(d.trace_delay[i]) + ")");
   }
+}
+
+/// Settings of one direction that the run can never reach: a delay no sample outlives, an outage
+/// after the end, a trace whose samples all lie outside the run (it would act as one held delay).
+/// A delay longer than the run is fine while some sample can arrive (delay200: 0-200 s in 600 s).
+void check_delay_in_run(const Checks& c, const std::string& dir, const DelayProcessConfig& d, double duration_s) {
+  using Kind = DelayProcessConfig::Kind;
+  const std::string run = "run.duration_s = " + format_number(duration_s) + " s";
+  if (d.kind == Kind::kTrace && !d.trace_t.empty()) {
+    const double t0 = d.trace_t.front(), t1 = d.trace_t.back();
+    if (t0 >= duration_s || t1 < 0.0)
+      c.fail(dir + ".trace_path", "the trace's times [" + format_number(t0) + ", " + format_number(t1) +
+                                      "] s lie entirely outside the run [0, " + run +
+                                      "): the run would see one held delay of " +
+                                      format_number(t0 >= duration_s ? d.trace_delay.front() : d.trace_delay.back()) +
+                                      " s; give a trace that covers the run, or process: constant");
+  }
+  double min_delay = d.min_s;
+  std::string min_key = dir + ".min_s";
+  if (d.kind == Kind::kConstant) {
+    min_delay = d.value_s;
+    min_key = dir + ".value_s";
+  } else if (d.kind == Kind::kTrace) {
+    min_delay = d.trace_delay.empty() ? 0.0 : *std::min_element(d.trace_delay.begin(), d.trace_delay.end());
+    min_key = dir + ".trace_path";
+  }
+  if (min_delay >= duration_s)
+    c.fail(min_key, "every delay is at least " + format_number(min_delay) + " s, not shorter than the run (" + run +
+                        "): no sample sent on " + dir + " would ever arrive");
+  for (std::size_t i = 0; i < d.outage.size(); ++i)
+    if (d.outage[i].start_s >= duration_s)
+      c.fail(dir + ".outage", "window [" + std::to_string(i) + "] = [" + format_number(d.outage[i].start_s) + ", " +
+                                  format_number(d.outage[i].end_s) + ") starts at or after the end of the run (" + run +
+                                  "): it would have no effect");
 }
 
 void check_limits(const Checks& c, const std::string& side, const ArmLimitsConfig& l,
@@ -626,11 +780,9 @@ void check_dds(const Checks& c, const DdsConfig& d) {
   if (d.domain < 0 || d.domain > 252)
     c.fail("dds.domain", "must be a DDS domain id in 0..252 (got " + std::to_string(d.domain) +
                              "; above 232 also add config/cyclonedds/high_domains.xml to CYCLONEDDS_URI)");
-  if (d.topic_prefix.empty()) c.fail("dds.topic_prefix", "must not be empty");
-  for (char ch : d.topic_prefix)
-    if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
-          ch == '/'))
-      c.fail("dds.topic_prefix", "may contain only letters, digits, '_' and '/' (got '" + d.topic_prefix + "')");
+  // The runtime's own rule (dds::topic_name), so every prefix accepted here is one Cyclone accepts.
+  if (const std::string problem = topic_prefix_problem(d.topic_prefix); !problem.empty())
+    c.fail("dds.topic_prefix", problem + " (got '" + d.topic_prefix + "')");
 }
 
 void check_security(const Checks& c, const SecurityConfig& s, const DdsConfig& d) {
@@ -652,10 +804,11 @@ void validate(const ExperimentConfig& cfg) {
   config_detail::visit_experiment(finite, cfg);
   const Checks c(file);
   check_run(c, cfg.run);
-  check_arm(c, cfg.arm);
+  check_arm(c, cfg.arm, cfg.controller.type);
   check_controller(c, cfg.controller, cfg.arm);
+  check_unused_controller_keys(c, cfg);  // before the side checks: a projection box arc alone would use
   c.greater("disturbance.period_s", cfg.disturbance.period_s, 0.0);  // (4.4)
-  check_human(c, cfg.human);
+  check_human(c, cfg.human, cfg.run.duration_s);
   // A period shorter than two samples cannot be represented at run.rate_hz (Nyquist).
   c.at_least_nyquist("disturbance.period_s", cfg.disturbance.period_s, cfg.run.rate_hz);
   c.at_least_nyquist("human.period_s", cfg.human.period_s, cfg.run.rate_hz);
@@ -665,11 +818,15 @@ void validate(const ExperimentConfig& cfg) {
   check_controller(c, "slave", cfg.slave, cfg.arm);
   c.greater("slave.Z_r", cfg.slave.Z_r, 0.0);  // H_r = 1/(Z_r s + 1)^2, digest C8
   check_estimator(c, cfg.estimator);
+  if (cfg.controller.type == ControllerType::kArc)  // only arc's slave runs the estimator
+    check_estimator_rate(c, cfg.estimator, cfg.run.rate_hz, arm_joint_count(cfg.arm));
   check_delay(c, "channel.forward", cfg.channel.forward);
   check_delay(c, "channel.backward", cfg.channel.backward);
   check_safety(c, cfg);
   check_delay_load(c, "channel.forward", cfg.channel.forward, cfg.run.rate_hz);
   check_delay_load(c, "channel.backward", cfg.channel.backward, cfg.run.rate_hz);
+  check_delay_in_run(c, "channel.forward", cfg.channel.forward, cfg.run.duration_s);
+  check_delay_in_run(c, "channel.backward", cfg.channel.backward, cfg.run.duration_s);
   check_dds(c, cfg.dds);
   check_security(c, cfg.security, cfg.dds);
 }
