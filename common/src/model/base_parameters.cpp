@@ -62,7 +62,11 @@ BaseParameters compute_base_parameters(int n, int P, const JointVec& q_lo, const
   Eigen::MatrixXd W_b(W.rows(), rank), W_o(W.rows(), static_cast<Eigen::Index>(b.others.size()));
   for (int r = 0; r < rank; ++r) W_b.col(r) = W.col(b.columns[r]);
   for (std::size_t k = 0; k < b.others.size(); ++k) W_o.col(static_cast<Eigen::Index>(k)) = W.col(b.others[k]);
-  b.K = W_b.colPivHouseholderQr().solve(W_o);
+  // No dependent column (every parameter is a base one): K is rank x 0, no solve. Eigen's solve
+  // of a zero-column right-hand side forms a block at an offset from its null data (UBSan: the
+  // config loader's fuzz target reached it through arm.g's base-parameter count).
+  if (b.others.empty()) b.K = Eigen::MatrixXd(rank, 0);
+  else b.K = W_b.colPivHouseholderQr().solve(W_o);
   // Clean rounding: regrouping coefficients are combinations of the chain's constants.
   for (Eigen::Index r = 0; r < b.K.rows(); ++r)
     for (Eigen::Index c = 0; c < b.K.cols(); ++c)
