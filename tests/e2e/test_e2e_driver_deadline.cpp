@@ -113,7 +113,11 @@ TEST(FakeArmDriver, SafeActionWithinTheDeadlineAndRefusesOutOfRangeCommands) {
   const nlohmann::json* refused = nullptr;
   for (const auto& e : sa["entries"]) {
     if (e["reason"] == "deadline" && std::abs(e["newest_command_t_s"].get<double>() - t_last) < 1e-9) deadline = &e;
-    if (e["reason"] == "refused_command" && std::abs(e["t_s"].get<double>() - 1.2) < 1.5e-3) refused = &e;
+    // The refusal of the command sent at 1.2 s: seen once it arrived (clock >= 1.2 s), at the driver's
+    // tick then running, which is an earlier one when a host stall made that tick late (t_s 1.198 at
+    // clock 1.2009 was seen here), so matched by the clock, within the scheduling margin.
+    const double clock_t = e["clock_t_s"].get<double>();
+    if (e["reason"] == "refused_command" && clock_t >= 1.2 - 1e-4 && clock_t <= 1.2 + kSchedulingMarginS) refused = &e;
   }
   ASSERT_NE(deadline, nullptr) << sa.dump(2);
   EXPECT_NEAR((*deadline)["t_s"].get<double>() - t_last, 20 * kDt, 0.25 * kDt);  // exactly 20 periods
