@@ -20,7 +20,7 @@ std::string explicit_tag(const YAML::Node& n) {
 
 class Converter {
  public:
-  explicit Converter(std::size_t max_nodes) : left_(max_nodes) {}
+  explicit Converter(std::size_t max_nodes) : left_(max_nodes), cap_(max_nodes) {}
 
   ConfigNode convert(const YAML::Node& n) {
     ConfigNode out;
@@ -59,19 +59,15 @@ class Converter {
     return out;
   }
 
-  void set_cap(std::size_t cap) { cap_ = cap; }
-
  private:
   std::size_t left_;
-  std::size_t cap_ = 0;
+  const std::size_t cap_;  // the cap, for the error
 };
 
 }  // namespace
 
 ConfigNode from_yaml(const YAML::Node& n, std::size_t max_nodes) {
-  Converter c(max_nodes);
-  c.set_cap(max_nodes);
-  return c.convert(n);
+  return Converter(max_nodes).convert(n);
 }
 
 }  // namespace teleop::config_detail
