@@ -21,6 +21,7 @@ struct SlaveSideTraits {
   static constexpr const char* kSide = "slave";
   static constexpr TelemetrySide kTelemetry = TelemetrySide::kSlave;
   static constexpr const char* kEndedReason = "master stream ended (end-of-stream marker)";
+  static constexpr const char* kJoinStart = "the slave holds where the arm is until a q_m arrives, then ramps to it over safety.ramp_s";  // --join (core.join())
   using Core = SlaveLoopCore;
 
   static std::unique_ptr<SimulatedArm> make_sim_arm(const ExperimentConfig& cfg) { return SimulatedArm::make_slave(cfg); }

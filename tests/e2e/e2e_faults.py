@@ -21,7 +21,8 @@ fault at a fixed experiment time and checks the summaries the survivors write:
   slave_restart   delays constant 0.1 s. kill -9 of slave_node at t = 5 s and a new one with --join at
                   t = 7 s: the master sees the slave's estimate stream end (a synthesised marker, lease
                   + 0.1 s + 0.6 s margin) and live again within 4 s of the restart; the new slave says
-                  it joined at t ~ 7 s (+ discovery, < 4 s), runs the remaining ticks and tracks:
+                  it joined at t ~ 7 s (+ discovery, < 4 s), held where its arm was until a q_m
+                  arrived (safe_hold, then normal within 4 s), runs the remaining ticks and tracks:
                   e_ps rms over the final 5 s < 2e-3 rad.
   shaper_stop     delays constant 0.1 s. SIGSTOP of channel_shaper at t = 5 s for 3 s (lease 1 s):
                   both nodes enter "channel_lost" within lease + 0.6 s of the stop, and "live"
@@ -315,6 +316,11 @@ def slave_restart(args):
                 f"the new slave ran the remaining {s2.get('steps')} of {planned} ticks")
         rms = s2.get("e_ps_rms", [])
         c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"the new slave tracks: e_ps rms, final 5 s {rms} < 2e-3")
+        # A join holds where the arm is until a q_m arrives, then ramps to it (SlaveLoopCore::join).
+        tr = s2.get("safety", {}).get("transitions", [])
+        c.check(len(tr) >= 2 and tr[0].get("to") == "safe_hold" and "joined" in tr[0].get("reason", "")
+                and tr[1].get("to") == "normal" and isinstance(j, (int, float)) and j <= tr[1].get("t", -1) <= j + 4.0,
+                f"the new slave held from its join, then tracked: {tr[:2]}")
     no_nan(c, run, ("master", "slave2"))
     return c.done()
 

@@ -289,6 +289,107 @@ TEST(SlaveSafety, AnArmAwayFromTheStartReferenceIsAFaultHeldWhereItIs) {
   expect_start_checked<SlaveLoopCore>("q_s_start", &SimulatedArm::make_slave, 0.04, false);
 }
 
+// A --join (a restart into the running experiment) starts from the arm wherever it is: before,
+// the master's target restarted at master.q0, so a real arm that had moved got the start check's
+// fault (or, without it, a step). Independent property: joining at q is a fresh start with the
+// experiment's start moved to q (master.q0 = q, and hashemzadeh's reference before the first q_s,
+// slave.q0 = q), command for command, bit for bit, for every controller; nothing time-dependent
+// drives the arm (no operator, no disturbance), so the join's later tick times do not matter.
+TEST(MasterSafety, AJoinStartsTheSchemeAtRestWhereTheArmIsForEveryController) {
+  for (const std::string type : {"arc", "wave", "hashemzadeh", "tdpa"}) {
+    SCOPED_TRACE(type);
+    // No spring in arc's initial environment estimate either: at q != 0 it would pull the target
+    // away from rest (at 0.5 rad, K = 50 gives the master 3 rad/s in 12 ms, on a fresh start too).
+    std::vector<std::string> quiet = {"controller.type=" + type, "human.amplitude=[0, 0]",
+                                      "disturbance.amplitude=[0, 0]", "estimator.theta0=[2, 0, 0]"};
+    if (type == "wave" || type == "tdpa") quiet.push_back("arm.model=linear");
+    const ExperimentConfig cfg = config(quiet);
+    quiet.insert(quiet.end(), {"master.q0=[0.5, -0.3]", "slave.q0=[0.5, -0.3]"});
+    const ExperimentConfig there = config(quiet);  // the experiment started where the arm is
+
+    auto ref_arm = SimulatedArm::make_master(there);
+    RecordingDriver ref_drv(*ref_arm);
+    MasterLoopCore ref(there, ref_drv, ref_arm.get());
+    auto arm = SimulatedArm::make_master(there);
+    RecordingDriver drv(*arm);
+    MasterLoopCore joined(cfg, drv, arm.get());  // the running experiment's config: master.q0 = 0
+    joined.join();
+    auto unjoined_arm = SimulatedArm::make_master(there);
+    RecordingDriver unjoined_drv(*unjoined_arm);
+    MasterLoopCore unjoined(cfg, unjoined_drv, unjoined_arm.get());
+
+    const std::uint64_t k_join = 5000;
+    for (std::uint64_t i = 0; i < 1000; ++i) {
+      ref.tick(i);
+      joined.tick(k_join + i);
+      unjoined.tick(k_join + i);
+      ASSERT_TRUE(same_bits(drv.written.back(), ref_drv.written.back())) << "tick " << i;
+    }
+    EXPECT_FALSE(joined.faulted()) << joined.fault();
+    EXPECT_LT((arm->read().q - V2(0.5, -0.3)).norm(), 0.05) << "the target at rest holds the arm";
+    EXPECT_TRUE(unjoined.faulted()) << "without join() the start check applies";
+    EXPECT_EQ(unjoined.safety_json()["fault"]["what"], "q_m_start");
+  }
+}
+
+// The slave's --join holds where its arm is until a q_m arrives, then ramps to it over
+// safety.ramp_s, as after a stream's return: no step however far the arm is from master.q0.
+TEST(SlaveSafety, AJoinHoldsWhereTheArmIsThenRampsToTheFirstQm) {
+  std::vector<std::string> quiet = {"human.amplitude=[0, 0]", "disturbance.amplitude=[0, 0]",
+                                    "environment.contact.enabled=true", "environment.contact.q_contact=[1, 1]",
+                                    "safety.ramp_s=0.5"};
+  const ExperimentConfig cfg = config(quiet);
+  quiet.push_back("slave.q0=[0.4, -0.2]");
+  const ExperimentConfig there = config(quiet);
+  auto arm = SimulatedArm::make_slave(there);
+  RecordingDriver drv(*arm);
+  SlaveLoopCore core(cfg, drv, arm.get());
+  core.join();
+  const V2 q_join = arm->read().q;
+  const double dt = core.dt();
+  const auto live = [](double t) { return V2(0.01 * std::sin(t), 0.01 * std::cos(t)); };
+
+  std::uint64_t k = 7000;
+  for (const std::uint64_t end = k + 500; k < end; ++k) {  // nothing arrives yet: held where it is
+    core.tick(k);
+    ASSERT_TRUE(core.in_safe_mode()) << "tick " << k;
+    ASSERT_EQ(core.reference_input(), q_join) << "tick " << k;
+  }
+  EXPECT_LT((arm->read().q - q_join).norm(), 0.02);
+  V2 prev = core.reference_input();
+  double max_excess = -1.0;
+  const std::uint64_t k_first = k;
+  for (; k < k_first + 1000; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    core.offer(t, 0.0, live(t));
+    core.tick(k);
+    const V2 step = core.reference_input() - prev;
+    for (int j = 0; j < 2; ++j)  // the ramp's rate, plus the live sample's own motion
+      max_excess = std::max(max_excess, std::fabs(step(j)) - (std::fabs(live(t)(j) - q_join(j)) * dt / 0.5 +
+                                                            std::fabs(live(t)(j) - live(t - dt)(j)) + 1e-15));
+    prev = core.reference_input();
+  }
+  EXPECT_LE(max_excess, 0.0);
+  EXPECT_FALSE(core.in_safe_mode());
+  EXPECT_FALSE(core.faulted()) << core.fault();
+  EXPECT_EQ(core.reference_input(), live(static_cast<double>(k - 1) * dt));  // the ramp is over
+  EXPECT_LT((arm->read().q - live(static_cast<double>(k - 1) * dt)).norm(), 0.05);
+  expect_bounded(drv.written, cfg.safety.slave.tau_max);
+  const auto j = core.safety_json();
+  ASSERT_EQ(j["transitions_total"], 2);
+  EXPECT_EQ(j["transitions"][0]["to"], "safe_hold");
+  EXPECT_NEAR(j["transitions"][0]["t"].get<double>(), 7.0, 1e-12);
+  EXPECT_EQ(j["transitions"][1]["to"], "normal");
+  EXPECT_NEAR(j["transitions"][1]["t"].get<double>(), static_cast<double>(k_first) * dt, 1e-12);
+
+  // The same arm without join(): the start check's fault.
+  auto arm2 = SimulatedArm::make_slave(there);
+  RecordingDriver drv2(*arm2);
+  SlaveLoopCore unjoined(cfg, drv2, arm2.get());
+  unjoined.tick(k_first);
+  EXPECT_EQ(unjoined.safety_json()["fault"]["what"], "q_s_start");
+}
+
 TEST(SlaveSafety, StreamEndHoldsFrozenThenResumesWithoutAJump) {
   // Without the thesis's Delta(t) (3 N m, which a PD hold cannot reject: see the README), the
   // hold's static error is the environment's torque over hold_kp.

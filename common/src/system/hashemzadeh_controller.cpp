@@ -71,6 +71,11 @@ void HashemzadehMaster::fill(const ArmState& arm, ForwardSample& out) const {
 
 JVec HashemzadehMaster::gravity_hat(const JVec& q) const { return gravity_of_estimate(model_, q, theta_good_); }
 
+void HashemzadehMaster::start_from(const ArmState& arm) {
+  q_r0_ = arm.q;
+  qdot_r0_.setZero();
+}
+
 HashemzadehSlave::HashemzadehSlave(const ExperimentConfig& cfg, double dt)
     : dt_(dt),
       model_(arm_model(cfg.arm)),

@@ -41,6 +41,11 @@ bool MasterLoopCore::offer(double t_send, double sample_delay, const EnvVec& the
   return offer(t_send, sample_delay, s);
 }
 
+void MasterLoopCore::join() {
+  start_.skip();
+  join_pending_ = true;
+}
+
 void MasterLoopCore::set_input_stream(double t, InputStream s, const char* reason) {
   if (s == stream_) return;
   stream_ = s;
@@ -77,6 +82,10 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const ArmState ms = arm_.read();
   const bool passed = !safety_.check_arm_state(t, ms, limits_, kArmStateNames);
   published_.observe(ms, passed);
+  if (passed && join_pending_) {  // --join: the target starts where the arm is, at rest
+    ctrl_->start_from(ms);
+    join_pending_ = false;
+  }
   if (passed) start_.check(safety_, t, ms.q);  // the first state: near master.q0, else a fault hold where it is
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();

@@ -64,6 +64,11 @@ void SlaveLoopCore::set_input_stream(double t, InputStream s, const char* reason
   }
 }
 
+void SlaveLoopCore::join() {
+  start_.skip();
+  join_pending_ = true;
+}
+
 SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
   const ForwardSample* rx = input_.current();
   // Every field of the sample in use (those a scheme does not send are zero), once per accepted
@@ -105,6 +110,14 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   const bool passed = !safety_.check_arm_state(t, ss, limits_, kArmStateNames);
   published_.observe(ss, passed);
   if (passed) start_.check(safety_, t, ss.q);  // the first state: near master.q0, else a fault hold where it is
+  if (join_pending_) {  // --join: hold where the arm is; leave at the first sample accepted, with the ramp
+    join_pending_ = false;
+    hold_set_ = false;
+    safety_.transition(t, SafetyState::kSafeHold, "joined a running experiment: hold until a q_m arrives");
+    resume_pending_ = stream_ == InputStream::kLive;  // else set_input_stream(kLive) arms it
+    accepted_at_resume_ = input_.receiver().accepted();
+    std::snprintf(resume_reason_.data(), resume_reason_.size(), "%s", "the first q_m after the join");
+  }
   // Not faulted here: this tick's arm state passed every check (finite q, qdot).
   const bool state_ok = !safety_.faulted();
   if (state_ok && resume_pending_ && input_.receiver().accepted() > accepted_at_resume_) {

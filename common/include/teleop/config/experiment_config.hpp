@@ -149,8 +149,9 @@ struct SafetyConfig {  // issue 6: bounded commands, plausibility on the wire, s
   /// A received position may move at most qdot_max * (t_exp - t_exp_last) + jump_margin_rad
   /// from the last accepted sample of the same stream.
   double jump_margin_rad = 0.05;
-  /// The first arm state a core reads must lie within this of master.q0 (the master's target and
-  /// the slave's reference start there), else a fault hold where the arm is (StartPositionCheck).
+  /// The first arm state a core reads at tick 0 must lie within this of master.q0 (the master's
+  /// target and the slave's reference start there), else a fault hold where the arm is
+  /// (StartPositionCheck); a --join starts from the arm instead.
   double start_tolerance_rad = 0.05;
   /// Safe mode (hold with damping): tau = G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot, saturated.
   JointList hold_kp{20.0, 5.0};     // N m/rad

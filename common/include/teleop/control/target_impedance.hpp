@@ -55,6 +55,8 @@ class TargetImpedanceT {
   }
 
   const State& state() const { return state_; }
+  /// The target restarted at a state (a --join: at rest at the measured q_m).
+  void reset(const State& s) { state_ = s; }
 
  private:
   // x = [q_d; qdot_d], 2 n entries.

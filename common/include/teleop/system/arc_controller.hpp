@@ -32,6 +32,7 @@ class ArcMasterT final : public ArcMaster {
   void fill(const ArmState& arm, ForwardSample& out) const override;
   JVec gravity_hat(const JVec& q) const override;
   void record_frozen(const ArmState& arm, TelemetryRecord& rec) const override;
+  void start_from(const ArmState& arm) override { side_.start_from(to_n<N>(arm.q)); }
   ParamVec theta_m_hat() const override { return side_.theta_m_hat(); }
   const MasterSideT<N>& side() const { return side_; }
 

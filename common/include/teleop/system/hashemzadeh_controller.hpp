@@ -26,6 +26,8 @@ class HashemzadehMaster final : public MasterController {
   JVec step(const ArmState& arm, const BackwardSample* rx, TickChecks& checks, TelemetryRecord& rec) override;
   void fill(const ArmState& arm, ForwardSample& out) const override;
   JVec gravity_hat(const JVec& q) const override;
+  /// --join: the reference before the first q_s is the measured q_m at rest (not slave.q0).
+  void start_from(const ArmState& arm) override;
 
   const ParamVec& theta_m_hat() const { return law_.theta_hat(); }
   /// What the operator is made to feel: tau_m + G(q_m) with the nominal arm's gravity, the part

@@ -74,6 +74,11 @@ class MasterLoopCore {
   /// (idempotent). kEnded / kChannelLost: estimate_stale; kLive: normal. `reason` is copied.
   void set_input_stream(double t, InputStream s, const char* reason);
 
+  /// Before the first tick of a restart into the running experiment (--join, master_node/README.md):
+  /// the first arm state that passes the checks is not compared with master.q0; the scheme starts
+  /// from it at rest instead (MasterController::start_from: arc's target impedance).
+  void join();
+
   double dt() const { return dt_; }
   /// q_m as sent: measured at the last tick, or the last measurement that passed every check.
   const JVec& q_m() const { return out_.q; }
@@ -133,6 +138,7 @@ class MasterLoopCore {
   std::uint64_t stale_ticks_ = 0;
   FaultHoldAnchor fault_anchor_;  // the fault hold's position
   StartPositionCheck start_;      // the first state near master.q0 (safety.start_tolerance_rad)
+  bool join_pending_ = false;     // --join: the scheme starts from the first state that passes
   PublishedArmState published_;   // the arm state out_ is filled from
 };
 

@@ -39,6 +39,9 @@ class MasterSideT {
     return step(to_n<N>(measured.q), to_n<N>(measured.qdot), to_n<N>(measured.tau_interaction), theta_ext_rx);
   }
 
+  /// A --join: the target impedance starts at rest at the measured q (instead of master.q0).
+  void start_from(const JVec& q) { target_.reset({q, JVec::Zero(q.size())}); }
+
   const PVec& theta_m_hat() const { return law_.theta_hat(); }
   const typename Target::State& target() const { return target_.state(); }
   const ArmModel& model() const { return model_; }

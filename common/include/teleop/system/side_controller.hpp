@@ -73,6 +73,11 @@ class MasterController {
   /// G_hat(q) for the hold torque, from the last estimate that passed the checks (zero if the
   /// scheme's plant has no gravity or it does not compensate it).
   virtual JVec gravity_hat(const JVec& q) const = 0;
+  /// A restart into a running experiment (--join), before the first period's step: what stands
+  /// for the arm's start position (arc: the target impedance, started at master.q0; hashemzadeh:
+  /// the reference before the first q_s, slave.q0) starts at the measured position `arm`, at rest.
+  /// Default: nothing of the scheme depends on where the arm starts.
+  virtual void start_from(const ArmState& /*arm*/) {}
   /// After a fault: the columns of a frozen target (default: unchanged).
   virtual void record_frozen(const ArmState& /*arm*/, TelemetryRecord& /*rec*/) const {}
 };

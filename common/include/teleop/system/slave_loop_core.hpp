@@ -73,6 +73,12 @@ class SlaveLoopCore {
   /// accepted sample. `reason` is copied (up to 95 characters). t = experiment time.
   void set_input_stream(double t, InputStream s, const char* reason);
 
+  /// Before the first tick of a restart into the running experiment (--join, master_node/README.md):
+  /// the first arm state is not compared with master.q0; from the first tick the slave holds where
+  /// the arm is (safe hold, adaptation and estimator frozen) until a q_m is accepted, then ramps its
+  /// reference from there to the received q_m over safety.ramp_s, as after a stream's return.
+  void join();
+
   double dt() const { return dt_; }
   /// What the slave sends after the last tick (arc: theta_ext_hat, frozen in safe mode; q_s, qdot_s
   /// only from an arm state that passed every check), if has_out().
@@ -140,6 +146,7 @@ class SlaveLoopCore {
   bool hold_set_ = false;
   FaultHoldAnchor fault_anchor_;  // the fault hold's position
   StartPositionCheck start_;      // the first state near master.q0 (safety.start_tolerance_rad)
+  bool join_pending_ = false;     // --join: the first tick enters the hold where the arm is
   PublishedArmState published_;   // the arm state out_'s q_s, qdot_s are filled from
   JVec q_hold_, q_ref_;
   ForwardSample ramp_ref_;  // the sample in use with q on the ramp (while one runs)

@@ -24,7 +24,8 @@
 //   make_sim_arm(cfg), in_width(n), in_names(n), unpack(msg, n, arrival_rt, limits, values, detail)
 //   -> SampleFault, in_bounds(cfg) -> StreamBounds (what is plausible on the input,
 //   plausibility.hpp), offer(core, arrival, n), fill(out_msg, k, t, stamp, core, n),
-//   status(row) -> std::string, kEndedReason (the input stream's end, for the log and the core).
+//   status(row) -> std::string, kEndedReason (the input stream's end, for the log and the core),
+//   kJoinStart (what the side does at a --join, for the log).
 // n is the arm model's joint count (experiment_joints): every buffer is sized by it at start.
 // run_node<Side> picks them from controller.type after the config is loaded (Side::with_traits:
 // master_node/master_traits.hpp, slave_node/slave_traits.hpp).
@@ -149,8 +150,9 @@ class NodeRun {
         throw std::invalid_argument("--join: the experiment started at --start-at-ns is over (t = " +
                                     std::to_string(clock_->now()) + " s, duration " +
                                     std::to_string(cfg_.run.duration_s) + " s)");
-      log_->info("joining the running experiment at tick {} (t = {:.3f} s); the arm starts from its initial state",
-                 first_k_, static_cast<double>(first_k_) * dt_);
+      core_->join();  // no start-position check: the side starts from the arm's measured position
+      log_->info("joining the running experiment at tick {} (t = {:.3f} s): {}", first_k_,
+                 static_cast<double>(first_k_) * dt_, Tr::kJoinStart);
     }
     if (runtime::stop_requested()) {
       stopped_by_ = runtime::stop_signal_name();
