@@ -24,6 +24,12 @@ fault at a fixed experiment time and checks the summaries the survivors write:
                   it joined at t ~ 7 s (+ discovery, < 4 s), held where its arm was until a q_m
                   arrived (safe_hold, then normal within 4 s), runs the remaining ticks and tracks:
                   e_ps rms over the final 5 s < 2e-3 rad.
+  master_restart  delays constant 0.1 s. kill -9 of master_node at t = 5 s and a new one with --join at
+                  t = 7 s: the slave sees the q_m stream end (the shaper's synthesised marker, lease
+                  + 0.1 s + 0.6 s margin), holds, and is live again within 4 s of the restart; the new
+                  master joined at t ~ 7 s (+ discovery, < 4 s), started its target where its arm was
+                  (logged), runs the remaining ticks with no fault, and the slave tracks again: e_ps
+                  rms over the final 5 s < 2e-3 rad.
   shaper_stop     delays constant 0.1 s. SIGSTOP of channel_shaper at t = 5 s for 3 s (lease 1 s):
                   both nodes enter "channel_lost" within lease + 0.6 s of the stop, and "live"
                   within 4 s of the SIGCONT (Cyclone rediscovers the stopped participant).
@@ -325,6 +331,41 @@ def slave_restart(args):
     return c.done()
 
 
+def master_restart(args):
+    run = Run(args, "master_restart", 16, constant_delays(0.1, 0.1))
+    run.start_all()
+    t_kill = run.at(5.0)
+    kill9(run, "master")
+    t_back = run.at(7.0)
+    run.launch("master2", "master_node/master_node", ["--join"])
+    codes = run.wait_all(40)
+    c = Checker("master_restart")
+    s = check_survivor(c, run, codes, "slave", 16000)
+    m2 = run.summary("master2")
+    c.check(m2 is not None and codes.get("master2") == 0, f"the restarted master exited {codes.get('master2')}")
+    if s is not None:
+        ended, live = events(s, "ended"), events(s, "live")
+        c.check(len(ended) == 1 and t_kill + 0.3 <= ended[0] <= t_kill + LEASE_S + 0.1 + 0.6,
+                f"slave: the master's q_m stream ended at {ended} s (kill at {t_kill:.3f} s)")
+        c.check(len(live) == 1 and t_back <= live[0] <= t_back + 4.0, f"slave: live again at {live} s")
+        check_core_follows(c, "slave", s, ended[0] if ended else None, "safe_hold", live[0] if live else t_back)
+        rms = s.get("e_ps_rms", [])
+        c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"slave tracks the new master: e_ps rms, final 5 s {rms} < 2e-3")
+    if m2 is not None:
+        j = m2.get("joined_at_s")
+        c.check(isinstance(j, (int, float)) and t_back <= j <= t_back + 4.0, f"the new master joined at t = {j} s")
+        planned = 16000 - round(j * 1000) if isinstance(j, (int, float)) else -1
+        c.check(m2.get("stopped_by") == "completed" and m2.get("steps") == planned,
+                f"the new master ran the remaining {m2.get('steps')} of {planned} ticks")
+        sf = m2.get("safety") or {}
+        c.check(sf.get("faulted") is False, f"the new master is not faulted ({(sf.get('fault') or {}).get('message')})")
+        log = os.path.join(run.out, "master2", "node.log")
+        c.check(os.path.isfile(log) and any("the target starts at rest where the arm is" in line for line in open(log)),
+                "the new master logged that its target starts where its arm is (MasterLoopCore::join)")
+    no_nan(c, run, ("slave", "master2"))
+    return c.done()
+
+
 def realtime_step(args):
     fwd_s, bwd_s, duration = 0.3, 0.2, 10
     run = Run(args, "realtime_step", duration, constant_delays(fwd_s, bwd_s))
@@ -388,10 +429,12 @@ def shaper_stop(args):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("scenario", choices=["master_kill", "shaper_restart", "slave_restart", "shaper_stop", "realtime_step"])
+    ap.add_argument("scenario", choices=["master_kill", "shaper_restart", "slave_restart", "master_restart", "shaper_stop",
+                                         "realtime_step"])
     add_common_args(ap)
     args = parse(ap)
     return {"master_kill": master_kill, "shaper_restart": shaper_restart, "slave_restart": slave_restart,
+            "master_restart": master_restart,
             "shaper_stop": shaper_stop, "realtime_step": realtime_step}[args.scenario](args)
 
 
