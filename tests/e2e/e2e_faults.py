@@ -296,73 +296,62 @@ def shaper_fault(args, name, inject, restore):
     return c.done()
 
 
-def slave_restart(args):
-    run = Run(args, "slave_restart", 16, constant_delays(0.1, 0.1))
+def node_restart(args, side):
+    """kill -9 of `side`'s node at t = 5 s, a new one with --join at t = 7 s; the checks both
+    restarts share. Returns the run, the checker, the survivor's and the new node's summaries."""
+    other = "master" if side == "slave" else "slave"
+    name = f"{side}_restart"
+    run = Run(args, name, 16, constant_delays(0.1, 0.1))
     run.start_all()
     t_kill = run.at(5.0)
-    kill9(run, "slave")
+    kill9(run, side)
     t_back = run.at(7.0)
-    run.launch("slave2", "slave_node/slave_node", ["--join"])
+    run.launch(side + "2", f"{side}_node/{side}_node", ["--join"])
     codes = run.wait_all(40)
-    c = Checker("slave_restart")
-    m = check_survivor(c, run, codes, "master", 16000)
-    s2 = run.summary("slave2")
-    c.check(s2 is not None and codes.get("slave2") == 0, f"the restarted slave exited {codes.get('slave2')}")
-    if m is not None:
-        ended, live = events(m, "ended"), events(m, "live")
+    c = Checker(name)
+    s = check_survivor(c, run, codes, other, 16000)
+    n2 = run.summary(side + "2")
+    c.check(n2 is not None and codes.get(side + "2") == 0, f"the restarted {side} exited {codes.get(side + '2')}")
+    if s is not None:
+        ended, live = events(s, "ended"), events(s, "live")
         c.check(len(ended) == 1 and t_kill + 0.3 <= ended[0] <= t_kill + LEASE_S + 0.1 + 0.6,
-                f"master: slave's estimate stream ended at {ended} s (kill at {t_kill:.3f} s)")
-        c.check(len(live) == 1 and t_back <= live[0] <= t_back + 4.0, f"master: live again at {live} s")
-        check_core_follows(c, "master", m, ended[0] if ended else None, "estimate_stale", live[0] if live else t_back)
-    if s2 is not None:
-        j = s2.get("joined_at_s")
-        c.check(isinstance(j, (int, float)) and t_back <= j <= t_back + 4.0, f"the new slave joined at t = {j} s")
+                f"{other}: the {side}'s stream ended at {ended} s (kill at {t_kill:.3f} s)")
+        c.check(len(live) == 1 and t_back <= live[0] <= t_back + 4.0, f"{other}: live again at {live} s")
+        check_core_follows(c, other, s, ended[0] if ended else None,
+                           "estimate_stale" if other == "master" else "safe_hold", live[0] if live else t_back)
+    if n2 is not None:
+        j = n2.get("joined_at_s")
+        c.check(isinstance(j, (int, float)) and t_back <= j <= t_back + 4.0, f"the new {side} joined at t = {j} s")
         planned = 16000 - round(j * 1000) if isinstance(j, (int, float)) else -1
-        c.check(s2.get("stopped_by") == "completed" and s2.get("steps") == planned,
-                f"the new slave ran the remaining {s2.get('steps')} of {planned} ticks")
-        rms = s2.get("e_ps_rms", [])
-        c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"the new slave tracks: e_ps rms, final 5 s {rms} < 2e-3")
-        # A join holds where the arm is until a q_m arrives, then ramps to it (SlaveLoopCore::join).
+        c.check(n2.get("stopped_by") == "completed" and n2.get("steps") == planned,
+                f"the new {side} ran the remaining {n2.get('steps')} of {planned} ticks")
+        sf = n2.get("safety") or {}
+        c.check(sf.get("faulted") is False, f"the new {side} is not faulted ({(sf.get('fault') or {}).get('message')})")
+    # e_ps (the slave's, of whichever slave ran to the end) over the final 5 s.
+    slave = s if side == "master" else n2
+    rms = (slave or {}).get("e_ps_rms", [])
+    c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"the slave tracks after the restart: e_ps rms, final 5 s {rms} < 2e-3")
+    no_nan(c, run, (other, side + "2"))
+    return run, c, n2
+
+
+def slave_restart(args):
+    run, c, s2 = node_restart(args, "slave")
+    if s2 is not None:  # a join holds where the arm is until a q_m arrives, then ramps to it (SlaveLoopCore::join)
+        j = s2.get("joined_at_s")
         tr = s2.get("safety", {}).get("transitions", [])
         c.check(len(tr) >= 2 and tr[0].get("to") == "safe_hold" and "joined" in tr[0].get("reason", "")
                 and tr[1].get("to") == "normal" and isinstance(j, (int, float)) and j <= tr[1].get("t", -1) <= j + 4.0,
                 f"the new slave held from its join, then tracked: {tr[:2]}")
-    no_nan(c, run, ("master", "slave2"))
     return c.done()
 
 
 def master_restart(args):
-    run = Run(args, "master_restart", 16, constant_delays(0.1, 0.1))
-    run.start_all()
-    t_kill = run.at(5.0)
-    kill9(run, "master")
-    t_back = run.at(7.0)
-    run.launch("master2", "master_node/master_node", ["--join"])
-    codes = run.wait_all(40)
-    c = Checker("master_restart")
-    s = check_survivor(c, run, codes, "slave", 16000)
-    m2 = run.summary("master2")
-    c.check(m2 is not None and codes.get("master2") == 0, f"the restarted master exited {codes.get('master2')}")
-    if s is not None:
-        ended, live = events(s, "ended"), events(s, "live")
-        c.check(len(ended) == 1 and t_kill + 0.3 <= ended[0] <= t_kill + LEASE_S + 0.1 + 0.6,
-                f"slave: the master's q_m stream ended at {ended} s (kill at {t_kill:.3f} s)")
-        c.check(len(live) == 1 and t_back <= live[0] <= t_back + 4.0, f"slave: live again at {live} s")
-        check_core_follows(c, "slave", s, ended[0] if ended else None, "safe_hold", live[0] if live else t_back)
-        rms = s.get("e_ps_rms", [])
-        c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"slave tracks the new master: e_ps rms, final 5 s {rms} < 2e-3")
-    if m2 is not None:
-        j = m2.get("joined_at_s")
-        c.check(isinstance(j, (int, float)) and t_back <= j <= t_back + 4.0, f"the new master joined at t = {j} s")
-        planned = 16000 - round(j * 1000) if isinstance(j, (int, float)) else -1
-        c.check(m2.get("stopped_by") == "completed" and m2.get("steps") == planned,
-                f"the new master ran the remaining {m2.get('steps')} of {planned} ticks")
-        sf = m2.get("safety") or {}
-        c.check(sf.get("faulted") is False, f"the new master is not faulted ({(sf.get('fault') or {}).get('message')})")
+    run, c, m2 = node_restart(args, "master")
+    if m2 is not None:  # MasterLoopCore::join: the target starts at rest where the arm is
         log = os.path.join(run.out, "master2", "node.log")
         c.check(os.path.isfile(log) and any("the target starts at rest where the arm is" in line for line in open(log)),
-                "the new master logged that its target starts where its arm is (MasterLoopCore::join)")
-    no_nan(c, run, ("slave", "master2"))
+                "the new master logged that its target starts where its arm is")
     return c.done()
 
 
