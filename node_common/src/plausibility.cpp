@@ -45,7 +45,7 @@ ValueBound link_value_bound(const ExperimentConfig& cfg, const std::string& send
     case LinkValue::kEffort: return {-l.tau_max[j], l.tau_max[j], kInf};
     case LinkValue::kEnergy: {  // E^in (tdpa): the receiver's core latches a divergence beyond this bound
       const double e = cfg.run.divergence_bound;
-      return {-e, e, kInf};
+      return {-e, e, kInf, true};  // a sum of nonnegative works: never decreases
     }
   }
   throw std::invalid_argument("link_value_bound: unknown value kind");

@@ -18,6 +18,7 @@ const char* to_string(SampleFault f) {
     case SampleFault::kDuplicateSeq: return "duplicate_seq";
     case SampleFault::kOldSeq: return "old_seq";
     case SampleFault::kSeqJump: return "seq_jump";
+    case SampleFault::kNonMonotone: return "non_monotone";
   }
   return "unknown";
 }
@@ -58,6 +59,14 @@ std::string describe(SampleFault f, const FaultDetail& d, const char* const* val
     case SampleFault::kSeqJump:
       std::snprintf(b, sizeof b, "%s: seq %llu after the last accepted seq %llu, %g s of t_exp later", to_string(f),
                     ull(d.id), ull(d.ref_id), d.dt);
+      break;
+    case SampleFault::kNonMonotone:  // lo: the reference of a newer sample, hi: of an older one
+      if (d.dt > 0.0)
+        std::snprintf(b, sizeof b, "%s: %s = %.17g, below %.17g in the newest accepted sample %.6g s older "
+                      "(it never decreases)", to_string(f), name, d.value, d.lo, d.dt);
+      else
+        std::snprintf(b, sizeof b, "%s: %s = %.17g, above %.17g in the newest accepted sample %.6g s newer "
+                      "(it never decreases)", to_string(f), name, d.value, d.hi, -d.dt);
       break;
     default:
       std::snprintf(b, sizeof b, "%s", to_string(f));

@@ -5,7 +5,8 @@
 // receiver's bounds (issue 6 §1, plausibility.hpp) let a value one ulp inside pass and drop one
 // ulp outside, against the sender's limits, for the first and the last joint: positions (joint
 // limits, jump), velocities (kWireQdotFactor qdot_max), wave variables
-// ((b qdot_max + tau_max)/sqrt(2b), 6.2), efforts (tau_max), energies (finite).
+// ((b qdot_max + tau_max)/sqrt(2b), 6.2), efforts (tau_max), energies (run.divergence_bound,
+// nondecreasing along t_exp).
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -335,6 +336,38 @@ TEST_P(LinkWire, PositionsJumpBoundedVelocitiesAndWavesNot) {
   v[static_cast<std::size_t>(l)] = up(rate * 0.001 + 0.02);
   EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kJump);
   EXPECT_EQ(d.index, l);
+}
+
+// E^in (tdpa) never decreases along t_exp (PortEnergy adds only positive works): the energies of
+// both state links are nondecreasing, one ulp lower in a newer sample is non_monotone; no other
+// value is (a position or an effort may fall).
+template <class L>
+void expect_energies_nondecreasing(int n, int energy_field) {
+  const runtime::StreamBounds b = L::bounds(config(n));
+  ASSERT_EQ(b.nondecreasing.size(), b.width());
+  for (std::size_t i = 0; i < b.width(); ++i)
+    EXPECT_EQ(b.nondecreasing[i] != 0, static_cast<int>(i) / n == energy_field) << L::names(n)[i];
+  runtime::WriterLock lock;
+  runtime::StreamCheck c(b, lock);
+  runtime::FaultDetail d;
+  std::vector<double> v(b.width(), 0.0);
+  const auto e_last = static_cast<std::size_t>(energy_field * n + n - 1);
+  v[e_last] = 2.0;
+  ASSERT_EQ(c.check(1, 1, 0.0, v.data(), d), SampleFault::kNone);
+  c.accepted(1, 0.0, v.data());
+  v[0] = -0.01;  // q[0] falls: not an energy
+  EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kNone);
+  v[e_last] = down(2.0);
+  EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kNonMonotone);
+  EXPECT_EQ(d.index, static_cast<int>(e_last));
+}
+
+TEST_P(LinkWire, EnergiesNeverDecreaseAndNothingElseIsHeldToIt) {
+  expect_energies_nondecreasing<MasterStateLink>(n, 2);  // q_m, qdot_m, E_m_in
+  expect_energies_nondecreasing<SlaveStateLink>(n, 3);   // q_s, qdot_s, F_s, E_s_in
+  for (const runtime::StreamBounds& b : {WaveForwardLink::bounds(config(n)), WaveBackwardLink::bounds(config(n)),
+                                         EnvEstimateLink::bounds(config(n))})
+    for (std::uint8_t m : b.nondecreasing) EXPECT_EQ(m, 0);
 }
 
 TEST(LinkWireGet, MoreJointsThanAMessageCarriesIsACallersErrorNotARead) {

@@ -52,7 +52,7 @@ endfunction()
 
 # A real master_node against a test program in the shaper's place (domain 214): invalid inputs
 # (also theta_ext outside the estimator's box) are dropped, counted by kind and logged as a burst,
-# valid ones are used.
+# valid ones are used; with tdpa, a falling E_s^in is refused unless its stream's end marker came between.
 teleop_program_test(e2e_master_node_input_validation test_e2e_node_inputs.cpp master_node MASTER_NODE_EXE)
 
 # A real slave_node against a test program in the shaper's place (domain 221): implausible q_m,

@@ -4,6 +4,8 @@
 // theta_ext outside the estimator's box).
 // Checks: every invalid sample is dropped and counted by kind, a burst is logged in a few lines,
 // the valid ones are used (the master ends with the last estimate sent), one q_m per tick arrives.
+// With controller.type tdpa (prefix e2e_inputs_tdpa): a falling E_s^in is refused, unless its
+// stream ended (the end marker) in between.
 
 #include <atomic>
 #include <chrono>
@@ -138,6 +140,60 @@ TEST(MasterNodeInputs, InvalidSamplesAreDroppedCountedAndWarned) {
   // One burst: the 12 invalid samples, sent within ~10 ms, give a first line and an end line, not twelve.
   EXPECT_LE(teleop::e2e::count_of(text, "invalid samples on"), 3u) << text;
   EXPECT_NE(text.find("drops stopped"), std::string::npos) << text;
+}
+
+// tdpa (issue 7): the slave's E_s^in never decreases within its stream (PortEnergy), so a newer
+// sample with a lower energy is refused (non_monotone); a slave restarted behind the same channel
+// writer (this test's) starts again from 0 after its stream's end marker, and is not refused.
+TEST(MasterNodeInputs, AnEnergyThatFallsIsRefusedUnlessItsStreamEnded) {
+  const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "node_inputs_tdpa";
+  fs::remove_all(out);
+  const std::int64_t start = stamp_ns() + 2'500'000'000LL;
+  const std::string prefix = std::string(kPrefix) + "_tdpa";
+  teleop::dds::Participant p(kDomain);
+  teleop::dds::Topic<teleop_msgs_MasterState> raw(p, prefix + "/master_state", teleop_msgs_MasterState_desc);
+  teleop::dds::Topic<teleop_msgs_SlaveState> delayed(p, prefix + "/slave_state_delayed", teleop_msgs_SlaveState_desc);
+  teleop::dds::Qos rq;
+  rq.reliable().keep_all();
+  teleop::dds::Reader<teleop_msgs_MasterState> reader(p, raw, rq, [](const teleop_msgs_MasterState&, const dds_sample_info_t&) {});
+  teleop::dds::Writer<teleop_msgs_SlaveState> writer(p, delayed, teleop::node::raw_writer_qos());
+  const pid_t pid = spawn({MASTER_NODE_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                           "--set", "controller.type=tdpa", "--set", "dds.domain=" + std::to_string(kDomain), "--set",
+                           "dds.topic_prefix=" + prefix, "--set", "run.window_s=1", "--duration", "2", "--out",
+                           out.string(), "--start-at-ns", std::to_string(start)});
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(writer.wait_for_match(1, std::chrono::seconds(10))) << "master_node's reader did not match";
+  ASSERT_TRUE(reader.wait_for_match(1, std::chrono::seconds(10))) << "master_node's writer did not match";
+  while (stamp_ns() < start + 300'000'000) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  auto send = [&](double energy, std::uint32_t flags) {  // seq and t_exp as a slave's k and k dt
+    teleop_msgs_SlaveState m{};
+    m.source_stamp_ns = stamp_ns();
+    m.t_exp = 1e-9 * static_cast<double>(m.source_stamp_ns - start);
+    m.seq = static_cast<std::uint64_t>(std::llround(m.t_exp * 1000.0));
+    m.flags = flags;
+    m.n_joints = flags ? 0 : 2;
+    for (int j = 0; j < (flags ? 0 : 2); ++j) m.energy[j] = energy + 0.5 * j;  // q, qdot, F_s: 0
+    ASSERT_EQ(writer.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  };
+  for (int i = 1; i <= 10; ++i) send(0.1 * i, 0);  // E_s^in up to 1.0 (1.5 on joint 2)
+  for (int i = 0; i < 3; ++i) send(0.5, 0);          // lower, newer: refused
+  send(1.0, 0);                                      // level again: passes
+  send(0.0, teleop_msgs_FLAG_END_OF_STREAM);         // the slave's stream ends
+  for (int i = 0; i < 10; ++i) send(0.01 * i, 0);    // a restarted slave: from 0, not refused
+
+  EXPECT_EQ(wait_exit(pid, std::chrono::seconds(30)), 0);
+  std::ifstream f(out / "summary.json");
+  ASSERT_TRUE(f) << "no summary";
+  const nlohmann::json s = nlohmann::json::parse(f);
+  const auto& m = s["messages"];
+  EXPECT_EQ(m["invalid_by_kind"]["non_monotone"], 3) << m.dump();
+  EXPECT_EQ(m["dropped_invalid"], 3) << m.dump();
+  EXPECT_EQ(m["monotone_reanchors"], 0) << m.dump();
+  EXPECT_EQ(m["received"], 21) << m.dump();
+  EXPECT_EQ(s["stream"]["ends"], 1) << s["stream"].dump();
+  const std::string text = teleop::e2e::read_text((out / "node.log").string());
+  EXPECT_NE(text.find("non_monotone: E_s_in[0] = 0.5, below 1 in the newest accepted sample"), std::string::npos) << text;
 }
 
 }  // namespace

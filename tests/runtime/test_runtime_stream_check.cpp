@@ -1,6 +1,7 @@
 // The stateful wire checks of one stream (issue 6 §1): box bounds just inside/outside, the jump
 // bound with late (older t_exp) samples, the sequence rules against the newest accepted sample,
-// the writer lock, and SampleGate / DropLog: counts by reason, a burst logged in a few lines.
+// the monotone rule (tdpa's E^in), the writer lock, and SampleGate / DropLog: counts by reason, a
+// burst logged in a few lines.
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -40,6 +41,20 @@ StreamBounds box_only() {
   b.jump = false;
   return b;
 }
+
+/// The listener's buffer, and an Arrival of width 2 pointing at it (what the unpack hands SampleGate).
+struct Held {
+  V values{};
+  Arrival operator()(std::uint64_t seq, double t, V v) {
+    values = v;
+    Arrival a;
+    a.seq = seq;
+    a.t_exp = t;
+    a.width = 2;
+    a.values = values.data();
+    return a;
+  }
+};
 
 /// check() and, when it passes, accepted(): what SampleGate does.
 SampleFault offer(StreamCheck& c, std::uint64_t w, std::uint64_t seq, double t, V v) {
@@ -254,6 +269,137 @@ TEST(StreamCheck, ANewLockKeepsTheJumpReference) {
   EXPECT_EQ(offer(c, kOther, 2, 1.002, {0.01, 0.0}), SampleFault::kNone);
 }
 
+// Value 1 never decreases along t_exp (tdpa's E^in, boxed at +-1000), value 0 is free: box only.
+StreamBounds monotone() {
+  StreamBounds b = box_only();
+  b.lo[1] = -1000.0;
+  b.hi[1] = 1000.0;
+  b.nondecreasing = {0, 1};
+  return b;
+}
+
+TEST(StreamCheck, ANondecreasingValueIsRefusedWhenItFallsAlongTExp) {
+  WriterLock lock;
+  StreamCheck c(monotone(), lock);
+  EXPECT_EQ(offer(c, kW, 100, 0.100, {0.0, 1.0}), SampleFault::kNone);  // the first: no reference
+  EXPECT_EQ(offer(c, kW, 101, 0.101, {-1.0, 1.0}), SampleFault::kNone);  // equal: it only never falls
+  EXPECT_EQ(offer(c, kW, 102, 0.102, {2.0, 1.5}), SampleFault::kNone);
+  FaultDetail d;
+  EXPECT_EQ(c.check(kW, 103, 0.103, V{0.0, std::nextafter(1.5, 0.0)}.data(), d), SampleFault::kNonMonotone)
+      << "newer and lower by one ulp: no margin";
+  EXPECT_EQ(d.index, 1);
+  EXPECT_EQ(d.lo, 1.5);
+  EXPECT_NEAR(d.dt, 0.001, 1e-12);
+  EXPECT_EQ(describe(SampleFault::kNonMonotone, d, nullptr).find("non_monotone: value[1] = 1.4999999999999998, below 1.5 "
+                                                                 "in the newest accepted sample 0.001 s older"),
+            0u)
+      << describe(SampleFault::kNonMonotone, d, nullptr);
+  d = FaultDetail{};
+  EXPECT_EQ(c.check(kW, 90, 0.090, V{0.0, 1.75}.data(), d), SampleFault::kNonMonotone) << "older and higher";
+  EXPECT_EQ(d.hi, 1.5);
+  EXPECT_NEAR(d.dt, -0.012, 1e-12);
+  EXPECT_NE(describe(SampleFault::kNonMonotone, d, nullptr).find("above 1.5 in the newest accepted sample 0.012 s newer"),
+            std::string::npos)
+      << describe(SampleFault::kNonMonotone, d, nullptr);
+  EXPECT_EQ(offer(c, kW, 91, 0.091, {0.0, 1.0}), SampleFault::kNone) << "older and lower: a late sample";
+  EXPECT_EQ(offer(c, kW, 102 + 1000, 0.103, {0.0, 0.0}), SampleFault::kSeqJump) << "the rules before it still come first";
+  EXPECT_EQ(offer(c, kW, 104, 0.104, {0.0, 1.5}), SampleFault::kNone);
+  // The late sample did not become the reference, nor did the refused ones: 1.5 at 0.104 is.
+  EXPECT_EQ(offer(c, kW, 105, 0.105, {0.0, 1.4}), SampleFault::kNonMonotone);
+  EXPECT_EQ(c.monotone_reanchors(), 0u);
+  // Without the mark the same values pass.
+  WriterLock lock2;
+  StreamCheck free_check(box_only(), lock2);
+  EXPECT_EQ(offer(free_check, kW, 1, 0.001, {0.0, 1.5}), SampleFault::kNone);
+  EXPECT_EQ(offer(free_check, kW, 2, 0.002, {0.0, 1.0}), SampleFault::kNone);
+}
+
+// A restarted sender's energies start from 0: behind a new channel writer (the lock), or behind
+// the same one after its stream's end marker (a node restarted behind the same channel_shaper).
+TEST(StreamCheck, ANewLockOrTheStreamsEndStartsTheMonotoneReferenceAfresh) {
+  WriterLock lock;
+  StreamCheck c(monotone(), lock);
+  EXPECT_EQ(offer(c, kW, 1000, 1.0, {0.0, 40.0}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 1001, 1.001, {0.0, 0.0}), SampleFault::kNonMonotone);
+  lock.release();
+  EXPECT_EQ(offer(c, kOther, 1002, 1.002, {0.0, 0.0}), SampleFault::kNone) << "a new lock, a new stream";
+  EXPECT_EQ(offer(c, kOther, 1003, 1.003, {0.0, 2.0}), SampleFault::kNone);
+  c.stream_ended();
+  EXPECT_EQ(offer(c, kOther, 2000, 2.0, {0.0, 0.0}), SampleFault::kNone) << "after the end marker: the same writer, a new stream";
+  EXPECT_EQ(offer(c, kOther, 2001, 2.001, {0.0, 0.5}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kOther, 2002, 2.002, {0.0, 0.25}), SampleFault::kNonMonotone) << "and it is checked from there";
+  EXPECT_EQ(c.monotone_reanchors(), 0u);
+}
+
+// A corrupt value within the box, accepted as the newest (or as a stream's first), must not refuse
+// the stream for good: kReanchorRun refusals that agree with one another re-anchor the reference;
+// fewer, or refusals that disagree (scrambled values), do not.
+TEST(StreamCheck, AnOddMonotoneReferenceCannotRefuseTheStreamForGood) {
+  WriterLock lock;
+  StreamCheck c(monotone(), lock);
+  for (std::uint64_t k = 0; k < 10; ++k) ASSERT_EQ(offer(c, kW, k, k * 1e-3, {0.0, 0.01 * k}), SampleFault::kNone);
+  EXPECT_EQ(offer(c, kW, 10, 0.010, {0.0, 900.0}), SampleFault::kNone);  // corrupt, but higher and newer
+  for (int i = 1; i < StreamBounds::kReanchorRun; ++i)
+    ASSERT_EQ(offer(c, kW, 10 + i, (10 + i) * 1e-3, {0.0, 0.1 + 0.01 * i}), SampleFault::kNonMonotone) << i;
+  EXPECT_EQ(offer(c, kW, 20, 0.020, {0.0, 0.2}), SampleFault::kNone) << "the tenth agreeing refusal re-anchors";
+  EXPECT_EQ(c.monotone_reanchors(), 1u);
+  EXPECT_EQ(offer(c, kW, 21, 0.021, {0.0, 0.21}), SampleFault::kNone) << "and the stream goes on from there";
+  EXPECT_EQ(offer(c, kW, 22, 0.022, {0.0, 0.2}), SampleFault::kNonMonotone);
+  // A newer sample that passes in between ends the run: nine refusals, one pass, nine more: none.
+  WriterLock lock2;
+  StreamCheck c2(monotone(), lock2);
+  ASSERT_EQ(offer(c2, kW, 1, 0.001, {0.0, 5.0}), SampleFault::kNone);
+  std::uint64_t k = 2;
+  for (int round = 0; round < 2; ++round) {
+    for (int i = 0; i + 1 < StreamBounds::kReanchorRun; ++i, ++k)
+      ASSERT_EQ(offer(c2, kW, k, k * 1e-3, {0.0, 1.0}), SampleFault::kNonMonotone);
+    ASSERT_EQ(offer(c2, kW, k, k * 1e-3, {0.0, 5.0}), SampleFault::kNone);
+    ++k;
+  }
+  EXPECT_EQ(c2.monotone_reanchors(), 0u);
+  // Refusals that disagree with one another (falling along t_exp among themselves) never re-anchor.
+  for (int i = 0; i < 100; ++i, ++k)
+    ASSERT_EQ(offer(c2, kW, k, k * 1e-3, {0.0, 4.0 - 0.01 * i}), SampleFault::kNonMonotone) << i;
+  EXPECT_EQ(c2.monotone_reanchors(), 0u);
+}
+
+TEST(StreamCheck, SimulatedRandomDelaysOfAnAccumulatedEnergyGiveNoDrops) {
+  // As SimulatedRandomDelaysGiveNoSequenceDrops, with value 1 a sum of nonnegative works (some
+  // zero, some below an ulp of the sum): E^in in floating point, far out of order on arrival.
+  WriterLock lock;
+  StreamCheck c(monotone(), lock);
+  struct S { double arrival; std::uint64_t k; double e; };
+  std::vector<S> s;
+  std::uint64_t x = 88172645463325252ULL;
+  double e = 0.0;
+  for (std::uint64_t k = 0; k < 20000; ++k) {
+    x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+    const double w = (x % 3 == 0) ? 0.0 : (x % 3 == 1 ? 1e-20 : static_cast<double>(x % 1000) * 1e-7);
+    e += w;
+    s.push_back({k * 1e-3 + 2.0 * static_cast<double>((x >> 20) % 1000000) / 1e6, k, e});
+  }
+  std::sort(s.begin(), s.end(), [](const S& a, const S& b) { return a.arrival < b.arrival; });
+  int invalid = 0;
+  for (const S& a : s)
+    if (offer(c, kW, a.k, static_cast<double>(a.k) * 1e-3, {0.0, a.e}) != SampleFault::kNone) ++invalid;
+  EXPECT_EQ(invalid, 0);
+  EXPECT_EQ(c.monotone_reanchors(), 0u);
+}
+
+TEST(SampleGate, TheStreamsEndStartsTheMonotoneReferenceAfresh) {
+  const ExperimentClock clock(realtime_ns());
+  Inbox inbox(64, 2);
+  SampleGate gate(inbox, monotone(), clock, "s", nullptr, [](const std::string&) {});
+  Held arrival;
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(1, 0.001, {0, 3.0})), SampleFault::kNone);
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(2, 0.002, {0, 1.0})), SampleFault::kNonMonotone);
+  EXPECT_EQ(inbox.invalid(SampleFault::kNonMonotone), 1u);
+  gate.end_of_stream();
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(3, 0.003, {0, 0.0})), SampleFault::kNone);
+  EXPECT_EQ(invalid_by_kind(inbox.invalid_counts())["non_monotone"], 1u);
+  EXPECT_EQ(gate.monotone_reanchors(), 0u);
+}
+
 TEST(SampleGate, CountsByReasonAndLogsABurstInAFewLines) {
   const ExperimentClock clock(realtime_ns());
   Inbox inbox(64, 2);
@@ -264,16 +410,7 @@ TEST(SampleGate, CountsByReasonAndLogsABurstInAFewLines) {
       std::lock_guard<std::mutex> lk(mu);
       lines.push_back(l);
     });
-    V held{};  // the listener's buffer
-    auto arrival = [&held](std::uint64_t seq, double t, V v) {
-      held = v;
-      Arrival a;
-      a.seq = seq;
-      a.t_exp = t;
-      a.width = 2;
-      a.values = held.data();
-      return a;
-    };
+    Held arrival;
     EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(1, 0.001, {0, 0})), SampleFault::kNone);
     for (int i = 0; i < 500; ++i)  // a burst: 500 drops of two kinds within a few ms
       gate.receive(SampleFault::kNone, i % 2 ? kOther : kW, arrival(2 + i, 0.002 + 1e-3 * i, {1e6, 0}));

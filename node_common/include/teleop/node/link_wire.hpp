@@ -97,7 +97,8 @@ struct JointLink : Spec {
       for (int j = 0; j < n; ++j) (s.*(Spec::kFields[f].sample))(j) = v[f * n + j];
     return s;
   }
-  /// Each value against the sender's limits (plausibility.hpp); positions with the jump bound.
+  /// Each value against the sender's limits (plausibility.hpp); positions with the jump bound,
+  /// energies nondecreasing.
   static runtime::StreamBounds bounds(const ExperimentConfig& cfg) {
     const int n = wire_joints(cfg);
     runtime::StreamBounds b = periodic_stream_bounds(cfg, width(n));
@@ -108,6 +109,7 @@ struct JointLink : Spec {
         b.lo[i] = vb.lo;
         b.hi[i] = vb.hi;
         b.rate[i] = vb.rate;
+        b.nondecreasing[i] = vb.nondecreasing ? 1 : 0;
         if (Spec::kFields[f].kind == LinkValue::kPosition) b.jump = true;
       }
     b.jump_margin = cfg.safety.jump_margin_rad;

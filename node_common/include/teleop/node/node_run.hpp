@@ -223,6 +223,7 @@ class NodeRun {
     runtime::Arrival a;
     if (m.flags & teleop_msgs_FLAG_END_OF_STREAM) {  // in-band end marker: no values, in order
       if (!stream_.end_from_channel(si.publication_handle, gate_->writer_lock())) return;
+      gate_->end_of_stream();  // a restarted sender's E^in (tdpa) counts from 0 again
       a.flags = m.flags;
       a.t_exp = m.t_exp;
       a.t_send = clock_->t_of_realtime(m.source_stamp_ns);
@@ -261,6 +262,7 @@ class NodeRun {
       writer_locks_ = gate_->writer_lock().locks();
       writer_releases_ = gate_->writer_lock().releases();
       seq_reanchors_ = gate_->seq_reanchors();
+      monotone_reanchors_ = gate_->monotone_reanchors();
     }
     gate_.reset();  // its drop log sums up a burst still going
     ext_arm_.reset();
@@ -454,6 +456,7 @@ class NodeRun {
             {"invalid_by_kind", runtime::invalid_by_kind(inbox_.invalid_counts())},
             {"writer_lock", {{"locks", writer_locks_}, {"releases", writer_releases_}}},
             {"seq_reanchors", seq_reanchors_},
+            {"monotone_reanchors", monotone_reanchors_},
             {"inbox_overflow", inbox_.overflow()},
             {"pending_at_end", inbox_.pending()}};
   }
@@ -530,7 +533,8 @@ class NodeRun {
   std::string stopped_by_ = "not_started";
   nlohmann::json timing_ = nlohmann::json::object(), ext_arm_stats_;
   std::atomic<std::uint64_t> status_overruns_{0}, status_late_{0}, status_stalls_{0};
-  std::uint64_t writer_locks_ = 0, writer_releases_ = 0, seq_reanchors_ = 0;  // of gate_, kept when it closes
+  // of gate_, kept when it closes
+  std::uint64_t writer_locks_ = 0, writer_releases_ = 0, seq_reanchors_ = 0, monotone_reanchors_ = 0;
   std::unique_ptr<SimulatedArm> sim_arm_;
   ArmDriver* arm_ = nullptr;
   std::optional<typename Tr::Core> core_;

@@ -12,7 +12,9 @@
 //     velocity  |qdot| <= kWireQdotFactor qdot_max
 //     wave      |u|, |v| <= (b kWireQdotFactor qdot_max + tau_max) / sqrt(2 b)   (wave_bound)
 //     effort    |F| <= tau_max
-//     energy    finite (check_sample), no box
+//     energy    |E| <= run.divergence_bound; nondecreasing along t_exp within the sender's stream
+//               (tdpa's E^in, PortEnergy: only positive works are added): non_monotone
+//               (runtime/stream_check.hpp rule 5). No rate bound: see link_value_bound.
 // The split with the loop core's safe stop: a state beyond the limits but within these margins
 // reaches the core, which stops safely (its fault, logged with the state); one beyond them is not
 // a measurement (a sensor or transport error) and is dropped here, so the state's age grows and
@@ -45,11 +47,23 @@ enum class LinkValue { kPosition, kVelocity, kWave, kEffort, kEnergy };
 double wave_bound(double b, double qdot_max, double tau_max);
 
 /// lo, hi and jump rate (+inf: no jump bound) of value `kind` of joint j sent by `sender`
-/// ("master" or "slave"). An energy (tdpa's E^in) is boxed by run.divergence_bound: beyond it the
-/// receiving core would latch a divergence, so one corrupt sample is dropped (out_of_range) instead
-/// of ending the run.
+/// ("master" or "slave"), and whether it never decreases along t_exp. An energy (tdpa's E^in) is
+/// boxed by run.divergence_bound: beyond it the receiving core would latch a divergence, so one
+/// corrupt sample is dropped (out_of_range) instead of ending the run. It is nondecreasing (a sum
+/// of the positive parts of the port's works, PortEnergy::add_work; arc and hashemzadeh send 0).
+/// It has no rate bound, since none the config gives is tighter than the box:
+///   master E_m^in: each period adds F_m (q_m(k) - q_m(k-1)); |F_m| <= |F_s received| <=
+///     safety.slave.tau_max (the series PC keeps F_m between F_s and 0, and the master's wire box on
+///     F_s), but the displacement is a measured position's, bounded per period only by the joint
+///     range (the core checks q in [q_min, q_max] and |qdot| <= qdot_max, not dq against qdot dt):
+///     tau_max (q_max - q_min) = 100 x 5.8 = 580 J a period on joint 0 with the shipped limits,
+///     against the box of 1000 J;
+///   slave E_s^in: each period adds -F_s v_r dt with F_s = K_p (q_r - q_s) + K_d (v_r - qdot_s); the
+///     config bounds the applied tau_s (safety.slave.tau_max), not the booked F_s, nor q_r and v_r,
+///     but for the core's run.divergence_bound fault: (divergence_bound)^2 dt = 1000 J a period at 1 kHz.
 struct ValueBound {
   double lo, hi, rate;
+  bool nondecreasing = false;
 };
 ValueBound link_value_bound(const ExperimentConfig& cfg, const std::string& sender, LinkValue kind, std::size_t j);
 

@@ -26,10 +26,11 @@ enum class SampleFault : std::uint8_t {
   kDuplicateSeq,   ///< the seq of the newest accepted sample again
   kOldSeq,         ///< newer by stamp than the newest accepted sample, with a lower seq
   kSeqJump,        ///< seq advanced by more periods than t_exp did since the newest accepted sample
+  kNonMonotone,    ///< a value that never decreases along t_exp (tdpa's E^in) fell: lower when newer, higher when older
 };
-constexpr int kSampleFaultKinds = 11;
+constexpr int kSampleFaultKinds = 12;
 /// "ok", "wrong_count", "non_finite", "future_stamp", "bad_time", "out_of_range", "jump",
-/// "foreign_writer", "duplicate_seq", "old_seq", "seq_jump".
+/// "foreign_writer", "duplicate_seq", "old_seq", "seq_jump", "non_monotone".
 const char* to_string(SampleFault f);
 
 /// What a dropped sample carried, for the first line of a burst in the log (never on the hot path).
@@ -37,7 +38,8 @@ struct FaultDetail {
   int index = -1;  ///< which value (-1: none)
   double value = std::numeric_limits<double>::quiet_NaN();
   double lo = std::numeric_limits<double>::quiet_NaN(), hi = std::numeric_limits<double>::quiet_NaN();
-  double dt = std::numeric_limits<double>::quiet_NaN();  ///< jump: |t_exp - t_exp of the reference|
+  /// jump: |t_exp - t_exp of the reference|; non_monotone: t_exp - t_exp of the reference (signed)
+  double dt = std::numeric_limits<double>::quiet_NaN();
   std::uint64_t id = 0, ref_id = 0;  ///< seq / publication handle / count announced, and the reference (expected) one
 };
 /// One-line description, e.g. "out_of_range: q_m[0] = 1e+06 outside [-2.9, 2.9]". Allocates.

@@ -64,12 +64,18 @@ class SampleGate {
     return SampleFault::kNone;
   }
 
+  /// The locked writer's in-band end marker arrived: the sender's stream ended, and a restarted
+  /// sender behind the same channel writer starts its nondecreasing values afresh (StreamCheck::stream_ended).
+  void end_of_stream() { check_.stream_ended(); }
+
   /// The stream's writer lock: release() it when the locked writer is gone or its stream ended.
   WriterLock& writer_lock() { return lock_; }
   const WriterLock& writer_lock() const { return lock_; }
   std::uint64_t log_bursts() const { return log_.bursts(); }
   /// Times the stream checks re-anchored the sequence reference (StreamCheck::reanchors).
   std::uint64_t seq_reanchors() const { return check_.reanchors(); }
+  /// Times the stream checks re-anchored the monotone reference (StreamCheck::monotone_reanchors).
+  std::uint64_t monotone_reanchors() const { return check_.monotone_reanchors(); }
 
  private:
   static void first_non_finite(const Arrival& a, FaultDetail& d) {

@@ -21,9 +21,28 @@
 //  4. jump (if enabled): |v - v_ref| <= rate * |t_exp - t_ref| + margin against the newest
 //     accepted sample; |t_exp - t_ref| makes the bound hold for late (older) samples too. A value
 //     whose rate is +infinity has no jump bound (a velocity next to the positions of a sample).
+//  5. monotone: a value marked nondecreasing (tdpa's E^in: a sum of nonnegative works, monotone
+//     in floating point too, so no margin) is "non_monotone" when it is lower than the newest
+//     accepted sample's in a sample newer by t_exp, or higher in an older one. Its reference is
+//     the sender's stream's, since a restarted sender counts from 0 again: cleared by a new writer
+//     lock (a restarted channel) and by stream_ended() (the in-band end marker: a node restarted
+//     behind the same channel_shaper keeps the channel's writer, and so the lock); a stream's first
+//     sample has none. A restarted sender's samples that overtake the old stream's end marker
+//     (per-sample random delays) are refused until it arrives, or until kReanchorRun of them
+//     re-anchor the reference (below).
+//     A reference that is itself the odd one out (a corrupt value within the box, accepted as the
+//     newest, or first) would refuse every later sample for good, and the receiver would go on with
+//     it: kReanchorRun refusals that agree with one another (each against the first of them: not
+//     lower when newer, not higher when older), with no newer sample passing meanwhile, re-anchor
+//     it (the last of them is checked on as the first of a stream; counted: monotone_reanchors()).
+//     Unlike the sequence rules no span of t_exp is asked for: a corrupt reference stays in use
+//     while its refusals last (kReanchorRun samples, not 0.1 s), and a corrupt burst that
+//     re-anchors can only have been lower when newer, which the stream's next newer sample, higher,
+//     replaces (or higher when older: a late sample, which the newest-by-stamp receiver drops).
 // The writer of the first sample that reaches check() is locked (before its values are checked:
-// the lock is about who sends, not what). A new writer lock starts the sequence afresh; the jump reference is kept (the same arm can
-// move only so fast whoever reports it). The first sample of a stream has no jump reference.
+// the lock is about who sends, not what). A new writer lock starts the sequence and the monotone
+// reference afresh; the jump reference is kept (the same arm can move only so fast whoever
+// reports it). The first sample of a stream has no jump reference.
 // Sized at construction by the bounds' width (values per sample); listener thread only (not
 // thread-safe); no allocation after construction.
 #include <algorithm>
@@ -53,6 +72,7 @@ struct StreamBounds {
   bool jump = false;            ///< apply the jump bound
   std::vector<double> rate;     ///< |dv/dt| bound of each value (units/s); +inf: none
   double jump_margin = 0.0;     ///< added to rate * |dt|
+  std::vector<std::uint8_t> nondecreasing;  ///< 1: the value never decreases along t_exp (rule 5)
   /// Samples per second of t_exp (one a period: run.rate_hz); > 0: a seq may run ahead of the newest
   /// accepted one by at most ceil(1.01 rate_hz dt) + kSeqSlack over a t_exp advance dt. 0: no bound.
   double seq_rate_hz = 0.0;
@@ -61,20 +81,23 @@ struct StreamBounds {
   static constexpr int kReanchorRun = 10;
   static constexpr double kReanchorSpanS = 0.1;
 
-  /// `width` values, each unbounded (box [-inf, inf], rate 0 and no jump check until set).
+  /// `width` values, each unbounded (box [-inf, inf], rate 0 and no jump check until set, not monotone).
   explicit StreamBounds(std::size_t width = 0)
       : lo(width, -std::numeric_limits<double>::infinity()),
         hi(width, std::numeric_limits<double>::infinity()),
-        rate(width, 0.0) {}
+        rate(width, 0.0),
+        nondecreasing(width, 0) {}
   std::size_t width() const { return lo.size(); }
 };
 
 class StreamCheck {
  public:
-  /// Copies `b` (throws std::invalid_argument if its lo, hi and rate differ in length).
-  StreamCheck(const StreamBounds& b, WriterLock& lock) : b_(b), lock_(lock), ref_(b.width(), 0.0) {
-    if (b.hi.size() != b.width() || b.rate.size() != b.width())
-      throw std::invalid_argument("StreamBounds: lo, hi and rate must have one entry per value");
+  /// Copies `b` (throws std::invalid_argument if its lo, hi, rate and nondecreasing differ in length).
+  StreamCheck(const StreamBounds& b, WriterLock& lock)
+      : b_(b), lock_(lock), ref_(b.width(), 0.0), mono_ref_(b.width(), 0.0), mrun_v_(b.width(), 0.0) {
+    if (b.hi.size() != b.width() || b.rate.size() != b.width() || b.nondecreasing.size() != b.width())
+      throw std::invalid_argument("StreamBounds: lo, hi, rate and nondecreasing must have one entry per value");
+    monotone_ = std::any_of(b.nondecreasing.begin(), b.nondecreasing.end(), [](std::uint8_t m) { return m != 0; });
   }
   std::size_t width() const { return b_.width(); }
 
@@ -89,6 +112,7 @@ class StreamCheck {
       case WriterLock::Result::kNewLock:
         has_seq_ = false;
         run_ = 0;
+        stream_ended();  // a new sender's energies count from 0
         break;
       case WriterLock::Result::kLocked: break;
     }
@@ -138,11 +162,30 @@ class StreamCheck {
         }
       }
     }
+    if (monotone_ && has_mono_) {
+      if (!monotone_fault(t_exp, v, d)) {
+        if (t_exp > mono_t_) mrun_ = 0;  // a newer sample agrees with the reference
+      } else {
+        if (!monotone_refused_run(t_exp, v)) return SampleFault::kNonMonotone;
+        has_mono_ = false;  // re-anchored: this sample is checked on as the first of a stream
+        mrun_ = 0;
+        ++monotone_reanchors_;
+      }
+    }
     return SampleFault::kNone;
+  }
+
+  /// The sender's stream ended (its in-band end marker): the next sample starts the monotone
+  /// reference afresh (a restarted sender's E^in counts from 0 behind the same channel writer).
+  void stream_ended() {
+    has_mono_ = false;
+    mrun_ = 0;
   }
 
   /// Times the sequence reference was re-anchored (agreeing refusals: kReanchorRun, kReanchorSpanS).
   std::uint64_t reanchors() const { return reanchors_; }
+  /// Times the monotone reference was re-anchored (rule 5: kReanchorRun agreeing refusals).
+  std::uint64_t monotone_reanchors() const { return monotone_reanchors_; }
 
   /// The sample passed and was queued: it becomes the reference if it is the newest by t_exp.
   void accepted(std::uint64_t seq, double t_exp, const double* v) {
@@ -156,9 +199,46 @@ class StreamCheck {
       ref_t_ = t_exp;
       has_ref_ = true;
     }
+    if (monotone_ && (!has_mono_ || t_exp > mono_t_)) {
+      std::copy(v, v + mono_ref_.size(), mono_ref_.begin());
+      mono_t_ = t_exp;
+      has_mono_ = true;
+    }
   }
 
  private:
+  // v against `ref` taken at t_ref: a nondecreasing value lower when newer, or higher when older.
+  // Returns the index of the first such value, or -1.
+  int first_out_of_order(double t_exp, const double* v, double t_ref, const std::vector<double>& ref) const {
+    if (t_exp == t_ref) return -1;  // neither newer nor older
+    for (std::size_t k = 0; k < ref.size(); ++k)
+      if (b_.nondecreasing[k] && (t_exp > t_ref ? v[k] < ref[k] : v[k] > ref[k])) return static_cast<int>(k);
+    return -1;
+  }
+  // Rule 5 against the newest accepted sample; fills `d` when it refuses.
+  bool monotone_fault(double t_exp, const double* v, FaultDetail& d) const {
+    const int i = first_out_of_order(t_exp, v, mono_t_, mono_ref_);
+    if (i < 0) return false;
+    const auto k = static_cast<std::size_t>(i);
+    d.index = i;
+    d.value = v[k];
+    (t_exp > mono_t_ ? d.lo : d.hi) = mono_ref_[k];  // newer: at least the reference; older: at most
+    d.dt = t_exp - mono_t_;
+    return true;
+  }
+  // A sample rule 5 refused: true once kReanchorRun agree with the first of the run (another t_exp,
+  // in order with it on every nondecreasing value); one that disagrees starts a new run.
+  bool monotone_refused_run(double t_exp, const double* v) {
+    if (mrun_ > 0 && t_exp != mrun_t_ && first_out_of_order(t_exp, v, mrun_t_, mrun_v_) < 0) {
+      ++mrun_;
+    } else {
+      mrun_ = 1;
+      std::copy(v, v + mrun_v_.size(), mrun_v_.begin());
+      mrun_t_ = t_exp;
+    }
+    return mrun_ >= StreamBounds::kReanchorRun;
+  }
+
   bool within_seq_advance(std::uint64_t advance, double dt) const {
     return advance <= max_seq_advance(b_.seq_rate_hz, dt, StreamBounds::kSeqSlack);
   }
@@ -193,6 +273,15 @@ class StreamCheck {
   std::uint64_t run_seq_ = 0, reanchors_ = 0;
   double run_t_ = 0.0, run_t_min_ = 0.0, run_t_max_ = 0.0;
   std::vector<double> ref_;  // width() values, allocated at construction
+  // Rule 5: the newest accepted sample's values (mono_ref_ at mono_t_) and the run of its refusals
+  // (mrun_ of them, agreeing with the first, mrun_v_ at mrun_t_); allocated at construction.
+  bool monotone_ = false, has_mono_ = false;
+  double mono_t_ = 0.0;
+  std::vector<double> mono_ref_;
+  int mrun_ = 0;
+  std::uint64_t monotone_reanchors_ = 0;
+  double mrun_t_ = 0.0;
+  std::vector<double> mrun_v_;
 };
 
 }  // namespace teleop::runtime
