@@ -42,7 +42,6 @@
 #include "teleop/runtime/cpu_usage.hpp"
 #include "teleop/runtime/experiment_clock.hpp"
 #include "teleop/runtime/period_stats.hpp"
-#include "teleop/util/format_number.hpp"
 #include "teleop/runtime/us_histogram.hpp"
 #include "teleop/runtime/inbox.hpp"
 #include "teleop/runtime/sample_gate.hpp"
@@ -316,13 +315,12 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
 }  // namespace
 
 int run_driver(const DriverOptions& opt) {
-  std::vector<std::string> sets = opt.sets;
-  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + format_number(opt.duration_s));
   ExperimentConfig cfg;
   try {
-    cfg = load_experiment_config(opt.config_path, sets, [](const ExperimentConfig& c) {
-      check_rate_at_most(c, config_limits::kMaxNodeRateHz, "the driver's loop");
-    });
+    cfg = load_experiment_config(opt.config_path, overrides_with_duration(opt.sets, opt.duration_s),
+                                 [](const ExperimentConfig& c) {
+                                   check_rate_at_most(c, config_limits::kMaxNodeRateHz, "the driver's loop");
+                                 });
     check_security_identity(cfg, "arm_" + opt.side);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s: config error: %s\n", kName, e.what());

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
       return teleop::kExitUsage;
     }
   }
-  if (duration_opt->count() > 0) sets.push_back("run.duration_s=" + teleop::format_number(duration));
+  sets = teleop::overrides_with_duration(std::move(sets), duration);  // 0: not given
   if (seed_opt->count() > 0) sets.push_back("run.seed=" + std::to_string(seed));
   teleop::ExperimentConfig cfg;
   try {

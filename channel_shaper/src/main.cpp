@@ -82,8 +82,10 @@ int main(int argc, char** argv) {
 
   install_stop_handlers();
   try {
-    const teleop::ExperimentConfig cfg =
-        teleop::load_experiment_config(opt.config_path, opt.overrides, [](const teleop::ExperimentConfig& c) {
+    // --duration is checked as run.duration_s is (the no-effect checks of delays, outages and traces).
+    const teleop::ExperimentConfig cfg = teleop::load_experiment_config(
+        opt.config_path, teleop::overrides_with_duration(opt.overrides, opt.duration_s.value_or(0.0)),
+        [](const teleop::ExperimentConfig& c) {
           teleop::check_rate_at_most(c, teleop::config_limits::kMaxNodeRateHz, "the shaper's release loop");
         });
     teleop::shaper::run_shaper(opt, cfg, g_stop_signal);

@@ -157,11 +157,9 @@ void relay(const ShaperOptions& opt, const ExperimentConfig& cfg, std::int64_t s
 void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std::atomic<int>& stop_signal) {
   const auto wall0 = std::chrono::steady_clock::now();
   const std::int64_t start_ns = opt.start_ns ? *opt.start_ns : stamp_ns();
-  const double duration_s = opt.duration_s ? *opt.duration_s : cfg.run.duration_s;
+  const double duration_s = cfg.run.duration_s;  // --duration's, applied and checked by the loader
   if (start_ns <= 0) throw std::invalid_argument("--start-at-ns must be a positive CLOCK_REALTIME ns value");
   runtime::check_start_ahead(start_ns);
-  if (!(duration_s > 0.0) || !std::isfinite(duration_s))
-    throw std::invalid_argument("--duration must be finite and > 0 (got " + std::to_string(duration_s) + ")");
   if (!(opt.grace_s >= 0.0) || !std::isfinite(opt.grace_s))
     throw std::invalid_argument("--grace must be finite and >= 0");
   const double t_now = exp_time(stamp_ns(), start_ns);

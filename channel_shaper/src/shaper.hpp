@@ -19,7 +19,7 @@ struct ShaperOptions {
   std::vector<std::string> overrides;
   std::string out_dir;
   std::optional<std::int64_t> start_ns;  ///< CLOCK_REALTIME ns of t = 0; default: now
-  std::optional<double> duration_s;      ///< default: run.duration_s
+  std::optional<double> duration_s;      ///< --duration: loaded as run.duration_s (overrides_with_duration)
   std::string dds_config;                ///< XML file; default: CYCLONEDDS_URI as set
   double grace_s = 1.0;                  ///< keep releasing this long after start + duration
   bool join = false;                     ///< --join: the start may lie in the past (a restart mid-run)
@@ -35,8 +35,9 @@ using dds::topic_name;
 /// Without --join a start further in the past than this is refused (as the nodes do).
 constexpr double kMaxLateStartS = 2.0;
 
-/// Runs until start + duration + grace or until `stop_signal` becomes non-zero (its value is
-/// reported as the exit reason). Writes OUT/delays.csv and OUT/summary.json. Throws on setup errors.
+/// Runs until start + cfg.run.duration_s + grace or until `stop_signal` becomes non-zero (its
+/// value is reported as the exit reason); `cfg` has --duration applied. Writes OUT/delays.csv and
+/// OUT/summary.json. Throws on setup errors.
 void run_shaper(const ShaperOptions& opt, const ExperimentConfig& cfg, const std::atomic<int>& stop_signal);
 
 }  // namespace teleop::shaper

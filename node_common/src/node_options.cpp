@@ -62,11 +62,10 @@ int parse_node_options(const std::string& program, int argc, char** argv, NodeOp
 }
 
 ExperimentConfig load_node_config(const NodeOptions& opt) {
-  std::vector<std::string> sets = opt.sets;
-  if (opt.duration_s > 0.0) sets.push_back("run.duration_s=" + format_number(opt.duration_s));
-  return load_experiment_config(opt.config_path, sets, [](const ExperimentConfig& cfg) {
-    check_rate_at_most(cfg, config_limits::kMaxNodeRateHz, "a node's control loop");
-  });
+  return load_experiment_config(opt.config_path, overrides_with_duration(opt.sets, opt.duration_s),
+                                [](const ExperimentConfig& cfg) {
+                                  check_rate_at_most(cfg, config_limits::kMaxNodeRateHz, "a node's control loop");
+                                });
 }
 
 void use_dds_config(const std::string& path) {

@@ -116,6 +116,11 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
              ${NODE} --config ${CFG} --check-config --set run.duration_s=5 --duration 30)
     cli_test(${node}.duration_not_whole_periods sim 1 "${node}: config error: .*run.duration_s: must be a whole number of periods"
              ${NODE} --config ${CFG} --check-config --duration 30.0005)
+    # --duration meets the checks of settings that a run that long never reaches (overrides_with_duration).
+    cli_test(${node}.duration_below_min_delay sim 1
+             "${node}: config error: .*channel.forward.value_s: every delay is at least 5 s, not shorter than the run \\(run.duration_s = 2 s\\)"
+             ${NODE} --config ${CFG} --check-config --set channel.forward.process=constant --set channel.forward.value_s=5
+             --set run.window_s=1 --duration 2)
     cli_test(${node}.telemetry_not_dividing sim 1 "${node}: config error: .*run.telemetry_rate_hz: must divide run.rate_hz"
              ${NODE} --config ${CFG} --check-config --set run.telemetry_rate_hz=300)
     # Refused at once, not waited for: a start more than 24 h ahead (runtime::check_start_ahead).
@@ -140,18 +145,34 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --set channel.backward.loss=1)
   cli_test(shaper.duration_and_set sim 1 "^channel_shaper: usage error: --duration and --set run.duration_s=5 both set run.duration_s"
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --set run.duration_s=5 --duration 1)
+  # --duration is checked as run.duration_s is (overrides_with_duration): a whole number of periods,
+  # the final window inside it, no setting a run that long never reaches. The start far ahead keeps
+  # a shaper that let them through from starting DDS: it refuses the start instead.
+  set(SHAPER_FAR ${SHAPER} --config ${CFG} --out ${OUT}/sh_far --set dds.domain=161 --start-at-ns 9223372036854775807)
+  cli_test(shaper.duration_below_min_delay sim 1
+           "^channel_shaper: config error: .*channel.forward.value_s: every delay is at least 5 s, not shorter than the run \\(run.duration_s = 2 s\\): no sample sent on channel.forward would ever arrive"
+           ${SHAPER_FAR} --set channel.forward.process=constant --set channel.forward.value_s=5 --set run.window_s=1 --duration 2)
+  cli_test(shaper.duration_before_outage sim 1
+           "^channel_shaper: config error: .*channel.backward.outage: window \\[0\\] = \\[3, 4\\) starts at or after the end of the run \\(run.duration_s = 2 s\\): it would have no effect"
+           ${SHAPER_FAR} "--set=channel.backward.outage=[[3, 4]]" --set run.window_s=1 --duration 2)
+  cli_test(shaper.duration_shorter_than_window sim 1
+           "^channel_shaper: config error: .*run.window_s: must be <= run.duration_s \\(got 20 > 2\\)"
+           ${SHAPER_FAR} --duration 2)
+  cli_test(shaper.duration_not_whole_periods sim 1
+           "^channel_shaper: config error: .*run.duration_s: must be a whole number of periods: run.duration_s \\* run.rate_hz = 1.2345 \\* 1000 = 1234.5 ticks \\(from --set run.duration_s=1.2345\\)"
+           ${SHAPER_FAR} --set run.window_s=1 --duration 1.2345)
   cli_test(shaper.rate_above_loop sim 1 "run.rate_hz: must be <= 10000 Hz for the shaper's release loop"
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --set run.rate_hz=50000)
   # A DDS failure is 4: a Cyclone XML that does not parse (domain 231 of this suite).
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/broken_cyclonedds.xml "<CycloneDDS><Domain><NoSuchElement/></Domain></CycloneDDS>\n")
   cli_test(shaper.dds_error sim 4 "channel_shaper: DDS error"
-           ${SHAPER} --config ${CFG} --out ${OUT}/sh --set dds.domain=231 --duration 1 --grace 0
+           ${SHAPER} --config ${CFG} --out ${OUT}/sh --set dds.domain=231 --duration 1 --set run.window_s=1 --grace 0
            --dds-config ${CMAKE_CURRENT_BINARY_DIR}/broken_cyclonedds.xml)
 
   # Buffers that cannot be allocated are refused at start, with the sizes and the rule: 10 kHz with
   # 200 s delays needs ~470 MB; the address space is limited to 600 MB (a participant on domain 231).
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/shaper_10khz_200s.yaml
-       "run: {rate_hz: 10000}\nchannel:\n  forward: {process: uniform, min_s: 0, max_s: 200}\n  backward: {process: uniform, min_s: 0, max_s: 200}\ndds: {domain: 231, topic_prefix: cli_memory}\n")
+       "run: {rate_hz: 10000, window_s: 1}\nchannel:\n  forward: {process: uniform, min_s: 0, max_s: 200}\n  backward: {process: uniform, min_s: 0, max_s: 200}\ndds: {domain: 231, topic_prefix: cli_memory}\n")
   cli_test(shaper.memory_refused_at_start sim 2
            "channel_shaper: error: channel_shaper fwd: cannot allocate the delay line: 2010256 samples x [0-9]+ bytes = [0-9]+ MB \\(run.rate_hz 10000 x \\(max delay 200 s \\+ 1 s\\) \\+ 256\\)"
            sh -c "ulimit -v 600000 && exec ${SHAPER} --config ${CMAKE_CURRENT_BINARY_DIR}/shaper_10khz_200s.yaml --out ${OUT}/shmem --duration 1 --grace 0")

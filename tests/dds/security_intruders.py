@@ -128,7 +128,7 @@ def main():
     procs = {}
     procs["shaper"] = start(
         [args.shaper, "--config", os.path.join(args.repo, "config/case1_sine.yaml"), "--out", os.path.join(out, "shaper"),
-         "--start-at-ns", str(start_ns), "--duration", str(DURATION_S),
+         "--start-at-ns", str(start_ns), "--duration", str(DURATION_S), "--set", "run.window_s=1",
          "--set", f"dds.domain={args.domain}", "--set", f"dds.topic_prefix={PREFIX}",
          "--set", "security.enabled=true", "--set", f"security.dir={sec}",
          "--set", "channel.forward.process=constant", "--set", "channel.forward.value_s=0.05",

@@ -65,7 +65,7 @@ class ChannelShaper : public ::testing::Test {
     xml_path_ = (dir_ / "dds.xml").string();
     std::ofstream(xml_path_) << kDdsXml;
     prefix_ = std::string("shaper_test/") + info->name();
-    std::ofstream(dir_ / "exp.yaml") << "run:\n  name: shaper_test\n  duration_s: 60\n  rate_hz: 1000\n  seed: 11\n"
+    std::ofstream(dir_ / "exp.yaml") << "run:\n  name: shaper_test\n  duration_s: 60\n  rate_hz: 1000\n  seed: 11\n  window_s: 1\n"
                                      << "channel:\n"
                                      << "  forward: {process: constant, value_s: " << kDelay << ", loss: " << kLoss << "}\n"
                                      << "  backward: {process: constant, value_s: " << kDelay << ", loss: " << kLoss << "}\n"
@@ -322,7 +322,7 @@ TEST_F(ChannelShaper, GilbertElliottLossAndOutageLoseTheSimulatorsSamples) {
   // ways. Samples carry the nominal t_exp = k * dt, as the nodes send them, so the shaper keys its
   // loss model exactly as the simulator does; its lost set must be the simulator's for this seed.
   std::ofstream(dir_ / "exp.yaml")
-      << "run:\n  name: shaper_ge\n  duration_s: 60\n  rate_hz: 1000\n  seed: 23\n"
+      << "run:\n  name: shaper_ge\n  duration_s: 60\n  rate_hz: 1000\n  seed: 23\n  window_s: 1\n"
       << "channel:\n"
       << "  forward: {process: constant, value_s: 0.05, loss_model: gilbert_elliott,\n"
       << "            ge: {p_good_to_bad: 0.0125, p_bad_to_good: 0.05, loss_good: 0.0, loss_bad: 1.0},\n"
@@ -439,7 +439,7 @@ TEST_F(ChannelShaper, RelaysEveryFieldOfTheComparisonControllersWireTypes) {
   for (const std::string type : {"tdpa", "wave"}) {
     SCOPED_TRACE(type);
     const std::string prefix = prefix_ + "_" + type;
-    std::ofstream(dir_ / "exp.yaml") << "run:\n  name: shaper_test\n  duration_s: 60\n  rate_hz: 1000\n  seed: 11\n"
+    std::ofstream(dir_ / "exp.yaml") << "run:\n  name: shaper_test\n  duration_s: 60\n  rate_hz: 1000\n  seed: 11\n  window_s: 1\n"
                                      << "controller:\n  type: " << type << "\n"
                                      << "channel:\n  forward: {process: constant, value_s: 0.05}\n"
                                      << "  backward: {process: constant, value_s: 0.05}\n"

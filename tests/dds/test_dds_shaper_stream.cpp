@@ -299,7 +299,7 @@ TEST_F(ShaperStream, DropsASampleItCannotKeyAndKeepsDelayingTheRest) {
 
 TEST_F(ShaperStream, JoinAllowsAStartInThePastAndItIsRefusedWithout) {
   start_ns_ = stamp_ns() - 10'000'000'000LL;  // started 10 s ago
-  std::ofstream(dir_ / "exp.yaml") << "run: {duration_s: 60}\ndds: {domain: " << kDomain << "}\n";
+  std::ofstream(dir_ / "exp.yaml") << "run: {duration_s: 60, window_s: 1}\ndds: {domain: " << kDomain << "}\n";
   auto args = [&](bool join) {
     std::vector<std::string> a{"--config", (dir_ / "exp.yaml").string(), "--out", (dir_ / "o").string(),
                                "--start-at-ns", std::to_string(start_ns_), "--duration", "11", "--grace", "0",

@@ -129,6 +129,11 @@ void check_rate_at_most(const ExperimentConfig& cfg, double max_rate_hz, const s
                           config_detail::format_number(cfg.run.rate_hz) + ")");
 }
 
+std::vector<std::string> overrides_with_duration(std::vector<std::string> overrides, double duration_s) {
+  if (duration_s != 0.0) overrides.push_back("run.duration_s=" + config_detail::format_number(duration_s));
+  return overrides;
+}
+
 std::string option_conflict(const std::string& option, const std::string& key,
                             const std::vector<std::string>& overrides) {
   for (const std::string& text : overrides) {

@@ -65,6 +65,15 @@ void check_rate_at_most(const ExperimentConfig& cfg, double max_rate_hz, const s
 std::string option_conflict(const std::string& option, const std::string& key,
                             const std::vector<std::string>& overrides);
 
+/// `overrides` with a program's --duration S appended as the override it stands for,
+/// `run.duration_s=S` (nothing appended when duration_s is 0: the option was not given), so the
+/// loader checks S as it checks the key: whole periods, the final window, and the settings that
+/// would never take effect in a run of S (a minimum delay at or above it, an outage or a human
+/// step at or after its end, a trace outside it). Every program with --duration loads through
+/// this (the nodes, channel_shaper, fake_arm_driver, teleop_sim); option_conflict first refuses a
+/// --set of run.duration_s next to it.
+std::vector<std::string> overrides_with_duration(std::vector<std::string> overrides, double duration_s);
+
 /// The fully resolved config as YAML, in the layout the loader reads. Every key is written
 /// (theta_hat0 / target.theta as null when not set); CSV data is not inlined, its absolute
 /// path is. parse_experiment_config(to_yaml(c), c.source_file) reproduces c.
