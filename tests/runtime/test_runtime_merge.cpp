@@ -191,6 +191,31 @@ TEST(CheckCounts, SamplesSentAfterTheShaperStoppedListeningMayBeMissing) {
   EXPECT_FALSE(check_counts("fwd", master, in.slave, sh, nullptr)["ok"].get<bool>());
 }
 
+// delays.csv's release times are numbers as the inputs take them (decimal_number.hpp): std::stod
+// read "1.5abc" as 1.5 and took 0x1p3, inf and nan; each is refused with the line, column and text.
+TEST(CheckCounts, DelaysCsvReleaseTimesAreDecimalNumbers) {
+  const auto path = std::filesystem::temp_directory_path() / ("teleop_delays_bad_" + std::to_string(::getpid()) + ".csv");
+  for (const char* bad : {"1.5abc", "0x1p3", "inf", "nan", " 1.5"}) {
+    SCOPED_TRACE(bad);
+    {
+      std::ofstream f(path);
+      f << "direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp\n";
+      f << "fwd,0,0,0,0,0.25,0.1,0\n";
+      f << "fwd,1,0,0,0," << bad << ",0.1,0\n";
+    }
+    try {
+      read_release_log(path.string());
+      FAIL() << "read as a release time";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path.string() + ":3: column 6 (release): expected a finite decimal number, got '" +
+                                           bad + "'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(CheckCounts, DelaysCsvBoundsWhatMustHaveArrived) {
   const Inputs in = make_inputs();
   const auto path = std::filesystem::temp_directory_path() / ("teleop_delays_" + std::to_string(::getpid()) + ".csv");

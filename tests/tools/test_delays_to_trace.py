@@ -58,6 +58,20 @@ class DelaysToTrace(unittest.TestCase):
         self.assertIn("delays_to_trace: usage error: argument --direction: invalid choice", r.stderr)
         self.assertNotIn("Traceback", r.stderr)
 
+    def test_what_the_config_refuses_as_a_number_is_refused(self):
+        # float() takes each of these; the config and the CSV readers do not (decimal_number.hpp).
+        for bad in ("1_000", " 0.1", "0.1\f", "inf", "0x1p3", "1e400"):
+            with self.subTest(bad=bad), tempfile.TemporaryDirectory() as d:
+                p = os.path.join(d, "delays.csv")
+                with open(p, "w") as f:
+                    f.write(f"direction,requested_delay,t_exp\nfwd,0.1,0.0\nfwd,{bad},0.001\n")
+                out = os.path.join(d, "x.csv")
+                r = subprocess.run([TOOL, p, "--direction", "fwd", "--out", out], capture_output=True, text=True)
+                self.assertEqual(r.returncode, 2)
+                self.assertIn(f"{p}:3: t_exp and requested_delay must be finite decimal numbers", r.stderr)
+                self.assertIn(repr(bad), r.stderr)
+                self.assertFalse(os.path.exists(out))
+
     def test_non_finite_delay_is_refused_naming_the_line(self):
         with tempfile.TemporaryDirectory() as d:
             p = os.path.join(d, "delays.csv")

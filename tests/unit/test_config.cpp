@@ -1249,6 +1249,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCsvCase{kGoodHuman, "t,delay\n0,0.5\n2,1\n1,1\n", "channel.forward.trace_path", "trace.csv", 4,
                    "column 1 (t): must be strictly increasing"},
         BadCsvCase{kGoodHuman, "t,delay\n0,x\n", "channel.forward.trace_path", "trace.csv", 2, "column 2"},
+        BadCsvCase{"t,tau1,tau2\n0,0,0\n1,0x1p3,0\n", kGoodTrace, "human.csv_path", "human.csv", 3,
+                   "column 2 (tau1): expected a decimal number, got the hexadecimal '0x1p3'"},
+        BadCsvCase{kGoodHuman, "t,delay\n0,0.5\n0x10,0.5\n", "channel.forward.trace_path", "trace.csv", 3,
+                   "column 1 (t): expected a decimal number, got the hexadecimal '0x10'"},
         // The YAML's cap of every number (+-1e12) holds for the CSV values too (1e13 was a DIVERGED run).
         BadCsvCase{"t,tau1,tau2\n0,1e13,0\n1,1e13,0\n", kGoodTrace, "human.csv_path", "human.csv", 2,
                    "column 2 (tau1): must be within +-1e+12 (got 1e+13)"},
@@ -1256,6 +1260,76 @@ INSTANTIATE_TEST_SUITE_P(
                    "column 1 (t): must be within +-1e+12 (got -1e+300)"},
         BadCsvCase{kGoodHuman, "t,delay\n0,0.5\n2e12,0.5\n", "channel.forward.trace_path", "trace.csv", 3,
                    "column 1 (t): must be within +-1e+12 (got 2e+12)"}));
+
+// The CSV readers take a number as the config's YAML does (decimal_number.hpp): each text below is
+// refused by both or by neither. strtod alone read 0x1p3 as 8 in a CSV field.
+TEST(CsvTable, ANumberIsWhatTheConfigTakesForOne) {
+  struct Text {
+    const char* text;
+    bool number;
+  };
+  for (const Text& x : {Text{"0x1p3", false}, Text{"-0X10", false}, Text{"+0x1", false}, Text{"inf", false},
+                        Text{"-Infinity", false}, Text{"nan", false}, Text{"NaN", false}, Text{"nan(1)", false},
+                        Text{".inf", false}, Text{"1e400", false}, Text{"1_000", false}, Text{"0b101", false},
+                        Text{"0o17", false}, Text{"1.5abc", false}, Text{"1e", false}, Text{"+1.5", true},
+                        Text{"1.", true}, Text{".5", true}, Text{"+.5", true}, Text{"1E+1", true}, Text{"1e-3", true}}) {
+    SCOPED_TRACE(x.text);
+    bool yaml_ok = true, csv_ok = true;
+    try {
+      parse_experiment_config(std::string("arm:\n  g: ") + x.text + "\n", "g.yaml");
+    } catch (const ConfigError& e) {
+      yaml_ok = false;
+      EXPECT_EQ(e.key_path(), "arm.g") << e.what();
+    }
+    try {
+      parse_csv_table(std::string("t,delay\n0,") + x.text + "\n", "trace.csv", {"t", "delay"});
+    } catch (const CsvError& e) {
+      csv_ok = false;
+      EXPECT_NE(std::string(e.what()).find("trace.csv:2: column 2 (delay): expected a "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + x.text + "'"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(yaml_ok, x.number);
+    EXPECT_EQ(csv_ok, x.number);
+  }
+  // The config's own words for a hexadecimal number.
+  try {
+    parse_csv_table("t,delay\n0,0.5\n1,0x1p3\n", "trace.csv", {"t", "delay"});
+    FAIL() << "0x1p3 read as a number";
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.column(), 2);
+    EXPECT_NE(std::string(e.what()).find(
+                  "trace.csv:3: column 2 (delay): expected a decimal number, got the hexadecimal '0x1p3' (write it in decimal)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// strtod skips leading whitespace of any kind; a field is trimmed of spaces, tabs and CR only, so
+// a vertical tab or a form feed before a number is a character that does not belong in it,
+// quoted visibly in the message.
+TEST(CsvTable, WhitespaceOtherThanSpacesAndTabsAroundAFieldIsRefused) {
+  const CsvTable ok = parse_csv_table("t,delay\n 0 ,\t0.5\r\n", "trace.csv", {"t", "delay"});
+  EXPECT_EQ(ok.rows, (std::vector<std::vector<double>>{{0.0, 0.5}}));
+  struct Field {
+    const char* text;
+    const char* shown;
+  };
+  for (const Field& f : {Field{"\v0.5", "\\x0b0.5"}, Field{"\f0.5", "\\x0c0.5"}}) {
+    SCOPED_TRACE(f.shown);
+    try {
+      const CsvTable t = parse_csv_table(std::string("t,delay\n0,") + f.text + "\n", "trace.csv", {"t", "delay"});
+      FAIL() << "read as " << t.rows[0][1];
+    } catch (const CsvError& e) {
+      EXPECT_EQ(e.line(), 2);
+      EXPECT_EQ(e.column(), 2);
+      EXPECT_NE(std::string(e.what()).find(std::string("trace.csv:2: column 2 (delay): expected a finite number, got '") +
+                                           f.shown + "'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
 
 TEST(ConfigCsv, MissingCsvFileOrPath) {
   TempDir dir;

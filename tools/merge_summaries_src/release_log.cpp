@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "teleop/util/decimal_number.hpp"
+
 namespace teleop::merge {
 
 std::size_t ReleaseLog::released_by(const std::string& dir, double t) const {
@@ -44,11 +46,11 @@ ReleaseLog read_release_log(const std::string& path) {
       throw std::runtime_error(path + ":" + std::to_string(n) + ": expected " + std::to_string(header.size()) +
                                " columns with direction fwd or bwd");
     if (cols[i_rel].empty()) continue;  // lost
-    try {
-      (cols[i_dir] == "fwd" ? log.fwd : log.bwd).push_back(std::stod(cols[i_rel]));
-    } catch (const std::exception&) {
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": release '" + cols[i_rel] + "' is not a number");
-    }
+    double release = 0.0;  // the inputs' rule (decimal_number.hpp): std::stod read "1.5abc" as 1.5, and hex, inf, nan
+    if (parse_decimal(cols[i_rel], release) != NumberText::kOk)
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": column " + std::to_string(i_rel + 1) +
+                               " (release): expected a finite decimal number, got '" + visible_text(cols[i_rel]) + "'");
+    (cols[i_dir] == "fwd" ? log.fwd : log.bwd).push_back(release);
   }
   std::sort(log.fwd.begin(), log.fwd.end());
   std::sort(log.bwd.begin(), log.bwd.end());

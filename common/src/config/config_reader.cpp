@@ -21,6 +21,7 @@
 #include "config_schema.hpp"
 #include "config_text.hpp"
 #include "teleop/config/arm_size.hpp"
+#include "teleop/util/decimal_number.hpp"
 
 namespace teleop::config_detail {
 namespace {
@@ -47,12 +48,6 @@ bool decode_bool(const std::string& s, bool& out) {
   return true;
 }
 
-// A hexadecimal number (0x1p3, -0X10): strtod reads it, YAML's float syntax does not have it.
-bool is_hex_number(const std::string& s) {
-  const std::size_t i = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
-  return s.size() >= i + 2 && s[i] == '0' && (s[i + 1] == 'x' || s[i + 1] == 'X');
-}
-
 // A tag as the user wrote it: !!int for yaml-cpp's tag:yaml.org,2002:int.
 std::string written_tag(const std::string& tag) {
   const std::string core = "tag:yaml.org,2002:";
@@ -67,13 +62,6 @@ const ConfigNode* tagged_node(const ConfigNode& n) {
     for (const ConfigNode& e : n.children)
       if (const ConfigNode* t = tagged_node(e)) return t;
   return nullptr;
-}
-
-bool looks_non_finite(const std::string& s) {
-  std::string t;
-  for (char ch : s)
-    if (ch != '+' && ch != '-' && ch != '.') t += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return t == "inf" || t == "nan" || t == "infinity";
 }
 
 /// Walks the schema over a YAML map tree. One frame per open section.
@@ -359,14 +347,14 @@ class YamlReader {
     if (!n.is_scalar()) fail(path, where + "expected a number, got " + kind_name(n), n);
     const std::string& s = n.text;
     if (is_explicit_string(n)) fail(path, where + "expected a number, got the string '" + s + "'", n);
-    char* end = nullptr;
-    const double v = s.empty() ? 0.0 : std::strtod(s.c_str(), &end);
-    const bool parsed = !s.empty() && end == s.c_str() + s.size();
-    if ((parsed && !std::isfinite(v)) || (!parsed && looks_non_finite(s)))
-      fail(path, where + "must be a finite number (got " + s + ")", n);
-    if (!parsed) fail(path, where + "expected a number, got '" + s + "'", n);
-    if (is_hex_number(s))
-      fail(path, where + "expected a decimal number, got the hexadecimal '" + s + "' (write it in decimal)", n);
+    double v = 0.0;
+    switch (parse_decimal(s, v)) {  // the CSV readers' rule too (decimal_number.hpp)
+      case NumberText::kNonFinite: fail(path, where + "must be a finite number (got " + s + ")", n);
+      case NumberText::kNotANumber: fail(path, where + "expected a number, got '" + s + "'", n);
+      case NumberText::kHexadecimal:
+        fail(path, where + "expected a decimal number, got the hexadecimal '" + s + "' (write it in decimal)", n);
+      case NumberText::kOk: break;
+    }
     return v;
   }
 

@@ -3,11 +3,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
+#include "teleop/util/decimal_number.hpp"
 #include "teleop/util/format_number.hpp"
 
 namespace teleop {
@@ -51,12 +51,17 @@ std::string num(double v) {
   return buf;
 }
 
-// Strict number: the whole field must parse, and the value must be finite.
-bool parse_number(const std::string& field, double& out) {
-  if (field.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(field.c_str(), &end);
-  return end == field.c_str() + field.size() && std::isfinite(out);
+// The config's rule for a number (decimal_number.hpp): the whole field, finite, decimal. "" when
+// `field` is one, else what is wrong with it.
+std::string number_problem(const std::string& field, double& out) {
+  switch (parse_decimal(field, out)) {
+    case NumberText::kOk: return "";
+    case NumberText::kHexadecimal:
+      return "expected a decimal number, got the hexadecimal '" + field + "' (write it in decimal)";
+    case NumberText::kNonFinite:
+    case NumberText::kNotANumber: break;
+  }
+  return "expected a finite number, got '" + visible_text(field) + "'";
 }
 
 }  // namespace
@@ -132,9 +137,8 @@ CsvTable parse_csv_table(const std::string& text, const std::string& path,
                          join(expected_columns) + "), got " + std::to_string(fields.size()));
     std::vector<double> row(fields.size());
     for (std::size_t c = 0; c < fields.size(); ++c)
-      if (!parse_number(fields[c], row[c]))
-        throw CsvError(path, line_no, static_cast<int>(c + 1),
-                       "expected a finite number, got '" + fields[c] + "'", expected_columns[c]);
+      if (const std::string problem = number_problem(fields[c], row[c]); !problem.empty())
+        throw CsvError(path, line_no, static_cast<int>(c + 1), problem, expected_columns[c]);
     table.rows.push_back(std::move(row));
     table.row_line.push_back(line_no);
   }

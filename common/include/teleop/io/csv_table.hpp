@@ -36,8 +36,9 @@ struct CsvTable {
 
 /// Reads `path`: the first non-blank, non-comment line must be exactly the expected header
 /// (names separated by commas, spaces around names ignored); every further line must hold
-/// exactly one finite number per column. Blank lines and lines starting with '#' are skipped;
-/// CRLF line ends are accepted. At least one data row is required. Throws CsvError.
+/// exactly one finite decimal number per column, as the config's YAML numbers (decimal_number.hpp:
+/// no hexadecimal, inf or nan; spaces and tabs around a field are ignored, other whitespace is
+/// not). Blank lines and lines starting with '#' are skipped; CRLF line ends are accepted. At least one data row is required. Throws CsvError.
 /// Files larger than kMaxCsvBytes are refused before they are parsed.
 CsvTable read_csv_table(const std::string& path, const std::vector<std::string>& expected_columns);
 
