@@ -298,10 +298,9 @@ TEST(SlaveSafety, AnArmAwayFromTheStartReferenceIsAFaultHeldWhereItIs) {
 TEST(MasterSafety, AJoinStartsTheSchemeAtRestWhereTheArmIsForEveryController) {
   for (const std::string type : {"arc", "wave", "hashemzadeh", "tdpa"}) {
     SCOPED_TRACE(type);
-    // No spring in arc's initial environment estimate either: at q != 0 it would pull the target
-    // away from rest (at 0.5 rad, K = 50 gives the master 3 rad/s in 12 ms, on a fresh start too).
+    // No environment estimate either: arc's join fades it in (the next test), a fresh start does not.
     std::vector<std::string> quiet = {"controller.type=" + type, "human.amplitude=[0, 0]",
-                                      "disturbance.amplitude=[0, 0]", "estimator.theta0=[2, 0, 0]"};
+                                      "disturbance.amplitude=[0, 0]", "estimator.theta0=[0, 0, 0]"};
     if (type == "wave" || type == "tdpa") quiet.push_back("arm.model=linear");
     const ExperimentConfig cfg = config(quiet);
     quiet.insert(quiet.end(), {"master.q0=[0.5, -0.3]", "slave.q0=[0.5, -0.3]"});
@@ -330,6 +329,45 @@ TEST(MasterSafety, AJoinStartsTheSchemeAtRestWhereTheArmIsForEveryController) {
     EXPECT_TRUE(unjoined.faulted()) << "without join() the start check applies";
     EXPECT_EQ(unjoined.safety_json()["fault"]["what"], "q_m_start");
   }
+}
+
+// arc's master after a --join: the target starts at rest where the arm is, but nothing balances the
+// environment torque rebuilt there (K_hat q + C_hat; no operator here). Felt at once, it pulls the
+// target away with only B_hat's damping: a fresh start at the same position (K_hat = 50 at 0.5 rad)
+// trips the joint-velocity limit within tens of ms. The join fades tau_env_hat in over
+// safety.ramp_s: theta_ext_hat is used times i / (ramp_s / dt) at the join's i-th tick, and the arm
+// settles without a fault.
+TEST(MasterSafety, AJoinFadesTheEnvironmentTorqueInOverTheRamp) {
+  std::vector<std::string> quiet = {"human.amplitude=[0, 0]", "disturbance.amplitude=[0, 0]", "safety.ramp_s=1"};
+  const ExperimentConfig cfg = config(quiet);
+  quiet.push_back("master.q0=[0.5, -0.3]");
+  const ExperimentConfig there = config(quiet);
+  const EnvVec theta0(cfg.estimator.theta0[0], cfg.estimator.theta0[1], cfg.estimator.theta0[2]);
+  ASSERT_GT(theta0(1), 0.0) << "the case needs a spring in the estimate";
+
+  auto fresh_arm = SimulatedArm::make_master(there);
+  RecordingDriver fresh_drv(*fresh_arm);
+  MasterLoopCore fresh(there, fresh_drv, fresh_arm.get());
+  for (std::uint64_t k = 0; k < 3000 && !fresh.faulted(); ++k) fresh.tick(k);
+  ASSERT_TRUE(fresh.faulted()) << "without a fade-in the case does not show what it is for";
+  EXPECT_EQ(fresh.safety_json()["fault"]["what"], "qdot_m");
+
+  auto arm = SimulatedArm::make_master(there);
+  RecordingDriver drv(*arm);
+  MasterLoopCore joined(cfg, drv, arm.get());
+  joined.join();
+  const std::uint64_t k0 = 4000, ramp_ticks = 1000;
+  double qdot_peak = 0.0;
+  for (std::uint64_t i = 1; i <= 3000; ++i) {
+    const TelemetryRecord& r = joined.tick(k0 + i - 1);
+    const double s = std::min(1.0, static_cast<double>(i) / static_cast<double>(ramp_ticks));
+    for (int e = 0; e < 3; ++e)
+      ASSERT_EQ(r.theta_ext_rx[static_cast<std::size_t>(e)], theta0(e) * s) << "tick " << i << " element " << e;
+    qdot_peak = std::max(qdot_peak, arm->read().qdot.cwiseAbs().maxCoeff());
+  }
+  EXPECT_FALSE(joined.faulted()) << joined.fault();
+  EXPECT_LT(qdot_peak, cfg.safety.master.qdot_max[0]);
+  expect_bounded(drv.written, cfg.safety.master.tau_max);
 }
 
 // The slave's --join holds where its arm is until a q_m arrives, then ramps to it over

@@ -1,5 +1,7 @@
 #include "teleop/system/master_side.hpp"
 
+#include <cmath>
+
 #include "teleop/util/array_eigen.hpp"
 
 namespace teleop {
@@ -28,13 +30,20 @@ MasterSideT<N>::MasterSideT(const ExperimentConfig& cfg, double dt)
       theta_ext0_(cfg.estimator.theta0[0], cfg.estimator.theta0[1], cfg.estimator.theta0[2]),
       target_(model_, cfg.target.theta_set ? to_param_vec(cfg.target.theta) : arm_theta(cfg.arm),
               typename Target::State{to_joint_vec(cfg.master.q0), to_joint_vec(cfg.master.qdot0)}),
-      law_(model_, make_law_gains(cfg.master), initial_theta_hat(cfg.master, cfg.arm)) {}
+      law_(model_, make_law_gains(cfg.master), initial_theta_hat(cfg.master, cfg.arm)),
+      env_ramp_ticks_(static_cast<std::uint64_t>(std::llround(cfg.safety.ramp_s / dt))) {}
 
 template <int N>
 typename MasterSideT<N>::Output MasterSideT<N>::step(const JVec& q, const JVec& qdot, const JVec& tau_hum,
                                                      const EnvVec* theta_ext_rx) {
   Output o;
   o.theta_ext_used = theta_ext_rx ? *theta_ext_rx : theta_ext0_;
+  if (env_scale_ < 1.0) {  // a --join's fade-in of the environment torque (start_from)
+    ++env_ticks_;
+    env_scale_ = env_ticks_ >= env_ramp_ticks_ ? 1.0
+                                               : static_cast<double>(env_ticks_) / static_cast<double>(env_ramp_ticks_);
+    o.theta_ext_used *= env_scale_;
+  }
   const auto& s = target_.state();
   o.q_d = s.q_d;
   o.qdot_d = s.qdot_d;

@@ -156,7 +156,8 @@ struct SafetyConfig {  // issue 6: bounded commands, plausibility on the wire, s
   /// Safe mode (hold with damping): tau = G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot, saturated.
   JointList hold_kp{20.0, 5.0};     // N m/rad
   JointList hold_kd{5.0, 1.0};      // N m s/rad
-  /// Leaving safe mode: the reference ramps from the held position to the live one over ramp_s.
+  /// Leaving safe mode: the reference ramps from the held position to the live one over ramp_s;
+  /// after a master's --join, arc's target feels tau_env_hat faded in over ramp_s.
   double ramp_s = 1.0;
   /// Ticks of state kept for the fault record in summary.json (libfranka's ControlException log).
   std::uint64_t fault_log_ticks = 50;

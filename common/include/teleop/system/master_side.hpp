@@ -39,8 +39,15 @@ class MasterSideT {
     return step(to_n<N>(measured.q), to_n<N>(measured.qdot), to_n<N>(measured.tau_interaction), theta_ext_rx);
   }
 
-  /// A --join: the target impedance starts at rest at the measured q (instead of master.q0).
-  void start_from(const JVec& q) { target_.reset({q, JVec::Zero(q.size())}); }
+  /// A --join: the target impedance starts at rest at the measured q (instead of master.q0), and
+  /// the environment torque it feels fades in over safety.ramp_s (env_scale_).
+  void start_from(const JVec& q) {
+    target_.reset({q, JVec::Zero(q.size())});
+    if (env_ramp_ticks_ > 0) env_scale_ = 0.0;
+    env_ticks_ = 0;
+  }
+  /// The factor on theta_ext_hat in the step just computed: 1, or below 1 while a join's fade-in runs.
+  double env_scale() const { return env_scale_; }
 
   const PVec& theta_m_hat() const { return law_.theta_hat(); }
   const typename Target::State& target() const { return target_.state(); }
@@ -53,6 +60,13 @@ class MasterSideT {
   EnvVec theta_ext0_;
   Target target_;
   AdaptiveRobustLawT<N> law_;
+  // After a --join: tau_env_hat = s tau_env_hat(theta_ext_hat) with s = min(1, i / env_ramp_ticks_) at
+  // the join's i-th step. At rest where the arm is, the target would otherwise feel at once an
+  // environment torque nothing balances (K_hat q + C_hat against the operator's tau_hum) and be
+  // pulled away with only B_hat's damping.
+  std::uint64_t env_ramp_ticks_;  // safety.ramp_s / dt
+  std::uint64_t env_ticks_ = 0;
+  double env_scale_ = 1.0;
 };
 
 using MasterSide = MasterSideT<kDynamicJoints>;

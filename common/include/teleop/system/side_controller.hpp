@@ -75,7 +75,8 @@ class MasterController {
   virtual JVec gravity_hat(const JVec& q) const = 0;
   /// A restart into a running experiment (--join), before the first period's step: what stands
   /// for the arm's start position (arc: the target impedance, started at master.q0; hashemzadeh:
-  /// the reference before the first q_s, slave.q0) starts at the measured position `arm`, at rest.
+  /// the reference before the first q_s, slave.q0) starts at the measured position `arm`, at rest
+  /// (arc also fades its environment torque in over safety.ramp_s: MasterSideT::start_from).
   /// Default: nothing of the scheme depends on where the arm starts.
   virtual void start_from(const ArmState& /*arm*/) {}
   /// After a fault: the columns of a frozen target (default: unchanged).
