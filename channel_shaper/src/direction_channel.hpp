@@ -375,8 +375,10 @@ class DirectionChannel {
     const double err = t_release - e.due;
     stats_.release_error.add_s(err);
     if (err > stats_.period_s) ++stats_.release_late;
+    // t_exp as logged: the delay process's key (e.t_send), as for a lost sample; it is the sample's
+    // t_exp except after a stamp regression (the key held at the last one): due = key + requested.
     log_.add(DelayRecord{prm_.dir, true, e.seq, exp_time(pool_->stamp(s), prm_.start_ns), e.t_arrival, e.due,
-                         t_release, e.requested, pool_->t_exp(s)});
+                         t_release, e.requested, e.t_send});
   }
 
   // ReleaseThread: the earliest due time held.

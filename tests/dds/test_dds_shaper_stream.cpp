@@ -4,7 +4,8 @@
 // behind the in-flight samples; a foreign raw writer is ignored (counted), and after the locked
 // writer's end a new one (a restarted node) is locked. A sample whose time the shaper cannot key its
 // delay by (t_exp ahead of its clock, or not finite) is dropped and counted, and the samples after
-// it keep their delay. Senders are stream_sender processes.
+// it keep their delay; one whose t_exp regressed is keyed at the previous key, and delays.csv says
+// so. Senders are stream_sender processes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -249,7 +250,7 @@ TEST_F(ShaperStream, DropsASampleItCannotKeyAndKeepsDelayingTheRest) {
   wq.reliable(DDS_MSECS(10)).keep_all();
   tdds::Writer<teleop_msgs_MasterState> w(*pp_, *raw_, wq);
   ASSERT_TRUE(w.wait_for_match(1, 5s));
-  constexpr std::uint64_t kCount = 400, kAhead = 100, kNonFinite = 200, kSeqJump = 300;
+  constexpr std::uint64_t kCount = 400, kAhead = 100, kNonFinite = 200, kSeqJump = 300, kRegressed = 350;
   for (std::uint64_t i = 0; i < kCount; ++i) {
     teleop_msgs_MasterState m{};
     m.seq = i;
@@ -259,6 +260,7 @@ TEST_F(ShaperStream, DropsASampleItCannotKeyAndKeepsDelayingTheRest) {
     const std::int64_t ts = m.source_stamp_ns;
     if (i == kAhead) m.t_exp += 1000.0;
     if (i == kSeqJump) m.seq = 1'000'000'000'000ULL + i;
+    if (i == kRegressed) m.t_exp -= 0.5;  // a stamp regression: keyed at the previous sample's key
     if (i == kNonFinite) {
       m.t_exp = std::numeric_limits<double>::quiet_NaN();
       m.source_stamp_ns = std::numeric_limits<std::int64_t>::min();
@@ -289,7 +291,42 @@ TEST_F(ShaperStream, DropsASampleItCannotKeyAndKeepsDelayingTheRest) {
   EXPECT_EQ(fwd["released"], kCount - 2);
   EXPECT_EQ(fwd["in_flight_at_end"], 0u);
   EXPECT_EQ(fwd["dropped"]["bad_time"], 2u);
-  EXPECT_EQ(fwd["stamp_regressions"], 0u);
+  EXPECT_EQ(fwd["stamp_regressions"], 1u);
+  // The balance merge_summaries checks: a bad_time drop was received, and is counted (the audit found
+  // it missing from the balance).
+  EXPECT_EQ(fwd["received"].get<std::uint64_t>(),
+            fwd["released"].get<std::uint64_t>() + fwd["lost"].get<std::uint64_t>() +
+                fwd["overflow"].get<std::uint64_t>() + fwd["in_flight_at_end"].get<std::uint64_t>() +
+                fwd["malformed"].get<std::uint64_t>() + fwd["process_errors"].get<std::uint64_t>() +
+                fwd["dropped"]["bad_time"].get<std::uint64_t>());
+  // delays.csv: due = max(t_exp + requested, arrival) on every row, t_exp being the delay's key; the
+  // regressed sample's row carries the key it was delayed by (the previous sample's), not its own
+  // t_exp (which logged a due 0.5 s off the formula).
+  std::ifstream csv(dir_ / "out" / "delays.csv");
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_EQ(line, "direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp");
+  double prev_key = -1.0, regressed_key = -2.0;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    if (line.rfind("fwd,", 0) != 0) continue;
+    std::vector<std::string> f;
+    std::size_t a = 0;
+    for (std::size_t b; (b = line.find(',', a)) != std::string::npos; a = b + 1) f.push_back(line.substr(a, b - a));
+    f.push_back(line.substr(a));
+    ASSERT_EQ(f.size(), 8u) << line;
+    const std::uint64_t seq = std::stoull(f[1]);
+    const double arrival = std::stod(f[3]), due = std::stod(f[4]), requested = std::stod(f[6]), key = std::stod(f[7]);
+    EXPECT_NEAR(due, std::max(key + requested, arrival), 2e-9) << line;
+    if (seq == kRegressed) {
+      regressed_key = key;
+      EXPECT_EQ(key, prev_key) << "the regressed sample is keyed at the previous key";
+    }
+    prev_key = key;
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<int>(kCount - 2));
+  EXPECT_GT(regressed_key, 0.0) << "no row for seq " << kRegressed;
   EXPECT_EQ(fwd["raw_reader"]["seq_jumps"], 1u);
   EXPECT_EQ(fwd["raw_reader"]["missing"], 1u);  // seq 300 itself never came (1e12 + 300 did)
   EXPECT_EQ(fwd["raw_reader"]["seq_repeats"], 0u);

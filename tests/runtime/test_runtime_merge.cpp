@@ -21,7 +21,8 @@ using nlohmann::json;
 json shaper_dir(std::int64_t received, std::int64_t released, std::int64_t lost, std::int64_t in_flight) {
   return {{"received", received}, {"released", released},     {"lost", lost},
           {"overflow", 0},        {"in_flight_at_end", in_flight}, {"malformed", 0},
-          {"process_errors", 0},  {"requested_delay_s", {{"mean", 0.25}, {"max", 0.49}}},
+          {"process_errors", 0},  {"dropped", {{"foreign_writer", 0}, {"bad_time", 0}}},
+          {"requested_delay_s", {{"mean", 0.25}, {"max", 0.49}}},
           {"release_error_us", {{"median", 40.0}, {"p99", 500.0}, {"max", 6000.0}}}};
 }
 
@@ -161,6 +162,13 @@ TEST(CheckCounts, EachKindOfMismatchFails) {
   EXPECT_FALSE(check(in.master, in.slave, sh));
   sh["fwd"]["lost"] = 7;
   sh["fwd"]["in_flight_at_end"] = 3;  // ... until lost + in flight account for them
+  EXPECT_TRUE(check(in.master, in.slave, sh));
+  sh = in.shaper;
+  sh["fwd"]["released"] = 1999;  // one sample received with a t_exp it could not key, dropped:
+  EXPECT_FALSE(check(in.master, in.slave, sh));
+  sh["fwd"]["dropped"]["bad_time"] = 1;  // counted in the balance (the audit's case: it was not)
+  EXPECT_TRUE(check(in.master, in.slave, sh));
+  sh["fwd"]["dropped"]["foreign_writer"] = 5;  // another writer's samples are never received
   EXPECT_TRUE(check(in.master, in.slave, sh));
   json slave = in.slave;
   slave["messages"]["arrived"] = 2001;  // more arrived than were released

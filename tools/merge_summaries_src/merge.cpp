@@ -67,6 +67,8 @@ json check_counts(const std::string& dir, const json& sender, const json& receiv
   const std::int64_t in_flight = count(sh, "in_flight_at_end", "shaper " + dir);
   const std::int64_t malformed = count(sh, "malformed", "shaper " + dir);
   const std::int64_t process_errors = count(sh, "process_errors", "shaper " + dir);
+  // Received, then dropped for a t_exp it cannot key (not finite, or ahead of its clock).
+  const std::int64_t bad_time = count(need(sh, "dropped", "shaper " + dir), "bad_time", "shaper " + dir + " dropped");
   const std::int64_t delivered = count(rm, "arrived", dir + " receiver messages");
   json c = {{"sent", sent},
             {"received_by_shaper", received},
@@ -77,6 +79,7 @@ json check_counts(const std::string& dir, const json& sender, const json& receiv
             {"in_flight_at_end", in_flight},
             {"malformed", malformed},
             {"process_errors", process_errors},
+            {"bad_time", bad_time},
             {"delivered", delivered},
             {"released_after_receiver_closed", released - delivered},
             {"dropped_stale", count(rm, "dropped_stale", dir + " receiver messages") +
@@ -95,7 +98,8 @@ json check_counts(const std::string& dir, const json& sender, const json& receiv
     c["sent_after_shaper_closed_max"] = may_miss;
   }
   const bool shaper_got_all = received <= sent && sent - received <= may_miss;
-  const bool shaper_balance = received == released + lost + overflow + in_flight + malformed + process_errors;
+  const bool shaper_balance =
+      received == released + lost + overflow + in_flight + malformed + process_errors + bad_time;
   bool delivered_ok = delivered >= 0 && delivered <= released;
   const json closed = receiver.contains("start") ? receiver["start"].value("reader_closed_t_s", json()) : json();
   if (releases && closed.is_number()) {

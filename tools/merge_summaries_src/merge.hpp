@@ -21,6 +21,7 @@ namespace teleop::merge {
 /// Message accounting of one direction (fwd: master -> shaper -> slave; bwd: the reverse):
 ///   sent (sender) = received by the shaper + not_received_by_shaper
 ///   received by the shaper = released + lost + overflow + in_flight_at_end + malformed + process_errors
+///                            + dropped.bad_time
 ///   released = delivered (arrived at the receiver) + released_after_receiver_closed
 /// ok when the shaper got every sample sent, its own balance holds, delivered <= released and,
 /// with the shaper's delays.csv, every sample released more than `margin_s` before the receiver
