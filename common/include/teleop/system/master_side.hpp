@@ -46,8 +46,6 @@ class MasterSideT {
     if (env_ramp_ticks_ > 0) env_scale_ = 0.0;
     env_ticks_ = 0;
   }
-  /// The factor on theta_ext_hat in the step just computed: 1, or below 1 while a join's fade-in runs.
-  double env_scale() const { return env_scale_; }
 
   const PVec& theta_m_hat() const { return law_.theta_hat(); }
   const typename Target::State& target() const { return target_.state(); }
