@@ -1,14 +1,18 @@
 // The TDPA's building blocks against properties: a port's E^in - E^out is the sum of its work and
 // both only grow; the series and the parallel passivity controllers never let a period's output
 // (predicted, resp. exact) exceed what the observer has left, dissipate exactly the excess, never
-// reverse the effort or the velocity, and the series one reports when alpha_max stops it.
+// reverse the effort or the velocity, and the series one reports when alpha_max stops it; an
+// energy epoch counts only the energy of its own incarnation of the two-port, and a loop core's
+// epoch begins only at a sample that cannot have been the predecessor's.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "teleop/control/energy_epoch.hpp"
 #include "teleop/control/passivity_controller.hpp"
 #include "teleop/control/port_energy.hpp"
+#include "teleop/system/peer_epoch.hpp"
 
 namespace teleop {
 namespace {
@@ -139,6 +143,59 @@ TEST(TdpaParallelPassivityController, DisabledOnlyObserves) {
 
 TEST(TdpaPassivityController, ObserverIsReceivedInputMinusOwnOutput) {
   EXPECT_EQ(PassivityController::observe(V2(3.0, 1.0), V2(1.0, 2.0)), V2(2.0, -1.0));
+}
+
+// Sums of work that only grow, split at a restart: the epoch's observer is the TDPN observer of the
+// parts after the split, whatever came before (the old incarnation's stored energy is given up).
+TEST(TdpaEnergyEpoch, CountsOnlyTheEnergyOfItsOwnIncarnation) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 2.0);
+  EnergyEpoch e(2);
+  V2 in_rx(0.0, 0.0), out(0.0, 0.0);
+  for (int i = 0; i < 100; ++i) {  // before any restart: exactly the plain observer
+    in_rx += V2(u(rng), u(rng));
+    out += V2(u(rng), u(rng));
+    ASSERT_EQ(e.observe(in_rx, out), PassivityController::observe(in_rx, out));
+  }
+  e.suspend(out);
+  const V2 out_at_end = out;
+  EXPECT_FALSE(e.counting());
+  for (int i = 0; i < 100; ++i) {  // the old stream's sample stays in use: no budget from it
+    out += V2(u(rng), u(rng));
+    ASSERT_EQ(e.observe(in_rx, out), V2(-(out - out_at_end)));
+  }
+  const V2 first(0.25, 0.5);  // the new sender's E^in in its first sample in use
+  e.begin(first);
+  EXPECT_TRUE(e.counting());
+  V2 in_new = first;
+  for (int i = 0; i < 100; ++i) {
+    in_new += V2(u(rng), u(rng));
+    out += V2(u(rng), u(rng));
+    const V2 expected = (in_new - first) - (out - out_at_end);
+    ASSERT_LE((e.observe(in_new, out) - expected).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+TEST(TdpaPeerEpoch, BeginsOnlyAtASampleThePredecessorCannotHaveUsed) {
+  LatestSampleReceiver<int> rx;
+  PeerEpoch p;
+  EXPECT_FALSE(p.begins(rx));  // nothing pending
+  rx.offer(1.0, 1);
+  p.peer_ended(rx.accepted());  // the end marker, behind the sample sent at 1.0
+  EXPECT_FALSE(p.begins(rx)) << "the old stream's sample is still in use";
+  rx.offer(1.5, 2);  // the first sample accepted after the marker: the new sender's
+  EXPECT_TRUE(p.begins(rx));
+  EXPECT_FALSE(p.begins(rx)) << "once";
+
+  LatestSampleReceiver<int> rx2;
+  PeerEpoch j;
+  rx2.offer(4.0, 1);
+  j.joined(5.0, 0);  // this side joined at t = 5 s: a sample sent before may be its predecessor's
+  EXPECT_FALSE(j.begins(rx2));
+  rx2.offer(4.9, 2);
+  EXPECT_FALSE(j.begins(rx2));
+  rx2.offer(5.0, 3);
+  EXPECT_TRUE(j.begins(rx2));
 }
 
 }  // namespace

@@ -44,11 +44,16 @@ bool MasterLoopCore::offer(double t_send, double sample_delay, const EnvVec& the
 void MasterLoopCore::join() {
   start_.skip();
   join_pending_ = true;
+  join_epoch_pending_ = true;
 }
 
 void MasterLoopCore::set_input_stream(double t, InputStream s, const char* reason) {
   if (s == stream_) return;
   stream_ = s;
+  if (s == InputStream::kEnded) {  // a new sender may follow: its bookkeeping starts again (peer_epoch.hpp)
+    epoch_.peer_ended(input_.receiver().accepted());
+    ctrl_->peer_epoch_ended();
+  }
   safety_.transition(t, s == InputStream::kLive ? SafetyState::kNormal : SafetyState::kEstimateStale, reason);
 }
 
@@ -65,6 +70,7 @@ MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
              safety_.check_finite_bound(t, "E_s_rx", rx->energy, bound_)))
     return JVec::Zero(n_);
   rx_checked_ = accepted;
+  if (rx && epoch_.begins(input_.receiver())) ctrl_->peer_epoch_begins(*rx);
   TickChecks checks(safety_, t, bound_);
   return ctrl_->step(ms, rx, checks, rec_);
 }
@@ -82,6 +88,11 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   const ArmState ms = arm_.read();
   const bool passed = !safety_.check_arm_state(t, ms, limits_, kArmStateNames);
   published_.observe(ms, passed);
+  if (join_epoch_pending_) {  // --join: what was received so far may be the predecessor's (peer_epoch.hpp)
+    join_epoch_pending_ = false;
+    epoch_.joined(t, input_.receiver().accepted());
+    ctrl_->peer_epoch_ended();
+  }
   if (passed && join_pending_) {  // --join: the target starts where the arm is, at rest
     ctrl_->start_from(ms);
     join_pending_ = false;

@@ -51,6 +51,10 @@ bool SlaveLoopCore::offer(double t_send, double sample_delay, const JVec& q_m) {
 void SlaveLoopCore::set_input_stream(double t, InputStream s, const char* reason) {
   if (s == stream_) return;
   stream_ = s;
+  if (s == InputStream::kEnded) {  // a new sender may follow: its bookkeeping starts again (peer_epoch.hpp)
+    epoch_.peer_ended(input_.receiver().accepted());
+    ctrl_->peer_epoch_ended();
+  }
   if (safety_.faulted()) return;  // the fault hold is final
   if (s != InputStream::kLive) {
     resume_pending_ = false;
@@ -81,6 +85,7 @@ SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
              safety_.check_finite_bound(t, "E_m_rx", rx->energy, bound_)))
     return JVec::Zero(n_);
   rx_checked_ = accepted;
+  if (rx && epoch_.begins(input_.receiver())) ctrl_->peer_epoch_begins(*rx);
   // The received q_m, or the ramp towards it after a hold (a copy only while a ramp runs).
   const ForwardSample* in_use = rx;
   if (rx && ramp_.active()) {
@@ -112,6 +117,8 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   if (passed) start_.check(safety_, t, ss.q);  // the first state: near master.q0, else a fault hold where it is
   if (join_pending_) {  // --join: hold where the arm is; leave at the first sample accepted, with the ramp
     join_pending_ = false;
+    epoch_.joined(t, input_.receiver().accepted());  // what was received so far may be the predecessor's
+    ctrl_->peer_epoch_ended();
     hold_set_ = false;
     safety_.transition(t, SafetyState::kSafeHold, "joined a running experiment: hold until a q_m arrives");
     resume_pending_ = stream_ == InputStream::kLive;  // else set_input_stream(kLive) arms it

@@ -31,6 +31,7 @@ TdpaMaster::TdpaMaster(const ExperimentConfig& cfg, double dt)
     : gravity_(cfg.arm, cfg.controller.tdpa.gravity_compensation), damping_(to_joint_vec(cfg.controller.tdpa.master_damping)),
       pc_(series_params(cfg.controller.tdpa, dt)),
       energy_(experiment_joints(cfg)),
+      epoch_(experiment_joints(cfg)),
       e_prev_(JVec::Zero(damping_.size())),
       q_prev_(JVec::Zero(damping_.size())),
       observed_(JVec::Zero(damping_.size())),
@@ -44,7 +45,7 @@ TdpaMaster::JVec TdpaMaster::step(const ArmState& arm, const BackwardSample* rx,
   const JVec f_rx = rx ? rx->effort : JVec::Zero(arm.q.size());    // F_s(t - T2)
   const JVec e_s_in = rx ? rx->energy : JVec::Zero(arm.q.size());  // E_s^in(t - T2)
   if (checks.bad("F_s_rx", f_rx) || checks.bad("E_s_in_rx", e_s_in)) return JVec::Zero(arm.q.size());
-  observed_ = PassivityController::observe(e_s_in, energy_.out());  // W_m (TDPN)
+  observed_ = epoch_.observe(e_s_in, energy_.out());  // W_m (TDPN), within the epoch
   const auto r = pc_.apply(f_rx, arm.qdot, observed_);  // F_m = F_s + alpha_m qdot_m
   alpha_ = r.alpha;
   saturated_ += static_cast<std::uint64_t>(r.saturated);
@@ -70,6 +71,7 @@ TdpaSlave::TdpaSlave(const ExperimentConfig& cfg, double dt)
       gravity_(cfg.arm, cfg.controller.tdpa.gravity_compensation),
       pc_(cfg.controller.tdpa.passivity_controller, dt),
       energy_(static_cast<int>(kp_.size())),
+      epoch_(static_cast<int>(kp_.size())),
       q_r_(JVec::Zero(kp_.size())),
       f_s_(JVec::Zero(kp_.size())),
       observed_(JVec::Zero(kp_.size())),
@@ -89,7 +91,7 @@ TdpaSlave::JVec TdpaSlave::step(const ArmState& arm, const ForwardSample* rx, Ti
     f_s_.setZero();
     return JVec::Zero(arm.q.size());
   }
-  observed_ = PassivityController::observe(e_m_in, energy_.out());  // W_s (TDPN)
+  observed_ = epoch_.observe(e_m_in, energy_.out());  // W_s (TDPN), within the epoch
   const JVec f0 = kp_.cwiseProduct(q_r_ - arm.q) - kd_.cwiseProduct(arm.qdot);  // F_s = f0 + K_d v_r
   const auto r = pc_.apply(f0, kd_, v_d, observed_);                             // v_r = lambda v_d
   lambda_ = r.lambda;

@@ -36,6 +36,7 @@
 #include "teleop/system/delayed_input.hpp"
 #include "teleop/system/input_status.hpp"
 #include "teleop/system/link_sample.hpp"
+#include "teleop/system/peer_epoch.hpp"
 #include "teleop/system/published_arm_state.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 #include "teleop/system/side_controller.hpp"
@@ -139,6 +140,8 @@ class MasterLoopCore {
   FaultHoldAnchor fault_anchor_;  // the fault hold's position
   StartPositionCheck start_;      // the first state near master.q0 (safety.start_tolerance_rad)
   bool join_pending_ = false;     // --join: the scheme starts from the first state that passes
+  bool join_epoch_pending_ = false;  // --join: the first tick starts the received stream's epoch wait
+  PeerEpoch epoch_;               // the received stream's incarnation (tdpa's energy observer)
   PublishedArmState published_;   // the arm state out_ is filled from
 };
 

@@ -81,6 +81,13 @@ class MasterController {
   virtual void start_from(const ArmState& /*arm*/) {}
   /// After a fault: the columns of a frozen target (default: unchanged).
   virtual void record_frozen(const ArmState& /*arm*/, TelemetryRecord& /*rec*/) const {}
+  /// The received stream's incarnation ends (system/peer_epoch.hpp): the slave's end marker arrived
+  /// (a restarted slave follows), or this master joined a running experiment. Cumulative values
+  /// the slave sends (tdpa's E_s^in) stop counting until peer_epoch_begins (control/energy_epoch.hpp).
+  /// Default: the scheme sends nothing cumulative.
+  virtual void peer_epoch_ended() {}
+  /// The sample in use begins the new incarnation, before this period's step.
+  virtual void peer_epoch_begins(const BackwardSample& /*rx*/) {}
 };
 
 class SlaveController {
@@ -106,6 +113,10 @@ class SlaveController {
   virtual void fill(const ArmState& arm, BackwardSample& out) const = 0;
   /// G_hat(q) for the hold torque, as MasterController::gravity_hat.
   virtual JVec gravity_hat(const JVec& q) const = 0;
+  /// As MasterController::peer_epoch_ended: the master's end marker arrived, or this slave joined.
+  virtual void peer_epoch_ended() {}
+  /// As MasterController::peer_epoch_begins.
+  virtual void peer_epoch_begins(const ForwardSample& /*rx*/) {}
 };
 
 }  // namespace teleop

@@ -36,6 +36,7 @@
 #include "teleop/system/delayed_input.hpp"
 #include "teleop/system/input_status.hpp"
 #include "teleop/system/link_sample.hpp"
+#include "teleop/system/peer_epoch.hpp"
 #include "teleop/system/published_arm_state.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 #include "teleop/system/side_controller.hpp"
@@ -147,6 +148,7 @@ class SlaveLoopCore {
   FaultHoldAnchor fault_anchor_;  // the fault hold's position
   StartPositionCheck start_;      // the first state near master.q0 (safety.start_tolerance_rad)
   bool join_pending_ = false;     // --join: the first tick enters the hold where the arm is
+  PeerEpoch epoch_;               // the received stream's incarnation (tdpa's energy observer)
   PublishedArmState published_;   // the arm state out_'s q_s, qdot_s are filled from
   JVec q_hold_, q_ref_;
   ForwardSample ramp_ref_;  // the sample in use with q on the ramp (while one runs)

@@ -10,6 +10,7 @@
 // controller (passivity_controller.hpp) keeps its E^out within the other side's received E^in.
 #include <cstdint>
 
+#include "teleop/control/energy_epoch.hpp"
 #include "teleop/control/passivity_controller.hpp"
 #include "teleop/control/port_energy.hpp"
 #include "teleop/plant/arm_from_config.hpp"
@@ -26,9 +27,14 @@ class TdpaMaster final : public MasterController {
   /// qdot = qdot_m, energy = E_m^in (q set by the core).
   void fill(const ArmState& arm, ForwardSample& out) const override;
   JVec gravity_hat(const JVec& q) const override { return gravity_(q); }
+  /// E_s^in stops counting, E_m^out counts from here (control/energy_epoch.hpp).
+  void peer_epoch_ended() override { epoch_.suspend(energy_.out()); }
+  /// E_s^in counts from its value in rx.
+  void peer_epoch_begins(const BackwardSample& rx) override { epoch_.begin(rx.energy); }
 
   const PortEnergy& energy() const { return energy_; }
-  const JVec& observed() const { return observed_; }  ///< W_m = E_s^in(received) - E_m^out before this period
+  /// W_m = E_s^in(received) - E_m^out before this period, both within the epoch (energy_epoch.hpp)
+  const JVec& observed() const { return observed_; }
   const JVec& alpha() const { return alpha_; }
   std::uint64_t saturated() const { return saturated_; }  ///< joint-periods where alpha hit alpha_max
 
@@ -37,6 +43,7 @@ class TdpaMaster final : public MasterController {
   JVec damping_;  // controller.tdpa.master_damping
   PassivityController pc_;
   PortEnergy energy_;
+  EnergyEpoch epoch_;
   JVec e_prev_, q_prev_;
   JVec observed_, alpha_;
   std::uint64_t saturated_ = 0;
@@ -55,9 +62,14 @@ class TdpaSlave final : public SlaveController {
   /// effort = F_s, energy = E_s^in, q, qdot = q_s, qdot_s.
   void fill(const ArmState& arm, BackwardSample& out) const override;
   JVec gravity_hat(const JVec& q) const override { return gravity_(q); }
+  /// E_m^in stops counting, E_s^out counts from here (control/energy_epoch.hpp).
+  void peer_epoch_ended() override { epoch_.suspend(energy_.out()); }
+  /// E_m^in counts from its value in rx.
+  void peer_epoch_begins(const ForwardSample& rx) override { epoch_.begin(rx.energy); }
 
   const PortEnergy& energy() const { return energy_; }
-  const JVec& observed() const { return observed_; }  ///< W_s = E_m^in(received) - E_s^out before this period
+  /// W_s = E_m^in(received) - E_s^out before this period, both within the epoch (energy_epoch.hpp)
+  const JVec& observed() const { return observed_; }
   const JVec& reference() const { return q_r_; }      ///< q_r, advanced to the end of the period
   const JVec& lambda() const { return lambda_; }
 
@@ -66,6 +78,7 @@ class TdpaSlave final : public SlaveController {
   NominalGravity gravity_;
   ParallelPassivityController pc_;
   PortEnergy energy_;
+  EnergyEpoch epoch_;
   JVec q_r_, f_s_;
   JVec observed_, lambda_;
   double dt_;
