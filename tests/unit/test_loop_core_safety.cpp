@@ -370,6 +370,46 @@ TEST(MasterSafety, AJoinFadesTheEnvironmentTorqueInOverTheRamp) {
   expect_bounded(drv.written, cfg.safety.master.tau_max);
 }
 
+// A restarted slave's estimator starts again from estimator.theta0: the master's target blends
+// from the estimate it used to the new stream's over safety.ramp_s, instead of a step in the
+// environment torque the operator feels (0.28 N m in one tick in e2e_fault_slave_restart). A stream
+// that is lost and returns (the same estimator behind a restarted channel_shaper) is not blended.
+TEST(MasterSafety, ARestartedSlavesEstimateIsBlendedInOverTheRamp) {
+  const ExperimentConfig cfg = config({"safety.ramp_s=0.5"});
+  auto arm = SimulatedArm::make_master(cfg);
+  RecordingDriver drv(*arm);
+  MasterLoopCore core(cfg, drv, arm.get());
+  const double dt = core.dt();
+  const EnvVec old_est(4.4, 95.0, -0.2), new_est(2.0, 50.0, 0.0), later(2.1, 51.0, -0.01);
+  std::uint64_t k = 0;
+  auto rx_col = [&](const TelemetryRecord& r) {
+    return EnvVec(r.theta_ext_rx[0], r.theta_ext_rx[1], r.theta_ext_rx[2]);
+  };
+  for (; k < 2000; ++k) {  // the first slave's estimate
+    core.offer(static_cast<double>(k) * dt, 0.0, old_est);
+    ASSERT_EQ(rx_col(core.tick(k)), old_est);
+  }
+  core.set_input_stream(static_cast<double>(k) * dt, InputStream::kEnded, "test: end marker");
+  for (const std::uint64_t end = k + 300; k < end; ++k) ASSERT_EQ(rx_col(core.tick(k)), old_est) << "kept while stale";
+  core.set_input_stream(static_cast<double>(k) * dt, InputStream::kLive, "test: a new slave");
+  const std::uint64_t ramp = 500;
+  for (std::uint64_t i = 1; i <= ramp + 200; ++i, ++k) {
+    core.offer(static_cast<double>(k) * dt, 0.0, new_est);
+    const EnvVec used = rx_col(core.tick(k));
+    const double s = static_cast<double>(i) / static_cast<double>(ramp);
+    const EnvVec expected = i < ramp ? EnvVec(old_est + s * (new_est - old_est)) : new_est;
+    for (int e = 0; e < 3; ++e) ASSERT_EQ(used(e), expected(e)) << "tick " << i << " of the blend, element " << e;
+  }
+  // Lost and back (no end marker): the same estimator, taken as it comes.
+  core.set_input_stream(static_cast<double>(k) * dt, InputStream::kChannelLost, "test: shaper gone");
+  for (const std::uint64_t end = k + 300; k < end; ++k) core.tick(k);
+  core.set_input_stream(static_cast<double>(k) * dt, InputStream::kLive, "test: shaper back");
+  core.offer(static_cast<double>(k) * dt, 0.0, later);
+  EXPECT_EQ(rx_col(core.tick(k)), later);
+  EXPECT_FALSE(core.faulted()) << core.fault();
+  expect_bounded(drv.written, cfg.safety.master.tau_max);
+}
+
 // The slave's --join holds where its arm is until a q_m arrives, then ramps to it over
 // safety.ramp_s, as after a stream's return: no step however far the arm is from master.q0.
 TEST(SlaveSafety, AJoinHoldsWhereTheArmIsThenRampsToTheFirstQm) {

@@ -70,7 +70,7 @@ MasterLoopCore::JVec MasterLoopCore::track(double t, const ArmState& ms) {
              safety_.check_finite_bound(t, "E_s_rx", rx->energy, bound_)))
     return JVec::Zero(n_);
   rx_checked_ = accepted;
-  if (rx && epoch_.begins(input_.receiver())) ctrl_->peer_epoch_begins(*rx);
+  if (rx && epoch_.begins(input_.receiver())) ctrl_->peer_epoch_begins(*rx, epoch_.cause());
   TickChecks checks(safety_, t, bound_);
   return ctrl_->step(ms, rx, checks, rec_);
 }

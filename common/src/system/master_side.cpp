@@ -31,13 +31,24 @@ MasterSideT<N>::MasterSideT(const ExperimentConfig& cfg, double dt)
       target_(model_, cfg.target.theta_set ? to_param_vec(cfg.target.theta) : arm_theta(cfg.arm),
               typename Target::State{to_joint_vec(cfg.master.q0), to_joint_vec(cfg.master.qdot0)}),
       law_(model_, make_law_gains(cfg.master), initial_theta_hat(cfg.master, cfg.arm)),
-      env_ramp_ticks_(static_cast<std::uint64_t>(std::llround(cfg.safety.ramp_s / dt))) {}
+      env_ramp_ticks_(static_cast<std::uint64_t>(std::llround(cfg.safety.ramp_s / dt))),
+      last_used_(theta_ext0_),
+      blend_from_(theta_ext0_) {}
 
 template <int N>
 typename MasterSideT<N>::Output MasterSideT<N>::step(const JVec& q, const JVec& qdot, const JVec& tau_hum,
                                                      const EnvVec* theta_ext_rx) {
   Output o;
   o.theta_ext_used = theta_ext_rx ? *theta_ext_rx : theta_ext0_;
+  if (blending_) {  // a restarted slave's estimate (blend_estimate)
+    ++blend_ticks_;
+    blending_ = blend_ticks_ < env_ramp_ticks_;
+    if (blending_) {
+      const double s = static_cast<double>(blend_ticks_) / static_cast<double>(env_ramp_ticks_);
+      o.theta_ext_used = blend_from_ + s * (o.theta_ext_used - blend_from_);
+    }
+  }
+  last_used_ = o.theta_ext_used;
   if (env_scale_ < 1.0) {  // a --join's fade-in of the environment torque (start_from)
     ++env_ticks_;
     env_scale_ = env_ticks_ >= env_ramp_ticks_ ? 1.0

@@ -85,7 +85,7 @@ SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
              safety_.check_finite_bound(t, "E_m_rx", rx->energy, bound_)))
     return JVec::Zero(n_);
   rx_checked_ = accepted;
-  if (rx && epoch_.begins(input_.receiver())) ctrl_->peer_epoch_begins(*rx);
+  if (rx && epoch_.begins(input_.receiver())) ctrl_->peer_epoch_begins(*rx, epoch_.cause());
   // The received q_m, or the ramp towards it after a hold (a copy only while a ramp runs).
   const ForwardSample* in_use = rx;
   if (rx && ramp_.active()) {

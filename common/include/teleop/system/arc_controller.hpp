@@ -33,6 +33,10 @@ class ArcMasterT final : public ArcMaster {
   JVec gravity_hat(const JVec& q) const override;
   void record_frozen(const ArmState& arm, TelemetryRecord& rec) const override;
   void start_from(const ArmState& arm) override { side_.start_from(to_n<N>(arm.q)); }
+  /// A restarted slave's estimator starts again from estimator.theta0: blend to it (MasterSideT::blend_estimate).
+  void peer_epoch_begins(const BackwardSample& /*rx*/, EpochCause cause) override {
+    if (cause == EpochCause::kPeerRestarted) side_.blend_estimate();
+  }
   ParamVec theta_m_hat() const override { return side_.theta_m_hat(); }
   const MasterSideT<N>& side() const { return side_; }
 

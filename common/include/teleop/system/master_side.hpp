@@ -47,6 +47,16 @@ class MasterSideT {
     env_ticks_ = 0;
   }
 
+  /// The next estimate comes from a new estimator (a restarted slave's, from estimator.theta0):
+  /// the target uses theta_used + s (theta_ext_rx - theta_used) with s = min(1, i / ramp) at the i-th
+  /// step from here, theta_used the estimate it used last, instead of a step in the environment
+  /// torque the operator feels.
+  void blend_estimate() {
+    blend_from_ = last_used_;
+    blend_ticks_ = 0;
+    blending_ = env_ramp_ticks_ > 0;
+  }
+
   const PVec& theta_m_hat() const { return law_.theta_hat(); }
   const typename Target::State& target() const { return target_.state(); }
   const ArmModel& model() const { return model_; }
@@ -65,6 +75,10 @@ class MasterSideT {
   std::uint64_t env_ramp_ticks_;  // safety.ramp_s / dt
   std::uint64_t env_ticks_ = 0;
   double env_scale_ = 1.0;
+  // blend_estimate(): from blend_from_ to the received estimate over env_ramp_ticks_ steps.
+  EnvVec last_used_, blend_from_;  // the estimate the target used last (before a join's env_scale_)
+  std::uint64_t blend_ticks_ = 0;
+  bool blending_ = false;
 };
 
 using MasterSide = MasterSideT<kDynamicJoints>;

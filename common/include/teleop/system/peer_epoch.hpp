@@ -13,17 +13,22 @@
 
 namespace teleop {
 
+/// Why an incarnation begins: the other side was restarted, or this side was.
+enum class EpochCause { kPeerRestarted, kJoined };
+
 class PeerEpoch {
  public:
   /// The other side's stream ended; `accepted` is the receiver's accepted() at its end marker.
   void peer_ended(std::uint64_t accepted) {
     pending_ = true;
+    cause_ = EpochCause::kPeerRestarted;
     after_accepted_ = accepted;
     from_t_ = -std::numeric_limits<double>::infinity();
   }
   /// This side joined at t_join (its first tick); `accepted` as above.
   void joined(double t_join, std::uint64_t accepted) {
     pending_ = true;
+    cause_ = EpochCause::kJoined;
     after_accepted_ = accepted;
     from_t_ = t_join;
   }
@@ -34,9 +39,12 @@ class PeerEpoch {
     return true;
   }
   bool pending() const { return pending_; }
+  /// The cause of the incarnation pending or last begun.
+  EpochCause cause() const { return cause_; }
 
  private:
   bool pending_ = false;
+  EpochCause cause_ = EpochCause::kJoined;
   std::uint64_t after_accepted_ = 0;
   double from_t_ = 0.0;
 };

@@ -16,6 +16,7 @@
 #include "teleop/plant/arm_from_config.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/system/link_sample.hpp"
+#include "teleop/system/peer_epoch.hpp"
 #include "teleop/system/safety_supervisor.hpp"
 
 namespace teleop {
@@ -86,8 +87,10 @@ class MasterController {
   /// the slave sends (tdpa's E_s^in) stop counting until peer_epoch_begins (control/energy_epoch.hpp).
   /// Default: the scheme sends nothing cumulative.
   virtual void peer_epoch_ended() {}
-  /// The sample in use begins the new incarnation, before this period's step.
-  virtual void peer_epoch_begins(const BackwardSample& /*rx*/) {}
+  /// The sample in use begins the new incarnation, before this period's step. kPeerRestarted: it
+  /// comes from a new slave (arc: its estimator starts again from estimator.theta0, and the target
+  /// blends from the estimate it used over safety.ramp_s: MasterSideT::blend_estimate).
+  virtual void peer_epoch_begins(const BackwardSample& /*rx*/, EpochCause /*cause*/) {}
 };
 
 class SlaveController {
@@ -116,7 +119,7 @@ class SlaveController {
   /// As MasterController::peer_epoch_ended: the master's end marker arrived, or this slave joined.
   virtual void peer_epoch_ended() {}
   /// As MasterController::peer_epoch_begins.
-  virtual void peer_epoch_begins(const ForwardSample& /*rx*/) {}
+  virtual void peer_epoch_begins(const ForwardSample& /*rx*/, EpochCause /*cause*/) {}
 };
 
 }  // namespace teleop

@@ -30,7 +30,7 @@ class TdpaMaster final : public MasterController {
   /// E_s^in stops counting, E_m^out counts from here (control/energy_epoch.hpp).
   void peer_epoch_ended() override { epoch_.suspend(energy_.out()); }
   /// E_s^in counts from its value in rx.
-  void peer_epoch_begins(const BackwardSample& rx) override { epoch_.begin(rx.energy); }
+  void peer_epoch_begins(const BackwardSample& rx, EpochCause) override { epoch_.begin(rx.energy); }
 
   const PortEnergy& energy() const { return energy_; }
   /// W_m = E_s^in(received) - E_m^out before this period, both within the epoch (energy_epoch.hpp)
@@ -65,7 +65,7 @@ class TdpaSlave final : public SlaveController {
   /// E_m^in stops counting, E_s^out counts from here (control/energy_epoch.hpp).
   void peer_epoch_ended() override { epoch_.suspend(energy_.out()); }
   /// E_m^in counts from its value in rx.
-  void peer_epoch_begins(const ForwardSample& rx) override { epoch_.begin(rx.energy); }
+  void peer_epoch_begins(const ForwardSample& rx, EpochCause) override { epoch_.begin(rx.energy); }
 
   const PortEnergy& energy() const { return energy_; }
   /// W_s = E_m^in(received) - E_s^out before this period, both within the epoch (energy_epoch.hpp)
