@@ -1,0 +1,328 @@
+// examples/minimal_arm_driver (the plain-C driver a lab copies) against a real master_node --arm
+// external and against this test in the node's place (private domain 233: CYCLONEDDS_URI has
+// config/cyclonedds/high_domains.xml appended). This test reads the command topic beside the driver.
+//  * A whole run: the node completes its ticks without a fault, the driver's states all accepted,
+//    the commands the driver got are finite, within safety.master.tau_max and applied; the node's
+//    exit puts the driver into its safe action within the deadline; SIGINT stops it (exit 0).
+//  * kill -9 of the node: its writer stays matched for the 1 s lease, so only the driver's own
+//    deadline catches it: the safe action within 20 periods (+ the driver's own period and a 30 ms
+//    scheduling margin) of the last command, and the reason "deadline"; SIGTERM stops it.
+//  * Bad commands written by this test: non-finite, wrong n_joints, out of range are refused (safe
+//    action until a valid newer command), an old or repeated seq is dropped.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "teleop/dds/participant.hpp"
+#include "teleop/dds/reader.hpp"
+#include "teleop/dds/topic.hpp"
+#include "teleop/dds/writer.hpp"
+#include "teleop/node/node_qos.hpp"
+#include "teleop/node/topics.hpp"
+#include "teleop/runtime/experiment_clock.hpp"
+#include "e2e_process.hpp"
+#include "teleop_msgs.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using teleop::e2e::read_text;
+using teleop::e2e::sleep_to;
+using teleop::e2e::spawn;
+using teleop::e2e::wait_exit;
+using teleop::runtime::stamp_ns;
+
+constexpr int kDomain = 233;
+constexpr const char* kPrefix = "e2e_minimal_driver";
+constexpr double kDt = 1e-3;
+constexpr int kDeadlinePeriods = 20;
+constexpr double kTauMax[2] = {100.0, 50.0};  // safety.master.tau_max of config/case1_sine.yaml
+constexpr double kSchedulingMarginS = 0.030;
+
+const std::string kConfig = std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "minimal_arm_driver" / name;
+  fs::remove_all(out);
+  fs::create_directories(out);
+  return out;
+}
+
+// The driver for the master side of case1_sine (its tau_max, damping, deadline: the driver's defaults
+// are these, passed anyway as a lab would), its stand-in operator pushing with sin(pi t) N m so that
+// the node's commands are not zero.
+pid_t spawn_driver(std::int64_t start, const fs::path& out) {
+  return spawn({MINIMAL_ARM_DRIVER_EXE, "--side", "master", "--start-at-ns", std::to_string(start), "--domain",
+                std::to_string(kDomain), "--prefix", kPrefix, "--rate", "1000", "--n", "2", "--tau-max", "100,50",
+                "--damping", "5,1", "--deadline-periods", std::to_string(kDeadlinePeriods), "--safe-action",
+                "hold_damped", "--stand-in-push", "1"},
+               (out / "driver_stderr.txt").string());
+}
+
+pid_t spawn_master(std::int64_t start, double duration, const fs::path& out) {
+  // The stand-in plant is case1's linear arm, which arc (a rigid arm's parameters) does not take: tdpa.
+  return spawn({MASTER_NODE_EXE, "--config", kConfig, "--set", "arm.model=linear", "--set", "controller.type=tdpa", "--set",
+                "dds.domain=" + std::to_string(kDomain), "--set", std::string("dds.topic_prefix=") + kPrefix, "--set",
+                "run.window_s=1", "--out", (out / "master").string(), "--start-at-ns", std::to_string(start),
+                "--duration", std::to_string(duration), "--arm", "external", "--match-timeout", "5"},
+               (out / "master_stderr.txt").string());
+}
+
+// The driver's first line "safe action hold_damped at t=T s: REASON[ (newest command t_exp C s)]"
+// after experiment time `after` (no newest command before the first one: NaN).
+struct SafeActionLine {
+  double t = std::numeric_limits<double>::quiet_NaN(), newest = std::numeric_limits<double>::quiet_NaN();
+  std::string reason;
+};
+std::optional<SafeActionLine> safe_action_after(const std::string& err, double after) {
+  static const std::regex re(R"(safe action hold_damped at t=([-0-9.]+) s: ([a-z ]+)( \(newest command t_exp ([-0-9.]+) s\))?\n)");
+  for (auto it = std::sregex_iterator(err.begin(), err.end(), re); it != std::sregex_iterator(); ++it) {
+    SafeActionLine l;
+    l.t = std::stod((*it)[1]);
+    l.reason = (*it)[2];
+    if ((*it)[4].matched) l.newest = std::stod((*it)[4]);
+    if (l.t > after) return l;
+  }
+  return std::nullopt;
+}
+
+// The driver's last line: "stopped: commands accepted A, refused R, stale S, foreign F; ticks on a
+// command T, in the safe action U".
+std::vector<long> stop_counts(const std::string& err) {
+  static const std::regex re(
+      R"(stopped: commands accepted (\d+), refused (\d+), stale (\d+), foreign (\d+); ticks on a command (\d+), in the safe action (\d+))");
+  std::smatch m;
+  if (!std::regex_search(err, m, re)) return {};
+  std::vector<long> v;
+  for (std::size_t i = 1; i < m.size(); ++i) v.push_back(std::stol(m[i]));
+  return v;
+}
+
+// The commands on the topic, as the driver's reader sees them (a second reader beside it).
+class CommandTap {
+ public:
+  explicit CommandTap(const teleop::dds::Participant& p)
+      : topic_(p, teleop::node::arm_topic_name(kPrefix, "master", teleop::node::kArmCommand), teleop_msgs_ArmCommand_desc),
+        reader_(p, topic_, teleop::node::arm_command_reader_qos(),
+                [this](const teleop_msgs_ArmCommand& m, const dds_sample_info_t&) {
+                  std::lock_guard<std::mutex> lock(mu_);
+                  got_.push_back(m);
+                }) {}
+  std::vector<teleop_msgs_ArmCommand> commands() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return got_;
+  }
+
+ private:
+  teleop::dds::Topic<teleop_msgs_ArmCommand> topic_;
+  std::mutex mu_;
+  std::vector<teleop_msgs_ArmCommand> got_;
+  teleop::dds::Reader<teleop_msgs_ArmCommand> reader_;
+};
+
+TEST(MinimalArmDriver, MasterNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAction) {
+  const fs::path out = fresh_dir("whole_run");
+  const std::int64_t start = stamp_ns() + 3'000'000'000LL;
+  teleop::dds::Participant p(kDomain);
+  CommandTap tap(p);
+  const pid_t driver = spawn_driver(start, out);
+  ASSERT_GT(driver, 0);
+  const double duration = 3.0;
+  const pid_t master = spawn_master(start, duration, out);
+  ASSERT_GT(master, 0);
+  const int master_rc = wait_exit(master, std::chrono::seconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the driver sees the node leave
+  kill(driver, SIGINT);  // our own child, by pid
+  const int driver_rc = wait_exit(driver, std::chrono::seconds(5));
+  const std::string master_err = read_text((out / "master_stderr.txt").string());
+  const std::string err = read_text((out / "driver_stderr.txt").string());
+  EXPECT_EQ(master_rc, 0) << master_err;
+  EXPECT_EQ(driver_rc, 0) << err;
+
+  std::ifstream f(out / "master" / "summary.json");
+  ASSERT_TRUE(f) << "no master summary\n" << master_err;
+  const nlohmann::json s = nlohmann::json::parse(f);
+  const auto ticks = static_cast<std::uint64_t>(std::llround(duration / kDt));
+  EXPECT_EQ(s["diverged"], false);
+  EXPECT_EQ(s["timing"]["ticks"], ticks);
+  EXPECT_EQ(s["safety"]["transitions"].size(), 0u) << s["safety"].dump(2);  // no safe stop, no fault
+  const auto& arm = s["arm_link"];
+  EXPECT_EQ(arm["states_invalid"], 0) << arm.dump(2);
+  EXPECT_GE(arm["states_received"].get<std::uint64_t>(), ticks - 50) << arm.dump(2);
+  EXPECT_EQ(arm["ticks_past_deadline"], 0) << arm.dump(2);
+  EXPECT_EQ(arm["commands_sent"], ticks) << arm.dump(2);
+
+  // What the driver was sent: every command finite, of 2 joints, within tau_max, and not all zero
+  // (the node closed the loop on the stand-in arm started off its q0).
+  const std::vector<teleop_msgs_ArmCommand> cmds = tap.commands();
+  EXPECT_GE(cmds.size(), ticks - 50);
+  double max_abs = 0.0;
+  for (const auto& c : cmds) {
+    ASSERT_EQ(c.n_joints, 2u);
+    for (int j = 0; j < 2; ++j) {
+      ASSERT_TRUE(std::isfinite(c.tau[j])) << "seq " << c.seq;
+      ASSERT_LE(std::abs(c.tau[j]), kTauMax[j]) << "seq " << c.seq;
+      max_abs = std::max(max_abs, std::abs(c.tau[j]));
+    }
+  }
+  EXPECT_GT(max_abs, 0.1);
+  // ... and what it accepted: nearly all of them, none refused or from another writer.
+  const std::vector<long> n = stop_counts(err);
+  ASSERT_EQ(n.size(), 6u) << err;
+  EXPECT_GE(n[0], static_cast<long>(ticks) - 50) << err;
+  EXPECT_LE(n[0], static_cast<long>(ticks)) << err;
+  EXPECT_EQ(n[1], 0) << err;
+  EXPECT_EQ(n[3], 0) << err;
+  EXPECT_GE(n[4], static_cast<long>(ticks) - 50) << err;
+  // The state's tau_ext reached the node as tau_hum: the stand-in's sin(pi t) at t = 0.5 s, 1.5 s.
+  std::ifstream tel(out / "master" / "telemetry.csv");
+  std::string header, line;
+  ASSERT_TRUE(std::getline(tel, header));
+  int checked = 0;
+  while (std::getline(tel, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    std::stringstream hs(header);
+    int col = 0, t_col = -1, hum_col = -1;
+    for (std::string h; std::getline(hs, h, ','); ++col) {
+      if (h == "t") t_col = col;
+      if (h == "tau_hum_1") hum_col = col;
+    }
+    ASSERT_GE(hum_col, 0) << header;
+    const double t = std::stod(cells.at(t_col));
+    if (std::abs(t - 0.5) < 1e-9 || std::abs(t - 1.5) < 1e-9) {
+      EXPECT_NEAR(std::stod(cells.at(hum_col)), std::sin(M_PI * t), 0.01) << line;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 2);
+
+  // No safe action while the node ran (one before its first command may be); its exit: the safe
+  // action within the deadline of the last command.
+  ASSERT_FALSE(cmds.empty());
+  const double t_last = cmds.back().t_exp;
+  const auto sa = safe_action_after(err, 0.01);
+  ASSERT_TRUE(sa) << err;
+  EXPECT_GT(sa->t, t_last) << err;
+  EXPECT_NEAR(sa->newest, t_last, 1e-3) << err;
+  EXPECT_LE(sa->t - t_last, (kDeadlinePeriods + 1) * kDt + kSchedulingMarginS) << err;
+}
+
+TEST(MinimalArmDriver, AKilledNodeIsCaughtByTheDriversDeadline) {
+  const fs::path out = fresh_dir("node_killed");
+  const std::int64_t start = stamp_ns() + 3'000'000'000LL;
+  const teleop::runtime::ExperimentClock clock(start);
+  teleop::dds::Participant p(kDomain);
+  CommandTap tap(p);
+  const pid_t driver = spawn_driver(start, out);
+  ASSERT_GT(driver, 0);
+  const pid_t master = spawn_master(start, 10.0, out);
+  ASSERT_GT(master, 0);
+  sleep_to(clock, 1.5);
+  kill(master, SIGKILL);  // our own child, by pid: no goodbye, its writer stays matched for the lease
+  EXPECT_EQ(wait_exit(master, std::chrono::seconds(5)), 128 + SIGKILL);
+  sleep_to(clock, 3.0);  // past the lease (1 s): the driver also sees the node gone
+  kill(driver, SIGTERM);
+  const int driver_rc = wait_exit(driver, std::chrono::seconds(5));
+  const std::string err = read_text((out / "driver_stderr.txt").string());
+  EXPECT_EQ(driver_rc, 0) << err;
+
+  const std::vector<teleop_msgs_ArmCommand> cmds = tap.commands();
+  ASSERT_FALSE(cmds.empty());
+  const double t_last = cmds.back().t_exp;
+  EXPECT_GT(t_last, 1.4);
+  const auto sa = safe_action_after(err, 1.0);
+  ASSERT_TRUE(sa) << err;
+  EXPECT_EQ(sa->reason, "deadline") << err;
+  EXPECT_NEAR(sa->newest, t_last, 1e-3) << err;
+  EXPECT_GE(sa->t - sa->newest, kDeadlinePeriods * kDt) << err;
+  EXPECT_LE(sa->t - sa->newest, (kDeadlinePeriods + 1) * kDt + kSchedulingMarginS)
+      << "entered " << sa->t - sa->newest << " s after the last command\n" << err;
+  const std::vector<long> n = stop_counts(err);
+  ASSERT_EQ(n.size(), 6u) << err;
+  EXPECT_EQ(n[1], 0) << err;
+}
+
+TEST(MinimalArmDriver, RefusesBadCommandsAndDropsOldOnes) {
+  const fs::path out = fresh_dir("bad_commands");
+  const std::int64_t start = stamp_ns() + 2'000'000'000LL;
+  const teleop::runtime::ExperimentClock clock(start);
+  teleop::dds::Participant p(kDomain);
+  const teleop::dds::Topic<teleop_msgs_ArmCommand> topic(
+      p, teleop::node::arm_topic_name(kPrefix, "master", teleop::node::kArmCommand), teleop_msgs_ArmCommand_desc);
+  teleop::dds::Writer<teleop_msgs_ArmCommand> node(p, topic, teleop::node::arm_command_writer_qos());
+  const pid_t driver = spawn_driver(start, out);
+  ASSERT_GT(driver, 0);
+  ASSERT_TRUE(node.wait_for_match(1, std::chrono::seconds(10))) << "the driver's command reader did not match";
+
+  auto command = [&](std::uint64_t seq, double t_exp, std::uint32_t n_joints, double tau0) {
+    teleop_msgs_ArmCommand m{};
+    m.seq = seq;
+    m.t_exp = t_exp;
+    m.n_joints = n_joints;
+    m.tau[0] = tau0;
+    m.source_stamp_ns = stamp_ns();
+    ASSERT_EQ(node.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // After each bad command 15 periods without one (fewer than the deadline's 20): the refusal holds
+  // until a valid newer command arrives, so without the gap a driver tick run after both had arrived
+  // (a host stall) would never apply the safe action.
+  for (std::uint64_t k = 0; k <= 400; ++k) {
+    if (k % 100 > 0 && k % 100 <= 15 && k > 100) continue;
+    sleep_to(clock, static_cast<double>(k) * kDt);
+    if (k == 100) command(k, k * kDt, 2, nan);            // non_finite
+    else if (k == 200) command(k, k * kDt, 3, 0.1);       // wrong_count
+    else if (k == 300) command(k, k * kDt, 2, 1e3);       // out_of_range
+    else command(k, k * kDt, 2, 0.1);
+    if (k == 350) command(340, 0.340, 2, 0.1);            // an old seq (a replay): dropped
+    if (k == 360) command(360, 0.360, 2, 0.1);            // the same again: dropped
+  }
+  ASSERT_EQ(node.wait_for_acks(std::chrono::seconds(1)), DDS_RETCODE_OK);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(driver, SIGTERM);
+  const int rc = wait_exit(driver, std::chrono::seconds(5));
+  const std::string err = read_text((out / "driver_stderr.txt").string());
+  EXPECT_EQ(rc, 0) << err;
+  EXPECT_NE(err.find("refused the command seq 100 (t_exp 0.100 s) at t="), std::string::npos) << err;
+  EXPECT_NE(err.find("s: non_finite"), std::string::npos) << err;
+  EXPECT_NE(err.find("refused the command seq 200"), std::string::npos) << err;
+  EXPECT_NE(err.find("s: wrong_count"), std::string::npos) << err;
+  EXPECT_NE(err.find("refused the command seq 300"), std::string::npos) << err;
+  EXPECT_NE(err.find("s: out_of_range"), std::string::npos) << err;
+  // Each refusal: the safe action, then resumed at the next valid command (t + 16 periods).
+  std::vector<double> resumes;
+  static const std::regex resumed(R"(commands resumed at t=([-0-9.]+) s)");
+  for (auto it = std::sregex_iterator(err.begin(), err.end(), resumed); it != std::sregex_iterator(); ++it)
+    resumes.push_back(std::stod((*it)[1]));
+  for (double t : {0.1, 0.2, 0.3}) {
+    const auto sa = safe_action_after(err, t - 0.005);
+    ASSERT_TRUE(sa) << err;
+    EXPECT_EQ(sa->reason, "refused command") << err;
+    EXPECT_LE(sa->t, t + kDt + kSchedulingMarginS) << err;
+    const bool resumed_after = std::any_of(resumes.begin(), resumes.end(), [&](double r) {
+      return r > t + 0.015 && r < t + 0.016 + kDt + kSchedulingMarginS;
+    });
+    EXPECT_TRUE(resumed_after) << "no resume after the refusal at t=" << t << "\n" << err;
+  }
+  const std::vector<long> n = stop_counts(err);
+  ASSERT_EQ(n.size(), 6u) << err;
+  EXPECT_EQ(n[1], 3) << err;
+  EXPECT_EQ(n[2], 2) << err;
+}
+
+}  // namespace
