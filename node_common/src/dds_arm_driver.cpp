@@ -76,6 +76,12 @@ void DdsArmDriver::begin_tick(std::uint64_t k, double t) {
   k_ = k;
   t_ = t;
   // The driver's initial state (t_exp = 0) arrives before the start, so tick 0 finds it.
+  drain(t);
+}
+
+void DdsArmDriver::drain_arrived() { drain(clock_.now()); }
+
+void DdsArmDriver::drain(double t) {
   inbox_.drain_until(t, [this](const runtime::Arrival& a) {
     JointStateValues v{JointVec(n_), JointVec(n_), JointVec(n_)};
     for (int j = 0; j < n_; ++j) {  // q, qdot, tau_ext at j, n + j, 2n + j (arm_messages.cpp)

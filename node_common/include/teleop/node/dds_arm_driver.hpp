@@ -59,6 +59,11 @@ class DdsArmDriver final : public ArmDriver {
   bool ready() const;
   /// Start of tick k at experiment time t: take the states that arrived by t.
   void begin_tick(std::uint64_t k, double t);
+  /// Before the start, on the thread that runs the loop: take the states that arrived so far (the
+  /// newest is kept, as begin_tick(0, 0) would). A driver that streams its state at the loop rate
+  /// before the start would otherwise fill the inbox (4096 states: 4.1 s at 1 kHz), the newer states
+  /// would be dropped, and tick 0 would find one seconds old: a stale_state safe stop at t = 0.
+  void drain_arrived();
   ArmState read() override;
   void write(const JVec& tau_actuator) override;
   /// Writes the queued commands and stops the publisher thread (before stats_json()).
@@ -74,6 +79,7 @@ class DdsArmDriver final : public ArmDriver {
 
  private:
   void count_deadline(std::uint64_t periods);
+  void drain(double t);
 
   std::string state_topic_name_, command_topic_name_;
   bool slave_;

@@ -144,6 +144,7 @@ class NodeRun {
     sink_.emplace((out_ / "telemetry.csv").string(), Tr::kTelemetry, experiment_joints(cfg_), arm_model(cfg_.arm).base_params(), 4096,
                   [this](const TelemetryRecord* r) { on_status(r); });
     if (!wait_for_peers()) return kExitPeer;  // no external arm driver
+    wait_for_start();
     if (opt_.join) {
       first_k_ = static_cast<std::uint64_t>(std::max(0.0, std::ceil(clock_->now() / dt_)));
       if (first_k_ >= steps_)
@@ -309,6 +310,7 @@ class NodeRun {
       const std::int64_t now = runtime::monotonic_ns();
       if (now >= hard && (!arm_ok || opt_.join)) break;  // joining: the experiment runs, wait for the peers
       if (now >= start_mono && arm_ok && !opt_.join) break;
+      if (ext_arm_) ext_arm_->drain_arrived();
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     match_wait_s_ = 1e-9 * static_cast<double>(runtime::monotonic_ns() - t0);
@@ -327,6 +329,17 @@ class NodeRun {
       return false;
     }
     return true;
+  }
+
+  /// With an external arm, sleeps to 20 ms before the start in 2 ms steps, taking the driver's
+  /// states as they arrive (DdsArmDriver::drain_arrived: a driver may stream them before the start).
+  /// The loop's own wait does the rest.
+  void wait_for_start() {
+    if (!ext_arm_ || opt_.join) return;
+    while (!runtime::stop_requested() && clock_->now() < -0.020) {
+      ext_arm_->drain_arrived();
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
   }
 
   void prepare_loop_thread() {
