@@ -3,23 +3,27 @@
  * the project's C++ is linked. The contract it keeps: master_node/README.md, "The external arm
  * driver contract". Copy this file and replace the stand-in plant (marked SDK) with your robot.
  *
- *   minimal_arm_driver --side master|slave --start-at-ns N [--domain 0] [--prefix teleop]
- *       [--rate 1000] [--n 2] [--tau-max 100,50] [--deadline-periods 20]
+ *   minimal_arm_driver --side master|slave --start-at-ns N --tau-max A,B,.. [--domain 0]
+ *       [--prefix teleop] [--rate 1000] [--n 2] [--deadline-periods 20]
  *       [--safe-action hold_damped|zero_torque] [--damping 5,1] [--stand-in-push 0]
  *
- * The defaults are config/case1_sine.yaml's (run.rate_hz, the arm's joints, safety.<side>.tau_max,
- * safety.driver_*); pass your config's values. Run it with the nodes' CYCLONEDDS_URI
+ * Pass your config's values (master_node/README.md, "What a driver needs from the config"): the
+ * defaults are config/case1_sine.yaml's; the torque bound safety.<side>.tau_max has none. Run it with the nodes' CYCLONEDDS_URI
  * (config/cyclonedds/loopback.xml on one host: its 1 s lease is how fast a killed node is seen gone).
  *
  * Each period j (t_j = j / rate on the experiment clock) the driver wakes kLeadPeriods before t_j:
- *   1. reads the arm and publishes the state with seq = j, t_exp = t_j - kLeadPeriods / rate, so
- *      the node's tick at t_j finds it (the node uses the newest state that arrived by t_j);
+ *   1. reads the arm and publishes the state with t_exp = t_j - kLeadPeriods / rate (the time of the
+ *      reading, on the grid) and seq one a period, so the node's tick at t_j finds it (the node
+ *      uses the newest state that arrived by t_j);
  *   2. takes the commands that arrived; checks them (one writer, n_joints, finite, |tau| <= tau_max,
- *      t_exp not in the future, seq and t_exp newer than the last); keeps the newest;
+ *      t_exp not in the future, seq and t_exp newer than the last, seq not far ahead of t_exp);
+ *      keeps the newest valid one; a refused one brings the safe action until a valid newer one;
  *   3. writes its torque to the arm, or the safe action when there is none yet, when the newest was
  *      refused, when it is deadline_periods or more older than now, or when the node has gone.
- * Before the start it publishes the initial state (seq 0, t_exp 0). SIGINT / SIGTERM: the loop
- * stops, the participant is deleted (the node sees the driver leave at once), exit 0. */
+ * The loop runs from the driver's own start, also before the experiment's (t_j < 0): the node needs
+ * a state before its start, and the arm is held by the safe action until the first command.
+ * SIGINT / SIGTERM: the loop stops, the participant is deleted (the node sees the driver leave at
+ * once), exit 0. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
@@ -88,10 +92,19 @@ static void parse_list(const char* opt, const char* s, int n, double* out) {
     die("%s: expected %d comma-separated numbers (or one), got %d in '%s'", opt, n, count, s);
 }
 
+static int parse_int(const char* opt, const char* s, int lo, int hi) {
+  char* end = NULL;
+  errno = 0;
+  const long v = strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno != 0 || v < lo || v > hi)
+    die("%s: expected an integer in [%d, %d], got '%s'", opt, lo, hi, s);
+  return (int)v;
+}
+
 static Options parse_options(int argc, char** argv) {
   Options o = {.side = NULL, .start_ns = 0, .domain = 0, .prefix = "teleop", .rate_hz = 1000.0, .n = 2,
                .deadline_periods = 20, .zero_torque = false};
-  const char *tau_max = "100,50", *damping = "5,1";
+  const char *tau_max = NULL, *damping = "5,1";
   for (int i = 1; i < argc; i += 2) {
     const char* k = argv[i];
     if (i + 1 >= argc) die("%s: missing its value", k);
@@ -103,14 +116,14 @@ static Options parse_options(int argc, char** argv) {
       o.start_ns = strtoll(v, &end, 10);
       if (end == v || *end != '\0' || errno != 0) die("--start-at-ns: expected an integer (ns), got '%s'", v);
     }
-    else if (!strcmp(k, "--domain")) o.domain = (int)parse_number(k, v);
+    else if (!strcmp(k, "--domain")) o.domain = parse_int(k, v, 0, 252);
     else if (!strcmp(k, "--prefix")) o.prefix = v;
     else if (!strcmp(k, "--rate")) o.rate_hz = parse_number(k, v);
-    else if (!strcmp(k, "--n")) o.n = (int)parse_number(k, v);
+    else if (!strcmp(k, "--n")) o.n = parse_int(k, v, 1, MAX_J);
     else if (!strcmp(k, "--tau-max")) tau_max = v;
     else if (!strcmp(k, "--damping")) damping = v;
     else if (!strcmp(k, "--stand-in-push")) o.push = parse_number(k, v);
-    else if (!strcmp(k, "--deadline-periods")) o.deadline_periods = (int)parse_number(k, v);
+    else if (!strcmp(k, "--deadline-periods")) o.deadline_periods = parse_int(k, v, 1, 100000);
     else if (!strcmp(k, "--safe-action")) {
       if (strcmp(v, "hold_damped") && strcmp(v, "zero_torque"))
         die("--safe-action: expected hold_damped or zero_torque, got '%s'", v);
@@ -120,9 +133,8 @@ static Options parse_options(int argc, char** argv) {
   if (!o.side || (strcmp(o.side, "master") && strcmp(o.side, "slave")))
     die("--side: expected master or slave, got '%s'", o.side ? o.side : "(none)");
   if (o.start_ns <= 0) die("--start-at-ns: expected the common start, CLOCK_REALTIME ns > 0 (date +%%s%%N)");
-  if (o.n < 1 || o.n > MAX_J) die("--n: expected 1 .. %d joints, got %d", MAX_J, o.n);
   if (o.rate_hz < 1.0 || o.rate_hz > 10000.0) die("--rate: expected 1 .. 10000 Hz, got %g", o.rate_hz);
-  if (o.deadline_periods < 1) die("--deadline-periods: expected >= 1, got %d", o.deadline_periods);
+  if (!tau_max) die("--tau-max: required, the side's safety.<side>.tau_max (N m, one per joint)");
   parse_list("--tau-max", tau_max, o.n, o.tau_max);
   parse_list("--damping", damping, o.n, o.damping);
   for (int j = 0; j < o.n; ++j) {
@@ -154,7 +166,8 @@ typedef struct {
 
 /* Stand-in plant, not a robot: J qddot + B qdot = tau + tau_ext per joint (config arm.model: linear,
  * J = [4, 3], damping = [2, 2]; 1 and 1 beyond joint 2) from rest at q = 0, integrated with the held
- * torque up to the time it is read; tau_ext = push sin(pi t), an operator's push (--stand-in-push). */
+ * torque up to the time it is read; tau_ext = push sin(pi t) from t = 0, an operator's push
+ * (--stand-in-push). */
 static const double kStandInJ[2] = {4.0, 3.0}, kStandInB[2] = {2.0, 2.0};
 static struct {
   ArmMeasurement x;
@@ -175,7 +188,8 @@ static ArmMeasurement sdk_read_state(int n, double t) {
       const double J = j < 2 ? kStandInJ[j] : 1.0, B = j < 2 ? kStandInB[j] : 1.0;
       x->qdot[j] += h * (g_stand_in.tau[j] + x->tau_ext[j] - B * x->qdot[j]) / J;
       x->q[j] += h * x->qdot[j];
-      x->tau_ext[j] = g_stand_in.push * sin(3.14159265358979 * (g_stand_in.t + h));
+      const double t1 = g_stand_in.t + h; /* the stand-in operator pushes from the start on */
+      x->tau_ext[j] = t1 > 0.0 ? g_stand_in.push * sin(3.14159265358979 * t1) : 0.0;
     }
   return *x;
 }
@@ -191,26 +205,31 @@ static void on_signal(int sig) {
   g_stop = 1;
 }
 
-/* The command stream as accepted so far (one writer: the first one seen, until it is gone). */
+/* The command stream: the first writer seen is the node, until it is gone (one node at a time). */
 typedef struct {
   dds_instance_handle_t writer; /* 0: none locked */
-  bool have;                    /* a command from this writer passed the stale check */
-  uint64_t seq;                 /* the newest one's seq and t_exp (valid or refused) */
-  double t_exp;
-  bool refused;                 /* the newest was refused: safe action until a newer valid one */
-  double tau[MAX_J];
-  unsigned long accepted, refused_count, stale, foreign; /* commands */
-  unsigned long ticks_applied, ticks_safe;
+  bool have;                    /* a valid command from this writer */
+  uint64_t seq;                 /* the newest valid one's seq, t_exp and torque */
+  double t_exp, tau[MAX_J];
+  bool refused; /* a command refused since: the safe action until a valid newer one */
+  unsigned long accepted, refused_count, foreign, ticks_applied, ticks_safe;
 } CommandStream;
 
-static const char* refuse_reason(const Options* o, const teleop_msgs_ArmCommand* c, double now) {
+/* Why a command of the node is refused (NULL: valid): the checks of the contract's "Refuse, do not
+ * clip" and of its wire checks for a driver's commands (master_node/README.md). */
+static const char* refuse_reason(const Options* o, const CommandStream* cs, const teleop_msgs_ArmCommand* c,
+                                 double now) {
   if (c->n_joints != (uint32_t)o->n) return "wrong_count";
   if (!isfinite(c->t_exp)) return "non_finite";
   for (int j = 0; j < o->n; ++j)
     if (!isfinite(c->tau[j])) return "non_finite";
   for (int j = 0; j < o->n; ++j)
     if (fabs(c->tau[j]) > o->tau_max[j]) return "out_of_range";
-  if (c->t_exp > now + kFutureToleranceS) return "future_stamp"; /* would look fresh past the deadline */
+  if (c->t_exp > now + kFutureToleranceS) return "future_stamp"; /* it would look fresh past the deadline */
+  if (!cs->have) return NULL;
+  if (c->seq <= cs->seq || !(c->t_exp > cs->t_exp)) return "old_seq"; /* repeated or older: a replay */
+  /* seq is one a period: further ahead than t_exp, it would make every later command old_seq */
+  if (c->seq - cs->seq > (uint64_t)ceil(1.01 * (c->t_exp - cs->t_exp) * o->rate_hz) + 2) return "seq_jump";
   return NULL;
 }
 
@@ -223,39 +242,41 @@ static void take_commands(dds_entity_t reader, const Options* o, CommandStream* 
       if (!infos[i].valid_data) continue; /* a writer's dispose / unregister: see node_gone() */
       const teleop_msgs_ArmCommand* c = samples[i];
       if (cs->writer == 0) cs->writer = infos[i].publication_handle;
-      if (infos[i].publication_handle != cs->writer) { ++cs->foreign; continue; }
-      if (cs->have && (c->seq <= cs->seq || !(c->t_exp > cs->t_exp))) { ++cs->stale; continue; }
-      cs->have = true;
-      cs->seq = c->seq;
-      cs->t_exp = c->t_exp;
-      const char* why = refuse_reason(o, c, now);
-      cs->refused = why != NULL;
+      if (infos[i].publication_handle != cs->writer) { ++cs->foreign; continue; } /* dropped, no action */
+      const char* why = refuse_reason(o, cs, c, now);
       if (why) {
         ++cs->refused_count;
+        cs->refused = true;
         fprintf(stderr, "minimal_arm_driver: refused the command seq %llu (t_exp %.3f s) at t=%.3f s: %s\n",
                 (unsigned long long)c->seq, c->t_exp, now, why);
-      } else {
-        ++cs->accepted;
-        memcpy(cs->tau, c->tau, sizeof cs->tau);
+        continue;
       }
+      ++cs->accepted;
+      cs->have = true;
+      cs->refused = false;
+      cs->seq = c->seq;
+      cs->t_exp = c->t_exp;
+      memcpy(cs->tau, c->tau, sizeof cs->tau);
     }
     dds_return_loan(reader, samples, got);
   }
   check(got, "dds_take (arm_command)");
 }
 
-/* The locked writer is no longer matched: the node has gone (exit: at once; kill -9: its lease). */
+/* The locked writer is no longer matched: the node has gone (its exit: at once; kill -9: only at
+ * its lease's end, 1 s with loopback.xml, so the deadline comes first). Releases the lock. */
 static bool node_gone(dds_entity_t reader, CommandStream* cs) {
   if (cs->writer == 0) return false;
-  dds_instance_handle_t h[8];
-  const dds_return_t m = dds_get_matched_publications(reader, h, 8);
+  dds_instance_handle_t h[64];
+  const dds_return_t m = dds_get_matched_publications(reader, h, 64);
   check(m, "dds_get_matched_publications");
-  for (int i = 0; i < m && i < 8; ++i)
+  if (m > 64) return false; /* more writers than we list: keep the lock */
+  for (int i = 0; i < m; ++i)
     if (h[i] == cs->writer) return false;
   const CommandStream released = {.accepted = cs->accepted, .refused_count = cs->refused_count,
-                                  .stale = cs->stale, .foreign = cs->foreign,
-                                  .ticks_applied = cs->ticks_applied, .ticks_safe = cs->ticks_safe};
-  *cs = released; /* let the next node's writer in */
+                                  .foreign = cs->foreign, .ticks_applied = cs->ticks_applied,
+                                  .ticks_safe = cs->ticks_safe};
+  *cs = released; /* the next node's writer locks */
   return true;
 }
 
@@ -290,6 +311,7 @@ int main(int argc, char** argv) {
   const double dt = 1.0 / o.rate_hz;
   const int64_t start_mono = o.start_ns - g_offset_ns;
   if (o.start_ns < stamp_ns() - 2000000000LL) die("--start-at-ns: the start lies more than 2 s in the past");
+  if (o.start_ns > stamp_ns() + 86400000000000LL) die("--start-at-ns: the start lies more than 24 h ahead");
   g_stand_in.push = o.push;
 
   struct sigaction sa;
@@ -314,30 +336,31 @@ int main(int argc, char** argv) {
   check(command_reader, "dds_create_reader (arm_command)");
   dds_delete_qos(q);
 
-  publish_state(state_writer, o.n, 0, 0.0); /* the initial state: the node needs it before its start */
   fprintf(stderr, "minimal_arm_driver: %s side, %d joints at %g Hz, domain %d, topics %s/%s/arm_{state,command}\n",
           o.side, o.n, o.rate_hz, o.domain, o.prefix, o.side);
 
   CommandStream cs = {0};
   bool safe = false; /* the safe action is being applied (said once, with the reason) */
-  for (uint64_t j = 1; !g_stop; ++j) {
+  const int64_t j0 = (int64_t)floor(1e-9 * (double)(stamp_ns() - o.start_ns) / dt + kLeadPeriods) + 1;
+  g_stand_in.t = ((double)j0 - kLeadPeriods) * dt;
+  for (int64_t j = j0; !g_stop; ++j) {
     /* Period j: wake kLeadPeriods before t_j (absolute deadlines on CLOCK_MONOTONIC). */
     const int64_t wake = start_mono + (int64_t)llround(((double)j - kLeadPeriods) * dt * 1e9);
     const struct timespec ts = {.tv_sec = wake / 1000000000, .tv_nsec = wake % 1000000000};
     if (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) break; /* g_stop set */
     const double now = 1e-9 * (double)(stamp_ns() - o.start_ns);
-    const uint64_t behind = (uint64_t)floor(now / dt + kLeadPeriods);
+    const int64_t behind = (int64_t)floor(now / dt + kLeadPeriods);
     if (behind > j) j = behind; /* after a stall, skip the missed periods: seq stays with t_exp */
 
-    const ArmMeasurement a = publish_state(state_writer, o.n, j, ((double)j - kLeadPeriods) * dt);
+    const ArmMeasurement a = publish_state(state_writer, o.n, (uint64_t)(j - j0), ((double)j - kLeadPeriods) * dt);
 
     take_commands(command_reader, &o, &cs, now);
     const bool had = cs.have; /* for the message: node_gone() forgets the stream */
     const double newest = cs.t_exp;
     const char* reason = NULL;
     if (node_gone(command_reader, &cs)) reason = "node gone";
-    else if (!cs.have) reason = "no command yet";
     else if (cs.refused) reason = "refused command";
+    else if (!cs.have) reason = "no command yet";
     else if (now - cs.t_exp >= o.deadline_periods * dt) reason = "deadline";
 
     double tau[MAX_J] = {0.0};
@@ -363,9 +386,9 @@ int main(int argc, char** argv) {
   }
 
   fprintf(stderr,
-          "minimal_arm_driver: stopped: commands accepted %lu, refused %lu, stale %lu, foreign %lu; "
+          "minimal_arm_driver: stopped: commands accepted %lu, refused %lu, foreign %lu; "
           "ticks on a command %lu, in the safe action %lu\n",
-          cs.accepted, cs.refused_count, cs.stale, cs.foreign, cs.ticks_applied, cs.ticks_safe);
+          cs.accepted, cs.refused_count, cs.foreign, cs.ticks_applied, cs.ticks_safe);
   dds_delete(pp); /* the node sees the driver leave at once */
   return 0;
 }

@@ -197,6 +197,28 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
            ${DRIVER} ${DARGS} --set run.telemetry_rate_hz=5000)
 endif()
 
+# ---- examples/minimal_arm_driver (the plain-C driver): its options refused with the option named,
+# before any DDS participant.
+if(TARGET minimal_arm_driver)
+  set(MAD $<TARGET_FILE:minimal_arm_driver>)
+  cli_test(minimal_driver.side sim 1 "^minimal_arm_driver: --side: expected master or slave, got 'left'"
+           ${MAD} --side left --start-at-ns 1 --tau-max 100)
+  cli_test(minimal_driver.tau_max_required sim 1 "^minimal_arm_driver: --tau-max: required" ${MAD} --side master --start-at-ns 1)
+  cli_test(minimal_driver.tau_max_count sim 1 "--tau-max: expected 2 comma-separated numbers \\(or one\\), got more in '1,2,3'"
+           ${MAD} --side master --start-at-ns 1 --tau-max 1,2,3 --n 2)
+  cli_test(minimal_driver.tau_max_nan sim 1 "--tau-max: expected a number, got 'nan'" ${MAD} --side master --start-at-ns 1 --tau-max 1,nan)
+  cli_test(minimal_driver.tau_max_negative sim 1 "--tau-max: joint 2: expected > 0, got -1"
+           ${MAD} --side master --start-at-ns 1 --tau-max 1,-1)
+  cli_test(minimal_driver.joints sim 1 "--n: expected an integer in \\[1, 16\\], got '17'" ${MAD} --side master --start-at-ns 1 --tau-max 1 --n 17)
+  cli_test(minimal_driver.action sim 1 "--safe-action: expected hold_damped or zero_torque, got 'brake'"
+           ${MAD} --side master --start-at-ns 1 --tau-max 1 --safe-action brake)
+  cli_test(minimal_driver.start_text sim 1 "--start-at-ns: expected an integer \\(ns\\), got '5s'" ${MAD} --side master --start-at-ns 5s --tau-max 1)
+  cli_test(minimal_driver.start_past sim 1 "--start-at-ns: the start lies more than 2 s in the past" ${MAD} --side master --start-at-ns 1 --tau-max 1)
+  cli_test(minimal_driver.start_far_ahead sim 1 "--start-at-ns: the start lies more than 24 h ahead"
+           ${MAD} --side master --start-at-ns 9223372036854775807 --tau-max 1)
+  cli_test(minimal_driver.unknown sim 1 "unknown option '--bogus'" ${MAD} --bogus 1)
+endif()
+
 # ---- arm_gains (its design options and --q0 as the config's numbers: finite, in range; --q0 inside the URDF limits)
 set(GAINS $<TARGET_FILE:arm_gains>)
 set(PANDA ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml)

@@ -1,14 +1,15 @@
 // examples/minimal_arm_driver (the plain-C driver a lab copies) against a real master_node --arm
 // external and against this test in the node's place (private domain 233: CYCLONEDDS_URI has
 // config/cyclonedds/high_domains.xml appended). This test reads the command topic beside the driver.
-//  * A whole run: the node completes its ticks without a fault, the driver's states all accepted,
+//  * A whole run, started 6 s ahead (the driver streams its state from its own start): the node
+//    completes its ticks without a fault, the driver's states all accepted,
 //    the commands the driver got are finite, within safety.master.tau_max and applied; the node's
 //    exit puts the driver into its safe action within the deadline; SIGINT stops it (exit 0).
 //  * kill -9 of the node: its writer stays matched for the 1 s lease, so only the driver's own
 //    deadline catches it: the safe action within 20 periods (+ the driver's own period and a 30 ms
 //    scheduling margin) of the last command, and the reason "deadline"; SIGTERM stops it.
-//  * Bad commands written by this test: non-finite, wrong n_joints, out of range are refused (safe
-//    action until a valid newer command), an old or repeated seq is dropped.
+//  * Bad commands written by this test: non-finite, wrong n_joints, out of range, an older and a
+//    repeated seq are refused: the safe action until a valid newer command.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -81,29 +82,36 @@ pid_t spawn_master(std::int64_t start, double duration, const fs::path& out) {
                (out / "master_stderr.txt").string());
 }
 
-// The driver's first line "safe action hold_damped at t=T s: REASON[ (newest command t_exp C s)]"
-// after experiment time `after` (no newest command before the first one: NaN).
+// The driver's lines "safe action hold_damped at t=T s: REASON[ (newest command t_exp C s)]" (no
+// newest command before the first one: C is NaN).
 struct SafeActionLine {
   double t = std::numeric_limits<double>::quiet_NaN(), newest = std::numeric_limits<double>::quiet_NaN();
   std::string reason;
 };
-std::optional<SafeActionLine> safe_action_after(const std::string& err, double after) {
+std::vector<SafeActionLine> safe_actions(const std::string& err) {
   static const std::regex re(R"(safe action hold_damped at t=([-0-9.]+) s: ([a-z ]+)( \(newest command t_exp ([-0-9.]+) s\))?\n)");
+  std::vector<SafeActionLine> v;
   for (auto it = std::sregex_iterator(err.begin(), err.end(), re); it != std::sregex_iterator(); ++it) {
     SafeActionLine l;
     l.t = std::stod((*it)[1]);
     l.reason = (*it)[2];
     if ((*it)[4].matched) l.newest = std::stod((*it)[4]);
-    if (l.t > after) return l;
+    v.push_back(l);
   }
+  return v;
+}
+// The entry for the command of t_exp `newest` (within half a period), if any.
+std::optional<SafeActionLine> safe_action_after_command(const std::string& err, double newest) {
+  for (const auto& l : safe_actions(err))
+    if (std::abs(l.newest - newest) < 0.5 * kDt) return l;
   return std::nullopt;
 }
 
-// The driver's last line: "stopped: commands accepted A, refused R, stale S, foreign F; ticks on a
-// command T, in the safe action U".
+// The driver's last line: "stopped: commands accepted A, refused R, foreign F; ticks on a command T,
+// in the safe action U".
 std::vector<long> stop_counts(const std::string& err) {
   static const std::regex re(
-      R"(stopped: commands accepted (\d+), refused (\d+), stale (\d+), foreign (\d+); ticks on a command (\d+), in the safe action (\d+))");
+      R"(stopped: commands accepted (\d+), refused (\d+), foreign (\d+); ticks on a command (\d+), in the safe action (\d+))");
   std::smatch m;
   if (!std::regex_search(err, m, re)) return {};
   std::vector<long> v;
@@ -135,7 +143,10 @@ class CommandTap {
 
 TEST(MinimalArmDriver, MasterNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAction) {
   const fs::path out = fresh_dir("whole_run");
-  const std::int64_t start = stamp_ns() + 3'000'000'000LL;
+  // 6 s ahead: the driver streams its state from its own start, and before the node drained it
+  // while waiting for the start, 4096 states (4.1 s) filled its inbox and tick 0 found a state
+  // 1.9 s old (a stale_state safe stop at t = 0, exit 3).
+  const std::int64_t start = stamp_ns() + 6'000'000'000LL;
   teleop::dds::Participant p(kDomain);
   CommandTap tap(p);
   const pid_t driver = spawn_driver(start, out);
@@ -181,12 +192,12 @@ TEST(MinimalArmDriver, MasterNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAct
   EXPECT_GT(max_abs, 0.1);
   // ... and what it accepted: nearly all of them, none refused or from another writer.
   const std::vector<long> n = stop_counts(err);
-  ASSERT_EQ(n.size(), 6u) << err;
+  ASSERT_EQ(n.size(), 5u) << err;
   EXPECT_GE(n[0], static_cast<long>(ticks) - 50) << err;
   EXPECT_LE(n[0], static_cast<long>(ticks)) << err;
   EXPECT_EQ(n[1], 0) << err;
-  EXPECT_EQ(n[3], 0) << err;
-  EXPECT_GE(n[4], static_cast<long>(ticks) - 50) << err;
+  EXPECT_EQ(n[2], 0) << err;
+  EXPECT_GE(n[3], static_cast<long>(ticks) - 50) << err;
   // The state's tau_ext reached the node as tau_hum: the stand-in's sin(pi t) at t = 0.5 s, 1.5 s.
   std::ifstream tel(out / "master" / "telemetry.csv");
   std::string header, line;
@@ -211,14 +222,19 @@ TEST(MinimalArmDriver, MasterNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAct
   }
   EXPECT_EQ(checked, 2);
 
-  // No safe action while the node ran (one before its first command may be); its exit: the safe
-  // action within the deadline of the last command.
+  // While the node ran, the safe action only for a deadline (a host stall of 20 ms or more, which
+  // this shared VM has: it held the arm until commands resumed), never for a refusal; the node's
+  // exit: the safe action within the deadline of its last command.
   ASSERT_FALSE(cmds.empty());
   const double t_last = cmds.back().t_exp;
-  const auto sa = safe_action_after(err, 0.01);
-  ASSERT_TRUE(sa) << err;
+  for (const auto& l : safe_actions(err)) {
+    if (l.t > 0.0 && l.t < t_last) {
+      EXPECT_EQ(l.reason, "deadline") << err;
+    }
+  }
+  const auto sa = safe_action_after_command(err, t_last);
+  ASSERT_TRUE(sa) << "no safe action after the last command (t_exp " << t_last << ")\n" << err;
   EXPECT_GT(sa->t, t_last) << err;
-  EXPECT_NEAR(sa->newest, t_last, 1e-3) << err;
   EXPECT_LE(sa->t - t_last, (kDeadlinePeriods + 1) * kDt + kSchedulingMarginS) << err;
 }
 
@@ -245,19 +261,18 @@ TEST(MinimalArmDriver, AKilledNodeIsCaughtByTheDriversDeadline) {
   ASSERT_FALSE(cmds.empty());
   const double t_last = cmds.back().t_exp;
   EXPECT_GT(t_last, 1.4);
-  const auto sa = safe_action_after(err, 1.0);
-  ASSERT_TRUE(sa) << err;
+  const auto sa = safe_action_after_command(err, t_last);
+  ASSERT_TRUE(sa) << "no safe action after the last command (t_exp " << t_last << ")\n" << err;
   EXPECT_EQ(sa->reason, "deadline") << err;
-  EXPECT_NEAR(sa->newest, t_last, 1e-3) << err;
   EXPECT_GE(sa->t - sa->newest, kDeadlinePeriods * kDt) << err;
   EXPECT_LE(sa->t - sa->newest, (kDeadlinePeriods + 1) * kDt + kSchedulingMarginS)
       << "entered " << sa->t - sa->newest << " s after the last command\n" << err;
   const std::vector<long> n = stop_counts(err);
-  ASSERT_EQ(n.size(), 6u) << err;
+  ASSERT_EQ(n.size(), 5u) << err;
   EXPECT_EQ(n[1], 0) << err;
 }
 
-TEST(MinimalArmDriver, RefusesBadCommandsAndDropsOldOnes) {
+TEST(MinimalArmDriver, RefusesBadCommandsWithTheSafeActionUntilAValidNewerOne) {
   const fs::path out = fresh_dir("bad_commands");
   const std::int64_t start = stamp_ns() + 2'000'000'000LL;
   const teleop::runtime::ExperimentClock clock(start);
@@ -282,15 +297,16 @@ TEST(MinimalArmDriver, RefusesBadCommandsAndDropsOldOnes) {
   // After each bad command 15 periods without one (fewer than the deadline's 20): the refusal holds
   // until a valid newer command arrives, so without the gap a driver tick run after both had arrived
   // (a host stall) would never apply the safe action.
-  for (std::uint64_t k = 0; k <= 400; ++k) {
-    if (k % 100 > 0 && k % 100 <= 15 && k > 100) continue;
+  const std::vector<double> bad_at = {0.1, 0.2, 0.3, 0.35, 0.4};
+  for (std::uint64_t k = 0; k <= 500; ++k) {
+    if (k > 100 && k % 50 > 0 && k % 50 <= 15 && k < 420) continue;
     sleep_to(clock, static_cast<double>(k) * kDt);
     if (k == 100) command(k, k * kDt, 2, nan);            // non_finite
     else if (k == 200) command(k, k * kDt, 3, 0.1);       // wrong_count
     else if (k == 300) command(k, k * kDt, 2, 1e3);       // out_of_range
     else command(k, k * kDt, 2, 0.1);
-    if (k == 350) command(340, 0.340, 2, 0.1);            // an old seq (a replay): dropped
-    if (k == 360) command(360, 0.360, 2, 0.1);            // the same again: dropped
+    if (k == 350) command(340, 0.340, 2, 0.1);            // an older seq (a replay)
+    if (k == 400) command(400, 0.400, 2, 0.1);            // the same again
   }
   ASSERT_EQ(node.wait_for_acks(std::chrono::seconds(1)), DDS_RETCODE_OK);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -304,25 +320,29 @@ TEST(MinimalArmDriver, RefusesBadCommandsAndDropsOldOnes) {
   EXPECT_NE(err.find("s: wrong_count"), std::string::npos) << err;
   EXPECT_NE(err.find("refused the command seq 300"), std::string::npos) << err;
   EXPECT_NE(err.find("s: out_of_range"), std::string::npos) << err;
+  EXPECT_NE(err.find("refused the command seq 340 (t_exp 0.340 s) at t=0.35"), std::string::npos) << err;
+  EXPECT_NE(err.find("refused the command seq 400 (t_exp 0.400 s) at t=0.40"), std::string::npos) << err;
+  EXPECT_EQ(teleop::e2e::count_of(err, "s: old_seq"), 2u) << err;
   // Each refusal: the safe action, then resumed at the next valid command (t + 16 periods).
   std::vector<double> resumes;
   static const std::regex resumed(R"(commands resumed at t=([-0-9.]+) s)");
   for (auto it = std::sregex_iterator(err.begin(), err.end(), resumed); it != std::sregex_iterator(); ++it)
     resumes.push_back(std::stod((*it)[1]));
-  for (double t : {0.1, 0.2, 0.3}) {
-    const auto sa = safe_action_after(err, t - 0.005);
-    ASSERT_TRUE(sa) << err;
-    EXPECT_EQ(sa->reason, "refused command") << err;
-    EXPECT_LE(sa->t, t + kDt + kSchedulingMarginS) << err;
+  const std::vector<SafeActionLine> entries = safe_actions(err);
+  for (double t : bad_at) {
+    const bool refused_then = std::any_of(entries.begin(), entries.end(), [&](const SafeActionLine& l) {
+      return l.reason == "refused command" && l.t >= t && l.t <= t + kDt + kSchedulingMarginS;
+    });
+    EXPECT_TRUE(refused_then) << "no safe action for the refusal at t=" << t << "\n" << err;
     const bool resumed_after = std::any_of(resumes.begin(), resumes.end(), [&](double r) {
       return r > t + 0.015 && r < t + 0.016 + kDt + kSchedulingMarginS;
     });
     EXPECT_TRUE(resumed_after) << "no resume after the refusal at t=" << t << "\n" << err;
   }
   const std::vector<long> n = stop_counts(err);
-  ASSERT_EQ(n.size(), 6u) << err;
-  EXPECT_EQ(n[1], 3) << err;
-  EXPECT_EQ(n[2], 2) << err;
+  ASSERT_EQ(n.size(), 5u) << err;
+  EXPECT_EQ(n[1], 5) << err;
+  EXPECT_EQ(n[2], 0) << err;
 }
 
 }  // namespace
