@@ -164,14 +164,14 @@ typedef struct {
   double q[MAX_J], qdot[MAX_J], tau_ext[MAX_J];
 } ArmMeasurement;
 
-/* Stand-in plant, not a robot: J qddot + B qdot = tau + tau_ext per joint (config arm.model: linear,
+/* Stand-in plant, not a robot: J qddot + B qdot = tau +- tau_ext per joint (config arm.model: linear,
  * J = [4, 3], damping = [2, 2]; 1 and 1 beyond joint 2) from rest at q = 0, integrated with the held
- * torque up to the time it is read; tau_ext = push sin(pi t) from t = 0, an operator's push
- * (--stand-in-push). */
+ * torque up to the time it is read; tau_ext = push sin(pi t) from t = 0 (--stand-in-push), which
+ * drives the master (the human's torque, 2.15) and acts against the slave (the environment's, 2.7). */
 static const double kStandInJ[2] = {4.0, 3.0}, kStandInB[2] = {2.0, 2.0};
 static struct {
   ArmMeasurement x;
-  double tau[MAX_J], t, push;
+  double tau[MAX_J], t, push, ext_sign;
 } g_stand_in;
 
 static void sdk_write_torque(int n, const double* tau) {
@@ -186,7 +186,7 @@ static ArmMeasurement sdk_read_state(int n, double t) {
   for (double h; (h = fmin(1e-4, t - g_stand_in.t)) > 1e-12; g_stand_in.t += h) /* Euler, <= 0.1 ms */
     for (int j = 0; j < n; ++j) {
       const double J = j < 2 ? kStandInJ[j] : 1.0, B = j < 2 ? kStandInB[j] : 1.0;
-      x->qdot[j] += h * (g_stand_in.tau[j] + x->tau_ext[j] - B * x->qdot[j]) / J;
+      x->qdot[j] += h * (g_stand_in.tau[j] + g_stand_in.ext_sign * x->tau_ext[j] - B * x->qdot[j]) / J;
       x->q[j] += h * x->qdot[j];
       const double t1 = g_stand_in.t + h; /* the stand-in operator pushes from the start on */
       x->tau_ext[j] = t1 > 0.0 ? g_stand_in.push * sin(3.14159265358979 * t1) : 0.0;
@@ -313,6 +313,7 @@ int main(int argc, char** argv) {
   if (o.start_ns < stamp_ns() - 2000000000LL) die("--start-at-ns: the start lies more than 2 s in the past");
   if (o.start_ns > stamp_ns() + 86400000000000LL) die("--start-at-ns: the start lies more than 24 h ahead");
   g_stand_in.push = o.push;
+  g_stand_in.ext_sign = strcmp(o.side, "master") == 0 ? 1.0 : -1.0;
 
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
