@@ -68,8 +68,8 @@ teleop_program_test(e2e_driver_deadline test_e2e_driver_deadline.cpp fake_arm_dr
 # 17-joint command refused as wrong_count.
 teleop_program_test(e2e_driver_seven_joints test_e2e_driver_seven_joints.cpp fake_arm_driver FAKE_ARM_DRIVER_EXE)
 
-# examples/minimal_arm_driver, the plain-C driver a lab copies, against a real master_node --arm
-# external and against this test in the node's place (domain 233, so CYCLONEDDS_URI appends
+# examples/minimal_arm_driver, the plain-C driver a lab copies, against a real master_node and
+# slave_node --arm external and against this test in the node's place (domain 233, so CYCLONEDDS_URI appends
 # config/cyclonedds/high_domains.xml): the node's whole run without a fault, the commands finite and
 # within tau_max, the safe action at the node's exit and within the deadline of a kill -9 (before the
 # lease could tell), bad commands refused, old ones dropped.
@@ -78,8 +78,9 @@ if(TARGET minimal_arm_driver)
   target_link_libraries(test_e2e_minimal_arm_driver PRIVATE teleop_node GTest::gtest_main)
   target_compile_definitions(test_e2e_minimal_arm_driver PRIVATE
                              MINIMAL_ARM_DRIVER_EXE="$<TARGET_FILE:minimal_arm_driver>" MASTER_NODE_EXE="$<TARGET_FILE:master_node>"
+                             SLAVE_NODE_EXE="$<TARGET_FILE:slave_node>"
                              TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-  add_dependencies(test_e2e_minimal_arm_driver minimal_arm_driver master_node)
+  add_dependencies(test_e2e_minimal_arm_driver minimal_arm_driver master_node slave_node)
   add_test(NAME e2e_minimal_arm_driver COMMAND test_e2e_minimal_arm_driver)
   set_tests_properties(e2e_minimal_arm_driver PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90
                        ENVIRONMENT "CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml,file://${TELEOP_ROOT}/config/cyclonedds/high_domains.xml")

@@ -1,9 +1,10 @@
-// examples/minimal_arm_driver (the plain-C driver a lab copies) against a real master_node --arm
-// external and against this test in the node's place (private domain 233: CYCLONEDDS_URI has
+// examples/minimal_arm_driver (the plain-C driver a lab copies) against a real master_node and
+// slave_node --arm external and against this test in the node's place (private domain 233: CYCLONEDDS_URI has
 // config/cyclonedds/high_domains.xml appended). This test reads the command topic beside the driver.
-//  * A whole run, started 6 s ahead (the driver streams its state from its own start): the node
-//    completes its ticks without a fault, the driver's states all accepted,
-//    the commands the driver got are finite, within safety.master.tau_max and applied; the node's
+//  * A whole run of each side, started 6 s ahead (the driver streams its state from its own start):
+//    the node completes its ticks without a fault, the driver's states all accepted, the stand-in's
+//    interaction torque recorded as tau_hum / tau_ext, the commands the driver got are finite,
+//    within safety.<side>.tau_max and applied; the node's
 //    exit puts the driver into its safe action within the deadline; SIGINT stops it (exit 0).
 //  * kill -9 of the node: its writer stays matched for the 1 s lease, so only the driver's own
 //    deadline catches it: the safe action within 20 periods (+ the driver's own period and a 30 ms
@@ -50,7 +51,7 @@ constexpr int kDomain = 233;
 constexpr const char* kPrefix = "e2e_minimal_driver";
 constexpr double kDt = 1e-3;
 constexpr int kDeadlinePeriods = 20;
-constexpr double kTauMax[2] = {100.0, 50.0};  // safety.master.tau_max of config/case1_sine.yaml
+constexpr double kTauMax[2] = {100.0, 50.0};  // safety.master.tau_max = safety.slave.tau_max of config/case1_sine.yaml
 constexpr double kSchedulingMarginS = 0.030;
 
 const std::string kConfig = std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml";
@@ -62,30 +63,31 @@ fs::path fresh_dir(const std::string& name) {
   return out;
 }
 
-// The driver for the master side of case1_sine (its tau_max, damping, deadline: the driver's defaults
-// are these, passed anyway as a lab would), its stand-in operator pushing with sin(pi t) N m so that
-// the node's commands are not zero.
-pid_t spawn_driver(std::int64_t start, const fs::path& out) {
-  return spawn({MINIMAL_ARM_DRIVER_EXE, "--side", "master", "--start-at-ns", std::to_string(start), "--domain",
+// The driver for one side of case1_sine (its tau_max, damping, deadline: the driver's defaults are
+// these, passed anyway as a lab would), its stand-in pushing with sin(pi t) N m (the operator on the
+// master, the environment on the slave) so that the node's commands are not zero.
+pid_t spawn_driver(std::int64_t start, const fs::path& out, const std::string& side = "master") {
+  return spawn({MINIMAL_ARM_DRIVER_EXE, "--side", side, "--start-at-ns", std::to_string(start), "--domain",
                 std::to_string(kDomain), "--prefix", kPrefix, "--rate", "1000", "--n", "2", "--tau-max", "100,50",
                 "--damping", "5,1", "--deadline-periods", std::to_string(kDeadlinePeriods), "--safe-action",
                 "hold_damped", "--stand-in-push", "1"},
                (out / "driver_stderr.txt").string());
 }
 
-pid_t spawn_master(std::int64_t start, double duration, const fs::path& out) {
+pid_t spawn_node(std::int64_t start, double duration, const fs::path& out, const std::string& side) {
   // The stand-in plant is case1's linear arm, which arc (a rigid arm's parameters) does not take: tdpa.
   // The node's own stop on a stale arm state waits 500 periods, as in e2e_runtime_external_arms: a
   // host stall of 20 ms on this VM (once in a few runs here: "SAFE STOP: arm_state_age = 20
   // periods") would end the whole run with exit 3. The driver's deadline under test stays 20
   // (its --deadline-periods).
-  return spawn({MASTER_NODE_EXE, "--config", kConfig, "--set", "safety.driver_deadline_periods=500", "--set",
+  return spawn({side == "master" ? MASTER_NODE_EXE : SLAVE_NODE_EXE, "--config", kConfig, "--set", "safety.driver_deadline_periods=500", "--set",
                 "arm.model=linear", "--set", "controller.type=tdpa", "--set",
                 "dds.domain=" + std::to_string(kDomain), "--set", std::string("dds.topic_prefix=") + kPrefix, "--set",
-                "run.window_s=1", "--out", (out / "master").string(), "--start-at-ns", std::to_string(start),
+                "run.window_s=1", "--out", (out / side).string(), "--start-at-ns", std::to_string(start),
                 "--duration", std::to_string(duration), "--arm", "external", "--match-timeout", "5"},
-               (out / "master_stderr.txt").string());
+               (out / (side + "_stderr.txt")).string());
 }
+pid_t spawn_master(std::int64_t start, double duration, const fs::path& out) { return spawn_node(start, duration, out, "master"); }
 
 // The driver's lines "safe action hold_damped at t=T s: REASON[ (newest command t_exp C s)]" (no
 // newest command before the first one: C is NaN).
@@ -138,8 +140,8 @@ std::vector<long> stop_counts(const std::string& err) {
 // The commands on the topic, as the driver's reader sees them (a second reader beside it).
 class CommandTap {
  public:
-  explicit CommandTap(const teleop::dds::Participant& p)
-      : topic_(p, teleop::node::arm_topic_name(kPrefix, "master", teleop::node::kArmCommand), teleop_msgs_ArmCommand_desc),
+  explicit CommandTap(const teleop::dds::Participant& p, const char* side = "master")
+      : topic_(p, teleop::node::arm_topic_name(kPrefix, side, teleop::node::kArmCommand), teleop_msgs_ArmCommand_desc),
         reader_(p, topic_, teleop::node::arm_command_reader_qos(),
                 [this](const teleop_msgs_ArmCommand& m, const dds_sample_info_t&) {
                   std::lock_guard<std::mutex> lock(mu_);
@@ -157,30 +159,31 @@ class CommandTap {
   teleop::dds::Reader<teleop_msgs_ArmCommand> reader_;
 };
 
-TEST(MinimalArmDriver, MasterNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAction) {
-  const fs::path out = fresh_dir("whole_run");
+// The node of `side` runs a whole experiment against the driver; its exit brings the driver's safe action.
+void whole_run(const std::string& side) {
+  const fs::path out = fresh_dir("whole_run_" + side);
   // 6 s ahead: the driver streams its state from its own start, and before the node drained it
   // while waiting for the start, 4096 states (4.1 s) filled its inbox and tick 0 found a state
   // 1.9 s old (a stale_state safe stop at t = 0, exit 3).
   const std::int64_t start = stamp_ns() + 6'000'000'000LL;
   teleop::dds::Participant p(kDomain);
-  CommandTap tap(p);
-  const pid_t driver = spawn_driver(start, out);
+  CommandTap tap(p, side.c_str());
+  const pid_t driver = spawn_driver(start, out, side);
   ASSERT_GT(driver, 0);
   const double duration = 3.0;
-  const pid_t master = spawn_master(start, duration, out);
-  ASSERT_GT(master, 0);
-  const int master_rc = wait_exit(master, std::chrono::seconds(20));
+  const pid_t node = spawn_node(start, duration, out, side);
+  ASSERT_GT(node, 0);
+  const int node_rc = wait_exit(node, std::chrono::seconds(20));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the driver sees the node leave
   kill(driver, SIGINT);  // our own child, by pid
   const int driver_rc = wait_exit(driver, std::chrono::seconds(5));
-  const std::string master_err = read_text((out / "master_stderr.txt").string());
+  const std::string node_err = read_text((out / (side + "_stderr.txt")).string());
   const std::string err = read_text((out / "driver_stderr.txt").string());
-  EXPECT_EQ(master_rc, 0) << master_err;
+  EXPECT_EQ(node_rc, 0) << node_err;
   EXPECT_EQ(driver_rc, 0) << err;
 
-  std::ifstream f(out / "master" / "summary.json");
-  ASSERT_TRUE(f) << "no master summary\n" << master_err;
+  std::ifstream f(out / side / "summary.json");
+  ASSERT_TRUE(f) << "no " << side << " summary\n" << node_err;
   const nlohmann::json s = nlohmann::json::parse(f);
   const auto ticks = static_cast<std::uint64_t>(std::llround(duration / kDt));
   EXPECT_EQ(s["diverged"], false);
@@ -216,8 +219,9 @@ TEST(MinimalArmDriver, MasterNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAct
   // Ticks on a command: all but those a host stall pushed past the deadline (this VM stalls for
   // tens of ms; 2945 of 3000 seen), each such entry checked below to be a deadline, not a refusal.
   EXPECT_GE(n[3], static_cast<long>(ticks) * 9 / 10) << err;
-  // The state's tau_ext reached the node as tau_hum: the stand-in's sin(pi t) at t = 0.5 s, 1.5 s.
-  std::ifstream tel(out / "master" / "telemetry.csv");
+  // The state's tau_ext reached the node (as tau_hum on the master): the stand-in's sin(pi t) at
+  // t = 0.5 s, 1.5 s.
+  std::ifstream tel(out / side / "telemetry.csv");
   std::string header, line;
   ASSERT_TRUE(std::getline(tel, header));
   int checked = 0;
@@ -229,7 +233,7 @@ TEST(MinimalArmDriver, MasterNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAct
     int col = 0, t_col = -1, hum_col = -1;
     for (std::string h; std::getline(hs, h, ','); ++col) {
       if (h == "t") t_col = col;
-      if (h == "tau_hum_1") hum_col = col;
+      if (h == (side == "master" ? "tau_hum_1" : "tau_ext_1")) hum_col = col;  // the measured interaction
     }
     ASSERT_GE(hum_col, 0) << header;
     const double t = std::stod(cells.at(t_col));
@@ -255,6 +259,12 @@ TEST(MinimalArmDriver, MasterNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAct
   EXPECT_GT(sa->t, t_last) << err;
   EXPECT_LE(sa->t - t_last, (kDeadlinePeriods + 1) * kDt + kSchedulingMarginS) << err;
 }
+
+TEST(MinimalArmDriver, MasterNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAction) { whole_run("master"); }
+
+// The slave side: the stand-in's push acts against the arm as the environment's torque (2.7) and
+// reaches the node as tau_ext.
+TEST(MinimalArmDriver, SlaveNodeRunsItsTicksAgainstItAndItsExitBringsTheSafeAction) { whole_run("slave"); }
 
 TEST(MinimalArmDriver, AKilledNodeIsCaughtByTheDriversDeadline) {
   const fs::path out = fresh_dir("node_killed");

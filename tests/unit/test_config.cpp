@@ -762,15 +762,18 @@ double time_to_refuse_duplicate(std::size_t bytes) {
 }
 
 TEST(ConfigText, ManyKeysLoadInLinearTime) {
-  // The duplicate and unknown-key checks use hash sets: 4x the keys cost about 4x the time (a
-  // pairwise check, as before, costs 16x). This thread's CPU time, best of three, so that other jobs
-  // preempting it do not count.
+  // The duplicate and unknown-key checks use hash sets: 4x the keys cost 8-9x the time here, not 4x
+  // (measured 8.1-9.0x: yaml-cpp's node tree grows to tens of MB, and this guest's page faults,
+  // 15 % of the profile, count in the thread's CPU time), while a pairwise check, as before, costs
+  // 16x on top. The bound lies between (it was 8x + 50 ms, which a CI run under load exceeded at
+  // 8.9x). This thread's CPU time, best of three, so that other jobs preempting it do not count.
   double quarter = 1e9, full = 1e9;
   for (int i = 0; i < 3; ++i) {
     quarter = std::min(quarter, time_to_refuse_duplicate(config_limits::kMaxConfigBytes / 4 - 64));
     full = std::min(full, time_to_refuse_duplicate(config_limits::kMaxConfigBytes - 64));
   }
-  EXPECT_LT(full, 8.0 * quarter + 0.05) << "1/4 MiB: " << quarter << " s, 1 MiB: " << full << " s";
+  std::printf("1/4 MiB: %.4f s, 1 MiB: %.4f s CPU (%.1fx)\n", quarter, full, full / quarter);
+  EXPECT_LT(full, 12.0 * quarter + 0.05) << "1/4 MiB: " << quarter << " s, 1 MiB: " << full << " s";
 }
 
 TEST(ConfigText, OverrideValuesAreCappedToo) {
