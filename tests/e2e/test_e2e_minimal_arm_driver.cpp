@@ -10,7 +10,8 @@
 //    deadline catches it: the safe action within 20 periods (+ the driver's own period and a 30 ms
 //    scheduling margin) of the last command, and the reason "deadline"; SIGTERM stops it.
 //  * Bad commands written by this test: non-finite, wrong n_joints, out of range, an older and a
-//    repeated seq are refused: the safe action until a valid newer command.
+//    repeated seq, a t_exp in the future and a seq far ahead of its t_exp are refused: the safe
+//    action until a valid newer command.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -325,13 +326,15 @@ TEST(MinimalArmDriver, RefusesBadCommandsWithTheSafeActionUntilAValidNewerOne) {
   // After each bad command 15 periods without one (fewer than the deadline's 20): the refusal holds
   // until a valid newer command arrives, so without the gap a driver tick run after both had arrived
   // (a host stall) would never apply the safe action.
-  const std::vector<double> bad_at = {0.1, 0.2, 0.3, 0.35, 0.4};
-  for (std::uint64_t k = 0; k <= 500; ++k) {
-    if (k > 100 && k % 50 > 0 && k % 50 <= 15 && k < 420) continue;
+  const std::vector<double> bad_at = {0.1, 0.2, 0.3, 0.35, 0.4, 0.45, 0.5};
+  for (std::uint64_t k = 0; k <= 600; ++k) {
+    if (k > 100 && k % 50 > 0 && k % 50 <= 15 && k < 520) continue;
     sleep_to(clock, static_cast<double>(k) * kDt);
     if (k == 100) command(k, k * kDt, 2, nan);            // non_finite
     else if (k == 200) command(k, k * kDt, 3, 0.1);       // wrong_count
     else if (k == 300) command(k, k * kDt, 2, 1e3);       // out_of_range
+    else if (k == 450) command(k, k * kDt + 0.5, 2, 0.1); // future_stamp: it would look fresh past the deadline
+    else if (k == 500) command(k + 10000, k * kDt, 2, 0.1);  // seq_jump: taken, it would refuse every later one
     else command(k, k * kDt, 2, 0.1);
     if (k == 350) command(340, 0.340, 2, 0.1);            // an older seq (a replay)
     if (k == 400) command(400, 0.400, 2, 0.1);            // the same again
@@ -351,6 +354,10 @@ TEST(MinimalArmDriver, RefusesBadCommandsWithTheSafeActionUntilAValidNewerOne) {
   EXPECT_NE(err.find("refused the command seq 340 (t_exp 0.340 s) at t=0.35"), std::string::npos) << err;
   EXPECT_NE(err.find("refused the command seq 400 (t_exp 0.400 s) at t=0.40"), std::string::npos) << err;
   EXPECT_EQ(teleop::e2e::count_of(err, "s: old_seq"), 2u) << err;
+  EXPECT_NE(err.find("refused the command seq 450 (t_exp 0.950 s)"), std::string::npos) << err;
+  EXPECT_NE(err.find("s: future_stamp"), std::string::npos) << err;
+  EXPECT_NE(err.find("refused the command seq 10500 (t_exp 0.500 s)"), std::string::npos) << err;
+  EXPECT_NE(err.find("s: seq_jump"), std::string::npos) << err;
   // Each refusal: the safe action, then resumed at the next valid command (t + 16 periods).
   std::vector<double> resumes;
   static const std::regex resumed(R"(commands resumed at t=([-0-9.]+) s)");
@@ -369,7 +376,7 @@ TEST(MinimalArmDriver, RefusesBadCommandsWithTheSafeActionUntilAValidNewerOne) {
   }
   const std::vector<long> n = stop_counts(err);
   ASSERT_EQ(n.size(), 5u) << err;
-  EXPECT_EQ(n[1], 5) << err;
+  EXPECT_EQ(n[1], 7) << err;
   EXPECT_EQ(n[2], 0) << err;
 }
 
