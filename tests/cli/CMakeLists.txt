@@ -197,6 +197,7 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
            ${DRIVER} ${DARGS} --set run.telemetry_rate_hz=5000)
 endif()
 
+set(DARGS_TOOL $<TARGET_FILE:driver_args>)
 # ---- examples/minimal_arm_driver (the plain-C driver): its options refused with the option named,
 # before any DDS participant.
 if(TARGET minimal_arm_driver)
@@ -217,7 +218,22 @@ if(TARGET minimal_arm_driver)
   cli_test(minimal_driver.start_far_ahead sim 1 "--start-at-ns: the start lies more than 24 h ahead"
            ${MAD} --side master --start-at-ns 9223372036854775807 --tau-max 1)
   cli_test(minimal_driver.unknown sim 1 "unknown option '--bogus'" ${MAD} --bogus 1)
+  # What driver_args prints, the driver takes: the 7-joint Panda's slave options parse, and the
+  # driver stops only at the start check (a start 2 s in the past).
+  cli_test(minimal_driver.takes_driver_args tools 1 "^minimal_arm_driver: --start-at-ns: the start lies more than 2 s in the past"
+           sh -c "${MAD} $(${DARGS_TOOL} ${PROJECT_SOURCE_DIR}/config/panda_sine.yaml --side slave) --start-at-ns 1")
 endif()
+
+# ---- driver_args (examples/minimal_arm_driver's options from a config; DARGS_TOOL is set above)
+cli_test(driver_args.master tools 0
+         "^--side master --domain 0 --prefix teleop --rate 1000 --n 2 --tau-max 100,50 --deadline-periods 20 --safe-action hold_damped --damping 5,1$"
+         ${DARGS_TOOL} ${CFG} --side master)
+cli_test(driver_args.overrides tools 0 "--rate 2000 --n 2 .*--deadline-periods 40 --safe-action zero_torque"
+         ${DARGS_TOOL} ${CFG} --side slave --set run.rate_hz=2000 --set safety.driver_deadline_periods=40
+         --set safety.driver_safe_action=zero_torque)
+cli_test(driver_args.side tools 1 "^driver_args: usage error: --side: left not in \\{master,slave\\}" ${DARGS_TOOL} ${CFG} --side left)
+cli_test(driver_args.bad_config tools 1 "^driver_args: .*run.rate_hz: must be in \\[1, 100000\\]"
+         ${DARGS_TOOL} ${CFG} --side master --set run.rate_hz=0.5)
 
 # ---- arm_gains (its design options and --q0 as the config's numbers: finite, in range; --q0 inside the URDF limits)
 set(GAINS $<TARGET_FILE:arm_gains>)
