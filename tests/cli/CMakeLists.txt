@@ -234,6 +234,9 @@ cli_test(driver_args.overrides tools 0 "--rate 2000 --n 2 .*--deadline-periods 4
 cli_test(driver_args.side tools 1 "^driver_args: usage error: --side: left not in \\{master,slave\\}" ${DARGS_TOOL} ${CFG} --side left)
 cli_test(driver_args.bad_config tools 1 "^driver_args: .*run.rate_hz: must be in \\[1, 100000\\]"
          ${DARGS_TOOL} ${CFG} --side master --set run.rate_hz=0.5)
+# The secure profile: the nodes' participants would not match the example's plain one.
+cli_test(driver_args.secure tools 1 "^driver_args: security.enabled: .*minimal_arm_driver has no DDS Security"
+         sh -c "${PROJECT_SOURCE_DIR}/launch_scripts/make_security.sh --out ${OUT}/driver_args_sec >/dev/null && ${DARGS_TOOL} ${CFG} --side master --set security.enabled=true --set security.dir=${OUT}/driver_args_sec")
 
 # ---- arm_gains (its design options and --q0 as the config's numbers: finite, in range; --q0 inside the URDF limits)
 set(GAINS $<TARGET_FILE:arm_gains>)
