@@ -141,7 +141,7 @@ class MasterLoopCore {
   StartPositionCheck start_;      // the first state near master.q0 (safety.start_tolerance_rad)
   bool join_pending_ = false;     // --join: the scheme starts from the first state that passes
   bool join_epoch_pending_ = false;  // --join: the first tick starts the received stream's epoch wait
-  PeerEpoch epoch_;               // the received stream's incarnation (tdpa's energy observer)
+  PeerEpoch epoch_;               // the received stream's incarnation (tdpa's energy observers, arc's estimate blend)
   PublishedArmState published_;   // the arm state out_ is filled from
 };
 

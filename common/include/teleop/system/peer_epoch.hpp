@@ -38,7 +38,6 @@ class PeerEpoch {
     pending_ = false;
     return true;
   }
-  bool pending() const { return pending_; }
   /// The cause of the incarnation pending or last begun.
   EpochCause cause() const { return cause_; }
 

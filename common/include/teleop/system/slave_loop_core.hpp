@@ -148,7 +148,7 @@ class SlaveLoopCore {
   FaultHoldAnchor fault_anchor_;  // the fault hold's position
   StartPositionCheck start_;      // the first state near master.q0 (safety.start_tolerance_rad)
   bool join_pending_ = false;     // --join: the first tick enters the hold where the arm is
-  PeerEpoch epoch_;               // the received stream's incarnation (tdpa's energy observer)
+  PeerEpoch epoch_;               // the received stream's incarnation (tdpa's energy observers, arc's estimate blend)
   PublishedArmState published_;   // the arm state out_'s q_s, qdot_s are filled from
   JVec q_hold_, q_ref_;
   ForwardSample ramp_ref_;  // the sample in use with q on the ramp (while one runs)
