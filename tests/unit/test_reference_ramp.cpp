@@ -7,6 +7,7 @@
 #include <random>
 
 #include "teleop/control/reference_ramp.hpp"
+#include "teleop/control/step_ramp.hpp"
 
 namespace teleop {
 namespace {
@@ -49,6 +50,52 @@ TEST(ReferenceRamp, InactiveRampPassesTheInputThrough) {
   ReferenceRamp ramp(1.0);
   const V2 x(0.123, -4.5);
   EXPECT_EQ(ramp.blend(7.0, x), x);
+}
+
+// StepRamp (the master side's fade-in after a join and blend after a slave's restart): s_i = i / N
+// at the i-th step after start(), exactly, and 1 from the N-th on, where the ramp ends; N = 0 never
+// runs; a restart begins again from the first step. At whole periods it is the slave's time-based
+// ReferenceRamp to rounding.
+TEST(StepRamp, IsIOverNUntilItEndsAtTheNthStep) {
+  const std::uint64_t n = 500;
+  StepRamp ramp(n);
+  EXPECT_FALSE(ramp.active());
+  ramp.start();
+  double prev = 0.0;
+  for (std::uint64_t i = 1; i <= n; ++i) {
+    ASSERT_TRUE(ramp.active()) << "i = " << i;
+    const double s = ramp.advance();
+    EXPECT_GT(s, prev);
+    if (i < n) {
+      EXPECT_EQ(s, static_cast<double>(i) / static_cast<double>(n)) << "i = " << i;
+    } else {
+      EXPECT_EQ(s, 1.0);
+    }
+    prev = s;
+  }
+  EXPECT_FALSE(ramp.active());
+  ramp.start();  // a second ramp starts from its first step again
+  ASSERT_TRUE(ramp.active());
+  EXPECT_EQ(ramp.advance(), 1.0 / static_cast<double>(n));
+
+  StepRamp none(0);
+  none.start();
+  EXPECT_FALSE(none.active());
+}
+
+TEST(StepRamp, AgreesWithTheTimeBasedRampAtWholePeriods) {
+  const double dt = 1e-3, ramp_s = 0.25, t0 = 2.0;
+  StepRamp steps(static_cast<std::uint64_t>(std::llround(ramp_s / dt)));
+  ReferenceRamp time(ramp_s);
+  const V2 from(0.0, 0.0), to(1.0, 1.0);
+  steps.start();
+  time.start(t0, from);
+  for (int i = 1; steps.active(); ++i) {
+    const double s = steps.advance();
+    const V2 r = time.blend(t0 + i * dt, to);
+    EXPECT_NEAR(s, r(0), 1e-12) << "step " << i;
+  }
+  EXPECT_FALSE(time.active());
 }
 
 }  // namespace

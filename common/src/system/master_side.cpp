@@ -31,7 +31,8 @@ MasterSideT<N>::MasterSideT(const ExperimentConfig& cfg, double dt)
       target_(model_, cfg.target.theta_set ? to_param_vec(cfg.target.theta) : arm_theta(cfg.arm),
               typename Target::State{to_joint_vec(cfg.master.q0), to_joint_vec(cfg.master.qdot0)}),
       law_(model_, make_law_gains(cfg.master), initial_theta_hat(cfg.master, cfg.arm)),
-      env_ramp_ticks_(static_cast<std::uint64_t>(std::llround(cfg.safety.ramp_s / dt))),
+      env_fade_(static_cast<std::uint64_t>(std::llround(cfg.safety.ramp_s / dt))),
+      blend_(static_cast<std::uint64_t>(std::llround(cfg.safety.ramp_s / dt))),
       last_used_(theta_ext0_),
       blend_from_(theta_ext0_) {}
 
@@ -40,21 +41,12 @@ typename MasterSideT<N>::Output MasterSideT<N>::step(const JVec& q, const JVec& 
                                                      const EnvVec* theta_ext_rx) {
   Output o;
   o.theta_ext_used = theta_ext_rx ? *theta_ext_rx : theta_ext0_;
-  if (blending_) {  // a restarted slave's estimate (blend_estimate)
-    ++blend_ticks_;
-    blending_ = blend_ticks_ < env_ramp_ticks_;
-    if (blending_) {
-      const double s = static_cast<double>(blend_ticks_) / static_cast<double>(env_ramp_ticks_);
-      o.theta_ext_used = blend_from_ + s * (o.theta_ext_used - blend_from_);
-    }
+  if (blend_.active()) {  // a restarted slave's estimate (blend_estimate)
+    const double s = blend_.advance();
+    if (s < 1.0) o.theta_ext_used = blend_from_ + s * (o.theta_ext_used - blend_from_);
   }
   last_used_ = o.theta_ext_used;
-  if (env_scale_ < 1.0) {  // a --join's fade-in of the environment torque (start_from)
-    ++env_ticks_;
-    env_scale_ = env_ticks_ >= env_ramp_ticks_ ? 1.0
-                                               : static_cast<double>(env_ticks_) / static_cast<double>(env_ramp_ticks_);
-    o.theta_ext_used *= env_scale_;
-  }
+  if (env_fade_.active()) o.theta_ext_used *= env_fade_.advance();  // a --join's fade-in (start_from)
   const auto& s = target_.state();
   o.q_d = s.q_d;
   o.qdot_d = s.qdot_d;

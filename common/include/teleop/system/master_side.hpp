@@ -4,6 +4,7 @@
 // on the joint count N (joint_count.hpp), instantiated in master_side.cpp for 2 and kDynamicJoints.
 #include "teleop/config/experiment_config.hpp"
 #include "teleop/control/adaptive_robust_law.hpp"
+#include "teleop/control/step_ramp.hpp"
 #include "teleop/control/target_impedance.hpp"
 #include "teleop/plant/arm_from_config.hpp"
 #include "teleop/plant/arm_driver.hpp"
@@ -40,11 +41,10 @@ class MasterSideT {
   }
 
   /// A --join: the target impedance starts at rest at the measured q (instead of master.q0), and
-  /// the environment torque it feels fades in over safety.ramp_s (env_scale_).
+  /// the environment torque it feels fades in over safety.ramp_s (env_fade_).
   void start_from(const JVec& q) {
     target_.reset({q, JVec::Zero(q.size())});
-    if (env_ramp_ticks_ > 0) env_scale_ = 0.0;
-    env_ticks_ = 0;
+    env_fade_.start();
   }
 
   /// The next estimate comes from a new estimator (a restarted slave's, from estimator.theta0):
@@ -53,8 +53,7 @@ class MasterSideT {
   /// torque the operator feels.
   void blend_estimate() {
     blend_from_ = last_used_;
-    blend_ticks_ = 0;
-    blending_ = env_ramp_ticks_ > 0;
+    blend_.start();
   }
 
   const PVec& theta_m_hat() const { return law_.theta_hat(); }
@@ -68,17 +67,14 @@ class MasterSideT {
   EnvVec theta_ext0_;
   Target target_;
   AdaptiveRobustLawT<N> law_;
-  // After a --join: tau_env_hat = s tau_env_hat(theta_ext_hat) with s = min(1, i / env_ramp_ticks_) at
-  // the join's i-th step. At rest where the arm is, the target would otherwise feel at once an
+  // After a --join: tau_env_hat = s tau_env_hat(theta_ext_hat) with s = min(1, i / ramp) at the
+  // join's i-th step. At rest where the arm is, the target would otherwise feel at once an
   // environment torque nothing balances (K_hat q + C_hat against the operator's tau_hum) and be
   // pulled away with only B_hat's damping.
-  std::uint64_t env_ramp_ticks_;  // safety.ramp_s / dt
-  std::uint64_t env_ticks_ = 0;
-  double env_scale_ = 1.0;
-  // blend_estimate(): from blend_from_ to the received estimate over env_ramp_ticks_ steps.
-  EnvVec last_used_, blend_from_;  // the estimate the target used last (before a join's env_scale_)
-  std::uint64_t blend_ticks_ = 0;
-  bool blending_ = false;
+  StepRamp env_fade_;
+  // blend_estimate(): from blend_from_ to the received estimate over safety.ramp_s.
+  StepRamp blend_;
+  EnvVec last_used_, blend_from_;  // the estimate the target used last (before a join's fade-in)
 };
 
 using MasterSide = MasterSideT<kDynamicJoints>;
