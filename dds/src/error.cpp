@@ -2,8 +2,9 @@
 
 namespace teleop::dds {
 
-DdsError::DdsError(dds_return_t rc, const std::string& call)
-    : std::runtime_error(call + " failed: " + retcode_text(rc) + " (" + std::to_string(rc) + ")"),
+DdsError::DdsError(dds_return_t rc, const std::string& call, const std::string& hint)
+    : std::runtime_error(call + " failed: " + retcode_text(rc) + " (" + std::to_string(rc) + ")" +
+                         (hint.empty() ? std::string() : "; " + hint)),
       code_(rc),
       call_(call) {}
 

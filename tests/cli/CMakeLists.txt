@@ -169,6 +169,13 @@ if(TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET
            ${SHAPER} --config ${CFG} --out ${OUT}/sh --set dds.domain=231 --duration 1 --set run.window_s=1 --grace 0
            --dds-config ${CMAKE_CURRENT_BINARY_DIR}/broken_cyclonedds.xml)
 
+  # A domain above 232 with the default port mapping: Cyclone's "port numbers ... out of range" on
+  # stderr, and the error says what to do (teleop::dds::Participant; no socket is opened).
+  cli_test(shaper.high_domain_hint sim 4
+           "channel_shaper: DDS error: dds_create_participant\\(domain 240\\).* failed: .*; domain 240 is above 232.*high_domains.xml appended to CYCLONEDDS_URI"
+           ${SHAPER} --config ${CFG} --out ${OUT}/sh_high --set dds.domain=240 --duration 1 --set run.window_s=1 --grace 0
+           --dds-config ${PROJECT_SOURCE_DIR}/config/cyclonedds/loopback.xml)
+
   # Buffers that cannot be allocated are refused at start, with the sizes and the rule: 10 kHz with
   # 200 s delays needs ~470 MB; the address space is limited to 600 MB (a participant on domain 231).
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/shaper_10khz_200s.yaml

@@ -9,7 +9,8 @@ namespace teleop::dds {
 
 class DdsError : public std::runtime_error {
  public:
-  DdsError(dds_return_t rc, const std::string& call);
+  /// what(): "<call> failed: <text> (<rc>)", then "; <hint>" when a hint says what to do.
+  DdsError(dds_return_t rc, const std::string& call, const std::string& hint = {});
   dds_return_t code() const { return code_; }
   const std::string& call() const { return call_; }
 
@@ -19,8 +20,8 @@ class DdsError : public std::runtime_error {
 };
 
 /// Throw DdsError if rc < 0 (entity handles and return codes are both negative on failure).
-inline dds_return_t check(dds_return_t rc, const std::string& call) {
-  if (rc < 0) throw DdsError(rc, call);
+inline dds_return_t check(dds_return_t rc, const std::string& call, const std::string& hint = {}) {
+  if (rc < 0) throw DdsError(rc, call, hint);
   return rc;
 }
 
