@@ -58,7 +58,7 @@ check_rt_priority() {  # check_rt_priority VALUE [OPTION]: OPTION (default --rt-
 # cpu_pins SPEC: MASTER_PIN, SLAVE_PIN, SHAPER_PIN, the `taskset -c LIST` prefix of each process
 # (empty: unpinned) from SPEC = MASTER/SLAVE/SHAPER, each a CPU list (0, 0-1, 0,2) or '-'; empty
 # SPEC: none pinned. A CPU this host does not have is refused. Pinning a node's threads (loop,
-# publisher, Cyclone's) to one CPU saves it the cross-CPU wake-ups of every tick (README "Benchmarks").
+# publisher, Cyclone's) to one CPU saves it the cross-CPU wake-ups of every tick (docs/benchmarks.md, the three processes at 1-10 kHz).
 cpu_pins() {
   MASTER_PIN=(); SLAVE_PIN=(); SHAPER_PIN=()
   [[ -n "$1" ]] || return 0
