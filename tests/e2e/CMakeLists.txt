@@ -72,7 +72,8 @@ teleop_program_test(e2e_driver_seven_joints test_e2e_driver_seven_joints.cpp fak
 # slave_node --arm external and against this test in the node's place (domain 233, so CYCLONEDDS_URI appends
 # config/cyclonedds/high_domains.xml): the node's whole run without a fault, the commands finite and
 # within tau_max, the safe action at the node's exit and within the deadline of a kill -9 (before the
-# lease could tell), bad commands refused, old ones dropped.
+# lease could tell), bad commands refused, old ones dropped; with --safe-action zero_torque, the torque
+# it applies (recovered from its stand-in plant's states) exactly zero in every safe action.
 if(TARGET minimal_arm_driver)
   add_executable(test_e2e_minimal_arm_driver test_e2e_minimal_arm_driver.cpp)
   target_link_libraries(test_e2e_minimal_arm_driver PRIVATE teleop_node GTest::gtest_main)

@@ -12,9 +12,15 @@
 //  * Bad commands written by this test: non-finite, wrong n_joints, out of range, an older and a
 //    repeated seq, a t_exp in the future and a seq far ahead of its t_exp are refused: the safe
 //    action until a valid newer command.
+//  * The driver with --safe-action zero_torque: a kill -9 of the node, then this test as the next
+//    node with a refused command and a silence: the torque the driver applies, recovered from the
+//    stand-in plant's published states (StateTap, applied_torque), is exactly zero on every joint
+//    throughout each safe action, and the valid command itself once commands resume.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -67,11 +73,13 @@ fs::path fresh_dir(const std::string& name) {
 // The driver for one side of case1_sine (its tau_max, damping, deadline: the driver's defaults are
 // these, passed anyway as a lab would), its stand-in pushing with sin(pi t) N m (the operator on the
 // master, the environment on the slave) so that the node's commands are not zero.
-pid_t spawn_driver(std::int64_t start, const fs::path& out, const std::string& side = "master") {
+constexpr double kPush = 1.0;  // --stand-in-push
+pid_t spawn_driver(std::int64_t start, const fs::path& out, const std::string& side = "master",
+                   const std::string& safe_action = "hold_damped") {
   return spawn({MINIMAL_ARM_DRIVER_EXE, "--side", side, "--start-at-ns", std::to_string(start), "--domain",
                 std::to_string(kDomain), "--prefix", kPrefix, "--rate", "1000", "--n", "2", "--tau-max", "100,50",
                 "--damping", "5,1", "--deadline-periods", std::to_string(kDeadlinePeriods), "--safe-action",
-                "hold_damped", "--stand-in-push", "1"},
+                safe_action, "--stand-in-push", std::to_string(kPush)},
                (out / "driver_stderr.txt").string());
 }
 
@@ -90,14 +98,15 @@ pid_t spawn_node(std::int64_t start, double duration, const fs::path& out, const
 }
 pid_t spawn_master(std::int64_t start, double duration, const fs::path& out) { return spawn_node(start, duration, out, "master"); }
 
-// The driver's lines "safe action hold_damped at t=T s: REASON[ (newest command t_exp C s)]" (no
-// newest command before the first one: C is NaN).
+// The driver's lines "safe action ACTION at t=T s: REASON[ (newest command t_exp C s)]" (no
+// newest command before the first one: C is NaN), of the action it was started with.
 struct SafeActionLine {
   double t = std::numeric_limits<double>::quiet_NaN(), newest = std::numeric_limits<double>::quiet_NaN();
   std::string reason;
 };
-std::vector<SafeActionLine> safe_actions(const std::string& err) {
-  static const std::regex re(R"(safe action hold_damped at t=([-0-9.]+) s: ([a-z ]+)( \(newest command t_exp ([-0-9.]+) s\))?\n)");
+std::vector<SafeActionLine> safe_actions(const std::string& err, const std::string& action = "hold_damped") {
+  const std::regex re("safe action " + action +
+                      R"( at t=([-0-9.]+) s: ([a-z ]+)( \(newest command t_exp ([-0-9.]+) s\))?\n)");
   std::vector<SafeActionLine> v;
   for (auto it = std::sregex_iterator(err.begin(), err.end(), re); it != std::sregex_iterator(); ++it) {
     SafeActionLine l;
@@ -106,6 +115,13 @@ std::vector<SafeActionLine> safe_actions(const std::string& err) {
     if ((*it)[4].matched) l.newest = std::stod((*it)[4]);
     v.push_back(l);
   }
+  return v;
+}
+std::vector<double> resumes_of(const std::string& err) {
+  static const std::regex re(R"(commands resumed at t=([-0-9.]+) s)");
+  std::vector<double> v;
+  for (auto it = std::sregex_iterator(err.begin(), err.end(), re); it != std::sregex_iterator(); ++it)
+    v.push_back(std::stod((*it)[1]));
   return v;
 }
 // The entry for the command of t_exp `newest` (within half a period), if any.
@@ -120,8 +136,9 @@ std::optional<SafeActionLine> safe_action_after_command(const std::string& err, 
 // land between the node's sends to its two readers, so the last command or two may reach the test
 // and not the driver (seen: the test's last t_exp 1.500 s, the driver's 1.499 s).
 constexpr int kLostAtKill = 5;
-std::optional<SafeActionLine> safe_action_after_last_commands(const std::string& err, double t_last) {
-  for (const auto& l : safe_actions(err))
+std::optional<SafeActionLine> safe_action_after_last_commands(const std::string& err, double t_last,
+                                                              const std::string& action = "hold_damped") {
+  for (const auto& l : safe_actions(err, action))
     if (l.newest > t_last - (kLostAtKill + 0.5) * kDt && l.newest < t_last + 0.5 * kDt) return l;
   return std::nullopt;
 }
@@ -159,6 +176,51 @@ class CommandTap {
   std::vector<teleop_msgs_ArmCommand> got_;
   teleop::dds::Reader<teleop_msgs_ArmCommand> reader_;
 };
+
+// The driver's states on the topic, as the node's reader sees them (a reader beside it).
+class StateTap {
+ public:
+  explicit StateTap(const teleop::dds::Participant& p)
+      : topic_(p, teleop::node::arm_topic_name(kPrefix, "master", teleop::node::kArmState), teleop_msgs_ArmStateMsg_desc),
+        reader_(p, topic_, teleop::node::arm_state_reader_qos(),
+                [this](const teleop_msgs_ArmStateMsg& m, const dds_sample_info_t&) {
+                  std::lock_guard<std::mutex> lock(mu_);
+                  got_.push_back(m);
+                }) {}
+  std::vector<teleop_msgs_ArmStateMsg> states() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return got_;
+  }
+
+ private:
+  teleop::dds::Topic<teleop_msgs_ArmStateMsg> topic_;
+  std::mutex mu_;
+  std::vector<teleop_msgs_ArmStateMsg> got_;
+  teleop::dds::Reader<teleop_msgs_ArmStateMsg> reader_;
+};
+
+// The torque the driver held on its master-side stand-in plant between two of its readings a and b
+// (minimal_arm_driver.c, sdk_read_state: J qddot + B qdot = tau + tau_ext per joint, J = [4, 3],
+// B = [2, 2], Euler steps of 0.1 ms up to each reading, tau_ext = push sin(pi t) from t = 0,
+// updated at the end of each step). The plant is linear in tau, so tau = (qdot_b - free_b) / gain:
+// free_b is qdot at b from qdot_a under tau = 0 (the push alone), gain the response to 1 N m.
+// Exact up to rounding (~1e-13 N m here).
+std::array<double, 2> applied_torque(const teleop_msgs_ArmStateMsg& a, const teleop_msgs_ArmStateMsg& b) {
+  constexpr double kJ[2] = {4.0, 3.0}, kB[2] = {2.0, 2.0}, kH = 1e-4, kPi = 3.14159265358979;  // the stand-in's
+  const long steps = std::lround((b.t_exp - a.t_exp) / kH);
+  std::array<double, 2> tau{};
+  for (int j = 0; j < 2; ++j) {
+    double free = a.qdot[j], gain = 0.0, ext = a.tau_ext[j];
+    for (long i = 0; i < steps; ++i) {
+      free += kH * (ext - kB[j] * free) / kJ[j];
+      gain += kH * (1.0 - kB[j] * gain) / kJ[j];
+      const double t1 = a.t_exp + static_cast<double>(i + 1) * kH;
+      ext = t1 > 0.0 ? kPush * std::sin(kPi * t1) : 0.0;
+    }
+    tau[static_cast<std::size_t>(j)] = (b.qdot[j] - free) / gain;
+  }
+  return tau;
+}
 
 // The node of `side` runs a whole experiment against the driver; its exit brings the driver's safe action.
 void whole_run(const std::string& side) {
@@ -301,6 +363,170 @@ TEST(MinimalArmDriver, AKilledNodeIsCaughtByTheDriversDeadline) {
   EXPECT_EQ(n[1], 0) << err;
 }
 
+// zero_torque (safety.driver_safe_action: a real arm whose own controller holds it against gravity):
+// a kill -9 of master_node, then this test as the next node (once the lease has told the driver the
+// killed one is gone) with one refused command among valid ones, then silence. Throughout every safe
+// action (before the first command, the kill's deadline and the lease's "node gone", the refusal,
+// the silence's deadline) the torque the driver applies is exactly zero on every joint, and between
+// them the valid command's own torque: recovered from the stand-in plant's states
+// (applied_torque), within 1e-9 N m, where hold_damped would apply -damping qdot (~0.1-1 N m here).
+TEST(MinimalArmDriver, ZeroTorqueIsExactlyZeroOnEveryJointUntilAValidNewerCommand) {
+  const fs::path out = fresh_dir("zero_torque");
+  const std::int64_t start = stamp_ns() + 3'000'000'000LL;
+  const teleop::runtime::ExperimentClock clock(start);
+  teleop::dds::Participant p(kDomain);
+  CommandTap tap(p);
+  StateTap states(p);
+  const pid_t driver = spawn_driver(start, out, "master", "zero_torque");
+  ASSERT_GT(driver, 0);
+  const pid_t master = spawn_master(start, 10.0, out);
+  ASSERT_GT(master, 0);
+  sleep_to(clock, 1.5);
+  kill(master, SIGKILL);  // our own child, by pid: no goodbye, its writer stays matched for the lease
+  EXPECT_EQ(wait_exit(master, std::chrono::seconds(5)), 128 + SIGKILL);
+  const double t_node_last = [&] {
+    const auto c = tap.commands();
+    return c.empty() ? std::numeric_limits<double>::quiet_NaN() : c.back().t_exp;
+  }();
+
+  // The next node: this test, past the lease (1 s), when the driver has released the killed one.
+  const teleop::dds::Topic<teleop_msgs_ArmCommand> topic(
+      p, teleop::node::arm_topic_name(kPrefix, "master", teleop::node::kArmCommand), teleop_msgs_ArmCommand_desc);
+  teleop::dds::Writer<teleop_msgs_ArmCommand> node(p, topic, teleop::node::arm_command_writer_qos());
+  constexpr double kTau[2] = {0.3, -0.2};  // within tau_max, unlike what hold_damped or the plant would give
+  auto command = [&](std::uint64_t seq, double t_exp, double tau0) {
+    teleop_msgs_ArmCommand m{};
+    m.seq = seq;
+    m.t_exp = t_exp;
+    m.n_joints = 2;
+    m.tau[0] = tau0;
+    m.tau[1] = kTau[1];
+    m.source_stamp_ns = stamp_ns();
+    ASSERT_EQ(node.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
+  };
+  // Commands from t = 3.0 s to 3.6 s; at 3.3 s one out of range, then 15 periods without one
+  // (fewer than the deadline's 20: only the refusal holds the safe action); then silence.
+  for (std::uint64_t k = 3000; k <= 3600; ++k) {
+    if (k > 3300 && k <= 3315) continue;
+    sleep_to(clock, static_cast<double>(k) * kDt);
+    command(k, static_cast<double>(k) * kDt, k == 3300 ? 1e3 : kTau[0]);
+  }
+  sleep_to(clock, 3.8);  // the silence's deadline at 3.62 s
+  kill(driver, SIGTERM);
+  const int driver_rc = wait_exit(driver, std::chrono::seconds(5));
+  const std::string err = read_text((out / "driver_stderr.txt").string());
+  EXPECT_EQ(driver_rc, 0) << err;
+
+  // The kill: caught by the deadline, not before it, and before the lease told the driver the node
+  // was gone (the reason). How soon after the deadline is AKilledNodeIsCaughtByTheDriversDeadline's
+  // check; here a host stall after the kill (90 ms seen once) must not fail the torque's.
+  ASSERT_TRUE(std::isfinite(t_node_last) && t_node_last > 1.4) << "the node's last command t_exp " << t_node_last;
+  const auto sa = safe_action_after_last_commands(err, t_node_last, "zero_torque");
+  ASSERT_TRUE(sa) << "no zero_torque safe action after the node's last command (t_exp " << t_node_last << ")\n" << err;
+  EXPECT_EQ(sa->reason, "deadline") << err;
+  EXPECT_GE(sa->t - sa->newest, kDeadlinePeriods * kDt) << err;
+  EXPECT_EQ(safe_actions(err, "hold_damped").size(), 0u) << err;
+  EXPECT_NE(err.find("refused the command seq 3300 (t_exp 3.300 s)"), std::string::npos) << err;
+  const std::vector<long> n = stop_counts(err);
+  ASSERT_EQ(n.size(), 5u) << err;
+  EXPECT_EQ(n[1], 1) << err;
+  EXPECT_EQ(n[2], 0) << err;
+
+  // The driver's safe-action intervals [entry, resume) from its lines, in order.
+  const std::vector<SafeActionLine> entries = safe_actions(err, "zero_torque");
+  const std::vector<double> resumes = resumes_of(err);
+  struct Interval {
+    double from, to;
+    bool safe;
+  };
+  std::vector<Interval> iv;
+  {
+    std::vector<std::pair<double, bool>> marks;  // (t, entering the safe action)
+    for (const auto& l : entries) marks.push_back({l.t, true});
+    for (double r : resumes) marks.push_back({r, false});
+    std::sort(marks.begin(), marks.end());
+    ASSERT_FALSE(marks.empty() || !marks.front().second) << err;  // the first line: no command yet
+    for (std::size_t i = 0; i < marks.size(); ++i) {
+      ASSERT_TRUE(i == 0 || marks[i].second != marks[i - 1].second) << "entries and resumes alternate\n" << err;
+      iv.push_back({marks[i].first, i + 1 < marks.size() ? marks[i + 1].first : 1e9, marks[i].second});
+    }
+  }
+  // The refusal brings the safe action in the period that took it, unless a stall of the driver
+  // let the next valid command (3.316 s) arrive by then too: taken in the same period, it is newer.
+  static const std::regex refused_at(R"(refused the command seq 3300 \(t_exp 3\.300 s\) at t=([-0-9.]+) s)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(err, m, refused_at)) << err;
+  const double t_refused = std::stod(m[1]);
+  double refusal_from = -1.0, refusal_to = -1.0;
+  bool silence_seen = false;
+  for (const auto& l : entries) {
+    if (l.reason == "refused command" && std::abs(l.t - t_refused) < kDt) refusal_from = l.t;
+    silence_seen = silence_seen || (l.reason == "deadline" && l.t >= 3.6 + kDeadlinePeriods * kDt);
+  }
+  for (double r : resumes)
+    if (refusal_from >= 0.0 && r > refusal_from && refusal_to < 0.0) refusal_to = r;
+  if (t_refused < 3.316 - kDt) {
+    EXPECT_GE(refusal_from, 0.0) << "no safe action for the refusal at t=" << t_refused << "\n" << err;
+  }
+  EXPECT_TRUE(silence_seen) << err;
+
+  // Each pair of consecutive readings (seq + 1: one period, one torque held, the one written at
+  // the first reading's period) strictly inside an interval: the period of reading a begins
+  // before a's t_exp + 1 period and after it, its torque is held until b. The lines print the
+  // driver's clock to 0.1 ms; 0.2 ms of margin at each end.
+  const std::vector<teleop_msgs_ArmStateMsg> st = states.states();
+  int zero_pairs = 0, zero_pairs_kill = 0, zero_pairs_refusal = 0, zero_pairs_silence = 0, cmd_pairs = 0, node_pairs = 0;
+  double zero_max = 0.0, cmd_err_max = 0.0, node_max = 0.0;
+  constexpr double kMargin = 2e-4, kExact = 1e-9;
+  int bad = 0;  // periods whose torque is not the one the driver should apply
+  std::ostringstream first_bad;
+  for (std::size_t i = 1; i < st.size(); ++i) {
+    const auto& a = st[i - 1];
+    const auto& b = st[i];
+    if (b.seq != a.seq + 1) continue;  // a reading lost to the tap, or periods the driver skipped
+    for (const auto& v : iv) {
+      if (!(a.t_exp > v.from + kMargin && b.t_exp < v.to - kMargin)) continue;
+      const std::array<double, 2> tau = applied_torque(a, b);
+      if (v.safe) {
+        ++zero_pairs;
+        if (v.from >= 1.5 && v.from < 3.0) ++zero_pairs_kill;
+        if (v.from == refusal_from) ++zero_pairs_refusal;
+        if (v.from >= 3.6) ++zero_pairs_silence;
+        zero_max = std::max({zero_max, std::abs(tau[0]), std::abs(tau[1])});
+        if (std::max(std::abs(tau[0]), std::abs(tau[1])) > kExact && bad++ == 0)
+          first_bad << "torque [" << tau[0] << ", " << tau[1] << "] N m applied in the safe action (entered at t="
+                    << v.from << " s), reading t_exp " << a.t_exp << " s";
+      } else if (v.from >= 3.0) {  // this test's commands
+        ++cmd_pairs;
+        const double e = std::max(std::abs(tau[0] - kTau[0]), std::abs(tau[1] - kTau[1]));
+        cmd_err_max = std::max(cmd_err_max, e);
+        if (e > kExact && bad++ == 0)
+          first_bad << "torque [" << tau[0] << ", " << tau[1] << "] N m applied on the command [" << kTau[0] << ", "
+                    << kTau[1] << "], reading t_exp " << a.t_exp << " s";
+      } else {  // master_node's
+        ++node_pairs;
+        node_max = std::max({node_max, std::abs(tau[0]), std::abs(tau[1])});
+      }
+    }
+  }
+  std::printf("zero_torque: %d periods in the safe action (%d after the kill, %d in the refusal's, %d in the "
+              "silence), |tau| max %.3g N m; %d on the test's command, error max %.3g N m; %d on master_node's "
+              "commands, |tau| max %.3g N m; %zu readings\n",
+              zero_pairs, zero_pairs_kill, zero_pairs_refusal, zero_pairs_silence, zero_max, cmd_pairs, cmd_err_max,
+              node_pairs, node_max, st.size());
+  // Counts, not timings: the kill's safe action lasts ~1.5 s (1500 periods), the refusal's 16, the
+  // silence's ~180 until SIGTERM, the commands 0.6 s; a host stall costs a few tens.
+  EXPECT_EQ(bad, 0) << "the first of them: " << first_bad.str();
+  EXPECT_GE(zero_pairs_kill, 1000);
+  if (refusal_to - refusal_from > 5 * kDt) {  // it held for periods the tap can have seen
+    EXPECT_GE(zero_pairs_refusal, 1);
+  }
+  EXPECT_GE(zero_pairs_silence, 50);
+  EXPECT_GE(cmd_pairs, 300);
+  EXPECT_GE(node_pairs, 1000);
+  EXPECT_GT(node_max, 0.01) << "the node's commands were seen as torques (the recovery is not vacuous)";
+}
+
 TEST(MinimalArmDriver, RefusesBadCommandsWithTheSafeActionUntilAValidNewerOne) {
   const fs::path out = fresh_dir("bad_commands");
   const std::int64_t start = stamp_ns() + 2'000'000'000LL;
@@ -359,10 +585,7 @@ TEST(MinimalArmDriver, RefusesBadCommandsWithTheSafeActionUntilAValidNewerOne) {
   EXPECT_NE(err.find("refused the command seq 10500 (t_exp 0.500 s)"), std::string::npos) << err;
   EXPECT_NE(err.find("s: seq_jump"), std::string::npos) << err;
   // Each refusal: the safe action, then resumed at the next valid command (t + 16 periods).
-  std::vector<double> resumes;
-  static const std::regex resumed(R"(commands resumed at t=([-0-9.]+) s)");
-  for (auto it = std::sregex_iterator(err.begin(), err.end(), resumed); it != std::sregex_iterator(); ++it)
-    resumes.push_back(std::stod((*it)[1]));
+  const std::vector<double> resumes = resumes_of(err);
   const std::vector<SafeActionLine> entries = safe_actions(err);
   for (double t : bad_at) {
     const bool refused_then = std::any_of(entries.begin(), entries.end(), [&](const SafeActionLine& l) {
