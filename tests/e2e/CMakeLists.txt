@@ -90,7 +90,10 @@ endif()
 # Faults (issue 6 §2, §4; e2e_faults.py states the bounds and why): kill -9 of master_node (the
 # slave plays out the in-flight samples, then "ended"), kill -9 of the shaper and a --join
 # restart, kill -9 of slave_node and a --join restart, the same of master_node, SIGSTOP of the shaper
-# for 3 s ("channel_lost", then "live"). Domains 227-230 and 215.
+# for 3 s ("channel_lost", then "live"). Domains 227-230 and 215. tdpa_restart, tdpa_slave_restart:
+# the same restarts with controller.type tdpa under varying delays, the energy of each end of the
+# channel recovered from every tick's telemetry (the survivor's end works again within 2 s, the
+# joining slave gives out no more than the master put in since its join); domain 219, ~22 s each.
 set(E2E_FAULTS_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_faults.py)
 # realtime_step: the host's realtime clock ramped and stepped under all three processes
 # (realtime_skew.c, an LD_PRELOAD shim), domain 210.
@@ -98,7 +101,7 @@ add_library(realtime_skew MODULE realtime_skew.c)
 target_link_libraries(realtime_skew PRIVATE ${CMAKE_DL_LIBS})
 set_target_properties(realtime_skew PROPERTIES PREFIX "lib")
 foreach(scenario_domain master_kill:227 shaper_restart:228 shaper_stop:229 slave_restart:230 master_restart:215
-                        realtime_step:210)
+                        realtime_step:210 tdpa_restart:219 tdpa_slave_restart:219)
   string(REPLACE ":" ";" sd ${scenario_domain})
   list(GET sd 0 scenario)
   list(GET sd 1 domain)

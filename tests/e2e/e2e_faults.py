@@ -53,13 +53,33 @@ fault at a fixed experiment time and checks the summaries the survivors write:
                   stop 17 (realtime stamps, the shaper on realtime): sample delay means 0.222 s (slave,
                   0.3 requested) and 0.093 s (master, 0.2): this test fails there.
                   A probe under the same shim afterwards checks that the shim did act on this host.
+  tdpa_restart    controller.type tdpa on the linear plants of §6.1, smooth delays 0.05-0.45 s forward
+                  and 0.05-0.75 s back (with constant delays the energy budgets do not bind), every
+                  tick in telemetry.csv; the kill -9 and --join of master_restart, its checks but
+                  arc's e_ps bound, and then, from the surviving slave's telemetry (tdpa_slave_end:
+                  the reference q_r recovered from the coupling law, exact to ~1e-8 J here): its end
+                  of the channel works again (has given out 0.1 mJ) within 2 s of the new master's
+                  first sample, and from the master's end marker on it gives out no more than the new
+                  master has put in (its telemetry: tau_fb times the displacement), as far as that
+                  has arrived (the sample in use: t - delay_fwd_eff). Measured, 8 runs: it works
+                  again 0.43-0.78 s after that sample; with the observers' old bookkeeping (counting
+                  both sides' energies since each node's own start) 3.47-4.69 s (5 runs): this test fails there.
+  tdpa_slave_restart  the same with the slave killed and restarted: the joining slave gives out no
+                  more than the master has put in since the join (as far as it has arrived), and the
+                  surviving master's end works again (0.1 mJ out) within 2 s of the new slave's
+                  first sample. Measured, 7 runs: the joining slave within the master's input to
+                  2.1e-8 J (rounding), the master's end again after 0.07-0.36 s; with the old
+                  bookkeeping the joining slave gave out 0.229-0.242 J more (5 runs): this test
+                  fails there. Both tolerate rows the telemetry ring dropped (at most 50, bridged;
+                  its writer thread, starved under load, dropped 2 in one run here).
 
 Every scenario: the survivors exit 0 after running all their ticks, no NaN in any telemetry.csv
-(the delay_* columns only until a first sample arrived: no age yet), and every stream transition
-is in node.log.
+(the delay_* columns only until a first sample arrived: no age yet; with tdpa the columns it has no
+meaning for), and every stream transition is in node.log.
 """
 
 import argparse
+import bisect
 import csv
 import json
 import math
@@ -69,6 +89,8 @@ import signal
 import subprocess
 import sys
 import time
+
+import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e_run import Checker, add_common_args, finite, parse  # noqa: E402
@@ -94,7 +116,10 @@ class Run:
                        "--set", "run.window_s=5"]
         for s in sets:
             self.common += ["--set", s]
-        self.env = dict(os.environ, CYCLONEDDS_URI="file://" + os.path.join(args.repo, "config/cyclonedds/loopback.xml"))
+        uri = "file://" + os.path.join(args.repo, "config/cyclonedds/loopback.xml")
+        if args.domain > 232:  # ids 233..252 need another port base (config/cyclonedds/high_domains.xml)
+            uri += ",file://" + os.path.join(args.repo, "config/cyclonedds/high_domains.xml")
+        self.env = dict(os.environ, CYCLONEDDS_URI=uri)
         self.procs = {}
 
     def launch(self, name, binary, extra):
@@ -137,9 +162,10 @@ class Run:
             return json.load(f)
 
 
-def no_nan(c, run, sides=("master", "slave")):
+def no_nan(c, run, sides=("master", "slave"), nan_columns=()):
     """Every value of every telemetry.csv finite; the delay columns (delay_*) are NaN by definition
-    until a first sample has arrived (no age yet), and only there."""
+    until a first sample has arrived (no age yet), and only there; a column named with a prefix in
+    nan_columns is one the controller has no meaning for, and may be NaN."""
     for side in sides:
         path = os.path.join(run.out, side, "telemetry.csv")
         if not os.path.isfile(path):
@@ -155,6 +181,8 @@ def no_nan(c, run, sides=("master", "slave")):
                     x = float(v)
                     if math.isfinite(x):
                         seen.add(k)
+                    elif any(k.startswith(p) for p in nan_columns):
+                        continue
                     elif not k.startswith("delay_") or k in seen:
                         bad.append((row["t"], k))
         c.check(rows > 0 and not bad and cut <= 1, f"{side} telemetry.csv: {rows} rows, no NaN ({bad[:3]}), {cut} cut short")
@@ -296,12 +324,18 @@ def shaper_fault(args, name, inject, restore):
     return c.done()
 
 
-def node_restart(args, side):
-    """kill -9 of `side`'s node at t = 5 s, a new one with --join at t = 7 s; the checks both
-    restarts share. Returns the run, the checker, the survivor's and the new node's summaries."""
+# The telemetry columns tdpa leaves NaN (docs/controllers/tdpa.md, deviation 6).
+TDPA_NAN = ("q_d_", "e_pm_", "theta_", "tau_ext_hat_")
+
+
+def node_restart(args, side, name=None, duration=16, sets=None, arc_tracking=True, nan_columns=()):
+    """kill -9 of `side`'s node at t = 5 s, a new one with --join at t = 7 s; the checks every
+    restart shares (arc_tracking: and arc's e_ps bound over the final 5 s). Returns the run, the
+    checker, the new node's summary and the survivor's."""
     other = "master" if side == "slave" else "slave"
-    name = f"{side}_restart"
-    run = Run(args, name, 16, constant_delays(0.1, 0.1))
+    name = name or f"{side}_restart"
+    ticks = round(duration * 1000)
+    run = Run(args, name, duration, constant_delays(0.1, 0.1) if sets is None else sets)
     run.start_all()
     t_kill = run.at(5.0)
     kill9(run, side)
@@ -309,7 +343,7 @@ def node_restart(args, side):
     run.launch(side + "2", f"{side}_node/{side}_node", ["--join"])
     codes = run.wait_all(40)
     c = Checker(name)
-    s = check_survivor(c, run, codes, other, 16000)
+    s = check_survivor(c, run, codes, other, ticks)
     n2 = run.summary(side + "2")
     c.check(n2 is not None and codes.get(side + "2") == 0, f"the restarted {side} exited {codes.get(side + '2')}")
     if s is not None:
@@ -322,36 +356,230 @@ def node_restart(args, side):
     if n2 is not None:
         j = n2.get("joined_at_s")
         c.check(isinstance(j, (int, float)) and t_back <= j <= t_back + 4.0, f"the new {side} joined at t = {j} s")
-        planned = 16000 - round(j * 1000) if isinstance(j, (int, float)) else -1
+        planned = ticks - round(j * 1000) if isinstance(j, (int, float)) else -1
         c.check(n2.get("stopped_by") == "completed" and n2.get("steps") == planned,
                 f"the new {side} ran the remaining {n2.get('steps')} of {planned} ticks")
         sf = n2.get("safety") or {}
         c.check(sf.get("faulted") is False, f"the new {side} is not faulted ({(sf.get('fault') or {}).get('message')})")
-    # e_ps (the slave's, of whichever slave ran to the end) over the final 5 s.
-    slave = s if side == "master" else n2
-    rms = (slave or {}).get("e_ps_rms", [])
-    c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"the slave tracks after the restart: e_ps rms, final 5 s {rms} < 2e-3")
-    no_nan(c, run, (other, side + "2"))
-    return run, c, n2
+    if arc_tracking:  # e_ps (the slave's, of whichever slave ran to the end) over the final 5 s
+        slave = s if side == "master" else n2
+        rms = (slave or {}).get("e_ps_rms", [])
+        c.check(len(rms) == 2 and all(x < 2e-3 for x in rms), f"the slave tracks after the restart: e_ps rms, final 5 s {rms} < 2e-3")
+    no_nan(c, run, (other, side + "2"), nan_columns)
+    return run, c, n2, s
+
+
+def check_slave_joined(c, s2):
+    """A join holds where the arm is until a q_m arrives, then ramps to it (SlaveLoopCore::join)."""
+    if s2 is None:
+        return
+    j = s2.get("joined_at_s")
+    tr = s2.get("safety", {}).get("transitions", [])
+    c.check(len(tr) >= 2 and tr[0].get("to") == "safe_hold" and "joined" in tr[0].get("reason", "")
+            and tr[1].get("to") == "normal" and isinstance(j, (int, float)) and j <= tr[1].get("t", -1) <= j + 4.0,
+            f"the new slave held from its join, then tracked: {tr[:2]}")
+
+
+def check_master_joined(c, run, m2):
+    """MasterLoopCore::join: the scheme starts at rest where the arm is (logged)."""
+    if m2 is None:
+        return
+    log = os.path.join(run.out, "master2", "node.log")
+    c.check(os.path.isfile(log) and any("the target starts at rest where the arm is" in line for line in open(log)),
+            "the new master logged that its target starts where its arm is")
 
 
 def slave_restart(args):
-    run, c, s2 = node_restart(args, "slave")
-    if s2 is not None:  # a join holds where the arm is until a q_m arrives, then ramps to it (SlaveLoopCore::join)
-        j = s2.get("joined_at_s")
-        tr = s2.get("safety", {}).get("transitions", [])
-        c.check(len(tr) >= 2 and tr[0].get("to") == "safe_hold" and "joined" in tr[0].get("reason", "")
-                and tr[1].get("to") == "normal" and isinstance(j, (int, float)) and j <= tr[1].get("t", -1) <= j + 4.0,
-                f"the new slave held from its join, then tracked: {tr[:2]}")
+    run, c, s2, _ = node_restart(args, "slave")
+    check_slave_joined(c, s2)
     return c.done()
 
 
 def master_restart(args):
-    run, c, m2 = node_restart(args, "master")
-    if m2 is not None:  # MasterLoopCore::join: the target starts at rest where the arm is
-        log = os.path.join(run.out, "master2", "node.log")
-        c.check(os.path.isfile(log) and any("the target starts at rest where the arm is" in line for line in open(log)),
-                "the new master logged that its target starts where its arm is")
+    run, c, m2, _ = node_restart(args, "master")
+    check_master_joined(c, run, m2)
+    return c.done()
+
+
+# tdpa across a restart (docs/controllers/tdpa.md, "A restart into a running experiment"): the
+# linear plants of §6.1, varying delays (with constant ones the energy budgets do not bind and the
+# observers' old and new bookkeeping behave alike), every tick in telemetry.csv.
+TDPA_SETS = ["controller.type=tdpa", "arm.model=linear", "run.telemetry_rate_hz=1000",
+             "channel.forward.process=smooth", "channel.forward.min_s=0.05", "channel.forward.max_s=0.45",
+             "channel.backward.process=smooth", "channel.backward.min_s=0.05", "channel.backward.max_s=0.75"]
+TDPA_DT = 1e-3
+TDPA_WORKS_J = 1e-4      # "the port works again": it has given out 0.1 mJ (TdpaRestart's figure)
+TDPA_WORKS_WITHIN_S = 2.0  # ... this long after the first sample of the new incarnation (TdpaRestart's bound)
+TDPA_BUDGET_TOL_J = 1e-4   # a port's output beyond what the other side put in (rounding of the CSV: ~1e-7 J)
+
+
+def tdpa_gains(run, side):
+    with open(os.path.join(run.out, side, "config.yaml")) as f:
+        t = yaml.safe_load(f)["controller"]["tdpa"]
+    return [float(x) for x in t["kp"]], [float(x) for x in t["kd"]]
+
+
+def complete_rows(run, side):
+    return [r for r in telemetry_rows(run, side) if None not in r.values() and "" not in r.values()]
+
+
+def tdpa_slave_end(run, side, s):
+    """The slave end's output per tick, F_s v_r dt where positive, summed over the joints, from the
+    slave's telemetry: the coupling F_s = K_p (q_r - q_s) + K_d (v_r - qdot_s) (tau_s: no gravity on
+    the linear arm) and q_r(k+1) = q_r(k) + v_r(k) dt give v_r = (tau_s + K_d qdot_s + K_p q_s -
+    K_p q_r) / K_d, a stable recursion (errors decay by 1 - K_p dt / K_d per tick). q_r starts at the
+    arm (the controller's first tick) and waits at q_hold in a hold (the q_m_rx column there). Rows
+    the telemetry ring dropped under load (summary telemetry.dropped) are bridged with the last v_r.
+    Returns [(t, output J, delay_fwd_eff s)] over the ticks the scheme ran (not in a hold)."""
+    kp, kd = tdpa_gains(run, side)
+    tr = (s.get("safety") or {}).get("transitions", [])
+    n = len(kp)
+    out, q_r, k_prev, v_prev = [], None, None, None
+    for r in complete_rows(run, side):
+        t = float(r["t"])
+        k = round(t / TDPA_DT)
+        dropped = 0 if k_prev is None else k - k_prev - 1
+        k_prev = k
+        state = "normal"
+        for e in tr:
+            if e["t"] <= t + 1e-9:
+                state = e["to"]
+        q = [float(r[f"q_s_{j + 1}"]) for j in range(n)]
+        if state != "normal":
+            q_r = [float(r[f"q_m_rx_{j + 1}"]) for j in range(n)]  # the hold's position (SlaveLoopCore)
+            continue
+        if q_r is None:
+            q_r = q
+        if dropped > 0 and v_prev is not None:  # the last row's v_r and output held over the dropped ones
+            for j in range(n):
+                q_r[j] += dropped * v_prev[0][j] * TDPA_DT
+            out.append((t - TDPA_DT, dropped * v_prev[1], out[-1][2]))
+        w, v = 0.0, []
+        for j in range(n):
+            f = float(r[f"tau_s_{j + 1}"])
+            v_r = (f + kd[j] * float(r[f"qdot_s_{j + 1}"]) + kp[j] * q[j] - kp[j] * q_r[j]) / kd[j]
+            w += max(f * v_r * TDPA_DT, 0.0)
+            q_r[j] += v_r * TDPA_DT
+            v.append(v_r)
+        v_prev = (v, w)
+        out.append((t, w, float(r["delay_fwd_eff"])))
+    return out
+
+
+def tdpa_master_port(run, side):
+    """The master port's work per period from its telemetry, exact for the held F_m (tau_fb):
+    w(k) = F_m(k-1) (q_m(k) - q_m(k-1)). Returns {tick: (t, input J through the tick, output J of
+    the period ending there)}, the input summed over the joints' positive parts (E_m^in as sent at
+    that tick). Across rows the telemetry ring dropped, F_m of the row before is taken as held."""
+    rows = complete_rows(run, side)
+    n = len([k for k in rows[0] if k.startswith("q_m_")]) if rows else 0
+    res, e_in = {}, 0.0
+    for a, b in zip(rows, rows[1:]):
+        o = 0.0
+        for j in range(n):
+            w = float(a[f"tau_fb_{j + 1}"]) * (float(b[f"q_m_{j + 1}"]) - float(a[f"q_m_{j + 1}"]))
+            e_in += max(w, 0.0)
+            o += max(-w, 0.0)
+        res[round(float(b["t"]) / TDPA_DT)] = (float(b["t"]), e_in, o)
+    return res
+
+
+def check_few_dropped(c, run, sides):
+    """The measures below need (nearly) every tick: the telemetry ring (4096 rows) drops rows only
+    when its writer thread was starved for seconds."""
+    for side in sides:
+        d = ((run.summary(side) or {}).get("telemetry") or {}).get("dropped")
+        c.check(isinstance(d, int) and d <= 50, f"{side}: {d} telemetry rows dropped (<= 50)")
+
+
+def works_again(port, t_first):
+    """The first tick at or after t_first by which the port has given out TDPA_WORKS_J since t_first."""
+    acc = 0.0
+    for t, o, *_ in port:
+        if t >= t_first - 1e-9:
+            acc += o
+            if acc > TDPA_WORKS_J:
+                return t
+    return None
+
+
+def check_slave_within_budget(c, slave_end, master_port, t_from, what):
+    """TDPN at the slave end from t_from on: what it gave out never exceeds what the master put in
+    from t_from up to the send time of the sample in use (t - delay_fwd_eff). A tick missing from
+    the master's telemetry takes the next one's input (more budget, never a false failure)."""
+    if not master_port:
+        c.check(False, f"{what}: no master telemetry")
+        return
+    ticks_m = sorted(master_port)
+    def e_in_at(k):  # input through tick k (the first recorded at or after it)
+        i = bisect.bisect_left(ticks_m, k)
+        return master_port[ticks_m[min(i, len(ticks_m) - 1)]][1] if k >= ticks_m[0] else 0.0
+    base = e_in_at(round(t_from / TDPA_DT))
+    out, worst, ticks = 0.0, float("inf"), 0
+    for t, o, age in slave_end:
+        if t < t_from - 1e-9:
+            continue
+        out += o
+        budget = max(e_in_at(round((t - age) / TDPA_DT)) - base, 0.0) if math.isfinite(age) else 0.0
+        worst = min(worst, budget - out)
+        ticks += 1
+    c.check(ticks > 1000 and worst >= -TDPA_BUDGET_TOL_J,
+            f"{what}: the slave end gave out at most what the master put in since t = {t_from:.3f} s "
+            f"(as far as it had arrived; margin min {worst:.3g} J over {ticks} ticks, out {out:.3g} J)")
+
+
+def tdpa_restart(args):
+    """tdpa, master_node killed at 5 s and restarted with --join at 7 s (node_restart's checks), then:
+    the surviving slave's end of the channel works again (gives out 0.1 mJ) within
+    TDPA_WORKS_WITHIN_S of the new master's first sample, and gives out no more than the new master
+    has put in."""
+    run, c, m2, s = node_restart(args, "master", name="tdpa_restart", duration=16, sets=TDPA_SETS,
+                                 arc_tracking=False, nan_columns=TDPA_NAN)
+    check_master_joined(c, run, m2)
+    if s is None or m2 is None:
+        return c.done()
+    check_few_dropped(c, run, ("slave", "master2"))
+    ended, live = events(s, "ended"), events(s, "live")
+    slave_end = tdpa_slave_end(run, "slave", s)
+    before = sum(o for t, o, _ in slave_end if t < 5.0)
+    c.check(before > TDPA_WORKS_J, f"the slave end gave out {before:.3g} J before the kill (the measure sees it)")
+    if live:
+        t_works = works_again([(t, o) for t, o, _ in slave_end], live[0])
+        after = None if t_works is None else t_works - live[0]
+        print(f"  tdpa: the new master's first sample at the slave t = {live[0]:.3f} s, the slave end works again "
+              f"at {t_works} s: {after} s later", flush=True)
+        c.check(after is not None and after <= TDPA_WORKS_WITHIN_S,
+                f"the slave end works again {after} s after the new master's first sample (<= {TDPA_WORKS_WITHIN_S} s)")
+    if ended:
+        check_slave_within_budget(c, slave_end, tdpa_master_port(run, "master2"), ended[0], "the surviving slave")
+    return c.done()
+
+
+def tdpa_slave_restart(args):
+    """tdpa, slave_node killed at 5 s and restarted with --join at 7 s (node_restart's checks), then:
+    the joining slave gives out no more than the master has put in since its join, and the surviving
+    master's end works again within TDPA_WORKS_WITHIN_S of the new slave's first sample."""
+    run, c, s2, m = node_restart(args, "slave", name="tdpa_slave_restart", duration=16, sets=TDPA_SETS,
+                                 arc_tracking=False, nan_columns=TDPA_NAN)
+    check_slave_joined(c, s2)
+    if s2 is None or m is None:
+        return c.done()
+    check_few_dropped(c, run, ("master", "slave2"))
+    master_port = tdpa_master_port(run, "master")
+    slave_end = tdpa_slave_end(run, "slave2", s2)
+    j = s2.get("joined_at_s")
+    if isinstance(j, (int, float)):
+        check_slave_within_budget(c, slave_end, master_port, j, "the joining slave")
+    live = events(m, "live")
+    before = sum(o for t, _, o in master_port.values() if t < 5.0)
+    c.check(before > TDPA_WORKS_J, f"the master end gave out {before:.3g} J before the kill (the measure sees it)")
+    if live:
+        t_works = works_again([(t, o) for t, _, o in sorted(master_port.values())], live[0])
+        after = None if t_works is None else t_works - live[0]
+        print(f"  tdpa: the new slave's first sample at the master t = {live[0]:.3f} s, the master end works again "
+              f"at {t_works} s: {after} s later", flush=True)
+        c.check(after is not None and after <= TDPA_WORKS_WITHIN_S,
+                f"the master end works again {after} s after the new slave's first sample (<= {TDPA_WORKS_WITHIN_S} s)")
     return c.done()
 
 
@@ -419,12 +647,13 @@ def shaper_stop(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenario", choices=["master_kill", "shaper_restart", "slave_restart", "master_restart", "shaper_stop",
-                                         "realtime_step"])
+                                         "realtime_step", "tdpa_restart", "tdpa_slave_restart"])
     add_common_args(ap)
     args = parse(ap)
     return {"master_kill": master_kill, "shaper_restart": shaper_restart, "slave_restart": slave_restart,
             "master_restart": master_restart,
-            "shaper_stop": shaper_stop, "realtime_step": realtime_step}[args.scenario](args)
+            "shaper_stop": shaper_stop, "realtime_step": realtime_step,
+            "tdpa_restart": tdpa_restart, "tdpa_slave_restart": tdpa_slave_restart}[args.scenario](args)
 
 
 if __name__ == "__main__":
