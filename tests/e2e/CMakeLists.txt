@@ -72,7 +72,8 @@ teleop_program_test(e2e_driver_seven_joints test_e2e_driver_seven_joints.cpp fak
 # slave_node --arm external and against this test in the node's place (domain 233, so CYCLONEDDS_URI appends
 # config/cyclonedds/high_domains.xml): the node's whole run without a fault, the commands finite and
 # within tau_max, the safe action at the node's exit and within the deadline of a kill -9 (before the
-# lease could tell), bad commands refused, old ones dropped.
+# lease could tell), bad commands refused, old ones dropped; with --safe-action zero_torque, the torque
+# it applies (recovered from its stand-in plant's states) exactly zero in every safe action.
 if(TARGET minimal_arm_driver)
   add_executable(test_e2e_minimal_arm_driver test_e2e_minimal_arm_driver.cpp)
   target_link_libraries(test_e2e_minimal_arm_driver PRIVATE teleop_node GTest::gtest_main)
@@ -89,7 +90,10 @@ endif()
 # Faults (issue 6 §2, §4; e2e_faults.py states the bounds and why): kill -9 of master_node (the
 # slave plays out the in-flight samples, then "ended"), kill -9 of the shaper and a --join
 # restart, kill -9 of slave_node and a --join restart, the same of master_node, SIGSTOP of the shaper
-# for 3 s ("channel_lost", then "live"). Domains 227-230 and 215.
+# for 3 s ("channel_lost", then "live"). Domains 227-230 and 215. tdpa_restart, tdpa_slave_restart:
+# the same restarts with controller.type tdpa under varying delays, the energy of each end of the
+# channel recovered from every tick's telemetry (the survivor's end works again within 2 s, the
+# joining slave gives out no more than the master put in since its join); domain 219, ~22 s each.
 set(E2E_FAULTS_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_faults.py)
 # realtime_step: the host's realtime clock ramped and stepped under all three processes
 # (realtime_skew.c, an LD_PRELOAD shim), domain 210.
@@ -97,7 +101,7 @@ add_library(realtime_skew MODULE realtime_skew.c)
 target_link_libraries(realtime_skew PRIVATE ${CMAKE_DL_LIBS})
 set_target_properties(realtime_skew PROPERTIES PREFIX "lib")
 foreach(scenario_domain master_kill:227 shaper_restart:228 shaper_stop:229 slave_restart:230 master_restart:215
-                        realtime_step:210)
+                        realtime_step:210 tdpa_restart:219 tdpa_slave_restart:219)
   string(REPLACE ":" ";" sd ${scenario_domain})
   list(GET sd 0 scenario)
   list(GET sd 1 domain)
