@@ -9,7 +9,7 @@ PACKAGES=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools iceoryx openssl
   liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-yaml
   clang libclang-rt-14-dev
   valgrind
 )
