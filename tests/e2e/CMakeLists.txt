@@ -94,6 +94,8 @@ endif()
 # the same restarts with controller.type tdpa under varying delays, the energy of each end of the
 # channel recovered from every tick's telemetry (the survivor's end works again within 2 s, the
 # joining slave gives out no more than the master put in since its join); domain 219, ~22 s each.
+# master_fault, slave_fault: a safe stop mid-run ends that node's stream (END_OF_STREAM in-band),
+# the peer holds (slave) or keeps the last estimate (master) from the marker on; domain 219, ~12 s.
 set(E2E_FAULTS_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_faults.py)
 # realtime_step: the host's realtime clock ramped and stepped under all three processes
 # (realtime_skew.c, an LD_PRELOAD shim), domain 210.
@@ -101,7 +103,7 @@ add_library(realtime_skew MODULE realtime_skew.c)
 target_link_libraries(realtime_skew PRIVATE ${CMAKE_DL_LIBS})
 set_target_properties(realtime_skew PROPERTIES PREFIX "lib")
 foreach(scenario_domain master_kill:227 shaper_restart:228 shaper_stop:229 slave_restart:230 master_restart:215
-                        realtime_step:210 tdpa_restart:219 tdpa_slave_restart:219)
+                        realtime_step:210 tdpa_restart:219 tdpa_slave_restart:219 master_fault:219 slave_fault:219)
   string(REPLACE ":" ";" sd ${scenario_domain})
   list(GET sd 0 scenario)
   list(GET sd 1 domain)

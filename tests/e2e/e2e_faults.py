@@ -294,6 +294,73 @@ def master_kill(args):
     return c.done()
 
 
+EXIT_FAULT = 3  # teleop/exit_codes.hpp: a safe stop
+
+
+def node_fault(args, side):
+    """A safe stop of `side`'s node mid-run (its joint limit q_max[0] = 0.008 rad, which Case 1's
+    motion passes at ~1.5 s): the fault ends its output stream there (END_OF_STREAM in-band,
+    behind the fault tick's sample; node_run.hpp end_stream_at_fault), the shaper relays that marker
+    behind the samples it holds, and the peer takes it as it takes a node's exit: the slave holds
+    where its arm is for the rest of the run, the master keeps the last estimate (estimate_stale).
+    Without it the peer went on following what the faulted node sent: a master arm no controller
+    renders the environment on any more (the faulted side only holds)."""
+    other = "slave" if side == "master" else "master"
+    name = f"{side}_fault"
+    fwd_s, bwd_s, duration = 0.3, 0.1, 8
+    run = Run(args, name, duration, constant_delays(fwd_s, bwd_s) + [f"safety.{side}.q_max=[0.008, 2.9]"])
+    run.start_all()
+    codes = run.wait_all(40)
+    c = Checker(name)
+    f = run.summary(side)
+    c.check(f is not None and codes.get(side) == EXIT_FAULT, f"the {side} stopped safely: exit {codes.get(side)} == {EXIT_FAULT}")
+    s = check_survivor(c, run, codes, other, duration * 1000)
+    sh = run.summary("shaper")
+    if f is None or s is None or sh is None:
+        c.check(sh is not None, "shaper wrote its summary")
+        return c.done()
+    fault = (f.get("safety") or {}).get("fault") or {}
+    t_f = fault.get("t")  # the safety supervisor's record of the fault tick
+    c.check(isinstance(t_f, (int, float)) and 0.3 < t_f < 4.0 and fault.get("kind") == "limit",
+            f"the {side} faulted on its joint limit at t = {t_f} s ({fault.get('message')})")
+    if not isinstance(t_f, (int, float)):
+        return c.done()
+    t_end = (f.get("stream") or {}).get("ended_at_fault_s")
+    c.check(t_end == t_f, f"its summary says the fault ended its stream there ({t_end} s)")
+    sent = (f.get("messages") or {}).get("sent")
+    c.check(sent == round(t_f * 1000) + 1, f"the {side} sent the samples up to its fault tick and none after: {sent}")
+    c.check((f.get("stream") or {}).get("end_marker_sent") is True, f"the {side}'s end marker was written")
+    d = sh["fwd" if side == "master" else "bwd"]
+    rel_t = d["stream"].get("end_release_t", [])
+    delay = fwd_s if side == "master" else bwd_s
+    c.check(d["stream"].get("ends_received") == 1 and d["stream"].get("ends_synthesised") == 0 and len(rel_t) == 1
+            and t_f + delay - 0.01 <= rel_t[0] <= t_f + delay + 0.5,
+            f"the shaper relayed the {side}'s marker behind its samples, at {rel_t} (fault {t_f:.3f} s + delay {delay} s): {d['stream']}")
+    ended = events(s, "ended")
+    c.check(len(ended) == 1 and len(rel_t) == 1 and abs(ended[0] - rel_t[0]) < 0.05,
+            f"the {other}'s stream ended once, at {ended} s: the marker's release {rel_t}")
+    c.check(events(s, "channel_lost") == [] and s["stream"].get("state_at_end") == "ended",
+            f"no other transition on the {other}; its stream ended at the end of the run")
+    state = "safe_hold" if other == "slave" else "estimate_stale"
+    check_core_follows(c, other, s, ended[0] if ended else None, state)
+    later = [t for t in safety_events(s, "normal") if ended and t > ended[0]]
+    c.check(not later, f"the {other} never went back to normal after the end ({later})")
+    safe_s = (s.get("safety") or {}).get("safe_mode_s") or 0
+    if other == "slave":
+        c.check(ended and abs(safe_s - (duration - ended[0])) < 0.05,
+                f"the slave held from the end of the stream to the end of the run ({safe_s:.3f} s)")
+    no_nan(c, run, (other,))
+    return c.done()
+
+
+def master_fault(args):
+    return node_fault(args, "master")
+
+
+def slave_fault(args):
+    return node_fault(args, "slave")
+
+
 def shaper_fault(args, name, inject, restore):
     run = Run(args, name, 16, constant_delays(0.1, 0.1))
     run.start_all()
@@ -647,13 +714,14 @@ def shaper_stop(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenario", choices=["master_kill", "shaper_restart", "slave_restart", "master_restart", "shaper_stop",
-                                         "realtime_step", "tdpa_restart", "tdpa_slave_restart"])
+                                         "realtime_step", "tdpa_restart", "tdpa_slave_restart", "master_fault", "slave_fault"])
     add_common_args(ap)
     args = parse(ap)
     return {"master_kill": master_kill, "shaper_restart": shaper_restart, "slave_restart": slave_restart,
             "master_restart": master_restart,
             "shaper_stop": shaper_stop, "realtime_step": realtime_step,
-            "tdpa_restart": tdpa_restart, "tdpa_slave_restart": tdpa_slave_restart}[args.scenario](args)
+            "tdpa_restart": tdpa_restart, "tdpa_slave_restart": tdpa_slave_restart,
+            "master_fault": master_fault, "slave_fault": slave_fault}[args.scenario](args)
 
 
 if __name__ == "__main__":

@@ -250,6 +250,7 @@ class NodeRun {
     if (publisher_) {
       publisher_->stop();  // writes what the loop queued
       sent_ = publisher_->sent();
+      end_markers_ = publisher_->markers();
       send_errors_ = publisher_->send_errors();
       publish_overflow_ = publisher_->overflow();
       publisher_.reset();
@@ -275,10 +276,35 @@ class NodeRun {
     participant_.reset();
   }
 
+  /// A latched fault ends this node's output stream where it happens: its arm is in the fault's
+  /// hold for the rest of the run, and what it would send from here (the held q_m, a frozen
+  /// estimate) is nothing its peer should follow. END_OF_STREAM goes in-band behind the fault
+  /// tick's sample (the publisher's ring keeps the order), so the peer takes it as it takes a
+  /// node's exit: the slave holds where its arm is, the master keeps the last estimate.
+  void end_stream_at_fault(typename Tr::OutMsg& m, std::uint64_t k, double t) {
+    ended_at_fault_ = true;
+    ended_at_fault_t_ = t;
+    m = typename Tr::OutMsg{};
+    m.seq = k + 1;  // the fault tick's sample's seq + 1, as after the last tick
+    m.source_stamp_ns = runtime::stamp_ns();
+    m.t_exp = t;
+    m.flags = teleop_msgs_FLAG_END_OF_STREAM;
+    publisher_->publish(m);
+  }
+
   /// The last message of this node's stream (issue 6 §2): END_OF_STREAM after the last tick's
   /// sample, flushed (acknowledged by the channel, at most 0.5 s) before the writer is deleted.
+  /// After a fault it went in-band already (end_stream_at_fault): only the flush is left.
   void send_end_of_stream() {
     if (!writer_ || ticks_done_ == 0) return;
+    if (ended_at_fault_ && end_markers_ > 0) {
+      end_sent_ = true;
+      const dds_return_t acked = writer_->wait_for_acks(std::chrono::milliseconds(500));
+      if (log_)
+        log_->warn("the fault at t={:.3f} s ended the stream on {}: end-of-stream marker sent in-band{}", ended_at_fault_t_,
+                   writer_->topic_name(), acked == DDS_RETCODE_OK ? ", acknowledged" : ", not acknowledged within 0.5 s");
+      return;
+    }  // else not written in-band (the ring was full, or a write error): written here
     typename Tr::OutMsg m{};
     m.seq = first_k_ + ticks_done_;  // the last sample's seq + 1
     m.source_stamp_ns = runtime::stamp_ns();
@@ -391,11 +417,12 @@ class NodeRun {
         safety_seen_ = core_->transitions();
         if (!safety_log_.try_push(core_->last_transition())) ++safety_log_overflow_;
       }
-      if (core_->has_out()) {  // nothing until the arm gave a state that passed (published_arm_state.hpp)
+      if (core_->has_out() && !ended_at_fault_) {  // nothing until the arm gave a state that passed
         const std::int64_t stamp = runtime::stamp_ns();
         Tr::fill(out, tk.k, t, stamp, *core_, n_);
         publisher_->publish(out);
       }
+      if (core_->faulted() && !ended_at_fault_) end_stream_at_fault(out, tk.k, t);
       ++ticks_done_;
       const bool diverged = core_->diverged();
       if (tk.k % decimation_ == 0 || diverged) sink_->push(rec);
@@ -504,6 +531,7 @@ class NodeRun {
     j["stream"] = stream_.to_json();
     j["stream"]["end_markers_received"] = inbox_.markers();
     j["stream"]["end_marker_sent"] = end_sent_;
+    j["stream"]["ended_at_fault_s"] = ended_at_fault_ ? nlohmann::json(ended_at_fault_t_) : nlohmann::json(nullptr);
     j["safety"] = core_->safety_json();
     j["start"] = {{"start_at_ns", opt_.start_at_ns},
                   {"first_tick_realtime_ns", first_tick_rt_},
@@ -540,6 +568,9 @@ class NodeRun {
   std::uint64_t safety_seen_ = 0, safety_log_overflow_ = 0;  // loop thread
   runtime::SpscRing<SafetyTransition> safety_log_{64};       // loop -> telemetry thread
   bool end_sent_ = false;
+  bool ended_at_fault_ = false;  // a latched fault ended the output stream (end_stream_at_fault)
+  double ended_at_fault_t_ = 0.0;
+  std::uint64_t end_markers_ = 0;
   StreamWatch stream_;
   std::uint64_t loop_allocations_ = 0, loop_mallocs_ = 0;
   std::int64_t first_tick_rt_ = 0, loop_end_rt_ = 0;

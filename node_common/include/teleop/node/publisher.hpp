@@ -14,9 +14,12 @@
 #include <cstdint>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
+#include <utility>
 
 #include "teleop/dds/writer.hpp"
 #include "teleop/runtime/spsc_ring.hpp"
+#include "teleop_msgs.h"  // teleop_msgs_FLAG_END_OF_STREAM
 
 namespace teleop::node {
 
@@ -62,7 +65,10 @@ class Publisher {
     return pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &sp) == 0;
   }
 
+  /// Samples written; an END_OF_STREAM marker queued in-band (a fault's end of the stream) counts
+  /// in markers() instead.
   std::uint64_t sent() const { return sent_.load(std::memory_order_relaxed); }
+  std::uint64_t markers() const { return markers_.load(std::memory_order_relaxed); }
   std::uint64_t send_errors() const { return errors_.load(std::memory_order_relaxed); }
   std::uint64_t overflow() const { return overflow_.load(std::memory_order_relaxed); }
   const std::string& topic_name() const { return writer_.topic_name(); }
@@ -73,7 +79,7 @@ class Publisher {
       while (sem_wait(&sem_) != 0 && errno == EINTR) {
       }
       while (const T* m = ring_.front()) {
-        if (writer_.write(*m, m->source_stamp_ns) == DDS_RETCODE_OK) sent_.fetch_add(1, std::memory_order_relaxed);
+        if (writer_.write(*m, m->source_stamp_ns) == DDS_RETCODE_OK) (is_marker(*m) ? markers_ : sent_).fetch_add(1, std::memory_order_relaxed);
         else errors_.fetch_add(1, std::memory_order_relaxed);
         ring_.pop();
       }
@@ -81,11 +87,20 @@ class Publisher {
     }
   }
 
+  template <typename U, typename = void>
+  struct HasFlags : std::false_type {};
+  template <typename U>
+  struct HasFlags<U, std::void_t<decltype(std::declval<const U&>().flags)>> : std::true_type {};
+  static bool is_marker(const T& m) {
+    if constexpr (HasFlags<T>::value) return (m.flags & teleop_msgs_FLAG_END_OF_STREAM) != 0;
+    else return false;
+  }
+
   dds::Writer<T>& writer_;
   runtime::SpscRing<T> ring_;
   sem_t sem_;
   std::atomic<bool> stop_{false};
-  std::atomic<std::uint64_t> sent_{0}, errors_{0}, overflow_{0};
+  std::atomic<std::uint64_t> sent_{0}, markers_{0}, errors_{0}, overflow_{0};
   std::thread thread_;
 };
 

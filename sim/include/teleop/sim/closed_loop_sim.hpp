@@ -47,7 +47,8 @@ class ClosedLoopSim {
   /// "" or the first side's fault message ("master: ..." / "slave: ...").
   std::string fault() const;
   /// The two loop cores, for tests that drive the stream state (set_input_stream) in process;
-  /// the simulator itself always has live streams.
+  /// the simulator itself always has live streams (after a side's fault its peer follows the
+  /// faulted side's hold; the nodes end the faulted side's stream instead: node_run.hpp).
   MasterLoopCore& master_core() { return master_; }
   SlaveLoopCore& slave_core() { return slave_; }
   const MasterLoopCore& master_core() const { return master_; }
