@@ -19,7 +19,7 @@ struct MasterSideTraits {
   static constexpr const char* kName = "master_node";
   static constexpr const char* kSide = "master";
   static constexpr TelemetrySide kTelemetry = TelemetrySide::kMaster;
-  static constexpr const char* kEndedReason = "slave stream ended (end-of-stream marker)";
+  static constexpr const char* kEndedReason = MasterLoopCore::kInputEndedReason;
   static constexpr const char* kJoinStart = "the target starts at rest where the arm is (no start-position check)";  // --join (core.join())
   using Core = MasterLoopCore;
 

@@ -20,7 +20,7 @@ struct SlaveSideTraits {
   static constexpr const char* kName = "slave_node";
   static constexpr const char* kSide = "slave";
   static constexpr TelemetrySide kTelemetry = TelemetrySide::kSlave;
-  static constexpr const char* kEndedReason = "master stream ended (end-of-stream marker)";
+  static constexpr const char* kEndedReason = SlaveLoopCore::kInputEndedReason;
   static constexpr const char* kJoinStart = "the slave holds where the arm is until a q_m arrives, then ramps to it over safety.ramp_s";  // --join (core.join())
   using Core = SlaveLoopCore;
 

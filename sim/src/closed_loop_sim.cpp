@@ -41,20 +41,28 @@ bool ClosedLoopSim::step() {
   // Master: what arrived on the backward channel by t, the control period, send q_m(t) (and the
   // controller's forward fields).
   bwd_.release(k_, t, master_);
+  if (bwd_end_.arrives(t)) master_.set_input_stream(t, InputStream::kEnded, MasterLoopCore::kInputEndedReason);
   mr_ = &master_.tick(k_);
-  if (master_.has_out()) {  // nothing until the arm gave a state that passed (published_arm_state.hpp)
-    if (fwd_.push(k_, t, master_.out(), requested)) divergence_ = "forward channel overflow";
+  if (master_.has_out() && !fwd_end_.ended()) {  // nothing until the arm gave a state that passed
+    const ChannelPushResult r = fwd_.push(k_, t, master_.out(), requested);
+    if (r == ChannelPushResult::kOverflow) divergence_ = "forward channel overflow";
+    if (r == ChannelPushResult::kQueued) fwd_end_.sent(t, requested);  // held by the channel: the end follows it
     fwd_requested_.add(requested);
   }
+  if (master_.faulted()) fwd_end_.end(t);  // a safe stop ends the stream (node_run.hpp)
 
   // Slave: what arrived on the forward channel by t, the control period, send its backward sample
   // (arc: theta_ext_hat(t)).
   fwd_.release(k_, t, slave_);
+  if (fwd_end_.arrives(t)) slave_.set_input_stream(t, InputStream::kEnded, SlaveLoopCore::kInputEndedReason);
   sr_ = &slave_.tick(k_);
-  if (slave_.has_out()) {
-    if (bwd_.push(k_, t, slave_.out(), requested)) divergence_ = "backward channel overflow";
+  if (slave_.has_out() && !bwd_end_.ended()) {
+    const ChannelPushResult r = bwd_.push(k_, t, slave_.out(), requested);
+    if (r == ChannelPushResult::kOverflow) divergence_ = "backward channel overflow";
+    if (r == ChannelPushResult::kQueued) bwd_end_.sent(t, requested);
     bwd_requested_.add(requested);
   }
+  if (slave_.faulted()) bwd_end_.end(t);
   // Both plants from t to t + dt with the torques the ticks wrote: the cores of the nodes advance
   // their own arm at the end of the tick; here the two RK4s run at once (the same states bit for bit).
   SimulatedArm::advance_pair(*master_arm_, *slave_arm_, dt_);

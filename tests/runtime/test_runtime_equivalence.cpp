@@ -90,7 +90,15 @@ struct WirePath {
     });
   }
 
+  /// The end marker is released once nothing sent before it is held any more; true once.
+  bool end_arrives() {
+    if (!ended || end_given || line.in_flight() != 0) return false;
+    end_given = true;
+    return true;
+  }
+
   DelayLine<Values> line;
+  bool ended = false, end_given = false;  // the sender's fault ended its stream; the marker arrived
   WriterLock lock;
   int n;
   node::ValueNames names;
@@ -111,16 +119,22 @@ struct NodePair {
         fwd(cfg, cfg.channel.forward, SeedStream::kForwardDelay, SeedStream::kForwardLoss),
         bwd(cfg, cfg.channel.backward, SeedStream::kBackwardDelay, SeedStream::kBackwardLoss) {}
 
+  // A faulted core's stream ends at its fault tick (node_run.hpp: END_OF_STREAM behind that tick's
+  // sample), and the shaper releases the marker behind everything it holds.
   void tick(std::uint64_t k) {
     const double t = static_cast<double>(k) * dt;
     // The master node's tick: what arrived on the backward channel, then the control period.
     bwd.release(t, master);
+    if (bwd.end_arrives()) master.set_input_stream(t, InputStream::kEnded, MasterLoopCore::kInputEndedReason);
     mr = &master.tick(k);
-    fwd.send(k, t, master);
+    if (!fwd.ended) fwd.send(k, t, master);
+    fwd.ended = fwd.ended || master.faulted();
     // The slave node's tick.
     fwd.release(t, slave);
+    if (fwd.end_arrives()) slave.set_input_stream(t, InputStream::kEnded, SlaveLoopCore::kInputEndedReason);
     sr = &slave.tick(k);
-    bwd.send(k, t, slave);
+    if (!bwd.ended) bwd.send(k, t, slave);
+    bwd.ended = bwd.ended || slave.faulted();
   }
   std::uint64_t wire_faults() const { return fwd.faults + bwd.faults; }
 

@@ -1,6 +1,7 @@
 // The safety layer inside the simulator (issue 6 §1, §2, §5): the default experiments neither
 // saturate nor fault; a stream end driven in process holds the slave and is reported with its
-// times; a safe stop runs to the end and is reported as a fault, not a divergence.
+// times; a safe stop runs to the end and is reported as a fault, not a divergence, and ends the
+// faulted side's stream.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,6 +86,40 @@ TEST(SimulatorSafety, SafeStopRunsToTheEndAndIsAFaultNotADivergence) {
   EXPECT_EQ(s["fault"].get<std::string>().rfind("slave: qdot_s[", 0), 0u) << s["fault"];
   EXPECT_EQ(s["safety"]["slave"]["fault"]["kind"], "limit");
   EXPECT_FALSE(s["safety"]["slave"]["fault_log"].is_null());
+}
+
+// A safe stop ends the faulted side's stream, as in the nodes (node_run.hpp end_stream_at_fault):
+// the fault tick's sample is its last, and the peer learns it behind the samples in flight, at
+// the fault time + the constant delay: the slave then holds for the rest of the run (and does not
+// stop itself following a master that only holds), the master keeps the last estimate.
+void expect_stream_ended_at_fault(const char* side) {
+  const bool master = std::strcmp(side, "master") == 0;
+  const double delay = master ? 0.3 : 0.1;
+  ClosedLoopSim sim(load("case1_sine.yaml",
+                         {"run.duration_s=8", "run.window_s=2", "channel.forward.process=constant",
+                          "channel.forward.value_s=0.3", "channel.backward.process=constant",
+                          "channel.backward.value_s=0.1", std::string("safety.") + side + ".q_max=[0.008, 2.9]"}));
+  sim.run(nullptr);
+  const auto s = sim.summary();
+  const char* peer = master ? "slave" : "master";
+  const auto& f = s["safety"][side];
+  ASSERT_EQ(f["state"], "fault") << s["fault"];
+  const double t_f = f["fault"]["t"].get<double>();
+  EXPECT_GT(t_f, 0.3);
+  EXPECT_LT(t_f, 4.0);
+  const auto& p = s["safety"][peer];
+  EXPECT_FALSE(p["faulted"].get<bool>()) << p["fault"];
+  ASSERT_EQ(p["transitions_total"], 1) << p["transitions"];
+  const auto& tr = p["transitions"][0];
+  EXPECT_EQ(tr["to"], master ? "safe_hold" : "estimate_stale");
+  EXPECT_EQ(tr["reason"], master ? SlaveLoopCore::kInputEndedReason : MasterLoopCore::kInputEndedReason);
+  EXPECT_NEAR(tr["t"].get<double>(), t_f + delay, 1.5e-3);  // behind the fault tick's sample
+  EXPECT_NEAR(p["safe_mode_s"].get<double>(), 8.0 - (t_f + delay), 1.5e-3);  // to the end of the run
+}
+
+TEST(SimulatorSafety, AMastersSafeStopEndsItsStreamAndTheSlaveHolds) { expect_stream_ended_at_fault("master"); }
+TEST(SimulatorSafety, ASlavesSafeStopEndsItsStreamAndTheMasterKeepsTheLastEstimate) {
+  expect_stream_ended_at_fault("slave");
 }
 
 }  // namespace

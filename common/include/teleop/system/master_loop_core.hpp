@@ -74,6 +74,8 @@ class MasterLoopCore {
   /// The state of the backward stream, set by the node before tick k whenever it changes
   /// (idempotent). kEnded / kChannelLost: estimate_stale; kLive: normal. `reason` is copied.
   void set_input_stream(double t, InputStream s, const char* reason);
+  /// The reason of kEnded at the backward stream's end marker (the node and the simulator alike).
+  static constexpr const char* kInputEndedReason = "slave stream ended (end-of-stream marker)";
 
   /// Before the first tick of a restart into the running experiment (--join, master_node/README.md):
   /// the first arm state that passes the checks is not compared with master.q0; the scheme starts

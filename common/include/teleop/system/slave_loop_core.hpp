@@ -73,6 +73,8 @@ class SlaveLoopCore {
   /// (idempotent). kEnded / kChannelLost: safe hold; kLive: back to tracking after the next
   /// accepted sample. `reason` is copied (up to 95 characters). t = experiment time.
   void set_input_stream(double t, InputStream s, const char* reason);
+  /// The reason of kEnded at the forward stream's end marker (the node and the simulator alike).
+  static constexpr const char* kInputEndedReason = "master stream ended (end-of-stream marker)";
 
   /// Before the first tick of a restart into the running experiment (--join, master_node/README.md):
   /// the first arm state is not compared with master.q0; from the first tick the slave holds where

@@ -12,6 +12,7 @@
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "teleop/sim/sim_channel.hpp"
+#include "teleop/sim/stream_end_marker.hpp"
 #include "teleop/system/master_loop_core.hpp"
 #include "teleop/system/slave_loop_core.hpp"
 #include "teleop/util/running_stats.hpp"
@@ -27,7 +28,8 @@ class ClosedLoopSim {
 
   /// One control period at t = step_index * dt. Returns false once a state diverged (the
   /// simulator's rule); after any other fault (a joint limit: safe stop) the run goes on with
-  /// the faulted side holding, and ends with faulted() true.
+  /// the faulted side holding and sending nothing more, its peer holding (slave) or keeping the
+  /// last estimate (master) from the end marker's arrival on, and ends with faulted() true.
   bool step();
   /// Run to the configured duration (or divergence), streaming decimated rows to `telemetry`
   /// (may be null) and calling `progress(t)` once per simulated second (may be empty).
@@ -47,8 +49,8 @@ class ClosedLoopSim {
   /// "" or the first side's fault message ("master: ..." / "slave: ...").
   std::string fault() const;
   /// The two loop cores, for tests that drive the stream state (set_input_stream) in process;
-  /// the simulator itself always has live streams (after a side's fault its peer follows the
-  /// faulted side's hold; the nodes end the faulted side's stream instead: node_run.hpp).
+  /// the simulator's streams are live until a side's fault ends its stream, as in the nodes
+  /// (StreamEndMarker).
   MasterLoopCore& master_core() { return master_; }
   SlaveLoopCore& slave_core() { return slave_; }
   const MasterLoopCore& master_core() const { return master_; }
@@ -70,6 +72,7 @@ class ClosedLoopSim {
   SimChannel<ForwardSample> fwd_;   // T1: q_m and the controller's forward fields
   SimChannel<BackwardSample> bwd_;  // T2: arc's theta_ext_hat, or the controller's backward fields
   RunningStats fwd_requested_, bwd_requested_;
+  StreamEndMarker fwd_end_, bwd_end_;  // a faulted side's stream ends at its fault (stream_end_marker.hpp)
   const TelemetryRecord *mr_ = nullptr, *sr_ = nullptr;  // the cores' rows of the last step
   mutable TelemetryRecord rec_;                          // last_record(): both sides joined
   mutable bool rec_joined_ = true;

@@ -32,7 +32,8 @@ class SimChannel {
 
   /// Send s (n joints, else std::invalid_argument) at step k, t = k dt; `requested` = T(t).
   /// True on an overflow (the sample is not held).
-  bool push(std::uint64_t k, double t, const Sample& s, double& requested);
+  /// kQueued (held to its due time), kLost (the loss model) or kOverflow (the line is full).
+  ChannelPushResult push(std::uint64_t k, double t, const Sample& s, double& requested);
   /// Step k, t = k dt: every sample due by t offered to `core` (offer_with: unpacked only when
   /// taken into use), then the samples NewestDelayLine dropped at push that are due now counted
   /// stale (core.count_stale), as the receiver would have dropped them.
@@ -70,19 +71,19 @@ SimChannel<Sample>::SimChannel(const DelayProcessConfig& c, std::uint64_t delay_
 }
 
 template <typename Sample>
-bool SimChannel<Sample>::push(std::uint64_t k, double t, const Sample& s, double& requested) {
+ChannelPushResult SimChannel<Sample>::push(std::uint64_t k, double t, const Sample& s, double& requested) {
   if (newest_) {
     if (s.q.size() != n_)
       throw std::invalid_argument("SimChannel: a sample of " + std::to_string(s.q.size()) + " joints on a line of " +
                                   std::to_string(n_));
     const auto r = newest_->push(t, k, &requested);
-    if (r == NewestDelayLine::PushResult::kQueued) s.pack(newest_->last_payload(), n_);
-    return r == NewestDelayLine::PushResult::kOverflow;
+    if (r == ChannelPushResult::kQueued) s.pack(newest_->last_payload(), n_);
+    return r;
   }
   const std::uint32_t slot = pool_->put(s);
   const auto r = heap_->push(t, t, k, slot, &requested);
-  if (r != DelayLine<std::uint32_t>::PushResult::kQueued) pool_->release(slot);
-  return r == DelayLine<std::uint32_t>::PushResult::kOverflow;
+  if (r != ChannelPushResult::kQueued) pool_->release(slot);
+  return r;
 }
 
 template <typename Sample>
