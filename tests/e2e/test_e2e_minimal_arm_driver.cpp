@@ -159,48 +159,40 @@ std::vector<long> stop_counts(const std::string& err) {
   return v;
 }
 
-// The commands on the topic, as the driver's reader sees them (a second reader beside it).
-class CommandTap {
+// What is written on one of a side's arm topics, as the reader beside it sees it: the commands
+// (the driver's reader, kArmCommand) or the driver's states (the node's reader, kArmState).
+template <class Msg>
+class Tap {
  public:
-  explicit CommandTap(const teleop::dds::Participant& p, const char* side = "master")
-      : topic_(p, teleop::node::arm_topic_name(kPrefix, side, teleop::node::kArmCommand), teleop_msgs_ArmCommand_desc),
-        reader_(p, topic_, teleop::node::arm_command_reader_qos(),
-                [this](const teleop_msgs_ArmCommand& m, const dds_sample_info_t&) {
-                  std::lock_guard<std::mutex> lock(mu_);
-                  got_.push_back(m);
-                }) {}
-  std::vector<teleop_msgs_ArmCommand> commands() {
+  Tap(const teleop::dds::Participant& p, const char* side, const char* kind, const dds_topic_descriptor_t& desc,
+      const teleop::dds::Qos& qos)
+      : topic_(p, teleop::node::arm_topic_name(kPrefix, side, kind), desc),
+        reader_(p, topic_, qos, [this](const Msg& m, const dds_sample_info_t&) {
+          std::lock_guard<std::mutex> lock(mu_);
+          got_.push_back(m);
+        }) {}
+  std::vector<Msg> received() {
     std::lock_guard<std::mutex> lock(mu_);
     return got_;
   }
 
  private:
-  teleop::dds::Topic<teleop_msgs_ArmCommand> topic_;
+  teleop::dds::Topic<Msg> topic_;
   std::mutex mu_;
-  std::vector<teleop_msgs_ArmCommand> got_;
-  teleop::dds::Reader<teleop_msgs_ArmCommand> reader_;
+  std::vector<Msg> got_;
+  teleop::dds::Reader<Msg> reader_;
 };
 
-// The driver's states on the topic, as the node's reader sees them (a reader beside it).
-class StateTap {
- public:
-  explicit StateTap(const teleop::dds::Participant& p)
-      : topic_(p, teleop::node::arm_topic_name(kPrefix, "master", teleop::node::kArmState), teleop_msgs_ArmStateMsg_desc),
-        reader_(p, topic_, teleop::node::arm_state_reader_qos(),
-                [this](const teleop_msgs_ArmStateMsg& m, const dds_sample_info_t&) {
-                  std::lock_guard<std::mutex> lock(mu_);
-                  got_.push_back(m);
-                }) {}
-  std::vector<teleop_msgs_ArmStateMsg> states() {
-    std::lock_guard<std::mutex> lock(mu_);
-    return got_;
-  }
+struct CommandTap : Tap<teleop_msgs_ArmCommand> {
+  explicit CommandTap(const teleop::dds::Participant& p, const char* side = "master")
+      : Tap(p, side, teleop::node::kArmCommand, teleop_msgs_ArmCommand_desc, teleop::node::arm_command_reader_qos()) {}
+  std::vector<teleop_msgs_ArmCommand> commands() { return received(); }
+};
 
- private:
-  teleop::dds::Topic<teleop_msgs_ArmStateMsg> topic_;
-  std::mutex mu_;
-  std::vector<teleop_msgs_ArmStateMsg> got_;
-  teleop::dds::Reader<teleop_msgs_ArmStateMsg> reader_;
+struct StateTap : Tap<teleop_msgs_ArmStateMsg> {
+  explicit StateTap(const teleop::dds::Participant& p)
+      : Tap(p, "master", teleop::node::kArmState, teleop_msgs_ArmStateMsg_desc, teleop::node::arm_state_reader_qos()) {}
+  std::vector<teleop_msgs_ArmStateMsg> states() { return received(); }
 };
 
 // The torque the driver held on its master-side stand-in plant between two of its readings a and b
