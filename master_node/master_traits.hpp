@@ -24,6 +24,11 @@ struct MasterSideTraits {
   using Core = MasterLoopCore;
 
   static std::unique_ptr<SimulatedArm> make_sim_arm(const ExperimentConfig& cfg) { return SimulatedArm::make_master(cfg); }
+  /// A backward sample after refused ones needs nothing more: the master follows no received
+  /// position. What it receives is a torque it renders (arc: theta_ext_hat into the target
+  /// impedance, which integrates it into q_d; the other schemes: into tau_m, saturated), so the
+  /// refusals only leave the last accepted value in use a little longer, as a loss does.
+  static void after_refusal(Core&) {}
   static std::string status(const TelemetryRecord& r) {
     return status_line(r.t, "e_pm", r.e_pm, "theta_ext_rx", r.theta_ext_rx, "eff_bwd", r.delay_bwd_eff);
   }

@@ -25,6 +25,8 @@ struct SlaveSideTraits {
   using Core = SlaveLoopCore;
 
   static std::unique_ptr<SimulatedArm> make_sim_arm(const ExperimentConfig& cfg) { return SimulatedArm::make_slave(cfg); }
+  /// The next q_m taken into use follows refused ones: its step is faded out (ReferenceStepFade).
+  static void after_refusal(Core& c) { c.input_refused(); }
   static std::string status(const TelemetryRecord& r) {
     return status_line(r.t, "e_ps", r.e_ps, "theta_ext_hat", r.theta_ext_hat, "eff_fwd", r.delay_fwd_eff);
   }

@@ -4,7 +4,9 @@
 // repeated seq, a lower seq with a newer stamp, a seq far ahead of its stamp (which, taken as the
 // newest, would have made every later sample old_seq). Checks (issue 6 §1): each is dropped and counted
 // by reason, the valid samples are used, none of the bad values ever shows in the telemetry's
-// q_m_rx (logged every tick), and the drops are logged as bursts, not per sample.
+// q_m_rx (logged every tick), and the drops are logged as bursts, not per sample. A sample accepted
+// after refused ones does not step the slave's reference: its step is faded out over
+// safety.ramp_s (ReferenceStepFade), as a master's arm that teleported would otherwise make it.
 
 #include <chrono>
 #include <cmath>
@@ -128,6 +130,8 @@ TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
   EXPECT_EQ(m["received"], valid);
   EXPECT_EQ(m["writer_lock"]["locks"], 1);
   EXPECT_EQ(m["accepted"].get<int>() + m["dropped_stale"].get<int>() + m["dropped_duplicate"].get<int>(), valid);
+  // The valid sample after each run of the stream's own refusals (not the intruder's): faded in.
+  EXPECT_EQ(s["safety"]["reference_fades"]["after_refusal"], 4) << s["safety"].dump();
 
   // q_m_rx of every tick: only values the shaper sent validly, never 1e6, 0.5, 0.04, 0.045, 0.035 or 0.03.
   std::ifstream tf(out / "telemetry.csv");
@@ -164,6 +168,91 @@ TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
   EXPECT_NE(log.find("out_of_range: q_m[0] = 1e+06 outside [-2.9, 2.9]"), std::string::npos) << log;
   EXPECT_NE(log.find("seq_jump 3"), std::string::npos) << log;
   EXPECT_LE(teleop::e2e::count_of(log, "invalid samples on"), 10u) << log;  // bursts, not 35 lines
+}
+
+// The telemetry's columns whose names start with `prefix`, row by row.
+std::vector<std::vector<double>> columns(const fs::path& csv, const std::string& prefix) {
+  std::ifstream tf(csv);
+  std::string header;
+  std::vector<std::vector<double>> rows;
+  if (!std::getline(tf, header)) return rows;
+  std::vector<int> cols;
+  std::stringstream hs(header);
+  std::string name;
+  for (int i = 0; std::getline(hs, name, ','); ++i)
+    if (name.rfind(prefix, 0) == 0) cols.push_back(i);
+  for (std::string line; std::getline(tf, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    std::vector<double> row;
+    for (int c : cols) row.push_back(std::stod(cells.at(static_cast<std::size_t>(c))));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// A master's q_m that moves 0.3 rad at once (an arm state that teleported): the slave refuses it as
+// a jump until the bound, qdot_max x (time since the last accepted sample) + jump_margin_rad, has
+// grown past 0.3 rad (~0.08 s), then accepts it. Before, that sample stepped the reference-filter
+// input by 0.3 rad in one tick; now the reference moves at most 0.3 dt / ramp_s a tick.
+TEST(SlaveNodeInputs, ASampleAcceptedAfterRefusedJumpsDoesNotStepTheReference) {
+  const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "slave_inputs_fade";
+  fs::remove_all(out);
+  constexpr const char* kFadePrefix = "e2e_slave_fade";
+  const std::int64_t start = stamp_ns() + 2'500'000'000LL;
+  const double duration = 2.5, ramp_s = 0.5, step = 0.3;
+
+  teleop::dds::Participant p(kDomain);
+  teleop::dds::Topic<teleop_msgs_EnvEstimate> raw(p, std::string(kFadePrefix) + "/env_estimate", teleop_msgs_EnvEstimate_desc);
+  teleop::dds::Topic<teleop_msgs_MasterState> delayed(p, std::string(kFadePrefix) + "/master_state_delayed",
+                                                      teleop_msgs_MasterState_desc);
+  teleop::dds::Qos rq;
+  rq.reliable().keep_all();
+  teleop::dds::Reader<teleop_msgs_EnvEstimate> reader(p, raw, rq);
+  teleop::dds::Writer<teleop_msgs_MasterState> shaper(p, delayed, teleop::node::raw_writer_qos());
+  const pid_t pid = spawn({SLAVE_NODE_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                           "--set", "dds.domain=" + std::to_string(kDomain), "--set",
+                           std::string("dds.topic_prefix=") + kFadePrefix, "--set", "run.window_s=1", "--set",
+                           "run.telemetry_rate_hz=1000", "--set", "safety.ramp_s=0.5", "--duration",
+                           std::to_string(duration), "--out", out.string(), "--start-at-ns", std::to_string(start)});
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(shaper.wait_for_match(1, std::chrono::seconds(10))) << "slave_node's reader did not match";
+  ASSERT_TRUE(reader.wait_for_match(1, std::chrono::seconds(10))) << "slave_node's writer did not match";
+  while (stamp_ns() < start + 100'000'000) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  auto t_now = [&] { return 1e-9 * static_cast<double>(stamp_ns() - start); };
+  std::uint64_t seq = 1;
+  const double t_step = 0.6;
+  for (double t = t_now(); t < duration - 0.1; t = t_now()) {  // a sample every 5 ms: 0, then 0.3 on joint 0
+    const double q0 = t < t_step ? 0.0 : step;
+    ASSERT_EQ(shaper.write(q_m(seq++, stamp_ns(), t, q0, 0.0), stamp_ns()), DDS_RETCODE_OK);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const int rc = wait_exit(pid, std::chrono::seconds(30));
+  EXPECT_EQ(rc, 0);
+  std::ifstream f(out / "summary.json");
+  ASSERT_TRUE(f) << "no summary";
+  const nlohmann::json s = nlohmann::json::parse(f);
+  // ~0.08 s of 5 ms samples refused (a host stall while sending only makes the run shorter).
+  EXPECT_GE(s["messages"]["invalid_by_kind"]["jump"].get<int>(), 5) << s["messages"].dump();
+  EXPECT_EQ(s["safety"]["reference_fades"]["after_refusal"], 1) << s["safety"].dump();
+  EXPECT_EQ(s["safety"]["state"], "normal");
+
+  const auto rows = columns(out / "telemetry.csv", "q_m_rx");
+  ASSERT_GE(rows.size(), 2000u);
+  ASSERT_EQ(rows[0].size(), 2u);
+  const double dt = 1e-3, bound = step * dt / ramp_s + 1e-9;  // the samples themselves do not move
+  double max_move = 0.0;
+  std::size_t moving = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (std::isnan(rows[i - 1][0]) || std::isnan(rows[i][0])) continue;  // before the first sample
+    const double move = std::abs(rows[i][0] - rows[i - 1][0]);
+    max_move = std::max(max_move, move);
+    if (move > 0.0) ++moving;
+  }
+  EXPECT_LE(max_move, bound) << "the reference stepped";
+  EXPECT_GE(moving, 400u);  // it did move, over ramp_s
+  EXPECT_DOUBLE_EQ(rows.back()[0], step);  // the fade is over: the sample itself
 }
 
 }  // namespace

@@ -489,6 +489,38 @@ TEST(SampleGate, AnotherWritersMalformedSamplesAreForeignNotTheStreams) {
   EXPECT_EQ(gate.writer_lock().foreign(), 3u);
 }
 
+// The sample queued after refused ones carries Arrival::after_refusal (the slave fades its step):
+// only that one, whatever refused them but another writer, and still the next one queued when the
+// ring was full for the first.
+TEST(SampleGate, TheFirstSampleQueuedAfterRefusedOnesIsMarked) {
+  const ExperimentClock clock(realtime_ns());
+  Inbox inbox(4, 2);
+  SampleGate gate(inbox, bounds(), clock, "s", nullptr, [](const std::string&) {});
+  Held arrival;
+  std::vector<bool> marks;
+  auto drain = [&] {
+    inbox.drain_until(std::numeric_limits<double>::infinity(), [&](const Arrival& a) { marks.push_back(a.after_refusal); });
+  };
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(1, 0.001, {0.0, 0.0})), SampleFault::kNone);
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(2, 0.002, {1.5, 0.0})), SampleFault::kJump);
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(3, 0.003, {0.001, 0.0})), SampleFault::kNone);
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(4, 0.004, {0.002, 0.0})), SampleFault::kNone);
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kOther, arrival(5, 0.005, {0.5, 0.5})), SampleFault::kForeignWriter);
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(5, 0.005, {0.003, 0.0})), SampleFault::kNone);
+  drain();
+  EXPECT_EQ(marks, (std::vector<bool>{false, true, false, false}));
+  marks.clear();
+  for (std::uint64_t s = 6; s < 10; ++s)  // fill the ring (4 slots)
+    EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(s, 0.001 * static_cast<double>(s), {0.0, 0.0})), SampleFault::kNone);
+  EXPECT_EQ(gate.receive(SampleFault::kNonFinite, kW, arrival(10, 0.010, {0.0, 0.0})), SampleFault::kNonFinite);
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(11, 0.011, {0.0, 0.0})), SampleFault::kNone);
+  EXPECT_EQ(inbox.overflow(), 1u);  // not queued: the mark waits for the next one
+  drain();
+  EXPECT_EQ(gate.receive(SampleFault::kNone, kW, arrival(12, 0.012, {0.0, 0.0})), SampleFault::kNone);
+  drain();
+  EXPECT_EQ(marks, (std::vector<bool>{false, false, false, false, true}));
+}
+
 TEST(SampleGate, SizedByTheInboxRefusesAnotherWidthAsWrongCount) {
   const ExperimentClock clock(realtime_ns());
   Inbox inbox(8, 2);

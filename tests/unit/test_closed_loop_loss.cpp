@@ -57,6 +57,10 @@ TEST(ClosedLoopLoss, LossFreeReferenceConverges) {
   EXPECT_EQ(s["delay_fwd"]["loss_model"], "bernoulli");
   EXPECT_FALSE(s["delay_fwd"].contains("bad_state_fraction"));
   EXPECT_LT(max_of(s["e_ps_rms"]), kCase1Bound);
+  // The thesis's Case 1 never reaches safety.reference_gap_s: every q_m is taken as it comes.
+  const auto& fades = s["safety"]["slave"]["reference_fades"];
+  EXPECT_EQ(fades["after_gap"], 0u) << fades.dump();
+  EXPECT_LT(fades["gap_max_s"].get<double>(), 0.5 * fades["gap_s"].get<double>()) << fades.dump();
 }
 
 TEST(ClosedLoopLoss, IndependentThirtyPercentBothWays) {
@@ -89,6 +93,10 @@ TEST(ClosedLoopLoss, TwoSecondOutageBothWaysRecovers) {
     EXPECT_NEAR(s[dir]["lost_in_outage"].get<double>(), 2000.0, 1.0) << dir;  // 2 s at 1 kHz
     EXPECT_EQ(s[dir]["lost"], s[dir]["lost_in_outage"]) << dir;
   }
+  // The q_m after the outage is 2 s newer than the one before: its step is faded out, once.
+  const auto& fades = s["safety"]["slave"]["reference_fades"];
+  EXPECT_EQ(fades["after_gap"], 1u) << fades.dump();
+  EXPECT_GT(fades["gap_max_s"].get<double>(), 2.0) << fades.dump();
   expect_converged_like_loss_free(s);
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -550,6 +551,116 @@ TEST(SlaveSafety, ChannelLossWhileHoldingKeepsTheHoldPosition) {
   EXPECT_EQ(r.core.reference_input(), hold);
   EXPECT_EQ(r.core.transitions(), 1u);
   EXPECT_EQ(r.core.safety_json()["stream"], "channel_lost");
+}
+
+// A q_m taken into use that is not continuous with the one before it: 2 s of live(t), then
+// `gap_ticks` ticks without a sample, then (announced as following refused samples, if `refused`)
+// live(t) + step for 1.5 s. Before, such a sample stepped the reference-filter input, and the arc
+// law answered a 1.2 rad step with -41453 N m in one tick (the stop 26 note).
+struct StepRun {
+  V2 r_before;                    // the filter input of the last tick before the new sample
+  std::vector<V2> r, x;           // from the new sample on: the filter input and the sample in use
+  V2 tau_peak = V2::Zero();       // the largest |tau_s| commanded per joint (before saturation) from then on
+  std::uint64_t after_refusal = 0, after_gap = 0;
+  bool faulted = false;
+};
+StepRun run_step(const ExperimentConfig& cfg, std::uint64_t gap_ticks, bool refused, const V2& step) {
+  SlaveRig rig(cfg);
+  std::uint64_t k = 0;
+  for (; k < 2000; ++k) {
+    rig.core.offer(rig.t(k), 0.0, rig.live(rig.t(k)));
+    rig.core.tick(k);
+  }
+  for (const std::uint64_t end = k + gap_ticks; k < end; ++k) rig.core.tick(k);
+  StepRun run;
+  run.r_before = rig.core.reference_input();
+  if (refused) rig.core.input_refused();
+  for (const std::uint64_t end = k + 1500; k < end; ++k) {
+    const V2 x = rig.live(rig.t(k)) + step;
+    rig.core.offer(rig.t(k), 0.0, x);
+    const TelemetryRecord& rec = rig.core.tick(k);
+    run.r.push_back(rig.core.reference_input());
+    run.x.push_back(x);
+    run.tau_peak = run.tau_peak.cwiseMax(V2(rec.tau_s.cwiseAbs()));
+  }
+  run.after_refusal = rig.core.fades_after_refusal();
+  run.after_gap = rig.core.fades_after_gap();
+  run.faulted = rig.core.faulted();
+  return run;
+}
+
+// The fade's properties along the run: the first input is the last one before (no step); between
+// ticks the input moves at most |d0| dt / ramp_s beyond the sample's own motion; it is the sample
+// from ramp_s on.
+void expect_faded(const StepRun& run, double dt, double ramp_s) {
+  ASSERT_FALSE(run.r.empty());
+  const V2 d0 = run.r_before - run.x[0];
+  for (int j = 0; j < 2; ++j) EXPECT_NEAR(run.r[0](j), run.r_before(j), 1e-15);
+  double max_excess = -1.0;
+  for (std::size_t i = 1; i < run.r.size(); ++i)
+    for (int j = 0; j < 2; ++j)
+      max_excess = std::max(max_excess, std::fabs(run.r[i](j) - run.r[i - 1](j)) -
+                                            (std::fabs(d0(j)) * dt / ramp_s + std::fabs(run.x[i](j) - run.x[i - 1](j)) + 1e-12));
+  EXPECT_LE(max_excess, 0.0);
+  const auto ramp_ticks = static_cast<std::size_t>(std::llround(ramp_s / dt));
+  for (std::size_t i = ramp_ticks + 1; i < run.r.size(); ++i) ASSERT_EQ(run.r[i], run.x[i]) << "tick " << i;
+  EXPECT_FALSE(run.faulted);
+}
+
+TEST(SlaveSafety, ASampleAfterRefusedOnesFadesItsStepInsteadOfSteppingTheReference) {
+  const ExperimentConfig cfg = config({"safety.ramp_s=0.5", "disturbance.amplitude=[0, 0]"});
+  const V2 step(0.3, -0.2);  // where a master's arm that teleported would be
+  const double dt = 1.0 / cfg.run.rate_hz;
+  const StepRun faded = run_step(cfg, 100, true, step);  // 0.1 s of refused samples: within reference_gap_s
+  expect_faded(faded, dt, 0.5);
+  EXPECT_EQ(faded.after_refusal, 1u);
+  EXPECT_EQ(faded.after_gap, 0u);
+  for (int j = 0; j < 2; ++j)  // no command at the limits
+    EXPECT_LT(faded.tau_peak(j), cfg.safety.slave.tau_max[static_cast<std::size_t>(j)]) << "joint " << j;
+
+  // The same samples without the refusals announced are taken as they come: the input steps.
+  const StepRun stepped = run_step(cfg, 100, false, step);
+  EXPECT_EQ(stepped.after_refusal + stepped.after_gap, 0u);
+  EXPECT_EQ(stepped.r[0], stepped.x[0]);
+  EXPECT_GT((stepped.r[0] - stepped.r_before).cwiseAbs().maxCoeff(), 0.9 * 0.3);
+  std::printf("tau_s peak per joint (N m): faded %.1f, %.1f; stepped %.1f, %.1f%s\n", faded.tau_peak(0),
+              faded.tau_peak(1), stepped.tau_peak(0), stepped.tau_peak(1), stepped.faulted ? " (then a fault)" : "");
+  EXPECT_GT(stepped.tau_peak.maxCoeff(), 3.0 * faded.tau_peak.maxCoeff());
+}
+
+TEST(SlaveSafety, ASampleAfterAGapLongerThanReferenceGapFadesItsStep) {
+  const ExperimentConfig cfg = config({"safety.ramp_s=0.5", "safety.reference_gap_s=0.5", "disturbance.amplitude=[0, 0]"});
+  const V2 step(0.3, -0.2);
+  const double dt = 1.0 / cfg.run.rate_hz;
+  const StepRun faded = run_step(cfg, 800, false, step);  // 0.8 s without a sample, e.g. a loss burst
+  expect_faded(faded, dt, 0.5);
+  EXPECT_EQ(faded.after_gap, 1u);
+  EXPECT_EQ(faded.after_refusal, 0u);
+  // A gap within reference_gap_s is the channel's own (Case 1's sample in use is up to 0.19 s old):
+  // every sample is taken as it is (a step as small as such a gap gives, or the step faults the arm).
+  const StepRun within = run_step(cfg, 300, false, V2(0.01, -0.01));
+  EXPECT_EQ(within.after_gap, 0u);
+  for (std::size_t i = 0; i < within.r.size(); ++i) ASSERT_EQ(within.r[i], within.x[i]) << "tick " << i;
+}
+
+TEST(SlaveSafety, TheFirstSampleAfterAHoldIsRampedNotFaded) {
+  SlaveRig r(config({"safety.ramp_s=0.5"}));
+  std::uint64_t k = 0;
+  for (; k < 500; ++k) {
+    r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
+    r.core.tick(k);
+  }
+  r.core.set_input_stream(r.t(k), InputStream::kEnded, "ended");
+  for (int i = 0; i < 1000; ++i, ++k) r.core.tick(k);  // 1 s: longer than reference_gap_s
+  r.core.input_refused();  // refusals during the hold are the hold's business
+  r.core.set_input_stream(r.t(k), InputStream::kLive, "live");
+  for (int i = 0; i < 100; ++i, ++k) {
+    r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
+    r.core.tick(k);
+  }
+  EXPECT_FALSE(r.core.in_safe_mode());
+  EXPECT_EQ(r.core.fades_after_gap() + r.core.fades_after_refusal(), 0u);
+  EXPECT_TRUE(r.core.safety_json()["ramp_active"].get<bool>());
 }
 
 TEST(MasterSafety, StaleEstimateKeepsTheLastOneFlagsItAndCounts) {

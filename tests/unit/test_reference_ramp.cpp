@@ -7,6 +7,7 @@
 #include <random>
 
 #include "teleop/control/reference_ramp.hpp"
+#include "teleop/control/reference_step_fade.hpp"
 #include "teleop/control/step_ramp.hpp"
 
 namespace teleop {
@@ -50,6 +51,57 @@ TEST(ReferenceRamp, InactiveRampPassesTheInputThrough) {
   ReferenceRamp ramp(1.0);
   const V2 x(0.123, -4.5);
   EXPECT_EQ(ramp.blend(7.0, x), x);
+}
+
+// ReferenceStepFade: the filter input is the one used last at the start (nothing steps), differs
+// from the input without the fade by exactly (1 - alpha) d0 whatever that input does (so a moving
+// reference keeps its motion, unlike ReferenceRamp's fixed start), moves between ticks at most
+// |d0| dt / ramp_s plus the input's own motion, and is the input itself from ramp_s on.
+TEST(ReferenceStepFade, StartsWhereTheInputWasAndFadesTheOffsetOutAlongAMovingInput) {
+  const double dt = 1e-3, ramp_s = 0.4, t0 = 5.0;
+  const V2 r_prev(0.1, -0.05);
+  auto x = [](double t) { return V2(0.6 + 0.2 * std::sin(3.0 * t), -0.4 + 0.1 * std::cos(5.0 * t)); };
+  ReferenceStepFade fade(ramp_s);
+  EXPECT_FALSE(fade.active());
+  fade.start(t0, r_prev, x(t0));
+  const V2 d0 = r_prev - x(t0);
+  EXPECT_EQ(fade.offset(), d0);
+  V2 prev = r_prev;
+  double max_excess = -1.0, max_offset_error = 0.0;
+  for (int k = 0; k <= 600; ++k) {
+    const double t = t0 + k * dt;
+    const V2 r = fade.apply(t, x(t));
+    if (k == 0) {
+      for (int j = 0; j < 2; ++j) EXPECT_NEAR(r(j), r_prev(j), 1e-15);
+    }
+    const double alpha = std::min(1.0, (t - t0) / ramp_s);
+    const V2 expected_offset = (1.0 - alpha) * d0;
+    max_offset_error = std::max(max_offset_error, (r - x(t) - expected_offset).cwiseAbs().maxCoeff());
+    const V2 x_step = k ? V2(x(t) - x(t - dt)) : V2(V2::Zero());
+    for (int j = 0; j < 2; ++j)
+      max_excess = std::max(max_excess, std::fabs(r(j) - prev(j)) -
+                                            (std::fabs(d0(j)) * dt / ramp_s + std::fabs(x_step(j)) + 1e-15));
+    if (t >= t0 + ramp_s) {
+      EXPECT_EQ(r, x(t)) << "t = " << t;
+    }
+    prev = r;
+  }
+  EXPECT_LE(max_offset_error, 1e-15);
+  EXPECT_LE(max_excess, 0.0);
+  EXPECT_FALSE(fade.active());
+}
+
+TEST(ReferenceStepFade, ZeroDurationOrAStopTakesTheInputAtOnce) {
+  ReferenceStepFade none(0.0);
+  none.start(1.0, V2(1.0, 1.0), V2(0.0, 0.0));
+  EXPECT_FALSE(none.active());
+  EXPECT_EQ(none.apply(1.0, V2(0.5, 0.25)), V2(0.5, 0.25));
+  ReferenceStepFade fade(1.0);
+  EXPECT_EQ(fade.apply(7.0, V2(0.123, -4.5)), V2(0.123, -4.5));  // never started
+  fade.start(7.0, V2(1.0, 1.0), V2(0.0, 0.0));
+  EXPECT_TRUE(fade.active());
+  fade.stop();
+  EXPECT_EQ(fade.apply(7.1, V2(0.2, 0.3)), V2(0.2, 0.3));
 }
 
 // StepRamp (the master side's fade-in after a join and blend after a slave's restart): s_i = i / N

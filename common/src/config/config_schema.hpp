@@ -239,6 +239,7 @@ void visit_experiment(V& v, Cfg& c) {
     v.list("hold_kp", c.safety.hold_kp, Shape::kJoints);
     v.list("hold_kd", c.safety.hold_kd, Shape::kJoints);
     v.field("ramp_s", c.safety.ramp_s);
+    v.field("reference_gap_s", c.safety.reference_gap_s);
     v.field("fault_log_ticks", c.safety.fault_log_ticks);
     v.field("driver_deadline_periods", c.safety.driver_deadline_periods);
     v.enumeration("driver_safe_action", c.safety.driver_safe_action, kDriverSafeActionNames);

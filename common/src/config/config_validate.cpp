@@ -765,6 +765,7 @@ void check_safety(const Checks& c, const ExperimentConfig& cfg) {
   c.at_least("safety.hold_kp", s.hold_kp, 0.0);
   c.at_least("safety.hold_kd", s.hold_kd, 0.0);
   c.at_least("safety.ramp_s", s.ramp_s, 0.0);
+  c.greater("safety.reference_gap_s", s.reference_gap_s, 0.0);
   if (s.fault_log_ticks < 1 || s.fault_log_ticks > 100000)
     c.fail("safety.fault_log_ticks", "must be in 1..100000 (got " + std::to_string(s.fault_log_ticks) + ")");
   if (s.driver_deadline_periods < 1 || s.driver_deadline_periods > 100000)

@@ -32,6 +32,8 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       limiter_(to_joint_vec(cfg.safety.slave.tau_max)),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       ramp_(cfg.safety.ramp_s),
+      fade_(cfg.safety.ramp_s),
+      gap_s_(cfg.safety.reference_gap_s),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_, n_, rec_.params()),
       start_("q_s_start", to_joint_vec(cfg.master.q0), cfg.safety.start_tolerance_rad),
       published_(n_),
@@ -59,6 +61,7 @@ void SlaveLoopCore::set_input_stream(double t, InputStream s, const char* reason
   if (s != InputStream::kLive) {
     resume_pending_ = false;
     ramp_.stop();
+    end_tracking();
     if (safety_.state() != SafetyState::kSafeHold) hold_set_ = false;  // hold where the arm is at entry
     safety_.transition(t, SafetyState::kSafeHold, reason);
   } else if (safety_.state() == SafetyState::kSafeHold) {
@@ -86,17 +89,51 @@ SlaveLoopCore::JVec SlaveLoopCore::track(double t, const ArmState& ss) {
     return JVec::Zero(n_);
   rx_checked_ = accepted;
   if (rx && epoch_.begins(input_.receiver())) ctrl_->peer_epoch_begins(*rx, epoch_.cause());
-  // The received q_m, or the ramp towards it after a hold (a copy only while a ramp runs).
+  // The received q_m, or the ramp towards it after a hold, with the step of a sample that is not
+  // continuous with the one before it faded out (a copy only while a ramp or a fade runs).
+  const bool fresh = rx && accepted != in_use_accepted_;
   const ForwardSample* in_use = rx;
-  if (rx && ramp_.active()) {
-    ramp_ref_ = *rx;
-    ramp_ref_.q = ramp_.blend(t, rx->q);
-    in_use = &ramp_ref_;
+  if (rx && (ramp_.active() || fade_.active() || fresh)) {
+    const bool ramped = ramp_.active();
+    if (ramped) ramp_ref_.q = ramp_.blend(t, rx->q);
+    const JVec& x = ramped ? ramp_ref_.q : rx->q;
+    if (fresh) begin_sample(t, x);
+    if (ramped || fade_.active()) {
+      const JVec r = fade_.apply(t, x);
+      ramp_ref_ = *rx;
+      ramp_ref_.q = r;
+      in_use = &ramp_ref_;
+    }
   }
   set_column(q_ref_, in_use ? in_use->q : q_m0_);
   set_column_difference(rec_.e_ps, ss.q, q_ref_);  // (3.21), the reference in use
   TickChecks checks(safety_, t, bound_);
   return ctrl_->step(ss, in_use, checks, rec_);
+}
+
+void SlaveLoopCore::begin_sample(double t, const JVec& x) {
+  const double stamp = input_.receiver().stamp();  // its t_exp
+  if (has_in_use_) {
+    // A hole in the stream: newer than every sample tracked since the hold by more than the gap
+    // (channel.policy latest_arrival takes older ones as they come: reordering is what it studies).
+    const double gap = stamp - newest_stamp_;
+    if (gap > gap_max_s_) gap_max_s_ = gap;
+    const bool refused = refused_pending_, far = gap > gap_s_;
+    if (refused || far) {
+      fade_.start(t, q_ref_, x);  // q_ref_: the filter input of the last tick
+      refused ? ++fades_after_refusal_ : ++fades_after_gap_;
+    }
+  }
+  refused_pending_ = false;
+  if (!has_in_use_ || stamp > newest_stamp_) newest_stamp_ = stamp;
+  has_in_use_ = true;
+  in_use_accepted_ = input_.receiver().accepted();
+}
+
+void SlaveLoopCore::end_tracking() {
+  fade_.stop();
+  has_in_use_ = false;
+  refused_pending_ = false;  // the next sample is taken with the ramp from the hold
 }
 
 SlaveLoopCore::JVec SlaveLoopCore::fault_torque(const ArmState& ss) {
@@ -120,6 +157,7 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
     epoch_.joined(t, input_.receiver().accepted());  // what was received so far may be the predecessor's
     ctrl_->peer_epoch_ended();
     hold_set_ = false;
+    end_tracking();
     safety_.transition(t, SafetyState::kSafeHold, "joined a running experiment: hold until a q_m arrives");
     resume_pending_ = stream_ == InputStream::kLive;  // else set_input_stream(kLive) arms it
     accepted_at_resume_ = input_.receiver().accepted();
@@ -174,6 +212,11 @@ nlohmann::json SlaveLoopCore::safety_json() const {
   nlohmann::json j = safety_.to_json(limiter_);
   j["stream"] = to_string(stream_);
   j["ramp_active"] = ramp_.active();
+  j["reference_fades"] = {{"after_refusal", fades_after_refusal_},
+                          {"after_gap", fades_after_gap_},
+                          {"gap_s", gap_s_},
+                          {"gap_max_s", gap_max_s_},
+                          {"active", fade_.active()}};
   return j;
 }
 

@@ -15,6 +15,10 @@
 // holds the same way with adaptation and estimator frozen (the theta_ext_hat it sends back is the
 // frozen one); once the stream is live again and a new sample has been accepted, it tracks again
 // with the filter input ramped from the held position to the received one over safety.ramp_s.
+// A sample taken into use that is not continuous with the one before it (refused samples came
+// between them, or its t_exp is more than safety.reference_gap_s newer than any tracked since the
+// last hold: a hole in the stream) does not step the reference: the offset is faded out over
+// safety.ramp_s (ReferenceStepFade).
 // Every command is saturated at safety.slave.tau_max. Only an arm state that passed every check
 // is sent as q_s, qdot_s (after a failed one, the last that passed, at rest: published_arm_state.hpp).
 #include <array>
@@ -28,6 +32,7 @@
 #include "teleop/control/fault_hold_anchor.hpp"
 #include "teleop/control/hold_controller.hpp"
 #include "teleop/control/reference_ramp.hpp"
+#include "teleop/control/reference_step_fade.hpp"
 #include "teleop/control/torque_limiter.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/plant/simulated_arm.hpp"
@@ -65,6 +70,10 @@ class SlaveLoopCore {
   }
   /// n arrivals the simulator's NewestDelayLine dropped at push, due now: stale (DelayedInput::count_stale).
   void count_stale(std::uint64_t n) { input_.count_stale(n); }
+  /// The wire checks refused forward samples since the last one offered (the node's
+  /// runtime::Arrival::after_refusal, before offering the next): the next sample taken into use is
+  /// not continuous with the one in use, and its step is faded out (ReferenceStepFade).
+  void input_refused() { refused_pending_ = true; }
   /// arc's forward sample: q_m only.
   bool offer(double t_send, double sample_delay, const JVec& q_m);
   /// Tick k, t = k dt. Returns the row (slave columns filled; the master's stay NaN).
@@ -108,7 +117,10 @@ class SlaveLoopCore {
   const TorqueLimiter& limiter() const { return limiter_; }
   const LatestSampleReceiver<ForwardSample>& receiver() const { return input_.receiver(); }
   const RunningStats& sample_delay() const { return input_.sample_delay(); }
-  /// The supervisor's keys plus stream, saturated_ticks, tau_max, ramp_active.
+  /// Samples taken into use whose step was faded out, after refusals and after a gap in t_exp.
+  std::uint64_t fades_after_refusal() const { return fades_after_refusal_; }
+  std::uint64_t fades_after_gap() const { return fades_after_gap_; }
+  /// The supervisor's keys plus stream, saturated_ticks, tau_max, ramp_active, reference_fades.
   nlohmann::json safety_json() const;
   /// SlaveReport keys (delay_fwd with effective and per-sample delays, dropped_stale) and "safety".
   nlohmann::json report_json() const;
@@ -119,6 +131,8 @@ class SlaveLoopCore {
   JVec track(double t, const ArmState& ss);  // normal mode: the controller's step and the checks
   JVec safe_hold_torque(const ArmState& ss);  // safe hold (input stream ended or lost), adaptation frozen
   JVec fault_torque(const ArmState& ss);      // the fault hold around the last position that passed
+  void begin_sample(double t, const JVec& x);  // a new sample in use (input x): fade its step if not continuous
+  void end_tracking();                         // entering a hold: the next sample comes with the ramp
   void record(double t, const ArmState& ss, const JVec& tau_cmd, const JVec& tau_applied);
 
   double bound_;  // run.divergence_bound
@@ -140,6 +154,14 @@ class SlaveLoopCore {
   TorqueLimiter limiter_;
   HoldController hold_;
   ReferenceRamp ramp_;
+  ReferenceStepFade fade_;               // a sample not continuous with the one before it
+  double gap_s_;                         // safety.reference_gap_s
+  bool refused_pending_ = false;         // refused samples since the one in use (input_refused)
+  bool has_in_use_ = false;              // a sample was tracked since the last hold
+  double newest_stamp_ = 0.0;            // the newest t_exp tracked since then
+  std::uint64_t in_use_accepted_ = 0;    // the receiver's accepted() when it came into use
+  std::uint64_t fades_after_refusal_ = 0, fades_after_gap_ = 0;
+  double gap_max_s_ = 0.0;               // the largest advance of that newest t_exp by one sample
   SafetySupervisor safety_;
   InputStream stream_ = InputStream::kLive;
   std::uint64_t rx_checked_ = 0;  // the receiver's accepted() when the sample in use passed its checks
@@ -153,7 +175,7 @@ class SlaveLoopCore {
   PeerEpoch epoch_;               // the received stream's incarnation (tdpa's energy observers, arc's estimate blend)
   PublishedArmState published_;   // the arm state out_'s q_s, qdot_s are filled from
   JVec q_hold_, q_ref_;
-  ForwardSample ramp_ref_;  // the sample in use with q on the ramp (while one runs)
+  ForwardSample ramp_ref_;  // the sample in use with q on the ramp or the fade (while one runs)
 };
 
 }  // namespace teleop

@@ -14,7 +14,8 @@
 //     The input stream's status (StreamWatch, issue 6 §2): an END_OF_STREAM marker from the
 //     channel writer is queued like a sample and, drained at its arrival, makes the loop call
 //     core.set_input_stream(t, kEnded, ...); the loss of the channel writer (an atomic set by the
-//     listener) -> kChannelLost at once; the first sample after either -> kLive.
+//     listener) -> kChannelLost at once; the first sample after either -> kLive. A sample queued
+//     after refused ones (Arrival::after_refusal) is announced to the core first (after_refusal).
 //     --join: a restart into the running experiment, from tick ceil(now / dt).
 //  4. Stops at the end, on SIGINT/SIGTERM or on divergence; writes its END_OF_STREAM marker
 //     (flushed: acknowledged or 0.5 s), deletes the DDS entities; writes OUT/summary.json (side
@@ -24,8 +25,9 @@
 //   make_sim_arm(cfg), in_width(n), in_names(n), unpack(msg, n, arrival_rt, limits, values, detail)
 //   -> SampleFault, in_bounds(cfg) -> StreamBounds (what is plausible on the input,
 //   plausibility.hpp), offer(core, arrival, n), fill(out_msg, k, t, stamp, core, n),
-//   status(row) -> std::string, kEndedReason (the input stream's end, for the log and the core),
-//   kJoinStart (what the side does at a --join, for the log).
+//   status(row) -> std::string, after_refusal(core) (the next sample follows refused ones),
+//   kEndedReason (the input stream's end, for the log and the core), kJoinStart (what the side
+//   does at a --join, for the log).
 // n is the arm model's joint count (experiment_joints): every buffer is sized by it at start.
 // run_node<Side> picks them from controller.type after the config is loaded (Side::with_traits:
 // master_node/master_traits.hpp, slave_node/slave_traits.hpp).
@@ -398,6 +400,7 @@ class NodeRun {
         return;
       }
       if (stream_.state() != InputStream::kLive) stream_to(t, InputStream::kLive, "live samples resumed");
+      if (a.after_refusal) Tr::after_refusal(*core_);  // the wire checks refused samples before this one
       Tr::offer(*core_, a, n_);
     };
     typename Tr::OutMsg out;

@@ -7,9 +7,9 @@
 // Sized at construction: `width` values per sample (the codec's fields x the arm's n joints,
 // given at run time), `capacity` samples. Each slot's values live in one slab allocated here
 // (capacity x width doubles, beside the ring of headers), so a slot costs sizeof(Arrival) + 8 width
-// bytes: 48 + 48 = 96 B for the 2-link's MasterState (6 values), 48 + 224 = 272 B for a 7-joint
+// bytes: 56 + 48 = 104 B for the 2-link's MasterState (6 values), 56 + 224 = 280 B for a 7-joint
 // SlaveState (28). A fixed array of the largest width (4 fields x 16 joints = 64 doubles) would
-// cost 560 B in every slot of every stream, 16384-slot node inbox: 9.2 MB instead of 1.6 MB for
+// cost 568 B in every slot of every stream, 16384-slot node inbox: 9.3 MB instead of 1.7 MB for
 // the 2-link. Nothing is allocated after construction, on either thread.
 #include <algorithm>
 #include <atomic>
@@ -33,6 +33,9 @@ struct Arrival {
   std::uint32_t flags = 0;  ///< the wire's FLAG_*: an end-of-stream marker carries no values
   std::uint32_t width = 0;  ///< values at `values`
   const double* values = nullptr;
+  /// Set by SampleGate: samples of the stream were refused after the one queued before this one
+  /// (this sample is not continuous with it: the slave fades its step, ReferenceStepFade).
+  bool after_refusal = false;
 };
 
 class Inbox {

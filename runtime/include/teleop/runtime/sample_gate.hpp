@@ -5,7 +5,8 @@
 // locked one is foreign_writer whatever it holds (its malformed samples are not the stream's: a
 // receiver acting on the stream's refusals, as the driver's safe action does, ignores them); a
 // valid sample goes into the Inbox
-// for the loop, a dropped one is counted by reason (Inbox::invalid_counts) and noted in the
+// for the loop (marked Arrival::after_refusal when samples of the stream were refused since the one
+// queued before it), a dropped one is counted by reason (Inbox::invalid_counts) and noted in the
 // DropLog (a burst is logged once). Sized by the inbox's width (values per sample, run time);
 // no lock, no allocation on this path.
 #include <cmath>
@@ -58,9 +59,15 @@ class SampleGate {
     if (f != SampleFault::kNone) {
       inbox_.reject(f);
       log_.note(f, d);
+      if (f != SampleFault::kForeignWriter) refused_ = true;  // another writer's samples are not the stream's
       return f;
     }
-    if (inbox_.accept(a)) check_.accepted(a.seq, a.t_exp, a.values);  // full: overflow, not a reference
+    Arrival q = a;
+    q.after_refusal = refused_;
+    if (inbox_.accept(q)) {  // full: overflow, not a reference
+      check_.accepted(a.seq, a.t_exp, a.values);
+      refused_ = false;
+    }
     return SampleFault::kNone;
   }
 
@@ -91,6 +98,7 @@ class SampleGate {
   Inbox& inbox_;
   WriterLock lock_;
   StreamCheck check_;
+  bool refused_ = false;  // a sample of the stream was refused since the last one queued
   DropLog log_;  // last: its thread reads the counters above
 };
 
