@@ -84,14 +84,20 @@ runtime::StreamBounds arm_state_bounds(const ExperimentConfig& cfg, const std::s
   const ArmLimitsConfig& l = arm_limits(cfg, side);
   const auto n = static_cast<std::size_t>(arm_joint_count(cfg.arm));
   runtime::StreamBounds b = periodic_stream_bounds(cfg, arm_state_width(static_cast<int>(n)));
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < n; ++j) {  // q, qdot, tau_ext of joint j at j, n + j, 2n + j
     b.lo[j] = l.q_min[j] - kArmStateQMarginRad;
     b.hi[j] = l.q_max[j] + kArmStateQMarginRad;
+    b.rate[j] = kArmStateQdotFactor * l.qdot_max[j];  // a position moves no faster than its velocity may read
+    b.rate[n + j] = kInf;
+    b.rate[2 * n + j] = kInf;
     b.lo[n + j] = -kArmStateQdotFactor * l.qdot_max[j];
     b.hi[n + j] = kArmStateQdotFactor * l.qdot_max[j];
     b.lo[2 * n + j] = -kInteractionTauFactor * l.tau_max[j];
     b.hi[2 * n + j] = kInteractionTauFactor * l.tau_max[j];
   }
+  b.jump = true;
+  b.jump_margin = cfg.safety.jump_margin_rad;
   return b;
 }
 

@@ -2,7 +2,8 @@
 // (private domain 224): ArmState::periods_since_update is 0 while a state arrives for every
 // tick and counts the periods once the driver falls silent; the ticks at or past
 // safety.driver_deadline_periods are counted in stats_json (issue 6 §1); an implausible state
-// (qdot beyond 2 qdot_max) is dropped by reason and not used; a driver restarted (its writer
+// (qdot beyond 2 qdot_max, or q that moved faster than that since the last state) is dropped by
+// reason and not used; a driver restarted (its writer
 // gone, a new one) is accepted, not refused as a foreign writer for the rest of the run.
 #include <time.h>
 
@@ -115,6 +116,40 @@ TEST(DdsArmProxy, PeriodsSinceUpdateAndTheDeadline) {
   EXPECT_EQ(j["states_invalid_by_kind"]["out_of_range"], 1);
 }
 
+
+// A reading whose position moved faster than a velocity reading may be (2 qdot_max: a glitch, an
+// encoder wrap) is dropped as a jump, so neither the core nor the peer ever sees it; the arm's own
+// motion, at 2.5 rad/s (below qdot_max = 3), is taken state by state.
+TEST(DdsArmProxy, AStateThatMovedFasterThanItsVelocityMayReadIsDroppedAsAJump) {
+  ProxyRig r("dds_arm_proxy_jump", 1'000'000'000LL);
+  dds::Writer<teleop_msgs_ArmStateMsg> driver(r.p, r.st, arm_state_writer_qos());
+  ASSERT_TRUE(driver.wait_for_match(1, std::chrono::seconds(5)));
+  constexpr int kTicks = 40;
+  auto q_of = [](int k) { return k < 20 ? 0.01 : 0.01 + 0.025 * (k - 20); };  // 2.5 rad/s from tick 20
+  std::vector<std::uint64_t> periods;
+  ArmState s(2);
+  for (int k = 0; k <= kTicks; ++k) {
+    const double t = k * kDt;
+    sleep_to(r.clock, t - 0.5 * kDt);
+    s.q << (k == 10 ? 1.0 : q_of(k)), 0.0;  // k = 10: 0.99 rad in one 10 ms period, bound 6 x 0.01 + 0.05
+    s.qdot << (k < 20 ? 0.0 : 2.5), 0.0;
+    teleop_msgs_ArmStateMsg m;
+    fill_arm_state(m, static_cast<std::uint64_t>(k), runtime::stamp_ns(), t, s);
+    ASSERT_EQ(driver.write(m, m.source_stamp_ns), DDS_RETCODE_OK);
+    sleep_to(r.clock, t + 0.3 * kDt);
+    r.proxy.begin_tick(static_cast<std::uint64_t>(k), t);
+    const ArmState got = r.proxy.read();
+    EXPECT_LT(got.q(0), 0.9) << "the glitch was used at tick " << k;
+    periods.push_back(got.periods_since_update);
+  }
+  EXPECT_GE(periods[10], 1u);  // tick 10's state was dropped: tick 9's is in use
+  int fresh = 0;
+  for (int k = 20; k <= kTicks; ++k) fresh += periods[static_cast<std::size_t>(k)] == 0 ? 1 : 0;
+  EXPECT_GE(fresh, 21 - 3);  // the arm's own motion is taken (a late arrival on this VM costs one)
+  const nlohmann::json j = r.proxy.stats_json();
+  EXPECT_EQ(j["states_invalid_by_kind"]["jump"], 1) << j.dump();
+  EXPECT_EQ(j["states_invalid_by_kind"]["out_of_range"], 0) << j.dump();
+}
 
 TEST(DdsArmProxy, ARestartedDriversStatesAreAcceptedOnceTheFirstWriterIsGone) {
   ProxyRig r("dds_arm_proxy_restart", 500'000'000LL);

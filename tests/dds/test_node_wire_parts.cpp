@@ -58,6 +58,12 @@ TEST(Plausibility, ArmStateMarginsAreStated) {
   EXPECT_FALSE(inside(b, 3, -kArmStateQdotFactor * 1.5 - 1e-9));
   EXPECT_TRUE(inside(b, 4, kInteractionTauFactor * 30.0));  // tau_ext
   EXPECT_FALSE(inside(b, 5, kInteractionTauFactor * 10.0 + 1e-6));
+  // q moves at most kArmStateQdotFactor qdot_max |dt| + jump_margin_rad; qdot and tau_ext have no jump bound.
+  EXPECT_TRUE(b.jump);
+  EXPECT_EQ(b.jump_margin, config().safety.jump_margin_rad);
+  EXPECT_EQ(b.rate[0], kArmStateQdotFactor * config().safety.slave.qdot_max[0]);
+  EXPECT_EQ(b.rate[2], std::numeric_limits<double>::infinity());
+  EXPECT_EQ(b.rate[4], std::numeric_limits<double>::infinity());
   EXPECT_FALSE(arm_state_bounds(config(), "master").lo[0] == b.lo[0]);  // each side its own limits
   EXPECT_THROW(arm_state_bounds(config(), "left"), std::invalid_argument);
 }

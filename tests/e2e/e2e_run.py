@@ -205,6 +205,8 @@ def run_runtime(args):
             link = s[side].get("arm_link", {})
             c.check(link.get("states_received", 0) >= 25000 and link.get("ticks_without_state") == 0,
                     f"{side} got the external arm's state at every tick ({link.get('states_received')} states)")
+            c.check(link.get("states_invalid") == 0,  # incl. the position jump bound (2 qdot_max |dt| + margin)
+                    f"{side}: no arm state refused ({link.get('states_invalid_by_kind')})")
     rf = s.get("realtime_factor")
     c.check(finite(rf) and abs(rf - 1.0) < 0.05, f"real-time factor {rf} ~ 1")
     if args.plot:

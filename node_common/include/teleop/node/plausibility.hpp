@@ -4,6 +4,8 @@
 //   q_m on the slave         [safety.master.q_min, q_max], jump <= safety.master.qdot_max |dt| + safety.jump_margin_rad
 //   theta_ext_hat on master  [estimator.min, estimator.max] (the estimator's own projection box, 3.44)
 //   arm state from a driver  q within the side's joint limits +- kArmStateQMarginRad,
+//                            jump <= kArmStateQdotFactor * qdot_max |dt| + safety.jump_margin_rad (a reading
+//                            that moved faster than its velocity may read: a glitch, not a measurement),
 //                            |qdot| <= kArmStateQdotFactor * qdot_max, |tau_interaction| <= kInteractionTauFactor * tau_max
 //   arm command at a driver  |tau| <= the side's tau_max (refused, never clipped)
 //   a link sample's values (issue 7, link_wire.hpp), each against the SENDER's limits
