@@ -160,7 +160,7 @@ safety:                     # bounded commands, safe stops, safe modes (issue 6;
   hold_kp: [20, 5]          # N m/rad; safe hold G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot
   hold_kd: [5, 1]           # N m s/rad
   ramp_s: 1.0               # s; leaving the slave's safe hold, the reference ramps to the live q_m
-  reference_gap_s: 0.5      # s; a q_m this far in t_exp after the last one (or after refused ones): its step is faded over ramp_s
+  reference_gap_s: 3.0      # s; a q_m this much newer than any before (a hole), or one after refused ones: its step fades over ramp_s
   fault_log_ticks: 50       # ticks of state kept for the fault record in summary.json
   driver_deadline_periods: 20   # arm state / command older than this: safe stop / safe action
   driver_safe_action: hold_damped  # hold_damped | zero_torque: an arm driver's action at its deadline

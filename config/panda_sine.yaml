@@ -165,7 +165,7 @@ safety:                     # the Panda's datasheet limits (models/panda.urdf <l
   hold_kp: [5.032, 68.011, 4.099, 14.788, 0.853, 0.794, 0.123]   # N m/rad: 25 M_jj(q0), a 5 rad/s hold
   hold_kd: [2.013, 27.204, 1.639, 5.915, 0.341, 0.318, 0.049]   # N m s/rad: 10 M_jj(q0)
   ramp_s: 1.0               # s; leaving the slave's safe hold, the reference ramps to the live q_m
-  reference_gap_s: 0.5      # s; a q_m this far in t_exp after the last one (or after refused ones): its step is faded over ramp_s
+  reference_gap_s: 3.0      # s; a q_m this much newer than any before (a hole), or one after refused ones: its step fades over ramp_s
   fault_log_ticks: 50       # ticks of state kept for the fault record in summary.json
   driver_deadline_periods: 20   # arm state / command older than this: safe stop / safe action
   driver_safe_action: hold_damped  # hold_damped | zero_torque: an arm driver's action at its deadline

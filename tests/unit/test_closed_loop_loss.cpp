@@ -88,12 +88,15 @@ TEST(ClosedLoopLoss, GilbertElliottBurstsOfFiftySamples) {
 
 TEST(ClosedLoopLoss, TwoSecondOutageBothWaysRecovers) {
   // The outage ends 8 s before the final window [280, 300] s.
-  const auto s = run({"channel.forward.outage=[[270,272]]", "channel.backward.outage=[[270,272]]"});
+  // With reference_gap_s below the outage, so that the q_m after it is faded in (once).
+  const auto s = run({"channel.forward.outage=[[270,272]]", "channel.backward.outage=[[270,272]]",
+                      "safety.reference_gap_s=1"});
   for (const char* dir : {"delay_fwd", "delay_bwd"}) {
     EXPECT_NEAR(s[dir]["lost_in_outage"].get<double>(), 2000.0, 1.0) << dir;  // 2 s at 1 kHz
     EXPECT_EQ(s[dir]["lost"], s[dir]["lost_in_outage"]) << dir;
   }
-  // The q_m after the outage is 2 s newer than the one before: its step is faded out, once.
+  // The q_m after the outage is 2 s newer than the one before: its step is faded out, once, and
+  // the run converges as the loss-free one does.
   const auto& fades = s["safety"]["slave"]["reference_fades"];
   EXPECT_EQ(fades["after_gap"], 1u) << fades.dump();
   EXPECT_GT(fades["gap_max_s"].get<double>(), 2.0) << fades.dump();

@@ -611,7 +611,7 @@ TEST(SlaveSafety, ASampleAfterRefusedOnesFadesItsStepInsteadOfSteppingTheReferen
   const ExperimentConfig cfg = config({"safety.ramp_s=0.5", "disturbance.amplitude=[0, 0]"});
   const V2 step(0.3, -0.2);  // where a master's arm that teleported would be
   const double dt = 1.0 / cfg.run.rate_hz;
-  const StepRun faded = run_step(cfg, 100, true, step);  // 0.1 s of refused samples: within reference_gap_s
+  const StepRun faded = run_step(cfg, 100, true, step);  // 0.1 s of refused samples: far within reference_gap_s
   expect_faded(faded, dt, 0.5);
   EXPECT_EQ(faded.after_refusal, 1u);
   EXPECT_EQ(faded.after_gap, 0u);
@@ -636,8 +636,8 @@ TEST(SlaveSafety, ASampleAfterAGapLongerThanReferenceGapFadesItsStep) {
   expect_faded(faded, dt, 0.5);
   EXPECT_EQ(faded.after_gap, 1u);
   EXPECT_EQ(faded.after_refusal, 0u);
-  // A gap within reference_gap_s is the channel's own (Case 1's sample in use is up to 0.19 s old):
-  // every sample is taken as it is (a step as small as such a gap gives, or the step faults the arm).
+  // A gap within reference_gap_s is the channel's own: every sample is taken as it is (a step as
+  // small as such a gap gives, or the step faults the arm).
   const StepRun within = run_step(cfg, 300, false, V2(0.01, -0.01));
   EXPECT_EQ(within.after_gap, 0u);
   for (std::size_t i = 0; i < within.r.size(); ++i) ASSERT_EQ(within.r[i], within.x[i]) << "tick " << i;
@@ -651,7 +651,7 @@ TEST(SlaveSafety, TheFirstSampleAfterAHoldIsRampedNotFaded) {
     r.core.tick(k);
   }
   r.core.set_input_stream(r.t(k), InputStream::kEnded, "ended");
-  for (int i = 0; i < 1000; ++i, ++k) r.core.tick(k);  // 1 s: longer than reference_gap_s
+  for (int i = 0; i < 4000; ++i, ++k) r.core.tick(k);  // 4 s: longer than reference_gap_s
   r.core.input_refused();  // refusals during the hold are the hold's business
   r.core.set_input_stream(r.t(k), InputStream::kLive, "live");
   for (int i = 0; i < 100; ++i, ++k) {

@@ -159,10 +159,12 @@ struct SafetyConfig {  // issue 6: bounded commands, plausibility on the wire, s
   /// Leaving safe mode: the reference ramps from the held position to the live one over ramp_s;
   /// after a master's --join, arc's target feels tau_env_hat faded in over ramp_s.
   double ramp_s = 1.0;
-  /// A q_m taken into use more than this after the one before it in t_exp (a loss burst, a run of
-  /// refused samples), or after refused samples at all, is not continuous with it: the slave fades
-  /// the offset out over ramp_s (ReferenceStepFade) instead of stepping its reference.
-  double reference_gap_s = 0.5;
+  /// A q_m taken into use more than this newer (t_exp) than any before it (a hole in the stream: a
+  /// loss burst, an outage), or after refused samples at all, is not continuous with the one in use:
+  /// the slave fades the offset out over ramp_s (ReferenceStepFade) instead of stepping its
+  /// reference. Above the holes of the thesis's own delay processes (the 0-200 s uniform of 5.3:
+  /// 1.73 s at most in 600 s; Case 1: 0.17 s), which it must leave as they are.
+  double reference_gap_s = 3.0;
   /// Ticks of state kept for the fault record in summary.json (libfranka's ControlException log).
   std::uint64_t fault_log_ticks = 50;
   /// Arm-driver deadline: no fresh command (driver) or state (node) for this many periods.

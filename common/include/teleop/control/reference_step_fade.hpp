@@ -1,7 +1,7 @@
 #pragma once
 // Taking a step of the received reference without a step in the slave's reference-filter input:
 // when the sample taken into use is not continuous with the one before it (it follows refused
-// samples, or its t_exp is more than safety.reference_gap_s away from the previous one's), the
+// samples, or its t_exp is more than safety.reference_gap_s newer than any before it), the
 // offset between the input used last and the new sample is faded out over ramp_s while the live
 // reference keeps its own motion (bumpless transfer):
 //   r(t) = x(t) + (1 - alpha(t)) d0,  d0 = r_prev - x(t0),  alpha = (t - t0) / ramp_s in [0, 1],
