@@ -235,7 +235,10 @@ TEST(SlaveNodeInputs, ASampleAcceptedAfterRefusedJumpsDoesNotStepTheReference) {
   const nlohmann::json s = nlohmann::json::parse(f);
   // ~0.08 s of 5 ms samples refused (a host stall while sending only makes the run shorter).
   EXPECT_GE(s["messages"]["invalid_by_kind"]["jump"].get<int>(), 5) << s["messages"].dump();
-  EXPECT_EQ(s["safety"]["reference_fades"]["after_refusal"], 1) << s["safety"].dump();
+  const auto& fades = s["safety"]["reference_fades"];
+  EXPECT_EQ(fades["after_refusal"], 1) << fades.dump();
+  EXPECT_NEAR(fades["offset_max_rad"].get<double>(), step, 1e-12) << fades.dump();  // from 0 to 0.3 on joint 0
+  EXPECT_GT(fades["last_t"].get<double>(), t_step) << fades.dump();
   EXPECT_EQ(s["safety"]["state"], "normal");
 
   const auto rows = columns(out / "telemetry.csv", "q_m_rx");

@@ -562,6 +562,7 @@ struct StepRun {
   std::vector<V2> r, x;           // from the new sample on: the filter input and the sample in use
   V2 tau_peak = V2::Zero();       // the largest |tau_s| commanded per joint (before saturation) from then on
   std::uint64_t after_refusal = 0, after_gap = 0;
+  double offset_max = 0.0, last_t = -1.0;  // safety_json()["reference_fades"]
   bool faulted = false;
 };
 StepRun run_step(const ExperimentConfig& cfg, std::uint64_t gap_ticks, bool refused, const V2& step) {
@@ -586,6 +587,9 @@ StepRun run_step(const ExperimentConfig& cfg, std::uint64_t gap_ticks, bool refu
   run.after_refusal = rig.core.fades_after_refusal();
   run.after_gap = rig.core.fades_after_gap();
   run.faulted = rig.core.faulted();
+  const auto fades = rig.core.safety_json()["reference_fades"];
+  run.offset_max = fades["offset_max_rad"].get<double>();
+  if (!fades["last_t"].is_null()) run.last_t = fades["last_t"].get<double>();
   return run;
 }
 
@@ -615,6 +619,8 @@ TEST(SlaveSafety, ASampleAfterRefusedOnesFadesItsStepInsteadOfSteppingTheReferen
   expect_faded(faded, dt, 0.5);
   EXPECT_EQ(faded.after_refusal, 1u);
   EXPECT_EQ(faded.after_gap, 0u);
+  EXPECT_NEAR(faded.offset_max, (faded.r_before - faded.x[0]).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_NEAR(faded.last_t, 2.1, 1e-12);  // the first tick after 2 s of samples and 0.1 s of refusals
   for (int j = 0; j < 2; ++j)  // no command at the limits
     EXPECT_LT(faded.tau_peak(j), cfg.safety.slave.tau_max[static_cast<std::size_t>(j)]) << "joint " << j;
 

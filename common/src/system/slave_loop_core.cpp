@@ -122,6 +122,9 @@ void SlaveLoopCore::begin_sample(double t, const JVec& x) {
     if (refused || far) {
       fade_.start(t, q_ref_, x);  // q_ref_: the filter input of the last tick
       refused ? ++fades_after_refusal_ : ++fades_after_gap_;
+      last_fade_t_ = t;
+      const double offset = fade_.offset().cwiseAbs().maxCoeff();
+      if (offset > fade_offset_max_) fade_offset_max_ = offset;
     }
   }
   refused_pending_ = false;
@@ -216,6 +219,8 @@ nlohmann::json SlaveLoopCore::safety_json() const {
                           {"after_gap", fades_after_gap_},
                           {"gap_s", gap_s_},
                           {"gap_max_s", gap_max_s_},
+                          {"offset_max_rad", fade_offset_max_},
+                          {"last_t", fades_after_refusal_ + fades_after_gap_ > 0 ? nlohmann::json(last_fade_t_) : nlohmann::json()},
                           {"active", fade_.active()}};
   return j;
 }

@@ -162,6 +162,8 @@ class SlaveLoopCore {
   std::uint64_t in_use_accepted_ = 0;    // the receiver's accepted() when it came into use
   std::uint64_t fades_after_refusal_ = 0, fades_after_gap_ = 0;
   double gap_max_s_ = 0.0;               // the largest advance of that newest t_exp by one sample
+  double last_fade_t_ = 0.0;             // when the last fade started
+  double fade_offset_max_ = 0.0;         // the largest |r_prev - x(t0)| on any joint of any fade (rad)
   SafetySupervisor safety_;
   InputStream stream_ = InputStream::kLive;
   std::uint64_t rx_checked_ = 0;  // the receiver's accepted() when the sample in use passed its checks
