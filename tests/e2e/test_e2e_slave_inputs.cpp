@@ -51,30 +51,52 @@ teleop_msgs_MasterState q_m(std::uint64_t seq, std::int64_t stamp, double t_exp,
   return m;
 }
 
+// The channel_shaper's place on topic prefix `prefix`: the delayed q_m writer, and a reader of the
+// slave's output (the slave waits for one).
+struct ShaperStandIn {
+  explicit ShaperStandIn(const std::string& prefix)
+      : p(kDomain),
+        raw(p, prefix + "/env_estimate", teleop_msgs_EnvEstimate_desc),
+        delayed(p, prefix + "/master_state_delayed", teleop_msgs_MasterState_desc),
+        reader(p, raw, teleop::dds::Qos().reliable().keep_all()),
+        shaper(p, delayed, teleop::node::raw_writer_qos()) {}
+  teleop::dds::Participant p;
+  teleop::dds::Topic<teleop_msgs_EnvEstimate> raw;
+  teleop::dds::Topic<teleop_msgs_MasterState> delayed;
+  teleop::dds::Reader<teleop_msgs_EnvEstimate> reader;
+  teleop::dds::Writer<teleop_msgs_MasterState> shaper;
+};
+
+// slave_node on case1_sine with telemetry every tick, `duration` s from `start`, plus `sets`.
+pid_t spawn_slave(const std::string& prefix, const fs::path& out, double duration, std::int64_t start,
+                  const std::vector<std::string>& sets = {}) {
+  std::vector<std::string> args = {SLAVE_NODE_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                                   "--set", "dds.domain=" + std::to_string(kDomain), "--set",
+                                   "dds.topic_prefix=" + prefix, "--set", "run.window_s=1", "--set",
+                                   "run.telemetry_rate_hz=1000", "--duration", std::to_string(duration), "--out",
+                                   out.string(), "--start-at-ns", std::to_string(start)};
+  for (const std::string& kv : sets) {
+    args.push_back("--set");
+    args.push_back(kv);
+  }
+  return spawn(args);
+}
+
 TEST(SlaveNodeInputs, ImplausibleAndForeignSamplesAreNeverUsed) {
   const fs::path out = fs::path(TEST_WORK_DIR) / "runs" / "slave_inputs";
   fs::remove_all(out);
   const std::int64_t start = stamp_ns() + 2'500'000'000LL;
   const double duration = 2.0;
 
-  teleop::dds::Participant p(kDomain);
-  teleop::dds::Topic<teleop_msgs_EnvEstimate> raw(p, std::string(kPrefix) + "/env_estimate", teleop_msgs_EnvEstimate_desc);
-  teleop::dds::Topic<teleop_msgs_MasterState> delayed(p, std::string(kPrefix) + "/master_state_delayed",
-                                                      teleop_msgs_MasterState_desc);
-  teleop::dds::Qos rq;
-  rq.reliable().keep_all();
-  teleop::dds::Reader<teleop_msgs_EnvEstimate> reader(p, raw, rq);  // the slave waits for a reader of its output
-  teleop::dds::Writer<teleop_msgs_MasterState> shaper(p, delayed, teleop::node::raw_writer_qos());
+  ShaperStandIn channel(kPrefix);
+  teleop::dds::Writer<teleop_msgs_MasterState>& shaper = channel.shaper;
+  teleop::dds::Reader<teleop_msgs_EnvEstimate>& reader = channel.reader;
   teleop::dds::Participant intruder_p(kDomain);  // another process, as an attacker would be
   teleop::dds::Topic<teleop_msgs_MasterState> delayed2(intruder_p, std::string(kPrefix) + "/master_state_delayed",
                                                        teleop_msgs_MasterState_desc);
   teleop::dds::Writer<teleop_msgs_MasterState> intruder(intruder_p, delayed2, teleop::node::raw_writer_qos());
 
-  const pid_t pid = spawn({SLAVE_NODE_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
-                           "--set", "dds.domain=" + std::to_string(kDomain), "--set",
-                           std::string("dds.topic_prefix=") + kPrefix, "--set", "run.window_s=1", "--set",
-                           "run.telemetry_rate_hz=1000", "--duration", std::to_string(duration), "--out", out.string(),
-                           "--start-at-ns", std::to_string(start)});
+  const pid_t pid = spawn_slave(kPrefix, out, duration, start);
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(shaper.wait_for_match(1, std::chrono::seconds(10))) << "slave_node's reader did not match";
   ASSERT_TRUE(intruder.wait_for_match(1, std::chrono::seconds(10)));
@@ -203,19 +225,10 @@ TEST(SlaveNodeInputs, ASampleAcceptedAfterRefusedJumpsDoesNotStepTheReference) {
   const std::int64_t start = stamp_ns() + 2'500'000'000LL;
   const double duration = 2.5, ramp_s = 0.5, step = 0.3;
 
-  teleop::dds::Participant p(kDomain);
-  teleop::dds::Topic<teleop_msgs_EnvEstimate> raw(p, std::string(kFadePrefix) + "/env_estimate", teleop_msgs_EnvEstimate_desc);
-  teleop::dds::Topic<teleop_msgs_MasterState> delayed(p, std::string(kFadePrefix) + "/master_state_delayed",
-                                                      teleop_msgs_MasterState_desc);
-  teleop::dds::Qos rq;
-  rq.reliable().keep_all();
-  teleop::dds::Reader<teleop_msgs_EnvEstimate> reader(p, raw, rq);
-  teleop::dds::Writer<teleop_msgs_MasterState> shaper(p, delayed, teleop::node::raw_writer_qos());
-  const pid_t pid = spawn({SLAVE_NODE_EXE, "--config", std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
-                           "--set", "dds.domain=" + std::to_string(kDomain), "--set",
-                           std::string("dds.topic_prefix=") + kFadePrefix, "--set", "run.window_s=1", "--set",
-                           "run.telemetry_rate_hz=1000", "--set", "safety.ramp_s=0.5", "--duration",
-                           std::to_string(duration), "--out", out.string(), "--start-at-ns", std::to_string(start)});
+  ShaperStandIn channel(kFadePrefix);
+  teleop::dds::Writer<teleop_msgs_MasterState>& shaper = channel.shaper;
+  teleop::dds::Reader<teleop_msgs_EnvEstimate>& reader = channel.reader;
+  const pid_t pid = spawn_slave(kFadePrefix, out, duration, start, {"safety.ramp_s=0.5"});
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(shaper.wait_for_match(1, std::chrono::seconds(10))) << "slave_node's reader did not match";
   ASSERT_TRUE(reader.wait_for_match(1, std::chrono::seconds(10))) << "slave_node's writer did not match";

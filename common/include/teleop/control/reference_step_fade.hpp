@@ -10,8 +10,7 @@
 // to x's own motion (H_r, §3.4.1, then smooths its corners). Unlike ReferenceRamp, which starts
 // from a fixed position after a hold, a small step costs a small offset, not a lag behind a moving
 // master for ramp_s.
-#include <algorithm>
-
+#include "teleop/control/time_ramp.hpp"
 #include "teleop/types.hpp"
 
 namespace teleop {
@@ -21,36 +20,30 @@ class ReferenceStepFade {
   using JVec = JointVec;
 
   /// ramp_s >= 0 (s); 0 means the new reference is taken at once.
-  explicit ReferenceStepFade(double ramp_s) : ramp_s_(ramp_s) {}
+  explicit ReferenceStepFade(double ramp_s) : ramp_(ramp_s) {}
 
   /// Starts a fade at t0: the input used last was r_prev, the new one would be x0.
   void start(double t0, const JVec& r_prev, const JVec& x0) {
-    t0_ = t0;
+    ramp_.start(t0);
     d0_ = r_prev - x0;
-    active_ = ramp_s_ > 0.0;
   }
-  void stop() { active_ = false; }
+  void stop() { ramp_.stop(); }
 
   /// The filter input at t for the input x without the fade; ends the fade once alpha reaches 1.
   JVec apply(double t, const JVec& x) {
-    if (!active_) return x;
-    const double alpha = std::clamp((t - t0_) / ramp_s_, 0.0, 1.0);
-    if (alpha >= 1.0) {
-      active_ = false;
-      return x;
-    }
+    if (!ramp_.active()) return x;
+    const double alpha = ramp_.advance(t);
+    if (alpha >= 1.0) return x;
     return x + (1.0 - alpha) * d0_;
   }
 
-  bool active() const { return active_; }
+  bool active() const { return ramp_.active(); }
   /// The offset at the start, r_prev - x(t0).
   const JVec& offset() const { return d0_; }
 
  private:
-  double ramp_s_;
-  double t0_ = 0.0;
+  TimeRamp ramp_;
   JVec d0_;
-  bool active_ = false;
 };
 
 }  // namespace teleop
