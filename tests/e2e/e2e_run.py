@@ -207,6 +207,9 @@ def run_runtime(args):
                     f"{side} got the external arm's state at every tick ({link.get('states_received')} states)")
             c.check(link.get("states_invalid") == 0,  # incl. the position jump bound (2 qdot_max |dt| + margin)
                     f"{side}: no arm state refused ({link.get('states_invalid_by_kind')})")
+    fades = (s.get("safety", {}).get("slave") or {}).get("reference_fades") or {}
+    c.check(fades.get("after_refusal") == 0 and fades.get("after_gap") == 0,
+            f"slave: every q_m taken as it came, none faded in ({fades})")
     rf = s.get("realtime_factor")
     c.check(finite(rf) and abs(rf - 1.0) < 0.05, f"real-time factor {rf} ~ 1")
     if args.plot:
