@@ -32,13 +32,13 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       limiter_(to_joint_vec(cfg.safety.slave.tau_max)),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       ramp_(cfg.safety.ramp_s),
-      fade_(cfg.safety.ramp_s),
-      gap_s_(cfg.safety.reference_gap_s),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_, n_, rec_.params()),
       start_("q_s_start", to_joint_vec(cfg.master.q0), cfg.safety.start_tolerance_rad),
       published_(n_),
       q_hold_(JVec::Zero(n_)),
-      q_ref_(JVec::Zero(n_)) {}
+      q_ref_(JVec::Zero(n_)),
+      fade_(cfg.safety.ramp_s),
+      gap_s_(cfg.safety.reference_gap_s) {}
 
 bool SlaveLoopCore::offer(double t_send, double sample_delay, const ForwardSample& s) {
   return input_.offer(t_send, sample_delay, s);

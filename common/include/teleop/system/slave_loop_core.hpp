@@ -154,16 +154,6 @@ class SlaveLoopCore {
   TorqueLimiter limiter_;
   HoldController hold_;
   ReferenceRamp ramp_;
-  ReferenceStepFade fade_;               // a sample not continuous with the one before it
-  double gap_s_;                         // safety.reference_gap_s
-  bool refused_pending_ = false;         // refused samples since the one in use (input_refused)
-  bool has_in_use_ = false;              // a sample was tracked since the last hold
-  double newest_stamp_ = 0.0;            // the newest t_exp tracked since then
-  std::uint64_t in_use_accepted_ = 0;    // the receiver's accepted() when it came into use
-  std::uint64_t fades_after_refusal_ = 0, fades_after_gap_ = 0;
-  double gap_max_s_ = 0.0;               // the largest advance of that newest t_exp by one sample
-  double last_fade_t_ = 0.0;             // when the last fade started
-  double fade_offset_max_ = 0.0;         // the largest |r_prev - x(t0)| on any joint of any fade (rad)
   SafetySupervisor safety_;
   InputStream stream_ = InputStream::kLive;
   std::uint64_t rx_checked_ = 0;  // the receiver's accepted() when the sample in use passed its checks
@@ -178,6 +168,18 @@ class SlaveLoopCore {
   PublishedArmState published_;   // the arm state out_'s q_s, qdot_s are filled from
   JVec q_hold_, q_ref_;
   ForwardSample ramp_ref_;  // the sample in use with q on the ramp or the fade (while one runs)
+  // A sample not continuous with the one before it. Last: in the middle these members shifted the
+  // hot ones' layout, and a closed-loop step took 17 % longer (BM_ClosedLoopStep 650 against 555 ns).
+  ReferenceStepFade fade_;               // a sample not continuous with the one before it
+  double gap_s_;                         // safety.reference_gap_s
+  bool refused_pending_ = false;         // refused samples since the one in use (input_refused)
+  bool has_in_use_ = false;              // a sample was tracked since the last hold
+  double newest_stamp_ = 0.0;            // the newest t_exp tracked since then
+  std::uint64_t in_use_accepted_ = 0;    // the receiver's accepted() when it came into use
+  std::uint64_t fades_after_refusal_ = 0, fades_after_gap_ = 0;
+  double gap_max_s_ = 0.0;               // the largest advance of that newest t_exp by one sample
+  double last_fade_t_ = 0.0;             // when the last fade started
+  double fade_offset_max_ = 0.0;         // the largest |r_prev - x(t0)| on any joint of any fade (rad)
 };
 
 }  // namespace teleop
