@@ -121,7 +121,7 @@ void SlaveLoopCore::begin_sample(double t, const JVec& x) {
     const bool refused = refused_pending_, far = gap > gap_s_;
     if (refused || far) {
       fade_.start(t, q_ref_, x);  // q_ref_: the filter input of the last tick
-      refused ? ++fades_after_refusal_ : ++fades_after_gap_;
+      ++(refused ? fades_after_refusal_ : fades_after_gap_);
       last_fade_t_ = t;
       const double offset = fade_.offset().cwiseAbs().maxCoeff();
       if (offset > fade_offset_max_) fade_offset_max_ = offset;
