@@ -3,6 +3,7 @@
 // sends the forward link sample (q_m and the controller's fields) on <prefix>/<forward topic>
 // and receives the backward one (arc: theta_ext_hat(t - T2)) from <prefix>/<backward topic>_delayed; the
 // wire types follow controller.type (link_wire.hpp).
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -29,6 +30,9 @@ struct MasterSideTraits {
   /// impedance, which integrates it into q_d; the other schemes: into tau_m, saturated), so the
   /// refusals only leave the last accepted value in use a little longer, as a loss does.
   static void after_refusal(Core&) {}
+  /// So the master fades nothing in (node.log's fade lines are the slave's).
+  static std::uint64_t reference_fades(const Core&) { return 0; }
+  static double last_fade_t(const Core&) { return 0.0; }
   static std::string status(const TelemetryRecord& r) {
     return status_line(r.t, "e_pm", r.e_pm, "theta_ext_rx", r.theta_ext_rx, "eff_bwd", r.delay_bwd_eff);
   }

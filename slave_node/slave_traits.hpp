@@ -4,6 +4,7 @@
 // <prefix>/<forward topic>_delayed and sends the backward one (arc: theta_ext_hat) on
 // <prefix>/<backward topic>;
 // the wire types follow controller.type (link_wire.hpp).
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -27,6 +28,9 @@ struct SlaveSideTraits {
   static std::unique_ptr<SimulatedArm> make_sim_arm(const ExperimentConfig& cfg) { return SimulatedArm::make_slave(cfg); }
   /// The next q_m taken into use follows refused ones: its step is faded out (ReferenceStepFade).
   static void after_refusal(Core& c) { c.input_refused(); }
+  /// Samples taken with their step faded in so far, and when the last fade began (node.log).
+  static std::uint64_t reference_fades(const Core& c) { return c.fades_after_refusal() + c.fades_after_gap(); }
+  static double last_fade_t(const Core& c) { return c.last_fade_t(); }
   static std::string status(const TelemetryRecord& r) {
     return status_line(r.t, "e_ps", r.e_ps, "theta_ext_hat", r.theta_ext_hat, "eff_fwd", r.delay_fwd_eff);
   }

@@ -252,6 +252,10 @@ TEST(SlaveNodeInputs, ASampleAcceptedAfterRefusedJumpsDoesNotStepTheReference) {
   EXPECT_EQ(fades["after_refusal"], 1) << fades.dump();
   EXPECT_NEAR(fades["offset_max_rad"].get<double>(), step, 1e-12) << fades.dump();  // from 0 to 0.3 on joint 0
   EXPECT_GT(fades["last_t"].get<double>(), t_step) << fades.dump();
+  const std::string log = teleop::e2e::read_text((out / "node.log").string());
+  EXPECT_NE(log.find("1 received sample(s) taken with the step faded in over safety.ramp_s (1 in all, the last at t="),
+            std::string::npos)
+      << log;
   EXPECT_EQ(s["safety"]["state"], "normal");
 
   const auto rows = columns(out / "telemetry.csv", "q_m_rx");

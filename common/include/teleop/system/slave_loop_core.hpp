@@ -120,6 +120,8 @@ class SlaveLoopCore {
   /// Samples taken into use whose step was faded out, after refusals and after a gap in t_exp.
   std::uint64_t fades_after_refusal() const { return fades_after_refusal_; }
   std::uint64_t fades_after_gap() const { return fades_after_gap_; }
+  /// When the last fade began (0 before the first).
+  double last_fade_t() const { return last_fade_t_; }
   /// The supervisor's keys plus stream, saturated_ticks, tau_max, ramp_active, reference_fades.
   nlohmann::json safety_json() const;
   /// SlaveReport keys (delay_fwd with effective and per-sample delays, dropped_stale) and "safety".

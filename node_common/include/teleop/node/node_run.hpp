@@ -26,6 +26,7 @@
 //   -> SampleFault, in_bounds(cfg) -> StreamBounds (what is plausible on the input,
 //   plausibility.hpp), offer(core, arrival, n), fill(out_msg, k, t, stamp, core, n),
 //   status(row) -> std::string, after_refusal(core) (the next sample follows refused ones),
+//   reference_fades(core), last_fade_t(core) (samples taken with their step faded in, for the log),
 //   kEndedReason (the input stream's end, for the log and the core), kJoinStart (what the side
 //   does at a --join, for the log).
 // n is the arm model's joint count (experiment_joints): every buffer is sized by it at start.
@@ -167,6 +168,7 @@ class NodeRun {
     control_loop();
     sink_->stop();
     log_safety_transitions();  // what the telemetry thread had not logged yet
+    log_reference_fades();
     close_dds();  // peers see us leave at once; the listener stops counting here
     if (core_->diverged()) {
       log_->error("DIVERGED: {}", core_->divergence());
@@ -433,6 +435,11 @@ class NodeRun {
       status_overruns_.store(loop.overruns(), std::memory_order_relaxed);
       status_late_.store(loop.late_wakeups(), std::memory_order_relaxed);
       status_stalls_.store(loop.stats().stalls(), std::memory_order_relaxed);
+      if (const std::uint64_t f = Tr::reference_fades(*core_); f != fades_seen_) {  // the telemetry thread logs it
+        fades_seen_ = f;
+        status_fade_t_.store(Tr::last_fade_t(*core_), std::memory_order_relaxed);
+        status_fades_.store(f, std::memory_order_release);
+      }
       if (diverged) break;
     }
     runtime::alloc::disarm();
@@ -470,10 +477,22 @@ class NodeRun {
     }
   }
 
+  // Telemetry thread (and once after the loop): received samples the core took with their step
+  // faded in since the last line (the slave's ReferenceStepFade), the count and the last one's time.
+  void log_reference_fades() {
+    const std::uint64_t f = status_fades_.load(std::memory_order_acquire);
+    if (f == fades_logged_) return;
+    log_->warn("{} received sample(s) taken with the step faded in over safety.ramp_s ({} in all, the last at t={:.3f} s): "
+               "after refused samples or a hole in the stream (summary.json safety.reference_fades)",
+               f - fades_logged_, f, status_fade_t_.load(std::memory_order_relaxed));
+    fades_logged_ = f;
+  }
+
   // Telemetry writer thread, about once a second: OUT/status.txt and rate-limited warnings.
   void on_status(const TelemetryRecord* r) {
     stream_.log_new(*log_);
     log_safety_transitions();
+    log_reference_fades();
     std::string text = r ? Tr::status(*r) : std::string("t=nan");
     char b[160];
     std::snprintf(b, sizeof b, " overruns=%llu late=%llu stalls=%llu invalid=%llu\n",
@@ -582,6 +601,10 @@ class NodeRun {
   std::string stopped_by_ = "not_started";
   nlohmann::json timing_ = nlohmann::json::object(), ext_arm_stats_;
   std::atomic<std::uint64_t> status_overruns_{0}, status_late_{0}, status_stalls_{0};
+  std::uint64_t fades_seen_ = 0;                 // loop only: Tr::reference_fades at the last change
+  std::atomic<std::uint64_t> status_fades_{0};   // published after status_fade_t_
+  std::atomic<double> status_fade_t_{0.0};
+  std::uint64_t fades_logged_ = 0;               // telemetry thread (then the main thread, after it stopped)
   // of gate_, kept when it closes
   std::uint64_t writer_locks_ = 0, writer_releases_ = 0, seq_reanchors_ = 0, monotone_reanchors_ = 0;
   std::unique_ptr<SimulatedArm> sim_arm_;
