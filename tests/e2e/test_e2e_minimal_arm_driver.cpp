@@ -102,6 +102,22 @@ pid_t spawn_node(std::int64_t start, double duration, const fs::path& out, const
 }
 pid_t spawn_master(std::int64_t start, double duration, const fs::path& out) { return spawn_node(start, duration, out, "master"); }
 
+// The master's driver (with `safe_action`), then master_node against it for 10 s, killed with -9
+// at 1.5 s: our own child, by pid, so no goodbye, and its writer stays matched for the lease.
+// Returns the driver's pid (> 0), or 0 after a failed expectation.
+pid_t driver_with_killed_master(const teleop::runtime::ExperimentClock& clock, std::int64_t start, const fs::path& out,
+                                const std::string& safe_action) {
+  const pid_t driver = spawn_driver(start, out, "master", safe_action);
+  EXPECT_GT(driver, 0);
+  const pid_t master = spawn_master(start, 10.0, out);
+  EXPECT_GT(master, 0);
+  if (driver <= 0 || master <= 0) return 0;
+  sleep_to(clock, 1.5);
+  kill(master, SIGKILL);
+  EXPECT_EQ(wait_exit(master, std::chrono::seconds(5)), 128 + SIGKILL);
+  return driver;
+}
+
 // The driver's lines "safe action ACTION at t=T s: REASON[ (newest command t_exp C s)]" (no
 // newest command before the first one: C is NaN), of the action it was started with.
 struct SafeActionLine {
@@ -331,13 +347,8 @@ TEST(MinimalArmDriver, AKilledNodeIsCaughtByTheDriversDeadline) {
   const teleop::runtime::ExperimentClock clock(start);
   teleop::dds::Participant p(kDomain);
   CommandTap tap(p);
-  const pid_t driver = spawn_driver(start, out);
+  const pid_t driver = driver_with_killed_master(clock, start, out, "hold_damped");
   ASSERT_GT(driver, 0);
-  const pid_t master = spawn_master(start, 10.0, out);
-  ASSERT_GT(master, 0);
-  sleep_to(clock, 1.5);
-  kill(master, SIGKILL);  // our own child, by pid: no goodbye, its writer stays matched for the lease
-  EXPECT_EQ(wait_exit(master, std::chrono::seconds(5)), 128 + SIGKILL);
   sleep_to(clock, 3.0);  // past the lease (1 s): the driver also sees the node gone
   kill(driver, SIGTERM);
   const int driver_rc = wait_exit(driver, std::chrono::seconds(5));
@@ -373,13 +384,8 @@ TEST(MinimalArmDriver, ZeroTorqueIsExactlyZeroOnEveryJointUntilAValidNewerComman
   teleop::dds::Participant p(kDomain);
   CommandTap tap(p);
   StateTap states(p);
-  const pid_t driver = spawn_driver(start, out, "master", "zero_torque");
+  const pid_t driver = driver_with_killed_master(clock, start, out, "zero_torque");
   ASSERT_GT(driver, 0);
-  const pid_t master = spawn_master(start, 10.0, out);
-  ASSERT_GT(master, 0);
-  sleep_to(clock, 1.5);
-  kill(master, SIGKILL);  // our own child, by pid: no goodbye, its writer stays matched for the lease
-  EXPECT_EQ(wait_exit(master, std::chrono::seconds(5)), 128 + SIGKILL);
   const double t_node_last = [&] {
     const auto c = tap.commands();
     return c.empty() ? std::numeric_limits<double>::quiet_NaN() : c.back().t_exp;
