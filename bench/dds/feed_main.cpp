@@ -2,9 +2,12 @@
 // <prefix>/env_estimate (theta_ext_hat) at --rate Hz with CLOCK_REALTIME source stamps, the
 // way the nodes feed channel_shaper. Waits until every writer is matched before sending.
 // Writer QoS: reliable, KEEP_ALL, or KEEP_LAST N with --keep-last N (the nodes' raw writers keep the
-// last 500; Cyclone's shared-memory transport takes only KEEP_LAST writers).
+// last 500; Cyclone's shared-memory transport takes only KEEP_LAST writers). A KEEP_ALL write blocks
+// while the writer's history is full of samples a reliable reader has not acknowledged, for at most
+// --max-blocking-ms (default 10 ms), then fails and counts as a write failure; the longest write is reported.
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -34,6 +37,7 @@ int main(int argc, char** argv) {
   std::optional<std::int64_t> start_ns;
   bool forward_only = false;
   int keep_last = 0;
+  double max_blocking_ms = 10.0;
   CLI::App app{"dds_feed: publish master_state/env_estimate at a fixed rate"};
   app.add_option("--domain", domain, "DDS domain")->capture_default_str()->transform(teleop::cli::integer_in(0, 232));
   app.add_option("--prefix", prefix, "topic prefix")->capture_default_str();
@@ -55,6 +59,10 @@ int main(int argc, char** argv) {
   app.add_option("--keep-last", keep_last, "writer history KEEP_LAST N (0: KEEP_ALL, which keeps it off shared memory)")
       ->capture_default_str()
       ->transform(teleop::cli::integer_in(0, 100000));
+  app.add_option("--max-blocking-ms", max_blocking_ms,
+                 "longest a write may block on a full history (reliability max_blocking_time, ms; the DDS layer bounds it at 1 s)")
+      ->capture_default_str()
+      ->check(teleop::cli::number_in(0.0, 1000.0));
   if (const int rc = teleop::cli::parse(app, "dds_feed", argc, argv); rc >= 0) return rc;
   if (!dds_config.empty()) setenv("CYCLONEDDS_URI", ("file://" + dds_config).c_str(), 1);
   struct sigaction sa {};
@@ -68,7 +76,7 @@ int main(int argc, char** argv) {
     tdds::Topic<teleop_msgs_MasterState> tf(pp, prefix + "/master_state", teleop_msgs_MasterState_desc);
     tdds::Topic<teleop_msgs_EnvEstimate> tb(pp, prefix + "/env_estimate", teleop_msgs_EnvEstimate_desc);
     tdds::Qos q;
-    q.reliable(DDS_MSECS(10));
+    q.reliable(static_cast<dds_duration_t>(std::llround(max_blocking_ms * 1e6)));
     if (keep_last > 0)
       q.keep_last(keep_last);
     else
@@ -86,6 +94,13 @@ int main(int argc, char** argv) {
     const std::int64_t t0 = start_ns ? *start_ns : teleop::bench::stamp_ns();
     teleop::bench::Ticker tick(static_cast<std::int64_t>(std::llround(1e9 / rate)));
     std::uint64_t failures = 0, i = 0;
+    std::int64_t longest_write_ns = 0;
+    // write_timed: one write, its failure counted, its duration kept if the longest so far.
+    auto write_timed = [&](auto& writer, const auto& sample, std::int64_t stamp) {
+      const std::int64_t w0 = teleop::bench::stamp_ns();
+      if (writer.write(sample, stamp) != DDS_RETCODE_OK) ++failures;
+      longest_write_ns = std::max(longest_write_ns, teleop::bench::stamp_ns() - w0);
+    };
     for (; i < n && !g_stop.load(); ++i) {
       const std::int64_t stamp = teleop::bench::stamp_ns();
       const double t = (stamp - t0) * 1e-9;
@@ -96,7 +111,7 @@ int main(int argc, char** argv) {
       m.n_joints = 2;
       m.q[0] = std::sin(t);
       m.q[1] = std::cos(t);
-      if (wf.write(m, stamp) != DDS_RETCODE_OK) ++failures;
+      write_timed(wf, m, stamp);
       if (wb) {
         teleop_msgs_EnvEstimate e{};
         e.seq = i;
@@ -105,13 +120,14 @@ int main(int argc, char** argv) {
         e.theta_ext[0] = 4.5;
         e.theta_ext[1] = 100.0;
         e.theta_ext[2] = -0.2;
-        if (wb->write(e, stamp) != DDS_RETCODE_OK) ++failures;
+        write_timed(*wb, e, stamp);
       }
       tick.wait();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // retransmissions before leaving
-    std::fprintf(stderr, "dds_feed: published %llu samples per topic, %llu write failures\n",
-                 static_cast<unsigned long long>(i), static_cast<unsigned long long>(failures));
+    std::fprintf(stderr, "dds_feed: published %llu samples per topic, %llu write failures, longest write %.3f ms\n",
+                 static_cast<unsigned long long>(i), static_cast<unsigned long long>(failures),
+                 longest_write_ns * 1e-6);
     return failures ? teleop::kExitPeer : teleop::kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_feed: %s\n", e.what());

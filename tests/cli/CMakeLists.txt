@@ -283,6 +283,8 @@ if(TELEOP_BUILD_BENCH AND TARGET channel_shaper)
            $<TARGET_FILE:dds_latency_bench> --samples -1)
   cli_test(bench.feed_keep_last tools 1 "--keep-last: must be a decimal integer in \\[0, 100000\\]"
            $<TARGET_FILE:dds_feed> --keep-last -1)
+  cli_test(bench.feed_max_blocking tools 1 "--max-blocking-ms: must be a finite number in \\[0, 1000\\] \\(got '-1'\\)"
+           $<TARGET_FILE:dds_feed> --max-blocking-ms -1)
   cli_test(bench.latency_keep_last tools 1 "--keep-last: must be a decimal integer in \\[0, 256\\]"
            $<TARGET_FILE:dds_latency_bench> --keep-last 1e3)
 endif()

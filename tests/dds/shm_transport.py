@@ -23,14 +23,22 @@ or RouDi cannot start here.
 import argparse
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
 
 SKIP = 77
 STALL_DEPTH = 16      # the stalled shaper's --raw-keep-last (and the feed's KEEP_LAST)
-STALL_S = 0.4         # 400 periods at 1 kHz: 25x the depth
+STALL_S = 0.3         # 300 periods at 1 kHz: 19x the depth; the lease (1 s, loopback.xml) is far off:
+                      # a stall of 1.0 s here lost the feed's writer and its last 1010 samples (stream restart)
 STALL_COUNT = 3000    # samples the feed sends (3 s)
+# A KEEP_ALL writer whose reliable reader stops acknowledging blocks once its history is full (about
+# 0.65 s of this feed here: a SIGSTOP of 0.7 s made 2 of the feed's writes fail at a 10 ms limit). That
+# back-pressure is how KEEP_ALL loses nothing, so the feed may block this long; a host stall on top of
+# the SIGSTOP then delays the feed instead of failing it (CI, stop 27: exit 4 at 10 ms, a 0.4 s SIGSTOP).
+# Measured: a 1.0 s SIGSTOP, no write failed, the longest write 303 ms.
+FEED_MAX_BLOCKING_MS = 1000  # the most the DDS layer allows a writer (dds/src/writer.cpp)
 # run.sh --arm external's stabilising keys and --rt-priority 40, as tests/e2e/e2e_run.py's external-arm
 # run uses them (without, the loop went unstable under this VM's load: tests/e2e/e2e_options.py).
 EXTERNAL_SETS = ["master.boundary_layer=0.05", "slave.boundary_layer=0.05", "safety.driver_deadline_periods=500"]
@@ -80,7 +88,8 @@ def stalled_shaper(args, xml, keep_last, name):
         time.sleep(1.0)
         t0 = time.monotonic()
         fp = subprocess.Popen([feed, "--domain", str(args.bench_domain), "--prefix", "shm_stall", "--forward-only",
-                               "--count", str(STALL_COUNT), "--keep-last", str(keep_last), "--dds-config", xml],
+                               "--count", str(STALL_COUNT), "--keep-last", str(keep_last), "--dds-config", xml,
+                               "--max-blocking-ms", str(FEED_MAX_BLOCKING_MS)],
                               stderr=flog, stdout=flog)
         time.sleep(1.5)  # matched (+0.2 s) and well into the sending
         sp.send_signal(signal.SIGSTOP)
@@ -95,7 +104,11 @@ def stalled_shaper(args, xml, keep_last, name):
         raise SystemExit(f"FAIL: stall run {name}: dds_feed exited {frc}, channel_shaper {src} (logs in {out})")
     with open(os.path.join(out, "shaper", "summary.json")) as f:
         fwd = json.load(f)["fwd"]
-    print(f"{name}: feed took {feed_s:.2f} s; shaper fwd received {fwd['received']}, raw_reader {fwd['raw_reader']}")
+    with open(os.path.join(out, "feed.log")) as f:
+        longest = re.search(r"longest write ([0-9.]+) ms", f.read())
+    fwd["feed_longest_write_ms"] = float(longest.group(1)) if longest else None
+    print(f"{name}: feed took {feed_s:.2f} s, its longest write {fwd['feed_longest_write_ms']} ms; "
+          f"shaper fwd received {fwd['received']}, raw_reader {fwd['raw_reader']}")
     return fwd
 
 
@@ -163,7 +176,9 @@ def main():
     rr = stall_udp["raw_reader"]
     check(rr["history"] == "keep_all" and rr["missing"] == 0 and stall_udp["received"] == STALL_COUNT,
           f"UDP, KEEP_ALL, shaper stalled {STALL_S} s: received {stall_udp['received']}/{STALL_COUNT}, "
-          f"missing {rr['missing']} (want all, 0)", failures)
+          f"missing {rr['missing']}, stream restarts {stall_udp['stream']['restarts']} (want all, 0, 0; "
+          f"the feed's longest write {stall_udp['feed_longest_write_ms']} ms)",
+          failures)
 
     # 2. run.sh --shm
     run_dir = os.path.join(args.out, "run")
