@@ -83,6 +83,13 @@ std::string format_result_table(const nlohmann::json& s) {
   if (!side("master").is_null() && !side("slave").is_null()) {
     const auto &m = side("master"), &sl = side("slave");
     row("saturated ticks m / s", arr(m, "saturated_ticks", "%.0f") + " / " + arr(sl, "saturated_ticks", "%.0f"));
+    if (m.contains("tau_rate_seen_max") && sl.contains("tau_rate_seen_max")) {  // the commands' rate (libfranka's limitRate)
+      auto limited = [](const nlohmann::json& x) { return x.value("limit_rate", false) ? "limited" : "counted"; };
+      row("tau rate peak m / s", arr(m, "tau_rate_seen_max", "%.3g") + " / " + arr(sl, "tau_rate_seen_max", "%.3g") +
+                                     " N m/s");
+      row("over tau_rate_max m / s", arr(m, "rate_over_ticks", "%.0f") + " ticks, " + limited(m) + " / " +
+                                         arr(sl, "rate_over_ticks", "%.0f") + " ticks, " + limited(sl));
+    }
     row("safe mode m / s", num(m.value("safe_mode_s", nlohmann::json()), "%.3f") + " s (" +
                                num(m.value("transitions_total", nlohmann::json()), "%.0f") + " transitions) / " +
                                num(sl.value("safe_mode_s", nlohmann::json()), "%.3f") + " s (" +

@@ -1385,5 +1385,20 @@ TEST(ConfigSafety, DriverDampingThatSaturatesInsideTheVelocityLimitIsRefused) {
   EXPECT_NO_THROW(validate(c));
 }
 
+// The commands' rate bound (libfranka's limitRate) must be positive: 0 would allow no motion at all,
+// a negative one nothing; the error names the key and the joint.
+TEST(Config, ARateBoundThatIsNotPositiveIsRefused) {
+  for (const char* bad : {"safety.slave.tau_rate_max=[1000, 0]", "safety.master.tau_rate_max=-5"}) {
+    const ConfigError e = expect_config_error([&] {
+      load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml", {bad});
+    });
+    const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
+    EXPECT_EQ(e.key_path(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find("must be > 0"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                                         {"safety.slave.limit_rate=true", "safety.slave.tau_rate_max=250"}));
+}
+
 }  // namespace
 }  // namespace teleop

@@ -49,6 +49,7 @@ TEST(ConfigSized, ThreeJointLinearBroadcastsScalarsAndKeepsLists) {
   EXPECT_EQ(c.safety.slave.tau_max, (List{60, 60, 60}));
   EXPECT_EQ(c.master.K1, (List{1, 1, 1}));                       // uniform default broadcast
   EXPECT_EQ(c.safety.master.q_min, (List{-2.9, -2.9, -2.9}));
+  EXPECT_EQ(c.safety.master.tau_rate_max, (List{1000, 1000, 1000}));  // libfranka's kMaxTorqueRate, every joint
   EXPECT_EQ(c.disturbance.amplitude, (List{3, 3, 3}));
 }
 

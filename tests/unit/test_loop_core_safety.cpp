@@ -736,6 +736,60 @@ TEST(MasterSafety, SaturationIsCountedPerJoint) {
 }
 
 
+// The largest |tau[k] - tau[k-1]| of the commands a driver got, per joint.
+V2 largest_step(const std::vector<V2>& written) {
+  V2 m = V2::Zero();
+  for (std::size_t k = 1; k < written.size(); ++k) m = m.cwiseMax((written[k] - written[k - 1]).cwiseAbs());
+  return m;
+}
+
+// safety.<side>.limit_rate (libfranka's limitRate): through the tracking of Case 1 (its sgn terms
+// step 10-11 N m a tick), a bad q_m at 0.5 s and the fault hold after it, no two commands the arm
+// gets differ by more than tau_rate_max dt; without it the same run steps far more, and the steps
+// above the bound are counted all the same.
+TEST(SlaveSafety, WithLimitRateNoTwoCommandsStepMoreThanTheRateBound) {
+  const double dt = 1e-3, rate = 1000.0;
+  auto run = [&](bool limit) {
+    auto r = std::make_unique<SlaveRig>(config({"safety.slave.limit_rate=" + std::string(limit ? "true" : "false")}));
+    for (std::uint64_t k = 0; k < 1500; ++k) {
+      const double t = r->t(k);
+      r->core.offer(t, 0.0, k == 500 ? V2(kNaN, 0.0) : r->live(t));
+      r->core.tick(k);
+    }
+    return r;
+  };
+  const auto limited = run(true), free = run(false);
+  ASSERT_TRUE(limited->core.faulted());  // the bad sample: a fault hold from tick 500
+  expect_bounded(limited->driver.written, limited->cfg.safety.slave.tau_max);
+  const V2 step = largest_step(limited->driver.written), free_step = largest_step(free->driver.written);
+  const auto j = limited->core.safety_json(), jf = free->core.safety_json();
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LE(step(i), rate * dt * (1.0 + 1e-12)) << "joint " << i;
+    EXPECT_GT(free_step(i), 3.0 * rate * dt) << "joint " << i;  // the bound is not idle
+    EXPECT_GT(j["rate_over_ticks"][i].get<std::uint64_t>(), 100u);
+    EXPECT_GT(jf["rate_over_ticks"][i].get<std::uint64_t>(), 100u);
+    EXPECT_NEAR(j["tau_rate_seen_max"][i].get<double>(), step(i) / dt, 1e-6);
+    EXPECT_NEAR(jf["tau_rate_seen_max"][i].get<double>(), free_step(i) / dt, 1e-6);
+  }
+  EXPECT_TRUE(j["limit_rate"].get<bool>());
+  EXPECT_FALSE(jf["limit_rate"].get<bool>());
+  std::printf("largest step per tick (N m): limited %.3f, %.3f; free %.3f, %.3f\n", step(0), step(1), free_step(0),
+              free_step(1));
+}
+
+TEST(MasterSafety, WithLimitRateNoTwoCommandsStepMoreThanTheRateBound) {
+  const ExperimentConfig cfg = config({"safety.master.limit_rate=true", "safety.master.tau_rate_max=[2000, 1500]"});
+  auto arm = SimulatedArm::make_master(cfg);
+  RecordingDriver driver(*arm);
+  MasterLoopCore core(cfg, driver, arm.get());
+  for (std::uint64_t k = 0; k < 2000; ++k) core.tick(k);
+  EXPECT_FALSE(core.faulted());
+  const V2 step = largest_step(driver.written);
+  EXPECT_LE(step(0), 2.0 * (1.0 + 1e-12));
+  EXPECT_LE(step(1), 1.5 * (1.0 + 1e-12));
+  EXPECT_GT(core.limiter().rate_over()[0], 100u);
+}
+
 // Every controller.type (issue 7): one bad element in any field of the sample in use (NaN or 1e300)
 // never reaches an arm: every command written is finite and within tau_max, and the receiving core
 // latches a fault naming the field. The two cores exchange out() directly (no delay).

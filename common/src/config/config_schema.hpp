@@ -114,6 +114,8 @@ void visit_arm_limits(V& v, L& l) {
   v.list("qdot_max", l.qdot_max, Shape::kJoints);
   v.list("q_min", l.q_min, Shape::kJoints);
   v.list("q_max", l.q_max, Shape::kJoints);
+  v.list("tau_rate_max", l.tau_rate_max, Shape::kJoints);
+  v.field("limit_rate", l.limit_rate);
 }
 
 template <class V, class D>

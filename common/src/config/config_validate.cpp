@@ -681,6 +681,7 @@ void check_limits(const Checks& c, const std::string& side, const ArmLimitsConfi
                   const ArmControllerConfig& a) {  // issue 6 §1
   const std::string k = "safety." + side;
   c.greater(k + ".tau_max", l.tau_max, 0.0);
+  c.greater(k + ".tau_rate_max", l.tau_rate_max, 0.0);
   c.greater(k + ".qdot_max", l.qdot_max, 0.0);
   c.ordered(k + ".q_min", l.q_min, k + ".q_max", l.q_max);
   for (std::size_t i = 0; i < l.q_min.size(); ++i)

@@ -25,7 +25,8 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       rec_(n_, arm_model(cfg.arm).base_params()),
       out_(n_),
       limits_(ArmStateLimits::from(cfg.safety.master, cfg)),
-      limiter_(to_joint_vec(cfg.safety.master.tau_max)),
+      limiter_(to_joint_vec(cfg.safety.master.tau_max), to_joint_vec(cfg.safety.master.tau_rate_max),
+               cfg.safety.master.limit_rate, dt_),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_, n_, rec_.params()),
       start_("q_m_start", to_joint_vec(cfg.master.q0), cfg.safety.start_tolerance_rad),
@@ -104,7 +105,8 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   if (state_ok && safety_.faulted()) tau_act = fault_torque(ms);  // track latched a fault
   if (safety_.state() == SafetyState::kEstimateStale) ++stale_ticks_;
   const bool withheld = safety_.withhold_command(ms, limits_);  // a stale state: no command at all
-  const JVec tau_applied = withheld ? JVec::Zero(n_) : limiter_.saturate(tau_act);  // safety.master.tau_max
+  // safety.master.tau_max, tau_rate_max; a withheld tick writes nothing: the next has no last to step from
+  const JVec tau_applied = withheld ? (limiter_.no_command(), JVec::Zero(n_)) : limiter_.limit(tau_act);
   if (!withheld) arm_.write(tau_applied);
   set_column(out_.q, published_.state().q);  // q_m: only a state that passed (published_arm_state.hpp)
   ctrl_->fill(published_.state(), out_);

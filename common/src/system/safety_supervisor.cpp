@@ -188,6 +188,15 @@ nlohmann::json SafetySupervisor::to_json(const TorqueLimiter& limiter) const {
   j["commands_withheld"] = withheld_;
   j["tau_max"] = nlohmann::json::array();
   for (int i = 0; i < limiter.tau_max().size(); ++i) j["tau_max"].push_back(limiter.tau_max()(i));
+  j["limit_rate"] = limiter.limit_rate();
+  j["tau_rate_max"] = nlohmann::json::array();
+  j["tau_rate_seen_max"] = nlohmann::json::array();
+  const JointVec seen = limiter.rate_seen_max();
+  for (int i = 0; i < limiter.tau_max().size(); ++i) {
+    j["tau_rate_max"].push_back(limiter.tau_rate_max()(i));
+    j["tau_rate_seen_max"].push_back(seen(i));
+  }
+  j["rate_over_ticks"] = limiter.rate_over();
   return j;
 }
 

@@ -29,7 +29,8 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       limits_(ArmStateLimits::from(cfg.safety.slave, cfg)),
       q_m_min_(to_joint_vec(cfg.safety.master.q_min)),
       q_m_max_(to_joint_vec(cfg.safety.master.q_max)),
-      limiter_(to_joint_vec(cfg.safety.slave.tau_max)),
+      limiter_(to_joint_vec(cfg.safety.slave.tau_max), to_joint_vec(cfg.safety.slave.tau_rate_max),
+               cfg.safety.slave.limit_rate, dt_),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       ramp_(cfg.safety.ramp_s),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_, n_, rec_.params()),
@@ -178,7 +179,8 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
                                                                                          : track(t, ss);
   if (state_ok && safety_.faulted()) tau_cmd = fault_torque(ss);  // track latched a fault
   const bool withheld = safety_.withhold_command(ss, limits_);  // a stale state: no command at all
-  const JVec tau_applied = withheld ? JVec::Zero(n_) : limiter_.saturate(tau_cmd);  // safety.slave.tau_max
+  // safety.slave.tau_max, tau_rate_max; a withheld tick writes nothing: the next has no last to step from
+  const JVec tau_applied = withheld ? (limiter_.no_command(), JVec::Zero(n_)) : limiter_.limit(tau_cmd);
   if (!withheld) arm_.write(tau_applied);
   ctrl_->set_applied_torque(tau_applied);
   ctrl_->fill(published_.state(), out_);  // q_s, qdot_s: only a state that passed (published_arm_state.hpp)

@@ -139,6 +139,12 @@ struct ArmLimitsConfig {
   JointList qdot_max{3.0, 3.0};     // rad/s
   JointList q_min{-2.9, -2.9};      // rad: joint limits
   JointList q_max{2.9, 2.9};
+  /// The commands' rate (libfranka's limitRate, kMaxTorqueRate 1000 N m/s): a command stepping more
+  /// than tau_rate_max dt from the last one is counted (safety.*.rate_over_ticks) and, with
+  /// limit_rate, moved to that bound. Off by default: the thesis's robust terms step 11-39 N m in a
+  /// 1 ms tick (Case 1 / Case 2, measured), and its studies must stay as they are.
+  JointList tau_rate_max{1000.0, 1000.0};  // N m/s, per joint
+  bool limit_rate = false;
 };
 
 /// What an arm driver does when its command stream stops (the driver-contract deadline).
