@@ -1400,5 +1400,19 @@ TEST(Config, ARateBoundThatIsNotPositiveIsRefused) {
                                          {"safety.slave.limit_rate=true", "safety.slave.tau_rate_max=250"}));
 }
 
+// The commands' low pass (libfranka's cutoff_frequency): 0 is off, else a cutoff up to the
+// Nyquist frequency of run.rate_hz; the error gives the bound for this rate.
+TEST(Config, ATorqueCutoffOutsideZeroToNyquistIsRefused) {
+  const std::string file = std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml";
+  for (const char* bad : {"safety.master.tau_cutoff_hz=-1", "safety.slave.tau_cutoff_hz=501"}) {
+    const ConfigError e = expect_config_error([&] { load_experiment_config(file, {bad}); });
+    EXPECT_EQ(e.key_path(), std::string(bad).substr(0, std::string(bad).find('='))) << e.what();
+    EXPECT_NE(std::string(e.what()).find("must be 0 (no filter) or in (0, run.rate_hz / 2 = 500] Hz"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(load_experiment_config(file, {"safety.slave.tau_cutoff_hz=500"}));
+  EXPECT_NO_THROW(load_experiment_config(file, {"safety.slave.tau_cutoff_hz=501", "run.rate_hz=2000"}));
+}
+
 }  // namespace
 }  // namespace teleop

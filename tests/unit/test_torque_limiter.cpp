@@ -150,3 +150,46 @@ TEST(TorqueLimiter, TheFirstCommandAfterNoneIsBoundedByTauMaxAlone) {
 
 }  // namespace
 }  // namespace teleop
+
+namespace teleop {
+namespace {
+
+// tau_cutoff_hz (libfranka's cutoff_frequency, its lowpassFilter): a first-order low pass
+// y_k = g x_k + (1 - g) y_k-1, g = dt / (dt + 1 / (2 pi f_c)). Against the discrete transfer
+// function H(z) = g / (1 - (1 - g) z^-1): a sine's steady-state amplitude is |H(e^{i w dt})|, which
+// at f_c << 1 / dt is close to the continuous filter's 1 / sqrt(2); a constant passes unchanged (DC
+// gain 1); the first command has no last one and passes as it is; every output stays in the bound.
+TEST(TorqueLimiter, TheCutoffIsAFirstOrderLowPassFromTheLastCommand) {
+  const double dt = 1e-3, fc = 10.0, pi = 3.14159265358979323846;
+  const double g = dt / (dt + 1.0 / (2.0 * pi * fc));
+  for (const double f : {1.0, fc, 50.0}) {
+    TorqueLimiter lim(V2(100.0, 50.0), V2(1e9, 1e9), false, dt, fc);
+    EXPECT_DOUBLE_EQ(lim.cutoff_gain(), g);
+    EXPECT_EQ(lim.limit(V2(5.0, -3.0)), V2(5.0, -3.0));  // the first: as it is
+    double peak = 0.0;
+    const int ticks = static_cast<int>(std::lround(5.0 / dt));
+    for (int k = 1; k <= ticks; ++k) {
+      const double x = 40.0 * std::sin(2.0 * pi * f * k * dt);
+      const V2 out = lim.limit(V2(x, 0.0));
+      ASSERT_LE(std::fabs(out(0)), 100.0);
+      if (k > ticks / 2) peak = std::fmax(peak, std::fabs(out(0)));  // after the transient (tau = 16 ms)
+    }
+    const double w = 2.0 * pi * f * dt;
+    const double h = g / std::hypot(1.0 - (1.0 - g) * std::cos(w), (1.0 - g) * std::sin(w));
+    // the largest sample of a sine sampled every w lies within a factor cos(w / 2) of its amplitude
+    EXPECT_LE(peak / 40.0, h * (1.0 + 1e-9)) << "f " << f;
+    EXPECT_GE(peak / 40.0, h * std::cos(w / 2.0) * (1.0 - 1e-6)) << "f " << f;
+    if (f == fc) {
+      EXPECT_NEAR(h, 1.0 / std::sqrt(2.0), 0.02);
+    }
+  }
+  TorqueLimiter dc(V2(100.0, 50.0), V2(1e9, 1e9), false, dt, fc);
+  V2 out;
+  for (int k = 0; k < 2000; ++k) out = dc.limit(V2(-20.0, 7.0));
+  EXPECT_NEAR(out(0), -20.0, 1e-9);
+  EXPECT_NEAR(out(1), 7.0, 1e-9);
+  EXPECT_THROW(TorqueLimiter(V2(1.0, 1.0), V2(1.0, 1.0), false, dt, -1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace teleop

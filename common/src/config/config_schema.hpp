@@ -116,6 +116,7 @@ void visit_arm_limits(V& v, L& l) {
   v.list("q_max", l.q_max, Shape::kJoints);
   v.list("tau_rate_max", l.tau_rate_max, Shape::kJoints);
   v.field("limit_rate", l.limit_rate);
+  v.field("tau_cutoff_hz", l.tau_cutoff_hz);
 }
 
 template <class V, class D>

@@ -678,10 +678,13 @@ void check_delay_in_run(const Checks& c, const std::string& dir, const DelayProc
 }
 
 void check_limits(const Checks& c, const std::string& side, const ArmLimitsConfig& l,
-                  const ArmControllerConfig& a) {  // issue 6 §1
+                  const ArmControllerConfig& a, double rate_hz) {  // issue 6 §1
   const std::string k = "safety." + side;
   c.greater(k + ".tau_max", l.tau_max, 0.0);
   c.greater(k + ".tau_rate_max", l.tau_rate_max, 0.0);
+  if (!(l.tau_cutoff_hz == 0.0 || (l.tau_cutoff_hz > 0.0 && l.tau_cutoff_hz <= rate_hz / 2.0)))
+    c.fail(k + ".tau_cutoff_hz", "must be 0 (no filter) or in (0, run.rate_hz / 2 = " + format_number(rate_hz / 2.0) +
+                                     "] Hz (got " + format_number(l.tau_cutoff_hz) + ")");
   c.greater(k + ".qdot_max", l.qdot_max, 0.0);
   c.ordered(k + ".q_min", l.q_min, k + ".q_max", l.q_max);
   for (std::size_t i = 0; i < l.q_min.size(); ++i)
@@ -755,8 +758,8 @@ void check_urdf_limits(const Checks& c, const std::string& side, const ArmLimits
 
 void check_safety(const Checks& c, const ExperimentConfig& cfg) {
   const SafetyConfig& s = cfg.safety;
-  check_limits(c, "master", s.master, cfg.master);
-  check_limits(c, "slave", s.slave, cfg.slave);
+  check_limits(c, "master", s.master, cfg.master, cfg.run.rate_hz);
+  check_limits(c, "slave", s.slave, cfg.slave, cfg.run.rate_hz);
   if (cfg.arm.model == ArmModelKind::kChain) {
     check_urdf_limits(c, "master", s.master, cfg.master, cfg.arm);
     check_urdf_limits(c, "slave", s.slave, cfg.slave, cfg.arm);

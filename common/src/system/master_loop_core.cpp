@@ -26,7 +26,7 @@ MasterLoopCore::MasterLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simu
       out_(n_),
       limits_(ArmStateLimits::from(cfg.safety.master, cfg)),
       limiter_(to_joint_vec(cfg.safety.master.tau_max), to_joint_vec(cfg.safety.master.tau_rate_max),
-               cfg.safety.master.limit_rate, dt_),
+               cfg.safety.master.limit_rate, dt_, cfg.safety.master.tau_cutoff_hz),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kMaster, dt_, n_, rec_.params()),
       start_("q_m_start", to_joint_vec(cfg.master.q0), cfg.safety.start_tolerance_rad),

@@ -189,6 +189,7 @@ nlohmann::json SafetySupervisor::to_json(const TorqueLimiter& limiter) const {
   j["tau_max"] = nlohmann::json::array();
   for (int i = 0; i < limiter.tau_max().size(); ++i) j["tau_max"].push_back(limiter.tau_max()(i));
   j["limit_rate"] = limiter.limit_rate();
+  j["tau_cutoff_hz"] = limiter.cutoff_hz();
   j["tau_rate_max"] = nlohmann::json::array();
   j["tau_rate_seen_max"] = nlohmann::json::array();
   const JointVec seen = limiter.rate_seen_max();

@@ -30,7 +30,7 @@ SlaveLoopCore::SlaveLoopCore(const ExperimentConfig& cfg, ArmDriver& arm, Simula
       q_m_min_(to_joint_vec(cfg.safety.master.q_min)),
       q_m_max_(to_joint_vec(cfg.safety.master.q_max)),
       limiter_(to_joint_vec(cfg.safety.slave.tau_max), to_joint_vec(cfg.safety.slave.tau_rate_max),
-               cfg.safety.slave.limit_rate, dt_),
+               cfg.safety.slave.limit_rate, dt_, cfg.safety.slave.tau_cutoff_hz),
       hold_(to_joint_vec(cfg.safety.hold_kp), to_joint_vec(cfg.safety.hold_kd), cfg.run.divergence_bound),
       ramp_(cfg.safety.ramp_s),
       safety_(cfg.safety.fault_log_ticks, TelemetrySide::kSlave, dt_, n_, rec_.params()),

@@ -145,6 +145,10 @@ struct ArmLimitsConfig {
   /// 1 ms tick (Case 1 / Case 2, measured), and its studies must stay as they are.
   JointList tau_rate_max{1000.0, 1000.0};  // N m/s, per joint
   bool limit_rate = false;
+  /// libfranka's cutoff_frequency: each command low-pass filtered from the last one written,
+  /// y = g x + (1 - g) y_last, g = dt / (dt + 1 / (2 pi f_c)), before the rate bound. 0: off
+  /// (the default; libfranka's is 100 Hz); else at most run.rate_hz / 2.
+  double tau_cutoff_hz = 0.0;
 };
 
 /// What an arm driver does when its command stream stops (the driver-contract deadline).
