@@ -65,6 +65,24 @@ struct Counters {
   std::uint64_t resumes = 0, writer_releases = 0;
   std::uint64_t behind = 0;    ///< ticks started after their deadline (the driver itself was late)
   RunningStats command_age;    ///< t_k - t_exp of the applied command (s)
+  std::uint64_t steps = 0;     ///< pairs of applied commands of consecutive node ticks
+};
+
+/// The largest |tau_k - tau_k-1| per joint between node commands of consecutive ticks as applied:
+/// what the arm saw of the node's rate bound (safety.<side>.limit_rate), measured on this side.
+struct CommandSteps {
+  explicit CommandSteps(int n) : max(JointVec::Zero(n)), last(JointVec::Zero(n)) {}
+  void applied(double stamp, const JointVec& tau, double dt, std::uint64_t& counted) {
+    if (std::fabs(stamp - last_stamp - dt) < 0.25 * dt) {
+      max = max.cwiseMax((tau - last).cwiseAbs());
+      ++counted;
+    }
+    last = tau;
+    last_stamp = stamp;
+  }
+  void safe_action() { last_stamp = std::numeric_limits<double>::quiet_NaN(); }
+  JointVec max, last;
+  double last_stamp = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// One entry into the safe action (the first kMaxEntries are kept for the summary).
@@ -126,6 +144,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
   sem_t arrived;
   if (sem_init(&arrived, 0, 0) != 0) throw std::runtime_error("sem_init failed");
   Counters c;
+  CommandSteps steps_seen(n);
   runtime::UsHistogram tick_offset, lateness;  // tick time after t_k; after the deadline when behind
   runtime::CpuUse cpu;
   std::string stopped_by = "completed";
@@ -220,6 +239,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
       const Reason why = watch.decide(t, command_t, refused_t.load(std::memory_order_acquire));
       if (why == Reason::kNone) {
         tau = latest.value();
+        steps_seen.applied(latest.stamp(), tau, dt, c.steps);
         const double age = t - latest.stamp();
         c.command_age.add(age);
         if (age > 0.25 * dt) ++c.older;
@@ -228,6 +248,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
       } else {
         tau = node::driver_safe_torque(cfg.safety, opt.side == "master" ? cfg.safety.master : cfg.safety.slave,
                                         arm->read().qdot);
+        steps_seen.safe_action();
         if (why == Reason::kNoCommandYet) ++c.none;
         else if (why == Reason::kDeadline) ++c.deadline;
         else ++c.refused;
@@ -292,7 +313,9 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
           {"applied_newer", c.newer},
           {"none_yet", c.none},
           {"age_mean_s", json_number(c.command_age.mean())},
-          {"age_max_s", json_number(c.command_age.max())}}},
+          {"age_max_s", json_number(c.command_age.max())},
+          {"consecutive_steps", c.steps},
+          {"step_max", std::vector<double>(steps_seen.max.data(), steps_seen.max.data() + n)}}},
         {"safe_action",
          {{"action", node::to_string(cfg.safety.driver_safe_action)},
           {"deadline_periods", cfg.safety.driver_deadline_periods},

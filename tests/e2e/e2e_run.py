@@ -63,6 +63,9 @@ CONFIG = "config/case1_sine.yaml"
 # which at 20 periods correctly puts the drivers into their safe action (the run then ends, as a
 # real arm would stop). The deadline itself is tested by e2e_driver_deadline.
 EXTERNAL_SETS = ["master.boundary_layer=0.05", "slave.boundary_layer=0.05", "safety.driver_deadline_periods=500"]
+# Not here: safety.<side>.limit_rate (libfranka's limitRate at 1000 N m/s). With it this run failed
+# 1 of 2 times (the master's fault at 3.4 s, 56 / 66 joint-ticks limited; the run that passed
+# limited 1-2): the bound adds lag to a loop whose actuation a host stall already delays.
 DURATION = "25"
 SETS = [
     "channel.forward.process=smooth", "channel.forward.max_s=0.5",
@@ -207,6 +210,18 @@ def run_runtime(args):
                     f"{side} got the external arm's state at every tick ({link.get('states_received')} states)")
             c.check(link.get("states_invalid") == 0,  # incl. the position jump bound (2 qdot_max |dt| + margin)
                     f"{side}: no arm state refused ({link.get('states_invalid_by_kind')})")
+            # The arm saw no larger step than the node says it wrote: the driver's own measurement
+            # (commands.step_max, between commands of consecutive ticks) against the node's
+            # tau_rate_seen_max (N m/s) times dt.
+            lim = s.get("safety", {}).get(side) or {}
+            wrote = [r / s["rate_hz"] for r in lim.get("tau_rate_seen_max", [])]
+            with open(os.path.join(out, "arm_" + side, "summary.json")) as f:
+                cmds = json.load(f)["commands"]
+            saw = cmds.get("step_max", [])
+            c.check(len(wrote) == len(saw) > 0 and all(finite(x) and x <= w * (1 + 1e-9) for x, w in zip(saw, wrote)) and
+                    cmds.get("consecutive_steps", 0) > 20000,
+                    f"{side}: the driver's largest step between consecutive commands {saw} N m <= the node's "
+                    f"{wrote} ({cmds.get('consecutive_steps')} steps seen)")
     fades = (s.get("safety", {}).get("slave") or {}).get("reference_fades") or {}
     c.check(fades.get("after_refusal") == 0 and fades.get("after_gap") == 0,
             f"slave: every q_m taken as it came, none faded in ({fades})")
