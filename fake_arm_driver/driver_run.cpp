@@ -65,14 +65,13 @@ struct Counters {
   std::uint64_t resumes = 0, writer_releases = 0;
   std::uint64_t behind = 0;    ///< ticks started after their deadline (the driver itself was late)
   RunningStats command_age;    ///< t_k - t_exp of the applied command (s)
-  std::uint64_t steps = 0;     ///< pairs of applied commands of consecutive node ticks
 };
 
 /// The largest |tau_k - tau_k-1| per joint between node commands of consecutive ticks as applied:
 /// what the arm saw of the node's rate bound (safety.<side>.limit_rate), measured on this side.
 struct CommandSteps {
   explicit CommandSteps(int n) : max(JointVec::Zero(n)), last(JointVec::Zero(n)) {}
-  void applied(double stamp, const JointVec& tau, double dt, std::uint64_t& counted) {
+  void applied(double stamp, const JointVec& tau, double dt) {
     if (std::fabs(stamp - last_stamp - dt) < 0.25 * dt) {
       max = max.cwiseMax((tau - last).cwiseAbs());
       ++counted;
@@ -83,6 +82,7 @@ struct CommandSteps {
   void safe_action() { last_stamp = std::numeric_limits<double>::quiet_NaN(); }
   JointVec max, last;
   double last_stamp = std::numeric_limits<double>::quiet_NaN();
+  std::uint64_t counted = 0;  ///< pairs of applied commands of consecutive node ticks
 };
 
 /// One entry into the safe action (the first kMaxEntries are kept for the summary).
@@ -239,7 +239,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
       const Reason why = watch.decide(t, command_t, refused_t.load(std::memory_order_acquire));
       if (why == Reason::kNone) {
         tau = latest.value();
-        steps_seen.applied(latest.stamp(), tau, dt, c.steps);
+        steps_seen.applied(latest.stamp(), tau, dt);
         const double age = t - latest.stamp();
         c.command_age.add(age);
         if (age > 0.25 * dt) ++c.older;
@@ -314,7 +314,7 @@ int run(const DriverOptions& opt, const ExperimentConfig& cfg) {
           {"none_yet", c.none},
           {"age_mean_s", json_number(c.command_age.mean())},
           {"age_max_s", json_number(c.command_age.max())},
-          {"consecutive_steps", c.steps},
+          {"consecutive_steps", steps_seen.counted},
           {"step_max", std::vector<double>(steps_seen.max.data(), steps_seen.max.data() + n)}}},
         {"safe_action",
          {{"action", node::to_string(cfg.safety.driver_safe_action)},

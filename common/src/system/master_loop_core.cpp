@@ -106,7 +106,8 @@ const TelemetryRecord& MasterLoopCore::tick(std::uint64_t k) {
   if (safety_.state() == SafetyState::kEstimateStale) ++stale_ticks_;
   const bool withheld = safety_.withhold_command(ms, limits_);  // a stale state: no command at all
   // safety.master.tau_max, tau_rate_max; a withheld tick writes nothing: the next has no last to step from
-  const JVec tau_applied = withheld ? (limiter_.no_command(), JVec::Zero(n_)) : limiter_.limit(tau_act);
+  if (withheld) limiter_.no_command();
+  const JVec tau_applied = withheld ? JVec::Zero(n_) : limiter_.limit(tau_act);
   if (!withheld) arm_.write(tau_applied);
   set_column(out_.q, published_.state().q);  // q_m: only a state that passed (published_arm_state.hpp)
   ctrl_->fill(published_.state(), out_);

@@ -180,7 +180,8 @@ const TelemetryRecord& SlaveLoopCore::tick(std::uint64_t k) {
   if (state_ok && safety_.faulted()) tau_cmd = fault_torque(ss);  // track latched a fault
   const bool withheld = safety_.withhold_command(ss, limits_);  // a stale state: no command at all
   // safety.slave.tau_max, tau_rate_max; a withheld tick writes nothing: the next has no last to step from
-  const JVec tau_applied = withheld ? (limiter_.no_command(), JVec::Zero(n_)) : limiter_.limit(tau_cmd);
+  if (withheld) limiter_.no_command();
+  const JVec tau_applied = withheld ? JVec::Zero(n_) : limiter_.limit(tau_cmd);
   if (!withheld) arm_.write(tau_applied);
   ctrl_->set_applied_torque(tau_applied);
   ctrl_->fill(published_.state(), out_);  // q_s, qdot_s: only a state that passed (published_arm_state.hpp)
