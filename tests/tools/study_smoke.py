@@ -20,7 +20,7 @@ REPO = os.path.dirname(os.path.dirname(HERE))
 STUDY = os.path.join(REPO, "tools", "teleop_study")
 REPORT = os.path.join(REPO, "tools", "make_reproduction_report")
 CLAIMS = os.path.join(REPO, "tools", "teleop_study_lib", "claims.yaml")
-STUDIES = ("ch4", "ch5.1", "ch5.2", "ch5.3", "ch6", "contact", "rate")
+STUDIES = ("ch4", "ch5.1", "ch5.2", "ch5.3", "ch6", "contact", "rate", "command_path")
 STATUSES = {"ok", "diverged", "safe stop", "not available"}
 
 
@@ -125,6 +125,22 @@ class StudySmoke(unittest.TestCase):
                 self.assertTrue(math.isfinite(float(row[key])) and float(row[key]) >= 0.0, f"{row['setting']} {key}")
         with open(os.path.join(self.out2, "rate", "table.md")) as handle:
             self.assertIn("What the rate buys", handle.read())
+
+    def test_command_path_bounds_the_commands_it_is_asked_to(self):
+        with open(os.path.join(self.out2, "command_path", "metrics.csv"), newline="") as handle:
+            rows = {r["setting"]: r for r in csv.DictReader(handle)}
+        self.assertEqual(len(rows), 18)
+        for name, row in rows.items():
+            for side in ("m", "s"):
+                peak, bound = float(row[f"tau_rate_peak_{side}"]), float(row[f"tau_rate_max_{side}"])
+                self.assertEqual(bound, 1000.0, name)  # the configs' tau_rate_max
+                if name.endswith("limit_rate") or name.endswith("libfranka"):
+                    self.assertLessEqual(peak, bound * (1 + 1e-9), f"{name} {side}: limit_rate let a larger step through")
+        # The thesis's sgn terms as printed step far above libfranka's bound from the first seconds
+        # (measured 1.0e4 N m/s over 60 s): the finding the study shows, and proof the metric reads the run.
+        for side in ("m", "s"):
+            self.assertGreater(float(rows["case1_as_printed"][f"tau_rate_peak_{side}"]), 2000.0)
+            self.assertGreater(float(rows["case1_as_printed"][f"rate_over_pct_{side}"]), 50.0)
 
     def test_report_holds_every_claim(self):
         doc = os.path.join(self.tmp, "doc", "REPRODUCTION.md")

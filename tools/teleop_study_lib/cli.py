@@ -70,6 +70,8 @@ def settings_of(study, study_dir, durations):
         return studies.ch6(durations, record_ch6_traces(os.path.join(study_dir, "traces"), duration))
     if study == "rate":
         return studies.rate(durations)
+    if study == "command_path":
+        return studies.command_path(durations)
     return studies.contact(durations)
 
 

@@ -11,6 +11,7 @@ import numpy as np
 from plot_run_lib.run_data import RunData, RunDataError
 
 from . import metrics as m
+from .command_path import command_path_metrics
 from .rate import rate_metrics
 from .studies import CONTACT_Q
 
@@ -189,4 +190,6 @@ def evaluate(setting, run_dir, code):
     if setting.study == "rate":
         rate_metrics(out, run, setting.window_s)
         out["rate_hz"] = float(summary.get("rate_hz", NAN)) if summary else NAN  # the rate teleop_sim really ran
+    if setting.study == "command_path":
+        command_path_metrics(out, summary)
     return out

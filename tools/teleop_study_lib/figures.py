@@ -149,6 +149,10 @@ def study_figures(study, study_dir, settings, codes, fig_dir):
         for case, delay in groups:
             emit(f"ch6_{case}_{delay}_controllers", [r for r in runs if (r[0].case, r[0].delay) == (case, delay)],
                  lambda s: s.value or s.controller, spec, f"Chapter 6, {case}, delay trace '{delay}': controllers overlaid", ncols=2)
+    elif study == "command_path":  # per case: the variants overlaid
+        for case in sorted({s.case for s, _ in runs}):
+            emit(f"command_path_{case}_tracking_errors", [r for r in runs if r[0].case == case], lambda s: s.value,
+                 ERR_PANELS, f"The command path, {case}: libfranka's rate bound and low pass, the boundary layer")
     elif study == "contact":
         spec = [(f"Slave position, joint 1 (foam from {CONTACT_Q[0]} rad)", "$q_{s,1}$ [rad]", column("q_s_1"), None),
                 ("Environment torque, joint 1", r"$\tau_{ext,1}$ [N m]", column("tau_ext_1"), None),

@@ -1,7 +1,9 @@
 """The studies: the settings of each (chapter 4 cases, the §5.1 sweeps with the thesis's values
 (digest §8), the §5.2 mismatch, the §5.3 200 s delay, the chapter-6 controllers on recorded delay
-traces, the contact profile). Full durations reproduce the thesis; --quick shortens every run."""
+traces, the contact profile, the control rate, a torque arm's command path). Full durations
+reproduce the thesis; --quick shortens every run."""
 
+from .command_path import VARIANTS as COMMAND_PATH_VARIANTS
 from .rate import RATES_HZ, TELEMETRY_HZ
 from .settings import Setting
 
@@ -12,14 +14,14 @@ DELAY200 = "config/delay200.yaml"
 
 CONTROLLERS = ("arc", "wave", "hashemzadeh", "tdpa")  # controller.type (issue 7)
 VARIANTS = CONTROLLERS + ("wave@linear",)  # wave variables on the linear plants J qddot + B qdot = tau (6.8), (6.9)
-STUDIES = ("ch4", "ch5.1", "ch5.2", "ch5.3", "ch6", "contact", "rate")
+STUDIES = ("ch4", "ch5.1", "ch5.2", "ch5.3", "ch6", "contact", "rate", "command_path")
 
 # (full duration, full final window) per study; K_hat needs ~300 s to reach 100 (digest §7).
 FULL = {"ch4": (300.0, 20.0), "printed": (60.0, 20.0), "ch5.1": (120.0, 20.0), "ch5.2": (300.0, 20.0),
         "ch5.3": (600.0, 100.0), "ch6": (120.0, 20.0), "contact": (60.0, 20.0), "rate": (120.0, 20.0),
-        "rate200": (600.0, 100.0)}
+        "rate200": (600.0, 100.0), "command_path": (60.0, 20.0), "command_path200": (600.0, 100.0)}
 QUICK = {"ch4": 6.0, "printed": 3.0, "ch5.1": 6.0, "ch5.2": 6.0, "ch5.3": 10.0, "ch6": 6.0, "contact": 6.0,
-         "rate": 4.0, "rate200": 4.0}
+         "rate": 4.0, "rate200": 4.0, "command_path": 3.0, "command_path200": 4.0}
 
 GAMMA_SWEEP = (0.5, 2.0, 200.0)                 # §5.1.1 (5.4)
 K_SWEEP = (0.02, 0.1, 0.2, 0.5, 2.0)            # §5.1.2 (5.10)
@@ -178,4 +180,17 @@ def rate(dur):
             out.append(Setting("rate", f"{case}_{hz}hz", config, d, w, group=case, value=f"{hz / 1000:g} kHz",
                                case=case, delay=delay,
                                sets=[f"run.rate_hz={hz}", f"run.telemetry_rate_hz={TELEMETRY_HZ}"]))
+    return out
+
+
+def command_path(dur):
+    """Case 1, Case 2 and the 200 s smooth delay with every command-path variant (command_path.py):
+    the thesis's sgn laws as printed, under libfranka's rate bound and low pass, and with the boundary layer."""
+    out = []
+    for case, config, kind in (("case1", CASE1, "command_path"), ("case2", CASE2, "command_path"),
+                               ("delay200", DELAY200, "command_path200")):
+        d, w = dur.of(kind)
+        for name, label, sets in COMMAND_PATH_VARIANTS:
+            out.append(Setting("command_path", f"{case}_{name}", config, d, w, sets=list(sets), group=case,
+                               value=label, case=case))
     return out

@@ -129,6 +129,12 @@ EXTRA_COLUMNS = {  # study -> (title, [(header, metric)]) of a second table
              [("||th_m(T) - th_m(T-w)||", "theta_m_drift"),
               ("||th_s(T) - th_s(T-w)||", "theta_s_drift"), ("||th_m(T) - th||", "theta_m_error"),
               ("||th_s(T) - th||", "theta_s_error"), ("RMS ||e_ps|| final [rad]", "e_ps_rms_norm")]),
+    "command_path": ("The commands: the largest change a tick (max over the joints of tau_rate_seen_max, N m/s) and "
+                     "the ticks whose change exceeded tau_rate_max (1000 N m/s; with limit_rate the ticks it bounded)",
+                     [("tau rate peak m [N m/s]", "tau_rate_peak_m"), ("s [N m/s]", "tau_rate_peak_s"),
+                      ("ticks over the bound m [%]", "rate_over_pct_m"), ("s [%]", "rate_over_pct_s"),
+                      ("RMS e_ps j1 [rad]", "e_ps_rms_1"), ("j2 [rad]", "e_ps_rms_2"),
+                      ("RMS e_pm j1 [rad]", "e_pm_rms_1"), ("j2 [rad]", "e_pm_rms_2")]),
 }
 
 
