@@ -158,6 +158,7 @@ safety:                     # bounded commands, safe stops, safe modes (issue 6;
     tau_rate_max: [1000, 1000]  # N m/s (libfranka's kMaxTorqueRate); steps above it are counted
     limit_rate: false       # true: each command within tau_rate_max dt of the last (the thesis's sgn terms step 11-39 N m a tick)
     tau_cutoff_hz: 0        # Hz; > 0: each command low-pass filtered first (libfranka's cutoff_frequency, its default 100); 0: off
+    tau_interaction_max: [100, 50]  # N m; |tau_hum| (master) / |tau_ext| (slave) measured above it: safe stop (libfranka's collision thresholds)
   slave:                    # limits of the slave arm
     tau_max: [100, 50]
     qdot_max: [3, 3]
@@ -166,6 +167,7 @@ safety:                     # bounded commands, safe stops, safe modes (issue 6;
     tau_rate_max: [1000, 1000]
     limit_rate: false
     tau_cutoff_hz: 0
+    tau_interaction_max: [100, 50]
   jump_margin_rad: 0.05     # rad; wire check: allowed jump beyond qdot_max * dt from the last sample
   start_tolerance_rad: 0.05 # rad; the first arm state must lie this close to master.q0, else a fault hold
   hold_kp: [20, 5]          # N m/rad; safe hold G_hat(q) + hold_kp (q_hold - q) - hold_kd qdot

@@ -158,6 +158,7 @@ safety:                     # the Panda's datasheet limits (models/panda.urdf <l
     tau_rate_max: 1000      # N m/s per joint (libfranka's kMaxTorqueRate); steps above it are counted
     limit_rate: false       # true: each command within tau_rate_max dt of the last (libfranka's limitRate)
     tau_cutoff_hz: 0        # Hz; > 0: each command low-pass filtered first (libfranka's cutoff_frequency, its default 100); 0: off
+    tau_interaction_max: [87, 87, 87, 87, 12, 12, 12]  # N m; |tau_hum| (master) / |tau_ext| (slave) measured above it: safe stop (libfranka's collision thresholds)
   slave:
     tau_max: [87, 87, 87, 87, 12, 12, 12]
     qdot_max: [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]
@@ -166,6 +167,7 @@ safety:                     # the Panda's datasheet limits (models/panda.urdf <l
     tau_rate_max: 1000
     limit_rate: false
     tau_cutoff_hz: 0
+    tau_interaction_max: [87, 87, 87, 87, 12, 12, 12]
   jump_margin_rad: 0.05     # rad; wire check: allowed jump beyond qdot_max * dt from the last sample
   start_tolerance_rad: 0.05 # rad; the first arm state must lie this close to master.q0, else a fault hold
   hold_kp: [5.032, 68.011, 4.099, 14.788, 0.853, 0.794, 0.123]   # N m/rad: 25 M_jj(q0), a 5 rad/s hold

@@ -90,6 +90,11 @@ std::string format_result_table(const nlohmann::json& s) {
       row("over tau_rate_max m / s", arr(m, "rate_over_ticks", "%.0f") + " ticks, " + limited(m) + " / " +
                                          arr(sl, "rate_over_ticks", "%.0f") + " ticks, " + limited(sl));
     }
+    if (m.contains("tau_interaction_seen_max") && sl.contains("tau_interaction_seen_max"))  // libfranka's collision thresholds
+      row("tau_hum / tau_ext peak", arr(m, "tau_interaction_seen_max", "%.3g") + " / " +
+                                        arr(sl, "tau_interaction_seen_max", "%.3g") + " N m (bounds " +
+                                        arr(m, "tau_interaction_max", "%.3g") + " / " +
+                                        arr(sl, "tau_interaction_max", "%.3g") + ")");
     row("safe mode m / s", num(m.value("safe_mode_s", nlohmann::json()), "%.3f") + " s (" +
                                num(m.value("transitions_total", nlohmann::json()), "%.0f") + " transitions) / " +
                                num(sl.value("safe_mode_s", nlohmann::json()), "%.3f") + " s (" +

@@ -1400,6 +1400,23 @@ TEST(Config, ARateBoundThatIsNotPositiveIsRefused) {
                                          {"safety.slave.limit_rate=true", "safety.slave.tau_rate_max=250"}));
 }
 
+// The interaction torque's bound (libfranka's collision thresholds): positive per joint, a
+// uniform value broadcast to the arm's joints.
+TEST(Config, AnInteractionTorqueBoundThatIsNotPositiveIsRefused) {
+  for (const char* bad : {"safety.slave.tau_interaction_max=[100, 0]", "safety.master.tau_interaction_max=-1",
+                          "safety.slave.tau_interaction_max=[100, .nan]"}) {
+    const ConfigError e = expect_config_error([&] {
+      load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml", {bad});
+    });
+    const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
+    EXPECT_EQ(e.key_path(), key) << e.what();
+  }
+  const ExperimentConfig c = load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
+                                                    {"safety.master.tau_interaction_max=20"});
+  EXPECT_EQ(c.safety.master.tau_interaction_max, (JointList{20.0, 20.0}));
+  EXPECT_EQ(c.safety.slave.tau_interaction_max, (JointList{100.0, 50.0}));  // the file's
+}
+
 // The commands' low pass (libfranka's cutoff_frequency): 0 is off, else a cutoff up to the
 // Nyquist frequency of run.rate_hz; the error gives the bound for this rate.
 TEST(Config, ATorqueCutoffOutsideZeroToNyquistIsRefused) {

@@ -229,6 +229,60 @@ TEST(MasterSafety, AStaleArmStateGetsNoCommandSoTheDriversDeadlineActs) {
   expect_no_command_while_stale<MasterLoopCore>(cfg, SimulatedArm::make_master(cfg), cfg.safety.master.tau_max);
 }
 
+// safety.<side>.tau_interaction_max (libfranka's collision thresholds): a measured interaction
+// torque (tau_ext on the slave, tau_hum on the master) above its bound at tick 100 latches a safe
+// stop naming it; the hold is at the last position that passed (tick 99's), every command stays
+// bounded, and the summary's tau_interaction_seen_max is the largest |torque| of the states that
+// passed (every tick but 100, the hold's included), taken from what the driver reported.
+// held_within: how far from tick 99's position the hold may leave the arm at tick 299. The plants
+// carry the thesis's disturbance Delta = 3 sin(4 pi t / 3) N m (4.4) against hold_kp = [20, 5] N m/rad
+// (measured: slave 0.011 rad, master 0.066 rad).
+template <class Core>
+void expect_interaction_bound_stops(const ExperimentConfig& cfg, std::unique_ptr<SimulatedArm> arm,
+                                    const ArmLimitsConfig& limits, const char* name, double held_within) {
+  RecordingDriver driver(*arm);
+  Core core(cfg, driver, arm.get());
+  V2 seen = V2::Zero(), q_passed = V2::Zero();
+  std::uint64_t k = 0;
+  driver.corrupt = [&](ArmState& s) {
+    if (k == 100) {
+      s.tau_interaction(1) = limits.tau_interaction_max[1] * 1.2;
+      return;
+    }
+    seen = seen.cwiseMax(V2(std::fabs(s.tau_interaction(0)), std::fabs(s.tau_interaction(1))));
+    if (k < 100) q_passed = V2(s.q(0), s.q(1));
+  };
+  for (; k < 300; ++k) core.tick(k);
+  ASSERT_TRUE(core.faulted());
+  EXPECT_FALSE(core.diverged());
+  char expected[160];
+  std::snprintf(expected, sizeof expected, "%s[2] = %g at t = 0.1 s (limit [%g, %g])", name,
+                limits.tau_interaction_max[1] * 1.2, -limits.tau_interaction_max[1], limits.tau_interaction_max[1]);
+  EXPECT_EQ(core.fault(), expected);
+  const nlohmann::json j = core.safety_json();
+  EXPECT_EQ(j["fault"]["kind"], "limit");
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(j["tau_interaction_max"][i].get<double>(), limits.tau_interaction_max[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(j["tau_interaction_seen_max"][i].get<double>(), seen(i)) << "joint " << i;  // not tick 100's
+  }
+  EXPECT_GT(seen.maxCoeff(), 0.0);
+  expect_bounded(driver.written, limits.tau_max);
+  const ArmState end = arm->read();
+  std::printf("%s: seen max %.4f, %.4f N m; at 0.3 s |q - q(0.099)| %.4f rad, |qdot| %.4f rad/s\n", name, seen(0),
+              seen(1), (end.q - JointVec(q_passed)).cwiseAbs().maxCoeff(), end.qdot.cwiseAbs().maxCoeff());
+  EXPECT_LT((end.q - JointVec(q_passed)).cwiseAbs().maxCoeff(), held_within);  // held near tick 99's position
+}
+
+TEST(SlaveSafety, AContactTorqueOverItsBoundIsASafeStopHeldWhereTheLastStatePassed) {
+  const ExperimentConfig cfg = config();
+  expect_interaction_bound_stops<SlaveLoopCore>(cfg, SimulatedArm::make_slave(cfg), cfg.safety.slave, "tau_ext", 0.02);
+}
+
+TEST(MasterSafety, AnOperatorTorqueOverItsBoundIsASafeStopHeldWhereTheLastStatePassed) {
+  const ExperimentConfig cfg = config();
+  expect_interaction_bound_stops<MasterLoopCore>(cfg, SimulatedArm::make_master(cfg), cfg.safety.master, "tau_hum", 0.1);
+}
+
 // The audit's case: with alpha = 0 (refused by the config's checks, set here behind them) one
 // Euler step of (3.43) makes Gamma indefinite; clip_to_box kept theta_ext_hat finite at the box's
 // corners, and nothing fired. The Gamma check latches it at once, and the commands stay bounded.

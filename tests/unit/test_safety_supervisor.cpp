@@ -226,7 +226,8 @@ namespace {
 TEST(SafetySupervisor, ArmStateChecksLatchEveryKindOfBadValueOnEveryJoint) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   for (const int n : {2, 7}) {
-    ArmStateLimits lim{JointVec::Constant(n, -1.0), JointVec::Constant(n, 1.0), JointVec::Constant(n, 2.0), 1e3, 5};
+    ArmStateLimits lim{JointVec::Constant(n, -1.0), JointVec::Constant(n, 1.0), JointVec::Constant(n, 2.0), 1e3, 5,
+                       JointVec::Constant(n, 950.0)};
     const ArmStateNames names{"q_s", "qdot_s", "tau_ext"};
     struct Bad {
       int field;  // 0 q, 1 qdot, 2 tau_interaction
@@ -238,7 +239,8 @@ TEST(SafetySupervisor, ArmStateChecksLatchEveryKindOfBadValueOnEveryJoint) {
                         {0, 2e3, "q_s", FaultKind::kDivergence},    {0, 1.5, "q_s", FaultKind::kLimit},
                         {0, -1.5, "q_s", FaultKind::kLimit},        {1, nan, "qdot_s", FaultKind::kNonFinite},
                         {1, -3.0, "qdot_s", FaultKind::kLimit},     {1, 1e4, "qdot_s", FaultKind::kDivergence},
-                        {2, inf, "tau_ext", FaultKind::kNonFinite}, {2, -5e3, "tau_ext", FaultKind::kDivergence}};
+                        {2, inf, "tau_ext", FaultKind::kNonFinite}, {2, -5e3, "tau_ext", FaultKind::kDivergence},
+                        {2, 960.0, "tau_ext", FaultKind::kLimit},   {2, -960.0, "tau_ext", FaultKind::kLimit}};
     for (const Bad& bad : bads) {
       for (int j = 0; j < n; ++j) {
         SafetySupervisor s(4, TelemetrySide::kSlave, 1e-3, n, 5);
@@ -267,7 +269,8 @@ TEST(SafetySupervisor, ArmStateChecksLatchEveryKindOfBadValueOnEveryJoint) {
 TEST(SafetySupervisor, ArmStateChecksWithInfiniteBoundsStillCatchInfinity) {
   const double inf = std::numeric_limits<double>::infinity();
   for (const int n : {2, 7}) {
-    const ArmStateLimits lim{JointVec::Constant(n, -inf), JointVec::Constant(n, inf), JointVec::Constant(n, inf), inf, 5};
+    const ArmStateLimits lim{JointVec::Constant(n, -inf), JointVec::Constant(n, inf), JointVec::Constant(n, inf), inf, 5,
+                             JointVec::Constant(n, inf)};
     const ArmStateNames names{"q_m", "qdot_m", "tau_hum"};
     for (int field = 0; field < 3; ++field) {
       for (int j = 0; j < n; ++j) {

@@ -117,6 +117,7 @@ void visit_arm_limits(V& v, L& l) {
   v.list("tau_rate_max", l.tau_rate_max, Shape::kJoints);
   v.field("limit_rate", l.limit_rate);
   v.field("tau_cutoff_hz", l.tau_cutoff_hz);
+  v.list("tau_interaction_max", l.tau_interaction_max, Shape::kJoints);
 }
 
 template <class V, class D>

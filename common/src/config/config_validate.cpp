@@ -686,6 +686,7 @@ void check_limits(const Checks& c, const std::string& side, const ArmLimitsConfi
     c.fail(k + ".tau_cutoff_hz", "must be 0 (no filter) or in (0, run.rate_hz / 2 = " + format_number(rate_hz / 2.0) +
                                      "] Hz (got " + format_number(l.tau_cutoff_hz) + ")");
   c.greater(k + ".qdot_max", l.qdot_max, 0.0);
+  c.greater(k + ".tau_interaction_max", l.tau_interaction_max, 0.0);
   c.ordered(k + ".q_min", l.q_min, k + ".q_max", l.q_max);
   for (std::size_t i = 0; i < l.q_min.size(); ++i)
     if (!(l.q_min[i] < l.q_max[i]))

@@ -132,7 +132,7 @@ void MasterLoopCore::record(double t, const ArmState& ms, const JVec& tau_act, c
 }
 
 nlohmann::json MasterLoopCore::safety_json() const {
-  nlohmann::json j = safety_.to_json(limiter_);
+  nlohmann::json j = safety_.to_json(limiter_, limits_);
   j["stream"] = to_string(stream_);
   j["estimate_stale"] = safety_.state() == SafetyState::kEstimateStale;
   j["estimate_stale_ticks"] = stale_ticks_;

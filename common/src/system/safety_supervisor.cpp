@@ -43,7 +43,8 @@ SafetySupervisor::SafetySupervisor(std::uint64_t log_ticks, TelemetrySide side, 
       stride_(width_ + 2),
       log_rows_(static_cast<std::size_t>(log_ticks < 1 ? 1 : log_ticks)),
       log_values_(log_rows_ * stride_),
-      log_end_(log_values_.size()) {
+      log_end_(log_values_.size()),
+      tau_interaction_seen_(JointVec::Zero(n < 1 || n > kMaxJoints ? 1 : n)) {
   if (side == TelemetrySide::kBoth) throw std::invalid_argument("SafetySupervisor: the log is one side's");
   if (n < 1 || n > kMaxJoints || p < 0 || p > kMaxArmParams)
     throw std::invalid_argument("SafetySupervisor: n = " + std::to_string(n) + ", p = " + std::to_string(p) +
@@ -105,8 +106,9 @@ bool SafetySupervisor::check_stale(double t, std::uint64_t periods, std::uint64_
 }
 
 ArmStateLimits ArmStateLimits::from(const ArmLimitsConfig& side, const ExperimentConfig& cfg) {
-  return {to_joint_vec(side.q_min), to_joint_vec(side.q_max), to_joint_vec(side.qdot_max), cfg.run.divergence_bound,
-          cfg.safety.driver_deadline_periods};
+  return {to_joint_vec(side.q_min),         to_joint_vec(side.q_max),
+          to_joint_vec(side.qdot_max),      cfg.run.divergence_bound,
+          cfg.safety.driver_deadline_periods, to_joint_vec(side.tau_interaction_max)};
 }
 
 bool SafetySupervisor::check_arm_state_each(double t, const ArmState& s, const ArmStateLimits& lim,
@@ -115,7 +117,8 @@ bool SafetySupervisor::check_arm_state_each(double t, const ArmState& s, const A
          check_finite_bound(t, n.qdot, s.qdot, lim.divergence_bound) ||
          check_finite_bound(t, n.tau_interaction, s.tau_interaction, lim.divergence_bound) ||
          check_stale(t, s.periods_since_update, lim.deadline_periods) || check_range(t, n.q, s.q, lim.q_min, lim.q_max) ||
-         check_abs(t, n.qdot, s.qdot, lim.qdot_max);
+         check_abs(t, n.qdot, s.qdot, lim.qdot_max) ||
+         check_abs(t, n.tau_interaction, s.tau_interaction, lim.tau_interaction_max);
 }
 
 void SafetySupervisor::throw_row_sizes(int n, int p, int n_qdot, int n_tau) const {
@@ -182,7 +185,7 @@ std::vector<FaultLogRow> SafetySupervisor::fault_log() const {
   return rows;
 }
 
-nlohmann::json SafetySupervisor::to_json(const TorqueLimiter& limiter) const {
+nlohmann::json SafetySupervisor::to_json(const TorqueLimiter& limiter, const ArmStateLimits& limits) const {
   nlohmann::json j = to_json();
   j["saturated_ticks"] = limiter.saturated();
   j["commands_withheld"] = withheld_;
@@ -198,6 +201,10 @@ nlohmann::json SafetySupervisor::to_json(const TorqueLimiter& limiter) const {
     j["tau_rate_seen_max"].push_back(seen(i));
   }
   j["rate_over_ticks"] = limiter.rate_over();
+  j["tau_interaction_max"] = nlohmann::json::array();
+  j["tau_interaction_seen_max"] = nlohmann::json::array();
+  for (int i = 0; i < limits.tau_interaction_max.size(); ++i) j["tau_interaction_max"].push_back(limits.tau_interaction_max(i));
+  for (int i = 0; i < tau_interaction_seen_.size(); ++i) j["tau_interaction_seen_max"].push_back(tau_interaction_seen_(i));
   return j;
 }
 

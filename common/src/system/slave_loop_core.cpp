@@ -215,7 +215,7 @@ void SlaveLoopCore::record(double t, const ArmState& ss, const JVec& tau_cmd, co
 }
 
 nlohmann::json SlaveLoopCore::safety_json() const {
-  nlohmann::json j = safety_.to_json(limiter_);
+  nlohmann::json j = safety_.to_json(limiter_, limits_);
   j["stream"] = to_string(stream_);
   j["ramp_active"] = ramp_.active();
   j["reference_fades"] = {{"after_refusal", fades_after_refusal_},

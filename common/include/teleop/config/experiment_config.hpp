@@ -149,6 +149,11 @@ struct ArmLimitsConfig {
   /// y = g x + (1 - g) y_last, g = dt / (dt + 1 / (2 pi f_c)), before the rate bound. 0: off
   /// (the default; libfranka's is 100 Hz); else at most run.rate_hz / 2.
   double tau_cutoff_hz = 0.0;
+  /// The measured interaction torque's bound (libfranka's collision thresholds): |tau_ext| on the
+  /// slave (2.16), |tau_hum| on the master (2.15) above it is a safe stop, the arm held where its
+  /// last state passed. Uniform by default (any n); the shipped two-link configs set tau_max's
+  /// [100, 50]: the thesis's peaks are 2.4 N m (Case 1) and 29.7 N m (Case 2, joint 2).
+  JointList tau_interaction_max{100.0, 100.0};  // N m, per joint
 };
 
 /// What an arm driver does when its command stream stops (the driver-contract deadline).

@@ -60,6 +60,7 @@ struct ArmStateLimits {
   JointVec q_min, q_max, qdot_max;
   double divergence_bound;
   std::uint64_t deadline_periods;  // safety.driver_deadline_periods
+  JointVec tau_interaction_max;    // |tau_hum| (2.15) / |tau_ext| (2.16): safety.<side>.tau_interaction_max
   static ArmStateLimits from(const ArmLimitsConfig& side, const ExperimentConfig& cfg);
 };
 /// The names of one side's measured values in fault messages (thesis terms).
@@ -69,7 +70,8 @@ struct ArmStateNames {
 
 namespace safety_detail {
 // Every check of check_arm_state passes, in one pass without early exits (the common tick): each
-// value finite and within the bound, q in [q_min, q_max], |qdot| <= qdot_max, the state fresh.
+// value finite and within the bound, q in [q_min, q_max], |qdot| <= qdot_max, |tau_interaction| <=
+// tau_interaction_max, the state fresh.
 // Sound, not exact: true only if every check passes (NaN fails every comparison; min(bound,
 // DBL_MAX) makes "<= bound" also "finite", a NaN bound stays NaN); when false, the checks run one
 // by one and latch the first fault, if any. N > 0 fixes n == N (unrolled). Inline: every tick.
@@ -88,14 +90,14 @@ inline bool arm_state_passes(const ArmState& s, const ArmStateLimits& lim) {
     const auto abs = [](V2 v) { return (V2)((M2)v & ~(M2)(V2){-0.0, -0.0}); };  // clears the sign bits
     const V2 q = load(s.q), aqd = abs(load(s.qdot)), atau = abs(load(s.tau_interaction)), bb = {b, b};
     const M2 m = (abs(q) <= bb) & (aqd <= bb) & (atau <= bb) & (q >= load(lim.q_min)) & (q <= load(lim.q_max)) &
-                 (aqd <= load(lim.qdot_max));
+                 (aqd <= load(lim.qdot_max)) & (atau <= load(lim.tau_interaction_max));
     return ok & ((m[0] & m[1]) != 0);
   } else {
     const int n = N > 0 ? N : static_cast<int>(s.q.size());
     for (int i = 0; i < n; ++i) {
-      const double q = s.q[i], aqd = std::fabs(s.qdot[i]);
-      ok &= (std::fabs(q) <= b) & (aqd <= b) & (std::fabs(s.tau_interaction[i]) <= b);
-      ok &= (q >= lim.q_min[i]) & (q <= lim.q_max[i]) & (aqd <= lim.qdot_max[i]);
+      const double q = s.q[i], aqd = std::fabs(s.qdot[i]), atau = std::fabs(s.tau_interaction[i]);
+      ok &= (std::fabs(q) <= b) & (aqd <= b) & (atau <= b);
+      ok &= (q >= lim.q_min[i]) & (q <= lim.q_max[i]) & (aqd <= lim.qdot_max[i]) & (atau <= lim.tau_interaction_max[i]);
     }
     return ok;
   }
@@ -164,15 +166,21 @@ class SafetySupervisor {
   /// periods >= deadline: the arm's state is stale.
   bool check_stale(double t, std::uint64_t periods, std::uint64_t deadline);
   /// A measured state: the simulator's divergence order first (q, qdot), the interaction torque,
-  /// its age, then the joint limits (a safe stop). The common tick (all pass) by one inline pass.
+  /// its age, then the joint limits and the interaction torque's bound (a safe stop). The common
+  /// tick (all pass) by one inline pass.
   bool check_arm_state(double t, const ArmState& s, const ArmStateLimits& lim, const ArmStateNames& names) {
     const Eigen::Index n = s.q.size();
     const bool sized = n == s.qdot.size() && n == s.tau_interaction.size() && n == lim.q_min.size() &&
-                       n == lim.q_max.size() && n == lim.qdot_max.size();
-    if (sized && (n == 2 ? safety_detail::arm_state_passes<2>(s, lim) : safety_detail::arm_state_passes<0>(s, lim)))
+                       n == lim.q_max.size() && n == lim.qdot_max.size() && n == lim.tau_interaction_max.size();
+    if (sized && (n == 2 ? safety_detail::arm_state_passes<2>(s, lim) : safety_detail::arm_state_passes<0>(s, lim))) {
+      note_interaction(s.tau_interaction);
       return false;
+    }
     return check_arm_state_each(t, s, lim, names);
   }
+  /// The largest |tau_interaction| per joint of the states that passed (N m): what the bound
+  /// safety.<side>.tau_interaction_max is measured against (0 before the first).
+  const JointVec& tau_interaction_seen_max() const { return tau_interaction_seen_; }
 
   /// No command this tick: the arm's state is at or past the driver deadline (periods_since_update
   /// >= deadline_periods), so nothing closed-loop can be computed from it (a hold from a frozen
@@ -217,8 +225,9 @@ class SafetySupervisor {
   /// fault (null or {t, kind, what, joint, value, bound, message}), fault_log (null or
   /// {columns, rows}).
   nlohmann::json to_json() const;
-  /// to_json() plus the limiter's saturated_ticks and tau_max.
-  nlohmann::json to_json(const TorqueLimiter& limiter) const;
+  /// to_json() plus the limiter's saturated_ticks, tau_max and rate keys, and the arm state's
+  /// tau_interaction_max (the bound) and tau_interaction_seen_max.
+  nlohmann::json to_json(const TorqueLimiter& limiter, const ArmStateLimits& limits) const;
 
  private:
   struct Fault {
@@ -262,6 +271,28 @@ class SafetySupervisor {
   bool log_full_ = false;               // the ring wrapped: log_rows_ rows kept, else log_next_ / stride_
   bool log_frozen_ = false;
   LogRow log_row_;
+  JointVec tau_interaction_seen_;  // tau_interaction_seen_max(); declared last (the hot members keep their offsets)
+
+  // A passed state's (finite, n = tau_interaction_seen_'s size): the largest |tau| per joint so far.
+  void note_interaction(const JointVec& tau) {
+    const Eigen::Index n = tau.size();
+    double* seen = tau_interaction_seen_.data();
+    if (n == 2) {  // one SSE2 max of the two |tau| (GCC/Clang vector types, as arm_state_passes)
+      typedef double V2 __attribute__((vector_size(16)));
+      typedef long long M2 __attribute__((vector_size(16)));
+      V2 a, m;
+      std::memcpy(&a, tau.data(), sizeof a);
+      std::memcpy(&m, seen, sizeof m);
+      a = (V2)((M2)a & ~(M2)(V2){-0.0, -0.0});
+      m = a > m ? a : m;
+      std::memcpy(seen, &m, sizeof m);
+      return;
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double a = std::fabs(tau[i]);
+      if (a > seen[i]) seen[i] = a;
+    }
+  }
 };
 
 }  // namespace teleop
