@@ -176,7 +176,9 @@ class SafetySupervisor {
       note_interaction(s.tau_interaction);
       return false;
     }
-    return check_arm_state_each(t, s, lim, names);
+    const bool bad = check_arm_state_each(t, s, lim, names);
+    if (!bad && sized) note_interaction(s.tau_interaction);  // the one pass is sound, not exact
+    return bad;
   }
   /// The largest |tau_interaction| per joint of the states that passed (N m): what the bound
   /// safety.<side>.tau_interaction_max is measured against (0 before the first).
