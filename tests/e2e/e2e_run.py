@@ -116,6 +116,31 @@ def window_p95(csv_path, prefix, t_from):
     return out
 
 
+def column_max_abs(csv_path, prefix):
+    """max |prefix_j| per joint over every row of telemetry.csv."""
+    import csv
+    out = [0.0, 0.0]
+    with open(csv_path) as f:
+        for row in csv.DictReader(f):
+            for j in range(2):
+                out[j] = max(out[j], abs(float(row[f"{prefix}_{j + 1}"])))
+    return out
+
+
+def check_interaction_peaks(c, s, out):
+    """The interaction torque's bound (safety.<side>.tau_interaction_max) sees what the arm measured:
+    its peak over every tick (tau_interaction_seen_max) is at least that of the telemetry's rows (a
+    subset of the ticks, 9 digits), within 10 % of it (a smooth signal sampled at 100 Hz), and below
+    the bound (no safe stop here)."""
+    for side, name in (("master", "tau_hum"), ("slave", "tau_ext")):
+        lim = s.get("safety", {}).get(side) or {}
+        seen, bound = lim.get("tau_interaction_seen_max", []), lim.get("tau_interaction_max", [])
+        rows = column_max_abs(os.path.join(out, side, "telemetry.csv"), name)
+        c.check(len(seen) == len(bound) == 2 and all(
+            finite(x) and r <= x * (1 + 1e-8) and x <= 1.1 * r + 1e-6 and x < b for x, r, b in zip(seen, rows, bound)),
+            f"{side}: peak |{name}| over the ticks {seen} N m matches the telemetry's {rows} and is below {bound}")
+
+
 def check_convergence(c, s, rms_bound=RMS_BOUND):
     """Bounds every run of this config must meet (simulator or runtime)."""
     c.check(s.get("diverged") is False, f"not diverged ({s.get('divergence', '')})")
@@ -222,6 +247,7 @@ def run_runtime(args):
                     cmds.get("consecutive_steps", 0) > 20000,
                     f"{side}: the driver's largest step between consecutive commands {saw} N m <= the node's "
                     f"{wrote} ({cmds.get('consecutive_steps')} steps seen)")
+    check_interaction_peaks(c, s, out)
     fades = (s.get("safety", {}).get("slave") or {}).get("reference_fades") or {}
     c.check(fades.get("after_refusal") == 0 and fades.get("after_gap") == 0,
             f"slave: every q_m taken as it came, none faded in ({fades})")
