@@ -100,8 +100,8 @@ def finite(x):
     return isinstance(x, (int, float)) and math.isfinite(x)
 
 
-def window_p95(csv_path, prefix, t_from):
-    """95th percentile of |prefix_j| per joint over rows with t >= t_from (telemetry.csv)."""
+def joint_abs_columns(csv_path, prefix, t_from=-math.inf):
+    """[|prefix_1|, |prefix_2|] over the rows of telemetry.csv with t >= t_from."""
     import csv
     cols = [[], []]
     with open(csv_path) as f:
@@ -109,21 +109,15 @@ def window_p95(csv_path, prefix, t_from):
             if float(row["t"]) >= t_from:
                 for j in range(2):
                     cols[j].append(abs(float(row[f"{prefix}_{j + 1}"])))
+    return cols
+
+
+def window_p95(csv_path, prefix, t_from):
+    """95th percentile of |prefix_j| per joint over rows with t >= t_from (telemetry.csv)."""
     out = []
-    for v in cols:
+    for v in joint_abs_columns(csv_path, prefix, t_from):
         v.sort()
         out.append(v[min(len(v) - 1, int(math.ceil(0.95 * len(v))) - 1)] if v else float("nan"))
-    return out
-
-
-def column_max_abs(csv_path, prefix):
-    """max |prefix_j| per joint over every row of telemetry.csv."""
-    import csv
-    out = [0.0, 0.0]
-    with open(csv_path) as f:
-        for row in csv.DictReader(f):
-            for j in range(2):
-                out[j] = max(out[j], abs(float(row[f"{prefix}_{j + 1}"])))
     return out
 
 
@@ -135,7 +129,7 @@ def check_interaction_peaks(c, s, out):
     for side, name in (("master", "tau_hum"), ("slave", "tau_ext")):
         lim = s.get("safety", {}).get(side) or {}
         seen, bound = lim.get("tau_interaction_seen_max", []), lim.get("tau_interaction_max", [])
-        rows = column_max_abs(os.path.join(out, side, "telemetry.csv"), name)
+        rows = [max(v, default=0.0) for v in joint_abs_columns(os.path.join(out, side, "telemetry.csv"), name)]
         c.check(len(seen) == len(bound) == 2 and all(
             finite(x) and r <= x * (1 + 1e-8) and x <= 1.1 * r + 1e-6 and x < b for x, r, b in zip(seen, rows, bound)),
             f"{side}: peak |{name}| over the ticks {seen} N m matches the telemetry's {rows} and is below {bound}")

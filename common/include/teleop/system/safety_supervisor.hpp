@@ -69,6 +69,17 @@ struct ArmStateNames {
 };
 
 namespace safety_detail {
+// Two doubles at once (GCC/Clang vector types: SSE2 compares give -1 where true), for the one-pass
+// checks of every tick and the interaction torque's peak.
+typedef double V2 __attribute__((vector_size(16)));
+typedef long long M2 __attribute__((vector_size(16)));
+inline V2 load2(const double* p) {
+  V2 r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+inline V2 abs2(V2 v) { return (V2)((M2)v & ~(M2)(V2){-0.0, -0.0}); }  // clears the sign bits
+
 // Every check of check_arm_state passes, in one pass without early exits (the common tick): each
 // value finite and within the bound, q in [q_min, q_max], |qdot| <= qdot_max, |tau_interaction| <=
 // tau_interaction_max, the state fresh.
@@ -79,17 +90,10 @@ template <int N>
 inline bool arm_state_passes(const ArmState& s, const ArmStateLimits& lim) {
   const double b = std::min(lim.divergence_bound, std::numeric_limits<double>::max());
   bool ok = s.periods_since_update < lim.deadline_periods;
-  if constexpr (N == 2) {  // both joints at once (GCC/Clang vector types: SSE2 compares, -1 where true)
-    typedef double V2 __attribute__((vector_size(16)));
-    typedef long long M2 __attribute__((vector_size(16)));
-    const auto load = [](const JointVec& v) {
-      V2 r;
-      std::memcpy(&r, v.data(), sizeof r);
-      return r;
-    };
-    const auto abs = [](V2 v) { return (V2)((M2)v & ~(M2)(V2){-0.0, -0.0}); };  // clears the sign bits
-    const V2 q = load(s.q), aqd = abs(load(s.qdot)), atau = abs(load(s.tau_interaction)), bb = {b, b};
-    const M2 m = (abs(q) <= bb) & (aqd <= bb) & (atau <= bb) & (q >= load(lim.q_min)) & (q <= load(lim.q_max)) &
+  if constexpr (N == 2) {  // both joints at once
+    const auto load = [](const JointVec& v) { return load2(v.data()); };
+    const V2 q = load(s.q), aqd = abs2(load(s.qdot)), atau = abs2(load(s.tau_interaction)), bb = {b, b};
+    const M2 m = (abs2(q) <= bb) & (aqd <= bb) & (atau <= bb) & (q >= load(lim.q_min)) & (q <= load(lim.q_max)) &
                  (aqd <= load(lim.qdot_max)) & (atau <= load(lim.tau_interaction_max));
     return ok & ((m[0] & m[1]) != 0);
   } else {
@@ -109,17 +113,12 @@ inline bool arm_state_passes(const ArmState& s, const ArmStateLimits& lim) {
 /// NaN bound passes nothing. The supervisor's checks look at the values one by one only when false.
 template <int K>
 inline bool all_finite_within(const double* x, double bound) {
-  typedef double V2 __attribute__((vector_size(16)));
-  typedef long long M2 __attribute__((vector_size(16)));
+  using safety_detail::M2;
+  using safety_detail::V2;
   const double b = std::min(bound, std::numeric_limits<double>::max());
   const V2 bb = {b, b};
-  const M2 sign = (M2)(V2){-0.0, -0.0};
   M2 m = {-1, -1};
-  for (int i = 0; i + 2 <= K; i += 2) {
-    V2 v;
-    std::memcpy(&v, x + i, sizeof v);
-    m &= (V2)((M2)v & ~sign) <= bb;
-  }
+  for (int i = 0; i + 2 <= K; i += 2) m &= safety_detail::abs2(safety_detail::load2(x + i)) <= bb;
   bool ok = (m[0] & m[1]) != 0;
   if constexpr (K % 2 == 1) ok &= std::fabs(x[K - 1]) <= b;
   return ok;
@@ -279,15 +278,10 @@ class SafetySupervisor {
   void note_interaction(const JointVec& tau) {
     const Eigen::Index n = tau.size();
     double* seen = tau_interaction_seen_.data();
-    if (n == 2) {  // one SSE2 max of the two |tau| (GCC/Clang vector types, as arm_state_passes)
-      typedef double V2 __attribute__((vector_size(16)));
-      typedef long long M2 __attribute__((vector_size(16)));
-      V2 a, m;
-      std::memcpy(&a, tau.data(), sizeof a);
-      std::memcpy(&m, seen, sizeof m);
-      a = (V2)((M2)a & ~(M2)(V2){-0.0, -0.0});
-      m = a > m ? a : m;
-      std::memcpy(seen, &m, sizeof m);
+    if (n == 2) {  // one SSE2 max of the two |tau|
+      const safety_detail::V2 a = safety_detail::abs2(safety_detail::load2(tau.data())), m = safety_detail::load2(seen);
+      const safety_detail::V2 r = a > m ? a : m;
+      std::memcpy(seen, &r, sizeof r);
       return;
     }
     for (Eigen::Index i = 0; i < n; ++i) {
