@@ -32,6 +32,8 @@ option(TELEOP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TELEOP_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TELEOP_BUILD_DDS "Build the DDS runtime (master_node, slave_node, channel_shaper)" ON)
 
+# How the experiments among the tests share this host under ctest -j (tests/cmake/host_sharing.cmake).
+set(CTEST_RESOURCE_SPEC_FILE ${PROJECT_SOURCE_DIR}/tests/ctest_resources.json)
 enable_testing()
 
 add_subdirectory(common)

@@ -12,5 +12,6 @@ if [[ "${1:-}" == "--build-dir" ]]; then
 fi
 "${SCRIPT_DIR}/build.sh" --build-dir "${BUILD_DIR}"
 cd "${BUILD_DIR}"
-# Unit tests run two at a time; the end-to-end tests are marked RUN_SERIAL.
+# Two tests at a time; how the end-to-end experiments share the host (two side by side, those
+# whose checks depend on the host's timing alone): tests/cmake/host_sharing.cmake.
 exec ctest --output-on-failure --timeout 600 -j2 "$@"

@@ -376,7 +376,7 @@ cli_test(start_slave.out_not_empty tools 1 "^start_slave.sh: the slave folder of
 cli_test(launch.run_watchdog_fails tools 1
          "^run.sh: FAILED: the watchdog stopped processes still running 30 s after the planned end of 1 s"
          sh -c "rm -rf ${OUT}/watchdog ${OUT}/watchdog_bin && ${CMAKE_CURRENT_SOURCE_DIR}/fake_build.sh ${OUT}/watchdog_bin && ${LS}/run.sh --no-build --no-plot --build-dir ${OUT}/watchdog_bin --duration 1 --out ${OUT}/watchdog")
-set_tests_properties(cli.launch.run_watchdog_fails PROPERTIES TIMEOUT 120)
+set_tests_properties(cli.launch.run_watchdog_fails PROPERTIES TIMEOUT 120 COST 35)  # started early: 35 s mostly asleep
 cli_test(launch.run_duration_twice tools 1 "^run.sh: --duration given twice \\(give it once\\)"
          ${LS}/run.sh --no-build --duration 30 --duration 2 --out ${OUT}/r3)
 cli_test(launch.run_out_option_as_value tools 1 "^run.sh: option --out needs a value, got the option '--no-plot'"

@@ -92,8 +92,9 @@ if(TARGET channel_shaper AND TARGET teleop_node)
                    --shaper $<TARGET_FILE:channel_shaper> --intruder $<TARGET_FILE:dds_intruder>
                    --reader $<TARGET_FILE:dds_probe_reader> --out ${CMAKE_CURRENT_BINARY_DIR}/security_run
                    --domain 220)
-  set_tests_properties(dds_security_intruders PROPERTIES LABELS dds RUN_SERIAL TRUE TIMEOUT 120
+  set_tests_properties(dds_security_intruders PROPERTIES LABELS dds TIMEOUT 120
                        ENVIRONMENT "CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml,file://${TELEOP_ROOT}/config/cyclonedds/high_domains.xml")
+  teleop_shared_experiment(dds_security_intruders DOMAINS 220)
   add_dependencies(dds_probe_reader channel_shaper dds_intruder)
 endif()
 

@@ -1,6 +1,8 @@
 # End-to-end tests of the distributed runtime (launch_scripts/run.sh with the real binaries of
-# this build tree; checks in e2e_run.py, which states the bounds and why). Each takes ~30-40 s of
-# wall time and runs alone (RUN_SERIAL: they measure timing). Private DDS domains 211-213.
+# this build tree; checks in e2e_run.py, which states the bounds and why). Each takes ~10-40 s of
+# wall time. How they share the host under ctest -j (two experiments on simulated arms side by side;
+# those whose checks depend on the host's timing alone): tests/cmake/host_sharing.cmake. Private DDS
+# domains 211-213.
 if(NOT (TARGET master_node AND TARGET slave_node AND TARGET channel_shaper AND TARGET merge_summaries
         AND TARGET fake_arm_driver AND TARGET teleop_sim))
   return()
@@ -12,19 +14,21 @@ set(E2E_RUNS ${CMAKE_CURRENT_BINARY_DIR}/runs)
 add_test(NAME e2e_runtime_simulated_arms
          COMMAND ${E2E_PY} runtime --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/simulated
                  --domain 211 --arm simulated --plot)
-set_tests_properties(e2e_runtime_simulated_arms PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120
+set_tests_properties(e2e_runtime_simulated_arms PROPERTIES LABELS e2e TIMEOUT 120
                      FIXTURES_SETUP e2e_simulated_run)
+teleop_shared_experiment(e2e_runtime_simulated_arms DOMAINS 211)
 
 add_test(NAME e2e_runtime_external_arms
          COMMAND ${E2E_PY} runtime --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/external
                  --domain 212 --arm external)
-set_tests_properties(e2e_runtime_external_arms PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)
+set_tests_properties(e2e_runtime_external_arms PROPERTIES LABELS e2e TIMEOUT 120)
+teleop_alone_test(e2e_runtime_external_arms)  # external arms: the plants do not wait for the loop
 
 # The simulator on the same config, against the same bounds and against the run above.
 add_test(NAME e2e_sim_matches_runtime
          COMMAND ${E2E_PY} sim --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/sim
                  --runtime-dir ${E2E_RUNS}/simulated)
-set_tests_properties(e2e_sim_matches_runtime PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
+set_tests_properties(e2e_sim_matches_runtime PROPERTIES LABELS e2e TIMEOUT 60
                      FIXTURES_REQUIRED e2e_simulated_run)
 
 add_test(NAME e2e_bad_config_names_the_key
@@ -35,10 +39,12 @@ set_tests_properties(e2e_bad_config_names_the_key PROPERTIES LABELS e2e TIMEOUT 
 add_test(NAME e2e_sigterm_stops_cleanly
          COMMAND ${E2E_PY} interrupt --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/interrupt
                  --domain 213)
-set_tests_properties(e2e_sigterm_stops_cleanly PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)
+set_tests_properties(e2e_sigterm_stops_cleanly PROPERTIES LABELS e2e TIMEOUT 90)
+teleop_shared_experiment(e2e_sigterm_stops_cleanly DOMAINS 213)
 
 # A GoogleTest program that starts one real binary (`program`, passed as the define `<DEFINE>`).
-function(teleop_program_test test_name source program define)
+# teleop_program_test(TEST SOURCE PROGRAM DEFINE DOMAIN [ALONE]): ALONE where the checks time the program.
+function(teleop_program_test test_name source program define domain)
   get_filename_component(exe ${source} NAME_WE)
   add_executable(${exe} ${source})
   target_link_libraries(${exe} PRIVATE teleop_node GTest::gtest_main)
@@ -46,27 +52,32 @@ function(teleop_program_test test_name source program define)
                              TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(${exe} ${program})
   add_test(NAME ${test_name} COMMAND ${exe})
-  set_tests_properties(${test_name} PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60
+  set_tests_properties(${test_name} PROPERTIES LABELS e2e TIMEOUT 60
                        ENVIRONMENT CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml)
+  if("ALONE" IN_LIST ARGN)
+    teleop_alone_test(${test_name})
+  else()
+    teleop_shared_experiment(${test_name} DOMAINS ${domain})
+  endif()
 endfunction()
 
 # A real master_node against a test program in the shaper's place (domain 214): invalid inputs
 # (also theta_ext outside the estimator's box) are dropped, counted by kind and logged as a burst,
 # valid ones are used; with tdpa, a falling E_s^in is refused unless its stream's end marker came between.
-teleop_program_test(e2e_master_node_input_validation test_e2e_node_inputs.cpp master_node MASTER_NODE_EXE)
+teleop_program_test(e2e_master_node_input_validation test_e2e_node_inputs.cpp master_node MASTER_NODE_EXE 214)
 
 # A real slave_node against a test program in the shaper's place (domain 221): implausible q_m,
 # repeated or older seqs and a second writer's samples are dropped by reason and never used.
-teleop_program_test(e2e_slave_node_wire_checks test_e2e_slave_inputs.cpp slave_node SLAVE_NODE_EXE)
+teleop_program_test(e2e_slave_node_wire_checks test_e2e_slave_inputs.cpp slave_node SLAVE_NODE_EXE 221)
 
 # fake_arm_driver against a test program in the node's place (domain 222): the deadline's safe
 # action within 20 periods, release of a gone node's writer, refusal of an out-of-range command.
-teleop_program_test(e2e_driver_deadline test_e2e_driver_deadline.cpp fake_arm_driver FAKE_ARM_DRIVER_EXE)
+teleop_program_test(e2e_driver_deadline test_e2e_driver_deadline.cpp fake_arm_driver FAKE_ARM_DRIVER_EXE 222 ALONE)
 
 # fake_arm_driver for the 7-joint Panda (issue 8) against a test program in the node's place
 # (domain 218): 7-joint states, the config's own plant under the commanded torque, a 2- and a
 # 17-joint command refused as wrong_count.
-teleop_program_test(e2e_driver_seven_joints test_e2e_driver_seven_joints.cpp fake_arm_driver FAKE_ARM_DRIVER_EXE)
+teleop_program_test(e2e_driver_seven_joints test_e2e_driver_seven_joints.cpp fake_arm_driver FAKE_ARM_DRIVER_EXE 218 ALONE)
 
 # examples/minimal_arm_driver, the plain-C driver a lab copies, against a real master_node and
 # slave_node --arm external and against this test in the node's place (domain 233, so CYCLONEDDS_URI appends
@@ -83,8 +94,9 @@ if(TARGET minimal_arm_driver)
                              TELEOP_SOURCE_DIR="${TELEOP_ROOT}" TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(test_e2e_minimal_arm_driver minimal_arm_driver master_node slave_node)
   add_test(NAME e2e_minimal_arm_driver COMMAND test_e2e_minimal_arm_driver)
-  set_tests_properties(e2e_minimal_arm_driver PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90
+  set_tests_properties(e2e_minimal_arm_driver PROPERTIES LABELS e2e TIMEOUT 90
                        ENVIRONMENT "CYCLONEDDS_URI=file://${TELEOP_ROOT}/config/cyclonedds/loopback.xml,file://${TELEOP_ROOT}/config/cyclonedds/high_domains.xml")
+  teleop_alone_test(e2e_minimal_arm_driver)  # the driver's deadline after a kill -9, external arms
 endif()
 
 # Faults (issue 6 §2, §4; e2e_faults.py states the bounds and why): kill -9 of master_node (the
@@ -110,7 +122,8 @@ foreach(scenario_domain master_kill:227 shaper_restart:228 shaper_stop:229 slave
   add_test(NAME e2e_fault_${scenario}
            COMMAND ${E2E_FAULTS_PY} ${scenario} --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                    --out ${E2E_RUNS}/faults --domain ${domain})
-  set_tests_properties(e2e_fault_${scenario} PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)
+  set_tests_properties(e2e_fault_${scenario} PROPERTIES LABELS e2e TIMEOUT 90)
+  teleop_shared_experiment(e2e_fault_${scenario} DOMAINS ${domain})
 endforeach()
 
 # Multi-host launch (e2e_hosts.py states the checks): run_hosts.sh across three network namespaces
@@ -120,11 +133,13 @@ set(E2E_HOSTS_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_hosts.py)
 add_test(NAME e2e_run_hosts_netns
          COMMAND ${E2E_HOSTS_PY} netns --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/hosts
                  --domain 207)
-set_tests_properties(e2e_run_hosts_netns PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 240 SKIP_RETURN_CODE 77)
+set_tests_properties(e2e_run_hosts_netns PROPERTIES LABELS e2e TIMEOUT 240 SKIP_RETURN_CODE 77)
+teleop_shared_experiment(e2e_run_hosts_netns DOMAINS 207 LOCKS network_namespaces)
 add_test(NAME e2e_start_scripts_late_shaper
          COMMAND ${E2E_HOSTS_PY} late_shaper --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/late_shaper --domain 208)
-set_tests_properties(e2e_start_scripts_late_shaper PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60)
+set_tests_properties(e2e_start_scripts_late_shaper PROPERTIES LABELS e2e TIMEOUT 60)
+teleop_shared_experiment(e2e_start_scripts_late_shaper DOMAINS 208)
 # The comparison controllers through the runtime (issue 7; e2e_controllers.py states the bounds):
 # run.sh for 8 s per non-arc controller.type against teleop_sim on the same config. A type this
 # build has no controller for is skipped (exit 77). Domains 203-205.
@@ -136,7 +151,8 @@ foreach(type_domain wave:203 hashemzadeh:204 tdpa:205)
   add_test(NAME e2e_controller_${type}
            COMMAND ${E2E_CONTROLLERS_PY} ${type} --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                    --out ${E2E_RUNS}/controller_${type} --domain ${domain})
-  set_tests_properties(e2e_controller_${type} PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90 SKIP_RETURN_CODE 77)
+  set_tests_properties(e2e_controller_${type} PROPERTIES LABELS e2e TIMEOUT 90 SKIP_RETURN_CODE 77)
+  teleop_shared_experiment(e2e_controller_${type} DOMAINS ${domain})
 endforeach()
 # A pairs list (issue 9 "Many pairs"; e2e_pairs.py states the checks): run.sh with three pairs of
 # different seeds and delays, each against teleop_sim on its expanded config (domain 206); bad
@@ -145,13 +161,15 @@ set(E2E_PAIRS_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_pairs.py)
 add_test(NAME e2e_pairs_run
          COMMAND ${E2E_PAIRS_PY} run --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/pairs
                  --domain 206)
-set_tests_properties(e2e_pairs_run PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)
+set_tests_properties(e2e_pairs_run PROPERTIES LABELS e2e TIMEOUT 120)
+teleop_busy_test(e2e_pairs_run DOMAINS 206)  # three pairs: nine processes, no other experiment beside
 # run_hosts.sh with the pairs of config/pairs/three_pairs.yaml on three "hosts" that are this machine
 # (reach env, loopback), one pair placed by the hosts file (domain 209).
 add_test(NAME e2e_pairs_run_hosts
          COMMAND ${E2E_PAIRS_PY} hosts --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/pairs_hosts
                  --domain 209)
-set_tests_properties(e2e_pairs_run_hosts PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)
+set_tests_properties(e2e_pairs_run_hosts PROPERTIES LABELS e2e TIMEOUT 120)
+teleop_busy_test(e2e_pairs_run_hosts DOMAINS 209)
 add_test(NAME e2e_pairs_refused
          COMMAND ${E2E_PAIRS_PY} refuse --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/pairs_refused --domain 209)
@@ -164,19 +182,23 @@ set(E2E_OPTIONS_PY /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_options.py)
 add_test(NAME e2e_pairs_shm
          COMMAND ${E2E_OPTIONS_PY} pairs_shm --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/pairs_shm --domain 223)
-set_tests_properties(e2e_pairs_shm PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90 SKIP_RETURN_CODE 77)
+set_tests_properties(e2e_pairs_shm PROPERTIES LABELS e2e TIMEOUT 90 SKIP_RETURN_CODE 77)
+teleop_alone_test(e2e_pairs_shm)  # RouDi, one per host
 add_test(NAME e2e_pairs_external_arms
          COMMAND ${E2E_OPTIONS_PY} pairs_external --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/pairs_external --domain 225)
-set_tests_properties(e2e_pairs_external_arms PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)
+set_tests_properties(e2e_pairs_external_arms PROPERTIES LABELS e2e TIMEOUT 90)
+teleop_alone_test(e2e_pairs_external_arms)
 add_test(NAME e2e_pairs_secure
          COMMAND ${E2E_OPTIONS_PY} pairs_secure --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/pairs_secure --domain 225)
-set_tests_properties(e2e_pairs_secure PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 90)
+set_tests_properties(e2e_pairs_secure PROPERTIES LABELS e2e TIMEOUT 90)
+teleop_busy_test(e2e_pairs_secure DOMAINS 225)
 add_test(NAME e2e_run_hosts_external_secure
          COMMAND ${E2E_OPTIONS_PY} hosts_external --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/hosts_external --domain 223)
-set_tests_properties(e2e_run_hosts_external_secure PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)
+set_tests_properties(e2e_run_hosts_external_secure PROPERTIES LABELS e2e TIMEOUT 120)
+teleop_alone_test(e2e_run_hosts_external_secure)
 
 # The 7-joint Panda through the runtime (issue 8; e2e_panda.py states the bounds and why): run.sh on
 # config/panda_sine.yaml for 20 s under its 0-2 s delays, then teleop_sim on the same config:
@@ -184,4 +206,5 @@ set_tests_properties(e2e_run_hosts_external_secure PROPERTIES LABELS e2e RUN_SER
 add_test(NAME e2e_panda_runtime
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e_panda.py --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${CMAKE_CURRENT_BINARY_DIR}/runs/panda --domain 217)
-set_tests_properties(e2e_panda_runtime PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 120)
+set_tests_properties(e2e_panda_runtime PROPERTIES LABELS e2e TIMEOUT 120)
+teleop_shared_experiment(e2e_panda_runtime DOMAINS 217)

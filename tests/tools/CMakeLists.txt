@@ -10,9 +10,12 @@ foreach(module_path IN LISTS TELEOP_TOOLS_TEST_MODULES)
   set_tests_properties(${test_name} PROPERTIES LABELS tools TIMEOUT 600
                        ENVIRONMENT "TELEOP_SIM=$<TARGET_FILE:teleop_sim>")
 endforeach()
+# The figure tests take 25-40 s: started early, beside the short tests (host_sharing.cmake).
+set_tests_properties(tools_plot_run tools_thesis_figures PROPERTIES COST 30)
 
 # tools/teleop_study every study with --quick, and tools/make_reproduction_report (under ~90 s on 2 cores).
 add_test(NAME teleop_study_quick
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_smoke.py -v)
 set_tests_properties(teleop_study_quick PROPERTIES LABELS tools TIMEOUT 600
                      ENVIRONMENT "TELEOP_SIM=$<TARGET_FILE:teleop_sim>")
+teleop_busy_test(teleop_study_quick COST 17)  # teleop_sim runs, one per CPU
