@@ -123,7 +123,14 @@ foreach(scenario_domain master_kill:227 shaper_restart:228 shaper_stop:229 slave
            COMMAND ${E2E_FAULTS_PY} ${scenario} --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                    --out ${E2E_RUNS}/faults --domain ${domain})
   set_tests_properties(e2e_fault_${scenario} PROPERTIES LABELS e2e TIMEOUT 90)
-  teleop_shared_experiment(e2e_fault_${scenario} DOMAINS ${domain})
+  if(scenario MATCHES "^tdpa_")
+    # Alone: how soon the surviving end works again depends on the energy each received sample
+    # carries, so on the ticks at which samples arrive. Beside another experiment (CI, stop 30):
+    # the master end after 4.4 s against the bound of 2 s (alone, 7 runs: 0.07-0.36 s).
+    teleop_alone_test(e2e_fault_${scenario})
+  else()
+    teleop_shared_experiment(e2e_fault_${scenario} DOMAINS ${domain})
+  endif()
 endforeach()
 
 # Multi-host launch (e2e_hosts.py states the checks): run_hosts.sh across three network namespaces
