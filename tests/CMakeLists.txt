@@ -35,7 +35,7 @@ if(TELEOP_CLANGXX)
   add_test(NAME fuzz.short_run
            COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzz.sh --seconds 20 --jobs 1 --build-dir ${PROJECT_BINARY_DIR}/fuzz)
   set_tests_properties(fuzz.short_run PROPERTIES LABELS fuzz TIMEOUT 900)
-  # One CPU throughout (the clang build with --jobs 1, then one fuzzer at a time), started first: it
-  # is the longest test that is not an experiment (~150 s from nothing).
-  set_tests_properties(fuzz.short_run PROPERTIES RESOURCE_GROUPS host_load:1 COST 150)
+  # One CPU throughout (the clang build with --jobs 1, then one fuzzer at a time), like a unit test,
+  # started first: it is the longest test that is not an experiment (~150-190 s from nothing).
+  set_tests_properties(fuzz.short_run PROPERTIES COST 150)
 endif()

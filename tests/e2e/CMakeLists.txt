@@ -169,14 +169,14 @@ add_test(NAME e2e_pairs_run
          COMMAND ${E2E_PAIRS_PY} run --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/pairs
                  --domain 206)
 set_tests_properties(e2e_pairs_run PROPERTIES LABELS e2e TIMEOUT 120)
-teleop_busy_test(e2e_pairs_run DOMAINS 206)  # three pairs: nine processes, no other experiment beside
+teleop_busy_test(e2e_pairs_run COST 15 DOMAINS 206)  # three pairs: nine processes, no other experiment beside
 # run_hosts.sh with the pairs of config/pairs/three_pairs.yaml on three "hosts" that are this machine
 # (reach env, loopback), one pair placed by the hosts file (domain 209).
 add_test(NAME e2e_pairs_run_hosts
          COMMAND ${E2E_PAIRS_PY} hosts --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR} --out ${E2E_RUNS}/pairs_hosts
                  --domain 209)
 set_tests_properties(e2e_pairs_run_hosts PROPERTIES LABELS e2e TIMEOUT 120)
-teleop_busy_test(e2e_pairs_run_hosts DOMAINS 209)
+teleop_busy_test(e2e_pairs_run_hosts COST 27 DOMAINS 209)
 add_test(NAME e2e_pairs_refused
          COMMAND ${E2E_PAIRS_PY} refuse --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/pairs_refused --domain 209)
@@ -200,7 +200,7 @@ add_test(NAME e2e_pairs_secure
          COMMAND ${E2E_OPTIONS_PY} pairs_secure --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/pairs_secure --domain 225)
 set_tests_properties(e2e_pairs_secure PROPERTIES LABELS e2e TIMEOUT 90)
-teleop_busy_test(e2e_pairs_secure DOMAINS 225)
+teleop_busy_test(e2e_pairs_secure COST 13 DOMAINS 225)
 add_test(NAME e2e_run_hosts_external_secure
          COMMAND ${E2E_OPTIONS_PY} hosts_external --repo ${TELEOP_ROOT} --build ${CMAKE_BINARY_DIR}
                  --out ${E2E_RUNS}/hosts_external --domain 223)
