@@ -10,7 +10,8 @@
 #     program per CPU, takes 2: no experiment runs beside it.
 #   teleop_alone_test: RUN_SERIAL, nothing beside it. For the tests whose checks depend on the
 #     host's timing: external arms (their plants do not wait for the loop), driver deadlines, a
-#     stalled shaper over shared memory, the sockets' receive buffers.
+#     stalled shaper over shared memory, the sockets' receive buffers, the tdpa restarts (how soon
+#     the surviving end works again depends on the ticks at which samples arrive).
 # The short unit tests declare nothing (ctest -j bounds them). Every experiment also locks its DDS
 # domain ids (RESOURCE_LOCK dds_domain_<id>), so two tests on one domain never overlap; LOCKS adds
 # other shared things (the network namespaces). A COST starts a long test early, beside the short
@@ -19,20 +20,15 @@
 # teleop_shared_experiment(TEST DOMAINS id... [LOCKS name...])
 function(teleop_shared_experiment test)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DOMAINS;LOCKS")
-  teleop_domain_locks_(locks ${arg_DOMAINS})
-  set_tests_properties(${test} PROPERTIES RESOURCE_GROUPS host_load:1 RESOURCE_LOCK "${locks};${arg_LOCKS}")
+  teleop_host_load_(${test} 1 "${arg_DOMAINS}" "${arg_LOCKS}")
 endfunction()
 
 # teleop_busy_test(TEST [COST seconds] [DOMAINS id...])
 function(teleop_busy_test test)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "COST" "DOMAINS")
-  teleop_domain_locks_(locks ${arg_DOMAINS})
-  set_tests_properties(${test} PROPERTIES RESOURCE_GROUPS host_load:2)
+  teleop_host_load_(${test} 2 "${arg_DOMAINS}" "")
   if(arg_COST)
     set_tests_properties(${test} PROPERTIES COST ${arg_COST})
-  endif()
-  if(locks)
-    set_tests_properties(${test} PROPERTIES RESOURCE_LOCK "${locks}")
   endif()
 endfunction()
 
@@ -41,10 +37,13 @@ function(teleop_alone_test)
   set_tests_properties(${ARGN} PROPERTIES RUN_SERIAL TRUE)
 endfunction()
 
-function(teleop_domain_locks_ out)
-  set(locks)
-  foreach(id ${ARGN})
+# TEST takes SLOTS of host_load and locks dds_domain_<id> for each of DOMAINS, and LOCKS.
+function(teleop_host_load_ test slots domains locks)
+  foreach(id ${domains})
     list(APPEND locks dds_domain_${id})
   endforeach()
-  set(${out} "${locks}" PARENT_SCOPE)
+  set_tests_properties(${test} PROPERTIES RESOURCE_GROUPS host_load:${slots})
+  if(locks)
+    set_tests_properties(${test} PROPERTIES RESOURCE_LOCK "${locks}")
+  endif()
 endfunction()
