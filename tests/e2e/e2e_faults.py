@@ -497,7 +497,8 @@ def tdpa_slave_end(run, side, s):
     K_p q_r) / K_d, a stable recursion (errors decay by 1 - K_p dt / K_d per tick). q_r starts at the
     arm (the controller's first tick) and waits at q_hold in a hold (the q_m_rx column there). Rows
     the telemetry ring dropped under load (summary telemetry.dropped) are bridged with the last v_r.
-    Returns [(t, output J, delay_fwd_eff s)] over the ticks the scheme ran (not in a hold)."""
+    Returns [(t, output J, delay_fwd_eff s, input J)] over the ticks the scheme ran (not in a hold),
+    the input the negative part of the same power (what the slave end puts into the channel)."""
     kp, kd = tdpa_gains(run, side)
     tr = (s.get("safety") or {}).get("transitions", [])
     n = len(kp)
@@ -520,16 +521,17 @@ def tdpa_slave_end(run, side, s):
         if dropped > 0 and v_prev is not None:  # the last row's v_r and output held over the dropped ones
             for j in range(n):
                 q_r[j] += dropped * v_prev[0][j] * TDPA_DT
-            out.append((t - TDPA_DT, dropped * v_prev[1], out[-1][2]))
-        w, v = 0.0, []
+            out.append((t - TDPA_DT, dropped * v_prev[1], out[-1][2], dropped * v_prev[2]))
+        w, w_in, v = 0.0, 0.0, []
         for j in range(n):
             f = float(r[f"tau_s_{j + 1}"])
             v_r = (f + kd[j] * float(r[f"qdot_s_{j + 1}"]) + kp[j] * q[j] - kp[j] * q_r[j]) / kd[j]
             w += max(f * v_r * TDPA_DT, 0.0)
+            w_in += max(-f * v_r * TDPA_DT, 0.0)
             q_r[j] += v_r * TDPA_DT
             v.append(v_r)
-        v_prev = (v, w)
-        out.append((t, w, float(r["delay_fwd_eff"])))
+        v_prev = (v, w, w_in)
+        out.append((t, w, float(r["delay_fwd_eff"]), w_in))
     return out
 
 
@@ -583,7 +585,7 @@ def check_slave_within_budget(c, slave_end, master_port, t_from, what):
         return master_port[ticks_m[min(i, len(ticks_m) - 1)]][1] if k >= ticks_m[0] else 0.0
     base = e_in_at(round(t_from / TDPA_DT))
     out, worst, ticks = 0.0, float("inf"), 0
-    for t, o, age in slave_end:
+    for t, o, age, _ in slave_end:
         if t < t_from - 1e-9:
             continue
         out += o
@@ -593,6 +595,39 @@ def check_slave_within_budget(c, slave_end, master_port, t_from, what):
     c.check(ticks > 1000 and worst >= -TDPA_BUDGET_TOL_J,
             f"{what}: the slave end gave out at most what the master put in since t = {t_from:.3f} s "
             f"(as far as it had arrived; margin min {worst:.3g} J over {ticks} ticks, out {out:.3g} J)")
+
+
+def joiner_input(master_port):
+    """[(t, input J of the period)] from tdpa_master_port's cumulative input."""
+    res, prev = [], 0.0
+    for _, (t, e_in, _) in sorted(master_port.items()):
+        res.append((t, e_in - prev))
+        prev = e_in
+    return res
+
+
+def print_tdpa_recovery(run, names, survivor_port, cut_label, joiner_in, t_first, t_works):
+    """What a failed "works again" check needs to be read after the run is gone (CI keeps no run
+    folder): each node's stream and safety transitions, then per 0.5 s from 0.5 s before the new
+    incarnation's first sample: what the surviving end gave out, the share of its ticks that were
+    cut (survivor_port: [(t, output J, cut)]; cut_label says what cut means), and what the joining
+    end put into the channel (joiner_in: [(t, input J)]), the survivor's budget."""
+    for side in names:
+        s = run.summary(side) or {}
+        st = [(e["t"], e["to"]) for e in (s.get("stream") or {}).get("events", [])]
+        sf = [(e["t"], e["to"], e.get("reason", "")) for e in (s.get("safety") or {}).get("transitions", [])]
+        print(f"  tdpa diagnosis, {side}: joined_at_s {s.get('joined_at_s')}, stream {st}, safety {sf}", flush=True)
+    t_end = (t_works if t_works is not None else t_first + 5.0) + 0.5
+    w0 = t_first - 0.5
+    while w0 < t_end:
+        w1 = w0 + 0.5
+        win = [x for x in survivor_port if w0 <= x[0] < w1]
+        out = sum(x[1] for x in win)
+        idle = sum(1 for x in win if x[2]) / len(win) if win else float("nan")
+        j_in = sum(i for t, i in joiner_in if w0 <= t < w1)
+        print(f"  tdpa diagnosis, t {w0:6.2f}-{w1:6.2f} s: survivor's end out {out:.3g} J over {len(win)} ticks, "
+              f"{100 * idle:.0f} % of them {cut_label}; joining end in {j_in:.3g} J", flush=True)
+        w0 = w1
 
 
 def tdpa_restart(args):
@@ -608,15 +643,18 @@ def tdpa_restart(args):
     check_few_dropped(c, run, ("slave", "master2"))
     ended, live = events(s, "ended"), events(s, "live")
     slave_end = tdpa_slave_end(run, "slave", s)
-    before = sum(o for t, o, _ in slave_end if t < 5.0)
+    before = sum(o for t, o, *_ in slave_end if t < 5.0)
     c.check(before > TDPA_WORKS_J, f"the slave end gave out {before:.3g} J before the kill (the measure sees it)")
     if live:
-        t_works = works_again([(t, o) for t, o, _ in slave_end], live[0])
+        t_works = works_again([(t, o) for t, o, *_ in slave_end], live[0])
         after = None if t_works is None else t_works - live[0]
         print(f"  tdpa: the new master's first sample at the slave t = {live[0]:.3f} s, the slave end works again "
               f"at {t_works} s: {after} s later", flush=True)
-        c.check(after is not None and after <= TDPA_WORKS_WITHIN_S,
-                f"the slave end works again {after} s after the new master's first sample (<= {TDPA_WORKS_WITHIN_S} s)")
+        if not c.check(after is not None and after <= TDPA_WORKS_WITHIN_S,
+                       f"the slave end works again {after} s after the new master's first sample (<= {TDPA_WORKS_WITHIN_S} s)"):
+            master2_port = tdpa_master_port(run, "master2")
+            print_tdpa_recovery(run, ("slave", "master", "master2"), [(t, o, o == 0.0) for t, o, *_ in slave_end],
+                                "giving out nothing", joiner_input(master2_port), live[0], t_works)
     if ended:
         check_slave_within_budget(c, slave_end, tdpa_master_port(run, "master2"), ended[0], "the surviving slave")
     return c.done()
@@ -645,8 +683,13 @@ def tdpa_slave_restart(args):
         after = None if t_works is None else t_works - live[0]
         print(f"  tdpa: the new slave's first sample at the master t = {live[0]:.3f} s, the master end works again "
               f"at {t_works} s: {after} s later", flush=True)
-        c.check(after is not None and after <= TDPA_WORKS_WITHIN_S,
-                f"the master end works again {after} s after the new slave's first sample (<= {TDPA_WORKS_WITHIN_S} s)")
+        if not c.check(after is not None and after <= TDPA_WORKS_WITHIN_S,
+                       f"the master end works again {after} s after the new slave's first sample (<= {TDPA_WORKS_WITHIN_S} s)"):
+            fb_zero = {round(float(r["t"]) / TDPA_DT): all(float(v) == 0.0 for k, v in r.items() if k.startswith("tau_fb_"))
+                       for r in complete_rows(run, "master")}
+            port = [(t, o, fb_zero.get(k - 1, False)) for k, (t, _, o) in sorted(master_port.items())]
+            print_tdpa_recovery(run, ("master", "slave", "slave2"), port, "with tau_fb = 0",
+                                [(t, i) for t, _, _, i in slave_end], live[0], t_works)
     return c.done()
 
 
