@@ -30,14 +30,11 @@ set_tests_properties(sim_cli.printed_sign_reports_fault PROPERTIES LABELS sim)
 add_test(NAME sim_cli.safe_stop_exits_3
          COMMAND sh -c "${SIM} --config ${CFG} --duration 2 --set run.window_s=1 --quiet --set safety.slave.qdot_max=0.001 --out ${OUT}/stop; test $? -eq 3 && grep -q '\"diverged\": false' ${OUT}/stop/summary.json && grep -q '\"t_end_s\": 2.0' ${OUT}/stop/summary.json")
 set_tests_properties(sim_cli.safe_stop_exits_3 PROPERTIES LABELS sim)
-# Closed-loop runs of each controller.type through ClosedLoopSim: every tests/sim/test_*.cpp is one
-# GoogleTest executable (label sim), with the unit tests' helpers (tests/unit/closed_loop_run.hpp).
+# Closed-loop runs of each controller.type through ClosedLoopSim: every tests/sim/test_*.cpp, in one
+# GoogleTest executable, sim_tests (label sim; tests/CMakeLists.txt), with the unit tests' helpers
+# (tests/unit/closed_loop_run.hpp).
 file(GLOB TELEOP_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-teleop_gtests(sim ${TELEOP_SIM_TESTS})
-foreach(src ${TELEOP_SIM_TESTS})
-  get_filename_component(name ${src} NAME_WE)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
-endforeach()
+teleop_gtest_bundle(sim_tests sim FILES ${TELEOP_SIM_TESTS})
 # Each comparison controller.type from the command line (wave on its plants of §6.1): a short run
 # exits 0, writes its telemetry and reports no fault.
 foreach(run wave:arm.model=linear hashemzadeh:controller.type=hashemzadeh tdpa:controller.type=tdpa)

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "closed_loop_run.hpp"
+#include "unit_shared.hpp"
 
 using namespace teleop;
 
@@ -70,7 +71,7 @@ void expect_bounds(const Extremes& x, long ticks) {
   EXPECT_LE(x.tau_s[1], 15.0);
 }
 
-const std::vector<std::string> kSmooth{"channel.forward.process=smooth", "channel.backward.process=smooth"};
+using teleop::test::kSmooth;
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;

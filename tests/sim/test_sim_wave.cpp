@@ -24,18 +24,19 @@
 #include "teleop/config/config_loader.hpp"
 #include "teleop/sim/closed_loop_sim.hpp"
 #include "teleop/util/array_eigen.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
 
 using V2 = Vec<2>;
 
-ExperimentConfig load(const std::string& name, std::vector<std::string> sets) {
+ExperimentConfig wave_config(const std::string& name, std::vector<std::string> sets) {
   sets.push_back("controller.type=wave");
   return load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/" + name, sets);
 }
 
-const std::vector<std::string> kSmooth = {"channel.forward.process=smooth", "channel.backward.process=smooth"};
+using teleop::test::kSmooth;
 const std::vector<std::string> kConstant2s = {"channel.forward.process=constant", "channel.forward.value_s=2",
                                               "channel.backward.process=constant", "channel.backward.value_s=2"};
 
@@ -89,23 +90,23 @@ void expect_bounded(const RunFigures& f, double e_ps_bound) {
 }
 
 TEST(SimWave, LinearPlantCase1SineDefaultChannel) {
-  const RunFigures f = run(load("case1_sine.yaml", {"arm.model=linear"}));
+  const RunFigures f = run(wave_config("case1_sine.yaml", {"arm.model=linear"}));
   expect_bounded(f, 1.5);
 }
 
 TEST(SimWave, LinearPlantCase2SquareDefaultChannel) {
-  const RunFigures f = run(load("case2_square.yaml", {"arm.model=linear"}));
+  const RunFigures f = run(wave_config("case2_square.yaml", {"arm.model=linear"}));
   expect_bounded(f, 1.5);
 }
 
 TEST(SimWave, LinearPlantCase1SineSmoothDelay) {
-  const RunFigures f = run(load("case1_sine.yaml", std::vector<std::string>{"arm.model=linear"} + kSmooth));
+  const RunFigures f = run(wave_config("case1_sine.yaml", std::vector<std::string>{"arm.model=linear"} + kSmooth));
   expect_bounded(f, 2.5);
 }
 
 TEST(SimWave, LinearPlantConstantDelayChannelNeverGivesOutMoreThanItTookIn) {
   for (const char* c : {"case1_sine.yaml", "case2_square.yaml"}) {
-    const RunFigures f = run(load(c, std::vector<std::string>{"arm.model=linear"} + kConstant2s));
+    const RunFigures f = run(wave_config(c, std::vector<std::string>{"arm.model=linear"} + kConstant2s));
     expect_bounded(f, 2.5);
     EXPECT_GE(f.E_min, -1e-9) << c;
     EXPECT_GT(f.E_end, 0.0) << c;  // waves are in flight at the end
@@ -113,7 +114,7 @@ TEST(SimWave, LinearPlantConstantDelayChannelNeverGivesOutMoreThanItTookIn) {
 }
 
 TEST(SimWave, TwoLinkArmCase1SineDefaultChannel) {
-  const RunFigures f = run(load("case1_sine.yaml", {}));
+  const RunFigures f = run(wave_config("case1_sine.yaml", {}));
   expect_bounded(f, 1.5);
 }
 

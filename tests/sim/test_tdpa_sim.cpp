@@ -16,11 +16,12 @@
 #include "teleop/config/config_loader.hpp"
 #include "teleop/sim/closed_loop_sim.hpp"
 #include "teleop/system/tdpa_controller.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
 
-ExperimentConfig load(const std::string& name, const std::vector<std::string>& extra) {
+ExperimentConfig tdpa_config(const std::string& name, const std::vector<std::string>& extra) {
   std::vector<std::string> sets = {"controller.type=tdpa", "run.duration_s=30", "run.window_s=10"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/" + name, sets);
@@ -69,12 +70,12 @@ void expect_bounds(const ExperimentConfig& cfg) {
   EXPECT_GE(o.w_m_min, -0.03 * o.e_m_in_at_w_m_min - 1e-9);
 }
 
-const std::vector<std::string> kSmooth = {"channel.forward.process=smooth", "channel.backward.process=smooth"};
+using teleop::test::kSmooth;
 
-TEST(TdpaSim, Case1SineUniformDelays) { expect_bounds(load("case1_sine.yaml", {})); }
-TEST(TdpaSim, Case1SineSmoothDelays) { expect_bounds(load("case1_sine.yaml", kSmooth)); }
-TEST(TdpaSim, Case2SquareUniformDelays) { expect_bounds(load("case2_square.yaml", {})); }
-TEST(TdpaSim, Case2SquareSmoothDelays) { expect_bounds(load("case2_square.yaml", kSmooth)); }
+TEST(TdpaSim, Case1SineUniformDelays) { expect_bounds(tdpa_config("case1_sine.yaml", {})); }
+TEST(TdpaSim, Case1SineSmoothDelays) { expect_bounds(tdpa_config("case1_sine.yaml", kSmooth)); }
+TEST(TdpaSim, Case2SquareUniformDelays) { expect_bounds(tdpa_config("case2_square.yaml", {})); }
+TEST(TdpaSim, Case2SquareSmoothDelays) { expect_bounds(tdpa_config("case2_square.yaml", kSmooth)); }
 
 }  // namespace
 }  // namespace teleop

@@ -30,4 +30,7 @@ class ModelEval {
   mutable ArmData data_;
 };
 
+/// The tests' true theta of the thesis's two-link arm (4.3): m1 = 4, m2 = 0.5, l1 = l2 = 0.5.
+inline const ParamVec kTwoLinkTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+
 }  // namespace teleop::test

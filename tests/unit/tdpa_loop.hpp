@@ -23,11 +23,17 @@
 #include "teleop/system/tdpa_controller.hpp"
 #include "teleop/util/array_eigen.hpp"
 #include "teleop/util/rk4.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop::tdpa_test {
 
 using V2 = Vec<2>;
-constexpr int kTwoLinkJoints = 2, kTwoLinkParams = 5;  ///< the case's arm: the thesis's two_link, theta (4.3)
+using teleop::test::kTwoLinkJoints;  // the case's arm: the thesis's two_link
+using teleop::test::kTwoLinkParams;
+
+/// The smooth delays of the tdpa loop tests, in ticks of 1 ms at send tick k.
+inline int delay_f(int k) { return 250 + static_cast<int>(200 * std::sin(2 * M_PI * k / 3700.0)); }  // 50-450 ms
+inline int delay_b(int k) { return 400 + static_cast<int>(350 * std::sin(2 * M_PI * k / 2300.0 + 1.0)); }  // 50-750 ms
 
 inline ExperimentConfig config(const std::vector<std::string>& extra = {}) {
   // No local master damping: these loops check the channel's energy bookkeeping at the ports.

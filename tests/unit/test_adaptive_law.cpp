@@ -26,17 +26,17 @@ namespace {
 const test::ModelEval kArm{ArmModel::two_link()};
 const P kTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
 
-struct Trace : test::LyapunovTrace {
+struct ArcTrace : test::LyapunovTrace {
   bool in_box = true;
 };
 
 // Slave-type regulation to a fixed q_d (qdot_d = qddot_d = 0) with tau = -u, no disturbance.
 template <int N>
-Trace regulate(AdaptiveRobustGains g, const P& theta_hat0, double T, double dt = 1e-3) {
+ArcTrace regulate(AdaptiveRobustGains g, const P& theta_hat0, double T, double dt = 1e-3) {
   AdaptiveRobustLawT<N> law(kArm, g, theta_hat0);
   const J q_d(0.3, -0.2), K1(1.0, 1.0);
   Vec<4> x = Vec<4>::Zero();
-  Trace tr;
+  ArcTrace tr;
   const int n = static_cast<int>(T / dt);
   for (int k = 0; k < n; ++k) {
     const J q = x.head<2>(), qdot = x.tail<2>();
@@ -76,7 +76,7 @@ TYPED_TEST_SUITE(AdaptiveRobustLawN, Instantiations);
 
 TYPED_TEST(AdaptiveRobustLawN, LyapunovFunctionDoesNotGrowWithUpdateFirst) {
   constexpr int N = TypeParam::value;
-  const Trace tr = regulate<N>(gains(60.0, UpdateOrder::kUpdateFirst), 0.8 * kTheta, 10.0);
+  const ArcTrace tr = regulate<N>(gains(60.0, UpdateOrder::kUpdateFirst), 0.8 * kTheta, 10.0);
   ASSERT_TRUE(tr.finite);
   EXPECT_LE(tr.max_increase, 1e-6 * tr.V0);  // non-increasing up to round-off and O(dt^2)
   EXPECT_LT(tr.V_end, 0.01 * tr.V0);
@@ -85,8 +85,8 @@ TYPED_TEST(AdaptiveRobustLawN, LyapunovFunctionDoesNotGrowWithUpdateFirst) {
 TYPED_TEST(AdaptiveRobustLawN, TorqueFirstOrderPumpsEnergyInAtHighGain) {
   constexpr int N = TypeParam::value;
   // omega dt ~ 0.2 regime of digest 5: the same gains, only the order differs.
-  const Trace update_first = regulate<N>(gains(400.0, UpdateOrder::kUpdateFirst), 0.8 * kTheta, 3.0);
-  const Trace torque_first = regulate<N>(gains(400.0, UpdateOrder::kTorqueFirst), 0.8 * kTheta, 3.0);
+  const ArcTrace update_first = regulate<N>(gains(400.0, UpdateOrder::kUpdateFirst), 0.8 * kTheta, 3.0);
+  const ArcTrace torque_first = regulate<N>(gains(400.0, UpdateOrder::kTorqueFirst), 0.8 * kTheta, 3.0);
   ASSERT_TRUE(update_first.finite);
   EXPECT_LE(update_first.V_max, update_first.V0 * (1 + 1e-9));
   EXPECT_TRUE(!torque_first.finite || torque_first.V_max > 10.0 * torque_first.V0);
@@ -96,7 +96,7 @@ TYPED_TEST(AdaptiveRobustLawN, PrintedSignDiverges) {
   constexpr int N = TypeParam::value;
   auto g = gains(60.0, UpdateOrder::kUpdateFirst);
   g.sign = AdaptiveLawSign::kPrinted;
-  const Trace tr = regulate<N>(g, 0.8 * kTheta, 3.0);
+  const ArcTrace tr = regulate<N>(g, 0.8 * kTheta, 3.0);
   EXPECT_TRUE(!tr.finite || tr.V_max > 100.0 * tr.V0);
 }
 
@@ -104,7 +104,7 @@ TYPED_TEST(AdaptiveRobustLawN, ProjectionKeepsEstimatesInTheirBounds) {
   constexpr int N = TypeParam::value;
   auto g = gains(400.0, UpdateOrder::kUpdateFirst, 0.0);  // sgn chattering drives drift
   g.projection = ArmParamBox{0.9 * kTheta, 1.1 * kTheta};
-  const Trace tr = regulate<N>(g, kTheta, 5.0);
+  const ArcTrace tr = regulate<N>(g, kTheta, 5.0);
   EXPECT_TRUE(tr.finite);
   EXPECT_TRUE(tr.in_box);
 }

@@ -11,11 +11,12 @@
 #include "teleop/config/arm_size.hpp"
 #include "expect_config_error.hpp"
 #include "teleop/plant/arm_from_config.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
 
-const std::string kConfigDir = std::string(TELEOP_SOURCE_DIR) + "/config";
+using teleop::test::kConfigDir;
 
 // The two-link arm's non-uniform defaults must be set for a 7-joint arm (one value broadcasts), and
 // the limits and q0 inside the Panda's <limit> (models/panda.urdf).

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "arm_fixture.hpp"
 #include "chain_test_util.hpp"
 #include "gains.hpp"
 #include "teleop/control/adaptive_robust_law.hpp"
@@ -17,7 +18,7 @@ namespace {
 
 // The thesis's arm (4.3) and a design at q0 = [0, q2].
 const ArmModel kTwoLink = ArmModel::two_link();
-const ParamVec kTwoLinkTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+using teleop::test::kTwoLinkTheta;
 gains::Design two_link_design(double q2) {
   gains::Design d;
   d.q0 = JointVec::Zero(2);

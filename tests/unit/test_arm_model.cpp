@@ -19,20 +19,20 @@
 namespace teleop {
 namespace {
 
-struct Case {
+struct ArmCase {
   std::string name;
   ArmModel model;
   ParamVec theta;                             // the true parameters
   std::function<double(const JointVec&)> U;   // potential energy of the true arm (chains; else empty)
 };
 
-const std::vector<Case>& cases() {
-  static const std::vector<Case> all = [] {
+const std::vector<ArmCase>& arm_cases() {
+  static const std::vector<ArmCase> all = [] {
     JointVec J(3), B(3);
     J << 4.0, 3.0, 0.5;
     B << 2.0, 2.0, 0.1;
     const SerialChain two = chain_test::two_link(), panda = chain_test::panda();
-    return std::vector<Case>{
+    return std::vector<ArmCase>{
         {"two_link", ArmModel::two_link(9.81, CoriolisForm::kChristoffel), ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5), {}},
         {"two_link_printed", ArmModel::two_link(9.81, CoriolisForm::kPrinted), ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5), {}},
         {"linear_2", ArmModel::linear(2), ArmModel::linear_theta(J.head(2), B.head(2)), {}},
@@ -53,7 +53,7 @@ JointVec rand_vec(std::mt19937_64& rng, int n, double scale) {
 }
 
 // Mdot along the motion, by central difference in time: (M(q + h qdot) - M(q - h qdot)) / 2h.
-JointMat mdot_fd(const Case& c, ArmData& d, const JointVec& q, const JointVec& qdot) {
+JointMat mdot_fd(const ArmCase& c, ArmData& d, const JointVec& q, const JointVec& qdot) {
   const double h = 1e-6;
   const JointMat Mp = inertia(c.model, d, q + h * qdot, c.theta);
   const JointMat Mm = inertia(c.model, d, q - h * qdot, c.theta);
@@ -83,7 +83,7 @@ TEST(ArmModel, SizesComeFromTheModel) {
 // For the closed forms the regressor has full column rank: the base set is the whole theta in
 // order, so the adaptive laws adapt the same theta as before (theta_b = theta, Y_b = Y).
 TEST(ArmModel, BaseSetOfTheClosedFormsIsTheWholeThetaInOrder) {
-  for (const auto& c : cases()) {
+  for (const auto& c : arm_cases()) {
     if (c.model.kind() == ArmModelKind::kChain) continue;
     const int P = c.model.params();
     std::vector<int> all(P);
@@ -96,7 +96,7 @@ TEST(ArmModel, BaseSetOfTheClosedFormsIsTheWholeThetaInOrder) {
 }
 
 TEST(ArmModel, BaseRegressorAndBaseGravityGiveTheFullModelsTorques) {
-  for (const auto& c : cases()) {
+  for (const auto& c : arm_cases()) {
     ArmData d(c.model);
     const int n = c.model.joints();
     const ParamVec th_b = c.model.base().reduce(c.theta);
@@ -154,7 +154,7 @@ TEST(ArmModel, TwoLinkThetaFromMassesMatchesDigest) {
 }
 
 TEST(ArmModel, InertiaSymmetricPositiveDefinite) {
-  for (const auto& c : cases()) {
+  for (const auto& c : arm_cases()) {
     ArmData d(c.model);
     const int n = c.model.joints();
     std::mt19937_64 rng(1);
@@ -168,7 +168,7 @@ TEST(ArmModel, InertiaSymmetricPositiveDefinite) {
 }
 
 TEST(ArmModel, MdotMinus2CIsSkewSymmetric) {
-  for (const auto& c : cases()) {
+  for (const auto& c : arm_cases()) {
     if (c.model.kind() == ArmModelKind::kTwoLink && c.model.coriolis_form() == CoriolisForm::kPrinted) continue;
     ArmData d(c.model);
     const int n = c.model.joints();
@@ -188,7 +188,7 @@ TEST(ArmModel, PrintedCoriolisIsNotSkewSymmetricButGivesTheSameCqdot) {
   const ArmModel chris = ArmModel::two_link(9.81, CoriolisForm::kChristoffel);
   const ParamVec th = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
   ArmData dp(printed), dc(chris);
-  const Case cp{"printed", printed, th, {}};  // no U: this case checks C only
+  const ArmCase cp{"printed", printed, th, {}};  // no U: this case checks C only
   std::mt19937_64 rng(3);
   double worst = 0.0;
   for (int k = 0; k < 200; ++k) {
@@ -203,7 +203,7 @@ TEST(ArmModel, PrintedCoriolisIsNotSkewSymmetricButGivesTheSameCqdot) {
 }
 
 TEST(ArmModel, RegressorTimesThetaIsInverseDynamicsForAnyTheta) {
-  for (const auto& c : cases()) {
+  for (const auto& c : arm_cases()) {
     ArmData d(c.model);
     const int n = c.model.joints(), P = c.model.params();
     std::mt19937_64 rng(4);
@@ -231,7 +231,7 @@ TEST(ArmModel, GravityIsGradientOfPotentialEnergy) {
   // (q from the horizontal). The linear plant has no potential: G = 0.
   const double m1 = 4.0, m2 = 0.5, l1 = 0.5, l2 = 0.5, g = 9.81;
   auto U = [&](const JointVec& q) { return g * ((m1 + m2) * l1 * std::sin(q(0)) + m2 * l2 * std::sin(q(0) + q(1))); };
-  for (const auto& c : cases()) {
+  for (const auto& c : arm_cases()) {
     ArmData d(c.model);
     const int n = c.model.joints();
     std::mt19937_64 rng(5);
@@ -272,7 +272,7 @@ TEST(ArmModel, TwoLinkInertiaMatchesKineticEnergyOfPointMasses) {
 TEST(ArmModel, ForwardDynamicsInvertsInverseDynamics) {
   // qddot = FD(q, qdot, tau) must give back tau through Y(q, qdot, qdot, qddot) theta, with and
   // without G (the target model).
-  for (const auto& c : cases()) {
+  for (const auto& c : arm_cases()) {
     ArmData d(c.model);
     const int n = c.model.joints();
     std::mt19937_64 rng(7);

@@ -19,6 +19,7 @@
 #include "teleop/config/config_loader.hpp"
 #include "expect_config_error.hpp"
 #include "teleop/io/csv_table.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
@@ -33,9 +34,9 @@ double thread_cpu_s() {
 namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kTwoLinkJoints = 2;  ///< the defaults' and case1's arm: the thesis's two_link
-constexpr int kTwoLinkParams = 5;  ///< its theta = [th1..th5] (4.3)
-const std::string kConfigDir = std::string(TELEOP_SOURCE_DIR) + "/config";
+using teleop::test::kConfigDir;
+using teleop::test::kTwoLinkJoints;  // the defaults' and case1's arm
+using teleop::test::kTwoLinkParams;
 
 /// A fresh directory per test, removed afterwards.
 class TempDir {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "teleop/config/config_loader.hpp"
+#include "unit_shared.hpp"
 
 namespace {
 
@@ -15,7 +16,7 @@ using teleop::load_experiment_config;
 using teleop::to_yaml;
 using teleop::to_yaml_emitter;
 
-const std::string kConfigDir = std::string(TELEOP_SOURCE_DIR) + "/config";
+using teleop::test::kConfigDir;
 
 void expect_same_text(const ExperimentConfig& c, const std::string& what) {
   const std::string text = to_yaml(c), emitted = to_yaml_emitter(c);

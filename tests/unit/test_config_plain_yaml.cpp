@@ -15,6 +15,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "../../common/src/config/config_plain_yaml.hpp"
+#include "unit_shared.hpp"
 
 namespace {
 
@@ -48,18 +49,13 @@ void strip_lines(ConfigNode& n) {
 
 std::string yaml_tree(const std::string& text) { return tree(from_yaml(YAML::Load(text), teleop::config_detail::yaml_node_cap(text.size()))); }
 
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using teleop::test::read_file;
 
 TEST(PlainYaml, ShippedConfigsGiveYamlLoadsTree) {
   int parsed = 0;
   for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(TELEOP_SOURCE_DIR) + "/config")) {
     if (e.path().extension() != ".yaml") continue;
-    const std::string text = read(e.path());
+    const std::string text = read_file(e.path());
     const auto plain = parse_plain_yaml(text);
     if (!plain) continue;  // outside the subset (a block list, ...)
     ++parsed;

@@ -12,6 +12,7 @@
 #include "teleop/delay/delay_line.hpp"
 #include "delay_config_util.hpp"
 #include "teleop/delay/delay_process.hpp"
+#include "unit_shared.hpp"
 
 // ---- allocation counter for this test executable (counts only while g_count_allocs is set) ----
 namespace {
@@ -38,7 +39,7 @@ namespace teleop {
 namespace {
 
 using Kind = DelayProcessConfig::Kind;
-constexpr double kDt = 1e-3;
+using teleop::test::kDt;
 
 struct Sample {
   double q[2] = {0.0, 0.0};

@@ -17,14 +17,15 @@
 #include "teleop/delay/smooth_delay.hpp"
 #include "teleop/delay/trace_delay.hpp"
 #include "teleop/delay/uniform_delay.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
 
 using Kind = DelayProcessConfig::Kind;
-constexpr double kDt = 1e-3;  // 1 kHz send rate
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using teleop::test::kDt;  // 1 kHz send rate
+using teleop::test::kInf;
+using teleop::test::kNaN;
 
 DelayProcessConfig constant_cfg(double v) {
   DelayProcessConfig c;

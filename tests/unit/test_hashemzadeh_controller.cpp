@@ -11,13 +11,15 @@
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/system/hashemzadeh_controller.hpp"
 #include "teleop/util/array_eigen.hpp"
+#include "unit_shared.hpp"
 
 using namespace teleop;
 using J = Vec<2>;
 
 namespace {
-constexpr double kDt = 1e-3;
-constexpr int kTwoLinkJoints = 2, kTwoLinkParams = 5;  ///< the thesis's two_link and its theta (4.3)
+using teleop::test::kDt;
+using teleop::test::kTwoLinkJoints;
+using teleop::test::kTwoLinkParams;
 
 ExperimentConfig free_motion_config() {
   ExperimentConfig c;

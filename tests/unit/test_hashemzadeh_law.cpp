@@ -25,7 +25,7 @@ using J = Vec<2>;
 using P = Vec<5>;
 
 namespace {
-const P kTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+const P kTrueTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
 
 J random_vec(std::mt19937& rng, double scale) {
   std::uniform_real_distribution<double> d(-scale, scale);
@@ -41,27 +41,27 @@ Law::Params params(double gamma, double phi) {
   return p;
 }
 
-struct Trace : test::LyapunovTrace {
+struct HashemzadehTrace : test::LyapunovTrace {
   double e_end = INFINITY, eps_end = INFINITY;
 };
 
 // Master and slave of (6.10) in free motion with T = 0 and Delta = 0, each with its own law.
-Trace free_motion(const Law::Params& pm, const Law::Params& ps, double T_end, double dt = 1e-3) {
+HashemzadehTrace free_motion(const Law::Params& pm, const Law::Params& ps, double T_end, double dt = 1e-3) {
   const test::ModelEval arm{ArmModel::two_link()};
-  Law master(arm, pm, 0.8 * kTheta), slave(arm, ps, 1.2 * kTheta);
+  Law master(arm, pm, 0.8 * kTrueTheta), slave(arm, ps, 1.2 * kTrueTheta);
   Vec<4> xm, xs;
   xm << 0.3, -0.2, 0.0, 0.0;
   xs << -0.1, 0.4, 0.0, 0.0;
-  Trace tr;
+  HashemzadehTrace tr;
   const int n = static_cast<int>(T_end / dt);
   for (int k = 0; k < n; ++k) {
     const J qm = xm.head<2>(), qdm = xm.tail<2>(), qs = xs.head<2>(), qds = xs.tail<2>();
     // T = 0: e_pm = q_s - q_m, e_ps = q_m - q_s; edot_p = e_v exactly (6.12), (6.14).
     const Law::Errors em{qs - qm, qds - qdm, qds - qdm}, es{qm - qs, qdm - qds, qdm - qds};
     const J eps_m = qdm - em.e_p, eps_s = qds - es.e_p;
-    const P tm = master.theta_hat() - kTheta, ts = slave.theta_hat() - kTheta;
-    const double V = 0.5 * eps_m.dot(arm.inertia(qm, kTheta) * eps_m) + 0.5 * tm.dot(tm.cwiseQuotient(pm.gamma)) +
-                     0.5 * eps_s.dot(arm.inertia(qs, kTheta) * eps_s) + 0.5 * ts.dot(ts.cwiseQuotient(ps.gamma)) +
+    const P tm = master.theta_hat() - kTrueTheta, ts = slave.theta_hat() - kTrueTheta;
+    const double V = 0.5 * eps_m.dot(arm.inertia(qm, kTrueTheta) * eps_m) + 0.5 * tm.dot(tm.cwiseQuotient(pm.gamma)) +
+                     0.5 * eps_s.dot(arm.inertia(qs, kTrueTheta) * eps_s) + 0.5 * ts.dot(ts.cwiseQuotient(ps.gamma)) +
                      0.5 * (qm - qs).squaredNorm();
     if (!tr.observe(V)) break;
     tr.e_end = (qm - qs).norm();
@@ -71,7 +71,7 @@ Trace free_motion(const Law::Params& pm, const Law::Params& ps, double T_end, do
     auto plant = [&](const J& tau) {
       return [&arm, tau](double, const Vec<4>& s) {
         Vec<4> d;
-        d << s.tail<2>(), arm.forward_dynamics(s.head<2>(), s.tail<2>(), tau, kTheta);
+        d << s.tail<2>(), arm.forward_dynamics(s.head<2>(), s.tail<2>(), tau, kTrueTheta);
         return d;
       };
     };
@@ -89,8 +89,8 @@ TEST(HashemzadehLaw, RegressorIdentityForTheErrorArguments) {
     for (int i = 0; i < 200; ++i) {
       const J q = random_vec(rng, 3.0), qdot = random_vec(rng, 2.0);
       const J e = random_vec(rng, 3.0) - q, edot = random_vec(rng, 2.0) - qdot;  // q_r - q, qdot_r - qdot
-      const J lhs = arm.inertia(q, kTheta) * edot + arm.coriolis(q, qdot, kTheta) * e + arm.gravity(q, kTheta);
-      EXPECT_NEAR((lhs - arm.regressor(q, qdot, e, edot) * kTheta).norm(), 0.0, 1e-12);  // Y theta = M edot + C e + G
+      const J lhs = arm.inertia(q, kTrueTheta) * edot + arm.coriolis(q, qdot, kTrueTheta) * e + arm.gravity(q, kTrueTheta);
+      EXPECT_NEAR((lhs - arm.regressor(q, qdot, e, edot) * kTrueTheta).norm(), 0.0, 1e-12);  // Y theta = M edot + C e + G
     }
   }
 }
@@ -101,22 +101,22 @@ TEST(HashemzadehLaw, ClosedLoopErrorEquationHasTheDerivedSign) {
   std::mt19937 rng(11);
   const test::ModelEval arm{ArmModel::two_link()};
   for (int i = 0; i < 100; ++i) {
-    Law law(arm, params(1e-12, 0.1), kTheta + 0.3 * P::Ones());  // Gamma tiny: theta_hat fixed this step
+    Law law(arm, params(1e-12, 0.1), kTrueTheta + 0.3 * P::Ones());  // Gamma tiny: theta_hat fixed this step
     const J q = random_vec(rng, 2.0), qdot = random_vec(rng, 1.5);
     const J q_r = random_vec(rng, 2.0), qdot_r = random_vec(rng, 1.5);
     const Law::Errors e{q_r - q, qdot_r - qdot, qdot_r - qdot};
     const auto out = law.step(q, qdot, e, 1e-3);
-    const J qddot = arm.forward_dynamics(q, qdot, -out.u, kTheta);
+    const J qddot = arm.forward_dynamics(q, qdot, -out.u, kTrueTheta);
     const J eps = qdot - e.e_p, epsdot = qddot - e.edot_p;
-    const J lhs = arm.inertia(q, kTheta) * epsdot + arm.coriolis(q, qdot, kTheta) * eps;
-    const J rhs = arm.regressor(q, qdot, e.e_p, e.edot_p) * (law.theta_hat() - kTheta) - out.tau_bar;  // -Y_th = Y (3.10)
+    const J lhs = arm.inertia(q, kTrueTheta) * epsdot + arm.coriolis(q, qdot, kTrueTheta) * eps;
+    const J rhs = arm.regressor(q, qdot, e.e_p, e.edot_p) * (law.theta_hat() - kTrueTheta) - out.tau_bar;  // -Y_th = Y (3.10)
     EXPECT_NEAR((lhs - rhs).norm(), 0.0, 1e-9);
     EXPECT_NEAR((out.eps - eps).norm(), 0.0, 1e-15);
   }
 }
 
 TEST(HashemzadehLaw, FreeMotionWithoutDelayConvergesAndTheLyapunovFunctionDoesNotGrow) {
-  const Trace tr = free_motion(params(40.0, 0.05), params(60.0, 0.05), 20.0);
+  const HashemzadehTrace tr = free_motion(params(40.0, 0.05), params(60.0, 0.05), 20.0);
   ASSERT_TRUE(tr.finite);
   EXPECT_GT(tr.V0, 0.05);
   EXPECT_LE(tr.max_increase, 1e-6 * tr.V0);  // non-increasing up to O(dt^2) per step
@@ -126,7 +126,7 @@ TEST(HashemzadehLaw, FreeMotionWithoutDelayConvergesAndTheLyapunovFunctionDoesNo
 
 TEST(HashemzadehLaw, FreeMotionWithSgnConvergesToTheChatteringBand) {
   // sgn(eps) at 1 kHz: eps chatters at about K_Delta dt |M^-1| ~ 0.04 rad/s; V stays below V(0).
-  const Trace tr = free_motion(params(40.0, 0.0), params(60.0, 0.0), 20.0);
+  const HashemzadehTrace tr = free_motion(params(40.0, 0.0), params(60.0, 0.0), 20.0);
   ASSERT_TRUE(tr.finite);
   EXPECT_LE(tr.V_max, tr.V0 * (1 + 1e-9));
   EXPECT_LT(tr.e_end, 0.01);
@@ -135,7 +135,7 @@ TEST(HashemzadehLaw, FreeMotionWithSgnConvergesToTheChatteringBand) {
 TEST(HashemzadehLaw, FlippedAdaptiveSignMakesTheLyapunovFunctionGrow) {
   auto pm = params(40.0, 0.05), ps = params(60.0, 0.05);
   pm.flipped_sign = ps.flipped_sign = true;
-  const Trace tr = free_motion(pm, ps, 5.0);
+  const HashemzadehTrace tr = free_motion(pm, ps, 5.0);
   EXPECT_TRUE(!tr.finite || tr.V_max > 10.0 * tr.V0);
 }
 
@@ -143,7 +143,7 @@ TEST(HashemzadehLaw, QuotientIsThePrintedOneOutsideTheFloorAndBoundedInside) {
   const test::ModelEval arm{ArmModel::two_link()};
   auto p = params(40.0, 0.0);
   p.eps_min = 0.05;
-  const Law law(arm, p, kTheta);
+  const Law law(arm, p, kTrueTheta);
   const Law::Errors e{J(0.3, -0.1), J(0.5, 0.2), J(0.4, 0.3)};
   const double num = e.e_v.dot(e.e_p + e.edot_p - e.e_v);
   const J base = -0.5 * e.edot_p - 0.5 * e.e_v;
@@ -165,5 +165,5 @@ TEST(HashemzadehLaw, RejectsANonPositiveFloor) {
   const test::ModelEval arm{ArmModel::two_link()};
   auto p = params(40.0, 0.0);
   p.eps_min = 0.0;
-  EXPECT_THROW(Law(arm, p, kTheta), std::invalid_argument);
+  EXPECT_THROW(Law(arm, p, kTrueTheta), std::invalid_argument);
 }

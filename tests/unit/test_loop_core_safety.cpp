@@ -16,6 +16,7 @@
 #include "teleop/system/master_loop_core.hpp"
 #include "teleop/system/slave_loop_core.hpp"
 #include "teleop/util/array_eigen.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
@@ -26,13 +27,9 @@ ParamVec arc_theta_s_hat(const SlaveLoopCore& core) {
 }
 
 using V2 = Vec<2>;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using teleop::test::kNaN;
 
-ExperimentConfig config(const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets = {"run.duration_s=10", "run.window_s=2"};
-  sets.insert(sets.end(), extra.begin(), extra.end());
-  return load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml", sets);
-}
+using teleop::test::case1_10s;
 
 // Forwards to a simulated arm, records every command, and can corrupt what it reports.
 class RecordingDriver final : public ArmDriver {
@@ -100,23 +97,23 @@ void run_with_bad_sample(const ExperimentConfig& cfg, double bad, const char* ex
 }
 
 TEST(SlaveSafety, ReceivedOutOfRangePositionNeverReachesTheArm) {
-  run_with_bad_sample(config(), 3.0, "q_m_rx[1] = 3 at t = 0.5 s (limit [-2.9, 2.9])", false);  // safety.master.q_max
-  run_with_bad_sample(config(), 1e6, "q_m_rx[1] = 1e+06 at t = 0.5 s (bound 1000)", true);  // run.divergence_bound
+  run_with_bad_sample(case1_10s(), 3.0, "q_m_rx[1] = 3 at t = 0.5 s (limit [-2.9, 2.9])", false);  // safety.master.q_max
+  run_with_bad_sample(case1_10s(), 1e6, "q_m_rx[1] = 1e+06 at t = 0.5 s (bound 1000)", true);  // run.divergence_bound
 }
 
 TEST(SlaveSafety, HugeFinitePositionPastTheRangeCheckIsStoppedOnTheDivergingTick) {
   // With joint limits wide enough to let 500 rad in, the torque of that tick is the divergence:
   // the command of that very tick is already the safe one.
-  run_with_bad_sample(config({"safety.master.q_min=-1e7", "safety.master.q_max=1e7"}), 500.0, "tau_s[1]", true);
+  run_with_bad_sample(case1_10s({"safety.master.q_min=-1e7", "safety.master.q_max=1e7"}), 500.0, "tau_s[1]", true);
 }
 
 TEST(SlaveSafety, Position1e300AndNaNNeverReachTheArm) {
-  run_with_bad_sample(config(), 1e300, "q_m_rx[1] = 1e+300", true);
-  run_with_bad_sample(config(), kNaN, "q_m_rx[1] = nan", true);
+  run_with_bad_sample(case1_10s(), 1e300, "q_m_rx[1] = 1e+300", true);
+  run_with_bad_sample(case1_10s(), kNaN, "q_m_rx[1] = nan", true);
 }
 
 TEST(SlaveSafety, NonFiniteArmStateGivesZeroTorqueAndFreezesAdaptation) {
-  SlaveRig r(config());
+  SlaveRig r(case1_10s());
   ParamVec theta_at_fault;
   EnvVec ext_at_fault;
   for (std::uint64_t k = 0; k < 1000; ++k) {
@@ -145,7 +142,7 @@ TEST(SlaveSafety, NonFiniteArmStateGivesZeroTorqueAndFreezesAdaptation) {
 TEST(SlaveSafety, BadPositionHoldsAtTheLastOneThatPassed) {
   for (const double bad : {kNaN, 1e6, -1.7e308}) {
     SCOPED_TRACE(bad);
-    SlaveRig r(config());
+    SlaveRig r(case1_10s());
     V2 last_good;
     for (std::uint64_t k = 0; k < 1500; ++k) {
       if (k == 399) last_good = r.arm->read().q;  // what tick 399 reads, the last that passes
@@ -168,7 +165,7 @@ TEST(SlaveSafety, BadPositionHoldsAtTheLastOneThatPassed) {
 }
 
 TEST(SlaveSafety, StaleArmStateAndVelocityLimitAreSafeStops) {
-  SlaveRig stale(config());
+  SlaveRig stale(case1_10s());
   for (std::uint64_t k = 0; k < 300; ++k) {
     if (k == 100) stale.driver.corrupt = [&](ArmState& s) { s.periods_since_update = stale.cfg.safety.driver_deadline_periods; };
     stale.core.offer(stale.t(k), 0.0, stale.live(stale.t(k)));
@@ -179,7 +176,7 @@ TEST(SlaveSafety, StaleArmStateAndVelocityLimitAreSafeStops) {
   EXPECT_EQ(stale.core.safety_json()["fault"]["kind"], "stale_state");
   expect_bounded(stale.driver.written, stale.cfg.safety.slave.tau_max);
 
-  SlaveRig fast(config());
+  SlaveRig fast(case1_10s());
   for (std::uint64_t k = 0; k < 300; ++k) {
     if (k == 100) fast.driver.corrupt = [](ArmState& s) { s.qdot(0) = 3.5; };
     fast.core.offer(fast.t(k), 0.0, fast.live(fast.t(k)));
@@ -220,12 +217,12 @@ void expect_no_command_while_stale(const ExperimentConfig& cfg, std::unique_ptr<
 }
 
 TEST(SlaveSafety, AStaleArmStateGetsNoCommandSoTheDriversDeadlineActs) {
-  const ExperimentConfig cfg = config();
+  const ExperimentConfig cfg = case1_10s();
   expect_no_command_while_stale<SlaveLoopCore>(cfg, SimulatedArm::make_slave(cfg), cfg.safety.slave.tau_max);
 }
 
 TEST(MasterSafety, AStaleArmStateGetsNoCommandSoTheDriversDeadlineActs) {
-  const ExperimentConfig cfg = config();
+  const ExperimentConfig cfg = case1_10s();
   expect_no_command_while_stale<MasterLoopCore>(cfg, SimulatedArm::make_master(cfg), cfg.safety.master.tau_max);
 }
 
@@ -274,12 +271,12 @@ void expect_interaction_bound_stops(const ExperimentConfig& cfg, std::unique_ptr
 }
 
 TEST(SlaveSafety, AContactTorqueOverItsBoundIsASafeStopHeldWhereTheLastStatePassed) {
-  const ExperimentConfig cfg = config();
+  const ExperimentConfig cfg = case1_10s();
   expect_interaction_bound_stops<SlaveLoopCore>(cfg, SimulatedArm::make_slave(cfg), cfg.safety.slave, "tau_ext", 0.02);
 }
 
 TEST(MasterSafety, AnOperatorTorqueOverItsBoundIsASafeStopHeldWhereTheLastStatePassed) {
-  const ExperimentConfig cfg = config();
+  const ExperimentConfig cfg = case1_10s();
   expect_interaction_bound_stops<MasterLoopCore>(cfg, SimulatedArm::make_master(cfg), cfg.safety.master, "tau_hum", 0.1);
 }
 
@@ -287,7 +284,7 @@ TEST(MasterSafety, AnOperatorTorqueOverItsBoundIsASafeStopHeldWhereTheLastStateP
 // Euler step of (3.43) makes Gamma indefinite; clip_to_box kept theta_ext_hat finite at the box's
 // corners, and nothing fired. The Gamma check latches it at once, and the commands stay bounded.
 TEST(SlaveSafety, AGammaThatIsNoLongerPositiveDefiniteIsAFault) {
-  ExperimentConfig cfg = config();
+  ExperimentConfig cfg = case1_10s();
   cfg.estimator.alpha = 0.0;
   cfg.estimator.gamma0 = 1000.0;
   SlaveRig r(cfg);
@@ -299,7 +296,7 @@ TEST(SlaveSafety, AGammaThatIsNoLongerPositiveDefiniteIsAFault) {
   EXPECT_EQ(r.core.safety_json()["fault"]["what"], "Gamma") << r.core.fault();
   expect_bounded(r.driver.written, cfg.safety.slave.tau_max);
   // The thesis's alpha: no fault over the same ticks.
-  SlaveRig ok(config());
+  SlaveRig ok(case1_10s());
   for (std::uint64_t k = 0; k < 2000; ++k) {
     ok.core.offer(ok.t(k), 0.0, ok.live(ok.t(k)));
     ok.core.tick(k);
@@ -316,10 +313,10 @@ void expect_start_checked(const char* what, std::unique_ptr<SimulatedArm> (*make
   // Nothing pushes the arm but the command: no operator, no disturbance, the environment out of reach.
   std::vector<std::string> quiet = {"human.amplitude=[0, 0]", "disturbance.amplitude=[0, 0]",
                                     "environment.contact.enabled=true", "environment.contact.q_contact=[1, 1]"};
-  const ExperimentConfig cfg = config(quiet);
+  const ExperimentConfig cfg = case1_10s(quiet);
   const std::string side = std::string(what) == "q_m_start" ? "master" : "slave";
   quiet.push_back(side + ".q0=[" + std::to_string(offset) + ", 0]");
-  const ExperimentConfig elsewhere = config(quiet);
+  const ExperimentConfig elsewhere = case1_10s(quiet);
   auto arm = make(elsewhere);  // the arm starts at q0 + offset on joint 1; the core expects master.q0
   RecordingDriver driver(*arm);
   Core core(cfg, driver, arm.get());
@@ -357,9 +354,9 @@ TEST(MasterSafety, AJoinStartsTheSchemeAtRestWhereTheArmIsForEveryController) {
     std::vector<std::string> quiet = {"controller.type=" + type, "human.amplitude=[0, 0]",
                                       "disturbance.amplitude=[0, 0]", "estimator.theta0=[0, 0, 0]"};
     if (type == "wave" || type == "tdpa") quiet.push_back("arm.model=linear");
-    const ExperimentConfig cfg = config(quiet);
+    const ExperimentConfig cfg = case1_10s(quiet);
     quiet.insert(quiet.end(), {"master.q0=[0.5, -0.3]", "slave.q0=[0.5, -0.3]"});
-    const ExperimentConfig there = config(quiet);  // the experiment started where the arm is
+    const ExperimentConfig there = case1_10s(quiet);  // the experiment started where the arm is
 
     auto ref_arm = SimulatedArm::make_master(there);
     RecordingDriver ref_drv(*ref_arm);
@@ -394,9 +391,9 @@ TEST(MasterSafety, AJoinStartsTheSchemeAtRestWhereTheArmIsForEveryController) {
 // settles without a fault.
 TEST(MasterSafety, AJoinFadesTheEnvironmentTorqueInOverTheRamp) {
   std::vector<std::string> quiet = {"human.amplitude=[0, 0]", "disturbance.amplitude=[0, 0]", "safety.ramp_s=1"};
-  const ExperimentConfig cfg = config(quiet);
+  const ExperimentConfig cfg = case1_10s(quiet);
   quiet.push_back("master.q0=[0.5, -0.3]");
-  const ExperimentConfig there = config(quiet);
+  const ExperimentConfig there = case1_10s(quiet);
   const EnvVec theta0(cfg.estimator.theta0[0], cfg.estimator.theta0[1], cfg.estimator.theta0[2]);
   ASSERT_GT(theta0(1), 0.0) << "the case needs a spring in the estimate";
 
@@ -430,7 +427,7 @@ TEST(MasterSafety, AJoinFadesTheEnvironmentTorqueInOverTheRamp) {
 // environment torque the operator feels (0.28 N m in one tick in e2e_fault_slave_restart). A stream
 // that is lost and returns (the same estimator behind a restarted channel_shaper) is not blended.
 TEST(MasterSafety, ARestartedSlavesEstimateIsBlendedInOverTheRamp) {
-  const ExperimentConfig cfg = config({"safety.ramp_s=0.5"});
+  const ExperimentConfig cfg = case1_10s({"safety.ramp_s=0.5"});
   auto arm = SimulatedArm::make_master(cfg);
   RecordingDriver drv(*arm);
   MasterLoopCore core(cfg, drv, arm.get());
@@ -471,9 +468,9 @@ TEST(SlaveSafety, AJoinHoldsWhereTheArmIsThenRampsToTheFirstQm) {
   std::vector<std::string> quiet = {"human.amplitude=[0, 0]", "disturbance.amplitude=[0, 0]",
                                     "environment.contact.enabled=true", "environment.contact.q_contact=[1, 1]",
                                     "safety.ramp_s=0.5"};
-  const ExperimentConfig cfg = config(quiet);
+  const ExperimentConfig cfg = case1_10s(quiet);
   quiet.push_back("slave.q0=[0.4, -0.2]");
-  const ExperimentConfig there = config(quiet);
+  const ExperimentConfig there = case1_10s(quiet);
   auto arm = SimulatedArm::make_slave(there);
   RecordingDriver drv(*arm);
   SlaveLoopCore core(cfg, drv, arm.get());
@@ -526,7 +523,7 @@ TEST(SlaveSafety, AJoinHoldsWhereTheArmIsThenRampsToTheFirstQm) {
 TEST(SlaveSafety, StreamEndHoldsFrozenThenResumesWithoutAJump) {
   // Without the thesis's Delta(t) (3 N m, which a PD hold cannot reject: see the README), the
   // hold's static error is the environment's torque over hold_kp.
-  const ExperimentConfig cfg = config({"safety.ramp_s=0.5", "disturbance.amplitude=[0, 0]"});
+  const ExperimentConfig cfg = case1_10s({"safety.ramp_s=0.5", "disturbance.amplitude=[0, 0]"});
   SlaveRig r(cfg);
   const double dt = r.core.dt();
   std::uint64_t k = 0;
@@ -591,7 +588,7 @@ TEST(SlaveSafety, StreamEndHoldsFrozenThenResumesWithoutAJump) {
 }
 
 TEST(SlaveSafety, ChannelLossWhileHoldingKeepsTheHoldPosition) {
-  SlaveRig r(config());
+  SlaveRig r(case1_10s());
   std::uint64_t k = 0;
   for (; k < 500; ++k) {
     r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
@@ -666,7 +663,7 @@ void expect_faded(const StepRun& run, double dt, double ramp_s) {
 }
 
 TEST(SlaveSafety, ASampleAfterRefusedOnesFadesItsStepInsteadOfSteppingTheReference) {
-  const ExperimentConfig cfg = config({"safety.ramp_s=0.5", "disturbance.amplitude=[0, 0]"});
+  const ExperimentConfig cfg = case1_10s({"safety.ramp_s=0.5", "disturbance.amplitude=[0, 0]"});
   const V2 step(0.3, -0.2);  // where a master's arm that teleported would be
   const double dt = 1.0 / cfg.run.rate_hz;
   const StepRun faded = run_step(cfg, 100, true, step);  // 0.1 s of refused samples: far within reference_gap_s
@@ -689,7 +686,7 @@ TEST(SlaveSafety, ASampleAfterRefusedOnesFadesItsStepInsteadOfSteppingTheReferen
 }
 
 TEST(SlaveSafety, ASampleAfterAGapLongerThanReferenceGapFadesItsStep) {
-  const ExperimentConfig cfg = config({"safety.ramp_s=0.5", "safety.reference_gap_s=0.5", "disturbance.amplitude=[0, 0]"});
+  const ExperimentConfig cfg = case1_10s({"safety.ramp_s=0.5", "safety.reference_gap_s=0.5", "disturbance.amplitude=[0, 0]"});
   const V2 step(0.3, -0.2);
   const double dt = 1.0 / cfg.run.rate_hz;
   const StepRun faded = run_step(cfg, 800, false, step);  // 0.8 s without a sample, e.g. a loss burst
@@ -704,7 +701,7 @@ TEST(SlaveSafety, ASampleAfterAGapLongerThanReferenceGapFadesItsStep) {
 }
 
 TEST(SlaveSafety, TheFirstSampleAfterAHoldIsRampedNotFaded) {
-  SlaveRig r(config({"safety.ramp_s=0.5"}));
+  SlaveRig r(case1_10s({"safety.ramp_s=0.5"}));
   std::uint64_t k = 0;
   for (; k < 500; ++k) {
     r.core.offer(r.t(k), 0.0, r.live(r.t(k)));
@@ -724,7 +721,7 @@ TEST(SlaveSafety, TheFirstSampleAfterAHoldIsRampedNotFaded) {
 }
 
 TEST(MasterSafety, StaleEstimateKeepsTheLastOneFlagsItAndCounts) {
-  const ExperimentConfig cfg = config();
+  const ExperimentConfig cfg = case1_10s();
   auto arm = SimulatedArm::make_master(cfg);
   RecordingDriver driver(*arm);
   MasterLoopCore core(cfg, driver, arm.get());
@@ -758,7 +755,7 @@ TEST(MasterSafety, StaleEstimateKeepsTheLastOneFlagsItAndCounts) {
 }
 
 TEST(MasterSafety, NonFiniteEstimateNeverReachesTheArm) {
-  const ExperimentConfig cfg = config();
+  const ExperimentConfig cfg = case1_10s();
   auto arm = SimulatedArm::make_master(cfg);
   RecordingDriver driver(*arm);
   MasterLoopCore core(cfg, driver, arm.get());
@@ -773,7 +770,7 @@ TEST(MasterSafety, NonFiniteEstimateNeverReachesTheArm) {
 
 TEST(MasterSafety, SaturationIsCountedPerJoint) {
   // A tau_max below the thesis's torques: every tick is clamped and counted, the bound holds.
-  const ExperimentConfig cfg = config({"safety.master.tau_max=[30, 50]"});
+  const ExperimentConfig cfg = case1_10s({"safety.master.tau_max=[30, 50]"});
   auto arm = SimulatedArm::make_master(cfg);
   RecordingDriver driver(*arm);
   MasterLoopCore core(cfg, driver, arm.get());
@@ -804,7 +801,7 @@ V2 largest_step(const std::vector<V2>& written) {
 TEST(SlaveSafety, WithLimitRateNoTwoCommandsStepMoreThanTheRateBound) {
   const double dt = 1e-3, rate = 1000.0;
   auto run = [&](bool limit) {
-    auto r = std::make_unique<SlaveRig>(config({"safety.slave.limit_rate=" + std::string(limit ? "true" : "false")}));
+    auto r = std::make_unique<SlaveRig>(case1_10s({"safety.slave.limit_rate=" + std::string(limit ? "true" : "false")}));
     for (std::uint64_t k = 0; k < 1500; ++k) {
       const double t = r->t(k);
       r->core.offer(t, 0.0, k == 500 ? V2(kNaN, 0.0) : r->live(t));
@@ -832,7 +829,7 @@ TEST(SlaveSafety, WithLimitRateNoTwoCommandsStepMoreThanTheRateBound) {
 }
 
 TEST(MasterSafety, WithLimitRateNoTwoCommandsStepMoreThanTheRateBound) {
-  const ExperimentConfig cfg = config({"safety.master.limit_rate=true", "safety.master.tau_rate_max=[2000, 1500]"});
+  const ExperimentConfig cfg = case1_10s({"safety.master.limit_rate=true", "safety.master.tau_rate_max=[2000, 1500]"});
   auto arm = SimulatedArm::make_master(cfg);
   RecordingDriver driver(*arm);
   MasterLoopCore core(cfg, driver, arm.get());
@@ -869,7 +866,7 @@ struct Pair {
 void run_with_bad_field(const std::string& type, bool forward, int field, double bad) {
   std::vector<std::string> sets = {"controller.type=" + type};
   if (type == "wave" || type == "tdpa") sets.push_back("arm.model=linear");
-  Pair p(config(sets));
+  Pair p(case1_10s(sets));
   for (std::uint64_t k = 0; k < 1000; ++k) {
     const double t = static_cast<double>(k) * p.master.dt();
     if (k > 0) {
@@ -918,7 +915,7 @@ struct Sent {
 void run_with_bad_reading(const std::string& type, bool master_side, double bad) {
   std::vector<std::string> sets = {"controller.type=" + type};
   if (type == "wave" || type == "tdpa") sets.push_back("arm.model=linear");
-  Pair p(config(sets));
+  Pair p(case1_10s(sets));
   RecordingDriver& drv = master_side ? p.m_drv : p.s_drv;
   SimulatedArm& arm = master_side ? *p.m_arm : *p.s_arm;
   // Which fields carry this side's own arm state (link_sample.hpp): q always forward, backward not
@@ -960,7 +957,7 @@ void run_with_bad_reading(const std::string& type, bool master_side, double bad)
 }
 
 TEST(EveryControllerSafety, AFailedArmReadingIsNeverSent) {
-  const ExperimentConfig cfg = config();
+  const ExperimentConfig cfg = case1_10s();
   for (const char* type : {"arc", "wave", "hashemzadeh", "tdpa"})
     for (const bool master_side : {true, false}) {
       const double past_limit = (master_side ? cfg.safety.master.q_max : cfg.safety.slave.q_max)[0] + 0.3;
@@ -976,7 +973,7 @@ TEST(EveryControllerSafety, AFailedArmReadingIsNeverSent) {
 TEST(EveryControllerSafety, NothingIsSentBeforeAStatePassed) {
   for (const bool master_side : {true, false}) {
     SCOPED_TRACE(master_side ? "master" : "slave");
-    Pair p(config());
+    Pair p(case1_10s());
     (master_side ? p.m_drv : p.s_drv).corrupt = [](ArmState& s) { s.q(1) = 1e6; };
     for (std::uint64_t k = 0; k < 20; ++k) {
       if (k == 10) (master_side ? p.m_drv : p.s_drv).corrupt = nullptr;

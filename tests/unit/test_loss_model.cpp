@@ -11,11 +11,12 @@
 #include "teleop/delay/delay_line.hpp"
 #include "teleop/delay/delay_process.hpp"
 #include "teleop/delay/loss_model.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
 
-constexpr double kDt = 1e-3;
+using teleop::test::kDt;
 
 std::vector<char> draw(LossModel m, std::size_t n) {
   std::vector<char> lost(n);

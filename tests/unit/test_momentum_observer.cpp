@@ -14,13 +14,13 @@ using namespace teleop;
 using J = Vec<2>;
 
 namespace {
-const test::ModelEval kArm{ArmModel::two_link()};
-const ParamVec kTheta = ArmModel::two_link_theta(4.0, 0.5, 0.5, 0.5);
+const test::ModelEval kObserverArm{ArmModel::two_link()};
+using teleop::test::kTwoLinkTheta;
 
 // Arm under a PD torque tau_applied while the world pushes with -tau_ext (2.16).
 template <int N, class Ext>
 double worst_error_after(double K_o, Ext tau_ext, double t_check, double T) {
-  MomentumObserverT<N> obs(kArm, kTheta, K_o);
+  MomentumObserverT<N> obs(kObserverArm, kTwoLinkTheta, K_o);
   Vec<4> x;
   x << 0.2, -0.1, 0.0, 0.0;
   const double dt = 1e-3;
@@ -31,10 +31,10 @@ double worst_error_after(double K_o, Ext tau_ext, double t_check, double T) {
     const J q = x.head<2>(), qdot = x.tail<2>();
     obs.update(dt, q, qdot, tau);  // tau acted over the last period
     if (t >= t_check) worst = std::max(worst, (J(obs.tau_ext()) - tau_ext(t)).norm());
-    tau = kArm.gravity(q, kTheta) - 5.0 * q - 1.0 * qdot + J(std::sin(2 * t), std::cos(3 * t));
+    tau = kObserverArm.gravity(q, kTwoLinkTheta) - 5.0 * q - 1.0 * qdot + J(std::sin(2 * t), std::cos(3 * t));
     auto f = [&](double s, const Vec<4>& y) {
       Vec<4> d;
-      d << y.tail<2>(), kArm.forward_dynamics(y.head<2>(), y.tail<2>(), tau - tau_ext(s), kTheta);
+      d << y.tail<2>(), kObserverArm.forward_dynamics(y.head<2>(), y.tail<2>(), tau - tau_ext(s), kTwoLinkTheta);
       return d;
     };
     x = rk4_step(f, t, x, dt);

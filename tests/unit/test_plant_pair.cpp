@@ -32,7 +32,7 @@ class ViscousWall final : public Interaction {
   JointMask in_contact(const JVec& q) const override { return JointMask::Constant(q.size(), true); }
 };
 
-struct Case {
+struct PairCase {
   std::string name;
   ExperimentConfig cfg;
   bool generic_slave = false;  // the slave driven by ViscousWall
@@ -41,7 +41,7 @@ struct Case {
 
 // Runs `steps` steps of the pair (paired) and of two arms of their own (single), writing the same
 // random torques to both; every state after every step must match bit for bit.
-void expect_pair_is_single(const Case& c, int steps) {
+void expect_pair_is_single(const PairCase& c, int steps) {
   const ExperimentConfig& cfg = c.cfg;
   auto make = [&](bool master, const SimulatedArm* share) -> std::unique_ptr<SimulatedArm> {
     if (master) return SimulatedArm::make_master(cfg);
@@ -82,16 +82,16 @@ void expect_pair_is_single(const Case& c, int steps) {
 }  // namespace
 
 TEST(SimulatedArmPair, TwoLinkLanesAreEachArmsOwnRk4BitForBit) {
-  std::vector<Case> cases;
+  std::vector<PairCase> cases;
   {
-    Case c{"case 1", ExperimentConfig{}};
+    PairCase c{"case 1", ExperimentConfig{}};
     c.cfg.master.q0 = {0.2, -0.1};
     c.cfg.slave.q0 = {0.05, 0.02};
     cases.push_back(c);
   }
   {
     // q = 0 exactly: sin q = 0, the series' bound is 0, so the stages take the scalar fallback.
-    Case c{"at zero", ExperimentConfig{}};
+    PairCase c{"at zero", ExperimentConfig{}};
     c.cfg.master.q0 = {0.0, 0.0};
     c.cfg.slave.q0 = {0.0, 0.0};
     c.torque_scale = 1e-9;
@@ -99,7 +99,7 @@ TEST(SimulatedArmPair, TwoLinkLanesAreEachArmsOwnRk4BitForBit) {
   }
   {
     // Fast motion: |qdot| dt / 2 above the series' 2^-6, both lanes and one lane at a time.
-    Case c{"fast", ExperimentConfig{}};
+    PairCase c{"fast", ExperimentConfig{}};
     c.cfg.master.q0 = {0.4, 0.6};
     c.cfg.master.qdot0 = {60.0, -45.0};
     c.cfg.slave.q0 = {0.3, -0.2};
@@ -109,7 +109,7 @@ TEST(SimulatedArmPair, TwoLinkLanesAreEachArmsOwnRk4BitForBit) {
   }
   {
     // The environment only where q_s >= q_contact (digest 4): the contact switches within steps.
-    Case c{"contact boundary", ExperimentConfig{}};
+    PairCase c{"contact boundary", ExperimentConfig{}};
     c.cfg.environment.contact_enabled = true;
     c.cfg.environment.q_contact = {0.01, -0.01};
     c.cfg.slave.q0 = {0.0, 0.0};
@@ -118,7 +118,7 @@ TEST(SimulatedArmPair, TwoLinkLanesAreEachArmsOwnRk4BitForBit) {
     cases.push_back(c);
   }
   {
-    Case c{"generic interaction, other masses", ExperimentConfig{}};
+    PairCase c{"generic interaction, other masses", ExperimentConfig{}};
     c.generic_slave = true;
     c.cfg.arm.m1 = 2.5;
     c.cfg.arm.l2 = 0.3;
@@ -126,12 +126,12 @@ TEST(SimulatedArmPair, TwoLinkLanesAreEachArmsOwnRk4BitForBit) {
     c.cfg.run.rate_hz = 250.0;
     cases.push_back(c);
   }
-  for (const Case& c : cases) expect_pair_is_single(c, 3000);
+  for (const PairCase& c : cases) expect_pair_is_single(c, 3000);
 }
 
 TEST(SimulatedArmPair, OtherArmModelsAdvanceEachArm) {
   // The linear plant (6.8) has no lane form: advance_pair is each arm's advance().
-  Case c{"linear", ExperimentConfig{}};
+  PairCase c{"linear", ExperimentConfig{}};
   c.cfg.arm.model = ArmModelKind::kLinear;
   c.cfg.slave.q0 = {0.05, 0.02};
   expect_pair_is_single(c, 500);

@@ -22,12 +22,13 @@
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/system/master_loop_core.hpp"
 #include "teleop/system/slave_loop_core.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using teleop::test::kInf;
+using teleop::test::kNaN;
 
 // One of the values a broken sensor, a bad wire field or an overflow produces.
 double bad_value(std::mt19937_64& rng, double good) {
@@ -133,13 +134,13 @@ void expect_bounded(const std::vector<JointVec>& written, const JointList& tau_m
   }
 }
 
-struct Case {
+struct SafetyCase {
   const char* controller;
   const char* config;  // under config/
   std::vector<std::string> sets;
 };
 
-void run_chaos(const Case& c, std::uint64_t seed, double p_bad, std::uint64_t ticks) {
+void run_chaos(const SafetyCase& c, std::uint64_t seed, double p_bad, std::uint64_t ticks) {
   std::vector<std::string> sets = c.sets;
   sets.push_back(std::string("controller.type=") + c.controller);
   sets.push_back("run.duration_s=10");
@@ -187,15 +188,15 @@ void run_chaos(const Case& c, std::uint64_t seed, double p_bad, std::uint64_t ti
   expect_bounded(s_drv.written, cfg.safety.slave.tau_max, what + ", slave");
 }
 
-// Case 1 on the linear arm of (6.8): its 4 parameters need P-sized adaptation keys.
+// SafetyCase 1 on the linear arm of (6.8): its 4 parameters need P-sized adaptation keys.
 std::vector<std::string> linear() {
   return {"arm.model=linear",         "master.gamma=40",          "slave.gamma=60",
           "master.projection.min=0", "master.projection.max=0", "slave.projection.min=0",
           "slave.projection.max=0"};
 }
 
-const std::vector<Case>& cases() {
-  static const std::vector<Case> c = {
+const std::vector<SafetyCase>& safety_cases() {
+  static const std::vector<SafetyCase> c = {
       {"arc", "case1_sine.yaml", {}},
       {"arc", "case1_sine.yaml", {"estimator.source=observer"}},
       {"arc", "panda_sine.yaml", {}},
@@ -214,18 +215,18 @@ const std::vector<Case>& cases() {
 // No bad value, but samples late, out of order and repeated, and the stream ending and resuming:
 // normal control, safe holds and the ramps out of them.
 TEST(RandomisedSafety, DisorderedSamplesAndStreamEndsNeverGiveAnUnboundedCommand) {
-  for (const Case& c : cases()) run_chaos(c, 21, 0.0, 3000);
+  for (const SafetyCase& c : safety_cases()) run_chaos(c, 21, 0.0, 3000);
 }
 
 // Rarely bad input: long stretches of normal control between the faults and safe modes.
 TEST(RandomisedSafety, RarelyCorruptedInputsNeverGiveAnUnboundedCommand) {
-  for (const Case& c : cases())
+  for (const SafetyCase& c : safety_cases())
     for (std::uint64_t seed = 1; seed <= 2; ++seed) run_chaos(c, seed, 0.002, 3000);
 }
 
 // Mostly bad input: every tick's state or sample may be the broken one.
 TEST(RandomisedSafety, MostlyCorruptedInputsNeverGiveAnUnboundedCommand) {
-  for (const Case& c : cases())
+  for (const SafetyCase& c : safety_cases())
     for (std::uint64_t seed = 11; seed <= 12; ++seed) run_chaos(c, seed, 0.3, 1500);
 }
 

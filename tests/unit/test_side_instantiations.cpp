@@ -11,15 +11,12 @@
 #include "teleop/system/arc_controller.hpp"
 #include "teleop/system/master_side.hpp"
 #include "teleop/system/slave_side.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
 
-ExperimentConfig config(const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets = {"run.duration_s=10", "run.window_s=2"};
-  sets.insert(sets.end(), extra.begin(), extra.end());
-  return load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml", sets);
-}
+using teleop::test::case1_10s;
 
 // A moving two-link arm reading at t (not a closed loop: the same inputs reach both instantiations).
 ArmState reading(double t) {
@@ -37,7 +34,7 @@ void expect_same(const A& a, const B& b, const char* what, int k) {
 }
 
 TEST(SideInstantiations, MasterSideTwoLinkMatchesRunTimeSizedBitForBit) {
-  const ExperimentConfig cfg = config();
+  const ExperimentConfig cfg = case1_10s();
   const double dt = 1.0 / cfg.run.rate_hz;
   MasterSideT<kTwoLinkN> fixed(cfg, dt);
   MasterSide dynamic(cfg, dt);
@@ -57,7 +54,7 @@ TEST(SideInstantiations, MasterSideTwoLinkMatchesRunTimeSizedBitForBit) {
 
 TEST(SideInstantiations, SlaveSideTwoLinkMatchesRunTimeSizedBitForBit) {
   for (const char* source : {"sensor", "observer"}) {
-    const ExperimentConfig cfg = config({std::string("estimator.source=") + source});
+    const ExperimentConfig cfg = case1_10s({std::string("estimator.source=") + source});
     const double dt = 1.0 / cfg.run.rate_hz;
     SlaveSideT<kTwoLinkN> fixed(cfg, dt);
     SlaveSide dynamic(cfg, dt);
@@ -77,8 +74,8 @@ TEST(SideInstantiations, SlaveSideTwoLinkMatchesRunTimeSizedBitForBit) {
 }
 
 TEST(SideInstantiations, FactoryPicksTheFixedSizeOneForTheTwoLinkArmOnly) {
-  EXPECT_NE(dynamic_cast<ArcMasterT<kTwoLinkN>*>(make_arc_master(config(), 1e-3).get()), nullptr);
-  EXPECT_NE(dynamic_cast<ArcSlaveT<kTwoLinkN>*>(make_arc_slave(config(), 1e-3).get()), nullptr);
+  EXPECT_NE(dynamic_cast<ArcMasterT<kTwoLinkN>*>(make_arc_master(case1_10s(), 1e-3).get()), nullptr);
+  EXPECT_NE(dynamic_cast<ArcSlaveT<kTwoLinkN>*>(make_arc_slave(case1_10s(), 1e-3).get()), nullptr);
   const ExperimentConfig panda =
       load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/panda_sine.yaml", {});
   EXPECT_NE(dynamic_cast<ArcMasterT<kDynamicJoints>*>(make_arc_master(panda, 1e-3).get()), nullptr);

@@ -13,15 +13,12 @@
 #include <random>
 
 #include "teleop/util/sincos_near.hpp"
+#include "unit_shared.hpp"
 
 namespace {
 using teleop::SinCos;
 
-// |a - b| in units in the last place of b.
-double ulps(double a, double b) {
-  const double ulp = std::nextafter(std::fabs(b), std::numeric_limits<double>::infinity()) - std::fabs(b);
-  return std::fabs(a - b) / ulp;
-}
+using teleop::test::ulps;
 
 struct Tally {
   double max_ulp = 0.0;

@@ -9,12 +9,10 @@
 #include <random>
 
 #include "teleop/util/sincos_small.hpp"
+#include "unit_shared.hpp"
 
 namespace {
-double ulps(double a, double b) {
-  const double ulp = std::nextafter(std::fabs(b), std::numeric_limits<double>::infinity()) - std::fabs(b);
-  return std::fabs(a - b) / ulp;
-}
+using teleop::test::ulps;
 
 double max_ulp_over(std::mt19937_64& rng, bool log_magnitude) {
   std::uniform_real_distribution<double> u(-teleop::kSinCosSmallMax, teleop::kSinCosSmallMax), e(-60.0, -0.35);

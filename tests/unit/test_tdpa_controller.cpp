@@ -19,8 +19,8 @@ namespace {
 using tdpa_test::LoopResult;
 using tdpa_test::V2;
 
-int delay_f(int k) { return 250 + static_cast<int>(200 * std::sin(2 * M_PI * k / 3700.0)); }  // 50-450 ms
-int delay_b(int k) { return 400 + static_cast<int>(350 * std::sin(2 * M_PI * k / 2300.0 + 1.0)); }  // 50-750 ms
+using tdpa_test::delay_f;
+using tdpa_test::delay_b;
 
 // The test's own integration of the master's power (Simpson over substeps) differs from the exact
 // work by far less than this (J).

@@ -25,16 +25,17 @@
 #include "teleop/system/master_loop_core.hpp"
 #include "teleop/system/slave_loop_core.hpp"
 #include "teleop/system/tdpa_controller.hpp"
+#include "tdpa_loop.hpp"
 
 namespace teleop {
 namespace {
 
 using V2 = Vec<2>;
 
-int delay_f(int k) { return 250 + static_cast<int>(200 * std::sin(2 * M_PI * k / 3700.0)); }        // 50-450 ms
-int delay_b(int k) { return 400 + static_cast<int>(350 * std::sin(2 * M_PI * k / 2300.0 + 1.0)); }  // 50-750 ms
+using tdpa_test::delay_f;
+using tdpa_test::delay_b;
 
-ExperimentConfig config() {
+ExperimentConfig restart_config() {
   return load_experiment_config(std::string(TELEOP_SOURCE_DIR) + "/config/case1_sine.yaml",
                                 {"controller.type=tdpa", "arm.model=linear", "run.duration_s=30", "run.window_s=5"});
 }
@@ -104,7 +105,7 @@ struct Run {
 
 // Kills `side` at k_kill, joins a new one on the same arm at k_join, runs to k_end.
 Run run_restart(Restarted side, int k_kill, int k_join, int k_end) {
-  const ExperimentConfig cfg = config();
+  const ExperimentConfig cfg = restart_config();
   const double dt = 1.0 / cfg.run.rate_hz;
   auto am = SimulatedArm::make_master(cfg);
   auto as = SimulatedArm::make_slave(cfg);
@@ -259,11 +260,11 @@ void expect_recovered(const Run& r, const ExperimentConfig& cfg) {
 }
 
 TEST(TdpaRestart, AJoiningMasterIsFollowedAgainWithinTheNewIncarnationsBudget) {
-  expect_recovered(run_restart(Restarted::kMaster, 8000, 9000, 20000), config());
+  expect_recovered(run_restart(Restarted::kMaster, 8000, 9000, 20000), restart_config());
 }
 
 TEST(TdpaRestart, AJoiningSlaveGivesOutNoMoreThanTheMasterPutInSinceItJoined) {
-  expect_recovered(run_restart(Restarted::kSlave, 8000, 9000, 20000), config());
+  expect_recovered(run_restart(Restarted::kSlave, 8000, 9000, 20000), restart_config());
 }
 
 }  // namespace

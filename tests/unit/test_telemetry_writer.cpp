@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "teleop/report/telemetry.hpp"
+#include "unit_shared.hpp"
 
 namespace {
 
@@ -21,12 +22,7 @@ using teleop::TelemetrySide;
 using teleop::TelemetryWriter;
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using teleop::test::read_file;
 
 // Row k: every column a different value (some NaN, some tiny, some negative).
 TelemetryRecord row(int n, int p, int k) {
@@ -59,7 +55,7 @@ TEST(TelemetryWriter, BackgroundFormattingWritesTheInlineBytes) {
   for (const auto& [n, p, rows] : {std::tuple{2, 5, 3000}, std::tuple{7, 70, 1500}, std::tuple{1, 1, 1}, std::tuple{2, 5, 0}}) {
     write_rows(dir / "inline.csv", TelemetryWriter::Formatting::kInline, n, p, rows);
     write_rows(dir / "background.csv", TelemetryWriter::Formatting::kBackground, n, p, rows);
-    const std::string a = read(dir / "inline.csv"), b = read(dir / "background.csv");
+    const std::string a = read_file(dir / "inline.csv"), b = read_file(dir / "background.csv");
     EXPECT_EQ(a, b) << "n = " << n << ", P = " << p;
     std::size_t lines = 0;
     for (char c : a) lines += c == '\n';
@@ -89,7 +85,7 @@ TEST(TelemetryWriter, FileIsTheHeaderAndPrintfG9OfEveryValue) {
     }
     for (auto f : {TelemetryWriter::Formatting::kInline, TelemetryWriter::Formatting::kBackground}) {
       write_rows(dir / "t.csv", f, n, p, rows);
-      EXPECT_EQ(read(dir / "t.csv"), expected) << "n = " << n << ", P = " << p;
+      EXPECT_EQ(read_file(dir / "t.csv"), expected) << "n = " << n << ", P = " << p;
     }
     EXPECT_GT(expected.size(), 2u << 16) << "fewer bytes than the writer's buffer holds";
   }

@@ -13,12 +13,14 @@
 
 #include "teleop/plant/simulated_arm.hpp"
 #include "teleop/system/wave_controller.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop {
 namespace {
 
 using V2 = Vec<2>;
-constexpr int kTwoLinkJoints = 2, kTwoLinkParams = 5;  ///< the thesis's two_link and its theta (4.3)
+using teleop::test::kTwoLinkJoints;
+using teleop::test::kTwoLinkParams;
 
 ExperimentConfig linear_config() {
   ExperimentConfig c;
