@@ -30,18 +30,14 @@ if(TARGET channel_shaper)
 endif()
 
 if(TARGET teleop_node)
-  # Pure parts of the nodes' wire checks: stream bounds from the config, the driver deadline.
-  add_executable(test_node_wire_parts test_node_wire_parts.cpp)
-  target_link_libraries(test_node_wire_parts PRIVATE teleop_node GTest::gtest_main)
-  gtest_discover_tests(test_node_wire_parts DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
-  # The link samples' wire codecs (issue 7): round trips per wire type and the received bounds.
-  add_executable(test_node_link_wire test_node_link_wire.cpp)
-  target_link_libraries(test_node_link_wire PRIVATE teleop_node GTest::gtest_main)
-  gtest_discover_tests(test_node_link_wire DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
-  # The processes' UDP receive buffer report (node_common/udp_buffers.hpp): own sockets only, no DDS.
-  add_executable(test_node_udp_buffers test_node_udp_buffers.cpp)
-  target_link_libraries(test_node_udp_buffers PRIVATE teleop_node GTest::gtest_main)
-  gtest_discover_tests(test_node_udp_buffers DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
+  # The nodes' parts without DDS traffic, in one executable, node_tests (label unit;
+  # tests/CMakeLists.txt: teleop_gtest_bundle): test_node_wire_parts.cpp, the wire checks' stream
+  # bounds from the config and the driver deadline; test_node_link_wire.cpp, the link samples' wire
+  # codecs (issue 7), round trips per wire type and the received bounds; test_node_udp_buffers.cpp,
+  # the processes' UDP receive buffer report (node_common/udp_buffers.hpp), own sockets only.
+  teleop_gtest_bundle(node_tests unit FILES test_node_wire_parts.cpp test_node_link_wire.cpp test_node_udp_buffers.cpp
+                      PROPERTIES TIMEOUT 60)
+  target_link_libraries(node_tests PRIVATE teleop_node)
 endif()
 
 if(TARGET teleop_node)

@@ -19,6 +19,7 @@
 #include "teleop/runtime/stream_check.hpp"
 #include "teleop/system/master_loop_core.hpp"
 #include "teleop/system/slave_loop_core.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop::node {
 namespace {
@@ -54,8 +55,8 @@ ExperimentConfig config(int n) {
   return c;
 }
 
-double up(double x) { return std::nextafter(x, kInf); }
-double down(double x) { return std::nextafter(x, -kInf); }
+using teleop::test::next_down;
+using teleop::test::next_up;
 
 /// A sample whose every field and joint has its own value, so a swapped or lost entry shows.
 ForwardSample forward(int n) {
@@ -260,7 +261,7 @@ SampleFault verdict(int n, std::size_t i, double x) {
 template <class L>
 void expect_edge(int n, std::size_t i, double edge) {
   const std::string name = L::names(n)[i];
-  const double inside = edge > 0 ? down(edge) : up(edge), outside = edge > 0 ? up(edge) : down(edge);
+  const double inside = edge > 0 ? next_down(edge) : next_up(edge), outside = edge > 0 ? next_up(edge) : next_down(edge);
   EXPECT_EQ(verdict<L>(n, i, edge), SampleFault::kNone) << name << " at " << edge;
   EXPECT_EQ(verdict<L>(n, i, inside), SampleFault::kNone) << name << " one ulp inside " << edge;
   EXPECT_EQ(verdict<L>(n, i, outside), SampleFault::kOutOfRange) << name << " one ulp outside " << edge;
@@ -331,9 +332,9 @@ TEST_P(LinkWire, PositionsJumpBoundedVelocitiesAndWavesNot) {
   const double rate = 2.0 * s_of(l);
   v[static_cast<std::size_t>(n + l)] = kWireQdotFactor * rate;
   EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kNone);
-  v[static_cast<std::size_t>(l)] = down(rate * 0.001 + 0.02);
+  v[static_cast<std::size_t>(l)] = next_down(rate * 0.001 + 0.02);
   EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kNone);
-  v[static_cast<std::size_t>(l)] = up(rate * 0.001 + 0.02);
+  v[static_cast<std::size_t>(l)] = next_up(rate * 0.001 + 0.02);
   EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kJump);
   EXPECT_EQ(d.index, l);
 }
@@ -357,7 +358,7 @@ void expect_energies_nondecreasing(int n, int energy_field) {
   c.accepted(1, 0.0, v.data());
   v[0] = -0.01;  // q[0] falls: not an energy
   EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kNone);
-  v[e_last] = down(2.0);
+  v[e_last] = next_down(2.0);
   EXPECT_EQ(c.check(1, 2, 0.001, v.data(), d), SampleFault::kNonMonotone);
   EXPECT_EQ(d.index, static_cast<int>(e_last));
 }

@@ -9,6 +9,7 @@
 #include "teleop/node/driver_safe_action.hpp"
 #include "teleop/node/plausibility.hpp"
 #include "teleop/node/status_line.hpp"
+#include "unit_shared.hpp"
 
 namespace teleop::node {
 namespace {
@@ -95,13 +96,13 @@ ExperimentConfig seven_joints() {
   return c;
 }
 
-double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
-double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
+using teleop::test::next_down;
+using teleop::test::next_up;
 
 /// The bound at value i is exactly `lo` and `hi`: one ulp inside passes, one ulp outside does not.
 void expect_box(const runtime::StreamBounds& b, std::size_t i, double lo, double hi) {
-  EXPECT_TRUE(inside(b, i, lo) && inside(b, i, up(lo)) && !inside(b, i, down(lo))) << "value " << i << " lo " << lo;
-  EXPECT_TRUE(inside(b, i, hi) && inside(b, i, down(hi)) && !inside(b, i, up(hi))) << "value " << i << " hi " << hi;
+  EXPECT_TRUE(inside(b, i, lo) && inside(b, i, next_up(lo)) && !inside(b, i, next_down(lo))) << "value " << i << " lo " << lo;
+  EXPECT_TRUE(inside(b, i, hi) && inside(b, i, next_down(hi)) && !inside(b, i, next_up(hi))) << "value " << i << " hi " << hi;
 }
 
 TEST(Plausibility, SevenJointsBoundJoint7OneUlpInsideAndOutside) {

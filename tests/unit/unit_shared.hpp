@@ -23,6 +23,10 @@ inline constexpr int kTwoLinkJoints = 2, kTwoLinkParams = 5;
 /// The shipped configs.
 inline const std::string kConfigDir = std::string(TELEOP_SOURCE_DIR) + "/config";
 
+/// The next double above / below x.
+inline double next_up(double x) { return std::nextafter(x, kInf); }
+inline double next_down(double x) { return std::nextafter(x, -kInf); }
+
 /// |a - b| in units in the last place of b.
 inline double ulps(double a, double b) {
   const double ulp = std::nextafter(std::fabs(b), std::numeric_limits<double>::infinity()) - std::fabs(b);
