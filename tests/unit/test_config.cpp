@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <ostream>
 #include <set>
 #include <string>
 #include <vector>
@@ -286,6 +287,26 @@ struct BadCase {
   const char* key_path;
   const char* message_part;  // a fragment the message must contain ("" = none)
 };
+// A case in its test's name (CTest's name is the printed parameter) instead of the default dump of
+// the struct's bytes, whose pointers change with every build: one line, runs of blanks and newlines
+// as one space, bytes outside printable ASCII as \xNN.
+std::string one_line(const char* text) {
+  std::string out;
+  for (const char* p = text; *p; ++p) {
+    const unsigned char ch = static_cast<unsigned char>(*p == '\n' ? ' ' : *p);
+    if (ch == ' ' && (out.empty() || out.back() == ' ')) continue;
+    if (ch < 0x20 || ch > 0x7e) {
+      static const char* const kHex = "0123456789ABCDEF";
+      out += {'\\', 'x', kHex[ch >> 4], kHex[ch & 15]};
+    } else {
+      out += static_cast<char>(ch);
+    }
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+// The key and the YAML: unique per case.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.key_path << ", yaml: " << one_line(c.yaml); }
 
 class BadConfig : public ::testing::TestWithParam<BadCase> {};
 
@@ -1216,6 +1237,9 @@ struct BadCsvCase {
   int line;
   const char* message_part;
 };
+void PrintTo(const BadCsvCase& c, std::ostream* os) {
+  *os << c.csv_name << ":" << c.line << " (" << one_line(c.message_part) << ")";
+}
 
 class BadCsv : public ::testing::TestWithParam<BadCsvCase> {};
 
