@@ -137,6 +137,13 @@ std::vector<SafeActionLine> safe_actions(const std::string& err, const std::stri
   }
   return v;
 }
+// When the driver refused the command `seq` ("refused the command seq S (t_exp X s) at t=Y s"): Y.
+std::optional<double> refused_at(const std::string& err, std::uint64_t seq) {
+  const std::regex re("refused the command seq " + std::to_string(seq) + R"( \(t_exp [-0-9.]+ s\) at t=([-0-9.]+) s)");
+  std::smatch m;
+  if (!std::regex_search(err, m, re)) return std::nullopt;
+  return std::stod(m[1]);
+}
 std::vector<double> resumes_of(const std::string& err) {
   static const std::regex re(R"(commands resumed at t=([-0-9.]+) s)");
   std::vector<double> v;
@@ -553,11 +560,16 @@ TEST(MinimalArmDriver, RefusesBadCommandsWithTheSafeActionUntilAValidNewerOne) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // After each bad command 15 periods without one (fewer than the deadline's 20): the refusal holds
   // until a valid newer command arrives, so without the gap a driver tick run after both had arrived
-  // (a host stall) would never apply the safe action.
+  // (a host stall) would never apply the safe action. The gap is kept in real time too: after a stall
+  // of this sender its late commands go out back to back, and without it the valid one after the gap
+  // reached the driver in the same tick as the refused one (CI, stop 31: no safe action for the
+  // refusal of seq 300, sent 25 ms late after a 31 ms stall).
   const std::vector<double> bad_at = {0.1, 0.2, 0.3, 0.35, 0.4, 0.45, 0.5};
+  const std::vector<std::uint64_t> bad_seq = {100, 200, 300, 340, 400, 450, 10500};
+  double not_before = -1.0;  // the next command no sooner than this (experiment time)
   for (std::uint64_t k = 0; k <= 600; ++k) {
     if (k > 100 && k % 50 > 0 && k % 50 <= 15 && k < 520) continue;
-    sleep_to(clock, static_cast<double>(k) * kDt);
+    sleep_to(clock, std::max(static_cast<double>(k) * kDt, not_before));
     if (k == 100) command(k, k * kDt, 2, nan);            // non_finite
     else if (k == 200) command(k, k * kDt, 3, 0.1);       // wrong_count
     else if (k == 300) command(k, k * kDt, 2, 1e3);       // out_of_range
@@ -566,6 +578,7 @@ TEST(MinimalArmDriver, RefusesBadCommandsWithTheSafeActionUntilAValidNewerOne) {
     else command(k, k * kDt, 2, 0.1);
     if (k == 350) command(340, 0.340, 2, 0.1);            // an older seq (a replay)
     if (k == 400) command(400, 0.400, 2, 0.1);            // the same again
+    if (k >= 100 && k <= 500 && k % 50 == 0) not_before = clock.now() + 16 * kDt;
   }
   ASSERT_EQ(node.wait_for_acks(std::chrono::seconds(1)), DDS_RETCODE_OK);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -586,14 +599,25 @@ TEST(MinimalArmDriver, RefusesBadCommandsWithTheSafeActionUntilAValidNewerOne) {
   EXPECT_NE(err.find("s: future_stamp"), std::string::npos) << err;
   EXPECT_NE(err.find("refused the command seq 10500 (t_exp 0.500 s)"), std::string::npos) << err;
   EXPECT_NE(err.find("s: seq_jump"), std::string::npos) << err;
-  // Each refusal: the safe action, then resumed at the next valid command (t + 16 periods).
+  // Each refusal: the safe action in the tick that refused it, then resumed at the next valid command
+  // (16 periods later), counted from when the driver refused it (the command of t, normally at t).
   const std::vector<double> resumes = resumes_of(err);
   const std::vector<SafeActionLine> entries = safe_actions(err);
-  for (double t : bad_at) {
+  for (std::size_t i = 0; i < bad_at.size(); ++i) {
+    const std::optional<double> refused = refused_at(err, bad_seq[i]);
+    ASSERT_TRUE(refused.has_value()) << "no refusal of seq " << bad_seq[i] << "\n" << err;
+    EXPECT_GE(*refused, bad_at[i] - 0.5 * kDt) << "seq " << bad_seq[i] << " refused before it was sent\n" << err;
+    const double t = *refused - kDt;  // its tick's time, printed to 1 ms
     const bool refused_then = std::any_of(entries.begin(), entries.end(), [&](const SafeActionLine& l) {
       return l.reason == "refused command" && l.t >= t && l.t <= t + kDt + kSchedulingMarginS;
     });
-    EXPECT_TRUE(refused_then) << "no safe action for the refusal at t=" << t << "\n" << err;
+    // Or the driver was in the safe action already (a deadline after a stall of this sender), entered
+    // in an earlier tick and not resumed since: the refusal keeps it (the driver says it once).
+    const bool safe_already = std::any_of(entries.begin(), entries.end(), [&](const SafeActionLine& e) {
+      return e.t < *refused - 0.6 * kDt &&
+             std::none_of(resumes.begin(), resumes.end(), [&](double r) { return r > e.t && r <= *refused + 0.6 * kDt; });
+    });
+    EXPECT_TRUE(refused_then || safe_already) << "no safe action for the refusal at t=" << t << "\n" << err;
     const bool resumed_after = std::any_of(resumes.begin(), resumes.end(), [&](double r) {
       return r > t + 0.015 && r < t + 0.016 + kDt + kSchedulingMarginS;
     });
