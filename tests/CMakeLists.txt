@@ -10,7 +10,7 @@ function(teleop_gtests label)
   endforeach()
 endfunction()
 # Tests in one executable per directory: unit_tests (tests/unit), sim_tests (tests/sim),
-# runtime_tests (tests/runtime). Run one file's tests with --gtest_filter, e.g.
+# runtime_tests (tests/runtime), node_tests (tests/dds). Run some tests with --gtest_filter, e.g.
 # `build/tests/unit_tests --gtest_filter='Rk4*'`. Each is built in unity batches of
 # TELEOP_UNITY_TESTS_BATCH files: the headers (GoogleTest, Eigen, the core) are parsed and their
 # templates compiled once per batch, not once per file (the unit tests' compile time about halves).

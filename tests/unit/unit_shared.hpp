@@ -1,8 +1,9 @@
 #pragma once
-// Tests only: the constants and small helpers several unit-test files share. The unit tests build
-// as one executable in unity batches (tests/CMakeLists.txt), where two files' anonymous namespaces
-// are one namespace: what more than one file needs is defined here once, and a file takes it into
-// its own anonymous namespace with a using-declaration.
+// Tests only: the constants and small helpers several test files share (tests/unit, tests/sim and
+// the node tests of tests/dds). Their files build as one executable per directory in unity batches
+// (tests/CMakeLists.txt), where two files' anonymous namespaces are one namespace: what more than
+// one file needs is defined here once, and a file takes it into its own anonymous namespace with a
+// using-declaration.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -29,7 +30,7 @@ inline double next_down(double x) { return std::nextafter(x, -kInf); }
 
 /// |a - b| in units in the last place of b.
 inline double ulps(double a, double b) {
-  const double ulp = std::nextafter(std::fabs(b), std::numeric_limits<double>::infinity()) - std::fabs(b);
+  const double ulp = next_up(std::fabs(b)) - std::fabs(b);
   return std::fabs(a - b) / ulp;
 }
 
