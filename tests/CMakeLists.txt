@@ -1,14 +1,4 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/host_sharing.cmake)
-# One GoogleTest executable per source file, linked against the core, its tests labelled `label`.
-function(teleop_gtests label)
-  foreach(src ${ARGN})
-    get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE teleop_sim_lib GTest::gtest_main)
-    target_compile_definitions(${name} PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TELEOP_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
-  endforeach()
-endfunction()
 # Tests in one executable per directory: unit_tests (tests/unit), sim_tests (tests/sim),
 # runtime_tests (tests/runtime), node_tests (tests/dds). Run some tests with --gtest_filter, e.g.
 # `build/tests/unit_tests --gtest_filter='Rk4*'`. Each is built in unity batches of
@@ -40,7 +30,10 @@ file(GLOB TELEOP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/t
 set(TELEOP_UNIT_TESTS_OWN_NEW ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_chain_properties.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_delay_line.cpp)
 list(REMOVE_ITEM TELEOP_UNIT_TESTS ${TELEOP_UNIT_TESTS_OWN_NEW})
-teleop_gtests(unit ${TELEOP_UNIT_TESTS_OWN_NEW})
+foreach(src ${TELEOP_UNIT_TESTS_OWN_NEW})
+  get_filename_component(name ${src} NAME_WE)
+  teleop_gtest_bundle(${name} unit FILES ${src})
+endforeach()
 teleop_gtest_bundle(unit_tests unit FILES ${TELEOP_UNIT_TESTS})
 # Orocos KDL and kdl_parser: the independent oracle of the serial-chain dynamics, test-only
 # (the code under test, teleop/model/serial_chain.hpp, never uses KDL; test_chain_kdl.cpp).

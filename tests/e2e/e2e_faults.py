@@ -643,6 +643,7 @@ def tdpa_restart(args):
     check_few_dropped(c, run, ("slave", "master2"))
     ended, live = events(s, "ended"), events(s, "live")
     slave_end = tdpa_slave_end(run, "slave", s)
+    master2_port = tdpa_master_port(run, "master2")
     before = sum(o for t, o, *_ in slave_end if t < 5.0)
     c.check(before > TDPA_WORKS_J, f"the slave end gave out {before:.3g} J before the kill (the measure sees it)")
     if live:
@@ -652,11 +653,10 @@ def tdpa_restart(args):
               f"at {t_works} s: {after} s later", flush=True)
         if not c.check(after is not None and after <= TDPA_WORKS_WITHIN_S,
                        f"the slave end works again {after} s after the new master's first sample (<= {TDPA_WORKS_WITHIN_S} s)"):
-            master2_port = tdpa_master_port(run, "master2")
             print_tdpa_recovery(run, ("slave", "master", "master2"), [(t, o, o == 0.0) for t, o, *_ in slave_end],
                                 "giving out nothing", joiner_input(master2_port), live[0], t_works)
     if ended:
-        check_slave_within_budget(c, slave_end, tdpa_master_port(run, "master2"), ended[0], "the surviving slave")
+        check_slave_within_budget(c, slave_end, master2_port, ended[0], "the surviving slave")
     return c.done()
 
 
