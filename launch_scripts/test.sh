@@ -12,6 +12,20 @@ if [[ "${1:-}" == "--build-dir" ]]; then
 fi
 "${SCRIPT_DIR}/build.sh" --build-dir "${BUILD_DIR}"
 cd "${BUILD_DIR}"
+# The tests keep their scratch files under TMPDIR, a directory of this run's own, and must leave
+# it empty: a file left there (a test that does not clean up after itself on a shared lab host's
+# /tmp) is named and fails the run.
+SCRATCH=$(mktemp -d "${TMPDIR:-/tmp}/teleop-tests.XXXXXX")
 # Two tests at a time; how the end-to-end experiments share the host (two side by side, those
 # whose checks depend on the host's timing alone): tests/cmake/host_sharing.cmake.
-exec ctest --output-on-failure --timeout 600 -j2 "$@"
+rc=0
+TMPDIR="${SCRATCH}" ctest --output-on-failure --timeout 600 -j2 "$@" || rc=$?
+left=$(find "${SCRATCH}" -mindepth 1 -maxdepth 1 | sort)
+if [[ -n ${left} ]]; then
+  printf 'test.sh: the tests left %d entries in their temporary directory %s (kept for a look):\n%s\n' \
+    "$(wc -l <<< "${left}")" "${SCRATCH}" "$(head -20 <<< "${left}")" >&2
+  [[ ${rc} -ne 0 ]] || rc=1
+else
+  rmdir "${SCRATCH}"
+fi
+exit "${rc}"

@@ -326,10 +326,10 @@ cli_test(run_hosts.unknown_key tools 1 "run_hosts.sh: error: .*hosts_bad.yaml: h
          ${LS}/run_hosts.sh ${HOSTS_BAD} --build-dir ${CMAKE_BINARY_DIR})
 cli_test(run_hosts.high_domain tools 1 "dds.domain: run_hosts.sh needs a domain in 0..232.*got 240"
          ${LS}/run_hosts.sh ${HOSTS_NS} --set dds.domain=240 --build-dir ${CMAKE_BINARY_DIR})
-set(OUTSIDE_CFG /tmp/teleop_cli_config_outside_repo.yaml)  # the build tree may lie inside the repository
-file(WRITE ${OUTSIDE_CFG} "{}\n")
-cli_test(run_hosts.config_outside_repo tools 1 "config '${OUTSIDE_CFG}' is not inside the repository"
-         ${LS}/run_hosts.sh ${HOSTS_NS} ${OUTSIDE_CFG} --build-dir ${CMAKE_BINARY_DIR})
+# The config lies outside the repository (the build tree may lie inside it): a fresh temporary file.
+cli_test(run_hosts.config_outside_repo tools 1 "config '[^']*/teleop_cli_outside_[^']*[.]yaml' is not inside the repository"
+         ${CMAKE_CURRENT_SOURCE_DIR}/with_outside_config.sh ${LS}/run_hosts.sh ${HOSTS_NS} @OUTSIDE_CONFIG@
+         --build-dir ${CMAKE_BINARY_DIR})
 cli_test(run_hosts.lead tools 1 "^run_hosts.sh: --lead must be at least 2 s, got '1'" ${LS}/run_hosts.sh ${HOSTS_NS} --lead 1)
 cli_test(start_shaper.node_option tools 1 "^start_shaper.sh: --match-timeout is a node option: the shaper process has no --match-timeout"
          ${LS}/start_shaper.sh --match-timeout 10)

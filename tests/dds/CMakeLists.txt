@@ -16,6 +16,7 @@ if(TARGET channel_shaper)
   # Pure parts of the shaper: histogram, slot pool, CSV log, seeds, topic names.
   add_executable(test_dds_shaper_parts test_dds_shaper_parts.cpp)
   target_link_libraries(test_dds_shaper_parts PRIVATE channel_shaper_lib GTest::gtest_main)
+  target_include_directories(test_dds_shaper_parts PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)  # scratch_dir.hpp
   gtest_discover_tests(test_dds_shaper_parts DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60)
 
   # Starts the real channel_shaper binary on a private domain and measures its delayed stream.

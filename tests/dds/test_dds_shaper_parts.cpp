@@ -15,6 +15,7 @@
 
 #include "delay_log.hpp"
 #include "release_thread.hpp"
+#include "scratch_dir.hpp"
 #include "direction_channel.hpp"
 #include "teleop/util/seed.hpp"
 #include "shaper.hpp"
@@ -51,7 +52,8 @@ TEST(InFlightCapacity, CoversRateTimesMaxDelay) {
 }
 
 TEST(DelayLog, StreamsOneLinePerRecordFromSeveralThreads) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("delay_log_test_" + std::to_string(getpid()) + ".csv")).string();
+  const teleop::test::ScratchDir dir("delay_log");
+  const std::string path = dir.file("delays.csv");
   constexpr int kPerThread = 3000;
   {
     // 2 x ~10 records/ms into a 4096-record ring: the writer thread (20 ms polls, woken early at
@@ -86,7 +88,6 @@ TEST(DelayLog, StreamsOneLinePerRecordFromSeveralThreads) {
   EXPECT_EQ(fwd, kPerThread);
   EXPECT_EQ(bwd, kPerThread);
   EXPECT_EQ(empty_release, 2 * kPerThread / 10);
-  std::filesystem::remove(path);
 }
 
 TEST(DelayLog, UnwritablePathThrows) {

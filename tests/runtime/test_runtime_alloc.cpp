@@ -12,6 +12,7 @@
 
 #include <cmath>
 
+#include "scratch_dir.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "teleop/control/adaptive_robust_law.hpp"
 #include "teleop/control/momentum_observer.hpp"
@@ -65,9 +66,8 @@ TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
   MasterLoopCore master(cfg, *m_arm, m_arm.get());
   SlaveLoopCore slave(cfg, *s_arm, s_arm.get());
   Inbox inbox(64, 2);
-  const auto dir = std::filesystem::temp_directory_path() / ("teleop_alloc_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  TelemetrySink sink((dir / "t.csv").string(), TelemetrySide::kBoth, 2, 5, 4096);
+  const teleop::test::ScratchDir dir("teleop_alloc");
+  TelemetrySink sink(dir.file("t.csv"), TelemetrySide::kBoth, 2, 5, 4096);
   auto offer = [&](const Arrival& a) { slave.offer(a.t_exp, a.t_arrival - a.t_send, Vec<2>(a.values[0], a.values[1])); };
 
   alloc::reset();
@@ -93,7 +93,6 @@ TEST(AllocCounter, NodeCoreTicksAllocateNothing) {
   EXPECT_EQ(alloc::malloc_count(), 0u);
   sink.stop();
   EXPECT_EQ(sink.written(), 200u);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(AllocCounter, SampleGateAllocatesNothingOnTheListenerPath) {

@@ -1,6 +1,5 @@
 // merge_summaries' library: the merged summary has every key of the simulator's summary, the
 // message accounting catches each kind of mismatch, and delays.csv bounds what must have arrived.
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -8,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "merge.hpp"
+#include "scratch_dir.hpp"
 #include "release_log.hpp"
 #include "teleop/config/config_loader.hpp"
 #include "teleop/sim/closed_loop_sim.hpp"
@@ -202,7 +202,8 @@ TEST(CheckCounts, SamplesSentAfterTheShaperStoppedListeningMayBeMissing) {
 // delays.csv's release times are numbers as the inputs take them (decimal_number.hpp): std::stod
 // read "1.5abc" as 1.5 and took 0x1p3, inf and nan; each is refused with the line, column and text.
 TEST(CheckCounts, DelaysCsvReleaseTimesAreDecimalNumbers) {
-  const auto path = std::filesystem::temp_directory_path() / ("teleop_delays_bad_" + std::to_string(::getpid()) + ".csv");
+  const teleop::test::ScratchDir dir("teleop_delays");
+  const std::filesystem::path path = dir.file("delays.csv");
   for (const char* bad : {"1.5abc", "0x1p3", "inf", "nan", " 1.5"}) {
     SCOPED_TRACE(bad);
     {
@@ -221,12 +222,12 @@ TEST(CheckCounts, DelaysCsvReleaseTimesAreDecimalNumbers) {
           << e.what();
     }
   }
-  std::filesystem::remove(path);
 }
 
 TEST(CheckCounts, DelaysCsvBoundsWhatMustHaveArrived) {
   const Inputs in = make_inputs();
-  const auto path = std::filesystem::temp_directory_path() / ("teleop_delays_" + std::to_string(::getpid()) + ".csv");
+  const teleop::test::ScratchDir dir("teleop_delays");
+  const std::filesystem::path path = dir.file("delays.csv");
   {
     std::ofstream f(path);
     f << "direction,seq,send_stamp,arrival,due,release,requested_delay,t_exp\n";
@@ -244,7 +245,6 @@ TEST(CheckCounts, DelaysCsvBoundsWhatMustHaveArrived) {
   const json c = check_counts("fwd", in.master, slave, in.shaper, &log);
   EXPECT_FALSE(c["ok"].get<bool>());
   EXPECT_EQ(c["released_before_close_minus_margin"].get<std::int64_t>(), 1911);
-  std::filesystem::remove(path);
 }
 
 // A node that stopped short of its planned steps fails the counts verdict (a run cut short, e.g.

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "scratch_dir.hpp"
 #include "teleop/plant/arm_driver.hpp"
 #include "teleop/report/side_report.hpp"
 #include "teleop/report/telemetry.hpp"
@@ -52,9 +53,10 @@ TEST(ThreeJoint, ARowHasOneValuePerColumnAndStartsAllNaN) {
   for (double v : TelemetryWriter::values(r, TelemetrySide::kBoth)) EXPECT_TRUE(std::isnan(v));
   r.t = 0.5;
   r.q_m = JointVec::LinSpaced(kN, 1.0, 3.0);
-  const auto path = std::filesystem::temp_directory_path() / "teleop_three_joint_telemetry.csv";
+  const teleop::test::ScratchDir dir("teleop_three_joint");
+  const std::string path = dir.file("telemetry.csv");
   {
-    TelemetryWriter w(path.string(), TelemetrySide::kMaster, kN, kP);
+    TelemetryWriter w(path, TelemetrySide::kMaster, kN, kP);
     w.write(r);
   }
   std::ifstream in(path);
@@ -67,7 +69,6 @@ TEST(ThreeJoint, ARowHasOneValuePerColumnAndStartsAllNaN) {
   EXPECT_NE(header.find("q_m_3"), std::string::npos);
   EXPECT_EQ(header.find("q_m_4"), std::string::npos);
   EXPECT_NE(row.find(",1,2,3,"), std::string::npos);  // q_m after q_d's three NaN
-  std::filesystem::remove(path);
 }
 
 TEST(ThreeJoint, SamplesAndStatesAreSizedByN) {

@@ -5,6 +5,7 @@ teleop_study refuses --quick with --duration (one would silently win)."""
 import os
 import subprocess
 import sys
+import tempfile
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -79,7 +80,7 @@ class ToolsTest(unittest.TestCase):
         self.assertEqual((r.returncode, r.stdout.strip()), (0, "b"), r.stderr)
 
     def test_teleop_study_quick_and_duration(self):
-        out = os.path.join("/tmp", f"teleop_cli_test_{os.getpid()}")
+        out = os.path.join(tempfile.gettempdir(), f"teleop_cli_test_{os.getpid()}")
         r = run(os.path.join(REPO, "tools", "teleop_study"), "ch4", "--out", out, "--quick", "--duration", "5")
         self.refused(r, "teleop_study: usage error: --quick and --duration 5 cannot be combined")
         self.assertFalse(os.path.exists(out), "nothing written")

@@ -7,9 +7,9 @@
 #include <kdl_parser/kdl_parser.hpp>
 
 #include <cstdio>
-#include <fstream>
 
 #include "chain_test_util.hpp"
+#include "scratch_dir.hpp"
 
 namespace {
 
@@ -119,7 +119,7 @@ TEST(ChainKdl, FixedJointsAndInertialFramesAgreeWithKdl) {
                      joint("j3", "continuous", "l2", "l3", "0.25 0.1 0", "0 1.5707963267948966 0", "0 1 0") +
                      link("tool", inertial("0 0 0.04", "0 0 0", "0.4", I2)) +
                      joint("flange", "fixed", "l3", "tool", "0 0 0.1", "0.7 0 0", "1 0 0");
-  const std::string path = ::testing::TempDir() + "folded.urdf";
-  std::ofstream(path) << "<?xml version=\"1.0\"?>\n<robot name=\"folded\">\n" << body << "</robot>\n";
-  compare_with_kdl(path, "world", "tool", 13);
+  const teleop::test::ScratchDir dir("teleop_kdl");
+  compare_with_kdl(dir.write("folded.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"folded\">\n" + body + "</robot>\n"),
+                   "world", "tool", 13);
 }

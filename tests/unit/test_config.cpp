@@ -1,6 +1,5 @@
 // Tests of the strict YAML loader (config_loader.hpp), the shipped configs and the CSV reader.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <ctime>
@@ -20,6 +19,7 @@
 #include "teleop/config/config_loader.hpp"
 #include "expect_config_error.hpp"
 #include "teleop/io/csv_table.hpp"
+#include "scratch_dir.hpp"
 #include "unit_shared.hpp"
 
 namespace teleop {
@@ -36,34 +36,10 @@ namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979323846;
 using teleop::test::kConfigDir;
+using teleop::test::ScratchDir;  // a fresh directory per test, removed afterwards
 using teleop::test::kTwoLinkJoints;  // the defaults' and case1's arm
 using teleop::test::kTwoLinkParams;
 
-/// A fresh directory per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("teleop_test_config_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path path() const { return path_; }
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
-
- private:
-  fs::path path_;
-};
 
 
 void expect_array_eq(const char* what, const double* a, const double* b, std::size_t n) {
@@ -311,7 +287,7 @@ void PrintTo(const BadCase& c, std::ostream* os) { *os << c.key_path << ", yaml:
 class BadConfig : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadConfig, IsRejectedNamingFileAndKey) {
-  TempDir dir;
+  ScratchDir dir;
   const BadCase& bc = GetParam();
   const std::string path = dir.write("bad_config.yaml", bc.yaml);
   const ConfigError e = expect_config_error([&] { load_experiment_config(path); });
@@ -597,7 +573,7 @@ TEST(ConfigAudit, ComparisonsKeepArcsGainsAndTheEstimatorStart) {
 }
 
 TEST(ConfigAudit, DelayTraceEntirelyOutsideTheRunIsRefused) {
-  TempDir dir;
+  ScratchDir dir;
   dir.write("late.csv", "t,delay\n100,0.3\n200,0.4\n");
   dir.write("early.csv", "t,delay\n-5,0.3\n-1,0.4\n");
   dir.write("inside.csv", "t,delay\n0.5,0.3\n200,0.4\n");
@@ -701,7 +677,7 @@ TEST(ConfigText, EmptyOrCommentOnlyTextIsAnError) {
     EXPECT_EQ(e.key_path(), "");
     EXPECT_NE(std::string(e.what()).find("empty.yaml: is empty"), std::string::npos) << e.what();
   }
-  TempDir dir;  // from a file too, and --set values cannot stand in for the file's content
+  ScratchDir dir;  // from a file too, and --set values cannot stand in for the file's content
   const std::string path = dir.write("empty.yaml", "# nothing\n");
   EXPECT_NE(config_error_text([&] { load_experiment_config(path, {"run.seed=3"}); }).find("is empty"),
             std::string::npos);
@@ -731,7 +707,7 @@ TEST(ConfigText, SizeCapIsCheckedBeforeParsing) {
   const ConfigError e = expect_config_error([&] { parse_experiment_config(big, "big.yaml"); });
   EXPECT_NE(std::string(e.what()).find("more than the 1048576 bytes (1 MiB)"), std::string::npos) << e.what();
   // A 50 MB file is refused at once, naming its real size (only the cap + 1 bytes are read).
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = (dir.path() / "huge.yaml").string();
   {
     std::ofstream f(path);
@@ -814,7 +790,7 @@ TEST(ConfigText, OverrideValuesAreCappedToo) {
 TEST(ConfigText, FullSeedRangeAndExtraChecksNameTheLine) {
   EXPECT_EQ(parse_experiment_config("run: {seed: 18446744073709551615}\n", "s.yaml").run.seed,
             18446744073709551615ull);
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = dir.write("fast.yaml", "run:\n  name: x\n  rate_hz: 50000\n");
   const auto node_rate = [](const ExperimentConfig& c) { check_rate_at_most(c, 10000.0, "a node's control loop"); };
   EXPECT_NO_THROW(load_experiment_config(path));  // the simulator may run at 50 kHz
@@ -828,7 +804,7 @@ TEST(ConfigText, FullSeedRangeAndExtraChecksNameTheLine) {
 }
 
 TEST(ConfigErrors, RangeErrorPointsAtTheLine) {
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = dir.write("lines.yaml", "run:\n  seed: 3\nestimator:\n  nu: 0.02\n  min: [0, 300, -10]\n");
   const ConfigError e = expect_config_error([&] { load_experiment_config(path); });
   EXPECT_EQ(e.line(), 5);
@@ -836,7 +812,7 @@ TEST(ConfigErrors, RangeErrorPointsAtTheLine) {
 }
 
 TEST(ConfigErrors, MissingFile) {
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = (dir.path() / "absent.yaml").string();
   const ConfigError e = expect_config_error([&] { load_experiment_config(path); });
   EXPECT_EQ(e.file(), path);
@@ -845,7 +821,7 @@ TEST(ConfigErrors, MissingFile) {
 }
 
 TEST(ConfigErrors, SyntaxErrorNamesTheLine) {
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = dir.write("syntax.yaml", "run:\n  seed: 1\n  name: [a, b\narm:\n  m1: 4\n");
   const ConfigError e = expect_config_error([&] { load_experiment_config(path); });
   EXPECT_GE(e.line(), 3);
@@ -948,7 +924,7 @@ TEST(ConfigOverrides, MapValueMergesIntoTheSection) {
 // After a merge, an error in a key the file set names the file's line, not the override; a key the
 // override set blames it; a relative path the file set resolves against the file's folder.
 TEST(ConfigOverrides, MergedSectionsBlameWhoSetTheKey) {
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = dir.write("cfg/exp.yaml", "human:\n  csv_path: data/h.csv\nchannel:\n  forward:\n    loss: 1\n");
   ConfigError e = expect_config_error([&] { load_experiment_config(path, {"channel.forward={value_s: 0.2}"}); });
   EXPECT_EQ(e.key_path(), "channel.forward.loss") << e.what();
@@ -1199,7 +1175,7 @@ const char* kCsvConfig =
     "channel:\n  forward:\n    process: trace\n    trace_path: data/trace.csv\n";
 
 TEST(ConfigCsv, RelativePathsResolveAgainstTheYamlDirectory) {
-  TempDir dir;
+  ScratchDir dir;
   dir.write("cfg/data/human.csv", "# recorded torques\nt,tau1,tau2\n0,0.5,-0.5\n\n0.5, 1.0 ,2e-1\r\n2,3,4\n");
   dir.write("cfg/data/trace.csv", "t,delay\n0,0.1\n10,1.5\n");
   const std::string path = dir.write("cfg/exp.yaml", kCsvConfig);
@@ -1218,7 +1194,7 @@ TEST(ConfigCsv, RelativePathsResolveAgainstTheYamlDirectory) {
 }
 
 TEST(ConfigCsv, OverriddenPathsResolveAgainstTheWorkingDirectory) {
-  TempDir dir;
+  ScratchDir dir;
   dir.write("work/h.csv", "t,tau1,tau2\n0,1,2\n");
   const std::string path = dir.write("cfg/exp.yaml", "human:\n  kind: csv\n");
   const fs::path old_cwd = fs::current_path();
@@ -1244,7 +1220,7 @@ void PrintTo(const BadCsvCase& c, std::ostream* os) {
 class BadCsv : public ::testing::TestWithParam<BadCsvCase> {};
 
 TEST_P(BadCsv, ErrorNamesYamlKeyCsvFileAndLine) {
-  TempDir dir;
+  ScratchDir dir;
   const BadCsvCase& bc = GetParam();
   dir.write("cfg/data/human.csv", bc.human_csv);
   dir.write("cfg/data/trace.csv", bc.trace_csv);
@@ -1360,7 +1336,7 @@ TEST(CsvTable, WhitespaceOtherThanSpacesAndTabsAroundAFieldIsRefused) {
 }
 
 TEST(ConfigCsv, MissingCsvFileOrPath) {
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = dir.write("exp.yaml", "human:\n  kind: csv\n  csv_path: nothere.csv\n");
   ConfigError e = expect_config_error([&] { load_experiment_config(path); });
   EXPECT_EQ(e.key_path(), "human.csv_path");
@@ -1372,7 +1348,7 @@ TEST(ConfigCsv, MissingCsvFileOrPath) {
 }
 
 TEST(CsvTable, ReadsColumnsAndReportsLines) {
-  TempDir dir;
+  ScratchDir dir;
   const std::string path = dir.write("tab.csv", "\n# comment\n a , b \n1,2\n# mid\n3,4\n");
   const CsvTable t = read_csv_table(path, {"a", "b"});
   EXPECT_EQ(t.column("a"), (std::vector<double>{1.0, 3.0}));

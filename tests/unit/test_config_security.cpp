@@ -1,7 +1,6 @@
 // Tests of the secure DDS profile's config keys (security.enabled, security.dir) and of the file
 // layout make_security.sh writes (teleop/config/security_files.hpp).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -9,6 +8,7 @@
 
 #include "teleop/config/config_loader.hpp"
 #include "teleop/config/security_files.hpp"
+#include "scratch_dir.hpp"
 
 namespace teleop {
 namespace {
@@ -18,16 +18,7 @@ namespace fs = std::filesystem;
 /// A fresh directory per test holding cfg/exp.yaml and (optionally) a complete security folder.
 class SecurityDir {
  public:
-  SecurityDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() / ("teleop_test_security_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_ / "cfg/sec");
-  }
-  ~SecurityDir() {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
+  SecurityDir() : scratch_("teleop_test_security"), root_(scratch_.path()) { fs::create_directories(root_ / "cfg/sec"); }
   /// Every file of every identity, as make_security.sh leaves them (contents do not matter here).
   void fill() const {
     for (const std::string& n : shared_security_file_names()) touch(n);
@@ -44,6 +35,7 @@ class SecurityDir {
   }
 
  private:
+  test::ScratchDir scratch_;
   fs::path root_;
 };
 

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "scratch_dir.hpp"
 #include "teleop/report/telemetry.hpp"
 #include "unit_shared.hpp"
 
@@ -50,8 +51,8 @@ void write_rows(const fs::path& path, TelemetryWriter::Formatting f, int n, int 
 }
 
 TEST(TelemetryWriter, BackgroundFormattingWritesTheInlineBytes) {
-  const fs::path dir = fs::temp_directory_path() / ("telemetry_writer_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const teleop::test::ScratchDir scratch("telemetry_writer");
+  const fs::path& dir = scratch.path();
   for (const auto& [n, p, rows] : {std::tuple{2, 5, 3000}, std::tuple{7, 70, 1500}, std::tuple{1, 1, 1}, std::tuple{2, 5, 0}}) {
     write_rows(dir / "inline.csv", TelemetryWriter::Formatting::kInline, n, p, rows);
     write_rows(dir / "background.csv", TelemetryWriter::Formatting::kBackground, n, p, rows);
@@ -61,14 +62,13 @@ TEST(TelemetryWriter, BackgroundFormattingWritesTheInlineBytes) {
     for (char c : a) lines += c == '\n';
     EXPECT_EQ(lines, static_cast<std::size_t>(rows) + 1) << "n = " << n;
   }
-  fs::remove_all(dir);
 }
 
 // The file is the header (columns()) and, per row, printf's "%.9g" of values() ("nan" for NaN),
 // comma-separated: built here with snprintf, for both formattings and enough rows for many flushes.
 TEST(TelemetryWriter, FileIsTheHeaderAndPrintfG9OfEveryValue) {
-  const fs::path dir = fs::temp_directory_path() / ("telemetry_printf_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const teleop::test::ScratchDir scratch("telemetry_printf");
+  const fs::path& dir = scratch.path();
   for (const auto& [n, p, rows] : {std::tuple{2, 5, 2500}, std::tuple{7, 70, 400}}) {
     std::string expected;
     const auto names = TelemetryWriter::columns(TelemetrySide::kBoth, n, p);
@@ -89,7 +89,6 @@ TEST(TelemetryWriter, FileIsTheHeaderAndPrintfG9OfEveryValue) {
     }
     EXPECT_GT(expected.size(), 2u << 16) << "fewer bytes than the writer's buffer holds";
   }
-  fs::remove_all(dir);
 }
 
 TEST(TelemetryWriter, CloseReportsAFullDisk) {

@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <string>
 
+#include "scratch_dir.hpp"
 #include "teleop/model/urdf_chain.hpp"
 
 namespace {
@@ -18,11 +18,6 @@ std::string joint(const std::string& name, const std::string& type, const std::s
   return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" + child +
          "\"/><origin xyz=\"0 0 0.1\"/><axis xyz=\"0 0 1\"/>" +
          "<limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"1\"/></joint>\n";
-}
-std::string write(const std::string& file, const std::string& body) {
-  const std::string path = ::testing::TempDir() + file;
-  std::ofstream(path) << "<?xml version=\"1.0\"?>\n<robot name=\"bad\">\n" << body << "</robot>\n";
-  return path;
 }
 // A chain base - l1 - ... - l<n> of revolute joints j1..j<n>.
 std::string chain_body(int n) {
@@ -42,28 +37,36 @@ std::string error_of(const std::string& path, const std::string& base, const std
   return "";
 }
 
+// Each test writes its URDFs into its own scratch directory, removed when the test ends.
+class UrdfChainErrors : public ::testing::Test {
+ protected:
+  std::string write(const std::string& file, const std::string& body) const {
+    return dir_.write(file, "<?xml version=\"1.0\"?>\n<robot name=\"bad\">\n" + body + "</robot>\n");
+  }
+  teleop::test::ScratchDir dir_{"teleop_urdf"};
+};
+
 }  // namespace
 
-TEST(UrdfChainErrors, AGoodChainLoads) {
+TEST_F(UrdfChainErrors, AGoodChainLoads) {
   const teleop::SerialChain c = teleop::load_urdf_chain(write("good.urdf", chain_body(3)), "base", "l3");
   EXPECT_EQ(c.n, 3);
   EXPECT_EQ(c.joint_names, (std::vector<std::string>{"j1", "j2", "j3"}));
   EXPECT_DOUBLE_EQ(c.tau_max(0), 10.0);
 }
 
-TEST(UrdfChainErrors, MissingFile) {
+TEST_F(UrdfChainErrors, MissingFile) {
   const std::string msg = error_of("/nonexistent/arm.urdf", "base", "tip");
   EXPECT_NE(msg.find("/nonexistent/arm.urdf"), std::string::npos) << msg;
   EXPECT_NE(msg.find("cannot open"), std::string::npos) << msg;
 }
 
-TEST(UrdfChainErrors, UnparsableFile) {
-  const std::string path = ::testing::TempDir() + "garbage.urdf";
-  std::ofstream(path) << "not xml <<<";
+TEST_F(UrdfChainErrors, UnparsableFile) {
+  const std::string path = dir_.write("garbage.urdf", "not xml <<<");
   EXPECT_NE(error_of(path, "base", "l1").find("cannot parse"), std::string::npos);
 }
 
-TEST(UrdfChainErrors, LinkNotInTheFile) {
+TEST_F(UrdfChainErrors, LinkNotInTheFile) {
   const std::string path = write("missing_link.urdf", chain_body(2));
   std::string msg = error_of(path, "base", "gripper");
   EXPECT_NE(msg.find("tip_link 'gripper'"), std::string::npos) << msg;
@@ -72,35 +75,35 @@ TEST(UrdfChainErrors, LinkNotInTheFile) {
   EXPECT_NE(msg.find("base_link 'world'"), std::string::npos) << msg;
 }
 
-TEST(UrdfChainErrors, TipNotBelowBase) {
+TEST_F(UrdfChainErrors, TipNotBelowBase) {
   const std::string msg = error_of(write("reversed.urdf", chain_body(2)), "l2", "l1");
   EXPECT_NE(msg.find("not below base_link 'l2'"), std::string::npos) << msg;
 }
 
-TEST(UrdfChainErrors, PrismaticJointNamed) {
+TEST_F(UrdfChainErrors, PrismaticJointNamed) {
   const std::string body = link("base", false) + link("l1") + joint("j1", "revolute", "base", "l1") + link("l2") +
                            joint("slider", "prismatic", "l1", "l2");
   const std::string msg = error_of(write("prismatic.urdf", body), "base", "l2");
   EXPECT_NE(msg.find("joint 'slider' is prismatic"), std::string::npos) << msg;
 }
 
-TEST(UrdfChainErrors, FloatingJointNamed) {
+TEST_F(UrdfChainErrors, FloatingJointNamed) {
   const std::string body = link("base", false) + link("l1") + joint("free", "floating", "base", "l1");
   EXPECT_NE(error_of(write("floating.urdf", body), "base", "l1").find("joint 'free' is floating"), std::string::npos);
 }
 
-TEST(UrdfChainErrors, LinkWithoutInertialNamed) {
+TEST_F(UrdfChainErrors, LinkWithoutInertialNamed) {
   const std::string body = link("base", false) + link("l1", false) + joint("j1", "revolute", "base", "l1");
   const std::string msg = error_of(write("no_inertial.urdf", body), "base", "l1");
   EXPECT_NE(msg.find("link 'l1' has no <inertial>"), std::string::npos) << msg;
 }
 
-TEST(UrdfChainErrors, OnlyFixedJoints) {
+TEST_F(UrdfChainErrors, OnlyFixedJoints) {
   const std::string body = link("base", false) + link("l1") + joint("weld", "fixed", "base", "l1");
   EXPECT_NE(error_of(write("fixed_only.urdf", body), "base", "l1").find("no revolute joint"), std::string::npos);
 }
 
-TEST(UrdfChainErrors, MoreThanSixteenJoints) {
+TEST_F(UrdfChainErrors, MoreThanSixteenJoints) {
   const std::string path = write("seventeen.urdf", chain_body(17));
   const std::string msg = error_of(path, "base", "l17");
   EXPECT_NE(msg.find("17 movable joints"), std::string::npos) << msg;
@@ -108,7 +111,7 @@ TEST(UrdfChainErrors, MoreThanSixteenJoints) {
   EXPECT_EQ(teleop::load_urdf_chain(path, "base", "l16").n, 16);  // the capacity itself loads
 }
 
-TEST(UrdfChainErrors, ImpossibleInertiaNamed) {
+TEST_F(UrdfChainErrors, ImpossibleInertiaNamed) {
   // principal moments 0.1, 0.1, 0.5: 0.5 > 0.1 + 0.1 (triangle inequality of a rigid body)
   const std::string body = link("base", false) +
                            R"(<link name="rod"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.5"/></inertial></link>)" +
@@ -125,7 +128,7 @@ std::string two_links_with(const std::string& l2_inertial) {
 
 // urdfdom reports a malformed <inertial> on the console and returns a massless link; the load fails
 // with its report, naming the link.
-TEST(UrdfChainErrors, MalformedInertialMassNamed) {
+TEST_F(UrdfChainErrors, MalformedInertialMassNamed) {
   const std::string path = write("comma_mass.urdf", two_links_with(
       R"(<inertial><mass value="0,5"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"));
   const std::string msg = error_of(path, "base", "l2");
@@ -135,7 +138,7 @@ TEST(UrdfChainErrors, MalformedInertialMassNamed) {
   EXPECT_NE(msg.find("[l2]"), std::string::npos) << msg;
 }
 
-TEST(UrdfChainErrors, NonFiniteInertialOriginNamed) {
+TEST_F(UrdfChainErrors, NonFiniteInertialOriginNamed) {
   const std::string path = write("inf_com.urdf", two_links_with(
       R"(<inertial><origin xyz="inf 0 0"/><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)"));
   const std::string msg = error_of(path, "base", "l2");
@@ -145,7 +148,7 @@ TEST(UrdfChainErrors, NonFiniteInertialOriginNamed) {
 }
 
 // Finite numbers whose parallel-axis moments overflow: 1e300 kg at 1e10 m.
-TEST(UrdfChainErrors, OverflowingInertialNamed) {
+TEST_F(UrdfChainErrors, OverflowingInertialNamed) {
   const std::string path = write("huge_inertial.urdf", two_links_with(
       R"(<inertial><origin xyz="1e10 0 0"/><mass value="1e300"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)"));
   const std::string msg = error_of(path, "base", "l2");
@@ -154,7 +157,7 @@ TEST(UrdfChainErrors, OverflowingInertialNamed) {
 }
 
 // A massless distal link (mass 0, inertia 0): joint j2 moves nothing, M(q) is singular.
-TEST(UrdfChainErrors, SingularInertiaMatrixNamesTheJoint) {
+TEST_F(UrdfChainErrors, SingularInertiaMatrixNamesTheJoint) {
   const std::string path = write("massless_tip.urdf", two_links_with(
       R"(<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)"));
   const std::string msg = error_of(path, "base", "l2");
@@ -165,7 +168,7 @@ TEST(UrdfChainErrors, SingularInertiaMatrixNamesTheJoint) {
 
 // A massless link that a later joint's link moves with it is fine (models/README.md: mass 0 links);
 // with both axes z (chain_body's joints), j1 - j2 would move nothing, so j2 turns about x here.
-TEST(UrdfChainErrors, MasslessLinkCarryingAMassLoads) {
+TEST_F(UrdfChainErrors, MasslessLinkCarryingAMassLoads) {
   std::string j2 = joint("j2", "revolute", "l1", "l2");
   j2.replace(j2.find("0 0 1"), 5, "1 0 0");
   const std::string massless = R"(<inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)";
@@ -179,7 +182,7 @@ TEST(UrdfChainErrors, MasslessLinkCarryingAMassLoads) {
 }
 
 // Forward dynamics with a singular M (a chain built past the loader): NaN, never a silent qddot = 0.
-TEST(UrdfChainErrors, ForwardDynamicsOfASingularChainIsNotZero) {
+TEST_F(UrdfChainErrors, ForwardDynamicsOfASingularChainIsNotZero) {
   teleop::SerialChain c = teleop::load_urdf_chain(write("fd.urdf", chain_body(2)), "base", "l2");
   c.pi.segment<teleop::kLinkInertialParams>(teleop::kLinkInertialParams).setZero();  // link 2 massless
   teleop::ChainData d(c);
