@@ -40,8 +40,6 @@ using teleop::test::ScratchDir;  // a fresh directory per test, removed afterwar
 using teleop::test::kTwoLinkJoints;  // the defaults' and case1's arm
 using teleop::test::kTwoLinkParams;
 
-
-
 void expect_array_eq(const char* what, const double* a, const double* b, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) EXPECT_DOUBLE_EQ(a[i], b[i]) << what << "[" << i << "]";
 }

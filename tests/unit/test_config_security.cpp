@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 /// A fresh directory per test holding cfg/exp.yaml and (optionally) a complete security folder.
 class SecurityDir {
  public:
-  SecurityDir() : scratch_("teleop_test_security"), root_(scratch_.path()) { fs::create_directories(root_ / "cfg/sec"); }
+  SecurityDir() : root_("teleop_test_security") { fs::create_directories(sec()); }
   /// Every file of every identity, as make_security.sh leaves them (contents do not matter here).
   void fill() const {
     for (const std::string& n : shared_security_file_names()) touch(n);
@@ -27,16 +27,15 @@ class SecurityDir {
   }
   void touch(const std::string& name) const { std::ofstream(sec() / name) << "x\n"; }
   void remove(const std::string& name) const { fs::remove(sec() / name); }
-  fs::path sec() const { return root_ / "cfg/sec"; }
+  fs::path sec() const { return root_.path() / "cfg/sec"; }
   std::string yaml(const std::string& text) const {
-    const fs::path p = root_ / "cfg/exp.yaml";
+    const fs::path p = root_.path() / "cfg/exp.yaml";
     std::ofstream(p) << text;
     return p.string();
   }
 
  private:
-  test::ScratchDir scratch_;
-  fs::path root_;
+  test::ScratchDir root_;
 };
 
 ConfigError load_error(const std::string& path, const std::vector<std::string>& sets = {}) {
