@@ -16,6 +16,7 @@ cd "${BUILD_DIR}"
 # it empty: a file left there (a test that does not clean up after itself on a shared lab host's
 # /tmp) is named and fails the run.
 SCRATCH=$(mktemp -d "${TMPDIR:-/tmp}/teleop-tests.XXXXXX")
+trap 'rm -rf "${SCRATCH}"; exit 130' INT TERM  # an interrupted run takes its scratch files with it
 # Two tests at a time; how the end-to-end experiments share the host (two side by side, those
 # whose checks depend on the host's timing alone): tests/cmake/host_sharing.cmake.
 rc=0
